@@ -1,0 +1,142 @@
+//! The cubic-spline smoothing kernel in one dimension.
+//!
+//! With `R = r / h` and support `2h`, the 1D cubic spline (Monaghan & Lattanzio 1985, the
+//! kernel of Liu & Liu's book and of the paper) is
+//!
+//! ```text
+//! W(r, h) = (1/h) (2/3 - R^2 + R^3/2)   for 0 <= R < 1
+//!         = (1/h) (2 - R)^3 / 6          for 1 <= R < 2
+//!         = 0                            for R >= 2
+//! ```
+//!
+//! Its integral over the line is 1. `dW/dx_i` for `W(x_i - x_j)` is `W'(r) (x_i - x_j) / r`,
+//! which is the `nabla_i W_ij` of the paper's eq. (3); eq. (9)'s `W_ij,x = dW_ij/dx_j` is its
+//! negative.
+
+/// Support radius in units of `h`: `W(r, h) = 0` for `r >= 2h`.
+pub const SUPPORT_RADIUS: f64 = 2.0;
+
+/// `W(r, h)` for a distance `r >= 0` and smoothing length `h > 0`.
+#[inline]
+pub fn w(r: f64, h: f64) -> f64 {
+    let q = r.abs() / h;
+    let inv_h = 1.0 / h;
+    if q < 1.0 {
+        (2.0 / 3.0 - q * q + 0.5 * q * q * q) * inv_h
+    } else if q < 2.0 {
+        let s = 2.0 - q;
+        s * s * s / 6.0 * inv_h
+    } else {
+        0.0
+    }
+}
+
+/// `dW/dx_i` of `W(x_i - x_j, h)` for the separation `dx = x_i - x_j` (eq. 3 of the paper).
+///
+/// It is odd in `dx`, negative for `dx > 0` and zero at `dx = 0`.
+#[inline]
+pub fn dw_dx(dx: f64, h: f64) -> f64 {
+    w_and_dw_dx(dx, h).1
+}
+
+/// `W` and `dW/dx_i` together for the separation `dx = x_i - x_j`, sharing the arithmetic.
+#[inline]
+pub fn w_and_dw_dx(dx: f64, h: f64) -> (f64, f64) {
+    let q = dx.abs() / h;
+    let sign = if dx < 0.0 { -1.0 } else { 1.0 };
+    let inv_h = 1.0 / h;
+    if q < 1.0 {
+        let w = (2.0 / 3.0 - q * q + 0.5 * q * q * q) * inv_h;
+        let dwdq = -2.0 * q + 1.5 * q * q;
+        (w, sign * dwdq * inv_h * inv_h)
+    } else if q < 2.0 {
+        let s = 2.0 - q;
+        let w = s * s * s / 6.0 * inv_h;
+        let dwdq = -0.5 * s * s;
+        (w, sign * dwdq * inv_h * inv_h)
+    } else {
+        (0.0, 0.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Composite Simpson rule on [a, b] with n (even) panels.
+    fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
+        let dx = (b - a) / n as f64;
+        let mut sum = f(a) + f(b);
+        for k in 1..n {
+            let x = a + k as f64 * dx;
+            sum += if k % 2 == 1 { 4.0 } else { 2.0 } * f(x);
+        }
+        sum * dx / 3.0
+    }
+
+    /// Integrate piecewise over the kernel's polynomial pieces so Simpson is exact.
+    fn integrate_pieces(f: impl Fn(f64) -> f64 + Copy, h: f64) -> f64 {
+        let breaks = [-2.0 * h, -h, 0.0, h, 2.0 * h];
+        breaks.windows(2).map(|ab| simpson(f, ab[0], ab[1], 64)).sum()
+    }
+
+    #[test]
+    fn kernel_integrates_to_one() {
+        for h in [0.01, 0.3, 1.0, 7.5] {
+            let integral = integrate_pieces(|x| w(x, h), h);
+            assert!((integral - 1.0).abs() < 1e-10, "h = {h}: integral of W = {integral}");
+        }
+    }
+
+    #[test]
+    fn first_moment_of_gradient_is_minus_one() {
+        // integral of (x - x_i) dW/dx over x, where W = W(x - x_i): -1 by parts.
+        for h in [0.01, 0.3, 1.0, 7.5] {
+            let integral = integrate_pieces(|x| x * dw_dx(x, h), h);
+            assert!((integral + 1.0).abs() < 1e-10, "h = {h}: integral = {integral}");
+        }
+    }
+
+    #[test]
+    fn symmetric_and_compact() {
+        let h = 0.7;
+        for k in 0..200 {
+            let x = k as f64 * 0.01;
+            assert_eq!(w(x, h), w(-x, h));
+            assert_eq!(dw_dx(x, h), -dw_dx(-x, h));
+        }
+        assert_eq!(w(2.0 * h, h), 0.0);
+        assert_eq!(w(2.0 * h + 1e-12, h), 0.0);
+        assert_eq!(dw_dx(2.0 * h, h), 0.0);
+        assert_eq!(dw_dx(0.0, h), 0.0);
+        assert!(w(2.0 * h - 1e-6, h) > 0.0);
+    }
+
+    #[test]
+    fn continuous_at_piece_boundaries() {
+        let h = 1.3;
+        for q in [1.0, 2.0] {
+            let below = q * h * (1.0 - 1e-12);
+            let above = q * h * (1.0 + 1e-12);
+            assert!((w(below, h) - w(above, h)).abs() < 1e-10, "W jumps at R = {q}");
+            assert!(
+                (dw_dx(below, h) - dw_dx(above, h)).abs() < 1e-10,
+                "dW/dx jumps at R = {q}"
+            );
+        }
+    }
+
+    #[test]
+    fn combined_evaluation_matches_separate() {
+        let h = 0.4;
+        for k in -100..100 {
+            let dx = k as f64 * 0.0091;
+            let (wv, dw) = w_and_dw_dx(dx, h);
+            assert_eq!(wv, w(dx, h));
+            // derivative against a central difference
+            let eps = 1e-7;
+            let fd = (w(dx + eps, h) - w(dx - eps, h)) / (2.0 * eps);
+            assert!((dw - fd).abs() < 1e-5 / (h * h), "dx = {dx}: {dw} vs {fd}");
+        }
+    }
+}

@@ -1,0 +1,83 @@
+//! Particle state as a structure of arrays.
+
+/// The state of `n` particles in one dimension, one array per field (SI units).
+///
+/// `p` and `c` are derived from `rho` and `e` by the scene's equation of state; the integrator
+/// keeps them current.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Particles {
+    /// Position (m).
+    pub x: Vec<f64>,
+    /// Velocity (m/s).
+    pub v: Vec<f64>,
+    /// Mass (kg; per unit area in 1D).
+    pub m: Vec<f64>,
+    /// Density (kg/m^3).
+    pub rho: Vec<f64>,
+    /// Specific internal energy (J/kg).
+    pub e: Vec<f64>,
+    /// Pressure (Pa).
+    pub p: Vec<f64>,
+    /// Sound speed (m/s).
+    pub c: Vec<f64>,
+    /// Smoothing length (m).
+    pub h: Vec<f64>,
+}
+
+impl Particles {
+    /// `n` particles with every field zero.
+    pub fn zeros(n: usize) -> Self {
+        let z = vec![0.0; n];
+        Self {
+            x: z.clone(),
+            v: z.clone(),
+            m: z.clone(),
+            rho: z.clone(),
+            e: z.clone(),
+            p: z.clone(),
+            c: z.clone(),
+            h: z,
+        }
+    }
+
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    /// True when there are no particles.
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// Volume `m_i / rho_i` of particle `i`.
+    #[inline]
+    pub fn volume(&self, i: usize) -> f64 {
+        self.m[i] / self.rho[i]
+    }
+
+    /// Total mass.
+    pub fn total_mass(&self) -> f64 {
+        self.m.iter().sum()
+    }
+
+    /// Total momentum `sum m v`.
+    pub fn total_momentum(&self) -> f64 {
+        self.m.iter().zip(&self.v).map(|(m, v)| m * v).sum()
+    }
+
+    /// Total internal energy `sum m e`.
+    pub fn internal_energy(&self) -> f64 {
+        self.m.iter().zip(&self.e).map(|(m, e)| m * e).sum()
+    }
+
+    /// Total kinetic energy `sum m v^2 / 2`.
+    pub fn kinetic_energy(&self) -> f64 {
+        self.m.iter().zip(&self.v).map(|(m, v)| 0.5 * m * v * v).sum()
+    }
+
+    /// Total energy, internal plus kinetic.
+    pub fn total_energy(&self) -> f64 {
+        self.internal_energy() + self.kinetic_energy()
+    }
+}

@@ -1,0 +1,3 @@
+//! Whole-field exact solutions the harness compares against.
+
+pub mod detonation;

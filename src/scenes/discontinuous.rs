@@ -1,0 +1,195 @@
+//! The function-approximation scene of section 5.1: a fixed field on `[-1, 1]`, no time.
+//!
+//! Default field: the discontinuous function of eq. (24), `f = x^2` on `[-1, 0.5]` and
+//! `f = -0.5 - x^2` on `(0.5, 1]`, with derivative eq. (25) (`2x`, then `-2x`; the jump at
+//! `x = 0.5` has no derivative, and eq. 25 is compared away from it as the paper does).
+//! `N` particles sit at the centres of `N` equal cells (`dx = 2/N`, 40 particles give the
+//! paper's `dx = 0.05`), each with volume `dx` (`m = dx`, `rho = 1`).
+//!
+//! The paper gives no smoothing length for this test. Default: `h = 1.5 dx`, the ratio the
+//! paper states for its TNT scene (support `2h = 3 dx`, three neighbours each side); the
+//! report shows the sensitivity to `h/dx`.
+//!
+//! A smooth field `sin(pi x)` is offered beside it for convergence studies.
+
+use crate::harness::norms::{ErrorNorms, error_norms};
+use crate::neighbors::{NeighborSearch, PairList, SearchMethod};
+use crate::operators::{Estimate, VanishingDenominator, estimate};
+use crate::schemes::Scheme;
+use serde::{Deserialize, Serialize};
+
+/// Position of the jump in eq. (24).
+pub const JUMP: f64 = 0.5;
+/// The default number of particles (the paper's `dx = 0.05`).
+pub const DEFAULT_PARTICLES: usize = 40;
+/// The default `h / dx`.
+pub const DEFAULT_H_RATIO: f64 = 1.5;
+
+/// The field sampled by the particles.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Field {
+    /// Eq. (24): `x^2`, then `-0.5 - x^2` beyond `x = 0.5`.
+    #[default]
+    Discontinuous,
+    /// `sin(pi x)`: smooth, for observed orders.
+    Sine,
+}
+
+impl Field {
+    /// Exact `f(x)`.
+    pub fn value(self, x: f64) -> f64 {
+        match self {
+            Field::Discontinuous if x <= JUMP => x * x,
+            Field::Discontinuous => -0.5 - x * x,
+            Field::Sine => (std::f64::consts::PI * x).sin(),
+        }
+    }
+
+    /// Exact `df/dx` (eq. 25 for the discontinuous field).
+    pub fn derivative(self, x: f64) -> f64 {
+        match self {
+            Field::Discontinuous if x <= JUMP => 2.0 * x,
+            Field::Discontinuous => -2.0 * x,
+            Field::Sine => std::f64::consts::PI * (std::f64::consts::PI * x).cos(),
+        }
+    }
+}
+
+/// Parameters of the scene.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FunctionScene {
+    /// Field to sample.
+    pub field: Field,
+    /// Number of particles on `[-1, 1]`.
+    pub particles: usize,
+    /// Smoothing length over particle spacing.
+    pub h_ratio: f64,
+}
+
+impl Default for FunctionScene {
+    fn default() -> Self {
+        Self { field: Field::Discontinuous, particles: DEFAULT_PARTICLES, h_ratio: DEFAULT_H_RATIO }
+    }
+}
+
+/// Estimated and exact values at the particles.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FunctionResult {
+    /// Particle positions.
+    pub x: Vec<f64>,
+    /// Particle volumes.
+    pub volume: Vec<f64>,
+    /// The estimates.
+    pub estimate: Estimate,
+    /// Exact `f` at the particles.
+    pub f_exact: Vec<f64>,
+    /// Exact `df/dx` at the particles.
+    pub fx_exact: Vec<f64>,
+    /// Particle spacing.
+    pub dx: f64,
+    /// Smoothing length.
+    pub h: f64,
+}
+
+/// Errors of `f` and `df/dx` over one region.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RegionErrors {
+    /// Norms of the value.
+    pub f: ErrorNorms,
+    /// Norms of the derivative.
+    pub fx: ErrorNorms,
+}
+
+/// Errors overall, at the boundaries and at the jump.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FunctionErrors {
+    /// Over all particles.
+    pub overall: RegionErrors,
+    /// Over the two particles nearest each end of the domain (four in all).
+    pub boundary: RegionErrors,
+    /// Over the particles within `2h` of the jump (none for a smooth field).
+    pub jump: Option<RegionErrors>,
+    /// Over the particles whose support reaches neither an end nor the jump.
+    pub interior: RegionErrors,
+}
+
+impl FunctionScene {
+    /// Particle spacing `2 / N`.
+    pub fn dx(&self) -> f64 {
+        2.0 / self.particles as f64
+    }
+
+    /// Estimate the field with `scheme`.
+    pub fn run(&self, scheme: Scheme) -> Result<FunctionResult, VanishingDenominator> {
+        let n = self.particles;
+        let dx = self.dx();
+        let h = self.h_ratio * dx;
+        let x: Vec<f64> = (0..n).map(|k| -1.0 + (k as f64 + 0.5) * dx).collect();
+        let volume = vec![dx; n];
+        let hs = vec![h; n];
+        let f: Vec<f64> = x.iter().map(|&x| self.field.value(x)).collect();
+        let mut pairs = PairList::default();
+        NeighborSearch::new(SearchMethod::Sorted).find(&x, &hs, &mut pairs);
+        let estimate = estimate(scheme, &x, &volume, &hs, &f, &pairs)?;
+        let fx_exact = x.iter().map(|&x| self.field.derivative(x)).collect();
+        Ok(FunctionResult { estimate, f_exact: f, fx_exact, volume, x, dx, h })
+    }
+}
+
+impl FunctionResult {
+    /// Errors over the regions the paper discusses.
+    pub fn errors(&self, field: Field) -> FunctionErrors {
+        let n = self.x.len();
+        let support = 2.0 * self.h;
+        let region = |sel: &dyn Fn(usize) -> bool| RegionErrors {
+            f: error_norms(&self.estimate.f, &self.f_exact, &self.volume, sel).unwrap_or(NAN_NORMS),
+            fx: error_norms(&self.estimate.fx, &self.fx_exact, &self.volume, sel)
+                .unwrap_or(NAN_NORMS),
+        };
+        let near_jump =
+            |i: usize| field == Field::Discontinuous && (self.x[i] - JUMP).abs() < support;
+        let near_end = |i: usize| self.x[i] + 1.0 < support || 1.0 - self.x[i] < support;
+        FunctionErrors {
+            overall: region(&|_| true),
+            boundary: region(&|i| i < 2 || i + 2 >= n),
+            jump: (field == Field::Discontinuous).then(|| region(&near_jump)),
+            interior: region(&|i| !near_jump(i) && !near_end(i)),
+        }
+    }
+}
+
+const NAN_NORMS: ErrorNorms = ErrorNorms { l1: f64::NAN, linf: f64::NAN };
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paper_layout() {
+        let scene = FunctionScene::default();
+        let r = scene.run(Scheme::Sph).unwrap();
+        assert_eq!(r.x.len(), 40);
+        assert!((r.dx - 0.05).abs() < 1e-15);
+        assert!((r.x[0] + 0.975).abs() < 1e-12 && (r.x[39] - 0.975).abs() < 1e-12);
+        assert!(r.x.iter().all(|&x| (x - JUMP).abs() > 1e-3), "no particle sits on the jump");
+    }
+
+    #[test]
+    fn cspm_removes_the_boundary_defect_for_the_smooth_part() {
+        let scene = FunctionScene::default();
+        let sph = scene.run(Scheme::Sph).unwrap().errors(scene.field);
+        let cspm = scene.run(Scheme::Cspm).unwrap().errors(scene.field);
+        assert!(cspm.boundary.f.linf < 0.2 * sph.boundary.f.linf);
+        assert!(cspm.boundary.fx.linf < 0.2 * sph.boundary.fx.linf);
+    }
+
+    #[test]
+    fn smooth_field_errors_shrink_under_refinement() {
+        let err = |n| {
+            let scene = FunctionScene { field: Field::Sine, particles: n, h_ratio: 1.5 };
+            scene.run(Scheme::Cspm).unwrap().errors(Field::Sine).overall.fx.l1
+        };
+        assert!(err(160) < 0.3 * err(40));
+    }
+}

@@ -1,0 +1,3 @@
+//! Scenes: initial particles, reference solutions and the paper's default parameters.
+
+pub mod discontinuous;
