@@ -10,11 +10,15 @@
 #![warn(missing_docs)]
 
 pub mod eos;
+pub mod failure;
 pub mod harness;
+pub mod integrator;
 pub mod kernel;
+pub mod material;
 pub mod neighbors;
 pub mod operators;
 pub mod particles;
 pub mod reference;
+pub mod riemann;
 pub mod scenes;
 pub mod schemes;

@@ -60,10 +60,7 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> io::Result<()> {
     tmp_name.push(format!(".tmp-{}", unique_suffix()));
     let tmp = parent_dir(path).join(tmp_name);
 
-    let mut file = OpenOptions::new()
-        .write(true)
-        .create_new(true)
-        .open(&tmp)?;
+    let mut file = OpenOptions::new().write(true).create_new(true).open(&tmp)?;
     let result = file
         .write_all(contents)
         .and_then(|()| file.flush())
@@ -86,8 +83,10 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> io::Result<()> {
 /// # Errors
 ///
 /// Any I/O error from creating the directories or the probe file, e.g. when
-/// `dir` or one of its ancestors is a regular file, or permissions forbid
-/// writing. On error, every directory this call created is removed again
+/// `dir` or one of its ancestors is a regular file
+/// ([`io::ErrorKind::NotADirectory`]), or permissions forbid writing;
+/// [`io::ErrorKind::InvalidInput`] for an empty path (pass `"."` for the
+/// current directory). On error, every directory this call created is removed again
 /// (deepest first), so a failed check leaves the file system as it was.
 pub fn check_writable_dir(dir: &Path) -> io::Result<()> {
     check_writable_dir_with(dir, probe_write)

@@ -1,3 +1,14 @@
-//! The verification harness: norms, observed orders, gates, charts and reports.
+//! The verification harness: runs, norms, observed orders, gates, charts and reports.
 
+pub mod atomic;
+pub mod catalog;
+pub mod cases;
 pub mod norms;
+pub mod order;
+pub mod plot;
+pub mod report;
+pub mod run;
+pub mod shock_metrics;
+pub mod studies;
+pub mod summary;
+pub mod verify;

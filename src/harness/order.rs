@@ -101,6 +101,11 @@ pub enum OrderError {
 /// * [`OrderError::InvalidResolution`] / [`OrderError::InvalidError`] for the
 ///   first (lowest-index) value that is not finite and strictly positive;
 /// * [`OrderError::DegenerateResolutions`] if every `h` is the same.
+///
+/// # Panics
+///
+/// Never: the only internal `expect` builds a Student-t distribution with
+/// `n - 2 >= 1` degrees of freedom, which is always valid.
 pub fn observed_order(h: &[f64], error: &[f64]) -> Result<OrderFit, OrderError> {
     if h.len() != error.len() {
         return Err(OrderError::LengthMismatch {
@@ -318,7 +323,13 @@ mod tests {
             "h[1] = -0.2 is not a finite positive number"
         );
         let err = observed_order(&[0.1, 0.2, 0.3], &[1.0, 1.0, 0.0]).unwrap_err();
-        assert_eq!(err, OrderError::InvalidError { index: 2, value: 0.0 });
+        assert_eq!(
+            err,
+            OrderError::InvalidError {
+                index: 2,
+                value: 0.0
+            }
+        );
         assert!(err.to_string().contains("error[2] = 0"));
         assert!(matches!(
             observed_order(&[f64::INFINITY, 0.2], &[1.0, 1.0]),

@@ -14,6 +14,7 @@
 
 use std::ops::Range;
 
+use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint};
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -34,7 +35,8 @@ pub enum SeriesStyle {
 /// One data series of a chart.
 ///
 /// `x` and `y` must have the same length. Points where either coordinate is
-/// not finite (or not positive on a log axis) are skipped; lines are broken
+/// not finite (or not positive on a log axis, or larger in magnitude than
+/// `1e300` on a linear axis) are skipped; lines are broken
 /// at such points rather than bridged across them.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
@@ -172,6 +174,7 @@ const BAND_PALETTE: [RGBColor; 4] = [
 const BAND_ALPHA: f64 = 0.25;
 
 /// Label of the decade `10^k` on a log axis, e.g. `10⁻³`, `10⁰`, `10¹²`.
+#[must_use]
 pub fn decade_label(k: i32) -> String {
     const SUP: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
     let mut s = String::from("10");
@@ -209,26 +212,36 @@ impl Axis {
     }
 
     fn linear((lo, hi): (f64, f64)) -> Self {
-        let mut span = hi - lo;
-        let (mut lo, mut hi) = (lo, hi);
-        if span <= 0.0 || !span.is_finite() {
-            let pad = if lo == 0.0 { 1.0 } else { 0.1 * lo.abs() };
-            lo -= pad;
-            hi += pad;
-            span = hi - lo;
+        // Clamp so that every computation below stays finite and normal.
+        const TINY: f64 = 1e-280;
+        let (mut lo, mut hi) = (
+            lo.clamp(-LINEAR_LIMIT, LINEAR_LIMIT),
+            hi.clamp(-LINEAR_LIMIT, LINEAR_LIMIT),
+        );
+        let scale = lo.abs().max(hi.abs());
+        if hi - lo <= 1e-12 * scale || hi - lo < TINY {
+            // (Nearly) constant data: centre it in a range of ±10%.
+            let mid = 0.5 * (lo + hi);
+            let pad = if scale < TINY { 1.0 } else { 0.1 * scale };
+            lo = mid - pad;
+            hi = mid + pad;
         }
+        let span = hi - lo;
         lo -= 0.05 * span;
         hi += 0.05 * span;
-        let step = nice_step((hi - lo) / 5.0);
-        let first = (lo / step).ceil() as i64;
-        let last = (hi / step).floor() as i64;
-        let bold = (first..=last)
-            .map(|k| {
-                let v = k as f64 * step;
-                // Snap rounding residue such as 1e-17 to an exact zero.
-                if v.abs() < 1e-9 * step { 0.0 } else { v }
-            })
-            .collect();
+        let step = nice_step((hi - lo) / 6.0);
+        let (first, last) = ((lo / step).ceil(), (hi / step).floor());
+        let bold = if step.is_finite() && step > 0.0 && first <= last && last - first <= 100.0 {
+            (first as i64..=last as i64)
+                .map(|k| {
+                    let v = k as f64 * step;
+                    // Snap rounding residue such as 1e-17 to an exact zero.
+                    if v.abs() < 1e-9 * step { 0.0 } else { v }
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
         Self {
             range: lo..hi,
             bold,
@@ -290,23 +303,58 @@ impl Axis {
         }
     }
 
-    fn coord(&self) -> plotters::coord::combinators::WithKeyPoints<RangedCoordf64> {
-        self.range
-            .clone()
-            .with_key_points(self.bold.clone())
-            .with_light_points(self.light.clone())
+    fn coord(&self) -> TickedCoord {
+        TickedCoord {
+            inner: self.range.clone().into(),
+            bold: self.bold.clone(),
+            light: self.light.clone(),
+        }
     }
 }
 
-/// The smallest of 1, 2, 5 (times a power of ten) that is at least `raw`.
+/// A linear f64 coordinate with explicit bold (labelled) and light tick
+/// positions.
+///
+/// plotters' own `with_key_points` wrapper cannot be used with
+/// `configure_mesh` for `f64` ranges (it lacks a `ValueFormatter` impl in
+/// plotters 0.3.7), so this small `Ranged` implementation replaces it. The
+/// labels themselves come from the mesh's label formatter.
+struct TickedCoord {
+    inner: RangedCoordf64,
+    bold: Vec<f64>,
+    light: Vec<f64>,
+}
+
+impl Ranged for TickedCoord {
+    type FormatOption = DefaultFormatting;
+    type ValueType = f64;
+
+    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
+        self.inner.map(value, limit)
+    }
+
+    fn key_points<Hint: KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
+        if hint.weight().allow_light_points() {
+            self.light.clone()
+        } else {
+            self.bold.clone()
+        }
+    }
+
+    fn range(&self) -> Range<f64> {
+        self.inner.range()
+    }
+}
+
+/// `raw` rounded to a "nice" step: 1, 2 or 5 times a power of ten.
 fn nice_step(raw: f64) -> f64 {
     let mag = 10f64.powf(raw.log10().floor());
     let norm = raw / mag;
-    let factor = if norm <= 1.0 {
+    let factor = if norm < 1.5 {
         1.0
-    } else if norm <= 2.0 {
+    } else if norm < 3.0 {
         2.0
-    } else if norm <= 5.0 {
+    } else if norm < 7.0 {
         5.0
     } else {
         10.0
@@ -316,12 +364,9 @@ fn nice_step(raw: f64) -> f64 {
 
 /// Formats a linear tick value with just enough digits for the tick step.
 fn format_linear(v: f64, step: f64) -> String {
-    if v == 0.0 {
-        return "0".to_string();
-    }
     let mag = v.abs().log10().floor();
     let step_mag = step.log10().floor();
-    if !(-3.0..6.0).contains(&mag) {
+    if v != 0.0 && !(-3.0..6.0).contains(&mag) {
         let digits = (mag - step_mag).clamp(0.0, 15.0) as usize;
         format!("{v:.digits$e}")
     } else {
@@ -338,8 +383,13 @@ struct Prepared<'a> {
     segments: Vec<Vec<(f64, f64)>>,
 }
 
+/// Largest magnitude plotted on a linear axis; beyond it values are treated
+/// like non-finite ones (plotters' pixel arithmetic would overflow).
+const LINEAR_LIMIT: f64 = 1e300;
+
+/// Maps a data value to plot space, `None` if it cannot be plotted.
 fn to_plot(v: f64, log: bool) -> Option<f64> {
-    if !v.is_finite() || (log && v <= 0.0) {
+    if !v.is_finite() || (log && v <= 0.0) || (!log && v.abs() > LINEAR_LIMIT) {
         None
     } else if log {
         Some(v.log10())
@@ -355,7 +405,8 @@ fn extend(acc: &mut Option<(f64, f64)>, v: f64) {
     });
 }
 
-/// Picks the legend corner that covers the fewest data points.
+/// Picks the legend corner that covers the fewest data points (line
+/// series are sampled between their points as well).
 fn legend_corner(points: &[(f64, f64)], x: &Axis, y: &Axis) -> SeriesLabelPosition {
     let fx = |v: f64| (v - x.range.start) / (x.range.end - x.range.start);
     let fy = |v: f64| (v - y.range.start) / (y.range.end - y.range.start);
@@ -429,7 +480,6 @@ pub fn render_svg(chart: &Chart) -> Result<String, PlotError> {
                 (Some(px), Some(py)) => {
                     extend(&mut xr, px);
                     extend(&mut yr, py);
-                    all_points.push((px, py));
                     current.push((px, py));
                 }
                 _ => {
@@ -441,6 +491,22 @@ pub fn render_svg(chart: &Chart) -> Result<String, PlotError> {
         }
         if !current.is_empty() {
             segments.push(current);
+        }
+        let lined = s.style != SeriesStyle::Points;
+        for seg in &segments {
+            all_points.push(seg[0]);
+            for w in seg.windows(2) {
+                if lined {
+                    // Sample along the line so the legend avoids it too.
+                    for t in [0.25, 0.5, 0.75] {
+                        all_points.push((
+                            w[0].0 + t * (w[1].0 - w[0].0),
+                            w[0].1 + t * (w[1].1 - w[0].1),
+                        ));
+                    }
+                }
+                all_points.push(w[1]);
+            }
         }
         if !segments.is_empty() {
             prepared.push(Prepared {
@@ -466,11 +532,15 @@ pub fn render_svg(chart: &Chart) -> Result<String, PlotError> {
 
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (chart.width, chart.height)).into_drawing_area();
+        let root =
+            SVGBackend::with_string(&mut svg, (chart.width, chart.height)).into_drawing_area();
         root.fill(&WHITE).map_err(drawing)?;
 
-        let mut cc = ChartBuilder::on(&root)
-            .caption(&chart.title, ("sans-serif", 22))
+        let mut builder = ChartBuilder::on(&root);
+        if !chart.title.is_empty() {
+            builder.caption(&chart.title, ("sans-serif", 22));
+        }
+        let mut cc = builder
             .margin(12)
             .x_label_area_size(48)
             .y_label_area_size(72)
@@ -479,10 +549,14 @@ pub fn render_svg(chart: &Chart) -> Result<String, PlotError> {
 
         let x_fmt = |v: &f64| x_axis.label(*v);
         let y_fmt = |v: &f64| y_axis.label(*v);
-        cc.configure_mesh()
-            .x_desc(chart.x_label.as_str())
-            .y_desc(chart.y_label.as_str())
-            .x_label_formatter(&x_fmt)
+        let mut mesh = cc.configure_mesh();
+        if !chart.x_label.is_empty() {
+            mesh.x_desc(chart.x_label.as_str());
+        }
+        if !chart.y_label.is_empty() {
+            mesh.y_desc(chart.y_label.as_str());
+        }
+        mesh.x_label_formatter(&x_fmt)
             .y_label_formatter(&y_fmt)
             .label_style(("sans-serif", 14))
             .axis_desc_style(("sans-serif", 16))
@@ -501,7 +575,11 @@ pub fn render_svg(chart: &Chart) -> Result<String, PlotError> {
             }
             let to_x = |v: f64| {
                 if chart.log_x {
-                    if v <= 0.0 { f64::NEG_INFINITY } else { v.log10() }
+                    if v <= 0.0 {
+                        f64::NEG_INFINITY
+                    } else {
+                        v.log10()
+                    }
                 } else {
                     v
                 }
@@ -520,9 +598,8 @@ pub fn render_svg(chart: &Chart) -> Result<String, PlotError> {
                 .map_err(drawing)?;
             if !band.label.is_empty() {
                 labelled = true;
-                anno.label(band.label.as_str()).legend(move |(x, y)| {
-                    Rectangle::new([(x - 8, y - 6), (x + 8, y + 6)], fill)
-                });
+                anno.label(band.label.as_str())
+                    .legend(move |(x, y)| Rectangle::new([(x - 8, y - 6), (x + 8, y + 6)], fill));
             }
         }
 
@@ -530,7 +607,10 @@ pub fn render_svg(chart: &Chart) -> Result<String, PlotError> {
             let colour = p.colour;
             let line = colour.stroke_width(2);
             let marker = colour.filled();
-            let with_line = matches!(p.series.style, SeriesStyle::Line | SeriesStyle::LineAndPoints);
+            let with_line = matches!(
+                p.series.style,
+                SeriesStyle::Line | SeriesStyle::LineAndPoints
+            );
             let with_points = matches!(
                 p.series.style,
                 SeriesStyle::Points | SeriesStyle::LineAndPoints
@@ -614,8 +694,12 @@ pub fn render_svg(chart: &Chart) -> Result<String, PlotError> {
                 .into_font()
                 .color(&BLACK.mix(0.6))
                 .pos(Pos::new(HPos::Center, VPos::Center));
-            root.draw(&Text::new(NO_DATA_NOTE, ((x0 + x1) / 2, (y0 + y1) / 2), style))
-                .map_err(drawing)?;
+            root.draw(&Text::new(
+                NO_DATA_NOTE,
+                ((x0 + x1) / 2, (y0 + y1) / 2),
+                style,
+            ))
+            .map_err(drawing)?;
         }
 
         root.present().map_err(drawing)?;
@@ -778,7 +862,10 @@ mod tests {
         };
         let labels = texts(&render_svg(&chart).unwrap());
         let decades = labels.iter().filter(|l| l.starts_with("10")).count();
-        assert!((2..=11).contains(&decades), "{decades} decade labels: {labels:?}");
+        assert!(
+            (2..=11).contains(&decades),
+            "{decades} decade labels: {labels:?}"
+        );
     }
 
     #[test]
@@ -894,13 +981,79 @@ mod tests {
             ..Chart::default()
         };
         let labels = texts(&render_svg(&chart).unwrap());
-        for l in ["-0.4", "0.0", "0.4", "0.2", "1.0"] {
+        for l in ["-0.4", "-0.2", "0.0", "0.2", "0.4", "1.0"] {
             assert!(labels.iter().any(|t| t == l), "missing {l} in {labels:?}");
         }
         assert_eq!(format_linear(1.5e-7, 5e-8), "1.5e-7");
         assert_eq!(format_linear(2.0e6, 1e6), "2e6");
         assert_eq!(format_linear(250.0, 50.0), "250");
-        assert_eq!(format_linear(0.0, 0.1), "0");
+        assert_eq!(format_linear(0.0, 0.1), "0.0");
+        assert_eq!(format_linear(0.0, 50.0), "0");
+        assert!(!labels.iter().any(|t| t.is_empty()), "empty text element");
+    }
+
+    #[test]
+    fn extreme_values_render_with_finite_ticks() {
+        let cases: [(Vec<f64>, bool); 6] = [
+            (vec![-1e300, 0.0, 1e300], false),
+            (vec![-f64::MAX, 1.0, f64::MAX], false),
+            (vec![0.0, 5e-324], false),
+            (vec![1e15, 1e15 + 0.125], false),
+            (vec![1e-250, 1e-250], false),
+            (vec![f64::MIN_POSITIVE / 8.0, f64::MAX], true),
+        ];
+        for (y, log_y) in cases {
+            let chart = Chart {
+                log_y,
+                series: vec![Series {
+                    label: "extreme".into(),
+                    x: (0..y.len()).map(|i| i as f64).collect(),
+                    y: y.clone(),
+                    style: SeriesStyle::LineAndPoints,
+                }],
+                ..Chart::default()
+            };
+            let svg = render_svg(&chart).unwrap();
+            assert!(svg.contains("extreme"), "{y:?}");
+            assert!(!svg.contains("NaN") && !svg.contains("inf"), "{y:?}");
+            let ticks = texts(&svg).len();
+            assert!(ticks < 60, "{ticks} text elements for {y:?}");
+        }
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+        #[test]
+        fn arbitrary_values_never_fail(
+            pts in proptest::collection::vec(
+                (proptest::num::f64::ANY, proptest::num::f64::ANY), 0..12),
+            band in (proptest::num::f64::ANY, proptest::num::f64::ANY),
+            log_x: bool,
+            log_y: bool,
+            style in 0usize..4,
+        ) {
+            let style = [
+                SeriesStyle::Line,
+                SeriesStyle::Points,
+                SeriesStyle::LineAndPoints,
+                SeriesStyle::Dashed,
+            ][style];
+            let chart = Chart {
+                log_x,
+                log_y,
+                series: vec![Series {
+                    label: "s".into(),
+                    x: pts.iter().map(|p| p.0).collect(),
+                    y: pts.iter().map(|p| p.1).collect(),
+                    style,
+                }],
+                bands: vec![Band { x0: band.0, x1: band.1, label: "b".into() }],
+                ..Chart::default()
+            };
+            let svg = render_svg(&chart).unwrap();
+            proptest::prop_assert!(svg.starts_with("<svg"));
+            proptest::prop_assert!(texts(&svg).len() < 60);
+        }
     }
 
     #[test]

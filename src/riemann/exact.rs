@@ -5,16 +5,20 @@
 //! discontinuity. The solution is self-similar: it depends on `xi = (x - x0) / t` only.
 //!
 //! ```text
-//!             left wave      contact      right wave
-//!                 \   W*L       |      W*R   /
-//!          W_L     \            |           /     W_R
-//!   ----------------+-----------+----------+--------------- x
-//!                               x0
+//!   t ^    left wave      contact     right wave
+//!     |          \           |           /
+//!     |    W_L     \   W*L   |   W*R   /     W_R
+//!     |              \       |       /
+//!     |                \     |     /
+//!     |                  \   |   /
+//!     +--------------------\-|-/--------------------> x
+//!                            x0
 //! ```
 //!
 //! * The star pressure `p*` is the root of the pressure function `f(p) = f_L(p) + f_R(p) + du`
-//!   (Toro eqs. 4.5-4.8), found by a safeguarded Newton-Raphson iteration (eq. 4.37 for the
-//!   derivatives) from Toro's adaptive initial guess (section 4.3.2).
+//!   (Toro eqs. 4.5-4.8), found by a bracketed Newton-Raphson iteration (eq. 4.37 for the
+//!   derivatives) from Toro's adaptive initial guess (section 4.3.2); the safeguards are
+//!   described at the private `star_pressure`.
 //! * The star velocity is eq. (4.9); star densities are eqs. (4.50)/(4.57) behind shocks and
 //!   (4.53)/(4.60) behind rarefactions; sampling follows Toro section 4.5 (figs. 4.14-4.15).
 //! * Vacuum (Toro section 4.6) is solved, not refused: an initial vacuum on either side, and a
@@ -295,19 +299,23 @@ impl Side {
         (a / (p + b)).sqrt()
     }
 
-    /// `f_K(p)` and `f_K'(p)`: Toro eqs. (4.6)-(4.7) and (4.37). Shock branch for `p > p_K`,
-    /// rarefaction branch otherwise; `f_K` is increasing and concave.
-    fn pressure_function(&self, p: f64) -> (f64, f64) {
+    /// `f_K(p)`, `f_K'(p)` and `f_K''(p)`: Toro eqs. (4.6)-(4.7) and (4.37), differentiated
+    /// once more. Shock branch for `p > p_K`, rarefaction branch otherwise.
+    fn pressure_function(&self, p: f64) -> (f64, f64, f64) {
         if p > self.p {
             let b = (self.gamma - 1.0) / (self.gamma + 1.0) * self.p;
             let q = self.shock_coefficient(p);
-            ((p - self.p) * q, q * (1.0 - 0.5 * (p - self.p) / (b + p)))
+            let jump = p - self.p;
+            let d2f = -q * (p + 4.0 * b + 3.0 * self.p) / (4.0 * (p + b) * (p + b));
+            (jump * q, q * (1.0 - 0.5 * jump / (b + p)), d2f)
         } else {
             let ratio = p / self.p;
             let exponent = -(self.gamma + 1.0) / (2.0 * self.gamma);
+            let df = ratio.powf(exponent) / (self.rho * self.c);
             (
                 self.escape_speed() * (ratio.powf(self.z()) - 1.0),
-                ratio.powf(exponent) / (self.rho * self.c),
+                df,
+                exponent * df / p,
             )
         }
     }
@@ -563,8 +571,8 @@ pub fn solve(left: GasState, right: GasState) -> Result<RiemannSolution, Riemann
             } else {
                 star_pressure(&l, &r, du)?
             };
-            let (fl, _) = l.pressure_function(p);
-            let (fr, _) = r.pressure_function(p);
+            let (fl, ..) = l.pressure_function(p);
+            let (fr, ..) = r.pressure_function(p);
             (p, 0.5 * (left.u + right.u) + 0.5 * (fr - fl), iterations) // eq. (4.9)
         }
     };
@@ -589,40 +597,62 @@ pub fn solve(left: GasState, right: GasState) -> Result<RiemannSolution, Riemann
 /// Root of `f(p) = f_L(p) + f_R(p) + du` (Toro eq. 4.5) for two non-vacuum sides with
 /// `f(0) < 0`, and the number of evaluations of `f`.
 ///
-/// Newton-Raphson (Toro section 4.3.1) safeguarded by a bracket `[lo, hi]` kept from the signs
-/// of `f`: a step leaving the bracket (e.g. to a negative pressure) is replaced by a geometric
-/// bisection, or by halving while `lo = 0`. Since `f` is increasing and concave, Newton from
-/// below the root converges monotonically. Returns 0 if the root is below the smallest positive
-/// `f64` (numerically a vacuum).
+/// Newton-Raphson (Toro section 4.3.1, derivatives 4.37), bracketed and taken in a power of `p`:
+///
+/// * `f` is increasing and concave in `p`, and convex in `ln p` (on the rarefaction branch
+///   `p f'` is proportional to `p^z`; on the shock branch `f' + p f'' > 0` for every `gamma > 1`).
+///   So from any iterate the tangent root in `p` is a lower bound of `p*`, the tangent root in
+///   `ln p` an upper bound, and (since `f(0) = du - 2 c_L / (gamma_L - 1) - 2 c_R / (gamma_R - 1)`
+///   is known) so is the root of the chord from `(0, f(0))`. These keep a bracket `[lo, hi]`.
+/// * The step is Newton's in `w = p^zeta` with the local exponent `zeta = 1 + p f'' / f'`, which
+///   lies in `[0, 1]` by the above: `zeta = 1` is Toro's step, `zeta -> 0` the step in `ln p`,
+///   and the step is exact for any `f = a + b p^zeta` (two rarefactions of one gamma, a strong
+///   shock with `zeta = 1/2`). It converges fast from guesses many decades off, as happen near
+///   vacuum or with very unequal gammas, where Toro's step in `p` crawls.
+/// * A step leaving the bracket is replaced by a geometric bisection (or by `hi` while `lo = 0`).
+///
+/// Stops on a relative change below [`PRESSURE_TOLERANCE`] (Toro eq. 4.44), or on a residual at
+/// the rounding level. Returns 0 when `p*` is below the smallest positive `f64` (numerically a
+/// vacuum).
 fn star_pressure(l: &Side, r: &Side, du: f64) -> Result<(f64, usize), RiemannError> {
+    // Both sides on the rarefaction branch; summed symmetrically, like every left-right pair.
+    let f_zero = du - (l.escape_speed() + r.escape_speed());
     let mut p = initial_guess(l, r, du);
-    let (mut lo, mut hi) = (0.0_f64, f64::INFINITY);
+    let (mut lo, mut hi) = (0.0_f64, f64::MAX);
     let mut change = f64::NAN;
     for iteration in 1..=MAX_ITERATIONS {
-        let (fl, dfl) = l.pressure_function(p);
-        let (fr, dfr) = r.pressure_function(p);
-        let f = fl + fr + du;
+        let (fl, dfl, d2fl) = l.pressure_function(p);
+        let (fr, dfr, d2fr) = r.pressure_function(p);
+        let (f, df, d2f) = (fl + fr + du, dfl + dfr, d2fl + d2fr);
         if f.abs() <= ROUNDING_FLOOR * (fl.abs() + fr.abs() + du.abs()) {
             return Ok((p, iteration));
         }
+        // Newton's step in ln p is -t.
+        let t = f / (p * df);
         if f < 0.0 {
-            lo = p;
+            lo = lo.max(p);
         } else {
-            hi = p;
+            hi = hi.min(p).min(p * (f_zero / (f_zero - f))); // chord from (0, f(0))
         }
-        let newton = p - f / (dfl + dfr);
-        let next = if newton > lo && newton < hi {
-            newton
-        } else if lo > 0.0 && hi.is_finite() {
-            lo.sqrt() * hi.sqrt()
-        } else if hi.is_finite() {
-            0.5 * hi
+        lo = lo.max(p * (1.0 - t)); // tangent in p
+        hi = hi.min(p * (-t).exp()); // tangent in ln p
+        if hi == 0.0 {
+            return Ok((0.0, iteration)); // p* underflows
+        }
+        let zeta = (1.0 + p * d2f / df).clamp(0.0, 1.0);
+        let newton = if zeta > 0.0 {
+            p * ((-zeta * t).ln_1p() / zeta).exp()
         } else {
-            2.0 * lo
+            p * (-t).exp()
         };
-        if next == 0.0 {
-            return Ok((0.0, iteration));
-        }
+        // `newton == p`: the step is below the resolution of `p`.
+        let next = if newton == p || (lo < newton && newton < hi) {
+            newton
+        } else if lo > 0.0 {
+            lo.sqrt() * hi.sqrt()
+        } else {
+            hi
+        };
         change = 2.0 * (next - p).abs() / (next + p); // Toro eq. (4.44)
         p = next;
         if change < PRESSURE_TOLERANCE {
@@ -661,8 +691,8 @@ fn initial_guess(l: &Side, r: &Side, du: f64) -> f64 {
 /// `p^z = (a_L + a_R - du) / (a_L p_L^-z + a_R p_R^-z)`, `a_K = 2 c_K / (gamma_K - 1)`, which is
 /// Toro's (4.46) when the gammas agree (and then exact for two rarefactions). For unequal gammas
 /// the smaller `z` is used: as `(p / p_K)^z_K <= (p / p_K)^z` below `p_K`, the result is a lower
-/// bound of `p*` whenever it is below both initial pressures, so Newton then converges
-/// monotonically from it.
+/// bound of `p*` whenever it is below both initial pressures (a safe start, though possibly
+/// many decades low when the gammas are very different).
 fn two_rarefaction_guess(l: &Side, r: &Side, du: f64) -> f64 {
     let z = l.z().min(r.z());
     let (al, ar) = (l.escape_speed(), r.escape_speed());
@@ -680,7 +710,7 @@ mod tests {
     use super::*;
     use approx::assert_relative_eq;
     use proptest::prelude::*;
-    use proptest::test_runner::{Config, TestCaseError, TestRunner};
+    use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestRng, TestRunner};
     use std::cell::Cell;
 
     const AIR: f64 = 1.4;
@@ -707,9 +737,12 @@ mod tests {
         );
     }
 
-    /// Toro Table 4.1 initial data and Table 4.3 star values (gamma = 1.4).
-    /// The brief's test-4 rho*R (14.2823) and test-5 row (copied from test 3) disagree with
-    /// Table 4.3; the values below are Toro's, and are confirmed by this solver.
+    /// Toro Table 4.1 initial data and Table 4.3 star values (gamma = 1.4), except test 5's
+    /// `p*` and `u*`. Toro's test-5 data are the star states of tests 3 and 4 rounded to six
+    /// digits, but his Table 4.3 row (1691.64, 8.68975) was evidently computed from the unrounded
+    /// states: from the rounded data of Table 4.1 the root is 1691.64696, 8.689774. So this row
+    /// holds the correctly rounded values for the rounded data, and `toro_test_5_printed_values`
+    /// checks Toro's printed row from the unrounded states.
     #[allow(clippy::type_complexity)]
     const TORO_TESTS: [((f64, f64, f64), (f64, f64, f64), [&str; 4]); 5] = [
         (
@@ -735,7 +768,7 @@ mod tests {
         (
             (5.99924, 19.5975, 460.894),
             (5.99242, -6.19633, 46.0950),
-            ["1691.64", "8.68975", "14.2823", "31.0426"],
+            ["1691.65", "8.68977", "14.2823", "31.0426"],
         ),
     ];
 
@@ -755,6 +788,26 @@ mod tests {
             assert_printed(&name("rho*R"), s.rho_star_right(), printed[3]);
             assert!(!s.has_vacuum());
         }
+    }
+
+    #[test]
+    fn toro_test_5_printed_values() {
+        let (t3, t4) = (toro_test(3), toro_test(4));
+        let left = gas(t3.rho_star_right(), t3.u_star(), t3.p_star());
+        let right = gas(t4.rho_star_left(), t4.u_star(), t4.p_star());
+        let s = solved(left, right);
+        assert_printed("test 5 (unrounded data): p*", s.p_star(), "1691.64");
+        assert_printed("test 5 (unrounded data): u*", s.u_star(), "8.68975");
+        assert_printed(
+            "test 5 (unrounded data): rho*L",
+            s.rho_star_left(),
+            "14.2823",
+        );
+        assert_printed(
+            "test 5 (unrounded data): rho*R",
+            s.rho_star_right(),
+            "31.0426",
+        );
     }
 
     #[test]
@@ -793,13 +846,18 @@ mod tests {
         let contact = s.u_star();
         assert_eq!(s.sample(contact - 1e-9).rho, s.rho_star_left());
         assert_eq!(s.sample(contact + 1e-9).rho, s.rho_star_right());
-        // At xi = 0 Sod's fan is sonic: u = c (Toro eq. 4.56).
-        let sonic = s.sample(0.0);
-        assert_relative_eq!(
-            sonic.u,
-            (AIR * sonic.p / sonic.rho).sqrt(),
-            max_relative = 1e-13
-        );
+        // Inside the left fan each ray is a characteristic: xi = u - c (Toro eq. 4.56).
+        let Wave::Rarefaction { head, tail } = s.left_wave() else {
+            panic!("Sod has a left fan")
+        };
+        for xi in [
+            0.9 * head + 0.1 * tail,
+            0.5 * (head + tail),
+            0.1 * head + 0.9 * tail,
+        ] {
+            let w = s.sample(xi);
+            assert_relative_eq!(w.u - (AIR * w.p / w.rho).sqrt(), xi, max_relative = 1e-13);
+        }
         assert_eq!(s.sample_at(0.4, 0.5, 0.0), s.sample_at(-1.0, 0.0, 0.0));
         assert_eq!(s.sample_at(0.7, 0.5, 0.0).rho, 0.125);
         assert_eq!(s.sample_at(0.5, 0.5, 0.0), s.sample(0.0));
@@ -1177,9 +1235,11 @@ mod tests {
     #[test]
     fn shocks_satisfy_rankine_hugoniot_and_fans_are_isentropic_on_random_states() {
         const CASES: u32 = 20_000;
-        let (worst_rh, worst_isentropic, accepted) =
-            (Cell::new(0.0_f64), Cell::new(0.0_f64), Cell::new(0));
-        let mut runner = TestRunner::new(config(CASES));
+        let worst_rh = Cell::new(0.0_f64);
+        let worst_isentropic = Cell::new(0.0_f64);
+        let (accepted, most_iterations) = (Cell::new(0), Cell::new(0));
+        let rng = TestRng::deterministic_rng(RngAlgorithm::ChaCha);
+        let mut runner = TestRunner::new_with_rng(config(CASES), rng);
         let result = runner.run(&(gas_state(), gas_state()), |(left, right)| {
             let s = solve(left, right).map_err(|e| TestCaseError::fail(e.to_string()))?;
             prop_assume!(!s.has_vacuum(), "vacuum cases are tested separately");
@@ -1187,16 +1247,20 @@ mod tests {
             worst_rh.set(worst_rh.get().max(rh));
             worst_isentropic.set(worst_isentropic.get().max(isentropic));
             accepted.set(accepted.get() + 1);
+            most_iterations.set(most_iterations.get().max(s.iterations()));
             prop_assert!(rh <= 1e-10, "Rankine-Hugoniot residual {:e}", rh);
             prop_assert!(isentropic <= 1e-10, "isentropic residual {:e}", isentropic);
+            prop_assert!(s.iterations() <= 25, "{} iterations", s.iterations());
             Ok(())
         });
         eprintln!(
             "over {} non-vacuum random cases: largest Rankine-Hugoniot relative residual {:.3e}, \
-             largest isentropic (entropy / Riemann invariant) relative residual {:.3e}",
+             largest isentropic (entropy, Riemann invariant) relative residual {:.3e}, \
+             most Newton iterations {}",
             accepted.get(),
             worst_rh.get(),
-            worst_isentropic.get()
+            worst_isentropic.get(),
+            most_iterations.get(),
         );
         if let Err(error) = result {
             panic!("{error}");
@@ -1228,16 +1292,54 @@ mod tests {
         })
     }
 
+    fn solve_case(left: GasState, right: GasState) -> Result<RiemannSolution, TestCaseError> {
+        solve(left, right).map_err(|e| TestCaseError::fail(format!("{left:?} {right:?}: {e}")))
+    }
+
+    fn side_of(state: GasState) -> Result<Side, TestCaseError> {
+        Side::validated(state, "left", false).map_err(|e| TestCaseError::fail(e.to_string()))
+    }
+
+    /// Replace the left (`Some(0)`) or right (`Some(1)`) state by vacuum of the same gamma.
+    fn with_vacuum(left: GasState, right: GasState, side: Option<usize>) -> (GasState, GasState) {
+        match side {
+            Some(0) => (GasState::vacuum(left.gamma), right),
+            Some(_) => (left, GasState::vacuum(right.gamma)),
+            None => (left, right),
+        }
+    }
+
+    fn vacuum_side() -> impl Strategy<Value = Option<usize>> {
+        prop::sample::select(vec![None, Some(0), Some(1)])
+    }
+
+    /// rho, p log-uniform in [1e-30, 1e30], u in [-1e3, 1e3], gamma - 1 in [1e-3, 10].
+    fn wide_gas_state() -> impl Strategy<Value = GasState> {
+        let wide = || log_uniform(1e-30, 1e30);
+        (wide(), -1e3..1e3f64, wide(), log_uniform(1e-3, 10.0))
+            .prop_map(|(rho, u, p, g)| GasState::new(rho, u, p, 1.0 + g))
+    }
+
+    /// Gammas whose fans are polynomial in xi of degree <= 9 (see `conservation_error`).
+    fn polynomial_gamma() -> impl Strategy<Value = f64> {
+        prop::sample::select(vec![1.4, 1.5, 5.0 / 3.0, 2.0, 3.0])
+    }
+
     proptest! {
         #![proptest_config(config(2000))]
 
         #[test]
-        fn mirror_symmetry(left in gas_state(), right in gas_state(), thetas in prop::collection::vec(-0.2..1.2f64, 16)) {
-            let s = solve(left, right).map_err(|e| TestCaseError::fail(e.to_string()))?;
-            let m = solve(mirror(right), mirror(left)).map_err(|e| TestCaseError::fail(e.to_string()))?;
+        fn mirror_symmetry(
+            left in gas_state(),
+            right in gas_state(),
+            thetas in prop::collection::vec(-0.2..1.2f64, 16),
+        ) {
+            let s = solve_case(left, right)?;
+            let m = solve_case(mirror(right), mirror(left))?;
             prop_assert_eq!(m.p_star(), s.p_star());
             prop_assert_eq!(m.u_star(), -s.u_star());
-            prop_assert_eq!((m.rho_star_left(), m.rho_star_right()), (s.rho_star_right(), s.rho_star_left()));
+            prop_assert_eq!(m.rho_star_left(), s.rho_star_right());
+            prop_assert_eq!(m.rho_star_right(), s.rho_star_left());
             prop_assert_eq!(m.left_wave(), s.right_wave().mirrored());
             let (smin, smax) = s.extreme_speeds();
             prop_assert_eq!(m.extreme_speeds(), (-smax, -smin));
@@ -1249,8 +1351,63 @@ mod tests {
         }
 
         #[test]
-        fn generated_vacuum_samples_finite_and_vanishes_continuously((left, right) in vacuum_generating()) {
-            let s = solve(left, right).map_err(|e| TestCaseError::fail(e.to_string()))?;
+        fn pressure_function_is_increasing_concave_in_p_and_convex_in_ln_p(
+            state in gas_state(),
+            log_p in -8.0..8.0f64,
+            log_step in -3.0..1.0f64,
+        ) {
+            let side = side_of(state)?;
+            let (p, h) = (state.p * 10f64.powf(log_p), 10f64.powf(log_step));
+            let f = |p: f64| side.pressure_function(p).0;
+            let (below, at, above) = (f(p / (1.0 + h)), f(p), f(p * (1.0 + h)));
+            let tolerance = 1e-12 * (below.abs() + at.abs() + above.abs());
+            // Convex in ln p: equal steps in ln p.
+            prop_assert!(at <= 0.5 * (below + above) + tolerance, "not convex in ln p");
+            // Concave in p: the chord from p/(1+h) to p(1+h), evaluated at p, lies below f(p).
+            let weight = (p - p / (1.0 + h)) / (p * (1.0 + h) - p / (1.0 + h));
+            prop_assert!(at >= below + weight * (above - below) - tolerance, "not concave in p");
+            prop_assert!(below < at && at < above, "not increasing");
+            prop_assert!(side.pressure_function(p).1 > 0.0);
+        }
+
+        #[test]
+        fn pressure_function_derivatives_match_finite_differences(
+            state in gas_state(),
+            log_p in -4.0..4.0f64,
+        ) {
+            let side = side_of(state)?;
+            let p = state.p * 10f64.powf(log_p);
+            prop_assume!((p / state.p - 1.0).abs() > 1e-3); // the branches meet at p_K
+            let h = 1e-5 * p;
+            let (_, df, d2f) = side.pressure_function(p);
+            let (f_minus, df_minus, _) = side.pressure_function(p - h);
+            let (f_plus, df_plus, _) = side.pressure_function(p + h);
+            prop_assert!(relative((f_plus - f_minus) / (2.0 * h), df) < 1e-7, "f' = {}", df);
+            prop_assert!(relative((df_plus - df_minus) / (2.0 * h), d2f) < 1e-6, "f'' = {}", d2f);
+        }
+
+        #[test]
+        fn extreme_but_valid_states_solve_and_sample_finite(
+            left in wide_gas_state(),
+            right in wide_gas_state(),
+            vacuum in vacuum_side(),
+        ) {
+            let (left, right) = with_vacuum(left, right, vacuum);
+            let s = solve_case(left, right)?;
+            prop_assert!(s.iterations() <= 30, "{} iterations", s.iterations());
+            let (smin, smax) = s.extreme_speeds();
+            for k in -2..=22 {
+                let w = s.sample(smin + (smax - smin) * f64::from(k) / 20.0);
+                prop_assert!(w.rho.is_finite() && w.u.is_finite() && w.p.is_finite(), "{:?}", w);
+                prop_assert!(w.rho >= 0.0 && w.p >= 0.0, "{:?}", w);
+            }
+        }
+
+        #[test]
+        fn generated_vacuum_samples_finite_and_vanishes_continuously(
+            (left, right) in vacuum_generating(),
+        ) {
+            let s = solve_case(left, right)?;
             prop_assert!(s.has_vacuum());
             prop_assert_eq!((s.p_star(), s.rho_star_left(), s.rho_star_right()), (0.0, 0.0, 0.0));
             let (front_left, front_right) = (s.left_wave().tail(), s.right_wave().tail());
@@ -1261,9 +1418,13 @@ mod tests {
                 prop_assert!(w.rho.is_finite() && w.u.is_finite() && w.p.is_finite(), "{:?}", w);
             }
             for (front, gas_side, state) in [(front_left, -1.0, left), (front_right, 1.0, right)] {
-                let width = (state.sound_speed() + 2.0 * state.sound_speed() / (state.gamma - 1.0)).max(1e-300);
+                // Fan width c + 2c / (gamma - 1); at 1e-6 of it from the front the bracket of
+                // eq. (4.56) is 1e-6, so rho / rho_K <= 1e-6 and p / p_K <= 1e-6 for gamma <= 3.
+                let c = state.sound_speed();
+                let width = c + 2.0 * c / (state.gamma - 1.0);
                 let near = s.sample(front + gas_side * 1e-6 * width);
-                prop_assert!(near.rho <= 1e-5 * state.rho && near.p <= 1e-5 * state.p, "{:?}", near);
+                prop_assert!(near.rho <= 1e-5 * state.rho, "{:?}", near);
+                prop_assert!(near.p <= 1e-5 * state.p, "{:?}", near);
                 prop_assert!((near.u - front).abs() <= 1e-5 * width + 1e-12 * front.abs());
                 prop_assert_eq!(s.sample(front).rho, 0.0);
             }
@@ -1273,18 +1434,13 @@ mod tests {
         fn polynomial_fan_cases_conserve_mass_momentum_and_energy(
             left in gas_state(),
             right in gas_state(),
-            gammas in (prop::sample::select(vec![1.4, 1.5, 5.0 / 3.0, 2.0, 3.0]), prop::sample::select(vec![1.4, 1.5, 5.0 / 3.0, 2.0, 3.0])),
-            vacuum_side in prop::sample::select(vec![None, Some(0), Some(1)]),
+            gammas in (polynomial_gamma(), polynomial_gamma()),
+            vacuum in vacuum_side(),
         ) {
-            let mut left = GasState { gamma: gammas.0, ..left };
-            let mut right = GasState { gamma: gammas.1, ..right };
-            match vacuum_side {
-                Some(0) => left = GasState::vacuum(gammas.0),
-                Some(_) => right = GasState::vacuum(gammas.1),
-                None => {}
-            }
-            let s = solve(left, right).map_err(|e| TestCaseError::fail(e.to_string()))?;
-            let error = conservation_error(&s);
+            let left = GasState { gamma: gammas.0, ..left };
+            let right = GasState { gamma: gammas.1, ..right };
+            let (left, right) = with_vacuum(left, right, vacuum);
+            let error = conservation_error(&solve_case(left, right)?);
             prop_assert!(error < 1e-11, "conservation error {:e}", error);
         }
     }

@@ -1,3 +1,4 @@
 //! Scenes: initial particles, reference solutions and the paper's default parameters.
 
 pub mod discontinuous;
+pub mod shock_tube;

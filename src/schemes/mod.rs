@@ -1,9 +1,28 @@
-//! The three particle schemes of the paper.
+//! The three particle schemes of the paper. Each turns a state into rates `drho/dt`, `dv/dt`,
+//! `de/dt` (and `dh/dt` when the smoothing length evolves, eq. 28).
+//!
+//! A scheme never knows about scenes or reports: it sees particles, their pairs, a
+//! [`Material`] for pressure and sound speed, and its [`SchemeOptions`].
 
+mod cspm;
+mod gspm;
+mod sph;
+mod viscosity;
+
+pub use viscosity::{ArtificialViscosity, ViscositySoundSpeed};
+
+use crate::failure::{FailureCause, SimulationFailure};
+use crate::kernel;
+use crate::material::Material;
+use crate::neighbors::PairList;
+use crate::operators::MIN_CSPM_DENOMINATOR;
+use crate::particles::Particles;
 use serde::{Deserialize, Serialize};
 
 /// A particle scheme: how field values and derivatives are estimated from neighbours.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize, clap::ValueEnum,
+)]
 #[serde(rename_all = "kebab-case")]
 pub enum Scheme {
     /// Traditional SPH (eqs 1-2; Liu & Liu's shock-tube formulation).
@@ -31,5 +50,200 @@ impl Scheme {
 impl std::fmt::Display for Scheme {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.name())
+    }
+}
+
+/// How density evolves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum DensityForm {
+    /// Recomputed from positions every evaluation: SPH `sum_j m_j W_ij` (self term included),
+    /// CSPM/GSPM the normalised eq. (10).
+    Summation,
+    /// Integrated from a continuity equation: SPH `sum_j m_j (v_i - v_j) dW_ij/dx_i`,
+    /// CSPM eq. (11), GSPM eq. (21).
+    Continuity,
+}
+
+/// Which GSPM momentum and energy equations to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum GspmForm {
+    /// Eqs (18)-(23) as the paper states them (not pairwise antisymmetric).
+    Paper,
+    /// A pairwise antisymmetric exchange through the interface (Parshikov & Medin 2002):
+    /// `dv_i/dt = -sum_j m_j 2 p*_ij / (rho_i rho_j) dW_ij/dx_i`,
+    /// `de_i/dt = sum_j m_j 2 p*_ij / (rho_i rho_j) (v_i - v*_ij) dW_ij/dx_i`,
+    /// `drho_i/dt = 2 rho_i sum_j V_j (v_i - v*_ij) dW_ij/dx_i`: conserves momentum and
+    /// energy to round-off.
+    Conservative,
+}
+
+/// Everything a scheme needs to know besides the state.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SchemeOptions {
+    /// The scheme.
+    pub scheme: Scheme,
+    /// Density form.
+    pub density: DensityForm,
+    /// Artificial viscosity, if any.
+    pub viscosity: Option<ArtificialViscosity>,
+    /// GSPM variant (ignored by SPH and CSPM).
+    pub gspm_form: GspmForm,
+    /// Evolve `h` by eq. (28).
+    pub evolve_smoothing_length: bool,
+}
+
+impl SchemeOptions {
+    /// The paper's form of each scheme: SPH as in Liu & Liu's book (summation density,
+    /// Monaghan viscosity); CSPM eqs 11-13 without viscosity; GSPM eqs 18-23 (continuity
+    /// density eq. 21, no viscosity: the acoustic Riemann solver provides the dissipation).
+    pub fn paper(scheme: Scheme) -> Self {
+        match scheme {
+            Scheme::Sph => Self {
+                scheme,
+                density: DensityForm::Summation,
+                viscosity: Some(ArtificialViscosity::default()),
+                gspm_form: GspmForm::Paper,
+                evolve_smoothing_length: false,
+            },
+            Scheme::Cspm | Scheme::Gspm => Self {
+                scheme,
+                density: DensityForm::Continuity,
+                viscosity: None,
+                gspm_form: GspmForm::Paper,
+                evolve_smoothing_length: false,
+            },
+        }
+    }
+}
+
+/// Time derivatives of the particle fields.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Rates {
+    /// `drho/dt` (zero with summation density).
+    pub drho: Vec<f64>,
+    /// `dv/dt`.
+    pub dv: Vec<f64>,
+    /// `de/dt`.
+    pub de: Vec<f64>,
+    /// `dh/dt` (zero unless the smoothing length evolves).
+    pub dh: Vec<f64>,
+}
+
+impl Rates {
+    fn reset(&mut self, n: usize) {
+        for v in [&mut self.drho, &mut self.dv, &mut self.de, &mut self.dh] {
+            v.clear();
+            v.resize(n, 0.0);
+        }
+    }
+}
+
+/// Scratch arrays reused between evaluations so the time loop does not allocate.
+#[derive(Debug, Clone, Default)]
+pub struct Workspace {
+    /// `W_ij` of each pair.
+    w: Vec<f64>,
+    /// `dW_ij/dx_i` of each pair.
+    dw: Vec<f64>,
+    /// CSPM-type gradient denominators.
+    denominator: Vec<f64>,
+    /// CSPM-type numerators of the velocity and pressure gradients.
+    velocity_gradient: Vec<f64>,
+    pressure_gradient: Vec<f64>,
+    /// Second accumulator for normalised sums.
+    normaliser: Vec<f64>,
+}
+
+impl Workspace {
+    fn prepare(&mut self, state: &Particles, pairs: &PairList) {
+        let n = state.len();
+        self.w.clear();
+        self.dw.clear();
+        for (&a, &b) in pairs.i.iter().zip(&pairs.j) {
+            let (i, j) = (a as usize, b as usize);
+            let (w, dw) = kernel::w_and_dw_dx(state.x[i] - state.x[j], 0.5 * (state.h[i] + state.h[j]));
+            self.w.push(w);
+            self.dw.push(dw);
+        }
+        for v in [
+            &mut self.denominator,
+            &mut self.velocity_gradient,
+            &mut self.pressure_gradient,
+            &mut self.normaliser,
+        ] {
+            v.clear();
+            v.resize(n, 0.0);
+        }
+    }
+}
+
+/// Evaluate the rates of `state` at time `t` into `rates`.
+///
+/// With summation density this first recomputes `state.rho` (and `p`, `c` through
+/// `material`). `dt` is the step, used by GSPM's moving interface (eq. 18).
+pub fn evaluate(
+    options: &SchemeOptions,
+    state: &mut Particles,
+    pairs: &PairList,
+    material: &dyn Material,
+    t: f64,
+    dt: f64,
+    work: &mut Workspace,
+    rates: &mut Rates,
+) -> Result<(), SimulationFailure> {
+    let n = state.len();
+    rates.reset(n);
+    work.prepare(state, pairs);
+    if options.density == DensityForm::Summation {
+        match options.scheme {
+            Scheme::Sph => sph::summation_density(state, pairs, work),
+            Scheme::Cspm | Scheme::Gspm => cspm::normalised_summation_density(state, pairs, work),
+        }
+        material.update(t, state);
+    }
+    match options.scheme {
+        Scheme::Sph => sph::rates(options, state, pairs, work, rates),
+        Scheme::Cspm => cspm::rates(options, state, pairs, work, rates)?,
+        Scheme::Gspm => gspm::rates(options, state, pairs, dt, work, rates)?,
+    }
+    if let Some(visc) = &options.viscosity {
+        visc.add_to(state, pairs, material, work, rates);
+    }
+    if options.density == DensityForm::Summation {
+        rates.drho.iter_mut().for_each(|r| *r = 0.0);
+    }
+    if options.evolve_smoothing_length {
+        smoothing_length_rate(state, pairs, work, rates);
+    }
+    let _ = t;
+    Ok(())
+}
+
+/// Eq. (28): `dh_i/dt = -(h_i / rho_i) sum_j m_j (v_i - v_j) dW_ij/dx_i`.
+fn smoothing_length_rate(state: &Particles, pairs: &PairList, work: &Workspace, rates: &mut Rates) {
+    for (k, (&a, &b)) in pairs.i.iter().zip(&pairs.j).enumerate() {
+        let (i, j) = (a as usize, b as usize);
+        let dvw = (state.v[i] - state.v[j]) * work.dw[k];
+        rates.dh[i] += state.m[j] * dvw;
+        rates.dh[j] += state.m[i] * dvw;
+    }
+    for i in 0..state.len() {
+        rates.dh[i] *= -state.h[i] / state.rho[i];
+    }
+}
+
+/// Refuse a CSPM-type denominator that has (nearly) vanished.
+fn check_denominators(state: &Particles, denominator: &[f64]) -> Result<(), SimulationFailure> {
+    match denominator.iter().position(|d| d.abs() < MIN_CSPM_DENOMINATOR || !d.is_finite()) {
+        None => Ok(()),
+        Some(i) => Err(SimulationFailure {
+            cause: FailureCause::VanishingDenominator,
+            time: f64::NAN,
+            particle: i,
+            x: state.x[i],
+            value: denominator[i],
+        }),
     }
 }

@@ -1,0 +1,264 @@
+//! The command line: parse, call the library, print. Exit codes: 0 success, 1 a gate or a
+//! simulation failed, 2 bad input.
+
+use anyhow::{Context, Result, bail};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use gspm::harness::atomic::{check_writable_dir, write_atomic};
+use gspm::harness::cases::{CaseRequest, SceneName, run_case};
+use gspm::neighbors::SearchMethod;
+use gspm::riemann::exact::{GasState, solve};
+use gspm::schemes::{DensityForm, GspmForm, Scheme, ViscositySoundSpeed};
+use std::path::{Path, PathBuf};
+
+/// Exit code for bad input.
+pub const EXIT_BAD_INPUT: i32 = 2;
+/// Exit code for a failed gate or simulation.
+pub const EXIT_FAILED: i32 = 1;
+
+/// An error that maps to exit code 2.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct BadInput(pub String);
+
+#[derive(Parser)]
+#[command(name = "gspm", version, about = "Verification harness for SPH, CSPM and GSPM on 1D shock and detonation problems", after_help = "Examples:\n  gspm run shock-tube --scheme gspm --out out/st\n  gspm verify --quick --out /tmp/reports\n  gspm exact riemann --left 1,0,1 --right 0.125,0,0.1 --t 0.25 --x 0.2,0.5,0.8 --x0 0.5")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run one scene with one scheme and write CSV snapshots and summary.json.
+    #[command(after_help = "Examples:\n  gspm run discontinuous-function --scheme sph --out out/f\n  gspm run shock-tube --scheme gspm --particles 1600 --snapshots 0.1,0.2 --out out/st\n  gspm run shock-tube --scheme sph --viscosity-sound-speed book --out out/book")]
+    Run(RunArgs),
+    /// Run the verification catalog and write markdown reports, charts and summary.json.
+    #[command(after_help = "Examples:\n  gspm verify            # the whole catalog into reports/\n  gspm verify --quick --out /tmp/quick")]
+    Verify(VerifyArgs),
+    /// Exact reference solutions.
+    #[command(subcommand)]
+    Exact(ExactCommand),
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum OnOff {
+    On,
+    Off,
+}
+
+#[derive(Args)]
+struct RunArgs {
+    /// The scene.
+    scene: SceneName,
+    /// The scheme.
+    #[arg(long, default_value = "gspm")]
+    scheme: Scheme,
+    /// Number of particles (shock tube: a multiple of 400; Toro tests: per unit length).
+    #[arg(long, allow_negative_numbers = true)]
+    particles: Option<i64>,
+    /// End time in seconds.
+    #[arg(long, value_parser = finite_number, allow_negative_numbers = true)]
+    t_end: Option<f64>,
+    /// Snapshot times, comma separated; each writes DIR/t_<T>.csv with T as written.
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    snapshots: Vec<String>,
+    /// Pair search.
+    #[arg(long, default_value = "sorted")]
+    neighbors: SearchMethod,
+    /// Scene file (TOML).
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// h / dx (function scene).
+    #[arg(long, value_parser = finite_number, allow_negative_numbers = true)]
+    h_ratio: Option<f64>,
+    /// Smoothing length override (particle scenes).
+    #[arg(long, value_parser = finite_number, allow_negative_numbers = true)]
+    h: Option<f64>,
+    /// Time step override.
+    #[arg(long, value_parser = finite_number, allow_negative_numbers = true)]
+    dt: Option<f64>,
+    /// Artificial viscosity (default: the scheme's paper form: on for SPH, off for CSPM/GSPM).
+    #[arg(long)]
+    viscosity: Option<OnOff>,
+    /// Sound speed in the viscosity (book = sqrt((gamma-1) e), Liu & Liu's code).
+    #[arg(long)]
+    viscosity_sound_speed: Option<ViscositySoundSpeed>,
+    /// Density form (default: summation for SPH, continuity for CSPM/GSPM).
+    #[arg(long)]
+    density: Option<DensityForm>,
+    /// GSPM variant.
+    #[arg(long)]
+    gspm_form: Option<GspmForm>,
+    /// Output folder.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+#[derive(Args)]
+struct VerifyArgs {
+    /// Run the reduced catalog (fast enough for cargo test).
+    #[arg(long)]
+    quick: bool,
+    /// Output folder.
+    #[arg(long, default_value = "reports")]
+    out: PathBuf,
+}
+
+#[derive(Subcommand)]
+enum ExactCommand {
+    /// The exact Riemann solver for ideal gases (Toro, chapter 4).
+    #[command(after_help = "Example:\n  gspm exact riemann --left 1,0,1 --right 0.125,0,0.1 --x0 0.5 --t 0.25 --x 0.1,0.5,0.9")]
+    Riemann(RiemannArgs),
+}
+
+#[derive(Args)]
+struct RiemannArgs {
+    /// Left state RHO,U,P.
+    #[arg(long, allow_hyphen_values = true)]
+    left: String,
+    /// Right state RHO,U,P.
+    #[arg(long, allow_hyphen_values = true)]
+    right: String,
+    /// Ratio of specific heats (both sides).
+    #[arg(long, default_value_t = 1.4, value_parser = finite_number, allow_negative_numbers = true)]
+    gamma: f64,
+    /// Initial discontinuity position.
+    #[arg(long, default_value_t = 0.0, value_parser = finite_number, allow_negative_numbers = true)]
+    x0: f64,
+    /// Sample time (> 0).
+    #[arg(long, value_parser = finite_number, allow_negative_numbers = true)]
+    t: Option<f64>,
+    /// Sample positions, comma separated (with --t).
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true, value_parser = finite_number)]
+    x: Vec<f64>,
+}
+
+fn finite_number(text: &str) -> Result<f64, String> {
+    let v: f64 = text.trim().parse().map_err(|_| format!("'{text}' is not a number"))?;
+    if v.is_finite() { Ok(v) } else { Err(format!("'{text}' is not finite")) }
+}
+
+/// Parse and run; the exit code.
+pub fn main() -> i32 {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run(args) => run(args),
+        Command::Verify(args) => crate::verify_command(args.quick, &args.out),
+        Command::Exact(ExactCommand::Riemann(args)) => exact_riemann(args),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            if e.downcast_ref::<BadInput>().is_some() { EXIT_BAD_INPUT } else { EXIT_FAILED }
+        }
+    }
+}
+
+fn bad(message: impl Into<String>) -> anyhow::Error {
+    BadInput(message.into()).into()
+}
+
+fn run(args: RunArgs) -> Result<i32> {
+    if args.config.is_some() {
+        return Err(bad("--config: scene files are not supported yet"));
+    }
+    let mut snapshots = Vec::new();
+    for text in &args.snapshots {
+        let t = finite_number(text).map_err(|e| bad(format!("--snapshots: {e}")))?;
+        snapshots.push((text.trim().to_string(), t));
+    }
+    let req = CaseRequest {
+        scene: Some(args.scene),
+        scheme: Some(args.scheme),
+        particles: args.particles,
+        t_end: args.t_end,
+        snapshots,
+        neighbors: args.neighbors,
+        h_ratio: args.h_ratio,
+        h: args.h,
+        dt: args.dt,
+        viscosity: args.viscosity.map(|v| matches!(v, OnOff::On)),
+        viscosity_sound_speed: args.viscosity_sound_speed,
+        density: args.density,
+        gspm_form: args.gspm_form,
+    };
+    // Validate everything before touching the output folder.
+    gspm::harness::cases::prepare(&req).map_err(|e| bad(e.to_string()))?;
+    prepare_out(&args.out)?;
+    let output = run_case(&req).map_err(|e| bad(e.to_string()))?;
+    for (name, contents) in &output.files {
+        write_atomic(&args.out.join(name), contents.as_bytes())
+            .with_context(|| format!("writing {}", args.out.join(name).display()))?;
+    }
+    let s = &output.summary;
+    let key: Vec<String> = s.errors.iter().filter(|(k, _)| !k.contains('.')).map(|(k, n)| format!("L1({k}) {:.3e}", n.l1)).collect();
+    eprintln!(
+        "{} {} N={} steps={} wall={:.3}s {} -> {}",
+        s.scene, s.scheme, s.particles, s.steps, s.wall_seconds, key.join(" "), s.outcome.status
+    );
+    if output.failed() {
+        eprintln!("simulation failed: {}", s.details.get("failure").map(|f| f.to_string()).unwrap_or_default());
+        return Ok(EXIT_FAILED);
+    }
+    Ok(0)
+}
+
+/// Make sure `out` can be written, as bad input (exit 2) if not.
+pub fn prepare_out(out: &Path) -> Result<()> {
+    check_writable_dir(out).map_err(|e| bad(format!("output folder {} cannot be written: {e}", out.display())))
+}
+
+fn parse_state(flag: &str, text: &str, gamma: f64) -> Result<GasState> {
+    let parts: Vec<&str> = text.split(',').collect();
+    if parts.len() != 3 {
+        bail!(BadInput(format!("{flag} takes RHO,U,P (three numbers), got {} value(s) in '{text}'", parts.len())));
+    }
+    let mut v = [0.0; 3];
+    for (k, (part, name)) in parts.iter().zip(["RHO", "U", "P"]).enumerate() {
+        v[k] = finite_number(part).map_err(|e| bad(format!("{flag} {name}: {e}")))?;
+    }
+    if v[0] <= 0.0 {
+        bail!(BadInput(format!("{flag} RHO = {} must be > 0", v[0])));
+    }
+    if v[2] <= 0.0 {
+        bail!(BadInput(format!("{flag} P = {} must be > 0", v[2])));
+    }
+    Ok(GasState { rho: v[0], u: v[1], p: v[2], gamma })
+}
+
+fn exact_riemann(args: RiemannArgs) -> Result<i32> {
+    if args.gamma <= 1.0 {
+        bail!(BadInput(format!("--gamma = {} must be > 1", args.gamma)));
+    }
+    let left = parse_state("--left", &args.left, args.gamma)?;
+    let right = parse_state("--right", &args.right, args.gamma)?;
+    if !args.x.is_empty() && args.t.is_none() {
+        bail!(BadInput("--x needs --t".into()));
+    }
+    if let Some(t) = args.t
+        && t <= 0.0
+    {
+        bail!(BadInput(format!("--t = {t} must be > 0")));
+    }
+    let sol = solve(left, right).map_err(|e| bad(e.to_string()))?;
+    let mut out = serde_json::json!({
+        "p_star": sol.p_star(),
+        "u_star": sol.u_star(),
+        "rho_star_left": sol.rho_star_left(),
+        "rho_star_right": sol.rho_star_right(),
+    });
+    if let Some(t) = args.t {
+        let samples: Vec<_> = args
+            .x
+            .iter()
+            .map(|&x| {
+                let p = sol.sample_at(x, args.x0, t);
+                serde_json::json!({"x": x, "rho": p.rho, "u": p.u, "p": p.p})
+            })
+            .collect();
+        out["samples"] = serde_json::Value::Array(samples);
+    }
+    println!("{}", serde_json::to_string_pretty(&out)?);
+    Ok(0)
+}

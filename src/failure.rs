@@ -1,0 +1,48 @@
+//! Classified breakdowns of a simulation: what went wrong, where and when.
+
+use serde::{Deserialize, Serialize};
+
+/// Why a simulation stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FailureCause {
+    /// A position, velocity, density, energy or pressure became NaN or infinite.
+    NonFinite,
+    /// A density became zero or negative.
+    NegativeDensity,
+    /// A pressure became negative.
+    NegativePressure,
+    /// Two particles crossed: the left-to-right order of the initial layout was lost.
+    TangledParticles,
+    /// A CSPM/GSPM gradient denominator fell below [`crate::operators::MIN_CSPM_DENOMINATOR`].
+    VanishingDenominator,
+}
+
+impl FailureCause {
+    /// The name written to `summary.json`.
+    pub fn name(self) -> &'static str {
+        match self {
+            FailureCause::NonFinite => "non-finite",
+            FailureCause::NegativeDensity => "negative-density",
+            FailureCause::NegativePressure => "negative-pressure",
+            FailureCause::TangledParticles => "tangled-particles",
+            FailureCause::VanishingDenominator => "vanishing-cspm-denominator",
+        }
+    }
+}
+
+/// A breakdown: its cause, the simulated time, and the first particle where it showed.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, thiserror::Error)]
+#[error("{} at t = {time:.6e} s, particle {particle} (x = {x:.6e}, value {value:.6e})", cause.name())]
+pub struct SimulationFailure {
+    /// What went wrong.
+    pub cause: FailureCause,
+    /// Simulated time of the step that broke down.
+    pub time: f64,
+    /// Index of the first offending particle.
+    pub particle: usize,
+    /// Its position.
+    pub x: f64,
+    /// The offending value (density, pressure, denominator, or position gap).
+    pub value: f64,
+}

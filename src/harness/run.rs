@@ -1,0 +1,101 @@
+//! Run one simulation to its end time, taking snapshots, timing it and classifying its outcome.
+
+use crate::failure::SimulationFailure;
+use crate::integrator::{Budget, Simulation, TimeStep};
+use crate::material::Material;
+use crate::neighbors::SearchMethod;
+use crate::particles::Particles;
+use crate::schemes::SchemeOptions;
+use serde::{Deserialize, Serialize};
+use std::time::Instant;
+
+/// What one run needs.
+#[derive(Debug, Clone)]
+pub struct RunSpec {
+    /// Initial particles.
+    pub initial: Particles,
+    /// Scheme and its options.
+    pub options: SchemeOptions,
+    /// Step control.
+    pub time_step: TimeStep,
+    /// End time.
+    pub t_end: f64,
+    /// Snapshot times in `(0, t_end]`, ascending.
+    pub snapshots: Vec<f64>,
+    /// Pair search.
+    pub search: SearchMethod,
+    /// Record the mass/momentum/energy budget every step.
+    pub record_budgets: bool,
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Outcome {
+    /// `"ok"` or `"failed"`.
+    pub status: &'static str,
+    /// The failure's cause (`None` when ok).
+    pub cause: Option<&'static str>,
+    /// Simulated time of the failure, or the end time.
+    pub time: f64,
+}
+
+/// The result of a run.
+#[derive(Debug, Clone)]
+pub struct RunRecord {
+    /// The synchronised state at `t_end` (`None` if the run failed).
+    pub final_state: Option<Particles>,
+    /// Synchronised snapshots taken, with their times.
+    pub snapshots: Vec<(f64, Particles)>,
+    /// Steps taken.
+    pub steps: usize,
+    /// Wall-clock seconds of the time loop.
+    pub wall_seconds: f64,
+    /// Pairs visited by the rate evaluations.
+    pub pair_interactions: u64,
+    /// Budgets at every whole time level (if recorded).
+    pub budgets: Vec<Budget>,
+    /// The failure, if any.
+    pub failure: Option<SimulationFailure>,
+}
+
+impl RunRecord {
+    /// The outcome block of `summary.json`.
+    pub fn outcome(&self, t_end: f64) -> Outcome {
+        match &self.failure {
+            None => Outcome { status: "ok", cause: None, time: t_end },
+            Some(f) => Outcome { status: "failed", cause: Some(f.cause.name()), time: f.time },
+        }
+    }
+}
+
+/// Run `spec` with `material`.
+pub fn run(spec: &RunSpec, material: &dyn Material) -> RunRecord {
+    let start = Instant::now();
+    let mut sim = Simulation::new(spec.initial.clone(), material, spec.options, spec.time_step, spec.search)
+        .record_budgets(spec.record_budgets);
+    let mut snapshots = Vec::with_capacity(spec.snapshots.len());
+    let mut failure = None;
+    for &t in &spec.snapshots {
+        if let Err(f) = sim.run_until(t) {
+            failure = Some(f);
+            break;
+        }
+        snapshots.push((t, sim.synchronized()));
+    }
+    let mut final_state = None;
+    if failure.is_none() {
+        match sim.run_until(spec.t_end) {
+            Ok(()) => final_state = Some(sim.synchronized()),
+            Err(f) => failure = Some(f),
+        }
+    }
+    RunRecord {
+        final_state,
+        snapshots,
+        steps: sim.steps(),
+        wall_seconds: start.elapsed().as_secs_f64(),
+        pair_interactions: sim.pair_interactions(),
+        budgets: sim.budgets().to_vec(),
+        failure,
+    }
+}

@@ -1,0 +1,214 @@
+//! The function-approximation study (paper section 5.1, figures 3-4): SPH, CSPM and GSPM
+//! estimates of eq. (24) and its derivative, errors at the boundaries and at the jump, the
+//! sensitivity to `h/dx`, and observed orders on a smooth field.
+
+use super::StudyResult;
+use crate::harness::order::observed_order;
+use crate::harness::plot::{Chart, Series, SeriesStyle, render_svg};
+use crate::harness::report::{round6, sci, table};
+use crate::scenes::discontinuous::{Field, FunctionErrors, FunctionScene, JUMP};
+use crate::schemes::Scheme;
+use serde::Deserialize;
+use std::collections::BTreeMap;
+
+/// Parameters of the study.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Params {
+    /// Particles of the main comparison (the paper's 40).
+    pub particles: usize,
+    /// `h / dx` of the main comparison.
+    pub h_ratio: f64,
+    /// `h / dx` values of the sensitivity table.
+    pub h_ratios: Vec<f64>,
+    /// Particle counts of the smooth-field refinement.
+    pub refinement: Vec<usize>,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Self { particles: 40, h_ratio: 1.5, h_ratios: vec![1.0, 1.2, 1.5, 2.0], refinement: vec![20, 40, 80, 160, 320] }
+    }
+}
+
+fn errors(scene: &FunctionScene, scheme: Scheme) -> Option<FunctionErrors> {
+    scene.run(scheme).ok().map(|r| r.errors(scene.field))
+}
+
+/// Run the study.
+pub fn run(p: &Params, name: &str) -> StudyResult {
+    let mut metrics = BTreeMap::new();
+    let mut md = String::new();
+    let scene = FunctionScene { field: Field::Discontinuous, particles: p.particles, h_ratio: p.h_ratio };
+    md.push_str(&format!(
+        "Eq. (24) sampled by {} particles at the centres of equal cells on [-1, 1] (dx = {}), \
+         h = {} dx (the paper gives no h for this test; {} dx is the ratio it uses for the TNT \
+         scene). Regions: *boundary* = the two particles nearest each end; *jump* = particles \
+         within 2h of x = 0.5; *interior* = the rest. GSPM here is the static reading documented \
+         in `src/operators.rs`: interface values and positions of eqs 18-20 without motion; on \
+         this uniform layout its derivative is identical to CSPM's.\n\n\
+         Reproduce one column: `gspm run discontinuous-function --scheme S --particles {} --h-ratio {} --out DIR`.\n\n",
+        p.particles, scene.dx(), p.h_ratio, p.h_ratio, p.particles, p.h_ratio
+    ));
+    let mut rows = Vec::new();
+    let mut golden = serde_json::Map::new();
+    let mut results = Vec::new();
+    for scheme in Scheme::ALL {
+        let Ok(r) = scene.run(scheme) else {
+            rows.push(vec![scheme.name().into(), "vanishing denominator".into()]);
+            continue;
+        };
+        let e = r.errors(scene.field);
+        let jump = e.jump.expect("discontinuous field has a jump");
+        for (region, re) in [("overall", e.overall), ("boundary", e.boundary), ("jump", jump), ("interior", e.interior)] {
+            for (q, n) in [("f", re.f), ("fx", re.fx)] {
+                metrics.insert(format!("{scheme}.{region}.{q}.l1"), n.l1);
+                metrics.insert(format!("{scheme}.{region}.{q}.linf"), n.linf);
+            }
+        }
+        rows.push(vec![
+            scheme.name().into(),
+            sci(e.overall.f.l1),
+            sci(e.overall.f.linf),
+            sci(e.overall.fx.l1),
+            sci(e.overall.fx.linf),
+            sci(e.boundary.f.linf),
+            sci(e.boundary.fx.linf),
+            sci(jump.f.linf),
+            sci(jump.fx.linf),
+            sci(e.interior.f.linf),
+            sci(e.interior.fx.linf),
+        ]);
+        golden.insert(
+            scheme.name().into(),
+            serde_json::json!({
+                "overall": [round6(e.overall.f.l1), round6(e.overall.f.linf), round6(e.overall.fx.l1), round6(e.overall.fx.linf)],
+                "boundary_linf": [round6(e.boundary.f.linf), round6(e.boundary.fx.linf)],
+                "jump_linf": [round6(jump.f.linf), round6(jump.fx.linf)],
+                "profile_f": r.estimate.f.iter().step_by((r.x.len() / 10).max(1)).map(|v| round6(*v)).collect::<Vec<_>>(),
+            }),
+        );
+        results.push((scheme, r));
+    }
+    for scheme in [Scheme::Cspm, Scheme::Gspm] {
+        for key in ["boundary.f.linf", "boundary.fx.linf", "jump.f.linf", "jump.fx.linf"] {
+            let (a, b) = (metrics.get(&format!("{scheme}.{key}")), metrics.get(&format!("sph.{key}")));
+            if let (Some(a), Some(b)) = (a, b) {
+                metrics.insert(format!("{scheme}_over_sph.{key}"), a / b);
+            }
+        }
+    }
+    md.push_str("## Errors at 40 particles\n\n");
+    md.push_str(&table(
+        &["scheme", "L1 f", "L∞ f", "L1 f'", "L∞ f'", "boundary L∞ f", "boundary L∞ f'", "jump L∞ f", "jump L∞ f'", "interior L∞ f", "interior L∞ f'"],
+        &rows,
+    ));
+    md.push_str(
+        "\nL1 is the volume-weighted mean |error| (ARCHITECTURE section 5). f' is compared with eq. (25) on \
+         each side of the jump; near the jump no consistent estimate can match it, so the jump columns \
+         measure how far the smearing reaches rather than a convergence error.\n\n",
+    );
+    // charts like figures 3 and 4
+    let mut charts = Vec::new();
+    let dense: Vec<f64> = (0..=800).map(|k| -1.0 + 2.0 * k as f64 / 800.0).collect();
+    for (file, title, y_label, pick) in [
+        (format!("{name}-f.svg"), "f(x), eq. (24): estimates against the exact function", "f", 0usize),
+        (format!("{name}-fx.svg"), "f'(x), eq. (25): estimates against the exact derivative", "df/dx", 1),
+    ] {
+        let mut series = vec![Series {
+            label: "exact".into(),
+            x: dense.clone(),
+            y: dense
+                .iter()
+                .map(|&x| if (x - JUMP).abs() < 1e-9 { f64::NAN } else if pick == 0 { Field::Discontinuous.value(x) } else { Field::Discontinuous.derivative(x) })
+                .collect(),
+            style: SeriesStyle::Line,
+        }];
+        for (scheme, r) in &results {
+            series.push(Series {
+                label: scheme.name().to_uppercase(),
+                x: r.x.clone(),
+                y: if pick == 0 { r.estimate.f.clone() } else { r.estimate.fx.clone() },
+                style: SeriesStyle::LineAndPoints,
+            });
+        }
+        let chart = Chart { title: title.into(), x_label: "x".into(), y_label: y_label.into(), series, ..Chart::default() };
+        if let Ok(svg) = render_svg(&chart) {
+            md.push_str(&format!("![{title}]({file})\n\n"));
+            charts.push((file, svg));
+        }
+    }
+    // sensitivity to h/dx
+    md.push_str("## Sensitivity to h/dx (40 particles)\n\n");
+    let mut rows = Vec::new();
+    for &ratio in &p.h_ratios {
+        let s = FunctionScene { h_ratio: ratio, ..scene };
+        let mut row = vec![format!("{ratio}")];
+        for scheme in Scheme::ALL {
+            match errors(&s, scheme) {
+                Some(e) => {
+                    let j = e.jump.expect("jump");
+                    row.push(format!("{} / {} / {}", sci(e.overall.f.l1), sci(e.boundary.f.linf), sci(j.f.linf)));
+                    row.push(format!("{} / {} / {}", sci(e.overall.fx.l1), sci(e.boundary.fx.linf), sci(e.interior.fx.linf)));
+                }
+                None => {
+                    row.push("vanishing denominator".into());
+                    row.push("-".into());
+                }
+            }
+        }
+        rows.push(row);
+    }
+    md.push_str(&table(
+        &["h/dx", "SPH f: L1 / bnd L∞ / jump L∞", "SPH f': L1 / bnd L∞ / int L∞", "CSPM f", "CSPM f'", "GSPM f", "GSPM f'"],
+        &rows,
+    ));
+    // smooth-field orders
+    md.push_str(&format!(
+        "\n## Observed orders on a smooth field\n\nf = sin(pi x) on [-1, 1], N = {:?}, h = {} dx. Order = least-squares \
+         slope of log L1 against log dx with its 95 % confidence interval (Student t), and the pairwise orders. \
+         *overall* includes the boundary particles; *interior* excludes those within 2h of an end.\n\n",
+        p.refinement, p.h_ratio
+    ));
+    let mut rows = Vec::new();
+    for scheme in Scheme::ALL {
+        for (region, q) in [("overall", "f"), ("overall", "fx"), ("interior", "f"), ("interior", "fx")] {
+            let mut hs = Vec::new();
+            let mut errs = Vec::new();
+            for &n in &p.refinement {
+                let s = FunctionScene { field: Field::Sine, particles: n, h_ratio: p.h_ratio };
+                if let Some(e) = errors(&s, scheme) {
+                    let re = if region == "overall" { e.overall } else { e.interior };
+                    hs.push(s.dx());
+                    errs.push(if q == "f" { re.f.l1 } else { re.fx.l1 });
+                }
+            }
+            let key = format!("{scheme}.sine.{region}.{q}.order");
+            match observed_order(&hs, &errs) {
+                Ok(fit) => {
+                    metrics.insert(key.clone(), fit.slope);
+                    let (lo, hi) = fit.ci95.unwrap_or((f64::NAN, f64::NAN));
+                    metrics.insert(format!("{key}.ci_low"), lo);
+                    metrics.insert(format!("{key}.ci_high"), hi);
+                    golden.insert(key, serde_json::json!([round6(fit.slope), round6(lo), round6(hi)]));
+                    rows.push(vec![
+                        scheme.name().into(),
+                        format!("{region} {q}"),
+                        format!("{:.3}", fit.slope),
+                        format!("[{:.3}, {:.3}]", lo, hi),
+                        fit.pairwise.iter().map(|o| format!("{o:.2}")).collect::<Vec<_>>().join(", "),
+                        sci(*errs.last().unwrap_or(&f64::NAN)),
+                    ]);
+                }
+                Err(e) => rows.push(vec![scheme.name().into(), format!("{region} {q}"), format!("no fit: {e}"), "".into(), "".into(), "".into()]),
+            }
+        }
+    }
+    md.push_str(&table(&["scheme", "quantity", "order", "95 % CI", "pairwise", "L1 at finest"], &rows));
+    md.push_str(
+        "\nReading: the SPH value estimate loses kernel weight at a free end, so its overall error converges only \
+         at first order and its derivative not at all (the boundary defect); CSPM's normalisation removes both. \
+         Interior orders show the kernel consistency away from the ends.\n",
+    );
+    StudyResult { metrics, markdown: md, charts, golden: serde_json::Value::Object(golden) }
+}

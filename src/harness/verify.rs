@@ -1,0 +1,215 @@
+//! `gspm verify`: run the catalog, check its gates and claims, write the reports.
+//!
+//! Studies run in parallel (rayon); each is deterministic on its own, so the results do not
+//! depend on the thread count. Every file is written atomically. A failed gate still writes
+//! its report; the caller turns [`VerifyOutcome::all_passed`] into the exit code.
+
+use super::atomic::write_atomic;
+use super::catalog::{self, CatalogError, Check, Study};
+use super::report::table;
+use super::studies::{self, StudyResult};
+use rayon::prelude::*;
+use serde::Serialize;
+use std::path::Path;
+use std::time::Instant;
+
+/// One evaluated gate or claim.
+#[derive(Debug, Clone, Serialize)]
+pub struct CheckResult {
+    /// Study name.
+    pub study: String,
+    /// Metric name.
+    pub metric: String,
+    /// Measured value (`null` when NaN).
+    pub value: Option<f64>,
+    /// The bound that applies.
+    pub limit: f64,
+    /// The limit as text (`<= 0.05`).
+    pub limit_text: String,
+    /// Whether it holds.
+    pub passed: bool,
+    /// Why the limit is what it is.
+    pub reason: String,
+}
+
+/// What `verify` found.
+#[derive(Debug, Clone, Serialize)]
+pub struct VerifyOutcome {
+    /// Gates (failing one fails `verify`).
+    pub gates: Vec<CheckResult>,
+    /// Claims of the paper (reported, not fatal).
+    pub claims: Vec<CheckResult>,
+    /// Whether every gate passed.
+    pub all_passed: bool,
+    /// Quick mode.
+    pub quick: bool,
+    /// Wall time of each study.
+    pub study_seconds: Vec<(String, f64)>,
+    /// Metrics of every study (for golden snapshots and tests).
+    #[serde(skip)]
+    pub results: Vec<(String, StudyResult)>,
+}
+
+/// A catalog or study problem: bad input (exit 2).
+#[derive(Debug, thiserror::Error)]
+pub enum VerifyError {
+    /// The catalog could not be read or is malformed.
+    #[error(transparent)]
+    Catalog(#[from] CatalogError),
+    /// A study could not run with its parameters.
+    #[error("{file}: {message}")]
+    Study {
+        /// The study file.
+        file: String,
+        /// What went wrong.
+        message: String,
+    },
+}
+
+fn evaluate(study: &Study, result: &StudyResult, checks: &[Check], quick: bool) -> Result<Vec<CheckResult>, VerifyError> {
+    let mut out = Vec::new();
+    for c in checks.iter().filter(|c| c.quick || !quick) {
+        let Some(&value) = result.metrics.get(&c.metric) else {
+            return Err(VerifyError::Study {
+                file: study.file.display().to_string(),
+                message: format!(
+                    "a check names metric '{}', which study '{}' does not produce",
+                    c.metric, study.study.name
+                ),
+            });
+        };
+        out.push(CheckResult {
+            study: study.study.name.clone(),
+            metric: c.metric.clone(),
+            value: (!value.is_nan()).then_some(value),
+            limit: c.limit_value(),
+            limit_text: c.limit_text(),
+            passed: c.passes(value),
+            reason: c.reason.clone(),
+        });
+    }
+    Ok(out)
+}
+
+/// Load and check the catalog in `dir` (parameter keys per kind, with lines).
+pub fn load_catalog(dir: &Path) -> Result<Vec<Study>, VerifyError> {
+    let studies = catalog::load(dir)?;
+    for s in &studies {
+        let text = std::fs::read_to_string(&s.file).map_err(|source| CatalogError::Io { path: s.file.clone(), source })?;
+        studies::validate(&s.study.kind, &text)
+            .map_err(|message| VerifyError::Study { file: s.file.display().to_string(), message })?;
+    }
+    Ok(studies)
+}
+
+/// Run the catalog in `catalog_dir` and return the outcome, without writing anything.
+pub fn evaluate_catalog(catalog_dir: &Path, quick: bool) -> Result<VerifyOutcome, VerifyError> {
+    let studies = load_catalog(catalog_dir)?;
+    let ran: Vec<(Result<StudyResult, String>, f64)> = studies
+        .par_iter()
+        .map(|s| {
+            let start = Instant::now();
+            eprintln!("verify: running {}", s.study.name);
+            let r = studies::run(s, quick);
+            (r, start.elapsed().as_secs_f64())
+        })
+        .collect();
+    let mut outcome = VerifyOutcome { gates: vec![], claims: vec![], all_passed: true, quick, study_seconds: vec![], results: vec![] };
+    for (study, (result, seconds)) in studies.iter().zip(ran) {
+        let result = result.map_err(|message| VerifyError::Study { file: study.file.display().to_string(), message })?;
+        outcome.gates.extend(evaluate(study, &result, &study.gates, quick)?);
+        outcome.claims.extend(evaluate(study, &result, &study.claims, quick)?);
+        outcome.study_seconds.push((study.study.name.clone(), seconds));
+        outcome.results.push((study.study.name.clone(), result));
+    }
+    outcome.all_passed = outcome.gates.iter().all(|g| g.passed);
+    Ok(outcome)
+}
+
+fn check_rows(checks: &[CheckResult]) -> Vec<Vec<String>> {
+    checks
+        .iter()
+        .map(|c| {
+            vec![
+                format!("`{}`", c.metric),
+                c.value.map(|v| format!("{v:.4e}")).unwrap_or_else(|| "NaN".into()),
+                c.limit_text.clone(),
+                if c.passed { "pass".into() } else { "**FAIL**".into() },
+                c.reason.clone(),
+            ]
+        })
+        .collect()
+}
+
+/// Run the catalog and write `out/*.md`, `out/*.svg`, `out/summary.json`.
+pub fn run(quick: bool, out: &Path) -> anyhow::Result<VerifyOutcome> {
+    let start = Instant::now();
+    let catalog_dir = catalog::default_dir();
+    let studies = load_catalog(&catalog_dir).map_err(|e| BadCatalog(e.to_string()))?;
+    let outcome = evaluate_catalog(&catalog_dir, quick).map_err(|e| BadCatalog(e.to_string()))?;
+    let version = env!("CARGO_PKG_VERSION");
+    let command = if quick { "cargo run --release -- verify --quick" } else { "cargo run --release -- verify" };
+    let mut index = format!(
+        "# gspm verification reports\n\nWritten by `{command}` (gspm {version}{}). Every number below is \
+         recomputed by that command; each report says how to reproduce its figures one by one.\n\n",
+        if quick { ", quick catalog" } else { "" }
+    );
+    index.push_str("| study | report | gates passed | claims holding | seconds |\n|---|---|---|---|---|\n");
+    for (study, (name, result)) in studies.iter().zip(&outcome.results) {
+        let gates: Vec<CheckResult> = outcome.gates.iter().filter(|g| &g.study == name).cloned().collect();
+        let claims: Vec<CheckResult> = outcome.claims.iter().filter(|g| &g.study == name).cloned().collect();
+        let mut md = format!("# {}\n\n", study.study.title);
+        md.push_str(&format!(
+            "Study `{}` of the catalog (`{}`), written by `{command}` (gspm {version}).\n\n",
+            name,
+            study.file.file_name().map(|f| f.to_string_lossy().to_string()).unwrap_or_default()
+        ));
+        md.push_str(&result.markdown);
+        md.push_str("\n## Gates\n\nA gate failing makes `gspm verify` exit 1.\n\n");
+        md.push_str(&table(&["metric", "value", "limit", "result", "reason"], &check_rows(&gates)));
+        if !claims.is_empty() {
+            md.push_str("\n## Claims of the paper\n\nReported as found; a claim that does not hold is a result, not a defect of the harness.\n\n");
+            md.push_str(&table(&["metric", "value", "limit", "result", "reason"], &check_rows(&claims)));
+        }
+        write_atomic(&out.join(format!("{name}.md")), md.as_bytes())?;
+        for (file, svg) in &result.charts {
+            write_atomic(&out.join(file), svg.as_bytes())?;
+        }
+        let seconds = outcome.study_seconds.iter().find(|(n, _)| n == name).map(|s| s.1).unwrap_or(f64::NAN);
+        index.push_str(&format!(
+            "| {} | [{name}.md]({name}.md) | {}/{} | {}/{} | {:.1} |\n",
+            study.study.title,
+            gates.iter().filter(|g| g.passed).count(),
+            gates.len(),
+            claims.iter().filter(|g| g.passed).count(),
+            claims.len(),
+            seconds
+        ));
+    }
+    index.push_str("\n## Every gate\n\n");
+    index.push_str(&table(&["metric", "value", "limit", "result", "reason"], &check_rows(&outcome.gates)));
+    index.push_str("\n## Every claim of the paper\n\n");
+    index.push_str(&table(&["metric", "value", "limit", "result", "reason"], &check_rows(&outcome.claims)));
+    index.push_str(&format!("\nWhole run: {:.1} s wall on this machine.\n", start.elapsed().as_secs_f64()));
+    write_atomic(&out.join("README.md"), index.as_bytes())?;
+    let summary = serde_json::json!({
+        "gates": outcome.gates.iter().map(|g| serde_json::json!({
+            "study": g.study, "metric": g.metric, "value": g.value, "limit": g.limit, "passed": g.passed,
+        })).collect::<Vec<_>>(),
+        "claims": outcome.claims.iter().map(|g| serde_json::json!({
+            "study": g.study, "metric": g.metric, "value": g.value, "limit": g.limit, "passed": g.passed,
+        })).collect::<Vec<_>>(),
+        "all_passed": outcome.all_passed,
+        "quick": quick,
+    });
+    write_atomic(&out.join("summary.json"), (serde_json::to_string_pretty(&summary)? + "\n").as_bytes())?;
+    for g in outcome.gates.iter().filter(|g| !g.passed) {
+        eprintln!("verify: gate FAILED: {} {} = {:?} (limit {})", g.study, g.metric, g.value, g.limit_text);
+    }
+    Ok(outcome)
+}
+
+/// A catalog that cannot be used: bad input.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct BadCatalog(pub String);

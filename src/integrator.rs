@@ -1,0 +1,290 @@
+//! Time integration: the leapfrog of eq. (26) as Liu & Liu's code does it.
+//!
+//! The first step is a half kick then a drift,
+//! `q(dt/2) = q(0) + dt/2 Dq(0)`, `x(dt) = x(0) + dt v(dt/2)` for `q` in `rho, v, e, h`.
+//! Every later step predicts the fields to the full time level with the previous rates,
+//! `q(t) ~ q(t - dt/2) + dt/2 Dq(t - dt)`, evaluates the rates `Dq(t)` there, and then
+//! corrects: `q(t + dt/2) = q(t - dt/2) + dt Dq(t)`, `x(t + dt) = x(t) + dt v(t + dt/2)`.
+//! `x` lives on whole steps, `rho, v, e, h` on half steps; [`Simulation::synchronized`] gives
+//! the whole-step state (the same prediction). The default step is fixed; [`TimeStep::Cfl`]
+//! chooses `dt = C min_i h_i / (c_i + |v_i|)` before each step.
+//!
+//! Nothing allocates inside the time loop once the pair list has reached its working size.
+
+use crate::failure::{FailureCause, SimulationFailure};
+use crate::material::Material;
+use crate::neighbors::{NeighborSearch, PairList, SearchMethod};
+use crate::particles::Particles;
+use crate::schemes::{self, DensityForm, Rates, SchemeOptions, Workspace};
+
+/// How the step size is chosen.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TimeStep {
+    /// A fixed step (the paper's choice).
+    Fixed(f64),
+    /// A Courant-limited step `C min h / (c + |v|)`, never above `max`.
+    Cfl {
+        /// The Courant number `C`.
+        number: f64,
+        /// Upper bound on the step.
+        max: f64,
+    },
+}
+
+/// Totals at one whole time level.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Budget {
+    /// Time.
+    pub time: f64,
+    /// Total mass.
+    pub mass: f64,
+    /// Total momentum.
+    pub momentum: f64,
+    /// Total internal energy.
+    pub internal: f64,
+    /// Total kinetic energy.
+    pub kinetic: f64,
+}
+
+impl Budget {
+    fn of(state: &Particles, time: f64) -> Self {
+        Self {
+            time,
+            mass: state.total_mass(),
+            momentum: state.total_momentum(),
+            internal: state.internal_energy(),
+            kinetic: state.kinetic_energy(),
+        }
+    }
+
+    /// Internal plus kinetic energy.
+    pub fn total_energy(&self) -> f64 {
+        self.internal + self.kinetic
+    }
+}
+
+/// A running simulation: state, scheme, neighbour search and the leapfrog's memory.
+pub struct Simulation<'m> {
+    state: Particles,
+    material: &'m dyn Material,
+    options: SchemeOptions,
+    time_step: TimeStep,
+    search: NeighborSearch,
+    pairs: PairList,
+    work: Workspace,
+    rates: Rates,
+    half_step: Particles,
+    time: f64,
+    last_dt: f64,
+    steps: usize,
+    pair_interactions: u64,
+    budgets: Vec<Budget>,
+    record_budgets: bool,
+}
+
+impl<'m> Simulation<'m> {
+    /// Start from `initial` (its `p` and `c` are refreshed from `material` at `t = 0`).
+    pub fn new(
+        mut initial: Particles,
+        material: &'m dyn Material,
+        options: SchemeOptions,
+        time_step: TimeStep,
+        search: SearchMethod,
+    ) -> Self {
+        material.update(0.0, &mut initial);
+        let n = initial.len();
+        Self {
+            half_step: initial.clone(),
+            state: initial,
+            material,
+            options,
+            time_step,
+            search: NeighborSearch::new(search),
+            pairs: PairList::default(),
+            work: Workspace::default(),
+            rates: Rates { drho: vec![0.0; n], dv: vec![0.0; n], de: vec![0.0; n], dh: vec![0.0; n] },
+            time: 0.0,
+            last_dt: 0.0,
+            steps: 0,
+            pair_interactions: 0,
+            budgets: Vec::new(),
+            record_budgets: false,
+        }
+    }
+
+    /// Record mass, momentum and energy at every whole time level (see [`Self::budgets`]).
+    pub fn record_budgets(mut self, on: bool) -> Self {
+        self.record_budgets = on;
+        self
+    }
+
+    /// Simulated time of `x`.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
+
+    /// Pairs visited by all rate evaluations so far.
+    pub fn pair_interactions(&self) -> u64 {
+        self.pair_interactions
+    }
+
+    /// The raw leapfrog state (`x` on whole steps, other fields on half steps).
+    pub fn state(&self) -> &Particles {
+        &self.state
+    }
+
+    /// Budgets recorded at each rate evaluation (whole time levels), if enabled.
+    pub fn budgets(&self) -> &[Budget] {
+        &self.budgets
+    }
+
+    fn dt(&self) -> f64 {
+        match self.time_step {
+            TimeStep::Fixed(dt) => dt,
+            TimeStep::Cfl { number, max } => {
+                let s = &self.state;
+                let limit = (0..s.len())
+                    .map(|i| s.h[i] / (s.c[i] + s.v[i].abs()))
+                    .fold(f64::INFINITY, f64::min);
+                (number * limit).min(max)
+            }
+        }
+    }
+
+    /// Advance one step of at most `max_dt`.
+    pub fn step(&mut self, max_dt: f64) -> Result<(), SimulationFailure> {
+        let dt = self.dt().min(max_dt);
+        let first = self.steps == 0;
+        let continuity = self.options.density == DensityForm::Continuity;
+        if !first {
+            // predict the half-step fields to the whole time level with the last rates
+            let half = 0.5 * self.last_dt;
+            copy_fields(&self.state, &mut self.half_step);
+            predict(&mut self.state, &self.rates, half, continuity);
+            self.material.update(self.time, &mut self.state);
+        }
+        self.search.find(&self.state.x, &self.state.h, &mut self.pairs);
+        self.pair_interactions += self.pairs.len() as u64;
+        schemes::evaluate(
+            &self.options,
+            &mut self.state,
+            &self.pairs,
+            self.material,
+            self.time,
+            dt,
+            &mut self.work,
+            &mut self.rates,
+        )
+        .map_err(|f| SimulationFailure { time: self.time, ..f })?;
+        if self.record_budgets {
+            self.budgets.push(Budget::of(&self.state, self.time));
+        }
+        let s = &mut self.state;
+        let r = &self.rates;
+        if first {
+            predict(s, r, 0.5 * dt, continuity);
+        } else {
+            // from t - dt_prev/2 to t + dt/2 (dt on a fixed step)
+            let kick = 0.5 * (self.last_dt + dt);
+            let base = &self.half_step;
+            for i in 0..s.len() {
+                s.v[i] = base.v[i] + kick * r.dv[i];
+                s.e[i] = base.e[i] + kick * r.de[i];
+                s.h[i] = base.h[i] + kick * r.dh[i];
+                if continuity {
+                    s.rho[i] = base.rho[i] + kick * r.drho[i];
+                }
+            }
+        }
+        for i in 0..s.len() {
+            s.x[i] += dt * s.v[i];
+        }
+        self.time += dt;
+        self.last_dt = dt;
+        self.steps += 1;
+        self.material.update(self.time, &mut self.state);
+        check_health(&self.state, self.time)
+    }
+
+    /// Run until `t_end` (the last step is shortened to land on it).
+    pub fn run_until(&mut self, t_end: f64) -> Result<(), SimulationFailure> {
+        while self.time < t_end * (1.0 - 1e-12) {
+            self.step(t_end - self.time)?;
+        }
+        Ok(())
+    }
+
+    /// The state at the whole time level `time()`: `x` as is, the half-step fields predicted
+    /// forward by half a step with the last rates (the prediction the scheme itself uses), the
+    /// summation density recomputed, and `p`, `c` refreshed.
+    pub fn synchronized(&mut self) -> Particles {
+        let mut out = self.state.clone();
+        if self.steps == 0 {
+            return out;
+        }
+        let continuity = self.options.density == DensityForm::Continuity;
+        predict(&mut out, &self.rates, 0.5 * self.last_dt, continuity);
+        self.material.update(self.time, &mut out);
+        if !continuity {
+            // one evaluation on a copy refreshes the summation density
+            self.search.find(&out.x, &out.h, &mut self.pairs);
+            let mut scratch = self.rates.clone();
+            let _ = schemes::evaluate(
+                &self.options,
+                &mut out,
+                &self.pairs,
+                self.material,
+                self.time,
+                self.last_dt,
+                &mut self.work,
+                &mut scratch,
+            );
+        }
+        out
+    }
+}
+
+fn copy_fields(from: &Particles, to: &mut Particles) {
+    to.v.copy_from_slice(&from.v);
+    to.e.copy_from_slice(&from.e);
+    to.h.copy_from_slice(&from.h);
+    to.rho.copy_from_slice(&from.rho);
+}
+
+fn predict(s: &mut Particles, r: &Rates, half: f64, continuity: bool) {
+    for i in 0..s.len() {
+        s.v[i] += half * r.dv[i];
+        s.e[i] += half * r.de[i];
+        s.h[i] += half * r.dh[i];
+        if continuity {
+            s.rho[i] += half * r.drho[i];
+        }
+    }
+}
+
+/// Classify the first sign of breakdown, if any.
+pub fn check_health(s: &Particles, time: f64) -> Result<(), SimulationFailure> {
+    let fail = |cause, i: usize, value| Err(SimulationFailure { cause, time, particle: i, x: s.x[i], value });
+    for i in 0..s.len() {
+        for value in [s.x[i], s.v[i], s.rho[i], s.e[i], s.p[i], s.h[i]] {
+            if !value.is_finite() {
+                return fail(FailureCause::NonFinite, i, value);
+            }
+        }
+        if s.rho[i] <= 0.0 {
+            return fail(FailureCause::NegativeDensity, i, s.rho[i]);
+        }
+        if s.p[i] < 0.0 {
+            return fail(FailureCause::NegativePressure, i, s.p[i]);
+        }
+        if i + 1 < s.len() && s.x[i + 1] <= s.x[i] {
+            return fail(FailureCause::TangledParticles, i, s.x[i + 1] - s.x[i]);
+        }
+    }
+    Ok(())
+}

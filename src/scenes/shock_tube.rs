@@ -1,0 +1,251 @@
+//! Riemann problems in a tube with free ends: the paper's shock tube (section 5.2) and
+//! Toro's tests 1-5 on evenly spaced particles.
+//!
+//! **The paper's shock tube** (Liu & Liu's book and code): 320 particles at
+//! `x = -0.6 + (i - 1) 0.001875` (`i = 1..320`) and 80 at `x = i 0.0075` (`i = 1..80`), every
+//! mass `0.75/400`, left `rho = 1, p = 1, e = 2.5`, right `rho = 0.25, p = 0.1795, e = 1.795`,
+//! `gamma = 1.4`, `h = 0.015` fixed, `dt = 0.005`, 40 steps to `t = 0.2`. Refinement `k`
+//! (`N = 400 k`) keeps the 4:1 spacing split and scales spacing, mass, `h` and `dt` by `1/k`.
+//! The paper's "h = the average distance between adjacent particles" is ambiguous; the
+//! default is the book's `h = 0.015` (8 left spacings, 2 right ones). `h` can be overridden.
+//!
+//! **Free ends.** No boundary particles: each end expands into vacuum and sends a rarefaction
+//! inward at the end state's sound speed. [`RiemannScene::window`] is the part of the tube
+//! that those waves (plus one kernel support) have not reached by `t`; errors are measured
+//! only there.
+
+use crate::eos::IdealGas;
+use crate::particles::Particles;
+use crate::riemann::exact::{GasState, RiemannError, RiemannSolution, solve};
+
+/// Number of particles of the paper's layout at `k = 1`.
+pub const PAPER_PARTICLES: usize = 400;
+
+/// How particles are laid out.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Layout {
+    /// The paper's uneven layout refined `k` times: `320 k` left, `80 k` right, equal masses.
+    PaperUneven {
+        /// Refinement factor.
+        k: usize,
+    },
+    /// `n` particles at the centres of equal cells over the domain, mass `rho dx`.
+    Even {
+        /// Number of particles.
+        n: usize,
+    },
+}
+
+/// A Riemann problem set up as a particle scene.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RiemannScene {
+    /// Name used on the command line.
+    pub name: &'static str,
+    /// Left state (density, velocity, pressure).
+    pub left: GasState,
+    /// Right state.
+    pub right: GasState,
+    /// Ratio of specific heats (both sides).
+    pub gamma: f64,
+    /// Position of the initial discontinuity.
+    pub x0: f64,
+    /// The tube, `[a, b]`.
+    pub domain: (f64, f64),
+    /// Particle layout.
+    pub layout: Layout,
+    /// Smoothing length.
+    pub h: f64,
+    /// Time step.
+    pub dt: f64,
+    /// End time.
+    pub t_end: f64,
+}
+
+impl RiemannScene {
+    /// The paper's shock tube, refined `k` times (`N = 400 k`).
+    pub fn paper(k: usize) -> Self {
+        let kf = k as f64;
+        Self {
+            name: "shock-tube",
+            left: GasState { rho: 1.0, u: 0.0, p: 1.0, gamma: 1.4 },
+            right: GasState { rho: 0.25, u: 0.0, p: 0.1795, gamma: 1.4 },
+            gamma: 1.4,
+            x0: 0.0,
+            domain: (-0.6, 0.6),
+            layout: Layout::PaperUneven { k },
+            h: 0.015 / kf,
+            dt: 0.005 / kf,
+            t_end: 0.2,
+        }
+    }
+
+    /// Toro's test `number` (1-5, his Table 4.1, `x0 = 0.5`, the chapter-4 output times) on
+    /// evenly spaced particles, `per_unit` per unit length, `h = 1.5 dx`, and a step of CFL
+    /// number 0.2 with respect to the fastest signal. The tube is `[0, 1]` extended at each
+    /// end by the distance the free-end rarefaction travels by `t_end` plus two supports, so
+    /// that `[0, 1]` is never reached by the end waves.
+    pub fn toro(number: usize, per_unit: usize) -> Option<Self> {
+        let s = |rho, u, p| GasState { rho, u, p, gamma: 1.4 };
+        let (name, left, right, t_end) = match number {
+            1 => ("toro-1", s(1.0, 0.0, 1.0), s(0.125, 0.0, 0.1), 0.25),
+            2 => ("toro-2", s(1.0, -2.0, 0.4), s(1.0, 2.0, 0.4), 0.15),
+            3 => ("toro-3", s(1.0, 0.0, 1000.0), s(1.0, 0.0, 0.01), 0.012),
+            4 => ("toro-4", s(1.0, 0.0, 0.01), s(1.0, 0.0, 100.0), 0.035),
+            5 => ("toro-5", s(5.99924, 19.5975, 460.894), s(5.99242, -6.19633, 46.0950), 0.035),
+            _ => return None,
+        };
+        let x0 = 0.5;
+        let dx = 1.0 / per_unit as f64;
+        let h = 1.5 * dx;
+        let solution = solve(left, right).ok()?;
+        let (lo, hi) = solution.extreme_speeds();
+        let left_reach = (left.u + left.sound_speed()).max(0.0) * t_end + 4.0 * h;
+        let right_reach = (right.sound_speed() - right.u).max(0.0) * t_end + 4.0 * h;
+        let n = ((1.0 + left_reach + right_reach) / dx).ceil() as usize;
+        let a = -left_reach;
+        let b = a + n as f64 * dx;
+        let c_max = [
+            left.sound_speed() + left.u.abs(),
+            right.sound_speed() + right.u.abs(),
+            lo.abs(),
+            hi.abs(),
+        ]
+        .into_iter()
+        .fold(0.0, f64::max);
+        let steps = (t_end / (0.2 * h / c_max)).ceil();
+        Some(Self {
+            name,
+            left,
+            right,
+            gamma: 1.4,
+            x0,
+            domain: (a, b),
+            layout: Layout::Even { n },
+            h,
+            dt: t_end / steps,
+            t_end,
+        })
+    }
+
+    /// The gas.
+    pub fn gas(&self) -> IdealGas {
+        IdealGas::new(self.gamma).expect("scene gammas are valid")
+    }
+
+    /// Number of particles.
+    pub fn particle_count(&self) -> usize {
+        match self.layout {
+            Layout::PaperUneven { k } => PAPER_PARTICLES * k,
+            Layout::Even { n } => n,
+        }
+    }
+
+    /// Initial particles (`p`, `c` are filled by the integrator from the material).
+    pub fn particles(&self) -> Particles {
+        let gas = self.gas();
+        let mut s = Particles::zeros(self.particle_count());
+        match self.layout {
+            Layout::PaperUneven { k } => {
+                let kf = k as f64;
+                let (dx_left, dx_right) = (0.001875 / kf, 0.0075 / kf);
+                let mass = 0.75 / (PAPER_PARTICLES as f64 * kf);
+                for i in 0..320 * k {
+                    s.x[i] = -0.6 + i as f64 * dx_left;
+                }
+                for i in 0..80 * k {
+                    s.x[320 * k + i] = (i + 1) as f64 * dx_right;
+                }
+                s.m.iter_mut().for_each(|m| *m = mass);
+            }
+            Layout::Even { n } => {
+                let (a, b) = self.domain;
+                let dx = (b - a) / n as f64;
+                for i in 0..n {
+                    s.x[i] = a + (i as f64 + 0.5) * dx;
+                    let rho = if s.x[i] <= self.x0 { self.left.rho } else { self.right.rho };
+                    s.m[i] = rho * dx;
+                }
+            }
+        }
+        for i in 0..s.len() {
+            let side = if s.x[i] <= self.x0 { self.left } else { self.right };
+            s.rho[i] = side.rho;
+            s.v[i] = side.u;
+            s.e[i] = gas.energy(side.rho, side.p);
+            s.h[i] = self.h;
+        }
+        s
+    }
+
+    /// The exact solution of the Riemann problem.
+    pub fn exact(&self) -> Result<RiemannSolution, RiemannError> {
+        solve(self.left, self.right)
+    }
+
+    /// The window `[lo, hi]` that neither the free-end rarefactions nor the ends' kernel
+    /// truncation have reached by time `t`: the left end's disturbance travels right at
+    /// `u_L + c_L`, the right end's left at `u_R - c_R`, and one support `2h` is kept clear.
+    pub fn window(&self, t: f64) -> (f64, f64) {
+        let (a, b) = self.domain;
+        let lo = a + (self.left.u + self.left.sound_speed()).max(0.0) * t + 2.0 * self.h;
+        let hi = b + (self.right.u - self.right.sound_speed()).min(0.0) * t - 2.0 * self.h;
+        (lo, hi)
+    }
+
+    /// Whether the Riemann waves themselves stay inside the window until `t`.
+    pub fn waves_inside_window(&self, t: f64) -> bool {
+        let Ok(sol) = self.exact() else { return false };
+        let (lo, hi) = self.window(t);
+        let (s_min, s_max) = sol.extreme_speeds();
+        self.x0 + s_min * t > lo && self.x0 + s_max * t < hi
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paper_layout_matches_the_book() {
+        let scene = RiemannScene::paper(1);
+        let s = scene.particles();
+        assert_eq!(s.len(), 400);
+        assert!((s.x[0] + 0.6).abs() < 1e-15);
+        assert!((s.x[319] + 0.001875).abs() < 1e-12);
+        assert!((s.x[320] - 0.0075).abs() < 1e-15);
+        assert!((s.x[399] - 0.6).abs() < 1e-12);
+        assert!((s.total_mass() - 0.75).abs() < 1e-12);
+        assert!((s.e[0] - 2.5).abs() < 1e-12 && (s.e[399] - 1.795).abs() < 1e-12);
+        assert!(s.x.iter().all(|&x| x != 0.0));
+    }
+
+    #[test]
+    fn refinement_scales_everything() {
+        let scene = RiemannScene::paper(4);
+        let s = scene.particles();
+        assert_eq!(s.len(), 1600);
+        assert!((s.total_mass() - 0.75).abs() < 1e-12);
+        assert!((scene.h - 0.015 / 4.0).abs() < 1e-15 && (scene.dt - 0.00125).abs() < 1e-15);
+        assert!(s.x.windows(2).all(|w| w[1] > w[0]));
+    }
+
+    #[test]
+    fn shock_tube_window_contains_all_waves() {
+        let scene = RiemannScene::paper(1);
+        let (lo, hi) = scene.window(0.2);
+        assert!(lo > -0.4 && lo < -0.3, "lo = {lo}");
+        assert!(hi > 0.35 && hi < 0.4, "hi = {hi}");
+        assert!(scene.waves_inside_window(0.2));
+    }
+
+    #[test]
+    fn toro_scenes_exist_and_keep_their_waves_in_the_window() {
+        for k in 1..=5 {
+            let scene = RiemannScene::toro(k, 200).unwrap();
+            assert!(scene.particles().len() >= 200);
+            let (lo, hi) = scene.window(scene.t_end);
+            assert!(lo <= 0.0 && hi >= 1.0, "{}: window [{lo}, {hi}] misses [0, 1]", scene.name);
+        }
+        assert!(RiemannScene::toro(6, 10).is_none());
+    }
+}
