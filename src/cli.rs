@@ -21,7 +21,12 @@ pub const EXIT_FAILED: i32 = 1;
 pub struct BadInput(pub String);
 
 #[derive(Parser)]
-#[command(name = "gspm", version, about = "Verification harness for SPH, CSPM and GSPM on 1D shock and detonation problems", after_help = "Examples:\n  gspm run shock-tube --scheme gspm --out out/st\n  gspm verify --quick --out /tmp/reports\n  gspm exact riemann --left 1,0,1 --right 0.125,0,0.1 --t 0.25 --x 0.2,0.5,0.8 --x0 0.5")]
+#[command(
+    name = "gspm",
+    version,
+    about = "Verification harness for SPH, CSPM and GSPM on 1D shock and detonation problems",
+    after_help = "Examples:\n  gspm run shock-tube --scheme gspm --out out/st\n  gspm verify --quick --out /tmp/reports\n  gspm exact riemann --left 1,0,1 --right 0.125,0,0.1 --t 0.25 --x 0.2,0.5,0.8 --x0 0.5"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -30,10 +35,14 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Run one scene with one scheme and write CSV snapshots and summary.json.
-    #[command(after_help = "Examples:\n  gspm run discontinuous-function --scheme sph --out out/f\n  gspm run shock-tube --scheme gspm --particles 1600 --snapshots 0.1,0.2 --out out/st\n  gspm run shock-tube --scheme sph --viscosity-sound-speed book --out out/book")]
+    #[command(
+        after_help = "Examples:\n  gspm run discontinuous-function --scheme sph --out out/f\n  gspm run shock-tube --scheme gspm --particles 1600 --snapshots 0.1,0.2 --out out/st\n  gspm run shock-tube --scheme sph --viscosity-sound-speed book --out out/book"
+    )]
     Run(RunArgs),
     /// Run the verification catalog and write markdown reports, charts and summary.json.
-    #[command(after_help = "Examples:\n  gspm verify            # the whole catalog into reports/\n  gspm verify --quick --out /tmp/quick")]
+    #[command(
+        after_help = "Examples:\n  gspm verify            # the whole catalog into reports/\n  gspm verify --quick --out /tmp/quick"
+    )]
     Verify(VerifyArgs),
     /// Exact reference solutions.
     #[command(subcommand)]
@@ -107,7 +116,9 @@ struct VerifyArgs {
 #[derive(Subcommand)]
 enum ExactCommand {
     /// The exact Riemann solver for ideal gases (Toro, chapter 4).
-    #[command(after_help = "Example:\n  gspm exact riemann --left 1,0,1 --right 0.125,0,0.1 --x0 0.5 --t 0.25 --x 0.1,0.5,0.9")]
+    #[command(
+        after_help = "Example:\n  gspm exact riemann --left 1,0,1 --right 0.125,0,0.1 --x0 0.5 --t 0.25 --x 0.1,0.5,0.9"
+    )]
     Riemann(RiemannArgs),
 }
 
@@ -134,8 +145,15 @@ struct RiemannArgs {
 }
 
 fn finite_number(text: &str) -> Result<f64, String> {
-    let v: f64 = text.trim().parse().map_err(|_| format!("'{text}' is not a number"))?;
-    if v.is_finite() { Ok(v) } else { Err(format!("'{text}' is not finite")) }
+    let v: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{text}' is not a number"))?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(format!("'{text}' is not finite"))
+    }
 }
 
 /// Parse and run; the exit code.
@@ -150,7 +168,11 @@ pub fn main() -> i32 {
         Ok(code) => code,
         Err(e) => {
             eprintln!("error: {e:#}");
-            if e.downcast_ref::<BadInput>().is_some() { EXIT_BAD_INPUT } else { EXIT_FAILED }
+            if e.downcast_ref::<BadInput>().is_some() {
+                EXIT_BAD_INPUT
+            } else {
+                EXIT_FAILED
+            }
         }
     }
 }
@@ -192,13 +214,30 @@ fn run(args: RunArgs) -> Result<i32> {
             .with_context(|| format!("writing {}", args.out.join(name).display()))?;
     }
     let s = &output.summary;
-    let key: Vec<String> = s.errors.iter().filter(|(k, _)| !k.contains('.')).map(|(k, n)| format!("L1({k}) {:.3e}", n.l1)).collect();
+    let key: Vec<String> = s
+        .errors
+        .iter()
+        .filter(|(k, _)| !k.contains('.'))
+        .map(|(k, n)| format!("L1({k}) {:.3e}", n.l1))
+        .collect();
     eprintln!(
         "{} {} N={} steps={} wall={:.3}s {} -> {}",
-        s.scene, s.scheme, s.particles, s.steps, s.wall_seconds, key.join(" "), s.outcome.status
+        s.scene,
+        s.scheme,
+        s.particles,
+        s.steps,
+        s.wall_seconds,
+        key.join(" "),
+        s.outcome.status
     );
     if output.failed() {
-        eprintln!("simulation failed: {}", s.details.get("failure").map(|f| f.to_string()).unwrap_or_default());
+        eprintln!(
+            "simulation failed: {}",
+            s.details
+                .get("failure")
+                .map(|f| f.to_string())
+                .unwrap_or_default()
+        );
         return Ok(EXIT_FAILED);
     }
     Ok(0)
@@ -206,13 +245,21 @@ fn run(args: RunArgs) -> Result<i32> {
 
 /// Make sure `out` can be written, as bad input (exit 2) if not.
 pub fn prepare_out(out: &Path) -> Result<()> {
-    check_writable_dir(out).map_err(|e| bad(format!("output folder {} cannot be written: {e}", out.display())))
+    check_writable_dir(out).map_err(|e| {
+        bad(format!(
+            "output folder {} cannot be written: {e}",
+            out.display()
+        ))
+    })
 }
 
 fn parse_state(flag: &str, text: &str, gamma: f64) -> Result<GasState> {
     let parts: Vec<&str> = text.split(',').collect();
     if parts.len() != 3 {
-        bail!(BadInput(format!("{flag} takes RHO,U,P (three numbers), got {} value(s) in '{text}'", parts.len())));
+        bail!(BadInput(format!(
+            "{flag} takes RHO,U,P (three numbers), got {} value(s) in '{text}'",
+            parts.len()
+        )));
     }
     let mut v = [0.0; 3];
     for (k, (part, name)) in parts.iter().zip(["RHO", "U", "P"]).enumerate() {
@@ -224,7 +271,12 @@ fn parse_state(flag: &str, text: &str, gamma: f64) -> Result<GasState> {
     if v[2] <= 0.0 {
         bail!(BadInput(format!("{flag} P = {} must be > 0", v[2])));
     }
-    Ok(GasState { rho: v[0], u: v[1], p: v[2], gamma })
+    Ok(GasState {
+        rho: v[0],
+        u: v[1],
+        p: v[2],
+        gamma,
+    })
 }
 
 fn exact_riemann(args: RiemannArgs) -> Result<i32> {

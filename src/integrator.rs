@@ -15,7 +15,7 @@ use crate::failure::{FailureCause, SimulationFailure};
 use crate::material::Material;
 use crate::neighbors::{NeighborSearch, PairList, SearchMethod};
 use crate::particles::Particles;
-use crate::schemes::{self, DensityForm, Rates, SchemeOptions, Workspace};
+use crate::schemes::{self, DensityForm, RateInputs, Rates, SchemeOptions, Workspace};
 
 /// How the step size is chosen.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -102,7 +102,12 @@ impl<'m> Simulation<'m> {
             search: NeighborSearch::new(search),
             pairs: PairList::default(),
             work: Workspace::default(),
-            rates: Rates { drho: vec![0.0; n], dv: vec![0.0; n], de: vec![0.0; n], dh: vec![0.0; n] },
+            rates: Rates {
+                drho: vec![0.0; n],
+                dv: vec![0.0; n],
+                de: vec![0.0; n],
+                dh: vec![0.0; n],
+            },
             time: 0.0,
             last_dt: 0.0,
             steps: 0,
@@ -168,19 +173,25 @@ impl<'m> Simulation<'m> {
             predict(&mut self.state, &self.rates, half, continuity);
             self.material.update(self.time, &mut self.state);
         }
-        self.search.find(&self.state.x, &self.state.h, &mut self.pairs);
+        self.search
+            .find(&self.state.x, &self.state.h, &mut self.pairs);
         self.pair_interactions += self.pairs.len() as u64;
         schemes::evaluate(
             &self.options,
             &mut self.state,
-            &self.pairs,
-            self.material,
-            self.time,
-            dt,
+            RateInputs {
+                pairs: &self.pairs,
+                material: self.material,
+                t: self.time,
+                dt,
+            },
             &mut self.work,
             &mut self.rates,
         )
-        .map_err(|f| SimulationFailure { time: self.time, ..f })?;
+        .map_err(|f| SimulationFailure {
+            time: self.time,
+            ..f
+        })?;
         if self.record_budgets {
             self.budgets.push(Budget::of(&self.state, self.time));
         }
@@ -237,10 +248,12 @@ impl<'m> Simulation<'m> {
             let _ = schemes::evaluate(
                 &self.options,
                 &mut out,
-                &self.pairs,
-                self.material,
-                self.time,
-                self.last_dt,
+                RateInputs {
+                    pairs: &self.pairs,
+                    material: self.material,
+                    t: self.time,
+                    dt: self.last_dt,
+                },
                 &mut self.work,
                 &mut scratch,
             );
@@ -269,7 +282,15 @@ fn predict(s: &mut Particles, r: &Rates, half: f64, continuity: bool) {
 
 /// Classify the first sign of breakdown, if any.
 pub fn check_health(s: &Particles, time: f64) -> Result<(), SimulationFailure> {
-    let fail = |cause, i: usize, value| Err(SimulationFailure { cause, time, particle: i, x: s.x[i], value });
+    let fail = |cause, i: usize, value| {
+        Err(SimulationFailure {
+            cause,
+            time,
+            particle: i,
+            x: s.x[i],
+            value,
+        })
+    };
     for i in 0..s.len() {
         for value in [s.x[i], s.v[i], s.rho[i], s.e[i], s.p[i], s.h[i]] {
             if !value.is_finite() {

@@ -77,14 +77,20 @@ mod tests {
     /// Integrate piecewise over the kernel's polynomial pieces so Simpson is exact.
     fn integrate_pieces(f: impl Fn(f64) -> f64 + Copy, h: f64) -> f64 {
         let breaks = [-2.0 * h, -h, 0.0, h, 2.0 * h];
-        breaks.windows(2).map(|ab| simpson(f, ab[0], ab[1], 64)).sum()
+        breaks
+            .windows(2)
+            .map(|ab| simpson(f, ab[0], ab[1], 64))
+            .sum()
     }
 
     #[test]
     fn kernel_integrates_to_one() {
         for h in [0.01, 0.3, 1.0, 7.5] {
             let integral = integrate_pieces(|x| w(x, h), h);
-            assert!((integral - 1.0).abs() < 1e-10, "h = {h}: integral of W = {integral}");
+            assert!(
+                (integral - 1.0).abs() < 1e-10,
+                "h = {h}: integral of W = {integral}"
+            );
         }
     }
 
@@ -93,7 +99,10 @@ mod tests {
         // integral of (x - x_i) dW/dx over x, where W = W(x - x_i): -1 by parts.
         for h in [0.01, 0.3, 1.0, 7.5] {
             let integral = integrate_pieces(|x| x * dw_dx(x, h), h);
-            assert!((integral + 1.0).abs() < 1e-10, "h = {h}: integral = {integral}");
+            assert!(
+                (integral + 1.0).abs() < 1e-10,
+                "h = {h}: integral = {integral}"
+            );
         }
     }
 
@@ -118,7 +127,10 @@ mod tests {
         for q in [1.0, 2.0] {
             let below = q * h * (1.0 - 1e-12);
             let above = q * h * (1.0 + 1e-12);
-            assert!((w(below, h) - w(above, h)).abs() < 1e-10, "W jumps at R = {q}");
+            assert!(
+                (w(below, h) - w(above, h)).abs() < 1e-10,
+                "W jumps at R = {q}"
+            );
             assert!(
                 (dw_dx(below, h) - dw_dx(above, h)).abs() < 1e-10,
                 "dW/dx jumps at R = {q}"

@@ -76,7 +76,10 @@ pub struct NeighborSearch {
 impl NeighborSearch {
     /// A search of the given kind.
     pub fn new(method: SearchMethod) -> Self {
-        Self { method, order: Vec::new() }
+        Self {
+            method,
+            order: Vec::new(),
+        }
     }
 
     /// The kind of search.
@@ -89,7 +92,11 @@ impl NeighborSearch {
     /// `pairs` keeps its capacity between calls, so a time loop does not allocate once the
     /// list has reached its working size.
     pub fn find(&mut self, x: &[f64], h: &[f64], pairs: &mut PairList) {
-        assert_eq!(x.len(), h.len(), "positions and smoothing lengths differ in length");
+        assert_eq!(
+            x.len(),
+            h.len(),
+            "positions and smoothing lengths differ in length"
+        );
         pairs.clear();
         match self.method {
             SearchMethod::AllPairs => all_pairs(x, h, pairs),
@@ -112,7 +119,9 @@ impl NeighborSearch {
         for a in 1..n {
             let item = self.order[a];
             let mut b = a;
-            while b > 0 && key(self.order[b - 1]).partial_cmp(&key(item)) == Some(std::cmp::Ordering::Greater)
+            while b > 0
+                && key(self.order[b - 1]).partial_cmp(&key(item))
+                    == Some(std::cmp::Ordering::Greater)
             {
                 self.order[b] = self.order[b - 1];
                 b -= 1;
@@ -158,7 +167,12 @@ mod tests {
     use proptest::prelude::*;
 
     fn sorted_pairs(pairs: &PairList) -> Vec<(u32, u32)> {
-        let mut v: Vec<_> = pairs.i.iter().copied().zip(pairs.j.iter().copied()).collect();
+        let mut v: Vec<_> = pairs
+            .i
+            .iter()
+            .copied()
+            .zip(pairs.j.iter().copied())
+            .collect();
         v.sort_unstable();
         v
     }

@@ -51,7 +51,9 @@ pub struct Estimate {
 
 /// A CSPM-type denominator too small to divide by.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("vanishing CSPM denominator {value:.3e} at particle {particle} (x = {x}): too few neighbours in its support")]
+#[error(
+    "vanishing CSPM denominator {value:.3e} at particle {particle} (x = {x}): too few neighbours in its support"
+)]
 pub struct VanishingDenominator {
     /// Index of the particle.
     pub particle: usize,
@@ -75,7 +77,9 @@ pub fn estimate(
 ) -> Result<Estimate, VanishingDenominator> {
     let n = x.len();
     // Self terms: W(0) for the value sums; the gradient's self term is zero.
-    let mut num_f: Vec<f64> = (0..n).map(|i| volume[i] * f[i] * kernel::w(0.0, h[i])).collect();
+    let mut num_f: Vec<f64> = (0..n)
+        .map(|i| volume[i] * f[i] * kernel::w(0.0, h[i]))
+        .collect();
     let mut den_f: Vec<f64> = (0..n).map(|i| volume[i] * kernel::w(0.0, h[i])).collect();
     let mut num_fx = vec![0.0; n];
     let mut den_fx = vec![0.0; n];
@@ -121,12 +125,22 @@ pub fn estimate(
         }
     }
     if method == Scheme::Sph {
-        return Ok(Estimate { f: num_f, fx: num_fx });
+        return Ok(Estimate {
+            f: num_f,
+            fx: num_fx,
+        });
     }
-    let mut out = Estimate { f: vec![0.0; n], fx: vec![0.0; n] };
+    let mut out = Estimate {
+        f: vec![0.0; n],
+        fx: vec![0.0; n],
+    };
     for i in 0..n {
         if den_fx[i].abs() < MIN_CSPM_DENOMINATOR {
-            return Err(VanishingDenominator { particle: i, x: x[i], value: den_fx[i] });
+            return Err(VanishingDenominator {
+                particle: i,
+                x: x[i],
+                value: den_fx[i],
+            });
         }
         out.f[i] = num_f[i] / den_f[i];
         out.fx[i] = num_fx[i] / den_fx[i];
@@ -150,12 +164,22 @@ mod tests {
     /// A layout on [-1, 1]: cell centres, each moved by up to `jitter` of a cell.
     fn layout(n: usize, jitter: &[f64]) -> (Vec<f64>, Vec<f64>) {
         let dx = 2.0 / n as f64;
-        let x: Vec<f64> = (0..n).map(|k| -1.0 + (k as f64 + 0.5 + jitter.get(k).copied().unwrap_or(0.0)) * dx).collect();
+        let x: Vec<f64> = (0..n)
+            .map(|k| -1.0 + (k as f64 + 0.5 + jitter.get(k).copied().unwrap_or(0.0)) * dx)
+            .collect();
         // volumes from the cell each particle owns (midpoints to neighbours)
         let vol = (0..n)
             .map(|k| {
-                let left = if k == 0 { -1.0 } else { 0.5 * (x[k - 1] + x[k]) };
-                let right = if k == n - 1 { 1.0 } else { 0.5 * (x[k] + x[k + 1]) };
+                let left = if k == 0 {
+                    -1.0
+                } else {
+                    0.5 * (x[k - 1] + x[k])
+                };
+                let right = if k == n - 1 {
+                    1.0
+                } else {
+                    0.5 * (x[k] + x[k + 1])
+                };
                 right - left
             })
             .collect();
@@ -209,8 +233,11 @@ mod tests {
         let f: Vec<f64> = x.iter().map(|x| 0.3 + 2.0 * x).collect();
         let est = run(Scheme::Cspm, &x, &vol, 0.075, &f);
         // interior: support 2h = 0.15 does not reach the boundary
-        for i in 3..37 {
-            assert!((est.f[i] - f[i]).abs() < 1e-12, "f[{i}] = {} vs {}", est.f[i], f[i]);
+        for (i, (estimated, exact)) in est.f.iter().zip(&f).enumerate().take(37).skip(3) {
+            assert!(
+                (estimated - exact).abs() < 1e-12,
+                "f[{i}] = {estimated} vs {exact}"
+            );
         }
     }
 
@@ -219,8 +246,16 @@ mod tests {
         let (x, vol) = layout(40, &[]);
         let f: Vec<f64> = x.iter().map(|x| 0.3 + 2.0 * x).collect();
         let est = run(Scheme::Sph, &x, &vol, 0.075, &f);
-        assert!((est.fx[0] - 2.0).abs() > 0.5, "SPH boundary derivative {} should be off", est.fx[0]);
-        assert!((est.f[0] - f[0]).abs() > 0.1, "SPH boundary value {} should be off", est.f[0]);
+        assert!(
+            (est.fx[0] - 2.0).abs() > 0.5,
+            "SPH boundary derivative {} should be off",
+            est.fx[0]
+        );
+        assert!(
+            (est.f[0] - f[0]).abs() > 0.1,
+            "SPH boundary value {} should be off",
+            est.f[0]
+        );
     }
 
     /// The interface value (the mean) sits at the midpoint while eq. (18) puts the interface
@@ -228,7 +263,9 @@ mod tests {
     /// field is not exact. This documents the paper's inconsistency rather than hiding it.
     #[test]
     fn gspm_derivative_is_not_linear_exact_on_unequal_volumes() {
-        let jitter: Vec<f64> = (0..40).map(|k| if k % 2 == 0 { 0.2 } else { -0.1 }).collect();
+        let jitter: Vec<f64> = (0..40)
+            .map(|k| if k % 2 == 0 { 0.2 } else { -0.1 })
+            .collect();
         let (x, vol) = layout(40, &jitter);
         let f: Vec<f64> = x.iter().map(|x| 2.0 * x).collect();
         let est = run(Scheme::Gspm, &x, &vol, 0.075, &f);

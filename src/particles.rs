@@ -73,7 +73,11 @@ impl Particles {
 
     /// Total kinetic energy `sum m v^2 / 2`.
     pub fn kinetic_energy(&self) -> f64 {
-        self.m.iter().zip(&self.v).map(|(m, v)| 0.5 * m * v * v).sum()
+        self.m
+            .iter()
+            .zip(&self.v)
+            .map(|(m, v)| 0.5 * m * v * v)
+            .sum()
     }
 
     /// Total energy, internal plus kinetic.

@@ -14,7 +14,11 @@ impl IdealGas {
         if gamma.is_finite() && gamma > 1.0 {
             Ok(Self { gamma })
         } else {
-            Err(EosParameterError { name: "gamma", value: gamma, allowed: "a finite number > 1" })
+            Err(EosParameterError {
+                name: "gamma",
+                value: gamma,
+                allowed: "a finite number > 1",
+            })
         }
     }
 

@@ -33,6 +33,10 @@ pub(crate) fn require_positive(name: &'static str, value: f64) -> Result<f64, Eo
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {
-        Err(EosParameterError { name, value, allowed: "a finite number > 0" })
+        Err(EosParameterError {
+            name,
+            value,
+            allowed: "a finite number > 0",
+        })
     }
 }

@@ -77,7 +77,11 @@ pub enum InputError {
 }
 
 fn out_of_range(name: &str, value: impl std::fmt::Display, allowed: &str) -> InputError {
-    InputError::OutOfRange { name: name.into(), value: value.to_string(), allowed: allowed.into() }
+    InputError::OutOfRange {
+        name: name.into(),
+        value: value.to_string(),
+        allowed: allowed.into(),
+    }
 }
 
 /// Everything `gspm run` can set; `None` means the scene's default.
@@ -160,7 +164,11 @@ pub fn variant_name(options: &SchemeOptions) -> String {
         name.push_str("-conservative");
     }
     if options.viscosity.is_some() != paper.viscosity.is_some() {
-        name.push_str(if options.viscosity.is_some() { "+av" } else { "-noav" });
+        name.push_str(if options.viscosity.is_some() {
+            "+av"
+        } else {
+            "-noav"
+        });
     }
     if let Some(v) = options.viscosity
         && v.sound_speed == ViscositySoundSpeed::Book
@@ -198,10 +206,14 @@ pub fn prepare(req: &CaseRequest) -> Result<PreparedCase, InputError> {
         }
     }
     match scene {
-        SceneName::DiscontinuousFunction => {
-            Ok(PreparedCase::Function(function_scene(req)?, req.scheme.unwrap_or(Scheme::Gspm)))
-        }
-        _ => Ok(PreparedCase::Riemann(riemann_scene(scene, req)?, scheme_options(req))),
+        SceneName::DiscontinuousFunction => Ok(PreparedCase::Function(
+            function_scene(req)?,
+            req.scheme.unwrap_or(Scheme::Gspm),
+        )),
+        _ => Ok(PreparedCase::Riemann(
+            riemann_scene(scene, req)?,
+            scheme_options(req),
+        )),
     }
 }
 
@@ -222,13 +234,20 @@ fn function_scene(req: &CaseRequest) -> Result<FunctionScene, InputError> {
         (req.h.is_some(), "--h (use --h-ratio)"),
     ] {
         if given {
-            return Err(InputError::NotApplicable { option: option.into(), scene: scene_name.into() });
+            return Err(InputError::NotApplicable {
+                option: option.into(),
+                scene: scene_name.into(),
+            });
         }
     }
     let mut scene = FunctionScene::default();
     if let Some(n) = req.particles {
         if n < 4 {
-            return Err(out_of_range("--particles", n, "an integer >= 4 (two particles at each boundary)"));
+            return Err(out_of_range(
+                "--particles",
+                n,
+                "an integer >= 4 (two particles at each boundary)",
+            ));
         }
         scene.particles = n as usize;
     }
@@ -264,9 +283,23 @@ fn run_function(scene: &FunctionScene, scheme: Scheme) -> CaseOutput {
                     r.x[i], r.estimate.f[i], r.estimate.fx[i], r.f_exact[i], r.fx_exact[i]
                 ));
             }
-            (vec![("final.csv".to_string(), csv)], Outcome { status: "ok", cause: None, time: 0.0 })
+            (
+                vec![("final.csv".to_string(), csv)],
+                Outcome {
+                    status: "ok",
+                    cause: None,
+                    time: 0.0,
+                },
+            )
         }
-        Err(_) => (Vec::new(), Outcome { status: "failed", cause: Some("vanishing-cspm-denominator"), time: 0.0 }),
+        Err(_) => (
+            Vec::new(),
+            Outcome {
+                status: "failed",
+                cause: Some("vanishing-cspm-denominator"),
+                time: 0.0,
+            },
+        ),
     };
     let summary = RunSummary {
         scene: scene_name.into(),
@@ -301,7 +334,10 @@ fn finish(mut files: Vec<(String, String)>, summary: RunSummary) -> CaseOutput {
 /// The Riemann scene a request describes (shock tube or Toro test), validated.
 pub fn riemann_scene(scene: SceneName, req: &CaseRequest) -> Result<RiemannScene, InputError> {
     if req.h_ratio.is_some() {
-        return Err(InputError::NotApplicable { option: "--h-ratio (use --h)".into(), scene: scene.name().into() });
+        return Err(InputError::NotApplicable {
+            option: "--h-ratio (use --h)".into(),
+            scene: scene.name().into(),
+        });
     }
     let mut s = match scene {
         SceneName::ShockTube => {
@@ -325,7 +361,11 @@ pub fn riemann_scene(scene: SceneName, req: &CaseRequest) -> Result<RiemannScene
             };
             let n = req.particles.unwrap_or(200);
             if !(20..=10_000_000).contains(&n) {
-                return Err(out_of_range("--particles", n, "particles per unit length, 20 to 1e7"));
+                return Err(out_of_range(
+                    "--particles",
+                    n,
+                    "particles per unit length, 20 to 1e7",
+                ));
             }
             RiemannScene::toro(number, n as usize).expect("Toro tests 1-5 exist")
         }
@@ -340,23 +380,48 @@ pub fn riemann_scene(scene: SceneName, req: &CaseRequest) -> Result<RiemannScene
         s.dt = dt;
     }
     if s.dt > s.t_end {
-        return Err(out_of_range("--dt", s.dt, &format!("at most t_end = {}", s.t_end)));
+        return Err(out_of_range(
+            "--dt",
+            s.dt,
+            &format!("at most t_end = {}", s.t_end),
+        ));
     }
     if let Some((text, _)) = req.snapshots.iter().find(|(_, t)| *t > s.t_end) {
-        return Err(out_of_range("--snapshots", text, &format!("times in (0, t_end = {}]", s.t_end)));
+        return Err(out_of_range(
+            "--snapshots",
+            text,
+            &format!("times in (0, t_end = {}]", s.t_end),
+        ));
     }
     Ok(s)
 }
 
 /// Energy and conservation summaries from a run's budgets.
-pub fn budget_summaries(budgets: &[Budget], final_state: Option<&Particles>) -> (Option<EnergySummary>, Option<ConservationSummary>) {
-    let (Some(first), Some(last)) = (budgets.first(), budgets.last()) else { return (None, None) };
+pub fn budget_summaries(
+    budgets: &[Budget],
+    final_state: Option<&Particles>,
+) -> (Option<EnergySummary>, Option<ConservationSummary>) {
+    let (Some(first), Some(last)) = (budgets.first(), budgets.last()) else {
+        return (None, None);
+    };
     let e0 = first.total_energy();
-    let drift = budgets.iter().map(|b| ((b.total_energy() - e0) / e0).abs()).fold(0.0, f64::max);
-    let p_drift = budgets.iter().map(|b| (b.momentum - first.momentum).abs()).fold(0.0, f64::max);
-    let scale: f64 = final_state.map(|s| s.m.iter().zip(&s.v).map(|(m, v)| m * v.abs()).sum()).unwrap_or(f64::NAN);
+    let drift = budgets
+        .iter()
+        .map(|b| ((b.total_energy() - e0) / e0).abs())
+        .fold(0.0, f64::max);
+    let p_drift = budgets
+        .iter()
+        .map(|b| (b.momentum - first.momentum).abs())
+        .fold(0.0, f64::max);
+    let scale: f64 = final_state
+        .map(|s| s.m.iter().zip(&s.v).map(|(m, v)| m * v.abs()).sum())
+        .unwrap_or(f64::NAN);
     (
-        Some(EnergySummary { initial: e0, final_: last.total_energy(), max_relative_drift: drift }),
+        Some(EnergySummary {
+            initial: e0,
+            final_: last.total_energy(),
+            max_relative_drift: drift,
+        }),
         Some(ConservationSummary {
             mass_relative_drift: ((last.mass - first.mass) / first.mass).abs(),
             momentum_max_abs_drift: p_drift,
@@ -366,7 +431,12 @@ pub fn budget_summaries(budgets: &[Budget], final_state: Option<&Particles>) -> 
 }
 
 /// Run a Riemann scene with `options`; the record and the scene.
-pub fn run_riemann_scene(scene: &RiemannScene, options: SchemeOptions, snapshots: &[f64], search: SearchMethod) -> RunRecord {
+pub fn run_riemann_scene(
+    scene: &RiemannScene,
+    options: SchemeOptions,
+    snapshots: &[f64],
+    search: SearchMethod,
+) -> RunRecord {
     let spec = RunSpec {
         initial: scene.particles(),
         options,
@@ -433,7 +503,10 @@ pub fn particles_csv(s: &Particles) -> String {
     let mut csv = String::with_capacity(64 * s.len() + 20);
     csv.push_str("x,m,rho,v,p,e,h\n");
     for i in 0..s.len() {
-        csv.push_str(&format!("{},{},{},{},{},{},{}\n", s.x[i], s.m[i], s.rho[i], s.v[i], s.p[i], s.e[i], s.h[i]));
+        csv.push_str(&format!(
+            "{},{},{},{},{},{},{}\n",
+            s.x[i], s.m[i], s.rho[i], s.v[i], s.p[i], s.e[i], s.h[i]
+        ));
     }
     csv
 }

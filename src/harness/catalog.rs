@@ -48,12 +48,20 @@ fn yes() -> bool {
 impl Check {
     /// Whether `value` satisfies the limits (NaN never does).
     pub fn passes(&self, value: f64) -> bool {
-        !value.is_nan() && self.max.is_none_or(|m| value <= m) && self.min.is_none_or(|m| value >= m)
+        !value.is_nan()
+            && self.max.is_none_or(|m| value <= m)
+            && self.min.is_none_or(|m| value >= m)
     }
 
     /// The limit as text, e.g. `<= 0.05`.
     pub fn limit_text(&self) -> String {
-        let f = |v: f64| if v != 0.0 && (v.abs() < 1e-3 || v.abs() >= 1e5) { format!("{v:e}") } else { format!("{v}") };
+        let f = |v: f64| {
+            if v != 0.0 && (v.abs() < 1e-3 || v.abs() >= 1e5) {
+                format!("{v:e}")
+            } else {
+                format!("{v}")
+            }
+        };
         match (self.min, self.max) {
             (Some(lo), Some(hi)) => format!("in [{}, {}]", f(lo), f(hi)),
             (Some(lo), None) => format!(">= {}", f(lo)),
@@ -147,7 +155,10 @@ pub enum CatalogError {
 
 /// Read every `*.toml` directly in `dir`, sorted by file name.
 pub fn load(dir: &Path) -> Result<Vec<Study>, CatalogError> {
-    let io = |source| CatalogError::Io { path: dir.to_path_buf(), source };
+    let io = |source| CatalogError::Io {
+        path: dir.to_path_buf(),
+        source,
+    };
     let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
         .map_err(io)?
         .filter_map(|e| e.ok().map(|e| e.path()))
@@ -159,9 +170,14 @@ pub fn load(dir: &Path) -> Result<Vec<Study>, CatalogError> {
 
 /// Read one study file.
 pub fn load_file(path: &Path) -> Result<Study, CatalogError> {
-    let text = std::fs::read_to_string(path).map_err(|source| CatalogError::Io { path: path.into(), source })?;
-    let mut study: Study = toml::from_str(&text)
-        .map_err(|e| CatalogError::Malformed { path: path.into(), message: e.to_string() })?;
+    let text = std::fs::read_to_string(path).map_err(|source| CatalogError::Io {
+        path: path.into(),
+        source,
+    })?;
+    let mut study: Study = toml::from_str(&text).map_err(|e| CatalogError::Malformed {
+        path: path.into(),
+        message: e.to_string(),
+    })?;
     study.file = path.to_path_buf();
     for check in study.gates.iter().chain(&study.claims) {
         if check.min.is_none() && check.max.is_none() {
@@ -177,5 +193,9 @@ pub fn load_file(path: &Path) -> Result<Study, CatalogError> {
 /// The catalog folder: `verification/` in the working directory, else the crate's own.
 pub fn default_dir() -> PathBuf {
     let local = PathBuf::from("verification");
-    if local.is_dir() { local } else { Path::new(env!("CARGO_MANIFEST_DIR")).join("verification") }
+    if local.is_dir() {
+        local
+    } else {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("verification")
+    }
 }

@@ -1,8 +1,8 @@
 //! The verification harness: runs, norms, observed orders, gates, charts and reports.
 
 pub mod atomic;
-pub mod catalog;
 pub mod cases;
+pub mod catalog;
 pub mod norms;
 pub mod order;
 pub mod plot;

@@ -37,9 +37,16 @@ pub fn error_norms(
         weighted += err * volume[i];
         total_volume += volume[i];
         // `f64::max` drops NaN; keep it so a broken run cannot look accurate.
-        linf = if err.is_nan() || linf.is_nan() { f64::NAN } else { linf.max(err) };
+        linf = if err.is_nan() || linf.is_nan() {
+            f64::NAN
+        } else {
+            linf.max(err)
+        };
     }
-    any.then(|| ErrorNorms { l1: weighted / total_volume, linf })
+    any.then(|| ErrorNorms {
+        l1: weighted / total_volume,
+        linf,
+    })
 }
 
 #[cfg(test)]
@@ -48,10 +55,16 @@ mod tests {
 
     #[test]
     fn weighted_mean_and_max() {
-        let n = error_norms(&[1.0, 2.0, 4.0], &[1.0, 1.0, 1.0], &[1.0, 1.0, 2.0], |_| true).unwrap();
+        let n = error_norms(&[1.0, 2.0, 4.0], &[1.0, 1.0, 1.0], &[1.0, 1.0, 2.0], |_| {
+            true
+        })
+        .unwrap();
         assert!((n.l1 - (0.0 + 1.0 + 6.0) / 4.0).abs() < 1e-15);
         assert_eq!(n.linf, 3.0);
-        let sub = error_norms(&[1.0, 2.0, 4.0], &[1.0, 1.0, 1.0], &[1.0, 1.0, 2.0], |i| i < 2).unwrap();
+        let sub = error_norms(&[1.0, 2.0, 4.0], &[1.0, 1.0, 1.0], &[1.0, 1.0, 2.0], |i| {
+            i < 2
+        })
+        .unwrap();
         assert_eq!(sub.l1, 0.5);
         assert!(error_norms(&[1.0], &[1.0], &[1.0], |_| false).is_none());
     }

@@ -13,12 +13,20 @@ pub fn table(header: &[&str], rows: &[Vec<String>]) -> String {
 
 /// A number to 4 significant digits in scientific notation (`n/a` for NaN).
 pub fn sci(v: f64) -> String {
-    if v.is_nan() { "n/a".into() } else { format!("{v:.3e}") }
+    if v.is_nan() {
+        "n/a".into()
+    } else {
+        format!("{v:.3e}")
+    }
 }
 
 /// A number to `digits` decimals (`n/a` for NaN).
 pub fn fixed(v: f64, digits: usize) -> String {
-    if v.is_nan() { "n/a".into() } else { format!("{v:.digits$}") }
+    if v.is_nan() {
+        "n/a".into()
+    } else {
+        format!("{v:.digits$}")
+    }
 }
 
 /// Round to about 6 significant digits for golden snapshots.

@@ -62,8 +62,16 @@ impl RunRecord {
     /// The outcome block of `summary.json`.
     pub fn outcome(&self, t_end: f64) -> Outcome {
         match &self.failure {
-            None => Outcome { status: "ok", cause: None, time: t_end },
-            Some(f) => Outcome { status: "failed", cause: Some(f.cause.name()), time: f.time },
+            None => Outcome {
+                status: "ok",
+                cause: None,
+                time: t_end,
+            },
+            Some(f) => Outcome {
+                status: "failed",
+                cause: Some(f.cause.name()),
+                time: f.time,
+            },
         }
     }
 }
@@ -71,8 +79,14 @@ impl RunRecord {
 /// Run `spec` with `material`.
 pub fn run(spec: &RunSpec, material: &dyn Material) -> RunRecord {
     let start = Instant::now();
-    let mut sim = Simulation::new(spec.initial.clone(), material, spec.options, spec.time_step, spec.search)
-        .record_budgets(spec.record_budgets);
+    let mut sim = Simulation::new(
+        spec.initial.clone(),
+        material,
+        spec.options,
+        spec.time_step,
+        spec.search,
+    )
+    .record_budgets(spec.record_budgets);
     let mut snapshots = Vec::with_capacity(spec.snapshots.len());
     let mut failure = None;
     for &t in &spec.snapshots {

@@ -90,7 +90,9 @@ pub fn measure(
     let mut undershoot = BTreeMap::new();
     let order = position_order(state, &inside);
     for q in QUANTITIES {
-        let num: Vec<f64> = (0..state.len()).map(|i| particle_quantity(state, i, q)).collect();
+        let num: Vec<f64> = (0..state.len())
+            .map(|i| particle_quantity(state, i, q))
+            .collect();
         let ex: Vec<f64> = exact.iter().map(|p| quantity(p, gas, q)).collect();
         if let Some(n) = error_norms(&num, &ex, &volume, inside) {
             errors.insert(q.to_string(), n);
@@ -110,7 +112,11 @@ pub fn measure(
         contact_width: contact_width(state, sol, x0, t, &order),
         overshoot,
         undershoot,
-        tv_excess_rho: if tv_exact > 0.0 { total_variation(&rho) / tv_exact - 1.0 } else { f64::NAN },
+        tv_excess_rho: if tv_exact > 0.0 {
+            total_variation(&rho) / tv_exact - 1.0
+        } else {
+            f64::NAN
+        },
     }
 }
 
@@ -156,7 +162,11 @@ fn excursions(
         under = under.max(lo - num[i]);
     }
     let range = range_hi - range_lo;
-    if range > 0.0 { (over / range, under / range) } else { (f64::NAN, f64::NAN) }
+    if range > 0.0 {
+        (over / range, under / range)
+    } else {
+        (f64::NAN, f64::NAN)
+    }
 }
 
 fn shock_position_error(
@@ -166,11 +176,15 @@ fn shock_position_error(
     t: f64,
     order: &[usize],
 ) -> Option<f64> {
-    let Wave::Shock { speed } = sol.right_wave() else { return None };
+    let Wave::Shock { speed } = sol.right_wave() else {
+        return None;
+    };
     let ahead = sol.right_state().p;
     let level = 0.5 * (sol.p_star() + ahead);
     // from the undisturbed right side, the first particle whose pressure reaches `level`
-    let k = (1..order.len()).rev().find(|&k| state.p[order[k - 1]] >= level && state.p[order[k]] < level)?;
+    let k = (1..order.len())
+        .rev()
+        .find(|&k| state.p[order[k - 1]] >= level && state.p[order[k]] < level)?;
     let (a, b) = (order[k - 1], order[k]);
     let frac = (state.p[a] - level) / (state.p[a] - state.p[b]);
     let x = state.x[a] + frac * (state.x[b] - state.x[a]);
@@ -199,7 +213,10 @@ fn contact_width(
     let between = |r: f64| (r - lo_level) * (r - hi_level) < 0.0;
     let xs: Vec<f64> = order
         .iter()
-        .filter(|&&i| state.x[i] > 0.5 * (left_edge + x_contact) && state.x[i] < 0.5 * (x_contact + right_edge))
+        .filter(|&&i| {
+            state.x[i] > 0.5 * (left_edge + x_contact)
+                && state.x[i] < 0.5 * (x_contact + right_edge)
+        })
         .filter(|&&i| between(state.rho[i]))
         .map(|&i| state.x[i])
         .collect();

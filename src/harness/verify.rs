@@ -66,7 +66,12 @@ pub enum VerifyError {
     },
 }
 
-fn evaluate(study: &Study, result: &StudyResult, checks: &[Check], quick: bool) -> Result<Vec<CheckResult>, VerifyError> {
+fn evaluate(
+    study: &Study,
+    result: &StudyResult,
+    checks: &[Check],
+    quick: bool,
+) -> Result<Vec<CheckResult>, VerifyError> {
     let mut out = Vec::new();
     for c in checks.iter().filter(|c| c.quick || !quick) {
         let Some(&value) = result.metrics.get(&c.metric) else {
@@ -95,9 +100,14 @@ fn evaluate(study: &Study, result: &StudyResult, checks: &[Check], quick: bool) 
 pub fn load_catalog(dir: &Path) -> Result<Vec<Study>, VerifyError> {
     let studies = catalog::load(dir)?;
     for s in &studies {
-        let text = std::fs::read_to_string(&s.file).map_err(|source| CatalogError::Io { path: s.file.clone(), source })?;
-        studies::validate(&s.study.kind, &text)
-            .map_err(|message| VerifyError::Study { file: s.file.display().to_string(), message })?;
+        let text = std::fs::read_to_string(&s.file).map_err(|source| CatalogError::Io {
+            path: s.file.clone(),
+            source,
+        })?;
+        studies::validate(&s.study.kind, &text).map_err(|message| VerifyError::Study {
+            file: s.file.display().to_string(),
+            message,
+        })?;
     }
     Ok(studies)
 }
@@ -114,12 +124,28 @@ pub fn evaluate_catalog(catalog_dir: &Path, quick: bool) -> Result<VerifyOutcome
             (r, start.elapsed().as_secs_f64())
         })
         .collect();
-    let mut outcome = VerifyOutcome { gates: vec![], claims: vec![], all_passed: true, quick, study_seconds: vec![], results: vec![] };
+    let mut outcome = VerifyOutcome {
+        gates: vec![],
+        claims: vec![],
+        all_passed: true,
+        quick,
+        study_seconds: vec![],
+        results: vec![],
+    };
     for (study, (result, seconds)) in studies.iter().zip(ran) {
-        let result = result.map_err(|message| VerifyError::Study { file: study.file.display().to_string(), message })?;
-        outcome.gates.extend(evaluate(study, &result, &study.gates, quick)?);
-        outcome.claims.extend(evaluate(study, &result, &study.claims, quick)?);
-        outcome.study_seconds.push((study.study.name.clone(), seconds));
+        let result = result.map_err(|message| VerifyError::Study {
+            file: study.file.display().to_string(),
+            message,
+        })?;
+        outcome
+            .gates
+            .extend(evaluate(study, &result, &study.gates, quick)?);
+        outcome
+            .claims
+            .extend(evaluate(study, &result, &study.claims, quick)?);
+        outcome
+            .study_seconds
+            .push((study.study.name.clone(), seconds));
         outcome.results.push((study.study.name.clone(), result));
     }
     outcome.all_passed = outcome.gates.iter().all(|g| g.passed);
@@ -132,9 +158,15 @@ fn check_rows(checks: &[CheckResult]) -> Vec<Vec<String>> {
         .map(|c| {
             vec![
                 format!("`{}`", c.metric),
-                c.value.map(|v| format!("{v:.4e}")).unwrap_or_else(|| "NaN".into()),
+                c.value
+                    .map(|v| format!("{v:.4e}"))
+                    .unwrap_or_else(|| "NaN".into()),
                 c.limit_text.clone(),
-                if c.passed { "pass".into() } else { "**FAIL**".into() },
+                if c.passed {
+                    "pass".into()
+                } else {
+                    "**FAIL**".into()
+                },
                 c.reason.clone(),
             ]
         })
@@ -148,34 +180,65 @@ pub fn run(quick: bool, out: &Path) -> anyhow::Result<VerifyOutcome> {
     let studies = load_catalog(&catalog_dir).map_err(|e| BadCatalog(e.to_string()))?;
     let outcome = evaluate_catalog(&catalog_dir, quick).map_err(|e| BadCatalog(e.to_string()))?;
     let version = env!("CARGO_PKG_VERSION");
-    let command = if quick { "cargo run --release -- verify --quick" } else { "cargo run --release -- verify" };
+    let command = if quick {
+        "cargo run --release -- verify --quick"
+    } else {
+        "cargo run --release -- verify"
+    };
     let mut index = format!(
         "# gspm verification reports\n\nWritten by `{command}` (gspm {version}{}). Every number below is \
          recomputed by that command; each report says how to reproduce its figures one by one.\n\n",
         if quick { ", quick catalog" } else { "" }
     );
-    index.push_str("| study | report | gates passed | claims holding | seconds |\n|---|---|---|---|---|\n");
+    index.push_str(
+        "| study | report | gates passed | claims holding | seconds |\n|---|---|---|---|---|\n",
+    );
     for (study, (name, result)) in studies.iter().zip(&outcome.results) {
-        let gates: Vec<CheckResult> = outcome.gates.iter().filter(|g| &g.study == name).cloned().collect();
-        let claims: Vec<CheckResult> = outcome.claims.iter().filter(|g| &g.study == name).cloned().collect();
+        let gates: Vec<CheckResult> = outcome
+            .gates
+            .iter()
+            .filter(|g| &g.study == name)
+            .cloned()
+            .collect();
+        let claims: Vec<CheckResult> = outcome
+            .claims
+            .iter()
+            .filter(|g| &g.study == name)
+            .cloned()
+            .collect();
         let mut md = format!("# {}\n\n", study.study.title);
         md.push_str(&format!(
             "Study `{}` of the catalog (`{}`), written by `{command}` (gspm {version}).\n\n",
             name,
-            study.file.file_name().map(|f| f.to_string_lossy().to_string()).unwrap_or_default()
+            study
+                .file
+                .file_name()
+                .map(|f| f.to_string_lossy().to_string())
+                .unwrap_or_default()
         ));
         md.push_str(&result.markdown);
         md.push_str("\n## Gates\n\nA gate failing makes `gspm verify` exit 1.\n\n");
-        md.push_str(&table(&["metric", "value", "limit", "result", "reason"], &check_rows(&gates)));
+        md.push_str(&table(
+            &["metric", "value", "limit", "result", "reason"],
+            &check_rows(&gates),
+        ));
         if !claims.is_empty() {
             md.push_str("\n## Claims of the paper\n\nReported as found; a claim that does not hold is a result, not a defect of the harness.\n\n");
-            md.push_str(&table(&["metric", "value", "limit", "result", "reason"], &check_rows(&claims)));
+            md.push_str(&table(
+                &["metric", "value", "limit", "result", "reason"],
+                &check_rows(&claims),
+            ));
         }
         write_atomic(&out.join(format!("{name}.md")), md.as_bytes())?;
         for (file, svg) in &result.charts {
             write_atomic(&out.join(file), svg.as_bytes())?;
         }
-        let seconds = outcome.study_seconds.iter().find(|(n, _)| n == name).map(|s| s.1).unwrap_or(f64::NAN);
+        let seconds = outcome
+            .study_seconds
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|s| s.1)
+            .unwrap_or(f64::NAN);
         index.push_str(&format!(
             "| {} | [{name}.md]({name}.md) | {}/{} | {}/{} | {:.1} |\n",
             study.study.title,
@@ -187,10 +250,19 @@ pub fn run(quick: bool, out: &Path) -> anyhow::Result<VerifyOutcome> {
         ));
     }
     index.push_str("\n## Every gate\n\n");
-    index.push_str(&table(&["metric", "value", "limit", "result", "reason"], &check_rows(&outcome.gates)));
+    index.push_str(&table(
+        &["metric", "value", "limit", "result", "reason"],
+        &check_rows(&outcome.gates),
+    ));
     index.push_str("\n## Every claim of the paper\n\n");
-    index.push_str(&table(&["metric", "value", "limit", "result", "reason"], &check_rows(&outcome.claims)));
-    index.push_str(&format!("\nWhole run: {:.1} s wall on this machine.\n", start.elapsed().as_secs_f64()));
+    index.push_str(&table(
+        &["metric", "value", "limit", "result", "reason"],
+        &check_rows(&outcome.claims),
+    ));
+    index.push_str(&format!(
+        "\nWhole run: {:.1} s wall on this machine.\n",
+        start.elapsed().as_secs_f64()
+    ));
     write_atomic(&out.join("README.md"), index.as_bytes())?;
     let summary = serde_json::json!({
         "gates": outcome.gates.iter().map(|g| serde_json::json!({
@@ -202,9 +274,15 @@ pub fn run(quick: bool, out: &Path) -> anyhow::Result<VerifyOutcome> {
         "all_passed": outcome.all_passed,
         "quick": quick,
     });
-    write_atomic(&out.join("summary.json"), (serde_json::to_string_pretty(&summary)? + "\n").as_bytes())?;
+    write_atomic(
+        &out.join("summary.json"),
+        (serde_json::to_string_pretty(&summary)? + "\n").as_bytes(),
+    )?;
     for g in outcome.gates.iter().filter(|g| !g.passed) {
-        eprintln!("verify: gate FAILED: {} {} = {:?} (limit {})", g.study, g.metric, g.value, g.limit_text);
+        eprintln!(
+            "verify: gate FAILED: {} {} = {:?} (limit {})",
+            g.study, g.metric, g.value, g.limit_text
+        );
     }
     Ok(outcome)
 }

@@ -51,7 +51,10 @@ pub fn interface(i: Side, j: Side, direction: f64) -> InterfaceState {
     let p_star = (j.impedance * i.pressure + i.impedance * j.pressure
         - j.impedance * i.impedance * (vj - vi))
         * inv;
-    InterfaceState { velocity: v_star * direction, pressure: p_star }
+    InterfaceState {
+        velocity: v_star * direction,
+        pressure: p_star,
+    }
 }
 
 #[cfg(test)]
@@ -60,8 +63,16 @@ mod tests {
 
     #[test]
     fn symmetric_in_the_pair() {
-        let a = Side { impedance: 2.0, velocity: 0.3, pressure: 1.0 };
-        let b = Side { impedance: 0.7, velocity: -0.2, pressure: 0.4 };
+        let a = Side {
+            impedance: 2.0,
+            velocity: 0.3,
+            pressure: 1.0,
+        };
+        let b = Side {
+            impedance: 0.7,
+            velocity: -0.2,
+            pressure: 0.4,
+        };
         let ab = interface(a, b, 1.0);
         let ba = interface(b, a, -1.0);
         assert!((ab.velocity - ba.velocity).abs() < 1e-15);
@@ -70,7 +81,11 @@ mod tests {
 
     #[test]
     fn uniform_state_is_unchanged() {
-        let a = Side { impedance: 1.3, velocity: 0.5, pressure: 2.0 };
+        let a = Side {
+            impedance: 1.3,
+            velocity: 0.5,
+            pressure: 2.0,
+        };
         let s = interface(a, a, 1.0);
         assert!((s.velocity - 0.5).abs() < 1e-15 && (s.pressure - 2.0).abs() < 1e-15);
     }
@@ -78,8 +93,16 @@ mod tests {
     #[test]
     fn compression_raises_the_interface_pressure() {
         // i on the left moving right, j on the right moving left: approaching.
-        let i = Side { impedance: 1.0, velocity: 1.0, pressure: 1.0 };
-        let j = Side { impedance: 1.0, velocity: -1.0, pressure: 1.0 };
+        let i = Side {
+            impedance: 1.0,
+            velocity: 1.0,
+            pressure: 1.0,
+        };
+        let j = Side {
+            impedance: 1.0,
+            velocity: -1.0,
+            pressure: 1.0,
+        };
         let s = interface(i, j, 1.0);
         assert!((s.pressure - 2.0).abs() < 1e-15);
         assert!(s.velocity.abs() < 1e-15);
@@ -89,8 +112,16 @@ mod tests {
     fn matches_the_linearised_jump_conditions() {
         // Across each acoustic wave: p* - p_i = -Z_i (v* - v_i) ... left-going wave into i,
         // p* - p_j = Z_j (v* - v_j) for the right-going wave into j.
-        let i = Side { impedance: 1.7, velocity: 0.1, pressure: 0.9 };
-        let j = Side { impedance: 0.4, velocity: -0.3, pressure: 0.2 };
+        let i = Side {
+            impedance: 1.7,
+            velocity: 0.1,
+            pressure: 0.9,
+        };
+        let j = Side {
+            impedance: 0.4,
+            velocity: -0.3,
+            pressure: 0.2,
+        };
         let s = interface(i, j, 1.0);
         assert!((s.pressure - i.pressure + i.impedance * (s.velocity - i.velocity)).abs() < 1e-14);
         assert!((s.pressure - j.pressure - j.impedance * (s.velocity - j.velocity)).abs() < 1e-14);

@@ -1131,7 +1131,9 @@ mod tests {
     fn config(cases: u32) -> Config {
         Config {
             cases,
-            failure_persistence: None,
+            failure_persistence: Some(Box::new(
+                proptest::test_runner::FileFailurePersistence::WithSource("proptest-regressions"),
+            )),
             max_global_rejects: 1_000_000,
             ..Config::default()
         }

@@ -69,7 +69,11 @@ pub struct FunctionScene {
 
 impl Default for FunctionScene {
     fn default() -> Self {
-        Self { field: Field::Discontinuous, particles: DEFAULT_PARTICLES, h_ratio: DEFAULT_H_RATIO }
+        Self {
+            field: Field::Discontinuous,
+            particles: DEFAULT_PARTICLES,
+            h_ratio: DEFAULT_H_RATIO,
+        }
     }
 }
 
@@ -133,7 +137,15 @@ impl FunctionScene {
         NeighborSearch::new(SearchMethod::Sorted).find(&x, &hs, &mut pairs);
         let estimate = estimate(scheme, &x, &volume, &hs, &f, &pairs)?;
         let fx_exact = x.iter().map(|&x| self.field.derivative(x)).collect();
-        Ok(FunctionResult { estimate, f_exact: f, fx_exact, volume, x, dx, h })
+        Ok(FunctionResult {
+            estimate,
+            f_exact: f,
+            fx_exact,
+            volume,
+            x,
+            dx,
+            h,
+        })
     }
 }
 
@@ -159,7 +171,10 @@ impl FunctionResult {
     }
 }
 
-const NAN_NORMS: ErrorNorms = ErrorNorms { l1: f64::NAN, linf: f64::NAN };
+const NAN_NORMS: ErrorNorms = ErrorNorms {
+    l1: f64::NAN,
+    linf: f64::NAN,
+};
 
 #[cfg(test)]
 mod tests {
@@ -172,7 +187,10 @@ mod tests {
         assert_eq!(r.x.len(), 40);
         assert!((r.dx - 0.05).abs() < 1e-15);
         assert!((r.x[0] + 0.975).abs() < 1e-12 && (r.x[39] - 0.975).abs() < 1e-12);
-        assert!(r.x.iter().all(|&x| (x - JUMP).abs() > 1e-3), "no particle sits on the jump");
+        assert!(
+            r.x.iter().all(|&x| (x - JUMP).abs() > 1e-3),
+            "no particle sits on the jump"
+        );
     }
 
     #[test]
@@ -187,8 +205,18 @@ mod tests {
     #[test]
     fn smooth_field_errors_shrink_under_refinement() {
         let err = |n| {
-            let scene = FunctionScene { field: Field::Sine, particles: n, h_ratio: 1.5 };
-            scene.run(Scheme::Cspm).unwrap().errors(Field::Sine).overall.fx.l1
+            let scene = FunctionScene {
+                field: Field::Sine,
+                particles: n,
+                h_ratio: 1.5,
+            };
+            scene
+                .run(Scheme::Cspm)
+                .unwrap()
+                .errors(Field::Sine)
+                .overall
+                .fx
+                .l1
         };
         assert!(err(160) < 0.3 * err(40));
     }

@@ -67,8 +67,18 @@ impl RiemannScene {
         let kf = k as f64;
         Self {
             name: "shock-tube",
-            left: GasState { rho: 1.0, u: 0.0, p: 1.0, gamma: 1.4 },
-            right: GasState { rho: 0.25, u: 0.0, p: 0.1795, gamma: 1.4 },
+            left: GasState {
+                rho: 1.0,
+                u: 0.0,
+                p: 1.0,
+                gamma: 1.4,
+            },
+            right: GasState {
+                rho: 0.25,
+                u: 0.0,
+                p: 0.1795,
+                gamma: 1.4,
+            },
             gamma: 1.4,
             x0: 0.0,
             domain: (-0.6, 0.6),
@@ -85,13 +95,23 @@ impl RiemannScene {
     /// end by the distance the free-end rarefaction travels by `t_end` plus two supports, so
     /// that `[0, 1]` is never reached by the end waves.
     pub fn toro(number: usize, per_unit: usize) -> Option<Self> {
-        let s = |rho, u, p| GasState { rho, u, p, gamma: 1.4 };
+        let s = |rho, u, p| GasState {
+            rho,
+            u,
+            p,
+            gamma: 1.4,
+        };
         let (name, left, right, t_end) = match number {
             1 => ("toro-1", s(1.0, 0.0, 1.0), s(0.125, 0.0, 0.1), 0.25),
             2 => ("toro-2", s(1.0, -2.0, 0.4), s(1.0, 2.0, 0.4), 0.15),
             3 => ("toro-3", s(1.0, 0.0, 1000.0), s(1.0, 0.0, 0.01), 0.012),
             4 => ("toro-4", s(1.0, 0.0, 0.01), s(1.0, 0.0, 100.0), 0.035),
-            5 => ("toro-5", s(5.99924, 19.5975, 460.894), s(5.99242, -6.19633, 46.0950), 0.035),
+            5 => (
+                "toro-5",
+                s(5.99924, 19.5975, 460.894),
+                s(5.99242, -6.19633, 46.0950),
+                0.035,
+            ),
             _ => return None,
         };
         let x0 = 0.5;
@@ -162,13 +182,21 @@ impl RiemannScene {
                 let dx = (b - a) / n as f64;
                 for i in 0..n {
                     s.x[i] = a + (i as f64 + 0.5) * dx;
-                    let rho = if s.x[i] <= self.x0 { self.left.rho } else { self.right.rho };
+                    let rho = if s.x[i] <= self.x0 {
+                        self.left.rho
+                    } else {
+                        self.right.rho
+                    };
                     s.m[i] = rho * dx;
                 }
             }
         }
         for i in 0..s.len() {
-            let side = if s.x[i] <= self.x0 { self.left } else { self.right };
+            let side = if s.x[i] <= self.x0 {
+                self.left
+            } else {
+                self.right
+            };
             s.rho[i] = side.rho;
             s.v[i] = side.u;
             s.e[i] = gas.energy(side.rho, side.p);
@@ -244,7 +272,11 @@ mod tests {
             let scene = RiemannScene::toro(k, 200).unwrap();
             assert!(scene.particles().len() >= 200);
             let (lo, hi) = scene.window(scene.t_end);
-            assert!(lo <= 0.0 && hi >= 1.0, "{}: window [{lo}, {hi}] misses [0, 1]", scene.name);
+            assert!(
+                lo <= 0.0 && hi >= 1.0,
+                "{}: window [{lo}, {hi}] misses [0, 1]",
+                scene.name
+            );
         }
         assert!(RiemannScene::toro(6, 10).is_none());
     }

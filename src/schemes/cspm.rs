@@ -19,7 +19,11 @@ use crate::neighbors::PairList;
 use crate::particles::Particles;
 
 /// Eq. (10): the Shepard-normalised summation density (self term included).
-pub(super) fn normalised_summation_density(state: &mut Particles, pairs: &PairList, work: &mut Workspace) {
+pub(super) fn normalised_summation_density(
+    state: &mut Particles,
+    pairs: &PairList,
+    work: &mut Workspace,
+) {
     let n = state.len();
     // numerator in `denominator` scratch, normaliser in `normaliser`, from the old volumes
     for i in 0..n {

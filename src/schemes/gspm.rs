@@ -111,8 +111,10 @@ fn conservative_rates(
         rates.de[i] += state.m[j] * flux * (state.v[i] - star.velocity);
         rates.de[j] -= state.m[i] * flux * (state.v[j] - star.velocity);
         if continuity {
-            rates.drho[i] += 2.0 * state.rho[i] * state.volume(j) * (state.v[i] - star.velocity) * dw;
-            rates.drho[j] -= 2.0 * state.rho[j] * state.volume(i) * (state.v[j] - star.velocity) * dw;
+            rates.drho[i] +=
+                2.0 * state.rho[i] * state.volume(j) * (state.v[i] - star.velocity) * dw;
+            rates.drho[j] -=
+                2.0 * state.rho[j] * state.volume(i) * (state.v[j] - star.velocity) * dw;
         }
     }
 }

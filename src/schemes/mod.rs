@@ -21,7 +21,17 @@ use serde::{Deserialize, Serialize};
 
 /// A particle scheme: how field values and derivatives are estimated from neighbours.
 #[derive(
-    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize, clap::ValueEnum,
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Hash,
+    PartialOrd,
+    Ord,
+    Serialize,
+    Deserialize,
+    clap::ValueEnum,
 )]
 #[serde(rename_all = "kebab-case")]
 pub enum Scheme {
@@ -163,7 +173,8 @@ impl Workspace {
         self.dw.clear();
         for (&a, &b) in pairs.i.iter().zip(&pairs.j) {
             let (i, j) = (a as usize, b as usize);
-            let (w, dw) = kernel::w_and_dw_dx(state.x[i] - state.x[j], 0.5 * (state.h[i] + state.h[j]));
+            let (w, dw) =
+                kernel::w_and_dw_dx(state.x[i] - state.x[j], 0.5 * (state.h[i] + state.h[j]));
             self.w.push(w);
             self.dw.push(dw);
         }
@@ -179,20 +190,36 @@ impl Workspace {
     }
 }
 
-/// Evaluate the rates of `state` at time `t` into `rates`.
+/// What a rate evaluation reads besides the state.
+#[derive(Clone, Copy)]
+pub struct RateInputs<'a> {
+    /// Every interacting pair once.
+    pub pairs: &'a PairList,
+    /// Pressure and sound speed.
+    pub material: &'a dyn Material,
+    /// Time of the state.
+    pub t: f64,
+    /// The step, used by GSPM's moving interface (eq. 18).
+    pub dt: f64,
+}
+
+/// Evaluate the rates of `state` into `rates`.
 ///
-/// With summation density this first recomputes `state.rho` (and `p`, `c` through
-/// `material`). `dt` is the step, used by GSPM's moving interface (eq. 18).
+/// With summation density this first recomputes `state.rho` (and `p`, `c` through the
+/// material).
 pub fn evaluate(
     options: &SchemeOptions,
     state: &mut Particles,
-    pairs: &PairList,
-    material: &dyn Material,
-    t: f64,
-    dt: f64,
+    inputs: RateInputs<'_>,
     work: &mut Workspace,
     rates: &mut Rates,
 ) -> Result<(), SimulationFailure> {
+    let RateInputs {
+        pairs,
+        material,
+        t,
+        dt,
+    } = inputs;
     let n = state.len();
     rates.reset(n);
     work.prepare(state, pairs);
@@ -217,7 +244,6 @@ pub fn evaluate(
     if options.evolve_smoothing_length {
         smoothing_length_rate(state, pairs, work, rates);
     }
-    let _ = t;
     Ok(())
 }
 
@@ -236,7 +262,10 @@ fn smoothing_length_rate(state: &Particles, pairs: &PairList, work: &Workspace, 
 
 /// Refuse a CSPM-type denominator that has (nearly) vanished.
 fn check_denominators(state: &Particles, denominator: &[f64]) -> Result<(), SimulationFailure> {
-    match denominator.iter().position(|d| d.abs() < MIN_CSPM_DENOMINATOR || !d.is_finite()) {
+    match denominator
+        .iter()
+        .position(|d| d.abs() < MIN_CSPM_DENOMINATOR || !d.is_finite())
+    {
         None => Ok(()),
         Some(i) => Err(SimulationFailure {
             cause: FailureCause::VanishingDenominator,

@@ -37,7 +37,8 @@ pub(super) fn rates(
     for (k, (&a, &b)) in pairs.i.iter().zip(&pairs.j).enumerate() {
         let (i, j) = (a as usize, b as usize);
         let dw = work.dw[k];
-        let stress = state.p[i] / (state.rho[i] * state.rho[i]) + state.p[j] / (state.rho[j] * state.rho[j]);
+        let stress =
+            state.p[i] / (state.rho[i] * state.rho[i]) + state.p[j] / (state.rho[j] * state.rho[j]);
         rates.dv[i] -= state.m[j] * stress * dw;
         rates.dv[j] += state.m[i] * stress * dw;
         let dvw = (state.v[i] - state.v[j]) * dw;

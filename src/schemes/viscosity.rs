@@ -38,7 +38,12 @@ pub struct ArtificialViscosity {
 impl Default for ArtificialViscosity {
     /// The book's values: `alpha = beta = 1`, `eta = 0.1 h`, physical sound speed.
     fn default() -> Self {
-        Self { alpha: 1.0, beta: 1.0, eta_factor: 0.1, sound_speed: ViscositySoundSpeed::Physical }
+        Self {
+            alpha: 1.0,
+            beta: 1.0,
+            eta_factor: 0.1,
+            sound_speed: ViscositySoundSpeed::Physical,
+        }
     }
 }
 
@@ -46,7 +51,9 @@ impl ArtificialViscosity {
     fn sound_speed_of(&self, state: &Particles, material: &dyn Material, i: usize) -> f64 {
         match self.sound_speed {
             ViscositySoundSpeed::Physical => state.c[i],
-            ViscositySoundSpeed::Book => material.book_sound_speed(state.e[i]).unwrap_or(state.c[i]),
+            ViscositySoundSpeed::Book => {
+                material.book_sound_speed(state.e[i]).unwrap_or(state.c[i])
+            }
         }
     }
 
@@ -70,7 +77,8 @@ impl ArtificialViscosity {
             let h = 0.5 * (state.h[i] + state.h[j]);
             let mu = h * approach / (dx * dx + self.eta_factor * self.eta_factor * h * h);
             let c = 0.5
-                * (self.sound_speed_of(state, material, i) + self.sound_speed_of(state, material, j));
+                * (self.sound_speed_of(state, material, i)
+                    + self.sound_speed_of(state, material, j));
             let rho = 0.5 * (state.rho[i] + state.rho[j]);
             let pi = (-self.alpha * c * mu + self.beta * mu * mu) / rho;
             let dw = work.dw[k];

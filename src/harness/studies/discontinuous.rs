@@ -27,7 +27,12 @@ pub struct Params {
 
 impl Default for Params {
     fn default() -> Self {
-        Self { particles: 40, h_ratio: 1.5, h_ratios: vec![1.0, 1.2, 1.5, 2.0], refinement: vec![20, 40, 80, 160, 320] }
+        Self {
+            particles: 40,
+            h_ratio: 1.5,
+            h_ratios: vec![1.0, 1.2, 1.5, 2.0],
+            refinement: vec![20, 40, 80, 160, 320],
+        }
     }
 }
 
@@ -39,7 +44,11 @@ fn errors(scene: &FunctionScene, scheme: Scheme) -> Option<FunctionErrors> {
 pub fn run(p: &Params, name: &str) -> StudyResult {
     let mut metrics = BTreeMap::new();
     let mut md = String::new();
-    let scene = FunctionScene { field: Field::Discontinuous, particles: p.particles, h_ratio: p.h_ratio };
+    let scene = FunctionScene {
+        field: Field::Discontinuous,
+        particles: p.particles,
+        h_ratio: p.h_ratio,
+    };
     md.push_str(&format!(
         "Eq. (24) sampled by {} particles at the centres of equal cells on [-1, 1] (dx = {}), \
          h = {} dx (the paper gives no h for this test; {} dx is the ratio it uses for the TNT \
@@ -60,7 +69,12 @@ pub fn run(p: &Params, name: &str) -> StudyResult {
         };
         let e = r.errors(scene.field);
         let jump = e.jump.expect("discontinuous field has a jump");
-        for (region, re) in [("overall", e.overall), ("boundary", e.boundary), ("jump", jump), ("interior", e.interior)] {
+        for (region, re) in [
+            ("overall", e.overall),
+            ("boundary", e.boundary),
+            ("jump", jump),
+            ("interior", e.interior),
+        ] {
             for (q, n) in [("f", re.f), ("fx", re.fx)] {
                 metrics.insert(format!("{scheme}.{region}.{q}.l1"), n.l1);
                 metrics.insert(format!("{scheme}.{region}.{q}.linf"), n.linf);
@@ -91,8 +105,16 @@ pub fn run(p: &Params, name: &str) -> StudyResult {
         results.push((scheme, r));
     }
     for scheme in [Scheme::Cspm, Scheme::Gspm] {
-        for key in ["boundary.f.linf", "boundary.fx.linf", "jump.f.linf", "jump.fx.linf"] {
-            let (a, b) = (metrics.get(&format!("{scheme}.{key}")), metrics.get(&format!("sph.{key}")));
+        for key in [
+            "boundary.f.linf",
+            "boundary.fx.linf",
+            "jump.f.linf",
+            "jump.fx.linf",
+        ] {
+            let (a, b) = (
+                metrics.get(&format!("{scheme}.{key}")),
+                metrics.get(&format!("sph.{key}")),
+            );
             if let (Some(a), Some(b)) = (a, b) {
                 metrics.insert(format!("{scheme}_over_sph.{key}"), a / b);
             }
@@ -100,7 +122,19 @@ pub fn run(p: &Params, name: &str) -> StudyResult {
     }
     md.push_str("## Errors at 40 particles\n\n");
     md.push_str(&table(
-        &["scheme", "L1 f", "L∞ f", "L1 f'", "L∞ f'", "boundary L∞ f", "boundary L∞ f'", "jump L∞ f", "jump L∞ f'", "interior L∞ f", "interior L∞ f'"],
+        &[
+            "scheme",
+            "L1 f",
+            "L∞ f",
+            "L1 f'",
+            "L∞ f'",
+            "boundary L∞ f",
+            "boundary L∞ f'",
+            "jump L∞ f",
+            "jump L∞ f'",
+            "interior L∞ f",
+            "interior L∞ f'",
+        ],
         &rows,
     ));
     md.push_str(
@@ -112,15 +146,33 @@ pub fn run(p: &Params, name: &str) -> StudyResult {
     let mut charts = Vec::new();
     let dense: Vec<f64> = (0..=800).map(|k| -1.0 + 2.0 * k as f64 / 800.0).collect();
     for (file, title, y_label, pick) in [
-        (format!("{name}-f.svg"), "f(x), eq. (24): estimates against the exact function", "f", 0usize),
-        (format!("{name}-fx.svg"), "f'(x), eq. (25): estimates against the exact derivative", "df/dx", 1),
+        (
+            format!("{name}-f.svg"),
+            "f(x), eq. (24): estimates against the exact function",
+            "f",
+            0usize,
+        ),
+        (
+            format!("{name}-fx.svg"),
+            "f'(x), eq. (25): estimates against the exact derivative",
+            "df/dx",
+            1,
+        ),
     ] {
         let mut series = vec![Series {
             label: "exact".into(),
             x: dense.clone(),
             y: dense
                 .iter()
-                .map(|&x| if (x - JUMP).abs() < 1e-9 { f64::NAN } else if pick == 0 { Field::Discontinuous.value(x) } else { Field::Discontinuous.derivative(x) })
+                .map(|&x| {
+                    if (x - JUMP).abs() < 1e-9 {
+                        f64::NAN
+                    } else if pick == 0 {
+                        Field::Discontinuous.value(x)
+                    } else {
+                        Field::Discontinuous.derivative(x)
+                    }
+                })
                 .collect(),
             style: SeriesStyle::Line,
         }];
@@ -128,11 +180,21 @@ pub fn run(p: &Params, name: &str) -> StudyResult {
             series.push(Series {
                 label: scheme.name().to_uppercase(),
                 x: r.x.clone(),
-                y: if pick == 0 { r.estimate.f.clone() } else { r.estimate.fx.clone() },
+                y: if pick == 0 {
+                    r.estimate.f.clone()
+                } else {
+                    r.estimate.fx.clone()
+                },
                 style: SeriesStyle::LineAndPoints,
             });
         }
-        let chart = Chart { title: title.into(), x_label: "x".into(), y_label: y_label.into(), series, ..Chart::default() };
+        let chart = Chart {
+            title: title.into(),
+            x_label: "x".into(),
+            y_label: y_label.into(),
+            series,
+            ..Chart::default()
+        };
         if let Ok(svg) = render_svg(&chart) {
             md.push_str(&format!("![{title}]({file})\n\n"));
             charts.push((file, svg));
@@ -142,14 +204,27 @@ pub fn run(p: &Params, name: &str) -> StudyResult {
     md.push_str("## Sensitivity to h/dx (40 particles)\n\n");
     let mut rows = Vec::new();
     for &ratio in &p.h_ratios {
-        let s = FunctionScene { h_ratio: ratio, ..scene };
+        let s = FunctionScene {
+            h_ratio: ratio,
+            ..scene
+        };
         let mut row = vec![format!("{ratio}")];
         for scheme in Scheme::ALL {
             match errors(&s, scheme) {
                 Some(e) => {
                     let j = e.jump.expect("jump");
-                    row.push(format!("{} / {} / {}", sci(e.overall.f.l1), sci(e.boundary.f.linf), sci(j.f.linf)));
-                    row.push(format!("{} / {} / {}", sci(e.overall.fx.l1), sci(e.boundary.fx.linf), sci(e.interior.fx.linf)));
+                    row.push(format!(
+                        "{} / {} / {}",
+                        sci(e.overall.f.l1),
+                        sci(e.boundary.f.linf),
+                        sci(j.f.linf)
+                    ));
+                    row.push(format!(
+                        "{} / {} / {}",
+                        sci(e.overall.fx.l1),
+                        sci(e.boundary.fx.linf),
+                        sci(e.interior.fx.linf)
+                    ));
                 }
                 None => {
                     row.push("vanishing denominator".into());
@@ -160,7 +235,15 @@ pub fn run(p: &Params, name: &str) -> StudyResult {
         rows.push(row);
     }
     md.push_str(&table(
-        &["h/dx", "SPH f: L1 / bnd L∞ / jump L∞", "SPH f': L1 / bnd L∞ / int L∞", "CSPM f", "CSPM f'", "GSPM f", "GSPM f'"],
+        &[
+            "h/dx",
+            "SPH f: L1 / bnd L∞ / jump L∞",
+            "SPH f': L1 / bnd L∞ / int L∞",
+            "CSPM f",
+            "CSPM f'",
+            "GSPM f",
+            "GSPM f'",
+        ],
         &rows,
     ));
     // smooth-field orders
@@ -172,13 +255,26 @@ pub fn run(p: &Params, name: &str) -> StudyResult {
     ));
     let mut rows = Vec::new();
     for scheme in Scheme::ALL {
-        for (region, q) in [("overall", "f"), ("overall", "fx"), ("interior", "f"), ("interior", "fx")] {
+        for (region, q) in [
+            ("overall", "f"),
+            ("overall", "fx"),
+            ("interior", "f"),
+            ("interior", "fx"),
+        ] {
             let mut hs = Vec::new();
             let mut errs = Vec::new();
             for &n in &p.refinement {
-                let s = FunctionScene { field: Field::Sine, particles: n, h_ratio: p.h_ratio };
+                let s = FunctionScene {
+                    field: Field::Sine,
+                    particles: n,
+                    h_ratio: p.h_ratio,
+                };
                 if let Some(e) = errors(&s, scheme) {
-                    let re = if region == "overall" { e.overall } else { e.interior };
+                    let re = if region == "overall" {
+                        e.overall
+                    } else {
+                        e.interior
+                    };
                     hs.push(s.dx());
                     errs.push(if q == "f" { re.f.l1 } else { re.fx.l1 });
                 }
@@ -190,25 +286,54 @@ pub fn run(p: &Params, name: &str) -> StudyResult {
                     let (lo, hi) = fit.ci95.unwrap_or((f64::NAN, f64::NAN));
                     metrics.insert(format!("{key}.ci_low"), lo);
                     metrics.insert(format!("{key}.ci_high"), hi);
-                    golden.insert(key, serde_json::json!([round6(fit.slope), round6(lo), round6(hi)]));
+                    golden.insert(
+                        key,
+                        serde_json::json!([round6(fit.slope), round6(lo), round6(hi)]),
+                    );
                     rows.push(vec![
                         scheme.name().into(),
                         format!("{region} {q}"),
                         format!("{:.3}", fit.slope),
                         format!("[{:.3}, {:.3}]", lo, hi),
-                        fit.pairwise.iter().map(|o| format!("{o:.2}")).collect::<Vec<_>>().join(", "),
+                        fit.pairwise
+                            .iter()
+                            .map(|o| format!("{o:.2}"))
+                            .collect::<Vec<_>>()
+                            .join(", "),
                         sci(*errs.last().unwrap_or(&f64::NAN)),
                     ]);
                 }
-                Err(e) => rows.push(vec![scheme.name().into(), format!("{region} {q}"), format!("no fit: {e}"), "".into(), "".into(), "".into()]),
+                Err(e) => rows.push(vec![
+                    scheme.name().into(),
+                    format!("{region} {q}"),
+                    format!("no fit: {e}"),
+                    "".into(),
+                    "".into(),
+                    "".into(),
+                ]),
             }
         }
     }
-    md.push_str(&table(&["scheme", "quantity", "order", "95 % CI", "pairwise", "L1 at finest"], &rows));
+    md.push_str(&table(
+        &[
+            "scheme",
+            "quantity",
+            "order",
+            "95 % CI",
+            "pairwise",
+            "L1 at finest",
+        ],
+        &rows,
+    ));
     md.push_str(
         "\nReading: the SPH value estimate loses kernel weight at a free end, so its overall error converges only \
          at first order and its derivative not at all (the boundary defect); CSPM's normalisation removes both. \
          Interior orders show the kernel consistency away from the ends.\n",
     );
-    StudyResult { metrics, markdown: md, charts, golden: serde_json::Value::Object(golden) }
+    StudyResult {
+        metrics,
+        markdown: md,
+        charts,
+        golden: serde_json::Value::Object(golden),
+    }
 }

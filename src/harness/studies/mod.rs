@@ -44,25 +44,35 @@ struct Typed<P> {
 }
 
 fn check_keys<P: DeserializeOwned + Default>(text: &str) -> Result<(), String> {
-    toml::from_str::<Typed<P>>(text).map(|_| ()).map_err(|e| e.to_string())
+    toml::from_str::<Typed<P>>(text)
+        .map(|_| ())
+        .map_err(|e| e.to_string())
 }
 
 /// Check a study file's parameter keys for its kind (message carries line and key).
 pub fn validate(kind: &str, text: &str) -> Result<(), String> {
     match kind {
         "discontinuous-function" => check_keys::<discontinuous::Params>(text),
-        other => Err(format!("unknown study kind '{other}' (known: {})", KINDS.join(", "))),
+        other => Err(format!(
+            "unknown study kind '{other}' (known: {})",
+            KINDS.join(", ")
+        )),
     }
 }
 
 fn params<P: DeserializeOwned>(study: &Study, quick: bool) -> Result<P, String> {
-    toml::Value::Table(study.effective_parameters(quick)).try_into().map_err(|e: toml::de::Error| e.to_string())
+    toml::Value::Table(study.effective_parameters(quick))
+        .try_into()
+        .map_err(|e: toml::de::Error| e.to_string())
 }
 
 /// Run a study.
 pub fn run(study: &Study, quick: bool) -> Result<StudyResult, String> {
     match study.study.kind.as_str() {
-        "discontinuous-function" => Ok(discontinuous::run(&params(study, quick)?, &study.study.name)),
+        "discontinuous-function" => Ok(discontinuous::run(
+            &params(study, quick)?,
+            &study.study.name,
+        )),
         other => Err(format!("unknown study kind '{other}'")),
     }
 }
