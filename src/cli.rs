@@ -7,7 +7,7 @@ use gspm::harness::atomic::{check_writable_dir, write_atomic};
 use gspm::harness::cases::{CaseRequest, SceneName, run_case};
 use gspm::neighbors::SearchMethod;
 use gspm::riemann::exact::{GasState, solve};
-use gspm::schemes::{DensityForm, GspmForm, Scheme, ViscositySoundSpeed};
+use gspm::schemes::{DensityForm, GspmForm, Reconstruction, Scheme, ViscositySoundSpeed};
 use std::path::{Path, PathBuf};
 
 /// Exit code for bad input.
@@ -98,6 +98,9 @@ struct RunArgs {
     /// GSPM variant.
     #[arg(long)]
     gspm_form: Option<GspmForm>,
+    /// GSPM interface reconstruction (constant = the paper's, linear = limited MUSCL-type).
+    #[arg(long)]
+    reconstruction: Option<Reconstruction>,
     /// Output folder.
     #[arg(long)]
     out: PathBuf,
@@ -204,6 +207,7 @@ fn run(args: RunArgs) -> Result<i32> {
         viscosity_sound_speed: args.viscosity_sound_speed,
         density: args.density,
         gspm_form: args.gspm_form,
+        reconstruction: args.reconstruction,
     };
     // Validate everything before touching the output folder.
     gspm::harness::cases::prepare(&req).map_err(|e| bad(e.to_string()))?;

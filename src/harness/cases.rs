@@ -12,7 +12,8 @@ use crate::particles::Particles;
 use crate::scenes::discontinuous::{Field, FunctionScene};
 use crate::scenes::shock_tube::{PAPER_PARTICLES, RiemannScene};
 use crate::schemes::{
-    ArtificialViscosity, DensityForm, GspmForm, Scheme, SchemeOptions, ViscositySoundSpeed,
+    ArtificialViscosity, DensityForm, GspmForm, Reconstruction, Scheme, SchemeOptions,
+    ViscositySoundSpeed,
 };
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -113,6 +114,8 @@ pub struct CaseRequest {
     pub density: Option<DensityForm>,
     /// GSPM variant.
     pub gspm_form: Option<GspmForm>,
+    /// GSPM reconstruction.
+    pub reconstruction: Option<Reconstruction>,
 }
 
 /// The files and summary of a finished case.
@@ -153,15 +156,44 @@ pub fn scheme_options(req: &CaseRequest) -> SchemeOptions {
     if let Some(f) = req.gspm_form {
         options.gspm_form = f;
     }
+    if let Some(r) = req.reconstruction {
+        options.reconstruction = r;
+    }
     options
 }
 
-/// A name for the scheme and its non-default options, e.g. `gspm-conservative`.
+/// The name suffixes of non-default options, in the order [`variant_name`] writes them.
+const VARIANT_SUFFIXES: [&str; 11] = [
+    "-interface-energy",
+    "-fixed-interface",
+    "-conservative",
+    "-muscl",
+    "+av",
+    "-noav",
+    "+book-c",
+    "+summation",
+    "+eq10-density",
+    "+continuity",
+    "",
+];
+
+/// A name for the scheme and its non-default options, e.g. `gspm-conservative+summation`.
+/// [`parse_variant`] reads it back.
 pub fn variant_name(options: &SchemeOptions) -> String {
     let paper = SchemeOptions::paper(options.scheme);
     let mut name = options.scheme.name().to_string();
-    if options.scheme == Scheme::Gspm && options.gspm_form == GspmForm::Conservative {
-        name.push_str("-conservative");
+    if options.scheme == Scheme::Gspm {
+        name.push_str(match options.gspm_form {
+            GspmForm::Paper => "",
+            GspmForm::InterfaceEnergy => "-interface-energy",
+            GspmForm::Conservative => "-conservative",
+        });
+        if !options.interface_motion {
+            name.push_str("-fixed-interface");
+        }
+        if options.reconstruction == Reconstruction::Linear {
+            name.push_str("-muscl");
+        }
     }
     if options.viscosity.is_some() != paper.viscosity.is_some() {
         name.push_str(if options.viscosity.is_some() {
@@ -178,10 +210,63 @@ pub fn variant_name(options: &SchemeOptions) -> String {
     if options.density != paper.density {
         name.push_str(match options.density {
             DensityForm::Summation => "+summation",
+            DensityForm::Normalised => "+eq10-density",
             DensityForm::Continuity => "+continuity",
         });
     }
     name
+}
+
+/// Scheme options from a variant name such as `sph`, `cspm+av`, `gspm-muscl` or
+/// `gspm-conservative+summation` (the names [`variant_name`] writes).
+pub fn parse_variant(name: &str) -> Result<SchemeOptions, String> {
+    let base = ["sph", "cspm", "gspm"]
+        .into_iter()
+        .find(|b| name.starts_with(b))
+        .ok_or_else(|| format!("variant '{name}' must start with sph, cspm or gspm"))?;
+    let scheme = match base {
+        "sph" => Scheme::Sph,
+        "cspm" => Scheme::Cspm,
+        _ => Scheme::Gspm,
+    };
+    let mut options = SchemeOptions::paper(scheme);
+    let mut rest = &name[base.len()..];
+    while !rest.is_empty() {
+        let suffix = VARIANT_SUFFIXES
+            .into_iter()
+            .find(|s| !s.is_empty() && rest.starts_with(s))
+            .ok_or_else(|| {
+                format!(
+                    "variant '{name}': unknown part '{rest}' (known: {})",
+                    VARIANT_SUFFIXES[..10].join(" ")
+                )
+            })?;
+        match suffix {
+            "-interface-energy" => options.gspm_form = GspmForm::InterfaceEnergy,
+            "-conservative" => options.gspm_form = GspmForm::Conservative,
+            "-fixed-interface" => options.interface_motion = false,
+            "-muscl" => options.reconstruction = Reconstruction::Linear,
+            "+av" => options.viscosity = Some(ArtificialViscosity::default()),
+            "-noav" => options.viscosity = None,
+            "+book-c" => {
+                let v = options
+                    .viscosity
+                    .get_or_insert_with(ArtificialViscosity::default);
+                v.sound_speed = ViscositySoundSpeed::Book;
+            }
+            "+summation" => options.density = DensityForm::Summation,
+            "+eq10-density" => options.density = DensityForm::Normalised,
+            _ => options.density = DensityForm::Continuity,
+        }
+        rest = &rest[suffix.len()..];
+    }
+    if variant_name(&options) != name {
+        return Err(format!(
+            "variant '{name}' is not in canonical form (write '{}')",
+            variant_name(&options)
+        ));
+    }
+    Ok(options)
 }
 
 /// A validated request, ready to run.
@@ -509,4 +594,36 @@ pub fn particles_csv(s: &Particles) -> String {
         ));
     }
     csv
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn variant_names_round_trip() {
+        for name in [
+            "sph",
+            "sph+book-c",
+            "sph+continuity",
+            "cspm",
+            "cspm+av",
+            "cspm+eq10-density",
+            "gspm",
+            "gspm-muscl",
+            "gspm-fixed-interface",
+            "gspm-interface-energy",
+            "gspm-conservative+summation",
+            "gspm-conservative-muscl+av",
+        ] {
+            let options = parse_variant(name).unwrap();
+            assert_eq!(variant_name(&options), name);
+        }
+        assert!(parse_variant("spx").is_err());
+        assert!(parse_variant("gspm+bogus").is_err());
+        assert!(
+            parse_variant("sph+av").is_err(),
+            "sph has viscosity by default: not canonical"
+        );
+    }
 }

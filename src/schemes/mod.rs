@@ -67,9 +67,12 @@ impl std::fmt::Display for Scheme {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum DensityForm {
-    /// Recomputed from positions every evaluation: SPH `sum_j m_j W_ij` (self term included),
-    /// CSPM/GSPM the normalised eq. (10).
+    /// Recomputed from positions every evaluation: `sum_j m_j W_ij` (self term included).
     Summation,
+    /// Recomputed every evaluation by CSPM's normalised eq. (10),
+    /// `sum_j m_j W_ij / sum_j (m_j / rho_j) W_ij`, with the previous densities in the
+    /// normaliser (so it acts as a Shepard filter applied once per step).
+    Normalised,
     /// Integrated from a continuity equation: SPH `sum_j m_j (v_i - v_j) dW_ij/dx_i`,
     /// CSPM eq. (11), GSPM eq. (21).
     Continuity,
@@ -81,12 +84,32 @@ pub enum DensityForm {
 pub enum GspmForm {
     /// Eqs (18)-(23) as the paper states them (not pairwise antisymmetric).
     Paper,
+    /// Eqs (18)-(22) as written, and eq. (23) with the interface pressure inside the sum,
+    /// `de_i/dt = -1/rho_i sum_j V*_ij p*_ij (v*_ij - v_i) W_ij,x / D_i`: the internal-energy
+    /// equation implied by a total-energy flux `p* v*` through the interface. The paper's
+    /// `p_i` outside the sum drops the work done by the Riemann solver's dissipation, so the
+    /// kinetic energy it removes at a shock never becomes heat.
+    InterfaceEnergy,
     /// A pairwise antisymmetric exchange through the interface (Parshikov & Medin 2002):
     /// `dv_i/dt = -sum_j m_j 2 p*_ij / (rho_i rho_j) dW_ij/dx_i`,
     /// `de_i/dt = sum_j m_j 2 p*_ij / (rho_i rho_j) (v_i - v*_ij) dW_ij/dx_i`,
     /// `drho_i/dt = 2 rho_i sum_j V_j (v_i - v*_ij) dW_ij/dx_i`: conserves momentum and
     /// energy to round-off.
     Conservative,
+}
+
+/// How GSPM builds the two states of each pair's Riemann problem.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum Reconstruction {
+    /// The particles' own values (the paper: piecewise-constant states, eq. 14).
+    #[default]
+    Constant,
+    /// Values extrapolated to the interface with each particle's CSPM gradient (eq. 9),
+    /// limited to lie between the two particles' values (a MUSCL-type, monotone
+    /// reconstruction): the acoustic dissipation then vanishes in smooth flow at second order
+    /// instead of acting at full strength on every pair within `2h`.
+    Linear,
 }
 
 /// Everything a scheme needs to know besides the state.
@@ -100,6 +123,13 @@ pub struct SchemeOptions {
     pub viscosity: Option<ArtificialViscosity>,
     /// GSPM variant (ignored by SPH and CSPM).
     pub gspm_form: GspmForm,
+    /// GSPM interface-state reconstruction (ignored by SPH and CSPM).
+    #[serde(default)]
+    pub reconstruction: Reconstruction,
+    /// Keep the `v* dt` displacement of the interface in eq. (18) (the paper's form); without
+    /// it the interface sits at the volume-weighted point between the particles.
+    #[serde(default = "default_true")]
+    pub interface_motion: bool,
     /// Evolve `h` by eq. (28).
     pub evolve_smoothing_length: bool,
 }
@@ -115,6 +145,8 @@ impl SchemeOptions {
                 density: DensityForm::Summation,
                 viscosity: Some(ArtificialViscosity::default()),
                 gspm_form: GspmForm::Paper,
+                reconstruction: Reconstruction::Constant,
+                interface_motion: true,
                 evolve_smoothing_length: false,
             },
             Scheme::Cspm | Scheme::Gspm => Self {
@@ -122,10 +154,16 @@ impl SchemeOptions {
                 density: DensityForm::Continuity,
                 viscosity: None,
                 gspm_form: GspmForm::Paper,
+                reconstruction: Reconstruction::Constant,
+                interface_motion: true,
                 evolve_smoothing_length: false,
             },
         }
     }
+}
+
+fn default_true() -> bool {
+    true
 }
 
 /// Time derivatives of the particle fields.
@@ -164,6 +202,10 @@ pub struct Workspace {
     pressure_gradient: Vec<f64>,
     /// Second accumulator for normalised sums.
     normaliser: Vec<f64>,
+    /// Per-particle velocity slopes for GSPM's reconstruction.
+    slope_v: Vec<f64>,
+    /// Per-particle pressure slopes for GSPM's reconstruction.
+    slope_p: Vec<f64>,
 }
 
 impl Workspace {
@@ -183,6 +225,8 @@ impl Workspace {
             &mut self.velocity_gradient,
             &mut self.pressure_gradient,
             &mut self.normaliser,
+            &mut self.slope_v,
+            &mut self.slope_p,
         ] {
             v.clear();
             v.resize(n, 0.0);
@@ -223,11 +267,12 @@ pub fn evaluate(
     let n = state.len();
     rates.reset(n);
     work.prepare(state, pairs);
-    if options.density == DensityForm::Summation {
-        match options.scheme {
-            Scheme::Sph => sph::summation_density(state, pairs, work),
-            Scheme::Cspm | Scheme::Gspm => cspm::normalised_summation_density(state, pairs, work),
-        }
+    match options.density {
+        DensityForm::Summation => sph::summation_density(state, pairs, work),
+        DensityForm::Normalised => cspm::normalised_summation_density(state, pairs, work),
+        DensityForm::Continuity => {}
+    }
+    if options.density != DensityForm::Continuity {
         material.update(t, state);
     }
     match options.scheme {
@@ -238,7 +283,7 @@ pub fn evaluate(
     if let Some(visc) = &options.viscosity {
         visc.add_to(state, pairs, material, work, rates);
     }
-    if options.density == DensityForm::Summation {
+    if options.density != DensityForm::Continuity {
         rates.drho.iter_mut().for_each(|r| *r = 0.0);
     }
     if options.evolve_smoothing_length {

@@ -1,0 +1,563 @@
+//! The shock-tube study (paper section 5.2, figures 7-10): every scheme variant on the paper's
+//! uneven layout against the exact solution, the sensitivity to `h`, and the refinement study
+//! `N = 400 k` with observed L1 orders.
+
+use super::StudyResult;
+use crate::harness::cases::{budget_summaries, parse_variant, run_riemann_scene};
+use crate::harness::order::observed_order;
+use crate::harness::plot::{Band, Chart, Series, SeriesStyle, render_svg};
+use crate::harness::report::{round6, sci, table};
+use crate::harness::run::RunRecord;
+use crate::harness::shock_metrics::{QUANTITIES, ShockMetrics, measure};
+use crate::neighbors::SearchMethod;
+use crate::particles::Particles;
+use crate::scenes::shock_tube::RiemannScene;
+use rayon::prelude::*;
+use serde::Deserialize;
+use std::collections::BTreeMap;
+
+/// Parameters of the study.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Params {
+    /// Scheme variants (names as `gspm run` writes them, e.g. `gspm-muscl`).
+    pub variants: Vec<String>,
+    /// Variants of the refinement study.
+    pub refinement_variants: Vec<String>,
+    /// Refinement factors `k` (`N = 400 k`).
+    pub refinement: Vec<usize>,
+    /// Smoothing lengths of the sensitivity table (at `N = 400`).
+    pub h_values: Vec<f64>,
+    /// Variants of the sensitivity table.
+    pub h_variants: Vec<String>,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Self {
+            variants: vec!["sph".into(), "gspm".into()],
+            refinement_variants: vec!["sph".into(), "gspm".into()],
+            refinement: vec![1, 2, 4, 8, 16],
+            h_values: vec![0.0075, 0.01, 0.015, 0.02, 0.03],
+            h_variants: vec!["sph".into(), "gspm".into()],
+        }
+    }
+}
+
+/// One run and its measurements.
+struct Case {
+    variant: String,
+    record: RunRecord,
+    metrics: Option<ShockMetrics>,
+}
+
+fn run_case(variant: &str, scene: &RiemannScene) -> Result<Case, String> {
+    let options = parse_variant(variant)?;
+    let record = run_riemann_scene(scene, options, &[], SearchMethod::Sorted);
+    let metrics = match (&record.final_state, scene.exact()) {
+        (Some(state), Ok(sol)) => Some(measure(
+            state,
+            &sol,
+            &scene.gas(),
+            scene.x0,
+            scene.t_end,
+            scene.window(scene.t_end),
+        )),
+        _ => None,
+    };
+    Ok(Case {
+        variant: variant.into(),
+        record,
+        metrics,
+    })
+}
+
+fn nan_if_none(v: Option<f64>) -> f64 {
+    v.unwrap_or(f64::NAN)
+}
+
+/// Where the 4:1 spacing jump sits at the end: between the last left-layout particle and the
+/// first right-layout one, widened by one support on each side.
+fn uneven_band(state: &Particles, scene: &RiemannScene) -> Band {
+    let left_count = 320 * (scene.particle_count() / 400);
+    let a = state.x[left_count - 1] - 2.0 * scene.h;
+    let b = state.x[left_count] + 2.0 * scene.h;
+    Band {
+        x0: a,
+        x1: b,
+        label: "layout's 4:1 spacing jump (±2h)".into(),
+    }
+}
+
+/// Run the study.
+pub fn run(p: &Params) -> Result<StudyResult, String> {
+    let scene = RiemannScene::paper(1);
+    let sol = scene.exact().map_err(|e| e.to_string())?;
+    let gas = scene.gas();
+    let window = scene.window(scene.t_end);
+    let mut metrics = BTreeMap::new();
+    let mut golden = serde_json::Map::new();
+    let mut charts = Vec::new();
+    let mut md = format!(
+        "The paper's shock tube: 320 particles spaced 0.001875 on the left, 80 spaced 0.0075 on the right, \
+         equal masses 0.001875, left (rho, p, e) = (1, 1, 2.5), right (0.25, 0.1795, 1.795), gamma = 1.4, \
+         h = 0.015 fixed (Liu & Liu's value; the paper's 'average distance between adjacent particles' is \
+         ambiguous, see the sensitivity table), dt = 0.005, 40 steps to t = 0.2, free ends. Exact solution: \
+         p* = {:.5}, u* = {:.5}, rho*L = {:.5}, rho*R = {:.5}. Errors are measured in the window \
+         [{:.4}, {:.4}] that the free-end rarefactions (speed c of each end state) plus one support 2h \
+         have not reached by t = 0.2; every wave of the Riemann problem is inside it.\n\n\
+         Variants: `sph` = Liu & Liu's SPH (summation density, Monaghan viscosity alpha = beta = 1, physical c); \
+         `sph+book-c` = the same with the book's viscosity sound speed sqrt((gamma-1)e); `cspm` = eqs 11-13 \
+         without viscosity; `cspm+av` = with SPH's viscosity; `gspm` = eqs 15-23 as written; `gspm-muscl` = \
+         the same with limited linear reconstruction of the interface states; `gspm-interface-energy` = eq. 23 \
+         with p* inside the sum; `gspm-conservative+summation` = pairwise antisymmetric exchange through p*, v* \
+         with summation density; `gspm-conservative-muscl+summation` = that with the limited reconstruction \
+         (see `src/schemes/`).\n\n\
+         Reproduce a row: `gspm run shock-tube --scheme <variant options> --out DIR` (e.g. \
+         `--scheme gspm --reconstruction linear`, `--scheme gspm --gspm-form conservative --density summation`).\n\n",
+        sol.p_star(),
+        sol.u_star(),
+        sol.rho_star_left(),
+        sol.rho_star_right(),
+        window.0,
+        window.1
+    );
+    // the N = 400 comparison
+    let cases: Vec<Result<Case, String>> =
+        p.variants.par_iter().map(|v| run_case(v, &scene)).collect();
+    let cases: Vec<Case> = cases.into_iter().collect::<Result<_, _>>()?;
+    let mut rows = Vec::new();
+    let mut failures = Vec::new();
+    for c in &cases {
+        let v = &c.variant;
+        let (energy, conservation) =
+            budget_summaries(&c.record.budgets, c.record.final_state.as_ref());
+        let Some(m) = &c.metrics else {
+            let f = c
+                .record
+                .failure
+                .expect("a run without a final state failed");
+            failures.push(format!(
+                "- `{v}` broke down: **{}** at t = {:.4} (step {}), particle {} at x = {:.4} (value {:.3e}).",
+                f.cause.name(), f.time, c.record.steps, f.particle, f.x, f.value
+            ));
+            metrics.insert(format!("{v}.failed"), 1.0);
+            metrics.insert(format!("{v}.failure_time"), f.time);
+            golden.insert(
+                v.clone(),
+                serde_json::json!({"failed": f.cause.name(), "time": round6(f.time)}),
+            );
+            continue;
+        };
+        metrics.insert(format!("{v}.failed"), 0.0);
+        for q in QUANTITIES {
+            metrics.insert(format!("{v}.l1.{q}"), m.errors[q].l1);
+            metrics.insert(format!("{v}.linf.{q}"), m.errors[q].linf);
+            metrics.insert(format!("{v}.overshoot.{q}"), m.overshoot[q]);
+            metrics.insert(format!("{v}.undershoot.{q}"), m.undershoot[q]);
+        }
+        metrics.insert(format!("{v}.tv_excess_rho"), m.tv_excess_rho);
+        metrics.insert(
+            format!("{v}.shock_position_error_abs"),
+            nan_if_none(m.shock_position_error).abs(),
+        );
+        metrics.insert(format!("{v}.contact_width"), nan_if_none(m.contact_width));
+        let (ed, md_, pd) = match (energy, conservation) {
+            (Some(e), Some(c)) => (
+                e.max_relative_drift,
+                c.mass_relative_drift,
+                c.momentum_max_abs_drift,
+            ),
+            _ => (f64::NAN, f64::NAN, f64::NAN),
+        };
+        metrics.insert(format!("{v}.energy_drift"), ed);
+        metrics.insert(format!("{v}.mass_drift"), md_);
+        metrics.insert(format!("{v}.momentum_drift"), pd);
+        rows.push(vec![
+            format!("`{v}`"),
+            sci(m.errors["rho"].l1),
+            sci(m.errors["v"].l1),
+            sci(m.errors["p"].l1),
+            sci(m.errors["e"].l1),
+            format!(
+                "{} / {} / {} / {}",
+                sci(m.errors["rho"].linf),
+                sci(m.errors["v"].linf),
+                sci(m.errors["p"].linf),
+                sci(m.errors["e"].linf)
+            ),
+            sci(nan_if_none(m.shock_position_error)),
+            sci(nan_if_none(m.contact_width)),
+            format!("{:.3} / {:.3}", m.overshoot["rho"], m.undershoot["rho"]),
+            format!("{:.3} / {:.3}", m.overshoot["v"], m.undershoot["v"]),
+            format!("{:.4}", m.tv_excess_rho),
+            format!("{} / {} / {}", sci(md_), sci(pd), sci(ed)),
+        ]);
+        golden.insert(
+            v.clone(),
+            serde_json::json!({
+                "l1": QUANTITIES.iter().map(|q| round6(m.errors[*q].l1)).collect::<Vec<_>>(),
+                "linf": QUANTITIES.iter().map(|q| round6(m.errors[*q].linf)).collect::<Vec<_>>(),
+                "shock_position_error": round6(nan_if_none(m.shock_position_error)),
+                "tv_excess_rho": round6(m.tv_excess_rho),
+                "energy_drift": round6(ed),
+                "profile_rho": c.record.final_state.as_ref().map(|s| s.rho.iter().step_by(20).map(|r| round6(*r)).collect::<Vec<_>>()),
+            }),
+        );
+    }
+    md.push_str("## N = 400: errors in the window\n\n");
+    md.push_str(&table(
+        &[
+            "variant",
+            "L1 rho",
+            "L1 v",
+            "L1 p",
+            "L1 e",
+            "L∞ rho / v / p / e",
+            "shock pos. err.",
+            "contact width",
+            "over/under rho",
+            "over/under v",
+            "TV excess rho",
+            "drift mass / momentum / energy",
+        ],
+        &rows,
+    ));
+    md.push_str(
+        "\nShock position: where p crosses the mean of p* and the pre-shock pressure, minus the exact x0 + S t. \
+         Contact width: extent of the particles whose density lies between 10 % and 90 % of the jump. \
+         Over/undershoot: largest excursion beyond the exact solution's range over [x - 2h, x + 2h], relative to \
+         the exact range in the window. TV excess: TV(rho)/TV(rho_exact) - 1 over the window's particles \
+         (the number for 'non-physical fluctuations'; smearing lowers it, oscillations raise it). Drifts: \
+         relative mass change, largest absolute momentum change (initially 0), largest relative change of \
+         total energy over the run.\n\n",
+    );
+    if !failures.is_empty() {
+        md.push_str("Breakdowns:\n\n");
+        md.push_str(&failures.join("\n"));
+        md.push_str("\n\n");
+    }
+    // figures 7-10
+    let dense: Vec<f64> = (0..=1200)
+        .map(|k| window.0 + (window.1 - window.0) * k as f64 / 1200.0)
+        .collect();
+    let exact: Vec<_> = dense
+        .iter()
+        .map(|&x| sol.sample_at(x, scene.x0, scene.t_end))
+        .collect();
+    let band = cases.iter().find_map(|c| {
+        c.record
+            .final_state
+            .as_ref()
+            .map(|s| uneven_band(s, &scene))
+    });
+    for (q, label, fig) in [
+        ("v", "velocity v", 7),
+        ("p", "pressure p", 8),
+        ("rho", "density rho", 9),
+        ("e", "internal energy e", 10),
+    ] {
+        let mut series = vec![Series {
+            label: "exact".into(),
+            x: dense.clone(),
+            y: exact
+                .iter()
+                .map(|s| match q {
+                    "v" => s.u,
+                    "p" => s.p,
+                    "rho" => s.rho,
+                    _ => gas.energy(s.rho, s.p),
+                })
+                .collect(),
+            style: SeriesStyle::Line,
+        }];
+        for c in &cases {
+            let Some(s) = &c.record.final_state else {
+                continue;
+            };
+            let keep: Vec<usize> = (0..s.len())
+                .filter(|&i| s.x[i] >= window.0 && s.x[i] <= window.1)
+                .collect();
+            let field = match q {
+                "v" => &s.v,
+                "p" => &s.p,
+                "rho" => &s.rho,
+                _ => &s.e,
+            };
+            series.push(Series {
+                label: c.variant.clone(),
+                x: keep.iter().map(|&i| s.x[i]).collect(),
+                y: keep.iter().map(|&i| field[i]).collect(),
+                style: SeriesStyle::LineAndPoints,
+            });
+        }
+        let file = format!("shock-tube-{q}.svg");
+        let title = format!("Shock tube, t = 0.2, N = 400: {label} (paper figure {fig})");
+        let chart = Chart {
+            title: title.clone(),
+            x_label: "x".into(),
+            y_label: q.into(),
+            series,
+            bands: band.clone().into_iter().collect(),
+            ..Chart::default()
+        };
+        if let Ok(svg) = render_svg(&chart) {
+            md.push_str(&format!("![{title}]({file})\n\n"));
+            charts.push((file, svg));
+        }
+    }
+    // sensitivity to h
+    md.push_str("## Sensitivity to h (N = 400)\n\nL1(rho) in the window / TV excess of rho; the default is h = 0.015. The window shrinks as h grows (it keeps 2h clear of the end waves).\n\n");
+    let jobs: Vec<(String, f64)> = p
+        .h_variants
+        .iter()
+        .flat_map(|v| p.h_values.iter().map(move |&h| (v.clone(), h)))
+        .collect();
+    let results: Vec<Result<Case, String>> = jobs
+        .par_iter()
+        .map(|(v, h)| {
+            let s = RiemannScene {
+                h: *h,
+                ..scene.clone()
+            };
+            run_case(v, &s)
+        })
+        .collect();
+    let mut rows: Vec<Vec<String>> = p
+        .h_values
+        .iter()
+        .map(|h| {
+            vec![
+                format!("{h}"),
+                format!("{:.2}", h / 0.001875),
+                format!("{:.2}", h / 0.0075),
+            ]
+        })
+        .collect();
+    for ((v, h), r) in jobs.iter().zip(results) {
+        let c = r?;
+        let k = p
+            .h_values
+            .iter()
+            .position(|x| x == h)
+            .expect("h from the list");
+        rows[k].push(match &c.metrics {
+            Some(m) => {
+                metrics.insert(format!("{v}.h{h}.l1.rho"), m.errors["rho"].l1);
+                format!("{} / {:.3}", sci(m.errors["rho"].l1), m.tv_excess_rho)
+            }
+            None => format!(
+                "failed: {}",
+                c.record.failure.map(|f| f.cause.name()).unwrap_or("?")
+            ),
+        });
+    }
+    let mut header = vec!["h".to_string(), "h/dx left".into(), "h/dx right".into()];
+    header.extend(p.h_variants.iter().map(|v| format!("`{v}`")));
+    let header: Vec<&str> = header.iter().map(String::as_str).collect();
+    md.push_str(&table(&header, &rows));
+    // refinement
+    md.push_str(&format!(
+        "\n## Refinement N = 400 k, k = {:?}\n\nh and dt scale by 1/k (`gspm run shock-tube --particles N`). Order: least-squares slope of log L1 against log h with its 95 % confidence interval (Student t), then the pairwise orders.\n\n",
+        p.refinement
+    ));
+    let jobs: Vec<(String, usize)> = p
+        .refinement_variants
+        .iter()
+        .flat_map(|v| p.refinement.iter().map(move |&k| (v.clone(), k)))
+        .collect();
+    let results: Vec<Result<Case, String>> = jobs
+        .par_iter()
+        .map(|(v, k)| run_case(v, &RiemannScene::paper(*k)))
+        .collect();
+    let mut by_variant: BTreeMap<String, Vec<(usize, Case)>> = BTreeMap::new();
+    for ((v, k), r) in jobs.iter().zip(results) {
+        by_variant.entry(v.clone()).or_default().push((*k, r?));
+    }
+    let mut rows = Vec::new();
+    let mut work_rows = Vec::new();
+    let mut chart_series = Vec::new();
+    for v in &p.refinement_variants {
+        let runs = &by_variant[v];
+        for (k, c) in runs {
+            work_rows.push(vec![
+                format!("`{v}`"),
+                format!("{}", 400 * k),
+                c.metrics
+                    .as_ref()
+                    .map(|m| sci(m.errors["rho"].l1))
+                    .unwrap_or_else(|| "failed".into()),
+                format!("{:.3}", c.record.wall_seconds),
+                format!("{}", c.record.pair_interactions),
+            ]);
+        }
+        let ok: Vec<&(usize, Case)> = runs.iter().filter(|(_, c)| c.metrics.is_some()).collect();
+        let hs: Vec<f64> = ok.iter().map(|(k, _)| 0.015 / *k as f64).collect();
+        chart_series.push(Series {
+            label: v.clone(),
+            x: ok.iter().map(|(k, _)| 400.0 * *k as f64).collect(),
+            y: ok
+                .iter()
+                .map(|(_, c)| {
+                    c.metrics
+                        .as_ref()
+                        .map(|m| m.errors["rho"].l1)
+                        .unwrap_or(f64::NAN)
+                })
+                .collect(),
+            style: SeriesStyle::LineAndPoints,
+        });
+        for q in QUANTITIES {
+            let errs: Vec<f64> = ok
+                .iter()
+                .map(|(_, c)| {
+                    c.metrics
+                        .as_ref()
+                        .map(|m| m.errors[q].l1)
+                        .unwrap_or(f64::NAN)
+                })
+                .collect();
+            match observed_order(&hs, &errs) {
+                Ok(fit) => {
+                    let (lo, hi) = fit.ci95.unwrap_or((f64::NAN, f64::NAN));
+                    metrics.insert(format!("{v}.order.{q}"), fit.slope);
+                    metrics.insert(format!("{v}.order.{q}.ci_low"), lo);
+                    metrics.insert(format!("{v}.order.{q}.ci_high"), hi);
+                    golden.insert(
+                        format!("{v}.order.{q}"),
+                        serde_json::json!([round6(fit.slope), round6(lo), round6(hi)]),
+                    );
+                    rows.push(vec![
+                        format!("`{v}`"),
+                        q.into(),
+                        format!("{}", fit.points),
+                        format!("{:.3}", fit.slope),
+                        format!("[{lo:.3}, {hi:.3}]"),
+                        fit.pairwise
+                            .iter()
+                            .map(|o| format!("{o:.2}"))
+                            .collect::<Vec<_>>()
+                            .join(", "),
+                        errs.iter().map(|e| sci(*e)).collect::<Vec<_>>().join(", "),
+                    ]);
+                }
+                Err(e) => rows.push(vec![
+                    format!("`{v}`"),
+                    q.into(),
+                    format!("{}", ok.len()),
+                    format!("no fit: {e}"),
+                    String::new(),
+                    String::new(),
+                    String::new(),
+                ]),
+            }
+        }
+    }
+    md.push_str(&table(
+        &[
+            "variant",
+            "q",
+            "runs",
+            "order",
+            "95 % CI",
+            "pairwise",
+            "L1 per resolution",
+        ],
+        &rows,
+    ));
+    let chart = Chart {
+        title: "Shock tube: L1(rho) in the window against N".into(),
+        x_label: "N".into(),
+        y_label: "L1(rho)".into(),
+        log_x: true,
+        log_y: true,
+        series: chart_series,
+        ..Chart::default()
+    };
+    if let Ok(svg) = render_svg(&chart) {
+        md.push_str("\n![Shock tube: L1(rho) against N](shock-tube-refinement.svg)\n\n");
+        charts.push(("shock-tube-refinement.svg".into(), svg));
+    }
+    md.push_str(
+        "Cost of each run (wall seconds of the time loop on this machine, and pairs visited):\n\n",
+    );
+    md.push_str(&table(
+        &["variant", "N", "L1 rho", "wall s", "pair interactions"],
+        &work_rows,
+    ));
+    md.push('\n');
+    md.push_str(&findings(&metrics));
+    Ok(StudyResult {
+        metrics,
+        markdown: md,
+        charts,
+        golden: serde_json::Value::Object(golden),
+    })
+}
+
+/// The measured answer to "why does the paper's GSPM miss?", from this run's own numbers.
+fn findings(m: &BTreeMap<String, f64>) -> String {
+    let get = |k: &str| m.get(k).copied().unwrap_or(f64::NAN);
+    let ratio = |a: &str, b: &str| get(a) / get(b);
+    let mut out = String::from("## What the numbers say about the paper's GSPM\n\n");
+    out.push_str(&format!(
+        "- As written, GSPM's L1(rho) is {:.2} times SPH's ({} against {}), and its TV excess is {:.4} \
+         against SPH's {:.4}: it has fewer oscillations because it is more diffusive, not more accurate.\n",
+        ratio("gspm.l1.rho", "sph.l1.rho"),
+        sci(get("gspm.l1.rho")),
+        sci(get("sph.l1.rho")),
+        get("gspm.tv_excess_rho"),
+        get("sph.tv_excess_rho"),
+    ));
+    if m.contains_key("gspm-fixed-interface.l1.rho") {
+        out.push_str(&format!(
+            "- The interface motion of eq. (18) (`v* dt`) is not the cause: without it L1(rho) is {} \
+             ({:+.1} % against the paper's form).\n",
+            sci(get("gspm-fixed-interface.l1.rho")),
+            100.0 * (ratio("gspm-fixed-interface.l1.rho", "gspm.l1.rho") - 1.0),
+        ));
+    }
+    if m.contains_key("gspm-muscl.l1.rho") {
+        out.push_str(&format!(
+            "- The acoustic solver's dissipation is: eqs (15)-(16) act with full strength Z |dv| on every \
+             pair within 2h, i.e. as a first-order Godunov flux on a stencil of 2h rather than dx, in \
+             rarefactions as well as at the shock. With the interface states reconstructed linearly and \
+             limited (`gspm-muscl`) L1(rho) falls to {} ({:.2} of SPH's).\n",
+            sci(get("gspm-muscl.l1.rho")),
+            ratio("gspm-muscl.l1.rho", "sph.l1.rho"),
+        ));
+        out.push_str(&format!(
+            "- But the paper's form is not conservative: its momentum changes by {} (SPH: {}) on a problem \
+             whose total momentum stays 0, and eq. (23) uses p_i outside the sum, so the work of the \
+             Riemann solver's dissipation never becomes heat. Less diffusion exposes this: the \
+             reconstructed shock is {} ahead of the exact one and its error converges at order {:.2} \
+             only. Putting p* inside eq. (23) (`gspm-interface-energy`) gives L1(rho) = {}.\n",
+            sci(get("gspm.momentum_drift")),
+            sci(get("sph.momentum_drift")),
+            sci(get("gspm-muscl.shock_position_error_abs")),
+            get("gspm-muscl.order.rho"),
+            sci(get("gspm-interface-energy.l1.rho")),
+        ));
+    }
+    if m.contains_key("gspm-conservative-muscl+summation.l1.rho") {
+        out.push_str(&format!(
+            "- The fix that addresses both: exchange momentum and energy pairwise antisymmetrically through \
+             the same p*, v* (Parshikov & Medin's form), take the density by summation, and reconstruct \
+             the states (`gspm-conservative-muscl+summation`): L1(rho) = {} ({:.2} of SPH's), shock \
+             position error {}, momentum drift {}, observed order {:.2}; its TV excess is {:.4} \
+             (SPH {:.4}), so the reconstruction's limiter still lets some oscillation through. Without \
+             the reconstruction (`gspm-conservative+summation`) it converges at order {:.2} from a \
+             larger error ({}).\n\n",
+            sci(get("gspm-conservative-muscl+summation.l1.rho")),
+            ratio("gspm-conservative-muscl+summation.l1.rho", "sph.l1.rho"),
+            sci(get("gspm-conservative-muscl+summation.shock_position_error_abs")),
+            sci(get("gspm-conservative-muscl+summation.momentum_drift")),
+            get("gspm-conservative-muscl+summation.order.rho"),
+            get("gspm-conservative-muscl+summation.tv_excess_rho"),
+            get("sph.tv_excess_rho"),
+            get("gspm-conservative+summation.order.rho"),
+            sci(get("gspm-conservative+summation.l1.rho")),
+        ));
+    }
+    out
+}

@@ -1,0 +1,4 @@
+//! Integration tests: one binary, modules beneath.
+// A crate root resolves `mod x;` next to itself (tests/x.rs), hence the explicit path.
+#[path = "integration/cli.rs"]
+mod cli;
