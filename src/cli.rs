@@ -69,7 +69,7 @@ struct RunArgs {
     #[arg(long, value_parser = finite_number, allow_negative_numbers = true)]
     t_end: Option<f64>,
     /// Snapshot times, comma separated; each writes DIR/t_<T>.csv with T as written.
-    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     snapshots: Vec<String>,
     /// Pair search.
     #[arg(long, default_value = "sorted")]
@@ -143,7 +143,7 @@ struct RiemannArgs {
     #[arg(long, value_parser = finite_number, allow_negative_numbers = true)]
     t: Option<f64>,
     /// Sample positions, comma separated (with --t).
-    #[arg(long, value_delimiter = ',', allow_negative_numbers = true, value_parser = finite_number)]
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = finite_number)]
     x: Vec<f64>,
 }
 
@@ -235,6 +235,12 @@ fn run(args: RunArgs) -> Result<i32> {
         s.outcome.status
     );
     if output.failed() {
+        // a final.csv left from an earlier run would sit next to this run's failed summary
+        let stale = args.out.join("final.csv");
+        if stale.exists() {
+            std::fs::remove_file(&stale)
+                .with_context(|| format!("removing stale {}", stale.display()))?;
+        }
         eprintln!(
             "simulation failed: {}",
             s.details

@@ -1,4 +1,6 @@
 //! Integration tests: one binary, modules beneath.
 // A crate root resolves `mod x;` next to itself (tests/x.rs), hence the explicit path.
+#[path = "integration/catalog.rs"]
+mod catalog;
 #[path = "integration/cli.rs"]
 mod cli;

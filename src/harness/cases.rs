@@ -28,14 +28,24 @@ pub enum SceneName {
     /// The paper's uneven-layout shock tube (section 5.2).
     ShockTube,
     /// Toro's test 1 (Sod-like) on even particles.
+    #[value(name = "toro-1")]
+    #[serde(rename = "toro-1")]
     Toro1,
     /// Toro's test 2 (123 problem: two rarefactions, near vacuum).
+    #[value(name = "toro-2")]
+    #[serde(rename = "toro-2")]
     Toro2,
     /// Toro's test 3 (strong left rarefaction, strong shock).
+    #[value(name = "toro-3")]
+    #[serde(rename = "toro-3")]
     Toro3,
     /// Toro's test 4 (right-going strong shock from the right).
+    #[value(name = "toro-4")]
+    #[serde(rename = "toro-4")]
     Toro4,
     /// Toro's test 5 (collision of two shocks' products).
+    #[value(name = "toro-5")]
+    #[serde(rename = "toro-5")]
     Toro5,
 }
 
@@ -76,6 +86,9 @@ pub enum InputError {
         scene: String,
     },
 }
+
+/// The largest particle count a run accepts (about 100 bytes of state and pairs per particle).
+pub const MAX_PARTICLES: i64 = 50_000_000;
 
 fn out_of_range(name: &str, value: impl std::fmt::Display, allowed: &str) -> InputError {
     InputError::OutOfRange {
@@ -327,11 +340,11 @@ fn function_scene(req: &CaseRequest) -> Result<FunctionScene, InputError> {
     }
     let mut scene = FunctionScene::default();
     if let Some(n) = req.particles {
-        if n < 4 {
+        if !(4..=MAX_PARTICLES).contains(&n) {
             return Err(out_of_range(
                 "--particles",
                 n,
-                "an integer >= 4 (two particles at each boundary)",
+                &format!("an integer from 4 (two particles at each boundary) to {MAX_PARTICLES}"),
             ));
         }
         scene.particles = n as usize;
@@ -427,11 +440,13 @@ pub fn riemann_scene(scene: SceneName, req: &CaseRequest) -> Result<RiemannScene
     let mut s = match scene {
         SceneName::ShockTube => {
             let n = req.particles.unwrap_or(PAPER_PARTICLES as i64);
-            if n <= 0 || n % PAPER_PARTICLES as i64 != 0 {
+            if n <= 0 || n % PAPER_PARTICLES as i64 != 0 || n > MAX_PARTICLES {
                 return Err(out_of_range(
                     "--particles",
                     n,
-                    "a positive multiple of 400 (N = 400k keeps the 4:1 layout; h and dt scale by 1/k)",
+                    &format!(
+                        "a positive multiple of 400 up to {MAX_PARTICLES} (N = 400k keeps the 4:1 layout; h and dt scale by 1/k)"
+                    ),
                 ));
             }
             RiemannScene::paper((n / PAPER_PARTICLES as i64) as usize)
@@ -445,11 +460,11 @@ pub fn riemann_scene(scene: SceneName, req: &CaseRequest) -> Result<RiemannScene
                 _ => 5,
             };
             let n = req.particles.unwrap_or(200);
-            if !(20..=10_000_000).contains(&n) {
+            if !(20..=MAX_PARTICLES / 4).contains(&n) {
                 return Err(out_of_range(
                     "--particles",
                     n,
-                    "particles per unit length, 20 to 1e7",
+                    &format!("particles per unit length, 20 to {}", MAX_PARTICLES / 4),
                 ));
             }
             RiemannScene::toro(number, n as usize).expect("Toro tests 1-5 exist")

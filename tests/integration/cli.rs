@@ -317,9 +317,6 @@ bad_riemann!(
 
 /// Negative sample positions are valid input; `--x -0.5,0.5` is how a user writes them.
 #[test]
-#[ignore = "bug: `--x -0.5,0.5` (a list starting with a negative number) is rejected by clap with \
-            exit 2 and the misleading 'unexpected argument '-0' found'; only `--x=-0.5,0.5` or a \
-            single negative value works (allow_negative_numbers does not cover delimited lists)"]
 fn exact_riemann_negative_sample_positions() {
     let v = riemann_json(&["--t", "0.1", "--x", "-0.5,0.5"]);
     let samples = v["samples"].as_array().expect("samples array");
@@ -494,9 +491,6 @@ bad_run!(
 
 /// A list whose first snapshot is negative must be reported like a single negative one.
 #[test]
-#[ignore = "bug: `--snapshots -0.1,0.1` exits 2 but with clap's misleading \
-            \"unexpected argument '-0' found\" instead of naming -0.1 as a bad snapshot time \
-            (allow_negative_numbers does not cover delimited lists)"]
 fn run_snapshot_negative_in_list() {
     check_bad_run(
         "snapneglist",
@@ -507,9 +501,6 @@ fn run_snapshot_negative_in_list() {
 
 /// Absurd particle counts are bad input, not a crash.
 #[test]
-#[ignore = "bug: `discontinuous-function --particles 9223372036854775807` has no upper bound: \
-            panics with 'capacity overflow' (exit 101) and leaves the empty --out folder behind \
-            (it is created before the run); smaller huge counts abort on allocation (exit 134)"]
 fn run_function_particles_huge() {
     check_bad_run(
         "fnhuge",
@@ -523,9 +514,6 @@ fn run_function_particles_huge() {
 }
 
 #[test]
-#[ignore = "bug: `shock-tube --particles 9223372036854775600` (a multiple of 400) has no upper \
-            bound: panics with 'capacity overflow' (exit 101) and leaves the empty --out folder \
-            behind; e.g. 400000000000 aborts with 'memory allocation ... failed' (exit 134)"]
 fn run_shock_tube_particles_huge() {
     check_bad_run(
         "sthuge",
@@ -789,9 +777,6 @@ fn run_shock_tube_gspm_is_deterministic() {
 
 /// The README runs `gspm run toro-3 ...`, and summary.json calls the scene `toro-1`.
 #[test]
-#[ignore = "bug: Toro scenes are documented (README, summary.json \"scene\": \"toro-1\") as \
-            toro-1..toro-5 but the CLI only accepts toro1..toro5 (clap's ValueEnum kebab-case \
-            does not split digits); `gspm run toro-3 ...` from the README exits 2"]
 fn run_toro_scene_by_documented_name() {
     let s = Scratch::new("toro");
     let out = run_ok(&s, &["toro-1", "--scheme", "sph"], 0);

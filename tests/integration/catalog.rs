@@ -1,0 +1,50 @@
+//! The quick catalog as the accuracy gate, and golden snapshots of every study's summary.
+
+use gspm::harness::catalog::default_dir;
+use gspm::harness::verify::{VerifyOutcome, evaluate_catalog};
+use std::sync::OnceLock;
+
+/// The quick catalog, evaluated once for all tests of this module.
+fn quick() -> &'static VerifyOutcome {
+    static OUTCOME: OnceLock<VerifyOutcome> = OnceLock::new();
+    OUTCOME.get_or_init(|| {
+        evaluate_catalog(&default_dir(), true).expect("the committed catalog is valid")
+    })
+}
+
+#[test]
+fn every_quick_gate_passes() {
+    let failed: Vec<String> = quick()
+        .gates
+        .iter()
+        .filter(|g| !g.passed)
+        .map(|g| {
+            format!(
+                "{} / {} = {:?} (limit {}): {}",
+                g.study, g.metric, g.value, g.limit_text, g.reason
+            )
+        })
+        .collect();
+    assert!(failed.is_empty(), "failed gates:\n{}", failed.join("\n"));
+    assert!(quick().gates.len() >= 10, "the catalog lost its gates");
+}
+
+#[test]
+fn claims_are_evaluated_not_dropped() {
+    // every claim of the catalog yields a value (a claim naming a missing metric is an error)
+    assert!(quick().claims.iter().all(|c| !c.metric.is_empty()));
+    assert!(quick().claims.len() >= 10);
+}
+
+#[test]
+fn golden_study_summaries() {
+    for (name, result) in &quick().results {
+        insta::with_settings!({
+            snapshot_path => "../../golden",
+            prepend_module_to_snapshot => false,
+            omit_expression => true,
+        }, {
+            insta::assert_json_snapshot!(format!("{name}-quick"), result.golden);
+        });
+    }
+}
