@@ -114,6 +114,9 @@ struct VerifyArgs {
     /// Output folder.
     #[arg(long, default_value = "reports")]
     out: PathBuf,
+    /// Catalog folder (default: ./verification, else the crate's own).
+    #[arg(long)]
+    catalog: Option<PathBuf>,
 }
 
 #[derive(Subcommand)]
@@ -164,7 +167,9 @@ pub fn main() -> i32 {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(args) => run(args),
-        Command::Verify(args) => crate::verify_command(args.quick, &args.out),
+        Command::Verify(args) => {
+            crate::verify_command(args.quick, &args.out, args.catalog.as_deref())
+        }
         Command::Exact(ExactCommand::Riemann(args)) => exact_riemann(args),
     };
     match result {

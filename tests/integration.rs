@@ -4,3 +4,5 @@
 mod catalog;
 #[path = "integration/cli.rs"]
 mod cli;
+#[path = "integration/verify_cli.rs"]
+mod verify_cli;

@@ -104,10 +104,12 @@ pub fn load_catalog(dir: &Path) -> Result<Vec<Study>, VerifyError> {
             path: s.file.clone(),
             source,
         })?;
-        studies::validate(&s.study.kind, &text).map_err(|message| VerifyError::Study {
-            file: s.file.display().to_string(),
-            message,
-        })?;
+        studies::validate(&s.study.kind, &text)
+            .and_then(|()| studies::check_params(s))
+            .map_err(|message| VerifyError::Study {
+                file: s.file.display().to_string(),
+                message,
+            })?;
     }
     Ok(studies)
 }
@@ -174,11 +176,10 @@ fn check_rows(checks: &[CheckResult]) -> Vec<Vec<String>> {
 }
 
 /// Run the catalog and write `out/*.md`, `out/*.svg`, `out/summary.json`.
-pub fn run(quick: bool, out: &Path) -> anyhow::Result<VerifyOutcome> {
+pub fn run(quick: bool, out: &Path, catalog_dir: &Path) -> anyhow::Result<VerifyOutcome> {
     let start = Instant::now();
-    let catalog_dir = catalog::default_dir();
-    let studies = load_catalog(&catalog_dir).map_err(|e| BadCatalog(e.to_string()))?;
-    let outcome = evaluate_catalog(&catalog_dir, quick).map_err(|e| BadCatalog(e.to_string()))?;
+    let studies = load_catalog(catalog_dir).map_err(|e| BadCatalog(e.to_string()))?;
+    let outcome = evaluate_catalog(catalog_dir, quick).map_err(|e| BadCatalog(e.to_string()))?;
     let version = env!("CARGO_PKG_VERSION");
     let command = if quick {
         "cargo run --release -- verify --quick"

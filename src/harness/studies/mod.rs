@@ -1,6 +1,8 @@
 //! Study runners: each turns its catalog parameters into metrics, a report and charts.
 
 pub mod discontinuous;
+pub mod exact_riemann;
+pub mod operators;
 pub mod shock_tube;
 
 use super::catalog::Study;
@@ -22,7 +24,12 @@ pub struct StudyResult {
 }
 
 /// The study kinds the catalog may name.
-pub const KINDS: [&str; 2] = ["discontinuous-function", "shock-tube"];
+pub const KINDS: [&str; 4] = [
+    "discontinuous-function",
+    "exact-riemann",
+    "operators",
+    "shock-tube",
+];
 
 /// A typed view of a study file, used to check its keys with line numbers.
 #[derive(Deserialize)]
@@ -55,10 +62,56 @@ pub fn validate(kind: &str, text: &str) -> Result<(), String> {
     match kind {
         "discontinuous-function" => check_keys::<discontinuous::Params>(text),
         "shock-tube" => check_keys::<shock_tube::Params>(text),
+        "exact-riemann" => check_keys::<exact_riemann::Params>(text),
+        "operators" => check_keys::<operators::Params>(text),
         other => Err(format!(
             "unknown study kind '{other}' (known: {})",
             KINDS.join(", ")
         )),
+    }
+}
+
+/// Parameters that can be checked for consistency before a study runs.
+pub trait CheckParams {
+    /// An error naming the offending key, or `Ok`.
+    fn check(&self) -> Result<(), String> {
+        Ok(())
+    }
+}
+
+/// At least two resolutions, or an error naming `key`.
+pub(crate) fn need_two(key: &str, count: usize) -> Result<(), String> {
+    if count < 2 {
+        Err(format!(
+            "{key}: an observed order needs at least two resolutions, got {count}"
+        ))
+    } else {
+        Ok(())
+    }
+}
+
+fn checked<P: DeserializeOwned + CheckParams>(study: &Study) -> Result<(), String> {
+    for quick in [false, true] {
+        let p: P = params(study, quick)?;
+        p.check().map_err(|e| {
+            if quick {
+                format!("[quick] {e}")
+            } else {
+                format!("[parameters] {e}")
+            }
+        })?;
+    }
+    Ok(())
+}
+
+/// Check a study's parameters for consistency (both full and quick), without running it.
+pub fn check_params(study: &Study) -> Result<(), String> {
+    match study.study.kind.as_str() {
+        "discontinuous-function" => checked::<discontinuous::Params>(study),
+        "shock-tube" => checked::<shock_tube::Params>(study),
+        "exact-riemann" => checked::<exact_riemann::Params>(study),
+        "operators" => checked::<operators::Params>(study),
+        other => Err(format!("unknown study kind '{other}'")),
     }
 }
 
@@ -76,6 +129,8 @@ pub fn run(study: &Study, quick: bool) -> Result<StudyResult, String> {
             &study.study.name,
         )),
         "shock-tube" => shock_tube::run(&params(study, quick)?),
+        "exact-riemann" => exact_riemann::run(&params(study, quick)?),
+        "operators" => operators::run(&params(study, quick)?),
         other => Err(format!("unknown study kind '{other}'")),
     }
 }

@@ -16,6 +16,12 @@ use rayon::prelude::*;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 
+impl super::CheckParams for Params {
+    fn check(&self) -> Result<(), String> {
+        super::need_two("refinement", self.refinement.len())
+    }
+}
+
 /// Parameters of the study.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]

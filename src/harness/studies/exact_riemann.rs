@@ -1,0 +1,292 @@
+//! The exact Riemann solver's own verification: Toro's tests 1-5 against the values printed in
+//! his Table 4.3 (reference data typed into the catalog, not produced by this code), the
+//! Rankine-Hugoniot and isentropic relations over seeded random states, and mirror symmetry.
+
+use super::StudyResult;
+use crate::harness::report::{round6, sci, table};
+use crate::riemann::exact::{GasState, RiemannSolution, Wave, solve};
+use serde::Deserialize;
+use std::collections::BTreeMap;
+
+/// One of Toro's tests with the values he prints (as text, so the last digit is known).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PrintedCase {
+    /// Name, e.g. `toro-1`.
+    pub name: String,
+    /// Left state `[rho, u, p]`.
+    pub left: [f64; 3],
+    /// Right state `[rho, u, p]`.
+    pub right: [f64; 3],
+    /// Printed `[p*, u*, rho*L, rho*R]`.
+    pub printed: [String; 4],
+}
+
+impl super::CheckParams for Params {}
+
+/// Parameters of the study.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Params {
+    /// Ratio of specific heats of the printed cases.
+    pub gamma: f64,
+    /// The printed cases.
+    pub cases: Vec<PrintedCase>,
+    /// Number of random states for the jump-condition checks.
+    pub random_cases: usize,
+    /// Seed of the random states.
+    pub seed: u64,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Self {
+            gamma: 1.4,
+            cases: Vec::new(),
+            random_cases: 2000,
+            seed: 1,
+        }
+    }
+}
+
+/// Half a unit of the last printed digit of `text`.
+fn half_unit(text: &str) -> f64 {
+    let decimals = text.split('.').nth(1).map(|d| d.len()).unwrap_or(0);
+    0.5 * 10f64.powi(-(decimals as i32))
+}
+
+/// A small deterministic generator (SplitMix64) for reproducible random states.
+struct SplitMix(u64);
+
+impl SplitMix {
+    fn next_unit(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    fn log_uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        (lo.ln() + (hi.ln() - lo.ln()) * self.next_unit()).exp()
+    }
+}
+
+/// Largest relative residual of mass, momentum and energy flux across a shock of speed `s`
+/// between `a` (ahead) and `b` (behind), in the shock frame.
+fn rankine_hugoniot_residual(
+    a: (f64, f64, f64),
+    b: (f64, f64, f64),
+    gamma: (f64, f64),
+    s: f64,
+) -> f64 {
+    let flux = |(rho, u, p): (f64, f64, f64), g: f64| {
+        let w = u - s;
+        let e = p / ((g - 1.0) * rho);
+        (rho * w, rho * w * w + p, w * (rho * (e + 0.5 * w * w) + p))
+    };
+    let (fa, fb) = (flux(a, gamma.0), flux(b, gamma.1));
+    let rel = |x: f64, y: f64, scale: f64| (x - y).abs() / scale.max(f64::MIN_POSITIVE);
+    let scale_m = fa.0.abs().max(a.0 * (a.1.abs() + s.abs()));
+    let scale_p = fa.1.abs().max(a.2);
+    let scale_e = fa.2.abs().max(b.2 * (b.1.abs() + s.abs()));
+    rel(fa.0, fb.0, scale_m)
+        .max(rel(fa.1, fb.1, scale_p))
+        .max(rel(fa.2, fb.2, scale_e))
+}
+
+/// Residuals of one solution: (largest jump-condition residual, largest isentropic residual).
+fn residuals(sol: &RiemannSolution, l: GasState, r: GasState) -> (f64, f64) {
+    let mut rh: f64 = 0.0;
+    let mut isen: f64 = 0.0;
+    let c = |rho: f64, p: f64, g: f64| (g * p / rho).sqrt();
+    for (side, wave, rho_star, sign) in [
+        (l, sol.left_wave(), sol.rho_star_left(), -1.0),
+        (r, sol.right_wave(), sol.rho_star_right(), 1.0),
+    ] {
+        let g = side.gamma;
+        match wave {
+            Wave::Shock { speed } => {
+                let ahead = (side.rho, side.u, side.p);
+                let behind = (rho_star, sol.u_star(), sol.p_star());
+                rh = rh.max(rankine_hugoniot_residual(ahead, behind, (g, g), speed));
+            }
+            Wave::Rarefaction { .. } => {
+                let entropy = |rho: f64, p: f64| p / rho.powf(g);
+                let s0 = entropy(side.rho, side.p);
+                isen = isen.max((entropy(rho_star, sol.p_star()) - s0).abs() / s0);
+                // Riemann invariant carried through the fan: u - sign 2c/(gamma-1)
+                let j = |u: f64, rho: f64, p: f64| u - sign * 2.0 * c(rho, p, g) / (g - 1.0);
+                let j0 = j(side.u, side.rho, side.p);
+                let scale = side.u.abs() + c(side.rho, side.p, g);
+                isen = isen.max((j(sol.u_star(), rho_star, sol.p_star()) - j0).abs() / scale);
+            }
+        }
+    }
+    (rh, isen)
+}
+
+/// Run the study.
+pub fn run(p: &Params) -> Result<StudyResult, String> {
+    let mut metrics = BTreeMap::new();
+    let mut golden = serde_json::Map::new();
+    let mut md = String::from(
+        "The exact Riemann solver (`src/riemann/exact.rs`, Toro chapter 4: Newton iteration on the pressure \
+         function, exact sampling, vacuum cases) checked three ways. Reproduce any row with \
+         `gspm exact riemann --left RHO,U,P --right RHO,U,P`.\n\n## Toro's tests 1-5 (his Table 4.3)\n\n\
+         Error unit: half a unit of the last digit Toro prints; a value of at most 1 means the solver \
+         reproduces every printed digit. Test 5's printed row follows from the unrounded star states of tests 3 \
+         and 4; its inputs in Table 4.1 are rounded to 6 digits, which moves the root in the 6th digit (an \
+         independent computation from the rounded inputs gives p* = 1691.647, u* = 8.68977), so test 5 is \
+         judged by its relative error instead.\n\n",
+    );
+    let mut rows = Vec::new();
+    let mut worst: f64 = 0.0;
+    for case in &p.cases {
+        let gas = |s: [f64; 3]| GasState {
+            rho: s[0],
+            u: s[1],
+            p: s[2],
+            gamma: p.gamma,
+        };
+        let sol =
+            solve(gas(case.left), gas(case.right)).map_err(|e| format!("{}: {e}", case.name))?;
+        let computed = [
+            sol.p_star(),
+            sol.u_star(),
+            sol.rho_star_left(),
+            sol.rho_star_right(),
+        ];
+        let mut row = vec![case.name.clone()];
+        let mut case_worst: f64 = 0.0;
+        let mut case_relative: f64 = 0.0;
+        for (value, printed) in computed.iter().zip(&case.printed) {
+            let target: f64 = printed
+                .parse()
+                .map_err(|_| format!("{}: printed value '{printed}' is not a number", case.name))?;
+            case_worst = case_worst.max((value - target).abs() / half_unit(printed));
+            case_relative = case_relative.max((value - target).abs() / target.abs().max(1e-3));
+            row.push(format!("{value:.6} ({printed})"));
+        }
+        row.push(format!("{case_worst:.3}"));
+        row.push(sci(case_relative));
+        if case.name != "toro-5" {
+            worst = worst.max(case_worst);
+        }
+        metrics.insert(format!("{}.printed_digit_error", case.name), case_worst);
+        metrics.insert(format!("{}.relative_error", case.name), case_relative);
+        golden.insert(
+            case.name.clone(),
+            serde_json::json!(computed.iter().map(|v| round6(*v)).collect::<Vec<_>>()),
+        );
+        rows.push(row);
+    }
+    metrics.insert("toro.tests_1_4.worst_printed_digit_error".into(), worst);
+    md.push_str(&table(
+        &[
+            "test",
+            "p* (printed)",
+            "u* (printed)",
+            "rho*L (printed)",
+            "rho*R (printed)",
+            "worst error / half last digit",
+            "worst relative error",
+        ],
+        &rows,
+    ));
+    // random states
+    let mut rng = SplitMix(p.seed);
+    let (mut rh_max, mut isen_max, mut mirror_max) = (0.0f64, 0.0f64, 0.0f64);
+    let mut vacuum = 0usize;
+    for _ in 0..p.random_cases {
+        let mut state = || GasState {
+            rho: rng.log_uniform(1e-3, 1e3),
+            u: -10.0 + 20.0 * rng.next_unit(),
+            p: rng.log_uniform(1e-3, 1e3),
+            gamma: 1.1 + 1.9 * rng.next_unit(),
+        };
+        let (l, r) = (state(), state());
+        let sol = solve(l, r).map_err(|e| e.to_string())?;
+        if sol.has_vacuum() {
+            vacuum += 1;
+            continue;
+        }
+        let (a, b) = residuals(&sol, l, r);
+        rh_max = rh_max.max(a);
+        isen_max = isen_max.max(b);
+        let mirror = solve(GasState { u: -r.u, ..r }, GasState { u: -l.u, ..l })
+            .map_err(|e| e.to_string())?;
+        let diff = ((mirror.p_star() - sol.p_star()) / sol.p_star())
+            .abs()
+            .max((mirror.u_star() + sol.u_star()).abs() / (1.0 + sol.u_star().abs()));
+        mirror_max = mirror_max.max(diff);
+    }
+    metrics.insert("random.rankine_hugoniot_max".into(), rh_max);
+    metrics.insert("random.isentropic_max".into(), isen_max);
+    metrics.insert("random.mirror_max".into(), mirror_max);
+    md.push_str(&format!(
+        "\n## Jump conditions over {} random states\n\nSeed {}, rho and p log-uniform in [1e-3, 1e3], u uniform in [-10, 10], \
+         gamma uniform in [1.1, 3] on each side independently; {} states generate vacuum and are skipped here \
+         (the unit tests cover them).\n\n",
+        p.random_cases, p.seed, vacuum
+    ));
+    md.push_str(&table(
+        &["check", "largest relative residual"],
+        &[
+            vec![
+                "Rankine-Hugoniot (mass, momentum, energy flux in the shock frame)".into(),
+                sci(rh_max),
+            ],
+            vec![
+                "isentropic (p/rho^gamma and the Riemann invariant across each fan)".into(),
+                sci(isen_max),
+            ],
+            vec![
+                "mirror symmetry (swap sides, negate u)".into(),
+                sci(mirror_max),
+            ],
+        ],
+    ));
+    Ok(StudyResult {
+        metrics,
+        markdown: md,
+        charts: Vec::new(),
+        golden: serde_json::Value::Object(golden),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn half_unit_of_the_last_printed_digit() {
+        assert_eq!(half_unit("0.30313"), 0.5e-5);
+        assert_eq!(half_unit("460.894"), 0.5e-3);
+        assert_eq!(half_unit("2"), 0.5);
+    }
+
+    #[test]
+    fn a_wrong_shock_speed_breaks_the_jump_conditions() {
+        let l = GasState {
+            rho: 1.0,
+            u: 0.0,
+            p: 1.0,
+            gamma: 1.4,
+        };
+        let r = GasState {
+            rho: 0.125,
+            u: 0.0,
+            p: 0.1,
+            gamma: 1.4,
+        };
+        let sol = solve(l, r).unwrap();
+        let Wave::Shock { speed } = sol.right_wave() else {
+            panic!("Sod has a right shock")
+        };
+        let ahead = (r.rho, r.u, r.p);
+        let behind = (sol.rho_star_right(), sol.u_star(), sol.p_star());
+        assert!(rankine_hugoniot_residual(ahead, behind, (1.4, 1.4), speed) < 1e-12);
+        assert!(rankine_hugoniot_residual(ahead, behind, (1.4, 1.4), speed * 1.01) > 1e-3);
+    }
+}

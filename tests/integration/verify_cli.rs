@@ -1,0 +1,149 @@
+//! `gspm verify` on malformed or inconsistent catalogs: exit 2, the file, line and key named,
+//! nothing written.
+
+use std::fs;
+use std::path::PathBuf;
+use std::process::Command;
+
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new(tag: &str) -> Self {
+        let dir = std::env::temp_dir().join(format!("gspm-verify-{tag}-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(dir.join("catalog")).unwrap();
+        Self(dir)
+    }
+
+    fn study(&self, text: &str) {
+        fs::write(self.0.join("catalog").join("bad.toml"), text).unwrap();
+    }
+
+    /// Run verify on this catalog; (exit code, stderr).
+    fn verify(&self) -> (i32, String) {
+        let out = Command::new(env!("CARGO_BIN_EXE_gspm"))
+            .args(["verify", "--quick", "--catalog"])
+            .arg(self.0.join("catalog"))
+            .arg("--out")
+            .arg(self.0.join("out"))
+            .output()
+            .unwrap();
+        (
+            out.status.code().unwrap_or(-1),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = fs::remove_dir_all(&self.0);
+    }
+}
+
+const HEADER: &str = "[study]\nname = \"bad\"\nkind = \"operators\"\ntitle = \"t\"\n";
+
+fn expect_bad(tag: &str, text: &str, needles: &[&str]) {
+    let s = Scratch::new(tag);
+    s.study(text);
+    let (code, stderr) = s.verify();
+    assert_eq!(code, 2, "{tag}: exit code, stderr:\n{stderr}");
+    assert!(!stderr.contains("panicked"), "{tag}: panic:\n{stderr}");
+    assert!(
+        stderr.contains("bad.toml"),
+        "{tag}: the file is not named:\n{stderr}"
+    );
+    for needle in needles {
+        assert!(
+            stderr.contains(needle),
+            "{tag}: '{needle}' missing from:\n{stderr}"
+        );
+    }
+    assert!(
+        !s.0.join("out").exists(),
+        "{tag}: an output folder was left behind"
+    );
+}
+
+#[test]
+fn unknown_parameter_key_names_line_and_key() {
+    expect_bad(
+        "key",
+        &format!("{HEADER}\n[parameters]\nresolutions = [20, 40]\nbogus = 3\n"),
+        &["line 8", "bogus"],
+    );
+}
+
+#[test]
+fn unknown_top_level_table() {
+    expect_bad(
+        "table",
+        &format!("{HEADER}\n[parametres]\nresolutions = [20, 40]\n"),
+        &["parametres"],
+    );
+}
+
+#[test]
+fn malformed_toml() {
+    expect_bad("syntax", &format!("{HEADER}\n[parameters\n"), &["line"]);
+}
+
+#[test]
+fn unknown_study_kind() {
+    expect_bad(
+        "kind",
+        "[study]\nname = \"bad\"\nkind = \"nonsense\"\ntitle = \"t\"\n",
+        &["nonsense", "operators"],
+    );
+}
+
+#[test]
+fn fewer_than_two_resolutions_for_an_order() {
+    expect_bad(
+        "res",
+        &format!("{HEADER}\n[parameters]\nresolutions = [20]\n"),
+        &["resolutions", "two"],
+    );
+    expect_bad(
+        "quickres",
+        &format!("{HEADER}\n[parameters]\nresolutions = [20, 40]\n[quick]\nresolutions = [40]\n"),
+        &["[quick]", "resolutions"],
+    );
+}
+
+#[test]
+fn gate_naming_a_missing_metric() {
+    let text = format!(
+        "{HEADER}\n[parameters]\nresolutions = [20, 40]\n\n[[gate]]\nmetric = \"no.such.metric\"\nmax = 1.0\nreason = \"r\"\n"
+    );
+    expect_bad("metric", &text, &["no.such.metric"]);
+}
+
+#[test]
+fn gate_without_limits() {
+    let text = format!("{HEADER}\n[[gate]]\nmetric = \"x\"\nreason = \"r\"\n");
+    expect_bad("limits", &text, &["neither min nor max"]);
+}
+
+#[test]
+fn gate_with_unknown_key() {
+    let text =
+        format!("{HEADER}\n[[gate]]\nmetric = \"x\"\nmax = 1.0\nreason = \"r\"\nmaximum = 2\n");
+    expect_bad("gatekey", &text, &["maximum"]);
+}
+
+#[test]
+fn failing_gate_writes_reports_and_exits_1() {
+    let s = Scratch::new("fail");
+    s.study(&format!(
+        "{HEADER}\n[parameters]\nresolutions = [20, 40]\n\n[[gate]]\nmetric = \"cspm.uniform.linear_fx_linf\"\nmin = 1.0\nreason = \"deliberately impossible\"\n"
+    ));
+    let (code, stderr) = s.verify();
+    assert_eq!(code, 1, "stderr:\n{stderr}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(s.0.join("out/summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["gates"][0]["passed"], false);
+    assert!(s.0.join("out/bad.md").exists() && s.0.join("out/README.md").exists());
+    let report = fs::read_to_string(s.0.join("out/bad.md")).unwrap();
+    assert!(report.contains("**FAIL**"));
+}
