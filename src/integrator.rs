@@ -17,6 +17,16 @@ use crate::neighbors::{NeighborSearch, PairList, SearchMethod};
 use crate::particles::Particles;
 use crate::schemes::{self, DensityForm, RateInputs, Rates, SchemeOptions, Workspace};
 
+/// Prescribed parts of a run: boundary particles that carry an exact solution, and source
+/// terms (manufactured solutions). The integrator calls [`Forcing::impose`] before every rate
+/// evaluation and [`Forcing::add_sources`] after it.
+pub trait Forcing: Sync {
+    /// Overwrite the prescribed particles' `x`, `v`, `rho`, `e` with their values at `t`.
+    fn impose(&self, t: f64, state: &mut Particles);
+    /// Add source terms to the rates at `t`.
+    fn add_sources(&self, t: f64, state: &Particles, rates: &mut Rates);
+}
+
 /// How the step size is chosen.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum TimeStep {
@@ -80,6 +90,7 @@ pub struct Simulation<'m> {
     pair_interactions: u64,
     budgets: Vec<Budget>,
     record_budgets: bool,
+    forcing: Option<&'m dyn Forcing>,
 }
 
 impl<'m> Simulation<'m> {
@@ -114,7 +125,18 @@ impl<'m> Simulation<'m> {
             pair_interactions: 0,
             budgets: Vec::new(),
             record_budgets: false,
+            forcing: None,
         }
+    }
+
+    /// Apply `forcing` (prescribed particles and sources) from now on.
+    pub fn with_forcing(mut self, forcing: Option<&'m dyn Forcing>) -> Self {
+        self.forcing = forcing;
+        if let Some(f) = forcing {
+            f.impose(self.time, &mut self.state);
+            self.material.update(self.time, &mut self.state);
+        }
+        self
     }
 
     /// Record mass, momentum and energy at every whole time level (see [`Self::budgets`]).
@@ -171,6 +193,9 @@ impl<'m> Simulation<'m> {
             let half = 0.5 * self.last_dt;
             copy_fields(&self.state, &mut self.half_step);
             predict(&mut self.state, &self.rates, half, continuity);
+            if let Some(f) = self.forcing {
+                f.impose(self.time, &mut self.state);
+            }
             self.material.update(self.time, &mut self.state);
         }
         self.search
@@ -192,6 +217,9 @@ impl<'m> Simulation<'m> {
             time: self.time,
             ..f
         })?;
+        if let Some(f) = self.forcing {
+            f.add_sources(self.time, &self.state, &mut self.rates);
+        }
         if self.record_budgets {
             self.budgets.push(Budget::of(&self.state, self.time));
         }
@@ -240,6 +268,9 @@ impl<'m> Simulation<'m> {
         }
         let continuity = self.options.density == DensityForm::Continuity;
         predict(&mut out, &self.rates, 0.5 * self.last_dt, continuity);
+        if let Some(f) = self.forcing {
+            f.impose(self.time, &mut out);
+        }
         self.material.update(self.time, &mut out);
         if !continuity {
             // one evaluation on a copy refreshes the summation density

@@ -1,7 +1,7 @@
 //! Run one simulation to its end time, taking snapshots, timing it and classifying its outcome.
 
 use crate::failure::SimulationFailure;
-use crate::integrator::{Budget, Simulation, TimeStep};
+use crate::integrator::{Budget, Forcing, Simulation, TimeStep};
 use crate::material::Material;
 use crate::neighbors::SearchMethod;
 use crate::particles::Particles;
@@ -78,6 +78,15 @@ impl RunRecord {
 
 /// Run `spec` with `material`.
 pub fn run(spec: &RunSpec, material: &dyn Material) -> RunRecord {
+    run_forced(spec, material, None)
+}
+
+/// Run `spec` with `material` and an optional [`Forcing`] (prescribed particles, sources).
+pub fn run_forced(
+    spec: &RunSpec,
+    material: &dyn Material,
+    forcing: Option<&dyn Forcing>,
+) -> RunRecord {
     let start = Instant::now();
     let mut sim = Simulation::new(
         spec.initial.clone(),
@@ -86,7 +95,8 @@ pub fn run(spec: &RunSpec, material: &dyn Material) -> RunRecord {
         spec.time_step,
         spec.search,
     )
-    .record_budgets(spec.record_budgets);
+    .record_budgets(spec.record_budgets)
+    .with_forcing(forcing);
     let mut snapshots = Vec::with_capacity(spec.snapshots.len());
     let mut failure = None;
     for &t in &spec.snapshots {

@@ -1,3 +1,4 @@
 //! Whole-field exact solutions the harness compares against.
 
 pub mod detonation;
+pub mod manufactured;

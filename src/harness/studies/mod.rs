@@ -2,6 +2,7 @@
 
 pub mod discontinuous;
 pub mod exact_riemann;
+pub mod manufactured;
 pub mod operators;
 pub mod shock_tube;
 
@@ -24,9 +25,10 @@ pub struct StudyResult {
 }
 
 /// The study kinds the catalog may name.
-pub const KINDS: [&str; 4] = [
+pub const KINDS: [&str; 5] = [
     "discontinuous-function",
     "exact-riemann",
+    "manufactured",
     "operators",
     "shock-tube",
 ];
@@ -64,6 +66,7 @@ pub fn validate(kind: &str, text: &str) -> Result<(), String> {
         "shock-tube" => check_keys::<shock_tube::Params>(text),
         "exact-riemann" => check_keys::<exact_riemann::Params>(text),
         "operators" => check_keys::<operators::Params>(text),
+        "manufactured" => check_keys::<manufactured::Params>(text),
         other => Err(format!(
             "unknown study kind '{other}' (known: {})",
             KINDS.join(", ")
@@ -111,6 +114,7 @@ pub fn check_params(study: &Study) -> Result<(), String> {
         "shock-tube" => checked::<shock_tube::Params>(study),
         "exact-riemann" => checked::<exact_riemann::Params>(study),
         "operators" => checked::<operators::Params>(study),
+        "manufactured" => checked::<manufactured::Params>(study),
         other => Err(format!("unknown study kind '{other}'")),
     }
 }
@@ -131,6 +135,7 @@ pub fn run(study: &Study, quick: bool) -> Result<StudyResult, String> {
         "shock-tube" => shock_tube::run(&params(study, quick)?),
         "exact-riemann" => exact_riemann::run(&params(study, quick)?),
         "operators" => operators::run(&params(study, quick)?),
+        "manufactured" => manufactured::run(&params(study, quick)?),
         other => Err(format!("unknown study kind '{other}'")),
     }
 }

@@ -1,0 +1,231 @@
+//! Manufactured solutions for the time-dependent solver: observed orders of rho, v, e for each
+//! scheme under refinement, beside what theory predicts; for SPH, the dependence on how h
+//! scales with dx.
+
+use super::StudyResult;
+use crate::harness::cases::parse_variant;
+use crate::harness::norms::error_norms;
+use crate::harness::order::observed_order;
+use crate::harness::report::{round6, sci, table};
+use crate::harness::run::{RunSpec, run_forced};
+use crate::integrator::TimeStep;
+use crate::material::GasMaterial;
+use crate::neighbors::SearchMethod;
+use crate::scenes::manufactured::ManufacturedScene;
+use rayon::prelude::*;
+use serde::Deserialize;
+use std::collections::BTreeMap;
+
+/// One refinement series: a variant and how h follows dx.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Series {
+    /// Scheme variant (as `gspm run` names it).
+    pub variant: String,
+    /// `"fixed"`: h = h_ratio dx; `"sqrt"`: h = h_ratio sqrt(dx0 dx) with dx0 the coarsest dx.
+    pub h_rule: String,
+    /// What theory predicts for the order, and why (shown in the report).
+    pub theory: String,
+    /// The predicted order, if a number.
+    pub predicted: Option<f64>,
+}
+
+/// Parameters of the study.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Params {
+    /// Interior particle counts.
+    pub resolutions: Vec<usize>,
+    /// `h / dx` (at the coarsest resolution for the sqrt rule).
+    pub h_ratio: f64,
+    /// Courant number of the fixed step.
+    pub cfl: f64,
+    /// End time.
+    pub t_end: f64,
+    /// The series.
+    pub series: Vec<Series>,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Self {
+            resolutions: vec![40, 80, 160, 320],
+            h_ratio: 1.5,
+            cfl: 0.2,
+            t_end: 0.5,
+            series: Vec::new(),
+        }
+    }
+}
+
+impl super::CheckParams for Params {
+    fn check(&self) -> Result<(), String> {
+        super::need_two("resolutions", self.resolutions.len())?;
+        for s in &self.series {
+            parse_variant(&s.variant)?;
+            if s.h_rule != "fixed" && s.h_rule != "sqrt" {
+                return Err(format!(
+                    "series h_rule = '{}': expected \"fixed\" or \"sqrt\"",
+                    s.h_rule
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+const QUANTITIES: [&str; 3] = ["rho", "v", "e"];
+
+/// Errors `[rho, v, e]` of one run, or the failure cause.
+fn run_one(series: &Series, n: usize, p: &Params) -> Result<[f64; 3], String> {
+    let options = parse_variant(&series.variant)?;
+    let dx = 1.0 / n as f64;
+    let dx0 = 1.0 / p.resolutions.iter().copied().min().unwrap_or(n) as f64;
+    let h = if series.h_rule == "sqrt" {
+        p.h_ratio * (dx0 * dx).sqrt()
+    } else {
+        p.h_ratio * dx
+    };
+    let scene = ManufacturedScene::new(n, h, p.cfl, p.t_end);
+    let (initial, forcing) = scene.setup();
+    let spec = RunSpec {
+        initial,
+        options,
+        time_step: TimeStep::Fixed(scene.dt),
+        t_end: p.t_end,
+        snapshots: vec![],
+        search: SearchMethod::Sorted,
+        record_budgets: false,
+    };
+    let record = run_forced(&spec, &GasMaterial(scene.gas()), Some(&forcing));
+    let Some(state) = record.final_state else {
+        return Err(record
+            .failure
+            .map(|f| format!("{} at t = {:.3}", f.cause.name(), f.time))
+            .unwrap_or_default());
+    };
+    let interior = |i: usize| !forcing.ghost[i];
+    let exact: Vec<_> = forcing
+        .labels
+        .iter()
+        .map(|&l| scene.solution.state(l, p.t_end))
+        .collect();
+    let volume: Vec<f64> = (0..state.len()).map(|i| state.volume(i)).collect();
+    let mut out = [f64::NAN; 3];
+    for (k, q) in QUANTITIES.iter().enumerate() {
+        let (num, ex): (Vec<f64>, Vec<f64>) = match *q {
+            "rho" => (state.rho.clone(), exact.iter().map(|s| s.rho).collect()),
+            "v" => (state.v.clone(), exact.iter().map(|s| s.v).collect()),
+            _ => (state.e.clone(), exact.iter().map(|s| s.e).collect()),
+        };
+        out[k] = error_norms(&num, &ex, &volume, interior)
+            .map(|n| n.l1)
+            .unwrap_or(f64::NAN);
+    }
+    Ok(out)
+}
+
+/// Run the study.
+pub fn run(p: &Params) -> Result<StudyResult, String> {
+    let mut metrics = BTreeMap::new();
+    let mut golden = serde_json::Map::new();
+    let mut md = format!(
+        "The smooth manufactured flow of `src/reference/manufactured.rs` (10 % strain, 10 % energy variation, \
+         gamma = 1.4, p ~ 1) with its momentum and energy sources added to every interior particle, on [0, 1] with \
+         ghost particles beyond both ends that carry the exact solution (re-imposed before every rate \
+         evaluation). Continuity holds exactly, so fixed masses and summation density are consistent with it. \
+         t_end = {}, fixed dt = {} dx / c_max, N = {:?} interior particles, h = {} dx unless the series says \
+         sqrt (h = {} sqrt(dx0 dx), dx0 the coarsest spacing). L1 over the interior particles against the exact \
+         values at their labels; order = least-squares slope of log L1 against log dx with its 95 % interval.\n\n",
+        p.t_end, p.cfl, p.resolutions, p.h_ratio, p.h_ratio
+    );
+    let jobs: Vec<(usize, usize)> = (0..p.series.len())
+        .flat_map(|s| p.resolutions.iter().map(move |&n| (s, n)))
+        .collect();
+    let results: Vec<Result<[f64; 3], String>> = jobs
+        .par_iter()
+        .map(|&(s, n)| run_one(&p.series[s], n, p))
+        .collect();
+    let mut rows = Vec::new();
+    for (si, series) in p.series.iter().enumerate() {
+        let key = format!("{}.{}", series.variant, series.h_rule);
+        let mut hs = Vec::new();
+        let mut errs: [Vec<f64>; 3] = Default::default();
+        let mut failures = Vec::new();
+        for ((s, n), r) in jobs.iter().zip(&results) {
+            if *s != si {
+                continue;
+            }
+            match r {
+                Ok(e) => {
+                    hs.push(1.0 / *n as f64);
+                    for k in 0..3 {
+                        errs[k].push(e[k]);
+                    }
+                }
+                Err(cause) => failures.push(format!("N = {n}: {cause}")),
+            }
+        }
+        for (k, q) in QUANTITIES.iter().enumerate() {
+            let name = format!("{key}.order.{q}");
+            let (order, ci) = match observed_order(&hs, &errs[k]) {
+                Ok(fit) => {
+                    let (lo, hi) = fit.ci95.unwrap_or((f64::NAN, f64::NAN));
+                    metrics.insert(name.clone(), fit.slope);
+                    metrics.insert(format!("{name}.ci_low"), lo);
+                    metrics.insert(format!("{name}.ci_high"), hi);
+                    golden.insert(
+                        name,
+                        serde_json::json!([round6(fit.slope), round6(lo), round6(hi)]),
+                    );
+                    (format!("{:.2}", fit.slope), format!("[{lo:.2}, {hi:.2}]"))
+                }
+                Err(e) => (format!("no fit ({e})"), String::new()),
+            };
+            rows.push(vec![
+                format!("`{}`", series.variant),
+                series.h_rule.clone(),
+                (*q).into(),
+                order,
+                ci,
+                series
+                    .predicted
+                    .map(|o| format!("{o}"))
+                    .unwrap_or_else(|| "-".into()),
+                errs[k]
+                    .iter()
+                    .map(|e| sci(*e))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                if failures.is_empty() {
+                    String::new()
+                } else {
+                    failures.join("; ")
+                },
+            ]);
+        }
+    }
+    md.push_str(&table(
+        &[
+            "variant",
+            "h rule",
+            "q",
+            "observed order",
+            "95 % CI",
+            "theory",
+            "L1 per resolution",
+            "failures",
+        ],
+        &rows,
+    ));
+    md.push_str("\n## What theory predicts\n\n");
+    for s in &p.series {
+        md.push_str(&format!("- `{}` ({}): {}\n", s.variant, s.h_rule, s.theory));
+    }
+    Ok(StudyResult {
+        metrics,
+        markdown: md,
+        charts: Vec::new(),
+        golden: serde_json::Value::Object(golden),
+    })
+}
