@@ -5,6 +5,7 @@ use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use gspm::harness::atomic::{check_writable_dir, write_atomic};
 use gspm::harness::cases::{CaseRequest, SceneName, run_case};
+use gspm::harness::config::SceneFile;
 use gspm::neighbors::SearchMethod;
 use gspm::riemann::exact::{GasState, solve};
 use gspm::schemes::{DensityForm, GspmForm, Reconstruction, Scheme, ViscositySoundSpeed};
@@ -57,11 +58,11 @@ enum OnOff {
 
 #[derive(Args)]
 struct RunArgs {
-    /// The scene.
-    scene: SceneName,
-    /// The scheme.
-    #[arg(long, default_value = "gspm")]
-    scheme: Scheme,
+    /// The scene (may come from --config instead).
+    scene: Option<SceneName>,
+    /// The scheme [default: gspm].
+    #[arg(long)]
+    scheme: Option<Scheme>,
     /// Number of particles (shock tube: a multiple of 400; Toro tests: per unit length).
     #[arg(long, allow_negative_numbers = true)]
     particles: Option<i64>,
@@ -71,10 +72,10 @@ struct RunArgs {
     /// Snapshot times, comma separated; each writes DIR/t_<T>.csv with T as written.
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     snapshots: Vec<String>,
-    /// Pair search.
-    #[arg(long, default_value = "sorted")]
-    neighbors: SearchMethod,
-    /// Scene file (TOML).
+    /// Pair search [default: sorted].
+    #[arg(long)]
+    neighbors: Option<SearchMethod>,
+    /// Scene file (TOML, see verification/scenes/); flags override it.
     #[arg(long)]
     config: Option<PathBuf>,
     /// h / dx (function scene).
@@ -189,31 +190,59 @@ fn bad(message: impl Into<String>) -> anyhow::Error {
     BadInput(message.into()).into()
 }
 
-fn run(args: RunArgs) -> Result<i32> {
-    if args.config.is_some() {
-        return Err(bad("--config: scene files are not supported yet"));
-    }
-    let mut snapshots = Vec::new();
-    for text in &args.snapshots {
-        let t = finite_number(text).map_err(|e| bad(format!("--snapshots: {e}")))?;
-        snapshots.push((text.trim().to_string(), t));
-    }
-    let req = CaseRequest {
-        scene: Some(args.scene),
-        scheme: Some(args.scheme),
-        particles: args.particles,
-        t_end: args.t_end,
-        snapshots,
-        neighbors: args.neighbors,
-        h_ratio: args.h_ratio,
-        h: args.h,
-        dt: args.dt,
-        viscosity: args.viscosity.map(|v| matches!(v, OnOff::On)),
-        viscosity_sound_speed: args.viscosity_sound_speed,
-        density: args.density,
-        gspm_form: args.gspm_form,
-        reconstruction: args.reconstruction,
+/// The request: the scene file's values, then every flag given on top.
+fn request(args: &RunArgs) -> Result<CaseRequest> {
+    let mut req = match &args.config {
+        Some(path) => SceneFile::load(path)
+            .map_err(|e| bad(e.to_string()))?
+            .to_request(),
+        None => CaseRequest::default(),
     };
+    if !args.snapshots.is_empty() {
+        req.snapshots.clear();
+        for text in &args.snapshots {
+            let t = finite_number(text).map_err(|e| bad(format!("--snapshots: {e}")))?;
+            req.snapshots.push((text.trim().to_string(), t));
+        }
+    }
+    fn over<T: Copy>(slot: &mut Option<T>, flag: Option<T>) {
+        if flag.is_some() {
+            *slot = flag;
+        }
+    }
+    over(&mut req.scene, args.scene);
+    over(&mut req.scheme, args.scheme);
+    over(&mut req.particles, args.particles);
+    over(&mut req.t_end, args.t_end);
+    over(&mut req.h_ratio, args.h_ratio);
+    over(&mut req.h, args.h);
+    over(&mut req.dt, args.dt);
+    over(
+        &mut req.viscosity,
+        args.viscosity.map(|v| matches!(v, OnOff::On)),
+    );
+    over(&mut req.viscosity_sound_speed, args.viscosity_sound_speed);
+    over(&mut req.density, args.density);
+    over(&mut req.gspm_form, args.gspm_form);
+    over(&mut req.reconstruction, args.reconstruction);
+    if let Some(n) = args.neighbors {
+        req.neighbors = n;
+    }
+    if req.scene.is_none() {
+        return Err(bad(format!(
+            "no scene: give one ({}) or a --config file that names it",
+            SceneName::value_variants()
+                .iter()
+                .map(|s| s.name())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )));
+    }
+    Ok(req)
+}
+
+fn run(args: RunArgs) -> Result<i32> {
+    let req = request(&args)?;
     // Validate everything before touching the output folder.
     gspm::harness::cases::prepare(&req).map_err(|e| bad(e.to_string()))?;
     prepare_out(&args.out)?;

@@ -4,5 +4,7 @@
 mod catalog;
 #[path = "integration/cli.rs"]
 mod cli;
+#[path = "integration/scene_files.rs"]
+mod scene_files;
 #[path = "integration/verify_cli.rs"]
 mod verify_cli;

@@ -129,6 +129,12 @@ pub struct CaseRequest {
     pub gspm_form: Option<GspmForm>,
     /// GSPM reconstruction.
     pub reconstruction: Option<Reconstruction>,
+    /// Ratio of specific heats (Riemann scenes).
+    pub gamma: Option<f64>,
+    /// Left state `[rho, v, p]` (Riemann scenes).
+    pub left: Option<[f64; 3]>,
+    /// Right state `[rho, v, p]` (Riemann scenes).
+    pub right: Option<[f64; 3]>,
 }
 
 /// The files and summary of a finished case.
@@ -330,6 +336,10 @@ fn function_scene(req: &CaseRequest) -> Result<FunctionScene, InputError> {
         (!req.snapshots.is_empty(), "--snapshots"),
         (req.dt.is_some(), "--dt"),
         (req.h.is_some(), "--h (use --h-ratio)"),
+        (
+            req.gamma.is_some() || req.left.is_some() || req.right.is_some(),
+            "[gas]",
+        ),
     ] {
         if given {
             return Err(InputError::NotApplicable {
@@ -470,6 +480,7 @@ pub fn riemann_scene(scene: SceneName, req: &CaseRequest) -> Result<RiemannScene
             RiemannScene::toro(number, n as usize).expect("Toro tests 1-5 exist")
         }
     };
+    apply_gas(&mut s, req)?;
     if let Some(t) = req.t_end {
         s.t_end = t;
     }
@@ -494,6 +505,56 @@ pub fn riemann_scene(scene: SceneName, req: &CaseRequest) -> Result<RiemannScene
         ));
     }
     Ok(s)
+}
+
+/// Gas and initial states from the request, validated.
+fn apply_gas(s: &mut RiemannScene, req: &CaseRequest) -> Result<(), InputError> {
+    if let Some(g) = req.gamma {
+        if !(g.is_finite() && g > 1.0) {
+            return Err(out_of_range("gamma", g, "a finite number > 1"));
+        }
+        s.gamma = g;
+        s.left.gamma = g;
+        s.right.gamma = g;
+    }
+    for (name, given, side) in [
+        ("left", req.left, &mut s.left),
+        ("right", req.right, &mut s.right),
+    ] {
+        let Some([rho, v, p]) = given else { continue };
+        if !(rho.is_finite() && rho > 0.0) {
+            return Err(out_of_range(
+                &format!("{name} density"),
+                rho,
+                "a finite number > 0",
+            ));
+        }
+        if !v.is_finite() {
+            return Err(out_of_range(
+                &format!("{name} velocity"),
+                v,
+                "a finite number",
+            ));
+        }
+        if !(p.is_finite() && p > 0.0) {
+            return Err(out_of_range(
+                &format!("{name} pressure"),
+                p,
+                "a finite number > 0",
+            ));
+        }
+        side.rho = rho;
+        side.u = v;
+        side.p = p;
+    }
+    if s.exact().is_err() {
+        return Err(out_of_range(
+            "gas",
+            "these states",
+            "states the exact Riemann solver can solve",
+        ));
+    }
+    Ok(())
 }
 
 /// Energy and conservation summaries from a run's budgets.

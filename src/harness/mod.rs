@@ -3,6 +3,7 @@
 pub mod atomic;
 pub mod cases;
 pub mod catalog;
+pub mod config;
 pub mod norms;
 pub mod order;
 pub mod plot;

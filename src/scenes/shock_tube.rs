@@ -6,6 +6,8 @@
 //! mass `0.75/400`, left `rho = 1, p = 1, e = 2.5`, right `rho = 0.25, p = 0.1795, e = 1.795`,
 //! `gamma = 1.4`, `h = 0.015` fixed, `dt = 0.005`, 40 steps to `t = 0.2`. Refinement `k`
 //! (`N = 400 k`) keeps the 4:1 spacing split and scales spacing, mass, `h` and `dt` by `1/k`.
+//! Masses are `rho dx` of each side, which for the paper's states is its equal `0.75/400`; a
+//! scene file may change the states (and gamma), keeping the layout.
 //! The paper's "h = the average distance between adjacent particles" is ambiguous; the
 //! default is the book's `h = 0.015` (8 left spacings, 2 right ones). `h` can be overridden.
 //!
@@ -168,14 +170,15 @@ impl RiemannScene {
             Layout::PaperUneven { k } => {
                 let kf = k as f64;
                 let (dx_left, dx_right) = (0.001875 / kf, 0.0075 / kf);
-                let mass = 0.75 / (PAPER_PARTICLES as f64 * kf);
+                // m = rho dx on each side: the paper's equal masses 0.75/400 for its states
                 for i in 0..320 * k {
                     s.x[i] = -0.6 + i as f64 * dx_left;
+                    s.m[i] = self.left.rho * dx_left;
                 }
                 for i in 0..80 * k {
                     s.x[320 * k + i] = (i + 1) as f64 * dx_right;
+                    s.m[320 * k + i] = self.right.rho * dx_right;
                 }
-                s.m.iter_mut().for_each(|m| *m = mass);
             }
             Layout::Even { n } => {
                 let (a, b) = self.domain;

@@ -484,9 +484,9 @@ bad_run!(
     ["--h-ratio = 0"]
 );
 bad_run!(
-    run_config_not_supported,
-    ["shock-tube", "--config", "scene.toml"],
-    ["--config", "not supported"]
+    run_config_missing_file,
+    ["shock-tube", "--config", "no-such-scene.toml"],
+    ["scene file", "no-such-scene.toml"]
 );
 
 /// A list whose first snapshot is negative must be reported like a single negative one.
