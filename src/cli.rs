@@ -9,6 +9,7 @@ use gspm::harness::config::SceneFile;
 use gspm::neighbors::SearchMethod;
 use gspm::riemann::exact::{GasState, solve};
 use gspm::schemes::{DensityForm, GspmForm, Reconstruction, Scheme, ViscositySoundSpeed};
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 /// Exit code for bad input.
@@ -105,6 +106,9 @@ struct RunArgs {
     /// Output folder.
     #[arg(long)]
     out: PathBuf,
+    /// No progress bar (it is also hidden when stderr is not a terminal).
+    #[arg(long)]
+    quiet: bool,
 }
 
 #[derive(Args)]
@@ -246,6 +250,9 @@ fn run(args: RunArgs) -> Result<i32> {
     // Validate everything before touching the output folder.
     gspm::harness::cases::prepare(&req).map_err(|e| bad(e.to_string()))?;
     prepare_out(&args.out)?;
+    if !args.quiet && std::io::stderr().is_terminal() {
+        install_progress_bar();
+    }
     let output = run_case(&req).map_err(|e| bad(e.to_string()))?;
     for (name, contents) in &output.files {
         write_atomic(&args.out.join(name), contents.as_bytes())
@@ -285,6 +292,23 @@ fn run(args: RunArgs) -> Result<i32> {
         return Ok(EXIT_FAILED);
     }
     Ok(0)
+}
+
+/// A progress bar on stderr over simulated time, in thousandths of `t_end`.
+fn install_progress_bar() {
+    let bar = indicatif::ProgressBar::new(1000);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:40}] {percent}% of t_end, eta {eta}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    gspm::harness::run::progress::install(move |t, t_end| {
+        bar.set_position(((t / t_end).clamp(0.0, 1.0) * 1000.0) as u64);
+        if t >= t_end * (1.0 - 1e-12) {
+            bar.finish_and_clear();
+        }
+    });
 }
 
 /// Make sure `out` can be written, as bad input (exit 2) if not.

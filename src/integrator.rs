@@ -252,8 +252,18 @@ impl<'m> Simulation<'m> {
 
     /// Run until `t_end` (the last step is shortened to land on it).
     pub fn run_until(&mut self, t_end: f64) -> Result<(), SimulationFailure> {
+        self.run_until_with(t_end, |_| {})
+    }
+
+    /// [`Self::run_until`], calling `after_step(time)` after every step (progress reports).
+    pub fn run_until_with(
+        &mut self,
+        t_end: f64,
+        mut after_step: impl FnMut(f64),
+    ) -> Result<(), SimulationFailure> {
         while self.time < t_end * (1.0 - 1e-12) {
             self.step(t_end - self.time)?;
+            after_step(self.time);
         }
         Ok(())
     }

@@ -9,6 +9,26 @@ use crate::schemes::SchemeOptions;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
+/// A process-wide progress hook for long runs, installed by the command line only.
+pub mod progress {
+    use std::sync::OnceLock;
+
+    type Hook = Box<dyn Fn(f64, f64) + Send + Sync>;
+    static HOOK: OnceLock<Hook> = OnceLock::new();
+
+    /// Install `hook(t, t_end)`, called after every step of every run (at most once per process).
+    pub fn install(hook: impl Fn(f64, f64) + Send + Sync + 'static) {
+        let _ = HOOK.set(Box::new(hook));
+    }
+
+    /// Report that a run reached `t` of `t_end` (no-op without a hook).
+    pub fn report(t: f64, t_end: f64) {
+        if let Some(hook) = HOOK.get() {
+            hook(t, t_end);
+        }
+    }
+}
+
 /// What one run needs.
 #[derive(Debug, Clone)]
 pub struct RunSpec {
@@ -99,8 +119,9 @@ pub fn run_forced(
     .with_forcing(forcing);
     let mut snapshots = Vec::with_capacity(spec.snapshots.len());
     let mut failure = None;
+    let report = |t: f64| progress::report(t, spec.t_end);
     for &t in &spec.snapshots {
-        if let Err(f) = sim.run_until(t) {
+        if let Err(f) = sim.run_until_with(t, report) {
             failure = Some(f);
             break;
         }
@@ -108,7 +129,7 @@ pub fn run_forced(
     }
     let mut final_state = None;
     if failure.is_none() {
-        match sim.run_until(spec.t_end) {
+        match sim.run_until_with(spec.t_end, report) {
             Ok(()) => final_state = Some(sim.synchronized()),
             Err(f) => failure = Some(f),
         }
