@@ -321,3 +321,135 @@ fn check_denominators(state: &Particles, denominator: &[f64]) -> Result<(), Simu
         }),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::eos::IdealGas;
+    use crate::material::GasMaterial;
+    use crate::neighbors::{NeighborSearch, SearchMethod};
+    use proptest::prelude::*;
+
+    /// A random ordered state: positions with random gaps, random fields.
+    fn state(gaps: &[f64], v: &[f64], rho: &[f64], e: &[f64]) -> Particles {
+        let n = gaps.len();
+        let mut s = Particles::zeros(n);
+        let mut x = 0.0;
+        for i in 0..n {
+            x += gaps[i];
+            s.x[i] = x;
+            s.v[i] = v[i];
+            s.rho[i] = rho[i];
+            s.e[i] = e[i];
+            s.m[i] = rho[i] * gaps[i];
+            s.h[i] = 0.03;
+        }
+        s
+    }
+
+    /// Rates of `options` for `s`; totals `(sum m dv, sum m (de + v dv), scale)`.
+    fn totals(options: SchemeOptions, mut s: Particles) -> (f64, f64, f64) {
+        let material = GasMaterial(IdealGas::new(1.4).unwrap());
+        material.update(0.0, &mut s);
+        let mut pairs = PairList::default();
+        NeighborSearch::new(SearchMethod::Sorted).find(&s.x, &s.h, &mut pairs);
+        let mut work = Workspace::default();
+        let mut rates = Rates::default();
+        let inputs = RateInputs {
+            pairs: &pairs,
+            material: &material,
+            t: 0.0,
+            dt: 1e-3,
+        };
+        evaluate(&options, &mut s, inputs, &mut work, &mut rates).expect("rates");
+        let momentum: f64 = (0..s.len()).map(|i| s.m[i] * rates.dv[i]).sum();
+        let energy: f64 = (0..s.len())
+            .map(|i| s.m[i] * (rates.de[i] + s.v[i] * rates.dv[i]))
+            .sum();
+        let scale: f64 = (0..s.len())
+            .map(|i| {
+                s.m[i] * (rates.dv[i].abs() + rates.de[i].abs() + s.v[i].abs() * rates.dv[i].abs())
+            })
+            .sum();
+        (momentum, energy, scale)
+    }
+
+    fn fields(n: usize) -> impl Strategy<Value = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>)> {
+        (
+            prop::collection::vec(0.005f64..0.015, n),
+            prop::collection::vec(-1.0f64..1.0, n),
+            prop::collection::vec(0.1f64..2.0, n),
+            prop::collection::vec(0.5f64..3.0, n),
+        )
+    }
+
+    proptest! {
+        /// SPH's symmetric p/rho^2 form (with Monaghan's viscosity) conserves momentum and
+        /// total energy in its rates to round-off, on any state.
+        #[test]
+        fn sph_rates_conserve_momentum_and_energy((gaps, v, rho, e) in fields(60)) {
+            let (p, en, scale) = totals(SchemeOptions::paper(Scheme::Sph), state(&gaps, &v, &rho, &e));
+            prop_assert!(p.abs() <= 1e-13 * scale, "momentum rate {p:e} (scale {scale:e})");
+            prop_assert!(en.abs() <= 1e-13 * scale, "energy rate {en:e} (scale {scale:e})");
+        }
+
+        /// So does the conservative GSPM variant.
+        #[test]
+        fn conservative_gspm_rates_conserve_momentum_and_energy((gaps, v, rho, e) in fields(60)) {
+            let mut options = SchemeOptions::paper(Scheme::Gspm);
+            options.gspm_form = GspmForm::Conservative;
+            for reconstruction in [Reconstruction::Constant, Reconstruction::Linear] {
+                options.reconstruction = reconstruction;
+                let (p, en, scale) = totals(options, state(&gaps, &v, &rho, &e));
+                prop_assert!(p.abs() <= 1e-13 * scale, "momentum rate {p:e} (scale {scale:e})");
+                prop_assert!(en.abs() <= 1e-13 * scale, "energy rate {en:e} (scale {scale:e})");
+            }
+        }
+    }
+
+    /// The paper's GSPM is not pairwise antisymmetric: on a generic state its rates change the
+    /// total momentum. (This documents the property the shock-tube report measures.)
+    #[test]
+    fn paper_gspm_does_not_conserve_momentum() {
+        let n = 60;
+        let gaps: Vec<f64> = (0..n)
+            .map(|i| 0.01 + 0.004 * ((i * 7 % 5) as f64 - 2.0) / 2.0)
+            .collect();
+        let v: Vec<f64> = (0..n).map(|i| (i as f64 * 0.3).sin()).collect();
+        let rho: Vec<f64> = (0..n).map(|i| 1.0 + 0.5 * (i as f64 * 0.2).cos()).collect();
+        let e = vec![2.0; n];
+        let (p, _, scale) = totals(
+            SchemeOptions::paper(Scheme::Gspm),
+            state(&gaps, &v, &rho, &e),
+        );
+        assert!(
+            p.abs() > 1e-6 * scale,
+            "momentum rate {p:e} unexpectedly conserved"
+        );
+    }
+
+    #[test]
+    fn mass_is_exactly_conserved_by_construction() {
+        use crate::integrator::{Simulation, TimeStep};
+        use crate::scenes::shock_tube::RiemannScene;
+        let scene = RiemannScene::paper(1);
+        let material = GasMaterial(scene.gas());
+        let initial = scene.particles();
+        let m0 = initial.total_mass();
+        for scheme in [Scheme::Sph, Scheme::Gspm] {
+            let mut sim = Simulation::new(
+                initial.clone(),
+                &material,
+                SchemeOptions::paper(scheme),
+                TimeStep::Fixed(scene.dt),
+                SearchMethod::Sorted,
+            );
+            sim.run_until(0.1).unwrap();
+            assert_eq!(
+                sim.state().total_mass(),
+                m0,
+                "{scheme}: particle masses never change"
+            );
+        }
+    }
+}
