@@ -84,6 +84,8 @@ pub struct Simulation<'m> {
     work: Workspace,
     rates: Rates,
     half_step: Particles,
+    last_good: Particles,
+    last_good_time: f64,
     time: f64,
     last_dt: f64,
     steps: usize,
@@ -106,6 +108,8 @@ impl<'m> Simulation<'m> {
         let n = initial.len();
         Self {
             half_step: initial.clone(),
+            last_good: initial.clone(),
+            last_good_time: 0.0,
             state: initial,
             material,
             options,
@@ -247,7 +251,17 @@ impl<'m> Simulation<'m> {
         self.last_dt = dt;
         self.steps += 1;
         self.material.update(self.time, &mut self.state);
-        check_health(&self.state, self.time)
+        check_health(&self.state, self.time)?;
+        // keep the last healthy state (a copy into a buffer of the same size: no allocation)
+        self.last_good.clone_from(&self.state);
+        self.last_good_time = self.time;
+        Ok(())
+    }
+
+    /// The raw leapfrog state after the last step that passed the health check, and its time
+    /// (the initial state before the first step).
+    pub fn last_good(&self) -> (f64, &Particles) {
+        (self.last_good_time, &self.last_good)
     }
 
     /// Run until `t_end` (the last step is shortened to land on it).

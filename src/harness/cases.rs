@@ -616,10 +616,16 @@ fn run_riemann(scene: &RiemannScene, options: SchemeOptions, req: &CaseRequest) 
     sorted.sort_by(f64::total_cmp);
     let record = run_riemann_scene(scene, options, &sorted, req.neighbors);
     let mut files = Vec::new();
+    let mut details_last_good = None;
     for (text, t) in &req.snapshots {
         if let Some((_, state)) = record.snapshots.iter().find(|(ts, _)| ts == t) {
             files.push((format!("t_{text}.csv"), particles_csv(state)));
         }
+    }
+    if let Some((t, state)) = &record.last_good {
+        // a breakdown keeps the last healthy state for diagnosis
+        files.push(("last_good.csv".into(), particles_csv(state)));
+        details_last_good = Some(*t);
     }
     if let Some(state) = &record.final_state {
         files.push(("final.csv".into(), particles_csv(state)));
@@ -640,6 +646,7 @@ fn run_riemann(scene: &RiemannScene, options: SchemeOptions, req: &CaseRequest) 
     }
     if let Some(f) = &record.failure {
         details["failure"] = serde_json::to_value(f).expect("failure serialises");
+        details["last_good_time"] = serde_json::json!(details_last_good);
     }
     let (energy, conservation) = budget_summaries(&record.budgets, record.final_state.as_ref());
     let summary = RunSummary {

@@ -76,6 +76,8 @@ pub struct RunRecord {
     pub budgets: Vec<Budget>,
     /// The failure, if any.
     pub failure: Option<SimulationFailure>,
+    /// When the run failed: the last healthy (raw leapfrog) state and its time.
+    pub last_good: Option<(f64, Particles)>,
 }
 
 impl RunRecord {
@@ -134,7 +136,12 @@ pub fn run_forced(
             Err(f) => failure = Some(f),
         }
     }
+    let last_good = failure.is_some().then(|| {
+        let (t, state) = sim.last_good();
+        (t, state.clone())
+    });
     RunRecord {
+        last_good,
         final_state,
         snapshots,
         steps: sim.steps(),

@@ -727,8 +727,14 @@ fn run_shock_tube_cspm_breaks_down() {
         !out.join("final.csv").exists(),
         "a failed run must not write final.csv"
     );
-    assert_eq!(entries(&out), vec!["summary.json"]);
+    // the last healthy state is kept for diagnosis
+    assert_eq!(entries(&out), vec!["last_good.csv", "summary.json"]);
+    let last = fs::read_to_string(out.join("last_good.csv")).unwrap();
+    assert!(last.starts_with("x,m,rho,v,p,e,h\n") && last.lines().count() == 401);
     let j = read_json(&out.join("summary.json"));
+    assert!(
+        j["details"]["last_good_time"].as_f64().unwrap() < j["outcome"]["time"].as_f64().unwrap()
+    );
     let outcome = &j["outcome"];
     assert_eq!(outcome["status"], "failed", "{j}");
     let cause = outcome["cause"].as_str().expect("cause string");
