@@ -3,12 +3,14 @@
 pub mod atomic;
 pub mod cases;
 pub mod catalog;
+pub mod class_grid;
 pub mod norms;
 pub mod order;
 pub mod plot;
 pub mod report;
 pub mod run;
 pub mod shock_metrics;
+pub mod stability;
 pub mod studies;
 pub mod summary;
 pub mod verify;

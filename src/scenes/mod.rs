@@ -1,4 +1,5 @@
 //! Scenes: initial particles, reference solutions and the paper's default parameters.
 
 pub mod discontinuous;
+pub mod disorder;
 pub mod shock_tube;
