@@ -2,6 +2,7 @@
 
 pub mod discontinuous;
 pub mod shock_tube;
+pub mod stability;
 
 use super::catalog::Study;
 use serde::Deserialize;
@@ -22,7 +23,7 @@ pub struct StudyResult {
 }
 
 /// The study kinds the catalog may name.
-pub const KINDS: [&str; 2] = ["discontinuous-function", "shock-tube"];
+pub const KINDS: [&str; 3] = ["discontinuous-function", "shock-tube", "stability"];
 
 /// A typed view of a study file, used to check its keys with line numbers.
 #[derive(Deserialize)]
@@ -55,6 +56,7 @@ pub fn validate(kind: &str, text: &str) -> Result<(), String> {
     match kind {
         "discontinuous-function" => check_keys::<discontinuous::Params>(text),
         "shock-tube" => check_keys::<shock_tube::Params>(text),
+        "stability" => check_keys::<stability::Params>(text),
         other => Err(format!(
             "unknown study kind '{other}' (known: {})",
             KINDS.join(", ")
@@ -76,6 +78,7 @@ pub fn run(study: &Study, quick: bool) -> Result<StudyResult, String> {
             &study.study.name,
         )),
         "shock-tube" => shock_tube::run(&params(study, quick)?),
+        "stability" => stability::run(&params(study, quick)?),
         other => Err(format!("unknown study kind '{other}'")),
     }
 }
