@@ -3,6 +3,7 @@
 pub mod discontinuous;
 pub mod shock_tube;
 pub mod stability;
+pub mod work_precision;
 
 use super::catalog::Study;
 use serde::Deserialize;
@@ -23,7 +24,12 @@ pub struct StudyResult {
 }
 
 /// The study kinds the catalog may name.
-pub const KINDS: [&str; 3] = ["discontinuous-function", "shock-tube", "stability"];
+pub const KINDS: [&str; 4] = [
+    "discontinuous-function",
+    "shock-tube",
+    "stability",
+    "work-precision",
+];
 
 /// A typed view of a study file, used to check its keys with line numbers.
 #[derive(Deserialize)]
@@ -57,6 +63,7 @@ pub fn validate(kind: &str, text: &str) -> Result<(), String> {
         "discontinuous-function" => check_keys::<discontinuous::Params>(text),
         "shock-tube" => check_keys::<shock_tube::Params>(text),
         "stability" => check_keys::<stability::Params>(text),
+        "work-precision" => check_keys::<work_precision::Params>(text),
         other => Err(format!(
             "unknown study kind '{other}' (known: {})",
             KINDS.join(", ")
@@ -79,6 +86,7 @@ pub fn run(study: &Study, quick: bool) -> Result<StudyResult, String> {
         )),
         "shock-tube" => shock_tube::run(&params(study, quick)?),
         "stability" => stability::run(&params(study, quick)?),
+        "work-precision" => work_precision::run(&params(study, quick)?),
         other => Err(format!("unknown study kind '{other}'")),
     }
 }

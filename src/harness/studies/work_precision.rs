@@ -1,0 +1,602 @@
+//! The work-precision study: what each scheme costs for a given accuracy.
+//!
+//! Per scene, every scheme variant runs over its resolutions; each run gives one point
+//! (cost, L1(rho)) with the cost either in **pair interactions** (the pairs visited by all rate
+//! evaluations: deterministic, machine-independent) or in **wall seconds** of the time loop
+//! (machine- and load-dependent). Both come from the same run, so the lines compare fairly.
+//! Runs are made one after another (never two of this study at once), and a run shorter than
+//! `min_timing_seconds` is repeated (identically: the results are deterministic) up to
+//! `max_repeats` times, keeping the smallest wall time, the usual estimate least disturbed by
+//! other work on the machine.
+//!
+//! For an accuracy level `L`, a variant's cost is interpolated linearly in log-log between the
+//! two successive resolutions whose errors bracket `L` (the first crossing from the coarse end);
+//! a level already met at the coarsest resolution costs *at most* that run; a level never met is
+//! *not reached* (no extrapolation).
+
+use super::StudyResult;
+use crate::harness::cases::parse_variant;
+use crate::harness::order::observed_order;
+use crate::harness::plot::{Chart, Series, SeriesStyle, render_svg};
+use crate::harness::report::{round6, table};
+use crate::harness::run::RunSpec;
+use crate::harness::shock_metrics::measure;
+use crate::harness::stability::short;
+use crate::integrator::TimeStep;
+use crate::material::GasMaterial;
+use crate::neighbors::SearchMethod;
+use crate::scenes::shock_tube::RiemannScene;
+use crate::schemes::SchemeOptions;
+use serde::Deserialize;
+use std::collections::BTreeMap;
+
+/// Parameters of the study.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Params {
+    /// Scenes: `shock-tube` (and `tnt-slab` once that scene exists).
+    pub scenes: Vec<String>,
+    /// Scheme variants (names as `gspm run` writes them).
+    pub variants: Vec<String>,
+    /// Refinement factors `k` (shock tube: `N = 400 k`, `h` and `dt` scaled by `1/k`).
+    pub refinement: Vec<usize>,
+    /// Accuracy levels of L1(rho) for the cheapest-scheme table (descending).
+    pub levels: Vec<f64>,
+    /// Repeat a run until its repetitions add up to this many seconds ...
+    pub min_timing_seconds: f64,
+    /// ... but at most this many times.
+    pub max_repeats: usize,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Self {
+            scenes: vec!["shock-tube".into()],
+            variants: vec!["sph".into(), "gspm".into()],
+            refinement: vec![1, 2, 4],
+            levels: vec![1e-2, 5e-3],
+            min_timing_seconds: 0.1,
+            max_repeats: 3,
+        }
+    }
+}
+
+/// One run: its resolution, error and costs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WorkPoint {
+    /// Refinement factor.
+    pub k: usize,
+    /// Particles.
+    pub particles: usize,
+    /// Steps.
+    pub steps: usize,
+    /// L1(rho) in the scene's window (`None` if the run broke down).
+    pub l1_rho: Option<f64>,
+    /// Pair interactions.
+    pub pairs: u64,
+    /// Smallest wall time over the repetitions.
+    pub wall: f64,
+    /// Repetitions made.
+    pub repeats: usize,
+    /// The breakdown, if the run failed.
+    pub failure: Option<String>,
+}
+
+/// The cost of reaching an accuracy level.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LevelCost {
+    /// Interpolated between two resolutions.
+    Interpolated(f64),
+    /// Already met by the coarsest resolution: at most this.
+    AtMost(f64),
+    /// Not met by any resolution.
+    NotReached,
+}
+
+impl LevelCost {
+    /// The cost as a number (`None` when not reached).
+    pub fn value(self) -> Option<f64> {
+        match self {
+            LevelCost::Interpolated(c) | LevelCost::AtMost(c) => Some(c),
+            LevelCost::NotReached => None,
+        }
+    }
+
+    fn text(self, fmt: impl Fn(f64) -> String) -> String {
+        match self {
+            LevelCost::Interpolated(c) => fmt(c),
+            LevelCost::AtMost(c) => format!("≤ {}", fmt(c)),
+            LevelCost::NotReached => "not reached".into(),
+        }
+    }
+}
+
+/// The cost at which the error first falls to `level`, from points `(cost, error)` in order of
+/// increasing resolution (see the module documentation). Points with a non-finite or
+/// non-positive cost or error are skipped.
+pub fn cost_at_level(points: &[(f64, f64)], level: f64) -> LevelCost {
+    let pts: Vec<(f64, f64)> = points
+        .iter()
+        .copied()
+        .filter(|(c, e)| c.is_finite() && *c > 0.0 && e.is_finite() && *e > 0.0)
+        .collect();
+    let Some(i) = pts.iter().position(|&(_, e)| e <= level) else {
+        return LevelCost::NotReached;
+    };
+    if i == 0 {
+        return LevelCost::AtMost(pts[0].0);
+    }
+    let ((c0, e0), (c1, e1)) = (pts[i - 1], pts[i]);
+    let t = (level.ln() - e0.ln()) / (e1.ln() - e0.ln());
+    LevelCost::Interpolated((c0.ln() + t * (c1.ln() - c0.ln())).exp())
+}
+
+/// A scene of the study at refinement `k`, with its measurement.
+enum SceneCase {
+    Riemann(RiemannScene),
+}
+
+fn scene_case(name: &str, k: usize) -> Result<SceneCase, String> {
+    match name {
+        "shock-tube" => Ok(SceneCase::Riemann(RiemannScene::paper(k))),
+        // Hook for the TNT slab (issue 6 asks for it): when `scenes::tnt_slab` exists, add an arm
+        // that builds the slab at 1000 k particles with its JWL material and measures L1(rho)
+        // against the C-J + Taylor-wave reference, and list "tnt-slab" in verification.
+        "tnt-slab" => Err(
+            "scene 'tnt-slab' is not available on this branch yet (see the hook in \
+             src/harness/studies/work_precision.rs)"
+                .into(),
+        ),
+        other => Err(format!("unknown scene '{other}' (known: shock-tube)")),
+    }
+}
+
+fn run_point(
+    case: &SceneCase,
+    options: SchemeOptions,
+    k: usize,
+    p: &Params,
+) -> Result<WorkPoint, String> {
+    let SceneCase::Riemann(scene) = case;
+    let spec = RunSpec {
+        initial: scene.particles(),
+        options,
+        time_step: TimeStep::Fixed(scene.dt),
+        t_end: scene.t_end,
+        snapshots: vec![],
+        search: SearchMethod::Sorted,
+        record_budgets: false,
+    };
+    let material = GasMaterial(scene.gas());
+    let record = crate::harness::run::run(&spec, &material);
+    let mut wall = record.wall_seconds;
+    let mut spent = wall;
+    let mut repeats = 1;
+    while spent < p.min_timing_seconds && repeats < p.max_repeats {
+        let again = crate::harness::run::run(&spec, &material);
+        if again.pair_interactions != record.pair_interactions || again.steps != record.steps {
+            return Err("a repeated run differed: runs must be deterministic".into());
+        }
+        wall = wall.min(again.wall_seconds);
+        spent += again.wall_seconds;
+        repeats += 1;
+    }
+    let l1_rho = match (&record.final_state, scene.exact()) {
+        (Some(state), Ok(sol)) => measure(
+            state,
+            &sol,
+            &scene.gas(),
+            scene.x0,
+            scene.t_end,
+            scene.window(scene.t_end),
+        )
+        .errors
+        .get("rho")
+        .map(|e| e.l1)
+        .filter(|v| v.is_finite()),
+        _ => None,
+    };
+    Ok(WorkPoint {
+        k,
+        particles: scene.particle_count(),
+        steps: record.steps,
+        l1_rho,
+        pairs: record.pair_interactions,
+        wall,
+        repeats,
+        failure: record.failure.map(|f| {
+            crate::harness::stability::Breakdown {
+                cause: f.cause.name(),
+                time: Some(f.time),
+            }
+            .describe()
+        }),
+    })
+}
+
+/// A level as a metric key: `1e-2`, `5e-3`, `2.5e-3`.
+pub fn level_key(level: f64) -> String {
+    let exp = level.log10().floor() as i32;
+    let mant = level / 10f64.powi(exp);
+    let mant = (mant * 1000.0).round() / 1000.0;
+    if (mant - mant.round()).abs() < 1e-9 {
+        format!("{}e{exp}", mant.round() as i64)
+    } else {
+        format!("{mant}e{exp}")
+    }
+}
+
+fn check_params(p: &Params) -> Result<(), String> {
+    if p.scenes.is_empty() || p.variants.is_empty() {
+        return Err("scenes and variants must not be empty".into());
+    }
+    if p.refinement.is_empty()
+        || p.refinement.contains(&0)
+        || p.refinement.windows(2).any(|w| w[1] <= w[0])
+    {
+        return Err("refinement must be ascending positive integers".into());
+    }
+    if p.levels.is_empty()
+        || p.levels.iter().any(|l| !(l.is_finite() && *l > 0.0))
+        || p.levels.windows(2).any(|w| w[1] >= w[0])
+    {
+        return Err("levels must be descending positive numbers".into());
+    }
+    if !(p.min_timing_seconds.is_finite() && p.min_timing_seconds >= 0.0) || p.max_repeats == 0 {
+        return Err("min_timing_seconds must be >= 0 and max_repeats >= 1".into());
+    }
+    Ok(())
+}
+
+fn pairs_text(c: f64) -> String {
+    format!("{:.3e}", c)
+}
+
+fn seconds_text(c: f64) -> String {
+    format!("{} s", short(c))
+}
+
+/// Run the study.
+pub fn run(p: &Params) -> Result<StudyResult, String> {
+    check_params(p)?;
+    let variants: Vec<(String, SchemeOptions)> = p
+        .variants
+        .iter()
+        .map(|v| parse_variant(v).map(|o| (v.clone(), o)))
+        .collect::<Result<_, _>>()?;
+    let mut metrics = BTreeMap::new();
+    let mut golden = serde_json::Map::new();
+    let mut charts = Vec::new();
+    let mut md = String::from(
+        "What each scheme costs for a given accuracy. Every variant runs over the resolutions; \
+         each run gives L1(rho) in the scene's window and two costs from **the same run**: the pair \
+         interactions (pairs visited by all rate evaluations; deterministic, the machine-independent \
+         measure of work) and the wall seconds of the time loop (this machine, its load at the \
+         time: not in golden snapshots or gates). Runs are made one after another; a run shorter \
+         than ",
+    );
+    md.push_str(&format!(
+        "{} s is repeated identically up to {} times and the smallest wall time kept. \
+         For an accuracy level, a variant's cost is interpolated linearly in log-log between the two \
+         resolutions whose errors first bracket it; `≤` means the coarsest run already meets it, \
+         `not reached` that no run does (no extrapolation).\n\n",
+        short(p.min_timing_seconds),
+        p.max_repeats
+    ));
+    md.push_str(
+        "Scenes: the paper's shock tube (N = 400 k, h and dt scaled by 1/k). **TNT slab: not yet** \
+         — the `tnt-slab` scene is being built on another branch; this study has a hook for it \
+         (`scene_case` in `src/harness/studies/work_precision.rs`) and will list it in \
+         `verification/work-precision.toml` once it exists.\n\n",
+    );
+    for scene_name in &p.scenes {
+        let cases: Vec<(usize, SceneCase)> = p
+            .refinement
+            .iter()
+            .map(|&k| scene_case(scene_name, k).map(|c| (k, c)))
+            .collect::<Result<_, _>>()?;
+        // one after another, so that the runs of this study never compete with each other, and
+        // resolution by resolution across the variants, so that a change of the machine's load
+        // during the study affects every line alike
+        let mut lines: Vec<(String, Vec<WorkPoint>)> = variants
+            .iter()
+            .map(|(v, _)| (v.clone(), Vec::new()))
+            .collect();
+        for (k, case) in &cases {
+            for ((_, options), (_, pts)) in variants.iter().zip(lines.iter_mut()) {
+                pts.push(run_point(case, *options, *k, p)?);
+            }
+        }
+        md.push_str(&format!("## {scene_name}\n\n"));
+        let mut rows = Vec::new();
+        let mut failed = 0usize;
+        let mut gscene = serde_json::Map::new();
+        for (v, pts) in &lines {
+            let mut gv = Vec::new();
+            for pt in pts {
+                let prefix = format!("{scene_name}.{v}.k{}", pt.k);
+                metrics.insert(format!("{prefix}.pairs"), pt.pairs as f64);
+                metrics.insert(format!("{prefix}.wall_seconds"), pt.wall);
+                if let Some(l1) = pt.l1_rho {
+                    metrics.insert(format!("{prefix}.l1_rho"), l1);
+                } else {
+                    failed += 1;
+                }
+                gv.push(serde_json::json!({
+                    "k": pt.k,
+                    "steps": pt.steps,
+                    "pairs": pt.pairs,
+                    "l1_rho": pt.l1_rho.map(round6),
+                    "failure": pt.failure,
+                }));
+                rows.push(vec![
+                    format!("`{v}`"),
+                    pt.particles.to_string(),
+                    pt.steps.to_string(),
+                    match (&pt.l1_rho, &pt.failure) {
+                        (Some(l1), _) => format!("{l1:.4e}"),
+                        (None, Some(f)) => format!("failed ({f})"),
+                        (None, None) => "failed".into(),
+                    },
+                    pt.pairs.to_string(),
+                    format!("{:.4}", pt.wall),
+                    if pt.pairs > 0 {
+                        format!("{:.1}", 1e9 * pt.wall / pt.pairs as f64)
+                    } else {
+                        "failed".into()
+                    },
+                    pt.repeats.to_string(),
+                ]);
+            }
+            let ns: Vec<f64> = pts.iter().map(|pt| pt.particles as f64).collect();
+            let pairs: Vec<f64> = pts.iter().map(|pt| pt.pairs as f64).collect();
+            if let Ok(fit) = observed_order(&ns, &pairs) {
+                metrics.insert(format!("{scene_name}.{v}.pairs_slope"), fit.slope);
+            }
+            gscene.insert(v.clone(), serde_json::Value::Array(gv));
+        }
+        metrics.insert(format!("{scene_name}.failed_runs"), failed as f64);
+        for (v, pts) in &lines {
+            if pts.iter().all(|pt| pt.l1_rho.is_none()) {
+                md.push_str(&format!(
+                    "`{v}` broke down at every resolution ({}), so it has no line and reaches no level.\n\n",
+                    pts.first()
+                        .and_then(|pt| pt.failure.clone())
+                        .unwrap_or_else(|| "failed".into())
+                ));
+            }
+        }
+        // charts
+        for (cost, file_suffix, x_label, title) in [
+            ("pairs", "pairs", "pair interactions", "pair interactions"),
+            ("wall", "wall", "wall seconds (this machine)", "wall time"),
+        ] {
+            let series: Vec<Series> = lines
+                .iter()
+                .map(|(v, pts)| {
+                    let ok: Vec<&WorkPoint> = pts.iter().filter(|pt| pt.l1_rho.is_some()).collect();
+                    Series {
+                        label: v.clone(),
+                        x: ok
+                            .iter()
+                            .map(|pt| {
+                                if cost == "pairs" {
+                                    pt.pairs as f64
+                                } else {
+                                    pt.wall
+                                }
+                            })
+                            .collect(),
+                        y: ok.iter().filter_map(|pt| pt.l1_rho).collect(),
+                        style: SeriesStyle::LineAndPoints,
+                    }
+                })
+                .collect();
+            let chart = Chart {
+                title: format!("{scene_name}: L1(rho) against {title}, one line per scheme"),
+                x_label: x_label.into(),
+                y_label: "L1(rho) in the window".into(),
+                log_x: true,
+                log_y: true,
+                series,
+                ..Chart::default()
+            };
+            if let Ok(svg) = render_svg(&chart) {
+                let file = format!("work-precision-{scene_name}-{file_suffix}.svg");
+                md.push_str(&format!(
+                    "![{scene_name}: L1(rho) against {title}]({file})\n\n"
+                ));
+                charts.push((file, svg));
+            }
+        }
+        // cheapest per level
+        let mut gcheap = serde_json::Map::new();
+        for (cost_name, text_of) in [
+            ("pairs", &pairs_text as &dyn Fn(f64) -> String),
+            ("wall", &seconds_text as &dyn Fn(f64) -> String),
+        ] {
+            md.push_str(&format!(
+                "### Cheapest scheme for a given L1(rho), by {}\n\n",
+                if cost_name == "pairs" {
+                    "pair interactions"
+                } else {
+                    "wall time (this machine)"
+                }
+            ));
+            let mut header: Vec<String> = vec!["L1(rho) level".into()];
+            header.extend(lines.iter().map(|(v, _)| format!("`{v}`")));
+            header.push("cheapest".into());
+            header.push("next cheapest costs".into());
+            let mut trows = Vec::new();
+            for &level in &p.levels {
+                let costs: Vec<(String, LevelCost)> = lines
+                    .iter()
+                    .map(|(v, pts)| {
+                        let xy: Vec<(f64, f64)> = pts
+                            .iter()
+                            .filter_map(|pt| {
+                                pt.l1_rho.map(|e| {
+                                    (
+                                        if cost_name == "pairs" {
+                                            pt.pairs as f64
+                                        } else {
+                                            pt.wall
+                                        },
+                                        e,
+                                    )
+                                })
+                            })
+                            .collect();
+                        (v.clone(), cost_at_level(&xy, level))
+                    })
+                    .collect();
+                let key = level_key(level);
+                for (v, c) in &costs {
+                    if let Some(value) = c.value() {
+                        let metric = if cost_name == "pairs" {
+                            "pairs_at"
+                        } else {
+                            "wall_at"
+                        };
+                        metrics.insert(format!("{scene_name}.{v}.{metric}.{key}"), value);
+                    }
+                }
+                if cost_name == "pairs"
+                    && let Some(sph) = costs
+                        .iter()
+                        .find(|(v, _)| v == "sph")
+                        .and_then(|(_, c)| c.value())
+                {
+                    for (v, c) in costs.iter().filter(|(v, _)| v != "sph") {
+                        if let Some(value) = c.value() {
+                            metrics.insert(
+                                format!("{scene_name}.{v}_over_sph.pairs_at.{key}"),
+                                value / sph,
+                            );
+                        }
+                    }
+                }
+                let mut ranked: Vec<(&String, f64)> = costs
+                    .iter()
+                    .filter_map(|(v, c)| c.value().map(|x| (v, x)))
+                    .collect();
+                ranked.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(b.0)));
+                let (cheapest, factor) = match ranked.as_slice() {
+                    [] => ("none reaches it".to_string(), String::new()),
+                    [(v, _)] => (format!("`{v}` (only one)"), String::new()),
+                    [(v, a), (w, b), ..] => (format!("`{v}`"), format!("{:.2}× (`{w}`)", b / a)),
+                };
+                if cost_name == "pairs" {
+                    gcheap.insert(
+                        key.clone(),
+                        serde_json::json!({
+                            "ranking": ranked.iter().map(|(v, _)| v.to_string()).collect::<Vec<_>>(),
+                            "pairs": ranked.iter().map(|(_, c)| round6(*c)).collect::<Vec<_>>(),
+                        }),
+                    );
+                }
+                let mut row = vec![format!("{level:.1e}")];
+                row.extend(costs.iter().map(|(_, c)| c.text(text_of)));
+                row.push(cheapest);
+                row.push(factor);
+                trows.push(row);
+            }
+            let header_refs: Vec<&str> = header.iter().map(String::as_str).collect();
+            md.push_str(&table(&header_refs, &trows));
+            md.push('\n');
+        }
+        md.push_str("### Every run\n\n");
+        md.push_str(&table(
+            &[
+                "variant",
+                "N",
+                "steps",
+                "L1(rho)",
+                "pair interactions",
+                "wall s (min)",
+                "ns per pair",
+                "repeats",
+            ],
+            &rows,
+        ));
+        md.push_str(&format!(
+            "\nReproduce a run: `gspm run {scene_name} --scheme <variant options> --particles N --out DIR` \
+             (its summary.json has wall_seconds and pair_interactions).\n\n"
+        ));
+        golden.insert(
+            scene_name.clone(),
+            serde_json::json!({"runs": gscene, "cheapest_by_pairs": gcheap}),
+        );
+    }
+    Ok(StudyResult {
+        metrics,
+        markdown: md,
+        charts,
+        golden: serde_json::Value::Object(golden),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cost_is_interpolated_in_log_log_between_the_bracketing_runs() {
+        // error halves when the cost quadruples: e = c^(-1/2)
+        let pts = [(1.0, 1.0), (4.0, 0.5), (16.0, 0.25)];
+        match cost_at_level(&pts, 0.5f64.powf(1.5)) {
+            LevelCost::Interpolated(c) => assert!((c - 8.0).abs() < 1e-12, "{c}"),
+            other => panic!("{other:?}"),
+        }
+        // exactly on a run
+        assert_eq!(
+            cost_at_level(&pts, 0.25)
+                .value()
+                .map(|c| (c - 16.0).abs() < 1e-12),
+            Some(true)
+        );
+    }
+
+    #[test]
+    fn levels_met_at_once_or_never_are_labelled() {
+        let pts = [(1.0, 1.0), (4.0, 0.5)];
+        assert_eq!(cost_at_level(&pts, 2.0), LevelCost::AtMost(1.0));
+        assert_eq!(cost_at_level(&pts, 0.1), LevelCost::NotReached);
+        assert_eq!(cost_at_level(&[], 0.1), LevelCost::NotReached);
+        assert_eq!(LevelCost::NotReached.text(pairs_text), "not reached");
+        assert_eq!(LevelCost::AtMost(1.0).text(seconds_text), "≤ 1 s");
+    }
+
+    #[test]
+    fn the_first_crossing_counts_and_bad_points_are_skipped() {
+        // non-monotone: the error dips below the level, rises, and falls again
+        let pts = [
+            (1.0, 1.0),
+            (2.0, f64::NAN),
+            (4.0, 0.25),
+            (8.0, 0.6),
+            (16.0, 0.1),
+        ];
+        match cost_at_level(&pts, 0.5) {
+            LevelCost::Interpolated(c) => assert!((c - 2.0).abs() < 1e-12, "{c}"),
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn level_keys_are_short() {
+        assert_eq!(level_key(1e-2), "1e-2");
+        assert_eq!(level_key(5e-3), "5e-3");
+        assert_eq!(level_key(2.5e-3), "2.5e-3");
+        assert_eq!(level_key(0.03), "3e-2");
+    }
+
+    #[test]
+    fn the_tnt_hook_says_what_is_missing() {
+        let Err(e) = scene_case("tnt-slab", 1) else {
+            panic!("tnt-slab should not exist on this branch")
+        };
+        assert!(e.contains("not available"));
+        assert!(scene_case("nope", 1).is_err());
+    }
+}
