@@ -3,6 +3,7 @@
 pub mod atomic;
 pub mod cases;
 pub mod catalog;
+pub mod class_grid;
 pub mod config;
 pub mod norms;
 pub mod order;
@@ -10,6 +11,7 @@ pub mod plot;
 pub mod report;
 pub mod run;
 pub mod shock_metrics;
+pub mod stability;
 pub mod studies;
 pub mod summary;
 pub mod verify;

@@ -5,6 +5,8 @@ pub mod exact_riemann;
 pub mod manufactured;
 pub mod operators;
 pub mod shock_tube;
+pub mod stability;
+pub mod work_precision;
 
 use super::catalog::Study;
 use serde::Deserialize;
@@ -25,12 +27,14 @@ pub struct StudyResult {
 }
 
 /// The study kinds the catalog may name.
-pub const KINDS: [&str; 5] = [
+pub const KINDS: [&str; 7] = [
     "discontinuous-function",
     "exact-riemann",
     "manufactured",
     "operators",
     "shock-tube",
+    "stability",
+    "work-precision",
 ];
 
 /// A typed view of a study file, used to check its keys with line numbers.
@@ -67,6 +71,8 @@ pub fn validate(kind: &str, text: &str) -> Result<(), String> {
         "exact-riemann" => check_keys::<exact_riemann::Params>(text),
         "operators" => check_keys::<operators::Params>(text),
         "manufactured" => check_keys::<manufactured::Params>(text),
+        "stability" => check_keys::<stability::Params>(text),
+        "work-precision" => check_keys::<work_precision::Params>(text),
         other => Err(format!(
             "unknown study kind '{other}' (known: {})",
             KINDS.join(", ")
@@ -115,6 +121,8 @@ pub fn check_params(study: &Study) -> Result<(), String> {
         "exact-riemann" => checked::<exact_riemann::Params>(study),
         "operators" => checked::<operators::Params>(study),
         "manufactured" => checked::<manufactured::Params>(study),
+        "stability" => checked::<stability::Params>(study),
+        "work-precision" => checked::<work_precision::Params>(study),
         other => Err(format!("unknown study kind '{other}'")),
     }
 }
@@ -136,6 +144,8 @@ pub fn run(study: &Study, quick: bool) -> Result<StudyResult, String> {
         "exact-riemann" => exact_riemann::run(&params(study, quick)?),
         "operators" => operators::run(&params(study, quick)?),
         "manufactured" => manufactured::run(&params(study, quick)?),
+        "stability" => stability::run(&params(study, quick)?),
+        "work-precision" => work_precision::run(&params(study, quick)?),
         other => Err(format!("unknown study kind '{other}'")),
     }
 }
