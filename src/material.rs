@@ -3,7 +3,7 @@
 //! A plain gas is its equation of state; the TNT slab adds a programmed burn that depends on
 //! position and time. The integrator calls [`Material::update`] whenever `rho` or `e` change.
 
-use crate::eos::{Eos, IdealGas};
+use crate::eos::{Eos, IdealGas, Jwl};
 use crate::particles::Particles;
 
 /// Fills `p` and `c` of every particle from its `rho`, `e` (and, for a burn, `x` and `t`).
@@ -32,5 +32,117 @@ impl Material for GasMaterial {
     /// Liu & Liu's code uses `c = sqrt((gamma - 1) e)` in its viscosity.
     fn book_sound_speed(&self, e: f64) -> Option<f64> {
         Some(((self.0.gamma() - 1.0) * e.max(0.0)).sqrt())
+    }
+}
+
+/// The linear burn ramp of the programmed burn: the fraction of a cell of width `width`
+/// centred on the particle that a front at distance `front` from the detonation point has
+/// swept, for a particle at distance `distance` from it,
+///
+/// ```text
+/// F = clamp((front - distance) / width + 1/2, 0, 1).
+/// ```
+///
+/// `F` is 0 until the front is `width/2` short of the particle, 1/2 when the front passes the
+/// particle's centre, 1 once it is `width/2` beyond; it never decreases as the front advances.
+#[inline]
+pub fn burn_fraction(front: f64, distance: f64, width: f64) -> f64 {
+    ((front - distance) / width + 0.5).clamp(0.0, 1.0)
+}
+
+/// JWL detonation products released by a programmed burn (the TNT slab of section 5.3).
+///
+/// A front leaves the detonation point `x_d` at `t = 0` and runs at the prescribed speed `D`
+/// in both directions; particle `i` is reached when `D t = |X_i - x_d|`, where `X_i` is its
+/// **initial** position (a Lagrangian label: the explosive ahead of the front is at rest in the
+/// exact solution, so initial and current positions agree there, and the burn does not depend
+/// on how a scheme happens to move unburnt particles). Its pressure is the burn fraction times
+/// eq. (27),
+///
+/// ```text
+/// p_i = F_i(t) p_JWL(rho_i, e_i),   F_i(t) = burn_fraction(D t, |X_i - x_d|, w),
+/// ```
+///
+/// and its sound speed is the adiabatic one of that material at frozen `F`,
+/// `c^2 = d(F p)/drho|_s = F ((dp/drho)_e + F p (dp/de)_rho / rho^2)`: it vanishes with `F`,
+/// so the unreacted explosive is a pressureless medium with zero impedance, and neither SPH's
+/// viscosity nor GSPM's interface solver (eqs 15-17) lets a disturbance run ahead of the front,
+/// as in the exact solution (whose unreacted explosive is at `p0 = 0`). The chemical energy
+/// `e0` is in `e` from the start; the burn only decides when it can do work, so total energy
+/// is conserved exactly by any scheme that conserves it for a plain equation of state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProgrammedBurn {
+    /// Equation of state of the products.
+    pub jwl: Jwl,
+    /// Detonation point `x_d` (m).
+    pub detonation_point: f64,
+    /// Front speed `D` (m/s).
+    pub speed: f64,
+    /// Ramp width `w` (m) of [`burn_fraction`].
+    pub width: f64,
+    /// Initial positions `X_i`, indexed like the particles.
+    pub initial_x: Vec<f64>,
+    /// Which sound speed the burning material reports.
+    pub sound_speed: BurnSoundSpeed,
+}
+
+/// The sound speed of a partly burnt particle (it sets SPH's viscosity and GSPM's impedance).
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    serde::Serialize,
+    serde::Deserialize,
+    clap::ValueEnum,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum BurnSoundSpeed {
+    /// The adiabatic sound speed of `F p_JWL` at frozen `F` (0 in the unreacted explosive).
+    #[default]
+    Frozen,
+    /// The products' sound speed at `(rho, e)` whatever `F` is, so the unreacted explosive
+    /// has the impedance of products at `(rho0, e0)` (a sensitivity option: a burning
+    /// neighbour then loads it before the front arrives).
+    Products,
+}
+
+impl ProgrammedBurn {
+    /// Burn fraction of particle `i` at time `t`.
+    #[inline]
+    pub fn fraction(&self, i: usize, t: f64) -> f64 {
+        burn_fraction(
+            self.speed * t.max(0.0),
+            (self.initial_x[i] - self.detonation_point).abs(),
+            self.width,
+        )
+    }
+
+    /// `(p, c)` of burnt fraction `f` at `(rho, e)`: `F p_JWL` and the frozen-`F` sound speed.
+    #[inline]
+    pub fn state(&self, f: f64, rho: f64, e: f64) -> (f64, f64) {
+        if f <= 0.0 && self.sound_speed == BurnSoundSpeed::Frozen {
+            return (0.0, 0.0);
+        }
+        let (p, dp_drho) = self.jwl.pressure_and_dp_drho(rho, e);
+        let dp_de = self.jwl.dp_de_at_rho(rho);
+        let c2 = match self.sound_speed {
+            BurnSoundSpeed::Frozen => f * (dp_drho + f * p * dp_de / (rho * rho)),
+            BurnSoundSpeed::Products => dp_drho + p * dp_de / (rho * rho),
+        };
+        (f * p, c2.max(0.0).sqrt())
+    }
+}
+
+impl Material for ProgrammedBurn {
+    fn update(&self, t: f64, state: &mut Particles) {
+        debug_assert_eq!(state.len(), self.initial_x.len());
+        for i in 0..state.len() {
+            let (p, c) = self.state(self.fraction(i, t), state.rho[i], state.e[i]);
+            state.p[i] = p;
+            state.c[i] = c;
+        }
     }
 }

@@ -105,6 +105,19 @@ impl Jwl {
         term(self.a, self.r1) + term(self.b, self.r2) + w * e
     }
 
+    /// Eq. (27) and `(dp/drho)_e` together, sharing the two exponentials:
+    /// `(p, dp/drho at constant e)`, equal to `(pressure, dp_drho_at_e)`.
+    #[inline]
+    pub fn pressure_and_dp_drho(&self, rho: f64, e: f64) -> (f64, f64) {
+        let v = self.relative_volume(rho);
+        let w = self.omega;
+        let (x1, x2) = (self.r1 * v, self.r2 * v);
+        let (a1, a2) = (self.a * (-x1).exp(), self.b * (-x2).exp());
+        let p = a1 * (1.0 - w / x1) + a2 * (1.0 - w / x2) + w * rho * e;
+        let dp = (a1 * (x1 - w - w / x1) + a2 * (x2 - w - w / x2)) / rho + w * e;
+        (p, dp)
+    }
+
     /// `(dp/de)_rho = omega rho` of eq. (27).
     pub fn dp_de_at_rho(&self, rho: f64) -> f64 {
         self.omega * rho
@@ -192,6 +205,19 @@ mod tests {
                 let c = tnt.sound_speed(rho, e);
                 assert!(c > 0.0, "c = {c} at rho = {rho}, e = {e}");
                 assert_relative_eq!(c, fd_sound_speed(&tnt, rho, e), max_relative = 1e-7);
+            }
+        }
+    }
+
+    #[test]
+    fn fused_pressure_and_derivative_match_the_separate_ones() {
+        let tnt = Jwl::tnt_llnl();
+        for &ratio in &[0.3, 0.8, 1.0, 1.37] {
+            for &e in &[2e6, 4.29e6, 6e6] {
+                let rho = ratio * tnt.rho0;
+                let (p, dp) = tnt.pressure_and_dp_drho(rho, e);
+                assert_relative_eq!(p, tnt.pressure(rho, e), max_relative = 1e-13);
+                assert_relative_eq!(dp, tnt.dp_drho_at_e(rho, e), max_relative = 1e-13);
             }
         }
     }

@@ -2,3 +2,4 @@
 
 pub mod discontinuous;
 pub mod shock_tube;
+pub mod tnt_slab;
