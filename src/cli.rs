@@ -5,6 +5,8 @@ use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use gspm::harness::atomic::{check_writable_dir, write_atomic};
 use gspm::harness::cases::{CaseRequest, SceneName, run_case};
+use gspm::harness::tnt_case::DetonationRequest;
+use gspm::material::BurnSoundSpeed;
 use gspm::neighbors::SearchMethod;
 use gspm::riemann::exact::{GasState, solve};
 use gspm::schemes::{DensityForm, GspmForm, Scheme, ViscositySoundSpeed};
@@ -36,7 +38,7 @@ struct Cli {
 enum Command {
     /// Run one scene with one scheme and write CSV snapshots and summary.json.
     #[command(
-        after_help = "Examples:\n  gspm run discontinuous-function --scheme sph --out out/f\n  gspm run shock-tube --scheme gspm --particles 1600 --snapshots 0.1,0.2 --out out/st\n  gspm run shock-tube --scheme sph --viscosity-sound-speed book --out out/book"
+        after_help = "Examples:\n  gspm run discontinuous-function --scheme sph --out out/f\n  gspm run shock-tube --scheme gspm --particles 1600 --snapshots 0.1,0.2 --out out/st\n  gspm run shock-tube --scheme sph --viscosity-sound-speed book --out out/book\n  gspm run tnt-slab --scheme gspm --particles 1000 --snapshots 4e-6,12e-6 --out out/tnt"
     )]
     Run(RunArgs),
     /// Run the verification catalog and write markdown reports, charts and summary.json.
@@ -62,7 +64,8 @@ struct RunArgs {
     /// The scheme.
     #[arg(long, default_value = "gspm")]
     scheme: Scheme,
-    /// Number of particles (shock tube: a multiple of 400; Toro tests: per unit length).
+    /// Number of particles (shock tube: a multiple of 400; Toro tests: per unit length;
+    /// tnt-slab: 40 to 1e6, dt = 1e-9 (1000/N) s).
     #[arg(long, allow_negative_numbers = true)]
     particles: Option<i64>,
     /// End time in seconds.
@@ -77,7 +80,7 @@ struct RunArgs {
     /// Scene file (TOML).
     #[arg(long)]
     config: Option<PathBuf>,
-    /// h / dx (function scene).
+    /// h / dx (function scene; tnt-slab: h0 / dx).
     #[arg(long, value_parser = finite_number, allow_negative_numbers = true)]
     h_ratio: Option<f64>,
     /// Smoothing length override (particle scenes).
@@ -98,6 +101,24 @@ struct RunArgs {
     /// GSPM variant.
     #[arg(long)]
     gspm_form: Option<GspmForm>,
+    /// tnt-slab: JWL set A,B,R1,R2,OMEGA,RHO0 in SI units (default LLNL TNT).
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true, value_parser = finite_number)]
+    jwl: Option<Vec<f64>>,
+    /// tnt-slab: detonation energy e0 in J/kg (default 4.29e6).
+    #[arg(long, value_parser = finite_number, allow_negative_numbers = true)]
+    e0: Option<f64>,
+    /// tnt-slab: programmed-burn front speed D in m/s (default 6930).
+    #[arg(long, value_parser = finite_number, allow_negative_numbers = true)]
+    detonation_speed: Option<f64>,
+    /// tnt-slab: detonation point in m, inside [-0.1, 0.1] (default 0).
+    #[arg(long, value_parser = finite_number, allow_negative_numbers = true)]
+    detonation_point: Option<f64>,
+    /// tnt-slab: burn ramp width in particle spacings (default 1.5).
+    #[arg(long, value_parser = finite_number, allow_negative_numbers = true)]
+    burn_cells: Option<f64>,
+    /// tnt-slab: sound speed of partly burnt particles (frozen = of F p_JWL, products = of p_JWL).
+    #[arg(long)]
+    burn_sound_speed: Option<BurnSoundSpeed>,
     /// Output folder.
     #[arg(long)]
     out: PathBuf,
@@ -204,6 +225,14 @@ fn run(args: RunArgs) -> Result<i32> {
         viscosity_sound_speed: args.viscosity_sound_speed,
         density: args.density,
         gspm_form: args.gspm_form,
+        detonation: DetonationRequest {
+            jwl: args.jwl,
+            e0: args.e0,
+            detonation_speed: args.detonation_speed,
+            detonation_point: args.detonation_point,
+            burn_cells: args.burn_cells,
+            burn_sound_speed: args.burn_sound_speed,
+        },
     };
     // Validate everything before touching the output folder.
     gspm::harness::cases::prepare(&req).map_err(|e| bad(e.to_string()))?;

@@ -36,6 +36,8 @@ pub enum SceneName {
     Toro4,
     /// Toro's test 5 (collision of two shocks' products).
     Toro5,
+    /// The paper's TNT slab detonation (section 5.3).
+    TntSlab,
 }
 
 impl SceneName {
@@ -49,6 +51,7 @@ impl SceneName {
             SceneName::Toro3 => "toro-3",
             SceneName::Toro4 => "toro-4",
             SceneName::Toro5 => "toro-5",
+            SceneName::TntSlab => "tnt-slab",
         }
     }
 }
@@ -76,7 +79,7 @@ pub enum InputError {
     },
 }
 
-fn out_of_range(name: &str, value: impl std::fmt::Display, allowed: &str) -> InputError {
+pub(super) fn out_of_range(name: &str, value: impl std::fmt::Display, allowed: &str) -> InputError {
     InputError::OutOfRange {
         name: name.into(),
         value: value.to_string(),
@@ -113,6 +116,8 @@ pub struct CaseRequest {
     pub density: Option<DensityForm>,
     /// GSPM variant.
     pub gspm_form: Option<GspmForm>,
+    /// TNT-slab parameters (JWL set, burn, detonation point).
+    pub detonation: super::tnt_case::DetonationRequest,
 }
 
 /// The files and summary of a finished case.
@@ -191,6 +196,8 @@ pub enum PreparedCase {
     Function(FunctionScene, Scheme),
     /// A Riemann-problem scene with its scheme options.
     Riemann(RiemannScene, SchemeOptions),
+    /// The TNT slab with its scheme options.
+    Tnt(Box<crate::scenes::tnt_slab::TntSlab>, SchemeOptions),
 }
 
 /// Validate the request completely, without running anything.
@@ -205,11 +212,18 @@ pub fn prepare(req: &CaseRequest) -> Result<PreparedCase, InputError> {
             return Err(out_of_range("--snapshots", text, "finite times > 0"));
         }
     }
+    if scene != SceneName::TntSlab {
+        super::tnt_case::reject_for_other_scenes(req, scene.name())?;
+    }
     match scene {
         SceneName::DiscontinuousFunction => Ok(PreparedCase::Function(
             function_scene(req)?,
             req.scheme.unwrap_or(Scheme::Gspm),
         )),
+        SceneName::TntSlab => {
+            let (scene, options) = super::tnt_case::prepare(req)?;
+            Ok(PreparedCase::Tnt(Box::new(scene), options))
+        }
         _ => Ok(PreparedCase::Riemann(
             riemann_scene(scene, req)?,
             scheme_options(req),
@@ -222,6 +236,7 @@ pub fn run_case(req: &CaseRequest) -> Result<CaseOutput, InputError> {
     Ok(match prepare(req)? {
         PreparedCase::Function(scene, scheme) => run_function(&scene, scheme),
         PreparedCase::Riemann(scene, options) => run_riemann(&scene, options, req),
+        PreparedCase::Tnt(scene, options) => super::tnt_case::run(&scene, options, req),
     })
 }
 
@@ -326,7 +341,7 @@ fn run_function(scene: &FunctionScene, scheme: Scheme) -> CaseOutput {
     finish(files, summary)
 }
 
-fn finish(mut files: Vec<(String, String)>, summary: RunSummary) -> CaseOutput {
+pub(super) fn finish(mut files: Vec<(String, String)>, summary: RunSummary) -> CaseOutput {
     files.push(("summary.json".into(), summary.to_json()));
     CaseOutput { files, summary }
 }

@@ -3,6 +3,7 @@
 pub mod atomic;
 pub mod cases;
 pub mod catalog;
+pub mod detonation_metrics;
 pub mod norms;
 pub mod order;
 pub mod plot;
@@ -11,4 +12,5 @@ pub mod run;
 pub mod shock_metrics;
 pub mod studies;
 pub mod summary;
+pub mod tnt_case;
 pub mod verify;
