@@ -1,6 +1,7 @@
 //! Study runners: each turns its catalog parameters into metrics, a report and charts.
 
 pub mod discontinuous;
+pub mod tnt;
 
 use super::catalog::Study;
 use serde::Deserialize;
@@ -21,7 +22,7 @@ pub struct StudyResult {
 }
 
 /// The study kinds the catalog may name.
-pub const KINDS: [&str; 1] = ["discontinuous-function"];
+pub const KINDS: [&str; 2] = ["discontinuous-function", "tnt-slab"];
 
 /// A typed view of a study file, used to check its keys with line numbers.
 #[derive(Deserialize)]
@@ -53,6 +54,7 @@ fn check_keys<P: DeserializeOwned + Default>(text: &str) -> Result<(), String> {
 pub fn validate(kind: &str, text: &str) -> Result<(), String> {
     match kind {
         "discontinuous-function" => check_keys::<discontinuous::Params>(text),
+        "tnt-slab" => check_keys::<tnt::Params>(text),
         other => Err(format!(
             "unknown study kind '{other}' (known: {})",
             KINDS.join(", ")
@@ -73,6 +75,7 @@ pub fn run(study: &Study, quick: bool) -> Result<StudyResult, String> {
             &params(study, quick)?,
             &study.study.name,
         )),
+        "tnt-slab" => tnt::run(&params(study, quick)?, &study.study.name),
         other => Err(format!("unknown study kind '{other}'")),
     }
 }
