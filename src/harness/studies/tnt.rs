@@ -850,6 +850,9 @@ pub fn run(p: &Params, name: &str) -> Result<StudyResult, String> {
     ));
     md.push('\n');
     if let Some(&(tot, kin, int, front, behind)) = source_summary.get("gspm") {
+        let exact_rate = 100.0 * exact_k.last().map(|e| e.1).unwrap_or(f64::NAN)
+            / main_scene.e0
+            / (p.t_end * 1e6);
         let drift = metrics
             .get("gspm.energy.final_relative_change")
             .copied()
@@ -858,12 +861,13 @@ pub fn run(p: &Params, name: &str) -> Result<StudyResult, String> {
             "Reading: the paper-form GSPM changes the total energy by {:+.2} % over the run, at a mean {:+.3} % per us \
              (mean rate over the second half of the run / first half = {:.3}: a rate that does not grow with the \
              burnt length belongs to the fronts, whose strength is steady in 1D), {:+.3} % per us of it ahead of \
-             the cut (the fronts) against {:+.3} % behind it, at most {} % per us within 4 h0 of the free ends. By \
-             term, its internal-energy equation (eq. 23) takes {:+.3} % per us while its momentum equation (eq. 22) \
-             gives the kinetic energy {:+.3} % (exact: -+{:.3} %). The interface velocity v* of eq. (15) that drives \
-             eqs (21) and (23) carries the pressure-jump term (p_i - p_j)/(Z_i + Z_j); at the front, where the \
-             unreacted side has no impedance, it is of the order of the particle velocity itself, so eq. (23) sees \
-             an expansion that the momentum equation (eq. 22), driven by p*, does not pay for.\n\n",
+             the cut (the fronts) against {:+.3} % behind it, at most {} % per us within 4 h0 of the free ends (the \
+             fronts reach them only at 14.43 us). By term, its internal-energy equation (eq. 23) takes {:+.3} % per us \
+             while its momentum equation (eq. 22) gives the kinetic energy {:+.3} % (exact: -{:.3} % and +{:.3} %). \
+             The interface velocity v* of eq. (15) that drives eqs (21) and (23) carries the pressure-jump term \
+             (p_i - p_j)/(Z_i + Z_j); where p jumps by about 10 GPa between neighbours at the front it is of the \
+             order of the particle velocity itself (p/Z is about 1000 m/s), so eq. (23) sees an expansion that the \
+             momentum equation (eq. 22), driven by p*, does not pay for.\n\n",
             100.0 * drift,
             100.0 * tot,
             metrics.get("gspm.energy_rate.late_over_early").copied().unwrap_or(f64::NAN),
@@ -872,7 +876,8 @@ pub fn run(p: &Params, name: &str) -> Result<StudyResult, String> {
             sci(100.0 * metrics.get("gspm.energy_rate.ends_max_per_us").copied().unwrap_or(f64::NAN)),
             100.0 * int,
             100.0 * kin,
-            100.0 * exact_k.last().map(|e| e.1).unwrap_or(f64::NAN) / main_scene.e0 / (p.t_end * 1e6),
+            exact_rate,
+            exact_rate,
         ));
     }
 
