@@ -47,6 +47,8 @@ pub enum SceneName {
     #[value(name = "toro-5")]
     #[serde(rename = "toro-5")]
     Toro5,
+    /// The paper's TNT slab detonation (section 5.3).
+    TntSlab,
 }
 
 impl SceneName {
@@ -60,6 +62,7 @@ impl SceneName {
             SceneName::Toro3 => "toro-3",
             SceneName::Toro4 => "toro-4",
             SceneName::Toro5 => "toro-5",
+            SceneName::TntSlab => "tnt-slab",
         }
     }
 }
@@ -90,7 +93,7 @@ pub enum InputError {
 /// The largest particle count a run accepts (about 100 bytes of state and pairs per particle).
 pub const MAX_PARTICLES: i64 = 50_000_000;
 
-fn out_of_range(name: &str, value: impl std::fmt::Display, allowed: &str) -> InputError {
+pub(super) fn out_of_range(name: &str, value: impl std::fmt::Display, allowed: &str) -> InputError {
     InputError::OutOfRange {
         name: name.into(),
         value: value.to_string(),
@@ -135,6 +138,8 @@ pub struct CaseRequest {
     pub left: Option<[f64; 3]>,
     /// Right state `[rho, v, p]` (Riemann scenes).
     pub right: Option<[f64; 3]>,
+    /// TNT-slab parameters (JWL set, burn, detonation point).
+    pub detonation: super::tnt_case::DetonationRequest,
 }
 
 /// The files and summary of a finished case.
@@ -295,6 +300,8 @@ pub enum PreparedCase {
     Function(FunctionScene, Scheme),
     /// A Riemann-problem scene with its scheme options.
     Riemann(RiemannScene, SchemeOptions),
+    /// The TNT slab with its scheme options.
+    Tnt(Box<crate::scenes::tnt_slab::TntSlab>, SchemeOptions),
 }
 
 /// Validate the request completely, without running anything.
@@ -309,11 +316,24 @@ pub fn prepare(req: &CaseRequest) -> Result<PreparedCase, InputError> {
             return Err(out_of_range("--snapshots", text, "finite times > 0"));
         }
     }
+    if scene != SceneName::TntSlab {
+        super::tnt_case::reject_for_other_scenes(req, scene.name())?;
+    }
     match scene {
         SceneName::DiscontinuousFunction => Ok(PreparedCase::Function(
             function_scene(req)?,
             req.scheme.unwrap_or(Scheme::Gspm),
         )),
+        SceneName::TntSlab => {
+            if req.gamma.is_some() || req.left.is_some() || req.right.is_some() {
+                return Err(InputError::NotApplicable {
+                    option: "[gas]".into(),
+                    scene: scene.name().into(),
+                });
+            }
+            let (scene, options) = super::tnt_case::prepare(req)?;
+            Ok(PreparedCase::Tnt(Box::new(scene), options))
+        }
         _ => Ok(PreparedCase::Riemann(
             riemann_scene(scene, req)?,
             scheme_options(req),
@@ -326,6 +346,7 @@ pub fn run_case(req: &CaseRequest) -> Result<CaseOutput, InputError> {
     Ok(match prepare(req)? {
         PreparedCase::Function(scene, scheme) => run_function(&scene, scheme),
         PreparedCase::Riemann(scene, options) => run_riemann(&scene, options, req),
+        PreparedCase::Tnt(scene, options) => super::tnt_case::run(&scene, options, req),
     })
 }
 
@@ -434,7 +455,7 @@ fn run_function(scene: &FunctionScene, scheme: Scheme) -> CaseOutput {
     finish(files, summary)
 }
 
-fn finish(mut files: Vec<(String, String)>, summary: RunSummary) -> CaseOutput {
+pub(super) fn finish(mut files: Vec<(String, String)>, summary: RunSummary) -> CaseOutput {
     files.push(("summary.json".into(), summary.to_json()));
     CaseOutput { files, summary }
 }

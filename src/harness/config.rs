@@ -22,9 +22,19 @@
 //! gamma = 1.4
 //! left = [1.0, 0.0, 1.0]        # rho, v, p
 //! right = [0.25, 0.0, 0.1795]
+//!
+//! [detonation]                  # tnt-slab: JWL set, energy and programmed burn
+//! jwl = [3.712e11, 3.231e9, 4.15, 0.95, 0.30, 1630.0]   # A, B, R1, R2, omega, rho0
+//! e0 = 4.29e6
+//! detonation_speed = 6930.0
+//! detonation_point = 0.0
+//! burn_cells = 1.5
+//! burn_sound_speed = "frozen"
 //! ```
 
 use super::cases::{CaseRequest, SceneName};
+use super::tnt_case::DetonationRequest;
+use crate::material::BurnSoundSpeed;
 use crate::neighbors::SearchMethod;
 use crate::schemes::{DensityForm, GspmForm, Reconstruction, Scheme, ViscositySoundSpeed};
 use serde::Deserialize;
@@ -58,6 +68,24 @@ pub struct GasTable {
     pub right: Option<[f64; 3]>,
 }
 
+/// TNT-slab parameters of a scene file.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DetonationTable {
+    /// JWL set `[A, B, R1, R2, omega, rho0]` (SI).
+    pub jwl: Option<Vec<f64>>,
+    /// Detonation energy `e0` (J/kg).
+    pub e0: Option<f64>,
+    /// Programmed-burn front speed `D` (m/s).
+    pub detonation_speed: Option<f64>,
+    /// Detonation point (m).
+    pub detonation_point: Option<f64>,
+    /// Burn ramp width in particle spacings.
+    pub burn_cells: Option<f64>,
+    /// Sound speed of partly burnt particles.
+    pub burn_sound_speed: Option<BurnSoundSpeed>,
+}
+
 /// A scene file.
 #[derive(Debug, Clone, Default, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -86,6 +114,9 @@ pub struct SceneFile {
     /// Gas and states.
     #[serde(default)]
     pub gas: GasTable,
+    /// TNT slab: JWL set, energy, burn.
+    #[serde(default)]
+    pub detonation: DetonationTable,
 }
 
 /// A scene file that cannot be used.
@@ -153,6 +184,14 @@ impl SceneFile {
             gamma: self.gas.gamma,
             left: self.gas.left,
             right: self.gas.right,
+            detonation: DetonationRequest {
+                jwl: self.detonation.jwl.clone(),
+                e0: self.detonation.e0,
+                detonation_speed: self.detonation.detonation_speed,
+                detonation_point: self.detonation.detonation_point,
+                burn_cells: self.detonation.burn_cells,
+                burn_sound_speed: self.detonation.burn_sound_speed,
+            },
         }
     }
 }

@@ -4,3 +4,4 @@ pub mod discontinuous;
 pub mod disorder;
 pub mod manufactured;
 pub mod shock_tube;
+pub mod tnt_slab;

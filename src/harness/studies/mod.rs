@@ -6,6 +6,7 @@ pub mod manufactured;
 pub mod operators;
 pub mod shock_tube;
 pub mod stability;
+pub mod tnt;
 pub mod work_precision;
 
 use super::catalog::Study;
@@ -27,13 +28,14 @@ pub struct StudyResult {
 }
 
 /// The study kinds the catalog may name.
-pub const KINDS: [&str; 7] = [
+pub const KINDS: [&str; 8] = [
     "discontinuous-function",
     "exact-riemann",
     "manufactured",
     "operators",
     "shock-tube",
     "stability",
+    "tnt-slab",
     "work-precision",
 ];
 
@@ -73,6 +75,7 @@ pub fn validate(kind: &str, text: &str) -> Result<(), String> {
         "manufactured" => check_keys::<manufactured::Params>(text),
         "stability" => check_keys::<stability::Params>(text),
         "work-precision" => check_keys::<work_precision::Params>(text),
+        "tnt-slab" => check_keys::<tnt::Params>(text),
         other => Err(format!(
             "unknown study kind '{other}' (known: {})",
             KINDS.join(", ")
@@ -123,6 +126,7 @@ pub fn check_params(study: &Study) -> Result<(), String> {
         "manufactured" => checked::<manufactured::Params>(study),
         "stability" => checked::<stability::Params>(study),
         "work-precision" => checked::<work_precision::Params>(study),
+        "tnt-slab" => checked::<tnt::Params>(study),
         other => Err(format!("unknown study kind '{other}'")),
     }
 }
@@ -146,6 +150,7 @@ pub fn run(study: &Study, quick: bool) -> Result<StudyResult, String> {
         "manufactured" => manufactured::run(&params(study, quick)?),
         "stability" => stability::run(&params(study, quick)?),
         "work-precision" => work_precision::run(&params(study, quick)?),
+        "tnt-slab" => tnt::run(&params(study, quick)?, &study.study.name),
         other => Err(format!("unknown study kind '{other}'")),
     }
 }
