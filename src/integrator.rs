@@ -13,7 +13,7 @@
 
 use crate::failure::{FailureCause, SimulationFailure};
 use crate::material::Material;
-use crate::neighbors::{NeighborSearch, PairList, SearchMethod};
+use crate::neighbors::{NeighborSearch, Neighbours, SearchMethod};
 use crate::particles::Particles;
 use crate::schemes::{self, DensityForm, RateInputs, Rates, SchemeOptions, Workspace};
 
@@ -70,7 +70,7 @@ pub struct Simulation<'m> {
     options: SchemeOptions,
     time_step: TimeStep,
     search: NeighborSearch,
-    pairs: PairList,
+    neighbours: Neighbours,
     work: Workspace,
     rates: Rates,
     half_step: Particles,
@@ -100,7 +100,7 @@ impl<'m> Simulation<'m> {
             options,
             time_step,
             search: NeighborSearch::new(search),
-            pairs: PairList::default(),
+            neighbours: Neighbours::default(),
             work: Workspace::default(),
             rates: Rates {
                 drho: vec![0.0; n],
@@ -167,20 +167,29 @@ impl<'m> Simulation<'m> {
         let first = self.steps == 0;
         let continuity = self.options.density == DensityForm::Continuity;
         if !first {
-            // predict the half-step fields to the whole time level with the last rates
+            // keep the half-step fields and predict them to the whole time level with the
+            // last rates
             let half = 0.5 * self.last_dt;
-            copy_fields(&self.state, &mut self.half_step);
-            predict(&mut self.state, &self.rates, half, continuity);
-            self.material.update(self.time, &mut self.state);
+            predict_keeping(
+                &mut self.state,
+                &mut self.half_step,
+                &self.rates,
+                half,
+                continuity,
+            );
+            // a summation density recomputes rho, and then p and c, inside the evaluation
+            if continuity {
+                self.material.update(self.time, &mut self.state);
+            }
         }
         self.search
-            .find(&self.state.x, &self.state.h, &mut self.pairs);
-        self.pair_interactions += self.pairs.len() as u64;
+            .band(&self.state.x, &self.state.h, &mut self.neighbours);
+        self.pair_interactions += self.neighbours.pair_count();
         schemes::evaluate(
             &self.options,
             &mut self.state,
             RateInputs {
-                pairs: &self.pairs,
+                neighbours: &self.neighbours,
                 material: self.material,
                 t: self.time,
                 dt,
@@ -199,21 +208,13 @@ impl<'m> Simulation<'m> {
         let r = &self.rates;
         if first {
             predict(s, r, 0.5 * dt, continuity);
-        } else {
-            // from t - dt_prev/2 to t + dt/2 (dt on a fixed step)
-            let kick = 0.5 * (self.last_dt + dt);
-            let base = &self.half_step;
-            for i in 0..s.len() {
-                s.v[i] = base.v[i] + kick * r.dv[i];
-                s.e[i] = base.e[i] + kick * r.de[i];
-                s.h[i] = base.h[i] + kick * r.dh[i];
-                if continuity {
-                    s.rho[i] = base.rho[i] + kick * r.drho[i];
-                }
+            for (x, v) in s.x.iter_mut().zip(&s.v) {
+                *x += dt * v;
             }
-        }
-        for i in 0..s.len() {
-            s.x[i] += dt * s.v[i];
+        } else {
+            // from t - dt_prev/2 to t + dt/2 (dt on a fixed step), then the drift
+            let kick = 0.5 * (self.last_dt + dt);
+            kick_and_drift(s, &self.half_step, r, kick, dt, continuity);
         }
         self.time += dt;
         self.last_dt = dt;
@@ -243,13 +244,14 @@ impl<'m> Simulation<'m> {
         self.material.update(self.time, &mut out);
         if !continuity {
             // one evaluation on a copy refreshes the summation density
-            self.search.find(&out.x, &out.h, &mut self.pairs);
+            self.search.band(&out.x, &out.h, &mut self.neighbours);
+            self.pair_interactions += self.neighbours.pair_count();
             let mut scratch = self.rates.clone();
             let _ = schemes::evaluate(
                 &self.options,
                 &mut out,
                 RateInputs {
-                    pairs: &self.pairs,
+                    neighbours: &self.neighbours,
                     material: self.material,
                     t: self.time,
                     dt: self.last_dt,
@@ -262,13 +264,6 @@ impl<'m> Simulation<'m> {
     }
 }
 
-fn copy_fields(from: &Particles, to: &mut Particles) {
-    to.v.copy_from_slice(&from.v);
-    to.e.copy_from_slice(&from.e);
-    to.h.copy_from_slice(&from.h);
-    to.rho.copy_from_slice(&from.rho);
-}
-
 fn predict(s: &mut Particles, r: &Rates, half: f64, continuity: bool) {
     for i in 0..s.len() {
         s.v[i] += half * r.dv[i];
@@ -277,6 +272,66 @@ fn predict(s: &mut Particles, r: &Rates, half: f64, continuity: bool) {
         if continuity {
             s.rho[i] += half * r.drho[i];
         }
+    }
+}
+
+/// Copy the half-step fields of `s` into `keep`, then [`predict`] them.
+fn predict_keeping(
+    s: &mut Particles,
+    keep: &mut Particles,
+    r: &Rates,
+    half: f64,
+    continuity: bool,
+) {
+    let n = s.len();
+    fn fields(p: &mut Particles, n: usize) -> [&mut [f64]; 4] {
+        let Particles { v, e, h, rho, .. } = p;
+        [&mut v[..n], &mut e[..n], &mut h[..n], &mut rho[..n]]
+    }
+    let [v, e, h, rho] = fields(s, n);
+    let [kv, ke, kh, krho] = fields(keep, n);
+    let (dv, de, dh, drho) = (&r.dv[..n], &r.de[..n], &r.dh[..n], &r.drho[..n]);
+    for i in 0..n {
+        (kv[i], ke[i], kh[i], krho[i]) = (v[i], e[i], h[i], rho[i]);
+        v[i] += half * dv[i];
+        e[i] += half * de[i];
+        h[i] += half * dh[i];
+        if continuity {
+            rho[i] += half * drho[i];
+        }
+    }
+}
+
+/// `q = base + kick Dq` for the half-step fields, then `x += dt v`.
+fn kick_and_drift(
+    s: &mut Particles,
+    base: &Particles,
+    r: &Rates,
+    kick: f64,
+    dt: f64,
+    continuity: bool,
+) {
+    let n = s.len();
+    let Particles {
+        x, v, e, h, rho, ..
+    } = s;
+    let (x, v, e, h, rho) = (
+        &mut x[..n],
+        &mut v[..n],
+        &mut e[..n],
+        &mut h[..n],
+        &mut rho[..n],
+    );
+    let (bv, be, bh, brho) = (&base.v[..n], &base.e[..n], &base.h[..n], &base.rho[..n]);
+    let (dv, de, dh, drho) = (&r.dv[..n], &r.de[..n], &r.dh[..n], &r.drho[..n]);
+    for i in 0..n {
+        v[i] = bv[i] + kick * dv[i];
+        e[i] = be[i] + kick * de[i];
+        h[i] = bh[i] + kick * dh[i];
+        if continuity {
+            rho[i] = brho[i] + kick * drho[i];
+        }
+        x[i] += dt * v[i];
     }
 }
 

@@ -59,6 +59,29 @@ pub fn w_and_dw_dx(dx: f64, h: f64) -> (f64, f64) {
     }
 }
 
+/// [`w_and_dw_dx`] without branches, bit for bit the same values.
+///
+/// Both polynomial pieces are evaluated with exactly the arithmetic of [`w_and_dw_dx`] and
+/// the answer is selected, so a loop over pairs compiles to straight-line (vectorisable)
+/// code instead of a hard-to-predict branch per pair. For the schemes' pair loops.
+#[inline(always)]
+pub fn w_and_dw_dx_select(dx: f64, h: f64) -> (f64, f64) {
+    let q = dx.abs() / h;
+    let sign = if dx < 0.0 { -1.0 } else { 1.0 };
+    let inv_h = 1.0 / h;
+    let inner_w = (2.0 / 3.0 - q * q + 0.5 * q * q * q) * inv_h;
+    let inner_dwdq = -2.0 * q + 1.5 * q * q;
+    let s = 2.0 - q;
+    let outer_w = s * s * s / 6.0 * inv_h;
+    let outer_dwdq = -0.5 * s * s;
+    let inner = q < 1.0;
+    let inside = q < 2.0;
+    let w = if inner { inner_w } else { outer_w };
+    let dwdq = if inner { inner_dwdq } else { outer_dwdq };
+    let dw = sign * dwdq * inv_h * inv_h;
+    (if inside { w } else { 0.0 }, if inside { dw } else { 0.0 })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -136,6 +159,31 @@ mod tests {
                 "dW/dx jumps at R = {q}"
             );
         }
+    }
+
+    #[test]
+    fn branch_free_evaluation_is_bit_identical() {
+        let same = |dx: f64, h: f64| {
+            let (a, b) = (w_and_dw_dx(dx, h), w_and_dw_dx_select(dx, h));
+            assert!(
+                a.0.to_bits() == b.0.to_bits() && a.1.to_bits() == b.1.to_bits(),
+                "dx = {dx:e}, h = {h:e}: {a:?} vs {b:?}"
+            );
+        };
+        for h in [1e-6, 0.0009375, 0.015, 0.3, 1.0, 7.5] {
+            for k in -2100..=2100 {
+                same(k as f64 * h / 1000.0, h);
+            }
+            for q in [0.0, 1.0, 2.0] {
+                for dx in [q * h, -q * h, f64::from_bits((q * h).to_bits() + 1)] {
+                    same(dx, h);
+                    same(-dx, h);
+                }
+            }
+        }
+        same(0.0, 0.0);
+        same(1.0, 0.0);
+        same(f64::NAN, 1.0);
     }
 
     #[test]

@@ -17,6 +17,7 @@ pub mod kernel;
 pub mod material;
 pub mod neighbors;
 pub mod operators;
+pub mod parallel;
 pub mod particles;
 pub mod reference;
 pub mod riemann;

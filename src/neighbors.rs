@@ -5,15 +5,21 @@
 //! length `h_ij = (h_i + h_j) / 2`. The rule is symmetric, so every pair is found once and the
 //! schemes can use `h_ij` for both particles (as Liu & Liu's code does).
 //!
-//! Two searches give the same pair set:
-//! - [`SearchMethod::AllPairs`]: the paper's direct test of all `N (N - 1) / 2` pairs, `O(N^2)`;
+//! Two searches give the same pairs:
+//! - [`SearchMethod::AllPairs`]: the paper's direct test of all `N (N - 1) / 2` pairs, `O(N^2)`,
+//!   serial (it is the reference the fast path is measured against);
 //! - [`SearchMethod::Sorted`]: keep the particle indices sorted by position (an insertion sort,
-//!   `O(N)` when particles barely reorder between steps), then sweep each particle's right-hand
-//!   neighbours until the distance exceeds `h_i + max h`, `O(N)` for bounded neighbour counts.
+//!   `O(N)` when particles barely reorder between steps), then sweep each particle's
+//!   neighbours until the distance exceeds `h_i + max h`, `O(N)` for bounded neighbour counts
+//!   (in parallel for large `N`).
 //!
-//! Both list a pair as `(i, j)` with `i < j`. When the particles are indexed left to right the
-//! two searches emit the pairs in the same order, so the schemes give bit-identical rates.
+//! The pairs come in two shapes: a [`PairList`] (`(i, j)`, `i < j`, in lexicographic order
+//! whatever the layout), for the static operators; and a [`Neighbours`] band, for the
+//! time-dependent schemes, which sum each particle's terms in ascending neighbour position.
+//! Both searches give the same list and the same band, so the schemes give bit-identical
+//! rates with either.
 
+use crate::parallel;
 use serde::{Deserialize, Serialize};
 
 /// Which pair search to use.
@@ -27,16 +33,41 @@ pub enum SearchMethod {
     AllPairs,
 }
 
-/// Interacting pairs as two parallel index arrays, `i[k] < j[k]`.
+/// Interacting pairs as two parallel index arrays, `i[k] < j[k]`, in lexicographic order
+/// (by `i`, then by `j`) whatever the layout, so both searches give the same list.
+///
+/// The explicit list serves the static operators and tests; the time-dependent schemes read
+/// the same pairs through [`Neighbours`].
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct PairList {
-    /// First particle of each pair (the smaller index).
-    pub i: Vec<u32>,
-    /// Second particle of each pair (the larger index).
-    pub j: Vec<u32>,
+    i: Vec<u32>,
+    j: Vec<u32>,
 }
 
 impl PairList {
+    /// The pairs `(i[k], j[k])` of `pairs` among `n` particles, put in canonical order (each
+    /// pair with its smaller index first, then sorted); for tests and hand-made lists.
+    ///
+    /// # Panics
+    /// If a pair repeats, joins a particle to itself, or names a particle `>= n`.
+    pub fn from_pairs(n: usize, pairs: impl IntoIterator<Item = (u32, u32)>) -> Self {
+        let mut list: Vec<(u32, u32)> = pairs
+            .into_iter()
+            .map(|(a, b)| if a < b { (a, b) } else { (b, a) })
+            .collect();
+        list.sort_unstable();
+        assert!(
+            list.windows(2).all(|w| w[0] != w[1]),
+            "a pair is listed twice"
+        );
+        assert!(
+            list.iter().all(|&(a, b)| a < b && (b as usize) < n),
+            "a pair joins a particle to itself or names a particle beyond {n}"
+        );
+        let (i, j) = list.into_iter().unzip();
+        Self { i, j }
+    }
+
     /// Number of pairs.
     pub fn len(&self) -> usize {
         self.i.len()
@@ -45,6 +76,16 @@ impl PairList {
     /// True when no pair interacts.
     pub fn is_empty(&self) -> bool {
         self.i.is_empty()
+    }
+
+    /// First particle of each pair (the smaller index).
+    pub fn i(&self) -> &[u32] {
+        &self.i
+    }
+
+    /// Second particle of each pair (the larger index).
+    pub fn j(&self) -> &[u32] {
+        &self.j
     }
 
     fn clear(&mut self) {
@@ -60,6 +101,114 @@ impl PairList {
     }
 }
 
+/// Ranks per block of the band: the unit of the band's local widths and of the schemes'
+/// SIMD gathers (a block's accumulators live on the stack).
+pub const BLOCK: usize = 256;
+
+/// The interacting pairs as the time-dependent schemes read them: a band.
+///
+/// Rank the particles by position (ties by index): rank `r` is particle `order[r]`, or simply
+/// particle `r` when the particles are indexed left to right (always so in a run: the
+/// integrator stops a run whose particles cross). Every interacting pair then joins ranks
+/// `r` and `r + d` with `1 <= d <= width`, so a per-pair quantity lives in slot
+/// `(d - 1) n + r` of an array of `width * n` values, and particle `r`'s neighbours are among
+/// the ranks `r - width .. r + width` (those that pass the support rule). The schemes sum
+/// over them in ascending rank, which for particles indexed left to right is the order of
+/// the [`PairList`], walking the band diagonal by diagonal with the ranks in SIMD lanes.
+///
+/// Each block of [`BLOCK`] ranks also knows its own widths to the right and to the left, so
+/// a region with few neighbours (the right half of the shock tube: 4 a side against 16 on the
+/// left) costs what its pairs cost. Only the shape is stored, no index per pair: the support
+/// rule is re-tested where a pair is visited, with the same arithmetic as the search.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Neighbours {
+    n: usize,
+    width: usize,
+    pairs: u64,
+    /// rank -> particle; empty when the particles are indexed left to right
+    order: Vec<u32>,
+    /// per block: the largest `d` of a pair `(r, r + d)` with `r` in the block
+    right: Vec<u32>,
+    /// per block: the largest `d` of a pair `(r - d, r)` with `r` in the block
+    left: Vec<u32>,
+}
+
+impl Neighbours {
+    /// Number of particles.
+    pub fn particles(&self) -> usize {
+        self.n
+    }
+
+    /// The largest rank offset of an interacting pair (0 without pairs).
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    /// Number of interacting pairs.
+    pub fn pair_count(&self) -> u64 {
+        self.pairs
+    }
+
+    /// The particle at each rank, or `None` when particle `r` has rank `r`.
+    pub fn order(&self) -> Option<&[u32]> {
+        (!self.order.is_empty()).then_some(self.order.as_slice())
+    }
+
+    /// Slots of a per-pair array: `width * n`.
+    pub fn slots(&self) -> usize {
+        self.width * self.n
+    }
+
+    /// The widths (right, left) of the ranks `start .. end` (the largest over their blocks).
+    #[inline]
+    pub fn widths(&self, start: usize, end: usize) -> (usize, usize) {
+        if start >= end {
+            return (0, 0);
+        }
+        let blocks = start / BLOCK..(end - 1) / BLOCK + 1;
+        let max = |w: &[u32]| w[blocks.clone()].iter().copied().max().unwrap_or(0) as usize;
+        (max(&self.right), max(&self.left))
+    }
+
+    /// A copy for the same pairs with the ranks as indices (drops the order).
+    pub fn ranked(&self) -> Self {
+        Self {
+            order: Vec::new(),
+            ..self.clone()
+        }
+    }
+
+    fn reset(&mut self, n: usize) {
+        self.n = n;
+        self.width = 0;
+        self.pairs = 0;
+        self.order.clear();
+        let blocks = n.div_ceil(BLOCK);
+        for w in [&mut self.right, &mut self.left] {
+            w.clear();
+            w.resize(blocks, 0);
+        }
+    }
+
+    /// Record the pair of ranks `(a, b)`, `a < b`.
+    #[inline]
+    fn add(&mut self, a: usize, b: usize) {
+        let d = (b - a) as u32;
+        self.pairs += 1;
+        let (ra, lb) = (&mut self.right[a / BLOCK], &mut self.left[b / BLOCK]);
+        *ra = (*ra).max(d);
+        *lb = (*lb).max(d);
+        self.width = self.width.max(d as usize);
+    }
+}
+
+/// The support rule for ranks sorted by position: `left` at `x_l`, `right` at `x_r >= x_l`.
+/// The same comparison as [`interacts`] (`|x_l - x_r| = x_r - x_l` exactly).
+#[inline(always)]
+pub fn interacts_sorted(x_left: f64, x_right: f64, h_left: f64, h_right: f64) -> bool {
+    x_right - x_left < h_left + h_right
+}
+
 /// True when particles at `xi`, `xj` with smoothing lengths `hi`, `hj` interact (the support rule).
 #[inline]
 pub fn interacts(xi: f64, xj: f64, hi: f64, hj: f64) -> bool {
@@ -71,6 +220,14 @@ pub fn interacts(xi: f64, xj: f64, hi: f64, hj: f64) -> bool {
 pub struct NeighborSearch {
     method: SearchMethod,
     order: Vec<u32>,
+    /// Positions and lengths in rank order when the particles are not indexed left to right.
+    sorted_x: Vec<f64>,
+    sorted_h: Vec<f64>,
+    /// particle -> rank when the particles are not indexed left to right
+    rank: Vec<u32>,
+    /// per-rank widths and counts of the sweep (scratch)
+    widths: Vec<u32>,
+    loose: Vec<(u32, u32)>,
 }
 
 impl NeighborSearch {
@@ -79,6 +236,11 @@ impl NeighborSearch {
         Self {
             method,
             order: Vec::new(),
+            sorted_x: Vec::new(),
+            sorted_h: Vec::new(),
+            rank: Vec::new(),
+            widths: Vec::new(),
+            loose: Vec::new(),
         }
     }
 
@@ -89,27 +251,80 @@ impl NeighborSearch {
 
     /// Fill `pairs` with every interacting pair of the particles at `x` with lengths `h`.
     ///
-    /// `pairs` keeps its capacity between calls, so a time loop does not allocate once the
-    /// list has reached its working size.
+    /// Both methods give the same list in the same (canonical) order for any layout.
     pub fn find(&mut self, x: &[f64], h: &[f64], pairs: &mut PairList) {
-        assert_eq!(
-            x.len(),
-            h.len(),
-            "positions and smoothing lengths differ in length"
-        );
+        check_lengths(x, h);
         pairs.clear();
         match self.method {
-            SearchMethod::AllPairs => all_pairs(x, h, pairs),
+            SearchMethod::AllPairs => all_pairs(x, h, |a, b| pairs.push(a as u32, b as u32)),
             SearchMethod::Sorted => {
                 self.update_order(x);
-                sweep(&self.order, x, h, pairs);
+                self.loose.clear();
+                let loose = &mut self.loose;
+                sweep_ranks(&self.order, x, h, |a, b| loose.push((a, b)));
+                loose
+                    .iter_mut()
+                    .for_each(|p| *p = (p.0.min(p.1), p.0.max(p.1)));
+                loose.sort_unstable();
+                for &(a, b) in loose.iter() {
+                    pairs.push(a, b);
+                }
             }
         }
     }
 
-    /// Bring `order` up to date: indices sorted by position, ties by index.
-    fn update_order(&mut self, x: &[f64]) {
+    /// Find the interacting pairs of the particles at `x` with lengths `h` as a band.
+    ///
+    /// Both methods find the same pairs (the same [`Neighbours`]). Nothing is allocated once
+    /// the search has seen `n` particles, unless they are not indexed left to right.
+    pub fn band(&mut self, x: &[f64], h: &[f64], out: &mut Neighbours) {
+        check_lengths(x, h);
         let n = x.len();
+        let ordered = self.update_order(x);
+        out.reset(n);
+        if !ordered {
+            out.order.extend_from_slice(&self.order);
+        }
+        match (self.method, ordered) {
+            (SearchMethod::Sorted, true) => sweep_band(x, h, &mut self.widths, out),
+            (SearchMethod::Sorted, false) => {
+                self.sorted_x.clear();
+                self.sorted_h.clear();
+                for &k in &self.order {
+                    self.sorted_x.push(x[k as usize]);
+                    self.sorted_h.push(h[k as usize]);
+                }
+                sweep_band(&self.sorted_x, &self.sorted_h, &mut self.widths, out);
+            }
+            (SearchMethod::AllPairs, _) => {
+                self.rank.clear();
+                if !ordered {
+                    self.rank.resize(n, 0);
+                    for (r, &k) in self.order.iter().enumerate() {
+                        self.rank[k as usize] = r as u32;
+                    }
+                }
+                let rank = &self.rank;
+                all_pairs(x, h, |a, b| {
+                    if ordered {
+                        out.add(a, b);
+                    } else {
+                        let (ra, rb) = (rank[a] as usize, rank[b] as usize);
+                        out.add(ra.min(rb), ra.max(rb));
+                    }
+                });
+            }
+        }
+    }
+
+    /// Bring `order` up to date: indices sorted by position, ties by index. True when the
+    /// order is the identity (the particles are indexed left to right).
+    fn update_order(&mut self, x: &[f64]) -> bool {
+        let n = x.len();
+        assert!(
+            u32::try_from(n).is_ok(),
+            "{n} particles do not fit 32-bit indices"
+        );
         if self.order.len() != n {
             self.order.clear();
             self.order.extend(0..n as u32);
@@ -128,24 +343,40 @@ impl NeighborSearch {
             }
             self.order[b] = item;
         }
+        self.order.iter().enumerate().all(|(k, &o)| k == o as usize)
     }
 }
 
-/// The paper's search: test every pair.
-fn all_pairs(x: &[f64], h: &[f64], pairs: &mut PairList) {
+fn check_lengths(x: &[f64], h: &[f64]) {
+    assert_eq!(
+        x.len(),
+        h.len(),
+        "positions and smoothing lengths differ in length"
+    );
+}
+
+/// The paper's search: test every pair (serial: it is the reference the fast path is
+/// measured against), calling `hit(a, b)` with `a < b` in lexicographic order.
+fn all_pairs(x: &[f64], h: &[f64], mut hit: impl FnMut(usize, usize)) {
     let n = x.len();
     for a in 0..n {
         for b in a + 1..n {
             if interacts(x[a], x[b], h[a], h[b]) {
-                pairs.push(a as u32, b as u32);
+                hit(a, b);
             }
         }
     }
 }
 
-/// Sweep the sorted order: for each particle, the neighbours to its right until out of reach.
-fn sweep(order: &[u32], x: &[f64], h: &[f64], pairs: &mut PairList) {
-    let h_max = h.iter().copied().fold(0.0, f64::max);
+/// The largest smoothing length (0 for no particles).
+fn h_max(h: &[f64]) -> f64 {
+    h.iter().copied().fold(0.0, f64::max)
+}
+
+/// Sweep the ranks of `order`: for each, the neighbours to its right until out of reach,
+/// calling `hit(i, j)` with the particle indices.
+fn sweep_ranks(order: &[u32], x: &[f64], h: &[f64], mut hit: impl FnMut(u32, u32)) {
+    let h_max = h_max(h);
     for (a, &i) in order.iter().enumerate() {
         let (xi, hi) = (x[i as usize], h[i as usize]);
         let reach = hi + h_max;
@@ -155,10 +386,70 @@ fn sweep(order: &[u32], x: &[f64], h: &[f64], pairs: &mut PairList) {
                 break;
             }
             if d < hi + h[j as usize] {
-                pairs.push(i, j);
+                hit(i, j);
             }
         }
     }
+}
+
+/// The band of positions `x` sorted ascending: each rank's farthest interacting neighbour
+/// to the right (with the number of such pairs) and to the left, by sweeps that stop when
+/// out of reach; both split across threads for large `N`, each rank on its own.
+fn sweep_band(x: &[f64], h: &[f64], widths: &mut Vec<u32>, out: &mut Neighbours) {
+    let n = x.len();
+    let h_max = h_max(h);
+    // per rank: right width, right count, left width
+    widths.clear();
+    widths.resize(3 * n, 0);
+    let (right, rest) = widths.split_at_mut(n);
+    let (count, left) = rest.split_at_mut(n);
+    parallel::for_each_piece(0..n, (right, count, left), &|ranks: std::ops::Range<
+        usize,
+    >,
+                                                           (right, count, left): (
+        &mut [u32],
+        &mut [u32],
+        &mut [u32],
+    )| {
+        for (k, a) in ranks.enumerate() {
+            let (xa, ha) = (x[a], h[a]);
+            let reach = ha + h_max;
+            let (mut w, mut c) = (0, 0);
+            for (d, (&xb, &hb)) in x[a + 1..].iter().zip(&h[a + 1..]).enumerate() {
+                if xb - xa >= reach {
+                    break;
+                }
+                if interacts_sorted(xa, xb, ha, hb) {
+                    w = d as u32 + 1;
+                    c += 1;
+                }
+            }
+            (right[k], count[k]) = (w, c);
+            let mut w = 0;
+            for (d, (&xb, &hb)) in x[..a].iter().rev().zip(h[..a].iter().rev()).enumerate() {
+                if xa - xb >= reach {
+                    break;
+                }
+                if interacts_sorted(xb, xa, hb, ha) {
+                    w = d as u32 + 1;
+                }
+            }
+            left[k] = w;
+        }
+    });
+    let (right, rest) = widths.split_at(n);
+    let (count, left) = rest.split_at(n);
+    for (b, ((r, l), c)) in right
+        .chunks(BLOCK)
+        .zip(left.chunks(BLOCK))
+        .zip(count.chunks(BLOCK))
+        .enumerate()
+    {
+        out.right[b] = r.iter().copied().max().unwrap_or(0);
+        out.left[b] = l.iter().copied().max().unwrap_or(0);
+        out.pairs += c.iter().map(|&c| c as u64).sum::<u64>();
+    }
+    out.width = out.right.iter().copied().max().unwrap_or(0) as usize;
 }
 
 #[cfg(test)]
@@ -166,20 +457,28 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
-    fn sorted_pairs(pairs: &PairList) -> Vec<(u32, u32)> {
-        let mut v: Vec<_> = pairs
-            .i
+    fn pair_vec(pairs: &PairList) -> Vec<(u32, u32)> {
+        pairs
+            .i()
             .iter()
             .copied()
-            .zip(pairs.j.iter().copied())
-            .collect();
-        v.sort_unstable();
-        v
+            .zip(pairs.j().iter().copied())
+            .collect()
+    }
+
+    /// The band the pairs imply (ranks = indices of a layout sorted left to right).
+    fn band_of(n: usize, pairs: &PairList) -> Neighbours {
+        let mut band = Neighbours::default();
+        band.reset(n);
+        for (a, b) in pair_vec(pairs) {
+            band.add(a as usize, b as usize);
+        }
+        band
     }
 
     proptest! {
         #[test]
-        fn both_searches_find_the_same_pairs(
+        fn both_searches_find_the_same_pairs_in_the_same_order(
             layout in prop::collection::vec((-1.0f64..1.0, 0.001f64..0.2), 0..120)
         ) {
             let x: Vec<f64> = layout.iter().map(|p| p.0).collect();
@@ -189,12 +488,42 @@ mod tests {
             NeighborSearch::new(SearchMethod::AllPairs).find(&x, &h, &mut all);
             let mut sorted = NeighborSearch::new(SearchMethod::Sorted);
             sorted.find(&x, &h, &mut fast);
-            prop_assert_eq!(sorted_pairs(&all), sorted_pairs(&fast));
+            prop_assert_eq!(&all, &fast);
+            // the canonical order: lexicographic
+            let v = pair_vec(&all);
+            prop_assert!(v.windows(2).all(|w| w[0] < w[1]));
+            // the bands agree too
+            let (mut band_all, mut band_fast) = (Neighbours::default(), Neighbours::default());
+            NeighborSearch::new(SearchMethod::AllPairs).band(&x, &h, &mut band_all);
+            sorted.band(&x, &h, &mut band_fast);
+            prop_assert_eq!(&band_all, &band_fast);
+            prop_assert_eq!(band_fast.pair_count(), all.len() as u64);
             // After moving the particles, the re-sorted search still agrees.
             let moved: Vec<f64> = x.iter().enumerate().map(|(k, xi)| xi + 0.05 * ((k * 7919 % 13) as f64 - 6.0) / 6.0).collect();
             NeighborSearch::new(SearchMethod::AllPairs).find(&moved, &h, &mut all);
             sorted.find(&moved, &h, &mut fast);
-            prop_assert_eq!(sorted_pairs(&all), sorted_pairs(&fast));
+            prop_assert_eq!(&all, &fast);
+        }
+
+        #[test]
+        fn the_band_holds_every_pair_of_an_ordered_layout(
+            steps in prop::collection::vec((0.0f64..0.05, 0.001f64..0.1), 1..300)
+        ) {
+            let mut x = Vec::new();
+            let mut at = 0.0;
+            for s in &steps {
+                at += s.0;
+                x.push(at);
+            }
+            let h: Vec<f64> = steps.iter().map(|s| s.1).collect();
+            let mut pairs = PairList::default();
+            NeighborSearch::new(SearchMethod::AllPairs).find(&x, &h, &mut pairs);
+            for method in [SearchMethod::Sorted, SearchMethod::AllPairs] {
+                let mut band = Neighbours::default();
+                NeighborSearch::new(method).band(&x, &h, &mut band);
+                prop_assert_eq!(&band, &band_of(x.len(), &pairs));
+                prop_assert!(band.order().is_none());
+            }
         }
     }
 
@@ -209,6 +538,64 @@ mod tests {
         assert_eq!(all, fast);
         // interior particles see two neighbours each side (support 0.25, spacing 0.1)
         assert_eq!(all.len(), 49 + 48);
+        let mut band = Neighbours::default();
+        NeighborSearch::new(SearchMethod::Sorted).band(&x, &h, &mut band);
+        assert_eq!((band.width(), band.pair_count()), (2, 97));
+        assert_eq!(band.widths(0, 50), (2, 2));
+    }
+
+    #[test]
+    fn large_ordered_layouts_give_the_same_band_in_parallel() {
+        // above the parallel threshold, with varying h: blocks of uneven width
+        let n = 3 * parallel::PARALLEL_MIN_ITEMS + 101;
+        let x: Vec<f64> = (0..n)
+            .map(|k| k as f64 + 0.3 * ((k * 7919 % 17) as f64 / 17.0))
+            .collect();
+        let h: Vec<f64> = (0..n)
+            .map(|k| 0.6 + ((k * 104729) % 23) as f64 / 10.0)
+            .collect();
+        let mut fast = Neighbours::default();
+        NeighborSearch::new(SearchMethod::Sorted).band(&x, &h, &mut fast);
+        let mut expected = Neighbours::default();
+        expected.reset(n);
+        let h_max = h_max(&h);
+        for a in 0..n {
+            for b in a + 1..n {
+                if x[b] - x[a] >= h[a] + h_max {
+                    break;
+                }
+                if interacts(x[a], x[b], h[a], h[b]) {
+                    expected.add(a, b);
+                }
+            }
+        }
+        assert_eq!(fast, expected);
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        let mut serial = Neighbours::default();
+        pool.install(|| NeighborSearch::new(SearchMethod::Sorted).band(&x, &h, &mut serial));
+        assert_eq!(fast, serial);
+    }
+
+    #[test]
+    fn unordered_layouts_carry_their_order() {
+        let x = [0.3, 0.0, 0.2, 0.1];
+        let h = [0.06; 4];
+        let mut band = Neighbours::default();
+        NeighborSearch::new(SearchMethod::Sorted).band(&x, &h, &mut band);
+        assert_eq!(band.order(), Some(&[1u32, 3, 2, 0][..]));
+        assert_eq!((band.width(), band.pair_count()), (1, 3));
+        let mut all = Neighbours::default();
+        NeighborSearch::new(SearchMethod::AllPairs).band(&x, &h, &mut all);
+        assert_eq!(band, all);
+    }
+
+    #[test]
+    fn from_pairs_canonicalises() {
+        let p = PairList::from_pairs(4, [(3, 1), (0, 2), (1, 0)]);
+        assert_eq!(pair_vec(&p), vec![(0, 1), (0, 2), (1, 3)]);
     }
 
     #[test]
@@ -216,5 +603,7 @@ mod tests {
         assert!(interacts(0.0, 0.299, 0.15, 0.15));
         assert!(!interacts(0.0, 0.3, 0.15, 0.15));
         assert!(interacts(0.0, 0.25, 0.05, 0.25));
+        assert!(interacts_sorted(0.0, 0.299, 0.15, 0.15));
+        assert!(!interacts_sorted(0.0, 0.3, 0.15, 0.15));
     }
 }

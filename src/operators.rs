@@ -83,7 +83,7 @@ pub fn estimate(
     let mut den_f: Vec<f64> = (0..n).map(|i| volume[i] * kernel::w(0.0, h[i])).collect();
     let mut num_fx = vec![0.0; n];
     let mut den_fx = vec![0.0; n];
-    for (&a, &b) in pairs.i.iter().zip(&pairs.j) {
+    for (&a, &b) in pairs.i().iter().zip(pairs.j()) {
         let (i, j) = (a as usize, b as usize);
         let hij = 0.5 * (h[i] + h[j]);
         // dwi = dW_ij/dx_i; W_ij,x (= dW_ij/dx_j) = -dwi; W_ji,x = dwi.

@@ -40,6 +40,27 @@ impl Particles {
         }
     }
 
+    /// Every field, in the order `x, v, m, rho, e, p, c, h`.
+    pub fn fields(&self) -> [&Vec<f64>; 8] {
+        [
+            &self.x, &self.v, &self.m, &self.rho, &self.e, &self.p, &self.c, &self.h,
+        ]
+    }
+
+    /// Every field, mutably, in the order of [`Self::fields`].
+    pub fn fields_mut(&mut self) -> [&mut Vec<f64>; 8] {
+        [
+            &mut self.x,
+            &mut self.v,
+            &mut self.m,
+            &mut self.rho,
+            &mut self.e,
+            &mut self.p,
+            &mut self.c,
+            &mut self.h,
+        ]
+    }
+
     /// Number of particles.
     pub fn len(&self) -> usize {
         self.x.len()

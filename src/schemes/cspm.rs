@@ -12,70 +12,124 @@
 //!
 //! The sums are not pairwise antisymmetric: CSPM does not conserve momentum or energy exactly.
 
-use super::{Rates, SchemeOptions, Workspace, check_denominators};
+use super::Outputs4;
+use super::viscosity::ArtificialViscosity;
+use super::{BLOCK, Rates, Workspace, check_denominators, for_each_block, runs, simd_fn};
 use crate::failure::SimulationFailure;
 use crate::kernel;
-use crate::neighbors::PairList;
+use crate::neighbors::Neighbours;
 use crate::particles::Particles;
 
-/// Eq. (10): the Shepard-normalised summation density (self term included).
+simd_fn! {
+/// Eq. (10): the Shepard-normalised summation density (self term included), with the old
+/// volumes in the normaliser.
 pub(super) fn normalised_summation_density(
     state: &mut Particles,
-    pairs: &PairList,
+    band: &Neighbours,
     work: &mut Workspace,
 ) {
-    let n = state.len();
-    // numerator in `denominator` scratch, normaliser in `normaliser`, from the old volumes
-    for i in 0..n {
-        let w0 = kernel::w(0.0, state.h[i]);
-        work.denominator[i] = state.m[i] * w0;
-        work.normaliser[i] = state.m[i] / state.rho[i] * w0;
-    }
-    for (k, (&a, &b)) in pairs.i.iter().zip(&pairs.j).enumerate() {
-        let (i, j) = (a as usize, b as usize);
-        let w = work.w[k];
-        work.denominator[i] += state.m[j] * w;
-        work.denominator[j] += state.m[i] * w;
-        work.normaliser[i] += state.m[j] / state.rho[j] * w;
-        work.normaliser[j] += state.m[i] / state.rho[i] * w;
-    }
-    for i in 0..n {
-        state.rho[i] = work.denominator[i] / work.normaliser[i];
-        work.denominator[i] = 0.0;
-        work.normaliser[i] = 0.0;
-    }
+    let (x, h, m, rho) = (&state.x[..], &state.h[..], &state.m[..], &state.rho[..]);
+    let w = &work.w[..];
+    let new_rho = &mut work.new_rho;
+    new_rho.resize(x.len(), 0.0);
+    for_each_block(x.len(), new_rho.as_mut_slice(), &|start, end, out: &mut [f64]| {
+        let (mut numerator, mut normaliser) = ([0.0; BLOCK], [0.0; BLOCK]);
+        for (l, i) in (start..end).enumerate() {
+            let w0 = kernel::w(0.0, h[i]);
+            numerator[l] = m[i] * w0;
+            normaliser[l] = m[i] / rho[i] * w0;
+        }
+        for run in runs(band, start, end) {
+            let (xi, xj, hi, hj) = (run.mine(x), run.theirs(x), run.mine(h), run.theirs(h));
+            let (mj, rhoj, wk) = (run.theirs(m), run.theirs(rho), run.pair(w));
+            let (num, norm) = (run.acc(&mut numerator), run.acc(&mut normaliser));
+            for l in 0..run.len {
+                let next_num = num[l] + mj[l] * wk[l];
+                let next_norm = norm[l] + mj[l] / rhoj[l] * wk[l];
+                let near = run.interacts(xi[l], xj[l], hi[l], hj[l]);
+                num[l] = if near { next_num } else { num[l] };
+                norm[l] = if near { next_norm } else { norm[l] };
+            }
+        }
+        for (l, o) in out.iter_mut().enumerate() {
+            *o = numerator[l] / normaliser[l];
+        }
+    });
+    state.rho.copy_from_slice(&work.new_rho);
+}
 }
 
-/// Eqs (11)-(13).
-pub(super) fn rates(
-    _options: &SchemeOptions,
+/// CSPM sums of particles `start .. end`: the gradient denominator
+/// `sum_j V_j (x_j - x_i) W_ij,x` and the numerators of `v` and `p`, with
+/// `W_ij,x = dW_ij/dx_j = -dW/dx_i`.
+#[inline(always)]
+pub(super) fn gradient_sums(
     state: &Particles,
-    pairs: &PairList,
+    band: &Neighbours,
+    volume: &[f64],
+    dw: &[f64],
+    start: usize,
+    end: usize,
+) -> [[f64; BLOCK]; 3] {
+    let (x, h, v, p) = (&state.x[..], &state.h[..], &state.v[..], &state.p[..]);
+    let mut sums = [[0.0; BLOCK]; 3];
+    let [d, grad_v, grad_p] = &mut sums;
+    for run in runs(band, start, end) {
+        let (xi, xj, hi, hj) = (run.mine(x), run.theirs(x), run.mine(h), run.theirs(h));
+        let (vi, vj, pi, pj) = (run.mine(v), run.theirs(v), run.mine(p), run.theirs(p));
+        let (volj, dwk, sign) = (run.theirs(volume), run.pair(dw), run.sign());
+        let (d, gv, gp) = (run.acc(d), run.acc(grad_v), run.acc(grad_p));
+        for l in 0..run.len {
+            let dw = sign * dwk[l];
+            let next_d = d[l] - volj[l] * (xj[l] - xi[l]) * dw;
+            let next_v = gv[l] - volj[l] * (vj[l] - vi[l]) * dw;
+            let next_p = gp[l] - volj[l] * (pj[l] - pi[l]) * dw;
+            let near = run.interacts(xi[l], xj[l], hi[l], hj[l]);
+            d[l] = if near { next_d } else { d[l] };
+            gv[l] = if near { next_v } else { gv[l] };
+            gp[l] = if near { next_p } else { gp[l] };
+        }
+    }
+    sums
+}
+
+simd_fn! {
+/// Eqs (11)-(13), then the viscosity's terms if any.
+pub(super) fn rates(
+    viscosity: Option<&ArtificialViscosity>,
+    state: &Particles,
+    band: &Neighbours,
     work: &mut Workspace,
     rates: &mut Rates,
 ) -> Result<(), SimulationFailure> {
-    for (k, (&a, &b)) in pairs.i.iter().zip(&pairs.j).enumerate() {
-        let (i, j) = (a as usize, b as usize);
-        // W_ij,x = -dw for particle i's sum, W_ji,x = +dw for particle j's.
-        let dw = work.dw[k];
-        let (vol_i, vol_j) = (state.volume(i), state.volume(j));
-        let dx = state.x[j] - state.x[i];
-        let dv = state.v[j] - state.v[i];
-        let dp = state.p[j] - state.p[i];
-        work.denominator[i] -= vol_j * dx * dw;
-        work.denominator[j] -= vol_i * dx * dw;
-        work.velocity_gradient[i] -= vol_j * dv * dw;
-        work.velocity_gradient[j] -= vol_i * dv * dw;
-        work.pressure_gradient[i] -= vol_j * dp * dw;
-        work.pressure_gradient[j] -= vol_i * dp * dw;
-    }
-    check_denominators(state, &work.denominator)?;
-    for i in 0..state.len() {
-        let dvdx = work.velocity_gradient[i] / work.denominator[i];
-        let dpdx = work.pressure_gradient[i] / work.denominator[i];
-        rates.drho[i] = -state.rho[i] * dvdx;
-        rates.dv[i] = -dpdx / state.rho[i];
-        rates.de[i] = -state.p[i] / state.rho[i] * dvdx;
-    }
-    Ok(())
+    let (p, rho) = (&state.p[..], &state.rho[..]);
+    let (volume, dw) = (&work.volume[..], &work.dw[..]);
+    let visc = viscosity.map(|a| a.pair_terms(state, &work.visc_pi));
+    let outputs = (
+        (rates.drho.as_mut_slice(), rates.dv.as_mut_slice()),
+        (rates.de.as_mut_slice(), work.denominator.as_mut_slice()),
+    );
+    for_each_block(
+        state.len(),
+        outputs,
+        &|start, end, ((drho, dv), (de, den)): Outputs4| {
+            let [d, grad_v, grad_p] = gradient_sums(state, band, volume, dw, start, end);
+            let (mut sum_dv, mut sum_de) = ([0.0; BLOCK], [0.0; BLOCK]);
+            for (l, i) in (start..end).enumerate() {
+                let dvdx = grad_v[l] / d[l];
+                let dpdx = grad_p[l] / d[l];
+                drho[l] = -rho[i] * dvdx;
+                sum_dv[l] = -dpdx / rho[i];
+                sum_de[l] = -p[i] / rho[i] * dvdx;
+                den[l] = d[l];
+            }
+            if let Some(visc) = &visc {
+                visc.add(band, dw, start, end, &mut sum_dv, &mut sum_de);
+            }
+            dv.copy_from_slice(&sum_dv[..end - start]);
+            de.copy_from_slice(&sum_de[..end - start]);
+        },
+    );
+    check_denominators(state, &work.denominator)
+}
 }

@@ -18,182 +18,340 @@
 //! antisymmetric; [`GspmForm::Conservative`] exchanges momentum and energy through the same
 //! `p*`, `v*` antisymmetrically (see its docs) and conserves both to round-off.
 
+use super::Outputs4;
+use super::viscosity::ArtificialViscosity;
 use super::{
-    DensityForm, GspmForm, Rates, Reconstruction, SchemeOptions, Workspace, check_denominators,
+    BLOCK, DensityForm, GspmForm, Rates, Reconstruction, SchemeOptions, Workspace,
+    check_denominators, cspm, diagonal_pieces, for_each_block, per_particle, runs, simd_fn,
 };
 use crate::failure::SimulationFailure;
-use crate::neighbors::PairList;
+use crate::neighbors::Neighbours;
 use crate::operators::MIN_CSPM_DENOMINATOR;
+use crate::parallel;
 use crate::particles::Particles;
-use crate::riemann::acoustic::{InterfaceState, Side, interface};
+use crate::riemann::acoustic::{InterfaceState, Side as Wave, interface};
 
-/// The acoustic interface state of the pair (`i`, `j`).
+/// One side of a pair as the interface solver sees it.
+#[derive(Clone, Copy)]
+struct Point {
+    x: f64,
+    v: f64,
+    p: f64,
+    z: f64,
+    slope_v: f64,
+    slope_p: f64,
+}
+
+/// The acoustic interface state of the pair (`i`, `j`), `i` the left particle.
 ///
 /// With [`Reconstruction::Linear`] each side's velocity and pressure are first extrapolated
 /// from the particle to the interface (at `x_i + share_i (x_j - x_i)`) with its slope, and
 /// clamped between the two particles' values.
-#[inline]
-fn pair_interface(
-    state: &Particles,
-    i: usize,
-    j: usize,
-    share_i: f64,
-    slopes: Option<(&[f64], &[f64])>,
-) -> InterfaceState {
-    let dx = state.x[j] - state.x[i];
-    let (mut vi, mut vj, mut pi, mut pj) = (state.v[i], state.v[j], state.p[i], state.p[j]);
-    if let Some((sv, sp)) = slopes {
+#[inline(always)]
+fn pair_interface(i: Point, j: Point, share_i: f64, linear: bool) -> InterfaceState {
+    let dx = j.x - i.x;
+    let (mut vi, mut vj, mut pi, mut pj) = (i.v, j.v, i.p, j.p);
+    if linear {
         let (to_i, to_j) = (dx * share_i, -dx * (1.0 - share_i));
         let clamp = |value: f64, a: f64, b: f64| value.clamp(a.min(b), a.max(b));
-        vi = clamp(state.v[i] + sv[i] * to_i, state.v[i], state.v[j]);
-        vj = clamp(state.v[j] + sv[j] * to_j, state.v[i], state.v[j]);
-        pi = clamp(state.p[i] + sp[i] * to_i, state.p[i], state.p[j]);
-        pj = clamp(state.p[j] + sp[j] * to_j, state.p[i], state.p[j]);
+        vi = clamp(i.v + i.slope_v * to_i, i.v, j.v);
+        vj = clamp(j.v + j.slope_v * to_j, i.v, j.v);
+        pi = clamp(i.p + i.slope_p * to_i, i.p, j.p);
+        pj = clamp(j.p + j.slope_p * to_j, i.p, j.p);
     }
-    let side = |k: usize, velocity: f64, pressure: f64| Side {
-        impedance: state.rho[k] * state.c[k],
+    let side = |z: f64, velocity: f64, pressure: f64| Wave {
+        impedance: z,
         velocity,
         pressure,
     };
     let direction = if dx >= 0.0 { 1.0 } else { -1.0 };
-    interface(side(i, vi, pi), side(j, vj, pj), direction)
+    interface(side(i.z, vi, pi), side(j.z, vj, pj), direction)
 }
 
+simd_fn! {
 /// CSPM gradients (eq. 9) of `v` and `p` at every particle, into `work.slope_v/slope_p`.
 ///
 /// A particle whose gradient denominator has (nearly) vanished — an isolated particle at a
 /// free end — gets a zero slope: its states stay piecewise constant (first order).
-fn particle_slopes(state: &Particles, pairs: &PairList, work: &mut Workspace) {
-    for (k, (&a, &b)) in pairs.i.iter().zip(&pairs.j).enumerate() {
-        let (i, j) = (a as usize, b as usize);
-        let dw = work.dw[k];
-        let (vol_i, vol_j) = (state.volume(i), state.volume(j));
-        let dx = state.x[j] - state.x[i];
-        work.normaliser[i] -= vol_j * dx * dw;
-        work.normaliser[j] -= vol_i * dx * dw;
-        work.slope_v[i] -= vol_j * (state.v[j] - state.v[i]) * dw;
-        work.slope_v[j] -= vol_i * (state.v[j] - state.v[i]) * dw;
-        work.slope_p[i] -= vol_j * (state.p[j] - state.p[i]) * dw;
-        work.slope_p[j] -= vol_i * (state.p[j] - state.p[i]) * dw;
-    }
-    for i in 0..state.len() {
-        let d = work.normaliser[i];
-        let usable = d.abs() >= MIN_CSPM_DENOMINATOR;
-        work.slope_v[i] = if usable { work.slope_v[i] / d } else { 0.0 };
-        work.slope_p[i] = if usable { work.slope_p[i] / d } else { 0.0 };
-        work.normaliser[i] = 0.0;
-    }
+fn particle_slopes(state: &Particles, band: &Neighbours, work: &mut Workspace) {
+    let (volume, dw) = (&work.volume[..], &work.dw[..]);
+    for_each_block(
+        state.len(),
+        (work.slope_v.as_mut_slice(), work.slope_p.as_mut_slice()),
+        &|start, end, (sv, sp): (&mut [f64], &mut [f64])| {
+            let [d, grad_v, grad_p] = cspm::gradient_sums(state, band, volume, dw, start, end);
+            for l in 0..end - start {
+                (sv[l], sp[l]) = if d[l].abs() >= MIN_CSPM_DENOMINATOR {
+                    (grad_v[l] / d[l], grad_p[l] / d[l])
+                } else {
+                    (0.0, 0.0)
+                };
+            }
+        },
+    );
+}
 }
 
-/// GSPM rates in the chosen form.
+simd_fn! {
+/// The interface state of every pair, once per pair, into `work.star_v` and either
+/// `work.star_p` with `work.share = V_i / (V_i + V_j)` (paper forms) or, for the conservative
+/// form, the pair's momentum flux `2 p*_ij / (rho_i rho_j) dW_ij/dx_i` in `work.star_p`.
+fn pair_states(
+    state: &Particles,
+    band: &Neighbours,
+    linear: bool,
+    conservative: bool,
+    work: &mut Workspace,
+) {
+    let slots = band.slots();
+    work.star_v.resize(slots, 0.0);
+    work.star_p.resize(slots, 0.0);
+    work.share.resize(slots, 0.0);
+    let (x, v, p, rho) = (&state.x[..], &state.v[..], &state.p[..], &state.rho[..]);
+    let (z, volume, dw) = (&work.aux[..], &work.volume[..], &work.dw[..]);
+    let (slope_v, slope_p) = (&work.slope_v[..], &work.slope_p[..]);
+    parallel::for_each_piece(
+        0..slots,
+        (
+            work.star_v.as_mut_slice(),
+            work.star_p.as_mut_slice(),
+            work.share.as_mut_slice(),
+        ),
+        &|r, (sv, sp, sh): (&mut [f64], &mut [f64], &mut [f64])| {
+            let slot0 = r.start;
+            for (d, r0, at, len) in diagonal_pieces(band, r) {
+                let (i, j) = (r0..r0 + len, r0 + d..r0 + d + len);
+                let (xi, xj, vi, vj) = (&x[i.clone()], &x[j.clone()], &v[i.clone()], &v[j.clone()]);
+                let (pi, pj, zi, zj) = (&p[i.clone()], &p[j.clone()], &z[i.clone()], &z[j.clone()]);
+                let (voli, volj) = (&volume[i.clone()], &volume[j.clone()]);
+                let (svi, svj) = (&slope_v[i.clone()], &slope_v[j.clone()]);
+                let (spi, spj) = (&slope_p[i.clone()], &slope_p[j.clone()]);
+                let (rhoi, rhoj) = (&rho[i], &rho[j]);
+                let dwk = &dw[slot0 + at..slot0 + at + len];
+                let (sv, sp, sh) = (
+                    &mut sv[at..at + len],
+                    &mut sp[at..at + len],
+                    &mut sh[at..at + len],
+                );
+                for l in 0..len {
+                    let point = |x, v, p, z, slope_v, slope_p| Point {
+                        x,
+                        v,
+                        p,
+                        z,
+                        slope_v,
+                        slope_p,
+                    };
+                    let share_i = voli[l] / (voli[l] + volj[l]);
+                    let star = pair_interface(
+                        point(xi[l], vi[l], pi[l], zi[l], svi[l], spi[l]),
+                        point(xj[l], vj[l], pj[l], zj[l], svj[l], spj[l]),
+                        share_i,
+                        linear,
+                    );
+                    sv[l] = star.velocity;
+                    if conservative {
+                        sp[l] = 2.0 * star.pressure / (rhoi[l] * rhoj[l]) * dwk[l];
+                    } else {
+                        sp[l] = star.pressure;
+                        sh[l] = share_i;
+                    }
+                }
+            }
+        },
+    );
+}
+}
+
+/// GSPM rates in the chosen form, then the viscosity's terms if any.
 pub(super) fn rates(
     options: &SchemeOptions,
+    viscosity: Option<&ArtificialViscosity>,
     state: &Particles,
-    pairs: &PairList,
+    band: &Neighbours,
     dt: f64,
     work: &mut Workspace,
     rates: &mut Rates,
 ) -> Result<(), SimulationFailure> {
     let linear = options.reconstruction == Reconstruction::Linear;
-    if linear {
-        particle_slopes(state, pairs, work);
+    {
+        let (rho, c) = (&state.rho[..], &state.c[..]);
+        let impedance = &mut work.aux;
+        per_particle!(state.len(), (impedance), |i| { rho[i] * c[i] });
     }
+    if linear {
+        particle_slopes(state, band, work);
+    }
+    let conservative = options.gspm_form == GspmForm::Conservative;
+    pair_states(state, band, linear, conservative, work);
     match options.gspm_form {
         GspmForm::Paper | GspmForm::InterfaceEnergy => {
             let shift_dt = if options.interface_motion { dt } else { 0.0 };
             let interface_energy = options.gspm_form == GspmForm::InterfaceEnergy;
             paper_rates(
+                viscosity,
                 state,
-                pairs,
+                band,
                 shift_dt,
-                linear,
                 interface_energy,
                 work,
                 rates,
             )
         }
         GspmForm::Conservative => {
-            conservative_rates(options, state, pairs, linear, work, rates);
+            conservative_rates(options, viscosity, state, band, work, rates);
             Ok(())
         }
     }
 }
 
+simd_fn! {
 /// Eqs (18)-(23).
 fn paper_rates(
+    viscosity: Option<&ArtificialViscosity>,
     state: &Particles,
-    pairs: &PairList,
+    band: &Neighbours,
     dt: f64,
-    linear: bool,
     interface_energy: bool,
     work: &mut Workspace,
     rates: &mut Rates,
 ) -> Result<(), SimulationFailure> {
-    for (k, (&a, &b)) in pairs.i.iter().zip(&pairs.j).enumerate() {
-        let (i, j) = (a as usize, b as usize);
-        let dw = work.dw[k]; // W_ij,x = -dw for i, W_ji,x = +dw for j
-        let (vol_i, vol_j) = (state.volume(i), state.volume(j));
-        let share_i = vol_i / (vol_i + vol_j);
-        let slopes = linear.then_some((work.slope_v.as_slice(), work.slope_p.as_slice()));
-        let star = pair_interface(state, i, j, share_i, slopes);
-        let vol_star = 0.5 * (vol_i + vol_j);
-        let dx = state.x[j] - state.x[i];
-        let shift = star.velocity * dt;
-        // eq. (18) seen from i and from j
-        let offset_i = dx * share_i + shift;
-        let offset_j = -dx * (1.0 - share_i) + shift;
-        work.denominator[i] -= vol_star * offset_i * dw;
-        work.denominator[j] += vol_star * offset_j * dw;
-        work.velocity_gradient[i] -= vol_star * (star.velocity - state.v[i]) * dw;
-        work.velocity_gradient[j] += vol_star * (star.velocity - state.v[j]) * dw;
-        work.pressure_gradient[i] -= vol_star * (star.pressure - state.p[i]) * dw;
-        work.pressure_gradient[j] += vol_star * (star.pressure - state.p[j]) * dw;
-        if interface_energy {
-            work.normaliser[i] -= vol_star * star.pressure * (star.velocity - state.v[i]) * dw;
-            work.normaliser[j] += vol_star * star.pressure * (star.velocity - state.v[j]) * dw;
-        }
-    }
-    check_denominators(state, &work.denominator)?;
-    for i in 0..state.len() {
-        let dvdx = work.velocity_gradient[i] / work.denominator[i];
-        let dpdx = work.pressure_gradient[i] / work.denominator[i];
-        rates.drho[i] = -state.rho[i] * dvdx;
-        rates.dv[i] = -dpdx / state.rho[i];
-        rates.de[i] = if interface_energy {
-            -work.normaliser[i] / work.denominator[i] / state.rho[i]
-        } else {
-            -state.p[i] / state.rho[i] * dvdx
-        };
-    }
-    Ok(())
+    let (x, h, v, p, rho) = (
+        &state.x[..],
+        &state.h[..],
+        &state.v[..],
+        &state.p[..],
+        &state.rho[..],
+    );
+    let (volume, dw) = (&work.volume[..], &work.dw[..]);
+    let (star_v, star_p, share) = (&work.star_v[..], &work.star_p[..], &work.share[..]);
+    let visc = viscosity.map(|a| a.pair_terms(state, &work.visc_pi));
+    let outputs = (
+        (rates.drho.as_mut_slice(), rates.dv.as_mut_slice()),
+        (rates.de.as_mut_slice(), work.denominator.as_mut_slice()),
+    );
+    for_each_block(
+        state.len(),
+        outputs,
+        &|start, end, ((drho, dv), (de, den)): Outputs4| {
+            // W_ij,x = -dw for the pair's first particle and +dw for its second: with `dw`
+            // seen from i (dW/dx_i) every term below is `-= ... dw`.
+            let mut sums = [[0.0; BLOCK]; 4];
+            let [d, grad_v, grad_p, work_p] = &mut sums;
+            for run in runs(band, start, end) {
+                let (xi, xj, hi, hj) = (run.mine(x), run.theirs(x), run.mine(h), run.theirs(h));
+                let (vi, pi, voli, volj) = (run.mine(v), run.mine(p), run.mine(volume), run.theirs(volume));
+                let (vs, ps, sh, dwk) = (run.pair(star_v), run.pair(star_p), run.pair(share), run.pair(dw));
+                let sign = run.sign();
+                let first = sign > 0.0;
+                let (d, gv, gp, wp) = (run.acc(d), run.acc(grad_v), run.acc(grad_p), run.acc(work_p));
+                for l in 0..run.len {
+                    let dw = sign * dwk[l];
+                    let vol_star = 0.5 * (voli[l] + volj[l]);
+                    let shift = vs[l] * dt;
+                    // eq. (18) seen from i; the pair's dx and share belong to its left particle
+                    let offset = if first {
+                        (xj[l] - xi[l]) * sh[l] + shift
+                    } else {
+                        -(xi[l] - xj[l]) * (1.0 - sh[l]) + shift
+                    };
+                    let next_d = d[l] - vol_star * offset * dw;
+                    let next_v = gv[l] - vol_star * (vs[l] - vi[l]) * dw;
+                    let next_p = gp[l] - vol_star * (ps[l] - pi[l]) * dw;
+                    let next_w = wp[l] - vol_star * ps[l] * (vs[l] - vi[l]) * dw;
+                    let near = run.interacts(xi[l], xj[l], hi[l], hj[l]);
+                    d[l] = if near { next_d } else { d[l] };
+                    gv[l] = if near { next_v } else { gv[l] };
+                    gp[l] = if near { next_p } else { gp[l] };
+                    if interface_energy {
+                        wp[l] = if near { next_w } else { wp[l] };
+                    }
+                }
+            }
+            let (mut sum_dv, mut sum_de) = ([0.0; BLOCK], [0.0; BLOCK]);
+            for (l, i) in (start..end).enumerate() {
+                let dvdx = grad_v[l] / d[l];
+                let dpdx = grad_p[l] / d[l];
+                drho[l] = -rho[i] * dvdx;
+                sum_dv[l] = -dpdx / rho[i];
+                sum_de[l] = if interface_energy {
+                    -work_p[l] / d[l] / rho[i]
+                } else {
+                    -p[i] / rho[i] * dvdx
+                };
+                den[l] = d[l];
+            }
+            if let Some(visc) = &visc {
+                visc.add(band, dw, start, end, &mut sum_dv, &mut sum_de);
+            }
+            dv.copy_from_slice(&sum_dv[..end - start]);
+            de.copy_from_slice(&sum_de[..end - start]);
+        },
+    );
+    check_denominators(state, &work.denominator)
+}
 }
 
+simd_fn! {
 /// The pairwise antisymmetric exchange of [`GspmForm::Conservative`].
 fn conservative_rates(
     options: &SchemeOptions,
+    viscosity: Option<&ArtificialViscosity>,
     state: &Particles,
-    pairs: &PairList,
-    linear: bool,
+    band: &Neighbours,
     work: &Workspace,
     rates: &mut Rates,
 ) {
     let continuity = options.density == DensityForm::Continuity;
-    for (k, (&a, &b)) in pairs.i.iter().zip(&pairs.j).enumerate() {
-        let (i, j) = (a as usize, b as usize);
-        let dw = work.dw[k];
-        let share_i = state.volume(i) / (state.volume(i) + state.volume(j));
-        let slopes = linear.then_some((work.slope_v.as_slice(), work.slope_p.as_slice()));
-        let star = pair_interface(state, i, j, share_i, slopes);
-        let flux = 2.0 * star.pressure / (state.rho[i] * state.rho[j]) * dw;
-        rates.dv[i] -= state.m[j] * flux;
-        rates.dv[j] += state.m[i] * flux;
-        rates.de[i] += state.m[j] * flux * (state.v[i] - star.velocity);
-        rates.de[j] -= state.m[i] * flux * (state.v[j] - star.velocity);
-        if continuity {
-            rates.drho[i] +=
-                2.0 * state.rho[i] * state.volume(j) * (state.v[i] - star.velocity) * dw;
-            rates.drho[j] -=
-                2.0 * state.rho[j] * state.volume(i) * (state.v[j] - star.velocity) * dw;
-        }
-    }
+    let (x, h, m, v, rho) = (
+        &state.x[..],
+        &state.h[..],
+        &state.m[..],
+        &state.v[..],
+        &state.rho[..],
+    );
+    let (volume, dw) = (&work.volume[..], &work.dw[..]);
+    let (star_v, pair_flux) = (&work.star_v[..], &work.star_p[..]);
+    let visc = viscosity.map(|a| a.pair_terms(state, &work.visc_pi));
+    let outputs = (
+        rates.drho.as_mut_slice(),
+        rates.dv.as_mut_slice(),
+        rates.de.as_mut_slice(),
+    );
+    for_each_block(
+        state.len(),
+        outputs,
+        &|start, end, (drho, dv, de): (&mut [f64], &mut [f64], &mut [f64])| {
+            let mut sums = [[0.0; BLOCK]; 3];
+            let [sum_drho, sum_dv, sum_de] = &mut sums;
+            for run in runs(band, start, end) {
+                let (xi, xj, hi, hj) = (run.mine(x), run.theirs(x), run.mine(h), run.theirs(h));
+                let (vi, rhoi, mj, volj) = (run.mine(v), run.mine(rho), run.theirs(m), run.theirs(volume));
+                let (vs, fluxk, dwk, sign) = (run.pair(star_v), run.pair(pair_flux), run.pair(dw), run.sign());
+                let (a_rho, a_v, a_e) = (run.acc(sum_drho), run.acc(sum_dv), run.acc(sum_de));
+                for l in 0..run.len {
+                    let dw = sign * dwk[l];
+                    // the flux 2 p* / (rho_i rho_j) dW/dx, seen from i (odd in the pair, like dW)
+                    let flux = sign * fluxk[l];
+                    let next_v = a_v[l] - mj[l] * flux;
+                    let next_e = a_e[l] + mj[l] * flux * (vi[l] - vs[l]);
+                    let next_rho = a_rho[l] + 2.0 * rhoi[l] * volj[l] * (vi[l] - vs[l]) * dw;
+                    let near = run.interacts(xi[l], xj[l], hi[l], hj[l]);
+                    a_v[l] = if near { next_v } else { a_v[l] };
+                    a_e[l] = if near { next_e } else { a_e[l] };
+                    if continuity {
+                        a_rho[l] = if near { next_rho } else { a_rho[l] };
+                    }
+                }
+            }
+            if let Some(visc) = &visc {
+                visc.add(band, dw, start, end, sum_dv, sum_de);
+            }
+            let len = end - start;
+            drho.copy_from_slice(&sum_drho[..len]);
+            dv.copy_from_slice(&sum_dv[..len]);
+            de.copy_from_slice(&sum_de[..len]);
+        },
+    );
+}
 }

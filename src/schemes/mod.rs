@@ -14,10 +14,12 @@ pub use viscosity::{ArtificialViscosity, ViscositySoundSpeed};
 use crate::failure::{FailureCause, SimulationFailure};
 use crate::kernel;
 use crate::material::Material;
-use crate::neighbors::PairList;
+use crate::neighbors::{Neighbours, interacts_sorted};
 use crate::operators::MIN_CSPM_DENOMINATOR;
+use crate::parallel;
 use crate::particles::Particles;
 use serde::{Deserialize, Serialize};
+use std::ops::Range;
 
 /// A particle scheme: how field values and derivatives are estimated from neighbours.
 #[derive(
@@ -189,56 +191,363 @@ impl Rates {
 }
 
 /// Scratch arrays reused between evaluations so the time loop does not allocate.
+///
+/// Per pair (a slot of the [`Neighbours`] band): `W_ij`, `dW_ij/dx_i` (each evaluated once
+/// per pair) and, for GSPM, the interface state of the pair's Riemann problem (solved once
+/// per pair). Per particle: values the pair terms read (`V = m/rho`, `p/rho^2` or `rho c`,
+/// the viscosity's sound speed) and the gradient denominators.
 #[derive(Debug, Clone, Default)]
 pub struct Workspace {
-    /// `W_ij` of each pair.
+    /// `W_ij` of each pair (only filled when a summation density needs it).
     w: Vec<f64>,
     /// `dW_ij/dx_i` of each pair.
     dw: Vec<f64>,
-    /// CSPM-type gradient denominators.
+    /// Interface velocity `v*_ij` of each pair (GSPM).
+    star_v: Vec<f64>,
+    /// Interface pressure `p*_ij` (GSPM paper forms) or the pair's momentum flux
+    /// `2 p*_ij / (rho_i rho_j) dW_ij/dx_i` (conservative form).
+    star_p: Vec<f64>,
+    /// Volume share `V_i / (V_i + V_j)` of each pair (GSPM paper forms).
+    share: Vec<f64>,
+    /// `V_i = m_i / rho_i`.
+    volume: Vec<f64>,
+    /// SPH: `p_i / rho_i^2`; GSPM: the impedance `rho_i c_i`.
+    aux: Vec<f64>,
+    /// The sound speed the viscosity uses.
+    visc_c: Vec<f64>,
+    /// The viscosity's `Pi_ij` of each pair.
+    visc_pi: Vec<f64>,
+    /// CSPM-type gradient denominators (checked after the gather).
     denominator: Vec<f64>,
-    /// CSPM-type numerators of the velocity and pressure gradients.
-    velocity_gradient: Vec<f64>,
-    pressure_gradient: Vec<f64>,
-    /// Second accumulator for normalised sums.
-    normaliser: Vec<f64>,
+    /// Densities of eq. (10) before they replace the old ones.
+    new_rho: Vec<f64>,
     /// Per-particle velocity slopes for GSPM's reconstruction.
     slope_v: Vec<f64>,
     /// Per-particle pressure slopes for GSPM's reconstruction.
     slope_p: Vec<f64>,
+    /// The state in rank order, for particles not indexed left to right.
+    sorted: Option<Box<(Particles, Rates)>>,
 }
 
 impl Workspace {
-    fn prepare(&mut self, state: &Particles, pairs: &PairList) {
-        let n = state.len();
-        self.w.clear();
-        self.dw.clear();
-        for (&a, &b) in pairs.i.iter().zip(&pairs.j) {
-            let (i, j) = (a as usize, b as usize);
-            let (w, dw) =
-                kernel::w_and_dw_dx(state.x[i] - state.x[j], 0.5 * (state.h[i] + state.h[j]));
-            self.w.push(w);
-            self.dw.push(dw);
+    /// `W` (if `with_w`) and `dW/dx_i` of every pair, once per pair.
+    fn prepare(&mut self, state: &Particles, band: &Neighbours, with_w: bool) {
+        let slots = band.slots();
+        self.dw.resize(slots, 0.0);
+        if with_w {
+            self.w.resize(slots, 0.0);
+        } else {
+            self.w.clear();
         }
+        kernel_pass(state, band, &mut self.w, &mut self.dw);
+    }
+
+    /// Size the per-particle arrays for `n` particles.
+    fn particles(&mut self, n: usize) {
         for v in [
+            &mut self.volume,
+            &mut self.aux,
+            &mut self.visc_c,
             &mut self.denominator,
-            &mut self.velocity_gradient,
-            &mut self.pressure_gradient,
-            &mut self.normaliser,
             &mut self.slope_v,
             &mut self.slope_p,
         ] {
-            v.clear();
             v.resize(n, 0.0);
         }
     }
 }
 
+simd_fn! {
+/// `W` (when `w` is not empty) and `dW/dx_i` of every slot of the band.
+fn kernel_pass(state: &Particles, band: &Neighbours, w: &mut [f64], dw: &mut [f64]) {
+    let (x, h) = (state.x.as_slice(), state.h.as_slice());
+    if !w.is_empty() {
+        parallel::for_each_piece(
+            0..dw.len(),
+            (w, dw),
+            &|r, (w, dw): (&mut [f64], &mut [f64])| {
+                for (d, p0, at, len) in diagonal_pieces(band, r) {
+                    let (xi, xj) = (&x[p0..p0 + len], &x[p0 + d..p0 + d + len]);
+                    let (hi, hj) = (&h[p0..p0 + len], &h[p0 + d..p0 + d + len]);
+                    let (w, dw) = (&mut w[at..at + len], &mut dw[at..at + len]);
+                    for l in 0..len {
+                        (w[l], dw[l]) =
+                            kernel::w_and_dw_dx_select(xi[l] - xj[l], 0.5 * (hi[l] + hj[l]));
+                    }
+                }
+            },
+        );
+    } else {
+        parallel::for_each_piece(0..dw.len(), dw, &|r, dw: &mut [f64]| {
+            for (d, p0, at, len) in diagonal_pieces(band, r) {
+                let (xi, xj) = (&x[p0..p0 + len], &x[p0 + d..p0 + d + len]);
+                let (hi, hj) = (&h[p0..p0 + len], &h[p0 + d..p0 + d + len]);
+                let dw = &mut dw[at..at + len];
+                for l in 0..len {
+                    dw[l] = kernel::w_and_dw_dx_select(xi[l] - xj[l], 0.5 * (hi[l] + hj[l])).1;
+                }
+            }
+        });
+    }
+}
+}
+
+/// The slots `range` of the band, cut into runs along one diagonal and one block of ranks:
+/// `(d, r0, at, len)` for the pairs `(r0 + l, r0 + l + d)`, `l < len`, stored at `at + l`
+/// relative to `range.start`. Slots past the end of a diagonal, and those of blocks whose
+/// pairs do not reach that far, are skipped.
+#[inline(always)]
+pub(crate) fn diagonal_pieces(
+    band: &Neighbours,
+    range: Range<usize>,
+) -> impl Iterator<Item = (usize, usize, usize, usize)> + '_ {
+    let n = band.particles();
+    let mut slot = range.start;
+    std::iter::from_fn(move || {
+        while slot < range.end {
+            let (d, r0) = (slot / n + 1, slot % n);
+            // one block of ranks at a time, within this diagonal and range
+            let block_end = ((r0 / BLOCK + 1) * BLOCK).min(n);
+            let stop = range.end.min((d - 1) * n + block_end);
+            let valid_end = (stop - (d - 1) * n).min(n.saturating_sub(d));
+            let at = slot - range.start;
+            slot = stop;
+            if valid_end > r0 && band.widths(r0, r0 + 1).0 >= d {
+                return Some((d, r0, at, valid_end - r0));
+            }
+        }
+        None
+    })
+}
+
+pub(crate) use crate::neighbors::BLOCK;
+
+/// Four per-particle outputs of a block, as [`for_each_block`] hands them out.
+pub(crate) type Outputs4<'a> = (
+    (&'a mut [f64], &'a mut [f64]),
+    (&'a mut [f64], &'a mut [f64]),
+);
+
+/// Which particle of its pair the summing particle is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Side {
+    /// The pair's left particle (the neighbour is to the right, rank `r + d`).
+    First,
+    /// The pair's right particle (the neighbour is to the left, rank `r - d`).
+    Second,
+}
+
+/// One diagonal's run of a gather over the ranks `p0 .. p0 + len`: their neighbours are
+/// `q0 .. q0 + len`, the pairs' values are at `slot0 ..` of the per-pair arrays, and the
+/// accumulators of the run start at `acc0` in the block's.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Run {
+    /// Which side of its pair each summing particle is.
+    pub side: Side,
+    /// First summing rank.
+    pub p0: usize,
+    /// First neighbour rank.
+    pub q0: usize,
+    /// First slot of the pairs.
+    pub slot0: usize,
+    /// Offset of `p0` in the block.
+    pub acc0: usize,
+    /// Number of lanes.
+    pub len: usize,
+}
+
+impl Run {
+    /// `values[p0 .. p0 + len]`: the summing particles' values.
+    #[inline(always)]
+    pub fn mine<'a>(&self, values: &'a [f64]) -> &'a [f64] {
+        &values[self.p0..self.p0 + self.len]
+    }
+
+    /// `values[q0 .. q0 + len]`: the neighbours' values.
+    #[inline(always)]
+    pub fn theirs<'a>(&self, values: &'a [f64]) -> &'a [f64] {
+        &values[self.q0..self.q0 + self.len]
+    }
+
+    /// The pairs' values.
+    #[inline(always)]
+    pub fn pair<'a>(&self, values: &'a [f64]) -> &'a [f64] {
+        &values[self.slot0..self.slot0 + self.len]
+    }
+
+    /// The run's accumulators in a block.
+    #[inline(always)]
+    pub fn acc<'a>(&self, block: &'a mut [f64; BLOCK]) -> &'a mut [f64] {
+        &mut block[self.acc0..self.acc0 + self.len]
+    }
+
+    /// Sign that turns the pair's `dW_ij/dx_i` into `dW/dx` of the summing particle.
+    #[inline(always)]
+    pub fn sign(&self) -> f64 {
+        match self.side {
+            Side::First => 1.0,
+            Side::Second => -1.0,
+        }
+    }
+
+    /// The support rule for lane `l`, as the search tests it.
+    #[inline(always)]
+    pub fn interacts(&self, x_mine: f64, x_theirs: f64, h_mine: f64, h_theirs: f64) -> bool {
+        match self.side {
+            Side::First => interacts_sorted(x_mine, x_theirs, h_mine, h_theirs),
+            Side::Second => interacts_sorted(x_theirs, x_mine, h_theirs, h_mine),
+        }
+    }
+}
+
+/// Every diagonal run of the block of ranks `start .. end` in the order of the particles'
+/// sums: the neighbours to the left from the farthest (`d = width .. 1`), then those to the
+/// right from the nearest (`d = 1 .. width`), so each lane adds its pair terms in ascending
+/// neighbour rank, the order of the [`crate::neighbors::PairList`].
+#[inline(always)]
+pub(crate) fn runs(band: &Neighbours, start: usize, end: usize) -> impl Iterator<Item = Run> {
+    let n = band.particles();
+    let (right, left) = band.widths(start, end);
+    let to_left = (1..=left).rev().filter_map(move |d| {
+        let lo = start.max(d);
+        (lo < end).then_some(Run {
+            side: Side::Second,
+            p0: lo,
+            q0: lo - d,
+            slot0: (d - 1) * n + lo - d,
+            acc0: lo - start,
+            len: end - lo,
+        })
+    });
+    let to_right = (1..=right).filter_map(move |d| {
+        let hi = end.min(n.saturating_sub(d));
+        (start < hi).then_some(Run {
+            side: Side::First,
+            p0: start,
+            q0: start + d,
+            slot0: (d - 1) * n + start,
+            acc0: 0,
+            len: hi - start,
+        })
+    });
+    to_left.chain(to_right)
+}
+
+/// Define a function twice, compiled as the portable build does and compiled for AVX2, and
+/// call the AVX2 one when the processor has it. Closures in the body (the per-block loops
+/// handed to threads) inherit the target feature, and the `#[inline(always)]` helpers they
+/// call are inlined into them.
+///
+/// The arithmetic is the same IEEE operations either way (Rust never contracts `a * b + c`
+/// into a fused multiply-add), only done four lanes at a time instead of two, so the
+/// results are bit-for-bit the same; [`set_wide_simd`] turns the wide path off to check.
+macro_rules! simd_fn {
+    ($(#[$attr:meta])* $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)? $body:block) => {
+        $(#[$attr])*
+        $vis fn $name($($arg: $ty),*) $(-> $ret)? {
+            #[cfg(target_arch = "x86_64")]
+            {
+                #[target_feature(enable = "avx2")]
+                fn wide($($arg: $ty),*) $(-> $ret)? $body
+                if $crate::schemes::wide_simd() {
+                    // SAFETY: the processor supports AVX2 (checked by `wide_simd`).
+                    return unsafe { wide($($arg),*) };
+                }
+            }
+            fn portable($($arg: $ty),*) $(-> $ret)? $body
+            portable($($arg),*)
+        }
+    };
+}
+pub(crate) use simd_fn;
+
+static WIDE_SIMD: std::sync::atomic::AtomicU8 = std::sync::atomic::AtomicU8::new(2);
+
+/// Whether the AVX2 path is on: detected once; off when `GSPM_SIMD=portable` is set or after
+/// [`set_wide_simd`]`(false)`.
+#[inline]
+pub(crate) fn wide_simd() -> bool {
+    use std::sync::atomic::Ordering::Relaxed;
+    match WIDE_SIMD.load(Relaxed) {
+        0 => false,
+        1 => true,
+        _ => {
+            #[cfg(target_arch = "x86_64")]
+            let on = std::is_x86_feature_detected!("avx2")
+                && std::env::var("GSPM_SIMD").map_or(true, |v| v != "portable");
+            #[cfg(not(target_arch = "x86_64"))]
+            let on = false;
+            WIDE_SIMD.store(on as u8, Relaxed);
+            on
+        }
+    }
+}
+
+/// Allow (`true`, where the processor has AVX2) or forbid the AVX2 path of the pair loops;
+/// results do not change, only speed. For tests and measurements.
+pub fn set_wide_simd(on: bool) {
+    #[cfg(target_arch = "x86_64")]
+    let on = on && std::is_x86_feature_detected!("avx2");
+    WIDE_SIMD.store(on as u8, std::sync::atomic::Ordering::Relaxed);
+}
+
+/// Whether the pair loops run on AVX2 (see [`set_wide_simd`]).
+pub fn wide_simd_enabled() -> bool {
+    wide_simd()
+}
+
+/// Run `body(start, end, outputs)` for blocks of at most [`BLOCK`] particles, in parallel
+/// pieces for large `n`; `outputs` hold one value per particle, cut to the block.
+pub(crate) fn for_each_block<S, F>(n: usize, outputs: S, body: &F)
+where
+    S: parallel::SplitMut,
+    F: Fn(usize, usize, S) + Sync,
+{
+    parallel::for_each_piece(0..n, outputs, &|piece: Range<usize>, mut out: S| {
+        let mut start = piece.start;
+        while start < piece.end {
+            // blocks aligned with the band's, so each sees its own widths
+            let end = ((start / BLOCK + 1) * BLOCK).min(piece.end);
+            let (block, rest) = out.split_at(end - start);
+            body(start, end, block);
+            out = rest;
+            start = end;
+        }
+    });
+}
+
+/// Run `body(p, ..)` for every particle `p`, writing one value per output.
+macro_rules! per_particle {
+    ($n:expr, ($out:ident), |$p:ident| $body:block) => {{
+        $crate::parallel::for_each_piece(0..$n, $out.as_mut_slice(), &move |range: std::ops::Range<usize>, $out: &mut [f64]| {
+            for (offset, $p) in range.enumerate() {
+                $out[offset] = $body;
+            }
+        });
+    }};
+    ($n:expr, ($($out:ident),+), |$p:ident| $body:block) => {{
+        let outs = ($($out.as_mut_slice()),+);
+        $crate::parallel::for_each_piece(0..$n, outs, &move |range: std::ops::Range<usize>, ($($out),+): ($(per_particle!(@slice $out)),+)| {
+            for (offset, $p) in range.enumerate() {
+                let values = $body;
+                per_particle!(@store offset, values, $($out),+);
+            }
+        });
+    }};
+    (@slice $out:ident) => { &mut [f64] };
+    (@store $o:ident, $v:ident, $a:ident, $b:ident) => { ($a[$o], $b[$o]) = $v; };
+    (@store $o:ident, $v:ident, $a:ident, $b:ident, $c:ident) => { ($a[$o], $b[$o], $c[$o]) = $v; };
+    (@store $o:ident, $v:ident, $a:ident, $b:ident, $c:ident, $d:ident) => {
+        ($a[$o], $b[$o], $c[$o], $d[$o]) = $v;
+    };
+}
+pub(crate) use per_particle;
+
 /// What a rate evaluation reads besides the state.
 #[derive(Clone, Copy)]
 pub struct RateInputs<'a> {
-    /// Every interacting pair once.
-    pub pairs: &'a PairList,
+    /// Every interacting pair once (from [`crate::neighbors::NeighborSearch::band`]).
+    pub neighbours: &'a Neighbours,
     /// Pressure and sound speed.
     pub material: &'a dyn Material,
     /// Time of the state.
@@ -251,6 +560,15 @@ pub struct RateInputs<'a> {
 ///
 /// With summation density this first recomputes `state.rho` (and `p`, `c` through the
 /// material).
+///
+/// **How the sums are formed.** Every pair quantity that is the same for both particles
+/// (`W`, `dW/dx`, the interface state) is computed once per pair into the workspace; then each
+/// particle sums its neighbours' terms in ascending rank (position order; for particles
+/// indexed left to right that is the order of the [`crate::neighbors::PairList`], the order
+/// in which a loop over the pairs scattering into both particles would add them). Each
+/// particle's sum depends on no other's: particles are summed side by side in SIMD lanes and
+/// large states are split across threads (see [`crate::parallel`]), with the same result at
+/// any thread count and for either search.
 pub fn evaluate(
     options: &SchemeOptions,
     state: &mut Particles,
@@ -258,54 +576,126 @@ pub fn evaluate(
     work: &mut Workspace,
     rates: &mut Rates,
 ) -> Result<(), SimulationFailure> {
-    let RateInputs {
-        pairs,
-        material,
-        t,
-        dt,
-    } = inputs;
+    let band = inputs.neighbours;
     let n = state.len();
+    assert_eq!(
+        band.particles(),
+        n,
+        "the neighbours were found for another number of particles"
+    );
+    if let Some(order) = band.order() {
+        return evaluate_permuted(options, state, inputs, order, work, rates);
+    }
     rates.reset(n);
-    work.prepare(state, pairs);
+    work.particles(n);
+    work.prepare(state, band, options.density != DensityForm::Continuity);
     match options.density {
-        DensityForm::Summation => sph::summation_density(state, pairs, work),
-        DensityForm::Normalised => cspm::normalised_summation_density(state, pairs, work),
+        DensityForm::Summation => sph::summation_density(state, band, work),
+        DensityForm::Normalised => cspm::normalised_summation_density(state, band, work),
         DensityForm::Continuity => {}
     }
     if options.density != DensityForm::Continuity {
-        material.update(t, state);
+        inputs.material.update(inputs.t, state);
     }
-    match options.scheme {
-        Scheme::Sph => sph::rates(options, state, pairs, work, rates),
-        Scheme::Cspm => cspm::rates(options, state, pairs, work, rates)?,
-        Scheme::Gspm => gspm::rates(options, state, pairs, dt, work, rates)?,
-    }
+    fill_volumes(state, work);
     if let Some(visc) = &options.viscosity {
-        visc.add_to(state, pairs, material, work, rates);
+        visc.sound_speeds(state, inputs.material, &mut work.visc_c);
+        visc.pair_pass(state, band, &work.visc_c, &mut work.visc_pi);
+    }
+    let viscosity = options.viscosity.as_ref();
+    match options.scheme {
+        Scheme::Sph => sph::rates(options, viscosity, state, band, work, rates),
+        Scheme::Cspm => cspm::rates(viscosity, state, band, work, rates)?,
+        Scheme::Gspm => gspm::rates(options, viscosity, state, band, inputs.dt, work, rates)?,
     }
     if options.density != DensityForm::Continuity {
         rates.drho.iter_mut().for_each(|r| *r = 0.0);
     }
     if options.evolve_smoothing_length {
-        smoothing_length_rate(state, pairs, work, rates);
+        smoothing_length_rate(state, band, work, rates);
     }
     Ok(())
 }
 
-/// Eq. (28): `dh_i/dt = -(h_i / rho_i) sum_j m_j (v_i - v_j) dW_ij/dx_i`.
-fn smoothing_length_rate(state: &Particles, pairs: &PairList, work: &Workspace, rates: &mut Rates) {
-    for (k, (&a, &b)) in pairs.i.iter().zip(&pairs.j).enumerate() {
-        let (i, j) = (a as usize, b as usize);
-        let dvw = (state.v[i] - state.v[j]) * work.dw[k];
-        rates.dh[i] += state.m[j] * dvw;
-        rates.dh[j] += state.m[i] * dvw;
+/// [`evaluate`] for particles not indexed left to right: on a copy in rank order, with the
+/// rates and the refreshed fields copied back.
+fn evaluate_permuted(
+    options: &SchemeOptions,
+    state: &mut Particles,
+    inputs: RateInputs<'_>,
+    order: &[u32],
+    work: &mut Workspace,
+    rates: &mut Rates,
+) -> Result<(), SimulationFailure> {
+    let mut sorted = work.sorted.take().unwrap_or_default();
+    let (copy, sorted_rates) = &mut *sorted;
+    for (to, from) in copy.fields_mut().into_iter().zip(state.fields()) {
+        to.clear();
+        to.extend(order.iter().map(|&k| from[k as usize]));
     }
-    for i in 0..state.len() {
-        rates.dh[i] *= -state.h[i] / state.rho[i];
+    let band = inputs.neighbours.ranked();
+    let result = evaluate(
+        options,
+        copy,
+        RateInputs {
+            neighbours: &band,
+            ..inputs
+        },
+        work,
+        sorted_rates,
+    );
+    rates.reset(state.len());
+    for (r, &k) in order.iter().enumerate() {
+        let k = k as usize;
+        state.rho[k] = copy.rho[r];
+        state.p[k] = copy.p[r];
+        state.c[k] = copy.c[r];
+        rates.drho[k] = sorted_rates.drho[r];
+        rates.dv[k] = sorted_rates.dv[r];
+        rates.de[k] = sorted_rates.de[r];
+        rates.dh[k] = sorted_rates.dh[r];
     }
+    work.sorted = Some(sorted);
+    result.map_err(|f| SimulationFailure {
+        particle: order[f.particle] as usize,
+        ..f
+    })
 }
 
-/// Refuse a CSPM-type denominator that has (nearly) vanished.
+/// `V_i = m_i / rho_i` of every particle.
+fn fill_volumes(state: &Particles, work: &mut Workspace) {
+    let (m, rho) = (state.m.as_slice(), state.rho.as_slice());
+    let volume = &mut work.volume;
+    per_particle!(state.len(), (volume), |i| { m[i] / rho[i] });
+}
+
+simd_fn! {
+/// Eq. (28): `dh_i/dt = -(h_i / rho_i) sum_j m_j (v_i - v_j) dW_ij/dx_i`.
+fn smoothing_length_rate(state: &Particles, band: &Neighbours, work: &Workspace, rates: &mut Rates) {
+    let (x, m, v, h, rho) = (&state.x[..], &state.m[..], &state.v[..], &state.h[..], &state.rho[..]);
+    let dw = work.dw.as_slice();
+    for_each_block(state.len(), rates.dh.as_mut_slice(), &|start, end, out: &mut [f64]| {
+        let mut sum = [0.0; BLOCK];
+        for run in runs(band, start, end) {
+            let (xi, xj, hi, hj) = (run.mine(x), run.theirs(x), run.mine(h), run.theirs(h));
+            let (vi, vj, mj, dwk) = (run.mine(v), run.theirs(v), run.theirs(m), run.pair(dw));
+            let sign = run.sign();
+            let acc = run.acc(&mut sum);
+            for l in 0..run.len {
+                let dw = sign * dwk[l];
+                let dvw = (vi[l] - vj[l]) * dw;
+                let next = acc[l] + mj[l] * dvw;
+                acc[l] = if run.interacts(xi[l], xj[l], hi[l], hj[l]) { next } else { acc[l] };
+            }
+        }
+        for (l, (o, i)) in out.iter_mut().zip(start..end).enumerate() {
+            *o = sum[l] * (-h[i] / rho[i]);
+        }
+    });
+}
+}
+
+/// Refuse a CSPM-type denominator that has (nearly) vanished (the first such particle).
 fn check_denominators(state: &Particles, denominator: &[f64]) -> Result<(), SimulationFailure> {
     match denominator
         .iter()

@@ -8,45 +8,104 @@
 //! The pairwise terms are antisymmetric, so momentum and total energy are conserved to
 //! round-off by the rates.
 
-use super::{DensityForm, Rates, SchemeOptions, Workspace};
+use super::viscosity::ArtificialViscosity;
+use super::{
+    BLOCK, DensityForm, Rates, SchemeOptions, Workspace, for_each_block, per_particle, runs,
+    simd_fn,
+};
 use crate::kernel;
-use crate::neighbors::PairList;
+use crate::neighbors::Neighbours;
 use crate::particles::Particles;
 
+simd_fn! {
 /// Summation density with the self term.
-pub(super) fn summation_density(state: &mut Particles, pairs: &PairList, work: &Workspace) {
-    for i in 0..state.len() {
-        state.rho[i] = state.m[i] * kernel::w(0.0, state.h[i]);
-    }
-    for (k, (&a, &b)) in pairs.i.iter().zip(&pairs.j).enumerate() {
-        let (i, j) = (a as usize, b as usize);
-        state.rho[i] += state.m[j] * work.w[k];
-        state.rho[j] += state.m[i] * work.w[k];
-    }
+pub(super) fn summation_density(state: &mut Particles, band: &Neighbours, work: &Workspace) {
+    let (x, m, h) = (&state.x[..], &state.m[..], &state.h[..]);
+    let w = work.w.as_slice();
+    for_each_block(state.rho.len(), state.rho.as_mut_slice(), &|start, end, rho: &mut [f64]| {
+        let mut sum = [0.0; BLOCK];
+        for (s, i) in sum.iter_mut().zip(start..end) {
+            *s = m[i] * kernel::w(0.0, h[i]);
+        }
+        for run in runs(band, start, end) {
+            let (xi, xj, hi, hj) = (run.mine(x), run.theirs(x), run.mine(h), run.theirs(h));
+            let (mj, wk) = (run.theirs(m), run.pair(w));
+            let acc = run.acc(&mut sum);
+            for l in 0..run.len {
+                let next = acc[l] + mj[l] * wk[l];
+                acc[l] = if run.interacts(xi[l], xj[l], hi[l], hj[l]) { next } else { acc[l] };
+            }
+        }
+        rho.copy_from_slice(&sum[..end - start]);
+    });
+}
 }
 
-/// Momentum, energy and (continuity) density rates.
+simd_fn! {
+/// Momentum, energy and (continuity) density rates, then the viscosity's terms.
 pub(super) fn rates(
     options: &SchemeOptions,
+    viscosity: Option<&ArtificialViscosity>,
     state: &Particles,
-    pairs: &PairList,
-    work: &Workspace,
+    band: &Neighbours,
+    work: &mut Workspace,
     rates: &mut Rates,
 ) {
     let continuity = options.density == DensityForm::Continuity;
-    for (k, (&a, &b)) in pairs.i.iter().zip(&pairs.j).enumerate() {
-        let (i, j) = (a as usize, b as usize);
-        let dw = work.dw[k];
-        let stress =
-            state.p[i] / (state.rho[i] * state.rho[i]) + state.p[j] / (state.rho[j] * state.rho[j]);
-        rates.dv[i] -= state.m[j] * stress * dw;
-        rates.dv[j] += state.m[i] * stress * dw;
-        let dvw = (state.v[i] - state.v[j]) * dw;
-        rates.de[i] += 0.5 * state.m[j] * stress * dvw;
-        rates.de[j] += 0.5 * state.m[i] * stress * dvw;
-        if continuity {
-            rates.drho[i] += state.m[j] * dvw;
-            rates.drho[j] += state.m[i] * dvw;
-        }
+    let (x, h, m, v, p, rho) = (
+        &state.x[..],
+        &state.h[..],
+        &state.m[..],
+        &state.v[..],
+        &state.p[..],
+        &state.rho[..],
+    );
+    {
+        let stress_term = &mut work.aux;
+        per_particle!(state.len(), (stress_term), |i| { p[i] / (rho[i] * rho[i]) });
     }
+    let (stress_term, dw) = (work.aux.as_slice(), work.dw.as_slice());
+    let visc = viscosity.map(|a| a.pair_terms(state, &work.visc_pi));
+    let outputs = (
+        rates.drho.as_mut_slice(),
+        rates.dv.as_mut_slice(),
+        rates.de.as_mut_slice(),
+    );
+    for_each_block(
+        state.len(),
+        outputs,
+        &|start, end, (drho, dv, de): (&mut [f64], &mut [f64], &mut [f64])| {
+            let (mut sum_drho, mut sum_dv, mut sum_de) = ([0.0; BLOCK], [0.0; BLOCK], [0.0; BLOCK]);
+            for run in runs(band, start, end) {
+                let (xi, xj, hi, hj) = (run.mine(x), run.theirs(x), run.mine(h), run.theirs(h));
+                let (si, sj) = (run.mine(stress_term), run.theirs(stress_term));
+                let (vi, vj, mj, dwk) = (run.mine(v), run.theirs(v), run.theirs(m), run.pair(dw));
+                let sign = run.sign();
+                let (acc_v, acc_e) = (run.acc(&mut sum_dv), run.acc(&mut sum_de));
+                let mut acc_rho = continuity.then(|| run.acc(&mut sum_drho));
+                for l in 0..run.len {
+                    let dw = sign * dwk[l];
+                    let stress = si[l] + sj[l];
+                    let next_v = acc_v[l] - mj[l] * stress * dw;
+                    let dvw = (vi[l] - vj[l]) * dw;
+                    let next_e = acc_e[l] + 0.5 * mj[l] * stress * dvw;
+                    let near = run.interacts(xi[l], xj[l], hi[l], hj[l]);
+                    acc_v[l] = if near { next_v } else { acc_v[l] };
+                    acc_e[l] = if near { next_e } else { acc_e[l] };
+                    if let Some(acc_rho) = acc_rho.as_deref_mut() {
+                        let next_rho = acc_rho[l] + mj[l] * dvw;
+                        acc_rho[l] = if near { next_rho } else { acc_rho[l] };
+                    }
+                }
+            }
+            if let Some(visc) = &visc {
+                visc.add(band, dw, start, end, &mut sum_dv, &mut sum_de);
+            }
+            let len = end - start;
+            drho.copy_from_slice(&sum_drho[..len]);
+            dv.copy_from_slice(&sum_dv[..len]);
+            de.copy_from_slice(&sum_de[..len]);
+        },
+    );
+}
 }

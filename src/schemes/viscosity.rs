@@ -5,10 +5,16 @@
 //! `Pi_ij = (-alpha c_ij mu_ij + beta mu_ij^2) / rho_ij` with pair means `c_ij`, `rho_ij`.
 //! It adds `-sum_j m_j Pi_ij dW_ij/dx_i` to `dv_i/dt` and
 //! `(1/2) sum_j m_j Pi_ij v_ij dW_ij/dx_i` to `de_i/dt`, so it conserves momentum and energy.
+//!
+//! The terms are added after all of the scheme's own terms of a particle, pair by pair in
+//! ascending neighbour rank. `Pi_ij` is symmetric in the pair and formed where it is summed
+//! (once from each side of a pair, in SIMD lanes): a per-pair array would cost as much
+//! arithmetic and a pass over memory besides.
 
-use super::{Rates, Workspace};
+use super::{BLOCK, diagonal_pieces, per_particle, runs, simd_fn};
 use crate::material::Material;
-use crate::neighbors::PairList;
+use crate::neighbors::Neighbours;
+use crate::parallel;
 use crate::particles::Particles;
 use serde::{Deserialize, Serialize};
 
@@ -48,45 +54,116 @@ impl Default for ArtificialViscosity {
 }
 
 impl ArtificialViscosity {
-    fn sound_speed_of(&self, state: &Particles, material: &dyn Material, i: usize) -> f64 {
+    /// The sound speed of every particle as the viscosity sees it, into `out`.
+    pub(super) fn sound_speeds(
+        &self,
+        state: &Particles,
+        material: &dyn Material,
+        out: &mut Vec<f64>,
+    ) {
+        let (c, e) = (state.c.as_slice(), state.e.as_slice());
         match self.sound_speed {
-            ViscositySoundSpeed::Physical => state.c[i],
+            ViscositySoundSpeed::Physical => {
+                out.clear();
+                out.extend_from_slice(c);
+            }
             ViscositySoundSpeed::Book => {
-                material.book_sound_speed(state.e[i]).unwrap_or(state.c[i])
+                per_particle!(state.len(), (out), |i| {
+                    material.book_sound_speed(e[i]).unwrap_or(c[i])
+                });
             }
         }
     }
 
-    /// Add the viscous momentum and energy rates.
-    pub(super) fn add_to(
+    /// `Pi_ij` of every slot of the band into `pi`, once per pair (the pair's left particle
+    /// as `i`; `Pi` does not depend on the orientation). Slots of pairs that are not
+    /// approaching get a value too; the sums skip them.
+    pub(super) fn pair_pass(
         &self,
         state: &Particles,
-        pairs: &PairList,
-        material: &dyn Material,
-        work: &Workspace,
-        rates: &mut Rates,
+        band: &Neighbours,
+        c: &[f64],
+        pi: &mut Vec<f64>,
     ) {
-        for (k, (&a, &b)) in pairs.i.iter().zip(&pairs.j).enumerate() {
-            let (i, j) = (a as usize, b as usize);
-            let dx = state.x[i] - state.x[j];
-            let dv = state.v[i] - state.v[j];
-            let approach = dv * dx;
-            if approach >= 0.0 {
-                continue;
+        pi.resize(band.slots(), 0.0);
+        let (alpha, beta, eta2) = (self.alpha, self.beta, self.eta_factor * self.eta_factor);
+        pi_pass(state, band, c, [alpha, beta, eta2], pi);
+    }
+
+    /// What the pair terms read.
+    pub(super) fn pair_terms<'a>(&self, state: &'a Particles, pi: &'a [f64]) -> PairTerms<'a> {
+        PairTerms { state, pi }
+    }
+}
+
+simd_fn! {
+/// The body of [`ArtificialViscosity::pair_pass`].
+fn pi_pass(state: &Particles, band: &Neighbours, c: &[f64], coefficients: [f64; 3], pi: &mut [f64]) {
+    let [alpha, beta, eta2] = coefficients;
+    let (x, v, h, rho) = (&state.x[..], &state.v[..], &state.h[..], &state.rho[..]);
+    parallel::for_each_piece(0..pi.len(), pi, &|r, pi: &mut [f64]| {
+        for (d, r0, at, len) in diagonal_pieces(band, r) {
+            let (i, j) = (r0..r0 + len, r0 + d..r0 + d + len);
+            let (xi, xj, vi, vj) = (&x[i.clone()], &x[j.clone()], &v[i.clone()], &v[j.clone()]);
+            let (hi, hj, ci, cj) = (&h[i.clone()], &h[j.clone()], &c[i.clone()], &c[j.clone()]);
+            let (rhoi, rhoj) = (&rho[i], &rho[j]);
+            let pi = &mut pi[at..at + len];
+            for l in 0..len {
+                let dx = xi[l] - xj[l];
+                let approach = (vi[l] - vj[l]) * dx;
+                let hij = 0.5 * (hi[l] + hj[l]);
+                let mu = hij * approach / (dx * dx + eta2 * hij * hij);
+                let c = 0.5 * (ci[l] + cj[l]);
+                let rho = 0.5 * (rhoi[l] + rhoj[l]);
+                pi[l] = (-alpha * c * mu + beta * mu * mu) / rho;
             }
-            let h = 0.5 * (state.h[i] + state.h[j]);
-            let mu = h * approach / (dx * dx + self.eta_factor * self.eta_factor * h * h);
-            let c = 0.5
-                * (self.sound_speed_of(state, material, i)
-                    + self.sound_speed_of(state, material, j));
-            let rho = 0.5 * (state.rho[i] + state.rho[j]);
-            let pi = (-self.alpha * c * mu + self.beta * mu * mu) / rho;
-            let dw = work.dw[k];
-            rates.dv[i] -= state.m[j] * pi * dw;
-            rates.dv[j] += state.m[i] * pi * dw;
-            let heat = 0.5 * pi * dv * dw;
-            rates.de[i] += state.m[j] * heat;
-            rates.de[j] += state.m[i] * heat;
+        }
+    });
+}
+}
+
+/// The viscosity bound to a state: its `Pi_ij` per slot.
+#[derive(Clone, Copy)]
+pub(super) struct PairTerms<'a> {
+    state: &'a Particles,
+    pi: &'a [f64],
+}
+
+impl PairTerms<'_> {
+    /// Add the viscous momentum and energy terms of the particles `start .. end` to their
+    /// accumulators `dv`, `de` (one per particle of the block).
+    #[inline(always)]
+    pub(super) fn add(
+        &self,
+        band: &Neighbours,
+        dw: &[f64],
+        start: usize,
+        end: usize,
+        dv: &mut [f64; BLOCK],
+        de: &mut [f64; BLOCK],
+    ) {
+        let s = self.state;
+        let (x, v, h, m) = (&s.x[..], &s.v[..], &s.h[..], &s.m[..]);
+        for run in runs(band, start, end) {
+            let (xi, xj, hi, hj) = (run.mine(x), run.theirs(x), run.mine(h), run.theirs(h));
+            let (vi, vj, mj) = (run.mine(v), run.theirs(v), run.theirs(m));
+            let (pik, dwk, sign) = (run.pair(self.pi), run.pair(dw), run.sign());
+            let (acc_v, acc_e) = (run.acc(dv), run.acc(de));
+            for l in 0..run.len {
+                // dx, dv change sign with the orientation of the pair; approach, Pi do not
+                let dvel = vi[l] - vj[l];
+                let approach = dvel * (xi[l] - xj[l]);
+                let pi = pik[l];
+                let dw = sign * dwk[l];
+                let next_v = acc_v[l] - mj[l] * pi * dw;
+                let heat = 0.5 * pi * dvel * dw;
+                let next_e = acc_e[l] + mj[l] * heat;
+                // approaching pairs only (as the book's `if approach < 0`: NaN is not skipped)
+                #[allow(clippy::neg_cmp_op_on_partial_ord)]
+                let active = run.interacts(xi[l], xj[l], hi[l], hj[l]) & !(approach >= 0.0);
+                acc_v[l] = if active { next_v } else { acc_v[l] };
+                acc_e[l] = if active { next_e } else { acc_e[l] };
+            }
         }
     }
 }

@@ -1,0 +1,40 @@
+//! Whole runs: the paper's shock tube at N = 400 (40 steps) and N = 6400 (640 steps) to
+//! t = 0.2 with the paper forms of SPH and GSPM and the O(N) search, as
+//! `gspm run shock-tube` does them (CSV and summary writing excluded).
+//!
+//! The TNT slab at N = 1000 to 14.4 us belongs here too once the `tnt-slab` scene has
+//! landed; until then only the shock tube is benchmarked.
+//!
+//! `cargo bench --bench runs`.
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use gspm::harness::cases::run_riemann_scene;
+use gspm::neighbors::SearchMethod;
+use gspm::scenes::shock_tube::RiemannScene;
+use gspm::schemes::{Scheme, SchemeOptions};
+use std::hint::black_box;
+use std::time::Duration;
+
+fn shock_tube(c: &mut Criterion) {
+    let mut group = c.benchmark_group("shock-tube");
+    group
+        .sample_size(10)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(3));
+    for k in [1, 16] {
+        let scene = RiemannScene::paper(k);
+        for scheme in [Scheme::Sph, Scheme::Gspm] {
+            let options = SchemeOptions::paper(scheme);
+            group.bench_function(BenchmarkId::new(scheme.name(), 400 * k), |b| {
+                b.iter(|| {
+                    let record = run_riemann_scene(&scene, options, &[], SearchMethod::Sorted);
+                    black_box(record.steps)
+                })
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, shock_tube);
+criterion_main!(benches);

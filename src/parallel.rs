@@ -1,0 +1,176 @@
+//! Deterministic data parallelism for the hot path.
+//!
+//! Every parallel loop of the crate is a loop over *items* (particles or pairs) whose outputs
+//! are disjoint slices, and every item's result is computed by the same code in the same
+//! order whichever thread runs it. Work is split by halving a range (`rayon::join`) until a
+//! piece holds at most `grain` items, so the results are bit-for-bit the same at any thread
+//! count, and the same as the serial loop (which is the single piece `0..n`). No loop here
+//! reduces across items: sums over neighbours happen inside one item.
+//!
+//! Small problems run serially: below [`PARALLEL_MIN_ITEMS`] items the cost of waking a
+//! second thread (tens of microseconds on a loaded machine) exceeds the work.
+
+use std::ops::Range;
+
+/// Fewest items for which a loop is split across threads.
+pub const PARALLEL_MIN_ITEMS: usize = 32_768;
+
+/// Items per piece of a parallel loop (the halving stops below this).
+pub const GRAIN: usize = 8_192;
+
+/// Whether a loop over `n` items should run on several threads.
+#[inline]
+pub fn worth_splitting(n: usize) -> bool {
+    n >= PARALLEL_MIN_ITEMS && rayon::current_num_threads() > 1
+}
+
+/// Mutable outputs that can be cut in two at an item boundary (slices and tuples of them).
+pub trait SplitMut: Sized + Send {
+    /// The first `at` elements and the rest.
+    fn split_at(self, at: usize) -> (Self, Self);
+}
+
+impl<T: Send> SplitMut for &mut [T] {
+    #[inline]
+    fn split_at(self, at: usize) -> (Self, Self) {
+        self.split_at_mut(at)
+    }
+}
+
+impl SplitMut for () {
+    #[inline]
+    fn split_at(self, _at: usize) -> (Self, Self) {
+        ((), ())
+    }
+}
+
+impl<A: SplitMut, B: SplitMut> SplitMut for (A, B) {
+    #[inline]
+    fn split_at(self, at: usize) -> (Self, Self) {
+        let (a0, a1) = self.0.split_at(at);
+        let (b0, b1) = self.1.split_at(at);
+        ((a0, b0), (a1, b1))
+    }
+}
+
+impl<A: SplitMut, B: SplitMut, C: SplitMut> SplitMut for (A, B, C) {
+    #[inline]
+    fn split_at(self, at: usize) -> (Self, Self) {
+        let (a0, a1) = self.0.split_at(at);
+        let (b0, b1) = self.1.split_at(at);
+        let (c0, c1) = self.2.split_at(at);
+        ((a0, b0, c0), (a1, b1, c1))
+    }
+}
+
+impl<A: SplitMut, B: SplitMut, C: SplitMut, D: SplitMut> SplitMut for (A, B, C, D) {
+    #[inline]
+    fn split_at(self, at: usize) -> (Self, Self) {
+        let (a0, a1) = self.0.split_at(at);
+        let (b0, b1) = self.1.split_at(at);
+        let (c0, c1) = self.2.split_at(at);
+        let (d0, d1) = self.3.split_at(at);
+        ((a0, b0, c0, d0), (a1, b1, c1, d1))
+    }
+}
+
+/// Run `body(piece, out_piece)` over `items`, where `out` holds one element per item
+/// (`out[0]` belongs to `items.start`). Serial unless [`worth_splitting`] the range.
+pub fn for_each_piece<S, F>(items: Range<usize>, out: S, body: &F)
+where
+    S: SplitMut,
+    F: Fn(Range<usize>, S) + Sync,
+{
+    let start = items.start;
+    let parallel = worth_splitting(items.len());
+    split(items, out, &|item| item - start, parallel, body);
+}
+
+/// Like [`for_each_piece`] for outputs of varying length per item: item `p` owns
+/// `out[offsets[p] - offsets[items.start] .. offsets[p + 1] - offsets[items.start]]`.
+/// `weight` is the total work (e.g. the number of pairs) that decides whether to split.
+pub fn for_each_segment<S, F>(items: Range<usize>, offsets: &[u32], weight: usize, out: S, body: &F)
+where
+    S: SplitMut,
+    F: Fn(Range<usize>, S) + Sync,
+{
+    let base = offsets[items.start] as usize;
+    let parallel = worth_splitting(weight.max(items.len()));
+    split(
+        items,
+        out,
+        &|item| offsets[item] as usize - base,
+        parallel,
+        body,
+    );
+}
+
+fn split<S, F, O>(items: Range<usize>, out: S, offset: &O, parallel: bool, body: &F)
+where
+    S: SplitMut,
+    F: Fn(Range<usize>, S) + Sync,
+    O: Fn(usize) -> usize + Sync,
+{
+    if !parallel || items.len() <= GRAIN {
+        body(items, out);
+        return;
+    }
+    let mid = items.start + items.len() / 2;
+    let (left, right) = out.split_at(offset(mid) - offset(items.start));
+    rayon::join(
+        || split(items.start..mid, left, offset, parallel, body),
+        || split(mid..items.end, right, offset, parallel, body),
+    );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pieces_cover_every_item_once_with_matching_outputs() {
+        let n = 3 * PARALLEL_MIN_ITEMS + 17;
+        let mut out = vec![0usize; n];
+        for_each_piece(
+            0..n,
+            out.as_mut_slice(),
+            &|r: Range<usize>, o: &mut [usize]| {
+                assert_eq!(r.len(), o.len());
+                for (item, slot) in r.zip(o) {
+                    *slot += item + 1;
+                }
+            },
+        );
+        assert!(out.iter().enumerate().all(|(k, &v)| v == k + 1));
+    }
+
+    #[test]
+    fn segments_follow_their_offsets() {
+        let n = 2 * PARALLEL_MIN_ITEMS;
+        // segment lengths 0, 1, 2, 0, 1, 2, ...
+        let offsets: Vec<u32> = (0..=n as u32)
+            .map(|p| p / 3 * 3 + [0, 0, 1][p as usize % 3])
+            .collect();
+        let total = offsets[n] as usize;
+        let mut out = vec![usize::MAX; total];
+        for_each_segment(
+            0..n,
+            &offsets,
+            total,
+            out.as_mut_slice(),
+            &|r: Range<usize>, mut o: &mut [usize]| {
+                for p in r {
+                    let len = (offsets[p + 1] - offsets[p]) as usize;
+                    let (mine, rest) = o.split_at_mut(len);
+                    mine.iter_mut().for_each(|v| *v = p);
+                    o = rest;
+                }
+                assert!(o.is_empty());
+            },
+        );
+        for p in 0..n {
+            let seg = &out[offsets[p] as usize..offsets[p + 1] as usize];
+            assert!(seg.iter().all(|&v| v == p));
+        }
+    }
+}
