@@ -66,9 +66,15 @@ pub fn w_and_dw_dx(dx: f64, h: f64) -> (f64, f64) {
 /// code instead of a hard-to-predict branch per pair. For the schemes' pair loops.
 #[inline(always)]
 pub fn w_and_dw_dx_select(dx: f64, h: f64) -> (f64, f64) {
+    w_and_dw_dx_select_inv(dx, h, 1.0 / h)
+}
+
+/// [`w_and_dw_dx_select`] with `inv_h = 1 / h` given: where every pair has the same `h`, the
+/// division is done once (the same value, so the same bits).
+#[inline(always)]
+pub fn w_and_dw_dx_select_inv(dx: f64, h: f64, inv_h: f64) -> (f64, f64) {
     let q = dx.abs() / h;
     let sign = if dx < 0.0 { -1.0 } else { 1.0 };
-    let inv_h = 1.0 / h;
     let inner_w = (2.0 / 3.0 - q * q + 0.5 * q * q * q) * inv_h;
     let inner_dwdq = -2.0 * q + 1.5 * q * q;
     let s = 2.0 - q;

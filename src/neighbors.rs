@@ -120,7 +120,7 @@ pub const BLOCK: usize = 256;
 /// a region with few neighbours (the right half of the shock tube: 4 a side against 16 on the
 /// left) costs what its pairs cost. Only the shape is stored, no index per pair: the support
 /// rule is re-tested where a pair is visited, with the same arithmetic as the search.
-#[derive(Debug, Clone, Default, PartialEq, Eq)]
+#[derive(Debug, Clone, Default)]
 pub struct Neighbours {
     n: usize,
     width: usize,
@@ -131,6 +131,8 @@ pub struct Neighbours {
     right: Vec<u32>,
     /// per block: the largest `d` of a pair `(r - d, r)` with `r` in the block
     left: Vec<u32>,
+    /// per block: pairs `(r, r + d)` with `r` in the block (scratch of the sweep)
+    counts: Vec<u64>,
 }
 
 impl Neighbours {
@@ -202,6 +204,29 @@ impl Neighbours {
     }
 }
 
+impl PartialEq for Neighbours {
+    /// The same pairs (scratch ignored).
+    fn eq(&self, other: &Self) -> bool {
+        (
+            self.n,
+            self.width,
+            self.pairs,
+            &self.order,
+            &self.right,
+            &self.left,
+        ) == (
+            other.n,
+            other.width,
+            other.pairs,
+            &other.order,
+            &other.right,
+            &other.left,
+        )
+    }
+}
+
+impl Eq for Neighbours {}
+
 /// The support rule for ranks sorted by position: `left` at `x_l`, `right` at `x_r >= x_l`.
 /// The same comparison as [`interacts`] (`|x_l - x_r| = x_r - x_l` exactly).
 #[inline(always)]
@@ -225,8 +250,8 @@ pub struct NeighborSearch {
     sorted_h: Vec<f64>,
     /// particle -> rank when the particles are not indexed left to right
     rank: Vec<u32>,
-    /// per-rank widths and counts of the sweep (scratch)
-    widths: Vec<u32>,
+    /// the width of the last band found (the next search tries it first)
+    width: usize,
     loose: Vec<(u32, u32)>,
 }
 
@@ -239,7 +264,7 @@ impl NeighborSearch {
             sorted_x: Vec::new(),
             sorted_h: Vec::new(),
             rank: Vec::new(),
-            widths: Vec::new(),
+            width: 0,
             loose: Vec::new(),
         }
     }
@@ -286,7 +311,7 @@ impl NeighborSearch {
             out.order.extend_from_slice(&self.order);
         }
         match (self.method, ordered) {
-            (SearchMethod::Sorted, true) => sweep_band(x, h, &mut self.widths, out),
+            (SearchMethod::Sorted, true) => sweep_band(x, h, &mut self.width, out),
             (SearchMethod::Sorted, false) => {
                 self.sorted_x.clear();
                 self.sorted_h.clear();
@@ -294,7 +319,7 @@ impl NeighborSearch {
                     self.sorted_x.push(x[k as usize]);
                     self.sorted_h.push(h[k as usize]);
                 }
-                sweep_band(&self.sorted_x, &self.sorted_h, &mut self.widths, out);
+                sweep_band(&self.sorted_x, &self.sorted_h, &mut self.width, out);
             }
             (SearchMethod::AllPairs, _) => {
                 self.rank.clear();
@@ -392,64 +417,101 @@ fn sweep_ranks(order: &[u32], x: &[f64], h: &[f64], mut hit: impl FnMut(u32, u32
     }
 }
 
-/// The band of positions `x` sorted ascending: each rank's farthest interacting neighbour
-/// to the right (with the number of such pairs) and to the left, by sweeps that stop when
-/// out of reach; both split across threads for large `N`, each rank on its own.
-fn sweep_band(x: &[f64], h: &[f64], widths: &mut Vec<u32>, out: &mut Neighbours) {
+/// The band of positions `x` sorted ascending, diagonal by diagonal with the ranks in SIMD
+/// lanes (each block of ranks on its own, in parallel for large `N`).
+///
+/// First the width: `d` is wide enough when every rank's reach `h_r + max h` ends before its
+/// `(d + 1)`-th right neighbour (then no farther pair can interact, the positions being
+/// sorted); `width` is the guess to try first (the last call's width), doubled until it
+/// holds. Then each block counts its pairs `(r, r + d)` and finds its own widths.
+fn sweep_band(x: &[f64], h: &[f64], width: &mut usize, out: &mut Neighbours) {
+    sweep_band_simd(x, h, width, out);
+}
+
+parallel::simd_fn! {
+/// The body of [`sweep_band`].
+fn sweep_band_simd(x: &[f64], h: &[f64], width: &mut usize, out: &mut Neighbours) {
     let n = x.len();
-    let h_max = h_max(h);
-    // per rank: right width, right count, left width
-    widths.clear();
-    widths.resize(3 * n, 0);
-    let (right, rest) = widths.split_at_mut(n);
-    let (count, left) = rest.split_at_mut(n);
-    parallel::for_each_piece(0..n, (right, count, left), &|ranks: std::ops::Range<
-        usize,
-    >,
-                                                           (right, count, left): (
-        &mut [u32],
-        &mut [u32],
-        &mut [u32],
-    )| {
-        for (k, a) in ranks.enumerate() {
-            let (xa, ha) = (x[a], h[a]);
-            let reach = ha + h_max;
-            let (mut w, mut c) = (0, 0);
-            for (d, (&xb, &hb)) in x[a + 1..].iter().zip(&h[a + 1..]).enumerate() {
-                if xb - xa >= reach {
-                    break;
-                }
-                if interacts_sorted(xa, xb, ha, hb) {
-                    w = d as u32 + 1;
-                    c += 1;
-                }
-            }
-            (right[k], count[k]) = (w, c);
-            let mut w = 0;
-            for (d, (&xb, &hb)) in x[..a].iter().rev().zip(h[..a].iter().rev()).enumerate() {
-                if xa - xb >= reach {
-                    break;
-                }
-                if interacts_sorted(xb, xa, hb, ha) {
-                    w = d as u32 + 1;
-                }
-            }
-            left[k] = w;
-        }
-    });
-    let (right, rest) = widths.split_at(n);
-    let (count, left) = rest.split_at(n);
-    for (b, ((r, l), c)) in right
-        .chunks(BLOCK)
-        .zip(left.chunks(BLOCK))
-        .zip(count.chunks(BLOCK))
-        .enumerate()
-    {
-        out.right[b] = r.iter().copied().max().unwrap_or(0);
-        out.left[b] = l.iter().copied().max().unwrap_or(0);
-        out.pairs += c.iter().map(|&c| c as u64).sum::<u64>();
+    if n < 2 {
+        return;
     }
+    let h_max = h_max(h);
+    let mut d_max = (*width).clamp(1, n - 1);
+    while d_max < n - 1 && !covered(x, h, h_max, d_max + 1) {
+        d_max = (2 * d_max).min(n - 1);
+    }
+    let blocks = n.div_ceil(BLOCK);
+    let mut counts = std::mem::take(&mut out.counts);
+    counts.clear();
+    counts.resize(blocks, 0);
+    parallel::for_each_piece_if(
+        parallel::worth_splitting(n),
+        0..blocks,
+        (out.right.as_mut_slice(), (out.left.as_mut_slice(), counts.as_mut_slice())),
+        &|bs: std::ops::Range<usize>, (right, (left, count)): (&mut [u32], (&mut [u32], &mut [u64]))| {
+            for (k, b) in bs.enumerate() {
+                let (s, e) = (b * BLOCK, ((b + 1) * BLOCK).min(n));
+                (right[k], left[k], count[k]) = block_band(x, h, s, e, d_max);
+            }
+        },
+    );
+    out.pairs = counts.iter().sum();
+    out.counts = counts;
     out.width = out.right.iter().copied().max().unwrap_or(0) as usize;
+    *width = out.width;
+}
+}
+
+/// No rank's reach `h_r + h_max` gets to its `d`-th right neighbour.
+#[inline(always)]
+fn covered(x: &[f64], h: &[f64], h_max: f64, d: usize) -> bool {
+    let n = x.len();
+    if d >= n {
+        return true;
+    }
+    let (xr, hr, xd) = (&x[..n - d], &h[..n - d], &x[d..]);
+    xr.iter()
+        .zip(hr)
+        .zip(xd)
+        .fold(true, |ok, ((&xr, &hr), &xd)| ok & (xd - xr >= hr + h_max))
+}
+
+/// The band of the ranks `s .. e`: (right width, left width, pairs `(r, r + d)`), for
+/// `d <= d_max`.
+#[inline(always)]
+fn block_band(x: &[f64], h: &[f64], s: usize, e: usize, d_max: usize) -> (u32, u32, u64) {
+    let n = x.len();
+    let (mut right, mut left, mut pairs) = (0, 0, 0u64);
+    let count = |a: usize, b: usize, len: usize| -> u64 {
+        let (xa, xb, ha, hb) = (
+            &x[a..a + len],
+            &x[b..b + len],
+            &h[a..a + len],
+            &h[b..b + len],
+        );
+        let mut c = 0u64;
+        for l in 0..len {
+            c += interacts_sorted(xa[l], xb[l], ha[l], hb[l]) as u64;
+        }
+        c
+    };
+    for d in 1..=d_max {
+        // pairs (r, r + d) with r in the block
+        let hi = e.min(n.saturating_sub(d));
+        if s < hi {
+            let c = count(s, s + d, hi - s);
+            if c > 0 {
+                right = d as u32;
+                pairs += c;
+            }
+        }
+        // pairs (r - d, r) with r in the block
+        let lo = s.max(d);
+        if lo < e && count(lo - d, lo, e - lo) > 0 {
+            left = d as u32;
+        }
+    }
+    (right, left, pairs)
 }
 
 #[cfg(test)]

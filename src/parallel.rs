@@ -86,6 +86,18 @@ where
     split(items, out, &|item| item - start, parallel, body);
 }
 
+/// [`for_each_piece`], split across threads only if `parallel` (for loops over pairs or
+/// blocks, whose worth is judged by the number of particles).
+pub fn for_each_piece_if<S, F>(parallel: bool, items: Range<usize>, out: S, body: &F)
+where
+    S: SplitMut,
+    F: Fn(Range<usize>, S) + Sync,
+{
+    let start = items.start;
+    let grain = GRAIN.min(items.len().div_ceil(8)).max(1);
+    split_with(items, out, &|item| item - start, parallel, grain, body);
+}
+
 /// Like [`for_each_piece`] for outputs of varying length per item: item `p` owns
 /// `out[offsets[p] - offsets[items.start] .. offsets[p + 1] - offsets[items.start]]`.
 /// `weight` is the total work (e.g. the number of pairs) that decides whether to split.
@@ -111,16 +123,94 @@ where
     F: Fn(Range<usize>, S) + Sync,
     O: Fn(usize) -> usize + Sync,
 {
-    if !parallel || items.len() <= GRAIN {
+    split_with(items, out, offset, parallel, GRAIN, body);
+}
+
+fn split_with<S, F, O>(
+    items: Range<usize>,
+    out: S,
+    offset: &O,
+    parallel: bool,
+    grain: usize,
+    body: &F,
+) where
+    S: SplitMut,
+    F: Fn(Range<usize>, S) + Sync,
+    O: Fn(usize) -> usize + Sync,
+{
+    if !parallel || items.len() <= grain {
         body(items, out);
         return;
     }
     let mid = items.start + items.len() / 2;
     let (left, right) = out.split_at(offset(mid) - offset(items.start));
     rayon::join(
-        || split(items.start..mid, left, offset, parallel, body),
-        || split(mid..items.end, right, offset, parallel, body),
+        || split_with(items.start..mid, left, offset, parallel, grain, body),
+        || split_with(mid..items.end, right, offset, parallel, grain, body),
     );
+}
+
+/// Define a function twice, compiled as the portable build does and compiled for AVX2, and
+/// call the AVX2 one when the processor has it. Closures in the body (the per-block loops
+/// handed to threads) inherit the target feature, and the `#[inline(always)]` helpers they
+/// call are inlined into them.
+///
+/// The arithmetic is the same IEEE operations either way (Rust never contracts `a * b + c`
+/// into a fused multiply-add), only done four lanes at a time instead of two, so the
+/// results are bit-for-bit the same; [`set_wide_simd`] turns the wide path off to check.
+macro_rules! simd_fn {
+    ($(#[$attr:meta])* $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)? $body:block) => {
+        $(#[$attr])*
+        $vis fn $name($($arg: $ty),*) $(-> $ret)? {
+            #[cfg(target_arch = "x86_64")]
+            {
+                #[target_feature(enable = "avx2")]
+                fn wide($($arg: $ty),*) $(-> $ret)? $body
+                if $crate::parallel::wide_simd() {
+                    // SAFETY: the processor supports AVX2 (checked by `wide_simd`).
+                    return unsafe { wide($($arg),*) };
+                }
+            }
+            fn portable($($arg: $ty),*) $(-> $ret)? $body
+            portable($($arg),*)
+        }
+    };
+}
+pub(crate) use simd_fn;
+
+static WIDE_SIMD: std::sync::atomic::AtomicU8 = std::sync::atomic::AtomicU8::new(2);
+
+/// Whether the AVX2 path is on: detected once; off when `GSPM_SIMD=portable` is set or after
+/// [`set_wide_simd`]`(false)`.
+#[inline]
+pub(crate) fn wide_simd() -> bool {
+    use std::sync::atomic::Ordering::Relaxed;
+    match WIDE_SIMD.load(Relaxed) {
+        0 => false,
+        1 => true,
+        _ => {
+            #[cfg(target_arch = "x86_64")]
+            let on = std::is_x86_feature_detected!("avx2")
+                && std::env::var("GSPM_SIMD").map_or(true, |v| v != "portable");
+            #[cfg(not(target_arch = "x86_64"))]
+            let on = false;
+            WIDE_SIMD.store(on as u8, Relaxed);
+            on
+        }
+    }
+}
+
+/// Allow (`true`, where the processor has AVX2) or forbid the AVX2 path of the pair loops;
+/// results do not change, only speed. For tests and measurements.
+pub fn set_wide_simd(on: bool) {
+    #[cfg(target_arch = "x86_64")]
+    let on = on && std::is_x86_feature_detected!("avx2");
+    WIDE_SIMD.store(on as u8, std::sync::atomic::Ordering::Relaxed);
+}
+
+/// Whether the pair loops run on AVX2 (see [`set_wide_simd`]).
+pub fn wide_simd_enabled() -> bool {
+    wide_simd()
 }
 
 #[cfg(test)]

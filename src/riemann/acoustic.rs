@@ -57,9 +57,70 @@ pub fn interface(i: Side, j: Side, direction: f64) -> InterfaceState {
     }
 }
 
+/// [`interface`] without branches, bit for bit the same values (both answers are formed and
+/// one is selected), so a loop over pairs runs in SIMD lanes.
+#[inline(always)]
+pub fn interface_select(i: Side, j: Side, direction: f64) -> InterfaceState {
+    let z_sum = i.impedance + j.impedance;
+    let cold = z_sum <= 0.0;
+    let inv = 1.0 / z_sum;
+    let (vi, vj) = (i.velocity * direction, j.velocity * direction);
+    let v_star = (j.impedance * vj + i.impedance * vi - (j.pressure - i.pressure)) * inv;
+    let p_star = (j.impedance * i.pressure + i.impedance * j.pressure
+        - j.impedance * i.impedance * (vj - vi))
+        * inv;
+    let (mean_v, mean_p) = (
+        0.5 * (i.velocity + j.velocity),
+        0.5 * (i.pressure + j.pressure),
+    );
+    InterfaceState {
+        velocity: if cold { mean_v } else { v_star * direction },
+        pressure: if cold { mean_p } else { p_star },
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn branch_free_solver_is_bit_identical() {
+        let mut seed = 0x2545f4914f6cdd1du64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
+        };
+        for k in 0..20_000 {
+            let side = |z: f64, v: f64, p: f64| Side {
+                impedance: z,
+                velocity: v,
+                pressure: p,
+            };
+            // impedances of both signs and zero (cold matter), and a NaN now and then
+            let z = |r: f64| {
+                if k % 7 == 0 {
+                    0.0
+                } else if k % 101 == 0 {
+                    f64::NAN
+                } else {
+                    r
+                }
+            };
+            let (a, b) = (
+                side(z(next()), next(), next()),
+                side(z(next()), next(), next()),
+            );
+            let direction = if k % 2 == 0 { 1.0 } else { -1.0 };
+            let (x, y) = (
+                interface(a, b, direction),
+                interface_select(a, b, direction),
+            );
+            assert_eq!(x.velocity.to_bits(), y.velocity.to_bits(), "{a:?} {b:?}");
+            assert_eq!(x.pressure.to_bits(), y.pressure.to_bits(), "{a:?} {b:?}");
+        }
+    }
 
     #[test]
     fn symmetric_in_the_pair() {

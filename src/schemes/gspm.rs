@@ -29,7 +29,7 @@ use crate::neighbors::Neighbours;
 use crate::operators::MIN_CSPM_DENOMINATOR;
 use crate::parallel;
 use crate::particles::Particles;
-use crate::riemann::acoustic::{InterfaceState, Side as Wave, interface};
+use crate::riemann::acoustic::{InterfaceState, Side as Wave, interface, interface_select};
 
 /// One side of a pair as the interface solver sees it.
 #[derive(Clone, Copy)]
@@ -110,7 +110,8 @@ fn pair_states(
     let (x, v, p, rho) = (&state.x[..], &state.v[..], &state.p[..], &state.rho[..]);
     let (z, volume, dw) = (&work.aux[..], &work.volume[..], &work.dw[..]);
     let (slope_v, slope_p) = (&work.slope_v[..], &work.slope_p[..]);
-    parallel::for_each_piece(
+    parallel::for_each_piece_if(
+        parallel::worth_splitting(band.particles()),
         0..slots,
         (
             work.star_v.as_mut_slice(),
@@ -133,28 +134,53 @@ fn pair_states(
                     &mut sp[at..at + len],
                     &mut sh[at..at + len],
                 );
-                for l in 0..len {
-                    let point = |x, v, p, z, slope_v, slope_p| Point {
-                        x,
-                        v,
-                        p,
-                        z,
-                        slope_v,
-                        slope_p,
+                // the variants as separate loops: the constant reconstruction's is branch-free
+                // (SIMD lanes); the clamps of the linear one are not
+                if linear {
+                    for l in 0..len {
+                        let point = |x, v, p, z, slope_v, slope_p| Point {
+                            x,
+                            v,
+                            p,
+                            z,
+                            slope_v,
+                            slope_p,
+                        };
+                        let share_i = voli[l] / (voli[l] + volj[l]);
+                        let star = pair_interface(
+                            point(xi[l], vi[l], pi[l], zi[l], svi[l], spi[l]),
+                            point(xj[l], vj[l], pj[l], zj[l], svj[l], spj[l]),
+                            share_i,
+                            true,
+                        );
+                        sv[l] = star.velocity;
+                        if conservative {
+                            sp[l] = 2.0 * star.pressure / (rhoi[l] * rhoj[l]) * dwk[l];
+                        } else {
+                            sp[l] = star.pressure;
+                            sh[l] = share_i;
+                        }
+                    }
+                } else {
+                    let wave = |z: f64, velocity: f64, pressure: f64| Wave {
+                        impedance: z,
+                        velocity,
+                        pressure,
                     };
-                    let share_i = voli[l] / (voli[l] + volj[l]);
-                    let star = pair_interface(
-                        point(xi[l], vi[l], pi[l], zi[l], svi[l], spi[l]),
-                        point(xj[l], vj[l], pj[l], zj[l], svj[l], spj[l]),
-                        share_i,
-                        linear,
-                    );
-                    sv[l] = star.velocity;
-                    if conservative {
-                        sp[l] = 2.0 * star.pressure / (rhoi[l] * rhoj[l]) * dwk[l];
-                    } else {
-                        sp[l] = star.pressure;
-                        sh[l] = share_i;
+                    for l in 0..len {
+                        let direction = if xj[l] - xi[l] >= 0.0 { 1.0 } else { -1.0 };
+                        let star = interface_select(
+                            wave(zi[l], vi[l], pi[l]),
+                            wave(zj[l], vj[l], pj[l]),
+                            direction,
+                        );
+                        sv[l] = star.velocity;
+                        if conservative {
+                            sp[l] = 2.0 * star.pressure / (rhoi[l] * rhoj[l]) * dwk[l];
+                        } else {
+                            sp[l] = star.pressure;
+                            sh[l] = voli[l] / (voli[l] + volj[l]);
+                        }
                     }
                 }
             }
@@ -263,9 +289,8 @@ fn paper_rates(
                     d[l] = if near { next_d } else { d[l] };
                     gv[l] = if near { next_v } else { gv[l] };
                     gp[l] = if near { next_p } else { gp[l] };
-                    if interface_energy {
-                        wp[l] = if near { next_w } else { wp[l] };
-                    }
+                    // summed always (a branch-free loop); read only by the interface-energy form
+                    wp[l] = if near { next_w } else { wp[l] };
                 }
             }
             let (mut sum_dv, mut sum_de) = ([0.0; BLOCK], [0.0; BLOCK]);
@@ -339,16 +364,17 @@ fn conservative_rates(
                     let near = run.interacts(xi[l], xj[l], hi[l], hj[l]);
                     a_v[l] = if near { next_v } else { a_v[l] };
                     a_e[l] = if near { next_e } else { a_e[l] };
-                    if continuity {
-                        a_rho[l] = if near { next_rho } else { a_rho[l] };
-                    }
+                    // summed always (a branch-free loop); without continuity it is discarded
+                    a_rho[l] = if near { next_rho } else { a_rho[l] };
                 }
             }
             if let Some(visc) = &visc {
                 visc.add(band, dw, start, end, sum_dv, sum_de);
             }
             let len = end - start;
-            drho.copy_from_slice(&sum_drho[..len]);
+            if continuity {
+                drho.copy_from_slice(&sum_drho[..len]);
+            }
             dv.copy_from_slice(&sum_dv[..len]);
             de.copy_from_slice(&sum_de[..len]);
         },

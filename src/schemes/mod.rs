@@ -261,33 +261,42 @@ simd_fn! {
 /// `W` (when `w` is not empty) and `dW/dx_i` of every slot of the band.
 fn kernel_pass(state: &Particles, band: &Neighbours, w: &mut [f64], dw: &mut [f64]) {
     let (x, h) = (state.x.as_slice(), state.h.as_slice());
-    if !w.is_empty() {
-        parallel::for_each_piece(
-            0..dw.len(),
-            (w, dw),
-            &|r, (w, dw): (&mut [f64], &mut [f64])| {
-                for (d, p0, at, len) in diagonal_pieces(band, r) {
-                    let (xi, xj) = (&x[p0..p0 + len], &x[p0 + d..p0 + d + len]);
-                    let (hi, hj) = (&h[p0..p0 + len], &h[p0 + d..p0 + d + len]);
-                    let (w, dw) = (&mut w[at..at + len], &mut dw[at..at + len]);
-                    for l in 0..len {
-                        (w[l], dw[l]) =
-                            kernel::w_and_dw_dx_select(xi[l] - xj[l], 0.5 * (hi[l] + hj[l]));
+    // with one smoothing length everywhere, h_ij = (h + h) / 2 = h exactly for every pair
+    let uniform = h.first().copied().filter(|&h0| h.iter().all(|&hk| hk == h0));
+    let parallel = parallel::worth_splitting(band.particles());
+    macro_rules! pass {
+        ($kernel:expr) => {
+            if !w.is_empty() {
+                parallel::for_each_piece_if(parallel, 0..dw.len(), (w, dw), &|r, (w, dw): (&mut [f64], &mut [f64])| {
+                    for (d, p0, at, len) in diagonal_pieces(band, r) {
+                        let (xi, xj) = (&x[p0..p0 + len], &x[p0 + d..p0 + d + len]);
+                        let (hi, hj) = (&h[p0..p0 + len], &h[p0 + d..p0 + d + len]);
+                        let (w, dw) = (&mut w[at..at + len], &mut dw[at..at + len]);
+                        for l in 0..len {
+                            (w[l], dw[l]) = $kernel(xi[l] - xj[l], 0.5 * (hi[l] + hj[l]));
+                        }
                     }
-                }
-            },
-        );
-    } else {
-        parallel::for_each_piece(0..dw.len(), dw, &|r, dw: &mut [f64]| {
-            for (d, p0, at, len) in diagonal_pieces(band, r) {
-                let (xi, xj) = (&x[p0..p0 + len], &x[p0 + d..p0 + d + len]);
-                let (hi, hj) = (&h[p0..p0 + len], &h[p0 + d..p0 + d + len]);
-                let dw = &mut dw[at..at + len];
-                for l in 0..len {
-                    dw[l] = kernel::w_and_dw_dx_select(xi[l] - xj[l], 0.5 * (hi[l] + hj[l])).1;
-                }
+                });
+            } else {
+                parallel::for_each_piece_if(parallel, 0..dw.len(), dw, &|r, dw: &mut [f64]| {
+                    for (d, p0, at, len) in diagonal_pieces(band, r) {
+                        let (xi, xj) = (&x[p0..p0 + len], &x[p0 + d..p0 + d + len]);
+                        let (hi, hj) = (&h[p0..p0 + len], &h[p0 + d..p0 + d + len]);
+                        let dw = &mut dw[at..at + len];
+                        for l in 0..len {
+                            dw[l] = $kernel(xi[l] - xj[l], 0.5 * (hi[l] + hj[l])).1;
+                        }
+                    }
+                });
             }
-        });
+        };
+    }
+    match uniform {
+        Some(h0) => {
+            let inv_h = 1.0 / h0;
+            pass!(|dx, hij| kernel::w_and_dw_dx_select_inv(dx, hij, inv_h))
+        }
+        None => pass!(kernel::w_and_dw_dx_select),
     }
 }
 }
@@ -433,68 +442,8 @@ pub(crate) fn runs(band: &Neighbours, start: usize, end: usize) -> impl Iterator
     to_left.chain(to_right)
 }
 
-/// Define a function twice, compiled as the portable build does and compiled for AVX2, and
-/// call the AVX2 one when the processor has it. Closures in the body (the per-block loops
-/// handed to threads) inherit the target feature, and the `#[inline(always)]` helpers they
-/// call are inlined into them.
-///
-/// The arithmetic is the same IEEE operations either way (Rust never contracts `a * b + c`
-/// into a fused multiply-add), only done four lanes at a time instead of two, so the
-/// results are bit-for-bit the same; [`set_wide_simd`] turns the wide path off to check.
-macro_rules! simd_fn {
-    ($(#[$attr:meta])* $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)? $body:block) => {
-        $(#[$attr])*
-        $vis fn $name($($arg: $ty),*) $(-> $ret)? {
-            #[cfg(target_arch = "x86_64")]
-            {
-                #[target_feature(enable = "avx2")]
-                fn wide($($arg: $ty),*) $(-> $ret)? $body
-                if $crate::schemes::wide_simd() {
-                    // SAFETY: the processor supports AVX2 (checked by `wide_simd`).
-                    return unsafe { wide($($arg),*) };
-                }
-            }
-            fn portable($($arg: $ty),*) $(-> $ret)? $body
-            portable($($arg),*)
-        }
-    };
-}
-pub(crate) use simd_fn;
-
-static WIDE_SIMD: std::sync::atomic::AtomicU8 = std::sync::atomic::AtomicU8::new(2);
-
-/// Whether the AVX2 path is on: detected once; off when `GSPM_SIMD=portable` is set or after
-/// [`set_wide_simd`]`(false)`.
-#[inline]
-pub(crate) fn wide_simd() -> bool {
-    use std::sync::atomic::Ordering::Relaxed;
-    match WIDE_SIMD.load(Relaxed) {
-        0 => false,
-        1 => true,
-        _ => {
-            #[cfg(target_arch = "x86_64")]
-            let on = std::is_x86_feature_detected!("avx2")
-                && std::env::var("GSPM_SIMD").map_or(true, |v| v != "portable");
-            #[cfg(not(target_arch = "x86_64"))]
-            let on = false;
-            WIDE_SIMD.store(on as u8, Relaxed);
-            on
-        }
-    }
-}
-
-/// Allow (`true`, where the processor has AVX2) or forbid the AVX2 path of the pair loops;
-/// results do not change, only speed. For tests and measurements.
-pub fn set_wide_simd(on: bool) {
-    #[cfg(target_arch = "x86_64")]
-    let on = on && std::is_x86_feature_detected!("avx2");
-    WIDE_SIMD.store(on as u8, std::sync::atomic::Ordering::Relaxed);
-}
-
-/// Whether the pair loops run on AVX2 (see [`set_wide_simd`]).
-pub fn wide_simd_enabled() -> bool {
-    wide_simd()
-}
+pub(crate) use crate::parallel::simd_fn;
+pub use crate::parallel::{set_wide_simd, wide_simd_enabled};
 
 /// Run `body(start, end, outputs)` for blocks of at most [`BLOCK`] particles, in parallel
 /// pieces for large `n`; `outputs` hold one value per particle, cut to the block.

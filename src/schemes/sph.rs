@@ -82,27 +82,28 @@ pub(super) fn rates(
                 let (vi, vj, mj, dwk) = (run.mine(v), run.theirs(v), run.theirs(m), run.pair(dw));
                 let sign = run.sign();
                 let (acc_v, acc_e) = (run.acc(&mut sum_dv), run.acc(&mut sum_de));
-                let mut acc_rho = continuity.then(|| run.acc(&mut sum_drho));
+                let acc_rho = run.acc(&mut sum_drho);
                 for l in 0..run.len {
                     let dw = sign * dwk[l];
                     let stress = si[l] + sj[l];
                     let next_v = acc_v[l] - mj[l] * stress * dw;
                     let dvw = (vi[l] - vj[l]) * dw;
                     let next_e = acc_e[l] + 0.5 * mj[l] * stress * dvw;
+                    // summed always (a branch-free loop); without continuity it is discarded
+                    let next_rho = acc_rho[l] + mj[l] * dvw;
                     let near = run.interacts(xi[l], xj[l], hi[l], hj[l]);
                     acc_v[l] = if near { next_v } else { acc_v[l] };
                     acc_e[l] = if near { next_e } else { acc_e[l] };
-                    if let Some(acc_rho) = acc_rho.as_deref_mut() {
-                        let next_rho = acc_rho[l] + mj[l] * dvw;
-                        acc_rho[l] = if near { next_rho } else { acc_rho[l] };
-                    }
+                    acc_rho[l] = if near { next_rho } else { acc_rho[l] };
                 }
             }
             if let Some(visc) = &visc {
                 visc.add(band, dw, start, end, &mut sum_dv, &mut sum_de);
             }
             let len = end - start;
-            drho.copy_from_slice(&sum_drho[..len]);
+            if continuity {
+                drho.copy_from_slice(&sum_drho[..len]);
+            }
             dv.copy_from_slice(&sum_dv[..len]);
             de.copy_from_slice(&sum_de[..len]);
         },

@@ -101,13 +101,22 @@ simd_fn! {
 fn pi_pass(state: &Particles, band: &Neighbours, c: &[f64], coefficients: [f64; 3], pi: &mut [f64]) {
     let [alpha, beta, eta2] = coefficients;
     let (x, v, h, rho) = (&state.x[..], &state.v[..], &state.h[..], &state.rho[..]);
-    parallel::for_each_piece(0..pi.len(), pi, &|r, pi: &mut [f64]| {
+    parallel::for_each_piece_if(parallel::worth_splitting(band.particles()), 0..pi.len(), pi, &|r, pi: &mut [f64]| {
         for (d, r0, at, len) in diagonal_pieces(band, r) {
             let (i, j) = (r0..r0 + len, r0 + d..r0 + d + len);
             let (xi, xj, vi, vj) = (&x[i.clone()], &x[j.clone()], &v[i.clone()], &v[j.clone()]);
             let (hi, hj, ci, cj) = (&h[i.clone()], &h[j.clone()], &c[i.clone()], &c[j.clone()]);
             let (rhoi, rhoj) = (&rho[i], &rho[j]);
             let pi = &mut pi[at..at + len];
+            // the sums read Pi only where a pair is approaching: skip runs without one (a
+            // fluid at rest), the divisions being most of the cost
+            let approaching = (0..len).fold(false, |any, l| {
+                any | ((vi[l] - vj[l]) * (xi[l] - xj[l]) < 0.0)
+                    | ((vi[l] - vj[l]) * (xi[l] - xj[l])).is_nan()
+            });
+            if !approaching {
+                continue;
+            }
             for l in 0..len {
                 let dx = xi[l] - xj[l];
                 let approach = (vi[l] - vj[l]) * dx;
