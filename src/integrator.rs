@@ -123,6 +123,11 @@ impl<'m> Simulation<'m> {
         self
     }
 
+    /// Make room for `steps` budget records, so recording them does not allocate in the loop.
+    pub fn reserve_budgets(&mut self, steps: usize) {
+        self.budgets.reserve(steps);
+    }
+
     /// Simulated time of `x`.
     pub fn time(&self) -> f64 {
         self.time

@@ -4,5 +4,7 @@
 mod catalog;
 #[path = "integration/cli.rs"]
 mod cli;
+#[path = "integration/determinism.rs"]
+mod determinism;
 #[path = "integration/verify_cli.rs"]
 mod verify_cli;

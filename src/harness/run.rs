@@ -87,6 +87,12 @@ pub fn run(spec: &RunSpec, material: &dyn Material) -> RunRecord {
         spec.search,
     )
     .record_budgets(spec.record_budgets);
+    if let (true, TimeStep::Fixed(dt)) = (spec.record_budgets, spec.time_step)
+        && dt > 0.0
+    {
+        // one record per step, plus the last shortened step
+        sim.reserve_budgets((spec.t_end / dt).ceil() as usize + 2);
+    }
     let mut snapshots = Vec::with_capacity(spec.snapshots.len());
     let mut failure = None;
     for &t in &spec.snapshots {

@@ -1,0 +1,99 @@
+//! The hot path gives the same bits whatever runs it: one thread or two, AVX2 or the
+//! portable build, the O(N) search or the paper's all-pairs test.
+
+use gspm::integrator::{Simulation, TimeStep};
+use gspm::material::GasMaterial;
+use gspm::neighbors::SearchMethod;
+use gspm::particles::Particles;
+use gspm::scenes::shock_tube::RiemannScene;
+use gspm::schemes::{GspmForm, Reconstruction, Scheme, SchemeOptions, set_wide_simd};
+
+/// `steps` steps of the paper's shock tube refined `k` times, in a pool of `threads`.
+fn run(
+    k: usize,
+    options: SchemeOptions,
+    steps: usize,
+    threads: usize,
+    search: SearchMethod,
+) -> (Particles, String) {
+    let scene = RiemannScene::paper(k);
+    let material = GasMaterial(scene.gas());
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("a thread pool");
+    pool.install(|| {
+        let mut sim = Simulation::new(
+            scene.particles(),
+            &material,
+            options,
+            TimeStep::Fixed(scene.dt),
+            search,
+        );
+        for _ in 0..steps {
+            if let Err(f) = sim.step(scene.dt) {
+                return (sim.state().clone(), format!("{f:?}"));
+            }
+        }
+        (sim.synchronized(), String::new())
+    })
+}
+
+fn bits((s, failure): &(Particles, String)) -> (Vec<u64>, String) {
+    let values = s
+        .fields()
+        .iter()
+        .flat_map(|f| f.iter().map(|v| v.to_bits()))
+        .collect();
+    (values, failure.clone())
+}
+
+fn variants() -> Vec<SchemeOptions> {
+    let mut out: Vec<SchemeOptions> = Scheme::ALL
+        .iter()
+        .map(|&s| SchemeOptions::paper(s))
+        .collect();
+    let mut conservative = SchemeOptions::paper(Scheme::Gspm);
+    conservative.gspm_form = GspmForm::Conservative;
+    conservative.reconstruction = Reconstruction::Linear;
+    out.push(conservative);
+    out
+}
+
+#[test]
+fn one_and_two_threads_give_identical_bits() {
+    // N = 40 000: above the threshold where loops are split across threads
+    for options in variants() {
+        let steps = 6;
+        let one = run(100, options, steps, 1, SearchMethod::Sorted);
+        let two = run(100, options, steps, 2, SearchMethod::Sorted);
+        assert!(
+            bits(&one) == bits(&two),
+            "{options:?}: one and two threads differ"
+        );
+    }
+}
+
+#[test]
+fn the_avx2_and_portable_paths_give_identical_bits() {
+    for options in variants() {
+        set_wide_simd(true);
+        let wide = run(4, options, 10, 1, SearchMethod::Sorted);
+        set_wide_simd(false);
+        let portable = run(4, options, 10, 1, SearchMethod::Sorted);
+        set_wide_simd(true);
+        assert!(
+            bits(&wide) == bits(&portable),
+            "{options:?}: the AVX2 and portable builds differ"
+        );
+    }
+}
+
+#[test]
+fn both_searches_give_identical_bits() {
+    for options in variants() {
+        let sorted = run(2, options, 20, 2, SearchMethod::Sorted);
+        let all = run(2, options, 20, 2, SearchMethod::AllPairs);
+        assert!(bits(&sorted) == bits(&all), "{options:?}: searches differ");
+    }
+}
