@@ -40,6 +40,36 @@ impl Particles {
         }
     }
 
+    /// Every field, in the order `x, v, m, rho, e, p, c, h`.
+    pub fn fields(&self) -> [&Vec<f64>; 8] {
+        [
+            &self.x, &self.v, &self.m, &self.rho, &self.e, &self.p, &self.c, &self.h,
+        ]
+    }
+
+    /// Copy every field of `other` into `self`, reusing `self`'s buffers (no allocation when
+    /// the lengths already match).
+    pub fn copy_from(&mut self, other: &Particles) {
+        for (to, from) in self.fields_mut().into_iter().zip(other.fields()) {
+            to.clear();
+            to.extend_from_slice(from);
+        }
+    }
+
+    /// Every field, mutably, in the order of [`Self::fields`].
+    pub fn fields_mut(&mut self) -> [&mut Vec<f64>; 8] {
+        [
+            &mut self.x,
+            &mut self.v,
+            &mut self.m,
+            &mut self.rho,
+            &mut self.e,
+            &mut self.p,
+            &mut self.c,
+            &mut self.h,
+        ]
+    }
+
     /// Number of particles.
     pub fn len(&self) -> usize {
         self.x.len()

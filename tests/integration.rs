@@ -4,6 +4,8 @@
 mod catalog;
 #[path = "integration/cli.rs"]
 mod cli;
+#[path = "integration/determinism.rs"]
+mod determinism;
 #[path = "integration/scene_files.rs"]
 mod scene_files;
 #[path = "integration/verify_cli.rs"]

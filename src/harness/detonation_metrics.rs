@@ -21,7 +21,7 @@
 use super::norms::{ErrorNorms, error_norms};
 use crate::eos::Jwl;
 use crate::integrator::Budget;
-use crate::neighbors::{NeighborSearch, PairList, SearchMethod};
+use crate::neighbors::{NeighborSearch, Neighbours, SearchMethod};
 use crate::particles::Particles;
 use crate::reference::detonation::{DetonationReference, DetonationSample, hugoniot_pressure};
 use crate::scenes::tnt_slab::TntSlab;
@@ -465,15 +465,15 @@ pub fn energy_sources(
 ) -> Option<EnergySources> {
     let material = scene.material();
     let mut s = state.clone();
-    let mut pairs = PairList::default();
-    NeighborSearch::new(SearchMethod::Sorted).find(&s.x, &s.h, &mut pairs);
+    let mut neighbours = Neighbours::default();
+    NeighborSearch::new(SearchMethod::Sorted).band(&s.x, &s.h, &mut neighbours);
     let mut work = Workspace::default();
     let mut rates = Rates::default();
     schemes::evaluate(
         options,
         &mut s,
         RateInputs {
-            pairs: &pairs,
+            neighbours: &neighbours,
             material: &material,
             t,
             dt: scene.dt,

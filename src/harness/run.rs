@@ -119,6 +119,12 @@ pub fn run_forced(
     )
     .record_budgets(spec.record_budgets)
     .with_forcing(forcing);
+    if let (true, TimeStep::Fixed(dt)) = (spec.record_budgets, spec.time_step)
+        && dt > 0.0
+    {
+        // one record per step, plus the last shortened step
+        sim.reserve_budgets((spec.t_end / dt).ceil() as usize + 2);
+    }
     let mut snapshots = Vec::with_capacity(spec.snapshots.len());
     let mut failure = None;
     let report = |t: f64| progress::report(t, spec.t_end);
