@@ -25,7 +25,7 @@ pub struct BadInput(pub String);
     name = "gspm",
     version,
     about = "Verification harness for SPH, CSPM and GSPM on 1D shock and detonation problems",
-    after_help = "Examples:\n  gspm run shock-tube --scheme gspm --out out/st\n  gspm verify --quick --out /tmp/reports\n  gspm exact riemann --left 1,0,1 --right 0.125,0,0.1 --t 0.25 --x 0.2,0.5,0.8 --x0 0.5"
+    after_help = "Examples:\n  gspm run shock-tube --scheme gspm --out out/st\n  gspm verify --quick --out /tmp/reports\n  gspm performance --quick --out /tmp/perf\n  gspm exact riemann --left 1,0,1 --right 0.125,0,0.1 --t 0.25 --x 0.2,0.5,0.8 --x0 0.5"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -44,6 +44,11 @@ enum Command {
         after_help = "Examples:\n  gspm verify            # the whole catalog into reports/\n  gspm verify --quick --out /tmp/quick"
     )]
     Verify(VerifyArgs),
+    /// Measure the hot path on this machine and write DIR/performance.md with its chart.
+    #[command(
+        after_help = "Examples:\n  gspm performance            # the full set into reports/ (several minutes)\n  gspm performance --quick --out /tmp/perf"
+    )]
+    Performance(PerformanceArgs),
     /// Exact reference solutions.
     #[command(subcommand)]
     Exact(ExactCommand),
@@ -119,6 +124,19 @@ struct VerifyArgs {
     catalog: Option<PathBuf>,
 }
 
+#[derive(Args)]
+struct PerformanceArgs {
+    /// The reduced set: N up to 102 400, a shortened all-pairs run, only `verify --quick`.
+    #[arg(long)]
+    quick: bool,
+    /// Do not time the verification catalog.
+    #[arg(long)]
+    no_verify: bool,
+    /// Output folder.
+    #[arg(long, default_value = "reports")]
+    out: PathBuf,
+}
+
 #[derive(Subcommand)]
 enum ExactCommand {
     /// The exact Riemann solver for ideal gases (Toro, chapter 4).
@@ -170,6 +188,7 @@ pub fn main() -> i32 {
         Command::Verify(args) => {
             crate::verify_command(args.quick, &args.out, args.catalog.as_deref())
         }
+        Command::Performance(args) => performance(args),
         Command::Exact(ExactCommand::Riemann(args)) => exact_riemann(args),
     };
     match result {
@@ -255,6 +274,24 @@ fn run(args: RunArgs) -> Result<i32> {
         );
         return Ok(EXIT_FAILED);
     }
+    Ok(0)
+}
+
+fn performance(args: PerformanceArgs) -> Result<i32> {
+    prepare_out(&args.out)?;
+    let report = gspm::harness::performance::run(args.quick, !args.no_verify)?;
+    write_atomic(&args.out.join("performance.md"), report.markdown.as_bytes())?;
+    for (file, svg) in &report.charts {
+        write_atomic(&args.out.join(file), svg.as_bytes())?;
+    }
+    write_atomic(
+        &args.out.join("performance.json"),
+        (serde_json::to_string_pretty(&report.summary)? + "\n").as_bytes(),
+    )?;
+    eprintln!(
+        "performance: wrote {}",
+        args.out.join("performance.md").display()
+    );
     Ok(0)
 }
 

@@ -360,6 +360,7 @@ fn run_function(scene: &FunctionScene, scheme: Scheme) -> CaseOutput {
     let start = Instant::now();
     let result = scene.run(scheme);
     let wall = start.elapsed().as_secs_f64();
+    let pairs = result.as_ref().map_or(0, |r| r.pairs as u64);
     let mut errors = BTreeMap::new();
     let (files, outcome) = match result {
         Ok(r) => {
@@ -406,7 +407,7 @@ fn run_function(scene: &FunctionScene, scheme: Scheme) -> CaseOutput {
         steps: 0,
         t_end: 0.0,
         wall_seconds: wall,
-        pair_interactions: 0,
+        pair_interactions: pairs,
         errors,
         energy: None,
         conservation: None,

@@ -5,6 +5,7 @@ pub mod cases;
 pub mod catalog;
 pub mod norms;
 pub mod order;
+pub mod performance;
 pub mod plot;
 pub mod report;
 pub mod run;

@@ -94,6 +94,8 @@ pub struct FunctionResult {
     pub dx: f64,
     /// Smoothing length.
     pub h: f64,
+    /// Interacting pairs of the estimate.
+    pub pairs: usize,
 }
 
 /// Errors of `f` and `df/dx` over one region.
@@ -145,6 +147,7 @@ impl FunctionScene {
             x,
             dx,
             h,
+            pairs: pairs.len(),
         })
     }
 }

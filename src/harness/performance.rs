@@ -1,0 +1,611 @@
+//! `gspm performance`: what the hot path costs on this machine, measured with the harness's
+//! own timing (`std::time::Instant`, medians of repeats), written to `performance.md`.
+//!
+//! - time per step against N for the O(N) search (SPH and GSPM) and the paper's all-pairs
+//!   search (SPH), with least-squares log-log slopes;
+//! - throughput of one rate evaluation per scheme, in pair interactions per second, on one
+//!   thread and on all, against an estimate of the core's compute limit for the kernel;
+//! - the whole shock tube at N = 6400 (640 steps) with both searches;
+//! - peak memory (`VmHWM`) of a run at N = 1e6;
+//! - the wall time of `gspm verify` and `gspm verify --quick`.
+//!
+//! The quick variant stops the sweeps at N = 102 400 and shortens the all-pairs run.
+
+use super::cases::run_riemann_scene;
+use super::plot::{Chart, Series, SeriesStyle, render_svg};
+use super::report::table;
+use super::verify;
+use crate::integrator::{Simulation, TimeStep};
+use crate::material::{GasMaterial, Material};
+use crate::neighbors::{NeighborSearch, Neighbours, SearchMethod};
+use crate::particles::Particles;
+use crate::scenes::shock_tube::RiemannScene;
+use crate::schemes::{
+    RateInputs, Rates, Scheme, SchemeOptions, Workspace, evaluate, wide_simd_enabled,
+};
+use std::time::Instant;
+
+/// What `gspm performance` produced.
+#[derive(Debug, Clone)]
+pub struct PerformanceReport {
+    /// `performance.md`.
+    pub markdown: String,
+    /// Charts: file name and SVG.
+    pub charts: Vec<(String, String)>,
+    /// The headline figures (for `performance.json`).
+    pub summary: serde_json::Value,
+}
+
+/// Flops and divisions per pair of one rate evaluation, counted in the source (see
+/// [`compute_limit`]): (scheme, flops, divisions).
+const FLOPS_PER_PAIR: [(Scheme, f64, f64); 3] = [
+    // kernel 22 + 2 div (uniform h); density gather 2 x 3; force gather 2 x 16;
+    // viscosity Pi 19 + 2 div; viscosity gather 2 x 16
+    (Scheme::Sph, 111.0, 4.0),
+    // kernel 18 + 2 div; gradient gather 2 x 13
+    (Scheme::Cspm, 44.0, 2.0),
+    // kernel 18 + 2 div; interface 27 + 2 div; gradient gather 2 x 26
+    (Scheme::Gspm, 97.0, 4.0),
+];
+
+/// Double-precision flops per cycle of one core without fused multiply-adds: two 4-wide
+/// AVX2 units (the build never contracts `a * b + c`, so FMA throughput does not count).
+const FLOPS_PER_CYCLE: f64 = 8.0;
+/// Divisions per cycle: one 4-wide `vdivpd` every 8 cycles.
+const DIVISIONS_PER_CYCLE: f64 = 0.5;
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n == 0 {
+        f64::NAN
+    } else if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+/// Least-squares slope of `ln y` against `ln x`.
+pub fn log_log_slope(points: &[(f64, f64)]) -> f64 {
+    let pts: Vec<(f64, f64)> = points
+        .iter()
+        .filter(|(x, y)| *x > 0.0 && *y > 0.0)
+        .map(|(x, y)| (x.ln(), y.ln()))
+        .collect();
+    let n = pts.len() as f64;
+    if pts.len() < 2 {
+        return f64::NAN;
+    }
+    let (mx, my) = (
+        pts.iter().map(|p| p.0).sum::<f64>() / n,
+        pts.iter().map(|p| p.1).sum::<f64>() / n,
+    );
+    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
+    sxy / sxx
+}
+
+/// Peak resident memory of this process so far (`VmHWM`), bytes.
+pub fn peak_memory_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+/// The nominal clock of this machine (`cpu MHz` of `/proc/cpuinfo`), Hz.
+fn clock_hz() -> Option<f64> {
+    let info = std::fs::read_to_string("/proc/cpuinfo").ok()?;
+    let line = info.lines().find(|l| l.starts_with("cpu MHz"))?;
+    let mhz: f64 = line.split(':').nth(1)?.trim().parse().ok()?;
+    Some(mhz * 1e6)
+}
+
+/// Seconds per step of the shock tube refined `k` times: `repeats` runs from the initial
+/// state, each two warm-up steps then `steps` timed ones (fewer if the run would pass
+/// `t_end`), median per step; and the pairs per timed step.
+fn seconds_per_step(
+    k: usize,
+    options: SchemeOptions,
+    search: SearchMethod,
+    steps: usize,
+    repeats: usize,
+) -> (f64, u64) {
+    let scene = RiemannScene::paper(k);
+    let material = GasMaterial(scene.gas());
+    let in_run = (scene.t_end / scene.dt).round() as usize;
+    let steps = steps.min(in_run.saturating_sub(2)).max(1);
+    let mut times = Vec::new();
+    let mut pairs = 0;
+    for _ in 0..repeats {
+        let mut sim = Simulation::new(
+            scene.particles(),
+            &material,
+            options,
+            TimeStep::Fixed(scene.dt),
+            search,
+        );
+        let _ = sim.step(scene.dt);
+        let _ = sim.step(scene.dt);
+        let p0 = sim.pair_interactions();
+        let start = Instant::now();
+        let mut taken = 0;
+        for _ in 0..steps {
+            if sim.step(scene.dt).is_err() {
+                break;
+            }
+            taken += 1;
+        }
+        if taken > 0 {
+            times.push(start.elapsed().as_secs_f64() / taken as f64);
+            pairs = (sim.pair_interactions() - p0) / taken as u64;
+        }
+    }
+    (median(times), pairs)
+}
+
+/// Pair interactions per second of one rate evaluation of `state` with `options`, in a pool
+/// of `threads`: the median of `repeats` timings of `calls` evaluations.
+fn rate_throughput(
+    state: &Particles,
+    material: &dyn Material,
+    dt: f64,
+    options: SchemeOptions,
+    threads: usize,
+) -> f64 {
+    let mut neighbours = Neighbours::default();
+    NeighborSearch::new(SearchMethod::Sorted).band(&state.x, &state.h, &mut neighbours);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("a thread pool");
+    pool.install(|| {
+        let mut s = state.clone();
+        let (mut work, mut rates) = (Workspace::default(), Rates::default());
+        let pairs = neighbours.pair_count() as f64;
+        let calls = ((2e6 / pairs.max(1.0)).ceil() as usize).clamp(2, 200);
+        let mut once = |s: &mut Particles| {
+            s.rho.copy_from_slice(&state.rho);
+            let inputs = RateInputs {
+                neighbours: &neighbours,
+                material,
+                t: 0.0,
+                dt,
+            };
+            let _ = evaluate(&options, s, inputs, &mut work, &mut rates);
+        };
+        once(&mut s);
+        let times: Vec<f64> = (0..5)
+            .map(|_| {
+                let start = Instant::now();
+                for _ in 0..calls {
+                    once(&mut s);
+                }
+                start.elapsed().as_secs_f64() / calls as f64
+            })
+            .collect();
+        pairs / median(times)
+    })
+}
+
+/// The compute limit of one core for a scheme's rates, pairs per second, at `clock` Hz:
+/// the larger of the flop and the division time per pair.
+pub fn compute_limit(scheme: Scheme, clock: f64) -> f64 {
+    let (_, flops, divs) = FLOPS_PER_PAIR
+        .iter()
+        .find(|(s, _, _)| *s == scheme)
+        .copied()
+        .expect("every scheme is counted");
+    let cycles = (flops / FLOPS_PER_CYCLE).max(divs / DIVISIONS_PER_CYCLE);
+    clock / cycles
+}
+
+fn fmt_seconds(s: f64) -> String {
+    if s >= 1.0 {
+        format!("{s:.2} s")
+    } else if s >= 1e-3 {
+        format!("{:.2} ms", s * 1e3)
+    } else {
+        format!("{:.1} us", s * 1e6)
+    }
+}
+
+/// Run the measurements (`quick`: the reduced set) and build the report. `verify_catalog`
+/// times `gspm verify` (and `--quick`) too.
+pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceReport> {
+    let threads = rayon::current_num_threads();
+    let command = if quick {
+        "cargo run --release -- performance --quick"
+    } else {
+        "cargo run --release -- performance"
+    };
+    let mut md = format!(
+        "# Performance\n\nWritten by `{command}` (gspm {}), measured with the harness's own \
+         timing (`Instant`, medians of repeats) on this machine: {threads} thread(s) in the \
+         pool, AVX2 path {}. The machine is shared, so wall times are noisy; instruction counts \
+         (callgrind) are the stable comparison (see the notes at the end).\n\n",
+        env!("CARGO_PKG_VERSION"),
+        if wide_simd_enabled() {
+            "on"
+        } else {
+            "off (portable)"
+        }
+    );
+    let mut summary = serde_json::Map::new();
+
+    // 1. peak memory at N = 1e6 (first, so the high-water mark is this run's)
+    let k_big = if quick { 256 } else { 2500 };
+    let mut memory_rows = Vec::new();
+    for scheme in [Scheme::Sph, Scheme::Gspm] {
+        let (t, pairs) = seconds_per_step(
+            k_big,
+            SchemeOptions::paper(scheme),
+            SearchMethod::Sorted,
+            2,
+            1,
+        );
+        let hwm = peak_memory_bytes().unwrap_or(0);
+        memory_rows.push(vec![
+            scheme.name().to_string(),
+            format!("{}", 400 * k_big),
+            format!("{pairs}"),
+            fmt_seconds(t),
+            format!("{:.0} MiB", hwm as f64 / 1048576.0),
+        ]);
+        summary.insert(
+            format!("peak_memory_bytes_{}", scheme.name()),
+            serde_json::json!(hwm),
+        );
+    }
+
+    // 2. time per step against N
+    let ks: Vec<usize> = if quick {
+        vec![1, 4, 16, 64, 256]
+    } else {
+        vec![1, 4, 16, 64, 256, 1024, 2500]
+    };
+    let all_pairs_ks: Vec<usize> = if quick {
+        vec![1, 4, 16]
+    } else {
+        vec![1, 4, 16, 64]
+    };
+    let mut step_rows = Vec::new();
+    let mut curves: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
+    for (label, scheme, search, ks) in [
+        ("SPH, O(N) search", Scheme::Sph, SearchMethod::Sorted, &ks),
+        ("GSPM, O(N) search", Scheme::Gspm, SearchMethod::Sorted, &ks),
+        (
+            "SPH, all-pairs search",
+            Scheme::Sph,
+            SearchMethod::AllPairs,
+            &all_pairs_ks,
+        ),
+    ] {
+        let mut points = Vec::new();
+        for &k in ks.iter() {
+            let n = 400 * k;
+            let steps = match search {
+                SearchMethod::Sorted => (3e6 / n as f64).round().clamp(3.0, 200.0) as usize,
+                SearchMethod::AllPairs => {
+                    (1e8 / (n as f64 * n as f64)).round().clamp(2.0, 50.0) as usize
+                }
+            };
+            let (t, pairs) = seconds_per_step(k, SchemeOptions::paper(scheme), search, steps, 3);
+            points.push((n as f64, t));
+            step_rows.push(vec![
+                label.to_string(),
+                format!("{n}"),
+                format!("{pairs}"),
+                format!("{} x 3", steps.min((40 * k).saturating_sub(2))),
+                fmt_seconds(t),
+                format!("{:.2e}", pairs as f64 / t),
+            ]);
+        }
+        curves.push((label.to_string(), points));
+    }
+    let slope_rows: Vec<Vec<String>> = curves
+        .iter()
+        .map(|(label, pts)| {
+            let fit: Vec<(f64, f64)> = pts.iter().copied().filter(|p| p.0 >= 1000.0).collect();
+            let (lo, hi) = (
+                fit.first().map(|p| p.0).unwrap_or(f64::NAN),
+                fit.last().map(|p| p.0).unwrap_or(f64::NAN),
+            );
+            let slope = log_log_slope(&fit);
+            summary.insert(format!("slope {label}"), serde_json::json!(slope));
+            vec![
+                label.clone(),
+                format!("{lo:.0} .. {hi:.0}"),
+                format!("{slope:.2}"),
+            ]
+        })
+        .collect();
+
+    // 3. throughput of one rate evaluation
+    let mut scene = RiemannScene::paper(16);
+    scene.t_end = 0.1;
+    let developed = run_riemann_scene(
+        &scene,
+        SchemeOptions::paper(Scheme::Gspm),
+        &[],
+        SearchMethod::Sorted,
+    )
+    .final_state
+    .ok_or_else(|| anyhow::anyhow!("the GSPM shock tube at N = 6400 failed before t = 0.1"))?;
+    let material = GasMaterial(scene.gas());
+    let mut developed_state = developed;
+    material.update(0.1, &mut developed_state);
+    let big = RiemannScene::paper(k_big);
+    let mut big_state = big.particles();
+    material.update(0.0, &mut big_state);
+    let clock = clock_hz().unwrap_or(f64::NAN);
+    let mut rate_rows = Vec::new();
+    for scheme in Scheme::ALL {
+        let options = SchemeOptions::paper(scheme);
+        let one = rate_throughput(&developed_state, &material, scene.dt, options, 1);
+        let all = rate_throughput(&developed_state, &material, scene.dt, options, threads);
+        let big_one = rate_throughput(&big_state, &material, big.dt, options, 1);
+        let big_all = rate_throughput(&big_state, &material, big.dt, options, threads);
+        let limit = compute_limit(scheme, clock);
+        let (_, flops, divs) = FLOPS_PER_PAIR
+            .iter()
+            .find(|(s, _, _)| *s == scheme)
+            .copied()
+            .unwrap();
+        rate_rows.push(vec![
+            scheme.name().to_string(),
+            format!("{one:.2e}"),
+            format!("{all:.2e}"),
+            format!("{big_one:.2e}"),
+            format!("{big_all:.2e}"),
+            format!("{flops:.0} + {divs:.0} div"),
+            format!("{limit:.2e}"),
+            format!("{:.0} %", 100.0 * one / limit),
+        ]);
+        summary.insert(
+            format!("pairs_per_second_one_thread_{}", scheme.name()),
+            serde_json::json!(one),
+        );
+    }
+
+    // 4. the whole shock tube at N = 6400 with both searches
+    let mut tube = RiemannScene::paper(16);
+    if quick {
+        tube.t_end = 0.02;
+    }
+    let sorted = run_riemann_scene(
+        &tube,
+        SchemeOptions::paper(Scheme::Sph),
+        &[],
+        SearchMethod::Sorted,
+    );
+    let all_pairs = run_riemann_scene(
+        &tube,
+        SchemeOptions::paper(Scheme::Sph),
+        &[],
+        SearchMethod::AllPairs,
+    );
+    let speedup = all_pairs.wall_seconds / sorted.wall_seconds;
+    summary.insert(
+        "all_pairs_over_sorted_6400".into(),
+        serde_json::json!(speedup),
+    );
+
+    // 5. the verification catalog
+    let mut verify_rows = Vec::new();
+    if verify_catalog {
+        let modes: &[bool] = if quick { &[true] } else { &[false, true] };
+        for &q in modes {
+            let out = std::env::temp_dir().join(format!(
+                "gspm-performance-verify-{}-{}",
+                std::process::id(),
+                q
+            ));
+            std::fs::create_dir_all(&out)?;
+            let start = Instant::now();
+            let outcome = verify::run(q, &out, &super::catalog::default_dir())?;
+            let seconds = start.elapsed().as_secs_f64();
+            let _ = std::fs::remove_dir_all(&out);
+            let name = if q {
+                "gspm verify --quick"
+            } else {
+                "gspm verify"
+            };
+            let target = if q { 15.0 } else { 60.0 };
+            verify_rows.push(vec![
+                format!("`{name}`"),
+                format!("{seconds:.1} s"),
+                format!("{target:.0} s"),
+                if outcome.all_passed {
+                    "all gates pass"
+                } else {
+                    "a gate fails"
+                }
+                .to_string(),
+            ]);
+            summary.insert(format!("seconds {name}"), serde_json::json!(seconds));
+        }
+    }
+
+    // the report
+    md.push_str(
+        "## Time per step against N\n\nThe paper's shock tube (`RiemannScene::paper(k)`, \
+        N = 400 k, h and dt scaled by 1/k), each scheme's paper form, from the initial state \
+        (two warm-up steps, then the median of three timings of the steps shown): search, rates \
+        and leapfrog. Early steps have little flow, so the viscosity's per-pair pass (skipped \
+        where no pair approaches) costs less than in a developed flow; the whole-run figures \
+        below include the developed flow.\n\n",
+    );
+    md.push_str(&table(
+        &[
+            "run",
+            "N",
+            "pairs / step",
+            "steps timed",
+            "time / step",
+            "pairs / s",
+        ],
+        &step_rows,
+    ));
+    md.push_str(
+        "\nLeast-squares slopes of log(time per step) against log(N), N >= 1000 \
+        (O(N) work has slope 1, the all-pairs test 2):\n\n",
+    );
+    md.push_str(&table(&["run", "N", "slope"], &slope_rows));
+    let mut series: Vec<Series> = curves
+        .iter()
+        .map(|(label, pts)| Series {
+            label: label.clone(),
+            x: pts.iter().map(|p| p.0).collect(),
+            y: pts.iter().map(|p| p.1).collect(),
+            style: SeriesStyle::LineAndPoints,
+        })
+        .collect();
+    // reference slopes through the first point of the SPH curves
+    if let (Some(o), Some(a)) = (curves[0].1.first(), curves[2].1.first()) {
+        let xs: Vec<f64> = curves[0].1.iter().map(|p| p.0).collect();
+        series.push(Series {
+            label: "slope 1".into(),
+            y: xs.iter().map(|x| o.1 * x / o.0).collect(),
+            x: xs,
+            style: SeriesStyle::Dashed,
+        });
+        let xs: Vec<f64> = curves[2].1.iter().map(|p| p.0).collect();
+        series.push(Series {
+            label: "slope 2".into(),
+            y: xs.iter().map(|x| a.1 * (x / a.0).powi(2)).collect(),
+            x: xs,
+            style: SeriesStyle::Dashed,
+        });
+    }
+    let chart = Chart {
+        title: "Shock tube: wall time per step against N".into(),
+        x_label: "N".into(),
+        y_label: "seconds per step".into(),
+        log_x: true,
+        log_y: true,
+        series,
+        ..Chart::default()
+    };
+    let mut charts = Vec::new();
+    if let Ok(svg) = render_svg(&chart) {
+        md.push_str("\n![time per step against N](performance-steps.svg)\n\n");
+        charts.push(("performance-steps.svg".to_string(), svg));
+    }
+
+    md.push_str(
+        "## Throughput of one rate evaluation\n\nPair interactions per second of \
+        `schemes::evaluate` (kernel, density, momentum, energy; SPH with its viscosity), \
+        without the search: at N = 6400 on the developed flow (GSPM to t = 0.1) and at the \
+        largest N on the initial state; one thread and the whole pool.\n\n",
+    );
+    md.push_str(&format!(
+        "Compute limit per core: flops and divisions per pair counted in the source \
+         (`FLOPS_PER_PAIR` in `src/harness/performance.rs`: each pair's kernel, Riemann \
+         solve and viscosity once, each of its two sums once per side), against \
+         {FLOPS_PER_CYCLE} flops per cycle (two 4-wide AVX2 units; no FMA, as the results \
+         must not change) and {DIVISIONS_PER_CYCLE} divisions per cycle (4-wide `vdivpd` every \
+         8 cycles) at the nominal clock {:.2} GHz (`/proc/cpuinfo`; turbo, if any, is not \
+         visible in this VM). The band also visits slots that are not pairs (a block uses its \
+         widest particle's reach), which the limit does not count.\n\n",
+        clock / 1e9
+    ));
+    md.push_str(&table(
+        &[
+            "scheme",
+            "N = 6400, 1 thread",
+            &format!("N = 6400, {threads} threads"),
+            &format!("N = {}, 1 thread", 400 * k_big),
+            &format!("N = {}, {threads} threads", 400 * k_big),
+            "flops / pair",
+            "limit / core",
+            "1 thread / limit",
+        ],
+        &rate_rows,
+    ));
+
+    md.push_str(&format!(
+        "\n## All-pairs against the O(N) search\n\nThe whole SPH shock tube at N = 6400 \
+         ({} steps to t = {}), `run_riemann_scene`, wall seconds of the time loop:\n\n",
+        sorted.steps, tube.t_end
+    ));
+    md.push_str(&table(
+        &["search", "steps", "pair interactions", "wall", "speed-up"],
+        &[
+            vec![
+                "all-pairs (the paper's)".into(),
+                format!("{}", all_pairs.steps),
+                format!("{}", all_pairs.pair_interactions),
+                fmt_seconds(all_pairs.wall_seconds),
+                "1".into(),
+            ],
+            vec![
+                "O(N) sorted band".into(),
+                format!("{}", sorted.steps),
+                format!("{}", sorted.pair_interactions),
+                fmt_seconds(sorted.wall_seconds),
+                format!("{speedup:.0}"),
+            ],
+        ],
+    ));
+
+    md.push_str(&format!(
+        "\n## Peak memory\n\n`VmHWM` of this process after two steps of the shock tube at \
+         N = {} (measured first, so it is these runs' high-water mark):\n\n",
+        400 * k_big
+    ));
+    md.push_str(&table(
+        &["scheme", "N", "pairs / step", "time / step", "VmHWM"],
+        &memory_rows,
+    ));
+
+    if !verify_rows.is_empty() {
+        md.push_str("\n## The verification catalog\n\nWall time of `verify::run` (what `gspm verify` does), reports written to a temporary folder:\n\n");
+        md.push_str(&table(
+            &["command", "wall", "target", "gates"],
+            &verify_rows,
+        ));
+    }
+    md.push_str(NOTES);
+    Ok(PerformanceReport {
+        markdown: md,
+        charts,
+        summary: serde_json::Value::Object(summary),
+    })
+}
+
+const NOTES: &str = "
+## How the hot path is built (see `src/schemes/mod.rs`, `src/neighbors.rs`)
+
+- The pairs are a *band* (`Neighbours`): particles ranked by position, every pair joins ranks
+  `r` and `r + d`, `d` up to a width known per block of 256 ranks; per-pair values live in slot
+  `(d - 1) N + r`. The O(N) search finds the widths and the pair count diagonal by diagonal.
+- `W`, `dW/dx`, the acoustic Riemann state and the viscosity's `Pi` are computed once per pair
+  (branch-free, SIMD lanes along a diagonal). Each particle then sums its neighbours' terms in
+  ascending rank, the ranks of a block side by side in SIMD lanes; that is the order in which
+  the earlier pair-by-pair scatter added them, so the results are bit-for-bit unchanged, and no
+  particle's sum depends on another's: threads take blocks, with the same bits at any thread
+  count. The loops are compiled twice, portable and AVX2 (chosen at run time, same bits).
+- No allocation inside the time loop (a counting-allocator test); structure of arrays
+  throughout.
+";
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn slope_of_a_power_law() {
+        let pts: Vec<(f64, f64)> = [1e3, 1e4, 1e5].iter().map(|&n| (n, 3e-9 * n * n)).collect();
+        assert!((log_log_slope(&pts) - 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn compute_limit_is_the_slower_unit() {
+        // SPH: 111 flops / 8 = 13.9 cycles > 4 div / 0.5 = 8 cycles
+        let l = compute_limit(Scheme::Sph, 2.6e9);
+        assert!((l - 2.6e9 / (111.0 / 8.0)).abs() < 1.0);
+        assert!(peak_memory_bytes().is_some_and(|b| b > 0));
+    }
+}
