@@ -29,7 +29,7 @@ pub(super) fn normalised_summation_density(
     work: &mut Workspace,
 ) {
     let (x, h, m, rho) = (&state.x[..], &state.h[..], &state.m[..], &state.rho[..]);
-    let w = &work.w[..];
+    let (w, near) = (&work.w[..], &work.near[..]);
     let new_rho = &mut work.new_rho;
     new_rho.resize(x.len(), 0.0);
     for_each_block(x.len(), new_rho.as_mut_slice(), &|start, end, out: &mut [f64]| {
@@ -40,13 +40,13 @@ pub(super) fn normalised_summation_density(
             normaliser[l] = m[i] / rho[i] * w0;
         }
         for run in runs(band, start, end) {
-            let (xi, xj, hi, hj) = (run.mine(x), run.theirs(x), run.mine(h), run.theirs(h));
+            let nk = run.pair(near);
             let (mj, rhoj, wk) = (run.theirs(m), run.theirs(rho), run.pair(w));
             let (num, norm) = (run.acc(&mut numerator), run.acc(&mut normaliser));
             for l in 0..run.len {
                 let next_num = num[l] + mj[l] * wk[l];
                 let next_norm = norm[l] + mj[l] / rhoj[l] * wk[l];
-                let near = run.interacts(xi[l], xj[l], hi[l], hj[l]);
+                let near = nk[l] != 0;
                 num[l] = if near { next_num } else { num[l] };
                 norm[l] = if near { next_norm } else { norm[l] };
             }
@@ -68,14 +68,15 @@ pub(super) fn gradient_sums(
     band: &Neighbours,
     volume: &[f64],
     dw: &[f64],
+    near: &[u8],
     start: usize,
     end: usize,
 ) -> [[f64; BLOCK]; 3] {
-    let (x, h, v, p) = (&state.x[..], &state.h[..], &state.v[..], &state.p[..]);
+    let (x, v, p) = (&state.x[..], &state.v[..], &state.p[..]);
     let mut sums = [[0.0; BLOCK]; 3];
     let [d, grad_v, grad_p] = &mut sums;
     for run in runs(band, start, end) {
-        let (xi, xj, hi, hj) = (run.mine(x), run.theirs(x), run.mine(h), run.theirs(h));
+        let (xi, xj, nk) = (run.mine(x), run.theirs(x), run.pair(near));
         let (vi, vj, pi, pj) = (run.mine(v), run.theirs(v), run.mine(p), run.theirs(p));
         let (volj, dwk, sign) = (run.theirs(volume), run.pair(dw), run.sign());
         let (d, gv, gp) = (run.acc(d), run.acc(grad_v), run.acc(grad_p));
@@ -84,7 +85,7 @@ pub(super) fn gradient_sums(
             let next_d = d[l] - volj[l] * (xj[l] - xi[l]) * dw;
             let next_v = gv[l] - volj[l] * (vj[l] - vi[l]) * dw;
             let next_p = gp[l] - volj[l] * (pj[l] - pi[l]) * dw;
-            let near = run.interacts(xi[l], xj[l], hi[l], hj[l]);
+            let near = nk[l] != 0;
             d[l] = if near { next_d } else { d[l] };
             gv[l] = if near { next_v } else { gv[l] };
             gp[l] = if near { next_p } else { gp[l] };
@@ -103,8 +104,8 @@ pub(super) fn rates(
     rates: &mut Rates,
 ) -> Result<(), SimulationFailure> {
     let (p, rho) = (&state.p[..], &state.rho[..]);
-    let (volume, dw) = (&work.volume[..], &work.dw[..]);
-    let visc = viscosity.map(|a| a.pair_terms(state, &work.visc_pi));
+    let (volume, dw, near) = (&work.volume[..], &work.dw[..], &work.near[..]);
+    let visc = viscosity.map(|a| a.pair_terms(state, &work.visc_pi, &work.dw, &work.near));
     let outputs = (
         (rates.drho.as_mut_slice(), rates.dv.as_mut_slice()),
         (rates.de.as_mut_slice(), work.denominator.as_mut_slice()),
@@ -113,7 +114,7 @@ pub(super) fn rates(
         state.len(),
         outputs,
         &|start, end, ((drho, dv), (de, den)): Outputs4| {
-            let [d, grad_v, grad_p] = gradient_sums(state, band, volume, dw, start, end);
+            let [d, grad_v, grad_p] = gradient_sums(state, band, volume, dw, near, start, end);
             let (mut sum_dv, mut sum_de) = ([0.0; BLOCK], [0.0; BLOCK]);
             for (l, i) in (start..end).enumerate() {
                 let dvdx = grad_v[l] / d[l];
@@ -124,7 +125,7 @@ pub(super) fn rates(
                 den[l] = d[l];
             }
             if let Some(visc) = &visc {
-                visc.add(band, dw, start, end, &mut sum_dv, &mut sum_de);
+                visc.add(band, start, end, &mut sum_dv, &mut sum_de);
             }
             dv.copy_from_slice(&sum_dv[..end - start]);
             de.copy_from_slice(&sum_de[..end - start]);

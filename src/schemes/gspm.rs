@@ -74,12 +74,12 @@ simd_fn! {
 /// A particle whose gradient denominator has (nearly) vanished — an isolated particle at a
 /// free end — gets a zero slope: its states stay piecewise constant (first order).
 fn particle_slopes(state: &Particles, band: &Neighbours, work: &mut Workspace) {
-    let (volume, dw) = (&work.volume[..], &work.dw[..]);
+    let (volume, dw, near) = (&work.volume[..], &work.dw[..], &work.near[..]);
     for_each_block(
         state.len(),
         (work.slope_v.as_mut_slice(), work.slope_p.as_mut_slice()),
         &|start, end, (sv, sp): (&mut [f64], &mut [f64])| {
-            let [d, grad_v, grad_p] = cspm::gradient_sums(state, band, volume, dw, start, end);
+            let [d, grad_v, grad_p] = cspm::gradient_sums(state, band, volume, dw, near, start, end);
             for l in 0..end - start {
                 (sv[l], sp[l]) = if d[l].abs() >= MIN_CSPM_DENOMINATOR {
                     (grad_v[l] / d[l], grad_p[l] / d[l])
@@ -242,16 +242,15 @@ fn paper_rates(
     work: &mut Workspace,
     rates: &mut Rates,
 ) -> Result<(), SimulationFailure> {
-    let (x, h, v, p, rho) = (
+    let (x, v, p, rho) = (
         &state.x[..],
-        &state.h[..],
         &state.v[..],
         &state.p[..],
         &state.rho[..],
     );
-    let (volume, dw) = (&work.volume[..], &work.dw[..]);
+    let (volume, dw, near) = (&work.volume[..], &work.dw[..], &work.near[..]);
     let (star_v, star_p, share) = (&work.star_v[..], &work.star_p[..], &work.share[..]);
-    let visc = viscosity.map(|a| a.pair_terms(state, &work.visc_pi));
+    let visc = viscosity.map(|a| a.pair_terms(state, &work.visc_pi, &work.dw, &work.near));
     let outputs = (
         (rates.drho.as_mut_slice(), rates.dv.as_mut_slice()),
         (rates.de.as_mut_slice(), work.denominator.as_mut_slice()),
@@ -265,7 +264,7 @@ fn paper_rates(
             let mut sums = [[0.0; BLOCK]; 4];
             let [d, grad_v, grad_p, work_p] = &mut sums;
             for run in runs(band, start, end) {
-                let (xi, xj, hi, hj) = (run.mine(x), run.theirs(x), run.mine(h), run.theirs(h));
+                let (xi, xj, nk) = (run.mine(x), run.theirs(x), run.pair(near));
                 let (vi, pi, voli, volj) = (run.mine(v), run.mine(p), run.mine(volume), run.theirs(volume));
                 let (vs, ps, sh, dwk) = (run.pair(star_v), run.pair(star_p), run.pair(share), run.pair(dw));
                 let sign = run.sign();
@@ -285,7 +284,7 @@ fn paper_rates(
                     let next_v = gv[l] - vol_star * (vs[l] - vi[l]) * dw;
                     let next_p = gp[l] - vol_star * (ps[l] - pi[l]) * dw;
                     let next_w = wp[l] - vol_star * ps[l] * (vs[l] - vi[l]) * dw;
-                    let near = run.interacts(xi[l], xj[l], hi[l], hj[l]);
+                    let near = nk[l] != 0;
                     d[l] = if near { next_d } else { d[l] };
                     gv[l] = if near { next_v } else { gv[l] };
                     gp[l] = if near { next_p } else { gp[l] };
@@ -307,7 +306,7 @@ fn paper_rates(
                 den[l] = d[l];
             }
             if let Some(visc) = &visc {
-                visc.add(band, dw, start, end, &mut sum_dv, &mut sum_de);
+                visc.add(band, start, end, &mut sum_dv, &mut sum_de);
             }
             dv.copy_from_slice(&sum_dv[..end - start]);
             de.copy_from_slice(&sum_de[..end - start]);
@@ -328,16 +327,14 @@ fn conservative_rates(
     rates: &mut Rates,
 ) {
     let continuity = options.density == DensityForm::Continuity;
-    let (x, h, m, v, rho) = (
-        &state.x[..],
-        &state.h[..],
+    let (m, v, rho) = (
         &state.m[..],
         &state.v[..],
         &state.rho[..],
     );
-    let (volume, dw) = (&work.volume[..], &work.dw[..]);
+    let (volume, dw, near) = (&work.volume[..], &work.dw[..], &work.near[..]);
     let (star_v, pair_flux) = (&work.star_v[..], &work.star_p[..]);
-    let visc = viscosity.map(|a| a.pair_terms(state, &work.visc_pi));
+    let visc = viscosity.map(|a| a.pair_terms(state, &work.visc_pi, &work.dw, &work.near));
     let outputs = (
         rates.drho.as_mut_slice(),
         rates.dv.as_mut_slice(),
@@ -350,7 +347,7 @@ fn conservative_rates(
             let mut sums = [[0.0; BLOCK]; 3];
             let [sum_drho, sum_dv, sum_de] = &mut sums;
             for run in runs(band, start, end) {
-                let (xi, xj, hi, hj) = (run.mine(x), run.theirs(x), run.mine(h), run.theirs(h));
+                let nk = run.pair(near);
                 let (vi, rhoi, mj, volj) = (run.mine(v), run.mine(rho), run.theirs(m), run.theirs(volume));
                 let (vs, fluxk, dwk, sign) = (run.pair(star_v), run.pair(pair_flux), run.pair(dw), run.sign());
                 let (a_rho, a_v, a_e) = (run.acc(sum_drho), run.acc(sum_dv), run.acc(sum_de));
@@ -361,7 +358,7 @@ fn conservative_rates(
                     let next_v = a_v[l] - mj[l] * flux;
                     let next_e = a_e[l] + mj[l] * flux * (vi[l] - vs[l]);
                     let next_rho = a_rho[l] + 2.0 * rhoi[l] * volj[l] * (vi[l] - vs[l]) * dw;
-                    let near = run.interacts(xi[l], xj[l], hi[l], hj[l]);
+                    let near = nk[l] != 0;
                     a_v[l] = if near { next_v } else { a_v[l] };
                     a_e[l] = if near { next_e } else { a_e[l] };
                     // summed always (a branch-free loop); without continuity it is discarded
@@ -369,7 +366,7 @@ fn conservative_rates(
                 }
             }
             if let Some(visc) = &visc {
-                visc.add(band, dw, start, end, sum_dv, sum_de);
+                visc.add(band, start, end, sum_dv, sum_de);
             }
             let len = end - start;
             if continuity {

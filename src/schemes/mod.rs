@@ -201,7 +201,9 @@ pub struct Workspace {
     /// `W_ij` of each pair (only filled when a summation density needs it).
     w: Vec<f64>,
     /// `dW_ij/dx_i` of each pair.
-    dw: Vec<f64>,
+    pub(super) dw: Vec<f64>,
+    /// Whether each slot of the band is a pair (the support rule, tested once per pair).
+    pub(super) near: Vec<u8>,
     /// Interface velocity `v*_ij` of each pair (GSPM).
     star_v: Vec<f64>,
     /// Interface pressure `p*_ij` (GSPM paper forms) or the pair's momentum flux
@@ -216,7 +218,7 @@ pub struct Workspace {
     /// The sound speed the viscosity uses.
     visc_c: Vec<f64>,
     /// The viscosity's `Pi_ij` of each pair.
-    visc_pi: Vec<f64>,
+    pub(super) visc_pi: Vec<f64>,
     /// CSPM-type gradient denominators (checked after the gather).
     denominator: Vec<f64>,
     /// Densities of eq. (10) before they replace the old ones.
@@ -239,7 +241,8 @@ impl Workspace {
         } else {
             self.w.clear();
         }
-        kernel_pass(state, band, &mut self.w, &mut self.dw);
+        self.near.resize(slots, 0);
+        kernel_pass(state, band, &mut self.w, &mut self.dw, &mut self.near);
     }
 
     /// Size the per-particle arrays for `n` particles.
@@ -259,7 +262,7 @@ impl Workspace {
 
 simd_fn! {
 /// `W` (when `w` is not empty) and `dW/dx_i` of every slot of the band.
-fn kernel_pass(state: &Particles, band: &Neighbours, w: &mut [f64], dw: &mut [f64]) {
+fn kernel_pass(state: &Particles, band: &Neighbours, w: &mut [f64], dw: &mut [f64], near: &mut [u8]) {
     let (x, h) = (state.x.as_slice(), state.h.as_slice());
     // with one smoothing length everywhere, h_ij = (h + h) / 2 = h exactly for every pair
     let uniform = h.first().copied().filter(|&h0| h.iter().all(|&hk| hk == h0));
@@ -267,27 +270,40 @@ fn kernel_pass(state: &Particles, band: &Neighbours, w: &mut [f64], dw: &mut [f6
     macro_rules! pass {
         ($kernel:expr) => {
             if !w.is_empty() {
-                parallel::for_each_piece_if(parallel, 0..dw.len(), (w, dw), &|r, (w, dw): (&mut [f64], &mut [f64])| {
-                    for (d, p0, at, len) in diagonal_pieces(band, r) {
-                        let (xi, xj) = (&x[p0..p0 + len], &x[p0 + d..p0 + d + len]);
-                        let (hi, hj) = (&h[p0..p0 + len], &h[p0 + d..p0 + d + len]);
-                        let (w, dw) = (&mut w[at..at + len], &mut dw[at..at + len]);
-                        for l in 0..len {
-                            (w[l], dw[l]) = $kernel(xi[l] - xj[l], 0.5 * (hi[l] + hj[l]));
+                parallel::for_each_piece_if(
+                    parallel,
+                    0..dw.len(),
+                    ((w, dw), near),
+                    &|r, ((w, dw), near): ((&mut [f64], &mut [f64]), &mut [u8])| {
+                        for (d, p0, at, len) in diagonal_pieces(band, r) {
+                            let (xi, xj) = (&x[p0..p0 + len], &x[p0 + d..p0 + d + len]);
+                            let (hi, hj) = (&h[p0..p0 + len], &h[p0 + d..p0 + d + len]);
+                            let (w, dw) = (&mut w[at..at + len], &mut dw[at..at + len]);
+                            let near = &mut near[at..at + len];
+                            for l in 0..len {
+                                (w[l], dw[l]) = $kernel(xi[l] - xj[l], 0.5 * (hi[l] + hj[l]));
+                                near[l] = interacts_sorted(xi[l], xj[l], hi[l], hj[l]) as u8;
+                            }
                         }
-                    }
-                });
+                    },
+                );
             } else {
-                parallel::for_each_piece_if(parallel, 0..dw.len(), dw, &|r, dw: &mut [f64]| {
-                    for (d, p0, at, len) in diagonal_pieces(band, r) {
-                        let (xi, xj) = (&x[p0..p0 + len], &x[p0 + d..p0 + d + len]);
-                        let (hi, hj) = (&h[p0..p0 + len], &h[p0 + d..p0 + d + len]);
-                        let dw = &mut dw[at..at + len];
-                        for l in 0..len {
-                            dw[l] = $kernel(xi[l] - xj[l], 0.5 * (hi[l] + hj[l])).1;
+                parallel::for_each_piece_if(
+                    parallel,
+                    0..dw.len(),
+                    (dw, near),
+                    &|r, (dw, near): (&mut [f64], &mut [u8])| {
+                        for (d, p0, at, len) in diagonal_pieces(band, r) {
+                            let (xi, xj) = (&x[p0..p0 + len], &x[p0 + d..p0 + d + len]);
+                            let (hi, hj) = (&h[p0..p0 + len], &h[p0 + d..p0 + d + len]);
+                            let (dw, near) = (&mut dw[at..at + len], &mut near[at..at + len]);
+                            for l in 0..len {
+                                dw[l] = $kernel(xi[l] - xj[l], 0.5 * (hi[l] + hj[l])).1;
+                                near[l] = interacts_sorted(xi[l], xj[l], hi[l], hj[l]) as u8;
+                            }
                         }
-                    }
-                });
+                    },
+                );
             }
         };
     }
@@ -299,6 +315,17 @@ fn kernel_pass(state: &Particles, band: &Neighbours, w: &mut [f64], dw: &mut [f6
         None => pass!(kernel::w_and_dw_dx_select),
     }
 }
+}
+
+/// The diagonals computed for the block of rank `r`: every slot a sum can read, that is the
+/// block's own pairs to the right and the pairs `(r, r + d)` that the left-going sums of the
+/// later blocks within reach visit (so no slot a sum reads is left from an earlier step).
+#[inline(always)]
+fn slot_width(band: &Neighbours, r: usize) -> usize {
+    let start = r / BLOCK * BLOCK;
+    let end = (start + BLOCK + band.width()).min(band.particles());
+    let (right, left) = band.widths(start, end);
+    right.max(left)
 }
 
 /// The slots `range` of the band, cut into runs along one diagonal and one block of ranks:
@@ -321,7 +348,7 @@ pub(crate) fn diagonal_pieces(
             let valid_end = (stop - (d - 1) * n).min(n.saturating_sub(d));
             let at = slot - range.start;
             slot = stop;
-            if valid_end > r0 && band.widths(r0, r0 + 1).0 >= d {
+            if valid_end > r0 && slot_width(band, r0) >= d {
                 return Some((d, r0, at, valid_end - r0));
             }
         }
@@ -380,7 +407,7 @@ impl Run {
 
     /// The pairs' values.
     #[inline(always)]
-    pub fn pair<'a>(&self, values: &'a [f64]) -> &'a [f64] {
+    pub fn pair<'a, T>(&self, values: &'a [T]) -> &'a [T] {
         &values[self.slot0..self.slot0 + self.len]
     }
 
@@ -396,15 +423,6 @@ impl Run {
         match self.side {
             Side::First => 1.0,
             Side::Second => -1.0,
-        }
-    }
-
-    /// The support rule for lane `l`, as the search tests it.
-    #[inline(always)]
-    pub fn interacts(&self, x_mine: f64, x_theirs: f64, h_mine: f64, h_theirs: f64) -> bool {
-        match self.side {
-            Side::First => interacts_sorted(x_mine, x_theirs, h_mine, h_theirs),
-            Side::Second => interacts_sorted(x_theirs, x_mine, h_theirs, h_mine),
         }
     }
 }
@@ -621,12 +639,12 @@ fn fill_volumes(state: &Particles, work: &mut Workspace) {
 simd_fn! {
 /// Eq. (28): `dh_i/dt = -(h_i / rho_i) sum_j m_j (v_i - v_j) dW_ij/dx_i`.
 fn smoothing_length_rate(state: &Particles, band: &Neighbours, work: &Workspace, rates: &mut Rates) {
-    let (x, m, v, h, rho) = (&state.x[..], &state.m[..], &state.v[..], &state.h[..], &state.rho[..]);
-    let dw = work.dw.as_slice();
+    let (m, v, h, rho) = (&state.m[..], &state.v[..], &state.h[..], &state.rho[..]);
+    let (dw, near) = (work.dw.as_slice(), work.near.as_slice());
     for_each_block(state.len(), rates.dh.as_mut_slice(), &|start, end, out: &mut [f64]| {
         let mut sum = [0.0; BLOCK];
         for run in runs(band, start, end) {
-            let (xi, xj, hi, hj) = (run.mine(x), run.theirs(x), run.mine(h), run.theirs(h));
+            let nk = run.pair(near);
             let (vi, vj, mj, dwk) = (run.mine(v), run.theirs(v), run.theirs(m), run.pair(dw));
             let sign = run.sign();
             let acc = run.acc(&mut sum);
@@ -634,7 +652,7 @@ fn smoothing_length_rate(state: &Particles, band: &Neighbours, work: &Workspace,
                 let dw = sign * dwk[l];
                 let dvw = (vi[l] - vj[l]) * dw;
                 let next = acc[l] + mj[l] * dvw;
-                acc[l] = if run.interacts(xi[l], xj[l], hi[l], hj[l]) { next } else { acc[l] };
+                acc[l] = if nk[l] != 0 { next } else { acc[l] };
             }
         }
         for (l, (o, i)) in out.iter_mut().zip(start..end).enumerate() {

@@ -20,20 +20,19 @@ use crate::particles::Particles;
 simd_fn! {
 /// Summation density with the self term.
 pub(super) fn summation_density(state: &mut Particles, band: &Neighbours, work: &Workspace) {
-    let (x, m, h) = (&state.x[..], &state.m[..], &state.h[..]);
-    let w = work.w.as_slice();
+    let (m, h) = (&state.m[..], &state.h[..]);
+    let (w, near) = (work.w.as_slice(), work.near.as_slice());
     for_each_block(state.rho.len(), state.rho.as_mut_slice(), &|start, end, rho: &mut [f64]| {
         let mut sum = [0.0; BLOCK];
         for (s, i) in sum.iter_mut().zip(start..end) {
             *s = m[i] * kernel::w(0.0, h[i]);
         }
         for run in runs(band, start, end) {
-            let (xi, xj, hi, hj) = (run.mine(x), run.theirs(x), run.mine(h), run.theirs(h));
-            let (mj, wk) = (run.theirs(m), run.pair(w));
+            let (nk, mj, wk) = (run.pair(near), run.theirs(m), run.pair(w));
             let acc = run.acc(&mut sum);
             for l in 0..run.len {
                 let next = acc[l] + mj[l] * wk[l];
-                acc[l] = if run.interacts(xi[l], xj[l], hi[l], hj[l]) { next } else { acc[l] };
+                acc[l] = if nk[l] != 0 { next } else { acc[l] };
             }
         }
         rho.copy_from_slice(&sum[..end - start]);
@@ -52,9 +51,7 @@ pub(super) fn rates(
     rates: &mut Rates,
 ) {
     let continuity = options.density == DensityForm::Continuity;
-    let (x, h, m, v, p, rho) = (
-        &state.x[..],
-        &state.h[..],
+    let (m, v, p, rho) = (
         &state.m[..],
         &state.v[..],
         &state.p[..],
@@ -64,8 +61,8 @@ pub(super) fn rates(
         let stress_term = &mut work.aux;
         per_particle!(state.len(), (stress_term), |i| { p[i] / (rho[i] * rho[i]) });
     }
-    let (stress_term, dw) = (work.aux.as_slice(), work.dw.as_slice());
-    let visc = viscosity.map(|a| a.pair_terms(state, &work.visc_pi));
+    let (stress_term, dw, near) = (work.aux.as_slice(), work.dw.as_slice(), work.near.as_slice());
+    let visc = viscosity.map(|a| a.pair_terms(state, &work.visc_pi, &work.dw, &work.near));
     let outputs = (
         rates.drho.as_mut_slice(),
         rates.dv.as_mut_slice(),
@@ -77,7 +74,7 @@ pub(super) fn rates(
         &|start, end, (drho, dv, de): (&mut [f64], &mut [f64], &mut [f64])| {
             let (mut sum_drho, mut sum_dv, mut sum_de) = ([0.0; BLOCK], [0.0; BLOCK], [0.0; BLOCK]);
             for run in runs(band, start, end) {
-                let (xi, xj, hi, hj) = (run.mine(x), run.theirs(x), run.mine(h), run.theirs(h));
+                let nk = run.pair(near);
                 let (si, sj) = (run.mine(stress_term), run.theirs(stress_term));
                 let (vi, vj, mj, dwk) = (run.mine(v), run.theirs(v), run.theirs(m), run.pair(dw));
                 let sign = run.sign();
@@ -91,14 +88,14 @@ pub(super) fn rates(
                     let next_e = acc_e[l] + 0.5 * mj[l] * stress * dvw;
                     // summed always (a branch-free loop); without continuity it is discarded
                     let next_rho = acc_rho[l] + mj[l] * dvw;
-                    let near = run.interacts(xi[l], xj[l], hi[l], hj[l]);
+                    let near = nk[l] != 0;
                     acc_v[l] = if near { next_v } else { acc_v[l] };
                     acc_e[l] = if near { next_e } else { acc_e[l] };
                     acc_rho[l] = if near { next_rho } else { acc_rho[l] };
                 }
             }
             if let Some(visc) = &visc {
-                visc.add(band, dw, start, end, &mut sum_dv, &mut sum_de);
+                visc.add(band, start, end, &mut sum_dv, &mut sum_de);
             }
             let len = end - start;
             if continuity {

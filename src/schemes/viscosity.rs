@@ -91,8 +91,20 @@ impl ArtificialViscosity {
     }
 
     /// What the pair terms read.
-    pub(super) fn pair_terms<'a>(&self, state: &'a Particles, pi: &'a [f64]) -> PairTerms<'a> {
-        PairTerms { state, pi }
+    /// `pi`, `dw`, `near`: the workspace's per-slot `Pi`, `dW/dx` and support rule.
+    pub(super) fn pair_terms<'a>(
+        &self,
+        state: &'a Particles,
+        pi: &'a [f64],
+        dw: &'a [f64],
+        near: &'a [u8],
+    ) -> PairTerms<'a> {
+        PairTerms {
+            state,
+            pi,
+            dw,
+            near,
+        }
     }
 }
 
@@ -136,6 +148,8 @@ fn pi_pass(state: &Particles, band: &Neighbours, c: &[f64], coefficients: [f64; 
 pub(super) struct PairTerms<'a> {
     state: &'a Particles,
     pi: &'a [f64],
+    dw: &'a [f64],
+    near: &'a [u8],
 }
 
 impl PairTerms<'_> {
@@ -145,16 +159,16 @@ impl PairTerms<'_> {
     pub(super) fn add(
         &self,
         band: &Neighbours,
-        dw: &[f64],
         start: usize,
         end: usize,
         dv: &mut [f64; BLOCK],
         de: &mut [f64; BLOCK],
     ) {
         let s = self.state;
-        let (x, v, h, m) = (&s.x[..], &s.v[..], &s.h[..], &s.m[..]);
+        let (x, v, m) = (&s.x[..], &s.v[..], &s.m[..]);
+        let (dw, near) = (self.dw, self.near);
         for run in runs(band, start, end) {
-            let (xi, xj, hi, hj) = (run.mine(x), run.theirs(x), run.mine(h), run.theirs(h));
+            let (xi, xj, nk) = (run.mine(x), run.theirs(x), run.pair(near));
             let (vi, vj, mj) = (run.mine(v), run.theirs(v), run.theirs(m));
             let (pik, dwk, sign) = (run.pair(self.pi), run.pair(dw), run.sign());
             let (acc_v, acc_e) = (run.acc(dv), run.acc(de));
@@ -169,7 +183,7 @@ impl PairTerms<'_> {
                 let next_e = acc_e[l] + mj[l] * heat;
                 // approaching pairs only (as the book's `if approach < 0`: NaN is not skipped)
                 #[allow(clippy::neg_cmp_op_on_partial_ord)]
-                let active = run.interacts(xi[l], xj[l], hi[l], hj[l]) & !(approach >= 0.0);
+                let active = (nk[l] != 0) & !(approach >= 0.0);
                 acc_v[l] = if active { next_v } else { acc_v[l] };
                 acc_e[l] = if active { next_e } else { acc_e[l] };
             }
