@@ -8,6 +8,7 @@ pub mod config;
 pub mod detonation_metrics;
 pub mod norms;
 pub mod order;
+pub mod performance;
 pub mod plot;
 pub mod report;
 pub mod run;
