@@ -280,10 +280,26 @@ impl NeighborSearch {
     pub fn find(&mut self, x: &[f64], h: &[f64], pairs: &mut PairList) {
         check_lengths(x, h);
         pairs.clear();
+        let ordered = self.method == SearchMethod::Sorted && self.update_order(x);
         match self.method {
             SearchMethod::AllPairs => all_pairs(x, h, |a, b| pairs.push(a as u32, b as u32)),
+            SearchMethod::Sorted if ordered => {
+                // indexed left to right: the sweep emits the canonical order itself
+                let h_max = h_max(h);
+                for a in 0..x.len() {
+                    let (xa, ha) = (x[a], h[a]);
+                    for b in a + 1..x.len() {
+                        let d = x[b] - xa;
+                        if d >= ha + h_max {
+                            break;
+                        }
+                        if d < ha + h[b] {
+                            pairs.push(a as u32, b as u32);
+                        }
+                    }
+                }
+            }
             SearchMethod::Sorted => {
-                self.update_order(x);
                 self.loose.clear();
                 let loose = &mut self.loose;
                 sweep_ranks(&self.order, x, h, |a, b| loose.push((a, b)));

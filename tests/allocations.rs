@@ -11,23 +11,36 @@ use gspm::neighbors::SearchMethod;
 use gspm::scenes::shock_tube::RiemannScene;
 use gspm::schemes::{DensityForm, GspmForm, Reconstruction, Scheme, SchemeOptions};
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 struct Counting;
 
 static ALLOCATIONS: AtomicU64 = AtomicU64::new(0);
 
+thread_local! {
+    /// Whether this thread's allocations are counted: the test's thread and the threads of
+    /// its pool (the test harness's own threads are not).
+    static COUNTED: Cell<bool> = const { Cell::new(false) };
+}
+
+fn count() {
+    if COUNTED.with(|c| c.get()) {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+    }
+}
+
 // SAFETY: forwards to the system allocator, only counting.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -37,10 +50,13 @@ static GLOBAL: Counting = Counting;
 
 #[test]
 fn steps_do_not_allocate() {
+    COUNTED.with(|c| c.set(true));
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(2)
         .build()
         .unwrap();
+    // once the workers are up (their own start-up allocations are not the time loop's)
+    pool.broadcast(|_| COUNTED.with(|c| c.set(true)));
     // (CSPM breaks down at the contact within a few steps of this tube, with or without
     // viscosity; its gathers are those GSPM's linear reconstruction uses)
     let mut variants = vec![

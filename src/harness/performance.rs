@@ -39,13 +39,15 @@ pub struct PerformanceReport {
 /// Flops and divisions per pair of one rate evaluation, counted in the source (see
 /// [`compute_limit`]): (scheme, flops, divisions).
 const FLOPS_PER_PAIR: [(Scheme, f64, f64); 3] = [
-    // kernel 22 + 2 div (uniform h); density gather 2 x 3; force gather 2 x 16;
-    // viscosity Pi 19 + 2 div; viscosity gather 2 x 16
-    (Scheme::Sph, 111.0, 4.0),
-    // kernel 18 + 2 div; gradient gather 2 x 13
-    (Scheme::Cspm, 44.0, 2.0),
-    // kernel 18 + 2 div; interface 27 + 2 div; gradient gather 2 x 26
-    (Scheme::Gspm, 97.0, 4.0),
+    // kernel with W 22 + support rule 3 (2 div: q and the outer piece's /6; 1/h is hoisted
+    // for one h); density sum 2 x 2; force sum 2 x 13; viscosity Pi 19 (2 div); its sum
+    // 2 x 13
+    (Scheme::Sph, 100.0, 4.0),
+    // kernel dW only 14 + 3 (1 div); gradient sums 2 x 13
+    (Scheme::Cspm, 43.0, 1.0),
+    // kernel dW only 14 + 3 (1 div); interface state and volume share 28 (2 div); gradient
+    // and interface sums 2 x 23
+    (Scheme::Gspm, 91.0, 3.0),
 ];
 
 /// Double-precision flops per cycle of one core without fused multiply-adds: two 4-wide
@@ -581,14 +583,42 @@ const NOTES: &str = "
 - The pairs are a *band* (`Neighbours`): particles ranked by position, every pair joins ranks
   `r` and `r + d`, `d` up to a width known per block of 256 ranks; per-pair values live in slot
   `(d - 1) N + r`. The O(N) search finds the widths and the pair count diagonal by diagonal.
-- `W`, `dW/dx`, the acoustic Riemann state and the viscosity's `Pi` are computed once per pair
-  (branch-free, SIMD lanes along a diagonal). Each particle then sums its neighbours' terms in
-  ascending rank, the ranks of a block side by side in SIMD lanes; that is the order in which
-  the earlier pair-by-pair scatter added them, so the results are bit-for-bit unchanged, and no
-  particle's sum depends on another's: threads take blocks, with the same bits at any thread
-  count. The loops are compiled twice, portable and AVX2 (chosen at run time, same bits).
+- `W`, `dW/dx`, the support rule, the acoustic Riemann state and the viscosity's `Pi` are
+  computed once per pair (branch-free, SIMD lanes along a diagonal). Each particle then sums
+  its neighbours' terms in ascending rank, the ranks of a block side by side in SIMD lanes;
+  that is the order in which the earlier pair-by-pair scatter added them, so the results are
+  bit-for-bit unchanged, and no particle's sum depends on another's: threads take blocks, with
+  the same bits at any thread count. The loops are compiled twice, portable and AVX2 (chosen at
+  run time, same bits).
 - No allocation inside the time loop (a counting-allocator test); structure of arrays
   throughout.
+
+## What limits it
+
+- The arithmetic itself: the rates are within a factor of about two of the flop count above,
+  without FMA (results must stay bit-identical, and a fused multiply-add rounds once where the
+  reference rounds twice) and with four divisions per SPH pair that cannot be replaced by a
+  multiplication by a reciprocal for the same reason. SPH's compute limit at the nominal clock
+  is barely above 2e8 pairs per second, so that target is out of reach of this formulation on
+  one core; GSPM's is near 2.3e8.
+- Slots that are not pairs: a block of 256 ranks computes every diagonal up to its widest
+  particle's reach.
+- Memory traffic at large N: every per-pair array is written once and read by two sums, so
+  beyond the caches (N above about 1e5) a step costs more per pair; the log-log slope over
+  1e3 .. 1e6 stays near 1.
+- Threads: on this two-core machine, shared with other work, a second thread gains little
+  (below N = 32 768 loops stay serial: waking a thread costs more than the work).
+- The all-pairs search is the paper's serial O(N^2) test at about 0.65 ns per pair tested; a
+  hundredfold speed-up at N = 6400 would need the whole O(N) step (search, rates, leapfrog) at
+  about 1.9 ns per pair, below the rates' own compute limit of about 5 ns per pair per core.
+
+## Before this work
+
+Measured once on the code before the band (commit 81001a7, same machine, same commands):
+the shock tube at N = 6400 took 0.9-1.2 s with the O(N) search and 8.5 s with all-pairs
+(9x); one rate evaluation ran at 4.7e7 (SPH), 5.1e7 (CSPM) and 3.2e7 (GSPM) pairs per second
+at N = 6400 (criterion, `cargo bench --bench rates`); callgrind counted 924M (SPH) and 1125M
+(GSPM) instructions for the N = 1600 tube; `gspm verify` took 9.9 s and `--quick` 1.3 s.
 ";
 
 #[cfg(test)]
@@ -603,9 +633,9 @@ mod tests {
 
     #[test]
     fn compute_limit_is_the_slower_unit() {
-        // SPH: 111 flops / 8 = 13.9 cycles > 4 div / 0.5 = 8 cycles
+        // SPH: 100 flops / 8 = 12.5 cycles > 4 div / 0.5 = 8 cycles
         let l = compute_limit(Scheme::Sph, 2.6e9);
-        assert!((l - 2.6e9 / (111.0 / 8.0)).abs() < 1.0);
+        assert!((l - 2.6e9 / (100.0 / 8.0)).abs() < 1.0);
         assert!(peak_memory_bytes().is_some_and(|b| b > 0));
     }
 }
