@@ -96,6 +96,16 @@ pub fn peak_memory_bytes() -> Option<u64> {
     Some(kb * 1024)
 }
 
+/// The 1-minute load average of the machine.
+fn load_average() -> Option<f64> {
+    std::fs::read_to_string("/proc/loadavg")
+        .ok()?
+        .split_whitespace()
+        .next()?
+        .parse()
+        .ok()
+}
+
 /// The nominal clock of this machine (`cpu MHz` of `/proc/cpuinfo`), Hz.
 fn clock_hz() -> Option<f64> {
     let info = std::fs::read_to_string("/proc/cpuinfo").ok()?;
@@ -235,6 +245,7 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
         }
     );
     let mut summary = serde_json::Map::new();
+    let load_at_start = load_average();
 
     // 1. peak memory at N = 1e6 (first, so the high-water mark is this run's)
     let k_big = if quick { 256 } else { 2500 };
@@ -569,6 +580,14 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
             &verify_rows,
         ));
     }
+    md.push_str(&format!(
+        "\nLoad average of the machine (`/proc/loadavg`, 1 minute) at the start and the end of \
+         these measurements: {} and {} on {} cores; above about 1 the other work on the machine \
+         takes time from them.\n",
+        load_at_start.map_or("?".into(), |l| format!("{l:.2}")),
+        load_average().map_or("?".into(), |l| format!("{l:.2}")),
+        std::thread::available_parallelism().map_or(0, |n| n.get()),
+    ));
     md.push_str(NOTES);
     Ok(PerformanceReport {
         markdown: md,
