@@ -5,7 +5,7 @@ use super::norms::ErrorNorms;
 use super::run::{Outcome, RunRecord, RunSpec, run};
 use super::shock_metrics::measure;
 use super::summary::{ConservationSummary, EnergySummary, RunSummary};
-use crate::integrator::{Budget, TimeStep};
+use crate::integrator::Budget;
 use crate::material::GasMaterial;
 use crate::neighbors::SearchMethod;
 use crate::particles::Particles;
@@ -620,15 +620,14 @@ pub fn run_riemann_scene(
     snapshots: &[f64],
     search: SearchMethod,
 ) -> RunRecord {
-    let spec = RunSpec {
-        initial: scene.particles(),
+    let spec = RunSpec::fixed_step(
+        scene.particles(),
         options,
-        time_step: TimeStep::Fixed(scene.dt),
-        t_end: scene.t_end,
-        snapshots: snapshots.to_vec(),
+        scene.dt,
+        scene.t_end,
+        snapshots,
         search,
-        record_budgets: true,
-    };
+    );
     run(&spec, &GasMaterial(scene.gas()))
 }
 

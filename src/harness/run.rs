@@ -48,6 +48,28 @@ pub struct RunSpec {
     pub record_budgets: bool,
 }
 
+impl RunSpec {
+    /// A fixed-step run that records its budget every step (what the scene runners use).
+    pub fn fixed_step(
+        initial: Particles,
+        options: SchemeOptions,
+        dt: f64,
+        t_end: f64,
+        snapshots: &[f64],
+        search: SearchMethod,
+    ) -> Self {
+        Self {
+            initial,
+            options,
+            time_step: TimeStep::Fixed(dt),
+            t_end,
+            snapshots: snapshots.to_vec(),
+            search,
+            record_budgets: true,
+        }
+    }
+}
+
 /// How a run ended.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Outcome {

@@ -10,7 +10,6 @@ use super::detonation_metrics::{
 use super::run::{RunRecord, RunSpec, run as run_spec};
 use super::summary::RunSummary;
 use crate::eos::Jwl;
-use crate::integrator::TimeStep;
 use crate::material::BurnSoundSpeed;
 use crate::neighbors::SearchMethod;
 use crate::reference::detonation::{gamma3_cj_density, gamma3_cj_pressure};
@@ -171,15 +170,14 @@ pub fn run_record(
     snapshots: &[f64],
     search: SearchMethod,
 ) -> RunRecord {
-    let spec = RunSpec {
-        initial: scene.particles(),
+    let spec = RunSpec::fixed_step(
+        scene.particles(),
         options,
-        time_step: TimeStep::Fixed(scene.dt),
-        t_end: scene.t_end,
-        snapshots: snapshots.to_vec(),
+        scene.dt,
+        scene.t_end,
+        snapshots,
         search,
-        record_budgets: true,
-    };
+    );
     run_spec(&spec, &scene.material())
 }
 
