@@ -2,15 +2,17 @@
 //! t = 0.2 with the paper forms of SPH and GSPM and the O(N) search, as
 //! `gspm run shock-tube` does them (CSV and summary writing excluded).
 //!
-//! The TNT slab at N = 1000 to 14.4 us belongs here too once the `tnt-slab` scene has
-//! landed; until then only the shock tube is benchmarked.
+//! And the TNT slab of section 5.3 (`TntSlab::default()`: N = 1000, dt = 1 ns, 14 400 steps
+//! to t = 14.4 us, programmed burn, h evolved by eq. 28) with SPH and GSPM.
 //!
 //! `cargo bench --bench runs`.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use gspm::harness::cases::run_riemann_scene;
+use gspm::integrator::{Simulation, TimeStep};
 use gspm::neighbors::SearchMethod;
 use gspm::scenes::shock_tube::RiemannScene;
+use gspm::scenes::tnt_slab::TntSlab;
 use gspm::schemes::{Scheme, SchemeOptions};
 use std::hint::black_box;
 use std::time::Duration;
@@ -36,5 +38,32 @@ fn shock_tube(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, shock_tube);
+fn tnt_slab(c: &mut Criterion) {
+    let mut group = c.benchmark_group("tnt-slab");
+    group
+        .sample_size(10)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(10));
+    let scene = TntSlab::default();
+    let material = scene.material();
+    for scheme in [Scheme::Sph, Scheme::Gspm] {
+        let options = TntSlab::options(scheme);
+        group.bench_function(BenchmarkId::new(scheme.name(), scene.particles), |b| {
+            b.iter(|| {
+                let mut sim = Simulation::new(
+                    scene.particles(),
+                    &material,
+                    options,
+                    TimeStep::Fixed(scene.dt),
+                    SearchMethod::Sorted,
+                );
+                let ok = sim.run_until(scene.t_end).is_ok();
+                black_box((ok, sim.steps()))
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, shock_tube, tnt_slab);
 criterion_main!(benches);

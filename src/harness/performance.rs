@@ -405,6 +405,42 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
         serde_json::json!(speedup),
     );
 
+    // 4b. the TNT slab at N = 1000 to 14.4 us (the paper's)
+    let slab = crate::scenes::tnt_slab::TntSlab::default();
+    let burn = slab.material();
+    let mut slab_rows = Vec::new();
+    for scheme in [Scheme::Sph, Scheme::Gspm] {
+        let mut walls = Vec::new();
+        let (mut steps, mut pairs) = (0, 0);
+        for _ in 0..if quick { 1 } else { 3 } {
+            let mut sim = Simulation::new(
+                slab.particles(),
+                &burn,
+                crate::scenes::tnt_slab::TntSlab::options(scheme),
+                TimeStep::Fixed(slab.dt),
+                SearchMethod::Sorted,
+            );
+            let start = Instant::now();
+            let _ = sim.run_until(slab.t_end);
+            walls.push(start.elapsed().as_secs_f64());
+            (steps, pairs) = (sim.steps(), sim.pair_interactions());
+        }
+        let wall = median(walls);
+        slab_rows.push(vec![
+            scheme.name().to_string(),
+            format!("{}", slab.particles),
+            format!("{steps}"),
+            format!("{pairs}"),
+            fmt_seconds(wall),
+            fmt_seconds(wall / steps.max(1) as f64),
+            format!("{:.2e}", pairs as f64 / wall),
+        ]);
+        summary.insert(
+            format!("seconds tnt-slab {}", scheme.name()),
+            serde_json::json!(wall),
+        );
+    }
+
     // 5. the verification catalog
     let mut verify_rows = Vec::new();
     if verify_catalog {
@@ -561,6 +597,26 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
                 format!("{speedup:.0}"),
             ],
         ],
+    ));
+
+    md.push_str(
+        "\n## The TNT slab\n\nThe paper's slab (`TntSlab::default()`: N = 1000, dt = 1 ns \
+         to 14.4 us, programmed burn with the JWL products, h evolved by eq. 28), the time loop \
+         of `Simulation::run_until`, median of three: small N, so the per-particle work of \
+         each step (the burn's JWL pressure and sound speed with their exponentials, twice a \
+         step, and the health check) weighs as much as the pairs.\n\n",
+    );
+    md.push_str(&table(
+        &[
+            "scheme",
+            "N",
+            "steps",
+            "pair interactions",
+            "wall",
+            "per step",
+            "pairs / s",
+        ],
+        &slab_rows,
     ));
 
     md.push_str(&format!(
