@@ -356,7 +356,9 @@ fn predict_keeping(
         v[i] += half * dv[i];
         e[i] += half * de[i];
         h[i] += half * dh[i];
-        if continuity {
+    }
+    if continuity {
+        for i in 0..n {
             rho[i] += half * drho[i];
         }
     }
@@ -388,15 +390,47 @@ fn kick_and_drift(
         v[i] = bv[i] + kick * dv[i];
         e[i] = be[i] + kick * de[i];
         h[i] = bh[i] + kick * dh[i];
-        if continuity {
-            rho[i] = brho[i] + kick * drho[i];
-        }
         x[i] += dt * v[i];
     }
+    if continuity {
+        for i in 0..n {
+            rho[i] = brho[i] + kick * drho[i];
+        }
+    }
+}
+
+/// True when no check of [`check_health`] fails: the same tests, branch-free over all
+/// particles (the usual case), so only a failing state pays for the detailed scan.
+fn healthy(s: &Particles) -> bool {
+    let n = s.len();
+    let (x, v, rho, e, p, h) = (
+        &s.x[..n],
+        &s.v[..n],
+        &s.rho[..n],
+        &s.e[..n],
+        &s.p[..n],
+        &s.h[..n],
+    );
+    let mut ok = true;
+    for i in 0..n {
+        let finite = x[i].is_finite()
+            & v[i].is_finite()
+            & rho[i].is_finite()
+            & e[i].is_finite()
+            & p[i].is_finite()
+            & h[i].is_finite();
+        ok &= finite & (rho[i] > 0.0) & (p[i] >= 0.0);
+    }
+    // ordered left to right (x is finite here, so `<=` is the negation of `>`)
+    ok && x.windows(2).fold(true, |sorted, w| sorted & (w[1] > w[0]))
 }
 
 /// Classify the first sign of breakdown, if any.
 pub fn check_health(s: &Particles, time: f64) -> Result<(), SimulationFailure> {
+    if healthy(s) {
+        return Ok(());
+    }
+    // something is wrong: find the first sign of it, in the order of the checks below
     let fail = |cause, i: usize, value| {
         Err(SimulationFailure {
             cause,

@@ -370,6 +370,11 @@ impl NeighborSearch {
             self.order.clear();
             self.order.extend(0..n as u32);
         }
+        // the usual case: still indexed left to right (the sort below would change nothing)
+        let identity = self.order.iter().enumerate().all(|(k, &o)| k == o as usize);
+        if identity && x.windows(2).fold(true, |sorted, w| sorted & (w[0] <= w[1])) {
+            return true;
+        }
         // Insertion sort: O(N + inversions), and the order changes little between steps.
         let key = |k: u32| (x[k as usize], k);
         for a in 1..n {
