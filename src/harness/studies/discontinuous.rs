@@ -288,14 +288,7 @@ pub fn run(p: &Params, name: &str) -> StudyResult {
             let key = format!("{scheme}.sine.{region}.{q}.order");
             match observed_order(&hs, &errs) {
                 Ok(fit) => {
-                    metrics.insert(key.clone(), fit.slope);
-                    let (lo, hi) = fit.ci95.unwrap_or((f64::NAN, f64::NAN));
-                    metrics.insert(format!("{key}.ci_low"), lo);
-                    metrics.insert(format!("{key}.ci_high"), hi);
-                    golden.insert(
-                        key,
-                        serde_json::json!([round6(fit.slope), round6(lo), round6(hi)]),
-                    );
+                    let (lo, hi) = super::record_order(&mut metrics, &mut golden, key, &fit);
                     rows.push(vec![
                         scheme.name().into(),
                         format!("{region} {q}"),

@@ -83,6 +83,27 @@ pub fn validate(kind: &str, text: &str) -> Result<(), String> {
     }
 }
 
+/// Record an order fit under `key`: the slope and its 95 % interval in `metrics`
+/// (`key`, `key.ci_low`, `key.ci_high`), the rounded triple in `golden`; returns the interval
+/// (NaN when there are too few points for one).
+pub(crate) fn record_order(
+    metrics: &mut BTreeMap<String, f64>,
+    golden: &mut serde_json::Map<String, serde_json::Value>,
+    key: String,
+    fit: &super::order::OrderFit,
+) -> (f64, f64) {
+    use super::report::round6;
+    let (lo, hi) = fit.ci95.unwrap_or((f64::NAN, f64::NAN));
+    metrics.insert(format!("{key}.ci_low"), lo);
+    metrics.insert(format!("{key}.ci_high"), hi);
+    metrics.insert(key.clone(), fit.slope);
+    golden.insert(
+        key,
+        serde_json::json!([round6(fit.slope), round6(lo), round6(hi)]),
+    );
+    (lo, hi)
+}
+
 /// Parameters that can be checked for consistency before a study runs.
 pub trait CheckParams {
     /// An error naming the offending key, or `Ok`.

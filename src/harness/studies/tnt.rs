@@ -1063,14 +1063,7 @@ pub fn run(p: &Params, name: &str) -> Result<StudyResult, String> {
             let key = format!("{v}.order.l1.{q}");
             match observed_order(&hs, &es) {
                 Ok(fit) => {
-                    metrics.insert(key.clone(), fit.slope);
-                    let (lo, hi) = fit.ci95.unwrap_or((f64::NAN, f64::NAN));
-                    metrics.insert(format!("{key}.ci_low"), lo);
-                    metrics.insert(format!("{key}.ci_high"), hi);
-                    golden.insert(
-                        key,
-                        serde_json::json!([round6(fit.slope), round6(lo), round6(hi)]),
-                    );
+                    let (lo, hi) = super::record_order(&mut metrics, &mut golden, key, &fit);
                     order_rows.push(vec![
                         label(v),
                         q.clone(),
