@@ -425,13 +425,11 @@ pub fn run(p: &Params) -> Result<StudyResult, String> {
                 .collect();
             match observed_order(&hs, &errs) {
                 Ok(fit) => {
-                    let (lo, hi) = fit.ci95.unwrap_or((f64::NAN, f64::NAN));
-                    metrics.insert(format!("{v}.order.{q}"), fit.slope);
-                    metrics.insert(format!("{v}.order.{q}.ci_low"), lo);
-                    metrics.insert(format!("{v}.order.{q}.ci_high"), hi);
-                    golden.insert(
+                    let (lo, hi) = super::record_order(
+                        &mut metrics,
+                        &mut golden,
                         format!("{v}.order.{q}"),
-                        serde_json::json!([round6(fit.slope), round6(lo), round6(hi)]),
+                        &fit,
                     );
                     rows.push(vec![
                         format!("`{v}`"),
