@@ -11,10 +11,10 @@
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use gspm::harness::cases::run_riemann_scene;
 use gspm::material::{GasMaterial, Material};
+use gspm::methods::{RateInputs, Rates, Scheme, SchemeOptions, Workspace, evaluate};
 use gspm::neighbors::{NeighborSearch, Neighbours, SearchMethod};
 use gspm::particles::Particles;
 use gspm::scenes::shock_tube::RiemannScene;
-use gspm::schemes::{RateInputs, Rates, Scheme, SchemeOptions, Workspace, evaluate};
 use std::hint::black_box;
 use std::time::Duration;
 

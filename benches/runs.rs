@@ -10,10 +10,10 @@
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use gspm::harness::cases::run_riemann_scene;
 use gspm::integrator::{Simulation, TimeStep};
+use gspm::methods::{Scheme, SchemeOptions};
 use gspm::neighbors::SearchMethod;
 use gspm::scenes::shock_tube::RiemannScene;
 use gspm::scenes::tnt_slab::TntSlab;
-use gspm::schemes::{Scheme, SchemeOptions};
 use std::hint::black_box;
 use std::time::Duration;
 

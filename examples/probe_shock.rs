@@ -2,9 +2,9 @@ use gspm::harness::run::{RunSpec, run};
 use gspm::harness::shock_metrics::measure;
 use gspm::integrator::TimeStep;
 use gspm::material::GasMaterial;
+use gspm::methods::{ArtificialViscosity, GspmForm, Scheme, SchemeOptions};
 use gspm::neighbors::SearchMethod;
 use gspm::scenes::shock_tube::RiemannScene;
-use gspm::schemes::{ArtificialViscosity, GspmForm, Scheme, SchemeOptions};
 
 fn main() {
     let k: usize = std::env::args()

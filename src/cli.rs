@@ -7,9 +7,9 @@ use gspm::harness::atomic::{check_writable_dir, write_atomic};
 use gspm::harness::cases::{CaseRequest, SceneName, run_case};
 use gspm::harness::config::SceneFile;
 use gspm::material::BurnSoundSpeed;
+use gspm::methods::{DensityForm, GspmForm, Reconstruction, Scheme, ViscositySoundSpeed};
 use gspm::neighbors::SearchMethod;
 use gspm::riemann::exact::{GasState, solve};
-use gspm::schemes::{DensityForm, GspmForm, Reconstruction, Scheme, ViscositySoundSpeed};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 

@@ -2,6 +2,13 @@
 
 use serde::{Deserialize, Serialize};
 
+/// Smallest CSPM gradient denominator `|sum_j V_j (x_j - x_i) W_ij,x|` accepted.
+///
+/// The denominator is 1 for a particle with a full, evenly sampled support and about 1/2 at a
+/// free boundary; below 0.01 the correction would amplify the numerator's errors a hundredfold,
+/// so it is classified as a vanishing denominator instead.
+pub const MIN_CSPM_DENOMINATOR: f64 = 1e-2;
+
 /// Why a simulation stopped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -14,7 +21,7 @@ pub enum FailureCause {
     NegativePressure,
     /// Two particles crossed: the left-to-right order of the initial layout was lost.
     TangledParticles,
-    /// A CSPM/GSPM gradient denominator fell below [`crate::operators::MIN_CSPM_DENOMINATOR`].
+    /// A CSPM/GSPM gradient denominator fell below [`MIN_CSPM_DENOMINATOR`].
     VanishingDenominator,
 }
 

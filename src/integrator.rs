@@ -13,9 +13,9 @@
 
 use crate::failure::{FailureCause, SimulationFailure};
 use crate::material::Material;
+use crate::methods::{ParticleMethod, RateInputs, Rates, Workspace};
 use crate::neighbors::{NeighborSearch, Neighbours, SearchMethod};
 use crate::particles::Particles;
-use crate::schemes::{self, DensityForm, RateInputs, Rates, SchemeOptions, Workspace};
 
 /// Prescribed parts of a run: boundary particles that carry an exact solution, and source
 /// terms (manufactured solutions). The integrator calls [`Forcing::impose`] before every rate
@@ -77,7 +77,7 @@ impl Budget {
 pub struct Simulation<'m> {
     state: Particles,
     material: &'m dyn Material,
-    options: SchemeOptions,
+    method: Box<dyn ParticleMethod + 'm>,
     time_step: TimeStep,
     search: NeighborSearch,
     neighbours: Neighbours,
@@ -100,7 +100,7 @@ impl<'m> Simulation<'m> {
     pub fn new(
         mut initial: Particles,
         material: &'m dyn Material,
-        options: SchemeOptions,
+        method: impl ParticleMethod + 'm,
         time_step: TimeStep,
         search: SearchMethod,
     ) -> Self {
@@ -112,7 +112,7 @@ impl<'m> Simulation<'m> {
             last_good_time: 0.0,
             state: initial,
             material,
-            options,
+            method: Box::new(method),
             time_step,
             search: NeighborSearch::new(search),
             neighbours: Neighbours::default(),
@@ -196,7 +196,7 @@ impl<'m> Simulation<'m> {
     pub fn step(&mut self, max_dt: f64) -> Result<(), SimulationFailure> {
         let dt = self.dt().min(max_dt);
         let first = self.steps == 0;
-        let continuity = self.options.density == DensityForm::Continuity;
+        let continuity = self.method.integrates_density();
         if !first {
             // keep the half-step fields and predict them to the whole time level with the
             // last rates
@@ -219,22 +219,22 @@ impl<'m> Simulation<'m> {
         self.search
             .band(&self.state.x, &self.state.h, &mut self.neighbours);
         self.pair_interactions += self.neighbours.pair_count();
-        schemes::evaluate(
-            &self.options,
-            &mut self.state,
-            RateInputs {
-                neighbours: &self.neighbours,
-                material: self.material,
-                t: self.time,
-                dt,
-            },
-            &mut self.work,
-            &mut self.rates,
-        )
-        .map_err(|f| SimulationFailure {
-            time: self.time,
-            ..f
-        })?;
+        self.method
+            .evaluate(
+                &mut self.state,
+                RateInputs {
+                    neighbours: &self.neighbours,
+                    material: self.material,
+                    t: self.time,
+                    dt,
+                },
+                &mut self.work,
+                &mut self.rates,
+            )
+            .map_err(|f| SimulationFailure {
+                time: self.time,
+                ..f
+            })?;
         if let Some(f) = self.forcing {
             f.add_sources(self.time, &self.state, &mut self.rates);
         }
@@ -296,7 +296,7 @@ impl<'m> Simulation<'m> {
         if self.steps == 0 {
             return out;
         }
-        let continuity = self.options.density == DensityForm::Continuity;
+        let continuity = self.method.integrates_density();
         predict(&mut out, &self.rates, 0.5 * self.last_dt, continuity);
         if let Some(f) = self.forcing {
             f.impose(self.time, &mut out);
@@ -307,8 +307,7 @@ impl<'m> Simulation<'m> {
             self.search.band(&out.x, &out.h, &mut self.neighbours);
             self.pair_interactions += self.neighbours.pair_count();
             let mut scratch = self.rates.clone();
-            let _ = schemes::evaluate(
-                &self.options,
+            let _ = self.method.evaluate(
                 &mut out,
                 RateInputs {
                     neighbours: &self.neighbours,

@@ -7,9 +7,9 @@
 
 use gspm::integrator::{Simulation, TimeStep};
 use gspm::material::GasMaterial;
+use gspm::methods::{DensityForm, GspmForm, Reconstruction, Scheme, SchemeOptions};
 use gspm::neighbors::SearchMethod;
 use gspm::scenes::shock_tube::RiemannScene;
-use gspm::schemes::{DensityForm, GspmForm, Reconstruction, Scheme, SchemeOptions};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::sync::atomic::{AtomicU64, Ordering};

@@ -7,14 +7,14 @@ use super::shock_metrics::measure;
 use super::summary::{ConservationSummary, EnergySummary, RunSummary};
 use crate::integrator::Budget;
 use crate::material::GasMaterial;
+use crate::methods::{
+    ArtificialViscosity, DensityForm, GspmForm, Reconstruction, Scheme, SchemeOptions,
+    ViscositySoundSpeed,
+};
 use crate::neighbors::SearchMethod;
 use crate::particles::Particles;
 use crate::scenes::discontinuous::{Field, FunctionScene};
 use crate::scenes::shock_tube::{PAPER_PARTICLES, RiemannScene};
-use crate::schemes::{
-    ArtificialViscosity, DensityForm, GspmForm, Reconstruction, Scheme, SchemeOptions,
-    ViscositySoundSpeed,
-};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::time::Instant;
@@ -186,111 +186,14 @@ pub fn scheme_options(req: &CaseRequest) -> SchemeOptions {
     options
 }
 
-/// The name suffixes of non-default options, in the order [`variant_name`] writes them.
-const VARIANT_SUFFIXES: [&str; 11] = [
-    "-interface-energy",
-    "-fixed-interface",
-    "-conservative",
-    "-muscl",
-    "+av",
-    "-noav",
-    "+book-c",
-    "+summation",
-    "+eq10-density",
-    "+continuity",
-    "",
-];
-
-/// A name for the scheme and its non-default options, e.g. `gspm-conservative+summation`.
-/// [`parse_variant`] reads it back.
+/// The canonical name of a method (see [`crate::methods::grammar`]).
 pub fn variant_name(options: &SchemeOptions) -> String {
-    let paper = SchemeOptions::paper(options.scheme);
-    let mut name = options.scheme.name().to_string();
-    if options.scheme == Scheme::Gspm {
-        name.push_str(match options.gspm_form {
-            GspmForm::Paper => "",
-            GspmForm::InterfaceEnergy => "-interface-energy",
-            GspmForm::Conservative => "-conservative",
-        });
-        if !options.interface_motion {
-            name.push_str("-fixed-interface");
-        }
-        if options.reconstruction == Reconstruction::Linear {
-            name.push_str("-muscl");
-        }
-    }
-    if options.viscosity.is_some() != paper.viscosity.is_some() {
-        name.push_str(if options.viscosity.is_some() {
-            "+av"
-        } else {
-            "-noav"
-        });
-    }
-    if let Some(v) = options.viscosity
-        && v.sound_speed == ViscositySoundSpeed::Book
-    {
-        name.push_str("+book-c");
-    }
-    if options.density != paper.density {
-        name.push_str(match options.density {
-            DensityForm::Summation => "+summation",
-            DensityForm::Normalised => "+eq10-density",
-            DensityForm::Continuity => "+continuity",
-        });
-    }
-    name
+    options.to_string()
 }
 
-/// Scheme options from a variant name such as `sph`, `cspm+av`, `gspm-muscl` or
-/// `gspm-conservative+summation` (the names [`variant_name`] writes).
+/// The method of a name (see [`crate::methods::grammar`]); the error lists the registry.
 pub fn parse_variant(name: &str) -> Result<SchemeOptions, String> {
-    let base = ["sph", "cspm", "gspm"]
-        .into_iter()
-        .find(|b| name.starts_with(b))
-        .ok_or_else(|| format!("variant '{name}' must start with sph, cspm or gspm"))?;
-    let scheme = match base {
-        "sph" => Scheme::Sph,
-        "cspm" => Scheme::Cspm,
-        _ => Scheme::Gspm,
-    };
-    let mut options = SchemeOptions::paper(scheme);
-    let mut rest = &name[base.len()..];
-    while !rest.is_empty() {
-        let suffix = VARIANT_SUFFIXES
-            .into_iter()
-            .find(|s| !s.is_empty() && rest.starts_with(s))
-            .ok_or_else(|| {
-                format!(
-                    "variant '{name}': unknown part '{rest}' (known: {})",
-                    VARIANT_SUFFIXES[..10].join(" ")
-                )
-            })?;
-        match suffix {
-            "-interface-energy" => options.gspm_form = GspmForm::InterfaceEnergy,
-            "-conservative" => options.gspm_form = GspmForm::Conservative,
-            "-fixed-interface" => options.interface_motion = false,
-            "-muscl" => options.reconstruction = Reconstruction::Linear,
-            "+av" => options.viscosity = Some(ArtificialViscosity::default()),
-            "-noav" => options.viscosity = None,
-            "+book-c" => {
-                let v = options
-                    .viscosity
-                    .get_or_insert_with(ArtificialViscosity::default);
-                v.sound_speed = ViscositySoundSpeed::Book;
-            }
-            "+summation" => options.density = DensityForm::Summation,
-            "+eq10-density" => options.density = DensityForm::Normalised,
-            _ => options.density = DensityForm::Continuity,
-        }
-        rest = &rest[suffix.len()..];
-    }
-    if variant_name(&options) != name {
-        return Err(format!(
-            "variant '{name}' is not in canonical form (write '{}')",
-            variant_name(&options)
-        ));
-    }
-    Ok(options)
+    crate::methods::parse_method(name).map_err(|e| e.to_string())
 }
 
 /// A validated request, ready to run.
@@ -698,36 +601,4 @@ pub fn particles_csv(s: &Particles) -> String {
         ));
     }
     csv
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn variant_names_round_trip() {
-        for name in [
-            "sph",
-            "sph+book-c",
-            "sph+continuity",
-            "cspm",
-            "cspm+av",
-            "cspm+eq10-density",
-            "gspm",
-            "gspm-muscl",
-            "gspm-fixed-interface",
-            "gspm-interface-energy",
-            "gspm-conservative+summation",
-            "gspm-conservative-muscl+av",
-        ] {
-            let options = parse_variant(name).unwrap();
-            assert_eq!(variant_name(&options), name);
-        }
-        assert!(parse_variant("spx").is_err());
-        assert!(parse_variant("gspm+bogus").is_err());
-        assert!(
-            parse_variant("sph+av").is_err(),
-            "sph has viscosity by default: not canonical"
-        );
-    }
 }

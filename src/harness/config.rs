@@ -35,8 +35,8 @@
 use super::cases::{CaseRequest, SceneName};
 use super::tnt_case::DetonationRequest;
 use crate::material::BurnSoundSpeed;
+use crate::methods::{DensityForm, GspmForm, Reconstruction, Scheme, ViscositySoundSpeed};
 use crate::neighbors::SearchMethod;
-use crate::schemes::{DensityForm, GspmForm, Reconstruction, Scheme, ViscositySoundSpeed};
 use serde::Deserialize;
 use std::path::Path;
 

@@ -21,11 +21,11 @@
 use super::norms::{ErrorNorms, error_norms};
 use crate::eos::Jwl;
 use crate::integrator::Budget;
+use crate::methods::{self, RateInputs, Rates, SchemeOptions, Workspace};
 use crate::neighbors::{NeighborSearch, Neighbours, SearchMethod};
 use crate::particles::Particles;
 use crate::reference::detonation::{DetonationReference, DetonationSample, hugoniot_pressure};
 use crate::scenes::tnt_slab::TntSlab;
-use crate::schemes::{self, RateInputs, Rates, SchemeOptions, Workspace};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -469,7 +469,7 @@ pub fn energy_sources(
     NeighborSearch::new(SearchMethod::Sorted).band(&s.x, &s.h, &mut neighbours);
     let mut work = Workspace::default();
     let mut rates = Rates::default();
-    schemes::evaluate(
+    methods::evaluate(
         options,
         &mut s,
         RateInputs {

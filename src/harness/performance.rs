@@ -17,12 +17,12 @@ use super::report::table;
 use super::verify;
 use crate::integrator::{Simulation, TimeStep};
 use crate::material::{GasMaterial, Material};
+use crate::methods::{
+    RateInputs, Rates, Scheme, SchemeOptions, Workspace, evaluate, wide_simd_enabled,
+};
 use crate::neighbors::{NeighborSearch, Neighbours, SearchMethod};
 use crate::particles::Particles;
 use crate::scenes::shock_tube::RiemannScene;
-use crate::schemes::{
-    RateInputs, Rates, Scheme, SchemeOptions, Workspace, evaluate, wide_simd_enabled,
-};
 use std::time::Instant;
 
 /// What `gspm performance` produced.

@@ -3,9 +3,9 @@
 use crate::failure::SimulationFailure;
 use crate::integrator::{Budget, Forcing, Simulation, TimeStep};
 use crate::material::Material;
+use crate::methods::SchemeOptions;
 use crate::neighbors::SearchMethod;
 use crate::particles::Particles;
-use crate::schemes::SchemeOptions;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 

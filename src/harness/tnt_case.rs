@@ -11,12 +11,12 @@ use super::run::{RunRecord, RunSpec, run as run_spec};
 use super::summary::RunSummary;
 use crate::eos::Jwl;
 use crate::material::BurnSoundSpeed;
+use crate::methods::SchemeOptions;
 use crate::neighbors::SearchMethod;
 use crate::reference::detonation::{gamma3_cj_density, gamma3_cj_pressure};
 use crate::scenes::tnt_slab::{
     MAX_PARTICLES, MIN_PARTICLES, TntSlab, TntSlabError, particles_rule,
 };
-use crate::schemes::SchemeOptions;
 use std::collections::BTreeMap;
 
 /// The TNT-slab parameters `gspm run` can set; `None` means the paper's value.
@@ -309,7 +309,7 @@ pub fn run(scene: &TntSlab, options: SchemeOptions, req: &CaseRequest) -> CaseOu
 mod tests {
     use super::*;
     use crate::harness::cases::{PreparedCase, SceneName, prepare as prepare_case, run_case};
-    use crate::schemes::{GspmForm, Scheme};
+    use crate::methods::{GspmForm, Scheme};
 
     fn request() -> CaseRequest {
         CaseRequest {

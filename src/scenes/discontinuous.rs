@@ -13,9 +13,9 @@
 //! A smooth field `sin(pi x)` is offered beside it for convergence studies.
 
 use crate::harness::norms::{ErrorNorms, error_norms};
+use crate::methods::Scheme;
+use crate::methods::operators::{Estimate, VanishingDenominator, estimate};
 use crate::neighbors::{NeighborSearch, PairList, SearchMethod};
-use crate::operators::{Estimate, VanishingDenominator, estimate};
-use crate::schemes::Scheme;
 use serde::{Deserialize, Serialize};
 
 /// Position of the jump in eq. (24).

@@ -5,9 +5,9 @@
 
 use crate::eos::IdealGas;
 use crate::integrator::Forcing;
+use crate::methods::Rates;
 use crate::particles::Particles;
 use crate::reference::manufactured::Manufactured;
-use crate::schemes::Rates;
 
 /// The scene at one resolution.
 #[derive(Debug, Clone, PartialEq)]

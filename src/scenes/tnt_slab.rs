@@ -33,9 +33,9 @@
 
 use crate::eos::{EosParameterError, Jwl};
 use crate::material::{BurnSoundSpeed, ProgrammedBurn};
+use crate::methods::{Scheme, SchemeOptions};
 use crate::particles::Particles;
 use crate::reference::detonation::{DetonationError, DetonationReference};
-use crate::schemes::{Scheme, SchemeOptions};
 
 /// The paper's particle count.
 pub const PAPER_PARTICLES: usize = 1000;

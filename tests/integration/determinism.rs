@@ -3,10 +3,10 @@
 
 use gspm::integrator::{Simulation, TimeStep};
 use gspm::material::GasMaterial;
+use gspm::methods::{GspmForm, Reconstruction, Scheme, SchemeOptions, set_wide_simd};
 use gspm::neighbors::SearchMethod;
 use gspm::particles::Particles;
 use gspm::scenes::shock_tube::RiemannScene;
-use gspm::schemes::{GspmForm, Reconstruction, Scheme, SchemeOptions, set_wide_simd};
 
 /// `steps` steps of the paper's shock tube refined `k` times, in a pool of `threads`.
 fn run(

@@ -6,8 +6,8 @@ use super::StudyResult;
 use crate::harness::order::observed_order;
 use crate::harness::plot::{Chart, Series, SeriesStyle, render_svg};
 use crate::harness::report::{round6, sci, table};
+use crate::methods::Scheme;
 use crate::scenes::discontinuous::{Field, FunctionErrors, FunctionScene, JUMP};
-use crate::schemes::Scheme;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 

@@ -6,9 +6,9 @@ use super::StudyResult;
 use crate::harness::norms::error_norms;
 use crate::harness::order::observed_order;
 use crate::harness::report::{round6, sci, table};
+use crate::methods::Scheme;
+use crate::methods::operators::estimate;
 use crate::neighbors::{NeighborSearch, PairList, SearchMethod};
-use crate::operators::estimate;
-use crate::schemes::Scheme;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 

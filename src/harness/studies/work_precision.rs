@@ -24,9 +24,9 @@ use crate::harness::shock_metrics::measure;
 use crate::harness::stability::short;
 use crate::integrator::TimeStep;
 use crate::material::GasMaterial;
+use crate::methods::SchemeOptions;
 use crate::neighbors::SearchMethod;
 use crate::scenes::shock_tube::RiemannScene;
-use crate::schemes::SchemeOptions;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 

@@ -19,17 +19,25 @@
 //! `p*`, `v*` antisymmetrically (see its docs) and conserves both to round-off.
 
 use super::Outputs4;
+use super::cost::PairCost;
 use super::viscosity::ArtificialViscosity;
 use super::{
     BLOCK, DensityForm, GspmForm, Rates, Reconstruction, SchemeOptions, Workspace,
     check_denominators, cspm, diagonal_pieces, for_each_block, per_particle, runs, simd_fn,
 };
+use crate::failure::MIN_CSPM_DENOMINATOR;
 use crate::failure::SimulationFailure;
 use crate::neighbors::Neighbours;
-use crate::operators::MIN_CSPM_DENOMINATOR;
 use crate::parallel;
 use crate::particles::Particles;
 use crate::riemann::acoustic::{InterfaceState, Side as Wave, interface, interface_select};
+
+/// Counted work per pair: kernel dW only 14 + 3 (1 div); interface state and volume share 28
+/// (2 div); gradient and interface sums 2 x 23.
+pub(super) const PAIR_COST: PairCost = PairCost {
+    flops: 91.0,
+    divisions: 3.0,
+};
 
 /// One side of a pair as the interface solver sees it.
 #[derive(Clone, Copy)]

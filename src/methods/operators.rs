@@ -29,16 +29,10 @@
 //! CSPM-type denominators vanish for a particle without neighbours on both sides in reach;
 //! [`estimate`] refuses to divide by a denominator below [`MIN_CSPM_DENOMINATOR`].
 
+use super::Scheme;
+pub use crate::failure::MIN_CSPM_DENOMINATOR;
 use crate::kernel;
 use crate::neighbors::PairList;
-use crate::schemes::Scheme;
-
-/// Smallest CSPM gradient denominator `|sum_j V_j (x_j - x_i) W_ij,x|` accepted.
-///
-/// The denominator is 1 for a particle with a full, evenly sampled support and about 1/2 at a
-/// free boundary; below 0.01 the correction would amplify the numerator's errors a hundredfold,
-/// so it is classified as a vanishing denominator instead.
-pub const MIN_CSPM_DENOMINATOR: f64 = 1e-2;
 
 /// Field values and derivatives at the particles.
 #[derive(Debug, Clone, PartialEq)]

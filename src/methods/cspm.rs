@@ -13,12 +13,19 @@
 //! The sums are not pairwise antisymmetric: CSPM does not conserve momentum or energy exactly.
 
 use super::Outputs4;
+use super::cost::PairCost;
 use super::viscosity::ArtificialViscosity;
 use super::{BLOCK, Rates, Workspace, check_denominators, for_each_block, runs, simd_fn};
 use crate::failure::SimulationFailure;
 use crate::kernel;
 use crate::neighbors::Neighbours;
 use crate::particles::Particles;
+
+/// Counted work per pair: kernel dW only 14 + 3 (1 div); gradient sums 2 x 13.
+pub(super) const PAIR_COST: PairCost = PairCost {
+    flops: 43.0,
+    divisions: 1.0,
+};
 
 simd_fn! {
 /// Eq. (10): the Shepard-normalised summation density (self term included), with the old

@@ -8,6 +8,7 @@
 //! The pairwise terms are antisymmetric, so momentum and total energy are conserved to
 //! round-off by the rates.
 
+use super::cost::PairCost;
 use super::viscosity::ArtificialViscosity;
 use super::{
     BLOCK, DensityForm, Rates, SchemeOptions, Workspace, for_each_block, per_particle, runs,
@@ -16,6 +17,14 @@ use super::{
 use crate::kernel;
 use crate::neighbors::Neighbours;
 use crate::particles::Particles;
+
+/// Counted work per pair: kernel with W 22 + support rule 3 (2 div: q and the outer piece's
+/// /6; 1/h is hoisted for one h); density sum 2 x 2; force sum 2 x 13; viscosity Pi 19
+/// (2 div); its sum 2 x 13.
+pub(super) const PAIR_COST: PairCost = PairCost {
+    flops: 100.0,
+    divisions: 4.0,
+};
 
 simd_fn! {
 /// Summation density with the self term.

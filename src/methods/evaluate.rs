@@ -1,0 +1,314 @@
+//! One rate evaluation of a built-in method: the per-pair passes, the density form, the
+//! scheme's rates and eq. (28).
+
+use super::pairs::{BLOCK, for_each_block, per_particle, runs, simd_fn};
+use super::{DensityForm, Rates, Scheme, SchemeOptions, Workspace, cspm, gspm, sph};
+use crate::failure::{FailureCause, MIN_CSPM_DENOMINATOR, SimulationFailure};
+use crate::material::Material;
+use crate::neighbors::Neighbours;
+use crate::particles::Particles;
+
+/// What a rate evaluation reads besides the state.
+#[derive(Clone, Copy)]
+pub struct RateInputs<'a> {
+    /// Every interacting pair once (from [`crate::neighbors::NeighborSearch::band`]).
+    pub neighbours: &'a Neighbours,
+    /// Pressure and sound speed.
+    pub material: &'a dyn Material,
+    /// Time of the state.
+    pub t: f64,
+    /// The step, used by GSPM's moving interface (eq. 18).
+    pub dt: f64,
+}
+
+/// Evaluate the rates of `state` into `rates`.
+///
+/// With summation density this first recomputes `state.rho` (and `p`, `c` through the
+/// material).
+///
+/// **How the sums are formed.** Every pair quantity that is the same for both particles
+/// (`W`, `dW/dx`, the interface state) is computed once per pair into the workspace; then each
+/// particle sums its neighbours' terms in ascending rank (position order; for particles
+/// indexed left to right that is the order of the [`crate::neighbors::PairList`], the order
+/// in which a loop over the pairs scattering into both particles would add them). Each
+/// particle's sum depends on no other's: particles are summed side by side in SIMD lanes and
+/// large states are split across threads (see [`crate::parallel`]), with the same result at
+/// any thread count and for either search.
+pub fn evaluate(
+    options: &SchemeOptions,
+    state: &mut Particles,
+    inputs: RateInputs<'_>,
+    work: &mut Workspace,
+    rates: &mut Rates,
+) -> Result<(), SimulationFailure> {
+    let band = inputs.neighbours;
+    let n = state.len();
+    assert_eq!(
+        band.particles(),
+        n,
+        "the neighbours were found for another number of particles"
+    );
+    if let Some(order) = band.order() {
+        return evaluate_permuted(options, state, inputs, order, work, rates);
+    }
+    rates.reset(n);
+    work.particles(n);
+    work.prepare(state, band, options.density != DensityForm::Continuity);
+    match options.density {
+        DensityForm::Summation => sph::summation_density(state, band, work),
+        DensityForm::Normalised => cspm::normalised_summation_density(state, band, work),
+        DensityForm::Continuity => {}
+    }
+    if options.density != DensityForm::Continuity {
+        inputs.material.update(inputs.t, state);
+    }
+    fill_volumes(state, work);
+    if let Some(visc) = &options.viscosity {
+        visc.sound_speeds(state, inputs.material, &mut work.visc_c);
+        visc.pair_pass(state, band, &work.visc_c, &mut work.visc_pi);
+    }
+    let viscosity = options.viscosity.as_ref();
+    match options.scheme {
+        Scheme::Sph => sph::rates(options, viscosity, state, band, work, rates),
+        Scheme::Cspm => cspm::rates(viscosity, state, band, work, rates)?,
+        Scheme::Gspm => gspm::rates(options, viscosity, state, band, inputs.dt, work, rates)?,
+    }
+    if options.density != DensityForm::Continuity {
+        rates.drho.iter_mut().for_each(|r| *r = 0.0);
+    }
+    if options.evolve_smoothing_length {
+        smoothing_length_rate(state, band, work, rates);
+    }
+    Ok(())
+}
+
+/// [`evaluate`] for particles not indexed left to right: on a copy in rank order, with the
+/// rates and the refreshed fields copied back.
+fn evaluate_permuted(
+    options: &SchemeOptions,
+    state: &mut Particles,
+    inputs: RateInputs<'_>,
+    order: &[u32],
+    work: &mut Workspace,
+    rates: &mut Rates,
+) -> Result<(), SimulationFailure> {
+    let mut sorted = work.sorted.take().unwrap_or_default();
+    let (copy, sorted_rates) = &mut *sorted;
+    for (to, from) in copy.fields_mut().into_iter().zip(state.fields()) {
+        to.clear();
+        to.extend(order.iter().map(|&k| from[k as usize]));
+    }
+    let band = inputs.neighbours.ranked();
+    let result = evaluate(
+        options,
+        copy,
+        RateInputs {
+            neighbours: &band,
+            ..inputs
+        },
+        work,
+        sorted_rates,
+    );
+    rates.reset(state.len());
+    for (r, &k) in order.iter().enumerate() {
+        let k = k as usize;
+        state.rho[k] = copy.rho[r];
+        state.p[k] = copy.p[r];
+        state.c[k] = copy.c[r];
+        rates.drho[k] = sorted_rates.drho[r];
+        rates.dv[k] = sorted_rates.dv[r];
+        rates.de[k] = sorted_rates.de[r];
+        rates.dh[k] = sorted_rates.dh[r];
+    }
+    work.sorted = Some(sorted);
+    result.map_err(|f| SimulationFailure {
+        particle: order[f.particle] as usize,
+        ..f
+    })
+}
+
+/// `V_i = m_i / rho_i` of every particle.
+fn fill_volumes(state: &Particles, work: &mut Workspace) {
+    let (m, rho) = (state.m.as_slice(), state.rho.as_slice());
+    let volume = &mut work.volume;
+    per_particle!(state.len(), (volume), |i| { m[i] / rho[i] });
+}
+
+simd_fn! {
+/// Eq. (28): `dh_i/dt = -(h_i / rho_i) sum_j m_j (v_i - v_j) dW_ij/dx_i`.
+fn smoothing_length_rate(state: &Particles, band: &Neighbours, work: &Workspace, rates: &mut Rates) {
+    let (m, v, h, rho) = (&state.m[..], &state.v[..], &state.h[..], &state.rho[..]);
+    let (dw, near) = (work.dw.as_slice(), work.near.as_slice());
+    for_each_block(state.len(), rates.dh.as_mut_slice(), &|start, end, out: &mut [f64]| {
+        let mut sum = [0.0; BLOCK];
+        for run in runs(band, start, end) {
+            let nk = run.pair(near);
+            let (vi, vj, mj, dwk) = (run.mine(v), run.theirs(v), run.theirs(m), run.pair(dw));
+            let sign = run.sign();
+            let acc = run.acc(&mut sum);
+            for l in 0..run.len {
+                let dw = sign * dwk[l];
+                let dvw = (vi[l] - vj[l]) * dw;
+                let next = acc[l] + mj[l] * dvw;
+                acc[l] = if nk[l] != 0 { next } else { acc[l] };
+            }
+        }
+        for (l, (o, i)) in out.iter_mut().zip(start..end).enumerate() {
+            *o = sum[l] * (-h[i] / rho[i]);
+        }
+    });
+}
+}
+
+/// Refuse a CSPM-type denominator that has (nearly) vanished (the first such particle).
+pub(crate) fn check_denominators(
+    state: &Particles,
+    denominator: &[f64],
+) -> Result<(), SimulationFailure> {
+    match denominator
+        .iter()
+        .position(|d| d.abs() < MIN_CSPM_DENOMINATOR || !d.is_finite())
+    {
+        None => Ok(()),
+        Some(i) => Err(SimulationFailure {
+            cause: FailureCause::VanishingDenominator,
+            time: f64::NAN,
+            particle: i,
+            x: state.x[i],
+            value: denominator[i],
+        }),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::eos::IdealGas;
+    use crate::material::GasMaterial;
+    use crate::methods::{GspmForm, Reconstruction};
+    use crate::neighbors::{NeighborSearch, SearchMethod};
+    use proptest::prelude::*;
+
+    /// A random ordered state: positions with random gaps, random fields.
+    fn state(gaps: &[f64], v: &[f64], rho: &[f64], e: &[f64]) -> Particles {
+        let n = gaps.len();
+        let mut s = Particles::zeros(n);
+        let mut x = 0.0;
+        for i in 0..n {
+            x += gaps[i];
+            s.x[i] = x;
+            s.v[i] = v[i];
+            s.rho[i] = rho[i];
+            s.e[i] = e[i];
+            s.m[i] = rho[i] * gaps[i];
+            s.h[i] = 0.03;
+        }
+        s
+    }
+
+    /// Rates of `options` for `s`; totals `(sum m dv, sum m (de + v dv), scale)`.
+    fn totals(options: SchemeOptions, mut s: Particles) -> (f64, f64, f64) {
+        let material = GasMaterial(IdealGas::new(1.4).unwrap());
+        material.update(0.0, &mut s);
+        let mut neighbours = crate::neighbors::Neighbours::default();
+        NeighborSearch::new(SearchMethod::Sorted).band(&s.x, &s.h, &mut neighbours);
+        let mut work = Workspace::default();
+        let mut rates = Rates::default();
+        let inputs = RateInputs {
+            neighbours: &neighbours,
+            material: &material,
+            t: 0.0,
+            dt: 1e-3,
+        };
+        evaluate(&options, &mut s, inputs, &mut work, &mut rates).expect("rates");
+        let momentum: f64 = (0..s.len()).map(|i| s.m[i] * rates.dv[i]).sum();
+        let energy: f64 = (0..s.len())
+            .map(|i| s.m[i] * (rates.de[i] + s.v[i] * rates.dv[i]))
+            .sum();
+        let scale: f64 = (0..s.len())
+            .map(|i| {
+                s.m[i] * (rates.dv[i].abs() + rates.de[i].abs() + s.v[i].abs() * rates.dv[i].abs())
+            })
+            .sum();
+        (momentum, energy, scale)
+    }
+
+    fn fields(n: usize) -> impl Strategy<Value = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>)> {
+        (
+            prop::collection::vec(0.005f64..0.015, n),
+            prop::collection::vec(-1.0f64..1.0, n),
+            prop::collection::vec(0.1f64..2.0, n),
+            prop::collection::vec(0.5f64..3.0, n),
+        )
+    }
+
+    proptest! {
+        /// SPH's symmetric p/rho^2 form (with Monaghan's viscosity) conserves momentum and
+        /// total energy in its rates to round-off, on any state.
+        #[test]
+        fn sph_rates_conserve_momentum_and_energy((gaps, v, rho, e) in fields(60)) {
+            let (p, en, scale) = totals(SchemeOptions::paper(Scheme::Sph), state(&gaps, &v, &rho, &e));
+            prop_assert!(p.abs() <= 1e-13 * scale, "momentum rate {p:e} (scale {scale:e})");
+            prop_assert!(en.abs() <= 1e-13 * scale, "energy rate {en:e} (scale {scale:e})");
+        }
+
+        /// So does the conservative GSPM variant.
+        #[test]
+        fn conservative_gspm_rates_conserve_momentum_and_energy((gaps, v, rho, e) in fields(60)) {
+            let mut options = SchemeOptions::paper(Scheme::Gspm);
+            options.gspm_form = GspmForm::Conservative;
+            for reconstruction in [Reconstruction::Constant, Reconstruction::Linear] {
+                options.reconstruction = reconstruction;
+                let (p, en, scale) = totals(options, state(&gaps, &v, &rho, &e));
+                prop_assert!(p.abs() <= 1e-13 * scale, "momentum rate {p:e} (scale {scale:e})");
+                prop_assert!(en.abs() <= 1e-13 * scale, "energy rate {en:e} (scale {scale:e})");
+            }
+        }
+    }
+
+    /// The paper's GSPM is not pairwise antisymmetric: on a generic state its rates change the
+    /// total momentum. (This documents the property the shock-tube report measures.)
+    #[test]
+    fn paper_gspm_does_not_conserve_momentum() {
+        let n = 60;
+        let gaps: Vec<f64> = (0..n)
+            .map(|i| 0.01 + 0.004 * ((i * 7 % 5) as f64 - 2.0) / 2.0)
+            .collect();
+        let v: Vec<f64> = (0..n).map(|i| (i as f64 * 0.3).sin()).collect();
+        let rho: Vec<f64> = (0..n).map(|i| 1.0 + 0.5 * (i as f64 * 0.2).cos()).collect();
+        let e = vec![2.0; n];
+        let (p, _, scale) = totals(
+            SchemeOptions::paper(Scheme::Gspm),
+            state(&gaps, &v, &rho, &e),
+        );
+        assert!(
+            p.abs() > 1e-6 * scale,
+            "momentum rate {p:e} unexpectedly conserved"
+        );
+    }
+
+    #[test]
+    fn mass_is_exactly_conserved_by_construction() {
+        use crate::integrator::{Simulation, TimeStep};
+        use crate::scenes::shock_tube::RiemannScene;
+        let scene = RiemannScene::paper(1);
+        let material = GasMaterial(scene.gas());
+        let initial = scene.particles();
+        let m0 = initial.total_mass();
+        for scheme in [Scheme::Sph, Scheme::Gspm] {
+            let mut sim = Simulation::new(
+                initial.clone(),
+                &material,
+                SchemeOptions::paper(scheme),
+                TimeStep::Fixed(scene.dt),
+                SearchMethod::Sorted,
+            );
+            sim.run_until(0.1).unwrap();
+            assert_eq!(
+                sim.state().total_mass(),
+                m0,
+                "{scheme}: particle masses never change"
+            );
+        }
+    }
+}

@@ -1,0 +1,323 @@
+//! Method names: [`std::fmt::Display`] and [`std::str::FromStr`] for [`SchemeOptions`].
+//!
+//! A name is the scheme followed by one part per option that differs from the scheme's paper
+//! form ([`SchemeOptions::paper`]), always in the order of [`Part::ALL`]:
+//!
+//! ```text
+//! name   = scheme gspm-form? fixed-interface? muscl? viscosity? book-c? density?
+//! scheme = "sph" | "cspm" | "gspm"
+//! gspm-form = "-interface-energy" | "-conservative"      (GSPM only)
+//! fixed-interface = "-fixed-interface"                    (GSPM only)
+//! muscl = "-muscl"                                        (GSPM only)
+//! viscosity = "+av" | "-noav"                             (against the scheme's default)
+//! book-c = "+book-c"                                      (with viscosity)
+//! density = "+summation" | "+eq10-density" | "+continuity" (against the scheme's default)
+//! ```
+//!
+//! Every method has exactly one name (its canonical form), and every name parses back to the
+//! method that prints it: `gspm-conservative-muscl+summation` is GSPM with the conservative
+//! form, limited linear reconstruction and summation density. The smoothing-length update of
+//! eq. (28) is not part of the name: it belongs to the problem (the TNT slab evolves `h`).
+
+use super::options::{DensityForm, GspmForm, Reconstruction, Scheme, SchemeOptions};
+use super::viscosity::{ArtificialViscosity, ViscositySoundSpeed};
+use std::fmt;
+use std::str::FromStr;
+
+/// One option part of a method name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Part {
+    /// `-interface-energy`: [`GspmForm::InterfaceEnergy`].
+    InterfaceEnergy,
+    /// `-conservative`: [`GspmForm::Conservative`].
+    Conservative,
+    /// `-fixed-interface`: no `v* dt` displacement of the interface in eq. (18).
+    FixedInterface,
+    /// `-muscl`: [`Reconstruction::Linear`].
+    Muscl,
+    /// `+av`: Monaghan viscosity on a scheme that has none by default.
+    Viscosity,
+    /// `-noav`: no viscosity on a scheme that has it by default.
+    NoViscosity,
+    /// `+book-c`: the viscosity uses Liu & Liu's `sqrt((gamma - 1) e)`.
+    BookSoundSpeed,
+    /// `+summation`: [`DensityForm::Summation`].
+    Summation,
+    /// `+eq10-density`: [`DensityForm::Normalised`].
+    NormalisedDensity,
+    /// `+continuity`: [`DensityForm::Continuity`].
+    Continuity,
+}
+
+impl Part {
+    /// Every part, in the order a name writes them.
+    pub const ALL: [Part; 10] = [
+        Part::InterfaceEnergy,
+        Part::Conservative,
+        Part::FixedInterface,
+        Part::Muscl,
+        Part::Viscosity,
+        Part::NoViscosity,
+        Part::BookSoundSpeed,
+        Part::Summation,
+        Part::NormalisedDensity,
+        Part::Continuity,
+    ];
+
+    /// The part as written in a name.
+    pub fn text(self) -> &'static str {
+        match self {
+            Part::InterfaceEnergy => "-interface-energy",
+            Part::Conservative => "-conservative",
+            Part::FixedInterface => "-fixed-interface",
+            Part::Muscl => "-muscl",
+            Part::Viscosity => "+av",
+            Part::NoViscosity => "-noav",
+            Part::BookSoundSpeed => "+book-c",
+            Part::Summation => "+summation",
+            Part::NormalisedDensity => "+eq10-density",
+            Part::Continuity => "+continuity",
+        }
+    }
+
+    /// Whether `scheme` has this option (the GSPM forms, interface motion and reconstruction
+    /// are GSPM's alone).
+    pub fn applies_to(self, scheme: Scheme) -> bool {
+        match self {
+            Part::InterfaceEnergy | Part::Conservative | Part::FixedInterface | Part::Muscl => {
+                scheme == Scheme::Gspm
+            }
+            _ => true,
+        }
+    }
+
+    /// Whether `options` carries this part (against the paper form of its scheme).
+    fn present_in(self, options: &SchemeOptions) -> bool {
+        let paper = SchemeOptions::paper(options.scheme);
+        let gspm = options.scheme == Scheme::Gspm;
+        let viscosity_changed = options.viscosity.is_some() != paper.viscosity.is_some();
+        let density_changed = options.density != paper.density;
+        match self {
+            Part::InterfaceEnergy => gspm && options.gspm_form == GspmForm::InterfaceEnergy,
+            Part::Conservative => gspm && options.gspm_form == GspmForm::Conservative,
+            Part::FixedInterface => gspm && !options.interface_motion,
+            Part::Muscl => gspm && options.reconstruction == Reconstruction::Linear,
+            Part::Viscosity => viscosity_changed && options.viscosity.is_some(),
+            Part::NoViscosity => viscosity_changed && options.viscosity.is_none(),
+            Part::BookSoundSpeed => options
+                .viscosity
+                .is_some_and(|v| v.sound_speed == ViscositySoundSpeed::Book),
+            Part::Summation => density_changed && options.density == DensityForm::Summation,
+            Part::NormalisedDensity => {
+                density_changed && options.density == DensityForm::Normalised
+            }
+            Part::Continuity => density_changed && options.density == DensityForm::Continuity,
+        }
+    }
+
+    /// Set this part's option in `options`.
+    fn apply(self, options: &mut SchemeOptions) {
+        match self {
+            Part::InterfaceEnergy => options.gspm_form = GspmForm::InterfaceEnergy,
+            Part::Conservative => options.gspm_form = GspmForm::Conservative,
+            Part::FixedInterface => options.interface_motion = false,
+            Part::Muscl => options.reconstruction = Reconstruction::Linear,
+            Part::Viscosity => options.viscosity = Some(ArtificialViscosity::default()),
+            Part::NoViscosity => options.viscosity = None,
+            Part::BookSoundSpeed => {
+                let v = options
+                    .viscosity
+                    .get_or_insert_with(ArtificialViscosity::default);
+                v.sound_speed = ViscositySoundSpeed::Book;
+            }
+            Part::Summation => options.density = DensityForm::Summation,
+            Part::NormalisedDensity => options.density = DensityForm::Normalised,
+            Part::Continuity => options.density = DensityForm::Continuity,
+        }
+    }
+}
+
+impl fmt::Display for SchemeOptions {
+    /// The canonical name, e.g. `gspm-conservative+summation`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.scheme.name())?;
+        for part in Part::ALL.into_iter().filter(|p| p.present_in(self)) {
+            f.write_str(part.text())?;
+        }
+        Ok(())
+    }
+}
+
+/// A method name that does not parse.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum NameError {
+    /// The name does not start with a scheme.
+    #[error("method '{name}' must start with a scheme: {}", scheme_names())]
+    UnknownScheme {
+        /// The name given.
+        name: String,
+    },
+    /// A part after the scheme is not in the grammar.
+    #[error(
+        "method '{name}': unknown part '{rest}' (known parts: {})",
+        part_names()
+    )]
+    UnknownPart {
+        /// The name given.
+        name: String,
+        /// What could not be read, from the first unknown character on.
+        rest: String,
+    },
+    /// A part that the scheme does not have.
+    #[error("method '{name}': '{part}' does not apply to {scheme} (GSPM options only)")]
+    NotApplicable {
+        /// The name given.
+        name: String,
+        /// The part.
+        part: &'static str,
+        /// The scheme.
+        scheme: Scheme,
+    },
+    /// Parts repeated, out of order, or restating a default.
+    #[error("method '{name}' is not in canonical form (write '{canonical}')")]
+    NotCanonical {
+        /// The name given.
+        name: String,
+        /// The one name of the same method.
+        canonical: String,
+    },
+}
+
+fn scheme_names() -> String {
+    Scheme::ALL.map(Scheme::name).join(", ")
+}
+
+fn part_names() -> String {
+    Part::ALL.map(Part::text).join(" ")
+}
+
+impl FromStr for SchemeOptions {
+    type Err = NameError;
+
+    /// Read a method name such as `sph`, `cspm+av`, `gspm-muscl` or
+    /// `gspm-conservative+summation`.
+    fn from_str(name: &str) -> Result<Self, NameError> {
+        // the longest scheme name that prefixes the name ("gspm" before a shorter one)
+        let scheme = Scheme::ALL
+            .into_iter()
+            .filter(|s| name.starts_with(s.name()))
+            .max_by_key(|s| s.name().len())
+            .ok_or_else(|| NameError::UnknownScheme { name: name.into() })?;
+        let mut options = SchemeOptions::paper(scheme);
+        let mut rest = &name[scheme.name().len()..];
+        while !rest.is_empty() {
+            let part = Part::ALL
+                .into_iter()
+                .filter(|p| rest.starts_with(p.text()))
+                .max_by_key(|p| p.text().len())
+                .ok_or_else(|| NameError::UnknownPart {
+                    name: name.into(),
+                    rest: rest.into(),
+                })?;
+            if !part.applies_to(scheme) {
+                return Err(NameError::NotApplicable {
+                    name: name.into(),
+                    part: part.text(),
+                    scheme,
+                });
+            }
+            part.apply(&mut options);
+            rest = &rest[part.text().len()..];
+        }
+        let canonical = options.to_string();
+        if canonical != name {
+            return Err(NameError::NotCanonical {
+                name: name.into(),
+                canonical,
+            });
+        }
+        Ok(options)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_round_trip() {
+        for name in [
+            "sph",
+            "sph+book-c",
+            "sph+continuity",
+            "sph-noav",
+            "cspm",
+            "cspm+av",
+            "cspm+eq10-density",
+            "gspm",
+            "gspm-muscl",
+            "gspm-fixed-interface",
+            "gspm-interface-energy",
+            "gspm-conservative+summation",
+            "gspm-conservative-muscl+av",
+            "gspm-conservative+av+summation",
+            "gspm-interface-energy-fixed-interface-muscl+av+book-c+eq10-density",
+        ] {
+            let options: SchemeOptions = name.parse().unwrap();
+            assert_eq!(options.to_string(), name);
+        }
+    }
+
+    #[test]
+    fn every_option_combination_has_one_name_that_reads_back() {
+        use crate::methods::ViscositySoundSpeed as C;
+        for scheme in Scheme::ALL {
+            for density in [
+                DensityForm::Summation,
+                DensityForm::Normalised,
+                DensityForm::Continuity,
+            ] {
+                for viscosity in [None, Some(C::Physical), Some(C::Book)] {
+                    let mut o = SchemeOptions::paper(scheme);
+                    o.density = density;
+                    o.viscosity = viscosity.map(|sound_speed| ArtificialViscosity {
+                        sound_speed,
+                        ..ArtificialViscosity::default()
+                    });
+                    let back: SchemeOptions = o.to_string().parse().unwrap();
+                    assert_eq!(back, o, "{o}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn bad_names_say_what_is_wrong() {
+        let err = |name: &str| name.parse::<SchemeOptions>().unwrap_err();
+        assert!(matches!(err("spx"), NameError::UnknownScheme { .. }));
+        assert!(err("spx").to_string().contains("sph, cspm, gspm"));
+        let e = err("gspm+bogus");
+        assert_eq!(
+            e,
+            NameError::UnknownPart {
+                name: "gspm+bogus".into(),
+                rest: "+bogus".into()
+            }
+        );
+        assert!(e.to_string().contains("-muscl"), "{e}");
+        assert!(matches!(err("sph-muscl"), NameError::NotApplicable { .. }));
+        assert_eq!(
+            err("sph+av"),
+            NameError::NotCanonical {
+                name: "sph+av".into(),
+                canonical: "sph".into()
+            },
+            "SPH has viscosity by default"
+        );
+        assert!(matches!(
+            err("gspm-muscl-conservative"),
+            NameError::NotCanonical { .. }
+        ));
+        assert!(matches!(err(""), NameError::UnknownScheme { .. }));
+    }
+}

@@ -1,0 +1,62 @@
+//! The extension point: a [`ParticleMethod`] turns a state into rates. The built-in schemes
+//! implement it through [`SchemeOptions`]; a method of your own implements it on a type of its
+//! own and runs through the same integrator, runs and measurements (see the README's "Adding a
+//! method" and `tests/integration/toy_method.rs`).
+
+use super::cost::PairCost;
+use super::evaluate::{RateInputs, evaluate};
+use super::options::{DensityForm, SchemeOptions};
+use super::workspace::{Rates, Workspace};
+use crate::failure::SimulationFailure;
+use crate::particles::Particles;
+
+/// A particle method: everything the integrator needs to advance a state with it.
+pub trait ParticleMethod: Send + Sync {
+    /// The name reports print (for the built-in methods, the canonical variant name).
+    fn name(&self) -> String;
+
+    /// Whether `rho` is integrated from `drho/dt` (a continuity equation). If not, the method
+    /// recomputes `state.rho` (and `p`, `c` through the material) inside [`Self::evaluate`], and
+    /// the integrator leaves `rho` alone.
+    fn integrates_density(&self) -> bool;
+
+    /// Write the rates of `state` into `rates` (each of `drho`, `dv`, `de`, `dh` sized to the
+    /// particles). `work` is scratch that persists between calls (the built-in methods keep
+    /// their per-pair arrays there; a method of its own may ignore it).
+    fn evaluate(
+        &self,
+        state: &mut Particles,
+        inputs: RateInputs<'_>,
+        work: &mut Workspace,
+        rates: &mut Rates,
+    ) -> Result<(), SimulationFailure>;
+
+    /// The arithmetic counted per pair interaction, if it has been counted.
+    fn pair_cost(&self) -> Option<PairCost> {
+        None
+    }
+}
+
+impl ParticleMethod for SchemeOptions {
+    fn name(&self) -> String {
+        self.to_string()
+    }
+
+    fn integrates_density(&self) -> bool {
+        self.density == DensityForm::Continuity
+    }
+
+    fn evaluate(
+        &self,
+        state: &mut Particles,
+        inputs: RateInputs<'_>,
+        work: &mut Workspace,
+        rates: &mut Rates,
+    ) -> Result<(), SimulationFailure> {
+        evaluate(self, state, inputs, work, rates)
+    }
+
+    fn pair_cost(&self) -> Option<PairCost> {
+        Some(self.scheme.pair_cost())
+    }
+}

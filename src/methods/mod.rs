@@ -1,0 +1,43 @@
+//! Particle methods: the paper's three schemes and their variants, and the extension point
+//! for others. Each turns a state into rates `drho/dt`, `dv/dt`, `de/dt` (and `dh/dt` when
+//! the smoothing length evolves, eq. 28).
+//!
+//! - [`SchemeOptions`] is a built-in method: a [`Scheme`] and its options ([`options`]), with
+//!   one canonical name that round-trips through `Display`/`FromStr` ([`grammar`]);
+//! - [`registry`] lists the named variants the studies use, with descriptions and references;
+//! - [`ParticleMethod`] is what the integrator runs: the built-in methods implement it, and so
+//!   can a method of your own;
+//! - `sph.rs`, `cspm.rs`, `gspm.rs` hold each scheme's rates (with their counted
+//!   [`PairCost`]), `viscosity.rs` Monaghan's viscosity, `pairs.rs` the pair engine they share,
+//!   `operators.rs` the static estimates of a field and its derivative (eqs 1-2, 8-9).
+//!
+//! A method never knows about problems or reports: it sees particles, their pairs, a
+//! [`crate::material::Material`] for pressure and sound speed, and its options.
+
+mod cost;
+mod cspm;
+mod evaluate;
+pub mod grammar;
+mod gspm;
+mod method;
+pub mod operators;
+pub mod options;
+pub(crate) mod pairs;
+pub mod registry;
+mod sph;
+mod viscosity;
+mod workspace;
+
+pub use crate::parallel::{set_wide_simd, wide_simd_enabled};
+pub use cost::PairCost;
+pub use evaluate::{RateInputs, evaluate};
+pub use method::ParticleMethod;
+pub use options::{DensityForm, GspmForm, Reconstruction, Scheme, SchemeOptions};
+pub use registry::{NamedMethod, REGISTRY, UnknownMethod, parse_method};
+pub use viscosity::{ArtificialViscosity, ViscositySoundSpeed};
+pub use workspace::{Rates, Workspace};
+
+pub(crate) use evaluate::check_denominators;
+pub(crate) use pairs::{
+    BLOCK, Outputs4, diagonal_pieces, for_each_block, per_particle, runs, simd_fn,
+};

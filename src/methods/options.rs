@@ -1,0 +1,165 @@
+//! The typed vocabulary of the built-in methods: a [`Scheme`] and its options.
+//!
+//! A [`SchemeOptions`] value *is* a method: [`super::grammar`] gives it a name that
+//! round-trips (`gspm-conservative-muscl+summation`), [`super::registry`] lists the named
+//! variants the studies use.
+
+use super::cost::PairCost;
+use super::viscosity::ArtificialViscosity;
+use serde::{Deserialize, Serialize};
+
+/// A particle scheme: how field values and derivatives are estimated from neighbours.
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Hash,
+    PartialOrd,
+    Ord,
+    Serialize,
+    Deserialize,
+    clap::ValueEnum,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum Scheme {
+    /// Traditional SPH (eqs 1-2; Liu & Liu's shock-tube formulation).
+    Sph,
+    /// Corrective smoothed particle method (eqs 8-13).
+    Cspm,
+    /// Godunov-type CSPM (eqs 15-23).
+    Gspm,
+}
+
+impl Scheme {
+    /// All schemes, in the paper's order.
+    pub const ALL: [Scheme; 3] = [Scheme::Sph, Scheme::Cspm, Scheme::Gspm];
+
+    /// The arithmetic counted per pair interaction of one rate evaluation.
+    pub fn pair_cost(self) -> PairCost {
+        match self {
+            Scheme::Sph => super::sph::PAIR_COST,
+            Scheme::Cspm => super::cspm::PAIR_COST,
+            Scheme::Gspm => super::gspm::PAIR_COST,
+        }
+    }
+
+    /// The name used on the command line and in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Scheme::Sph => "sph",
+            Scheme::Cspm => "cspm",
+            Scheme::Gspm => "gspm",
+        }
+    }
+}
+
+impl std::fmt::Display for Scheme {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// How density evolves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum DensityForm {
+    /// Recomputed from positions every evaluation: `sum_j m_j W_ij` (self term included).
+    Summation,
+    /// Recomputed every evaluation by CSPM's normalised eq. (10),
+    /// `sum_j m_j W_ij / sum_j (m_j / rho_j) W_ij`, with the previous densities in the
+    /// normaliser (so it acts as a Shepard filter applied once per step).
+    Normalised,
+    /// Integrated from a continuity equation: SPH `sum_j m_j (v_i - v_j) dW_ij/dx_i`,
+    /// CSPM eq. (11), GSPM eq. (21).
+    Continuity,
+}
+
+/// Which GSPM momentum and energy equations to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum GspmForm {
+    /// Eqs (18)-(23) as the paper states them (not pairwise antisymmetric).
+    Paper,
+    /// Eqs (18)-(22) as written, and eq. (23) with the interface pressure inside the sum,
+    /// `de_i/dt = -1/rho_i sum_j V*_ij p*_ij (v*_ij - v_i) W_ij,x / D_i`: the internal-energy
+    /// equation implied by a total-energy flux `p* v*` through the interface. The paper's
+    /// `p_i` outside the sum drops the work done by the Riemann solver's dissipation, so the
+    /// kinetic energy it removes at a shock never becomes heat.
+    InterfaceEnergy,
+    /// A pairwise antisymmetric exchange through the interface (Parshikov & Medin 2002):
+    /// `dv_i/dt = -sum_j m_j 2 p*_ij / (rho_i rho_j) dW_ij/dx_i`,
+    /// `de_i/dt = sum_j m_j 2 p*_ij / (rho_i rho_j) (v_i - v*_ij) dW_ij/dx_i`,
+    /// `drho_i/dt = 2 rho_i sum_j V_j (v_i - v*_ij) dW_ij/dx_i`: conserves momentum and
+    /// energy to round-off.
+    Conservative,
+}
+
+/// How GSPM builds the two states of each pair's Riemann problem.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum Reconstruction {
+    /// The particles' own values (the paper: piecewise-constant states, eq. 14).
+    #[default]
+    Constant,
+    /// Values extrapolated to the interface with each particle's CSPM gradient (eq. 9),
+    /// limited to lie between the two particles' values (a MUSCL-type, monotone
+    /// reconstruction): the acoustic dissipation then vanishes in smooth flow at second order
+    /// instead of acting at full strength on every pair within `2h`.
+    Linear,
+}
+
+/// Everything a scheme needs to know besides the state.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SchemeOptions {
+    /// The scheme.
+    pub scheme: Scheme,
+    /// Density form.
+    pub density: DensityForm,
+    /// Artificial viscosity, if any.
+    pub viscosity: Option<ArtificialViscosity>,
+    /// GSPM variant (ignored by SPH and CSPM).
+    pub gspm_form: GspmForm,
+    /// GSPM interface-state reconstruction (ignored by SPH and CSPM).
+    #[serde(default)]
+    pub reconstruction: Reconstruction,
+    /// Keep the `v* dt` displacement of the interface in eq. (18) (the paper's form); without
+    /// it the interface sits at the volume-weighted point between the particles.
+    #[serde(default = "default_true")]
+    pub interface_motion: bool,
+    /// Evolve `h` by eq. (28).
+    pub evolve_smoothing_length: bool,
+}
+
+impl SchemeOptions {
+    /// The paper's form of each scheme: SPH as in Liu & Liu's book (summation density,
+    /// Monaghan viscosity); CSPM eqs 11-13 without viscosity; GSPM eqs 18-23 (continuity
+    /// density eq. 21, no viscosity: the acoustic Riemann solver provides the dissipation).
+    pub fn paper(scheme: Scheme) -> Self {
+        match scheme {
+            Scheme::Sph => Self {
+                scheme,
+                density: DensityForm::Summation,
+                viscosity: Some(ArtificialViscosity::default()),
+                gspm_form: GspmForm::Paper,
+                reconstruction: Reconstruction::Constant,
+                interface_motion: true,
+                evolve_smoothing_length: false,
+            },
+            Scheme::Cspm | Scheme::Gspm => Self {
+                scheme,
+                density: DensityForm::Continuity,
+                viscosity: None,
+                gspm_form: GspmForm::Paper,
+                reconstruction: Reconstruction::Constant,
+                interface_motion: true,
+                evolve_smoothing_length: false,
+            },
+        }
+    }
+}
+
+fn default_true() -> bool {
+    true
+}

@@ -1,0 +1,170 @@
+//! The named method variants that the studies use, each with what it is and where it comes
+//! from. Any other name that [`super::grammar`] can build is a method too; the registry is the
+//! documented set (`gspm variants`).
+//!
+//! Adding a variant of an existing scheme is one entry here; adding a scheme is one file of
+//! rates plus an entry (see the README's "Adding a method").
+
+use super::grammar::NameError;
+use super::options::SchemeOptions;
+
+/// A registered method variant.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct NamedMethod {
+    /// Its canonical name (see [`super::grammar`]).
+    pub name: &'static str,
+    /// A short label for charts and tables.
+    pub label: &'static str,
+    /// What it is, in one line.
+    pub description: &'static str,
+    /// Where its equations come from.
+    pub reference: &'static str,
+}
+
+impl NamedMethod {
+    /// The method this name stands for.
+    pub fn method(&self) -> SchemeOptions {
+        self.name
+            .parse()
+            .unwrap_or_else(|e| panic!("registry entry '{}' does not parse: {e}", self.name))
+    }
+}
+
+const ZHANG: &str = "Zhang & Zhang (2022), Appl. Math. Model.";
+const LIU: &str =
+    "Liu & Liu (2003), Smoothed Particle Hydrodynamics, World Scientific, ch. 4 and its code";
+
+/// Every registered variant, the paper's three schemes first.
+pub const REGISTRY: &[NamedMethod] = &[
+    NamedMethod {
+        name: "sph",
+        label: "SPH",
+        description: "traditional SPH: summation density, p/rho^2 momentum and energy, Monaghan viscosity (eqs 1-2)",
+        reference: LIU,
+    },
+    NamedMethod {
+        name: "cspm",
+        label: "CSPM",
+        description: "corrective smoothed particle method: normalised kernel sums, continuity density, no viscosity (eqs 8-13)",
+        reference: "Chen, Beraun & Carney (1999), Int. J. Numer. Meth. Eng. 46; Zhang & Zhang (2022) eqs 8-13",
+    },
+    NamedMethod {
+        name: "gspm",
+        label: "GSPM (paper)",
+        description: "the paper's Godunov-type CSPM: an acoustic Riemann problem at each pair's moving interface (eqs 15-23)",
+        reference: ZHANG,
+    },
+    NamedMethod {
+        name: "sph+book-c",
+        label: "SPH (book c)",
+        description: "SPH with the book code's viscosity sound speed sqrt((gamma - 1) e), which reproduces Liu & Liu's run (gases only)",
+        reference: LIU,
+    },
+    NamedMethod {
+        name: "cspm+av",
+        label: "CSPM+AV",
+        description: "CSPM with Monaghan's artificial viscosity (alpha = beta = 1)",
+        reference: "Chen, Beraun & Carney (1999); Monaghan & Gingold (1983), J. Comput. Phys. 52",
+    },
+    NamedMethod {
+        name: "gspm-fixed-interface",
+        label: "GSPM (fixed interface)",
+        description: "GSPM without the v* dt displacement of the interface in eq. (18)",
+        reference: ZHANG,
+    },
+    NamedMethod {
+        name: "gspm-muscl",
+        label: "GSPM (MUSCL)",
+        description: "GSPM with interface states extrapolated by each particle's CSPM gradient (eq. 9), limited to the pair's values",
+        reference: "van Leer (1979), J. Comput. Phys. 32; Zhang & Zhang (2022) eq. 9",
+    },
+    NamedMethod {
+        name: "gspm-interface-energy",
+        label: "GSPM (interface energy)",
+        description: "GSPM with the interface pressure inside the energy sum of eq. (23), the form implied by a p* v* energy flux",
+        reference: ZHANG,
+    },
+    NamedMethod {
+        name: "gspm-conservative",
+        label: "GSPM (conservative)",
+        description: "a pairwise antisymmetric exchange through the interface's p* and v*: momentum and energy conserved to round-off",
+        reference: "Parshikov & Medin (2002), J. Comput. Phys. 180",
+    },
+    NamedMethod {
+        name: "gspm-conservative+summation",
+        label: "GSPM (conservative, summation)",
+        description: "the conservative GSPM exchange with summation density",
+        reference: "Parshikov & Medin (2002), J. Comput. Phys. 180",
+    },
+    NamedMethod {
+        name: "gspm-conservative-muscl+summation",
+        label: "GSPM (conservative, MUSCL, summation)",
+        description: "the conservative GSPM exchange with limited linear interface states and summation density",
+        reference: "Parshikov & Medin (2002); van Leer (1979)",
+    },
+];
+
+/// The registered variant of this name, if any.
+pub fn lookup(name: &str) -> Option<&'static NamedMethod> {
+    REGISTRY.iter().find(|v| v.name == name)
+}
+
+/// The registered names, comma separated (for error messages).
+pub fn registered_names() -> String {
+    REGISTRY
+        .iter()
+        .map(|v| v.name)
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The chart label of a method: its registry label, or its name in capitals.
+pub fn label(method: &SchemeOptions) -> String {
+    let name = method.to_string();
+    lookup(&name).map_or_else(|| name.to_uppercase(), |v| v.label.to_string())
+}
+
+/// A method name that neither the registry nor the grammar knows.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{source}; registered variants: {}", registered_names())]
+pub struct UnknownMethod {
+    /// What the grammar could not read.
+    #[from]
+    pub source: NameError,
+}
+
+/// The method named `name`: a registered variant or any name the grammar builds.
+pub fn parse_method(name: &str) -> Result<SchemeOptions, UnknownMethod> {
+    Ok(name.parse()?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_entry_is_a_canonical_name_listed_once() {
+        for (k, v) in REGISTRY.iter().enumerate() {
+            assert_eq!(v.method().to_string(), v.name);
+            assert!(!v.description.is_empty() && !v.reference.is_empty());
+            assert!(
+                REGISTRY[..k]
+                    .iter()
+                    .all(|w| w.name != v.name && w.label != v.label),
+                "{} listed twice",
+                v.name
+            );
+        }
+    }
+
+    #[test]
+    fn unknown_names_list_the_registry() {
+        let e = parse_method("gspm-fast").unwrap_err().to_string();
+        assert!(
+            e.contains("'-fast'") && e.contains("gspm-conservative-muscl+summation"),
+            "{e}"
+        );
+        assert_eq!(label(&parse_method("gspm").unwrap()), "GSPM (paper)");
+        assert_eq!(label(&parse_method("sph-noav").unwrap()), "SPH-NOAV");
+    }
+}
