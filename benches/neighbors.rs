@@ -13,7 +13,7 @@
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use gspm::neighbors::{NeighborSearch, Neighbours, PairList, SearchMethod};
 use gspm::particles::Particles;
-use gspm::scenes::shock_tube::RiemannScene;
+use gspm::problems::riemann_tube::RiemannScene;
 use std::hint::black_box;
 use std::time::Duration;
 

@@ -14,7 +14,7 @@ use gspm::material::{GasMaterial, Material};
 use gspm::methods::{RateInputs, Rates, Scheme, SchemeOptions, Workspace, evaluate};
 use gspm::neighbors::{NeighborSearch, Neighbours, SearchMethod};
 use gspm::particles::Particles;
-use gspm::scenes::shock_tube::RiemannScene;
+use gspm::problems::riemann_tube::RiemannScene;
 use std::hint::black_box;
 use std::time::Duration;
 

@@ -8,12 +8,11 @@
 //! `cargo bench --bench runs`.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use gspm::harness::cases::run_riemann_scene;
-use gspm::integrator::{Simulation, TimeStep};
 use gspm::methods::{Scheme, SchemeOptions};
 use gspm::neighbors::SearchMethod;
-use gspm::scenes::shock_tube::RiemannScene;
-use gspm::scenes::tnt_slab::TntSlab;
+use gspm::problems::Problem;
+use gspm::problems::riemann_tube::RiemannScene;
+use gspm::problems::tnt_slab::TntSlab;
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -29,7 +28,7 @@ fn shock_tube(c: &mut Criterion) {
             let options = SchemeOptions::paper(scheme);
             group.bench_function(BenchmarkId::new(scheme.name(), 400 * k), |b| {
                 b.iter(|| {
-                    let record = run_riemann_scene(&scene, options, &[], SearchMethod::Sorted);
+                    let record = scene.run(options, &[], SearchMethod::Sorted);
                     black_box(record.steps)
                 })
             });
@@ -45,18 +44,12 @@ fn tnt_slab(c: &mut Criterion) {
         .warm_up_time(Duration::from_millis(500))
         .measurement_time(Duration::from_secs(10));
     let scene = TntSlab::default();
-    let material = scene.material();
+    let material = Problem::material(&scene);
     for scheme in [Scheme::Sph, Scheme::Gspm] {
         let options = TntSlab::options(scheme);
         group.bench_function(BenchmarkId::new(scheme.name(), scene.particles), |b| {
             b.iter(|| {
-                let mut sim = Simulation::new(
-                    scene.particles(),
-                    &material,
-                    options,
-                    TimeStep::Fixed(scene.dt),
-                    SearchMethod::Sorted,
-                );
+                let mut sim = scene.simulation(&material, options, SearchMethod::Sorted);
                 let ok = sim.run_until(scene.t_end).is_ok();
                 black_box((ok, sim.steps()))
             })

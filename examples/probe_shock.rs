@@ -1,10 +1,10 @@
-use gspm::harness::run::{RunSpec, run};
-use gspm::harness::shock_metrics::measure;
 use gspm::integrator::TimeStep;
+use gspm::integrator::run::{RunSpec, run};
 use gspm::material::GasMaterial;
 use gspm::methods::{ArtificialViscosity, GspmForm, Scheme, SchemeOptions};
 use gspm::neighbors::SearchMethod;
-use gspm::scenes::shock_tube::RiemannScene;
+use gspm::problems::riemann_tube::RiemannScene;
+use gspm::problems::riemann_tube::measure::measure;
 
 fn main() {
     let k: usize = std::env::args()

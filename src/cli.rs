@@ -321,7 +321,7 @@ fn run(args: RunArgs) -> Result<i32> {
         s.steps,
         s.wall_seconds,
         key.join(" "),
-        s.outcome.status
+        s.outcome.status()
     );
     if output.failed() {
         // a final.csv left from an earlier run would sit next to this run's failed summary
@@ -351,7 +351,7 @@ fn install_progress_bar() {
         )
         .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
-    gspm::harness::run::progress::install(move |t, t_end| {
+    gspm::integrator::run::progress::install(move |t, t_end| {
         bar.set_position(((t / t_end).clamp(0.0, 1.0) * 1000.0) as u64);
         if t >= t_end * (1.0 - 1e-12) {
             bar.finish_and_clear();

@@ -4,9 +4,18 @@
 //! traditional SPH, the corrective smoothed particle method (CSPM) and the Godunov-type CSPM
 //! (GSPM) of Zhang & Zhang (2022), beside exact references and the measurements that judge them.
 //!
-//! Data flows one way: [`scenes`] build particles, [`methods`] turn a state into rates (using
-//! [`neighbors`], [`kernel`], [`eos`], [`riemann`]), the integrator advances them, and the
-//! [`harness`] compares snapshots with [`reference`] solutions and writes reports.
+//! Data flows one way, and no module imports one above it:
+//!
+//! 1. the numerical core: [`kernel`], [`particles`], [`neighbors`], [`parallel`], [`eos`],
+//!    [`riemann`], [`material`], [`failure`];
+//! 2. [`methods`]: the schemes, their options, names and registry, and the
+//!    [`methods::ParticleMethod`] extension point;
+//! 3. [`integrator`]: the leapfrog that advances a state with a method;
+//! 4. [`measure`]: norms and observed orders, whatever the problem;
+//! 5. [`problems`]: each scene with its particles, material, exact reference, measurements and
+//!    validation;
+//! 6. [`harness`]: runs, studies, reports, the catalog and performance; the binary's command
+//!    line sits on top.
 #![warn(missing_docs)]
 
 pub mod eos;
@@ -15,10 +24,10 @@ pub mod harness;
 pub mod integrator;
 pub mod kernel;
 pub mod material;
+pub mod measure;
 pub mod methods;
 pub mod neighbors;
 pub mod parallel;
 pub mod particles;
-pub mod reference;
+pub mod problems;
 pub mod riemann;
-pub mod scenes;

@@ -5,11 +5,10 @@
 //! of the shock tube must not allocate at all, on any thread: below the parallel threshold
 //! (N = 6400) and above it (N = 40 000, two threads), for SPH and GSPM.
 
-use gspm::integrator::{Simulation, TimeStep};
-use gspm::material::GasMaterial;
 use gspm::methods::{DensityForm, GspmForm, Reconstruction, Scheme, SchemeOptions};
 use gspm::neighbors::SearchMethod;
-use gspm::scenes::shock_tube::RiemannScene;
+use gspm::problems::Problem;
+use gspm::problems::riemann_tube::RiemannScene;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -70,16 +69,10 @@ fn steps_do_not_allocate() {
     variants.push(conservative);
     for k in [16, 100] {
         let scene = RiemannScene::paper(k);
-        let material = GasMaterial(scene.gas());
+        let material = scene.material();
         for &options in &variants {
             pool.install(|| {
-                let mut sim = Simulation::new(
-                    scene.particles(),
-                    &material,
-                    options,
-                    TimeStep::Fixed(scene.dt),
-                    SearchMethod::Sorted,
-                );
+                let mut sim = scene.simulation(&material, options, SearchMethod::Sorted);
                 // warm-up: the first step sizes everything; the second takes the leapfrog's
                 // general path
                 sim.step(scene.dt).unwrap();

@@ -10,7 +10,7 @@
 //! form used here (equivalently `omega e / v` with `v = 1/rho` the specific volume).
 //!
 //! The isentropes of this form are known in closed form (used by the detonation reference,
-//! `crate::reference::detonation`): along `de = -p dv`,
+//! `crate::problems::tnt_slab::reference`): along `de = -p dv`,
 //! `rho0 e_s(V) = (A/R1) exp(-R1 V) + (B/R2) exp(-R2 V) + C V^(-omega) / omega` and
 //! `p_s(V) = A exp(-R1 V) + B exp(-R2 V) + C V^(-(1+omega))`.
 

@@ -1,20 +1,21 @@
 //! One `gspm run`: a named scene, a scheme and its options in; CSV snapshots and a
 //! `summary.json` out (in memory; the caller writes them atomically).
 
-use super::norms::ErrorNorms;
-use super::run::{Outcome, RunRecord, RunSpec, run};
-use super::shock_metrics::measure;
 use super::summary::{ConservationSummary, EnergySummary, RunSummary};
+use crate::failure::FailureCause;
 use crate::integrator::Budget;
-use crate::material::GasMaterial;
+use crate::integrator::run::{Outcome, RunRecord};
+use crate::measure::norms::ErrorNorms;
 use crate::methods::{
     ArtificialViscosity, DensityForm, GspmForm, Reconstruction, Scheme, SchemeOptions,
     ViscositySoundSpeed,
 };
 use crate::neighbors::SearchMethod;
 use crate::particles::Particles;
-use crate::scenes::discontinuous::{Field, FunctionScene};
-use crate::scenes::shock_tube::{PAPER_PARTICLES, RiemannScene};
+use crate::problems::Problem;
+use crate::problems::discontinuous_function::{Field, FunctionScene};
+use crate::problems::riemann_tube::measure::measure;
+use crate::problems::riemann_tube::{PAPER_PARTICLES, RiemannScene};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::time::Instant;
@@ -154,7 +155,7 @@ pub struct CaseOutput {
 impl CaseOutput {
     /// True if the simulation broke down.
     pub fn failed(&self) -> bool {
-        self.summary.outcome.status != "ok"
+        self.summary.outcome.failed()
     }
 }
 
@@ -204,7 +205,7 @@ pub enum PreparedCase {
     /// A Riemann-problem scene with its scheme options.
     Riemann(RiemannScene, SchemeOptions),
     /// The TNT slab with its scheme options.
-    Tnt(Box<crate::scenes::tnt_slab::TntSlab>, SchemeOptions),
+    Tnt(Box<crate::problems::tnt_slab::TntSlab>, SchemeOptions),
 }
 
 /// Validate the request completely, without running anything.
@@ -318,18 +319,13 @@ fn run_function(scene: &FunctionScene, scheme: Scheme) -> CaseOutput {
             }
             (
                 vec![("final.csv".to_string(), csv)],
-                Outcome {
-                    status: "ok",
-                    cause: None,
-                    time: 0.0,
-                },
+                Outcome::Completed { time: 0.0 },
             )
         }
         Err(_) => (
             Vec::new(),
-            Outcome {
-                status: "failed",
-                cause: Some("vanishing-cspm-denominator"),
+            Outcome::Failed {
+                cause: FailureCause::VanishingDenominator,
                 time: 0.0,
             },
         ),
@@ -516,22 +512,14 @@ pub fn budget_summaries(
     )
 }
 
-/// Run a Riemann scene with `options`; the record and the scene.
+/// Run a Riemann scene with `options` (see [`Problem::run`]).
 pub fn run_riemann_scene(
     scene: &RiemannScene,
     options: SchemeOptions,
     snapshots: &[f64],
     search: SearchMethod,
 ) -> RunRecord {
-    let spec = RunSpec::fixed_step(
-        scene.particles(),
-        options,
-        scene.dt,
-        scene.t_end,
-        snapshots,
-        search,
-    );
-    run(&spec, &GasMaterial(scene.gas()))
+    scene.run(options, snapshots, search)
 }
 
 fn run_riemann(scene: &RiemannScene, options: SchemeOptions, req: &CaseRequest) -> CaseOutput {

@@ -22,7 +22,7 @@ use crate::methods::{
 };
 use crate::neighbors::{NeighborSearch, Neighbours, SearchMethod};
 use crate::particles::Particles;
-use crate::scenes::shock_tube::RiemannScene;
+use crate::problems::riemann_tube::RiemannScene;
 use std::time::Instant;
 
 /// What `gspm performance` produced.
@@ -406,7 +406,7 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
     );
 
     // 4b. the TNT slab at N = 1000 to 14.4 us (the paper's)
-    let slab = crate::scenes::tnt_slab::TntSlab::default();
+    let slab = crate::problems::tnt_slab::TntSlab::default();
     let burn = slab.material();
     let mut slab_rows = Vec::new();
     for scheme in [Scheme::Sph, Scheme::Gspm] {
@@ -416,7 +416,7 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
             let mut sim = Simulation::new(
                 slab.particles(),
                 &burn,
-                crate::scenes::tnt_slab::TntSlab::options(scheme),
+                crate::problems::tnt_slab::TntSlab::options(scheme),
                 TimeStep::Fixed(slab.dt),
                 SearchMethod::Sorted,
             );

@@ -6,11 +6,11 @@
 //!   come from the failure.
 //! - **Oscillatory**: it reached its end time, but the total-variation excess of `rho` in the
 //!   measurement window, `TV(rho_i) / TV(rho_exact(x_i)) - 1`
-//!   ([`crate::harness::shock_metrics`]), is above the limit, or could not be measured.
+//!   ([`crate::problems::riemann_tube::measure`]), is above the limit, or could not be measured.
 //! - **Ok**: it reached its end time within the limit. Ok says nothing about accuracy: the
 //!   reports show L1 beside the class.
 
-use super::run::RunRecord;
+use crate::integrator::run::RunRecord;
 use serde::Serialize;
 
 /// The three classes, ordered from best to worst.

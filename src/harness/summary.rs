@@ -1,7 +1,7 @@
 //! `summary.json` of a run (the interface contract, ARCHITECTURE section 3).
 
-use super::norms::ErrorNorms;
-use super::run::Outcome;
+use crate::integrator::run::Outcome;
+use crate::measure::norms::ErrorNorms;
 use serde::Serialize;
 use std::collections::BTreeMap;
 

@@ -1,20 +1,21 @@
 //! `gspm run tnt-slab`: the TNT slab of section 5.3 ([`TntSlab`]) as a case: validation of the
 //! request, the run, CSV snapshots and `summary.json` with the energy block and the
-//! measurements of [`super::detonation_metrics`].
+//! measurements of [`crate::problems::tnt_slab::measure`].
 
 use super::cases::{CaseOutput, CaseRequest, InputError, budget_summaries, finish, out_of_range};
 use super::cases::{particles_csv, scheme_options, variant_name};
-use super::detonation_metrics::{
-    DetonationMetrics, EnergyBudget, exact_kinetic_energy, measure, weak_detonation,
-};
-use super::run::{RunRecord, RunSpec, run as run_spec};
 use super::summary::RunSummary;
 use crate::eos::Jwl;
+use crate::integrator::run::RunRecord;
 use crate::material::BurnSoundSpeed;
 use crate::methods::SchemeOptions;
 use crate::neighbors::SearchMethod;
-use crate::reference::detonation::{gamma3_cj_density, gamma3_cj_pressure};
-use crate::scenes::tnt_slab::{
+use crate::problems::Problem;
+use crate::problems::tnt_slab::measure::{
+    DetonationMetrics, EnergyBudget, exact_kinetic_energy, measure, weak_detonation,
+};
+use crate::problems::tnt_slab::reference::{gamma3_cj_density, gamma3_cj_pressure};
+use crate::problems::tnt_slab::{
     MAX_PARTICLES, MIN_PARTICLES, TntSlab, TntSlabError, particles_rule,
 };
 use std::collections::BTreeMap;
@@ -163,22 +164,15 @@ pub fn prepare(req: &CaseRequest) -> Result<(TntSlab, SchemeOptions), InputError
     Ok((scene, options))
 }
 
-/// Run `scene` with `options`, recording the energy budget at every step.
+/// Run `scene` with `options`, recording the energy budget at every step (see
+/// [`Problem::run`]).
 pub fn run_record(
     scene: &TntSlab,
     options: SchemeOptions,
     snapshots: &[f64],
     search: SearchMethod,
 ) -> RunRecord {
-    let spec = RunSpec::fixed_step(
-        scene.particles(),
-        options,
-        scene.dt,
-        scene.t_end,
-        snapshots,
-        search,
-    );
-    run_spec(&spec, &scene.material())
+    scene.run(options, snapshots, search)
 }
 
 /// The reference figures of a scene for `summary.json` and reports.
@@ -477,7 +471,7 @@ mod tests {
 
     #[test]
     fn energy_sources_add_up_and_vanish_for_sph() {
-        use crate::harness::detonation_metrics::energy_sources;
+        use crate::problems::tnt_slab::measure::energy_sources;
         let mut scene = TntSlab::with_particles(200);
         scene.t_end = 3e-6;
         for (options, conservative) in [

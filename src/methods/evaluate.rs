@@ -290,7 +290,7 @@ mod tests {
     #[test]
     fn mass_is_exactly_conserved_by_construction() {
         use crate::integrator::{Simulation, TimeStep};
-        use crate::scenes::shock_tube::RiemannScene;
+        use crate::problems::riemann_tube::RiemannScene;
         let scene = RiemannScene::paper(1);
         let material = GasMaterial(scene.gas());
         let initial = scene.particles();

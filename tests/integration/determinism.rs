@@ -1,12 +1,11 @@
 //! The hot path gives the same bits whatever runs it: one thread or two, AVX2 or the
 //! portable build, the O(N) search or the paper's all-pairs test.
 
-use gspm::integrator::{Simulation, TimeStep};
-use gspm::material::GasMaterial;
 use gspm::methods::{GspmForm, Reconstruction, Scheme, SchemeOptions, set_wide_simd};
 use gspm::neighbors::SearchMethod;
 use gspm::particles::Particles;
-use gspm::scenes::shock_tube::RiemannScene;
+use gspm::problems::Problem;
+use gspm::problems::riemann_tube::RiemannScene;
 
 /// `steps` steps of the paper's shock tube refined `k` times, in a pool of `threads`.
 fn run(
@@ -17,19 +16,13 @@ fn run(
     search: SearchMethod,
 ) -> (Particles, String) {
     let scene = RiemannScene::paper(k);
-    let material = GasMaterial(scene.gas());
+    let material = scene.material();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .expect("a thread pool");
     pool.install(|| {
-        let mut sim = Simulation::new(
-            scene.particles(),
-            &material,
-            options,
-            TimeStep::Fixed(scene.dt),
-            search,
-        );
+        let mut sim = scene.simulation(&material, options, search);
         for _ in 0..steps {
             if let Err(f) = sim.step(scene.dt) {
                 return (sim.state().clone(), format!("{f:?}"));

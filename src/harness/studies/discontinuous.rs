@@ -3,11 +3,11 @@
 //! sensitivity to `h/dx`, and observed orders on a smooth field.
 
 use super::StudyResult;
-use crate::harness::order::observed_order;
 use crate::harness::plot::{Chart, Series, SeriesStyle, render_svg};
 use crate::harness::report::{round6, sci, table};
+use crate::measure::order::observed_order;
 use crate::methods::Scheme;
-use crate::scenes::discontinuous::{Field, FunctionErrors, FunctionScene, JUMP};
+use crate::problems::discontinuous_function::{Field, FunctionErrors, FunctionScene, JUMP};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 

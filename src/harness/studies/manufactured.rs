@@ -4,14 +4,14 @@
 
 use super::StudyResult;
 use crate::harness::cases::parse_variant;
-use crate::harness::norms::error_norms;
-use crate::harness::order::observed_order;
 use crate::harness::report::{round6, sci, table};
-use crate::harness::run::{RunSpec, run_forced};
 use crate::integrator::TimeStep;
+use crate::integrator::run::{RunSpec, run_forced};
 use crate::material::GasMaterial;
+use crate::measure::norms::error_norms;
+use crate::measure::order::observed_order;
 use crate::neighbors::SearchMethod;
-use crate::scenes::manufactured::ManufacturedScene;
+use crate::problems::manufactured::ManufacturedScene;
 use rayon::prelude::*;
 use serde::Deserialize;
 use std::collections::BTreeMap;

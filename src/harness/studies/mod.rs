@@ -90,7 +90,7 @@ pub(crate) fn record_order(
     metrics: &mut BTreeMap<String, f64>,
     golden: &mut serde_json::Map<String, serde_json::Value>,
     key: String,
-    fit: &super::order::OrderFit,
+    fit: &crate::measure::order::OrderFit,
 ) -> (f64, f64) {
     use super::report::round6;
     let (lo, hi) = fit.ci95.unwrap_or((f64::NAN, f64::NAN));

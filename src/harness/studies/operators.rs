@@ -3,9 +3,9 @@
 //! orders; plus linear exactness on every layout.
 
 use super::StudyResult;
-use crate::harness::norms::error_norms;
-use crate::harness::order::observed_order;
 use crate::harness::report::{round6, sci, table};
+use crate::measure::norms::error_norms;
+use crate::measure::order::observed_order;
 use crate::methods::Scheme;
 use crate::methods::operators::estimate;
 use crate::neighbors::{NeighborSearch, PairList, SearchMethod};

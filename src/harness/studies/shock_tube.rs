@@ -4,14 +4,14 @@
 
 use super::StudyResult;
 use crate::harness::cases::{budget_summaries, parse_variant, run_riemann_scene};
-use crate::harness::order::observed_order;
 use crate::harness::plot::{Band, Chart, Series, SeriesStyle, render_svg};
 use crate::harness::report::{round6, sci, table};
-use crate::harness::run::RunRecord;
-use crate::harness::shock_metrics::{QUANTITIES, ShockMetrics, measure};
+use crate::integrator::run::RunRecord;
+use crate::measure::order::observed_order;
 use crate::neighbors::SearchMethod;
 use crate::particles::Particles;
-use crate::scenes::shock_tube::RiemannScene;
+use crate::problems::riemann_tube::RiemannScene;
+use crate::problems::riemann_tube::measure::{QUANTITIES, ShockMetrics, measure};
 use rayon::prelude::*;
 use serde::Deserialize;
 use std::collections::BTreeMap;

@@ -11,7 +11,7 @@
 //!   even spacing of a Toro test), at the base CFL number (so `dt` scales with `h`).
 //! - **Disorder** `delta`: positions jittered by `delta` times the local spacing with seeded
 //!   random numbers, masses kept so the densities follow the layout
-//!   ([`crate::scenes::disorder`]), at the base CFL number and `h`.
+//!   ([`crate::problems::disorder`]), at the base CFL number and `h`.
 //!
 //! The base setting is the scene's own (the shock tube: the paper's `h = 0.015`, `dt = 0.005`;
 //! a Toro test: `h = 1.5 dx` and its step). Every run is classified by
@@ -22,16 +22,16 @@ use super::StudyResult;
 use crate::harness::cases::{parse_variant, variant_name};
 use crate::harness::class_grid::{Cell, ClassGrid, ColumnGroup, Row, RowGroup, render_grid};
 use crate::harness::report::{round6, table};
-use crate::harness::run::RunSpec;
-use crate::harness::shock_metrics::{measure, total_variation};
 use crate::harness::stability::{Breakdown, Classification, RunClass, classify, short};
 use crate::integrator::TimeStep;
+use crate::integrator::run::RunSpec;
 use crate::material::GasMaterial;
 use crate::methods::{ArtificialViscosity, SchemeOptions};
 use crate::neighbors::SearchMethod;
+use crate::problems::disorder::jitter;
+use crate::problems::riemann_tube::measure::{measure, total_variation};
+use crate::problems::riemann_tube::{Layout, RiemannScene};
 use crate::riemann::exact::RiemannSolution;
-use crate::scenes::disorder::jitter;
-use crate::scenes::shock_tube::{Layout, RiemannScene};
 use rayon::prelude::*;
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -274,7 +274,7 @@ fn run_setting(p: &Problem, options: SchemeOptions, s: &Setting, tv_limit: f64) 
             search: SearchMethod::Sorted,
             record_budgets: false,
         };
-        let record = crate::harness::run::run(&spec, &GasMaterial(scene.gas()));
+        let record = crate::integrator::run::run(&spec, &GasMaterial(scene.gas()));
         let mut limit = tv_limit;
         let mut tv = None;
         let mut l1 = None;

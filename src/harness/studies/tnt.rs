@@ -4,21 +4,23 @@
 //! L1 errors and their observed orders; the sensitivity to the burn model.
 
 use super::StudyResult;
-use crate::harness::detonation_metrics::{
-    DetonationMetrics, EnergyBudget, EnergySources, energy_sources, exact_flat_top_width,
-    exact_kinetic_energy, measure, weak_detonation,
-};
-use crate::harness::order::observed_order;
 use crate::harness::plot::{Chart, Series, SeriesStyle, render_svg};
 use crate::harness::report::{fixed, round6, sci, table};
-use crate::harness::run::RunRecord;
 use crate::harness::tnt_case::run_record;
+use crate::integrator::run::RunRecord;
 use crate::material::BurnSoundSpeed;
+use crate::measure::order::observed_order;
 use crate::methods::{GspmForm, Scheme, SchemeOptions};
 use crate::neighbors::SearchMethod;
 use crate::particles::Particles;
-use crate::reference::detonation::{DetonationReference, gamma3_cj_density, gamma3_cj_pressure};
-use crate::scenes::tnt_slab::TntSlab;
+use crate::problems::tnt_slab::TntSlab;
+use crate::problems::tnt_slab::measure::{
+    DetonationMetrics, EnergyBudget, EnergySources, energy_sources, exact_flat_top_width,
+    exact_kinetic_energy, measure, weak_detonation,
+};
+use crate::problems::tnt_slab::reference::{
+    DetonationReference, gamma3_cj_density, gamma3_cj_pressure,
+};
 use rayon::prelude::*;
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -179,7 +181,7 @@ fn check(p: &Params) -> Result<(), String> {
 fn exact_profile(
     reference: &DetonationReference,
     t: f64,
-    pick: impl Fn(&crate::reference::detonation::DetonationSample) -> f64,
+    pick: impl Fn(&crate::problems::tnt_slab::reference::DetonationSample) -> f64,
 ) -> (Vec<f64>, Vec<f64>) {
     let x: Vec<f64> = (0..=2000).map(|k| 0.1 * k as f64 / 2000.0).collect();
     let y = x.iter().map(|&x| pick(&reference.sample(x, t))).collect();

@@ -16,17 +16,17 @@
 
 use super::StudyResult;
 use crate::harness::cases::parse_variant;
-use crate::harness::order::observed_order;
 use crate::harness::plot::{Chart, Series, SeriesStyle, render_svg};
 use crate::harness::report::{round6, table};
-use crate::harness::run::RunSpec;
-use crate::harness::shock_metrics::measure;
 use crate::harness::stability::short;
 use crate::integrator::TimeStep;
+use crate::integrator::run::RunSpec;
 use crate::material::GasMaterial;
+use crate::measure::order::observed_order;
 use crate::methods::SchemeOptions;
 use crate::neighbors::SearchMethod;
-use crate::scenes::shock_tube::RiemannScene;
+use crate::problems::riemann_tube::RiemannScene;
+use crate::problems::riemann_tube::measure::measure;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 
@@ -174,12 +174,12 @@ fn run_point(
         record_budgets: false,
     };
     let material = GasMaterial(scene.gas());
-    let record = crate::harness::run::run(&spec, &material);
+    let record = crate::integrator::run::run(&spec, &material);
     let mut wall = record.wall_seconds;
     let mut spent = wall;
     let mut repeats = 1;
     while spent < p.min_timing_seconds && repeats < p.max_repeats {
-        let again = crate::harness::run::run(&spec, &material);
+        let again = crate::integrator::run::run(&spec, &material);
         if again.pair_interactions != record.pair_interactions || again.steps != record.steps {
             return Err("a repeated run differed: runs must be deterministic".into());
         }

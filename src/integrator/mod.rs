@@ -11,6 +11,9 @@
 //!
 //! Nothing allocates inside the time loop once the pair list has reached its working size.
 
+pub mod outcome;
+pub mod run;
+
 use crate::failure::{FailureCause, SimulationFailure};
 use crate::material::Material;
 use crate::methods::{ParticleMethod, RateInputs, Rates, Workspace};

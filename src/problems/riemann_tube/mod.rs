@@ -16,6 +16,8 @@
 //! that those waves (plus one kernel support) have not reached by `t`; errors are measured
 //! only there.
 
+pub mod measure;
+
 use crate::eos::IdealGas;
 use crate::particles::Particles;
 use crate::riemann::exact::{GasState, RiemannError, RiemannSolution, solve};
@@ -229,6 +231,30 @@ impl RiemannScene {
         let (lo, hi) = self.window(t);
         let (s_min, s_max) = sol.extreme_speeds();
         self.x0 + s_min * t > lo && self.x0 + s_max * t < hi
+    }
+}
+
+impl crate::problems::Problem for RiemannScene {
+    type Material = crate::material::GasMaterial;
+
+    fn scene_name(&self) -> &'static str {
+        self.name
+    }
+
+    fn particles(&self) -> Particles {
+        RiemannScene::particles(self)
+    }
+
+    fn material(&self) -> Self::Material {
+        crate::material::GasMaterial(self.gas())
+    }
+
+    fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    fn t_end(&self) -> f64 {
+        self.t_end
     }
 }
 

@@ -113,7 +113,7 @@ pub fn jitter(initial: &Particles, fraction: f64, seed: u64) -> Result<Particles
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scenes::shock_tube::RiemannScene;
+    use crate::problems::riemann_tube::RiemannScene;
 
     #[test]
     fn zero_disorder_is_the_identity() {

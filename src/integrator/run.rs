@@ -1,12 +1,12 @@
 //! Run one simulation to its end time, taking snapshots, timing it and classifying its outcome.
 
+pub use super::outcome::Outcome;
 use crate::failure::SimulationFailure;
 use crate::integrator::{Budget, Forcing, Simulation, TimeStep};
 use crate::material::Material;
 use crate::methods::SchemeOptions;
 use crate::neighbors::SearchMethod;
 use crate::particles::Particles;
-use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
 /// A process-wide progress hook for long runs, installed by the command line only.
@@ -70,17 +70,6 @@ impl RunSpec {
     }
 }
 
-/// How a run ended.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Outcome {
-    /// `"ok"` or `"failed"`.
-    pub status: &'static str,
-    /// The failure's cause (`None` when ok).
-    pub cause: Option<&'static str>,
-    /// Simulated time of the failure, or the end time.
-    pub time: f64,
-}
-
 /// The result of a run.
 #[derive(Debug, Clone)]
 pub struct RunRecord {
@@ -106,14 +95,9 @@ impl RunRecord {
     /// The outcome block of `summary.json`.
     pub fn outcome(&self, t_end: f64) -> Outcome {
         match &self.failure {
-            None => Outcome {
-                status: "ok",
-                cause: None,
-                time: t_end,
-            },
-            Some(f) => Outcome {
-                status: "failed",
-                cause: Some(f.cause.name()),
+            None => Outcome::Completed { time: t_end },
+            Some(f) => Outcome::Failed {
+                cause: f.cause,
                 time: f.time,
             },
         }

@@ -31,11 +31,14 @@
 //! `D t` (`D` is 1.2 m/s above `D_cj`, so a C-J sliver 0.017 mm wide at 14.4 us lies between
 //! the Taylor wave's head and the front).
 
+pub mod measure;
+pub mod reference;
+
 use crate::eos::{EosParameterError, Jwl};
 use crate::material::{BurnSoundSpeed, ProgrammedBurn};
 use crate::methods::{Scheme, SchemeOptions};
 use crate::particles::Particles;
-use crate::reference::detonation::{DetonationError, DetonationReference};
+use crate::problems::tnt_slab::reference::{DetonationError, DetonationReference};
 
 /// The paper's particle count.
 pub const PAPER_PARTICLES: usize = 1000;
@@ -228,10 +231,7 @@ impl TntSlab {
 
     /// The scheme in the paper's form with `h` evolved by eq. (28).
     pub fn options(scheme: Scheme) -> SchemeOptions {
-        SchemeOptions {
-            evolve_smoothing_length: true,
-            ..SchemeOptions::paper(scheme)
-        }
+        with_h_update(SchemeOptions::paper(scheme))
     }
 
     /// When the front reaches the left and right ends.
@@ -265,6 +265,46 @@ impl TntSlab {
     pub fn behind_front(&self, x: f64, t: f64) -> bool {
         (x - self.detonation_point).abs() <= self.detonation_speed * t - self.front_band()
             && self.clear_of_ends(x, t)
+    }
+}
+
+/// `method` with `h` evolved by eq. (28), as the slab runs every method.
+fn with_h_update(method: SchemeOptions) -> SchemeOptions {
+    SchemeOptions {
+        evolve_smoothing_length: true,
+        ..method
+    }
+}
+
+impl crate::problems::Problem for TntSlab {
+    type Material = ProgrammedBurn;
+
+    fn scene_name(&self) -> &'static str {
+        "tnt-slab"
+    }
+
+    fn particles(&self) -> Particles {
+        TntSlab::particles(self)
+    }
+
+    fn material(&self) -> ProgrammedBurn {
+        TntSlab::material(self)
+    }
+
+    fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    fn t_end(&self) -> f64 {
+        self.t_end
+    }
+
+    fn method(&self, method: SchemeOptions) -> SchemeOptions {
+        with_h_update(method)
+    }
+
+    fn refuses(&self, method: &SchemeOptions) -> Option<String> {
+        crate::problems::problem::refuse_book_sound_speed(method, "the JWL slab")
     }
 }
 

@@ -1,7 +1,7 @@
 //! Measurements of a Riemann-problem run against its exact solution, inside the window the
 //! free-end waves have not reached.
 //!
-//! - **L1, L∞** of `rho, v, p, e` ([`super::norms`]).
+//! - **L1, L∞** of `rho, v, p, e` ([`crate::measure::norms`]).
 //! - **Shock position error**: the numerical shock is where `p` crosses the mean of the
 //!   pre- and post-shock pressures (linear interpolation between particles, searched from the
 //!   undisturbed side); the error is that position minus `x0 + S t`.
@@ -13,8 +13,8 @@
 //! - **Total-variation excess** of `rho`: `TV(rho_i) / TV(rho_exact(x_i)) - 1` over the
 //!   window's particles in position order: the number for "non-physical fluctuations".
 
-use super::norms::{ErrorNorms, error_norms};
 use crate::eos::IdealGas;
+use crate::measure::norms::{ErrorNorms, error_norms};
 use crate::particles::Particles;
 use crate::riemann::exact::{Primitive, RiemannSolution, Wave};
 use serde::Serialize;

@@ -1,6 +1,6 @@
 //! Measurements of a TNT-slab run ([`TntSlab`]) against the exact detonation reference.
 //!
-//! - **L1, L∞** of `p, rho, v, e` ([`super::norms`]) over two regions: *behind the front*
+//! - **L1, L∞** of `p, rho, v, e` ([`crate::measure::norms`]) over two regions: *behind the front*
 //!   ([`TntSlab::behind_front`]: the plateau and the Taylor wave, at least two kernel supports
 //!   behind each front and clear of the free ends), the default keys `p, rho, v, e`; and *the
 //!   whole slab* clear of the ends ([`TntSlab::clear_of_ends`]), keys `p.all, ...`, which
@@ -18,14 +18,16 @@
 //!   `(TV(q) - |q_last - q_first|) / (q_cj - q_plateau)` (0 for a monotone profile), averaged
 //!   over the two sides.
 
-use super::norms::{ErrorNorms, error_norms};
 use crate::eos::Jwl;
 use crate::integrator::Budget;
+use crate::measure::norms::{ErrorNorms, error_norms};
 use crate::methods::{self, RateInputs, Rates, SchemeOptions, Workspace};
 use crate::neighbors::{NeighborSearch, Neighbours, SearchMethod};
 use crate::particles::Particles;
-use crate::reference::detonation::{DetonationReference, DetonationSample, hugoniot_pressure};
-use crate::scenes::tnt_slab::TntSlab;
+use crate::problems::tnt_slab::TntSlab;
+use crate::problems::tnt_slab::reference::{
+    DetonationReference, DetonationSample, hugoniot_pressure,
+};
 use serde::Serialize;
 use std::collections::BTreeMap;
 

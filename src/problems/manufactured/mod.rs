@@ -1,13 +1,15 @@
 //! The manufactured-solution scene: the smooth forced flow of
-//! [`crate::reference::manufactured`] on `[0, 1]`, with layers of ghost particles beyond each
+//! [`crate::problems::manufactured::reference`] on `[0, 1]`, with layers of ghost particles beyond each
 //! end that carry the exact solution (re-imposed before every rate evaluation), so the
 //! boundaries are treated exactly and only the interior is measured.
+
+pub mod reference;
 
 use crate::eos::IdealGas;
 use crate::integrator::Forcing;
 use crate::methods::Rates;
 use crate::particles::Particles;
-use crate::reference::manufactured::Manufactured;
+use reference::Manufactured;
 
 /// The scene at one resolution.
 #[derive(Debug, Clone, PartialEq)]

@@ -12,7 +12,7 @@
 //!
 //! A smooth field `sin(pi x)` is offered beside it for convergence studies.
 
-use crate::harness::norms::{ErrorNorms, error_norms};
+use crate::measure::norms::{ErrorNorms, error_norms};
 use crate::methods::Scheme;
 use crate::methods::operators::{Estimate, VanishingDenominator, estimate};
 use crate::neighbors::{NeighborSearch, PairList, SearchMethod};

@@ -1,0 +1,19 @@
+//! Problems as units: each scene with its initial particles, material, default step and end
+//! time, exact reference, measurements and validation, under one stem.
+//!
+//! - [`discontinuous_function`]: eq. (24) sampled by particles (section 5.1), static;
+//! - [`riemann_tube`]: the paper's uneven shock tube (section 5.2) and Toro's tests 1-5, with
+//!   the exact Riemann solution and the shock measurements;
+//! - [`tnt_slab`]: the TNT slab (section 5.3), JWL with a programmed burn, the exact C-J +
+//!   Taylor-wave reference and the detonation measurements;
+//! - [`manufactured`]: manufactured smooth solutions with their source terms;
+//! - [`disorder`]: seeded jitter of any layout.
+
+pub mod discontinuous_function;
+pub mod disorder;
+pub mod manufactured;
+mod problem;
+pub mod riemann_tube;
+pub mod tnt_slab;
+
+pub use problem::Problem;

@@ -1,0 +1,89 @@
+//! What every time-dependent problem gives a simulation: its initial particles, material,
+//! default step and end time, and which methods it can run.
+
+use crate::integrator::run::{RunRecord, RunSpec, run};
+use crate::integrator::{Simulation, TimeStep};
+use crate::material::Material;
+use crate::methods::{ParticleMethod, SchemeOptions, ViscositySoundSpeed};
+use crate::neighbors::SearchMethod;
+use crate::particles::Particles;
+
+/// A time-dependent problem: a scene with everything a run of it needs.
+///
+/// The static function scene ([`super::discontinuous_function`]) has no time loop and is not a
+/// `Problem`; the Riemann tubes and the TNT slab are.
+pub trait Problem: Sync {
+    /// How the scene turns `(rho, e)` into `p` and `c`.
+    type Material: Material;
+
+    /// The scene's name on the command line and in `summary.json`.
+    fn scene_name(&self) -> &'static str;
+
+    /// The initial particles.
+    fn particles(&self) -> Particles;
+
+    /// The material.
+    fn material(&self) -> Self::Material;
+
+    /// The default (fixed) step.
+    fn dt(&self) -> f64;
+
+    /// The end time.
+    fn t_end(&self) -> f64;
+
+    /// The method as this problem runs it (the TNT slab evolves `h` by eq. 28; others leave
+    /// it as given).
+    fn method(&self, method: SchemeOptions) -> SchemeOptions {
+        method
+    }
+
+    /// Why this problem cannot run `method`, if it cannot.
+    fn refuses(&self, method: &SchemeOptions) -> Option<String> {
+        let _ = method;
+        None
+    }
+
+    /// A simulation of this problem with `method` at the default step.
+    fn simulation<'m>(
+        &self,
+        material: &'m Self::Material,
+        method: impl ParticleMethod + 'm,
+        search: SearchMethod,
+    ) -> Simulation<'m> {
+        Simulation::new(
+            self.particles(),
+            material,
+            method,
+            TimeStep::Fixed(self.dt()),
+            search,
+        )
+    }
+
+    /// Run `method` (as [`Self::method`] adapts it) to the end time at the default step,
+    /// taking `snapshots` (ascending, in `(0, t_end]`) and recording the budget every step.
+    fn run(&self, method: SchemeOptions, snapshots: &[f64], search: SearchMethod) -> RunRecord {
+        let spec = RunSpec::fixed_step(
+            self.particles(),
+            self.method(method),
+            self.dt(),
+            self.t_end(),
+            snapshots,
+            search,
+        );
+        run(&spec, &self.material())
+    }
+}
+
+/// The reason a material without an ideal-gas energy relation refuses the book's viscosity
+/// sound speed `sqrt((gamma - 1) e)`.
+pub(crate) fn refuse_book_sound_speed(method: &SchemeOptions, scene: &str) -> Option<String> {
+    method
+        .viscosity
+        .is_some_and(|v| v.sound_speed == ViscositySoundSpeed::Book)
+        .then(|| {
+            format!(
+                "'+book-c' (the book's viscosity sound speed sqrt((gamma - 1) e)) is for ideal \
+                 gases only, and {scene} is not one"
+            )
+        })
+}

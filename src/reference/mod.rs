@@ -1,4 +1,0 @@
-//! Whole-field exact solutions the harness compares against.
-
-pub mod detonation;
-pub mod manufactured;
