@@ -12,9 +12,10 @@
 //!    [`methods::ParticleMethod`] extension point;
 //! 3. [`integrator`]: the leapfrog that advances a state with a method;
 //! 4. [`measure`]: norms and observed orders, whatever the problem;
-//! 5. [`problems`]: each scene with its particles, material, exact reference, measurements and
-//!    validation;
-//! 6. [`harness`]: runs, studies, reports, the catalog and performance; the binary's command
+//! 5. [`run`]: what a run is asked ([`run::RunRequest`]) and what it hands back;
+//! 6. [`problems`]: each scene with its particles, material, exact reference, measurements,
+//!    validation and its case of `gspm run`;
+//! 7. [`harness`]: runs, studies, reports, the catalog and performance; the binary's command
 //!    line sits on top.
 #![warn(missing_docs)]
 
@@ -31,3 +32,4 @@ pub mod parallel;
 pub mod particles;
 pub mod problems;
 pub mod riemann;
+pub mod run;

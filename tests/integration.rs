@@ -8,5 +8,7 @@ mod cli;
 mod determinism;
 #[path = "integration/scene_files.rs"]
 mod scene_files;
+#[path = "integration/variants_cli.rs"]
+mod variants_cli;
 #[path = "integration/verify_cli.rs"]
 mod verify_cli;

@@ -4,10 +4,10 @@
 //! depend on the thread count. Every file is written atomically. A failed gate still writes
 //! its report; the caller turns [`VerifyOutcome::all_passed`] into the exit code.
 
-use super::atomic::write_atomic;
 use super::catalog::{self, CatalogError, Check, Study};
 use super::report::table;
 use super::studies::{self, StudyResult};
+use crate::run::atomic::write_atomic;
 use rayon::prelude::*;
 use serde::Serialize;
 use std::path::Path;

@@ -8,7 +8,10 @@
 //!   Taylor-wave reference and the detonation measurements;
 //! - [`manufactured`]: manufactured smooth solutions with their source terms;
 //! - [`disorder`]: seeded jitter of any layout.
+//!
+//! [`prepare`] validates a [`crate::run::RunRequest`] into a [`Prepared`] case of one of them.
 
+mod case;
 pub mod discontinuous_function;
 pub mod disorder;
 pub mod manufactured;
@@ -16,4 +19,5 @@ mod problem;
 pub mod riemann_tube;
 pub mod tnt_slab;
 
+pub use case::{Case, Prepared, prepare, refuses};
 pub use problem::Problem;

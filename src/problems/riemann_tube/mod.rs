@@ -16,6 +16,7 @@
 //! that those waves (plus one kernel support) have not reached by `t`; errors are measured
 //! only there.
 
+pub mod case;
 pub mod measure;
 
 use crate::eos::IdealGas;
@@ -227,7 +228,11 @@ impl RiemannScene {
 
     /// Whether the Riemann waves themselves stay inside the window until `t`.
     pub fn waves_inside_window(&self, t: f64) -> bool {
-        let Ok(sol) = self.exact() else { return false };
+        self.exact().is_ok_and(|sol| self.waves_inside(&sol, t))
+    }
+
+    /// [`Self::waves_inside_window`] with the exact solution at hand.
+    pub fn waves_inside(&self, sol: &RiemannSolution, t: f64) -> bool {
         let (lo, hi) = self.window(t);
         let (s_min, s_max) = sol.extreme_speeds();
         self.x0 + s_min * t > lo && self.x0 + s_max * t < hi

@@ -31,6 +31,7 @@
 //! `D t` (`D` is 1.2 m/s above `D_cj`, so a C-J sliver 0.017 mm wide at 14.4 us lies between
 //! the Taylor wave's head and the front).
 
+pub mod case;
 pub mod measure;
 pub mod reference;
 

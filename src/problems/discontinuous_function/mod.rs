@@ -12,6 +12,8 @@
 //!
 //! A smooth field `sin(pi x)` is offered beside it for convergence studies.
 
+pub mod case;
+
 use crate::measure::norms::{ErrorNorms, error_norms};
 use crate::methods::Scheme;
 use crate::methods::operators::{Estimate, VanishingDenominator, estimate};

@@ -1,4 +1,4 @@
-//! `summary.json` of a run (the interface contract, ARCHITECTURE section 3).
+//! `summary.json` of a run (the interface contract in the README, "Outputs").
 
 use crate::integrator::run::Outcome;
 use crate::measure::norms::ErrorNorms;

@@ -1,0 +1,98 @@
+//! The command line: parse, call the library, print. One file per subcommand. Exit codes: 0
+//! success, 1 a gate or a simulation failed, 2 bad input.
+
+mod exact;
+mod performance;
+mod run;
+mod variants;
+mod verify;
+
+use anyhow::Result;
+use clap::{Parser, Subcommand};
+use gspm::run::atomic::check_writable_dir;
+use std::path::Path;
+
+/// Exit code for bad input.
+pub const EXIT_BAD_INPUT: i32 = 2;
+/// Exit code for a failed gate or simulation.
+pub const EXIT_FAILED: i32 = 1;
+
+/// An error that maps to exit code 2.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct BadInput(pub String);
+
+#[derive(Parser)]
+#[command(
+    name = "gspm",
+    version,
+    about = "Verification harness for SPH, CSPM and GSPM on 1D shock and detonation problems",
+    after_help = "Examples:\n  gspm run shock-tube --scheme gspm --out out/st\n  gspm verify --quick --out /tmp/reports\n  gspm variants --scene tnt-slab\n  gspm performance --quick --out /tmp/perf\n  gspm exact riemann --left 1,0,1 --right 0.125,0,0.1 --t 0.25 --x 0.2,0.5,0.8 --x0 0.5"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run one scene with one method and write CSV snapshots and summary.json.
+    #[command(
+        after_help = "Examples:\n  gspm run discontinuous-function --scheme sph --out out/f\n  gspm run shock-tube --scheme gspm --particles 1600 --snapshots 0.1,0.2 --out out/st\n  gspm run shock-tube --variant gspm-conservative-muscl+summation --out out/best\n  gspm run shock-tube --scheme sph --viscosity-sound-speed book --out out/book\n  gspm run tnt-slab --scheme gspm --particles 1000 --snapshots 4e-6,12e-6 --out out/tnt"
+    )]
+    Run(run::RunArgs),
+    /// Run the verification catalog and write markdown reports, charts and summary.json.
+    #[command(
+        after_help = "Examples:\n  gspm verify            # the whole catalog into reports/\n  gspm verify --quick --out /tmp/quick"
+    )]
+    Verify(verify::VerifyArgs),
+    /// List the registered method variants (name, options, description, reference).
+    #[command(after_help = "Examples:\n  gspm variants\n  gspm variants --scene tnt-slab --json")]
+    Variants(variants::VariantsArgs),
+    /// Measure the hot path on this machine and write DIR/performance.md with its chart.
+    #[command(
+        after_help = "Examples:\n  gspm performance            # the full set into reports/ (several minutes)\n  gspm performance --quick --out /tmp/perf"
+    )]
+    Performance(performance::PerformanceArgs),
+    /// Exact reference solutions.
+    #[command(subcommand)]
+    Exact(exact::ExactCommand),
+}
+
+/// Parse and run; the exit code.
+pub fn main() -> i32 {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run(args) => run::run(args),
+        Command::Verify(args) => verify::verify(args),
+        Command::Variants(args) => variants::variants(args),
+        Command::Performance(args) => performance::performance(args),
+        Command::Exact(command) => exact::exact(command),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            if e.downcast_ref::<BadInput>().is_some() {
+                EXIT_BAD_INPUT
+            } else {
+                EXIT_FAILED
+            }
+        }
+    }
+}
+
+/// Bad input (exit 2) with this message.
+fn bad(message: impl Into<String>) -> anyhow::Error {
+    BadInput(message.into()).into()
+}
+
+/// Make sure `out` can be written, as bad input (exit 2) if not.
+fn prepare_out(out: &Path) -> Result<()> {
+    check_writable_dir(out).map_err(|e| {
+        bad(format!(
+            "output folder {} cannot be written: {e}",
+            out.display()
+        ))
+    })
+}

@@ -1,0 +1,45 @@
+//! `gspm variants [--scene S] [--json]`: the registry of named method variants.
+
+use anyhow::Result;
+use clap::Args;
+use gspm::methods::REGISTRY;
+use gspm::problems::refuses;
+use gspm::run::SceneName;
+
+#[derive(Args)]
+pub(super) struct VariantsArgs {
+    /// Only the variants this scene can run.
+    #[arg(long)]
+    scene: Option<SceneName>,
+    /// JSON: an array of {name, scheme, options, description, reference}.
+    #[arg(long)]
+    json: bool,
+}
+
+pub(super) fn variants(args: VariantsArgs) -> Result<i32> {
+    let listed: Vec<_> = REGISTRY
+        .iter()
+        .filter(|v| args.scene.is_none_or(|s| refuses(s, &v.method()).is_none()))
+        .collect();
+    if args.json {
+        let rows: Vec<_> = listed
+            .iter()
+            .map(|v| {
+                serde_json::json!({
+                    "name": v.name,
+                    "scheme": v.method().scheme,
+                    "options": v.method(),
+                    "description": v.description,
+                    "reference": v.reference,
+                })
+            })
+            .collect();
+        println!("{}", serde_json::to_string_pretty(&rows)?);
+    } else {
+        let width = listed.iter().map(|v| v.name.len()).max().unwrap_or(0);
+        for v in &listed {
+            println!("{:width$}  {} ({})", v.name, v.description, v.reference);
+        }
+    }
+    Ok(0)
+}

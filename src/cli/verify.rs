@@ -1,0 +1,41 @@
+//! `gspm verify`: run the catalog, write the reports, exit 1 if a gate fails.
+
+use super::{BadInput, EXIT_FAILED, prepare_out};
+use anyhow::Result;
+use clap::Args;
+use gspm::harness::{catalog, verify};
+use std::path::PathBuf;
+
+#[derive(Args)]
+pub(super) struct VerifyArgs {
+    /// Run the reduced catalog (fast enough for cargo test).
+    #[arg(long)]
+    quick: bool,
+    /// Output folder.
+    #[arg(long, default_value = "reports")]
+    out: PathBuf,
+    /// Catalog folder (default: ./verification, else the crate's own).
+    #[arg(long)]
+    catalog: Option<PathBuf>,
+}
+
+pub(super) fn verify(args: VerifyArgs) -> Result<i32> {
+    let dir = args.catalog.unwrap_or_else(catalog::default_dir);
+    let out = &args.out;
+    // check the catalog before creating the output folder
+    verify::load_catalog(&dir).map_err(|e| anyhow::Error::new(BadInput(format!("{e}"))))?;
+    let existed = out.exists();
+    prepare_out(out)?;
+    let outcome = verify::run(args.quick, out, &dir).map_err(|e| {
+        if e.downcast_ref::<verify::BadCatalog>().is_some() {
+            // nothing was written yet: leave no empty output folder behind
+            if !existed {
+                let _ = std::fs::remove_dir(out);
+            }
+            anyhow::Error::new(BadInput(format!("{e:#}")))
+        } else {
+            e
+        }
+    })?;
+    Ok(if outcome.all_passed { 0 } else { EXIT_FAILED })
+}

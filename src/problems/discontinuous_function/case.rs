@@ -1,0 +1,137 @@
+//! `gspm run discontinuous-function`: the request validated into a [`FunctionScene`], the
+//! static estimates, and their CSV and summary.
+
+use super::{Field, FunctionScene};
+use crate::failure::FailureCause;
+use crate::integrator::run::Outcome;
+use crate::methods::{Scheme, SchemeOptions};
+use crate::run::output::{CaseOutput, finish};
+use crate::run::request::{InputError, MAX_PARTICLES, RunRequest, SceneName, out_of_range};
+use crate::run::summary::RunSummary;
+use std::collections::BTreeMap;
+use std::time::Instant;
+
+/// Validate a `discontinuous-function` request: the scene and the scheme whose static
+/// operators it reads (the scene has no time loop, so no other option applies).
+pub fn prepare(req: &RunRequest) -> Result<(FunctionScene, Scheme), InputError> {
+    let method = req.method();
+    if let Some(reason) = refuses(&method) {
+        return Err(InputError::MethodNotApplicable {
+            method: method.to_string(),
+            scene: SceneName::DiscontinuousFunction.name().into(),
+            reason,
+        });
+    }
+    Ok((scene(req)?, method.scheme))
+}
+
+/// Why the function scene cannot evaluate `method`, if it cannot: it reads a scheme's static
+/// operators only, so any option besides the scheme's paper form is refused.
+pub fn refuses(method: &SchemeOptions) -> Option<String> {
+    (*method != SchemeOptions::paper(method.scheme)).then(|| {
+        format!(
+            "the function scene reads only a scheme's static operators (eqs 1-2, 8-9); \
+             options apply to time-dependent runs (use '{}')",
+            method.scheme
+        )
+    })
+}
+
+fn scene(req: &RunRequest) -> Result<FunctionScene, InputError> {
+    let scene_name = SceneName::DiscontinuousFunction.name();
+    for (given, option) in [
+        (req.t_end.is_some(), "--t-end"),
+        (!req.snapshots.is_empty(), "--snapshots"),
+        (req.dt.is_some(), "--dt"),
+        (req.h.is_some(), "--h (use --h-ratio)"),
+        (req.gas.any(), "[gas]"),
+    ] {
+        if given {
+            return Err(InputError::NotApplicable {
+                option: option.into(),
+                scene: scene_name.into(),
+            });
+        }
+    }
+    let mut scene = FunctionScene::default();
+    if let Some(n) = req.particles {
+        if !(4..=MAX_PARTICLES).contains(&n) {
+            return Err(out_of_range(
+                "--particles",
+                n,
+                &format!("an integer from 4 (two particles at each boundary) to {MAX_PARTICLES}"),
+            ));
+        }
+        scene.particles = n as usize;
+    }
+    if let Some(r) = req.h_ratio {
+        scene.h_ratio = r;
+    }
+    Ok(scene)
+}
+
+/// Evaluate the scene with `scheme` and build its files and summary.
+pub fn run(scene: &FunctionScene, scheme: Scheme) -> CaseOutput {
+    let scene_name = SceneName::DiscontinuousFunction.name();
+    let start = Instant::now();
+    let result = scene.run(scheme);
+    let wall = start.elapsed().as_secs_f64();
+    let pairs = result.as_ref().map_or(0, |r| r.pairs as u64);
+    let mut errors = BTreeMap::new();
+    let (files, outcome) = match result {
+        Ok(r) => {
+            let e = r.errors(scene.field);
+            errors.insert("f".into(), e.overall.f);
+            errors.insert("fx".into(), e.overall.fx);
+            errors.insert("f.boundary".into(), e.boundary.f);
+            errors.insert("fx.boundary".into(), e.boundary.fx);
+            if let Some(j) = e.jump {
+                errors.insert("f.jump".into(), j.f);
+                errors.insert("fx.jump".into(), j.fx);
+            }
+            errors.insert("f.interior".into(), e.interior.f);
+            errors.insert("fx.interior".into(), e.interior.fx);
+            let mut csv = String::from("x,f,fx,f_exact,fx_exact\n");
+            for i in 0..r.x.len() {
+                csv.push_str(&format!(
+                    "{},{},{},{},{}\n",
+                    r.x[i], r.estimate.f[i], r.estimate.fx[i], r.f_exact[i], r.fx_exact[i]
+                ));
+            }
+            (
+                vec![("final.csv".to_string(), csv)],
+                Outcome::Completed { time: 0.0 },
+            )
+        }
+        Err(_) => (
+            Vec::new(),
+            Outcome::Failed {
+                cause: FailureCause::VanishingDenominator,
+                time: 0.0,
+            },
+        ),
+    };
+    let summary = RunSummary {
+        scene: scene_name.into(),
+        scheme: scheme.name().into(),
+        particles: scene.particles,
+        steps: 0,
+        t_end: 0.0,
+        wall_seconds: wall,
+        pair_interactions: pairs,
+        errors,
+        energy: None,
+        conservation: None,
+        outcome,
+        details: serde_json::json!({
+            "field": match scene.field { Field::Discontinuous => "eq-24", Field::Sine => "sine" },
+            "dx": scene.dx(),
+            "h": scene.h_ratio * scene.dx(),
+            "h_over_dx": scene.h_ratio,
+            "boundary_region": "the two particles nearest each end",
+            "jump_region": "particles within 2h of x = 0.5",
+            "interior_region": "particles farther than 2h from both ends and from the jump",
+        }),
+    };
+    finish(files, summary)
+}

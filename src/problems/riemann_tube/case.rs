@@ -1,0 +1,200 @@
+//! `gspm run` on a Riemann tube (the shock tube, Toro's tests): the request validated into a
+//! scene and its exact solution (solved once), the run, and its files and summary.
+
+use super::RiemannScene;
+use super::measure::measure;
+use crate::measure::norms::ErrorNorms;
+use crate::methods::SchemeOptions;
+use crate::problems::Problem;
+use crate::problems::riemann_tube::PAPER_PARTICLES;
+use crate::riemann::exact::RiemannSolution;
+use crate::run::output::{CaseOutput, budget_summaries, finish, particles_csv};
+use crate::run::request::{
+    GasRequest, InputError, MAX_PARTICLES, RunRequest, SceneName, Snapshot, out_of_range,
+};
+use crate::run::summary::RunSummary;
+use std::collections::BTreeMap;
+
+/// The Riemann scene a request describes (shock tube or Toro test), validated.
+pub fn scene(
+    scene: SceneName,
+    req: &RunRequest,
+) -> Result<(RiemannScene, RiemannSolution), InputError> {
+    if req.h_ratio.is_some() {
+        return Err(InputError::NotApplicable {
+            option: "--h-ratio (use --h)".into(),
+            scene: scene.name().into(),
+        });
+    }
+    let mut s = match scene {
+        SceneName::ShockTube => {
+            let n = req.particles.unwrap_or(PAPER_PARTICLES as i64);
+            if n <= 0 || n % PAPER_PARTICLES as i64 != 0 || n > MAX_PARTICLES {
+                return Err(out_of_range(
+                    "--particles",
+                    n,
+                    &format!(
+                        "a positive multiple of 400 up to {MAX_PARTICLES} (N = 400k keeps the 4:1 layout; h and dt scale by 1/k)"
+                    ),
+                ));
+            }
+            RiemannScene::paper((n / PAPER_PARTICLES as i64) as usize)
+        }
+        _ => {
+            let number = match scene {
+                SceneName::Toro1 => 1,
+                SceneName::Toro2 => 2,
+                SceneName::Toro3 => 3,
+                SceneName::Toro4 => 4,
+                _ => 5,
+            };
+            let n = req.particles.unwrap_or(200);
+            if !(20..=MAX_PARTICLES / 4).contains(&n) {
+                return Err(out_of_range(
+                    "--particles",
+                    n,
+                    &format!("particles per unit length, 20 to {}", MAX_PARTICLES / 4),
+                ));
+            }
+            RiemannScene::toro(number, n as usize).expect("Toro tests 1-5 exist")
+        }
+    };
+    apply_gas(&mut s, &req.gas)?;
+    let exact = s.exact().map_err(|_| {
+        out_of_range(
+            "gas",
+            "these states",
+            "states the exact Riemann solver can solve",
+        )
+    })?;
+    if let Some(t) = req.t_end {
+        s.t_end = t;
+    }
+    if let Some(h) = req.h {
+        s.h = h;
+    }
+    if let Some(dt) = req.dt {
+        s.dt = dt;
+    }
+    if s.dt > s.t_end {
+        return Err(out_of_range(
+            "--dt",
+            s.dt,
+            &format!("at most t_end = {}", s.t_end),
+        ));
+    }
+    if let Some(Snapshot { text, .. }) = req.snapshots.iter().find(|s_| s_.t > s.t_end) {
+        return Err(out_of_range(
+            "--snapshots",
+            text,
+            &format!("times in (0, t_end = {}]", s.t_end),
+        ));
+    }
+    Ok((s, exact))
+}
+
+/// Gas and initial states from the request, validated.
+fn apply_gas(s: &mut RiemannScene, gas: &GasRequest) -> Result<(), InputError> {
+    if let Some(g) = gas.gamma {
+        if !(g.is_finite() && g > 1.0) {
+            return Err(out_of_range("gamma", g, "a finite number > 1"));
+        }
+        s.gamma = g;
+        s.left.gamma = g;
+        s.right.gamma = g;
+    }
+    for (name, given, side) in [
+        ("left", gas.left, &mut s.left),
+        ("right", gas.right, &mut s.right),
+    ] {
+        let Some([rho, v, p]) = given else { continue };
+        if !(rho.is_finite() && rho > 0.0) {
+            return Err(out_of_range(
+                &format!("{name} density"),
+                rho,
+                "a finite number > 0",
+            ));
+        }
+        if !v.is_finite() {
+            return Err(out_of_range(
+                &format!("{name} velocity"),
+                v,
+                "a finite number",
+            ));
+        }
+        if !(p.is_finite() && p > 0.0) {
+            return Err(out_of_range(
+                &format!("{name} pressure"),
+                p,
+                "a finite number > 0",
+            ));
+        }
+        side.rho = rho;
+        side.u = v;
+        side.p = p;
+    }
+    Ok(())
+}
+
+/// Run a validated Riemann case and build its files and summary.
+pub fn run(
+    scene: &RiemannScene,
+    exact: &RiemannSolution,
+    method: SchemeOptions,
+    req: &RunRequest,
+) -> CaseOutput {
+    let record = scene.run(
+        method,
+        &req.snapshot_times(),
+        req.neighbors.unwrap_or_default(),
+    );
+    let mut files = Vec::new();
+    let mut details_last_good = None;
+    for Snapshot { text, t } in &req.snapshots {
+        if let Some((_, state)) = record.snapshots.iter().find(|(ts, _)| ts == t) {
+            files.push((format!("t_{text}.csv"), particles_csv(state)));
+        }
+    }
+    if let Some((t, state)) = &record.last_good {
+        // a breakdown keeps the last healthy state for diagnosis
+        files.push(("last_good.csv".into(), particles_csv(state)));
+        details_last_good = Some(*t);
+    }
+    if let Some(state) = &record.final_state {
+        files.push(("final.csv".into(), particles_csv(state)));
+    }
+    let mut errors: BTreeMap<String, ErrorNorms> = BTreeMap::new();
+    let window = scene.window(scene.t_end);
+    let mut details = serde_json::json!({
+        "window": [window.0, window.1],
+        "h": scene.h,
+        "dt": scene.dt,
+        "options": method,
+        "waves_inside_window": scene.waves_inside(exact, scene.t_end),
+    });
+    if let Some(state) = &record.final_state {
+        let m = measure(state, exact, &scene.gas(), scene.x0, scene.t_end, window);
+        errors = m.errors.clone();
+        details["metrics"] = serde_json::to_value(&m).expect("metrics serialise");
+    }
+    if let Some(f) = &record.failure {
+        details["failure"] = serde_json::to_value(f).expect("failure serialises");
+        details["last_good_time"] = serde_json::json!(details_last_good);
+    }
+    let (energy, conservation) = budget_summaries(&record.budgets, record.final_state.as_ref());
+    let summary = RunSummary {
+        scene: scene.name.into(),
+        scheme: method.to_string(),
+        particles: scene.particle_count(),
+        steps: record.steps,
+        t_end: scene.t_end,
+        wall_seconds: record.wall_seconds,
+        pair_interactions: record.pair_interactions,
+        errors,
+        energy,
+        conservation,
+        outcome: record.outcome(scene.t_end),
+        details,
+    };
+    finish(files, summary)
+}

@@ -1,0 +1,483 @@
+//! `gspm run tnt-slab`: the TNT slab of section 5.3 ([`TntSlab`]) as a case: validation of the
+//! request, the run, CSV snapshots and `summary.json` with the energy block and the
+//! measurements of [`crate::problems::tnt_slab::measure`].
+
+use super::measure::{
+    DetonationMetrics, EnergyBudget, exact_kinetic_energy, measure, weak_detonation,
+};
+use super::reference::{gamma3_cj_density, gamma3_cj_pressure};
+use super::{MAX_PARTICLES, MIN_PARTICLES, TntSlab, TntSlabError, particles_rule};
+use crate::eos::Jwl;
+use crate::methods::SchemeOptions;
+use crate::problems::Problem;
+use crate::run::output::{CaseOutput, budget_summaries, finish, particles_csv};
+use crate::run::request::{InputError, RunRequest, Snapshot, out_of_range};
+use crate::run::summary::RunSummary;
+use std::collections::BTreeMap;
+
+/// Refuse the TNT-slab options for another scene.
+pub fn reject_for_other_scenes(req: &RunRequest, scene: &str) -> Result<(), InputError> {
+    if req.detonation.any() {
+        return Err(InputError::NotApplicable {
+            option: "--jwl/--e0/--detonation-speed/--detonation-point/--burn-*".into(),
+            scene: scene.into(),
+        });
+    }
+    Ok(())
+}
+
+fn from_scene_error(e: TntSlabError) -> InputError {
+    match e {
+        TntSlabError::Jwl(e) => out_of_range(&format!("--jwl {}", e.name), e.value, e.allowed),
+        TntSlabError::OutOfRange {
+            name,
+            value,
+            allowed,
+        } => {
+            let flag = match name {
+                "particles" => "--particles",
+                "detonation point" => "--detonation-point",
+                "detonation speed" => "--detonation-speed",
+                "e0" => "--e0",
+                "h0" => "--h",
+                "burn width" => "--burn-cells",
+                "dt" => "--dt",
+                "t_end" => "--t-end",
+                other => other,
+            };
+            out_of_range(flag, value, &allowed)
+        }
+        TntSlabError::Reference(e) => out_of_range(
+            "the JWL set, --e0 and --detonation-speed",
+            "(given)",
+            &format!("a set with an exact detonation reference: {e}"),
+        ),
+    }
+}
+
+/// The scene a request describes, validated.
+pub fn scene(req: &RunRequest) -> Result<TntSlab, InputError> {
+    let d = &req.detonation;
+    let n = req.particles.unwrap_or(1000);
+    if !(MIN_PARTICLES as i64..=MAX_PARTICLES as i64).contains(&n) {
+        return Err(out_of_range("--particles", n, &particles_rule()));
+    }
+    let mut s = TntSlab::with_particles(n as usize);
+    if let Some(values) = &d.jwl {
+        let [a, b, r1, r2, omega, rho0] = values[..] else {
+            return Err(out_of_range(
+                "--jwl",
+                values
+                    .iter()
+                    .map(|v| v.to_string())
+                    .collect::<Vec<_>>()
+                    .join(","),
+                &format!("six numbers A,B,R1,R2,OMEGA,RHO0 (got {})", values.len()),
+            ));
+        };
+        s.jwl = Jwl {
+            a,
+            b,
+            r1,
+            r2,
+            omega,
+            rho0,
+        };
+    }
+    if let Some(e0) = d.e0 {
+        s.e0 = e0;
+    }
+    if let Some(v) = d.detonation_speed {
+        s.detonation_speed = v;
+    }
+    if let Some(x) = d.detonation_point {
+        s.detonation_point = x;
+    }
+    if let Some(k) = d.burn_cells {
+        s.burn_width = k * s.dx();
+    }
+    if let Some(c) = d.burn_sound_speed {
+        s.burn_sound_speed = c;
+    }
+    match (req.h, req.h_ratio) {
+        (Some(_), Some(_)) => {
+            return Err(out_of_range(
+                "--h",
+                "given with --h-ratio",
+                "one of --h (h0 in m) and --h-ratio (h0/dx)",
+            ));
+        }
+        (Some(h), None) => s.h0 = h,
+        (None, Some(r)) => s.h0 = r * s.dx(),
+        (None, None) => {}
+    }
+    if let Some(t) = req.t_end {
+        s.t_end = t;
+    }
+    if let Some(dt) = req.dt {
+        s.dt = dt;
+    }
+    s.validate().map_err(from_scene_error)?;
+    if let Some(Snapshot { text, .. }) = req.snapshots.iter().find(|snap| snap.t > s.t_end) {
+        return Err(out_of_range(
+            "--snapshots",
+            text,
+            &format!("times in (0, t_end = {}]", s.t_end),
+        ));
+    }
+    Ok(s)
+}
+
+/// Validate a `tnt-slab` request: the scene and the method as the slab runs it (`h` evolved
+/// by eq. 28); a method the slab refuses is bad input.
+pub fn prepare(req: &RunRequest) -> Result<(TntSlab, SchemeOptions), InputError> {
+    if req.gas.any() {
+        return Err(InputError::NotApplicable {
+            option: "[gas]".into(),
+            scene: "tnt-slab".into(),
+        });
+    }
+    let scene = scene(req)?;
+    let method = scene.method(req.method());
+    if let Some(reason) = scene.refuses(&method) {
+        return Err(InputError::MethodNotApplicable {
+            method: method.to_string(),
+            scene: "tnt-slab".into(),
+            reason,
+        });
+    }
+    Ok((scene, method))
+}
+
+/// The reference figures of a scene for `summary.json` and reports.
+pub fn reference_details(scene: &TntSlab) -> serde_json::Value {
+    let Ok(reference) = scene.reference() else {
+        return serde_json::Value::Null;
+    };
+    let cj = reference.cj();
+    let (rho_p, p_p, c_p, e_p) = reference.plateau();
+    let weak = weak_detonation(
+        &scene.jwl,
+        scene.e0,
+        scene.detonation_speed,
+        scene.jwl.rho0 / cj.rho,
+    );
+    serde_json::json!({
+        "cj": {"p": cj.p, "rho": cj.rho, "u": cj.u, "c": cj.c, "e": cj.e, "d": cj.d},
+        "plateau": {"p": p_p, "rho": rho_p, "c": c_p, "e": e_p},
+        "front_speed": scene.detonation_speed,
+        "gamma3_estimate": {
+            "p": gamma3_cj_pressure(scene.jwl.rho0, scene.detonation_speed),
+            "rho": gamma3_cj_density(scene.jwl.rho0),
+        },
+        "weak_detonation_at_front_speed": weak.map(|(p, rho, u)| serde_json::json!({"p": p, "rho": rho, "u": u})),
+    })
+}
+
+fn metrics_json(m: &DetonationMetrics) -> serde_json::Value {
+    serde_json::to_value(m).expect("metrics serialise")
+}
+
+/// Run a validated TNT-slab case and build its files and summary.
+pub fn run(scene: &TntSlab, options: SchemeOptions, req: &RunRequest) -> CaseOutput {
+    let record = scene.run(
+        options,
+        &req.snapshot_times(),
+        req.neighbors.unwrap_or_default(),
+    );
+    let reference = scene
+        .reference()
+        .expect("validated scenes have a reference");
+    let mut files = Vec::new();
+    for Snapshot { text, t } in &req.snapshots {
+        if let Some((_, state)) = record.snapshots.iter().find(|(ts, _)| ts == t) {
+            files.push((format!("t_{text}.csv"), particles_csv(state)));
+        }
+    }
+    if let Some(state) = &record.final_state {
+        files.push(("final.csv".into(), particles_csv(state)));
+    }
+    let budget = EnergyBudget::new(scene, &record.budgets);
+    let last = |v: &[f64]| v.last().copied().unwrap_or(f64::NAN);
+    let first = |v: &[f64]| v.first().copied().unwrap_or(f64::NAN);
+    let exact_kinetic =
+        exact_kinetic_energy(scene, &reference, last(&budget.time), 20_000) / budget.mass;
+    let mut details = serde_json::json!({
+        "dx": scene.dx(),
+        "h0": scene.h0,
+        "h_update": "eq. (28)",
+        "dt": scene.dt,
+        "options": options,
+        "burn": {
+            "detonation_point": scene.detonation_point,
+            "speed": scene.detonation_speed,
+            "ramp": "F = clamp((D t - |X - x_d|) / w + 1/2, 0, 1), X the initial position",
+            "width": scene.burn_width,
+            "width_over_dx": scene.burn_width / scene.dx(),
+            "sound_speed": scene.burn_sound_speed,
+            "e0": scene.e0,
+            "jwl": {"a": scene.jwl.a, "b": scene.jwl.b, "r1": scene.jwl.r1, "r2": scene.jwl.r2,
+                    "omega": scene.jwl.omega, "rho0": scene.jwl.rho0},
+        },
+        "reference": reference_details(scene),
+        "regions": {
+            "errors": "behind the front: |x - x_d| <= D t - 4 h0 and clear of the free ends",
+            "errors.all": "every particle at least 2 h0 from each end (after the front reaches an end, also farther than D (t - t_e) + 2 h0 from it)",
+        },
+        "energy_budget": {
+            "per_unit_mass": {
+                "initial": first(&budget.total_per_mass),
+                "final": last(&budget.total_per_mass),
+                "internal_final": last(&budget.internal_per_mass),
+                "kinetic_final": last(&budget.kinetic_per_mass),
+                "kinetic_final_exact": exact_kinetic,
+            },
+            "per_initial_volume": {
+                "initial": budget.per_initial_volume(first(&budget.total_per_mass)),
+                "final": budget.per_initial_volume(last(&budget.total_per_mass)),
+            },
+            "final_relative_change": budget.final_relative_change,
+            "levels": budget.time.len(),
+        },
+    });
+    let mut errors = BTreeMap::new();
+    if let Some(state) = &record.final_state {
+        let m = measure(scene, &reference, state, scene.t_end);
+        errors = m.errors.clone();
+        details["metrics"] = metrics_json(&m);
+    }
+    details["snapshots"] = serde_json::Value::Array(
+        record
+            .snapshots
+            .iter()
+            .map(|(t, s)| metrics_json(&measure(scene, &reference, s, *t)))
+            .collect(),
+    );
+    if let Some(f) = &record.failure {
+        details["failure"] = serde_json::to_value(f).expect("failure serialises");
+    }
+    let (energy, conservation) = budget_summaries(&record.budgets, record.final_state.as_ref());
+    let summary = RunSummary {
+        scene: "tnt-slab".into(),
+        scheme: options.to_string(),
+        particles: scene.particles,
+        steps: record.steps,
+        t_end: scene.t_end,
+        wall_seconds: record.wall_seconds,
+        pair_interactions: record.pair_interactions,
+        errors,
+        energy,
+        conservation,
+        outcome: record.outcome(scene.t_end),
+        details,
+    };
+    finish(files, summary)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::methods::{GspmForm, Scheme};
+    use crate::neighbors::SearchMethod;
+    use crate::problems::{Case, prepare as prepare_case};
+    use crate::run::SceneName;
+
+    fn request() -> RunRequest {
+        RunRequest {
+            scene: Some(SceneName::TntSlab),
+            scheme: Some(Scheme::Sph),
+            ..RunRequest::default()
+        }
+    }
+
+    fn run_record(
+        scene: &TntSlab,
+        options: SchemeOptions,
+        snapshots: &[f64],
+        search: SearchMethod,
+    ) -> crate::integrator::run::RunRecord {
+        scene.run(options, snapshots, search)
+    }
+
+    fn run_case(req: &RunRequest) -> Result<CaseOutput, InputError> {
+        Ok(prepare_case(req)?.run())
+    }
+
+    fn rejected(req: &RunRequest) -> String {
+        match prepare_case(req) {
+            Err(e) => e.to_string(),
+            Ok(_) => panic!("request accepted: {req:?}"),
+        }
+    }
+
+    #[test]
+    fn defaults_are_the_papers() {
+        let Case::Tnt(scene, options) = prepare_case(&request()).unwrap().case else {
+            panic!("not a TNT case");
+        };
+        assert_eq!(scene.particles, 1000);
+        assert_eq!(scene.dt, 1e-9);
+        assert!((scene.h0 - 3e-4).abs() < 1e-18);
+        assert_eq!(scene.t_end, 14.4e-6);
+        assert_eq!(scene.detonation_speed, 6930.0);
+        assert!(options.evolve_smoothing_length);
+        let mut req = request();
+        req.particles = Some(4000);
+        req.h_ratio = Some(2.0);
+        req.detonation.burn_cells = Some(3.0);
+        let (scene, _) = prepare(&req).unwrap();
+        assert_eq!(scene.dt, 2.5e-10);
+        assert!((scene.h0 - 2.0 * 5e-5).abs() < 1e-18);
+        assert!((scene.burn_width - 1.5e-4).abs() < 1e-18);
+    }
+
+    #[test]
+    fn bad_input_is_rejected_with_the_flag_named() {
+        let mut req = request();
+        req.particles = Some(10);
+        assert!(rejected(&req).contains("--particles"), "{}", rejected(&req));
+        assert!(rejected(&req).contains("kernel supports"));
+        req.particles = Some(-5);
+        assert!(rejected(&req).contains("--particles"));
+        let mut req = request();
+        req.detonation.detonation_point = Some(0.25);
+        assert!(rejected(&req).contains("--detonation-point"));
+        req.detonation.detonation_point = Some(f64::NAN);
+        assert!(rejected(&req).contains("--detonation-point"));
+        let mut req = request();
+        req.detonation.jwl = Some(vec![1.0, 2.0, 3.0]);
+        assert!(rejected(&req).contains("six numbers"));
+        let tnt = [3.712e11, 3.231e9, 4.15, 0.95, 0.30, 1630.0];
+        for (k, name) in ["A", "B", "R1", "R2", "omega", "rho0"].iter().enumerate() {
+            for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+                let mut v = tnt.to_vec();
+                v[k] = bad;
+                let mut req = request();
+                req.detonation.jwl = Some(v);
+                let msg = rejected(&req);
+                assert!(msg.contains(&format!("--jwl {name}")), "{msg}");
+            }
+        }
+        let mut req = request();
+        req.detonation.jwl = Some(tnt.to_vec());
+        prepare_case(&req).unwrap();
+        for (field, flag) in [(0, "--e0"), (1, "--detonation-speed"), (2, "--burn-cells")] {
+            let mut req = request();
+            match field {
+                0 => req.detonation.e0 = Some(-1.0),
+                1 => req.detonation.detonation_speed = Some(0.0),
+                _ => req.detonation.burn_cells = Some(-2.0),
+            }
+            assert!(rejected(&req).contains(flag), "{}", rejected(&req));
+        }
+        let mut req = request();
+        req.detonation.detonation_speed = Some(1000.0); // slower than the plateau's sound speed
+        assert!(rejected(&req).contains("reference"));
+        let mut req = request();
+        req.h = Some(1e-4);
+        req.h_ratio = Some(1.5);
+        assert!(rejected(&req).contains("--h"));
+        let mut req = request();
+        req.snapshots = vec![Snapshot::parse("20e-6").unwrap()];
+        assert!(rejected(&req).contains("--snapshots"));
+        // the TNT options do not apply to other scenes
+        let mut req = request();
+        req.scene = Some(SceneName::ShockTube);
+        req.detonation.detonation_point = Some(0.0);
+        assert!(rejected(&req).contains("does not apply"));
+    }
+
+    #[test]
+    fn a_short_run_writes_snapshots_and_the_energy_block() {
+        let mut req = request();
+        req.particles = Some(100);
+        req.t_end = Some(2e-6);
+        req.snapshots = vec![Snapshot::parse("1e-6").unwrap()];
+        let out = run_case(&req).unwrap();
+        assert!(!out.failed());
+        let names: Vec<&str> = out.files.iter().map(|f| f.0.as_str()).collect();
+        assert_eq!(names, ["t_1e-6.csv", "final.csv", "summary.json"]);
+        assert!(out.files[0].1.starts_with("x,m,rho,v,p,e,h\n"));
+        assert_eq!(out.files[0].1.lines().count(), 101);
+        let json: serde_json::Value = serde_json::from_str(&out.files[2].1).unwrap();
+        assert_eq!(json["scene"], "tnt-slab");
+        assert_eq!(json["particles"], 100);
+        assert_eq!(json["steps"], 200); // dt = 1e-9 * 1000/100
+        let energy = &json["energy"];
+        let (e0, e1) = (
+            energy["initial"].as_f64().unwrap(),
+            energy["final"].as_f64().unwrap(),
+        );
+        assert!((e0 - 1630.0 * 0.2 * 4.29e6).abs() < 1e-6 * e0);
+        assert!((e1 - e0).abs() < 1e-5 * e0);
+        assert!(energy["max_relative_drift"].as_f64().unwrap() < 1e-5);
+        for q in ["p", "rho", "v"] {
+            assert!(json["errors"][q]["l1"].as_f64().unwrap() >= 0.0, "{q}");
+        }
+        let per_mass = &json["details"]["energy_budget"]["per_unit_mass"];
+        assert!((per_mass["initial"].as_f64().unwrap() - 4.29e6).abs() < 1e-3);
+        let per_volume = &json["details"]["energy_budget"]["per_initial_volume"];
+        assert!((per_volume["initial"].as_f64().unwrap() - 6.9927e9).abs() < 1.0);
+        assert_eq!(json["details"]["snapshots"].as_array().unwrap().len(), 1);
+        assert_eq!(json["outcome"]["status"], "ok");
+    }
+
+    #[test]
+    fn conservative_schemes_keep_the_total_energy_and_the_paper_form_does_not() {
+        let mut scene = TntSlab::with_particles(200);
+        scene.t_end = 3e-6;
+        let run = |options: SchemeOptions| {
+            let r = run_record(&scene, options, &[], SearchMethod::Sorted);
+            assert!(r.failure.is_none(), "{:?}", r.failure);
+            EnergyBudget::new(&scene, &r.budgets)
+        };
+        let sph = run(TntSlab::options(Scheme::Sph));
+        let mut conservative = TntSlab::options(Scheme::Gspm);
+        conservative.gspm_form = GspmForm::Conservative;
+        let gspm_c = run(conservative);
+        let gspm = run(TntSlab::options(Scheme::Gspm));
+        for b in [&sph, &gspm_c] {
+            assert!(
+                b.max_relative_drift < 1e-5,
+                "drift {}",
+                b.max_relative_drift
+            );
+            assert_eq!(b.time.len(), 600); // one level per step (dt = 5e-9 s at N = 200), t = 0 included
+            assert!((b.total_per_mass[0] - 4.29e6).abs() < 1e-3);
+            assert!((b.per_initial_volume(b.total_per_mass[0]) - 6.9927e9).abs() < 1.0);
+            // chemical energy turns into kinetic energy
+            let k = *b.kinetic_per_mass.last().unwrap();
+            assert!(k > 1e4 && k < 1e6, "kinetic {k}");
+            let i_end = *b.internal_per_mass.last().unwrap();
+            assert!((i_end + k - 4.29e6).abs() < 1e-4 * 4.29e6);
+        }
+        // The paper's eqs 18-23 lose energy at the front (the study's finding, 1.8 % per us).
+        assert!(
+            gspm.final_relative_change < -0.01,
+            "{}",
+            gspm.final_relative_change
+        );
+    }
+
+    #[test]
+    fn energy_sources_add_up_and_vanish_for_sph() {
+        use crate::problems::tnt_slab::measure::energy_sources;
+        let mut scene = TntSlab::with_particles(200);
+        scene.t_end = 3e-6;
+        for (options, conservative) in [
+            (TntSlab::options(Scheme::Sph), true),
+            (TntSlab::options(Scheme::Gspm), false),
+        ] {
+            let r = run_record(&scene, options, &[2e-6], SearchMethod::Sorted);
+            let s = energy_sources(&scene, &options, &r.snapshots[0].1, 2e-6).unwrap();
+            assert!((s.total - s.kinetic - s.internal).abs() <= 1e-9 * s.kinetic.abs());
+            assert!((s.total - s.front - s.behind).abs() <= 1e-9 * s.kinetic.abs());
+            if conservative {
+                assert!(s.total.abs() <= 1e-9 * s.kinetic.abs(), "{s:?}");
+            } else {
+                assert!(s.total < -0.5 * s.kinetic.abs(), "{s:?}");
+                assert!(s.front.abs() > 10.0 * s.behind.abs(), "{s:?}");
+            }
+        }
+    }
+}

@@ -1,0 +1,11 @@
+//! The vocabulary of one `gspm run`: what is asked ([`request`]), what comes back
+//! ([`output`], [`summary`]) and how files are written ([`atomic`]). The problems
+//! ([`crate::problems`]) turn a request into a run and its output.
+
+pub mod atomic;
+pub mod output;
+pub mod request;
+pub mod summary;
+
+pub use output::CaseOutput;
+pub use request::{InputError, RunRequest, SceneName};
