@@ -40,7 +40,7 @@ enum Command {
     #[command(
         after_help = "Examples:\n  gspm run discontinuous-function --scheme sph --out out/f\n  gspm run shock-tube --scheme gspm --particles 1600 --snapshots 0.1,0.2 --out out/st\n  gspm run shock-tube --variant gspm-conservative-muscl+summation --out out/best\n  gspm run shock-tube --scheme sph --viscosity-sound-speed book --out out/book\n  gspm run tnt-slab --scheme gspm --particles 1000 --snapshots 4e-6,12e-6 --out out/tnt"
     )]
-    Run(run::RunArgs),
+    Run(Box<run::RunArgs>),
     /// Run the verification catalog and write markdown reports, charts and summary.json.
     #[command(
         after_help = "Examples:\n  gspm verify            # the whole catalog into reports/\n  gspm verify --quick --out /tmp/quick"
@@ -63,7 +63,7 @@ enum Command {
 pub fn main() -> i32 {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Run(args) => run::run(args),
+        Command::Run(args) => run::run(*args),
         Command::Verify(args) => verify::verify(args),
         Command::Variants(args) => variants::variants(args),
         Command::Performance(args) => performance::performance(args),
