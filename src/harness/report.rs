@@ -1,4 +1,10 @@
-//! Small helpers for markdown reports: tables and number formatting.
+//! Small helpers for markdown reports: tables and number formatting, and the report builder
+//! that the studies' sections share.
+
+use super::order::{OrderFit, observed_order};
+use super::plot::{Chart, render_svg};
+use super::studies::{StudyResult, record_order};
+use std::collections::BTreeMap;
 
 /// A markdown table from a header and rows.
 pub fn table(header: &[&str], rows: &[Vec<String>]) -> String {
@@ -37,4 +43,163 @@ pub fn round6(v: f64) -> f64 {
     let digits = 5 - v.abs().log10().floor() as i32;
     let scale = 10f64.powi(digits);
     (v * scale).round() / scale
+}
+
+/// How an order-table row shows a fit (see [`Report::order_row`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OrderCells {
+    /// Slope and 95 % interval to 3 decimals, then the pairwise orders to 2.
+    WithPairwise,
+    /// Slope and 95 % interval to 2 decimals.
+    Brief,
+}
+
+/// A study's report under construction: its markdown, metrics, golden values and charts,
+/// with the patterns the study sections share. [`Report::finish`] makes it a
+/// [`StudyResult`].
+#[derive(Debug, Clone, Default)]
+pub struct Report {
+    /// The report body so far.
+    pub markdown: String,
+    /// Named figures that gates and claims refer to.
+    pub metrics: BTreeMap<String, f64>,
+    /// The rounded summary for golden snapshots.
+    pub golden: serde_json::Map<String, serde_json::Value>,
+    /// `(file name, SVG text)` of the charts the report links.
+    pub charts: Vec<(String, String)>,
+}
+
+impl Report {
+    /// An empty report.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// A report whose body starts with `text`.
+    pub fn starting_with(text: impl Into<String>) -> Self {
+        Self {
+            markdown: text.into(),
+            ..Self::default()
+        }
+    }
+
+    /// Append markdown text.
+    pub fn push(&mut self, text: &str) {
+        self.markdown.push_str(text);
+    }
+
+    /// Append a markdown table (see [`table`]).
+    pub fn table(&mut self, header: &[&str], rows: &[Vec<String>]) {
+        self.markdown.push_str(&table(header, rows));
+    }
+
+    /// Append a markdown table whose header is owned strings.
+    pub fn table_owned(&mut self, header: &[String], rows: &[Vec<String>]) {
+        let header: Vec<&str> = header.iter().map(String::as_str).collect();
+        self.table(&header, rows);
+    }
+
+    /// Set a metric.
+    pub fn metric(&mut self, key: impl Into<String>, value: f64) {
+        self.metrics.insert(key.into(), value);
+    }
+
+    /// A metric's value, if set.
+    pub fn get(&self, key: &str) -> Option<f64> {
+        self.metrics.get(key).copied()
+    }
+
+    /// A metric's value, NaN if not set.
+    pub fn get_or_nan(&self, key: &str) -> f64 {
+        self.get(key).unwrap_or(f64::NAN)
+    }
+
+    /// Set a golden value.
+    pub fn golden(&mut self, key: impl Into<String>, value: serde_json::Value) {
+        self.golden.insert(key.into(), value);
+    }
+
+    /// Render `chart` into `file` and link it under its title; a chart that cannot be
+    /// rendered is left out.
+    pub fn chart(&mut self, chart: &Chart, file: &str) {
+        let link = format!("![{}]({file})\n\n", chart.title);
+        self.chart_with(chart, file, &link);
+    }
+
+    /// Render `chart` into `file` and append `link` (the markdown that shows it); a chart
+    /// that cannot be rendered is left out, link included.
+    pub fn chart_with(&mut self, chart: &Chart, file: &str, link: &str) {
+        if let Ok(svg) = render_svg(chart) {
+            self.markdown.push_str(link);
+            self.charts.push((file.to_string(), svg));
+        }
+    }
+
+    /// Record an order fit under `key` (see `studies::record_order`); returns its 95 %
+    /// interval.
+    pub fn order(&mut self, key: String, fit: &OrderFit) -> (f64, f64) {
+        record_order(&mut self.metrics, &mut self.golden, key, fit)
+    }
+
+    /// Fit the observed order of `errors` against the spacings `h`, record it under `key`
+    /// and return an order-table row: `lead`, the fit's cells (`cells`), `tail`; without a
+    /// fit, `lead`, `no fit: <why>` and blanks for the rest.
+    pub fn order_row(
+        &mut self,
+        key: String,
+        h: &[f64],
+        errors: &[f64],
+        cells: OrderCells,
+        lead: Vec<String>,
+        tail: Vec<String>,
+    ) -> Vec<String> {
+        let mut row = lead;
+        match observed_order(h, errors) {
+            Ok(fit) => {
+                let (lo, hi) = self.order(key, &fit);
+                match cells {
+                    OrderCells::WithPairwise => {
+                        row.push(format!("{:.3}", fit.slope));
+                        row.push(format!("[{lo:.3}, {hi:.3}]"));
+                        row.push(
+                            fit.pairwise
+                                .iter()
+                                .map(|o| format!("{o:.2}"))
+                                .collect::<Vec<_>>()
+                                .join(", "),
+                        );
+                    }
+                    OrderCells::Brief => {
+                        row.push(format!("{:.2}", fit.slope));
+                        row.push(format!("[{lo:.2}, {hi:.2}]"));
+                    }
+                }
+                row.extend(tail);
+            }
+            Err(e) => {
+                let blanks = match cells {
+                    OrderCells::WithPairwise => 2,
+                    OrderCells::Brief => 1,
+                } + tail.len();
+                row.push(format!("no fit: {e}"));
+                row.extend(std::iter::repeat_n(String::new(), blanks));
+            }
+        }
+        row
+    }
+
+    /// The finished study result.
+    pub fn finish(self) -> StudyResult {
+        StudyResult {
+            metrics: self.metrics,
+            markdown: self.markdown,
+            charts: self.charts,
+            golden: serde_json::Value::Object(self.golden),
+        }
+    }
+}
+
+/// Values joined by `", "`, each formatted by `fmt`.
+pub fn joined<T>(values: impl IntoIterator<Item = T>, fmt: impl Fn(T) -> String) -> String {
+    values.into_iter().map(fmt).collect::<Vec<_>>().join(", ")
 }

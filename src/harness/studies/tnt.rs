@@ -8,15 +8,16 @@ use crate::harness::detonation_metrics::{
     DetonationMetrics, EnergyBudget, EnergySources, energy_sources, exact_flat_top_width,
     exact_kinetic_energy, measure, weak_detonation,
 };
-use crate::harness::order::observed_order;
-use crate::harness::plot::{Chart, Series, SeriesStyle, render_svg};
-use crate::harness::report::{fixed, round6, sci, table};
+use crate::harness::plot::{Chart, Series, SeriesStyle};
+use crate::harness::report::{OrderCells, Report, fixed, joined, round6, sci};
 use crate::harness::run::RunRecord;
 use crate::harness::tnt_case::run_record;
 use crate::material::BurnSoundSpeed;
 use crate::neighbors::SearchMethod;
 use crate::particles::Particles;
-use crate::reference::detonation::{DetonationReference, gamma3_cj_density, gamma3_cj_pressure};
+use crate::reference::detonation::{
+    CjState, DetonationReference, gamma3_cj_density, gamma3_cj_pressure,
+};
 use crate::scenes::tnt_slab::TntSlab;
 use crate::schemes::{GspmForm, Scheme, SchemeOptions};
 use rayon::prelude::*;
@@ -186,104 +187,161 @@ fn exact_profile(
     (x, y)
 }
 
-fn chart_or_skip(chart: &Chart, file: &str, md: &mut String, charts: &mut Vec<(String, String)>) {
-    if let Ok(svg) = render_svg(chart) {
-        md.push_str(&format!("![{}]({file})\n\n", chart.title));
-        charts.push((file.to_string(), svg));
-    }
-}
-
 fn us(t: f64) -> String {
     format!("{}", round6(t * 1e6))
 }
 
-/// Run the study.
-pub fn run(p: &Params, name: &str) -> Result<StudyResult, String> {
-    check(p)?;
-    let mut metrics: BTreeMap<String, f64> = BTreeMap::new();
-    let mut golden = serde_json::Map::new();
-    let mut md = String::new();
-    let mut charts = Vec::new();
-    let scene_at = |n: usize| {
-        let mut s = TntSlab::with_particles(n);
-        s.t_end = p.t_end;
-        s
-    };
-    let main_scene = scene_at(p.particles);
-    let reference = main_scene.reference().map_err(|e| e.to_string())?;
-    let cj = reference.cj();
-    let (rho_p, p_p, c_p, _) = reference.plateau();
-    let g3p = gamma3_cj_pressure(main_scene.jwl.rho0, main_scene.detonation_speed);
-    let weak = weak_detonation(
-        &main_scene.jwl,
-        main_scene.e0,
-        main_scene.detonation_speed,
-        main_scene.jwl.rho0 / cj.rho,
-    );
-    let late = *p.snapshots.last().expect("checked");
-    let flat_exact = exact_flat_top_width(&reference, late);
-    let all_times = sorted_times(p.snapshots.iter().chain(&p.peak_times).copied().collect());
+fn scene_at(p: &Params, n: usize) -> TntSlab {
+    let mut s = TntSlab::with_particles(n);
+    s.t_end = p.t_end;
+    s
+}
 
-    // ---- every run, in parallel ----
-    let mut jobs = Vec::new();
-    for v in &p.variants {
-        jobs.push(Job {
+/// A family of the particle-number and order studies: a variant and its particle counts.
+type Family<'a> = (&'a String, &'a Vec<usize>);
+
+fn families(p: &Params) -> Vec<Family<'_>> {
+    p.refinement_variants
+        .iter()
+        .map(|v| (v, &p.refinement))
+        .chain(p.order_variants.iter().map(|v| (v, &p.order_refinement)))
+        .collect()
+}
+
+/// What every section reads: the parameters, the exact reference and the finished runs.
+struct Study<'a> {
+    p: &'a Params,
+    name: &'a str,
+    main_scene: TntSlab,
+    reference: DetonationReference,
+    cj: CjState,
+    /// The gamma = 3 estimate of the C-J pressure.
+    g3p: f64,
+    weak: Option<(f64, f64, f64)>,
+    /// The last snapshot time.
+    late: f64,
+    flat_exact: f64,
+    done: Vec<Done>,
+}
+
+impl<'a> Study<'a> {
+    /// The reference, then every run, in parallel.
+    fn new(p: &'a Params, name: &'a str) -> Result<Self, String> {
+        let main_scene = scene_at(p, p.particles);
+        let reference = main_scene.reference().map_err(|e| e.to_string())?;
+        let cj = reference.cj();
+        let g3p = gamma3_cj_pressure(main_scene.jwl.rho0, main_scene.detonation_speed);
+        let weak = weak_detonation(
+            &main_scene.jwl,
+            main_scene.e0,
+            main_scene.detonation_speed,
+            main_scene.jwl.rho0 / cj.rho,
+        );
+        let late = *p.snapshots.last().expect("checked");
+        let flat_exact = exact_flat_top_width(&reference, late);
+        let mut jobs = main_and_refinement_jobs(p, &main_scene);
+        jobs.extend(sensitivity_jobs(p, late));
+        Ok(Self {
+            p,
+            name,
+            main_scene,
+            reference,
+            cj,
+            g3p,
+            weak,
+            late,
+            flat_exact,
+            done: run_jobs(jobs),
+        })
+    }
+
+    /// The main or refinement run of `v` at `n` particles.
+    fn find(&self, v: &str, n: usize) -> Option<&Done> {
+        self.done.iter().find(|d| {
+            d.variant == v && d.scene.particles == n && (d.tag == "main" || d.tag == "refinement")
+        })
+    }
+
+    fn measure(&self, d: &Done, state: &Particles, t: f64) -> DetonationMetrics {
+        measure(&d.scene, &self.reference, state, t)
+    }
+
+    fn weak_p_gpa(&self) -> String {
+        self.weak
+            .map(|w| fixed(w.0 / 1e9, 3))
+            .unwrap_or("n/a".into())
+    }
+}
+
+/// The main comparison at every snapshot time and the particle-number and order families at
+/// the peak times.
+fn main_and_refinement_jobs(p: &Params, main_scene: &TntSlab) -> Vec<Job> {
+    let all_times = sorted_times(p.snapshots.iter().chain(&p.peak_times).copied().collect());
+    let mut jobs: Vec<Job> = p
+        .variants
+        .iter()
+        .map(|v| Job {
             variant: v.clone(),
             scene: main_scene.clone(),
             snapshots: all_times.clone(),
             tag: "main",
-        });
-    }
-    let families: Vec<(&String, &Vec<usize>)> = p
-        .refinement_variants
-        .iter()
-        .map(|v| (v, &p.refinement))
-        .chain(p.order_variants.iter().map(|v| (v, &p.order_refinement)))
+        })
         .collect();
-    for &(v, ns) in &families {
+    for (v, ns) in families(p) {
         for &n in ns {
             if n == p.particles && p.variants.contains(v) {
                 continue;
             }
             jobs.push(Job {
                 variant: v.clone(),
-                scene: scene_at(n),
+                scene: scene_at(p, n),
                 snapshots: sorted_times(p.peak_times.clone()),
                 tag: "refinement",
             });
         }
     }
-    if p.sensitivity_particles > 0 {
-        for v in ["sph", "gspm", "gspm-conservative"] {
-            let base = scene_at(p.sensitivity_particles);
-            let mut variants_of_scene = vec![base.clone()];
-            for &k in &p.sensitivity_burn_cells {
-                let mut s = base.clone();
-                s.burn_width = k * s.dx();
-                variants_of_scene.push(s);
-            }
+    jobs
+}
+
+/// The burn-model sensitivity runs: the base scene, the other burn widths, the products'
+/// sound speed and the other smoothing lengths, for SPH and both GSPM forms.
+fn sensitivity_jobs(p: &Params, late: f64) -> Vec<Job> {
+    let mut jobs = Vec::new();
+    if p.sensitivity_particles == 0 {
+        return jobs;
+    }
+    for v in ["sph", "gspm", "gspm-conservative"] {
+        let base = scene_at(p, p.sensitivity_particles);
+        let mut variants_of_scene = vec![base.clone()];
+        for &k in &p.sensitivity_burn_cells {
             let mut s = base.clone();
-            s.burn_sound_speed = BurnSoundSpeed::Products;
+            s.burn_width = k * s.dx();
             variants_of_scene.push(s);
-            for &r in &p.sensitivity_h_ratios {
-                let mut s = base.clone();
-                s.h0 = r * s.dx();
-                variants_of_scene.push(s);
-            }
-            for s in variants_of_scene {
-                jobs.push(Job {
-                    variant: v.into(),
-                    scene: s,
-                    snapshots: vec![late],
-                    tag: "sensitivity",
-                });
-            }
+        }
+        let mut s = base.clone();
+        s.burn_sound_speed = BurnSoundSpeed::Products;
+        variants_of_scene.push(s);
+        for &r in &p.sensitivity_h_ratios {
+            let mut s = base.clone();
+            s.h0 = r * s.dx();
+            variants_of_scene.push(s);
+        }
+        for s in variants_of_scene {
+            jobs.push(Job {
+                variant: v.into(),
+                scene: s,
+                snapshots: vec![late],
+                tag: "sensitivity",
+            });
         }
     }
+    jobs
+}
+
+fn run_jobs(mut jobs: Vec<Job>) -> Vec<Done> {
     // biggest first, for load balance
     jobs.sort_by_key(|j| std::cmp::Reverse(j.scene.particles * j.scene.particles));
-    let done: Vec<Done> = jobs
-        .into_par_iter()
+    jobs.into_par_iter()
         .map(|j| {
             let options = variant_options(&j.variant).expect("checked");
             let record = run_record(&j.scene, options, &j.snapshots, SearchMethod::Sorted);
@@ -294,51 +352,102 @@ pub fn run(p: &Params, name: &str) -> Result<StudyResult, String> {
                 record,
             }
         })
-        .collect();
-    let find = |v: &str, n: usize| {
-        done.iter().find(|d| {
-            d.variant == v && d.scene.particles == n && (d.tag == "main" || d.tag == "refinement")
-        })
-    };
+        .collect()
+}
 
-    // ---- setup ----
-    md.push_str(&format!(
+/// Run the study.
+pub fn run(p: &Params, name: &str) -> Result<StudyResult, String> {
+    check(p)?;
+    let s = Study::new(p, name)?;
+    let mut r = Report::new();
+    setup_section(&s, &mut r);
+    let budgets = main_comparison_section(&s, &mut r);
+    against_sph(&mut r);
+    profiles_section(&s, &mut r);
+    energy_section(&s, &mut r, &budgets);
+    particle_number_section(&s, &mut r);
+    sensitivity_section(&s, &mut r);
+    let reading = reading(&r.metrics, s.cj.p, s.weak.map(|w| w.0));
+    r.push(&reading);
+    Ok(r.finish())
+}
+
+// ---- setup ----
+
+fn setup_section(s: &Study, r: &mut Report) {
+    let (p, scene) = (s.p, &s.main_scene);
+    r.push(&format!(
         "A 0.2 m TNT slab on [-0.1, 0.1] m detonated at x = 0 (the paper's section 5.3). {} particles at the centres \
          of equal cells (dx = {} m), at rest, rho0 = {} kg/m^3, e = e0 = {:.4e} J/kg everywhere from t = 0 (the chemical \
          energy is in e from the start, so internal + kinetic energy must stay constant); LLNL JWL set A = {:.4e} Pa, \
          B = {:.4e} Pa, R1 = {}, R2 = {}, omega = {} (eq. 27 with e per unit mass); free ends.\n\n",
         p.particles,
-        main_scene.dx(),
-        main_scene.jwl.rho0,
-        main_scene.e0,
-        main_scene.jwl.a,
-        main_scene.jwl.b,
-        main_scene.jwl.r1,
-        main_scene.jwl.r2,
-        main_scene.jwl.omega
+        scene.dx(),
+        scene.jwl.rho0,
+        scene.e0,
+        scene.jwl.a,
+        scene.jwl.b,
+        scene.jwl.r1,
+        scene.jwl.r2,
+        scene.jwl.omega
     ));
-    md.push_str(
-        "**Modelling choices** (the paper is silent on them; `src/scenes/tnt_slab.rs`, `src/material.rs`):\n\n\
-         - *Programmed burn*: fronts leave x_d = 0 at t = 0 at D = 6930 m/s. Particle i burns with the linear ramp \
-         F_i = clamp((D t - |X_i - x_d|)/w + 1/2, 0, 1) of its **initial** position X_i (a Lagrangian label: the \
-         explosive ahead of the front is at rest, so nothing depends on how a scheme moves unburnt particles); \
-         p_i = F_i p_JWL(rho_i, e_i). The ramp is centred on the particle (half burnt when the front passes its \
-         centre) and w = 1.5 dx, the 1.5 cells of Wilkins' lighting-time burn as hydrocodes use it; the front takes \
-         w/D to cross a particle. The two particles next to x = 0 start with F = 1/6: that is the initiation.\n\
-         - *Sound speed* of a partly burnt particle: the adiabatic one of F p_JWL at frozen F, \
-         c^2 = F((dp/drho)_e + F p (dp/de)_rho / rho^2). It vanishes with F, so the unreacted explosive is \
-         pressureless with zero impedance, as in the reference (p0 = 0): neither SPH's viscosity nor GSPM's interface \
-         solver (eqs 15-17) can load it before the front arrives. The alternative (the products' sound speed for every \
-         particle) is in the sensitivity table.\n\
-         - *Smoothing length*: h0 = 1.5 dx, evolved by eq. (28) for every scheme.\n\
-         - *Time step*: dt = 1e-9 s at N = 1000 (the paper's) and dt = 1e-9 (1000/N) s in general, so dt/dx and the \
-         Courant number (c + |v|) dt / h (about 0.03 at the C-J state) are the same at every N.\n\
-         - *Schemes*: SPH as in Liu & Liu (summation density, Monaghan viscosity alpha = beta = 1); CSPM eqs 11-13 \
-         (continuity density, no viscosity); GSPM (paper) eqs 18-23; GSPM (conservative) the pairwise antisymmetric \
-         exchange through p*, v* of `src/schemes/gspm.rs`. All-pairs and sorted neighbour searches give identical \
-         pairs; the sorted one is used.\n\n",
+    r.push(MODELLING_CHOICES);
+    r.push(&reference_text(s));
+    r.push(MEASUREMENTS);
+    r.push(&format!(
+        "Reproduce one run: `gspm run tnt-slab --scheme S [--gspm-form conservative] --particles N --snapshots {} --out DIR` \
+         (its summary.json holds the same errors, energy block and metrics).\n\n",
+        p.snapshots
+            .iter()
+            .map(|t| format!("{t:e}"))
+            .collect::<Vec<_>>()
+            .join(",")
+    ));
+    let (cj, (_, p_p, _, _)) = (s.cj, s.reference.plateau());
+    r.metric("reference.p_cj_gpa", cj.p / 1e9);
+    r.metric("reference.rho_cj", cj.rho);
+    r.metric("reference.d_cj", cj.d);
+    r.metric("reference.flat_top_mm", s.flat_exact * 1e3);
+    r.golden(
+        "reference",
+        serde_json::json!({"p_cj": round6(cj.p), "rho_cj": round6(cj.rho), "d_cj": round6(cj.d), "p_plateau": round6(p_p),
+            "weak_p": s.weak.map(|w| round6(w.0))}),
     );
-    md.push_str(&format!(
+}
+
+const MODELLING_CHOICES: &str = "**Modelling choices** (the paper is silent on them; `src/scenes/tnt_slab.rs`, `src/material.rs`):\n\n\
+     - *Programmed burn*: fronts leave x_d = 0 at t = 0 at D = 6930 m/s. Particle i burns with the linear ramp \
+     F_i = clamp((D t - |X_i - x_d|)/w + 1/2, 0, 1) of its **initial** position X_i (a Lagrangian label: the \
+     explosive ahead of the front is at rest, so nothing depends on how a scheme moves unburnt particles); \
+     p_i = F_i p_JWL(rho_i, e_i). The ramp is centred on the particle (half burnt when the front passes its \
+     centre) and w = 1.5 dx, the 1.5 cells of Wilkins' lighting-time burn as hydrocodes use it; the front takes \
+     w/D to cross a particle. The two particles next to x = 0 start with F = 1/6: that is the initiation.\n\
+     - *Sound speed* of a partly burnt particle: the adiabatic one of F p_JWL at frozen F, \
+     c^2 = F((dp/drho)_e + F p (dp/de)_rho / rho^2). It vanishes with F, so the unreacted explosive is \
+     pressureless with zero impedance, as in the reference (p0 = 0): neither SPH's viscosity nor GSPM's interface \
+     solver (eqs 15-17) can load it before the front arrives. The alternative (the products' sound speed for every \
+     particle) is in the sensitivity table.\n\
+     - *Smoothing length*: h0 = 1.5 dx, evolved by eq. (28) for every scheme.\n\
+     - *Time step*: dt = 1e-9 s at N = 1000 (the paper's) and dt = 1e-9 (1000/N) s in general, so dt/dx and the \
+     Courant number (c + |v|) dt / h (about 0.03 at the C-J state) are the same at every N.\n\
+     - *Schemes*: SPH as in Liu & Liu (summation density, Monaghan viscosity alpha = beta = 1); CSPM eqs 11-13 \
+     (continuity density, no viscosity); GSPM (paper) eqs 18-23; GSPM (conservative) the pairwise antisymmetric \
+     exchange through p*, v* of `src/schemes/gspm.rs`. All-pairs and sorted neighbour searches give identical \
+     pairs; the sorted one is used.\n\n";
+
+const MEASUREMENTS: &str = "**Measurements** (`src/harness/detonation_metrics.rs`): L1 (volume weighted) and L∞ of p, rho, v *behind the \
+     front* (|x| <= D t - 4 h0, two kernel supports behind each front, and clear of the free ends; nothing reaches \
+     the ends before the fronts do, at 14.43 us) and over the *whole slab* (front included); peaks max p, max |v|, \
+     max rho, max e over all particles; the front position where p falls through p_cj/2 searching from the ends, \
+     minus D t (positive: ahead); the plateau, volume-weighted means over |x| <= 0.8 c t; the *fluctuation* of q: \
+     on each side, from x = 0 out to the particle of highest pressure the exact profile rises monotonically, so \
+     (TV(q) - |q_last - q_first|) / (q_cj - q_plateau) is the spurious variation (0 for a monotone profile), \
+     averaged over the two sides.\n\n";
+
+fn reference_text(s: &Study) -> String {
+    let (cj, scene) = (s.cj, &s.main_scene);
+    let (rho_p, p_p, c_p, _) = s.reference.plateau();
+    format!(
         "**Reference** (`src/reference/detonation.rs`): the C-J state of this JWL set on its Hugoniot, p_cj = {:.4} GPa, \
          rho_cj = {:.1} kg/m^3, u_cj = {:.1} m/s, e_cj = {:.4e} J/kg, D_cj = {:.1} m/s; the Taylor wave along the \
          isentrope through it down to the plateau at rest, p = {:.4} GPa, rho = {:.1} kg/m^3, filling |x| < c t with \
@@ -357,182 +466,179 @@ pub fn run(p: &Params, name: &str) -> Result<StudyResult, String> {
         p_p / 1e9,
         rho_p,
         c_p,
-        g3p / 1e9,
-        gamma3_cj_density(main_scene.jwl.rho0),
-        main_scene.detonation_speed - cj.d,
-        weak.map(|w| fixed(w.0 / 1e9, 3)).unwrap_or("n/a".into()),
-        weak.map(|w| fixed(w.1, 1)).unwrap_or("n/a".into()),
-    ));
-    md.push_str(
-        "**Measurements** (`src/harness/detonation_metrics.rs`): L1 (volume weighted) and L∞ of p, rho, v *behind the \
-         front* (|x| <= D t - 4 h0, two kernel supports behind each front, and clear of the free ends; nothing reaches \
-         the ends before the fronts do, at 14.43 us) and over the *whole slab* (front included); peaks max p, max |v|, \
-         max rho, max e over all particles; the front position where p falls through p_cj/2 searching from the ends, \
-         minus D t (positive: ahead); the plateau, volume-weighted means over |x| <= 0.8 c t; the *fluctuation* of q: \
-         on each side, from x = 0 out to the particle of highest pressure the exact profile rises monotonically, so \
-         (TV(q) - |q_last - q_first|) / (q_cj - q_plateau) is the spurious variation (0 for a monotone profile), \
-         averaged over the two sides.\n\n",
-    );
-    let reproduce = format!(
-        "Reproduce one run: `gspm run tnt-slab --scheme S [--gspm-form conservative] --particles N --snapshots {} --out DIR` \
-         (its summary.json holds the same errors, energy block and metrics).\n\n",
-        p.snapshots
-            .iter()
-            .map(|t| format!("{t:e}"))
-            .collect::<Vec<_>>()
-            .join(",")
-    );
-    md.push_str(&reproduce);
-    metrics.insert("reference.p_cj_gpa".into(), cj.p / 1e9);
-    metrics.insert("reference.rho_cj".into(), cj.rho);
-    metrics.insert("reference.d_cj".into(), cj.d);
-    metrics.insert("reference.flat_top_mm".into(), flat_exact * 1e3);
-    golden.insert(
-        "reference".into(),
-        serde_json::json!({"p_cj": round6(cj.p), "rho_cj": round6(cj.rho), "d_cj": round6(cj.d), "p_plateau": round6(p_p),
-            "weak_p": weak.map(|w| round6(w.0))}),
-    );
+        s.g3p / 1e9,
+        gamma3_cj_density(scene.jwl.rho0),
+        scene.detonation_speed - cj.d,
+        s.weak_p_gpa(),
+        s.weak.map(|w| fixed(w.1, 1)).unwrap_or("n/a".into()),
+    )
+}
 
-    // ---- main comparison ----
-    md.push_str(&format!("## Main comparison, N = {}\n\n", p.particles));
+// ---- main comparison ----
+
+/// The main comparison's table and metrics; returns the energy budget of every variant that
+/// ran through.
+fn main_comparison_section(s: &Study, r: &mut Report) -> BTreeMap<String, EnergyBudget> {
+    let p = s.p;
+    r.push(&format!("## Main comparison, N = {}\n\n", p.particles));
     let mut rows = Vec::new();
-    let mut main_metrics: BTreeMap<
-        String,
-        (DetonationMetrics, Option<DetonationMetrics>, EnergyBudget),
-    > = BTreeMap::new();
+    let mut budgets = BTreeMap::new();
     for v in &p.variants {
-        let Some(d) = find(v, p.particles) else {
+        let Some(d) = s.find(v, p.particles) else {
             continue;
         };
         if let Some(f) = &d.record.failure {
             rows.push(vec![label(v), format!("failed: {f}")]);
-            metrics.insert(format!("{v}.failed"), 1.0);
+            r.metric(format!("{v}.failed"), 1.0);
             continue;
         }
-        metrics.insert(format!("{v}.failed"), 0.0);
-        let budget = EnergyBudget::new(&d.scene, &d.record.budgets);
-        let late_m = measure(
-            &d.scene,
-            &reference,
-            d.snapshot(late).expect("snapshot"),
-            late,
-        );
-        let final_m = d
-            .record
-            .final_state
-            .as_ref()
-            .map(|s| measure(&d.scene, &reference, s, p.t_end));
-        let key = |k: &str| format!("{v}.{k}");
-        metrics.insert(key("energy.max_relative_drift"), budget.max_relative_drift);
-        metrics.insert(
-            key("energy.final_relative_change"),
-            budget.final_relative_change,
-        );
-        metrics.insert(key("peak_p_gpa"), late_m.peaks.p / 1e9);
-        metrics.insert(key("peak_p_over_cj"), late_m.peaks.p / cj.p);
-        metrics.insert(key("peak_rho_over_cj"), late_m.peaks.rho / cj.rho);
-        metrics.insert(key("peak_v_over_cj"), late_m.peaks.v / cj.u);
-        metrics.insert(
-            key("peak_p_error_over_cj"),
-            (late_m.peaks.p - cj.p).abs() / cj.p,
-        );
-        metrics.insert(
-            key("peak_p_error_over_gamma3"),
-            (late_m.peaks.p - g3p).abs() / g3p,
-        );
-        if let Some(pl) = late_m.plateau {
-            metrics.insert(key("plateau.p_relative_error"), pl.p_relative_error);
-            metrics.insert(key("plateau.rho_relative_error"), pl.rho_relative_error);
-        }
-        if let Some(e) = late_m.front_position_error {
-            metrics.insert(key("front_position_error_over_dx"), e / d.scene.dx());
-        }
-        if let Some(f) = late_m.fluctuation {
-            metrics.insert(key("fluctuation.p"), f.p);
-            metrics.insert(key("fluctuation.rho"), f.rho);
-        }
-        if let Some(f) = late_m.flat_top {
-            metrics.insert(key("flat_top.width_over_exact"), f.width / flat_exact);
-            metrics.insert(key("flat_top.sonic_excess"), f.sonic_excess);
-            metrics.insert(key("flat_top.density_over_spacing"), f.density_over_spacing);
-        }
-        if let Some(m) = &final_m {
-            for (q, n) in &m.errors {
-                metrics.insert(key(&format!("l1.{q}")), n.l1);
-            }
-            if let Some(f) = m.fluctuation {
-                metrics.insert(key("final.fluctuation.p"), f.p);
-            }
-        }
-        let e_exact_k = exact_kinetic_energy(
-            &d.scene,
-            &reference,
-            *budget.time.last().unwrap_or(&0.0),
-            20_000,
-        ) / budget.mass;
-        let k_final = *budget.kinetic_per_mass.last().unwrap_or(&f64::NAN);
-        metrics.insert(key("kinetic_over_exact"), k_final / e_exact_k);
-        let pm = |m: &DetonationMetrics| fixed(m.peaks.p / 1e9, 3);
-        let early_m = p
-            .snapshots
-            .first()
-            .and_then(|&t| d.snapshot(t).map(|s| measure(&d.scene, &reference, s, t)));
-        rows.push(vec![
-            label(v),
-            early_m.as_ref().map(pm).unwrap_or_default(),
-            pm(&late_m),
-            fixed(late_m.peaks.p / cj.p, 3),
-            fixed(late_m.peaks.rho, 1),
-            fixed(late_m.peaks.v, 1),
-            late_m
-                .plateau
-                .map(|pl| {
-                    format!(
-                        "{:+.2} % / {:+.2} %",
-                        100.0 * pl.p_relative_error,
-                        100.0 * pl.rho_relative_error
-                    )
-                })
-                .unwrap_or("n/a".into()),
-            late_m
-                .front_position_error
-                .map(|e| fixed(e / d.scene.dx(), 2))
-                .unwrap_or("n/a".into()),
-            late_m
-                .fluctuation
-                .map(|f| format!("{} / {}", sci(f.p), sci(f.rho)))
-                .unwrap_or("n/a".into()),
-            late_m
-                .flat_top
-                .map(|f| format!("{:.2} mm / {:+.0} m/s", f.width * 1e3, f.sonic_excess))
-                .unwrap_or("n/a".into()),
-            sci(budget.max_relative_drift),
-            fixed(k_final / e_exact_k, 3),
-            final_m
-                .as_ref()
-                .and_then(|m| m.errors.get("p"))
-                .map(|n| sci(n.l1 / cj.p))
-                .unwrap_or_default(),
-            format!("{:.2}", d.record.wall_seconds),
-        ]);
-        golden.insert(
-            v.clone(),
-            serde_json::json!({
-                "peak_p_late": round6(late_m.peaks.p),
-                "peak_rho_late": round6(late_m.peaks.rho),
-                "peak_v_late": round6(late_m.peaks.v),
-                "plateau_p_rel": late_m.plateau.map(|x| round6(x.p_relative_error)),
-                "front_error_over_dx": late_m.front_position_error.map(|e| round6(e / d.scene.dx())),
-                "fluctuation_p": late_m.fluctuation.map(|f| round6(f.p)),
-                "fluctuation_rho": late_m.fluctuation.map(|f| round6(f.rho)),
-                "energy_drift": round6(budget.max_relative_drift),
-                "l1_final": final_m.as_ref().map(|m| m.errors.iter().filter(|(k, _)| !k.contains('.')).map(|(k, n)| (k.clone(), round6(n.l1))).collect::<BTreeMap<_, _>>()),
-                "profile_p_late": d.snapshot(late).map(|s| s.p.iter().step_by((s.len() / 20).max(1)).map(|v| round6(*v)).collect::<Vec<_>>()),
-            }),
-        );
-        main_metrics.insert(v.clone(), (late_m, final_m, budget));
+        r.metric(format!("{v}.failed"), 0.0);
+        let (row, budget) = main_run(s, r, v, d);
+        rows.push(row);
+        budgets.insert(v.clone(), budget);
     }
-    md.push_str(&format!(
+    main_table(s, r, &rows);
+    budgets
+}
+
+/// One variant of the main comparison: its metrics, golden values and table row.
+fn main_run(s: &Study, r: &mut Report, v: &str, d: &Done) -> (Vec<String>, EnergyBudget) {
+    let (p, cj, late) = (s.p, s.cj, s.late);
+    let budget = EnergyBudget::new(&d.scene, &d.record.budgets);
+    let late_m = s.measure(d, d.snapshot(late).expect("snapshot"), late);
+    let final_m = d
+        .record
+        .final_state
+        .as_ref()
+        .map(|st| s.measure(d, st, p.t_end));
+    main_metrics(s, r, v, d, &late_m, final_m.as_ref(), &budget);
+    let e_exact_k = exact_kinetic_energy(
+        &d.scene,
+        &s.reference,
+        *budget.time.last().unwrap_or(&0.0),
+        20_000,
+    ) / budget.mass;
+    let k_final = *budget.kinetic_per_mass.last().unwrap_or(&f64::NAN);
+    r.metric(format!("{v}.kinetic_over_exact"), k_final / e_exact_k);
+    let pm = |m: &DetonationMetrics| fixed(m.peaks.p / 1e9, 3);
+    let early_m = p
+        .snapshots
+        .first()
+        .and_then(|&t| d.snapshot(t).map(|st| s.measure(d, st, t)));
+    let row = vec![
+        label(v),
+        early_m.as_ref().map(pm).unwrap_or_default(),
+        pm(&late_m),
+        fixed(late_m.peaks.p / cj.p, 3),
+        fixed(late_m.peaks.rho, 1),
+        fixed(late_m.peaks.v, 1),
+        late_m
+            .plateau
+            .map(|pl| {
+                format!(
+                    "{:+.2} % / {:+.2} %",
+                    100.0 * pl.p_relative_error,
+                    100.0 * pl.rho_relative_error
+                )
+            })
+            .unwrap_or("n/a".into()),
+        late_m
+            .front_position_error
+            .map(|e| fixed(e / d.scene.dx(), 2))
+            .unwrap_or("n/a".into()),
+        late_m
+            .fluctuation
+            .map(|f| format!("{} / {}", sci(f.p), sci(f.rho)))
+            .unwrap_or("n/a".into()),
+        late_m
+            .flat_top
+            .map(|f| format!("{:.2} mm / {:+.0} m/s", f.width * 1e3, f.sonic_excess))
+            .unwrap_or("n/a".into()),
+        sci(budget.max_relative_drift),
+        fixed(k_final / e_exact_k, 3),
+        final_m
+            .as_ref()
+            .and_then(|m| m.errors.get("p"))
+            .map(|n| sci(n.l1 / cj.p))
+            .unwrap_or_default(),
+        format!("{:.2}", d.record.wall_seconds),
+    ];
+    r.golden(
+        v,
+        serde_json::json!({
+            "peak_p_late": round6(late_m.peaks.p),
+            "peak_rho_late": round6(late_m.peaks.rho),
+            "peak_v_late": round6(late_m.peaks.v),
+            "plateau_p_rel": late_m.plateau.map(|x| round6(x.p_relative_error)),
+            "front_error_over_dx": late_m.front_position_error.map(|e| round6(e / d.scene.dx())),
+            "fluctuation_p": late_m.fluctuation.map(|f| round6(f.p)),
+            "fluctuation_rho": late_m.fluctuation.map(|f| round6(f.rho)),
+            "energy_drift": round6(budget.max_relative_drift),
+            "l1_final": final_m.as_ref().map(|m| m.errors.iter().filter(|(k, _)| !k.contains('.')).map(|(k, n)| (k.clone(), round6(n.l1))).collect::<BTreeMap<_, _>>()),
+            "profile_p_late": d.snapshot(late).map(|s| s.p.iter().step_by((s.len() / 20).max(1)).map(|v| round6(*v)).collect::<Vec<_>>()),
+        }),
+    );
+    (row, budget)
+}
+
+/// The metrics of one variant of the main comparison at the late time and at `t_end`.
+fn main_metrics(
+    s: &Study,
+    r: &mut Report,
+    v: &str,
+    d: &Done,
+    late_m: &DetonationMetrics,
+    final_m: Option<&DetonationMetrics>,
+    budget: &EnergyBudget,
+) {
+    let (cj, g3p) = (s.cj, s.g3p);
+    let key = |k: &str| format!("{v}.{k}");
+    r.metric(key("energy.max_relative_drift"), budget.max_relative_drift);
+    r.metric(
+        key("energy.final_relative_change"),
+        budget.final_relative_change,
+    );
+    r.metric(key("peak_p_gpa"), late_m.peaks.p / 1e9);
+    r.metric(key("peak_p_over_cj"), late_m.peaks.p / cj.p);
+    r.metric(key("peak_rho_over_cj"), late_m.peaks.rho / cj.rho);
+    r.metric(key("peak_v_over_cj"), late_m.peaks.v / cj.u);
+    r.metric(
+        key("peak_p_error_over_cj"),
+        (late_m.peaks.p - cj.p).abs() / cj.p,
+    );
+    r.metric(
+        key("peak_p_error_over_gamma3"),
+        (late_m.peaks.p - g3p).abs() / g3p,
+    );
+    if let Some(pl) = late_m.plateau {
+        r.metric(key("plateau.p_relative_error"), pl.p_relative_error);
+        r.metric(key("plateau.rho_relative_error"), pl.rho_relative_error);
+    }
+    if let Some(e) = late_m.front_position_error {
+        r.metric(key("front_position_error_over_dx"), e / d.scene.dx());
+    }
+    if let Some(f) = late_m.fluctuation {
+        r.metric(key("fluctuation.p"), f.p);
+        r.metric(key("fluctuation.rho"), f.rho);
+    }
+    if let Some(f) = late_m.flat_top {
+        r.metric(key("flat_top.width_over_exact"), f.width / s.flat_exact);
+        r.metric(key("flat_top.sonic_excess"), f.sonic_excess);
+        r.metric(key("flat_top.density_over_spacing"), f.density_over_spacing);
+    }
+    if let Some(m) = final_m {
+        for (q, n) in &m.errors {
+            r.metric(key(&format!("l1.{q}")), n.l1);
+        }
+        if let Some(f) = m.fluctuation {
+            r.metric(key("final.fluctuation.p"), f.p);
+        }
+    }
+}
+
+fn main_table(s: &Study, r: &mut Report, rows: &[Vec<String>]) {
+    let (p, cj, late) = (s.p, s.cj, s.late);
+    r.push(&format!(
         "Peaks at {} us and {} us; the other columns at the late time ({} us) except the energy drift (whole run), the \
          kinetic energy (at the last level) and L1(p) (at t_end = {} us, behind the front, relative to p_cj).\n\n",
         us(p.snapshots[0]),
@@ -540,7 +646,7 @@ pub fn run(p: &Params, name: &str) -> Result<StudyResult, String> {
         us(late),
         us(p.t_end)
     ));
-    md.push_str(&table(
+    r.table(
         &[
             "variant",
             &format!("max p at {} us (GPa)", us(p.snapshots[0])),
@@ -557,21 +663,25 @@ pub fn run(p: &Params, name: &str) -> Result<StudyResult, String> {
             "L1(p)/p_cj",
             "wall s",
         ],
-        &rows,
-    ));
-    md.push_str(&format!(
+        rows,
+    );
+    r.push(&format!(
         "\nExact: max p = {:.3} GPa (C-J; weak detonation at D: {} GPa; gamma = 3: {:.3} GPa), max rho = {:.1}, \
          max |v| = {:.1} m/s, flat top {:.2} mm / 0 m/s (u + c = D at the C-J point). *Flat top*: from the particle of \
          highest pressure inward while p stays above 97 % of it, with u + c - D at its middle particle (negative: \
          the flow behind the front is supersonic relative to it, as behind a weak detonation, and the rarefaction \
          cannot reach the front).\n\n",
         cj.p / 1e9,
-        weak.map(|w| fixed(w.0 / 1e9, 3)).unwrap_or("n/a".into()),
-        g3p / 1e9,
+        s.weak_p_gpa(),
+        s.g3p / 1e9,
         cj.rho,
         cj.u,
-        flat_exact * 1e3
+        s.flat_exact * 1e3
     ));
+}
+
+/// The GSPM forms' fluctuations and peak errors over SPH's.
+fn against_sph(r: &mut Report) {
     for (a, b) in [("gspm", "sph"), ("gspm-conservative", "sph")] {
         for k in [
             "fluctuation.p",
@@ -579,152 +689,129 @@ pub fn run(p: &Params, name: &str) -> Result<StudyResult, String> {
             "peak_p_error_over_cj",
             "peak_p_error_over_gamma3",
         ] {
-            if let (Some(x), Some(y)) = (
-                metrics.get(&format!("{a}.{k}")).copied(),
-                metrics.get(&format!("{b}.{k}")).copied(),
-            ) {
-                metrics.insert(format!("{a}_over_{b}.{k}"), x / y);
+            if let (Some(x), Some(y)) = (r.get(&format!("{a}.{k}")), r.get(&format!("{b}.{k}"))) {
+                r.metric(format!("{a}_over_{b}.{k}"), x / y);
             }
         }
     }
+}
 
-    // ---- profiles, figures 12-13 ----
-    md.push_str("## Profiles (figures 12-13)\n\nThe positive half of the slab (the negative half is its mirror image).\n\n");
-    let profile_variants: Vec<&String> =
-        p.variants.iter().filter(|v| v.as_str() != "cspm").collect();
+// ---- profiles, figures 12-13 ----
+
+fn profiles_section(s: &Study, r: &mut Report) {
+    let p = s.p;
+    r.push("## Profiles (figures 12-13)\n\nThe positive half of the slab (the negative half is its mirror image).\n\n");
     for (q, unit, scale) in [("p", "p (GPa)", 1e-9), ("rho", "rho (kg/m^3)", 1.0)] {
         for &t in &p.snapshots {
-            let (ex, ey) = exact_profile(&reference, t, |s| if q == "p" { s.p } else { s.rho });
-            let mut series = vec![Series {
-                label: "exact".into(),
-                x: ex.iter().map(|x| x * 100.0).collect(),
-                y: ey.iter().map(|y| y * scale).collect(),
-                style: SeriesStyle::Dashed,
-            }];
-            for v in &profile_variants {
-                if let Some(s) = find(v, p.particles).and_then(|d| d.snapshot(t)) {
-                    let idx: Vec<usize> = (0..s.len()).filter(|&i| s.x[i] >= 0.0).collect();
-                    series.push(Series {
-                        label: label(v),
-                        x: idx.iter().map(|&i| s.x[i] * 100.0).collect(),
-                        y: idx
-                            .iter()
-                            .map(|&i| if q == "p" { s.p[i] } else { s.rho[i] } * scale)
-                            .collect(),
-                        style: SeriesStyle::Line,
-                    });
-                }
-            }
             let chart = Chart {
                 title: format!("{q} at {} us, N = {}", us(t), p.particles),
                 x_label: "x (cm)".into(),
                 y_label: unit.into(),
-                series,
+                series: profile_series(s, q, scale, t),
                 ..Chart::default()
             };
-            chart_or_skip(
-                &chart,
-                &format!("{name}-{q}-{}us.svg", us(t)),
-                &mut md,
-                &mut charts,
-            );
+            r.chart(&chart, &format!("{}-{q}-{}us.svg", s.name, us(t)));
         }
     }
+}
 
-    // ---- energy ----
-    md.push_str(&format!(
-        "## Energy budget (figure 14)\n\nInternal, kinetic and total energy per unit mass at every whole time level \
-         (every step), N = {}. Per initial volume multiply by rho0 = {} kg/m^3: the initial {:.4} MJ/kg is \
-         {:.4} GJ/m^3, the paper's \"6.9927\".\n\n",
-        p.particles,
-        main_scene.jwl.rho0,
-        main_scene.e0 / 1e6,
-        main_scene.jwl.rho0 * main_scene.e0 / 1e9
-    ));
-    let stride = |len: usize| (len / 300).max(1);
-    let mut drift_series = Vec::new();
-    for v in &p.variants {
-        if let Some((_, _, b)) = main_metrics.get(v) {
-            let s = stride(b.time.len());
-            let e0 = b.total_per_mass[0];
-            drift_series.push(Series {
+/// The exact profile of `q` at `t` and every variant's but CSPM's, on the positive half.
+fn profile_series(s: &Study, q: &str, scale: f64, t: f64) -> Vec<Series> {
+    let pick = |st: &Particles, i: usize| if q == "p" { st.p[i] } else { st.rho[i] };
+    let (ex, ey) = exact_profile(&s.reference, t, |e| if q == "p" { e.p } else { e.rho });
+    let mut series = vec![Series {
+        label: "exact".into(),
+        x: ex.iter().map(|x| x * 100.0).collect(),
+        y: ey.iter().map(|y| y * scale).collect(),
+        style: SeriesStyle::Dashed,
+    }];
+    for v in s.p.variants.iter().filter(|v| v.as_str() != "cspm") {
+        if let Some(st) = s.find(v, s.p.particles).and_then(|d| d.snapshot(t)) {
+            let idx: Vec<usize> = (0..st.len()).filter(|&i| st.x[i] >= 0.0).collect();
+            series.push(Series {
                 label: label(v),
-                x: b.time.iter().step_by(s).map(|t| t * 1e6).collect(),
-                y: b.total_per_mass
-                    .iter()
-                    .step_by(s)
-                    .map(|e| ((e - e0) / e0).abs())
-                    .collect(),
+                x: idx.iter().map(|&i| st.x[i] * 100.0).collect(),
+                y: idx.iter().map(|&i| pick(st, i) * scale).collect(),
                 style: SeriesStyle::Line,
             });
         }
     }
-    let exact_k: Vec<(f64, f64)> = (0..=28)
+    series
+}
+
+// ---- energy ----
+
+/// Kinetic energy per unit mass of the exact solution at 29 times from 0 to `t_end`.
+type ExactKinetic = Vec<(f64, f64)>;
+
+fn energy_section(s: &Study, r: &mut Report, budgets: &BTreeMap<String, EnergyBudget>) {
+    let (p, scene) = (s.p, &s.main_scene);
+    r.push(&format!(
+        "## Energy budget (figure 14)\n\nInternal, kinetic and total energy per unit mass at every whole time level \
+         (every step), N = {}. Per initial volume multiply by rho0 = {} kg/m^3: the initial {:.4} MJ/kg is \
+         {:.4} GJ/m^3, the paper's \"6.9927\".\n\n",
+        p.particles,
+        scene.jwl.rho0,
+        scene.e0 / 1e6,
+        scene.jwl.rho0 * scene.e0 / 1e9
+    ));
+    let exact_k: ExactKinetic = (0..=28)
         .map(|k| {
             let t = p.t_end * k as f64 / 28.0;
             (
                 t,
-                exact_kinetic_energy(&main_scene, &reference, t, 4000)
-                    / main_scene.particles().total_mass(),
+                exact_kinetic_energy(scene, &s.reference, t, 4000) / scene.particles().total_mass(),
             )
         })
         .collect();
+    energy_charts(s, r, budgets, &exact_k);
+    energy_sources_section(s, r, budgets, &exact_k);
+}
+
+fn stride(len: usize) -> usize {
+    (len / 300).max(1)
+}
+
+/// Figure 14 for both GSPM forms, then every variant's drift.
+fn energy_charts(
+    s: &Study,
+    r: &mut Report,
+    budgets: &BTreeMap<String, EnergyBudget>,
+    exact_k: &ExactKinetic,
+) {
+    let p = s.p;
     for v in ["gspm", "gspm-conservative"] {
-        let Some((_, _, b)) = main_metrics.get(v) else {
+        let Some(b) = budgets.get(v) else {
             continue;
         };
-        let s = stride(b.time.len());
-        let t_us: Vec<f64> = b.time.iter().step_by(s).map(|t| t * 1e6).collect();
-        let pick = |x: &[f64]| x.iter().step_by(s).map(|e| e / 1e6).collect::<Vec<_>>();
-        let series = vec![
-            Series {
-                label: "internal".into(),
-                x: t_us.clone(),
-                y: pick(&b.internal_per_mass),
-                style: SeriesStyle::Line,
-            },
-            Series {
-                label: "kinetic".into(),
-                x: t_us.clone(),
-                y: pick(&b.kinetic_per_mass),
-                style: SeriesStyle::Line,
-            },
-            Series {
-                label: "total".into(),
-                x: t_us.clone(),
-                y: pick(&b.total_per_mass),
-                style: SeriesStyle::Line,
-            },
-            Series {
-                label: "exact internal".into(),
-                x: exact_k.iter().map(|e| e.0 * 1e6).collect(),
-                y: exact_k
-                    .iter()
-                    .map(|e| (main_scene.e0 - e.1) / 1e6)
-                    .collect(),
-                style: SeriesStyle::Dashed,
-            },
-            Series {
-                label: "exact kinetic".into(),
-                x: exact_k.iter().map(|e| e.0 * 1e6).collect(),
-                y: exact_k.iter().map(|e| e.1 / 1e6).collect(),
-                style: SeriesStyle::Dashed,
-            },
-        ];
         let chart = Chart {
             title: format!("Energy per unit mass, {} (N = {})", label(v), p.particles),
             x_label: "t (us)".into(),
             y_label: "MJ/kg".into(),
-            series,
+            series: energy_series(s.main_scene.e0, b, exact_k),
             ..Chart::default()
         };
-        chart_or_skip(
-            &chart,
-            &format!("{name}-energy-{v}.svg"),
-            &mut md,
-            &mut charts,
-        );
+        r.chart(&chart, &format!("{}-energy-{v}.svg", s.name));
     }
+    let drift_series = p
+        .variants
+        .iter()
+        .filter_map(|v| budgets.get(v).map(|b| (v, b)))
+        .map(|(v, b)| {
+            let st = stride(b.time.len());
+            let e0 = b.total_per_mass[0];
+            Series {
+                label: label(v),
+                x: b.time.iter().step_by(st).map(|t| t * 1e6).collect(),
+                y: b.total_per_mass
+                    .iter()
+                    .step_by(st)
+                    .map(|e| ((e - e0) / e0).abs())
+                    .collect(),
+                style: SeriesStyle::Line,
+            }
+        })
+        .collect();
     let chart = Chart {
         title: format!("|E(t) - E(0)| / E(0), N = {}", p.particles),
         x_label: "t (us)".into(),
@@ -733,97 +820,74 @@ pub fn run(p: &Params, name: &str) -> Result<StudyResult, String> {
         series: drift_series,
         ..Chart::default()
     };
-    chart_or_skip(
-        &chart,
-        &format!("{name}-energy-drift.svg"),
-        &mut md,
-        &mut charts,
-    );
-    // where the paper form's energy goes
+    r.chart(&chart, &format!("{}-energy-drift.svg", s.name));
+}
+
+/// Internal, kinetic and total energy of a run against the exact internal and kinetic.
+fn energy_series(e0: f64, b: &EnergyBudget, exact_k: &ExactKinetic) -> Vec<Series> {
+    let st = stride(b.time.len());
+    let t_us: Vec<f64> = b.time.iter().step_by(st).map(|t| t * 1e6).collect();
+    let pick = |x: &[f64]| x.iter().step_by(st).map(|e| e / 1e6).collect::<Vec<_>>();
+    let line = |label: &str, y: Vec<f64>| Series {
+        label: label.into(),
+        x: t_us.clone(),
+        y,
+        style: SeriesStyle::Line,
+    };
+    let exact = |label: &str, y: Vec<f64>| Series {
+        label: label.into(),
+        x: exact_k.iter().map(|e| e.0 * 1e6).collect(),
+        y,
+        style: SeriesStyle::Dashed,
+    };
+    vec![
+        line("internal", pick(&b.internal_per_mass)),
+        line("kinetic", pick(&b.kinetic_per_mass)),
+        line("total", pick(&b.total_per_mass)),
+        exact(
+            "exact internal",
+            exact_k.iter().map(|e| (e0 - e.1) / 1e6).collect(),
+        ),
+        exact("exact kinetic", exact_k.iter().map(|e| e.1 / 1e6).collect()),
+    ]
+}
+
+/// Mean rates of change of the energy, in % of E(0) per us: total, kinetic term, internal
+/// term, at the front, behind it.
+#[derive(Debug, Clone, Copy)]
+struct EnergyRates {
+    total: f64,
+    kinetic: f64,
+    internal: f64,
+    front: f64,
+    behind: f64,
+}
+
+/// Where the energy goes: the table of rates and, for the paper-form GSPM, its reading.
+fn energy_sources_section(
+    s: &Study,
+    r: &mut Report,
+    budgets: &BTreeMap<String, EnergyBudget>,
+    exact_k: &ExactKinetic,
+) {
+    let p = s.p;
     let mut rows = Vec::new();
-    let mut source_summary: BTreeMap<String, (f64, f64, f64, f64, f64)> = BTreeMap::new();
+    let mut source_summary: BTreeMap<String, EnergyRates> = BTreeMap::new();
     for v in &p.variants {
-        let Some(d) = find(v, p.particles) else {
+        let Some(d) = s.find(v, p.particles) else {
             continue;
         };
         if d.record.failure.is_some() {
             continue;
         }
-        let options = variant_options(v).expect("checked");
-        let e0 = d.record.budgets[0].total_energy();
-        let sources: Vec<EnergySources> = p
-            .peak_times
-            .iter()
-            .filter_map(|&t| {
-                d.snapshot(t)
-                    .and_then(|s| energy_sources(&d.scene, &options, s, t))
-            })
-            .collect();
-        if sources.is_empty() {
-            continue;
+        if let Some((row, rates)) = energy_sources_row(s, r, v, d, &budgets[v]) {
+            rows.push(row);
+            source_summary.insert(v.clone(), rates);
         }
-        let k = sources.len() as f64;
-        let mean =
-            |f: &dyn Fn(&EnergySources) -> f64| sources.iter().map(f).sum::<f64>() / k / e0 * 1e-6;
-        let (tot, kin, int, front, behind) = (
-            mean(&|s| s.total),
-            mean(&|s| s.kinetic),
-            mean(&|s| s.internal),
-            mean(&|s| s.front),
-            mean(&|s| s.behind),
-        );
-        let ends = sources.iter().map(|s| s.ends.abs()).fold(0.0, f64::max) / e0 * 1e-6;
-        // steadiness: the mean rate over the second half of the times against the first half
-        let half = sources.len() / 2;
-        if half > 0 {
-            let avg = |x: &[EnergySources]| x.iter().map(|s| s.total).sum::<f64>() / x.len() as f64;
-            metrics.insert(
-                format!("{v}.energy_rate.late_over_early"),
-                avg(&sources[sources.len() - half..]) / avg(&sources[..half]),
-            );
-        }
-        metrics.insert(format!("{v}.energy_rate.ends_max_per_us"), ends);
-        source_summary.insert(v.clone(), (tot, kin, int, front, behind));
-        metrics.insert(format!("{v}.energy_rate.total_per_us"), tot);
-        metrics.insert(format!("{v}.energy_rate.front_per_us"), front);
-        metrics.insert(format!("{v}.energy_rate.behind_per_us"), behind);
-        let change = metrics
-            .get(&format!("{v}.energy.final_relative_change"))
-            .copied()
-            .unwrap_or(f64::NAN);
-        // the audited rate, integrated over the run, against the budget's change (for schemes
-        // that change the energy measurably)
-        if change.abs() > 1e-3 {
-            metrics.insert(
-                format!("{v}.energy_audit.integrated_rate_over_change"),
-                tot * p.t_end * 1e6 / change,
-            );
-        }
-        let b = &main_metrics[v].2;
-        let t_last = *b.time.last().unwrap_or(&0.0);
-        let k_exact = exact_kinetic_energy(&d.scene, &reference, t_last, 20_000) / b.mass;
-        let dk = b.kinetic_per_mass.last().unwrap_or(&f64::NAN) - b.kinetic_per_mass[0];
-        let di = b.internal_per_mass.last().unwrap_or(&f64::NAN) - b.internal_per_mass[0];
-        metrics.insert(
-            format!("{v}.energy.kinetic_change_over_exact"),
-            dk / k_exact,
-        );
-        metrics.insert(
-            format!("{v}.energy.internal_change_over_exact"),
-            di / -k_exact,
-        );
-        rows.push(vec![
-            label(v),
-            format!("{:+.3} %", 100.0 * tot),
-            format!("{:+.3} %", 100.0 * kin),
-            format!("{:+.3} %", 100.0 * int),
-            format!("{:+.3} %", 100.0 * front),
-            format!("{:+.3} %", 100.0 * behind),
-            format!("{} %", sci(100.0 * ends)),
-            format!("{:+.2} / {:+.2}", dk / k_exact, di / -k_exact),
-        ]);
     }
-    md.push_str(
+    let exact_rate =
+        100.0 * exact_k.last().map(|e| e.1).unwrap_or(f64::NAN) / s.main_scene.e0 / (p.t_end * 1e6);
+    r.push(
         "\n**Where the energy goes.** The semi-discrete rate dE/dt = sum m_i (v_i dv_i/dt + de_i/dt) evaluated on \
          the synchronised state at each peak time (1 us apart) and averaged, in % of E(0) per us: split by term (the \
          work of the momentum equation, sum m v dv/dt, and of the internal-energy equation, sum m de/dt) and in space \
@@ -832,17 +896,10 @@ pub fn run(p: &Params, name: &str) -> Result<StudyResult, String> {
          the size of what that correction misses). *ends*: the largest |sum| over the particles within 4 h0 of an end. \
          The exact rates are +-(kinetic energy at the end)/t_end = +-{exact_rate} % per us. The last column compares \
          the kinetic and internal changes over the run with the exact ones (1 = exact).\n\n"
-            .replace(
-                "{exact_rate}",
-                &format!(
-                    "{:.3}",
-                    100.0 * exact_k.last().map(|e| e.1).unwrap_or(f64::NAN) / main_scene.e0
-                        / (p.t_end * 1e6)
-                ),
-            )
+            .replace("{exact_rate}", &format!("{exact_rate:.3}"))
             .as_str(),
     );
-    md.push_str(&table(
+    r.table(
         &[
             "variant",
             "dE/dt",
@@ -854,42 +911,168 @@ pub fn run(p: &Params, name: &str) -> Result<StudyResult, String> {
             "dK, dI / exact",
         ],
         &rows,
-    ));
-    md.push('\n');
-    if let Some(&(tot, kin, int, front, behind)) = source_summary.get("gspm") {
-        let exact_rate = 100.0 * exact_k.last().map(|e| e.1).unwrap_or(f64::NAN)
-            / main_scene.e0
-            / (p.t_end * 1e6);
-        let drift = metrics
-            .get("gspm.energy.final_relative_change")
-            .copied()
-            .unwrap_or(f64::NAN);
-        md.push_str(&format!(
-            "Reading: the paper-form GSPM changes the total energy by {:+.2} % over the run, at a mean {:+.3} % per us \
-             (mean rate over the second half of the run / first half = {:.3}: a rate that does not grow with the \
-             burnt length belongs to the fronts, whose strength is steady in 1D), {:+.3} % per us of it ahead of \
-             the cut (the fronts) against {:+.3} % behind it, at most {} % per us within 4 h0 of the free ends (the \
-             fronts reach them only at 14.43 us). By term, its internal-energy equation (eq. 23) takes {:+.3} % per us \
-             while its momentum equation (eq. 22) gives the kinetic energy {:+.3} % (exact: -{:.3} % and +{:.3} %). \
-             The interface velocity v* of eq. (15) that drives eqs (21) and (23) carries the pressure-jump term \
-             (p_i - p_j)/(Z_i + Z_j); where p jumps by about 10 GPa between neighbours at the front it is of the \
-             order of the particle velocity itself (p/Z is about 1000 m/s), so eq. (23) sees an expansion that the \
-             momentum equation (eq. 22), driven by p*, does not pay for.\n\n",
-            100.0 * drift,
-            100.0 * tot,
-            metrics.get("gspm.energy_rate.late_over_early").copied().unwrap_or(f64::NAN),
-            100.0 * front,
-            100.0 * behind,
-            sci(100.0 * metrics.get("gspm.energy_rate.ends_max_per_us").copied().unwrap_or(f64::NAN)),
-            100.0 * int,
-            100.0 * kin,
-            exact_rate,
-            exact_rate,
-        ));
+    );
+    r.push("\n");
+    if let Some(rates) = source_summary.get("gspm") {
+        let reading = gspm_energy_reading(r, rates, exact_rate);
+        r.push(&reading);
     }
+}
 
-    // ---- particle-number study ----
-    md.push_str(&format!(
+/// The audited energy rates of one variant over the peak times, with their metrics; `None`
+/// when no peak time could be audited.
+fn energy_sources_row(
+    s: &Study,
+    r: &mut Report,
+    v: &str,
+    d: &Done,
+    b: &EnergyBudget,
+) -> Option<(Vec<String>, EnergyRates)> {
+    let p = s.p;
+    let options = variant_options(v).expect("checked");
+    let e0 = d.record.budgets[0].total_energy();
+    let sources: Vec<EnergySources> = p
+        .peak_times
+        .iter()
+        .filter_map(|&t| {
+            d.snapshot(t)
+                .and_then(|st| energy_sources(&d.scene, &options, st, t))
+        })
+        .collect();
+    if sources.is_empty() {
+        return None;
+    }
+    let k = sources.len() as f64;
+    let mean =
+        |f: &dyn Fn(&EnergySources) -> f64| sources.iter().map(f).sum::<f64>() / k / e0 * 1e-6;
+    let rates = EnergyRates {
+        total: mean(&|s| s.total),
+        kinetic: mean(&|s| s.kinetic),
+        internal: mean(&|s| s.internal),
+        front: mean(&|s| s.front),
+        behind: mean(&|s| s.behind),
+    };
+    let ends = sources.iter().map(|s| s.ends.abs()).fold(0.0, f64::max) / e0 * 1e-6;
+    // steadiness: the mean rate over the second half of the times against the first half
+    let half = sources.len() / 2;
+    if half > 0 {
+        let avg = |x: &[EnergySources]| x.iter().map(|s| s.total).sum::<f64>() / x.len() as f64;
+        r.metric(
+            format!("{v}.energy_rate.late_over_early"),
+            avg(&sources[sources.len() - half..]) / avg(&sources[..half]),
+        );
+    }
+    r.metric(format!("{v}.energy_rate.ends_max_per_us"), ends);
+    r.metric(format!("{v}.energy_rate.total_per_us"), rates.total);
+    r.metric(format!("{v}.energy_rate.front_per_us"), rates.front);
+    r.metric(format!("{v}.energy_rate.behind_per_us"), rates.behind);
+    let change = r.get_or_nan(&format!("{v}.energy.final_relative_change"));
+    // the audited rate, integrated over the run, against the budget's change (for schemes
+    // that change the energy measurably)
+    if change.abs() > 1e-3 {
+        r.metric(
+            format!("{v}.energy_audit.integrated_rate_over_change"),
+            rates.total * p.t_end * 1e6 / change,
+        );
+    }
+    let t_last = *b.time.last().unwrap_or(&0.0);
+    let k_exact = exact_kinetic_energy(&d.scene, &s.reference, t_last, 20_000) / b.mass;
+    let dk = b.kinetic_per_mass.last().unwrap_or(&f64::NAN) - b.kinetic_per_mass[0];
+    let di = b.internal_per_mass.last().unwrap_or(&f64::NAN) - b.internal_per_mass[0];
+    r.metric(
+        format!("{v}.energy.kinetic_change_over_exact"),
+        dk / k_exact,
+    );
+    r.metric(
+        format!("{v}.energy.internal_change_over_exact"),
+        di / -k_exact,
+    );
+    let pct = |x: f64| format!("{:+.3} %", 100.0 * x);
+    let row = vec![
+        label(v),
+        pct(rates.total),
+        pct(rates.kinetic),
+        pct(rates.internal),
+        pct(rates.front),
+        pct(rates.behind),
+        format!("{} %", sci(100.0 * ends)),
+        format!("{:+.2} / {:+.2}", dk / k_exact, di / -k_exact),
+    ];
+    Some((row, rates))
+}
+
+fn gspm_energy_reading(r: &Report, rates: &EnergyRates, exact_rate: f64) -> String {
+    format!(
+        "Reading: the paper-form GSPM changes the total energy by {:+.2} % over the run, at a mean {:+.3} % per us \
+         (mean rate over the second half of the run / first half = {:.3}: a rate that does not grow with the \
+         burnt length belongs to the fronts, whose strength is steady in 1D), {:+.3} % per us of it ahead of \
+         the cut (the fronts) against {:+.3} % behind it, at most {} % per us within 4 h0 of the free ends (the \
+         fronts reach them only at 14.43 us). By term, its internal-energy equation (eq. 23) takes {:+.3} % per us \
+         while its momentum equation (eq. 22) gives the kinetic energy {:+.3} % (exact: -{:.3} % and +{:.3} %). \
+         The interface velocity v* of eq. (15) that drives eqs (21) and (23) carries the pressure-jump term \
+         (p_i - p_j)/(Z_i + Z_j); where p jumps by about 10 GPa between neighbours at the front it is of the \
+         order of the particle velocity itself (p/Z is about 1000 m/s), so eq. (23) sees an expansion that the \
+         momentum equation (eq. 22), driven by p*, does not pay for.\n\n",
+        100.0 * r.get_or_nan("gspm.energy.final_relative_change"),
+        100.0 * rates.total,
+        r.get_or_nan("gspm.energy_rate.late_over_early"),
+        100.0 * rates.front,
+        100.0 * rates.behind,
+        sci(100.0 * r.get_or_nan("gspm.energy_rate.ends_max_per_us")),
+        100.0 * rates.internal,
+        100.0 * rates.kinetic,
+        exact_rate,
+        exact_rate,
+    )
+}
+
+// ---- particle-number study ----
+
+/// The peaks of figures 15-18: quantity, axis label, scale and exact (C-J) value.
+fn peak_fields(cj: &CjState) -> [(&'static str, &'static str, f64, f64); 4] {
+    [
+        ("p", "max p (GPa)", 1e-9, cj.p),
+        ("v", "max |v| (m/s)", 1.0, cj.u),
+        ("rho", "max rho (kg/m^3)", 1.0, cj.rho),
+        ("e", "max e (MJ/kg)", 1e-6, cj.e),
+    ]
+}
+
+fn peak_of(m: &DetonationMetrics, q: &str) -> f64 {
+    match q {
+        "p" => m.peaks.p,
+        "v" => m.peaks.v,
+        "rho" => m.peaks.rho,
+        _ => m.peaks.e,
+    }
+}
+
+/// The mean peak from the second peak time on (the first is still marked by the initiation).
+fn mean_peak(h: &[DetonationMetrics], q: &str) -> f64 {
+    let later = if h.len() > 1 { &h[1..] } else { h };
+    later.iter().map(|m| peak_of(m, q)).sum::<f64>() / later.len() as f64
+}
+
+/// The tables the families fill: the particle-number rows, the order rows and the L1 lines.
+#[derive(Default)]
+struct FamilyTables {
+    nstudy_rows: Vec<Vec<String>>,
+    order_rows: Vec<Vec<String>>,
+    l1_series: BTreeMap<String, Vec<Series>>,
+}
+
+/// The measurements of a family's runs: peak histories per N, and L1 errors at `t_end`
+/// against dx.
+#[derive(Default)]
+struct FamilyRuns {
+    histories: Vec<(usize, Vec<DetonationMetrics>)>,
+    dxs: Vec<f64>,
+    l1: BTreeMap<String, Vec<f64>>,
+}
+
+fn particle_number_section(s: &Study, r: &mut Report) {
+    let p = s.p;
+    r.push(&format!(
         "## Particle-number study (figures 15-18)\n\nN = {:?}, dt = 1e-9 (1000/N) s, h0 = 1.5 dx, w = 1.5 dx; peaks every \
          {} us from {} to {} us.\n\n",
         p.refinement,
@@ -897,204 +1080,201 @@ pub fn run(p: &Params, name: &str) -> Result<StudyResult, String> {
         us(p.peak_times[0]),
         us(*p.peak_times.last().unwrap_or(&p.t_end))
     ));
-    let peak_fields: [(&str, &str, f64, f64); 4] = [
-        ("p", "max p (GPa)", 1e-9, cj.p),
-        ("v", "max |v| (m/s)", 1.0, cj.u),
-        ("rho", "max rho (kg/m^3)", 1.0, cj.rho),
-        ("e", "max e (MJ/kg)", 1e-6, cj.e),
-    ];
-    let peak_of = |m: &DetonationMetrics, q: &str| match q {
-        "p" => m.peaks.p,
-        "v" => m.peaks.v,
-        "rho" => m.peaks.rho,
-        _ => m.peaks.e,
-    };
-    let mean_peak = |h: &[DetonationMetrics], q: &str| {
-        let later = if h.len() > 1 { &h[1..] } else { h };
-        later.iter().map(|m| peak_of(m, q)).sum::<f64>() / later.len() as f64
-    };
-    let mut nstudy_rows = Vec::new();
-    let mut order_rows = Vec::new();
-    let mut l1_series: BTreeMap<String, Vec<Series>> = BTreeMap::new();
-    for &(v, ns) in &families {
-        let mut histories: Vec<(usize, Vec<DetonationMetrics>)> = Vec::new();
-        let mut dxs = Vec::new();
-        let mut l1: BTreeMap<String, Vec<f64>> = BTreeMap::new();
-        for &n in ns {
-            let Some(d) = find(v, n) else { continue };
-            if let Some(f) = &d.record.failure {
-                nstudy_rows.push(vec![label(v), n.to_string(), format!("failed: {f}")]);
-                continue;
-            }
-            let hist: Vec<DetonationMetrics> = p
-                .peak_times
-                .iter()
-                .filter_map(|&t| d.snapshot(t).map(|s| measure(&d.scene, &reference, s, t)))
-                .collect();
-            let Some(final_state) = &d.record.final_state else {
-                continue;
-            };
-            let fm = measure(&d.scene, &reference, final_state, p.t_end);
-            dxs.push(d.scene.dx());
-            for q in ["p", "rho", "v", "p.all", "rho.all", "v.all"] {
-                l1.entry(q.into())
-                    .or_default()
-                    .push(fm.errors.get(q).map(|e| e.l1).unwrap_or(f64::NAN));
-            }
-            let last = hist.last();
-            let budget = EnergyBudget::new(&d.scene, &d.record.budgets);
-            if let Some(m) = last {
-                nstudy_rows.push(vec![
-                    label(v),
-                    n.to_string(),
-                    fixed(m.peaks.p / 1e9, 3),
-                    fixed(mean_peak(&hist, "p") / 1e9, 3),
-                    fixed(m.peaks.v, 1),
-                    fixed(m.peaks.rho, 1),
-                    fixed(m.peaks.e / 1e6, 4),
-                    m.plateau
-                        .map(|pl| format!("{:+.2} %", 100.0 * pl.p_relative_error))
-                        .unwrap_or("n/a".into()),
-                    m.fluctuation.map(|f| sci(f.p)).unwrap_or("n/a".into()),
-                    sci(budget.max_relative_drift),
-                    fm.errors
-                        .get("p")
-                        .map(|e| sci(e.l1 / cj.p))
-                        .unwrap_or_default(),
-                    format!("{:.2}", d.record.wall_seconds),
-                ]);
-                metrics.insert(format!("{v}.n{n}.peak_p_over_cj"), m.peaks.p / cj.p);
-                metrics.insert(
-                    format!("{v}.n{n}.energy.max_relative_drift"),
-                    budget.max_relative_drift,
-                );
-            }
-            golden.insert(
-                format!("{v}.n{n}"),
-                serde_json::json!({
-                    "peaks_p": hist.iter().map(|m| round6(m.peaks.p)).collect::<Vec<_>>(),
-                    "peaks_rho": hist.iter().map(|m| round6(m.peaks.rho)).collect::<Vec<_>>(),
-                    "l1_p": fm.errors.get("p").map(|e| round6(e.l1)),
-                    "drift": round6(budget.max_relative_drift),
-                }),
-            );
-            histories.push((n, hist));
-        }
-        // trend of the time-averaged peak errors with N (coarsest against finest)
-        if let (Some(first), Some(last)) = (histories.first(), histories.last()) {
-            for (q, _, _, exact) in peak_fields {
-                let (a, b) = (mean_peak(&first.1, q), mean_peak(&last.1, q));
-                let (ea, eb) = ((a - exact).abs(), (b - exact).abs());
-                metrics.insert(format!("{v}.nstudy.{q}_peak_error_ratio"), eb / ea);
-                metrics.insert(format!("{v}.nstudy.finest.{q}_peak_over_exact"), b / exact);
-            }
-            let drift = |n: usize| {
-                find(v, n)
-                    .map(|d| EnergyBudget::new(&d.scene, &d.record.budgets).max_relative_drift)
-                    .unwrap_or(f64::NAN)
-            };
-            metrics.insert(
-                format!("{v}.nstudy.drift_ratio"),
-                drift(last.0) / drift(first.0),
-            );
-        }
+    let mut tables = FamilyTables::default();
+    for (v, ns) in families(p) {
+        let runs = family_runs(s, r, v, ns, &mut tables.nstudy_rows);
+        family_trends(s, r, v, &runs.histories);
         if Some(v) == p.refinement_variants.first() {
-            for (q, unit, scale, exact) in peak_fields {
-                let mut series: Vec<Series> = histories
-                    .iter()
-                    .map(|(n, h)| Series {
-                        label: format!("N = {n}"),
-                        x: h.iter().map(|m| m.time * 1e6).collect(),
-                        y: h.iter().map(|m| peak_of(m, q) * scale).collect(),
-                        style: SeriesStyle::LineAndPoints,
-                    })
-                    .collect();
-                let (t0, t1) = (
-                    p.peak_times[0] * 1e6,
-                    p.peak_times.last().unwrap_or(&p.t_end) * 1e6,
-                );
-                series.push(Series {
-                    label: "exact (C-J)".into(),
-                    x: vec![t0, t1],
-                    y: vec![exact * scale; 2],
-                    style: SeriesStyle::Dashed,
-                });
-                if q == "p" {
-                    series.push(Series {
-                        label: "gamma = 3 estimate (19.57 GPa)".into(),
-                        x: vec![t0, t1],
-                        y: vec![g3p * scale; 2],
-                        style: SeriesStyle::Dashed,
-                    });
-                }
-                let chart = Chart {
-                    title: format!("Peak {q} every microsecond, {}", label(v)),
-                    x_label: "t (us)".into(),
-                    y_label: unit.into(),
-                    series,
-                    ..Chart::default()
-                };
-                chart_or_skip(
-                    &chart,
-                    &format!("{name}-peak-{q}-{v}.svg"),
-                    &mut md,
-                    &mut charts,
-                );
-            }
+            peak_charts(s, r, v, &runs.histories);
         }
-        // observed orders
-        for (q, errs) in &l1 {
-            let ok: Vec<(f64, f64)> = dxs
-                .iter()
-                .zip(errs)
-                .filter(|(_, e)| e.is_finite() && **e > 0.0)
-                .map(|(h, e)| (*h, *e))
-                .collect();
-            let hs: Vec<f64> = ok.iter().map(|x| x.0).collect();
-            let es: Vec<f64> = ok.iter().map(|x| x.1).collect();
-            if !q.contains('.') {
-                l1_series.entry(q.clone()).or_default().push(Series {
-                    label: label(v),
-                    x: hs.clone(),
-                    y: es.clone(),
-                    style: SeriesStyle::LineAndPoints,
-                });
-            }
-            let key = format!("{v}.order.l1.{q}");
-            match observed_order(&hs, &es) {
-                Ok(fit) => {
-                    let (lo, hi) = super::record_order(&mut metrics, &mut golden, key, &fit);
-                    order_rows.push(vec![
-                        label(v),
-                        q.clone(),
-                        format!("{:.3}", fit.slope),
-                        format!("[{lo:.3}, {hi:.3}]"),
-                        fit.pairwise
-                            .iter()
-                            .map(|o| format!("{o:.2}"))
-                            .collect::<Vec<_>>()
-                            .join(", "),
-                        es.iter().map(|e| sci(*e)).collect::<Vec<_>>().join(", "),
-                    ]);
-                }
-                Err(e) => order_rows.push(vec![
-                    label(v),
-                    q.clone(),
-                    format!("no fit: {e}"),
-                    String::new(),
-                    String::new(),
-                    String::new(),
-                ]),
-            }
-        }
+        family_orders(r, v, &runs, &mut tables);
     }
-    md.push_str(&format!(
+    particle_number_tables(s, r, tables);
+}
+
+/// Measure a family's runs, with their table rows, metrics and golden values.
+fn family_runs(
+    s: &Study,
+    r: &mut Report,
+    v: &str,
+    ns: &[usize],
+    nstudy_rows: &mut Vec<Vec<String>>,
+) -> FamilyRuns {
+    let (p, cj) = (s.p, s.cj);
+    let mut runs = FamilyRuns::default();
+    for &n in ns {
+        let Some(d) = s.find(v, n) else { continue };
+        if let Some(f) = &d.record.failure {
+            nstudy_rows.push(vec![label(v), n.to_string(), format!("failed: {f}")]);
+            continue;
+        }
+        let hist: Vec<DetonationMetrics> = p
+            .peak_times
+            .iter()
+            .filter_map(|&t| d.snapshot(t).map(|st| s.measure(d, st, t)))
+            .collect();
+        let Some(final_state) = &d.record.final_state else {
+            continue;
+        };
+        let fm = s.measure(d, final_state, p.t_end);
+        runs.dxs.push(d.scene.dx());
+        for q in ["p", "rho", "v", "p.all", "rho.all", "v.all"] {
+            runs.l1
+                .entry(q.into())
+                .or_default()
+                .push(fm.errors.get(q).map(|e| e.l1).unwrap_or(f64::NAN));
+        }
+        let budget = EnergyBudget::new(&d.scene, &d.record.budgets);
+        if let Some(m) = hist.last() {
+            nstudy_rows.push(vec![
+                label(v),
+                n.to_string(),
+                fixed(m.peaks.p / 1e9, 3),
+                fixed(mean_peak(&hist, "p") / 1e9, 3),
+                fixed(m.peaks.v, 1),
+                fixed(m.peaks.rho, 1),
+                fixed(m.peaks.e / 1e6, 4),
+                m.plateau
+                    .map(|pl| format!("{:+.2} %", 100.0 * pl.p_relative_error))
+                    .unwrap_or("n/a".into()),
+                m.fluctuation.map(|f| sci(f.p)).unwrap_or("n/a".into()),
+                sci(budget.max_relative_drift),
+                fm.errors
+                    .get("p")
+                    .map(|e| sci(e.l1 / cj.p))
+                    .unwrap_or_default(),
+                format!("{:.2}", d.record.wall_seconds),
+            ]);
+            r.metric(format!("{v}.n{n}.peak_p_over_cj"), m.peaks.p / cj.p);
+            r.metric(
+                format!("{v}.n{n}.energy.max_relative_drift"),
+                budget.max_relative_drift,
+            );
+        }
+        r.golden(
+            format!("{v}.n{n}"),
+            serde_json::json!({
+                "peaks_p": hist.iter().map(|m| round6(m.peaks.p)).collect::<Vec<_>>(),
+                "peaks_rho": hist.iter().map(|m| round6(m.peaks.rho)).collect::<Vec<_>>(),
+                "l1_p": fm.errors.get("p").map(|e| round6(e.l1)),
+                "drift": round6(budget.max_relative_drift),
+            }),
+        );
+        runs.histories.push((n, hist));
+    }
+    runs
+}
+
+/// The trend of the time-averaged peak errors with N (coarsest against finest).
+fn family_trends(
+    s: &Study,
+    r: &mut Report,
+    v: &str,
+    histories: &[(usize, Vec<DetonationMetrics>)],
+) {
+    let (Some(first), Some(last)) = (histories.first(), histories.last()) else {
+        return;
+    };
+    for (q, _, _, exact) in peak_fields(&s.cj) {
+        let (a, b) = (mean_peak(&first.1, q), mean_peak(&last.1, q));
+        let (ea, eb) = ((a - exact).abs(), (b - exact).abs());
+        r.metric(format!("{v}.nstudy.{q}_peak_error_ratio"), eb / ea);
+        r.metric(format!("{v}.nstudy.finest.{q}_peak_over_exact"), b / exact);
+    }
+    let drift = |n: usize| {
+        s.find(v, n)
+            .map(|d| EnergyBudget::new(&d.scene, &d.record.budgets).max_relative_drift)
+            .unwrap_or(f64::NAN)
+    };
+    r.metric(
+        format!("{v}.nstudy.drift_ratio"),
+        drift(last.0) / drift(first.0),
+    );
+}
+
+/// Figures 15-18: the peaks every microsecond at each N against the exact ones.
+fn peak_charts(s: &Study, r: &mut Report, v: &str, histories: &[(usize, Vec<DetonationMetrics>)]) {
+    let p = s.p;
+    for (q, unit, scale, exact) in peak_fields(&s.cj) {
+        let mut series: Vec<Series> = histories
+            .iter()
+            .map(|(n, h)| Series {
+                label: format!("N = {n}"),
+                x: h.iter().map(|m| m.time * 1e6).collect(),
+                y: h.iter().map(|m| peak_of(m, q) * scale).collect(),
+                style: SeriesStyle::LineAndPoints,
+            })
+            .collect();
+        let (t0, t1) = (
+            p.peak_times[0] * 1e6,
+            p.peak_times.last().unwrap_or(&p.t_end) * 1e6,
+        );
+        series.push(Series {
+            label: "exact (C-J)".into(),
+            x: vec![t0, t1],
+            y: vec![exact * scale; 2],
+            style: SeriesStyle::Dashed,
+        });
+        if q == "p" {
+            series.push(Series {
+                label: "gamma = 3 estimate (19.57 GPa)".into(),
+                x: vec![t0, t1],
+                y: vec![s.g3p * scale; 2],
+                style: SeriesStyle::Dashed,
+            });
+        }
+        let chart = Chart {
+            title: format!("Peak {q} every microsecond, {}", label(v)),
+            x_label: "t (us)".into(),
+            y_label: unit.into(),
+            series,
+            ..Chart::default()
+        };
+        r.chart(&chart, &format!("{}-peak-{q}-{v}.svg", s.name));
+    }
+}
+
+/// The observed L1 orders of a family, and its lines of the L1 charts.
+fn family_orders(r: &mut Report, v: &str, runs: &FamilyRuns, tables: &mut FamilyTables) {
+    for (q, errs) in &runs.l1 {
+        let ok: Vec<(f64, f64)> = runs
+            .dxs
+            .iter()
+            .zip(errs)
+            .filter(|(_, e)| e.is_finite() && **e > 0.0)
+            .map(|(h, e)| (*h, *e))
+            .collect();
+        let hs: Vec<f64> = ok.iter().map(|x| x.0).collect();
+        let es: Vec<f64> = ok.iter().map(|x| x.1).collect();
+        if !q.contains('.') {
+            tables.l1_series.entry(q.clone()).or_default().push(Series {
+                label: label(v),
+                x: hs.clone(),
+                y: es.clone(),
+                style: SeriesStyle::LineAndPoints,
+            });
+        }
+        let row = r.order_row(
+            format!("{v}.order.l1.{q}"),
+            &hs,
+            &es,
+            OrderCells::WithPairwise,
+            vec![label(v), q.clone()],
+            vec![joined(&es, |e| sci(*e))],
+        );
+        tables.order_rows.push(row);
+    }
+}
+
+fn particle_number_tables(s: &Study, r: &mut Report, tables: FamilyTables) {
+    let (p, cj) = (s.p, s.cj);
+    r.push(&format!(
         "\nAt the last peak time ({} us); *mean max p* averages the peaks from the second peak time on (the first \
          is still marked by the initiation): the peak of a single snapshot jitters by about +-0.5 GPa with the phase \
          of the burn ramp against the particle spacing.\n\n",
         us(*p.peak_times.last().unwrap_or(&p.t_end))
     ));
-    md.push_str(&table(
+    r.table(
         &[
             "variant",
             "N",
@@ -1109,23 +1289,23 @@ pub fn run(p: &Params, name: &str) -> Result<StudyResult, String> {
             "L1(p)/p_cj at t_end",
             "wall s",
         ],
-        &nstudy_rows,
-    ));
-    md.push_str(&format!(
+        &tables.nstudy_rows,
+    );
+    r.push(&format!(
         "\nExact: max p = {:.3} GPa, max |v| = {:.1} m/s, max rho = {:.1} kg/m^3, max e = {:.4} MJ/kg (the C-J state).\n\n",
         cj.p / 1e9,
         cj.u,
         cj.rho,
         cj.e / 1e6
     ));
-    md.push_str(&format!(
+    r.push(&format!(
         "### L1 errors against the exact reference and observed orders\n\nAt t_end = {} us. Order = least-squares slope \
          of log L1 against log dx with its 95 % confidence interval (Student t), and the pairwise orders from coarse to \
          fine. `q` = behind the front (|x| <= D t - 4 h0); `q.all` = the whole slab clear of the ends, front \
          included.\n\n",
         us(p.t_end)
     ));
-    md.push_str(&table(
+    r.table(
         &[
             "variant",
             "quantity",
@@ -1134,10 +1314,10 @@ pub fn run(p: &Params, name: &str) -> Result<StudyResult, String> {
             "pairwise",
             "L1 (coarse to fine)",
         ],
-        &order_rows,
-    ));
-    md.push('\n');
-    for (q, series) in l1_series {
+        &tables.order_rows,
+    );
+    r.push("\n");
+    for (q, series) in tables.l1_series {
         let chart = Chart {
             title: format!("L1({q}) behind the front at t_end against dx"),
             x_label: "dx (m)".into(),
@@ -1147,105 +1327,118 @@ pub fn run(p: &Params, name: &str) -> Result<StudyResult, String> {
             series,
             ..Chart::default()
         };
-        chart_or_skip(&chart, &format!("{name}-l1-{q}.svg"), &mut md, &mut charts);
+        r.chart(&chart, &format!("{}-l1-{q}.svg", s.name));
+    }
+}
+
+// ---- sensitivity ----
+
+fn sensitivity_section(s: &Study, r: &mut Report) {
+    let sens: Vec<&Done> = s.done.iter().filter(|d| d.tag == "sensitivity").collect();
+    if sens.is_empty() {
+        return;
+    }
+    r.push(&format!(
+        "## Sensitivity to the burn model (N = {}, at {} us)\n\n",
+        s.p.sensitivity_particles,
+        us(s.late)
+    ));
+    let rows: Vec<Vec<String>> = sens.iter().map(|d| sensitivity_row(s, r, d)).collect();
+    r.table(
+        &[
+            "variant",
+            "burn model",
+            "max p (GPa)",
+            "plateau p error",
+            "front error / dx",
+            "fluctuation p",
+            "max energy drift",
+        ],
+        &rows,
+    );
+    r.push("\n");
+}
+
+fn sensitivity_row(s: &Study, r: &mut Report, d: &Done) -> Vec<String> {
+    let late = s.late;
+    let (h_ratio, w_ratio) = (d.scene.h0 / d.scene.dx(), d.scene.burn_width / d.scene.dx());
+    let model = format!(
+        "h0 = {} dx, w = {} dx, c {}",
+        fixed(h_ratio, 1),
+        fixed(w_ratio, 2),
+        match d.scene.burn_sound_speed {
+            BurnSoundSpeed::Frozen => "frozen",
+            BurnSoundSpeed::Products => "of the products",
+        }
+    );
+    let Some(st) = d.snapshot(late) else {
+        return vec![label(&d.variant), model, "failed".into()];
+    };
+    let m = s.measure(d, st, late);
+    let b = EnergyBudget::new(&d.scene, &d.record.budgets);
+    let tag = format!(
+        "sensitivity.{}.h{}.w{}.{}",
+        d.variant,
+        round6(h_ratio),
+        round6(w_ratio),
+        match d.scene.burn_sound_speed {
+            BurnSoundSpeed::Frozen => "frozen",
+            BurnSoundSpeed::Products => "products",
+        }
+    );
+    r.metric(format!("{tag}.peak_p_gpa"), m.peaks.p / 1e9);
+    if let Some(pl) = m.plateau {
+        r.metric(
+            format!("{tag}.plateau.p_relative_error"),
+            pl.p_relative_error,
+        );
+    }
+    r.metric(
+        format!("{tag}.energy.max_relative_drift"),
+        b.max_relative_drift,
+    );
+    vec![
+        label(&d.variant),
+        model,
+        fixed(m.peaks.p / 1e9, 3),
+        m.plateau
+            .map(|pl| format!("{:+.2} %", 100.0 * pl.p_relative_error))
+            .unwrap_or("n/a".into()),
+        m.front_position_error
+            .map(|e| fixed(e / d.scene.dx(), 2))
+            .unwrap_or("n/a".into()),
+        m.fluctuation.map(|f| sci(f.p)).unwrap_or("n/a".into()),
+        sci(b.max_relative_drift),
+    ]
+}
+
+// ---- reading ----
+
+const READ_VARIANTS: [&str; 4] = ["sph", "cspm", "gspm", "gspm-conservative"];
+
+/// The metrics the reading quotes.
+struct Metrics<'a>(&'a BTreeMap<String, f64>);
+
+impl Metrics<'_> {
+    fn g(&self, k: &str) -> f64 {
+        self.0.get(k).copied().unwrap_or(f64::NAN)
     }
 
-    // ---- sensitivity ----
-    let sens: Vec<&Done> = done.iter().filter(|d| d.tag == "sensitivity").collect();
-    if !sens.is_empty() {
-        md.push_str(&format!(
-            "## Sensitivity to the burn model (N = {}, at {} us)\n\n",
-            p.sensitivity_particles,
-            us(late)
-        ));
-        let mut rows = Vec::new();
-        for d in &sens {
-            let model = format!(
-                "h0 = {} dx, w = {} dx, c {}",
-                fixed(d.scene.h0 / d.scene.dx(), 1),
-                fixed(d.scene.burn_width / d.scene.dx(), 2),
-                match d.scene.burn_sound_speed {
-                    BurnSoundSpeed::Frozen => "frozen",
-                    BurnSoundSpeed::Products => "of the products",
-                }
-            );
-            let Some(s) = d.snapshot(late) else {
-                rows.push(vec![label(&d.variant), model, "failed".into()]);
-                continue;
-            };
-            let m = measure(&d.scene, &reference, s, late);
-            let b = EnergyBudget::new(&d.scene, &d.record.budgets);
-            let tag = format!(
-                "sensitivity.{}.h{}.w{}.{}",
-                d.variant,
-                round6(d.scene.h0 / d.scene.dx()),
-                round6(d.scene.burn_width / d.scene.dx()),
-                match d.scene.burn_sound_speed {
-                    BurnSoundSpeed::Frozen => "frozen",
-                    BurnSoundSpeed::Products => "products",
-                }
-            );
-            metrics.insert(format!("{tag}.peak_p_gpa"), m.peaks.p / 1e9);
-            if let Some(pl) = m.plateau {
-                metrics.insert(
-                    format!("{tag}.plateau.p_relative_error"),
-                    pl.p_relative_error,
-                );
-            }
-            metrics.insert(
-                format!("{tag}.energy.max_relative_drift"),
-                b.max_relative_drift,
-            );
-            rows.push(vec![
-                label(&d.variant),
-                model,
-                fixed(m.peaks.p / 1e9, 3),
-                m.plateau
-                    .map(|pl| format!("{:+.2} %", 100.0 * pl.p_relative_error))
-                    .unwrap_or("n/a".into()),
-                m.front_position_error
-                    .map(|e| fixed(e / d.scene.dx(), 2))
-                    .unwrap_or("n/a".into()),
-                m.fluctuation.map(|f| sci(f.p)).unwrap_or("n/a".into()),
-                sci(b.max_relative_drift),
-            ]);
-        }
-        md.push_str(&table(
-            &[
-                "variant",
-                "burn model",
-                "max p (GPa)",
-                "plateau p error",
-                "front error / dx",
-                "fluctuation p",
-                "max energy drift",
-            ],
-            &rows,
-        ));
-        md.push('\n');
+    /// `<variant name> <value>` for every variant that has `key`.
+    fn list(&self, key: &str, fmt: &dyn Fn(f64) -> String) -> String {
+        let names = ["SPH", "CSPM", "GSPM (paper)", "GSPM (conservative)"];
+        READ_VARIANTS
+            .iter()
+            .zip(names)
+            .filter(|(v, _)| self.0.contains_key(&format!("{v}.{key}")))
+            .map(|(v, n)| format!("{n} {}", fmt(self.g(&format!("{v}.{key}")))))
+            .collect::<Vec<_>>()
+            .join(", ")
     }
-    md.push_str(&reading(&metrics, cj.p, weak.map(|w| w.0)));
-    Ok(StudyResult {
-        metrics,
-        markdown: md,
-        charts,
-        golden: serde_json::Value::Object(golden),
-    })
 }
 
 fn reading(m: &BTreeMap<String, f64>, p_cj: f64, weak: Option<f64>) -> String {
-    let g = |k: &str| m.get(k).copied().unwrap_or(f64::NAN);
-    let variants = ["sph", "cspm", "gspm", "gspm-conservative"];
-    let names = ["SPH", "CSPM", "GSPM (paper)", "GSPM (conservative)"];
-    let list = |key: &str, fmt: &dyn Fn(f64) -> String| {
-        variants
-            .iter()
-            .zip(names)
-            .filter(|(v, _)| m.contains_key(&format!("{v}.{key}")))
-            .map(|(v, n)| format!("{n} {}", fmt(g(&format!("{v}.{key}")))))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
+    let m = Metrics(m);
     let mut out = String::from("## Reading\n\n");
     out.push_str(&format!(
         "- **Energy.** Largest relative drift of the total: {}. SPH and the conservative GSPM exchange energy \
@@ -1253,25 +1446,50 @@ fn reading(m: &BTreeMap<String, f64>, p_cj: f64, weak: Option<f64>) -> String {
          initial energy, far from the paper's 0.01 %: the table *where the energy goes* puts the loss at the front \
          and in the internal-energy equation (eq. 23); from the coarsest to the finest N of the particle-number \
          study its drift changes by a factor {:.3}.\n",
-        list("energy.max_relative_drift", &|v| sci(v)),
-        100.0 * g("gspm.energy.final_relative_change"),
-        g("gspm.nstudy.drift_ratio"),
+        m.list("energy.max_relative_drift", &|v| sci(v)),
+        100.0 * m.g("gspm.energy.final_relative_change"),
+        m.g("gspm.nstudy.drift_ratio"),
+    ));
+    out.push_str(&reading_peak(&m, p_cj, weak));
+    out.push_str(&reading_sph_h(&m));
+    out.push_str(&reading_convergence(&m));
+    out.push_str(&format!(
+        "- **Fluctuation** of p behind the front: {}; GSPM (paper) / SPH = {:.3}, GSPM (conservative) / SPH = {:.3}. \
+         GSPM's profiles are smoother, as the paper says, but the same dissipation flattens its top far below \
+         the C-J pressure; CSPM, without viscosity, oscillates most.\n",
+        m.list("fluctuation.p", &|v| sci(v)),
+        m.g("gspm_over_sph.fluctuation.p"),
+        m.g("gspm-conservative_over_sph.fluctuation.p"),
     ));
     out.push_str(&format!(
+        "- **The conservative GSPM** conserves energy, but its density is integrated with the interface velocity \
+         v* (drho_i/dt = 2 rho_i sum V_j (v_i - v*) dW), whose pressure-jump term is large at the front, so the \
+         density stops following the particles: at the middle of the flat top rho_i (x_i+1 - x_i-1) / (2 m_i) = \
+         {:.3} (SPH {:.3}, GSPM paper {:.3}), which lowers its pressure there and in the plateau (error {:+.1} %).\n",
+        m.g("gspm-conservative.flat_top.density_over_spacing"),
+        m.g("sph.flat_top.density_over_spacing"),
+        m.g("gspm.flat_top.density_over_spacing"),
+        100.0 * m.g("gspm-conservative.plateau.p_relative_error"),
+    ));
+    out
+}
+
+fn reading_peak(m: &Metrics, p_cj: f64, weak: Option<f64>) -> String {
+    format!(
         "- **C-J peak** at the late time: {} GPa, against {:.2} GPa (the C-J state of this JWL set), {} GPa (the \
          weak detonation a front forced at D = 6930 m/s would leave) and the paper's 19.57 GPa. Behind every \
          numerical front the pressure stays within 3 % of its peak over a width of (relative to the exact profile's \
          {:.2} mm) {}, \
          with u + c - D at its middle of {} m/s: {}\n",
-        list("peak_p_gpa", &|v| fixed(v, 2)),
+        m.list("peak_p_gpa", &|v| fixed(v, 2)),
         p_cj / 1e9,
         weak.map(|w| fixed(w / 1e9, 2)).unwrap_or("n/a".into()),
-        g("reference.flat_top_mm"),
-        list("flat_top.width_over_exact", &|v| fixed(v, 1)),
-        list("flat_top.sonic_excess", &|v| format!("{v:+.0}")),
-        if variants
+        m.g("reference.flat_top_mm"),
+        m.list("flat_top.width_over_exact", &|v| fixed(v, 1)),
+        m.list("flat_top.sonic_excess", &|v| format!("{v:+.0}")),
+        if READ_VARIANTS
             .iter()
-            .filter_map(|v| m.get(&format!("{v}.flat_top.sonic_excess")))
+            .filter_map(|v| m.0.get(&format!("{v}.flat_top.sonic_excess")))
             .all(|&x| x < 0.0)
         {
             "the flow behind each front is supersonic relative to it, as behind a weak detonation, so the Taylor \
@@ -1281,50 +1499,51 @@ fn reading(m: &BTreeMap<String, f64>, p_cj: f64, weak: Option<f64>) -> String {
         } else {
             "not every front is supersonic behind (see the table)."
         }
-    ));
-    let sph15 = g("sensitivity.sph.h1.5.w1.5.frozen.peak_p_gpa");
-    let sph2 = g("sensitivity.sph.h2.w1.5.frozen.peak_p_gpa");
-    let sph3 = g("sensitivity.sph.h3.w1.5.frozen.peak_p_gpa");
-    if sph15.is_finite() {
-        out.push_str(&format!(
-            "- **SPH and h0.** The cubic spline at h0 = 1.5 dx over-counts the density by 0.41 % (sum dx W = \
-             1.0041; it is exactly 1 at h0 = dx and 2 dx). In the sensitivity runs SPH's peak is {:.2} GPa at \
-             h0 = 1.5 dx, {:.2} at 2 dx and {:.2} at 3 dx (plateau error {:+.2} %, {:+.2} %, {:+.2} %), while the \
-             paper-form GSPM's stays at {:.2}, {:.2}, {:.2} GPa: SPH's deficit is the paper's h0 = 1.5 dx, \
-             GSPM's is the scheme.\n",
-            sph15,
-            sph2,
-            sph3,
-            100.0 * g("sensitivity.sph.h1.5.w1.5.frozen.plateau.p_relative_error"),
-            100.0 * g("sensitivity.sph.h2.w1.5.frozen.plateau.p_relative_error"),
-            100.0 * g("sensitivity.sph.h3.w1.5.frozen.plateau.p_relative_error"),
-            g("sensitivity.gspm.h1.5.w1.5.frozen.peak_p_gpa"),
-            g("sensitivity.gspm.h2.w1.5.frozen.peak_p_gpa"),
-            g("sensitivity.gspm.h3.w1.5.frozen.peak_p_gpa"),
-        ));
+    )
+}
+
+fn reading_sph_h(m: &Metrics) -> String {
+    let sph15 = m.g("sensitivity.sph.h1.5.w1.5.frozen.peak_p_gpa");
+    if !sph15.is_finite() {
+        return String::new();
     }
+    format!(
+        "- **SPH and h0.** The cubic spline at h0 = 1.5 dx over-counts the density by 0.41 % (sum dx W = \
+         1.0041; it is exactly 1 at h0 = dx and 2 dx). In the sensitivity runs SPH's peak is {:.2} GPa at \
+         h0 = 1.5 dx, {:.2} at 2 dx and {:.2} at 3 dx (plateau error {:+.2} %, {:+.2} %, {:+.2} %), while the \
+         paper-form GSPM's stays at {:.2}, {:.2}, {:.2} GPa: SPH's deficit is the paper's h0 = 1.5 dx, \
+         GSPM's is the scheme.\n",
+        sph15,
+        m.g("sensitivity.sph.h2.w1.5.frozen.peak_p_gpa"),
+        m.g("sensitivity.sph.h3.w1.5.frozen.peak_p_gpa"),
+        100.0 * m.g("sensitivity.sph.h1.5.w1.5.frozen.plateau.p_relative_error"),
+        100.0 * m.g("sensitivity.sph.h2.w1.5.frozen.plateau.p_relative_error"),
+        100.0 * m.g("sensitivity.sph.h3.w1.5.frozen.plateau.p_relative_error"),
+        m.g("sensitivity.gspm.h1.5.w1.5.frozen.peak_p_gpa"),
+        m.g("sensitivity.gspm.h2.w1.5.frozen.peak_p_gpa"),
+        m.g("sensitivity.gspm.h3.w1.5.frozen.peak_p_gpa"),
+    )
+}
+
+fn reading_convergence(m: &Metrics) -> String {
     let ordered: Vec<&str> = ["gspm", "gspm-conservative", "sph"]
         .into_iter()
-        .filter(|v| m.contains_key(&format!("{v}.order.l1.p")))
+        .filter(|v| m.0.contains_key(&format!("{v}.order.l1.p")))
         .collect();
     let falling: Vec<String> = ordered
         .iter()
-        .filter(|v| g(&format!("{v}.order.l1.p.ci_low")) > 0.0)
+        .filter(|v| m.g(&format!("{v}.order.l1.p.ci_low")) > 0.0)
         .map(|v| label(v))
         .collect();
-    out.push_str(&format!(
+    format!(
         "- **Convergence.** Observed L1 orders of p behind the front (95 % CI): {}. {}\n",
-        ordered
-            .iter()
-            .map(|v| format!(
-                "{} {:.2} [{:.2}, {:.2}]",
-                label(v),
-                g(&format!("{v}.order.l1.p")),
-                g(&format!("{v}.order.l1.p.ci_low")),
-                g(&format!("{v}.order.l1.p.ci_high"))
-            ))
-            .collect::<Vec<_>>()
-            .join(", "),
+        joined(&ordered, |v| format!(
+            "{} {:.2} [{:.2}, {:.2}]",
+            label(v),
+            m.g(&format!("{v}.order.l1.p")),
+            m.g(&format!("{v}.order.l1.p.ci_low")),
+            m.g(&format!("{v}.order.l1.p.ci_high"))
+        )),
         if falling.is_empty() {
             "No error falls measurably with N: with h0 = 1.5 dx fixed and a front whose structure scales with dx, \
              the numerical solutions approach their own weak-detonation profiles, not the reference.".to_string()
@@ -1334,26 +1553,7 @@ fn reading(m: &BTreeMap<String, f64>, p_cj: f64, weak: Option<f64>) -> String {
                 falling.join(", ")
             )
         }
-    ));
-    out.push_str(&format!(
-        "- **Fluctuation** of p behind the front: {}; GSPM (paper) / SPH = {:.3}, GSPM (conservative) / SPH = {:.3}. \
-         GSPM's profiles are smoother, as the paper says, but the same dissipation flattens its top far below \
-         the C-J pressure; CSPM, without viscosity, oscillates most.\n",
-        list("fluctuation.p", &|v| sci(v)),
-        g("gspm_over_sph.fluctuation.p"),
-        g("gspm-conservative_over_sph.fluctuation.p"),
-    ));
-    out.push_str(&format!(
-        "- **The conservative GSPM** conserves energy, but its density is integrated with the interface velocity \
-         v* (drho_i/dt = 2 rho_i sum V_j (v_i - v*) dW), whose pressure-jump term is large at the front, so the \
-         density stops following the particles: at the middle of the flat top rho_i (x_i+1 - x_i-1) / (2 m_i) = \
-         {:.3} (SPH {:.3}, GSPM paper {:.3}), which lowers its pressure there and in the plateau (error {:+.1} %).\n",
-        g("gspm-conservative.flat_top.density_over_spacing"),
-        g("sph.flat_top.density_over_spacing"),
-        g("gspm.flat_top.density_over_spacing"),
-        100.0 * g("gspm-conservative.plateau.p_relative_error"),
-    ));
-    out
+    )
 }
 
 #[cfg(test)]
