@@ -3,13 +3,11 @@
 //! sensitivity to `h/dx`, and observed orders on a smooth field.
 
 use super::StudyResult;
-use crate::harness::order::observed_order;
-use crate::harness::plot::{Chart, Series, SeriesStyle, render_svg};
-use crate::harness::report::{round6, sci, table};
-use crate::scenes::discontinuous::{Field, FunctionErrors, FunctionScene, JUMP};
+use crate::harness::plot::{Chart, Series, SeriesStyle};
+use crate::harness::report::{OrderCells, Report, round6, sci};
+use crate::scenes::discontinuous::{Field, FunctionErrors, FunctionResult, FunctionScene, JUMP};
 use crate::schemes::Scheme;
 use serde::Deserialize;
-use std::collections::BTreeMap;
 
 impl super::CheckParams for Params {
     fn check(&self) -> Result<(), String> {
@@ -48,14 +46,12 @@ fn errors(scene: &FunctionScene, scheme: Scheme) -> Option<FunctionErrors> {
 
 /// Run the study.
 pub fn run(p: &Params, name: &str) -> StudyResult {
-    let mut metrics = BTreeMap::new();
-    let mut md = String::new();
     let scene = FunctionScene {
         field: Field::Discontinuous,
         particles: p.particles,
         h_ratio: p.h_ratio,
     };
-    md.push_str(&format!(
+    let mut r = Report::starting_with(format!(
         "Eq. (24) sampled by {} particles at the centres of equal cells on [-1, 1] (dx = {}), \
          h = {} dx (the paper gives no h for this test; {} dx is the ratio it uses for the TNT \
          scene). Regions: *boundary* = the two particles nearest each end; *jump* = particles \
@@ -63,52 +59,36 @@ pub fn run(p: &Params, name: &str) -> StudyResult {
          in `src/operators.rs`: interface values and positions of eqs 18-20 without motion; on \
          this uniform layout its derivative is identical to CSPM's.\n\n\
          Reproduce one column: `gspm run discontinuous-function --scheme S --particles {} --h-ratio {} --out DIR`.\n\n",
-        p.particles, scene.dx(), p.h_ratio, p.h_ratio, p.particles, p.h_ratio
+        p.particles,
+        scene.dx(),
+        p.h_ratio,
+        p.h_ratio,
+        p.particles,
+        p.h_ratio
     ));
+    let results = errors_section(&mut r, &scene);
+    function_charts(&mut r, name, &results);
+    h_sensitivity_section(&mut r, p, &scene);
+    smooth_orders_section(&mut r, p);
+    r.push(
+        "\nReading: the SPH value estimate loses kernel weight at a free end, so its overall error converges only \
+         at first order and its derivative not at all (the boundary defect); CSPM's normalisation removes both. \
+         Interior orders show the kernel consistency away from the ends.\n",
+    );
+    r.finish()
+}
+
+/// Errors of every scheme at the main resolution, by region; returns the estimates.
+fn errors_section(r: &mut Report, scene: &FunctionScene) -> Vec<(Scheme, FunctionResult)> {
     let mut rows = Vec::new();
-    let mut golden = serde_json::Map::new();
     let mut results = Vec::new();
     for scheme in Scheme::ALL {
-        let Ok(r) = scene.run(scheme) else {
+        let Ok(res) = scene.run(scheme) else {
             rows.push(vec![scheme.name().into(), "vanishing denominator".into()]);
             continue;
         };
-        let e = r.errors(scene.field);
-        let jump = e.jump.expect("discontinuous field has a jump");
-        for (region, re) in [
-            ("overall", e.overall),
-            ("boundary", e.boundary),
-            ("jump", jump),
-            ("interior", e.interior),
-        ] {
-            for (q, n) in [("f", re.f), ("fx", re.fx)] {
-                metrics.insert(format!("{scheme}.{region}.{q}.l1"), n.l1);
-                metrics.insert(format!("{scheme}.{region}.{q}.linf"), n.linf);
-            }
-        }
-        rows.push(vec![
-            scheme.name().into(),
-            sci(e.overall.f.l1),
-            sci(e.overall.f.linf),
-            sci(e.overall.fx.l1),
-            sci(e.overall.fx.linf),
-            sci(e.boundary.f.linf),
-            sci(e.boundary.fx.linf),
-            sci(jump.f.linf),
-            sci(jump.fx.linf),
-            sci(e.interior.f.linf),
-            sci(e.interior.fx.linf),
-        ]);
-        golden.insert(
-            scheme.name().into(),
-            serde_json::json!({
-                "overall": [round6(e.overall.f.l1), round6(e.overall.f.linf), round6(e.overall.fx.l1), round6(e.overall.fx.linf)],
-                "boundary_linf": [round6(e.boundary.f.linf), round6(e.boundary.fx.linf)],
-                "jump_linf": [round6(jump.f.linf), round6(jump.fx.linf)],
-                "profile_f": r.estimate.f.iter().step_by((r.x.len() / 10).max(1)).map(|v| round6(*v)).collect::<Vec<_>>(),
-            }),
-        );
-        results.push((scheme, r));
+        rows.push(scheme_errors(r, scene, scheme, &res));
+        results.push((scheme, res));
     }
     for scheme in [Scheme::Cspm, Scheme::Gspm] {
         for key in [
@@ -118,16 +98,16 @@ pub fn run(p: &Params, name: &str) -> StudyResult {
             "jump.fx.linf",
         ] {
             let (a, b) = (
-                metrics.get(&format!("{scheme}.{key}")),
-                metrics.get(&format!("sph.{key}")),
+                r.get(&format!("{scheme}.{key}")),
+                r.get(&format!("sph.{key}")),
             );
             if let (Some(a), Some(b)) = (a, b) {
-                metrics.insert(format!("{scheme}_over_sph.{key}"), a / b);
+                r.metric(format!("{scheme}_over_sph.{key}"), a / b);
             }
         }
     }
-    md.push_str("## Errors at 40 particles\n\n");
-    md.push_str(&table(
+    r.push("## Errors at 40 particles\n\n");
+    r.table(
         &[
             "scheme",
             "L1 f",
@@ -142,14 +122,61 @@ pub fn run(p: &Params, name: &str) -> StudyResult {
             "interior L∞ f'",
         ],
         &rows,
-    ));
-    md.push_str(
+    );
+    r.push(
         "\nL1 is the volume-weighted mean |error| (ARCHITECTURE section 5). f' is compared with eq. (25) on \
          each side of the jump; near the jump no consistent estimate can match it, so the jump columns \
          measure how far the smearing reaches rather than a convergence error.\n\n",
     );
-    // charts like figures 3 and 4
-    let mut charts = Vec::new();
+    results
+}
+
+/// One scheme's errors: metrics, golden values and its table row.
+fn scheme_errors(
+    r: &mut Report,
+    scene: &FunctionScene,
+    scheme: Scheme,
+    res: &FunctionResult,
+) -> Vec<String> {
+    let e = res.errors(scene.field);
+    let jump = e.jump.expect("discontinuous field has a jump");
+    for (region, re) in [
+        ("overall", e.overall),
+        ("boundary", e.boundary),
+        ("jump", jump),
+        ("interior", e.interior),
+    ] {
+        for (q, n) in [("f", re.f), ("fx", re.fx)] {
+            r.metric(format!("{scheme}.{region}.{q}.l1"), n.l1);
+            r.metric(format!("{scheme}.{region}.{q}.linf"), n.linf);
+        }
+    }
+    r.golden(
+        scheme.name(),
+        serde_json::json!({
+            "overall": [round6(e.overall.f.l1), round6(e.overall.f.linf), round6(e.overall.fx.l1), round6(e.overall.fx.linf)],
+            "boundary_linf": [round6(e.boundary.f.linf), round6(e.boundary.fx.linf)],
+            "jump_linf": [round6(jump.f.linf), round6(jump.fx.linf)],
+            "profile_f": res.estimate.f.iter().step_by((res.x.len() / 10).max(1)).map(|v| round6(*v)).collect::<Vec<_>>(),
+        }),
+    );
+    vec![
+        scheme.name().into(),
+        sci(e.overall.f.l1),
+        sci(e.overall.f.linf),
+        sci(e.overall.fx.l1),
+        sci(e.overall.fx.linf),
+        sci(e.boundary.f.linf),
+        sci(e.boundary.fx.linf),
+        sci(jump.f.linf),
+        sci(jump.fx.linf),
+        sci(e.interior.f.linf),
+        sci(e.interior.fx.linf),
+    ]
+}
+
+/// Charts like figures 3 and 4: the estimates against the exact function and derivative.
+fn function_charts(r: &mut Report, name: &str, results: &[(Scheme, FunctionResult)]) {
     let dense: Vec<f64> = (0..=800).map(|k| -1.0 + 2.0 * k as f64 / 800.0).collect();
     for (file, title, y_label, pick) in [
         (
@@ -182,14 +209,14 @@ pub fn run(p: &Params, name: &str) -> StudyResult {
                 .collect(),
             style: SeriesStyle::Line,
         }];
-        for (scheme, r) in &results {
+        for (scheme, res) in results {
             series.push(Series {
                 label: scheme.name().to_uppercase(),
-                x: r.x.clone(),
+                x: res.x.clone(),
                 y: if pick == 0 {
-                    r.estimate.f.clone()
+                    res.estimate.f.clone()
                 } else {
-                    r.estimate.fx.clone()
+                    res.estimate.fx.clone()
                 },
                 style: SeriesStyle::LineAndPoints,
             });
@@ -201,18 +228,18 @@ pub fn run(p: &Params, name: &str) -> StudyResult {
             series,
             ..Chart::default()
         };
-        if let Ok(svg) = render_svg(&chart) {
-            md.push_str(&format!("![{title}]({file})\n\n"));
-            charts.push((file, svg));
-        }
+        r.chart(&chart, &file);
     }
-    // sensitivity to h/dx
-    md.push_str("## Sensitivity to h/dx (40 particles)\n\n");
+}
+
+/// The errors' sensitivity to h/dx at the main resolution.
+fn h_sensitivity_section(r: &mut Report, p: &Params, scene: &FunctionScene) {
+    r.push("## Sensitivity to h/dx (40 particles)\n\n");
     let mut rows = Vec::new();
     for &ratio in &p.h_ratios {
         let s = FunctionScene {
             h_ratio: ratio,
-            ..scene
+            ..*scene
         };
         let mut row = vec![format!("{ratio}")];
         for scheme in Scheme::ALL {
@@ -240,7 +267,7 @@ pub fn run(p: &Params, name: &str) -> StudyResult {
         }
         rows.push(row);
     }
-    md.push_str(&table(
+    r.table(
         &[
             "h/dx",
             "SPH f: L1 / bnd L∞ / jump L∞",
@@ -251,9 +278,12 @@ pub fn run(p: &Params, name: &str) -> StudyResult {
             "GSPM f'",
         ],
         &rows,
-    ));
-    // smooth-field orders
-    md.push_str(&format!(
+    );
+}
+
+/// Observed orders of every scheme on the smooth field, overall and in the interior.
+fn smooth_orders_section(r: &mut Report, p: &Params) {
+    r.push(&format!(
         "\n## Observed orders on a smooth field\n\nf = sin(pi x) on [-1, 1], N = {:?}, h = {} dx. Order = least-squares \
          slope of log L1 against log dx with its 95 % confidence interval (Student t), and the pairwise orders. \
          *overall* includes the boundary particles; *interior* excludes those within 2h of an end.\n\n",
@@ -285,35 +315,17 @@ pub fn run(p: &Params, name: &str) -> StudyResult {
                     errs.push(if q == "f" { re.f.l1 } else { re.fx.l1 });
                 }
             }
-            let key = format!("{scheme}.sine.{region}.{q}.order");
-            match observed_order(&hs, &errs) {
-                Ok(fit) => {
-                    let (lo, hi) = super::record_order(&mut metrics, &mut golden, key, &fit);
-                    rows.push(vec![
-                        scheme.name().into(),
-                        format!("{region} {q}"),
-                        format!("{:.3}", fit.slope),
-                        format!("[{:.3}, {:.3}]", lo, hi),
-                        fit.pairwise
-                            .iter()
-                            .map(|o| format!("{o:.2}"))
-                            .collect::<Vec<_>>()
-                            .join(", "),
-                        sci(*errs.last().unwrap_or(&f64::NAN)),
-                    ]);
-                }
-                Err(e) => rows.push(vec![
-                    scheme.name().into(),
-                    format!("{region} {q}"),
-                    format!("no fit: {e}"),
-                    "".into(),
-                    "".into(),
-                    "".into(),
-                ]),
-            }
+            rows.push(r.order_row(
+                format!("{scheme}.sine.{region}.{q}.order"),
+                &hs,
+                &errs,
+                OrderCells::WithPairwise,
+                vec![scheme.name().into(), format!("{region} {q}")],
+                vec![sci(*errs.last().unwrap_or(&f64::NAN))],
+            ));
         }
     }
-    md.push_str(&table(
+    r.table(
         &[
             "scheme",
             "quantity",
@@ -323,16 +335,5 @@ pub fn run(p: &Params, name: &str) -> StudyResult {
             "L1 at finest",
         ],
         &rows,
-    ));
-    md.push_str(
-        "\nReading: the SPH value estimate loses kernel weight at a free end, so its overall error converges only \
-         at first order and its derivative not at all (the boundary defect); CSPM's normalisation removes both. \
-         Interior orders show the kernel consistency away from the ends.\n",
     );
-    StudyResult {
-        metrics,
-        markdown: md,
-        charts,
-        golden: serde_json::Value::Object(golden),
-    }
 }

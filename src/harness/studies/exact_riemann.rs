@@ -3,10 +3,9 @@
 //! Rankine-Hugoniot and isentropic relations over seeded random states, and mirror symmetry.
 
 use super::StudyResult;
-use crate::harness::report::{round6, sci, table};
+use crate::harness::report::{Report, round6, sci};
 use crate::riemann::exact::{GasState, RiemannSolution, Wave, solve};
 use serde::Deserialize;
-use std::collections::BTreeMap;
 
 /// One of Toro's tests with the values he prints (as text, so the last digit is known).
 #[derive(Debug, Clone, Deserialize)]
@@ -128,9 +127,7 @@ fn residuals(sol: &RiemannSolution, l: GasState, r: GasState) -> (f64, f64) {
 
 /// Run the study.
 pub fn run(p: &Params) -> Result<StudyResult, String> {
-    let mut metrics = BTreeMap::new();
-    let mut golden = serde_json::Map::new();
-    let mut md = String::from(
+    let mut r = Report::starting_with(
         "The exact Riemann solver (`src/riemann/exact.rs`, Toro chapter 4: Newton iteration on the pressure \
          function, exact sampling, vacuum cases) checked three ways. Reproduce any row with \
          `gspm exact riemann --left RHO,U,P --right RHO,U,P`.\n\n## Toro's tests 1-5 (his Table 4.3)\n\n\
@@ -140,49 +137,24 @@ pub fn run(p: &Params) -> Result<StudyResult, String> {
          independent computation from the rounded inputs gives p* = 1691.647, u* = 8.68977), so test 5 is \
          judged by its relative error instead.\n\n",
     );
+    printed_section(&mut r, p)?;
+    random_section(&mut r, p)?;
+    Ok(r.finish())
+}
+
+/// Toro's tests against his printed values.
+fn printed_section(r: &mut Report, p: &Params) -> Result<(), String> {
     let mut rows = Vec::new();
     let mut worst: f64 = 0.0;
     for case in &p.cases {
-        let gas = |s: [f64; 3]| GasState {
-            rho: s[0],
-            u: s[1],
-            p: s[2],
-            gamma: p.gamma,
-        };
-        let sol =
-            solve(gas(case.left), gas(case.right)).map_err(|e| format!("{}: {e}", case.name))?;
-        let computed = [
-            sol.p_star(),
-            sol.u_star(),
-            sol.rho_star_left(),
-            sol.rho_star_right(),
-        ];
-        let mut row = vec![case.name.clone()];
-        let mut case_worst: f64 = 0.0;
-        let mut case_relative: f64 = 0.0;
-        for (value, printed) in computed.iter().zip(&case.printed) {
-            let target: f64 = printed
-                .parse()
-                .map_err(|_| format!("{}: printed value '{printed}' is not a number", case.name))?;
-            case_worst = case_worst.max((value - target).abs() / half_unit(printed));
-            case_relative = case_relative.max((value - target).abs() / target.abs().max(1e-3));
-            row.push(format!("{value:.6} ({printed})"));
-        }
-        row.push(format!("{case_worst:.3}"));
-        row.push(sci(case_relative));
+        let (row, case_worst) = printed_case(r, case, p.gamma)?;
         if case.name != "toro-5" {
             worst = worst.max(case_worst);
         }
-        metrics.insert(format!("{}.printed_digit_error", case.name), case_worst);
-        metrics.insert(format!("{}.relative_error", case.name), case_relative);
-        golden.insert(
-            case.name.clone(),
-            serde_json::json!(computed.iter().map(|v| round6(*v)).collect::<Vec<_>>()),
-        );
         rows.push(row);
     }
-    metrics.insert("toro.tests_1_4.worst_printed_digit_error".into(), worst);
-    md.push_str(&table(
+    r.metric("toro.tests_1_4.worst_printed_digit_error", worst);
+    r.table(
         &[
             "test",
             "p* (printed)",
@@ -193,8 +165,54 @@ pub fn run(p: &Params) -> Result<StudyResult, String> {
             "worst relative error",
         ],
         &rows,
-    ));
-    // random states
+    );
+    Ok(())
+}
+
+/// One printed case: its row, metrics and golden value, and its worst error in half units
+/// of the last printed digit.
+fn printed_case(
+    r: &mut Report,
+    case: &PrintedCase,
+    gamma: f64,
+) -> Result<(Vec<String>, f64), String> {
+    let gas = |s: [f64; 3]| GasState {
+        rho: s[0],
+        u: s[1],
+        p: s[2],
+        gamma,
+    };
+    let sol = solve(gas(case.left), gas(case.right)).map_err(|e| format!("{}: {e}", case.name))?;
+    let computed = [
+        sol.p_star(),
+        sol.u_star(),
+        sol.rho_star_left(),
+        sol.rho_star_right(),
+    ];
+    let mut row = vec![case.name.clone()];
+    let mut case_worst: f64 = 0.0;
+    let mut case_relative: f64 = 0.0;
+    for (value, printed) in computed.iter().zip(&case.printed) {
+        let target: f64 = printed
+            .parse()
+            .map_err(|_| format!("{}: printed value '{printed}' is not a number", case.name))?;
+        case_worst = case_worst.max((value - target).abs() / half_unit(printed));
+        case_relative = case_relative.max((value - target).abs() / target.abs().max(1e-3));
+        row.push(format!("{value:.6} ({printed})"));
+    }
+    row.push(format!("{case_worst:.3}"));
+    row.push(sci(case_relative));
+    r.metric(format!("{}.printed_digit_error", case.name), case_worst);
+    r.metric(format!("{}.relative_error", case.name), case_relative);
+    r.golden(
+        case.name.clone(),
+        serde_json::json!(computed.iter().map(|v| round6(*v)).collect::<Vec<_>>()),
+    );
+    Ok((row, case_worst))
+}
+
+/// The jump conditions, isentropic relations and mirror symmetry over random states.
+fn random_section(out: &mut Report, p: &Params) -> Result<(), String> {
     let mut rng = SplitMix(p.seed);
     let (mut rh_max, mut isen_max, mut mirror_max) = (0.0f64, 0.0f64, 0.0f64);
     let mut vacuum = 0usize;
@@ -221,16 +239,16 @@ pub fn run(p: &Params) -> Result<StudyResult, String> {
             .max((mirror.u_star() + sol.u_star()).abs() / (1.0 + sol.u_star().abs()));
         mirror_max = mirror_max.max(diff);
     }
-    metrics.insert("random.rankine_hugoniot_max".into(), rh_max);
-    metrics.insert("random.isentropic_max".into(), isen_max);
-    metrics.insert("random.mirror_max".into(), mirror_max);
-    md.push_str(&format!(
+    out.metric("random.rankine_hugoniot_max", rh_max);
+    out.metric("random.isentropic_max", isen_max);
+    out.metric("random.mirror_max", mirror_max);
+    out.push(&format!(
         "\n## Jump conditions over {} random states\n\nSeed {}, rho and p log-uniform in [1e-3, 1e3], u uniform in [-10, 10], \
          gamma uniform in [1.1, 3] on each side independently; {} states generate vacuum and are skipped here \
          (the unit tests cover them).\n\n",
         p.random_cases, p.seed, vacuum
     ));
-    md.push_str(&table(
+    out.table(
         &["check", "largest relative residual"],
         &[
             vec![
@@ -246,13 +264,8 @@ pub fn run(p: &Params) -> Result<StudyResult, String> {
                 sci(mirror_max),
             ],
         ],
-    ));
-    Ok(StudyResult {
-        metrics,
-        markdown: md,
-        charts: Vec::new(),
-        golden: serde_json::Value::Object(golden),
-    })
+    );
+    Ok(())
 }
 
 #[cfg(test)]

@@ -6,7 +6,7 @@ use super::StudyResult;
 use crate::harness::cases::parse_variant;
 use crate::harness::norms::error_norms;
 use crate::harness::order::observed_order;
-use crate::harness::report::{round6, sci, table};
+use crate::harness::report::{Report, joined, sci};
 use crate::harness::run::{RunSpec, run_forced};
 use crate::integrator::TimeStep;
 use crate::material::GasMaterial;
@@ -14,7 +14,6 @@ use crate::neighbors::SearchMethod;
 use crate::scenes::manufactured::ManufacturedScene;
 use rayon::prelude::*;
 use serde::Deserialize;
-use std::collections::BTreeMap;
 
 /// One refinement series: a variant and how h follows dx.
 #[derive(Debug, Clone, Deserialize)]
@@ -127,9 +126,7 @@ fn run_one(series: &Series, n: usize, p: &Params) -> Result<[f64; 3], String> {
 
 /// Run the study.
 pub fn run(p: &Params) -> Result<StudyResult, String> {
-    let mut metrics = BTreeMap::new();
-    let mut golden = serde_json::Map::new();
-    let mut md = format!(
+    let mut r = Report::starting_with(format!(
         "The smooth manufactured flow of `src/reference/manufactured.rs` (10 % strain, 10 % energy variation, \
          gamma = 1.4, p ~ 1) with its momentum and energy sources added to every interior particle, on [0, 1] with \
          ghost particles beyond both ends that carry the exact solution (re-imposed before every rate \
@@ -138,7 +135,7 @@ pub fn run(p: &Params) -> Result<StudyResult, String> {
          sqrt (h = {} sqrt(dx0 dx), dx0 the coarsest spacing). L1 over the interior particles against the exact \
          values at their labels; order = least-squares slope of log L1 against log dx with its 95 % interval.\n\n",
         p.t_end, p.cfl, p.resolutions, p.h_ratio, p.h_ratio
-    );
+    ));
     let jobs: Vec<(usize, usize)> = (0..p.series.len())
         .flat_map(|s| p.resolutions.iter().map(move |&n| (s, n)))
         .collect();
@@ -148,64 +145,15 @@ pub fn run(p: &Params) -> Result<StudyResult, String> {
         .collect();
     let mut rows = Vec::new();
     for (si, series) in p.series.iter().enumerate() {
-        let key = format!("{}.{}", series.variant, series.h_rule);
-        let mut hs = Vec::new();
-        let mut errs: [Vec<f64>; 3] = Default::default();
-        let mut failures = Vec::new();
-        for ((s, n), r) in jobs.iter().zip(&results) {
-            if *s != si {
-                continue;
-            }
-            match r {
-                Ok(e) => {
-                    hs.push(1.0 / *n as f64);
-                    for k in 0..3 {
-                        errs[k].push(e[k]);
-                    }
-                }
-                Err(cause) => failures.push(format!("N = {n}: {cause}")),
-            }
-        }
-        for (k, q) in QUANTITIES.iter().enumerate() {
-            let name = format!("{key}.order.{q}");
-            let (order, ci) = match observed_order(&hs, &errs[k]) {
-                Ok(fit) => {
-                    let (lo, hi) = fit.ci95.unwrap_or((f64::NAN, f64::NAN));
-                    metrics.insert(name.clone(), fit.slope);
-                    metrics.insert(format!("{name}.ci_low"), lo);
-                    metrics.insert(format!("{name}.ci_high"), hi);
-                    golden.insert(
-                        name,
-                        serde_json::json!([round6(fit.slope), round6(lo), round6(hi)]),
-                    );
-                    (format!("{:.2}", fit.slope), format!("[{lo:.2}, {hi:.2}]"))
-                }
-                Err(e) => (format!("no fit ({e})"), String::new()),
-            };
-            rows.push(vec![
-                format!("`{}`", series.variant),
-                series.h_rule.clone(),
-                (*q).into(),
-                order,
-                ci,
-                series
-                    .predicted
-                    .map(|o| format!("{o}"))
-                    .unwrap_or_else(|| "-".into()),
-                errs[k]
-                    .iter()
-                    .map(|e| sci(*e))
-                    .collect::<Vec<_>>()
-                    .join(", "),
-                if failures.is_empty() {
-                    String::new()
-                } else {
-                    failures.join("; ")
-                },
-            ]);
-        }
+        let runs = jobs.iter().zip(&results).filter(|((s, _), _)| *s == si);
+        series_rows(
+            &mut r,
+            series,
+            runs.map(|((_, n), res)| (*n, res)),
+            &mut rows,
+        );
     }
-    md.push_str(&table(
+    r.table(
         &[
             "variant",
             "h rule",
@@ -217,15 +165,57 @@ pub fn run(p: &Params) -> Result<StudyResult, String> {
             "failures",
         ],
         &rows,
-    ));
-    md.push_str("\n## What theory predicts\n\n");
+    );
+    r.push("\n## What theory predicts\n\n");
     for s in &p.series {
-        md.push_str(&format!("- `{}` ({}): {}\n", s.variant, s.h_rule, s.theory));
+        r.push(&format!("- `{}` ({}): {}\n", s.variant, s.h_rule, s.theory));
     }
-    Ok(StudyResult {
-        metrics,
-        markdown: md,
-        charts: Vec::new(),
-        golden: serde_json::Value::Object(golden),
-    })
+    Ok(r.finish())
+}
+
+/// The observed orders of one series from its runs `(N, errors or failure)`, one row per
+/// quantity.
+fn series_rows<'a>(
+    r: &mut Report,
+    series: &Series,
+    runs: impl Iterator<Item = (usize, &'a Result<[f64; 3], String>)>,
+    rows: &mut Vec<Vec<String>>,
+) {
+    let key = format!("{}.{}", series.variant, series.h_rule);
+    let mut hs = Vec::new();
+    let mut errs: [Vec<f64>; 3] = Default::default();
+    let mut failures = Vec::new();
+    for (n, res) in runs {
+        match res {
+            Ok(e) => {
+                hs.push(1.0 / n as f64);
+                for k in 0..3 {
+                    errs[k].push(e[k]);
+                }
+            }
+            Err(cause) => failures.push(format!("N = {n}: {cause}")),
+        }
+    }
+    for (k, q) in QUANTITIES.iter().enumerate() {
+        let (order, ci) = match observed_order(&hs, &errs[k]) {
+            Ok(fit) => {
+                let (lo, hi) = r.order(format!("{key}.order.{q}"), &fit);
+                (format!("{:.2}", fit.slope), format!("[{lo:.2}, {hi:.2}]"))
+            }
+            Err(e) => (format!("no fit ({e})"), String::new()),
+        };
+        rows.push(vec![
+            format!("`{}`", series.variant),
+            series.h_rule.clone(),
+            (*q).into(),
+            order,
+            ci,
+            series
+                .predicted
+                .map(|o| format!("{o}"))
+                .unwrap_or_else(|| "-".into()),
+            joined(&errs[k], |e| sci(*e)),
+            failures.join("; "),
+        ]);
+    }
 }

@@ -4,8 +4,7 @@
 
 use super::StudyResult;
 use crate::harness::norms::error_norms;
-use crate::harness::order::observed_order;
-use crate::harness::report::{round6, sci, table};
+use crate::harness::report::{OrderCells, Report, sci};
 use crate::neighbors::{NeighborSearch, PairList, SearchMethod};
 use crate::operators::estimate;
 use crate::schemes::Scheme;
@@ -92,10 +91,7 @@ pub fn run(p: &Params) -> Result<StudyResult, String> {
     if p.resolutions.len() < 2 {
         return Err("resolutions: an observed order needs at least two".into());
     }
-    let mut metrics = BTreeMap::new();
-    let mut golden = serde_json::Map::new();
-    let pi = std::f64::consts::PI;
-    let mut md = format!(
+    let mut r = Report::starting_with(format!(
         "Static estimates (`src/operators.rs`) of f = sin(pi x) + x^2 / 2 and its derivative on [-1, 1]. Layouts: \
          *uniform* (cell centres), *jittered* (each particle moved by up to {} of its cell, seed {}), *graded* \
          (x = xi + {} sin(pi xi)/pi, spacing ratio {:.1}). Volumes are the cells between midpoints, h = {} times \
@@ -107,87 +103,28 @@ pub fn run(p: &Params) -> Result<StudyResult, String> {
         (1.0 + p.grading) / (1.0 - p.grading),
         p.h_ratio,
         p.resolutions
-    );
-    let f = |x: f64| (pi * x).sin() + 0.5 * x * x;
-    let fx = |x: f64| pi * (pi * x).cos() + x;
+    ));
     let mut rows = Vec::new();
     let mut linear_rows = Vec::new();
     for scheme in Scheme::ALL {
         for kind in LAYOUTS {
-            let mut series: BTreeMap<&str, (Vec<f64>, Vec<f64>)> = BTreeMap::new();
-            let mut linear_worst: f64 = 0.0;
-            for &n in &p.resolutions {
-                let (x, vol) = layout(kind, n, p);
-                let h = vec![p.h_ratio * 2.0 / n as f64; n];
-                let mut pairs = PairList::default();
-                NeighborSearch::new(SearchMethod::Sorted).find(&x, &h, &mut pairs);
-                let values: Vec<f64> = x.iter().map(|&x| f(x)).collect();
-                let Ok(est) = estimate(scheme, &x, &vol, &h, &values, &pairs) else {
-                    continue;
-                };
-                let exact_fx: Vec<f64> = x.iter().map(|&x| fx(x)).collect();
-                let near_end = |i: usize| x[i] + 1.0 < 2.0 * h[i] || 1.0 - x[i] < 2.0 * h[i];
-                for (region, sel) in [("interior", false), ("boundary", true)] {
-                    let pick = |i: usize| near_end(i) == sel;
-                    if let (Some(ef), Some(efx)) = (
-                        error_norms(&est.f, &values, &vol, pick),
-                        error_norms(&est.fx, &exact_fx, &vol, pick),
-                    ) {
-                        let key_f: &str = if sel { "boundary.f" } else { "interior.f" };
-                        let key_fx: &str = if sel { "boundary.fx" } else { "interior.fx" };
-                        let _ = region;
-                        let e = series.entry(key_f).or_default();
-                        e.0.push(2.0 / n as f64);
-                        e.1.push(ef.l1);
-                        let e = series.entry(key_fx).or_default();
-                        e.0.push(2.0 / n as f64);
-                        e.1.push(efx.l1);
-                    }
-                }
-                // linear field: the derivative must be exact for CSPM on any layout
-                let lin: Vec<f64> = x.iter().map(|&x| 0.7 - 1.3 * x).collect();
-                if let Ok(e) = estimate(scheme, &x, &vol, &h, &lin, &pairs) {
-                    linear_worst =
-                        linear_worst.max(e.fx.iter().map(|d| (d + 1.3).abs()).fold(0.0, f64::max));
-                }
-            }
-            metrics.insert(format!("{scheme}.{kind}.linear_fx_linf"), linear_worst);
+            let (series, linear_worst) = refine(p, scheme, kind);
+            r.metric(format!("{scheme}.{kind}.linear_fx_linf"), linear_worst);
             linear_rows.push(vec![scheme.name().into(), kind.into(), sci(linear_worst)]);
             for (key, (hs, errs)) in &series {
-                let name = format!("{scheme}.{kind}.{key}.order");
-                match observed_order(hs, errs) {
-                    Ok(fit) => {
-                        let (lo, hi) = fit.ci95.unwrap_or((f64::NAN, f64::NAN));
-                        metrics.insert(name.clone(), fit.slope);
-                        metrics.insert(format!("{name}.ci_low"), lo);
-                        metrics.insert(format!("{name}.ci_high"), hi);
-                        golden.insert(
-                            name,
-                            serde_json::json!([round6(fit.slope), round6(lo), round6(hi)]),
-                        );
-                        rows.push(vec![
-                            scheme.name().into(),
-                            kind.into(),
-                            (*key).into(),
-                            format!("{:.2}", fit.slope),
-                            format!("[{lo:.2}, {hi:.2}]"),
-                            sci(*errs.last().unwrap_or(&f64::NAN)),
-                        ]);
-                    }
-                    Err(e) => rows.push(vec![
-                        scheme.name().into(),
-                        kind.into(),
-                        (*key).into(),
-                        format!("no fit: {e}"),
-                        String::new(),
-                        String::new(),
-                    ]),
-                }
+                rows.push(r.order_row(
+                    format!("{scheme}.{kind}.{key}.order"),
+                    hs,
+                    errs,
+                    OrderCells::Brief,
+                    vec![scheme.name().into(), kind.into(), (*key).into()],
+                    vec![sci(*errs.last().unwrap_or(&f64::NAN))],
+                ));
             }
         }
     }
-    md.push_str("## Observed L1 orders\n\n");
-    md.push_str(&table(
+    r.push("## Observed L1 orders\n\n");
+    r.table(
         &[
             "scheme",
             "layout",
@@ -197,16 +134,56 @@ pub fn run(p: &Params) -> Result<StudyResult, String> {
             "L1 at finest",
         ],
         &rows,
-    ));
-    md.push_str("\n## Linear fields\n\nLargest |f' - f'_exact| for f = 0.7 - 1.3 x over all resolutions: CSPM's eq. (9) is exact for linear fields on any layout; SPH's is not (and not even at the boundary of a uniform layout); the static GSPM reading is exact only on equal volumes.\n\n");
-    md.push_str(&table(
-        &["scheme", "layout", "max error of f'"],
-        &linear_rows,
-    ));
-    Ok(StudyResult {
-        metrics,
-        markdown: md,
-        charts: Vec::new(),
-        golden: serde_json::Value::Object(golden),
-    })
+    );
+    r.push("\n## Linear fields\n\nLargest |f' - f'_exact| for f = 0.7 - 1.3 x over all resolutions: CSPM's eq. (9) is exact for linear fields on any layout; SPH's is not (and not even at the boundary of a uniform layout); the static GSPM reading is exact only on equal volumes.\n\n");
+    r.table(&["scheme", "layout", "max error of f'"], &linear_rows);
+    Ok(r.finish())
+}
+
+/// L1 errors against the spacing per region and quantity.
+type ErrorSeries = BTreeMap<&'static str, (Vec<f64>, Vec<f64>)>;
+
+/// One scheme on one layout over the resolutions: the L1 errors of the smooth field against
+/// the spacing per region and quantity, and the largest derivative error on a linear field.
+fn refine(p: &Params, scheme: Scheme, kind: &str) -> (ErrorSeries, f64) {
+    let pi = std::f64::consts::PI;
+    let f = |x: f64| (pi * x).sin() + 0.5 * x * x;
+    let fx = |x: f64| pi * (pi * x).cos() + x;
+    let mut series = ErrorSeries::new();
+    let mut linear_worst: f64 = 0.0;
+    for &n in &p.resolutions {
+        let (x, vol) = layout(kind, n, p);
+        let h = vec![p.h_ratio * 2.0 / n as f64; n];
+        let mut pairs = PairList::default();
+        NeighborSearch::new(SearchMethod::Sorted).find(&x, &h, &mut pairs);
+        let values: Vec<f64> = x.iter().map(|&x| f(x)).collect();
+        let Ok(est) = estimate(scheme, &x, &vol, &h, &values, &pairs) else {
+            continue;
+        };
+        let exact_fx: Vec<f64> = x.iter().map(|&x| fx(x)).collect();
+        let near_end = |i: usize| x[i] + 1.0 < 2.0 * h[i] || 1.0 - x[i] < 2.0 * h[i];
+        for sel in [false, true] {
+            let pick = |i: usize| near_end(i) == sel;
+            if let (Some(ef), Some(efx)) = (
+                error_norms(&est.f, &values, &vol, pick),
+                error_norms(&est.fx, &exact_fx, &vol, pick),
+            ) {
+                let key_f: &str = if sel { "boundary.f" } else { "interior.f" };
+                let key_fx: &str = if sel { "boundary.fx" } else { "interior.fx" };
+                let e = series.entry(key_f).or_default();
+                e.0.push(2.0 / n as f64);
+                e.1.push(ef.l1);
+                let e = series.entry(key_fx).or_default();
+                e.0.push(2.0 / n as f64);
+                e.1.push(efx.l1);
+            }
+        }
+        // linear field: the derivative must be exact for CSPM on any layout
+        let lin: Vec<f64> = x.iter().map(|&x| 0.7 - 1.3 * x).collect();
+        if let Ok(e) = estimate(scheme, &x, &vol, &h, &lin, &pairs) {
+            linear_worst =
+                linear_worst.max(e.fx.iter().map(|d| (d + 1.3).abs()).fold(0.0, f64::max));
+        }
+    }
+    (series, linear_worst)
 }

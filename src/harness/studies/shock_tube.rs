@@ -4,13 +4,13 @@
 
 use super::StudyResult;
 use crate::harness::cases::{budget_summaries, parse_variant, run_riemann_scene};
-use crate::harness::order::observed_order;
-use crate::harness::plot::{Band, Chart, Series, SeriesStyle, render_svg};
-use crate::harness::report::{round6, sci, table};
+use crate::harness::plot::{Band, Chart, Series, SeriesStyle};
+use crate::harness::report::{OrderCells, Report, joined, round6, sci};
 use crate::harness::run::RunRecord;
 use crate::harness::shock_metrics::{QUANTITIES, ShockMetrics, measure};
 use crate::neighbors::SearchMethod;
 use crate::particles::Particles;
+use crate::riemann::exact::RiemannSolution;
 use crate::scenes::shock_tube::RiemannScene;
 use rayon::prelude::*;
 use serde::Deserialize;
@@ -99,12 +99,23 @@ fn uneven_band(state: &Particles, scene: &RiemannScene) -> Band {
 pub fn run(p: &Params) -> Result<StudyResult, String> {
     let scene = RiemannScene::paper(1);
     let sol = scene.exact().map_err(|e| e.to_string())?;
-    let gas = scene.gas();
+    let mut r = Report::starting_with(intro(&scene, &sol));
+    // the N = 400 comparison
+    let cases: Vec<Result<Case, String>> =
+        p.variants.par_iter().map(|v| run_case(v, &scene)).collect();
+    let cases: Vec<Case> = cases.into_iter().collect::<Result<_, _>>()?;
+    comparison_section(&mut r, &cases);
+    profile_charts(&mut r, &cases, &scene, &sol);
+    h_sensitivity_section(&mut r, p, &scene)?;
+    refinement_section(&mut r, p)?;
+    let findings = findings(&r.metrics);
+    r.push(&findings);
+    Ok(r.finish())
+}
+
+fn intro(scene: &RiemannScene, sol: &RiemannSolution) -> String {
     let window = scene.window(scene.t_end);
-    let mut metrics = BTreeMap::new();
-    let mut golden = serde_json::Map::new();
-    let mut charts = Vec::new();
-    let mut md = format!(
+    format!(
         "The paper's shock tube: 320 particles spaced 0.001875 on the left, 80 spaced 0.0075 on the right, \
          equal masses 0.001875, left (rho, p, e) = (1, 1, 2.5), right (0.25, 0.1795, 1.795), gamma = 1.4, \
          h = 0.015 fixed (Liu & Liu's value; the paper's 'average distance between adjacent particles' is \
@@ -127,92 +138,21 @@ pub fn run(p: &Params) -> Result<StudyResult, String> {
         sol.rho_star_right(),
         window.0,
         window.1
-    );
-    // the N = 400 comparison
-    let cases: Vec<Result<Case, String>> =
-        p.variants.par_iter().map(|v| run_case(v, &scene)).collect();
-    let cases: Vec<Case> = cases.into_iter().collect::<Result<_, _>>()?;
+    )
+}
+
+/// The N = 400 table: errors, shape measures and drifts of every variant, and its breakdowns.
+fn comparison_section(r: &mut Report, cases: &[Case]) {
     let mut rows = Vec::new();
     let mut failures = Vec::new();
-    for c in &cases {
-        let v = &c.variant;
-        let (energy, conservation) =
-            budget_summaries(&c.record.budgets, c.record.final_state.as_ref());
-        let Some(m) = &c.metrics else {
-            let f = c
-                .record
-                .failure
-                .expect("a run without a final state failed");
-            failures.push(format!(
-                "- `{v}` broke down: **{}** at t = {:.4} (step {}), particle {} at x = {:.4} (value {:.3e}).",
-                f.cause.name(), f.time, c.record.steps, f.particle, f.x, f.value
-            ));
-            metrics.insert(format!("{v}.failed"), 1.0);
-            metrics.insert(format!("{v}.failure_time"), f.time);
-            golden.insert(
-                v.clone(),
-                serde_json::json!({"failed": f.cause.name(), "time": round6(f.time)}),
-            );
-            continue;
-        };
-        metrics.insert(format!("{v}.failed"), 0.0);
-        for q in QUANTITIES {
-            metrics.insert(format!("{v}.l1.{q}"), m.errors[q].l1);
-            metrics.insert(format!("{v}.linf.{q}"), m.errors[q].linf);
-            metrics.insert(format!("{v}.overshoot.{q}"), m.overshoot[q]);
-            metrics.insert(format!("{v}.undershoot.{q}"), m.undershoot[q]);
+    for c in cases {
+        match &c.metrics {
+            Some(m) => rows.push(comparison_row(r, c, m)),
+            None => failures.push(breakdown(r, c)),
         }
-        metrics.insert(format!("{v}.tv_excess_rho"), m.tv_excess_rho);
-        metrics.insert(
-            format!("{v}.shock_position_error_abs"),
-            nan_if_none(m.shock_position_error).abs(),
-        );
-        metrics.insert(format!("{v}.contact_width"), nan_if_none(m.contact_width));
-        let (ed, md_, pd) = match (energy, conservation) {
-            (Some(e), Some(c)) => (
-                e.max_relative_drift,
-                c.mass_relative_drift,
-                c.momentum_max_abs_drift,
-            ),
-            _ => (f64::NAN, f64::NAN, f64::NAN),
-        };
-        metrics.insert(format!("{v}.energy_drift"), ed);
-        metrics.insert(format!("{v}.mass_drift"), md_);
-        metrics.insert(format!("{v}.momentum_drift"), pd);
-        rows.push(vec![
-            format!("`{v}`"),
-            sci(m.errors["rho"].l1),
-            sci(m.errors["v"].l1),
-            sci(m.errors["p"].l1),
-            sci(m.errors["e"].l1),
-            format!(
-                "{} / {} / {} / {}",
-                sci(m.errors["rho"].linf),
-                sci(m.errors["v"].linf),
-                sci(m.errors["p"].linf),
-                sci(m.errors["e"].linf)
-            ),
-            sci(nan_if_none(m.shock_position_error)),
-            sci(nan_if_none(m.contact_width)),
-            format!("{:.3} / {:.3}", m.overshoot["rho"], m.undershoot["rho"]),
-            format!("{:.3} / {:.3}", m.overshoot["v"], m.undershoot["v"]),
-            format!("{:.4}", m.tv_excess_rho),
-            format!("{} / {} / {}", sci(md_), sci(pd), sci(ed)),
-        ]);
-        golden.insert(
-            v.clone(),
-            serde_json::json!({
-                "l1": QUANTITIES.iter().map(|q| round6(m.errors[*q].l1)).collect::<Vec<_>>(),
-                "linf": QUANTITIES.iter().map(|q| round6(m.errors[*q].linf)).collect::<Vec<_>>(),
-                "shock_position_error": round6(nan_if_none(m.shock_position_error)),
-                "tv_excess_rho": round6(m.tv_excess_rho),
-                "energy_drift": round6(ed),
-                "profile_rho": c.record.final_state.as_ref().map(|s| s.rho.iter().step_by(20).map(|r| round6(*r)).collect::<Vec<_>>()),
-            }),
-        );
     }
-    md.push_str("## N = 400: errors in the window\n\n");
-    md.push_str(&table(
+    r.push("## N = 400: errors in the window\n\n");
+    r.table(
         &[
             "variant",
             "L1 rho",
@@ -228,8 +168,8 @@ pub fn run(p: &Params) -> Result<StudyResult, String> {
             "drift mass / momentum / energy",
         ],
         &rows,
-    ));
-    md.push_str(
+    );
+    r.push(
         "\nShock position: where p crosses the mean of p* and the pre-shock pressure, minus the exact x0 + S t. \
          Contact width: extent of the particles whose density lies between 10 % and 90 % of the jump. \
          Over/undershoot: largest excursion beyond the exact solution's range over [x - 2h, x + 2h], relative to \
@@ -239,11 +179,102 @@ pub fn run(p: &Params) -> Result<StudyResult, String> {
          total energy over the run.\n\n",
     );
     if !failures.is_empty() {
-        md.push_str("Breakdowns:\n\n");
-        md.push_str(&failures.join("\n"));
-        md.push_str("\n\n");
+        r.push("Breakdowns:\n\n");
+        r.push(&failures.join("\n"));
+        r.push("\n\n");
     }
-    // figures 7-10
+}
+
+/// A run that broke down: its metrics and golden value, and its line of the report.
+fn breakdown(r: &mut Report, c: &Case) -> String {
+    let v = &c.variant;
+    let f = c
+        .record
+        .failure
+        .expect("a run without a final state failed");
+    r.metric(format!("{v}.failed"), 1.0);
+    r.metric(format!("{v}.failure_time"), f.time);
+    r.golden(
+        v,
+        serde_json::json!({"failed": f.cause.name(), "time": round6(f.time)}),
+    );
+    format!(
+        "- `{v}` broke down: **{}** at t = {:.4} (step {}), particle {} at x = {:.4} (value {:.3e}).",
+        f.cause.name(),
+        f.time,
+        c.record.steps,
+        f.particle,
+        f.x,
+        f.value
+    )
+}
+
+/// A run that reached the end: its metrics, golden value and table row.
+fn comparison_row(r: &mut Report, c: &Case, m: &ShockMetrics) -> Vec<String> {
+    let v = &c.variant;
+    let (energy, conservation) = budget_summaries(&c.record.budgets, c.record.final_state.as_ref());
+    r.metric(format!("{v}.failed"), 0.0);
+    for q in QUANTITIES {
+        r.metric(format!("{v}.l1.{q}"), m.errors[q].l1);
+        r.metric(format!("{v}.linf.{q}"), m.errors[q].linf);
+        r.metric(format!("{v}.overshoot.{q}"), m.overshoot[q]);
+        r.metric(format!("{v}.undershoot.{q}"), m.undershoot[q]);
+    }
+    r.metric(format!("{v}.tv_excess_rho"), m.tv_excess_rho);
+    r.metric(
+        format!("{v}.shock_position_error_abs"),
+        nan_if_none(m.shock_position_error).abs(),
+    );
+    r.metric(format!("{v}.contact_width"), nan_if_none(m.contact_width));
+    let (ed, md_, pd) = match (energy, conservation) {
+        (Some(e), Some(c)) => (
+            e.max_relative_drift,
+            c.mass_relative_drift,
+            c.momentum_max_abs_drift,
+        ),
+        _ => (f64::NAN, f64::NAN, f64::NAN),
+    };
+    r.metric(format!("{v}.energy_drift"), ed);
+    r.metric(format!("{v}.mass_drift"), md_);
+    r.metric(format!("{v}.momentum_drift"), pd);
+    r.golden(
+        v,
+        serde_json::json!({
+            "l1": QUANTITIES.iter().map(|q| round6(m.errors[*q].l1)).collect::<Vec<_>>(),
+            "linf": QUANTITIES.iter().map(|q| round6(m.errors[*q].linf)).collect::<Vec<_>>(),
+            "shock_position_error": round6(nan_if_none(m.shock_position_error)),
+            "tv_excess_rho": round6(m.tv_excess_rho),
+            "energy_drift": round6(ed),
+            "profile_rho": c.record.final_state.as_ref().map(|s| s.rho.iter().step_by(20).map(|r| round6(*r)).collect::<Vec<_>>()),
+        }),
+    );
+    let e = |q: &str| &m.errors[q];
+    vec![
+        format!("`{v}`"),
+        sci(e("rho").l1),
+        sci(e("v").l1),
+        sci(e("p").l1),
+        sci(e("e").l1),
+        format!(
+            "{} / {} / {} / {}",
+            sci(e("rho").linf),
+            sci(e("v").linf),
+            sci(e("p").linf),
+            sci(e("e").linf)
+        ),
+        sci(nan_if_none(m.shock_position_error)),
+        sci(nan_if_none(m.contact_width)),
+        format!("{:.3} / {:.3}", m.overshoot["rho"], m.undershoot["rho"]),
+        format!("{:.3} / {:.3}", m.overshoot["v"], m.undershoot["v"]),
+        format!("{:.4}", m.tv_excess_rho),
+        format!("{} / {} / {}", sci(md_), sci(pd), sci(ed)),
+    ]
+}
+
+/// Figures 7-10: every variant's profiles in the window against the exact solution.
+fn profile_charts(r: &mut Report, cases: &[Case], scene: &RiemannScene, sol: &RiemannSolution) {
+    let gas = scene.gas();
+    let window = scene.window(scene.t_end);
     let dense: Vec<f64> = (0..=1200)
         .map(|k| window.0 + (window.1 - window.0) * k as f64 / 1200.0)
         .collect();
@@ -251,12 +282,9 @@ pub fn run(p: &Params) -> Result<StudyResult, String> {
         .iter()
         .map(|&x| sol.sample_at(x, scene.x0, scene.t_end))
         .collect();
-    let band = cases.iter().find_map(|c| {
-        c.record
-            .final_state
-            .as_ref()
-            .map(|s| uneven_band(s, &scene))
-    });
+    let band = cases
+        .iter()
+        .find_map(|c| c.record.final_state.as_ref().map(|s| uneven_band(s, scene)));
     for (q, label, fig) in [
         ("v", "velocity v", 7),
         ("p", "pressure p", 8),
@@ -277,58 +305,61 @@ pub fn run(p: &Params) -> Result<StudyResult, String> {
                 .collect(),
             style: SeriesStyle::Line,
         }];
-        for c in &cases {
-            let Some(s) = &c.record.final_state else {
-                continue;
-            };
-            let keep: Vec<usize> = (0..s.len())
-                .filter(|&i| s.x[i] >= window.0 && s.x[i] <= window.1)
-                .collect();
-            let field = match q {
-                "v" => &s.v,
-                "p" => &s.p,
-                "rho" => &s.rho,
-                _ => &s.e,
-            };
-            series.push(Series {
-                label: c.variant.clone(),
-                x: keep.iter().map(|&i| s.x[i]).collect(),
-                y: keep.iter().map(|&i| field[i]).collect(),
-                style: SeriesStyle::LineAndPoints,
-            });
-        }
-        let file = format!("shock-tube-{q}.svg");
-        let title = format!("Shock tube, t = 0.2, N = 400: {label} (paper figure {fig})");
+        series.extend(cases.iter().filter_map(|c| window_series(c, q, window)));
         let chart = Chart {
-            title: title.clone(),
+            title: format!("Shock tube, t = 0.2, N = 400: {label} (paper figure {fig})"),
             x_label: "x".into(),
             y_label: q.into(),
             series,
             bands: band.clone().into_iter().collect(),
             ..Chart::default()
         };
-        if let Ok(svg) = render_svg(&chart) {
-            md.push_str(&format!("![{title}]({file})\n\n"));
-            charts.push((file, svg));
-        }
+        r.chart(&chart, &format!("shock-tube-{q}.svg"));
     }
-    // sensitivity to h
-    md.push_str("## Sensitivity to h (N = 400)\n\nL1(rho) in the window / TV excess of rho; the default is h = 0.015. The window shrinks as h grows (it keeps 2h clear of the end waves).\n\n");
+}
+
+/// A run's profile of `q` over the particles in `window`.
+fn window_series(c: &Case, q: &str, window: (f64, f64)) -> Option<Series> {
+    let s = c.record.final_state.as_ref()?;
+    let keep: Vec<usize> = (0..s.len())
+        .filter(|&i| s.x[i] >= window.0 && s.x[i] <= window.1)
+        .collect();
+    let field = match q {
+        "v" => &s.v,
+        "p" => &s.p,
+        "rho" => &s.rho,
+        _ => &s.e,
+    };
+    Some(Series {
+        label: c.variant.clone(),
+        x: keep.iter().map(|&i| s.x[i]).collect(),
+        y: keep.iter().map(|&i| field[i]).collect(),
+        style: SeriesStyle::LineAndPoints,
+    })
+}
+
+/// Run `variant` on each scene of `jobs`, in parallel.
+fn run_all<K: Sync>(
+    jobs: &[(String, K)],
+    scene: impl Fn(&K) -> RiemannScene + Sync,
+) -> Vec<Result<Case, String>> {
+    jobs.par_iter()
+        .map(|(v, k)| run_case(v, &scene(k)))
+        .collect()
+}
+
+/// L1(rho) and the TV excess for each smoothing length and variant.
+fn h_sensitivity_section(r: &mut Report, p: &Params, scene: &RiemannScene) -> Result<(), String> {
+    r.push("## Sensitivity to h (N = 400)\n\nL1(rho) in the window / TV excess of rho; the default is h = 0.015. The window shrinks as h grows (it keeps 2h clear of the end waves).\n\n");
     let jobs: Vec<(String, f64)> = p
         .h_variants
         .iter()
         .flat_map(|v| p.h_values.iter().map(move |&h| (v.clone(), h)))
         .collect();
-    let results: Vec<Result<Case, String>> = jobs
-        .par_iter()
-        .map(|(v, h)| {
-            let s = RiemannScene {
-                h: *h,
-                ..scene.clone()
-            };
-            run_case(v, &s)
-        })
-        .collect();
+    let results = run_all(&jobs, |h| RiemannScene {
+        h: *h,
+        ..scene.clone()
+    });
     let mut rows: Vec<Vec<String>> = p
         .h_values
         .iter()
@@ -340,8 +371,8 @@ pub fn run(p: &Params) -> Result<StudyResult, String> {
             ]
         })
         .collect();
-    for ((v, h), r) in jobs.iter().zip(results) {
-        let c = r?;
+    for ((v, h), result) in jobs.iter().zip(results) {
+        let c = result?;
         let k = p
             .h_values
             .iter()
@@ -349,7 +380,7 @@ pub fn run(p: &Params) -> Result<StudyResult, String> {
             .expect("h from the list");
         rows[k].push(match &c.metrics {
             Some(m) => {
-                metrics.insert(format!("{v}.h{h}.l1.rho"), m.errors["rho"].l1);
+                r.metric(format!("{v}.h{h}.l1.rho"), m.errors["rho"].l1);
                 format!("{} / {:.3}", sci(m.errors["rho"].l1), m.tv_excess_rho)
             }
             None => format!(
@@ -360,10 +391,13 @@ pub fn run(p: &Params) -> Result<StudyResult, String> {
     }
     let mut header = vec!["h".to_string(), "h/dx left".into(), "h/dx right".into()];
     header.extend(p.h_variants.iter().map(|v| format!("`{v}`")));
-    let header: Vec<&str> = header.iter().map(String::as_str).collect();
-    md.push_str(&table(&header, &rows));
-    // refinement
-    md.push_str(&format!(
+    r.table_owned(&header, &rows);
+    Ok(())
+}
+
+/// N = 400 k: observed orders, the L1(rho) chart and the cost of each run.
+fn refinement_section(r: &mut Report, p: &Params) -> Result<(), String> {
+    r.push(&format!(
         "\n## Refinement N = 400 k, k = {:?}\n\nh and dt scale by 1/k (`gspm run shock-tube --particles N`). Order: least-squares slope of log L1 against log h with its 95 % confidence interval (Student t), then the pairwise orders.\n\n",
         p.refinement
     ));
@@ -372,92 +406,48 @@ pub fn run(p: &Params) -> Result<StudyResult, String> {
         .iter()
         .flat_map(|v| p.refinement.iter().map(move |&k| (v.clone(), k)))
         .collect();
-    let results: Vec<Result<Case, String>> = jobs
-        .par_iter()
-        .map(|(v, k)| run_case(v, &RiemannScene::paper(*k)))
-        .collect();
+    let results = run_all(&jobs, |k| RiemannScene::paper(*k));
     let mut by_variant: BTreeMap<String, Vec<(usize, Case)>> = BTreeMap::new();
-    for ((v, k), r) in jobs.iter().zip(results) {
-        by_variant.entry(v.clone()).or_default().push((*k, r?));
+    for ((v, k), result) in jobs.iter().zip(results) {
+        by_variant.entry(v.clone()).or_default().push((*k, result?));
     }
     let mut rows = Vec::new();
     let mut work_rows = Vec::new();
     let mut chart_series = Vec::new();
     for v in &p.refinement_variants {
         let runs = &by_variant[v];
-        for (k, c) in runs {
-            work_rows.push(vec![
-                format!("`{v}`"),
-                format!("{}", 400 * k),
-                c.metrics
-                    .as_ref()
-                    .map(|m| sci(m.errors["rho"].l1))
-                    .unwrap_or_else(|| "failed".into()),
-                format!("{:.3}", c.record.wall_seconds),
-                format!("{}", c.record.pair_interactions),
-            ]);
-        }
+        work_rows.extend(runs.iter().map(|(k, c)| work_row(v, *k, c)));
         let ok: Vec<&(usize, Case)> = runs.iter().filter(|(_, c)| c.metrics.is_some()).collect();
-        let hs: Vec<f64> = ok.iter().map(|(k, _)| 0.015 / *k as f64).collect();
-        chart_series.push(Series {
-            label: v.clone(),
-            x: ok.iter().map(|(k, _)| 400.0 * *k as f64).collect(),
-            y: ok
-                .iter()
-                .map(|(_, c)| {
-                    c.metrics
-                        .as_ref()
-                        .map(|m| m.errors["rho"].l1)
-                        .unwrap_or(f64::NAN)
-                })
-                .collect(),
-            style: SeriesStyle::LineAndPoints,
-        });
-        for q in QUANTITIES {
-            let errs: Vec<f64> = ok
-                .iter()
+        let l1 = |q: &str| -> Vec<f64> {
+            ok.iter()
                 .map(|(_, c)| {
                     c.metrics
                         .as_ref()
                         .map(|m| m.errors[q].l1)
                         .unwrap_or(f64::NAN)
                 })
-                .collect();
-            match observed_order(&hs, &errs) {
-                Ok(fit) => {
-                    let (lo, hi) = super::record_order(
-                        &mut metrics,
-                        &mut golden,
-                        format!("{v}.order.{q}"),
-                        &fit,
-                    );
-                    rows.push(vec![
-                        format!("`{v}`"),
-                        q.into(),
-                        format!("{}", fit.points),
-                        format!("{:.3}", fit.slope),
-                        format!("[{lo:.3}, {hi:.3}]"),
-                        fit.pairwise
-                            .iter()
-                            .map(|o| format!("{o:.2}"))
-                            .collect::<Vec<_>>()
-                            .join(", "),
-                        errs.iter().map(|e| sci(*e)).collect::<Vec<_>>().join(", "),
-                    ]);
-                }
-                Err(e) => rows.push(vec![
-                    format!("`{v}`"),
-                    q.into(),
-                    format!("{}", ok.len()),
-                    format!("no fit: {e}"),
-                    String::new(),
-                    String::new(),
-                    String::new(),
-                ]),
-            }
+                .collect()
+        };
+        let hs: Vec<f64> = ok.iter().map(|(k, _)| 0.015 / *k as f64).collect();
+        chart_series.push(Series {
+            label: v.clone(),
+            x: ok.iter().map(|(k, _)| 400.0 * *k as f64).collect(),
+            y: l1("rho"),
+            style: SeriesStyle::LineAndPoints,
+        });
+        for q in QUANTITIES {
+            let errs = l1(q);
+            rows.push(r.order_row(
+                format!("{v}.order.{q}"),
+                &hs,
+                &errs,
+                OrderCells::WithPairwise,
+                vec![format!("`{v}`"), q.into(), format!("{}", ok.len())],
+                vec![joined(&errs, |e| sci(*e))],
+            ));
         }
     }
-    md.push_str(&table(
+    r.table(
         &[
             "variant",
             "q",
@@ -468,7 +458,7 @@ pub fn run(p: &Params) -> Result<StudyResult, String> {
             "L1 per resolution",
         ],
         &rows,
-    ));
+    );
     let chart = Chart {
         title: "Shock tube: L1(rho) in the window against N".into(),
         x_label: "N".into(),
@@ -478,25 +468,33 @@ pub fn run(p: &Params) -> Result<StudyResult, String> {
         series: chart_series,
         ..Chart::default()
     };
-    if let Ok(svg) = render_svg(&chart) {
-        md.push_str("\n![Shock tube: L1(rho) against N](shock-tube-refinement.svg)\n\n");
-        charts.push(("shock-tube-refinement.svg".into(), svg));
-    }
-    md.push_str(
+    r.chart_with(
+        &chart,
+        "shock-tube-refinement.svg",
+        "\n![Shock tube: L1(rho) against N](shock-tube-refinement.svg)\n\n",
+    );
+    r.push(
         "Cost of each run (wall seconds of the time loop on this machine, and pairs visited):\n\n",
     );
-    md.push_str(&table(
+    r.table(
         &["variant", "N", "L1 rho", "wall s", "pair interactions"],
         &work_rows,
-    ));
-    md.push('\n');
-    md.push_str(&findings(&metrics));
-    Ok(StudyResult {
-        metrics,
-        markdown: md,
-        charts,
-        golden: serde_json::Value::Object(golden),
-    })
+    );
+    r.push("\n");
+    Ok(())
+}
+
+fn work_row(v: &str, k: usize, c: &Case) -> Vec<String> {
+    vec![
+        format!("`{v}`"),
+        format!("{}", 400 * k),
+        c.metrics
+            .as_ref()
+            .map(|m| sci(m.errors["rho"].l1))
+            .unwrap_or_else(|| "failed".into()),
+        format!("{:.3}", c.record.wall_seconds),
+        format!("{}", c.record.pair_interactions),
+    ]
 }
 
 /// The measured answer to "why does the paper's GSPM miss?", from this run's own numbers.
