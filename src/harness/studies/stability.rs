@@ -21,7 +21,7 @@
 use super::StudyResult;
 use crate::harness::cases::{parse_variant, variant_name};
 use crate::harness::class_grid::{Cell, ClassGrid, ColumnGroup, Row, RowGroup, render_grid};
-use crate::harness::report::{round6, table};
+use crate::harness::report::{Report, round6, table};
 use crate::harness::run::RunSpec;
 use crate::harness::shock_metrics::{measure, total_variation};
 use crate::harness::stability::{Breakdown, Classification, RunClass, classify, short};
@@ -490,15 +490,33 @@ pub fn nan_tokens(text: &str) -> usize {
         .count()
 }
 
-/// Run the study.
-pub fn run(p: &Params) -> Result<StudyResult, String> {
-    check_params(p)?;
-    let problems: Vec<(String, Problem)> = p
-        .problems
-        .iter()
-        .map(|n| problem(n, p.toro_per_unit).map(|pr| (n.clone(), pr)))
-        .collect::<Result<_, _>>()?;
-    let mut variants: Vec<(String, SchemeOptions, usize)> = Vec::new();
+/// A scheme variant: its name, options and the index of its family.
+type Variant = (String, SchemeOptions, usize);
+
+/// Per sweep, its points.
+type Points<'a> = BTreeMap<Sweep, Vec<Point<'a>>>;
+
+/// The values of a sweep.
+fn sweep_values(p: &Params, sweep: Sweep) -> &[f64] {
+    match sweep {
+        Sweep::Cfl => &p.cfl,
+        Sweep::HOverDx => &p.h_over_dx,
+        Sweep::Disorder => &p.disorder,
+    }
+}
+
+/// The seeds of a swept value: every seed for a disorder > 0, else one run.
+fn seeds_of(p: &Params, sweep: Sweep, value: f64) -> Vec<u64> {
+    if sweep == Sweep::Disorder && value > 0.0 {
+        p.seeds.clone()
+    } else {
+        vec![0]
+    }
+}
+
+/// Every family and its artificial-viscosity twin.
+fn variants_of(p: &Params) -> Result<Vec<Variant>, String> {
+    let mut variants: Vec<Variant> = Vec::new();
     for (f, family) in p.families.iter().enumerate() {
         for (name, options) in with_twin(family)? {
             if variants.iter().any(|(n, _, _)| *n == name) {
@@ -509,209 +527,291 @@ pub fn run(p: &Params) -> Result<StudyResult, String> {
             variants.push((name, options, f));
         }
     }
-    // every point of every sweep, per problem
-    let sweep_values = |sweep: Sweep| -> &[f64] {
-        match sweep {
-            Sweep::Cfl => &p.cfl,
-            Sweep::HOverDx => &p.h_over_dx,
-            Sweep::Disorder => &p.disorder,
-        }
-    };
-    let seeds_of = |sweep: Sweep, value: f64| -> Vec<u64> {
-        if sweep == Sweep::Disorder && value > 0.0 {
-            p.seeds.clone()
-        } else {
-            vec![0]
-        }
-    };
-    let mut jobs: BTreeMap<JobKey, Setting> = BTreeMap::new();
-    for (pi, (_, pr)) in problems.iter().enumerate() {
-        for vi in 0..variants.len() {
-            jobs.insert((pi, vi, pr.base().key()), pr.base());
-            for sweep in Sweep::ALL {
-                for &value in sweep_values(sweep) {
-                    for seed in seeds_of(sweep, value) {
-                        let s = pr.setting(sweep, value, seed);
-                        jobs.insert((pi, vi, s.key()), s);
+    Ok(variants)
+}
+
+/// The problems, variants and the outcome of every run.
+struct Study<'a> {
+    p: &'a Params,
+    problems: Vec<(String, Problem)>,
+    variants: Vec<Variant>,
+    results: BTreeMap<JobKey, Outcome>,
+}
+
+impl<'a> Study<'a> {
+    /// Every point of every sweep, per problem and variant, run in parallel.
+    fn run(p: &'a Params) -> Result<Self, String> {
+        let problems: Vec<(String, Problem)> = p
+            .problems
+            .iter()
+            .map(|n| problem(n, p.toro_per_unit).map(|pr| (n.clone(), pr)))
+            .collect::<Result<_, _>>()?;
+        let variants = variants_of(p)?;
+        let mut jobs: BTreeMap<JobKey, Setting> = BTreeMap::new();
+        for (pi, (_, pr)) in problems.iter().enumerate() {
+            for vi in 0..variants.len() {
+                jobs.insert((pi, vi, pr.base().key()), pr.base());
+                for sweep in Sweep::ALL {
+                    for &value in sweep_values(p, sweep) {
+                        for seed in seeds_of(p, sweep, value) {
+                            let s = pr.setting(sweep, value, seed);
+                            jobs.insert((pi, vi, s.key()), s);
+                        }
                     }
                 }
             }
         }
-    }
-    let list: Vec<_> = jobs.into_iter().collect();
-    let outcomes: Vec<Outcome> = list
-        .par_iter()
-        .map(|((pi, vi, _), s)| run_setting(&problems[*pi].1, variants[*vi].1, s, p.tv_limit))
-        .collect();
-    let results: BTreeMap<JobKey, Outcome> =
-        list.into_iter().map(|(k, _)| k).zip(outcomes).collect();
-
-    let mut metrics = BTreeMap::new();
-    let mut golden = serde_json::Map::new();
-    let mut charts = Vec::new();
-    let total = results.len();
-    let count = |c: RunClass| results.values().filter(|o| o.class.class == c).count();
-    let (n_ok, n_osc, n_broke) = (
-        count(RunClass::Ok),
-        count(RunClass::Oscillatory),
-        count(RunClass::BrokeDown),
-    );
-    metrics.insert("runs".into(), total as f64);
-    metrics.insert("runs.ok".into(), n_ok as f64);
-    metrics.insert("runs.oscillatory".into(), n_osc as f64);
-    metrics.insert("runs.broke_down".into(), n_broke as f64);
-    metrics.insert(
-        "runs.unclassified".into(),
-        (total - n_ok - n_osc - n_broke) as f64,
-    );
-    let panics = results
-        .values()
-        .filter(|o| {
-            o.class
-                .breakdown
-                .as_ref()
-                .is_some_and(|b| b.cause == crate::harness::stability::PANIC_CAUSE)
+        let list: Vec<_> = jobs.into_iter().collect();
+        let outcomes: Vec<Outcome> = list
+            .par_iter()
+            .map(|((pi, vi, _), s)| run_setting(&problems[*pi].1, variants[*vi].1, s, p.tv_limit))
+            .collect();
+        let results = list.into_iter().map(|(k, _)| k).zip(outcomes).collect();
+        Ok(Self {
+            p,
+            problems,
+            variants,
+            results,
         })
-        .count();
-    metrics.insert("runs.panicked".into(), panics as f64);
-    golden.insert(
-        "runs".into(),
-        serde_json::json!({"total": total, "ok": n_ok, "oscillatory": n_osc, "broke_down": n_broke}),
-    );
+    }
 
-    let mut md = String::new();
-    let shock_tube = problems.iter().position(|(n, _)| n == "shock-tube");
-    let measured_tv = |variant: &str| -> String {
-        let found = shock_tube.zip(variants.iter().position(|(n, _, _)| n == variant));
-        match found.map(|(pi, vi)| &results[&(pi, vi, problems[pi].1.base().key())]) {
+    /// The base run of problem `pi` with variant `vi`.
+    fn base(&self, pi: usize, vi: usize) -> &Outcome {
+        &self.results[&(pi, vi, self.problems[pi].1.base().key())]
+    }
+
+    /// Per problem and variant: the sweeps' points.
+    fn points(&self) -> Vec<Vec<Points<'_>>> {
+        let p = self.p;
+        let mut all_points = Vec::new();
+        for (pi, (_, pr)) in self.problems.iter().enumerate() {
+            let mut per_variant = Vec::new();
+            for vi in 0..self.variants.len() {
+                let mut sweeps = BTreeMap::new();
+                for sweep in Sweep::ALL {
+                    let base_value = match sweep {
+                        Sweep::Cfl => pr.base_cfl,
+                        Sweep::HOverDx => pr.base_h_over_dx,
+                        Sweep::Disorder => 0.0,
+                    };
+                    let points: Vec<Point> = sweep_values(p, sweep)
+                        .iter()
+                        .map(|&value| Point {
+                            value,
+                            runs: seeds_of(p, sweep, value)
+                                .into_iter()
+                                .map(|seed| {
+                                    &self.results[&(pi, vi, pr.setting(sweep, value, seed).key())]
+                                })
+                                .collect(),
+                            base: same(value, base_value),
+                        })
+                        .collect();
+                    sweeps.insert(sweep, points);
+                }
+                per_variant.push(sweeps);
+            }
+            all_points.push(per_variant);
+        }
+        all_points
+    }
+
+    /// The TV excess of a variant's base run on the shock tube, as text.
+    fn measured_tv(&self, variant: &str) -> String {
+        let shock_tube = self.problems.iter().position(|(n, _)| n == "shock-tube");
+        let found = shock_tube.zip(self.variants.iter().position(|(n, _, _)| n == variant));
+        match found.map(|(pi, vi)| self.base(pi, vi)) {
             Some(o) => match o.class.tv_excess {
                 Some(tv) => format!("{tv:+.3}"),
                 None => "failed".into(),
             },
             None => "(not in this run)".into(),
         }
-    };
-    md.push_str(&intro(p, &problems, &variants, &measured_tv));
-
-    // per problem and variant: the sweeps' points
-    type Points<'a> = BTreeMap<Sweep, Vec<Point<'a>>>;
-    let mut all_points: Vec<Vec<Points>> = Vec::new();
-    for (pi, (_, pr)) in problems.iter().enumerate() {
-        let mut per_variant = Vec::new();
-        for vi in 0..variants.len() {
-            let mut sweeps = BTreeMap::new();
-            for sweep in Sweep::ALL {
-                let base_value = match sweep {
-                    Sweep::Cfl => pr.base_cfl,
-                    Sweep::HOverDx => pr.base_h_over_dx,
-                    Sweep::Disorder => 0.0,
-                };
-                let points: Vec<Point> = sweep_values(sweep)
-                    .iter()
-                    .map(|&value| Point {
-                        value,
-                        runs: seeds_of(sweep, value)
-                            .into_iter()
-                            .map(|seed| &results[&(pi, vi, pr.setting(sweep, value, seed).key())])
-                            .collect(),
-                        base: same(value, base_value),
-                    })
-                    .collect();
-                sweeps.insert(sweep, points);
-            }
-            per_variant.push(sweeps);
-        }
-        all_points.push(per_variant);
     }
 
-    // metrics and golden
-    let mut golden_runs = serde_json::Map::new();
-    for (pi, (pname, pr)) in problems.iter().enumerate() {
-        let mut gp = serde_json::Map::new();
-        for (vi, (vname, _, _)) in variants.iter().enumerate() {
-            let base = &results[&(pi, vi, pr.base().key())];
-            let prefix = format!("{pname}.{vname}");
-            metrics.insert(format!("{prefix}.base.class"), base.class.class.code());
-            if let Some(tv) = base.class.tv_excess {
-                metrics.insert(format!("{prefix}.base.tv_excess"), tv);
-            }
-            if let Some(l1) = base.l1_rho {
-                metrics.insert(format!("{prefix}.base.l1_rho"), l1);
-            }
-            let mut gv = serde_json::Map::new();
-            gv.insert(
-                "base".into(),
-                serde_json::json!({
-                    "class": Point { value: 0.0, runs: vec![base], base: true }.code(),
-                    "tv_excess": base.class.tv_excess.map(round6),
-                    "l1_rho": base.l1_rho.map(round6),
-                    "steps": base.steps,
-                }),
-            );
-            for sweep in Sweep::ALL {
-                let points = &all_points[pi][vi][&sweep];
-                let key = format!("{prefix}.{}", sweep.key());
-                metrics.insert(
-                    format!("{key}.survived"),
-                    fraction(points, |o| o.class.class != RunClass::BrokeDown),
-                );
-                metrics.insert(
-                    format!("{key}.ok_fraction"),
-                    fraction(points, |o| o.class.class == RunClass::Ok),
-                );
-                if sweep != Sweep::HOverDx
-                    && let Some(pt) = points.iter().find(|pt| pt.worst() == RunClass::BrokeDown)
-                {
-                    metrics.insert(format!("{key}.first_breakdown"), pt.value);
-                }
-                gv.insert(
-                    sweep.key().into(),
-                    serde_json::Value::String(
-                        points
+    /// A table with a row per variant and a column per problem, after the variant's name.
+    fn variant_rows(&self, cell: impl Fn(usize, usize, &Problem) -> String) -> Vec<Vec<String>> {
+        self.variants
+            .iter()
+            .enumerate()
+            .map(|(vi, (vname, _, _))| {
+                std::iter::once(format!("`{vname}`"))
+                    .chain(
+                        self.problems
                             .iter()
-                            .map(|pt| pt.code())
-                            .collect::<Vec<_>>()
-                            .join(" "),
-                    ),
-                );
-            }
+                            .enumerate()
+                            .map(|(pi, (_, pr))| cell(pi, vi, pr)),
+                    )
+                    .collect()
+            })
+            .collect()
+    }
+}
+
+/// Run the study.
+pub fn run(p: &Params) -> Result<StudyResult, String> {
+    check_params(p)?;
+    let s = Study::run(p)?;
+    let mut r = Report::new();
+    let counts = run_counts(&mut r, &s.results);
+    r.push(&intro(p, &s.problems, &s.variants, &|v| s.measured_tv(v)));
+    let all_points = s.points();
+    problem_metrics(&mut r, &s, &all_points);
+    variant_metrics(&mut r, &s, &all_points);
+    maps_section(&mut r, &s, &all_points);
+    first_failing_section(&mut r, &s, &all_points);
+    base_section(&mut r, &s);
+    summary_section(&mut r, &s, counts);
+    let nan = nan_tokens(&r.markdown) as f64;
+    r.metric("report.nan_tokens", nan);
+    Ok(r.finish())
+}
+
+/// How many runs there were, and how many were ok, oscillatory, broke down and panicked.
+#[derive(Debug, Clone, Copy)]
+struct Counts {
+    total: usize,
+    ok: usize,
+    oscillatory: usize,
+    broke_down: usize,
+    panics: usize,
+}
+
+fn run_counts(r: &mut Report, results: &BTreeMap<JobKey, Outcome>) -> Counts {
+    let count = |c: RunClass| results.values().filter(|o| o.class.class == c).count();
+    let n = Counts {
+        total: results.len(),
+        ok: count(RunClass::Ok),
+        oscillatory: count(RunClass::Oscillatory),
+        broke_down: count(RunClass::BrokeDown),
+        panics: results
+            .values()
+            .filter(|o| {
+                o.class
+                    .breakdown
+                    .as_ref()
+                    .is_some_and(|b| b.cause == crate::harness::stability::PANIC_CAUSE)
+            })
+            .count(),
+    };
+    r.metric("runs", n.total as f64);
+    r.metric("runs.ok", n.ok as f64);
+    r.metric("runs.oscillatory", n.oscillatory as f64);
+    r.metric("runs.broke_down", n.broke_down as f64);
+    r.metric(
+        "runs.unclassified",
+        (n.total - n.ok - n.oscillatory - n.broke_down) as f64,
+    );
+    r.metric("runs.panicked", n.panics as f64);
+    r.golden(
+        "runs",
+        serde_json::json!({"total": n.total, "ok": n.ok, "oscillatory": n.oscillatory, "broke_down": n.broke_down}),
+    );
+    n
+}
+
+/// Per problem and variant: the base run and each sweep's survival, in metrics and golden.
+fn problem_metrics(r: &mut Report, s: &Study, all_points: &[Vec<Points>]) {
+    let mut golden_runs = serde_json::Map::new();
+    for (pi, (pname, _)) in s.problems.iter().enumerate() {
+        let mut gp = serde_json::Map::new();
+        for (vi, (vname, _, _)) in s.variants.iter().enumerate() {
+            let gv = variant_sweeps(
+                r,
+                s.base(pi, vi),
+                &format!("{pname}.{vname}"),
+                &all_points[pi][vi],
+            );
             gp.insert(vname.clone(), serde_json::Value::Object(gv));
         }
         golden_runs.insert(pname.clone(), serde_json::Value::Object(gp));
     }
-    golden.insert("problems".into(), serde_json::Value::Object(golden_runs));
-    // per variant: problems whose base run broke down
-    for (vi, (vname, _, _)) in variants.iter().enumerate() {
-        let broken = problems
-            .iter()
-            .enumerate()
-            .filter(|(pi, (_, pr))| {
-                results[&(*pi, vi, pr.base().key())].class.class == RunClass::BrokeDown
-            })
+    r.golden("problems", serde_json::Value::Object(golden_runs));
+}
+
+/// One variant on one problem: metrics under `prefix`, and its golden value.
+fn variant_sweeps(
+    r: &mut Report,
+    base: &Outcome,
+    prefix: &str,
+    points: &Points,
+) -> serde_json::Map<String, serde_json::Value> {
+    r.metric(format!("{prefix}.base.class"), base.class.class.code());
+    if let Some(tv) = base.class.tv_excess {
+        r.metric(format!("{prefix}.base.tv_excess"), tv);
+    }
+    if let Some(l1) = base.l1_rho {
+        r.metric(format!("{prefix}.base.l1_rho"), l1);
+    }
+    let mut gv = serde_json::Map::new();
+    gv.insert(
+        "base".into(),
+        serde_json::json!({
+            "class": Point { value: 0.0, runs: vec![base], base: true }.code(),
+            "tv_excess": base.class.tv_excess.map(round6),
+            "l1_rho": base.l1_rho.map(round6),
+            "steps": base.steps,
+        }),
+    );
+    for sweep in Sweep::ALL {
+        let points = &points[&sweep];
+        let key = format!("{prefix}.{}", sweep.key());
+        r.metric(
+            format!("{key}.survived"),
+            fraction(points, |o| o.class.class != RunClass::BrokeDown),
+        );
+        r.metric(
+            format!("{key}.ok_fraction"),
+            fraction(points, |o| o.class.class == RunClass::Ok),
+        );
+        if sweep != Sweep::HOverDx
+            && let Some(pt) = points.iter().find(|pt| pt.worst() == RunClass::BrokeDown)
+        {
+            r.metric(format!("{key}.first_breakdown"), pt.value);
+        }
+        gv.insert(
+            sweep.key().into(),
+            serde_json::Value::String(joined_by(points.iter().map(|pt| pt.code()), " ")),
+        );
+    }
+    gv
+}
+
+fn joined_by(items: impl Iterator<Item = String>, sep: &str) -> String {
+    items.collect::<Vec<_>>().join(sep)
+}
+
+/// Per variant: the problems whose base run broke down; GSPM's ok fractions against SPH's.
+fn variant_metrics(r: &mut Report, s: &Study, all_points: &[Vec<Points>]) {
+    for (vi, (vname, _, _)) in s.variants.iter().enumerate() {
+        let broken = (0..s.problems.len())
+            .filter(|&pi| s.base(pi, vi).class.class == RunClass::BrokeDown)
             .count();
-        metrics.insert(format!("{vname}.base.broken_problems"), broken as f64);
+        r.metric(format!("{vname}.base.broken_problems"), broken as f64);
     }
     // GSPM against SPH, where both are present
-    let index = |name: &str| variants.iter().position(|(n, _, _)| n == name);
-    if let (Some(g), Some(s)) = (index("gspm"), index("sph")) {
-        for (pi, (pname, _)) in problems.iter().enumerate() {
+    let index = |name: &str| s.variants.iter().position(|(n, _, _)| n == name);
+    if let (Some(g), Some(sph)) = (index("gspm"), index("sph")) {
+        for (pi, (pname, _)) in s.problems.iter().enumerate() {
             for sweep in Sweep::ALL {
                 let ok = |vi: usize| {
                     fraction(&all_points[pi][vi][&sweep], |o| {
                         o.class.class == RunClass::Ok
                     })
                 };
-                metrics.insert(
+                r.metric(
                     format!("{pname}.gspm_minus_sph.{}.ok_fraction", sweep.key()),
-                    ok(g) - ok(s),
+                    ok(g) - ok(sph),
                 );
             }
         }
     }
+}
 
-    // charts: one stability map per family
-    md.push_str("## Stability maps\n\n");
-    md.push_str(
+/// One stability map per family.
+fn maps_section(r: &mut Report, s: &Study, all_points: &[Vec<Points>]) {
+    r.push("## Stability maps\n\n");
+    r.push(
         "One map per scheme: a row per problem and viscosity setting, a column per swept value; \
          green ok, amber oscillatory (`~`), red broke down with the cause's letter (N non-finite, \
          D negative density, P negative pressure, T tangled particles, C vanishing CSPM \
@@ -719,187 +819,131 @@ pub fn run(p: &Params) -> Result<StudyResult, String> {
          cell shows the worst seed). Outlined: the problem's base setting. Hover a cell for the \
          numbers.\n\n",
     );
-    for (f, family) in p.families.iter().enumerate() {
-        let members: Vec<usize> = (0..variants.len())
-            .filter(|&vi| variants[vi].2 == f)
-            .collect();
-        let grid = ClassGrid {
-            title: format!("Stability map: {family} (with and without artificial viscosity)"),
-            subtitle: format!(
-                "CFL sweep at the base h/dx; h/dx sweep at the base CFL; disorder sweep (seeds {}) at the base setting",
-                p.seeds
-                    .iter()
-                    .map(|s| s.to_string())
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ),
-            columns: Sweep::ALL
-                .iter()
-                .map(|&sweep| ColumnGroup {
-                    label: sweep.label().into(),
-                    columns: sweep_values(sweep).iter().map(|v| short(*v)).collect(),
-                })
-                .collect(),
-            rows: problems
-                .iter()
-                .enumerate()
-                .map(|(pi, (pname, _))| RowGroup {
-                    label: pname.clone(),
-                    rows: members
-                        .iter()
-                        .map(|&vi| Row {
-                            label: variants[vi].0.clone(),
-                            cells: Sweep::ALL
-                                .iter()
-                                .flat_map(|sweep| {
-                                    all_points[pi][vi][sweep]
-                                        .iter()
-                                        .map(|pt| cell(*sweep, pt, &variants[vi].0, pname))
-                                })
-                                .collect(),
-                        })
-                        .collect(),
-                })
-                .collect(),
-            legend: vec![
-                "N non-finite · D negative density · P negative pressure · T tangled particles · C vanishing CSPM denominator · ! panic".into(),
-                format!("oscillatory: TV(rho)/TV(rho_exact) - 1 > {} (plus the disorder's own variation)", short(p.tv_limit)),
-            ],
-        };
+    for (f, family) in s.p.families.iter().enumerate() {
+        let grid = family_grid(s, all_points, f, family);
         let file = format!("stability-{}.svg", file_stem(family));
-        md.push_str(&format!(
+        r.push(&format!(
             "### {family}\n\n![stability map of {family}]({file})\n\n"
         ));
-        charts.push((file, render_grid(&grid)));
+        r.charts.push((file, render_grid(&grid)));
     }
+}
 
-    // first failing settings
-    md.push_str("## First failing setting per sweep\n\n");
-    md.push_str(
+fn family_grid(s: &Study, all_points: &[Vec<Points>], f: usize, family: &str) -> ClassGrid {
+    let (p, variants) = (s.p, &s.variants);
+    let members: Vec<usize> = (0..variants.len())
+        .filter(|&vi| variants[vi].2 == f)
+        .collect();
+    ClassGrid {
+        title: format!("Stability map: {family} (with and without artificial viscosity)"),
+        subtitle: format!(
+            "CFL sweep at the base h/dx; h/dx sweep at the base CFL; disorder sweep (seeds {}) at the base setting",
+            p.seeds
+                .iter()
+                .map(|s| s.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        columns: Sweep::ALL
+            .iter()
+            .map(|&sweep| ColumnGroup {
+                label: sweep.label().into(),
+                columns: sweep_values(p, sweep).iter().map(|v| short(*v)).collect(),
+            })
+            .collect(),
+        rows: s
+            .problems
+            .iter()
+            .enumerate()
+            .map(|(pi, (pname, _))| RowGroup {
+                label: pname.clone(),
+                rows: members
+                    .iter()
+                    .map(|&vi| Row {
+                        label: variants[vi].0.clone(),
+                        cells: Sweep::ALL
+                            .iter()
+                            .flat_map(|sweep| {
+                                all_points[pi][vi][sweep]
+                                    .iter()
+                                    .map(|pt| cell(*sweep, pt, &variants[vi].0, pname))
+                            })
+                            .collect(),
+                    })
+                    .collect(),
+            })
+            .collect(),
+        legend: vec![
+            "N non-finite · D negative density · P negative pressure · T tangled particles · C vanishing CSPM denominator · ! panic".into(),
+            format!("oscillatory: TV(rho)/TV(rho_exact) - 1 > {} (plus the disorder's own variation)", short(p.tv_limit)),
+        ],
+    }
+}
+
+/// The first failing setting per sweep, problem and variant.
+fn first_failing_section(r: &mut Report, s: &Study, all_points: &[Vec<Points>]) {
+    r.push("## First failing setting per sweep\n\n");
+    r.push(
         "The first swept value at which the run broke down (any seed, for disorder), with its cause \
          and simulated time, scanning upwards from the smallest CFL number or disorder, and from the \
          base h/dx outwards in both directions; then the first value that was oscillatory, if \
          earlier. `none to X`: no breakdown up to the sweep's end X.\n\n",
     );
     for sweep in Sweep::ALL {
-        md.push_str(&format!(
+        r.push(&format!(
             "### {} (values {})\n\n",
             sweep.label(),
-            sweep_values(sweep)
-                .iter()
-                .map(|v| short(*v))
-                .collect::<Vec<_>>()
-                .join(", ")
+            joined_by(sweep_values(s.p, sweep).iter().map(|v| short(*v)), ", ")
         ));
         let header: Vec<String> = std::iter::once("variant".to_string())
-            .chain(problems.iter().map(|(n, pr)| match sweep {
+            .chain(s.problems.iter().map(|(n, pr)| match sweep {
                 Sweep::Cfl => format!("{n} (base C = {})", short(pr.base_cfl)),
                 Sweep::HOverDx => format!("{n} (base {})", short(pr.base_h_over_dx)),
                 Sweep::Disorder => n.clone(),
             }))
             .collect();
-        let header_refs: Vec<&str> = header.iter().map(|s| s.as_str()).collect();
-        let rows: Vec<Vec<String>> = variants
-            .iter()
-            .enumerate()
-            .map(|(vi, (vname, _, _))| {
-                std::iter::once(format!("`{vname}`"))
-                    .chain(problems.iter().enumerate().map(|(pi, (_, pr))| {
-                        first_failing(sweep, &all_points[pi][vi][&sweep], pr.base_h_over_dx)
-                    }))
-                    .collect()
-            })
-            .collect();
-        md.push_str(&table(&header_refs, &rows));
-        md.push('\n');
+        let rows = s.variant_rows(|pi, vi, pr| {
+            first_failing(sweep, &all_points[pi][vi][&sweep], pr.base_h_over_dx)
+        });
+        r.table_owned(&header, &rows);
+        r.push("\n");
     }
+}
 
-    // base runs
-    md.push_str("## Base settings\n\n");
-    md.push_str(
+/// Each problem's base run per variant.
+fn base_section(r: &mut Report, s: &Study) {
+    r.push("## Base settings\n\n");
+    r.push(
         "Each problem at its own setting (the paper's for the shock tube): class, TV excess of rho \
          in the window and L1(rho) there (`failed` when the run broke down).\n\n",
     );
     let header: Vec<String> = std::iter::once("variant".to_string())
-        .chain(problems.iter().map(|(n, _)| n.clone()))
+        .chain(s.problems.iter().map(|(n, _)| n.clone()))
         .collect();
-    let header_refs: Vec<&str> = header.iter().map(|s| s.as_str()).collect();
-    let rows: Vec<Vec<String>> = variants
-        .iter()
-        .enumerate()
-        .map(|(vi, (vname, _, _))| {
-            std::iter::once(format!("`{vname}`"))
-                .chain(problems.iter().enumerate().map(|(pi, (_, pr))| {
-                    let o = &results[&(pi, vi, pr.base().key())];
-                    match &o.class.breakdown {
-                        Some(b) => format!("broke down: {}", b.describe()),
-                        None => format!(
-                            "{}, TV {}, L1 {}",
-                            o.class.class.name(),
-                            o.class
-                                .tv_excess
-                                .map(short)
-                                .unwrap_or_else(|| "failed".into()),
-                            o.l1_rho.map(short).unwrap_or_else(|| "failed".into())
-                        ),
-                    }
-                }))
-                .collect()
-        })
-        .collect();
-    md.push_str(&table(&header_refs, &rows));
-    md.push('\n');
-    md.push_str("## Summary per variant\n\nOver every run of every sweep and problem.\n\n");
-    let rows: Vec<Vec<String>> = variants
-        .iter()
-        .enumerate()
-        .map(|(vi, (vname, _, _))| {
-            let mine: Vec<&Outcome> = results
-                .iter()
-                .filter(|((_, v, _), _)| *v == vi)
-                .map(|(_, o)| o)
-                .collect();
-            let n = |c: RunClass| mine.iter().filter(|o| o.class.class == c).count();
-            let mut causes: BTreeMap<&str, usize> = BTreeMap::new();
-            for o in &mine {
-                if let Some(b) = &o.class.breakdown {
-                    *causes.entry(b.cause).or_default() += 1;
-                }
-            }
-            let mut causes: Vec<(&str, usize)> = causes.into_iter().collect();
-            causes.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(b.0)));
-            let survived_base = problems
-                .iter()
-                .enumerate()
-                .filter(|(pi, (_, pr))| {
-                    results[&(*pi, vi, pr.base().key())].class.class != RunClass::BrokeDown
-                })
-                .map(|(_, (n, _))| n.as_str())
-                .collect::<Vec<_>>();
-            vec![
-                format!("`{vname}`"),
-                format!(
-                    "{}/{}{}",
-                    survived_base.len(),
-                    problems.len(),
-                    if survived_base.is_empty() {
-                        String::new()
-                    } else {
-                        format!(" ({})", survived_base.join(", "))
-                    }
-                ),
-                format!("{}/{}", n(RunClass::Ok), mine.len()),
-                n(RunClass::Oscillatory).to_string(),
-                n(RunClass::BrokeDown).to_string(),
-                causes
-                    .iter()
-                    .map(|(c, k)| format!("{c} {k}"))
-                    .collect::<Vec<_>>()
-                    .join(", "),
-            ]
-        })
-        .collect();
-    md.push_str(&table(
+    let rows = s.variant_rows(|pi, vi, _| {
+        let o = s.base(pi, vi);
+        match &o.class.breakdown {
+            Some(b) => format!("broke down: {}", b.describe()),
+            None => format!(
+                "{}, TV {}, L1 {}",
+                o.class.class.name(),
+                o.class
+                    .tv_excess
+                    .map(short)
+                    .unwrap_or_else(|| "failed".into()),
+                o.l1_rho.map(short).unwrap_or_else(|| "failed".into())
+            ),
+        }
+    });
+    r.table_owned(&header, &rows);
+    r.push("\n");
+}
+
+/// Per variant, over every run: the classes and the causes of breakdown; then the totals.
+fn summary_section(r: &mut Report, s: &Study, n: Counts) {
+    r.push("## Summary per variant\n\nOver every run of every sweep and problem.\n\n");
+    let rows: Vec<Vec<String>> = (0..s.variants.len()).map(|vi| summary_row(s, vi)).collect();
+    r.table(
         &[
             "variant",
             "base settings survived",
@@ -909,23 +953,62 @@ pub fn run(p: &Params) -> Result<StudyResult, String> {
             "causes",
         ],
         &rows,
-    ));
-    md.push('\n');
-    md.push_str(&format!(
-        "{total} runs: {n_ok} ok, {n_osc} oscillatory, {n_broke} broke down{}.\n",
-        if panics > 0 {
-            format!(" ({panics} of them panicked and were caught)")
+    );
+    r.push("\n");
+    r.push(&format!(
+        "{} runs: {} ok, {} oscillatory, {} broke down{}.\n",
+        n.total,
+        n.ok,
+        n.oscillatory,
+        n.broke_down,
+        if n.panics > 0 {
+            format!(" ({} of them panicked and were caught)", n.panics)
         } else {
             String::new()
         }
     ));
-    metrics.insert("report.nan_tokens".into(), nan_tokens(&md) as f64);
-    Ok(StudyResult {
-        metrics,
-        markdown: md,
-        charts,
-        golden: serde_json::Value::Object(golden),
-    })
+}
+
+fn summary_row(s: &Study, vi: usize) -> Vec<String> {
+    let mine: Vec<&Outcome> = s
+        .results
+        .iter()
+        .filter(|((_, v, _), _)| *v == vi)
+        .map(|(_, o)| o)
+        .collect();
+    let n = |c: RunClass| mine.iter().filter(|o| o.class.class == c).count();
+    let mut causes: BTreeMap<&str, usize> = BTreeMap::new();
+    for o in &mine {
+        if let Some(b) = &o.class.breakdown {
+            *causes.entry(b.cause).or_default() += 1;
+        }
+    }
+    let mut causes: Vec<(&str, usize)> = causes.into_iter().collect();
+    causes.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(b.0)));
+    let survived_base = s
+        .problems
+        .iter()
+        .enumerate()
+        .filter(|(pi, _)| s.base(*pi, vi).class.class != RunClass::BrokeDown)
+        .map(|(_, (n, _))| n.as_str())
+        .collect::<Vec<_>>();
+    vec![
+        format!("`{}`", s.variants[vi].0),
+        format!(
+            "{}/{}{}",
+            survived_base.len(),
+            s.problems.len(),
+            if survived_base.is_empty() {
+                String::new()
+            } else {
+                format!(" ({})", survived_base.join(", "))
+            }
+        ),
+        format!("{}/{}", n(RunClass::Ok), mine.len()),
+        n(RunClass::Oscillatory).to_string(),
+        n(RunClass::BrokeDown).to_string(),
+        joined_by(causes.iter().map(|(c, k)| format!("{c} {k}")), ", "),
+    ]
 }
 
 fn file_stem(name: &str) -> String {

@@ -17,8 +17,8 @@
 use super::StudyResult;
 use crate::harness::cases::parse_variant;
 use crate::harness::order::observed_order;
-use crate::harness::plot::{Chart, Series, SeriesStyle, render_svg};
-use crate::harness::report::{round6, table};
+use crate::harness::plot::{Chart, Series, SeriesStyle};
+use crate::harness::report::{Report, round6};
 use crate::harness::run::RunSpec;
 use crate::harness::shock_metrics::measure;
 use crate::harness::stability::short;
@@ -28,7 +28,6 @@ use crate::neighbors::SearchMethod;
 use crate::scenes::shock_tube::RiemannScene;
 use crate::schemes::SchemeOptions;
 use serde::Deserialize;
-use std::collections::BTreeMap;
 
 impl super::CheckParams for Params {
     fn check(&self) -> Result<(), String> {
@@ -270,10 +269,7 @@ pub fn run(p: &Params) -> Result<StudyResult, String> {
         .iter()
         .map(|v| parse_variant(v).map(|o| (v.clone(), o)))
         .collect::<Result<_, _>>()?;
-    let mut metrics = BTreeMap::new();
-    let mut golden = serde_json::Map::new();
-    let mut charts = Vec::new();
-    let mut md = String::from(
+    let mut r = Report::starting_with(
         "What each scheme costs for a given accuracy. Every variant runs over the resolutions; \
          each run gives L1(rho) in the scene's window and two costs from **the same run**: the pair \
          interactions (pairs visited by all rate evaluations; deterministic, the machine-independent \
@@ -281,7 +277,7 @@ pub fn run(p: &Params) -> Result<StudyResult, String> {
          time: not in golden snapshots or gates). Runs are made one after another; a run shorter \
          than ",
     );
-    md.push_str(&format!(
+    r.push(&format!(
         "{} s is repeated identically up to {} times and the smallest wall time kept. \
          For an accuracy level, a variant's cost is interpolated linearly in log-log between the two \
          resolutions whose errors first bracket it; `≤` means the coarsest run already meets it, \
@@ -289,257 +285,316 @@ pub fn run(p: &Params) -> Result<StudyResult, String> {
         short(p.min_timing_seconds),
         p.max_repeats
     ));
-    md.push_str(
+    r.push(
         "Scenes: the paper's shock tube (N = 400 k, h and dt scaled by 1/k). **TNT slab: not yet** \
          — the `tnt-slab` scene is being built on another branch; this study has a hook for it \
          (`scene_case` in `src/harness/studies/work_precision.rs`) and will list it in \
          `verification/work-precision.toml` once it exists.\n\n",
     );
     for scene_name in &p.scenes {
-        let cases: Vec<(usize, SceneCase)> = p
-            .refinement
+        let lines = run_lines(p, &variants, scene_name)?;
+        scene_section(&mut r, p, scene_name, &lines);
+    }
+    Ok(r.finish())
+}
+
+/// Per variant, its points over the resolutions.
+type Lines = Vec<(String, Vec<WorkPoint>)>;
+
+/// Every variant over the resolutions of a scene.
+fn run_lines(
+    p: &Params,
+    variants: &[(String, SchemeOptions)],
+    scene_name: &str,
+) -> Result<Lines, String> {
+    let cases: Vec<(usize, SceneCase)> = p
+        .refinement
+        .iter()
+        .map(|&k| scene_case(scene_name, k).map(|c| (k, c)))
+        .collect::<Result<_, _>>()?;
+    // one after another, so that the runs of this study never compete with each other, and
+    // resolution by resolution across the variants, so that a change of the machine's load
+    // during the study affects every line alike
+    let mut lines: Lines = variants
+        .iter()
+        .map(|(v, _)| (v.clone(), Vec::new()))
+        .collect();
+    for (k, case) in &cases {
+        for ((_, options), (_, pts)) in variants.iter().zip(lines.iter_mut()) {
+            pts.push(run_point(case, *options, *k, p)?);
+        }
+    }
+    Ok(lines)
+}
+
+/// A scene's section: its charts, the cheapest-scheme tables and every run.
+fn scene_section(r: &mut Report, p: &Params, scene_name: &str, lines: &Lines) {
+    r.push(&format!("## {scene_name}\n\n"));
+    let mut rows = Vec::new();
+    let mut failed = 0usize;
+    let mut gscene = serde_json::Map::new();
+    for (v, pts) in lines {
+        let gv = pts
             .iter()
-            .map(|&k| scene_case(scene_name, k).map(|c| (k, c)))
-            .collect::<Result<_, _>>()?;
-        // one after another, so that the runs of this study never compete with each other, and
-        // resolution by resolution across the variants, so that a change of the machine's load
-        // during the study affects every line alike
-        let mut lines: Vec<(String, Vec<WorkPoint>)> = variants
-            .iter()
-            .map(|(v, _)| (v.clone(), Vec::new()))
+            .map(|pt| {
+                failed += usize::from(pt.l1_rho.is_none());
+                rows.push(run_row(v, pt));
+                run_point_metrics(r, scene_name, v, pt)
+            })
             .collect();
-        for (k, case) in &cases {
-            for ((_, options), (_, pts)) in variants.iter().zip(lines.iter_mut()) {
-                pts.push(run_point(case, *options, *k, p)?);
-            }
+        let ns: Vec<f64> = pts.iter().map(|pt| pt.particles as f64).collect();
+        let pairs: Vec<f64> = pts.iter().map(|pt| pt.pairs as f64).collect();
+        if let Ok(fit) = observed_order(&ns, &pairs) {
+            r.metric(format!("{scene_name}.{v}.pairs_slope"), fit.slope);
         }
-        md.push_str(&format!("## {scene_name}\n\n"));
-        let mut rows = Vec::new();
-        let mut failed = 0usize;
-        let mut gscene = serde_json::Map::new();
-        for (v, pts) in &lines {
-            let mut gv = Vec::new();
-            for pt in pts {
-                let prefix = format!("{scene_name}.{v}.k{}", pt.k);
-                metrics.insert(format!("{prefix}.pairs"), pt.pairs as f64);
-                metrics.insert(format!("{prefix}.wall_seconds"), pt.wall);
-                if let Some(l1) = pt.l1_rho {
-                    metrics.insert(format!("{prefix}.l1_rho"), l1);
-                } else {
-                    failed += 1;
-                }
-                gv.push(serde_json::json!({
-                    "k": pt.k,
-                    "steps": pt.steps,
-                    "pairs": pt.pairs,
-                    "l1_rho": pt.l1_rho.map(round6),
-                    "failure": pt.failure,
-                }));
-                rows.push(vec![
-                    format!("`{v}`"),
-                    pt.particles.to_string(),
-                    pt.steps.to_string(),
-                    match (&pt.l1_rho, &pt.failure) {
-                        (Some(l1), _) => format!("{l1:.4e}"),
-                        (None, Some(f)) => format!("failed ({f})"),
-                        (None, None) => "failed".into(),
-                    },
-                    pt.pairs.to_string(),
-                    format!("{:.4}", pt.wall),
-                    if pt.pairs > 0 {
-                        format!("{:.1}", 1e9 * pt.wall / pt.pairs as f64)
-                    } else {
-                        "failed".into()
-                    },
-                    pt.repeats.to_string(),
-                ]);
-            }
-            let ns: Vec<f64> = pts.iter().map(|pt| pt.particles as f64).collect();
-            let pairs: Vec<f64> = pts.iter().map(|pt| pt.pairs as f64).collect();
-            if let Ok(fit) = observed_order(&ns, &pairs) {
-                metrics.insert(format!("{scene_name}.{v}.pairs_slope"), fit.slope);
-            }
-            gscene.insert(v.clone(), serde_json::Value::Array(gv));
-        }
-        metrics.insert(format!("{scene_name}.failed_runs"), failed as f64);
-        for (v, pts) in &lines {
-            if pts.iter().all(|pt| pt.l1_rho.is_none()) {
-                md.push_str(&format!(
-                    "`{v}` broke down at every resolution ({}), so it has no line and reaches no level.\n\n",
-                    pts.first()
-                        .and_then(|pt| pt.failure.clone())
-                        .unwrap_or_else(|| "failed".into())
-                ));
-            }
-        }
-        // charts
-        for (cost, file_suffix, x_label, title) in [
-            ("pairs", "pairs", "pair interactions", "pair interactions"),
-            ("wall", "wall", "wall seconds (this machine)", "wall time"),
-        ] {
-            let series: Vec<Series> = lines
-                .iter()
-                .map(|(v, pts)| {
-                    let ok: Vec<&WorkPoint> = pts.iter().filter(|pt| pt.l1_rho.is_some()).collect();
-                    Series {
-                        label: v.clone(),
-                        x: ok
-                            .iter()
-                            .map(|pt| {
-                                if cost == "pairs" {
-                                    pt.pairs as f64
-                                } else {
-                                    pt.wall
-                                }
-                            })
-                            .collect(),
-                        y: ok.iter().filter_map(|pt| pt.l1_rho).collect(),
-                        style: SeriesStyle::LineAndPoints,
-                    }
-                })
-                .collect();
-            let chart = Chart {
-                title: format!("{scene_name}: L1(rho) against {title}, one line per scheme"),
-                x_label: x_label.into(),
-                y_label: "L1(rho) in the window".into(),
-                log_x: true,
-                log_y: true,
-                series,
-                ..Chart::default()
-            };
-            if let Ok(svg) = render_svg(&chart) {
-                let file = format!("work-precision-{scene_name}-{file_suffix}.svg");
-                md.push_str(&format!(
-                    "![{scene_name}: L1(rho) against {title}]({file})\n\n"
-                ));
-                charts.push((file, svg));
-            }
-        }
-        // cheapest per level
-        let mut gcheap = serde_json::Map::new();
-        for (cost_name, text_of) in [
-            ("pairs", &pairs_text as &dyn Fn(f64) -> String),
-            ("wall", &seconds_text as &dyn Fn(f64) -> String),
-        ] {
-            md.push_str(&format!(
-                "### Cheapest scheme for a given L1(rho), by {}\n\n",
-                if cost_name == "pairs" {
-                    "pair interactions"
-                } else {
-                    "wall time (this machine)"
-                }
+        gscene.insert(v.clone(), serde_json::Value::Array(gv));
+    }
+    r.metric(format!("{scene_name}.failed_runs"), failed as f64);
+    for (v, pts) in lines {
+        if pts.iter().all(|pt| pt.l1_rho.is_none()) {
+            r.push(&format!(
+                "`{v}` broke down at every resolution ({}), so it has no line and reaches no level.\n\n",
+                pts.first()
+                    .and_then(|pt| pt.failure.clone())
+                    .unwrap_or_else(|| "failed".into())
             ));
-            let mut header: Vec<String> = vec!["L1(rho) level".into()];
-            header.extend(lines.iter().map(|(v, _)| format!("`{v}`")));
-            header.push("cheapest".into());
-            header.push("next cheapest costs".into());
-            let mut trows = Vec::new();
-            for &level in &p.levels {
-                let costs: Vec<(String, LevelCost)> = lines
-                    .iter()
-                    .map(|(v, pts)| {
-                        let xy: Vec<(f64, f64)> = pts
-                            .iter()
-                            .filter_map(|pt| {
-                                pt.l1_rho.map(|e| {
-                                    (
-                                        if cost_name == "pairs" {
-                                            pt.pairs as f64
-                                        } else {
-                                            pt.wall
-                                        },
-                                        e,
-                                    )
-                                })
-                            })
-                            .collect();
-                        (v.clone(), cost_at_level(&xy, level))
-                    })
-                    .collect();
-                let key = level_key(level);
-                for (v, c) in &costs {
-                    if let Some(value) = c.value() {
-                        let metric = if cost_name == "pairs" {
-                            "pairs_at"
-                        } else {
-                            "wall_at"
-                        };
-                        metrics.insert(format!("{scene_name}.{v}.{metric}.{key}"), value);
-                    }
-                }
-                if cost_name == "pairs"
-                    && let Some(sph) = costs
-                        .iter()
-                        .find(|(v, _)| v == "sph")
-                        .and_then(|(_, c)| c.value())
-                {
-                    for (v, c) in costs.iter().filter(|(v, _)| v != "sph") {
-                        if let Some(value) = c.value() {
-                            metrics.insert(
-                                format!("{scene_name}.{v}_over_sph.pairs_at.{key}"),
-                                value / sph,
-                            );
-                        }
-                    }
-                }
-                let mut ranked: Vec<(&String, f64)> = costs
-                    .iter()
-                    .filter_map(|(v, c)| c.value().map(|x| (v, x)))
-                    .collect();
-                ranked.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(b.0)));
-                let (cheapest, factor) = match ranked.as_slice() {
-                    [] => ("none reaches it".to_string(), String::new()),
-                    [(v, _)] => (format!("`{v}` (only one)"), String::new()),
-                    [(v, a), (w, b), ..] => (format!("`{v}`"), format!("{:.2}× (`{w}`)", b / a)),
-                };
-                if cost_name == "pairs" {
-                    gcheap.insert(
-                        key.clone(),
-                        serde_json::json!({
-                            "ranking": ranked.iter().map(|(v, _)| v.to_string()).collect::<Vec<_>>(),
-                            "pairs": ranked.iter().map(|(_, c)| round6(*c)).collect::<Vec<_>>(),
-                        }),
-                    );
-                }
-                let mut row = vec![format!("{level:.1e}")];
-                row.extend(costs.iter().map(|(_, c)| c.text(text_of)));
-                row.push(cheapest);
-                row.push(factor);
-                trows.push(row);
-            }
-            let header_refs: Vec<&str> = header.iter().map(String::as_str).collect();
-            md.push_str(&table(&header_refs, &trows));
-            md.push('\n');
         }
-        md.push_str("### Every run\n\n");
-        md.push_str(&table(
-            &[
-                "variant",
-                "N",
-                "steps",
-                "L1(rho)",
-                "pair interactions",
-                "wall s (min)",
-                "ns per pair",
-                "repeats",
-            ],
-            &rows,
-        ));
-        md.push_str(&format!(
-            "\nReproduce a run: `gspm run {scene_name} --scheme <variant options> --particles N --out DIR` \
-             (its summary.json has wall_seconds and pair_interactions).\n\n"
-        ));
-        golden.insert(
-            scene_name.clone(),
-            serde_json::json!({"runs": gscene, "cheapest_by_pairs": gcheap}),
+    }
+    cost_charts(r, scene_name, lines);
+    let mut gcheap = serde_json::Map::new();
+    cheapest_table(r, p, scene_name, lines, Cost::Pairs, &mut gcheap);
+    cheapest_table(r, p, scene_name, lines, Cost::Wall, &mut gcheap);
+    r.push("### Every run\n\n");
+    r.table(
+        &[
+            "variant",
+            "N",
+            "steps",
+            "L1(rho)",
+            "pair interactions",
+            "wall s (min)",
+            "ns per pair",
+            "repeats",
+        ],
+        &rows,
+    );
+    r.push(&format!(
+        "\nReproduce a run: `gspm run {scene_name} --scheme <variant options> --particles N --out DIR` \
+         (its summary.json has wall_seconds and pair_interactions).\n\n"
+    ));
+    r.golden(
+        scene_name,
+        serde_json::json!({"runs": gscene, "cheapest_by_pairs": gcheap}),
+    );
+}
+
+/// A run's metrics; returns its golden value.
+fn run_point_metrics(
+    r: &mut Report,
+    scene_name: &str,
+    v: &str,
+    pt: &WorkPoint,
+) -> serde_json::Value {
+    let prefix = format!("{scene_name}.{v}.k{}", pt.k);
+    r.metric(format!("{prefix}.pairs"), pt.pairs as f64);
+    r.metric(format!("{prefix}.wall_seconds"), pt.wall);
+    if let Some(l1) = pt.l1_rho {
+        r.metric(format!("{prefix}.l1_rho"), l1);
+    }
+    serde_json::json!({
+        "k": pt.k,
+        "steps": pt.steps,
+        "pairs": pt.pairs,
+        "l1_rho": pt.l1_rho.map(round6),
+        "failure": pt.failure,
+    })
+}
+
+fn run_row(v: &str, pt: &WorkPoint) -> Vec<String> {
+    vec![
+        format!("`{v}`"),
+        pt.particles.to_string(),
+        pt.steps.to_string(),
+        match (&pt.l1_rho, &pt.failure) {
+            (Some(l1), _) => format!("{l1:.4e}"),
+            (None, Some(f)) => format!("failed ({f})"),
+            (None, None) => "failed".into(),
+        },
+        pt.pairs.to_string(),
+        format!("{:.4}", pt.wall),
+        if pt.pairs > 0 {
+            format!("{:.1}", 1e9 * pt.wall / pt.pairs as f64)
+        } else {
+            "failed".into()
+        },
+        pt.repeats.to_string(),
+    ]
+}
+
+/// The two costs of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Cost {
+    Pairs,
+    Wall,
+}
+
+impl Cost {
+    fn of(self, pt: &WorkPoint) -> f64 {
+        match self {
+            Cost::Pairs => pt.pairs as f64,
+            Cost::Wall => pt.wall,
+        }
+    }
+}
+
+/// L1(rho) against each cost, one line per scheme.
+fn cost_charts(r: &mut Report, scene_name: &str, lines: &Lines) {
+    for (cost, file_suffix, x_label, title) in [
+        (
+            Cost::Pairs,
+            "pairs",
+            "pair interactions",
+            "pair interactions",
+        ),
+        (
+            Cost::Wall,
+            "wall",
+            "wall seconds (this machine)",
+            "wall time",
+        ),
+    ] {
+        let series: Vec<Series> = lines
+            .iter()
+            .map(|(v, pts)| {
+                let ok: Vec<&WorkPoint> = pts.iter().filter(|pt| pt.l1_rho.is_some()).collect();
+                Series {
+                    label: v.clone(),
+                    x: ok.iter().map(|pt| cost.of(pt)).collect(),
+                    y: ok.iter().filter_map(|pt| pt.l1_rho).collect(),
+                    style: SeriesStyle::LineAndPoints,
+                }
+            })
+            .collect();
+        let chart = Chart {
+            title: format!("{scene_name}: L1(rho) against {title}, one line per scheme"),
+            x_label: x_label.into(),
+            y_label: "L1(rho) in the window".into(),
+            log_x: true,
+            log_y: true,
+            series,
+            ..Chart::default()
+        };
+        let file = format!("work-precision-{scene_name}-{file_suffix}.svg");
+        r.chart_with(
+            &chart,
+            &file,
+            &format!("![{scene_name}: L1(rho) against {title}]({file})\n\n"),
         );
     }
-    Ok(StudyResult {
-        metrics,
-        markdown: md,
-        charts,
-        golden: serde_json::Value::Object(golden),
-    })
+}
+
+/// The cheapest scheme per accuracy level by `cost`, with its metrics (and, by pairs, its
+/// golden ranking in `gcheap`).
+fn cheapest_table(
+    r: &mut Report,
+    p: &Params,
+    scene_name: &str,
+    lines: &Lines,
+    cost: Cost,
+    gcheap: &mut serde_json::Map<String, serde_json::Value>,
+) {
+    r.push(&format!(
+        "### Cheapest scheme for a given L1(rho), by {}\n\n",
+        match cost {
+            Cost::Pairs => "pair interactions",
+            Cost::Wall => "wall time (this machine)",
+        }
+    ));
+    let mut header: Vec<String> = vec!["L1(rho) level".into()];
+    header.extend(lines.iter().map(|(v, _)| format!("`{v}`")));
+    header.push("cheapest".into());
+    header.push("next cheapest costs".into());
+    let trows: Vec<Vec<String>> = p
+        .levels
+        .iter()
+        .map(|&level| level_row(r, scene_name, lines, cost, level, gcheap))
+        .collect();
+    r.table_owned(&header, &trows);
+    r.push("\n");
+}
+
+/// One accuracy level: each variant's cost, the cheapest and the factor to the next.
+fn level_row(
+    r: &mut Report,
+    scene_name: &str,
+    lines: &Lines,
+    cost: Cost,
+    level: f64,
+    gcheap: &mut serde_json::Map<String, serde_json::Value>,
+) -> Vec<String> {
+    let costs: Vec<(String, LevelCost)> = lines
+        .iter()
+        .map(|(v, pts)| {
+            let xy: Vec<(f64, f64)> = pts
+                .iter()
+                .filter_map(|pt| pt.l1_rho.map(|e| (cost.of(pt), e)))
+                .collect();
+            (v.clone(), cost_at_level(&xy, level))
+        })
+        .collect();
+    let key = level_key(level);
+    let metric = match cost {
+        Cost::Pairs => "pairs_at",
+        Cost::Wall => "wall_at",
+    };
+    for (v, c) in &costs {
+        if let Some(value) = c.value() {
+            r.metric(format!("{scene_name}.{v}.{metric}.{key}"), value);
+        }
+    }
+    if cost == Cost::Pairs
+        && let Some(sph) = costs
+            .iter()
+            .find(|(v, _)| v == "sph")
+            .and_then(|(_, c)| c.value())
+    {
+        for (v, c) in costs.iter().filter(|(v, _)| v != "sph") {
+            if let Some(value) = c.value() {
+                r.metric(
+                    format!("{scene_name}.{v}_over_sph.pairs_at.{key}"),
+                    value / sph,
+                );
+            }
+        }
+    }
+    let mut ranked: Vec<(&String, f64)> = costs
+        .iter()
+        .filter_map(|(v, c)| c.value().map(|x| (v, x)))
+        .collect();
+    ranked.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(b.0)));
+    let (cheapest, factor) = match ranked.as_slice() {
+        [] => ("none reaches it".to_string(), String::new()),
+        [(v, _)] => (format!("`{v}` (only one)"), String::new()),
+        [(v, a), (w, b), ..] => (format!("`{v}`"), format!("{:.2}× (`{w}`)", b / a)),
+    };
+    if cost == Cost::Pairs {
+        gcheap.insert(
+            key.clone(),
+            serde_json::json!({
+                "ranking": ranked.iter().map(|(v, _)| v.to_string()).collect::<Vec<_>>(),
+                "pairs": ranked.iter().map(|(_, c)| round6(*c)).collect::<Vec<_>>(),
+            }),
+        );
+    }
+    let text_of: &dyn Fn(f64) -> String = match cost {
+        Cost::Pairs => &pairs_text,
+        Cost::Wall => &seconds_text,
+    };
+    let mut row = vec![format!("{level:.1e}")];
+    row.extend(costs.iter().map(|(_, c)| c.text(text_of)));
+    row.push(cheapest);
+    row.push(factor);
+    row
 }
 
 #[cfg(test)]
