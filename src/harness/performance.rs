@@ -12,8 +12,9 @@
 //! The quick variant stops the sweeps at N = 102 400 and shortens the all-pairs run.
 
 use super::cases::run_riemann_scene;
-use super::plot::{Chart, Series, SeriesStyle, render_svg};
-use super::report::table;
+use super::plot::{Chart, Series, SeriesStyle};
+use super::report::Report;
+use super::run::RunRecord;
 use super::verify;
 use crate::integrator::{Simulation, TimeStep};
 use crate::material::{GasMaterial, Material};
@@ -227,12 +228,62 @@ fn fmt_seconds(s: f64) -> String {
 /// times `gspm verify` (and `--quick`) too.
 pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceReport> {
     let threads = rayon::current_num_threads();
+    let mut r = Report::starting_with(header(quick, threads));
+    let mut summary = serde_json::Map::new();
+    let load_at_start = load_average();
+    // N = 400 k_big: 1e6 (the quick set: 102 400)
+    let k_big = if quick { 256 } else { 2500 };
+
+    // 1. peak memory at N = 1e6 (first, so the high-water mark is this run's)
+    let memory_rows = measure_memory(k_big, &mut summary);
+    // 2. time per step against N
+    let steps = measure_steps(quick, &mut summary);
+    // 3. throughput of one rate evaluation
+    let rates = measure_rates(k_big, threads, &mut summary)?;
+    // 4. the whole shock tube at N = 6400 with both searches
+    let tube = measure_tube(quick, &mut summary);
+    // 4b. the TNT slab at N = 1000 to 14.4 us (the paper's)
+    let slab_rows = measure_slab(quick, &mut summary);
+    // 5. the verification catalog
+    let verify_rows = if verify_catalog {
+        measure_verify(quick, &mut summary)?
+    } else {
+        Vec::new()
+    };
+
+    // the report
+    steps_section(&mut r, &steps);
+    rates_section(&mut r, &rates, threads, k_big);
+    tube_section(&mut r, &tube);
+    slab_section(&mut r, &slab_rows);
+    memory_section(&mut r, &memory_rows, k_big);
+    if !verify_rows.is_empty() {
+        r.push("\n## The verification catalog\n\nWall time of `verify::run` (what `gspm verify` does), reports written to a temporary folder:\n\n");
+        r.table(&["command", "wall", "target", "gates"], &verify_rows);
+    }
+    r.push(&format!(
+        "\nLoad average of the machine (`/proc/loadavg`, 1 minute) at the start and the end of \
+         these measurements: {} and {} on {} cores; above about 1 the other work on the machine \
+         takes time from them.\n",
+        load_at_start.map_or("?".into(), |l| format!("{l:.2}")),
+        load_average().map_or("?".into(), |l| format!("{l:.2}")),
+        std::thread::available_parallelism().map_or(0, |n| n.get()),
+    ));
+    r.push(NOTES);
+    Ok(PerformanceReport {
+        markdown: r.markdown,
+        charts: r.charts,
+        summary: serde_json::Value::Object(summary),
+    })
+}
+
+fn header(quick: bool, threads: usize) -> String {
     let command = if quick {
         "cargo run --release -- performance --quick"
     } else {
         "cargo run --release -- performance"
     };
-    let mut md = format!(
+    format!(
         "# Performance\n\nWritten by `{command}` (gspm {}), measured with the harness's own \
          timing (`Instant`, medians of repeats) on this machine: {threads} thread(s) in the \
          pool, AVX2 path {}. The machine is shared, so wall times are noisy; instruction counts \
@@ -243,12 +294,14 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
         } else {
             "off (portable)"
         }
-    );
-    let mut summary = serde_json::Map::new();
-    let load_at_start = load_average();
+    )
+}
 
-    // 1. peak memory at N = 1e6 (first, so the high-water mark is this run's)
-    let k_big = if quick { 256 } else { 2500 };
+/// The headline figures of `performance.json`.
+type Summary = serde_json::Map<String, serde_json::Value>;
+
+/// Two steps of the shock tube at N = 400 `k_big` per scheme, with the peak memory after each.
+fn measure_memory(k_big: usize, summary: &mut Summary) -> Vec<Vec<String>> {
     let mut memory_rows = Vec::new();
     for scheme in [Scheme::Sph, Scheme::Gspm] {
         let (t, pairs) = seconds_per_step(
@@ -271,8 +324,18 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
             serde_json::json!(hwm),
         );
     }
+    memory_rows
+}
 
-    // 2. time per step against N
+/// Time per step against N: the table rows, the curves `(label, (N, seconds))` and the
+/// slope rows.
+struct StepTimes {
+    rows: Vec<Vec<String>>,
+    curves: Vec<(String, Vec<(f64, f64)>)>,
+    slope_rows: Vec<Vec<String>>,
+}
+
+fn measure_steps(quick: bool, summary: &mut Summary) -> StepTimes {
     let ks: Vec<usize> = if quick {
         vec![1, 4, 16, 64, 256]
     } else {
@@ -283,7 +346,7 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
     } else {
         vec![1, 4, 16, 64]
     };
-    let mut step_rows = Vec::new();
+    let mut rows = Vec::new();
     let mut curves: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
     for (label, scheme, search, ks) in [
         ("SPH, O(N) search", Scheme::Sph, SearchMethod::Sorted, &ks),
@@ -306,7 +369,7 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
             };
             let (t, pairs) = seconds_per_step(k, SchemeOptions::paper(scheme), search, steps, 3);
             points.push((n as f64, t));
-            step_rows.push(vec![
+            rows.push(vec![
                 label.to_string(),
                 format!("{n}"),
                 format!("{pairs}"),
@@ -317,7 +380,7 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
         }
         curves.push((label.to_string(), points));
     }
-    let slope_rows: Vec<Vec<String>> = curves
+    let slope_rows = curves
         .iter()
         .map(|(label, pts)| {
             let fit: Vec<(f64, f64)> = pts.iter().copied().filter(|p| p.0 >= 1000.0).collect();
@@ -334,8 +397,20 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
             ]
         })
         .collect();
+    StepTimes {
+        rows,
+        curves,
+        slope_rows,
+    }
+}
 
-    // 3. throughput of one rate evaluation
+/// Throughput of one rate evaluation per scheme, and the clock the limits assume.
+struct RateTimes {
+    rows: Vec<Vec<String>>,
+    clock: f64,
+}
+
+fn measure_rates(k_big: usize, threads: usize, summary: &mut Summary) -> anyhow::Result<RateTimes> {
     let mut scene = RiemannScene::paper(16);
     scene.t_end = 0.1;
     let developed = run_riemann_scene(
@@ -353,7 +428,7 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
     let mut big_state = big.particles();
     material.update(0.0, &mut big_state);
     let clock = clock_hz().unwrap_or(f64::NAN);
-    let mut rate_rows = Vec::new();
+    let mut rows = Vec::new();
     for scheme in Scheme::ALL {
         let options = SchemeOptions::paper(scheme);
         let one = rate_throughput(&developed_state, &material, scene.dt, options, 1);
@@ -366,7 +441,7 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
             .find(|(s, _, _)| *s == scheme)
             .copied()
             .unwrap();
-        rate_rows.push(vec![
+        rows.push(vec![
             scheme.name().to_string(),
             format!("{one:.2e}"),
             format!("{all:.2e}"),
@@ -381,31 +456,41 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
             serde_json::json!(one),
         );
     }
+    Ok(RateTimes { rows, clock })
+}
 
-    // 4. the whole shock tube at N = 6400 with both searches
+/// The whole SPH shock tube with both searches.
+struct TubeTimes {
+    t_end: f64,
+    sorted: RunRecord,
+    all_pairs: RunRecord,
+    speedup: f64,
+}
+
+fn measure_tube(quick: bool, summary: &mut Summary) -> TubeTimes {
     let mut tube = RiemannScene::paper(16);
     if quick {
         tube.t_end = 0.02;
     }
-    let sorted = run_riemann_scene(
-        &tube,
-        SchemeOptions::paper(Scheme::Sph),
-        &[],
-        SearchMethod::Sorted,
-    );
-    let all_pairs = run_riemann_scene(
-        &tube,
-        SchemeOptions::paper(Scheme::Sph),
-        &[],
-        SearchMethod::AllPairs,
-    );
+    let tube_run =
+        |search| run_riemann_scene(&tube, SchemeOptions::paper(Scheme::Sph), &[], search);
+    let sorted = tube_run(SearchMethod::Sorted);
+    let all_pairs = tube_run(SearchMethod::AllPairs);
     let speedup = all_pairs.wall_seconds / sorted.wall_seconds;
     summary.insert(
         "all_pairs_over_sorted_6400".into(),
         serde_json::json!(speedup),
     );
+    TubeTimes {
+        t_end: tube.t_end,
+        sorted,
+        all_pairs,
+        speedup,
+    }
+}
 
-    // 4b. the TNT slab at N = 1000 to 14.4 us (the paper's)
+/// The paper's TNT slab per scheme: the median wall time of the time loop.
+fn measure_slab(quick: bool, summary: &mut Summary) -> Vec<Vec<String>> {
     let slab = crate::scenes::tnt_slab::TntSlab::default();
     let burn = slab.material();
     let mut slab_rows = Vec::new();
@@ -440,45 +525,48 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
             serde_json::json!(wall),
         );
     }
+    slab_rows
+}
 
-    // 5. the verification catalog
+/// The wall time of `gspm verify` (full and quick, or only quick).
+fn measure_verify(quick: bool, summary: &mut Summary) -> anyhow::Result<Vec<Vec<String>>> {
     let mut verify_rows = Vec::new();
-    if verify_catalog {
-        let modes: &[bool] = if quick { &[true] } else { &[false, true] };
-        for &q in modes {
-            let out = std::env::temp_dir().join(format!(
-                "gspm-performance-verify-{}-{}",
-                std::process::id(),
-                q
-            ));
-            std::fs::create_dir_all(&out)?;
-            let start = Instant::now();
-            let outcome = verify::run(q, &out, &super::catalog::default_dir())?;
-            let seconds = start.elapsed().as_secs_f64();
-            let _ = std::fs::remove_dir_all(&out);
-            let name = if q {
-                "gspm verify --quick"
+    let modes: &[bool] = if quick { &[true] } else { &[false, true] };
+    for &q in modes {
+        let out = std::env::temp_dir().join(format!(
+            "gspm-performance-verify-{}-{}",
+            std::process::id(),
+            q
+        ));
+        std::fs::create_dir_all(&out)?;
+        let start = Instant::now();
+        let outcome = verify::run(q, &out, &super::catalog::default_dir())?;
+        let seconds = start.elapsed().as_secs_f64();
+        let _ = std::fs::remove_dir_all(&out);
+        let name = if q {
+            "gspm verify --quick"
+        } else {
+            "gspm verify"
+        };
+        let target = if q { 15.0 } else { 60.0 };
+        verify_rows.push(vec![
+            format!("`{name}`"),
+            format!("{seconds:.1} s"),
+            format!("{target:.0} s"),
+            if outcome.all_passed {
+                "all gates pass"
             } else {
-                "gspm verify"
-            };
-            let target = if q { 15.0 } else { 60.0 };
-            verify_rows.push(vec![
-                format!("`{name}`"),
-                format!("{seconds:.1} s"),
-                format!("{target:.0} s"),
-                if outcome.all_passed {
-                    "all gates pass"
-                } else {
-                    "a gate fails"
-                }
-                .to_string(),
-            ]);
-            summary.insert(format!("seconds {name}"), serde_json::json!(seconds));
-        }
+                "a gate fails"
+            }
+            .to_string(),
+        ]);
+        summary.insert(format!("seconds {name}"), serde_json::json!(seconds));
     }
+    Ok(verify_rows)
+}
 
-    // the report
-    md.push_str(
+fn steps_section(r: &mut Report, steps: &StepTimes) {
+    r.push(
         "## Time per step against N\n\nThe paper's shock tube (`RiemannScene::paper(k)`, \
         N = 400 k, h and dt scaled by 1/k), each scheme's paper form, from the initial state \
         (two warm-up steps, then the median of three timings of the steps shown): search, rates \
@@ -486,7 +574,7 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
         where no pair approaches) costs less than in a developed flow; the whole-run figures \
         below include the developed flow.\n\n",
     );
-    md.push_str(&table(
+    r.table(
         &[
             "run",
             "N",
@@ -495,13 +583,32 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
             "time / step",
             "pairs / s",
         ],
-        &step_rows,
-    ));
-    md.push_str(
+        &steps.rows,
+    );
+    r.push(
         "\nLeast-squares slopes of log(time per step) against log(N), N >= 1000 \
         (O(N) work has slope 1, the all-pairs test 2):\n\n",
     );
-    md.push_str(&table(&["run", "N", "slope"], &slope_rows));
+    r.table(&["run", "N", "slope"], &steps.slope_rows);
+    let chart = Chart {
+        title: "Shock tube: wall time per step against N".into(),
+        x_label: "N".into(),
+        y_label: "seconds per step".into(),
+        log_x: true,
+        log_y: true,
+        series: step_series(&steps.curves),
+        ..Chart::default()
+    };
+    r.chart_with(
+        &chart,
+        "performance-steps.svg",
+        "\n![time per step against N](performance-steps.svg)\n\n",
+    );
+}
+
+/// The measured curves, with reference slopes 1 and 2 through the first point of the SPH
+/// curves.
+fn step_series(curves: &[(String, Vec<(f64, f64)>)]) -> Vec<Series> {
     let mut series: Vec<Series> = curves
         .iter()
         .map(|(label, pts)| Series {
@@ -511,7 +618,6 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
             style: SeriesStyle::LineAndPoints,
         })
         .collect();
-    // reference slopes through the first point of the SPH curves
     if let (Some(o), Some(a)) = (curves[0].1.first(), curves[2].1.first()) {
         let xs: Vec<f64> = curves[0].1.iter().map(|p| p.0).collect();
         series.push(Series {
@@ -528,28 +634,17 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
             style: SeriesStyle::Dashed,
         });
     }
-    let chart = Chart {
-        title: "Shock tube: wall time per step against N".into(),
-        x_label: "N".into(),
-        y_label: "seconds per step".into(),
-        log_x: true,
-        log_y: true,
-        series,
-        ..Chart::default()
-    };
-    let mut charts = Vec::new();
-    if let Ok(svg) = render_svg(&chart) {
-        md.push_str("\n![time per step against N](performance-steps.svg)\n\n");
-        charts.push(("performance-steps.svg".to_string(), svg));
-    }
+    series
+}
 
-    md.push_str(
+fn rates_section(r: &mut Report, rates: &RateTimes, threads: usize, k_big: usize) {
+    r.push(
         "## Throughput of one rate evaluation\n\nPair interactions per second of \
         `schemes::evaluate` (kernel, density, momentum, energy; SPH with its viscosity), \
         without the search: at N = 6400 on the developed flow (GSPM to t = 0.1) and at the \
         largest N on the initial state; one thread and the whole pool.\n\n",
     );
-    md.push_str(&format!(
+    r.push(&format!(
         "Compute limit per core: flops and divisions per pair counted in the source \
          (`FLOPS_PER_PAIR` in `src/harness/performance.rs`: each pair's kernel, Riemann \
          solve and viscosity once, each of its two sums once per side), against \
@@ -558,9 +653,9 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
          8 cycles) at the nominal clock {:.2} GHz (`/proc/cpuinfo`; turbo, if any, is not \
          visible in this VM). The band also visits slots that are not pairs (a block uses its \
          widest particle's reach), which the limit does not count.\n\n",
-        clock / 1e9
+        rates.clock / 1e9
     ));
-    md.push_str(&table(
+    r.table(
         &[
             "scheme",
             "N = 6400, 1 thread",
@@ -571,15 +666,18 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
             "limit / core",
             "1 thread / limit",
         ],
-        &rate_rows,
-    ));
+        &rates.rows,
+    );
+}
 
-    md.push_str(&format!(
+fn tube_section(r: &mut Report, tube: &TubeTimes) {
+    let (sorted, all_pairs) = (&tube.sorted, &tube.all_pairs);
+    r.push(&format!(
         "\n## All-pairs against the O(N) search\n\nThe whole SPH shock tube at N = 6400 \
          ({} steps to t = {}), `run_riemann_scene`, wall seconds of the time loop:\n\n",
         sorted.steps, tube.t_end
     ));
-    md.push_str(&table(
+    r.table(
         &["search", "steps", "pair interactions", "wall", "speed-up"],
         &[
             vec![
@@ -594,19 +692,21 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
                 format!("{}", sorted.steps),
                 format!("{}", sorted.pair_interactions),
                 fmt_seconds(sorted.wall_seconds),
-                format!("{speedup:.0}"),
+                format!("{:.0}", tube.speedup),
             ],
         ],
-    ));
+    );
+}
 
-    md.push_str(
+fn slab_section(r: &mut Report, slab_rows: &[Vec<String>]) {
+    r.push(
         "\n## The TNT slab\n\nThe paper's slab (`TntSlab::default()`: N = 1000, dt = 1 ns \
          to 14.4 us, programmed burn with the JWL products, h evolved by eq. 28), the time loop \
          of `Simulation::run_until`, median of three: small N, so the per-particle work of \
          each step (the burn's JWL pressure and sound speed with their exponentials, twice a \
          step, and the health check) weighs as much as the pairs.\n\n",
     );
-    md.push_str(&table(
+    r.table(
         &[
             "scheme",
             "N",
@@ -616,40 +716,20 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
             "per step",
             "pairs / s",
         ],
-        &slab_rows,
-    ));
+        slab_rows,
+    );
+}
 
-    md.push_str(&format!(
+fn memory_section(r: &mut Report, memory_rows: &[Vec<String>], k_big: usize) {
+    r.push(&format!(
         "\n## Peak memory\n\n`VmHWM` of this process after two steps of the shock tube at \
          N = {} (measured first, so it is these runs' high-water mark):\n\n",
         400 * k_big
     ));
-    md.push_str(&table(
+    r.table(
         &["scheme", "N", "pairs / step", "time / step", "VmHWM"],
-        &memory_rows,
-    ));
-
-    if !verify_rows.is_empty() {
-        md.push_str("\n## The verification catalog\n\nWall time of `verify::run` (what `gspm verify` does), reports written to a temporary folder:\n\n");
-        md.push_str(&table(
-            &["command", "wall", "target", "gates"],
-            &verify_rows,
-        ));
-    }
-    md.push_str(&format!(
-        "\nLoad average of the machine (`/proc/loadavg`, 1 minute) at the start and the end of \
-         these measurements: {} and {} on {} cores; above about 1 the other work on the machine \
-         takes time from them.\n",
-        load_at_start.map_or("?".into(), |l| format!("{l:.2}")),
-        load_average().map_or("?".into(), |l| format!("{l:.2}")),
-        std::thread::available_parallelism().map_or(0, |n| n.get()),
-    ));
-    md.push_str(NOTES);
-    Ok(PerformanceReport {
-        markdown: md,
-        charts,
-        summary: serde_json::Value::Object(summary),
-    })
+        memory_rows,
+    );
 }
 
 const NOTES: &str = "
