@@ -89,8 +89,44 @@ fn text_width(s: &str, size: f64) -> f64 {
     s.chars().count() as f64 * size * 0.58
 }
 
-/// Render the grid as SVG text.
-pub fn render_grid(grid: &ClassGrid) -> String {
+/// Where the grid's parts go.
+struct GridLayout {
+    group_label_w: f64,
+    /// Left edge of each column.
+    col_x: Vec<f64>,
+    /// Horizontal extent of each column group.
+    group_spans: Vec<(f64, f64)>,
+    /// Top edge of each row.
+    row_y: Vec<f64>,
+    /// Vertical extent of each row group.
+    row_group_spans: Vec<(f64, f64)>,
+    top: f64,
+    legend_top: f64,
+    width: f64,
+    height: f64,
+}
+
+/// Consecutive spans of `counts[k]` cells of `size` from `start`, `gap` between groups:
+/// every cell's start and every group's extent.
+fn spans(start: f64, counts: &[usize], size: f64, gap: f64) -> (Vec<f64>, Vec<(f64, f64)>, f64) {
+    let mut cells = Vec::new();
+    let mut groups = Vec::new();
+    let mut x = start;
+    for (k, &n) in counts.iter().enumerate() {
+        if k > 0 {
+            x += gap;
+        }
+        let first = x;
+        for _ in 0..n {
+            cells.push(x);
+            x += size;
+        }
+        groups.push((first, x));
+    }
+    (cells, groups, x)
+}
+
+fn grid_layout(grid: &ClassGrid) -> GridLayout {
     let group_label_w = grid
         .rows
         .iter()
@@ -105,37 +141,11 @@ pub fn render_grid(grid: &ClassGrid) -> String {
         .fold(30.0, f64::max)
         + 10.0;
     let x0 = 10.0 + group_label_w + row_label_w;
-    let mut col_x = Vec::new();
-    let mut group_spans = Vec::new();
-    let mut x = x0;
-    for (k, g) in grid.columns.iter().enumerate() {
-        if k > 0 {
-            x += GROUP_GAP;
-        }
-        let start = x;
-        for _ in &g.columns {
-            col_x.push(x);
-            x += CELL_W;
-        }
-        group_spans.push((start, x));
-    }
-    let grid_right = x;
+    let columns: Vec<usize> = grid.columns.iter().map(|g| g.columns.len()).collect();
+    let (col_x, group_spans, grid_right) = spans(x0, &columns, CELL_W, GROUP_GAP);
     let top = 74.0;
-    let mut y = top;
-    let mut row_y = Vec::new();
-    let mut row_group_spans = Vec::new();
-    for (k, g) in grid.rows.iter().enumerate() {
-        if k > 0 {
-            y += ROW_GROUP_GAP;
-        }
-        let start = y;
-        for _ in &g.rows {
-            row_y.push(y);
-            y += CELL_H;
-        }
-        row_group_spans.push((start, y));
-    }
-    let grid_bottom = y;
+    let rows: Vec<usize> = grid.rows.iter().map(|g| g.rows.len()).collect();
+    let (row_y, row_group_spans, grid_bottom) = spans(top, &rows, CELL_H, ROW_GROUP_GAP);
     let legend_top = grid_bottom + 22.0;
     let height = legend_top + 22.0 + 15.0 * grid.legend.len() as f64 + 10.0;
     let title_w = text_width(&grid.title, 14.0).max(text_width(&grid.subtitle, 11.0)) + 20.0;
@@ -146,16 +156,33 @@ pub fn render_grid(grid: &ClassGrid) -> String {
         .fold(360.0, f64::max)
         + 20.0;
     let width = (grid_right + 10.0).max(title_w).max(legend_w).ceil();
+    GridLayout {
+        group_label_w,
+        col_x,
+        group_spans,
+        row_y,
+        row_group_spans,
+        top,
+        legend_top,
+        width,
+        height,
+    }
+}
+
+/// Render the grid as SVG text.
+pub fn render_grid(grid: &ClassGrid) -> String {
+    let l = grid_layout(grid);
+    let width = l.width;
     let mut s = String::new();
     let _ = writeln!(
         s,
         r##"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{h}" viewBox="0 0 {width} {h}" font-family="sans-serif">"##,
-        h = height.ceil()
+        h = l.height.ceil()
     );
     let _ = writeln!(
         s,
         r##"<rect x="0" y="0" width="{width}" height="{h}" fill="#ffffff"/>"##,
-        h = height.ceil()
+        h = l.height.ceil()
     );
     let _ = writeln!(
         s,
@@ -167,30 +194,39 @@ pub fn render_grid(grid: &ClassGrid) -> String {
         r##"<text x="10" y="36" font-size="11" fill="#444444">{}</text>"##,
         escape(&grid.subtitle)
     );
-    // column headers
+    write_column_headers(&mut s, grid, &l);
+    write_rows(&mut s, grid, &l);
+    write_legend(&mut s, grid, l.legend_top);
+    s.push_str("</svg>\n");
+    s
+}
+
+fn write_column_headers(s: &mut String, grid: &ClassGrid, l: &GridLayout) {
     let mut col = 0;
-    for (g, (a, b)) in grid.columns.iter().zip(&group_spans) {
+    for (g, (a, b)) in grid.columns.iter().zip(&l.group_spans) {
         let _ = writeln!(
             s,
             r##"<text x="{:.1}" y="{:.1}" font-size="11" font-weight="bold" text-anchor="middle">{}</text>"##,
             0.5 * (a + b),
-            top - 18.0,
+            l.top - 18.0,
             escape(&g.label)
         );
         for label in &g.columns {
             let _ = writeln!(
                 s,
                 r##"<text x="{:.1}" y="{:.1}" font-size="9" text-anchor="middle">{}</text>"##,
-                col_x[col] + 0.5 * CELL_W,
-                top - 4.0,
+                l.col_x[col] + 0.5 * CELL_W,
+                l.top - 4.0,
                 escape(label)
             );
             col += 1;
         }
     }
-    // rows
+}
+
+fn write_rows(s: &mut String, grid: &ClassGrid, l: &GridLayout) {
     let mut r = 0;
-    for (g, (a, b)) in grid.rows.iter().zip(&row_group_spans) {
+    for (g, (a, b)) in grid.rows.iter().zip(&l.row_group_spans) {
         let _ = writeln!(
             s,
             r##"<text x="10" y="{:.1}" font-size="12" font-weight="bold" dominant-baseline="middle">{}</text>"##,
@@ -198,51 +234,57 @@ pub fn render_grid(grid: &ClassGrid) -> String {
             escape(&g.label)
         );
         for row in &g.rows {
-            let yr = row_y[r];
+            let yr = l.row_y[r];
             let _ = writeln!(
                 s,
                 r##"<text x="{:.1}" y="{:.1}" font-size="11" dominant-baseline="middle">{}</text>"##,
-                10.0 + group_label_w,
+                10.0 + l.group_label_w,
                 yr + 0.5 * CELL_H,
                 escape(&row.label)
             );
-            for (c, cell) in row.cells.iter().enumerate().take(col_x.len()) {
-                let xc = col_x[c];
-                let (stroke, sw) = if cell.highlight {
-                    ("#000000", 2.0)
-                } else {
-                    ("#ffffff", 1.0)
-                };
-                let _ = write!(
-                    s,
-                    r##"<g><title>{}</title><rect x="{:.1}" y="{:.1}" width="{:.1}" height="{:.1}" fill="{}" stroke="{stroke}" stroke-width="{sw}"/>"##,
-                    escape(&cell.tooltip),
-                    xc + 0.5,
-                    yr + 0.5,
-                    CELL_W - 1.0,
-                    CELL_H - 1.0,
-                    class_colour(cell.class)
-                );
-                if !cell.text.is_empty() {
-                    let fill = if cell.class == Some(RunClass::BrokeDown) {
-                        "#ffffff"
-                    } else {
-                        "#000000"
-                    };
-                    let _ = write!(
-                        s,
-                        r##"<text x="{:.1}" y="{:.1}" font-size="10" text-anchor="middle" dominant-baseline="middle" fill="{fill}">{}</text>"##,
-                        xc + 0.5 * CELL_W,
-                        yr + 0.5 * CELL_H + 0.5,
-                        escape(&cell.text)
-                    );
-                }
-                s.push_str("</g>\n");
+            for (c, cell) in row.cells.iter().enumerate().take(l.col_x.len()) {
+                write_cell(s, cell, l.col_x[c], yr);
             }
             r += 1;
         }
     }
-    // legend
+}
+
+/// One cell at `(xc, yr)`: its rectangle, tooltip and text.
+fn write_cell(s: &mut String, cell: &Cell, xc: f64, yr: f64) {
+    let (stroke, sw) = if cell.highlight {
+        ("#000000", 2.0)
+    } else {
+        ("#ffffff", 1.0)
+    };
+    let _ = write!(
+        s,
+        r##"<g><title>{}</title><rect x="{:.1}" y="{:.1}" width="{:.1}" height="{:.1}" fill="{}" stroke="{stroke}" stroke-width="{sw}"/>"##,
+        escape(&cell.tooltip),
+        xc + 0.5,
+        yr + 0.5,
+        CELL_W - 1.0,
+        CELL_H - 1.0,
+        class_colour(cell.class)
+    );
+    if !cell.text.is_empty() {
+        let fill = if cell.class == Some(RunClass::BrokeDown) {
+            "#ffffff"
+        } else {
+            "#000000"
+        };
+        let _ = write!(
+            s,
+            r##"<text x="{:.1}" y="{:.1}" font-size="10" text-anchor="middle" dominant-baseline="middle" fill="{fill}">{}</text>"##,
+            xc + 0.5 * CELL_W,
+            yr + 0.5 * CELL_H + 0.5,
+            escape(&cell.text)
+        );
+    }
+    s.push_str("</g>\n");
+}
+
+fn write_legend(s: &mut String, grid: &ClassGrid, legend_top: f64) {
     let mut lx = 10.0;
     for class in [RunClass::Ok, RunClass::Oscillatory, RunClass::BrokeDown] {
         let _ = writeln!(
@@ -271,8 +313,6 @@ pub fn render_grid(grid: &ClassGrid) -> String {
             escape(line)
         );
     }
-    s.push_str("</svg>\n");
-    s
 }
 
 #[cfg(test)]

@@ -14,6 +14,7 @@
 
 use std::ops::Range;
 
+use plotters::coord::cartesian::Cartesian2d;
 use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint};
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
@@ -435,6 +436,18 @@ fn legend_corner(points: &[(f64, f64)], x: &Axis, y: &Axis) -> SeriesLabelPositi
     best.0
 }
 
+/// The chart area that the series and bands are drawn in.
+type Plot<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<TickedCoord, TickedCoord>>;
+
+/// A chart's plottable series, their ranges in plot space and the points the legend should
+/// avoid.
+struct Layout<'a> {
+    prepared: Vec<Prepared<'a>>,
+    xr: Option<(f64, f64)>,
+    yr: Option<(f64, f64)>,
+    all_points: Vec<(f64, f64)>,
+}
+
 /// Renders `chart` as an SVG document and returns its text.
 ///
 /// Axis ranges come from the plottable series points with a 5% margin
@@ -452,83 +465,21 @@ fn legend_corner(points: &[(f64, f64)], x: &Axis, y: &Axis) -> SeriesLabelPositi
 /// series' `x` and `y` differ in length, and [`PlotError::Drawing`] if
 /// plotters fails.
 pub fn render_svg(chart: &Chart) -> Result<String, PlotError> {
-    if chart.width < MIN_WIDTH || chart.height < MIN_HEIGHT {
-        return Err(PlotError::InvalidSize {
-            width: chart.width,
-            height: chart.height,
-        });
-    }
-    for (index, s) in chart.series.iter().enumerate() {
-        if s.x.len() != s.y.len() {
-            return Err(PlotError::LengthMismatch {
-                index,
-                label: s.label.clone(),
-                x_len: s.x.len(),
-                y_len: s.y.len(),
-            });
-        }
-    }
-
-    let mut prepared = Vec::new();
-    let (mut xr, mut yr) = (None, None);
-    let mut all_points = Vec::new();
-    for (i, s) in chart.series.iter().enumerate() {
-        let mut segments: Vec<Vec<(f64, f64)>> = Vec::new();
-        let mut current = Vec::new();
-        for (&x, &y) in s.x.iter().zip(&s.y) {
-            match (to_plot(x, chart.log_x), to_plot(y, chart.log_y)) {
-                (Some(px), Some(py)) => {
-                    extend(&mut xr, px);
-                    extend(&mut yr, py);
-                    current.push((px, py));
-                }
-                _ => {
-                    if !current.is_empty() {
-                        segments.push(std::mem::take(&mut current));
-                    }
-                }
-            }
-        }
-        if !current.is_empty() {
-            segments.push(current);
-        }
-        let lined = s.style != SeriesStyle::Points;
-        for seg in &segments {
-            all_points.push(seg[0]);
-            for w in seg.windows(2) {
-                if lined {
-                    // Sample along the line so the legend avoids it too.
-                    for t in [0.25, 0.5, 0.75] {
-                        all_points.push((
-                            w[0].0 + t * (w[1].0 - w[0].0),
-                            w[0].1 + t * (w[1].1 - w[0].1),
-                        ));
-                    }
-                }
-                all_points.push(w[1]);
-            }
-        }
-        if !segments.is_empty() {
-            prepared.push(Prepared {
-                series: s,
-                colour: PALETTE[i % PALETTE.len()],
-                segments,
-            });
-        }
-    }
-    let has_data = !prepared.is_empty();
+    validate(chart)?;
+    let mut layout = prepare(chart);
+    let has_data = !layout.prepared.is_empty();
     if !has_data {
         // Let the bands define the x range of an otherwise empty chart.
         for b in &chart.bands {
             for v in [b.x0, b.x1] {
                 if let Some(p) = to_plot(v, chart.log_x) {
-                    extend(&mut xr, p);
+                    extend(&mut layout.xr, p);
                 }
             }
         }
     }
-    let x_axis = Axis::new(xr, chart.log_x);
-    let y_axis = Axis::new(yr, chart.log_y);
+    let x_axis = Axis::new(layout.xr, chart.log_x);
+    let y_axis = Axis::new(layout.yr, chart.log_y);
 
     let mut svg = String::new();
     {
@@ -546,137 +497,16 @@ pub fn render_svg(chart: &Chart) -> Result<String, PlotError> {
             .y_label_area_size(72)
             .build_cartesian_2d(x_axis.coord(), y_axis.coord())
             .map_err(drawing)?;
+        draw_mesh(&mut cc, chart, &x_axis, &y_axis)?;
 
-        let x_fmt = |v: &f64| x_axis.label(*v);
-        let y_fmt = |v: &f64| y_axis.label(*v);
-        let mut mesh = cc.configure_mesh();
-        if !chart.x_label.is_empty() {
-            mesh.x_desc(chart.x_label.as_str());
-        }
-        if !chart.y_label.is_empty() {
-            mesh.y_desc(chart.y_label.as_str());
-        }
-        mesh.x_label_formatter(&x_fmt)
-            .y_label_formatter(&y_fmt)
-            .label_style(("sans-serif", 14))
-            .axis_desc_style(("sans-serif", 16))
-            .bold_line_style(BLACK.mix(0.15))
-            .light_line_style(BLACK.mix(0.05))
-            .draw()
-            .map_err(drawing)?;
-
-        let mut labelled = false;
-        let (xlo, xhi) = (x_axis.range.start, x_axis.range.end);
-        let (ylo, yhi) = (y_axis.range.start, y_axis.range.end);
-        for (i, band) in chart.bands.iter().enumerate() {
-            let (a, b) = (band.x0.min(band.x1), band.x0.max(band.x1));
-            if !(a.is_finite() && b.is_finite()) {
-                continue;
-            }
-            let to_x = |v: f64| {
-                if chart.log_x {
-                    if v <= 0.0 {
-                        f64::NEG_INFINITY
-                    } else {
-                        v.log10()
-                    }
-                } else {
-                    v
-                }
-            };
-            let (pa, pb) = (to_x(a).max(xlo), to_x(b).min(xhi));
-            if pa >= pb {
-                continue;
-            }
-            let colour = BAND_PALETTE[i % BAND_PALETTE.len()];
-            let fill = colour.mix(BAND_ALPHA).filled();
-            let anno = cc
-                .draw_series(std::iter::once(Rectangle::new(
-                    [(pa, ylo), (pb, yhi)],
-                    fill,
-                )))
-                .map_err(drawing)?;
-            if !band.label.is_empty() {
-                labelled = true;
-                anno.label(band.label.as_str())
-                    .legend(move |(x, y)| Rectangle::new([(x - 8, y - 6), (x + 8, y + 6)], fill));
-            }
-        }
-
-        for p in &prepared {
-            let colour = p.colour;
-            let line = colour.stroke_width(2);
-            let marker = colour.filled();
-            let with_line = matches!(
-                p.series.style,
-                SeriesStyle::Line | SeriesStyle::LineAndPoints
-            );
-            let with_points = matches!(
-                p.series.style,
-                SeriesStyle::Points | SeriesStyle::LineAndPoints
-            );
-            let label = (!p.series.label.is_empty()).then_some(p.series.label.as_str());
-            labelled |= label.is_some();
-
-            // The first drawn part of a series carries its legend entry.
-            let mut pending_label = label;
-            if with_line {
-                let anno = cc
-                    .draw_series(
-                        p.segments
-                            .iter()
-                            .map(|seg| PathElement::new(seg.clone(), line)),
-                    )
-                    .map_err(drawing)?;
-                if let Some(l) = pending_label.take() {
-                    if with_points {
-                        anno.label(l).legend(move |(x, y)| {
-                            EmptyElement::at((x, y))
-                                + PathElement::new(vec![(-10, 0), (10, 0)], line)
-                                + Circle::new((0, 0), 3, marker)
-                        });
-                    } else {
-                        anno.label(l).legend(move |(x, y)| {
-                            PathElement::new(vec![(x - 10, y), (x + 10, y)], line)
-                        });
-                    }
-                }
-            }
-            if p.series.style == SeriesStyle::Dashed {
-                let anno = cc
-                    .draw_series(
-                        p.segments
-                            .iter()
-                            .flat_map(|seg| DashedLineSeries::new(seg.clone(), 8, 5, line)),
-                    )
-                    .map_err(drawing)?;
-                if let Some(l) = pending_label.take() {
-                    anno.label(l).legend(move |(x, y)| {
-                        EmptyElement::at((x, y))
-                            + PathElement::new(vec![(-11, 0), (-4, 0)], line)
-                            + PathElement::new(vec![(4, 0), (11, 0)], line)
-                    });
-                }
-            }
-            if with_points {
-                let anno = cc
-                    .draw_series(
-                        p.segments
-                            .iter()
-                            .flatten()
-                            .map(|&pt| Circle::new(pt, 3, marker)),
-                    )
-                    .map_err(drawing)?;
-                if let Some(l) = pending_label.take() {
-                    anno.label(l)
-                        .legend(move |(x, y)| Circle::new((x, y), 3, marker));
-                }
-            }
+        let mut labelled = draw_bands(&mut cc, chart, &x_axis, &y_axis)?;
+        for p in &layout.prepared {
+            labelled |= draw_prepared(&mut cc, p)?;
         }
 
         if labelled {
             cc.configure_series_labels()
-                .position(legend_corner(&all_points, &x_axis, &y_axis))
+                .position(legend_corner(&layout.all_points, &x_axis, &y_axis))
                 .label_font(("sans-serif", 14))
                 .background_style(WHITE.mix(0.85))
                 .border_style(BLACK.mix(0.4))
@@ -705,6 +535,226 @@ pub fn render_svg(chart: &Chart) -> Result<String, PlotError> {
         root.present().map_err(drawing)?;
     }
     Ok(svg)
+}
+
+/// The size and the series' lengths.
+fn validate(chart: &Chart) -> Result<(), PlotError> {
+    if chart.width < MIN_WIDTH || chart.height < MIN_HEIGHT {
+        return Err(PlotError::InvalidSize {
+            width: chart.width,
+            height: chart.height,
+        });
+    }
+    for (index, s) in chart.series.iter().enumerate() {
+        if s.x.len() != s.y.len() {
+            return Err(PlotError::LengthMismatch {
+                index,
+                label: s.label.clone(),
+                x_len: s.x.len(),
+                y_len: s.y.len(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Every series reduced to its plottable runs of points, with the ranges they span.
+fn prepare(chart: &Chart) -> Layout<'_> {
+    let mut layout = Layout {
+        prepared: Vec::new(),
+        xr: None,
+        yr: None,
+        all_points: Vec::new(),
+    };
+    for (i, s) in chart.series.iter().enumerate() {
+        let mut segments: Vec<Vec<(f64, f64)>> = Vec::new();
+        let mut current = Vec::new();
+        for (&x, &y) in s.x.iter().zip(&s.y) {
+            match (to_plot(x, chart.log_x), to_plot(y, chart.log_y)) {
+                (Some(px), Some(py)) => {
+                    extend(&mut layout.xr, px);
+                    extend(&mut layout.yr, py);
+                    current.push((px, py));
+                }
+                _ => {
+                    if !current.is_empty() {
+                        segments.push(std::mem::take(&mut current));
+                    }
+                }
+            }
+        }
+        if !current.is_empty() {
+            segments.push(current);
+        }
+        let lined = s.style != SeriesStyle::Points;
+        for seg in &segments {
+            layout.all_points.push(seg[0]);
+            for w in seg.windows(2) {
+                if lined {
+                    // Sample along the line so the legend avoids it too.
+                    for t in [0.25, 0.5, 0.75] {
+                        layout.all_points.push((
+                            w[0].0 + t * (w[1].0 - w[0].0),
+                            w[0].1 + t * (w[1].1 - w[0].1),
+                        ));
+                    }
+                }
+                layout.all_points.push(w[1]);
+            }
+        }
+        if !segments.is_empty() {
+            layout.prepared.push(Prepared {
+                series: s,
+                colour: PALETTE[i % PALETTE.len()],
+                segments,
+            });
+        }
+    }
+    layout
+}
+
+/// The grid, tick labels and axis descriptions.
+fn draw_mesh<'a, 'b: 'a>(
+    cc: &mut Plot<'a, 'b>,
+    chart: &Chart,
+    x_axis: &Axis,
+    y_axis: &Axis,
+) -> Result<(), PlotError> {
+    let x_fmt = |v: &f64| x_axis.label(*v);
+    let y_fmt = |v: &f64| y_axis.label(*v);
+    let mut mesh = cc.configure_mesh();
+    if !chart.x_label.is_empty() {
+        mesh.x_desc(chart.x_label.as_str());
+    }
+    if !chart.y_label.is_empty() {
+        mesh.y_desc(chart.y_label.as_str());
+    }
+    mesh.x_label_formatter(&x_fmt)
+        .y_label_formatter(&y_fmt)
+        .label_style(("sans-serif", 14))
+        .axis_desc_style(("sans-serif", 16))
+        .bold_line_style(BLACK.mix(0.15))
+        .light_line_style(BLACK.mix(0.05))
+        .draw()
+        .map_err(drawing)
+}
+
+/// The shaded bands, clipped to the x range; whether any has a legend entry.
+fn draw_bands<'a, 'b: 'a>(
+    cc: &mut Plot<'a, 'b>,
+    chart: &Chart,
+    x_axis: &Axis,
+    y_axis: &Axis,
+) -> Result<bool, PlotError> {
+    let mut labelled = false;
+    let (xlo, xhi) = (x_axis.range.start, x_axis.range.end);
+    let (ylo, yhi) = (y_axis.range.start, y_axis.range.end);
+    for (i, band) in chart.bands.iter().enumerate() {
+        let (a, b) = (band.x0.min(band.x1), band.x0.max(band.x1));
+        if !(a.is_finite() && b.is_finite()) {
+            continue;
+        }
+        let to_x = |v: f64| {
+            if chart.log_x {
+                if v <= 0.0 {
+                    f64::NEG_INFINITY
+                } else {
+                    v.log10()
+                }
+            } else {
+                v
+            }
+        };
+        let (pa, pb) = (to_x(a).max(xlo), to_x(b).min(xhi));
+        if pa >= pb {
+            continue;
+        }
+        let colour = BAND_PALETTE[i % BAND_PALETTE.len()];
+        let fill = colour.mix(BAND_ALPHA).filled();
+        let anno = cc
+            .draw_series(std::iter::once(Rectangle::new(
+                [(pa, ylo), (pb, yhi)],
+                fill,
+            )))
+            .map_err(drawing)?;
+        if !band.label.is_empty() {
+            labelled = true;
+            anno.label(band.label.as_str())
+                .legend(move |(x, y)| Rectangle::new([(x - 8, y - 6), (x + 8, y + 6)], fill));
+        }
+    }
+    Ok(labelled)
+}
+
+/// One series in its style; whether it has a legend entry.
+fn draw_prepared<'a, 'b: 'a>(cc: &mut Plot<'a, 'b>, p: &Prepared) -> Result<bool, PlotError> {
+    let colour = p.colour;
+    let line = colour.stroke_width(2);
+    let marker = colour.filled();
+    let with_line = matches!(
+        p.series.style,
+        SeriesStyle::Line | SeriesStyle::LineAndPoints
+    );
+    let with_points = matches!(
+        p.series.style,
+        SeriesStyle::Points | SeriesStyle::LineAndPoints
+    );
+    let label = (!p.series.label.is_empty()).then_some(p.series.label.as_str());
+
+    // The first drawn part of a series carries its legend entry.
+    let mut pending_label = label;
+    if with_line {
+        let anno = cc
+            .draw_series(
+                p.segments
+                    .iter()
+                    .map(|seg| PathElement::new(seg.clone(), line)),
+            )
+            .map_err(drawing)?;
+        if let Some(l) = pending_label.take() {
+            if with_points {
+                anno.label(l).legend(move |(x, y)| {
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(-10, 0), (10, 0)], line)
+                        + Circle::new((0, 0), 3, marker)
+                });
+            } else {
+                anno.label(l)
+                    .legend(move |(x, y)| PathElement::new(vec![(x - 10, y), (x + 10, y)], line));
+            }
+        }
+    }
+    if p.series.style == SeriesStyle::Dashed {
+        let anno = cc
+            .draw_series(
+                p.segments
+                    .iter()
+                    .flat_map(|seg| DashedLineSeries::new(seg.clone(), 8, 5, line)),
+            )
+            .map_err(drawing)?;
+        if let Some(l) = pending_label.take() {
+            anno.label(l).legend(move |(x, y)| {
+                EmptyElement::at((x, y))
+                    + PathElement::new(vec![(-11, 0), (-4, 0)], line)
+                    + PathElement::new(vec![(4, 0), (11, 0)], line)
+            });
+        }
+    }
+    if with_points {
+        let anno = cc
+            .draw_series(
+                p.segments
+                    .iter()
+                    .flatten()
+                    .map(|&pt| Circle::new(pt, 3, marker)),
+            )
+            .map_err(drawing)?;
+        if let Some(l) = pending_label.take() {
+            anno.label(l)
+                .legend(move |(x, y)| Circle::new((x, y), 3, marker));
+        }
+    }
+    Ok(label.is_some())
 }
 
 #[cfg(test)]
