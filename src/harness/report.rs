@@ -1,7 +1,7 @@
 //! Small helpers for markdown reports: tables and number formatting, and the report builder
 //! that the studies' sections share.
 
-use super::order::{OrderFit, observed_order};
+use crate::measure::order::{OrderFit, observed_order};
 use super::plot::{Chart, render_svg};
 use super::studies::{StudyResult, record_order};
 use std::collections::BTreeMap;
