@@ -23,10 +23,11 @@ pub(super) fn verify(args: VerifyArgs) -> Result<i32> {
     let dir = args.catalog.unwrap_or_else(catalog::default_dir);
     let out = &args.out;
     // check the catalog before creating the output folder
-    verify::load_catalog(&dir).map_err(|e| anyhow::Error::new(BadInput(format!("{e}"))))?;
+    let catalog =
+        verify::load_catalog(&dir).map_err(|e| anyhow::Error::new(BadInput(format!("{e}"))))?;
     let existed = out.exists();
     prepare_out(out)?;
-    let outcome = verify::run(args.quick, out, &dir).map_err(|e| {
+    let outcome = verify::run(args.quick, out, &catalog).map_err(|e| {
         if e.downcast_ref::<verify::BadCatalog>().is_some() {
             // nothing was written yet: leave no empty output folder behind
             if !existed {

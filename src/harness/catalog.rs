@@ -91,7 +91,7 @@ pub struct StudyHeader {
 /// One study file.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Study {
+pub struct StudyFile {
     /// Header.
     pub study: StudyHeader,
     /// Parameters for the runner.
@@ -111,7 +111,7 @@ pub struct Study {
     pub file: PathBuf,
 }
 
-impl Study {
+impl StudyFile {
     /// Parameters with the quick overrides applied when `quick`.
     pub fn effective_parameters(&self, quick: bool) -> toml::Table {
         let mut p = self.parameters.clone();
@@ -154,7 +154,7 @@ pub enum CatalogError {
 }
 
 /// Read every `*.toml` directly in `dir`, sorted by file name.
-pub fn load(dir: &Path) -> Result<Vec<Study>, CatalogError> {
+pub fn load(dir: &Path) -> Result<Vec<StudyFile>, CatalogError> {
     let io = |source| CatalogError::Io {
         path: dir.to_path_buf(),
         source,
@@ -169,12 +169,12 @@ pub fn load(dir: &Path) -> Result<Vec<Study>, CatalogError> {
 }
 
 /// Read one study file.
-pub fn load_file(path: &Path) -> Result<Study, CatalogError> {
+pub fn load_file(path: &Path) -> Result<StudyFile, CatalogError> {
     let text = std::fs::read_to_string(path).map_err(|source| CatalogError::Io {
         path: path.into(),
         source,
     })?;
-    let mut study: Study = toml::from_str(&text).map_err(|e| CatalogError::Malformed {
+    let mut study: StudyFile = toml::from_str(&text).map_err(|e| CatalogError::Malformed {
         path: path.into(),
         message: e.to_string(),
     })?;

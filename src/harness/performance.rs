@@ -14,16 +14,16 @@
 use super::cases::run_riemann_scene;
 use super::plot::{Chart, Series, SeriesStyle};
 use super::report::Report;
-use crate::integrator::run::RunRecord;
 use super::verify;
+use crate::integrator::run::RunRecord;
 use crate::integrator::{Simulation, TimeStep};
 use crate::material::{GasMaterial, Material};
-use crate::neighbors::{NeighborSearch, Neighbours, SearchMethod};
-use crate::particles::Particles;
-use crate::problems::riemann_tube::RiemannScene;
 use crate::methods::{
     RateInputs, Rates, Scheme, SchemeOptions, Workspace, evaluate, wide_simd_enabled,
 };
+use crate::neighbors::{NeighborSearch, Neighbours, SearchMethod};
+use crate::particles::Particles;
+use crate::problems::riemann_tube::RiemannScene;
 use std::time::Instant;
 
 /// What `gspm performance` produced.
@@ -540,7 +540,8 @@ fn measure_verify(quick: bool, summary: &mut Summary) -> anyhow::Result<Vec<Vec<
         ));
         std::fs::create_dir_all(&out)?;
         let start = Instant::now();
-        let outcome = verify::run(q, &out, &super::catalog::default_dir())?;
+        let catalog = verify::load_catalog(&super::catalog::default_dir())?;
+        let outcome = verify::run(q, &out, &catalog)?;
         let seconds = start.elapsed().as_secs_f64();
         let _ = std::fs::remove_dir_all(&out);
         let name = if q {

@@ -1,9 +1,9 @@
 //! Small helpers for markdown reports: tables and number formatting, and the report builder
 //! that the studies' sections share.
 
-use crate::measure::order::{OrderFit, observed_order};
 use super::plot::{Chart, render_svg};
 use super::studies::{StudyResult, record_order};
+use crate::measure::order::{OrderFit, observed_order};
 use std::collections::BTreeMap;
 
 /// A markdown table from a header and rows.

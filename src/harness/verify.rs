@@ -4,9 +4,9 @@
 //! depend on the thread count. Every file is written atomically. A failed gate still writes
 //! its report; the caller turns [`VerifyOutcome::all_passed`] into the exit code.
 
-use super::catalog::{self, CatalogError, Check, Study};
+use super::catalog::{self, CatalogError, Check, StudyFile};
 use super::report::table;
-use super::studies::{self, StudyResult};
+use super::studies::{self, Loaded, StudyResult};
 use crate::run::atomic::write_atomic;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -66,8 +66,8 @@ pub enum VerifyError {
     },
 }
 
-fn evaluate(
-    study: &Study,
+fn check_results(
+    study: &StudyFile,
     result: &StudyResult,
     checks: &[Check],
     quick: bool,
@@ -96,33 +96,67 @@ fn evaluate(
     Ok(out)
 }
 
-/// Load and check the catalog in `dir` (parameter keys per kind, with lines).
-pub fn load_catalog(dir: &Path) -> Result<Vec<Study>, VerifyError> {
-    let studies = catalog::load(dir)?;
-    for s in &studies {
-        let text = std::fs::read_to_string(&s.file).map_err(|source| CatalogError::Io {
-            path: s.file.clone(),
+/// One study of the catalog: its file and its typed, validated parameters.
+pub struct CatalogStudy {
+    /// The file as read.
+    pub file: StudyFile,
+    /// Its parameters, full and quick.
+    pub params: Loaded,
+}
+
+/// The catalog, read and checked once: every study file with its typed parameters.
+pub struct Catalog {
+    /// The studies, in file-name order.
+    pub studies: Vec<CatalogStudy>,
+}
+
+/// Load and check the catalog in `dir`: every file's keys (with lines), its kind and its
+/// parameters (full and quick) typed and validated.
+pub fn load_catalog(dir: &Path) -> Result<Catalog, VerifyError> {
+    let studies = catalog::load(dir)?
+        .into_iter()
+        .map(CatalogStudy::load)
+        .collect::<Result<_, _>>()?;
+    Ok(Catalog { studies })
+}
+
+impl CatalogStudy {
+    /// Type and validate the parameters of a study file (its kind, keys with lines, values).
+    pub fn load(file: StudyFile) -> Result<Self, VerifyError> {
+        let text = std::fs::read_to_string(&file.file).map_err(|source| CatalogError::Io {
+            path: file.file.clone(),
             source,
         })?;
-        studies::validate(&s.study.kind, &text)
-            .and_then(|()| studies::check_params(s))
+        let params = studies::lookup(&file.study.kind)
+            .and_then(|kind| {
+                kind.load(
+                    &text,
+                    file.effective_parameters(false),
+                    file.effective_parameters(true),
+                )
+            })
             .map_err(|message| VerifyError::Study {
-                file: s.file.display().to_string(),
+                file: file.file.display().to_string(),
                 message,
             })?;
+        Ok(Self { file, params })
     }
-    Ok(studies)
 }
 
 /// Run the catalog in `catalog_dir` and return the outcome, without writing anything.
 pub fn evaluate_catalog(catalog_dir: &Path, quick: bool) -> Result<VerifyOutcome, VerifyError> {
-    let studies = load_catalog(catalog_dir)?;
-    let ran: Vec<(Result<StudyResult, String>, f64)> = studies
+    evaluate(&load_catalog(catalog_dir)?, quick)
+}
+
+/// Run a loaded catalog and return the outcome, without writing anything.
+pub fn evaluate(catalog: &Catalog, quick: bool) -> Result<VerifyOutcome, VerifyError> {
+    let ran: Vec<(Result<StudyResult, String>, f64)> = catalog
+        .studies
         .par_iter()
         .map(|s| {
             let start = Instant::now();
-            eprintln!("verify: running {}", s.study.name);
-            let r = studies::run(s, quick);
+            eprintln!("verify: running {}", s.file.study.name);
+            let r = s.params.get(quick).run(&s.file.study.name);
             (r, start.elapsed().as_secs_f64())
         })
         .collect();
@@ -134,17 +168,18 @@ pub fn evaluate_catalog(catalog_dir: &Path, quick: bool) -> Result<VerifyOutcome
         study_seconds: vec![],
         results: vec![],
     };
-    for (study, (result, seconds)) in studies.iter().zip(ran) {
+    for (s, (result, seconds)) in catalog.studies.iter().zip(ran) {
+        let study = &s.file;
         let result = result.map_err(|message| VerifyError::Study {
             file: study.file.display().to_string(),
             message,
         })?;
         outcome
             .gates
-            .extend(evaluate(study, &result, &study.gates, quick)?);
+            .extend(check_results(study, &result, &study.gates, quick)?);
         outcome
             .claims
-            .extend(evaluate(study, &result, &study.claims, quick)?);
+            .extend(check_results(study, &result, &study.claims, quick)?);
         outcome
             .study_seconds
             .push((study.study.name.clone(), seconds));
@@ -175,11 +210,11 @@ fn check_rows(checks: &[CheckResult]) -> Vec<Vec<String>> {
         .collect()
 }
 
-/// Run the catalog and write `out/*.md`, `out/*.svg`, `out/summary.json`.
-pub fn run(quick: bool, out: &Path, catalog_dir: &Path) -> anyhow::Result<VerifyOutcome> {
+/// Run a loaded catalog and write `out/*.md`, `out/*.svg`, `out/summary.json`.
+pub fn run(quick: bool, out: &Path, catalog: &Catalog) -> anyhow::Result<VerifyOutcome> {
     let start = Instant::now();
-    let studies = load_catalog(catalog_dir).map_err(|e| BadCatalog(e.to_string()))?;
-    let outcome = evaluate_catalog(catalog_dir, quick).map_err(|e| BadCatalog(e.to_string()))?;
+    let outcome = evaluate(catalog, quick).map_err(|e| BadCatalog(e.to_string()))?;
+    let studies: Vec<&StudyFile> = catalog.studies.iter().map(|s| &s.file).collect();
     let version = env!("CARGO_PKG_VERSION");
     let command = if quick {
         "cargo run --release -- verify --quick"

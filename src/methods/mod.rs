@@ -33,7 +33,7 @@ pub use cost::PairCost;
 pub use evaluate::{RateInputs, evaluate};
 pub use method::ParticleMethod;
 pub use options::{DensityForm, GspmForm, Reconstruction, Scheme, SchemeOptions};
-pub use registry::{NamedMethod, REGISTRY, UnknownMethod, parse_method};
+pub use registry::{MethodName, NamedMethod, REGISTRY, UnknownMethod, parse_method};
 pub use viscosity::{ArtificialViscosity, ViscositySoundSpeed};
 pub use workspace::{Rates, Workspace};
 

@@ -110,8 +110,12 @@ pub enum Reconstruction {
     Linear,
 }
 
-/// Everything a scheme needs to know besides the state.
+/// Everything a scheme needs to know besides the state: a built-in method.
+///
+/// Serialised as its fields (`summary.json`'s `options`); deserialised from its name (the
+/// catalog and scene files), see [`super::grammar`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "String")]
 pub struct SchemeOptions {
     /// The scheme.
     pub scheme: Scheme,
@@ -122,11 +126,9 @@ pub struct SchemeOptions {
     /// GSPM variant (ignored by SPH and CSPM).
     pub gspm_form: GspmForm,
     /// GSPM interface-state reconstruction (ignored by SPH and CSPM).
-    #[serde(default)]
     pub reconstruction: Reconstruction,
     /// Keep the `v* dt` displacement of the interface in eq. (18) (the paper's form); without
     /// it the interface sits at the volume-weighted point between the particles.
-    #[serde(default = "default_true")]
     pub interface_motion: bool,
     /// Evolve `h` by eq. (28).
     pub evolve_smoothing_length: bool,
@@ -158,8 +160,4 @@ impl SchemeOptions {
             },
         }
     }
-}
-
-fn default_true() -> bool {
-    true
 }

@@ -138,6 +138,84 @@ pub fn parse_method(name: &str) -> Result<SchemeOptions, UnknownMethod> {
     Ok(name.parse()?)
 }
 
+impl TryFrom<String> for SchemeOptions {
+    type Error = UnknownMethod;
+
+    /// [`parse_method`] (what deserialising a method name does).
+    fn try_from(name: String) -> Result<Self, UnknownMethod> {
+        parse_method(&name)
+    }
+}
+
+/// A method's canonical name, checked to parse when it is read (catalog parameters that key
+/// their metrics and tables by name deserialise into it).
+#[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Deserialize)]
+#[serde(try_from = "String")]
+pub struct MethodName(String);
+
+impl MethodName {
+    /// The method.
+    pub fn method(&self) -> SchemeOptions {
+        self.0
+            .parse()
+            .expect("a MethodName parses: it was checked when read")
+    }
+
+    /// The name.
+    pub fn as_str(&self) -> &str {
+        &self.0
+    }
+}
+
+/// The names in `list`, each checked (for defaults written in code; panics on a name that does
+/// not parse).
+pub fn names(list: &[&str]) -> Vec<MethodName> {
+    list.iter()
+        .map(|n| MethodName::try_from(n.to_string()).unwrap_or_else(|e| panic!("{e}")))
+        .collect()
+}
+
+impl TryFrom<String> for MethodName {
+    type Error = UnknownMethod;
+
+    fn try_from(name: String) -> Result<Self, UnknownMethod> {
+        parse_method(&name)?;
+        Ok(Self(name))
+    }
+}
+
+impl From<SchemeOptions> for MethodName {
+    fn from(method: SchemeOptions) -> Self {
+        Self(method.to_string())
+    }
+}
+
+impl std::ops::Deref for MethodName {
+    type Target = str;
+
+    fn deref(&self) -> &str {
+        &self.0
+    }
+}
+
+impl std::fmt::Display for MethodName {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl PartialEq<str> for MethodName {
+    fn eq(&self, other: &str) -> bool {
+        self.0 == other
+    }
+}
+
+impl PartialEq<MethodName> for String {
+    fn eq(&self, other: &MethodName) -> bool {
+        *self == other.0
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

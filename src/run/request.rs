@@ -216,13 +216,6 @@ fn method_name(text: &str) -> Result<SchemeOptions, String> {
     parse_method(text).map_err(|e| e.to_string())
 }
 
-fn deserialize_method<'de, D: Deserializer<'de>>(d: D) -> Result<Option<SchemeOptions>, D::Error> {
-    let text = String::deserialize(d)?;
-    method_name(&text)
-        .map(Some)
-        .map_err(serde::de::Error::custom)
-}
-
 fn on_off() -> impl TypedValueParser<Value = bool> {
     PossibleValuesParser::new(["on", "off"]).map(|s| s == "on")
 }
@@ -237,7 +230,6 @@ pub struct RunRequest {
     /// builds, e.g. gspm-conservative-muscl+summation; --scheme and the option flags override
     /// it.
     #[arg(long, value_parser = method_name)]
-    #[serde(default, deserialize_with = "deserialize_method")]
     pub variant: Option<SchemeOptions>,
     /// The scheme [default: gspm].
     #[arg(long)]

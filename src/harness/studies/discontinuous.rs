@@ -5,13 +5,25 @@
 use super::StudyResult;
 use crate::harness::plot::{Chart, Series, SeriesStyle};
 use crate::harness::report::{OrderCells, Report, round6, sci};
-use crate::problems::discontinuous_function::{Field, FunctionErrors, FunctionResult, FunctionScene, JUMP};
 use crate::methods::Scheme;
+use crate::problems::discontinuous_function::{
+    Field, FunctionErrors, FunctionResult, FunctionScene, JUMP,
+};
 use serde::Deserialize;
 
-impl super::CheckParams for Params {
-    fn check(&self) -> Result<(), String> {
-        super::need_two("refinement", self.refinement.len())
+/// The study of kind `discontinuous-function`.
+pub struct DiscontinuousFunction;
+
+impl super::Study for DiscontinuousFunction {
+    const KIND: &'static str = "discontinuous-function";
+    type Params = Params;
+
+    fn validate(p: &Params) -> Result<(), String> {
+        super::need_two("refinement", p.refinement.len())
+    }
+
+    fn run(p: &Params, name: &str) -> Result<StudyResult, String> {
+        Ok(run(p, name))
     }
 }
 

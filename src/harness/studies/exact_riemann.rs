@@ -21,7 +21,18 @@ pub struct PrintedCase {
     pub printed: [String; 4],
 }
 
-impl super::CheckParams for Params {}
+/// The study of kind `exact-riemann`.
+pub struct ExactRiemann;
+
+impl super::Study for ExactRiemann {
+    const KIND: &'static str = "exact-riemann";
+    type Params = Params;
+
+    fn run(p: &Params, name: &str) -> Result<StudyResult, String> {
+        let _ = name;
+        run(p)
+    }
+}
 
 /// Parameters of the study.
 #[derive(Debug, Clone, Deserialize)]

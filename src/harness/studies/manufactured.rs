@@ -3,13 +3,13 @@
 //! scales with dx.
 
 use super::StudyResult;
-use crate::harness::cases::parse_variant;
+use crate::harness::report::{Report, joined, sci};
+use crate::integrator::TimeStep;
+use crate::integrator::run::{RunSpec, run_forced};
+use crate::material::GasMaterial;
 use crate::measure::norms::error_norms;
 use crate::measure::order::observed_order;
-use crate::harness::report::{Report, joined, sci};
-use crate::integrator::run::{RunSpec, run_forced};
-use crate::integrator::TimeStep;
-use crate::material::GasMaterial;
+use crate::methods::SchemeOptions;
 use crate::neighbors::SearchMethod;
 use crate::problems::manufactured::ManufacturedScene;
 use rayon::prelude::*;
@@ -20,9 +20,9 @@ use serde::Deserialize;
 #[serde(deny_unknown_fields)]
 pub struct Series {
     /// Scheme variant (as `gspm run` names it).
-    pub variant: String,
-    /// `"fixed"`: h = h_ratio dx; `"sqrt"`: h = h_ratio sqrt(dx0 dx) with dx0 the coarsest dx.
-    pub h_rule: String,
+    pub variant: SchemeOptions,
+    /// How h follows dx.
+    pub h_rule: HRule,
     /// What theory predicts for the order, and why (shown in the report).
     pub theory: String,
     /// The predicted order, if a number.
@@ -57,19 +57,38 @@ impl Default for Params {
     }
 }
 
-impl super::CheckParams for Params {
-    fn check(&self) -> Result<(), String> {
-        super::need_two("resolutions", self.resolutions.len())?;
-        for s in &self.series {
-            parse_variant(&s.variant)?;
-            if s.h_rule != "fixed" && s.h_rule != "sqrt" {
-                return Err(format!(
-                    "series h_rule = '{}': expected \"fixed\" or \"sqrt\"",
-                    s.h_rule
-                ));
-            }
-        }
-        Ok(())
+/// How the smoothing length follows the spacing in a series.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum HRule {
+    /// `h = h_ratio dx`.
+    Fixed,
+    /// `h = h_ratio sqrt(dx0 dx)` with `dx0` the coarsest spacing.
+    Sqrt,
+}
+
+impl std::fmt::Display for HRule {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            HRule::Fixed => "fixed",
+            HRule::Sqrt => "sqrt",
+        })
+    }
+}
+
+/// The study of kind `manufactured`.
+pub struct Manufactured;
+
+impl super::Study for Manufactured {
+    const KIND: &'static str = "manufactured";
+    type Params = Params;
+
+    fn validate(p: &Params) -> Result<(), String> {
+        super::need_two("resolutions", p.resolutions.len())
+    }
+
+    fn run(p: &Params, _name: &str) -> Result<StudyResult, String> {
+        run(p)
     }
 }
 
@@ -77,10 +96,10 @@ const QUANTITIES: [&str; 3] = ["rho", "v", "e"];
 
 /// Errors `[rho, v, e]` of one run, or the failure cause.
 fn run_one(series: &Series, n: usize, p: &Params) -> Result<[f64; 3], String> {
-    let options = parse_variant(&series.variant)?;
+    let options = series.variant;
     let dx = 1.0 / n as f64;
     let dx0 = 1.0 / p.resolutions.iter().copied().min().unwrap_or(n) as f64;
-    let h = if series.h_rule == "sqrt" {
+    let h = if series.h_rule == HRule::Sqrt {
         p.h_ratio * (dx0 * dx).sqrt()
     } else {
         p.h_ratio * dx
@@ -206,7 +225,7 @@ fn series_rows<'a>(
         };
         rows.push(vec![
             format!("`{}`", series.variant),
-            series.h_rule.clone(),
+            series.h_rule.to_string(),
             (*q).into(),
             order,
             ci,

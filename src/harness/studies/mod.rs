@@ -1,4 +1,10 @@
-//! Study runners: each turns its catalog parameters into metrics, a report and charts.
+//! The studies of the catalog. Each is a type implementing [`Study`] in a file of its own;
+//! [`REGISTRY`] lists them, and a catalog file names one by its [`Study::KIND`].
+//!
+//! A study's parameters deserialize into typed values (method names into
+//! [`crate::methods::SchemeOptions`], scene names into [`crate::run::SceneName`]); what the
+//! types cannot say ([`Study::validate`]) is checked once, when the catalog loads, for both the
+//! full and the quick parameters. Adding a study: see the README's "Adding a study".
 
 pub mod discontinuous;
 pub mod exact_riemann;
@@ -9,7 +15,6 @@ pub mod stability;
 pub mod tnt;
 pub mod work_precision;
 
-use super::catalog::Study;
 use serde::Deserialize;
 use serde::de::DeserializeOwned;
 use std::collections::BTreeMap;
@@ -27,60 +32,130 @@ pub struct StudyResult {
     pub golden: serde_json::Value,
 }
 
-/// The study kinds the catalog may name.
-pub const KINDS: [&str; 8] = [
-    "discontinuous-function",
-    "exact-riemann",
-    "manufactured",
-    "operators",
-    "shock-tube",
-    "stability",
-    "tnt-slab",
-    "work-precision",
+/// A study of the catalog: typed parameters in, metrics, a report and charts out.
+pub trait Study: 'static {
+    /// The `kind` a catalog file's `[study]` table names.
+    const KIND: &'static str;
+    /// The parameters (`[parameters]`, with `[quick]` on top for `--quick`); unknown keys and
+    /// values of the wrong type are load errors naming their line.
+    type Params: DeserializeOwned + Default + Send + Sync;
+
+    /// What the types cannot say (at least two resolutions for an order, ...): an error naming
+    /// the key, checked once when the catalog loads.
+    fn validate(params: &Self::Params) -> Result<(), String> {
+        let _ = params;
+        Ok(())
+    }
+
+    /// Run the study (`name` is its catalog name, also the stem of its charts).
+    fn run(params: &Self::Params, name: &str) -> Result<StudyResult, String>;
+}
+
+/// A study's parameters, typed and validated, ready to run.
+pub trait Runnable: Send + Sync {
+    /// Run it under the catalog name `name`.
+    fn run(&self, name: &str) -> Result<StudyResult, String>;
+}
+
+struct Typed<S: Study>(S::Params);
+
+impl<S: Study> Runnable for Typed<S> {
+    fn run(&self, name: &str) -> Result<StudyResult, String> {
+        S::run(&self.0, name)
+    }
+}
+
+/// The full and the quick parameters of one study file.
+pub struct Loaded {
+    /// `[parameters]`.
+    pub full: Box<dyn Runnable>,
+    /// `[parameters]` with `[quick]` on top.
+    pub quick: Box<dyn Runnable>,
+}
+
+impl Loaded {
+    /// The parameters of this mode.
+    pub fn get(&self, quick: bool) -> &dyn Runnable {
+        if quick { &*self.quick } else { &*self.full }
+    }
+}
+
+/// A registered study kind.
+pub struct Kind {
+    /// The kind's name.
+    pub name: &'static str,
+    load: fn(&str, toml::Table, toml::Table) -> Result<Loaded, String>,
+}
+
+impl Kind {
+    /// Type and validate a study file's parameters: `text` is the whole file (for line numbers
+    /// of unknown keys), `full` and `quick` the effective parameter tables.
+    pub fn load(
+        &self,
+        text: &str,
+        full: toml::Table,
+        quick: toml::Table,
+    ) -> Result<Loaded, String> {
+        (self.load)(text, full, quick)
+    }
+}
+
+const fn kind<S: Study>() -> Kind {
+    Kind {
+        name: S::KIND,
+        load: load::<S>,
+    }
+}
+
+/// Every study kind.
+pub const REGISTRY: &[Kind] = &[
+    kind::<discontinuous::DiscontinuousFunction>(),
+    kind::<exact_riemann::ExactRiemann>(),
+    kind::<manufactured::Manufactured>(),
+    kind::<operators::Operators>(),
+    kind::<shock_tube::ShockTube>(),
+    kind::<stability::Stability>(),
+    kind::<tnt::TntSlabStudy>(),
+    kind::<work_precision::WorkPrecision>(),
 ];
+
+/// The registered kind of this name.
+pub fn lookup(name: &str) -> Result<&'static Kind, String> {
+    REGISTRY.iter().find(|k| k.name == name).ok_or_else(|| {
+        let known: Vec<&str> = REGISTRY.iter().map(|k| k.name).collect();
+        format!("unknown study kind '{name}' (known: {})", known.join(", "))
+    })
+}
 
 /// A typed view of a study file, used to check its keys with line numbers.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-struct Typed<P> {
-    #[allow(dead_code)]
+#[allow(dead_code)]
+struct FileKeys<P> {
     study: toml::Table,
     #[serde(default)]
-    #[allow(dead_code)]
     parameters: P,
     #[serde(default)]
-    #[allow(dead_code)]
     quick: P,
     #[serde(default)]
-    #[allow(dead_code)]
     gate: Vec<toml::Table>,
     #[serde(default)]
-    #[allow(dead_code)]
     claim: Vec<toml::Table>,
 }
 
-fn check_keys<P: DeserializeOwned + Default>(text: &str) -> Result<(), String> {
-    toml::from_str::<Typed<P>>(text)
-        .map(|_| ())
-        .map_err(|e| e.to_string())
-}
-
-/// Check a study file's parameter keys for its kind (message carries line and key).
-pub fn validate(kind: &str, text: &str) -> Result<(), String> {
-    match kind {
-        "discontinuous-function" => check_keys::<discontinuous::Params>(text),
-        "shock-tube" => check_keys::<shock_tube::Params>(text),
-        "exact-riemann" => check_keys::<exact_riemann::Params>(text),
-        "operators" => check_keys::<operators::Params>(text),
-        "manufactured" => check_keys::<manufactured::Params>(text),
-        "stability" => check_keys::<stability::Params>(text),
-        "work-precision" => check_keys::<work_precision::Params>(text),
-        "tnt-slab" => check_keys::<tnt::Params>(text),
-        other => Err(format!(
-            "unknown study kind '{other}' (known: {})",
-            KINDS.join(", ")
-        )),
-    }
+fn load<S: Study>(text: &str, full: toml::Table, quick: toml::Table) -> Result<Loaded, String> {
+    toml::from_str::<FileKeys<S::Params>>(text).map_err(|e| e.to_string())?;
+    let typed = |table: toml::Table, section: &str| -> Result<S::Params, String> {
+        let p: S::Params = toml::Value::Table(table)
+            .try_into()
+            .map_err(|e: toml::de::Error| format!("[{section}] {e}"))?;
+        S::validate(&p).map_err(|e| format!("[{section}] {e}"))?;
+        Ok(p)
+    };
+    Ok(Loaded {
+        full: Box::new(Typed::<S>(typed(full, "parameters")?)),
+        quick: Box::new(Typed::<S>(typed(quick, "quick")?)),
+    })
 }
 
 /// Record an order fit under `key`: the slope and its 95 % interval in `metrics`
@@ -104,14 +179,6 @@ pub(crate) fn record_order(
     (lo, hi)
 }
 
-/// Parameters that can be checked for consistency before a study runs.
-pub trait CheckParams {
-    /// An error naming the offending key, or `Ok`.
-    fn check(&self) -> Result<(), String> {
-        Ok(())
-    }
-}
-
 /// At least two resolutions, or an error naming `key`.
 pub(crate) fn need_two(key: &str, count: usize) -> Result<(), String> {
     if count < 2 {
@@ -120,58 +187,5 @@ pub(crate) fn need_two(key: &str, count: usize) -> Result<(), String> {
         ))
     } else {
         Ok(())
-    }
-}
-
-fn checked<P: DeserializeOwned + CheckParams>(study: &Study) -> Result<(), String> {
-    for quick in [false, true] {
-        let p: P = params(study, quick)?;
-        p.check().map_err(|e| {
-            if quick {
-                format!("[quick] {e}")
-            } else {
-                format!("[parameters] {e}")
-            }
-        })?;
-    }
-    Ok(())
-}
-
-/// Check a study's parameters for consistency (both full and quick), without running it.
-pub fn check_params(study: &Study) -> Result<(), String> {
-    match study.study.kind.as_str() {
-        "discontinuous-function" => checked::<discontinuous::Params>(study),
-        "shock-tube" => checked::<shock_tube::Params>(study),
-        "exact-riemann" => checked::<exact_riemann::Params>(study),
-        "operators" => checked::<operators::Params>(study),
-        "manufactured" => checked::<manufactured::Params>(study),
-        "stability" => checked::<stability::Params>(study),
-        "work-precision" => checked::<work_precision::Params>(study),
-        "tnt-slab" => checked::<tnt::Params>(study),
-        other => Err(format!("unknown study kind '{other}'")),
-    }
-}
-
-fn params<P: DeserializeOwned>(study: &Study, quick: bool) -> Result<P, String> {
-    toml::Value::Table(study.effective_parameters(quick))
-        .try_into()
-        .map_err(|e: toml::de::Error| e.to_string())
-}
-
-/// Run a study.
-pub fn run(study: &Study, quick: bool) -> Result<StudyResult, String> {
-    match study.study.kind.as_str() {
-        "discontinuous-function" => Ok(discontinuous::run(
-            &params(study, quick)?,
-            &study.study.name,
-        )),
-        "shock-tube" => shock_tube::run(&params(study, quick)?),
-        "exact-riemann" => exact_riemann::run(&params(study, quick)?),
-        "operators" => operators::run(&params(study, quick)?),
-        "manufactured" => manufactured::run(&params(study, quick)?),
-        "stability" => stability::run(&params(study, quick)?),
-        "work-precision" => work_precision::run(&params(study, quick)?),
-        "tnt-slab" => tnt::run(&params(study, quick)?, &study.study.name),
-        other => Err(format!("unknown study kind '{other}'")),
     }
 }

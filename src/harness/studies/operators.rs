@@ -3,17 +3,28 @@
 //! orders; plus linear exactness on every layout.
 
 use super::StudyResult;
-use crate::measure::norms::error_norms;
 use crate::harness::report::{OrderCells, Report, sci};
-use crate::neighbors::{NeighborSearch, PairList, SearchMethod};
-use crate::methods::operators::estimate;
+use crate::measure::norms::error_norms;
 use crate::methods::Scheme;
+use crate::methods::operators::estimate;
+use crate::neighbors::{NeighborSearch, PairList, SearchMethod};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 
-impl super::CheckParams for Params {
-    fn check(&self) -> Result<(), String> {
-        super::need_two("resolutions", self.resolutions.len())
+/// The study of kind `operators`.
+pub struct Operators;
+
+impl super::Study for Operators {
+    const KIND: &'static str = "operators";
+    type Params = Params;
+
+    fn validate(p: &Params) -> Result<(), String> {
+        super::need_two("resolutions", p.resolutions.len())
+    }
+
+    fn run(p: &Params, name: &str) -> Result<StudyResult, String> {
+        let _ = name;
+        run(p)
     }
 }
 
@@ -88,9 +99,6 @@ fn layout(kind: &str, n: usize, p: &Params) -> (Vec<f64>, Vec<f64>) {
 
 /// Run the study.
 pub fn run(p: &Params) -> Result<StudyResult, String> {
-    if p.resolutions.len() < 2 {
-        return Err("resolutions: an observed order needs at least two".into());
-    }
     let mut r = Report::starting_with(format!(
         "Static estimates (`src/operators.rs`) of f = sin(pi x) + x^2 / 2 and its derivative on [-1, 1]. Layouts: \
          *uniform* (cell centres), *jittered* (each particle moved by up to {} of its cell, seed {}), *graded* \

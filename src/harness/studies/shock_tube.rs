@@ -3,22 +3,34 @@
 //! `N = 400 k` with observed L1 orders.
 
 use super::StudyResult;
-use crate::harness::cases::{budget_summaries, parse_variant, run_riemann_scene};
 use crate::harness::plot::{Band, Chart, Series, SeriesStyle};
 use crate::harness::report::{OrderCells, Report, joined, round6, sci};
 use crate::integrator::run::RunRecord;
-use crate::problems::riemann_tube::measure::{QUANTITIES, ShockMetrics, measure};
+use crate::methods::SchemeOptions;
 use crate::neighbors::SearchMethod;
 use crate::particles::Particles;
-use crate::riemann::exact::RiemannSolution;
+use crate::problems::Problem;
 use crate::problems::riemann_tube::RiemannScene;
+use crate::problems::riemann_tube::measure::{QUANTITIES, ShockMetrics, measure};
+use crate::riemann::exact::RiemannSolution;
+use crate::run::output::budget_summaries;
 use rayon::prelude::*;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 
-impl super::CheckParams for Params {
-    fn check(&self) -> Result<(), String> {
-        super::need_two("refinement", self.refinement.len())
+/// The study of kind `shock-tube`.
+pub struct ShockTube;
+
+impl super::Study for ShockTube {
+    const KIND: &'static str = "shock-tube";
+    type Params = Params;
+
+    fn validate(p: &Params) -> Result<(), String> {
+        super::need_two("refinement", p.refinement.len())
+    }
+
+    fn run(p: &Params, _name: &str) -> Result<StudyResult, String> {
+        run(p)
     }
 }
 
@@ -27,25 +39,34 @@ impl super::CheckParams for Params {
 #[serde(deny_unknown_fields, default)]
 pub struct Params {
     /// Scheme variants (names as `gspm run` writes them, e.g. `gspm-muscl`).
-    pub variants: Vec<String>,
+    pub variants: Vec<SchemeOptions>,
     /// Variants of the refinement study.
-    pub refinement_variants: Vec<String>,
+    pub refinement_variants: Vec<SchemeOptions>,
     /// Refinement factors `k` (`N = 400 k`).
     pub refinement: Vec<usize>,
     /// Smoothing lengths of the sensitivity table (at `N = 400`).
     pub h_values: Vec<f64>,
     /// Variants of the sensitivity table.
-    pub h_variants: Vec<String>,
+    pub h_variants: Vec<SchemeOptions>,
+}
+
+/// The paper forms of SPH and GSPM.
+fn paper_sph_and_gspm() -> Vec<SchemeOptions> {
+    use crate::methods::Scheme;
+    vec![
+        SchemeOptions::paper(Scheme::Sph),
+        SchemeOptions::paper(Scheme::Gspm),
+    ]
 }
 
 impl Default for Params {
     fn default() -> Self {
         Self {
-            variants: vec!["sph".into(), "gspm".into()],
-            refinement_variants: vec!["sph".into(), "gspm".into()],
+            variants: paper_sph_and_gspm(),
+            refinement_variants: paper_sph_and_gspm(),
             refinement: vec![1, 2, 4, 8, 16],
             h_values: vec![0.0075, 0.01, 0.015, 0.02, 0.03],
-            h_variants: vec!["sph".into(), "gspm".into()],
+            h_variants: paper_sph_and_gspm(),
         }
     }
 }
@@ -57,9 +78,8 @@ struct Case {
     metrics: Option<ShockMetrics>,
 }
 
-fn run_case(variant: &str, scene: &RiemannScene) -> Result<Case, String> {
-    let options = parse_variant(variant)?;
-    let record = run_riemann_scene(scene, options, &[], SearchMethod::Sorted);
+fn run_case(variant: &SchemeOptions, scene: &RiemannScene) -> Result<Case, String> {
+    let record = scene.run(*variant, &[], SearchMethod::Sorted);
     let metrics = match (&record.final_state, scene.exact()) {
         (Some(state), Ok(sol)) => Some(measure(
             state,
@@ -72,7 +92,7 @@ fn run_case(variant: &str, scene: &RiemannScene) -> Result<Case, String> {
         _ => None,
     };
     Ok(Case {
-        variant: variant.into(),
+        variant: variant.to_string(),
         record,
         metrics,
     })
@@ -340,7 +360,7 @@ fn window_series(c: &Case, q: &str, window: (f64, f64)) -> Option<Series> {
 
 /// Run `variant` on each scene of `jobs`, in parallel.
 fn run_all<K: Sync>(
-    jobs: &[(String, K)],
+    jobs: &[(SchemeOptions, K)],
     scene: impl Fn(&K) -> RiemannScene + Sync,
 ) -> Vec<Result<Case, String>> {
     jobs.par_iter()
@@ -351,10 +371,10 @@ fn run_all<K: Sync>(
 /// L1(rho) and the TV excess for each smoothing length and variant.
 fn h_sensitivity_section(r: &mut Report, p: &Params, scene: &RiemannScene) -> Result<(), String> {
     r.push("## Sensitivity to h (N = 400)\n\nL1(rho) in the window / TV excess of rho; the default is h = 0.015. The window shrinks as h grows (it keeps 2h clear of the end waves).\n\n");
-    let jobs: Vec<(String, f64)> = p
+    let jobs: Vec<(SchemeOptions, f64)> = p
         .h_variants
         .iter()
-        .flat_map(|v| p.h_values.iter().map(move |&h| (v.clone(), h)))
+        .flat_map(|v| p.h_values.iter().map(move |&h| (*v, h)))
         .collect();
     let results = run_all(&jobs, |h| RiemannScene {
         h: *h,
@@ -401,20 +421,24 @@ fn refinement_section(r: &mut Report, p: &Params) -> Result<(), String> {
         "\n## Refinement N = 400 k, k = {:?}\n\nh and dt scale by 1/k (`gspm run shock-tube --particles N`). Order: least-squares slope of log L1 against log h with its 95 % confidence interval (Student t), then the pairwise orders.\n\n",
         p.refinement
     ));
-    let jobs: Vec<(String, usize)> = p
+    let jobs: Vec<(SchemeOptions, usize)> = p
         .refinement_variants
         .iter()
-        .flat_map(|v| p.refinement.iter().map(move |&k| (v.clone(), k)))
+        .flat_map(|v| p.refinement.iter().map(move |&k| (*v, k)))
         .collect();
     let results = run_all(&jobs, |k| RiemannScene::paper(*k));
     let mut by_variant: BTreeMap<String, Vec<(usize, Case)>> = BTreeMap::new();
     for ((v, k), result) in jobs.iter().zip(results) {
-        by_variant.entry(v.clone()).or_default().push((*k, result?));
+        by_variant
+            .entry(v.to_string())
+            .or_default()
+            .push((*k, result?));
     }
     let mut rows = Vec::new();
     let mut work_rows = Vec::new();
     let mut chart_series = Vec::new();
-    for v in &p.refinement_variants {
+    for v in p.refinement_variants.iter().map(SchemeOptions::to_string) {
+        let v = &v;
         let runs = &by_variant[v];
         work_rows.extend(runs.iter().map(|(k, c)| work_row(v, *k, c)));
         let ok: Vec<&(usize, Case)> = runs.iter().filter(|(_, c)| c.metrics.is_some()).collect();

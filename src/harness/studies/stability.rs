@@ -19,35 +19,54 @@
 //! results do not depend on the number of threads.
 
 use super::StudyResult;
-use crate::harness::cases::{parse_variant, variant_name};
 use crate::harness::class_grid::{Cell, ClassGrid, ColumnGroup, Row, RowGroup, render_grid};
 use crate::harness::report::{Report, round6, table};
-use crate::integrator::run::RunSpec;
-use crate::problems::riemann_tube::measure::{measure, total_variation};
 use crate::harness::stability::{Breakdown, Classification, RunClass, classify, short};
 use crate::integrator::TimeStep;
+use crate::integrator::run::RunSpec;
 use crate::material::GasMaterial;
-use crate::neighbors::SearchMethod;
-use crate::riemann::exact::RiemannSolution;
-use crate::problems::disorder::jitter;
-use crate::problems::riemann_tube::{Layout, RiemannScene};
 use crate::methods::{ArtificialViscosity, SchemeOptions};
+use crate::neighbors::SearchMethod;
+use crate::problems::disorder::jitter;
+use crate::problems::riemann_tube::measure::{measure, total_variation};
+use crate::problems::riemann_tube::{Layout, RiemannScene};
+use crate::riemann::exact::RiemannSolution;
+use crate::run::SceneName;
 use rayon::prelude::*;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
-impl super::CheckParams for Params {}
+/// The study of kind `stability`.
+pub struct Stability;
+
+impl super::Study for Stability {
+    const KIND: &'static str = "stability";
+    type Params = Params;
+
+    fn validate(p: &Params) -> Result<(), String> {
+        check_params(p)?;
+        variants_of(p)?;
+        for name in &p.problems {
+            problem(name.name(), p.toro_per_unit)?;
+        }
+        Ok(())
+    }
+
+    fn run(p: &Params, _name: &str) -> Result<StudyResult, String> {
+        run(p)
+    }
+}
 
 /// Parameters of the study.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Params {
     /// Problems: `shock-tube`, `toro-1` ... `toro-5`.
-    pub problems: Vec<String>,
+    pub problems: Vec<SceneName>,
     /// Scheme variants (names as `gspm run` writes them); each is also run with its artificial
     /// viscosity switched (on where the variant has none, off where it has).
-    pub families: Vec<String>,
+    pub families: Vec<SchemeOptions>,
     /// Particles per unit length of the Toro tests.
     pub toro_per_unit: usize,
     /// CFL numbers of the time-step sweep (ascending).
@@ -65,8 +84,11 @@ pub struct Params {
 impl Default for Params {
     fn default() -> Self {
         Self {
-            problems: vec!["shock-tube".into()],
-            families: vec!["sph".into(), "gspm".into()],
+            problems: vec![SceneName::ShockTube],
+            families: vec![
+                SchemeOptions::paper(crate::methods::Scheme::Sph),
+                SchemeOptions::paper(crate::methods::Scheme::Gspm),
+            ],
             toro_per_unit: 100,
             cfl: vec![0.1, 0.2, 0.4, 0.8],
             h_over_dx: vec![1.0, 1.5, 2.0],
@@ -313,14 +335,13 @@ fn run_setting(p: &Problem, options: SchemeOptions, s: &Setting, tv_limit: f64) 
 }
 
 /// A variant and its artificial-viscosity twin.
-fn with_twin(name: &str) -> Result<[(String, SchemeOptions); 2], String> {
-    let options = parse_variant(name)?;
+fn with_twin(options: SchemeOptions) -> [(String, SchemeOptions); 2] {
     let mut twin = options;
     twin.viscosity = match options.viscosity {
         Some(_) => None,
         None => Some(ArtificialViscosity::default()),
     };
-    Ok([(name.to_string(), options), (variant_name(&twin), twin)])
+    [(options.to_string(), options), (twin.to_string(), twin)]
 }
 
 /// Runs at one swept value: one per seed (disorder > 0) or one.
@@ -518,7 +539,7 @@ fn seeds_of(p: &Params, sweep: Sweep, value: f64) -> Vec<u64> {
 fn variants_of(p: &Params) -> Result<Vec<Variant>, String> {
     let mut variants: Vec<Variant> = Vec::new();
     for (f, family) in p.families.iter().enumerate() {
-        for (name, options) in with_twin(family)? {
+        for (name, options) in with_twin(*family) {
             if variants.iter().any(|(n, _, _)| *n == name) {
                 return Err(format!(
                     "variant '{name}' appears twice (families and twins)"
@@ -544,7 +565,7 @@ impl<'a> Study<'a> {
         let problems: Vec<(String, Problem)> = p
             .problems
             .iter()
-            .map(|n| problem(n, p.toro_per_unit).map(|pr| (n.clone(), pr)))
+            .map(|n| problem(n.name(), p.toro_per_unit).map(|pr| (n.name().to_string(), pr)))
             .collect::<Result<_, _>>()?;
         let variants = variants_of(p)?;
         let mut jobs: BTreeMap<JobKey, Setting> = BTreeMap::new();
@@ -650,7 +671,6 @@ impl<'a> Study<'a> {
 
 /// Run the study.
 pub fn run(p: &Params) -> Result<StudyResult, String> {
-    check_params(p)?;
     let s = Study::run(p)?;
     let mut r = Report::new();
     let counts = run_counts(&mut r, &s.results);
@@ -819,7 +839,13 @@ fn maps_section(r: &mut Report, s: &Study, all_points: &[Vec<Points>]) {
          cell shows the worst seed). Outlined: the problem's base setting. Hover a cell for the \
          numbers.\n\n",
     );
-    for (f, family) in s.p.families.iter().enumerate() {
+    for (f, family) in
+        s.p.families
+            .iter()
+            .map(SchemeOptions::to_string)
+            .enumerate()
+    {
+        let family = family.as_str();
         let grid = family_grid(s, all_points, f, family);
         let file = format!("stability-{}.svg", file_stem(family));
         r.push(&format!(
@@ -1206,17 +1232,17 @@ mod tests {
 
     #[test]
     fn twins_switch_the_viscosity() {
-        let [a, b] = with_twin("sph").unwrap();
+        let [a, b] = with_twin("sph".parse().unwrap());
         assert_eq!((a.0.as_str(), b.0.as_str()), ("sph", "sph-noav"));
-        let [_, b] = with_twin("gspm-conservative+summation").unwrap();
+        let [_, b] = with_twin("gspm-conservative+summation".parse().unwrap());
         assert_eq!(b.0, "gspm-conservative+av+summation");
     }
 
     #[test]
     fn results_do_not_depend_on_the_thread_count() {
         let p = Params {
-            problems: vec!["shock-tube".into(), "toro-1".into()],
-            families: vec!["sph".into()],
+            problems: vec![SceneName::ShockTube, SceneName::Toro1],
+            families: vec!["sph".parse().unwrap()],
             toro_per_unit: 40,
             cfl: vec![0.2, 1.5],
             h_over_dx: vec![0.75, 2.0],

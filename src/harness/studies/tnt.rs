@@ -4,30 +4,43 @@
 //! L1 errors and their observed orders; the sensitivity to the burn model.
 
 use super::StudyResult;
+use crate::harness::plot::{Chart, Series, SeriesStyle};
+use crate::harness::report::{OrderCells, Report, fixed, joined, round6, sci};
+use crate::harness::tnt_case::run_record;
+use crate::integrator::run::RunRecord;
+use crate::material::BurnSoundSpeed;
+use crate::methods::registry::{self, names};
+use crate::methods::{MethodName, SchemeOptions, parse_method};
+use crate::neighbors::SearchMethod;
+use crate::particles::Particles;
+use crate::problems::Problem;
+use crate::problems::tnt_slab::TntSlab;
 use crate::problems::tnt_slab::measure::{
     DetonationMetrics, EnergyBudget, EnergySources, energy_sources, exact_flat_top_width,
     exact_kinetic_energy, measure, weak_detonation,
 };
-use crate::harness::plot::{Chart, Series, SeriesStyle};
-use crate::harness::report::{OrderCells, Report, fixed, joined, round6, sci};
-use crate::integrator::run::RunRecord;
-use crate::harness::tnt_case::run_record;
-use crate::material::BurnSoundSpeed;
-use crate::neighbors::SearchMethod;
-use crate::particles::Particles;
 use crate::problems::tnt_slab::reference::{
     CjState, DetonationReference, gamma3_cj_density, gamma3_cj_pressure,
 };
-use crate::problems::tnt_slab::TntSlab;
-use crate::methods::{GspmForm, Scheme, SchemeOptions};
 use rayon::prelude::*;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 
-impl super::CheckParams for Params {
-    fn check(&self) -> Result<(), String> {
-        super::need_two("order_refinement", self.order_refinement.len())?;
-        super::need_two("refinement", self.refinement.len())
+/// The study of kind `tnt-slab`.
+pub struct TntSlabStudy;
+
+impl super::Study for TntSlabStudy {
+    const KIND: &'static str = "tnt-slab";
+    type Params = Params;
+
+    fn validate(p: &Params) -> Result<(), String> {
+        super::need_two("order_refinement", p.order_refinement.len())?;
+        super::need_two("refinement", p.refinement.len())?;
+        check(p)
+    }
+
+    fn run(p: &Params, name: &str) -> Result<StudyResult, String> {
+        run(p, name)
     }
 }
 
@@ -43,16 +56,16 @@ pub struct Params {
     /// metrics.
     pub snapshots: Vec<f64>,
     /// Variants of the main comparison: `sph`, `cspm`, `gspm`, `gspm-conservative`.
-    pub variants: Vec<String>,
+    pub variants: Vec<MethodName>,
     /// Particle counts of the particle-number study.
     pub refinement: Vec<usize>,
     /// Variants of the particle-number study (figures 15-18 are drawn for the first).
-    pub refinement_variants: Vec<String>,
+    pub refinement_variants: Vec<MethodName>,
     /// Particle counts of the order study of the other variants.
     pub order_refinement: Vec<usize>,
     /// Variants whose L1 orders are measured on `order_refinement` (besides
     /// `refinement_variants` on `refinement`).
-    pub order_variants: Vec<String>,
+    pub order_variants: Vec<MethodName>,
     /// Times of the peak histories (s), figures 15-18.
     pub peak_times: Vec<f64>,
     /// Particles of the burn-model sensitivity runs (0: none).
@@ -69,13 +82,11 @@ impl Default for Params {
             particles: 1000,
             t_end: 14.4e-6,
             snapshots: vec![4e-6, 12e-6],
-            variants: ["sph", "cspm", "gspm", "gspm-conservative"]
-                .map(String::from)
-                .to_vec(),
+            variants: names(&["sph", "cspm", "gspm", "gspm-conservative"]),
             refinement: vec![250, 500, 1000, 2000, 4000],
-            refinement_variants: vec!["gspm".into()],
+            refinement_variants: names(&["gspm"]),
             order_refinement: vec![250, 500, 1000, 2000],
-            order_variants: ["gspm-conservative", "sph"].map(String::from).to_vec(),
+            order_variants: names(&["gspm-conservative", "sph"]),
             peak_times: (1..=14).map(|k| k as f64 * 1e-6).collect(),
             sensitivity_particles: 500,
             sensitivity_burn_cells: vec![0.75, 3.0],
@@ -84,33 +95,15 @@ impl Default for Params {
     }
 }
 
-/// Scheme options of a variant name (`gspm-conservative` is GSPM with the conservative form);
-/// `h` evolves by eq. (28).
+/// The method of a name as the slab runs it (`h` evolved by eq. 28; see [`Problem::method`]).
 pub fn variant_options(name: &str) -> Result<SchemeOptions, String> {
-    let (scheme, conservative) = match name {
-        "sph" => (Scheme::Sph, false),
-        "cspm" => (Scheme::Cspm, false),
-        "gspm" => (Scheme::Gspm, false),
-        "gspm-conservative" => (Scheme::Gspm, true),
-        other => {
-            return Err(format!(
-                "unknown variant '{other}' (known: sph, cspm, gspm, gspm-conservative)"
-            ));
-        }
-    };
-    let mut o = TntSlab::options(scheme);
-    if conservative {
-        o.gspm_form = GspmForm::Conservative;
-    }
-    Ok(o)
+    let method = parse_method(name).map_err(|e| e.to_string())?;
+    Ok(TntSlab::default().method(method))
 }
 
+/// The chart label of a method name (the registry's).
 fn label(variant: &str) -> String {
-    match variant {
-        "gspm-conservative" => "GSPM (conservative)".into(),
-        "gspm" => "GSPM (paper)".into(),
-        other => other.to_uppercase(),
-    }
+    variant_options(variant).map_or_else(|_| variant.to_uppercase(), |m| registry::label(&m))
 }
 
 /// One run of the study.
@@ -156,14 +149,6 @@ fn check(p: &Params) -> Result<(), String> {
             ));
         }
     }
-    for v in p
-        .variants
-        .iter()
-        .chain(&p.refinement_variants)
-        .chain(&p.order_variants)
-    {
-        variant_options(v)?;
-    }
     for &n in p
         .refinement
         .iter()
@@ -198,7 +183,7 @@ fn scene_at(p: &Params, n: usize) -> TntSlab {
 }
 
 /// A family of the particle-number and order studies: a variant and its particle counts.
-type Family<'a> = (&'a String, &'a Vec<usize>);
+type Family<'a> = (&'a MethodName, &'a Vec<usize>);
 
 fn families(p: &Params) -> Vec<Family<'_>> {
     p.refinement_variants
@@ -281,7 +266,7 @@ fn main_and_refinement_jobs(p: &Params, main_scene: &TntSlab) -> Vec<Job> {
         .variants
         .iter()
         .map(|v| Job {
-            variant: v.clone(),
+            variant: v.to_string(),
             scene: main_scene.clone(),
             snapshots: all_times.clone(),
             tag: "main",
@@ -293,7 +278,7 @@ fn main_and_refinement_jobs(p: &Params, main_scene: &TntSlab) -> Vec<Job> {
                 continue;
             }
             jobs.push(Job {
-                variant: v.clone(),
+                variant: v.to_string(),
                 scene: scene_at(p, n),
                 snapshots: sorted_times(p.peak_times.clone()),
                 tag: "refinement",
@@ -357,7 +342,6 @@ fn run_jobs(mut jobs: Vec<Job>) -> Vec<Done> {
 
 /// Run the study.
 pub fn run(p: &Params, name: &str) -> Result<StudyResult, String> {
-    check(p)?;
     let s = Study::new(p, name)?;
     let mut r = Report::new();
     setup_section(&s, &mut r);
@@ -495,7 +479,7 @@ fn main_comparison_section(s: &Study, r: &mut Report) -> BTreeMap<String, Energy
         r.metric(format!("{v}.failed"), 0.0);
         let (row, budget) = main_run(s, r, v, d);
         rows.push(row);
-        budgets.insert(v.clone(), budget);
+        budgets.insert(v.to_string(), budget);
     }
     main_table(s, r, &rows);
     budgets
@@ -796,7 +780,7 @@ fn energy_charts(
     let drift_series = p
         .variants
         .iter()
-        .filter_map(|v| budgets.get(v).map(|b| (v, b)))
+        .filter_map(|v| budgets.get(v.as_str()).map(|b| (v, b)))
         .map(|(v, b)| {
             let st = stride(b.time.len());
             let e0 = b.total_per_mass[0];
@@ -880,9 +864,9 @@ fn energy_sources_section(
         if d.record.failure.is_some() {
             continue;
         }
-        if let Some((row, rates)) = energy_sources_row(s, r, v, d, &budgets[v]) {
+        if let Some((row, rates)) = energy_sources_row(s, r, v, d, &budgets[v.as_str()]) {
             rows.push(row);
-            source_summary.insert(v.clone(), rates);
+            source_summary.insert(v.to_string(), rates);
         }
     }
     let exact_rate =
@@ -1560,6 +1544,8 @@ fn reading_convergence(m: &Metrics) -> String {
 mod tests {
     use super::*;
     use crate::harness::catalog;
+    use crate::harness::studies::Study;
+    use crate::methods::{GspmForm, Scheme};
 
     #[test]
     fn variant_names() {
@@ -1571,16 +1557,13 @@ mod tests {
         );
         assert!(c.evolve_smoothing_length);
         assert!(variant_options("gspm-fast").is_err());
-        let bad = Params {
-            variants: vec!["nope".into()],
-            ..Params::default()
-        };
-        assert!(run(&bad, "x").is_err());
+        let bad = toml::from_str::<Params>("variants = [\"nope\"]").unwrap_err();
+        assert!(bad.to_string().contains("'nope'"), "{bad}");
         let late = Params {
             snapshots: vec![20e-6],
             ..Params::default()
         };
-        assert!(run(&late, "x").unwrap_err().contains("t_end"));
+        assert!(TntSlabStudy::validate(&late).unwrap_err().contains("t_end"));
     }
 
     #[test]

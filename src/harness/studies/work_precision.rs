@@ -15,23 +15,39 @@
 //! *not reached* (no extrapolation).
 
 use super::StudyResult;
-use crate::harness::cases::parse_variant;
-use crate::measure::order::observed_order;
 use crate::harness::plot::{Chart, Series, SeriesStyle};
 use crate::harness::report::{Report, round6};
-use crate::integrator::run::RunSpec;
-use crate::problems::riemann_tube::measure::measure;
 use crate::harness::stability::short;
 use crate::integrator::TimeStep;
+use crate::integrator::run::RunSpec;
 use crate::material::GasMaterial;
+use crate::measure::order::observed_order;
+use crate::methods::MethodName;
+use crate::methods::SchemeOptions;
 use crate::neighbors::SearchMethod;
 use crate::problems::riemann_tube::RiemannScene;
-use crate::methods::SchemeOptions;
+use crate::problems::riemann_tube::measure::measure;
+use crate::run::SceneName;
 use serde::Deserialize;
 
-impl super::CheckParams for Params {
-    fn check(&self) -> Result<(), String> {
-        super::need_two("refinement", self.refinement.len())
+/// The study of kind `work-precision`.
+pub struct WorkPrecision;
+
+impl super::Study for WorkPrecision {
+    const KIND: &'static str = "work-precision";
+    type Params = Params;
+
+    fn validate(p: &Params) -> Result<(), String> {
+        super::need_two("refinement", p.refinement.len())?;
+        check_params(p)?;
+        for &scene in &p.scenes {
+            scene_case(scene, 1)?;
+        }
+        Ok(())
+    }
+
+    fn run(p: &Params, _name: &str) -> Result<StudyResult, String> {
+        run(p)
     }
 }
 
@@ -39,10 +55,10 @@ impl super::CheckParams for Params {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Params {
-    /// Scenes: `shock-tube` (and `tnt-slab` once that scene exists).
-    pub scenes: Vec<String>,
+    /// Scenes: `shock-tube`.
+    pub scenes: Vec<SceneName>,
     /// Scheme variants (names as `gspm run` writes them).
-    pub variants: Vec<String>,
+    pub variants: Vec<MethodName>,
     /// Refinement factors `k` (shock tube: `N = 400 k`, `h` and `dt` scaled by `1/k`).
     pub refinement: Vec<usize>,
     /// Accuracy levels of L1(rho) for the cheapest-scheme table (descending).
@@ -56,8 +72,8 @@ pub struct Params {
 impl Default for Params {
     fn default() -> Self {
         Self {
-            scenes: vec!["shock-tube".into()],
-            variants: vec!["sph".into(), "gspm".into()],
+            scenes: vec![SceneName::ShockTube],
+            variants: crate::methods::registry::names(&["sph", "gspm"]),
             refinement: vec![1, 2, 4],
             levels: vec![1e-2, 5e-3],
             min_timing_seconds: 0.1,
@@ -141,18 +157,15 @@ enum SceneCase {
     Riemann(RiemannScene),
 }
 
-fn scene_case(name: &str, k: usize) -> Result<SceneCase, String> {
+/// The scene `name` at refinement `k` (only the shock tube is measured here; another scene
+/// is one more arm that builds it and its L1(rho) against its exact reference).
+fn scene_case(name: SceneName, k: usize) -> Result<SceneCase, String> {
     match name {
-        "shock-tube" => Ok(SceneCase::Riemann(RiemannScene::paper(k))),
-        // Hook for the TNT slab (issue 6 asks for it): when `scenes::tnt_slab` exists, add an arm
-        // that builds the slab at 1000 k particles with its JWL material and measures L1(rho)
-        // against the C-J + Taylor-wave reference, and list "tnt-slab" in verification.
-        "tnt-slab" => Err(
-            "scene 'tnt-slab' is not available on this branch yet (see the hook in \
-             src/harness/studies/work_precision.rs)"
-                .into(),
-        ),
-        other => Err(format!("unknown scene '{other}' (known: shock-tube)")),
+        SceneName::ShockTube => Ok(SceneCase::Riemann(RiemannScene::paper(k))),
+        other => Err(format!(
+            "scene '{}' is not in this study (known: shock-tube)",
+            other.name()
+        )),
     }
 }
 
@@ -263,12 +276,11 @@ fn seconds_text(c: f64) -> String {
 
 /// Run the study.
 pub fn run(p: &Params) -> Result<StudyResult, String> {
-    check_params(p)?;
     let variants: Vec<(String, SchemeOptions)> = p
         .variants
         .iter()
-        .map(|v| parse_variant(v).map(|o| (v.clone(), o)))
-        .collect::<Result<_, _>>()?;
+        .map(|v| (v.to_string(), v.method()))
+        .collect();
     let mut r = Report::starting_with(
         "What each scheme costs for a given accuracy. Every variant runs over the resolutions; \
          each run gives L1(rho) in the scene's window and two costs from **the same run**: the pair \
@@ -286,14 +298,13 @@ pub fn run(p: &Params) -> Result<StudyResult, String> {
         p.max_repeats
     ));
     r.push(
-        "Scenes: the paper's shock tube (N = 400 k, h and dt scaled by 1/k). **TNT slab: not yet** \
-         — the `tnt-slab` scene is being built on another branch; this study has a hook for it \
-         (`scene_case` in `src/harness/studies/work_precision.rs`) and will list it in \
-         `verification/work-precision.toml` once it exists.\n\n",
+        "Scenes: the paper's shock tube (N = 400 k, h and dt scaled by 1/k). The TNT slab is not \
+         measured here: another scene is one more arm of `scene_case` in \
+         `src/harness/studies/work_precision.rs`.\n\n",
     );
-    for scene_name in &p.scenes {
-        let lines = run_lines(p, &variants, scene_name)?;
-        scene_section(&mut r, p, scene_name, &lines);
+    for &scene in &p.scenes {
+        let lines = run_lines(p, &variants, scene)?;
+        scene_section(&mut r, p, scene.name(), &lines);
     }
     Ok(r.finish())
 }
@@ -305,7 +316,7 @@ type Lines = Vec<(String, Vec<WorkPoint>)>;
 fn run_lines(
     p: &Params,
     variants: &[(String, SchemeOptions)],
-    scene_name: &str,
+    scene_name: SceneName,
 ) -> Result<Lines, String> {
     let cases: Vec<(usize, SceneCase)> = p
         .refinement
@@ -653,11 +664,16 @@ mod tests {
     }
 
     #[test]
-    fn the_tnt_hook_says_what_is_missing() {
-        let Err(e) = scene_case("tnt-slab", 1) else {
-            panic!("tnt-slab should not exist on this branch")
+    fn scenes_other_than_the_shock_tube_are_refused_at_load() {
+        let Err(e) = scene_case(SceneName::TntSlab, 1) else {
+            panic!("the study measures the shock tube only")
         };
-        assert!(e.contains("not available"));
-        assert!(scene_case("nope", 1).is_err());
+        assert!(e.contains("tnt-slab") && e.contains("not in this study"), "{e}");
+        assert!(toml::from_str::<Params>("scenes = [\"nope\"]").is_err());
+        let p = Params {
+            scenes: vec![SceneName::Toro1],
+            ..Params::default()
+        };
+        assert!(<WorkPrecision as super::super::Study>::validate(&p).is_err());
     }
 }
