@@ -9,11 +9,11 @@
 //! `cargo bench --bench rates`.
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use gspm::harness::cases::run_riemann_scene;
 use gspm::material::{GasMaterial, Material};
 use gspm::methods::{RateInputs, Rates, Scheme, SchemeOptions, Workspace, evaluate};
 use gspm::neighbors::{NeighborSearch, Neighbours, SearchMethod};
 use gspm::particles::Particles;
+use gspm::problems::Problem;
 use gspm::problems::riemann_tube::RiemannScene;
 use std::hint::black_box;
 use std::time::Duration;
@@ -29,8 +29,7 @@ fn initial(k: usize) -> (Particles, GasMaterial, f64) {
 fn developed(k: usize, t: f64) -> (Particles, GasMaterial, f64) {
     let mut scene = RiemannScene::paper(k);
     scene.t_end = t;
-    let record = run_riemann_scene(
-        &scene,
+    let record = scene.run(
         SchemeOptions::paper(Scheme::Gspm),
         &[],
         SearchMethod::Sorted,

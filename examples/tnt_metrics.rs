@@ -1,6 +1,6 @@
 //! Print every metric of the TNT-slab study (`verification/tnt-slab.toml`), the numbers its
 //! gates and claims refer to: `cargo run --release --example tnt_metrics [quick]`.
-use gspm::harness::{catalog, verify};
+use gspm::verify::{self, catalog};
 
 fn main() {
     let quick = std::env::args().nth(1).as_deref() == Some("quick");

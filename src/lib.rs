@@ -15,13 +15,15 @@
 //! 5. [`run`]: what a run is asked ([`run::RunRequest`]) and what it hands back;
 //! 6. [`problems`]: each scene with its particles, material, exact reference, measurements,
 //!    validation and its case of `gspm run`;
-//! 7. [`harness`]: runs, studies, reports, the catalog and performance; the binary's command
-//!    line sits on top.
+//! 7. [`report`]: the report builder, markdown tables and SVG charts;
+//! 8. [`verify`]: the catalog, its studies ([`verify::studies`]), gates and claims;
+//! 9. [`performance`]: the hot path timed on this machine.
+//!
+//! The binary's command line (`src/cli/`, one file per subcommand) sits on top.
 #![warn(missing_docs)]
 
 pub mod eos;
 pub mod failure;
-pub mod harness;
 pub mod integrator;
 pub mod kernel;
 pub mod material;
@@ -30,6 +32,9 @@ pub mod methods;
 pub mod neighbors;
 pub mod parallel;
 pub mod particles;
+pub mod performance;
 pub mod problems;
+pub mod report;
 pub mod riemann;
 pub mod run;
+pub mod verify;

@@ -21,7 +21,7 @@ pub(super) struct PerformanceArgs {
 
 pub(super) fn performance(args: PerformanceArgs) -> Result<i32> {
     prepare_out(&args.out)?;
-    let report = gspm::harness::performance::run(args.quick, !args.no_verify)?;
+    let report = gspm::performance::run(args.quick, !args.no_verify)?;
     write_atomic(&args.out.join("performance.md"), report.markdown.as_bytes())?;
     for (file, svg) in &report.charts {
         write_atomic(&args.out.join(file), svg.as_bytes())?;

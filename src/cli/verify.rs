@@ -3,7 +3,7 @@
 use super::{BadInput, EXIT_FAILED, prepare_out};
 use anyhow::Result;
 use clap::Args;
-use gspm::harness::{catalog, verify};
+use gspm::verify::{self, catalog};
 use std::path::PathBuf;
 
 #[derive(Args)]

@@ -1,5 +1,7 @@
-//! Measurements that do not depend on the problem: error norms over particles and observed
-//! orders of convergence with their confidence intervals.
+//! Measurements that do not depend on the problem: error norms over particles, observed
+//! orders of convergence with their confidence intervals, and the classification of a run
+//! (ok, oscillatory, broke down).
 
 pub mod norms;
 pub mod order;
+pub mod stability;

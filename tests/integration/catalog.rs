@@ -1,7 +1,7 @@
 //! The quick catalog as the accuracy gate, and golden snapshots of every study's summary.
 
-use gspm::harness::catalog::default_dir;
-use gspm::harness::verify::{VerifyOutcome, evaluate_catalog};
+use gspm::verify::catalog::default_dir;
+use gspm::verify::{VerifyOutcome, evaluate_catalog};
 use std::sync::OnceLock;
 
 /// The quick catalog, evaluated once for all tests of this module.

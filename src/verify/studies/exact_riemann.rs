@@ -3,7 +3,7 @@
 //! Rankine-Hugoniot and isentropic relations over seeded random states, and mirror symmetry.
 
 use super::StudyResult;
-use crate::harness::report::{Report, round6, sci};
+use crate::report::{Report, round6, sci};
 use crate::riemann::exact::{GasState, RiemannSolution, Wave, solve};
 use serde::Deserialize;
 

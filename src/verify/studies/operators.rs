@@ -3,11 +3,11 @@
 //! orders; plus linear exactness on every layout.
 
 use super::StudyResult;
-use crate::harness::report::{OrderCells, Report, sci};
 use crate::measure::norms::error_norms;
 use crate::methods::Scheme;
 use crate::methods::operators::estimate;
 use crate::neighbors::{NeighborSearch, PairList, SearchMethod};
+use crate::report::{OrderCells, Report, sci};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 
@@ -100,7 +100,7 @@ fn layout(kind: &str, n: usize, p: &Params) -> (Vec<f64>, Vec<f64>) {
 /// Run the study.
 pub fn run(p: &Params) -> Result<StudyResult, String> {
     let mut r = Report::starting_with(format!(
-        "Static estimates (`src/operators.rs`) of f = sin(pi x) + x^2 / 2 and its derivative on [-1, 1]. Layouts: \
+        "Static estimates (`src/methods/operators.rs`) of f = sin(pi x) + x^2 / 2 and its derivative on [-1, 1]. Layouts: \
          *uniform* (cell centres), *jittered* (each particle moved by up to {} of its cell, seed {}), *graded* \
          (x = xi + {} sin(pi xi)/pi, spacing ratio {:.1}). Volumes are the cells between midpoints, h = {} times \
          the mean spacing 2/N. *boundary* = particles within 2h of an end, *interior* = the rest. Orders: \

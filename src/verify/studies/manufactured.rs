@@ -3,7 +3,6 @@
 //! scales with dx.
 
 use super::StudyResult;
-use crate::harness::report::{Report, joined, sci};
 use crate::integrator::TimeStep;
 use crate::integrator::run::{RunSpec, run_forced};
 use crate::material::GasMaterial;
@@ -12,6 +11,7 @@ use crate::measure::order::observed_order;
 use crate::methods::SchemeOptions;
 use crate::neighbors::SearchMethod;
 use crate::problems::manufactured::ManufacturedScene;
+use crate::report::{Report, joined, sci};
 use rayon::prelude::*;
 use serde::Deserialize;
 
@@ -146,7 +146,7 @@ fn run_one(series: &Series, n: usize, p: &Params) -> Result<[f64; 3], String> {
 /// Run the study.
 pub fn run(p: &Params) -> Result<StudyResult, String> {
     let mut r = Report::starting_with(format!(
-        "The smooth manufactured flow of `src/reference/manufactured.rs` (10 % strain, 10 % energy variation, \
+        "The smooth manufactured flow of `src/problems/manufactured/reference.rs` (10 % strain, 10 % energy variation, \
          gamma = 1.4, p ~ 1) with its momentum and energy sources added to every interior particle, on [0, 1] with \
          ghost particles beyond both ends that carry the exact solution (re-imposed before every rate \
          evaluation). Continuity holds exactly, so fixed masses and summation density are consistent with it. \

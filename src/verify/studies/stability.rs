@@ -15,21 +15,21 @@
 //!
 //! The base setting is the scene's own (the shock tube: the paper's `h = 0.015`, `dt = 0.005`;
 //! a Toro test: `h = 1.5 dx` and its step). Every run is classified by
-//! [`crate::harness::stability::classify`]. Runs are independent and deterministic, so the
+//! [`crate::measure::stability::classify`]. Runs are independent and deterministic, so the
 //! results do not depend on the number of threads.
 
 use super::StudyResult;
-use crate::harness::class_grid::{Cell, ClassGrid, ColumnGroup, Row, RowGroup, render_grid};
-use crate::harness::report::{Report, round6, table};
-use crate::harness::stability::{Breakdown, Classification, RunClass, classify, short};
 use crate::integrator::TimeStep;
 use crate::integrator::run::RunSpec;
 use crate::material::GasMaterial;
+use crate::measure::stability::{Breakdown, Classification, RunClass, classify, short};
 use crate::methods::{ArtificialViscosity, SchemeOptions};
 use crate::neighbors::SearchMethod;
 use crate::problems::disorder::jitter;
 use crate::problems::riemann_tube::measure::{measure, total_variation};
 use crate::problems::riemann_tube::{Layout, RiemannScene};
+use crate::report::class_grid::{Cell, ClassGrid, ColumnGroup, Row, RowGroup, render_grid};
+use crate::report::{Report, round6, table};
 use crate::riemann::exact::RiemannSolution;
 use crate::run::SceneName;
 use rayon::prelude::*;
@@ -710,7 +710,7 @@ fn run_counts(r: &mut Report, results: &BTreeMap<JobKey, Outcome>) -> Counts {
                 o.class
                     .breakdown
                     .as_ref()
-                    .is_some_and(|b| b.cause == crate::harness::stability::PANIC_CAUSE)
+                    .is_some_and(|b| b.cause == crate::measure::stability::PANIC_CAUSE)
             })
             .count(),
     };
@@ -1185,7 +1185,7 @@ fn intro(
     md.push_str(
         "\nReproduce a base run: `gspm run <problem> --scheme <scheme> [options] --out DIR` (Toro \
          tests with `--particles <per unit>`); a swept one with `--dt` and `--h` as the table \
-         implies. Disordered layouts exist only inside the study (`src/scenes/disorder.rs`).\n\n",
+         implies. Disordered layouts exist only inside the study (`src/problems/disorder.rs`).\n\n",
     );
     md
 }

@@ -1,9 +1,45 @@
 //! Small helpers for markdown reports: tables and number formatting, and the report builder
 //! that the studies' sections share.
 
-use super::plot::{Chart, render_svg};
-use super::studies::{StudyResult, record_order};
+pub mod class_grid;
+pub mod plot;
+
 use crate::measure::order::{OrderFit, observed_order};
+use plot::{Chart, render_svg};
+
+/// What a study produces.
+#[derive(Debug, Clone, Default)]
+pub struct StudyResult {
+    /// Named figures that gates and claims refer to.
+    pub metrics: BTreeMap<String, f64>,
+    /// The report body (markdown, without the gate table, which `verify` adds).
+    pub markdown: String,
+    /// `(file name, SVG text)` of the charts the report links.
+    pub charts: Vec<(String, String)>,
+    /// A rounded, deterministic summary for golden snapshots.
+    pub golden: serde_json::Value,
+}
+
+/// Record an order fit under `key`: the slope and its 95 % interval in `metrics`
+/// (`key`, `key.ci_low`, `key.ci_high`), the rounded triple in `golden`; returns the interval
+/// (NaN when there are too few points for one).
+pub(crate) fn record_order(
+    metrics: &mut BTreeMap<String, f64>,
+    golden: &mut serde_json::Map<String, serde_json::Value>,
+    key: String,
+    fit: &crate::measure::order::OrderFit,
+) -> (f64, f64) {
+    let (lo, hi) = fit.ci95.unwrap_or((f64::NAN, f64::NAN));
+    metrics.insert(format!("{key}.ci_low"), lo);
+    metrics.insert(format!("{key}.ci_high"), hi);
+    metrics.insert(key.clone(), fit.slope);
+    golden.insert(
+        key,
+        serde_json::json!([round6(fit.slope), round6(lo), round6(hi)]),
+    );
+    (lo, hi)
+}
+
 use std::collections::BTreeMap;
 
 /// A markdown table from a header and rows.

@@ -15,22 +15,9 @@ pub mod stability;
 pub mod tnt;
 pub mod work_precision;
 
+pub use crate::report::StudyResult;
 use serde::Deserialize;
 use serde::de::DeserializeOwned;
-use std::collections::BTreeMap;
-
-/// What a study produces.
-#[derive(Debug, Clone, Default)]
-pub struct StudyResult {
-    /// Named figures that gates and claims refer to.
-    pub metrics: BTreeMap<String, f64>,
-    /// The report body (markdown, without the gate table, which `verify` adds).
-    pub markdown: String,
-    /// `(file name, SVG text)` of the charts the report links.
-    pub charts: Vec<(String, String)>,
-    /// A rounded, deterministic summary for golden snapshots.
-    pub golden: serde_json::Value,
-}
 
 /// A study of the catalog: typed parameters in, metrics, a report and charts out.
 pub trait Study: 'static {
@@ -156,27 +143,6 @@ fn load<S: Study>(text: &str, full: toml::Table, quick: toml::Table) -> Result<L
         full: Box::new(Typed::<S>(typed(full, "parameters")?)),
         quick: Box::new(Typed::<S>(typed(quick, "quick")?)),
     })
-}
-
-/// Record an order fit under `key`: the slope and its 95 % interval in `metrics`
-/// (`key`, `key.ci_low`, `key.ci_high`), the rounded triple in `golden`; returns the interval
-/// (NaN when there are too few points for one).
-pub(crate) fn record_order(
-    metrics: &mut BTreeMap<String, f64>,
-    golden: &mut serde_json::Map<String, serde_json::Value>,
-    key: String,
-    fit: &crate::measure::order::OrderFit,
-) -> (f64, f64) {
-    use super::report::round6;
-    let (lo, hi) = fit.ci95.unwrap_or((f64::NAN, f64::NAN));
-    metrics.insert(format!("{key}.ci_low"), lo);
-    metrics.insert(format!("{key}.ci_high"), hi);
-    metrics.insert(key.clone(), fit.slope);
-    golden.insert(
-        key,
-        serde_json::json!([round6(fit.slope), round6(lo), round6(hi)]),
-    );
-    (lo, hi)
 }
 
 /// At least two resolutions, or an error naming `key`.

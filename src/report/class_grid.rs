@@ -5,7 +5,7 @@
 //! a short text (a breakdown's cause letter) and a tooltip. The SVG text depends only on the
 //! input, so it can be compared byte for byte.
 
-use super::stability::RunClass;
+use crate::measure::stability::RunClass;
 use std::fmt::Write;
 
 /// One cell.

@@ -4,9 +4,6 @@
 //! L1 errors and their observed orders; the sensitivity to the burn model.
 
 use super::StudyResult;
-use crate::harness::plot::{Chart, Series, SeriesStyle};
-use crate::harness::report::{OrderCells, Report, fixed, joined, round6, sci};
-use crate::harness::tnt_case::run_record;
 use crate::integrator::run::RunRecord;
 use crate::material::BurnSoundSpeed;
 use crate::methods::registry::{self, names};
@@ -22,6 +19,8 @@ use crate::problems::tnt_slab::measure::{
 use crate::problems::tnt_slab::reference::{
     CjState, DetonationReference, gamma3_cj_density, gamma3_cj_pressure,
 };
+use crate::report::plot::{Chart, Series, SeriesStyle};
+use crate::report::{OrderCells, Report, fixed, joined, round6, sci};
 use rayon::prelude::*;
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -329,7 +328,7 @@ fn run_jobs(mut jobs: Vec<Job>) -> Vec<Done> {
     jobs.into_par_iter()
         .map(|j| {
             let options = variant_options(&j.variant).expect("checked");
-            let record = run_record(&j.scene, options, &j.snapshots, SearchMethod::Sorted);
+            let record = j.scene.run(options, &j.snapshots, SearchMethod::Sorted);
             Done {
                 variant: j.variant,
                 scene: j.scene,
@@ -399,7 +398,7 @@ fn setup_section(s: &Study, r: &mut Report) {
     );
 }
 
-const MODELLING_CHOICES: &str = "**Modelling choices** (the paper is silent on them; `src/scenes/tnt_slab.rs`, `src/material.rs`):\n\n\
+const MODELLING_CHOICES: &str = "**Modelling choices** (the paper is silent on them; `src/problems/tnt_slab/mod.rs`, `src/material.rs`):\n\n\
      - *Programmed burn*: fronts leave x_d = 0 at t = 0 at D = 6930 m/s. Particle i burns with the linear ramp \
      F_i = clamp((D t - |X_i - x_d|)/w + 1/2, 0, 1) of its **initial** position X_i (a Lagrangian label: the \
      explosive ahead of the front is at rest, so nothing depends on how a scheme moves unburnt particles); \
@@ -416,10 +415,10 @@ const MODELLING_CHOICES: &str = "**Modelling choices** (the paper is silent on t
      Courant number (c + |v|) dt / h (about 0.03 at the C-J state) are the same at every N.\n\
      - *Schemes*: SPH as in Liu & Liu (summation density, Monaghan viscosity alpha = beta = 1); CSPM eqs 11-13 \
      (continuity density, no viscosity); GSPM (paper) eqs 18-23; GSPM (conservative) the pairwise antisymmetric \
-     exchange through p*, v* of `src/schemes/gspm.rs`. All-pairs and sorted neighbour searches give identical \
+     exchange through p*, v* of `src/methods/gspm.rs`. All-pairs and sorted neighbour searches give identical \
      pairs; the sorted one is used.\n\n";
 
-const MEASUREMENTS: &str = "**Measurements** (`src/harness/detonation_metrics.rs`): L1 (volume weighted) and L∞ of p, rho, v *behind the \
+const MEASUREMENTS: &str = "**Measurements** (`src/problems/tnt_slab/measure.rs`): L1 (volume weighted) and L∞ of p, rho, v *behind the \
      front* (|x| <= D t - 4 h0, two kernel supports behind each front, and clear of the free ends; nothing reaches \
      the ends before the fronts do, at 14.43 us) and over the *whole slab* (front included); peaks max p, max |v|, \
      max rho, max e over all particles; the front position where p falls through p_cj/2 searching from the ends, \
@@ -432,7 +431,7 @@ fn reference_text(s: &Study) -> String {
     let (cj, scene) = (s.cj, &s.main_scene);
     let (rho_p, p_p, c_p, _) = s.reference.plateau();
     format!(
-        "**Reference** (`src/reference/detonation.rs`): the C-J state of this JWL set on its Hugoniot, p_cj = {:.4} GPa, \
+        "**Reference** (`src/problems/tnt_slab/reference.rs`): the C-J state of this JWL set on its Hugoniot, p_cj = {:.4} GPa, \
          rho_cj = {:.1} kg/m^3, u_cj = {:.1} m/s, e_cj = {:.4e} J/kg, D_cj = {:.1} m/s; the Taylor wave along the \
          isentrope through it down to the plateau at rest, p = {:.4} GPa, rho = {:.1} kg/m^3, filling |x| < c t with \
          c = {:.1} m/s. The paper's 19.57 GPa and 2173 kg/m^3 are the gamma = 3 estimates rho0 D^2/4 = {:.4} GPa and \
@@ -1543,9 +1542,9 @@ fn reading_convergence(m: &Metrics) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::harness::catalog;
-    use crate::harness::studies::Study;
     use crate::methods::{GspmForm, Scheme};
+    use crate::verify::catalog;
+    use crate::verify::studies::Study;
 
     #[test]
     fn variant_names() {

@@ -3,12 +3,12 @@
 //! sensitivity to `h/dx`, and observed orders on a smooth field.
 
 use super::StudyResult;
-use crate::harness::plot::{Chart, Series, SeriesStyle};
-use crate::harness::report::{OrderCells, Report, round6, sci};
 use crate::methods::Scheme;
 use crate::problems::discontinuous_function::{
     Field, FunctionErrors, FunctionResult, FunctionScene, JUMP,
 };
+use crate::report::plot::{Chart, Series, SeriesStyle};
+use crate::report::{OrderCells, Report, round6, sci};
 use serde::Deserialize;
 
 /// The study of kind `discontinuous-function`.
@@ -68,7 +68,7 @@ pub fn run(p: &Params, name: &str) -> StudyResult {
          h = {} dx (the paper gives no h for this test; {} dx is the ratio it uses for the TNT \
          scene). Regions: *boundary* = the two particles nearest each end; *jump* = particles \
          within 2h of x = 0.5; *interior* = the rest. GSPM here is the static reading documented \
-         in `src/operators.rs`: interface values and positions of eqs 18-20 without motion; on \
+         in `src/methods/operators.rs`: interface values and positions of eqs 18-20 without motion; on \
          this uniform layout its derivative is identical to CSPM's.\n\n\
          Reproduce one column: `gspm run discontinuous-function --scheme S --particles {} --h-ratio {} --out DIR`.\n\n",
         p.particles,

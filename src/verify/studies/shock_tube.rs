@@ -3,8 +3,6 @@
 //! `N = 400 k` with observed L1 orders.
 
 use super::StudyResult;
-use crate::harness::plot::{Band, Chart, Series, SeriesStyle};
-use crate::harness::report::{OrderCells, Report, joined, round6, sci};
 use crate::integrator::run::RunRecord;
 use crate::methods::SchemeOptions;
 use crate::neighbors::SearchMethod;
@@ -12,6 +10,8 @@ use crate::particles::Particles;
 use crate::problems::Problem;
 use crate::problems::riemann_tube::RiemannScene;
 use crate::problems::riemann_tube::measure::{QUANTITIES, ShockMetrics, measure};
+use crate::report::plot::{Band, Chart, Series, SeriesStyle};
+use crate::report::{OrderCells, Report, joined, round6, sci};
 use crate::riemann::exact::RiemannSolution;
 use crate::run::output::budget_summaries;
 use rayon::prelude::*;
@@ -149,7 +149,7 @@ fn intro(scene: &RiemannScene, sol: &RiemannSolution) -> String {
          the same with limited linear reconstruction of the interface states; `gspm-interface-energy` = eq. 23 \
          with p* inside the sum; `gspm-conservative+summation` = pairwise antisymmetric exchange through p*, v* \
          with summation density; `gspm-conservative-muscl+summation` = that with the limited reconstruction \
-         (see `src/schemes/`).\n\n\
+         (see `src/methods/`).\n\n\
          Reproduce a row: `gspm run shock-tube --scheme <variant options> --out DIR` (e.g. \
          `--scheme gspm --reconstruction linear`, `--scheme gspm --gspm-form conservative --density summation`).\n\n",
         sol.p_star(),

@@ -4,14 +4,17 @@
 //! depend on the thread count. Every file is written atomically. A failed gate still writes
 //! its report; the caller turns [`VerifyOutcome::all_passed`] into the exit code.
 
-use super::catalog::{self, CatalogError, Check, StudyFile};
-use super::report::table;
-use super::studies::{self, Loaded, StudyResult};
+pub mod catalog;
+pub mod studies;
+
+use crate::report::table;
 use crate::run::atomic::write_atomic;
+use catalog::{CatalogError, Check, StudyFile};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::path::Path;
 use std::time::Instant;
+use studies::{Loaded, StudyResult};
 
 /// One evaluated gate or claim.
 #[derive(Debug, Clone, Serialize)]

@@ -15,18 +15,18 @@
 //! *not reached* (no extrapolation).
 
 use super::StudyResult;
-use crate::harness::plot::{Chart, Series, SeriesStyle};
-use crate::harness::report::{Report, round6};
-use crate::harness::stability::short;
 use crate::integrator::TimeStep;
 use crate::integrator::run::RunSpec;
 use crate::material::GasMaterial;
 use crate::measure::order::observed_order;
+use crate::measure::stability::short;
 use crate::methods::MethodName;
 use crate::methods::SchemeOptions;
 use crate::neighbors::SearchMethod;
 use crate::problems::riemann_tube::RiemannScene;
 use crate::problems::riemann_tube::measure::measure;
+use crate::report::plot::{Chart, Series, SeriesStyle};
+use crate::report::{Report, round6};
 use crate::run::SceneName;
 use serde::Deserialize;
 
@@ -223,7 +223,7 @@ fn run_point(
         wall,
         repeats,
         failure: record.failure.map(|f| {
-            crate::harness::stability::Breakdown {
+            crate::measure::stability::Breakdown {
                 cause: f.cause.name(),
                 time: Some(f.time),
             }
@@ -300,7 +300,7 @@ pub fn run(p: &Params) -> Result<StudyResult, String> {
     r.push(
         "Scenes: the paper's shock tube (N = 400 k, h and dt scaled by 1/k). The TNT slab is not \
          measured here: another scene is one more arm of `scene_case` in \
-         `src/harness/studies/work_precision.rs`.\n\n",
+         `src/verify/studies/work_precision.rs`.\n\n",
     );
     for &scene in &p.scenes {
         let lines = run_lines(p, &variants, scene)?;
@@ -668,7 +668,10 @@ mod tests {
         let Err(e) = scene_case(SceneName::TntSlab, 1) else {
             panic!("the study measures the shock tube only")
         };
-        assert!(e.contains("tnt-slab") && e.contains("not in this study"), "{e}");
+        assert!(
+            e.contains("tnt-slab") && e.contains("not in this study"),
+            "{e}"
+        );
         assert!(toml::from_str::<Params>("scenes = [\"nope\"]").is_err());
         let p = Params {
             scenes: vec![SceneName::Toro1],

@@ -11,10 +11,6 @@
 //!
 //! The quick variant stops the sweeps at N = 102 400 and shortens the all-pairs run.
 
-use super::cases::run_riemann_scene;
-use super::plot::{Chart, Series, SeriesStyle};
-use super::report::Report;
-use super::verify;
 use crate::integrator::run::RunRecord;
 use crate::integrator::{Simulation, TimeStep};
 use crate::material::{GasMaterial, Material};
@@ -23,7 +19,11 @@ use crate::methods::{
 };
 use crate::neighbors::{NeighborSearch, Neighbours, SearchMethod};
 use crate::particles::Particles;
+use crate::problems::Problem;
 use crate::problems::riemann_tube::RiemannScene;
+use crate::report::Report;
+use crate::report::plot::{Chart, Series, SeriesStyle};
+use crate::verify;
 use std::time::Instant;
 
 /// What `gspm performance` produced.
@@ -413,14 +413,14 @@ struct RateTimes {
 fn measure_rates(k_big: usize, threads: usize, summary: &mut Summary) -> anyhow::Result<RateTimes> {
     let mut scene = RiemannScene::paper(16);
     scene.t_end = 0.1;
-    let developed = run_riemann_scene(
-        &scene,
-        SchemeOptions::paper(Scheme::Gspm),
-        &[],
-        SearchMethod::Sorted,
-    )
-    .final_state
-    .ok_or_else(|| anyhow::anyhow!("the GSPM shock tube at N = 6400 failed before t = 0.1"))?;
+    let developed = scene
+        .run(
+            SchemeOptions::paper(Scheme::Gspm),
+            &[],
+            SearchMethod::Sorted,
+        )
+        .final_state
+        .ok_or_else(|| anyhow::anyhow!("the GSPM shock tube at N = 6400 failed before t = 0.1"))?;
     let material = GasMaterial(scene.gas());
     let mut developed_state = developed;
     material.update(0.1, &mut developed_state);
@@ -472,8 +472,7 @@ fn measure_tube(quick: bool, summary: &mut Summary) -> TubeTimes {
     if quick {
         tube.t_end = 0.02;
     }
-    let tube_run =
-        |search| run_riemann_scene(&tube, SchemeOptions::paper(Scheme::Sph), &[], search);
+    let tube_run = |search| tube.run(SchemeOptions::paper(Scheme::Sph), &[], search);
     let sorted = tube_run(SearchMethod::Sorted);
     let all_pairs = tube_run(SearchMethod::AllPairs);
     let speedup = all_pairs.wall_seconds / sorted.wall_seconds;
@@ -540,7 +539,7 @@ fn measure_verify(quick: bool, summary: &mut Summary) -> anyhow::Result<Vec<Vec<
         ));
         std::fs::create_dir_all(&out)?;
         let start = Instant::now();
-        let catalog = verify::load_catalog(&super::catalog::default_dir())?;
+        let catalog = verify::load_catalog(&verify::catalog::default_dir())?;
         let outcome = verify::run(q, &out, &catalog)?;
         let seconds = start.elapsed().as_secs_f64();
         let _ = std::fs::remove_dir_all(&out);
@@ -647,7 +646,7 @@ fn rates_section(r: &mut Report, rates: &RateTimes, threads: usize, k_big: usize
     );
     r.push(&format!(
         "Compute limit per core: flops and divisions per pair counted in the source \
-         (`FLOPS_PER_PAIR` in `src/harness/performance.rs`: each pair's kernel, Riemann \
+         (`FLOPS_PER_PAIR` in `src/performance.rs`: each pair's kernel, Riemann \
          solve and viscosity once, each of its two sums once per side), against \
          {FLOPS_PER_CYCLE} flops per cycle (two 4-wide AVX2 units; no FMA, as the results \
          must not change) and {DIVISIONS_PER_CYCLE} divisions per cycle (4-wide `vdivpd` every \
@@ -675,7 +674,7 @@ fn tube_section(r: &mut Report, tube: &TubeTimes) {
     let (sorted, all_pairs) = (&tube.sorted, &tube.all_pairs);
     r.push(&format!(
         "\n## All-pairs against the O(N) search\n\nThe whole SPH shock tube at N = 6400 \
-         ({} steps to t = {}), `run_riemann_scene`, wall seconds of the time loop:\n\n",
+         ({} steps to t = {}), `Problem::run`, wall seconds of the time loop:\n\n",
         sorted.steps, tube.t_end
     ));
     r.table(
@@ -734,7 +733,7 @@ fn memory_section(r: &mut Report, memory_rows: &[Vec<String>], k_big: usize) {
 }
 
 const NOTES: &str = "
-## How the hot path is built (see `src/schemes/mod.rs`, `src/neighbors.rs`)
+## How the hot path is built (see `src/methods/pairs.rs`, `src/neighbors.rs`)
 
 - The pairs are a *band* (`Neighbours`): particles ranked by position, every pair joins ranks
   `r` and `r + d`, `d` up to a width known per block of 256 ranks; per-pair values live in slot
