@@ -1,4 +1,4 @@
-//! Error norms over particles (ARCHITECTURE section 5).
+//! Error norms over particles (docs/conventions.md, section 3).
 //!
 //! `L1 = sum_i |q_i - q_exact(x_i)| V_i / sum_i V_i` with `V_i = m_i / rho_i`, the continuum L1
 //! (a mean error per unit length) on uneven layouts; `L_inf = max_i |q_i - q_exact(x_i)|`.

@@ -136,7 +136,7 @@ fn errors_section(r: &mut Report, scene: &FunctionScene) -> Vec<(Scheme, Functio
         &rows,
     );
     r.push(
-        "\nL1 is the volume-weighted mean |error| (ARCHITECTURE section 5). f' is compared with eq. (25) on \
+        "\nL1 is the volume-weighted mean |error| (docs/conventions.md, section 3). f' is compared with eq. (25) on \
          each side of the jump; near the jump no consistent estimate can match it, so the jump columns \
          measure how far the smearing reaches rather than a convergence error.\n\n",
     );
