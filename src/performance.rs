@@ -12,10 +12,10 @@
 //! The quick variant stops the sweeps at N = 102 400 and shortens the all-pairs run.
 
 use crate::integrator::run::RunRecord;
-use crate::integrator::{Simulation, TimeStep};
-use crate::material::{GasMaterial, Material};
+use crate::material::Material;
+use crate::measure::order::observed_order;
 use crate::methods::{
-    RateInputs, Rates, Scheme, SchemeOptions, Workspace, evaluate, wide_simd_enabled,
+    PairCost, RateInputs, Rates, Scheme, SchemeOptions, Workspace, evaluate, wide_simd_enabled,
 };
 use crate::neighbors::{NeighborSearch, Neighbours, SearchMethod};
 use crate::particles::Particles;
@@ -37,20 +37,6 @@ pub struct PerformanceReport {
     pub summary: serde_json::Value,
 }
 
-/// Flops and divisions per pair of one rate evaluation, counted in the source (see
-/// [`compute_limit`]): (scheme, flops, divisions).
-const FLOPS_PER_PAIR: [(Scheme, f64, f64); 3] = [
-    // kernel with W 22 + support rule 3 (2 div: q and the outer piece's /6; 1/h is hoisted
-    // for one h); density sum 2 x 2; force sum 2 x 13; viscosity Pi 19 (2 div); its sum
-    // 2 x 13
-    (Scheme::Sph, 100.0, 4.0),
-    // kernel dW only 14 + 3 (1 div); gradient sums 2 x 13
-    (Scheme::Cspm, 43.0, 1.0),
-    // kernel dW only 14 + 3 (1 div); interface state and volume share 28 (2 div); gradient
-    // and interface sums 2 x 23
-    (Scheme::Gspm, 91.0, 3.0),
-];
-
 /// Double-precision flops per cycle of one core without fused multiply-adds: two 4-wide
 /// AVX2 units (the build never contracts `a * b + c`, so FMA throughput does not count).
 const FLOPS_PER_CYCLE: f64 = 8.0;
@@ -69,24 +55,15 @@ fn median(mut v: Vec<f64>) -> f64 {
     }
 }
 
-/// Least-squares slope of `ln y` against `ln x`.
+/// Least-squares slope of `ln y` against `ln x` over the positive points (the fit of
+/// [`observed_order`]); NaN with fewer than two.
 pub fn log_log_slope(points: &[(f64, f64)]) -> f64 {
-    let pts: Vec<(f64, f64)> = points
+    let (x, y): (Vec<f64>, Vec<f64>) = points
         .iter()
         .filter(|(x, y)| *x > 0.0 && *y > 0.0)
-        .map(|(x, y)| (x.ln(), y.ln()))
-        .collect();
-    let n = pts.len() as f64;
-    if pts.len() < 2 {
-        return f64::NAN;
-    }
-    let (mx, my) = (
-        pts.iter().map(|p| p.0).sum::<f64>() / n,
-        pts.iter().map(|p| p.1).sum::<f64>() / n,
-    );
-    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-    let sxx: f64 = pts.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
-    sxy / sxx
+        .copied()
+        .unzip();
+    observed_order(&x, &y).map_or(f64::NAN, |fit| fit.slope)
 }
 
 /// Peak resident memory of this process so far (`VmHWM`), bytes.
@@ -126,19 +103,13 @@ fn seconds_per_step(
     repeats: usize,
 ) -> (f64, u64) {
     let scene = RiemannScene::paper(k);
-    let material = GasMaterial(scene.gas());
+    let material = scene.material();
     let in_run = (scene.t_end / scene.dt).round() as usize;
     let steps = steps.min(in_run.saturating_sub(2)).max(1);
     let mut times = Vec::new();
     let mut pairs = 0;
     for _ in 0..repeats {
-        let mut sim = Simulation::new(
-            scene.particles(),
-            &material,
-            options,
-            TimeStep::Fixed(scene.dt),
-            search,
-        );
+        let mut sim = scene.simulation(&material, options, search);
         let _ = sim.step(scene.dt);
         let _ = sim.step(scene.dt);
         let p0 = sim.pair_interactions();
@@ -205,12 +176,8 @@ fn rate_throughput(
 /// The compute limit of one core for a scheme's rates, pairs per second, at `clock` Hz:
 /// the larger of the flop and the division time per pair.
 pub fn compute_limit(scheme: Scheme, clock: f64) -> f64 {
-    let (_, flops, divs) = FLOPS_PER_PAIR
-        .iter()
-        .find(|(s, _, _)| *s == scheme)
-        .copied()
-        .expect("every scheme is counted");
-    let cycles = (flops / FLOPS_PER_CYCLE).max(divs / DIVISIONS_PER_CYCLE);
+    let cost = scheme.pair_cost();
+    let cycles = (cost.flops / FLOPS_PER_CYCLE).max(cost.divisions / DIVISIONS_PER_CYCLE);
     clock / cycles
 }
 
@@ -421,7 +388,7 @@ fn measure_rates(k_big: usize, threads: usize, summary: &mut Summary) -> anyhow:
         )
         .final_state
         .ok_or_else(|| anyhow::anyhow!("the GSPM shock tube at N = 6400 failed before t = 0.1"))?;
-    let material = GasMaterial(scene.gas());
+    let material = scene.material();
     let mut developed_state = developed;
     material.update(0.1, &mut developed_state);
     let big = RiemannScene::paper(k_big);
@@ -436,11 +403,10 @@ fn measure_rates(k_big: usize, threads: usize, summary: &mut Summary) -> anyhow:
         let big_one = rate_throughput(&big_state, &material, big.dt, options, 1);
         let big_all = rate_throughput(&big_state, &material, big.dt, options, threads);
         let limit = compute_limit(scheme, clock);
-        let (_, flops, divs) = FLOPS_PER_PAIR
-            .iter()
-            .find(|(s, _, _)| *s == scheme)
-            .copied()
-            .unwrap();
+        let PairCost {
+            flops,
+            divisions: divs,
+        } = scheme.pair_cost();
         rows.push(vec![
             scheme.name().to_string(),
             format!("{one:.2e}"),
@@ -491,19 +457,14 @@ fn measure_tube(quick: bool, summary: &mut Summary) -> TubeTimes {
 /// The paper's TNT slab per scheme: the median wall time of the time loop.
 fn measure_slab(quick: bool, summary: &mut Summary) -> Vec<Vec<String>> {
     let slab = crate::problems::tnt_slab::TntSlab::default();
-    let burn = slab.material();
+    let burn = Problem::material(&slab);
     let mut slab_rows = Vec::new();
     for scheme in [Scheme::Sph, Scheme::Gspm] {
         let mut walls = Vec::new();
         let (mut steps, mut pairs) = (0, 0);
         for _ in 0..if quick { 1 } else { 3 } {
-            let mut sim = Simulation::new(
-                slab.particles(),
-                &burn,
-                crate::problems::tnt_slab::TntSlab::options(scheme),
-                TimeStep::Fixed(slab.dt),
-                SearchMethod::Sorted,
-            );
+            let method = slab.method(SchemeOptions::paper(scheme));
+            let mut sim = slab.simulation(&burn, method, SearchMethod::Sorted);
             let start = Instant::now();
             let _ = sim.run_until(slab.t_end);
             walls.push(start.elapsed().as_secs_f64());
@@ -646,7 +607,7 @@ fn rates_section(r: &mut Report, rates: &RateTimes, threads: usize, k_big: usize
     );
     r.push(&format!(
         "Compute limit per core: flops and divisions per pair counted in the source \
-         (`FLOPS_PER_PAIR` in `src/performance.rs`: each pair's kernel, Riemann \
+         (each scheme's `PAIR_COST` in `src/methods/`: each pair's kernel, Riemann \
          solve and viscosity once, each of its two sums once per side), against \
          {FLOPS_PER_CYCLE} flops per cycle (two 4-wide AVX2 units; no FMA, as the results \
          must not change) and {DIVISIONS_PER_CYCLE} divisions per cycle (4-wide `vdivpd` every \
