@@ -4,13 +4,13 @@
 //! States: the paper's shock tube (`RiemannScene::paper(k)`, N = 400 k) at t = 0 with `p`, `c`
 //! from the gas, and at N = 6400 also the developed flow at t = 0.1 (shock, contact and
 //! rarefaction present, so the viscosity is active on the shock's pairs). Each scheme in its
-//! paper form (`SchemeOptions::paper`). Throughput is in pair interactions per second.
+//! paper form (`Method::paper`). Throughput is in pair interactions per second.
 //!
 //! `cargo bench --bench rates`.
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use gspm::material::{GasMaterial, Material};
-use gspm::methods::{RateInputs, Rates, Scheme, SchemeOptions, Workspace, evaluate};
+use gspm::methods::{Method, RateInputs, Rates, Scheme, Workspace, evaluate};
 use gspm::neighbors::{NeighborSearch, Neighbours, SearchMethod};
 use gspm::particles::Particles;
 use gspm::problems::Problem;
@@ -29,11 +29,7 @@ fn initial(k: usize) -> (Particles, GasMaterial, f64) {
 fn developed(k: usize, t: f64) -> (Particles, GasMaterial, f64) {
     let mut scene = RiemannScene::paper(k);
     scene.t_end = t;
-    let record = scene.run(
-        SchemeOptions::paper(Scheme::Gspm),
-        &[],
-        SearchMethod::Sorted,
-    );
+    let record = scene.run(Method::paper(Scheme::Gspm), &[], SearchMethod::Sorted);
     let material = GasMaterial(scene.gas());
     let mut state = record
         .final_state
@@ -58,7 +54,7 @@ fn rates(c: &mut Criterion) {
         NeighborSearch::new(SearchMethod::Sorted).band(&state.x, &state.h, &mut neighbours);
         group.throughput(Throughput::Elements(neighbours.pair_count()));
         for scheme in Scheme::ALL {
-            let options = SchemeOptions::paper(scheme);
+            let options = Method::paper(scheme);
             let mut work = Workspace::default();
             let mut out = Rates::default();
             let mut s = state.clone();

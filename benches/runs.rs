@@ -8,7 +8,7 @@
 //! `cargo bench --bench runs`.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use gspm::methods::{Scheme, SchemeOptions};
+use gspm::methods::{Method, Scheme};
 use gspm::neighbors::SearchMethod;
 use gspm::problems::Problem;
 use gspm::problems::riemann_tube::RiemannScene;
@@ -25,7 +25,7 @@ fn shock_tube(c: &mut Criterion) {
     for k in [1, 16] {
         let scene = RiemannScene::paper(k);
         for scheme in [Scheme::Sph, Scheme::Gspm] {
-            let options = SchemeOptions::paper(scheme);
+            let options = Method::paper(scheme);
             group.bench_function(BenchmarkId::new(scheme.name(), 400 * k), |b| {
                 b.iter(|| {
                     let record = scene.run(options, &[], SearchMethod::Sorted);

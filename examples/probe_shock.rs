@@ -1,7 +1,7 @@
 use gspm::integrator::TimeStep;
 use gspm::integrator::run::{RunSpec, run};
 use gspm::material::GasMaterial;
-use gspm::methods::{ArtificialViscosity, GspmForm, Scheme, SchemeOptions};
+use gspm::methods::{ArtificialViscosity, GspmForm, Method, Scheme};
 use gspm::neighbors::SearchMethod;
 use gspm::problems::riemann_tube::RiemannScene;
 use gspm::problems::riemann_tube::measure::measure;
@@ -18,12 +18,12 @@ fn main() {
     let window = scene.window(scene.t_end);
     let mut variants = vec![];
     for s in Scheme::ALL {
-        variants.push((s.name().to_string(), SchemeOptions::paper(s)));
+        variants.push((s.name().to_string(), Method::paper(s)));
     }
-    let mut c = SchemeOptions::paper(Scheme::Gspm);
+    let mut c = Method::paper(Scheme::Gspm);
     c.gspm_form = GspmForm::Conservative;
     variants.push(("gspm-cons".into(), c));
-    let mut c = SchemeOptions::paper(Scheme::Cspm);
+    let mut c = Method::paper(Scheme::Cspm);
     c.viscosity = Some(ArtificialViscosity::default());
     variants.push(("cspm+av".into(), c));
     for (name, opts) in variants {

@@ -15,7 +15,7 @@ use crate::integrator::run::RunRecord;
 use crate::material::Material;
 use crate::measure::order::observed_order;
 use crate::methods::{
-    PairCost, RateInputs, Rates, Scheme, SchemeOptions, Workspace, evaluate, wide_simd_enabled,
+    Method, PairCost, RateInputs, Rates, Scheme, Workspace, evaluate, wide_simd_enabled,
 };
 use crate::neighbors::{NeighborSearch, Neighbours, SearchMethod};
 use crate::particles::Particles;
@@ -97,7 +97,7 @@ fn clock_hz() -> Option<f64> {
 /// `t_end`), median per step; and the pairs per timed step.
 fn seconds_per_step(
     k: usize,
-    options: SchemeOptions,
+    options: Method,
     search: SearchMethod,
     steps: usize,
     repeats: usize,
@@ -135,7 +135,7 @@ fn rate_throughput(
     state: &Particles,
     material: &dyn Material,
     dt: f64,
-    options: SchemeOptions,
+    options: Method,
     threads: usize,
 ) -> f64 {
     let mut neighbours = Neighbours::default();
@@ -271,13 +271,7 @@ type Summary = serde_json::Map<String, serde_json::Value>;
 fn measure_memory(k_big: usize, summary: &mut Summary) -> Vec<Vec<String>> {
     let mut memory_rows = Vec::new();
     for scheme in [Scheme::Sph, Scheme::Gspm] {
-        let (t, pairs) = seconds_per_step(
-            k_big,
-            SchemeOptions::paper(scheme),
-            SearchMethod::Sorted,
-            2,
-            1,
-        );
+        let (t, pairs) = seconds_per_step(k_big, Method::paper(scheme), SearchMethod::Sorted, 2, 1);
         let hwm = peak_memory_bytes().unwrap_or(0);
         memory_rows.push(vec![
             scheme.name().to_string(),
@@ -334,7 +328,7 @@ fn measure_steps(quick: bool, summary: &mut Summary) -> StepTimes {
                     (1e8 / (n as f64 * n as f64)).round().clamp(2.0, 50.0) as usize
                 }
             };
-            let (t, pairs) = seconds_per_step(k, SchemeOptions::paper(scheme), search, steps, 3);
+            let (t, pairs) = seconds_per_step(k, Method::paper(scheme), search, steps, 3);
             points.push((n as f64, t));
             rows.push(vec![
                 label.to_string(),
@@ -381,11 +375,7 @@ fn measure_rates(k_big: usize, threads: usize, summary: &mut Summary) -> anyhow:
     let mut scene = RiemannScene::paper(16);
     scene.t_end = 0.1;
     let developed = scene
-        .run(
-            SchemeOptions::paper(Scheme::Gspm),
-            &[],
-            SearchMethod::Sorted,
-        )
+        .run(Method::paper(Scheme::Gspm), &[], SearchMethod::Sorted)
         .final_state
         .ok_or_else(|| anyhow::anyhow!("the GSPM shock tube at N = 6400 failed before t = 0.1"))?;
     let material = scene.material();
@@ -397,7 +387,7 @@ fn measure_rates(k_big: usize, threads: usize, summary: &mut Summary) -> anyhow:
     let clock = clock_hz().unwrap_or(f64::NAN);
     let mut rows = Vec::new();
     for scheme in Scheme::ALL {
-        let options = SchemeOptions::paper(scheme);
+        let options = Method::paper(scheme);
         let one = rate_throughput(&developed_state, &material, scene.dt, options, 1);
         let all = rate_throughput(&developed_state, &material, scene.dt, options, threads);
         let big_one = rate_throughput(&big_state, &material, big.dt, options, 1);
@@ -438,7 +428,7 @@ fn measure_tube(quick: bool, summary: &mut Summary) -> TubeTimes {
     if quick {
         tube.t_end = 0.02;
     }
-    let tube_run = |search| tube.run(SchemeOptions::paper(Scheme::Sph), &[], search);
+    let tube_run = |search| tube.run(Method::paper(Scheme::Sph), &[], search);
     let sorted = tube_run(SearchMethod::Sorted);
     let all_pairs = tube_run(SearchMethod::AllPairs);
     let speedup = all_pairs.wall_seconds / sorted.wall_seconds;
@@ -463,7 +453,7 @@ fn measure_slab(quick: bool, summary: &mut Summary) -> Vec<Vec<String>> {
         let mut walls = Vec::new();
         let (mut steps, mut pairs) = (0, 0);
         for _ in 0..if quick { 1 } else { 3 } {
-            let method = slab.method(SchemeOptions::paper(scheme));
+            let method = slab.method(Method::paper(scheme));
             let mut sim = slab.simulation(&burn, method, SearchMethod::Sorted);
             let start = Instant::now();
             let _ = sim.run_until(slab.t_end);

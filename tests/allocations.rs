@@ -5,7 +5,7 @@
 //! of the shock tube must not allocate at all, on any thread: below the parallel threshold
 //! (N = 6400) and above it (N = 40 000, two threads), for SPH and GSPM.
 
-use gspm::methods::{DensityForm, GspmForm, Reconstruction, Scheme, SchemeOptions};
+use gspm::methods::{DensityForm, GspmForm, Method, Reconstruction, Scheme};
 use gspm::neighbors::SearchMethod;
 use gspm::problems::Problem;
 use gspm::problems::riemann_tube::RiemannScene;
@@ -58,11 +58,8 @@ fn steps_do_not_allocate() {
     pool.broadcast(|_| COUNTED.with(|c| c.set(true)));
     // (CSPM breaks down at the contact within a few steps of this tube, with or without
     // viscosity; its gathers are those GSPM's linear reconstruction uses)
-    let mut variants = vec![
-        SchemeOptions::paper(Scheme::Sph),
-        SchemeOptions::paper(Scheme::Gspm),
-    ];
-    let mut conservative = SchemeOptions::paper(Scheme::Gspm);
+    let mut variants = vec![Method::paper(Scheme::Sph), Method::paper(Scheme::Gspm)];
+    let mut conservative = Method::paper(Scheme::Gspm);
     conservative.gspm_form = GspmForm::Conservative;
     conservative.reconstruction = Reconstruction::Linear;
     conservative.density = DensityForm::Summation;

@@ -4,7 +4,7 @@ pub use super::outcome::Outcome;
 use crate::failure::SimulationFailure;
 use crate::integrator::{Budget, Forcing, Simulation, TimeStep};
 use crate::material::Material;
-use crate::methods::SchemeOptions;
+use crate::methods::Method;
 use crate::neighbors::SearchMethod;
 use crate::particles::Particles;
 use std::time::Instant;
@@ -35,7 +35,7 @@ pub struct RunSpec {
     /// Initial particles.
     pub initial: Particles,
     /// Scheme and its options.
-    pub options: SchemeOptions,
+    pub options: Method,
     /// Step control.
     pub time_step: TimeStep,
     /// End time.
@@ -52,7 +52,7 @@ impl RunSpec {
     /// A fixed-step run that records its budget every step (what the scene runners use).
     pub fn fixed_step(
         initial: Particles,
-        options: SchemeOptions,
+        options: Method,
         dt: f64,
         t_end: f64,
         snapshots: &[f64],

@@ -2,7 +2,7 @@
 //! scheme's rates and eq. (28).
 
 use super::pairs::{BLOCK, for_each_block, per_particle, runs, simd_fn};
-use super::{DensityForm, Rates, Scheme, SchemeOptions, Workspace, cspm, gspm, sph};
+use super::{DensityForm, Method, Rates, Scheme, Workspace, cspm, gspm, sph};
 use crate::failure::{FailureCause, MIN_CSPM_DENOMINATOR, SimulationFailure};
 use crate::material::Material;
 use crate::neighbors::Neighbours;
@@ -35,7 +35,7 @@ pub struct RateInputs<'a> {
 /// large states are split across threads (see [`crate::parallel`]), with the same result at
 /// any thread count and for either search.
 pub fn evaluate(
-    options: &SchemeOptions,
+    options: &Method,
     state: &mut Particles,
     inputs: RateInputs<'_>,
     work: &mut Workspace,
@@ -85,7 +85,7 @@ pub fn evaluate(
 /// [`evaluate`] for particles not indexed left to right: on a copy in rank order, with the
 /// rates and the refreshed fields copied back.
 fn evaluate_permuted(
-    options: &SchemeOptions,
+    options: &Method,
     state: &mut Particles,
     inputs: RateInputs<'_>,
     order: &[u32],
@@ -207,7 +207,7 @@ mod tests {
     }
 
     /// Rates of `options` for `s`; totals `(sum m dv, sum m (de + v dv), scale)`.
-    fn totals(options: SchemeOptions, mut s: Particles) -> (f64, f64, f64) {
+    fn totals(options: Method, mut s: Particles) -> (f64, f64, f64) {
         let material = GasMaterial(IdealGas::new(1.4).unwrap());
         material.update(0.0, &mut s);
         let mut neighbours = crate::neighbors::Neighbours::default();
@@ -247,7 +247,7 @@ mod tests {
         /// total energy in its rates to round-off, on any state.
         #[test]
         fn sph_rates_conserve_momentum_and_energy((gaps, v, rho, e) in fields(60)) {
-            let (p, en, scale) = totals(SchemeOptions::paper(Scheme::Sph), state(&gaps, &v, &rho, &e));
+            let (p, en, scale) = totals(Method::paper(Scheme::Sph), state(&gaps, &v, &rho, &e));
             prop_assert!(p.abs() <= 1e-13 * scale, "momentum rate {p:e} (scale {scale:e})");
             prop_assert!(en.abs() <= 1e-13 * scale, "energy rate {en:e} (scale {scale:e})");
         }
@@ -255,7 +255,7 @@ mod tests {
         /// So does the conservative GSPM variant.
         #[test]
         fn conservative_gspm_rates_conserve_momentum_and_energy((gaps, v, rho, e) in fields(60)) {
-            let mut options = SchemeOptions::paper(Scheme::Gspm);
+            let mut options = Method::paper(Scheme::Gspm);
             options.gspm_form = GspmForm::Conservative;
             for reconstruction in [Reconstruction::Constant, Reconstruction::Linear] {
                 options.reconstruction = reconstruction;
@@ -277,10 +277,7 @@ mod tests {
         let v: Vec<f64> = (0..n).map(|i| (i as f64 * 0.3).sin()).collect();
         let rho: Vec<f64> = (0..n).map(|i| 1.0 + 0.5 * (i as f64 * 0.2).cos()).collect();
         let e = vec![2.0; n];
-        let (p, _, scale) = totals(
-            SchemeOptions::paper(Scheme::Gspm),
-            state(&gaps, &v, &rho, &e),
-        );
+        let (p, _, scale) = totals(Method::paper(Scheme::Gspm), state(&gaps, &v, &rho, &e));
         assert!(
             p.abs() > 1e-6 * scale,
             "momentum rate {p:e} unexpectedly conserved"
@@ -299,7 +296,7 @@ mod tests {
             let mut sim = Simulation::new(
                 initial.clone(),
                 &material,
-                SchemeOptions::paper(scheme),
+                Method::paper(scheme),
                 TimeStep::Fixed(scene.dt),
                 SearchMethod::Sorted,
             );

@@ -1,7 +1,7 @@
-//! Method names: [`std::fmt::Display`] and [`std::str::FromStr`] for [`SchemeOptions`].
+//! Method names: [`std::fmt::Display`] and [`std::str::FromStr`] for [`Method`].
 //!
 //! A name is the scheme followed by one part per option that differs from the scheme's paper
-//! form ([`SchemeOptions::paper`]), always in the order of [`Part::ALL`]:
+//! form ([`Method::paper`]), always in the order of [`Part::ALL`]:
 //!
 //! ```text
 //! name   = scheme gspm-form? fixed-interface? muscl? viscosity? book-c? density?
@@ -19,7 +19,7 @@
 //! form, limited linear reconstruction and summation density. The smoothing-length update of
 //! eq. (28) is not part of the name: it belongs to the problem (the TNT slab evolves `h`).
 
-use super::options::{DensityForm, GspmForm, Reconstruction, Scheme, SchemeOptions};
+use super::options::{DensityForm, GspmForm, Method, Reconstruction, Scheme};
 use super::viscosity::{ArtificialViscosity, ViscositySoundSpeed};
 use std::fmt;
 use std::str::FromStr;
@@ -92,8 +92,8 @@ impl Part {
     }
 
     /// Whether `options` carries this part (against the paper form of its scheme).
-    fn present_in(self, options: &SchemeOptions) -> bool {
-        let paper = SchemeOptions::paper(options.scheme);
+    fn present_in(self, options: &Method) -> bool {
+        let paper = Method::paper(options.scheme);
         let gspm = options.scheme == Scheme::Gspm;
         let viscosity_changed = options.viscosity.is_some() != paper.viscosity.is_some();
         let density_changed = options.density != paper.density;
@@ -116,7 +116,7 @@ impl Part {
     }
 
     /// Set this part's option in `options`.
-    fn apply(self, options: &mut SchemeOptions) {
+    fn apply(self, options: &mut Method) {
         match self {
             Part::InterfaceEnergy => options.gspm_form = GspmForm::InterfaceEnergy,
             Part::Conservative => options.gspm_form = GspmForm::Conservative,
@@ -137,7 +137,7 @@ impl Part {
     }
 }
 
-impl fmt::Display for SchemeOptions {
+impl fmt::Display for Method {
     /// The canonical name, e.g. `gspm-conservative+summation`.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.scheme.name())?;
@@ -196,7 +196,7 @@ fn part_names() -> String {
     Part::ALL.map(Part::text).join(" ")
 }
 
-impl FromStr for SchemeOptions {
+impl FromStr for Method {
     type Err = NameError;
 
     /// Read a method name such as `sph`, `cspm+av`, `gspm-muscl` or
@@ -208,7 +208,7 @@ impl FromStr for SchemeOptions {
             .filter(|s| name.starts_with(s.name()))
             .max_by_key(|s| s.name().len())
             .ok_or_else(|| NameError::UnknownScheme { name: name.into() })?;
-        let mut options = SchemeOptions::paper(scheme);
+        let mut options = Method::paper(scheme);
         let mut rest = &name[scheme.name().len()..];
         while !rest.is_empty() {
             let part = Part::ALL
@@ -263,7 +263,7 @@ mod tests {
             "gspm-conservative+av+summation",
             "gspm-interface-energy-fixed-interface-muscl+av+book-c+eq10-density",
         ] {
-            let options: SchemeOptions = name.parse().unwrap();
+            let options: Method = name.parse().unwrap();
             assert_eq!(options.to_string(), name);
         }
     }
@@ -278,13 +278,13 @@ mod tests {
                 DensityForm::Continuity,
             ] {
                 for viscosity in [None, Some(C::Physical), Some(C::Book)] {
-                    let mut o = SchemeOptions::paper(scheme);
+                    let mut o = Method::paper(scheme);
                     o.density = density;
                     o.viscosity = viscosity.map(|sound_speed| ArtificialViscosity {
                         sound_speed,
                         ..ArtificialViscosity::default()
                     });
-                    let back: SchemeOptions = o.to_string().parse().unwrap();
+                    let back: Method = o.to_string().parse().unwrap();
                     assert_eq!(back, o, "{o}");
                 }
             }
@@ -293,7 +293,7 @@ mod tests {
 
     #[test]
     fn bad_names_say_what_is_wrong() {
-        let err = |name: &str| name.parse::<SchemeOptions>().unwrap_err();
+        let err = |name: &str| name.parse::<Method>().unwrap_err();
         assert!(matches!(err("spx"), NameError::UnknownScheme { .. }));
         assert!(err("spx").to_string().contains("sph, cspm, gspm"));
         let e = err("gspm+bogus");

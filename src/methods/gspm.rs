@@ -22,8 +22,8 @@ use super::Outputs4;
 use super::cost::PairCost;
 use super::viscosity::ArtificialViscosity;
 use super::{
-    BLOCK, DensityForm, GspmForm, Rates, Reconstruction, SchemeOptions, Workspace,
-    check_denominators, cspm, diagonal_pieces, for_each_block, per_particle, runs, simd_fn,
+    BLOCK, DensityForm, GspmForm, Method, Rates, Reconstruction, Workspace, check_denominators,
+    cspm, diagonal_pieces, for_each_block, per_particle, runs, simd_fn,
 };
 use crate::failure::MIN_CSPM_DENOMINATOR;
 use crate::failure::SimulationFailure;
@@ -199,7 +199,7 @@ fn pair_states(
 
 /// GSPM rates in the chosen form, then the viscosity's terms if any.
 pub(super) fn rates(
-    options: &SchemeOptions,
+    options: &Method,
     viscosity: Option<&ArtificialViscosity>,
     state: &Particles,
     band: &Neighbours,
@@ -327,7 +327,7 @@ fn paper_rates(
 simd_fn! {
 /// The pairwise antisymmetric exchange of [`GspmForm::Conservative`].
 fn conservative_rates(
-    options: &SchemeOptions,
+    options: &Method,
     viscosity: Option<&ArtificialViscosity>,
     state: &Particles,
     band: &Neighbours,

@@ -1,11 +1,11 @@
 //! The extension point: a [`ParticleMethod`] turns a state into rates. The built-in schemes
-//! implement it through [`SchemeOptions`]; a method of your own implements it on a type of its
+//! implement it through [`Method`]; a method of your own implements it on a type of its
 //! own and runs through the same integrator, runs and measurements (see the README's "Adding a
 //! method" and `tests/integration/toy_method.rs`).
 
 use super::cost::PairCost;
 use super::evaluate::{RateInputs, evaluate};
-use super::options::{DensityForm, SchemeOptions};
+use super::options::{DensityForm, Method};
 use super::workspace::{Rates, Workspace};
 use crate::failure::SimulationFailure;
 use crate::particles::Particles;
@@ -37,7 +37,7 @@ pub trait ParticleMethod: Send + Sync {
     }
 }
 
-impl ParticleMethod for SchemeOptions {
+impl ParticleMethod for Method {
     fn name(&self) -> String {
         self.to_string()
     }

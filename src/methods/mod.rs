@@ -2,7 +2,7 @@
 //! for others. Each turns a state into rates `drho/dt`, `dv/dt`, `de/dt` (and `dh/dt` when
 //! the smoothing length evolves, eq. 28).
 //!
-//! - [`SchemeOptions`] is a built-in method: a [`Scheme`] and its options ([`options`]), with
+//! - [`Method`] is a built-in method: a [`Scheme`] and its options ([`options`]), with
 //!   one canonical name that round-trips through `Display`/`FromStr` ([`grammar`]);
 //! - [`registry`] lists the named variants the studies use, with descriptions and references;
 //! - [`ParticleMethod`] is what the integrator runs: the built-in methods implement it, and so
@@ -32,7 +32,7 @@ pub use crate::parallel::{set_wide_simd, wide_simd_enabled};
 pub use cost::PairCost;
 pub use evaluate::{RateInputs, evaluate};
 pub use method::ParticleMethod;
-pub use options::{DensityForm, GspmForm, Reconstruction, Scheme, SchemeOptions};
+pub use options::{DensityForm, GspmForm, Method, Reconstruction, Scheme};
 pub use registry::{MethodName, NamedMethod, REGISTRY, UnknownMethod, parse_method};
 pub use viscosity::{ArtificialViscosity, ViscositySoundSpeed};
 pub use workspace::{Rates, Workspace};

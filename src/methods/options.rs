@@ -1,6 +1,6 @@
 //! The typed vocabulary of the built-in methods: a [`Scheme`] and its options.
 //!
-//! A [`SchemeOptions`] value *is* a method: [`super::grammar`] gives it a name that
+//! A [`Method`] value *is* a method: [`super::grammar`] gives it a name that
 //! round-trips (`gspm-conservative-muscl+summation`), [`super::registry`] lists the named
 //! variants the studies use.
 
@@ -110,13 +110,13 @@ pub enum Reconstruction {
     Linear,
 }
 
-/// Everything a scheme needs to know besides the state: a built-in method.
+/// A built-in method: a [`Scheme`] and everything else it needs to know besides the state.
 ///
 /// Serialised as its fields (`summary.json`'s `options`); deserialised from its name (the
 /// catalog and scene files), see [`super::grammar`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "String")]
-pub struct SchemeOptions {
+pub struct Method {
     /// The scheme.
     pub scheme: Scheme,
     /// Density form.
@@ -134,7 +134,7 @@ pub struct SchemeOptions {
     pub evolve_smoothing_length: bool,
 }
 
-impl SchemeOptions {
+impl Method {
     /// The paper's form of each scheme: SPH as in Liu & Liu's book (summation density,
     /// Monaghan viscosity); CSPM eqs 11-13 without viscosity; GSPM eqs 18-23 (continuity
     /// density eq. 21, no viscosity: the acoustic Riemann solver provides the dissipation).

@@ -6,7 +6,7 @@
 //! rates plus an entry (see the README's "Adding a method").
 
 use super::grammar::NameError;
-use super::options::SchemeOptions;
+use super::options::Method;
 
 /// A registered method variant.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -23,7 +23,7 @@ pub struct NamedMethod {
 
 impl NamedMethod {
     /// The method this name stands for.
-    pub fn method(&self) -> SchemeOptions {
+    pub fn method(&self) -> Method {
         self.name
             .parse()
             .unwrap_or_else(|e| panic!("registry entry '{}' does not parse: {e}", self.name))
@@ -119,7 +119,7 @@ pub fn registered_names() -> String {
 }
 
 /// The chart label of a method: its registry label, or its name in capitals.
-pub fn label(method: &SchemeOptions) -> String {
+pub fn label(method: &Method) -> String {
     let name = method.to_string();
     lookup(&name).map_or_else(|| name.to_uppercase(), |v| v.label.to_string())
 }
@@ -134,11 +134,11 @@ pub struct UnknownMethod {
 }
 
 /// The method named `name`: a registered variant or any name the grammar builds.
-pub fn parse_method(name: &str) -> Result<SchemeOptions, UnknownMethod> {
+pub fn parse_method(name: &str) -> Result<Method, UnknownMethod> {
     Ok(name.parse()?)
 }
 
-impl TryFrom<String> for SchemeOptions {
+impl TryFrom<String> for Method {
     type Error = UnknownMethod;
 
     /// [`parse_method`] (what deserialising a method name does).
@@ -155,7 +155,7 @@ pub struct MethodName(String);
 
 impl MethodName {
     /// The method.
-    pub fn method(&self) -> SchemeOptions {
+    pub fn method(&self) -> Method {
         self.0
             .parse()
             .expect("a MethodName parses: it was checked when read")
@@ -184,8 +184,8 @@ impl TryFrom<String> for MethodName {
     }
 }
 
-impl From<SchemeOptions> for MethodName {
-    fn from(method: SchemeOptions) -> Self {
+impl From<Method> for MethodName {
+    fn from(method: Method) -> Self {
         Self(method.to_string())
     }
 }

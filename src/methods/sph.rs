@@ -11,8 +11,7 @@
 use super::cost::PairCost;
 use super::viscosity::ArtificialViscosity;
 use super::{
-    BLOCK, DensityForm, Rates, SchemeOptions, Workspace, for_each_block, per_particle, runs,
-    simd_fn,
+    BLOCK, DensityForm, Method, Rates, Workspace, for_each_block, per_particle, runs, simd_fn,
 };
 use crate::kernel;
 use crate::neighbors::Neighbours;
@@ -52,7 +51,7 @@ pub(super) fn summation_density(state: &mut Particles, band: &Neighbours, work: 
 simd_fn! {
 /// Momentum, energy and (continuity) density rates, then the viscosity's terms.
 pub(super) fn rates(
-    options: &SchemeOptions,
+    options: &Method,
     viscosity: Option<&ArtificialViscosity>,
     state: &Particles,
     band: &Neighbours,

@@ -5,7 +5,7 @@ use super::Problem;
 use super::discontinuous_function::{self, FunctionScene};
 use super::riemann_tube::{self, RiemannScene};
 use super::tnt_slab::{self, TntSlab};
-use crate::methods::{Scheme, SchemeOptions};
+use crate::methods::{Method, Scheme};
 use crate::riemann::exact::RiemannSolution;
 use crate::run::output::CaseOutput;
 use crate::run::request::{InputError, RunRequest, SceneName, out_of_range};
@@ -16,9 +16,9 @@ pub enum Case {
     /// The static function scene with its scheme.
     Function(FunctionScene, Scheme),
     /// A Riemann tube, its exact solution and the method.
-    Riemann(Box<RiemannScene>, Box<RiemannSolution>, SchemeOptions),
+    Riemann(Box<RiemannScene>, Box<RiemannSolution>, Method),
     /// The TNT slab with the method as it runs it (`h` by eq. 28).
-    Tnt(Box<TntSlab>, SchemeOptions),
+    Tnt(Box<TntSlab>, Method),
 }
 
 /// A request that has passed every check, ready to run.
@@ -72,7 +72,7 @@ pub fn prepare(req: &RunRequest) -> Result<Prepared<'_>, InputError> {
 }
 
 /// Why `scene` cannot run `method`, if it cannot (the rule [`prepare`] applies).
-pub fn refuses(scene: SceneName, method: &SchemeOptions) -> Option<String> {
+pub fn refuses(scene: SceneName, method: &Method) -> Option<String> {
     match scene {
         SceneName::DiscontinuousFunction => discontinuous_function::case::refuses(method),
         SceneName::TntSlab => TntSlab::default().refuses(method),

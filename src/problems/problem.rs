@@ -4,7 +4,7 @@
 use crate::integrator::run::{RunRecord, RunSpec, run};
 use crate::integrator::{Simulation, TimeStep};
 use crate::material::Material;
-use crate::methods::{ParticleMethod, SchemeOptions, ViscositySoundSpeed};
+use crate::methods::{Method, ParticleMethod, ViscositySoundSpeed};
 use crate::neighbors::SearchMethod;
 use crate::particles::Particles;
 
@@ -33,12 +33,12 @@ pub trait Problem: Sync {
 
     /// The method as this problem runs it (the TNT slab evolves `h` by eq. 28; others leave
     /// it as given).
-    fn method(&self, method: SchemeOptions) -> SchemeOptions {
+    fn method(&self, method: Method) -> Method {
         method
     }
 
     /// Why this problem cannot run `method`, if it cannot.
-    fn refuses(&self, method: &SchemeOptions) -> Option<String> {
+    fn refuses(&self, method: &Method) -> Option<String> {
         let _ = method;
         None
     }
@@ -61,7 +61,7 @@ pub trait Problem: Sync {
 
     /// Run `method` (as [`Self::method`] adapts it) to the end time at the default step,
     /// taking `snapshots` (ascending, in `(0, t_end]`) and recording the budget every step.
-    fn run(&self, method: SchemeOptions, snapshots: &[f64], search: SearchMethod) -> RunRecord {
+    fn run(&self, method: Method, snapshots: &[f64], search: SearchMethod) -> RunRecord {
         let spec = RunSpec::fixed_step(
             self.particles(),
             self.method(method),
@@ -76,7 +76,7 @@ pub trait Problem: Sync {
 
 /// The reason a material without an ideal-gas energy relation refuses the book's viscosity
 /// sound speed `sqrt((gamma - 1) e)`.
-pub(crate) fn refuse_book_sound_speed(method: &SchemeOptions, scene: &str) -> Option<String> {
+pub(crate) fn refuse_book_sound_speed(method: &Method, scene: &str) -> Option<String> {
     method
         .viscosity
         .is_some_and(|v| v.sound_speed == ViscositySoundSpeed::Book)

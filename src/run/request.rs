@@ -38,7 +38,7 @@
 
 use crate::material::BurnSoundSpeed;
 use crate::methods::{
-    ArtificialViscosity, DensityForm, GspmForm, Reconstruction, Scheme, SchemeOptions,
+    ArtificialViscosity, DensityForm, GspmForm, Method, Reconstruction, Scheme,
     ViscositySoundSpeed, parse_method,
 };
 use crate::neighbors::SearchMethod;
@@ -212,7 +212,7 @@ impl<'de> Deserialize<'de> for Snapshot {
     }
 }
 
-fn method_name(text: &str) -> Result<SchemeOptions, String> {
+fn method_name(text: &str) -> Result<Method, String> {
     parse_method(text).map_err(|e| e.to_string())
 }
 
@@ -230,7 +230,7 @@ pub struct RunRequest {
     /// builds, e.g. gspm-conservative-muscl+summation; --scheme and the option flags override
     /// it.
     #[arg(long, value_parser = method_name)]
-    pub variant: Option<SchemeOptions>,
+    pub variant: Option<Method>,
     /// The scheme [default: gspm].
     #[arg(long)]
     pub scheme: Option<Scheme>,
@@ -414,11 +414,11 @@ impl RunRequest {
 
     /// The method: the variant (default: the scheme's paper form, GSPM by default), then
     /// `--scheme` (which starts again from that scheme's paper form) and each option flag.
-    pub fn method(&self) -> SchemeOptions {
+    pub fn method(&self) -> Method {
         let mut method = match (self.variant, self.scheme) {
             (Some(v), None) => v,
             (Some(v), Some(s)) if v.scheme == s => v,
-            (_, scheme) => SchemeOptions::paper(scheme.unwrap_or(Scheme::Gspm)),
+            (_, scheme) => Method::paper(scheme.unwrap_or(Scheme::Gspm)),
         };
         let o = &self.options;
         if let Some(on) = o.viscosity {

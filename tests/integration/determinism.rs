@@ -1,7 +1,7 @@
 //! The hot path gives the same bits whatever runs it: one thread or two, AVX2 or the
 //! portable build, the O(N) search or the paper's all-pairs test.
 
-use gspm::methods::{GspmForm, Reconstruction, Scheme, SchemeOptions, set_wide_simd};
+use gspm::methods::{GspmForm, Method, Reconstruction, Scheme, set_wide_simd};
 use gspm::neighbors::SearchMethod;
 use gspm::particles::Particles;
 use gspm::problems::Problem;
@@ -10,7 +10,7 @@ use gspm::problems::riemann_tube::RiemannScene;
 /// `steps` steps of the paper's shock tube refined `k` times, in a pool of `threads`.
 fn run(
     k: usize,
-    options: SchemeOptions,
+    options: Method,
     steps: usize,
     threads: usize,
     search: SearchMethod,
@@ -41,12 +41,9 @@ fn bits((s, failure): &(Particles, String)) -> (Vec<u64>, String) {
     (values, failure.clone())
 }
 
-fn variants() -> Vec<SchemeOptions> {
-    let mut out: Vec<SchemeOptions> = Scheme::ALL
-        .iter()
-        .map(|&s| SchemeOptions::paper(s))
-        .collect();
-    let mut conservative = SchemeOptions::paper(Scheme::Gspm);
+fn variants() -> Vec<Method> {
+    let mut out: Vec<Method> = Scheme::ALL.iter().map(|&s| Method::paper(s)).collect();
+    let mut conservative = Method::paper(Scheme::Gspm);
     conservative.gspm_form = GspmForm::Conservative;
     conservative.reconstruction = Reconstruction::Linear;
     out.push(conservative);

@@ -4,7 +4,7 @@
 use super::{Field, FunctionScene};
 use crate::failure::FailureCause;
 use crate::integrator::run::Outcome;
-use crate::methods::{Scheme, SchemeOptions};
+use crate::methods::{Method, Scheme};
 use crate::run::output::{CaseOutput, finish};
 use crate::run::request::{InputError, MAX_PARTICLES, RunRequest, SceneName, out_of_range};
 use crate::run::summary::RunSummary;
@@ -27,8 +27,8 @@ pub fn prepare(req: &RunRequest) -> Result<(FunctionScene, Scheme), InputError> 
 
 /// Why the function scene cannot evaluate `method`, if it cannot: it reads a scheme's static
 /// operators only, so any option besides the scheme's paper form is refused.
-pub fn refuses(method: &SchemeOptions) -> Option<String> {
-    (*method != SchemeOptions::paper(method.scheme)).then(|| {
+pub fn refuses(method: &Method) -> Option<String> {
+    (*method != Method::paper(method.scheme)).then(|| {
         format!(
             "the function scene reads only a scheme's static operators (eqs 1-2, 8-9); \
              options apply to time-dependent runs (use '{}')",

@@ -4,7 +4,7 @@
 use super::RiemannScene;
 use super::measure::measure;
 use crate::measure::norms::ErrorNorms;
-use crate::methods::SchemeOptions;
+use crate::methods::Method;
 use crate::problems::Problem;
 use crate::problems::riemann_tube::PAPER_PARTICLES;
 use crate::riemann::exact::RiemannSolution;
@@ -140,7 +140,7 @@ fn apply_gas(s: &mut RiemannScene, gas: &GasRequest) -> Result<(), InputError> {
 pub fn run(
     scene: &RiemannScene,
     exact: &RiemannSolution,
-    method: SchemeOptions,
+    method: Method,
     req: &RunRequest,
 ) -> CaseOutput {
     let record = scene.run(

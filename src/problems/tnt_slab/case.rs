@@ -8,7 +8,7 @@ use super::measure::{
 use super::reference::{gamma3_cj_density, gamma3_cj_pressure};
 use super::{MAX_PARTICLES, MIN_PARTICLES, TntSlab, TntSlabError, particles_rule};
 use crate::eos::Jwl;
-use crate::methods::SchemeOptions;
+use crate::methods::Method;
 use crate::problems::Problem;
 use crate::run::output::{CaseOutput, budget_summaries, finish, particles_csv};
 use crate::run::request::{InputError, RunRequest, Snapshot, out_of_range};
@@ -130,7 +130,7 @@ pub fn scene(req: &RunRequest) -> Result<TntSlab, InputError> {
 
 /// Validate a `tnt-slab` request: the scene and the method as the slab runs it (`h` evolved
 /// by eq. 28); a method the slab refuses is bad input.
-pub fn prepare(req: &RunRequest) -> Result<(TntSlab, SchemeOptions), InputError> {
+pub fn prepare(req: &RunRequest) -> Result<(TntSlab, Method), InputError> {
     if req.gas.any() {
         return Err(InputError::NotApplicable {
             option: "[gas]".into(),
@@ -179,7 +179,7 @@ fn metrics_json(m: &DetonationMetrics) -> serde_json::Value {
 }
 
 /// Run a validated TNT-slab case and build its files and summary.
-pub fn run(scene: &TntSlab, options: SchemeOptions, req: &RunRequest) -> CaseOutput {
+pub fn run(scene: &TntSlab, options: Method, req: &RunRequest) -> CaseOutput {
     let record = scene.run(
         options,
         &req.snapshot_times(),
@@ -292,7 +292,7 @@ mod tests {
 
     fn run_record(
         scene: &TntSlab,
-        options: SchemeOptions,
+        options: Method,
         snapshots: &[f64],
         search: SearchMethod,
     ) -> crate::integrator::run::RunRecord {
@@ -426,7 +426,7 @@ mod tests {
     fn conservative_schemes_keep_the_total_energy_and_the_paper_form_does_not() {
         let mut scene = TntSlab::with_particles(200);
         scene.t_end = 3e-6;
-        let run = |options: SchemeOptions| {
+        let run = |options: Method| {
             let r = run_record(&scene, options, &[], SearchMethod::Sorted);
             assert!(r.failure.is_none(), "{:?}", r.failure);
             EnergyBudget::new(&scene, &r.budgets)

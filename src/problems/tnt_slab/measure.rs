@@ -21,7 +21,7 @@
 use crate::eos::Jwl;
 use crate::integrator::Budget;
 use crate::measure::norms::{ErrorNorms, error_norms};
-use crate::methods::{self, RateInputs, Rates, SchemeOptions, Workspace};
+use crate::methods::{self, Method, RateInputs, Rates, Workspace};
 use crate::neighbors::{NeighborSearch, Neighbours, SearchMethod};
 use crate::particles::Particles;
 use crate::problems::tnt_slab::TntSlab;
@@ -461,7 +461,7 @@ pub struct EnergySources {
 /// energy rate (see [`EnergySources`]).
 pub fn energy_sources(
     scene: &TntSlab,
-    options: &SchemeOptions,
+    options: &Method,
     state: &Particles,
     t: f64,
 ) -> Option<EnergySources> {

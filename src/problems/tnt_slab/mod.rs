@@ -37,7 +37,7 @@ pub mod reference;
 
 use crate::eos::{EosParameterError, Jwl};
 use crate::material::{BurnSoundSpeed, ProgrammedBurn};
-use crate::methods::{Scheme, SchemeOptions};
+use crate::methods::{Method, Scheme};
 use crate::particles::Particles;
 use crate::problems::tnt_slab::reference::{DetonationError, DetonationReference};
 
@@ -231,8 +231,8 @@ impl TntSlab {
     }
 
     /// The scheme in the paper's form with `h` evolved by eq. (28).
-    pub fn options(scheme: Scheme) -> SchemeOptions {
-        with_h_update(SchemeOptions::paper(scheme))
+    pub fn options(scheme: Scheme) -> Method {
+        with_h_update(Method::paper(scheme))
     }
 
     /// When the front reaches the left and right ends.
@@ -270,8 +270,8 @@ impl TntSlab {
 }
 
 /// `method` with `h` evolved by eq. (28), as the slab runs every method.
-fn with_h_update(method: SchemeOptions) -> SchemeOptions {
-    SchemeOptions {
+fn with_h_update(method: Method) -> Method {
+    Method {
         evolve_smoothing_length: true,
         ..method
     }
@@ -300,11 +300,11 @@ impl crate::problems::Problem for TntSlab {
         self.t_end
     }
 
-    fn method(&self, method: SchemeOptions) -> SchemeOptions {
+    fn method(&self, method: Method) -> Method {
         with_h_update(method)
     }
 
-    fn refuses(&self, method: &SchemeOptions) -> Option<String> {
+    fn refuses(&self, method: &Method) -> Option<String> {
         crate::problems::problem::refuse_book_sound_speed(method, "the JWL slab")
     }
 }

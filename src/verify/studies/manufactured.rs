@@ -8,7 +8,7 @@ use crate::integrator::run::{RunSpec, run_forced};
 use crate::material::GasMaterial;
 use crate::measure::norms::error_norms;
 use crate::measure::order::observed_order;
-use crate::methods::SchemeOptions;
+use crate::methods::Method;
 use crate::neighbors::SearchMethod;
 use crate::problems::manufactured::ManufacturedScene;
 use crate::report::{Report, joined, sci};
@@ -20,7 +20,7 @@ use serde::Deserialize;
 #[serde(deny_unknown_fields)]
 pub struct Series {
     /// Scheme variant (as `gspm run` names it).
-    pub variant: SchemeOptions,
+    pub variant: Method,
     /// How h follows dx.
     pub h_rule: HRule,
     /// What theory predicts for the order, and why (shown in the report).

@@ -2,7 +2,7 @@
 //! [`REGISTRY`] lists them, and a catalog file names one by its [`Study::KIND`].
 //!
 //! A study's parameters deserialize into typed values (method names into
-//! [`crate::methods::SchemeOptions`], scene names into [`crate::run::SceneName`]); what the
+//! [`crate::methods::Method`], scene names into [`crate::run::SceneName`]); what the
 //! types cannot say ([`Study::validate`]) is checked once, when the catalog loads, for both the
 //! full and the quick parameters. Adding a study: see the README's "Adding a study".
 

@@ -4,7 +4,7 @@
 
 use super::StudyResult;
 use crate::integrator::run::RunRecord;
-use crate::methods::SchemeOptions;
+use crate::methods::Method;
 use crate::neighbors::SearchMethod;
 use crate::particles::Particles;
 use crate::problems::Problem;
@@ -39,24 +39,21 @@ impl super::Study for ShockTube {
 #[serde(deny_unknown_fields, default)]
 pub struct Params {
     /// Scheme variants (names as `gspm run` writes them, e.g. `gspm-muscl`).
-    pub variants: Vec<SchemeOptions>,
+    pub variants: Vec<Method>,
     /// Variants of the refinement study.
-    pub refinement_variants: Vec<SchemeOptions>,
+    pub refinement_variants: Vec<Method>,
     /// Refinement factors `k` (`N = 400 k`).
     pub refinement: Vec<usize>,
     /// Smoothing lengths of the sensitivity table (at `N = 400`).
     pub h_values: Vec<f64>,
     /// Variants of the sensitivity table.
-    pub h_variants: Vec<SchemeOptions>,
+    pub h_variants: Vec<Method>,
 }
 
 /// The paper forms of SPH and GSPM.
-fn paper_sph_and_gspm() -> Vec<SchemeOptions> {
+fn paper_sph_and_gspm() -> Vec<Method> {
     use crate::methods::Scheme;
-    vec![
-        SchemeOptions::paper(Scheme::Sph),
-        SchemeOptions::paper(Scheme::Gspm),
-    ]
+    vec![Method::paper(Scheme::Sph), Method::paper(Scheme::Gspm)]
 }
 
 impl Default for Params {
@@ -78,7 +75,7 @@ struct Case {
     metrics: Option<ShockMetrics>,
 }
 
-fn run_case(variant: &SchemeOptions, scene: &RiemannScene) -> Result<Case, String> {
+fn run_case(variant: &Method, scene: &RiemannScene) -> Result<Case, String> {
     let record = scene.run(*variant, &[], SearchMethod::Sorted);
     let metrics = match (&record.final_state, scene.exact()) {
         (Some(state), Ok(sol)) => Some(measure(
@@ -360,7 +357,7 @@ fn window_series(c: &Case, q: &str, window: (f64, f64)) -> Option<Series> {
 
 /// Run `variant` on each scene of `jobs`, in parallel.
 fn run_all<K: Sync>(
-    jobs: &[(SchemeOptions, K)],
+    jobs: &[(Method, K)],
     scene: impl Fn(&K) -> RiemannScene + Sync,
 ) -> Vec<Result<Case, String>> {
     jobs.par_iter()
@@ -371,7 +368,7 @@ fn run_all<K: Sync>(
 /// L1(rho) and the TV excess for each smoothing length and variant.
 fn h_sensitivity_section(r: &mut Report, p: &Params, scene: &RiemannScene) -> Result<(), String> {
     r.push("## Sensitivity to h (N = 400)\n\nL1(rho) in the window / TV excess of rho; the default is h = 0.015. The window shrinks as h grows (it keeps 2h clear of the end waves).\n\n");
-    let jobs: Vec<(SchemeOptions, f64)> = p
+    let jobs: Vec<(Method, f64)> = p
         .h_variants
         .iter()
         .flat_map(|v| p.h_values.iter().map(move |&h| (*v, h)))
@@ -421,7 +418,7 @@ fn refinement_section(r: &mut Report, p: &Params) -> Result<(), String> {
         "\n## Refinement N = 400 k, k = {:?}\n\nh and dt scale by 1/k (`gspm run shock-tube --particles N`). Order: least-squares slope of log L1 against log h with its 95 % confidence interval (Student t), then the pairwise orders.\n\n",
         p.refinement
     ));
-    let jobs: Vec<(SchemeOptions, usize)> = p
+    let jobs: Vec<(Method, usize)> = p
         .refinement_variants
         .iter()
         .flat_map(|v| p.refinement.iter().map(move |&k| (*v, k)))
@@ -437,7 +434,7 @@ fn refinement_section(r: &mut Report, p: &Params) -> Result<(), String> {
     let mut rows = Vec::new();
     let mut work_rows = Vec::new();
     let mut chart_series = Vec::new();
-    for v in p.refinement_variants.iter().map(SchemeOptions::to_string) {
+    for v in p.refinement_variants.iter().map(Method::to_string) {
         let v = &v;
         let runs = &by_variant[v];
         work_rows.extend(runs.iter().map(|(k, c)| work_row(v, *k, c)));

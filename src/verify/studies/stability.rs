@@ -23,7 +23,7 @@ use crate::integrator::TimeStep;
 use crate::integrator::run::RunSpec;
 use crate::material::GasMaterial;
 use crate::measure::stability::{Breakdown, Classification, RunClass, classify, short};
-use crate::methods::{ArtificialViscosity, SchemeOptions};
+use crate::methods::{ArtificialViscosity, Method};
 use crate::neighbors::SearchMethod;
 use crate::problems::disorder::jitter;
 use crate::problems::riemann_tube::measure::{measure, total_variation};
@@ -66,7 +66,7 @@ pub struct Params {
     pub problems: Vec<SceneName>,
     /// Scheme variants (names as `gspm run` writes them); each is also run with its artificial
     /// viscosity switched (on where the variant has none, off where it has).
-    pub families: Vec<SchemeOptions>,
+    pub families: Vec<Method>,
     /// Particles per unit length of the Toro tests.
     pub toro_per_unit: usize,
     /// CFL numbers of the time-step sweep (ascending).
@@ -86,8 +86,8 @@ impl Default for Params {
         Self {
             problems: vec![SceneName::ShockTube],
             families: vec![
-                SchemeOptions::paper(crate::methods::Scheme::Sph),
-                SchemeOptions::paper(crate::methods::Scheme::Gspm),
+                Method::paper(crate::methods::Scheme::Sph),
+                Method::paper(crate::methods::Scheme::Gspm),
             ],
             toro_per_unit: 100,
             cfl: vec![0.1, 0.2, 0.4, 0.8],
@@ -270,7 +270,7 @@ struct Outcome {
     steps: usize,
 }
 
-fn run_setting(p: &Problem, options: SchemeOptions, s: &Setting, tv_limit: f64) -> Outcome {
+fn run_setting(p: &Problem, options: Method, s: &Setting, tv_limit: f64) -> Outcome {
     let attempt = catch_unwind(AssertUnwindSafe(|| {
         let scene = p.scene(s);
         let mut initial = scene.particles();
@@ -335,7 +335,7 @@ fn run_setting(p: &Problem, options: SchemeOptions, s: &Setting, tv_limit: f64) 
 }
 
 /// A variant and its artificial-viscosity twin.
-fn with_twin(options: SchemeOptions) -> [(String, SchemeOptions); 2] {
+fn with_twin(options: Method) -> [(String, Method); 2] {
     let mut twin = options;
     twin.viscosity = match options.viscosity {
         Some(_) => None,
@@ -512,7 +512,7 @@ pub fn nan_tokens(text: &str) -> usize {
 }
 
 /// A scheme variant: its name, options and the index of its family.
-type Variant = (String, SchemeOptions, usize);
+type Variant = (String, Method, usize);
 
 /// Per sweep, its points.
 type Points<'a> = BTreeMap<Sweep, Vec<Point<'a>>>;
@@ -839,12 +839,7 @@ fn maps_section(r: &mut Report, s: &Study, all_points: &[Vec<Points>]) {
          cell shows the worst seed). Outlined: the problem's base setting. Hover a cell for the \
          numbers.\n\n",
     );
-    for (f, family) in
-        s.p.families
-            .iter()
-            .map(SchemeOptions::to_string)
-            .enumerate()
-    {
+    for (f, family) in s.p.families.iter().map(Method::to_string).enumerate() {
         let family = family.as_str();
         let grid = family_grid(s, all_points, f, family);
         let file = format!("stability-{}.svg", file_stem(family));
@@ -1097,7 +1092,7 @@ fn cell(sweep: Sweep, pt: &Point, variant: &str, problem: &str) -> Cell {
 fn intro(
     p: &Params,
     problems: &[(String, Problem)],
-    variants: &[(String, SchemeOptions, usize)],
+    variants: &[(String, Method, usize)],
     measured_tv: &dyn Fn(&str) -> String,
 ) -> String {
     let mut md = String::from(

@@ -7,7 +7,7 @@ use super::StudyResult;
 use crate::integrator::run::RunRecord;
 use crate::material::BurnSoundSpeed;
 use crate::methods::registry::{self, names};
-use crate::methods::{MethodName, SchemeOptions, parse_method};
+use crate::methods::{Method, MethodName, parse_method};
 use crate::neighbors::SearchMethod;
 use crate::particles::Particles;
 use crate::problems::Problem;
@@ -95,7 +95,7 @@ impl Default for Params {
 }
 
 /// The method of a name as the slab runs it (`h` evolved by eq. 28; see [`Problem::method`]).
-pub fn variant_options(name: &str) -> Result<SchemeOptions, String> {
+pub fn variant_options(name: &str) -> Result<Method, String> {
     let method = parse_method(name).map_err(|e| e.to_string())?;
     Ok(TntSlab::default().method(method))
 }

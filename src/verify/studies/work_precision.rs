@@ -20,8 +20,8 @@ use crate::integrator::run::RunSpec;
 use crate::material::GasMaterial;
 use crate::measure::order::observed_order;
 use crate::measure::stability::short;
+use crate::methods::Method;
 use crate::methods::MethodName;
-use crate::methods::SchemeOptions;
 use crate::neighbors::SearchMethod;
 use crate::problems::riemann_tube::RiemannScene;
 use crate::problems::riemann_tube::measure::measure;
@@ -169,12 +169,7 @@ fn scene_case(name: SceneName, k: usize) -> Result<SceneCase, String> {
     }
 }
 
-fn run_point(
-    case: &SceneCase,
-    options: SchemeOptions,
-    k: usize,
-    p: &Params,
-) -> Result<WorkPoint, String> {
+fn run_point(case: &SceneCase, options: Method, k: usize, p: &Params) -> Result<WorkPoint, String> {
     let SceneCase::Riemann(scene) = case;
     let spec = RunSpec {
         initial: scene.particles(),
@@ -276,7 +271,7 @@ fn seconds_text(c: f64) -> String {
 
 /// Run the study.
 pub fn run(p: &Params) -> Result<StudyResult, String> {
-    let variants: Vec<(String, SchemeOptions)> = p
+    let variants: Vec<(String, Method)> = p
         .variants
         .iter()
         .map(|v| (v.to_string(), v.method()))
@@ -315,7 +310,7 @@ type Lines = Vec<(String, Vec<WorkPoint>)>;
 /// Every variant over the resolutions of a scene.
 fn run_lines(
     p: &Params,
-    variants: &[(String, SchemeOptions)],
+    variants: &[(String, Method)],
     scene_name: SceneName,
 ) -> Result<Lines, String> {
     let cases: Vec<(usize, SceneCase)> = p
