@@ -8,6 +8,8 @@ mod cli;
 mod determinism;
 #[path = "integration/scene_files.rs"]
 mod scene_files;
+#[path = "integration/toy_method.rs"]
+mod toy_method;
 #[path = "integration/variants_cli.rs"]
 mod variants_cli;
 #[path = "integration/verify_cli.rs"]
