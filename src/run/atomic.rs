@@ -31,23 +31,22 @@ fn parent_dir(path: &Path) -> &Path {
 
 /// Writes `contents` to `path` atomically.
 ///
-/// The bytes go to a temporary file `.<file name>.tmp-<pid>-<counter>` in the
-/// same directory as `path` (so the final rename never crosses a file
-/// system), which is then renamed over `path`. On Unix the rename is atomic:
-/// other processes see either the previous file or the complete new one.
-/// The data is not fsynced, so the write is atomic but not durable across a
-/// power loss.
+/// The bytes go to a temporary file (`tempfile`, named `.<file name>.<random>`) in the same
+/// directory as `path`, so the final rename never crosses a file system, which is then renamed
+/// over `path`. On Unix the rename is atomic: other processes see either the previous file or
+/// the complete new one. The data is not fsynced, so the write is atomic but not durable across
+/// a power loss.
 ///
-/// The new file gets fresh permissions (subject to the umask); the old
-/// target's permissions are not carried over. If `path` is a symbolic link
-/// the link itself is replaced, not the file it points to.
+/// The new file gets fresh permissions (subject to the umask); the old target's permissions
+/// are not carried over. If `path` is a symbolic link the link itself is replaced, not the
+/// file it points to.
 ///
 /// # Errors
 ///
 /// Any I/O error from creating, writing or renaming the temporary file, or
-/// [`io::ErrorKind::InvalidInput`] if `path` has no file name (e.g. it ends
-/// in `..`). The parent directory is not created. On error the temporary
-/// file is removed and the target is left untouched.
+/// [`io::ErrorKind::InvalidInput`] if `path` has no file name (e.g. it ends in `..`). The
+/// parent directory is not created. On error the temporary file is removed and the target is
+/// left untouched.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> io::Result<()> {
     let file_name = path.file_name().ok_or_else(|| {
         io::Error::new(
@@ -55,24 +54,19 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> io::Result<()> {
             format!("no file name in output path {}", path.display()),
         )
     })?;
-    let mut tmp_name = std::ffi::OsString::from(".");
-    tmp_name.push(file_name);
-    tmp_name.push(format!(".tmp-{}", unique_suffix()));
-    let tmp = parent_dir(path).join(tmp_name);
-
-    let mut file = OpenOptions::new().write(true).create_new(true).open(&tmp)?;
-    let result = file
-        .write_all(contents)
-        .and_then(|()| file.flush())
-        .and_then(|()| {
-            drop(file);
-            fs::rename(&tmp, path)
-        });
-    if result.is_err() {
-        // Best effort: the original error is the one worth reporting.
-        let _ = fs::remove_file(&tmp);
-    }
-    result
+    let mut prefix = std::ffi::OsString::from(".");
+    prefix.push(file_name);
+    prefix.push(".");
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(&prefix);
+    // as a plain `File::create` would (0666 less the umask), not tempfile's private 0600
+    #[cfg(unix)]
+    builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
+    let mut tmp = builder.tempfile_in(parent_dir(path))?;
+    tmp.write_all(contents)?;
+    tmp.flush()?;
+    // on failure the temporary file is removed when the error drops it
+    tmp.persist(path).map(drop).map_err(|e| e.error)
 }
 
 /// Makes sure `dir` exists and files can be created in it.
@@ -190,6 +184,21 @@ mod tests {
         assert_eq!(fs::read(&target).unwrap(), b"{\"ok\":true}");
         assert_eq!(entries(&dir), vec!["report.json".to_string()]);
         fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    #[cfg(unix)]
+    fn written_files_get_the_permissions_of_a_plain_create() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = scratch("mode");
+        fs::create_dir_all(&dir).unwrap();
+        let plain = dir.join("plain.txt");
+        fs::File::create(&plain).unwrap();
+        let atomic = dir.join("atomic.txt");
+        write_atomic(&atomic, b"x").unwrap();
+        let mode = |p: &Path| fs::metadata(p).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode(&atomic), mode(&plain));
+        let _ = fs::remove_dir_all(&dir);
     }
 
     #[test]
