@@ -14,7 +14,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 use std::path::Path;
 use std::time::Instant;
-use studies::{Loaded, StudyResult};
+use studies::{Loaded, StudyError, StudyResult};
 
 /// One evaluated gate or claim.
 #[derive(Debug, Clone, Serialize)]
@@ -153,7 +153,7 @@ pub fn evaluate_catalog(catalog_dir: &Path, quick: bool) -> Result<VerifyOutcome
 
 /// Run a loaded catalog and return the outcome, without writing anything.
 pub fn evaluate(catalog: &Catalog, quick: bool) -> Result<VerifyOutcome, VerifyError> {
-    let ran: Vec<(Result<StudyResult, String>, f64)> = catalog
+    let ran: Vec<(Result<StudyResult, StudyError>, f64)> = catalog
         .studies
         .par_iter()
         .map(|s| {
@@ -173,9 +173,9 @@ pub fn evaluate(catalog: &Catalog, quick: bool) -> Result<VerifyOutcome, VerifyE
     };
     for (s, (result, seconds)) in catalog.studies.iter().zip(ran) {
         let study = &s.file;
-        let result = result.map_err(|message| VerifyError::Study {
+        let result = result.map_err(|e| VerifyError::Study {
             file: study.file.display().to_string(),
-            message,
+            message: e.to_string(),
         })?;
         outcome
             .gates

@@ -2,7 +2,7 @@
 //! estimates of eq. (24) and its derivative, errors at the boundaries and at the jump, the
 //! sensitivity to `h/dx`, and observed orders on a smooth field.
 
-use super::StudyResult;
+use super::{StudyError, StudyResult};
 use crate::methods::Scheme;
 use crate::problems::discontinuous_function::{
     Field, FunctionErrors, FunctionResult, FunctionScene, JUMP,
@@ -18,11 +18,11 @@ impl super::Study for DiscontinuousFunction {
     const KIND: &'static str = "discontinuous-function";
     type Params = Params;
 
-    fn validate(p: &Params) -> Result<(), String> {
+    fn validate(p: &Params) -> Result<(), StudyError> {
         super::need_two("refinement", p.refinement.len())
     }
 
-    fn run(p: &Params, name: &str) -> Result<StudyResult, String> {
+    fn run(p: &Params, name: &str) -> Result<StudyResult, StudyError> {
         Ok(run(p, name))
     }
 }

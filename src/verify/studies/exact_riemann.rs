@@ -2,7 +2,7 @@
 //! his Table 4.3 (reference data typed into the catalog, not produced by this code), the
 //! Rankine-Hugoniot and isentropic relations over seeded random states, and mirror symmetry.
 
-use super::StudyResult;
+use super::{StudyError, StudyResult};
 use crate::report::{Report, round6, sci};
 use crate::riemann::exact::{GasState, RiemannSolution, Wave, solve};
 use serde::Deserialize;
@@ -28,7 +28,7 @@ impl super::Study for ExactRiemann {
     const KIND: &'static str = "exact-riemann";
     type Params = Params;
 
-    fn run(p: &Params, name: &str) -> Result<StudyResult, String> {
+    fn run(p: &Params, name: &str) -> Result<StudyResult, StudyError> {
         let _ = name;
         run(p)
     }
@@ -137,7 +137,7 @@ fn residuals(sol: &RiemannSolution, l: GasState, r: GasState) -> (f64, f64) {
 }
 
 /// Run the study.
-pub fn run(p: &Params) -> Result<StudyResult, String> {
+pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
     let mut r = Report::starting_with(
         "The exact Riemann solver (`src/riemann/exact.rs`, Toro chapter 4: Newton iteration on the pressure \
          function, exact sampling, vacuum cases) checked three ways. Reproduce any row with \
@@ -154,7 +154,7 @@ pub fn run(p: &Params) -> Result<StudyResult, String> {
 }
 
 /// Toro's tests against his printed values.
-fn printed_section(r: &mut Report, p: &Params) -> Result<(), String> {
+fn printed_section(r: &mut Report, p: &Params) -> Result<(), StudyError> {
     let mut rows = Vec::new();
     let mut worst: f64 = 0.0;
     for case in &p.cases {
@@ -186,14 +186,17 @@ fn printed_case(
     r: &mut Report,
     case: &PrintedCase,
     gamma: f64,
-) -> Result<(Vec<String>, f64), String> {
+) -> Result<(Vec<String>, f64), StudyError> {
     let gas = |s: [f64; 3]| GasState {
         rho: s[0],
         u: s[1],
         p: s[2],
         gamma,
     };
-    let sol = solve(gas(case.left), gas(case.right)).map_err(|e| format!("{}: {e}", case.name))?;
+    let sol = solve(gas(case.left), gas(case.right)).map_err(|source| StudyError::Riemann {
+        case: case.name.clone(),
+        source,
+    })?;
     let computed = [
         sol.p_star(),
         sol.u_star(),
@@ -204,9 +207,12 @@ fn printed_case(
     let mut case_worst: f64 = 0.0;
     let mut case_relative: f64 = 0.0;
     for (value, printed) in computed.iter().zip(&case.printed) {
-        let target: f64 = printed
-            .parse()
-            .map_err(|_| format!("{}: printed value '{printed}' is not a number", case.name))?;
+        let target: f64 = printed.parse().map_err(|_| {
+            StudyError::parameter(format!(
+                "{}: printed value '{printed}' is not a number",
+                case.name
+            ))
+        })?;
         case_worst = case_worst.max((value - target).abs() / half_unit(printed));
         case_relative = case_relative.max((value - target).abs() / target.abs().max(1e-3));
         row.push(format!("{value:.6} ({printed})"));
@@ -223,7 +229,7 @@ fn printed_case(
 }
 
 /// The jump conditions, isentropic relations and mirror symmetry over random states.
-fn random_section(out: &mut Report, p: &Params) -> Result<(), String> {
+fn random_section(out: &mut Report, p: &Params) -> Result<(), StudyError> {
     let mut rng = SplitMix(p.seed);
     let (mut rh_max, mut isen_max, mut mirror_max) = (0.0f64, 0.0f64, 0.0f64);
     let mut vacuum = 0usize;
@@ -235,7 +241,11 @@ fn random_section(out: &mut Report, p: &Params) -> Result<(), String> {
             gamma: 1.1 + 1.9 * rng.next_unit(),
         };
         let (l, r) = (state(), state());
-        let sol = solve(l, r).map_err(|e| e.to_string())?;
+        let random = |source| StudyError::Riemann {
+            case: format!("random state {l:?} | {r:?}"),
+            source,
+        };
+        let sol = solve(l, r).map_err(random)?;
         if sol.has_vacuum() {
             vacuum += 1;
             continue;
@@ -243,8 +253,7 @@ fn random_section(out: &mut Report, p: &Params) -> Result<(), String> {
         let (a, b) = residuals(&sol, l, r);
         rh_max = rh_max.max(a);
         isen_max = isen_max.max(b);
-        let mirror = solve(GasState { u: -r.u, ..r }, GasState { u: -l.u, ..l })
-            .map_err(|e| e.to_string())?;
+        let mirror = solve(GasState { u: -r.u, ..r }, GasState { u: -l.u, ..l }).map_err(random)?;
         let diff = ((mirror.p_star() - sol.p_star()) / sol.p_star())
             .abs()
             .max((mirror.u_star() + sol.u_star()).abs() / (1.0 + sol.u_star().abs()));

@@ -2,7 +2,7 @@
 //! scheme under refinement, beside what theory predicts; for SPH, the dependence on how h
 //! scales with dx.
 
-use super::StudyResult;
+use super::{StudyError, StudyResult};
 use crate::integrator::TimeStep;
 use crate::integrator::run::{RunSpec, run_forced};
 use crate::material::GasMaterial;
@@ -83,11 +83,11 @@ impl super::Study for Manufactured {
     const KIND: &'static str = "manufactured";
     type Params = Params;
 
-    fn validate(p: &Params) -> Result<(), String> {
+    fn validate(p: &Params) -> Result<(), StudyError> {
         super::need_two("resolutions", p.resolutions.len())
     }
 
-    fn run(p: &Params, _name: &str) -> Result<StudyResult, String> {
+    fn run(p: &Params, _name: &str) -> Result<StudyResult, StudyError> {
         run(p)
     }
 }
@@ -95,6 +95,7 @@ impl super::Study for Manufactured {
 const QUANTITIES: [&str; 3] = ["rho", "v", "e"];
 
 /// Errors `[rho, v, e]` of one run, or the failure cause.
+/// Errors `[rho, v, e]` of one run, or why it broke down (a result the report shows).
 fn run_one(series: &Series, n: usize, p: &Params) -> Result<[f64; 3], String> {
     let options = series.variant;
     let dx = 1.0 / n as f64;
@@ -144,7 +145,7 @@ fn run_one(series: &Series, n: usize, p: &Params) -> Result<[f64; 3], String> {
 }
 
 /// Run the study.
-pub fn run(p: &Params) -> Result<StudyResult, String> {
+pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
     let mut r = Report::starting_with(format!(
         "The smooth manufactured flow of `src/problems/manufactured/reference.rs` (10 % strain, 10 % energy variation, \
          gamma = 1.4, p ~ 1) with its momentum and energy sources added to every interior particle, on [0, 1] with \

@@ -7,6 +7,7 @@
 //! full and the quick parameters. Adding a study: see the README's "Adding a study".
 
 pub mod discontinuous;
+mod error;
 pub mod exact_riemann;
 pub mod manufactured;
 pub mod operators;
@@ -16,6 +17,7 @@ pub mod tnt;
 pub mod work_precision;
 
 pub use crate::report::StudyResult;
+pub use error::StudyError;
 use serde::Deserialize;
 use serde::de::DeserializeOwned;
 
@@ -29,25 +31,25 @@ pub trait Study: 'static {
 
     /// What the types cannot say (at least two resolutions for an order, ...): an error naming
     /// the key, checked once when the catalog loads.
-    fn validate(params: &Self::Params) -> Result<(), String> {
+    fn validate(params: &Self::Params) -> Result<(), StudyError> {
         let _ = params;
         Ok(())
     }
 
     /// Run the study (`name` is its catalog name, also the stem of its charts).
-    fn run(params: &Self::Params, name: &str) -> Result<StudyResult, String>;
+    fn run(params: &Self::Params, name: &str) -> Result<StudyResult, StudyError>;
 }
 
 /// A study's parameters, typed and validated, ready to run.
 pub trait Runnable: Send + Sync {
     /// Run it under the catalog name `name`.
-    fn run(&self, name: &str) -> Result<StudyResult, String>;
+    fn run(&self, name: &str) -> Result<StudyResult, StudyError>;
 }
 
 struct Typed<S: Study>(S::Params);
 
 impl<S: Study> Runnable for Typed<S> {
-    fn run(&self, name: &str) -> Result<StudyResult, String> {
+    fn run(&self, name: &str) -> Result<StudyResult, StudyError> {
         S::run(&self.0, name)
     }
 }
@@ -146,11 +148,11 @@ fn load<S: Study>(text: &str, full: toml::Table, quick: toml::Table) -> Result<L
 }
 
 /// At least two resolutions, or an error naming `key`.
-pub(crate) fn need_two(key: &str, count: usize) -> Result<(), String> {
+pub(crate) fn need_two(key: &str, count: usize) -> Result<(), StudyError> {
     if count < 2 {
-        Err(format!(
+        Err(StudyError::parameter(format!(
             "{key}: an observed order needs at least two resolutions, got {count}"
-        ))
+        )))
     } else {
         Ok(())
     }

@@ -2,7 +2,7 @@
 //! uniform, jittered and graded layouts, in the interior and at the boundary, with observed
 //! orders; plus linear exactness on every layout.
 
-use super::StudyResult;
+use super::{StudyError, StudyResult};
 use crate::measure::norms::error_norms;
 use crate::methods::Scheme;
 use crate::methods::operators::estimate;
@@ -18,11 +18,11 @@ impl super::Study for Operators {
     const KIND: &'static str = "operators";
     type Params = Params;
 
-    fn validate(p: &Params) -> Result<(), String> {
+    fn validate(p: &Params) -> Result<(), StudyError> {
         super::need_two("resolutions", p.resolutions.len())
     }
 
-    fn run(p: &Params, name: &str) -> Result<StudyResult, String> {
+    fn run(p: &Params, name: &str) -> Result<StudyResult, StudyError> {
         let _ = name;
         run(p)
     }
@@ -98,7 +98,7 @@ fn layout(kind: &str, n: usize, p: &Params) -> (Vec<f64>, Vec<f64>) {
 }
 
 /// Run the study.
-pub fn run(p: &Params) -> Result<StudyResult, String> {
+pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
     let mut r = Report::starting_with(format!(
         "Static estimates (`src/methods/operators.rs`) of f = sin(pi x) + x^2 / 2 and its derivative on [-1, 1]. Layouts: \
          *uniform* (cell centres), *jittered* (each particle moved by up to {} of its cell, seed {}), *graded* \

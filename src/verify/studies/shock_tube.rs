@@ -2,7 +2,7 @@
 //! uneven layout against the exact solution, the sensitivity to `h`, and the refinement study
 //! `N = 400 k` with observed L1 orders.
 
-use super::StudyResult;
+use super::{StudyError, StudyResult};
 use crate::integrator::run::RunRecord;
 use crate::methods::Method;
 use crate::neighbors::SearchMethod;
@@ -25,11 +25,11 @@ impl super::Study for ShockTube {
     const KIND: &'static str = "shock-tube";
     type Params = Params;
 
-    fn validate(p: &Params) -> Result<(), String> {
+    fn validate(p: &Params) -> Result<(), StudyError> {
         super::need_two("refinement", p.refinement.len())
     }
 
-    fn run(p: &Params, _name: &str) -> Result<StudyResult, String> {
+    fn run(p: &Params, _name: &str) -> Result<StudyResult, StudyError> {
         run(p)
     }
 }
@@ -75,7 +75,7 @@ struct Case {
     metrics: Option<ShockMetrics>,
 }
 
-fn run_case(variant: &Method, scene: &RiemannScene) -> Result<Case, String> {
+fn run_case(variant: &Method, scene: &RiemannScene) -> Result<Case, StudyError> {
     let record = scene.run(*variant, &[], SearchMethod::Sorted);
     let metrics = match (&record.final_state, scene.exact()) {
         (Some(state), Ok(sol)) => Some(measure(
@@ -113,12 +113,15 @@ fn uneven_band(state: &Particles, scene: &RiemannScene) -> Band {
 }
 
 /// Run the study.
-pub fn run(p: &Params) -> Result<StudyResult, String> {
+pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
     let scene = RiemannScene::paper(1);
-    let sol = scene.exact().map_err(|e| e.to_string())?;
+    let sol = scene.exact().map_err(|source| StudyError::Riemann {
+        case: scene.name.into(),
+        source,
+    })?;
     let mut r = Report::starting_with(intro(&scene, &sol));
     // the N = 400 comparison
-    let cases: Vec<Result<Case, String>> =
+    let cases: Vec<Result<Case, StudyError>> =
         p.variants.par_iter().map(|v| run_case(v, &scene)).collect();
     let cases: Vec<Case> = cases.into_iter().collect::<Result<_, _>>()?;
     comparison_section(&mut r, &cases);
@@ -359,14 +362,18 @@ fn window_series(c: &Case, q: &str, window: (f64, f64)) -> Option<Series> {
 fn run_all<K: Sync>(
     jobs: &[(Method, K)],
     scene: impl Fn(&K) -> RiemannScene + Sync,
-) -> Vec<Result<Case, String>> {
+) -> Vec<Result<Case, StudyError>> {
     jobs.par_iter()
         .map(|(v, k)| run_case(v, &scene(k)))
         .collect()
 }
 
 /// L1(rho) and the TV excess for each smoothing length and variant.
-fn h_sensitivity_section(r: &mut Report, p: &Params, scene: &RiemannScene) -> Result<(), String> {
+fn h_sensitivity_section(
+    r: &mut Report,
+    p: &Params,
+    scene: &RiemannScene,
+) -> Result<(), StudyError> {
     r.push("## Sensitivity to h (N = 400)\n\nL1(rho) in the window / TV excess of rho; the default is h = 0.015. The window shrinks as h grows (it keeps 2h clear of the end waves).\n\n");
     let jobs: Vec<(Method, f64)> = p
         .h_variants
@@ -413,7 +420,7 @@ fn h_sensitivity_section(r: &mut Report, p: &Params, scene: &RiemannScene) -> Re
 }
 
 /// N = 400 k: observed orders, the L1(rho) chart and the cost of each run.
-fn refinement_section(r: &mut Report, p: &Params) -> Result<(), String> {
+fn refinement_section(r: &mut Report, p: &Params) -> Result<(), StudyError> {
     r.push(&format!(
         "\n## Refinement N = 400 k, k = {:?}\n\nh and dt scale by 1/k (`gspm run shock-tube --particles N`). Order: least-squares slope of log L1 against log h with its 95 % confidence interval (Student t), then the pairwise orders.\n\n",
         p.refinement

@@ -18,7 +18,7 @@
 //! [`crate::measure::stability::classify`]. Runs are independent and deterministic, so the
 //! results do not depend on the number of threads.
 
-use super::StudyResult;
+use super::{StudyError, StudyResult};
 use crate::integrator::TimeStep;
 use crate::integrator::run::RunSpec;
 use crate::material::GasMaterial;
@@ -44,7 +44,7 @@ impl super::Study for Stability {
     const KIND: &'static str = "stability";
     type Params = Params;
 
-    fn validate(p: &Params) -> Result<(), String> {
+    fn validate(p: &Params) -> Result<(), StudyError> {
         check_params(p)?;
         variants_of(p)?;
         for name in &p.problems {
@@ -53,7 +53,7 @@ impl super::Study for Stability {
         Ok(())
     }
 
-    fn run(p: &Params, _name: &str) -> Result<StudyResult, String> {
+    fn run(p: &Params, _name: &str) -> Result<StudyResult, StudyError> {
         run(p)
     }
 }
@@ -132,21 +132,31 @@ pub fn fastest_signal(sol: &RiemannSolution) -> f64 {
     c.max(lo.abs()).max(hi.abs())
 }
 
-fn problem(name: &str, per_unit: usize) -> Result<Problem, String> {
+fn unknown_problem(name: &str) -> StudyError {
+    StudyError::parameter(format!(
+        "unknown problem '{name}' (shock-tube, toro-1 ... toro-5)"
+    ))
+}
+
+fn problem(name: &str, per_unit: usize) -> Result<Problem, StudyError> {
     let scene = if name == "shock-tube" {
         RiemannScene::paper(1)
     } else {
         let number = name
             .strip_prefix("toro-")
             .and_then(|n| n.parse::<usize>().ok())
-            .ok_or_else(|| format!("unknown problem '{name}' (shock-tube, toro-1 ... toro-5)"))?;
+            .ok_or_else(|| unknown_problem(name))?;
         if per_unit < 20 {
-            return Err(format!("toro_per_unit = {per_unit} is below 20"));
+            return Err(StudyError::parameter(format!(
+                "toro_per_unit = {per_unit} is below 20"
+            )));
         }
-        RiemannScene::toro(number, per_unit)
-            .ok_or_else(|| format!("unknown problem '{name}' (shock-tube, toro-1 ... toro-5)"))?
+        RiemannScene::toro(number, per_unit).ok_or_else(|| unknown_problem(name))?
     };
-    let sol = scene.exact().map_err(|e| format!("{name}: {e}"))?;
+    let sol = scene.exact().map_err(|source| StudyError::Riemann {
+        case: name.to_string(),
+        source,
+    })?;
     let dx = match scene.layout {
         // the coarse right side of the 4:1 layout
         Layout::PaperUneven { k } => 0.0075 / k as f64,
@@ -466,16 +476,16 @@ fn fraction(points: &[Point], f: impl Fn(&Outcome) -> bool) -> f64 {
     all.iter().filter(|o| f(o)).count() as f64 / all.len() as f64
 }
 
-fn check_params(p: &Params) -> Result<(), String> {
+fn check_params(p: &Params) -> Result<(), StudyError> {
     let ascending = |name: &str, v: &[f64]| {
         if v.is_empty()
             || v.windows(2)
                 .any(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
             || v.iter().any(|x| !x.is_finite())
         {
-            Err(format!(
+            Err(StudyError::parameter(format!(
                 "{name} must be a non-empty ascending list of finite numbers"
-            ))
+            )))
         } else {
             Ok(())
         }
@@ -484,19 +494,27 @@ fn check_params(p: &Params) -> Result<(), String> {
     ascending("h_over_dx", &p.h_over_dx)?;
     ascending("disorder", &p.disorder)?;
     if p.cfl[0] <= 0.0 || p.h_over_dx[0] <= 0.0 {
-        return Err("cfl and h_over_dx values must be > 0".into());
+        return Err(StudyError::parameter(
+            "cfl and h_over_dx values must be > 0",
+        ));
     }
     if p.disorder[0] < 0.0 || *p.disorder.last().unwrap() >= 1.0 {
-        return Err("disorder fractions must lie in [0, 1)".into());
+        return Err(StudyError::parameter(
+            "disorder fractions must lie in [0, 1)",
+        ));
     }
     if p.seeds.is_empty() {
-        return Err("seeds must not be empty".into());
+        return Err(StudyError::parameter("seeds must not be empty"));
     }
     if !(p.tv_limit.is_finite() && p.tv_limit >= 0.0) {
-        return Err("tv_limit must be a finite number >= 0".into());
+        return Err(StudyError::parameter(
+            "tv_limit must be a finite number >= 0",
+        ));
     }
     if p.problems.is_empty() || p.families.is_empty() {
-        return Err("problems and families must not be empty".into());
+        return Err(StudyError::parameter(
+            "problems and families must not be empty",
+        ));
     }
     Ok(())
 }
@@ -536,14 +554,14 @@ fn seeds_of(p: &Params, sweep: Sweep, value: f64) -> Vec<u64> {
 }
 
 /// Every family and its artificial-viscosity twin.
-fn variants_of(p: &Params) -> Result<Vec<Variant>, String> {
+fn variants_of(p: &Params) -> Result<Vec<Variant>, StudyError> {
     let mut variants: Vec<Variant> = Vec::new();
     for (f, family) in p.families.iter().enumerate() {
         for (name, options) in with_twin(*family) {
             if variants.iter().any(|(n, _, _)| *n == name) {
-                return Err(format!(
+                return Err(StudyError::parameter(format!(
                     "variant '{name}' appears twice (families and twins)"
-                ));
+                )));
             }
             variants.push((name, options, f));
         }
@@ -561,7 +579,7 @@ struct Study<'a> {
 
 impl<'a> Study<'a> {
     /// Every point of every sweep, per problem and variant, run in parallel.
-    fn run(p: &'a Params) -> Result<Self, String> {
+    fn run(p: &'a Params) -> Result<Self, StudyError> {
         let problems: Vec<(String, Problem)> = p
             .problems
             .iter()
@@ -670,7 +688,7 @@ impl<'a> Study<'a> {
 }
 
 /// Run the study.
-pub fn run(p: &Params) -> Result<StudyResult, String> {
+pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
     let s = Study::run(p)?;
     let mut r = Report::new();
     let counts = run_counts(&mut r, &s.results);

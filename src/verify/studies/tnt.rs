@@ -3,11 +3,11 @@
 //! where the paper form loses energy; the particle-number study with peaks every microsecond;
 //! L1 errors and their observed orders; the sensitivity to the burn model.
 
-use super::StudyResult;
+use super::{StudyError, StudyResult};
 use crate::integrator::run::RunRecord;
 use crate::material::BurnSoundSpeed;
 use crate::methods::registry::{self, names};
-use crate::methods::{Method, MethodName, parse_method};
+use crate::methods::{Method, MethodName, UnknownMethod, parse_method};
 use crate::neighbors::SearchMethod;
 use crate::particles::Particles;
 use crate::problems::Problem;
@@ -32,13 +32,13 @@ impl super::Study for TntSlabStudy {
     const KIND: &'static str = "tnt-slab";
     type Params = Params;
 
-    fn validate(p: &Params) -> Result<(), String> {
+    fn validate(p: &Params) -> Result<(), StudyError> {
         super::need_two("order_refinement", p.order_refinement.len())?;
         super::need_two("refinement", p.refinement.len())?;
         check(p)
     }
 
-    fn run(p: &Params, name: &str) -> Result<StudyResult, String> {
+    fn run(p: &Params, name: &str) -> Result<StudyResult, StudyError> {
         run(p, name)
     }
 }
@@ -95,8 +95,8 @@ impl Default for Params {
 }
 
 /// The method of a name as the slab runs it (`h` evolved by eq. 28; see [`Problem::method`]).
-pub fn variant_options(name: &str) -> Result<Method, String> {
-    let method = parse_method(name).map_err(|e| e.to_string())?;
+pub fn variant_options(name: &str) -> Result<Method, UnknownMethod> {
+    let method = parse_method(name)?;
     Ok(TntSlab::default().method(method))
 }
 
@@ -136,16 +136,16 @@ fn sorted_times(mut v: Vec<f64>) -> Vec<f64> {
     v
 }
 
-fn check(p: &Params) -> Result<(), String> {
+fn check(p: &Params) -> Result<(), StudyError> {
     if p.snapshots.is_empty() {
-        return Err("snapshots: at least one time".into());
+        return Err(StudyError::parameter("snapshots: at least one time"));
     }
     for &t in p.snapshots.iter().chain(&p.peak_times) {
         if !(t > 0.0 && t <= p.t_end) {
-            return Err(format!(
+            return Err(StudyError::parameter(format!(
                 "snapshot/peak time {t} is not in (0, t_end = {}]",
                 p.t_end
-            ));
+            )));
         }
     }
     for &n in p
@@ -156,7 +156,8 @@ fn check(p: &Params) -> Result<(), String> {
     {
         let mut s = TntSlab::with_particles(n);
         s.t_end = p.t_end;
-        s.validate().map_err(|e| format!("particles = {n}: {e}"))?;
+        s.validate()
+            .map_err(|e| StudyError::parameter(format!("particles = {n}: {e}")))?;
     }
     Ok(())
 }
@@ -210,9 +211,9 @@ struct Study<'a> {
 
 impl<'a> Study<'a> {
     /// The reference, then every run, in parallel.
-    fn new(p: &'a Params, name: &'a str) -> Result<Self, String> {
+    fn new(p: &'a Params, name: &'a str) -> Result<Self, StudyError> {
         let main_scene = scene_at(p, p.particles);
-        let reference = main_scene.reference().map_err(|e| e.to_string())?;
+        let reference = main_scene.reference()?;
         let cj = reference.cj();
         let g3p = gamma3_cj_pressure(main_scene.jwl.rho0, main_scene.detonation_speed);
         let weak = weak_detonation(
@@ -340,7 +341,7 @@ fn run_jobs(mut jobs: Vec<Job>) -> Vec<Done> {
 }
 
 /// Run the study.
-pub fn run(p: &Params, name: &str) -> Result<StudyResult, String> {
+pub fn run(p: &Params, name: &str) -> Result<StudyResult, StudyError> {
     let s = Study::new(p, name)?;
     let mut r = Report::new();
     setup_section(&s, &mut r);
@@ -1562,7 +1563,12 @@ mod tests {
             snapshots: vec![20e-6],
             ..Params::default()
         };
-        assert!(TntSlabStudy::validate(&late).unwrap_err().contains("t_end"));
+        assert!(
+            TntSlabStudy::validate(&late)
+                .unwrap_err()
+                .to_string()
+                .contains("t_end")
+        );
     }
 
     #[test]

@@ -14,7 +14,7 @@
 //! a level already met at the coarsest resolution costs *at most* that run; a level never met is
 //! *not reached* (no extrapolation).
 
-use super::StudyResult;
+use super::{StudyError, StudyResult};
 use crate::integrator::TimeStep;
 use crate::integrator::run::RunSpec;
 use crate::material::GasMaterial;
@@ -37,7 +37,7 @@ impl super::Study for WorkPrecision {
     const KIND: &'static str = "work-precision";
     type Params = Params;
 
-    fn validate(p: &Params) -> Result<(), String> {
+    fn validate(p: &Params) -> Result<(), StudyError> {
         super::need_two("refinement", p.refinement.len())?;
         check_params(p)?;
         for &scene in &p.scenes {
@@ -46,7 +46,7 @@ impl super::Study for WorkPrecision {
         Ok(())
     }
 
-    fn run(p: &Params, _name: &str) -> Result<StudyResult, String> {
+    fn run(p: &Params, _name: &str) -> Result<StudyResult, StudyError> {
         run(p)
     }
 }
@@ -159,17 +159,22 @@ enum SceneCase {
 
 /// The scene `name` at refinement `k` (only the shock tube is measured here; another scene
 /// is one more arm that builds it and its L1(rho) against its exact reference).
-fn scene_case(name: SceneName, k: usize) -> Result<SceneCase, String> {
+fn scene_case(name: SceneName, k: usize) -> Result<SceneCase, StudyError> {
     match name {
         SceneName::ShockTube => Ok(SceneCase::Riemann(RiemannScene::paper(k))),
-        other => Err(format!(
+        other => Err(StudyError::parameter(format!(
             "scene '{}' is not in this study (known: shock-tube)",
             other.name()
-        )),
+        ))),
     }
 }
 
-fn run_point(case: &SceneCase, options: Method, k: usize, p: &Params) -> Result<WorkPoint, String> {
+fn run_point(
+    case: &SceneCase,
+    options: Method,
+    k: usize,
+    p: &Params,
+) -> Result<WorkPoint, StudyError> {
     let SceneCase::Riemann(scene) = case;
     let spec = RunSpec {
         initial: scene.particles(),
@@ -188,7 +193,9 @@ fn run_point(case: &SceneCase, options: Method, k: usize, p: &Params) -> Result<
     while spent < p.min_timing_seconds && repeats < p.max_repeats {
         let again = crate::integrator::run::run(&spec, &material);
         if again.pair_interactions != record.pair_interactions || again.steps != record.steps {
-            return Err("a repeated run differed: runs must be deterministic".into());
+            return Err(StudyError::NotRepeatable(
+                "a repeated run differed: runs must be deterministic",
+            ));
         }
         wall = wall.min(again.wall_seconds);
         spent += again.wall_seconds;
@@ -239,24 +246,32 @@ pub fn level_key(level: f64) -> String {
     }
 }
 
-fn check_params(p: &Params) -> Result<(), String> {
+fn check_params(p: &Params) -> Result<(), StudyError> {
     if p.scenes.is_empty() || p.variants.is_empty() {
-        return Err("scenes and variants must not be empty".into());
+        return Err(StudyError::parameter(
+            "scenes and variants must not be empty",
+        ));
     }
     if p.refinement.is_empty()
         || p.refinement.contains(&0)
         || p.refinement.windows(2).any(|w| w[1] <= w[0])
     {
-        return Err("refinement must be ascending positive integers".into());
+        return Err(StudyError::parameter(
+            "refinement must be ascending positive integers",
+        ));
     }
     if p.levels.is_empty()
         || p.levels.iter().any(|l| !(l.is_finite() && *l > 0.0))
         || p.levels.windows(2).any(|w| w[1] >= w[0])
     {
-        return Err("levels must be descending positive numbers".into());
+        return Err(StudyError::parameter(
+            "levels must be descending positive numbers",
+        ));
     }
     if !(p.min_timing_seconds.is_finite() && p.min_timing_seconds >= 0.0) || p.max_repeats == 0 {
-        return Err("min_timing_seconds must be >= 0 and max_repeats >= 1".into());
+        return Err(StudyError::parameter(
+            "min_timing_seconds must be >= 0 and max_repeats >= 1",
+        ));
     }
     Ok(())
 }
@@ -270,7 +285,7 @@ fn seconds_text(c: f64) -> String {
 }
 
 /// Run the study.
-pub fn run(p: &Params) -> Result<StudyResult, String> {
+pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
     let variants: Vec<(String, Method)> = p
         .variants
         .iter()
@@ -312,7 +327,7 @@ fn run_lines(
     p: &Params,
     variants: &[(String, Method)],
     scene_name: SceneName,
-) -> Result<Lines, String> {
+) -> Result<Lines, StudyError> {
     let cases: Vec<(usize, SceneCase)> = p
         .refinement
         .iter()
@@ -660,7 +675,7 @@ mod tests {
 
     #[test]
     fn scenes_other_than_the_shock_tube_are_refused_at_load() {
-        let Err(e) = scene_case(SceneName::TntSlab, 1) else {
+        let Err(StudyError::Parameter(e)) = scene_case(SceneName::TntSlab, 1) else {
             panic!("the study measures the shock tube only")
         };
         assert!(
