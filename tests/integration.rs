@@ -6,6 +6,8 @@ mod catalog;
 mod cli;
 #[path = "integration/determinism.rs"]
 mod determinism;
+#[path = "integration/layers.rs"]
+mod layers;
 #[path = "integration/scene_files.rs"]
 mod scene_files;
 #[path = "integration/toy_method.rs"]
