@@ -10,6 +10,7 @@ cases=(
   "shock-tube --scheme sph --viscosity-sound-speed book"
   "shock-tube --scheme gspm --gspm-form conservative --reconstruction linear --density summation --particles 800"
   "shock-tube --scheme cspm"
+  "shock-tube --scheme sph --viscosity off --density continuity --snapshots 0.01"
   "toro-3 --scheme sph --particles 100"
   "toro-1 --scheme gspm --gspm-form conservative --density summation --viscosity on --neighbors all-pairs"
   "tnt-slab --scheme gspm --particles 200 --snapshots 4e-6,12e-6"

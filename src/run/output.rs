@@ -1,9 +1,14 @@
 //! What a finished run hands back: its files (CSV snapshots, `summary.json`) in memory, for
 //! the caller to write atomically, and the summary blocks every particle scene shares.
 
+use super::request::Snapshot;
 use super::summary::{ConservationSummary, EnergySummary, RunSummary};
 use crate::integrator::Budget;
+use crate::integrator::run::RunRecord;
+use crate::measure::norms::ErrorNorms;
+use crate::methods::Method;
 use crate::particles::Particles;
+use std::collections::BTreeMap;
 
 /// The files and summary of a finished case.
 #[derive(Debug, Clone)]
@@ -72,4 +77,53 @@ pub fn particles_csv(s: &Particles) -> String {
         ));
     }
     csv
+}
+
+/// `t_<T>.csv` of every requested snapshot the run reached, `T` as the user wrote it.
+pub fn snapshot_files(record: &RunRecord, snapshots: &[Snapshot]) -> Vec<(String, String)> {
+    snapshots
+        .iter()
+        .filter_map(|Snapshot { text, t }| {
+            let (_, state) = record.snapshots.iter().find(|(ts, _)| ts == t)?;
+            Some((format!("t_{text}.csv"), particles_csv(state)))
+        })
+        .collect()
+}
+
+/// What a particle scene's run is, as `summary.json` says it.
+#[derive(Debug, Clone, Copy)]
+pub struct RunIdentity<'a> {
+    /// The scene's name.
+    pub scene: &'a str,
+    /// The method.
+    pub method: &'a Method,
+    /// Number of particles.
+    pub particles: usize,
+    /// End time.
+    pub t_end: f64,
+}
+
+/// The summary of a particle scene's run: its identity, the record's counts, budgets and
+/// outcome, and the scene's errors and details.
+pub fn particle_summary(
+    id: RunIdentity<'_>,
+    record: &RunRecord,
+    errors: BTreeMap<String, ErrorNorms>,
+    details: serde_json::Value,
+) -> RunSummary {
+    let (energy, conservation) = budget_summaries(&record.budgets, record.final_state.as_ref());
+    RunSummary {
+        scene: id.scene.into(),
+        scheme: id.method.to_string(),
+        particles: id.particles,
+        steps: record.steps,
+        t_end: id.t_end,
+        wall_seconds: record.wall_seconds,
+        pair_interactions: record.pair_interactions,
+        errors,
+        energy,
+        conservation,
+        outcome: record.outcome(id.t_end),
+        details,
+    }
 }

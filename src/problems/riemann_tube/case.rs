@@ -8,11 +8,12 @@ use crate::methods::Method;
 use crate::problems::Problem;
 use crate::problems::riemann_tube::PAPER_PARTICLES;
 use crate::riemann::exact::RiemannSolution;
-use crate::run::output::{CaseOutput, budget_summaries, finish, particles_csv};
+use crate::run::output::{
+    CaseOutput, RunIdentity, finish, particle_summary, particles_csv, snapshot_files,
+};
 use crate::run::request::{
     GasRequest, InputError, MAX_PARTICLES, RunRequest, SceneName, Snapshot, out_of_range,
 };
-use crate::run::summary::RunSummary;
 use std::collections::BTreeMap;
 
 /// The Riemann scene a request describes (shock tube or Toro test), validated.
@@ -148,13 +149,8 @@ pub fn run(
         &req.snapshot_times(),
         req.neighbors.unwrap_or_default(),
     );
-    let mut files = Vec::new();
+    let mut files = snapshot_files(&record, &req.snapshots);
     let mut details_last_good = None;
-    for Snapshot { text, t } in &req.snapshots {
-        if let Some((_, state)) = record.snapshots.iter().find(|(ts, _)| ts == t) {
-            files.push((format!("t_{text}.csv"), particles_csv(state)));
-        }
-    }
     if let Some((t, state)) = &record.last_good {
         // a breakdown keeps the last healthy state for diagnosis
         files.push(("last_good.csv".into(), particles_csv(state)));
@@ -181,20 +177,11 @@ pub fn run(
         details["failure"] = serde_json::to_value(f).expect("failure serialises");
         details["last_good_time"] = serde_json::json!(details_last_good);
     }
-    let (energy, conservation) = budget_summaries(&record.budgets, record.final_state.as_ref());
-    let summary = RunSummary {
-        scene: scene.name.into(),
-        scheme: method.to_string(),
+    let id = RunIdentity {
+        scene: scene.name,
+        method: &method,
         particles: scene.particle_count(),
-        steps: record.steps,
         t_end: scene.t_end,
-        wall_seconds: record.wall_seconds,
-        pair_interactions: record.pair_interactions,
-        errors,
-        energy,
-        conservation,
-        outcome: record.outcome(scene.t_end),
-        details,
     };
-    finish(files, summary)
+    finish(files, particle_summary(id, &record, errors, details))
 }

@@ -10,9 +10,10 @@ use super::{MAX_PARTICLES, MIN_PARTICLES, TntSlab, TntSlabError, particles_rule}
 use crate::eos::Jwl;
 use crate::methods::Method;
 use crate::problems::Problem;
-use crate::run::output::{CaseOutput, budget_summaries, finish, particles_csv};
+use crate::run::output::{
+    CaseOutput, RunIdentity, finish, particle_summary, particles_csv, snapshot_files,
+};
 use crate::run::request::{InputError, RunRequest, Snapshot, out_of_range};
-use crate::run::summary::RunSummary;
 use std::collections::BTreeMap;
 
 /// Refuse the TNT-slab options for another scene.
@@ -188,12 +189,7 @@ pub fn run(scene: &TntSlab, options: Method, req: &RunRequest) -> CaseOutput {
     let reference = scene
         .reference()
         .expect("validated scenes have a reference");
-    let mut files = Vec::new();
-    for Snapshot { text, t } in &req.snapshots {
-        if let Some((_, state)) = record.snapshots.iter().find(|(ts, _)| ts == t) {
-            files.push((format!("t_{text}.csv"), particles_csv(state)));
-        }
-    }
+    let mut files = snapshot_files(&record, &req.snapshots);
     if let Some(state) = &record.final_state {
         files.push(("final.csv".into(), particles_csv(state)));
     }
@@ -256,22 +252,13 @@ pub fn run(scene: &TntSlab, options: Method, req: &RunRequest) -> CaseOutput {
     if let Some(f) = &record.failure {
         details["failure"] = serde_json::to_value(f).expect("failure serialises");
     }
-    let (energy, conservation) = budget_summaries(&record.budgets, record.final_state.as_ref());
-    let summary = RunSummary {
-        scene: "tnt-slab".into(),
-        scheme: options.to_string(),
+    let id = RunIdentity {
+        scene: "tnt-slab",
+        method: &options,
         particles: scene.particles,
-        steps: record.steps,
         t_end: scene.t_end,
-        wall_seconds: record.wall_seconds,
-        pair_interactions: record.pair_interactions,
-        errors,
-        energy,
-        conservation,
-        outcome: record.outcome(scene.t_end),
-        details,
     };
-    finish(files, summary)
+    finish(files, particle_summary(id, &record, errors, details))
 }
 
 #[cfg(test)]
