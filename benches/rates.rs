@@ -53,7 +53,7 @@ fn rates(c: &mut Criterion) {
         let mut neighbours = Neighbours::default();
         NeighborSearch::new(SearchMethod::Sorted).band(&state.x, &state.h, &mut neighbours);
         group.throughput(Throughput::Elements(neighbours.pair_count()));
-        for scheme in Scheme::ALL {
+        for scheme in Scheme::all() {
             let options = Method::paper(scheme);
             let mut work = Workspace::default();
             let mut out = Rates::default();

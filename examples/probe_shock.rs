@@ -17,7 +17,7 @@ fn main() {
     let sol = scene.exact().unwrap();
     let window = scene.window(scene.t_end);
     let mut variants = vec![];
-    for s in Scheme::ALL {
+    for s in Scheme::all() {
         variants.push((s.name().to_string(), Method::paper(s)));
     }
     let mut c = Method::paper(Scheme::Gspm);

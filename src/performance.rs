@@ -386,7 +386,7 @@ fn measure_rates(k_big: usize, threads: usize, summary: &mut Summary) -> anyhow:
     material.update(0.0, &mut big_state);
     let clock = clock_hz().unwrap_or(f64::NAN);
     let mut rows = Vec::new();
-    for scheme in Scheme::ALL {
+    for scheme in Scheme::all() {
         let options = Method::paper(scheme);
         let one = rate_throughput(&developed_state, &material, scene.dt, options, 1);
         let all = rate_throughput(&developed_state, &material, scene.dt, options, threads);

@@ -189,7 +189,10 @@ pub enum NameError {
 }
 
 fn scheme_names() -> String {
-    Scheme::ALL.map(Scheme::name).join(", ")
+    Scheme::all()
+        .map(Scheme::name)
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 fn part_names() -> String {
@@ -203,8 +206,7 @@ impl FromStr for Method {
     /// `gspm-conservative+summation`.
     fn from_str(name: &str) -> Result<Self, NameError> {
         // the longest scheme name that prefixes the name ("gspm" before a shorter one)
-        let scheme = Scheme::ALL
-            .into_iter()
+        let scheme = Scheme::all()
             .filter(|s| name.starts_with(s.name()))
             .max_by_key(|s| s.name().len())
             .ok_or_else(|| NameError::UnknownScheme { name: name.into() })?;
@@ -271,7 +273,7 @@ mod tests {
     #[test]
     fn every_option_combination_has_one_name_that_reads_back() {
         use crate::methods::ViscositySoundSpeed as C;
-        for scheme in Scheme::ALL {
+        for scheme in Scheme::all() {
             for density in [
                 DensityForm::Summation,
                 DensityForm::Normalised,

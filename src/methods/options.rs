@@ -33,8 +33,13 @@ pub enum Scheme {
 }
 
 impl Scheme {
-    /// All schemes, in the paper's order.
-    pub const ALL: [Scheme; 3] = [Scheme::Sph, Scheme::Cspm, Scheme::Gspm];
+    /// Every scheme, in the paper's order (derived from the enum: a new scheme is listed
+    /// without editing a list).
+    pub fn all() -> impl Iterator<Item = Scheme> {
+        <Scheme as clap::ValueEnum>::value_variants()
+            .iter()
+            .copied()
+    }
 
     /// The arithmetic counted per pair interaction of one rate evaluation.
     pub fn pair_cost(self) -> PairCost {

@@ -79,18 +79,6 @@ pub enum SceneName {
 }
 
 impl SceneName {
-    /// Every scene, in the order above.
-    pub const ALL: [SceneName; 8] = [
-        SceneName::DiscontinuousFunction,
-        SceneName::ShockTube,
-        SceneName::Toro1,
-        SceneName::Toro2,
-        SceneName::Toro3,
-        SceneName::Toro4,
-        SceneName::Toro5,
-        SceneName::TntSlab,
-    ];
-
     /// Name on the command line.
     pub fn name(self) -> &'static str {
         match self {
@@ -107,7 +95,11 @@ impl SceneName {
 
     /// Every scene's name, comma separated.
     pub fn names() -> String {
-        Self::ALL.map(Self::name).join(", ")
+        <Self as clap::ValueEnum>::value_variants()
+            .iter()
+            .map(|s| s.name())
+            .collect::<Vec<_>>()
+            .join(", ")
     }
 }
 

@@ -6,9 +6,10 @@
 
 pub mod catalog;
 pub mod studies;
+mod write;
 
-use crate::report::table;
-use crate::run::atomic::write_atomic;
+pub use write::run;
+
 use catalog::{CatalogError, Check, StudyFile};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -189,140 +190,6 @@ pub fn evaluate(catalog: &Catalog, quick: bool) -> Result<VerifyOutcome, VerifyE
         outcome.results.push((study.study.name.clone(), result));
     }
     outcome.all_passed = outcome.gates.iter().all(|g| g.passed);
-    Ok(outcome)
-}
-
-fn check_rows(checks: &[CheckResult]) -> Vec<Vec<String>> {
-    checks
-        .iter()
-        .map(|c| {
-            vec![
-                format!("`{}`", c.metric),
-                c.value
-                    .map(|v| format!("{v:.4e}"))
-                    .unwrap_or_else(|| "NaN".into()),
-                c.limit_text.clone(),
-                if c.passed {
-                    "pass".into()
-                } else {
-                    "**FAIL**".into()
-                },
-                c.reason.clone(),
-            ]
-        })
-        .collect()
-}
-
-/// Run a loaded catalog and write `out/*.md`, `out/*.svg`, `out/summary.json`.
-pub fn run(quick: bool, out: &Path, catalog: &Catalog) -> anyhow::Result<VerifyOutcome> {
-    let start = Instant::now();
-    let outcome = evaluate(catalog, quick).map_err(|e| BadCatalog(e.to_string()))?;
-    let studies: Vec<&StudyFile> = catalog.studies.iter().map(|s| &s.file).collect();
-    let version = env!("CARGO_PKG_VERSION");
-    let command = if quick {
-        "cargo run --release -- verify --quick"
-    } else {
-        "cargo run --release -- verify"
-    };
-    let mut index = format!(
-        "# gspm verification reports\n\nWritten by `{command}` (gspm {version}{}). Every number below is \
-         recomputed by that command; each report says how to reproduce its figures one by one.\n\n",
-        if quick { ", quick catalog" } else { "" }
-    );
-    index.push_str(
-        "| study | report | gates passed | claims holding | seconds |\n|---|---|---|---|---|\n",
-    );
-    for (study, (name, result)) in studies.iter().zip(&outcome.results) {
-        let gates: Vec<CheckResult> = outcome
-            .gates
-            .iter()
-            .filter(|g| &g.study == name)
-            .cloned()
-            .collect();
-        let claims: Vec<CheckResult> = outcome
-            .claims
-            .iter()
-            .filter(|g| &g.study == name)
-            .cloned()
-            .collect();
-        let mut md = format!("# {}\n\n", study.study.title);
-        md.push_str(&format!(
-            "Study `{}` of the catalog (`{}`), written by `{command}` (gspm {version}).\n\n",
-            name,
-            study
-                .file
-                .file_name()
-                .map(|f| f.to_string_lossy().to_string())
-                .unwrap_or_default()
-        ));
-        md.push_str(&result.markdown);
-        md.push_str("\n## Gates\n\nA gate failing makes `gspm verify` exit 1.\n\n");
-        md.push_str(&table(
-            &["metric", "value", "limit", "result", "reason"],
-            &check_rows(&gates),
-        ));
-        if !claims.is_empty() {
-            md.push_str("\n## Claims of the paper\n\nReported as found; a claim that does not hold is a result, not a defect of the harness.\n\n");
-            md.push_str(&table(
-                &["metric", "value", "limit", "result", "reason"],
-                &check_rows(&claims),
-            ));
-        }
-        write_atomic(&out.join(format!("{name}.md")), md.as_bytes())?;
-        for (file, svg) in &result.charts {
-            write_atomic(&out.join(file), svg.as_bytes())?;
-        }
-        let seconds = outcome
-            .study_seconds
-            .iter()
-            .find(|(n, _)| n == name)
-            .map(|s| s.1)
-            .unwrap_or(f64::NAN);
-        index.push_str(&format!(
-            "| {} | [{name}.md]({name}.md) | {}/{} | {}/{} | {:.1} |\n",
-            study.study.title,
-            gates.iter().filter(|g| g.passed).count(),
-            gates.len(),
-            claims.iter().filter(|g| g.passed).count(),
-            claims.len(),
-            seconds
-        ));
-    }
-    index.push_str("\n## Every gate\n\n");
-    index.push_str(&table(
-        &["metric", "value", "limit", "result", "reason"],
-        &check_rows(&outcome.gates),
-    ));
-    index.push_str("\n## Every claim of the paper\n\n");
-    index.push_str(&table(
-        &["metric", "value", "limit", "result", "reason"],
-        &check_rows(&outcome.claims),
-    ));
-    index.push_str(&format!(
-        "\nWhole run: {:.1} s wall on this machine.\n",
-        start.elapsed().as_secs_f64()
-    ));
-    write_atomic(&out.join("README.md"), index.as_bytes())?;
-    let summary = serde_json::json!({
-        "gates": outcome.gates.iter().map(|g| serde_json::json!({
-            "study": g.study, "metric": g.metric, "value": g.value, "limit": g.limit, "passed": g.passed,
-        })).collect::<Vec<_>>(),
-        "claims": outcome.claims.iter().map(|g| serde_json::json!({
-            "study": g.study, "metric": g.metric, "value": g.value, "limit": g.limit, "passed": g.passed,
-        })).collect::<Vec<_>>(),
-        "all_passed": outcome.all_passed,
-        "quick": quick,
-    });
-    write_atomic(
-        &out.join("summary.json"),
-        (serde_json::to_string_pretty(&summary)? + "\n").as_bytes(),
-    )?;
-    for g in outcome.gates.iter().filter(|g| !g.passed) {
-        eprintln!(
-            "verify: gate FAILED: {} {} = {:?} (limit {})",
-            g.study, g.metric, g.value, g.limit_text
-        );
-    }
     Ok(outcome)
 }
 

@@ -42,7 +42,7 @@ fn bits((s, failure): &(Particles, String)) -> (Vec<u64>, String) {
 }
 
 fn variants() -> Vec<Method> {
-    let mut out: Vec<Method> = Scheme::ALL.iter().map(|&s| Method::paper(s)).collect();
+    let mut out: Vec<Method> = Scheme::all().map(Method::paper).collect();
     let mut conservative = Method::paper(Scheme::Gspm);
     conservative.gspm_form = GspmForm::Conservative;
     conservative.reconstruction = Reconstruction::Linear;

@@ -1,0 +1,175 @@
+//! Writing what `gspm verify` found: one report per study (its body, gates and claims), the
+//! index `README.md` with every gate and claim, and `summary.json`.
+
+use super::catalog::StudyFile;
+use super::studies::StudyResult;
+use super::{BadCatalog, Catalog, CheckResult, VerifyOutcome, evaluate};
+use crate::report::table;
+use crate::run::atomic::write_atomic;
+use std::path::Path;
+use std::time::Instant;
+
+/// The command and version every report names.
+struct Provenance {
+    command: &'static str,
+    version: &'static str,
+}
+
+/// A markdown table of gates or claims.
+fn checks_table(checks: &[&CheckResult]) -> String {
+    let rows: Vec<Vec<String>> = checks
+        .iter()
+        .map(|c| {
+            vec![
+                format!("`{}`", c.metric),
+                c.value
+                    .map(|v| format!("{v:.4e}"))
+                    .unwrap_or_else(|| "NaN".into()),
+                c.limit_text.clone(),
+                if c.passed {
+                    "pass".into()
+                } else {
+                    "**FAIL**".into()
+                },
+                c.reason.clone(),
+            ]
+        })
+        .collect();
+    table(&["metric", "value", "limit", "result", "reason"], &rows)
+}
+
+/// One study's report: its title and provenance, its body, its gates and its claims.
+fn study_report(
+    study: &StudyFile,
+    result: &StudyResult,
+    gates: &[&CheckResult],
+    claims: &[&CheckResult],
+    p: &Provenance,
+) -> String {
+    let mut md = format!("# {}\n\n", study.study.title);
+    md.push_str(&format!(
+        "Study `{}` of the catalog (`{}`), written by `{}` (gspm {}).\n\n",
+        study.study.name,
+        study
+            .file
+            .file_name()
+            .map(|f| f.to_string_lossy().to_string())
+            .unwrap_or_default(),
+        p.command,
+        p.version
+    ));
+    md.push_str(&result.markdown);
+    md.push_str("\n## Gates\n\nA gate failing makes `gspm verify` exit 1.\n\n");
+    md.push_str(&checks_table(gates));
+    if !claims.is_empty() {
+        md.push_str("\n## Claims of the paper\n\nReported as found; a claim that does not hold is a result, not a defect of the harness.\n\n");
+        md.push_str(&checks_table(claims));
+    }
+    md
+}
+
+/// The index's row of one study.
+fn index_row(
+    study: &StudyFile,
+    gates: &[&CheckResult],
+    claims: &[&CheckResult],
+    seconds: f64,
+) -> String {
+    let name = &study.study.name;
+    let passed = |c: &[&CheckResult]| c.iter().filter(|g| g.passed).count();
+    format!(
+        "| {} | [{name}.md]({name}.md) | {}/{} | {}/{} | {:.1} |\n",
+        study.study.title,
+        passed(gates),
+        gates.len(),
+        passed(claims),
+        claims.len(),
+        seconds
+    )
+}
+
+/// `summary.json`: every gate and claim, whether all gates passed, the mode.
+fn summary_json(outcome: &VerifyOutcome, quick: bool) -> serde_json::Value {
+    let rows = |checks: &[CheckResult]| {
+        checks
+            .iter()
+            .map(|g| {
+                serde_json::json!({
+                    "study": g.study, "metric": g.metric, "value": g.value, "limit": g.limit, "passed": g.passed,
+                })
+            })
+            .collect::<Vec<_>>()
+    };
+    serde_json::json!({
+        "gates": rows(&outcome.gates),
+        "claims": rows(&outcome.claims),
+        "all_passed": outcome.all_passed,
+        "quick": quick,
+    })
+}
+
+/// The checks of the study `name`.
+fn of_study<'a>(checks: &'a [CheckResult], name: &str) -> Vec<&'a CheckResult> {
+    checks.iter().filter(|g| g.study == name).collect()
+}
+
+/// Run a loaded catalog and write `out/*.md`, `out/*.svg`, `out/summary.json`.
+pub fn run(quick: bool, out: &Path, catalog: &Catalog) -> anyhow::Result<VerifyOutcome> {
+    let start = Instant::now();
+    let outcome = evaluate(catalog, quick).map_err(|e| BadCatalog(e.to_string()))?;
+    let p = Provenance {
+        command: if quick {
+            "cargo run --release -- verify --quick"
+        } else {
+            "cargo run --release -- verify"
+        },
+        version: env!("CARGO_PKG_VERSION"),
+    };
+    let mut index = format!(
+        "# gspm verification reports\n\nWritten by `{}` (gspm {}{}). Every number below is \
+         recomputed by that command; each report says how to reproduce its figures one by one.\n\n",
+        p.command,
+        p.version,
+        if quick { ", quick catalog" } else { "" }
+    );
+    index.push_str(
+        "| study | report | gates passed | claims holding | seconds |\n|---|---|---|---|---|\n",
+    );
+    let studies = catalog.studies.iter().map(|s| &s.file);
+    for (study, ((name, result), (_, seconds))) in
+        studies.zip(outcome.results.iter().zip(&outcome.study_seconds))
+    {
+        let (gates, claims) = (
+            of_study(&outcome.gates, name),
+            of_study(&outcome.claims, name),
+        );
+        let md = study_report(study, result, &gates, &claims, &p);
+        write_atomic(&out.join(format!("{name}.md")), md.as_bytes())?;
+        for (file, svg) in &result.charts {
+            write_atomic(&out.join(file), svg.as_bytes())?;
+        }
+        index.push_str(&index_row(study, &gates, &claims, *seconds));
+    }
+    let all = |checks: &[CheckResult]| checks_table(&checks.iter().collect::<Vec<_>>());
+    index.push_str("\n## Every gate\n\n");
+    index.push_str(&all(&outcome.gates));
+    index.push_str("\n## Every claim of the paper\n\n");
+    index.push_str(&all(&outcome.claims));
+    index.push_str(&format!(
+        "\nWhole run: {:.1} s wall on this machine.\n",
+        start.elapsed().as_secs_f64()
+    ));
+    write_atomic(&out.join("README.md"), index.as_bytes())?;
+    let summary = summary_json(&outcome, quick);
+    write_atomic(
+        &out.join("summary.json"),
+        (serde_json::to_string_pretty(&summary)? + "\n").as_bytes(),
+    )?;
+    for g in outcome.gates.iter().filter(|g| !g.passed) {
+        eprintln!(
+            "verify: gate FAILED: {} {} = {:?} (limit {})",
+            g.study, g.metric, g.value, g.limit_text
+        );
+    }
+    Ok(outcome)
+}
