@@ -6,14 +6,14 @@
 //! types cannot say ([`Study::validate`]) is checked once, when the catalog loads, for both the
 //! full and the quick parameters. Adding a study: see the README's "Adding a study".
 
-pub mod discontinuous;
+pub mod discontinuous_function;
 mod error;
 pub mod exact_riemann;
 pub mod manufactured;
 pub mod operators;
 pub mod shock_tube;
 pub mod stability;
-pub mod tnt;
+pub mod tnt_slab;
 pub mod work_precision;
 
 pub use crate::report::StudyResult;
@@ -98,13 +98,13 @@ const fn kind<S: Study>() -> Kind {
 
 /// Every study kind.
 pub const REGISTRY: &[Kind] = &[
-    kind::<discontinuous::DiscontinuousFunction>(),
+    kind::<discontinuous_function::DiscontinuousFunction>(),
     kind::<exact_riemann::ExactRiemann>(),
     kind::<manufactured::Manufactured>(),
     kind::<operators::Operators>(),
     kind::<shock_tube::ShockTube>(),
     kind::<stability::Stability>(),
-    kind::<tnt::TntSlabStudy>(),
+    kind::<tnt_slab::TntSlabStudy>(),
     kind::<work_precision::WorkPrecision>(),
 ];
 
