@@ -591,7 +591,7 @@ fn step_series(curves: &[(String, Vec<(f64, f64)>)]) -> Vec<Series> {
 fn rates_section(r: &mut Report, rates: &RateTimes, threads: usize, k_big: usize) {
     r.push(
         "## Throughput of one rate evaluation\n\nPair interactions per second of \
-        `schemes::evaluate` (kernel, density, momentum, energy; SPH with its viscosity), \
+        `methods::evaluate` (kernel, density, momentum, energy; SPH with its viscosity), \
         without the search: at N = 6400 on the developed flow (GSPM to t = 0.1) and at the \
         largest N on the initial state; one thread and the whole pool.\n\n",
     );

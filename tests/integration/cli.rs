@@ -47,7 +47,7 @@ impl Drop for Scratch {
 }
 
 /// Run `gspm` with `args` in `cwd`.
-fn gspm_in(cwd: &Path, args: &[&str]) -> Output {
+pub(crate) fn gspm_in(cwd: &Path, args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_gspm"))
         .args(args)
         .current_dir(cwd)

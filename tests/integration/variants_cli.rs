@@ -1,18 +1,8 @@
 //! `gspm variants` and `gspm run --variant`: the registry on the command line, names that
 //! round-trip through a run's summary, and the bad-input messages.
 
+use crate::cli::gspm_in as gspm;
 use serde_json::Value;
-use std::path::Path;
-use std::process::{Command, Output};
-
-fn gspm(cwd: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gspm"))
-        .args(args)
-        .current_dir(cwd)
-        .env("RUST_BACKTRACE", "0")
-        .output()
-        .expect("spawn gspm")
-}
 
 fn scratch(tag: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("gspm-variants-{}-{tag}", std::process::id()));
