@@ -20,7 +20,7 @@ use std::time::Duration;
 
 fn initial(k: usize) -> (Particles, GasMaterial, f64) {
     let scene = RiemannScene::paper(k);
-    let material = GasMaterial(scene.gas());
+    let material = scene.material();
     let mut state = scene.particles();
     material.update(0.0, &mut state);
     (state, material, scene.dt)
@@ -30,7 +30,7 @@ fn developed(k: usize, t: f64) -> (Particles, GasMaterial, f64) {
     let mut scene = RiemannScene::paper(k);
     scene.t_end = t;
     let record = scene.run(Method::paper(Scheme::Gspm), &[], SearchMethod::Sorted);
-    let material = GasMaterial(scene.gas());
+    let material = scene.material();
     let mut state = record
         .final_state
         .expect("the GSPM shock tube runs to t = 0.1");

@@ -21,10 +21,10 @@
 use super::{StudyError, StudyResult};
 use crate::integrator::TimeStep;
 use crate::integrator::run::RunSpec;
-use crate::material::GasMaterial;
 use crate::measure::stability::{Breakdown, Classification, RunClass, classify, short};
 use crate::methods::{ArtificialViscosity, Method};
 use crate::neighbors::SearchMethod;
+use crate::problems::Problem as _;
 use crate::problems::disorder::jitter;
 use crate::problems::riemann_tube::measure::{measure, total_variation};
 use crate::problems::riemann_tube::{Layout, RiemannScene};
@@ -306,7 +306,7 @@ fn run_setting(p: &Problem, options: Method, s: &Setting, tv_limit: f64) -> Outc
             search: SearchMethod::Sorted,
             record_budgets: false,
         };
-        let record = crate::integrator::run::run(&spec, &GasMaterial(scene.gas()));
+        let record = crate::integrator::run::run(&spec, &scene.material());
         let mut limit = tv_limit;
         let mut tv = None;
         let mut l1 = None;

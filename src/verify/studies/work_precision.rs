@@ -17,12 +17,12 @@
 use super::{StudyError, StudyResult};
 use crate::integrator::TimeStep;
 use crate::integrator::run::RunSpec;
-use crate::material::GasMaterial;
 use crate::measure::order::observed_order;
 use crate::measure::stability::short;
 use crate::methods::Method;
 use crate::methods::MethodName;
 use crate::neighbors::SearchMethod;
+use crate::problems::Problem as _;
 use crate::problems::riemann_tube::RiemannScene;
 use crate::problems::riemann_tube::measure::measure;
 use crate::report::plot::{Chart, Series, SeriesStyle};
@@ -185,7 +185,7 @@ fn run_point(
         search: SearchMethod::Sorted,
         record_budgets: false,
     };
-    let material = GasMaterial(scene.gas());
+    let material = scene.material();
     let record = crate::integrator::run::run(&spec, &material);
     let mut wall = record.wall_seconds;
     let mut spent = wall;
