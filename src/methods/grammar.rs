@@ -215,7 +215,7 @@ impl FromStr for Method {
         while !rest.is_empty() {
             let part = Part::ALL
                 .into_iter()
-                .filter(|p| rest.starts_with(p.text()))
+                .filter(|p| !p.text().is_empty() && rest.starts_with(p.text()))
                 .max_by_key(|p| p.text().len())
                 .ok_or_else(|| NameError::UnknownPart {
                     name: name.into(),
@@ -290,6 +290,22 @@ mod tests {
                     assert_eq!(back, o, "{o}");
                 }
             }
+        }
+    }
+
+    #[test]
+    fn every_part_is_a_distinct_suffix_that_a_name_can_carry() {
+        for (k, part) in Part::ALL.into_iter().enumerate() {
+            let text = part.text();
+            assert!(
+                text.len() > 1 && (text.starts_with('-') || text.starts_with('+')),
+                "{part:?}"
+            );
+            assert!(
+                Part::ALL[..k].iter().all(|q| q.text() != text),
+                "{text} twice"
+            );
+            assert!(part.applies_to(Scheme::Gspm), "{part:?} applies to GSPM");
         }
     }
 
