@@ -204,18 +204,6 @@ impl std::fmt::Display for MethodName {
     }
 }
 
-impl PartialEq<str> for MethodName {
-    fn eq(&self, other: &str) -> bool {
-        self.0 == other
-    }
-}
-
-impl PartialEq<MethodName> for String {
-    fn eq(&self, other: &MethodName) -> bool {
-        *self == other.0
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
