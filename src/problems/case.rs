@@ -259,6 +259,29 @@ mod method_tests {
     }
 
     #[test]
+    fn zero_or_negative_times_and_lengths_are_refused_with_their_flag() {
+        let refused = |text: &str| prepare(&request(text)).unwrap_err().to_string();
+        for (key, flag) in [("dt", "--dt"), ("t_end", "--t-end"), ("h", "--h")] {
+            for value in ["0.0", "-1.0"] {
+                let e = refused(&format!("scene = \"shock-tube\"\n{key} = {value}\n"));
+                assert!(e.contains(flag), "{key} = {value}: {e}");
+            }
+        }
+        let e = refused("scene = \"discontinuous-function\"\nh_ratio = 0.0\n");
+        assert!(e.contains("--h-ratio"), "{e}");
+        for t in ["0.0", "-0.1"] {
+            let e = refused(&format!("scene = \"shock-tube\"\nsnapshots = [{t}]\n"));
+            assert!(e.contains("--snapshots"), "{t}: {e}");
+        }
+        assert!(
+            prepare(&request(
+                "scene = \"shock-tube\"\nsnapshots = [0.1]\ndt = 0.005\n"
+            ))
+            .is_ok()
+        );
+    }
+
+    #[test]
     fn an_unknown_variant_names_its_part_and_the_registry() {
         let err = RunRequest::from_toml("variant = \"gspm-fast\"\n").unwrap_err();
         assert!(
