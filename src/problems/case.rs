@@ -4,6 +4,7 @@
 use super::Problem;
 use super::discontinuous_function::{self, FunctionScene};
 use super::riemann_tube::{self, RiemannScene};
+use super::tnt_slab::reference::DetonationReference;
 use super::tnt_slab::{self, TntSlab};
 use crate::methods::{Method, Scheme};
 use crate::riemann::exact::RiemannSolution;
@@ -17,8 +18,8 @@ pub enum Case {
     Function(FunctionScene, Scheme),
     /// A Riemann tube, its exact solution and the method.
     Riemann(Box<RiemannScene>, Box<RiemannSolution>, Method),
-    /// The TNT slab with the method as it runs it (`h` by eq. 28).
-    Tnt(Box<TntSlab>, Method),
+    /// The TNT slab, its exact reference and the method as it runs it (`h` by eq. 28).
+    Tnt(Box<TntSlab>, Box<DetonationReference>, Method),
 }
 
 /// A request that has passed every check, ready to run.
@@ -60,8 +61,8 @@ pub fn prepare(req: &RunRequest) -> Result<Prepared<'_>, InputError> {
             Case::Function(scene, scheme)
         }
         SceneName::TntSlab => {
-            let (scene, method) = tnt_slab::case::prepare(req)?;
-            Case::Tnt(Box::new(scene), method)
+            let (scene, reference, method) = tnt_slab::case::prepare(req)?;
+            Case::Tnt(Box::new(scene), Box::new(reference), method)
         }
         _ => {
             let (scene, exact) = riemann_tube::case::scene(scene, req)?;
@@ -88,7 +89,9 @@ impl Prepared<'_> {
             Case::Riemann(scene, exact, method) => {
                 riemann_tube::case::run(scene, exact, *method, self.request)
             }
-            Case::Tnt(scene, method) => tnt_slab::case::run(scene, *method, self.request),
+            Case::Tnt(scene, reference, method) => {
+                tnt_slab::case::run(scene, reference, *method, self.request)
+            }
         }
     }
 }

@@ -5,7 +5,7 @@
 use super::measure::{
     DetonationMetrics, EnergyBudget, exact_kinetic_energy, measure, weak_detonation,
 };
-use super::reference::{gamma3_cj_density, gamma3_cj_pressure};
+use super::reference::{DetonationReference, gamma3_cj_density, gamma3_cj_pressure};
 use super::{MAX_PARTICLES, MIN_PARTICLES, TntSlab, TntSlabError, particles_rule};
 use crate::eos::Jwl;
 use crate::methods::Method;
@@ -57,7 +57,7 @@ fn from_scene_error(e: TntSlabError) -> InputError {
 }
 
 /// The scene a request describes, validated.
-pub fn scene(req: &RunRequest) -> Result<TntSlab, InputError> {
+pub fn scene(req: &RunRequest) -> Result<(TntSlab, DetonationReference), InputError> {
     let d = &req.detonation;
     let n = req.particles.unwrap_or(1000);
     if !(MIN_PARTICLES as i64..=MAX_PARTICLES as i64).contains(&n) {
@@ -118,7 +118,7 @@ pub fn scene(req: &RunRequest) -> Result<TntSlab, InputError> {
     if let Some(dt) = req.dt {
         s.dt = dt;
     }
-    s.validate().map_err(from_scene_error)?;
+    let reference = s.validate().map_err(from_scene_error)?;
     if let Some(Snapshot { text, .. }) = req.snapshots.iter().find(|snap| snap.t > s.t_end) {
         return Err(out_of_range(
             "--snapshots",
@@ -126,19 +126,19 @@ pub fn scene(req: &RunRequest) -> Result<TntSlab, InputError> {
             &format!("times in (0, t_end = {}]", s.t_end),
         ));
     }
-    Ok(s)
+    Ok((s, reference))
 }
 
-/// Validate a `tnt-slab` request: the scene and the method as the slab runs it (`h` evolved
-/// by eq. 28); a method the slab refuses is bad input.
-pub fn prepare(req: &RunRequest) -> Result<(TntSlab, Method), InputError> {
+/// Validate a `tnt-slab` request: the scene, its exact reference (built once) and the method
+/// as the slab runs it (`h` evolved by eq. 28); a method the slab refuses is bad input.
+pub fn prepare(req: &RunRequest) -> Result<(TntSlab, DetonationReference, Method), InputError> {
     if req.gas.any() {
         return Err(InputError::NotApplicable {
             option: "[gas]".into(),
             scene: "tnt-slab".into(),
         });
     }
-    let scene = scene(req)?;
+    let (scene, reference) = scene(req)?;
     let method = scene.method(req.method());
     if let Some(reason) = scene.refuses(&method) {
         return Err(InputError::MethodNotApplicable {
@@ -147,14 +147,11 @@ pub fn prepare(req: &RunRequest) -> Result<(TntSlab, Method), InputError> {
             reason,
         });
     }
-    Ok((scene, method))
+    Ok((scene, reference, method))
 }
 
 /// The reference figures of a scene for `summary.json` and reports.
-pub fn reference_details(scene: &TntSlab) -> serde_json::Value {
-    let Ok(reference) = scene.reference() else {
-        return serde_json::Value::Null;
-    };
+pub fn reference_details(scene: &TntSlab, reference: &DetonationReference) -> serde_json::Value {
     let cj = reference.cj();
     let (rho_p, p_p, c_p, e_p) = reference.plateau();
     let weak = weak_detonation(
@@ -180,15 +177,17 @@ fn metrics_json(m: &DetonationMetrics) -> serde_json::Value {
 }
 
 /// Run a validated TNT-slab case and build its files and summary.
-pub fn run(scene: &TntSlab, options: Method, req: &RunRequest) -> CaseOutput {
+pub fn run(
+    scene: &TntSlab,
+    reference: &DetonationReference,
+    options: Method,
+    req: &RunRequest,
+) -> CaseOutput {
     let record = scene.run(
         options,
         &req.snapshot_times(),
         req.neighbors.unwrap_or_default(),
     );
-    let reference = scene
-        .reference()
-        .expect("validated scenes have a reference");
     let mut files = snapshot_files(&record, &req.snapshots);
     if let Some(state) = &record.final_state {
         files.push(("final.csv".into(), particles_csv(state)));
@@ -215,7 +214,7 @@ pub fn run(scene: &TntSlab, options: Method, req: &RunRequest) -> CaseOutput {
             "jwl": {"a": scene.jwl.a, "b": scene.jwl.b, "r1": scene.jwl.r1, "r2": scene.jwl.r2,
                     "omega": scene.jwl.omega, "rho0": scene.jwl.rho0},
         },
-        "reference": reference_details(scene),
+        "reference": reference_details(scene, reference),
         "regions": {
             "errors": "behind the front: |x - x_d| <= D t - 4 h0 and clear of the free ends",
             "errors.all": "every particle at least 2 h0 from each end (after the front reaches an end, also farther than D (t - t_e) + 2 h0 from it)",
@@ -299,7 +298,7 @@ mod tests {
 
     #[test]
     fn defaults_are_the_papers() {
-        let Case::Tnt(scene, options) = prepare_case(&request()).unwrap().case else {
+        let Case::Tnt(scene, _, options) = prepare_case(&request()).unwrap().case else {
             panic!("not a TNT case");
         };
         assert_eq!(scene.particles, 1000);
@@ -312,7 +311,7 @@ mod tests {
         req.particles = Some(4000);
         req.h_ratio = Some(2.0);
         req.detonation.burn_cells = Some(3.0);
-        let (scene, _) = prepare(&req).unwrap();
+        let (scene, _, _) = prepare(&req).unwrap();
         assert_eq!(scene.dt, 2.5e-10);
         assert!((scene.h0 - 2.0 * 5e-5).abs() < 1e-18);
         assert!((scene.burn_width - 1.5e-4).abs() < 1e-18);

@@ -147,8 +147,9 @@ impl TntSlab {
         (self.domain.1 - self.domain.0) / self.particles as f64
     }
 
-    /// Check every parameter; the reference is built to make sure a C-J point exists.
-    pub fn validate(&self) -> Result<(), TntSlabError> {
+    /// Check every parameter; the exact reference is built to make sure a C-J point exists,
+    /// and returned.
+    pub fn validate(&self) -> Result<DetonationReference, TntSlabError> {
         let j = &self.jwl;
         Jwl::new(j.a, j.b, j.r1, j.r2, j.omega, j.rho0)?;
         let positive = |name: &'static str, value: f64| {
@@ -193,8 +194,7 @@ impl TntSlab {
                 allowed: format!("at most t_end = {}", self.t_end),
             });
         }
-        self.reference()?;
-        Ok(())
+        Ok(self.reference()?)
     }
 
     /// Initial particles: cell centres, at rest, `rho0`, `e0`, `h0` (`p`, `c` are filled by
