@@ -196,7 +196,7 @@ pub fn run(
     let last = |v: &[f64]| v.last().copied().unwrap_or(f64::NAN);
     let first = |v: &[f64]| v.first().copied().unwrap_or(f64::NAN);
     let exact_kinetic =
-        exact_kinetic_energy(scene, &reference, last(&budget.time), 20_000) / budget.mass;
+        exact_kinetic_energy(scene, reference, last(&budget.time), 20_000) / budget.mass;
     let mut details = serde_json::json!({
         "dx": scene.dx(),
         "h0": scene.h0,
@@ -237,7 +237,7 @@ pub fn run(
     });
     let mut errors = BTreeMap::new();
     if let Some(state) = &record.final_state {
-        let m = measure(scene, &reference, state, scene.t_end);
+        let m = measure(scene, reference, state, scene.t_end);
         errors = m.errors.clone();
         details["metrics"] = metrics_json(&m);
     }
@@ -245,7 +245,7 @@ pub fn run(
         record
             .snapshots
             .iter()
-            .map(|(t, s)| metrics_json(&measure(scene, &reference, s, *t)))
+            .map(|(t, s)| metrics_json(&measure(scene, reference, s, *t)))
             .collect(),
     );
     if let Some(f) = &record.failure {
