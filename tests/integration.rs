@@ -8,6 +8,8 @@ mod cli;
 mod determinism;
 #[path = "integration/layers.rs"]
 mod layers;
+#[path = "integration/run_hygiene.rs"]
+mod run_hygiene;
 #[path = "integration/scene_files.rs"]
 mod scene_files;
 #[path = "integration/toy_method.rs"]

@@ -71,13 +71,18 @@ pub(super) fn run(args: RunArgs) -> Result<i32> {
             std::fs::remove_file(&stale)
                 .with_context(|| format!("removing stale {}", stale.display()))?;
         }
-        eprintln!(
-            "simulation failed: {}",
-            s.details
-                .get("failure")
-                .map(|f| f.to_string())
-                .unwrap_or_default()
-        );
+        let cause = match s.details.get("failure") {
+            Some(serde_json::Value::String(why)) => why.clone(),
+            Some(f) => f.to_string(),
+            None => s.outcome.status().to_string(),
+        };
+        eprintln!("simulation failed: {cause}");
+        return Ok(EXIT_FAILED);
+    }
+    if !s.unmeasured.is_empty() {
+        for (key, why) in &s.unmeasured {
+            eprintln!("error: the error of {key} could not be measured: {why}");
+        }
         return Ok(EXIT_FAILED);
     }
     Ok(0)

@@ -38,5 +38,19 @@ pub(super) fn verify(args: VerifyArgs) -> Result<i32> {
             e
         }
     })?;
+    eprintln!("{}", verdict(&outcome));
     Ok(if outcome.all_passed { 0 } else { EXIT_FAILED })
+}
+
+/// The last line `gspm verify` prints: gates passed, claims holding, the verdict.
+fn verdict(outcome: &verify::VerifyOutcome) -> String {
+    let holding = |c: &[verify::CheckResult]| c.iter().filter(|c| c.passed).count();
+    format!(
+        "verify: {} of {} gates passed, {} of {} claims holding: {}",
+        holding(&outcome.gates),
+        outcome.gates.len(),
+        holding(&outcome.claims),
+        outcome.claims.len(),
+        if outcome.all_passed { "PASS" } else { "FAIL" }
+    )
 }

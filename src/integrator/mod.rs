@@ -282,9 +282,22 @@ impl<'m> Simulation<'m> {
     pub fn run_until_with(
         &mut self,
         t_end: f64,
+        after_step: impl FnMut(f64),
+    ) -> Result<(), SimulationFailure> {
+        self.run_past_with(t_end, t_end, after_step)
+    }
+
+    /// Take whole steps, none past `t_end` (the last one shortened to land on it), until the
+    /// time reaches `t` (to [`REACHED`] relative): a snapshot at `t` is then taken at the
+    /// step boundary at or just after it, and the trajectory is the one a run without the
+    /// snapshot takes.
+    pub fn run_past_with(
+        &mut self,
+        t: f64,
+        t_end: f64,
         mut after_step: impl FnMut(f64),
     ) -> Result<(), SimulationFailure> {
-        while self.time < t_end * (1.0 - 1e-12) {
+        while !reached(self.time, t) {
             self.step(t_end - self.time)?;
             after_step(self.time);
         }
@@ -324,6 +337,15 @@ impl<'m> Simulation<'m> {
         }
         out
     }
+}
+
+/// Relative tolerance within which a time counts as reached: the sum of `n` equal steps may
+/// fall short of `n dt` by a few units of the last place.
+pub const REACHED: f64 = 1e-12;
+
+/// Whether `time` has reached `t` (to [`REACHED`] relative).
+pub fn reached(time: f64, t: f64) -> bool {
+    time >= t * (1.0 - REACHED)
 }
 
 fn predict(s: &mut Particles, r: &Rates, half: f64, continuity: bool) {

@@ -2,7 +2,7 @@
 
 pub use super::outcome::Outcome;
 use crate::failure::SimulationFailure;
-use crate::integrator::{Budget, Forcing, Simulation, TimeStep};
+use crate::integrator::{Budget, Forcing, REACHED, Simulation, TimeStep};
 use crate::material::Material;
 use crate::methods::Method;
 use crate::neighbors::SearchMethod;
@@ -75,8 +75,11 @@ impl RunSpec {
 pub struct RunRecord {
     /// The synchronised state at `t_end` (`None` if the run failed).
     pub final_state: Option<Particles>,
-    /// Synchronised snapshots taken, with their times.
+    /// Synchronised snapshots taken, with their times: at the first step boundary at or after
+    /// each requested time (the requested time itself when the boundary lands on it).
     pub snapshots: Vec<(f64, Particles)>,
+    /// The requested snapshot times, ascending, that `snapshots` answers in order.
+    pub requested: Vec<f64>,
     /// Steps taken.
     pub steps: usize,
     /// Wall-clock seconds of the time loop.
@@ -92,6 +95,12 @@ pub struct RunRecord {
 }
 
 impl RunRecord {
+    /// The snapshot taken for the requested time `t` (its actual time and state).
+    pub fn snapshot_for(&self, t: f64) -> Option<&(f64, Particles)> {
+        let k = self.requested.iter().position(|&r| r == t)?;
+        self.snapshots.get(k)
+    }
+
     /// The outcome block of `summary.json`.
     pub fn outcome(&self, t_end: f64) -> Outcome {
         match &self.failure {
@@ -135,11 +144,17 @@ pub fn run_forced(
     let mut failure = None;
     let report = |t: f64| progress::report(t, spec.t_end);
     for &t in &spec.snapshots {
-        if let Err(f) = sim.run_until_with(t, report) {
+        if let Err(f) = sim.run_past_with(t, spec.t_end, report) {
             failure = Some(f);
             break;
         }
-        snapshots.push((t, sim.synchronized()));
+        // labelled with the time asked for when the step boundary lands on it
+        let at = if (sim.time() - t).abs() <= REACHED * t {
+            t
+        } else {
+            sim.time()
+        };
+        snapshots.push((at, sim.synchronized()));
     }
     let mut final_state = None;
     if failure.is_none() {
@@ -153,6 +168,7 @@ pub fn run_forced(
         (t, state.clone())
     });
     RunRecord {
+        requested: spec.snapshots[..snapshots.len()].to_vec(),
         last_good,
         final_state,
         snapshots,

@@ -14,16 +14,23 @@ pub struct ErrorNorms {
     pub linf: f64,
 }
 
+/// A norm asked for over a region that holds no particle: an error, never a perfect score.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("no particle lies in the region measured")]
+pub struct EmptyRegion;
+
 /// Norms of `values - exact` weighted by `volume`, over the particles `selected` accepts.
 ///
-/// Returns `None` when no particle is selected. A non-finite value makes both norms NaN, which
+/// # Errors
+///
+/// [`EmptyRegion`] when no particle is selected. A non-finite value makes both norms NaN, which
 /// a gate then fails.
 pub fn error_norms(
     values: &[f64],
     exact: &[f64],
     volume: &[f64],
     selected: impl Fn(usize) -> bool,
-) -> Option<ErrorNorms> {
+) -> Result<ErrorNorms, EmptyRegion> {
     let mut weighted = 0.0;
     let mut total_volume = 0.0;
     let mut linf: f64 = 0.0;
@@ -43,7 +50,10 @@ pub fn error_norms(
             linf.max(err)
         };
     }
-    any.then(|| ErrorNorms {
+    if !any {
+        return Err(EmptyRegion);
+    }
+    Ok(ErrorNorms {
         l1: weighted / total_volume,
         linf,
     })
@@ -66,7 +76,10 @@ mod tests {
         })
         .unwrap();
         assert_eq!(sub.l1, 0.5);
-        assert!(error_norms(&[1.0], &[1.0], &[1.0], |_| false).is_none());
+        assert_eq!(
+            error_norms(&[1.0], &[1.0], &[1.0], |_| false),
+            Err(EmptyRegion)
+        );
     }
 
     #[test]

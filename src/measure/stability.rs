@@ -171,6 +171,7 @@ mod tests {
         RunRecord {
             final_state,
             snapshots: vec![],
+            requested: vec![],
             steps: 10,
             wall_seconds: 0.0,
             pair_interactions: 0,

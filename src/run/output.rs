@@ -1,7 +1,7 @@
 //! What a finished run hands back: its files (CSV snapshots, `summary.json`) in memory, for
 //! the caller to write atomically, and the summary blocks every particle scene shares.
 
-use super::request::Snapshot;
+use super::request::{RunRequest, Snapshot};
 use super::summary::{ConservationSummary, EnergySummary, RunSummary};
 use crate::integrator::Budget;
 use crate::integrator::run::RunRecord;
@@ -84,8 +84,20 @@ pub fn snapshot_files(record: &RunRecord, snapshots: &[Snapshot]) -> Vec<(String
     snapshots
         .iter()
         .filter_map(|Snapshot { text, t }| {
-            let (_, state) = record.snapshots.iter().find(|(ts, _)| ts == t)?;
+            let (_, state) = record.snapshot_for(*t)?;
             Some((format!("t_{text}.csv"), particles_csv(state)))
+        })
+        .collect()
+}
+
+/// `summary.json`'s list of the snapshots written: file, requested time and the time of the
+/// step boundary it was taken at (snapshots never shorten a step).
+pub fn snapshot_times(record: &RunRecord, snapshots: &[Snapshot]) -> serde_json::Value {
+    snapshots
+        .iter()
+        .filter_map(|Snapshot { text, t }| {
+            let (time, _) = record.snapshot_for(*t)?;
+            Some(serde_json::json!({"file": format!("t_{text}.csv"), "requested": t, "time": time}))
         })
         .collect()
 }
@@ -101,6 +113,37 @@ pub struct RunIdentity<'a> {
     pub particles: usize,
     /// End time.
     pub t_end: f64,
+}
+
+/// What `summary.json` says of a request that pins `h` or `dt` (from a scene file or a flag):
+/// such a run keeps them at every particle count, so a change of `--particles` beside them is
+/// not a refinement of the scene (whose `h` and `dt` scale with `1/N`). `None` when neither is
+/// pinned.
+pub fn pinned_note(req: &RunRequest) -> Option<String> {
+    let pinned: Vec<String> = [("h", req.h), ("dt", req.dt)]
+        .into_iter()
+        .filter_map(|(name, v)| v.map(|v| format!("{name} = {v}")))
+        .collect();
+    (!pinned.is_empty()).then(|| {
+        format!(
+            "not a refinement: {} pinned by the request, the same at every particle count \
+             (the scene scales h and dt with 1/N)",
+            pinned.join(" and ")
+        )
+    })
+}
+
+/// The keys of `expected` (`(key, region)`) that `errors` lacks, each with why: the region it
+/// was to be measured over held no particle.
+pub fn unmeasured<'a>(
+    errors: &BTreeMap<String, ErrorNorms>,
+    expected: impl IntoIterator<Item = (String, &'a str)>,
+) -> BTreeMap<String, String> {
+    expected
+        .into_iter()
+        .filter(|(key, _)| !errors.contains_key(key))
+        .map(|(key, region)| (key, format!("no particle lies {region}")))
+        .collect()
 }
 
 /// The summary of a particle scene's run: its identity, the record's counts, budgets and
@@ -121,6 +164,7 @@ pub fn particle_summary(
         wall_seconds: record.wall_seconds,
         pair_interactions: record.pair_interactions,
         errors,
+        unmeasured: BTreeMap::new(),
         energy,
         conservation,
         outcome: record.outcome(id.t_end),

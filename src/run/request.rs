@@ -293,10 +293,25 @@ pub struct GasRequest {
     pub gamma: Option<f64>,
     /// Left state `[rho, v, p]`.
     #[arg(skip)]
+    #[serde(default, deserialize_with = "three_values")]
     pub left: Option<[f64; 3]>,
     /// Right state `[rho, v, p]`.
     #[arg(skip)]
+    #[serde(default, deserialize_with = "three_values")]
     pub right: Option<[f64; 3]>,
+}
+
+/// A state `[rho, v, p]`: exactly three numbers, never a longer list cut to three.
+fn three_values<'de, D: Deserializer<'de>>(d: D) -> Result<Option<[f64; 3]>, D::Error> {
+    let values = Vec::<f64>::deserialize(d)?;
+    <[f64; 3]>::try_from(values.as_slice())
+        .map(Some)
+        .map_err(|_| {
+            serde::de::Error::custom(format!(
+                "a state is three numbers [rho, v, p], not {}",
+                values.len()
+            ))
+        })
 }
 
 impl GasRequest {
@@ -337,15 +352,28 @@ impl DetonationRequest {
     }
 }
 
+/// Where in a scene file each snapshot time is written.
+#[derive(Deserialize)]
+struct SnapshotSpans {
+    #[serde(default)]
+    snapshots: Vec<toml::Spanned<f64>>,
+}
+
 /// `base` where `over` is `None`.
 fn or<T>(over: Option<T>, base: Option<T>) -> Option<T> {
     over.or(base)
 }
 
 impl RunRequest {
-    /// Parse scene-file text.
+    /// Parse scene-file text. A snapshot time keeps the text the file wrote it with, so its
+    /// file `t_<text>.csv` is named as the same time given by `--snapshots` would be.
     pub fn from_toml(text: &str) -> Result<Self, String> {
-        toml::from_str(text).map_err(|e| e.to_string())
+        let mut req: Self = toml::from_str(text).map_err(|e| e.to_string())?;
+        let spans: SnapshotSpans = toml::from_str(text).map_err(|e| e.to_string())?;
+        for (snapshot, span) in req.snapshots.iter_mut().zip(spans.snapshots) {
+            snapshot.text = text[span.span()].trim().to_string();
+        }
+        Ok(req)
     }
 
     /// Read and parse a scene file.

@@ -46,6 +46,10 @@ pub struct RunSummary {
     pub pair_interactions: u64,
     /// Errors per quantity.
     pub errors: BTreeMap<String, ErrorNorms>,
+    /// Errors that could not be measured, with why (a region that holds no particle); such a
+    /// run exits 1. Left out of the JSON when empty.
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub unmeasured: BTreeMap<String, String>,
     /// Energy budget, where it applies.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub energy: Option<EnergySummary>,

@@ -143,6 +143,12 @@ pub enum CatalogError {
         /// The parser's message (with line and key).
         message: String,
     },
+    /// The folder holds no study file: a catalog that checks nothing cannot pass.
+    #[error("{}: no study files (*.toml) here; a catalog that checks nothing cannot pass", dir.display())]
+    Empty {
+        /// The folder.
+        dir: PathBuf,
+    },
     /// A file is well formed but inconsistent.
     #[error("{path}: {message}")]
     Inconsistent {
@@ -165,6 +171,11 @@ pub fn load(dir: &Path) -> Result<Vec<StudyFile>, CatalogError> {
         .filter(|p| p.extension().is_some_and(|x| x == "toml") && p.is_file())
         .collect();
     files.sort();
+    if files.is_empty() {
+        return Err(CatalogError::Empty {
+            dir: dir.to_path_buf(),
+        });
+    }
     files.iter().map(|f| load_file(f)).collect()
 }
 

@@ -143,6 +143,23 @@ impl CatalogStudy {
                 file: file.file.display().to_string(),
                 message,
             })?;
+        let checks = || file.gates.iter().chain(&file.claims);
+        let nothing = if checks().next().is_none() {
+            Some("neither a [[gate]] nor a [[claim]]")
+        } else if !checks().any(|c| c.quick) {
+            Some("no gate or claim that applies in quick mode (every one has quick = false)")
+        } else {
+            None
+        };
+        if let Some(what) = nothing {
+            return Err(VerifyError::Study {
+                file: file.file.display().to_string(),
+                message: format!(
+                    "study '{}' has {what}: it would check nothing",
+                    file.study.name
+                ),
+            });
+        }
         Ok(Self { file, params })
     }
 }
@@ -178,12 +195,10 @@ pub fn evaluate(catalog: &Catalog, quick: bool) -> Result<VerifyOutcome, VerifyE
             file: study.file.display().to_string(),
             message: e.to_string(),
         })?;
-        outcome
-            .gates
-            .extend(check_results(study, &result, &study.gates, quick)?);
-        outcome
-            .claims
-            .extend(check_results(study, &result, &study.claims, quick)?);
+        let gates = check_results(study, &result, &study.gates, quick)?;
+        let claims = check_results(study, &result, &study.claims, quick)?;
+        outcome.gates.extend(gates);
+        outcome.claims.extend(claims);
         outcome
             .study_seconds
             .push((study.study.name.clone(), seconds));

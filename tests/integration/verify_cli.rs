@@ -147,3 +147,40 @@ fn failing_gate_writes_reports_and_exits_1() {
     let report = fs::read_to_string(s.0.join("out/bad.md")).unwrap();
     assert!(report.contains("**FAIL**"));
 }
+
+/// A catalog that checks nothing must not pass (issue 12, item 1).
+#[test]
+fn a_catalog_without_study_files_is_bad_input() {
+    let s = Scratch::new("empty");
+    let (code, stderr) = s.verify();
+    assert_eq!(code, 2, "stderr:\n{stderr}");
+    assert!(
+        stderr.contains("no study files") && stderr.contains("checks nothing"),
+        "{stderr}"
+    );
+    assert!(
+        !s.0.join("out").exists(),
+        "an output folder was left behind"
+    );
+}
+
+#[test]
+fn a_study_without_gates_or_claims_is_bad_input() {
+    expect_bad(
+        "nochecks",
+        &format!("{HEADER}\n[parameters]\nresolutions = [20, 40]\n"),
+        &["neither a [[gate]] nor a [[claim]]"],
+    );
+}
+
+#[test]
+fn a_study_whose_every_check_is_full_only_fails_in_quick_mode() {
+    let text = format!(
+        "{HEADER}\n[parameters]\nresolutions = [20, 40]\n\n[[gate]]\nmetric = \"cspm.uniform.linear_fx_linf\"\nmax = 1.0\nreason = \"r\"\nquick = false\n"
+    );
+    expect_bad(
+        "fullonly",
+        &text,
+        &["no gate or claim that applies in quick mode"],
+    );
+}

@@ -78,9 +78,14 @@ pub fn run(scene: &FunctionScene, scheme: Scheme) -> CaseOutput {
     let wall = start.elapsed().as_secs_f64();
     let pairs = result.as_ref().map_or(0, |r| r.pairs as u64);
     let mut errors = BTreeMap::new();
+    let mut unmeasured = BTreeMap::new();
+    let failure = result.as_ref().err().map(|e| e.to_string());
     let (files, outcome) = match result {
         Ok(r) => {
             let e = r.errors(scene.field);
+            for (key, region) in r.empty_regions(scene.field) {
+                unmeasured.insert(key.to_string(), format!("no particle lies {region}"));
+            }
             errors.insert("f".into(), e.overall.f);
             errors.insert("fx".into(), e.overall.fx);
             errors.insert("f.boundary".into(), e.boundary.f);
@@ -111,7 +116,7 @@ pub fn run(scene: &FunctionScene, scheme: Scheme) -> CaseOutput {
             },
         ),
     };
-    let summary = RunSummary {
+    let mut summary = RunSummary {
         scene: scene_name.into(),
         scheme: scheme.name().into(),
         particles: scene.particles,
@@ -120,6 +125,7 @@ pub fn run(scene: &FunctionScene, scheme: Scheme) -> CaseOutput {
         wall_seconds: wall,
         pair_interactions: pairs,
         errors,
+        unmeasured,
         energy: None,
         conservation: None,
         outcome,
@@ -133,5 +139,8 @@ pub fn run(scene: &FunctionScene, scheme: Scheme) -> CaseOutput {
             "interior_region": "particles farther than 2h from both ends and from the jump",
         }),
     };
+    if let Some(why) = failure {
+        summary.details["failure"] = serde_json::json!(why);
+    }
     finish(files, summary)
 }

@@ -155,26 +155,56 @@ impl FunctionScene {
 }
 
 impl FunctionResult {
+    /// Whether particle `i` lies within `2h` of the jump (never, for a smooth field).
+    fn near_jump(&self, field: Field, i: usize) -> bool {
+        field == Field::Discontinuous && (self.x[i] - JUMP).abs() < 2.0 * self.h
+    }
+
+    /// Whether particle `i`'s support reaches neither an end nor the jump.
+    fn interior(&self, field: Field, i: usize) -> bool {
+        let support = 2.0 * self.h;
+        let near_end = self.x[i] + 1.0 < support || 1.0 - self.x[i] < support;
+        !self.near_jump(field, i) && !near_end
+    }
+
+    /// The error keys (`f.jump`, ...) whose region holds no particle (their norms in
+    /// [`FunctionResult::errors`] are NaN), each with the region in words.
+    pub fn empty_regions(&self, field: Field) -> Vec<(&'static str, &'static str)> {
+        let n = self.x.len();
+        let mut empty = Vec::new();
+        if field == Field::Discontinuous && !(0..n).any(|i| self.near_jump(field, i)) {
+            empty.extend([("f.jump", JUMP_REGION), ("fx.jump", JUMP_REGION)]);
+        }
+        if !(0..n).any(|i| self.interior(field, i)) {
+            empty.extend([
+                ("f.interior", INTERIOR_REGION),
+                ("fx.interior", INTERIOR_REGION),
+            ]);
+        }
+        empty
+    }
+
     /// Errors over the regions the paper discusses.
     pub fn errors(&self, field: Field) -> FunctionErrors {
         let n = self.x.len();
-        let support = 2.0 * self.h;
         let region = |sel: &dyn Fn(usize) -> bool| RegionErrors {
             f: error_norms(&self.estimate.f, &self.f_exact, &self.volume, sel).unwrap_or(NAN_NORMS),
             fx: error_norms(&self.estimate.fx, &self.fx_exact, &self.volume, sel)
                 .unwrap_or(NAN_NORMS),
         };
-        let near_jump =
-            |i: usize| field == Field::Discontinuous && (self.x[i] - JUMP).abs() < support;
-        let near_end = |i: usize| self.x[i] + 1.0 < support || 1.0 - self.x[i] < support;
         FunctionErrors {
             overall: region(&|_| true),
             boundary: region(&|i| i < 2 || i + 2 >= n),
-            jump: (field == Field::Discontinuous).then(|| region(&near_jump)),
-            interior: region(&|i| !near_jump(i) && !near_end(i)),
+            jump: (field == Field::Discontinuous).then(|| region(&|i| self.near_jump(field, i))),
+            interior: region(&|i| self.interior(field, i)),
         }
     }
 }
+
+/// The jump region, as the summary names it.
+pub const JUMP_REGION: &str = "within 2h of the jump at x = 0.5";
+/// The interior region, as the summary names it.
+pub const INTERIOR_REGION: &str = "farther than 2h from both ends and from the jump";
 
 const NAN_NORMS: ErrorNorms = ErrorNorms {
     l1: f64::NAN,

@@ -2,14 +2,15 @@
 //! scene and its exact solution (solved once), the run, and its files and summary.
 
 use super::RiemannScene;
-use super::measure::measure;
+use super::measure::{QUANTITIES, measure};
 use crate::measure::norms::ErrorNorms;
 use crate::methods::Method;
 use crate::problems::Problem;
 use crate::problems::riemann_tube::PAPER_PARTICLES;
 use crate::riemann::exact::RiemannSolution;
 use crate::run::output::{
-    CaseOutput, RunIdentity, finish, particle_summary, particles_csv, snapshot_files,
+    CaseOutput, RunIdentity, finish, particle_summary, particles_csv, pinned_note, snapshot_files,
+    snapshot_times, unmeasured,
 };
 use crate::run::request::{
     GasRequest, InputError, MAX_PARTICLES, RunRequest, SceneName, Snapshot, out_of_range,
@@ -173,6 +174,12 @@ pub fn run(
         errors = m.errors.clone();
         details["metrics"] = serde_json::to_value(&m).expect("metrics serialise");
     }
+    if !req.snapshots.is_empty() {
+        details["snapshot_times"] = snapshot_times(&record, &req.snapshots);
+    }
+    if let Some(note) = pinned_note(req) {
+        details["refinement"] = serde_json::json!(note);
+    }
     if let Some(f) = &record.failure {
         details["failure"] = serde_json::to_value(f).expect("failure serialises");
         details["last_good_time"] = serde_json::json!(details_last_good);
@@ -183,5 +190,11 @@ pub fn run(
         particles: scene.particle_count(),
         t_end: scene.t_end,
     };
-    finish(files, particle_summary(id, &record, errors, details))
+    let mut summary = particle_summary(id, &record, errors, details);
+    if record.final_state.is_some() {
+        let region = format!("in the window [{}, {}] at t_end", window.0, window.1);
+        let keys = QUANTITIES.iter().map(|q| (q.to_string(), region.as_str()));
+        summary.unmeasured = unmeasured(&summary.errors, keys);
+    }
+    finish(files, summary)
 }

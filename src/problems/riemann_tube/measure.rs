@@ -94,7 +94,7 @@ pub fn measure(
             .map(|i| particle_quantity(state, i, q))
             .collect();
         let ex: Vec<f64> = exact.iter().map(|p| quantity(p, gas, q)).collect();
-        if let Some(n) = error_norms(&num, &ex, &volume, inside) {
+        if let Ok(n) = error_norms(&num, &ex, &volume, inside) {
             errors.insert(q.to_string(), n);
         }
         let (over, under) = excursions(state, sol, gas, x0, t, &order, &num, q);

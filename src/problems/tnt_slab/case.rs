@@ -2,16 +2,21 @@
 //! request, the run, CSV snapshots and `summary.json` with the energy block and the
 //! measurements of [`crate::problems::tnt_slab::measure`].
 
+use super::measure::QUANTITIES;
 use super::measure::{
     DetonationMetrics, EnergyBudget, exact_kinetic_energy, measure, weak_detonation,
 };
 use super::reference::{DetonationReference, gamma3_cj_density, gamma3_cj_pressure};
-use super::{MAX_PARTICLES, MIN_PARTICLES, TntSlab, TntSlabError, particles_rule};
+use super::{
+    BEHIND_FRONT, CLEAR_OF_ENDS, MAX_PARTICLES, MIN_PARTICLES, TntSlab, TntSlabError,
+    particles_rule,
+};
 use crate::eos::Jwl;
 use crate::methods::Method;
 use crate::problems::Problem;
 use crate::run::output::{
-    CaseOutput, RunIdentity, finish, particle_summary, particles_csv, snapshot_files,
+    CaseOutput, RunIdentity, finish, particle_summary, particles_csv, pinned_note, snapshot_files,
+    snapshot_times, unmeasured,
 };
 use crate::run::request::{InputError, RunRequest, Snapshot, out_of_range};
 use std::collections::BTreeMap;
@@ -216,8 +221,8 @@ pub fn run(
         },
         "reference": reference_details(scene, reference),
         "regions": {
-            "errors": "behind the front: |x - x_d| <= D t - 4 h0 and clear of the free ends",
-            "errors.all": "every particle at least 2 h0 from each end (after the front reaches an end, also farther than D (t - t_e) + 2 h0 from it)",
+            "errors": format!("behind the front: {BEHIND_FRONT}"),
+            "errors.all": format!("every particle {CLEAR_OF_ENDS}"),
         },
         "energy_budget": {
             "per_unit_mass": {
@@ -248,6 +253,12 @@ pub fn run(
             .map(|(t, s)| metrics_json(&measure(scene, reference, s, *t)))
             .collect(),
     );
+    if !req.snapshots.is_empty() {
+        details["snapshot_times"] = snapshot_times(&record, &req.snapshots);
+    }
+    if let Some(note) = pinned_note(req) {
+        details["refinement"] = serde_json::json!(note);
+    }
     if let Some(f) = &record.failure {
         details["failure"] = serde_json::to_value(f).expect("failure serialises");
     }
@@ -257,7 +268,17 @@ pub fn run(
         particles: scene.particles,
         t_end: scene.t_end,
     };
-    finish(files, particle_summary(id, &record, errors, details))
+    let mut summary = particle_summary(id, &record, errors, details);
+    if record.final_state.is_some() {
+        let keys = QUANTITIES.iter().flat_map(|q| {
+            [
+                (q.to_string(), BEHIND_FRONT),
+                (format!("{q}.all"), CLEAR_OF_ENDS),
+            ]
+        });
+        summary.unmeasured = unmeasured(&summary.errors, keys);
+    }
+    finish(files, summary)
 }
 
 #[cfg(test)]

@@ -149,10 +149,10 @@ pub fn measure(
     for q in QUANTITIES {
         let num: Vec<f64> = (0..n).map(|i| field(state, i, q)).collect();
         let ex: Vec<f64> = exact.iter().map(|s| exact_field(s, q)).collect();
-        if let Some(e) = error_norms(&num, &ex, &volume, behind) {
+        if let Ok(e) = error_norms(&num, &ex, &volume, behind) {
             errors.insert(q.to_string(), e);
         }
-        if let Some(e) = error_norms(&num, &ex, &volume, clear) {
+        if let Ok(e) = error_norms(&num, &ex, &volume, clear) {
             errors.insert(format!("{q}.all"), e);
         }
     }

@@ -250,7 +250,8 @@ impl TntSlab {
         4.0 * self.h0
     }
 
-    /// Whether a particle at `x` (current position) is free of the ends' influence at `t`:
+    /// Whether a particle at `x` (current position) is free of the ends' influence at `t`
+    /// ([`CLEAR_OF_ENDS`]):
     /// at least one support `2 h0` from each end, and, once the front has reached an end (at
     /// `t_e`), farther from it than `D (t - t_e) + 2 h0` (no signal behind the front is faster
     /// than `D`, so this contains the free end's rarefaction).
@@ -261,13 +262,19 @@ impl TntSlab {
         x - a >= reach(t_left) && b - x >= reach(t_right)
     }
 
-    /// The "behind the front" region at `t`: burnt, at least [`TntSlab::front_band`] behind
-    /// the front, and [clear of the ends](TntSlab::clear_of_ends).
+    /// The "behind the front" region at `t` ([`BEHIND_FRONT`]): burnt, at least
+    /// [`TntSlab::front_band`] behind the front, and [clear of the ends](TntSlab::clear_of_ends).
     pub fn behind_front(&self, x: f64, t: f64) -> bool {
         (x - self.detonation_point).abs() <= self.detonation_speed * t - self.front_band()
             && self.clear_of_ends(x, t)
     }
 }
+
+/// [`TntSlab::behind_front`] in words, as summaries name the region.
+pub const BEHIND_FRONT: &str =
+    "behind the front (|x - x_d| <= D t - 4 h0) and clear of the free ends";
+/// [`TntSlab::clear_of_ends`] in words, as summaries name the region.
+pub const CLEAR_OF_ENDS: &str = "at least 2 h0 from each end (after the front reaches an end, also farther than D (t - t_e) + 2 h0 from it)";
 
 /// `method` with `h` evolved by eq. (28), as the slab runs every method.
 fn with_h_update(method: Method) -> Method {

@@ -172,7 +172,7 @@ fn refine(p: &Params, scheme: Scheme, kind: &str) -> (ErrorSeries, f64) {
         let near_end = |i: usize| x[i] + 1.0 < 2.0 * h[i] || 1.0 - x[i] < 2.0 * h[i];
         for sel in [false, true] {
             let pick = |i: usize| near_end(i) == sel;
-            if let (Some(ef), Some(efx)) = (
+            if let (Ok(ef), Ok(efx)) = (
                 error_norms(&est.f, &values, &vol, pick),
                 error_norms(&est.fx, &exact_fx, &vol, pick),
             ) {

@@ -1,0 +1,267 @@
+//! `gspm run` against the defects of issue 12: measurements over nothing, scene files that do
+//! not mean what the flags mean, outputs that are not the run's own, unbounded requests and
+//! unclear messages. Each test drives the built binary in a fresh temporary folder.
+
+use crate::cli::gspm_in;
+use serde_json::Value;
+use std::fs;
+use std::path::Path;
+use std::process::Output;
+
+fn code(o: &Output) -> i32 {
+    o.status.code().unwrap_or(-1)
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn summary(dir: &Path) -> Value {
+    serde_json::from_str(&fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
+}
+
+fn gspm(cwd: &Path, args: &[&str]) -> Output {
+    let o = gspm_in(cwd, args);
+    assert!(!stderr(&o).contains("panicked"), "{args:?}: {}", stderr(&o));
+    o
+}
+
+/// Issue 12, item 3: a detonation at the slab's end leaves no particle behind the front clear
+/// of the ends; that is an unmeasured error (exit 1), never L1 = 0.
+#[test]
+fn a_norm_over_no_particle_is_unmeasured_not_zero() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = gspm(
+        dir.path(),
+        &[
+            "run",
+            "tnt-slab",
+            "--particles",
+            "100",
+            "--detonation-point",
+            "0.1",
+            "--quiet",
+            "--out",
+            "o",
+        ],
+    );
+    assert_eq!(code(&o), 1, "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("could not be measured"),
+        "{}",
+        stderr(&o)
+    );
+    let s = summary(&dir.path().join("o"));
+    for q in ["p", "rho", "v", "e"] {
+        assert!(
+            s["errors"].get(q).is_none(),
+            "{q} has a norm: {}",
+            s["errors"]
+        );
+        let why = s["unmeasured"][q].as_str().unwrap();
+        assert!(why.contains("no particle lies behind the front"), "{why}");
+    }
+}
+
+/// The function scene's jump region is empty when 2h is below half the spacing.
+#[test]
+fn an_empty_jump_region_is_unmeasured() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = gspm(
+        dir.path(),
+        &[
+            "run",
+            "discontinuous-function",
+            "--scheme",
+            "sph",
+            "--h-ratio",
+            "0.2",
+            "--out",
+            "o",
+        ],
+    );
+    assert_eq!(code(&o), 1, "{}", stderr(&o));
+    let s = summary(&dir.path().join("o"));
+    assert!(
+        s["unmeasured"]["f.jump"]
+            .as_str()
+            .unwrap()
+            .contains("within 2h of the jump")
+    );
+    assert!(
+        s["unmeasured"].get("f").is_none(),
+        "the overall region holds every particle"
+    );
+}
+
+/// Issue 12, item 10: a failed evaluation names its cause.
+#[test]
+fn a_failure_message_is_never_empty() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = gspm(
+        dir.path(),
+        &[
+            "run",
+            "discontinuous-function",
+            "--scheme",
+            "cspm",
+            "--h-ratio",
+            "0.1",
+            "--out",
+            "o",
+        ],
+    );
+    assert_eq!(code(&o), 1);
+    let err = stderr(&o);
+    let line = err
+        .lines()
+        .find(|l| l.starts_with("simulation failed:"))
+        .unwrap();
+    assert!(line.contains("vanishing CSPM denominator"), "{err}");
+}
+
+/// Issue 12, item 7: a state is three numbers, never a longer list cut to three.
+#[test]
+fn a_gas_state_with_four_values_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    for (side, list) in [("left", "[1.0, 0.0, 1.0, 5.0]"), ("right", "[0.25, 0.0]")] {
+        let file = dir.path().join(format!("{side}.toml"));
+        fs::write(
+            &file,
+            format!("scene = \"shock-tube\"\n[gas]\n{side} = {list}\n"),
+        )
+        .unwrap();
+        let o = gspm(
+            dir.path(),
+            &["run", "--config", file.to_str().unwrap(), "--out", "o"],
+        );
+        assert_eq!(code(&o), 2, "{side}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains("three numbers [rho, v, p]"),
+            "{}",
+            stderr(&o)
+        );
+        assert!(!dir.path().join("o").exists());
+    }
+}
+
+fn l1_rho(dir: &Path, args: &[&str]) -> Value {
+    let mut full = vec!["run"];
+    full.extend_from_slice(args);
+    full.extend_from_slice(&["--quiet", "--out", "o"]);
+    let _ = fs::remove_dir_all(dir.join("o"));
+    let o = gspm(dir, &full);
+    assert_eq!(code(&o), 0, "{full:?}: {}", stderr(&o));
+    summary(&dir.join("o"))
+}
+
+/// Issue 12, item 7: `--particles` beside the shipped scene file refines exactly as the flags
+/// do; a pinned h says the run is not a refinement.
+#[test]
+fn a_scene_file_refines_as_the_flags_do() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("verification/scenes/shock-tube.toml");
+    let file = file.to_str().unwrap();
+    let from_file = l1_rho(dir.path(), &["--config", file, "--particles", "800"]);
+    let from_flags = l1_rho(dir.path(), &["shock-tube", "--particles", "800"]);
+    assert_eq!(from_file["errors"], from_flags["errors"]);
+    assert!(from_flags["details"].get("refinement").is_none());
+    let pinned = l1_rho(
+        dir.path(),
+        &["shock-tube", "--particles", "800", "--h", "0.015"],
+    );
+    let note = pinned["details"]["refinement"].as_str().unwrap();
+    assert!(
+        note.starts_with("not a refinement") && note.contains("h = 0.015"),
+        "{note}"
+    );
+}
+
+/// Issue 12, item 7: a snapshot's file is named the same from a scene file as from the flag.
+#[test]
+fn snapshot_files_are_named_as_written_in_a_file_too() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("s.toml");
+    fs::write(&file, "scene = \"shock-tube\"\nsnapshots = [5e-2, 0.1]\n").unwrap();
+    let o = gspm(
+        dir.path(),
+        &["run", "--config", "s.toml", "--quiet", "--out", "a"],
+    );
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let o = gspm(
+        dir.path(),
+        &[
+            "run",
+            "shock-tube",
+            "--snapshots",
+            "5e-2,0.1",
+            "--quiet",
+            "--out",
+            "b",
+        ],
+    );
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    for name in ["t_5e-2.csv", "t_0.1.csv"] {
+        let a = fs::read(dir.path().join("a").join(name)).unwrap();
+        let b = fs::read(dir.path().join("b").join(name)).unwrap();
+        assert_eq!(a, b, "{name}");
+    }
+}
+
+/// Issue 12, item 8: snapshots never change the trajectory. A time between two steps is taken
+/// at the next step boundary (the summary gives that time), and final.csv is bit-identical
+/// with and without snapshots.
+#[test]
+fn snapshots_do_not_change_the_trajectory() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |out: &str, extra: &[&str]| {
+        let mut args = vec!["run", "shock-tube", "--quiet", "--out", out];
+        args.extend_from_slice(extra);
+        let o = gspm(dir.path(), &args);
+        assert_eq!(code(&o), 0, "{}", stderr(&o));
+        fs::read(dir.path().join(out).join("final.csv")).unwrap()
+    };
+    for variant in ["gspm", "gspm-conservative-muscl+summation"] {
+        let plain = run("p", &["--variant", variant]);
+        let with = run("w", &["--variant", variant, "--snapshots", "0.1234"]);
+        assert!(
+            plain == with,
+            "{variant}: final.csv differs once snapshots are taken"
+        );
+    }
+    let plain = run("plain", &["--scheme", "sph"]);
+    let with = run(
+        "with",
+        &["--scheme", "sph", "--snapshots", "0.1234,0.0501,0.05"],
+    );
+    assert!(
+        plain == with,
+        "sph: final.csv differs once snapshots are taken"
+    );
+    let s = summary(&dir.path().join("with"));
+    let times: Vec<(String, f64)> = s["details"]["snapshot_times"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| {
+            (
+                e["file"].as_str().unwrap().to_string(),
+                e["time"].as_f64().unwrap(),
+            )
+        })
+        .collect();
+    // dt = 0.005: 0.1234 is taken at step 25 (t = 0.125), 0.0501 at step 11 (t = 0.055), and
+    // 0.05 at step 10 (its own time)
+    let expect = [
+        ("t_0.1234.csv", 0.125),
+        ("t_0.0501.csv", 0.055),
+        ("t_0.05.csv", 0.05),
+    ];
+    for ((file, t), (want_file, want_t)) in times.iter().zip(expect) {
+        assert_eq!(file, want_file);
+        assert!(
+            (t - want_t).abs() < 1e-12,
+            "{file}: taken at {t}, expected {want_t}"
+        );
+    }
+}
