@@ -86,7 +86,9 @@ pub struct RunRecord {
     pub wall_seconds: f64,
     /// Pairs visited by the rate evaluations.
     pub pair_interactions: u64,
-    /// Budgets at every whole time level (if recorded).
+    /// Budgets at every whole time level (if recorded): one per rate evaluation (at `0, dt,
+    /// ..., t_end - dt`), then, for a run that finished, one of the final state itself (what
+    /// `final.csv` holds).
     pub budgets: Vec<Budget>,
     /// The failure, if any.
     pub failure: Option<SimulationFailure>,
@@ -137,8 +139,8 @@ pub fn run_forced(
     if let (true, TimeStep::Fixed(dt)) = (spec.record_budgets, spec.time_step)
         && dt > 0.0
     {
-        // one record per step, plus the last shortened step
-        sim.reserve_budgets((spec.t_end / dt).ceil() as usize + 2);
+        // one record per step, plus the last shortened step and the final state
+        sim.reserve_budgets((spec.t_end / dt).ceil() as usize + 3);
     }
     let mut snapshots = Vec::with_capacity(spec.snapshots.len());
     let mut failure = None;
@@ -167,6 +169,10 @@ pub fn run_forced(
         let (t, state) = sim.last_good();
         (t, state.clone())
     });
+    let mut budgets = sim.budgets().to_vec();
+    if let (true, Some(state)) = (spec.record_budgets, &final_state) {
+        budgets.push(Budget::of(state, sim.time()));
+    }
     RunRecord {
         requested: spec.snapshots[..snapshots.len()].to_vec(),
         last_good,
@@ -175,7 +181,7 @@ pub fn run_forced(
         steps: sim.steps(),
         wall_seconds: start.elapsed().as_secs_f64(),
         pair_interactions: sim.pair_interactions(),
-        budgets: sim.budgets().to_vec(),
+        budgets,
         failure,
     }
 }

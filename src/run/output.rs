@@ -62,6 +62,7 @@ pub fn budget_summaries(
             mass_relative_drift: ((last.mass - first.mass) / first.mass).abs(),
             momentum_max_abs_drift: p_drift,
             momentum_relative_drift: p_drift / scale,
+            momentum_final: last.momentum,
         }),
     )
 }

@@ -10,7 +10,8 @@ use std::collections::BTreeMap;
 pub struct EnergySummary {
     /// Total (internal + kinetic) energy at `t = 0`.
     pub initial: f64,
-    /// Total energy at the last whole time level.
+    /// Total energy `sum m (e + v^2 / 2)` of the final state (`final.csv`); of the last healthy
+    /// time level when the run failed.
     pub final_: f64,
     /// `max_t |E(t) - E(0)| / |E(0)|`.
     pub max_relative_drift: f64,
@@ -25,6 +26,8 @@ pub struct ConservationSummary {
     pub momentum_max_abs_drift: f64,
     /// The momentum drift relative to `sum m |v|` at the end (a scale for "how much").
     pub momentum_relative_drift: f64,
+    /// `sum m v` of the final state (`final.csv`).
+    pub momentum_final: f64,
 }
 
 /// `summary.json` of one `gspm run`.

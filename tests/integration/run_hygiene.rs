@@ -265,3 +265,43 @@ fn snapshots_do_not_change_the_trajectory() {
         );
     }
 }
+
+/// Issue 12, item 9: the budget in summary.json is that of final.csv, recomputed from the file.
+#[test]
+fn the_summary_budget_is_that_of_final_csv() {
+    let dir = tempfile::tempdir().unwrap();
+    for (scene, variant) in [
+        ("shock-tube", "gspm"),
+        ("shock-tube", "sph"),
+        ("tnt-slab", "cspm"),
+    ] {
+        let mut args = vec!["run", scene, "--variant", variant, "--quiet", "--out", "o"];
+        if scene == "tnt-slab" {
+            args.extend_from_slice(&["--particles", "100"]);
+        }
+        let _ = fs::remove_dir_all(dir.path().join("o"));
+        let o = gspm(dir.path(), &args);
+        assert_eq!(code(&o), 0, "{}", stderr(&o));
+        let csv = fs::read_to_string(dir.path().join("o/final.csv")).unwrap();
+        let (mut energy, mut momentum, mut scale) = (0.0, 0.0, 0.0);
+        for line in csv.lines().skip(1) {
+            let f: Vec<f64> = line.split(',').map(|v| v.parse().unwrap()).collect();
+            let (m, v, e) = (f[1], f[3], f[5]);
+            energy += m * (e + 0.5 * v * v);
+            momentum += m * v;
+            scale += m * v.abs();
+        }
+        let s = summary(&dir.path().join("o"));
+        let e_final = s["energy"]["final"].as_f64().unwrap();
+        let p_final = s["conservation"]["momentum_final"].as_f64().unwrap();
+        assert!(
+            ((e_final - energy) / energy).abs() < 1e-12,
+            "{scene} {variant}: energy {e_final} in the summary, {energy} from final.csv"
+        );
+        assert!(
+            ((p_final - momentum) / scale).abs() < 1e-12,
+            "{scene} {variant}: momentum {p_final} in the summary, {momentum} from final.csv \
+             (relative to sum m |v|)"
+        );
+    }
+}

@@ -449,7 +449,9 @@ mod tests {
                 "drift {}",
                 b.max_relative_drift
             );
-            assert_eq!(b.time.len(), 600); // one level per step (dt = 5e-9 s at N = 200), t = 0 included
+            // one level per rate evaluation (600 steps of dt = 5e-9 s at N = 200: t = 0 to
+            // t_end - dt), then the final state at t_end
+            assert_eq!(b.time.len(), 601);
             assert!((b.total_per_mass[0] - 4.29e6).abs() < 1e-3);
             assert!((b.per_initial_volume(b.total_per_mass[0]) - 6.9927e9).abs() < 1.0);
             // chemical energy turns into kinetic energy
