@@ -483,17 +483,15 @@ fn measure_verify(quick: bool, summary: &mut Summary) -> anyhow::Result<Vec<Vec<
     let mut verify_rows = Vec::new();
     let modes: &[bool] = if quick { &[true] } else { &[false, true] };
     for &q in modes {
-        let out = std::env::temp_dir().join(format!(
-            "gspm-performance-verify-{}-{}",
-            std::process::id(),
-            q
-        ));
-        std::fs::create_dir_all(&out)?;
+        // removed when dropped, on success and on error alike
+        let out = tempfile::Builder::new()
+            .prefix("gspm-performance-verify-")
+            .tempdir()?;
         let start = Instant::now();
         let catalog = verify::load_catalog(&verify::catalog::default_dir())?;
-        let outcome = verify::run(q, &out, &catalog)?;
+        let outcome = verify::run(q, out.path(), &catalog)?;
         let seconds = start.elapsed().as_secs_f64();
-        let _ = std::fs::remove_dir_all(&out);
+        drop(out);
         let name = if q {
             "gspm verify --quick"
         } else {

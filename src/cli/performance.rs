@@ -1,9 +1,9 @@
 //! `gspm performance`: the hot path timed on this machine, into DIR/performance.md.
 
-use super::prepare_out;
+use super::{bad, prepare_out};
 use anyhow::Result;
 use clap::Args;
-use gspm::run::atomic::write_atomic;
+use gspm::run::owned_dir::{OwnedDir, OwnedDirError};
 use std::path::PathBuf;
 
 #[derive(Args)]
@@ -20,16 +20,28 @@ pub(super) struct PerformanceArgs {
 }
 
 pub(super) fn performance(args: PerformanceArgs) -> Result<i32> {
+    let owned = OwnedDir::new(&args.out, "performance");
+    let planned = [
+        "performance.md",
+        "performance.json",
+        "performance-steps.svg",
+    ]
+    .map(String::from);
     prepare_out(&args.out)?;
+    owned.check(&planned).map_err(|e| bad(e.to_string()))?;
     let report = gspm::performance::run(args.quick, !args.no_verify)?;
-    write_atomic(&args.out.join("performance.md"), report.markdown.as_bytes())?;
-    for (file, svg) in &report.charts {
-        write_atomic(&args.out.join(file), svg.as_bytes())?;
+    let mut files = vec![("performance.md".to_string(), report.markdown.into_bytes())];
+    for (file, svg) in report.charts {
+        files.push((file, svg.into_bytes()));
     }
-    write_atomic(
-        &args.out.join("performance.json"),
-        (serde_json::to_string_pretty(&report.summary)? + "\n").as_bytes(),
-    )?;
+    files.push((
+        "performance.json".into(),
+        (serde_json::to_string_pretty(&report.summary)? + "\n").into_bytes(),
+    ));
+    owned.commit(&files).map_err(|e| match e {
+        OwnedDirError::Foreign { .. } => bad(e.to_string()),
+        OwnedDirError::Io { .. } => anyhow::Error::new(e),
+    })?;
     eprintln!(
         "performance: wrote {}",
         args.out.join("performance.md").display()

@@ -1,11 +1,11 @@
 //! `gspm run`: one scene with one method; CSV snapshots and `summary.json`.
 
 use super::{EXIT_FAILED, bad, prepare_out};
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Args;
 use gspm::problems::prepare;
 use gspm::run::RunRequest;
-use gspm::run::atomic::write_atomic;
+use gspm::run::owned_dir::{OwnedDir, OwnedDirError};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
@@ -38,15 +38,26 @@ pub(super) fn run(args: RunArgs) -> Result<i32> {
     let (req, out, quiet) = request(args)?;
     // validate everything, once, before touching the output folder
     let prepared = prepare(&req).map_err(|e| bad(e.to_string()))?;
+    let owned = OwnedDir::new(&out, "run");
+    let mut planned: Vec<String> = ["final.csv", "last_good.csv", "summary.json"]
+        .map(String::from)
+        .to_vec();
+    planned.extend(req.snapshots.iter().map(|s| format!("t_{}.csv", s.text)));
     prepare_out(&out)?;
+    owned.check(&planned).map_err(|e| bad(e.to_string()))?;
     if !quiet && std::io::stderr().is_terminal() {
         install_progress_bar();
     }
     let output = prepared.run();
-    for (name, contents) in &output.files {
-        write_atomic(&out.join(name), contents.as_bytes())
-            .with_context(|| format!("writing {}", out.join(name).display()))?;
-    }
+    let files: Vec<(String, Vec<u8>)> = output
+        .files
+        .iter()
+        .map(|(name, text)| (name.clone(), text.as_bytes().to_vec()))
+        .collect();
+    owned.commit(&files).map_err(|e| match e {
+        OwnedDirError::Foreign { .. } => bad(e.to_string()),
+        OwnedDirError::Io { .. } => anyhow::Error::new(e),
+    })?;
     let s = &output.summary;
     let key: Vec<String> = s
         .errors
@@ -65,12 +76,6 @@ pub(super) fn run(args: RunArgs) -> Result<i32> {
         s.outcome.status()
     );
     if output.failed() {
-        // a final.csv left from an earlier run would sit next to this run's failed summary
-        let stale = out.join("final.csv");
-        if stale.exists() {
-            std::fs::remove_file(&stale)
-                .with_context(|| format!("removing stale {}", stale.display()))?;
-        }
         let cause = match s.details.get("failure") {
             Some(serde_json::Value::String(why)) => why.clone(),
             Some(f) => f.to_string(),

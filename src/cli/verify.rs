@@ -3,8 +3,9 @@
 use super::{BadInput, EXIT_FAILED, prepare_out};
 use anyhow::Result;
 use clap::Args;
+use gspm::run::owned_dir::{LOCK_FILE, OwnedDir};
 use gspm::verify::{self, catalog};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 #[derive(Args)]
 pub(super) struct VerifyArgs {
@@ -25,6 +26,7 @@ pub(super) fn verify(args: VerifyArgs) -> Result<i32> {
     // check the catalog before creating the output folder
     let catalog =
         verify::load_catalog(&dir).map_err(|e| anyhow::Error::new(BadInput(format!("{e}"))))?;
+    refuse_foreign_folder(out)?;
     let existed = out.exists();
     prepare_out(out)?;
     let outcome = verify::run(args.quick, out, &catalog).map_err(|e| {
@@ -40,6 +42,25 @@ pub(super) fn verify(args: VerifyArgs) -> Result<i32> {
     })?;
     eprintln!("{}", verdict(&outcome));
     Ok(if outcome.all_passed { 0 } else { EXIT_FAILED })
+}
+
+/// `verify` writes only into a folder that is empty or holds an earlier verify's manifest:
+/// `--out .` in a project root must not overwrite its README.md.
+fn refuse_foreign_folder(out: &Path) -> Result<()> {
+    let Ok(entries) = std::fs::read_dir(out) else {
+        return Ok(()); // missing (created later) or not a folder (refused later)
+    };
+    let others = entries
+        .flatten()
+        .any(|e| e.file_name() != std::ffi::OsStr::new(LOCK_FILE));
+    if others && !OwnedDir::new(out, "verify").has_manifest() {
+        return Err(anyhow::Error::new(BadInput(format!(
+            "output folder {} is not empty and holds no earlier `gspm verify` manifest: verify \
+             writes only into an empty folder or one it wrote before",
+            out.display()
+        ))));
+    }
+    Ok(())
 }
 
 /// The last line `gspm verify` prints: gates passed, claims holding, the verdict.

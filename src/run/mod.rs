@@ -1,9 +1,10 @@
 //! The vocabulary of one `gspm run`: what is asked ([`request`]), what comes back
-//! ([`output`], [`summary`]) and how files are written ([`atomic`]). The problems
+//! ([`output`], [`summary`]) and how files are written ([`atomic`], [`owned_dir`]). The problems
 //! ([`crate::problems`]) turn a request into a run and its output.
 
 pub mod atomic;
 pub mod output;
+pub mod owned_dir;
 pub mod request;
 pub mod summary;
 

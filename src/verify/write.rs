@@ -5,7 +5,7 @@ use super::catalog::StudyFile;
 use super::studies::StudyResult;
 use super::{BadCatalog, Catalog, CheckResult, VerifyOutcome, evaluate};
 use crate::report::table;
-use crate::run::atomic::write_atomic;
+use crate::run::owned_dir::OwnedDir;
 use std::path::Path;
 use std::time::Instant;
 
@@ -113,7 +113,9 @@ fn of_study<'a>(checks: &'a [CheckResult], name: &str) -> Vec<&'a CheckResult> {
     checks.iter().filter(|g| g.study == name).collect()
 }
 
-/// Run a loaded catalog and write `out/*.md`, `out/*.svg`, `out/summary.json`.
+/// Run a loaded catalog and write `out/*.md`, `out/*.svg`, `out/summary.json` as one set
+/// ([`OwnedDir::commit`]: an earlier verify's files that this one does not write are removed;
+/// a file verify did not write is never overwritten).
 pub fn run(quick: bool, out: &Path, catalog: &Catalog) -> anyhow::Result<VerifyOutcome> {
     let start = Instant::now();
     let outcome = evaluate(catalog, quick).map_err(|e| BadCatalog(e.to_string()))?;
@@ -135,6 +137,7 @@ pub fn run(quick: bool, out: &Path, catalog: &Catalog) -> anyhow::Result<VerifyO
     index.push_str(
         "| study | report | gates passed | claims holding | seconds |\n|---|---|---|---|---|\n",
     );
+    let mut files: Vec<(String, Vec<u8>)> = Vec::new();
     let studies = catalog.studies.iter().map(|s| &s.file);
     for (study, ((name, result), (_, seconds))) in
         studies.zip(outcome.results.iter().zip(&outcome.study_seconds))
@@ -144,9 +147,9 @@ pub fn run(quick: bool, out: &Path, catalog: &Catalog) -> anyhow::Result<VerifyO
             of_study(&outcome.claims, name),
         );
         let md = study_report(study, result, &gates, &claims, &p);
-        write_atomic(&out.join(format!("{name}.md")), md.as_bytes())?;
+        files.push((format!("{name}.md"), md.into_bytes()));
         for (file, svg) in &result.charts {
-            write_atomic(&out.join(file), svg.as_bytes())?;
+            files.push((file.clone(), svg.as_bytes().to_vec()));
         }
         index.push_str(&index_row(study, &gates, &claims, *seconds));
     }
@@ -159,12 +162,13 @@ pub fn run(quick: bool, out: &Path, catalog: &Catalog) -> anyhow::Result<VerifyO
         "\nWhole run: {:.1} s wall on this machine.\n",
         start.elapsed().as_secs_f64()
     ));
-    write_atomic(&out.join("README.md"), index.as_bytes())?;
+    files.push(("README.md".into(), index.into_bytes()));
     let summary = summary_json(&outcome, quick);
-    write_atomic(
-        &out.join("summary.json"),
-        (serde_json::to_string_pretty(&summary)? + "\n").as_bytes(),
-    )?;
+    files.push((
+        "summary.json".into(),
+        (serde_json::to_string_pretty(&summary)? + "\n").into_bytes(),
+    ));
+    OwnedDir::new(out, "verify").commit(&files)?;
     for g in outcome.gates.iter().filter(|g| !g.passed) {
         eprintln!(
             "verify: gate FAILED: {} {} = {:?} (limit {})",

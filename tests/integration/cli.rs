@@ -74,6 +74,14 @@ fn describe(args: &[&str], o: &Output) -> String {
     )
 }
 
+/// Sorted names of a run's outputs in a folder: every entry but the run's manifest and the
+/// folder's lock (`src/run/owned_dir.rs`).
+fn outputs(dir: &Path) -> Vec<String> {
+    let mut v = entries(dir);
+    v.retain(|n| n != ".gspm-run.manifest.json" && n != ".gspm.lock");
+    v
+}
+
 /// Sorted names in a folder.
 fn entries(dir: &Path) -> Vec<String> {
     let mut v: Vec<String> = fs::read_dir(dir)
@@ -591,7 +599,7 @@ fn run_ok(s: &Scratch, args: &[&str], code: i32) -> PathBuf {
     assert_eq!(o.status.code(), Some(code), "{what}");
     assert!(!stderr(&o).contains("panicked"), "{what}");
     assert!(out.is_dir(), "no out folder\n{what}");
-    for name in entries(&out) {
+    for name in outputs(&out) {
         assert!(
             !name.starts_with('.'),
             "leftover temporary file {name}\n{what}"
@@ -620,7 +628,7 @@ fn data_rows(csv: &str) -> Vec<&str> {
 fn run_discontinuous_function_sph() {
     let s = Scratch::new("fn");
     let out = run_ok(&s, &["discontinuous-function", "--scheme", "sph"], 0);
-    assert_eq!(entries(&out), vec!["final.csv", "summary.json"]);
+    assert_eq!(outputs(&out), vec!["final.csv", "summary.json"]);
     let csv = fs::read_to_string(out.join("final.csv")).unwrap();
     assert_eq!(csv.lines().next(), Some("x,f,fx,f_exact,fx_exact"));
     let rows = data_rows(&csv);
@@ -660,7 +668,7 @@ fn run_shock_tube_sph_with_snapshot() {
         0,
     );
     assert_eq!(
-        entries(&out),
+        outputs(&out),
         vec!["final.csv", "summary.json", "t_0.1.csv"]
     );
     for name in ["final.csv", "t_0.1.csv"] {
@@ -728,7 +736,7 @@ fn run_shock_tube_cspm_breaks_down() {
         "a failed run must not write final.csv"
     );
     // the last healthy state is kept for diagnosis
-    assert_eq!(entries(&out), vec!["last_good.csv", "summary.json"]);
+    assert_eq!(outputs(&out), vec!["last_good.csv", "summary.json"]);
     let last = fs::read_to_string(out.join("last_good.csv")).unwrap();
     assert!(last.starts_with("x,m,rho,v,p,e,h\n") && last.lines().count() == 401);
     let j = read_json(&out.join("summary.json"));

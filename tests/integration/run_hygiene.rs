@@ -305,3 +305,140 @@ fn the_summary_budget_is_that_of_final_csv() {
         );
     }
 }
+
+fn names(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+/// Issue 12, item 5: a run owns the files it writes, and only those. A later run into the same
+/// folder removes the earlier run's snapshots and last_good.csv that it does not write itself,
+/// and the temporary files a killed earlier write left; a file it did not write is refused.
+#[test]
+fn a_run_removes_only_its_own_earlier_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |args: &[&str]| {
+        let mut full = vec!["run", "shock-tube", "--quiet", "--out", "o"];
+        full.extend_from_slice(args);
+        gspm(dir.path(), &full)
+    };
+    assert_eq!(code(&run(&["--snapshots", "0.1"])), 0);
+    fs::write(dir.path().join("o/notes.txt"), "the user's").unwrap();
+    fs::write(dir.path().join("o/.final.csv.Ab12Cd"), "a killed write").unwrap();
+    // a failed run: no stale t_0.1.csv or final.csv beside its failed summary
+    assert_eq!(code(&run(&["--scheme", "cspm"])), 1);
+    let listing = names(&dir.path().join("o"));
+    assert_eq!(
+        listing,
+        [
+            ".gspm-run.manifest.json",
+            ".gspm.lock",
+            "last_good.csv",
+            "notes.txt",
+            "summary.json"
+        ],
+        "{listing:?}"
+    );
+    // a successful run: no stale last_good.csv
+    assert_eq!(code(&run(&[])), 0);
+    let listing = names(&dir.path().join("o"));
+    assert_eq!(
+        listing,
+        [
+            ".gspm-run.manifest.json",
+            ".gspm.lock",
+            "final.csv",
+            "notes.txt",
+            "summary.json"
+        ],
+        "{listing:?}"
+    );
+    // a summary.json that gspm run did not write is never overwritten
+    let foreign = dir.path().join("f");
+    fs::create_dir(&foreign).unwrap();
+    fs::write(foreign.join("summary.json"), "mine").unwrap();
+    let o = gspm(dir.path(), &["run", "shock-tube", "--quiet", "--out", "f"]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(stderr(&o).contains("did not write"), "{}", stderr(&o));
+    assert_eq!(
+        fs::read_to_string(foreign.join("summary.json")).unwrap(),
+        "mine"
+    );
+    assert_eq!(names(&foreign), ["summary.json"]);
+}
+
+/// Two runs into one folder at once: the summary and the snapshots always come from one run.
+#[test]
+fn concurrent_runs_never_interleave_their_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let bin = env!("CARGO_BIN_EXE_gspm");
+    for _ in 0..6 {
+        let spawn = |scheme: &str| {
+            std::process::Command::new(bin)
+                .args([
+                    "run",
+                    "shock-tube",
+                    "--quiet",
+                    "--snapshots",
+                    "0.1",
+                    "--out",
+                    "o",
+                ])
+                .args(["--scheme", scheme])
+                .current_dir(dir.path())
+                .stderr(std::process::Stdio::null())
+                .spawn()
+                .unwrap()
+        };
+        let (mut a, mut b) = (spawn("sph"), spawn("gspm"));
+        assert!(a.wait().unwrap().success() && b.wait().unwrap().success());
+        let s = summary(&dir.path().join("o"));
+        let scheme = s["scheme"].as_str().unwrap();
+        let snapshot = fs::read_to_string(dir.path().join("o/t_0.1.csv")).unwrap();
+        let alone = tempfile::tempdir().unwrap();
+        let o = gspm(
+            alone.path(),
+            &[
+                "run",
+                "shock-tube",
+                "--quiet",
+                "--snapshots",
+                "0.1",
+                "--out",
+                "o",
+                "--scheme",
+                scheme,
+            ],
+        );
+        assert_eq!(code(&o), 0);
+        let want = fs::read_to_string(alone.path().join("o/t_0.1.csv")).unwrap();
+        assert!(
+            snapshot == want,
+            "t_0.1.csv is not from the {scheme} run that wrote summary.json"
+        );
+    }
+}
+
+/// Issue 12, item 5: `gspm verify --out DIR` refuses a folder that holds files it did not
+/// write (a project root's README.md), unless it holds an earlier verify's manifest.
+#[test]
+fn verify_refuses_a_folder_it_did_not_write() {
+    let dir = tempfile::tempdir().unwrap();
+    fs::write(dir.path().join("README.md"), "a project's readme").unwrap();
+    let o = gspm(dir.path(), &["verify", "--quick", "--out", "."]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("holds no earlier `gspm verify` manifest"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(
+        fs::read_to_string(dir.path().join("README.md")).unwrap(),
+        "a project's readme"
+    );
+    assert_eq!(names(dir.path()), ["README.md"]);
+}
