@@ -1,6 +1,7 @@
 //! The command line: parse, call the library, print. One file per subcommand. Exit codes: 0
 //! success, 1 a gate or a simulation failed, 2 bad input.
 
+mod assess;
 mod exact;
 mod performance;
 mod run;
@@ -54,6 +55,11 @@ enum Command {
         after_help = "Examples:\n  gspm performance            # the full set into reports/ (several minutes)\n  gspm performance --quick --out /tmp/perf"
     )]
     Performance(performance::PerformanceArgs),
+    /// Measure another program's particle state as `run` measures its own.
+    #[command(
+        after_help = "Examples:\n  gspm assess shock-tube --input out/st/final.csv --out out/st-assessed\n  gspm assess shock-tube --input n400/f_xv.dat,n400/f_state.dat,n400/f_other.dat --columns index=1,x=f_xv.dat:2,v=f_xv.dat:3,m=f_state.dat:2,rho=f_state.dat:3,p=f_state.dat:4,e=f_state.dat:5,h=f_other.dat:3 --out out/book"
+    )]
+    Assess(assess::AssessArgs),
     /// Exact reference solutions.
     #[command(subcommand)]
     Exact(exact::ExactCommand),
@@ -68,6 +74,7 @@ pub fn main() -> i32 {
         Command::Variants(args) => variants::variants(args),
         Command::Performance(args) => performance::performance(args),
         Command::Exact(command) => exact::exact(command),
+        Command::Assess(args) => assess::assess(args),
     };
     match result {
         Ok(code) => code,

@@ -60,7 +60,8 @@ pub struct Budget {
 }
 
 impl Budget {
-    fn of(state: &Particles, time: f64) -> Self {
+    /// The totals of `state` at `time`.
+    pub fn of(state: &Particles, time: f64) -> Self {
         Self {
             time,
             mass: state.total_mass(),

@@ -61,12 +61,17 @@ pub struct RunSummary {
 impl RunSummary {
     /// Pretty JSON with `final_` written as `final`.
     pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(&self.to_value()).expect("summary serialises") + "\n"
+    }
+
+    /// The JSON value of [`Self::to_json`] (for a caller that adds blocks to it).
+    pub fn to_value(&self) -> serde_json::Value {
         let mut value = serde_json::to_value(self).expect("summary serialises");
         if let Some(energy) = value.get_mut("energy").and_then(|e| e.as_object_mut())
             && let Some(v) = energy.remove("final_")
         {
             energy.insert("final".into(), v);
         }
-        serde_json::to_string_pretty(&value).expect("summary serialises") + "\n"
+        value
     }
 }

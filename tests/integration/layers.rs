@@ -4,8 +4,9 @@
 use std::path::Path;
 
 /// The layers, bottom first (the numerical core, then methods, integrator, measurements, the
-/// run vocabulary, problems, reports, the catalog, performance); the CLI sits on top.
-const LAYERS: [&str; 16] = [
+/// run vocabulary, problems, reports, assessments of other codes' states, the catalog,
+/// performance); the CLI sits on top.
+const LAYERS: [&str; 17] = [
     "parallel",
     "kernel",
     "particles",
@@ -20,6 +21,7 @@ const LAYERS: [&str; 16] = [
     "run",
     "problems",
     "report",
+    "assess",
     "verify",
     "performance",
 ];

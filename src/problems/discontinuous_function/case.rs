@@ -1,9 +1,10 @@
 //! `gspm run discontinuous-function`: the request validated into a [`FunctionScene`], the
 //! static estimates, and their CSV and summary.
 
-use super::{Field, FunctionScene};
+use super::{Field, FunctionErrors, FunctionScene, RegionErrors};
 use crate::failure::FailureCause;
 use crate::integrator::run::Outcome;
+use crate::measure::norms::ErrorNorms;
 use crate::methods::{Method, Scheme};
 use crate::run::output::{CaseOutput, finish};
 use crate::run::request::{InputError, MAX_PARTICLES, RunRequest, SceneName, out_of_range};
@@ -80,17 +81,7 @@ pub fn run(scene: &FunctionScene, scheme: Scheme) -> CaseOutput {
     let mut errors = BTreeMap::new();
     let (files, outcome) = match result {
         Ok(r) => {
-            let e = r.errors(scene.field);
-            errors.insert("f".into(), e.overall.f);
-            errors.insert("fx".into(), e.overall.fx);
-            errors.insert("f.boundary".into(), e.boundary.f);
-            errors.insert("fx.boundary".into(), e.boundary.fx);
-            if let Some(j) = e.jump {
-                errors.insert("f.jump".into(), j.f);
-                errors.insert("fx.jump".into(), j.fx);
-            }
-            errors.insert("f.interior".into(), e.interior.f);
-            errors.insert("fx.interior".into(), e.interior.fx);
+            errors = error_keys(&r.errors(scene.field));
             let mut csv = String::from("x,f,fx,f_exact,fx_exact\n");
             for i in 0..r.x.len() {
                 csv.push_str(&format!(
@@ -123,15 +114,37 @@ pub fn run(scene: &FunctionScene, scheme: Scheme) -> CaseOutput {
         energy: None,
         conservation: None,
         outcome,
-        details: serde_json::json!({
-            "field": match scene.field { Field::Discontinuous => "eq-24", Field::Sine => "sine" },
-            "dx": scene.dx(),
-            "h": scene.h_ratio * scene.dx(),
-            "h_over_dx": scene.h_ratio,
-            "boundary_region": "the two particles nearest each end",
-            "jump_region": "particles within 2h of x = 0.5",
-            "interior_region": "particles farther than 2h from both ends and from the jump",
-        }),
+        details: details(scene),
     };
     finish(files, summary)
+}
+
+/// The errors of every region under their `summary.json` keys: `f`, `fx` overall, then
+/// `.boundary`, `.jump` (eq. 24 only) and `.interior`.
+pub fn error_keys(e: &FunctionErrors) -> BTreeMap<String, ErrorNorms> {
+    let mut errors = BTreeMap::new();
+    let mut region = |suffix: &str, r: &RegionErrors| {
+        errors.insert(format!("f{suffix}"), r.f);
+        errors.insert(format!("fx{suffix}"), r.fx);
+    };
+    region("", &e.overall);
+    region(".boundary", &e.boundary);
+    if let Some(j) = &e.jump {
+        region(".jump", j);
+    }
+    region(".interior", &e.interior);
+    errors
+}
+
+/// What `summary.json` says about the scene: its field, spacing, `h` and regions.
+pub fn details(scene: &FunctionScene) -> serde_json::Value {
+    serde_json::json!({
+        "field": match scene.field { Field::Discontinuous => "eq-24", Field::Sine => "sine" },
+        "dx": scene.dx(),
+        "h": scene.h_ratio * scene.dx(),
+        "h_over_dx": scene.h_ratio,
+        "boundary_region": "the two particles nearest each end",
+        "jump_region": "particles within 2h of x = 0.5",
+        "interior_region": "particles farther than 2h from both ends and from the jump",
+    })
 }

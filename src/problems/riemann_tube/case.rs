@@ -5,6 +5,7 @@ use super::RiemannScene;
 use super::measure::measure;
 use crate::measure::norms::ErrorNorms;
 use crate::methods::Method;
+use crate::particles::Particles;
 use crate::problems::Problem;
 use crate::problems::riemann_tube::PAPER_PARTICLES;
 use crate::riemann::exact::RiemannSolution;
@@ -137,6 +138,31 @@ fn apply_gas(s: &mut RiemannScene, gas: &GasRequest) -> Result<(), InputError> {
     Ok(())
 }
 
+/// The measurements of `state` at `t` as `summary.json` holds them: the errors, and the
+/// details block with the window, `h`, whether the Riemann waves stay inside the window and
+/// (for a state) the `metrics` of [`measure`]. `gspm run` and `gspm assess` both build their
+/// summaries from this.
+pub fn measured(
+    scene: &RiemannScene,
+    exact: &RiemannSolution,
+    state: Option<&Particles>,
+    t: f64,
+) -> (BTreeMap<String, ErrorNorms>, serde_json::Value) {
+    let window = scene.window(t);
+    let mut details = serde_json::json!({
+        "window": [window.0, window.1],
+        "h": scene.h,
+        "waves_inside_window": scene.waves_inside(exact, t),
+    });
+    let mut errors = BTreeMap::new();
+    if let Some(state) = state {
+        let m = measure(state, exact, &scene.gas(), scene.x0, t, window);
+        errors = m.errors.clone();
+        details["metrics"] = serde_json::to_value(&m).expect("metrics serialise");
+    }
+    (errors, details)
+}
+
 /// Run a validated Riemann case and build its files and summary.
 pub fn run(
     scene: &RiemannScene,
@@ -159,20 +185,9 @@ pub fn run(
     if let Some(state) = &record.final_state {
         files.push(("final.csv".into(), particles_csv(state)));
     }
-    let mut errors: BTreeMap<String, ErrorNorms> = BTreeMap::new();
-    let window = scene.window(scene.t_end);
-    let mut details = serde_json::json!({
-        "window": [window.0, window.1],
-        "h": scene.h,
-        "dt": scene.dt,
-        "options": method,
-        "waves_inside_window": scene.waves_inside(exact, scene.t_end),
-    });
-    if let Some(state) = &record.final_state {
-        let m = measure(state, exact, &scene.gas(), scene.x0, scene.t_end, window);
-        errors = m.errors.clone();
-        details["metrics"] = serde_json::to_value(&m).expect("metrics serialise");
-    }
+    let (errors, mut details) = measured(scene, exact, record.final_state.as_ref(), scene.t_end);
+    details["dt"] = serde_json::json!(scene.dt);
+    details["options"] = serde_json::json!(method);
     if let Some(f) = &record.failure {
         details["failure"] = serde_json::to_value(f).expect("failure serialises");
         details["last_good_time"] = serde_json::json!(details_last_good);

@@ -8,7 +8,9 @@ use super::measure::{
 use super::reference::{DetonationReference, gamma3_cj_density, gamma3_cj_pressure};
 use super::{MAX_PARTICLES, MIN_PARTICLES, TntSlab, TntSlabError, particles_rule};
 use crate::eos::Jwl;
+use crate::measure::norms::ErrorNorms;
 use crate::methods::Method;
+use crate::particles::Particles;
 use crate::problems::Problem;
 use crate::run::output::{
     CaseOutput, RunIdentity, finish, particle_summary, particles_csv, snapshot_files,
@@ -176,6 +178,44 @@ fn metrics_json(m: &DetonationMetrics) -> serde_json::Value {
     serde_json::to_value(m).expect("metrics serialise")
 }
 
+/// What `summary.json` says about the scene itself: its spacing and smoothing length, the
+/// burn, the exact reference's figures and the measurement regions (`gspm run` adds the run's
+/// step, method and energy budget; `gspm assess` uses it as it is).
+pub fn scene_details(scene: &TntSlab, reference: &DetonationReference) -> serde_json::Value {
+    serde_json::json!({
+        "dx": scene.dx(),
+        "h0": scene.h0,
+        "h_update": "eq. (28)",
+        "burn": {
+            "detonation_point": scene.detonation_point,
+            "speed": scene.detonation_speed,
+            "ramp": "F = clamp((D t - |X - x_d|) / w + 1/2, 0, 1), X the initial position",
+            "width": scene.burn_width,
+            "width_over_dx": scene.burn_width / scene.dx(),
+            "sound_speed": scene.burn_sound_speed,
+            "e0": scene.e0,
+            "jwl": {"a": scene.jwl.a, "b": scene.jwl.b, "r1": scene.jwl.r1, "r2": scene.jwl.r2,
+                    "omega": scene.jwl.omega, "rho0": scene.jwl.rho0},
+        },
+        "reference": reference_details(scene, reference),
+        "regions": {
+            "errors": "behind the front: |x - x_d| <= D t - 4 h0 and clear of the free ends",
+            "errors.all": "every particle at least 2 h0 from each end (after the front reaches an end, also farther than D (t - t_e) + 2 h0 from it)",
+        },
+    })
+}
+
+/// The measurements of `state` at `t`: the errors and the `metrics` block of [`measure`].
+pub fn measured(
+    scene: &TntSlab,
+    reference: &DetonationReference,
+    state: &Particles,
+    t: f64,
+) -> (BTreeMap<String, ErrorNorms>, serde_json::Value) {
+    let m = measure(scene, reference, state, t);
+    (m.errors.clone(), metrics_json(&m))
+}
+
 /// Run a validated TNT-slab case and build its files and summary.
 pub fn run(
     scene: &TntSlab,
@@ -197,49 +237,29 @@ pub fn run(
     let first = |v: &[f64]| v.first().copied().unwrap_or(f64::NAN);
     let exact_kinetic =
         exact_kinetic_energy(scene, reference, last(&budget.time), 20_000) / budget.mass;
-    let mut details = serde_json::json!({
-        "dx": scene.dx(),
-        "h0": scene.h0,
-        "h_update": "eq. (28)",
-        "dt": scene.dt,
-        "options": options,
-        "burn": {
-            "detonation_point": scene.detonation_point,
-            "speed": scene.detonation_speed,
-            "ramp": "F = clamp((D t - |X - x_d|) / w + 1/2, 0, 1), X the initial position",
-            "width": scene.burn_width,
-            "width_over_dx": scene.burn_width / scene.dx(),
-            "sound_speed": scene.burn_sound_speed,
-            "e0": scene.e0,
-            "jwl": {"a": scene.jwl.a, "b": scene.jwl.b, "r1": scene.jwl.r1, "r2": scene.jwl.r2,
-                    "omega": scene.jwl.omega, "rho0": scene.jwl.rho0},
+    let mut details = scene_details(scene, reference);
+    details["dt"] = serde_json::json!(scene.dt);
+    details["options"] = serde_json::json!(options);
+    details["energy_budget"] = serde_json::json!({
+        "per_unit_mass": {
+            "initial": first(&budget.total_per_mass),
+            "final": last(&budget.total_per_mass),
+            "internal_final": last(&budget.internal_per_mass),
+            "kinetic_final": last(&budget.kinetic_per_mass),
+            "kinetic_final_exact": exact_kinetic,
         },
-        "reference": reference_details(scene, reference),
-        "regions": {
-            "errors": "behind the front: |x - x_d| <= D t - 4 h0 and clear of the free ends",
-            "errors.all": "every particle at least 2 h0 from each end (after the front reaches an end, also farther than D (t - t_e) + 2 h0 from it)",
+        "per_initial_volume": {
+            "initial": budget.per_initial_volume(first(&budget.total_per_mass)),
+            "final": budget.per_initial_volume(last(&budget.total_per_mass)),
         },
-        "energy_budget": {
-            "per_unit_mass": {
-                "initial": first(&budget.total_per_mass),
-                "final": last(&budget.total_per_mass),
-                "internal_final": last(&budget.internal_per_mass),
-                "kinetic_final": last(&budget.kinetic_per_mass),
-                "kinetic_final_exact": exact_kinetic,
-            },
-            "per_initial_volume": {
-                "initial": budget.per_initial_volume(first(&budget.total_per_mass)),
-                "final": budget.per_initial_volume(last(&budget.total_per_mass)),
-            },
-            "final_relative_change": budget.final_relative_change,
-            "levels": budget.time.len(),
-        },
+        "final_relative_change": budget.final_relative_change,
+        "levels": budget.time.len(),
     });
     let mut errors = BTreeMap::new();
     if let Some(state) = &record.final_state {
-        let m = measure(scene, reference, state, scene.t_end);
-        errors = m.errors.clone();
-        details["metrics"] = metrics_json(&m);
+        let (e, metrics) = measured(scene, reference, state, scene.t_end);
+        errors = e;
+        details["metrics"] = metrics;
     }
     details["snapshots"] = serde_json::Value::Array(
         record

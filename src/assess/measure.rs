@@ -1,0 +1,96 @@
+//! The measurements of an assessed state, through the code `gspm run` measures its own
+//! states with: [`crate::problems::riemann_tube::case::measured`] for the Riemann tubes,
+//! [`crate::problems::tnt_slab::case::measured`] for the TNT slab, and
+//! [`crate::problems::discontinuous_function::FunctionResult::errors`] for the function scene.
+//! Mass, momentum and energy, where the state has masses, are compared with the scene's initial
+//! state by [`crate::run::output::budget_summaries`] over the two levels known (`t = 0` and
+//! the state's `t`).
+
+use super::assessed::{Assessed, Samples};
+use super::scene::Target;
+use crate::integrator::Budget;
+use crate::measure::norms::ErrorNorms;
+use crate::methods::operators::Estimate;
+use crate::particles::Particles;
+use crate::problems::discontinuous_function::{FunctionResult, FunctionScene, case as function};
+use crate::problems::riemann_tube::case as riemann;
+use crate::problems::tnt_slab::case as tnt;
+use crate::run::output::budget_summaries;
+use crate::run::summary::{ConservationSummary, EnergySummary};
+use std::collections::BTreeMap;
+
+/// What is measured on one state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Measured {
+    /// Errors per quantity (the keys of `gspm run`'s `errors`).
+    pub errors: BTreeMap<String, ErrorNorms>,
+    /// The `details` block (window or regions, and `metrics`).
+    pub details: serde_json::Value,
+    /// Total energy at `t = 0` and at `t`, where the state has masses.
+    pub energy: Option<EnergySummary>,
+    /// Mass and momentum against `t = 0`, where the state has masses.
+    pub conservation: Option<ConservationSummary>,
+}
+
+/// Measure `state` on `target` at `t`; `has_mass` says whether its masses were given.
+pub fn measure(target: &Target, t: f64, state: &Assessed, has_mass: bool) -> Measured {
+    match (target, state) {
+        (Target::Function(scene), Assessed::Samples(s)) => {
+            let e = function_result(scene, s).errors(scene.field);
+            Measured {
+                errors: function::error_keys(&e),
+                details: function::details(scene),
+                energy: None,
+                conservation: None,
+            }
+        }
+        (_, Assessed::Particles(p)) => particle_measures(target, t, p, has_mass),
+        _ => unreachable!("the state is read for its scene"),
+    }
+}
+
+fn particle_measures(target: &Target, t: f64, p: &Particles, has_mass: bool) -> Measured {
+    let (errors, details, initial) = match target {
+        Target::Riemann(scene, exact) => {
+            let (errors, details) = riemann::measured(scene, exact, Some(p), t);
+            (errors, details, scene.particles())
+        }
+        Target::Tnt(scene, reference) => {
+            let mut details = tnt::scene_details(scene, reference);
+            let (errors, metrics) = tnt::measured(scene, reference, p, t);
+            details["metrics"] = metrics;
+            (errors, details, scene.particles())
+        }
+        Target::Function(_) => unreachable!("a function scene has samples"),
+    };
+    let (energy, conservation) = if has_mass {
+        budget_summaries(&[Budget::of(&initial, 0.0), Budget::of(p, t)], Some(p))
+    } else {
+        (None, None)
+    };
+    Measured {
+        errors,
+        details,
+        energy,
+        conservation,
+    }
+}
+
+/// The samples as the function scene's result: the scene's volumes `dx` and `h = h_ratio dx`,
+/// the exact field at the samples' positions.
+fn function_result(scene: &FunctionScene, s: &Samples) -> FunctionResult {
+    let dx = scene.dx();
+    FunctionResult {
+        volume: vec![dx; s.x.len()],
+        estimate: Estimate {
+            f: s.f.clone(),
+            fx: s.fx.clone(),
+        },
+        f_exact: s.x.iter().map(|&x| scene.field.value(x)).collect(),
+        fx_exact: s.x.iter().map(|&x| scene.field.derivative(x)).collect(),
+        x: s.x.clone(),
+        dx,
+        h: scene.h_ratio * dx,
+        pairs: 0,
+    }
+}

@@ -1,0 +1,189 @@
+//! `gspm assess`: another program's particle state measured exactly as `gspm run` measures
+//! its own.
+//!
+//! The pipeline, one file per step: [`read`] the files' columns (CSV with a header, or
+//! whitespace columns in Fortran notation); find each field ([`columns`], `--columns`) and
+//! join a state split over several files by particle index ([`state`]); lay out the scene the
+//! state is compared on and its exact solution ([`scene`]); check the values ([`validate`]);
+//! complete the state as the scene's measurements take it ([`assessed`]); [`measure`] it
+//! through the problems' own measurement code; write `summary.json` (the schema of `gspm
+//! run`'s, plus a `source` block: files, SHA-256 [`checksum`]s, columns used) and a markdown
+//! [`report`] with charts. Assessing a run's own `final.csv` reproduces that run's
+//! measurements bit for bit.
+//!
+//! [`peer`] holds the peer data of the catalog (Liu & Liu's Fortran SPH on the shock tube).
+
+pub mod assessed;
+pub mod checksum;
+pub mod columns;
+pub mod error;
+pub mod measure;
+pub mod peer;
+pub mod read;
+pub mod report;
+pub mod scene;
+pub mod state;
+pub mod validate;
+
+pub use error::{AssessError, Location};
+pub use read::Format;
+
+use crate::integrator::run::Outcome;
+use crate::run::SceneName;
+use crate::run::summary::RunSummary;
+use assessed::Assessed;
+use columns::Field;
+use scene::Target;
+use state::ReadState;
+use std::path::PathBuf;
+
+/// What `gspm assess` is asked.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AssessRequest {
+    /// The scene to compare on.
+    pub scene: SceneName,
+    /// The input files (several for a state split over files).
+    pub inputs: Vec<PathBuf>,
+    /// The time of the state (default: the scene's end time).
+    pub t: Option<f64>,
+    /// `--columns NAME=COL,...`.
+    pub columns: Option<String>,
+    /// The files' format (default: by extension, `.csv` or whitespace).
+    pub format: Option<Format>,
+    /// The name `summary.json` gives the assessed code (its `scheme`).
+    pub label: Option<String>,
+}
+
+/// A state read, checked and ready to measure.
+#[derive(Debug, Clone)]
+pub struct Loaded {
+    /// The scene it is compared on.
+    pub target: Target,
+    /// The time of the comparison.
+    pub t: f64,
+    /// The columns as read (sorted by `x`), with their origins.
+    pub read: ReadState,
+    /// The state as the measurements take it.
+    pub state: Assessed,
+    /// The `source` block of `summary.json`.
+    pub source: serde_json::Value,
+}
+
+/// What an assessment hands back: its files in memory, for the caller to write.
+#[derive(Debug, Clone)]
+pub struct Assessment {
+    /// `(file name, contents)`: `summary.json`, `report.md`, the charts.
+    pub files: Vec<(String, String)>,
+    /// The summary (without the source block, which is in `summary.json`).
+    pub summary: RunSummary,
+}
+
+/// Read, check and complete the state `req` names, without measuring it.
+pub fn load(req: &AssessRequest) -> Result<Loaded, AssessError> {
+    let mapping = match &req.columns {
+        Some(text) => columns::parse_mapping(text)?,
+        None => Vec::new(),
+    };
+    if req.inputs.is_empty() {
+        return Err(AssessError::option("--input", "", "at least one file"));
+    }
+    let mut tables = Vec::new();
+    let mut files = Vec::new();
+    for path in &req.inputs {
+        let name = path.display().to_string();
+        let bytes = std::fs::read(path)
+            .map_err(|e| AssessError::at(Location::file(&name), format!("cannot be read: {e}")))?;
+        let text = String::from_utf8(bytes.clone())
+            .map_err(|_| AssessError::at(Location::file(&name), "is not UTF-8 text"))?;
+        let format = req.format.unwrap_or_else(|| Format::guess(path));
+        let table = read::parse(&name, &text, format)?;
+        files.push(serde_json::json!({
+            "file": name,
+            "format": format,
+            "rows": table.rows.len(),
+            "sha256": checksum::sha256_hex(&bytes),
+        }));
+        tables.push(table);
+    }
+    let (target, t) = scene::target(req.scene, tables[0].rows.len(), req.t, &tables[0].file)?;
+    let (required, optional) = assessed::fields(&target);
+    let read = state::read_state(&tables, &mapping, required, optional)?;
+    validate::check_signs(&read)?;
+    let (lo, hi, what) = target.region(t);
+    validate::check_covers(&read, lo, hi, &what)?;
+    let state = assessed::assessed(&read, &target, t);
+    let source = serde_json::json!({
+        "files": files,
+        "columns": read
+            .origin
+            .iter()
+            .map(|(f, (file, col))| (f.name().to_string(), serde_json::json!(format!("{file} column {col}"))))
+            .collect::<serde_json::Map<_, _>>(),
+        "t": t,
+    });
+    Ok(Loaded {
+        target,
+        t,
+        read,
+        state,
+        source,
+    })
+}
+
+/// Read, check and measure the state `req` names; its `summary.json` and report.
+pub fn assess(req: &AssessRequest) -> Result<Assessment, AssessError> {
+    let loaded = load(req)?;
+    let label = req.label.clone().unwrap_or_else(|| "external".into());
+    Ok(finish(&loaded, &label))
+}
+
+/// The summary and files of a loaded state, the assessed code named `label`.
+pub fn finish(loaded: &Loaded, label: &str) -> Assessment {
+    let m = measure::measure(
+        &loaded.target,
+        loaded.t,
+        &loaded.state,
+        loaded.read.values.contains_key(&Field::M),
+    );
+    let summary = RunSummary {
+        scene: scene_name(&loaded.target).into(),
+        scheme: label.into(),
+        particles: loaded.read.len,
+        steps: 0,
+        t_end: loaded.t,
+        wall_seconds: 0.0,
+        pair_interactions: 0,
+        errors: m.errors.clone(),
+        energy: m.energy,
+        conservation: m.conservation,
+        outcome: Outcome::Completed { time: loaded.t },
+        details: m.details.clone(),
+    };
+    let mut json = summary.to_value();
+    json["source"] = loaded.source.clone();
+    let title = format!(
+        "Assessment of `{label}` on {} at t = {}",
+        summary.scene, loaded.t
+    );
+    let mut files = vec![(
+        "summary.json".to_string(),
+        serde_json::to_string_pretty(&json).expect("the summary is JSON") + "\n",
+    )];
+    files.extend(report::report(
+        &title,
+        &loaded.source,
+        &loaded.target,
+        loaded.t,
+        &loaded.state,
+        &m,
+    ));
+    Assessment { files, summary }
+}
+
+fn scene_name(target: &Target) -> &'static str {
+    match target {
+        Target::Riemann(scene, _) => scene.name,
+        Target::Tnt(..) => "tnt-slab",
+        Target::Function(_) => SceneName::DiscontinuousFunction.name(),
+    }
+}

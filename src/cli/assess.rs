@@ -1,0 +1,72 @@
+//! `gspm assess`: measure another program's particle state as `gspm run` measures its own;
+//! `summary.json` (run's schema plus `source`) and `report.md` with its charts.
+
+use super::{bad, prepare_out};
+use anyhow::{Context, Result};
+use clap::Args;
+use gspm::assess::{AssessRequest, Format, assess as assess_state};
+use gspm::run::SceneName;
+use gspm::run::atomic::write_atomic;
+use std::path::PathBuf;
+
+#[derive(Args)]
+pub(super) struct AssessArgs {
+    /// The scene the state is a state of.
+    scene: SceneName,
+    /// The state's file; several (repeated or comma-separated) for a state split over files,
+    /// joined by particle index.
+    #[arg(long, required = true, value_delimiter = ',')]
+    input: Vec<PathBuf>,
+    /// The state's time (default: the scene's end time).
+    #[arg(long)]
+    t: Option<f64>,
+    /// Where each field is: NAME=COL,... with COL a 1-based number or a header name, FILE:COL
+    /// for split files (fields: index, x, m, rho, v, p, e, h; f, fx for the function scene).
+    #[arg(long)]
+    columns: Option<String>,
+    /// The files' format (default: csv for .csv files, whitespace otherwise).
+    #[arg(long, value_enum)]
+    format: Option<Format>,
+    /// The name summary.json gives the assessed code.
+    #[arg(long)]
+    label: Option<String>,
+    /// Output folder.
+    #[arg(long, default_value = "assessment")]
+    out: PathBuf,
+}
+
+pub(super) fn assess(args: AssessArgs) -> Result<i32> {
+    let req = AssessRequest {
+        scene: args.scene,
+        inputs: args.input,
+        t: args.t,
+        columns: args.columns,
+        format: args.format,
+        label: args.label,
+    };
+    // read, check and measure everything before touching the output folder
+    let assessment = assess_state(&req).map_err(|e| bad(e.to_string()))?;
+    prepare_out(&args.out)?;
+    for (name, contents) in &assessment.files {
+        let path = args.out.join(name);
+        write_atomic(&path, contents.as_bytes())
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    let s = &assessment.summary;
+    let key: Vec<String> = s
+        .errors
+        .iter()
+        .filter(|(k, _)| !k.contains('.'))
+        .map(|(k, n)| format!("L1({k}) {:.3e}", n.l1))
+        .collect();
+    eprintln!(
+        "{} {} N={} t={} {} -> {}",
+        s.scene,
+        s.scheme,
+        s.particles,
+        s.t_end,
+        key.join(" "),
+        args.out.display()
+    );
+    Ok(0)
+}
