@@ -51,6 +51,8 @@ pub struct Table {
     pub file: String,
     /// The header's column names (CSV only).
     pub header: Option<Vec<String>>,
+    /// The header's line (CSV), or the first row's (whitespace).
+    pub header_at: usize,
     /// The data lines.
     pub rows: Vec<Row>,
 }
@@ -123,6 +125,7 @@ pub fn parse(file: &str, text: &str, format: Format) -> Result<Table, AssessErro
     Ok(Table {
         file: file.into(),
         header,
+        header_at: first_line,
         rows,
     })
 }
@@ -184,9 +187,9 @@ impl Table {
         }
     }
 
-    /// The line of the header (the line before the first row for whitespace files).
-    fn header_line(&self) -> usize {
-        self.rows[0].line.saturating_sub(1).max(1)
+    /// The line of the header (CSV), or of the first row (whitespace).
+    pub fn header_line(&self) -> usize {
+        self.header_at
     }
 
     /// How a column is named in messages: its number, and its header name if it has one.

@@ -96,7 +96,7 @@ fn missing(t: &Table, field: Field) -> AssessError {
     let name = field.name();
     match &t.header {
         Some(h) => AssessError::at(
-            Location::cell(&t.file, t.rows[0].line.saturating_sub(1).max(1), name),
+            Location::cell(&t.file, t.header_line(), name),
             format!(
                 "missing column '{name}' (the header has {}); map one with --columns {name}=COL",
                 h.join(",")
@@ -160,7 +160,7 @@ fn refuse_shared_columns(
         if let Some((b, _)) = places.iter().find(|(b, pb)| *b > a && *pb == pa) {
             let t = &tables[pa.0];
             return Err(AssessError::at(
-                Location::cell(&t.file, t.rows[0].line, t.label(pa.1)),
+                Location::cell(&t.file, t.header_line(), t.label(pa.1)),
                 format!(
                     "duplicate column mapping: '{}' and '{}' both read this column",
                     a.name(),

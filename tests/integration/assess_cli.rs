@@ -1,0 +1,447 @@
+//! `gspm assess` driven as a user would: a run's own `final.csv` assessed reproduces that
+//! run's measurements exactly (shock tube, TNT slab, function scene), the book's split
+//! Fortran files are read, and every bad input of issue 15 exits 2 naming the file, line and
+//! column, with nothing written.
+
+use crate::cli::gspm_in;
+use serde_json::Value;
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::Output;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+static COUNTER: AtomicU64 = AtomicU64::new(0);
+
+/// A fresh folder under the temp dir, removed on drop.
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new(tag: &str) -> Self {
+        let dir = std::env::temp_dir().join(format!(
+            "gspm-assess-{}-{}-{tag}",
+            std::process::id(),
+            COUNTER.fetch_add(1, Ordering::Relaxed)
+        ));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(&dir).expect("create scratch folder");
+        Scratch(dir)
+    }
+
+    fn path(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = fs::remove_dir_all(&self.0);
+    }
+}
+
+fn text(o: &Output) -> String {
+    format!(
+        "exit {:?}\nstdout: {}\nstderr: {}",
+        o.status.code(),
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}
+
+fn ok(cwd: &Path, args: &[&str]) {
+    let o = gspm_in(cwd, args);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "gspm {}\n{}",
+        args.join(" "),
+        text(&o)
+    );
+}
+
+fn json(path: &Path) -> Value {
+    let t = fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    serde_json::from_str(&t).unwrap()
+}
+
+/// Run `scene` with `run_args`, assess its `final.csv`, and compare the measurements.
+fn assess_reproduces_run(scene: &str, run_args: &[&str], keys: &[&str]) {
+    let s = Scratch::new(scene);
+    let mut args = vec!["run", scene, "--out", "run"];
+    args.extend(run_args);
+    ok(s.path(), &args);
+    ok(
+        s.path(),
+        &[
+            "assess",
+            scene,
+            "--input",
+            "run/final.csv",
+            "--out",
+            "assessed",
+        ],
+    );
+    let run = json(&s.path().join("run/summary.json"));
+    let assessed = json(&s.path().join("assessed/summary.json"));
+    assert_eq!(run["errors"], assessed["errors"], "{scene}: errors");
+    assert!(run["errors"].as_object().is_some_and(|e| !e.is_empty()));
+    for k in keys {
+        assert_eq!(
+            run["details"][k], assessed["details"][k],
+            "{scene}: details.{k}"
+        );
+        assert!(
+            !run["details"][k].is_null(),
+            "{scene}: run has no details.{k}"
+        );
+    }
+    assert_eq!(run["scene"], assessed["scene"]);
+    assert_eq!(run["particles"], assessed["particles"]);
+    let source = &assessed["source"];
+    assert_eq!(source["files"][0]["file"], "run/final.csv");
+    assert_eq!(
+        source["files"][0]["sha256"].as_str().map(str::len),
+        Some(64)
+    );
+    assert!(s.path().join("assessed/report.md").is_file());
+}
+
+#[test]
+fn assessing_a_runs_final_csv_reproduces_its_measurements_bit_for_bit() {
+    assess_reproduces_run(
+        "shock-tube",
+        &["--variant", "sph+book-c"],
+        &["metrics", "window", "h", "waves_inside_window"],
+    );
+    assess_reproduces_run(
+        "shock-tube",
+        &["--scheme", "gspm", "--particles", "800"],
+        &["metrics", "window"],
+    );
+    assess_reproduces_run(
+        "tnt-slab",
+        &["--scheme", "sph", "--particles", "200"],
+        &["metrics", "reference", "regions", "burn"],
+    );
+    assess_reproduces_run(
+        "discontinuous-function",
+        &["--scheme", "cspm"],
+        &["h", "dx", "field"],
+    );
+}
+
+fn peer_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("data/peers/liu-book-fortran/n400")
+}
+
+const BOOK_COLUMNS: &str = "index=1,x=f_xv.dat:2,v=f_xv.dat:3,m=f_state.dat:2,rho=f_state.dat:3,p=f_state.dat:4,e=f_state.dat:5,h=f_other.dat:3";
+
+#[test]
+fn the_books_split_fortran_files_are_read_and_measured() {
+    let s = Scratch::new("book");
+    let dir = peer_dir();
+    let inputs = ["f_xv.dat", "f_state.dat", "f_other.dat"]
+        .map(|f| dir.join(f).display().to_string())
+        .join(",");
+    ok(
+        s.path(),
+        &[
+            "assess",
+            "shock-tube",
+            "--input",
+            &inputs,
+            "--columns",
+            BOOK_COLUMNS,
+            "--out",
+            "book",
+        ],
+    );
+    let j = json(&s.path().join("book/summary.json"));
+    assert_eq!(j["particles"], 400);
+    assert_eq!(j["source"]["files"].as_array().map(Vec::len), Some(3));
+    assert_eq!(
+        j["source"]["columns"]["rho"],
+        format!("{} column 3", dir.join("f_state.dat").display())
+    );
+    // the window and its particle count are the scene's, as for a run at N = 400
+    let l1 = j["errors"]["rho"]["l1"].as_f64().unwrap();
+    assert!(l1 > 0.0 && l1 < 0.05, "L1(rho) = {l1}");
+}
+
+/// Exit 2, every needle in stderr, no panic, and no output folder.
+fn refused(cwd: &Path, args: &[&str], needles: &[&str]) {
+    let o = gspm_in(cwd, args);
+    let what = format!("gspm {}\n{}", args.join(" "), text(&o));
+    assert_eq!(o.status.code(), Some(2), "{what}");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!err.contains("panicked"), "{what}");
+    for n in needles {
+        assert!(err.contains(n), "stderr lacks {n:?}\n{what}");
+    }
+    assert!(!cwd.join("out").exists(), "output written\n{what}");
+}
+
+/// `final.csv` of a shock-tube run with line `line` (1-based, header = 1) edited by `edit`.
+fn edited(s: &Scratch, name: &str, edit: impl Fn(usize, &str) -> Option<String>) -> String {
+    let src = fs::read_to_string(s.path().join("run/final.csv")).unwrap();
+    let out: Vec<String> = src
+        .lines()
+        .enumerate()
+        .filter_map(|(k, l)| edit(k + 1, l))
+        .collect();
+    fs::write(s.path().join(name), out.join("\n") + "\n").unwrap();
+    name.to_string()
+}
+
+fn cells(l: &str) -> Vec<String> {
+    l.split(',').map(str::to_string).collect()
+}
+
+#[test]
+fn every_bad_input_exits_2_naming_file_line_and_column_and_writes_nothing() {
+    let s = Scratch::new("bad");
+    ok(
+        s.path(),
+        &["run", "shock-tube", "--scheme", "sph", "--out", "run"],
+    );
+    let p = s.path();
+    let assess = |input: &str, extra: &[&str], needles: &[&str]| {
+        let mut args = vec!["assess", "shock-tube", "--input", input, "--out", "out"];
+        args.extend(extra);
+        refused(p, &args, needles);
+    };
+    // a missing column
+    let f = edited(&s, "missing.csv", |_, l| {
+        let c = cells(l);
+        Some([&c[..2], &c[3..]].concat().join(","))
+    });
+    assess(
+        &f,
+        &[],
+        &["missing.csv line 1 column rho", "missing column 'rho'"],
+    );
+    let f = edited(&s, "no-e.csv", |_, l| {
+        let c = cells(l);
+        Some([&c[..5], &c[6..]].concat().join(","))
+    });
+    assess(&f, &[], &["no-e.csv line 1 column e", "missing column 'e'"]);
+    // a duplicate column mapping: one field twice, or two fields on one column
+    assess(
+        "run/final.csv",
+        &["--columns", "rho=3,rho=4"],
+        &["--columns", "duplicate column mapping"],
+    );
+    assess(
+        "run/final.csv",
+        &["--columns", "v=rho"],
+        &[
+            "run/final.csv line 1 column 3 (rho)",
+            "duplicate column mapping: 'rho' and 'v'",
+        ],
+    );
+    // NaN or non-numeric text
+    let f = edited(&s, "nan.csv", |k, l| {
+        let mut c = cells(l);
+        if k == 10 {
+            c[4] = "NaN".into();
+        }
+        Some(c.join(","))
+    });
+    assess(
+        &f,
+        &[],
+        &["nan.csv line 10 column 5 (p)", "'NaN' is not a number"],
+    );
+    let f = edited(&s, "text.csv", |k, l| {
+        let mut c = cells(l);
+        if k == 17 {
+            c[3] = "fast".into();
+        }
+        Some(c.join(","))
+    });
+    assess(
+        &f,
+        &[],
+        &["text.csv line 17 column 4 (v)", "'fast' is not a number"],
+    );
+    // an empty file, and a header without rows
+    fs::write(p.join("empty.csv"), "").unwrap();
+    assess("empty.csv", &[], &["empty.csv line 1", "empty"]);
+    let f = edited(&s, "header.csv", |k, l| (k == 1).then(|| l.to_string()));
+    assess(&f, &[], &["header.csv line 2", "no particle rows"]);
+    // duplicate x values (unsortable: two particles at one position)
+    let line11 = fs::read_to_string(p.join("run/final.csv"))
+        .unwrap()
+        .lines()
+        .nth(10)
+        .unwrap()
+        .to_string();
+    let f = edited(&s, "dupx.csv", |k, l| {
+        let mut c = cells(l);
+        if k == 30 {
+            c[0] = cells(&line11)[0].clone();
+        }
+        Some(c.join(","))
+    });
+    assess(
+        &f,
+        &[],
+        &["dupx.csv line 30 column 1 (x)", "repeats line 11"],
+    );
+    // an infinite position cannot be sorted either
+    let f = edited(&s, "infx.csv", |k, l| {
+        let mut c = cells(l);
+        if k == 5 {
+            c[0] = "1e999".into();
+        }
+        Some(c.join(","))
+    });
+    assess(
+        &f,
+        &[],
+        &["infx.csv line 5 column 1 (x)", "not a finite number"],
+    );
+    // files of a split state that disagree on the particle count
+    let dir = peer_dir();
+    fs::copy(dir.join("f_xv.dat"), p.join("f_xv.dat")).unwrap();
+    fs::copy(dir.join("f_other.dat"), p.join("f_other.dat")).unwrap();
+    let state = fs::read_to_string(dir.join("f_state.dat")).unwrap();
+    let short: Vec<&str> = state.lines().take(399).collect();
+    fs::write(p.join("f_state.dat"), short.join("\n") + "\n").unwrap();
+    refused(
+        p,
+        &[
+            "assess",
+            "shock-tube",
+            "--input",
+            "f_xv.dat,f_state.dat,f_other.dat",
+            "--columns",
+            BOOK_COLUMNS,
+            "--out",
+            "out",
+        ],
+        &[
+            "f_state.dat line 399",
+            "399 particle rows where f_xv.dat has 400",
+        ],
+    );
+    // a state that does not cover the window (the particles squeezed towards the middle)
+    let f = edited(&s, "narrow.csv", |k, l| {
+        let mut c = cells(l);
+        if k > 1 {
+            c[0] = (0.25 * c[0].parse::<f64>().unwrap()).to_string();
+        }
+        Some(c.join(","))
+    });
+    assess(
+        &f,
+        &[],
+        &[
+            "narrow.csv line 2 column 1 (x)",
+            "does not reach",
+            "the window",
+        ],
+    );
+    // a --t the exact solution cannot be evaluated at
+    assess(
+        "run/final.csv",
+        &["--t", "0.5"],
+        &["--t 0.5", "waves stay inside the window"],
+    );
+    assess(
+        "run/final.csv",
+        &["--t=-0.1"],
+        &["--t -0.1", "a finite time > 0"],
+    );
+    assess(
+        "run/final.csv",
+        &["--t", "nan"],
+        &["--t NaN", "a finite time > 0"],
+    );
+    // and a negative density, a particle count the scene does not lay out
+    let f = edited(&s, "negrho.csv", |k, l| {
+        let mut c = cells(l);
+        if k == 8 {
+            c[2] = "-1".into();
+        }
+        Some(c.join(","))
+    });
+    assess(
+        &f,
+        &[],
+        &["negrho.csv line 8 column 3 (rho)", "must be positive"],
+    );
+    let f = edited(&s, "count.csv", |k, l| (k <= 100).then(|| l.to_string()));
+    assess(&f, &[], &["count.csv", "99 particles", "N = 400 k"]);
+}
+
+#[test]
+fn the_tnt_slab_and_the_function_scene_refuse_times_they_cannot_compare_at() {
+    let s = Scratch::new("times");
+    ok(
+        s.path(),
+        &[
+            "run",
+            "discontinuous-function",
+            "--scheme",
+            "sph",
+            "--out",
+            "run",
+        ],
+    );
+    refused(
+        s.path(),
+        &[
+            "assess",
+            "discontinuous-function",
+            "--input",
+            "run/final.csv",
+            "--t",
+            "0.1",
+            "--out",
+            "out",
+        ],
+        &["--t 0.1", "static"],
+    );
+    ok(
+        s.path(),
+        &[
+            "run",
+            "tnt-slab",
+            "--scheme",
+            "sph",
+            "--particles",
+            "100",
+            "--t-end",
+            "1e-6",
+            "--out",
+            "tnt",
+        ],
+    );
+    refused(
+        s.path(),
+        &[
+            "assess",
+            "tnt-slab",
+            "--input",
+            "tnt/final.csv",
+            "--t",
+            "20e-6",
+            "--out",
+            "out",
+        ],
+        &["--t 0.00002", "fronts reach the ends"],
+    );
+    ok(
+        s.path(),
+        &[
+            "assess",
+            "tnt-slab",
+            "--input",
+            "tnt/final.csv",
+            "--t",
+            "1e-6",
+            "--out",
+            "tnt-assessed",
+        ],
+    );
+}
