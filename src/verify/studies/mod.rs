@@ -11,6 +11,7 @@ mod error;
 pub mod exact_riemann;
 pub mod manufactured;
 pub mod operators;
+pub mod peers;
 pub mod shock_tube;
 pub mod stability;
 pub mod tnt_slab;
@@ -102,6 +103,7 @@ pub const REGISTRY: &[Kind] = &[
     kind::<exact_riemann::ExactRiemann>(),
     kind::<manufactured::Manufactured>(),
     kind::<operators::Operators>(),
+    kind::<peers::Peers>(),
     kind::<shock_tube::ShockTube>(),
     kind::<stability::Stability>(),
     kind::<tnt_slab::TntSlabStudy>(),

@@ -1,0 +1,525 @@
+//! The peers study: a peer code's output (`data/peers/<name>/`) assessed with `gspm assess`'s
+//! measurements beside the harness's own run of the same scheme at every `N`, and the
+//! difference between the two explained particle by particle.
+//!
+//! For Liu & Liu's Fortran SPH the harness's twin is `sph+book-c`. Three states are measured
+//! with the same code ([`crate::problems::riemann_tube::case::measured`]) at each `N`:
+//!
+//! - **book**: the peer's files as written, assessed at the time of their positions;
+//! - **run**: `sph+book-c` as `gspm run` measures it, its final state synchronised to one
+//!   time level (`v`, `e` predicted forward half a step, the summation density recomputed at
+//!   the final positions);
+//! - **raw**: the same run's raw leapfrog state (`x` at `t`, `v` and `e` half a step behind,
+//!   `rho` the summation at the previous positions): the levels the book's `output.f` writes
+//!   after `time_integration.f`'s last step, where `x` has just been drifted and `rho` was
+//!   summed, inside that step's `single_step`, at the positions before the drift.
+//!
+//! Book against raw measures how far the two programs' arithmetic differs; run against raw
+//! what the output convention alone does. The L1(rho) gap between book and run is split
+//! particle by particle ([`gap_shares`]) over the neighbourhoods of the exact waves.
+
+use super::{StudyError, StudyResult};
+use crate::assess::assessed::Assessed;
+use crate::assess::load;
+use crate::assess::peer::{Peer, lookup};
+use crate::measure::norms::ErrorNorms;
+use crate::methods::Method;
+use crate::neighbors::SearchMethod;
+use crate::particles::Particles;
+use crate::problems::Problem;
+use crate::problems::riemann_tube::case::measured;
+use crate::problems::riemann_tube::measure::QUANTITIES;
+use crate::problems::riemann_tube::{PAPER_PARTICLES, RiemannScene};
+use crate::report::plot::{Chart, Series, SeriesStyle};
+use crate::report::{Report, round6, sci};
+use crate::riemann::exact::RiemannSolution;
+use rayon::prelude::*;
+use serde::Deserialize;
+use std::collections::BTreeMap;
+
+/// The study of kind `peers`.
+pub struct Peers;
+
+impl super::Study for Peers {
+    const KIND: &'static str = "peers";
+    type Params = Params;
+
+    fn validate(p: &Params) -> Result<(), StudyError> {
+        let peer = lookup(&p.peer).map_err(StudyError::parameter)?;
+        if let Some(n) = p.particles.iter().find(|n| !peer.particles.contains(n)) {
+            return Err(StudyError::parameter(format!(
+                "particles: {} has no output at N = {n} (it has {:?})",
+                peer.name, peer.particles
+            )));
+        }
+        peer.twin
+            .parse::<Method>()
+            .map(|_| ())
+            .map_err(|e| StudyError::parameter(format!("{}'s twin: {e}", peer.name)))
+    }
+
+    fn run(p: &Params, _name: &str) -> Result<StudyResult, StudyError> {
+        run(p)
+    }
+}
+
+/// Parameters of the study.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Params {
+    /// The peer (a folder of `data/peers/`).
+    pub peer: String,
+    /// The particle counts compared (the peer must have each).
+    pub particles: Vec<usize>,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Self {
+            peer: "liu-book-fortran".into(),
+            particles: vec![400, 800],
+        }
+    }
+}
+
+/// The three states of one `N` and their measurements.
+struct Level {
+    n: usize,
+    scene: RiemannScene,
+    exact: RiemannSolution,
+    book: Particles,
+    run: Particles,
+    raw: Particles,
+    errors: [BTreeMap<String, ErrorNorms>; 3],
+}
+
+/// The names of the three states, in the order of [`Level::errors`].
+const STATES: [&str; 3] = ["book", "run", "raw"];
+
+fn level(peer: &Peer, n: usize) -> Result<Level, StudyError> {
+    let loaded = load(&peer.request(n)).map_err(|e| StudyError::parameter(e.to_string()))?;
+    let Assessed::Particles(book) = loaded.state else {
+        return Err(StudyError::parameter("the peer's state is not particles"));
+    };
+    let scene = RiemannScene::paper(n / PAPER_PARTICLES);
+    let exact = scene.exact().map_err(|source| StudyError::Riemann {
+        case: scene.name.into(),
+        source,
+    })?;
+    let method: Method = peer
+        .twin
+        .parse()
+        .map_err(|e| StudyError::parameter(format!("{e}")))?;
+    let material = scene.material();
+    let mut sim = scene.simulation(&material, method, SearchMethod::Sorted);
+    sim.run_until(scene.t_end).map_err(|f| {
+        StudyError::parameter(format!("{} broke down: {}", peer.twin, f.cause.name()))
+    })?;
+    let raw = sim.last_good().1.clone();
+    let run = sim.synchronized();
+    let errors = [&book, &run, &raw].map(|s| measured(&scene, &exact, Some(s), peer.t).0);
+    Ok(Level {
+        n,
+        scene,
+        exact,
+        book,
+        run,
+        raw,
+        errors,
+    })
+}
+
+/// Run the study.
+pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
+    let peer = lookup(&p.peer).map_err(StudyError::parameter)?;
+    let levels: Vec<Result<Level, StudyError>> =
+        p.particles.par_iter().map(|&n| level(peer, n)).collect();
+    let levels: Vec<Level> = levels.into_iter().collect::<Result<_, _>>()?;
+    let mut r = Report::starting_with(intro(peer));
+    errors_section(&mut r, peer, &levels);
+    convention_section(&mut r, peer, &levels);
+    gap_section(&mut r, peer, &levels);
+    if let Some(first) = levels.first() {
+        profile_chart(&mut r, peer, first);
+    }
+    findings(&mut r, peer, &levels);
+    Ok(r.finish())
+}
+
+fn intro(peer: &Peer) -> String {
+    format!(
+        "A peer code's own output, read from `data/peers/{name}/` (its README gives the \
+         provenance) and measured by `gspm assess` exactly as `gspm run` measures the harness's \
+         states, beside the harness's `{twin}`, which runs the same scheme. Reproduce a row: \
+         `gspm assess {scene} --input data/peers/{name}/nN/{files} --columns {columns} --t {t}` \
+         and `gspm run {scene} --variant {twin} --particles N`.\n\n\
+         **Time levels.** The book's leapfrog (`time_integration.f`) ends its last step by \
+         drifting `x` with the new half-step velocity; `output.f` then writes `x` at `t`, `v` \
+         and `e` half a step earlier, and `rho` (and `p`) as the last `single_step` computed \
+         them, a whole step earlier, at the positions before the drift. The peer's files are \
+         assessed as written, at the time of their positions; the harness's run is measured \
+         synchronised, every field at `t`. To separate the programs from the convention, the \
+         harness's raw leapfrog state, which holds exactly the book's levels, is measured too \
+         (`raw` below).\n\n",
+        name = peer.name,
+        twin = peer.twin,
+        scene = peer.scene.name(),
+        files = peer.files.join(","),
+        columns = peer.columns,
+        t = peer.t,
+    )
+}
+
+/// The peer table: L1 of every quantity for the book and for the run, and their ratio.
+fn errors_section(r: &mut Report, peer: &Peer, levels: &[Level]) {
+    r.push(&format!(
+        "## L1 in the window: `{}` beside `{}` as `gspm run` measures it\n\n",
+        peer.name, peer.twin
+    ));
+    let mut rows = Vec::new();
+    for l in levels {
+        let mut row = vec![l.n.to_string()];
+        for (state, errors) in STATES.iter().zip(&l.errors).take(2) {
+            for q in QUANTITIES {
+                let v = errors[q].l1;
+                r.metric(format!("n{}.{state}.l1.{q}", l.n), v);
+                row.push(sci(v));
+            }
+        }
+        let ratio = l.errors[0]["rho"].l1 / l.errors[1]["rho"].l1;
+        r.metric(format!("n{}.book_over_run.l1.rho", l.n), ratio);
+        row.push(format!("{ratio:.4}"));
+        rows.push(row);
+        r.golden(
+            format!("n{}", l.n),
+            serde_json::json!(
+                STATES
+                    .iter()
+                    .zip(&l.errors)
+                    .map(|(s, e)| (s.to_string(), QUANTITIES.map(|q| round6(e[q].l1)).to_vec()))
+                    .collect::<BTreeMap<_, _>>()
+            ),
+        );
+    }
+    let mut header = vec!["N".to_string()];
+    for who in [peer.name, peer.twin] {
+        header.extend(QUANTITIES.map(|q| format!("{who} L1 {q}")));
+    }
+    header.push("L1(rho) book / run".into());
+    r.table_owned(&header, &rows);
+    r.push("\n");
+}
+
+/// Largest particle-by-particle differences of `a` from `b` over the particles of `window`
+/// (paired in position order): `|dx|`, `|drho|/rho`, `|dv|`, `|dp|/p`, `|de|/e`.
+fn largest_differences(a: &Particles, b: &Particles, window: (f64, f64)) -> [f64; 5] {
+    let (oa, ob) = (position_order(a), position_order(b));
+    let mut out = [0.0f64; 5];
+    for (&i, &j) in oa.iter().zip(&ob) {
+        if !(b.x[j] >= window.0 && b.x[j] <= window.1) {
+            continue;
+        }
+        let rel = |x: f64, y: f64| (x - y).abs() / y.abs();
+        let d = [
+            (a.x[i] - b.x[j]).abs(),
+            rel(a.rho[i], b.rho[j]),
+            (a.v[i] - b.v[j]).abs(),
+            rel(a.p[i], b.p[j]),
+            rel(a.e[i], b.e[j]),
+        ];
+        for (o, d) in out.iter_mut().zip(d) {
+            *o = o.max(d);
+        }
+    }
+    out
+}
+
+fn position_order(s: &Particles) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..s.len()).collect();
+    order.sort_by(|&a, &b| s.x[a].total_cmp(&s.x[b]));
+    order
+}
+
+const DIFFERENCES: [&str; 5] = ["dx", "drho_rel", "dv", "dp_rel", "de_rel"];
+
+/// The book against the raw state (the same levels) and the run against the raw state (the
+/// convention alone), particle by particle.
+fn convention_section(r: &mut Report, peer: &Peer, levels: &[Level]) {
+    r.push(&format!(
+        "## Particle by particle: `{}` against `{}`'s raw leapfrog state (the same time levels)\n\n",
+        peer.name, peer.twin
+    ));
+    let mut rows = Vec::new();
+    for l in levels {
+        let window = l.scene.window(peer.t);
+        let book_raw = largest_differences(&l.book, &l.raw, window);
+        let run_raw = largest_differences(&l.run, &l.raw, window);
+        let raw_l1 = l.errors[2]["rho"].l1;
+        let book_l1 = l.errors[0]["rho"].l1;
+        let rel = (book_l1 - raw_l1).abs() / raw_l1;
+        r.metric(format!("n{}.book_vs_raw.l1_rho_rel", l.n), rel);
+        let m_rel = (l.book.m[0] - l.raw.m[0]).abs() / l.raw.m[0];
+        let h_rel = (l.book.h[0] - l.raw.h[0]).abs() / l.raw.h[0];
+        r.metric(format!("n{}.book_vs_raw.mass_rel", l.n), m_rel);
+        r.metric(format!("n{}.book_vs_raw.h_rel", l.n), h_rel);
+        let mut row = vec![l.n.to_string(), sci(raw_l1), sci(rel)];
+        for (k, name) in DIFFERENCES.iter().enumerate() {
+            r.metric(format!("n{}.book_vs_raw.{name}", l.n), book_raw[k]);
+            r.metric(format!("n{}.run_vs_raw.{name}", l.n), run_raw[k]);
+            row.push(sci(book_raw[k]));
+        }
+        row.push(sci(m_rel));
+        row.push(sci(h_rel));
+        row.push(sci(run_raw[1]));
+        rows.push(row);
+    }
+    r.table(
+        &[
+            "N",
+            "raw L1 rho",
+            "|book - raw| / raw, L1 rho",
+            "max |dx|",
+            "max |drho|/rho",
+            "max |dv|",
+            "max |dp|/p",
+            "max |de|/e",
+            "mass |dm|/m",
+            "h |dh|/h",
+            "run against raw: max |drho|/rho",
+        ],
+        &rows,
+    );
+    r.push(&format!(
+        "\nParticles are paired in position order over the window. `dm` and `dh` compare the \
+         book's written mass and smoothing length with the harness's (the book's \
+         `0.75/400.` and `0.015` are single-precision literals). The last column is what \
+         the output convention alone changes in `{}`'s own density.\n\n",
+        peer.twin
+    ));
+}
+
+/// The regions of the gap split: particles within `4h` of each exact wave (the nearest), and
+/// the rest.
+const REGIONS: [&str; 4] = ["rarefaction", "contact", "shock", "elsewhere"];
+
+/// Per region, its share of `L1_book(rho) - L1_run(rho)`: each particle's contribution is its
+/// term of the book's L1 minus its term of the run's (particles paired in position order).
+fn gap_shares(l: &Level, t: f64) -> ([f64; 4], f64) {
+    let window = l.scene.window(t);
+    let terms = |s: &Particles| -> Vec<f64> {
+        let order = position_order(s);
+        let inside = |i: usize| s.x[i] >= window.0 && s.x[i] <= window.1;
+        let total: f64 = order
+            .iter()
+            .filter(|&&i| inside(i))
+            .map(|&i| s.volume(i).abs())
+            .sum();
+        order
+            .iter()
+            .map(|&i| {
+                if inside(i) {
+                    let ex = l.exact.sample_at(s.x[i], l.scene.x0, t).rho;
+                    (s.rho[i] - ex).abs() * s.volume(i).abs() / total
+                } else {
+                    0.0
+                }
+            })
+            .collect()
+    };
+    let (tb, tr) = (terms(&l.book), terms(&l.run));
+    let xs: Vec<f64> = position_order(&l.run).iter().map(|&i| l.run.x[i]).collect();
+    let (x0, sol) = (l.scene.x0, &l.exact);
+    let fan = (
+        x0 + sol.left_wave().head() * t,
+        x0 + sol.left_wave().tail() * t,
+    );
+    let contact = x0 + sol.u_star() * t;
+    let shock = x0 + sol.right_wave().head() * t;
+    let reach = 4.0 * l.scene.h;
+    let mut shares = [0.0; 4];
+    for k in 0..xs.len() {
+        let x = xs[k];
+        let d = [
+            if x < fan.0 {
+                fan.0 - x
+            } else if x > fan.1 {
+                x - fan.1
+            } else {
+                0.0
+            },
+            (x - contact).abs(),
+            (x - shock).abs(),
+        ];
+        let (nearest, dist) =
+            d.iter().enumerate().fold(
+                (0, f64::INFINITY),
+                |b, (j, &v)| if v < b.1 { (j, v) } else { b },
+            );
+        let region = if dist <= reach { nearest } else { 3 };
+        shares[region] += tb[k] - tr[k];
+    }
+    let gap: f64 = shares.iter().sum();
+    (shares.map(|s| s / gap), gap)
+}
+
+fn gap_section(r: &mut Report, peer: &Peer, levels: &[Level]) {
+    r.push(&format!(
+        "## Where the L1(rho) gap between `{}` and `{}` comes from\n\n",
+        peer.name, peer.twin
+    ));
+    let mut rows = Vec::new();
+    for l in levels {
+        let (shares, gap) = gap_shares(l, peer.t);
+        r.metric(format!("n{}.gap.l1_rho", l.n), gap);
+        let mut row = vec![l.n.to_string(), sci(gap)];
+        for (name, s) in REGIONS.iter().zip(shares) {
+            r.metric(format!("n{}.gap.share.{name}", l.n), s);
+            row.push(format!("{:.1} %", 100.0 * s));
+        }
+        row.push(sci(l.scene.dt));
+        rows.push(row);
+    }
+    r.table(
+        &[
+            "N",
+            "L1 book - L1 run",
+            "rarefaction",
+            "contact",
+            "shock",
+            "elsewhere",
+            "dt",
+        ],
+        &rows,
+    );
+    r.push(
+        "\nEach particle's term `|rho - rho_exact| V / sum V` of the book's L1 minus its term of \
+         the run's, summed over the particles within 4 h of each exact wave (the nearest one) \
+         and over the rest. A density written a step `dt` early is the profile shifted back by \
+         each wave's speed times `dt`: the gap sits where the waves are.\n\n",
+    );
+}
+
+/// Density near the waves at the first `N`: exact, book, run and raw.
+fn profile_chart(r: &mut Report, peer: &Peer, l: &Level) {
+    let window = l.scene.window(peer.t);
+    let lo = l.scene.x0 + l.exact.left_wave().head() * peer.t - 4.0 * l.scene.h;
+    let hi = l.scene.x0 + l.exact.right_wave().head() * peer.t + 4.0 * l.scene.h;
+    let (lo, hi) = (lo.max(window.0), hi.min(window.1));
+    let dense: Vec<f64> = (0..=800)
+        .map(|k| lo + (hi - lo) * k as f64 / 800.0)
+        .collect();
+    let mut series = vec![Series {
+        label: "exact".into(),
+        y: dense
+            .iter()
+            .map(|&x| l.exact.sample_at(x, l.scene.x0, peer.t).rho)
+            .collect(),
+        x: dense,
+        style: SeriesStyle::Line,
+    }];
+    for (label, s, style) in [
+        (peer.name.to_string(), &l.book, SeriesStyle::Points),
+        (
+            format!("{} (run)", peer.twin),
+            &l.run,
+            SeriesStyle::LineAndPoints,
+        ),
+        (
+            format!("{} (raw levels)", peer.twin),
+            &l.raw,
+            SeriesStyle::Dashed,
+        ),
+    ] {
+        let keep: Vec<usize> = (0..s.len())
+            .filter(|&i| s.x[i] >= lo && s.x[i] <= hi)
+            .collect();
+        series.push(Series {
+            label,
+            x: keep.iter().map(|&i| s.x[i]).collect(),
+            y: keep.iter().map(|&i| s.rho[i]).collect(),
+            style,
+        });
+    }
+    let chart = Chart {
+        title: format!("Density at N = {}: {} beside {}", l.n, peer.name, peer.twin),
+        x_label: "x".into(),
+        y_label: "rho".into(),
+        series,
+        ..Chart::default()
+    };
+    r.chart(&chart, "peers-rho.svg");
+}
+
+fn findings(r: &mut Report, peer: &Peer, levels: &[Level]) {
+    let m = |key: String| r.get_or_nan(&key);
+    let per_level =
+        |f: &dyn Fn(usize) -> String| levels.iter().map(|l| f(l.n)).collect::<Vec<_>>().join(", ");
+    let ratios = per_level(&|n| {
+        format!(
+            "{:+.1} % at N = {n}",
+            100.0 * (m(format!("n{n}.book_over_run.l1.rho")) - 1.0)
+        )
+    });
+    let rel = per_level(&|n| sci(m(format!("n{n}.book_vs_raw.l1_rho_rel"))));
+    let (drho, dv, de) = (
+        per_level(&|n| sci(m(format!("n{n}.book_vs_raw.drho_rel")))),
+        per_level(&|n| sci(m(format!("n{n}.book_vs_raw.dv")))),
+        per_level(&|n| sci(m(format!("n{n}.book_vs_raw.de_rel")))),
+    );
+    let dp = per_level(&|n| sci(m(format!("n{n}.book_vs_raw.dp_rel"))));
+    let waves = per_level(&|n| {
+        format!(
+            "{:.1} %",
+            100.0 * (1.0 - m(format!("n{n}.gap.share.elsewhere")))
+        )
+    });
+    r.push(&format!(
+        "## Findings\n\n\
+         - As written and measured at the time of its positions, `{name}`'s L1(rho) differs from \
+           `{twin}`'s as `gspm run` measures it by {ratios}.\n\
+         - On the same time levels (the harness's raw leapfrog state) the two programs agree: \
+           L1(rho) differs by {rel} (relative), and particle by particle the largest differences \
+           in the window are {drho} in rho (relative), {dv} in v and {de} in e (relative), for N in \
+           the order above: the size of the book's single-precision constants (mass and h differ \
+           by the amounts of the second table) carried through the run. Only p differs more \
+           ({dp} relative): the book writes the pressure its last force evaluation used, from e \
+           predicted to the density's level, while the harness's raw state refreshes p from the \
+           half-step e.\n\
+         - So what makes the numbers differ is the output convention, not the scheme: the \
+           density written a step `dt` early is the profile displaced by the wave speeds times \
+           `dt`, and the particles within 4 h of the rarefaction, the contact and the shock carry \
+           {waves} of the gap. Where the gap is small, the regions' shares have opposite signs \
+           (the displacement adds error at one wave and removes it at another), so a share there \
+           is not a fraction of a whole.\n\n",
+        name = peer.name,
+        twin = peer.twin,
+    ));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The harness's run as the study measures it is `gspm run`'s: the same errors.
+    #[test]
+    fn the_run_state_is_gspm_runs_final_state() {
+        let peer = lookup("liu-book-fortran").unwrap();
+        let l = level(peer, 400).unwrap();
+        let record = l
+            .scene
+            .run(peer.twin.parse().unwrap(), &[], SearchMethod::Sorted);
+        let state = record.final_state.unwrap();
+        assert_eq!(state.rho, l.run.rho);
+        assert_eq!(state.x, l.run.x);
+        let (errors, _) = measured(&l.scene, &l.exact, Some(&state), peer.t);
+        assert_eq!(errors, l.errors[1]);
+    }
+
+    #[test]
+    fn assessing_the_peer_gives_the_studys_book_errors() {
+        let peer = lookup("liu-book-fortran").unwrap();
+        let l = level(peer, 400).unwrap();
+        let a = crate::assess::assess(&peer.request(400)).unwrap();
+        assert_eq!(a.summary.errors, l.errors[0]);
+    }
+}
