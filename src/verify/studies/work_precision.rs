@@ -43,6 +43,10 @@ impl super::Study for WorkPrecision {
         for &scene in &p.scenes {
             scene_case(scene, 1)?;
         }
+        for name in &p.peers {
+            crate::assess::peer::lookup(name)
+                .map_err(|e| StudyError::parameter(format!("peers: {e}")))?;
+        }
         Ok(())
     }
 
@@ -67,6 +71,8 @@ pub struct Params {
     pub min_timing_seconds: f64,
     /// ... but at most this many times.
     pub max_repeats: usize,
+    /// Peer codes (`data/peers/`) whose L1(rho) joins the pair-interaction chart (error only).
+    pub peers: Vec<String>,
 }
 
 impl Default for Params {
@@ -78,6 +84,7 @@ impl Default for Params {
             levels: vec![1e-2, 5e-3],
             min_timing_seconds: 0.1,
             max_repeats: 3,
+            peers: Vec::new(),
         }
     }
 }
@@ -234,6 +241,44 @@ fn run_point(
     })
 }
 
+/// Each peer's line for the pair-interaction chart: its L1(rho) (assessed from its output,
+/// `src/assess/`) at every refinement it has, placed at the pair interactions of its harness
+/// twin's run at that `N`, since the peer's own cost is not measured here.
+fn peer_lines(p: &Params, scene: SceneName) -> Result<Vec<Series>, StudyError> {
+    let mut out = Vec::new();
+    for name in &p.peers {
+        let peer = crate::assess::peer::lookup(name).map_err(StudyError::parameter)?;
+        let twin: Method = peer
+            .twin
+            .parse()
+            .map_err(|e| StudyError::parameter(format!("{e}")))?;
+        let (mut x, mut y) = (Vec::new(), Vec::new());
+        let ks = p
+            .refinement
+            .iter()
+            .filter(|&&k| peer.particles.contains(&(400 * k)));
+        for &k in ks.filter(|_| peer.scene == scene) {
+            let book = crate::assess::assess(&peer.request(400 * k))
+                .map_err(|e| StudyError::parameter(e.to_string()))?;
+            let once = Params {
+                min_timing_seconds: 0.0,
+                ..p.clone()
+            };
+            x.push(run_point(&scene_case(scene, k)?, twin, k, &once)?.pairs as f64);
+            y.push(book.summary.errors["rho"].l1);
+        }
+        if !x.is_empty() {
+            out.push(Series {
+                label: format!("{name} (error only, at {}'s pairs)", peer.twin),
+                x,
+                y,
+                style: SeriesStyle::Dashed,
+            });
+        }
+    }
+    Ok(out)
+}
+
 /// A level as a metric key: `1e-2`, `5e-3`, `2.5e-3`.
 pub fn level_key(level: f64) -> String {
     let exp = level.log10().floor() as i32;
@@ -314,7 +359,8 @@ pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
     );
     for &scene in &p.scenes {
         let lines = run_lines(p, &variants, scene)?;
-        scene_section(&mut r, p, scene.name(), &lines);
+        let peers = peer_lines(p, scene)?;
+        scene_section(&mut r, p, scene.name(), &lines, &peers);
     }
     Ok(r.finish())
 }
@@ -349,7 +395,7 @@ fn run_lines(
 }
 
 /// A scene's section: its charts, the cheapest-scheme tables and every run.
-fn scene_section(r: &mut Report, p: &Params, scene_name: &str, lines: &Lines) {
+fn scene_section(r: &mut Report, p: &Params, scene_name: &str, lines: &Lines, peers: &[Series]) {
     r.push(&format!("## {scene_name}\n\n"));
     let mut rows = Vec::new();
     let mut failed = 0usize;
@@ -381,7 +427,7 @@ fn scene_section(r: &mut Report, p: &Params, scene_name: &str, lines: &Lines) {
             ));
         }
     }
-    cost_charts(r, scene_name, lines);
+    cost_charts(r, scene_name, lines, peers);
     let mut gcheap = serde_json::Map::new();
     cheapest_table(r, p, scene_name, lines, Cost::Pairs, &mut gcheap);
     cheapest_table(r, p, scene_name, lines, Cost::Wall, &mut gcheap);
@@ -469,7 +515,7 @@ impl Cost {
 }
 
 /// L1(rho) against each cost, one line per scheme.
-fn cost_charts(r: &mut Report, scene_name: &str, lines: &Lines) {
+fn cost_charts(r: &mut Report, scene_name: &str, lines: &Lines, peers: &[Series]) {
     for (cost, file_suffix, x_label, title) in [
         (
             Cost::Pairs,
@@ -484,7 +530,7 @@ fn cost_charts(r: &mut Report, scene_name: &str, lines: &Lines) {
             "wall time",
         ),
     ] {
-        let series: Vec<Series> = lines
+        let mut series: Vec<Series> = lines
             .iter()
             .map(|(v, pts)| {
                 let ok: Vec<&WorkPoint> = pts.iter().filter(|pt| pt.l1_rho.is_some()).collect();
@@ -496,6 +542,9 @@ fn cost_charts(r: &mut Report, scene_name: &str, lines: &Lines) {
                 }
             })
             .collect();
+        if cost == Cost::Pairs {
+            series.extend(peers.iter().cloned());
+        }
         let chart = Chart {
             title: format!("{scene_name}: L1(rho) against {title}, one line per scheme"),
             x_label: x_label.into(),
