@@ -253,7 +253,7 @@ mod tests {
     fn fortran_and_rust_notations_parse_to_the_same_numbers() {
         assert_eq!(
             parse_number("-1.1931159296993781E+000"),
-            Ok(-1.1931159296993781)
+            Ok("-1.1931159296993781".parse::<f64>().unwrap())
         );
         assert_eq!(parse_number("1.5D+02"), Ok(150.0));
         assert_eq!(parse_number("2.5-100"), Ok(2.5e-100));

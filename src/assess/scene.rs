@@ -122,7 +122,7 @@ pub fn target(
 /// The Riemann scene `gspm run` lays out with `n` particles, if it lays out any.
 fn riemann_scene(name: SceneName, n: usize) -> Option<RiemannScene> {
     if name == SceneName::ShockTube {
-        return (n > 0 && n % PAPER_PARTICLES == 0 && n as i64 <= MAX_PARTICLES)
+        return (n > 0 && n.is_multiple_of(PAPER_PARTICLES) && n as i64 <= MAX_PARTICLES)
             .then(|| RiemannScene::paper(n / PAPER_PARTICLES));
     }
     let number = match name {
