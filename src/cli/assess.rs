@@ -1,7 +1,7 @@
 //! `gspm assess`: measure another program's particle state as `gspm run` measures its own;
 //! `summary.json` (run's schema plus `source`) and `report.md` with its charts.
 
-use super::{bad, prepare_out};
+use super::{bad, l1_line, prepare_out};
 use anyhow::{Context, Result};
 use clap::Args;
 use gspm::assess::{AssessRequest, Format, assess as assess_state};
@@ -53,19 +53,13 @@ pub(super) fn assess(args: AssessArgs) -> Result<i32> {
             .with_context(|| format!("writing {}", path.display()))?;
     }
     let s = &assessment.summary;
-    let key: Vec<String> = s
-        .errors
-        .iter()
-        .filter(|(k, _)| !k.contains('.'))
-        .map(|(k, n)| format!("L1({k}) {:.3e}", n.l1))
-        .collect();
     eprintln!(
         "{} {} N={} t={} {} -> {}",
         s.scene,
         s.scheme,
         s.particles,
         s.t_end,
-        key.join(" "),
+        l1_line(&s.errors),
         args.out.display()
     );
     Ok(0)

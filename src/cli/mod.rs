@@ -94,6 +94,18 @@ fn bad(message: impl Into<String>) -> anyhow::Error {
     BadInput(message.into()).into()
 }
 
+/// `L1(q) 1.234e-2 ...` of the top-level quantities of a summary's errors (stderr's one line).
+fn l1_line(
+    errors: &std::collections::BTreeMap<String, gspm::measure::norms::ErrorNorms>,
+) -> String {
+    errors
+        .iter()
+        .filter(|(k, _)| !k.contains('.'))
+        .map(|(k, n)| format!("L1({k}) {:.3e}", n.l1))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
 /// Make sure `out` can be written, as bad input (exit 2) if not.
 fn prepare_out(out: &Path) -> Result<()> {
     check_writable_dir(out).map_err(|e| {

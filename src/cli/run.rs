@@ -1,6 +1,6 @@
 //! `gspm run`: one scene with one method; CSV snapshots and `summary.json`.
 
-use super::{EXIT_FAILED, bad, prepare_out};
+use super::{EXIT_FAILED, bad, l1_line, prepare_out};
 use anyhow::{Context, Result};
 use clap::Args;
 use gspm::problems::prepare;
@@ -48,12 +48,6 @@ pub(super) fn run(args: RunArgs) -> Result<i32> {
             .with_context(|| format!("writing {}", out.join(name).display()))?;
     }
     let s = &output.summary;
-    let key: Vec<String> = s
-        .errors
-        .iter()
-        .filter(|(k, _)| !k.contains('.'))
-        .map(|(k, n)| format!("L1({k}) {:.3e}", n.l1))
-        .collect();
     eprintln!(
         "{} {} N={} steps={} wall={:.3}s {} -> {}",
         s.scene,
@@ -61,7 +55,7 @@ pub(super) fn run(args: RunArgs) -> Result<i32> {
         s.particles,
         s.steps,
         s.wall_seconds,
-        key.join(" "),
+        l1_line(&s.errors),
         s.outcome.status()
     );
     if output.failed() {

@@ -3,40 +3,11 @@
 //! Fortran files are read, and every bad input of issue 15 exits 2 naming the file, line and
 //! column, with nothing written.
 
-use crate::cli::gspm_in;
+use crate::cli::{Scratch, gspm_in};
 use serde_json::Value;
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Output;
-use std::sync::atomic::{AtomicU64, Ordering};
-
-static COUNTER: AtomicU64 = AtomicU64::new(0);
-
-/// A fresh folder under the temp dir, removed on drop.
-struct Scratch(PathBuf);
-
-impl Scratch {
-    fn new(tag: &str) -> Self {
-        let dir = std::env::temp_dir().join(format!(
-            "gspm-assess-{}-{}-{tag}",
-            std::process::id(),
-            COUNTER.fetch_add(1, Ordering::Relaxed)
-        ));
-        let _ = fs::remove_dir_all(&dir);
-        fs::create_dir_all(&dir).expect("create scratch folder");
-        Scratch(dir)
-    }
-
-    fn path(&self) -> &Path {
-        &self.0
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = fs::remove_dir_all(&self.0);
-    }
-}
 
 fn text(o: &Output) -> String {
     format!(
@@ -196,6 +167,17 @@ fn cells(l: &str) -> Vec<String> {
     l.split(',').map(str::to_string).collect()
 }
 
+/// `final.csv` of the run with cell `column` (0-based) of line `line` set to `value`.
+fn with_cell(s: &Scratch, name: &str, line: usize, column: usize, value: &str) -> String {
+    edited(s, name, |k, l| {
+        let mut c = cells(l);
+        if k == line {
+            c[column] = value.into();
+        }
+        Some(c.join(","))
+    })
+}
+
 #[test]
 fn every_bad_input_exits_2_naming_file_line_and_column_and_writes_nothing() {
     let s = Scratch::new("bad");
@@ -239,25 +221,13 @@ fn every_bad_input_exits_2_naming_file_line_and_column_and_writes_nothing() {
         ],
     );
     // NaN or non-numeric text
-    let f = edited(&s, "nan.csv", |k, l| {
-        let mut c = cells(l);
-        if k == 10 {
-            c[4] = "NaN".into();
-        }
-        Some(c.join(","))
-    });
+    let f = with_cell(&s, "nan.csv", 10, 4, "NaN");
     assess(
         &f,
         &[],
         &["nan.csv line 10 column 5 (p)", "'NaN' is not a number"],
     );
-    let f = edited(&s, "text.csv", |k, l| {
-        let mut c = cells(l);
-        if k == 17 {
-            c[3] = "fast".into();
-        }
-        Some(c.join(","))
-    });
+    let f = with_cell(&s, "text.csv", 17, 3, "fast");
     assess(
         &f,
         &[],
@@ -275,26 +245,14 @@ fn every_bad_input_exits_2_naming_file_line_and_column_and_writes_nothing() {
         .nth(10)
         .unwrap()
         .to_string();
-    let f = edited(&s, "dupx.csv", |k, l| {
-        let mut c = cells(l);
-        if k == 30 {
-            c[0] = cells(&line11)[0].clone();
-        }
-        Some(c.join(","))
-    });
+    let f = with_cell(&s, "dupx.csv", 30, 0, &cells(&line11)[0].clone());
     assess(
         &f,
         &[],
         &["dupx.csv line 30 column 1 (x)", "repeats line 11"],
     );
     // an infinite position cannot be sorted either
-    let f = edited(&s, "infx.csv", |k, l| {
-        let mut c = cells(l);
-        if k == 5 {
-            c[0] = "1e999".into();
-        }
-        Some(c.join(","))
-    });
+    let f = with_cell(&s, "infx.csv", 5, 0, "1e999");
     assess(
         &f,
         &[],
@@ -358,13 +316,7 @@ fn every_bad_input_exits_2_naming_file_line_and_column_and_writes_nothing() {
         &["--t NaN", "a finite time > 0"],
     );
     // and a negative density, a particle count the scene does not lay out
-    let f = edited(&s, "negrho.csv", |k, l| {
-        let mut c = cells(l);
-        if k == 8 {
-            c[2] = "-1".into();
-        }
-        Some(c.join(","))
-    });
+    let f = with_cell(&s, "negrho.csv", 8, 2, "-1");
     assess(
         &f,
         &[],
