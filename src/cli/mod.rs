@@ -1,6 +1,7 @@
 //! The command line: parse, call the library, print. One file per subcommand. Exit codes: 0
 //! success, 1 a gate or a simulation failed, 2 bad input.
 
+mod assess;
 mod exact;
 mod performance;
 mod run;
@@ -10,6 +11,7 @@ mod verify;
 use anyhow::Result;
 use clap::{Parser, Subcommand};
 use gspm::run::atomic::check_writable_dir;
+use gspm::run::owned_dir::{OwnedDir, OwnedDirError};
 use std::path::Path;
 
 /// Exit code for bad input.
@@ -54,6 +56,11 @@ enum Command {
         after_help = "Examples:\n  gspm performance            # the full set into reports/ (several minutes)\n  gspm performance --quick --out /tmp/perf"
     )]
     Performance(performance::PerformanceArgs),
+    /// Measure another program's particle state as `run` measures its own.
+    #[command(
+        after_help = "Examples:\n  gspm assess shock-tube --input out/st/final.csv --out out/st-assessed\n  gspm assess shock-tube --input n400/f_xv.dat,n400/f_state.dat,n400/f_other.dat --columns index=1,x=f_xv.dat:2,v=f_xv.dat:3,m=f_state.dat:2,rho=f_state.dat:3,p=f_state.dat:4,e=f_state.dat:5,h=f_other.dat:3 --out out/book"
+    )]
+    Assess(assess::AssessArgs),
     /// Exact reference solutions.
     #[command(subcommand)]
     Exact(exact::ExactCommand),
@@ -68,6 +75,7 @@ pub fn main() -> i32 {
         Command::Variants(args) => variants::variants(args),
         Command::Performance(args) => performance::performance(args),
         Command::Exact(command) => exact::exact(command),
+        Command::Assess(args) => assess::assess(args),
     };
     match result {
         Ok(code) => code,
@@ -85,6 +93,27 @@ pub fn main() -> i32 {
 /// Bad input (exit 2) with this message.
 fn bad(message: impl Into<String>) -> anyhow::Error {
     BadInput(message.into()).into()
+}
+
+/// `L1(q) 1.234e-2 ...` of the top-level quantities of a summary's errors (stderr's one line).
+fn l1_line(
+    errors: &std::collections::BTreeMap<String, gspm::measure::norms::ErrorNorms>,
+) -> String {
+    errors
+        .iter()
+        .filter(|(k, _)| !k.contains('.'))
+        .map(|(k, n)| format!("L1({k}) {:.3e}", n.l1))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// Write `files` as `command`'s whole set in `owned` ([`OwnedDir::commit`]); a file there that
+/// the command did not write is bad input (exit 2).
+fn commit(owned: &OwnedDir, files: &[(String, Vec<u8>)]) -> Result<()> {
+    owned.commit(files).map_err(|e| match e {
+        OwnedDirError::Foreign { .. } => bad(e.to_string()),
+        OwnedDirError::Io { .. } => anyhow::Error::new(e),
+    })
 }
 
 /// Make sure `out` can be written, as bad input (exit 2) if not.

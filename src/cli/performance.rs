@@ -1,9 +1,9 @@
 //! `gspm performance`: the hot path timed on this machine, into DIR/performance.md.
 
-use super::{bad, prepare_out};
+use super::{bad, commit, prepare_out};
 use anyhow::Result;
 use clap::Args;
-use gspm::run::owned_dir::{OwnedDir, OwnedDirError};
+use gspm::run::owned_dir::OwnedDir;
 use std::path::PathBuf;
 
 #[derive(Args)]
@@ -38,10 +38,7 @@ pub(super) fn performance(args: PerformanceArgs) -> Result<i32> {
         "performance.json".into(),
         (serde_json::to_string_pretty(&report.summary)? + "\n").into_bytes(),
     ));
-    owned.commit(&files).map_err(|e| match e {
-        OwnedDirError::Foreign { .. } => bad(e.to_string()),
-        OwnedDirError::Io { .. } => anyhow::Error::new(e),
-    })?;
+    commit(&owned, &files)?;
     eprintln!(
         "performance: wrote {}",
         args.out.join("performance.md").display()

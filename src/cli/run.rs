@@ -1,11 +1,11 @@
 //! `gspm run`: one scene with one method; CSV snapshots and `summary.json`.
 
-use super::{EXIT_FAILED, bad, prepare_out};
+use super::{EXIT_FAILED, bad, commit, l1_line, prepare_out};
 use anyhow::Result;
 use clap::Args;
 use gspm::problems::prepare;
 use gspm::run::RunRequest;
-use gspm::run::owned_dir::{OwnedDir, OwnedDirError};
+use gspm::run::owned_dir::OwnedDir;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
@@ -54,17 +54,8 @@ pub(super) fn run(args: RunArgs) -> Result<i32> {
         .iter()
         .map(|(name, text)| (name.clone(), text.as_bytes().to_vec()))
         .collect();
-    owned.commit(&files).map_err(|e| match e {
-        OwnedDirError::Foreign { .. } => bad(e.to_string()),
-        OwnedDirError::Io { .. } => anyhow::Error::new(e),
-    })?;
+    commit(&owned, &files)?;
     let s = &output.summary;
-    let key: Vec<String> = s
-        .errors
-        .iter()
-        .filter(|(k, _)| !k.contains('.'))
-        .map(|(k, n)| format!("L1({k}) {:.3e}", n.l1))
-        .collect();
     eprintln!(
         "{} {} N={} steps={} wall={:.3}s {} -> {}",
         s.scene,
@@ -72,7 +63,7 @@ pub(super) fn run(args: RunArgs) -> Result<i32> {
         s.particles,
         s.steps,
         s.wall_seconds,
-        key.join(" "),
+        l1_line(&s.errors),
         s.outcome.status()
     );
     if output.failed() {
