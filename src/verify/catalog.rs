@@ -19,9 +19,16 @@
 //! metric = "..."                      # same keys as a gate
 //! ```
 //!
+//! A metric `m` that the study records with a 95 % interval (`m.ci_low`, `m.ci_high`, as an
+//! observed order is) is judged on its interval: the check holds only if the whole interval
+//! satisfies the limits, fails if none of it does, and is *not established* if the interval
+//! straddles a limit ([`Verdict`]). A reason may quote a metric as `{name}` (see
+//! [`Check::reason_text`]), so that it never states a number typed in by hand.
+//!
 //! Errors name the file and, from the TOML parser, the line and key.
 
 use serde::Deserialize;
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// A check on one metric: `value <= max` and/or `value >= min`.
@@ -45,7 +52,78 @@ fn yes() -> bool {
     true
 }
 
+/// How a check came out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Verdict {
+    /// The value (the whole interval, if it has one) satisfies the limits.
+    Pass,
+    /// The value (every point of its interval) violates them, or it is NaN.
+    Fail,
+    /// The value's interval straddles a limit: the data neither confirm nor refute the check.
+    NotEstablished,
+}
+
+impl Verdict {
+    /// The verdict as the reports write it.
+    pub fn text(self) -> &'static str {
+        match self {
+            Verdict::Pass => "pass",
+            Verdict::Fail => "**FAIL**",
+            Verdict::NotEstablished => "not established",
+        }
+    }
+}
+
 impl Check {
+    /// The verdict on `value` with its 95 % interval `ci`, if it has one (see the module
+    /// documentation): both ends inside the limits pass, an interval with no point inside
+    /// fails, anything else is not established.
+    pub fn verdict(&self, value: f64, ci: Option<(f64, f64)>) -> Verdict {
+        let Some((lo, hi)) = ci.filter(|(lo, hi)| lo.is_finite() && hi.is_finite()) else {
+            return if self.passes(value) {
+                Verdict::Pass
+            } else {
+                Verdict::Fail
+            };
+        };
+        let below_min = self.min.is_some_and(|m| hi < m);
+        let above_max = self.max.is_some_and(|m| lo > m);
+        if value.is_nan() || below_min || above_max {
+            Verdict::Fail
+        } else if self.passes(lo) && self.passes(hi) {
+            Verdict::Pass
+        } else {
+            Verdict::NotEstablished
+        }
+    }
+
+    /// The reason with every `{name}` replaced by the metric `name` (to 4 significant digits):
+    /// a reason quotes what was measured rather than a number typed in. A name the study
+    /// does not produce is an error naming it.
+    pub fn reason_text(&self, metrics: &BTreeMap<String, f64>) -> Result<String, String> {
+        let mut out = String::new();
+        let mut rest = self.reason.as_str();
+        while let Some(start) = rest.find('{') {
+            out.push_str(&rest[..start]);
+            let tail = &rest[start + 1..];
+            let end = tail
+                .find('}')
+                .ok_or_else(|| format!("reason of '{}' has an unclosed '{{'", self.metric))?;
+            let name = &tail[..end];
+            let value = metrics.get(name).ok_or_else(|| {
+                format!(
+                    "the reason of '{}' quotes metric '{name}', which the study does not produce",
+                    self.metric
+                )
+            })?;
+            out.push_str(&crate::report::sci(*value));
+            rest = &tail[end + 1..];
+        }
+        out.push_str(rest);
+        Ok(out)
+    }
+
     /// Whether `value` satisfies the limits (NaN never does).
     pub fn passes(&self, value: f64) -> bool {
         !value.is_nan()
@@ -197,5 +275,61 @@ pub fn default_dir() -> PathBuf {
         local
     } else {
         Path::new(env!("CARGO_MANIFEST_DIR")).join("verification")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn check(min: Option<f64>, max: Option<f64>) -> Check {
+        Check {
+            metric: "m".into(),
+            min,
+            max,
+            reason: "r".into(),
+            quick: true,
+        }
+    }
+
+    #[test]
+    fn an_interval_straddling_its_limit_is_not_established() {
+        // manufactured.md's SPH order with h ~ dx^1/2: 1.11 [0.49, 1.74] against >= 1
+        let c = check(Some(1.0), None);
+        assert_eq!(c.verdict(1.11, Some((0.49, 1.74))), Verdict::NotEstablished);
+        assert_eq!(c.verdict(1.11, Some((1.02, 1.2))), Verdict::Pass);
+        assert_eq!(c.verdict(0.8, Some((0.6, 0.9))), Verdict::Fail);
+        assert_eq!(c.verdict(1.11, None), Verdict::Pass);
+        assert_eq!(c.verdict(f64::NAN, Some((0.5, 1.5))), Verdict::Fail);
+        // a NaN interval (too few points) falls back to the value
+        assert_eq!(c.verdict(1.11, Some((f64::NAN, f64::NAN))), Verdict::Pass);
+        let upper = check(None, Some(0.5));
+        assert_eq!(
+            upper.verdict(0.3, Some((0.1, 0.6))),
+            Verdict::NotEstablished
+        );
+        assert_eq!(upper.verdict(0.7, Some((0.6, 0.8))), Verdict::Fail);
+        let range = check(Some(0.0), Some(1.0));
+        assert_eq!(range.verdict(0.5, Some((0.2, 0.9))), Verdict::Pass);
+        assert_eq!(
+            range.verdict(0.9, Some((0.5, 1.5))),
+            Verdict::NotEstablished
+        );
+        assert_eq!(range.verdict(2.0, Some((1.5, 2.5))), Verdict::Fail);
+    }
+
+    #[test]
+    fn a_reason_quotes_metrics_and_names_a_missing_one() {
+        let mut c = check(Some(0.0), None);
+        c.reason = "measured {a.b} against {c}".into();
+        let metrics = BTreeMap::from([("a.b".to_string(), 1.121e-3), ("c".to_string(), 2.0)]);
+        assert_eq!(
+            c.reason_text(&metrics).unwrap(),
+            "measured 1.121e-3 against 2.000e0"
+        );
+        c.reason = "a {nope} b".into();
+        assert!(c.reason_text(&metrics).unwrap_err().contains("'nope'"));
+        c.reason = "a {open".into();
+        assert!(c.reason_text(&metrics).unwrap_err().contains("unclosed"));
     }
 }

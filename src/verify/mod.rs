@@ -10,7 +10,7 @@ mod write;
 
 pub use write::run;
 
-use catalog::{CatalogError, Check, StudyFile};
+use catalog::{CatalogError, Check, StudyFile, Verdict};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::path::Path;
@@ -30,8 +30,10 @@ pub struct CheckResult {
     pub limit: f64,
     /// The limit as text (`<= 0.05`).
     pub limit_text: String,
-    /// Whether it holds.
+    /// Whether it holds (its verdict is [`Verdict::Pass`]).
     pub passed: bool,
+    /// Pass, fail, or not established (an interval that straddles a limit).
+    pub verdict: Verdict,
     /// Why the limit is what it is.
     pub reason: String,
 }
@@ -87,14 +89,24 @@ fn check_results(
                 ),
             });
         };
+        let interval = |end: &str| result.metrics.get(&format!("{}.{end}", c.metric)).copied();
+        let ci = interval("ci_low").zip(interval("ci_high"));
+        let verdict = c.verdict(value, ci);
+        let reason = c
+            .reason_text(&result.metrics)
+            .map_err(|message| VerifyError::Study {
+                file: study.file.display().to_string(),
+                message,
+            })?;
         out.push(CheckResult {
             study: study.study.name.clone(),
             metric: c.metric.clone(),
             value: (!value.is_nan()).then_some(value),
             limit: c.limit_value(),
             limit_text: c.limit_text(),
-            passed: c.passes(value),
-            reason: c.reason.clone(),
+            passed: verdict == Verdict::Pass,
+            verdict,
+            reason,
         });
     }
     Ok(out)

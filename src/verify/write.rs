@@ -3,7 +3,7 @@
 
 use super::catalog::StudyFile;
 use super::studies::StudyResult;
-use super::{BadCatalog, Catalog, CheckResult, VerifyOutcome, evaluate};
+use super::{BadCatalog, Catalog, CheckResult, Verdict, VerifyOutcome, evaluate};
 use crate::report::table;
 use crate::run::atomic::write_atomic;
 use std::path::Path;
@@ -26,11 +26,7 @@ fn checks_table(checks: &[&CheckResult]) -> String {
                     .map(|v| format!("{v:.4e}"))
                     .unwrap_or_else(|| "NaN".into()),
                 c.limit_text.clone(),
-                if c.passed {
-                    "pass".into()
-                } else {
-                    "**FAIL**".into()
-                },
+                c.verdict.text().into(),
                 c.reason.clone(),
             ]
         })
@@ -62,7 +58,7 @@ fn study_report(
     md.push_str("\n## Gates\n\nA gate failing makes `gspm verify` exit 1.\n\n");
     md.push_str(&checks_table(gates));
     if !claims.is_empty() {
-        md.push_str("\n## Claims of the paper\n\nReported as found; a claim that does not hold is a result, not a defect of the harness.\n\n");
+        md.push_str("\n## Claims of the paper\n\nReported as found; a claim that does not hold is a result, not a defect of the harness. A claim on a metric with a 95 % interval holds only if the whole interval satisfies it; an interval that straddles the limit is *not established*.\n\n");
         md.push_str(&checks_table(claims));
     }
     md
@@ -77,13 +73,19 @@ fn index_row(
 ) -> String {
     let name = &study.study.name;
     let passed = |c: &[&CheckResult]| c.iter().filter(|g| g.passed).count();
+    let open = |c: &[&CheckResult]| {
+        c.iter()
+            .filter(|g| g.verdict == Verdict::NotEstablished)
+            .count()
+    };
     format!(
-        "| {} | [{name}.md]({name}.md) | {}/{} | {}/{} | {:.1} |\n",
+        "| {} | [{name}.md]({name}.md) | {}/{} | {}/{} | {} | {:.1} |\n",
         study.study.title,
         passed(gates),
         gates.len(),
         passed(claims),
         claims.len(),
+        open(claims),
         seconds
     )
 }
@@ -96,6 +98,7 @@ fn summary_json(outcome: &VerifyOutcome, quick: bool) -> serde_json::Value {
             .map(|g| {
                 serde_json::json!({
                     "study": g.study, "metric": g.metric, "value": g.value, "limit": g.limit, "passed": g.passed,
+                    "verdict": g.verdict,
                 })
             })
             .collect::<Vec<_>>()
@@ -133,7 +136,7 @@ pub fn run(quick: bool, out: &Path, catalog: &Catalog) -> anyhow::Result<VerifyO
         if quick { ", quick catalog" } else { "" }
     );
     index.push_str(
-        "| study | report | gates passed | claims holding | seconds |\n|---|---|---|---|---|\n",
+        "| study | report | gates passed | claims holding | claims not established | seconds |\n|---|---|---|---|---|---|\n",
     );
     let studies = catalog.studies.iter().map(|s| &s.file);
     for (study, ((name, result), (_, seconds))) in

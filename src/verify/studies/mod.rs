@@ -6,11 +6,13 @@
 //! types cannot say ([`Study::validate`]) is checked once, when the catalog loads, for both the
 //! full and the quick parameters. Adding a study: see the README's "Adding a study".
 
+pub mod coverage;
 pub mod discontinuous_function;
 mod error;
 pub mod exact_riemann;
 pub mod manufactured;
 pub mod operators;
+pub mod over_settings;
 pub mod shock_tube;
 pub mod stability;
 pub mod tnt_slab;

@@ -26,7 +26,27 @@ impl super::Study for ShockTube {
     type Params = Params;
 
     fn validate(p: &Params) -> Result<(), StudyError> {
-        super::need_two("refinement", p.refinement.len())
+        super::need_two("refinement", p.refinement.len())?;
+        if p.step_cfl
+            .iter()
+            .chain(&p.step_dt)
+            .any(|&x| !(x > 0.0 && x.is_finite()))
+        {
+            return Err(StudyError::parameter(
+                "step_cfl and step_dt: every value must be a finite number > 0",
+            ));
+        }
+        match p
+            .step_toro
+            .iter()
+            .find(|&&n| RiemannScene::toro(n, p.step_toro_per_unit).is_none())
+        {
+            Some(n) => Err(StudyError::parameter(format!(
+                "step_toro: no Toro test {n} with {} particles per unit",
+                p.step_toro_per_unit
+            ))),
+            None => Ok(()),
+        }
     }
 
     fn run(p: &Params, _name: &str) -> Result<StudyResult, StudyError> {
@@ -48,6 +68,17 @@ pub struct Params {
     pub h_values: Vec<f64>,
     /// Variants of the sensitivity table.
     pub h_variants: Vec<Method>,
+    /// Variants of the step sweep: the plain form first, the forms that claim to improve on it
+    /// after it (a "fix" must survive every step the first survives).
+    pub step_variants: Vec<Method>,
+    /// Courant numbers `C` of the step sweep (`dt = C h / c_max`, landing on `t_end`).
+    pub step_cfl: Vec<f64>,
+    /// Fixed steps `dt` of the step sweep.
+    pub step_dt: Vec<f64>,
+    /// Toro tests run at their base setting by the step sweep's variants.
+    pub step_toro: Vec<usize>,
+    /// Particles per unit length of those Toro tests.
+    pub step_toro_per_unit: usize,
 }
 
 /// The paper forms of SPH and GSPM.
@@ -64,6 +95,11 @@ impl Default for Params {
             refinement: vec![1, 2, 4, 8, 16],
             h_values: vec![0.0075, 0.01, 0.015, 0.02, 0.03],
             h_variants: paper_sph_and_gspm(),
+            step_variants: vec![],
+            step_cfl: vec![],
+            step_dt: vec![],
+            step_toro: vec![],
+            step_toro_per_unit: 100,
         }
     }
 }
@@ -124,11 +160,20 @@ pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
     let cases: Vec<Result<Case, StudyError>> =
         p.variants.par_iter().map(|v| run_case(v, &scene)).collect();
     let cases: Vec<Case> = cases.into_iter().collect::<Result<_, _>>()?;
+    r.push(
+        &super::coverage::Coverage::of(
+            &cases.iter().map(|c| c.variant.clone()).collect::<Vec<_>>(),
+            |_| None,
+        )
+        .markdown("the comparison", "verification/shock-tube.toml", "variants"),
+    );
     comparison_section(&mut r, &cases);
+    against_sph(&mut r, &cases);
     profile_charts(&mut r, &cases, &scene, &sol);
     h_sensitivity_section(&mut r, p, &scene)?;
     refinement_section(&mut r, p)?;
-    let findings = findings(&r.metrics);
+    let steps = step_section(&mut r, p, &scene, &sol);
+    let findings = findings(&r.metrics, steps.as_ref());
     r.push(&findings);
     Ok(r.finish())
 }
@@ -289,6 +334,192 @@ fn comparison_row(r: &mut Report, c: &Case, m: &ShockMetrics) -> Vec<String> {
         format!("{:.4}", m.tv_excess_rho),
         format!("{} / {} / {}", sci(md_), sci(pd), sci(ed)),
     ]
+}
+
+/// Each variant's L1(rho) over SPH's and its TV excess minus SPH's (`v_over_sph.l1.rho`,
+/// `v_minus_sph.tv_excess_rho`): the paper's "closer than SPH" and "fewer fluctuations".
+fn against_sph(r: &mut Report, cases: &[Case]) {
+    let (Some(l1), Some(tv)) = (r.get("sph.l1.rho"), r.get("sph.tv_excess_rho")) else {
+        return;
+    };
+    for c in cases.iter().filter(|c| c.variant != "sph") {
+        let v = &c.variant;
+        if let (Some(a), Some(b)) = (
+            r.get(&format!("{v}.l1.rho")),
+            r.get(&format!("{v}.tv_excess_rho")),
+        ) {
+            r.metric(format!("{v}_over_sph.l1.rho"), a / l1);
+            r.metric(format!("{v}_minus_sph.tv_excess_rho"), b - tv);
+        }
+    }
+}
+
+// ---- the step sweep ----
+
+/// One setting of the step sweep.
+#[derive(Debug, Clone)]
+struct StepSetting {
+    /// How the report names it.
+    label: String,
+    scene: RiemannScene,
+}
+
+/// The settings: the paper's step, each Courant number, each fixed step, each Toro test.
+fn step_settings(p: &Params, scene: &RiemannScene, sol: &RiemannSolution) -> Vec<StepSetting> {
+    let c_max = super::stability::fastest_signal(sol);
+    let courant = |sc: &RiemannScene| sc.dt * c_max / sc.h;
+    let mut out = vec![StepSetting {
+        label: format!("paper's dt = {} (C = {:.2})", scene.dt, courant(scene)),
+        scene: scene.clone(),
+    }];
+    for &c in &p.step_cfl {
+        let mut sc = scene.clone();
+        sc.dt = super::stability::dt_at_cfl(sc.t_end, c_max, c, sc.h);
+        out.push(StepSetting {
+            label: format!("C = {c} (dt = {:.3e})", sc.dt),
+            scene: sc,
+        });
+    }
+    for &dt in &p.step_dt {
+        let mut sc = scene.clone();
+        sc.dt = dt;
+        out.push(StepSetting {
+            label: format!("dt = {dt} (C = {:.2})", courant(&sc)),
+            scene: sc,
+        });
+    }
+    for &n in &p.step_toro {
+        if let Some(sc) = RiemannScene::toro(n, p.step_toro_per_unit) {
+            out.push(StepSetting {
+                label: format!("{} at its base setting", sc.name),
+                scene: sc,
+            });
+        }
+    }
+    out
+}
+
+/// Whether each variant survives each setting (`survived[v][s]`), run in parallel.
+fn step_runs(p: &Params, settings: &[StepSetting]) -> Vec<Vec<bool>> {
+    let jobs: Vec<(usize, usize)> = (0..p.step_variants.len())
+        .flat_map(|v| (0..settings.len()).map(move |s| (v, s)))
+        .collect();
+    let ok: Vec<bool> = jobs
+        .par_iter()
+        .map(|&(v, s)| {
+            let scene = &settings[s].scene;
+            scene
+                .run(p.step_variants[v], &[], SearchMethod::Sorted)
+                .failure
+                .is_none()
+        })
+        .collect();
+    ok.chunks(settings.len().max(1))
+        .map(<[bool]>::to_vec)
+        .collect()
+}
+
+/// The step sweep: which variant survives which step, and whether each later variant survives
+/// every step the first survives (`v.steps.survived`, `v.steps.broke_where_first_survived`).
+fn step_section(
+    r: &mut Report,
+    p: &Params,
+    scene: &RiemannScene,
+    sol: &RiemannSolution,
+) -> Option<StepSweep> {
+    if p.step_variants.len() < 2 {
+        return None;
+    }
+    let settings = step_settings(p, scene, sol);
+    let survived = step_runs(p, &settings);
+    let first = &survived[0];
+    let names: Vec<String> = p.step_variants.iter().map(|v| v.to_string()).collect();
+    for (v, row) in names.iter().zip(&survived) {
+        let broke_where_first_ran: Vec<&str> = row
+            .iter()
+            .zip(first)
+            .zip(&settings)
+            .filter(|((ok, first_ok), _)| !**ok && **first_ok)
+            .map(|(_, s)| s.label.as_str())
+            .collect();
+        r.metric(
+            format!("{v}.steps.survived"),
+            row.iter().filter(|&&ok| ok).count() as f64,
+        );
+        r.metric(
+            format!("{v}.steps.broke_where_first_survived"),
+            broke_where_first_ran.len() as f64,
+        );
+    }
+    r.metric("steps.settings", settings.len() as f64);
+    r.push(&format!(
+        "\n## Step sweep\n\nA property of a method measured at the paper's step holds at that step; a \
+         variant that claims to improve on `{}` is a fix only where it survives every step `{}` survives. \
+         Each variant at N = {} with the paper's h, at each step below (ok = reached t_end, broke = a \
+         classified breakdown), and on the Toro tests listed at their own base settings.\n\n",
+        names[0],
+        names[0],
+        scene.particle_count()
+    ));
+    let mut header = vec!["setting".to_string()];
+    header.extend(names.iter().map(|n| format!("`{n}`")));
+    let rows: Vec<Vec<String>> = settings
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            let mut row = vec![s.label.clone()];
+            row.extend(
+                survived
+                    .iter()
+                    .map(|v| if v[i] { "ok" } else { "broke" }.to_string()),
+            );
+            row
+        })
+        .collect();
+    r.table_owned(&header, &rows);
+    r.push("\n");
+    r.golden(
+        "steps",
+        serde_json::json!(
+            names
+                .iter()
+                .zip(&survived)
+                .map(|(n, v)| (n.clone(), v.clone()))
+                .collect::<BTreeMap<_, _>>()
+        ),
+    );
+    Some(StepSweep {
+        labels: settings.into_iter().map(|s| s.label).collect(),
+        names,
+        survived,
+    })
+}
+
+/// What the step sweep found, for the reading.
+struct StepSweep {
+    /// The settings' labels.
+    labels: Vec<String>,
+    /// The variants' names, the plain form first.
+    names: Vec<String>,
+    /// `survived[v][s]`.
+    survived: Vec<Vec<bool>>,
+}
+
+impl StepSweep {
+    /// The settings at which `v` broke down, and those of them the first variant survived.
+    fn broke(&self, v: &str) -> Option<(Vec<&str>, Vec<&str>)> {
+        let i = self.names.iter().position(|n| n == v)?;
+        let pick = |f: &dyn Fn(usize) -> bool| {
+            (0..self.labels.len())
+                .filter(|&s| f(s))
+                .map(|s| self.labels[s].as_str())
+                .collect::<Vec<_>>()
+        };
+        Some((
+            pick(&|s| !self.survived[i][s]),
+            pick(&|s| !self.survived[i][s] && self.survived[0][s]),
+        ))
+    }
 }
 
 /// Figures 7-10: every variant's profiles in the window against the exact solution.
@@ -525,11 +756,15 @@ fn work_row(v: &str, k: usize, c: &Case) -> Vec<String> {
     ]
 }
 
-/// The measured answer to "why does the paper's GSPM miss?", from this run's own numbers.
-fn findings(m: &BTreeMap<String, f64>) -> String {
+/// The measured answer to "why does the paper's GSPM miss?", from this run's own numbers;
+/// every comparison is at the paper's step unless the step sweep is named.
+fn findings(m: &BTreeMap<String, f64>, steps: Option<&StepSweep>) -> String {
     let get = |k: &str| m.get(k).copied().unwrap_or(f64::NAN);
     let ratio = |a: &str, b: &str| get(a) / get(b);
-    let mut out = String::from("## What the numbers say about the paper's GSPM\n\n");
+    let mut out = String::from(
+        "## What the numbers say about the paper's GSPM\n\nAt the paper's step and N unless a bullet names \
+         the step sweep.\n\n",
+    );
     out.push_str(&format!(
         "- As written, GSPM's L1(rho) is {:.2} times SPH's ({} against {}), and its TV excess is {:.4} \
          against SPH's {:.4}: it has fewer oscillations because it is more diffusive, not more accurate.\n",
@@ -549,16 +784,17 @@ fn findings(m: &BTreeMap<String, f64>) -> String {
     }
     if m.contains_key("gspm-muscl.l1.rho") {
         out.push_str(&format!(
-            "- The acoustic solver's dissipation is: eqs (15)-(16) act with full strength Z |dv| on every \
+            "- The acoustic solver's dissipation: eqs (15)-(16) act with full strength Z |dv| on every \
              pair within 2h, i.e. as a first-order Godunov flux on a stencil of 2h rather than dx, in \
              rarefactions as well as at the shock. With the interface states reconstructed linearly and \
-             limited (`gspm-muscl`) L1(rho) falls to {} ({:.2} of SPH's).\n",
+             limited (`gspm-muscl`) L1(rho) falls to {} ({:.2} of SPH's) at the paper's step. {}\n",
             sci(get("gspm-muscl.l1.rho")),
             ratio("gspm-muscl.l1.rho", "sph.l1.rho"),
+            stability_caveat(steps, "gspm-muscl", "the dissipation is the cause"),
         ));
         out.push_str(&format!(
             "- But the paper's form is not conservative: its momentum changes by {} (SPH: {}) on a problem \
-             whose total momentum stays 0, and eq. (23) uses p_i outside the sum, so the work of the \
+             whose total momentum is conserved, and eq. (23) uses p_i outside the sum, so the work of the \
              Riemann solver's dissipation never becomes heat. Less diffusion exposes this: the \
              reconstructed shock is {} ahead of the exact one and its error converges at order {:.2} \
              only. Putting p* inside eq. (23) (`gspm-interface-energy`) gives L1(rho) = {}.\n",
@@ -571,13 +807,13 @@ fn findings(m: &BTreeMap<String, f64>) -> String {
     }
     if m.contains_key("gspm-conservative-muscl+summation.l1.rho") {
         out.push_str(&format!(
-            "- The fix that addresses both: exchange momentum and energy pairwise antisymmetrically through \
-             the same p*, v* (Parshikov & Medin's form), take the density by summation, and reconstruct \
-             the states (`gspm-conservative-muscl+summation`): L1(rho) = {} ({:.2} of SPH's), shock \
-             position error {}, momentum drift {}, observed order {:.2}; its TV excess is {:.4} \
+            "- Exchanging momentum and energy pairwise antisymmetrically through the same p*, v* (Parshikov & \
+             Medin's form), taking the density by summation and reconstructing the states \
+             (`gspm-conservative-muscl+summation`) gives, at the paper's step, L1(rho) = {} ({:.2} of SPH's), \
+             shock position error {}, momentum drift {}, observed order {:.2}; its TV excess is {:.4} \
              (SPH {:.4}), so the reconstruction's limiter still lets some oscillation through. Without \
              the reconstruction (`gspm-conservative+summation`) it converges at order {:.2} from a \
-             larger error ({}).\n\n",
+             larger error ({}). {}\n\n",
             sci(get("gspm-conservative-muscl+summation.l1.rho")),
             ratio("gspm-conservative-muscl+summation.l1.rho", "sph.l1.rho"),
             sci(get("gspm-conservative-muscl+summation.shock_position_error_abs")),
@@ -587,7 +823,42 @@ fn findings(m: &BTreeMap<String, f64>) -> String {
             get("sph.tv_excess_rho"),
             get("gspm-conservative+summation.order.rho"),
             sci(get("gspm-conservative+summation.l1.rho")),
+            stability_caveat(
+                steps,
+                "gspm-conservative-muscl+summation",
+                "a fix of the paper's GSPM"
+            ),
         ));
     }
     out
+}
+
+/// Whether `claim` about `v` holds over the step sweep: `v` must survive every step the plain
+/// form survives; otherwise the claim is labelled with the single step it was measured at.
+fn stability_caveat(steps: Option<&StepSweep>, v: &str, claim: &str) -> String {
+    let Some((broke, where_first_ran)) = steps.and_then(|s| s.broke(v)) else {
+        return format!(
+            "(Measured at the paper's step only; no step sweep ran `{v}`, so this does not show {claim}.)"
+        );
+    };
+    let first = &steps.expect("checked").names[0];
+    if where_first_ran.is_empty() {
+        format!(
+            "Over the step sweep `{v}` survives every setting `{first}` survives{}.",
+            if broke.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    " (it breaks down at {}, as `{first}` does)",
+                    broke.join(", ")
+                )
+            }
+        )
+    } else {
+        format!(
+            "This holds at the paper's step only, so it does not show {claim}: over the step sweep `{v}` \
+             breaks down at {}, each of which `{first}` survives.",
+            where_first_ran.join(", ")
+        )
+    }
 }

@@ -132,6 +132,13 @@ pub fn fastest_signal(sol: &RiemannSolution) -> f64 {
     c.max(lo.abs()).max(hi.abs())
 }
 
+/// The largest step of Courant number at most `cfl` (`dt c_max / h`) that lands on `t_end`:
+/// `t_end / ceil(t_end c_max / (cfl h))`.
+pub fn dt_at_cfl(t_end: f64, c_max: f64, cfl: f64, h: f64) -> f64 {
+    let steps = (t_end * c_max / (cfl * h) - 1e-9).ceil().max(1.0);
+    t_end / steps
+}
+
 fn unknown_problem(name: &str) -> StudyError {
     StudyError::parameter(format!(
         "unknown problem '{name}' (shock-tube, toro-1 ... toro-5)"
@@ -260,10 +267,7 @@ impl Problem {
         if s.cfl.to_bits() != self.base_cfl.to_bits()
             || s.h_over_dx.to_bits() != self.base_h_over_dx.to_bits()
         {
-            let steps = (scene.t_end * self.c_max / (s.cfl * scene.h) - 1e-9)
-                .ceil()
-                .max(1.0);
-            scene.dt = scene.t_end / steps;
+            scene.dt = dt_at_cfl(scene.t_end, self.c_max, s.cfl, scene.h);
         }
         scene
     }

@@ -3,6 +3,7 @@
 //! where the paper form loses energy; the particle-number study with peaks every microsecond;
 //! L1 errors and their observed orders; the sensitivity to the burn model.
 
+use super::over_settings::OverSettings;
 use super::{StudyError, StudyResult};
 use crate::integrator::run::RunRecord;
 use crate::material::BurnSoundSpeed;
@@ -73,6 +74,9 @@ pub struct Params {
     pub sensitivity_burn_cells: Vec<f64>,
     /// `h0 / dx` of the sensitivity runs.
     pub sensitivity_h_ratios: Vec<f64>,
+    /// Times (s) at which the main comparison's fluctuations are compared (empty: the
+    /// snapshot times): the fluctuation claims hold over these, not at one snapshot.
+    pub fluctuation_times: Vec<f64>,
 }
 
 impl Default for Params {
@@ -85,11 +89,12 @@ impl Default for Params {
             refinement: vec![250, 500, 1000, 2000, 4000],
             refinement_variants: names(&["gspm"]),
             order_refinement: vec![250, 500, 1000, 2000],
-            order_variants: names(&["gspm-conservative", "sph"]),
+            order_variants: names(&["gspm-conservative", "sph", "cspm"]),
             peak_times: (1..=14).map(|k| k as f64 * 1e-6).collect(),
             sensitivity_particles: 500,
             sensitivity_burn_cells: vec![0.75, 3.0],
             sensitivity_h_ratios: vec![2.0, 3.0],
+            fluctuation_times: vec![],
         }
     }
 }
@@ -140,7 +145,12 @@ fn check(p: &Params) -> Result<(), StudyError> {
     if p.snapshots.is_empty() {
         return Err(StudyError::parameter("snapshots: at least one time"));
     }
-    for &t in p.snapshots.iter().chain(&p.peak_times) {
+    for &t in p
+        .snapshots
+        .iter()
+        .chain(&p.peak_times)
+        .chain(&p.fluctuation_times)
+    {
         if !(t > 0.0 && t <= p.t_end) {
             return Err(StudyError::parameter(format!(
                 "snapshot/peak time {t} is not in (0, t_end = {}]",
@@ -261,7 +271,14 @@ impl<'a> Study<'a> {
 /// The main comparison at every snapshot time and the particle-number and order families at
 /// the peak times.
 fn main_and_refinement_jobs(p: &Params, main_scene: &TntSlab) -> Vec<Job> {
-    let all_times = sorted_times(p.snapshots.iter().chain(&p.peak_times).copied().collect());
+    let all_times = sorted_times(
+        p.snapshots
+            .iter()
+            .chain(&p.peak_times)
+            .chain(&p.fluctuation_times)
+            .copied()
+            .collect(),
+    );
     let mut jobs: Vec<Job> = p
         .variants
         .iter()
@@ -345,13 +362,15 @@ pub fn run(p: &Params, name: &str) -> Result<StudyResult, StudyError> {
     let s = Study::new(p, name)?;
     let mut r = Report::new();
     setup_section(&s, &mut r);
+    r.push(&methods_text(&s));
     let budgets = main_comparison_section(&s, &mut r);
     against_sph(&mut r);
+    fluctuation_section(&s, &mut r);
     profiles_section(&s, &mut r);
     energy_section(&s, &mut r, &budgets);
     particle_number_section(&s, &mut r);
     sensitivity_section(&s, &mut r);
-    let reading = reading(&r.metrics, s.cj.p, s.weak.map(|w| w.0));
+    let reading = reading(&s, &r.metrics);
     r.push(&reading);
     Ok(r.finish())
 }
@@ -392,6 +411,10 @@ fn setup_section(s: &Study, r: &mut Report) {
     r.metric("reference.rho_cj", cj.rho);
     r.metric("reference.d_cj", cj.d);
     r.metric("reference.flat_top_mm", s.flat_exact * 1e3);
+    r.metric("reference.plateau_stiffness", plateau_stiffness(s));
+    let bias = lattice_sum(scene.h0 / scene.dx()) - 1.0;
+    r.metric("kernel.sum_dx_w_minus_one", bias);
+    r.metric("sph.expected_plateau_p_bias", bias * plateau_stiffness(s));
     r.golden(
         "reference",
         serde_json::json!({"p_cj": round6(cj.p), "rho_cj": round6(cj.rho), "d_cj": round6(cj.d), "p_plateau": round6(p_p),
@@ -456,6 +479,37 @@ fn reference_text(s: &Study) -> String {
         s.weak_p_gpa(),
         s.weak.map(|w| fixed(w.1, 1)).unwrap_or("n/a".into()),
     )
+}
+
+/// `rho c^2 / p` on the exact plateau: how much a relative density error there moves p.
+fn plateau_stiffness(s: &Study) -> f64 {
+    let (rho, p, c, _) = s.reference.plateau();
+    rho * c * c / p
+}
+
+/// `sum_j dx W(|x_i - x_j|, h)` on an infinite uniform lattice, with `h = h_over_dx dx`: what
+/// SPH's summation density gives for a uniform density, relative to it (exactly 1 at
+/// `h = dx` and `2 dx` for the cubic spline; 1.0041 at `1.5 dx`, by hand).
+fn lattice_sum(h_over_dx: f64) -> f64 {
+    let reach = (2.0 * h_over_dx).ceil() as i64;
+    (-reach..=reach)
+        .map(|k| crate::kernel::w(k.abs() as f64, h_over_dx))
+        .sum()
+}
+
+/// The methods of each part of the study against the registry (nothing left out silently).
+fn methods_text(s: &Study) -> String {
+    let scene = &s.main_scene;
+    let refuses = |m: &Method| scene.refuses(m);
+    let family_names: Vec<String> = families(s.p).iter().map(|(v, _)| v.to_string()).collect();
+    let main: Vec<String> = s.p.variants.iter().map(|v| v.to_string()).collect();
+    let file = "verification/tnt-slab.toml";
+    super::coverage::Coverage::of(&main, refuses).markdown("the main comparison", file, "variants")
+        + &super::coverage::Coverage::of(&family_names, refuses).markdown(
+            "the particle-number and order study",
+            file,
+            "refinement_variants` and `order_variants",
+        )
 }
 
 // ---- main comparison ----
@@ -678,6 +732,88 @@ fn against_sph(r: &mut Report) {
             }
         }
     }
+}
+
+// ---- fluctuation over snapshot times ----
+
+/// The times the fluctuation claims are judged over.
+fn fluctuation_times(p: &Params) -> Vec<f64> {
+    if p.fluctuation_times.is_empty() {
+        p.snapshots.clone()
+    } else {
+        sorted_times(p.fluctuation_times.clone())
+    }
+}
+
+/// The fluctuation of `q` of the main run of `v` at each of `times` (NaN where not measured).
+fn fluctuation_history(s: &Study, v: &str, q: &str, times: &[f64]) -> Vec<(f64, f64)> {
+    let Some(d) = s.find(v, s.p.particles) else {
+        return vec![];
+    };
+    times
+        .iter()
+        .map(|&t| {
+            let f = d
+                .snapshot(t)
+                .and_then(|st| s.measure(d, st, t).fluctuation)
+                .map_or(f64::NAN, |f| if q == "p" { f.p } else { f.rho });
+            (t, f)
+        })
+        .collect()
+}
+
+/// The GSPM forms' fluctuation over SPH's at every fluctuation time: median, worst and the
+/// fraction of times it is below 1 (`A_over_sph.fluctuation.q.median`, ...), and a table.
+fn fluctuation_section(s: &Study, r: &mut Report) {
+    let times = fluctuation_times(s.p);
+    let pairs: Vec<&str> = ["gspm", "gspm-conservative"]
+        .into_iter()
+        .filter(|v| s.find(v, s.p.particles).is_some() && s.find("sph", s.p.particles).is_some())
+        .collect();
+    if pairs.is_empty() {
+        return;
+    }
+    let mut columns = Vec::new();
+    for v in &pairs {
+        for q in ["p", "rho"] {
+            let sph = fluctuation_history(s, "sph", q, &times);
+            let ratio: Vec<(f64, f64)> = fluctuation_history(s, v, q, &times)
+                .iter()
+                .zip(&sph)
+                .map(|((t, a), (_, b))| (*t, a / b))
+                .collect();
+            if let Some(stat) = OverSettings::new(&ratio, |x| x < 1.0) {
+                stat.record(r, &format!("{v}_over_sph.fluctuation.{q}"));
+                r.metric(
+                    format!("{v}_over_sph.fluctuation.{q}.worst_time_us"),
+                    stat.worst.1 * 1e6,
+                );
+            }
+            columns.push((format!("{} / SPH, {q}", label(v)), ratio));
+        }
+    }
+    r.push(&format!(
+        "## Fluctuation over time\n\nThe fluctuation behind the front (as in the main table) of each GSPM \
+         form over SPH's, N = {}, at {} times from {} to {} us: a claim that one scheme is smoother is judged \
+         over these times (median, worst, fraction of times below 1), not at one snapshot.\n\n",
+        s.p.particles,
+        times.len(),
+        us(times[0]),
+        us(*times.last().expect("not empty"))
+    ));
+    let mut header = vec!["t (us)".to_string()];
+    header.extend(columns.iter().map(|c| c.0.clone()));
+    let rows: Vec<Vec<String>> = times
+        .iter()
+        .enumerate()
+        .map(|(i, &t)| {
+            let mut row = vec![us(t)];
+            row.extend(columns.iter().map(|c| fixed(c.1[i].1, 3)));
+            row
+        })
+        .collect();
+    r.table_owned(&header, &rows);
+    r.push("\n");
 }
 
 // ---- profiles, figures 12-13 ----
@@ -1332,6 +1468,7 @@ fn sensitivity_section(s: &Study, r: &mut Report) {
         &[
             "variant",
             "burn model",
+            "sum dx W",
             "max p (GPa)",
             "plateau p error",
             "front error / dx",
@@ -1356,7 +1493,21 @@ fn sensitivity_row(s: &Study, r: &mut Report, d: &Done) -> Vec<String> {
         }
     );
     let Some(st) = d.snapshot(late) else {
-        return vec![label(&d.variant), model, "failed".into()];
+        let why = d
+            .record
+            .failure
+            .as_ref()
+            .map_or("failed".to_string(), |f| format!("failed: {f}"));
+        r.metric(
+            format!("sensitivity.{}.h{}.failed", d.variant, round6(h_ratio)),
+            1.0,
+        );
+        return vec![
+            label(&d.variant),
+            model,
+            fixed(lattice_sum(h_ratio), 4),
+            why,
+        ];
     };
     let m = s.measure(d, st, late);
     let b = EnergyBudget::new(&d.scene, &d.record.budgets);
@@ -1384,6 +1535,7 @@ fn sensitivity_row(s: &Study, r: &mut Report, d: &Done) -> Vec<String> {
     vec![
         label(&d.variant),
         model,
+        fixed(lattice_sum(h_ratio), 4),
         fixed(m.peaks.p / 1e9, 3),
         m.plateau
             .map(|pl| format!("{:+.2} %", 100.0 * pl.p_relative_error))
@@ -1398,58 +1550,62 @@ fn sensitivity_row(s: &Study, r: &mut Report, d: &Done) -> Vec<String> {
 
 // ---- reading ----
 
-const READ_VARIANTS: [&str; 4] = ["sph", "cspm", "gspm", "gspm-conservative"];
-
-/// The metrics the reading quotes.
-struct Metrics<'a>(&'a BTreeMap<String, f64>);
+/// The metrics the reading quotes, over the methods of the main comparison.
+struct Metrics<'a> {
+    m: &'a BTreeMap<String, f64>,
+    variants: Vec<String>,
+}
 
 impl Metrics<'_> {
     fn g(&self, k: &str) -> f64 {
-        self.0.get(k).copied().unwrap_or(f64::NAN)
+        self.m.get(k).copied().unwrap_or(f64::NAN)
     }
 
-    /// `<variant name> <value>` for every variant that has `key`.
+    /// `<label> <value>` for every method of the main comparison that has `key`.
     fn list(&self, key: &str, fmt: &dyn Fn(f64) -> String) -> String {
-        let names = ["SPH", "CSPM", "GSPM (paper)", "GSPM (conservative)"];
-        READ_VARIANTS
+        let with: Vec<&String> = self
+            .variants
             .iter()
-            .zip(names)
-            .filter(|(v, _)| self.0.contains_key(&format!("{v}.{key}")))
-            .map(|(v, n)| format!("{n} {}", fmt(self.g(&format!("{v}.{key}")))))
-            .collect::<Vec<_>>()
-            .join(", ")
+            .filter(|v| self.m.contains_key(&format!("{v}.{key}")))
+            .collect();
+        joined(with, |v| {
+            format!("{} {}", label(v), fmt(self.g(&format!("{v}.{key}"))))
+        })
     }
 }
 
-fn reading(m: &BTreeMap<String, f64>, p_cj: f64, weak: Option<f64>) -> String {
-    let m = Metrics(m);
-    let mut out = String::from("## Reading\n\n");
+fn reading(s: &Study, m: &BTreeMap<String, f64>) -> String {
+    let m = Metrics {
+        m,
+        variants: s.p.variants.iter().map(|v| v.to_string()).collect(),
+    };
+    let mut out = format!(
+        "## Reading\n\nStatements about the methods below cover the main comparison's methods ({}; N = {}, late \
+         snapshot {} us) unless a bullet names another set.\n\n",
+        joined(&m.variants, |v| label(v)),
+        s.p.particles,
+        us(s.late)
+    );
     out.push_str(&format!(
         "- **Energy.** Largest relative drift of the total: {}. SPH and the conservative GSPM exchange energy \
          pairwise, so what they show is the leapfrog's error; the paper-form GSPM ends {:+.1} % away from its \
-         initial energy, far from the paper's 0.01 %: the table *where the energy goes* puts the loss at the front \
-         and in the internal-energy equation (eq. 23); from the coarsest to the finest N of the particle-number \
-         study its drift changes by a factor {:.3}.\n",
+         initial energy, far from the paper's claim (see the claims table): the table *where the energy goes* puts \
+         the loss at the front and in the internal-energy equation (eq. 23); from the coarsest to the finest N of \
+         the particle-number study its drift changes by a factor {:.3}.\n",
         m.list("energy.max_relative_drift", &|v| sci(v)),
         100.0 * m.g("gspm.energy.final_relative_change"),
         m.g("gspm.nstudy.drift_ratio"),
     ));
-    out.push_str(&reading_peak(&m, p_cj, weak));
-    out.push_str(&reading_sph_h(&m));
-    out.push_str(&reading_convergence(&m));
-    out.push_str(&format!(
-        "- **Fluctuation** of p behind the front: {}; GSPM (paper) / SPH = {:.3}, GSPM (conservative) / SPH = {:.3}. \
-         GSPM's profiles are smoother, as the paper says, but the same dissipation flattens its top far below \
-         the C-J pressure; CSPM, without viscosity, oscillates most.\n",
-        m.list("fluctuation.p", &|v| sci(v)),
-        m.g("gspm_over_sph.fluctuation.p"),
-        m.g("gspm-conservative_over_sph.fluctuation.p"),
-    ));
+    out.push_str(&reading_peak(s, &m));
+    out.push_str(&reading_sph_h(s, &m));
+    out.push_str(&reading_convergence(s, &m));
+    out.push_str(&reading_fluctuation(s, &m));
     out.push_str(&format!(
         "- **The conservative GSPM** conserves energy, but its density is integrated with the interface velocity \
-         v* (drho_i/dt = 2 rho_i sum V_j (v_i - v*) dW), whose pressure-jump term is large at the front, so the \
-         density stops following the particles: at the middle of the flat top rho_i (x_i+1 - x_i-1) / (2 m_i) = \
-         {:.3} (SPH {:.3}, GSPM paper {:.3}), which lowers its pressure there and in the plateau (error {:+.1} %).\n",
+         v* (`src/methods/gspm.rs`), whose pressure-jump term is large at the front, so the density stops \
+         following the particles: at the middle of the flat top rho_i over m_i / (mean spacing of its two \
+         neighbours) is {:.3} (SPH {:.3}, GSPM paper {:.3}), which lowers its pressure there and in the plateau \
+         (error {:+.1} %).\n",
         m.g("gspm-conservative.flat_top.density_over_spacing"),
         m.g("sph.flat_top.density_over_spacing"),
         m.g("gspm.flat_top.density_over_spacing"),
@@ -1458,85 +1614,290 @@ fn reading(m: &BTreeMap<String, f64>, p_cj: f64, weak: Option<f64>) -> String {
     out
 }
 
-fn reading_peak(m: &Metrics, p_cj: f64, weak: Option<f64>) -> String {
+fn reading_peak(s: &Study, m: &Metrics) -> String {
+    let all_supersonic = m
+        .variants
+        .iter()
+        .filter_map(|v| m.m.get(&format!("{v}.flat_top.sonic_excess")))
+        .all(|&x| x < 0.0);
     format!(
         "- **C-J peak** at the late time: {} GPa, against {:.2} GPa (the C-J state of this JWL set), {} GPa (the \
-         weak detonation a front forced at D = 6930 m/s would leave) and the paper's 19.57 GPa. Behind every \
-         numerical front the pressure stays within 3 % of its peak over a width of (relative to the exact profile's \
-         {:.2} mm) {}, \
-         with u + c - D at its middle of {} m/s: {}\n",
+         weak detonation a front forced at D = {} m/s would leave) and the paper's {:.2} GPa (the gamma = 3 \
+         estimate). Behind each numerical front the pressure stays on a flat top (defined under the main table) \
+         of width (relative to the exact profile's {:.2} mm) {}, with u + c - D at its middle of {} m/s: {}\n",
         m.list("peak_p_gpa", &|v| fixed(v, 2)),
-        p_cj / 1e9,
-        weak.map(|w| fixed(w / 1e9, 2)).unwrap_or("n/a".into()),
+        s.cj.p / 1e9,
+        s.weak_p_gpa(),
+        s.main_scene.detonation_speed,
+        s.g3p / 1e9,
         m.g("reference.flat_top_mm"),
         m.list("flat_top.width_over_exact", &|v| fixed(v, 1)),
         m.list("flat_top.sonic_excess", &|v| format!("{v:+.0}")),
-        if READ_VARIANTS
-            .iter()
-            .filter_map(|v| m.0.get(&format!("{v}.flat_top.sonic_excess")))
-            .all(|&x| x < 0.0)
-        {
-            "the flow behind each front is supersonic relative to it, as behind a weak detonation, so the Taylor \
-             wave cannot reach the front and a constant state grows between them. A weak detonation's state slides \
-             down the Hugoniot as the square root of the excess of the front's effective speed over D_cj, so small, \
-             resolution-independent biases of a scheme's fluxes at the front move the peak by GPa."
+        if all_supersonic {
+            "the flow behind each of these fronts is supersonic relative to it, as behind a weak detonation, so the \
+             Taylor wave cannot reach the front and a constant state grows between them."
         } else {
             "not every front is supersonic behind (see the table)."
         }
     )
 }
 
-fn reading_sph_h(m: &Metrics) -> String {
-    let sph15 = m.g("sensitivity.sph.h1.5.w1.5.frozen.peak_p_gpa");
-    if !sph15.is_finite() {
+/// SPH's peak and the kernel over-count at each `h0/dx` of the sensitivity runs.
+struct HRun {
+    ratio: f64,
+    bias: f64,
+    sph_peak: f64,
+    gspm_peak: f64,
+}
+
+fn h_runs(s: &Study, m: &Metrics) -> Vec<HRun> {
+    let base = s.main_scene.h0 / s.main_scene.dx();
+    let w = round6(s.main_scene.burn_width / s.main_scene.dx());
+    let mut ratios = s.p.sensitivity_h_ratios.clone();
+    ratios.push(base);
+    let ratios = sorted_times(ratios);
+    let peak = |v: &str, r: f64| {
+        m.g(&format!(
+            "sensitivity.{v}.h{}.w{w}.frozen.peak_p_gpa",
+            round6(r)
+        ))
+    };
+    ratios
+        .into_iter()
+        .map(|ratio| HRun {
+            ratio,
+            bias: lattice_sum(ratio) - 1.0,
+            sph_peak: peak("sph", ratio),
+            gspm_peak: peak("gspm", ratio),
+        })
+        .collect()
+}
+
+/// Pairs of finished runs with different over-counts whose peaks order as the bias predicts
+/// (a larger |bias|, a lower peak) and pairs that order the other way.
+fn bias_pairs(runs: &[HRun]) -> (usize, usize) {
+    let ok: Vec<&HRun> = runs.iter().filter(|r| r.sph_peak.is_finite()).collect();
+    let (mut concordant, mut discordant) = (0, 0);
+    for (i, a) in ok.iter().enumerate() {
+        for b in &ok[i + 1..] {
+            let (db, dp) = (b.bias.abs() - a.bias.abs(), b.sph_peak - a.sph_peak);
+            if db.abs() <= 1e-6 || dp == 0.0 {
+                continue;
+            }
+            if (db > 0.0) == (dp < 0.0) {
+                concordant += 1;
+            } else {
+                discordant += 1;
+            }
+        }
+    }
+    (concordant, discordant)
+}
+
+fn reading_sph_h(s: &Study, m: &Metrics) -> String {
+    let runs = h_runs(s, m);
+    if runs.iter().all(|r| !r.sph_peak.is_finite()) {
         return String::new();
     }
+    let (concordant, discordant) = bias_pairs(&runs);
+    let gspm: Vec<f64> = runs
+        .iter()
+        .map(|r| r.gspm_peak)
+        .filter(|p| p.is_finite())
+        .collect();
+    let sph: Vec<f64> = runs
+        .iter()
+        .map(|r| r.sph_peak)
+        .filter(|p| p.is_finite())
+        .collect();
+    let (g_lo, g_hi) = (
+        gspm.iter().copied().fold(f64::INFINITY, f64::min),
+        gspm.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    );
+    let sph_lo = sph.iter().copied().fold(f64::INFINITY, f64::min);
+    let verdict = if discordant == 0 && concordant > 0 {
+        "over these runs SPH's peak falls as the kernel over-count grows.".to_string()
+    } else {
+        format!(
+            "SPH's peak does not follow the kernel over-count: of the {} pairs of finished runs with different \
+             over-counts, {discordant} put the higher peak on the larger over-count, so the bias does not set the \
+             peak.",
+            concordant + discordant
+        )
+    };
     format!(
-        "- **SPH and h0.** The cubic spline at h0 = 1.5 dx over-counts the density by 0.41 % (sum dx W = \
-         1.0041; it is exactly 1 at h0 = dx and 2 dx). In the sensitivity runs SPH's peak is {:.2} GPa at \
-         h0 = 1.5 dx, {:.2} at 2 dx and {:.2} at 3 dx (plateau error {:+.2} %, {:+.2} %, {:+.2} %), while the \
-         paper-form GSPM's stays at {:.2}, {:.2}, {:.2} GPa: SPH's deficit is the paper's h0 = 1.5 dx, \
-         GSPM's is the scheme.\n",
-        sph15,
-        m.g("sensitivity.sph.h2.w1.5.frozen.peak_p_gpa"),
-        m.g("sensitivity.sph.h3.w1.5.frozen.peak_p_gpa"),
-        100.0 * m.g("sensitivity.sph.h1.5.w1.5.frozen.plateau.p_relative_error"),
-        100.0 * m.g("sensitivity.sph.h2.w1.5.frozen.plateau.p_relative_error"),
-        100.0 * m.g("sensitivity.sph.h3.w1.5.frozen.plateau.p_relative_error"),
-        m.g("sensitivity.gspm.h1.5.w1.5.frozen.peak_p_gpa"),
-        m.g("sensitivity.gspm.h2.w1.5.frozen.peak_p_gpa"),
-        m.g("sensitivity.gspm.h3.w1.5.frozen.peak_p_gpa"),
+        "- **SPH and h0** (sensitivity runs, N = {}, at {} us, the base burn): h0/dx with the cubic spline's \
+         lattice sum dx W and SPH's peak (GPa): {}. {} The paper-form GSPM's peak over the same h0/dx lies in \
+         [{:.2}, {:.2}] GPa{}.\n",
+        s.p.sensitivity_particles,
+        us(s.late),
+        joined(&runs, |r| format!(
+            "{} ({:.4}) {}",
+            round6(r.ratio),
+            1.0 + r.bias,
+            if r.sph_peak.is_finite() {
+                fixed(r.sph_peak, 2)
+            } else {
+                "broke down".into()
+            }
+        )),
+        verdict,
+        g_lo,
+        g_hi,
+        if g_hi < sph_lo {
+            ", below every SPH peak"
+        } else {
+            ""
+        }
     )
 }
 
-fn reading_convergence(m: &Metrics) -> String {
-    let ordered: Vec<&str> = ["gspm", "gspm-conservative", "sph"]
-        .into_iter()
-        .filter(|v| m.0.contains_key(&format!("{v}.order.l1.p")))
-        .collect();
-    let falling: Vec<String> = ordered
+/// The quantities whose L1 orders the particle-number study fits.
+const ORDER_QUANTITIES: [&str; 6] = ["p", "rho", "v", "p.all", "rho.all", "v.all"];
+
+/// `q order [lo, hi]` for each quantity of `v` whose interval lies above 0 (`falls`) or below.
+fn measurable(m: &Metrics, v: &str, falls: bool) -> Vec<String> {
+    ORDER_QUANTITIES
         .iter()
-        .filter(|v| m.g(&format!("{v}.order.l1.p.ci_low")) > 0.0)
-        .map(|v| label(v))
-        .collect();
-    format!(
-        "- **Convergence.** Observed L1 orders of p behind the front (95 % CI): {}. {}\n",
-        joined(&ordered, |v| format!(
+        .filter(|q| {
+            let k = format!("{v}.order.l1.{q}");
+            if falls {
+                m.g(&format!("{k}.ci_low")) > 0.0
+            } else {
+                m.g(&format!("{k}.ci_high")) < 0.0
+            }
+        })
+        .map(|q| {
+            let k = format!("{v}.order.l1.{q}");
+            format!(
+                "{q} {:.2} [{:.2}, {:.2}]",
+                m.g(&k),
+                m.g(&format!("{k}.ci_low")),
+                m.g(&format!("{k}.ci_high"))
+            )
+        })
+        .collect()
+}
+
+fn reading_convergence(s: &Study, m: &Metrics) -> String {
+    let fams = families(s.p);
+    let set = joined(&fams, |(v, ns)| format!("{} at N = {ns:?}", label(v)));
+    let p_orders = joined(&fams, |(v, _)| {
+        let k = format!("{v}.order.l1.p");
+        format!(
             "{} {:.2} [{:.2}, {:.2}]",
             label(v),
-            m.g(&format!("{v}.order.l1.p")),
-            m.g(&format!("{v}.order.l1.p.ci_low")),
-            m.g(&format!("{v}.order.l1.p.ci_high"))
-        )),
+            m.g(&k),
+            m.g(&format!("{k}.ci_low")),
+            m.g(&format!("{k}.ci_high"))
+        )
+    });
+    let falling: Vec<String> = fams
+        .iter()
+        .filter_map(|(v, _)| {
+            let f = measurable(m, v, true);
+            (!f.is_empty()).then(|| format!("{}: {}", label(v), f.join(", ")))
+        })
+        .collect();
+    let rising: Vec<String> = fams
+        .iter()
+        .filter_map(|(v, _)| {
+            let f = measurable(m, v, false);
+            (!f.is_empty()).then(|| format!("{}: {}", label(v), f.join(", ")))
+        })
+        .collect();
+    let mut out = format!(
+        "- **Convergence** over the particle-number study's methods ({set}), L1 errors at t_end against dx. \
+         Orders of p behind the front (95 % CI): {p_orders}. {}",
         if falling.is_empty() {
-            "No error falls measurably with N: with h0 = 1.5 dx fixed and a front whose structure scales with dx, \
-             the numerical solutions approach their own weak-detonation profiles, not the reference.".to_string()
+            "No error of these methods falls measurably with N (no interval lies above 0)."
+                .to_string()
         } else {
             format!(
-                "Only {} fall measurably with N (the confidence interval excludes 0).",
-                falling.join(", ")
+                "Errors that fall measurably with N (the interval lies above 0): {}.",
+                falling.join("; ")
             )
         }
+    );
+    if !rising.is_empty() {
+        out.push_str(&format!(
+            " Errors that grow measurably: {}.",
+            rising.join("; ")
+        ));
+    }
+    let supersonic_converging: Vec<String> = fams
+        .iter()
+        .filter(|(v, _)| {
+            m.g(&format!("{v}.flat_top.sonic_excess")) < 0.0
+                && m.g(&format!("{v}.order.l1.p.ci_low")) > 0.0
+        })
+        .map(|(v, _)| {
+            format!(
+                "{} (u + c - D = {:+.0} m/s)",
+                label(v),
+                m.g(&format!("{v}.flat_top.sonic_excess"))
+            )
+        })
+        .collect();
+    if !supersonic_converging.is_empty() {
+        out.push_str(&format!(
+            " A flow supersonic behind the front does not by itself stop convergence: {} {} it and {} L1(p) \
+             falls.",
+            supersonic_converging.join(", "),
+            if supersonic_converging.len() == 1 { "has" } else { "have" },
+            if supersonic_converging.len() == 1 { "its" } else { "their" }
+        ));
+    }
+    out.push('\n');
+    out
+}
+
+fn reading_fluctuation(s: &Study, m: &Metrics) -> String {
+    let times = fluctuation_times(s.p);
+    let stat = |v: &str, q: &str| {
+        let k = format!("{v}_over_sph.fluctuation.{q}");
+        let n = m.g(&format!("{k}.settings"));
+        let holds = m.g(&format!("{k}.holds_fraction"));
+        format!(
+            "{} / SPH, {q}: median {:.3}, worst {:.3} (at {} us), below 1 at {:.0} of {:.0} times",
+            label(v),
+            m.g(&format!("{k}.median")),
+            m.g(&format!("{k}.worst")),
+            round6(m.g(&format!("{k}.worst_time_us"))),
+            (holds * n).round(),
+            n
+        )
+    };
+    let keys = ["gspm", "gspm-conservative"].into_iter().filter(|v| {
+        m.m.contains_key(&format!("{v}_over_sph.fluctuation.p.median"))
+    });
+    let smoother_always: Vec<String> = keys
+        .clone()
+        .filter(|v| m.g(&format!("{v}_over_sph.fluctuation.p.holds_fraction")) >= 1.0)
+        .map(label)
+        .collect();
+    let lines: Vec<String> = keys.flat_map(|v| [stat(v, "p"), stat(v, "rho")]).collect();
+    if lines.is_empty() {
+        return String::new();
+    }
+    format!(
+        "- **Fluctuation** behind the front over {} times from {} to {} us (table *fluctuation over time*): {}. \
+         {} At the late snapshot alone: {}.\n",
+        times.len(),
+        us(times[0]),
+        us(*times.last().expect("not empty")),
+        lines.join("; "),
+        if smoother_always.is_empty() {
+            "Neither GSPM form's pressure is smoother than SPH's at every time sampled: the ratio depends on \
+             when the snapshot is taken, so the paper's claim is not borne out as a property of the scheme."
+                .to_string()
+        } else {
+            format!(
+                "{} is smoother than SPH in p at every time sampled.",
+                smoother_always.join(", ")
+            )
+        },
+        m.list("fluctuation.p", &|v| sci(v)),
     )
 }
 
