@@ -88,9 +88,34 @@ pub fn w_and_dw_dx_select_inv(dx: f64, h: f64, inv_h: f64) -> (f64, f64) {
     (if inside { w } else { 0.0 }, if inside { dw } else { 0.0 })
 }
 
+/// `sum_k dx W(|k| dx, h)` over an infinite uniform lattice of spacing `dx`, with
+/// `h = h_over_dx dx`: what SPH's summation gives for a uniform field, relative to it. The
+/// cubic spline sums to exactly 1 at `h = dx` and `h = 2 dx` and over-counts between (1.0041
+/// at `1.5 dx`; the test computes these by hand).
+pub fn lattice_sum(h_over_dx: f64) -> f64 {
+    let reach = (2.0 * h_over_dx).ceil() as i64;
+    (-reach..=reach)
+        .map(|k| w(k.unsigned_abs() as f64, h_over_dx))
+        .sum()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn lattice_sum_by_hand() {
+        // h = dx: W(0) = 2/3, W(1 dx) = 1/6 on each side
+        assert!((lattice_sum(1.0) - 1.0).abs() < 1e-15);
+        // h = 1.5 dx: (2/3)/1.5 + 2 (2/3 - 4/9 + 4/27)/1.5 + 2 (2/3)^3/6/1.5 = 1.004115...
+        let by_hand = (2.0 / 3.0) / 1.5
+            + 2.0 * (2.0 / 3.0 - 4.0 / 9.0 + 4.0 / 27.0) / 1.5
+            + 2.0 * (8.0 / 27.0) / 6.0 / 1.5;
+        assert!((lattice_sum(1.5) - by_hand).abs() < 1e-15);
+        assert!((by_hand - 1.004115).abs() < 1e-6);
+        // h = 2 dx: 1/3 + 2 (0.4791667)/2 + 2 (1/6)/2 + 2 (1/48)/2 = 1
+        assert!((lattice_sum(2.0) - 1.0).abs() < 1e-14);
+    }
 
     /// Composite Simpson rule on [a, b] with n (even) panels.
     fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {

@@ -237,6 +237,8 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
         std::thread::available_parallelism().map_or(0, |n| n.get()),
     ));
     r.push(NOTES);
+    r.push(&limits_text(&rates, threads, k_big));
+    r.push(LIMITS_NOTES);
     Ok(PerformanceReport {
         markdown: r.markdown,
         charts: r.charts,
@@ -369,6 +371,9 @@ fn measure_steps(quick: bool, summary: &mut Summary) -> StepTimes {
 struct RateTimes {
     rows: Vec<Vec<String>>,
     clock: f64,
+    /// Per scheme: its name, pairs per second (N = 6400 one thread, all threads; the large N
+    /// one thread, all threads) and its compute limit per core.
+    measured: Vec<(&'static str, [f64; 4], f64)>,
 }
 
 fn measure_rates(k_big: usize, threads: usize, summary: &mut Summary) -> anyhow::Result<RateTimes> {
@@ -386,6 +391,7 @@ fn measure_rates(k_big: usize, threads: usize, summary: &mut Summary) -> anyhow:
     material.update(0.0, &mut big_state);
     let clock = clock_hz().unwrap_or(f64::NAN);
     let mut rows = Vec::new();
+    let mut measured = Vec::new();
     for scheme in Scheme::all() {
         let options = Method::paper(scheme);
         let one = rate_throughput(&developed_state, &material, scene.dt, options, 1);
@@ -411,8 +417,13 @@ fn measure_rates(k_big: usize, threads: usize, summary: &mut Summary) -> anyhow:
             format!("pairs_per_second_one_thread_{}", scheme.name()),
             serde_json::json!(one),
         );
+        measured.push((scheme.name(), [one, all, big_one, big_all], limit));
     }
-    Ok(RateTimes { rows, clock })
+    Ok(RateTimes {
+        rows,
+        clock,
+        measured,
+    })
 }
 
 /// The whole SPH shock tube with both searches.
@@ -699,21 +710,52 @@ const NOTES: &str = "
 - No allocation inside the time loop (a counting-allocator test); structure of arrays
   throughout.
 
+";
+
+/// The bullets of "What limits it" that read the measured throughputs: the fraction of the
+/// compute limit one thread reaches and the gain of the whole pool, at both sizes measured.
+fn limits_text(rates: &RateTimes, threads: usize, k_big: usize) -> String {
+    let list = |f: &dyn Fn(&[f64; 4], f64) -> f64, unit: &str| {
+        rates
+            .measured
+            .iter()
+            .map(|(name, m, limit)| format!("{name} {:.2}{unit}", f(m, *limit)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let big = 400 * k_big;
+    format!(
+        "
 ## What limits it
 
-- The arithmetic itself: the rates are within a factor of about two of the flop count above,
-  without FMA (results must stay bit-identical, and a fused multiply-add rounds once where the
-  reference rounds twice) and with four divisions per SPH pair that cannot be replaced by a
-  multiplication by a reciprocal for the same reason. SPH's compute limit at the nominal clock
-  is barely above 2e8 pairs per second, so that target is out of reach of this formulation on
-  one core; GSPM's is near 2.3e8.
-- Slots that are not pairs: a block of 256 ranks computes every diagonal up to its widest
+- The arithmetic itself: one thread reaches, as a fraction of the compute limit above, {} at
+  N = 6400 and {} at N = {big}, without FMA (results must stay bit-identical, and a fused
+  multiply-add rounds once where the reference rounds twice) and with the divisions of each
+  pair's `PAIR_COST` that cannot be replaced by a multiplication by a reciprocal for the same
+  reason. The limits themselves are {} pairs per second per core.
+- Threads: the whole pool ({threads} threads) over one thread gives {} at N = 6400 and {} at
+  N = {big} (below N = {} loops stay serial: waking a thread costs more than the work).
+",
+        list(&|m, l| m[0] / l, ""),
+        list(&|m, l| m[2] / l, ""),
+        rates
+            .measured
+            .iter()
+            .map(|(name, _, limit)| format!("{name} {limit:.2e}"))
+            .collect::<Vec<_>>()
+            .join(", "),
+        list(&|m, _| m[1] / m[0], "x"),
+        list(&|m, _| m[3] / m[2], "x"),
+        crate::parallel::PARALLEL_MIN_ITEMS,
+    )
+}
+
+const LIMITS_NOTES: &str =
+    "- Slots that are not pairs: a block of 256 ranks computes every diagonal up to its widest
   particle's reach.
 - Memory traffic at large N: every per-pair array is written once and read by two sums, so
   beyond the caches (N above about 1e5) a step costs more per pair; the log-log slope over
   1e3 .. 1e6 stays near 1.
-- Threads: on this two-core machine, shared with other work, a second thread gains little
-  (below N = 32 768 loops stay serial: waking a thread costs more than the work).
 - The all-pairs search is the paper's serial O(N^2) test at about 0.65 ns per pair tested; a
   hundredfold speed-up at N = 6400 would need the whole O(N) step (search, rates, leapfrog) at
   about 1.9 ns per pair, below the rates' own compute limit of about 5 ns per pair per core.

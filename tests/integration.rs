@@ -12,6 +12,8 @@ mod layers;
 mod scene_files;
 #[path = "integration/toy_method.rs"]
 mod toy_method;
+#[path = "integration/typed_numbers.rs"]
+mod typed_numbers;
 #[path = "integration/variants_cli.rs"]
 mod variants_cli;
 #[path = "integration/verify_cli.rs"]

@@ -21,7 +21,8 @@ pub struct StudyResult {
 }
 
 /// Record an order fit under `key`: the slope and its 95 % interval in `metrics`
-/// (`key`, `key.ci_low`, `key.ci_high`), the rounded triple in `golden`; returns the interval
+/// (`key`, `key.ci_low`, `key.ci_high`) with the pairwise orders (`key.pairwise.0`, coarse to
+/// fine), the rounded triple in `golden`; returns the interval
 /// (NaN when there are too few points for one).
 pub(crate) fn record_order(
     metrics: &mut BTreeMap<String, f64>,
@@ -32,6 +33,9 @@ pub(crate) fn record_order(
     let (lo, hi) = fit.ci95.unwrap_or((f64::NAN, f64::NAN));
     metrics.insert(format!("{key}.ci_low"), lo);
     metrics.insert(format!("{key}.ci_high"), hi);
+    for (k, o) in fit.pairwise.iter().enumerate() {
+        metrics.insert(format!("{key}.pairwise.{k}"), *o);
+    }
     metrics.insert(key.clone(), fit.slope);
     golden.insert(
         key,

@@ -82,11 +82,9 @@ pub fn run(p: &Params, name: &str) -> StudyResult {
     function_charts(&mut r, name, &results);
     h_sensitivity_section(&mut r, p, &scene);
     smooth_orders_section(&mut r, p);
-    r.push(
-        "\nReading: the SPH value estimate loses kernel weight at a free end, so its overall error converges only \
-         at first order and its derivative not at all (the boundary defect); CSPM's normalisation removes both. \
-         Interior orders show the kernel consistency away from the ends.\n",
-    );
+    let split = sph_error_split(p);
+    let reading = reading(&r, p, &split);
+    r.push(&reading);
     r.finish()
 }
 
@@ -348,4 +346,95 @@ fn smooth_orders_section(r: &mut Report, p: &Params) {
         ],
         &rows,
     );
+}
+
+/// Where SPH's value error on the smooth field sits at the finest resolution: the part the
+/// particles within `2h` of an end contribute to the overall L1, the interior L1, and the
+/// interior error the kernel's lattice over-count predicts, `(sum dx W - 1) mean |f|`.
+struct ErrorSplit {
+    overall: f64,
+    near_ends: f64,
+    interior: f64,
+    predicted_interior: f64,
+}
+
+fn sph_error_split(p: &Params) -> Option<ErrorSplit> {
+    let n = *p.refinement.iter().max()?;
+    let scene = FunctionScene {
+        field: Field::Sine,
+        particles: n,
+        h_ratio: p.h_ratio,
+    };
+    let res = scene.run(Scheme::Sph).ok()?;
+    let e = res.errors(scene.field);
+    let support = 2.0 * res.h;
+    let near_end = |x: f64| x + 1.0 < support || 1.0 - x < support;
+    let total: f64 = res.volume.iter().sum();
+    let (mut near, mut mean_f, mut interior_volume) = (0.0, 0.0, 0.0);
+    for i in 0..res.x.len() {
+        if near_end(res.x[i]) {
+            near += (res.estimate.f[i] - res.f_exact[i]).abs() * res.volume[i];
+        } else {
+            mean_f += res.f_exact[i].abs() * res.volume[i];
+            interior_volume += res.volume[i];
+        }
+    }
+    Some(ErrorSplit {
+        overall: e.overall.f.l1,
+        near_ends: near / total,
+        interior: e.interior.f.l1,
+        predicted_interior: (crate::kernel::lattice_sum(p.h_ratio) - 1.0) * mean_f
+            / interior_volume,
+    })
+}
+
+/// The pairwise orders of the fit recorded under `key`, coarse to fine.
+fn pairwise(r: &Report, key: &str) -> String {
+    let orders: Vec<String> = (0..)
+        .map_while(|k| r.get(&format!("{key}.pairwise.{k}")))
+        .map(|o| format!("{o:.2}"))
+        .collect();
+    orders.join(", ")
+}
+
+/// The fit under `key` as `order [lo, hi]`.
+fn fit(r: &Report, key: &str) -> String {
+    format!(
+        "{:.2} [{:.2}, {:.2}]",
+        r.get_or_nan(key),
+        r.get_or_nan(&format!("{key}.ci_low")),
+        r.get_or_nan(&format!("{key}.ci_high"))
+    )
+}
+
+fn reading(r: &Report, p: &Params, split: &Option<ErrorSplit>) -> String {
+    let mut out = format!(
+        "\nReading (the smooth field, h = {} dx, N = {:?}): SPH's overall value error has the order {} with \
+         pairwise orders {}, and its derivative {} with pairwise orders {}; ",
+        p.h_ratio,
+        p.refinement,
+        fit(r, "sph.sine.overall.f.order"),
+        pairwise(r, "sph.sine.overall.f.order"),
+        fit(r, "sph.sine.overall.fx.order"),
+        pairwise(r, "sph.sine.overall.fx.order"),
+    );
+    if let Some(s) = split {
+        out.push_str(&format!(
+            "at the finest N the particles within 2h of an end contribute {} of the overall L1(f) = {}, so the \
+             error that stops falling is interior: the interior L1(f) = {} is the kernel's over-count on the \
+             lattice (sum dx W - 1 = {}) times the mean |f| there, {} (measured over predicted {:.3}). ",
+            sci(s.near_ends),
+            sci(s.overall),
+            sci(s.interior),
+            sci(crate::kernel::lattice_sum(p.h_ratio) - 1.0),
+            sci(s.predicted_interior),
+            s.interior / s.predicted_interior
+        ));
+    }
+    out.push_str(&format!(
+        "CSPM's normalisation removes the over-count: its overall orders are {} (f) and {} (f').\n",
+        fit(r, "cspm.sine.overall.f.order"),
+        fit(r, "cspm.sine.overall.fx.order"),
+    ));
+    out
 }

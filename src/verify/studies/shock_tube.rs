@@ -862,3 +862,51 @@ fn stability_caveat(steps: Option<&StepSweep>, v: &str, claim: &str) -> String {
         )
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn metrics(gspm_l1: f64) -> BTreeMap<String, f64> {
+        BTreeMap::from([
+            ("sph.l1.rho".to_string(), 0.0125),
+            ("gspm.l1.rho".to_string(), gspm_l1),
+            ("gspm-muscl.l1.rho".to_string(), 0.01),
+        ])
+    }
+
+    #[test]
+    fn a_changed_metric_changes_the_sentence() {
+        // 0.03 / 0.0125 = 2.40 by hand; 0.025 / 0.0125 = 2.00
+        let before = findings(&metrics(0.03), None);
+        assert!(before.contains("2.40 times SPH's (3.000e-2"), "{before}");
+        let after = findings(&metrics(0.025), None);
+        assert!(after.contains("2.00 times SPH's (2.500e-2"), "{after}");
+        assert!(!after.contains("2.40"));
+    }
+
+    #[test]
+    fn a_fix_is_judged_over_the_step_sweep() {
+        let sweep = StepSweep {
+            labels: vec!["base".into(), "C = 0.3".into(), "C = 1".into()],
+            names: vec!["gspm".into(), "fix".into()],
+            survived: vec![vec![true, true, false], vec![true, false, false]],
+        };
+        let text = stability_caveat(Some(&sweep), "fix", "a fix");
+        assert!(
+            text.contains("does not show a fix") && text.contains("C = 0.3"),
+            "{text}"
+        );
+        assert!(!text.contains("C = 1"), "gspm broke there too: {text}");
+        let fixed = StepSweep {
+            survived: vec![vec![true, true, false], vec![true, true, true]],
+            ..sweep
+        };
+        let text = stability_caveat(Some(&fixed), "fix", "a fix");
+        assert!(
+            text.contains("survives every setting `gspm` survives"),
+            "{text}"
+        );
+        assert!(stability_caveat(None, "fix", "a fix").contains("paper's step only"));
+    }
+}

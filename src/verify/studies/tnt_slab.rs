@@ -6,6 +6,7 @@
 use super::over_settings::OverSettings;
 use super::{StudyError, StudyResult};
 use crate::integrator::run::RunRecord;
+use crate::kernel::lattice_sum;
 use crate::material::BurnSoundSpeed;
 use crate::methods::registry::{self, names};
 use crate::methods::{Method, MethodName, UnknownMethod, parse_method};
@@ -485,16 +486,6 @@ fn reference_text(s: &Study) -> String {
 fn plateau_stiffness(s: &Study) -> f64 {
     let (rho, p, c, _) = s.reference.plateau();
     rho * c * c / p
-}
-
-/// `sum_j dx W(|x_i - x_j|, h)` on an infinite uniform lattice, with `h = h_over_dx dx`: what
-/// SPH's summation density gives for a uniform density, relative to it (exactly 1 at
-/// `h = dx` and `2 dx` for the cubic spline; 1.0041 at `1.5 dx`, by hand).
-fn lattice_sum(h_over_dx: f64) -> f64 {
-    let reach = (2.0 * h_over_dx).ceil() as i64;
-    (-reach..=reach)
-        .map(|k| crate::kernel::w(k.abs() as f64, h_over_dx))
-        .sum()
 }
 
 /// The methods of each part of the study against the registry (nothing left out silently).
@@ -1603,8 +1594,8 @@ fn reading(s: &Study, m: &BTreeMap<String, f64>) -> String {
     out.push_str(&format!(
         "- **The conservative GSPM** conserves energy, but its density is integrated with the interface velocity \
          v* (`src/methods/gspm.rs`), whose pressure-jump term is large at the front, so the density stops \
-         following the particles: at the middle of the flat top rho_i over m_i / (mean spacing of its two \
-         neighbours) is {:.3} (SPH {:.3}, GSPM paper {:.3}), which lowers its pressure there and in the plateau \
+         following the particles: at the middle of the flat top rho_i times the mean spacing of its two \
+         neighbours over m_i is {:.3} (SPH {:.3}, GSPM paper {:.3}), which lowers its pressure there and in the plateau \
          (error {:+.1} %).\n",
         m.g("gspm-conservative.flat_top.density_over_spacing"),
         m.g("sph.flat_top.density_over_spacing"),

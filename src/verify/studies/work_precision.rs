@@ -313,6 +313,18 @@ pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
          `src/verify/studies/work_precision.rs`.\n\n",
     );
     for &scene in &p.scenes {
+        let names: Vec<String> = variants.iter().map(|v| v.0.clone()).collect();
+        r.push(
+            &super::coverage::Coverage::of(&names, |m| crate::problems::refuses(scene, m))
+                .markdown(
+                    &format!(
+                        "the {} runs (the cheapest-scheme tables rank these only)",
+                        scene.name()
+                    ),
+                    "verification/work-precision.toml",
+                    "variants",
+                ),
+        );
         let lines = run_lines(p, &variants, scene)?;
         scene_section(&mut r, p, scene.name(), &lines);
     }
