@@ -374,6 +374,8 @@ struct RateTimes {
     /// Per scheme: its name, pairs per second (N = 6400 one thread, all threads; the large N
     /// one thread, all threads) and its compute limit per core.
     measured: Vec<(&'static str, [f64; 4], f64)>,
+    /// Particles of the developed-flow state.
+    small_n: usize,
 }
 
 fn measure_rates(k_big: usize, threads: usize, summary: &mut Summary) -> anyhow::Result<RateTimes> {
@@ -423,6 +425,7 @@ fn measure_rates(k_big: usize, threads: usize, summary: &mut Summary) -> anyhow:
         rows,
         clock,
         measured,
+        small_n: scene.particle_count(),
     })
 }
 
@@ -723,17 +726,17 @@ fn limits_text(rates: &RateTimes, threads: usize, k_big: usize) -> String {
             .collect::<Vec<_>>()
             .join(", ")
     };
-    let big = 400 * k_big;
+    let (small, big) = (rates.small_n, 400 * k_big);
     format!(
         "
 ## What limits it
 
 - The arithmetic itself: one thread reaches, as a fraction of the compute limit above, {} at
-  N = 6400 and {} at N = {big}, without FMA (results must stay bit-identical, and a fused
+  N = {small} and {} at N = {big}, without FMA (results must stay bit-identical, and a fused
   multiply-add rounds once where the reference rounds twice) and with the divisions of each
   pair's `PAIR_COST` that cannot be replaced by a multiplication by a reciprocal for the same
   reason. The limits themselves are {} pairs per second per core.
-- Threads: the whole pool ({threads} threads) over one thread gives {} at N = 6400 and {} at
+- Threads: the whole pool ({threads} threads) over one thread gives {} at N = {small} and {} at
   N = {big} (below N = {} loops stay serial: waking a thread costs more than the work).
 ",
         list(&|m, l| m[0] / l, ""),

@@ -17,7 +17,7 @@ use std::path::{Path, PathBuf};
 
 /// Typed-in numbers left in set-up prose outside the conclusions, when this test was written:
 /// it may only fall.
-const SETUP_PROSE_BASELINE: usize = 260;
+const SETUP_PROSE_BASELINE: usize = 185;
 
 /// The words after which a number is a citation.
 const CITING: [&str; 13] = [
@@ -38,7 +38,11 @@ fn literals(src: &str) -> Vec<(String, String)> {
     let mut function = String::new();
     let mut i = 0;
     while i < b.len() {
-        if src[i..].starts_with("//") {
+        if src[i..].starts_with("\n}") {
+            // the end of a top-level item: what follows is in no function until the next `fn`
+            function.clear();
+            i += 2;
+        } else if src[i..].starts_with("//") {
             i += src[i..].find('\n').unwrap_or(src.len() - i);
         } else if src[i..].starts_with("fn ") && (i == 0 || !b[i - 1].is_ascii_alphanumeric()) {
             let name: String = src[i + 3..]
@@ -202,11 +206,19 @@ fn prose_hits() -> Vec<(String, bool, String, String)> {
     hits
 }
 
-/// Whether `n` is one of the check's limits (or one of them in percent).
+/// Whether `n` is one of the check's limits (or one of them in percent), or part of the
+/// metric's own name (`pairs_at.1e-2`).
 fn is_limit(n: &str, check: &toml::Table) -> bool {
     let Ok(v) = n.parse::<f64>() else {
         return false;
     };
+    if check
+        .get("metric")
+        .and_then(|m| m.as_str())
+        .is_some_and(|m| m.contains(n))
+    {
+        return true;
+    }
     ["min", "max"].iter().any(|k| {
         check
             .get(*k)

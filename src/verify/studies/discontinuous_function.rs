@@ -422,7 +422,7 @@ fn reading(r: &Report, p: &Params, split: &Option<ErrorSplit>) -> String {
         out.push_str(&format!(
             "at the finest N the particles within 2h of an end contribute {} of the overall L1(f) = {}, so the \
              error that stops falling is interior: the interior L1(f) = {} is the kernel's over-count on the \
-             lattice (sum dx W - 1 = {}) times the mean |f| there, {} (measured over predicted {:.3}). ",
+             lattice (the excess of sum dx W over unity, {}) times the mean |f| there, {} (measured over predicted {:.3}). ",
             sci(s.near_ends),
             sci(s.overall),
             sci(s.interior),

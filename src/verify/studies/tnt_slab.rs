@@ -786,7 +786,7 @@ fn fluctuation_section(s: &Study, r: &mut Report) {
     r.push(&format!(
         "## Fluctuation over time\n\nThe fluctuation behind the front (as in the main table) of each GSPM \
          form over SPH's, N = {}, at {} times from {} to {} us: a claim that one scheme is smoother is judged \
-         over these times (median, worst, fraction of times below 1), not at one snapshot.\n\n",
+         over these times (median, worst, fraction of times smaller than SPH's), not at one snapshot.\n\n",
         s.p.particles,
         times.len(),
         us(times[0]),
@@ -1613,7 +1613,7 @@ fn reading_peak(s: &Study, m: &Metrics) -> String {
         .all(|&x| x < 0.0);
     format!(
         "- **C-J peak** at the late time: {} GPa, against {:.2} GPa (the C-J state of this JWL set), {} GPa (the \
-         weak detonation a front forced at D = {} m/s would leave) and the paper's {:.2} GPa (the gamma = 3 \
+         weak detonation a front forced at D = {} m/s would leave) and the paper's {:.2} GPa (the gamma-law \
          estimate). Behind each numerical front the pressure stays on a flat top (defined under the main table) \
          of width (relative to the exact profile's {:.2} mm) {}, with u + c - D at its middle of {} m/s: {}\n",
         m.list("peak_p_gpa", &|v| fixed(v, 2)),
@@ -1801,11 +1801,11 @@ fn reading_convergence(s: &Study, m: &Metrics) -> String {
         "- **Convergence** over the particle-number study's methods ({set}), L1 errors at t_end against dx. \
          Orders of p behind the front (95 % CI): {p_orders}. {}",
         if falling.is_empty() {
-            "No error of these methods falls measurably with N (no interval lies above 0)."
+            "No error of these methods falls measurably with N (no interval is wholly positive)."
                 .to_string()
         } else {
             format!(
-                "Errors that fall measurably with N (the interval lies above 0): {}.",
+                "Errors that fall measurably with N (the interval is wholly positive): {}.",
                 falling.join("; ")
             )
         }
@@ -1850,7 +1850,7 @@ fn reading_fluctuation(s: &Study, m: &Metrics) -> String {
         let n = m.g(&format!("{k}.settings"));
         let holds = m.g(&format!("{k}.holds_fraction"));
         format!(
-            "{} / SPH, {q}: median {:.3}, worst {:.3} (at {} us), below 1 at {:.0} of {:.0} times",
+            "{} / SPH, {q}: median {:.3}, worst {:.3} (at {} us), smaller than SPH's at {:.0} of {:.0} times",
             label(v),
             m.g(&format!("{k}.median")),
             m.g(&format!("{k}.worst")),
