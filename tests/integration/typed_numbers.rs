@@ -155,7 +155,7 @@ fn typed_numbers(text: &str) -> Vec<String> {
         }
         if c.is_alphabetic() {
             // a new word ends a citation until it is read whole
-            citing = citing && false;
+            citing = false;
         }
         i += 1;
     }
