@@ -37,6 +37,10 @@ use rayon::prelude::*;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 
+/// Half-width, in smoothing lengths, of the band around each exact wave that the gap is
+/// attributed to.
+const WAVE_BAND_H: f64 = 4.0;
+
 /// The study of kind `peers`.
 pub struct Peers;
 
@@ -291,8 +295,8 @@ fn convention_section(r: &mut Report, peer: &Peer, levels: &[Level]) {
     );
     r.push(&format!(
         "\nParticles are paired in position order over the window. `dm` and `dh` compare the \
-         book's written mass and smoothing length with the harness's (the book's \
-         `0.75/400.` and `0.015` are single-precision literals). The last column is what \
+         book's written mass and smoothing length with the harness's (the book's source \
+         writes both as single-precision literals). The last column is what \
          the output convention alone changes in `{}`'s own density.\n\n",
         peer.twin
     ));
@@ -335,7 +339,7 @@ fn gap_shares(l: &Level, t: f64) -> ([f64; 4], f64) {
     );
     let contact = x0 + sol.u_star() * t;
     let shock = x0 + sol.right_wave().head() * t;
-    let reach = 4.0 * l.scene.h;
+    let reach = WAVE_BAND_H * l.scene.h;
     let mut shares = [0.0; 4];
     for k in 0..xs.len() {
         let x = xs[k];
@@ -391,19 +395,19 @@ fn gap_section(r: &mut Report, peer: &Peer, levels: &[Level]) {
         ],
         &rows,
     );
-    r.push(
+    r.push(&format!(
         "\nEach particle's term `|rho - rho_exact| V / sum V` of the book's L1 minus its term of \
-         the run's, summed over the particles within 4 h of each exact wave (the nearest one) \
-         and over the rest. A density written a step `dt` early is the profile shifted back by \
-         each wave's speed times `dt`: the gap sits where the waves are.\n\n",
-    );
+         the run's, summed over the particles within {WAVE_BAND_H} h of each exact wave (the \
+         nearest one) and over the rest. A density written a step `dt` early is the profile \
+         shifted back by each wave's speed times `dt`: the gap sits where the waves are.\n\n",
+    ));
 }
 
 /// Density near the waves at the first `N`: exact, book, run and raw.
 fn profile_chart(r: &mut Report, peer: &Peer, l: &Level) {
     let window = l.scene.window(peer.t);
-    let lo = l.scene.x0 + l.exact.left_wave().head() * peer.t - 4.0 * l.scene.h;
-    let hi = l.scene.x0 + l.exact.right_wave().head() * peer.t + 4.0 * l.scene.h;
+    let lo = l.scene.x0 + l.exact.left_wave().head() * peer.t - WAVE_BAND_H * l.scene.h;
+    let hi = l.scene.x0 + l.exact.right_wave().head() * peer.t + WAVE_BAND_H * l.scene.h;
     let (lo, hi) = (lo.max(window.0), hi.min(window.1));
     let dense: Vec<f64> = (0..=800)
         .map(|k| lo + (hi - lo) * k as f64 / 800.0)
@@ -487,7 +491,7 @@ fn findings(r: &mut Report, peer: &Peer, levels: &[Level]) {
            half-step e.\n\
          - So what makes the numbers differ is the output convention, not the scheme: the \
            density written a step `dt` early is the profile displaced by the wave speeds times \
-           `dt`, and the particles within 4 h of the rarefaction, the contact and the shock carry \
+           `dt`, and the particles within {WAVE_BAND_H} h of the rarefaction, the contact and the shock carry \
            {waves} of the gap. Where the gap is small, the regions' shares have opposite signs \
            (the displacement adds error at one wave and removes it at another), so a share there \
            is not a fraction of a whole.\n\n",
