@@ -30,6 +30,11 @@
 
 #![warn(missing_docs)]
 
+#[path = "exact_side.rs"]
+mod side;
+
+use side::Side;
+
 /// Relative change between Newton iterates of the star pressure below which the iteration
 /// stops (Toro eq. 4.44, with a far tighter tolerance than his `1e-6`).
 const PRESSURE_TOLERANCE: f64 = 1e-14;
@@ -76,12 +81,13 @@ impl GasState {
         self.rho == 0.0 && self.p == 0.0
     }
 
-    /// Ideal-gas sound speed `c = sqrt(gamma p / rho)`; `0` for a vacuum side.
+    /// Ideal-gas sound speed `c = sqrt(gamma p / rho)`; `0` for a vacuum side. Formed so that
+    /// it is finite whenever `c` is, even where `gamma p / rho` is not.
     pub fn sound_speed(&self) -> f64 {
         if self.is_vacuum() {
             0.0
         } else {
-            (self.gamma * self.p / self.rho).sqrt()
+            side::sound_speed(self.gamma, self.p, self.rho)
         }
     }
 }
@@ -143,10 +149,10 @@ pub enum RiemannError {
     /// Both sides are vacuum: there is no gas, hence no Riemann problem.
     #[error("invalid Riemann problem: both sides are vacuum (rho = p = 0)")]
     BothVacuum,
-    /// The star-pressure iteration found no finite root within its iteration budget.
+    /// The star-pressure iteration did not reach its tolerance within its iteration budget.
     #[error(
         "star pressure did not converge after {iterations} iterations \
-         (last p = {last_pressure}, relative change {relative_change})"
+         (last p = {last_pressure:e}, relative change {relative_change:e})"
     )]
     NoConvergence {
         /// Pressure-function evaluations made.
@@ -155,6 +161,19 @@ pub enum RiemannError {
         last_pressure: f64,
         /// Relative change of the last Newton step (Toro eq. 4.44).
         relative_change: f64,
+    },
+    /// A value of the solution lies outside the normal range of `f64` (it overflows, or it is
+    /// nonzero but below the smallest normal number), so it cannot be given to the solver's
+    /// tolerance.
+    #[error(
+        "the {quantity} of this Riemann problem lies outside the normal range of f64 \
+         (magnitudes 2.2e-308 to 1.8e308; it evaluates to {value:e}), so no answer is given"
+    )]
+    Unrepresentable {
+        /// Name of the quantity (`"star pressure p*"`, `"left star density"`, ...).
+        quantity: &'static str,
+        /// The value it evaluated to (0, subnormal or infinite).
+        value: f64,
     },
 }
 
@@ -207,161 +226,6 @@ impl Wave {
                 head: -head,
                 tail: -tail,
             },
-        }
-    }
-}
-
-/// One side's gas, validated, in the frame where it is the left side: the right side is stored
-/// mirrored (`u -> -u`), so Toro's left-side formulas serve both sides.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Side {
-    rho: f64,
-    u: f64,
-    p: f64,
-    gamma: f64,
-    /// Sound speed `c = sqrt(gamma p / rho)`, `0` for vacuum.
-    c: f64,
-}
-
-impl Side {
-    /// Validate `state` (named `side` in errors) and store it, mirrored if `mirrored`.
-    fn validated(
-        state: GasState,
-        side: &'static str,
-        mirrored: bool,
-    ) -> Result<Self, RiemannError> {
-        const POSITIVE: &str = "finite and > 0, or rho = p = 0 together for a vacuum side";
-        let invalid = |quantity, value, requirement| RiemannError::InvalidState {
-            side,
-            quantity,
-            value,
-            requirement,
-        };
-        let GasState { rho, u, p, gamma } = state;
-        if !(gamma.is_finite() && gamma > 1.0) {
-            return Err(invalid("gamma", gamma, "finite and > 1"));
-        }
-        if !u.is_finite() {
-            return Err(invalid("u", u, "finite"));
-        }
-        if !(rho.is_finite() && rho >= 0.0) || (rho == 0.0 && p != 0.0) {
-            return Err(invalid("rho", rho, POSITIVE));
-        }
-        if !(p.is_finite() && p >= 0.0) || (p == 0.0 && rho != 0.0) {
-            return Err(invalid("p", p, POSITIVE));
-        }
-        let c = state.sound_speed();
-        if !c.is_finite() || (c == 0.0 && !state.is_vacuum()) {
-            return Err(invalid(
-                "sound speed",
-                c,
-                "finite and > 0 (p / rho is out of range)",
-            ));
-        }
-        Ok(Self {
-            rho,
-            u: if mirrored { -u } else { u },
-            p,
-            gamma,
-            c,
-        })
-    }
-
-    fn is_vacuum(&self) -> bool {
-        self.rho == 0.0
-    }
-
-    /// The state as primitive values (in this side's frame).
-    fn primitive(&self) -> Primitive {
-        Primitive {
-            rho: self.rho,
-            u: self.u,
-            p: self.p,
-        }
-    }
-
-    /// Exponent `z = (gamma - 1) / (2 gamma)` of the isentropic pressure ratio.
-    fn z(&self) -> f64 {
-        (self.gamma - 1.0) / (2.0 * self.gamma)
-    }
-
-    /// `2 c / (gamma - 1)`: the velocity gained by a rarefaction to zero pressure, i.e. the
-    /// distance from `u` to the vacuum front (Toro section 4.6).
-    fn escape_speed(&self) -> f64 {
-        2.0 * self.c / (self.gamma - 1.0)
-    }
-
-    /// `sqrt(A / (p + B))` with `A = 2 / ((gamma + 1) rho)`, `B = (gamma - 1) p_K / (gamma + 1)`
-    /// (Toro eq. 4.8; `g_K` of eq. 4.48).
-    fn shock_coefficient(&self, p: f64) -> f64 {
-        let a = 2.0 / ((self.gamma + 1.0) * self.rho);
-        let b = (self.gamma - 1.0) / (self.gamma + 1.0) * self.p;
-        (a / (p + b)).sqrt()
-    }
-
-    /// `f_K(p)`, `f_K'(p)` and `f_K''(p)`: Toro eqs. (4.6)-(4.7) and (4.37), differentiated
-    /// once more. Shock branch for `p > p_K`, rarefaction branch otherwise.
-    fn pressure_function(&self, p: f64) -> (f64, f64, f64) {
-        if p > self.p {
-            let b = (self.gamma - 1.0) / (self.gamma + 1.0) * self.p;
-            let q = self.shock_coefficient(p);
-            let jump = p - self.p;
-            let d2f = -q * (p + 4.0 * b + 3.0 * self.p) / (4.0 * (p + b) * (p + b));
-            (jump * q, q * (1.0 - 0.5 * jump / (b + p)), d2f)
-        } else {
-            let ratio = p / self.p;
-            let exponent = -(self.gamma + 1.0) / (2.0 * self.gamma);
-            let df = ratio.powf(exponent) / (self.rho * self.c);
-            (
-                self.escape_speed() * (ratio.powf(self.z()) - 1.0),
-                df,
-                exponent * df / p,
-            )
-        }
-    }
-
-    /// Star density on this side: Toro eq. (4.50) behind a shock, (4.53) behind a rarefaction.
-    fn star_density(&self, p_star: f64) -> f64 {
-        let ratio = p_star / self.p;
-        if p_star > self.p {
-            let g = (self.gamma - 1.0) / (self.gamma + 1.0);
-            self.rho * (ratio + g) / (g * ratio + 1.0)
-        } else {
-            self.rho * ratio.powf(1.0 / self.gamma)
-        }
-    }
-
-    /// The wave on this side: shock speed (4.52), or fan head and tail (4.54)-(4.55); with
-    /// `p_star = 0` the tail is the vacuum front `u + 2c / (gamma - 1)` (Toro section 4.6).
-    fn wave(&self, p_star: f64, u_star: f64) -> Wave {
-        let ratio = p_star / self.p;
-        if p_star > self.p {
-            let g = self.gamma;
-            let mach = ((g + 1.0) / (2.0 * g) * ratio + (g - 1.0) / (2.0 * g)).sqrt();
-            Wave::Shock {
-                speed: self.u - self.c * mach,
-            }
-        } else {
-            let tail = if p_star > 0.0 {
-                u_star - self.c * ratio.powf(self.z())
-            } else {
-                self.u + self.escape_speed()
-            };
-            Wave::Rarefaction {
-                head: self.u - self.c,
-                tail,
-            }
-        }
-    }
-
-    /// Inside the rarefaction fan: Toro eq. (4.56). Clamped at the vacuum front.
-    fn fan(&self, xi: f64) -> Primitive {
-        let g = self.gamma;
-        let base = (2.0 / (g + 1.0) + (g - 1.0) / ((g + 1.0) * self.c) * (self.u - xi)).max(0.0);
-        Primitive {
-            rho: self.rho * base.powf(2.0 / (g - 1.0)),
-            u: 2.0 / (g + 1.0) * (self.c + 0.5 * (g - 1.0) * self.u + xi),
-            p: self.p * base.powf(2.0 * g / (g - 1.0)),
         }
     }
 }
@@ -552,38 +416,15 @@ impl RiemannSolution {
 /// Solve the Riemann problem with initial data `left` for `x < x0` and `right` for `x > x0`.
 ///
 /// Either side (not both) may be an explicit vacuum (`rho = p = 0`). Errors name the invalid
-/// value; a valid problem only fails if the iteration breaks down in extreme floating-point
-/// ranges ([`RiemannError::NoConvergence`]).
+/// value. A valid problem fails only where its answer cannot be given in `f64` to the solver's
+/// tolerance: a star pressure, star density or wave speed outside the normal range
+/// ([`RiemannError::Unrepresentable`]), or an iteration that does not reach its tolerance
+/// ([`RiemannError::NoConvergence`]). Every value of a returned solution is finite.
 pub fn solve(left: GasState, right: GasState) -> Result<RiemannSolution, RiemannError> {
     let l = Side::validated(left, "left", false)?;
     let r = Side::validated(right, "right", true)?;
-    let (p_star, u_star, iterations) = match (l.is_vacuum(), r.is_vacuum()) {
-        (true, true) => return Err(RiemannError::BothVacuum),
-        // Toro section 4.6.1: a left fan ends at the vacuum front u_L + 2 c_L / (gamma_L - 1).
-        (false, true) => (0.0, left.u + l.escape_speed(), 0),
-        // Toro section 4.6.2: the mirror image.
-        (true, false) => (0.0, right.u - r.escape_speed(), 0),
-        (false, false) => {
-            let du = right.u - left.u;
-            let (p, iterations) = if du >= l.escape_speed() + r.escape_speed() {
-                // Pressure positivity condition (4.82) violated: generated vacuum (4.6.3).
-                (0.0, 0)
-            } else {
-                star_pressure(&l, &r, du)?
-            };
-            let (fl, ..) = l.pressure_function(p);
-            let (fr, ..) = r.pressure_function(p);
-            (p, 0.5 * (left.u + right.u) + 0.5 * (fr - fl), iterations) // eq. (4.9)
-        }
-    };
-    if !(p_star.is_finite() && u_star.is_finite()) {
-        return Err(RiemannError::NoConvergence {
-            iterations,
-            last_pressure: p_star,
-            relative_change: f64::NAN,
-        });
-    }
-    Ok(RiemannSolution {
+    let (p_star, u_star, iterations) = star_state(&l, &r)?;
+    let solution = RiemannSolution {
         left_state: left,
         right_state: right,
         left: Half::new(l, p_star, u_star),
@@ -591,7 +432,82 @@ pub fn solve(left: GasState, right: GasState) -> Result<RiemannSolution, Riemann
         p_star,
         u_star,
         iterations,
+    };
+    solution.check_representable()?;
+    Ok(solution)
+}
+
+/// `(p*, u*, iterations)` for two validated sides (the right one mirrored).
+fn star_state(l: &Side, r: &Side) -> Result<(f64, f64, usize), RiemannError> {
+    Ok(match (l.is_vacuum(), r.is_vacuum()) {
+        (true, true) => return Err(RiemannError::BothVacuum),
+        // Toro section 4.6.1: a left fan ends at the vacuum front u_L + 2 c_L / (gamma_L - 1).
+        (false, true) => (0.0, l.u + l.escape, 0),
+        // Toro section 4.6.2: the mirror image.
+        (true, false) => (0.0, -(r.u + r.escape), 0),
+        (false, false) => {
+            let du = -r.u - l.u;
+            let (p, iterations) = if du >= l.escape + r.escape {
+                // Pressure positivity condition (4.82) violated: generated vacuum (4.6.3).
+                (0.0, 0)
+            } else {
+                star_pressure(l, r, du)?
+            };
+            (p, star_velocity(l, r, du, p), iterations)
+        }
     })
+}
+
+/// `u*` by Toro's eq. (4.9), `(u_L + u_R) / 2 + (f_R - f_L) / 2`, plus the first-order
+/// correction for the residual `f = f_L + f_R + du` that rounding `p*` leaves:
+/// `f (F'_L - F'_R) / (2 (F'_L + F'_R))`, with `F'_K = p f_K'`. It weights `u_L - f_L` and
+/// `u_R + f_R` by the other side's `F'`, so an error in `p*` cancels to first order. It matters
+/// where one side's `f_K` changes by more than `u*` within one unit in the last place of `p*`
+/// (a very high pressure driving a light gas); elsewhere it is below the rounding of `u*`.
+fn star_velocity(l: &Side, r: &Side, du: f64, p: f64) -> f64 {
+    let (fl, dfl, _) = l.pressure_function(p);
+    let (fr, dfr, _) = r.pressure_function(p);
+    let u_star = 0.5 * (l.u - r.u) + 0.5 * (fr - fl); // eq. (4.9)
+    let weight = (dfl - dfr) / (dfl + dfr);
+    if weight.is_finite() {
+        u_star + 0.5 * (fl + fr + du) * weight
+    } else {
+        u_star // p* = 0: both derivatives vanish
+    }
+}
+
+impl RiemannSolution {
+    /// [`RiemannError::Unrepresentable`] for the first star value or wave speed outside the
+    /// normal range of `f64` (`p*` and the star densities may be exactly 0 with a vacuum).
+    fn check_representable(&self) -> Result<(), RiemannError> {
+        let vacuum = self.p_star == 0.0;
+        let star = |value: f64| (vacuum && value == 0.0) || (!vacuum && value.is_normal());
+        let speeds = [self.left_wave(), self.right_wave()]
+            .into_iter()
+            .flat_map(|wave| [wave.head(), wave.tail()]);
+        let checks = [
+            ("star pressure p*", self.p_star, star(self.p_star)),
+            ("star velocity u*", self.u_star, self.u_star.is_finite()),
+            (
+                "left star density",
+                self.rho_star_left(),
+                star(self.rho_star_left()),
+            ),
+            (
+                "right star density",
+                self.rho_star_right(),
+                star(self.rho_star_right()),
+            ),
+        ]
+        .into_iter()
+        .chain(speeds.map(|speed| ("wave speed", speed, speed.is_finite())));
+        for (quantity, value, fine) in checks {
+            if !fine {
+                return Err(RiemannError::Unrepresentable { quantity, value });
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Root of `f(p) = f_L(p) + f_R(p) + du` (Toro eq. 4.5) for two non-vacuum sides with
@@ -611,24 +527,34 @@ pub fn solve(left: GasState, right: GasState) -> Result<RiemannSolution, Riemann
 ///   vacuum or with very unequal gammas, where Toro's step in `p` crawls.
 /// * A step leaving the bracket is replaced by a geometric bisection (or by `hi` while `lo = 0`).
 ///
+/// Each side evaluates `f` and its derivatives in `ln p` in its own dimensionless variables
+/// (`exact_side.rs`), so the iteration is the same for any scaling of the states.
+///
 /// Stops on a relative change below [`PRESSURE_TOLERANCE`] (Toro eq. 4.44), or on a residual at
-/// the rounding level. Returns 0 when `p*` is below the smallest positive `f64` (numerically a
-/// vacuum).
+/// the rounding level; [`RiemannError::Unrepresentable`] when the bracket shows `p*` below the
+/// smallest normal `f64`.
 fn star_pressure(l: &Side, r: &Side, du: f64) -> Result<(f64, usize), RiemannError> {
     // Both sides on the rarefaction branch; summed symmetrically, like every left-right pair.
-    let f_zero = du - (l.escape_speed() + r.escape_speed());
+    let f_zero = du - (l.escape + r.escape);
     let mut p = initial_guess(l, r, du);
     let (mut lo, mut hi) = (0.0_f64, f64::MAX);
     let mut change = f64::NAN;
     for iteration in 1..=MAX_ITERATIONS {
         let (fl, dfl, d2fl) = l.pressure_function(p);
         let (fr, dfr, d2fr) = r.pressure_function(p);
+        // f, and p f' and p (p f')', its derivatives in ln p.
         let (f, df, d2f) = (fl + fr + du, dfl + dfr, d2fl + d2fr);
+        if !(f.is_finite() && df.is_finite() && d2f.is_finite()) {
+            // Overflow: f is increasing, so p is above p*; bisect (in ln p) below it.
+            hi = hi.min(p);
+            p = lo.max(f64::MIN_POSITIVE).sqrt() * hi.sqrt();
+            continue;
+        }
         if f.abs() <= ROUNDING_FLOOR * (fl.abs() + fr.abs() + du.abs()) {
             return Ok((p, iteration));
         }
         // Newton's step in ln p is -t.
-        let t = f / (p * df);
+        let t = f / df;
         if f < 0.0 {
             lo = lo.max(p);
         } else {
@@ -636,10 +562,13 @@ fn star_pressure(l: &Side, r: &Side, du: f64) -> Result<(f64, usize), RiemannErr
         }
         lo = lo.max(p * (1.0 - t)); // tangent in p
         hi = hi.min(p * (-t).exp()); // tangent in ln p
-        if hi == 0.0 {
-            return Ok((0.0, iteration)); // p* underflows
+        if hi < f64::MIN_POSITIVE {
+            return Err(RiemannError::Unrepresentable {
+                quantity: "star pressure p*",
+                value: hi,
+            });
         }
-        let zeta = (1.0 + p * d2f / df).clamp(0.0, 1.0);
+        let zeta = (d2f / df).clamp(0.0, 1.0);
         let newton = if zeta > 0.0 {
             p * ((-zeta * t).ln_1p() / zeta).exp()
         } else {
@@ -695,7 +624,7 @@ fn initial_guess(l: &Side, r: &Side, du: f64) -> f64 {
 /// many decades low when the gammas are very different).
 fn two_rarefaction_guess(l: &Side, r: &Side, du: f64) -> f64 {
     let z = l.z().min(r.z());
-    let (al, ar) = (l.escape_speed(), r.escape_speed());
+    let (al, ar) = (l.escape, r.escape);
     ((al + ar - du) / (al / l.p.powf(z) + ar / r.p.powf(z))).powf(1.0 / z)
 }
 

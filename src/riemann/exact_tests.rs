@@ -320,7 +320,15 @@ fn invalid_states_are_rejected_naming_the_value() {
     assert_eq!(rejected(gas(1.0, 0.0, 0.0), ok).1, "p");
     assert_eq!(rejected(gas(1.0, 0.0, -2.0), ok).1, "p");
     assert_eq!(rejected(gas(f64::INFINITY, 0.0, 1.0), ok).1, "rho");
-    assert_eq!(rejected(gas(1e-300, 0.0, 1e300), ok).1, "sound speed");
+    // c = sqrt(1e17 * 1e600) overflows; c = 1e300 is finite, but 2c / (gamma - 1) is not.
+    let (_, quantity, message) = rejected(GasState::new(1e-300, 0.0, 1e300, 1e17), ok);
+    assert_eq!(quantity, "sound speed");
+    assert!(message.contains("sound speed = inf"), "{message}");
+    let (_, quantity, message) = rejected(ok, GasState::new(1e-300, 0.0, 1e300, 1.0 + 1e-12));
+    assert!(quantity.starts_with("escape speed"), "{quantity}");
+    assert!(message.contains("= inf"), "{message}");
+    // c = sqrt(1.4 * 1e600) = 1.18e300 is finite although gamma p / rho is not: accepted.
+    assert!(solve(gas(1e-300, 0.0, 1e300), ok).is_ok());
 }
 
 // ---- global conservation ---------------------------------------------------------------
@@ -448,7 +456,7 @@ fn gas_state() -> impl Strategy<Value = GasState> {
         .prop_map(|(rho, u, p, gamma)| GasState { rho, u, p, gamma })
 }
 
-fn relative(a: f64, b: f64) -> f64 {
+pub(super) fn relative(a: f64, b: f64) -> f64 {
     if a == b {
         0.0
     } else {
@@ -456,31 +464,67 @@ fn relative(a: f64, b: f64) -> f64 {
     }
 }
 
-/// Largest relative mismatch of the mass, momentum and energy fluxes through a shock at
-/// `speed` between `ahead` and `behind` (Rankine-Hugoniot in the shock frame).
-fn rankine_hugoniot_residual(ahead: Primitive, behind: Primitive, gamma: f64, speed: f64) -> f64 {
+/// `ln(a / b)`: of the quotient where it is a normal number, else the difference of logarithms.
+pub(super) fn ln_ratio(a: f64, b: f64) -> f64 {
+    let q = a / b;
+    if q.is_normal() {
+        q.ln()
+    } else {
+        a.ln() - b.ln()
+    }
+}
+
+/// `2c / (gamma - 1)` of a sampled state, with `c = sqrt(gamma) sqrt(p) / sqrt(rho)` (finite
+/// for any normal `p` and `rho`).
+fn escape_speed(w: Primitive, gamma: f64) -> f64 {
+    2.0 * gamma.sqrt() * (w.p.sqrt() / w.rho.sqrt()) / (gamma - 1.0)
+}
+
+/// Largest mismatch of the mass, momentum and energy fluxes through a shock at `speed` between
+/// `ahead` and `behind` (Rankine-Hugoniot in the shock frame), relative to the magnitudes the
+/// reported values carry (a velocity `u - speed` known only to the rounding of `|u| + |speed|`).
+///
+/// Computed in units of the `behind` state (`rho_b`, `p_b`, `sqrt(p_b / rho_b)`), where every
+/// ratio is bounded across a shock, so no scale of the states overflows.
+pub(super) fn rankine_hugoniot_residual(
+    ahead: Primitive,
+    behind: Primitive,
+    gamma: f64,
+    speed: f64,
+) -> f64 {
+    let unit = behind.p.sqrt() / behind.rho.sqrt();
+    // [flux, magnitude] of mass, momentum, energy.
     let fluxes = |w: Primitive| {
-        let v = w.u - speed;
-        let m = w.rho * v;
+        let (rho, p) = (w.rho / behind.rho, w.p / behind.p);
+        let (v, size) = ((w.u - speed) / unit, (w.u.abs() + speed.abs()) / unit);
+        let h = gamma / (gamma - 1.0) * p / rho;
+        let m = rho * v;
         [
-            m,
-            m * v + w.p,
-            m * (gamma / (gamma - 1.0) * w.p / w.rho + 0.5 * v * v),
+            [m, rho * size],
+            [m * v + p, rho * v.abs() * size + p],
+            [m * (h + 0.5 * v * v), rho * size * (h + 1.5 * v * v)],
         ]
     };
     let (a, b) = (fluxes(ahead), fluxes(behind));
-    (0..3).map(|k| relative(a[k], b[k])).fold(0.0, f64::max)
+    (0..3)
+        .map(|k| (a[k][0] - b[k][0]).abs() / (a[k][1] + b[k][1]))
+        .fold(0.0, f64::max)
 }
 
-/// Largest relative change of the entropy `p / rho^gamma` and of the Riemann invariant
-/// `u + sign 2c / (gamma - 1)` between `ahead` and `behind`.
-fn isentropic_residual(ahead: Primitive, behind: Primitive, gamma: f64, sign: f64) -> f64 {
-    let entropy = |w: Primitive| w.p / w.rho.powf(gamma);
-    let speed = |w: Primitive| 2.0 * (gamma * w.p / w.rho).sqrt() / (gamma - 1.0);
-    let invariant = |w: Primitive| w.u + sign * speed(w);
-    let scale = (ahead.u.abs() + speed(ahead)).max(behind.u.abs() + speed(behind));
-    relative(entropy(ahead), entropy(behind))
-        .max((invariant(ahead) - invariant(behind)).abs() / scale)
+/// Largest change of the entropy (`|ln(s_b / s_a)|` for `s = p / rho^gamma`, a relative change)
+/// and of the Riemann invariant `u + sign 2c / (gamma - 1)` (relative to `|u| + 2c/(gamma-1)`)
+/// between `ahead` and `behind`, formed without `rho^gamma` or `c^2`.
+pub(super) fn isentropic_residual(
+    ahead: Primitive,
+    behind: Primitive,
+    gamma: f64,
+    sign: f64,
+) -> f64 {
+    let entropy = (ln_ratio(behind.p, ahead.p) - gamma * ln_ratio(behind.rho, ahead.rho)).abs();
+    let invariant = |w: Primitive| w.u + sign * escape_speed(w, gamma);
+    let scale = |w: Primitive| w.u.abs() + escape_speed(w, gamma);
+    let change = (invariant(ahead) - invariant(behind)).abs();
+    entropy.max(change / scale(ahead).max(scale(behind)))
 }
 
 /// (Rankine-Hugoniot residual, isentropic residual) of both waves; also checks that `p` and
@@ -660,19 +704,42 @@ proptest! {
     }
 
     #[test]
-    fn pressure_function_derivatives_match_finite_differences(
+    fn pressure_function_derivatives_in_ln_p_match_finite_differences(
         state in gas_state(),
         log_p in -4.0..4.0f64,
     ) {
         let side = side_of(state)?;
         let p = state.p * 10f64.powf(log_p);
         prop_assume!((p / state.p - 1.0).abs() > 1e-3); // the branches meet at p_K
-        let h = 1e-5 * p;
+        // Central differences in ln p with step h: F(p e^h) - F(p e^-h) over 2h.
+        let h = 1e-5_f64;
         let (_, df, d2f) = side.pressure_function(p);
-        let (f_minus, df_minus, _) = side.pressure_function(p - h);
-        let (f_plus, df_plus, _) = side.pressure_function(p + h);
-        prop_assert!(relative((f_plus - f_minus) / (2.0 * h), df) < 1e-7, "f' = {}", df);
-        prop_assert!(relative((df_plus - df_minus) / (2.0 * h), d2f) < 1e-6, "f'' = {}", d2f);
+        let (f_minus, df_minus, _) = side.pressure_function(p * (-h).exp());
+        let (f_plus, df_plus, _) = side.pressure_function(p * h.exp());
+        prop_assert!(relative((f_plus - f_minus) / (2.0 * h), df) < 1e-7, "p f' = {}", df);
+        prop_assert!(relative((df_plus - df_minus) / (2.0 * h), d2f) < 1e-6, "(p f')' = {}", d2f);
+    }
+
+    #[test]
+    fn pressure_function_equals_toros_printed_form(
+        state in gas_state(),
+        log_p in -6.0..6.0f64,
+    ) {
+        // Toro eqs. (4.6)-(4.7) as printed, for ordinary states where nothing overflows.
+        let side = side_of(state)?;
+        let GasState { rho, p: pk, gamma: g, .. } = state;
+        let p = pk * 10f64.powf(log_p);
+        let toro = if p > pk {
+            let (a, b) = (2.0 / ((g + 1.0) * rho), (g - 1.0) / (g + 1.0) * pk);
+            (p - pk) * (a / (p + b)).sqrt()
+        } else {
+            let c = (g * pk / rho).sqrt();
+            2.0 * c / (g - 1.0) * ((p / pk).powf((g - 1.0) / (2.0 * g)) - 1.0)
+        };
+        let (f, ..) = side.pressure_function(p);
+        // The printed rarefaction form cancels near p = p_K: compare with its own rounding.
+        let tolerance = 1e-13 * toro.abs() + 4.0 * f64::EPSILON * 2.0 * side.escape;
+        prop_assert!((f - toro).abs() <= tolerance, "f = {}, Toro's form {}", f, toro);
     }
 
     #[test]
@@ -682,6 +749,10 @@ proptest! {
         vacuum in vacuum_side(),
     ) {
         let (left, right) = with_vacuum(left, right, vacuum);
+        let solution = solve(left, right);
+        // Near vacuum with gamma close to 1, p* can be below 1e-308 (e.g. 2.1e-386, checked
+        // with an independent 50-digit solver): that is refused, never answered.
+        prop_assume!(!matches!(solution, Err(RiemannError::Unrepresentable { .. })));
         let s = solve_case(left, right)?;
         prop_assert!(s.iterations() <= 30, "{} iterations", s.iterations());
         let (smin, smax) = s.extreme_speeds();
