@@ -33,7 +33,7 @@
 #[path = "exact_side.rs"]
 mod side;
 
-use side::Side;
+use side::{Side, times_power};
 
 /// Relative change between Newton iterates of the star pressure below which the iteration
 /// stops (Toro eq. 4.44, with a far tighter tolerance than his `1e-6`).
@@ -453,26 +453,27 @@ fn star_state(l: &Side, r: &Side) -> Result<(f64, f64, usize), RiemannError> {
             } else {
                 star_pressure(l, r, du)?
             };
-            (p, star_velocity(l, r, du, p), iterations)
+            (p, star_velocity(l, r, p), iterations)
         }
     })
 }
 
-/// `u*` by Toro's eq. (4.9), `(u_L + u_R) / 2 + (f_R - f_L) / 2`, plus the first-order
-/// correction for the residual `f = f_L + f_R + du` that rounding `p*` leaves:
-/// `f (F'_L - F'_R) / (2 (F'_L + F'_R))`, with `F'_K = p f_K'`. It weights `u_L - f_L` and
-/// `u_R + f_R` by the other side's `F'`, so an error in `p*` cancels to first order. It matters
-/// where one side's `f_K` changes by more than `u*` within one unit in the last place of `p*`
-/// (a very high pressure driving a light gas); elsewhere it is below the rounding of `u*`.
-fn star_velocity(l: &Side, r: &Side, du: f64, p: f64) -> f64 {
+/// `u*` from the two sides' relations `u* = u_L - f_L(p*)` and `u* = u_R + f_R(p*)` (Toro
+/// eq. 4.9 averages them), weighted by the other side's slope `F'_K = p f_K'`:
+/// `u* = (F'_R (u_L - f_L) + F'_L (u_R + f_R)) / (F'_L + F'_R)`, formed as the flatter side's
+/// value plus its share of the difference. An error in `p*` cancels to first order, and so does
+/// the rounding of a side whose `u_K` and `f_K` nearly cancel (a very fast light gas stopped by
+/// a heavy one); where `p*` is converged to rounding this equals eq. (4.9) to rounding.
+fn star_velocity(l: &Side, r: &Side, p: f64) -> f64 {
     let (fl, dfl, _) = l.pressure_function(p);
     let (fr, dfr, _) = r.pressure_function(p);
-    let u_star = 0.5 * (l.u - r.u) + 0.5 * (fr - fl); // eq. (4.9)
-    let weight = (dfl - dfr) / (dfl + dfr);
-    if weight.is_finite() {
-        u_star + 0.5 * (fl + fr + du) * weight
+    let (from_left, from_right) = (l.u - fl, -r.u + fr);
+    if p == 0.0 {
+        0.5 * (from_left + from_right) // eq. (4.9) at p = 0: the middle of a vacuum
+    } else if dfl >= dfr {
+        from_right - (from_right - from_left) * (dfr / (dfl + dfr))
     } else {
-        u_star // p* = 0: both derivatives vanish
+        from_left + (from_right - from_left) * (dfl / (dfl + dfr))
     }
 }
 
@@ -561,7 +562,7 @@ fn star_pressure(l: &Side, r: &Side, du: f64) -> Result<(f64, usize), RiemannErr
             hi = hi.min(p).min(p * (f_zero / (f_zero - f))); // chord from (0, f(0))
         }
         lo = lo.max(p * (1.0 - t)); // tangent in p
-        hi = hi.min(p * (-t).exp()); // tangent in ln p
+        hi = hi.min(times_exp(p, -t)); // tangent in ln p
         if hi < f64::MIN_POSITIVE {
             return Err(RiemannError::Unrepresentable {
                 quantity: "star pressure p*",
@@ -570,9 +571,9 @@ fn star_pressure(l: &Side, r: &Side, du: f64) -> Result<(f64, usize), RiemannErr
         }
         let zeta = (d2f / df).clamp(0.0, 1.0);
         let newton = if zeta > 0.0 {
-            p * ((-zeta * t).ln_1p() / zeta).exp()
+            times_exp(p, (-zeta * t).ln_1p() / zeta)
         } else {
-            p * (-t).exp()
+            times_exp(p, -t)
         };
         // `newton == p`: the step is below the resolution of `p`.
         let next = if newton == p || (lo < newton && newton < hi) {
@@ -593,6 +594,11 @@ fn star_pressure(l: &Side, r: &Side, du: f64) -> Result<(f64, usize), RiemannErr
         last_pressure: p,
         relative_change: change,
     })
+}
+
+/// `p e^x`, also where `e^x` alone underflows (a step of more than 708 in `ln p`).
+fn times_exp(p: f64, x: f64) -> f64 {
+    times_power(p, x.exp(), || x)
 }
 
 /// Toro's adaptive initial guess (section 4.3.2): PVRS (eq. 4.47) when the pressures are close
@@ -637,3 +643,7 @@ fn two_shock_guess(l: &Side, r: &Side, du: f64, p0: f64) -> f64 {
 #[cfg(test)]
 #[path = "exact_tests.rs"]
 mod tests;
+
+#[cfg(test)]
+#[path = "exact_extreme_tests.rs"]
+mod extreme_tests;

@@ -171,28 +171,24 @@ impl Side {
                 scale * (0.25 + (0.5 * beta - 0.25) * v + beta * (beta + 0.5) * v * v) / (s * s);
             (scale * ((p - self.p) / p), first, second)
         } else {
-            let power = (self.z() * self.log_ratio(p)).exp_m1();
-            let first = self.c / self.gamma * (1.0 + power);
-            (self.escape * power, first, self.z() * first)
+            let exponent = self.z() * self.log_ratio(p);
+            let first = self.c / self.gamma * exponent.exp();
+            (self.escape * exponent.exp_m1(), first, self.z() * first)
         }
     }
 
     /// Star density on this side: Toro eq. (4.50) behind a shock, written with `v = p_K / p*`
     /// as `rho_K (1 + beta v) / (beta + v)`, and (4.53) behind a rarefaction,
-    /// `rho_K y^(1/gamma)`; where `y^(1/gamma)` alone underflows (states more than 1e308
-    /// apart), as `exp(ln rho_K + ln y / gamma)`, whose relative accuracy is then about
-    /// `|ln y| / gamma` machine epsilons.
+    /// `rho_K y^(1/gamma)`.
     pub(super) fn star_density(&self, p_star: f64) -> f64 {
         if p_star > self.p {
             let (beta, v) = (self.beta(), self.p / p_star);
             return self.rho * (1.0 + beta * v) / (beta + v);
         }
-        let power = self.ratio_power(p_star, 1.0 / self.gamma);
-        if power.is_normal() || p_star == 0.0 {
-            self.rho * power
-        } else {
-            (self.rho.ln() + self.log_ratio(p_star) / self.gamma).exp()
-        }
+        let e = 1.0 / self.gamma;
+        times_power(self.rho, self.ratio_power(p_star, e), || {
+            e * self.log_ratio(p_star)
+        })
     }
 
     /// The wave on this side: shock speed (4.52), `u - c M` with the shock Mach number
@@ -225,10 +221,24 @@ impl Side {
     pub(super) fn fan(&self, xi: f64) -> Primitive {
         let g = self.gamma;
         let base = (2.0 / (g + 1.0) + self.beta() * ((self.u - xi) / self.c)).max(0.0);
+        let (rho_exponent, p_exponent) = (2.0 / (g - 1.0), 1.0 / self.z());
         Primitive {
-            rho: self.rho * base.powf(2.0 / (g - 1.0)),
+            rho: times_power(self.rho, base.powf(rho_exponent), || {
+                rho_exponent * base.ln()
+            }),
             u: xi + self.c * base,
-            p: self.p * base.powf(1.0 / self.z()),
+            p: times_power(self.p, base.powf(p_exponent), || p_exponent * base.ln()),
         }
+    }
+}
+
+/// `value * power` for a `power` that may underflow (or lose digits as a subnormal) where the
+/// product is normal (states more than 1e308 apart): then `exp(ln value + ln power)`, whose
+/// relative accuracy is about `|ln value| + |ln power|` machine epsilons.
+pub(super) fn times_power(value: f64, power: f64, ln_power: impl FnOnce() -> f64) -> f64 {
+    if power.is_normal() {
+        value * power
+    } else {
+        (value.ln() + ln_power()).exp()
     }
 }
