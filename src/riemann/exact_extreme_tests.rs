@@ -258,3 +258,127 @@ fn over_the_range_of_f64_every_answer_is_correct_or_an_error() {
     // Not vacuous: most cases are answered.
     assert!(t.answered >= CASES / 2, "{t:?}");
 }
+
+// ---- the cases of issue 12, item 4, against hand-derived values -------------------------
+
+/// Root of an increasing `f` on `[lo, hi]` by plain bisection (independent of the solver).
+fn bisect(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if f(mid) > 0.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+fn air(rho: f64, p: f64) -> GasState {
+    GasState::new(rho, 0.0, p, 1.4)
+}
+
+/// Left `(R, 0, R)` against right `(r, 0, r)` at rest, gamma 1.4, with `r / R` tiny: both
+/// sound speeds are `sqrt(1.4)`, the left fan runs to within `(p* / p_L)^(1/7)` of vacuum, so
+/// `u* = 2 c_L / (gamma - 1) = 2 sqrt(1.4) / 0.4` to rounding; the right shock driven at that
+/// speed into `(r, 0, r)` has, with `pi = p* / r`, `u*^2 = 35 = (pi - 1)^2 / (1.2 (pi + 1/6))`
+/// (Toro eq. 4.6 with `A = 2 / (2.4 r)`, `B = r / 6`), i.e. `pi^2 - 44 pi - 6 = 0`,
+/// `pi = 22 + sqrt(490)`; behind it `rho*R = r (pi + 1/6) / (pi / 6 + 1)` (eq. 4.50) and
+/// `ln rho*L = ln R + ln(p* / R) / 1.4` (eq. 4.53).
+#[test]
+fn a_dense_gas_expanding_into_a_near_vacuum_solves_at_any_scale() {
+    let pi = 22.0 + 490f64.sqrt();
+    for (big, small) in [(1e300, 1e-300), (1.0, 1e-200), (1e200, 1.0)] {
+        let s = match solve(air(big, big), air(small, small)) {
+            Ok(s) => s,
+            Err(e) => panic!("({big:e}) against ({small:e}): {e}"),
+        };
+        let what = |q: &str| format!("{q} for ({big:e}) against ({small:e})");
+        assert!(
+            relative(s.u_star(), 2.0 * 1.4f64.sqrt() / 0.4) < 4e-16,
+            "{}",
+            what("u*")
+        );
+        assert!(relative(s.p_star(), pi * small) < 1e-15, "{}", what("p*"));
+        let rho_right = small * (pi + 1.0 / 6.0) / (pi / 6.0 + 1.0);
+        assert!(
+            relative(s.rho_star_right(), rho_right) < 1e-15,
+            "{}",
+            what("rho*R")
+        );
+        let ln_rho_left = big.ln() + (s.p_star().ln() - big.ln()) / 1.4;
+        assert!(
+            relative(s.rho_star_left().ln(), ln_rho_left) < 1e-14,
+            "{}",
+            what("rho*L")
+        );
+        assert_eq!(s.sample(1e3), primitive(s.right_state()));
+    }
+}
+
+/// Left `(1, 0, 1e300)` against right `(1, 0, 1e-300)`, gamma 1.4: `p_R / p*` is about 1e-600,
+/// so the right shock is a strong one into cold gas, `u* = sqrt(2 p* / 2.4)` (eq. 4.6 with
+/// `B`, `p_R` negligible), `rho*R = 6` (eq. 4.50's limit `(gamma + 1) / (gamma - 1)`), speed
+/// `S = u* rho*R / (rho*R - rho_R) = 1.2 u*` (mass conservation); the left fan gives
+/// `u* = 5 c_L (1 - (p* / p_L)^(1/7))` with `c_L = sqrt(1.4e300)`. With `pi = p* / p_L`:
+/// `5 sqrt(1.4) (1 - pi^(1/7)) = sqrt(pi / 1.2)`, solved by bisection. Ahead of the shock the
+/// samples are the right state, not vacuum.
+#[test]
+fn a_strong_shock_into_cold_gas_keeps_its_density_ratio_and_the_state_ahead() {
+    let s = match solve(air(1.0, 1e300), air(1.0, 1e-300)) {
+        Ok(s) => s,
+        Err(e) => panic!("{e}"),
+    };
+    let pi = bisect(
+        |pi| (pi / 1.2).sqrt() - 5.0 * 1.4f64.sqrt() * (1.0 - pi.powf(1.0 / 7.0)),
+        0.0,
+        1.0,
+    );
+    assert!(
+        relative(s.p_star(), pi * 1e300) < 1e-14,
+        "p* = {}",
+        s.p_star()
+    );
+    let u = (pi / 1.2).sqrt() * 1e150;
+    assert!(relative(s.u_star(), u) < 1e-14, "u* = {}", s.u_star());
+    assert!(relative(s.rho_star_right(), 6.0) < 1e-15);
+    assert!(relative(s.right_wave().head(), 1.2 * u) < 1e-14);
+    for xi in [1.3 * u, 1e151, 1e200] {
+        assert_eq!(s.sample(xi), primitive(s.right_state()), "xi = {xi:e}");
+    }
+}
+
+/// Sod's states with gamma = 1e308. As gamma -> infinity, `z -> 1/2`, `beta -> 1`, and
+/// `sqrt(gamma) f_K` tends to `2 sqrt(p_K / rho_K) (sqrt(p / p_K) - 1)` on a fan and
+/// `(p - p_K) sqrt(2 / (rho_K (p + p_K)))` across a shock (eqs. 4.6-4.7; the neglected terms are
+/// of relative size 1 / gamma = 1e-308). So `p*` solves `2 (sqrt(p) - 1) + (p - 0.1) sqrt(2 /
+/// (0.125 (p + 0.1))) = 0`, `u* = 2 (1 - sqrt(p*)) / sqrt(gamma)`, and the star densities keep
+/// the initial ones (`y^(1/gamma) -> 1`, `(y + beta) / (beta y + 1) -> 1`).
+#[test]
+fn gamma_near_the_largest_f64_has_the_incompressible_limit() {
+    let gamma = 1e308;
+    let s = match solve(
+        GasState::new(1.0, 0.0, 1.0, gamma),
+        GasState::new(0.125, 0.0, 0.1, gamma),
+    ) {
+        Ok(s) => s,
+        Err(e) => panic!("{e}"),
+    };
+    let root = bisect(
+        |p| 2.0 * (p.sqrt() - 1.0) + (p - 0.1) * (2.0 / (0.125 * (p + 0.1))).sqrt(),
+        0.1,
+        1.0,
+    );
+    assert!(
+        relative(s.p_star(), root) < 1e-14,
+        "p* = {}, limit {root}",
+        s.p_star()
+    );
+    let u = 2.0 * (1.0 - root.sqrt()) / gamma.sqrt();
+    assert!(
+        relative(s.u_star(), u) < 1e-14,
+        "u* = {:e}, limit {u:e}",
+        s.u_star()
+    );
+    assert_eq!((s.rho_star_left(), s.rho_star_right()), (1.0, 0.125));
+}

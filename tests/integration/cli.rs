@@ -325,6 +325,140 @@ fn exact_riemann_negative_sample_positions() {
     assert_close(num(&samples[0], "rho"), 1.0, 1e-12, "left rho");
 }
 
+/// `gspm exact riemann ARGS`: exit 0 and its JSON, in which no value is null (a NaN or an
+/// infinity would print as null).
+fn riemann_of(args: &[&str]) -> Value {
+    let s = Scratch::new("riemann-extreme");
+    let full: Vec<&str> = ["exact", "riemann"]
+        .into_iter()
+        .chain(args.iter().copied())
+        .collect();
+    let o = gspm_in(s.path(), &full);
+    let what = describe(&full, &o);
+    assert_eq!(o.status.code(), Some(0), "{what}");
+    let text = stdout(&o);
+    assert!(!text.contains("null"), "a null in the answer\n{what}");
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("stdout is not JSON: {e}\n{what}"))
+}
+
+fn assert_relative(got: f64, want: f64, tol: f64, what: &str) {
+    assert!(
+        (got - want).abs() <= tol * want.abs(),
+        "{what}: got {got:e}, want {want:e} (relative {tol:e})"
+    );
+}
+
+/// Issue 12 item 4: this gave u* = 2.958 and rho*L = 0. The left fan runs almost to vacuum, so
+/// u* = 2 c_L / (gamma - 1) = 2 sqrt(1.4) / 0.4; the right shock at that speed into (r, 0, r)
+/// has p* / r = 22 + sqrt(490) (from u*^2 = 35 = (pi - 1)^2 / (1.2 (pi + 1/6)), Toro eq. 4.6),
+/// and rho*L = 1e300 (p* / 1e300)^(1 / 1.4) (eq. 4.53).
+#[test]
+fn exact_riemann_dense_gas_into_near_vacuum() {
+    let v = riemann_of(&["--left", "1e300,0,1e300", "--right", "1e-300,0,1e-300"]);
+    let pi = 22.0 + 490f64.sqrt();
+    assert_relative(
+        num(&v, "u_star"),
+        2.0 * 1.4f64.sqrt() / 0.4,
+        1e-15,
+        "u_star",
+    );
+    assert_relative(num(&v, "p_star"), pi * 1e-300, 1e-14, "p_star");
+    let ln_rho = 300.0 * 10f64.ln() + ((pi * 1e-300).ln() - 300.0 * 10f64.ln()) / 1.4;
+    assert_relative(
+        num(&v, "rho_star_left").ln(),
+        ln_rho,
+        1e-14,
+        "ln rho_star_left",
+    );
+}
+
+/// Issue 12 item 4: this gave rho_star_right: null, and rho = 0, u = 1e200 ahead of the shock.
+/// With p_R / p* near 1e-600 the shock is strong: rho*R = rho_R (gamma + 1) / (gamma - 1) = 6.
+#[test]
+fn exact_riemann_strong_shock_into_cold_gas() {
+    let v = riemann_of(&[
+        "--left",
+        "1,0,1e300",
+        "--right",
+        "1,0,1e-300",
+        "--t",
+        "1",
+        "--x",
+        "1e151,1e200",
+    ]);
+    assert_relative(num(&v, "rho_star_right"), 6.0, 1e-15, "rho_star_right");
+    for sample in v["samples"].as_array().expect("samples") {
+        let state = [num(sample, "rho"), num(sample, "u"), num(sample, "p")];
+        assert_eq!(state, [1.0, 0.0, 1e-300], "ahead of the shock: {sample}");
+    }
+}
+
+/// Issue 12 item 4: gamma = 1e308 gave p* = 0.1007. In the limit gamma -> infinity,
+/// sqrt(gamma) f is 2 (sqrt(p) - 1) on the left fan and (p - 0.1) sqrt(2 / (0.125 (p + 0.1)))
+/// across the right shock (eqs. 4.6-4.7 with z = 1/2, beta = 1): its root, by bisection here,
+/// is p*, and u* = 2 (1 - sqrt(p*)) / sqrt(gamma).
+#[test]
+fn exact_riemann_gamma_near_the_largest_f64() {
+    let v = riemann_of(&[
+        "--left",
+        "1,0,1",
+        "--right",
+        "0.125,0,0.1",
+        "--gamma",
+        "1e308",
+    ]);
+    let f = |p: f64| 2.0 * (p.sqrt() - 1.0) + (p - 0.1) * (2.0 / (0.125 * (p + 0.1))).sqrt();
+    let (mut lo, mut hi) = (0.1_f64, 1.0_f64);
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        *(if f(mid) > 0.0 { &mut hi } else { &mut lo }) = mid;
+    }
+    assert_relative(num(&v, "p_star"), lo, 1e-14, "p_star");
+    assert_relative(
+        num(&v, "u_star"),
+        2.0 * (1.0 - lo.sqrt()) / 1e154,
+        1e-14,
+        "u_star",
+    );
+}
+
+/// Issue 12 item 4: the first was refused ("did not converge", exit 2) while its scaled twin
+/// solved. Densities and pressures times 1e200 must give p* times 1e200, the same u*.
+#[test]
+fn exact_riemann_scaled_twins_both_solve() {
+    let small = riemann_of(&["--left", "1,0,1", "--right", "1e-200,0,1e-200"]);
+    let large = riemann_of(&["--left", "1e200,0,1e200", "--right", "1,0,1"]);
+    assert_relative(
+        num(&small, "p_star") * 1e200,
+        num(&large, "p_star"),
+        1e-15,
+        "p_star",
+    );
+    assert_relative(
+        num(&small, "u_star"),
+        num(&large, "u_star"),
+        1e-15,
+        "u_star",
+    );
+    assert_relative(num(&large, "p_star"), 22.0 + 490f64.sqrt(), 1e-15, "p_star");
+}
+
+/// Two fans that leave p* = 1e-300 (0.04)^7 = 1.6e-310 (the two-rarefaction formula, Toro
+/// eq. 4.46, exact here): below the normal range of f64, so refused, not answered.
+#[test]
+fn exact_riemann_unrepresentable_star_pressure_is_refused() {
+    let s = Scratch::new("riemann-unrepresentable");
+    let u = 0.96 * 2.0 * (1.4e-300f64).sqrt() / 0.4;
+    let (left, right) = (format!("1,{},1e-300", -u), format!("1,{u},1e-300"));
+    let args = ["exact", "riemann", "--left", &left, "--right", &right];
+    let o = gspm_in(s.path(), &args);
+    assert_bad_input(
+        &args,
+        &o,
+        &["star pressure p*", "outside the normal range of f64"],
+    );
+}
+
 // ---------------------------------------------------------------------------------------------
 // 2. gspm run: bad input
 // ---------------------------------------------------------------------------------------------
