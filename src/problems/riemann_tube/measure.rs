@@ -229,3 +229,7 @@ fn contact_width(
 pub fn exact_energy(gas: &IdealGas, p: &Primitive) -> f64 {
     quantity(p, gas, "e")
 }
+
+#[cfg(test)]
+#[path = "measure_tests.rs"]
+mod tests;
