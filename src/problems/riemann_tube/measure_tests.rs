@@ -59,8 +59,9 @@ fn close(got: f64, want: f64, what: &str) {
 /// By hand: the exact range over the envelopes is 1 - 0.5 = 0.5, so overshoot 0.02 / 0.5 =
 /// 0.04 and undershoot 0.05 / 0.5 = 0.1. The 10 %-90 % levels are 0.55 and 0.95: only the
 /// particles at -0.05 and 0.05 lie strictly between, so the contact width is 0.1. L1 is
-/// `(0.05 + 0.02 + 0.1 + 0.1) * 0.1 / 0.8 = 0.03375`, L∞ 0.1. TV of the particles is 0.07 + 0.02
-/// + 0.1 + 0.3 + 0.1 = 0.59 against 0.5 exact: excess 0.18. `v` and `p` are exact and constant:
+/// `(0.05 + 0.02 + 0.1 + 0.1) * 0.1 / 0.8 = 0.03375`, L∞ 0.1. TV of the particles is the sum of
+/// 0.07, 0.02, 0.1, 0.3 and 0.1, 0.59, against 0.5 exact: excess 0.18. `v` and `p` are exact and
+/// constant:
 /// zero error, and no range to measure excursions against (NaN). `e` is exact: no excursion.
 #[test]
 fn contact_metrics_match_the_hand_computed_case() {
