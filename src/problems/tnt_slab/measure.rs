@@ -584,3 +584,7 @@ mod tests {
         assert!(m.behind_particles > 400);
     }
 }
+
+#[cfg(test)]
+#[path = "measure_hand_tests.rs"]
+mod hand_tests;
