@@ -3,6 +3,7 @@
 
 use super::Problem;
 use super::discontinuous_function::{self, FunctionScene};
+use super::resources;
 use super::riemann_tube::{self, RiemannScene};
 use super::tnt_slab::reference::DetonationReference;
 use super::tnt_slab::{self, TntSlab};
@@ -62,10 +63,12 @@ pub fn prepare(req: &RunRequest) -> Result<Prepared<'_>, InputError> {
         }
         SceneName::TntSlab => {
             let (scene, reference, method) = tnt_slab::case::prepare(req)?;
+            resources::check(&scene, req)?;
             Case::Tnt(Box::new(scene), Box::new(reference), method)
         }
         _ => {
             let (scene, exact) = riemann_tube::case::scene(scene, req)?;
+            resources::check(&scene, req)?;
             Case::Riemann(Box::new(scene), Box::new(exact), req.method())
         }
     };

@@ -16,6 +16,7 @@ pub mod discontinuous_function;
 pub mod disorder;
 pub mod manufactured;
 mod problem;
+pub mod resources;
 pub mod riemann_tube;
 pub mod tnt_slab;
 

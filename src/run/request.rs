@@ -150,6 +150,9 @@ pub enum InputError {
     },
 }
 
+/// The largest scene file read (1 MiB): a scene is a few hundred bytes.
+pub const MAX_SCENE_FILE_BYTES: u64 = 1 << 20;
+
 /// The largest particle count a run accepts (about 100 bytes of state and pairs per particle).
 pub const MAX_PARTICLES: i64 = 50_000_000;
 
@@ -249,6 +252,9 @@ pub struct RunRequest {
     /// Time step override.
     #[arg(long, value_parser = finite_number, allow_negative_numbers = true)]
     pub dt: Option<f64>,
+    /// Allow more than 1e8 steps (a larger t_end / dt is refused without it).
+    #[arg(long)]
+    pub max_steps: Option<u64>,
     /// Scheme options.
     #[command(flatten)]
     #[serde(default)]
@@ -376,9 +382,20 @@ impl RunRequest {
         Ok(req)
     }
 
-    /// Read and parse a scene file.
+    /// Read and parse a scene file (at most [`MAX_SCENE_FILE_BYTES`]).
     pub fn load(path: &Path) -> Result<Self, InputError> {
         let shown = path.display().to_string();
+        if let Ok(meta) = std::fs::metadata(path)
+            && meta.len() > MAX_SCENE_FILE_BYTES
+        {
+            return Err(InputError::SceneFile {
+                path: shown,
+                message: format!(
+                    "{} bytes, more than a scene file's {MAX_SCENE_FILE_BYTES}",
+                    meta.len()
+                ),
+            });
+        }
         let text = std::fs::read_to_string(path).map_err(|e| InputError::SceneFile {
             path: shown.clone(),
             message: e.to_string(),
@@ -409,6 +426,7 @@ impl RunRequest {
             h_ratio: or(over.h_ratio, self.h_ratio),
             h: or(over.h, self.h),
             dt: or(over.dt, self.dt),
+            max_steps: or(over.max_steps, self.max_steps),
             options: OptionsRequest {
                 viscosity: or(o.viscosity, so.viscosity),
                 viscosity_sound_speed: or(o.viscosity_sound_speed, so.viscosity_sound_speed),

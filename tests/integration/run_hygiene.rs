@@ -442,3 +442,86 @@ fn verify_refuses_a_folder_it_did_not_write() {
     );
     assert_eq!(names(dir.path()), ["README.md"]);
 }
+
+/// Issue 12, item 6: a run whose estimated memory exceeds what the machine has is refused with
+/// the estimate (here about 3e14 bytes: every pair of 4e6 particles interacts), before any
+/// work and without output.
+#[test]
+fn a_run_the_machine_cannot_hold_is_refused_with_its_estimate() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = gspm(
+        dir.path(),
+        &[
+            "run",
+            "shock-tube",
+            "--particles",
+            "4000000",
+            "--h",
+            "1",
+            "--out",
+            "o",
+        ],
+    );
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("the run's memory") && err.contains("pairs") && err.contains("GB"),
+        "{err}"
+    );
+    assert!(!dir.path().join("o").exists());
+}
+
+/// Issue 12, item 6: an absurd step count is refused with the count; --max-steps sets the cap.
+#[test]
+fn an_absurd_step_count_is_refused_unless_allowed() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = gspm(
+        dir.path(),
+        &["run", "shock-tube", "--dt", "1e-300", "--out", "o"],
+    );
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(stderr(&o).contains("2e299"), "{}", stderr(&o));
+    // the paper's 40 steps against a cap of 10, then of 40
+    let o = gspm(
+        dir.path(),
+        &["run", "shock-tube", "--max-steps", "10", "--out", "o"],
+    );
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(stderr(&o).contains("4e1 (t_end"), "{}", stderr(&o));
+    let o = gspm(
+        dir.path(),
+        &[
+            "run",
+            "shock-tube",
+            "--max-steps",
+            "40",
+            "--quiet",
+            "--out",
+            "o",
+        ],
+    );
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+}
+
+/// Issue 12, item 6: a scene file above 1 MiB is refused before it is parsed.
+#[test]
+fn an_oversized_scene_file_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let times: Vec<String> = (1..200_000)
+        .map(|k| format!("{}", k as f64 * 1e-6))
+        .collect();
+    let text = format!(
+        "scene = \"shock-tube\"\nsnapshots = [{}]\n",
+        times.join(", ")
+    );
+    assert!(text.len() > 1 << 20);
+    fs::write(dir.path().join("big.toml"), text).unwrap();
+    let o = gspm(dir.path(), &["run", "--config", "big.toml", "--out", "o"]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("more than a scene file's 1048576"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!dir.path().join("o").exists());
+}

@@ -276,6 +276,8 @@ pub fn run(
     if !req.snapshots.is_empty() {
         details["snapshot_times"] = snapshot_times(&record, &req.snapshots);
     }
+    let memory = crate::problems::resources::estimate(scene, req.snapshot_times().len());
+    details["memory_estimate_bytes"] = serde_json::json!(memory.bytes);
     if let Some(note) = pinned_note(req) {
         details["refinement"] = serde_json::json!(note);
     }
