@@ -89,9 +89,20 @@ fn install_progress_bar() {
     let bar = indicatif::ProgressBar::new(1000);
     bar.set_style(
         indicatif::ProgressStyle::with_template(
-            "{elapsed_precise} [{bar:40}] {percent}% of t_end, eta {eta}",
+            "{elapsed_precise} [{bar:40}] {percent}% of t_end, eta {known_eta}",
         )
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+        // no estimate before the first step has been timed (it would read "0s")
+        .with_key(
+            "known_eta",
+            |state: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                let _ = if state.pos() == 0 {
+                    write!(w, "unknown")
+                } else {
+                    write!(w, "{:#}", indicatif::HumanDuration(state.eta()))
+                };
+            },
+        ),
     );
     gspm::integrator::run::progress::install(move |t, t_end| {
         bar.set_position(((t / t_end).clamp(0.0, 1.0) * 1000.0) as u64);

@@ -3,6 +3,7 @@
 //! ([`crate::problems`]) turn a request into a run and its output.
 
 pub mod atomic;
+pub mod number;
 pub mod output;
 pub mod owned_dir;
 pub mod request;

@@ -1,6 +1,7 @@
 //! What a finished run hands back: its files (CSV snapshots, `summary.json`) in memory, for
 //! the caller to write atomically, and the summary blocks every particle scene shares.
 
+use super::number::csv as csv_number;
 use super::request::{RunRequest, Snapshot};
 use super::summary::{ConservationSummary, EnergySummary, RunSummary};
 use crate::integrator::Budget;
@@ -72,10 +73,9 @@ pub fn particles_csv(s: &Particles) -> String {
     let mut csv = String::with_capacity(64 * s.len() + 20);
     csv.push_str("x,m,rho,v,p,e,h\n");
     for i in 0..s.len() {
-        csv.push_str(&format!(
-            "{},{},{},{},{},{},{}\n",
-            s.x[i], s.m[i], s.rho[i], s.v[i], s.p[i], s.e[i], s.h[i]
-        ));
+        let row = [s.x[i], s.m[i], s.rho[i], s.v[i], s.p[i], s.e[i], s.h[i]].map(csv_number);
+        csv.push_str(&row.join(","));
+        csv.push('\n');
     }
     csv
 }

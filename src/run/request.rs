@@ -157,10 +157,20 @@ pub const MAX_SCENE_FILE_BYTES: u64 = 1 << 20;
 pub const MAX_PARTICLES: i64 = 50_000_000;
 
 /// An [`InputError::OutOfRange`].
+///
+/// A long number is shown in its shortest round-trip form (`1e300`, not 301 digits); integers
+/// and ordinary numbers keep their text.
 pub fn out_of_range(name: &str, value: impl std::fmt::Display, allowed: &str) -> InputError {
+    let text = value.to_string();
+    let value = match text.parse::<f64>() {
+        Ok(v) if v.is_finite() && text.len() > super::number::CSV_PLAIN_MAX => {
+            super::number::shortest(v)
+        }
+        _ => text,
+    };
     InputError::OutOfRange {
         name: name.into(),
-        value: value.to_string(),
+        value,
         allowed: allowed.into(),
     }
 }

@@ -525,3 +525,33 @@ fn an_oversized_scene_file_is_refused() {
     );
     assert!(!dir.path().join("o").exists());
 }
+
+/// Issue 12, item 10: numbers in messages and CSV cells are printed in a short round-trip
+/// form, never as 300-digit decimals.
+#[test]
+fn huge_numbers_are_printed_short() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = gspm(
+        dir.path(),
+        &["run", "shock-tube", "--dt", "1e300", "--out", "o"],
+    );
+    assert_eq!(code(&o), 2);
+    assert!(
+        stderr(&o).contains("--dt = 1e300 is not allowed"),
+        "{}",
+        stderr(&o)
+    );
+    fs::write(
+        dir.path().join("g.toml"),
+        "scene = \"shock-tube\"\n[gas]\nleft = [1e300, 0.0, 1e300]\n",
+    )
+    .unwrap();
+    let o = gspm(
+        dir.path(),
+        &["run", "--config", "g.toml", "--quiet", "--out", "o"],
+    );
+    assert_eq!(code(&o), 1, "the run breaks down at once: {}", stderr(&o));
+    let csv = fs::read_to_string(dir.path().join("o/last_good.csv")).unwrap();
+    let row = csv.lines().nth(1).unwrap();
+    assert!(row.starts_with("-0.6,1.875e297,1e300,0,1e300,"), "{row}");
+}
