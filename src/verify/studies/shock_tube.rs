@@ -156,6 +156,12 @@ pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
         source,
     })?;
     let mut r = Report::starting_with(intro(&scene, &sol));
+    // what a non-conservative form gains when its free end particles stay put like walls:
+    // the net end force p_L - p_R over the run
+    r.metric(
+        "walls.momentum",
+        (scene.left.p - scene.right.p) * scene.t_end,
+    );
     // the N = 400 comparison
     let cases: Vec<Result<Case, StudyError>> =
         p.variants.par_iter().map(|v| run_case(v, &scene)).collect();
@@ -794,12 +800,16 @@ fn findings(m: &BTreeMap<String, f64>, steps: Option<&StepSweep>) -> String {
         ));
         out.push_str(&format!(
             "- But the paper's form is not conservative: its momentum changes by {} (SPH: {}) on a problem \
-             whose total momentum is conserved, and eq. (23) uses p_i outside the sum, so the work of the \
+             whose total momentum is conserved. The change is what walls would give: the free end \
+             particles barely move, the form's pair forces do not cancel, and the ends act as if \
+             pressed by p_L and p_R, so the momentum tends to (p_L - p_R) t = {} at t_end. And eq. \
+             (23) uses p_i outside the sum, so the work of the \
              Riemann solver's dissipation never becomes heat. Less diffusion exposes this: the \
              reconstructed shock is {} ahead of the exact one and its error converges at order {:.2} \
              only. Putting p* inside eq. (23) (`gspm-interface-energy`) gives L1(rho) = {}.\n",
             sci(get("gspm.momentum_drift")),
             sci(get("sph.momentum_drift")),
+            sci(get("walls.momentum")),
             sci(get("gspm-muscl.shock_position_error_abs")),
             get("gspm-muscl.order.rho"),
             sci(get("gspm-interface-energy.l1.rho")),
