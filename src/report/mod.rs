@@ -5,7 +5,7 @@ pub mod class_grid;
 pub mod plot;
 
 use crate::measure::order::{OrderFit, observed_order};
-use plot::{Chart, render_svg};
+use plot::{Chart, ChartAxes, Panels, render_panels, render_svg, style_caption};
 
 /// What a study produces.
 #[derive(Debug, Clone, Default)]
@@ -16,6 +16,8 @@ pub struct StudyResult {
     pub markdown: String,
     /// `(file name, SVG text)` of the charts the report links.
     pub charts: Vec<(String, String)>,
+    /// The axis labels of every chart and panel in `charts` (for the units check).
+    pub axes: Vec<ChartAxes>,
     /// A rounded, deterministic summary for golden snapshots.
     pub golden: serde_json::Value,
 }
@@ -107,6 +109,8 @@ pub struct Report {
     pub golden: serde_json::Map<String, serde_json::Value>,
     /// `(file name, SVG text)` of the charts the report links.
     pub charts: Vec<(String, String)>,
+    /// The axis labels of every chart and panel in `charts`.
+    pub axes: Vec<ChartAxes>,
 }
 
 impl Report {
@@ -166,12 +170,29 @@ impl Report {
         self.chart_with(chart, file, &link);
     }
 
-    /// Render `chart` into `file` and append `link` (the markdown that shows it); a chart
-    /// that cannot be rendered is left out, link included.
+    /// Render `chart` into `file` and append `link` (the markdown that shows it), then, when
+    /// series of the chart lie on one another, the sentence that says how to tell them apart
+    /// ([`style_caption`]); a chart that cannot be rendered is left out, link included.
     pub fn chart_with(&mut self, chart: &Chart, file: &str, link: &str) {
         if let Ok(svg) = render_svg(chart) {
             self.markdown.push_str(link);
+            if let Some(caption) = style_caption(chart) {
+                self.markdown.push_str(&format!("*{caption}*\n\n"));
+            }
             self.charts.push((file.to_string(), svg));
+            self.axes.push(ChartAxes::of(chart, file));
+        }
+    }
+
+    /// Render the small multiples `panels` into `file` and link them under their title;
+    /// a figure that cannot be rendered is left out.
+    pub fn panels(&mut self, panels: &Panels, file: &str) {
+        if let Ok(svg) = render_panels(panels) {
+            self.markdown
+                .push_str(&format!("![{}]({file})\n\n", panels.title));
+            self.charts.push((file.to_string(), svg));
+            self.axes
+                .extend(panels.panels.iter().map(|c| ChartAxes::of(c, file)));
         }
     }
 
@@ -234,6 +255,7 @@ impl Report {
             metrics: self.metrics,
             markdown: self.markdown,
             charts: self.charts,
+            axes: self.axes,
             golden: serde_json::Value::Object(self.golden),
         }
     }

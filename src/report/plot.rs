@@ -20,6 +20,17 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
+mod coincide;
+mod legend;
+mod marks;
+mod panels;
+
+pub use coincide::{Coincidence, coincidences, style_caption};
+pub use marks::describe_style;
+pub use panels::{Panels, render_panels};
+
+use marks::Mark;
+
 /// How a series is drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SeriesStyle {
@@ -107,6 +118,51 @@ impl Default for Chart {
             height: 600,
         }
     }
+}
+
+/// A chart's axis labels and the file it is drawn in, kept for checking that every axis
+/// says its units.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ChartAxes {
+    /// The SVG file the chart is drawn in.
+    pub file: String,
+    /// [`Chart::x_label`].
+    pub x_label: String,
+    /// [`Chart::y_label`].
+    pub y_label: String,
+}
+
+impl ChartAxes {
+    /// The labels of `chart`, drawn in `file`.
+    #[must_use]
+    pub fn of(chart: &Chart, file: &str) -> Self {
+        Self {
+            file: file.to_string(),
+            x_label: chart.x_label.clone(),
+            y_label: chart.y_label.clone(),
+        }
+    }
+}
+
+/// The units of an axis label: the text of its closing ` (...)` group, e.g. `kg/m^3` of
+/// `rho (kg/m^3)` and `dimensionless` of `L1(f) (dimensionless)`; `None` for `L1(rho)`
+/// (no space before the group), `rho` or `p ()`.
+#[must_use]
+pub fn unit_of(label: &str) -> Option<&str> {
+    let body = label.strip_suffix(')')?;
+    let mut depth = 0usize;
+    for (i, c) in body.char_indices().rev() {
+        match c {
+            ')' => depth += 1,
+            '(' if depth > 0 => depth -= 1,
+            '(' => {
+                let unit = &body[i + 1..];
+                return (body[..i].ends_with(' ') && !unit.trim().is_empty()).then_some(unit);
+            }
+            _ => {}
+        }
+    }
+    None
 }
 
 /// Smallest accepted [`Chart::width`] in pixels.
@@ -379,7 +435,8 @@ fn format_linear(v: f64, step: f64) -> String {
 /// A series reduced to its plottable points, in plot space.
 struct Prepared<'a> {
     series: &'a Series,
-    colour: RGBColor,
+    /// How it is drawn: colour, dash and marker, fixed by its position in the chart.
+    mark: Mark,
     /// Runs of consecutive plottable points; lines break between runs.
     segments: Vec<Vec<(f64, f64)>>,
 }
@@ -406,47 +463,76 @@ fn extend(acc: &mut Option<(f64, f64)>, v: f64) {
     });
 }
 
-/// Picks the legend corner that covers the fewest data points (line
-/// series are sampled between their points as well).
-fn legend_corner(points: &[(f64, f64)], x: &Axis, y: &Axis) -> SeriesLabelPosition {
-    let fx = |v: f64| (v - x.range.start) / (x.range.end - x.range.start);
-    let fy = |v: f64| (v - y.range.start) / (y.range.end - y.range.start);
-    let corners = [
-        (SeriesLabelPosition::UpperRight, true, true),
-        (SeriesLabelPosition::UpperLeft, false, true),
-        (SeriesLabelPosition::LowerRight, true, false),
-        (SeriesLabelPosition::LowerLeft, false, false),
-    ];
-    let count = |right: bool, upper: bool| {
-        points
-            .iter()
-            .filter(|&&(px, py)| {
-                let (a, b) = (fx(px), fy(py));
-                (if right { a > 0.55 } else { a < 0.45 }) && (if upper { b > 0.6 } else { b < 0.4 })
-            })
-            .count()
-    };
-    let mut best = (SeriesLabelPosition::UpperRight, usize::MAX);
-    for (pos, right, upper) in corners {
-        let n = count(right, upper);
-        if n < best.1 {
-            best = (pos, n);
-        }
-    }
-    best.0
-}
-
 /// The chart area that the series and bands are drawn in.
 type Plot<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<TickedCoord, TickedCoord>>;
 
-/// A chart's plottable series, their ranges in plot space and the points the legend should
-/// avoid.
+/// A chart's plottable series and the ranges they span in plot space.
 struct Layout<'a> {
     prepared: Vec<Prepared<'a>>,
     xr: Option<(f64, f64)>,
     yr: Option<(f64, f64)>,
-    all_points: Vec<(f64, f64)>,
 }
+
+/// A chart's axes and plottable series, decided before anything is drawn.
+struct Frame<'a> {
+    layout: Layout<'a>,
+    x: Axis,
+    y: Axis,
+}
+
+impl<'a> Frame<'a> {
+    /// Axes from the chart's own data (from its bands when no series has a plottable point).
+    fn of(chart: &'a Chart) -> Self {
+        let mut layout = prepare(chart);
+        if layout.prepared.is_empty() {
+            for b in &chart.bands {
+                for v in [b.x0, b.x1] {
+                    if let Some(p) = to_plot(v, chart.log_x) {
+                        extend(&mut layout.xr, p);
+                    }
+                }
+            }
+        }
+        let (xr, yr) = (layout.xr, layout.yr);
+        Self::with_ranges(chart, layout, xr, yr)
+    }
+
+    /// Axes over the given plot-space ranges (shared by the panels of a figure).
+    fn with_ranges(
+        chart: &Chart,
+        layout: Layout<'a>,
+        xr: Option<(f64, f64)>,
+        yr: Option<(f64, f64)>,
+    ) -> Self {
+        Self {
+            layout,
+            x: Axis::new(xr, chart.log_x),
+            y: Axis::new(yr, chart.log_y),
+        }
+    }
+
+    /// Plot-space point to pixels in `plot` (y grows downwards).
+    fn to_pixel(&self, plot: &Rect, (x, y): (f64, f64)) -> (f64, f64) {
+        let fx = (x - self.x.range.start) / (self.x.range.end - self.x.range.start);
+        let fy = (y - self.y.range.start) / (self.y.range.end - self.y.range.start);
+        (
+            plot.x0 + fx * (plot.x1 - plot.x0),
+            plot.y1 - fy * (plot.y1 - plot.y0),
+        )
+    }
+}
+
+/// A rectangle in pixels, `x0 <= x1`, `y0 <= y1` (y grows downwards).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Rect {
+    x0: f64,
+    y0: f64,
+    x1: f64,
+    y1: f64,
+}
+
+/// The drawing area of one chart: the whole image, or one panel of a figure.
+type Area<'b> = DrawingArea<SVGBackend<'b>, plotters::coord::Shift>;
 
 /// Renders `chart` as an SVG document and returns its text.
 ///
@@ -454,9 +540,12 @@ struct Layout<'a> {
 /// (log axes: in decades, widened so that at least two decades are
 /// labelled). Series without any plottable point are left out, legend
 /// included. If no series has a plottable point the axes are still drawn,
-/// with [`NO_DATA_NOTE`] in the middle. A legend is drawn when at least one
-/// series or band has a non-empty label, in the corner with the fewest data
-/// points.
+/// with [`NO_DATA_NOTE`] in the middle. Each series is drawn in its own colour,
+/// dash and marker, chosen by its position (see [`describe_style`]). A legend is
+/// drawn when at least one series or band has a non-empty label: inside the plot
+/// where its box covers no data point or line (preferring a place clear of the
+/// bands), otherwise to the right of the plot, the image then being wider than
+/// [`Chart::width`] by the legend's width.
 ///
 /// # Errors
 ///
@@ -466,75 +555,84 @@ struct Layout<'a> {
 /// plotters fails.
 pub fn render_svg(chart: &Chart) -> Result<String, PlotError> {
     validate(chart)?;
-    let mut layout = prepare(chart);
-    let has_data = !layout.prepared.is_empty();
-    if !has_data {
-        // Let the bands define the x range of an otherwise empty chart.
-        for b in &chart.bands {
-            for v in [b.x0, b.x1] {
-                if let Some(p) = to_plot(v, chart.log_x) {
-                    extend(&mut layout.xr, p);
-                }
-            }
-        }
-    }
-    let x_axis = Axis::new(layout.xr, chart.log_x);
-    let y_axis = Axis::new(layout.yr, chart.log_y);
-
+    let frame = Frame::of(chart);
+    let plan = legend::plan(chart, &frame)?;
     let mut svg = String::new();
     {
-        let root =
-            SVGBackend::with_string(&mut svg, (chart.width, chart.height)).into_drawing_area();
+        let size = (chart.width + plan.extra_width(), chart.height);
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
         root.fill(&WHITE).map_err(drawing)?;
-
-        let mut builder = ChartBuilder::on(&root);
-        if !chart.title.is_empty() {
-            builder.caption(&chart.title, ("sans-serif", 22));
-        }
-        let mut cc = builder
-            .margin(12)
-            .x_label_area_size(48)
-            .y_label_area_size(72)
-            .build_cartesian_2d(x_axis.coord(), y_axis.coord())
-            .map_err(drawing)?;
-        draw_mesh(&mut cc, chart, &x_axis, &y_axis)?;
-
-        let mut labelled = draw_bands(&mut cc, chart, &x_axis, &y_axis)?;
-        for p in &layout.prepared {
-            labelled |= draw_prepared(&mut cc, p)?;
-        }
-
-        if labelled {
-            cc.configure_series_labels()
-                .position(legend_corner(&layout.all_points, &x_axis, &y_axis))
-                .label_font(("sans-serif", 14))
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK.mix(0.4))
-                .draw()
-                .map_err(drawing)?;
-        }
-
-        if !has_data {
-            let area = cc.plotting_area();
-            let ((x0, y0), (x1, y1)) = {
-                let r = area.get_pixel_range();
-                ((r.0.start, r.1.start), (r.0.end, r.1.end))
-            };
-            let style = ("sans-serif", 18)
-                .into_font()
-                .color(&BLACK.mix(0.6))
-                .pos(Pos::new(HPos::Center, VPos::Center));
-            root.draw(&Text::new(
-                NO_DATA_NOTE,
-                ((x0 + x1) / 2, (y0 + y1) / 2),
-                style,
-            ))
-            .map_err(drawing)?;
-        }
-
+        draw_chart(&root, chart, &frame, &plan)?;
         root.present().map_err(drawing)?;
     }
     Ok(svg)
+}
+
+/// The chart's builder on `area`: caption, margins and label areas.
+fn build<'a, 'b>(
+    area: &'a Area<'b>,
+    chart: &Chart,
+    frame: &Frame,
+) -> Result<Plot<'a, 'b>, PlotError> {
+    let mut builder = ChartBuilder::on(area);
+    if !chart.title.is_empty() {
+        let size = if chart.height < 450 { 17 } else { 22 };
+        builder.caption(&chart.title, ("sans-serif", size));
+    }
+    builder
+        .margin(12)
+        .x_label_area_size(48)
+        .y_label_area_size(72)
+        .build_cartesian_2d(frame.x.coord(), frame.y.coord())
+        .map_err(drawing)
+}
+
+/// Where the plot area of `chart` lies in an image of the chart's size, in pixels.
+fn plot_rect(chart: &Chart, frame: &Frame) -> Result<Rect, PlotError> {
+    let mut scratch = String::new();
+    let root =
+        SVGBackend::with_string(&mut scratch, (chart.width, chart.height)).into_drawing_area();
+    let cc = build(&root, chart, frame)?;
+    let (xs, ys) = cc.plotting_area().get_pixel_range();
+    Ok(Rect {
+        x0: f64::from(xs.start),
+        y0: f64::from(ys.start),
+        x1: f64::from(xs.end),
+        y1: f64::from(ys.end),
+    })
+}
+
+/// Draws `chart` into `cell`: the plot on its left `chart.width` pixels, the legend where
+/// `plan` puts it.
+fn draw_chart(
+    cell: &Area<'_>,
+    chart: &Chart,
+    frame: &Frame,
+    plan: &legend::Plan,
+) -> Result<(), PlotError> {
+    let (left, _) = cell.split_horizontally(chart.width);
+    let mut cc = build(&left, chart, frame)?;
+    draw_mesh(&mut cc, chart, &frame.x, &frame.y)?;
+    draw_bands(&mut cc, chart, &frame.x, &frame.y)?;
+    for p in &frame.layout.prepared {
+        marks::draw_series(&cc, &p.segments, p.mark)?;
+    }
+    legend::draw(cell, plan)?;
+    if frame.layout.prepared.is_empty() {
+        let r = cc.plotting_area().get_pixel_range();
+        let base = cell.get_base_pixel();
+        let centre = (
+            (r.0.start + r.0.end) / 2 - base.0,
+            (r.1.start + r.1.end) / 2 - base.1,
+        );
+        let style = ("sans-serif", 18)
+            .into_font()
+            .color(&BLACK.mix(0.6))
+            .pos(Pos::new(HPos::Center, VPos::Center));
+        cell.draw(&Text::new(NO_DATA_NOTE, centre, style))
+            .map_err(drawing)?;
+    }
+    Ok(())
 }
 
 /// The size and the series' lengths.
@@ -558,54 +656,43 @@ fn validate(chart: &Chart) -> Result<(), PlotError> {
     Ok(())
 }
 
+/// A series' runs of plottable points in plot space; lines break between runs.
+fn segments_of(s: &Series, log_x: bool, log_y: bool) -> Vec<Vec<(f64, f64)>> {
+    let mut segments: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut current = Vec::new();
+    for (&x, &y) in s.x.iter().zip(&s.y) {
+        match (to_plot(x, log_x), to_plot(y, log_y)) {
+            (Some(px), Some(py)) => current.push((px, py)),
+            _ => {
+                if !current.is_empty() {
+                    segments.push(std::mem::take(&mut current));
+                }
+            }
+        }
+    }
+    if !current.is_empty() {
+        segments.push(current);
+    }
+    segments
+}
+
 /// Every series reduced to its plottable runs of points, with the ranges they span.
 fn prepare(chart: &Chart) -> Layout<'_> {
     let mut layout = Layout {
         prepared: Vec::new(),
         xr: None,
         yr: None,
-        all_points: Vec::new(),
     };
     for (i, s) in chart.series.iter().enumerate() {
-        let mut segments: Vec<Vec<(f64, f64)>> = Vec::new();
-        let mut current = Vec::new();
-        for (&x, &y) in s.x.iter().zip(&s.y) {
-            match (to_plot(x, chart.log_x), to_plot(y, chart.log_y)) {
-                (Some(px), Some(py)) => {
-                    extend(&mut layout.xr, px);
-                    extend(&mut layout.yr, py);
-                    current.push((px, py));
-                }
-                _ => {
-                    if !current.is_empty() {
-                        segments.push(std::mem::take(&mut current));
-                    }
-                }
-            }
-        }
-        if !current.is_empty() {
-            segments.push(current);
-        }
-        let lined = s.style != SeriesStyle::Points;
-        for seg in &segments {
-            layout.all_points.push(seg[0]);
-            for w in seg.windows(2) {
-                if lined {
-                    // Sample along the line so the legend avoids it too.
-                    for t in [0.25, 0.5, 0.75] {
-                        layout.all_points.push((
-                            w[0].0 + t * (w[1].0 - w[0].0),
-                            w[0].1 + t * (w[1].1 - w[0].1),
-                        ));
-                    }
-                }
-                layout.all_points.push(w[1]);
-            }
+        let segments = segments_of(s, chart.log_x, chart.log_y);
+        for &(px, py) in segments.iter().flatten() {
+            extend(&mut layout.xr, px);
+            extend(&mut layout.yr, py);
         }
         if !segments.is_empty() {
             layout.prepared.push(Prepared {
                 series: s,
-                colour: PALETTE[i % PALETTE.len()],
+                mark: Mark::of(i, s.style),
                 segments,
             });
         }
@@ -639,122 +726,48 @@ fn draw_mesh<'a, 'b: 'a>(
         .map_err(drawing)
 }
 
-/// The shaded bands, clipped to the x range; whether any has a legend entry.
+/// The plot-space span `(a, b)` of `band` clipped to the x axis, `None` when it is not
+/// drawn (a non-finite edge, or nothing left after clipping).
+fn band_span(band: &Band, log_x: bool, x_axis: &Axis) -> Option<(f64, f64)> {
+    let (a, b) = (band.x0.min(band.x1), band.x0.max(band.x1));
+    if !(a.is_finite() && b.is_finite()) {
+        return None;
+    }
+    let to_x = |v: f64| match (log_x, v <= 0.0) {
+        (true, true) => f64::NEG_INFINITY,
+        (true, false) => v.log10(),
+        (false, _) => v,
+    };
+    let (pa, pb) = (
+        to_x(a).max(x_axis.range.start),
+        to_x(b).min(x_axis.range.end),
+    );
+    (pa < pb).then_some((pa, pb))
+}
+
+/// Fill colour of the `i`-th band.
+fn band_colour(i: usize) -> RGBAColor {
+    BAND_PALETTE[i % BAND_PALETTE.len()].mix(BAND_ALPHA)
+}
+
+/// The shaded bands, clipped to the x range.
 fn draw_bands<'a, 'b: 'a>(
     cc: &mut Plot<'a, 'b>,
     chart: &Chart,
     x_axis: &Axis,
     y_axis: &Axis,
-) -> Result<bool, PlotError> {
-    let mut labelled = false;
-    let (xlo, xhi) = (x_axis.range.start, x_axis.range.end);
+) -> Result<(), PlotError> {
     let (ylo, yhi) = (y_axis.range.start, y_axis.range.end);
     for (i, band) in chart.bands.iter().enumerate() {
-        let (a, b) = (band.x0.min(band.x1), band.x0.max(band.x1));
-        if !(a.is_finite() && b.is_finite()) {
-            continue;
-        }
-        let to_x = |v: f64| {
-            if chart.log_x {
-                if v <= 0.0 {
-                    f64::NEG_INFINITY
-                } else {
-                    v.log10()
-                }
-            } else {
-                v
-            }
-        };
-        let (pa, pb) = (to_x(a).max(xlo), to_x(b).min(xhi));
-        if pa >= pb {
-            continue;
-        }
-        let colour = BAND_PALETTE[i % BAND_PALETTE.len()];
-        let fill = colour.mix(BAND_ALPHA).filled();
-        let anno = cc
-            .draw_series(std::iter::once(Rectangle::new(
+        if let Some((pa, pb)) = band_span(band, chart.log_x, x_axis) {
+            cc.draw_series(std::iter::once(Rectangle::new(
                 [(pa, ylo), (pb, yhi)],
-                fill,
+                band_colour(i).filled(),
             )))
             .map_err(drawing)?;
-        if !band.label.is_empty() {
-            labelled = true;
-            anno.label(band.label.as_str())
-                .legend(move |(x, y)| Rectangle::new([(x - 8, y - 6), (x + 8, y + 6)], fill));
         }
     }
-    Ok(labelled)
-}
-
-/// One series in its style; whether it has a legend entry.
-fn draw_prepared<'a, 'b: 'a>(cc: &mut Plot<'a, 'b>, p: &Prepared) -> Result<bool, PlotError> {
-    let colour = p.colour;
-    let line = colour.stroke_width(2);
-    let marker = colour.filled();
-    let with_line = matches!(
-        p.series.style,
-        SeriesStyle::Line | SeriesStyle::LineAndPoints
-    );
-    let with_points = matches!(
-        p.series.style,
-        SeriesStyle::Points | SeriesStyle::LineAndPoints
-    );
-    let label = (!p.series.label.is_empty()).then_some(p.series.label.as_str());
-
-    // The first drawn part of a series carries its legend entry.
-    let mut pending_label = label;
-    if with_line {
-        let anno = cc
-            .draw_series(
-                p.segments
-                    .iter()
-                    .map(|seg| PathElement::new(seg.clone(), line)),
-            )
-            .map_err(drawing)?;
-        if let Some(l) = pending_label.take() {
-            if with_points {
-                anno.label(l).legend(move |(x, y)| {
-                    EmptyElement::at((x, y))
-                        + PathElement::new(vec![(-10, 0), (10, 0)], line)
-                        + Circle::new((0, 0), 3, marker)
-                });
-            } else {
-                anno.label(l)
-                    .legend(move |(x, y)| PathElement::new(vec![(x - 10, y), (x + 10, y)], line));
-            }
-        }
-    }
-    if p.series.style == SeriesStyle::Dashed {
-        let anno = cc
-            .draw_series(
-                p.segments
-                    .iter()
-                    .flat_map(|seg| DashedLineSeries::new(seg.clone(), 8, 5, line)),
-            )
-            .map_err(drawing)?;
-        if let Some(l) = pending_label.take() {
-            anno.label(l).legend(move |(x, y)| {
-                EmptyElement::at((x, y))
-                    + PathElement::new(vec![(-11, 0), (-4, 0)], line)
-                    + PathElement::new(vec![(4, 0), (11, 0)], line)
-            });
-        }
-    }
-    if with_points {
-        let anno = cc
-            .draw_series(
-                p.segments
-                    .iter()
-                    .flatten()
-                    .map(|&pt| Circle::new(pt, 3, marker)),
-            )
-            .map_err(drawing)?;
-        if let Some(l) = pending_label.take() {
-            anno.label(l)
-                .legend(move |(x, y)| Circle::new((x, y), 3, marker));
-        }
-    }
-    Ok(label.is_some())
+    Ok(())
 }
 
 #[cfg(test)]
@@ -1155,19 +1168,147 @@ mod tests {
         assert!(render_svg(&min).unwrap().starts_with("<svg"));
     }
 
-    #[test]
-    fn legend_avoids_the_data() {
-        // Data rising to the upper right: the legend must not go there.
-        let chart = convergence_chart();
-        let x = Axis::new(Some((0.003125f64.log10(), -1.0)), true);
-        let y = Axis::new(Some((-5.0, -1.3)), true);
-        let pts: Vec<(f64, f64)> = chart.series[0]
-            .x
+    /// Numbers of the attribute `name` of an SVG element's text.
+    fn attr(el: &str, name: &str) -> Option<f64> {
+        let start = el.find(&format!(" {name}=\""))? + name.len() + 3;
+        el[start..].split('"').next()?.parse().ok()
+    }
+
+    /// The legend box of an SVG (its translucent white background) and every data mark
+    /// drawn before it, as sampled pixel points: polyline pieces in a palette colour every
+    /// half pixel, and circle centres.
+    fn legend_and_data(svg: &str) -> ((f64, f64, f64, f64), Vec<(f64, f64)>) {
+        let at = svg
+            .find("opacity=\"0.85\" fill=\"#FFFFFF\"")
+            .expect("a legend");
+        let el_start = svg[..at].rfind('<').unwrap();
+        let el = &svg[el_start..at + 40];
+        let (x, y) = (attr(el, "x").unwrap(), attr(el, "y").unwrap());
+        let (w, h) = (attr(el, "width").unwrap(), attr(el, "height").unwrap());
+        let palette: Vec<String> = PALETTE
             .iter()
-            .zip(&chart.series[0].y)
-            .map(|(a, b)| (a.log10(), b.log10()))
+            .map(|c| format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2))
             .collect();
-        let pos = legend_corner(&pts, &x, &y);
-        assert!(!matches!(pos, SeriesLabelPosition::UpperRight));
+        let mut pts = Vec::new();
+        for el in svg[..el_start]
+            .split('<')
+            .filter(|e| palette.iter().any(|c| e.contains(c.as_str())))
+        {
+            if el.starts_with("circle") {
+                pts.push((attr(el, "cx").unwrap(), attr(el, "cy").unwrap()));
+            } else if let Some(list) = el.split("points=\"").nth(1) {
+                let v: Vec<(f64, f64)> = list
+                    .split('"')
+                    .next()
+                    .unwrap()
+                    .split_whitespace()
+                    .map(|p| {
+                        let (a, b) = p.split_once(',').unwrap();
+                        (a.parse().unwrap(), b.parse().unwrap())
+                    })
+                    .collect();
+                for pair in v.windows(2) {
+                    let n = (2.0 * (pair[1].0 - pair[0].0).hypot(pair[1].1 - pair[0].1))
+                        .ceil()
+                        .max(1.0);
+                    for k in 0..=n as usize {
+                        let t = k as f64 / n;
+                        pts.push((
+                            pair[0].0 + t * (pair[1].0 - pair[0].0),
+                            pair[0].1 + t * (pair[1].1 - pair[0].1),
+                        ));
+                    }
+                }
+            }
+        }
+        ((x, y, x + w, y + h), pts)
+    }
+
+    /// A rising line, a wave and two flat reference lines near the top, like the TNT
+    /// peak-pressure charts: the only clear corner is the lower right.
+    fn crowded_chart() -> Chart {
+        let x: Vec<f64> = (0..=50).map(|k| f64::from(k) / 50.0).collect();
+        let series = |label: &str, y: Vec<f64>, style| Series {
+            label: label.into(),
+            x: x.clone(),
+            y,
+            style,
+        };
+        Chart {
+            title: "legend placement".into(),
+            x_label: "t (s)".into(),
+            y_label: "p (Pa)".into(),
+            series: vec![
+                series(
+                    "rising",
+                    x.iter().map(|v| 0.8 * v).collect(),
+                    SeriesStyle::LineAndPoints,
+                ),
+                series(
+                    "wave",
+                    x.iter().map(|v| 0.55 + 0.1 * (9.0 * v).sin()).collect(),
+                    SeriesStyle::Line,
+                ),
+                series("reference one", vec![1.0; x.len()], SeriesStyle::Dashed),
+                series("reference two", vec![0.92; x.len()], SeriesStyle::Dashed),
+            ],
+            ..Chart::default()
+        }
+    }
+
+    #[test]
+    fn legend_box_covers_no_data() {
+        let chart = crowded_chart();
+        let svg = render_svg(&chart).unwrap();
+        let ((x0, y0, x1, y1), pts) = legend_and_data(&svg);
+        assert!(pts.len() > 1000, "{} sampled data points", pts.len());
+        let under: Vec<_> = pts
+            .iter()
+            .filter(|p| p.0 >= x0 && p.0 <= x1 && p.1 >= y0 && p.1 <= y1)
+            .collect();
+        assert!(
+            under.is_empty(),
+            "legend {:?} covers {under:?}",
+            (x0, y0, x1, y1)
+        );
+        // It is inside the plot (the image keeps its width), in the lower right.
+        assert!(svg.starts_with("<svg width=\"800\""), "{}", &svg[..40]);
+        assert!(x0 > 400.0 && y0 > 300.0, "{:?}", (x0, y0));
+    }
+
+    #[test]
+    fn legend_goes_outside_when_no_place_is_clear() {
+        // A zig-zag through the whole plot leaves no clear place for the box.
+        let x: Vec<f64> = (0..=400).map(f64::from).collect();
+        let y: Vec<f64> = x.iter().map(|v| (v * 0.37).sin()).collect();
+        let chart = Chart {
+            series: vec![Series {
+                label: "a series with a long name".into(),
+                x,
+                y,
+                style: SeriesStyle::Line,
+            }],
+            ..Chart::default()
+        };
+        let svg = render_svg(&chart).unwrap();
+        let ((x0, _, _, _), pts) = legend_and_data(&svg);
+        let data_right = pts.iter().map(|p| p.0).fold(0.0, f64::max);
+        assert!(
+            x0 > data_right && x0 >= 800.0,
+            "legend at {x0}, data to {data_right}"
+        );
+        let width = attr(&svg[..60], "width").unwrap();
+        assert!(width > 800.0, "image widened to {width}");
+    }
+
+    #[test]
+    fn units_are_read_from_the_closing_group() {
+        assert_eq!(unit_of("rho (kg/m^3)"), Some("kg/m^3"));
+        assert_eq!(unit_of("L1(f) (dimensionless)"), Some("dimensionless"));
+        assert_eq!(unit_of("e (J/(kg K))"), Some("J/(kg K)"));
+        assert_eq!(unit_of("L1(rho)"), None);
+        assert_eq!(unit_of("rho"), None);
+        assert_eq!(unit_of("p ( )"), None);
+        assert_eq!(unit_of(""), None);
     }
 }
