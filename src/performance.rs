@@ -555,8 +555,8 @@ fn steps_section(r: &mut Report, steps: &StepTimes) {
     r.table(&["run", "N", "slope"], &steps.slope_rows);
     let chart = Chart {
         title: "Shock tube: wall time per step against N".into(),
-        x_label: "N".into(),
-        y_label: "seconds per step".into(),
+        x_label: "N (particles)".into(),
+        y_label: "wall time per step (s)".into(),
         log_x: true,
         log_y: true,
         series: step_series(&steps.curves),

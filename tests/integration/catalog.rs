@@ -48,3 +48,29 @@ fn golden_study_summaries() {
         });
     }
 }
+
+#[test]
+fn every_chart_axis_states_its_units() {
+    use gspm::report::plot::unit_of;
+    let axes: Vec<_> = quick()
+        .results
+        .iter()
+        .flat_map(|(name, r)| r.axes.iter().map(move |a| (name, a)))
+        .collect();
+    let missing: Vec<String> = axes
+        .iter()
+        .flat_map(|(name, a)| {
+            [("x", &a.x_label), ("y", &a.y_label)]
+                .into_iter()
+                .filter(|(_, l)| unit_of(l).is_none())
+                .map(move |(which, l)| format!("{name} {}: {which} axis {l:?}", a.file))
+        })
+        .collect();
+    assert!(
+        missing.is_empty(),
+        "axes without a ' (unit)' at the end:\n{}",
+        missing.join("\n")
+    );
+    // Every study that draws charts is scanned: the catalog draws dozens of them.
+    assert!(axes.len() >= 20, "only {} charts scanned", axes.len());
+}

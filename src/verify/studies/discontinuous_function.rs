@@ -192,13 +192,13 @@ fn function_charts(r: &mut Report, name: &str, results: &[(Scheme, FunctionResul
         (
             format!("{name}-f.svg"),
             "f(x), eq. (24): estimates against the exact function",
-            "f",
+            "f (dimensionless)",
             0usize,
         ),
         (
             format!("{name}-fx.svg"),
             "f'(x), eq. (25): estimates against the exact derivative",
-            "df/dx",
+            "df/dx (dimensionless)",
             1,
         ),
     ] {
@@ -233,7 +233,7 @@ fn function_charts(r: &mut Report, name: &str, results: &[(Scheme, FunctionResul
         }
         let chart = Chart {
             title: title.into(),
-            x_label: "x".into(),
+            x_label: "x (dimensionless)".into(),
             y_label: y_label.into(),
             series,
             ..Chart::default()

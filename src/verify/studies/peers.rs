@@ -446,8 +446,8 @@ fn profile_chart(r: &mut Report, peer: &Peer, l: &Level) {
     }
     let chart = Chart {
         title: format!("Density at N = {}: {} beside {}", l.n, peer.name, peer.twin),
-        x_label: "x".into(),
-        y_label: "rho".into(),
+        x_label: "x (m)".into(),
+        y_label: "rho (kg/m^3)".into(),
         series,
         ..Chart::default()
     };

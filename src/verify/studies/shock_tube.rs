@@ -10,7 +10,7 @@ use crate::particles::Particles;
 use crate::problems::Problem;
 use crate::problems::riemann_tube::RiemannScene;
 use crate::problems::riemann_tube::measure::{QUANTITIES, ShockMetrics, measure};
-use crate::report::plot::{Band, Chart, Series, SeriesStyle};
+use crate::report::plot::{Band, Chart, Panels, Series, SeriesStyle};
 use crate::report::{OrderCells, Report, joined, round6, sci};
 use crate::riemann::exact::RiemannSolution;
 use crate::run::output::budget_summaries;
@@ -536,13 +536,13 @@ fn profile_charts(r: &mut Report, cases: &[Case], scene: &RiemannScene, sol: &Ri
     let band = cases
         .iter()
         .find_map(|c| c.record.final_state.as_ref().map(|s| uneven_band(s, scene)));
-    for (q, label, fig) in [
-        ("v", "velocity v", 7),
-        ("p", "pressure p", 8),
-        ("rho", "density rho", 9),
-        ("e", "internal energy e", 10),
+    for (q, label, unit, fig) in [
+        ("v", "velocity v", "m/s", 7),
+        ("p", "pressure p", "Pa", 8),
+        ("rho", "density rho", "kg/m^3", 9),
+        ("e", "internal energy e", "J/kg", 10),
     ] {
-        let mut series = vec![Series {
+        let exact_q = Series {
             label: "exact".into(),
             x: dense.clone(),
             y: exact
@@ -555,17 +555,30 @@ fn profile_charts(r: &mut Report, cases: &[Case], scene: &RiemannScene, sol: &Ri
                 })
                 .collect(),
             style: SeriesStyle::Line,
-        }];
-        series.extend(cases.iter().filter_map(|c| window_series(c, q, window)));
-        let chart = Chart {
-            title: format!("Shock tube, t = 0.2, N = 400: {label} (paper figure {fig})"),
-            x_label: "x".into(),
-            y_label: q.into(),
-            series,
-            bands: band.clone().into_iter().collect(),
-            ..Chart::default()
         };
-        r.chart(&chart, &format!("shock-tube-{q}.svg"));
+        // Small multiples: one panel per variant against the exact solution, shared axes.
+        let panels = cases
+            .iter()
+            .filter_map(|c| window_series(c, q, window))
+            .map(|run| Chart {
+                title: run.label.clone(),
+                x_label: "x (m)".into(),
+                y_label: format!("{q} ({unit})"),
+                series: vec![exact_q.clone(), run],
+                bands: band.clone().into_iter().collect(),
+                width: 440,
+                height: 330,
+                ..Chart::default()
+            })
+            .collect();
+        let figure = Panels {
+            title: format!(
+                "Shock tube, t = 0.2, N = 400: {label} (paper figure {fig}), each variant against the exact solution"
+            ),
+            panels,
+            columns: 3,
+        };
+        r.panels(&figure, &format!("shock-tube-{q}.svg"));
     }
 }
 
@@ -720,8 +733,8 @@ fn refinement_section(r: &mut Report, p: &Params) -> Result<(), StudyError> {
     );
     let chart = Chart {
         title: "Shock tube: L1(rho) in the window against N".into(),
-        x_label: "N".into(),
-        y_label: "L1(rho)".into(),
+        x_label: "N (particles)".into(),
+        y_label: "L1(rho) (kg/m^3)".into(),
         log_x: true,
         log_y: true,
         series: chart_series,

@@ -898,7 +898,7 @@ fn energy_charts(
         let chart = Chart {
             title: format!("Energy per unit mass, {} (N = {})", label(v), p.particles),
             x_label: "t (us)".into(),
-            y_label: "MJ/kg".into(),
+            y_label: "energy per unit mass (MJ/kg)".into(),
             series: energy_series(s.main_scene.e0, b, exact_k),
             ..Chart::default()
         };
@@ -926,7 +926,7 @@ fn energy_charts(
     let chart = Chart {
         title: format!("|E(t) - E(0)| / E(0), N = {}", p.particles),
         x_label: "t (us)".into(),
-        y_label: "relative drift of the total energy".into(),
+        y_label: "relative drift of the total energy (dimensionless)".into(),
         log_y: true,
         series: drift_series,
         ..Chart::default()
@@ -1140,6 +1140,17 @@ fn gspm_energy_reading(r: &Report, rates: &EnergyRates, exact_rate: f64) -> Stri
 // ---- particle-number study ----
 
 /// The peaks of figures 15-18: quantity, axis label, scale and exact (C-J) value.
+/// The SI unit of a state field of the slab, as its errors are measured.
+fn si_unit(q: &str) -> &'static str {
+    match q {
+        "p" => "Pa",
+        "rho" => "kg/m^3",
+        "v" => "m/s",
+        "e" => "J/kg",
+        _ => "unknown unit",
+    }
+}
+
 fn peak_fields(cj: &CjState) -> [(&'static str, &'static str, f64, f64); 4] {
     [
         ("p", "max p (GPa)", 1e-9, cj.p),
@@ -1432,7 +1443,7 @@ fn particle_number_tables(s: &Study, r: &mut Report, tables: FamilyTables) {
         let chart = Chart {
             title: format!("L1({q}) behind the front at t_end against dx"),
             x_label: "dx (m)".into(),
-            y_label: format!("L1({q})"),
+            y_label: format!("L1({q}) ({})", si_unit(&q)),
             log_x: true,
             log_y: true,
             series,

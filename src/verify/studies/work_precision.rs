@@ -526,19 +526,29 @@ impl Cost {
     }
 }
 
+/// The unit of density of a scene: Toro's tests are dimensionless, the paper's shock tube
+/// (section 5.2) and the TNT slab are in SI units.
+fn density_unit(scene_name: &str) -> &'static str {
+    if scene_name.starts_with("toro-") {
+        "dimensionless"
+    } else {
+        "kg/m^3"
+    }
+}
+
 /// L1(rho) against each cost, one line per scheme.
 fn cost_charts(r: &mut Report, scene_name: &str, lines: &Lines, peers: &[Series]) {
     for (cost, file_suffix, x_label, title) in [
         (
             Cost::Pairs,
             "pairs",
-            "pair interactions",
+            "pair interactions (count)",
             "pair interactions",
         ),
         (
             Cost::Wall,
             "wall",
-            "wall seconds (this machine)",
+            "wall time on this machine (s)",
             "wall time",
         ),
     ] {
@@ -560,7 +570,7 @@ fn cost_charts(r: &mut Report, scene_name: &str, lines: &Lines, peers: &[Series]
         let chart = Chart {
             title: format!("{scene_name}: L1(rho) against {title}, one line per scheme"),
             x_label: x_label.into(),
-            y_label: "L1(rho) in the window".into(),
+            y_label: format!("L1(rho) in the window ({})", density_unit(scene_name)),
             log_x: true,
             log_y: true,
             series,
