@@ -21,7 +21,7 @@ const INSET: f64 = 6.0;
 const CLEARANCE: f64 = 4.0;
 
 /// What a legend row shows before its label.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) enum Swatch {
     Band(usize),
     Series(Mark),
@@ -35,9 +35,58 @@ pub(super) struct Plan {
     pub(super) rect: Option<Rect>,
     /// Whether the box is outside the plot, to its right.
     pub(super) outside: bool,
+    /// Whether the rows are laid out side by side (a figure's shared legend).
+    across: bool,
 }
 
+/// Gap between two entries of a legend laid out across, pixels.
+const ACROSS_GAP: f64 = 18.0;
+
 impl Plan {
+    /// No legend.
+    pub(super) fn none() -> Self {
+        Self {
+            entries: Vec::new(),
+            rect: None,
+            outside: false,
+            across: false,
+        }
+    }
+
+    /// Whether every plan of `plans` holds the same rows (then one legend serves them all).
+    pub(super) fn all_alike(plans: &[Plan]) -> bool {
+        plans
+            .first()
+            .is_some_and(|p| !p.entries.is_empty() && plans.iter().all(|q| q.entries == p.entries))
+    }
+
+    /// Height of this plan's rows laid out across, pixels.
+    pub(super) fn across_height() -> u32 {
+        (2.0 * PAD + ROW) as u32
+    }
+
+    /// This plan's rows laid out side by side, centred on `centre_x`, top at `y0`.
+    pub(super) fn across(&self, centre_x: f64, y0: f64) -> Self {
+        let width: f64 = self
+            .entries
+            .iter()
+            .map(|e| SWATCH + CHAR * e.1.chars().count() as f64 + ACROSS_GAP)
+            .sum::<f64>()
+            - ACROSS_GAP
+            + 2.0 * PAD;
+        Self {
+            entries: self.entries.clone(),
+            rect: Some(Rect {
+                x0: centre_x - 0.5 * width,
+                y0,
+                x1: centre_x + 0.5 * width,
+                y1: y0 + 2.0 * PAD + ROW,
+            }),
+            outside: false,
+            across: true,
+        }
+    }
+
     /// Extra image width the legend needs beyond [`Chart::width`].
     pub(super) fn extra_width(&self) -> u32 {
         match (self.outside, self.rect) {
@@ -186,11 +235,7 @@ fn band_cover(chart: &Chart, frame: &Frame, plot: &Rect, r: &Rect) -> f64 {
 pub(super) fn plan(chart: &Chart, frame: &Frame) -> Result<Plan, PlotError> {
     let rows = entries(chart, frame);
     if rows.is_empty() {
-        return Ok(Plan {
-            entries: rows,
-            rect: None,
-            outside: false,
-        });
+        return Ok(Plan::none());
     }
     let plot = plot_rect(chart, frame)?;
     let (w, h) = size(&rows);
@@ -219,6 +264,7 @@ pub(super) fn plan(chart: &Chart, frame: &Frame) -> Result<Plan, PlotError> {
         entries: rows,
         rect: Some(rect),
         outside,
+        across: false,
     })
 }
 
@@ -238,9 +284,15 @@ pub(super) fn draw(cell: &Area<'_>, plan: &Plan) -> Result<(), PlotError> {
         BLACK.mix(0.4),
     ))
     .map_err(drawing)?;
-    for (k, (swatch, label)) in plan.entries.iter().enumerate() {
-        let y = px(r.y0 + PAD + ROW * (k as f64 + 0.5));
-        let x = px(r.x0 + PAD + 12.0);
+    let mut at = (r.x0 + PAD, r.y0 + PAD + 0.5 * ROW);
+    for (swatch, label) in &plan.entries {
+        let (x, y) = (px(at.0 + 12.0), px(at.1));
+        let text_x = px(at.0 + SWATCH);
+        if plan.across {
+            at.0 += SWATCH + CHAR * label.chars().count() as f64 + ACROSS_GAP;
+        } else {
+            at.1 += ROW;
+        }
         match swatch {
             Swatch::Band(i) => cell
                 .draw(&Rectangle::new(
@@ -256,12 +308,8 @@ pub(super) fn draw(cell: &Area<'_>, plan: &Plan) -> Result<(), PlotError> {
                 plotters::style::text_anchor::VPos::Center,
             ),
         );
-        cell.draw(&Text::new(
-            label.as_str(),
-            (px(r.x0 + PAD + SWATCH), y),
-            style,
-        ))
-        .map_err(drawing)?;
+        cell.draw(&Text::new(label.as_str(), (text_x, y), style))
+            .map_err(drawing)?;
     }
     Ok(())
 }

@@ -69,12 +69,21 @@ pub fn render_panels(p: &Panels) -> Result<String, PlotError> {
         .iter()
         .map(|c| Frame::with_ranges(c, prepare(c), xr, yr))
         .collect();
-    let plans = p
+    let mut plans = p
         .panels
         .iter()
         .zip(&frames)
         .map(|(c, f)| legend::plan(c, f))
         .collect::<Result<Vec<_>, _>>()?;
+    // One legend under the title when every panel's would say the same.
+    let shared = legend::Plan::all_alike(&plans).then(|| plans[0].clone());
+    let strip = match shared {
+        Some(_) => TITLE_STRIP + legend::Plan::across_height(),
+        None => TITLE_STRIP,
+    };
+    if shared.is_some() {
+        plans = plans.iter().map(|_| legend::Plan::none()).collect();
+    }
     let extra = plans
         .iter()
         .map(legend::Plan::extra_width)
@@ -82,12 +91,12 @@ pub fn render_panels(p: &Panels) -> Result<String, PlotError> {
         .unwrap_or(0);
     let (w, h) = (p.panels[0].width + extra, p.panels[0].height);
     let rows = p.panels.len().div_ceil(p.columns);
-    let size = (w * p.columns as u32, TITLE_STRIP + h * rows as u32);
+    let size = (w * p.columns as u32, strip + h * rows as u32);
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
         root.fill(&WHITE).map_err(drawing)?;
-        let (top, body) = root.split_vertically(TITLE_STRIP);
+        let (top, body) = root.split_vertically(strip);
         let style = ("sans-serif", 22)
             .into_font()
             .color(&BLACK)
@@ -98,6 +107,10 @@ pub fn render_panels(p: &Panels) -> Result<String, PlotError> {
             style,
         ))
         .map_err(drawing)?;
+        if let Some(plan) = &shared {
+            let row = plan.across(f64::from(size.0) / 2.0, f64::from(TITLE_STRIP) - 4.0);
+            legend::draw(&top, &row)?;
+        }
         for (k, ((c, f), plan)) in p.panels.iter().zip(&frames).zip(&plans).enumerate() {
             let (row, col) = ((k / p.columns) as u32, (k % p.columns) as u32);
             let cell = body.clone().shrink((col * w, row * h), (w, h));
@@ -153,6 +166,26 @@ mod tests {
             3,
             "every panel labels y = 10"
         );
+    }
+
+    #[test]
+    fn alike_legends_are_drawn_once_for_the_figure() {
+        let mut panels = vec![panel("one", 1.0), panel("two", 10.0)];
+        for c in &mut panels {
+            c.series[0].label = "run".into();
+        }
+        let fig = Panels {
+            title: "figure".into(),
+            panels,
+            columns: 2,
+        };
+        let svg = render_panels(&fig).unwrap();
+        assert_eq!(
+            svg.matches(">\nrun\n<").count(),
+            1,
+            "one shared legend entry"
+        );
+        assert_eq!(svg.matches("opacity=\"0.85\" fill=\"#FFFFFF\"").count(), 1);
     }
 
     #[test]

@@ -564,7 +564,13 @@ fn profile_charts(r: &mut Report, cases: &[Case], scene: &RiemannScene, sol: &Ri
                 title: run.label.clone(),
                 x_label: "x (m)".into(),
                 y_label: format!("{q} ({unit})"),
-                series: vec![exact_q.clone(), run],
+                series: vec![
+                    exact_q.clone(),
+                    Series {
+                        label: "particles (the panel's variant)".into(),
+                        ..run
+                    },
+                ],
                 bands: band.clone().into_iter().collect(),
                 width: 440,
                 height: 330,
