@@ -1174,10 +1174,13 @@ mod tests {
         el[start..].split('"').next()?.parse().ok()
     }
 
+    /// A box as `(x0, y0, x1, y1)`, pixels.
+    type Corners = (f64, f64, f64, f64);
+
     /// The legend box of an SVG (its translucent white background) and every data mark
     /// drawn before it, as sampled pixel points: polyline pieces in a palette colour every
     /// half pixel, and circle centres.
-    fn legend_and_data(svg: &str) -> ((f64, f64, f64, f64), Vec<(f64, f64)>) {
+    fn legend_and_data(svg: &str) -> (Corners, Vec<(f64, f64)>) {
         let at = svg
             .find("opacity=\"0.85\" fill=\"#FFFFFF\"")
             .expect("a legend");

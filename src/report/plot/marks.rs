@@ -7,11 +7,18 @@ use plotters::prelude::*;
 
 use super::{PALETTE, Plot, PlotError, SeriesStyle, drawing};
 
-/// Dash patterns (dash length, gap) in pixels, in the order series take them.
-const DASHES: [(u32, u32); 4] = [(10, 4), (3, 3), (16, 5), (6, 3)];
+/// Dash patterns (dash length, gap) in pixels: series 1, 2, 3, 4 (mod 5) take the first four;
+/// series 0 (mod 5) is solid, or takes the last one when it is to be dashed.
+const DASHES: [(u32, u32); 5] = [(10, 4), (3, 3), (16, 5), (6, 3), (2, 7)];
 
 /// Names of the dash patterns of [`DASHES`], for captions.
-const DASH_NAMES: [&str; 4] = ["dashed", "dotted", "long-dashed", "short-dashed"];
+const DASH_NAMES: [&str; 5] = [
+    "dashed",
+    "dotted",
+    "long-dashed",
+    "short-dashed",
+    "loosely dotted",
+];
 
 /// Names of the palette's colours, for captions.
 const COLOUR_NAMES: [&str; 10] = [
@@ -82,19 +89,17 @@ pub(super) struct Mark {
 
 impl Mark {
     /// The look of the `index`-th series of a chart drawn in `style`: colour by index
-    /// (10 colours), line solid or dashed by index (5 patterns; a `Dashed` series always
-    /// dashed, 4 patterns), marker shape by index (6 shapes).
+    /// (10 colours), line by index (5 kinds: solid or, for a `Dashed` series, loosely dotted,
+    /// then four dash patterns), marker shape by index (6 shapes). No two series of a chart
+    /// within five of each other share a line.
     pub(super) fn of(index: usize, style: SeriesStyle) -> Self {
-        let line = match style {
-            SeriesStyle::Points => None,
-            SeriesStyle::Dashed => {
-                let (a, b) = DASHES[index % DASHES.len()];
-                Some(Dash::Pattern(a, b))
-            }
-            SeriesStyle::Line | SeriesStyle::LineAndPoints => match index % (DASHES.len() + 1) {
-                0 => Some(Dash::Solid),
-                k => Some(Dash::Pattern(DASHES[k - 1].0, DASHES[k - 1].1)),
-            },
+        let k = index % DASHES.len();
+        let pattern = |j: usize| Some(Dash::Pattern(DASHES[j].0, DASHES[j].1));
+        let line = match (style, k) {
+            (SeriesStyle::Points, _) => None,
+            (SeriesStyle::Dashed, 0) => pattern(DASHES.len() - 1),
+            (_, 0) => Some(Dash::Solid),
+            (_, k) => pattern(k - 1),
         };
         let marker = matches!(style, SeriesStyle::Points | SeriesStyle::LineAndPoints)
             .then_some(MARKERS[index % MARKERS.len()]);
@@ -250,6 +255,23 @@ mod tests {
             describe_style(1, SeriesStyle::Points),
             "orange open squares"
         );
-        assert_eq!(describe_style(4, SeriesStyle::Dashed), "purple dashed line");
+        assert_eq!(
+            describe_style(4, SeriesStyle::Dashed),
+            "purple short-dashed line"
+        );
+        assert_eq!(
+            describe_style(0, SeriesStyle::Dashed),
+            "blue loosely dotted line"
+        );
+        // A dashed series never shares its line with a solid or dashed one at another index
+        // of the same five.
+        for i in 0..5 {
+            for j in (0..5).filter(|&j| j != i) {
+                assert_ne!(
+                    Mark::of(i, SeriesStyle::Dashed).line,
+                    Mark::of(j, SeriesStyle::Line).line
+                );
+            }
+        }
     }
 }
