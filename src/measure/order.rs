@@ -234,6 +234,25 @@ mod tests {
         }
     }
 
+    /// h = 1, 2, 4, 8, 16 with errors h^2 times 1, 1, 1.1, 1, 1: in `x = ln h` (0, a, .., 4a,
+    /// `a = ln 2`) the data are `2x` plus `d = ln 1.1` at the middle point, which has
+    /// `x - mean = 0`, so the slope stays 2. The residuals about the fit are `-d/5` four times
+    /// and `4d/5`, `SSR = 4 d^2 / 5` on 3 degrees of freedom, `sum (x - mean)^2 = 10 a^2`, so the
+    /// standard error is `sqrt(4 d^2 / 15) / (sqrt(10) a) = 2 d / (sqrt(150) a)`; Student's t at
+    /// 0.975 with 3 degrees of freedom is 3.182446305284 (tables), the interval `2 -/+ t se`.
+    #[test]
+    fn a_perturbed_point_gives_the_hand_computed_interval() {
+        let h = [1.0, 2.0, 4.0, 8.0, 16.0];
+        let fit = observed_order(&h, &[1.0, 4.0, 17.6, 64.0, 256.0]).unwrap();
+        let se = 2.0 * 1.1f64.ln() / (150f64.sqrt() * 2f64.ln());
+        assert_abs_diff_eq!(fit.slope, 2.0, epsilon = 1e-12);
+        assert_abs_diff_eq!(fit.std_error.unwrap(), se, epsilon = 1e-12);
+        let t = 3.182_446_305_284;
+        let (lo, hi) = fit.ci95.unwrap();
+        assert_abs_diff_eq!(lo, 2.0 - t * se, epsilon = 1e-11);
+        assert_abs_diff_eq!(hi, 2.0 + t * se, epsilon = 1e-11);
+    }
+
     #[test]
     fn two_points_give_exact_slope_and_no_interval() {
         let fit = observed_order(&[0.1, 0.05], &[1e-2, 2.5e-3]).unwrap();

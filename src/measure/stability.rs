@@ -180,6 +180,13 @@ mod tests {
         }
     }
 
+    /// The numbers the stability metrics report (`*.class`), as documented: 0, 1, 2.
+    #[test]
+    fn class_codes_are_the_documented_numbers() {
+        let codes = [RunClass::Ok, RunClass::Oscillatory, RunClass::BrokeDown].map(RunClass::code);
+        assert_eq!(codes, [0.0, 1.0, 2.0]);
+    }
+
     #[test]
     fn a_finished_run_within_the_limit_is_ok() {
         let c = classify(&record(Some(Particles::zeros(3)), None), Some(0.05), 0.25);

@@ -47,11 +47,16 @@ fn fluctuation_matches_the_hand_computed_case() {
 }
 
 /// A side whose highest pressure is within two particles of `x_d` is not measured; with neither
-/// side measured there is no fluctuation, and with one, that side alone is the mean.
+/// side measured there is no fluctuation, and with one, that side alone is the mean. Three
+/// particles up to the peak suffice: right p = 1, 0.5, 3 has variation 0.5 + 2.5 = 3 against a
+/// net rise of 2, excess 1.
 #[test]
 fn fluctuation_needs_three_particles_up_to_the_peak() {
     let s = state(&[-1.0, 0.0, 1.0], &[2.0, 1.0, 3.0]);
     assert_eq!(fluctuation(&s, 0.0, (1.0, 1.0)), None);
+    let s = state(&[-1.0, 0.0, 1.0, 2.0], &[2.0, 1.0, 0.5, 3.0]);
+    let f = fluctuation(&s, 0.0, (1.0, 1.0)).expect("three particles up to the peak");
+    assert_eq!(f.p, 1.0);
     let p = [9.0, 1.0, 3.0, 2.0, 5.0];
     let s = state(&[-1.0, 0.0, 1.0, 2.0, 3.0], &p);
     let f = fluctuation(&s, 0.0, (2.0, 1.0)).expect("the right side");
