@@ -1,7 +1,7 @@
 //! `gspm assess`: measure another program's particle state as `gspm run` measures its own;
 //! `summary.json` (run's schema plus `source`) and `report.md` with its charts.
 
-use super::{bad, commit, l1_line, prepare_out};
+use super::{bad, commit_text, l1_line, prepare_out};
 use anyhow::Result;
 use clap::Args;
 use gspm::assess::{AssessRequest, Format, assess as assess_state};
@@ -48,12 +48,7 @@ pub(super) fn assess(args: AssessArgs) -> Result<i32> {
     let assessment = assess_state(&req).map_err(|e| bad(e.to_string()))?;
     prepare_out(&args.out)?;
     let owned = OwnedDir::new(&args.out, "assess");
-    let files: Vec<(String, Vec<u8>)> = assessment
-        .files
-        .iter()
-        .map(|(name, text)| (name.clone(), text.as_bytes().to_vec()))
-        .collect();
-    commit(&owned, &files)?;
+    commit_text(&owned, &assessment.files)?;
     let s = &assessment.summary;
     eprintln!(
         "{} {} N={} t={} {} -> {}",

@@ -107,6 +107,15 @@ fn l1_line(
         .join(" ")
 }
 
+/// [`commit`] of `(name, text)` files.
+fn commit_text(owned: &OwnedDir, files: &[(String, String)]) -> Result<()> {
+    let files: Vec<(String, Vec<u8>)> = files
+        .iter()
+        .map(|(name, text)| (name.clone(), text.as_bytes().to_vec()))
+        .collect();
+    commit(owned, &files)
+}
+
 /// Write `files` as `command`'s whole set in `owned` ([`OwnedDir::commit`]); a file there that
 /// the command did not write is bad input (exit 2).
 fn commit(owned: &OwnedDir, files: &[(String, Vec<u8>)]) -> Result<()> {

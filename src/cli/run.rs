@@ -1,6 +1,6 @@
 //! `gspm run`: one scene with one method; CSV snapshots and `summary.json`.
 
-use super::{EXIT_FAILED, bad, commit, l1_line, prepare_out};
+use super::{EXIT_FAILED, bad, commit_text, l1_line, prepare_out};
 use anyhow::Result;
 use clap::Args;
 use gspm::problems::prepare;
@@ -49,12 +49,7 @@ pub(super) fn run(args: RunArgs) -> Result<i32> {
         install_progress_bar();
     }
     let output = prepared.run();
-    let files: Vec<(String, Vec<u8>)> = output
-        .files
-        .iter()
-        .map(|(name, text)| (name.clone(), text.as_bytes().to_vec()))
-        .collect();
-    commit(&owned, &files)?;
+    commit_text(&owned, &output.files)?;
     let s = &output.summary;
     eprintln!(
         "{} {} N={} steps={} wall={:.3}s {} -> {}",

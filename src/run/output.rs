@@ -103,6 +103,24 @@ pub fn snapshot_times(record: &RunRecord, snapshots: &[Snapshot]) -> serde_json:
         .collect()
 }
 
+/// The details every particle scene's summary adds from its request: the snapshots' actual
+/// times ([`snapshot_times`]), the memory estimate the run was admitted with, and the
+/// [`pinned_note`] when `h` or `dt` is pinned.
+pub fn request_details(
+    details: &mut serde_json::Value,
+    record: &RunRecord,
+    req: &RunRequest,
+    memory_estimate_bytes: f64,
+) {
+    if !req.snapshots.is_empty() {
+        details["snapshot_times"] = snapshot_times(record, &req.snapshots);
+    }
+    details["memory_estimate_bytes"] = serde_json::json!(memory_estimate_bytes);
+    if let Some(note) = pinned_note(req) {
+        details["refinement"] = serde_json::json!(note);
+    }
+}
+
 /// What a particle scene's run is, as `summary.json` says it.
 #[derive(Debug, Clone, Copy)]
 pub struct RunIdentity<'a> {

@@ -10,8 +10,8 @@ use crate::problems::Problem;
 use crate::problems::riemann_tube::PAPER_PARTICLES;
 use crate::riemann::exact::RiemannSolution;
 use crate::run::output::{
-    CaseOutput, RunIdentity, finish, particle_summary, particles_csv, pinned_note, snapshot_files,
-    snapshot_times, unmeasured,
+    CaseOutput, RunIdentity, finish, particle_summary, particles_csv, request_details,
+    snapshot_files, unmeasured,
 };
 use crate::run::request::{
     GasRequest, InputError, MAX_PARTICLES, RunRequest, SceneName, Snapshot, out_of_range,
@@ -189,14 +189,8 @@ pub fn run(
     let (errors, mut details) = measured(scene, exact, record.final_state.as_ref(), scene.t_end);
     details["dt"] = serde_json::json!(scene.dt);
     details["options"] = serde_json::json!(method);
-    if !req.snapshots.is_empty() {
-        details["snapshot_times"] = snapshot_times(&record, &req.snapshots);
-    }
     let memory = crate::problems::resources::estimate(scene, req.snapshot_times().len());
-    details["memory_estimate_bytes"] = serde_json::json!(memory.bytes);
-    if let Some(note) = pinned_note(req) {
-        details["refinement"] = serde_json::json!(note);
-    }
+    request_details(&mut details, &record, req, memory.bytes);
     if let Some(f) = &record.failure {
         details["failure"] = serde_json::to_value(f).expect("failure serialises");
         details["last_good_time"] = serde_json::json!(details_last_good);

@@ -17,8 +17,8 @@ use crate::methods::Method;
 use crate::particles::Particles;
 use crate::problems::Problem;
 use crate::run::output::{
-    CaseOutput, RunIdentity, finish, particle_summary, particles_csv, pinned_note, snapshot_files,
-    snapshot_times, unmeasured,
+    CaseOutput, RunIdentity, finish, particle_summary, particles_csv, request_details,
+    snapshot_files, unmeasured,
 };
 use crate::run::request::{InputError, RunRequest, Snapshot, out_of_range};
 use std::collections::BTreeMap;
@@ -273,14 +273,8 @@ pub fn run(
             .map(|(t, s)| metrics_json(&measure(scene, reference, s, *t)))
             .collect(),
     );
-    if !req.snapshots.is_empty() {
-        details["snapshot_times"] = snapshot_times(&record, &req.snapshots);
-    }
     let memory = crate::problems::resources::estimate(scene, req.snapshot_times().len());
-    details["memory_estimate_bytes"] = serde_json::json!(memory.bytes);
-    if let Some(note) = pinned_note(req) {
-        details["refinement"] = serde_json::json!(note);
-    }
+    request_details(&mut details, &record, req, memory.bytes);
     if let Some(f) = &record.failure {
         details["failure"] = serde_json::to_value(f).expect("failure serialises");
     }
