@@ -11,6 +11,7 @@
 //!
 //! Nothing allocates inside the time loop once the pair list has reached its working size.
 
+pub mod crossings;
 pub mod outcome;
 pub mod run;
 
@@ -19,6 +20,7 @@ use crate::material::Material;
 use crate::methods::{ParticleMethod, RateInputs, Rates, Workspace};
 use crate::neighbors::{NeighborSearch, Neighbours, SearchMethod};
 use crate::particles::Particles;
+pub use crossings::Crossings;
 
 /// Prescribed parts of a run: boundary particles that carry an exact solution, and source
 /// terms (manufactured solutions). The integrator calls [`Forcing::impose`] before every rate
@@ -97,6 +99,7 @@ pub struct Simulation<'m> {
     budgets: Vec<Budget>,
     record_budgets: bool,
     forcing: Option<&'m dyn Forcing>,
+    crossings: Crossings,
 }
 
 impl<'m> Simulation<'m> {
@@ -134,6 +137,7 @@ impl<'m> Simulation<'m> {
             budgets: Vec::new(),
             record_budgets: false,
             forcing: None,
+            crossings: Crossings::default(),
         }
     }
 
@@ -166,6 +170,11 @@ impl<'m> Simulation<'m> {
     /// Steps taken.
     pub fn steps(&self) -> usize {
         self.steps
+    }
+
+    /// The local swaps of particles counted so far (see [`crossings`]).
+    pub fn crossings(&self) -> Crossings {
+        self.crossings
     }
 
     /// Pairs visited by all rate evaluations so far.
@@ -261,7 +270,7 @@ impl<'m> Simulation<'m> {
         self.last_dt = dt;
         self.steps += 1;
         self.material.update(self.time, &mut self.state);
-        check_health(&self.state, self.time)?;
+        check_health(&self.state, self.time, &mut self.crossings)?;
         // keep the last healthy state (a copy into a buffer of the same size: no allocation)
         self.last_good.copy_from(&self.state);
         self.last_good_time = self.time;
@@ -424,9 +433,10 @@ fn kick_and_drift(
     }
 }
 
-/// True when no check of [`check_health`] fails: the same tests, branch-free over all
-/// particles (the usual case), so only a failing state pays for the detailed scan.
-fn healthy(s: &Particles) -> bool {
+/// True when every value is finite, every density positive and every pressure non-negative
+/// (the checks of [`check_health`] before the order), branch-free over all particles (the usual
+/// case), so only a failing state pays for the detailed scan.
+fn healthy_values(s: &Particles) -> bool {
     let n = s.len();
     let (x, v, rho, e, p, h) = (
         &s.x[..n],
@@ -446,18 +456,50 @@ fn healthy(s: &Particles) -> bool {
             & h[i].is_finite();
         ok &= finite & (rho[i] > 0.0) & (p[i] >= 0.0);
     }
-    // ordered left to right (x is finite here, so `<=` is the negation of `>`)
-    ok && x.windows(2).fold(true, |sorted, w| sorted & (w[1] > w[0]))
+    ok
 }
 
-/// Classify the first sign of breakdown, if any.
-pub fn check_health(s: &Particles, time: f64) -> Result<(), SimulationFailure> {
-    if healthy(s) {
+/// Whether the particles are still indexed left to right (`x` finite).
+fn ordered(x: &[f64]) -> bool {
+    x.windows(2).fold(true, |sorted, w| sorted & (w[1] > w[0]))
+}
+
+/// Classify the first sign of breakdown, if any, and count a local swap of particles in
+/// `crossings` (the tangled-particle policy of [`crossings`]).
+pub fn check_health(
+    s: &Particles,
+    time: f64,
+    crossings: &mut Crossings,
+) -> Result<(), SimulationFailure> {
+    if !healthy_values(s)
+        && let Some(failure) = first_bad_value(s, time)
+    {
+        return Err(failure);
+    }
+    if ordered(&s.x) {
         return Ok(());
     }
-    // something is wrong: find the first sign of it, in the order of the checks below
+    let Some(scan) = crossings::scan(&s.x, &s.h) else {
+        return Ok(());
+    };
+    if let Some((i, gap)) = scan.interpenetration {
+        return Err(SimulationFailure {
+            cause: FailureCause::TangledParticles,
+            time,
+            particle: i,
+            x: s.x[i],
+            value: gap,
+        });
+    }
+    crossings.record(&scan, time);
+    Ok(())
+}
+
+/// The first non-finite value, non-positive density or negative pressure, particle by
+/// particle in that order of checks.
+fn first_bad_value(s: &Particles, time: f64) -> Option<SimulationFailure> {
     let fail = |cause, i: usize, value| {
-        Err(SimulationFailure {
+        Some(SimulationFailure {
             cause,
             time,
             particle: i,
@@ -477,9 +519,53 @@ pub fn check_health(s: &Particles, time: f64) -> Result<(), SimulationFailure> {
         if s.p[i] < 0.0 {
             return fail(FailureCause::NegativePressure, i, s.p[i]);
         }
-        if i + 1 < s.len() && s.x[i + 1] <= s.x[i] {
-            return fail(FailureCause::TangledParticles, i, s.x[i + 1] - s.x[i]);
-        }
     }
-    Ok(())
+    None
+}
+
+#[cfg(test)]
+mod health_tests {
+    use super::*;
+
+    /// Four healthy particles at `x`, `h = 1`.
+    fn state(x: [f64; 4]) -> Particles {
+        let mut s = Particles::zeros(4);
+        s.x = x.to_vec();
+        s.rho = vec![1.0; 4];
+        s.p = vec![1.0; 4];
+        s.h = vec![1.0; 4];
+        s
+    }
+
+    #[test]
+    fn a_local_swap_is_counted_and_the_run_goes_on() {
+        let mut c = Crossings::default();
+        assert_eq!(
+            check_health(&state([0.0, 1.0, 2.0, 3.0]), 0.1, &mut c),
+            Ok(())
+        );
+        assert_eq!(c, Crossings::default());
+        assert_eq!(
+            check_health(&state([0.0, 1.1, 0.9, 3.0]), 0.2, &mut c),
+            Ok(())
+        );
+        assert_eq!((c.steps, c.max_inverted_pairs), (1, 1));
+        assert!((c.max_depth_over_h - 0.2).abs() < 1e-12);
+        assert_eq!(c.first.map(|f| (f.time, f.particle)), Some((0.2, 1)));
+    }
+
+    #[test]
+    fn passing_two_particles_is_a_tangled_breakdown_at_the_first_offender() {
+        let mut c = Crossings::default();
+        let f = check_health(&state([0.0, 2.5, 2.0, 2.4]), 0.3, &mut c).unwrap_err();
+        assert_eq!(f.cause, FailureCause::TangledParticles);
+        assert_eq!((f.time, f.particle, f.x), (0.3, 1, 2.5));
+        // particle 3, two places right of 1, lies left of it by 0.1
+        assert!((f.value - (2.4 - 2.5)).abs() < 1e-15);
+        // a bad value is reported before the order
+        let mut s = state([0.0, 2.5, 2.0, 2.4]);
+        s.rho[3] = -1.0;
+        let f = check_health(&s, 0.3, &mut c).unwrap_err();
+        assert_eq!((f.cause, f.particle), (FailureCause::NegativeDensity, 3));
+    }
 }

@@ -2,7 +2,7 @@
 
 pub use super::outcome::Outcome;
 use crate::failure::SimulationFailure;
-use crate::integrator::{Budget, Forcing, REACHED, Simulation, TimeStep};
+use crate::integrator::{Budget, Crossings, Forcing, REACHED, Simulation, TimeStep};
 use crate::material::Material;
 use crate::methods::Method;
 use crate::neighbors::SearchMethod;
@@ -92,6 +92,9 @@ pub struct RunRecord {
     pub budgets: Vec<Budget>,
     /// The failure, if any.
     pub failure: Option<SimulationFailure>,
+    /// The local swaps of particles the run went on through (the tangled-particle policy,
+    /// [`crate::integrator::crossings`]).
+    pub crossings: Crossings,
     /// When the run failed: the last healthy (raw leapfrog) state and its time.
     pub last_good: Option<(f64, Particles)>,
 }
@@ -181,6 +184,7 @@ pub fn run_forced(
         steps: sim.steps(),
         wall_seconds: start.elapsed().as_secs_f64(),
         pair_interactions: sim.pair_interactions(),
+        crossings: sim.crossings(),
         budgets,
         failure,
     }

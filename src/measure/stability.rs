@@ -178,6 +178,7 @@ mod tests {
             budgets: vec![],
             failure,
             last_good: None,
+            crossings: Default::default(),
         }
     }
 

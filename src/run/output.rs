@@ -104,7 +104,9 @@ pub fn snapshot_times(record: &RunRecord, snapshots: &[Snapshot]) -> serde_json:
 }
 
 /// The details every particle scene's summary adds from its request: the snapshots' actual
-/// times ([`snapshot_times`]), the memory estimate the run was admitted with, and the
+/// times ([`snapshot_times`]), the memory estimate the run was admitted with, the local
+/// particle swaps the run went on through (`crossings`, see [`crate::integrator::crossings`]),
+/// and the
 /// [`pinned_note`] when `h` or `dt` is pinned.
 pub fn request_details(
     details: &mut serde_json::Value,
@@ -116,6 +118,7 @@ pub fn request_details(
         details["snapshot_times"] = snapshot_times(record, &req.snapshots);
     }
     details["memory_estimate_bytes"] = serde_json::json!(memory_estimate_bytes);
+    details["crossings"] = serde_json::json!(record.crossings);
     if let Some(note) = pinned_note(req) {
         details["refinement"] = serde_json::json!(note);
     }

@@ -555,3 +555,31 @@ fn huge_numbers_are_printed_short() {
     let row = csv.lines().nth(1).unwrap();
     assert!(row.starts_with("-0.6,1.875e297,1e300,0,1e300,"), "{row}");
 }
+
+/// Issue 13, item 4: a local swap of two particles (CSPM with viscosity at the shock tube's
+/// contact, particle 319 with 320) is counted in `details.crossings` and the run goes on to
+/// t_end; CSPM without viscosity, whose particles interpenetrate, still breaks down as tangled.
+#[test]
+fn a_local_swap_is_reported_and_an_interpenetration_is_a_breakdown() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = ["run", "shock-tube", "--quiet", "--variant"];
+    let o = gspm(
+        dir.path(),
+        &[&args[..], &["cspm+av", "--out", "swap"]].concat(),
+    );
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let s = summary(&dir.path().join("swap"));
+    assert_eq!(s["outcome"]["status"], "ok");
+    let c = &s["details"]["crossings"];
+    assert!(c["steps"].as_u64().unwrap() > 0, "{c}");
+    assert_eq!(c["max_inverted_pairs"], 1, "{c}");
+    // the swap is at the contact, between the layout's two spacings
+    assert_eq!(c["first"]["particle"], 319, "{c}");
+    let o = gspm(
+        dir.path(),
+        &[&args[..], &["cspm", "--out", "tangled"]].concat(),
+    );
+    assert_eq!(code(&o), 1, "{}", stderr(&o));
+    let s = summary(&dir.path().join("tangled"));
+    assert_eq!(s["outcome"]["cause"], "tangled-particles", "{s}");
+}

@@ -282,6 +282,9 @@ struct Outcome {
     class: Classification,
     l1_rho: Option<f64>,
     steps: usize,
+    /// Steps that ended with particles locally swapped (counted by the tangled-particle
+    /// policy, `src/integrator/crossings.rs`; not a breakdown).
+    swapped_steps: usize,
 }
 
 fn run_setting(p: &Problem, options: Method, s: &Setting, tv_limit: f64) -> Outcome {
@@ -339,12 +342,14 @@ fn run_setting(p: &Problem, options: Method, s: &Setting, tv_limit: f64) -> Outc
             class: classify(&record, tv, limit),
             l1_rho: l1,
             steps: record.steps,
+            swapped_steps: record.crossings.steps,
         }
     }));
     attempt.unwrap_or_else(|_| Outcome {
         class: Classification::panicked(tv_limit),
         l1_rho: None,
         steps: 0,
+        swapped_steps: 0,
     })
 }
 
@@ -717,6 +722,8 @@ struct Counts {
     oscillatory: usize,
     broke_down: usize,
     panics: usize,
+    /// Runs that reached t_end through local particle swaps.
+    swapped: usize,
 }
 
 fn run_counts(r: &mut Report, results: &BTreeMap<JobKey, Outcome>) -> Counts {
@@ -735,6 +742,10 @@ fn run_counts(r: &mut Report, results: &BTreeMap<JobKey, Outcome>) -> Counts {
                     .is_some_and(|b| b.cause == crate::measure::stability::PANIC_CAUSE)
             })
             .count(),
+        swapped: results
+            .values()
+            .filter(|o| o.class.class != RunClass::BrokeDown && o.swapped_steps > 0)
+            .count(),
     };
     r.metric("runs", n.total as f64);
     r.metric("runs.ok", n.ok as f64);
@@ -745,9 +756,10 @@ fn run_counts(r: &mut Report, results: &BTreeMap<JobKey, Outcome>) -> Counts {
         (n.total - n.ok - n.oscillatory - n.broke_down) as f64,
     );
     r.metric("runs.panicked", n.panics as f64);
+    r.metric("runs.finished_with_local_swaps", n.swapped as f64);
     r.golden(
         "runs",
-        serde_json::json!({"total": n.total, "ok": n.ok, "oscillatory": n.oscillatory, "broke_down": n.broke_down}),
+        serde_json::json!({"total": n.total, "ok": n.ok, "oscillatory": n.oscillatory, "broke_down": n.broke_down, "finished_with_local_swaps": n.swapped}),
     );
     n
 }
@@ -856,7 +868,7 @@ fn maps_section(r: &mut Report, s: &Study, all_points: &[Vec<Points>]) {
     r.push(
         "One map per scheme: a row per problem and viscosity setting, a column per swept value; \
          green ok, amber oscillatory (`~`), red broke down with the cause's letter (N non-finite, \
-         D negative density, P negative pressure, T tangled particles, C vanishing CSPM \
+         D negative density, P negative pressure, T tangled particles (a particle passed two or more others), C vanishing CSPM \
          denominator, ! panic caught by the harness); `k/n` = k of the n seeds broke down (the \
          cell shows the worst seed). Outlined: the problem's base setting. Hover a cell for the \
          numbers.\n\n",
@@ -917,7 +929,7 @@ fn family_grid(s: &Study, all_points: &[Vec<Points>], f: usize, family: &str) ->
             })
             .collect(),
         legend: vec![
-            "N non-finite · D negative density · P negative pressure · T tangled particles · C vanishing CSPM denominator · ! panic".into(),
+            "N non-finite · D negative density · P negative pressure · T tangled (a particle passed two or more others) · C vanishing CSPM denominator · ! panic".into(),
             format!("oscillatory: TV(rho)/TV(rho_exact) - 1 > {} (plus the disorder's own variation)", short(p.tv_limit)),
         ],
     }
@@ -999,7 +1011,9 @@ fn summary_section(r: &mut Report, s: &Study, n: Counts) {
     );
     r.push("\n");
     r.push(&format!(
-        "{} runs: {} ok, {} oscillatory, {} broke down{}.\n",
+        "{} runs: {} ok, {} oscillatory, {} broke down{}. {} of the runs that reached t_end went \
+         on through local particle swaps (a particle passing only its neighbour: counted, not a \
+         breakdown; see the tangled-particle policy in `docs/conventions.md`).\n",
         n.total,
         n.ok,
         n.oscillatory,
@@ -1008,7 +1022,8 @@ fn summary_section(r: &mut Report, s: &Study, n: Counts) {
             format!(" ({} of them panicked and were caught)", n.panics)
         } else {
             String::new()
-        }
+        },
+        n.swapped,
     ));
 }
 
@@ -1137,7 +1152,9 @@ fn intro(
     );
     md.push_str(&format!(
         "**Classes.** *Broke down*: the run stopped with a classified failure (non-finite value, \
-         negative density or pressure, tangled particles, vanishing CSPM denominator; or a panic, \
+         negative density or pressure, tangled particles (a particle that has passed two or more \
+         others; a swap with a neighbour alone is counted, not fatal), vanishing CSPM denominator; \
+         or a panic, \
          caught by the harness) — cause and simulated time from the failure. *Oscillatory*: it \
          reached t_end, but the total-variation excess of rho in the measurement window, \
          TV(rho)/TV(rho_exact) - 1, exceeds **{}**, plus, for a disordered start, the variation the \
