@@ -27,6 +27,9 @@ impl super::Study for ShockTube {
 
     fn validate(p: &Params) -> Result<(), StudyError> {
         super::need_two("refinement", p.refinement.len())?;
+        if !p.long_refinement_variants.is_empty() {
+            super::need_two("long_refinement", p.long_refinement.len())?;
+        }
         if p.step_cfl
             .iter()
             .chain(&p.step_dt)
@@ -64,6 +67,10 @@ pub struct Params {
     pub refinement_variants: Vec<Method>,
     /// Refinement factors `k` (`N = 400 k`).
     pub refinement: Vec<usize>,
+    /// Variants of the long refinement (to N = 25 600 and beyond; none by default).
+    pub long_refinement_variants: Vec<Method>,
+    /// Refinement factors of the long refinement.
+    pub long_refinement: Vec<usize>,
     /// Smoothing lengths of the sensitivity table (at `N = 400`).
     pub h_values: Vec<f64>,
     /// Variants of the sensitivity table.
@@ -93,6 +100,8 @@ impl Default for Params {
             variants: paper_sph_and_gspm(),
             refinement_variants: paper_sph_and_gspm(),
             refinement: vec![1, 2, 4, 8, 16],
+            long_refinement_variants: vec![],
+            long_refinement: vec![],
             h_values: vec![0.0075, 0.01, 0.015, 0.02, 0.03],
             h_variants: paper_sph_and_gspm(),
             step_variants: vec![],
@@ -177,7 +186,10 @@ pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
     against_sph(&mut r, &cases);
     profile_charts(&mut r, &cases, &scene, &sol);
     h_sensitivity_section(&mut r, p, &scene)?;
-    refinement_section(&mut r, p)?;
+    refinement_section(&mut r, &Refinement::standard(p))?;
+    if !p.long_refinement_variants.is_empty() {
+        refinement_section(&mut r, &Refinement::long(p))?;
+    }
     let steps = step_section(&mut r, p, &scene, &sol);
     let findings = findings(&r.metrics, steps.as_ref());
     r.push(&findings);
@@ -675,16 +687,46 @@ fn h_sensitivity_section(
     Ok(())
 }
 
+/// One refinement series: its variants, factors, and the names of its metrics and chart.
+struct Refinement<'a> {
+    variants: &'a [Method],
+    factors: &'a [usize],
+    /// Prefix of the metric names (`""` or `"long."`).
+    prefix: &'static str,
+    /// The chart's file name.
+    chart: &'static str,
+}
+
+impl<'a> Refinement<'a> {
+    fn standard(p: &'a Params) -> Self {
+        Self {
+            variants: &p.refinement_variants,
+            factors: &p.refinement,
+            prefix: "",
+            chart: "shock-tube-refinement.svg",
+        }
+    }
+
+    fn long(p: &'a Params) -> Self {
+        Self {
+            variants: &p.long_refinement_variants,
+            factors: &p.long_refinement,
+            prefix: "long.",
+            chart: "shock-tube-long-refinement.svg",
+        }
+    }
+}
+
 /// N = 400 k: observed orders, the L1(rho) chart and the cost of each run.
-fn refinement_section(r: &mut Report, p: &Params) -> Result<(), StudyError> {
+fn refinement_section(r: &mut Report, p: &Refinement) -> Result<(), StudyError> {
     r.push(&format!(
         "\n## Refinement N = 400 k, k = {:?}\n\nh and dt scale by 1/k (`gspm run shock-tube --particles N`). Order: least-squares slope of log L1 against log h with its 95 % confidence interval (Student t), then the pairwise orders.\n\n",
-        p.refinement
+        p.factors
     ));
     let jobs: Vec<(Method, usize)> = p
-        .refinement_variants
+        .variants
         .iter()
-        .flat_map(|v| p.refinement.iter().map(move |&k| (*v, k)))
+        .flat_map(|v| p.factors.iter().map(move |&k| (*v, k)))
         .collect();
     let results = run_all(&jobs, |k| RiemannScene::paper(*k));
     let mut by_variant: BTreeMap<String, Vec<(usize, Case)>> = BTreeMap::new();
@@ -697,7 +739,7 @@ fn refinement_section(r: &mut Report, p: &Params) -> Result<(), StudyError> {
     let mut rows = Vec::new();
     let mut work_rows = Vec::new();
     let mut chart_series = Vec::new();
-    for v in p.refinement_variants.iter().map(Method::to_string) {
+    for v in p.variants.iter().map(Method::to_string) {
         let v = &v;
         let runs = &by_variant[v];
         work_rows.extend(runs.iter().map(|(k, c)| work_row(v, *k, c)));
@@ -722,7 +764,7 @@ fn refinement_section(r: &mut Report, p: &Params) -> Result<(), StudyError> {
         for q in QUANTITIES {
             let errs = l1(q);
             rows.push(r.order_row(
-                format!("{v}.order.{q}"),
+                format!("{}{v}.order.{q}", p.prefix),
                 &hs,
                 &errs,
                 OrderCells::WithPairwise,
@@ -754,8 +796,8 @@ fn refinement_section(r: &mut Report, p: &Params) -> Result<(), StudyError> {
     };
     r.chart_with(
         &chart,
-        "shock-tube-refinement.svg",
-        "\n![Shock tube: L1(rho) against N](shock-tube-refinement.svg)\n\n",
+        p.chart,
+        &format!("\n![Shock tube: L1(rho) against N]({})\n\n", p.chart),
     );
     r.push(
         "Cost of each run (wall seconds of the time loop on this machine, and pairs visited):\n\n",
