@@ -37,11 +37,34 @@ pub struct PerformanceReport {
     pub summary: serde_json::Value,
 }
 
+/// Double-precision lanes of one AVX2 register.
+const SIMD_LANES: f64 = 4.0;
+/// Floating-point add/multiply units per core.
+const FP_UNITS: f64 = 2.0;
+/// Cycles between two 4-wide `vdivpd` (reciprocal throughput).
+const DIVIDE_CYCLES: f64 = 8.0;
 /// Double-precision flops per cycle of one core without fused multiply-adds: two 4-wide
 /// AVX2 units (the build never contracts `a * b + c`, so FMA throughput does not count).
-const FLOPS_PER_CYCLE: f64 = 8.0;
-/// Divisions per cycle: one 4-wide `vdivpd` every 8 cycles.
-const DIVISIONS_PER_CYCLE: f64 = 0.5;
+const FLOPS_PER_CYCLE: f64 = FP_UNITS * SIMD_LANES;
+/// Divisions per cycle: one 4-wide `vdivpd` every [`DIVIDE_CYCLES`] cycles.
+const DIVISIONS_PER_CYCLE: f64 = SIMD_LANES / DIVIDE_CYCLES;
+
+/// Refinement factor of the mid-size measurements (the rates on a developed flow, the whole
+/// tube with both searches): `N = 400 k`.
+const MID_K: usize = 16;
+/// Time to which the GSPM tube runs to give the rate measurements a developed flow.
+const DEVELOPED_T: f64 = 0.1;
+/// Timings per measurement; the median is reported.
+const REPEATS: usize = 3;
+/// Smallest N in the fits of time per step against N.
+const SLOPE_MIN_N: f64 = 1000.0;
+/// The slopes of the chart's reference lines: O(N) work and the all-pairs test.
+const REFERENCE_SLOPES: [i32; 2] = [1, 2];
+
+/// Particles of the paper's shock tube at refinement `k`.
+fn tube_particles(k: usize) -> usize {
+    RiemannScene::paper(k).particles().len()
+}
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
@@ -236,9 +259,9 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
         load_average().map_or("?".into(), |l| format!("{l:.2}")),
         std::thread::available_parallelism().map_or(0, |n| n.get()),
     ));
-    r.push(NOTES);
+    r.push(&notes());
     r.push(&limits_text(&rates, threads, k_big));
-    r.push(LIMITS_NOTES);
+    r.push(&limits_notes(&tube, &rates));
     Ok(PerformanceReport {
         markdown: r.markdown,
         charts: r.charts,
@@ -330,13 +353,13 @@ fn measure_steps(quick: bool, summary: &mut Summary) -> StepTimes {
                     (1e8 / (n as f64 * n as f64)).round().clamp(2.0, 50.0) as usize
                 }
             };
-            let (t, pairs) = seconds_per_step(k, Method::paper(scheme), search, steps, 3);
+            let (t, pairs) = seconds_per_step(k, Method::paper(scheme), search, steps, REPEATS);
             points.push((n as f64, t));
             rows.push(vec![
                 label.to_string(),
                 format!("{n}"),
                 format!("{pairs}"),
-                format!("{} x 3", steps.min((40 * k).saturating_sub(2))),
+                format!("{} x {REPEATS}", steps.min((40 * k).saturating_sub(2))),
                 fmt_seconds(t),
                 format!("{:.2e}", pairs as f64 / t),
             ]);
@@ -346,7 +369,7 @@ fn measure_steps(quick: bool, summary: &mut Summary) -> StepTimes {
     let slope_rows = curves
         .iter()
         .map(|(label, pts)| {
-            let fit: Vec<(f64, f64)> = pts.iter().copied().filter(|p| p.0 >= 1000.0).collect();
+            let fit: Vec<(f64, f64)> = pts.iter().copied().filter(|p| p.0 >= SLOPE_MIN_N).collect();
             let (lo, hi) = (
                 fit.first().map(|p| p.0).unwrap_or(f64::NAN),
                 fit.last().map(|p| p.0).unwrap_or(f64::NAN),
@@ -379,15 +402,20 @@ struct RateTimes {
 }
 
 fn measure_rates(k_big: usize, threads: usize, summary: &mut Summary) -> anyhow::Result<RateTimes> {
-    let mut scene = RiemannScene::paper(16);
-    scene.t_end = 0.1;
+    let mut scene = RiemannScene::paper(MID_K);
+    scene.t_end = DEVELOPED_T;
     let developed = scene
         .run(Method::paper(Scheme::Gspm), &[], SearchMethod::Sorted)
         .final_state
-        .ok_or_else(|| anyhow::anyhow!("the GSPM shock tube at N = 6400 failed before t = 0.1"))?;
+        .ok_or_else(|| {
+            anyhow::anyhow!(
+                "the GSPM shock tube at N = {} failed before t = {DEVELOPED_T}",
+                tube_particles(MID_K)
+            )
+        })?;
     let material = scene.material();
     let mut developed_state = developed;
-    material.update(0.1, &mut developed_state);
+    material.update(DEVELOPED_T, &mut developed_state);
     let big = RiemannScene::paper(k_big);
     let mut big_state = big.particles();
     material.update(0.0, &mut big_state);
@@ -438,7 +466,7 @@ struct TubeTimes {
 }
 
 fn measure_tube(quick: bool, summary: &mut Summary) -> TubeTimes {
-    let mut tube = RiemannScene::paper(16);
+    let mut tube = RiemannScene::paper(MID_K);
     if quick {
         tube.t_end = 0.02;
     }
@@ -466,7 +494,7 @@ fn measure_slab(quick: bool, summary: &mut Summary) -> Vec<Vec<String>> {
     for scheme in [Scheme::Sph, Scheme::Gspm] {
         let mut walls = Vec::new();
         let (mut steps, mut pairs) = (0, 0);
-        for _ in 0..if quick { 1 } else { 3 } {
+        for _ in 0..if quick { 1 } else { REPEATS } {
             let method = slab.method(Method::paper(scheme));
             let mut sim = slab.simulation(&burn, method, SearchMethod::Sorted);
             let start = Instant::now();
@@ -529,14 +557,15 @@ fn measure_verify(quick: bool, summary: &mut Summary) -> anyhow::Result<Vec<Vec<
 }
 
 fn steps_section(r: &mut Report, steps: &StepTimes) {
-    r.push(
+    r.push(&format!(
         "## Time per step against N\n\nThe paper's shock tube (`RiemannScene::paper(k)`, \
-        N = 400 k, h and dt scaled by 1/k), each scheme's paper form, from the initial state \
-        (two warm-up steps, then the median of three timings of the steps shown): search, rates \
-        and leapfrog. Early steps have little flow, so the viscosity's per-pair pass (skipped \
-        where no pair approaches) costs less than in a developed flow; the whole-run figures \
-        below include the developed flow.\n\n",
-    );
+        N = {} k, h and dt divided by k), each scheme's paper form, from the initial state \
+        (two warm-up steps, then the median of {REPEATS} timings of the steps shown): search, \
+        rates and leapfrog. Early steps have little flow, so the viscosity's per-pair pass \
+        (skipped where no pair approaches) costs less than in a developed flow; the whole-run \
+        figures below include the developed flow.\n\n",
+        tube_particles(1)
+    ));
     r.table(
         &[
             "run",
@@ -548,10 +577,11 @@ fn steps_section(r: &mut Report, steps: &StepTimes) {
         ],
         &steps.rows,
     );
-    r.push(
-        "\nLeast-squares slopes of log(time per step) against log(N), N >= 1000 \
-        (O(N) work has slope 1, the all-pairs test 2):\n\n",
-    );
+    let [linear, quadratic] = REFERENCE_SLOPES;
+    r.push(&format!(
+        "\nLeast-squares slopes of log(time per step) against log(N), N >= {SLOPE_MIN_N} \
+        (O(N) work has slope {linear}, the all-pairs test {quadratic}):\n\n",
+    ));
     r.table(&["run", "N", "slope"], &steps.slope_rows);
     let chart = Chart {
         title: "Shock tube: wall time per step against N".into(),
@@ -581,18 +611,18 @@ fn step_series(curves: &[(String, Vec<(f64, f64)>)]) -> Vec<Series> {
             style: SeriesStyle::LineAndPoints,
         })
         .collect();
-    if let (Some(o), Some(a)) = (curves[0].1.first(), curves[2].1.first()) {
-        let xs: Vec<f64> = curves[0].1.iter().map(|p| p.0).collect();
+    // each reference line through the first point of its curve: O(N) SPH, all-pairs SPH
+    for (slope, curve) in REFERENCE_SLOPES
+        .into_iter()
+        .zip([&curves[0].1, &curves[2].1])
+    {
+        let Some(&(x0, y0)) = curve.first() else {
+            continue;
+        };
+        let xs: Vec<f64> = curve.iter().map(|p| p.0).collect();
         series.push(Series {
-            label: "slope 1".into(),
-            y: xs.iter().map(|x| o.1 * x / o.0).collect(),
-            x: xs,
-            style: SeriesStyle::Dashed,
-        });
-        let xs: Vec<f64> = curves[2].1.iter().map(|p| p.0).collect();
-        series.push(Series {
-            label: "slope 2".into(),
-            y: xs.iter().map(|x| a.1 * (x / a.0).powi(2)).collect(),
+            label: format!("slope {slope}"),
+            y: xs.iter().map(|x| y0 * (x / x0).powi(slope)).collect(),
             x: xs,
             style: SeriesStyle::Dashed,
         });
@@ -601,19 +631,20 @@ fn step_series(curves: &[(String, Vec<(f64, f64)>)]) -> Vec<Series> {
 }
 
 fn rates_section(r: &mut Report, rates: &RateTimes, threads: usize, k_big: usize) {
-    r.push(
+    let mid = tube_particles(MID_K);
+    r.push(&format!(
         "## Throughput of one rate evaluation\n\nPair interactions per second of \
         `methods::evaluate` (kernel, density, momentum, energy; SPH with its viscosity), \
-        without the search: at N = 6400 on the developed flow (GSPM to t = 0.1) and at the \
-        largest N on the initial state; one thread and the whole pool.\n\n",
-    );
+        without the search: at N = {mid} on the developed flow (GSPM to t = {DEVELOPED_T}) and \
+        at the largest N on the initial state; one thread and the whole pool.\n\n",
+    ));
     r.push(&format!(
         "Compute limit per core: flops and divisions per pair counted in the source \
          (each scheme's `PAIR_COST` in `src/methods/`: each pair's kernel, Riemann \
          solve and viscosity once, each of its two sums once per side), against \
-         {FLOPS_PER_CYCLE} flops per cycle (two 4-wide AVX2 units; no FMA, as the results \
-         must not change) and {DIVISIONS_PER_CYCLE} divisions per cycle (4-wide `vdivpd` every \
-         8 cycles) at the nominal clock {:.2} GHz (`/proc/cpuinfo`; turbo, if any, is not \
+         {FLOPS_PER_CYCLE} flops per cycle ({FP_UNITS} {SIMD_LANES}-wide AVX2 units; no FMA, as \
+         the results must not change) and {DIVISIONS_PER_CYCLE} divisions per cycle \
+         ({SIMD_LANES}-wide `vdivpd` every {DIVIDE_CYCLES} cycles) at the nominal clock {:.2} GHz (`/proc/cpuinfo`; turbo, if any, is not \
          visible in this VM). The band also visits slots that are not pairs (a block uses its \
          widest particle's reach), which the limit does not count.\n\n",
         rates.clock / 1e9
@@ -621,13 +652,13 @@ fn rates_section(r: &mut Report, rates: &RateTimes, threads: usize, k_big: usize
     r.table(
         &[
             "scheme",
-            "N = 6400, 1 thread",
-            &format!("N = 6400, {threads} threads"),
-            &format!("N = {}, 1 thread", 400 * k_big),
+            &format!("N = {mid}, one thread"),
+            &format!("N = {mid}, {threads} threads"),
+            &format!("N = {}, one thread", 400 * k_big),
             &format!("N = {}, {threads} threads", 400 * k_big),
             "flops / pair",
             "limit / core",
-            "1 thread / limit",
+            "one thread / limit",
         ],
         &rates.rows,
     );
@@ -636,9 +667,11 @@ fn rates_section(r: &mut Report, rates: &RateTimes, threads: usize, k_big: usize
 fn tube_section(r: &mut Report, tube: &TubeTimes) {
     let (sorted, all_pairs) = (&tube.sorted, &tube.all_pairs);
     r.push(&format!(
-        "\n## All-pairs against the O(N) search\n\nThe whole SPH shock tube at N = 6400 \
+        "\n## All-pairs against the O(N) search\n\nThe whole SPH shock tube at N = {} \
          ({} steps to t = {}), `Problem::run`, wall seconds of the time loop:\n\n",
-        sorted.steps, tube.t_end
+        tube_particles(MID_K),
+        sorted.steps,
+        tube.t_end
     ));
     r.table(
         &["search", "steps", "pair interactions", "wall", "speed-up"],
@@ -648,7 +681,7 @@ fn tube_section(r: &mut Report, tube: &TubeTimes) {
                 format!("{}", all_pairs.steps),
                 format!("{}", all_pairs.pair_interactions),
                 fmt_seconds(all_pairs.wall_seconds),
-                "1".into(),
+                "reference".into(),
             ],
             vec![
                 "O(N) sorted band".into(),
@@ -662,13 +695,18 @@ fn tube_section(r: &mut Report, tube: &TubeTimes) {
 }
 
 fn slab_section(r: &mut Report, slab_rows: &[Vec<String>]) {
-    r.push(
-        "\n## The TNT slab\n\nThe paper's slab (`TntSlab::default()`: N = 1000, dt = 1 ns \
-         to 14.4 us, programmed burn with the JWL products, h evolved by eq. 28), the time loop \
-         of `Simulation::run_until`, median of three: small N, so the per-particle work of \
+    let slab = crate::problems::tnt_slab::TntSlab::default();
+    r.push(&format!(
+        "\n## The TNT slab\n\nThe paper's slab (`TntSlab::default()`: N = {}, dt = {} ns \
+         to {} us, programmed burn with the JWL products, h evolved by eq. 28), the time loop \
+         of `Simulation::run_until`, median of {REPEATS}: small N, so the per-particle work of \
          each step (the burn's JWL pressure and sound speed with their exponentials, twice a \
          step, and the health check) weighs as much as the pairs.\n\n",
-    );
+        slab.particles,
+        // whole nanoseconds, then microseconds to three places: no representation digits
+        crate::run::number::shortest((slab.dt * 1e9).round()),
+        crate::run::number::shortest((slab.t_end * 1e9).round() / 1e3),
+    ));
     r.table(
         &[
             "scheme",
@@ -695,12 +733,16 @@ fn memory_section(r: &mut Report, memory_rows: &[Vec<String>], k_big: usize) {
     );
 }
 
-const NOTES: &str = "
+/// How the hot path is built.
+fn notes() -> String {
+    format!(
+        "
 ## How the hot path is built (see `src/methods/pairs.rs`, `src/neighbors.rs`)
 
 - The pairs are a *band* (`Neighbours`): particles ranked by position, every pair joins ranks
-  `r` and `r + d`, `d` up to a width known per block of 256 ranks; per-pair values live in slot
-  `(d - 1) N + r`. The O(N) search finds the widths and the pair count diagonal by diagonal.
+  `r` and `r + d`, `d` up to a width known per block of {BLOCK} ranks; the per-pair values of
+  diagonal `d` live in a row of N slots of their own, at rank `r`. The O(N) search finds the
+  widths and the pair count diagonal by diagonal.
 - `W`, `dW/dx`, the support rule, the acoustic Riemann state and the viscosity's `Pi` are
   computed once per pair (branch-free, SIMD lanes along a diagonal). Each particle then sums
   its neighbours' terms in ascending rank, the ranks of a block side by side in SIMD lanes;
@@ -711,7 +753,10 @@ const NOTES: &str = "
 - No allocation inside the time loop (a counting-allocator test); structure of arrays
   throughout.
 
-";
+",
+        BLOCK = crate::neighbors::BLOCK
+    )
+}
 
 /// The bullets of "What limits it" that read the measured throughputs: the fraction of the
 /// compute limit one thread reaches and the gain of the whole pool, at both sizes measured.
@@ -751,24 +796,44 @@ fn limits_text(rates: &RateTimes, threads: usize, k_big: usize) -> String {
     )
 }
 
-const LIMITS_NOTES: &str =
-    "- Slots that are not pairs: a block of 256 ranks computes every diagonal up to its widest
-  particle's reach.
+/// The remaining bullets of "What limits it": the band's empty slots, memory traffic, and
+/// what the all-pairs comparison of the tube asks of the O(N) step (from the tube's runs and
+/// SPH's compute limit).
+fn limits_notes(tube: &TubeTimes, rates: &RateTimes) -> String {
+    let n = tube.sorted.final_state.as_ref().map_or(0, |s| s.len()) as f64;
+    let tested = tube.all_pairs.steps as f64 * n * (n - 1.0) / 2.0;
+    let per_tested = tube.all_pairs.wall_seconds / tested;
+    let speed_up = 100.0;
+    let needed = tube.all_pairs.wall_seconds / speed_up / tube.sorted.pair_interactions as f64;
+    let sph_limit = rates
+        .measured
+        .iter()
+        .find(|(name, _, _)| *name == Scheme::Sph.name())
+        .map_or(f64::NAN, |(_, _, limit)| 1.0 / limit);
+    let side = if needed < sph_limit {
+        "below"
+    } else {
+        "not below"
+    };
+    format!(
+        "- Slots that are not pairs: a block of {block} ranks computes every diagonal up to its
+  widest particle's reach.
 - Memory traffic at large N: every per-pair array is written once and read by two sums, so
-  beyond the caches (N above about 1e5) a step costs more per pair; the log-log slope over
-  1e3 .. 1e6 stays near 1.
-- The all-pairs search is the paper's serial O(N^2) test at about 0.65 ns per pair tested; a
-  hundredfold speed-up at N = 6400 would need the whole O(N) step (search, rates, leapfrog) at
-  about 1.9 ns per pair, below the rates' own compute limit of about 5 ns per pair per core.
+  beyond the caches a step costs more per pair (the slopes of the time per step above).
+- The whole all-pairs run costs {:.2} ns per pair tested (each step tests every pair of the
+  N particles); a {speed_up:.0}-fold speed-up over it at N = {n} would need the whole O(N) step
+  (search, rates, leapfrog) at {:.2} ns per pair interaction, {side} SPH's own compute limit of
+  {:.2} ns per pair per core.
 
-## Before this work
-
-Measured once on the code before the band (commit 81001a7, same machine, same commands):
-the shock tube at N = 6400 took 0.9-1.2 s with the O(N) search and 8.5 s with all-pairs
-(9x); one rate evaluation ran at 4.7e7 (SPH), 5.1e7 (CSPM) and 3.2e7 (GSPM) pairs per second
-at N = 6400 (criterion, `cargo bench --bench rates`); callgrind counted 924M (SPH) and 1125M
-(GSPM) instructions for the N = 1600 tube; `gspm verify` took 9.9 s and `--quick` 1.3 s.
-";
+The measurements before the band, and the commands that took them, are in
+`docs/performance-history.md`.
+",
+        per_tested * 1e9,
+        needed * 1e9,
+        sph_limit * 1e9,
+        block = crate::neighbors::BLOCK,
+    )
+}
 
 #[cfg(test)]
 mod tests {

@@ -15,9 +15,10 @@
 
 use std::path::{Path, PathBuf};
 
-/// Typed-in numbers left in set-up prose outside the conclusions, when this test was written:
+/// Typed-in numbers left in set-up prose outside the conclusions (185 when this test was
+/// written, 145 after the performance report was built from its constants):
 /// it may only fall.
-const SETUP_PROSE_BASELINE: usize = 185;
+const SETUP_PROSE_BASELINE: usize = 145;
 
 /// The words after which a number is a citation.
 const CITING: [&str; 13] = [
