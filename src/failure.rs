@@ -23,6 +23,10 @@ pub enum FailureCause {
     TangledParticles,
     /// A CSPM/GSPM gradient denominator fell below [`MIN_CSPM_DENOMINATOR`].
     VanishingDenominator,
+    /// The Newton-Raphson iteration of an adaptive smoothing length (`rho h = eta m`) did not
+    /// converge within its iterations, left the reach of the pair search, or gave a grad-h
+    /// factor `Omega <= 0` (the value is the offending `h` step, `h` ratio or `Omega`).
+    SmoothingLength,
 }
 
 impl FailureCause {
@@ -34,6 +38,7 @@ impl FailureCause {
             FailureCause::NegativePressure => "negative-pressure",
             FailureCause::TangledParticles => "tangled-particles",
             FailureCause::VanishingDenominator => "vanishing-cspm-denominator",
+            FailureCause::SmoothingLength => "smoothing-length-not-converged",
         }
     }
 }

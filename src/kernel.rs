@@ -88,6 +88,17 @@ pub fn w_and_dw_dx_select_inv(dx: f64, h: f64, inv_h: f64) -> (f64, f64) {
     (if inside { w } else { 0.0 }, if inside { dw } else { 0.0 })
 }
 
+/// `W`, `dW/dx_i` and `dW/dh` at the separation `dx = x_i - x_j` and length `h`, branch-free
+/// ([`w_and_dw_dx_select`] and its arithmetic): the grad-h terms need the kernel's change with
+/// its own length. With `W = f(q) / h`, `dW/dh = -(f(q) + q f'(q)) / h^2
+/// = -(W + dx dW/dx) / h`.
+#[inline(always)]
+pub fn w_dw_dh_select(dx: f64, h: f64) -> (f64, f64, f64) {
+    let inv_h = 1.0 / h;
+    let (w, dw) = w_and_dw_dx_select_inv(dx, h, inv_h);
+    (w, dw, -(w + dx * dw) * inv_h)
+}
+
 /// `sum_k dx W(|k| dx, h)` over an infinite uniform lattice of spacing `dx`, with
 /// `h = h_over_dx dx`: what SPH's summation gives for a uniform field, relative to it. The
 /// cubic spline sums to exactly 1 at `h = dx` and `h = 2 dx` and over-counts between (1.0041
@@ -102,6 +113,25 @@ pub fn lattice_sum(h_over_dx: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn dw_dh_matches_a_central_difference() {
+        // the analytic dW/dh against (W(h + e) - W(h - e)) / 2e, on both pieces and outside
+        for dx in [-0.031, -0.012, -0.004, 0.0, 0.007, 0.015, 0.019, 0.05] {
+            let h = 0.01;
+            let e = 1e-7;
+            let numeric = (w(dx, h + e) - w(dx, h - e)) / (2.0 * e);
+            let (w0, dw0, dwdh) = w_dw_dh_select(dx, h);
+            assert_eq!((w0, dw0), w_and_dw_dx(dx, h), "dx = {dx}");
+            assert!(
+                (dwdh - numeric).abs() <= 1e-6 * (1.0 + numeric.abs()),
+                "dx = {dx}: {dwdh} against {numeric}"
+            );
+        }
+        // at the centre, by hand: W(0) = 2 / (3 h), so dW/dh = -2 / (3 h^2)
+        let h: f64 = 0.5;
+        assert!((w_dw_dh_select(0.0, h).2 + 2.0 / (3.0 * h * h)).abs() < 1e-15);
+    }
 
     #[test]
     fn lattice_sum_by_hand() {

@@ -240,6 +240,42 @@ pub fn interacts(xi: f64, xj: f64, hi: f64, hj: f64) -> bool {
     (xi - xj).abs() < hi + hj
 }
 
+/// Which pairs a band holds.
+///
+/// A method whose kernel is evaluated at each particle's own `h_i` and `h_j` (the grad-h
+/// form of [`crate::methods`]) reaches `2 max(h_i, h_j)`, farther than the mean-length rule
+/// when the lengths differ: it asks for [`SupportRule::Larger`].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum SupportRule {
+    /// `|x_i - x_j| < h_i + h_j`: the support `2 h_ij` of the kernel at the mean length.
+    #[default]
+    Mean,
+    /// `|x_i - x_j| < 2 k max(h_i, h_j)` with the factor `k >= 1`: both kernels' supports,
+    /// with room for the lengths to grow by `k` before the band is found again.
+    Larger(f64),
+}
+
+impl SupportRule {
+    /// Whether ranks sorted by position (`left` at `x_l`, `right` at `x_r >= x_l`) interact.
+    #[inline(always)]
+    pub fn holds(self, x_left: f64, x_right: f64, h_left: f64, h_right: f64) -> bool {
+        match self {
+            SupportRule::Mean => interacts_sorted(x_left, x_right, h_left, h_right),
+            SupportRule::Larger(k) => x_right - x_left < 2.0 * k * h_left.max(h_right),
+        }
+    }
+
+    /// How far to the right of a rank with length `h_r` a partner can be, with `h_max` the
+    /// largest length.
+    #[inline(always)]
+    fn reach(self, h_r: f64, h_max: f64) -> f64 {
+        match self {
+            SupportRule::Mean => h_r + h_max,
+            SupportRule::Larger(k) => 2.0 * k * h_max,
+        }
+    }
+}
+
 /// A reusable pair search; it keeps its sort order between calls so re-sorting is cheap.
 #[derive(Debug, Clone)]
 pub struct NeighborSearch {
@@ -282,7 +318,9 @@ impl NeighborSearch {
         pairs.clear();
         let ordered = self.method == SearchMethod::Sorted && self.update_order(x);
         match self.method {
-            SearchMethod::AllPairs => all_pairs(x, h, |a, b| pairs.push(a as u32, b as u32)),
+            SearchMethod::AllPairs => all_pairs(x, h, SupportRule::Mean, |a, b| {
+                pairs.push(a as u32, b as u32)
+            }),
             SearchMethod::Sorted if ordered => {
                 // indexed left to right: the sweep emits the canonical order itself
                 let h_max = h_max(h);
@@ -319,6 +357,11 @@ impl NeighborSearch {
     /// Both methods find the same pairs (the same [`Neighbours`]). Nothing is allocated once
     /// the search has seen `n` particles, unless they are not indexed left to right.
     pub fn band(&mut self, x: &[f64], h: &[f64], out: &mut Neighbours) {
+        self.band_with(x, h, SupportRule::Mean, out);
+    }
+
+    /// [`Self::band`] with the pairs of `rule`.
+    pub fn band_with(&mut self, x: &[f64], h: &[f64], rule: SupportRule, out: &mut Neighbours) {
         check_lengths(x, h);
         let n = x.len();
         let ordered = self.update_order(x);
@@ -327,7 +370,7 @@ impl NeighborSearch {
             out.order.extend_from_slice(&self.order);
         }
         match (self.method, ordered) {
-            (SearchMethod::Sorted, true) => sweep_band(x, h, &mut self.width, out),
+            (SearchMethod::Sorted, true) => sweep_band(x, h, rule, &mut self.width, out),
             (SearchMethod::Sorted, false) => {
                 self.sorted_x.clear();
                 self.sorted_h.clear();
@@ -335,7 +378,8 @@ impl NeighborSearch {
                     self.sorted_x.push(x[k as usize]);
                     self.sorted_h.push(h[k as usize]);
                 }
-                sweep_band(&self.sorted_x, &self.sorted_h, &mut self.width, out);
+                let (x, h) = (&self.sorted_x, &self.sorted_h);
+                sweep_band(x, h, rule, &mut self.width, out);
             }
             (SearchMethod::AllPairs, _) => {
                 self.rank.clear();
@@ -346,7 +390,7 @@ impl NeighborSearch {
                     }
                 }
                 let rank = &self.rank;
-                all_pairs(x, h, |a, b| {
+                all_pairs(x, h, rule, |a, b| {
                     if ordered {
                         out.add(a, b);
                     } else {
@@ -403,11 +447,16 @@ fn check_lengths(x: &[f64], h: &[f64]) {
 
 /// The paper's search: test every pair (serial: it is the reference the fast path is
 /// measured against), calling `hit(a, b)` with `a < b` in lexicographic order.
-fn all_pairs(x: &[f64], h: &[f64], mut hit: impl FnMut(usize, usize)) {
+fn all_pairs(x: &[f64], h: &[f64], rule: SupportRule, mut hit: impl FnMut(usize, usize)) {
     let n = x.len();
     for a in 0..n {
         for b in a + 1..n {
-            if interacts(x[a], x[b], h[a], h[b]) {
+            let (l, r) = if x[a] <= x[b] { (a, b) } else { (b, a) };
+            let near = match rule {
+                SupportRule::Mean => interacts(x[a], x[b], h[a], h[b]),
+                _ => rule.holds(x[l], x[r], h[l], h[r]),
+            };
+            if near {
                 hit(a, b);
             }
         }
@@ -445,20 +494,20 @@ fn sweep_ranks(order: &[u32], x: &[f64], h: &[f64], mut hit: impl FnMut(u32, u32
 /// `(d + 1)`-th right neighbour (then no farther pair can interact, the positions being
 /// sorted); `width` is the guess to try first (the last call's width), doubled until it
 /// holds. Then each block counts its pairs `(r, r + d)` and finds its own widths.
-fn sweep_band(x: &[f64], h: &[f64], width: &mut usize, out: &mut Neighbours) {
-    sweep_band_simd(x, h, width, out);
+fn sweep_band(x: &[f64], h: &[f64], rule: SupportRule, width: &mut usize, out: &mut Neighbours) {
+    sweep_band_simd(x, h, rule, width, out);
 }
 
 parallel::simd_fn! {
 /// The body of [`sweep_band`].
-fn sweep_band_simd(x: &[f64], h: &[f64], width: &mut usize, out: &mut Neighbours) {
+fn sweep_band_simd(x: &[f64], h: &[f64], rule: SupportRule, width: &mut usize, out: &mut Neighbours) {
     let n = x.len();
     if n < 2 {
         return;
     }
     let h_max = h_max(h);
     let mut d_max = (*width).clamp(1, n - 1);
-    while d_max < n - 1 && !covered(x, h, h_max, d_max + 1) {
+    while d_max < n - 1 && !covered(x, h, rule, h_max, d_max + 1) {
         d_max = (2 * d_max).min(n - 1);
     }
     let blocks = n.div_ceil(BLOCK);
@@ -472,7 +521,7 @@ fn sweep_band_simd(x: &[f64], h: &[f64], width: &mut usize, out: &mut Neighbours
         &|bs: std::ops::Range<usize>, (right, (left, count)): (&mut [u32], (&mut [u32], &mut [u64]))| {
             for (k, b) in bs.enumerate() {
                 let (s, e) = (b * BLOCK, ((b + 1) * BLOCK).min(n));
-                (right[k], left[k], count[k]) = block_band(x, h, s, e, d_max);
+                (right[k], left[k], count[k]) = block_band(x, h, rule, s, e, d_max);
             }
         },
     );
@@ -483,9 +532,9 @@ fn sweep_band_simd(x: &[f64], h: &[f64], width: &mut usize, out: &mut Neighbours
 }
 }
 
-/// No rank's reach `h_r + h_max` gets to its `d`-th right neighbour.
+/// No rank's reach (`h_r + h_max` for the mean rule) gets to its `d`-th right neighbour.
 #[inline(always)]
-fn covered(x: &[f64], h: &[f64], h_max: f64, d: usize) -> bool {
+fn covered(x: &[f64], h: &[f64], rule: SupportRule, h_max: f64, d: usize) -> bool {
     let n = x.len();
     if d >= n {
         return true;
@@ -494,13 +543,22 @@ fn covered(x: &[f64], h: &[f64], h_max: f64, d: usize) -> bool {
     xr.iter()
         .zip(hr)
         .zip(xd)
-        .fold(true, |ok, ((&xr, &hr), &xd)| ok & (xd - xr >= hr + h_max))
+        .fold(true, |ok, ((&xr, &hr), &xd)| {
+            ok & (xd - xr >= rule.reach(hr, h_max))
+        })
 }
 
 /// The band of the ranks `s .. e`: (right width, left width, pairs `(r, r + d)`), for
 /// `d <= d_max`.
 #[inline(always)]
-fn block_band(x: &[f64], h: &[f64], s: usize, e: usize, d_max: usize) -> (u32, u32, u64) {
+fn block_band(
+    x: &[f64],
+    h: &[f64],
+    rule: SupportRule,
+    s: usize,
+    e: usize,
+    d_max: usize,
+) -> (u32, u32, u64) {
     let n = x.len();
     let (mut right, mut left, mut pairs) = (0, 0, 0u64);
     let count = |a: usize, b: usize, len: usize| -> u64 {
@@ -511,8 +569,17 @@ fn block_band(x: &[f64], h: &[f64], s: usize, e: usize, d_max: usize) -> (u32, u
             &h[b..b + len],
         );
         let mut c = 0u64;
-        for l in 0..len {
-            c += interacts_sorted(xa[l], xb[l], ha[l], hb[l]) as u64;
+        match rule {
+            SupportRule::Mean => {
+                for l in 0..len {
+                    c += interacts_sorted(xa[l], xb[l], ha[l], hb[l]) as u64;
+                }
+            }
+            SupportRule::Larger(_) => {
+                for l in 0..len {
+                    c += rule.holds(xa[l], xb[l], ha[l], hb[l]) as u64;
+                }
+            }
         }
         c
     };
@@ -606,6 +673,47 @@ mod tests {
                 NeighborSearch::new(method).band(&x, &h, &mut band);
                 prop_assert_eq!(&band, &band_of(x.len(), &pairs));
                 prop_assert!(band.order().is_none());
+            }
+        }
+    }
+
+    proptest! {
+        /// With [`SupportRule::Larger`] the band holds exactly the pairs closer than
+        /// `2 k max(h_i, h_j)` (a brute-force test of every pair), which covers both kernels'
+        /// supports `2 h_i` and `2 h_j`; both searches agree, ordered or not.
+        #[test]
+        fn the_larger_rule_holds_both_supports(
+            layout in prop::collection::vec((-1.0f64..1.0, 0.001f64..0.2), 2..120),
+            k in 1.0f64..1.5,
+        ) {
+            let x: Vec<f64> = layout.iter().map(|p| p.0).collect();
+            let h: Vec<f64> = layout.iter().map(|p| p.1).collect();
+            let n = x.len();
+            let mut ranked: Vec<usize> = (0..n).collect();
+            ranked.sort_by(|&a, &b| (x[a], a).partial_cmp(&(x[b], b)).unwrap());
+            let rank_of = |p: usize| ranked.iter().position(|&q| q == p).unwrap();
+            let expected: Vec<(u32, u32)> = (0..n)
+                .flat_map(|a| (a + 1..n).map(move |b| (a, b)))
+                .filter(|&(a, b)| (x[a] - x[b]).abs() < 2.0 * k * h[a].max(h[b]))
+                .map(|(a, b)| {
+                    let (ra, rb) = (rank_of(a) as u32, rank_of(b) as u32);
+                    (ra.min(rb), ra.max(rb))
+                })
+                .collect();
+            let mut by_hand = band_of(n, &PairList::from_pairs(n, expected.iter().copied()));
+            for method in [SearchMethod::Sorted, SearchMethod::AllPairs] {
+                let mut band = Neighbours::default();
+                NeighborSearch::new(method).band_with(&x, &h, SupportRule::Larger(k), &mut band);
+                by_hand.order = band.order.clone();
+                prop_assert_eq!(&band, &by_hand, "{:?}", method);
+                for (a, b) in (0..n).flat_map(|a| (a + 1..n).map(move |b| (a, b))) {
+                    let r = (x[a] - x[b]).abs();
+                    let (ra, rb) = (rank_of(a) as u32, rank_of(b) as u32);
+                    let pair = (ra.min(rb), ra.max(rb));
+                    if r < 2.0 * h[a] || r < 2.0 * h[b] {
+                        prop_assert!(expected.contains(&pair), "{:?} missing", pair);
+                    }
+                }
             }
         }
     }

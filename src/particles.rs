@@ -22,6 +22,9 @@ pub struct Particles {
     pub c: Vec<f64>,
     /// Smoothing length (m).
     pub h: Vec<f64>,
+    /// Per-particle viscosity coefficient `alpha_i` of a viscosity switch (Morris & Monaghan
+    /// 1997); zero and unused unless the method has a switch.
+    pub alpha: Vec<f64>,
 }
 
 impl Particles {
@@ -36,14 +39,23 @@ impl Particles {
             e: z.clone(),
             p: z.clone(),
             c: z.clone(),
-            h: z,
+            h: z.clone(),
+            alpha: z,
         }
     }
 
-    /// Every field, in the order `x, v, m, rho, e, p, c, h`.
-    pub fn fields(&self) -> [&Vec<f64>; 8] {
+    /// Every field, in the order `x, v, m, rho, e, p, c, h, alpha`.
+    pub fn fields(&self) -> [&Vec<f64>; 9] {
         [
-            &self.x, &self.v, &self.m, &self.rho, &self.e, &self.p, &self.c, &self.h,
+            &self.x,
+            &self.v,
+            &self.m,
+            &self.rho,
+            &self.e,
+            &self.p,
+            &self.c,
+            &self.h,
+            &self.alpha,
         ]
     }
 
@@ -57,7 +69,7 @@ impl Particles {
     }
 
     /// Every field, mutably, in the order of [`Self::fields`].
-    pub fn fields_mut(&mut self) -> [&mut Vec<f64>; 8] {
+    pub fn fields_mut(&mut self) -> [&mut Vec<f64>; 9] {
         [
             &mut self.x,
             &mut self.v,
@@ -67,6 +79,7 @@ impl Particles {
             &mut self.p,
             &mut self.c,
             &mut self.h,
+            &mut self.alpha,
         ]
     }
 

@@ -1,11 +1,12 @@
 //! Time integration: the leapfrog of eq. (26) as Liu & Liu's code does it.
 //!
 //! The first step is a half kick then a drift,
-//! `q(dt/2) = q(0) + dt/2 Dq(0)`, `x(dt) = x(0) + dt v(dt/2)` for `q` in `rho, v, e, h`.
+//! `q(dt/2) = q(0) + dt/2 Dq(0)`, `x(dt) = x(0) + dt v(dt/2)` for `q` in `rho, v, e, h` (and
+//! a viscosity switch's `alpha`).
 //! Every later step predicts the fields to the full time level with the previous rates,
 //! `q(t) ~ q(t - dt/2) + dt/2 Dq(t - dt)`, evaluates the rates `Dq(t)` there, and then
 //! corrects: `q(t + dt/2) = q(t - dt/2) + dt Dq(t)`, `x(t + dt) = x(t) + dt v(t + dt/2)`.
-//! `x` lives on whole steps, `rho, v, e, h` on half steps; [`Simulation::synchronized`] gives
+//! `x` lives on whole steps, `rho, v, e, h, alpha` on half steps; [`Simulation::synchronized`] gives
 //! the whole-step state (the same prediction). The default step is fixed; [`TimeStep::Cfl`]
 //! chooses `dt = C min_i h_i / (c_i + |v_i|)` before each step.
 //!
@@ -109,6 +110,8 @@ impl<'m> Simulation<'m> {
         search: SearchMethod,
     ) -> Self {
         material.update(0.0, &mut initial);
+        method.initialise(&mut initial);
+        material.update(0.0, &mut initial);
         let n = initial.len();
         Self {
             half_step: initial.clone(),
@@ -126,6 +129,7 @@ impl<'m> Simulation<'m> {
                 dv: vec![0.0; n],
                 de: vec![0.0; n],
                 dh: vec![0.0; n],
+                dalpha: vec![0.0; n],
             },
             time: 0.0,
             last_dt: 0.0,
@@ -220,8 +224,9 @@ impl<'m> Simulation<'m> {
                 self.material.update(self.time, &mut self.state);
             }
         }
-        self.search
-            .band(&self.state.x, &self.state.h, &mut self.neighbours);
+        let rule = self.method.support_rule();
+        let (x, h) = (&self.state.x, &self.state.h);
+        self.search.band_with(x, h, rule, &mut self.neighbours);
         self.pair_interactions += self.neighbours.pair_count();
         self.method
             .evaluate(
@@ -321,7 +326,9 @@ impl<'m> Simulation<'m> {
         self.material.update(self.time, &mut out);
         if !continuity {
             // one evaluation on a copy refreshes the summation density
-            self.search.band(&out.x, &out.h, &mut self.neighbours);
+            let rule = self.method.support_rule();
+            self.search
+                .band_with(&out.x, &out.h, rule, &mut self.neighbours);
             self.pair_interactions += self.neighbours.pair_count();
             let mut scratch = self.rates.clone();
             let _ = self.method.evaluate(
@@ -354,6 +361,7 @@ fn predict(s: &mut Particles, r: &Rates, half: f64, continuity: bool) {
         s.v[i] += half * r.dv[i];
         s.e[i] += half * r.de[i];
         s.h[i] += half * r.dh[i];
+        s.alpha[i] += half * r.dalpha[i];
         if continuity {
             s.rho[i] += half * r.drho[i];
         }
@@ -369,18 +377,33 @@ fn predict_keeping(
     continuity: bool,
 ) {
     let n = s.len();
-    fn fields(p: &mut Particles, n: usize) -> [&mut [f64]; 4] {
-        let Particles { v, e, h, rho, .. } = p;
-        [&mut v[..n], &mut e[..n], &mut h[..n], &mut rho[..n]]
+    fn fields(p: &mut Particles, n: usize) -> [&mut [f64]; 5] {
+        let Particles {
+            v,
+            e,
+            h,
+            alpha,
+            rho,
+            ..
+        } = p;
+        [
+            &mut v[..n],
+            &mut e[..n],
+            &mut h[..n],
+            &mut alpha[..n],
+            &mut rho[..n],
+        ]
     }
-    let [v, e, h, rho] = fields(s, n);
-    let [kv, ke, kh, krho] = fields(keep, n);
+    let [v, e, h, alpha, rho] = fields(s, n);
+    let [kv, ke, kh, kalpha, krho] = fields(keep, n);
     let (dv, de, dh, drho) = (&r.dv[..n], &r.de[..n], &r.dh[..n], &r.drho[..n]);
+    let dalpha = &r.dalpha[..n];
     for i in 0..n {
-        (kv[i], ke[i], kh[i], krho[i]) = (v[i], e[i], h[i], rho[i]);
+        (kv[i], ke[i], kh[i], kalpha[i], krho[i]) = (v[i], e[i], h[i], alpha[i], rho[i]);
         v[i] += half * dv[i];
         e[i] += half * de[i];
         h[i] += half * dh[i];
+        alpha[i] += half * dalpha[i];
     }
     if continuity {
         for i in 0..n {
@@ -400,21 +423,30 @@ fn kick_and_drift(
 ) {
     let n = s.len();
     let Particles {
-        x, v, e, h, rho, ..
+        x,
+        v,
+        e,
+        h,
+        alpha,
+        rho,
+        ..
     } = s;
-    let (x, v, e, h, rho) = (
+    let (x, v, e, h, alpha, rho) = (
         &mut x[..n],
         &mut v[..n],
         &mut e[..n],
         &mut h[..n],
+        &mut alpha[..n],
         &mut rho[..n],
     );
     let (bv, be, bh, brho) = (&base.v[..n], &base.e[..n], &base.h[..n], &base.rho[..n]);
     let (dv, de, dh, drho) = (&r.dv[..n], &r.de[..n], &r.dh[..n], &r.drho[..n]);
+    let (balpha, dalpha) = (&base.alpha[..n], &r.dalpha[..n]);
     for i in 0..n {
         v[i] = bv[i] + kick * dv[i];
         e[i] = be[i] + kick * de[i];
         h[i] = bh[i] + kick * dh[i];
+        alpha[i] = balpha[i] + kick * dalpha[i];
         x[i] += dt * v[i];
     }
     if continuity {

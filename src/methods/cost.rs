@@ -9,3 +9,15 @@ pub struct PairCost {
     /// Divisions (and square roots), which run on a slower unit.
     pub divisions: f64,
 }
+
+impl std::ops::Add for PairCost {
+    type Output = PairCost;
+
+    /// The work of two parts of one pair interaction together.
+    fn add(self, other: PairCost) -> PairCost {
+        PairCost {
+            flops: self.flops + other.flops,
+            divisions: self.divisions + other.divisions,
+        }
+    }
+}

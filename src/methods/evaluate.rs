@@ -2,7 +2,7 @@
 //! scheme's rates and eq. (28).
 
 use super::pairs::{BLOCK, for_each_block, per_particle, runs, simd_fn};
-use super::{DensityForm, Method, Rates, Scheme, Workspace, cspm, gspm, sph};
+use super::{DensityForm, Method, Rates, Scheme, Workspace, conductivity, cspm, grad_h, gspm, sph};
 use crate::failure::{FailureCause, MIN_CSPM_DENOMINATOR, SimulationFailure};
 use crate::material::Material;
 use crate::neighbors::Neighbours;
@@ -53,33 +53,81 @@ pub fn evaluate(
     }
     rates.reset(n);
     work.particles(n);
-    work.prepare(state, band, options.density != DensityForm::Continuity);
-    match options.density {
-        DensityForm::Summation => sph::summation_density(state, band, work),
-        DensityForm::Normalised => cspm::normalised_summation_density(state, band, work),
-        DensityForm::Continuity => {}
+    let adaptive = options.active_adaptive_h();
+    let mut own = adaptive.map(|_| work.own_band.take().unwrap_or_default());
+    let mut replaced = false;
+    match (adaptive, own.as_deref_mut()) {
+        (Some(adaptive), Some(own)) => replaced = adaptive.density(state, band, work, own)?,
+        _ => {
+            work.prepare(state, band, options.density != DensityForm::Continuity);
+            match options.density {
+                DensityForm::Summation => sph::summation_density(state, band, work),
+                DensityForm::Normalised => cspm::normalised_summation_density(state, band, work),
+                DensityForm::Continuity => {}
+            }
+        }
     }
+    // a grad-h solve whose lengths outgrew the search found its own pairs
+    let band = match &own {
+        Some(own) if replaced => &own.band,
+        _ => band,
+    };
     if options.density != DensityForm::Continuity {
         inputs.material.update(inputs.t, state);
     }
     fill_volumes(state, work);
+    let switch = options.active_switch();
     if let Some(visc) = &options.viscosity {
         visc.sound_speeds(state, inputs.material, &mut work.visc_c);
-        visc.pair_pass(state, band, &work.visc_c, &mut work.visc_pi);
+        visc.pair_pass(
+            state,
+            band,
+            &work.visc_c,
+            switch.is_some(),
+            &mut work.visc_pi,
+        );
+    }
+    if let Some(cond) = options.active_conductivity() {
+        cond.pair_pass(state, band, &mut work.cond_k);
     }
     let viscosity = options.viscosity.as_ref();
     match options.scheme {
+        Scheme::Sph if adaptive.is_some() => {
+            grad_h::rates(options, viscosity, state, band, work, rates)
+        }
         Scheme::Sph => sph::rates(options, viscosity, state, band, work, rates),
         Scheme::Cspm => cspm::rates(viscosity, state, band, work, rates)?,
         Scheme::Gspm => gspm::rates(options, viscosity, state, band, inputs.dt, work, rates)?,
     }
+    if let (Some(switch), Some(visc)) = (switch, viscosity) {
+        switch.rates(visc.alpha, state, rates);
+    }
     if options.density != DensityForm::Continuity {
         rates.drho.iter_mut().for_each(|r| *r = 0.0);
     }
-    if options.evolve_smoothing_length {
+    if options.evolve_smoothing_length && adaptive.is_none() {
         smoothing_length_rate(state, band, work, rates);
     }
+    if own.is_some() {
+        work.own_band = own;
+    }
     Ok(())
+}
+
+/// The artificial conductivity's pair terms, if the method has it (its `k_ij` filled).
+pub(super) fn conduction<'a>(
+    options: &Method,
+    state: &'a Particles,
+    work: &'a Workspace,
+) -> Option<conductivity::PairTerms<'a>> {
+    options
+        .active_conductivity()
+        .map(|_| conductivity::PairTerms {
+            state,
+            k: &work.cond_k,
+            dw: &work.dw,
+            near: &work.near,
+        })
 }
 
 /// [`evaluate`] for particles not indexed left to right: on a copy in rank order, with the
@@ -115,10 +163,12 @@ fn evaluate_permuted(
         state.rho[k] = copy.rho[r];
         state.p[k] = copy.p[r];
         state.c[k] = copy.c[r];
+        state.h[k] = copy.h[r];
         rates.drho[k] = sorted_rates.drho[r];
         rates.dv[k] = sorted_rates.dv[r];
         rates.de[k] = sorted_rates.de[r];
         rates.dh[k] = sorted_rates.dh[r];
+        rates.dalpha[k] = sorted_rates.dalpha[r];
     }
     work.sorted = Some(sorted);
     result.map_err(|f| SimulationFailure {
@@ -207,20 +257,8 @@ mod tests {
     }
 
     /// Rates of `options` for `s`; totals `(sum m dv, sum m (de + v dv), scale)`.
-    fn totals(options: Method, mut s: Particles) -> (f64, f64, f64) {
-        let material = GasMaterial(IdealGas::new(1.4).unwrap());
-        material.update(0.0, &mut s);
-        let mut neighbours = crate::neighbors::Neighbours::default();
-        NeighborSearch::new(SearchMethod::Sorted).band(&s.x, &s.h, &mut neighbours);
-        let mut work = Workspace::default();
-        let mut rates = Rates::default();
-        let inputs = RateInputs {
-            neighbours: &neighbours,
-            material: &material,
-            t: 0.0,
-            dt: 1e-3,
-        };
-        evaluate(&options, &mut s, inputs, &mut work, &mut rates).expect("rates");
+    fn totals(options: Method, s: Particles) -> (f64, f64, f64) {
+        let (s, rates) = rates_of(options, s).expect("rates");
         let momentum: f64 = (0..s.len()).map(|i| s.m[i] * rates.dv[i]).sum();
         let energy: f64 = (0..s.len())
             .map(|i| s.m[i] * (rates.de[i] + s.v[i] * rates.dv[i]))
@@ -231,6 +269,29 @@ mod tests {
             })
             .sum();
         (momentum, energy, scale)
+    }
+
+    /// The state (density and, with adaptive h, lengths refreshed) and the rates of `options`.
+    fn rates_of(
+        options: Method,
+        mut s: Particles,
+    ) -> Result<(Particles, Rates), SimulationFailure> {
+        use crate::methods::ParticleMethod;
+        let material = GasMaterial(IdealGas::new(1.4).unwrap());
+        material.update(0.0, &mut s);
+        let mut neighbours = crate::neighbors::Neighbours::default();
+        let rule = options.support_rule();
+        NeighborSearch::new(SearchMethod::Sorted).band_with(&s.x, &s.h, rule, &mut neighbours);
+        let mut work = Workspace::default();
+        let mut rates = Rates::default();
+        let inputs = RateInputs {
+            neighbours: &neighbours,
+            material: &material,
+            t: 0.0,
+            dt: 1e-3,
+        };
+        evaluate(&options, &mut s, inputs, &mut work, &mut rates)?;
+        Ok((s, rates))
     }
 
     fn fields(n: usize) -> impl Strategy<Value = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>)> {
@@ -252,6 +313,29 @@ mod tests {
             prop_assert!(en.abs() <= 1e-13 * scale, "energy rate {en:e} (scale {scale:e})");
         }
 
+        /// So do SPH's modern options, alone and together: the conductivity's and the
+        /// switched viscosity's pair terms are antisymmetric, and the grad-h force pairs
+        /// `a_i dW(h_i)` with `a_j dW(h_j)` (Price 2012 eqs 32-33), on any state and with
+        /// any `alpha_i`.
+        #[test]
+        fn modern_sph_rates_conserve_momentum_and_energy(
+            (gaps, v, rho, e) in fields(60),
+            alpha in prop::collection::vec(0.1f64..1.0, 60),
+        ) {
+            for name in ["sph+ac", "sph+switch", "sph+grad-h", "sph+switch+ac+grad-h", "sph+book-c+switch+ac+grad-h"] {
+                let options: Method = name.parse().unwrap();
+                let mut s = state(&gaps, &v, &rho, &e);
+                s.alpha = alpha.clone();
+                // lengths near the solution, so the grad-h solve starts close as in a run
+                if options.adaptive_h.is_some() {
+                    s.h = gaps.iter().map(|g| 1.2 * g).collect();
+                }
+                let (p, en, scale) = totals(options, s);
+                prop_assert!(p.abs() <= 1e-13 * scale, "{name}: momentum rate {p:e} (scale {scale:e})");
+                prop_assert!(en.abs() <= 1e-13 * scale, "{name}: energy rate {en:e} (scale {scale:e})");
+            }
+        }
+
         /// So does the conservative GSPM variant.
         #[test]
         fn conservative_gspm_rates_conserve_momentum_and_energy((gaps, v, rho, e) in fields(60)) {
@@ -264,6 +348,108 @@ mod tests {
                 prop_assert!(en.abs() <= 1e-13 * scale, "energy rate {en:e} (scale {scale:e})");
             }
         }
+    }
+
+    /// A uniform chain with `n` particles spaced `dx` at rest, density `rho`, energy `e`.
+    fn chain(n: usize, dx: f64, rho: f64, e: f64) -> Particles {
+        state(&vec![dx; n], &vec![0.0; n], &vec![rho; n], &vec![e; n])
+    }
+
+    /// The conductivity vanishes where the pressure is continuous (a contact: its signal
+    /// velocity `sqrt(|p_i - p_j| / rho_bar)` is zero however different the energies) and
+    /// carries heat from the hot side to the cold one across a pressure jump. (Continuity
+    /// density, so the states keep the densities given.)
+    #[test]
+    fn conductivity_acts_only_across_a_pressure_jump() {
+        let (n, dx) = (40, 0.01);
+        let extra = |s: &Particles| {
+            let plain = rates_of("sph+continuity".parse().unwrap(), s.clone())
+                .unwrap()
+                .1;
+            let ac = rates_of("sph+ac+continuity".parse().unwrap(), s.clone())
+                .unwrap()
+                .1;
+            (0..n).map(|i| ac.de[i] - plain.de[i]).collect::<Vec<_>>()
+        };
+        // a pressure jump: hot left, cold right, one density
+        let mut jump = chain(n, dx, 1.0, 2.5);
+        jump.e[n / 2..].iter_mut().for_each(|e| *e = 1.0);
+        let across = extra(&jump);
+        let (left, right) = (across[n / 2 - 1], across[n / 2]);
+        assert!(
+            left < 0.0 && right > 0.0,
+            "heat flows left to right: {left:e}, {right:e}"
+        );
+        // a contact: p = 0.4 rho e = 1 on both sides (to the last bits of 0.4 rho e)
+        let mut contact = chain(n, dx, 1.0, 2.5);
+        contact.rho[n / 2..].iter_mut().for_each(|r| *r = 0.25);
+        contact.e[n / 2..].iter_mut().for_each(|e| *e = 10.0);
+        let at_contact = extra(&contact);
+        let largest = at_contact.iter().fold(0.0f64, |a, d| a.max(d.abs()));
+        assert!(
+            largest <= 1e-6 * left.abs(),
+            "{largest:e} against {left:e} across the jump"
+        );
+    }
+
+    /// At rest and uniform, a switched particle's alpha decays at
+    /// `-(alpha - alpha_min) sigma c / h` (Morris & Monaghan 1997), by hand.
+    #[test]
+    fn switched_alpha_decays_at_rest() {
+        let mut s = chain(30, 0.01, 1.0, 2.5);
+        s.alpha = vec![0.7; 30];
+        let (s, rates) = rates_of("sph+switch".parse().unwrap(), s).unwrap();
+        let c = (1.4f64 * 0.4 * 2.5).sqrt();
+        for i in 0..30 {
+            assert!((s.c[i] - c).abs() < 1e-12);
+            let expected = -(0.7 - 0.1) * 0.1 * c / 0.03;
+            assert!(
+                (rates.dalpha[i] - expected).abs() < 1e-12 * expected.abs(),
+                "{i}"
+            );
+        }
+    }
+
+    /// The grad-h solve on a uniform chain: far from its ends every particle's `h` solves
+    /// `h / dx = eta / L(h / dx)`, with `L` the lattice sum of the kernel
+    /// ([`crate::kernel::lattice_sum`], summed independently), found here by bisection.
+    #[test]
+    fn adaptive_h_solves_rho_h_equals_eta_m_on_a_uniform_chain() {
+        use crate::methods::ParticleMethod;
+        let (n, dx) = (200, 0.01);
+        let options: Method = "sph+grad-h".parse().unwrap();
+        let mut s = chain(n, dx, 1.0, 2.5);
+        options.initialise(&mut s);
+        let (mut lo, mut hi) = (1.0, 1.5);
+        for _ in 0..80 {
+            let mid = 0.5 * (lo + hi);
+            let f = mid - 1.2 / crate::kernel::lattice_sum(mid);
+            if f > 0.0 { hi = mid } else { lo = mid }
+        }
+        let expected = 0.5 * (lo + hi) * dx;
+        let h = s.h[n / 2];
+        assert!(
+            (h - expected).abs() < 1e-7 * expected,
+            "h = {h}, expected {expected}"
+        );
+        // and the density agrees with rho h = eta m
+        assert!((s.rho[n / 2] * h - 1.2 * s.m[n / 2]).abs() < 1e-7 * s.m[n / 2]);
+        // the free ends, with half a support of neighbours, take longer lengths
+        assert!(s.h[0] > 1.2 * h, "end {} against interior {h}", s.h[0]);
+    }
+
+    /// An iteration that cannot converge in its iterations is a classified failure, not a
+    /// state: one Newton step from a length three times too long.
+    #[test]
+    fn a_non_converged_smoothing_length_is_a_classified_failure() {
+        let mut options: Method = "sph+grad-h".parse().unwrap();
+        options.adaptive_h.as_mut().unwrap().max_iterations = 1;
+        let s = chain(50, 0.01, 1.0, 2.5);
+        let err = rates_of(options, s).unwrap_err();
+        assert_eq!(err.cause, FailureCause::SmoothingLength);
+        // with its iterations it converges from the same start
+        let options: Method = "sph+grad-h".parse().unwrap();
+        assert!(rates_of(options, chain(50, 0.01, 1.0, 2.5)).is_ok());
     }
 
     /// The paper's GSPM is not pairwise antisymmetric: on a generic state its rates change the

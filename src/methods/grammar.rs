@@ -4,13 +4,17 @@
 //! form ([`Method::paper`]), always in the order of [`Part::ALL`]:
 //!
 //! ```text
-//! name   = scheme gspm-form? fixed-interface? muscl? viscosity? book-c? density?
+//! name   = scheme gspm-form? fixed-interface? muscl? viscosity? book-c? switch? conductivity?
+//!          density? grad-h?
 //! scheme = "sph" | "cspm" | "gspm"
 //! gspm-form = "-interface-energy" | "-conservative"      (GSPM only)
 //! fixed-interface = "-fixed-interface"                    (GSPM only)
 //! muscl = "-muscl"                                        (GSPM only)
 //! viscosity = "+av" | "-noav"                             (against the scheme's default)
 //! book-c = "+book-c"                                      (with viscosity)
+//! switch = "+switch"                                      (SPH only; adds the viscosity)
+//! conductivity = "+ac"                                    (SPH only)
+//! grad-h = "+grad-h"                                      (SPH only; summation density)
 //! density = "+summation" | "+eq10-density" | "+continuity" (against the scheme's default)
 //! ```
 //!
@@ -19,7 +23,10 @@
 //! form, limited linear reconstruction and summation density. The smoothing-length update of
 //! eq. (28) is not part of the name: it belongs to the problem (the TNT slab evolves `h`).
 
+use super::conductivity::ArtificialConductivity;
+use super::grad_h::AdaptiveSmoothing;
 use super::options::{DensityForm, GspmForm, Method, Reconstruction, Scheme};
+use super::switch::ViscositySwitch;
 use super::viscosity::{ArtificialViscosity, ViscositySoundSpeed};
 use std::fmt;
 use std::str::FromStr;
@@ -47,11 +54,17 @@ pub enum Part {
     NormalisedDensity,
     /// `+continuity`: [`DensityForm::Continuity`].
     Continuity,
+    /// `+switch`: a Morris & Monaghan viscosity switch ([`Method::switch`]).
+    Switch,
+    /// `+ac`: Price's artificial conductivity ([`Method::conductivity`]).
+    Conductivity,
+    /// `+grad-h`: adaptive smoothing length with grad-h terms ([`Method::adaptive_h`]).
+    GradH,
 }
 
 impl Part {
     /// Every part, in the order a name writes them.
-    pub const ALL: [Part; 10] = [
+    pub const ALL: [Part; 13] = [
         Part::InterfaceEnergy,
         Part::Conservative,
         Part::FixedInterface,
@@ -59,9 +72,12 @@ impl Part {
         Part::Viscosity,
         Part::NoViscosity,
         Part::BookSoundSpeed,
+        Part::Switch,
+        Part::Conductivity,
         Part::Summation,
         Part::NormalisedDensity,
         Part::Continuity,
+        Part::GradH,
     ];
 
     /// The part as written in a name.
@@ -77,16 +93,20 @@ impl Part {
             Part::Summation => "+summation",
             Part::NormalisedDensity => "+eq10-density",
             Part::Continuity => "+continuity",
+            Part::Switch => "+switch",
+            Part::Conductivity => "+ac",
+            Part::GradH => "+grad-h",
         }
     }
 
     /// Whether `scheme` has this option (the GSPM forms, interface motion and reconstruction
-    /// are GSPM's alone).
+    /// are GSPM's alone; the switch, conductivity and adaptive `h` SPH's).
     pub fn applies_to(self, scheme: Scheme) -> bool {
         match self {
             Part::InterfaceEnergy | Part::Conservative | Part::FixedInterface | Part::Muscl => {
                 scheme == Scheme::Gspm
             }
+            Part::Switch | Part::Conductivity | Part::GradH => scheme == Scheme::Sph,
             _ => true,
         }
     }
@@ -112,6 +132,9 @@ impl Part {
                 density_changed && options.density == DensityForm::Normalised
             }
             Part::Continuity => density_changed && options.density == DensityForm::Continuity,
+            Part::Switch => options.active_switch().is_some(),
+            Part::Conductivity => options.active_conductivity().is_some(),
+            Part::GradH => options.active_adaptive_h().is_some(),
         }
     }
 
@@ -133,6 +156,17 @@ impl Part {
             Part::Summation => options.density = DensityForm::Summation,
             Part::NormalisedDensity => options.density = DensityForm::Normalised,
             Part::Continuity => options.density = DensityForm::Continuity,
+            Part::Switch => {
+                options
+                    .viscosity
+                    .get_or_insert_with(ArtificialViscosity::default);
+                options.switch = Some(ViscositySwitch::default());
+            }
+            Part::Conductivity => options.conductivity = Some(ArtificialConductivity::default()),
+            Part::GradH => {
+                options.density = DensityForm::Summation;
+                options.adaptive_h = Some(AdaptiveSmoothing::default());
+            }
         }
     }
 }
@@ -264,6 +298,11 @@ mod tests {
             "gspm-conservative-muscl+av",
             "gspm-conservative+av+summation",
             "gspm-interface-energy-fixed-interface-muscl+av+book-c+eq10-density",
+            "sph+ac",
+            "sph+switch",
+            "sph+grad-h",
+            "sph+book-c+switch+ac+grad-h",
+            "sph+switch+ac+grad-h",
         ] {
             let options: Method = name.parse().unwrap();
             assert_eq!(options.to_string(), name);
@@ -305,7 +344,10 @@ mod tests {
                 Part::ALL[..k].iter().all(|q| q.text() != text),
                 "{text} twice"
             );
-            assert!(part.applies_to(Scheme::Gspm), "{part:?} applies to GSPM");
+            assert!(
+                Scheme::all().any(|s| part.applies_to(s)),
+                "{part:?} applies to some scheme"
+            );
         }
     }
 
@@ -324,6 +366,23 @@ mod tests {
         );
         assert!(e.to_string().contains("-muscl"), "{e}");
         assert!(matches!(err("sph-muscl"), NameError::NotApplicable { .. }));
+        assert!(matches!(err("gspm+ac"), NameError::NotApplicable { .. }));
+        assert!(matches!(
+            err("cspm+grad-h"),
+            NameError::NotApplicable { .. }
+        ));
+        assert!(
+            matches!(err("sph+continuity+grad-h"), NameError::NotCanonical { canonical, .. } if canonical == "sph+grad-h"),
+            "adaptive h brings its own summation density"
+        );
+        assert!(
+            matches!(err("sph-noav+switch"), NameError::NotCanonical { canonical, .. } if canonical == "sph+switch"),
+            "a switch needs the viscosity it modulates"
+        );
+        assert!(matches!(
+            err("sph+ac+switch"),
+            NameError::NotCanonical { .. }
+        ));
         assert_eq!(
             err("sph+av"),
             NameError::NotCanonical {

@@ -8,6 +8,7 @@ use super::evaluate::{RateInputs, evaluate};
 use super::options::{DensityForm, Method};
 use super::workspace::{Rates, Workspace};
 use crate::failure::SimulationFailure;
+use crate::neighbors::SupportRule;
 use crate::particles::Particles;
 
 /// A particle method: everything the integrator needs to advance a state with it.
@@ -35,6 +36,16 @@ pub trait ParticleMethod: Send + Sync {
     fn pair_cost(&self) -> Option<PairCost> {
         None
     }
+
+    /// Set the fields this method adds to a scene's initial state before the first step (a
+    /// viscosity switch's `alpha`, an adaptive smoothing length). The default leaves it alone.
+    fn initialise(&self, _state: &mut Particles) {}
+
+    /// Which pairs the rate evaluation needs from the search (the mean-length rule unless
+    /// the kernel is evaluated at each particle's own length).
+    fn support_rule(&self) -> SupportRule {
+        SupportRule::Mean
+    }
 }
 
 impl ParticleMethod for Method {
@@ -57,6 +68,20 @@ impl ParticleMethod for Method {
     }
 
     fn pair_cost(&self) -> Option<PairCost> {
-        Some(self.scheme.pair_cost())
+        Some(Method::pair_cost(self))
+    }
+
+    fn initialise(&self, state: &mut Particles) {
+        if let (Some(_), Some(visc)) = (self.active_switch(), &self.viscosity) {
+            state.alpha.iter_mut().for_each(|a| *a = visc.alpha);
+        }
+        if let Some(adaptive) = self.active_adaptive_h() {
+            adaptive.initialise(state);
+        }
+    }
+
+    fn support_rule(&self) -> SupportRule {
+        self.active_adaptive_h()
+            .map_or(SupportRule::Mean, |a| a.support())
     }
 }

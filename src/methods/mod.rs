@@ -9,14 +9,19 @@
 //!   can a method of your own;
 //! - `sph.rs`, `cspm.rs`, `gspm.rs` hold each scheme's rates (with their counted
 //!   [`PairCost`]), `viscosity.rs` Monaghan's viscosity, `pairs.rs` the pair engine they share,
-//!   `operators.rs` the static estimates of a field and its derivative (eqs 1-2, 8-9).
+//!   `operators.rs` the static estimates of a field and its derivative (eqs 1-2, 8-9);
+//!   SPH's modern options each in a file: `switch.rs` (Morris & Monaghan's viscosity switch),
+//!   `conductivity.rs` (Price's artificial conductivity), `grad_h.rs` (adaptive `h` with
+//!   grad-h terms).
 //!
 //! A method never knows about problems or reports: it sees particles, their pairs, a
 //! [`crate::material::Material`] for pressure and sound speed, and its options.
 
+mod conductivity;
 mod cost;
 mod cspm;
 mod evaluate;
+mod grad_h;
 pub mod grammar;
 mod gspm;
 mod method;
@@ -25,15 +30,19 @@ pub mod options;
 pub(crate) mod pairs;
 pub mod registry;
 mod sph;
+mod switch;
 mod viscosity;
 mod workspace;
 
 pub use crate::parallel::{set_wide_simd, wide_simd_enabled};
+pub use conductivity::ArtificialConductivity;
 pub use cost::PairCost;
 pub use evaluate::{RateInputs, evaluate};
+pub use grad_h::AdaptiveSmoothing;
 pub use method::ParticleMethod;
 pub use options::{DensityForm, GspmForm, Method, Reconstruction, Scheme};
 pub use registry::{MethodName, NamedMethod, REGISTRY, UnknownMethod, parse_method};
+pub use switch::ViscositySwitch;
 pub use viscosity::{ArtificialViscosity, ViscositySoundSpeed};
 pub use workspace::{Rates, Workspace};
 

@@ -4,7 +4,10 @@
 //! round-trips (`gspm-conservative-muscl+summation`), [`super::registry`] lists the named
 //! variants the studies use.
 
+use super::conductivity::ArtificialConductivity;
 use super::cost::PairCost;
+use super::grad_h::AdaptiveSmoothing;
+use super::switch::ViscositySwitch;
 use super::viscosity::ArtificialViscosity;
 use serde::{Deserialize, Serialize};
 
@@ -135,8 +138,17 @@ pub struct Method {
     /// Keep the `v* dt` displacement of the interface in eq. (18) (the paper's form); without
     /// it the interface sits at the volume-weighted point between the particles.
     pub interface_motion: bool,
-    /// Evolve `h` by eq. (28).
+    /// Evolve `h` by eq. (28) (overridden by [`Self::adaptive_h`]).
     pub evolve_smoothing_length: bool,
+    /// Artificial conductivity (Price 2008), SPH only.
+    pub conductivity: Option<ArtificialConductivity>,
+    /// A viscosity switch: a per-particle `alpha_i` integrated in time (Morris & Monaghan
+    /// 1997), SPH with viscosity only.
+    pub switch: Option<ViscositySwitch>,
+    /// Adaptive smoothing length `rho_i h_i = eta m_i` solved with the summation density, and
+    /// the grad-h terms of the momentum and energy equations (Springel & Hernquist 2002;
+    /// Price 2012), SPH with summation density only.
+    pub adaptive_h: Option<AdaptiveSmoothing>,
 }
 
 impl Method {
@@ -153,6 +165,9 @@ impl Method {
                 reconstruction: Reconstruction::Constant,
                 interface_motion: true,
                 evolve_smoothing_length: false,
+                conductivity: None,
+                switch: None,
+                adaptive_h: None,
             },
             Scheme::Cspm | Scheme::Gspm => Self {
                 scheme,
@@ -162,7 +177,48 @@ impl Method {
                 reconstruction: Reconstruction::Constant,
                 interface_motion: true,
                 evolve_smoothing_length: false,
+                conductivity: None,
+                switch: None,
+                adaptive_h: None,
             },
         }
+    }
+}
+
+impl Method {
+    /// The viscosity switch, where it applies (SPH with viscosity).
+    pub fn active_switch(&self) -> Option<&ViscositySwitch> {
+        self.switch
+            .as_ref()
+            .filter(|_| self.scheme == Scheme::Sph && self.viscosity.is_some())
+    }
+
+    /// The artificial conductivity, where it applies (SPH).
+    pub fn active_conductivity(&self) -> Option<&ArtificialConductivity> {
+        self.conductivity
+            .as_ref()
+            .filter(|_| self.scheme == Scheme::Sph)
+    }
+
+    /// The arithmetic counted per pair interaction: the scheme's and its options'.
+    pub fn pair_cost(&self) -> PairCost {
+        let mut cost = self.scheme.pair_cost();
+        if self.active_switch().is_some() {
+            cost = cost + super::switch::PAIR_COST;
+        }
+        if self.active_conductivity().is_some() {
+            cost = cost + super::conductivity::PAIR_COST;
+        }
+        if self.active_adaptive_h().is_some() {
+            cost = cost + super::grad_h::PAIR_COST;
+        }
+        cost
+    }
+
+    /// The adaptive smoothing length, where it applies (SPH with summation density).
+    pub fn active_adaptive_h(&self) -> Option<&AdaptiveSmoothing> {
+        self.adaptive_h
+            .as_ref()
+            .filter(|_| self.scheme == Scheme::Sph && self.density == DensityForm::Summation)
     }
 }

@@ -102,7 +102,36 @@ pub const REGISTRY: &[NamedMethod] = &[
         description: "the conservative GSPM exchange with limited linear interface states and summation density",
         reference: "Parshikov & Medin (2002); van Leer (1979)",
     },
+    NamedMethod {
+        name: "sph+ac",
+        label: "SPH+AC",
+        description: "SPH with artificial conductivity de_i/dt += sum_j m_j alpha_u v_sig (e_i - e_j) / rho_bar F_ij, v_sig = sqrt(|p_i - p_j| / rho_bar), alpha_u = 1",
+        reference: PRICE_2008,
+    },
+    NamedMethod {
+        name: "sph+switch",
+        label: "SPH+switch",
+        description: "SPH with a viscosity switch: per-particle alpha, d alpha/dt = -(alpha - 0.1) / tau + max(-div v, 0)(1 - alpha), tau = h / (0.1 c), alpha and beta scaled by the pair's mean alpha",
+        reference: MORRIS_MONAGHAN,
+    },
+    NamedMethod {
+        name: "sph+grad-h",
+        label: "SPH (grad-h)",
+        description: "SPH with adaptive h: rho h = 1.2 m solved with the summation density by Newton-Raphson, grad-h terms Omega in momentum and energy",
+        reference: GRAD_H,
+    },
+    NamedMethod {
+        name: "sph+switch+ac+grad-h",
+        label: "SPH (switch, AC, grad-h)",
+        description: "modern SPH: the viscosity switch, artificial conductivity and adaptive h with grad-h terms together (PySPH's 'mpm' scheme is of this family)",
+        reference: "Morris & Monaghan (1997); Price (2008); Springel & Hernquist (2002); Price (2012), J. Comput. Phys. 231, eqs 26-33, 103-104",
+    },
 ];
+
+const PRICE_2008: &str = "Price (2008), J. Comput. Phys. 227, eq. 28 (1D form: Price 2012, J. Comput. Phys. 231, eqs 103-104)";
+const MORRIS_MONAGHAN: &str = "Morris & Monaghan (1997), J. Comput. Phys. 136; source limited as Rosswog et al. (2000), A&A 360";
+const GRAD_H: &str =
+    "Springel & Hernquist (2002), MNRAS 333; Price (2012), J. Comput. Phys. 231, eqs 26-33";
 
 /// The registered variant of this name, if any.
 pub fn lookup(name: &str) -> Option<&'static NamedMethod> {

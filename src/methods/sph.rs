@@ -10,9 +10,7 @@
 
 use super::cost::PairCost;
 use super::viscosity::ArtificialViscosity;
-use super::{
-    BLOCK, DensityForm, Method, Rates, Workspace, for_each_block, per_particle, runs, simd_fn,
-};
+use super::{BLOCK, Method, Rates, Workspace, for_each_block, per_particle, runs, simd_fn};
 use crate::kernel;
 use crate::neighbors::Neighbours;
 use crate::particles::Particles;
@@ -58,7 +56,6 @@ pub(super) fn rates(
     work: &mut Workspace,
     rates: &mut Rates,
 ) {
-    let continuity = options.density == DensityForm::Continuity;
     let (m, v, p, rho) = (
         &state.m[..],
         &state.v[..],
@@ -71,6 +68,7 @@ pub(super) fn rates(
     }
     let (stress_term, dw, near) = (work.aux.as_slice(), work.dw.as_slice(), work.near.as_slice());
     let visc = viscosity.map(|a| a.pair_terms(state, &work.visc_pi, &work.dw, &work.near));
+    let cond = super::evaluate::conduction(options, state, work);
     let outputs = (
         rates.drho.as_mut_slice(),
         rates.dv.as_mut_slice(),
@@ -94,7 +92,8 @@ pub(super) fn rates(
                     let next_v = acc_v[l] - mj[l] * stress * dw;
                     let dvw = (vi[l] - vj[l]) * dw;
                     let next_e = acc_e[l] + 0.5 * mj[l] * stress * dvw;
-                    // summed always (a branch-free loop); without continuity it is discarded
+                    // summed always (a branch-free loop); without continuity only a viscosity
+                    // switch reads it
                     let next_rho = acc_rho[l] + mj[l] * dvw;
                     let near = nk[l] != 0;
                     acc_v[l] = if near { next_v } else { acc_v[l] };
@@ -105,10 +104,12 @@ pub(super) fn rates(
             if let Some(visc) = &visc {
                 visc.add(band, start, end, &mut sum_dv, &mut sum_de);
             }
-            let len = end - start;
-            if continuity {
-                drho.copy_from_slice(&sum_drho[..len]);
+            if let Some(cond) = &cond {
+                cond.add(band, start, end, &mut sum_de);
             }
+            let len = end - start;
+            // -rho div v: the continuity rate, and what a viscosity switch reads
+            drho.copy_from_slice(&sum_drho[..len]);
             dv.copy_from_slice(&sum_dv[..len]);
             de.copy_from_slice(&sum_de[..len]);
         },

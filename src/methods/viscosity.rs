@@ -77,17 +77,21 @@ impl ArtificialViscosity {
 
     /// `Pi_ij` of every slot of the band into `pi`, once per pair (the pair's left particle
     /// as `i`; `Pi` does not depend on the orientation). Slots of pairs that are not
-    /// approaching get a value too; the sums skip them.
+    /// approaching get a value too; the sums skip them. With `switched`, each `Pi_ij` is
+    /// scaled by `(alpha_i + alpha_j) / (2 alpha)` from the particles' own `alpha` (a
+    /// viscosity switch, [`super::switch`]).
     pub(super) fn pair_pass(
         &self,
         state: &Particles,
         band: &Neighbours,
         c: &[f64],
+        switched: bool,
         pi: &mut Vec<f64>,
     ) {
         pi.resize(band.slots(), 0.0);
         let (alpha, beta, eta2) = (self.alpha, self.beta, self.eta_factor * self.eta_factor);
-        pi_pass(state, band, c, [alpha, beta, eta2], pi);
+        let scale = switched.then(|| (state.alpha.as_slice(), 0.5 / alpha));
+        pi_pass(state, band, c, [alpha, beta, eta2], scale, pi);
     }
 
     /// What the pair terms read.
@@ -110,7 +114,14 @@ impl ArtificialViscosity {
 
 simd_fn! {
 /// The body of [`ArtificialViscosity::pair_pass`].
-fn pi_pass(state: &Particles, band: &Neighbours, c: &[f64], coefficients: [f64; 3], pi: &mut [f64]) {
+fn pi_pass(
+    state: &Particles,
+    band: &Neighbours,
+    c: &[f64],
+    coefficients: [f64; 3],
+    scale: Option<(&[f64], f64)>,
+    pi: &mut [f64],
+) {
     let [alpha, beta, eta2] = coefficients;
     let (x, v, h, rho) = (&state.x[..], &state.v[..], &state.h[..], &state.rho[..]);
     parallel::for_each_piece_if(parallel::worth_splitting(band.particles()), 0..pi.len(), pi, &|r, pi: &mut [f64]| {
@@ -137,6 +148,12 @@ fn pi_pass(state: &Particles, band: &Neighbours, c: &[f64], coefficients: [f64; 
                 let c = 0.5 * (ci[l] + cj[l]);
                 let rho = 0.5 * (rhoi[l] + rhoj[l]);
                 pi[l] = (-alpha * c * mu + beta * mu * mu) / rho;
+            }
+            if let Some((a, half_inv_max)) = scale {
+                let (ai, aj) = (&a[r0..r0 + len], &a[r0 + d..r0 + d + len]);
+                for l in 0..len {
+                    pi[l] *= (ai[l] + aj[l]) * half_inv_max;
+                }
             }
         }
     });

@@ -15,11 +15,19 @@ pub struct Rates {
     pub de: Vec<f64>,
     /// `dh/dt` (zero unless the smoothing length evolves).
     pub dh: Vec<f64>,
+    /// `d alpha/dt` of a viscosity switch (zero without one).
+    pub dalpha: Vec<f64>,
 }
 
 impl Rates {
     pub(super) fn reset(&mut self, n: usize) {
-        for v in [&mut self.drho, &mut self.dv, &mut self.de, &mut self.dh] {
+        for v in [
+            &mut self.drho,
+            &mut self.dv,
+            &mut self.de,
+            &mut self.dh,
+            &mut self.dalpha,
+        ] {
             v.clear();
             v.resize(n, 0.0);
         }
@@ -63,6 +71,20 @@ pub struct Workspace {
     pub(super) slope_v: Vec<f64>,
     /// Per-particle pressure slopes for GSPM's reconstruction.
     pub(super) slope_p: Vec<f64>,
+    /// Artificial conductivity's `k_ij` of each pair.
+    pub(super) cond_k: Vec<f64>,
+    /// Grad-h: `dW_ij/dx_i` at the pair's left particle's `h` and at its right one's.
+    pub(super) dw_left_h: Vec<f64>,
+    /// See [`Self::dw_left_h`].
+    pub(super) dw_right_h: Vec<f64>,
+    /// Grad-h: `sum_j m_j dW_ij/dh_i` of each particle.
+    pub(super) dwdh: Vec<f64>,
+    /// Grad-h: `Omega_i` of each particle.
+    pub(super) omega: Vec<f64>,
+    /// Grad-h: the lengths the pair search used.
+    pub(super) search_h: Vec<f64>,
+    /// Grad-h: the pairs found again when a length outgrew the integrator's search.
+    pub(super) own_band: Option<Box<super::grad_h::OwnBand>>,
     /// The state in rank order, for particles not indexed left to right.
     pub(super) sorted: Option<Box<(Particles, Rates)>>,
 }

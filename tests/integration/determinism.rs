@@ -23,8 +23,15 @@ fn run(
         .expect("a thread pool");
     pool.install(|| {
         let mut sim = scene.simulation(&material, options, search);
+        // SPH's adaptive h resolves the left state 6.7 times finer than the paper's h: an
+        // eighth of the paper's step keeps it stable
+        let dt = if options.adaptive_h.is_some() {
+            scene.dt / 8.0
+        } else {
+            scene.dt
+        };
         for _ in 0..steps {
-            if let Err(f) = sim.step(scene.dt) {
+            if let Err(f) = sim.step(dt) {
                 return (sim.state().clone(), format!("{f:?}"));
             }
         }
@@ -47,7 +54,21 @@ fn variants() -> Vec<Method> {
     conservative.gspm_form = GspmForm::Conservative;
     conservative.reconstruction = Reconstruction::Linear;
     out.push(conservative);
+    // SPH's modern dissipation and adaptive h, together and the first two without the third
+    for name in ["sph+switch+ac", "sph+switch+ac+grad-h"] {
+        out.push(name.parse().expect("a method name"));
+    }
     out
+}
+
+/// The runs above end without a failure: a failure at the same step on both sides would
+/// compare equal without testing the rates.
+#[test]
+fn the_compared_runs_succeed() {
+    for options in variants().into_iter().filter(|o| o.scheme == Scheme::Sph) {
+        let (_, failure) = run(4, options, 10, 1, SearchMethod::Sorted);
+        assert!(failure.is_empty(), "{options}: {failure}");
+    }
 }
 
 #[test]

@@ -16,6 +16,7 @@ pub mod over_settings;
 pub mod peers;
 pub mod shock_tube;
 pub mod stability;
+pub mod step_divisors;
 pub mod tnt_slab;
 pub mod work_precision;
 

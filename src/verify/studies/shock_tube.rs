@@ -27,6 +27,21 @@ impl super::Study for ShockTube {
 
     fn validate(p: &Params) -> Result<(), StudyError> {
         super::need_two("refinement", p.refinement.len())?;
+        p.step_divisors.validate()?;
+        if let Some(v) = p
+            .eta_variants
+            .iter()
+            .find(|v| v.active_adaptive_h().is_none())
+        {
+            return Err(StudyError::parameter(format!(
+                "eta_variants: '{v}' has no adaptive smoothing length"
+            )));
+        }
+        if p.eta_values.iter().any(|&e| !(e > 0.0 && e.is_finite())) {
+            return Err(StudyError::parameter(
+                "eta_values: every value must be a positive finite number",
+            ));
+        }
         if p.step_cfl
             .iter()
             .chain(&p.step_dt)
@@ -68,6 +83,10 @@ pub struct Params {
     pub h_values: Vec<f64>,
     /// Variants of the sensitivity table.
     pub h_variants: Vec<Method>,
+    /// `eta` of `rho h = eta m` for the adaptive-h sensitivity table (at `N = 400`).
+    pub eta_values: Vec<f64>,
+    /// Adaptive-h variants of that table.
+    pub eta_variants: Vec<Method>,
     /// Variants of the step sweep: the plain form first, the forms that claim to improve on it
     /// after it (a "fix" must survive every step the first survives).
     pub step_variants: Vec<Method>,
@@ -79,6 +98,17 @@ pub struct Params {
     pub step_toro: Vec<usize>,
     /// Particles per unit length of those Toro tests.
     pub step_toro_per_unit: usize,
+    /// Variants that run at the scene's step divided by a factor (the same at every N):
+    /// canonical name -> factor. SPH with adaptive h resolves the left state several times
+    /// finer than the paper's fixed h and is unstable at the paper's step.
+    pub step_divisors: super::step_divisors::StepDivisors,
+}
+
+impl Params {
+    /// The factor that `variant`'s step is divided by (1 unless listed).
+    fn step_divisor(&self, variant: &Method) -> f64 {
+        self.step_divisors.of(variant)
+    }
 }
 
 /// The paper forms of SPH and GSPM.
@@ -100,6 +130,9 @@ impl Default for Params {
             step_dt: vec![],
             step_toro: vec![],
             step_toro_per_unit: 100,
+            step_divisors: Default::default(),
+            eta_values: vec![],
+            eta_variants: vec![],
         }
     }
 }
@@ -111,7 +144,12 @@ struct Case {
     metrics: Option<ShockMetrics>,
 }
 
-fn run_case(variant: &Method, scene: &RiemannScene) -> Result<Case, StudyError> {
+/// `variant` on `scene`, at the scene's step divided by `divisor`.
+fn run_case(variant: &Method, scene: &RiemannScene, divisor: f64) -> Result<Case, StudyError> {
+    let scene = &RiemannScene {
+        dt: scene.dt / divisor,
+        ..scene.clone()
+    };
     let record = scene.run(*variant, &[], SearchMethod::Sorted);
     let metrics = match (&record.final_state, scene.exact()) {
         (Some(state), Ok(sol)) => Some(measure(
@@ -156,6 +194,12 @@ pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
         source,
     })?;
     let mut r = Report::starting_with(intro(&scene, &sol));
+    if let Some(listed) = p.step_divisors.describe() {
+        r.push(&format!(
+            "Steps: every variant runs at the scene's dt except {listed} (the same factor at \
+             every N; `step_divisors` in verification/shock-tube.toml).\n\n"
+        ));
+    }
     // what a non-conservative form gains when its free end particles stay put like walls:
     // the net end force p_L - p_R over the run
     r.metric(
@@ -163,8 +207,11 @@ pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
         (scene.left.p - scene.right.p) * scene.t_end,
     );
     // the N = 400 comparison
-    let cases: Vec<Result<Case, StudyError>> =
-        p.variants.par_iter().map(|v| run_case(v, &scene)).collect();
+    let cases: Vec<Result<Case, StudyError>> = p
+        .variants
+        .par_iter()
+        .map(|v| run_case(v, &scene, p.step_divisor(v)))
+        .collect();
     let cases: Vec<Case> = cases.into_iter().collect::<Result<_, _>>()?;
     r.push(
         &super::coverage::Coverage::of(
@@ -177,6 +224,7 @@ pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
     against_sph(&mut r, &cases);
     profile_charts(&mut r, &cases, &scene, &sol);
     h_sensitivity_section(&mut r, p, &scene)?;
+    eta_sensitivity_section(&mut r, p, &scene)?;
     refinement_section(&mut r, p)?;
     let steps = step_section(&mut r, p, &scene, &sol);
     let findings = findings(&r.metrics, steps.as_ref());
@@ -616,11 +664,12 @@ fn window_series(c: &Case, q: &str, window: (f64, f64)) -> Option<Series> {
 
 /// Run `variant` on each scene of `jobs`, in parallel.
 fn run_all<K: Sync>(
+    p: &Params,
     jobs: &[(Method, K)],
     scene: impl Fn(&K) -> RiemannScene + Sync,
 ) -> Vec<Result<Case, StudyError>> {
     jobs.par_iter()
-        .map(|(v, k)| run_case(v, &scene(k)))
+        .map(|(v, k)| run_case(v, &scene(k), p.step_divisor(v)))
         .collect()
 }
 
@@ -636,7 +685,7 @@ fn h_sensitivity_section(
         .iter()
         .flat_map(|v| p.h_values.iter().map(move |&h| (*v, h)))
         .collect();
-    let results = run_all(&jobs, |h| RiemannScene {
+    let results = run_all(p, &jobs, |h| RiemannScene {
         h: *h,
         ..scene.clone()
     });
@@ -675,6 +724,54 @@ fn h_sensitivity_section(
     Ok(())
 }
 
+/// L1(rho) and the TV excess for each `eta` of the adaptive-h variants (each at its step).
+fn eta_sensitivity_section(
+    r: &mut Report,
+    p: &Params,
+    scene: &RiemannScene,
+) -> Result<(), StudyError> {
+    if p.eta_variants.is_empty() || p.eta_values.is_empty() {
+        return Ok(());
+    }
+    r.push("## Sensitivity to eta (the base resolution)\n\nAdaptive h, `rho h = eta m`: L1(rho) in the window / TV excess of rho, each variant at its step; the catalog's variants use the default eta of `src/methods/grad_h.rs`.\n\n");
+    let jobs: Vec<(Method, f64)> = p
+        .eta_variants
+        .iter()
+        .flat_map(|v| p.eta_values.iter().map(move |&eta| (*v, eta)))
+        .collect();
+    let results: Vec<Result<Case, StudyError>> = jobs
+        .par_iter()
+        .map(|(v, eta)| {
+            let mut m = *v;
+            m.adaptive_h.as_mut().expect("validated").eta = *eta;
+            run_case(&m, scene, p.step_divisor(v))
+        })
+        .collect();
+    let mut rows: Vec<Vec<String>> = p.eta_values.iter().map(|e| vec![format!("{e}")]).collect();
+    for ((v, eta), result) in jobs.iter().zip(results) {
+        let c = result?;
+        let k = p
+            .eta_values
+            .iter()
+            .position(|x| x == eta)
+            .expect("eta from the list");
+        rows[k].push(match &c.metrics {
+            Some(m) => {
+                r.metric(format!("{v}.eta{eta}.l1.rho"), m.errors["rho"].l1);
+                format!("{} / {:.3}", sci(m.errors["rho"].l1), m.tv_excess_rho)
+            }
+            None => format!(
+                "failed: {}",
+                c.record.failure.map(|f| f.cause.name()).unwrap_or("?")
+            ),
+        });
+    }
+    let mut header = vec!["eta".to_string()];
+    header.extend(p.eta_variants.iter().map(|v| format!("`{v}`")));
+    r.table_owned(&header, &rows);
+    Ok(())
+}
+
 /// N = 400 k: observed orders, the L1(rho) chart and the cost of each run.
 fn refinement_section(r: &mut Report, p: &Params) -> Result<(), StudyError> {
     r.push(&format!(
@@ -686,7 +783,7 @@ fn refinement_section(r: &mut Report, p: &Params) -> Result<(), StudyError> {
         .iter()
         .flat_map(|v| p.refinement.iter().map(move |&k| (*v, k)))
         .collect();
-    let results = run_all(&jobs, |k| RiemannScene::paper(*k));
+    let results = run_all(p, &jobs, |k| RiemannScene::paper(*k));
     let mut by_variant: BTreeMap<String, Vec<(usize, Case)>> = BTreeMap::new();
     for ((v, k), result) in jobs.iter().zip(results) {
         by_variant

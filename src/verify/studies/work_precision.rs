@@ -40,6 +40,7 @@ impl super::Study for WorkPrecision {
     fn validate(p: &Params) -> Result<(), StudyError> {
         super::need_two("refinement", p.refinement.len())?;
         check_params(p)?;
+        p.step_divisors.validate()?;
         for &scene in &p.scenes {
             scene_case(scene, 1)?;
         }
@@ -73,6 +74,8 @@ pub struct Params {
     pub max_repeats: usize,
     /// Peer codes (`data/peers/`) whose L1(rho) joins the pair-interaction chart (error only).
     pub peers: Vec<String>,
+    /// Variants that run at the scene's step divided by a factor (the same at every `k`).
+    pub step_divisors: super::step_divisors::StepDivisors,
 }
 
 impl Default for Params {
@@ -85,6 +88,7 @@ impl Default for Params {
             min_timing_seconds: 0.1,
             max_repeats: 3,
             peers: Vec::new(),
+            step_divisors: Default::default(),
         }
     }
 }
@@ -186,7 +190,7 @@ fn run_point(
     let spec = RunSpec {
         initial: scene.particles(),
         options,
-        time_step: TimeStep::Fixed(scene.dt),
+        time_step: TimeStep::Fixed(scene.dt / p.step_divisors.of(&options)),
         t_end: scene.t_end,
         snapshots: vec![],
         search: SearchMethod::Sorted,
