@@ -23,6 +23,8 @@ pub enum FailureCause {
     TangledParticles,
     /// A CSPM/GSPM gradient denominator fell below [`MIN_CSPM_DENOMINATOR`].
     VanishingDenominator,
+    /// A pair's Riemann problem was refused or not solved by the solver (GSPH).
+    RiemannSolver,
 }
 
 impl FailureCause {
@@ -34,6 +36,7 @@ impl FailureCause {
             FailureCause::NegativePressure => "negative-pressure",
             FailureCause::TangledParticles => "tangled-particles",
             FailureCause::VanishingDenominator => "vanishing-cspm-denominator",
+            FailureCause::RiemannSolver => "riemann-solver",
         }
     }
 }

@@ -4,6 +4,8 @@
 mod assess_cli;
 #[path = "integration/catalog.rs"]
 mod catalog;
+#[path = "integration/cfl_cli.rs"]
+mod cfl_cli;
 #[path = "integration/cli.rs"]
 mod cli;
 #[path = "integration/determinism.rs"]

@@ -289,17 +289,22 @@ impl<'m> Simulation<'m> {
     }
 
     /// Take whole steps, none past `t_end` (the last one shortened to land on it), until the
-    /// time reaches `t` (to [`REACHED`] relative): a snapshot at `t` is then taken at the
-    /// step boundary at or just after it, and the trajectory is the one a run without the
-    /// snapshot takes.
+    /// time reaches `t` (to [`REACHED`] relative). With a fixed step a snapshot at `t` is
+    /// then taken at the step boundary at or just after it, and the trajectory is the one a
+    /// run without the snapshot takes. With the adaptive step ([`TimeStep::Cfl`]) the step
+    /// that would pass `t` is shortened to land on it (it has no grid of its own to keep).
     pub fn run_past_with(
         &mut self,
         t: f64,
         t_end: f64,
         mut after_step: impl FnMut(f64),
     ) -> Result<(), SimulationFailure> {
+        let stop = match self.time_step {
+            TimeStep::Fixed(_) => t_end,
+            TimeStep::Cfl { .. } => t.min(t_end),
+        };
         while !reached(self.time, t) {
-            self.step(t_end - self.time)?;
+            self.step(stop - self.time)?;
             after_step(self.time);
         }
         Ok(())

@@ -68,6 +68,7 @@ impl Breakdown {
             "negative-pressure" => "P",
             "tangled-particles" => "T",
             "vanishing-cspm-denominator" => "C",
+            "riemann-solver" => "R",
             PANIC_CAUSE => "!",
             _ => "?",
         }
@@ -239,6 +240,7 @@ mod tests {
             (FailureCause::NegativeDensity, "D"),
             (FailureCause::TangledParticles, "T"),
             (FailureCause::VanishingDenominator, "C"),
+            (FailureCause::RiemannSolver, "R"),
         ] {
             let f = SimulationFailure { cause, ..failure };
             let c = classify(&record(None, Some(f)), None, 0.25);

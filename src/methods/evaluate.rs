@@ -2,7 +2,7 @@
 //! scheme's rates and eq. (28).
 
 use super::pairs::{BLOCK, for_each_block, per_particle, runs, simd_fn};
-use super::{DensityForm, Method, Rates, Scheme, Workspace, cspm, gspm, sph};
+use super::{DensityForm, Method, Rates, Scheme, Workspace, cspm, gsph, gspm, sph};
 use crate::failure::{FailureCause, MIN_CSPM_DENOMINATOR, SimulationFailure};
 use crate::material::Material;
 use crate::neighbors::Neighbours;
@@ -53,8 +53,15 @@ pub fn evaluate(
     }
     rates.reset(n);
     work.particles(n);
-    work.prepare(state, band, options.density != DensityForm::Continuity);
+    let gsph = options.scheme == Scheme::Gsph;
+    work.prepare(
+        state,
+        band,
+        options.density != DensityForm::Continuity && !gsph,
+    );
     match options.density {
+        // GSPH sums with its own kernel width (eq. 52 in `gsph.rs`)
+        DensityForm::Summation if gsph => gsph::summation_density(state, band, work),
         DensityForm::Summation => sph::summation_density(state, band, work),
         DensityForm::Normalised => cspm::normalised_summation_density(state, band, work),
         DensityForm::Continuity => {}
@@ -72,6 +79,7 @@ pub fn evaluate(
         Scheme::Sph => sph::rates(options, viscosity, state, band, work, rates),
         Scheme::Cspm => cspm::rates(viscosity, state, band, work, rates)?,
         Scheme::Gspm => gspm::rates(options, viscosity, state, band, inputs.dt, work, rates)?,
+        Scheme::Gsph => gsph::rates(options, viscosity, state, band, inputs.dt, work, rates)?,
     }
     if options.density != DensityForm::Continuity {
         rates.drho.iter_mut().for_each(|r| *r = 0.0);
@@ -262,6 +270,22 @@ mod tests {
                 let (p, en, scale) = totals(options, state(&gaps, &v, &rho, &e));
                 prop_assert!(p.abs() <= 1e-13 * scale, "momentum rate {p:e} (scale {scale:e})");
                 prop_assert!(en.abs() <= 1e-13 * scale, "energy rate {en:e} (scale {scale:e})");
+            }
+        }
+    }
+
+    proptest! {
+        /// Inutsuka's GSPH exchanges momentum and energy through each pair's `p*`, `v*` with
+        /// `G_ji = -G_ij`: every variant (solver, reconstruction, `V_ij^2`) conserves both in
+        /// its rates to round-off, on any state.
+        #[test]
+        fn gsph_rates_conserve_momentum_and_energy((gaps, v, rho, e) in fields(60)) {
+            for name in ["gsph", "gsph-hllc", "gsph-muscl", "gsph-muscl-linear-volume", "gsph-muscl-hllc-linear-volume+av"] {
+                let options: Method = name.parse().unwrap();
+                let (p, en, scale) = totals(options, state(&gaps, &v, &rho, &e));
+                prop_assert!(p.abs() <= 1e-13 * scale, "{name}: momentum rate {p:e} (scale {scale:e})");
+                prop_assert!(en.abs() <= 1e-13 * scale, "{name}: energy rate {en:e} (scale {scale:e})");
+                prop_assert!(scale > 0.0);
             }
         }
     }

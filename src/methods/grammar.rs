@@ -4,14 +4,17 @@
 //! form ([`Method::paper`]), always in the order of [`Part::ALL`]:
 //!
 //! ```text
-//! name   = scheme gspm-form? fixed-interface? muscl? viscosity? book-c? density?
-//! scheme = "sph" | "cspm" | "gspm"
+//! name   = scheme gspm-form? fixed-interface? muscl? hllc? linear-volume? viscosity? book-c? density?
+//! scheme = "sph" | "cspm" | "gspm" | "gsph"
 //! gspm-form = "-interface-energy" | "-conservative"      (GSPM only)
 //! fixed-interface = "-fixed-interface"                    (GSPM only)
-//! muscl = "-muscl"                                        (GSPM only)
+//! muscl = "-muscl"                                        (GSPM and GSPH: second-order states)
+//! hllc = "-hllc"                                          (GSPH only: HLLC, not the exact solver)
+//! linear-volume = "-linear-volume"                        (GSPH only: Inutsuka's linear V_ij^2)
 //! viscosity = "+av" | "-noav"                             (against the scheme's default)
 //! book-c = "+book-c"                                      (with viscosity)
-//! density = "+summation" | "+eq10-density" | "+continuity" (against the scheme's default)
+//! density = "+summation" | "+eq10-density" | "+continuity" (against the scheme's default;
+//!            GSPH sums its density and takes none)
 //! ```
 //!
 //! Every method has exactly one name (its canonical form), and every name parses back to the
@@ -19,7 +22,9 @@
 //! form, limited linear reconstruction and summation density. The smoothing-length update of
 //! eq. (28) is not part of the name: it belongs to the problem (the TNT slab evolves `h`).
 
-use super::options::{DensityForm, GspmForm, Method, Reconstruction, Scheme};
+use super::options::{
+    DensityForm, GsphVolume, GspmForm, Method, Reconstruction, RiemannSolver, Scheme,
+};
 use super::viscosity::{ArtificialViscosity, ViscositySoundSpeed};
 use std::fmt;
 use std::str::FromStr;
@@ -35,6 +40,10 @@ pub enum Part {
     FixedInterface,
     /// `-muscl`: [`Reconstruction::Linear`].
     Muscl,
+    /// `-hllc`: [`RiemannSolver::Hllc`].
+    Hllc,
+    /// `-linear-volume`: [`GsphVolume::Linear`].
+    LinearVolume,
     /// `+av`: Monaghan viscosity on a scheme that has none by default.
     Viscosity,
     /// `-noav`: no viscosity on a scheme that has it by default.
@@ -51,11 +60,13 @@ pub enum Part {
 
 impl Part {
     /// Every part, in the order a name writes them.
-    pub const ALL: [Part; 10] = [
+    pub const ALL: [Part; 12] = [
         Part::InterfaceEnergy,
         Part::Conservative,
         Part::FixedInterface,
         Part::Muscl,
+        Part::Hllc,
+        Part::LinearVolume,
         Part::Viscosity,
         Part::NoViscosity,
         Part::BookSoundSpeed,
@@ -71,6 +82,8 @@ impl Part {
             Part::Conservative => "-conservative",
             Part::FixedInterface => "-fixed-interface",
             Part::Muscl => "-muscl",
+            Part::Hllc => "-hllc",
+            Part::LinearVolume => "-linear-volume",
             Part::Viscosity => "+av",
             Part::NoViscosity => "-noav",
             Part::BookSoundSpeed => "+book-c",
@@ -80,13 +93,17 @@ impl Part {
         }
     }
 
-    /// Whether `scheme` has this option (the GSPM forms, interface motion and reconstruction
-    /// are GSPM's alone).
+    /// Whether `scheme` has this option (the GSPM forms and interface motion are GSPM's
+    /// alone, reconstruction is GSPM's and GSPH's, the solver and `V_ij^2` GSPH's; GSPH sums
+    /// its density).
     pub fn applies_to(self, scheme: Scheme) -> bool {
         match self {
-            Part::InterfaceEnergy | Part::Conservative | Part::FixedInterface | Part::Muscl => {
+            Part::InterfaceEnergy | Part::Conservative | Part::FixedInterface => {
                 scheme == Scheme::Gspm
             }
+            Part::Muscl => matches!(scheme, Scheme::Gspm | Scheme::Gsph),
+            Part::Hllc | Part::LinearVolume => scheme == Scheme::Gsph,
+            Part::NormalisedDensity | Part::Continuity => scheme != Scheme::Gsph,
             _ => true,
         }
     }
@@ -95,13 +112,16 @@ impl Part {
     fn present_in(self, options: &Method) -> bool {
         let paper = Method::paper(options.scheme);
         let gspm = options.scheme == Scheme::Gspm;
+        let gsph = options.scheme == Scheme::Gsph;
         let viscosity_changed = options.viscosity.is_some() != paper.viscosity.is_some();
         let density_changed = options.density != paper.density;
         match self {
             Part::InterfaceEnergy => gspm && options.gspm_form == GspmForm::InterfaceEnergy,
             Part::Conservative => gspm && options.gspm_form == GspmForm::Conservative,
             Part::FixedInterface => gspm && !options.interface_motion,
-            Part::Muscl => gspm && options.reconstruction == Reconstruction::Linear,
+            Part::Muscl => (gspm || gsph) && options.reconstruction == Reconstruction::Linear,
+            Part::Hllc => gsph && options.riemann == RiemannSolver::Hllc,
+            Part::LinearVolume => gsph && options.volume == GsphVolume::Linear,
             Part::Viscosity => viscosity_changed && options.viscosity.is_some(),
             Part::NoViscosity => viscosity_changed && options.viscosity.is_none(),
             Part::BookSoundSpeed => options
@@ -122,6 +142,8 @@ impl Part {
             Part::Conservative => options.gspm_form = GspmForm::Conservative,
             Part::FixedInterface => options.interface_motion = false,
             Part::Muscl => options.reconstruction = Reconstruction::Linear,
+            Part::Hllc => options.riemann = RiemannSolver::Hllc,
+            Part::LinearVolume => options.volume = GsphVolume::Linear,
             Part::Viscosity => options.viscosity = Some(ArtificialViscosity::default()),
             Part::NoViscosity => options.viscosity = None,
             Part::BookSoundSpeed => {
@@ -169,7 +191,7 @@ pub enum NameError {
         rest: String,
     },
     /// A part that the scheme does not have.
-    #[error("method '{name}': '{part}' does not apply to {scheme} (GSPM options only)")]
+    #[error("method '{name}': '{part}' does not apply to {scheme}")]
     NotApplicable {
         /// The name given.
         name: String,
@@ -264,6 +286,10 @@ mod tests {
             "gspm-conservative-muscl+av",
             "gspm-conservative+av+summation",
             "gspm-interface-energy-fixed-interface-muscl+av+book-c+eq10-density",
+            "gsph",
+            "gsph-hllc",
+            "gsph-muscl-linear-volume",
+            "gsph-muscl-hllc-linear-volume+av",
         ] {
             let options: Method = name.parse().unwrap();
             assert_eq!(options.to_string(), name);
@@ -273,6 +299,34 @@ mod tests {
     #[test]
     fn every_option_combination_has_one_name_that_reads_back() {
         use crate::methods::ViscositySoundSpeed as C;
+        let gsph_options = [
+            (
+                Reconstruction::Constant,
+                RiemannSolver::Exact,
+                GsphVolume::Point,
+            ),
+            (
+                Reconstruction::Linear,
+                RiemannSolver::Hllc,
+                GsphVolume::Linear,
+            ),
+            (
+                Reconstruction::Linear,
+                RiemannSolver::Exact,
+                GsphVolume::Point,
+            ),
+            (
+                Reconstruction::Constant,
+                RiemannSolver::Hllc,
+                GsphVolume::Linear,
+            ),
+            (
+                Reconstruction::Constant,
+                RiemannSolver::Exact,
+                GsphVolume::Linear,
+            ),
+        ];
+        let mut checked = 0;
         for scheme in Scheme::all() {
             for density in [
                 DensityForm::Summation,
@@ -280,17 +334,31 @@ mod tests {
                 DensityForm::Continuity,
             ] {
                 for viscosity in [None, Some(C::Physical), Some(C::Book)] {
-                    let mut o = Method::paper(scheme);
-                    o.density = density;
-                    o.viscosity = viscosity.map(|sound_speed| ArtificialViscosity {
-                        sound_speed,
-                        ..ArtificialViscosity::default()
-                    });
-                    let back: Method = o.to_string().parse().unwrap();
-                    assert_eq!(back, o, "{o}");
+                    for (reconstruction, riemann, volume) in gsph_options {
+                        let mut o = Method::paper(scheme);
+                        o.density = density;
+                        o.viscosity = viscosity.map(|sound_speed| ArtificialViscosity {
+                            sound_speed,
+                            ..ArtificialViscosity::default()
+                        });
+                        if scheme == Scheme::Gsph {
+                            (o.reconstruction, o.riemann, o.volume) =
+                                (reconstruction, riemann, volume);
+                        }
+                        if o.unsupported().is_some() {
+                            let name = o.to_string();
+                            assert!(name.parse::<Method>().is_err(), "{name} parses");
+                            continue;
+                        }
+                        let back: Method = o.to_string().parse().unwrap();
+                        assert_eq!(back, o, "{o}");
+                        checked += 1;
+                    }
                 }
             }
         }
+        // 3 schemes x 3 densities x 3 viscosities x 5, and GSPH's 1 density x 3 x 5
+        assert_eq!(checked, 3 * 3 * 3 * 5 + 3 * 5);
     }
 
     #[test]
@@ -305,7 +373,10 @@ mod tests {
                 Part::ALL[..k].iter().all(|q| q.text() != text),
                 "{text} twice"
             );
-            assert!(part.applies_to(Scheme::Gspm), "{part:?} applies to GSPM");
+            assert!(
+                Scheme::all().any(|s| part.applies_to(s)),
+                "{part:?} applies to some scheme"
+            );
         }
     }
 

@@ -7,7 +7,7 @@
 //! - [`registry`] lists the named variants the studies use, with descriptions and references;
 //! - [`ParticleMethod`] is what the integrator runs: the built-in methods implement it, and so
 //!   can a method of your own;
-//! - `sph.rs`, `cspm.rs`, `gspm.rs` hold each scheme's rates (with their counted
+//! - `sph.rs`, `cspm.rs`, `gspm.rs`, `gsph.rs` hold each scheme's rates (with their counted
 //!   [`PairCost`]), `viscosity.rs` Monaghan's viscosity, `pairs.rs` the pair engine they share,
 //!   `operators.rs` the static estimates of a field and its derivative (eqs 1-2, 8-9).
 //!
@@ -18,6 +18,7 @@ mod cost;
 mod cspm;
 mod evaluate;
 pub mod grammar;
+mod gsph;
 mod gspm;
 mod method;
 pub mod operators;
@@ -32,7 +33,9 @@ pub use crate::parallel::{set_wide_simd, wide_simd_enabled};
 pub use cost::PairCost;
 pub use evaluate::{RateInputs, evaluate};
 pub use method::ParticleMethod;
-pub use options::{DensityForm, GspmForm, Method, Reconstruction, Scheme};
+pub use options::{
+    DensityForm, GsphVolume, GspmForm, Method, Reconstruction, RiemannSolver, Scheme,
+};
 pub use registry::{MethodName, NamedMethod, REGISTRY, UnknownMethod, parse_method};
 pub use viscosity::{ArtificialViscosity, ViscositySoundSpeed};
 pub use workspace::{Rates, Workspace};

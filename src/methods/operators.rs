@@ -83,7 +83,8 @@ pub fn estimate(
         // dwi = dW_ij/dx_i; W_ij,x (= dW_ij/dx_j) = -dwi; W_ji,x = dwi.
         let (wij, dwi) = kernel::w_and_dw_dx(x[i] - x[j], hij);
         match method {
-            Scheme::Sph => {
+            // GSPH interpolates as SPH does (its summation density, eq. 52)
+            Scheme::Sph | Scheme::Gsph => {
                 num_f[i] += volume[j] * f[j] * wij;
                 num_f[j] += volume[i] * f[i] * wij;
                 num_fx[i] += volume[j] * f[j] * dwi;
@@ -118,7 +119,7 @@ pub fn estimate(
             }
         }
     }
-    if method == Scheme::Sph {
+    if matches!(method, Scheme::Sph | Scheme::Gsph) {
         return Ok(Estimate {
             f: num_f,
             fx: num_fx,

@@ -30,6 +30,9 @@ pub enum Scheme {
     Cspm,
     /// Godunov-type CSPM (eqs 15-23).
     Gspm,
+    /// Inutsuka's Godunov SPH (2002): a Riemann problem per pair, SPH-type exchange through
+    /// its `p*` and `v*` (`gsph.rs`).
+    Gsph,
 }
 
 impl Scheme {
@@ -47,6 +50,7 @@ impl Scheme {
             Scheme::Sph => super::sph::PAIR_COST,
             Scheme::Cspm => super::cspm::PAIR_COST,
             Scheme::Gspm => super::gspm::PAIR_COST,
+            Scheme::Gsph => super::gsph::PAIR_COST,
         }
     }
 
@@ -56,8 +60,12 @@ impl Scheme {
             Scheme::Sph => "sph",
             Scheme::Cspm => "cspm",
             Scheme::Gspm => "gspm",
+            Scheme::Gsph => "gsph",
         }
     }
+
+    /// The paper's three schemes (the studies of its static operators cover these).
+    pub const PAPER: [Scheme; 3] = [Scheme::Sph, Scheme::Cspm, Scheme::Gspm];
 }
 
 impl std::fmt::Display for Scheme {
@@ -115,6 +123,28 @@ pub enum Reconstruction {
     Linear,
 }
 
+/// Which Riemann solver GSPH uses at each pair's interface.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum RiemannSolver {
+    /// The exact solver (Toro ch. 4, [`crate::riemann::exact`]; Inutsuka 2002).
+    #[default]
+    Exact,
+    /// HLLC's star state (Toro ch. 10, [`crate::riemann::hllc`]; Puri & Ramachandran 2014).
+    Hllc,
+}
+
+/// How GSPH interpolates the specific volume between a pair (Inutsuka's `V_ij^2`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum GsphVolume {
+    /// `V_ij^2 = 1/rho^2` of each particle (Inutsuka's delta interpolation).
+    #[default]
+    Point,
+    /// Linear interpolation of `1/rho` between the pair (Inutsuka 2002, eqs 55-57).
+    Linear,
+}
+
 /// A built-in method: a [`Scheme`] and everything else it needs to know besides the state.
 ///
 /// Serialised as its fields (`summary.json`'s `options`); deserialised from its name (the
@@ -130,8 +160,13 @@ pub struct Method {
     pub viscosity: Option<ArtificialViscosity>,
     /// GSPM variant (ignored by SPH and CSPM).
     pub gspm_form: GspmForm,
-    /// GSPM interface-state reconstruction (ignored by SPH and CSPM).
+    /// GSPM and GSPH interface-state reconstruction (ignored by SPH and CSPM): for GSPH,
+    /// [`Reconstruction::Linear`] is Inutsuka's second-order interpolation.
     pub reconstruction: Reconstruction,
+    /// GSPH's Riemann solver (ignored by the other schemes).
+    pub riemann: RiemannSolver,
+    /// GSPH's specific-volume interpolation (ignored by the other schemes).
+    pub volume: GsphVolume,
     /// Keep the `v* dt` displacement of the interface in eq. (18) (the paper's form); without
     /// it the interface sits at the volume-weighted point between the particles.
     pub interface_motion: bool,
@@ -143,26 +178,40 @@ impl Method {
     /// The paper's form of each scheme: SPH as in Liu & Liu's book (summation density,
     /// Monaghan viscosity); CSPM eqs 11-13 without viscosity; GSPM eqs 18-23 (continuity
     /// density eq. 21, no viscosity: the acoustic Riemann solver provides the dissipation).
+    /// GSPH's base form is Inutsuka's first-order one: summation density, the exact solver,
+    /// the point form of `V_ij^2`, no viscosity.
     pub fn paper(scheme: Scheme) -> Self {
+        let base = Self {
+            scheme,
+            density: DensityForm::Continuity,
+            viscosity: None,
+            gspm_form: GspmForm::Paper,
+            reconstruction: Reconstruction::Constant,
+            riemann: RiemannSolver::Exact,
+            volume: GsphVolume::Point,
+            interface_motion: true,
+            evolve_smoothing_length: false,
+        };
         match scheme {
             Scheme::Sph => Self {
-                scheme,
                 density: DensityForm::Summation,
                 viscosity: Some(ArtificialViscosity::default()),
-                gspm_form: GspmForm::Paper,
-                reconstruction: Reconstruction::Constant,
-                interface_motion: true,
-                evolve_smoothing_length: false,
+                ..base
             },
-            Scheme::Cspm | Scheme::Gspm => Self {
-                scheme,
-                density: DensityForm::Continuity,
-                viscosity: None,
-                gspm_form: GspmForm::Paper,
-                reconstruction: Reconstruction::Constant,
-                interface_motion: true,
-                evolve_smoothing_length: false,
+            Scheme::Gsph => Self {
+                density: DensityForm::Summation,
+                ..base
             },
+            Scheme::Cspm | Scheme::Gspm => base,
         }
+    }
+
+    /// Why this combination of options cannot run, if it cannot (options that the name
+    /// grammar refuses but flags can still set).
+    pub fn unsupported(&self) -> Option<String> {
+        (self.scheme == Scheme::Gsph && self.density != DensityForm::Summation).then(|| {
+            "gsph sums its density (Inutsuka's eq. 52); --density summation is its only form"
+                .to_string()
+        })
     }
 }

@@ -34,7 +34,11 @@ const ZHANG: &str = "Zhang & Zhang (2022), Appl. Math. Model.";
 const LIU: &str =
     "Liu & Liu (2003), Smoothed Particle Hydrodynamics, World Scientific, ch. 4 and its code";
 
-/// Every registered variant, the paper's three schemes first.
+const INUTSUKA: &str = "Inutsuka (2002), J. Comput. Phys. 179, 238-267, eqs 52-66; Iwasaki & Inutsuka (2011), MNRAS 418 (monotonicity constraint)";
+const PURI: &str =
+    "Puri & Ramachandran (2014), J. Comput. Phys. 270 (GSPH with HLLC); Toro (2009) ch. 10";
+
+/// Every registered variant, the paper's three schemes first, then Inutsuka's GSPH.
 pub const REGISTRY: &[NamedMethod] = &[
     NamedMethod {
         name: "sph",
@@ -101,6 +105,36 @@ pub const REGISTRY: &[NamedMethod] = &[
         label: "GSPM (conservative, MUSCL, summation)",
         description: "the conservative GSPM exchange with limited linear interface states and summation density",
         reference: "Parshikov & Medin (2002); van Leer (1979)",
+    },
+    NamedMethod {
+        name: "gsph",
+        label: "GSPH",
+        description: "Inutsuka's Godunov SPH, first order: summation density, an exact Riemann problem per pair, exchange through p* and v* with V_ij^2 = 1/rho^2",
+        reference: INUTSUKA,
+    },
+    NamedMethod {
+        name: "gsph-hllc",
+        label: "GSPH (HLLC)",
+        description: "first-order GSPH with HLLC's star state instead of the exact solver",
+        reference: PURI,
+    },
+    NamedMethod {
+        name: "gsph-muscl",
+        label: "GSPH (2nd order)",
+        description: "GSPH with Inutsuka's second-order interface states: CSPM gradients, half-step characteristic tracing, Iwasaki & Inutsuka's monotonicity constraint",
+        reference: INUTSUKA,
+    },
+    NamedMethod {
+        name: "gsph-muscl-linear-volume",
+        label: "GSPH (2nd order, linear V)",
+        description: "second-order GSPH with Inutsuka's linear interpolation of 1/rho in V_ij^2 and each particle's own kernel width (his variable-h form)",
+        reference: INUTSUKA,
+    },
+    NamedMethod {
+        name: "gsph-muscl-hllc-linear-volume",
+        label: "GSPH (2nd order, linear V, HLLC)",
+        description: "the second-order, linear-V_ij^2 GSPH with HLLC's star state",
+        reference: PURI,
     },
 ];
 
@@ -210,11 +244,12 @@ mod tests {
 
     #[test]
     fn every_entry_is_a_canonical_name_listed_once() {
-        for (k, v) in REGISTRY.iter().enumerate() {
+        let every: Vec<_> = REGISTRY.iter().collect();
+        for (k, v) in every.iter().enumerate() {
             assert_eq!(v.method().to_string(), v.name);
             assert!(!v.description.is_empty() && !v.reference.is_empty());
             assert!(
-                REGISTRY[..k]
+                every[..k]
                     .iter()
                     .all(|w| w.name != v.name && w.label != v.label),
                 "{} listed twice",

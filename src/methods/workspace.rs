@@ -43,13 +43,13 @@ pub struct Workspace {
     /// Interface velocity `v*_ij` of each pair (GSPM).
     pub(super) star_v: Vec<f64>,
     /// Interface pressure `p*_ij` (GSPM paper forms) or the pair's momentum flux
-    /// `2 p*_ij / (rho_i rho_j) dW_ij/dx_i` (conservative form).
+    /// `2 p*_ij / (rho_i rho_j) dW_ij/dx_i` (conservative form; GSPH: `p*_ij G_ij`).
     pub(super) star_p: Vec<f64>,
     /// Volume share `V_i / (V_i + V_j)` of each pair (GSPM paper forms).
     pub(super) share: Vec<f64>,
     /// `V_i = m_i / rho_i`.
     pub(super) volume: Vec<f64>,
-    /// SPH: `p_i / rho_i^2`; GSPM: the impedance `rho_i c_i`.
+    /// SPH: `p_i / rho_i^2`; GSPM: the impedance `rho_i c_i`; GSPH: `gamma_i = rho c^2 / p`.
     pub(super) aux: Vec<f64>,
     /// The sound speed the viscosity uses.
     pub(super) visc_c: Vec<f64>,
@@ -63,6 +63,10 @@ pub struct Workspace {
     pub(super) slope_v: Vec<f64>,
     /// Per-particle pressure slopes for GSPM's reconstruction.
     pub(super) slope_p: Vec<f64>,
+    /// Per-particle density slopes for GSPH's reconstruction.
+    pub(super) slope_rho: Vec<f64>,
+    /// GSPH: nonzero where a pair's Riemann solver failed.
+    pub(super) failed: Vec<u8>,
     /// The state in rank order, for particles not indexed left to right.
     pub(super) sorted: Option<Box<(Particles, Rates)>>,
 }
@@ -90,6 +94,7 @@ impl Workspace {
             &mut self.denominator,
             &mut self.slope_v,
             &mut self.slope_p,
+            &mut self.slope_rho,
         ] {
             v.resize(n, 0.0);
         }

@@ -56,6 +56,19 @@ pub fn prepare(req: &RunRequest) -> Result<Prepared<'_>, InputError> {
     if scene != SceneName::TntSlab {
         tnt_slab::case::reject_for_other_scenes(req, scene.name())?;
     }
+    if req.cfl.is_some() && matches!(scene, SceneName::TntSlab | SceneName::DiscontinuousFunction) {
+        return Err(InputError::NotApplicable {
+            option: "--cfl".into(),
+            scene: scene.name().into(),
+        });
+    }
+    if let Some(reason) = req.method().unsupported() {
+        return Err(InputError::MethodNotApplicable {
+            method: req.method().to_string(),
+            scene: scene.name().into(),
+            reason,
+        });
+    }
     let case = match scene {
         SceneName::DiscontinuousFunction => {
             let (scene, scheme) = discontinuous_function::case::prepare(req)?;
@@ -77,11 +90,11 @@ pub fn prepare(req: &RunRequest) -> Result<Prepared<'_>, InputError> {
 
 /// Why `scene` cannot run `method`, if it cannot (the rule [`prepare`] applies).
 pub fn refuses(scene: SceneName, method: &Method) -> Option<String> {
-    match scene {
+    method.unsupported().or_else(|| match scene {
         SceneName::DiscontinuousFunction => discontinuous_function::case::refuses(method),
         SceneName::TntSlab => TntSlab::default().refuses(method),
         _ => None,
-    }
+    })
 }
 
 impl Prepared<'_> {

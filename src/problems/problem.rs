@@ -28,6 +28,12 @@ pub trait Problem: Sync {
     /// The default (fixed) step.
     fn dt(&self) -> f64;
 
+    /// How the step is chosen: the fixed [`Self::dt`] unless the problem was set up with an
+    /// adaptive one.
+    fn time_step(&self) -> TimeStep {
+        TimeStep::Fixed(self.dt())
+    }
+
     /// The end time.
     fn t_end(&self) -> f64;
 
@@ -43,33 +49,31 @@ pub trait Problem: Sync {
         None
     }
 
-    /// A simulation of this problem with `method` at the default step.
+    /// A simulation of this problem with `method` at its step ([`Self::time_step`]).
     fn simulation<'m>(
         &self,
         material: &'m Self::Material,
         method: impl ParticleMethod + 'm,
         search: SearchMethod,
     ) -> Simulation<'m> {
-        Simulation::new(
-            self.particles(),
-            material,
-            method,
-            TimeStep::Fixed(self.dt()),
-            search,
-        )
+        Simulation::new(self.particles(), material, method, self.time_step(), search)
     }
 
-    /// Run `method` (as [`Self::method`] adapts it) to the end time at the default step,
-    /// taking `snapshots` (ascending, in `(0, t_end]`) and recording the budget every step.
+    /// Run `method` (as [`Self::method`] adapts it) to the end time at its step
+    /// ([`Self::time_step`]), taking `snapshots` (ascending, in `(0, t_end]`) and recording
+    /// the budget every step.
     fn run(&self, method: Method, snapshots: &[f64], search: SearchMethod) -> RunRecord {
-        let spec = RunSpec::fixed_step(
-            self.particles(),
-            self.method(method),
-            self.dt(),
-            self.t_end(),
-            snapshots,
-            search,
-        );
+        let spec = RunSpec {
+            time_step: self.time_step(),
+            ..RunSpec::fixed_step(
+                self.particles(),
+                self.method(method),
+                self.dt(),
+                self.t_end(),
+                snapshots,
+                search,
+            )
+        };
         run(&spec, &self.material())
     }
 }

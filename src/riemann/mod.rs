@@ -3,3 +3,4 @@
 
 pub mod acoustic;
 pub mod exact;
+pub mod hllc;

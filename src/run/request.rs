@@ -13,7 +13,7 @@
 //! snapshots = [0.1]
 //! neighbors = "sorted"          # or "all-pairs"
 //! h = 0.015                     # particle scenes; h_ratio = h/dx for the function scene
-//! dt = 0.005
+//! dt = 0.005                    # or cfl = 0.3: the adaptive step C min h / (c + |v|) (not both)
 //!
 //! [options]                     # scheme options (default: the paper's form of the scheme)
 //! viscosity = false
@@ -21,6 +21,8 @@
 //! density = "continuity"        # summation, normalised, continuity
 //! gspm_form = "paper"           # paper, interface-energy, conservative
 //! reconstruction = "constant"   # or "linear"
+//! riemann_solver = "exact"      # gsph: or "hllc"
+//! gsph_volume = "point"         # gsph: or "linear" (Inutsuka's V_ij^2)
 //!
 //! [gas]                         # Riemann scenes: ideal gas and the two initial states
 //! gamma = 1.4
@@ -38,8 +40,8 @@
 
 use crate::material::BurnSoundSpeed;
 use crate::methods::{
-    ArtificialViscosity, DensityForm, GspmForm, Method, Reconstruction, Scheme,
-    ViscositySoundSpeed, parse_method,
+    ArtificialViscosity, DensityForm, GsphVolume, GspmForm, Method, Reconstruction, RiemannSolver,
+    Scheme, ViscositySoundSpeed, parse_method,
 };
 use crate::neighbors::SearchMethod;
 use clap::builder::{PossibleValuesParser, TypedValueParser};
@@ -262,6 +264,10 @@ pub struct RunRequest {
     /// Time step override.
     #[arg(long, value_parser = finite_number, allow_negative_numbers = true)]
     pub dt: Option<f64>,
+    /// An adaptive step instead of the fixed one: dt = C min_i h_i / (c_i + |v_i|) before
+    /// each step, C in (0, 1] (Riemann scenes; not with --dt).
+    #[arg(long, value_parser = finite_number, allow_negative_numbers = true, conflicts_with = "dt")]
+    pub cfl: Option<f64>,
     /// Allow more than 1e8 steps (a larger t_end / dt is refused without it).
     #[arg(long)]
     pub max_steps: Option<u64>,
@@ -295,9 +301,16 @@ pub struct OptionsRequest {
     /// GSPM variant.
     #[arg(long)]
     pub gspm_form: Option<GspmForm>,
-    /// GSPM interface reconstruction (constant = the paper's, linear = limited MUSCL-type).
+    /// GSPM interface reconstruction (constant = the paper's, linear = limited MUSCL-type;
+    /// for gsph, linear = Inutsuka's second-order states).
     #[arg(long)]
     pub reconstruction: Option<Reconstruction>,
+    /// GSPH Riemann solver.
+    #[arg(long)]
+    pub riemann_solver: Option<RiemannSolver>,
+    /// GSPH specific-volume interpolation (point = 1/rho^2, linear = Inutsuka's V_ij^2).
+    #[arg(long)]
+    pub gsph_volume: Option<GsphVolume>,
 }
 
 /// Gas and initial states of a Riemann scene (scene files only).
@@ -435,7 +448,17 @@ impl RunRequest {
             neighbors: or(over.neighbors, self.neighbors),
             h_ratio: or(over.h_ratio, self.h_ratio),
             h: or(over.h, self.h),
-            dt: or(over.dt, self.dt),
+            // a step given on top of a scene file replaces its step, of either kind
+            dt: if over.cfl.is_some() {
+                None
+            } else {
+                or(over.dt, self.dt)
+            },
+            cfl: if over.dt.is_some() {
+                None
+            } else {
+                or(over.cfl, self.cfl)
+            },
             max_steps: or(over.max_steps, self.max_steps),
             options: OptionsRequest {
                 viscosity: or(o.viscosity, so.viscosity),
@@ -443,6 +466,8 @@ impl RunRequest {
                 density: or(o.density, so.density),
                 gspm_form: or(o.gspm_form, so.gspm_form),
                 reconstruction: or(o.reconstruction, so.reconstruction),
+                riemann_solver: or(o.riemann_solver, so.riemann_solver),
+                gsph_volume: or(o.gsph_volume, so.gsph_volume),
             },
             gas: GasRequest {
                 gamma: or(over.gas.gamma, self.gas.gamma),
@@ -483,6 +508,12 @@ impl RunRequest {
         }
         if let Some(r) = o.reconstruction {
             method.reconstruction = r;
+        }
+        if let Some(r) = o.riemann_solver {
+            method.riemann = r;
+        }
+        if let Some(v) = o.gsph_volume {
+            method.volume = v;
         }
         method
     }

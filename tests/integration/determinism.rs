@@ -47,6 +47,12 @@ fn variants() -> Vec<Method> {
     conservative.gspm_form = GspmForm::Conservative;
     conservative.reconstruction = Reconstruction::Linear;
     out.push(conservative);
+    // GSPH: its scalar per-pair solves and the second-order slopes
+    out.push(
+        "gsph-muscl-hllc-linear-volume"
+            .parse()
+            .expect("a registered name"),
+    );
     out
 }
 

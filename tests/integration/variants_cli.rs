@@ -33,10 +33,13 @@ fn the_registry_lists_every_field_and_the_scene_filter_narrows_it() {
     }
     let tnt = listed(&["variants", "--scene", "tnt-slab", "--json"]);
     assert!(tnt.iter().all(|v| v["name"] != "sph+book-c"));
+    // GSPH's Riemann solvers need a gamma on each side: the JWL slab refuses every form
+    let gsph = all.iter().filter(|v| v["scheme"] == "gsph").count();
+    assert!(gsph > 0 && tnt.iter().all(|v| v["scheme"] != "gsph"));
     assert_eq!(
         tnt.len(),
-        all.len() - 1,
-        "only the gas-only variant is left out"
+        all.len() - 1 - gsph,
+        "only the gas-only variants (book c, GSPH) are left out"
     );
     let function = listed(&["variants", "--scene", "discontinuous-function", "--json"]);
     let names: Vec<&str> = function

@@ -79,6 +79,7 @@ pub fn scene(
     if let Some(dt) = req.dt {
         s.dt = dt;
     }
+    s.cfl = checked_cfl(req)?;
     if s.dt > s.t_end {
         return Err(out_of_range(
             "--dt",
@@ -94,6 +95,23 @@ pub fn scene(
         ));
     }
     Ok((s, exact))
+}
+
+/// The adaptive step's Courant number, if asked for: in `(0, 1]`, and not beside `--dt`
+/// (a scene file can set both; the command line cannot).
+pub(crate) fn checked_cfl(req: &RunRequest) -> Result<Option<f64>, InputError> {
+    let Some(c) = req.cfl else { return Ok(None) };
+    if req.dt.is_some() {
+        return Err(out_of_range(
+            "--cfl",
+            c,
+            "either a fixed step (dt) or an adaptive one (cfl), not both",
+        ));
+    }
+    if !(c.is_finite() && c > 0.0 && c <= 1.0) {
+        return Err(out_of_range("--cfl", c, "a Courant number in (0, 1]"));
+    }
+    Ok(Some(c))
 }
 
 /// Gas and initial states from the request, validated.
@@ -188,6 +206,15 @@ pub fn run(
     }
     let (errors, mut details) = measured(scene, exact, record.final_state.as_ref(), scene.t_end);
     details["dt"] = serde_json::json!(scene.dt);
+    if let Some(c) = scene.cfl {
+        // the adaptive step: its rule, Courant number and the steps it took
+        details["time_step"] = serde_json::json!({
+            "rule": "cfl: dt = C min_i h_i / (c_i + |v_i|), before each step",
+            "cfl": c,
+            "steps": record.steps,
+            "mean_dt": scene.t_end / record.steps.max(1) as f64,
+        });
+    }
     details["options"] = serde_json::json!(method);
     let memory = crate::problems::resources::estimate(scene, req.snapshot_times().len());
     request_details(&mut details, &record, req, memory.bytes);

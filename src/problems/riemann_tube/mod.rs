@@ -60,10 +60,13 @@ pub struct RiemannScene {
     pub layout: Layout,
     /// Smoothing length.
     pub h: f64,
-    /// Time step.
+    /// Time step (the fixed one; with [`Self::cfl`] set, unused).
     pub dt: f64,
     /// End time.
     pub t_end: f64,
+    /// The adaptive step's Courant number `C`, if the step is adaptive
+    /// ([`crate::integrator::TimeStep::Cfl`]: `dt = C min_i h_i / (c_i + |v_i|)`).
+    pub cfl: Option<f64>,
 }
 
 impl RiemannScene {
@@ -91,6 +94,7 @@ impl RiemannScene {
             h: 0.015 / kf,
             dt: 0.005 / kf,
             t_end: 0.2,
+            cfl: None,
         }
     }
 
@@ -149,6 +153,7 @@ impl RiemannScene {
             h,
             dt: t_end / steps,
             t_end,
+            cfl: None,
         })
     }
 
@@ -260,6 +265,16 @@ impl crate::problems::Problem for RiemannScene {
 
     fn t_end(&self) -> f64 {
         self.t_end
+    }
+
+    fn time_step(&self) -> crate::integrator::TimeStep {
+        match self.cfl {
+            Some(number) => crate::integrator::TimeStep::Cfl {
+                number,
+                max: self.t_end,
+            },
+            None => crate::integrator::TimeStep::Fixed(self.dt),
+        }
     }
 }
 

@@ -312,7 +312,13 @@ impl crate::problems::Problem for TntSlab {
     }
 
     fn refuses(&self, method: &Method) -> Option<String> {
-        crate::problems::problem::refuse_book_sound_speed(method, "the JWL slab")
+        crate::problems::problem::refuse_book_sound_speed(method, "the JWL slab").or_else(|| {
+            (method.scheme == crate::methods::Scheme::Gsph).then(|| {
+                "gsph's Riemann solvers are for ideal gases (a gamma on each side), and the \
+                 JWL slab with its programmed burn is not one"
+                    .to_string()
+            })
+        })
     }
 }
 

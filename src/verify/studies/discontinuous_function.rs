@@ -92,7 +92,7 @@ pub fn run(p: &Params, name: &str) -> StudyResult {
 fn errors_section(r: &mut Report, scene: &FunctionScene) -> Vec<(Scheme, FunctionResult)> {
     let mut rows = Vec::new();
     let mut results = Vec::new();
-    for scheme in Scheme::all() {
+    for scheme in Scheme::PAPER {
         let Ok(res) = scene.run(scheme) else {
             rows.push(vec![scheme.name().into(), "vanishing denominator".into()]);
             continue;
@@ -252,7 +252,7 @@ fn h_sensitivity_section(r: &mut Report, p: &Params, scene: &FunctionScene) {
             ..*scene
         };
         let mut row = vec![format!("{ratio}")];
-        for scheme in Scheme::all() {
+        for scheme in Scheme::PAPER {
             match errors(&s, scheme) {
                 Some(e) => {
                     let j = e.jump.expect("jump");
@@ -300,7 +300,7 @@ fn smooth_orders_section(r: &mut Report, p: &Params) {
         p.refinement, p.h_ratio
     ));
     let mut rows = Vec::new();
-    for scheme in Scheme::all() {
+    for scheme in Scheme::PAPER {
         for (region, q) in [
             ("overall", "f"),
             ("overall", "fx"),

@@ -114,7 +114,7 @@ pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
     ));
     let mut rows = Vec::new();
     let mut linear_rows = Vec::new();
-    for scheme in Scheme::all() {
+    for scheme in Scheme::PAPER {
         for kind in LAYOUTS {
             let (series, linear_worst) = refine(p, scheme, kind);
             r.metric(format!("{scheme}.{kind}.linear_fx_linf"), linear_worst);

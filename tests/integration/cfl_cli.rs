@@ -1,0 +1,88 @@
+//! `gspm run --cfl C`: the adaptive step on the command line and in scene files, its refusals
+//! (exit 2, nothing written) and its accounting (steps, snapshots on the requested times).
+
+use crate::cli::{Scratch, gspm_in};
+use serde_json::Value;
+use std::fs;
+
+fn run(s: &Scratch, args: &[&str]) -> (Option<i32>, String) {
+    let out = s.path().join("out");
+    let out_text = out.to_string_lossy().into_owned();
+    let mut full = vec!["run"];
+    full.extend_from_slice(args);
+    full.extend_from_slice(&["--out", &out_text]);
+    let o = gspm_in(s.path(), &full);
+    (
+        o.status.code(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn bad_courant_numbers_and_a_second_step_are_refused_with_exit_2_and_no_output() {
+    for (args, needle) in [
+        (vec!["shock-tube", "--cfl", "0"], "--cfl"),
+        (vec!["shock-tube", "--cfl", "-0.5"], "--cfl"),
+        (vec!["shock-tube", "--cfl", "1.5"], "(0, 1]"),
+        (vec!["shock-tube", "--cfl", "nan"], "--cfl"),
+        (vec!["shock-tube", "--cfl", "0.3", "--dt", "0.001"], "--dt"),
+        (vec!["tnt-slab", "--cfl", "0.3"], "--cfl"),
+        (vec!["discontinuous-function", "--cfl", "0.3"], "--cfl"),
+    ] {
+        let s = Scratch::new("cfl-bad");
+        let (code, err) = run(&s, &args);
+        assert_eq!(code, Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert!(!s.path().join("out").exists(), "{args:?} wrote output");
+    }
+}
+
+#[test]
+fn a_scene_file_with_both_steps_is_refused() {
+    let s = Scratch::new("cfl-scene");
+    let file = s.path().join("scene.toml");
+    fs::write(&file, "scene = \"shock-tube\"\ndt = 0.005\ncfl = 0.3\n").unwrap();
+    let (code, err) = run(&s, &["--config", &file.to_string_lossy()]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("--cfl") && err.contains("not both"), "{err}");
+}
+
+/// The adaptive step at C = 0.3 takes more, smaller steps than the paper's fixed one, lands a
+/// snapshot on the time asked for, counts every step's pairs, and reports its rule.
+#[test]
+fn the_adaptive_step_lands_snapshots_and_counts_its_steps() {
+    let s = Scratch::new("cfl-ok");
+    let (code, err) = run(
+        &s,
+        &[
+            "shock-tube",
+            "--variant",
+            "gsph-hllc",
+            "--cfl",
+            "0.3",
+            "--snapshots",
+            "0.1",
+        ],
+    );
+    assert_eq!(code, Some(0), "{err}");
+    let out = s.path().join("out");
+    let j: Value = serde_json::from_str(&fs::read_to_string(out.join("summary.json")).unwrap())
+        .expect("summary.json");
+    assert!(out.join("t_0.1.csv").exists());
+    let steps = j["steps"].as_u64().unwrap();
+    // the paper's step is 40 x 0.005; C = 0.3 of h / (c + |v|) is below 0.005 everywhere
+    // (h = 0.015, c >= 1 on the left), so more steps are taken
+    assert!(steps > 40, "{steps} steps");
+    let details = &j["details"]["time_step"];
+    assert_eq!(details["cfl"], 0.3, "{j}");
+    assert_eq!(details["steps"].as_u64(), Some(steps));
+    let pairs = j["pair_interactions"].as_u64().unwrap();
+    // every step evaluates every pair of its band once (the summation density adds one more
+    // evaluation per synchronised output): at least 400 pairs per step
+    assert!(pairs >= 400 * steps, "{pairs} pairs for {steps} steps");
+    let snapshot = fs::read_to_string(out.join("t_0.1.csv")).unwrap();
+    assert!(snapshot.lines().count() > 400);
+    assert_eq!(j["outcome"]["status"], "ok", "{j}");
+    assert_eq!(j["t_end"], 0.2);
+}
