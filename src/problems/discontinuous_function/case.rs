@@ -29,6 +29,11 @@ pub fn prepare(req: &RunRequest) -> Result<(FunctionScene, Scheme), InputError> 
 /// Why the function scene cannot evaluate `method`, if it cannot: it reads a scheme's static
 /// operators only, so any option besides the scheme's paper form is refused.
 pub fn refuses(method: &Method) -> Option<String> {
+    if method.scheme == Scheme::Gsph {
+        return Some(
+            "GSPH's static estimates are SPH's (its summation density, eqs 1-2): use 'sph'".into(),
+        );
+    }
     (*method != Method::paper(method.scheme)).then(|| {
         format!(
             "the function scene reads only a scheme's static operators (eqs 1-2, 8-9); \

@@ -36,6 +36,11 @@ impl super::Study for ShockTube {
                 "step_cfl and step_dt: every value must be a finite number > 0",
             ));
         }
+        if p.step_adaptive.iter().any(|&c| !(c > 0.0 && c <= 1.0)) {
+            return Err(StudyError::parameter(
+                "step_adaptive: every Courant number must be positive and at most one",
+            ));
+        }
         match p
             .step_toro
             .iter()
@@ -75,6 +80,9 @@ pub struct Params {
     pub step_cfl: Vec<f64>,
     /// Fixed steps `dt` of the step sweep.
     pub step_dt: Vec<f64>,
+    /// Courant numbers `C` of the adaptive step of the sweep (`dt = C min_i h_i / (c_i +
+    /// |v_i|)` before every step, as `gspm run --cfl C`).
+    pub step_adaptive: Vec<f64>,
     /// Toro tests run at their base setting by the step sweep's variants.
     pub step_toro: Vec<usize>,
     /// Particles per unit length of those Toro tests.
@@ -98,6 +106,7 @@ impl Default for Params {
             step_variants: vec![],
             step_cfl: vec![],
             step_dt: vec![],
+            step_adaptive: vec![],
             step_toro: vec![],
             step_toro_per_unit: 100,
         }
@@ -370,7 +379,8 @@ struct StepSetting {
     scene: RiemannScene,
 }
 
-/// The settings: the paper's step, each Courant number, each fixed step, each Toro test.
+/// The settings: the paper's step, each Courant number, each fixed step, each adaptive step,
+/// each Toro test.
 fn step_settings(p: &Params, scene: &RiemannScene, sol: &RiemannSolution) -> Vec<StepSetting> {
     let c_max = super::stability::fastest_signal(sol);
     let courant = |sc: &RiemannScene| sc.dt * c_max / sc.h;
@@ -392,6 +402,15 @@ fn step_settings(p: &Params, scene: &RiemannScene, sol: &RiemannSolution) -> Vec
         out.push(StepSetting {
             label: format!("dt = {dt} (C = {:.2})", courant(&sc)),
             scene: sc,
+        });
+    }
+    for &c in &p.step_adaptive {
+        out.push(StepSetting {
+            label: format!("adaptive step, C = {c} of min h / (c + |v|)"),
+            scene: RiemannScene {
+                cfl: Some(c),
+                ..scene.clone()
+            },
         });
     }
     for &n in &p.step_toro {
