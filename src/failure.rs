@@ -27,6 +27,8 @@ pub enum FailureCause {
     /// converge within its iterations, left the reach of the pair search, or gave a grad-h
     /// factor `Omega <= 0` (the value is the offending `h` step, `h` ratio or `Omega`).
     SmoothingLength,
+    /// A pair's Riemann problem was refused or not solved by the solver (GSPH).
+    RiemannSolver,
 }
 
 impl FailureCause {
@@ -39,6 +41,7 @@ impl FailureCause {
             FailureCause::TangledParticles => "tangled-particles",
             FailureCause::VanishingDenominator => "vanishing-cspm-denominator",
             FailureCause::SmoothingLength => "smoothing-length-not-converged",
+            FailureCause::RiemannSolver => "riemann-solver",
         }
     }
 }

@@ -69,6 +69,7 @@ impl Breakdown {
             "tangled-particles" => "T",
             "vanishing-cspm-denominator" => "C",
             "smoothing-length-not-converged" => "H",
+            "riemann-solver" => "R",
             PANIC_CAUSE => "!",
             _ => "?",
         }
@@ -242,6 +243,7 @@ mod tests {
             (FailureCause::TangledParticles, "T"),
             (FailureCause::VanishingDenominator, "C"),
             (FailureCause::SmoothingLength, "H"),
+            (FailureCause::RiemannSolver, "R"),
         ] {
             let f = SimulationFailure { cause, ..failure };
             let c = classify(&record(None, Some(f)), None, 0.25);

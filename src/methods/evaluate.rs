@@ -2,7 +2,9 @@
 //! scheme's rates and eq. (28).
 
 use super::pairs::{BLOCK, for_each_block, per_particle, runs, simd_fn};
-use super::{DensityForm, Method, Rates, Scheme, Workspace, conductivity, cspm, grad_h, gspm, sph};
+use super::{
+    DensityForm, Method, Rates, Scheme, Workspace, conductivity, cspm, grad_h, gsph, gspm, sph,
+};
 use crate::failure::{FailureCause, MIN_CSPM_DENOMINATOR, SimulationFailure};
 use crate::material::Material;
 use crate::neighbors::Neighbours;
@@ -54,13 +56,20 @@ pub fn evaluate(
     rates.reset(n);
     work.particles(n);
     let adaptive = options.active_adaptive_h();
+    let gsph = options.scheme == Scheme::Gsph;
     let mut own = adaptive.map(|_| work.own_band.take().unwrap_or_default());
     let mut replaced = false;
     match (adaptive, own.as_deref_mut()) {
         (Some(adaptive), Some(own)) => replaced = adaptive.density(state, band, work, own)?,
         _ => {
-            work.prepare(state, band, options.density != DensityForm::Continuity);
+            work.prepare(
+                state,
+                band,
+                options.density != DensityForm::Continuity && !gsph,
+            );
             match options.density {
+                // GSPH sums with its own kernel width (eq. 52 in `gsph.rs`)
+                DensityForm::Summation if gsph => gsph::summation_density(state, band, work),
                 DensityForm::Summation => sph::summation_density(state, band, work),
                 DensityForm::Normalised => cspm::normalised_summation_density(state, band, work),
                 DensityForm::Continuity => {}
@@ -98,6 +107,7 @@ pub fn evaluate(
         Scheme::Sph => sph::rates(options, viscosity, state, band, work, rates),
         Scheme::Cspm => cspm::rates(viscosity, state, band, work, rates)?,
         Scheme::Gspm => gspm::rates(options, viscosity, state, band, inputs.dt, work, rates)?,
+        Scheme::Gsph => gsph::rates(options, viscosity, state, band, inputs.dt, work, rates)?,
     }
     if let (Some(switch), Some(visc)) = (switch, viscosity) {
         switch.rates(visc.alpha, state, rates);
@@ -450,6 +460,22 @@ mod tests {
         // with its iterations it converges from the same start
         let options: Method = "sph+grad-h".parse().unwrap();
         assert!(rates_of(options, chain(50, 0.01, 1.0, 2.5)).is_ok());
+    }
+
+    proptest! {
+        /// Inutsuka's GSPH exchanges momentum and energy through each pair's `p*`, `v*` with
+        /// `G_ji = -G_ij`: every variant (solver, reconstruction, `V_ij^2`) conserves both in
+        /// its rates to round-off, on any state.
+        #[test]
+        fn gsph_rates_conserve_momentum_and_energy((gaps, v, rho, e) in fields(60)) {
+            for name in ["gsph", "gsph-hllc", "gsph-muscl", "gsph-muscl-linear-volume", "gsph-muscl-hllc-linear-volume+av"] {
+                let options: Method = name.parse().unwrap();
+                let (p, en, scale) = totals(options, state(&gaps, &v, &rho, &e));
+                prop_assert!(p.abs() <= 1e-13 * scale, "{name}: momentum rate {p:e} (scale {scale:e})");
+                prop_assert!(en.abs() <= 1e-13 * scale, "{name}: energy rate {en:e} (scale {scale:e})");
+                prop_assert!(scale > 0.0);
+            }
+        }
     }
 
     /// The paper's GSPM is not pairwise antisymmetric: on a generic state its rates change the

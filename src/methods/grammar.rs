@@ -4,18 +4,21 @@
 //! form ([`Method::paper`]), always in the order of [`Part::ALL`]:
 //!
 //! ```text
-//! name   = scheme gspm-form? fixed-interface? muscl? viscosity? book-c? switch? conductivity?
-//!          density? grad-h?
-//! scheme = "sph" | "cspm" | "gspm"
+//! name   = scheme gspm-form? fixed-interface? muscl? hllc? linear-volume? viscosity? book-c?
+//!          switch? conductivity? density? grad-h?
+//! scheme = "sph" | "cspm" | "gspm" | "gsph"
 //! gspm-form = "-interface-energy" | "-conservative"      (GSPM only)
 //! fixed-interface = "-fixed-interface"                    (GSPM only)
-//! muscl = "-muscl"                                        (GSPM only)
+//! muscl = "-muscl"                                        (GSPM and GSPH: second-order states)
+//! hllc = "-hllc"                                          (GSPH only: HLLC, not the exact solver)
+//! linear-volume = "-linear-volume"                        (GSPH only: Inutsuka's linear V_ij^2)
 //! viscosity = "+av" | "-noav"                             (against the scheme's default)
 //! book-c = "+book-c"                                      (with viscosity)
 //! switch = "+switch"                                      (SPH only; adds the viscosity)
 //! conductivity = "+ac"                                    (SPH only)
 //! grad-h = "+grad-h"                                      (SPH only; summation density)
-//! density = "+summation" | "+eq10-density" | "+continuity" (against the scheme's default)
+//! density = "+summation" | "+eq10-density" | "+continuity" (against the scheme's default;
+//!            GSPH sums its density and takes none)
 //! ```
 //!
 //! Every method has exactly one name (its canonical form), and every name parses back to the
@@ -25,7 +28,9 @@
 
 use super::conductivity::ArtificialConductivity;
 use super::grad_h::AdaptiveSmoothing;
-use super::options::{DensityForm, GspmForm, Method, Reconstruction, Scheme};
+use super::options::{
+    DensityForm, GsphVolume, GspmForm, Method, Reconstruction, RiemannSolver, Scheme,
+};
 use super::switch::ViscositySwitch;
 use super::viscosity::{ArtificialViscosity, ViscositySoundSpeed};
 use std::fmt;
@@ -42,6 +47,10 @@ pub enum Part {
     FixedInterface,
     /// `-muscl`: [`Reconstruction::Linear`].
     Muscl,
+    /// `-hllc`: [`RiemannSolver::Hllc`].
+    Hllc,
+    /// `-linear-volume`: [`GsphVolume::Linear`].
+    LinearVolume,
     /// `+av`: Monaghan viscosity on a scheme that has none by default.
     Viscosity,
     /// `-noav`: no viscosity on a scheme that has it by default.
@@ -64,11 +73,13 @@ pub enum Part {
 
 impl Part {
     /// Every part, in the order a name writes them.
-    pub const ALL: [Part; 13] = [
+    pub const ALL: [Part; 15] = [
         Part::InterfaceEnergy,
         Part::Conservative,
         Part::FixedInterface,
         Part::Muscl,
+        Part::Hllc,
+        Part::LinearVolume,
         Part::Viscosity,
         Part::NoViscosity,
         Part::BookSoundSpeed,
@@ -87,6 +98,8 @@ impl Part {
             Part::Conservative => "-conservative",
             Part::FixedInterface => "-fixed-interface",
             Part::Muscl => "-muscl",
+            Part::Hllc => "-hllc",
+            Part::LinearVolume => "-linear-volume",
             Part::Viscosity => "+av",
             Part::NoViscosity => "-noav",
             Part::BookSoundSpeed => "+book-c",
@@ -99,14 +112,18 @@ impl Part {
         }
     }
 
-    /// Whether `scheme` has this option (the GSPM forms, interface motion and reconstruction
-    /// are GSPM's alone; the switch, conductivity and adaptive `h` SPH's).
+    /// Whether `scheme` has this option (the GSPM forms and interface motion are GSPM's
+    /// alone, reconstruction is GSPM's and GSPH's, the solver and `V_ij^2` GSPH's; GSPH sums
+    /// its density; the switch, conductivity and adaptive `h` are SPH's).
     pub fn applies_to(self, scheme: Scheme) -> bool {
         match self {
-            Part::InterfaceEnergy | Part::Conservative | Part::FixedInterface | Part::Muscl => {
+            Part::InterfaceEnergy | Part::Conservative | Part::FixedInterface => {
                 scheme == Scheme::Gspm
             }
             Part::Switch | Part::Conductivity | Part::GradH => scheme == Scheme::Sph,
+            Part::Muscl => matches!(scheme, Scheme::Gspm | Scheme::Gsph),
+            Part::Hllc | Part::LinearVolume => scheme == Scheme::Gsph,
+            Part::NormalisedDensity | Part::Continuity => scheme != Scheme::Gsph,
             _ => true,
         }
     }
@@ -115,13 +132,16 @@ impl Part {
     fn present_in(self, options: &Method) -> bool {
         let paper = Method::paper(options.scheme);
         let gspm = options.scheme == Scheme::Gspm;
+        let gsph = options.scheme == Scheme::Gsph;
         let viscosity_changed = options.viscosity.is_some() != paper.viscosity.is_some();
         let density_changed = options.density != paper.density;
         match self {
             Part::InterfaceEnergy => gspm && options.gspm_form == GspmForm::InterfaceEnergy,
             Part::Conservative => gspm && options.gspm_form == GspmForm::Conservative,
             Part::FixedInterface => gspm && !options.interface_motion,
-            Part::Muscl => gspm && options.reconstruction == Reconstruction::Linear,
+            Part::Muscl => (gspm || gsph) && options.reconstruction == Reconstruction::Linear,
+            Part::Hllc => gsph && options.riemann == RiemannSolver::Hllc,
+            Part::LinearVolume => gsph && options.volume == GsphVolume::Linear,
             Part::Viscosity => viscosity_changed && options.viscosity.is_some(),
             Part::NoViscosity => viscosity_changed && options.viscosity.is_none(),
             Part::BookSoundSpeed => options
@@ -145,6 +165,8 @@ impl Part {
             Part::Conservative => options.gspm_form = GspmForm::Conservative,
             Part::FixedInterface => options.interface_motion = false,
             Part::Muscl => options.reconstruction = Reconstruction::Linear,
+            Part::Hllc => options.riemann = RiemannSolver::Hllc,
+            Part::LinearVolume => options.volume = GsphVolume::Linear,
             Part::Viscosity => options.viscosity = Some(ArtificialViscosity::default()),
             Part::NoViscosity => options.viscosity = None,
             Part::BookSoundSpeed => {
@@ -203,7 +225,7 @@ pub enum NameError {
         rest: String,
     },
     /// A part that the scheme does not have.
-    #[error("method '{name}': '{part}' does not apply to {scheme} (GSPM options only)")]
+    #[error("method '{name}': '{part}' does not apply to {scheme}")]
     NotApplicable {
         /// The name given.
         name: String,
@@ -303,6 +325,10 @@ mod tests {
             "sph+grad-h",
             "sph+book-c+switch+ac+grad-h",
             "sph+switch+ac+grad-h",
+            "gsph",
+            "gsph-hllc",
+            "gsph-muscl-linear-volume",
+            "gsph-muscl-hllc-linear-volume+av",
         ] {
             let options: Method = name.parse().unwrap();
             assert_eq!(options.to_string(), name);
@@ -312,6 +338,34 @@ mod tests {
     #[test]
     fn every_option_combination_has_one_name_that_reads_back() {
         use crate::methods::ViscositySoundSpeed as C;
+        let gsph_options = [
+            (
+                Reconstruction::Constant,
+                RiemannSolver::Exact,
+                GsphVolume::Point,
+            ),
+            (
+                Reconstruction::Linear,
+                RiemannSolver::Hllc,
+                GsphVolume::Linear,
+            ),
+            (
+                Reconstruction::Linear,
+                RiemannSolver::Exact,
+                GsphVolume::Point,
+            ),
+            (
+                Reconstruction::Constant,
+                RiemannSolver::Hllc,
+                GsphVolume::Linear,
+            ),
+            (
+                Reconstruction::Constant,
+                RiemannSolver::Exact,
+                GsphVolume::Linear,
+            ),
+        ];
+        let mut checked = 0;
         for scheme in Scheme::all() {
             for density in [
                 DensityForm::Summation,
@@ -319,17 +373,31 @@ mod tests {
                 DensityForm::Continuity,
             ] {
                 for viscosity in [None, Some(C::Physical), Some(C::Book)] {
-                    let mut o = Method::paper(scheme);
-                    o.density = density;
-                    o.viscosity = viscosity.map(|sound_speed| ArtificialViscosity {
-                        sound_speed,
-                        ..ArtificialViscosity::default()
-                    });
-                    let back: Method = o.to_string().parse().unwrap();
-                    assert_eq!(back, o, "{o}");
+                    for (reconstruction, riemann, volume) in gsph_options {
+                        let mut o = Method::paper(scheme);
+                        o.density = density;
+                        o.viscosity = viscosity.map(|sound_speed| ArtificialViscosity {
+                            sound_speed,
+                            ..ArtificialViscosity::default()
+                        });
+                        if scheme == Scheme::Gsph {
+                            (o.reconstruction, o.riemann, o.volume) =
+                                (reconstruction, riemann, volume);
+                        }
+                        if o.unsupported().is_some() {
+                            let name = o.to_string();
+                            assert!(name.parse::<Method>().is_err(), "{name} parses");
+                            continue;
+                        }
+                        let back: Method = o.to_string().parse().unwrap();
+                        assert_eq!(back, o, "{o}");
+                        checked += 1;
+                    }
                 }
             }
         }
+        // 3 schemes x 3 densities x 3 viscosities x 5, and GSPH's 1 density x 3 x 5
+        assert_eq!(checked, 3 * 3 * 3 * 5 + 3 * 5);
     }
 
     #[test]

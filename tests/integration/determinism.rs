@@ -58,6 +58,12 @@ fn variants() -> Vec<Method> {
     for name in ["sph+switch+ac", "sph+switch+ac+grad-h"] {
         out.push(name.parse().expect("a method name"));
     }
+    // GSPH: its scalar per-pair solves and the second-order slopes
+    out.push(
+        "gsph-muscl-hllc-linear-volume"
+            .parse()
+            .expect("a registered name"),
+    );
     out
 }
 
