@@ -84,6 +84,81 @@ pub struct ProgrammedBurn {
     pub initial_x: Vec<f64>,
     /// Which sound speed the burning material reports.
     pub sound_speed: BurnSoundSpeed,
+    /// The burn model: the programmed burn alone (the paper's form) or with the compression
+    /// ("beta") burn beside it.
+    pub model: BurnModel,
+}
+
+/// How the burn fraction is set: by the programmed lighting time alone, or also by the
+/// compression a particle has reached.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+#[serde(rename_all = "kebab-case", tag = "model")]
+pub enum BurnModel {
+    /// `F = F_programmed` ([`burn_fraction`]), the paper's form.
+    #[default]
+    Programmed,
+    /// `F = max(F_programmed, F_beta)` with the compression burn [`BetaBurn`] (Wilkins 1964).
+    Beta(BetaBurn),
+}
+
+/// The names of the burn models on the command line and in scene files.
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    serde::Serialize,
+    serde::Deserialize,
+    clap::ValueEnum,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum BurnModelName {
+    /// The programmed burn alone (the paper's form).
+    #[default]
+    Programmed,
+    /// Programmed plus compression ("beta") burn.
+    Beta,
+}
+
+/// The compression ("beta") burn of Wilkins (1964), as production hydrocodes combine it with
+/// the programmed burn (LS-DYNA's `F2`):
+///
+/// ```text
+/// F_beta = clamp((1 - V/V0) / (1 - V_cj/V0), 0, 1),   V = 1/rho,
+/// ```
+///
+/// 0 at the initial specific volume `V0`, 1 once the particle is compressed to the C-J
+/// volume `V_cj`. Behind the programmed front `F_programmed = 1`, so the maximum never lets a
+/// particle un-burn as the Taylor wave expands it; ahead of it, a particle a smeared front has
+/// already compressed starts to release its energy in proportion to that compression.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct BetaBurn {
+    /// Initial specific volume `V0` (m^3/kg).
+    pub v0: f64,
+    /// Specific volume `V_cj` (m^3/kg) at which the particle is fully burnt; `0 < V_cj < V0`.
+    pub v_cj: f64,
+}
+
+impl BetaBurn {
+    /// `F_beta` at density `rho`.
+    #[inline]
+    pub fn fraction(&self, rho: f64) -> f64 {
+        let v = 1.0 / rho;
+        ((1.0 - v / self.v0) / (1.0 - self.v_cj / self.v0)).clamp(0.0, 1.0)
+    }
+}
+
+impl BurnModel {
+    /// The burn fraction of a particle whose programmed fraction is `programmed`, at `rho`.
+    #[inline]
+    pub fn fraction(&self, programmed: f64, rho: f64) -> f64 {
+        match self {
+            BurnModel::Programmed => programmed,
+            BurnModel::Beta(beta) => programmed.max(beta.fraction(rho)),
+        }
+    }
 }
 
 /// The sound speed of a partly burnt particle (it sets SPH's viscosity and GSPM's impedance).
@@ -110,7 +185,7 @@ pub enum BurnSoundSpeed {
 }
 
 impl ProgrammedBurn {
-    /// Burn fraction of particle `i` at time `t`.
+    /// Programmed burn fraction of particle `i` at time `t` (the burn model may raise it).
     #[inline]
     pub fn fraction(&self, i: usize, t: f64) -> f64 {
         burn_fraction(
@@ -118,6 +193,12 @@ impl ProgrammedBurn {
             (self.initial_x[i] - self.detonation_point).abs(),
             self.width,
         )
+    }
+
+    /// Burn fraction of particle `i` at time `t` and density `rho` under the burn model.
+    #[inline]
+    pub fn burnt_fraction(&self, i: usize, t: f64, rho: f64) -> f64 {
+        self.model.fraction(self.fraction(i, t), rho)
     }
 
     /// `(p, c)` of burnt fraction `f` at `(rho, e)`: `F p_JWL` and the frozen-`F` sound speed.
@@ -140,7 +221,8 @@ impl Material for ProgrammedBurn {
     fn update(&self, t: f64, state: &mut Particles) {
         debug_assert_eq!(state.len(), self.initial_x.len());
         for i in 0..state.len() {
-            let (p, c) = self.state(self.fraction(i, t), state.rho[i], state.e[i]);
+            let f = self.burnt_fraction(i, t, state.rho[i]);
+            let (p, c) = self.state(f, state.rho[i], state.e[i]);
             state.p[i] = p;
             state.c[i] = c;
         }

@@ -14,6 +14,8 @@ mod layers;
 mod run_hygiene;
 #[path = "integration/scene_files.rs"]
 mod scene_files;
+#[path = "integration/tnt_input.rs"]
+mod tnt_input;
 #[path = "integration/toy_method.rs"]
 mod toy_method;
 #[path = "integration/typed_numbers.rs"]

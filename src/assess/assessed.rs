@@ -94,7 +94,10 @@ fn particles(read: &ReadState, target: &Target, t: f64) -> Particles {
         Target::Tnt(scene, _) => {
             let burn = scene.material();
             (0..s.len())
-                .map(|i| burn.state(burn.fraction(i, t), s.rho[i], s.e[i]).1)
+                .map(|i| {
+                    burn.state(burn.burnt_fraction(i, t, s.rho[i]), s.rho[i], s.e[i])
+                        .1
+                })
                 .collect()
         }
         Target::Function(_) => vec![0.0; read.len],

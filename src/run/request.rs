@@ -34,9 +34,12 @@
 //! detonation_point = 0.0
 //! burn_cells = 1.5
 //! burn_sound_speed = "frozen"
+//! burn_model = "programmed"    # or "beta": programmed plus compression burn (Wilkins 1964)
+//! beta_v0 = 6.135e-4           # beta burn: V0 and V_cj in m^3/kg (default 1/rho0, 1/rho_cj)
+//! beta_v_cj = 4.489e-4
 //! ```
 
-use crate::material::BurnSoundSpeed;
+use crate::material::{BurnModelName, BurnSoundSpeed};
 use crate::methods::{
     ArtificialViscosity, DensityForm, GspmForm, Method, Reconstruction, Scheme,
     ViscositySoundSpeed, parse_method,
@@ -359,6 +362,16 @@ pub struct DetonationRequest {
     /// tnt-slab: sound speed of partly burnt particles (frozen = of F p_JWL, products = of p_JWL).
     #[arg(long)]
     pub burn_sound_speed: Option<BurnSoundSpeed>,
+    /// tnt-slab: burn model (programmed = the paper's; beta = programmed plus compression burn).
+    #[arg(long)]
+    pub burn_model: Option<BurnModelName>,
+    /// tnt-slab, beta burn: initial specific volume V0 in m^3/kg (default 1/rho0).
+    #[arg(long, value_parser = finite_number, allow_negative_numbers = true)]
+    pub beta_v0: Option<f64>,
+    /// tnt-slab, beta burn: specific volume V_cj in m^3/kg at which the burn completes
+    /// (default 1/rho_cj of the JWL set).
+    #[arg(long, value_parser = finite_number, allow_negative_numbers = true)]
+    pub beta_v_cj: Option<f64>,
 }
 
 impl DetonationRequest {
@@ -456,6 +469,9 @@ impl RunRequest {
                 detonation_point: or(d.detonation_point, sd.detonation_point),
                 burn_cells: or(d.burn_cells, sd.burn_cells),
                 burn_sound_speed: or(d.burn_sound_speed, sd.burn_sound_speed),
+                burn_model: or(d.burn_model, sd.burn_model),
+                beta_v0: or(d.beta_v0, sd.beta_v0),
+                beta_v_cj: or(d.beta_v_cj, sd.beta_v_cj),
             },
         }
     }

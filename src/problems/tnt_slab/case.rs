@@ -12,6 +12,7 @@ use super::{
     particles_rule,
 };
 use crate::eos::Jwl;
+use crate::material::{BetaBurn, BurnModel, BurnModelName};
 use crate::measure::norms::ErrorNorms;
 use crate::methods::Method;
 use crate::particles::Particles;
@@ -20,14 +21,14 @@ use crate::run::output::{
     CaseOutput, RunIdentity, finish, particle_summary, particles_csv, request_details,
     snapshot_files, unmeasured,
 };
-use crate::run::request::{InputError, RunRequest, Snapshot, out_of_range};
+use crate::run::request::{DetonationRequest, InputError, RunRequest, Snapshot, out_of_range};
 use std::collections::BTreeMap;
 
 /// Refuse the TNT-slab options for another scene.
 pub fn reject_for_other_scenes(req: &RunRequest, scene: &str) -> Result<(), InputError> {
     if req.detonation.any() {
         return Err(InputError::NotApplicable {
-            option: "--jwl/--e0/--detonation-speed/--detonation-point/--burn-*".into(),
+            option: "--jwl/--e0/--detonation-speed/--detonation-point/--burn-*/--beta-*".into(),
             scene: scene.into(),
         });
     }
@@ -49,6 +50,8 @@ fn from_scene_error(e: TntSlabError) -> InputError {
                 "e0" => "--e0",
                 "h0" => "--h",
                 "burn width" => "--burn-cells",
+                "beta V0" => "--beta-v0",
+                "beta V_cj" => "--beta-v-cj",
                 "dt" => "--dt",
                 "t_end" => "--t-end",
                 other => other,
@@ -60,6 +63,33 @@ fn from_scene_error(e: TntSlabError) -> InputError {
             "(given)",
             &format!("a set with an exact detonation reference: {e}"),
         ),
+    }
+}
+
+/// The burn model a request names; the beta burn's volumes default to `1/rho0` and this JWL
+/// set's `1/rho_cj`, and are refused without it.
+fn burn_model(scene: &TntSlab, d: &DetonationRequest) -> Result<BurnModel, InputError> {
+    match d.burn_model.unwrap_or_default() {
+        BurnModelName::Programmed => {
+            if let Some((flag, v)) = [("--beta-v0", d.beta_v0), ("--beta-v-cj", d.beta_v_cj)]
+                .into_iter()
+                .find_map(|(f, v)| v.map(|v| (f, v)))
+            {
+                return Err(out_of_range(
+                    flag,
+                    v,
+                    "given only with --burn-model beta (the programmed burn has no volumes)",
+                ));
+            }
+            Ok(BurnModel::Programmed)
+        }
+        BurnModelName::Beta => {
+            let at_cj = scene.beta_at_cj().map_err(|e| from_scene_error(e.into()))?;
+            Ok(BurnModel::Beta(BetaBurn {
+                v0: d.beta_v0.unwrap_or(at_cj.v0),
+                v_cj: d.beta_v_cj.unwrap_or(at_cj.v_cj),
+            }))
+        }
     }
 }
 
@@ -107,6 +137,7 @@ pub fn scene(req: &RunRequest) -> Result<(TntSlab, DetonationReference), InputEr
     if let Some(c) = d.burn_sound_speed {
         s.burn_sound_speed = c;
     }
+    s.burn_model = burn_model(&s, d)?;
     match (req.h, req.h_ratio) {
         (Some(_), Some(_)) => {
             return Err(out_of_range(
@@ -198,6 +229,7 @@ pub fn scene_details(scene: &TntSlab, reference: &DetonationReference) -> serde_
             "width": scene.burn_width,
             "width_over_dx": scene.burn_width / scene.dx(),
             "sound_speed": scene.burn_sound_speed,
+            "model": scene.burn_model,
             "e0": scene.e0,
             "jwl": {"a": scene.jwl.a, "b": scene.jwl.b, "r1": scene.jwl.r1, "r2": scene.jwl.r2,
                     "omega": scene.jwl.omega, "rho0": scene.jwl.rho0},
@@ -393,9 +425,39 @@ mod tests {
             }
             assert!(rejected(&req).contains(flag), "{}", rejected(&req));
         }
+        for slow in [1000.0, 6928.0] {
+            // below D_cj = 6928.8 m/s of this JWL set
+            let mut req = request();
+            req.detonation.detonation_speed = Some(slow);
+            let msg = rejected(&req);
+            assert!(
+                msg.contains("--detonation-speed") && msg.contains("D_cj"),
+                "{msg}"
+            );
+            assert!(msg.contains(&slow.to_string()), "{msg}");
+        }
         let mut req = request();
-        req.detonation.detonation_speed = Some(1000.0); // slower than the plateau's sound speed
-        assert!(rejected(&req).contains("reference"));
+        req.detonation.beta_v_cj = Some(4e-4);
+        assert!(rejected(&req).contains("--beta-v-cj"), "{}", rejected(&req));
+        for (v0, v_cj, flag) in [
+            (Some(-1e-3), None, "--beta-v0"),
+            (None, Some(0.0), "--beta-v-cj"),
+            (None, Some(1.0 / 1630.0), "--beta-v-cj"),
+            (Some(4e-4), None, "--beta-v-cj"),
+        ] {
+            let mut req = request();
+            req.detonation.burn_model = Some(BurnModelName::Beta);
+            req.detonation.beta_v0 = v0;
+            req.detonation.beta_v_cj = v_cj;
+            assert!(rejected(&req).contains(flag), "{flag}: {}", rejected(&req));
+        }
+        let mut req = request();
+        req.detonation.burn_model = Some(BurnModelName::Beta);
+        let (scene, _, _) = prepare(&req).unwrap();
+        assert_eq!(
+            scene.burn_model,
+            BurnModel::Beta(scene.beta_at_cj().unwrap())
+        );
         let mut req = request();
         req.h = Some(1e-4);
         req.h_ratio = Some(1.5);

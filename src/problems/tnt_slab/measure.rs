@@ -16,7 +16,7 @@
 //!   point out to the particle of highest pressure, the exact profile rises monotonically, so
 //!   any variation beyond the net rise is spurious:
 //!   `(TV(q) - |q_last - q_first|) / (q_cj - q_plateau)` (0 for a monotone profile), averaged
-//!   over the two sides.
+//!   over the two sides; the **oscillation** of issue 14 is that of `p` summed over the sides.
 
 use crate::eos::Jwl;
 use crate::integrator::Budget;
@@ -66,6 +66,9 @@ pub struct Fluctuation {
     pub p: f64,
     /// Of the density.
     pub rho: f64,
+    /// The oscillation of p (issue 14): the excess variation of each side **summed** over the
+    /// sides, over `p_cj - p_plateau` (twice [`Fluctuation::p`] when both sides are measured).
+    pub oscillation: f64,
 }
 
 /// The flat top behind the right-hand front: from the particle of highest pressure inward, as
@@ -327,9 +330,11 @@ fn fluctuation(state: &Particles, xd: f64, scale: (f64, f64)) -> Option<Fluctuat
     }
     (!sides.is_empty()).then(|| {
         let k = sides.len() as f64;
+        let oscillation = sides.iter().map(|s| s.0).sum::<f64>();
         Fluctuation {
-            p: sides.iter().map(|s| s.0).sum::<f64>() / k,
+            p: oscillation / k,
             rho: sides.iter().map(|s| s.1).sum::<f64>() / k,
+            oscillation,
         }
     })
 }

@@ -36,14 +36,15 @@ fn flat_top_matches_the_hand_computed_case() {
 /// right side reads p = 1, 3, 2, 5: variation 2 + 1 + 3 = 6 against a net rise of 4, excess 2;
 /// the left side reads 1, 2.5, 2, 4: variation 1.5 + 0.5 + 2 = 4 against 3, excess 1. With the
 /// scale 2 (p) the mean is (2 / 2 + 1 / 2) / 2 = 0.75. The density (set equal to p) with the
-/// scale 4 gives (2 / 4 + 1 / 4) / 2 = 0.375.
+/// scale 4 gives (2 / 4 + 1 / 4) / 2 = 0.375. The oscillation sums the sides: 2 / 2 + 1 / 2 =
+/// 1.5.
 #[test]
 fn fluctuation_matches_the_hand_computed_case() {
     let p = [4.0, 2.0, 2.5, 1.0, 3.0, 2.0, 5.0];
     let mut s = state(&[-3.0, -2.0, -1.0, 0.0, 1.0, 2.0, 3.0], &p);
     s.rho = p.to_vec();
     let f = fluctuation(&s, 0.0, (2.0, 4.0)).expect("both sides long enough");
-    assert_eq!((f.p, f.rho), (0.75, 0.375));
+    assert_eq!((f.p, f.rho, f.oscillation), (0.75, 0.375, 1.5));
 }
 
 /// A side whose highest pressure is within two particles of `x_d` is not measured; with neither
@@ -56,7 +57,7 @@ fn fluctuation_needs_three_particles_up_to_the_peak() {
     assert_eq!(fluctuation(&s, 0.0, (1.0, 1.0)), None);
     let s = state(&[-1.0, 0.0, 1.0, 2.0], &[2.0, 1.0, 0.5, 3.0]);
     let f = fluctuation(&s, 0.0, (1.0, 1.0)).expect("three particles up to the peak");
-    assert_eq!(f.p, 1.0);
+    assert_eq!((f.p, f.oscillation), (1.0, 1.0));
     let p = [9.0, 1.0, 3.0, 2.0, 5.0];
     let s = state(&[-1.0, 0.0, 1.0, 2.0, 3.0], &p);
     let f = fluctuation(&s, 0.0, (2.0, 1.0)).expect("the right side");

@@ -36,10 +36,10 @@ pub mod measure;
 pub mod reference;
 
 use crate::eos::{EosParameterError, Jwl};
-use crate::material::{BurnSoundSpeed, ProgrammedBurn};
+use crate::material::{BetaBurn, BurnModel, BurnSoundSpeed, ProgrammedBurn};
 use crate::methods::{Method, Scheme};
 use crate::particles::Particles;
-use crate::problems::tnt_slab::reference::{DetonationError, DetonationReference};
+use crate::problems::tnt_slab::reference::{DetonationError, DetonationReference, chapman_jouguet};
 
 /// The paper's particle count.
 pub const PAPER_PARTICLES: usize = 1000;
@@ -108,6 +108,8 @@ pub struct TntSlab {
     pub burn_width: f64,
     /// Sound speed of partly burnt particles (default: the frozen-`F` adiabatic one).
     pub burn_sound_speed: BurnSoundSpeed,
+    /// The burn model (default: the programmed burn alone, the paper's form).
+    pub burn_model: BurnModel,
     /// Time step (s).
     pub dt: f64,
     /// End time (s).
@@ -137,6 +139,7 @@ impl TntSlab {
             h0: 1.5 * dx,
             burn_width: 1.5 * dx,
             burn_sound_speed: BurnSoundSpeed::Frozen,
+            burn_model: BurnModel::Programmed,
             dt: PAPER_DT * (PAPER_PARTICLES as f64 / n.max(1) as f64),
             t_end: 14.4e-6,
         }
@@ -194,7 +197,31 @@ impl TntSlab {
                 allowed: format!("at most t_end = {}", self.t_end),
             });
         }
+        if let BurnModel::Beta(beta) = self.burn_model {
+            validate_beta(&beta)?;
+        }
+        let d_cj = chapman_jouguet(&self.jwl, self.e0)?.d;
+        if self.detonation_speed < d_cj {
+            return Err(TntSlabError::OutOfRange {
+                name: "detonation speed",
+                value: self.detonation_speed,
+                allowed: format!(
+                    "at least the C-J detonation speed D_cj = {d_cj} m/s of this JWL set and e0 \
+                     (a programmed front slower than D_cj has no steady detonation behind it)"
+                ),
+            });
+        }
         Ok(self.reference()?)
+    }
+
+    /// The compression burn that is complete at this JWL set's C-J density:
+    /// `V0 = 1/rho0`, `V_cj = 1/rho_cj`.
+    pub fn beta_at_cj(&self) -> Result<BetaBurn, DetonationError> {
+        let cj = chapman_jouguet(&self.jwl, self.e0)?;
+        Ok(BetaBurn {
+            v0: 1.0 / self.jwl.rho0,
+            v_cj: 1.0 / cj.rho,
+        })
     }
 
     /// Initial particles: cell centres, at rest, `rho0`, `e0`, `h0` (`p`, `c` are filled by
@@ -222,6 +249,7 @@ impl TntSlab {
             width: self.burn_width,
             initial_x: self.particles().x,
             sound_speed: self.burn_sound_speed,
+            model: self.burn_model,
         }
     }
 
@@ -275,6 +303,32 @@ pub const BEHIND_FRONT: &str =
     "behind the front (|x - x_d| <= D t - 4 h0) and clear of the free ends";
 /// [`TntSlab::clear_of_ends`] in words, as summaries name the region.
 pub const CLEAR_OF_ENDS: &str = "at least 2 h0 from each end (after the front reaches an end, also farther than D (t - t_e) + 2 h0 from it)";
+
+/// The beta burn's volumes: finite, positive, and `V_cj < V0` (the burn completes under
+/// compression).
+fn validate_beta(beta: &BetaBurn) -> Result<(), TntSlabError> {
+    for (name, value) in [("beta V0", beta.v0), ("beta V_cj", beta.v_cj)] {
+        if !(value.is_finite() && value > 0.0) {
+            return Err(TntSlabError::OutOfRange {
+                name,
+                value,
+                allowed: "a finite specific volume > 0 (m^3/kg)".into(),
+            });
+        }
+    }
+    if beta.v_cj >= beta.v0 {
+        return Err(TntSlabError::OutOfRange {
+            name: "beta V_cj",
+            value: beta.v_cj,
+            allowed: format!(
+                "less than V0 = {} m^3/kg: the compression burn completes when the explosive is \
+                 compressed to V_cj",
+                beta.v0
+            ),
+        });
+    }
+    Ok(())
+}
 
 /// `method` with `h` evolved by eq. (28), as the slab runs every method.
 fn with_h_update(method: Method) -> Method {
@@ -363,6 +417,50 @@ mod tests {
         assert_eq!(burn_fraction(d + 0.5 * w, d, w), 1.0);
         assert_eq!(burn_fraction(0.0, d, w), 0.0);
         assert_eq!(burn_fraction(1.0, d, w), 1.0);
+    }
+
+    #[test]
+    fn beta_burn_is_the_compression_ratio_and_never_lowers_the_programmed_fraction() {
+        let beta = BetaBurn {
+            v0: 1.0 / 1600.0,
+            v_cj: 1.0 / 2000.0,
+        };
+        // by hand: (1 - V/V0)/(1 - V_cj/V0) with V0/V = rho/1600: at rho = 1800,
+        // (1 - 1600/1800)/(1 - 1600/2000) = (1/9)/(1/5) = 5/9
+        assert!((beta.fraction(1800.0) - 5.0 / 9.0).abs() < 1e-14);
+        assert_eq!(beta.fraction(1600.0), 0.0);
+        assert_eq!(beta.fraction(1500.0), 0.0);
+        assert_eq!(beta.fraction(2000.0), 1.0);
+        assert_eq!(beta.fraction(2500.0), 1.0);
+        let model = BurnModel::Beta(beta);
+        assert!((model.fraction(0.2, 1800.0) - 5.0 / 9.0).abs() < 1e-14);
+        assert_eq!(model.fraction(0.9, 1800.0), 0.9);
+        assert_eq!(model.fraction(1.0, 1400.0), 1.0);
+        assert_eq!(BurnModel::Programmed.fraction(0.2, 1800.0), 0.2);
+        // a material with the beta burn loads a compressed particle ahead of the front
+        let scene = TntSlab {
+            burn_model: BurnModel::Beta(TntSlab::default().beta_at_cj().unwrap()),
+            ..TntSlab::default()
+        };
+        let burn = scene.material();
+        let mut s = scene.particles();
+        s.rho[0] = 1900.0;
+        burn.update(1e-6, &mut s);
+        let f = (1.0 - 1630.0 / 1900.0) / (1.0 - 1630.0 * beta_v_cj(&scene));
+        let expected = f * crate::eos::Eos::pressure(&scene.jwl, 1900.0, s.e[0]);
+        assert!(
+            (s.p[0] - expected).abs() < 1e-9 * expected,
+            "{} vs {expected}",
+            s.p[0]
+        );
+        assert_eq!(s.p[1], 0.0);
+    }
+
+    fn beta_v_cj(scene: &TntSlab) -> f64 {
+        match scene.burn_model {
+            BurnModel::Beta(b) => b.v_cj,
+            BurnModel::Programmed => f64::NAN,
+        }
     }
 
     #[test]
@@ -476,11 +574,42 @@ mod tests {
             ..ok.clone()
         };
         end.validate().unwrap();
-        let slow = TntSlab {
-            detonation_speed: 100.0,
+        // D_cj of this set is 6928.8 m/s: 6930 is accepted, anything below D_cj is not
+        for d in [100.0, 6000.0, 6928.0] {
+            let slow = TntSlab {
+                detonation_speed: d,
+                ..ok.clone()
+            };
+            assert!(
+                matches!(slow.validate(), Err(TntSlabError::OutOfRange { name: "detonation speed", value, .. }) if value == d),
+                "D = {d}"
+            );
+        }
+        let beta = ok.beta_at_cj().unwrap();
+        assert!((beta.v0 * 1630.0 - 1.0).abs() < 1e-12);
+        assert!(
+            (1.0 / beta.v_cj - 2227.7).abs() < 0.1,
+            "{}",
+            1.0 / beta.v_cj
+        );
+        let with_beta = |v0: f64, v_cj: f64| TntSlab {
+            burn_model: BurnModel::Beta(BetaBurn { v0, v_cj }),
             ..ok.clone()
         };
-        assert!(matches!(slow.validate(), Err(TntSlabError::Reference(_))));
+        with_beta(beta.v0, beta.v_cj).validate().unwrap();
+        for (v0, v_cj, name) in [
+            (0.0, beta.v_cj, "beta V0"),
+            (-1.0, beta.v_cj, "beta V0"),
+            (f64::NAN, beta.v_cj, "beta V0"),
+            (beta.v0, 0.0, "beta V_cj"),
+            (beta.v0, beta.v0, "beta V_cj"),
+            (beta.v0, 2.0 * beta.v0, "beta V_cj"),
+        ] {
+            assert!(
+                matches!(with_beta(v0, v_cj).validate(), Err(TntSlabError::OutOfRange { name: n, .. }) if n == name),
+                "V0 = {v0}, V_cj = {v_cj}"
+            );
+        }
         let no_energy = TntSlab { e0: 0.0, ..ok };
         assert!(no_energy.validate().is_err());
     }
