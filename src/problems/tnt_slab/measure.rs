@@ -87,6 +87,23 @@ pub struct FlatTop {
     pub density_over_spacing: f64,
 }
 
+/// The state of the particle of highest pressure right of `x_d` against the two curves a
+/// steady front's state lies on: the Rayleigh line of the front speed `D`,
+/// `p_R(rho) = rho0 D^2 (1 - rho0/rho)`, and the products' Hugoniot `p_H(rho)` (eq. 27 with
+/// `e = e0 + p/2 (V0 - V)`). A weak detonation sits on both at `rho < rho_cj`; the C-J state on
+/// both at `rho_cj`; a spike of partly burnt material on the Rayleigh line above the C-J point.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PeakState {
+    /// Its pressure (Pa).
+    pub p: f64,
+    /// Its density (kg/m^3).
+    pub rho: f64,
+    /// The Rayleigh line's pressure at its density (Pa).
+    pub rayleigh_p: f64,
+    /// The products' Hugoniot pressure at its density (Pa).
+    pub hugoniot_p: f64,
+}
+
 /// Everything measured on one state.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DetonationMetrics {
@@ -108,6 +125,8 @@ pub struct DetonationMetrics {
     pub fluctuation: Option<Fluctuation>,
     /// Flat top behind the right-hand front.
     pub flat_top: Option<FlatTop>,
+    /// The right-hand peak's state against the Rayleigh line and the Hugoniot.
+    pub peak_state: Option<PeakState>,
 }
 
 /// The quantities compared, in report order.
@@ -202,6 +221,7 @@ pub fn measure(
     });
     let fluctuation = fluctuation(state, xd, (cj.p - p_p, cj.rho - rho_p));
     let flat_top = flat_top(state, xd, scene.detonation_speed);
+    let peak_state = peak_state(scene, state);
     DetonationMetrics {
         time: t,
         errors,
@@ -212,7 +232,22 @@ pub fn measure(
         plateau,
         fluctuation,
         flat_top,
+        peak_state,
     }
+}
+
+fn peak_state(scene: &TntSlab, state: &Particles) -> Option<PeakState> {
+    let xd = scene.detonation_point;
+    let i = (0..state.len())
+        .filter(|&i| state.x[i] >= xd)
+        .max_by(|&a, &b| state.p[a].total_cmp(&state.p[b]))?;
+    let (rho0, d, rho) = (scene.jwl.rho0, scene.detonation_speed, state.rho[i]);
+    Some(PeakState {
+        p: state.p[i],
+        rho,
+        rayleigh_p: rho0 * d * d * (1.0 - rho0 / rho),
+        hugoniot_p: hugoniot_pressure(&scene.jwl, scene.e0, rho),
+    })
 }
 
 fn flat_top(state: &Particles, xd: f64, d: f64) -> Option<FlatTop> {
@@ -587,6 +622,13 @@ mod tests {
         let f = m.fluctuation.unwrap();
         assert!(f.p.abs() < 1e-12 && f.rho.abs() < 1e-12, "{f:?}");
         assert!(m.behind_particles > 400);
+        // the exact peak is the C-J state, on the Rayleigh line (of D_cj; D is 1.2 m/s above
+        // it) and on the Hugoniot; the highest-pressure particle lies up to dx behind the
+        // front, in the Taylor wave (0.2 % below rho_cj at N = 1000)
+        let ps = m.peak_state.unwrap();
+        assert!((ps.rho - cj.rho).abs() < 3e-3 * cj.rho, "{ps:?}");
+        assert!((ps.rayleigh_p - ps.p).abs() < 2e-3 * cj.p, "{ps:?}");
+        assert!((ps.hugoniot_p - ps.p).abs() < 2e-3 * cj.p, "{ps:?}");
     }
 }
 

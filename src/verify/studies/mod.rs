@@ -16,6 +16,7 @@ pub mod over_settings;
 pub mod peers;
 pub mod shock_tube;
 pub mod stability;
+pub mod tnt_properties;
 pub mod tnt_slab;
 pub mod work_precision;
 

@@ -4,10 +4,11 @@
 //! L1 errors and their observed orders; the sensitivity to the burn model.
 
 use super::over_settings::OverSettings;
+use super::tnt_properties::{self, PerN, Targets};
 use super::{StudyError, StudyResult};
 use crate::integrator::run::RunRecord;
 use crate::kernel::lattice_sum;
-use crate::material::BurnSoundSpeed;
+use crate::material::{BurnModel, BurnModelName, BurnSoundSpeed};
 use crate::methods::registry::{self, names};
 use crate::methods::{Method, MethodName, UnknownMethod, parse_method};
 use crate::neighbors::SearchMethod;
@@ -26,6 +27,9 @@ use crate::report::{OrderCells, Report, fixed, joined, round6, sci};
 use rayon::prelude::*;
 use serde::Deserialize;
 use std::collections::BTreeMap;
+
+#[path = "tnt_corrected.rs"]
+mod corrected;
 
 /// The study of kind `tnt-slab`.
 pub struct TntSlabStudy;
@@ -78,6 +82,80 @@ pub struct Params {
     /// Times (s) at which the main comparison's fluctuations are compared (empty: the
     /// snapshot times): the fluctuation claims hold over these, not at one snapshot.
     pub fluctuation_times: Vec<f64>,
+    /// Candidate schemes for the four properties: a method with one scene setting (h0/dx, burn)
+    /// at every N, run on `candidate_refinement`.
+    pub candidates: Vec<Candidate>,
+    /// Particle counts of the candidates.
+    pub candidate_refinement: Vec<usize>,
+    /// The thresholds of the four properties.
+    pub targets: Targets,
+}
+
+/// A candidate scheme: a method and the scene settings it runs with, the same at every N.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Candidate {
+    /// Its key in metrics and tables (no dots).
+    pub name: String,
+    /// The method.
+    pub variant: MethodName,
+    /// `h0 / dx` at N = [`H_REFERENCE_PARTICLES`] (default: the scene's).
+    #[serde(default)]
+    pub h_ratio: Option<f64>,
+    /// `h0/dx` grows as `(N / H_REFERENCE_PARTICLES)^h_exponent` (0: fixed `h0/dx`).
+    #[serde(default)]
+    pub h_exponent: f64,
+    /// The burn model (the beta burn completes at this JWL set's C-J volume).
+    #[serde(default)]
+    pub burn_model: BurnModelName,
+    /// Burn ramp width in dx (default: the scene's).
+    #[serde(default)]
+    pub burn_cells: Option<f64>,
+}
+
+/// The particle count at which a candidate's `h_ratio` applies as given.
+pub const H_REFERENCE_PARTICLES: f64 = 1000.0;
+
+impl Candidate {
+    /// `h0 / dx` at `n` particles.
+    fn h_ratio_at(&self, base: f64, n: usize) -> f64 {
+        self.h_ratio.unwrap_or(base) * (n as f64 / H_REFERENCE_PARTICLES).powf(self.h_exponent)
+    }
+
+    /// `scene` with this candidate's settings.
+    fn apply(&self, mut scene: TntSlab) -> TntSlab {
+        let dx = scene.dx();
+        scene.h0 = self.h_ratio_at(scene.h0 / dx, scene.particles) * dx;
+        if let Some(k) = self.burn_cells {
+            scene.burn_width = k * dx;
+        }
+        if self.burn_model == BurnModelName::Beta {
+            scene.burn_model = BurnModel::Beta(scene.beta_at_cj().expect("validated"));
+        }
+        scene
+    }
+
+    /// The label of tables and charts.
+    fn label(&self) -> String {
+        let h = match (self.h_ratio, self.h_exponent) {
+            (None, 0.0) => String::new(),
+            (Some(r), 0.0) => format!(", h0 = {} dx", round6(r)),
+            (r, e) => format!(
+                ", h0/dx = {} (N/{H_REFERENCE_PARTICLES})^{}",
+                round6(r.unwrap_or(1.5)),
+                round6(e)
+            ),
+        };
+        let w = self
+            .burn_cells
+            .map(|k| format!(", w = {} dx", round6(k)))
+            .unwrap_or_default();
+        let burn = match self.burn_model {
+            BurnModelName::Programmed => "",
+            BurnModelName::Beta => ", beta burn",
+        };
+        format!("{}{h}{w}{burn}", label(&self.variant.to_string()))
+    }
 }
 
 impl Default for Params {
@@ -96,6 +174,9 @@ impl Default for Params {
             sensitivity_burn_cells: vec![0.75, 3.0],
             sensitivity_h_ratios: vec![2.0, 3.0],
             fluctuation_times: vec![],
+            candidates: vec![],
+            candidate_refinement: vec![250, 500, 1000, 2000],
+            targets: Targets::default(),
         }
     }
 }
@@ -114,6 +195,7 @@ fn label(variant: &str) -> String {
 /// One run of the study.
 struct Job {
     variant: String,
+    family: String,
     scene: TntSlab,
     snapshots: Vec<f64>,
     tag: &'static str,
@@ -121,6 +203,7 @@ struct Job {
 
 struct Done {
     variant: String,
+    family: String,
     scene: TntSlab,
     tag: &'static str,
     record: RunRecord,
@@ -170,6 +253,36 @@ fn check(p: &Params) -> Result<(), StudyError> {
         s.validate()
             .map_err(|e| StudyError::parameter(format!("particles = {n}: {e}")))?;
     }
+    check_candidates(p)
+}
+
+/// Each candidate's name is a metric key of its own, and its scene is valid at every N.
+fn check_candidates(p: &Params) -> Result<(), StudyError> {
+    for (k, c) in p.candidates.iter().enumerate() {
+        let taken = p
+            .variants
+            .iter()
+            .chain(&p.refinement_variants)
+            .chain(&p.order_variants);
+        if c.name.is_empty()
+            || c.name.contains('.')
+            || p.candidates[..k].iter().any(|o| o.name == c.name)
+            || taken.map(|v| v.to_string()).any(|v| v == c.name)
+        {
+            return Err(StudyError::parameter(format!(
+                "candidate name '{}': non-empty, without dots, and unlike every other candidate and variant",
+                c.name
+            )));
+        }
+        for &n in &p.candidate_refinement {
+            let base = scene_at(p, n);
+            base.validate()
+                .and_then(|_| c.apply(base).validate())
+                .map_err(|e| {
+                    StudyError::parameter(format!("candidate {} at N = {n}: {e}", c.name))
+                })?;
+        }
+    }
     Ok(())
 }
 
@@ -193,15 +306,47 @@ fn scene_at(p: &Params, n: usize) -> TntSlab {
     s
 }
 
-/// A family of the particle-number and order studies: a variant and its particle counts.
-type Family<'a> = (&'a MethodName, &'a Vec<usize>);
+/// A family of the particle-number and order studies: a method, its particle counts and, for
+/// a candidate, its scene settings.
+struct Family<'a> {
+    key: String,
+    variant: &'a MethodName,
+    ns: &'a [usize],
+    candidate: Option<&'a Candidate>,
+}
+
+impl Family<'_> {
+    fn label(&self) -> String {
+        self.candidate
+            .map_or_else(|| label(&self.key), |c| c.label())
+    }
+
+    fn scene(&self, p: &Params, n: usize) -> TntSlab {
+        let s = scene_at(p, n);
+        self.candidate.map_or(s.clone(), |c| c.apply(s))
+    }
+}
 
 fn families(p: &Params) -> Vec<Family<'_>> {
-    p.refinement_variants
+    let mut out: Vec<Family> = p
+        .refinement_variants
         .iter()
         .map(|v| (v, &p.refinement))
         .chain(p.order_variants.iter().map(|v| (v, &p.order_refinement)))
-        .collect()
+        .map(|(v, ns)| Family {
+            key: v.to_string(),
+            variant: v,
+            ns,
+            candidate: None,
+        })
+        .collect();
+    out.extend(p.candidates.iter().map(|c| Family {
+        key: c.name.clone(),
+        variant: &c.variant,
+        ns: &p.candidate_refinement,
+        candidate: Some(c),
+    }));
+    out
 }
 
 /// What every section reads: the parameters, the exact reference and the finished runs.
@@ -254,7 +399,7 @@ impl<'a> Study<'a> {
     /// The main or refinement run of `v` at `n` particles.
     fn find(&self, v: &str, n: usize) -> Option<&Done> {
         self.done.iter().find(|d| {
-            d.variant == v && d.scene.particles == n && (d.tag == "main" || d.tag == "refinement")
+            d.family == v && d.scene.particles == n && (d.tag == "main" || d.tag == "refinement")
         })
     }
 
@@ -285,19 +430,21 @@ fn main_and_refinement_jobs(p: &Params, main_scene: &TntSlab) -> Vec<Job> {
         .iter()
         .map(|v| Job {
             variant: v.to_string(),
+            family: v.to_string(),
             scene: main_scene.clone(),
             snapshots: all_times.clone(),
             tag: "main",
         })
         .collect();
-    for (v, ns) in families(p) {
-        for &n in ns {
-            if n == p.particles && p.variants.contains(v) {
+    for f in families(p) {
+        for &n in f.ns {
+            if n == p.particles && f.candidate.is_none() && p.variants.contains(f.variant) {
                 continue;
             }
             jobs.push(Job {
-                variant: v.to_string(),
-                scene: scene_at(p, n),
+                variant: f.variant.to_string(),
+                family: f.key.clone(),
+                scene: f.scene(p, n),
                 snapshots: sorted_times(p.peak_times.clone()),
                 tag: "refinement",
             });
@@ -332,6 +479,7 @@ fn sensitivity_jobs(p: &Params, late: f64) -> Vec<Job> {
         for s in variants_of_scene {
             jobs.push(Job {
                 variant: v.into(),
+                family: v.into(),
                 scene: s,
                 snapshots: vec![late],
                 tag: "sensitivity",
@@ -350,6 +498,7 @@ fn run_jobs(mut jobs: Vec<Job>) -> Vec<Done> {
             let record = j.scene.run(options, &j.snapshots, SearchMethod::Sorted);
             Done {
                 variant: j.variant,
+                family: j.family,
                 scene: j.scene,
                 tag: j.tag,
                 record,
@@ -492,7 +641,11 @@ fn plateau_stiffness(s: &Study) -> f64 {
 fn methods_text(s: &Study) -> String {
     let scene = &s.main_scene;
     let refuses = |m: &Method| scene.refuses(m);
-    let family_names: Vec<String> = families(s.p).iter().map(|(v, _)| v.to_string()).collect();
+    let family_names: Vec<String> = families(s.p)
+        .iter()
+        .filter(|f| f.candidate.is_none())
+        .map(|f| f.key.clone())
+        .collect();
     let main: Vec<String> = s.p.variants.iter().map(|v| v.to_string()).collect();
     let file = "verification/tnt-slab.toml";
     super::coverage::Coverage::of(&main, refuses).markdown("the main comparison", file, "variants")
@@ -655,6 +808,10 @@ fn main_metrics(
         r.metric(key("flat_top.sonic_excess"), f.sonic_excess);
         r.metric(key("flat_top.density_over_spacing"), f.density_over_spacing);
     }
+    if let Some(f) = late_m.fluctuation {
+        r.metric(key("oscillation"), f.oscillation);
+    }
+    peak_state_metrics(r, v, late_m, &cj);
     if let Some(m) = final_m {
         for (q, n) in &m.errors {
             r.metric(key(&format!("l1.{q}")), n.l1);
@@ -662,6 +819,22 @@ fn main_metrics(
         if let Some(f) = m.fluctuation {
             r.metric(key("final.fluctuation.p"), f.p);
         }
+    }
+}
+
+/// `{prefix}.peak_state.*`: the right-hand peak's density over `rho_cj` and its pressure over
+/// the Rayleigh line's and the Hugoniot's at that density.
+fn peak_state_metrics(r: &mut Report, prefix: &str, m: &DetonationMetrics, cj: &CjState) {
+    if let Some(ps) = m.peak_state {
+        r.metric(format!("{prefix}.peak_state.rho_over_cj"), ps.rho / cj.rho);
+        r.metric(
+            format!("{prefix}.peak_state.p_over_rayleigh"),
+            ps.p / ps.rayleigh_p,
+        );
+        r.metric(
+            format!("{prefix}.peak_state.p_over_hugoniot"),
+            ps.p / ps.hugoniot_p,
+        );
     }
 }
 
@@ -1181,6 +1354,11 @@ struct FamilyTables {
     nstudy_rows: Vec<Vec<String>>,
     order_rows: Vec<Vec<String>>,
     l1_series: BTreeMap<String, Vec<Series>>,
+    property_rows: Vec<Vec<String>>,
+    /// L1(p) behind the front against pair interactions and against wall seconds.
+    work_series: [Vec<Series>; 2],
+    /// Each family's label and what it misses of the four properties.
+    shortfalls: Vec<(String, Vec<String>)>,
 }
 
 /// The measurements of a family's runs: peak histories per N, and L1 errors at `t_end`
@@ -1189,7 +1367,12 @@ struct FamilyTables {
 struct FamilyRuns {
     histories: Vec<(usize, Vec<DetonationMetrics>)>,
     dxs: Vec<f64>,
+    /// Pair interactions and wall seconds of each run (the work of the work-precision charts).
+    pairs: Vec<f64>,
+    wall: Vec<f64>,
     l1: BTreeMap<String, Vec<f64>>,
+    /// The late snapshot's measurements at each N, for the four properties.
+    per_n: PerN,
 }
 
 fn particle_number_section(s: &Study, r: &mut Report) {
@@ -1203,31 +1386,89 @@ fn particle_number_section(s: &Study, r: &mut Report) {
         us(*p.peak_times.last().unwrap_or(&p.t_end))
     ));
     let mut tables = FamilyTables::default();
-    for (v, ns) in families(p) {
-        let runs = family_runs(s, r, v, ns, &mut tables.nstudy_rows);
-        family_trends(s, r, v, &runs.histories);
-        if Some(v) == p.refinement_variants.first() {
-            peak_charts(s, r, v, &runs.histories);
+    for f in families(p) {
+        let runs = family_runs(s, r, &f, &mut tables.nstudy_rows);
+        family_trends(s, r, &f.key, &runs.histories);
+        if f.candidate.is_none() && Some(f.variant) == p.refinement_variants.first() {
+            peak_charts(s, r, &f.key, &runs.histories);
         }
-        family_orders(r, v, &runs, &mut tables);
+        family_orders(r, &f, &runs, &mut tables);
+        let judged = tnt_properties::judge(r, &f.key, &f.label(), &runs.per_n, &p.targets);
+        tables.property_rows.push(judged.row);
+        tables.shortfalls.push((f.label(), judged.shortfalls));
     }
-    particle_number_tables(s, r, tables);
+    particle_number_tables(s, r, &tables);
+    properties_section(s, r, &tables);
+}
+
+/// The TNT slab's work-precision charts: L1(p) behind the front at t_end against the pair
+/// interactions of the run (deterministic) and against its wall seconds (this machine, its
+/// load: charted, never gated).
+fn work_precision_charts(s: &Study, r: &mut Report, tables: &FamilyTables) {
+    r.push(
+        "Work against precision for every family: L1(p) behind the front at t_end against the pair interactions \
+         of each run and against its wall time on this machine (charts *work-pairs* and *work-wall*).\n\n",
+    );
+    for (k, (suffix, x_label)) in [
+        ("pairs", "pair interactions (count)"),
+        ("wall", "wall time on this machine (s)"),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let chart = Chart {
+            title: format!("L1(p) behind the front at t_end against {x_label}"),
+            x_label: x_label.into(),
+            y_label: "L1(p) (Pa)".into(),
+            log_x: true,
+            log_y: true,
+            series: tables.work_series[k].clone(),
+            ..Chart::default()
+        };
+        r.chart(&chart, &format!("{}-work-{suffix}.svg", s.name));
+    }
+}
+
+/// The four properties of every family, and what each one misses.
+fn properties_section(s: &Study, r: &mut Report, tables: &FamilyTables) {
+    r.push(&tnt_properties::reading_preamble(&s.p.targets, &us(s.late)));
+    r.table(&tnt_properties::HEADER, &tables.property_rows);
+    let complete: Vec<&String> = tables
+        .shortfalls
+        .iter()
+        .filter(|(_, short)| short.is_empty())
+        .map(|(l, _)| l)
+        .collect();
+    let mut text = if complete.is_empty() {
+        "\nNo family has all of them. What each misses or leaves unestablished:\n\n".to_string()
+    } else {
+        format!(
+            "\nEvery target holds for: {}. What the others miss or leave unestablished:\n\n",
+            joined(&complete, |l| l.to_string())
+        )
+    };
+    for (l, short) in tables.shortfalls.iter().filter(|(_, v)| !v.is_empty()) {
+        text.push_str(&format!("- {l}: {}.\n", short.join("; ")));
+    }
+    text.push('\n');
+    r.push(&text);
 }
 
 /// Measure a family's runs, with their table rows, metrics and golden values.
 fn family_runs(
     s: &Study,
     r: &mut Report,
-    v: &str,
-    ns: &[usize],
+    f: &Family,
     nstudy_rows: &mut Vec<Vec<String>>,
 ) -> FamilyRuns {
     let (p, cj) = (s.p, s.cj);
+    let v = f.key.as_str();
     let mut runs = FamilyRuns::default();
-    for &n in ns {
+    for &n in f.ns {
         let Some(d) = s.find(v, n) else { continue };
-        if let Some(f) = &d.record.failure {
-            nstudy_rows.push(vec![label(v), n.to_string(), format!("failed: {f}")]);
+        if let Some(failure) = &d.record.failure {
+            nstudy_rows.push(vec![f.label(), n.to_string(), format!("failed: {failure}")]);
+            r.metric(format!("{v}.n{n}.failed"), 1.0);
             continue;
         }
         let hist: Vec<DetonationMetrics> = p
@@ -1240,6 +1481,8 @@ fn family_runs(
         };
         let fm = s.measure(d, final_state, p.t_end);
         runs.dxs.push(d.scene.dx());
+        runs.pairs.push(d.record.pair_interactions as f64);
+        runs.wall.push(d.record.wall_seconds);
         for q in ["p", "rho", "v", "p.all", "rho.all", "v.all"] {
             runs.l1
                 .entry(q.into())
@@ -1247,9 +1490,32 @@ fn family_runs(
                 .push(fm.errors.get(q).map(|e| e.l1).unwrap_or(f64::NAN));
         }
         let budget = EnergyBudget::new(&d.scene, &d.record.budgets);
+        if let Some(m) = hist
+            .iter()
+            .find(|m| (m.time - s.late).abs() <= 1e-9 * s.late)
+        {
+            let pn = &mut runs.per_n;
+            pn.n.push(n);
+            pn.peak_over_cj.push(m.peaks.p / cj.p);
+            pn.plateau_error
+                .push(m.plateau.map_or(f64::NAN, |pl| pl.p_relative_error));
+            pn.drift.push(budget.max_relative_drift);
+            pn.oscillation
+                .push(m.fluctuation.map_or(f64::NAN, |fl| fl.oscillation));
+            r.metric(
+                format!("{v}.n{n}.oscillation"),
+                m.fluctuation.map_or(f64::NAN, |fl| fl.oscillation),
+            );
+            // the finest N's (the last to write it)
+            peak_state_metrics(r, &format!("{v}.finest"), m, &cj);
+            r.metric(format!("{v}.finest.peak_p_over_cj"), m.peaks.p / cj.p);
+            r.metric(format!("{v}.finest.peak_p_gpa"), m.peaks.p / 1e9);
+            let l1 = fm.errors.get("p").map_or(f64::NAN, |e| e.l1);
+            r.metric(format!("{v}.finest.l1_p_over_cj"), l1 / cj.p);
+        }
         if let Some(m) = hist.last() {
             nstudy_rows.push(vec![
-                label(v),
+                f.label(),
                 n.to_string(),
                 fixed(m.peaks.p / 1e9, 3),
                 fixed(mean_peak(&hist, "p") / 1e9, 3),
@@ -1357,7 +1623,8 @@ fn peak_charts(s: &Study, r: &mut Report, v: &str, histories: &[(usize, Vec<Deto
 }
 
 /// The observed L1 orders of a family, and its lines of the L1 charts.
-fn family_orders(r: &mut Report, v: &str, runs: &FamilyRuns, tables: &mut FamilyTables) {
+fn family_orders(r: &mut Report, f: &Family, runs: &FamilyRuns, tables: &mut FamilyTables) {
+    let v = f.key.as_str();
     for (q, errs) in &runs.l1 {
         let ok: Vec<(f64, f64)> = runs
             .dxs
@@ -1368,9 +1635,25 @@ fn family_orders(r: &mut Report, v: &str, runs: &FamilyRuns, tables: &mut Family
             .collect();
         let hs: Vec<f64> = ok.iter().map(|x| x.0).collect();
         let es: Vec<f64> = ok.iter().map(|x| x.1).collect();
+        if q == "p" {
+            for (k, work) in [&runs.pairs, &runs.wall].into_iter().enumerate() {
+                let pts: Vec<(f64, f64)> = work
+                    .iter()
+                    .zip(errs)
+                    .filter(|(w, e)| e.is_finite() && **e > 0.0 && **w > 0.0)
+                    .map(|(w, e)| (*w, *e))
+                    .collect();
+                tables.work_series[k].push(Series {
+                    label: f.label(),
+                    x: pts.iter().map(|x| x.0).collect(),
+                    y: pts.iter().map(|x| x.1).collect(),
+                    style: SeriesStyle::LineAndPoints,
+                });
+            }
+        }
         if !q.contains('.') {
             tables.l1_series.entry(q.clone()).or_default().push(Series {
-                label: label(v),
+                label: f.label(),
                 x: hs.clone(),
                 y: es.clone(),
                 style: SeriesStyle::LineAndPoints,
@@ -1381,14 +1664,14 @@ fn family_orders(r: &mut Report, v: &str, runs: &FamilyRuns, tables: &mut Family
             &hs,
             &es,
             OrderCells::WithPairwise,
-            vec![label(v), q.clone()],
+            vec![f.label(), q.clone()],
             vec![joined(&es, |e| sci(*e))],
         );
         tables.order_rows.push(row);
     }
 }
 
-fn particle_number_tables(s: &Study, r: &mut Report, tables: FamilyTables) {
+fn particle_number_tables(s: &Study, r: &mut Report, tables: &FamilyTables) {
     let (p, cj) = (s.p, s.cj);
     r.push(&format!(
         "\nAt the last peak time ({} us); *mean max p* averages the peaks from the second peak time on (the first \
@@ -1439,7 +1722,8 @@ fn particle_number_tables(s: &Study, r: &mut Report, tables: FamilyTables) {
         &tables.order_rows,
     );
     r.push("\n");
-    for (q, series) in tables.l1_series {
+    work_precision_charts(s, r, tables);
+    for (q, series) in tables.l1_series.clone() {
         let chart = Chart {
             title: format!("L1({q}) behind the front at t_end against dx"),
             x_label: "dx (m)".into(),
@@ -1563,6 +1847,16 @@ impl Metrics<'_> {
         self.m.get(k).copied().unwrap_or(f64::NAN)
     }
 
+    /// `slope [low, high]` of the order metric `k`.
+    fn order(&self, k: &str) -> String {
+        format!(
+            "{:.2} [{:.2}, {:.2}]",
+            self.g(k),
+            self.g(&format!("{k}.ci_low")),
+            self.g(&format!("{k}.ci_high"))
+        )
+    }
+
     /// `<label> <value>` for every method of the main comparison that has `key`.
     fn list(&self, key: &str, fmt: &dyn Fn(f64) -> String) -> String {
         let with: Vec<&String> = self
@@ -1601,6 +1895,7 @@ fn reading(s: &Study, m: &BTreeMap<String, f64>) -> String {
     out.push_str(&reading_peak(s, &m));
     out.push_str(&reading_sph_h(s, &m));
     out.push_str(&reading_convergence(s, &m));
+    out.push_str(&corrected::reading(s, &m));
     out.push_str(&reading_fluctuation(s, &m));
     out.push_str(&format!(
         "- **The conservative GSPM** conserves energy, but its density is integrated with the interface velocity \
@@ -1769,43 +2064,32 @@ fn measurable(m: &Metrics, v: &str, falls: bool) -> Vec<String> {
                 m.g(&format!("{k}.ci_high")) < 0.0
             }
         })
-        .map(|q| {
-            let k = format!("{v}.order.l1.{q}");
-            format!(
-                "{q} {:.2} [{:.2}, {:.2}]",
-                m.g(&k),
-                m.g(&format!("{k}.ci_low")),
-                m.g(&format!("{k}.ci_high"))
-            )
-        })
+        .map(|q| format!("{q} {}", m.order(&format!("{v}.order.l1.{q}"))))
         .collect()
 }
 
 fn reading_convergence(s: &Study, m: &Metrics) -> String {
     let fams = families(s.p);
-    let set = joined(&fams, |(v, ns)| format!("{} at N = {ns:?}", label(v)));
-    let p_orders = joined(&fams, |(v, _)| {
-        let k = format!("{v}.order.l1.p");
+    let set = joined(&fams, |f| format!("{} at N = {:?}", f.label(), f.ns));
+    let p_orders = joined(&fams, |f| {
         format!(
-            "{} {:.2} [{:.2}, {:.2}]",
-            label(v),
-            m.g(&k),
-            m.g(&format!("{k}.ci_low")),
-            m.g(&format!("{k}.ci_high"))
+            "{} {}",
+            f.label(),
+            m.order(&format!("{}.order.l1.p", f.key))
         )
     });
     let falling: Vec<String> = fams
         .iter()
-        .filter_map(|(v, _)| {
-            let f = measurable(m, v, true);
-            (!f.is_empty()).then(|| format!("{}: {}", label(v), f.join(", ")))
+        .filter_map(|fam| {
+            let f = measurable(m, &fam.key, true);
+            (!f.is_empty()).then(|| format!("{}: {}", fam.label(), f.join(", ")))
         })
         .collect();
     let rising: Vec<String> = fams
         .iter()
-        .filter_map(|(v, _)| {
-            let f = measurable(m, v, false);
-            (!f.is_empty()).then(|| format!("{}: {}", label(v), f.join(", ")))
+        .filter_map(|fam| {
+            let f = measurable(m, &fam.key, false);
+            (!f.is_empty()).then(|| format!("{}: {}", fam.label(), f.join(", ")))
         })
         .collect();
     let mut out = format!(
@@ -1829,15 +2113,15 @@ fn reading_convergence(s: &Study, m: &Metrics) -> String {
     }
     let supersonic_converging: Vec<String> = fams
         .iter()
-        .filter(|(v, _)| {
-            m.g(&format!("{v}.flat_top.sonic_excess")) < 0.0
-                && m.g(&format!("{v}.order.l1.p.ci_low")) > 0.0
+        .filter(|f| {
+            m.g(&format!("{}.flat_top.sonic_excess", f.key)) < 0.0
+                && m.g(&format!("{}.order.l1.p.ci_low", f.key)) > 0.0
         })
-        .map(|(v, _)| {
+        .map(|f| {
             format!(
                 "{} (u + c - D = {:+.0} m/s)",
-                label(v),
-                m.g(&format!("{v}.flat_top.sonic_excess"))
+                f.label(),
+                m.g(&format!("{}.flat_top.sonic_excess", f.key))
             )
         })
         .collect();

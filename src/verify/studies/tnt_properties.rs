@@ -1,0 +1,284 @@
+//! The four properties issue 14 asks of one TNT-slab scheme, judged for every family of the
+//! particle-number study (one method and one parameter set at every N):
+//!
+//! 1. **converges**: L1(p) behind the front at `t_end` falls with an observed order of at
+//!    least [`Targets::order`], the 95 % interval's low end above [`Targets::order_low`], over
+//!    at least [`Targets::refinements`] refinements;
+//! 2. **reaches the C-J peak**: `max p` at the late snapshot of the finest N within
+//!    [`Targets::peak`] of `p_cj`, and the plateau within [`Targets::plateau`] of its exact
+//!    value at every N;
+//! 3. **conserves energy**: the largest relative drift of the total at most [`Targets::drift`]
+//!    at every N;
+//! 4. **does not oscillate**: the oscillation (the excess variation of p behind the fronts,
+//!    summed over both sides, over `p_cj - p_plateau`) at most [`Targets::oscillation`] at the
+//!    late snapshot at every N.
+//!
+//! An order whose interval straddles its threshold is *not established*, as is one fitted over
+//! fewer refinements than required.
+
+use crate::report::{Report, fixed, sci};
+use serde::Deserialize;
+
+/// The thresholds of the four properties (issue 14's targets).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Targets {
+    /// Least observed order of L1(p) behind the front.
+    pub order: f64,
+    /// The 95 % interval's low end must lie above this.
+    pub order_low: f64,
+    /// Fewest refinements (halvings of dx) the order is fitted over.
+    pub refinements: usize,
+    /// Largest `|max p / p_cj - 1|` at the late snapshot of the finest N.
+    pub peak: f64,
+    /// Largest `|plateau p error|` at any N.
+    pub plateau: f64,
+    /// Largest relative energy drift at any N.
+    pub drift: f64,
+    /// Largest oscillation at any N.
+    pub oscillation: f64,
+}
+
+impl Default for Targets {
+    fn default() -> Self {
+        Self {
+            order: 0.6,
+            order_low: 0.4,
+            refinements: 4,
+            peak: 0.01,
+            plateau: 0.005,
+            drift: 1e-4,
+            oscillation: 0.02,
+        }
+    }
+}
+
+/// What one family measured at each of its N (the late snapshot; the drift over the run).
+#[derive(Debug, Clone, Default)]
+pub struct PerN {
+    /// Particle counts, coarse to fine.
+    pub n: Vec<usize>,
+    /// `max p / p_cj`.
+    pub peak_over_cj: Vec<f64>,
+    /// Signed relative plateau-pressure error.
+    pub plateau_error: Vec<f64>,
+    /// Largest relative energy drift.
+    pub drift: Vec<f64>,
+    /// The oscillation of p.
+    pub oscillation: Vec<f64>,
+}
+
+/// A property's verdict.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Verdict {
+    /// Measured and within the target.
+    Holds,
+    /// Measured and outside it.
+    Misses,
+    /// The interval straddles the threshold, too few refinements, or nothing measured.
+    NotEstablished,
+}
+
+impl Verdict {
+    fn text(self) -> &'static str {
+        match self {
+            Verdict::Holds => "holds",
+            Verdict::Misses => "misses",
+            Verdict::NotEstablished => "not established",
+        }
+    }
+
+    fn code(self) -> f64 {
+        match self {
+            Verdict::Holds => 1.0,
+            Verdict::Misses => 0.0,
+            Verdict::NotEstablished => 0.5,
+        }
+    }
+
+    fn at_most(value: f64, limit: f64) -> Self {
+        match value.is_finite() {
+            false => Verdict::NotEstablished,
+            true if value <= limit => Verdict::Holds,
+            true => Verdict::Misses,
+        }
+    }
+}
+
+/// The order verdict: holds when the slope and the interval's low end clear their thresholds
+/// over enough refinements; misses when the interval lies wholly below the order threshold.
+pub fn order_verdict(slope: f64, low: f64, high: f64, refinements: usize, t: &Targets) -> Verdict {
+    if !(slope.is_finite() && low.is_finite() && high.is_finite()) {
+        return Verdict::NotEstablished;
+    }
+    if high < t.order {
+        return Verdict::Misses;
+    }
+    if refinements >= t.refinements && slope >= t.order && low > t.order_low {
+        Verdict::Holds
+    } else {
+        Verdict::NotEstablished
+    }
+}
+
+fn largest(v: &[f64], f: impl Fn(f64) -> f64) -> f64 {
+    v.iter().map(|&x| f(x)).fold(
+        f64::NEG_INFINITY,
+        |a, b| if b.is_nan() { b } else { a.max(b) },
+    )
+}
+
+/// The verdicts of a family, in the order of the table's columns.
+pub struct Judged {
+    /// The table row.
+    pub row: Vec<String>,
+    /// What the family misses or leaves unestablished, in words with its numbers.
+    pub shortfalls: Vec<String>,
+}
+
+/// Judge family `key` (label `label`) on its per-N measurements and on its order metrics
+/// (`{key}.order.l1.p` and its interval, already in `r`); records
+/// `{key}.four.{order,peak,plateau,drift,oscillation}` (1 holds, 0 misses, 0.5 not
+/// established), the largest values over N and `{key}.four.held` (the number that hold).
+pub fn judge(r: &mut Report, key: &str, label: &str, m: &PerN, t: &Targets) -> Judged {
+    let get = |r: &Report, k: &str| r.metrics.get(k).copied().unwrap_or(f64::NAN);
+    let k = format!("{key}.order.l1.p");
+    let (slope, low, high) = (
+        get(r, &k),
+        get(r, &format!("{k}.ci_low")),
+        get(r, &format!("{k}.ci_high")),
+    );
+    let refinements = m.n.len().saturating_sub(1);
+    let peak = m.peak_over_cj.last().map_or(f64::NAN, |p| (p - 1.0).abs());
+    let plateau = largest(&m.plateau_error, f64::abs);
+    let drift = largest(&m.drift, |x| x);
+    let osc = largest(&m.oscillation, |x| x);
+    let verdicts = [
+        order_verdict(slope, low, high, refinements, t),
+        Verdict::at_most(peak, t.peak),
+        Verdict::at_most(plateau, t.plateau),
+        Verdict::at_most(drift, t.drift),
+        Verdict::at_most(osc, t.oscillation),
+    ];
+    let names = ["order", "peak", "plateau", "drift", "oscillation"];
+    for (name, v) in names.iter().zip(verdicts) {
+        r.metric(format!("{key}.four.{name}"), v.code());
+    }
+    r.metric(format!("{key}.four.refinements"), refinements as f64);
+    r.metric(format!("{key}.four.finest_peak_error_over_cj"), peak);
+    r.metric(format!("{key}.four.max_abs_plateau_p_error"), plateau);
+    r.metric(format!("{key}.four.max_energy_drift"), drift);
+    r.metric(format!("{key}.four.max_oscillation"), osc);
+    let held = verdicts.iter().filter(|v| **v == Verdict::Holds).count();
+    r.metric(format!("{key}.four.held"), held as f64);
+    let finest = m.n.last().copied().unwrap_or(0);
+    let values = [
+        format!(
+            "order {slope:.3} [{low:.3}, {high:.3}] over {refinements} refinements (N = {:?})",
+            m.n
+        ),
+        format!("peak off p_cj by {} at N = {finest}", fixed(peak, 4)),
+        format!("largest plateau p error (magnitude) {}", sci(plateau)),
+        format!("largest energy drift {}", sci(drift)),
+        format!("largest oscillation {}", fixed(osc, 4)),
+    ];
+    let shortfalls = names
+        .iter()
+        .zip(verdicts)
+        .zip(&values)
+        .filter(|((_, v), _)| *v != Verdict::Holds)
+        .map(|((name, v), value)| format!("{name} {} ({value})", v.text()))
+        .collect();
+    let mut row = vec![label.to_string()];
+    row.extend(
+        values
+            .iter()
+            .zip(verdicts)
+            .map(|(value, v)| format!("{value}: {}", v.text())),
+    );
+    row.push(format!("{held} of {}", verdicts.len()));
+    Judged { row, shortfalls }
+}
+
+/// The table's header.
+pub const HEADER: [&str; 7] = [
+    "method (one parameter set at every N)",
+    "converges: L1(p) behind the front",
+    "C-J peak at the finest N",
+    "plateau at every N",
+    "energy at every N",
+    "oscillation at every N",
+    "hold",
+];
+
+/// The section's opening: what the table judges, built from the targets.
+pub fn reading_preamble(t: &Targets, late_us: &str) -> String {
+    format!(
+        "### The four properties\n\nFor every family of the particle-number study, one method and one \
+         parameter set at every N: *converges* = L1(p) behind the front at t_end falls with an observed order of at \
+         least {} whose 95 % interval's low end is above {}, over at least {} refinements (an interval straddling the \
+         threshold, or fewer refinements, is *not established*); *C-J peak* = max p at {late_us} us within {} of p_cj at \
+         the finest N; *plateau* = the plateau pressure within {} of the exact one at every N; *energy* = the largest \
+         relative drift of the total at most {} at every N; *oscillation* = the excess variation of p behind the \
+         fronts at {late_us} us (summed over both sides, over p_cj - p_plateau) at most {} at every N.\n\n",
+        t.order, t.order_low, t.refinements, t.peak, t.plateau, t.drift, t.oscillation
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn order_verdicts() {
+        let t = Targets::default();
+        assert_eq!(order_verdict(0.66, 0.63, 0.68, 4, &t), Verdict::Holds);
+        // the interval straddles the low threshold, or too few refinements
+        assert_eq!(
+            order_verdict(0.66, 0.35, 0.97, 4, &t),
+            Verdict::NotEstablished
+        );
+        assert_eq!(
+            order_verdict(0.66, 0.63, 0.68, 3, &t),
+            Verdict::NotEstablished
+        );
+        // wholly below the order threshold
+        assert_eq!(order_verdict(-0.03, -0.09, 0.04, 4, &t), Verdict::Misses);
+        assert_eq!(
+            order_verdict(f64::NAN, 0.0, 1.0, 4, &t),
+            Verdict::NotEstablished
+        );
+    }
+
+    #[test]
+    fn judged_by_hand() {
+        let mut r = Report::new();
+        r.metric("x.order.l1.p", 0.7);
+        r.metric("x.order.l1.p.ci_low", 0.5);
+        r.metric("x.order.l1.p.ci_high", 0.9);
+        let m = PerN {
+            n: vec![250, 500, 1000, 2000, 4000],
+            peak_over_cj: vec![0.8, 0.9, 0.95, 0.98, 0.995],
+            plateau_error: vec![0.001, -0.006, 0.0],
+            drift: vec![1e-6, 2e-6, 1e-5],
+            oscillation: vec![0.01, 0.03],
+        };
+        let j = judge(&mut r, "x", "X", &m, &Targets::default());
+        // order holds; the peak is 0.005 from p_cj (holds); the plateau's largest error 0.006
+        // misses; the drift holds; the oscillation 0.03 misses
+        assert_eq!(r.metrics["x.four.order"], 1.0);
+        assert_eq!(r.metrics["x.four.peak"], 1.0);
+        assert_eq!(r.metrics["x.four.plateau"], 0.0);
+        assert_eq!(r.metrics["x.four.drift"], 1.0);
+        assert_eq!(r.metrics["x.four.oscillation"], 0.0);
+        assert_eq!(r.metrics["x.four.held"], 3.0);
+        assert!((r.metrics["x.four.max_abs_plateau_p_error"] - 0.006).abs() < 1e-15);
+        assert_eq!(j.shortfalls.len(), 2);
+        assert!(
+            j.shortfalls[0].starts_with("plateau misses"),
+            "{:?}",
+            j.shortfalls
+        );
+        assert_eq!(j.row.last().unwrap(), "3 of 5");
+    }
+}
