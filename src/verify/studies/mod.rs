@@ -17,6 +17,7 @@ pub mod peers;
 pub mod shock_tube;
 pub mod stability;
 pub mod step_divisors;
+pub mod tnt_properties;
 pub mod tnt_slab;
 pub mod work_precision;
 
