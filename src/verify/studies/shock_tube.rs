@@ -738,16 +738,7 @@ fn h_sensitivity_section(
             .iter()
             .position(|x| x == h)
             .expect("h from the list");
-        rows[k].push(match &c.metrics {
-            Some(m) => {
-                r.metric(format!("{v}.h{h}.l1.rho"), m.errors["rho"].l1);
-                format!("{} / {:.3}", sci(m.errors["rho"].l1), m.tv_excess_rho)
-            }
-            None => format!(
-                "failed: {}",
-                c.record.failure.map(|f| f.cause.name()).unwrap_or("?")
-            ),
-        });
+        rows[k].push(sensitivity_cell(r, format!("{v}.h{h}.l1.rho"), &c));
     }
     let mut header = vec!["h".to_string(), "h/dx left".into(), "h/dx right".into()];
     header.extend(p.h_variants.iter().map(|v| format!("`{v}`")));
@@ -789,6 +780,21 @@ impl<'a> Refinement<'a> {
     }
 }
 
+/// A sensitivity table's cell: L1(rho) / TV excess of rho (L1 recorded as `metric`), or the
+/// failure's cause.
+fn sensitivity_cell(r: &mut Report, metric: String, c: &Case) -> String {
+    match &c.metrics {
+        Some(m) => {
+            r.metric(metric, m.errors["rho"].l1);
+            format!("{} / {:.3}", sci(m.errors["rho"].l1), m.tv_excess_rho)
+        }
+        None => format!(
+            "failed: {}",
+            c.record.failure.map(|f| f.cause.name()).unwrap_or("?")
+        ),
+    }
+}
+
 /// L1(rho) and the TV excess for each `eta` of the adaptive-h variants (each at its step).
 fn eta_sensitivity_section(
     r: &mut Report,
@@ -820,16 +826,7 @@ fn eta_sensitivity_section(
             .iter()
             .position(|x| x == eta)
             .expect("eta from the list");
-        rows[k].push(match &c.metrics {
-            Some(m) => {
-                r.metric(format!("{v}.eta{eta}.l1.rho"), m.errors["rho"].l1);
-                format!("{} / {:.3}", sci(m.errors["rho"].l1), m.tv_excess_rho)
-            }
-            None => format!(
-                "failed: {}",
-                c.record.failure.map(|f| f.cause.name()).unwrap_or("?")
-            ),
-        });
+        rows[k].push(sensitivity_cell(r, format!("{v}.eta{eta}.l1.rho"), &c));
     }
     let mut header = vec!["eta".to_string()];
     header.extend(p.eta_variants.iter().map(|v| format!("`{v}`")));
