@@ -19,7 +19,7 @@
 //! both sides.
 
 use super::cost::PairCost;
-use super::{BLOCK, diagonal_pieces, runs, simd_fn};
+use super::{BLOCK, diagonal_pieces, in_support, runs, simd_fn};
 use crate::neighbors::Neighbours;
 use crate::parallel;
 use crate::particles::Particles;
@@ -99,8 +99,7 @@ impl PairTerms<'_> {
             let acc = run.acc(de);
             for l in 0..run.len {
                 // F_ij = -dw of the pair's left particle, whichever side sums
-                let next = acc[l] + mj[l] * kk[l] * (ej[l] - ei[l]) * dwk[l];
-                acc[l] = if nk[l] != 0 { next } else { acc[l] };
+                acc[l] += in_support(nk[l] != 0, mj[l] * kk[l] * (ej[l] - ei[l]) * dwk[l]);
             }
         }
     }

@@ -14,6 +14,7 @@
 
 use super::Outputs4;
 use super::cost::PairCost;
+use super::pairs::in_support;
 use super::viscosity::ArtificialViscosity;
 use super::{BLOCK, Rates, Workspace, check_denominators, for_each_block, runs, simd_fn};
 use crate::failure::SimulationFailure;
@@ -51,11 +52,9 @@ pub(super) fn normalised_summation_density(
             let (mj, rhoj, wk) = (run.theirs(m), run.theirs(rho), run.pair(w));
             let (num, norm) = (run.acc(&mut numerator), run.acc(&mut normaliser));
             for l in 0..run.len {
-                let next_num = num[l] + mj[l] * wk[l];
-                let next_norm = norm[l] + mj[l] / rhoj[l] * wk[l];
                 let near = nk[l] != 0;
-                num[l] = if near { next_num } else { num[l] };
-                norm[l] = if near { next_norm } else { norm[l] };
+                num[l] += in_support(near, mj[l] * wk[l]);
+                norm[l] += in_support(near, mj[l] / rhoj[l] * wk[l]);
             }
         }
         for (l, o) in out.iter_mut().enumerate() {
@@ -89,13 +88,10 @@ pub(super) fn gradient_sums(
         let (d, gv, gp) = (run.acc(d), run.acc(grad_v), run.acc(grad_p));
         for l in 0..run.len {
             let dw = sign * dwk[l];
-            let next_d = d[l] - volj[l] * (xj[l] - xi[l]) * dw;
-            let next_v = gv[l] - volj[l] * (vj[l] - vi[l]) * dw;
-            let next_p = gp[l] - volj[l] * (pj[l] - pi[l]) * dw;
             let near = nk[l] != 0;
-            d[l] = if near { next_d } else { d[l] };
-            gv[l] = if near { next_v } else { gv[l] };
-            gp[l] = if near { next_p } else { gp[l] };
+            d[l] -= in_support(near, volj[l] * (xj[l] - xi[l]) * dw);
+            gv[l] -= in_support(near, volj[l] * (vj[l] - vi[l]) * dw);
+            gp[l] -= in_support(near, volj[l] * (pj[l] - pi[l]) * dw);
         }
     }
     sums

@@ -1,7 +1,7 @@
 //! One rate evaluation of a built-in method: the per-pair passes, the density form, the
 //! scheme's rates and eq. (28).
 
-use super::pairs::{BLOCK, for_each_block, per_particle, runs, simd_fn};
+use super::pairs::{BLOCK, for_each_block, in_support, per_particle, runs, simd_fn};
 use super::{
     DensityForm, Method, Rates, Scheme, Workspace, conductivity, cspm, grad_h, gsph, gspm, sph,
 };
@@ -209,8 +209,7 @@ fn smoothing_length_rate(state: &Particles, band: &Neighbours, work: &Workspace,
             for l in 0..run.len {
                 let dw = sign * dwk[l];
                 let dvw = (vi[l] - vj[l]) * dw;
-                let next = acc[l] + mj[l] * dvw;
-                acc[l] = if nk[l] != 0 { next } else { acc[l] };
+                acc[l] += in_support(nk[l] != 0, mj[l] * dvw);
             }
         }
         for (l, (o, i)) in out.iter_mut().zip(start..end).enumerate() {

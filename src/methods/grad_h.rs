@@ -35,7 +35,9 @@
 
 use super::cost::PairCost;
 use super::pairs::Outputs4;
-use super::{BLOCK, Workspace, diagonal_pieces, for_each_block, per_particle, runs, simd_fn};
+use super::{
+    BLOCK, Workspace, diagonal_pieces, for_each_block, in_support, per_particle, runs, simd_fn,
+};
 use crate::failure::{FailureCause, SimulationFailure};
 use crate::kernel;
 use crate::neighbors::{NeighborSearch, Neighbours, SearchMethod, SupportRule};
@@ -332,11 +334,9 @@ pub(super) fn rates(
             let (acc_v, acc_div) = (run.acc(&mut sum_v), run.acc(&mut sum_div));
             for l in 0..run.len {
                 let (dw_own, dw_other) = (sign * own[l], sign * other[l]);
-                let next_v = acc_v[l] - mj[l] * (ai[l] * dw_own + aj[l] * dw_other);
-                let next_div = acc_div[l] + mj[l] * (vi[l] - vj[l]) * dw_own;
                 let near = nk[l] != 0;
-                acc_v[l] = if near { next_v } else { acc_v[l] };
-                acc_div[l] = if near { next_div } else { acc_div[l] };
+                acc_v[l] -= in_support(near, mj[l] * (ai[l] * dw_own + aj[l] * dw_other));
+                acc_div[l] += in_support(near, mj[l] * (vi[l] - vj[l]) * dw_own);
             }
         }
         if let Some(visc) = &visc {

@@ -59,6 +59,7 @@
 //! give the same bits.
 
 use super::cost::PairCost;
+use super::pairs::in_support;
 use super::viscosity::ArtificialViscosity;
 use super::{
     BLOCK, GsphVolume, Method, Rates, Reconstruction, RiemannSolver, Workspace, diagonal_pieces,
@@ -99,8 +100,7 @@ pub(super) fn summation_density(state: &mut Particles, band: &Neighbours, work: 
             let acc = run.acc(&mut sum);
             for l in 0..run.len {
                 let w = kernel::w_and_dw_dx_select(xi[l] - xj[l], hi[l]).0;
-                let next = acc[l] + mj[l] * w;
-                acc[l] = if nk[l] != 0 { next } else { acc[l] };
+                acc[l] += in_support(nk[l] != 0, mj[l] * w);
             }
         }
         rho.copy_from_slice(&sum[..end - start]);
@@ -180,8 +180,7 @@ fn particle_slopes(state: &Particles, band: &Neighbours, work: &mut Workspace) {
                     let (qi, qj) = (run.mine(q), run.theirs(q));
                     let acc = run.acc(&mut sums[k]);
                     for l in 0..run.len {
-                        let next = acc[l] - volj[l] * (qj[l] - qi[l]) * sign * dwk[l];
-                        acc[l] = if nk[l] != 0 { next } else { acc[l] };
+                        acc[l] -= in_support(nk[l] != 0, volj[l] * (qj[l] - qi[l]) * sign * dwk[l]);
                     }
                 }
             }
@@ -344,11 +343,9 @@ fn exchange(
                 for l in 0..run.len {
                     // p* G_ij seen from the summing particle (odd in the pair, like dW)
                     let flux = sign * fluxk[l];
-                    let next_v = a_v[l] - mj[l] * flux;
-                    let next_e = a_e[l] + mj[l] * flux * (vi[l] - vs[l]);
                     let near = nk[l] != 0;
-                    a_v[l] = if near { next_v } else { a_v[l] };
-                    a_e[l] = if near { next_e } else { a_e[l] };
+                    a_v[l] -= in_support(near, mj[l] * flux);
+                    a_e[l] += in_support(near, mj[l] * flux * (vi[l] - vs[l]));
                 }
             }
             if let Some(visc) = &visc {

@@ -20,6 +20,7 @@
 
 use super::Outputs4;
 use super::cost::PairCost;
+use super::pairs::in_support;
 use super::viscosity::ArtificialViscosity;
 use super::{
     BLOCK, DensityForm, GspmForm, Method, Rates, Reconstruction, Workspace, check_denominators,
@@ -288,16 +289,12 @@ fn paper_rates(
                     } else {
                         -(xi[l] - xj[l]) * (1.0 - sh[l]) + shift
                     };
-                    let next_d = d[l] - vol_star * offset * dw;
-                    let next_v = gv[l] - vol_star * (vs[l] - vi[l]) * dw;
-                    let next_p = gp[l] - vol_star * (ps[l] - pi[l]) * dw;
-                    let next_w = wp[l] - vol_star * ps[l] * (vs[l] - vi[l]) * dw;
                     let near = nk[l] != 0;
-                    d[l] = if near { next_d } else { d[l] };
-                    gv[l] = if near { next_v } else { gv[l] };
-                    gp[l] = if near { next_p } else { gp[l] };
+                    d[l] -= in_support(near, vol_star * offset * dw);
+                    gv[l] -= in_support(near, vol_star * (vs[l] - vi[l]) * dw);
+                    gp[l] -= in_support(near, vol_star * (ps[l] - pi[l]) * dw);
                     // summed always (a branch-free loop); read only by the interface-energy form
-                    wp[l] = if near { next_w } else { wp[l] };
+                    wp[l] -= in_support(near, vol_star * ps[l] * (vs[l] - vi[l]) * dw);
                 }
             }
             let (mut sum_dv, mut sum_de) = ([0.0; BLOCK], [0.0; BLOCK]);
@@ -363,14 +360,11 @@ fn conservative_rates(
                     let dw = sign * dwk[l];
                     // the flux 2 p* / (rho_i rho_j) dW/dx, seen from i (odd in the pair, like dW)
                     let flux = sign * fluxk[l];
-                    let next_v = a_v[l] - mj[l] * flux;
-                    let next_e = a_e[l] + mj[l] * flux * (vi[l] - vs[l]);
-                    let next_rho = a_rho[l] + 2.0 * rhoi[l] * volj[l] * (vi[l] - vs[l]) * dw;
                     let near = nk[l] != 0;
-                    a_v[l] = if near { next_v } else { a_v[l] };
-                    a_e[l] = if near { next_e } else { a_e[l] };
+                    a_v[l] -= in_support(near, mj[l] * flux);
+                    a_e[l] += in_support(near, mj[l] * flux * (vi[l] - vs[l]));
                     // summed always (a branch-free loop); without continuity it is discarded
-                    a_rho[l] = if near { next_rho } else { a_rho[l] };
+                    a_rho[l] += in_support(near, 2.0 * rhoi[l] * volj[l] * (vi[l] - vs[l]) * dw);
                 }
             }
             if let Some(visc) = &visc {

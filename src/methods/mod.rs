@@ -51,5 +51,5 @@ pub use workspace::{Rates, Workspace};
 
 pub(crate) use evaluate::check_denominators;
 pub(crate) use pairs::{
-    BLOCK, Outputs4, diagonal_pieces, for_each_block, per_particle, runs, simd_fn,
+    BLOCK, Outputs4, diagonal_pieces, for_each_block, in_support, per_particle, runs, simd_fn,
 };

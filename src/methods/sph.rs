@@ -10,7 +10,9 @@
 
 use super::cost::PairCost;
 use super::viscosity::ArtificialViscosity;
-use super::{BLOCK, Method, Rates, Workspace, for_each_block, per_particle, runs, simd_fn};
+use super::{
+    BLOCK, Method, Rates, Workspace, for_each_block, in_support, per_particle, runs, simd_fn,
+};
 use crate::kernel;
 use crate::neighbors::Neighbours;
 use crate::particles::Particles;
@@ -37,8 +39,7 @@ pub(super) fn summation_density(state: &mut Particles, band: &Neighbours, work: 
             let (nk, mj, wk) = (run.pair(near), run.theirs(m), run.pair(w));
             let acc = run.acc(&mut sum);
             for l in 0..run.len {
-                let next = acc[l] + mj[l] * wk[l];
-                acc[l] = if nk[l] != 0 { next } else { acc[l] };
+                acc[l] += in_support(nk[l] != 0, mj[l] * wk[l]);
             }
         }
         rho.copy_from_slice(&sum[..end - start]);
@@ -89,16 +90,13 @@ pub(super) fn rates(
                 for l in 0..run.len {
                     let dw = sign * dwk[l];
                     let stress = si[l] + sj[l];
-                    let next_v = acc_v[l] - mj[l] * stress * dw;
                     let dvw = (vi[l] - vj[l]) * dw;
-                    let next_e = acc_e[l] + 0.5 * mj[l] * stress * dvw;
+                    let near = nk[l] != 0;
+                    acc_v[l] -= in_support(near, mj[l] * stress * dw);
+                    acc_e[l] += in_support(near, 0.5 * mj[l] * stress * dvw);
                     // summed always (a branch-free loop); without continuity only a viscosity
                     // switch reads it
-                    let next_rho = acc_rho[l] + mj[l] * dvw;
-                    let near = nk[l] != 0;
-                    acc_v[l] = if near { next_v } else { acc_v[l] };
-                    acc_e[l] = if near { next_e } else { acc_e[l] };
-                    acc_rho[l] = if near { next_rho } else { acc_rho[l] };
+                    acc_rho[l] += in_support(near, mj[l] * dvw);
                 }
             }
             if let Some(visc) = &visc {

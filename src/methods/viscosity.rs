@@ -11,7 +11,7 @@
 //! (once from each side of a pair, in SIMD lanes): a per-pair array would cost as much
 //! arithmetic and a pass over memory besides.
 
-use super::{BLOCK, diagonal_pieces, per_particle, runs, simd_fn};
+use super::{BLOCK, diagonal_pieces, in_support, per_particle, runs, simd_fn};
 use crate::material::Material;
 use crate::neighbors::Neighbours;
 use crate::parallel;
@@ -195,14 +195,12 @@ impl PairTerms<'_> {
                 let approach = dvel * (xi[l] - xj[l]);
                 let pi = pik[l];
                 let dw = sign * dwk[l];
-                let next_v = acc_v[l] - mj[l] * pi * dw;
                 let heat = 0.5 * pi * dvel * dw;
-                let next_e = acc_e[l] + mj[l] * heat;
                 // approaching pairs only (as the book's `if approach < 0`: NaN is not skipped)
                 #[allow(clippy::neg_cmp_op_on_partial_ord)]
                 let active = (nk[l] != 0) & !(approach >= 0.0);
-                acc_v[l] = if active { next_v } else { acc_v[l] };
-                acc_e[l] = if active { next_e } else { acc_e[l] };
+                acc_v[l] -= in_support(active, mj[l] * pi * dw);
+                acc_e[l] += in_support(active, mj[l] * heat);
             }
         }
     }
