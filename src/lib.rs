@@ -28,6 +28,7 @@ pub mod eos;
 pub mod failure;
 pub mod integrator;
 pub mod kernel;
+pub mod lanes;
 pub mod material;
 pub mod measure;
 pub mod methods;

@@ -187,7 +187,7 @@ fn particle_slopes(state: &Particles, band: &Neighbours, work: &mut Workspace) {
             let [d, g_rho, g_v, g_p] = &sums;
             for l in 0..end - start {
                 let ok = d[l].abs() >= MIN_CSPM_DENOMINATOR;
-                let slope = |g: f64| if ok { g / d[l] } else { 0.0 };
+                let slope = |g: f64| in_support(ok, g / d[l]);
                 (sr[l], sv[l], sp[l]) = (slope(g_rho[l]), slope(g_v[l]), slope(g_p[l]));
             }
         },

@@ -20,7 +20,6 @@
 
 use super::Outputs4;
 use super::cost::PairCost;
-use super::pairs::in_support;
 use super::viscosity::ArtificialViscosity;
 use super::{
     BLOCK, DensityForm, GspmForm, Method, Rates, Reconstruction, Workspace, check_denominators,
@@ -28,6 +27,7 @@ use super::{
 };
 use crate::failure::MIN_CSPM_DENOMINATOR;
 use crate::failure::SimulationFailure;
+use crate::lanes::{in_support, select};
 use crate::neighbors::Neighbours;
 use crate::parallel;
 use crate::particles::Particles;
@@ -90,11 +90,8 @@ fn particle_slopes(state: &Particles, band: &Neighbours, work: &mut Workspace) {
         &|start, end, (sv, sp): (&mut [f64], &mut [f64])| {
             let [d, grad_v, grad_p] = cspm::gradient_sums(state, band, volume, dw, near, start, end);
             for l in 0..end - start {
-                (sv[l], sp[l]) = if d[l].abs() >= MIN_CSPM_DENOMINATOR {
-                    (grad_v[l] / d[l], grad_p[l] / d[l])
-                } else {
-                    (0.0, 0.0)
-                };
+                let ok = d[l].abs() >= MIN_CSPM_DENOMINATOR;
+                (sv[l], sp[l]) = (in_support(ok, grad_v[l] / d[l]), in_support(ok, grad_p[l] / d[l]));
             }
         },
     );
@@ -163,12 +160,8 @@ fn pair_states(
                             true,
                         );
                         sv[l] = star.velocity;
-                        if conservative {
-                            sp[l] = 2.0 * star.pressure / (rhoi[l] * rhoj[l]) * dwk[l];
-                        } else {
-                            sp[l] = star.pressure;
-                            sh[l] = share_i;
-                        }
+                        sp[l] = star.pressure;
+                        sh[l] = share_i;
                     }
                 } else {
                     let wave = |z: f64, velocity: f64, pressure: f64| Wave {
@@ -184,12 +177,19 @@ fn pair_states(
                             direction,
                         );
                         sv[l] = star.velocity;
-                        if conservative {
-                            sp[l] = 2.0 * star.pressure / (rhoi[l] * rhoj[l]) * dwk[l];
-                        } else {
-                            sp[l] = star.pressure;
+                        sp[l] = star.pressure;
+                    }
+                    if !conservative {
+                        for l in 0..len {
                             sh[l] = voli[l] / (voli[l] + volj[l]);
                         }
+                    }
+                }
+                // the form's branch outside the lane loops (a flag inside one compiles to
+                // masked loads and stores)
+                if conservative {
+                    for l in 0..len {
+                        sp[l] = 2.0 * sp[l] / (rhoi[l] * rhoj[l]) * dwk[l];
                     }
                 }
             }
@@ -284,11 +284,11 @@ fn paper_rates(
                     let vol_star = 0.5 * (voli[l] + volj[l]);
                     let shift = vs[l] * dt;
                     // eq. (18) seen from i; the pair's dx and share belong to its left particle
-                    let offset = if first {
-                        (xj[l] - xi[l]) * sh[l] + shift
-                    } else {
-                        -(xi[l] - xj[l]) * (1.0 - sh[l]) + shift
-                    };
+                    let offset = select(
+                        first,
+                        (xj[l] - xi[l]) * sh[l] + shift,
+                        -(xi[l] - xj[l]) * (1.0 - sh[l]) + shift,
+                    );
                     let near = nk[l] != 0;
                     d[l] -= in_support(near, vol_star * offset * dw);
                     gv[l] -= in_support(near, vol_star * (vs[l] - vi[l]) * dw);

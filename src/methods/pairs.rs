@@ -107,22 +107,7 @@ pub(crate) fn diagonal_pieces(
 
 pub(crate) use crate::neighbors::BLOCK;
 
-/// A pair's term where the pair is in the support (`near`), else `+0.0`.
-///
-/// Every sum adds its terms as `sum += in_support(near, term)`. Off the support this leaves
-/// the sum unchanged bit for bit: a sum that starts at `+0.0` or above is never `-0.0` (in
-/// round-to-nearest `x + y` is `-0.0` only when both are), and `x + 0.0 = x` for every other
-/// `x`, NaN included. Selecting the term rather than the sum keeps the vector loop to plain
-/// loads, a blend and a store: the form `sum = if near { sum + term } else { sum }` compiles to
-/// masked loads and stores (`vmaskmovpd`), which are microcoded and several times slower on
-/// AMD's Zen cores.
-///
-/// The selection is a bitwise AND with an all-ones or all-zeros mask rather than an `if`,
-/// which the compiler may turn back into a branch and then into masked loads.
-#[inline(always)]
-pub(crate) fn in_support(near: bool, term: f64) -> f64 {
-    f64::from_bits(term.to_bits() & (near as u64).wrapping_neg())
-}
+pub(crate) use crate::lanes::in_support;
 
 /// Four per-particle outputs of a block, as [`for_each_block`] hands them out.
 pub(crate) type Outputs4<'a> = (
@@ -274,26 +259,3 @@ macro_rules! per_particle {
     };
 }
 pub(crate) use per_particle;
-
-#[cfg(test)]
-mod tests {
-    use super::in_support;
-
-    #[test]
-    fn in_support_selects_the_term_or_positive_zero() {
-        for term in [1.5, -2.0, 0.0, -0.0, f64::NAN, f64::INFINITY, f64::MIN_POSITIVE] {
-            assert_eq!(in_support(true, term).to_bits(), term.to_bits(), "{term} kept");
-            assert_eq!(in_support(false, term).to_bits(), 0.0f64.to_bits(), "{term} dropped");
-        }
-    }
-
-    #[test]
-    fn adding_a_dropped_term_leaves_a_sum_bit_for_bit() {
-        // every value a sum from +0 can hold (never -0), NaN included
-        for sum in [0.0, 3.25, -7.0, 1e-300, f64::NAN, f64::NEG_INFINITY] {
-            let kept = sum + in_support(false, f64::NAN);
-            assert_eq!(kept.to_bits(), sum.to_bits(), "{sum}");
-            assert_eq!((sum - in_support(false, 1.0)).to_bits(), sum.to_bits(), "{sum}");
-        }
-    }
-}

@@ -12,6 +12,8 @@
 //! x_i)`; this module returns the interface velocity back in the `x` direction, `v*_ij e_ij`,
 //! which is the same for the pair seen from either side.
 
+use crate::lanes::select;
+
 /// The interface state of one particle pair.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct InterfaceState {
@@ -57,7 +59,7 @@ pub fn interface(i: Side, j: Side, direction: f64) -> InterfaceState {
     }
 }
 
-/// [`interface`] without branches, bit for bit the same values (both answers are formed and
+/// [`interface`] without branches ([`select`]), bit for bit the same values (both answers are formed and
 /// one is selected), so a loop over pairs runs in SIMD lanes.
 #[inline(always)]
 pub fn interface_select(i: Side, j: Side, direction: f64) -> InterfaceState {
@@ -74,8 +76,8 @@ pub fn interface_select(i: Side, j: Side, direction: f64) -> InterfaceState {
         0.5 * (i.pressure + j.pressure),
     );
     InterfaceState {
-        velocity: if cold { mean_v } else { v_star * direction },
-        pressure: if cold { mean_p } else { p_star },
+        velocity: select(cold, mean_v, v_star * direction),
+        pressure: select(cold, mean_p, p_star),
     }
 }
 
