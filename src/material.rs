@@ -4,6 +4,7 @@
 //! position and time. The integrator calls [`Material::update`] whenever `rho` or `e` change.
 
 use crate::eos::{Eos, IdealGas, Jwl};
+use crate::lanes::select;
 use crate::particles::Particles;
 
 /// Fills `p` and `c` of every particle from its `rho`, `e` (and, for a burn, `x` and `t`).
@@ -188,9 +189,15 @@ impl ProgrammedBurn {
     /// Programmed burn fraction of particle `i` at time `t` (the burn model may raise it).
     #[inline]
     pub fn fraction(&self, i: usize, t: f64) -> f64 {
+        self.fraction_at(self.initial_x[i], t)
+    }
+
+    /// Programmed burn fraction at time `t` of a particle that started at `x0`.
+    #[inline]
+    fn fraction_at(&self, x0: f64, t: f64) -> f64 {
         burn_fraction(
             self.speed * t.max(0.0),
-            (self.initial_x[i] - self.detonation_point).abs(),
+            (x0 - self.detonation_point).abs(),
             self.width,
         )
     }
@@ -202,29 +209,41 @@ impl ProgrammedBurn {
     }
 
     /// `(p, c)` of burnt fraction `f` at `(rho, e)`: `F p_JWL` and the frozen-`F` sound speed.
-    #[inline]
+    ///
+    /// Branch-free (the unreacted case is selected, not skipped), so the update of every
+    /// particle runs in SIMD lanes.
+    #[inline(always)]
     pub fn state(&self, f: f64, rho: f64, e: f64) -> (f64, f64) {
-        if f <= 0.0 && self.sound_speed == BurnSoundSpeed::Frozen {
-            return (0.0, 0.0);
-        }
+        let unreacted = f <= 0.0 && self.sound_speed == BurnSoundSpeed::Frozen;
         let (p, dp_drho) = self.jwl.pressure_and_dp_drho(rho, e);
         let dp_de = self.jwl.dp_de_at_rho(rho);
         let c2 = match self.sound_speed {
             BurnSoundSpeed::Frozen => f * (dp_drho + f * p * dp_de / (rho * rho)),
             BurnSoundSpeed::Products => dp_drho + p * dp_de / (rho * rho),
         };
-        (f * p, c2.max(0.0).sqrt())
+        (
+            select(unreacted, 0.0, f * p),
+            select(unreacted, 0.0, c2.max(0.0).sqrt()),
+        )
     }
 }
 
 impl Material for ProgrammedBurn {
     fn update(&self, t: f64, state: &mut Particles) {
         debug_assert_eq!(state.len(), self.initial_x.len());
-        for i in 0..state.len() {
-            let f = self.burnt_fraction(i, t, state.rho[i]);
-            let (p, c) = self.state(f, state.rho[i], state.e[i]);
-            state.p[i] = p;
-            state.c[i] = c;
-        }
+        burn_update(self, t, state);
     }
+}
+
+crate::parallel::simd_fn! {
+/// [`ProgrammedBurn`]'s update as one lane loop over the particles.
+fn burn_update(burn: &ProgrammedBurn, t: f64, state: &mut Particles) {
+    let (rho, e) = (&state.rho[..], &state.e[..]);
+    let (p, c) = (&mut state.p[..], &mut state.c[..]);
+    let particles = burn.initial_x.iter().zip(rho).zip(e).zip(p.iter_mut().zip(c.iter_mut()));
+    for (((&x0, &rho), &e), (p, c)) in particles {
+        let f = burn.model.fraction(burn.fraction_at(x0, t), rho);
+        (*p, *c) = burn.state(f, rho, e);
+    }
+}
 }

@@ -13,7 +13,11 @@
 //! `crate::problems::tnt_slab::reference`): along `de = -p dv`,
 //! `rho0 e_s(V) = (A/R1) exp(-R1 V) + (B/R2) exp(-R2 V) + C V^(-omega) / omega` and
 //! `p_s(V) = A exp(-R1 V) + B exp(-R2 V) + C V^(-(1+omega))`.
+//!
+//! The exponentials here are [`super::exp::exp`], a branch-free `exp` within an ulp or so of the
+//! C library's, so that the burn's per-particle loop runs in SIMD lanes.
 
+use super::exp::exp;
 use super::{Eos, EosParameterError, require_positive};
 
 /// JWL equation of state, eq. (27); all parameters in SI units.
@@ -86,8 +90,8 @@ impl Jwl {
     pub fn cold_pressure(&self, rho: f64) -> f64 {
         let v = self.relative_volume(rho);
         let w = self.omega;
-        self.a * (1.0 - w / (self.r1 * v)) * (-self.r1 * v).exp()
-            + self.b * (1.0 - w / (self.r2 * v)) * (-self.r2 * v).exp()
+        self.a * (1.0 - w / (self.r1 * v)) * exp(-self.r1 * v)
+            + self.b * (1.0 - w / (self.r2 * v)) * exp(-self.r2 * v)
     }
 
     /// Specific internal energy (J/kg) at density `rho` and pressure `p`, inverting eq. (27):
@@ -101,24 +105,25 @@ impl Jwl {
     pub fn dp_drho_at_e(&self, rho: f64, e: f64) -> f64 {
         let v = self.relative_volume(rho);
         let w = self.omega;
-        let term = |amp: f64, r: f64| amp * (-r * v).exp() / rho * (r * v - w - w / (r * v));
+        let term = |amp: f64, r: f64| amp * exp(-r * v) / rho * (r * v - w - w / (r * v));
         term(self.a, self.r1) + term(self.b, self.r2) + w * e
     }
 
     /// Eq. (27) and `(dp/drho)_e` together, sharing the two exponentials:
     /// `(p, dp/drho at constant e)`, equal to `(pressure, dp_drho_at_e)`.
-    #[inline]
+    #[inline(always)]
     pub fn pressure_and_dp_drho(&self, rho: f64, e: f64) -> (f64, f64) {
         let v = self.relative_volume(rho);
         let w = self.omega;
         let (x1, x2) = (self.r1 * v, self.r2 * v);
-        let (a1, a2) = (self.a * (-x1).exp(), self.b * (-x2).exp());
+        let (a1, a2) = (self.a * exp(-x1), self.b * exp(-x2));
         let p = a1 * (1.0 - w / x1) + a2 * (1.0 - w / x2) + w * rho * e;
         let dp = (a1 * (x1 - w - w / x1) + a2 * (x2 - w - w / x2)) / rho + w * e;
         (p, dp)
     }
 
     /// `(dp/de)_rho = omega rho` of eq. (27).
+    #[inline(always)]
     pub fn dp_de_at_rho(&self, rho: f64) -> f64 {
         self.omega * rho
     }

@@ -2,6 +2,7 @@
 //!
 //! Every scheme asks an [`Eos`] for `p(rho, e)` and `c(rho, e)`; a scene decides which one.
 
+pub mod exp;
 mod ideal_gas;
 mod jwl;
 
