@@ -22,10 +22,10 @@
 
 use crate::lanes::select;
 
-/// `ln 2` to 32 bits, so that `k LN2_HI` is exact for the `|k| <= 1024` used here.
-const LN2_HI: f64 = 6.931_471_803_691_238_164_90e-1;
-/// `ln 2 - LN2_HI`.
-const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
+/// `ln 2` to 32 bits (fdlibm's `ln2_hi`, 6.93147180369123816490e-01), so that `k LN2_HI` is exact for the `|k| <= 1024` used here.
+const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
+/// `ln 2 - LN2_HI` (fdlibm's `ln2_lo`, 1.90821492927058770002e-10).
+const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
 /// Below this the result is flushed to 0 (`2^k` stays normal above it).
 const FLUSH_BELOW: f64 = -708.0;
 /// Above this `exp` overflows.
@@ -94,6 +94,16 @@ mod tests {
         }
         // a few units of f64::EPSILON = 2.2e-16
         assert!(worst < 4.0 * f64::EPSILON, "worst relative error {worst:e}");
+    }
+
+    #[test]
+    fn the_split_of_ln2_is_fdlibms() {
+        assert_eq!(super::LN2_HI, 6.931_471_803_691_238e-1);
+        assert_eq!(super::LN2_LO, 1.908_214_929_270_587_7e-10);
+        let sum = super::LN2_HI + super::LN2_LO;
+        assert_eq!(sum, std::f64::consts::LN_2);
+        // k LN2_HI exact for |k| <= 1024: the low 21 bits of its mantissa are zero
+        assert_eq!(super::LN2_HI.to_bits() & ((1 << 21) - 1), 0);
     }
 
     #[test]
