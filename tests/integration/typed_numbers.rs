@@ -165,13 +165,16 @@ fn typed_numbers(text: &str) -> Vec<String> {
 
 /// The sources that write report prose.
 fn prose_sources() -> Vec<PathBuf> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(root().join("src/verify/studies"))
-        .expect("studies folder")
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "rs"))
-        .collect();
+    let rust_files = |folder: &str| {
+        std::fs::read_dir(root().join(folder))
+            .unwrap_or_else(|e| panic!("{folder}: {e}"))
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|x| x == "rs"))
+            .collect::<Vec<PathBuf>>()
+    };
+    let mut files = rust_files("src/verify/studies");
+    files.extend(rust_files("src/performance"));
     files.push(root().join("src/verify/write.rs"));
-    files.push(root().join("src/performance.rs"));
     files.sort();
     files
 }

@@ -26,6 +26,8 @@ use crate::report::plot::{Chart, Series, SeriesStyle};
 use crate::verify;
 use std::time::Instant;
 
+mod targets;
+
 /// What `gspm performance` produced.
 #[derive(Debug, Clone)]
 pub struct PerformanceReport {
@@ -233,7 +235,9 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
     // 4. the whole shock tube at N = 6400 with both searches
     let tube = measure_tube(quick, &mut summary);
     // 4b. the TNT slab at N = 1000 to 14.4 us (the paper's)
-    let slab_rows = measure_slab(quick, &mut summary);
+    let (slab_rows, slab_per_step) = measure_slab(quick, &mut summary);
+    // 4c. the whole step on one core, for the targets
+    let one_core = measure_one_core(k_big);
     // 5. the verification catalog
     let verify_rows = if verify_catalog {
         measure_verify(quick, &mut summary)?
@@ -251,6 +255,27 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
         r.push("\n## The verification catalog\n\nWall time of `verify::run` (what `gspm verify` does), reports written to a temporary folder:\n\n");
         r.table(&["command", "wall", "target", "gates"], &verify_rows);
     }
+    let measured = targets::Measured {
+        step_per_pair: one_core,
+        tnt_step: slab_per_step,
+        verify_full: summary.get("seconds gspm verify").and_then(|v| v.as_f64()),
+        thread_gain: rates
+            .measured
+            .iter()
+            .map(|(name, [_, _, big_one, big_all], _)| (*name, big_all / big_one))
+            .collect(),
+        big_n: tube_particles(k_big),
+    };
+    r.push(&format!(
+        "\n## Targets\n\nThe throughput targets (`src/performance/targets.rs`), each measured in this run: the whole step from the shock \
+         tube's initial state in a pool of one thread (median of {REPEATS}), the TNT slab's step \
+         from the table above, the catalog's wall time from the table above, and the gain of \
+         the pool ({threads} threads) over one thread in one rate evaluation at the largest N.\n\n"
+    ));
+    r.table(
+        &["measure", "target", "measured", "verdict"],
+        &targets::rows(&measured),
+    );
     r.push(&format!(
         "\nLoad average of the machine (`/proc/loadavg`, 1 minute) at the start and the end of \
          these measurements: {} and {} on {} cores; above about 1 the other work on the machine \
@@ -487,10 +512,13 @@ fn measure_tube(quick: bool, summary: &mut Summary) -> TubeTimes {
 }
 
 /// The paper's TNT slab per scheme: the median wall time of the time loop.
-fn measure_slab(quick: bool, summary: &mut Summary) -> Vec<Vec<String>> {
+fn measure_slab(
+    quick: bool,
+    summary: &mut Summary,
+) -> (Vec<Vec<String>>, Vec<(&'static str, f64)>) {
     let slab = crate::problems::tnt_slab::TntSlab::default();
     let burn = Problem::material(&slab);
-    let mut slab_rows = Vec::new();
+    let (mut slab_rows, mut per_step) = (Vec::new(), Vec::new());
     for scheme in [Scheme::Sph, Scheme::Gspm] {
         let mut walls = Vec::new();
         let (mut steps, mut pairs) = (0, 0);
@@ -516,8 +544,41 @@ fn measure_slab(quick: bool, summary: &mut Summary) -> Vec<Vec<String>> {
             format!("seconds tnt-slab {}", scheme.name()),
             serde_json::json!(wall),
         );
+        per_step.push((scheme.name(), wall / steps.max(1) as f64));
     }
-    slab_rows
+    (slab_rows, per_step)
+}
+
+/// The whole step per pair interaction on one core (a pool of one thread) at N = 400 `k` for
+/// `k` in `MID_K` and `k_big`, SPH and GSPM.
+fn measure_one_core(k_big: usize) -> Vec<(&'static str, Vec<(usize, f64)>)> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("a thread pool");
+    pool.install(|| {
+        [Scheme::Sph, Scheme::Gspm]
+            .into_iter()
+            .map(|scheme| {
+                let points = [MID_K, k_big]
+                    .into_iter()
+                    .map(|k| {
+                        let n = tube_particles(k);
+                        let steps = (3e6 / n as f64).round().clamp(3.0, 200.0) as usize;
+                        let (t, pairs) = seconds_per_step(
+                            k,
+                            Method::paper(scheme),
+                            SearchMethod::Sorted,
+                            steps,
+                            REPEATS,
+                        );
+                        (n, t / pairs.max(1) as f64)
+                    })
+                    .collect();
+                (scheme.name(), points)
+            })
+            .collect()
+    })
 }
 
 /// The wall time of `gspm verify` (full and quick, or only quick).
@@ -539,7 +600,8 @@ fn measure_verify(quick: bool, summary: &mut Summary) -> anyhow::Result<Vec<Vec<
         } else {
             "gspm verify"
         };
-        let target = if q { 15.0 } else { 60.0 };
+        // the full catalog's target is issue 16's; the quick one keeps its own
+        let target = if q { 15.0 } else { targets::VERIFY_FULL };
         verify_rows.push(vec![
             format!("`{name}`"),
             format!("{seconds:.1} s"),
