@@ -199,13 +199,7 @@ impl<'m> Simulation<'m> {
     fn dt(&self) -> f64 {
         match self.time_step {
             TimeStep::Fixed(dt) => dt,
-            TimeStep::Cfl { number, max } => {
-                let s = &self.state;
-                let limit = (0..s.len())
-                    .map(|i| s.h[i] / (s.c[i] + s.v[i].abs()))
-                    .fold(f64::INFINITY, f64::min);
-                (number * limit).min(max)
-            }
+            TimeStep::Cfl { number, max } => courant_step(&self.state, number, max),
         }
     }
 
@@ -364,6 +358,15 @@ impl<'m> Simulation<'m> {
 /// Relative tolerance within which a time counts as reached: the sum of `n` equal steps may
 /// fall short of `n dt` by a few units of the last place.
 pub const REACHED: f64 = 1e-12;
+
+/// The Courant-limited step of `state`: `number min_i h_i / (c_i + |v_i|)`, never above `max`
+/// ([`TimeStep::Cfl`]).
+pub fn courant_step(state: &Particles, number: f64, max: f64) -> f64 {
+    let limit = (0..state.len())
+        .map(|i| state.h[i] / (state.c[i] + state.v[i].abs()))
+        .fold(f64::INFINITY, f64::min);
+    (number * limit).min(max)
+}
 
 /// Whether `time` has reached `t` (to [`REACHED`] relative).
 pub fn reached(time: f64, t: f64) -> bool {

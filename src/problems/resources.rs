@@ -16,9 +16,12 @@
 //! issue 12.
 //!
 //! **Steps.** `ceil(t_end / dt)` above [`MAX_STEPS`] is refused with the count unless the
-//! request raises the cap with `--max-steps`.
+//! request raises the cap with `--max-steps`. Under a Courant step (`--cfl`) `dt` is the first
+//! step, from the initial state.
 
 use super::problem::Problem;
+use crate::integrator::{TimeStep, courant_step};
+use crate::material::Material;
 use crate::run::request::{InputError, RunRequest, out_of_range};
 
 /// Bytes per particle (state, integrator copies, rates, CSV text).
@@ -88,15 +91,15 @@ pub fn available_memory() -> Option<f64> {
 
 /// Refuse `problem` if its step count or its memory estimate is beyond bounds.
 pub fn check(problem: &impl Problem, req: &RunRequest) -> Result<(), InputError> {
-    let steps = (problem.t_end() / problem.dt()).ceil();
+    let (dt, which) = first_step(problem);
+    let steps = (problem.t_end() / dt).ceil();
     let cap = req.max_steps.map_or(MAX_STEPS, |m| m as f64);
     if steps > cap {
         return Err(out_of_range(
-            "the step count t_end / dt",
+            &format!("the step count t_end / {which}"),
             format!(
-                "{steps:e} (t_end = {:e} s, dt = {:e} s)",
-                problem.t_end(),
-                problem.dt()
+                "{steps:e} (t_end = {:e} s, {which} = {dt:e} s)",
+                problem.t_end()
             ),
             &format!("at most {cap:e} steps; raise the cap with --max-steps if this is meant"),
         ));
@@ -121,6 +124,20 @@ pub fn check(problem: &impl Problem, req: &RunRequest) -> Result<(), InputError>
         ));
     }
     Ok(())
+}
+
+/// The step the count is estimated with, and its name: the fixed `dt`, or under a Courant
+/// step the first one, from the initial state (`dt0`; the flow may shorten later steps, so the
+/// count is then a lower bound).
+fn first_step(problem: &impl Problem) -> (f64, &'static str) {
+    match problem.time_step() {
+        TimeStep::Fixed(dt) => (dt, "dt"),
+        TimeStep::Cfl { number, max } => {
+            let mut state = problem.particles();
+            problem.material().update(0.0, &mut state);
+            (courant_step(&state, number, max), "dt0")
+        }
+    }
 }
 
 #[cfg(test)]

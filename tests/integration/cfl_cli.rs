@@ -86,3 +86,18 @@ fn the_adaptive_step_lands_snapshots_and_counts_its_steps() {
     assert_eq!(j["outcome"]["status"], "ok", "{j}");
     assert_eq!(j["t_end"], 0.2);
 }
+
+/// The step cap counts the Courant steps, not the fixed step's: at C = 0.01 the paper's tube
+/// takes over a thousand steps (the fixed step would take 40), so a cap of 100 refuses it.
+#[test]
+fn the_step_cap_counts_courant_steps() {
+    let s = Scratch::new("cfl-cap");
+    let (code, err) = run(&s, &["shock-tube", "--cfl", "0.01", "--max-steps", "100"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("t_end / dt0"), "{err}");
+    assert!(!s.path().join("out").exists(), "wrote output");
+    // the same cap lets the fixed step's 40 through
+    let fixed = Scratch::new("cfl-cap-fixed");
+    let (code, err) = run(&fixed, &["shock-tube", "--max-steps", "100"]);
+    assert_eq!(code, Some(0), "{err}");
+}
