@@ -58,6 +58,12 @@ for tool in git gfortran make python3 /usr/bin/time; do
     command -v "$tool" >/dev/null || fail "$tool is needed and not found"
 done
 K=$((N / 400))
+# which gspm: the binary's SHA-256 and time, and the commit of the checkout it was built in
+GSPM_ID="sha256 $(sha256sum "$GSPM" | cut -c1-16), built $(date -u -r "$GSPM" '+%F %T UTC')"
+if top=$(git -C "$(dirname "$GSPM")" rev-parse --show-toplevel 2>/dev/null); then
+    dirty=$(git -C "$top" status --porcelain --untracked-files=no | grep -q . && echo ', tree modified' || true)
+    GSPM_ID="$GSPM_ID, checkout $top at $(git -C "$top" log -1 --format='%h, %cd' --date=format:'%F %T')$dirty"
+fi
 if [ -z "$WORK" ]; then WORK=$(mktemp -d /tmp/fortran-comparison.XXXXXX); fi
 mkdir -p "$WORK"
 WORK=$(cd "$WORK" && pwd)
@@ -222,6 +228,7 @@ EOF
     echo "machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) cores"
     echo "fortran: $PIN, gfortran $(gfortran -dumpfullversion) $FCFLAGS, nnps = 2, maxngx = maxn = $N, nppg = 1"
     echo "gspm:    $GSPM ($("$GSPM" --version 2>/dev/null || echo version unknown)), RAYON_NUM_THREADS=${RAYON_NUM_THREADS:-unset}"
+    echo "         $GSPM_ID"
     echo "fortran CPU (user+sys) s: ${F_CPU[*]} -> median $FC_MED; wall s: ${F_WALL[*]} -> median $FW_MED"
     echo "gspm    CPU (user+sys) s: ${G_CPU[*]} -> median $GC_MED; wall s: ${G_WALL[*]} -> median $GW_MED"
     echo "gspm    summary.json wall_seconds: ${G_OWN[*]} -> median $GO_MED"
