@@ -163,8 +163,8 @@ count() { # count NAME COMMAND...: executed user-space instructions of COMMAND
     elif command -v valgrind > /dev/null; then
         valgrind --tool=cachegrind --cache-sim=no --cachegrind-out-file=/dev/null \
             --log-file="$WORK/$name.cachegrind" "$@" > /dev/null 2>&1
-        awk '/I *refs:/ {gsub(",", "", $4); print $4 " (valgrind --tool=cachegrind, I refs;' \
-            'perf stat: instructions not supported here)"}' "$WORK/$name.cachegrind"
+        echo "$(awk '/I *refs:/ {gsub(",", "", $4); print $4}' "$WORK/$name.cachegrind")" \
+            "(valgrind --tool=cachegrind, I refs; perf stat: instructions not supported here)"
     else
         echo "not counted (no perf counters, no valgrind)"
     fi
