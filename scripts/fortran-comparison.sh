@@ -73,8 +73,10 @@ echo "working directory: $WORK"
 # ---- 1. fetch: only Makefile and source/ (the repository's movie gif is not needed) --------
 SRC=$WORK/LiuBook_SPH3D
 rm -rf "$SRC"
-git clone --quiet --no-checkout "$SOURCE" "$SRC"
-git -C "$SRC" checkout --quiet "$PIN" -- Makefile source
+git clone --quiet --no-checkout "$SOURCE" "$SRC" \
+    || { echo "fortran-comparison: cannot clone $SOURCE (offline? try --source DIR)" >&2; exit 1; }
+git -C "$SRC" checkout --quiet "$PIN" -- Makefile source \
+    || { echo "fortran-comparison: $SOURCE has no commit $PIN" >&2; exit 1; }
 
 # ---- 2. edit the fetched copy ------------------------------------------------------------
 # edit FILE SED-SCRIPT NEW-TEXT: apply the sed script, then insist that NEW-TEXT is there, so
