@@ -97,7 +97,15 @@ pub fn peak_memory_bytes() -> Option<u64> {
     Some(kb * 1024)
 }
 
-/// The 1-minute load average of the machine.
+/// The window (minutes) of the load average `/proc/loadavg` gives first, which
+/// [`load_average`] reads.
+const LOAD_AVERAGE_MINUTES: u32 = 1;
+
+/// The load above which other work on the machine takes time from a single-threaded
+/// measurement: one busy core besides it.
+const BUSY_LOAD: f64 = 1.0;
+
+/// The [`LOAD_AVERAGE_MINUTES`]-minute load average of the machine.
 fn load_average() -> Option<f64> {
     std::fs::read_to_string("/proc/loadavg")
         .ok()?
@@ -252,8 +260,8 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
         r.table(&["command", "wall", "target", "gates"], &verify_rows);
     }
     r.push(&format!(
-        "\nLoad average of the machine (`/proc/loadavg`, 1 minute) at the start and the end of \
-         these measurements: {} and {} on {} cores; above about 1 the other work on the machine \
+        "\nLoad average of the machine (`/proc/loadavg`, {LOAD_AVERAGE_MINUTES} minute) at the start and the end of \
+         these measurements: {} and {} on {} cores; above about {BUSY_LOAD} the other work on the machine \
          takes time from them.\n",
         load_at_start.map_or("?".into(), |l| format!("{l:.2}")),
         load_average().map_or("?".into(), |l| format!("{l:.2}")),

@@ -17,7 +17,7 @@ use std::path::Path;
 /// Exit code for bad input.
 pub const EXIT_BAD_INPUT: i32 = 2;
 /// Exit code for a failed gate or simulation.
-pub const EXIT_FAILED: i32 = 1;
+pub const EXIT_FAILED: i32 = gspm::verify::EXIT_GATE_FAILED;
 
 /// An error that maps to exit code 2.
 #[derive(Debug, thiserror::Error)]

@@ -17,6 +17,13 @@
 
 use crate::particles::Particles;
 
+/// The range `[lo, hi)` of each particle's random offset `u_i`, in units of its smaller gap.
+pub const OFFSET_RANGE: (f64, f64) = (-0.5, 0.5);
+
+/// Disorder fractions lie in `[0, MAX_FRACTION)`: below it two neighbours, each moving by less
+/// than half the gap between them, keep their order.
+pub const MAX_FRACTION: f64 = 1.0;
+
 /// SplitMix64 (Steele, Lea & Flood 2014): a tiny, well-mixed, portable generator.
 #[derive(Debug, Clone)]
 pub struct SplitMix64(u64);
@@ -70,7 +77,7 @@ pub fn line_shares(x: &[f64]) -> Vec<f64> {
 /// documentation); masses, velocities and specific energies kept, densities rescaled by the
 /// change of each particle's share of the line.
 pub fn jitter(initial: &Particles, fraction: f64, seed: u64) -> Result<Particles, DisorderError> {
-    if !(0.0..1.0).contains(&fraction) {
+    if !(0.0..MAX_FRACTION).contains(&fraction) {
         return Err(DisorderError::Fraction(fraction));
     }
     let n = initial.len();
@@ -99,7 +106,7 @@ pub fn jitter(initial: &Particles, fraction: f64, seed: u64) -> Result<Particles
         } else {
             f64::INFINITY
         };
-        let u = rng.next_f64() - 0.5;
+        let u = OFFSET_RANGE.0 + (OFFSET_RANGE.1 - OFFSET_RANGE.0) * rng.next_f64();
         out.x[i] = x[i] + fraction * left.min(right) * u;
     }
     let before = line_shares(x);

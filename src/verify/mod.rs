@@ -17,6 +17,10 @@ use std::path::Path;
 use std::time::Instant;
 use studies::{Loaded, StudyError, StudyResult};
 
+/// The exit code of `gspm verify` when a gate fails (the command line's code for a failed
+/// gate or simulation).
+pub const EXIT_GATE_FAILED: i32 = 1;
+
 /// One evaluated gate or claim.
 #[derive(Debug, Clone, Serialize)]
 pub struct CheckResult {

@@ -3,7 +3,7 @@
 
 use super::catalog::StudyFile;
 use super::studies::StudyResult;
-use super::{BadCatalog, Catalog, CheckResult, Verdict, VerifyOutcome, evaluate};
+use super::{BadCatalog, Catalog, CheckResult, EXIT_GATE_FAILED, Verdict, VerifyOutcome, evaluate};
 use crate::report::table;
 use crate::run::owned_dir::OwnedDir;
 use std::path::Path;
@@ -55,7 +55,9 @@ fn study_report(
         p.version
     ));
     md.push_str(&result.markdown);
-    md.push_str("\n## Gates\n\nA gate failing makes `gspm verify` exit 1.\n\n");
+    md.push_str(&format!(
+        "\n## Gates\n\nA gate failing makes `gspm verify` exit {EXIT_GATE_FAILED}.\n\n"
+    ));
     md.push_str(&checks_table(gates));
     if !claims.is_empty() {
         md.push_str("\n## Claims of the paper\n\nReported as found; a claim that does not hold is a result, not a defect of the harness. A claim on a metric with a 95 % interval holds only if the whole interval satisfies it; an interval that straddles the limit is *not established*.\n\n");

@@ -4,26 +4,23 @@
 //! `verify`'s report writer, `performance`) and the reasons of the catalog. In a literal the
 //! `{...}` placeholders (values formatted from metrics and parameters) are removed, then a
 //! number counts as *typed in* unless it is a citation (`eq. (23)`, `eqs 15-23`,
-//! `figures 12-13`, `section 5.3`, `chapter 4`, `tests 1-4`), notation (a digit joined to a
-//! name: `L1`, `x^2`, `2h`, `p_cj/2`, `toro-5`, `O(dt^2)`), or the confidence level `95 %` of
-//! `src/measure/order.rs`. In a reason, a check's own limit (or the limit in percent) may also
+//! `figures 12-13`, `Table 4.3`, `section 5.3`, `chapter 4`, `tests 1-4`, `tests 3 and 4`),
+//! notation (a digit joined to a name: `L1`, `x^2`, `2h`, `p_cj/2`, `1/k`, `toro-5`,
+//! `O(dt^2)`), or the confidence level `95 %` of `src/measure/order.rs`. In a reason, a check's own limit (or the limit in percent) may also
 //! be quoted; anything measured is quoted as `{metric}`.
 //!
 //! The conclusions (the functions that write a report's reading: `reading*`, `findings`,
-//! `stability_caveat`, `limits_text`) and the reasons must have none; the count in the rest
-//! of the prose (set-up descriptions of the scenes) may only fall.
+//! `stability_caveat`, `limits_text`) and the reasons must have none, and so must the rest of
+//! the prose (the set-up descriptions of the scenes: 185 typed-in numbers when this test was
+//! written, 145 after the performance report was built from its constants, none since the
+//! set-up descriptions are formatted from the scenes' and the code's values).
 
 use std::path::{Path, PathBuf};
 
-/// Typed-in numbers left in set-up prose outside the conclusions (185 when this test was
-/// written, 145 after the performance report was built from its constants):
-/// it may only fall.
-const SETUP_PROSE_BASELINE: usize = 145;
-
 /// The words after which a number is a citation.
-const CITING: [&str; 13] = [
-    "eq.", "eq", "eqs", "eqs.", "figure", "figures", "section", "sections", "chapter", "test",
-    "tests", "toro", "commit",
+const CITING: [&str; 15] = [
+    "eq.", "eq", "eqs", "eqs.", "figure", "figures", "table", "tables", "section", "sections",
+    "chapter", "test", "tests", "toro", "commit",
 ];
 
 fn root() -> PathBuf {
@@ -110,6 +107,8 @@ fn typed_numbers(text: &str) -> Vec<String> {
     let mut found = Vec::new();
     let mut i = 0;
     let mut citing = false;
+    // whether a citation was running when the current word began (`tests 3 and 4`)
+    let mut cited_before_word = false;
     let mut word = String::new();
     while i < chars.len() {
         let c = chars[i];
@@ -136,18 +135,25 @@ fn typed_numbers(text: &str) -> Vec<String> {
             let joined_before = before.is_some_and(|b| b.is_alphanumeric() || "_^/".contains(b))
                 || (before == Some('-') && before2.is_some_and(char::is_alphabetic))
                 || (before == Some('(') && before2.is_some_and(|b| b.is_alphabetic() || b == '^'));
-            let joined_after = after.is_some_and(|a| a.is_alphabetic() || a == '_');
+            // a reciprocal of a name, `1/k`, is notation like `p_cj/2`
+            let reciprocal = chars[start..i] == ['1']
+                && after == Some('/')
+                && chars.get(i + 1).is_some_and(|c| c.is_alphabetic());
+            let joined_after = after.is_some_and(|a| a.is_alphabetic() || a == '_') || reciprocal;
             if !(citing || joined_before || joined_after) {
                 found.push(chars[start..i].iter().collect());
             }
             word.clear();
             continue;
         }
+        if c.is_alphabetic() && word.is_empty() {
+            cited_before_word = citing;
+        }
         if c.is_alphabetic() || c == '.' && !word.is_empty() {
             word.push(c.to_ascii_lowercase());
         } else if c.is_whitespace() || c == '(' {
             if !word.is_empty() {
-                citing = CITING.contains(&word.as_str());
+                citing = CITING.contains(&word.as_str()) || (cited_before_word && word == "and");
                 word.clear();
             }
         } else if !(c == '-' || c == ',' || c == ')' || c == '&') {
@@ -267,10 +273,11 @@ fn reason_hits() -> Vec<(String, String, String)> {
 #[test]
 fn the_scanner_tells_typed_numbers_from_citations_and_notation() {
     let text = "eq. (23) and eqs 15-23, figures 12-13, L1(p) at x^2 = 2h, toro-5, O(dt^2), 95 % CI: \
-                measured 3e-4, ratio 0.145 at {} us; p_cj/2";
+                measured 3e-4, ratio 0.145 at {} us; p_cj/2, his Table 4.3, scaled by 1/k, dt = 1000/N, \
+                F = 1/6, tests 3 and 4, eqs (21) and (23); 5 particles";
     assert_eq!(
         typed_numbers(&without_placeholders(text)),
-        vec!["3e-4", "0.145"]
+        vec!["3e-4", "0.145", "1000", "1", "5"]
     );
     let lits = literals("fn reading() { let a = '\"'; f(\"x = 1.5 \\\n   dx {}\", b) }");
     assert_eq!(
@@ -301,20 +308,15 @@ fn no_number_is_typed_into_a_conclusion_or_a_reason() {
 }
 
 #[test]
-fn typed_numbers_in_setup_prose_only_fall() {
+fn no_number_is_typed_into_set_up_prose() {
     let rest: Vec<String> = prose_hits()
         .into_iter()
         .filter(|h| !h.1)
-        .map(|h| format!("{}: {}", h.0, h.2))
+        .map(|h| format!("{}: {} in {:?}", h.0, h.2, h.3))
         .collect();
-    eprintln!(
-        "typed-in numbers in set-up prose: {} (baseline {SETUP_PROSE_BASELINE})",
-        rest.len()
-    );
     assert!(
-        rest.len() <= SETUP_PROSE_BASELINE,
-        "{} typed-in numbers in set-up prose, more than the {SETUP_PROSE_BASELINE} left when \
-         this test was written:\n{}",
+        rest.is_empty(),
+        "{} typed-in numbers in set-up prose (format them from the value the code uses):\n{}",
         rest.len(),
         rest.join("\n")
     );

@@ -20,6 +20,8 @@ use crate::methods::operators::{Estimate, VanishingDenominator, estimate};
 use crate::neighbors::{NeighborSearch, PairList, SearchMethod};
 use serde::{Deserialize, Serialize};
 
+/// The interval `[a, b]` the particles fill.
+pub const DOMAIN: (f64, f64) = (-1.0, 1.0);
 /// Position of the jump in eq. (24).
 pub const JUMP: f64 = 0.5;
 /// The default number of particles (the paper's `dx = 0.05`).
@@ -123,9 +125,9 @@ pub struct FunctionErrors {
 }
 
 impl FunctionScene {
-    /// Particle spacing `2 / N`.
+    /// Particle spacing `(b - a) / N` on [`DOMAIN`] (`2 / N`).
     pub fn dx(&self) -> f64 {
-        2.0 / self.particles as f64
+        (DOMAIN.1 - DOMAIN.0) / self.particles as f64
     }
 
     /// Estimate the field with `scheme`.
@@ -133,7 +135,7 @@ impl FunctionScene {
         let n = self.particles;
         let dx = self.dx();
         let h = self.h_ratio * dx;
-        let x: Vec<f64> = (0..n).map(|k| -1.0 + (k as f64 + 0.5) * dx).collect();
+        let x: Vec<f64> = (0..n).map(|k| DOMAIN.0 + (k as f64 + 0.5) * dx).collect();
         let volume = vec![dx; n];
         let hs = vec![h; n];
         let f: Vec<f64> = x.iter().map(|&x| self.field.value(x)).collect();

@@ -11,6 +11,9 @@ use crate::methods::Rates;
 use crate::particles::Particles;
 use reference::Manufactured;
 
+/// The labels `[a, b)` of the interior particles (ghosts lie outside).
+pub const DOMAIN: (f64, f64) = (0.0, 1.0);
+
 /// The scene at one resolution.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ManufacturedScene {
@@ -44,7 +47,7 @@ impl ManufacturedScene {
             .sqrt()
             * 1.2
             + 0.1;
-        let dx = 1.0 / n as f64;
+        let dx = (DOMAIN.1 - DOMAIN.0) / n as f64;
         let steps = (t_end / (cfl * dx / c_max)).ceil();
         Self {
             solution,
@@ -57,7 +60,7 @@ impl ManufacturedScene {
 
     /// Particle spacing of the labels.
     pub fn dx(&self) -> f64 {
-        1.0 / self.n as f64
+        (DOMAIN.1 - DOMAIN.0) / self.n as f64
     }
 
     /// Initial particles (interior and ghosts) and the forcing that drives them.
@@ -66,9 +69,12 @@ impl ManufacturedScene {
         // ghosts must give every interior particle, and every ghost it sees, a full support
         let ghosts = ((4.0 * self.h + 4.0 * self.solution.a) / dx).ceil() as i64 + 1;
         let labels: Vec<f64> = (-ghosts..self.n as i64 + ghosts)
-            .map(|k| (k as f64 + 0.5) * dx)
+            .map(|k| DOMAIN.0 + (k as f64 + 0.5) * dx)
             .collect();
-        let ghost: Vec<bool> = labels.iter().map(|&l| !(0.0..1.0).contains(&l)).collect();
+        let ghost: Vec<bool> = labels
+            .iter()
+            .map(|&l| !(DOMAIN.0..DOMAIN.1).contains(&l))
+            .collect();
         let mut s = Particles::zeros(labels.len());
         for (i, &label) in labels.iter().enumerate() {
             let exact = self.solution.state(label, 0.0);

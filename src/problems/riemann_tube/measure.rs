@@ -73,6 +73,13 @@ fn particle_quantity(s: &Particles, i: usize, name: &str) -> f64 {
 /// The quantities measured, in report order.
 pub const QUANTITIES: [&str; 4] = ["rho", "v", "p", "e"];
 
+/// The total-variation excess of rho, [`ShockMetrics::tv_excess_rho`], as the reports write it.
+pub const TV_EXCESS_RHO: &str = "TV(rho)/TV(rho_exact) - 1";
+
+/// The fractions of the contact's density jump between which the contact smearing width is
+/// measured (10 % and 90 %).
+pub const CONTACT_LEVELS: (f64, f64) = (0.1, 0.9);
+
 /// Measure `state` at time `t` against `sol` inside `window`.
 pub fn measure(
     state: &Particles,
@@ -209,7 +216,7 @@ fn contact_width(
     let x_contact = x0 + sol.u_star() * t;
     let left_edge = x0 + sol.left_wave().tail() * t;
     let right_edge = x0 + sol.right_wave().tail() * t;
-    let (lo_level, hi_level) = (rl + 0.1 * jump, rl + 0.9 * jump);
+    let (lo_level, hi_level) = (rl + CONTACT_LEVELS.0 * jump, rl + CONTACT_LEVELS.1 * jump);
     let between = |r: f64| (r - lo_level) * (r - hi_level) < 0.0;
     let xs: Vec<f64> = order
         .iter()

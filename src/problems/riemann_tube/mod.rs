@@ -23,8 +23,32 @@ use crate::eos::IdealGas;
 use crate::particles::Particles;
 use crate::riemann::exact::{GasState, RiemannError, RiemannSolution, solve};
 
+/// Particles of the paper's layout left of the diaphragm at `k = 1`.
+pub const PAPER_LEFT_PARTICLES: usize = 320;
+/// Particles of the paper's layout right of the diaphragm at `k = 1`.
+pub const PAPER_RIGHT_PARTICLES: usize = 80;
 /// Number of particles of the paper's layout at `k = 1`.
-pub const PAPER_PARTICLES: usize = 400;
+pub const PAPER_PARTICLES: usize = PAPER_LEFT_PARTICLES + PAPER_RIGHT_PARTICLES;
+/// The paper's spacings `(left, right)` at `k = 1` (the 4:1 split; equal masses for its states).
+pub const PAPER_SPACING: (f64, f64) = (0.001875, 0.0075);
+/// The paper's layout split `left:right` in lowest terms (`4:1`): the particle counts of the
+/// two halves, which are as long as each other, so it is also the spacing ratio.
+pub fn paper_split_text() -> String {
+    let gcd = |mut a: usize, mut b: usize| {
+        while b != 0 {
+            (a, b) = (b, a % b);
+        }
+        a
+    };
+    let g = gcd(PAPER_LEFT_PARTICLES, PAPER_RIGHT_PARTICLES);
+    format!("{}:{}", PAPER_LEFT_PARTICLES / g, PAPER_RIGHT_PARTICLES / g)
+}
+/// `h / dx` of Toro's tests on evenly spaced particles.
+pub const TORO_H_RATIO: f64 = 1.5;
+/// The book's fixed smoothing length at `k = 1`.
+pub const PAPER_H: f64 = 0.015;
+/// The book's time step at `k = 1`.
+pub const PAPER_DT: f64 = 0.005;
 
 /// How particles are laid out.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -91,8 +115,8 @@ impl RiemannScene {
             x0: 0.0,
             domain: (-0.6, 0.6),
             layout: Layout::PaperUneven { k },
-            h: 0.015 / kf,
-            dt: 0.005 / kf,
+            h: PAPER_H / kf,
+            dt: PAPER_DT / kf,
             t_end: 0.2,
             cfl: None,
         }
@@ -125,7 +149,7 @@ impl RiemannScene {
         };
         let x0 = 0.5;
         let dx = 1.0 / per_unit as f64;
-        let h = 1.5 * dx;
+        let h = TORO_H_RATIO * dx;
         let solution = solve(left, right).ok()?;
         let (lo, hi) = solution.extreme_speeds();
         let left_reach = (left.u + left.sound_speed()).max(0.0) * t_end + 4.0 * h;
@@ -170,6 +194,15 @@ impl RiemannScene {
         }
     }
 
+    /// Particles of the paper's uneven layout left of the diaphragm (`320 k`; 0 for an
+    /// even layout).
+    pub fn left_particles(&self) -> usize {
+        match self.layout {
+            Layout::PaperUneven { k } => PAPER_LEFT_PARTICLES * k,
+            Layout::Even { .. } => 0,
+        }
+    }
+
     /// Initial particles (`p`, `c` are filled by the integrator from the material).
     pub fn particles(&self) -> Particles {
         let gas = self.gas();
@@ -177,15 +210,16 @@ impl RiemannScene {
         match self.layout {
             Layout::PaperUneven { k } => {
                 let kf = k as f64;
-                let (dx_left, dx_right) = (0.001875 / kf, 0.0075 / kf);
+                let (dx_left, dx_right) = (PAPER_SPACING.0 / kf, PAPER_SPACING.1 / kf);
+                let left = self.left_particles();
                 // m = rho dx on each side: the paper's equal masses 0.75/400 for its states
-                for i in 0..320 * k {
+                for i in 0..left {
                     s.x[i] = -0.6 + i as f64 * dx_left;
                     s.m[i] = self.left.rho * dx_left;
                 }
-                for i in 0..80 * k {
-                    s.x[320 * k + i] = (i + 1) as f64 * dx_right;
-                    s.m[320 * k + i] = self.right.rho * dx_right;
+                for i in 0..PAPER_RIGHT_PARTICLES * k {
+                    s.x[left + i] = (i + 1) as f64 * dx_right;
+                    s.m[left + i] = self.right.rho * dx_right;
                 }
             }
             Layout::Even { n } => {

@@ -31,6 +31,16 @@ use crate::problems::tnt_slab::reference::{
 use serde::Serialize;
 use std::collections::BTreeMap;
 
+/// The plateau is measured over `|x - x_d| <= PLATEAU_FRACTION c_plateau t`, inside the
+/// quiescent region `|x - x_d| < c_plateau t`.
+pub const PLATEAU_FRACTION: f64 = 0.8;
+
+/// The flat top runs from the peak inward while `p` stays above this fraction of the peak.
+pub const FLAT_TOP_LEVEL: f64 = 0.97;
+
+/// The ends' band of the energy sources: particles within `END_BAND_H0 h0` of an end.
+pub const END_BAND_H0: f64 = 4.0;
+
 /// Largest value of each field over the particles.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Peaks {
@@ -205,7 +215,7 @@ pub fn measure(
         .then(|| front_errors.iter().sum::<f64>() / front_errors.len() as f64);
     let (rho_p, p_p, c_p, _) = reference.plateau();
     let core: Vec<usize> = (0..n)
-        .filter(|&i| (state.x[i] - xd).abs() <= 0.8 * c_p * t && clear(i))
+        .filter(|&i| (state.x[i] - xd).abs() <= PLATEAU_FRACTION * c_p * t && clear(i))
         .collect();
     let plateau = (core.len() >= 3).then(|| {
         let vol: f64 = core.iter().map(|&i| volume[i]).sum();
@@ -256,7 +266,7 @@ fn flat_top(state: &Particles, xd: f64, d: f64) -> Option<FlatTop> {
         .iter()
         .enumerate()
         .max_by(|a, b| state.p[*a.1].total_cmp(&state.p[*b.1]))?;
-    let level = 0.97 * state.p[i_peak];
+    let level = FLAT_TOP_LEVEL * state.p[i_peak];
     let mut k_end = k_peak;
     while k_end > 0 && state.p[right[k_end - 1]] >= level {
         k_end -= 1;
@@ -278,7 +288,7 @@ fn flat_top(state: &Particles, xd: f64, d: f64) -> Option<FlatTop> {
 /// The same flat-top width for the exact profile at `t`: from the front inward to where the
 /// Taylor wave falls below 97 % of the C-J pressure.
 pub fn exact_flat_top_width(reference: &DetonationReference, t: f64) -> f64 {
-    let level = 0.97 * reference.cj().p;
+    let level = FLAT_TOP_LEVEL * reference.cj().p;
     let front = reference.front_position(t);
     let (mut lo, mut hi) = (reference.fan_tail_speed() * t, front);
     for _ in 0..100 {
@@ -527,7 +537,7 @@ pub fn energy_sources(
     let xd = scene.detonation_point;
     let cut = scene.detonation_speed * t - scene.front_band();
     let (a, b) = scene.domain;
-    let near_end = |x: f64| x - a < 4.0 * scene.h0 || b - x < 4.0 * scene.h0;
+    let near_end = |x: f64| x - a < END_BAND_H0 * scene.h0 || b - x < END_BAND_H0 * scene.h0;
     let mut out = EnergySources {
         time: t,
         total: 0.0,

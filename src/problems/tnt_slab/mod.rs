@@ -47,6 +47,23 @@ pub const PAPER_PARTICLES: usize = 1000;
 /// The paper's step at [`PAPER_PARTICLES`] (s).
 pub const PAPER_DT: f64 = 1e-9;
 
+/// The burn ramp's width in cells: the 1.5 cells of Wilkins' lighting-time burn as hydrocodes
+/// use it (`w = 1.5 dx`).
+pub const WILKINS_BURN_CELLS: f64 = 1.5;
+
+/// The initial smoothing length in cells, `h0 = 1.5 dx` (the paper's).
+pub const H0_CELLS: f64 = 1.5;
+
+/// The band behind each front kept out of the "behind the front" comparison, in `h0`: two
+/// kernel supports, `4 h0`.
+pub const FRONT_BAND_H0: f64 = 4.0;
+
+/// The programmed burn's ramp ([`ProgrammedBurn`]) as the reports write it.
+pub const BURN_RAMP: &str = "F_i = clamp((D t - |X_i - x_d|)/w + 1/2, 0, 1)";
+
+/// The paper's detonation energy per initial volume as it prints it (GJ/m^3): `rho0 e0`.
+pub const PAPER_E0_PER_VOLUME_GJ: f64 = 6.9927;
+
 /// Fewest particles accepted: each half of the slab must hold at least 20. The front is spread
 /// over about two kernel supports (`4 h0 = 6 dx`), the comparison region keeps one more such
 /// band clear of it, and the plateau and the Taylor wave need particles of their own; with
@@ -136,8 +153,8 @@ impl TntSlab {
             detonation_point: 0.0,
             domain,
             particles: n,
-            h0: 1.5 * dx,
-            burn_width: 1.5 * dx,
+            h0: H0_CELLS * dx,
+            burn_width: WILKINS_BURN_CELLS * dx,
             burn_sound_speed: BurnSoundSpeed::Frozen,
             burn_model: BurnModel::Programmed,
             dt: PAPER_DT * (PAPER_PARTICLES as f64 / n.max(1) as f64),
@@ -275,7 +292,7 @@ impl TntSlab {
     /// Width of the band behind each front kept out of the "behind the front" comparison:
     /// two kernel supports, `4 h0`, over which the front is smeared.
     pub fn front_band(&self) -> f64 {
-        4.0 * self.h0
+        FRONT_BAND_H0 * self.h0
     }
 
     /// Whether a particle at `x` (current position) is free of the ends' influence at `t`

@@ -143,14 +143,24 @@ pub fn hugoniot_energy(jwl: &Jwl, e0: f64, rho: f64, p: f64) -> f64 {
 /// CJ pressure of the "gamma = 3" estimate, `rho0 D^2 / 4` (Pa); 19.57 GPa for TNT with
 /// `D = 6930` m/s. For the report only: the reference itself uses [`chapman_jouguet`].
 pub fn gamma3_cj_pressure(rho0: f64, d: f64) -> f64 {
-    0.25 * rho0 * d * d
+    rho0 * d * d / (ESTIMATE_GAMMA + 1.0)
 }
 
 /// CJ density of the "gamma = 3" estimate, `4 rho0 / 3` (kg/m^3); 2173 kg/m^3 for TNT.
 /// For the report only: the reference itself uses [`chapman_jouguet`].
 pub fn gamma3_cj_density(rho0: f64) -> f64 {
-    4.0 * rho0 / 3.0
+    (ESTIMATE_GAMMA + 1.0) * rho0 / ESTIMATE_GAMMA
 }
+
+/// The polytropic exponent of the "gamma = 3" estimates, `p_cj = rho0 D^2 / (gamma + 1)` and
+/// `rho_cj = (gamma + 1) rho0 / gamma`.
+pub const ESTIMATE_GAMMA: f64 = 3.0;
+
+/// The paper's C-J pressure (GPa), its gamma = 3 estimate.
+pub const PAPER_P_CJ_GPA: f64 = 19.57;
+
+/// The paper's C-J density (kg/m^3), its gamma = 3 estimate.
+pub const PAPER_RHO_CJ: f64 = 2173.0;
 
 /// State on the Hugoniot at relative volume `v` (`V < 1`), with the Rayleigh-line speed.
 #[derive(Debug, Clone, Copy)]

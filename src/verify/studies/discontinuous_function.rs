@@ -5,7 +5,7 @@
 use super::{StudyError, StudyResult};
 use crate::methods::Scheme;
 use crate::problems::discontinuous_function::{
-    Field, FunctionErrors, FunctionResult, FunctionScene, JUMP,
+    DOMAIN, Field, FunctionErrors, FunctionResult, FunctionScene, JUMP,
 };
 use crate::report::plot::{Chart, Series, SeriesStyle};
 use crate::report::{OrderCells, Report, round6, sci};
@@ -56,6 +56,11 @@ fn errors(scene: &FunctionScene, scheme: Scheme) -> Option<FunctionErrors> {
     scene.run(scheme).ok().map(|r| r.errors(scene.field))
 }
 
+/// The scene's interval as the prose writes it, `[a, b]`.
+fn domain_text() -> String {
+    format!("[{}, {}]", DOMAIN.0, DOMAIN.1)
+}
+
 /// Run the study.
 pub fn run(p: &Params, name: &str) -> StudyResult {
     let scene = FunctionScene {
@@ -64,10 +69,10 @@ pub fn run(p: &Params, name: &str) -> StudyResult {
         h_ratio: p.h_ratio,
     };
     let mut r = Report::starting_with(format!(
-        "Eq. (24) sampled by {} particles at the centres of equal cells on [-1, 1] (dx = {}), \
+        "Eq. (24) sampled by {} particles at the centres of equal cells on {domain} (dx = {}), \
          h = {} dx (the paper gives no h for this test; {} dx is the ratio it uses for the TNT \
          scene). Regions: *boundary* = the two particles nearest each end; *jump* = particles \
-         within 2h of x = 0.5; *interior* = the rest. GSPM here is the static reading documented \
+         within 2h of x = {JUMP}; *interior* = the rest. GSPM here is the static reading documented \
          in `src/methods/operators.rs`: interface values and positions of eqs 18-20 without motion; on \
          this uniform layout its derivative is identical to CSPM's.\n\n\
          Reproduce one column: `gspm run discontinuous-function --scheme S --particles {} --h-ratio {} --out DIR`.\n\n",
@@ -76,7 +81,8 @@ pub fn run(p: &Params, name: &str) -> StudyResult {
         p.h_ratio,
         p.h_ratio,
         p.particles,
-        p.h_ratio
+        p.h_ratio,
+        domain = domain_text(),
     ));
     let results = errors_section(&mut r, &scene);
     function_charts(&mut r, name, &results);
@@ -116,7 +122,7 @@ fn errors_section(r: &mut Report, scene: &FunctionScene) -> Vec<(Scheme, Functio
             }
         }
     }
-    r.push("## Errors at 40 particles\n\n");
+    r.push(&format!("## Errors at {} particles\n\n", scene.particles));
     r.table(
         &[
             "scheme",
@@ -244,7 +250,10 @@ fn function_charts(r: &mut Report, name: &str, results: &[(Scheme, FunctionResul
 
 /// The errors' sensitivity to h/dx at the main resolution.
 fn h_sensitivity_section(r: &mut Report, p: &Params, scene: &FunctionScene) {
-    r.push("## Sensitivity to h/dx (40 particles)\n\n");
+    r.push(&format!(
+        "## Sensitivity to h/dx ({} particles)\n\n",
+        scene.particles
+    ));
     let mut rows = Vec::new();
     for &ratio in &p.h_ratios {
         let s = FunctionScene {
@@ -294,10 +303,12 @@ fn h_sensitivity_section(r: &mut Report, p: &Params, scene: &FunctionScene) {
 /// Observed orders of every scheme on the smooth field, overall and in the interior.
 fn smooth_orders_section(r: &mut Report, p: &Params) {
     r.push(&format!(
-        "\n## Observed orders on a smooth field\n\nf = sin(pi x) on [-1, 1], N = {:?}, h = {} dx. Order = least-squares \
+        "\n## Observed orders on a smooth field\n\nf = sin(pi x) on {domain}, N = {:?}, h = {} dx. Order = least-squares \
          slope of log L1 against log dx with its 95 % confidence interval (Student t), and the pairwise orders. \
          *overall* includes the boundary particles; *interior* excludes those within 2h of an end.\n\n",
-        p.refinement, p.h_ratio
+        p.refinement,
+        p.h_ratio,
+        domain = domain_text(),
     ));
     let mut rows = Vec::new();
     for scheme in Scheme::PAPER {

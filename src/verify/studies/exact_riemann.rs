@@ -59,6 +59,24 @@ impl Default for Params {
     }
 }
 
+/// A printed-digit error (in half units of the last printed digit) of at most this rounds to
+/// the printed value: the solver reproduces every printed digit.
+const REPRODUCES_PRINTED: f64 = 1.0;
+
+/// The significant digits of the inputs of Toro's Table 4.1 (test 5's are rounded to them).
+const TORO_INPUT_DIGITS: usize = 6;
+
+/// Test 5's `(p*, u*)` from its rounded inputs, computed independently of this code (see
+/// `verification/exact-riemann.toml` and `src/riemann/exact_tests.rs`).
+const TORO_5_FROM_ROUNDED_INPUTS: (f64, f64) = (1691.647, 8.68977);
+
+/// The random states: `rho` and `p` log-uniform in this range.
+const RANDOM_RHO_P: (f64, f64) = (1e-3, 1e3);
+/// The random states: `u` uniform in this range.
+const RANDOM_U: (f64, f64) = (-10.0, 10.0);
+/// The random states: `gamma` uniform in this range.
+const RANDOM_GAMMA: (f64, f64) = (1.1, 3.0);
+
 /// Half a unit of the last printed digit of `text`.
 fn half_unit(text: &str) -> f64 {
     let decimals = text.split('.').nth(1).map(|d| d.len()).unwrap_or(0);
@@ -138,16 +156,17 @@ fn residuals(sol: &RiemannSolution, l: GasState, r: GasState) -> (f64, f64) {
 
 /// Run the study.
 pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
-    let mut r = Report::starting_with(
+    let mut r = Report::starting_with(format!(
         "The exact Riemann solver (`src/riemann/exact.rs`, Toro chapter 4: Newton iteration on the pressure \
          function, exact sampling, vacuum cases) checked three ways. Reproduce any row with \
          `gspm exact riemann --left RHO,U,P --right RHO,U,P`.\n\n## Toro's tests 1-5 (his Table 4.3)\n\n\
-         Error unit: half a unit of the last digit Toro prints; a value of at most 1 means the solver \
+         Error unit: half a unit of the last digit Toro prints; a value of at most {REPRODUCES_PRINTED} means the solver \
          reproduces every printed digit. Test 5's printed row follows from the unrounded star states of tests 3 \
-         and 4; its inputs in Table 4.1 are rounded to 6 digits, which moves the root in the 6th digit (an \
-         independent computation from the rounded inputs gives p* = 1691.647, u* = 8.68977), so test 5 is \
+         and 4; its inputs in Table 4.1 are rounded to {TORO_INPUT_DIGITS} digits, which moves the root in the {TORO_INPUT_DIGITS}th digit (an \
+         independent computation from the rounded inputs gives p* = {}, u* = {}), so test 5 is \
          judged by its relative error instead.\n\n",
-    );
+        TORO_5_FROM_ROUNDED_INPUTS.0, TORO_5_FROM_ROUNDED_INPUTS.1,
+    ));
     printed_section(&mut r, p)?;
     random_section(&mut r, p)?;
     Ok(r.finish())
@@ -235,10 +254,10 @@ fn random_section(out: &mut Report, p: &Params) -> Result<(), StudyError> {
     let mut vacuum = 0usize;
     for _ in 0..p.random_cases {
         let mut state = || GasState {
-            rho: rng.log_uniform(1e-3, 1e3),
-            u: -10.0 + 20.0 * rng.next_unit(),
-            p: rng.log_uniform(1e-3, 1e3),
-            gamma: 1.1 + 1.9 * rng.next_unit(),
+            rho: rng.log_uniform(RANDOM_RHO_P.0, RANDOM_RHO_P.1),
+            u: RANDOM_U.0 + (RANDOM_U.1 - RANDOM_U.0) * rng.next_unit(),
+            p: rng.log_uniform(RANDOM_RHO_P.0, RANDOM_RHO_P.1),
+            gamma: RANDOM_GAMMA.0 + (RANDOM_GAMMA.1 - RANDOM_GAMMA.0) * rng.next_unit(),
         };
         let (l, r) = (state(), state());
         let random = |source| StudyError::Riemann {
@@ -263,10 +282,18 @@ fn random_section(out: &mut Report, p: &Params) -> Result<(), StudyError> {
     out.metric("random.isentropic_max", isen_max);
     out.metric("random.mirror_max", mirror_max);
     out.push(&format!(
-        "\n## Jump conditions over {} random states\n\nSeed {}, rho and p log-uniform in [1e-3, 1e3], u uniform in [-10, 10], \
-         gamma uniform in [1.1, 3] on each side independently; {} states generate vacuum and are skipped here \
+        "\n## Jump conditions over {} random states\n\nSeed {}, rho and p log-uniform in [{:e}, {:e}], u uniform in [{}, {}], \
+         gamma uniform in [{}, {}] on each side independently; {} states generate vacuum and are skipped here \
          (the unit tests cover them).\n\n",
-        p.random_cases, p.seed, vacuum
+        p.random_cases,
+        p.seed,
+        RANDOM_RHO_P.0,
+        RANDOM_RHO_P.1,
+        RANDOM_U.0,
+        RANDOM_U.1,
+        RANDOM_GAMMA.0,
+        RANDOM_GAMMA.1,
+        vacuum
     ));
     out.table(
         &["check", "largest relative residual"],

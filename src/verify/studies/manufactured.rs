@@ -10,8 +10,9 @@ use crate::measure::norms::error_norms;
 use crate::measure::order::observed_order;
 use crate::methods::Method;
 use crate::neighbors::SearchMethod;
-use crate::problems::manufactured::ManufacturedScene;
-use crate::report::{Report, joined, sci};
+use crate::problems::manufactured::reference::Manufactured as Solution;
+use crate::problems::manufactured::{DOMAIN, ManufacturedScene};
+use crate::report::{Report, joined, round6, sci};
 use rayon::prelude::*;
 use serde::Deserialize;
 
@@ -146,15 +147,26 @@ fn run_one(series: &Series, n: usize, p: &Params) -> Result<[f64; 3], String> {
 
 /// Run the study.
 pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
+    let m = Solution::default();
     let mut r = Report::starting_with(format!(
-        "The smooth manufactured flow of `src/problems/manufactured/reference.rs` (10 % strain, 10 % energy variation, \
-         gamma = 1.4, p ~ 1) with its momentum and energy sources added to every interior particle, on [0, 1] with \
+        "The smooth manufactured flow of `src/problems/manufactured/reference.rs` ({} % strain, {} % energy variation, \
+         gamma = {}, p ~ {}) with its momentum and energy sources added to every interior particle, on [{}, {}] with \
          ghost particles beyond both ends that carry the exact solution (re-imposed before every rate \
          evaluation). Continuity holds exactly, so fixed masses and summation density are consistent with it. \
          t_end = {}, fixed dt = {} dx / c_max, N = {:?} interior particles, h = {} dx unless the series says \
          sqrt (h = {} sqrt(dx0 dx), dx0 the coarsest spacing). L1 over the interior particles against the exact \
          values at their labels; order = least-squares slope of log L1 against log dx with its 95 % interval.\n\n",
-        p.t_end, p.cfl, p.resolutions, p.h_ratio, p.h_ratio
+        round6(100.0 * 2.0 * std::f64::consts::PI * m.a),
+        round6(100.0 * m.b),
+        m.gamma,
+        round6((m.gamma - 1.0) * m.rho0 * m.e0),
+        DOMAIN.0,
+        DOMAIN.1,
+        p.t_end,
+        p.cfl,
+        p.resolutions,
+        p.h_ratio,
+        p.h_ratio
     ));
     let jobs: Vec<(usize, usize)> = (0..p.series.len())
         .flat_map(|s| p.resolutions.iter().map(move |&n| (s, n)))

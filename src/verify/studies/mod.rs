@@ -14,6 +14,7 @@ pub mod manufactured;
 pub mod operators;
 pub mod over_settings;
 pub mod peers;
+pub mod prose;
 pub mod shock_tube;
 pub mod stability;
 pub mod step_divisors;

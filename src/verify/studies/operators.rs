@@ -56,12 +56,28 @@ impl Default for Params {
     }
 }
 
+/// The interval `[a, b]` the particles fill.
+const DOMAIN: (f64, f64) = (-1.0, 1.0);
+
+/// The smooth field's quadratic part is `x^2 / QUADRATIC_DIVISOR`.
+const QUADRATIC_DIVISOR: f64 = 2.0;
+
+/// The linear field `f = a + b x`, `(a, b)`, on which CSPM's derivative must be exact.
+const LINEAR: (f64, f64) = (0.7, -1.3);
+
+/// `f = a + b x` as the report writes it.
+fn linear_text() -> String {
+    let (a, b) = LINEAR;
+    let sign = if b < 0.0 { '-' } else { '+' };
+    format!("f = {a} {sign} {} x", b.abs())
+}
+
 /// The layouts compared.
 const LAYOUTS: [&str; 3] = ["uniform", "jittered", "graded"];
 
 /// Positions and volumes (cells between midpoints) of `n` particles on [-1, 1].
 fn layout(kind: &str, n: usize, p: &Params) -> (Vec<f64>, Vec<f64>) {
-    let dxi = 2.0 / n as f64;
+    let dxi = (DOMAIN.1 - DOMAIN.0) / n as f64;
     let mut state = p.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ n as u64;
     let mut unit = || {
         state = state
@@ -71,7 +87,7 @@ fn layout(kind: &str, n: usize, p: &Params) -> (Vec<f64>, Vec<f64>) {
     };
     let x: Vec<f64> = (0..n)
         .map(|k| {
-            let xi = -1.0 + (k as f64 + 0.5) * dxi;
+            let xi = DOMAIN.0 + (k as f64 + 0.5) * dxi;
             match kind {
                 "uniform" => xi,
                 "jittered" => xi + p.jitter * dxi * (2.0 * unit() - 1.0),
@@ -82,12 +98,12 @@ fn layout(kind: &str, n: usize, p: &Params) -> (Vec<f64>, Vec<f64>) {
     let vol = (0..n)
         .map(|k| {
             let left = if k == 0 {
-                -1.0
+                DOMAIN.0
             } else {
                 0.5 * (x[k - 1] + x[k])
             };
             let right = if k == n - 1 {
-                1.0
+                DOMAIN.1
             } else {
                 0.5 * (x[k] + x[k + 1])
             };
@@ -100,16 +116,20 @@ fn layout(kind: &str, n: usize, p: &Params) -> (Vec<f64>, Vec<f64>) {
 /// Run the study.
 pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
     let mut r = Report::starting_with(format!(
-        "Static estimates (`src/methods/operators.rs`) of f = sin(pi x) + x^2 / 2 and its derivative on [-1, 1]. Layouts: \
+        "Static estimates (`src/methods/operators.rs`) of f = sin(pi x) + x^2 / {} and its derivative on [{}, {}]. Layouts: \
          *uniform* (cell centres), *jittered* (each particle moved by up to {} of its cell, seed {}), *graded* \
          (x = xi + {} sin(pi xi)/pi, spacing ratio {:.1}). Volumes are the cells between midpoints, h = {} times \
-         the mean spacing 2/N. *boundary* = particles within 2h of an end, *interior* = the rest. Orders: \
+         the mean spacing {}/N. *boundary* = particles within 2h of an end, *interior* = the rest. Orders: \
          least-squares slope of log L1 against log(2/N) with 95 % confidence interval, N = {:?}.\n\n",
+        QUADRATIC_DIVISOR,
+        DOMAIN.0,
+        DOMAIN.1,
         p.jitter,
         p.seed,
         p.grading,
         (1.0 + p.grading) / (1.0 - p.grading),
         p.h_ratio,
+        DOMAIN.1 - DOMAIN.0,
         p.resolutions
     ));
     let mut rows = Vec::new();
@@ -143,7 +163,7 @@ pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
         ],
         &rows,
     );
-    r.push("\n## Linear fields\n\nLargest |f' - f'_exact| for f = 0.7 - 1.3 x over all resolutions: CSPM's eq. (9) is exact for linear fields on any layout; SPH's is not (and not even at the boundary of a uniform layout); the static GSPM reading is exact only on equal volumes.\n\n");
+    r.push(&format!("\n## Linear fields\n\nLargest |f' - f'_exact| for {} over all resolutions: CSPM's eq. (9) is exact for linear fields on any layout; SPH's is not (and not even at the boundary of a uniform layout); the static GSPM reading is exact only on equal volumes.\n\n", linear_text()));
     r.table(&["scheme", "layout", "max error of f'"], &linear_rows);
     Ok(r.finish())
 }
@@ -155,13 +175,14 @@ type ErrorSeries = BTreeMap<&'static str, (Vec<f64>, Vec<f64>)>;
 /// the spacing per region and quantity, and the largest derivative error on a linear field.
 fn refine(p: &Params, scheme: Scheme, kind: &str) -> (ErrorSeries, f64) {
     let pi = std::f64::consts::PI;
-    let f = |x: f64| (pi * x).sin() + 0.5 * x * x;
-    let fx = |x: f64| pi * (pi * x).cos() + x;
+    let f = |x: f64| (pi * x).sin() + x * x / QUADRATIC_DIVISOR;
+    let fx = |x: f64| pi * (pi * x).cos() + 2.0 * x / QUADRATIC_DIVISOR;
+    let width = DOMAIN.1 - DOMAIN.0;
     let mut series = ErrorSeries::new();
     let mut linear_worst: f64 = 0.0;
     for &n in &p.resolutions {
         let (x, vol) = layout(kind, n, p);
-        let h = vec![p.h_ratio * 2.0 / n as f64; n];
+        let h = vec![p.h_ratio * width / n as f64; n];
         let mut pairs = PairList::default();
         NeighborSearch::new(SearchMethod::Sorted).find(&x, &h, &mut pairs);
         let values: Vec<f64> = x.iter().map(|&x| f(x)).collect();
@@ -169,7 +190,7 @@ fn refine(p: &Params, scheme: Scheme, kind: &str) -> (ErrorSeries, f64) {
             continue;
         };
         let exact_fx: Vec<f64> = x.iter().map(|&x| fx(x)).collect();
-        let near_end = |i: usize| x[i] + 1.0 < 2.0 * h[i] || 1.0 - x[i] < 2.0 * h[i];
+        let near_end = |i: usize| x[i] - DOMAIN.0 < 2.0 * h[i] || DOMAIN.1 - x[i] < 2.0 * h[i];
         for sel in [false, true] {
             let pick = |i: usize| near_end(i) == sel;
             if let (Ok(ef), Ok(efx)) = (
@@ -179,18 +200,21 @@ fn refine(p: &Params, scheme: Scheme, kind: &str) -> (ErrorSeries, f64) {
                 let key_f: &str = if sel { "boundary.f" } else { "interior.f" };
                 let key_fx: &str = if sel { "boundary.fx" } else { "interior.fx" };
                 let e = series.entry(key_f).or_default();
-                e.0.push(2.0 / n as f64);
+                e.0.push(width / n as f64);
                 e.1.push(ef.l1);
                 let e = series.entry(key_fx).or_default();
-                e.0.push(2.0 / n as f64);
+                e.0.push(width / n as f64);
                 e.1.push(efx.l1);
             }
         }
         // linear field: the derivative must be exact for CSPM on any layout
-        let lin: Vec<f64> = x.iter().map(|&x| 0.7 - 1.3 * x).collect();
+        let lin: Vec<f64> = x.iter().map(|&x| LINEAR.0 + LINEAR.1 * x).collect();
         if let Ok(e) = estimate(scheme, &x, &vol, &h, &lin, &pairs) {
-            linear_worst =
-                linear_worst.max(e.fx.iter().map(|d| (d + 1.3).abs()).fold(0.0, f64::max));
+            linear_worst = linear_worst.max(
+                e.fx.iter()
+                    .map(|d| (d - LINEAR.1).abs())
+                    .fold(0.0, f64::max),
+            );
         }
     }
     (series, linear_worst)

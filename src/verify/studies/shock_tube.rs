@@ -8,8 +8,12 @@ use crate::methods::Method;
 use crate::neighbors::SearchMethod;
 use crate::particles::Particles;
 use crate::problems::Problem;
-use crate::problems::riemann_tube::RiemannScene;
-use crate::problems::riemann_tube::measure::{QUANTITIES, ShockMetrics, measure};
+use crate::problems::riemann_tube::measure::{
+    CONTACT_LEVELS, QUANTITIES, ShockMetrics, TV_EXCESS_RHO, measure,
+};
+use crate::problems::riemann_tube::{
+    PAPER_PARTICLES, PAPER_SPACING, RiemannScene, paper_split_text,
+};
 use crate::report::plot::{Band, Chart, Panels, Series, SeriesStyle};
 use crate::report::{OrderCells, Report, joined, round6, sci};
 use crate::riemann::exact::RiemannSolution;
@@ -51,7 +55,7 @@ impl super::Study for ShockTube {
             .any(|&x| !(x > 0.0 && x.is_finite()))
         {
             return Err(StudyError::parameter(
-                "step_cfl and step_dt: every value must be a finite number > 0",
+                "step_cfl and step_dt: every value must be a positive finite number",
             ));
         }
         if p.step_adaptive.iter().any(|&c| !(c > 0.0 && c <= 1.0)) {
@@ -194,13 +198,13 @@ fn nan_if_none(v: Option<f64>) -> f64 {
 /// Where the 4:1 spacing jump sits at the end: between the last left-layout particle and the
 /// first right-layout one, widened by one support on each side.
 fn uneven_band(state: &Particles, scene: &RiemannScene) -> Band {
-    let left_count = 320 * (scene.particle_count() / 400);
+    let left_count = scene.left_particles();
     let a = state.x[left_count - 1] - 2.0 * scene.h;
     let b = state.x[left_count] + 2.0 * scene.h;
     Band {
         x0: a,
         x1: b,
-        label: "layout's 4:1 spacing jump (±2h)".into(),
+        label: format!("layout's {} spacing jump (±2h)", paper_split_text()),
     }
 }
 
@@ -238,7 +242,7 @@ pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
         )
         .markdown("the comparison", "verification/shock-tube.toml", "variants"),
     );
-    comparison_section(&mut r, &cases);
+    comparison_section(&mut r, &cases, &scene);
     against_sph(&mut r, &cases);
     profile_charts(&mut r, &cases, &scene, &sol);
     h_sensitivity_section(&mut r, p, &scene)?;
@@ -253,17 +257,28 @@ pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
     Ok(r.finish())
 }
 
+/// `(rho, p, e)` of a side of the tube, as the intro writes it.
+fn side_text(scene: &RiemannScene, side: &crate::riemann::exact::GasState) -> String {
+    let e = scene.gas().energy(side.rho, side.p);
+    format!("({}, {}, {})", side.rho, side.p, round6(e))
+}
+
 fn intro(scene: &RiemannScene, sol: &RiemannSolution) -> String {
     let window = scene.window(scene.t_end);
+    let (left, right) = (
+        scene.left_particles(),
+        scene.particle_count() - scene.left_particles(),
+    );
+    let steps = (scene.t_end / scene.dt).round();
     format!(
-        "The paper's shock tube: 320 particles spaced 0.001875 on the left, 80 spaced 0.0075 on the right, \
-         equal masses 0.001875, left (rho, p, e) = (1, 1, 2.5), right (0.25, 0.1795, 1.795), gamma = 1.4, \
-         h = 0.015 fixed (Liu & Liu's value; the paper's 'average distance between adjacent particles' is \
-         ambiguous, see the sensitivity table), dt = 0.005, 40 steps to t = 0.2, free ends. Exact solution: \
+        "The paper's shock tube: {left} particles spaced {} on the left, {right} spaced {} on the right, \
+         equal masses {}, left (rho, p, e) = {}, right {}, gamma = {}, \
+         h = {} fixed (Liu & Liu's value; the paper's 'average distance between adjacent particles' is \
+         ambiguous, see the sensitivity table), dt = {}, {steps} steps to t = {}, free ends. Exact solution: \
          p* = {:.5}, u* = {:.5}, rho*L = {:.5}, rho*R = {:.5}. Errors are measured in the window \
          [{:.4}, {:.4}] that the free-end rarefactions (speed c of each end state) plus one support 2h \
-         have not reached by t = 0.2; every wave of the Riemann problem is inside it.\n\n\
-         Variants: `sph` = Liu & Liu's SPH (summation density, Monaghan viscosity alpha = beta = 1, physical c); \
+         have not reached by t = {}; every wave of the Riemann problem is inside it.\n\n\
+         Variants: `sph` = Liu & Liu's SPH (summation density, Monaghan viscosity {viscosity}, physical c); \
          `sph+book-c` = the same with the book's viscosity sound speed sqrt((gamma-1)e); `cspm` = eqs 11-13 \
          without viscosity; `cspm+av` = with SPH's viscosity; `gspm` = eqs 15-23 as written; `gspm-muscl` = \
          the same with limited linear reconstruction of the interface states; `gspm-interface-energy` = eq. 23 \
@@ -272,17 +287,28 @@ fn intro(scene: &RiemannScene, sol: &RiemannSolution) -> String {
          (see `src/methods/`).\n\n\
          Reproduce a row: `gspm run shock-tube --scheme <variant options> --out DIR` (e.g. \
          `--scheme gspm --reconstruction linear`, `--scheme gspm --gspm-form conservative --density summation`).\n\n",
+        round6(PAPER_SPACING.0),
+        round6(PAPER_SPACING.1),
+        round6(scene.left.rho * PAPER_SPACING.0),
+        side_text(scene, &scene.left),
+        side_text(scene, &scene.right),
+        scene.gamma,
+        scene.h,
+        scene.dt,
+        scene.t_end,
         sol.p_star(),
         sol.u_star(),
         sol.rho_star_left(),
         sol.rho_star_right(),
         window.0,
-        window.1
+        window.1,
+        scene.t_end,
+        viscosity = super::prose::viscosity_coefficients(),
     )
 }
 
 /// The N = 400 table: errors, shape measures and drifts of every variant, and its breakdowns.
-fn comparison_section(r: &mut Report, cases: &[Case]) {
+fn comparison_section(r: &mut Report, cases: &[Case], scene: &RiemannScene) {
     let mut rows = Vec::new();
     let mut failures = Vec::new();
     for c in cases {
@@ -291,7 +317,10 @@ fn comparison_section(r: &mut Report, cases: &[Case]) {
             None => failures.push(breakdown(r, c)),
         }
     }
-    r.push("## N = 400: errors in the window\n\n");
+    r.push(&format!(
+        "## N = {}: errors in the window\n\n",
+        scene.particle_count()
+    ));
     r.table(
         &[
             "variant",
@@ -309,15 +338,21 @@ fn comparison_section(r: &mut Report, cases: &[Case]) {
         ],
         &rows,
     );
-    r.push(
+    let initial = scene.particles();
+    let momentum: f64 = (0..initial.len())
+        .map(|i| initial.m[i] * initial.v[i])
+        .sum();
+    r.push(&format!(
         "\nShock position: where p crosses the mean of p* and the pre-shock pressure, minus the exact x0 + S t. \
-         Contact width: extent of the particles whose density lies between 10 % and 90 % of the jump. \
+         Contact width: extent of the particles whose density lies between {} % and {} % of the jump. \
          Over/undershoot: largest excursion beyond the exact solution's range over [x - 2h, x + 2h], relative to \
-         the exact range in the window. TV excess: TV(rho)/TV(rho_exact) - 1 over the window's particles \
+         the exact range in the window. TV excess: {TV_EXCESS_RHO} over the window's particles \
          (the number for 'non-physical fluctuations'; smearing lowers it, oscillations raise it). Drifts: \
-         relative mass change, largest absolute momentum change (initially 0), largest relative change of \
+         relative mass change, largest absolute momentum change (initially {momentum}), largest relative change of \
          total energy over the run.\n\n",
-    );
+        round6(100.0 * CONTACT_LEVELS.0),
+        round6(100.0 * CONTACT_LEVELS.1),
+    ));
     if !failures.is_empty() {
         r.push("Breakdowns:\n\n");
         r.push(&failures.join("\n"));
@@ -664,7 +699,9 @@ fn profile_charts(r: &mut Report, cases: &[Case], scene: &RiemannScene, sol: &Ri
             .collect();
         let figure = Panels {
             title: format!(
-                "Shock tube, t = 0.2, N = 400: {label} (paper figure {fig}), each variant against the exact solution"
+                "Shock tube, t = {}, N = {}: {label} (paper figure {fig}), each variant against the exact solution",
+                scene.t_end,
+                scene.particle_count()
             ),
             panels,
             columns: 3,
@@ -710,7 +747,11 @@ fn h_sensitivity_section(
     p: &Params,
     scene: &RiemannScene,
 ) -> Result<(), StudyError> {
-    r.push("## Sensitivity to h (N = 400)\n\nL1(rho) in the window / TV excess of rho; the default is h = 0.015. The window shrinks as h grows (it keeps 2h clear of the end waves).\n\n");
+    r.push(&format!(
+        "## Sensitivity to h (N = {})\n\nL1(rho) in the window / TV excess of rho; the default is h = {}. The window shrinks as h grows (it keeps 2h clear of the end waves).\n\n",
+        scene.particle_count(),
+        scene.h
+    ));
     let jobs: Vec<(Method, f64)> = p
         .h_variants
         .iter()
@@ -837,7 +878,7 @@ fn eta_sensitivity_section(
 /// N = 400 k: observed orders, the L1(rho) chart and the cost of each run.
 fn refinement_section(r: &mut Report, p: &Refinement) -> Result<(), StudyError> {
     r.push(&format!(
-        "\n## Refinement N = 400 k, k = {:?}\n\nh and dt scale by 1/k (`gspm run shock-tube --particles N`). Order: least-squares slope of log L1 against log h with its 95 % confidence interval (Student t), then the pairwise orders.\n\n",
+        "\n## Refinement N = {PAPER_PARTICLES} k, k = {:?}\n\nh and dt scale by 1/k (`gspm run shock-tube --particles N`). Order: least-squares slope of log L1 against log h with its 95 % confidence interval (Student t), then the pairwise orders.\n\n",
         p.factors
     ));
     let jobs: Vec<(Method, usize)> = p
@@ -1054,6 +1095,34 @@ fn stability_caveat(steps: Option<&StepSweep>, v: &str, claim: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_set_up_prose_follows_the_scene() {
+        let paper = RiemannScene::paper(1);
+        let text = intro(&paper, &paper.exact().unwrap());
+        // the book's set-up, typed here from Liu & Liu, not from the scene
+        assert!(text.contains("320 particles spaced 0.001875 on the left, 80 spaced 0.0075"));
+        assert!(text.contains("left (rho, p, e) = (1, 1, 2.5), right (0.25, 0.1795, 1.795)"));
+        assert!(text.contains("h = 0.015 fixed"), "{text}");
+        assert!(text.contains("dt = 0.005, 40 steps to t = 0.2, free ends"));
+        // a different h, step and end time change the sentence: 0.1 / 0.0025 = 40 steps again
+        let changed = RiemannScene {
+            h: 0.03,
+            dt: 0.0025,
+            t_end: 0.1,
+            ..paper.clone()
+        };
+        let text = intro(&changed, &changed.exact().unwrap());
+        assert!(text.contains("h = 0.03 fixed"), "{text}");
+        assert!(text.contains("dt = 0.0025, 40 steps to t = 0.1, free ends"));
+        assert!(text.contains("have not reached by t = 0.1;"));
+        let longer = RiemannScene {
+            t_end: 0.25,
+            ..paper
+        };
+        let text = intro(&longer, &longer.exact().unwrap());
+        assert!(text.contains("dt = 0.005, 50 steps to t = 0.25, free ends"));
+    }
 
     fn metrics(gspm_l1: f64) -> BTreeMap<String, f64> {
         BTreeMap::from([

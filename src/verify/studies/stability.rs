@@ -25,9 +25,9 @@ use crate::measure::stability::{Breakdown, Classification, RunClass, classify, s
 use crate::methods::{ArtificialViscosity, Method};
 use crate::neighbors::SearchMethod;
 use crate::problems::Problem as _;
-use crate::problems::disorder::jitter;
-use crate::problems::riemann_tube::measure::{measure, total_variation};
-use crate::problems::riemann_tube::{Layout, RiemannScene};
+use crate::problems::disorder::{MAX_FRACTION, OFFSET_RANGE, jitter};
+use crate::problems::riemann_tube::measure::{TV_EXCESS_RHO, measure, total_variation};
+use crate::problems::riemann_tube::{Layout, PAPER_H, PAPER_SPACING, RiemannScene, TORO_H_RATIO};
 use crate::report::class_grid::{Cell, ClassGrid, ColumnGroup, Row, RowGroup, render_grid};
 use crate::report::{Report, round6, table};
 use crate::riemann::exact::RiemannSolution;
@@ -145,6 +145,9 @@ fn unknown_problem(name: &str) -> StudyError {
     ))
 }
 
+/// Fewest particles per unit length accepted for a Toro test.
+const MIN_TORO_PER_UNIT: usize = 20;
+
 fn problem(name: &str, per_unit: usize) -> Result<Problem, StudyError> {
     let scene = if name == "shock-tube" {
         RiemannScene::paper(1)
@@ -153,9 +156,9 @@ fn problem(name: &str, per_unit: usize) -> Result<Problem, StudyError> {
             .strip_prefix("toro-")
             .and_then(|n| n.parse::<usize>().ok())
             .ok_or_else(|| unknown_problem(name))?;
-        if per_unit < 20 {
+        if per_unit < MIN_TORO_PER_UNIT {
             return Err(StudyError::parameter(format!(
-                "toro_per_unit = {per_unit} is below 20"
+                "toro_per_unit = {per_unit} is below {MIN_TORO_PER_UNIT}"
             )));
         }
         RiemannScene::toro(number, per_unit).ok_or_else(|| unknown_problem(name))?
@@ -166,7 +169,7 @@ fn problem(name: &str, per_unit: usize) -> Result<Problem, StudyError> {
     })?;
     let dx = match scene.layout {
         // the coarse right side of the 4:1 layout
-        Layout::PaperUneven { k } => 0.0075 / k as f64,
+        Layout::PaperUneven { k } => PAPER_SPACING.1 / k as f64,
         Layout::Even { n } => (scene.domain.1 - scene.domain.0) / n as f64,
     };
     let c_max = fastest_signal(&sol);
@@ -504,20 +507,20 @@ fn check_params(p: &Params) -> Result<(), StudyError> {
     ascending("disorder", &p.disorder)?;
     if p.cfl[0] <= 0.0 || p.h_over_dx[0] <= 0.0 {
         return Err(StudyError::parameter(
-            "cfl and h_over_dx values must be > 0",
+            "cfl and h_over_dx values must be positive",
         ));
     }
-    if p.disorder[0] < 0.0 || *p.disorder.last().unwrap() >= 1.0 {
-        return Err(StudyError::parameter(
-            "disorder fractions must lie in [0, 1)",
-        ));
+    if p.disorder[0] < 0.0 || *p.disorder.last().unwrap() >= MAX_FRACTION {
+        return Err(StudyError::parameter(format!(
+            "disorder fractions must be non-negative and below {MAX_FRACTION}"
+        )));
     }
     if p.seeds.is_empty() {
         return Err(StudyError::parameter("seeds must not be empty"));
     }
     if !(p.tv_limit.is_finite() && p.tv_limit >= 0.0) {
         return Err(StudyError::parameter(
-            "tv_limit must be a finite number >= 0",
+            "tv_limit must be a finite non-negative number",
         ));
     }
     if p.problems.is_empty() || p.families.is_empty() {
@@ -930,7 +933,7 @@ fn family_grid(s: &Study, all_points: &[Vec<Points>], f: usize, family: &str) ->
             .collect(),
         legend: vec![
             "N non-finite · D negative density · P negative pressure · T tangled (a particle passed two or more others) · C vanishing CSPM denominator · ! panic".into(),
-            format!("oscillatory: TV(rho)/TV(rho_exact) - 1 > {} (plus the disorder's own variation)", short(p.tv_limit)),
+            format!("oscillatory: {TV_EXCESS_RHO} > {} (plus the disorder's own variation)", short(p.tv_limit)),
         ],
     }
 }
@@ -1132,24 +1135,32 @@ fn intro(
     variants: &[(String, Method, usize)],
     measured_tv: &dyn Fn(&str) -> String,
 ) -> String {
-    let mut md = String::from(
+    let mut md = format!(
         "Where each scheme fails and why. Every scheme variant runs with and without artificial \
-         viscosity (Monaghan's, alpha = beta = 1, as SPH's) on each problem over three \
+         viscosity (Monaghan's, {}, as SPH's) on each problem over three \
          one-at-a-time sweeps around the problem's base setting:\n\n",
+        super::prose::viscosity_coefficients()
     );
-    md.push_str(
+    md.push_str(&format!(
         "- **CFL number** C: dt = t_end / ceil(t_end c_max / (C h)), the largest step of Courant \
          number at most C that lands on t_end, with c_max = max |u| + c over the exact solution's \
          left, right and star states (no wave is faster). Taken at the base h.\n\
-         - **h/dx**: h over the coarsest initial spacing (the shock tube's right side, 0.0075, so \
-         the paper's h = 0.015 is 2; the even spacing of a Toro test, base 1.5), at the base CFL \
+         - **h/dx**: h over the coarsest initial spacing (the shock tube's right side, {}, so \
+         the paper's h = {} is {}; the even spacing of a Toro test, base {}), at the base CFL \
          number (dt scales with h).\n\
          - **Disorder** δ: each particle moves by δ s u, s its smaller initial gap, u uniform in \
-         [-1/2, 1/2) from a SplitMix64 stream per seed (so the order is kept for δ < 1). Masses are \
+         [{}, {}) from a SplitMix64 stream per seed (so the order is kept for δ < {}). Masses are \
          kept, so the densities follow the layout: rho_i is scaled by the change of the particle's \
-         share of the line, (x_{i+1} - x_{i-1})/2, for every density form; v and e are kept, so p \
+         share of the line, (x_{{i+1}} - x_{{i-1}})/2, for every density form; v and e are kept, so p \
          carries the same relative noise. At the base C and h.\n\n",
-    );
+        PAPER_SPACING.1,
+        PAPER_H,
+        round6(PAPER_H / PAPER_SPACING.1),
+        TORO_H_RATIO,
+        super::prose::fraction(OFFSET_RANGE.0),
+        super::prose::fraction(OFFSET_RANGE.1),
+        MAX_FRACTION,
+    ));
     md.push_str(&format!(
         "**Classes.** *Broke down*: the run stopped with a classified failure (non-finite value, \
          negative density or pressure, tangled particles (a particle that has passed two or more \
@@ -1157,15 +1168,15 @@ fn intro(
          or a panic, \
          caught by the harness) — cause and simulated time from the failure. *Oscillatory*: it \
          reached t_end, but the total-variation excess of rho in the measurement window, \
-         TV(rho)/TV(rho_exact) - 1, exceeds **{}**, plus, for a disordered start, the variation the \
+         {TV_EXCESS_RHO}, exceeds **{}**, plus, for a disordered start, the variation the \
          disorder itself put into the initial densities (relative to the exact TV at t_end): a \
          scheme is not oscillatory for carrying the noise it was given, only for making more. \
          *Ok*: otherwise (ok says nothing about accuracy; L1 is shown beside it).\n\n\
          **Why {}.** Smearing creates no new extrema and so no extra variation: the paper's GSPM, \
          the most diffusive scheme here, measures {} on the shock tube. The wiggles the paper calls \
          SPH's 'non-physical fluctuations' on the uneven layout measure {}, and Liu & Liu's SPH at \
-         the paper's setting is the reference run, which must count as ok. An excess of 0.25 is, \
-         for instance, a 6 % overshoot and a 6 % undershoot at every jump of the solution (each \
+         the paper's setting is the reference run, which must count as ok. An excess of {} is, \
+         for instance, a {:.0} % overshoot and a {:.0} % undershoot at every jump of the solution (each \
          adds twice its amplitude to the TV), or one spike of an eighth of the total variation: \
          more than a reader would accept as a captured wave. Smaller wiggles stay visible in the \
          TV column and the maps' tooltips but are not classed.\n\n",
@@ -1173,6 +1184,10 @@ fn intro(
         short(p.tv_limit),
         measured_tv("gspm"),
         measured_tv("sph"),
+        short(p.tv_limit),
+        // an overshoot and an undershoot of amplitude a at every jump add 4 a to TV / TV_exact
+        100.0 * p.tv_limit / 4.0,
+        100.0 * p.tv_limit / 4.0,
     ));
     md.push_str(&format!(
         "Variants: {}. Toro tests at {} particles per unit length.\n\n",

@@ -14,13 +14,17 @@ use crate::methods::{Method, MethodName, UnknownMethod, parse_method};
 use crate::neighbors::SearchMethod;
 use crate::particles::Particles;
 use crate::problems::Problem;
-use crate::problems::tnt_slab::TntSlab;
 use crate::problems::tnt_slab::measure::{
-    DetonationMetrics, EnergyBudget, EnergySources, energy_sources, exact_flat_top_width,
-    exact_kinetic_energy, measure, weak_detonation,
+    DetonationMetrics, END_BAND_H0, EnergyBudget, EnergySources, FLAT_TOP_LEVEL, PLATEAU_FRACTION,
+    energy_sources, exact_flat_top_width, exact_kinetic_energy, measure, weak_detonation,
 };
 use crate::problems::tnt_slab::reference::{
-    CjState, DetonationReference, gamma3_cj_density, gamma3_cj_pressure,
+    CjState, DetonationReference, ESTIMATE_GAMMA, PAPER_P_CJ_GPA, PAPER_RHO_CJ, gamma3_cj_density,
+    gamma3_cj_pressure,
+};
+use crate::problems::tnt_slab::{
+    BURN_RAMP, FRONT_BAND_H0, PAPER_DT, PAPER_E0_PER_VOLUME_GJ, PAPER_PARTICLES, TntSlab,
+    WILKINS_BURN_CELLS,
 };
 use crate::report::plot::{Chart, Series, SeriesStyle};
 use crate::report::{OrderCells, Report, fixed, joined, round6, sci};
@@ -237,7 +241,7 @@ fn check(p: &Params) -> Result<(), StudyError> {
     {
         if !(t > 0.0 && t <= p.t_end) {
             return Err(StudyError::parameter(format!(
-                "snapshot/peak time {t} is not in (0, t_end = {}]",
+                "snapshot/peak time {t} is not positive and at most t_end = {}",
                 p.t_end
             )));
         }
@@ -294,6 +298,15 @@ fn exact_profile(
     let x: Vec<f64> = (0..=2000).map(|k| 0.1 * k as f64 / 2000.0).collect();
     let y = x.iter().map(|&x| pick(&reference.sample(x, t))).collect();
     (x, y)
+}
+
+/// The spacing of the peak times (from 0 when there is one).
+fn peak_spacing(p: &Params) -> f64 {
+    match p.peak_times[..] {
+        [a, b, ..] => b - a,
+        [a] => a,
+        [] => p.t_end,
+    }
 }
 
 fn us(t: f64) -> String {
@@ -529,11 +542,14 @@ pub fn run(p: &Params, name: &str) -> Result<StudyResult, StudyError> {
 
 fn setup_section(s: &Study, r: &mut Report) {
     let (p, scene) = (s.p, &s.main_scene);
+    let (a, b) = scene.domain;
     r.push(&format!(
-        "A 0.2 m TNT slab on [-0.1, 0.1] m detonated at x = 0 (the paper's section 5.3). {} particles at the centres \
-         of equal cells (dx = {} m), at rest, rho0 = {} kg/m^3, e = e0 = {:.4e} J/kg everywhere from t = 0 (the chemical \
+        "A {} m TNT slab on [{a}, {b}] m detonated at x = {} (the paper's section 5.3). {} particles at the centres \
+         of equal cells (dx = {} m), at rest, rho0 = {} kg/m^3, e = e0 = {:.4e} J/kg everywhere initially (the chemical \
          energy is in e from the start, so internal + kinetic energy must stay constant); LLNL JWL set A = {:.4e} Pa, \
          B = {:.4e} Pa, R1 = {}, R2 = {}, omega = {} (eq. 27 with e per unit mass); free ends.\n\n",
+        round6(b - a),
+        scene.detonation_point,
         p.particles,
         scene.dx(),
         scene.jwl.rho0,
@@ -544,9 +560,9 @@ fn setup_section(s: &Study, r: &mut Report) {
         scene.jwl.r2,
         scene.jwl.omega
     ));
-    r.push(MODELLING_CHOICES);
+    r.push(&modelling_choices(s));
     r.push(&reference_text(s));
-    r.push(MEASUREMENTS);
+    r.push(&measurements(scene));
     r.push(&format!(
         "Reproduce one run: `gspm run tnt-slab --scheme S [--gspm-form conservative] --particles N --snapshots {} --out DIR` \
          (its summary.json holds the same errors, energy block and metrics).\n\n",
@@ -572,34 +588,60 @@ fn setup_section(s: &Study, r: &mut Report) {
     );
 }
 
-const MODELLING_CHOICES: &str = "**Modelling choices** (the paper is silent on them; `src/problems/tnt_slab/mod.rs`, `src/material.rs`):\n\n\
-     - *Programmed burn*: fronts leave x_d = 0 at t = 0 at D = 6930 m/s. Particle i burns with the linear ramp \
-     F_i = clamp((D t - |X_i - x_d|)/w + 1/2, 0, 1) of its **initial** position X_i (a Lagrangian label: the \
+/// The modelling choices, from the main scene's settings.
+fn modelling_choices(s: &Study) -> String {
+    let scene = &s.main_scene;
+    let dx = scene.dx();
+    let cj = s.cj;
+    // the Courant number at the C-J state: u + c = D_cj there, h compressed by eq. (28)
+    let h_cj = scene.h0 * scene.jwl.rho0 / cj.rho;
+    format!(
+        "**Modelling choices** (the paper is silent on them; `src/problems/tnt_slab/mod.rs`, `src/material.rs`):\n\n\
+     - *Programmed burn*: fronts leave x_d = {x_d} initially, at D = {} m/s. Particle i burns with the linear ramp \
+     {BURN_RAMP} of its **initial** position X_i (a Lagrangian label: the \
      explosive ahead of the front is at rest, so nothing depends on how a scheme moves unburnt particles); \
      p_i = F_i p_JWL(rho_i, e_i). The ramp is centred on the particle (half burnt when the front passes its \
-     centre) and w = 1.5 dx, the 1.5 cells of Wilkins' lighting-time burn as hydrocodes use it; the front takes \
-     w/D to cross a particle. The two particles next to x = 0 start with F = 1/6: that is the initiation.\n\
+     centre) and w = {} dx, the {WILKINS_BURN_CELLS} cells of Wilkins' lighting-time burn as hydrocodes use it; the front takes \
+     w/D to cross a particle. The two particles next to x = {x_d} start with F = {}: that is the initiation.\n\
      - *Sound speed* of a partly burnt particle: the adiabatic one of F p_JWL at frozen F, \
      c^2 = F((dp/drho)_e + F p (dp/de)_rho / rho^2). It vanishes with F, so the unreacted explosive is \
-     pressureless with zero impedance, as in the reference (p0 = 0): neither SPH's viscosity nor GSPM's interface \
+     pressureless with zero impedance, as in the reference (p0 = {}): neither SPH's viscosity nor GSPM's interface \
      solver (eqs 15-17) can load it before the front arrives. The alternative (the products' sound speed for every \
      particle) is in the sensitivity table.\n\
-     - *Smoothing length*: h0 = 1.5 dx, evolved by eq. (28) for every scheme.\n\
-     - *Time step*: dt = 1e-9 s at N = 1000 (the paper's) and dt = 1e-9 (1000/N) s in general, so dt/dx and the \
-     Courant number (c + |v|) dt / h (about 0.03 at the C-J state) are the same at every N.\n\
-     - *Schemes*: SPH as in Liu & Liu (summation density, Monaghan viscosity alpha = beta = 1); CSPM eqs 11-13 \
+     - *Smoothing length*: h0 = {} dx, evolved by eq. (28) for every scheme.\n\
+     - *Time step*: dt = {PAPER_DT:e} s at N = {PAPER_PARTICLES} (the paper's) and dt = {PAPER_DT:e} ({PAPER_PARTICLES}/N) s in general, so dt/dx and the \
+     Courant number (c + |v|) dt / h (about {:.2} at the C-J state) are the same at every N.\n\
+     - *Schemes*: SPH as in Liu & Liu (summation density, Monaghan viscosity {}); CSPM eqs 11-13 \
      (continuity density, no viscosity); GSPM (paper) eqs 18-23; GSPM (conservative) the pairwise antisymmetric \
      exchange through p*, v* of `src/methods/gspm.rs`. All-pairs and sorted neighbour searches give identical \
-     pairs; the sorted one is used.\n\n";
+     pairs; the sorted one is used.\n\n",
+        scene.detonation_speed,
+        round6(scene.burn_width / dx),
+        super::prose::fraction(0.5 - dx / (2.0 * scene.burn_width)),
+        s.reference.sample(0.0, 0.0).p,
+        round6(scene.h0 / dx),
+        cj.d * scene.dt / h_cj,
+        super::prose::viscosity_coefficients(),
+        x_d = scene.detonation_point,
+    )
+}
 
-const MEASUREMENTS: &str = "**Measurements** (`src/problems/tnt_slab/measure.rs`): L1 (volume weighted) and L∞ of p, rho, v *behind the \
-     front* (|x| <= D t - 4 h0, two kernel supports behind each front, and clear of the free ends; nothing reaches \
-     the ends before the fronts do, at 14.43 us) and over the *whole slab* (front included); peaks max p, max |v|, \
+/// What is measured and where, from the scene's bands.
+fn measurements(scene: &TntSlab) -> String {
+    let arrival = scene.arrival_at_ends();
+    format!(
+        "**Measurements** (`src/problems/tnt_slab/measure.rs`): L1 (volume weighted) and L∞ of p, rho, v *behind the \
+     front* (|x| <= D t - {FRONT_BAND_H0} h0, two kernel supports behind each front, and clear of the free ends; nothing reaches \
+     the ends before the fronts do, at {:.2} us) and over the *whole slab* (front included); peaks max p, max |v|, \
      max rho, max e over all particles; the front position where p falls through p_cj/2 searching from the ends, \
-     minus D t (positive: ahead); the plateau, volume-weighted means over |x| <= 0.8 c t; the *fluctuation* of q: \
-     on each side, from x = 0 out to the particle of highest pressure the exact profile rises monotonically, so \
-     (TV(q) - |q_last - q_first|) / (q_cj - q_plateau) is the spurious variation (0 for a monotone profile), \
-     averaged over the two sides.\n\n";
+     minus D t (positive: ahead); the plateau, volume-weighted means over |x| <= {PLATEAU_FRACTION} c t; the *fluctuation* of q: \
+     on each side, from x = {} out to the particle of highest pressure the exact profile rises monotonically, so \
+     (TV(q) - |q_last - q_first|) / (q_cj - q_plateau) is the spurious variation (nothing for a monotone profile), \
+     averaged over the two sides.\n\n",
+        arrival.0.min(arrival.1) * 1e6,
+        scene.detonation_point,
+    )
+}
 
 fn reference_text(s: &Study) -> String {
     let (cj, scene) = (s.cj, &s.main_scene);
@@ -608,12 +650,12 @@ fn reference_text(s: &Study) -> String {
         "**Reference** (`src/problems/tnt_slab/reference.rs`): the C-J state of this JWL set on its Hugoniot, p_cj = {:.4} GPa, \
          rho_cj = {:.1} kg/m^3, u_cj = {:.1} m/s, e_cj = {:.4e} J/kg, D_cj = {:.1} m/s; the Taylor wave along the \
          isentrope through it down to the plateau at rest, p = {:.4} GPa, rho = {:.1} kg/m^3, filling |x| < c t with \
-         c = {:.1} m/s. The paper's 19.57 GPa and 2173 kg/m^3 are the gamma = 3 estimates rho0 D^2/4 = {:.4} GPa and \
-         4 rho0/3 = {:.1} kg/m^3. The fronts are placed at D t; since D = 6930 m/s is {:.1} m/s above D_cj, the \
+         c = {:.1} m/s. The paper's {PAPER_P_CJ_GPA} GPa and {PAPER_RHO_CJ} kg/m^3 are the gamma = {ESTIMATE_GAMMA} estimates rho0 D^2/{g1} = {:.4} GPa and \
+         {g1} rho0/{ESTIMATE_GAMMA} = {:.1} kg/m^3. The fronts are placed at D t; since D = {} m/s is {:.1} m/s above D_cj, the \
          reference puts a C-J sliver between the Taylor wave's head and the front. Note: a front *forced* at D > D_cj \
          is a weak detonation, whose state (the Rayleigh line at D crossing the Hugoniot on the weak side) is \
          p = {} GPa, rho = {} kg/m^3; near the C-J point that state moves as the square root of the speed excess, so \
-         a numerical front whose effective speed exceeds D_cj by a few tens of m/s already sits 2-3 GPa below \
+         a numerical front whose effective speed exceeds D_cj by a few tens of m/s already sits {} GPa below \
          p_cj (see the reading below).\n\n",
         cj.p / 1e9,
         cj.rho,
@@ -625,10 +667,30 @@ fn reference_text(s: &Study) -> String {
         c_p,
         s.g3p / 1e9,
         gamma3_cj_density(scene.jwl.rho0),
+        scene.detonation_speed,
         scene.detonation_speed - cj.d,
         s.weak_p_gpa(),
         s.weak.map(|w| fixed(w.1, 1)).unwrap_or("n/a".into()),
+        weak_deficits(scene, &cj),
+        g1 = ESTIMATE_GAMMA + 1.0,
     )
+}
+
+/// "A few tens of m/s": the speed excesses over `D_cj` at which the reference text quotes the
+/// weak detonation's pressure deficit.
+const FEW_TENS_OF_M_S: [f64; 2] = [20.0, 40.0];
+
+/// `p_cj` less the weak detonation's pressure at `D_cj` plus each of [`FEW_TENS_OF_M_S`], in
+/// whole GPa (`2-3`).
+fn weak_deficits(scene: &TntSlab, cj: &CjState) -> String {
+    FEW_TENS_OF_M_S
+        .iter()
+        .map(|excess| {
+            weak_detonation(&scene.jwl, scene.e0, cj.d + excess, scene.jwl.rho0 / cj.rho)
+                .map_or("n/a".into(), |w| format!("{:.0}", (cj.p - w.0) / 1e9))
+        })
+        .collect::<Vec<_>>()
+        .join("-")
 }
 
 /// `rho c^2 / p` on the exact plateau: how much a relative density error there moves p.
@@ -868,9 +930,9 @@ fn main_table(s: &Study, r: &mut Report, rows: &[Vec<String>]) {
         rows,
     );
     r.push(&format!(
-        "\nExact: max p = {:.3} GPa (C-J; weak detonation at D: {} GPa; gamma = 3: {:.3} GPa), max rho = {:.1}, \
-         max |v| = {:.1} m/s, flat top {:.2} mm / 0 m/s (u + c = D at the C-J point). *Flat top*: from the particle of \
-         highest pressure inward while p stays above 97 % of it, with u + c - D at its middle particle (negative: \
+        "\nExact: max p = {:.3} GPa (C-J; weak detonation at D: {} GPa; gamma = {ESTIMATE_GAMMA}: {:.3} GPa), max rho = {:.1}, \
+         max |v| = {:.1} m/s, flat top {:.2} mm / {:.0} m/s (u + c = D at the C-J point). *Flat top*: from the particle of \
+         highest pressure inward while p stays above {} % of it, with u + c - D at its middle particle (negative: \
          the flow behind the front is supersonic relative to it, as behind a weak detonation, and the rarefaction \
          cannot reach the front).\n\n",
         cj.p / 1e9,
@@ -878,7 +940,10 @@ fn main_table(s: &Study, r: &mut Report, rows: &[Vec<String>]) {
         s.g3p / 1e9,
         cj.rho,
         cj.u,
-        s.flat_exact * 1e3
+        s.flat_exact * 1e3,
+        // u + c - D at the C-J point to the metre per second (+ 0.0 turns a rounded -0 into 0)
+        (cj.u + cj.c - cj.d).round() + 0.0,
+        round6(100.0 * FLAT_TOP_LEVEL),
     ));
 }
 
@@ -1033,7 +1098,7 @@ fn energy_section(s: &Study, r: &mut Report, budgets: &BTreeMap<String, EnergyBu
     r.push(&format!(
         "## Energy budget (figure 14)\n\nInternal, kinetic and total energy per unit mass at every whole time level \
          (every step), N = {}. Per initial volume multiply by rho0 = {} kg/m^3: the initial {:.4} MJ/kg is \
-         {:.4} GJ/m^3, the paper's \"6.9927\".\n\n",
+         {:.4} GJ/m^3, the paper's \"{PAPER_E0_PER_VOLUME_GJ}\".\n\n",
         p.particles,
         scene.jwl.rho0,
         scene.e0 / 1e6,
@@ -1171,18 +1236,17 @@ fn energy_sources_section(
     }
     let exact_rate =
         100.0 * exact_k.last().map(|e| e.1).unwrap_or(f64::NAN) / s.main_scene.e0 / (p.t_end * 1e6);
-    r.push(
+    r.push(&format!(
         "\n**Where the energy goes.** The semi-discrete rate dE/dt = sum m_i (v_i dv_i/dt + de_i/dt) evaluated on \
-         the synchronised state at each peak time (1 us apart) and averaged, in % of E(0) per us: split by term (the \
+         the synchronised state at each peak time ({} us apart) and averaged, in % of E(0) per us: split by term (the \
          work of the momentum equation, sum m v dv/dt, and of the internal-energy equation, sum m de/dt) and in space \
-         (particles ahead of the cut |x| = D t - 4 h0, i.e. the front, against those behind it, each corrected by the \
+         (particles ahead of the cut |x| = D t - {FRONT_BAND_H0} h0, i.e. the front, against those behind it, each corrected by the \
          physical flux p v through the cut so that a correct transfer is not counted; the conservative schemes show \
-         the size of what that correction misses). *ends*: the largest |sum| over the particles within 4 h0 of an end. \
-         The exact rates are +-(kinetic energy at the end)/t_end = +-{exact_rate} % per us. The last column compares \
-         the kinetic and internal changes over the run with the exact ones (1 = exact).\n\n"
-            .replace("{exact_rate}", &format!("{exact_rate:.3}"))
-            .as_str(),
-    );
+         the size of what that correction misses). *ends*: the largest |sum| over the particles within {END_BAND_H0} h0 of an end. \
+         The exact rates are +-(kinetic energy at the end)/t_end = +-{exact_rate:.3} % per us. The last column compares \
+         the kinetic and internal changes over the run with the exact ones (one is exact).\n\n",
+        us(peak_spacing(p)),
+    ));
     r.table(
         &[
             "variant",
@@ -1198,7 +1262,12 @@ fn energy_sources_section(
     );
     r.push("\n");
     if let Some(rates) = source_summary.get("gspm") {
-        let reading = gspm_energy_reading(r, rates, exact_rate);
+        let (left, right) = s.main_scene.arrival_at_ends();
+        let jump = s
+            .find("gspm", p.particles)
+            .and_then(|d| d.snapshot(s.late))
+            .and_then(|st| largest_jump(st, s.main_scene.detonation_point));
+        let reading = gspm_energy_reading(r, rates, exact_rate, left.min(right), jump);
         r.push(&reading);
     }
 }
@@ -1285,17 +1354,40 @@ fn energy_sources_row(
     Some((row, rates))
 }
 
-fn gspm_energy_reading(r: &Report, rates: &EnergyRates, exact_rate: f64) -> String {
+/// The largest pressure jump between neighbours right of `xd` (at the front), `(p_i - p_j)`,
+/// with the pressure-jump term of eq. (15) it drives there, `(p_i - p_j)/(Z_i + Z_j)`,
+/// `Z = rho c`.
+fn largest_jump(st: &Particles, xd: f64) -> Option<(f64, f64)> {
+    (1..st.len())
+        .filter(|&i| st.x[i - 1] >= xd)
+        .map(|i| {
+            let dp = (st.p[i] - st.p[i - 1]).abs();
+            let z = st.rho[i] * st.c[i] + st.rho[i - 1] * st.c[i - 1];
+            (dp, dp / z)
+        })
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+}
+
+fn gspm_energy_reading(
+    r: &Report,
+    rates: &EnergyRates,
+    exact_rate: f64,
+    arrival: f64,
+    jump: Option<(f64, f64)>,
+) -> String {
+    let (jump_gpa, jump_velocity) = jump.map_or(("n/a".into(), "n/a".into()), |(dp, u)| {
+        (super::prose::about(dp / 1e9), super::prose::about(u))
+    });
     format!(
         "Reading: the paper-form GSPM changes the total energy by {:+.2} % over the run, at a mean {:+.3} % per us \
          (mean rate over the second half of the run / first half = {:.3}: a rate that does not grow with the \
          burnt length belongs to the fronts, whose strength is steady in 1D), {:+.3} % per us of it ahead of \
-         the cut (the fronts) against {:+.3} % behind it, at most {} % per us within 4 h0 of the free ends (the \
-         fronts reach them only at 14.43 us). By term, its internal-energy equation (eq. 23) takes {:+.3} % per us \
+         the cut (the fronts) against {:+.3} % behind it, at most {} % per us within {END_BAND_H0} h0 of the free ends (the \
+         fronts reach them only at {:.2} us). By term, its internal-energy equation (eq. 23) takes {:+.3} % per us \
          while its momentum equation (eq. 22) gives the kinetic energy {:+.3} % (exact: -{:.3} % and +{:.3} %). \
          The interface velocity v* of eq. (15) that drives eqs (21) and (23) carries the pressure-jump term \
-         (p_i - p_j)/(Z_i + Z_j); where p jumps by about 10 GPa between neighbours at the front it is of the \
-         order of the particle velocity itself (p/Z is about 1000 m/s), so eq. (23) sees an expansion that the \
+         (p_i - p_j)/(Z_i + Z_j); where p jumps by about {jump_gpa} GPa between neighbours at the front it is of the \
+         order of the particle velocity itself (p/Z is about {jump_velocity} m/s), so eq. (23) sees an expansion that the \
          momentum equation (eq. 22), driven by p*, does not pay for.\n\n",
         100.0 * r.get_or_nan("gspm.energy.final_relative_change"),
         100.0 * rates.total,
@@ -1303,6 +1395,7 @@ fn gspm_energy_reading(r: &Report, rates: &EnergyRates, exact_rate: f64) -> Stri
         100.0 * rates.front,
         100.0 * rates.behind,
         sci(100.0 * r.get_or_nan("gspm.energy_rate.ends_max_per_us")),
+        arrival * 1e6,
         100.0 * rates.internal,
         100.0 * rates.kinetic,
         exact_rate,
@@ -1359,6 +1452,21 @@ struct FamilyTables {
     work_series: [Vec<Series>; 2],
     /// Each family's label and what it misses of the four properties.
     shortfalls: Vec<(String, Vec<String>)>,
+    /// Half the range of the first particle-number variant's peak p (Pa) at the main N, from
+    /// the second peak time on.
+    peak_jitter: Option<f64>,
+}
+
+/// Half the range of the peak pressure over a history, from its second time on (the first
+/// is still marked by the initiation).
+fn peak_jitter(h: &[DetonationMetrics]) -> f64 {
+    let later = if h.len() > 1 { &h[1..] } else { h };
+    let (lo, hi) = later
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), m| {
+            (lo.min(m.peaks.p), hi.max(m.peaks.p))
+        });
+    0.5 * (hi - lo)
 }
 
 /// The measurements of a family's runs: peak histories per N, and L1 errors at `t_end`
@@ -1378,10 +1486,12 @@ struct FamilyRuns {
 fn particle_number_section(s: &Study, r: &mut Report) {
     let p = s.p;
     r.push(&format!(
-        "## Particle-number study (figures 15-18)\n\nN = {:?}, dt = 1e-9 (1000/N) s, h0 = 1.5 dx, w = 1.5 dx; peaks every \
+        "## Particle-number study (figures 15-18)\n\nN = {:?}, dt = {PAPER_DT:e} ({PAPER_PARTICLES}/N) s, h0 = {} dx, w = {} dx; peaks every \
          {} us from {} to {} us.\n\n",
         p.refinement,
-        us(p.peak_times.get(1).zip(p.peak_times.first()).map(|(b, a)| b - a).unwrap_or(1e-6)),
+        round6(s.main_scene.h0 / s.main_scene.dx()),
+        round6(s.main_scene.burn_width / s.main_scene.dx()),
+        us(peak_spacing(p)),
         us(p.peak_times[0]),
         us(*p.peak_times.last().unwrap_or(&p.t_end))
     ));
@@ -1391,6 +1501,11 @@ fn particle_number_section(s: &Study, r: &mut Report) {
         family_trends(s, r, &f.key, &runs.histories);
         if f.candidate.is_none() && Some(f.variant) == p.refinement_variants.first() {
             peak_charts(s, r, &f.key, &runs.histories);
+            tables.peak_jitter = runs
+                .histories
+                .iter()
+                .find(|(n, _)| *n == p.particles)
+                .map(|(_, h)| peak_jitter(h));
         }
         family_orders(r, &f, &runs, &mut tables);
         let judged = tnt_properties::judge(r, &f.key, &f.label(), &runs.per_n, &p.targets);
@@ -1605,7 +1720,7 @@ fn peak_charts(s: &Study, r: &mut Report, v: &str, histories: &[(usize, Vec<Deto
         });
         if q == "p" {
             series.push(Series {
-                label: "gamma = 3 estimate (19.57 GPa)".into(),
+                label: format!("gamma = {ESTIMATE_GAMMA} estimate ({:.2} GPa)", s.g3p / 1e9),
                 x: vec![t0, t1],
                 y: vec![s.g3p * scale; 2],
                 style: SeriesStyle::Dashed,
@@ -1675,9 +1790,12 @@ fn particle_number_tables(s: &Study, r: &mut Report, tables: &FamilyTables) {
     let (p, cj) = (s.p, s.cj);
     r.push(&format!(
         "\nAt the last peak time ({} us); *mean max p* averages the peaks from the second peak time on (the first \
-         is still marked by the initiation): the peak of a single snapshot jitters by about +-0.5 GPa with the phase \
+         is still marked by the initiation): the peak of a single snapshot jitters by about +-{} GPa with the phase \
          of the burn ramp against the particle spacing.\n\n",
-        us(*p.peak_times.last().unwrap_or(&p.t_end))
+        us(*p.peak_times.last().unwrap_or(&p.t_end)),
+        tables
+            .peak_jitter
+            .map_or("n/a".into(), |j| super::prose::about(j / 1e9)),
     ));
     r.table(
         &[
@@ -1706,7 +1824,7 @@ fn particle_number_tables(s: &Study, r: &mut Report, tables: &FamilyTables) {
     r.push(&format!(
         "### L1 errors against the exact reference and observed orders\n\nAt t_end = {} us. Order = least-squares slope \
          of log L1 against log dx with its 95 % confidence interval (Student t), and the pairwise orders from coarse to \
-         fine. `q` = behind the front (|x| <= D t - 4 h0); `q.all` = the whole slab clear of the ends, front \
+         fine. `q` = behind the front (|x| <= D t - {FRONT_BAND_H0} h0); `q.all` = the whole slab clear of the ends, front \
          included.\n\n",
         us(p.t_end)
     ));
@@ -2191,6 +2309,23 @@ fn reading_fluctuation(s: &Study, m: &Metrics) -> String {
 mod tests {
     use super::*;
     use crate::methods::{GspmForm, Scheme};
+
+    #[test]
+    fn the_measurement_prose_follows_the_scene() {
+        // 0.1 m at 6930 m/s: the fronts reach the ends at 14.43 us
+        let text = measurements(&TntSlab::default());
+        assert!(text.contains("nothing reaches the ends before the fronts do, at 14.43 us"));
+        assert!(text.contains("(|x| <= D t - 4 h0,") && text.contains("|x| <= 0.8 c t;"));
+        // a slab half as long, detonated off centre at x = 0.01 m: 0.04 m / 6930 m/s = 5.77 us
+        let short = TntSlab {
+            domain: (-0.05, 0.05),
+            detonation_point: 0.01,
+            ..TntSlab::default()
+        };
+        let text = measurements(&short);
+        assert!(text.contains("the fronts do, at 5.77 us"), "{text}");
+        assert!(text.contains("from x = 0.01 out to the particle"));
+    }
     use crate::verify::catalog;
     use crate::verify::studies::Study;
 

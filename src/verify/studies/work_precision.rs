@@ -319,7 +319,7 @@ fn check_params(p: &Params) -> Result<(), StudyError> {
     }
     if !(p.min_timing_seconds.is_finite() && p.min_timing_seconds >= 0.0) || p.max_repeats == 0 {
         return Err(StudyError::parameter(
-            "min_timing_seconds must be >= 0 and max_repeats >= 1",
+            "min_timing_seconds must be finite and non-negative, and max_repeats positive",
         ));
     }
     Ok(())
@@ -356,11 +356,12 @@ pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
         short(p.min_timing_seconds),
         p.max_repeats
     ));
-    r.push(
-        "Scenes: the paper's shock tube (N = 400 k, h and dt scaled by 1/k). The TNT slab is not \
+    r.push(&format!(
+        "Scenes: the paper's shock tube (N = {} k, h and dt scaled by 1/k). The TNT slab is not \
          measured here: another scene is one more arm of `scene_case` in \
          `src/verify/studies/work_precision.rs`.\n\n",
-    );
+        crate::problems::riemann_tube::PAPER_PARTICLES
+    ));
     for &scene in &p.scenes {
         let names: Vec<String> = variants.iter().map(|v| v.0.clone()).collect();
         r.push(
