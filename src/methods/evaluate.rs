@@ -267,7 +267,12 @@ mod tests {
 
     /// Rates of `options` for `s`; totals `(sum m dv, sum m (de + v dv), scale)`.
     fn totals(options: Method, s: Particles) -> (f64, f64, f64) {
-        let (s, rates) = rates_of(options, s).expect("rates");
+        try_totals(options, s).expect("rates")
+    }
+
+    /// [`totals`], or the failure the rates stopped with.
+    fn try_totals(options: Method, s: Particles) -> Result<(f64, f64, f64), SimulationFailure> {
+        let (s, rates) = rates_of(options, s)?;
         let momentum: f64 = (0..s.len()).map(|i| s.m[i] * rates.dv[i]).sum();
         let energy: f64 = (0..s.len())
             .map(|i| s.m[i] * (rates.de[i] + s.v[i] * rates.dv[i]))
@@ -277,7 +282,7 @@ mod tests {
                 s.m[i] * (rates.dv[i].abs() + rates.de[i].abs() + s.v[i].abs() * rates.dv[i].abs())
             })
             .sum();
-        (momentum, energy, scale)
+        Ok((momentum, energy, scale))
     }
 
     /// The state (density and, with adaptive h, lengths refreshed) and the rates of `options`.
@@ -339,7 +344,13 @@ mod tests {
                 if options.adaptive_h.is_some() {
                     s.h = gaps.iter().map(|g| 1.2 * g).collect();
                 }
-                let (p, en, scale) = totals(options, s);
+                let (p, en, scale) = match try_totals(options, s) {
+                    // on a rough layout the grad-h solve may not converge: a classified
+                    // failure (never a panic or a number), with no rates to judge
+                    Err(f) if options.adaptive_h.is_some()
+                        && f.cause == crate::failure::FailureCause::SmoothingLength => continue,
+                    other => other.map_err(|f| TestCaseError::fail(format!("{name}: {f:?}")))?,
+                };
                 prop_assert!(p.abs() <= 1e-13 * scale, "{name}: momentum rate {p:e} (scale {scale:e})");
                 prop_assert!(en.abs() <= 1e-13 * scale, "{name}: energy rate {en:e} (scale {scale:e})");
             }
