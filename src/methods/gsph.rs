@@ -59,7 +59,6 @@
 //! give the same bits.
 
 use super::cost::PairCost;
-use super::pairs::in_support;
 use super::viscosity::ArtificialViscosity;
 use super::{
     BLOCK, GsphVolume, Method, Rates, Reconstruction, RiemannSolver, Workspace, diagonal_pieces,
@@ -67,6 +66,7 @@ use super::{
 };
 use crate::failure::{FailureCause, MIN_CSPM_DENOMINATOR, SimulationFailure};
 use crate::kernel;
+use crate::lanes::{in_support, select};
 use crate::neighbors::Neighbours;
 use crate::parallel;
 use crate::particles::Particles;
@@ -187,7 +187,7 @@ fn particle_slopes(state: &Particles, band: &Neighbours, work: &mut Workspace) {
             let [d, g_rho, g_v, g_p] = &sums;
             for l in 0..end - start {
                 let ok = d[l].abs() >= MIN_CSPM_DENOMINATOR;
-                let slope = |g: f64| in_support(ok, g / d[l]);
+                let slope = |g: f64| select(ok, g / d[l], 0.0);
                 (sr[l], sv[l], sp[l]) = (slope(g_rho[l]), slope(g_v[l]), slope(g_p[l]));
             }
         },

@@ -91,7 +91,7 @@ fn particle_slopes(state: &Particles, band: &Neighbours, work: &mut Workspace) {
             let [d, grad_v, grad_p] = cspm::gradient_sums(state, band, volume, dw, near, start, end);
             for l in 0..end - start {
                 let ok = d[l].abs() >= MIN_CSPM_DENOMINATOR;
-                (sv[l], sp[l]) = (in_support(ok, grad_v[l] / d[l]), in_support(ok, grad_p[l] / d[l]));
+                (sv[l], sp[l]) = (select(ok, grad_v[l] / d[l], 0.0), select(ok, grad_p[l] / d[l], 0.0));
             }
         },
     );
