@@ -265,13 +265,15 @@ impl SupportRule {
         }
     }
 
-    /// How far to the right of a rank with length `h_r` a partner can be, with `h_max` the
-    /// largest length.
+    /// How far a rank of length `h` reaches on its own: a pair holds only where the gap is
+    /// below the own reach of one of its ranks (`2 k max(h_l, h_r)` is the larger of the two
+    /// reaches, exactly; the mean rule's `h_l + h_r` is at most `2 max(h_l, h_r)`, which
+    /// rounding keeps).
     #[inline(always)]
-    fn reach(self, h_r: f64, h_max: f64) -> f64 {
+    fn own_reach(self, h: f64) -> f64 {
         match self {
-            SupportRule::Mean => h_r + h_max,
-            SupportRule::Larger(k) => 2.0 * k * h_max,
+            SupportRule::Mean => 2.0 * h,
+            SupportRule::Larger(k) => 2.0 * k * h,
         }
     }
 }
@@ -490,10 +492,10 @@ fn sweep_ranks(order: &[u32], x: &[f64], h: &[f64], mut hit: impl FnMut(u32, u32
 /// The band of positions `x` sorted ascending, diagonal by diagonal with the ranks in SIMD
 /// lanes (each block of ranks on its own, in parallel for large `N`).
 ///
-/// First the width: `d` is wide enough when every rank's reach `h_r + max h` ends before its
-/// `(d + 1)`-th right neighbour (then no farther pair can interact, the positions being
-/// sorted); `width` is the guess to try first (the last call's width), doubled until it
-/// holds. Then each block counts its pairs `(r, r + d)` and finds its own widths.
+/// First the width: `d` is wide enough when every rank's own reach ([`covered`]) ends before
+/// its `(d + 1)`-th neighbour on either side; `width` is the guess to try first (the last
+/// call's width), doubled until it holds. Then each block counts its pairs `(r, r + d)` and
+/// finds its own widths.
 fn sweep_band(x: &[f64], h: &[f64], rule: SupportRule, width: &mut usize, out: &mut Neighbours) {
     sweep_band_simd(x, h, rule, width, out);
 }
@@ -505,9 +507,8 @@ fn sweep_band_simd(x: &[f64], h: &[f64], rule: SupportRule, width: &mut usize, o
     if n < 2 {
         return;
     }
-    let h_max = h_max(h);
     let mut d_max = (*width).clamp(1, n - 1);
-    while d_max < n - 1 && !covered(x, h, rule, h_max, d_max + 1) {
+    while d_max < n - 1 && !covered(x, h, rule, d_max + 1) {
         d_max = (2 * d_max).min(n - 1);
     }
     let blocks = n.div_ceil(BLOCK);
@@ -532,20 +533,23 @@ fn sweep_band_simd(x: &[f64], h: &[f64], rule: SupportRule, width: &mut usize, o
 }
 }
 
-/// No rank's reach (`h_r + h_max` for the mean rule) gets to its `d`-th right neighbour.
+/// No rank's own reach ([`SupportRule::own_reach`]) gets to its `d`-th neighbour on either
+/// side, so no pair is `d` or more ranks apart: sorted ranks `l < r` interact only where
+/// `x_r - x_l` is below the own reach of `l` or of `r`, and the gap only grows with the offset
+/// (rounding is monotone). A long length counts only as far as it reaches itself, not from
+/// every rank (a free end's expanded particles do not widen the sweep of the dense interior).
 #[inline(always)]
-fn covered(x: &[f64], h: &[f64], rule: SupportRule, h_max: f64, d: usize) -> bool {
+fn covered(x: &[f64], h: &[f64], rule: SupportRule, d: usize) -> bool {
     let n = x.len();
     if d >= n {
         return true;
     }
-    let (xr, hr, xd) = (&x[..n - d], &h[..n - d], &x[d..]);
-    xr.iter()
-        .zip(hr)
-        .zip(xd)
-        .fold(true, |ok, ((&xr, &hr), &xd)| {
-            ok & (xd - xr >= rule.reach(hr, h_max))
-        })
+    let (lo, hi) = (&x[..n - d], &x[d..]);
+    let (h_lo, h_hi) = (&h[..n - d], &h[d..]);
+    (0..n - d).fold(true, |ok, r| {
+        let gap = hi[r] - lo[r];
+        ok & (gap >= rule.own_reach(h_lo[r])) & (gap >= rule.own_reach(h_hi[r]))
+    })
 }
 
 /// The band of the ranks `s .. e`: (right width, left width, pairs `(r, r + d)`), for
@@ -768,6 +772,43 @@ mod tests {
         let mut serial = Neighbours::default();
         pool.install(|| NeighborSearch::new(SearchMethod::Sorted).band(&x, &h, &mut serial));
         assert_eq!(fast, serial);
+    }
+
+    /// A dense chain with long lengths at the ends and inside (a free end's expanded
+    /// particles): the sweep must still find every pair of both rules, far reaches included.
+    #[test]
+    fn long_lengths_at_the_ends_keep_every_pair_of_every_block() {
+        let n = 5 * BLOCK + 17;
+        let mut x: Vec<f64> = (0..n)
+            .map(|k| k as f64 + 0.4 * ((k * 7919 % 11) as f64 / 11.0))
+            .collect();
+        let mut h = vec![1.1; n];
+        (h[1], h[n - 1], h[2 * BLOCK + 3]) = (300.0, 100.0, 20.0);
+        // a flown-off end particle: long, but reaching nothing
+        (x[0], h[0]) = (-2000.0, 500.0);
+        for rule in [SupportRule::Mean, SupportRule::Larger(1.1)] {
+            let mut expected = Neighbours::default();
+            expected.reset(n);
+            for a in 0..n {
+                for b in a + 1..n {
+                    if rule.holds(x[a], x[b], h[a], h[b]) {
+                        expected.add(a, b);
+                    }
+                }
+            }
+            let mut band = Neighbours::default();
+            NeighborSearch::new(SearchMethod::Sorted).band_with(&x, &h, rule, &mut band);
+            assert_eq!(band, expected, "{rule:?}");
+            // the sweep goes as far as the longest own reach, not the longest length's
+            // reach from the densest ranks
+            assert!(
+                covered(&x, &h, rule, 700) && !covered(&x, &h, rule, 550),
+                "{rule:?}"
+            );
+            let interior = (&x[2..n - 1], &h[2..n - 1]);
+            assert!(covered(interior.0, interior.1, rule, 45), "{rule:?}");
+            assert!(!covered(interior.0, interior.1, rule, 30), "{rule:?}");
+        }
     }
 
     #[test]
