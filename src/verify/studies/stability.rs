@@ -14,7 +14,9 @@
 //!   ([`crate::problems::disorder`]), at the base CFL number and `h`.
 //!
 //! The base setting is the scene's own (the shock tube: the paper's `h = 0.015`, `dt = 0.005`;
-//! a Toro test: `h = 1.5 dx` and its step). Every run is classified by
+//! a Toro test: `h = 1.5 dx` and its step). A family listed in `step_divisors` (and its twin)
+//! runs every setting at that setting's step divided by its factor, as in the shock-tube
+//! study: the sweeps keep their nominal `C`. Every run is classified by
 //! [`crate::measure::stability::classify`]. Runs are independent and deterministic, so the
 //! results do not depend on the number of threads.
 
@@ -46,6 +48,7 @@ impl super::Study for Stability {
 
     fn validate(p: &Params) -> Result<(), StudyError> {
         check_params(p)?;
+        p.step_divisors.validate()?;
         variants_of(p)?;
         for name in &p.problems {
             problem(name.name(), p.toro_per_unit)?;
@@ -79,6 +82,8 @@ pub struct Params {
     pub seeds: Vec<u64>,
     /// The oscillation limit on the TV excess of `rho` (plus the initial disorder's own).
     pub tv_limit: f64,
+    /// Families that run every setting at its step divided by a factor (their twins too).
+    pub step_divisors: super::step_divisors::StepDivisors,
 }
 
 impl Default for Params {
@@ -95,6 +100,7 @@ impl Default for Params {
             disorder: vec![0.0, 0.3],
             seeds: vec![1],
             tv_limit: 0.25,
+            step_divisors: Default::default(),
         }
     }
 }
@@ -290,7 +296,8 @@ struct Outcome {
     swapped_steps: usize,
 }
 
-fn run_setting(p: &Problem, options: Method, s: &Setting, tv_limit: f64) -> Outcome {
+/// Run `options` at setting `s` of problem `p`, its step divided by `divisor`.
+fn run_setting(p: &Problem, options: Method, s: &Setting, divisor: f64, tv_limit: f64) -> Outcome {
     let attempt = catch_unwind(AssertUnwindSafe(|| {
         let scene = p.scene(s);
         let mut initial = scene.particles();
@@ -310,7 +317,7 @@ fn run_setting(p: &Problem, options: Method, s: &Setting, tv_limit: f64) -> Outc
         let spec = RunSpec {
             initial,
             options,
-            time_step: TimeStep::Fixed(scene.dt),
+            time_step: TimeStep::Fixed(scene.dt / divisor),
             t_end: scene.t_end,
             snapshots: vec![],
             search: SearchMethod::Sorted,
@@ -615,7 +622,11 @@ impl<'a> Study<'a> {
         let list: Vec<_> = jobs.into_iter().collect();
         let outcomes: Vec<Outcome> = list
             .par_iter()
-            .map(|((pi, vi, _), s)| run_setting(&problems[*pi].1, variants[*vi].1, s, p.tv_limit))
+            .map(|((pi, vi, _), s)| {
+                let (_, options, family) = &variants[*vi];
+                let divisor = p.step_divisors.of(&p.families[*family]);
+                run_setting(&problems[*pi].1, *options, s, divisor, p.tv_limit)
+            })
             .collect();
         let results = list.into_iter().map(|(k, _)| k).zip(outcomes).collect();
         Ok(Self {
@@ -1198,6 +1209,14 @@ fn intro(
             .join(", "),
         p.toro_per_unit
     ));
+    if let Some(listed) = p.step_divisors.describe() {
+        md.push_str(&format!(
+            "Run at a divided step: {listed}, with their twins. Every setting of theirs, the base \
+             included, runs at that setting's step divided by the factor (the same factor as in \
+             the shock-tube study; `step_divisors` in verification/stability.toml): their C \
+             columns give the nominal C, their Courant number is C over the factor.\n\n"
+        ));
+    }
     let rows: Vec<Vec<String>> = problems
         .iter()
         .map(|(n, pr)| {
@@ -1288,6 +1307,37 @@ mod tests {
     }
 
     #[test]
+    fn a_listed_family_and_its_twin_run_at_the_divided_step() {
+        let p = Params {
+            // two rarefactions: every variant reaches t_end, so its steps are all its steps
+            problems: vec![SceneName::Toro2],
+            toro_per_unit: 40,
+            families: vec!["sph".parse().unwrap(), "gspm".parse().unwrap()],
+            cfl: vec![0.3],
+            h_over_dx: vec![2.0],
+            disorder: vec![0.0],
+            step_divisors: toml::from_str("sph = 4").unwrap(),
+            ..Params::default()
+        };
+        let study = Study::run(&p).unwrap();
+        let steps: Vec<(&str, usize)> = (0..study.variants.len())
+            .map(|vi| (study.variants[vi].0.as_str(), study.base(0, vi).steps))
+            .collect();
+        // the scene's steps, four times over for sph and sph-noav only
+        let base = study.problems[0].1.scene.t_end / study.problems[0].1.scene.dt;
+        let base = base.round() as usize;
+        assert_eq!(
+            steps,
+            [
+                ("sph", 4 * base),
+                ("sph-noav", 4 * base),
+                ("gspm", base),
+                ("gspm+av", base)
+            ]
+        );
+    }
+
+    #[test]
     fn results_do_not_depend_on_the_thread_count() {
         let p = Params {
             problems: vec![SceneName::ShockTube, SceneName::Toro1],
@@ -1298,6 +1348,7 @@ mod tests {
             disorder: vec![0.0, 0.5],
             seeds: vec![1, 2],
             tv_limit: 0.25,
+            step_divisors: Default::default(),
         };
         let one = rayon::ThreadPoolBuilder::new()
             .num_threads(1)
