@@ -247,6 +247,7 @@ impl<'m> Simulation<'m> {
                 time: self.time,
                 ..f
             })?;
+        self.pair_interactions += self.work.take_extra_pair_visits();
         if let Some(f) = self.forcing {
             f.add_sources(self.time, &self.state, &mut self.rates);
         }
@@ -350,6 +351,7 @@ impl<'m> Simulation<'m> {
                 &mut self.work,
                 &mut scratch,
             );
+            self.pair_interactions += self.work.take_extra_pair_visits();
         }
         out
     }

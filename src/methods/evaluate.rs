@@ -286,14 +286,19 @@ mod tests {
     }
 
     /// The state (density and, with adaptive h, lengths refreshed) and the rates of `options`.
-    fn rates_of(
+    fn rates_of(options: Method, s: Particles) -> Result<(Particles, Rates), SimulationFailure> {
+        evaluated(options, s).map(|(s, rates, _, _)| (s, rates))
+    }
+
+    /// [`rates_of`] with the workspace and the pairs of the evaluation.
+    fn evaluated(
         options: Method,
         mut s: Particles,
-    ) -> Result<(Particles, Rates), SimulationFailure> {
+    ) -> Result<(Particles, Rates, Workspace, Neighbours), SimulationFailure> {
         use crate::methods::ParticleMethod;
         let material = GasMaterial(IdealGas::new(1.4).unwrap());
         material.update(0.0, &mut s);
-        let mut neighbours = crate::neighbors::Neighbours::default();
+        let mut neighbours = Neighbours::default();
         let rule = options.support_rule();
         NeighborSearch::new(SearchMethod::Sorted).band_with(&s.x, &s.h, rule, &mut neighbours);
         let mut work = Workspace::default();
@@ -305,7 +310,7 @@ mod tests {
             dt: 1e-3,
         };
         evaluate(&options, &mut s, inputs, &mut work, &mut rates)?;
-        Ok((s, rates))
+        Ok((s, rates, work, neighbours))
     }
 
     fn fields(n: usize) -> impl Strategy<Value = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>)> {
@@ -456,6 +461,31 @@ mod tests {
         assert!((s.rho[n / 2] * h - 1.2 * s.m[n / 2]).abs() < 1e-7 * s.m[n / 2]);
         // the free ends, with half a support of neighbours, take longer lengths
         assert!(s.h[0] > 1.2 * h, "end {} against interior {h}", s.h[0]);
+    }
+
+    /// Each grad-h density iteration after the first visits every pair again and is counted
+    /// (the integrator adds the count to its pair interactions): none from solved lengths,
+    /// whole multiples of the pairs from lengths 5 % too long.
+    #[test]
+    fn grad_h_counts_its_extra_density_iterations() {
+        use crate::methods::ParticleMethod;
+        let options: Method = "sph+grad-h".parse().unwrap();
+        let mut solved = chain(200, 0.01, 1.0, 2.5);
+        options.initialise(&mut solved);
+        let extra = |s: Particles| {
+            let (_, _, mut work, band) = evaluated(options, s).unwrap();
+            (work.take_extra_pair_visits(), band.pair_count(), work.take_extra_pair_visits())
+        };
+        let (none, _, _) = extra(solved.clone());
+        assert_eq!(none, 0);
+        let mut long = solved;
+        long.h.iter_mut().for_each(|h| *h *= 1.05);
+        let (visits, pairs, after) = extra(long);
+        assert!(
+            visits >= pairs && visits % pairs == 0,
+            "{visits} visits, {pairs} pairs"
+        );
+        assert_eq!(after, 0, "taking the count resets it");
     }
 
     /// An iteration that cannot converge in its iterations is a classified failure, not a

@@ -146,6 +146,9 @@ impl AdaptiveSmoothing {
             match self.solve(state, b, work) {
                 Ok(()) => {
                     gradient_pass(state, b, work);
+                    // the first sum, on the integrator's pairs, is the evaluation's own visit
+                    work.extra_pair_visits =
+                        work.extra_pair_visits.saturating_sub(band.pair_count());
                     return Ok(replaced);
                 }
                 Err(Stop::Failed(f)) => return Err(f),
@@ -169,6 +172,8 @@ impl AdaptiveSmoothing {
         work.search_h.extend_from_slice(&state.h);
         for _ in 0..self.max_iterations {
             density_sums(state, band, &mut work.new_rho, &mut work.dwdh);
+            // every sum visits every pair ([`Self::density`] takes the evaluation's own visit off)
+            work.extra_pair_visits += band.pair_count();
             // Newton steps, and the grad-h factor at the current h
             let (m, h, rho_sum, dwdh) = (
                 &state.m[..],

@@ -91,9 +91,19 @@ pub struct Workspace {
     pub(super) failed: Vec<u8>,
     /// The state in rank order, for particles not indexed left to right.
     pub(super) sorted: Option<Box<(Particles, Rates)>>,
+    /// Pair visits beyond the one per pair that every evaluation makes (grad-h: each density
+    /// iteration after the first evaluates every pair's kernel again), since the last
+    /// [`Self::take_extra_pair_visits`].
+    pub(super) extra_pair_visits: u64,
 }
 
 impl Workspace {
+    /// The pair visits counted beyond one per pair and evaluation since the last call (the
+    /// integrator adds them to its `pair_interactions`), reset to zero.
+    pub fn take_extra_pair_visits(&mut self) -> u64 {
+        std::mem::take(&mut self.extra_pair_visits)
+    }
+
     /// `W` (if `with_w`) and `dW/dx_i` of every pair, once per pair.
     pub(super) fn prepare(&mut self, state: &Particles, band: &Neighbours, with_w: bool) {
         let slots = band.slots();

@@ -74,3 +74,31 @@ fn every_chart_axis_states_its_units() {
     // Every study that draws charts is scanned: the catalog draws dozens of them.
     assert!(axes.len() >= 20, "only {} charts scanned", axes.len());
 }
+
+/// The extended catalog (`verification/extended/`, what the default one leaves out for cost)
+/// runs in quick mode too: its gates pass and its summaries are snapshotted beside the rest.
+#[test]
+fn the_extended_catalog_passes_in_quick_mode() {
+    let extended = evaluate_catalog(&default_dir().join("extended"), true)
+        .expect("the committed extended catalog is valid");
+    assert!(
+        !extended.gates.is_empty(),
+        "the extended catalog lost its gates"
+    );
+    let failed: Vec<&str> = extended
+        .gates
+        .iter()
+        .filter(|g| !g.passed)
+        .map(|g| g.metric.as_str())
+        .collect();
+    assert!(failed.is_empty(), "failed gates: {failed:?}");
+    for (name, result) in &extended.results {
+        insta::with_settings!({
+            snapshot_path => "../../golden",
+            prepend_module_to_snapshot => false,
+            omit_expression => true,
+        }, {
+            insta::assert_json_snapshot!(format!("{name}-quick"), result.golden);
+        });
+    }
+}

@@ -30,7 +30,9 @@ impl super::Study for ShockTube {
     type Params = Params;
 
     fn validate(p: &Params) -> Result<(), StudyError> {
-        super::need_two("refinement", p.refinement.len())?;
+        if !p.refinement_variants.is_empty() {
+            super::need_two("refinement", p.refinement.len())?;
+        }
         if !p.long_refinement_variants.is_empty() {
             super::need_two("long_refinement", p.long_refinement.len())?;
         }
@@ -219,7 +221,7 @@ pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
     if let Some(listed) = p.step_divisors.describe() {
         r.push(&format!(
             "Steps: every variant runs at the scene's dt except {listed} (the same factor at \
-             every N; `step_divisors` in verification/shock-tube.toml).\n\n"
+             every N; `step_divisors` in the study's catalog file).\n\n"
         ));
     }
     // what a non-conservative form gains when its free end particles stay put like walls:
@@ -240,14 +242,18 @@ pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
             &cases.iter().map(|c| c.variant.clone()).collect::<Vec<_>>(),
             |_| None,
         )
-        .markdown("the comparison", "verification/shock-tube.toml", "variants"),
+        .markdown("the comparison", "the study's catalog file", "variants"),
     );
     comparison_section(&mut r, &cases, &scene);
     against_sph(&mut r, &cases);
     profile_charts(&mut r, &cases, &scene, &sol);
-    h_sensitivity_section(&mut r, p, &scene)?;
+    if !p.h_variants.is_empty() {
+        h_sensitivity_section(&mut r, p, &scene)?;
+    }
     eta_sensitivity_section(&mut r, p, &scene)?;
-    refinement_section(&mut r, &Refinement::standard(p))?;
+    if !p.refinement_variants.is_empty() {
+        refinement_section(&mut r, &Refinement::standard(p))?;
+    }
     if !p.long_refinement_variants.is_empty() {
         refinement_section(&mut r, &Refinement::long(p))?;
     }

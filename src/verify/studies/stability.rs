@@ -572,17 +572,22 @@ fn seeds_of(p: &Params, sweep: Sweep, value: f64) -> Vec<u64> {
     }
 }
 
-/// Every family and its artificial-viscosity twin.
+/// Every family and its artificial-viscosity twin. Two families may share a twin (`sph` and
+/// `sph+switch` both lose their viscosity to `sph-noav`): it is run once, for the first.
 fn variants_of(p: &Params) -> Result<Vec<Variant>, StudyError> {
     let mut variants: Vec<Variant> = Vec::new();
     for (f, family) in p.families.iter().enumerate() {
-        for (name, options) in with_twin(*family) {
-            if variants.iter().any(|(n, _, _)| *n == name) {
-                return Err(StudyError::parameter(format!(
-                    "variant '{name}' appears twice (families and twins)"
-                )));
-            }
-            variants.push((name, options, f));
+        let [own, twin] = with_twin(*family);
+        let seen = |name: &str, variants: &[Variant]| variants.iter().any(|(n, _, _)| n == name);
+        if seen(&own.0, &variants) {
+            return Err(StudyError::parameter(format!(
+                "family '{}' appears twice (as a family or another's twin)",
+                own.0
+            )));
+        }
+        variants.push((own.0, own.1, f));
+        if !seen(&twin.0, &variants) {
+            variants.push((twin.0, twin.1, f));
         }
     }
     Ok(variants)
@@ -1304,6 +1309,22 @@ mod tests {
         assert_eq!((a.0.as_str(), b.0.as_str()), ("sph", "sph-noav"));
         let [_, b] = with_twin("gspm-conservative+summation".parse().unwrap());
         assert_eq!(b.0, "gspm-conservative+av+summation");
+    }
+
+    #[test]
+    fn a_shared_twin_runs_once_and_a_repeated_family_is_refused() {
+        let params = |families: &[&str]| Params {
+            families: families.iter().map(|f| f.parse().unwrap()).collect(),
+            ..Params::default()
+        };
+        let names: Vec<String> = variants_of(&params(&["sph", "sph+switch"]))
+            .unwrap()
+            .into_iter()
+            .map(|(n, _, _)| n)
+            .collect();
+        assert_eq!(names, ["sph", "sph-noav", "sph+switch"]);
+        assert!(variants_of(&params(&["sph", "sph"])).is_err());
+        assert!(variants_of(&params(&["sph", "sph-noav"])).is_err());
     }
 
     #[test]
