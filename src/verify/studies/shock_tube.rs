@@ -884,7 +884,7 @@ fn eta_sensitivity_section(
 /// N = 400 k: observed orders, the L1(rho) chart and the cost of each run.
 fn refinement_section(r: &mut Report, p: &Refinement) -> Result<(), StudyError> {
     r.push(&format!(
-        "\n## Refinement N = {PAPER_PARTICLES} k, k = {:?}\n\nh and dt scale by 1/k (`gspm run shock-tube --particles N`). Order: least-squares slope of log L1 against log h with its 95 % confidence interval (Student t), then the pairwise orders.\n\n",
+        "\n## Refinement N = {PAPER_PARTICLES} k, k = {:?}\n\nh and dt scale by 1/k (`gspm run shock-tube --particles N`). Order: least-squares slope of log L1 against log h with its 95 % confidence interval (Student t), then the pairwise orders. At fixed h/dx the kernel's lattice sums leave an error that does not shrink with N; docs/shock-tube-order-floor.md measures how it sets SPH's floor on this tube.\n\n",
         p.factors
     ));
     let jobs: Vec<(Method, usize)> = p
