@@ -235,15 +235,80 @@ impl Material for ProgrammedBurn {
     }
 }
 
+/// Particles per chunk of [`burn_update`].
+const BURN_CHUNK: usize = 8;
+
 crate::parallel::simd_fn! {
-/// [`ProgrammedBurn`]'s update as one lane loop over the particles.
+/// [`ProgrammedBurn`]'s update as lane loops over chunks of particles. A chunk whose
+/// particles are all unreacted (with the frozen sound speed) skips the JWL: [`ProgrammedBurn::state`]
+/// selects `(0, 0)` for each of them, so the result is the same bit for bit.
 fn burn_update(burn: &ProgrammedBurn, t: f64, state: &mut Particles) {
     let (rho, e) = (&state.rho[..], &state.e[..]);
     let (p, c) = (&mut state.p[..], &mut state.c[..]);
-    let particles = burn.initial_x.iter().zip(rho).zip(e).zip(p.iter_mut().zip(c.iter_mut()));
-    for (((&x0, &rho), &e), (p, c)) in particles {
-        let f = burn.model.fraction(burn.fraction_at(x0, t), rho);
-        (*p, *c) = burn.state(f, rho, e);
+    let frozen = burn.sound_speed == BurnSoundSpeed::Frozen;
+    for (k, x0) in burn.initial_x.chunks(BURN_CHUNK).enumerate() {
+        let range = k * BURN_CHUNK..k * BURN_CHUNK + x0.len();
+        let (rho, e) = (&rho[range.clone()], &e[range.clone()]);
+        let (p, c) = (&mut p[range.clone()], &mut c[range]);
+        let mut f = [0.0; BURN_CHUNK];
+        for l in 0..x0.len() {
+            f[l] = burn.model.fraction(burn.fraction_at(x0[l], t), rho[l]);
+        }
+        if frozen && f[..x0.len()].iter().all(|&f| f <= 0.0) {
+            p.fill(0.0);
+            c.fill(0.0);
+            continue;
+        }
+        for l in 0..x0.len() {
+            (p[l], c[l]) = burn.state(f[l], rho[l], e[l]);
+        }
     }
 }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The chunked update equals the state of every particle on its own: unreacted chunks,
+    /// a chunk the front is crossing and burnt ones, a partial last chunk, both sound speeds.
+    #[test]
+    fn the_chunked_burn_update_is_the_per_particle_state() {
+        let n = 5 * BURN_CHUNK + 3;
+        let x: Vec<f64> = (0..n).map(|k| k as f64 * 1e-3).collect();
+        for sound_speed in [BurnSoundSpeed::Frozen, BurnSoundSpeed::Products] {
+            let burn = ProgrammedBurn {
+                jwl: Jwl::tnt_llnl(),
+                detonation_point: 0.0,
+                speed: Jwl::TNT_DETONATION_SPEED,
+                width: 3e-3,
+                initial_x: x.clone(),
+                sound_speed,
+                model: BurnModel::Programmed,
+            };
+            let mut state = Particles::default();
+            state.x = x.clone();
+            state.rho = (0..n).map(|k| 1630.0 + k as f64).collect();
+            state.e = vec![Jwl::TNT_E0; n];
+            state.p = vec![f64::NAN; n];
+            state.c = vec![f64::NAN; n];
+            // the front at 2.5 chunks: burnt, crossing and unreacted chunks
+            let t = 2.5 * BURN_CHUNK as f64 * 1e-3 / burn.speed;
+            burn.update(t, &mut state);
+            for i in 0..n {
+                let f = burn.burnt_fraction(i, t, state.rho[i]);
+                let (p, c) = burn.state(f, state.rho[i], state.e[i]);
+                assert_eq!(
+                    (state.p[i].to_bits(), state.c[i].to_bits()),
+                    (p.to_bits(), c.to_bits()),
+                    "{i}"
+                );
+            }
+            let unreacted = state.p.iter().filter(|&&p| p == 0.0).count();
+            assert!(
+                unreacted > BURN_CHUNK && unreacted < n - BURN_CHUNK,
+                "{unreacted}"
+            );
+        }
+    }
 }

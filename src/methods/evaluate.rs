@@ -474,7 +474,11 @@ mod tests {
         options.initialise(&mut solved);
         let extra = |s: Particles| {
             let (_, _, mut work, band) = evaluated(options, s).unwrap();
-            (work.take_extra_pair_visits(), band.pair_count(), work.take_extra_pair_visits())
+            (
+                work.take_extra_pair_visits(),
+                band.pair_count(),
+                work.take_extra_pair_visits(),
+            )
         };
         let (none, _, _) = extra(solved.clone());
         assert_eq!(none, 0);
