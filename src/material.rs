@@ -286,12 +286,14 @@ mod tests {
                 sound_speed,
                 model: BurnModel::Programmed,
             };
-            let mut state = Particles::default();
-            state.x = x.clone();
-            state.rho = (0..n).map(|k| 1630.0 + k as f64).collect();
-            state.e = vec![Jwl::TNT_E0; n];
-            state.p = vec![f64::NAN; n];
-            state.c = vec![f64::NAN; n];
+            let mut state = Particles {
+                x: x.clone(),
+                rho: (0..n).map(|k| 1630.0 + k as f64).collect(),
+                e: vec![Jwl::TNT_E0; n],
+                p: vec![f64::NAN; n],
+                c: vec![f64::NAN; n],
+                ..Particles::default()
+            };
             // the front at 2.5 chunks: burnt, crossing and unreacted chunks
             let t = 2.5 * BURN_CHUNK as f64 * 1e-3 / burn.speed;
             burn.update(t, &mut state);
