@@ -7,13 +7,16 @@ use gspm::run::owned_dir::{LOCK_FILE, OwnedDir};
 use gspm::verify::{self, catalog};
 use std::path::{Path, PathBuf};
 
+/// Where the reports go unless `--out` says otherwise.
+const DEFAULT_OUT: &str = "reports";
+
 #[derive(Args)]
 pub(super) struct VerifyArgs {
     /// Run the reduced catalog (fast enough for cargo test).
     #[arg(long)]
     quick: bool,
     /// Output folder.
-    #[arg(long, default_value = "reports")]
+    #[arg(long, default_value = DEFAULT_OUT)]
     out: PathBuf,
     /// Catalog folder (default: ./verification, else the crate's own).
     #[arg(long)]
@@ -21,6 +24,14 @@ pub(super) struct VerifyArgs {
 }
 
 pub(super) fn verify(args: VerifyArgs) -> Result<i32> {
+    // the flags the reports name, besides --quick
+    let mut flags = String::new();
+    if let Some(dir) = &args.catalog {
+        flags.push_str(&format!(" --catalog {}", dir.display()));
+    }
+    if args.out != Path::new(DEFAULT_OUT) {
+        flags.push_str(&format!(" --out {}", args.out.display()));
+    }
     let dir = args.catalog.unwrap_or_else(catalog::default_dir);
     let out = &args.out;
     // check the catalog before creating the output folder
@@ -29,7 +40,7 @@ pub(super) fn verify(args: VerifyArgs) -> Result<i32> {
     refuse_foreign_folder(out)?;
     let existed = out.exists();
     prepare_out(out)?;
-    let outcome = verify::run(args.quick, out, &catalog).map_err(|e| {
+    let outcome = verify::run_with_flags(args.quick, out, &catalog, &flags).map_err(|e| {
         if e.downcast_ref::<verify::BadCatalog>().is_some() {
             // nothing was written yet: leave no empty output folder behind
             if !existed {

@@ -8,7 +8,7 @@ pub mod catalog;
 pub mod studies;
 mod write;
 
-pub use write::run;
+pub use write::{run, run_with_flags};
 
 use catalog::{CatalogError, Check, StudyFile, Verdict};
 use rayon::prelude::*;

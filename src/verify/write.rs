@@ -11,7 +11,7 @@ use std::time::Instant;
 
 /// The command and version every report names.
 struct Provenance {
-    command: &'static str,
+    command: String,
     version: &'static str,
 }
 
@@ -122,14 +122,24 @@ fn of_study<'a>(checks: &'a [CheckResult], name: &str) -> Vec<&'a CheckResult> {
 /// ([`OwnedDir::commit`]: an earlier verify's files that this one does not write are removed;
 /// a file verify did not write is never overwritten).
 pub fn run(quick: bool, out: &Path, catalog: &Catalog) -> anyhow::Result<VerifyOutcome> {
+    run_with_flags(quick, out, catalog, "")
+}
+
+/// [`run`] for a command line with `flags` besides `--quick` (such as `--catalog DIR --out
+/// DIR`, each with its leading space), which the reports name so that they can be reproduced.
+pub fn run_with_flags(
+    quick: bool,
+    out: &Path,
+    catalog: &Catalog,
+    flags: &str,
+) -> anyhow::Result<VerifyOutcome> {
     let start = Instant::now();
     let outcome = evaluate(catalog, quick).map_err(|e| BadCatalog(e.to_string()))?;
     let p = Provenance {
-        command: if quick {
-            "cargo run --release -- verify --quick"
-        } else {
-            "cargo run --release -- verify"
-        },
+        command: format!(
+            "cargo run --release -- verify{}{flags}",
+            if quick { " --quick" } else { "" }
+        ),
         version: env!("CARGO_PKG_VERSION"),
     };
     let mut index = format!(

@@ -146,6 +146,16 @@ fn failing_gate_writes_reports_and_exits_1() {
     assert!(s.0.join("out/bad.md").exists() && s.0.join("out/README.md").exists());
     let report = fs::read_to_string(s.0.join("out/bad.md")).unwrap();
     assert!(report.contains("**FAIL**"));
+    // the reports name the command that wrote them, the catalog and the folder included
+    let command = format!(
+        "`cargo run --release -- verify --quick --catalog {} --out {}`",
+        s.0.join("catalog").display(),
+        s.0.join("out").display()
+    );
+    for file in ["out/bad.md", "out/README.md"] {
+        let text = fs::read_to_string(s.0.join(file)).unwrap();
+        assert!(text.contains(&command), "{file} does not name {command}");
+    }
 }
 
 /// A catalog that checks nothing must not pass (issue 12, item 1).
