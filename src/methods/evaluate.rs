@@ -244,7 +244,7 @@ mod tests {
     use super::*;
     use crate::eos::IdealGas;
     use crate::material::GasMaterial;
-    use crate::methods::{GspmForm, Reconstruction};
+    use crate::methods::{AdaptiveSmoothing, GspmForm, Reconstruction};
     use crate::neighbors::{NeighborSearch, SearchMethod};
     use proptest::prelude::*;
 
@@ -442,25 +442,35 @@ mod tests {
     fn adaptive_h_solves_rho_h_equals_eta_m_on_a_uniform_chain() {
         use crate::methods::ParticleMethod;
         let (n, dx) = (200, 0.01);
-        let options: Method = "sph+grad-h".parse().unwrap();
-        let mut s = chain(n, dx, 1.0, 2.5);
-        options.initialise(&mut s);
-        let (mut lo, mut hi) = (1.0, 1.5);
-        for _ in 0..80 {
-            let mid = 0.5 * (lo + hi);
-            let f = mid - 1.2 / crate::kernel::lattice_sum(mid);
-            if f > 0.0 { hi = mid } else { lo = mid }
+        // the default (a whole h/dx, where the lattice sum is exactly one) and Price's 1.2
+        for eta in [1.0, 1.2] {
+            let mut options: Method = "sph+grad-h".parse().unwrap();
+            options.adaptive_h.as_mut().unwrap().eta = eta;
+            let mut s = chain(n, dx, 1.0, 2.5);
+            options.initialise(&mut s);
+            let (mut lo, mut hi) = (0.9, 1.5);
+            for _ in 0..80 {
+                let mid = 0.5 * (lo + hi);
+                let f = mid - eta / crate::kernel::lattice_sum(mid);
+                if f > 0.0 { hi = mid } else { lo = mid }
+            }
+            let expected = 0.5 * (lo + hi) * dx;
+            let h = s.h[n / 2];
+            assert!(
+                (h - expected).abs() < 1e-7 * expected,
+                "eta {eta}: h = {h}, expected {expected}"
+            );
+            // and the density agrees with rho h = eta m
+            assert!((s.rho[n / 2] * h - eta * s.m[n / 2]).abs() < 1e-7 * s.m[n / 2]);
+            // the free ends, with half a support of neighbours, take longer lengths
+            assert!(
+                s.h[0] > 1.2 * h,
+                "eta {eta}: end {} against interior {h}",
+                s.h[0]
+            );
         }
-        let expected = 0.5 * (lo + hi) * dx;
-        let h = s.h[n / 2];
-        assert!(
-            (h - expected).abs() < 1e-7 * expected,
-            "h = {h}, expected {expected}"
-        );
-        // and the density agrees with rho h = eta m
-        assert!((s.rho[n / 2] * h - 1.2 * s.m[n / 2]).abs() < 1e-7 * s.m[n / 2]);
-        // the free ends, with half a support of neighbours, take longer lengths
-        assert!(s.h[0] > 1.2 * h, "end {} against interior {h}", s.h[0]);
+        // the default is a whole h/dx: h = dx exactly up to the solve's tolerance
+        assert_eq!(AdaptiveSmoothing::default().eta, 1.0);
     }
 
     /// Each grad-h density iteration after the first visits every pair again and is counted

@@ -58,8 +58,14 @@ pub(super) const PAIR_COST: PairCost = PairCost {
 /// Adaptive smoothing-length parameters: one set for every N and every problem.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct AdaptiveSmoothing {
-    /// `eta` of `rho h = eta m` (1.2, about 2.4 particle spacings of cubic-spline support:
-    /// Price 2012, section 3.2; PySPH's `hdx`).
+    /// `eta` of `rho h = eta m`, which makes `h / dx = eta` wherever the particles are locally
+    /// even. Default 1: the cubic spline's lattice sums (the density's `dx sum W` and the
+    /// pressure force's sum across a cut) are exact only at whole `h / dx`, and between whole
+    /// values they leave an error of order 1e-3 that no refinement removes
+    /// ([`crate::kernel::lattice_sum`]; docs/shock-tube-order-floor.md). At Price's (2012,
+    /// section 3.2) and PySPH's 1.2 it sets an L1(rho) floor near 1e-3 on the paper's shock
+    /// tube; 1 and 2 are exact, and 1 costs half as much (the eta table of the shock-tube
+    /// report and the extended catalog measure both).
     pub eta: f64,
     /// Relative Newton step below which `h` has converged.
     pub tolerance: f64,
@@ -73,7 +79,7 @@ pub struct AdaptiveSmoothing {
 impl Default for AdaptiveSmoothing {
     fn default() -> Self {
         Self {
-            eta: 1.2,
+            eta: 1.0,
             tolerance: 1e-8,
             max_iterations: 30,
             search_margin: 1.1,

@@ -121,7 +121,7 @@ pub const REGISTRY: &[NamedMethod] = &[
     NamedMethod {
         name: "sph+grad-h",
         label: "SPH (grad-h)",
-        description: "SPH with adaptive h: rho h = 1.2 m solved with the summation density by Newton-Raphson, grad-h terms Omega in momentum and energy",
+        description: "SPH with adaptive h: rho h = eta m (eta = 1, a whole h/dx) solved with the summation density by Newton-Raphson, grad-h terms Omega in momentum and energy",
         reference: GRAD_H,
     },
     NamedMethod {
