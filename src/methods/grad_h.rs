@@ -64,8 +64,8 @@ pub struct AdaptiveSmoothing {
     /// values they leave an error of order 1e-3 that no refinement removes
     /// ([`crate::kernel::lattice_sum`]; docs/shock-tube-order-floor.md). At Price's (2012,
     /// section 3.2) and PySPH's 1.2 it sets an L1(rho) floor near 1e-3 on the paper's shock
-    /// tube; 1 and 2 are exact, and 1 costs half as much (the eta table of the shock-tube
-    /// report and the extended catalog measure both).
+    /// tube. 1 and 2 are exact; 1 needs half the neighbours (the shock-tube report's eta table
+    /// gives L1(rho) at N = 400 for 1, 1.2, 1.5 and 2).
     pub eta: f64,
     /// Relative Newton step below which `h` has converged.
     pub tolerance: f64,
