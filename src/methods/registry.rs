@@ -181,10 +181,17 @@ pub fn registered_names() -> String {
         .join(", ")
 }
 
-/// The chart label of a method: its registry label, or its name in capitals.
+/// The chart label of a method: its registry label, or its name with the scheme in capitals
+/// (`SPH+switch+ac`).
 pub fn label(method: &Method) -> String {
     let name = method.to_string();
-    lookup(&name).map_or_else(|| name.to_uppercase(), |v| v.label.to_string())
+    lookup(&name).map_or_else(
+        || match name.split_once('+') {
+            Some((scheme, options)) => format!("{}+{options}", scheme.to_uppercase()),
+            None => name.to_uppercase(),
+        },
+        |v| v.label.to_string(),
+    )
 }
 
 /// A method name that neither the registry nor the grammar knows.
@@ -296,5 +303,9 @@ mod tests {
         );
         assert_eq!(label(&parse_method("gspm").unwrap()), "GSPM (paper)");
         assert_eq!(label(&parse_method("sph-noav").unwrap()), "SPH-NOAV");
+        assert_eq!(
+            label(&parse_method("sph+switch+ac").unwrap()),
+            "SPH+switch+ac"
+        );
     }
 }

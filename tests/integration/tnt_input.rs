@@ -125,3 +125,28 @@ fn the_beta_burn_runs_and_says_so() {
     let v_cj = model["v_cj"].as_f64().unwrap();
     assert!((1.0 / v_cj - 2227.7).abs() < 0.1, "rho_cj = {}", 1.0 / v_cj);
 }
+
+/// The harness has one kernel, the cubic spline of eq. (4) (`src/kernel.rs`): a kernel asked
+/// for by flag or in a scene file is not one the scene knows, and is refused like any other
+/// unknown input, naming it.
+#[test]
+fn a_kernel_the_scene_does_not_know_is_refused() {
+    refused(&["--kernel", "wendland-c2"], &["--kernel"]);
+    let dir = tempfile::tempdir().unwrap();
+    for (table, line) in [("", 3), ("[detonation]\n", 4)] {
+        std::fs::write(
+            dir.path().join("s.toml"),
+            format!("scene = \"tnt-slab\"\nparticles = 100\n{table}kernel = \"quintic\"\n"),
+        )
+        .unwrap();
+        let o = gspm_in(dir.path(), &["run", "--config", "s.toml", "--out", "o"]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains("kernel"), "{err}");
+        assert!(
+            err.contains(&format!("line {line}")),
+            "line {line} not named: {err}"
+        );
+        assert!(!dir.path().join("o").exists());
+    }
+}

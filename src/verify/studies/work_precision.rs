@@ -17,14 +17,18 @@
 use super::{StudyError, StudyResult};
 use crate::integrator::TimeStep;
 use crate::integrator::run::RunSpec;
+use crate::material::Material;
 use crate::measure::order::observed_order;
 use crate::measure::stability::short;
 use crate::methods::Method;
 use crate::methods::MethodName;
 use crate::neighbors::SearchMethod;
+use crate::particles::Particles;
 use crate::problems::Problem as _;
 use crate::problems::riemann_tube::RiemannScene;
 use crate::problems::riemann_tube::measure::measure;
+use crate::problems::tnt_slab::TntSlab;
+use crate::problems::tnt_slab::reference::DetonationReference;
 use crate::report::plot::{Chart, Series, SeriesStyle};
 use crate::report::{Report, round6};
 use crate::run::SceneName;
@@ -41,8 +45,10 @@ impl super::Study for WorkPrecision {
         super::need_two("refinement", p.refinement.len())?;
         check_params(p)?;
         p.step_divisors.validate()?;
+        check_scene_accuracies(&p.scenes)?;
         for &scene in &p.scenes {
             scene_case(scene, 1)?;
+            refused_variants(p, scene)?;
         }
         for name in &p.peers {
             crate::assess::peer::lookup(name)
@@ -102,8 +108,8 @@ pub struct WorkPoint {
     pub particles: usize,
     /// Steps.
     pub steps: usize,
-    /// L1(rho) in the scene's window (`None` if the run broke down).
-    pub l1_rho: Option<f64>,
+    /// The scene's error ([`accuracy`]; `None` if the run broke down).
+    pub error: Option<f64>,
     /// Pair interactions.
     pub pairs: u64,
     /// Smallest wall time over the repetitions.
@@ -166,17 +172,130 @@ pub fn cost_at_level(points: &[(f64, f64)], level: f64) -> LevelCost {
 /// A scene of the study at refinement `k`, with its measurement.
 enum SceneCase {
     Riemann(RiemannScene),
+    Tnt(Box<(TntSlab, DetonationReference)>),
 }
 
-/// The scene `name` at refinement `k` (only the shock tube is measured here; another scene
-/// is one more arm that builds it and its L1(rho) against its exact reference).
+/// The coarsest TNT slab of the study: refinement `k` runs `N = TNT_BASE_PARTICLES k`.
+pub const TNT_BASE_PARTICLES: usize = 250;
+
+/// The error by which a scene's runs are judged.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Accuracy {
+    /// The error's symbol in tables and titles.
+    pub symbol: &'static str,
+    /// Its metric and golden key.
+    pub key: &'static str,
+    /// Its chart axis: where it is measured and its unit.
+    pub axis: &'static str,
+}
+
+/// Shock tube and Toro's tests: L1(rho) in the scene's window.
+const L1_RHO: Accuracy = Accuracy {
+    symbol: "L1(rho)",
+    key: "l1_rho",
+    axis: "L1(rho) in the window (kg/m^3)",
+};
+
+/// The TNT slab: L1(p) behind the fronts at t_end, over the C-J pressure (the TNT study's
+/// measure, `src/problems/tnt_slab/measure.rs`).
+const L1_P_OVER_CJ: Accuracy = Accuracy {
+    symbol: "L1(p)/p_cj",
+    key: "l1_p_over_cj",
+    axis: "L1(p) behind the front at t_end, over p_cj (dimensionless)",
+};
+
+/// The accuracy measure of scene `name`.
+pub fn accuracy(name: SceneName) -> Accuracy {
+    match name {
+        SceneName::TntSlab => L1_P_OVER_CJ,
+        _ => L1_RHO,
+    }
+}
+
+/// The scene `name` at refinement `k` (the shock tube, `N = 400 k`, and the TNT slab,
+/// `N = 250 k`; another scene is one more arm that builds it and its error against its exact
+/// reference).
 fn scene_case(name: SceneName, k: usize) -> Result<SceneCase, StudyError> {
     match name {
         SceneName::ShockTube => Ok(SceneCase::Riemann(RiemannScene::paper(k))),
+        SceneName::TntSlab => {
+            let scene = TntSlab::with_particles(TNT_BASE_PARTICLES * k);
+            let reference = scene
+                .validate()
+                .map_err(|e| StudyError::parameter(format!("tnt-slab at k = {k}: {e}")))?;
+            Ok(SceneCase::Tnt(Box::new((scene, reference))))
+        }
         other => Err(StudyError::parameter(format!(
-            "scene '{}' is not in this study (known: shock-tube)",
+            "scene '{}' is not in this study (known: shock-tube, tnt-slab)",
             other.name()
         ))),
+    }
+}
+
+impl SceneCase {
+    /// The run of `options` at the scene's step over `divisor`, without snapshots or energy
+    /// budgets (they would add to the timed work).
+    fn spec(&self, options: Method, divisor: f64) -> RunSpec {
+        let (initial, options, dt, t_end) = match self {
+            SceneCase::Riemann(s) => (s.particles(), options, s.dt, s.t_end),
+            SceneCase::Tnt(c) => (
+                TntSlab::particles(&c.0),
+                crate::problems::Problem::method(&c.0, options),
+                c.0.dt,
+                c.0.t_end,
+            ),
+        };
+        RunSpec {
+            initial,
+            options,
+            time_step: TimeStep::Fixed(dt / divisor),
+            t_end,
+            snapshots: vec![],
+            search: SearchMethod::Sorted,
+            record_budgets: false,
+        }
+    }
+
+    fn material(&self) -> Box<dyn Material> {
+        match self {
+            SceneCase::Riemann(s) => Box::new(s.material()),
+            SceneCase::Tnt(c) => Box::new(TntSlab::material(&c.0)),
+        }
+    }
+
+    fn particle_count(&self) -> usize {
+        match self {
+            SceneCase::Riemann(s) => s.particle_count(),
+            SceneCase::Tnt(c) => c.0.particles,
+        }
+    }
+
+    /// The scene's error of the final `state` (see [`accuracy`]); `None` if not finite.
+    fn error(&self, state: &Particles) -> Option<f64> {
+        let value = match self {
+            SceneCase::Riemann(scene) => {
+                let sol = scene.exact().ok()?;
+                measure(
+                    state,
+                    &sol,
+                    &scene.gas(),
+                    scene.x0,
+                    scene.t_end,
+                    scene.window(scene.t_end),
+                )
+                .errors
+                .get("rho")
+                .map(|e| e.l1)
+            }
+            SceneCase::Tnt(c) => {
+                let (scene, reference) = (&c.0, &c.1);
+                crate::problems::tnt_slab::measure::measure(scene, reference, state, scene.t_end)
+                    .errors
+                    .get("p")
+                    .map(|e| e.l1 / reference.cj().p)
+            }
+        };
+        value.filter(|v| v.is_finite())
     }
 }
 
@@ -186,23 +305,14 @@ fn run_point(
     k: usize,
     p: &Params,
 ) -> Result<WorkPoint, StudyError> {
-    let SceneCase::Riemann(scene) = case;
-    let spec = RunSpec {
-        initial: scene.particles(),
-        options,
-        time_step: TimeStep::Fixed(scene.dt / p.step_divisors.of(&options)),
-        t_end: scene.t_end,
-        snapshots: vec![],
-        search: SearchMethod::Sorted,
-        record_budgets: false,
-    };
-    let material = scene.material();
-    let record = crate::integrator::run::run(&spec, &material);
+    let spec = case.spec(options, p.step_divisors.of(&options));
+    let material = case.material();
+    let record = crate::integrator::run::run(&spec, material.as_ref());
     let mut wall = record.wall_seconds;
     let mut spent = wall;
     let mut repeats = 1;
     while spent < p.min_timing_seconds && repeats < p.max_repeats {
-        let again = crate::integrator::run::run(&spec, &material);
+        let again = crate::integrator::run::run(&spec, material.as_ref());
         if again.pair_interactions != record.pair_interactions || again.steps != record.steps {
             return Err(StudyError::NotRepeatable(
                 "a repeated run differed: runs must be deterministic",
@@ -212,26 +322,11 @@ fn run_point(
         spent += again.wall_seconds;
         repeats += 1;
     }
-    let l1_rho = match (&record.final_state, scene.exact()) {
-        (Some(state), Ok(sol)) => measure(
-            state,
-            &sol,
-            &scene.gas(),
-            scene.x0,
-            scene.t_end,
-            scene.window(scene.t_end),
-        )
-        .errors
-        .get("rho")
-        .map(|e| e.l1)
-        .filter(|v| v.is_finite()),
-        _ => None,
-    };
     Ok(WorkPoint {
         k,
-        particles: scene.particle_count(),
+        particles: case.particle_count(),
         steps: record.steps,
-        l1_rho,
+        error: record.final_state.as_ref().and_then(|s| case.error(s)),
         pairs: record.pair_interactions,
         wall,
         repeats,
@@ -243,6 +338,62 @@ fn run_point(
             .describe()
         }),
     })
+}
+
+/// A listed variant the scene refuses is a parameter error (it would break at run time).
+fn refused_variants(p: &Params, scene: SceneName) -> Result<(), StudyError> {
+    match p
+        .variants
+        .iter()
+        .find_map(|v| crate::problems::refuses(scene, &v.method()).map(|why| (v, why)))
+    {
+        Some((v, why)) => Err(StudyError::parameter(format!(
+            "variant '{v}' cannot run on {}: {why}",
+            scene.name()
+        ))),
+        None => Ok(()),
+    }
+}
+
+/// What the study's scenes are and how each is refined and measured.
+fn scenes_text(scenes: &[SceneName]) -> String {
+    let parts: Vec<String> = scenes
+        .iter()
+        .map(|s| match s {
+            SceneName::TntSlab => format!(
+                "the TNT slab (N = {TNT_BASE_PARTICLES} k, h0 = 1.5 dx, dt = 1e-9 (1000/N) s, \
+                 the TNT study's base setting; error: {})",
+                L1_P_OVER_CJ.axis
+            ),
+            _ => format!(
+                "the paper's shock tube (N = {} k, h and dt scaled by 1/k)",
+                crate::problems::riemann_tube::PAPER_PARTICLES
+            ),
+        })
+        .collect();
+    format!(
+        "Scenes: {}. Another scene is one more arm of `scene_case` in \
+         `src/verify/studies/work_precision.rs`.\n\n",
+        parts.join("; ")
+    )
+}
+
+/// The scenes of one study must share their error measure, since `levels` is one list.
+fn check_scene_accuracies(scenes: &[SceneName]) -> Result<(), StudyError> {
+    let Some(first) = scenes.first() else {
+        return Ok(());
+    };
+    match scenes.iter().find(|s| accuracy(**s) != accuracy(*first)) {
+        Some(other) => Err(StudyError::parameter(format!(
+            "scenes '{}' ({}) and '{}' ({}) are judged by different errors, so one list of \
+             levels cannot serve both: make them two studies",
+            first.name(),
+            accuracy(*first).symbol,
+            other.name(),
+            accuracy(*other).symbol
+        ))),
+        None => Ok(()),
+    }
 }
 
 /// Each peer's line for the pair-interaction chart: its L1(rho) (assessed from its output,
@@ -342,7 +493,7 @@ pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
         .collect();
     let mut r = Report::starting_with(
         "What each scheme costs for a given accuracy. Every variant runs over the resolutions; \
-         each run gives L1(rho) in the scene's window and two costs from **the same run**: the pair \
+         each run gives its scene's error (below) and two costs from **the same run**: the pair \
          interactions (pairs visited by all rate evaluations; deterministic, the machine-independent \
          measure of work) and the wall seconds of the time loop (this machine, its load at the \
          time: not in golden snapshots or gates). Runs are made one after another; a run shorter \
@@ -356,12 +507,7 @@ pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
         short(p.min_timing_seconds),
         p.max_repeats
     ));
-    r.push(&format!(
-        "Scenes: the paper's shock tube (N = {} k, h and dt scaled by 1/k). The TNT slab is not \
-         measured here: another scene is one more arm of `scene_case` in \
-         `src/verify/studies/work_precision.rs`.\n\n",
-        crate::problems::riemann_tube::PAPER_PARTICLES
-    ));
+    r.push(&scenes_text(&p.scenes));
     for &scene in &p.scenes {
         let names: Vec<String> = variants.iter().map(|v| v.0.clone()).collect();
         r.push(
@@ -377,7 +523,7 @@ pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
         );
         let lines = run_lines(p, &variants, scene)?;
         let peers = peer_lines(p, scene)?;
-        scene_section(&mut r, p, scene.name(), &lines, &peers);
+        scene_section(&mut r, p, scene, &lines, &peers);
     }
     Ok(r.finish())
 }
@@ -412,7 +558,8 @@ fn run_lines(
 }
 
 /// A scene's section: its charts, the cheapest-scheme tables and every run.
-fn scene_section(r: &mut Report, p: &Params, scene_name: &str, lines: &Lines, peers: &[Series]) {
+fn scene_section(r: &mut Report, p: &Params, scene: SceneName, lines: &Lines, peers: &[Series]) {
+    let (scene_name, acc) = (scene.name(), accuracy(scene));
     r.push(&format!("## {scene_name}\n\n"));
     let mut rows = Vec::new();
     let mut failed = 0usize;
@@ -421,9 +568,9 @@ fn scene_section(r: &mut Report, p: &Params, scene_name: &str, lines: &Lines, pe
         let gv = pts
             .iter()
             .map(|pt| {
-                failed += usize::from(pt.l1_rho.is_none());
+                failed += usize::from(pt.error.is_none());
                 rows.push(run_row(v, pt));
-                run_point_metrics(r, scene_name, v, pt)
+                run_point_metrics(r, scene_name, acc, v, pt)
             })
             .collect();
         let ns: Vec<f64> = pts.iter().map(|pt| pt.particles as f64).collect();
@@ -435,7 +582,7 @@ fn scene_section(r: &mut Report, p: &Params, scene_name: &str, lines: &Lines, pe
     }
     r.metric(format!("{scene_name}.failed_runs"), failed as f64);
     for (v, pts) in lines {
-        if pts.iter().all(|pt| pt.l1_rho.is_none()) {
+        if pts.iter().all(|pt| pt.error.is_none()) {
             r.push(&format!(
                 "`{v}` broke down at every resolution ({}), so it has no line and reaches no level.\n\n",
                 pts.first()
@@ -444,17 +591,17 @@ fn scene_section(r: &mut Report, p: &Params, scene_name: &str, lines: &Lines, pe
             ));
         }
     }
-    cost_charts(r, scene_name, lines, peers);
+    cost_charts(r, scene_name, acc, lines, peers);
     let mut gcheap = serde_json::Map::new();
-    cheapest_table(r, p, scene_name, lines, Cost::Pairs, &mut gcheap);
-    cheapest_table(r, p, scene_name, lines, Cost::Wall, &mut gcheap);
+    cheapest_table(r, p, (scene_name, acc), lines, Cost::Pairs, &mut gcheap);
+    cheapest_table(r, p, (scene_name, acc), lines, Cost::Wall, &mut gcheap);
     r.push("### Every run\n\n");
     r.table(
         &[
             "variant",
             "N",
             "steps",
-            "L1(rho)",
+            acc.symbol,
             "pair interactions",
             "wall s (min)",
             "ns per pair",
@@ -463,7 +610,7 @@ fn scene_section(r: &mut Report, p: &Params, scene_name: &str, lines: &Lines, pe
         &rows,
     );
     r.push(&format!(
-        "\nReproduce a run: `gspm run {scene_name} --scheme <variant options> --particles N --out DIR` \
+        "\nReproduce a run: `gspm run {scene_name} --variant V --particles N --out DIR` \
          (its summary.json has wall_seconds and pair_interactions).\n\n"
     ));
     r.golden(
@@ -476,22 +623,24 @@ fn scene_section(r: &mut Report, p: &Params, scene_name: &str, lines: &Lines, pe
 fn run_point_metrics(
     r: &mut Report,
     scene_name: &str,
+    acc: Accuracy,
     v: &str,
     pt: &WorkPoint,
 ) -> serde_json::Value {
     let prefix = format!("{scene_name}.{v}.k{}", pt.k);
     r.metric(format!("{prefix}.pairs"), pt.pairs as f64);
     r.metric(format!("{prefix}.wall_seconds"), pt.wall);
-    if let Some(l1) = pt.l1_rho {
-        r.metric(format!("{prefix}.l1_rho"), l1);
+    if let Some(l1) = pt.error {
+        r.metric(format!("{prefix}.{}", acc.key), l1);
     }
-    serde_json::json!({
+    let mut point = serde_json::json!({
         "k": pt.k,
         "steps": pt.steps,
         "pairs": pt.pairs,
-        "l1_rho": pt.l1_rho.map(round6),
         "failure": pt.failure,
-    })
+    });
+    point[acc.key] = serde_json::json!(pt.error.map(round6));
+    point
 }
 
 fn run_row(v: &str, pt: &WorkPoint) -> Vec<String> {
@@ -499,7 +648,7 @@ fn run_row(v: &str, pt: &WorkPoint) -> Vec<String> {
         format!("`{v}`"),
         pt.particles.to_string(),
         pt.steps.to_string(),
-        match (&pt.l1_rho, &pt.failure) {
+        match (&pt.error, &pt.failure) {
             (Some(l1), _) => format!("{l1:.4e}"),
             (None, Some(f)) => format!("failed ({f})"),
             (None, None) => "failed".into(),
@@ -531,18 +680,8 @@ impl Cost {
     }
 }
 
-/// The unit of density of a scene: Toro's tests are dimensionless, the paper's shock tube
-/// (section 5.2) and the TNT slab are in SI units.
-fn density_unit(scene_name: &str) -> &'static str {
-    if scene_name.starts_with("toro-") {
-        "dimensionless"
-    } else {
-        "kg/m^3"
-    }
-}
-
-/// L1(rho) against each cost, one line per scheme.
-fn cost_charts(r: &mut Report, scene_name: &str, lines: &Lines, peers: &[Series]) {
+/// The scene's error against each cost, one line per scheme.
+fn cost_charts(r: &mut Report, scene_name: &str, acc: Accuracy, lines: &Lines, peers: &[Series]) {
     for (cost, file_suffix, x_label, title) in [
         (
             Cost::Pairs,
@@ -560,11 +699,11 @@ fn cost_charts(r: &mut Report, scene_name: &str, lines: &Lines, peers: &[Series]
         let mut series: Vec<Series> = lines
             .iter()
             .map(|(v, pts)| {
-                let ok: Vec<&WorkPoint> = pts.iter().filter(|pt| pt.l1_rho.is_some()).collect();
+                let ok: Vec<&WorkPoint> = pts.iter().filter(|pt| pt.error.is_some()).collect();
                 Series {
                     label: v.clone(),
                     x: ok.iter().map(|pt| cost.of(pt)).collect(),
-                    y: ok.iter().filter_map(|pt| pt.l1_rho).collect(),
+                    y: ok.iter().filter_map(|pt| pt.error).collect(),
                     style: SeriesStyle::LineAndPoints,
                 }
             })
@@ -573,9 +712,12 @@ fn cost_charts(r: &mut Report, scene_name: &str, lines: &Lines, peers: &[Series]
             series.extend(peers.iter().cloned());
         }
         let chart = Chart {
-            title: format!("{scene_name}: L1(rho) against {title}, one line per scheme"),
+            title: format!(
+                "{scene_name}: {} against {title}, one line per scheme",
+                acc.symbol
+            ),
             x_label: x_label.into(),
-            y_label: format!("L1(rho) in the window ({})", density_unit(scene_name)),
+            y_label: acc.axis.into(),
             log_x: true,
             log_y: true,
             series,
@@ -585,7 +727,10 @@ fn cost_charts(r: &mut Report, scene_name: &str, lines: &Lines, peers: &[Series]
         r.chart_with(
             &chart,
             &file,
-            &format!("![{scene_name}: L1(rho) against {title}]({file})\n\n"),
+            &format!(
+                "![{scene_name}: {} against {title}]({file})\n\n",
+                acc.symbol
+            ),
         );
     }
 }
@@ -595,19 +740,20 @@ fn cost_charts(r: &mut Report, scene_name: &str, lines: &Lines, peers: &[Series]
 fn cheapest_table(
     r: &mut Report,
     p: &Params,
-    scene_name: &str,
+    (scene_name, acc): (&str, Accuracy),
     lines: &Lines,
     cost: Cost,
     gcheap: &mut serde_json::Map<String, serde_json::Value>,
 ) {
     r.push(&format!(
-        "### Cheapest scheme for a given L1(rho), by {}\n\n",
+        "### Cheapest scheme for a given {}, by {}\n\n",
+        acc.symbol,
         match cost {
             Cost::Pairs => "pair interactions",
             Cost::Wall => "wall time (this machine)",
         }
     ));
-    let mut header: Vec<String> = vec!["L1(rho) level".into()];
+    let mut header: Vec<String> = vec![format!("{} level", acc.symbol)];
     header.extend(lines.iter().map(|(v, _)| format!("`{v}`")));
     header.push("cheapest".into());
     header.push("next cheapest costs".into());
@@ -634,7 +780,7 @@ fn level_row(
         .map(|(v, pts)| {
             let xy: Vec<(f64, f64)> = pts
                 .iter()
-                .filter_map(|pt| pt.l1_rho.map(|e| (cost.of(pt), e)))
+                .filter_map(|pt| pt.error.map(|e| (cost.of(pt), e)))
                 .collect();
             (v.clone(), cost_at_level(&xy, level))
         })
@@ -750,12 +896,12 @@ mod tests {
     }
 
     #[test]
-    fn scenes_other_than_the_shock_tube_are_refused_at_load() {
-        let Err(StudyError::Parameter(e)) = scene_case(SceneName::TntSlab, 1) else {
-            panic!("the study measures the shock tube only")
+    fn scenes_without_an_arm_are_refused_at_load() {
+        let Err(StudyError::Parameter(e)) = scene_case(SceneName::Toro1, 1) else {
+            panic!("the study measures the shock tube and the TNT slab only")
         };
         assert!(
-            e.contains("tnt-slab") && e.contains("not in this study"),
+            e.contains("toro-1") && e.contains("not in this study"),
             "{e}"
         );
         assert!(toml::from_str::<Params>("scenes = [\"nope\"]").is_err());
@@ -764,5 +910,62 @@ mod tests {
             ..Params::default()
         };
         assert!(<WorkPrecision as super::super::Study>::validate(&p).is_err());
+    }
+
+    #[test]
+    fn the_tnt_slab_is_refined_from_its_base_and_judged_by_l1_p() {
+        let Ok(SceneCase::Tnt(c)) = scene_case(SceneName::TntSlab, 4) else {
+            panic!("the TNT slab is a scene of the study")
+        };
+        let (scene, reference) = *c;
+        assert_eq!(scene.particles, 4 * TNT_BASE_PARTICLES);
+        assert_eq!(accuracy(SceneName::TntSlab).key, "l1_p_over_cj");
+        assert_eq!(accuracy(SceneName::ShockTube).key, "l1_rho");
+        // the exact state has no error; a state 1 % high in p behind the front has about 1 %
+        // of the mean p there, which lies between the plateau and p_cj
+        let case = SceneCase::Tnt(Box::new((scene.clone(), reference.clone())));
+        let mut state = TntSlab::particles(&scene);
+        let t = scene.t_end;
+        for i in 0..state.len() {
+            let x = state.x[i] - scene.detonation_point;
+            let exact = reference.sample(x, t);
+            (state.rho[i], state.v[i], state.p[i], state.e[i]) =
+                (exact.rho, exact.u, exact.p, exact.e);
+        }
+        let exact = case.error(&state).expect("finite");
+        assert!(exact < 1e-12, "{exact}");
+        state.p.iter_mut().for_each(|p| *p *= 1.01);
+        let off = case.error(&state).expect("finite");
+        let (_, p_plateau, _, _) = reference.plateau();
+        let p_cj = reference.cj().p;
+        assert!(
+            off > 0.01 * p_plateau / p_cj && off < 0.01,
+            "{off} outside [{}, 0.01]",
+            0.01 * p_plateau / p_cj
+        );
+    }
+
+    #[test]
+    fn a_study_refuses_mixed_errors_and_variants_its_scene_refuses() {
+        let mixed = Params {
+            scenes: vec![SceneName::ShockTube, SceneName::TntSlab],
+            ..Params::default()
+        };
+        let Err(StudyError::Parameter(e)) =
+            <WorkPrecision as super::super::Study>::validate(&mixed)
+        else {
+            panic!("two error measures under one list of levels")
+        };
+        assert!(e.contains("different errors"), "{e}");
+        let gsph = Params {
+            scenes: vec![SceneName::TntSlab],
+            variants: crate::methods::registry::names(&["sph", "gsph"]),
+            ..Params::default()
+        };
+        let Err(StudyError::Parameter(e)) = <WorkPrecision as super::super::Study>::validate(&gsph)
+        else {
+            panic!("gsph cannot run on the JWL slab")
+        };
+        assert!(e.contains("'gsph'") && e.contains("tnt-slab"), "{e}");
     }
 }
