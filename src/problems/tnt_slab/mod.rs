@@ -307,6 +307,25 @@ impl TntSlab {
         x - a >= reach(t_left) && b - x >= reach(t_right)
     }
 
+    /// Where the detonation point falls in the particle grid, in cells from the nearest cell
+    /// edge to its left, in `[0, 1)`: 0 for an even `N` on the paper's slab (the point lies
+    /// between two particles), 0.5 for an odd one (a particle sits on it).
+    pub fn grid_offset(&self) -> f64 {
+        let cells = (self.detonation_point - self.domain.0) / self.dx();
+        let offset = cells - cells.floor();
+        if (1.0 - offset) < 1e-9 { 0.0 } else { offset }
+    }
+
+    /// Whether at `t` the fronts and everything they push ahead (the burn ramp, two kernel
+    /// supports) are still farther than two front bands from both ends, so that nothing of the
+    /// run has met an end: the runs of the scene's similarity (`2N` at `t/2` is `N` at `t`)
+    /// are compared only then.
+    pub fn front_far_from_ends(&self, t: f64) -> bool {
+        let (a, b) = self.domain;
+        let room = (b - self.detonation_point).min(self.detonation_point - a);
+        self.detonation_speed * t + self.burn_width + 2.0 * self.front_band() <= room
+    }
+
     /// The "behind the front" region at `t` ([`BEHIND_FRONT`]): burnt, at least
     /// [`TntSlab::front_band`] behind the front, and [clear of the ends](TntSlab::clear_of_ends).
     pub fn behind_front(&self, x: f64, t: f64) -> bool {
@@ -397,6 +416,20 @@ impl crate::problems::Problem for TntSlab {
 mod tests {
     use super::*;
     use crate::material::{Material, burn_fraction};
+
+    #[test]
+    fn the_grid_offset_and_the_ends_of_the_similarity() {
+        assert_eq!(TntSlab::with_particles(1000).grid_offset(), 0.0);
+        assert_eq!(TntSlab::with_particles(2000).grid_offset(), 0.0);
+        assert!((TntSlab::with_particles(125).grid_offset() - 0.5).abs() < 1e-12);
+        let s = TntSlab::with_particles(250);
+        assert!(s.front_far_from_ends(0.0));
+        // D t + w + 2 (4 h0) = 0.1 m: 0.1 - 0.0008 * (1.5 + 12) = 0.0892 m of front travel
+        let t_last = (0.1 - s.burn_width - 2.0 * s.front_band()) / s.detonation_speed;
+        assert!(s.front_far_from_ends(0.999 * t_last));
+        assert!(!s.front_far_from_ends(1.001 * t_last));
+        assert!(!s.front_far_from_ends(s.arrival_at_ends().0));
+    }
 
     #[test]
     fn layout_mass_and_initial_state() {

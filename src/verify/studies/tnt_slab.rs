@@ -115,12 +115,22 @@ pub struct Candidate {
     /// Burn ramp width in dx (default: the scene's).
     #[serde(default)]
     pub burn_cells: Option<f64>,
+    /// Its particle counts (default: the study's `candidate_refinement`).
+    #[serde(default)]
+    pub refinement: Option<Vec<usize>>,
 }
 
 /// The particle count at which a candidate's `h_ratio` applies as given.
 pub const H_REFERENCE_PARTICLES: f64 = 1000.0;
 
 impl Candidate {
+    /// Its particle counts.
+    fn ns<'a>(&'a self, p: &'a Params) -> &'a [usize] {
+        self.refinement
+            .as_deref()
+            .unwrap_or(&p.candidate_refinement)
+    }
+
     /// `h0 / dx` at `n` particles.
     fn h_ratio_at(&self, base: f64, n: usize) -> f64 {
         self.h_ratio.unwrap_or(base) * (n as f64 / H_REFERENCE_PARTICLES).powf(self.h_exponent)
@@ -278,7 +288,7 @@ fn check_candidates(p: &Params) -> Result<(), StudyError> {
                 c.name
             )));
         }
-        for &n in &p.candidate_refinement {
+        for &n in c.ns(p) {
             let base = scene_at(p, n);
             base.validate()
                 .and_then(|_| c.apply(base).validate())
@@ -356,7 +366,7 @@ fn families(p: &Params) -> Vec<Family<'_>> {
     out.extend(p.candidates.iter().map(|c| Family {
         key: c.name.clone(),
         variant: &c.variant,
-        ns: &p.candidate_refinement,
+        ns: c.ns(p),
         candidate: Some(c),
     }));
     out
@@ -1452,6 +1462,8 @@ struct FamilyTables {
     work_series: [Vec<Series>; 2],
     /// Each family's label and what it misses of the four properties.
     shortfalls: Vec<(String, Vec<String>)>,
+    /// The similarity check over every family.
+    similarity: Similarity,
     /// Half the range of the first particle-number variant's peak p (Pa) at the main N, from
     /// the second peak time on.
     peak_jitter: Option<f64>,
@@ -1508,12 +1520,95 @@ fn particle_number_section(s: &Study, r: &mut Report) {
                 .map(|(_, h)| peak_jitter(h));
         }
         family_orders(r, &f, &runs, &mut tables);
+        // the same layout about the detonation point in cells (N odd puts a particle on it),
+        // and nothing of the coarse run has met an end
+        let similar = |n: usize, t: f64| {
+            let (coarse, fine) = (f.scene(p, n), f.scene(p, 2 * n));
+            (coarse.grid_offset() - fine.grid_offset()).abs() < 1e-9
+                && coarse.front_far_from_ends(t)
+        };
+        tables
+            .similarity
+            .add(similarity(r, &f.key, &runs.histories, s.cj.p, &similar));
         let judged = tnt_properties::judge(r, &f.key, &f.label(), &runs.per_n, &p.targets);
         tables.property_rows.push(judged.row);
         tables.shortfalls.push((f.label(), judged.shortfalls));
     }
     particle_number_tables(s, r, &tables);
+    similarity_text(r, &tables.similarity);
     properties_section(s, r, &tables);
+}
+
+/// How far the runs are from the scene's similarity: with `h0`, the burn ramp and `dt` all in
+/// proportion to `dx` and no other length before the fronts reach the ends, run `2N` at `t/2`
+/// is run `N` at `t` with every length halved, so its peak pressure is the same.
+#[derive(Debug, Default, Clone, Copy, PartialEq)]
+struct Similarity {
+    /// Largest `|peak p(2N, t/2) - peak p(N, t)| / p_cj` over the compared pairs.
+    max_diff: f64,
+    /// Pairs of runs and times compared.
+    pairs: usize,
+}
+
+impl Similarity {
+    fn add(&mut self, other: Similarity) {
+        self.max_diff = self.max_diff.max(other.max_diff);
+        self.pairs += other.pairs;
+    }
+}
+
+/// A family's [`Similarity`] over its doubling N's and the peak times `t` with `t/2` also a
+/// peak time, where the runs `n` and `2n` at `t` are comparable (`far(n, t)`: the same layout
+/// about the detonation point, nothing yet at the ends); its metrics `{v}.similarity.*`.
+fn similarity(
+    r: &mut Report,
+    v: &str,
+    histories: &[(usize, Vec<DetonationMetrics>)],
+    p_cj: f64,
+    far: &dyn Fn(usize, f64) -> bool,
+) -> Similarity {
+    let at = |h: &[DetonationMetrics], t: f64| {
+        h.iter()
+            .find(|m| (m.time - t).abs() <= 1e-9 * t)
+            .map(|m| m.peaks.p)
+    };
+    let mut out = Similarity::default();
+    for (coarse, fine) in histories.iter().flat_map(|a| {
+        histories
+            .iter()
+            .filter(move |b| b.0 == 2 * a.0)
+            .map(move |b| (a, b))
+    }) {
+        for m in coarse.1.iter().filter(|m| far(coarse.0, m.time)) {
+            if let Some(p_fine) = at(&fine.1, 0.5 * m.time) {
+                out.add(Similarity {
+                    max_diff: (p_fine - m.peaks.p).abs() / p_cj,
+                    pairs: 1,
+                });
+            }
+        }
+    }
+    r.metric(format!("{v}.similarity.max_peak_p_diff"), out.max_diff);
+    r.metric(format!("{v}.similarity.pairs"), out.pairs as f64);
+    out
+}
+
+/// The similarity check's paragraph and its study-wide metrics.
+fn similarity_text(r: &mut Report, sim: &Similarity) {
+    r.metric("similarity.max_peak_p_diff", sim.max_diff);
+    r.metric("similarity.pairs", sim.pairs as f64);
+    r.push(&format!(
+        "**Similarity.** h0, the burn ramp and dt are all in proportion to dx, and nothing else has a \
+         length until the fronts reach the ends, so the run with 2N particles at t/2 is the run with N at t \
+         with every length halved: D t / dx, the cells the front has run, is the one variable. Over \
+         {} pairs of runs and peak times of every family (N and 2N, t and t/2 both peak times, N even so \
+         that both layouts straddle the detonation point alike, the coarse run's fronts still farther \
+         than the ramp and two front bands from the ends), the peak \
+         pressures differ by at most {} p_cj. So refining N at a fixed time is running the same discrete front \
+         longer, and the peak at the finest N is the peak of the front that has run the most cells.\n\n",
+        sim.pairs,
+        sci(sim.max_diff)
+    ));
 }
 
 /// The TNT slab's work-precision charts: L1(p) behind the front at t_end against the pair
