@@ -2477,4 +2477,50 @@ mod tests {
         assert!(result.markdown.contains("## Reading"));
         assert!(result.golden.get("reference").is_some());
     }
+
+    /// A history of peak pressures `p` at times `t` (us), the rest of the metrics empty.
+    fn history(points: &[(f64, f64)]) -> Vec<DetonationMetrics> {
+        points
+            .iter()
+            .map(|&(t, p)| DetonationMetrics {
+                time: t * 1e-6,
+                errors: BTreeMap::new(),
+                behind_particles: 0,
+                peaks: crate::problems::tnt_slab::measure::Peaks {
+                    p,
+                    v: 0.0,
+                    rho: 0.0,
+                    e: 0.0,
+                },
+                front_position_error: None,
+                fronts: (None, None),
+                plateau: None,
+                fluctuation: None,
+                flat_top: None,
+                peak_state: None,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn similarity_compares_n_at_t_with_2n_at_half_t_where_comparable() {
+        let mut r = Report::new();
+        // N = 250 at 2 and 4 us against N = 500 at 1 and 2 us; N = 1000 is not a double of 250
+        let h = vec![
+            (250, history(&[(1.0, 5.0), (2.0, 10.0), (4.0, 20.0)])),
+            (500, history(&[(1.0, 10.0), (2.0, 20.5)])),
+            (1000, history(&[(1.0, 20.5)])),
+        ];
+        let all = similarity(&mut r, "x", &h, 100.0, &|_, _| true);
+        // (250, 2) ~ (500, 1): 0; (250, 4) ~ (500, 2): 0.5; (500, 2) ~ (1000, 1): 0
+        assert_eq!(all.pairs, 3);
+        assert!((all.max_diff - 0.005).abs() < 1e-15, "{}", all.max_diff);
+        assert_eq!(r.metrics["x.similarity.pairs"], 3.0);
+        // nothing comparable: no pairs, and the gate on the pair count would fail
+        let none = similarity(&mut r, "y", &h, 100.0, &|_, _| false);
+        assert_eq!((none.pairs, none.max_diff), (0, 0.0));
+        // only the coarse times the rule lets through
+        let early = similarity(&mut r, "z", &h, 100.0, &|_, t| t < 3e-6);
+        assert_eq!((early.pairs, early.max_diff), (2, 0.0));
+    }
 }
