@@ -360,11 +360,16 @@ fn scenes_text(scenes: &[SceneName]) -> String {
     let parts: Vec<String> = scenes
         .iter()
         .map(|s| match s {
-            SceneName::TntSlab => format!(
-                "the TNT slab (N = {TNT_BASE_PARTICLES} k, h0 = 1.5 dx, dt = 1e-9 (1000/N) s, \
-                 the TNT study's base setting; error: {})",
-                L1_P_OVER_CJ.axis
-            ),
+            SceneName::TntSlab => {
+                use crate::problems::tnt_slab::{PAPER_DT, PAPER_PARTICLES};
+                let base = TntSlab::with_particles(TNT_BASE_PARTICLES);
+                format!(
+                    "the TNT slab (N = {TNT_BASE_PARTICLES} k, h0 = {} dx, dt = {PAPER_DT:e} \
+                     ({PAPER_PARTICLES}/N) s, the TNT study's base setting; error: {})",
+                    round6(base.h0 / base.dx()),
+                    L1_P_OVER_CJ.axis
+                )
+            }
             _ => format!(
                 "the paper's shock tube (N = {} k, h and dt scaled by 1/k)",
                 crate::problems::riemann_tube::PAPER_PARTICLES
