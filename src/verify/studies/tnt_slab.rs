@@ -1520,12 +1520,15 @@ fn particle_number_section(s: &Study, r: &mut Report) {
                 .map(|(_, h)| peak_jitter(h));
         }
         family_orders(r, &f, &runs, &mut tables);
-        // the same layout about the detonation point in cells (N odd puts a particle on it),
-        // and nothing of the coarse run has met an end
+        // the same h0/dx, ramp and layout about the detonation point in cells (N odd puts a
+        // particle on it; a candidate's h0/dx may grow with N), and nothing of the coarse run
+        // has met an end
         let similar = |n: usize, t: f64| {
             let (coarse, fine) = (f.scene(p, n), f.scene(p, 2 * n));
-            (coarse.grid_offset() - fine.grid_offset()).abs() < 1e-9
-                && coarse.front_far_from_ends(t)
+            let cells = |s: &TntSlab| (s.h0 / s.dx(), s.burn_width / s.dx(), s.grid_offset());
+            let ((h, w, o), (h2, w2, o2)) = (cells(&coarse), cells(&fine));
+            let same = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(1.0);
+            same(h, h2) && same(w, w2) && same(o, o2) && coarse.front_far_from_ends(t)
         };
         tables
             .similarity
@@ -1558,14 +1561,14 @@ impl Similarity {
 }
 
 /// A family's [`Similarity`] over its doubling N's and the peak times `t` with `t/2` also a
-/// peak time, where the runs `n` and `2n` at `t` are comparable (`far(n, t)`: the same layout
-/// about the detonation point, nothing yet at the ends); its metrics `{v}.similarity.*`.
+/// peak time, where the runs `n` and `2n` at `t` are comparable (`comparable(n, t)`: the same
+/// settings and layout in cells, nothing yet at the ends); its metrics `{v}.similarity.*`.
 fn similarity(
     r: &mut Report,
     v: &str,
     histories: &[(usize, Vec<DetonationMetrics>)],
     p_cj: f64,
-    far: &dyn Fn(usize, f64) -> bool,
+    comparable: &dyn Fn(usize, f64) -> bool,
 ) -> Similarity {
     let at = |h: &[DetonationMetrics], t: f64| {
         h.iter()
@@ -1579,7 +1582,7 @@ fn similarity(
             .filter(move |b| b.0 == 2 * a.0)
             .map(move |b| (a, b))
     }) {
-        for m in coarse.1.iter().filter(|m| far(coarse.0, m.time)) {
+        for m in coarse.1.iter().filter(|m| comparable(coarse.0, m.time)) {
             if let Some(p_fine) = at(&fine.1, 0.5 * m.time) {
                 out.add(Similarity {
                     max_diff: (p_fine - m.peaks.p).abs() / p_cj,
