@@ -224,12 +224,11 @@ struct Done {
 }
 
 impl Done {
+    /// The snapshot the run took for the requested time `t`: the state at the first step
+    /// boundary at or after `t` (at most one step later, when the summed steps fall short of
+    /// `t` by round-off, as at N = 16 000). It is measured against the reference at `t`.
     fn snapshot(&self, t: f64) -> Option<&Particles> {
-        self.record
-            .snapshots
-            .iter()
-            .find(|(ts, _)| (ts - t).abs() <= 1e-9 * t)
-            .map(|(_, s)| s)
+        self.record.snapshot_for(t).map(|(_, s)| s)
     }
 }
 
