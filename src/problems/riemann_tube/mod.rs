@@ -250,6 +250,19 @@ impl RiemannScene {
         s
     }
 
+    /// The measurements of the final `state` (at `t_end`) against the exact solution `sol`,
+    /// in the window of `t_end`.
+    pub fn measure_final(&self, state: &Particles, sol: &RiemannSolution) -> measure::ShockMetrics {
+        measure::measure(
+            state,
+            sol,
+            &self.gas(),
+            self.x0,
+            self.t_end,
+            self.window(self.t_end),
+        )
+    }
+
     /// The exact solution of the Riemann problem.
     pub fn exact(&self) -> Result<RiemannSolution, RiemannError> {
         solve(self.left, self.right)

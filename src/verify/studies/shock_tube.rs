@@ -9,7 +9,7 @@ use crate::neighbors::SearchMethod;
 use crate::particles::Particles;
 use crate::problems::Problem;
 use crate::problems::riemann_tube::measure::{
-    CONTACT_LEVELS, QUANTITIES, ShockMetrics, TV_EXCESS_RHO, measure,
+    CONTACT_LEVELS, QUANTITIES, ShockMetrics, TV_EXCESS_RHO,
 };
 use crate::problems::riemann_tube::{
     PAPER_PARTICLES, PAPER_SPACING, RiemannScene, paper_split_text,
@@ -176,14 +176,7 @@ fn run_case(variant: &Method, scene: &RiemannScene, divisor: f64) -> Result<Case
     };
     let record = scene.run(*variant, &[], SearchMethod::Sorted);
     let metrics = match (&record.final_state, scene.exact()) {
-        (Some(state), Ok(sol)) => Some(measure(
-            state,
-            &sol,
-            &scene.gas(),
-            scene.x0,
-            scene.t_end,
-            scene.window(scene.t_end),
-        )),
+        (Some(state), Ok(sol)) => Some(scene.measure_final(state, &sol)),
         _ => None,
     };
     Ok(Case {

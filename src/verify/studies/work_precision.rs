@@ -26,7 +26,6 @@ use crate::neighbors::SearchMethod;
 use crate::particles::Particles;
 use crate::problems::Problem as _;
 use crate::problems::riemann_tube::RiemannScene;
-use crate::problems::riemann_tube::measure::measure;
 use crate::problems::tnt_slab::TntSlab;
 use crate::problems::tnt_slab::reference::DetonationReference;
 use crate::report::plot::{Chart, Series, SeriesStyle};
@@ -275,17 +274,11 @@ impl SceneCase {
         let value = match self {
             SceneCase::Riemann(scene) => {
                 let sol = scene.exact().ok()?;
-                measure(
-                    state,
-                    &sol,
-                    &scene.gas(),
-                    scene.x0,
-                    scene.t_end,
-                    scene.window(scene.t_end),
-                )
-                .errors
-                .get("rho")
-                .map(|e| e.l1)
+                scene
+                    .measure_final(state, &sol)
+                    .errors
+                    .get("rho")
+                    .map(|e| e.l1)
             }
             SceneCase::Tnt(c) => {
                 let (scene, reference) = (&c.0, &c.1);
