@@ -64,13 +64,28 @@ pub struct Budget {
 
 impl Budget {
     /// The totals of `state` at `time`.
+    ///
+    /// One pass forms the four sums side by side, each in particle order from `-0.0` as
+    /// [`Iterator::sum`] does, so each equals its [`Particles`] method (`total_mass`,
+    /// `total_momentum`, `internal_energy`, `kinetic_energy`) bit for bit. Four separate passes
+    /// would each wait on its own chain of additions; one pass overlaps the four chains (the
+    /// budget is taken at every step of an energy-audited run).
     pub fn of(state: &Particles, time: f64) -> Self {
+        let n = state.m.len();
+        let (m, v, e) = (&state.m[..n], &state.v[..n], &state.e[..n]);
+        let (mut mass, mut momentum, mut internal, mut kinetic) = (-0.0, -0.0, -0.0, -0.0);
+        for i in 0..n {
+            mass += m[i];
+            momentum += m[i] * v[i];
+            internal += m[i] * e[i];
+            kinetic += 0.5 * m[i] * v[i] * v[i];
+        }
         Self {
             time,
-            mass: state.total_mass(),
-            momentum: state.total_momentum(),
-            internal: state.internal_energy(),
-            kinetic: state.kinetic_energy(),
+            mass,
+            momentum,
+            internal,
+            kinetic,
         }
     }
 
@@ -609,5 +624,42 @@ mod health_tests {
         s.rho[3] = -1.0;
         let f = check_health(&s, 0.3, &mut c).unwrap_err();
         assert_eq!((f.cause, f.particle), (FailureCause::NegativeDensity, 3));
+    }
+}
+
+#[cfg(test)]
+mod budget_tests {
+    use super::*;
+
+    /// The one-pass budget equals the four sums of [`Particles`] bit for bit, including a
+    /// state whose momentum sums to `-0.0` and one with a non-finite value.
+    #[test]
+    fn the_one_pass_budget_is_the_four_sums() {
+        let n = 37;
+        let wavy = |k: usize, a: f64| (a * k as f64).sin() * 10f64.powi((k % 7) as i32 - 3);
+        let mut states = vec![Particles {
+            m: (0..n).map(|k| 1.0 + wavy(k, 0.3).abs()).collect(),
+            v: (0..n).map(|k| wavy(k, 1.7)).collect(),
+            e: (0..n).map(|k| 2.5 + wavy(k, 0.9)).collect(),
+            ..Particles::default()
+        }];
+        states.push(Particles {
+            m: vec![1.0; 2],
+            v: vec![-0.0; 2],
+            e: vec![-0.0; 2],
+            ..Particles::default()
+        });
+        let mut bad = states[0].clone();
+        bad.v[5] = f64::NAN;
+        states.push(bad);
+        for s in &states {
+            let b = Budget::of(s, 0.5);
+            let bits = |x: f64| x.to_bits();
+            assert_eq!(bits(b.mass), bits(s.total_mass()));
+            assert_eq!(bits(b.momentum), bits(s.total_momentum()));
+            assert_eq!(bits(b.internal), bits(s.internal_energy()));
+            assert_eq!(bits(b.kinetic), bits(s.kinetic_energy()));
+            assert_eq!(b.time, 0.5);
+        }
     }
 }

@@ -84,17 +84,14 @@ pub fn evaluate(
     if options.density != DensityForm::Continuity {
         inputs.material.update(inputs.t, state);
     }
-    fill_volumes(state, work);
+    if options.scheme != Scheme::Sph {
+        // the corrected schemes' V_j = m_j / rho_j (SPH's sums read m and rho)
+        fill_volumes(state, work);
+    }
     let switch = options.active_switch();
     if let Some(visc) = &options.viscosity {
-        visc.sound_speeds(state, inputs.material, &mut work.visc_c);
-        visc.pair_pass(
-            state,
-            band,
-            &work.visc_c,
-            switch.is_some(),
-            &mut work.visc_pi,
-        );
+        let c = visc.sound_speeds(state, inputs.material, &mut work.visc_c);
+        visc.pair_pass(state, band, c, switch.is_some(), &mut work.visc_pi);
     }
     if let Some(cond) = options.active_conductivity() {
         cond.pair_pass(state, band, &mut work.cond_k);
@@ -112,11 +109,17 @@ pub fn evaluate(
     if let (Some(switch), Some(visc)) = (switch, viscosity) {
         switch.rates(visc.alpha, state, rates);
     }
+    if options.evolve_smoothing_length && adaptive.is_none() {
+        if options.scheme == Scheme::Sph {
+            // SPH's rates summed eq. (28)'s sum_j m_j (v_i - v_j) dW_ij/dx_i into drho, term
+            // for term in the same order: scale it rather than sum it again
+            smoothing_length_rate_from_divergence(state, rates);
+        } else {
+            smoothing_length_rate(state, band, work, rates);
+        }
+    }
     if options.density != DensityForm::Continuity {
         rates.drho.iter_mut().for_each(|r| *r = 0.0);
-    }
-    if options.evolve_smoothing_length && adaptive.is_none() {
-        smoothing_length_rate(state, band, work, rates);
     }
     if own.is_some() {
         work.own_band = own;
@@ -192,6 +195,14 @@ fn fill_volumes(state: &Particles, work: &mut Workspace) {
     let (m, rho) = (state.m.as_slice(), state.rho.as_slice());
     let volume = &mut work.volume;
     per_particle!(state.len(), (volume), |i| { m[i] / rho[i] });
+}
+
+/// Eq. (28) from SPH's continuity sum `rates.drho = sum_j m_j (v_i - v_j) dW_ij/dx_i` (formed
+/// by [`sph::rates`] as [`smoothing_length_rate`] forms it, so the same bits).
+fn smoothing_length_rate_from_divergence(state: &Particles, rates: &mut Rates) {
+    let (h, rho, drho) = (&state.h[..], &state.rho[..], &rates.drho[..]);
+    let dh = &mut rates.dh;
+    per_particle!(state.len(), (dh), |i| { drho[i] * (-h[i] / rho[i]) });
 }
 
 simd_fn! {

@@ -54,23 +54,22 @@ impl Default for ArtificialViscosity {
 }
 
 impl ArtificialViscosity {
-    /// The sound speed of every particle as the viscosity sees it, into `out`.
-    pub(super) fn sound_speeds(
+    /// The sound speed of every particle as the viscosity sees it: the state's own `c`, or
+    /// the book's, computed into `out`.
+    pub(super) fn sound_speeds<'a>(
         &self,
-        state: &Particles,
+        state: &'a Particles,
         material: &dyn Material,
-        out: &mut Vec<f64>,
-    ) {
+        out: &'a mut Vec<f64>,
+    ) -> &'a [f64] {
         let (c, e) = (state.c.as_slice(), state.e.as_slice());
         match self.sound_speed {
-            ViscositySoundSpeed::Physical => {
-                out.clear();
-                out.extend_from_slice(c);
-            }
+            ViscositySoundSpeed::Physical => c,
             ViscositySoundSpeed::Book => {
                 per_particle!(state.len(), (out), |i| {
                     material.book_sound_speed(e[i]).unwrap_or(c[i])
                 });
+                out
             }
         }
     }
