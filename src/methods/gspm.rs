@@ -20,6 +20,7 @@
 
 use super::Outputs4;
 use super::cost::PairCost;
+use super::pairs::Run;
 use super::viscosity::ArtificialViscosity;
 use super::{
     BLOCK, DensityForm, GspmForm, Method, Rates, Reconstruction, Workspace, check_denominators,
@@ -240,6 +241,64 @@ pub(super) fn rates(
     }
 }
 
+/// What the sums of eqs (18)-(23) read.
+struct PaperTerms<'a> {
+    x: &'a [f64],
+    v: &'a [f64],
+    p: &'a [f64],
+    volume: &'a [f64],
+    dw: &'a [f64],
+    near: &'a [u8],
+    star_v: &'a [f64],
+    star_p: &'a [f64],
+    share: &'a [f64],
+    /// The step of eq. (18)'s interface motion (0 for a fixed interface).
+    dt: f64,
+}
+
+impl PaperTerms<'_> {
+    /// Add one run's terms to the block's `[D, grad v, grad p, p* v* work]` sums; the last
+    /// only `WORK` (the interface-energy form reads it).
+    #[inline(always)]
+    fn add<const WORK: bool>(
+        &self,
+        run: &Run,
+        [d, grad_v, grad_p, work_p]: [&mut [f64; BLOCK]; 4],
+    ) {
+        let (xi, xj, nk) = (run.mine(self.x), run.theirs(self.x), run.pair(self.near));
+        let (vi, pi) = (run.mine(self.v), run.mine(self.p));
+        let (voli, volj) = (run.mine(self.volume), run.theirs(self.volume));
+        let (vs, ps) = (run.pair(self.star_v), run.pair(self.star_p));
+        let (sh, dwk) = (run.pair(self.share), run.pair(self.dw));
+        let sign = run.sign();
+        let first = sign > 0.0;
+        let (d, gv, gp, wp) = (
+            run.acc(d),
+            run.acc(grad_v),
+            run.acc(grad_p),
+            run.acc(work_p),
+        );
+        for l in 0..run.len {
+            let dw = sign * dwk[l];
+            let vol_star = 0.5 * (voli[l] + volj[l]);
+            let shift = vs[l] * self.dt;
+            // eq. (18) seen from i; the pair's dx and share belong to its left particle
+            let offset = select(
+                first,
+                (xj[l] - xi[l]) * sh[l] + shift,
+                -(xi[l] - xj[l]) * (1.0 - sh[l]) + shift,
+            );
+            let near = nk[l] != 0;
+            d[l] -= in_support(near, vol_star * offset * dw);
+            gv[l] -= in_support(near, vol_star * (vs[l] - vi[l]) * dw);
+            gp[l] -= in_support(near, vol_star * (ps[l] - pi[l]) * dw);
+            if WORK {
+                wp[l] -= in_support(near, vol_star * ps[l] * (vs[l] - vi[l]) * dw);
+            }
+        }
+    }
+}
+
 simd_fn! {
 /// Eqs (18)-(23).
 fn paper_rates(
@@ -260,6 +319,7 @@ fn paper_rates(
     let (volume, dw, near) = (&work.volume[..], &work.dw[..], &work.near[..]);
     let (star_v, star_p, share) = (&work.star_v[..], &work.star_p[..], &work.share[..]);
     let visc = viscosity.map(|a| a.pair_terms(state, &work.visc_pi, &work.dw, &work.near));
+    let terms = PaperTerms { x, v, p, volume, dw, near, star_v, star_p, share, dt };
     let outputs = (
         (rates.drho.as_mut_slice(), rates.dv.as_mut_slice()),
         (rates.de.as_mut_slice(), work.denominator.as_mut_slice()),
@@ -273,28 +333,13 @@ fn paper_rates(
             let mut sums = [[0.0; BLOCK]; 4];
             let [d, grad_v, grad_p, work_p] = &mut sums;
             for run in runs(band, start, end) {
-                let (xi, xj, nk) = (run.mine(x), run.theirs(x), run.pair(near));
-                let (vi, pi, voli, volj) = (run.mine(v), run.mine(p), run.mine(volume), run.theirs(volume));
-                let (vs, ps, sh, dwk) = (run.pair(star_v), run.pair(star_p), run.pair(share), run.pair(dw));
-                let sign = run.sign();
-                let first = sign > 0.0;
-                let (d, gv, gp, wp) = (run.acc(d), run.acc(grad_v), run.acc(grad_p), run.acc(work_p));
-                for l in 0..run.len {
-                    let dw = sign * dwk[l];
-                    let vol_star = 0.5 * (voli[l] + volj[l]);
-                    let shift = vs[l] * dt;
-                    // eq. (18) seen from i; the pair's dx and share belong to its left particle
-                    let offset = select(
-                        first,
-                        (xj[l] - xi[l]) * sh[l] + shift,
-                        -(xi[l] - xj[l]) * (1.0 - sh[l]) + shift,
-                    );
-                    let near = nk[l] != 0;
-                    d[l] -= in_support(near, vol_star * offset * dw);
-                    gv[l] -= in_support(near, vol_star * (vs[l] - vi[l]) * dw);
-                    gp[l] -= in_support(near, vol_star * (ps[l] - pi[l]) * dw);
-                    // summed always (a branch-free loop); read only by the interface-energy form
-                    wp[l] -= in_support(near, vol_star * ps[l] * (vs[l] - vi[l]) * dw);
+                // the form's choice outside the lane loop (a flag inside one compiles to
+                // masked loads and stores)
+                let sums = [&mut *d, &mut *grad_v, &mut *grad_p, &mut *work_p];
+                if interface_energy {
+                    terms.add::<true>(&run, sums);
+                } else {
+                    terms.add::<false>(&run, sums);
                 }
             }
             let (mut sum_dv, mut sum_de) = ([0.0; BLOCK], [0.0; BLOCK]);
@@ -321,6 +366,51 @@ fn paper_rates(
 }
 }
 
+/// What the sums of the conservative exchange read.
+struct ExchangeTerms<'a> {
+    m: &'a [f64],
+    v: &'a [f64],
+    rho: &'a [f64],
+    volume: &'a [f64],
+    dw: &'a [f64],
+    near: &'a [u8],
+    star_v: &'a [f64],
+    /// `2 p*_ij / (rho_i rho_j) dW_ij/dx_i` of every pair.
+    pair_flux: &'a [f64],
+}
+
+impl ExchangeTerms<'_> {
+    /// Add one run's terms to the block's `[drho, dv, de]` sums; `drho` only `CONTINUITY`.
+    #[inline(always)]
+    fn add<const CONTINUITY: bool>(
+        &self,
+        run: &Run,
+        [sum_drho, sum_dv, sum_de]: [&mut [f64; BLOCK]; 3],
+    ) {
+        let nk = run.pair(self.near);
+        let (vi, rhoi) = (run.mine(self.v), run.mine(self.rho));
+        let (mj, volj) = (run.theirs(self.m), run.theirs(self.volume));
+        let (vs, fluxk, dwk) = (
+            run.pair(self.star_v),
+            run.pair(self.pair_flux),
+            run.pair(self.dw),
+        );
+        let sign = run.sign();
+        let (a_rho, a_v, a_e) = (run.acc(sum_drho), run.acc(sum_dv), run.acc(sum_de));
+        for l in 0..run.len {
+            let dw = sign * dwk[l];
+            // the flux 2 p* / (rho_i rho_j) dW/dx, seen from i (odd in the pair, like dW)
+            let flux = sign * fluxk[l];
+            let near = nk[l] != 0;
+            a_v[l] -= in_support(near, mj[l] * flux);
+            a_e[l] += in_support(near, mj[l] * flux * (vi[l] - vs[l]));
+            if CONTINUITY {
+                a_rho[l] += in_support(near, 2.0 * rhoi[l] * volj[l] * (vi[l] - vs[l]) * dw);
+            }
+        }
+    }
+}
+
 simd_fn! {
 /// The pairwise antisymmetric exchange of [`GspmForm::Conservative`].
 fn conservative_rates(
@@ -340,6 +430,7 @@ fn conservative_rates(
     let (volume, dw, near) = (&work.volume[..], &work.dw[..], &work.near[..]);
     let (star_v, pair_flux) = (&work.star_v[..], &work.star_p[..]);
     let visc = viscosity.map(|a| a.pair_terms(state, &work.visc_pi, &work.dw, &work.near));
+    let terms = ExchangeTerms { m, v, rho, volume, dw, near, star_v, pair_flux };
     let outputs = (
         rates.drho.as_mut_slice(),
         rates.dv.as_mut_slice(),
@@ -352,19 +443,13 @@ fn conservative_rates(
             let mut sums = [[0.0; BLOCK]; 3];
             let [sum_drho, sum_dv, sum_de] = &mut sums;
             for run in runs(band, start, end) {
-                let nk = run.pair(near);
-                let (vi, rhoi, mj, volj) = (run.mine(v), run.mine(rho), run.theirs(m), run.theirs(volume));
-                let (vs, fluxk, dwk, sign) = (run.pair(star_v), run.pair(pair_flux), run.pair(dw), run.sign());
-                let (a_rho, a_v, a_e) = (run.acc(sum_drho), run.acc(sum_dv), run.acc(sum_de));
-                for l in 0..run.len {
-                    let dw = sign * dwk[l];
-                    // the flux 2 p* / (rho_i rho_j) dW/dx, seen from i (odd in the pair, like dW)
-                    let flux = sign * fluxk[l];
-                    let near = nk[l] != 0;
-                    a_v[l] -= in_support(near, mj[l] * flux);
-                    a_e[l] += in_support(near, mj[l] * flux * (vi[l] - vs[l]));
-                    // summed always (a branch-free loop); without continuity it is discarded
-                    a_rho[l] += in_support(near, 2.0 * rhoi[l] * volj[l] * (vi[l] - vs[l]) * dw);
+                // the choice outside the lane loop (a flag inside one compiles to masked
+                // loads and stores)
+                let sums = [&mut *sum_drho, &mut *sum_dv, &mut *sum_de];
+                if continuity {
+                    terms.add::<true>(&run, sums);
+                } else {
+                    terms.add::<false>(&run, sums);
                 }
             }
             if let Some(visc) = &visc {

@@ -9,9 +9,11 @@
 //! round-off by the rates.
 
 use super::cost::PairCost;
+use super::pairs::Run;
 use super::viscosity::ArtificialViscosity;
 use super::{
-    BLOCK, Method, Rates, Workspace, for_each_block, in_support, per_particle, runs, simd_fn,
+    BLOCK, DensityForm, Method, Rates, Workspace, for_each_block, in_support, per_particle, runs,
+    simd_fn,
 };
 use crate::kernel;
 use crate::neighbors::Neighbours;
@@ -47,6 +49,48 @@ pub(super) fn summation_density(state: &mut Particles, band: &Neighbours, work: 
 }
 }
 
+/// What the momentum, energy and continuity sums of eqs (1)-(2) read.
+struct ForceTerms<'a> {
+    /// `p_j / rho_j^2` of every particle.
+    stress_term: &'a [f64],
+    v: &'a [f64],
+    m: &'a [f64],
+    dw: &'a [f64],
+    near: &'a [u8],
+}
+
+impl ForceTerms<'_> {
+    /// Add one run's terms to the block's `(dv, de, drho)` sums; `drho` only `DIVERGENCE`.
+    #[inline(always)]
+    fn add<const DIVERGENCE: bool>(
+        &self,
+        run: &Run,
+        (sum_dv, sum_de, sum_drho): (&mut [f64; BLOCK], &mut [f64; BLOCK], &mut [f64; BLOCK]),
+    ) {
+        let nk = run.pair(self.near);
+        let (si, sj) = (run.mine(self.stress_term), run.theirs(self.stress_term));
+        let (vi, vj, mj, dwk) = (
+            run.mine(self.v),
+            run.theirs(self.v),
+            run.theirs(self.m),
+            run.pair(self.dw),
+        );
+        let sign = run.sign();
+        let (acc_v, acc_e, acc_rho) = (run.acc(sum_dv), run.acc(sum_de), run.acc(sum_drho));
+        for l in 0..run.len {
+            let dw = sign * dwk[l];
+            let stress = si[l] + sj[l];
+            let dvw = (vi[l] - vj[l]) * dw;
+            let near = nk[l] != 0;
+            acc_v[l] -= in_support(near, mj[l] * stress * dw);
+            acc_e[l] += in_support(near, 0.5 * mj[l] * stress * dvw);
+            if DIVERGENCE {
+                acc_rho[l] += in_support(near, mj[l] * dvw);
+            }
+        }
+    }
+}
+
 simd_fn! {
 /// Momentum, energy and (continuity) density rates, then the viscosity's terms.
 pub(super) fn rates(
@@ -70,6 +114,11 @@ pub(super) fn rates(
     let (stress_term, dw, near) = (work.aux.as_slice(), work.dw.as_slice(), work.near.as_slice());
     let visc = viscosity.map(|a| a.pair_terms(state, &work.visc_pi, &work.dw, &work.near));
     let cond = super::evaluate::conduction(options, state, work);
+    // sum_j m_j (v_i - v_j) dW_ij/dx_i: the continuity rate, and what a viscosity switch and
+    // eq. (28) read; otherwise it is not summed and its rate is left at zero
+    let divergence = options.density == DensityForm::Continuity
+        || options.active_switch().is_some()
+        || options.evolve_smoothing_length;
     let outputs = (
         rates.drho.as_mut_slice(),
         rates.dv.as_mut_slice(),
@@ -80,23 +129,15 @@ pub(super) fn rates(
         outputs,
         &|start, end, (drho, dv, de): (&mut [f64], &mut [f64], &mut [f64])| {
             let (mut sum_drho, mut sum_dv, mut sum_de) = ([0.0; BLOCK], [0.0; BLOCK], [0.0; BLOCK]);
+            let terms = ForceTerms { stress_term, v, m, dw, near };
             for run in runs(band, start, end) {
-                let nk = run.pair(near);
-                let (si, sj) = (run.mine(stress_term), run.theirs(stress_term));
-                let (vi, vj, mj, dwk) = (run.mine(v), run.theirs(v), run.theirs(m), run.pair(dw));
-                let sign = run.sign();
-                let (acc_v, acc_e) = (run.acc(&mut sum_dv), run.acc(&mut sum_de));
-                let acc_rho = run.acc(&mut sum_drho);
-                for l in 0..run.len {
-                    let dw = sign * dwk[l];
-                    let stress = si[l] + sj[l];
-                    let dvw = (vi[l] - vj[l]) * dw;
-                    let near = nk[l] != 0;
-                    acc_v[l] -= in_support(near, mj[l] * stress * dw);
-                    acc_e[l] += in_support(near, 0.5 * mj[l] * stress * dvw);
-                    // summed always (a branch-free loop); without continuity only a viscosity
-                    // switch reads it
-                    acc_rho[l] += in_support(near, mj[l] * dvw);
+                // the choice outside the lane loop (a flag inside one compiles to masked
+                // loads and stores)
+                let sums = (&mut sum_dv, &mut sum_de, &mut sum_drho);
+                if divergence {
+                    terms.add::<true>(&run, sums);
+                } else {
+                    terms.add::<false>(&run, sums);
                 }
             }
             if let Some(visc) = &visc {
