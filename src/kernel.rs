@@ -9,6 +9,10 @@
 //!         = 0                            for R >= 2
 //! ```
 //!
+//! Every form below computes `R = r (1/h)` and the outer piece as `(2 - R)^3 (1/6)`: one
+//! division per length, none per pair where the length is shared, and the same bits in the
+//! branch-free forms as in the plain ones.
+//!
 //! Its integral over the line is 1. `dW/dx_i` for `W(x_i - x_j)` is `W'(r) (x_i - x_j) / r`,
 //! which is the `nabla_i W_ij` of the paper's eq. (3); eq. (9)'s `W_ij,x = dW_ij/dx_j` is its
 //! negative.
@@ -16,16 +20,20 @@
 /// Support radius in units of `h`: `W(r, h) = 0` for `r >= 2h`.
 pub const SUPPORT_RADIUS: f64 = 2.0;
 
+/// `1/6`, the outer piece's factor (a multiplication where a division would cost a pair
+/// several times as much).
+const ONE_SIXTH: f64 = 1.0 / 6.0;
+
 /// `W(r, h)` for a distance `r >= 0` and smoothing length `h > 0`.
 #[inline]
 pub fn w(r: f64, h: f64) -> f64 {
-    let q = r.abs() / h;
     let inv_h = 1.0 / h;
+    let q = r.abs() * inv_h;
     if q < 1.0 {
         (2.0 / 3.0 - q * q + 0.5 * q * q * q) * inv_h
     } else if q < 2.0 {
         let s = 2.0 - q;
-        s * s * s / 6.0 * inv_h
+        s * s * s * ONE_SIXTH * inv_h
     } else {
         0.0
     }
@@ -42,16 +50,16 @@ pub fn dw_dx(dx: f64, h: f64) -> f64 {
 /// `W` and `dW/dx_i` together for the separation `dx = x_i - x_j`, sharing the arithmetic.
 #[inline]
 pub fn w_and_dw_dx(dx: f64, h: f64) -> (f64, f64) {
-    let q = dx.abs() / h;
-    let sign = if dx < 0.0 { -1.0 } else { 1.0 };
     let inv_h = 1.0 / h;
+    let q = dx.abs() * inv_h;
+    let sign = if dx < 0.0 { -1.0 } else { 1.0 };
     if q < 1.0 {
         let w = (2.0 / 3.0 - q * q + 0.5 * q * q * q) * inv_h;
         let dwdq = -2.0 * q + 1.5 * q * q;
         (w, sign * dwdq * inv_h * inv_h)
     } else if q < 2.0 {
         let s = 2.0 - q;
-        let w = s * s * s / 6.0 * inv_h;
+        let w = s * s * s * ONE_SIXTH * inv_h;
         let dwdq = -0.5 * s * s;
         (w, sign * dwdq * inv_h * inv_h)
     } else {
@@ -66,19 +74,19 @@ pub fn w_and_dw_dx(dx: f64, h: f64) -> (f64, f64) {
 /// code instead of a hard-to-predict branch per pair. For the schemes' pair loops.
 #[inline(always)]
 pub fn w_and_dw_dx_select(dx: f64, h: f64) -> (f64, f64) {
-    w_and_dw_dx_select_inv(dx, h, 1.0 / h)
+    w_and_dw_dx_select_inv(dx, 1.0 / h)
 }
 
 /// [`w_and_dw_dx_select`] with `inv_h = 1 / h` given: where every pair has the same `h`, the
-/// division is done once (the same value, so the same bits).
+/// division is done once (the same value, so the same bits), and none is left per pair.
 #[inline(always)]
-pub fn w_and_dw_dx_select_inv(dx: f64, h: f64, inv_h: f64) -> (f64, f64) {
-    let q = dx.abs() / h;
+pub fn w_and_dw_dx_select_inv(dx: f64, inv_h: f64) -> (f64, f64) {
+    let q = dx.abs() * inv_h;
     let sign = if dx < 0.0 { -1.0 } else { 1.0 };
     let inner_w = (2.0 / 3.0 - q * q + 0.5 * q * q * q) * inv_h;
     let inner_dwdq = -2.0 * q + 1.5 * q * q;
     let s = 2.0 - q;
-    let outer_w = s * s * s / 6.0 * inv_h;
+    let outer_w = s * s * s * ONE_SIXTH * inv_h;
     let outer_dwdq = -0.5 * s * s;
     let inner = q < 1.0;
     let inside = q < 2.0;
@@ -95,7 +103,7 @@ pub fn w_and_dw_dx_select_inv(dx: f64, h: f64, inv_h: f64) -> (f64, f64) {
 #[inline(always)]
 pub fn w_dw_dh_select(dx: f64, h: f64) -> (f64, f64, f64) {
     let inv_h = 1.0 / h;
-    let (w, dw) = w_and_dw_dx_select_inv(dx, h, inv_h);
+    let (w, dw) = w_and_dw_dx_select_inv(dx, inv_h);
     (w, dw, -(w + dx * dw) * inv_h)
 }
 

@@ -216,10 +216,11 @@ impl ProgrammedBurn {
     pub fn state(&self, f: f64, rho: f64, e: f64) -> (f64, f64) {
         let unreacted = f <= 0.0 && self.sound_speed == BurnSoundSpeed::Frozen;
         let (p, dp_drho) = self.jwl.pressure_and_dp_drho(rho, e);
-        let dp_de = self.jwl.dp_de_at_rho(rho);
+        // c^2 = dp/drho + (p / rho^2) dp/de with dp/de = omega rho: omega p / rho
+        let w_over_rho = self.jwl.omega / rho;
         let c2 = match self.sound_speed {
-            BurnSoundSpeed::Frozen => f * (dp_drho + f * p * dp_de / (rho * rho)),
-            BurnSoundSpeed::Products => dp_drho + p * dp_de / (rho * rho),
+            BurnSoundSpeed::Frozen => f * (dp_drho + f * p * w_over_rho),
+            BurnSoundSpeed::Products => dp_drho + p * w_over_rho,
         };
         (
             select(unreacted, 0.0, f * p),

@@ -110,15 +110,22 @@ impl Jwl {
     }
 
     /// Eq. (27) and `(dp/drho)_e` together, sharing the two exponentials:
-    /// `(p, dp/drho at constant e)`, equal to `(pressure, dp_drho_at_e)`.
+    /// `(p, dp/drho at constant e)`, equal to `(pressure, dp_drho_at_e)` to round-off. The
+    /// burn's form, for every particle twice a step: one division (`1/rho`), with
+    /// `omega/(R V) = (omega / (R rho0)) rho`.
     #[inline(always)]
     pub fn pressure_and_dp_drho(&self, rho: f64, e: f64) -> (f64, f64) {
-        let v = self.relative_volume(rho);
+        let inv_rho = 1.0 / rho;
+        let v = self.rho0 * inv_rho;
         let w = self.omega;
         let (x1, x2) = (self.r1 * v, self.r2 * v);
+        let (w1, w2) = (
+            w / (self.r1 * self.rho0) * rho,
+            w / (self.r2 * self.rho0) * rho,
+        );
         let (a1, a2) = (self.a * exp(-x1), self.b * exp(-x2));
-        let p = a1 * (1.0 - w / x1) + a2 * (1.0 - w / x2) + w * rho * e;
-        let dp = (a1 * (x1 - w - w / x1) + a2 * (x2 - w - w / x2)) / rho + w * e;
+        let p = a1 * (1.0 - w1) + a2 * (1.0 - w2) + w * rho * e;
+        let dp = (a1 * (x1 - w - w1) + a2 * (x2 - w - w2)) * inv_rho + w * e;
         (p, dp)
     }
 

@@ -22,10 +22,11 @@ use crate::kernel;
 use crate::neighbors::Neighbours;
 use crate::particles::Particles;
 
-/// Counted work per pair: kernel dW only 14 + 3 (1 div); gradient sums 2 x 13.
+/// Counted work per pair: kernel dW only 15 + 3 (no division, as in `sph.rs`); gradient sums
+/// 2 x 13.
 pub(super) const PAIR_COST: PairCost = PairCost {
-    flops: 43.0,
-    divisions: 1.0,
+    flops: 44.0,
+    divisions: 0.0,
 };
 
 simd_fn! {

@@ -34,11 +34,12 @@ use crate::parallel;
 use crate::particles::Particles;
 use crate::riemann::acoustic::{InterfaceState, Side as Wave, interface, interface_select};
 
-/// Counted work per pair: kernel dW only 14 + 3 (1 div); interface state and volume share 28
-/// (2 div); gradient and interface sums 2 x 23.
+/// Counted work per pair (the paper's form): kernel dW only 15 + 3 (no division, as in
+/// `sph.rs`); interface state and volume share 28 (2 div); gradient sums 2 x 18 (the p* v*
+/// work is summed only in the interface-energy form).
 pub(super) const PAIR_COST: PairCost = PairCost {
-    flops: 91.0,
-    divisions: 3.0,
+    flops: 82.0,
+    divisions: 2.0,
 };
 
 /// One side of a pair as the interface solver sees it.

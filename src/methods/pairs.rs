@@ -59,7 +59,7 @@ pub(super) fn kernel_pass(state: &Particles, band: &Neighbours, w: &mut [f64], d
     match uniform {
         Some(h0) => {
             let inv_h = 1.0 / h0;
-            pass!(|dx, hij| kernel::w_and_dw_dx_select_inv(dx, hij, inv_h))
+            pass!(|dx, _hij| kernel::w_and_dw_dx_select_inv(dx, inv_h))
         }
         None => pass!(kernel::w_and_dw_dx_select),
     }

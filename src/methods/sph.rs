@@ -5,6 +5,10 @@
 //! - momentum: `dv_i/dt = -sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2) dW_ij/dx_i`;
 //! - energy: `de_i/dt = (1/2) sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2) (v_i - v_j) dW_ij/dx_i`.
 //!
+//! With Monaghan's viscosity ([`super::viscosity`]) `Pi_ij` joins the stress term
+//! `p_i/rho_i^2 + p_j/rho_j^2` pair by pair, so each particle's momentum and energy are one sum
+//! over its neighbours.
+//!
 //! The pairwise terms are antisymmetric, so momentum and total energy are conserved to
 //! round-off by the rates.
 
@@ -19,12 +23,13 @@ use crate::kernel;
 use crate::neighbors::Neighbours;
 use crate::particles::Particles;
 
-/// Counted work per pair: kernel with W 22 + support rule 3 (2 div: q and the outer piece's
-/// /6; 1/h is hoisted for one h); density sum 2 x 2; force sum 2 x 13; viscosity Pi 19
-/// (2 div); its sum 2 x 13.
+/// Counted work per pair (the paper's form: summation density, fixed h, viscosity): kernel
+/// with W 24 (no division: `q = |dx| (1/h)` with `1/h` hoisted for one h, the outer piece times
+/// `1/6`) + support rule 3; density sum 2 x 2; viscosity Pi 23 (1 div); force sum with Pi in
+/// the stress term 2 x 16 (2 x 19 where the velocity divergence is summed too).
 pub(super) const PAIR_COST: PairCost = PairCost {
-    flops: 100.0,
-    divisions: 4.0,
+    flops: 86.0,
+    divisions: 1.0,
 };
 
 simd_fn! {
@@ -53,34 +58,46 @@ pub(super) fn summation_density(state: &mut Particles, band: &Neighbours, work: 
 struct ForceTerms<'a> {
     /// `p_j / rho_j^2` of every particle.
     stress_term: &'a [f64],
+    x: &'a [f64],
     v: &'a [f64],
     m: &'a [f64],
     dw: &'a [f64],
     near: &'a [u8],
+    /// Monaghan's `Pi_ij` of every pair (empty without the viscosity).
+    pi: &'a [f64],
 }
 
 impl ForceTerms<'_> {
-    /// Add one run's terms to the block's `(dv, de, drho)` sums; `drho` only `DIVERGENCE`.
+    /// Add one run's terms to the block's `(dv, de, drho)` sums: with `VISCOUS` the pair's
+    /// `Pi_ij` joins its stress term, `p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij` (approaching pairs
+    /// only, as the book's `if approach < 0`; NaN is not skipped), so one sum carries both;
+    /// `drho` only `DIVERGENCE`.
     #[inline(always)]
-    fn add<const DIVERGENCE: bool>(
+    fn add<const VISCOUS: bool, const DIVERGENCE: bool>(
         &self,
         run: &Run,
         (sum_dv, sum_de, sum_drho): (&mut [f64; BLOCK], &mut [f64; BLOCK], &mut [f64; BLOCK]),
     ) {
         let nk = run.pair(self.near);
         let (si, sj) = (run.mine(self.stress_term), run.theirs(self.stress_term));
-        let (vi, vj, mj, dwk) = (
-            run.mine(self.v),
-            run.theirs(self.v),
-            run.theirs(self.m),
+        let (xi, xj) = (run.mine(self.x), run.theirs(self.x));
+        let (vi, vj, mj) = (run.mine(self.v), run.theirs(self.v), run.theirs(self.m));
+        let (dwk, pik) = (
             run.pair(self.dw),
+            if VISCOUS { run.pair(self.pi) } else { &[] },
         );
         let sign = run.sign();
         let (acc_v, acc_e, acc_rho) = (run.acc(sum_dv), run.acc(sum_de), run.acc(sum_drho));
         for l in 0..run.len {
             let dw = sign * dwk[l];
-            let stress = si[l] + sj[l];
-            let dvw = (vi[l] - vj[l]) * dw;
+            let dvel = vi[l] - vj[l];
+            let mut stress = si[l] + sj[l];
+            if VISCOUS {
+                #[allow(clippy::neg_cmp_op_on_partial_ord)]
+                let approaching = !(dvel * (xi[l] - xj[l]) >= 0.0);
+                stress += in_support(approaching, pik[l]);
+            }
+            let dvw = dvel * dw;
             let near = nk[l] != 0;
             acc_v[l] -= in_support(near, mj[l] * stress * dw);
             acc_e[l] += in_support(near, 0.5 * mj[l] * stress * dvw);
@@ -92,7 +109,8 @@ impl ForceTerms<'_> {
 }
 
 simd_fn! {
-/// Momentum, energy and (continuity) density rates, then the viscosity's terms.
+/// Momentum, energy and (continuity) density rates with the viscosity's terms, then the
+/// conductivity's.
 pub(super) fn rates(
     options: &Method,
     viscosity: Option<&ArtificialViscosity>,
@@ -101,7 +119,8 @@ pub(super) fn rates(
     work: &mut Workspace,
     rates: &mut Rates,
 ) {
-    let (m, v, p, rho) = (
+    let (x, m, v, p, rho) = (
+        &state.x[..],
         &state.m[..],
         &state.v[..],
         &state.p[..],
@@ -112,7 +131,7 @@ pub(super) fn rates(
         per_particle!(state.len(), (stress_term), |i| { p[i] / (rho[i] * rho[i]) });
     }
     let (stress_term, dw, near) = (work.aux.as_slice(), work.dw.as_slice(), work.near.as_slice());
-    let visc = viscosity.map(|a| a.pair_terms(state, &work.visc_pi, &work.dw, &work.near));
+    let viscous = viscosity.is_some();
     let cond = super::evaluate::conduction(options, state, work);
     // sum_j m_j (v_i - v_j) dW_ij/dx_i: the continuity rate, and what a viscosity switch and
     // eq. (28) read; otherwise it is not summed and its rate is left at zero
@@ -129,19 +148,18 @@ pub(super) fn rates(
         outputs,
         &|start, end, (drho, dv, de): (&mut [f64], &mut [f64], &mut [f64])| {
             let (mut sum_drho, mut sum_dv, mut sum_de) = ([0.0; BLOCK], [0.0; BLOCK], [0.0; BLOCK]);
-            let terms = ForceTerms { stress_term, v, m, dw, near };
+            let pi = work.visc_pi.as_slice();
+            let terms = ForceTerms { stress_term, x, v, m, dw, near, pi };
             for run in runs(band, start, end) {
-                // the choice outside the lane loop (a flag inside one compiles to masked
+                // the choices outside the lane loop (a flag inside one compiles to masked
                 // loads and stores)
                 let sums = (&mut sum_dv, &mut sum_de, &mut sum_drho);
-                if divergence {
-                    terms.add::<true>(&run, sums);
-                } else {
-                    terms.add::<false>(&run, sums);
+                match (viscous, divergence) {
+                    (true, true) => terms.add::<true, true>(&run, sums),
+                    (true, false) => terms.add::<true, false>(&run, sums),
+                    (false, true) => terms.add::<false, true>(&run, sums),
+                    (false, false) => terms.add::<false, false>(&run, sums),
                 }
-            }
-            if let Some(visc) = &visc {
-                visc.add(band, start, end, &mut sum_dv, &mut sum_de);
             }
             if let Some(cond) = &cond {
                 cond.add(band, start, end, &mut sum_de);

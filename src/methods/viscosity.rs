@@ -6,10 +6,11 @@
 //! It adds `-sum_j m_j Pi_ij dW_ij/dx_i` to `dv_i/dt` and
 //! `(1/2) sum_j m_j Pi_ij v_ij dW_ij/dx_i` to `de_i/dt`, so it conserves momentum and energy.
 //!
-//! The terms are added after all of the scheme's own terms of a particle, pair by pair in
-//! ascending neighbour rank. `Pi_ij` is symmetric in the pair and formed where it is summed
-//! (once from each side of a pair, in SIMD lanes): a per-pair array would cost as much
-//! arithmetic and a pass over memory besides.
+//! `Pi_ij` is symmetric in the pair and formed once per pair ([`ArtificialViscosity::pair_pass`],
+//! one division: `mu_ij`'s and the mean density's denominators are taken together). SPH adds it
+//! to its stress term pair by pair (`sph.rs`); the corrected schemes add the viscous terms after
+//! all of their own terms of a particle, pair by pair in ascending neighbour rank
+//! ([`PairTerms::add`]).
 
 use super::{BLOCK, diagonal_pieces, in_support, per_particle, runs, simd_fn};
 use crate::material::Material;
@@ -143,10 +144,13 @@ fn pi_pass(
                 let dx = xi[l] - xj[l];
                 let approach = (vi[l] - vj[l]) * dx;
                 let hij = 0.5 * (hi[l] + hj[l]);
-                let mu = hij * approach / (dx * dx + eta2 * hij * hij);
+                let mu_num = hij * approach;
+                let mu_den = dx * dx + eta2 * hij * hij;
                 let c = 0.5 * (ci[l] + cj[l]);
                 let rho = 0.5 * (rhoi[l] + rhoj[l]);
-                pi[l] = (-alpha * c * mu + beta * mu * mu) / rho;
+                // one division: with mu = num / den,
+                // Pi = (-alpha c mu + beta mu^2) / rho = num (-alpha c den + beta num) / (den^2 rho)
+                pi[l] = mu_num * (-alpha * c * mu_den + beta * mu_num) / (mu_den * mu_den * rho);
             }
             if let Some((a, half_inv_max)) = scale {
                 let (ai, aj) = (&a[r0..r0 + len], &a[r0 + d..r0 + d + len]);

@@ -917,9 +917,12 @@ mod tests {
 
     #[test]
     fn compute_limit_is_the_slower_unit() {
-        // SPH: 100 flops / 8 = 12.5 cycles > 4 div / 0.5 = 8 cycles
+        // SPH: 86 flops / 8 = 10.75 cycles > 1 div / 0.5 = 2 cycles
         let l = compute_limit(Scheme::Sph, 2.6e9);
-        assert!((l - 2.6e9 / (100.0 / 8.0)).abs() < 1.0);
+        assert!((l - 2.6e9 / (86.0 / 8.0)).abs() < 1.0);
+        // GSPH: 220 flops / 8 = 27.5 cycles < 16 div / 0.5 = 32 cycles
+        let l = compute_limit(Scheme::Gsph, 2.6e9);
+        assert!((l - 2.6e9 / 32.0).abs() < 1.0);
         assert!(peak_memory_bytes().is_some_and(|b| b > 0));
     }
 }
