@@ -8,7 +8,8 @@ whose text outside its numbers is the same in both is compared number by number:
 relative difference of each report is printed, with the figure (line and column) where it
 occurs, and the largest among figures above 1e-12 in size (smaller ones are round-off
 measures such as momentum drifts). Table columns whose header names a time (`wall`, `seconds`, `time`, `us`, `ms`) and
-prose numbers followed by `s wall` are left out: they are measurements of the machine, not
+prose numbers followed by `s wall` are left out, and so are rows holding durations (`0.1 s`),
+whose rankings and ratios come from wall times too: they are measurements of the machine, not
 results. Lines whose text differs otherwise are counted as changed and the first `--show` of
 them printed. Exit code: 0 when every figure is identical, 1 when some differ, 2 on bad input.
 """
@@ -74,6 +75,9 @@ def compare_file(old_lines, new_lines):
             continue
         if a.startswith("|") and b.startswith("|"):
             cells_a, cells_b = cells(a), cells(b)
+            if any(TIMING_CELL.search(c.strip()) for c in cells_a):
+                # a row of durations (a wall-time table): its rankings and ratios are timings too
+                continue
             if len(cells_a) != len(cells_b):
                 changed.append((number, a, b))
                 continue

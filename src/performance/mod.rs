@@ -815,11 +815,13 @@ fn notes() -> String {
   widths and the pair count diagonal by diagonal.
 - `W`, `dW/dx`, the support rule, the acoustic Riemann state and the viscosity's `Pi` are
   computed once per pair (branch-free, SIMD lanes along a diagonal). Each particle then sums
-  its neighbours' terms in ascending rank, the ranks of a block side by side in SIMD lanes;
-  that is the order in which the earlier pair-by-pair scatter added them, so the results are
-  bit-for-bit unchanged, and no particle's sum depends on another's: threads take blocks, with
-  the same bits at any thread count. The loops are compiled twice, portable and AVX2 (chosen at
-  run time, same bits).
+  its neighbours' terms in ascending rank, the ranks of a block side by side in SIMD lanes,
+  and no particle's sum depends on another's: threads take blocks, with the same bits at any
+  thread count. The loops are compiled twice, portable and AVX2 (chosen at run time, same
+  bits).
+- A sum no rate reads is not formed (SPH's velocity divergence without continuity density, a
+  switch or eq. 28; GSPM's interface work outside its interface-energy form), SPH's viscosity
+  joins its stress term in the same sum, and the kernel takes no division where `h` is shared.
 - No allocation inside the time loop (a counting-allocator test); structure of arrays
   throughout.
 
@@ -846,9 +848,9 @@ fn limits_text(rates: &RateTimes, threads: usize, k_big: usize) -> String {
 
 - The arithmetic itself: one thread reaches, as a fraction of the compute limit above, {} at
   N = {small} and {} at N = {big}, without FMA (results must stay bit-identical, and a fused
-  multiply-add rounds once where the reference rounds twice) and with the divisions of each
-  pair's `PAIR_COST` that cannot be replaced by a multiplication by a reciprocal for the same
-  reason. The limits themselves are {} pairs per second per core.
+  multiply-add rounds once where the reference rounds twice) and with the divisions left in
+  each pair's `PAIR_COST`, whose denominators are the pair's own (no reciprocal to share). The
+  limits themselves are {} pairs per second per core.
 - Threads: the whole pool ({threads} threads) over one thread gives {} at N = {small} and {} at
   N = {big} (below N = {} loops stay serial: waking a thread costs more than the work).
 ",
