@@ -3,7 +3,8 @@
 
 usage: scripts/compare-reports.py OLD_DIR NEW_DIR [--show N]
 
-For every markdown report present in both folders, the lines are matched in order. A line
+For every markdown report present in both folders, the lines are matched by their text outside
+the numbers (so a line added or removed does not shift the rest). A line
 whose text outside its numbers is the same in both is compared number by number: the largest
 relative difference of each report is printed, with the figure (line and column) where it
 occurs, and the largest among figures above 1e-12 in size (smaller ones are round-off
@@ -14,6 +15,7 @@ results. Lines whose text differs otherwise are counted as changed and the first
 them printed. Exit code: 0 when every figure is identical, 1 when some differ, 2 on bad input.
 """
 
+import difflib
 import os
 import re
 import sys
@@ -51,6 +53,23 @@ def timing_columns(header):
     return {k for k, c in enumerate(cells(header)) if TIMING_HEADER.search(c)}
 
 
+def matched(old_lines, new_lines, changed):
+    """The pairs `(line number in old, old line, new line)` to compare: lines are matched by
+    their text outside the numbers (difflib), so that a line added or removed (a chart's note)
+    does not shift the rest; lines left without a partner go to `changed`."""
+    skeleton = lambda lines: [split_numbers(line)[0] for line in lines]
+    matcher = difflib.SequenceMatcher(None, skeleton(old_lines), skeleton(new_lines), autojunk=False)
+    for tag, i0, i1, j0, j1 in matcher.get_opcodes():
+        if tag == "equal" or (tag == "replace" and i1 - i0 == j1 - j0):
+            for k in range(i1 - i0):
+                yield i0 + k + 1, old_lines[i0 + k], new_lines[j0 + k]
+        else:
+            for k in range(i0, i1):
+                changed.append((k + 1, old_lines[k], "(no partner)"))
+            for k in range(j0, j1):
+                changed.append((k + 1, "(no partner)", new_lines[k]))
+
+
 def compare_file(old_lines, new_lines):
     """(largest relative difference, where, the same above round-off, where, changed lines,
     figures compared)."""
@@ -65,7 +84,7 @@ def compare_file(old_lines, new_lines):
         if max(abs(float(x)), abs(float(y))) > ROUND_OFF and r > big[0]:
             big[0], big[1] = r, f"{place}: {x} -> {y}"
     skip_columns = set()
-    for number, (a, b) in enumerate(zip(old_lines, new_lines), start=1):
+    for number, a, b in matched(old_lines, new_lines, changed):
         if a.startswith("|") and number < len(old_lines) and old_lines[number].startswith("|---"):
             skip_columns = timing_columns(a)
         elif not a.startswith("|"):
@@ -102,8 +121,6 @@ def compare_file(old_lines, new_lines):
                 continue
             compared += 1
             note(x, y, f"line {number}")
-    if len(old_lines) != len(new_lines):
-        changed.append((min(len(old_lines), len(new_lines)) + 1, "(length)", "(length)"))
     return worst, where, big[0], big[1], changed, compared
 
 
