@@ -231,7 +231,14 @@ impl Eq for Neighbours {}
 /// The same comparison as [`interacts`] (`|x_l - x_r| = x_r - x_l` exactly).
 #[inline(always)]
 pub fn interacts_sorted(x_left: f64, x_right: f64, h_left: f64, h_right: f64) -> bool {
-    x_right - x_left < h_left + h_right
+    within_reach(x_left, x_right, h_left + h_right)
+}
+
+/// [`interacts_sorted`] with the pair's reach `h_left + h_right` given (where every particle
+/// has the same `h`, `h + h` is the same for every pair).
+#[inline(always)]
+pub fn within_reach(x_left: f64, x_right: f64, reach: f64) -> bool {
+    x_right - x_left < reach
 }
 
 /// True when particles at `xi`, `xj` with smoothing lengths `hi`, `hj` interact (the support rule).

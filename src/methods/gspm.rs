@@ -20,7 +20,7 @@
 
 use super::Outputs4;
 use super::cost::PairCost;
-use super::pairs::Run;
+use super::pairs::{Run, Side};
 use super::viscosity::ArtificialViscosity;
 use super::{
     BLOCK, DensityForm, GspmForm, Method, Rates, Reconstruction, Workspace, check_denominators,
@@ -259,20 +259,22 @@ struct PaperTerms<'a> {
 
 impl PaperTerms<'_> {
     /// Add one run's terms to the block's `[D, grad v, grad p, p* v* work]` sums; the last
-    /// only `WORK` (the interface-energy form reads it).
+    /// only `WORK` (the interface-energy form reads it). `FIRST`: the run's summing particles
+    /// are their pairs' left ones (the run's [`Side`]), so eq. (18) is formed for that side
+    /// only.
     #[inline(always)]
-    fn add<const WORK: bool>(
+    fn add<const WORK: bool, const FIRST: bool>(
         &self,
         run: &Run,
         [d, grad_v, grad_p, work_p]: [&mut [f64; BLOCK]; 4],
     ) {
+        debug_assert_eq!(FIRST, run.side == Side::First);
         let (xi, xj, nk) = (run.mine(self.x), run.theirs(self.x), run.pair(self.near));
         let (vi, pi) = (run.mine(self.v), run.mine(self.p));
         let (voli, volj) = (run.mine(self.volume), run.theirs(self.volume));
         let (vs, ps) = (run.pair(self.star_v), run.pair(self.star_p));
         let (sh, dwk) = (run.pair(self.share), run.pair(self.dw));
         let sign = run.sign();
-        let first = sign > 0.0;
         let (d, gv, gp, wp) = (
             run.acc(d),
             run.acc(grad_v),
@@ -284,11 +286,11 @@ impl PaperTerms<'_> {
             let vol_star = 0.5 * (voli[l] + volj[l]);
             let shift = vs[l] * self.dt;
             // eq. (18) seen from i; the pair's dx and share belong to its left particle
-            let offset = select(
-                first,
-                (xj[l] - xi[l]) * sh[l] + shift,
-                -(xi[l] - xj[l]) * (1.0 - sh[l]) + shift,
-            );
+            let offset = if FIRST {
+                (xj[l] - xi[l]) * sh[l] + shift
+            } else {
+                -(xi[l] - xj[l]) * (1.0 - sh[l]) + shift
+            };
             let near = nk[l] != 0;
             d[l] -= in_support(near, vol_star * offset * dw);
             gv[l] -= in_support(near, vol_star * (vs[l] - vi[l]) * dw);
@@ -337,10 +339,11 @@ fn paper_rates(
                 // the form's choice outside the lane loop (a flag inside one compiles to
                 // masked loads and stores)
                 let sums = [&mut *d, &mut *grad_v, &mut *grad_p, &mut *work_p];
-                if interface_energy {
-                    terms.add::<true>(&run, sums);
-                } else {
-                    terms.add::<false>(&run, sums);
+                match (interface_energy, run.side) {
+                    (true, Side::First) => terms.add::<true, true>(&run, sums),
+                    (true, Side::Second) => terms.add::<true, false>(&run, sums),
+                    (false, Side::First) => terms.add::<false, true>(&run, sums),
+                    (false, Side::Second) => terms.add::<false, false>(&run, sums),
                 }
             }
             let (mut sum_dv, mut sum_de) = ([0.0; BLOCK], [0.0; BLOCK]);

@@ -4,7 +4,7 @@
 //! and on either SIMD path).
 
 use crate::kernel;
-use crate::neighbors::{Neighbours, interacts_sorted};
+use crate::neighbors::{Neighbours, within_reach};
 use crate::parallel;
 use crate::particles::Particles;
 use std::ops::Range;
@@ -13,11 +13,10 @@ simd_fn! {
 /// `W` (when `w` is not empty) and `dW/dx_i` of every slot of the band.
 pub(super) fn kernel_pass(state: &Particles, band: &Neighbours, w: &mut [f64], dw: &mut [f64], near: &mut [u8]) {
     let (x, h) = (state.x.as_slice(), state.h.as_slice());
-    // with one smoothing length everywhere, h_ij = (h + h) / 2 = h exactly for every pair
-    let uniform = h.first().copied().filter(|&h0| h.iter().all(|&hk| hk == h0));
+    let uniform = uniform_length(h);
     let parallel = parallel::worth_splitting(band.particles());
     macro_rules! pass {
-        ($kernel:expr) => {
+        ($kernel:expr, $reach:expr) => {
             if !w.is_empty() {
                 parallel::for_each_piece_if(
                     parallel,
@@ -31,7 +30,7 @@ pub(super) fn kernel_pass(state: &Particles, band: &Neighbours, w: &mut [f64], d
                             let near = &mut near[at..at + len];
                             for l in 0..len {
                                 (w[l], dw[l]) = $kernel(xi[l] - xj[l], 0.5 * (hi[l] + hj[l]));
-                                near[l] = interacts_sorted(xi[l], xj[l], hi[l], hj[l]) as u8;
+                                near[l] = within_reach(xi[l], xj[l], $reach(hi[l], hj[l])) as u8;
                             }
                         }
                     },
@@ -48,7 +47,7 @@ pub(super) fn kernel_pass(state: &Particles, band: &Neighbours, w: &mut [f64], d
                             let (dw, near) = (&mut dw[at..at + len], &mut near[at..at + len]);
                             for l in 0..len {
                                 dw[l] = $kernel(xi[l] - xj[l], 0.5 * (hi[l] + hj[l])).1;
-                                near[l] = interacts_sorted(xi[l], xj[l], hi[l], hj[l]) as u8;
+                                near[l] = within_reach(xi[l], xj[l], $reach(hi[l], hj[l])) as u8;
                             }
                         }
                     },
@@ -58,12 +57,24 @@ pub(super) fn kernel_pass(state: &Particles, band: &Neighbours, w: &mut [f64], d
     }
     match uniform {
         Some(h0) => {
-            let inv_h = 1.0 / h0;
-            pass!(|dx, _hij| kernel::w_and_dw_dx_select_inv(dx, inv_h))
+            // h0 + h0 is every pair's h_i + h_j, bit for bit: neither length is loaded
+            let (inv_h, reach) = (1.0 / h0, h0 + h0);
+            pass!(
+                |dx, _hij| kernel::w_and_dw_dx_select_inv(dx, inv_h),
+                |_hi, _hj| reach
+            )
         }
-        None => pass!(kernel::w_and_dw_dx_select),
+        None => pass!(kernel::w_and_dw_dx_select, |hi: f64, hj: f64| hi + hj),
     }
 }
+}
+
+/// The smoothing length every particle has, if they all have the same: then every pair's
+/// `h_ij = (h + h) / 2 = h` and `h_i + h_j = h + h`, exactly.
+pub(crate) fn uniform_length(h: &[f64]) -> Option<f64> {
+    h.first()
+        .copied()
+        .filter(|&h0| h.iter().all(|&hk| hk == h0))
 }
 
 /// The diagonals computed for the block of rank `r`: every slot a sum can read, that is the

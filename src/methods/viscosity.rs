@@ -12,6 +12,7 @@
 //! all of their own terms of a particle, pair by pair in ascending neighbour rank
 //! ([`PairTerms::add`]).
 
+use super::pairs::uniform_length;
 use super::{BLOCK, diagonal_pieces, in_support, per_particle, runs, simd_fn};
 use crate::material::Material;
 use crate::neighbors::Neighbours;
@@ -124,6 +125,7 @@ fn pi_pass(
 ) {
     let [alpha, beta, eta2] = coefficients;
     let (x, v, h, rho) = (&state.x[..], &state.v[..], &state.h[..], &state.rho[..]);
+    let uniform = uniform_length(h);
     parallel::for_each_piece_if(parallel::worth_splitting(band.particles()), 0..pi.len(), pi, &|r, pi: &mut [f64]| {
         for (d, r0, at, len) in diagonal_pieces(band, r) {
             let (i, j) = (r0..r0 + len, r0 + d..r0 + d + len);
@@ -140,17 +142,26 @@ fn pi_pass(
             if !approaching {
                 continue;
             }
-            for l in 0..len {
-                let dx = xi[l] - xj[l];
-                let approach = (vi[l] - vj[l]) * dx;
-                let hij = 0.5 * (hi[l] + hj[l]);
-                let mu_num = hij * approach;
-                let mu_den = dx * dx + eta2 * hij * hij;
-                let c = 0.5 * (ci[l] + cj[l]);
-                let rho = 0.5 * (rhoi[l] + rhoj[l]);
-                // one division: with mu = num / den,
-                // Pi = (-alpha c mu + beta mu^2) / rho = num (-alpha c den + beta num) / (den^2 rho)
-                pi[l] = mu_num * (-alpha * c * mu_den + beta * mu_num) / (mu_den * mu_den * rho);
+            // the pair's h_ij: one value for all (the lengths not loaded) or each pair's mean
+            macro_rules! pi_of_pairs {
+                ($hij:expr) => {
+                    for l in 0..len {
+                        let dx = xi[l] - xj[l];
+                        let approach = (vi[l] - vj[l]) * dx;
+                        let hij = $hij(l);
+                        let mu_num = hij * approach;
+                        let mu_den = dx * dx + eta2 * hij * hij;
+                        let c = 0.5 * (ci[l] + cj[l]);
+                        let rho = 0.5 * (rhoi[l] + rhoj[l]);
+                        // one division: with mu = num / den, Pi = (-alpha c mu + beta mu^2) / rho
+                        // = num (-alpha c den + beta num) / (den^2 rho)
+                        pi[l] = mu_num * (-alpha * c * mu_den + beta * mu_num) / (mu_den * mu_den * rho);
+                    }
+                };
+            }
+            match uniform {
+                Some(h0) => pi_of_pairs!(|_| h0),
+                None => pi_of_pairs!(|l: usize| 0.5 * (hi[l] + hj[l])),
             }
             if let Some((a, half_inv_max)) = scale {
                 let (ai, aj) = (&a[r0..r0 + len], &a[r0 + d..r0 + d + len]);
