@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Time two (or more) gspm binaries on the same runs, interleaved, on one thread.
 #
-# usage: scripts/compare-speed.sh ROUNDS BIN...
+# usage: tools/compare-speed.sh ROUNDS BIN...
 #
 # Each round runs every configuration below once with every binary in turn, so that a change
 # in the machine's load falls on all binaries alike (this machine is shared; a binary timed

@@ -1,7 +1,10 @@
 #!/usr/bin/env python3
-"""Compare two report folders figure by figure, timings aside.
+"""How large the differences between two report folders are, figure by figure, timings aside.
 
-usage: scripts/compare-reports.py OLD_DIR NEW_DIR [--show N]
+usage: tools/report-differences.py OLD_DIR NEW_DIR [--show N]
+
+For a change that moves results on purpose, where the note must give the size of every change.
+A refactor, which must change nothing, is checked byte for byte by tools/compare-reports.py.
 
 For every markdown report present in both folders, the lines are matched by their text outside
 the numbers (so a line added or removed does not shift the rest). A line
