@@ -254,6 +254,7 @@ pub(crate) fn check_denominators(
 mod tests {
     use super::*;
     use crate::eos::IdealGas;
+    use crate::kernel;
     use crate::material::GasMaterial;
     use crate::methods::{AdaptiveSmoothing, GspmForm, Reconstruction};
     use crate::neighbors::{NeighborSearch, SearchMethod};
@@ -369,6 +370,50 @@ mod tests {
                 };
                 prop_assert!(p.abs() <= 1e-13 * scale, "{name}: momentum rate {p:e} (scale {scale:e})");
                 prop_assert!(en.abs() <= 1e-13 * scale, "{name}: energy rate {en:e} (scale {scale:e})");
+            }
+        }
+
+        /// SPH's rates with Monaghan's viscosity and eq. (28) are the book's sums, written here
+        /// pair by pair over every pair in the support from the formulas themselves (the
+        /// viscosity as its own sum, `Pi` with its two divisions, only for approaching pairs):
+        /// the engine's single sum, its one-division `Pi` and its `dh/dt` from the divergence
+        /// agree to round-off on any state.
+        #[test]
+        fn sph_rates_are_the_books_pairwise_sums((gaps, v, rho, e) in fields(40)) {
+            let mut options = Method::paper(Scheme::Sph);
+            options.evolve_smoothing_length = true;
+            let visc = options.viscosity.expect("the paper's SPH has a viscosity");
+            let (s, rates) = rates_of(options, state(&gaps, &v, &rho, &e)).expect("rates");
+            for i in 0..s.len() {
+                let (mut dv, mut de, mut div, mut scale) = (0.0, 0.0, 0.0, 0.0);
+                for j in (0..s.len()).filter(|&j| j != i) {
+                    let dx = s.x[i] - s.x[j];
+                    if dx.abs() >= s.h[i] + s.h[j] {
+                        continue;
+                    }
+                    let hij = 0.5 * (s.h[i] + s.h[j]);
+                    let dw = kernel::w_and_dw_dx(dx, hij).1;
+                    let dvel = s.v[i] - s.v[j];
+                    let stress = s.p[i] / (s.rho[i] * s.rho[i]) + s.p[j] / (s.rho[j] * s.rho[j]);
+                    let pi = if dvel * dx < 0.0 {
+                        let eta2 = visc.eta_factor * visc.eta_factor * hij * hij;
+                        let mu = hij * dvel * dx / (dx * dx + eta2);
+                        let c = 0.5 * (s.c[i] + s.c[j]);
+                        (-visc.alpha * c * mu + visc.beta * mu * mu) / (0.5 * (s.rho[i] + s.rho[j]))
+                    } else {
+                        0.0
+                    };
+                    dv -= s.m[j] * (stress + pi) * dw;
+                    de += 0.5 * s.m[j] * (stress + pi) * dvel * dw;
+                    div += s.m[j] * dvel * dw;
+                    scale += s.m[j] * (stress + pi.abs()) * dw.abs() * (1.0 + dvel.abs());
+                }
+                let dh = -(s.h[i] / s.rho[i]) * div;
+                let tol = 1e-12 * scale.max(f64::MIN_POSITIVE);
+                prop_assert!((rates.dv[i] - dv).abs() <= tol, "dv[{i}] {} against {dv}", rates.dv[i]);
+                prop_assert!((rates.de[i] - de).abs() <= tol, "de[{i}] {} against {de}", rates.de[i]);
+                let tol_h = 1e-12 * (s.h[i] / s.rho[i]) * scale.max(f64::MIN_POSITIVE);
+                prop_assert!((rates.dh[i] - dh).abs() <= tol_h, "dh[{i}] {} against {dh}", rates.dh[i]);
             }
         }
 
