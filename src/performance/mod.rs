@@ -27,6 +27,9 @@ use crate::verify;
 use std::time::Instant;
 
 mod targets;
+mod thread_gain;
+
+use thread_gain::Gain;
 
 /// What `gspm performance` produced.
 #[derive(Debug, Clone)]
@@ -162,48 +165,107 @@ fn seconds_per_step(
     (median(times), pairs)
 }
 
-/// Pair interactions per second of one rate evaluation of `state` with `options`, in a pool
-/// of `threads`: the median of `repeats` timings of `calls` evaluations.
-fn rate_throughput(
-    state: &Particles,
-    material: &dyn Material,
+/// One rate evaluation of a state with a method (`methods::evaluate`, without the search),
+/// ready to be timed in any pool: its band searched once, its workspace warmed.
+struct RateBench<'a> {
+    reference: &'a Particles,
+    material: &'a dyn Material,
     dt: f64,
     options: Method,
-    threads: usize,
-) -> f64 {
-    let mut neighbours = Neighbours::default();
-    NeighborSearch::new(SearchMethod::Sorted).band(&state.x, &state.h, &mut neighbours);
-    let pool = rayon::ThreadPoolBuilder::new()
+    neighbours: Neighbours,
+    state: Particles,
+    work: Workspace,
+    rates: Rates,
+    /// Evaluations per timing (enough for about 2e6 pair interactions, 2 to 200).
+    calls: usize,
+}
+
+impl<'a> RateBench<'a> {
+    fn new(state: &'a Particles, material: &'a dyn Material, dt: f64, options: Method) -> Self {
+        let mut neighbours = Neighbours::default();
+        NeighborSearch::new(SearchMethod::Sorted).band(&state.x, &state.h, &mut neighbours);
+        let pairs = neighbours.pair_count() as f64;
+        let mut bench = Self {
+            reference: state,
+            material,
+            dt,
+            options,
+            neighbours,
+            state: state.clone(),
+            work: Workspace::default(),
+            rates: Rates::default(),
+            calls: ((2e6 / pairs.max(1.0)).ceil() as usize).clamp(2, 200),
+        };
+        bench.evaluate_once();
+        bench
+    }
+
+    fn pairs(&self) -> f64 {
+        self.neighbours.pair_count() as f64
+    }
+
+    fn evaluate_once(&mut self) {
+        self.state.rho.copy_from_slice(&self.reference.rho);
+        let inputs = RateInputs {
+            neighbours: &self.neighbours,
+            material: self.material,
+            t: 0.0,
+            dt: self.dt,
+        };
+        let _ = evaluate(
+            &self.options,
+            &mut self.state,
+            inputs,
+            &mut self.work,
+            &mut self.rates,
+        );
+    }
+
+    /// Seconds per evaluation in `pool`, over [`Self::calls`] evaluations.
+    fn seconds(&mut self, pool: &rayon::ThreadPool) -> f64 {
+        pool.install(|| {
+            let start = Instant::now();
+            for _ in 0..self.calls {
+                self.evaluate_once();
+            }
+            start.elapsed().as_secs_f64() / self.calls as f64
+        })
+    }
+
+    /// Pair interactions per second in `pool`: the median of 5 timings.
+    fn throughput(&mut self, pool: &rayon::ThreadPool) -> f64 {
+        let times: Vec<f64> = (0..5).map(|_| self.seconds(pool)).collect();
+        self.pairs() / median(times)
+    }
+
+    /// Pair interactions per second on one thread and in `pool` (medians of
+    /// [`thread_gain::PAIRS`] timings each), and the pool's gain: each pool timing taken right
+    /// after a one-thread timing, each pair its own ratio.
+    fn paired(&mut self, one: &rayon::ThreadPool, pool: &rayon::ThreadPool) -> Paired {
+        let pairs: Vec<(f64, f64)> = (0..thread_gain::PAIRS)
+            .map(|_| (self.seconds(one), self.seconds(pool)))
+            .collect();
+        Paired {
+            one: self.pairs() / median(pairs.iter().map(|p| p.0).collect()),
+            all: self.pairs() / median(pairs.iter().map(|p| p.1).collect()),
+            gain: Gain::from_pairs(&pairs),
+        }
+    }
+}
+
+/// [`RateBench::paired`]'s throughputs and gain.
+struct Paired {
+    one: f64,
+    all: f64,
+    gain: Option<Gain>,
+}
+
+/// A pool of `threads` threads.
+fn pool(threads: usize) -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
-        .expect("a thread pool");
-    pool.install(|| {
-        let mut s = state.clone();
-        let (mut work, mut rates) = (Workspace::default(), Rates::default());
-        let pairs = neighbours.pair_count() as f64;
-        let calls = ((2e6 / pairs.max(1.0)).ceil() as usize).clamp(2, 200);
-        let mut once = |s: &mut Particles| {
-            s.rho.copy_from_slice(&state.rho);
-            let inputs = RateInputs {
-                neighbours: &neighbours,
-                material,
-                t: 0.0,
-                dt,
-            };
-            let _ = evaluate(&options, s, inputs, &mut work, &mut rates);
-        };
-        once(&mut s);
-        let times: Vec<f64> = (0..5)
-            .map(|_| {
-                let start = Instant::now();
-                for _ in 0..calls {
-                    once(&mut s);
-                }
-                start.elapsed().as_secs_f64() / calls as f64
-            })
-            .collect();
-        pairs / median(times)
-    })
+        .expect("a thread pool")
 }
 
 /// The compute limit of one core for a scheme's rates, pairs per second, at `clock` Hz:
@@ -267,18 +329,15 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
         step_per_pair: one_core,
         tnt_step: slab_per_step,
         verify_full: summary.get("seconds gspm verify").and_then(|v| v.as_f64()),
-        thread_gain: rates
-            .measured
-            .iter()
-            .map(|(name, [_, _, big_one, big_all], _)| (*name, big_all / big_one))
-            .collect(),
+        thread_gain: rates.gains.clone(),
         big_n: tube_particles(k_big),
     };
     r.push(&format!(
         "\n## Targets\n\nThe throughput targets (`src/performance/targets.rs`), each measured in this run: the whole step from the shock \
          tube's initial state in a pool of one thread (median of {REPEATS}), the TNT slab's step \
          from the table above, the catalog's wall time from the table above, and the gain of \
-         the pool ({threads} threads) over one thread in one rate evaluation at the largest N.\n\n"
+         the pool ({threads} threads) over one thread in one rate evaluation at the largest N (each pool timing right \
+         after a one-thread timing; the interval is the range of the paired ratios, an interval of their median).\n\n"
     ));
     r.table(
         &["measure", "target", "measured", "verdict"],
@@ -430,6 +489,9 @@ struct RateTimes {
     /// Per scheme: its name, pairs per second (N = 6400 one thread, all threads; the large N
     /// one thread, all threads) and its compute limit per core.
     measured: Vec<(&'static str, [f64; 4], f64)>,
+    /// Per scheme: the pool's gain over one thread at the large N (paired timings), if every
+    /// timing was a positive number.
+    gains: Vec<(&'static str, Option<Gain>)>,
     /// Particles of the developed-flow state.
     small_n: usize,
 }
@@ -455,12 +517,17 @@ fn measure_rates(k_big: usize, threads: usize, summary: &mut Summary) -> anyhow:
     let clock = clock_hz().unwrap_or(f64::NAN);
     let mut rows = Vec::new();
     let mut measured = Vec::new();
+    let mut gains = Vec::new();
+    let (one_pool, all_pool) = (pool(1), pool(threads));
     for scheme in Scheme::all() {
         let options = Method::paper(scheme);
-        let one = rate_throughput(&developed_state, &material, scene.dt, options, 1);
-        let all = rate_throughput(&developed_state, &material, scene.dt, options, threads);
-        let big_one = rate_throughput(&big_state, &material, big.dt, options, 1);
-        let big_all = rate_throughput(&big_state, &material, big.dt, options, threads);
+        let mut developed = RateBench::new(&developed_state, &material, scene.dt, options);
+        let one = developed.throughput(&one_pool);
+        let all = developed.throughput(&all_pool);
+        drop(developed);
+        let big_run =
+            RateBench::new(&big_state, &material, big.dt, options).paired(&one_pool, &all_pool);
+        let (big_one, big_all) = (big_run.one, big_run.all);
         let limit = compute_limit(scheme, clock);
         let PairCost {
             flops,
@@ -481,11 +548,13 @@ fn measure_rates(k_big: usize, threads: usize, summary: &mut Summary) -> anyhow:
             serde_json::json!(one),
         );
         measured.push((scheme.name(), [one, all, big_one, big_all], limit));
+        gains.push((scheme.name(), big_run.gain));
     }
     Ok(RateTimes {
         rows,
         clock,
         measured,
+        gains,
         small_n: scene.particle_count(),
     })
 }
@@ -852,7 +921,8 @@ fn limits_text(rates: &RateTimes, threads: usize, k_big: usize) -> String {
   each pair's `PAIR_COST`, whose denominators are the pair's own (no reciprocal to share). The
   limits themselves are {} pairs per second per core.
 - Threads: the whole pool ({threads} threads) over one thread gives {} at N = {small} and {} at
-  N = {big} (below N = {} loops stay serial: waking a thread costs more than the work).
+  N = {big}, the median of paired timings and their range (below N = {} loops stay serial:
+  waking a thread costs more than the work).
 ",
         list(&|m, l| m[0] / l, ""),
         list(&|m, l| m[2] / l, ""),
@@ -863,7 +933,15 @@ fn limits_text(rates: &RateTimes, threads: usize, k_big: usize) -> String {
             .collect::<Vec<_>>()
             .join(", "),
         list(&|m, _| m[1] / m[0], "x"),
-        list(&|m, _| m[3] / m[2], "x"),
+        rates
+            .gains
+            .iter()
+            .map(|(name, gain)| match gain {
+                Some(g) => format!("{name} {:.2}x ({:.2} to {:.2})", g.median, g.low, g.high),
+                None => format!("{name} not measured"),
+            })
+            .collect::<Vec<_>>()
+            .join(", "),
         crate::parallel::PARALLEL_MIN_ITEMS,
     )
 }

@@ -4,6 +4,8 @@
 //! catalog with `--no-verify`, the Fortran code, which is not part of gspm) says so instead of
 //! carrying a number.
 
+use super::thread_gain::{Gain, Standing};
+
 /// SPH's whole step (search, rates, leapfrog) per pair interaction on one core, seconds.
 pub const SPH_STEP_PER_PAIR: f64 = 4e-9;
 /// GSPM's whole step per pair interaction on one core, seconds.
@@ -28,8 +30,9 @@ pub struct Measured {
     pub tnt_step: Vec<(&'static str, f64)>,
     /// The full catalog's wall seconds, if it was timed.
     pub verify_full: Option<f64>,
-    /// Per scheme: the pool's gain over one thread at the largest N, and that N.
-    pub thread_gain: Vec<(&'static str, f64)>,
+    /// Per scheme: the pool's gain over one thread at the largest N, from paired timings
+    /// (`None` if a timing was not a positive number).
+    pub thread_gain: Vec<(&'static str, Option<Gain>)>,
     /// The largest N.
     pub big_n: usize,
 }
@@ -91,11 +94,29 @@ pub fn rows(m: &Measured) -> Vec<Vec<String>> {
         ],
     });
     for (scheme, gain) in &m.thread_gain {
+        let (measured, standing) = match gain {
+            Some(g) => (
+                format!(
+                    "{:.2} times, {:.2} to {:.2} ({} paired timings, {:.1} % interval of the median)",
+                    g.median,
+                    g.low,
+                    g.high,
+                    g.pairs,
+                    100.0 * g.coverage()
+                ),
+                match g.against(THREAD_GAIN) {
+                    Standing::Met => "met".into(),
+                    Standing::Missed => "missed".into(),
+                    Standing::NotEstablished => "not established".into(),
+                },
+            ),
+            None => ("no valid timing".into(), "not measured".into()),
+        };
         rows.push(vec![
             format!("all threads against one, {scheme} rates, N = {}", m.big_n),
             format!(">= {THREAD_GAIN:.1} times"),
-            format!("{gain:.2} times"),
-            verdict(*gain >= THREAD_GAIN),
+            measured,
+            standing,
         ]);
     }
     rows.push(vec![
@@ -116,7 +137,7 @@ mod tests {
             step_per_pair: vec![("sph", vec![(6400, sph_ns * 1e-9), (102_400, 3e-9)])],
             tnt_step: vec![("gspm", 20e-6)],
             verify_full: verify,
-            thread_gain: vec![("sph", 1.8)],
+            thread_gain: vec![("sph", Gain::from_pairs(&[(1.8, 1.0), (1.9, 1.0)]))],
             big_n: 102_400,
         }
     }
@@ -131,7 +152,12 @@ mod tests {
         assert_eq!(missed[0][3], "missed");
         assert_eq!(missed[1][3], "missed", "20 us against 15 us");
         assert_eq!(missed[2][2], "12.0 s");
-        assert_eq!(missed[3][3], "met", "1.8 against 1.7");
+        assert_eq!(missed[3][3], "met", "1.8 to 1.9 against 1.7");
+        assert!(
+            missed[3][2].starts_with("1.85 times, 1.80 to 1.90"),
+            "{:?}",
+            missed[3]
+        );
     }
 
     #[test]
@@ -144,5 +170,24 @@ mod tests {
             ..measured(3.5, None)
         };
         assert_eq!(rows(&empty)[0][3], "not measured");
+        let no_timing = Measured {
+            thread_gain: vec![("sph", None)],
+            ..measured(3.5, None)
+        };
+        assert_eq!(rows(&no_timing)[3][3], "not measured");
+    }
+
+    #[test]
+    fn a_gain_whose_interval_straddles_the_target_is_not_established() {
+        let straddling = Measured {
+            thread_gain: vec![("gspm", Gain::from_pairs(&[(1.6, 1.0), (1.8, 1.0)]))],
+            ..measured(3.5, None)
+        };
+        assert_eq!(rows(&straddling)[3][3], "not established");
+        let below = Measured {
+            thread_gain: vec![("gspm", Gain::from_pairs(&[(1.5, 1.0), (1.6, 1.0)]))],
+            ..measured(3.5, None)
+        };
+        assert_eq!(rows(&below)[3][3], "missed");
     }
 }

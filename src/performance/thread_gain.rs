@@ -1,0 +1,132 @@
+//! The gain of the thread pool over one thread, from paired timings, with a distribution-free
+//! interval for its median.
+//!
+//! On a shared machine the load moves between two timings taken a minute apart, so a ratio of
+//! two separate medians mixes the pool's gain with the change in load. Here every pool timing
+//! is taken right after a one-thread timing of the same work, and the gain of each pair is its
+//! own ratio. Of `n` such independent ratios, the smallest and the largest bracket their
+//! population median with probability `1 - 2 / 2^n` (the order-statistic interval for a
+//! median: each ratio falls on either side of it with probability 1/2), whatever their
+//! distribution. Six pairs give 96.9 %.
+//!
+//! The verdict against a target follows the harness's rule for intervals: met only when the
+//! whole interval is at or above it, missed only when the whole interval is below it, and not
+//! established when the interval straddles it.
+
+/// Paired timings per gain: `1 - 2 / 2^6 = 96.9 %` coverage of the median.
+pub const PAIRS: usize = 6;
+
+/// The gain of the pool over one thread: the median of the paired ratios and the interval
+/// `[low, high]` that brackets the population median with [`Gain::coverage`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Gain {
+    /// Median of the per-pair ratios `one thread / pool`.
+    pub median: f64,
+    /// The smallest ratio.
+    pub low: f64,
+    /// The largest ratio.
+    pub high: f64,
+    /// Number of pairs.
+    pub pairs: usize,
+}
+
+/// Where a [`Gain`] stands against a target.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Standing {
+    /// The whole interval is at or above the target.
+    Met,
+    /// The whole interval is below the target.
+    Missed,
+    /// The interval straddles the target.
+    NotEstablished,
+}
+
+impl Gain {
+    /// The gain from paired seconds `(one thread, pool)` of the same work; `None` without a
+    /// pair or with a timing that is not a positive finite number.
+    pub fn from_pairs(pairs: &[(f64, f64)]) -> Option<Self> {
+        let valid = |t: f64| t.is_finite() && t > 0.0;
+        if pairs.is_empty() || !pairs.iter().all(|&(one, all)| valid(one) && valid(all)) {
+            return None;
+        }
+        let mut ratios: Vec<f64> = pairs.iter().map(|&(one, all)| one / all).collect();
+        ratios.sort_by(f64::total_cmp);
+        let n = ratios.len();
+        Some(Self {
+            median: super::median(ratios.clone()),
+            low: ratios[0],
+            high: ratios[n - 1],
+            pairs: n,
+        })
+    }
+
+    /// The probability that `[low, high]` brackets the population median:
+    /// `1 - 2 (1/2)^pairs` (0 for a single pair).
+    pub fn coverage(&self) -> f64 {
+        1.0 - 2.0 * 0.5f64.powi(self.pairs as i32)
+    }
+
+    /// Met, missed, or not established against `target`.
+    pub fn against(&self, target: f64) -> Standing {
+        if self.low >= target {
+            Standing::Met
+        } else if self.high < target {
+            Standing::Missed
+        } else {
+            Standing::NotEstablished
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_gain_is_the_median_of_the_paired_ratios() {
+        // ratios 2, 1.5, 1.8, 1.6 (by hand): median (1.6 + 1.8) / 2 = 1.7
+        let g = Gain::from_pairs(&[(2.0, 1.0), (3.0, 2.0), (1.8, 1.0), (1.6, 1.0)]).unwrap();
+        assert!((g.median - 1.7).abs() < 1e-15, "{g:?}");
+        assert_eq!((g.low, g.high, g.pairs), (1.5, 2.0, 4));
+        // odd count: the middle one
+        let g = Gain::from_pairs(&[(1.0, 1.0), (3.0, 1.0), (2.0, 1.0)]).unwrap();
+        assert_eq!(g.median, 2.0);
+    }
+
+    #[test]
+    fn pairs_are_ratios_of_their_own_timings() {
+        // a load that doubles every timing of the second pair leaves its ratio at 2; the
+        // ratio of the separate medians would not see the pairing
+        let g = Gain::from_pairs(&[(2.0, 1.0), (4.0, 2.0)]).unwrap();
+        assert_eq!((g.low, g.high), (2.0, 2.0));
+    }
+
+    #[test]
+    fn six_pairs_cover_the_median_with_96_9_percent() {
+        let g = Gain::from_pairs(&[(1.0, 1.0); PAIRS]).unwrap();
+        assert!((g.coverage() - 0.968_75).abs() < 1e-15);
+        let one = Gain::from_pairs(&[(1.0, 1.0)]).unwrap();
+        assert_eq!(one.coverage(), 0.0, "one pair brackets nothing");
+    }
+
+    #[test]
+    fn the_verdict_needs_the_whole_interval() {
+        let g = |low: f64, high: f64| Gain {
+            median: 0.5 * (low + high),
+            low,
+            high,
+            pairs: PAIRS,
+        };
+        assert_eq!(g(1.7, 2.0).against(1.7), Standing::Met);
+        assert_eq!(g(1.2, 1.69).against(1.7), Standing::Missed);
+        assert_eq!(g(1.6, 1.8).against(1.7), Standing::NotEstablished);
+    }
+
+    #[test]
+    fn no_gain_from_nothing_or_from_bad_timings() {
+        assert_eq!(Gain::from_pairs(&[]), None);
+        assert_eq!(Gain::from_pairs(&[(1.0, 0.0)]), None);
+        assert_eq!(Gain::from_pairs(&[(f64::NAN, 1.0)]), None);
+        assert_eq!(Gain::from_pairs(&[(1.0, -1.0)]), None);
+    }
+}
