@@ -24,10 +24,14 @@ pub struct GasMaterial(pub IdealGas);
 
 impl Material for GasMaterial {
     fn update(&self, _t: f64, state: &mut Particles) {
-        for i in 0..state.len() {
-            state.p[i] = self.0.pressure(state.rho[i], state.e[i]);
-            state.c[i] = self.0.sound_speed(state.rho[i], state.e[i]);
-        }
+        let (rho, e) = (&state.rho[..], &state.e[..]);
+        let outputs = (&mut state.p[..], &mut state.c[..]);
+        crate::parallel::for_each_piece(0..rho.len(), outputs, &|range, (p, c)| {
+            for (k, i) in range.enumerate() {
+                p[k] = self.0.pressure(rho[i], e[i]);
+                c[k] = self.0.sound_speed(rho[i], e[i]);
+            }
+        });
     }
 
     /// Liu & Liu's code uses `c = sqrt((gamma - 1) e)` in its viscosity.

@@ -117,6 +117,14 @@ where
     );
 }
 
+/// Set every element of `values` to `value`, in parallel pieces for large slices (a serial
+/// fill of the rates at N = 1e6 is 40 MB of stores that a second thread would wait for).
+pub fn fill(values: &mut [f64], value: f64) {
+    for_each_piece(0..values.len(), values, &|_, piece: &mut [f64]| {
+        piece.fill(value)
+    });
+}
+
 fn split<S, F, O>(items: Range<usize>, out: S, offset: &O, parallel: bool, body: &F)
 where
     S: SplitMut,
@@ -232,6 +240,15 @@ mod tests {
             },
         );
         assert!(out.iter().enumerate().all(|(k, &v)| v == k + 1));
+    }
+
+    #[test]
+    fn fill_sets_every_element() {
+        for n in [0, 5, 3 * PARALLEL_MIN_ITEMS + 17] {
+            let mut v: Vec<f64> = (0..n).map(|k| k as f64).collect();
+            fill(&mut v, -0.0);
+            assert!(v.iter().all(|x| x.to_bits() == (-0.0f64).to_bits()), "{n}");
+        }
     }
 
     #[test]

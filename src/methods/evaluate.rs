@@ -119,7 +119,7 @@ pub fn evaluate(
         }
     }
     if options.density != DensityForm::Continuity {
-        rates.drho.iter_mut().for_each(|r| *r = 0.0);
+        crate::parallel::fill(&mut rates.drho, 0.0);
     }
     if own.is_some() {
         work.own_band = own;

@@ -28,8 +28,8 @@ impl Rates {
             &mut self.dh,
             &mut self.dalpha,
         ] {
-            v.clear();
             v.resize(n, 0.0);
+            crate::parallel::fill(v, 0.0);
         }
     }
 }
