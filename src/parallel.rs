@@ -125,6 +125,39 @@ pub fn fill(values: &mut [f64], value: f64) {
     });
 }
 
+/// `to[i] = from[i]` for every element, in parallel pieces for large slices.
+pub fn copy(to: &mut [f64], from: &[f64]) {
+    assert_eq!(
+        to.len(),
+        from.len(),
+        "copy between slices of different lengths"
+    );
+    for_each_piece(0..to.len(), to, &|range, piece: &mut [f64]| {
+        piece.copy_from_slice(&from[range])
+    });
+}
+
+/// Whether `test` holds on every piece of `items` (split like [`for_each_piece`]; the answer
+/// does not depend on how the range is cut when `test` is a conjunction over its items).
+pub fn all(items: Range<usize>, test: &(dyn Fn(Range<usize>) -> bool + Sync)) -> bool {
+    fn halves(items: Range<usize>, test: &(dyn Fn(Range<usize>) -> bool + Sync)) -> bool {
+        if items.len() <= GRAIN {
+            return test(items);
+        }
+        let mid = items.start + items.len() / 2;
+        let (left, right) = rayon::join(
+            || halves(items.start..mid, test),
+            || halves(mid..items.end, test),
+        );
+        left && right
+    }
+    if worth_splitting(items.len()) {
+        halves(items, test)
+    } else {
+        test(items)
+    }
+}
+
 fn split<S, F, O>(items: Range<usize>, out: S, offset: &O, parallel: bool, body: &F)
 where
     S: SplitMut,
@@ -249,6 +282,25 @@ mod tests {
             fill(&mut v, -0.0);
             assert!(v.iter().all(|x| x.to_bits() == (-0.0f64).to_bits()), "{n}");
         }
+    }
+
+    #[test]
+    fn copy_and_all_cover_every_item() {
+        let n = 3 * PARALLEL_MIN_ITEMS + 17;
+        let from: Vec<f64> = (0..n).map(|k| k as f64).collect();
+        let mut to = vec![0.0; n];
+        copy(&mut to, &from);
+        assert_eq!(to, from);
+        let from = &from;
+        let below =
+            |limit: usize| move |r: Range<usize>| r.into_iter().all(|k| from[k] < limit as f64);
+        assert!(all(0..n, &below(n)));
+        // one item anywhere fails it
+        for bad in [0, n / 2, n - 1] {
+            let test = |r: Range<usize>| r.into_iter().all(|k| k != bad);
+            assert!(!all(0..n, &test), "{bad}");
+        }
+        assert!(all(0..0, &below(0)), "nothing to test holds");
     }
 
     #[test]

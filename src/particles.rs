@@ -63,8 +63,8 @@ impl Particles {
     /// the lengths already match).
     pub fn copy_from(&mut self, other: &Particles) {
         for (to, from) in self.fields_mut().into_iter().zip(other.fields()) {
-            to.clear();
-            to.extend_from_slice(from);
+            to.resize(from.len(), 0.0);
+            crate::parallel::copy(to, from);
         }
     }
 

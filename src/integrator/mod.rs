@@ -13,6 +13,7 @@
 //! Nothing allocates inside the time loop once the pair list has reached its working size.
 
 pub mod crossings;
+mod leapfrog;
 pub mod outcome;
 pub mod run;
 
@@ -22,6 +23,7 @@ use crate::methods::{ParticleMethod, RateInputs, Rates, Workspace};
 use crate::neighbors::{NeighborSearch, Neighbours, SearchMethod};
 use crate::particles::Particles;
 pub use crossings::Crossings;
+use leapfrog::{advance, kick_and_drift, predict, predict_keeping};
 
 /// Prescribed parts of a run: boundary particles that carry an exact solution, and source
 /// terms (manufactured solutions). The integrator calls [`Forcing::impose`] before every rate
@@ -273,9 +275,7 @@ impl<'m> Simulation<'m> {
         let r = &self.rates;
         if first {
             predict(s, r, 0.5 * dt, continuity);
-            for (x, v) in s.x.iter_mut().zip(&s.v) {
-                *x += dt * v;
-            }
+            advance(&mut s.x, &s.v, dt);
         } else {
             // from t - dt_prev/2 to t + dt/2 (dt on a fixed step), then the drift
             let kick = 0.5 * (self.last_dt + dt);
@@ -390,109 +390,10 @@ pub fn reached(time: f64, t: f64) -> bool {
     time >= t * (1.0 - REACHED)
 }
 
-fn predict(s: &mut Particles, r: &Rates, half: f64, continuity: bool) {
-    for i in 0..s.len() {
-        s.v[i] += half * r.dv[i];
-        s.e[i] += half * r.de[i];
-        s.h[i] += half * r.dh[i];
-        s.alpha[i] += half * r.dalpha[i];
-        if continuity {
-            s.rho[i] += half * r.drho[i];
-        }
-    }
-}
-
-/// Copy the half-step fields of `s` into `keep`, then [`predict`] them.
-fn predict_keeping(
-    s: &mut Particles,
-    keep: &mut Particles,
-    r: &Rates,
-    half: f64,
-    continuity: bool,
-) {
-    let n = s.len();
-    fn fields(p: &mut Particles, n: usize) -> [&mut [f64]; 5] {
-        let Particles {
-            v,
-            e,
-            h,
-            alpha,
-            rho,
-            ..
-        } = p;
-        [
-            &mut v[..n],
-            &mut e[..n],
-            &mut h[..n],
-            &mut alpha[..n],
-            &mut rho[..n],
-        ]
-    }
-    let [v, e, h, alpha, rho] = fields(s, n);
-    let [kv, ke, kh, kalpha, krho] = fields(keep, n);
-    let (dv, de, dh, drho) = (&r.dv[..n], &r.de[..n], &r.dh[..n], &r.drho[..n]);
-    let dalpha = &r.dalpha[..n];
-    for i in 0..n {
-        (kv[i], ke[i], kh[i], kalpha[i], krho[i]) = (v[i], e[i], h[i], alpha[i], rho[i]);
-        v[i] += half * dv[i];
-        e[i] += half * de[i];
-        h[i] += half * dh[i];
-        alpha[i] += half * dalpha[i];
-    }
-    if continuity {
-        for i in 0..n {
-            rho[i] += half * drho[i];
-        }
-    }
-}
-
-/// `q = base + kick Dq` for the half-step fields, then `x += dt v`.
-fn kick_and_drift(
-    s: &mut Particles,
-    base: &Particles,
-    r: &Rates,
-    kick: f64,
-    dt: f64,
-    continuity: bool,
-) {
-    let n = s.len();
-    let Particles {
-        x,
-        v,
-        e,
-        h,
-        alpha,
-        rho,
-        ..
-    } = s;
-    let (x, v, e, h, alpha, rho) = (
-        &mut x[..n],
-        &mut v[..n],
-        &mut e[..n],
-        &mut h[..n],
-        &mut alpha[..n],
-        &mut rho[..n],
-    );
-    let (bv, be, bh, brho) = (&base.v[..n], &base.e[..n], &base.h[..n], &base.rho[..n]);
-    let (dv, de, dh, drho) = (&r.dv[..n], &r.de[..n], &r.dh[..n], &r.drho[..n]);
-    let (balpha, dalpha) = (&base.alpha[..n], &r.dalpha[..n]);
-    for i in 0..n {
-        v[i] = bv[i] + kick * dv[i];
-        e[i] = be[i] + kick * de[i];
-        h[i] = bh[i] + kick * dh[i];
-        alpha[i] = balpha[i] + kick * dalpha[i];
-        x[i] += dt * v[i];
-    }
-    if continuity {
-        for i in 0..n {
-            rho[i] = brho[i] + kick * drho[i];
-        }
-    }
-}
-
 /// True when every value is finite, every density positive and every pressure non-negative
 /// (the checks of [`check_health`] before the order), branch-free over all particles (the usual
-/// case), so only a failing state pays for the detailed scan.
+/// case), so only a failing state pays for the detailed scan. Large states are checked in
+/// parallel pieces (a conjunction: the answer is the same however they are cut).
 fn healthy_values(s: &Particles) -> bool {
     let n = s.len();
     let (x, v, rho, e, p, h) = (
@@ -503,22 +404,33 @@ fn healthy_values(s: &Particles) -> bool {
         &s.p[..n],
         &s.h[..n],
     );
-    let mut ok = true;
-    for i in 0..n {
-        let finite = x[i].is_finite()
-            & v[i].is_finite()
-            & rho[i].is_finite()
-            & e[i].is_finite()
-            & p[i].is_finite()
-            & h[i].is_finite();
-        ok &= finite & (rho[i] > 0.0) & (p[i] >= 0.0);
-    }
-    ok
+    crate::parallel::all(0..n, &|range| {
+        let mut ok = true;
+        for i in range {
+            let finite = x[i].is_finite()
+                & v[i].is_finite()
+                & rho[i].is_finite()
+                & e[i].is_finite()
+                & p[i].is_finite()
+                & h[i].is_finite();
+            ok &= finite & (rho[i] > 0.0) & (p[i] >= 0.0);
+        }
+        ok
+    })
 }
 
-/// Whether the particles are still indexed left to right (`x` finite).
+/// Whether the particles are still indexed left to right (`x` finite), in parallel pieces for
+/// large states (each piece tests its pairs `(i, i + 1)`, the last one reaching into the next).
 fn ordered(x: &[f64]) -> bool {
-    x.windows(2).fold(true, |sorted, w| sorted & (w[1] > w[0]))
+    if x.len() < 2 {
+        return true;
+    }
+    let pairs = x.len() - 1;
+    crate::parallel::all(0..pairs, &|range| {
+        x[range.start..range.end + 1]
+            .windows(2)
+            .fold(true, |sorted, w| sorted & (w[1] > w[0]))
+    })
 }
 
 /// Classify the first sign of breakdown, if any, and count a local swap of particles in
@@ -583,6 +495,35 @@ fn first_bad_value(s: &Particles, time: f64) -> Option<SimulationFailure> {
 #[cfg(test)]
 mod health_tests {
     use super::*;
+
+    /// The parallel order test finds an inversion wherever it is, a piece boundary included,
+    /// and the parallel value test finds a bad value anywhere.
+    #[test]
+    fn large_states_are_checked_everywhere() {
+        let n = 4 * crate::parallel::PARALLEL_MIN_ITEMS + 3;
+        let x: Vec<f64> = (0..n).map(|k| k as f64).collect();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        assert!(pool.install(|| ordered(&x)));
+        assert!(ordered(&[]) && ordered(&[1.0]));
+        let grain = crate::parallel::GRAIN;
+        for at in [0, grain - 1, grain, n / 2, n - 2] {
+            let mut swapped = x.clone();
+            swapped.swap(at, at + 1);
+            assert!(!pool.install(|| ordered(&swapped)), "swap at {at}");
+        }
+        let mut s = Particles::zeros(n);
+        s.x = x;
+        s.rho = vec![1.0; n];
+        assert!(pool.install(|| healthy_values(&s)));
+        for at in [0, grain, n - 1] {
+            let mut bad = s.clone();
+            bad.p[at] = -1.0;
+            assert!(!pool.install(|| healthy_values(&bad)), "p < 0 at {at}");
+        }
+    }
 
     /// Four healthy particles at `x`, `h = 1`.
     fn state(x: [f64; 4]) -> Particles {
