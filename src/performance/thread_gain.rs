@@ -120,6 +120,8 @@ mod tests {
         assert_eq!(g(1.7, 2.0).against(1.7), Standing::Met);
         assert_eq!(g(1.2, 1.69).against(1.7), Standing::Missed);
         assert_eq!(g(1.6, 1.8).against(1.7), Standing::NotEstablished);
+        // an interval that reaches the target is not below it
+        assert_eq!(g(1.6, 1.7).against(1.7), Standing::NotEstablished);
     }
 
     #[test]
