@@ -262,6 +262,13 @@ mod tests {
                 bits(&predicted),
                 "predict, continuity {continuity}"
             );
+            // the first step's drift
+            let mut drifted = state.x.clone();
+            pool.install(|| advance(&mut drifted, &state.v, dt));
+            for (i, x) in drifted.iter().enumerate() {
+                let serial = state.x[i] + dt * state.v[i];
+                assert_eq!(x.to_bits(), serial.to_bits(), "drift {i}");
+            }
         }
     }
 
