@@ -8,6 +8,8 @@ mod catalog;
 mod cfl_cli;
 #[path = "integration/cli.rs"]
 mod cli;
+#[path = "integration/confinement.rs"]
+mod confinement;
 #[path = "integration/determinism.rs"]
 mod determinism;
 #[path = "integration/layers.rs"]

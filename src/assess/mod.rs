@@ -7,14 +7,13 @@
 //! state is compared on and its exact solution ([`scene`]); check the values ([`validate`]);
 //! complete the state as the scene's measurements take it ([`assessed`]); [`measure`] it
 //! through the problems' own measurement code; write `summary.json` (the schema of `gspm
-//! run`'s, plus a `source` block: files, SHA-256 [`checksum`]s, columns used) and a markdown
+//! run`'s, plus a `source` block: files, SHA-256 checksums ([`crate::run::checksum`]), columns used) and a markdown
 //! [`report`] with charts. Assessing a run's own `final.csv` reproduces that run's
 //! measurements bit for bit.
 //!
 //! [`peer`] holds the peer data of the catalog (Liu & Liu's Fortran SPH on the shock tube).
 
 pub mod assessed;
-pub mod checksum;
 pub mod columns;
 pub mod error;
 pub mod measure;
@@ -30,6 +29,7 @@ pub use read::Format;
 
 use crate::integrator::run::Outcome;
 use crate::run::SceneName;
+use crate::run::checksum;
 use crate::run::summary::RunSummary;
 use assessed::Assessed;
 use columns::Field;

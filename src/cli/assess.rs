@@ -1,12 +1,12 @@
 //! `gspm assess`: measure another program's particle state as `gspm run` measures its own;
 //! `summary.json` (run's schema plus `source`) and `report.md` with its charts.
 
-use super::{bad, commit_text, l1_line, prepare_out};
+use super::{bad, check_owned, commit_text, l1_line, prepare_out};
 use anyhow::Result;
 use clap::Args;
 use gspm::assess::{AssessRequest, Format, assess as assess_state};
 use gspm::run::SceneName;
-use gspm::run::owned_dir::OwnedDir;
+use gspm::run::owned_dir::{Command, OwnedDir};
 use std::path::PathBuf;
 
 #[derive(Args)]
@@ -44,10 +44,11 @@ pub(super) fn assess(args: AssessArgs) -> Result<i32> {
         format: args.format,
         label: args.label,
     };
+    let owned = OwnedDir::new(&args.out, Command::Assess);
+    check_owned(&owned, &[])?;
     // read, check and measure everything before touching the output folder
     let assessment = assess_state(&req).map_err(|e| bad(e.to_string()))?;
     prepare_out(&args.out)?;
-    let owned = OwnedDir::new(&args.out, "assess");
     commit_text(&owned, &assessment.files)?;
     let s = &assessment.summary;
     eprintln!(

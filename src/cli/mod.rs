@@ -116,13 +116,24 @@ fn commit_text(owned: &OwnedDir, files: &[(String, String)]) -> Result<()> {
     commit(owned, &files)
 }
 
-/// Write `files` as `command`'s whole set in `owned` ([`OwnedDir::commit`]); a file there that
-/// the command did not write is bad input (exit 2).
+/// Write `files` as `command`'s whole set in `owned` ([`OwnedDir::commit`]); a folder refused
+/// (a file there the command did not write, a bad manifest, a bad name) is bad input (exit 2).
 fn commit(owned: &OwnedDir, files: &[(String, Vec<u8>)]) -> Result<()> {
-    owned.commit(files).map_err(|e| match e {
-        OwnedDirError::Foreign { .. } => bad(e.to_string()),
-        OwnedDirError::Io { .. } => anyhow::Error::new(e),
-    })
+    owned.commit(files).map_err(owned_dir_error)
+}
+
+/// Refuse now what [`commit`] of a set named `names` would refuse ([`OwnedDir::check`]).
+fn check_owned(owned: &OwnedDir, names: &[String]) -> Result<()> {
+    owned.check(names).map_err(owned_dir_error)
+}
+
+/// A refusal is bad input (exit 2); an I/O failure is a failure (exit 1).
+fn owned_dir_error(e: OwnedDirError) -> anyhow::Error {
+    if e.is_refusal() {
+        bad(e.to_string())
+    } else {
+        anyhow::Error::new(e)
+    }
 }
 
 /// Make sure `out` can be written, as bad input (exit 2) if not.

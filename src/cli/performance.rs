@@ -1,9 +1,9 @@
 //! `gspm performance`: the hot path timed on this machine, into DIR/performance.md.
 
-use super::{bad, commit, prepare_out};
+use super::{check_owned, commit, prepare_out};
 use anyhow::Result;
 use clap::Args;
-use gspm::run::owned_dir::OwnedDir;
+use gspm::run::owned_dir::{Command, OwnedDir};
 use std::path::PathBuf;
 
 #[derive(Args)]
@@ -20,7 +20,7 @@ pub(super) struct PerformanceArgs {
 }
 
 pub(super) fn performance(args: PerformanceArgs) -> Result<i32> {
-    let owned = OwnedDir::new(&args.out, "performance");
+    let owned = OwnedDir::new(&args.out, Command::Performance);
     let planned = [
         "performance.md",
         "performance.json",
@@ -28,7 +28,7 @@ pub(super) fn performance(args: PerformanceArgs) -> Result<i32> {
     ]
     .map(String::from);
     prepare_out(&args.out)?;
-    owned.check(&planned).map_err(|e| bad(e.to_string()))?;
+    check_owned(&owned, &planned)?;
     let report = gspm::performance::run(args.quick, !args.no_verify)?;
     let mut files = vec![("performance.md".to_string(), report.markdown.into_bytes())];
     for (file, svg) in report.charts {

@@ -1,11 +1,11 @@
 //! `gspm run`: one scene with one method; CSV snapshots and `summary.json`.
 
-use super::{EXIT_FAILED, bad, commit_text, l1_line, prepare_out};
+use super::{EXIT_FAILED, bad, check_owned, commit_text, l1_line, prepare_out};
 use anyhow::Result;
 use clap::Args;
 use gspm::problems::prepare;
 use gspm::run::RunRequest;
-use gspm::run::owned_dir::OwnedDir;
+use gspm::run::owned_dir::{Command, OwnedDir};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
@@ -38,13 +38,13 @@ pub(super) fn run(args: RunArgs) -> Result<i32> {
     let (req, out, quiet) = request(args)?;
     // validate everything, once, before touching the output folder
     let prepared = prepare(&req).map_err(|e| bad(e.to_string()))?;
-    let owned = OwnedDir::new(&out, "run");
+    let owned = OwnedDir::new(&out, Command::Run);
     let mut planned: Vec<String> = ["final.csv", "last_good.csv", "summary.json"]
         .map(String::from)
         .to_vec();
     planned.extend(req.snapshots.iter().map(|s| format!("t_{}.csv", s.text)));
     prepare_out(&out)?;
-    owned.check(&planned).map_err(|e| bad(e.to_string()))?;
+    check_owned(&owned, &planned)?;
     if !quiet && std::io::stderr().is_terminal() {
         install_progress_bar();
     }

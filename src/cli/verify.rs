@@ -1,9 +1,9 @@
 //! `gspm verify`: run the catalog, write the reports, exit 1 if a gate fails.
 
-use super::{BadInput, EXIT_FAILED, prepare_out};
+use super::{BadInput, EXIT_FAILED, bad, check_owned, prepare_out};
 use anyhow::Result;
 use clap::Args;
-use gspm::run::owned_dir::{LOCK_FILE, OwnedDir};
+use gspm::run::owned_dir::{Command, LOCK_FILE, OwnedDir};
 use gspm::verify::{self, catalog};
 use std::path::{Path, PathBuf};
 
@@ -15,9 +15,10 @@ pub(super) struct VerifyArgs {
     /// Run the reduced catalog (fast enough for cargo test).
     #[arg(long)]
     quick: bool,
-    /// Output folder.
-    #[arg(long, default_value = DEFAULT_OUT)]
-    out: PathBuf,
+    /// Output folder (default: reports; with a --catalog other than the default one, --out
+    /// is required, so that another catalog never writes over the committed reports).
+    #[arg(long)]
+    out: Option<PathBuf>,
     /// Catalog folder (default: ./verification, else the crate's own).
     #[arg(long)]
     catalog: Option<PathBuf>,
@@ -29,15 +30,16 @@ pub(super) fn verify(args: VerifyArgs) -> Result<i32> {
     if let Some(dir) = &args.catalog {
         flags.push_str(&format!(" --catalog {}", dir.display()));
     }
-    if args.out != Path::new(DEFAULT_OUT) {
-        flags.push_str(&format!(" --out {}", args.out.display()));
+    let out = &output_folder(args.out, args.catalog.as_deref())?;
+    if out != Path::new(DEFAULT_OUT) {
+        flags.push_str(&format!(" --out {}", out.display()));
     }
     let dir = args.catalog.unwrap_or_else(catalog::default_dir);
-    let out = &args.out;
-    // check the catalog before creating the output folder
+    // check the catalog and the folder before creating the output folder
     let catalog =
         verify::load_catalog(&dir).map_err(|e| anyhow::Error::new(BadInput(format!("{e}"))))?;
     refuse_foreign_folder(out)?;
+    check_owned(&OwnedDir::new(out, Command::Verify), &[])?;
     let existed = out.exists();
     prepare_out(out)?;
     let outcome = verify::run_with_flags(args.quick, out, &catalog, &flags).map_err(|e| {
@@ -55,6 +57,26 @@ pub(super) fn verify(args: VerifyArgs) -> Result<i32> {
     Ok(if outcome.all_passed { 0 } else { EXIT_FAILED })
 }
 
+/// `--out`, or the default `reports` for the default catalog only: another catalog's reports
+/// never replace the committed ones unless `--out` names that folder.
+fn output_folder(out: Option<PathBuf>, catalog: Option<&Path>) -> Result<PathBuf> {
+    if let Some(out) = out {
+        return Ok(out);
+    }
+    let same = |a: &Path, b: &Path| match (a.canonicalize(), b.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => false,
+    };
+    match catalog {
+        Some(dir) if !same(dir, &catalog::default_dir()) => Err(bad(format!(
+            "--catalog {} needs --out DIR: without it the reports would go to {DEFAULT_OUT}/, \
+             the default catalog's",
+            dir.display()
+        ))),
+        _ => Ok(PathBuf::from(DEFAULT_OUT)),
+    }
+}
+
 /// `verify` writes only into a folder that is empty or holds an earlier verify's manifest:
 /// `--out .` in a project root must not overwrite its README.md.
 fn refuse_foreign_folder(out: &Path) -> Result<()> {
@@ -64,7 +86,7 @@ fn refuse_foreign_folder(out: &Path) -> Result<()> {
     let others = entries
         .flatten()
         .any(|e| e.file_name() != std::ffi::OsStr::new(LOCK_FILE));
-    if others && !OwnedDir::new(out, "verify").has_manifest() {
+    if others && !OwnedDir::new(out, Command::Verify).has_manifest() {
         return Err(anyhow::Error::new(BadInput(format!(
             "output folder {} is not empty and holds no earlier `gspm verify` manifest: verify \
              writes only into an empty folder or one it wrote before",

@@ -3,6 +3,8 @@
 //! ([`crate::problems`]) turn a request into a run and its output.
 
 pub mod atomic;
+pub mod checksum;
+pub mod file_name;
 pub mod number;
 pub mod output;
 pub mod owned_dir;

@@ -5,7 +5,7 @@ use super::catalog::StudyFile;
 use super::studies::StudyResult;
 use super::{BadCatalog, Catalog, CheckResult, EXIT_GATE_FAILED, Verdict, VerifyOutcome, evaluate};
 use crate::report::table;
-use crate::run::owned_dir::OwnedDir;
+use crate::run::owned_dir::{Command, OwnedDir};
 use std::path::Path;
 use std::time::Instant;
 
@@ -183,7 +183,7 @@ pub fn run_with_flags(
         "summary.json".into(),
         (serde_json::to_string_pretty(&summary)? + "\n").into_bytes(),
     ));
-    OwnedDir::new(out, "verify").commit(&files)?;
+    OwnedDir::new(out, Command::Verify).commit(&files)?;
     for g in outcome.gates.iter().filter(|g| !g.passed) {
         eprintln!(
             "verify: gate FAILED: {} {} = {:?} (limit {})",

@@ -316,8 +316,10 @@ fn names(dir: &Path) -> Vec<String> {
 }
 
 /// Issue 12, item 5: a run owns the files it writes, and only those. A later run into the same
-/// folder removes the earlier run's snapshots and last_good.csv that it does not write itself,
-/// and the temporary files a killed earlier write left; a file it did not write is refused.
+/// folder removes the earlier run's snapshots and last_good.csv that it does not write itself;
+/// a file it did not write is refused. A temporary file of an older gspm's killed write
+/// (`.final.csv.XXXXXX`) is not in the manifest, so it is left alone (issue 27: ownership by
+/// content).
 #[test]
 fn a_run_removes_only_its_own_earlier_files() {
     let dir = tempfile::tempdir().unwrap();
@@ -335,6 +337,7 @@ fn a_run_removes_only_its_own_earlier_files() {
     assert_eq!(
         listing,
         [
+            ".final.csv.Ab12Cd",
             ".gspm-run.manifest.json",
             ".gspm.lock",
             "last_good.csv",
@@ -349,6 +352,7 @@ fn a_run_removes_only_its_own_earlier_files() {
     assert_eq!(
         listing,
         [
+            ".final.csv.Ab12Cd",
             ".gspm-run.manifest.json",
             ".gspm.lock",
             "final.csv",

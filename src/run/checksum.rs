@@ -1,5 +1,5 @@
-//! SHA-256 (FIPS 180-4) of an input file, so a summary names the exact bytes it measured
-//! (`sha256sum FILE` prints the same digest).
+//! SHA-256 (FIPS 180-4): a summary names the exact bytes it measured, and a manifest the exact
+//! bytes a command wrote (`sha256sum FILE` prints the same digest).
 
 const K: [u32; 64] = [
     0x428a2f98, 0x71374491, 0xb5c0fbcf, 0xe9b5dba5, 0x3956c25b, 0x59f111f1, 0x923f82a4, 0xab1c5ed5,
@@ -18,18 +18,69 @@ const H0: [u32; 8] = [
 
 /// The SHA-256 digest of `bytes` in lower-case hex.
 pub fn sha256_hex(bytes: &[u8]) -> String {
-    let mut message = bytes.to_vec();
-    let bits = (bytes.len() as u64).wrapping_mul(8);
-    message.push(0x80);
-    while message.len() % 64 != 56 {
-        message.push(0);
+    let mut hasher = Sha256::default();
+    hasher.update(bytes);
+    hasher.hex()
+}
+
+/// A SHA-256 computed over bytes given piece by piece (a file read in chunks), so that no
+/// more than one block is held besides the caller's own buffer.
+#[derive(Debug, Clone)]
+pub struct Sha256 {
+    state: [u32; 8],
+    /// The bytes of a block not yet complete.
+    pending: Vec<u8>,
+    /// How many bytes were given in all.
+    length: u64,
+}
+
+impl Default for Sha256 {
+    fn default() -> Self {
+        Self {
+            state: H0,
+            pending: Vec::with_capacity(64),
+            length: 0,
+        }
     }
-    message.extend_from_slice(&bits.to_be_bytes());
-    let mut h = H0;
-    for block in message.chunks_exact(64) {
-        compress(&mut h, block);
+}
+
+impl Sha256 {
+    /// Add `bytes` to the message.
+    pub fn update(&mut self, mut bytes: &[u8]) {
+        self.length = self.length.wrapping_add(bytes.len() as u64);
+        if !self.pending.is_empty() {
+            let take = (64 - self.pending.len()).min(bytes.len());
+            self.pending.extend_from_slice(&bytes[..take]);
+            bytes = &bytes[take..];
+            if self.pending.len() < 64 {
+                return;
+            }
+            let block = std::mem::take(&mut self.pending);
+            compress(&mut self.state, &block);
+            self.pending = block;
+            self.pending.clear();
+        }
+        let mut blocks = bytes.chunks_exact(64);
+        for block in &mut blocks {
+            compress(&mut self.state, block);
+        }
+        self.pending.extend_from_slice(blocks.remainder());
     }
-    h.iter().map(|w| format!("{w:08x}")).collect()
+
+    /// The digest in lower-case hex (FIPS 180-4's padding: `0x80`, zeros, the bit length).
+    pub fn hex(mut self) -> String {
+        let bits = self.length.wrapping_mul(8);
+        let mut tail = std::mem::take(&mut self.pending);
+        tail.push(0x80);
+        while tail.len() % 64 != 56 {
+            tail.push(0);
+        }
+        tail.extend_from_slice(&bits.to_be_bytes());
+        for block in tail.chunks_exact(64) {
+            compress(&mut self.state, block);
+        }
+        self.state.iter().map(|w| format!("{w:08x}")).collect()
+    }
 }
 
 fn compress(h: &mut [u32; 8], block: &[u8]) {
@@ -84,5 +135,24 @@ mod tests {
             sha256_hex(b"abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
             "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1"
         );
+    }
+
+    /// FIPS 180-4's million-`a` vector, given in pieces that straddle the blocks.
+    #[test]
+    fn a_message_given_in_pieces_has_the_digest_of_the_whole() {
+        let message = vec![b'a'; 1_000_000];
+        let mut hasher = Sha256::default();
+        for piece in message.chunks(997) {
+            hasher.update(piece);
+        }
+        assert_eq!(
+            hasher.hex(),
+            "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0"
+        );
+        let mut split = Sha256::default();
+        split.update(b"ab");
+        split.update(b"");
+        split.update(b"c");
+        assert_eq!(split.hex(), sha256_hex(b"abc"));
     }
 }
