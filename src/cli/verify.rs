@@ -3,7 +3,7 @@
 use super::{BadInput, EXIT_FAILED, bad, check_owned, prepare_out};
 use anyhow::Result;
 use clap::Args;
-use gspm::run::owned_dir::{Command, LOCK_FILE, OwnedDir};
+use gspm::run::owned_dir::{Command, LOCK_FILE, OwnedDir, OwnedDirError};
 use gspm::verify::{self, catalog};
 use std::path::{Path, PathBuf};
 
@@ -43,9 +43,14 @@ pub(super) fn verify(args: VerifyArgs) -> Result<i32> {
     let existed = out.exists();
     prepare_out(out)?;
     let outcome = verify::run_with_flags(args.quick, out, &catalog, &flags).map_err(|e| {
-        if e.downcast_ref::<verify::BadCatalog>().is_some() {
-            // nothing was written yet: leave no empty output folder behind
+        let refused = e
+            .downcast_ref::<OwnedDirError>()
+            .is_some_and(OwnedDirError::is_refusal);
+        if refused || e.downcast_ref::<verify::BadCatalog>().is_some() {
+            // nothing was written (a bad catalog, or the commit refused a name or the
+            // folder): leave no output folder behind that was not there
             if !existed {
+                let _ = std::fs::remove_file(out.join(LOCK_FILE));
                 let _ = std::fs::remove_dir(out);
             }
             anyhow::Error::new(BadInput(format!("{e:#}")))

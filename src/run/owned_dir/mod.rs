@@ -91,8 +91,8 @@ impl Command {
 pub enum OwnedDirError {
     /// Files are present that the command did not write, or that changed since (bad input).
     #[error(
-        "{} holds {} that `{command}` did not write as its manifest {manifest} records; \
-         nothing was written or deleted: choose another output folder or move {}",
+        "{} holds files that `{command}` did not write, as its manifest {manifest} records \
+         them: {}; nothing was written or deleted: choose another output folder or move {}",
         dir.display(),
         names.join(", "),
         if names.len() == 1 { "it" } else { "them" }
