@@ -277,9 +277,9 @@ fn tube(cwd: &Path, out: &str, method: &[&str], env: &[(&str, String)]) -> Outpu
     cmd.output().unwrap()
 }
 
-fn references(top: &Path) -> BTreeMap<String, PathBuf> {
+fn references(top: &Path, methods: [&[&str]; 2]) -> BTreeMap<String, PathBuf> {
     let mut refs = BTreeMap::new();
-    for (scheme, method) in [("sph", &SPH), ("gspm", &GSPM)] {
+    for (scheme, method) in ["sph", "gspm"].into_iter().zip(methods) {
         let out = format!("ref-{scheme}");
         assert_eq!(code(&tube(top, &out, method, &[])), 0);
         refs.insert(scheme.to_string(), top.join(out));
@@ -293,7 +293,7 @@ fn references(top: &Path) -> BTreeMap<String, PathBuf> {
 #[test]
 fn a_commit_killed_at_any_step_never_mixes_two_sets() {
     let top = tempfile::tempdir().unwrap();
-    let refs = references(top.path());
+    let refs = references(top.path(), [&SPH, &GSPM]);
     let mut killed = 0;
     for step in 1..40 {
         assert_eq!(code(&tube(top.path(), "o", &SPH, &[])), 0);
@@ -379,6 +379,55 @@ fn the_committed_reports_are_as_their_manifests_record() {
                 root.join(dir).join(name).is_file(),
                 "{dir}/{name} is missing"
             );
+        }
+    }
+}
+
+/// Real signals: SIGINT and SIGTERM sent at spread-out moments of a run whose commit writes
+/// 150 snapshots, up to its very end. Wherever a signal lands, the folder never holds a
+/// complete manifest over files of two runs.
+#[cfg(unix)]
+#[test]
+fn sigint_and_sigterm_during_a_long_commit_never_mix_two_sets() {
+    let top = tempfile::tempdir().unwrap();
+    let times = |first: usize| {
+        (0..150)
+            .map(|i| format!("{}", (first + i) as f64 * 1e-3))
+            .collect::<Vec<_>>()
+            .join(",")
+    };
+    let (a, b) = (times(1), times(20));
+    let sph = ["--scheme", "sph", "--snapshots", &a];
+    let gspm = ["--scheme", "gspm", "--snapshots", &b];
+    let refs = references(top.path(), [&sph, &gspm]);
+    // the run's length: the shortest of three (the first pays for a cold cache)
+    let whole = (0..3)
+        .map(|_| {
+            let start = std::time::Instant::now();
+            assert_eq!(code(&tube(top.path(), "o", &gspm, &[])), 0);
+            start.elapsed()
+        })
+        .min()
+        .unwrap();
+    let bin = env!("CARGO_BIN_EXE_gspm");
+    for signal in ["INT", "TERM"] {
+        for percent in [30, 45, 55, 65, 75, 85, 95, 100] {
+            assert_eq!(code(&tube(top.path(), "o", &sph, &[])), 0);
+            let mut child = std::process::Command::new(bin)
+                .args(["run", "shock-tube", "--quiet", "--out", "o"])
+                .args(gspm)
+                .current_dir(top.path())
+                .stderr(std::process::Stdio::null())
+                .spawn()
+                .unwrap();
+            std::thread::sleep(whole * percent / 100);
+            let _ = std::process::Command::new("kill")
+                .args([format!("-{signal}"), child.id().to_string()])
+                .status();
+            child.wait().unwrap();
+            if let Some(set) = complete_set(&top.path().join("o")) {
+                is_whole_run(&set, &refs);
+            }
         }
     }
 }
