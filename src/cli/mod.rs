@@ -29,7 +29,7 @@ pub struct BadInput(pub String);
     name = "gspm",
     version,
     about = "Verification harness for SPH, CSPM and GSPM on 1D shock and detonation problems",
-    after_help = "Examples:\n  gspm run shock-tube --scheme gspm --out out/st\n  gspm verify --quick --out /tmp/reports\n  gspm variants --scene tnt-slab\n  gspm performance --quick --out /tmp/perf\n  gspm exact riemann --left 1,0,1 --right 0.125,0,0.1 --t 0.25 --x 0.2,0.5,0.8 --x0 0.5"
+    after_help = "Examples:\n  gspm run shock-tube --scheme gspm --out out/st\n  gspm verify --quick --out out/reports\n  gspm variants --scene tnt-slab\n  gspm performance --quick --out out/perf\n  gspm exact riemann --left 1,0,1 --right 0.125,0,0.1 --t 0.25 --x 0.2,0.5,0.8 --x0 0.5"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -45,7 +45,7 @@ enum Command {
     Run(Box<run::RunArgs>),
     /// Run the verification catalog and write markdown reports, charts and summary.json.
     #[command(
-        after_help = "Examples:\n  gspm verify            # the whole catalog into reports/\n  gspm verify --quick --out /tmp/quick"
+        after_help = "Examples:\n  gspm verify            # the whole catalog into reports/\n  gspm verify --quick --out out/quick"
     )]
     Verify(verify::VerifyArgs),
     /// List the registered method variants (name, options, description, reference).
@@ -53,7 +53,7 @@ enum Command {
     Variants(variants::VariantsArgs),
     /// Measure the hot path on this machine and write DIR/performance.md with its chart.
     #[command(
-        after_help = "Examples:\n  gspm performance            # the full set into reports/ (several minutes)\n  gspm performance --quick --out /tmp/perf"
+        after_help = "Examples:\n  gspm performance            # the full set into reports/ (several minutes)\n  gspm performance --quick --out out/perf"
     )]
     Performance(performance::PerformanceArgs),
     /// Measure another program's particle state as `run` measures its own.
