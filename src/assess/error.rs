@@ -2,6 +2,7 @@
 //! the column of the offending value. All of them are bad input (`gspm assess` exits 2 and
 //! writes nothing).
 
+use crate::run::bounded_read::BoundedReadError;
 use std::fmt;
 
 /// Where in an input file a value sits (1-based line and column; `None` where the error is
@@ -67,6 +68,10 @@ pub enum AssessError {
         /// What.
         message: String,
     },
+    /// An input file that was not read (missing, not a regular file, larger than its limit,
+    /// not UTF-8).
+    #[error(transparent)]
+    Read(#[from] BoundedReadError),
     /// A command-line value (`--columns`, `--t`, `--input`) that cannot be used.
     #[error("{option} {value}: {message}")]
     Option {

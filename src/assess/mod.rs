@@ -2,7 +2,7 @@
 //! its own.
 //!
 //! The pipeline, one file per step: [`read`] the files' columns (CSV with a header, or
-//! whitespace columns in Fortran notation); find each field ([`columns`], `--columns`) and
+//! whitespace columns in Fortran notation; each file capped by [`input_limit`]); find each field ([`columns`], `--columns`) and
 //! join a state split over several files by particle index ([`state`]); lay out the scene the
 //! state is compared on and its exact solution ([`scene`]); check the values ([`validate`]);
 //! complete the state as the scene's measurements take it ([`assessed`]); [`measure`] it
@@ -17,6 +17,7 @@ pub mod assessed;
 pub mod checksum;
 pub mod columns;
 pub mod error;
+pub mod input_limit;
 pub mod measure;
 pub mod peer;
 pub mod read;
@@ -29,7 +30,9 @@ pub use error::{AssessError, Location};
 pub use read::Format;
 
 use crate::integrator::run::Outcome;
+use crate::problems::resources::available_memory;
 use crate::run::SceneName;
+use crate::run::bounded_read::read_bounded_text;
 use crate::run::summary::RunSummary;
 use assessed::Assessed;
 use columns::Field;
@@ -89,19 +92,21 @@ pub fn load(req: &AssessRequest) -> Result<Loaded, AssessError> {
     }
     let mut tables = Vec::new();
     let mut files = Vec::new();
+    let available = available_memory();
+    let mut read_bytes = 0;
     for path in &req.inputs {
         let name = path.display().to_string();
-        let bytes = std::fs::read(path)
-            .map_err(|e| AssessError::at(Location::file(&name), format!("cannot be read: {e}")))?;
-        let text = String::from_utf8(bytes.clone())
-            .map_err(|_| AssessError::at(Location::file(&name), "is not UTF-8 text"))?;
+        let (limit, what) = input_limit::next_limit(available, read_bytes);
+        let text = read_bounded_text(path, limit, &what)?;
+        read_bytes += text.len() as u64;
+        let bytes = text.as_bytes();
         let format = req.format.unwrap_or_else(|| Format::guess(path));
         let table = read::parse(&name, &text, format)?;
         files.push(serde_json::json!({
             "file": name,
             "format": format,
             "rows": table.rows.len(),
-            "sha256": checksum::sha256_hex(&bytes),
+            "sha256": checksum::sha256_hex(bytes),
         }));
         tables.push(table);
     }

@@ -41,6 +41,7 @@
 //! beta_v_cj = 4.489e-4
 //! ```
 
+use super::bounded_read::read_bounded_text;
 use crate::material::{BurnModelName, BurnSoundSpeed};
 use crate::methods::{
     ArtificialViscosity, DensityForm, GsphVolume, GspmForm, Method, Reconstruction, RiemannSolver,
@@ -418,23 +419,15 @@ impl RunRequest {
         Ok(req)
     }
 
-    /// Read and parse a scene file (at most [`MAX_SCENE_FILE_BYTES`]).
+    /// Read and parse a scene file (a regular file of at most [`MAX_SCENE_FILE_BYTES`], read
+    /// through [`read_bounded_text`]).
     pub fn load(path: &Path) -> Result<Self, InputError> {
         let shown = path.display().to_string();
-        if let Ok(meta) = std::fs::metadata(path)
-            && meta.len() > MAX_SCENE_FILE_BYTES
-        {
-            return Err(InputError::SceneFile {
-                path: shown,
-                message: format!(
-                    "{} bytes, more than a scene file's {MAX_SCENE_FILE_BYTES}",
-                    meta.len()
-                ),
-            });
-        }
-        let text = std::fs::read_to_string(path).map_err(|e| InputError::SceneFile {
-            path: shown.clone(),
-            message: e.to_string(),
+        let text = read_bounded_text(path, MAX_SCENE_FILE_BYTES, "a scene file").map_err(|e| {
+            InputError::SceneFile {
+                path: shown.clone(),
+                message: e.reason.to_string(),
+            }
         })?;
         Self::from_toml(&text).map_err(|message| InputError::SceneFile {
             path: shown,

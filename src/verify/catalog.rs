@@ -27,6 +27,7 @@
 //!
 //! Errors name the file and, from the TOML parser, the line and key.
 
+use crate::run::bounded_read::{BoundedReadError, read_bounded_text};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -187,6 +188,9 @@ pub struct StudyFile {
     /// Where it was read from.
     #[serde(skip)]
     pub file: PathBuf,
+    /// The file's text as read (the study's parameters are typed from it, with their lines).
+    #[serde(skip)]
+    pub text: String,
 }
 
 impl StudyFile {
@@ -227,6 +231,9 @@ pub enum CatalogError {
         /// The folder.
         dir: PathBuf,
     },
+    /// A study file that was not read (missing, dangling, not a regular file, too large).
+    #[error(transparent)]
+    Read(#[from] BoundedReadError),
     /// A file is well formed but inconsistent.
     #[error("{path}: {message}")]
     Inconsistent {
@@ -237,37 +244,110 @@ pub enum CatalogError {
     },
 }
 
-/// Read every `*.toml` directly in `dir`, sorted by file name.
+/// The largest study file read (1 MiB): the largest committed one is about 15 KB.
+pub const MAX_STUDY_FILE_BYTES: u64 = 1 << 20;
+
+/// Study names that would collide with the files `gspm verify` writes beside the reports
+/// (`README.md`, the index, and `summary.json`), compared without regard to case.
+pub const RESERVED_NAMES: [&str; 2] = ["README", "summary"];
+
+/// Read every `*.toml` directly in `dir`, sorted by file name. An entry that cannot be read
+/// (a dangling symlink, a folder or device named `*.toml`, a file without permission) is an
+/// error naming it, never skipped: a skipped study would turn a failing catalog into a
+/// passing one. Study names are checked ([`check_name`]) and must be unique.
 pub fn load(dir: &Path) -> Result<Vec<StudyFile>, CatalogError> {
-    let io = |source| CatalogError::Io {
-        path: dir.to_path_buf(),
-        source,
-    };
-    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .map_err(io)?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "toml") && p.is_file())
-        .collect();
-    files.sort();
+    let files = study_paths(dir)?;
     if files.is_empty() {
         return Err(CatalogError::Empty {
             dir: dir.to_path_buf(),
         });
     }
-    files.iter().map(|f| load_file(f)).collect()
+    let studies = files
+        .iter()
+        .map(|f| load_file(f))
+        .collect::<Result<Vec<_>, _>>()?;
+    check_unique(&studies)?;
+    Ok(studies)
 }
 
-/// Read one study file.
-pub fn load_file(path: &Path) -> Result<StudyFile, CatalogError> {
-    let text = std::fs::read_to_string(path).map_err(|source| CatalogError::Io {
-        path: path.into(),
+/// The `*.toml` entries of `dir`, of whatever type, sorted.
+fn study_paths(dir: &Path) -> Result<Vec<PathBuf>, CatalogError> {
+    let io = |source| CatalogError::Io {
+        path: dir.to_path_buf(),
         source,
-    })?;
+    };
+    let mut files = Vec::new();
+    for entry in std::fs::read_dir(dir).map_err(io)? {
+        let path = entry.map_err(io)?.path();
+        if path.extension().is_some_and(|x| x == "toml") {
+            files.push(path);
+        }
+    }
+    files.sort();
+    Ok(files)
+}
+
+/// Two study files of one catalog with the same name (case-insensitively, as a
+/// case-insensitive file system would see their reports) are an error naming both.
+fn check_unique(studies: &[StudyFile]) -> Result<(), CatalogError> {
+    let mut seen: BTreeMap<String, &StudyFile> = BTreeMap::new();
+    for s in studies {
+        if let Some(first) = seen.insert(s.study.name.to_ascii_lowercase(), s) {
+            return Err(CatalogError::Inconsistent {
+                path: s.file.clone(),
+                message: format!(
+                    "study name '{}' is also the name of {}: each study writes NAME.md, so \
+                     names are unique within a catalog",
+                    s.study.name,
+                    first.file.display()
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Why `name` cannot be a study's name, if it cannot: it becomes the report's file name
+/// `NAME.md` (and the stem of its charts), so it is a plain name of ASCII letters, digits,
+/// `-` and `_` that does not start with `-` (no path separator, no `.` or `..`, nothing
+/// hidden or absolute), and not one of the [`RESERVED_NAMES`].
+pub fn check_name(name: &str) -> Result<(), String> {
+    let plain = |c: char| c.is_ascii_alphanumeric() || c == '-' || c == '_';
+    if name.is_empty() {
+        return Err("a study name is not empty".into());
+    }
+    if let Some(c) = name.chars().find(|&c| !plain(c)) {
+        return Err(format!(
+            "study name '{name}' holds '{c}': a study name becomes the report's file name \
+             NAME.md, so it is made of ASCII letters, digits, '-' and '_' only"
+        ));
+    }
+    if name.starts_with('-') {
+        return Err(format!(
+            "study name '{name}' starts with '-' (it would read as an option)"
+        ));
+    }
+    if let Some(r) = RESERVED_NAMES.iter().find(|r| r.eq_ignore_ascii_case(name)) {
+        return Err(format!(
+            "study name '{name}' is reserved: {r}.md or {r}.json is written beside the reports"
+        ));
+    }
+    Ok(())
+}
+
+/// Read one study file (a regular file of at most [`MAX_STUDY_FILE_BYTES`]).
+pub fn load_file(path: &Path) -> Result<StudyFile, CatalogError> {
+    let text = read_bounded_text(path, MAX_STUDY_FILE_BYTES, "a study file")?;
     let mut study: StudyFile = toml::from_str(&text).map_err(|e| CatalogError::Malformed {
         path: path.into(),
         message: e.to_string(),
     })?;
     study.file = path.to_path_buf();
+    study.text = text;
+    check_name(&study.study.name).map_err(|message| CatalogError::Inconsistent {
+        path: path.into(),
+        message,
+    })?;
     for check in study.gates.iter().chain(&study.claims) {
         if check.min.is_none() && check.max.is_none() {
             return Err(CatalogError::Inconsistent {

@@ -143,14 +143,10 @@ pub fn load_catalog(dir: &Path) -> Result<Catalog, VerifyError> {
 impl CatalogStudy {
     /// Type and validate the parameters of a study file (its kind, keys with lines, values).
     pub fn load(file: StudyFile) -> Result<Self, VerifyError> {
-        let text = std::fs::read_to_string(&file.file).map_err(|source| CatalogError::Io {
-            path: file.file.clone(),
-            source,
-        })?;
         let params = studies::lookup(&file.study.kind)
             .and_then(|kind| {
                 kind.load(
-                    &text,
+                    &file.text,
                     file.effective_parameters(false),
                     file.effective_parameters(true),
                 )

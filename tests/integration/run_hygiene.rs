@@ -519,7 +519,7 @@ fn an_oversized_scene_file_is_refused() {
     let o = gspm(dir.path(), &["run", "--config", "big.toml", "--out", "o"]);
     assert_eq!(code(&o), 2, "{}", stderr(&o));
     assert!(
-        stderr(&o).contains("more than a scene file's 1048576"),
+        stderr(&o).contains("more than the 1048576 bytes allowed for a scene file"),
         "{}",
         stderr(&o)
     );
