@@ -2,6 +2,8 @@
 // A crate root resolves `mod x;` next to itself (tests/x.rs), hence the explicit path.
 #[path = "integration/assess_cli.rs"]
 mod assess_cli;
+#[path = "integration/bounded_inputs.rs"]
+mod bounded_inputs;
 #[path = "integration/catalog.rs"]
 mod catalog;
 #[path = "integration/cfl_cli.rs"]

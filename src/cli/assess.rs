@@ -45,10 +45,10 @@ pub(super) fn assess(args: AssessArgs) -> Result<i32> {
         label: args.label,
     };
     // read, check and measure everything before touching the output folder
-    let assessment = assess_state(&req).map_err(|e| bad(e.to_string()))?;
+    let mut assessment = assess_state(&req).map_err(|e| bad(e.to_string()))?;
     prepare_out(&args.out)?;
     let owned = OwnedDir::new(&args.out, "assess");
-    commit_text(&owned, &assessment.files)?;
+    commit_text(&owned, std::mem::take(&mut assessment.files))?;
     let s = &assessment.summary;
     eprintln!(
         "{} {} N={} t={} {} -> {}",

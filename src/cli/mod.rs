@@ -107,11 +107,12 @@ fn l1_line(
         .join(" ")
 }
 
-/// [`commit`] of `(name, text)` files.
-fn commit_text(owned: &OwnedDir, files: &[(String, String)]) -> Result<()> {
+/// [`commit`] of `(name, text)` files, taken by value so that the texts are not copied (a
+/// run's snapshots are most of its memory).
+fn commit_text(owned: &OwnedDir, files: Vec<(String, String)>) -> Result<()> {
     let files: Vec<(String, Vec<u8>)> = files
-        .iter()
-        .map(|(name, text)| (name.clone(), text.as_bytes().to_vec()))
+        .into_iter()
+        .map(|(name, text)| (name, text.into_bytes()))
         .collect();
     commit(owned, &files)
 }

@@ -48,8 +48,8 @@ pub(super) fn run(args: RunArgs) -> Result<i32> {
     if !quiet && std::io::stderr().is_terminal() {
         install_progress_bar();
     }
-    let output = prepared.run();
-    commit_text(&owned, &output.files)?;
+    let mut output = prepared.run();
+    commit_text(&owned, std::mem::take(&mut output.files))?;
     let s = &output.summary;
     eprintln!(
         "{} {} N={} steps={} wall={:.3}s {} -> {}",

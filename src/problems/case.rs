@@ -10,7 +10,7 @@ use super::tnt_slab::{self, TntSlab};
 use crate::methods::{Method, Scheme};
 use crate::riemann::exact::RiemannSolution;
 use crate::run::output::CaseOutput;
-use crate::run::request::{InputError, RunRequest, SceneName, out_of_range};
+use crate::run::request::{InputError, RunRequest, SceneName, Snapshot, out_of_range};
 
 /// A validated case of one scene.
 #[derive(Debug, Clone)]
@@ -39,6 +39,39 @@ fn positive(name: &str, value: Option<f64>) -> Result<(), InputError> {
     }
 }
 
+/// A snapshot time given more than once (also as different texts, `0.1` and `0.10`) is
+/// refused, naming the time, how often and as what: each time is taken once, and a repeat
+/// would hold and write its state again.
+fn refuse_repeated_snapshots(snapshots: &[Snapshot]) -> Result<(), InputError> {
+    let mut sorted: Vec<&Snapshot> = snapshots.iter().collect();
+    sorted.sort_by(|a, b| a.t.total_cmp(&b.t));
+    let Some(w) = sorted.windows(2).find(|w| w[0].t == w[1].t) else {
+        return Ok(());
+    };
+    let same: Vec<&str> = sorted
+        .iter()
+        .filter(|s| s.t == w[0].t)
+        .map(|s| s.text.as_str())
+        .collect();
+    let mut texts = same.clone();
+    texts.sort_unstable();
+    texts.dedup();
+    let how = match texts.as_slice() {
+        [one] => format!("{one} (given {} times)", same.len()),
+        _ => format!(
+            "{} (given {} times, as {})",
+            w[0].text,
+            same.len(),
+            texts.join(", ")
+        ),
+    };
+    Err(out_of_range(
+        "--snapshots",
+        how,
+        "each snapshot time at most once",
+    ))
+}
+
 /// Validate the request completely, without running anything.
 pub fn prepare(req: &RunRequest) -> Result<Prepared<'_>, InputError> {
     let scene = req.scene.ok_or(InputError::NoScene)?;
@@ -53,6 +86,7 @@ pub fn prepare(req: &RunRequest) -> Result<Prepared<'_>, InputError> {
     {
         return Err(out_of_range("--snapshots", &s.text, "finite times > 0"));
     }
+    refuse_repeated_snapshots(&req.snapshots)?;
     if scene != SceneName::TntSlab {
         tnt_slab::case::reject_for_other_scenes(req, scene.name())?;
     }
@@ -327,5 +361,20 @@ mod method_tests {
         );
         assert!(refuses(SceneName::TntSlab, &"sph+book-c".parse().unwrap()).is_some());
         assert!(refuses(SceneName::ShockTube, &"sph+book-c".parse().unwrap()).is_none());
+    }
+
+    #[test]
+    fn a_snapshot_time_given_twice_is_refused_naming_it() {
+        let snaps = |texts: &[&str]| -> Vec<Snapshot> {
+            texts.iter().map(|t| Snapshot::parse(t).unwrap()).collect()
+        };
+        assert!(refuse_repeated_snapshots(&snaps(&["0.1", "0.2"])).is_ok());
+        let err = refuse_repeated_snapshots(&snaps(&["0.2", "0.1", "0.2"])).unwrap_err();
+        assert!(err.to_string().contains("0.2 (given 2 times)"), "{err}");
+        let err = refuse_repeated_snapshots(&snaps(&["0.10", "0.2", "0.1"])).unwrap_err();
+        assert!(
+            err.to_string().contains("(given 2 times, as 0.1, 0.10)"),
+            "{err}"
+        );
     }
 }

@@ -5,15 +5,21 @@
 //! **Memory.** A run holds, per particle, its state and the integrator's copies of it
 //! (leapfrog half step, last healthy state, the synchronised final state, the CSV text), per
 //! interacting pair the band engine's kernel values and interface states, and per snapshot one
-//! synchronised copy of the state. The estimate is
+//! synchronised copy of the state and its CSV text (every snapshot file is held in memory
+//! until the output is committed) with a few small records (its entry in `summary.json`, its
+//! file name). The estimate is
 //!
-//! `bytes = PER_PARTICLE N + PER_PAIR pairs + PER_SNAPSHOT N snapshots + FIXED`
+//! `bytes = PER_PARTICLE N + PER_PAIR pairs + (PER_SNAPSHOT N + PER_SNAPSHOT_FIXED) snapshots + FIXED`
 //!
 //! with `pairs` counted on the initial layout by a sweep (an upper bound with the largest `h`,
-//! without storing the pairs). The constants were fitted on GSPM (the scheme with the most
-//! per-pair state) at N = 400 000 only, by running with h = 1, 2 and 4 times the scene's, and
-//! are checked against the peak resident set (VmHWM) at other sizes in the closing note of
-//! issue 12.
+//! without storing the pairs) and `snapshots` the distinct snapshot times (a time given twice
+//! is refused when the request is prepared). The per-particle and per-pair constants were
+//! fitted on GSPM (the scheme with the most per-pair state) at N = 400 000 only, by running
+//! with h = 1, 2 and 4 times the scene's, and are checked against the peak resident set
+//! (VmHWM) at other sizes in the closing note of issue 12; the per-snapshot ones are upper
+//! bounds from the state's layout and the CSV number format, checked against the peak
+//! resident set of runs with 1, 1 000 and 10 000 snapshots
+//! (`tests/integration/bounded_inputs.rs`).
 //!
 //! **Steps.** `ceil(t_end / dt)` above [`MAX_STEPS`] is refused with the count unless the
 //! request raises the cap with `--max-steps`. Under a Courant step (`--cfl`) `dt` is the first
@@ -22,14 +28,20 @@
 use super::problem::Problem;
 use crate::integrator::{TimeStep, courant_step};
 use crate::material::Material;
+use crate::run::output::CSV_ROW_MAX;
 use crate::run::request::{InputError, RunRequest, out_of_range};
 
 /// Bytes per particle (state, integrator copies, rates, CSV text).
 pub const PER_PARTICLE: f64 = 420.0;
 /// Bytes per interacting pair (the band engine's per-pair values).
 pub const PER_PAIR: f64 = 40.0;
-/// Bytes per particle and snapshot (one synchronised copy of the eight fields).
-pub const PER_SNAPSHOT: f64 = 64.0;
+/// Bytes per particle and snapshot: one synchronised copy of the state's nine fields
+/// (72 bytes) and its CSV row, at most [`CSV_ROW_MAX`] bytes.
+pub const PER_SNAPSHOT: f64 = 72.0 + CSV_ROW_MAX as f64;
+/// Bytes per snapshot whatever the particle count: its `summary.json` entry (as a JSON value
+/// and as text), its file name (in the request, the file list, the plan and the manifest)
+/// and the ten allocations of its state and text.
+pub const PER_SNAPSHOT_FIXED: f64 = 2048.0;
 /// Bytes of the process itself.
 pub const FIXED: f64 = 8.0e6;
 /// The largest step count a run takes without `--max-steps`.
@@ -76,7 +88,7 @@ pub fn estimate(problem: &impl Problem, snapshots: usize) -> MemoryEstimate {
         snapshots,
         bytes: PER_PARTICLE * n as f64
             + PER_PAIR * pairs as f64
-            + PER_SNAPSHOT * (n * snapshots) as f64
+            + (PER_SNAPSHOT * n as f64 + PER_SNAPSHOT_FIXED) * snapshots as f64
             + FIXED,
     }
 }

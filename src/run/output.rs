@@ -68,15 +68,23 @@ pub fn budget_summaries(
     )
 }
 
-/// `x,m,rho,v,p,e,h` rows, one per particle, in shortest round-trip form.
+/// The longest row [`particles_csv`] writes: seven cells of at most
+/// [`CSV_PLAIN_MAX`](super::number::CSV_PLAIN_MAX) characters, each followed by a comma or the
+/// newline.
+pub const CSV_ROW_MAX: usize = 7 * (super::number::CSV_PLAIN_MAX + 1);
+
+/// `x,m,rho,v,p,e,h` rows, one per particle, in shortest round-trip form. The text is
+/// reserved at its longest ([`CSV_ROW_MAX`] a row), so it is never copied while it grows, and
+/// shrunk to its length at the end: it holds at most `CSV_ROW_MAX` bytes a row.
 pub fn particles_csv(s: &Particles) -> String {
-    let mut csv = String::with_capacity(64 * s.len() + 20);
+    let mut csv = String::with_capacity(CSV_ROW_MAX * s.len() + 20);
     csv.push_str("x,m,rho,v,p,e,h\n");
     for i in 0..s.len() {
         let row = [s.x[i], s.m[i], s.rho[i], s.v[i], s.p[i], s.e[i], s.h[i]].map(csv_number);
         csv.push_str(&row.join(","));
         csv.push('\n');
     }
+    csv.shrink_to_fit();
     csv
 }
 
@@ -191,5 +199,27 @@ pub fn particle_summary(
         conservation,
         outcome: record.outcome(id.t_end),
         details,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_longest_row_fits_the_reserved_row() {
+        // the longest plain cell (26 characters) and the longest exponent forms
+        let widest = [-1.234_567_890_123_456_7e-7, -f64::MIN_POSITIVE, -f64::MAX];
+        let mut s = Particles::zeros(widest.len());
+        for (i, &v) in widest.iter().enumerate() {
+            for field in s.fields_mut() {
+                field[i] = v;
+            }
+        }
+        let csv = particles_csv(&s);
+        let longest = csv.lines().skip(1).map(|l| l.len() + 1).max().unwrap();
+        assert!(longest <= CSV_ROW_MAX, "{longest} > {CSV_ROW_MAX}");
+        // the bound is tight: the 26-character cell fills its row
+        assert_eq!(longest, CSV_ROW_MAX);
     }
 }
