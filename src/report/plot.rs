@@ -5,6 +5,11 @@
 //! input (fixed palette, no fonts read, no clock), so charts can be
 //! compared byte for byte in golden tests.
 //!
+//! A series of more than [`MAX_POINTS`] plottable points is drawn from each bin's lowest
+//! and highest point (see `plot/decimate.rs`), so a chart's size is bounded whatever the
+//! particle count and a one-point spike stays visible; shorter series are drawn from every
+//! point.
+//!
 //! Log axes are drawn in `log10` space with ticks and labels only at decades
 //! (`10^k`, written with Unicode superscripts, see [`decade_label`]).
 //!
@@ -21,11 +26,13 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 mod coincide;
+mod decimate;
 mod legend;
 mod marks;
 mod panels;
 
 pub use coincide::{Coincidence, coincidences, style_caption};
+pub use decimate::MAX_POINTS;
 pub use marks::describe_style;
 pub use panels::{Panels, render_panels};
 
@@ -656,7 +663,8 @@ fn validate(chart: &Chart) -> Result<(), PlotError> {
     Ok(())
 }
 
-/// A series' runs of plottable points in plot space; lines break between runs.
+/// A series' runs of plottable points in plot space; lines break between runs. A series of
+/// more than [`MAX_POINTS`] points keeps each bin's extremes ([`decimate`]).
 fn segments_of(s: &Series, log_x: bool, log_y: bool) -> Vec<Vec<(f64, f64)>> {
     let mut segments: Vec<Vec<(f64, f64)>> = Vec::new();
     let mut current = Vec::new();
@@ -673,7 +681,7 @@ fn segments_of(s: &Series, log_x: bool, log_y: bool) -> Vec<Vec<(f64, f64)>> {
     if !current.is_empty() {
         segments.push(current);
     }
-    segments
+    decimate::decimate(segments)
 }
 
 /// Every series reduced to its plottable runs of points, with the ranges they span.
