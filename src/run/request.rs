@@ -10,7 +10,7 @@
 //! scheme = "gspm"               # sph, cspm, gspm
 //! particles = 400
 //! t_end = 0.2
-//! snapshots = [0.1]
+//! snapshots = [0.1]             # each time at most once (a repeat is refused)
 //! neighbors = "sorted"          # or "all-pairs"
 //! h = 0.015                     # particle scenes; h_ratio = h/dx for the function scene
 //! dt = 0.005                    # or cfl = 0.3: the adaptive step C min h / (c + |v|) (not both)
@@ -252,7 +252,8 @@ pub struct RunRequest {
     /// End time in seconds.
     #[arg(long, value_parser = finite_number, allow_negative_numbers = true)]
     pub t_end: Option<f64>,
-    /// Snapshot times, comma separated; each writes DIR/t_<T>.csv with T as written.
+    /// Snapshot times, comma separated; each writes DIR/t_<T>.csv with T as written. Each
+    /// time at most once: a time given twice (also as 0.1 and 0.10) is refused.
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = Snapshot::parse)]
     #[serde(default)]
     pub snapshots: Vec<Snapshot>,

@@ -25,7 +25,9 @@
 //! straddles a limit ([`Verdict`]). A reason may quote a metric as `{name}` (see
 //! [`Check::reason_text`]), so that it never states a number typed in by hand.
 //!
-//! Errors name the file and, from the TOML parser, the line and key.
+//! Errors name the file and, from the TOML parser, the line and key. Every `*.toml` of the
+//! folder is read, at most [`MAX_STUDY_FILE_BYTES`] of it ([`load`]); a study's name is
+//! checked by [`check_name`].
 
 use crate::run::bounded_read::{BoundedReadError, read_bounded_text};
 use serde::Deserialize;
