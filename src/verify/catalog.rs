@@ -329,9 +329,10 @@ pub fn check_name(name: &str) -> Result<(), String> {
             "study name '{name}' starts with '-' (it would read as an option)"
         ));
     }
-    if let Some(r) = RESERVED_NAMES.iter().find(|r| r.eq_ignore_ascii_case(name)) {
+    if RESERVED_NAMES.iter().any(|r| r.eq_ignore_ascii_case(name)) {
         return Err(format!(
-            "study name '{name}' is reserved: {r}.md or {r}.json is written beside the reports"
+            "study name '{name}' is reserved: gspm verify writes README.md (the index) and \
+             summary.json beside the reports"
         ));
     }
     Ok(())
