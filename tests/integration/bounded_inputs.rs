@@ -125,6 +125,24 @@ fn a_scene_file_one_byte_over_the_cap_is_refused() {
     );
 }
 
+/// An assessed state one byte over the 256 MiB cap (a sparse file: nothing is written or
+/// read) is refused naming its size; with less memory available the cap is lower and the
+/// message says so, so only the common part is checked.
+#[test]
+fn an_assessed_state_one_byte_over_the_cap_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = fs::File::create(dir.path().join("big.csv")).unwrap();
+    file.set_len((256 << 20) + 1).unwrap();
+    refused(
+        dir.path(),
+        &["assess", "shock-tube", "--input", "big.csv", "--out", "out"],
+        &[
+            "big.csv: 268435457 bytes, more than the",
+            "bytes allowed for an assessment's input",
+        ],
+    );
+}
+
 #[test]
 fn repeated_snapshot_times_are_refused_naming_the_time() {
     let dir = tempfile::tempdir().unwrap();
