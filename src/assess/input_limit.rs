@@ -15,9 +15,9 @@ use crate::problems::resources::FIXED;
 pub const MAX_INPUT_BYTES: u64 = 256 << 20;
 
 /// Bytes of memory an assessment holds per byte of its input: the peak resident set of
-/// `gspm assess` over the input's size, measured at 12.7 on a run's own `final.csv` (4e5
-/// rows, 36 MB), 35.6 on rows of empty cells and 42 on rows of one-character cells (the
-/// worst case: a string per cell, each cell two bytes of input); rounded up.
+/// `gspm assess` over the input's size, measured at 7.5 on a run's own `final.csv` (4e5
+/// rows, 36 MB), 36.5 on 4e6 rows of empty cells and 43 on 4e6 rows of one-character cells
+/// (the worst case: a string per cell, each cell two bytes of input); rounded up.
 pub const MEMORY_PER_INPUT_BYTE: f64 = 48.0;
 
 /// The limit of the next input file and what the message of a larger one says of it, after
