@@ -47,9 +47,9 @@ pub(super) fn assess(args: AssessArgs) -> Result<i32> {
     let owned = OwnedDir::new(&args.out, Command::Assess);
     check_owned(&owned, &[])?;
     // read, check and measure everything before touching the output folder
-    let assessment = assess_state(&req).map_err(|e| bad(e.to_string()))?;
+    let mut assessment = assess_state(&req).map_err(|e| bad(e.to_string()))?;
     prepare_out(&args.out)?;
-    commit_text(&owned, &assessment.files)?;
+    commit_text(&owned, std::mem::take(&mut assessment.files))?;
     let s = &assessment.summary;
     eprintln!(
         "{} {} N={} t={} {} -> {}",

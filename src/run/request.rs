@@ -10,7 +10,7 @@
 //! scheme = "gspm"               # sph, cspm, gspm
 //! particles = 400
 //! t_end = 0.2
-//! snapshots = [0.1]
+//! snapshots = [0.1]             # each time at most once (a repeat is refused)
 //! neighbors = "sorted"          # or "all-pairs"
 //! h = 0.015                     # particle scenes; h_ratio = h/dx for the function scene
 //! dt = 0.005                    # or cfl = 0.3: the adaptive step C min h / (c + |v|) (not both)
@@ -41,6 +41,7 @@
 //! beta_v_cj = 4.489e-4
 //! ```
 
+use super::bounded_read::read_bounded_text;
 use crate::material::{BurnModelName, BurnSoundSpeed};
 use crate::methods::{
     ArtificialViscosity, DensityForm, GsphVolume, GspmForm, Method, Reconstruction, RiemannSolver,
@@ -251,7 +252,8 @@ pub struct RunRequest {
     /// End time in seconds.
     #[arg(long, value_parser = finite_number, allow_negative_numbers = true)]
     pub t_end: Option<f64>,
-    /// Snapshot times, comma separated; each writes DIR/t_<T>.csv with T as written.
+    /// Snapshot times, comma separated; each writes DIR/t_<T>.csv with T as written. Each
+    /// time at most once: a time given twice (also as 0.1 and 0.10) is refused.
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = Snapshot::parse)]
     #[serde(default)]
     pub snapshots: Vec<Snapshot>,
@@ -418,23 +420,15 @@ impl RunRequest {
         Ok(req)
     }
 
-    /// Read and parse a scene file (at most [`MAX_SCENE_FILE_BYTES`]).
+    /// Read and parse a scene file (a regular file of at most [`MAX_SCENE_FILE_BYTES`], read
+    /// through [`read_bounded_text`]).
     pub fn load(path: &Path) -> Result<Self, InputError> {
         let shown = path.display().to_string();
-        if let Ok(meta) = std::fs::metadata(path)
-            && meta.len() > MAX_SCENE_FILE_BYTES
-        {
-            return Err(InputError::SceneFile {
-                path: shown,
-                message: format!(
-                    "{} bytes, more than a scene file's {MAX_SCENE_FILE_BYTES}",
-                    meta.len()
-                ),
-            });
-        }
-        let text = std::fs::read_to_string(path).map_err(|e| InputError::SceneFile {
-            path: shown.clone(),
-            message: e.to_string(),
+        let text = read_bounded_text(path, MAX_SCENE_FILE_BYTES, "a scene file").map_err(|e| {
+            InputError::SceneFile {
+                path: shown.clone(),
+                message: e.reason.to_string(),
+            }
         })?;
         Self::from_toml(&text).map_err(|message| InputError::SceneFile {
             path: shown,

@@ -17,11 +17,12 @@
 //! ([`crate::run::file_name::check_plain_file_name`]) refuses the whole manifest.
 
 use super::content::Entry;
+use crate::run::bounded_read::{Refusal, read_bounded_text};
 use crate::run::file_name::check_plain_file_name;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::fs;
-use std::io::{self, Read};
+use std::io;
 use std::path::{Path, PathBuf};
 
 /// The largest manifest read, in bytes: 16 MiB holds about 100 000 entries, far more than any
@@ -74,18 +75,14 @@ impl Manifest {
         if !meta.is_file() {
             return Err(bad("it is not a regular file".into()));
         }
-        let mut text = String::new();
-        fs::File::open(path)
-            .and_then(|f| f.take(MAX_MANIFEST_BYTES + 1).read_to_string(&mut text))
-            .map_err(|e| match e.kind() {
-                io::ErrorKind::InvalidData => bad("it is not UTF-8 text".into()),
-                _ => LoadError::Io(e),
+        let text =
+            read_bounded_text(path, MAX_MANIFEST_BYTES, "a manifest").map_err(|e| {
+                match e.reason {
+                    Refusal::Io { .. } => LoadError::Io(io::Error::other(e.to_string())),
+                    reason @ Refusal::TooLarge { .. } => bad(format!("it has {reason}")),
+                    reason => bad(format!("it {reason}")),
+                }
             })?;
-        if text.len() as u64 > MAX_MANIFEST_BYTES {
-            return Err(bad(format!(
-                "it is larger than the limit of {MAX_MANIFEST_BYTES} bytes"
-            )));
-        }
         let manifest = parse(&text).map_err(bad)?;
         manifest.validate(command, kinds).map_err(bad)?;
         Ok(Some(manifest))
@@ -221,7 +218,11 @@ mod tests {
         let short = manifest_with("summary.json").replacen("\"sha256\": \"", "\"sha256\": \"z", 1);
         assert!(refusal(&short).contains("well-formed SHA-256"));
         let big = " ".repeat(MAX_MANIFEST_BYTES as usize + 1);
-        assert!(refusal(&big).contains("larger than the limit"));
+        assert!(
+            refusal(&big).contains("bytes allowed for a manifest"),
+            "{}",
+            refusal(&big)
+        );
     }
 
     #[test]
