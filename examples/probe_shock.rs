@@ -39,7 +39,14 @@ fn main() {
         let rec = run(&spec, &mat);
         match &rec.final_state {
             Some(st) => {
-                let m = measure(st, &sol, &gas, scene.x0, scene.t_end, window);
+                let m = measure(
+                    st,
+                    &sol,
+                    &gas,
+                    scene.x0,
+                    scene.t_end,
+                    (window, scene.nominal_h()),
+                );
                 let e0 = rec.budgets[0].total_energy();
                 let e1 = rec.budgets.last().unwrap().total_energy();
                 println!(

@@ -30,18 +30,24 @@ pub struct Measured {
     pub energy: Option<EnergySummary>,
     /// Mass and momentum against `t = 0`, where the state has masses.
     pub conservation: Option<ConservationSummary>,
+    /// The errors that could not be measured, with why (as `gspm run`'s `unmeasured`).
+    pub unmeasured: BTreeMap<String, String>,
 }
 
 /// Measure `state` on `target` at `t`; `has_mass` says whether its masses were given.
 pub fn measure(target: &Target, t: f64, state: &Assessed, has_mass: bool) -> Measured {
     match (target, state) {
         (Target::Function(scene), Assessed::Samples(s)) => {
-            let e = function_result(scene, s).errors(scene.field);
+            let result = function_result(scene, s);
+            let mut details = function::details(scene);
+            details["region_coverage"] =
+                serde_json::json!({"interior": result.interior_coverage(scene.field)});
             Measured {
-                errors: function::error_keys(&e),
-                details: function::details(scene),
+                errors: function::error_keys(&result.errors(scene.field)),
+                details,
                 energy: None,
                 conservation: None,
+                unmeasured: result.unmeasured_errors(scene.field),
             }
         }
         (_, Assessed::Particles(p)) => particle_measures(target, t, p, has_mass),
@@ -50,16 +56,17 @@ pub fn measure(target: &Target, t: f64, state: &Assessed, has_mass: bool) -> Mea
 }
 
 fn particle_measures(target: &Target, t: f64, p: &Particles, has_mass: bool) -> Measured {
-    let (errors, details, initial) = match target {
+    let (errors, details, initial, unmeasured) = match target {
         Target::Riemann(scene, exact) => {
             let (errors, details) = riemann::measured(scene, exact, Some(p), t);
-            (errors, details, scene.particles())
+            let unmeasured = riemann::unmeasured_errors(scene, t, &errors);
+            (errors, details, scene.particles(), unmeasured)
         }
         Target::Tnt(scene, reference) => {
             let mut details = tnt::scene_details(scene, reference);
-            let (errors, metrics) = tnt::measured(scene, reference, p, t);
-            details["metrics"] = metrics;
-            (errors, details, scene.particles())
+            let errors = tnt::measured(scene, reference, p, t, &mut details);
+            let unmeasured = tnt::unmeasured_errors(&errors);
+            (errors, details, scene.particles(), unmeasured)
         }
         Target::Function(_) => unreachable!("a function scene has samples"),
     };
@@ -73,6 +80,7 @@ fn particle_measures(target: &Target, t: f64, p: &Particles, has_mass: bool) -> 
         details,
         energy,
         conservation,
+        unmeasured,
     }
 }
 

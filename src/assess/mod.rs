@@ -112,6 +112,7 @@ pub fn load(req: &AssessRequest) -> Result<Loaded, AssessError> {
     let (lo, hi, what) = target.region(t);
     validate::check_covers(&read, lo, hi, &what)?;
     let state = assessed::assessed(&read, &target, t);
+    validate::check_measurable(&read, &state)?;
     let source = serde_json::json!({
         "files": files,
         "columns": read
@@ -154,7 +155,7 @@ pub fn finish(loaded: &Loaded, label: &str) -> Assessment {
         wall_seconds: 0.0,
         pair_interactions: 0,
         errors: m.errors.clone(),
-        unmeasured: std::collections::BTreeMap::new(),
+        unmeasured: m.unmeasured.clone(),
         energy: m.energy,
         conservation: m.conservation,
         outcome: Outcome::Completed { time: loaded.t },

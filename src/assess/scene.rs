@@ -158,7 +158,8 @@ impl Target {
             }
             Target::Tnt(scene, _) => {
                 let (a, b) = scene.domain;
-                let (lo, hi) = (a + 2.0 * scene.h0, b - 2.0 * scene.h0);
+                let h0 = scene.nominal_h0();
+                let (lo, hi) = (a + 2.0 * h0, b - 2.0 * h0);
                 (lo, hi, format!("the slab clear of its ends, [{lo}, {hi}]"))
             }
             Target::Function(scene) => {

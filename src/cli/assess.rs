@@ -1,7 +1,7 @@
 //! `gspm assess`: measure another program's particle state as `gspm run` measures its own;
 //! `summary.json` (run's schema plus `source`) and `report.md` with its charts.
 
-use super::{bad, commit_text, l1_line, prepare_out};
+use super::{EXIT_FAILED, bad, commit_text, l1_line, prepare_out, report_measurement_gaps};
 use anyhow::Result;
 use clap::Args;
 use gspm::assess::{AssessRequest, Format, assess as assess_state};
@@ -46,6 +46,13 @@ pub(super) fn assess(args: AssessArgs) -> Result<i32> {
     };
     // read, check and measure everything before touching the output folder
     let assessment = assess_state(&req).map_err(|e| bad(e.to_string()))?;
+    if let Some(what) = non_finite_measure(&assessment.summary) {
+        // the row checks (assess::validate::check_measurable) refuse every case known; this
+        // guards the rest: a non-finite figure is never written as a measurement
+        return Err(bad(format!(
+            "{what} of this state is not finite: it cannot be measured"
+        )));
+    }
     prepare_out(&args.out)?;
     let owned = OwnedDir::new(&args.out, "assess");
     commit_text(&owned, &assessment.files)?;
@@ -59,5 +66,29 @@ pub(super) fn assess(args: AssessArgs) -> Result<i32> {
         l1_line(&s.errors),
         args.out.display()
     );
+    // as `gspm run`: a field left unmeasured is a failure, never a silent gap
+    if report_measurement_gaps(s) {
+        return Ok(EXIT_FAILED);
+    }
     Ok(0)
+}
+
+/// The first error norm or energy figure of `s` that is not finite, named.
+fn non_finite_measure(s: &gspm::run::summary::RunSummary) -> Option<String> {
+    let norms = s.errors.iter().flat_map(|(key, n)| {
+        [
+            (format!("L1({key})"), n.l1),
+            (format!("Linf({key})"), n.linf),
+        ]
+    });
+    let energy = s.energy.iter().flat_map(|e| {
+        [
+            ("the initial energy".to_string(), e.initial),
+            ("the energy".to_string(), e.final_),
+        ]
+    });
+    norms
+        .chain(energy)
+        .find(|(_, v)| !v.is_finite())
+        .map(|(what, v)| format!("{what} = {v}"))
 }

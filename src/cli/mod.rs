@@ -108,6 +108,19 @@ fn l1_line(
 }
 
 /// [`commit`] of `(name, text)` files.
+/// Print a summary's coverage notes and the errors it could not measure (one line each, to
+/// stderr); true when a field went unmeasured (the command then exits 1, as `run` and
+/// `assess` both do).
+fn report_measurement_gaps(s: &gspm::run::summary::RunSummary) -> bool {
+    for note in gspm::measure::coverage::notes(&s.details) {
+        eprintln!("note: {note}");
+    }
+    for (key, why) in &s.unmeasured {
+        eprintln!("error: the error of {key} could not be measured: {why}");
+    }
+    !s.unmeasured.is_empty()
+}
+
 fn commit_text(owned: &OwnedDir, files: &[(String, String)]) -> Result<()> {
     let files: Vec<(String, Vec<u8>)> = files
         .iter()

@@ -1,6 +1,6 @@
 //! `gspm run`: one scene with one method; CSV snapshots and `summary.json`.
 
-use super::{EXIT_FAILED, bad, commit_text, l1_line, prepare_out};
+use super::{EXIT_FAILED, bad, commit_text, l1_line, prepare_out, report_measurement_gaps};
 use anyhow::Result;
 use clap::Args;
 use gspm::problems::prepare;
@@ -70,10 +70,7 @@ pub(super) fn run(args: RunArgs) -> Result<i32> {
         eprintln!("simulation failed: {cause}");
         return Ok(EXIT_FAILED);
     }
-    if !s.unmeasured.is_empty() {
-        for (key, why) in &s.unmeasured {
-            eprintln!("error: the error of {key} could not be measured: {why}");
-        }
+    if report_measurement_gaps(s) {
         return Ok(EXIT_FAILED);
     }
     Ok(0)

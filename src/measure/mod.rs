@@ -2,6 +2,7 @@
 //! orders of convergence with their confidence intervals, and the classification of a run
 //! (ok, oscillatory, broke down).
 
+pub mod coverage;
 pub mod norms;
 pub mod order;
 pub mod stability;

@@ -65,6 +65,14 @@ fn assess_reproduces_run(scene: &str, run_args: &[&str], keys: &[&str]) {
             "{scene}: run has no details.{k}"
         );
     }
+    // a particle state carries its h (the function scene's samples do not: assess reports
+    // that scene's coverage with its nominal h)
+    if scene != "discontinuous-function" {
+        assert_eq!(
+            run["details"]["region_coverage"], assessed["details"]["region_coverage"],
+            "{scene}: details.region_coverage"
+        );
+    }
     assert_eq!(run["scene"], assessed["scene"]);
     assert_eq!(run["particles"], assessed["particles"]);
     let source = &assessed["source"];
@@ -98,6 +106,73 @@ fn assessing_a_runs_final_csv_reproduces_its_measurements_bit_for_bit() {
         &["--scheme", "cspm"],
         &["h", "dx", "field"],
     );
+}
+
+/// The state's own smoothing length (a `--h`, a `--h-ratio`, adaptive `h`) never enters the
+/// error regions: the regions are the scene's, so `assess`, which knows only the scene,
+/// reproduces every measurement of the run (issue 27: `--h-ratio 100` on the slab once cut
+/// its own region to 180 of 1000 particles and scored 22 times better, while `assess` on the
+/// same file found 73 times worse).
+#[test]
+fn run_and_assess_agree_whatever_h_the_run_was_given() {
+    let regions = &["metrics", "window", "h0"];
+    assess_reproduces_run("shock-tube", &["--scheme", "sph", "--h", "0.03"], regions);
+    assess_reproduces_run(
+        "shock-tube",
+        &["--variant", "sph+grad-h", "--dt", "0.000625"],
+        regions,
+    );
+    assess_reproduces_run("toro-1", &["--scheme", "gspm", "--h", "0.02"], regions);
+    let slab = &["metrics", "regions", "nominal_h0"];
+    for h in [["--h-ratio", "6"], ["--h", "0.004"]] {
+        let mut args = vec!["--scheme", "sph", "--particles", "200"];
+        args.extend(h);
+        assess_reproduces_run("tnt-slab", &args, slab);
+    }
+    assess_reproduces_run(
+        "discontinuous-function",
+        &["--scheme", "sph", "--h-ratio", "3"],
+        &["dx", "field", "h0", "jump_region", "interior_region"],
+    );
+}
+
+/// A run whose own `h` reaches into the scene's region says so (stderr and
+/// `details.region_coverage`) and is scored over the whole region: at `--h-ratio 6` on
+/// `N = 200` (`dx = 1 mm`, `h0 = 1.5 mm`, own `h` about 6 mm), the region behind the front
+/// at 14.4 us is `|x| <= 0.0998 - 0.006` m with the scene's `h0` (188 particles at rest
+/// spacing: `2 * 0.0938 / 0.001`, give or take the Taylor wave's compression) and loses four
+/// own supports' worth (about `2 * 4 * (6 - 1.5) = 36` particles) with the state's own `h`.
+#[test]
+fn a_run_whose_own_h_reaches_into_the_region_is_reported_and_scored_over_all_of_it() {
+    let s = Scratch::new("coverage");
+    let args = [
+        "run",
+        "tnt-slab",
+        "--scheme",
+        "sph",
+        "--particles",
+        "200",
+        "--h-ratio",
+        "6",
+        "--out",
+        "run",
+    ];
+    let o = gspm_in(s.path(), &args);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("note: errors: the state's own h"),
+        "{}",
+        text(&o)
+    );
+    let c = &json(&s.path().join("run/summary.json"))["details"]["region_coverage"]["errors"];
+    assert_eq!(c["narrower"], true, "{c}");
+    let (scene, own) = (
+        c["scene_particles"].as_u64().unwrap(),
+        c["state_h_particles"].as_u64().unwrap(),
+    );
+    assert!((180..=196).contains(&scene), "{c}");
+    assert!(own + 30 <= scene, "{c}");
+    assert_eq!(c["h0"], 0.0015);
 }
 
 fn peer_dir() -> PathBuf {
@@ -396,4 +471,104 @@ fn the_tnt_slab_and_the_function_scene_refuse_times_they_cannot_compare_at() {
             "tnt-assessed",
         ],
     );
+}
+
+/// Values each finite on their own that make a measure non-finite are refused, the row
+/// named (issue 27): two masses of 1e308 (`sum m/rho` and `|e| m/rho` overflow: `L1` was 0 in
+/// all four fields), a density of 1e-320 (`m/rho = inf`: `L1` was NaN with exit 0), a speed
+/// of 1e200 (`m v^2 / 2 = inf`: the energy budget). Exit 2, nothing written.
+#[test]
+fn values_that_make_a_measure_non_finite_are_refused_with_their_row() {
+    let s = Scratch::new("measurable");
+    ok(
+        s.path(),
+        &["run", "shock-tube", "--scheme", "sph", "--out", "run"],
+    );
+    let p = s.path();
+    let assess = |input: &str, needles: &[&str]| {
+        refused(
+            p,
+            &["assess", "shock-tube", "--input", input, "--out", "out"],
+            needles,
+        );
+    };
+    let masses = edited(&s, "masses.csv", |k, l| {
+        let mut c = cells(l);
+        if k == 101 || k == 102 {
+            c[1] = "1e308".into();
+        }
+        Some(c.join(","))
+    });
+    assess(&masses, &["masses.csv line 101", "m = 1e308", "= inf"]);
+    let f = with_cell(&s, "tiny.csv", 101, 2, "1e-320");
+    assess(
+        &f,
+        &[
+            "tiny.csv line 101 column 3 (rho)",
+            "rho = 1e-320",
+            "m/rho = inf",
+        ],
+    );
+    let f = with_cell(&s, "fast.csv", 50, 3, "1e200");
+    assess(
+        &f,
+        &[
+            "fast.csv line 50 column 4 (v)",
+            "v = 1e200",
+            "m v^2 / 2 = inf",
+        ],
+    );
+}
+
+/// A field `assess` cannot measure (its region holds no particle) makes it exit 1 naming the
+/// field, as `run` does: at `--t 1e-7` the slab's region behind the front is
+/// `|x| <= D t - 4 h0 = 0.69 mm - 6 mm < 0`, empty (by hand, `N = 200`, `h0 = 1.5 mm`).
+#[test]
+fn an_unmeasured_field_makes_assess_exit_1_naming_it() {
+    let s = Scratch::new("unmeasured");
+    ok(
+        s.path(),
+        &[
+            "run",
+            "tnt-slab",
+            "--scheme",
+            "sph",
+            "--particles",
+            "200",
+            "--t-end",
+            "2e-6",
+            "--out",
+            "run",
+        ],
+    );
+    let o = gspm_in(
+        s.path(),
+        &[
+            "assess",
+            "tnt-slab",
+            "--input",
+            "run/final.csv",
+            "--t",
+            "1e-7",
+            "--out",
+            "a",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    let err = String::from_utf8_lossy(&o.stderr);
+    for q in ["p", "rho", "v", "e"] {
+        assert!(
+            err.contains(&format!("error: the error of {q} could not be measured")),
+            "{q}: {}",
+            text(&o)
+        );
+    }
+    let summary = json(&s.path().join("a/summary.json"));
+    assert!(
+        summary["unmeasured"]["v"]
+            .as_str()
+            .unwrap()
+            .contains("behind the front")
+    );
+    assert!(summary["errors"]["v"].is_null());
 }

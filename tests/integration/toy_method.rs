@@ -111,7 +111,14 @@ fn a_method_written_outside_the_crate_runs_on_a_scene_and_matches_its_built_in_t
     let scene = RiemannScene::paper(1);
     let exact = scene.exact().unwrap();
     let window = scene.window(scene.t_end);
-    let m = measure(&toy, &exact, &scene.gas(), scene.x0, scene.t_end, window);
+    let m = measure(
+        &toy,
+        &exact,
+        &scene.gas(),
+        scene.x0,
+        scene.t_end,
+        (window, scene.nominal_h()),
+    );
     let l1 = m.errors["rho"].l1;
     assert!(l1.is_finite() && l1 > 0.0 && l1 < 0.1, "L1(rho) = {l1}");
     // the pairwise form conserves momentum to round-off

@@ -86,12 +86,12 @@ pub fn run(scene: &FunctionScene, scheme: Scheme) -> CaseOutput {
     let mut errors = BTreeMap::new();
     let mut unmeasured = BTreeMap::new();
     let failure = result.as_ref().err().map(|e| e.to_string());
+    let mut coverage = None;
     let (files, outcome) = match result {
         Ok(r) => {
-            for (key, region) in r.empty_regions(scene.field) {
-                unmeasured.insert(key.to_string(), format!("no particle lies {region}"));
-            }
+            unmeasured = r.unmeasured_errors(scene.field);
             errors = error_keys(&r.errors(scene.field));
+            coverage = Some(r.interior_coverage(scene.field));
             let mut csv = String::from("x,f,fx,f_exact,fx_exact\n");
             for i in 0..r.x.len() {
                 csv.push_str(&format!(
@@ -130,6 +130,9 @@ pub fn run(scene: &FunctionScene, scheme: Scheme) -> CaseOutput {
     if let Some(why) = failure {
         summary.details["failure"] = serde_json::json!(why);
     }
+    if let Some(c) = coverage {
+        summary.details["region_coverage"] = serde_json::json!({"interior": c});
+    }
     finish(files, summary)
 }
 
@@ -157,8 +160,9 @@ pub fn details(scene: &FunctionScene) -> serde_json::Value {
         "dx": scene.dx(),
         "h": scene.h_ratio * scene.dx(),
         "h_over_dx": scene.h_ratio,
+        "h0": super::DEFAULT_H_RATIO * scene.dx(),
         "boundary_region": "the two particles nearest each end",
-        "jump_region": "particles within 2h of x = 0.5",
-        "interior_region": "particles farther than 2h from both ends and from the jump",
+        "jump_region": format!("particles {}", super::JUMP_REGION),
+        "interior_region": format!("particles {}", super::INTERIOR_REGION),
     })
 }

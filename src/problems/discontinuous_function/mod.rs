@@ -14,6 +14,7 @@
 
 pub mod case;
 
+use crate::measure::coverage::RegionCoverage;
 use crate::measure::norms::{ErrorNorms, error_norms};
 use crate::methods::Scheme;
 use crate::methods::operators::{Estimate, VanishingDenominator, estimate};
@@ -118,9 +119,9 @@ pub struct FunctionErrors {
     pub overall: RegionErrors,
     /// Over the two particles nearest each end of the domain (four in all).
     pub boundary: RegionErrors,
-    /// Over the particles within `2h` of the jump (none for a smooth field).
+    /// Over the particles within `2 h0` of the jump (none for a smooth field; `h0` nominal).
     pub jump: Option<RegionErrors>,
-    /// Over the particles whose support reaches neither an end nor the jump.
+    /// Over the particles farther than `2 h0` from both ends and from the jump.
     pub interior: RegionErrors,
 }
 
@@ -157,16 +158,43 @@ impl FunctionScene {
 }
 
 impl FunctionResult {
-    /// Whether particle `i` lies within `2h` of the jump (never, for a smooth field).
-    fn near_jump(&self, field: Field, i: usize) -> bool {
-        field == Field::Discontinuous && (self.x[i] - JUMP).abs() < 2.0 * self.h
+    /// The scene's nominal smoothing length `h0 = 1.5 dx` ([`DEFAULT_H_RATIO`]), which fixes
+    /// the jump and interior regions: the estimate's own `h` ([`Self::h`], `--h-ratio`)
+    /// never enters them (issue 27).
+    pub fn nominal_h(&self) -> f64 {
+        DEFAULT_H_RATIO * self.dx
     }
 
-    /// Whether particle `i`'s support reaches neither an end nor the jump.
-    fn interior(&self, field: Field, i: usize) -> bool {
-        let support = 2.0 * self.h;
+    /// Whether particle `i` lies within `2h` of the jump (never, for a smooth field).
+    fn near_jump_for(&self, h: f64, field: Field, i: usize) -> bool {
+        field == Field::Discontinuous && (self.x[i] - JUMP).abs() < 2.0 * h
+    }
+
+    /// Whether particle `i` lies within `2 h0` of the jump (the nominal `h0`).
+    fn near_jump(&self, field: Field, i: usize) -> bool {
+        self.near_jump_for(self.nominal_h(), field, i)
+    }
+
+    /// Whether particle `i` is farther than `2h` from both ends and from the jump.
+    fn interior_for(&self, h: f64, field: Field, i: usize) -> bool {
+        let support = 2.0 * h;
         let near_end = self.x[i] + 1.0 < support || 1.0 - self.x[i] < support;
-        !self.near_jump(field, i) && !near_end
+        !self.near_jump_for(h, field, i) && !near_end
+    }
+
+    /// Whether particle `i` is farther than `2 h0` (the nominal `h0`) from both ends and
+    /// from the jump.
+    fn interior(&self, field: Field, i: usize) -> bool {
+        self.interior_for(self.nominal_h(), field, i)
+    }
+
+    /// The interior region against the one the estimate's own `h` would leave
+    /// ([`RegionCoverage`]; the jump region grows with `h` and is not reported).
+    pub fn interior_coverage(&self, field: Field) -> RegionCoverage {
+        let h = vec![self.h; self.x.len()];
+        RegionCoverage::count(INTERIOR_REGION, self.nominal_h(), &h, |h, i| {
+            self.interior_for(h, field, i)
+        })
     }
 
     /// The error keys (`f.jump`, ...) whose region holds no particle (their norms in
@@ -184,6 +212,14 @@ impl FunctionResult {
             ]);
         }
         empty
+    }
+
+    /// [`Self::empty_regions`] as `summary.json`'s `unmeasured`: each key with why.
+    pub fn unmeasured_errors(&self, field: Field) -> std::collections::BTreeMap<String, String> {
+        self.empty_regions(field)
+            .into_iter()
+            .map(|(key, region)| (key.to_string(), format!("no particle lies {region}")))
+            .collect()
     }
 
     /// Errors over the regions the paper discusses.
@@ -204,9 +240,10 @@ impl FunctionResult {
 }
 
 /// The jump region, as the summary names it.
-pub const JUMP_REGION: &str = "within 2h of the jump at x = 0.5";
+pub const JUMP_REGION: &str =
+    "within 2 h0 of the jump at x = 0.5 (h0 = 1.5 dx, the scene's nominal smoothing length)";
 /// The interior region, as the summary names it.
-pub const INTERIOR_REGION: &str = "farther than 2h from both ends and from the jump";
+pub const INTERIOR_REGION: &str = "farther than 2 h0 from both ends and from the jump (h0 = 1.5 dx, the scene's nominal smoothing length)";
 
 const NAN_NORMS: ErrorNorms = ErrorNorms {
     l1: f64::NAN,

@@ -3,6 +3,7 @@
 
 use super::RiemannScene;
 use super::measure::{QUANTITIES, measure};
+use crate::measure::coverage::RegionCoverage;
 use crate::measure::norms::ErrorNorms;
 use crate::methods::Method;
 use crate::particles::Particles;
@@ -168,18 +169,32 @@ pub fn measured(
     t: f64,
 ) -> (BTreeMap<String, ErrorNorms>, serde_json::Value) {
     let window = scene.window(t);
+    let h0 = scene.nominal_h();
     let mut details = serde_json::json!({
         "window": [window.0, window.1],
         "h": scene.h,
+        "h0": h0,
         "waves_inside_window": scene.waves_inside(exact, t),
     });
     let mut errors = BTreeMap::new();
     if let Some(state) = state {
-        let m = measure(state, exact, &scene.gas(), scene.x0, t, window);
+        let m = measure(state, exact, &scene.gas(), scene.x0, t, (window, h0));
         errors = m.errors.clone();
         details["metrics"] = serde_json::to_value(&m).expect("metrics serialise");
+        details["region_coverage"] = serde_json::json!({
+            "window": region_coverage(scene, state, t),
+        });
     }
     (errors, details)
+}
+
+/// The window of `t` against the one the state's own `h` would leave ([`RegionCoverage`]).
+pub fn region_coverage(scene: &RiemannScene, state: &Particles, t: f64) -> RegionCoverage {
+    let inside = |h: f64, i: usize| {
+        let (lo, hi) = scene.window_for(h, t);
+        state.x[i] >= lo && state.x[i] <= hi
+    };
+    RegionCoverage::count("in the window", scene.nominal_h(), &state.h, inside)
 }
 
 /// Run a validated Riemann case and build its files and summary.
@@ -230,10 +245,19 @@ pub fn run(
     };
     let mut summary = particle_summary(id, &record, errors, details);
     if record.final_state.is_some() {
-        let window = scene.window(scene.t_end);
-        let region = format!("in the window [{}, {}] at t_end", window.0, window.1);
-        let keys = QUANTITIES.iter().map(|q| (q.to_string(), region.as_str()));
-        summary.unmeasured = unmeasured(&summary.errors, keys);
+        summary.unmeasured = unmeasured_errors(scene, scene.t_end, &summary.errors);
     }
     finish(files, summary)
+}
+
+/// The error keys a measured state at `t` lacks, each with why (its window held no particle).
+pub fn unmeasured_errors(
+    scene: &RiemannScene,
+    t: f64,
+    errors: &BTreeMap<String, ErrorNorms>,
+) -> BTreeMap<String, String> {
+    let window = scene.window(t);
+    let region = format!("in the window [{}, {}] at t = {t}", window.0, window.1);
+    let keys = QUANTITIES.iter().map(|q| (q.to_string(), region.as_str()));
+    unmeasured(errors, keys)
 }

@@ -8,7 +8,8 @@
 //! - **Contact smearing width**: the extent of the particles whose density lies between 10 %
 //!   and 90 % of the jump across the contact, searched between the neighbouring waves.
 //! - **Overshoot / undershoot** of `q`: the largest excursion of `q_i` above (below) the
-//!   exact solution's maximum (minimum) over `[x_i - 2h, x_i + 2h]`, relative to the range of
+//!   exact solution's maximum (minimum) over `[x_i - 2 h0, x_i + 2 h0]`, `h0` the scene's
+//!   nominal smoothing length (never the run's own `h`), relative to the range of
 //!   the exact `q` in the window. An excursion within that envelope is smearing, not overshoot.
 //! - **Total-variation excess** of `rho`: `TV(rho_i) / TV(rho_exact(x_i)) - 1` over the
 //!   window's particles in position order: the number for "non-physical fluctuations".
@@ -80,14 +81,16 @@ pub const TV_EXCESS_RHO: &str = "TV(rho)/TV(rho_exact) - 1";
 /// measured (10 % and 90 %).
 pub const CONTACT_LEVELS: (f64, f64) = (0.1, 0.9);
 
-/// Measure `state` at time `t` against `sol` inside `window`.
+/// Measure `state` at time `t` against `sol` inside `window`, with the over- and undershoot
+/// envelopes `2 h0` wide each side (`h0` the scene's nominal smoothing length: the state's
+/// own `h` enters no measurement).
 pub fn measure(
     state: &Particles,
     sol: &RiemannSolution,
     gas: &IdealGas,
     x0: f64,
     t: f64,
-    window: (f64, f64),
+    (window, h0): ((f64, f64), f64),
 ) -> ShockMetrics {
     let inside = |i: usize| state.x[i] >= window.0 && state.x[i] <= window.1;
     let exact = exact_field(sol, x0, t, &state.x);
@@ -104,7 +107,7 @@ pub fn measure(
         if let Ok(n) = error_norms(&num, &ex, &volume, inside) {
             errors.insert(q.to_string(), n);
         }
-        let (over, under) = excursions(state, sol, gas, x0, t, &order, &num, q);
+        let (over, under) = excursions(state, sol, gas, (x0, t, h0), &order, &num, q);
         overshoot.insert(q.to_string(), over);
         undershoot.insert(q.to_string(), under);
     }
@@ -139,13 +142,11 @@ pub fn total_variation(q: &[f64]) -> f64 {
     q.windows(2).map(|w| (w[1] - w[0]).abs()).sum()
 }
 
-#[allow(clippy::too_many_arguments)]
 fn excursions(
     state: &Particles,
     sol: &RiemannSolution,
     gas: &IdealGas,
-    x0: f64,
-    t: f64,
+    (x0, t, h0): (f64, f64, f64),
     order: &[usize],
     num: &[f64],
     q: &str,
@@ -155,7 +156,7 @@ fn excursions(
     let mut over: f64 = 0.0;
     let mut under: f64 = 0.0;
     for &i in order {
-        let reach = 2.0 * state.h[i];
+        let reach = 2.0 * h0;
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for k in 0..=20 {
             let x = state.x[i] - reach + reach * k as f64 / 10.0;

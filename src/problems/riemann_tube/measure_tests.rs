@@ -9,6 +9,9 @@ use crate::riemann::exact::{GasState, solve};
 
 const GAMMA: f64 = 1.4;
 
+/// The nominal smoothing length of the hand cases: envelopes `[x - 0.1, x + 0.1]`.
+const H0: f64 = 0.05;
+
 fn gas() -> IdealGas {
     match IdealGas::new(GAMMA) {
         Ok(gas) => gas,
@@ -44,8 +47,9 @@ fn close(got: f64, want: f64, what: &str) {
 }
 
 /// Stationary contact, `rho` 0.5 left of `x0 = 0` and 1 right of it, `p = 1`, `u = 0`, at
-/// `t = 1`. The particles (volume 0.1 each, `h` 0.01 so `2h = 0.02`, except the two beside the
-/// contact with `h = 0.05`, whose `[x - 2h, x + 2h]` reaches it):
+/// `t = 1`. The particles have volume 0.1 each; the envelopes are `[x - 2 h0, x + 2 h0]` with
+/// the nominal `h0 = 0.05`, so only the two beside the contact reach it (the particles' own
+/// `h`, 0.01 or 0.05 here, enters no measurement):
 ///
 /// | x     | rho  | exact | note                                                  |
 /// |-------|------|-------|-------------------------------------------------------|
@@ -76,7 +80,14 @@ fn contact_metrics_match_the_hand_computed_case() {
         (0.25, 1.0, 0.0, 1.0, 0.01),
         (0.35, 1.0, 0.0, 1.0, 0.01),
     ];
-    let m = measure(&particles(&rows, &sol), &sol, &gas(), 0.0, 1.0, (-1.0, 1.0));
+    let m = measure(
+        &particles(&rows, &sol),
+        &sol,
+        &gas(),
+        0.0,
+        1.0,
+        ((-1.0, 1.0), H0),
+    );
     assert_eq!(m.window_particles, 8);
     close(m.overshoot["rho"], 0.04, "rho overshoot");
     close(m.undershoot["rho"], 0.1, "rho undershoot");
@@ -90,6 +101,11 @@ fn contact_metrics_match_the_hand_computed_case() {
     }
     assert_eq!((m.overshoot["e"], m.undershoot["e"]), (0.0, 0.0));
     assert_eq!(m.shock_position_error, None, "no right-going shock");
+    // the particles' own h moves nothing: every h set to 1 (supports far past the contact)
+    let mut wide = particles(&rows, &sol);
+    wide.h.iter_mut().for_each(|h| *h = 1.0);
+    let again = measure(&wide, &sol, &gas(), 0.0, 1.0, ((-1.0, 1.0), H0));
+    assert_eq!(format!("{again:?}"), format!("{m:?}"));
 }
 
 /// The window selects: only the two particles in `[-0.3, -0.1]` count (the ones at -0.25 and
@@ -109,7 +125,7 @@ fn only_particles_inside_the_window_are_measured() {
         &gas(),
         0.0,
         1.0,
-        (-0.3, -0.1),
+        ((-0.3, -0.1), H0),
     );
     assert_eq!(m.window_particles, 2);
     close(m.errors["rho"].l1, 0.01, "L1(rho)");
@@ -130,7 +146,14 @@ fn particles_exactly_at_the_10_and_90_percent_levels_are_not_smeared() {
         (0.03, 0.7, 0.0, 1.0, 0.05),
         (0.1, 1.0 + 0.9 * jump, 0.0, 1.0, 0.05),
     ];
-    let m = measure(&particles(&rows, &sol), &sol, &gas(), 0.0, 1.0, (-1.0, 1.0));
+    let m = measure(
+        &particles(&rows, &sol),
+        &sol,
+        &gas(),
+        0.0,
+        1.0,
+        ((-1.0, 1.0), H0),
+    );
     close(m.contact_width.expect("a contact"), 0.05, "contact width");
 }
 
@@ -152,7 +175,14 @@ fn shock_position_error_matches_the_hand_computed_case() {
         (s + 0.1, 1.0, 0.0, 1.0, 0.01),
         (s + 0.3, 1.0, 0.0, 1.0, 0.01),
     ];
-    let m = measure(&particles(&rows, &sol), &sol, &gas(), 0.0, 1.0, (0.0, 5.0));
+    let m = measure(
+        &particles(&rows, &sol),
+        &sol,
+        &gas(),
+        0.0,
+        1.0,
+        ((0.0, 5.0), H0),
+    );
     close(
         m.shock_position_error.expect("a shock"),
         0.0125,

@@ -259,7 +259,7 @@ impl RiemannScene {
             &self.gas(),
             self.x0,
             self.t_end,
-            self.window(self.t_end),
+            (self.window(self.t_end), self.nominal_h()),
         )
     }
 
@@ -268,13 +268,32 @@ impl RiemannScene {
         solve(self.left, self.right)
     }
 
+    /// The scene's nominal smoothing length `h0`, fixed by its layout: the book's
+    /// `0.015 / k` for the paper's layout refined `k` times, `1.5 dx` for Toro's even layout.
+    /// Every measurement region is built from it, never from the `h` a run is given
+    /// ([`Self::h`], which `--h` overrides) or evolves, so that a method cannot move its own
+    /// error region (issue 27).
+    pub fn nominal_h(&self) -> f64 {
+        match self.layout {
+            Layout::PaperUneven { k } => PAPER_H / k as f64,
+            Layout::Even { n } => TORO_H_RATIO * (self.domain.1 - self.domain.0) / n as f64,
+        }
+    }
+
     /// The window `[lo, hi]` that neither the free-end rarefactions nor the ends' kernel
     /// truncation have reached by time `t`: the left end's disturbance travels right at
-    /// `u_L + c_L`, the right end's left at `u_R - c_R`, and one support `2h` is kept clear.
+    /// `u_L + c_L`, the right end's left at `u_R - c_R`, and one support `2 h0` of the
+    /// scene's nominal smoothing length ([`Self::nominal_h`]) is kept clear.
     pub fn window(&self, t: f64) -> (f64, f64) {
+        self.window_for(self.nominal_h(), t)
+    }
+
+    /// [`Self::window`] with the support `2h` of a given `h` kept clear (the window a state's
+    /// own `h` would leave, reported beside the scene's, never measured over).
+    pub fn window_for(&self, h: f64, t: f64) -> (f64, f64) {
         let (a, b) = self.domain;
-        let lo = a + (self.left.u + self.left.sound_speed()).max(0.0) * t + 2.0 * self.h;
-        let hi = b + (self.right.u - self.right.sound_speed()).min(0.0) * t - 2.0 * self.h;
+        let lo = a + (self.left.u + self.left.sound_speed()).max(0.0) * t + 2.0 * h;
+        let hi = b + (self.right.u - self.right.sound_speed()).min(0.0) * t - 2.0 * h;
         (lo, hi)
     }
 

@@ -13,6 +13,7 @@ use super::{
 };
 use crate::eos::Jwl;
 use crate::material::{BetaBurn, BurnModel, BurnModelName};
+use crate::measure::coverage::RegionCoverage;
 use crate::measure::norms::ErrorNorms;
 use crate::methods::Method;
 use crate::particles::Particles;
@@ -221,6 +222,7 @@ pub fn scene_details(scene: &TntSlab, reference: &DetonationReference) -> serde_
     serde_json::json!({
         "dx": scene.dx(),
         "h0": scene.h0,
+        "nominal_h0": scene.nominal_h0(),
         "h_update": "eq. (28)",
         "burn": {
             "detonation_point": scene.detonation_point,
@@ -242,15 +244,45 @@ pub fn scene_details(scene: &TntSlab, reference: &DetonationReference) -> serde_
     })
 }
 
-/// The measurements of `state` at `t`: the errors and the `metrics` block of [`measure`].
+/// The measurements of `state` at `t`: the errors, with `details.metrics` (the block of
+/// [`measure`]) and `details.region_coverage` ([`region_coverage`]) set. `gspm run` and
+/// `gspm assess` both build their summaries from this.
 pub fn measured(
     scene: &TntSlab,
     reference: &DetonationReference,
     state: &Particles,
     t: f64,
-) -> (BTreeMap<String, ErrorNorms>, serde_json::Value) {
+    details: &mut serde_json::Value,
+) -> BTreeMap<String, ErrorNorms> {
     let m = measure(scene, reference, state, t);
-    (m.errors.clone(), metrics_json(&m))
+    details["metrics"] = metrics_json(&m);
+    details["region_coverage"] = serde_json::json!(region_coverage(scene, state, t));
+    m.errors
+}
+
+/// The two error regions against those the state's own `h` would leave
+/// ([`RegionCoverage`]), keyed `errors` (behind the front) and `errors.all`.
+pub fn region_coverage(
+    scene: &TntSlab,
+    state: &Particles,
+    t: f64,
+) -> BTreeMap<&'static str, RegionCoverage> {
+    let h0 = scene.nominal_h0();
+    let x = &state.x;
+    BTreeMap::from([
+        (
+            "errors",
+            RegionCoverage::count(BEHIND_FRONT, h0, &state.h, |h, i| {
+                scene.behind_front_for(h, x[i], t)
+            }),
+        ),
+        (
+            "errors.all",
+            RegionCoverage::count(CLEAR_OF_ENDS, h0, &state.h, |h, i| {
+                scene.clear_of_ends_for(h, x[i], t)
+            }),
+        ),
+    ])
 }
 
 /// Run a validated TNT-slab case and build its files and summary.
@@ -294,9 +326,7 @@ pub fn run(
     });
     let mut errors = BTreeMap::new();
     if let Some(state) = &record.final_state {
-        let (e, metrics) = measured(scene, reference, state, scene.t_end);
-        errors = e;
-        details["metrics"] = metrics;
+        errors = measured(scene, reference, state, scene.t_end, &mut details);
     }
     details["snapshots"] = serde_json::Value::Array(
         record
@@ -318,15 +348,20 @@ pub fn run(
     };
     let mut summary = particle_summary(id, &record, errors, details);
     if record.final_state.is_some() {
-        let keys = QUANTITIES.iter().flat_map(|q| {
-            [
-                (q.to_string(), BEHIND_FRONT),
-                (format!("{q}.all"), CLEAR_OF_ENDS),
-            ]
-        });
-        summary.unmeasured = unmeasured(&summary.errors, keys);
+        summary.unmeasured = unmeasured_errors(&summary.errors);
     }
     finish(files, summary)
+}
+
+/// The error keys a measured state lacks, each with why (its region held no particle).
+pub fn unmeasured_errors(errors: &BTreeMap<String, ErrorNorms>) -> BTreeMap<String, String> {
+    let keys = QUANTITIES.iter().flat_map(|q| {
+        [
+            (q.to_string(), BEHIND_FRONT),
+            (format!("{q}.all"), CLEAR_OF_ENDS),
+        ]
+    });
+    unmeasured(errors, keys)
 }
 
 #[cfg(test)]

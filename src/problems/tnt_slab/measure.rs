@@ -303,7 +303,7 @@ pub fn exact_flat_top_width(reference: &DetonationReference, t: f64) -> f64 {
 }
 
 /// Where `p` falls through `threshold`, searching inward from each end; a front closer than
-/// one support `2 h0` to its end (or past it) is not measured.
+/// one support `2 h0` (the nominal `h0`) to its end (or past it) is not measured.
 fn front_positions(
     scene: &TntSlab,
     state: &Particles,
@@ -314,7 +314,7 @@ fn front_positions(
     let xd = scene.detonation_point;
     let d_t = scene.detonation_speed * t;
     let (a, b) = scene.domain;
-    let margin = 2.0 * scene.h0;
+    let margin = 2.0 * scene.nominal_h0();
     let crossing = |i: usize, j: usize| {
         let (pi, pj) = (state.p[i], state.p[j]);
         state.x[i] + (threshold - pi) / (pj - pi) * (state.x[j] - state.x[i])
@@ -537,7 +537,8 @@ pub fn energy_sources(
     let xd = scene.detonation_point;
     let cut = scene.detonation_speed * t - scene.front_band();
     let (a, b) = scene.domain;
-    let near_end = |x: f64| x - a < END_BAND_H0 * scene.h0 || b - x < END_BAND_H0 * scene.h0;
+    let band = END_BAND_H0 * scene.nominal_h0();
+    let near_end = |x: f64| x - a < band || b - x < band;
     let mut out = EnergySources {
         time: t,
         total: 0.0,

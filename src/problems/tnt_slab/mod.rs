@@ -289,21 +289,36 @@ impl TntSlab {
         )
     }
 
+    /// The scene's nominal smoothing length `h0 = 1.5 dx` ([`H0_CELLS`]), which fixes every
+    /// measurement region. [`TntSlab::h0`] is the `h0` a run starts from (`--h` and
+    /// `--h-ratio` change it, eq. 28 evolves it); it never enters a region, so a method cannot
+    /// move its own error region (issue 27).
+    pub fn nominal_h0(&self) -> f64 {
+        H0_CELLS * self.dx()
+    }
+
     /// Width of the band behind each front kept out of the "behind the front" comparison:
-    /// two kernel supports, `4 h0`, over which the front is smeared.
+    /// two kernel supports, `4 h0` of the nominal [`TntSlab::nominal_h0`], over which the
+    /// front is smeared.
     pub fn front_band(&self) -> f64 {
-        FRONT_BAND_H0 * self.h0
+        FRONT_BAND_H0 * self.nominal_h0()
     }
 
     /// Whether a particle at `x` (current position) is free of the ends' influence at `t`
     /// ([`CLEAR_OF_ENDS`]):
     /// at least one support `2 h0` from each end, and, once the front has reached an end (at
     /// `t_e`), farther from it than `D (t - t_e) + 2 h0` (no signal behind the front is faster
-    /// than `D`, so this contains the free end's rarefaction).
+    /// than `D`, so this contains the free end's rarefaction); `h0` the nominal one.
     pub fn clear_of_ends(&self, x: f64, t: f64) -> bool {
+        self.clear_of_ends_for(self.nominal_h0(), x, t)
+    }
+
+    /// [`TntSlab::clear_of_ends`] with the supports of a given `h` (the region a state's own
+    /// `h` would leave, reported beside the scene's, never measured over).
+    pub fn clear_of_ends_for(&self, h: f64, x: f64, t: f64) -> bool {
         let (a, b) = self.domain;
         let (t_left, t_right) = self.arrival_at_ends();
-        let reach = |t_e: f64| self.detonation_speed * (t - t_e).max(0.0) + 2.0 * self.h0;
+        let reach = |t_e: f64| self.detonation_speed * (t - t_e).max(0.0) + 2.0 * h;
         x - a >= reach(t_left) && b - x >= reach(t_right)
     }
 
@@ -329,16 +344,21 @@ impl TntSlab {
     /// The "behind the front" region at `t` ([`BEHIND_FRONT`]): burnt, at least
     /// [`TntSlab::front_band`] behind the front, and [clear of the ends](TntSlab::clear_of_ends).
     pub fn behind_front(&self, x: f64, t: f64) -> bool {
-        (x - self.detonation_point).abs() <= self.detonation_speed * t - self.front_band()
-            && self.clear_of_ends(x, t)
+        self.behind_front_for(self.nominal_h0(), x, t)
+    }
+
+    /// [`TntSlab::behind_front`] with the bands of a given `h` in place of the nominal `h0`
+    /// (the region a state's own `h` would leave, reported beside the scene's).
+    pub fn behind_front_for(&self, h: f64, x: f64, t: f64) -> bool {
+        (x - self.detonation_point).abs() <= self.detonation_speed * t - FRONT_BAND_H0 * h
+            && self.clear_of_ends_for(h, x, t)
     }
 }
 
 /// [`TntSlab::behind_front`] in words, as summaries name the region.
-pub const BEHIND_FRONT: &str =
-    "behind the front (|x - x_d| <= D t - 4 h0) and clear of the free ends";
+pub const BEHIND_FRONT: &str = "behind the front (|x - x_d| <= D t - 4 h0, h0 = 1.5 dx the scene's nominal smoothing length) and clear of the free ends";
 /// [`TntSlab::clear_of_ends`] in words, as summaries name the region.
-pub const CLEAR_OF_ENDS: &str = "at least 2 h0 from each end (after the front reaches an end, also farther than D (t - t_e) + 2 h0 from it)";
+pub const CLEAR_OF_ENDS: &str = "at least 2 h0 from each end (h0 = 1.5 dx the scene's nominal smoothing length; after the front reaches an end, also farther than D (t - t_e) + 2 h0 from it)";
 
 /// The beta burn's volumes: finite, positive, and `V_cj < V0` (the burn completes under
 /// compression).

@@ -328,7 +328,14 @@ fn run_setting(p: &Problem, options: Method, s: &Setting, divisor: f64, tv_limit
         let mut tv = None;
         let mut l1 = None;
         if let Some(state) = &record.final_state {
-            let m = measure(state, &p.sol, &scene.gas(), scene.x0, scene.t_end, window);
+            let m = measure(
+                state,
+                &p.sol,
+                &scene.gas(),
+                scene.x0,
+                scene.t_end,
+                (window, scene.nominal_h()),
+            );
             // allow the variation the disorder itself put in, relative to the exact TV
             let mut xs: Vec<f64> = state
                 .x
