@@ -33,6 +33,7 @@ fn main() {
             time_step: TimeStep::Fixed(scene.dt),
             t_end: scene.t_end,
             snapshots: vec![],
+            bounds: None,
             search: SearchMethod::Sorted,
             record_budgets: true,
         };

@@ -29,6 +29,15 @@ pub enum FailureCause {
     SmoothingLength,
     /// A pair's Riemann problem was refused or not solved by the solver (GSPH).
     RiemannSolver,
+    /// A particle's speed exceeded the scene's physical bound
+    /// ([`crate::integrator::bounds::PhysicalBounds`]; the value is the speed).
+    UnphysicalSpeed,
+    /// A particle's specific internal energy exceeded the scene's physical bound.
+    UnphysicalInternalEnergy,
+    /// A particle's pressure exceeded the scene's physical bound.
+    UnphysicalPressure,
+    /// The total energy drifted beyond the scene's bound (the value is the relative drift).
+    UnphysicalEnergyDrift,
 }
 
 impl FailureCause {
@@ -42,7 +51,23 @@ impl FailureCause {
             FailureCause::VanishingDenominator => "vanishing-cspm-denominator",
             FailureCause::SmoothingLength => "smoothing-length-not-converged",
             FailureCause::RiemannSolver => "riemann-solver",
+            FailureCause::UnphysicalSpeed => "unphysical-speed",
+            FailureCause::UnphysicalInternalEnergy => "unphysical-internal-energy",
+            FailureCause::UnphysicalPressure => "unphysical-pressure",
+            FailureCause::UnphysicalEnergyDrift => "unphysical-energy-drift",
         }
+    }
+
+    /// Whether the cause is a physically impossible state (a bound of the scene's exact
+    /// solution exceeded) rather than a numerical breakdown.
+    pub fn is_unphysical(self) -> bool {
+        matches!(
+            self,
+            FailureCause::UnphysicalSpeed
+                | FailureCause::UnphysicalInternalEnergy
+                | FailureCause::UnphysicalPressure
+                | FailureCause::UnphysicalEnergyDrift
+        )
     }
 }
 

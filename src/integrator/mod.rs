@@ -12,6 +12,7 @@
 //!
 //! Nothing allocates inside the time loop once the pair list has reached its working size.
 
+pub mod bounds;
 pub mod crossings;
 mod leapfrog;
 pub mod outcome;
@@ -22,6 +23,7 @@ use crate::material::Material;
 use crate::methods::{ParticleMethod, RateInputs, Rates, Workspace};
 use crate::neighbors::{NeighborSearch, Neighbours, SearchMethod};
 use crate::particles::Particles;
+pub use bounds::PhysicalBounds;
 pub use crossings::Crossings;
 use leapfrog::{advance, kick_and_drift, predict, predict_keeping};
 
@@ -118,6 +120,8 @@ pub struct Simulation<'m> {
     record_budgets: bool,
     forcing: Option<&'m dyn Forcing>,
     crossings: Crossings,
+    bounds: Option<PhysicalBounds>,
+    initial_energy: f64,
 }
 
 impl<'m> Simulation<'m> {
@@ -159,7 +163,18 @@ impl<'m> Simulation<'m> {
             record_budgets: false,
             forcing: None,
             crossings: Crossings::default(),
+            bounds: None,
+            initial_energy: f64::NAN,
         }
+    }
+
+    /// Stop with a classified failure when a particle leaves `bounds` (the scene's physical
+    /// bounds, [`bounds`]), checked after every step beside the health check; the energy
+    /// drift is measured from the total energy of the state as it is now.
+    pub fn with_bounds(mut self, bounds: Option<PhysicalBounds>) -> Self {
+        self.bounds = bounds;
+        self.initial_energy = Budget::of(&self.state, self.time).total_energy();
+        self
     }
 
     /// Apply `forcing` (prescribed particles and sources) from now on.
@@ -286,6 +301,9 @@ impl<'m> Simulation<'m> {
         self.steps += 1;
         self.material.update(self.time, &mut self.state);
         check_health(&self.state, self.time, &mut self.crossings)?;
+        if let Some(b) = &self.bounds {
+            b.check(&self.state, self.time, self.initial_energy)?;
+        }
         // keep the last healthy state (a copy into a buffer of the same size: no allocation)
         self.last_good.copy_from(&self.state);
         self.last_good_time = self.time;

@@ -2,7 +2,9 @@
 
 pub use super::outcome::Outcome;
 use crate::failure::SimulationFailure;
-use crate::integrator::{Budget, Crossings, Forcing, REACHED, Simulation, TimeStep};
+use crate::integrator::{
+    Budget, Crossings, Forcing, PhysicalBounds, REACHED, Simulation, TimeStep,
+};
 use crate::material::Material;
 use crate::methods::Method;
 use crate::neighbors::SearchMethod;
@@ -46,6 +48,9 @@ pub struct RunSpec {
     pub search: SearchMethod,
     /// Record the mass/momentum/energy budget every step.
     pub record_budgets: bool,
+    /// The scene's physical bounds, checked after every step (`None`: no bounds, as for a
+    /// manufactured solution whose forcing can put anything anywhere).
+    pub bounds: Option<PhysicalBounds>,
 }
 
 impl RunSpec {
@@ -66,6 +71,7 @@ impl RunSpec {
             snapshots: snapshots.to_vec(),
             search,
             record_budgets: true,
+            bounds: None,
         }
     }
 }
@@ -138,7 +144,8 @@ pub fn run_forced(
         spec.search,
     )
     .record_budgets(spec.record_budgets)
-    .with_forcing(forcing);
+    .with_forcing(forcing)
+    .with_bounds(spec.bounds);
     if let (true, TimeStep::Fixed(dt)) = (spec.record_budgets, spec.time_step)
         && dt > 0.0
     {

@@ -1,7 +1,9 @@
 //! Stability classification of one run: ok, oscillatory, or broke down (with cause and time).
 //!
 //! - **Broke down**: the run stopped with a [`SimulationFailure`] (non-finite value, negative
-//!   density or pressure, tangled particles, vanishing CSPM denominator), or the harness caught
+//!   density or pressure, tangled particles, vanishing CSPM denominator, or a physically
+//!   impossible state: a speed, internal energy, pressure or energy drift beyond the scene's
+//!   bounds, [`crate::integrator::bounds`]), or the harness caught
 //!   a panic of the run, or it ended without a final state. The cause and the simulated time
 //!   come from the failure.
 //! - **Oscillatory**: it reached its end time, but the total-variation excess of `rho` in the
@@ -70,6 +72,10 @@ impl Breakdown {
             "vanishing-cspm-denominator" => "C",
             "smoothing-length-not-converged" => "H",
             "riemann-solver" => "R",
+            "unphysical-speed" => "V",
+            "unphysical-internal-energy" => "E",
+            "unphysical-pressure" => "X",
+            "unphysical-energy-drift" => "W",
             PANIC_CAUSE => "!",
             _ => "?",
         }
@@ -244,6 +250,10 @@ mod tests {
             (FailureCause::VanishingDenominator, "C"),
             (FailureCause::SmoothingLength, "H"),
             (FailureCause::RiemannSolver, "R"),
+            (FailureCause::UnphysicalSpeed, "V"),
+            (FailureCause::UnphysicalInternalEnergy, "E"),
+            (FailureCause::UnphysicalPressure, "X"),
+            (FailureCause::UnphysicalEnergyDrift, "W"),
         ] {
             let f = SimulationFailure { cause, ..failure };
             let c = classify(&record(None, Some(f)), None, 0.25);

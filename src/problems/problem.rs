@@ -2,7 +2,7 @@
 //! default step and end time, and which methods it can run.
 
 use crate::integrator::run::{RunRecord, RunSpec, run};
-use crate::integrator::{Simulation, TimeStep};
+use crate::integrator::{PhysicalBounds, Simulation, TimeStep};
 use crate::material::Material;
 use crate::methods::{Method, ParticleMethod, ViscositySoundSpeed};
 use crate::neighbors::SearchMethod;
@@ -43,6 +43,12 @@ pub trait Problem: Sync {
         method
     }
 
+    /// The physical bounds of the exact solution that a run must stay within
+    /// ([`PhysicalBounds`]); `None` when the problem states none.
+    fn bounds(&self) -> Option<PhysicalBounds> {
+        None
+    }
+
     /// Why this problem cannot run `method`, if it cannot.
     fn refuses(&self, method: &Method) -> Option<String> {
         let _ = method;
@@ -57,6 +63,7 @@ pub trait Problem: Sync {
         search: SearchMethod,
     ) -> Simulation<'m> {
         Simulation::new(self.particles(), material, method, self.time_step(), search)
+            .with_bounds(self.bounds())
     }
 
     /// Run `method` (as [`Self::method`] adapts it) to the end time at its step
@@ -65,6 +72,7 @@ pub trait Problem: Sync {
     fn run(&self, method: Method, snapshots: &[f64], search: SearchMethod) -> RunRecord {
         let spec = RunSpec {
             time_step: self.time_step(),
+            bounds: self.bounds(),
             ..RunSpec::fixed_step(
                 self.particles(),
                 self.method(method),

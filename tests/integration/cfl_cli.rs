@@ -101,3 +101,34 @@ fn the_step_cap_counts_courant_steps() {
     let (code, err) = run(&fixed, &["shock-tube", "--max-steps", "100"]);
     assert_eq!(code, Some(0), "{err}");
 }
+
+/// Issue 27: every GSPH variant on `toro-1 --cfl 1` (a Courant number the CLI accepts) ended
+/// "ok" with `e` 40 to 65 times the exact value near the contact. The exact solution's
+/// largest `e` is the right star state's `p* / (0.4 rho*_R) = 0.30313 / (0.4 * 0.26557) =
+/// 2.8536` (Toro's table 4.2), so the bound is `2 * 2.8536 = 5.707`; the run now stops with
+/// the class `unphysical-internal-energy`, exit 1, `last_good.csv`, and its cause in
+/// `summary.json`.
+#[test]
+fn gsph_at_courant_number_1_on_toro_1_stops_as_physically_impossible() {
+    for variant in ["gsph", "gsph-muscl", "gsph-hllc"] {
+        let s = Scratch::new("unphysical");
+        let (code, err) = run(&s, &["toro-1", "--variant", variant, "--cfl", "1"]);
+        assert_eq!(code, Some(1), "{variant}: {err}");
+        assert!(
+            err.contains("unphysical-internal-energy"),
+            "{variant}: {err}"
+        );
+        let j: Value =
+            serde_json::from_str(&fs::read_to_string(s.path().join("out/summary.json")).unwrap())
+                .unwrap();
+        assert_eq!(j["outcome"]["status"], "failed", "{variant}");
+        assert_eq!(
+            j["outcome"]["cause"], "unphysical-internal-energy",
+            "{variant}"
+        );
+        let value = j["details"]["failure"]["value"].as_f64().unwrap();
+        assert!(value > 2.0 * 2.8536, "{variant}: e = {value}");
+        assert!(s.path().join("out/last_good.csv").is_file(), "{variant}");
+        assert!(!s.path().join("out/final.csv").exists(), "{variant}");
+    }
+}

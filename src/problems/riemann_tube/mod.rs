@@ -310,6 +310,31 @@ impl RiemannScene {
     }
 }
 
+/// The physical bounds of a Riemann tube with free ends, from its exact solution `sol`
+/// (docs/conventions.md, "Physically impossible states"): over the four constant states (left,
+/// right and the two star states; a vacuum's zero-density states left out) the largest
+/// `|u| + 2c/(gamma - 1)`, which bounds every flow speed of the solution and the escape speed
+/// of gas released into vacuum at a free end (the end states expand into vacuum from `t = 0`),
+/// the largest `e = p / ((gamma - 1) rho)` and the largest `p` (rarefactions lie between the
+/// states they join, and a shock's post-shock state is a star state).
+pub fn exact_bounds(sol: &RiemannSolution, gamma: f64) -> crate::integrator::PhysicalBounds {
+    let (l, r) = (sol.left_state(), sol.right_state());
+    let states = [
+        (l.rho, l.u, l.p),
+        (r.rho, r.u, r.p),
+        (sol.rho_star_left(), sol.u_star(), sol.p_star()),
+        (sol.rho_star_right(), sol.u_star(), sol.p_star()),
+    ];
+    let (mut speed, mut e, mut p) = (0.0f64, 0.0f64, 0.0f64);
+    for (rho, u, pressure) in states.into_iter().filter(|s| s.0 > 0.0) {
+        let c = (gamma * pressure / rho).sqrt();
+        speed = speed.max(u.abs() + 2.0 * c / (gamma - 1.0));
+        e = e.max(pressure / ((gamma - 1.0) * rho));
+        p = p.max(pressure);
+    }
+    crate::integrator::PhysicalBounds::from_exact(speed, e, p)
+}
+
 impl crate::problems::Problem for RiemannScene {
     type Material = crate::material::GasMaterial;
 
@@ -333,6 +358,10 @@ impl crate::problems::Problem for RiemannScene {
         self.t_end
     }
 
+    fn bounds(&self) -> Option<crate::integrator::PhysicalBounds> {
+        self.exact().ok().map(|sol| exact_bounds(&sol, self.gamma))
+    }
+
     fn time_step(&self) -> crate::integrator::TimeStep {
         match self.cfl {
             Some(number) => crate::integrator::TimeStep::Cfl {
@@ -347,6 +376,33 @@ impl crate::problems::Problem for RiemannScene {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The shock tube's bounds by hand. Across the left rarefaction `u + 2c/(gamma - 1)` is
+    /// invariant, so the left state (`5 sqrt(1.4) = 5.9161`) and the left star state give the
+    /// same; the shock-heated right star state gives more: `u* + 5 sqrt(1.4 p*/rho*_R)` with
+    /// `p* = 0.429346`, `u* = 0.673103`, `rho*_R = 0.457328` (the exact solver, tested on its
+    /// own) `= 0.673103 + 5 * 1.146447 = 6.40534`. The largest `e` is the left's 2.5 (the right
+    /// star's is `0.429346 / (0.4 * 0.457328) = 2.347`), the largest `p` the left's 1; each
+    /// doubled.
+    #[test]
+    fn the_shock_tubes_bounds_match_the_hand_values() {
+        let scene = RiemannScene::paper(1);
+        let b = exact_bounds(&scene.exact().unwrap(), 1.4);
+        assert!((b.max_speed - 2.0 * 6.40534).abs() < 2e-5, "{b:?}");
+        assert!(b.max_speed > 2.0 * 5.0 * 1.4f64.sqrt());
+        assert!(
+            (b.max_e - 5.0).abs() < 1e-12 && (b.max_p - 2.0).abs() < 1e-12,
+            "{b:?}"
+        );
+        assert_eq!(b.max_energy_drift, 0.5);
+        // Toro 2 (u = -2, 2; rho = 1, p = 0.4): |u| + 2c/0.4 = 2 + 5 sqrt(0.56) = 5.7417
+        let toro2 = RiemannScene::toro(2, 100).unwrap();
+        let b = exact_bounds(&toro2.exact().unwrap(), 1.4);
+        assert!(
+            (b.max_speed - 2.0 * (2.0 + 5.0 * 0.56f64.sqrt())).abs() < 1e-9,
+            "{b:?}"
+        );
+    }
 
     #[test]
     fn paper_layout_matches_the_book() {

@@ -322,6 +322,26 @@ impl TntSlab {
         x - a >= reach(t_left) && b - x >= reach(t_right)
     }
 
+    /// The physical bounds of a run to [`TntSlab::t_end`] from the exact reference
+    /// (docs/conventions.md, "Physically impossible states"): the programmed burn has no von
+    /// Neumann spike, so the largest pressure and internal energy are the C-J state's; the
+    /// largest speed is `u_cj` while the fronts have not reached the ends (the unreacted ends
+    /// are at rest), and after that the escape speed of the C-J products into vacuum,
+    /// [`TntSlab::escape_speed`]. Each is doubled ([`crate::integrator::bounds::BOUND_FACTOR`]).
+    pub fn exact_bounds(
+        &self,
+        reference: &DetonationReference,
+    ) -> crate::integrator::PhysicalBounds {
+        let cj = reference.cj();
+        let (left, right) = self.arrival_at_ends();
+        let speed = if self.t_end <= left.min(right) {
+            cj.u
+        } else {
+            escape_speed(reference)
+        };
+        crate::integrator::PhysicalBounds::from_exact(speed, cj.e, cj.p)
+    }
+
     /// Where the detonation point falls in the particle grid, in cells from the nearest cell
     /// edge to its left, in `[0, 1)`: 0 for an even `N` on the paper's slab (the point lies
     /// between two particles), 0.5 for an odd one (a particle sits on it).
@@ -353,6 +373,18 @@ impl TntSlab {
         (x - self.detonation_point).abs() <= self.detonation_speed * t - FRONT_BAND_H0 * h
             && self.clear_of_ends_for(h, x, t)
     }
+}
+
+/// The escape speed of the C-J products released into vacuum at a free end, along the `C+`
+/// invariant: `u_cj + integral_0^rho_cj c/rho drho` on the isentrope through C-J. The
+/// integral is taken to `V = 1000 V0` (the reference's `u(rho)`), where both exponentials of
+/// eq. (27) are gone and the products are an ideal gas of `gamma = 1 + omega`, whose rest of
+/// the integral is `2 c / omega` in closed form.
+pub fn escape_speed(reference: &DetonationReference) -> f64 {
+    let cj = reference.cj();
+    let rho = reference.jwl().rho0 / 1000.0;
+    let integral = cj.u - reference.isentrope_velocity(rho);
+    cj.u + integral + 2.0 * reference.isentrope_sound_speed(rho) / reference.jwl().omega
 }
 
 /// [`TntSlab::behind_front`] in words, as summaries name the region.
@@ -421,6 +453,10 @@ impl crate::problems::Problem for TntSlab {
         with_h_update(method)
     }
 
+    fn bounds(&self) -> Option<crate::integrator::PhysicalBounds> {
+        self.reference().ok().map(|r| self.exact_bounds(&r))
+    }
+
     fn refuses(&self, method: &Method) -> Option<String> {
         crate::problems::problem::refuse_book_sound_speed(method, "the JWL slab").or_else(|| {
             (method.scheme == crate::methods::Scheme::Gsph).then(|| {
@@ -449,6 +485,30 @@ mod tests {
         assert!(s.front_far_from_ends(0.999 * t_last));
         assert!(!s.front_far_from_ends(1.001 * t_last));
         assert!(!s.front_far_from_ends(s.arrival_at_ends().0));
+    }
+
+    /// The slab's bounds: twice `u_cj`, `e_cj` and `p_cj` (20.995 GPa) before the fronts
+    /// reach the ends; past them twice the escape speed. For a gamma-law gas of `gamma = 3`
+    /// the escape speed is `u_cj + 2 c_cj / 2 = D`; the JWL products expand further
+    /// (`gamma` falls to `1 + omega = 1.3` at low density), so it lies above `D`.
+    #[test]
+    fn the_slabs_bounds_are_the_cj_state_and_the_escape_speed() {
+        let scene = TntSlab::default();
+        let r = scene.reference().unwrap();
+        let cj = r.cj();
+        let b = scene.exact_bounds(&r);
+        assert_eq!(
+            (b.max_speed, b.max_e, b.max_p),
+            (2.0 * cj.u, 2.0 * cj.e, 2.0 * cj.p)
+        );
+        assert!((cj.p - 20.995e9).abs() < 0.01e9);
+        let late = TntSlab {
+            t_end: 20e-6,
+            ..TntSlab::default()
+        };
+        let escape = escape_speed(&r);
+        assert_eq!(late.exact_bounds(&r).max_speed, 2.0 * escape);
+        assert!(escape > cj.d && escape < 3.0 * cj.d, "{escape}");
     }
 
     #[test]

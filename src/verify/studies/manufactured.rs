@@ -116,6 +116,7 @@ fn run_one(series: &Series, n: usize, p: &Params) -> Result<[f64; 3], String> {
         snapshots: vec![],
         search: SearchMethod::Sorted,
         record_budgets: false,
+        bounds: None,
     };
     let record = run_forced(&spec, &GasMaterial(scene.gas()), Some(&forcing));
     let Some(state) = record.final_state else {

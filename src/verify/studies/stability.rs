@@ -29,7 +29,9 @@ use crate::neighbors::SearchMethod;
 use crate::problems::Problem as _;
 use crate::problems::disorder::{MAX_FRACTION, OFFSET_RANGE, jitter};
 use crate::problems::riemann_tube::measure::{TV_EXCESS_RHO, measure, total_variation};
-use crate::problems::riemann_tube::{Layout, PAPER_H, PAPER_SPACING, RiemannScene, TORO_H_RATIO};
+use crate::problems::riemann_tube::{
+    Layout, PAPER_H, PAPER_SPACING, RiemannScene, TORO_H_RATIO, exact_bounds,
+};
 use crate::report::class_grid::{Cell, ClassGrid, ColumnGroup, Row, RowGroup, render_grid};
 use crate::report::{Report, round6, table};
 use crate::riemann::exact::RiemannSolution;
@@ -322,6 +324,7 @@ fn run_setting(p: &Problem, options: Method, s: &Setting, divisor: f64, tv_limit
             snapshots: vec![],
             search: SearchMethod::Sorted,
             record_budgets: false,
+            bounds: Some(exact_bounds(&p.sol, scene.gamma)),
         };
         let record = crate::integrator::run::run(&spec, &scene.material());
         let mut limit = tv_limit;
@@ -895,7 +898,9 @@ fn maps_section(r: &mut Report, s: &Study, all_points: &[Vec<Points>]) {
         "One map per scheme: a row per problem and viscosity setting, a column per swept value; \
          green ok, amber oscillatory (`~`), red broke down with the cause's letter (N non-finite, \
          D negative density, P negative pressure, T tangled particles (a particle passed two or more others), C vanishing CSPM \
-         denominator, ! panic caught by the harness); `k/n` = k of the n seeds broke down (the \
+         denominator, ! panic caught by the harness; a physically impossible state, beyond twice \
+         the exact solution's largest speed (V), internal energy (E) or pressure (X), or a total \
+         energy drift beyond 50 % (W)); `k/n` = k of the n seeds broke down (the \
          cell shows the worst seed). Outlined: the problem's base setting. Hover a cell for the \
          numbers.\n\n",
     );
@@ -956,6 +961,7 @@ fn family_grid(s: &Study, all_points: &[Vec<Points>], f: usize, family: &str) ->
             .collect(),
         legend: vec![
             "N non-finite · D negative density · P negative pressure · T tangled (a particle passed two or more others) · C vanishing CSPM denominator · ! panic".into(),
+            "physically impossible (beyond twice the exact solution's largest value): V speed · E internal energy · X pressure · W energy drift beyond 50 %".into(),
             format!("oscillatory: {TV_EXCESS_RHO} > {} (plus the disorder's own variation)", short(p.tv_limit)),
         ],
     }
@@ -1187,8 +1193,10 @@ fn intro(
     md.push_str(&format!(
         "**Classes.** *Broke down*: the run stopped with a classified failure (non-finite value, \
          negative density or pressure, tangled particles (a particle that has passed two or more \
-         others; a swap with a neighbour alone is counted, not fatal), vanishing CSPM denominator; \
-         or a panic, \
+         others; a swap with a neighbour alone is counted, not fatal), vanishing CSPM denominator, \
+         a physically impossible state (a speed, internal energy or pressure beyond twice the \
+         exact solution's largest, the free ends' escape speed included, or a total energy drift \
+         beyond 50 %: `src/integrator/bounds.rs`); or a panic, \
          caught by the harness) — cause and simulated time from the failure. *Oscillatory*: it \
          reached t_end, but the total-variation excess of rho in the measurement window, \
          {TV_EXCESS_RHO}, exceeds **{}**, plus, for a disordered start, the variation the \

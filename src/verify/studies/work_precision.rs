@@ -235,13 +235,15 @@ impl SceneCase {
     /// The run of `options` at the scene's step over `divisor`, without snapshots or energy
     /// budgets (they would add to the timed work).
     fn spec(&self, options: Method, divisor: f64) -> RunSpec {
-        let (initial, options, dt, t_end) = match self {
-            SceneCase::Riemann(s) => (s.particles(), options, s.dt, s.t_end),
+        use crate::problems::Problem as _;
+        let (initial, options, dt, t_end, bounds) = match self {
+            SceneCase::Riemann(s) => (s.particles(), options, s.dt, s.t_end, s.bounds()),
             SceneCase::Tnt(c) => (
                 TntSlab::particles(&c.0),
-                crate::problems::Problem::method(&c.0, options),
+                c.0.method(options),
                 c.0.dt,
                 c.0.t_end,
+                c.0.bounds(),
             ),
         };
         RunSpec {
@@ -252,6 +254,7 @@ impl SceneCase {
             snapshots: vec![],
             search: SearchMethod::Sorted,
             record_budgets: false,
+            bounds,
         }
     }
 
