@@ -63,9 +63,13 @@ fn a_norm_over_no_particle_is_unmeasured_not_zero() {
     }
 }
 
-/// The function scene's jump region is empty when 2h is below half the spacing.
+/// The function scene's jump region is the scene's (`2 h0` with `h0 = 1.5 dx`), so a run's own
+/// small `h` cannot empty it (issue 27): at `--h-ratio 0.2` (`2h = 0.4 dx`, below half the
+/// spacing, which once left the region empty and unmeasured) the particles within
+/// `2 h0 = 3 dx = 0.15` of `x = 0.5` are measured. By hand, `dx = 0.05`: the cell centres at
+/// 0.375, 0.425, 0.475, 0.525, 0.575, 0.625 lie within 0.15, so `f.jump` has six particles.
 #[test]
-fn an_empty_jump_region_is_unmeasured() {
+fn a_small_h_cannot_empty_the_scenes_jump_region() {
     let dir = tempfile::tempdir().unwrap();
     let o = gspm(
         dir.path(),
@@ -80,17 +84,15 @@ fn an_empty_jump_region_is_unmeasured() {
             "o",
         ],
     );
-    assert_eq!(code(&o), 1, "{}", stderr(&o));
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
     let s = summary(&dir.path().join("o"));
+    assert!(s["unmeasured"].is_null(), "{s}");
+    assert!(s["errors"]["f.jump"]["l1"].as_f64().unwrap().is_finite());
     assert!(
-        s["unmeasured"]["f.jump"]
+        s["details"]["jump_region"]
             .as_str()
             .unwrap()
-            .contains("within 2h of the jump")
-    );
-    assert!(
-        s["unmeasured"].get("f").is_none(),
-        "the overall region holds every particle"
+            .contains("within 2 h0 of the jump")
     );
 }
 

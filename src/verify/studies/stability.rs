@@ -41,6 +41,12 @@ use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
+/// The physical bounds' factor and energy-drift limit (in %) as the report writes them.
+fn bound_words() -> (String, String) {
+    use crate::integrator::bounds::{BOUND_FACTOR, MAX_ENERGY_DRIFT};
+    (short(BOUND_FACTOR), short(100.0 * MAX_ENERGY_DRIFT))
+}
+
 /// The study of kind `stability`.
 pub struct Stability;
 
@@ -894,16 +900,17 @@ fn variant_metrics(r: &mut Report, s: &Study, all_points: &[Vec<Points>]) {
 /// One stability map per family.
 fn maps_section(r: &mut Report, s: &Study, all_points: &[Vec<Points>]) {
     r.push("## Stability maps\n\n");
-    r.push(
+    let (factor, drift) = bound_words();
+    r.push(&format!(
         "One map per scheme: a row per problem and viscosity setting, a column per swept value; \
          green ok, amber oscillatory (`~`), red broke down with the cause's letter (N non-finite, \
          D negative density, P negative pressure, T tangled particles (a particle passed two or more others), C vanishing CSPM \
-         denominator, ! panic caught by the harness; a physically impossible state, beyond twice \
-         the exact solution's largest speed (V), internal energy (E) or pressure (X), or a total \
-         energy drift beyond 50 % (W)); `k/n` = k of the n seeds broke down (the \
-         cell shows the worst seed). Outlined: the problem's base setting. Hover a cell for the \
-         numbers.\n\n",
-    );
+         denominator, ! panic caught by the harness; a physically impossible state, beyond \
+         {factor} times the exact solution's largest speed (V), internal energy (E) or pressure \
+         (X), or a total energy drift beyond {drift} % (W)); `k/n` = k of the n seeds broke down \
+         (the cell shows the worst seed). Outlined: the problem's base setting. Hover a cell for \
+         the numbers.\n\n",
+    ));
     for (f, family) in s.p.families.iter().map(Method::to_string).enumerate() {
         let family = family.as_str();
         let grid = family_grid(s, all_points, f, family);
@@ -961,7 +968,10 @@ fn family_grid(s: &Study, all_points: &[Vec<Points>], f: usize, family: &str) ->
             .collect(),
         legend: vec![
             "N non-finite · D negative density · P negative pressure · T tangled (a particle passed two or more others) · C vanishing CSPM denominator · ! panic".into(),
-            "physically impossible (beyond twice the exact solution's largest value): V speed · E internal energy · X pressure · W energy drift beyond 50 %".into(),
+            {
+                let (factor, drift) = bound_words();
+                format!("physically impossible (beyond {factor} times the exact solution's largest value): V speed · E internal energy · X pressure · W energy drift beyond {drift} %")
+            },
             format!("oscillatory: {TV_EXCESS_RHO} > {} (plus the disorder's own variation)", short(p.tv_limit)),
         ],
     }
@@ -1190,13 +1200,14 @@ fn intro(
         super::prose::fraction(OFFSET_RANGE.1),
         MAX_FRACTION,
     ));
+    let (factor, drift) = bound_words();
     md.push_str(&format!(
         "**Classes.** *Broke down*: the run stopped with a classified failure (non-finite value, \
          negative density or pressure, tangled particles (a particle that has passed two or more \
          others; a swap with a neighbour alone is counted, not fatal), vanishing CSPM denominator, \
-         a physically impossible state (a speed, internal energy or pressure beyond twice the \
-         exact solution's largest, the free ends' escape speed included, or a total energy drift \
-         beyond 50 %: `src/integrator/bounds.rs`); or a panic, \
+         a physically impossible state (a speed, internal energy or pressure beyond {factor} times \
+         the exact solution's largest, the free ends' escape speed included, or a total energy \
+         drift beyond {drift} %: `src/integrator/bounds.rs`); or a panic, \
          caught by the harness) — cause and simulated time from the failure. *Oscillatory*: it \
          reached t_end, but the total-variation excess of rho in the measurement window, \
          {TV_EXCESS_RHO}, exceeds **{}**, plus, for a disordered start, the variation the \
