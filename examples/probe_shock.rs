@@ -33,13 +33,21 @@ fn main() {
             time_step: TimeStep::Fixed(scene.dt),
             t_end: scene.t_end,
             snapshots: vec![],
+            bounds: None,
             search: SearchMethod::Sorted,
             record_budgets: true,
         };
         let rec = run(&spec, &mat);
         match &rec.final_state {
             Some(st) => {
-                let m = measure(st, &sol, &gas, scene.x0, scene.t_end, window);
+                let m = measure(
+                    st,
+                    &sol,
+                    &gas,
+                    scene.x0,
+                    scene.t_end,
+                    (window, scene.nominal_h()),
+                );
                 let e0 = rec.budgets[0].total_energy();
                 let e1 = rec.budgets.last().unwrap().total_energy();
                 println!(

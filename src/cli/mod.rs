@@ -107,6 +107,19 @@ fn l1_line(
         .join(" ")
 }
 
+/// Print a summary's coverage notes and the errors it could not measure (one line each, to
+/// stderr); true when a field went unmeasured (the command then exits 1, as `run` and
+/// `assess` both do).
+fn report_measurement_gaps(s: &gspm::run::summary::RunSummary) -> bool {
+    for note in gspm::measure::coverage::notes(&s.details) {
+        eprintln!("note: {note}");
+    }
+    for (key, why) in &s.unmeasured {
+        eprintln!("error: the error of {key} could not be measured: {why}");
+    }
+    !s.unmeasured.is_empty()
+}
+
 /// [`commit`] of `(name, text)` files, taken by value so that the texts are not copied (a
 /// run's snapshots are most of its memory).
 fn commit_text(owned: &OwnedDir, files: Vec<(String, String)>) -> Result<()> {
