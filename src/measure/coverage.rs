@@ -50,7 +50,7 @@ impl RegionCoverage {
     pub fn note(&self) -> Option<String> {
         self.narrower.then(|| {
             format!(
-                "the state's own h (up to {}; the scene's h0 is {}) would leave {} of the {} \
+                "the state's own h (up to {:.4e}; the scene's h0 is {:.4e}) would leave {} of the {} \
                  particles of the region clear of its kernel; all {} are scored (the region is \
                  the scene's)",
                 self.state_h,
