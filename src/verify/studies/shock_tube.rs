@@ -78,8 +78,8 @@ impl super::Study for ShockTube {
         }
     }
 
-    fn run(p: &Params, _name: &str) -> Result<StudyResult, StudyError> {
-        run(p)
+    fn run(p: &Params, name: &str) -> Result<StudyResult, StudyError> {
+        run(p, name)
     }
 }
 
@@ -203,8 +203,8 @@ fn uneven_band(state: &Particles, scene: &RiemannScene) -> Band {
     }
 }
 
-/// Run the study.
-pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
+/// Run the study named `name` (the stem of its profile charts' files).
+pub fn run(p: &Params, name: &str) -> Result<StudyResult, StudyError> {
     let scene = RiemannScene::paper(1);
     let sol = scene.exact().map_err(|source| StudyError::Riemann {
         case: scene.name.into(),
@@ -239,7 +239,7 @@ pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
     );
     comparison_section(&mut r, &cases, &scene);
     against_sph(&mut r, &cases);
-    profile_charts(&mut r, &cases, &scene, &sol);
+    profile_charts(&mut r, name, &cases, &scene, &sol);
     if !p.h_variants.is_empty() {
         h_sensitivity_section(&mut r, p, &scene)?;
     }
@@ -642,7 +642,13 @@ impl StepSweep {
 }
 
 /// Figures 7-10: every variant's profiles in the window against the exact solution.
-fn profile_charts(r: &mut Report, cases: &[Case], scene: &RiemannScene, sol: &RiemannSolution) {
+fn profile_charts(
+    r: &mut Report,
+    study: &str,
+    cases: &[Case],
+    scene: &RiemannScene,
+    sol: &RiemannSolution,
+) {
     let gas = scene.gas();
     let window = scene.window(scene.t_end);
     let dense: Vec<f64> = (0..=1200)
@@ -705,7 +711,8 @@ fn profile_charts(r: &mut Report, cases: &[Case], scene: &RiemannScene, sol: &Ri
             panels,
             columns: 3,
         };
-        r.panels(&figure, &format!("shock-tube-{q}.svg"));
+        // named by the study, so that two shock-tube studies of one catalog do not write one file
+        r.panels(&figure, &format!("{study}-{q}.svg"));
     }
 }
 
