@@ -111,6 +111,25 @@ mod tests {
         assert!(exists(&link), "a dangling link still exists");
     }
 
+    /// A path that cannot be looked up (its parent is a file) is an error, not an absent file.
+    #[test]
+    fn a_path_that_cannot_be_looked_up_is_an_error() {
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("a.csv");
+        fs::write(&file, b"x").unwrap();
+        assert!(entry_of_file(&file.join("b.csv"), &[1]).is_err());
+    }
+
+    /// A file whose metadata understates its size (here a `/proc` file, which says 0) is read
+    /// one byte past its recorded size, so it never passes for the recorded file.
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn a_file_longer_than_its_metadata_is_not_the_recorded_one() {
+        let status = Path::new("/proc/self/status");
+        assert_eq!(fs::symlink_metadata(status).unwrap().len(), 0);
+        assert_eq!(entry_of_file(status, &[0]).unwrap(), None);
+    }
+
     #[test]
     fn malformed_digests_are_named() {
         let mut e = Entry::of(b"");
