@@ -245,10 +245,10 @@ pub fn run(p: &Params, name: &str) -> Result<StudyResult, StudyError> {
     }
     eta_sensitivity_section(&mut r, p, &scene)?;
     if !p.refinement_variants.is_empty() {
-        refinement_section(&mut r, &Refinement::standard(p))?;
+        refinement_section(&mut r, &Refinement::standard(p, name))?;
     }
     if !p.long_refinement_variants.is_empty() {
-        refinement_section(&mut r, &Refinement::long(p))?;
+        refinement_section(&mut r, &Refinement::long(p, name))?;
     }
     let steps = step_section(&mut r, p, &scene, &sol);
     let findings = findings(&r.metrics, steps.as_ref());
@@ -801,28 +801,28 @@ struct Refinement<'a> {
     factors: &'a [usize],
     /// Prefix of the metric names (`""` or `"long."`).
     prefix: &'static str,
-    /// The chart's file name.
-    chart: &'static str,
+    /// The chart's file name (the study's name, then the series').
+    chart: String,
 }
 
 impl<'a> Refinement<'a> {
-    fn standard(p: &'a Params) -> Self {
+    fn standard(p: &'a Params, study: &str) -> Self {
         Self {
             params: p,
             variants: &p.refinement_variants,
             factors: &p.refinement,
             prefix: "",
-            chart: "shock-tube-refinement.svg",
+            chart: format!("{study}-refinement.svg"),
         }
     }
 
-    fn long(p: &'a Params) -> Self {
+    fn long(p: &'a Params, study: &str) -> Self {
         Self {
             params: p,
             variants: &p.long_refinement_variants,
             factors: &p.long_refinement,
             prefix: "long.",
-            chart: "shock-tube-long-refinement.svg",
+            chart: format!("{study}-long-refinement.svg"),
         }
     }
 }
@@ -960,7 +960,7 @@ fn refinement_section(r: &mut Report, p: &Refinement) -> Result<(), StudyError> 
     };
     r.chart_with(
         &chart,
-        p.chart,
+        &p.chart,
         &format!("\n![Shock tube: L1(rho) against N]({})\n\n", p.chart),
     );
     r.push(
