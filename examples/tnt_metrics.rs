@@ -7,11 +7,7 @@ fn main() {
     let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("verification/tnt-slab.toml");
     let study = catalog::load_file(&file).expect("the study file loads");
     let study = verify::CatalogStudy::load(study).expect("the study's parameters are valid");
-    let result = study
-        .params
-        .get(quick)
-        .run(&study.file.study.name)
-        .expect("the study runs");
+    let result = study.run_alone(quick).expect("the study runs");
     for (key, value) in &result.metrics {
         println!("{key} = {value:.6e}");
     }

@@ -36,6 +36,7 @@ pub mod neighbors;
 pub mod parallel;
 pub mod particles;
 pub mod performance;
+pub mod pipeline;
 pub mod problems;
 pub mod report;
 pub mod riemann;

@@ -3,7 +3,10 @@
 
 Timing cells are those in table columns whose header names wall time, seconds, repeats or a
 per-pair rate, the rows of the 'by wall time' table, and the 'Whole run' line; the wall-time
-SVG chart is skipped. Everything else must match exactly. Exit 1 on any other difference."""
+SVG charts (`*-wall.svg`) are skipped. Provenance aside too: `Provenance:` lines, the `gspm`
+block of a JSON file, the ` --out DIR` flag of the command a report names, and the folders'
+own dot files (manifests). Everything else must match exactly. Exit 1 on any other
+difference."""
 import os, re, sys
 
 a, b = sys.argv[1], sys.argv[2]
@@ -18,8 +21,20 @@ def cells(line):
     line = line.replace("|v|", "ABSV")
     return [c.strip() for c in line.strip().strip("|").split("|")]
 
+OUT_FLAG = re.compile(r" --out [^` ]+")
+
+def without_provenance(lines):
+    return [OUT_FLAG.sub("", l) for l in lines if not l.startswith("Provenance: gspm")]
+
+def json_without_provenance(data):
+    value = json.loads(data)
+    if isinstance(value, dict):
+        value.pop("gspm", None)
+    return value
+
 def compare(name, la, lb):
     global bad
+    la, lb = without_provenance(la), without_provenance(lb)
     if len(la) != len(lb):
         print(f"{name}: {len(la)} vs {len(lb)} lines"); bad += 1
     header = None; wall_table = False
@@ -44,7 +59,8 @@ def compare(name, la, lb):
 
 names = sorted(set(os.listdir(a)) | set(os.listdir(b)))
 for n in names:
-    if n in SKIP: continue
+    if n in SKIP or n.endswith("-wall.svg") or n.startswith("."): continue
+    if os.path.isdir(os.path.join(a, n)) or os.path.isdir(os.path.join(b, n)): continue
     pa, pb = os.path.join(a, n), os.path.join(b, n)
     if not (os.path.exists(pa) and os.path.exists(pb)):
         print(f"only in one: {n}"); bad += 1; continue
@@ -57,6 +73,8 @@ for n in names:
     if da == db: continue
     if n.endswith(".md"):
         compare(n, da.decode().split("\n"), db.decode().split("\n"))
+    elif n.endswith(".json") and json_without_provenance(da) == json_without_provenance(db):
+        continue
     else:
         print(f"{n}: differs"); bad += 1
 print("identical (timings aside)" if bad == 0 else f"{bad} difference(s)")

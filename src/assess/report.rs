@@ -19,7 +19,10 @@ pub fn report(
     state: &Assessed,
     m: &Measured,
 ) -> Vec<(String, String)> {
-    let mut r = Report::starting_with(format!("# {title}\n\n"));
+    let mut r = Report::starting_with(format!(
+        "# {title}\n\n{}",
+        crate::run::provenance::BUILD.markdown_line()
+    ));
     source_section(&mut r, source);
     errors_section(&mut r, m);
     metrics_section(&mut r, m);

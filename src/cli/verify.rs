@@ -22,6 +22,18 @@ pub(super) struct VerifyArgs {
     /// Catalog folder (default: ./verification, else the crate's own).
     #[arg(long)]
     catalog: Option<PathBuf>,
+    /// Print the plan (every run the studies declare, equal runs merged, with the studies
+    /// that ask for each and an estimated cost) and exit, running and writing nothing.
+    #[arg(long)]
+    plan: bool,
+    /// With --plan: print it as JSON.
+    #[arg(long, requires = "plan")]
+    json: bool,
+    /// Evaluate only these studies (catalog names, comma-separated), running only their runs;
+    /// each report is the one a full run writes. Needs --out unless with --plan, so that a
+    /// subset never replaces the full set in reports/.
+    #[arg(long, value_delimiter = ',')]
+    study: Vec<String>,
 }
 
 pub(super) fn verify(args: VerifyArgs) -> Result<i32> {
@@ -30,14 +42,28 @@ pub(super) fn verify(args: VerifyArgs) -> Result<i32> {
     if let Some(dir) = &args.catalog {
         flags.push_str(&format!(" --catalog {}", dir.display()));
     }
+    if !args.study.is_empty() {
+        flags.push_str(&format!(" --study {}", args.study.join(",")));
+    }
+    let dir = args.catalog.clone().unwrap_or_else(catalog::default_dir);
+    // check the catalog and the folder before creating the output folder
+    let catalog = verify::load_catalog(&dir)
+        .and_then(|c| c.select(&args.study))
+        .map_err(|e| anyhow::Error::new(BadInput(format!("{e}"))))?;
+    if args.plan {
+        return print_plan(&catalog, args.quick, args.json);
+    }
+    if !args.study.is_empty() && args.out.is_none() {
+        return Err(bad(format!(
+            "--study needs --out DIR: without it the reports of {} would replace the whole \
+             catalog's in {DEFAULT_OUT}/",
+            args.study.join(",")
+        )));
+    }
     let out = &output_folder(args.out, args.catalog.as_deref())?;
     if out != Path::new(DEFAULT_OUT) {
         flags.push_str(&format!(" --out {}", out.display()));
     }
-    let dir = args.catalog.unwrap_or_else(catalog::default_dir);
-    // check the catalog and the folder before creating the output folder
-    let catalog =
-        verify::load_catalog(&dir).map_err(|e| anyhow::Error::new(BadInput(format!("{e}"))))?;
     refuse_foreign_folder(out)?;
     check_owned(&OwnedDir::new(out, Command::Verify), &[])?;
     let existed = out.exists();
@@ -60,6 +86,23 @@ pub(super) fn verify(args: VerifyArgs) -> Result<i32> {
     })?;
     eprintln!("{}", verdict(&outcome));
     Ok(if outcome.all_passed { 0 } else { EXIT_FAILED })
+}
+
+/// `--plan`: the plan on stdout, as text or JSON; nothing runs and nothing is written.
+fn print_plan(catalog: &verify::Catalog, quick: bool, json: bool) -> Result<i32> {
+    let (plan, _) =
+        verify::plan(catalog, quick).map_err(|e| anyhow::Error::new(BadInput(format!("{e}"))))?;
+    let text = if json {
+        serde_json::to_string_pretty(&plan.to_json())? + "\n"
+    } else {
+        plan.to_text()
+    };
+    use std::io::Write as _;
+    match std::io::stdout().lock().write_all(text.as_bytes()) {
+        // a reader that stopped early (`| head`) is not an error of the plan
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e.into()),
+        _ => Ok(0),
+    }
 }
 
 /// `--out`, or the default `reports` for the default catalog only: another catalog's reports

@@ -101,7 +101,8 @@ pub struct RunRecord {
     /// The local swaps of particles the run went on through (the tangled-particle policy,
     /// [`crate::integrator::crossings`]).
     pub crossings: Crossings,
-    /// When the run failed: the last healthy (raw leapfrog) state and its time.
+    /// When the run failed: the last healthy (raw leapfrog) state and its time; for a run
+    /// that finished, its raw state at the end, if its runner keeps it ([`run_keeping_raw`]).
     pub last_good: Option<(f64, Particles)>,
 }
 
@@ -134,6 +135,25 @@ pub fn run_forced(
     spec: &RunSpec,
     material: &dyn Material,
     forcing: Option<&dyn Forcing>,
+) -> RunRecord {
+    run_inner(spec, material, forcing, false)
+}
+
+/// [`run_forced`], keeping [`RunRecord::last_good`] for a run that finished too: its raw
+/// leapfrog state at the end, whose fields are at the leapfrog's own time levels.
+pub fn run_keeping_raw(
+    spec: &RunSpec,
+    material: &dyn Material,
+    forcing: Option<&dyn Forcing>,
+) -> RunRecord {
+    run_inner(spec, material, forcing, true)
+}
+
+fn run_inner(
+    spec: &RunSpec,
+    material: &dyn Material,
+    forcing: Option<&dyn Forcing>,
+    keep_raw: bool,
 ) -> RunRecord {
     let start = Instant::now();
     let mut sim = Simulation::new(
@@ -175,7 +195,7 @@ pub fn run_forced(
             Err(f) => failure = Some(f),
         }
     }
-    let last_good = failure.is_some().then(|| {
+    let last_good = (keep_raw || failure.is_some()).then(|| {
         let (t, state) = sim.last_good();
         (t, state.clone())
     });

@@ -354,6 +354,7 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
     r.push(&notes());
     r.push(&limits_text(&rates, threads, k_big));
     r.push(&limits_notes(&tube, &rates));
+    summary.insert("gspm".into(), crate::run::provenance::BUILD.to_value());
     Ok(PerformanceReport {
         markdown: r.markdown,
         charts: r.charts,
@@ -371,13 +372,14 @@ fn header(quick: bool, threads: usize) -> String {
         "# Performance\n\nWritten by `{command}` (gspm {}), measured with the harness's own \
          timing (`Instant`, medians of repeats) on this machine: {threads} thread(s) in the \
          pool, AVX2 path {}. The machine is shared, so wall times are noisy; instruction counts \
-         (callgrind) are the stable comparison (see the notes at the end).\n\n",
+         (callgrind) are the stable comparison (see the notes at the end).\n\n{}",
         env!("CARGO_PKG_VERSION"),
         if wide_simd_enabled() {
             "on"
         } else {
             "off (portable)"
-        }
+        },
+        crate::run::provenance::BUILD.markdown_line()
     )
 }
 

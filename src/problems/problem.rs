@@ -70,7 +70,12 @@ pub trait Problem: Sync {
     /// ([`Self::time_step`]), taking `snapshots` (ascending, in `(0, t_end]`) and recording
     /// the budget every step.
     fn run(&self, method: Method, snapshots: &[f64], search: SearchMethod) -> RunRecord {
-        let spec = RunSpec {
+        run(&self.run_spec(method, snapshots, search), &self.material())
+    }
+
+    /// The spec [`Self::run`] runs.
+    fn run_spec(&self, method: Method, snapshots: &[f64], search: SearchMethod) -> RunSpec {
+        RunSpec {
             time_step: self.time_step(),
             bounds: self.bounds(),
             ..RunSpec::fixed_step(
@@ -81,8 +86,7 @@ pub trait Problem: Sync {
                 snapshots,
                 search,
             )
-        };
-        run(&spec, &self.material())
+        }
     }
 }
 

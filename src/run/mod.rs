@@ -10,6 +10,7 @@ pub mod file_name;
 pub mod number;
 pub mod output;
 pub mod owned_dir;
+pub mod provenance;
 pub mod request;
 pub mod summary;
 

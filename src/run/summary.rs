@@ -66,7 +66,8 @@ pub struct RunSummary {
 }
 
 impl RunSummary {
-    /// Pretty JSON with `final_` written as `final`.
+    /// Pretty JSON with `final_` written as `final`, and the build's provenance under `gspm`
+    /// ([`crate::run::provenance`]).
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(&self.to_value()).expect("summary serialises") + "\n"
     }
@@ -74,6 +75,7 @@ impl RunSummary {
     /// The JSON value of [`Self::to_json`] (for a caller that adds blocks to it).
     pub fn to_value(&self) -> serde_json::Value {
         let mut value = serde_json::to_value(self).expect("summary serialises");
+        value["gspm"] = crate::run::provenance::BUILD.to_value();
         if let Some(energy) = value.get_mut("energy").and_then(|e| e.as_object_mut())
             && let Some(v) = energy.remove("final_")
         {

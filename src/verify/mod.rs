@@ -10,6 +10,7 @@ mod write;
 
 pub use write::{run, run_with_flags};
 
+use crate::pipeline::{Plan, PlannedRun, Runs, StudyRuns};
 use catalog::{CatalogError, Check, StudyFile, Verdict};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -53,7 +54,7 @@ pub struct VerifyOutcome {
     pub all_passed: bool,
     /// Quick mode.
     pub quick: bool,
-    /// Wall time of each study.
+    /// Seconds of each study: its evaluation plus the wall time of the runs it declared.
     pub study_seconds: Vec<(String, f64)>,
     /// Metrics of every study (for golden snapshots and tests).
     #[serde(skip)]
@@ -66,6 +67,9 @@ pub enum VerifyError {
     /// The catalog could not be read or is malformed.
     #[error(transparent)]
     Catalog(#[from] CatalogError),
+    /// A `--study` selection names no study of the catalog.
+    #[error("{0}")]
+    Selection(String),
     /// A study could not run with its parameters.
     #[error("{file}: {message}")]
     Study {
@@ -140,7 +144,46 @@ pub fn load_catalog(dir: &Path) -> Result<Catalog, VerifyError> {
     Ok(Catalog { studies })
 }
 
+impl Catalog {
+    /// Only the studies named in `names` (all of them when `names` is empty), in catalog
+    /// order; a name the catalog does not hold is an error naming it and the known names.
+    pub fn select(self, names: &[String]) -> Result<Self, VerifyError> {
+        if names.is_empty() {
+            return Ok(self);
+        }
+        let known: Vec<&str> = self
+            .studies
+            .iter()
+            .map(|s| s.file.study.name.as_str())
+            .collect();
+        if let Some(unknown) = names.iter().find(|n| !known.contains(&n.as_str())) {
+            return Err(VerifyError::Selection(format!(
+                "--study {unknown}: no study of that name in the catalog (known: {})",
+                known.join(", ")
+            )));
+        }
+        let studies = self
+            .studies
+            .into_iter()
+            .filter(|s| names.contains(&s.file.study.name))
+            .collect();
+        Ok(Self { studies })
+    }
+}
+
 impl CatalogStudy {
+    /// Plan, run and evaluate this study on its own (as a full run evaluates it).
+    pub fn run_alone(&self, quick: bool) -> Result<StudyResult, StudyError> {
+        let params = self.params.get(quick);
+        let declared = params.plan(&self.file.study.name)?;
+        let mut plan = Plan::new();
+        plan.add(&self.file.study.name, &declared);
+        let runs = Runs::execute(&plan);
+        let view = runs.for_study(&declared);
+        let result = params.run(&self.file.study.name, &view)?;
+        every_run_read(&view, result)
+    }
+
     /// Type and validate the parameters of a study file (its kind, keys with lines, values).
     pub fn load(file: StudyFile) -> Result<Self, VerifyError> {
         let params = studies::lookup(&file.study.kind)
@@ -181,16 +224,53 @@ pub fn evaluate_catalog(catalog_dir: &Path, quick: bool) -> Result<VerifyOutcome
     evaluate(&load_catalog(catalog_dir)?, quick)
 }
 
-/// Run a loaded catalog and return the outcome, without writing anything.
+/// The plan of a loaded catalog: every run its studies declare, equal runs merged, with the
+/// runs each study declared (in catalog order).
+pub fn plan(catalog: &Catalog, quick: bool) -> Result<(Plan, Vec<Vec<PlannedRun>>), VerifyError> {
+    let declared: Vec<Vec<PlannedRun>> = catalog
+        .studies
+        .iter()
+        .map(|s| {
+            s.params
+                .get(quick)
+                .plan(&s.file.study.name)
+                .map_err(|e| VerifyError::Study {
+                    file: s.file.file.display().to_string(),
+                    message: e.to_string(),
+                })
+        })
+        .collect::<Result<_, _>>()?;
+    let mut plan = Plan::new();
+    for (s, runs) in catalog.studies.iter().zip(&declared) {
+        plan.add(&s.file.study.name, runs);
+    }
+    Ok((plan, declared))
+}
+
+/// Run a loaded catalog and return the outcome, without writing anything: its plan's unique
+/// runs once, then every study from its runs' records.
 pub fn evaluate(catalog: &Catalog, quick: bool) -> Result<VerifyOutcome, VerifyError> {
+    let (plan, declared) = plan(catalog, quick)?;
+    eprintln!(
+        "verify: {} runs declared, {} unique",
+        plan.declared(),
+        plan.entries().len()
+    );
+    let runs = Runs::execute(&plan);
     let ran: Vec<(Result<StudyResult, StudyError>, f64)> = catalog
         .studies
         .par_iter()
-        .map(|s| {
+        .zip(&declared)
+        .map(|(s, declared)| {
             let start = Instant::now();
-            eprintln!("verify: running {}", s.file.study.name);
-            let r = s.params.get(quick).run(&s.file.study.name);
-            (r, start.elapsed().as_secs_f64())
+            eprintln!("verify: evaluating {}", s.file.study.name);
+            let view = runs.for_study(declared);
+            let r = s
+                .params
+                .get(quick)
+                .run(&s.file.study.name, &view)
+                .and_then(|result| every_run_read(&view, result));
+            (r, start.elapsed().as_secs_f64() + view.run_seconds())
         })
         .collect();
     let mut outcome = VerifyOutcome {
@@ -218,6 +298,16 @@ pub fn evaluate(catalog: &Catalog, quick: bool) -> Result<VerifyOutcome, VerifyE
     }
     outcome.all_passed = outcome.gates.iter().all(|g| g.passed);
     Ok(outcome)
+}
+
+/// A study that declared a run it never read would make every plan run more than it needs.
+fn every_run_read(view: &StudyRuns, result: StudyResult) -> Result<StudyResult, StudyError> {
+    match view.unread() {
+        0 => Ok(result),
+        n => Err(StudyError::parameter(format!(
+            "the study declared {n} runs it never read (its plan and its evaluation disagree)"
+        ))),
+    }
 }
 
 /// A catalog that cannot be used: bad input.

@@ -6,6 +6,7 @@ use super::studies::StudyResult;
 use super::{BadCatalog, Catalog, CheckResult, EXIT_GATE_FAILED, Verdict, VerifyOutcome, evaluate};
 use crate::report::table;
 use crate::run::owned_dir::{Command, OwnedDir};
+use crate::run::provenance::BUILD;
 use std::path::Path;
 use std::time::Instant;
 
@@ -54,6 +55,7 @@ fn study_report(
         p.command,
         p.version
     ));
+    md.push_str(&BUILD.markdown_line());
     md.push_str(&result.markdown);
     md.push_str(&format!(
         "\n## Gates\n\nA gate failing makes `gspm verify` exit {EXIT_GATE_FAILED}.\n\n"
@@ -110,6 +112,7 @@ fn summary_json(outcome: &VerifyOutcome, quick: bool) -> serde_json::Value {
         "claims": rows(&outcome.claims),
         "all_passed": outcome.all_passed,
         "quick": quick,
+        "gspm": BUILD.to_value(),
     })
 }
 
@@ -149,6 +152,7 @@ pub fn run_with_flags(
         p.version,
         if quick { ", quick catalog" } else { "" }
     );
+    index.push_str(&BUILD.markdown_line());
     index.push_str(
         "| study | report | gates passed | claims holding | claims not established | seconds |\n|---|---|---|---|---|---|\n",
     );

@@ -22,7 +22,7 @@ impl super::Study for DiscontinuousFunction {
         super::need_two("refinement", p.refinement.len())
     }
 
-    fn run(p: &Params, name: &str) -> Result<StudyResult, StudyError> {
+    fn run(p: &Params, name: &str, _runs: &super::StudyRuns) -> Result<StudyResult, StudyError> {
         Ok(run(p, name))
     }
 }

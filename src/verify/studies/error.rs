@@ -22,6 +22,9 @@ pub enum StudyError {
     /// The exact detonation reference cannot be built for the study's scene.
     #[error(transparent)]
     Detonation(#[from] DetonationError),
+    /// A run the study read is not one it declared, or it panicked.
+    #[error(transparent)]
+    Run(#[from] crate::pipeline::UndeclaredRun),
     /// A run that must repeat bit for bit did not.
     #[error("{0}")]
     NotRepeatable(&'static str),

@@ -28,7 +28,7 @@ impl super::Study for ExactRiemann {
     const KIND: &'static str = "exact-riemann";
     type Params = Params;
 
-    fn run(p: &Params, name: &str) -> Result<StudyResult, StudyError> {
+    fn run(p: &Params, name: &str, _runs: &super::StudyRuns) -> Result<StudyResult, StudyError> {
         let _ = name;
         run(p)
     }

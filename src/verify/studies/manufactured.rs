@@ -2,7 +2,7 @@
 //! scheme under refinement, beside what theory predicts; for SPH, the dependence on how h
 //! scales with dx.
 
-use super::{StudyError, StudyResult};
+use super::{StudyError, StudyResult, StudyRuns};
 use crate::integrator::TimeStep;
 use crate::integrator::run::{RunSpec, run_forced};
 use crate::material::GasMaterial;
@@ -10,10 +10,10 @@ use crate::measure::norms::error_norms;
 use crate::measure::order::observed_order;
 use crate::methods::Method;
 use crate::neighbors::SearchMethod;
+use crate::pipeline::{PlannedRun, RunOf};
 use crate::problems::manufactured::reference::Manufactured as Solution;
 use crate::problems::manufactured::{DOMAIN, ManufacturedScene};
 use crate::report::{Report, joined, round6, sci};
-use rayon::prelude::*;
 use serde::Deserialize;
 
 /// One refinement series: a variant and how h follows dx.
@@ -88,17 +88,22 @@ impl super::Study for Manufactured {
         super::need_two("resolutions", p.resolutions.len())
     }
 
-    fn run(p: &Params, _name: &str) -> Result<StudyResult, StudyError> {
-        run(p)
+    fn plan(p: &Params, _name: &str) -> Result<Vec<PlannedRun>, StudyError> {
+        Ok(jobs(p)
+            .into_iter()
+            .map(|(s, n)| planned(&p.series[s], n, p))
+            .collect())
+    }
+
+    fn run(p: &Params, _name: &str, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
+        run(p, runs)
     }
 }
 
 const QUANTITIES: [&str; 3] = ["rho", "v", "e"];
 
-/// Errors `[rho, v, e]` of one run, or the failure cause.
-/// Errors `[rho, v, e]` of one run, or why it broke down (a result the report shows).
-fn run_one(series: &Series, n: usize, p: &Params) -> Result<[f64; 3], String> {
-    let options = series.variant;
+/// The scene of `series` at `n` interior particles.
+fn scene_of(series: &Series, n: usize, p: &Params) -> ManufacturedScene {
     let dx = 1.0 / n as f64;
     let dx0 = 1.0 / p.resolutions.iter().copied().min().unwrap_or(n) as f64;
     let h = if series.h_rule == HRule::Sqrt {
@@ -106,11 +111,16 @@ fn run_one(series: &Series, n: usize, p: &Params) -> Result<[f64; 3], String> {
     } else {
         p.h_ratio * dx
     };
-    let scene = ManufacturedScene::new(n, h, p.cfl, p.t_end);
-    let (initial, forcing) = scene.setup();
+    ManufacturedScene::new(n, h, p.cfl, p.t_end)
+}
+
+/// The forced run of `series` at `n` interior particles.
+fn planned(series: &Series, n: usize, p: &Params) -> PlannedRun {
+    let scene = scene_of(series, n, p);
+    let (initial, _) = scene.setup();
     let spec = RunSpec {
         initial,
-        options,
+        options: series.variant,
         time_step: TimeStep::Fixed(scene.dt),
         t_end: p.t_end,
         snapshots: vec![],
@@ -118,12 +128,42 @@ fn run_one(series: &Series, n: usize, p: &Params) -> Result<[f64; 3], String> {
         record_budgets: false,
         bounds: None,
     };
-    let record = run_forced(&spec, &GasMaterial(scene.gas()), Some(&forcing));
-    let Some(state) = record.final_state else {
-        return Err(record
+    let of = RunOf {
+        runner: "forced",
+        problem: "manufactured",
+        settings: format!("{scene:?}"),
+    };
+    PlannedRun::integrator(
+        of,
+        spec,
+        move || (GasMaterial(scene.gas()), Some(scene.setup().1)),
+        |spec, material, forcing| run_forced(spec, material, forcing),
+    )
+}
+
+/// Every run: each series at each resolution, in that order.
+fn jobs(p: &Params) -> Vec<(usize, usize)> {
+    (0..p.series.len())
+        .flat_map(|s| p.resolutions.iter().map(move |&n| (s, n)))
+        .collect()
+}
+
+/// Errors `[rho, v, e]` of one run, or why it broke down (a result the report shows).
+fn run_one(
+    series: &Series,
+    n: usize,
+    p: &Params,
+    runs: &StudyRuns,
+) -> Result<Result<[f64; 3], String>, StudyError> {
+    let scene = scene_of(series, n, p);
+    let (_, forcing) = scene.setup();
+    let record = runs.record(&planned(series, n, p))?;
+    let Some(state) = &record.final_state else {
+        return Ok(Err(record
             .failure
+            .as_ref()
             .map(|f| format!("{} at t = {:.3}", f.cause.name(), f.time))
-            .unwrap_or_default());
+            .unwrap_or_default()));
     };
     let interior = |i: usize| !forcing.ghost[i];
     let exact: Vec<_> = forcing
@@ -143,11 +183,11 @@ fn run_one(series: &Series, n: usize, p: &Params) -> Result<[f64; 3], String> {
             .map(|n| n.l1)
             .unwrap_or(f64::NAN);
     }
-    Ok(out)
+    Ok(Ok(out))
 }
 
-/// Run the study.
-pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
+/// Evaluate the study from its runs.
+pub fn run(p: &Params, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
     let m = Solution::default();
     let mut r = Report::starting_with(format!(
         "The smooth manufactured flow of `src/problems/manufactured/reference.rs` ({} % strain, {} % energy variation, \
@@ -169,13 +209,11 @@ pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
         p.h_ratio,
         p.h_ratio
     ));
-    let jobs: Vec<(usize, usize)> = (0..p.series.len())
-        .flat_map(|s| p.resolutions.iter().map(move |&n| (s, n)))
-        .collect();
+    let jobs = jobs(p);
     let results: Vec<Result<[f64; 3], String>> = jobs
-        .par_iter()
-        .map(|&(s, n)| run_one(&p.series[s], n, p))
-        .collect();
+        .iter()
+        .map(|&(s, n)| run_one(&p.series[s], n, p, runs))
+        .collect::<Result<_, _>>()?;
     let mut rows = Vec::new();
     for (si, series) in p.series.iter().enumerate() {
         let runs = jobs.iter().zip(&results).filter(|((s, _), _)| *s == si);

@@ -22,6 +22,8 @@ pub mod tnt_properties;
 pub mod tnt_slab;
 pub mod work_precision;
 
+use crate::pipeline::PlannedRun;
+pub use crate::pipeline::StudyRuns;
 pub use crate::report::StudyResult;
 pub use error::StudyError;
 use serde::Deserialize;
@@ -42,21 +44,36 @@ pub trait Study: 'static {
         Ok(())
     }
 
-    /// Run the study (`name` is its catalog name, also the stem of its charts).
-    fn run(params: &Self::Params, name: &str) -> Result<StudyResult, StudyError>;
+    /// The simulation runs the study reads (`name` is its catalog name), declared before any
+    /// of them runs; equal runs of different studies are run once. A study without
+    /// simulations declares none.
+    fn plan(params: &Self::Params, name: &str) -> Result<Vec<PlannedRun>, StudyError> {
+        let _ = (params, name);
+        Ok(vec![])
+    }
+
+    /// Evaluate the study from its declared runs' records (`name` is its catalog name, also
+    /// the stem of its charts).
+    fn run(params: &Self::Params, name: &str, runs: &StudyRuns) -> Result<StudyResult, StudyError>;
 }
 
-/// A study's parameters, typed and validated, ready to run.
+/// A study's parameters, typed and validated, ready to plan and run.
 pub trait Runnable: Send + Sync {
-    /// Run it under the catalog name `name`.
-    fn run(&self, name: &str) -> Result<StudyResult, StudyError>;
+    /// The runs it declares under the catalog name `name`.
+    fn plan(&self, name: &str) -> Result<Vec<PlannedRun>, StudyError>;
+    /// Evaluate it under the catalog name `name` from its runs.
+    fn run(&self, name: &str, runs: &StudyRuns) -> Result<StudyResult, StudyError>;
 }
 
 struct Typed<S: Study>(S::Params);
 
 impl<S: Study> Runnable for Typed<S> {
-    fn run(&self, name: &str) -> Result<StudyResult, StudyError> {
-        S::run(&self.0, name)
+    fn plan(&self, name: &str) -> Result<Vec<PlannedRun>, StudyError> {
+        S::plan(&self.0, name)
+    }
+
+    fn run(&self, name: &str, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
+        S::run(&self.0, name, runs)
     }
 }
 

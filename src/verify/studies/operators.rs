@@ -22,7 +22,7 @@ impl super::Study for Operators {
         super::need_two("resolutions", p.resolutions.len())
     }
 
-    fn run(p: &Params, name: &str) -> Result<StudyResult, StudyError> {
+    fn run(p: &Params, name: &str, _runs: &super::StudyRuns) -> Result<StudyResult, StudyError> {
         let _ = name;
         run(p)
     }

@@ -18,14 +18,16 @@
 //! what the output convention alone does. The L1(rho) gap between book and run is split
 //! particle by particle ([`gap_shares`]) over the neighbourhoods of the exact waves.
 
-use super::{StudyError, StudyResult};
+use super::{StudyError, StudyResult, StudyRuns};
 use crate::assess::assessed::Assessed;
 use crate::assess::load;
 use crate::assess::peer::{Peer, lookup};
+use crate::integrator::run::run_keeping_raw;
 use crate::measure::norms::ErrorNorms;
 use crate::methods::Method;
 use crate::neighbors::SearchMethod;
 use crate::particles::Particles;
+use crate::pipeline::{NoForcing, PlannedRun, RunOf};
 use crate::problems::Problem;
 use crate::problems::riemann_tube::case::measured;
 use crate::problems::riemann_tube::measure::QUANTITIES;
@@ -33,7 +35,6 @@ use crate::problems::riemann_tube::{PAPER_PARTICLES, RiemannScene};
 use crate::report::plot::{Chart, Series, SeriesStyle};
 use crate::report::{Report, round6, sci};
 use crate::riemann::exact::RiemannSolution;
-use rayon::prelude::*;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 
@@ -62,8 +63,13 @@ impl super::Study for Peers {
             .map_err(|e| StudyError::parameter(format!("{}'s twin: {e}", peer.name)))
     }
 
-    fn run(p: &Params, _name: &str) -> Result<StudyResult, StudyError> {
-        run(p)
+    fn plan(p: &Params, _name: &str) -> Result<Vec<PlannedRun>, StudyError> {
+        let peer = lookup(&p.peer).map_err(StudyError::parameter)?;
+        p.particles.iter().map(|&n| planned(peer, n)).collect()
+    }
+
+    fn run(p: &Params, _name: &str, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
+        run(p, runs)
     }
 }
 
@@ -100,7 +106,29 @@ struct Level {
 /// The names of the three states, in the order of [`Level::errors`].
 const STATES: [&str; 3] = ["book", "run", "raw"];
 
-fn level(peer: &Peer, n: usize) -> Result<Level, StudyError> {
+/// The harness's run of the peer's twin at `N = n`: `gspm run`'s run, keeping its raw end
+/// state too.
+fn planned(peer: &Peer, n: usize) -> Result<PlannedRun, StudyError> {
+    let scene = RiemannScene::paper(n / PAPER_PARTICLES);
+    let method: Method = peer
+        .twin
+        .parse()
+        .map_err(|e| StudyError::parameter(format!("{e}")))?;
+    let spec = scene.run_spec(method, &[], SearchMethod::Sorted);
+    let of = RunOf {
+        runner: "scene-keeping-raw",
+        problem: scene.name,
+        settings: format!("{scene:?}"),
+    };
+    Ok(PlannedRun::integrator(
+        of,
+        spec,
+        move || (scene.material(), None::<NoForcing>),
+        run_keeping_raw,
+    ))
+}
+
+fn level(peer: &Peer, n: usize, runs: &StudyRuns) -> Result<Level, StudyError> {
     let loaded = load(&peer.request(n)).map_err(|e| StudyError::parameter(e.to_string()))?;
     let Assessed::Particles(book) = loaded.state else {
         return Err(StudyError::parameter("the peer's state is not particles"));
@@ -110,17 +138,15 @@ fn level(peer: &Peer, n: usize) -> Result<Level, StudyError> {
         case: scene.name.into(),
         source,
     })?;
-    let method: Method = peer
-        .twin
-        .parse()
-        .map_err(|e| StudyError::parameter(format!("{e}")))?;
-    let material = scene.material();
-    let mut sim = scene.simulation(&material, method, SearchMethod::Sorted);
-    sim.run_until(scene.t_end).map_err(|f| {
-        StudyError::parameter(format!("{} broke down: {}", peer.twin, f.cause.name()))
-    })?;
-    let raw = sim.last_good().1.clone();
-    let run = sim.synchronized();
+    let record = runs.record(&planned(peer, n)?)?;
+    let (Some(run), Some((_, raw))) = (&record.final_state, &record.last_good) else {
+        let cause = record.failure.as_ref().map_or("none", |f| f.cause.name());
+        return Err(StudyError::parameter(format!(
+            "{} broke down: {cause}",
+            peer.twin
+        )));
+    };
+    let (run, raw) = (run.clone(), raw.clone());
     let errors = [&book, &run, &raw].map(|s| measured(&scene, &exact, Some(s), peer.t).0);
     Ok(Level {
         n,
@@ -133,12 +159,14 @@ fn level(peer: &Peer, n: usize) -> Result<Level, StudyError> {
     })
 }
 
-/// Run the study.
-pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
+/// Evaluate the study from its runs.
+pub fn run(p: &Params, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
     let peer = lookup(&p.peer).map_err(StudyError::parameter)?;
-    let levels: Vec<Result<Level, StudyError>> =
-        p.particles.par_iter().map(|&n| level(peer, n)).collect();
-    let levels: Vec<Level> = levels.into_iter().collect::<Result<_, _>>()?;
+    let levels: Vec<Level> = p
+        .particles
+        .iter()
+        .map(|&n| level(peer, n, runs))
+        .collect::<Result<_, _>>()?;
     let mut r = Report::starting_with(intro(peer));
     errors_section(&mut r, peer, &levels);
     convention_section(&mut r, peer, &levels);
@@ -503,12 +531,22 @@ fn findings(r: &mut Report, peer: &Peer, levels: &[Level]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::pipeline::{Plan, Runs};
+
+    /// The level at `n`, its run planned and run on its own.
+    fn alone(peer: &Peer, n: usize) -> Level {
+        let declared = [planned(peer, n).unwrap()];
+        let mut plan = Plan::new();
+        plan.add("peers", &declared);
+        let runs = Runs::execute(&plan);
+        level(peer, n, &runs.for_study(&declared)).unwrap()
+    }
 
     /// The harness's run as the study measures it is `gspm run`'s: the same errors.
     #[test]
     fn the_run_state_is_gspm_runs_final_state() {
         let peer = lookup("liu-book-fortran").unwrap();
-        let l = level(peer, 400).unwrap();
+        let l = alone(peer, 400);
         let record = l
             .scene
             .run(peer.twin.parse().unwrap(), &[], SearchMethod::Sorted);
@@ -522,7 +560,7 @@ mod tests {
     #[test]
     fn assessing_the_peer_gives_the_studys_book_errors() {
         let peer = lookup("liu-book-fortran").unwrap();
-        let l = level(peer, 400).unwrap();
+        let l = alone(peer, 400);
         let a = crate::assess::assess(&peer.request(400)).unwrap();
         assert_eq!(a.summary.errors, l.errors[0]);
     }

@@ -78,7 +78,7 @@ impl super::Study for ShockTube {
         }
     }
 
-    fn run(p: &Params, name: &str) -> Result<StudyResult, StudyError> {
+    fn run(p: &Params, name: &str, _runs: &super::StudyRuns) -> Result<StudyResult, StudyError> {
         run(p, name)
     }
 }

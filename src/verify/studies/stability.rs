@@ -64,7 +64,7 @@ impl super::Study for Stability {
         Ok(())
     }
 
-    fn run(p: &Params, _name: &str) -> Result<StudyResult, StudyError> {
+    fn run(p: &Params, _name: &str, _runs: &super::StudyRuns) -> Result<StudyResult, StudyError> {
         run(p)
     }
 }

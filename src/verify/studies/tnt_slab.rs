@@ -48,7 +48,7 @@ impl super::Study for TntSlabStudy {
         check(p)
     }
 
-    fn run(p: &Params, name: &str) -> Result<StudyResult, StudyError> {
+    fn run(p: &Params, name: &str, _runs: &super::StudyRuns) -> Result<StudyResult, StudyError> {
         run(p, name)
     }
 }

@@ -56,7 +56,7 @@ impl super::Study for WorkPrecision {
         Ok(())
     }
 
-    fn run(p: &Params, _name: &str) -> Result<StudyResult, StudyError> {
+    fn run(p: &Params, _name: &str, _runs: &super::StudyRuns) -> Result<StudyResult, StudyError> {
         run(p)
     }
 }

@@ -1,0 +1,25 @@
+//! The verdict pipeline's run layer: a study declares the simulation runs it needs as
+//! [`PlannedRun`]s; the catalog's declarations are merged into one [`Plan`] (equal runs are one
+//! run, shared by every study that asks for it); the plan is executed once into [`Runs`]; each
+//! study then reads its runs' records from there, through a [`StudyRuns`] view that refuses a
+//! run the study did not declare and reports a declared run it never read.
+//!
+//! ```text
+//! catalog → plan (PlannedRun, deduplicated by RunKey) → Runs (executed once) → studies
+//! ```
+//!
+//! A run's identity ([`RunKey`]) is the SHA-256 of everything that decides its record: the gspm
+//! version, the runner (which code path runs it), the scene with all its settings, the method
+//! with all its options, the step rule, the end time, the snapshots and the run's own flags. Two
+//! studies asking for the same key share one run; the record is the same either way, because a
+//! run is deterministic.
+
+mod integrator_run;
+mod plan;
+mod planned_run;
+mod runs;
+
+pub use integrator_run::{NoForcing, RunOf};
+pub use plan::{Plan, PlanEntry};
+pub use planned_run::{PlannedRun, RunDescription, RunKey, RunResult};
+pub use runs::{Runs, StudyRuns, UndeclaredRun};

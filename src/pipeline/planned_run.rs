@@ -1,0 +1,161 @@
+//! One run a study needs: its identity ([`RunKey`]), what it is ([`RunDescription`]), its
+//! estimated cost, and the code that runs it.
+
+use crate::integrator::run::RunRecord;
+use crate::run::checksum::sha256_hex;
+use serde::Serialize;
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::Arc;
+
+/// The identity of a run: the SHA-256 (hex) of its [`RunDescription`] as canonical JSON.
+#[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+pub struct RunKey(String);
+
+impl RunKey {
+    /// The key as 64 hex digits.
+    pub fn as_str(&self) -> &str {
+        &self.0
+    }
+}
+
+/// What a run is: everything that decides its record, as the plan prints it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunDescription {
+    /// The gspm version that runs it (a record from another version is another run).
+    pub gspm: &'static str,
+    /// The code path that runs it (`scene`, `timed`, `jittered`, ...): two runners may make
+    /// different records of the same scene, so the runner is part of the identity.
+    pub runner: &'static str,
+    /// The scene's name.
+    pub problem: String,
+    /// The method's name.
+    pub method: String,
+    /// Particles at the start.
+    pub particles: usize,
+    /// The step rule (`dt = 0.005`, `cfl = 0.3`).
+    pub step: String,
+    /// End time.
+    pub t_end: f64,
+    /// Snapshot times.
+    pub snapshots: Vec<f64>,
+    /// The rest of the identity: the scene's and the method's full settings and the runner's
+    /// own parameters, as exact text (Rust's `Debug` form, whose numbers round-trip).
+    pub settings: String,
+}
+
+impl RunDescription {
+    /// The identity of this description.
+    pub fn key(&self) -> RunKey {
+        let json = serde_json::to_vec(self).expect("a description serializes");
+        RunKey(sha256_hex(&json))
+    }
+}
+
+/// A finished run: its record, or the message of the panic it ended in.
+pub type RunResult = Result<Arc<RunRecord>, String>;
+
+type Runner = dyn Fn() -> RunRecord + Send + Sync;
+
+/// A run a study declares: identity, description, estimated cost and how to run it.
+#[derive(Clone)]
+pub struct PlannedRun {
+    /// Its identity.
+    pub key: RunKey,
+    /// What it is.
+    pub description: RunDescription,
+    /// Estimated cost in particle-steps (particles times steps), for ordering and balancing.
+    pub cost: f64,
+    run: Arc<Runner>,
+}
+
+impl std::fmt::Debug for PlannedRun {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PlannedRun")
+            .field("key", &self.key)
+            .field("description", &self.description)
+            .field("cost", &self.cost)
+            .finish_non_exhaustive()
+    }
+}
+
+impl PlannedRun {
+    /// A run described by `description`, of about `steps` steps, that `run` carries out.
+    pub fn new(
+        description: RunDescription,
+        steps: f64,
+        run: impl Fn() -> RunRecord + Send + Sync + 'static,
+    ) -> Self {
+        Self {
+            key: description.key(),
+            cost: description.particles as f64 * steps,
+            description,
+            run: Arc::new(run),
+        }
+    }
+
+    /// Run it; a panic becomes its message (the run is then classified by the study).
+    pub fn execute(&self) -> RunResult {
+        catch_unwind(AssertUnwindSafe(|| (self.run)()))
+            .map(Arc::new)
+            .map_err(|payload| {
+                payload
+                    .downcast_ref::<&str>()
+                    .map(|s| s.to_string())
+                    .or_else(|| payload.downcast_ref::<String>().cloned())
+                    .unwrap_or_else(|| "a panic without a message".into())
+            })
+    }
+
+    /// The one-line form the plan prints.
+    pub fn line(&self) -> String {
+        let d = &self.description;
+        format!(
+            "{} {} {} N={} {} t_end={} snapshots={:?} cost={:.3e}",
+            &self.key.as_str()[..12],
+            d.problem,
+            d.method,
+            d.particles,
+            d.step,
+            d.t_end,
+            d.snapshots,
+            self.cost
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn description(settings: &str) -> RunDescription {
+        RunDescription {
+            gspm: "0",
+            runner: "scene",
+            problem: "shock-tube".into(),
+            method: "sph".into(),
+            particles: 400,
+            step: "dt = 0.005".into(),
+            t_end: 0.2,
+            snapshots: vec![],
+            settings: settings.into(),
+        }
+    }
+
+    #[test]
+    fn equal_descriptions_have_one_key_and_any_difference_another() {
+        assert_eq!(description("h: 0.015").key(), description("h: 0.015").key());
+        assert_ne!(
+            description("h: 0.015").key(),
+            description("h: 0.0150001").key()
+        );
+        let mut other = description("h: 0.015");
+        other.runner = "timed";
+        assert_ne!(other.key(), description("h: 0.015").key());
+    }
+
+    #[test]
+    fn a_panicking_run_is_its_message() {
+        let run = PlannedRun::new(description(""), 1.0, || panic!("boom"));
+        assert_eq!(run.execute().unwrap_err(), "boom");
+    }
+}

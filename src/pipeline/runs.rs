@@ -1,0 +1,154 @@
+//! The executed plan: every unique run's result, and the view a study reads its runs through.
+
+use super::plan::Plan;
+use super::planned_run::{PlannedRun, RunKey, RunResult};
+use crate::integrator::run::RunRecord;
+use rayon::prelude::*;
+use std::collections::{HashMap, HashSet};
+use std::sync::{Arc, Mutex};
+
+/// A run a study could not have: it did not declare it, or it ended in a panic.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum UndeclaredRun {
+    /// The study asked for a run its plan does not hold: a defect of the study.
+    #[error("a study read a run it did not declare in its plan: {0}")]
+    Undeclared(String),
+    /// The run panicked (a defect of the code it ran).
+    #[error("the run {run} panicked: {message}")]
+    Panicked {
+        /// The run, as the plan prints it.
+        run: String,
+        /// The panic's message.
+        message: String,
+    },
+}
+
+/// The results of a plan's unique runs, by key.
+#[derive(Debug, Default)]
+pub struct Runs {
+    results: HashMap<RunKey, RunResult>,
+}
+
+impl Runs {
+    /// Run every unique run of `plan` once, in parallel, the costliest first (for balance;
+    /// each run is deterministic, so the order changes nothing but the wall time).
+    pub fn execute(plan: &Plan) -> Self {
+        let mut order: Vec<&PlannedRun> = plan.entries().iter().map(|e| &e.run).collect();
+        order.sort_by(|a, b| b.cost.total_cmp(&a.cost));
+        let results = order
+            .par_iter()
+            .map(|run| (run.key.clone(), run.execute()))
+            .collect();
+        Self { results }
+    }
+
+    /// The view of the study that declared `declared`.
+    pub fn for_study(&self, declared: &[PlannedRun]) -> StudyRuns<'_> {
+        StudyRuns {
+            runs: self,
+            declared: declared.iter().map(|r| r.key.clone()).collect(),
+            read: Mutex::new(HashSet::new()),
+        }
+    }
+}
+
+/// What one study may read: the runs it declared, each as often as it likes.
+#[derive(Debug)]
+pub struct StudyRuns<'a> {
+    runs: &'a Runs,
+    declared: HashSet<RunKey>,
+    read: Mutex<HashSet<RunKey>>,
+}
+
+impl StudyRuns<'_> {
+    /// The result of `run`: its record or its panic (for a study that classifies panics).
+    pub fn result(&self, run: &PlannedRun) -> Result<RunResult, UndeclaredRun> {
+        let found = self
+            .declared
+            .contains(&run.key)
+            .then(|| self.runs.results.get(&run.key))
+            .flatten()
+            .ok_or_else(|| UndeclaredRun::Undeclared(run.line()))?;
+        self.read
+            .lock()
+            .expect("no reader panics holding the lock")
+            .insert(run.key.clone());
+        Ok(found.clone())
+    }
+
+    /// The record of `run`; a panic is an error.
+    pub fn record(&self, run: &PlannedRun) -> Result<Arc<RunRecord>, UndeclaredRun> {
+        self.result(run)?
+            .map_err(|message| UndeclaredRun::Panicked {
+                run: run.line(),
+                message,
+            })
+    }
+
+    /// The wall seconds of the study's declared runs (a run shared with another study counts
+    /// in both).
+    pub fn run_seconds(&self) -> f64 {
+        self.declared
+            .iter()
+            .filter_map(|k| self.runs.results.get(k))
+            .filter_map(|r| r.as_ref().ok())
+            .map(|r| r.wall_seconds)
+            .sum()
+    }
+
+    /// The declared runs the study never read (a plan that runs more than the study uses).
+    pub fn unread(&self) -> usize {
+        let read = self.read.lock().expect("no reader panics holding the lock");
+        self.declared.difference(&read).count()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pipeline::RunDescription;
+    use crate::problems::Problem as _;
+    use crate::problems::riemann_tube::RiemannScene;
+
+    fn planned(n: usize) -> PlannedRun {
+        let d = RunDescription {
+            gspm: "0",
+            runner: "test",
+            problem: "shock-tube".into(),
+            method: "sph".into(),
+            particles: n,
+            step: "dt".into(),
+            t_end: 0.2,
+            snapshots: vec![],
+            settings: String::new(),
+        };
+        PlannedRun::new(d, 40.0, || {
+            RiemannScene::paper(1).run(
+                "sph".parse().unwrap(),
+                &[],
+                crate::neighbors::SearchMethod::Sorted,
+            )
+        })
+    }
+
+    #[test]
+    fn a_study_reads_what_it_declared_and_nothing_else() {
+        let mut plan = Plan::new();
+        plan.add("a", &[planned(1)]);
+        let runs = Runs::execute(&plan);
+        let view = runs.for_study(&[planned(1), planned(2)]);
+        assert_eq!(view.unread(), 2);
+        assert!(view.record(&planned(1)).unwrap().final_state.is_some());
+        assert_eq!(view.unread(), 1);
+        // declared but not in the plan, and in the plan but not declared by this study
+        assert!(matches!(
+            view.record(&planned(2)),
+            Err(UndeclaredRun::Undeclared(_))
+        ));
+        let other = runs.for_study(&[]);
+        assert!(matches!(
+            other.record(&planned(1)),
+            Err(UndeclaredRun::Undeclared(_))
+        ));
+    }
+}
