@@ -3,8 +3,9 @@
 use super::{BadInput, EXIT_FAILED, bad, check_owned, prepare_out};
 use anyhow::Result;
 use clap::Args;
+use gspm::pipeline::Store;
 use gspm::run::owned_dir::{Command, LOCK_FILE, OwnedDir, OwnedDirError};
-use gspm::verify::{self, catalog};
+use gspm::verify::{self, RunSource, catalog};
 use std::path::{Path, PathBuf};
 
 /// Where the reports go unless `--out` says otherwise.
@@ -34,6 +35,31 @@ pub(super) struct VerifyArgs {
     /// subset never replaces the full set in reports/.
     #[arg(long, value_delimiter = ',')]
     study: Vec<String>,
+    /// Keep every run's record in this results store, and read the runs already there
+    /// instead of running them again (a killed verify resumes where it stopped).
+    #[arg(long, conflicts_with = "merge")]
+    store: Option<PathBuf>,
+    /// Run only the K-th of N slices of the plan (balanced by estimated cost) into --store,
+    /// writing records only: no reports. Merge the stores with --merge.
+    #[arg(long, value_name = "K/N", requires = "store", conflicts_with = "out")]
+    shard: Option<String>,
+    /// Write the reports from the records of these stores (the shards'), running nothing:
+    /// every run of the plan must be in exactly one of them.
+    #[arg(long, num_args = 1.., value_name = "DIR")]
+    merge: Vec<PathBuf>,
+}
+
+/// `K/N` with `1 <= K <= N`.
+fn parse_shard(text: &str) -> Result<(usize, usize)> {
+    let parsed = text
+        .split_once('/')
+        .and_then(|(k, n)| Some((k.trim().parse().ok()?, n.trim().parse().ok()?)))
+        .filter(|&(k, n): &(usize, usize)| k >= 1 && k <= n);
+    parsed.ok_or_else(|| {
+        bad(format!(
+            "--shard {text}: expected K/N with 1 <= K <= N (the K-th of N slices)"
+        ))
+    })
 }
 
 pub(super) fn verify(args: VerifyArgs) -> Result<i32> {
@@ -50,9 +76,36 @@ pub(super) fn verify(args: VerifyArgs) -> Result<i32> {
     let catalog = verify::load_catalog(&dir)
         .and_then(|c| c.select(&args.study))
         .map_err(|e| anyhow::Error::new(BadInput(format!("{e}"))))?;
+    let shard = args.shard.as_deref().map(parse_shard).transpose()?;
     if args.plan {
-        return print_plan(&catalog, args.quick, args.json);
+        return print_plan(&catalog, args.quick, args.json, shard);
     }
+    let store = |dir: &Path| Store::open(dir).map_err(|e| bad(e.to_string()));
+    if let (Some((k, n)), Some(dir)) = (shard, &args.store) {
+        let report = verify::shard(&catalog, args.quick, &store(dir)?, k, n)
+            .map_err(|e| bad(e.to_string()))?;
+        eprintln!(
+            "verify: shard {k}/{n}: {} of the plan's {} runs, {} run now, {} already in {}",
+            report.slice,
+            report.plan,
+            report.ran,
+            report.slice - report.ran,
+            dir.display()
+        );
+        return Ok(0);
+    }
+    let source = if !args.merge.is_empty() {
+        let stores = args
+            .merge
+            .iter()
+            .map(|d| Store::existing(d).map_err(|e| bad(e.to_string())))
+            .collect::<Result<_>>()?;
+        RunSource::Merge(stores)
+    } else if let Some(dir) = &args.store {
+        RunSource::Store(store(dir)?)
+    } else {
+        RunSource::Memory
+    };
     if !args.study.is_empty() && args.out.is_none() {
         return Err(bad(format!(
             "--study needs --out DIR: without it the reports of {} would replace the whole \
@@ -68,7 +121,7 @@ pub(super) fn verify(args: VerifyArgs) -> Result<i32> {
     check_owned(&OwnedDir::new(out, Command::Verify), &[])?;
     let existed = out.exists();
     prepare_out(out)?;
-    let outcome = verify::run_with_flags(args.quick, out, &catalog, &flags).map_err(|e| {
+    let outcome = verify::run_from(args.quick, out, &catalog, &flags, &source).map_err(|e| {
         let refused = e
             .downcast_ref::<OwnedDirError>()
             .is_some_and(OwnedDirError::is_refusal);
@@ -88,10 +141,20 @@ pub(super) fn verify(args: VerifyArgs) -> Result<i32> {
     Ok(if outcome.all_passed { 0 } else { EXIT_FAILED })
 }
 
-/// `--plan`: the plan on stdout, as text or JSON; nothing runs and nothing is written.
-fn print_plan(catalog: &verify::Catalog, quick: bool, json: bool) -> Result<i32> {
+/// `--plan`: the plan (with `--shard`, the slice's runs) on stdout, as text or JSON; nothing
+/// runs and nothing is written.
+fn print_plan(
+    catalog: &verify::Catalog,
+    quick: bool,
+    json: bool,
+    shard: Option<(usize, usize)>,
+) -> Result<i32> {
     let (plan, _) =
         verify::plan(catalog, quick).map_err(|e| anyhow::Error::new(BadInput(format!("{e}"))))?;
+    let plan = match shard {
+        Some((k, n)) => plan.only(&plan.shard(k, n)),
+        None => plan,
+    };
     let text = if json {
         serde_json::to_string_pretty(&plan.to_json())? + "\n"
     } else {

@@ -14,12 +14,16 @@
 //! studies asking for the same key share one run; the record is the same either way, because a
 //! run is deterministic.
 
+mod exact_bits;
 mod integrator_run;
 mod plan;
 mod planned_run;
 mod runs;
+mod store;
+mod stored;
 
 pub use integrator_run::{NoForcing, RunOf};
 pub use plan::{Plan, PlanEntry};
 pub use planned_run::{PlannedRun, RunDescription, RunKey, RunResult};
 pub use runs::{Runs, StudyRuns, UndeclaredRun};
+pub use store::{MARKER, RECORD_LIMIT, Store, StoreError};

@@ -73,6 +73,39 @@ impl Plan {
         self.entries.iter().map(|e| e.run.cost).sum()
     }
 
+    /// The keys of the `k`-th (1-based) of `n` slices, balanced by estimated cost: the runs,
+    /// costliest first (ties by key), each go to the slice with the least cost so far (the
+    /// lowest-numbered of equals). Every process that builds the same plan cuts the same
+    /// slices.
+    pub fn shard(&self, k: usize, n: usize) -> std::collections::HashSet<RunKey> {
+        let mut order: Vec<&PlannedRun> = self.entries.iter().map(|e| &e.run).collect();
+        order.sort_by(|a, b| b.cost.total_cmp(&a.cost).then_with(|| a.key.cmp(&b.key)));
+        let mut load = vec![0.0f64; n];
+        let mut mine = std::collections::HashSet::new();
+        for run in order {
+            let lightest = (0..n)
+                .min_by(|&a, &b| load[a].total_cmp(&load[b]).then(a.cmp(&b)))
+                .expect("at least one shard");
+            load[lightest] += run.cost;
+            if lightest + 1 == k {
+                mine.insert(run.key.clone());
+            }
+        }
+        mine
+    }
+
+    /// The entries whose keys are in `keys`, in plan order (a shard's slice); the count of
+    /// declarations is that of the entries' studies.
+    pub fn only(&self, keys: &std::collections::HashSet<RunKey>) -> Plan {
+        let mut slice = Plan::new();
+        for e in self.entries.iter().filter(|e| keys.contains(&e.run.key)) {
+            for study in &e.studies {
+                slice.add(study, std::slice::from_ref(&e.run));
+            }
+        }
+        slice
+    }
+
     /// The plan as JSON: the counts, and every unique run with its key, cost and studies.
     pub fn to_json(&self) -> serde_json::Value {
         let runs: Vec<EntryJson> = self
@@ -141,5 +174,20 @@ mod tests {
         let studies: Vec<Vec<String>> = plan.entries().iter().map(|e| e.studies.clone()).collect();
         assert_eq!(studies, [vec!["a"], vec!["a", "b"], vec!["b"]]);
         assert_eq!(plan.total_cost(), 60.0);
+    }
+
+    #[test]
+    fn shards_cover_the_plan_once_and_balance_it() {
+        let mut plan = Plan::new();
+        let runs: Vec<PlannedRun> = (1..=7).map(run).collect();
+        plan.add("a", &runs);
+        let slices: Vec<_> = (1..=3).map(|k| plan.shard(k, 3)).collect();
+        let mut all: Vec<&RunKey> = slices.iter().flatten().collect();
+        all.sort();
+        all.dedup();
+        assert_eq!(all.len(), 7);
+        assert_eq!(slices.iter().map(|s| s.len()).sum::<usize>(), 7);
+        assert!(slices.iter().all(|s| !s.is_empty()));
+        assert_eq!(plan.shard(1, 1).len(), 7);
     }
 }

@@ -2,6 +2,7 @@
 
 use super::plan::Plan;
 use super::planned_run::{PlannedRun, RunKey, RunResult};
+use super::store::{Store, StoreError};
 use crate::integrator::run::RunRecord;
 use rayon::prelude::*;
 use std::collections::{HashMap, HashSet};
@@ -42,6 +43,69 @@ impl Runs {
         Self { results }
     }
 
+    /// Run the entries of `plan` that `chosen` selects, keeping each record in `store`: a run
+    /// whose record the store already holds is read, not run again (resume); every other one
+    /// is run and its record written the moment it finishes. `catalog` is the hash of the
+    /// catalog, the records' provenance.
+    pub fn execute_into(
+        plan: &Plan,
+        store: &Store,
+        catalog: &str,
+        chosen: impl Fn(&PlannedRun) -> bool,
+    ) -> Result<(Self, usize), StoreError> {
+        let mut order: Vec<&PlannedRun> = plan
+            .entries()
+            .iter()
+            .map(|e| &e.run)
+            .filter(|r| chosen(r))
+            .collect();
+        order.sort_by(|a, b| b.cost.total_cmp(&a.cost));
+        let done: Vec<(RunKey, RunResult, bool)> = order
+            .par_iter()
+            .map(|run| match store.load(run)? {
+                Some(result) => Ok((run.key.clone(), result, false)),
+                None => {
+                    let result = run.execute();
+                    store.save(run, &result, catalog)?;
+                    Ok((run.key.clone(), result, true))
+                }
+            })
+            .collect::<Result<_, StoreError>>()?;
+        let ran = done.iter().filter(|(_, _, ran)| *ran).count();
+        let results = done.into_iter().map(|(k, r, _)| (k, r)).collect();
+        Ok((Self { results }, ran))
+    }
+
+    /// Every run of `plan`, read from `stores`: each must be in exactly one of them (a missing
+    /// or duplicated run is an error naming it). Records of runs the plan does not hold are
+    /// left alone.
+    pub fn from_stores(plan: &Plan, stores: &[Store]) -> Result<Self, StoreError> {
+        let results = plan
+            .entries()
+            .par_iter()
+            .map(|e| {
+                let holders: Vec<&Store> = stores.iter().filter(|s| s.has(&e.run)).collect();
+                match holders.as_slice() {
+                    [one] => one
+                        .load(&e.run)?
+                        .map(|r| (e.run.key.clone(), r))
+                        .ok_or_else(|| missing(e, stores)),
+                    [] => Err(missing(e, stores)),
+                    [first, second, ..] => Err(StoreError {
+                        path: second.dir().to_path_buf(),
+                        reason: format!(
+                            "the run {} [{}] is also in {}: a run must come from one store",
+                            e.run.line(),
+                            e.studies.join(", "),
+                            first.dir().display()
+                        ),
+                    }),
+                }
+            })
+            .collect::<Result<_, _>>()?;
+        Ok(Self { results })
+    }
+
     /// The view of the study that declared `declared`.
     pub fn for_study(&self, declared: &[PlannedRun]) -> StudyRuns<'_> {
         StudyRuns {
@@ -49,6 +113,24 @@ impl Runs {
             declared: declared.iter().map(|r| r.key.clone()).collect(),
             read: Mutex::new(HashSet::new()),
         }
+    }
+}
+
+fn missing(e: &super::PlanEntry, stores: &[Store]) -> StoreError {
+    let dirs: Vec<String> = stores
+        .iter()
+        .map(|s| s.dir().display().to_string())
+        .collect();
+    StoreError {
+        path: stores
+            .first()
+            .map_or_else(Default::default, |s| s.dir().to_path_buf()),
+        reason: format!(
+            "the run {} [{}] is in none of the stores ({}): run its shard first",
+            e.run.line(),
+            e.studies.join(", "),
+            dirs.join(", ")
+        ),
     }
 }
 

@@ -5,10 +5,12 @@
 //! its report; the caller turns [`VerifyOutcome::all_passed`] into the exit code.
 
 pub mod catalog;
+mod sources;
 pub mod studies;
 mod write;
 
-pub use write::{run, run_with_flags};
+pub use sources::{RunSource, ShardReport, catalog_hash, shard};
+pub use write::{run, run_from, run_with_flags};
 
 use crate::pipeline::{Plan, PlannedRun, Runs, StudyRuns};
 use catalog::{CatalogError, Check, StudyFile, Verdict};
@@ -67,6 +69,9 @@ pub enum VerifyError {
     /// The catalog could not be read or is malformed.
     #[error(transparent)]
     Catalog(#[from] CatalogError),
+    /// A results store cannot be used (or a merge lacks a run).
+    #[error(transparent)]
+    Store(#[from] crate::pipeline::StoreError),
     /// A `--study` selection names no study of the catalog.
     #[error("{0}")]
     Selection(String),
@@ -250,13 +255,23 @@ pub fn plan(catalog: &Catalog, quick: bool) -> Result<(Plan, Vec<Vec<PlannedRun>
 /// Run a loaded catalog and return the outcome, without writing anything: its plan's unique
 /// runs once, then every study from its runs' records.
 pub fn evaluate(catalog: &Catalog, quick: bool) -> Result<VerifyOutcome, VerifyError> {
+    evaluate_from(catalog, quick, &RunSource::Memory)
+}
+
+/// [`evaluate`] with the runs taken from `source`: run here, kept in a store, or merged
+/// from the stores of shards. The outcome is the same whichever the source.
+pub fn evaluate_from(
+    catalog: &Catalog,
+    quick: bool,
+    source: &RunSource,
+) -> Result<VerifyOutcome, VerifyError> {
     let (plan, declared) = plan(catalog, quick)?;
     eprintln!(
         "verify: {} runs declared, {} unique",
         plan.declared(),
         plan.entries().len()
     );
-    let runs = Runs::execute(&plan);
+    let runs = source.runs(&plan, catalog)?;
     let ran: Vec<(Result<StudyResult, StudyError>, f64)> = catalog
         .studies
         .par_iter()

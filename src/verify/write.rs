@@ -3,7 +3,10 @@
 
 use super::catalog::StudyFile;
 use super::studies::StudyResult;
-use super::{BadCatalog, Catalog, CheckResult, EXIT_GATE_FAILED, Verdict, VerifyOutcome, evaluate};
+use super::{
+    BadCatalog, Catalog, CheckResult, EXIT_GATE_FAILED, RunSource, Verdict, VerifyOutcome,
+    evaluate_from,
+};
 use crate::report::table;
 use crate::run::owned_dir::{Command, OwnedDir};
 use crate::run::provenance::BUILD;
@@ -136,8 +139,20 @@ pub fn run_with_flags(
     catalog: &Catalog,
     flags: &str,
 ) -> anyhow::Result<VerifyOutcome> {
+    run_from(quick, out, catalog, flags, &RunSource::Memory)
+}
+
+/// [`run_with_flags`] with the runs taken from `source` (the reports are the same whichever
+/// it is, timings aside, so they do not name it).
+pub fn run_from(
+    quick: bool,
+    out: &Path,
+    catalog: &Catalog,
+    flags: &str,
+    source: &RunSource,
+) -> anyhow::Result<VerifyOutcome> {
     let start = Instant::now();
-    let outcome = evaluate(catalog, quick).map_err(|e| BadCatalog(e.to_string()))?;
+    let outcome = evaluate_from(catalog, quick, source).map_err(|e| BadCatalog(e.to_string()))?;
     let p = Provenance {
         command: format!(
             "cargo run --release -- verify{}{flags}",
