@@ -16,6 +16,8 @@ mod confinement;
 mod determinism;
 #[path = "integration/layers.rs"]
 mod layers;
+#[path = "integration/pipeline_cli.rs"]
+mod pipeline_cli;
 #[path = "integration/run_hygiene.rs"]
 mod run_hygiene;
 #[path = "integration/scene_files.rs"]

@@ -41,7 +41,7 @@ pub(super) struct VerifyArgs {
     store: Option<PathBuf>,
     /// Run only the K-th of N slices of the plan (balanced by estimated cost) into --store,
     /// writing records only: no reports. Merge the stores with --merge.
-    #[arg(long, value_name = "K/N", requires = "store", conflicts_with = "out")]
+    #[arg(long, value_name = "K/N", conflicts_with = "out")]
     shard: Option<String>,
     /// Write the reports from the records of these stores (the shards'), running nothing:
     /// every run of the plan must be in exactly one of them.
@@ -79,6 +79,11 @@ pub(super) fn verify(args: VerifyArgs) -> Result<i32> {
     let shard = args.shard.as_deref().map(parse_shard).transpose()?;
     if args.plan {
         return print_plan(&catalog, args.quick, args.json, shard);
+    }
+    if shard.is_some() && args.store.is_none() {
+        return Err(bad(
+            "--shard needs --store DIR: a shard writes its records there, and nothing else",
+        ));
     }
     let store = |dir: &Path| Store::open(dir).map_err(|e| bad(e.to_string()));
     if let (Some((k, n)), Some(dir)) = (shard, &args.store) {

@@ -196,6 +196,26 @@ impl Store {
         };
         let text = serde_json::to_vec(&file).expect("a record serializes");
         let path = self.path(&run.key);
-        write_atomic(&path, &text).map_err(|e| refuse(&path, e.to_string()))
+        write_atomic(&path, &text).map_err(|e| refuse(&path, e.to_string()))?;
+        abort_point();
+        Ok(())
+    }
+}
+
+/// The environment variable of the store's fault-injection point (for the resume tests):
+/// with `GSPM_TEST_ABORT_AFTER_RECORDS=K`, the process aborts (as SIGKILL would end it) right
+/// after writing its K-th record.
+pub const ABORT_VARIABLE: &str = "GSPM_TEST_ABORT_AFTER_RECORDS";
+
+fn abort_point() {
+    use std::sync::OnceLock;
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static WRITTEN: AtomicU64 = AtomicU64::new(0);
+    static AT: OnceLock<Option<u64>> = OnceLock::new();
+    let at = *AT.get_or_init(|| std::env::var(ABORT_VARIABLE).ok()?.parse().ok());
+    if let Some(at) = at
+        && WRITTEN.fetch_add(1, Ordering::Relaxed) + 1 == at
+    {
+        std::process::abort();
     }
 }
