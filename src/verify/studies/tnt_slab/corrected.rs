@@ -3,7 +3,9 @@
 //! and oscillates, where each front's peak state lies against the Rayleigh line and the
 //! products' Hugoniot, and what forcing the front at `D` rather than `D_cj` changes.
 
-use super::{Family, Metrics, Study, families, variant_options};
+use super::params::variant_options;
+use super::reading::Metrics;
+use super::{Family, Study, families};
 use crate::kernel::lattice_sum;
 use crate::methods::DensityForm;
 use crate::report::{fixed, joined, round6, sci};

@@ -1,0 +1,329 @@
+//! The energy budget (figure 14) and where the energy goes: the audited rates of change at
+//! the front and behind it, and the paper form's loss at the front.
+
+use super::params::{label, peak_spacing, variant_options};
+use super::{Done, Study, us};
+use crate::particles::Particles;
+use crate::problems::tnt_slab::measure::{
+    END_BAND_H0, EnergyBudget, EnergySources, energy_sources, exact_kinetic_energy,
+};
+use crate::problems::tnt_slab::{FRONT_BAND_H0, PAPER_E0_PER_VOLUME_GJ};
+use crate::report::plot::{Chart, Series, SeriesStyle};
+use crate::report::{Report, sci};
+use std::collections::BTreeMap;
+
+/// Kinetic energy per unit mass of the exact solution at 29 times from 0 to `t_end`.
+type ExactKinetic = Vec<(f64, f64)>;
+
+pub(super) fn energy_section(s: &Study, r: &mut Report, budgets: &BTreeMap<String, EnergyBudget>) {
+    let (p, scene) = (s.p, &s.main_scene);
+    r.push(&format!(
+        "## Energy budget (figure 14)\n\nInternal, kinetic and total energy per unit mass at every whole time level \
+         (every step), N = {}. Per initial volume multiply by rho0 = {} kg/m^3: the initial {:.4} MJ/kg is \
+         {:.4} GJ/m^3, the paper's \"{PAPER_E0_PER_VOLUME_GJ}\".\n\n",
+        p.particles,
+        scene.jwl.rho0,
+        scene.e0 / 1e6,
+        scene.jwl.rho0 * scene.e0 / 1e9
+    ));
+    let exact_k: ExactKinetic = (0..=28)
+        .map(|k| {
+            let t = p.t_end * k as f64 / 28.0;
+            (
+                t,
+                exact_kinetic_energy(scene, &s.reference, t, 4000) / scene.particles().total_mass(),
+            )
+        })
+        .collect();
+    energy_charts(s, r, budgets, &exact_k);
+    energy_sources_section(s, r, budgets, &exact_k);
+}
+
+fn stride(len: usize) -> usize {
+    (len / 300).max(1)
+}
+
+/// Figure 14 for both GSPM forms, then every variant's drift.
+fn energy_charts(
+    s: &Study,
+    r: &mut Report,
+    budgets: &BTreeMap<String, EnergyBudget>,
+    exact_k: &ExactKinetic,
+) {
+    let p = s.p;
+    for v in ["gspm", "gspm-conservative"] {
+        let Some(b) = budgets.get(v) else {
+            continue;
+        };
+        let chart = Chart {
+            title: format!("Energy per unit mass, {} (N = {})", label(v), p.particles),
+            x_label: "t (us)".into(),
+            y_label: "energy per unit mass (MJ/kg)".into(),
+            series: energy_series(s.main_scene.e0, b, exact_k),
+            ..Chart::default()
+        };
+        r.chart(&chart, &format!("{}-energy-{v}.svg", s.name));
+    }
+    let drift_series = p
+        .variants
+        .iter()
+        .filter_map(|v| budgets.get(v.as_str()).map(|b| (v, b)))
+        .map(|(v, b)| {
+            let st = stride(b.time.len());
+            let e0 = b.total_per_mass[0];
+            Series {
+                label: label(v),
+                x: b.time.iter().step_by(st).map(|t| t * 1e6).collect(),
+                y: b.total_per_mass
+                    .iter()
+                    .step_by(st)
+                    .map(|e| ((e - e0) / e0).abs())
+                    .collect(),
+                style: SeriesStyle::Line,
+            }
+        })
+        .collect();
+    let chart = Chart {
+        title: format!("|E(t) - E(0)| / E(0), N = {}", p.particles),
+        x_label: "t (us)".into(),
+        y_label: "relative drift of the total energy (dimensionless)".into(),
+        log_y: true,
+        series: drift_series,
+        ..Chart::default()
+    };
+    r.chart(&chart, &format!("{}-energy-drift.svg", s.name));
+}
+
+/// Internal, kinetic and total energy of a run against the exact internal and kinetic.
+fn energy_series(e0: f64, b: &EnergyBudget, exact_k: &ExactKinetic) -> Vec<Series> {
+    let st = stride(b.time.len());
+    let t_us: Vec<f64> = b.time.iter().step_by(st).map(|t| t * 1e6).collect();
+    let pick = |x: &[f64]| x.iter().step_by(st).map(|e| e / 1e6).collect::<Vec<_>>();
+    let line = |label: &str, y: Vec<f64>| Series {
+        label: label.into(),
+        x: t_us.clone(),
+        y,
+        style: SeriesStyle::Line,
+    };
+    let exact = |label: &str, y: Vec<f64>| Series {
+        label: label.into(),
+        x: exact_k.iter().map(|e| e.0 * 1e6).collect(),
+        y,
+        style: SeriesStyle::Dashed,
+    };
+    vec![
+        line("internal", pick(&b.internal_per_mass)),
+        line("kinetic", pick(&b.kinetic_per_mass)),
+        line("total", pick(&b.total_per_mass)),
+        exact(
+            "exact internal",
+            exact_k.iter().map(|e| (e0 - e.1) / 1e6).collect(),
+        ),
+        exact("exact kinetic", exact_k.iter().map(|e| e.1 / 1e6).collect()),
+    ]
+}
+
+/// Mean rates of change of the energy, in % of E(0) per us: total, kinetic term, internal
+/// term, at the front, behind it.
+#[derive(Debug, Clone, Copy)]
+struct EnergyRates {
+    total: f64,
+    kinetic: f64,
+    internal: f64,
+    front: f64,
+    behind: f64,
+}
+
+/// Where the energy goes: the table of rates and, for the paper-form GSPM, its reading.
+fn energy_sources_section(
+    s: &Study,
+    r: &mut Report,
+    budgets: &BTreeMap<String, EnergyBudget>,
+    exact_k: &ExactKinetic,
+) {
+    let p = s.p;
+    let mut rows = Vec::new();
+    let mut source_summary: BTreeMap<String, EnergyRates> = BTreeMap::new();
+    for v in &p.variants {
+        let Some(d) = s.find(v, p.particles) else {
+            continue;
+        };
+        if d.record.failure.is_some() {
+            continue;
+        }
+        if let Some((row, rates)) = energy_sources_row(s, r, v, d, &budgets[v.as_str()]) {
+            rows.push(row);
+            source_summary.insert(v.to_string(), rates);
+        }
+    }
+    let exact_rate =
+        100.0 * exact_k.last().map(|e| e.1).unwrap_or(f64::NAN) / s.main_scene.e0 / (p.t_end * 1e6);
+    r.push(&format!(
+        "\n**Where the energy goes.** The semi-discrete rate dE/dt = sum m_i (v_i dv_i/dt + de_i/dt) evaluated on \
+         the synchronised state at each peak time ({} us apart) and averaged, in % of E(0) per us: split by term (the \
+         work of the momentum equation, sum m v dv/dt, and of the internal-energy equation, sum m de/dt) and in space \
+         (particles ahead of the cut |x| = D t - {FRONT_BAND_H0} h0, i.e. the front, against those behind it, each corrected by the \
+         physical flux p v through the cut so that a correct transfer is not counted; the conservative schemes show \
+         the size of what that correction misses). *ends*: the largest |sum| over the particles within {END_BAND_H0} h0 of an end. \
+         The exact rates are +-(kinetic energy at the end)/t_end = +-{exact_rate:.3} % per us. The last column compares \
+         the kinetic and internal changes over the run with the exact ones (one is exact).\n\n",
+        us(peak_spacing(p)),
+    ));
+    r.table(
+        &[
+            "variant",
+            "dE/dt",
+            "kinetic term",
+            "internal term",
+            "front",
+            "behind",
+            "ends",
+            "dK, dI / exact",
+        ],
+        &rows,
+    );
+    r.push("\n");
+    if let Some(rates) = source_summary.get("gspm") {
+        let (left, right) = s.main_scene.arrival_at_ends();
+        let jump = s
+            .find("gspm", p.particles)
+            .and_then(|d| d.snapshot(s.late))
+            .and_then(|st| largest_jump(st, s.main_scene.detonation_point));
+        let reading = gspm_energy_reading(r, rates, exact_rate, left.min(right), jump);
+        r.push(&reading);
+    }
+}
+
+/// The audited energy rates of one variant over the peak times, with their metrics; `None`
+/// when no peak time could be audited.
+fn energy_sources_row(
+    s: &Study,
+    r: &mut Report,
+    v: &str,
+    d: &Done,
+    b: &EnergyBudget,
+) -> Option<(Vec<String>, EnergyRates)> {
+    let p = s.p;
+    let options = variant_options(v).expect("checked");
+    let e0 = d.record.budgets[0].total_energy();
+    let sources: Vec<EnergySources> = p
+        .peak_times
+        .iter()
+        .filter_map(|&t| {
+            d.snapshot(t)
+                .and_then(|st| energy_sources(&d.scene, &options, st, t))
+        })
+        .collect();
+    if sources.is_empty() {
+        return None;
+    }
+    let k = sources.len() as f64;
+    let mean =
+        |f: &dyn Fn(&EnergySources) -> f64| sources.iter().map(f).sum::<f64>() / k / e0 * 1e-6;
+    let rates = EnergyRates {
+        total: mean(&|s| s.total),
+        kinetic: mean(&|s| s.kinetic),
+        internal: mean(&|s| s.internal),
+        front: mean(&|s| s.front),
+        behind: mean(&|s| s.behind),
+    };
+    let ends = sources.iter().map(|s| s.ends.abs()).fold(0.0, f64::max) / e0 * 1e-6;
+    // steadiness: the mean rate over the second half of the times against the first half
+    let half = sources.len() / 2;
+    if half > 0 {
+        let avg = |x: &[EnergySources]| x.iter().map(|s| s.total).sum::<f64>() / x.len() as f64;
+        r.metric(
+            format!("{v}.energy_rate.late_over_early"),
+            avg(&sources[sources.len() - half..]) / avg(&sources[..half]),
+        );
+    }
+    r.metric(format!("{v}.energy_rate.ends_max_per_us"), ends);
+    r.metric(format!("{v}.energy_rate.total_per_us"), rates.total);
+    r.metric(format!("{v}.energy_rate.front_per_us"), rates.front);
+    r.metric(format!("{v}.energy_rate.behind_per_us"), rates.behind);
+    let change = r.get_or_nan(&format!("{v}.energy.final_relative_change"));
+    // the audited rate, integrated over the run, against the budget's change (for schemes
+    // that change the energy measurably)
+    if change.abs() > 1e-3 {
+        r.metric(
+            format!("{v}.energy_audit.integrated_rate_over_change"),
+            rates.total * p.t_end * 1e6 / change,
+        );
+    }
+    let t_last = *b.time.last().unwrap_or(&0.0);
+    let k_exact = exact_kinetic_energy(&d.scene, &s.reference, t_last, 20_000) / b.mass;
+    let dk = b.kinetic_per_mass.last().unwrap_or(&f64::NAN) - b.kinetic_per_mass[0];
+    let di = b.internal_per_mass.last().unwrap_or(&f64::NAN) - b.internal_per_mass[0];
+    r.metric(
+        format!("{v}.energy.kinetic_change_over_exact"),
+        dk / k_exact,
+    );
+    r.metric(
+        format!("{v}.energy.internal_change_over_exact"),
+        di / -k_exact,
+    );
+    let pct = |x: f64| format!("{:+.3} %", 100.0 * x);
+    let row = vec![
+        label(v),
+        pct(rates.total),
+        pct(rates.kinetic),
+        pct(rates.internal),
+        pct(rates.front),
+        pct(rates.behind),
+        format!("{} %", sci(100.0 * ends)),
+        format!("{:+.2} / {:+.2}", dk / k_exact, di / -k_exact),
+    ];
+    Some((row, rates))
+}
+
+/// The largest pressure jump between neighbours right of `xd` (at the front), `(p_i - p_j)`,
+/// with the pressure-jump term of eq. (15) it drives there, `(p_i - p_j)/(Z_i + Z_j)`,
+/// `Z = rho c`.
+fn largest_jump(st: &Particles, xd: f64) -> Option<(f64, f64)> {
+    (1..st.len())
+        .filter(|&i| st.x[i - 1] >= xd)
+        .map(|i| {
+            let dp = (st.p[i] - st.p[i - 1]).abs();
+            let z = st.rho[i] * st.c[i] + st.rho[i - 1] * st.c[i - 1];
+            (dp, dp / z)
+        })
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+}
+
+fn gspm_energy_reading(
+    r: &Report,
+    rates: &EnergyRates,
+    exact_rate: f64,
+    arrival: f64,
+    jump: Option<(f64, f64)>,
+) -> String {
+    let (jump_gpa, jump_velocity) = jump.map_or(("n/a".into(), "n/a".into()), |(dp, u)| {
+        (
+            crate::verify::studies::prose::about(dp / 1e9),
+            crate::verify::studies::prose::about(u),
+        )
+    });
+    format!(
+        "Reading: the paper-form GSPM changes the total energy by {:+.2} % over the run, at a mean {:+.3} % per us \
+         (mean rate over the second half of the run / first half = {:.3}: a rate that does not grow with the \
+         burnt length belongs to the fronts, whose strength is steady in 1D), {:+.3} % per us of it ahead of \
+         the cut (the fronts) against {:+.3} % behind it, at most {} % per us within {END_BAND_H0} h0 of the free ends (the \
+         fronts reach them only at {:.2} us). By term, its internal-energy equation (eq. 23) takes {:+.3} % per us \
+         while its momentum equation (eq. 22) gives the kinetic energy {:+.3} % (exact: -{:.3} % and +{:.3} %). \
+         The interface velocity v* of eq. (15) that drives eqs (21) and (23) carries the pressure-jump term \
+         (p_i - p_j)/(Z_i + Z_j); where p jumps by about {jump_gpa} GPa between neighbours at the front it is of the \
+         order of the particle velocity itself (p/Z is about {jump_velocity} m/s), so eq. (23) sees an expansion that the \
+         momentum equation (eq. 22), driven by p*, does not pay for.\n\n",
+        100.0 * r.get_or_nan("gspm.energy.final_relative_change"),
+        100.0 * rates.total,
+        r.get_or_nan("gspm.energy_rate.late_over_early"),
+        100.0 * rates.front,
+        100.0 * rates.behind,
+        sci(100.0 * r.get_or_nan("gspm.energy_rate.ends_max_per_us")),
+        arrival * 1e6,
+        100.0 * rates.internal,
+        100.0 * rates.kinetic,
+        exact_rate,
+        exact_rate,
+    )
+}

@@ -1,0 +1,241 @@
+//! The TNT slab study (paper section 5.3, figures 12-18): SPH, CSPM and GSPM (the paper's form
+//! and the conservative variant) against the exact detonation reference; the energy budget and
+//! where the paper form loses energy; the particle-number study with peaks every microsecond;
+//! L1 errors and their observed orders; the sensitivity to the burn model.
+
+use super::{StudyError, StudyResult};
+use crate::integrator::run::RunRecord;
+use crate::methods::MethodName;
+use crate::particles::Particles;
+use crate::problems::tnt_slab::TntSlab;
+use crate::problems::tnt_slab::measure::{
+    DetonationMetrics, exact_flat_top_width, measure, weak_detonation,
+};
+use crate::problems::tnt_slab::reference::{CjState, DetonationReference, gamma3_cj_pressure};
+use crate::report::{Report, fixed, round6};
+use comparison::{against_sph, main_comparison_section};
+use energy::energy_section;
+use fluctuation::fluctuation_section;
+use jobs::run_all;
+pub use params::{Candidate, H_REFERENCE_PARTICLES, Params, variant_options};
+use params::{check, label, scene_at};
+use particle_number::particle_number_section;
+use profiles::profiles_section;
+use reading::reading;
+use sensitivity::sensitivity_section;
+use setup::{methods_text, setup_section};
+
+mod comparison;
+mod corrected;
+mod energy;
+mod fluctuation;
+mod jobs;
+mod params;
+mod particle_number;
+mod profiles;
+mod reading;
+mod sensitivity;
+mod setup;
+mod similarity;
+
+/// The study of kind `tnt-slab`.
+pub struct TntSlabStudy;
+
+impl super::Study for TntSlabStudy {
+    const KIND: &'static str = "tnt-slab";
+    type Params = Params;
+
+    fn validate(p: &Params) -> Result<(), StudyError> {
+        super::need_two("order_refinement", p.order_refinement.len())?;
+        super::need_two("refinement", p.refinement.len())?;
+        check(p)
+    }
+
+    fn run(p: &Params, name: &str, _runs: &super::StudyRuns) -> Result<StudyResult, StudyError> {
+        run(p, name)
+    }
+}
+
+/// A finished run of the study: its job's names and scene, and the run's record.
+struct Done {
+    variant: String,
+    family: String,
+    scene: TntSlab,
+    tag: &'static str,
+    record: RunRecord,
+}
+
+impl Done {
+    /// The snapshot the run took for the requested time `t`: the state at the first step
+    /// boundary at or after `t` (at most one step later, when the summed steps fall short of
+    /// `t` by round-off, as at N = 16 000). It is measured against the reference at `t`.
+    fn snapshot(&self, t: f64) -> Option<&Particles> {
+        self.record.snapshot_for(t).map(|(_, s)| s)
+    }
+}
+
+/// A time in whole microseconds (to 6 digits), as the report writes it.
+fn us(t: f64) -> String {
+    format!("{}", round6(t * 1e6))
+}
+
+/// A family of the particle-number and order studies: a method, its particle counts and, for
+/// a candidate, its scene settings.
+struct Family<'a> {
+    key: String,
+    variant: &'a MethodName,
+    ns: &'a [usize],
+    candidate: Option<&'a Candidate>,
+}
+
+impl Family<'_> {
+    fn label(&self) -> String {
+        self.candidate
+            .map_or_else(|| label(&self.key), |c| c.label())
+    }
+
+    fn scene(&self, p: &Params, n: usize) -> TntSlab {
+        let s = scene_at(p, n);
+        self.candidate.map_or(s.clone(), |c| c.apply(s))
+    }
+}
+
+fn families(p: &Params) -> Vec<Family<'_>> {
+    let mut out: Vec<Family> = p
+        .refinement_variants
+        .iter()
+        .map(|v| (v, &p.refinement))
+        .chain(p.order_variants.iter().map(|v| (v, &p.order_refinement)))
+        .map(|(v, ns)| Family {
+            key: v.to_string(),
+            variant: v,
+            ns,
+            candidate: None,
+        })
+        .collect();
+    out.extend(p.candidates.iter().map(|c| Family {
+        key: c.name.clone(),
+        variant: &c.variant,
+        ns: c.ns(p),
+        candidate: Some(c),
+    }));
+    out
+}
+
+/// What every section reads: the parameters, the exact reference and the finished runs.
+struct Study<'a> {
+    p: &'a Params,
+    name: &'a str,
+    main_scene: TntSlab,
+    reference: DetonationReference,
+    cj: CjState,
+    /// The gamma = 3 estimate of the C-J pressure.
+    g3p: f64,
+    weak: Option<(f64, f64, f64)>,
+    /// The last snapshot time.
+    late: f64,
+    flat_exact: f64,
+    done: Vec<Done>,
+}
+
+impl<'a> Study<'a> {
+    /// The reference, then every run, in parallel.
+    fn new(p: &'a Params, name: &'a str) -> Result<Self, StudyError> {
+        let main_scene = scene_at(p, p.particles);
+        let reference = main_scene.reference()?;
+        let cj = reference.cj();
+        let g3p = gamma3_cj_pressure(main_scene.jwl.rho0, main_scene.detonation_speed);
+        let weak = weak_detonation(
+            &main_scene.jwl,
+            main_scene.e0,
+            main_scene.detonation_speed,
+            main_scene.jwl.rho0 / cj.rho,
+        );
+        let late = *p.snapshots.last().expect("checked");
+        let flat_exact = exact_flat_top_width(&reference, late);
+        let done = run_all(p, &main_scene, late);
+        Ok(Self {
+            p,
+            name,
+            main_scene,
+            reference,
+            cj,
+            g3p,
+            weak,
+            late,
+            flat_exact,
+            done,
+        })
+    }
+
+    /// The main or refinement run of `v` at `n` particles.
+    fn find(&self, v: &str, n: usize) -> Option<&Done> {
+        self.done.iter().find(|d| {
+            d.family == v && d.scene.particles == n && (d.tag == "main" || d.tag == "refinement")
+        })
+    }
+
+    fn measure(&self, d: &Done, state: &Particles, t: f64) -> DetonationMetrics {
+        measure(&d.scene, &self.reference, state, t)
+    }
+
+    fn weak_p_gpa(&self) -> String {
+        self.weak
+            .map(|w| fixed(w.0 / 1e9, 3))
+            .unwrap_or("n/a".into())
+    }
+}
+
+/// Run the study.
+pub fn run(p: &Params, name: &str) -> Result<StudyResult, StudyError> {
+    let s = Study::new(p, name)?;
+    let mut r = Report::new();
+    setup_section(&s, &mut r);
+    r.push(&methods_text(&s));
+    let budgets = main_comparison_section(&s, &mut r);
+    against_sph(&mut r);
+    fluctuation_section(&s, &mut r);
+    profiles_section(&s, &mut r);
+    energy_section(&s, &mut r, &budgets);
+    particle_number_section(&s, &mut r);
+    sensitivity_section(&s, &mut r);
+    let reading = reading(&s, &r.metrics);
+    r.push(&reading);
+    Ok(r.finish())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::verify::catalog;
+
+    #[test]
+    fn quick_study_produces_every_checked_metric_and_passes_its_gates() {
+        let file =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("verification/tnt-slab.toml");
+        let study = catalog::load_file(&file).unwrap();
+        let params: Params = toml::Value::Table(study.effective_parameters(true))
+            .try_into()
+            .unwrap();
+        let result = run(&params, "tnt-slab").unwrap();
+        for check in study.gates.iter().chain(&study.claims).filter(|c| c.quick) {
+            assert!(
+                result.metrics.contains_key(&check.metric),
+                "quick run lacks {}",
+                check.metric
+            );
+        }
+        for gate in study.gates.iter().filter(|c| c.quick) {
+            let v = result.metrics[&gate.metric];
+            assert!(
+                gate.passes(v),
+                "{} = {v} ({})",
+                gate.metric,
+                gate.limit_text()
+            );
+        }
+        assert!(result.charts.len() >= 10);
+        assert!(result.markdown.contains("## Reading"));
+        assert!(result.golden.get("reference").is_some());
+    }
+}

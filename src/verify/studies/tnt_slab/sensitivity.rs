@@ -1,0 +1,104 @@
+//! The sensitivity to the burn model: other burn widths, the products' sound speed and
+//! other smoothing lengths.
+
+use super::params::label;
+use super::{Done, Study, us};
+use crate::kernel::lattice_sum;
+use crate::material::BurnSoundSpeed;
+use crate::problems::tnt_slab::measure::EnergyBudget;
+use crate::report::{Report, fixed, round6, sci};
+
+pub(super) fn sensitivity_section(s: &Study, r: &mut Report) {
+    let sens: Vec<&Done> = s.done.iter().filter(|d| d.tag == "sensitivity").collect();
+    if sens.is_empty() {
+        return;
+    }
+    r.push(&format!(
+        "## Sensitivity to the burn model (N = {}, at {} us)\n\n",
+        s.p.sensitivity_particles,
+        us(s.late)
+    ));
+    let rows: Vec<Vec<String>> = sens.iter().map(|d| sensitivity_row(s, r, d)).collect();
+    r.table(
+        &[
+            "variant",
+            "burn model",
+            "sum dx W",
+            "max p (GPa)",
+            "plateau p error",
+            "front error / dx",
+            "fluctuation p",
+            "max energy drift",
+        ],
+        &rows,
+    );
+    r.push("\n");
+}
+
+fn sensitivity_row(s: &Study, r: &mut Report, d: &Done) -> Vec<String> {
+    let late = s.late;
+    let (h_ratio, w_ratio) = (d.scene.h0 / d.scene.dx(), d.scene.burn_width / d.scene.dx());
+    let model = format!(
+        "h0 = {} dx, w = {} dx, c {}",
+        fixed(h_ratio, 1),
+        fixed(w_ratio, 2),
+        match d.scene.burn_sound_speed {
+            BurnSoundSpeed::Frozen => "frozen",
+            BurnSoundSpeed::Products => "of the products",
+        }
+    );
+    let Some(st) = d.snapshot(late) else {
+        let why = d
+            .record
+            .failure
+            .as_ref()
+            .map_or("failed".to_string(), |f| format!("failed: {f}"));
+        r.metric(
+            format!("sensitivity.{}.h{}.failed", d.variant, round6(h_ratio)),
+            1.0,
+        );
+        return vec![
+            label(&d.variant),
+            model,
+            fixed(lattice_sum(h_ratio), 4),
+            why,
+        ];
+    };
+    let m = s.measure(d, st, late);
+    let b = EnergyBudget::new(&d.scene, &d.record.budgets);
+    let tag = format!(
+        "sensitivity.{}.h{}.w{}.{}",
+        d.variant,
+        round6(h_ratio),
+        round6(w_ratio),
+        match d.scene.burn_sound_speed {
+            BurnSoundSpeed::Frozen => "frozen",
+            BurnSoundSpeed::Products => "products",
+        }
+    );
+    r.metric(format!("{tag}.peak_p_gpa"), m.peaks.p / 1e9);
+    if let Some(pl) = m.plateau {
+        r.metric(
+            format!("{tag}.plateau.p_relative_error"),
+            pl.p_relative_error,
+        );
+    }
+    r.metric(
+        format!("{tag}.energy.max_relative_drift"),
+        b.max_relative_drift,
+    );
+    vec![
+        label(&d.variant),
+        model,
+        fixed(lattice_sum(h_ratio), 4),
+        fixed(m.peaks.p / 1e9, 3),
+        m.plateau
+            .map(|pl| format!("{:+.2} %", 100.0 * pl.p_relative_error))
+            .unwrap_or("n/a".into()),
+        m.front_position_error
+            .map(|e| fixed(e / d.scene.dx(), 2))
+            .unwrap_or("n/a".into()),
+        m.fluctuation.map(|f| sci(f.p)).unwrap_or("n/a".into()),
+        sci(b.max_relative_drift),
+    ]
+}
