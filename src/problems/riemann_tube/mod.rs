@@ -17,6 +17,7 @@
 //! only there.
 
 pub mod case;
+pub mod cfl;
 pub mod measure;
 
 use crate::eos::IdealGas;

@@ -8,6 +8,7 @@ use crate::methods::Method;
 use crate::neighbors::SearchMethod;
 use crate::particles::Particles;
 use crate::problems::Problem;
+use crate::problems::riemann_tube::cfl::{dt_at_cfl, fastest_signal};
 use crate::problems::riemann_tube::measure::{
     CONTACT_LEVELS, QUANTITIES, ShockMetrics, TV_EXCESS_RHO,
 };
@@ -476,7 +477,7 @@ struct StepSetting {
 /// The settings: the paper's step, each Courant number, each fixed step, each adaptive step,
 /// each Toro test.
 fn step_settings(p: &Params, scene: &RiemannScene, sol: &RiemannSolution) -> Vec<StepSetting> {
-    let c_max = super::stability::fastest_signal(sol);
+    let c_max = fastest_signal(sol);
     let courant = |sc: &RiemannScene| sc.dt * c_max / sc.h;
     let mut out = vec![StepSetting {
         label: format!("paper's dt = {} (C = {:.2})", scene.dt, courant(scene)),
@@ -484,7 +485,7 @@ fn step_settings(p: &Params, scene: &RiemannScene, sol: &RiemannSolution) -> Vec
     }];
     for &c in &p.step_cfl {
         let mut sc = scene.clone();
-        sc.dt = super::stability::dt_at_cfl(sc.t_end, c_max, c, sc.h);
+        sc.dt = dt_at_cfl(sc.t_end, c_max, c, sc.h);
         out.push(StepSetting {
             label: format!("C = {c} (dt = {:.3e})", sc.dt),
             scene: sc,

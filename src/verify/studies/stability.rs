@@ -28,6 +28,7 @@ use crate::methods::{ArtificialViscosity, Method};
 use crate::neighbors::SearchMethod;
 use crate::problems::Problem as _;
 use crate::problems::disorder::{MAX_FRACTION, OFFSET_RANGE, jitter};
+use crate::problems::riemann_tube::cfl::{dt_at_cfl, fastest_signal};
 use crate::problems::riemann_tube::measure::{TV_EXCESS_RHO, measure, total_variation};
 use crate::problems::riemann_tube::{
     Layout, PAPER_H, PAPER_SPACING, RiemannScene, TORO_H_RATIO, exact_bounds,
@@ -126,31 +127,6 @@ struct Problem {
     base_cfl: f64,
     /// The scene's own `h / dx`.
     base_h_over_dx: f64,
-}
-
-/// `max |u| + c` over the left, right and star states: no wave of the solution is faster.
-pub fn fastest_signal(sol: &RiemannSolution) -> f64 {
-    let (l, r) = (sol.left_state(), sol.right_state());
-    let mut c = (l.u.abs() + l.sound_speed()).max(r.u.abs() + r.sound_speed());
-    if !sol.has_vacuum() {
-        for (rho, gamma) in [
-            (sol.rho_star_left(), l.gamma),
-            (sol.rho_star_right(), r.gamma),
-        ] {
-            if rho > 0.0 {
-                c = c.max(sol.u_star().abs() + (gamma * sol.p_star() / rho).sqrt());
-            }
-        }
-    }
-    let (lo, hi) = sol.extreme_speeds();
-    c.max(lo.abs()).max(hi.abs())
-}
-
-/// The largest step of Courant number at most `cfl` (`dt c_max / h`) that lands on `t_end`:
-/// `t_end / ceil(t_end c_max / (cfl h))`.
-pub fn dt_at_cfl(t_end: f64, c_max: f64, cfl: f64, h: f64) -> f64 {
-    let steps = (t_end * c_max / (cfl * h) - 1e-9).ceil().max(1.0);
-    t_end / steps
 }
 
 fn unknown_problem(name: &str) -> StudyError {
@@ -1292,20 +1268,6 @@ fn intro(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn the_fastest_signal_bounds_every_wave() {
-        for k in 1..=5 {
-            let scene = RiemannScene::toro(k, 50).unwrap();
-            let sol = scene.exact().unwrap();
-            let (lo, hi) = sol.extreme_speeds();
-            let c = fastest_signal(&sol);
-            assert!(c >= lo.abs() && c >= hi.abs(), "toro-{k}");
-        }
-        // the shock tube: left c = sqrt(1.4), the post-shock |u| + c is larger
-        let sol = RiemannScene::paper(1).exact().unwrap();
-        assert!(fastest_signal(&sol) > 1.4f64.sqrt());
-    }
 
     #[test]
     fn the_base_setting_reproduces_the_scene() {
