@@ -1,0 +1,294 @@
+//! The stability study: where each scheme fails and why.
+//!
+//! On the paper's shock tube and Toro's tests 1-5, every scheme variant is run with and without
+//! artificial viscosity over three one-at-a-time sweeps around the problem's base setting:
+//!
+//! - **CFL number** `C`: `dt = t_end / ceil(t_end c_max / (C h))`, i.e. the largest step of
+//!   Courant number at most `C` that lands on `t_end`, where `c_max` is the exact solution's
+//!   fastest signal, `max |u| + c` over the left, right and both star states (which bounds every
+//!   wave speed, shocks included).
+//! - **h/dx**: `h` over the coarsest initial spacing (the shock tube's right side, 0.0075; the
+//!   even spacing of a Toro test), at the base CFL number (so `dt` scales with `h`).
+//! - **Disorder** `delta`: positions jittered by `delta` times the local spacing with seeded
+//!   random numbers, masses kept so the densities follow the layout
+//!   ([`crate::problems::disorder`]), at the base CFL number and `h`.
+//!
+//! The base setting is the scene's own (the shock tube: the paper's `h = 0.015`, `dt = 0.005`;
+//! a Toro test: `h = 1.5 dx` and its step). A family listed in `step_divisors` (and its twin)
+//! runs every setting at that setting's step divided by its factor, as in the shock-tube
+//! study: the sweeps keep their nominal `C`. Every run is classified by
+//! [`crate::measure::stability::classify`]. Runs are independent and deterministic, so the
+//! results do not depend on the number of threads.
+
+use super::{StudyError, StudyResult};
+use crate::measure::stability::short;
+use crate::methods::Method;
+use crate::report::Report;
+use first_failing::first_failing_section;
+use intro::intro;
+use maps::maps_section;
+use metrics::{problem_metrics, run_counts, variant_metrics};
+pub use params::Params;
+use params::{check_params, seeds_of, sweep_values, variants_of};
+use problems::{Problem, Setting, Sweep, problem, same};
+use rayon::prelude::*;
+pub use runs::nan_tokens;
+use runs::{Outcome, Point, run_setting};
+use std::collections::BTreeMap;
+use summary::{base_section, summary_section};
+
+mod first_failing;
+mod intro;
+mod maps;
+mod metrics;
+mod params;
+mod problems;
+mod runs;
+mod summary;
+
+/// The physical bounds' factor and energy-drift limit (in %) as the report writes them.
+fn bound_words() -> (String, String) {
+    use crate::integrator::bounds::{BOUND_FACTOR, MAX_ENERGY_DRIFT};
+    (short(BOUND_FACTOR), short(100.0 * MAX_ENERGY_DRIFT))
+}
+
+/// The study of kind `stability`.
+pub struct Stability;
+
+impl super::Study for Stability {
+    const KIND: &'static str = "stability";
+    type Params = Params;
+
+    fn validate(p: &Params) -> Result<(), StudyError> {
+        check_params(p)?;
+        p.step_divisors.validate()?;
+        variants_of(p)?;
+        for name in &p.problems {
+            problem(name.name(), p.toro_per_unit)?;
+        }
+        Ok(())
+    }
+
+    fn run(p: &Params, _name: &str, _runs: &super::StudyRuns) -> Result<StudyResult, StudyError> {
+        run(p)
+    }
+}
+
+/// A run's identity: problem, variant and [`Setting::key`].
+type JobKey = (usize, usize, (u64, u64, u64, u64));
+
+/// A scheme variant: its name, options and the index of its family.
+type Variant = (String, Method, usize);
+
+/// Per sweep, its points.
+type Points<'a> = BTreeMap<Sweep, Vec<Point<'a>>>;
+
+/// The problems, variants and the outcome of every run.
+struct Study<'a> {
+    p: &'a Params,
+    problems: Vec<(String, Problem)>,
+    variants: Vec<Variant>,
+    results: BTreeMap<JobKey, Outcome>,
+}
+
+impl<'a> Study<'a> {
+    /// Every point of every sweep, per problem and variant, run in parallel.
+    fn run(p: &'a Params) -> Result<Self, StudyError> {
+        let problems: Vec<(String, Problem)> = p
+            .problems
+            .iter()
+            .map(|n| problem(n.name(), p.toro_per_unit).map(|pr| (n.name().to_string(), pr)))
+            .collect::<Result<_, _>>()?;
+        let variants = variants_of(p)?;
+        let mut jobs: BTreeMap<JobKey, Setting> = BTreeMap::new();
+        for (pi, (_, pr)) in problems.iter().enumerate() {
+            for vi in 0..variants.len() {
+                jobs.insert((pi, vi, pr.base().key()), pr.base());
+                for sweep in Sweep::ALL {
+                    for &value in sweep_values(p, sweep) {
+                        for seed in seeds_of(p, sweep, value) {
+                            let s = pr.setting(sweep, value, seed);
+                            jobs.insert((pi, vi, s.key()), s);
+                        }
+                    }
+                }
+            }
+        }
+        let list: Vec<_> = jobs.into_iter().collect();
+        let outcomes: Vec<Outcome> = list
+            .par_iter()
+            .map(|((pi, vi, _), s)| {
+                let (_, options, family) = &variants[*vi];
+                let divisor = p.step_divisors.of(&p.families[*family]);
+                run_setting(&problems[*pi].1, *options, s, divisor, p.tv_limit)
+            })
+            .collect();
+        let results = list.into_iter().map(|(k, _)| k).zip(outcomes).collect();
+        Ok(Self {
+            p,
+            problems,
+            variants,
+            results,
+        })
+    }
+
+    /// The base run of problem `pi` with variant `vi`.
+    fn base(&self, pi: usize, vi: usize) -> &Outcome {
+        &self.results[&(pi, vi, self.problems[pi].1.base().key())]
+    }
+
+    /// Per problem and variant: the sweeps' points.
+    fn points(&self) -> Vec<Vec<Points<'_>>> {
+        let p = self.p;
+        let mut all_points = Vec::new();
+        for (pi, (_, pr)) in self.problems.iter().enumerate() {
+            let mut per_variant = Vec::new();
+            for vi in 0..self.variants.len() {
+                let mut sweeps = BTreeMap::new();
+                for sweep in Sweep::ALL {
+                    let base_value = match sweep {
+                        Sweep::Cfl => pr.base_cfl,
+                        Sweep::HOverDx => pr.base_h_over_dx,
+                        Sweep::Disorder => 0.0,
+                    };
+                    let points: Vec<Point> = sweep_values(p, sweep)
+                        .iter()
+                        .map(|&value| Point {
+                            value,
+                            runs: seeds_of(p, sweep, value)
+                                .into_iter()
+                                .map(|seed| {
+                                    &self.results[&(pi, vi, pr.setting(sweep, value, seed).key())]
+                                })
+                                .collect(),
+                            base: same(value, base_value),
+                        })
+                        .collect();
+                    sweeps.insert(sweep, points);
+                }
+                per_variant.push(sweeps);
+            }
+            all_points.push(per_variant);
+        }
+        all_points
+    }
+
+    /// The TV excess of a variant's base run on the shock tube, as text.
+    fn measured_tv(&self, variant: &str) -> String {
+        let shock_tube = self.problems.iter().position(|(n, _)| n == "shock-tube");
+        let found = shock_tube.zip(self.variants.iter().position(|(n, _, _)| n == variant));
+        match found.map(|(pi, vi)| self.base(pi, vi)) {
+            Some(o) => match o.class.tv_excess {
+                Some(tv) => format!("{tv:+.3}"),
+                None => "failed".into(),
+            },
+            None => "(not in this run)".into(),
+        }
+    }
+
+    /// A table with a row per variant and a column per problem, after the variant's name.
+    fn variant_rows(&self, cell: impl Fn(usize, usize, &Problem) -> String) -> Vec<Vec<String>> {
+        self.variants
+            .iter()
+            .enumerate()
+            .map(|(vi, (vname, _, _))| {
+                std::iter::once(format!("`{vname}`"))
+                    .chain(
+                        self.problems
+                            .iter()
+                            .enumerate()
+                            .map(|(pi, (_, pr))| cell(pi, vi, pr)),
+                    )
+                    .collect()
+            })
+            .collect()
+    }
+}
+
+/// Run the study.
+pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
+    let s = Study::run(p)?;
+    let mut r = Report::new();
+    let counts = run_counts(&mut r, &s.results);
+    r.push(&intro(p, &s.problems, &s.variants, &|v| s.measured_tv(v)));
+    let all_points = s.points();
+    problem_metrics(&mut r, &s, &all_points);
+    variant_metrics(&mut r, &s, &all_points);
+    maps_section(&mut r, &s, &all_points);
+    first_failing_section(&mut r, &s, &all_points);
+    base_section(&mut r, &s);
+    summary_section(&mut r, &s, counts);
+    let nan = nan_tokens(&r.markdown) as f64;
+    r.metric("report.nan_tokens", nan);
+    Ok(r.finish())
+}
+
+fn joined_by(items: impl Iterator<Item = String>, sep: &str) -> String {
+    items.collect::<Vec<_>>().join(sep)
+}
+
+#[cfg(test)]
+mod tests {
+
+    use super::*;
+    use crate::run::SceneName;
+
+    #[test]
+    fn a_listed_family_and_its_twin_run_at_the_divided_step() {
+        let p = Params {
+            // two rarefactions: every variant reaches t_end, so its steps are all its steps
+            problems: vec![SceneName::Toro2],
+            toro_per_unit: 40,
+            families: vec!["sph".parse().unwrap(), "gspm".parse().unwrap()],
+            cfl: vec![0.3],
+            h_over_dx: vec![2.0],
+            disorder: vec![0.0],
+            step_divisors: toml::from_str("sph = 4").unwrap(),
+            ..Params::default()
+        };
+        let study = Study::run(&p).unwrap();
+        let steps: Vec<(&str, usize)> = (0..study.variants.len())
+            .map(|vi| (study.variants[vi].0.as_str(), study.base(0, vi).steps))
+            .collect();
+        // the scene's steps, four times over for sph and sph-noav only
+        let base = study.problems[0].1.scene.t_end / study.problems[0].1.scene.dt;
+        let base = base.round() as usize;
+        assert_eq!(
+            steps,
+            [
+                ("sph", 4 * base),
+                ("sph-noav", 4 * base),
+                ("gspm", base),
+                ("gspm+av", base)
+            ]
+        );
+    }
+
+    #[test]
+    fn results_do_not_depend_on_the_thread_count() {
+        let p = Params {
+            problems: vec![SceneName::ShockTube, SceneName::Toro1],
+            families: vec!["sph".parse().unwrap()],
+            toro_per_unit: 40,
+            cfl: vec![0.2, 1.5],
+            h_over_dx: vec![0.75, 2.0],
+            disorder: vec![0.0, 0.5],
+            seeds: vec![1, 2],
+            tv_limit: 0.25,
+            step_divisors: Default::default(),
+        };
+        let one = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap()
+            .install(|| run(&p).unwrap());
+        let two = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap()
+            .install(|| run(&p).unwrap());
+        assert_eq!(one.golden, two.golden);
+        assert_eq!(one.metrics, two.metrics);
+        assert_eq!(one.metrics["runs.unclassified"], 0.0);
+    }
+}

@@ -1,0 +1,181 @@
+//! One run of a setting and its classified outcome, and the points of a sweep (its runs at
+//! one swept value).
+
+use super::problems::{Problem, Setting};
+use crate::integrator::TimeStep;
+use crate::integrator::run::RunSpec;
+use crate::measure::stability::{Breakdown, Classification, RunClass, classify};
+use crate::methods::Method;
+use crate::neighbors::SearchMethod;
+use crate::problems::Problem as _;
+use crate::problems::disorder::jitter;
+use crate::problems::riemann_tube::exact_bounds;
+use crate::problems::riemann_tube::measure::{measure, total_variation};
+use crate::report::round6;
+use std::panic::{AssertUnwindSafe, catch_unwind};
+
+/// The result of one run.
+#[derive(Debug, Clone)]
+pub(super) struct Outcome {
+    pub(super) class: Classification,
+    pub(super) l1_rho: Option<f64>,
+    pub(super) steps: usize,
+    /// Steps that ended with particles locally swapped (counted by the tangled-particle
+    /// policy, `src/integrator/crossings.rs`; not a breakdown).
+    pub(super) swapped_steps: usize,
+}
+
+/// Run `options` at setting `s` of problem `p`, its step divided by `divisor`.
+pub(super) fn run_setting(
+    p: &Problem,
+    options: Method,
+    s: &Setting,
+    divisor: f64,
+    tv_limit: f64,
+) -> Outcome {
+    let attempt = catch_unwind(AssertUnwindSafe(|| {
+        let scene = p.scene(s);
+        let mut initial = scene.particles();
+        let mut noise_tv = 0.0;
+        let window = scene.window(scene.t_end);
+        if s.disorder > 0.0 {
+            let before = initial.clone();
+            initial = jitter(&before, s.disorder, s.seed).expect("validated disorder fraction");
+            // the disorder's own variation of rho in the window, beyond the initial jump
+            let inside: Vec<usize> = (0..initial.len())
+                .filter(|&i| initial.x[i] >= window.0 && initial.x[i] <= window.1)
+                .collect();
+            let rho: Vec<f64> = inside.iter().map(|&i| initial.rho[i]).collect();
+            let nominal: Vec<f64> = inside.iter().map(|&i| before.rho[i]).collect();
+            noise_tv = (total_variation(&rho) - total_variation(&nominal)).max(0.0);
+        }
+        let spec = RunSpec {
+            initial,
+            options,
+            time_step: TimeStep::Fixed(scene.dt / divisor),
+            t_end: scene.t_end,
+            snapshots: vec![],
+            search: SearchMethod::Sorted,
+            record_budgets: false,
+            bounds: Some(exact_bounds(&p.sol, scene.gamma)),
+        };
+        let record = crate::integrator::run::run(&spec, &scene.material());
+        let mut limit = tv_limit;
+        let mut tv = None;
+        let mut l1 = None;
+        if let Some(state) = &record.final_state {
+            let m = measure(
+                state,
+                &p.sol,
+                &scene.gas(),
+                scene.x0,
+                scene.t_end,
+                (window, scene.nominal_h()),
+            );
+            // allow the variation the disorder itself put in, relative to the exact TV
+            let mut xs: Vec<f64> = state
+                .x
+                .iter()
+                .copied()
+                .filter(|&x| x >= window.0 && x <= window.1)
+                .collect();
+            xs.sort_by(f64::total_cmp);
+            let exact: Vec<f64> = xs
+                .iter()
+                .map(|&x| p.sol.sample_at(x, scene.x0, scene.t_end).rho)
+                .collect();
+            let tv_exact = total_variation(&exact);
+            if tv_exact > 0.0 {
+                limit += noise_tv / tv_exact;
+            }
+            tv = Some(m.tv_excess_rho);
+            l1 = m.errors.get("rho").map(|e| e.l1).filter(|v| v.is_finite());
+        }
+        Outcome {
+            class: classify(&record, tv, limit),
+            l1_rho: l1,
+            steps: record.steps,
+            swapped_steps: record.crossings.steps,
+        }
+    }));
+    attempt.unwrap_or_else(|_| Outcome {
+        class: Classification::panicked(tv_limit),
+        l1_rho: None,
+        steps: 0,
+        swapped_steps: 0,
+    })
+}
+
+/// Runs at one swept value: one per seed (disorder > 0) or one.
+pub(super) struct Point<'a> {
+    pub(super) value: f64,
+    pub(super) runs: Vec<&'a Outcome>,
+    pub(super) base: bool,
+}
+
+impl Point<'_> {
+    pub(super) fn worst(&self) -> RunClass {
+        self.runs
+            .iter()
+            .map(|o| o.class.class)
+            .max()
+            .unwrap_or(RunClass::BrokeDown)
+    }
+
+    pub(super) fn broken(&self) -> usize {
+        self.runs
+            .iter()
+            .filter(|o| o.class.class == RunClass::BrokeDown)
+            .count()
+    }
+
+    pub(super) fn first_breakdown(&self) -> Option<&Breakdown> {
+        self.runs.iter().find_map(|o| o.class.breakdown.as_ref())
+    }
+
+    /// Golden code: `ok`, `osc`, `<cause letter>@<time>` per run, joined by `/`.
+    pub(super) fn code(&self) -> String {
+        self.runs
+            .iter()
+            .map(|o| match (&o.class.class, &o.class.breakdown) {
+                (RunClass::Ok, _) => "ok".to_string(),
+                (RunClass::Oscillatory, _) => "osc".to_string(),
+                (_, Some(b)) => match b.time {
+                    Some(t) => format!("{}@{}", b.code(), round6(t)),
+                    None => b.code().to_string(),
+                },
+                _ => "?".to_string(),
+            })
+            .collect::<Vec<_>>()
+            .join("/")
+    }
+}
+
+pub(super) fn fraction(points: &[Point], f: impl Fn(&Outcome) -> bool) -> f64 {
+    let all: Vec<&&Outcome> = points.iter().flat_map(|p| &p.runs).collect();
+    if all.is_empty() {
+        return 0.0;
+    }
+    all.iter().filter(|o| f(o)).count() as f64 / all.len() as f64
+}
+
+/// Count tokens that read as a non-number (`NaN`, `inf`) in report text.
+pub fn nan_tokens(text: &str) -> usize {
+    text.split(|c: char| !c.is_ascii_alphanumeric())
+        .filter(|t| {
+            let t = t.to_ascii_lowercase();
+            t == "nan" || t == "inf" || t == "infinity"
+        })
+        .count()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nan_tokens_are_counted() {
+        assert_eq!(nan_tokens("L1 NaN, inf | nan-ish |finance| 1e-3"), 3);
+        assert_eq!(nan_tokens("failed, n/a"), 0);
+    }
+}
