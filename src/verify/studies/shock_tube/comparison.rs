@@ -1,0 +1,167 @@
+//! The main comparison: every variant on the paper's layout against the exact solution,
+//! its table, why a run broke down, and the GSPM forms against SPH.
+
+use super::{Case, nan_if_none};
+use crate::problems::riemann_tube::RiemannScene;
+use crate::problems::riemann_tube::measure::{
+    CONTACT_LEVELS, QUANTITIES, ShockMetrics, TV_EXCESS_RHO,
+};
+use crate::report::{Report, round6, sci};
+use crate::run::output::budget_summaries;
+
+/// The N = 400 table: errors, shape measures and drifts of every variant, and its breakdowns.
+pub(super) fn comparison_section(r: &mut Report, cases: &[Case], scene: &RiemannScene) {
+    let mut rows = Vec::new();
+    let mut failures = Vec::new();
+    for c in cases {
+        match &c.metrics {
+            Some(m) => rows.push(comparison_row(r, c, m)),
+            None => failures.push(breakdown(r, c)),
+        }
+    }
+    r.push(&format!(
+        "## N = {}: errors in the window\n\n",
+        scene.particle_count()
+    ));
+    r.table(
+        &[
+            "variant",
+            "L1 rho",
+            "L1 v",
+            "L1 p",
+            "L1 e",
+            "L∞ rho / v / p / e",
+            "shock pos. err.",
+            "contact width",
+            "over/under rho",
+            "over/under v",
+            "TV excess rho",
+            "drift mass / momentum / energy",
+        ],
+        &rows,
+    );
+    let initial = scene.particles();
+    let momentum: f64 = (0..initial.len())
+        .map(|i| initial.m[i] * initial.v[i])
+        .sum();
+    r.push(&format!(
+        "\nShock position: where p crosses the mean of p* and the pre-shock pressure, minus the exact x0 + S t. \
+         Contact width: extent of the particles whose density lies between {} % and {} % of the jump. \
+         Over/undershoot: largest excursion beyond the exact solution's range over [x - 2h, x + 2h], relative to \
+         the exact range in the window. TV excess: {TV_EXCESS_RHO} over the window's particles \
+         (the number for 'non-physical fluctuations'; smearing lowers it, oscillations raise it). Drifts: \
+         relative mass change, largest absolute momentum change (initially {momentum}), largest relative change of \
+         total energy over the run.\n\n",
+        round6(100.0 * CONTACT_LEVELS.0),
+        round6(100.0 * CONTACT_LEVELS.1),
+    ));
+    if !failures.is_empty() {
+        r.push("Breakdowns:\n\n");
+        r.push(&failures.join("\n"));
+        r.push("\n\n");
+    }
+}
+
+/// A run that broke down: its metrics and golden value, and its line of the report.
+pub(super) fn breakdown(r: &mut Report, c: &Case) -> String {
+    let v = &c.variant;
+    let f = c
+        .record
+        .failure
+        .expect("a run without a final state failed");
+    r.metric(format!("{v}.failed"), 1.0);
+    r.metric(format!("{v}.failure_time"), f.time);
+    r.golden(
+        v,
+        serde_json::json!({"failed": f.cause.name(), "time": round6(f.time)}),
+    );
+    format!(
+        "- `{v}` broke down: **{}** at t = {:.4} (step {}), particle {} at x = {:.4} (value {:.3e}).",
+        f.cause.name(),
+        f.time,
+        c.record.steps,
+        f.particle,
+        f.x,
+        f.value
+    )
+}
+
+/// A run that reached the end: its metrics, golden value and table row.
+fn comparison_row(r: &mut Report, c: &Case, m: &ShockMetrics) -> Vec<String> {
+    let v = &c.variant;
+    let (energy, conservation) = budget_summaries(&c.record.budgets, c.record.final_state.as_ref());
+    r.metric(format!("{v}.failed"), 0.0);
+    for q in QUANTITIES {
+        r.metric(format!("{v}.l1.{q}"), m.errors[q].l1);
+        r.metric(format!("{v}.linf.{q}"), m.errors[q].linf);
+        r.metric(format!("{v}.overshoot.{q}"), m.overshoot[q]);
+        r.metric(format!("{v}.undershoot.{q}"), m.undershoot[q]);
+    }
+    r.metric(format!("{v}.tv_excess_rho"), m.tv_excess_rho);
+    r.metric(
+        format!("{v}.shock_position_error_abs"),
+        nan_if_none(m.shock_position_error).abs(),
+    );
+    r.metric(format!("{v}.contact_width"), nan_if_none(m.contact_width));
+    let (ed, md_, pd) = match (energy, conservation) {
+        (Some(e), Some(c)) => (
+            e.max_relative_drift,
+            c.mass_relative_drift,
+            c.momentum_max_abs_drift,
+        ),
+        _ => (f64::NAN, f64::NAN, f64::NAN),
+    };
+    r.metric(format!("{v}.energy_drift"), ed);
+    r.metric(format!("{v}.mass_drift"), md_);
+    r.metric(format!("{v}.momentum_drift"), pd);
+    r.golden(
+        v,
+        serde_json::json!({
+            "l1": QUANTITIES.iter().map(|q| round6(m.errors[*q].l1)).collect::<Vec<_>>(),
+            "linf": QUANTITIES.iter().map(|q| round6(m.errors[*q].linf)).collect::<Vec<_>>(),
+            "shock_position_error": round6(nan_if_none(m.shock_position_error)),
+            "tv_excess_rho": round6(m.tv_excess_rho),
+            "energy_drift": round6(ed),
+            "profile_rho": c.record.final_state.as_ref().map(|s| s.rho.iter().step_by(20).map(|r| round6(*r)).collect::<Vec<_>>()),
+        }),
+    );
+    let e = |q: &str| &m.errors[q];
+    vec![
+        format!("`{v}`"),
+        sci(e("rho").l1),
+        sci(e("v").l1),
+        sci(e("p").l1),
+        sci(e("e").l1),
+        format!(
+            "{} / {} / {} / {}",
+            sci(e("rho").linf),
+            sci(e("v").linf),
+            sci(e("p").linf),
+            sci(e("e").linf)
+        ),
+        sci(nan_if_none(m.shock_position_error)),
+        sci(nan_if_none(m.contact_width)),
+        format!("{:.3} / {:.3}", m.overshoot["rho"], m.undershoot["rho"]),
+        format!("{:.3} / {:.3}", m.overshoot["v"], m.undershoot["v"]),
+        format!("{:.4}", m.tv_excess_rho),
+        format!("{} / {} / {}", sci(md_), sci(pd), sci(ed)),
+    ]
+}
+
+/// Each variant's L1(rho) over SPH's and its TV excess minus SPH's (`v_over_sph.l1.rho`,
+/// `v_minus_sph.tv_excess_rho`): the paper's "closer than SPH" and "fewer fluctuations".
+pub(super) fn against_sph(r: &mut Report, cases: &[Case]) {
+    let (Some(l1), Some(tv)) = (r.get("sph.l1.rho"), r.get("sph.tv_excess_rho")) else {
+        return;
+    };
+    for c in cases.iter().filter(|c| c.variant != "sph") {
+        let v = &c.variant;
+        if let (Some(a), Some(b)) = (
+            r.get(&format!("{v}.l1.rho")),
+            r.get(&format!("{v}.tv_excess_rho")),
+        ) {
+            r.metric(format!("{v}_over_sph.l1.rho"), a / l1);
+            r.metric(format!("{v}_minus_sph.tv_excess_rho"), b - tv);
+        }
+    }
+}

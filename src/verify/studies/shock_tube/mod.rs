@@ -1,0 +1,199 @@
+//! The shock-tube study (paper section 5.2, figures 7-10): every scheme variant on the paper's
+//! uneven layout against the exact solution, the sensitivity to `h`, and the refinement study
+//! `N = 400 k` with observed L1 orders.
+
+use super::{StudyError, StudyResult};
+use crate::integrator::run::RunRecord;
+use crate::methods::Method;
+use crate::neighbors::SearchMethod;
+use crate::particles::Particles;
+use crate::problems::Problem;
+use crate::problems::riemann_tube::measure::ShockMetrics;
+use crate::problems::riemann_tube::{RiemannScene, paper_split_text};
+use crate::report::Report;
+use crate::report::plot::Band;
+use comparison::{against_sph, comparison_section};
+use findings::findings;
+use intro::intro;
+pub use params::Params;
+use profiles::profile_charts;
+use rayon::prelude::*;
+use refinement::{Refinement, refinement_section};
+use sensitivity::{eta_sensitivity_section, h_sensitivity_section};
+use steps::step_section;
+
+mod comparison;
+mod findings;
+mod intro;
+mod params;
+mod profiles;
+mod refinement;
+mod sensitivity;
+mod steps;
+
+/// The study of kind `shock-tube`.
+pub struct ShockTube;
+
+impl super::Study for ShockTube {
+    const KIND: &'static str = "shock-tube";
+    type Params = Params;
+
+    fn validate(p: &Params) -> Result<(), StudyError> {
+        if !p.refinement_variants.is_empty() {
+            super::need_two("refinement", p.refinement.len())?;
+        }
+        if !p.long_refinement_variants.is_empty() {
+            super::need_two("long_refinement", p.long_refinement.len())?;
+        }
+        p.step_divisors.validate()?;
+        if let Some(v) = p
+            .eta_variants
+            .iter()
+            .find(|v| v.active_adaptive_h().is_none())
+        {
+            return Err(StudyError::parameter(format!(
+                "eta_variants: '{v}' has no adaptive smoothing length"
+            )));
+        }
+        if p.eta_values.iter().any(|&e| !(e > 0.0 && e.is_finite())) {
+            return Err(StudyError::parameter(
+                "eta_values: every value must be a positive finite number",
+            ));
+        }
+        if p.step_cfl
+            .iter()
+            .chain(&p.step_dt)
+            .any(|&x| !(x > 0.0 && x.is_finite()))
+        {
+            return Err(StudyError::parameter(
+                "step_cfl and step_dt: every value must be a positive finite number",
+            ));
+        }
+        if p.step_adaptive.iter().any(|&c| !(c > 0.0 && c <= 1.0)) {
+            return Err(StudyError::parameter(
+                "step_adaptive: every Courant number must be positive and at most one",
+            ));
+        }
+        match p
+            .step_toro
+            .iter()
+            .find(|&&n| RiemannScene::toro(n, p.step_toro_per_unit).is_none())
+        {
+            Some(n) => Err(StudyError::parameter(format!(
+                "step_toro: no Toro test {n} with {} particles per unit",
+                p.step_toro_per_unit
+            ))),
+            None => Ok(()),
+        }
+    }
+
+    fn run(p: &Params, name: &str, _runs: &super::StudyRuns) -> Result<StudyResult, StudyError> {
+        run(p, name)
+    }
+}
+
+/// One run and its measurements.
+struct Case {
+    variant: String,
+    record: RunRecord,
+    metrics: Option<ShockMetrics>,
+}
+
+/// `variant` on `scene`, at the scene's step divided by `divisor`.
+fn run_case(variant: &Method, scene: &RiemannScene, divisor: f64) -> Result<Case, StudyError> {
+    let scene = &RiemannScene {
+        dt: scene.dt / divisor,
+        ..scene.clone()
+    };
+    let record = scene.run(*variant, &[], SearchMethod::Sorted);
+    let metrics = match (&record.final_state, scene.exact()) {
+        (Some(state), Ok(sol)) => Some(scene.measure_final(state, &sol)),
+        _ => None,
+    };
+    Ok(Case {
+        variant: variant.to_string(),
+        record,
+        metrics,
+    })
+}
+
+fn nan_if_none(v: Option<f64>) -> f64 {
+    v.unwrap_or(f64::NAN)
+}
+
+/// Where the 4:1 spacing jump sits at the end: between the last left-layout particle and the
+/// first right-layout one, widened by one support on each side.
+fn uneven_band(state: &Particles, scene: &RiemannScene) -> Band {
+    let left_count = scene.left_particles();
+    let a = state.x[left_count - 1] - 2.0 * scene.h;
+    let b = state.x[left_count] + 2.0 * scene.h;
+    Band {
+        x0: a,
+        x1: b,
+        label: format!("layout's {} spacing jump (±2h)", paper_split_text()),
+    }
+}
+
+/// Run the study named `name` (the stem of its profile charts' files).
+pub fn run(p: &Params, name: &str) -> Result<StudyResult, StudyError> {
+    let scene = RiemannScene::paper(1);
+    let sol = scene.exact().map_err(|source| StudyError::Riemann {
+        case: scene.name.into(),
+        source,
+    })?;
+    let mut r = Report::starting_with(intro(&scene, &sol));
+    if let Some(listed) = p.step_divisors.describe() {
+        r.push(&format!(
+            "Steps: every variant runs at the scene's dt except {listed} (the same factor at \
+             every N; `step_divisors` in the study's catalog file).\n\n"
+        ));
+    }
+    // what a non-conservative form gains when its free end particles stay put like walls:
+    // the net end force p_L - p_R over the run
+    r.metric(
+        "walls.momentum",
+        (scene.left.p - scene.right.p) * scene.t_end,
+    );
+    // the N = 400 comparison
+    let cases: Vec<Result<Case, StudyError>> = p
+        .variants
+        .par_iter()
+        .map(|v| run_case(v, &scene, p.step_divisor(v)))
+        .collect();
+    let cases: Vec<Case> = cases.into_iter().collect::<Result<_, _>>()?;
+    r.push(
+        &super::coverage::Coverage::of(
+            &cases.iter().map(|c| c.variant.clone()).collect::<Vec<_>>(),
+            |_| None,
+        )
+        .markdown("the comparison", "the study's catalog file", "variants"),
+    );
+    comparison_section(&mut r, &cases, &scene);
+    against_sph(&mut r, &cases);
+    profile_charts(&mut r, name, &cases, &scene, &sol);
+    if !p.h_variants.is_empty() {
+        h_sensitivity_section(&mut r, p, &scene)?;
+    }
+    eta_sensitivity_section(&mut r, p, &scene)?;
+    if !p.refinement_variants.is_empty() {
+        refinement_section(&mut r, &Refinement::standard(p, name))?;
+    }
+    if !p.long_refinement_variants.is_empty() {
+        refinement_section(&mut r, &Refinement::long(p, name))?;
+    }
+    let steps = step_section(&mut r, p, &scene, &sol);
+    let findings = findings(&r.metrics, steps.as_ref());
+    r.push(&findings);
+    Ok(r.finish())
+}
+
+/// Run `variant` on each scene of `jobs`, in parallel.
+fn run_all<K: Sync>(
+    p: &Params,
+    jobs: &[(Method, K)],
+    scene: impl Fn(&K) -> RiemannScene + Sync,
+) -> Vec<Result<Case, StudyError>> {
+    jobs.par_iter()
+        .map(|(v, k)| run_case(v, &scene(k), p.step_divisor(v)))
+        .collect()
+}

@@ -1,0 +1,152 @@
+//! The refinement study `N = 400 k`: L1 errors, their observed orders and the work per
+//! run.
+
+use super::params::Params;
+use super::{Case, run_all};
+use crate::methods::Method;
+use crate::problems::riemann_tube::measure::QUANTITIES;
+use crate::problems::riemann_tube::{PAPER_PARTICLES, RiemannScene};
+use crate::report::plot::{Chart, Series, SeriesStyle};
+use crate::report::{OrderCells, Report, joined, sci};
+use crate::verify::studies::StudyError;
+use std::collections::BTreeMap;
+
+/// One refinement series: its variants, factors, and the names of its metrics and chart.
+pub(super) struct Refinement<'a> {
+    /// The study's parameters (each variant's step).
+    params: &'a Params,
+    pub(super) variants: &'a [Method],
+    factors: &'a [usize],
+    /// Prefix of the metric names (`""` or `"long."`).
+    prefix: &'static str,
+    /// The chart's file name (the study's name, then the series').
+    chart: String,
+}
+
+impl<'a> Refinement<'a> {
+    pub(super) fn standard(p: &'a Params, study: &str) -> Self {
+        Self {
+            params: p,
+            variants: &p.refinement_variants,
+            factors: &p.refinement,
+            prefix: "",
+            chart: format!("{study}-refinement.svg"),
+        }
+    }
+
+    pub(super) fn long(p: &'a Params, study: &str) -> Self {
+        Self {
+            params: p,
+            variants: &p.long_refinement_variants,
+            factors: &p.long_refinement,
+            prefix: "long.",
+            chart: format!("{study}-long-refinement.svg"),
+        }
+    }
+}
+
+/// N = 400 k: observed orders, the L1(rho) chart and the cost of each run.
+pub(super) fn refinement_section(r: &mut Report, p: &Refinement) -> Result<(), StudyError> {
+    r.push(&format!(
+        "\n## Refinement N = {PAPER_PARTICLES} k, k = {:?}\n\nh and dt scale by 1/k (`gspm run shock-tube --particles N`). Order: least-squares slope of log L1 against log h with its 95 % confidence interval (Student t), then the pairwise orders. At fixed h/dx the kernel's lattice sums leave an error that does not shrink with N; docs/shock-tube-order-floor.md measures how it sets SPH's floor on this tube.\n\n",
+        p.factors
+    ));
+    let jobs: Vec<(Method, usize)> = p
+        .variants
+        .iter()
+        .flat_map(|v| p.factors.iter().map(move |&k| (*v, k)))
+        .collect();
+    let results = run_all(p.params, &jobs, |k| RiemannScene::paper(*k));
+    let mut by_variant: BTreeMap<String, Vec<(usize, Case)>> = BTreeMap::new();
+    for ((v, k), result) in jobs.iter().zip(results) {
+        by_variant
+            .entry(v.to_string())
+            .or_default()
+            .push((*k, result?));
+    }
+    let mut rows = Vec::new();
+    let mut work_rows = Vec::new();
+    let mut chart_series = Vec::new();
+    for v in p.variants.iter().map(Method::to_string) {
+        let v = &v;
+        let runs = &by_variant[v];
+        work_rows.extend(runs.iter().map(|(k, c)| work_row(v, *k, c)));
+        let ok: Vec<&(usize, Case)> = runs.iter().filter(|(_, c)| c.metrics.is_some()).collect();
+        let l1 = |q: &str| -> Vec<f64> {
+            ok.iter()
+                .map(|(_, c)| {
+                    c.metrics
+                        .as_ref()
+                        .map(|m| m.errors[q].l1)
+                        .unwrap_or(f64::NAN)
+                })
+                .collect()
+        };
+        let hs: Vec<f64> = ok.iter().map(|(k, _)| 0.015 / *k as f64).collect();
+        chart_series.push(Series {
+            label: v.clone(),
+            x: ok.iter().map(|(k, _)| 400.0 * *k as f64).collect(),
+            y: l1("rho"),
+            style: SeriesStyle::LineAndPoints,
+        });
+        for q in QUANTITIES {
+            let errs = l1(q);
+            rows.push(r.order_row(
+                format!("{}{v}.order.{q}", p.prefix),
+                &hs,
+                &errs,
+                OrderCells::WithPairwise,
+                vec![format!("`{v}`"), q.into(), format!("{}", ok.len())],
+                vec![joined(&errs, |e| sci(*e))],
+            ));
+        }
+    }
+    r.table(
+        &[
+            "variant",
+            "q",
+            "runs",
+            "order",
+            "95 % CI",
+            "pairwise",
+            "L1 per resolution",
+        ],
+        &rows,
+    );
+    let chart = Chart {
+        title: "Shock tube: L1(rho) in the window against N".into(),
+        x_label: "N (particles)".into(),
+        y_label: "L1(rho) (kg/m^3)".into(),
+        log_x: true,
+        log_y: true,
+        series: chart_series,
+        ..Chart::default()
+    };
+    r.chart_with(
+        &chart,
+        &p.chart,
+        &format!("\n![Shock tube: L1(rho) against N]({})\n\n", p.chart),
+    );
+    r.push(
+        "Cost of each run (wall seconds of the time loop on this machine, and pairs visited):\n\n",
+    );
+    r.table(
+        &["variant", "N", "L1 rho", "wall s", "pair interactions"],
+        &work_rows,
+    );
+    r.push("\n");
+    Ok(())
+}
+
+fn work_row(v: &str, k: usize, c: &Case) -> Vec<String> {
+    vec![
+        format!("`{v}`"),
+        format!("{}", 400 * k),
+        c.metrics
+            .as_ref()
+            .map(|m| sci(m.errors["rho"].l1))
+            .unwrap_or_else(|| "failed".into()),
+        format!("{:.3}", c.record.wall_seconds),
+        format!("{}", c.record.pair_interactions),
+    ]
+}

@@ -1,0 +1,110 @@
+//! The sensitivity sections: the `h` and the `eta` of every variant on the paper's
+//! layout.
+
+use super::params::Params;
+use super::{Case, run_all, run_case};
+use crate::methods::Method;
+use crate::problems::riemann_tube::RiemannScene;
+use crate::report::{Report, sci};
+use crate::verify::studies::StudyError;
+use rayon::prelude::*;
+
+/// L1(rho) and the TV excess for each smoothing length and variant.
+pub(super) fn h_sensitivity_section(
+    r: &mut Report,
+    p: &Params,
+    scene: &RiemannScene,
+) -> Result<(), StudyError> {
+    r.push(&format!(
+        "## Sensitivity to h (N = {})\n\nL1(rho) in the window / TV excess of rho; the default is h = {}. The window shrinks as h grows (it keeps 2h clear of the end waves).\n\n",
+        scene.particle_count(),
+        scene.h
+    ));
+    let jobs: Vec<(Method, f64)> = p
+        .h_variants
+        .iter()
+        .flat_map(|v| p.h_values.iter().map(move |&h| (*v, h)))
+        .collect();
+    let results = run_all(p, &jobs, |h| RiemannScene {
+        h: *h,
+        ..scene.clone()
+    });
+    let mut rows: Vec<Vec<String>> = p
+        .h_values
+        .iter()
+        .map(|h| {
+            vec![
+                format!("{h}"),
+                format!("{:.2}", h / 0.001875),
+                format!("{:.2}", h / 0.0075),
+            ]
+        })
+        .collect();
+    for ((v, h), result) in jobs.iter().zip(results) {
+        let c = result?;
+        let k = p
+            .h_values
+            .iter()
+            .position(|x| x == h)
+            .expect("h from the list");
+        rows[k].push(sensitivity_cell(r, format!("{v}.h{h}.l1.rho"), &c));
+    }
+    let mut header = vec!["h".to_string(), "h/dx left".into(), "h/dx right".into()];
+    header.extend(p.h_variants.iter().map(|v| format!("`{v}`")));
+    r.table_owned(&header, &rows);
+    Ok(())
+}
+
+/// A sensitivity table's cell: L1(rho) / TV excess of rho (L1 recorded as `metric`), or the
+/// failure's cause.
+fn sensitivity_cell(r: &mut Report, metric: String, c: &Case) -> String {
+    match &c.metrics {
+        Some(m) => {
+            r.metric(metric, m.errors["rho"].l1);
+            format!("{} / {:.3}", sci(m.errors["rho"].l1), m.tv_excess_rho)
+        }
+        None => format!(
+            "failed: {}",
+            c.record.failure.map(|f| f.cause.name()).unwrap_or("?")
+        ),
+    }
+}
+
+/// L1(rho) and the TV excess for each `eta` of the adaptive-h variants (each at its step).
+pub(super) fn eta_sensitivity_section(
+    r: &mut Report,
+    p: &Params,
+    scene: &RiemannScene,
+) -> Result<(), StudyError> {
+    if p.eta_variants.is_empty() || p.eta_values.is_empty() {
+        return Ok(());
+    }
+    r.push("## Sensitivity to eta (the base resolution)\n\nAdaptive h, `rho h = eta m`: L1(rho) in the window / TV excess of rho, each variant at its step; the catalog's variants use the default eta of `src/methods/grad_h.rs`.\n\n");
+    let jobs: Vec<(Method, f64)> = p
+        .eta_variants
+        .iter()
+        .flat_map(|v| p.eta_values.iter().map(move |&eta| (*v, eta)))
+        .collect();
+    let results: Vec<Result<Case, StudyError>> = jobs
+        .par_iter()
+        .map(|(v, eta)| {
+            let mut m = *v;
+            m.adaptive_h.as_mut().expect("validated").eta = *eta;
+            run_case(&m, scene, p.step_divisor(v))
+        })
+        .collect();
+    let mut rows: Vec<Vec<String>> = p.eta_values.iter().map(|e| vec![format!("{e}")]).collect();
+    for ((v, eta), result) in jobs.iter().zip(results) {
+        let c = result?;
+        let k = p
+            .eta_values
+            .iter()
+            .position(|x| x == eta)
+            .expect("eta from the list");
+        rows[k].push(sensitivity_cell(r, format!("{v}.eta{eta}.l1.rho"), &c));
+    }
+    let mut header = vec!["eta".to_string()];
+    header.extend(p.eta_variants.iter().map(|v| format!("`{v}`")));
+    r.table_owned(&header, &rows);
+    Ok(())
+}

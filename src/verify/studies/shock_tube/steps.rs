@@ -1,0 +1,188 @@
+//! The step sweep: each variant at steps of given Courant numbers, whether it stays clean,
+//! and its section.
+
+use super::params::Params;
+use crate::neighbors::SearchMethod;
+use crate::problems::Problem;
+use crate::problems::riemann_tube::RiemannScene;
+use crate::problems::riemann_tube::cfl::{dt_at_cfl, fastest_signal};
+use crate::report::Report;
+use crate::riemann::exact::RiemannSolution;
+use rayon::prelude::*;
+use std::collections::BTreeMap;
+
+/// One setting of the step sweep.
+#[derive(Debug, Clone)]
+struct StepSetting {
+    /// How the report names it.
+    pub(super) label: String,
+    pub(super) scene: RiemannScene,
+}
+
+/// The settings: the paper's step, each Courant number, each fixed step, each adaptive step,
+/// each Toro test.
+fn step_settings(p: &Params, scene: &RiemannScene, sol: &RiemannSolution) -> Vec<StepSetting> {
+    let c_max = fastest_signal(sol);
+    let courant = |sc: &RiemannScene| sc.dt * c_max / sc.h;
+    let mut out = vec![StepSetting {
+        label: format!("paper's dt = {} (C = {:.2})", scene.dt, courant(scene)),
+        scene: scene.clone(),
+    }];
+    for &c in &p.step_cfl {
+        let mut sc = scene.clone();
+        sc.dt = dt_at_cfl(sc.t_end, c_max, c, sc.h);
+        out.push(StepSetting {
+            label: format!("C = {c} (dt = {:.3e})", sc.dt),
+            scene: sc,
+        });
+    }
+    for &dt in &p.step_dt {
+        let mut sc = scene.clone();
+        sc.dt = dt;
+        out.push(StepSetting {
+            label: format!("dt = {dt} (C = {:.2})", courant(&sc)),
+            scene: sc,
+        });
+    }
+    for &c in &p.step_adaptive {
+        out.push(StepSetting {
+            label: format!("adaptive step, C = {c} of min h / (c + |v|)"),
+            scene: RiemannScene {
+                cfl: Some(c),
+                ..scene.clone()
+            },
+        });
+    }
+    for &n in &p.step_toro {
+        if let Some(sc) = RiemannScene::toro(n, p.step_toro_per_unit) {
+            out.push(StepSetting {
+                label: format!("{} at its base setting", sc.name),
+                scene: sc,
+            });
+        }
+    }
+    out
+}
+
+/// Whether each variant survives each setting (`survived[v][s]`), run in parallel.
+fn step_runs(p: &Params, settings: &[StepSetting]) -> Vec<Vec<bool>> {
+    let jobs: Vec<(usize, usize)> = (0..p.step_variants.len())
+        .flat_map(|v| (0..settings.len()).map(move |s| (v, s)))
+        .collect();
+    let ok: Vec<bool> = jobs
+        .par_iter()
+        .map(|&(v, s)| {
+            let scene = &settings[s].scene;
+            scene
+                .run(p.step_variants[v], &[], SearchMethod::Sorted)
+                .failure
+                .is_none()
+        })
+        .collect();
+    ok.chunks(settings.len().max(1))
+        .map(<[bool]>::to_vec)
+        .collect()
+}
+
+/// The step sweep: which variant survives which step, and whether each later variant survives
+/// every step the first survives (`v.steps.survived`, `v.steps.broke_where_first_survived`).
+pub(super) fn step_section(
+    r: &mut Report,
+    p: &Params,
+    scene: &RiemannScene,
+    sol: &RiemannSolution,
+) -> Option<StepSweep> {
+    if p.step_variants.len() < 2 {
+        return None;
+    }
+    let settings = step_settings(p, scene, sol);
+    let survived = step_runs(p, &settings);
+    let first = &survived[0];
+    let names: Vec<String> = p.step_variants.iter().map(|v| v.to_string()).collect();
+    for (v, row) in names.iter().zip(&survived) {
+        let broke_where_first_ran: Vec<&str> = row
+            .iter()
+            .zip(first)
+            .zip(&settings)
+            .filter(|((ok, first_ok), _)| !**ok && **first_ok)
+            .map(|(_, s)| s.label.as_str())
+            .collect();
+        r.metric(
+            format!("{v}.steps.survived"),
+            row.iter().filter(|&&ok| ok).count() as f64,
+        );
+        r.metric(
+            format!("{v}.steps.broke_where_first_survived"),
+            broke_where_first_ran.len() as f64,
+        );
+    }
+    r.metric("steps.settings", settings.len() as f64);
+    r.push(&format!(
+        "\n## Step sweep\n\nA property of a method measured at the paper's step holds at that step; a \
+         variant that claims to improve on `{}` is a fix only where it survives every step `{}` survives. \
+         Each variant at N = {} with the paper's h, at each step below (ok = reached t_end, broke = a \
+         classified breakdown), and on the Toro tests listed at their own base settings.\n\n",
+        names[0],
+        names[0],
+        scene.particle_count()
+    ));
+    let mut header = vec!["setting".to_string()];
+    header.extend(names.iter().map(|n| format!("`{n}`")));
+    let rows: Vec<Vec<String>> = settings
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            let mut row = vec![s.label.clone()];
+            row.extend(
+                survived
+                    .iter()
+                    .map(|v| if v[i] { "ok" } else { "broke" }.to_string()),
+            );
+            row
+        })
+        .collect();
+    r.table_owned(&header, &rows);
+    r.push("\n");
+    r.golden(
+        "steps",
+        serde_json::json!(
+            names
+                .iter()
+                .zip(&survived)
+                .map(|(n, v)| (n.clone(), v.clone()))
+                .collect::<BTreeMap<_, _>>()
+        ),
+    );
+    Some(StepSweep {
+        labels: settings.into_iter().map(|s| s.label).collect(),
+        names,
+        survived,
+    })
+}
+
+/// What the step sweep found, for the reading.
+pub(super) struct StepSweep {
+    /// The settings' labels.
+    pub(super) labels: Vec<String>,
+    /// The variants' names, the plain form first.
+    pub(super) names: Vec<String>,
+    /// `survived[v][s]`.
+    pub(super) survived: Vec<Vec<bool>>,
+}
+
+impl StepSweep {
+    /// The settings at which `v` broke down, and those of them the first variant survived.
+    pub(super) fn broke(&self, v: &str) -> Option<(Vec<&str>, Vec<&str>)> {
+        let i = self.names.iter().position(|n| n == v)?;
+        let pick = |f: &dyn Fn(usize) -> bool| {
+            (0..self.labels.len())
+                .filter(|&s| f(s))
+                .map(|s| self.labels[s].as_str())
+                .collect::<Vec<_>>()
+        };
+        Some((
+            pick(&|s| !self.survived[i][s]),
+            pick(&|s| !self.survived[i][s] && self.survived[0][s]),
+        ))
+    }
+}
