@@ -1,0 +1,124 @@
+//! One scene's section of the report: its runs' table and metrics, and its charts and
+//! tables of cost.
+
+use super::costs::{Cost, cheapest_table, cost_charts};
+use super::params::Params;
+use super::scenes::{Accuracy, accuracy};
+use super::{Lines, WorkPoint};
+use crate::measure::order::observed_order;
+use crate::report::plot::Series;
+use crate::report::{Report, round6};
+use crate::run::SceneName;
+
+/// A scene's section: its charts, the cheapest-scheme tables and every run.
+pub(super) fn scene_section(
+    r: &mut Report,
+    p: &Params,
+    scene: SceneName,
+    lines: &Lines,
+    peers: &[Series],
+) {
+    let (scene_name, acc) = (scene.name(), accuracy(scene));
+    r.push(&format!("## {scene_name}\n\n"));
+    let mut rows = Vec::new();
+    let mut failed = 0usize;
+    let mut gscene = serde_json::Map::new();
+    for (v, pts) in lines {
+        let gv = pts
+            .iter()
+            .map(|pt| {
+                failed += usize::from(pt.error.is_none());
+                rows.push(run_row(v, pt));
+                run_point_metrics(r, scene_name, acc, v, pt)
+            })
+            .collect();
+        let ns: Vec<f64> = pts.iter().map(|pt| pt.particles as f64).collect();
+        let pairs: Vec<f64> = pts.iter().map(|pt| pt.pairs as f64).collect();
+        if let Ok(fit) = observed_order(&ns, &pairs) {
+            r.metric(format!("{scene_name}.{v}.pairs_slope"), fit.slope);
+        }
+        gscene.insert(v.clone(), serde_json::Value::Array(gv));
+    }
+    r.metric(format!("{scene_name}.failed_runs"), failed as f64);
+    for (v, pts) in lines {
+        if pts.iter().all(|pt| pt.error.is_none()) {
+            r.push(&format!(
+                "`{v}` broke down at every resolution ({}), so it has no line and reaches no level.\n\n",
+                pts.first()
+                    .and_then(|pt| pt.failure.clone())
+                    .unwrap_or_else(|| "failed".into())
+            ));
+        }
+    }
+    cost_charts(r, scene_name, acc, lines, peers);
+    let mut gcheap = serde_json::Map::new();
+    cheapest_table(r, p, (scene_name, acc), lines, Cost::Pairs, &mut gcheap);
+    cheapest_table(r, p, (scene_name, acc), lines, Cost::Wall, &mut gcheap);
+    r.push("### Every run\n\n");
+    r.table(
+        &[
+            "variant",
+            "N",
+            "steps",
+            acc.symbol,
+            "pair interactions",
+            "wall s (min)",
+            "ns per pair",
+            "repeats",
+        ],
+        &rows,
+    );
+    r.push(&format!(
+        "\nReproduce a run: `gspm run {scene_name} --variant V --particles N --out DIR` \
+         (its summary.json has wall_seconds and pair_interactions).\n\n"
+    ));
+    r.golden(
+        scene_name,
+        serde_json::json!({"runs": gscene, "cheapest_by_pairs": gcheap}),
+    );
+}
+
+/// A run's metrics; returns its golden value.
+fn run_point_metrics(
+    r: &mut Report,
+    scene_name: &str,
+    acc: Accuracy,
+    v: &str,
+    pt: &WorkPoint,
+) -> serde_json::Value {
+    let prefix = format!("{scene_name}.{v}.k{}", pt.k);
+    r.metric(format!("{prefix}.pairs"), pt.pairs as f64);
+    r.metric(format!("{prefix}.wall_seconds"), pt.wall);
+    if let Some(l1) = pt.error {
+        r.metric(format!("{prefix}.{}", acc.key), l1);
+    }
+    let mut point = serde_json::json!({
+        "k": pt.k,
+        "steps": pt.steps,
+        "pairs": pt.pairs,
+        "failure": pt.failure,
+    });
+    point[acc.key] = serde_json::json!(pt.error.map(round6));
+    point
+}
+
+fn run_row(v: &str, pt: &WorkPoint) -> Vec<String> {
+    vec![
+        format!("`{v}`"),
+        pt.particles.to_string(),
+        pt.steps.to_string(),
+        match (&pt.error, &pt.failure) {
+            (Some(l1), _) => format!("{l1:.4e}"),
+            (None, Some(f)) => format!("failed ({f})"),
+            (None, None) => "failed".into(),
+        },
+        pt.pairs.to_string(),
+        format!("{:.4}", pt.wall),
+        if pt.pairs > 0 {
+            format!("{:.1}", 1e9 * pt.wall / pt.pairs as f64)
+        } else {
+            "failed".into()
+        },
+        pt.repeats.to_string(),
+    ]
+}

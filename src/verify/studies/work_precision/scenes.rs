@@ -1,0 +1,291 @@
+//! The scenes of the study (a Riemann tube, the TNT slab) at each resolution, their accuracy
+//! measure, one run's work-precision point and the peers' lines.
+
+use super::WorkPoint;
+use super::params::Params;
+use crate::integrator::TimeStep;
+use crate::integrator::run::RunSpec;
+use crate::material::Material;
+use crate::methods::Method;
+use crate::neighbors::SearchMethod;
+use crate::particles::Particles;
+use crate::problems::Problem as _;
+use crate::problems::riemann_tube::RiemannScene;
+use crate::problems::tnt_slab::TntSlab;
+use crate::problems::tnt_slab::reference::DetonationReference;
+use crate::report::plot::{Series, SeriesStyle};
+use crate::report::round6;
+use crate::run::SceneName;
+use crate::verify::studies::StudyError;
+
+/// A scene of the study at refinement `k`, with its measurement.
+pub(super) enum SceneCase {
+    Riemann(RiemannScene),
+    Tnt(Box<(TntSlab, DetonationReference)>),
+}
+
+/// The coarsest TNT slab of the study: refinement `k` runs `N = TNT_BASE_PARTICLES k`.
+pub const TNT_BASE_PARTICLES: usize = 250;
+
+/// The error by which a scene's runs are judged.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Accuracy {
+    /// The error's symbol in tables and titles.
+    pub symbol: &'static str,
+    /// Its metric and golden key.
+    pub key: &'static str,
+    /// Its chart axis: where it is measured and its unit.
+    pub axis: &'static str,
+}
+
+/// Shock tube and Toro's tests: L1(rho) in the scene's window.
+const L1_RHO: Accuracy = Accuracy {
+    symbol: "L1(rho)",
+    key: "l1_rho",
+    axis: "L1(rho) in the window (kg/m^3)",
+};
+
+/// The TNT slab: L1(p) behind the fronts at t_end, over the C-J pressure (the TNT study's
+/// measure, `src/problems/tnt_slab/measure.rs`).
+const L1_P_OVER_CJ: Accuracy = Accuracy {
+    symbol: "L1(p)/p_cj",
+    key: "l1_p_over_cj",
+    axis: "L1(p) behind the front at t_end, over p_cj (dimensionless)",
+};
+
+/// The accuracy measure of scene `name`.
+pub fn accuracy(name: SceneName) -> Accuracy {
+    match name {
+        SceneName::TntSlab => L1_P_OVER_CJ,
+        _ => L1_RHO,
+    }
+}
+
+/// The scene `name` at refinement `k` (the shock tube, `N = 400 k`, and the TNT slab,
+/// `N = 250 k`; another scene is one more arm that builds it and its error against its exact
+/// reference).
+pub(super) fn scene_case(name: SceneName, k: usize) -> Result<SceneCase, StudyError> {
+    match name {
+        SceneName::ShockTube => Ok(SceneCase::Riemann(RiemannScene::paper(k))),
+        SceneName::TntSlab => {
+            let scene = TntSlab::with_particles(TNT_BASE_PARTICLES * k);
+            let reference = scene
+                .validate()
+                .map_err(|e| StudyError::parameter(format!("tnt-slab at k = {k}: {e}")))?;
+            Ok(SceneCase::Tnt(Box::new((scene, reference))))
+        }
+        other => Err(StudyError::parameter(format!(
+            "scene '{}' is not in this study (known: shock-tube, tnt-slab)",
+            other.name()
+        ))),
+    }
+}
+
+impl SceneCase {
+    /// The run of `options` at the scene's step over `divisor`, without snapshots or energy
+    /// budgets (they would add to the timed work).
+    fn spec(&self, options: Method, divisor: f64) -> RunSpec {
+        use crate::problems::Problem as _;
+        let (initial, options, dt, t_end, bounds) = match self {
+            SceneCase::Riemann(s) => (s.particles(), options, s.dt, s.t_end, s.bounds()),
+            SceneCase::Tnt(c) => (
+                TntSlab::particles(&c.0),
+                c.0.method(options),
+                c.0.dt,
+                c.0.t_end,
+                c.0.bounds(),
+            ),
+        };
+        RunSpec {
+            initial,
+            options,
+            time_step: TimeStep::Fixed(dt / divisor),
+            t_end,
+            snapshots: vec![],
+            search: SearchMethod::Sorted,
+            record_budgets: false,
+            bounds,
+        }
+    }
+
+    fn material(&self) -> Box<dyn Material> {
+        match self {
+            SceneCase::Riemann(s) => Box::new(s.material()),
+            SceneCase::Tnt(c) => Box::new(TntSlab::material(&c.0)),
+        }
+    }
+
+    fn particle_count(&self) -> usize {
+        match self {
+            SceneCase::Riemann(s) => s.particle_count(),
+            SceneCase::Tnt(c) => c.0.particles,
+        }
+    }
+
+    /// The scene's error of the final `state` (see [`accuracy`]); `None` if not finite.
+    pub(super) fn error(&self, state: &Particles) -> Option<f64> {
+        let value = match self {
+            SceneCase::Riemann(scene) => {
+                let sol = scene.exact().ok()?;
+                scene
+                    .measure_final(state, &sol)
+                    .errors
+                    .get("rho")
+                    .map(|e| e.l1)
+            }
+            SceneCase::Tnt(c) => {
+                let (scene, reference) = (&c.0, &c.1);
+                crate::problems::tnt_slab::measure::measure(scene, reference, state, scene.t_end)
+                    .errors
+                    .get("p")
+                    .map(|e| e.l1 / reference.cj().p)
+            }
+        };
+        value.filter(|v| v.is_finite())
+    }
+}
+
+pub(super) fn run_point(
+    case: &SceneCase,
+    options: Method,
+    k: usize,
+    p: &Params,
+) -> Result<WorkPoint, StudyError> {
+    let spec = case.spec(options, p.step_divisors.of(&options));
+    let material = case.material();
+    let record = crate::integrator::run::run(&spec, material.as_ref());
+    let mut wall = record.wall_seconds;
+    let mut spent = wall;
+    let mut repeats = 1;
+    while spent < p.min_timing_seconds && repeats < p.max_repeats {
+        let again = crate::integrator::run::run(&spec, material.as_ref());
+        if again.pair_interactions != record.pair_interactions || again.steps != record.steps {
+            return Err(StudyError::NotRepeatable(
+                "a repeated run differed: runs must be deterministic",
+            ));
+        }
+        wall = wall.min(again.wall_seconds);
+        spent += again.wall_seconds;
+        repeats += 1;
+    }
+    Ok(WorkPoint {
+        k,
+        particles: case.particle_count(),
+        steps: record.steps,
+        error: record.final_state.as_ref().and_then(|s| case.error(s)),
+        pairs: record.pair_interactions,
+        wall,
+        repeats,
+        failure: record.failure.map(|f| {
+            crate::measure::stability::Breakdown {
+                cause: f.cause.name(),
+                time: Some(f.time),
+            }
+            .describe()
+        }),
+    })
+}
+
+/// What the study's scenes are and how each is refined and measured.
+pub(super) fn scenes_text(scenes: &[SceneName]) -> String {
+    let parts: Vec<String> = scenes
+        .iter()
+        .map(|s| match s {
+            SceneName::TntSlab => {
+                use crate::problems::tnt_slab::{PAPER_DT, PAPER_PARTICLES};
+                let base = TntSlab::with_particles(TNT_BASE_PARTICLES);
+                format!(
+                    "the TNT slab (N = {TNT_BASE_PARTICLES} k, h0 = {} dx, dt = {PAPER_DT:e} \
+                     ({PAPER_PARTICLES}/N) s, the TNT study's base setting; error: {})",
+                    round6(base.h0 / base.dx()),
+                    L1_P_OVER_CJ.axis
+                )
+            }
+            _ => format!(
+                "the paper's shock tube (N = {} k, h and dt scaled by 1/k)",
+                crate::problems::riemann_tube::PAPER_PARTICLES
+            ),
+        })
+        .collect();
+    format!(
+        "Scenes: {}. Another scene is one more arm of `scene_case` in \
+         `src/verify/studies/work_precision.rs`.\n\n",
+        parts.join("; ")
+    )
+}
+
+/// Each peer's line for the pair-interaction chart: its L1(rho) (assessed from its output,
+/// `src/assess/`) at every refinement it has, placed at the pair interactions of its harness
+/// twin's run at that `N`, since the peer's own cost is not measured here.
+pub(super) fn peer_lines(p: &Params, scene: SceneName) -> Result<Vec<Series>, StudyError> {
+    let mut out = Vec::new();
+    for name in &p.peers {
+        let peer = crate::assess::peer::lookup(name).map_err(StudyError::parameter)?;
+        let twin: Method = peer
+            .twin
+            .parse()
+            .map_err(|e| StudyError::parameter(format!("{e}")))?;
+        let (mut x, mut y) = (Vec::new(), Vec::new());
+        let ks = p
+            .refinement
+            .iter()
+            .filter(|&&k| peer.particles.contains(&(400 * k)));
+        for &k in ks.filter(|_| peer.scene == scene) {
+            let book = crate::assess::assess(&peer.request(400 * k))
+                .map_err(|e| StudyError::parameter(e.to_string()))?;
+            let once = Params {
+                min_timing_seconds: 0.0,
+                ..p.clone()
+            };
+            x.push(run_point(&scene_case(scene, k)?, twin, k, &once)?.pairs as f64);
+            y.push(book.summary.errors["rho"].l1);
+        }
+        if !x.is_empty() {
+            out.push(Series {
+                label: format!("{name} (error only, at {}'s pairs)", peer.twin),
+                x,
+                y,
+                style: SeriesStyle::Dashed,
+            });
+        }
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_tnt_slab_is_refined_from_its_base_and_judged_by_l1_p() {
+        let Ok(SceneCase::Tnt(c)) = scene_case(SceneName::TntSlab, 4) else {
+            panic!("the TNT slab is a scene of the study")
+        };
+        let (scene, reference) = *c;
+        assert_eq!(scene.particles, 4 * TNT_BASE_PARTICLES);
+        assert_eq!(accuracy(SceneName::TntSlab).key, "l1_p_over_cj");
+        assert_eq!(accuracy(SceneName::ShockTube).key, "l1_rho");
+        // the exact state has no error; a state 1 % high in p behind the front has about 1 %
+        // of the mean p there, which lies between the plateau and p_cj
+        let case = SceneCase::Tnt(Box::new((scene.clone(), reference.clone())));
+        let mut state = TntSlab::particles(&scene);
+        let t = scene.t_end;
+        for i in 0..state.len() {
+            let x = state.x[i] - scene.detonation_point;
+            let exact = reference.sample(x, t);
+            (state.rho[i], state.v[i], state.p[i], state.e[i]) =
+                (exact.rho, exact.u, exact.p, exact.e);
+        }
+        let exact = case.error(&state).expect("finite");
+        assert!(exact < 1e-12, "{exact}");
+        state.p.iter_mut().for_each(|p| *p *= 1.01);
+        let off = case.error(&state).expect("finite");
+        let (_, p_plateau, _, _) = reference.plateau();
+        let p_cj = reference.cj().p;
+        assert!(
+            off > 0.01 * p_plateau / p_cj && off < 0.01,
+            "{off} outside [{}, 0.01]",
+            0.01 * p_plateau / p_cj
+        );
+    }
+}
