@@ -3,9 +3,7 @@
 //! measurements of [`crate::problems::tnt_slab::measure`].
 
 use super::measure::QUANTITIES;
-use super::measure::{
-    DetonationMetrics, EnergyBudget, exact_kinetic_energy, measure, weak_detonation,
-};
+use super::measure::{DetonationMetrics, EnergyBudget, measure, weak_detonation};
 use super::reference::{DetonationReference, gamma3_cj_density, gamma3_cj_pressure};
 use super::{
     BEHIND_FRONT, CLEAR_OF_ENDS, MAX_PARTICLES, MIN_PARTICLES, TntSlab, TntSlabError,
@@ -304,8 +302,7 @@ pub fn run(
     let budget = EnergyBudget::new(scene, &record.budgets);
     let last = |v: &[f64]| v.last().copied().unwrap_or(f64::NAN);
     let first = |v: &[f64]| v.first().copied().unwrap_or(f64::NAN);
-    let exact_kinetic =
-        exact_kinetic_energy(scene, reference, last(&budget.time), 20_000) / budget.mass;
+    let exact_kinetic = budget.exact_final_kinetic_per_mass(scene, reference);
     let mut details = scene_details(scene, reference);
     details["dt"] = serde_json::json!(scene.dt);
     details["options"] = serde_json::json!(options);

@@ -411,6 +411,9 @@ pub fn weak_detonation(jwl: &Jwl, e0: f64, d: f64, v_cj: f64) -> Option<(f64, f6
     ))
 }
 
+/// Cells of the midpoint rule of [`EnergyBudget::exact_final_kinetic_per_mass`].
+pub const EXACT_KINETIC_CELLS: usize = 20_000;
+
 /// Exact kinetic energy of the slab (J per unit area) at `t`, by the midpoint rule on `cells`
 /// cells over the slab.
 pub fn exact_kinetic_energy(
@@ -476,6 +479,20 @@ impl EnergyBudget {
     /// Energy per initial volume (J/m^3) from a value per unit mass.
     pub fn per_initial_volume(&self, per_mass: f64) -> f64 {
         per_mass * self.mass / self.initial_volume
+    }
+
+    /// The exact kinetic energy per unit mass (J/kg) at the budget's last time level: the
+    /// energy audit's reference for the run's final kinetic energy ([`exact_kinetic_energy`]
+    /// on [`EXACT_KINETIC_CELLS`] cells over the run's mass). NaN for an empty budget.
+    pub fn exact_final_kinetic_per_mass(
+        &self,
+        scene: &TntSlab,
+        reference: &DetonationReference,
+    ) -> f64 {
+        match self.time.last() {
+            Some(&t) => exact_kinetic_energy(scene, reference, t, EXACT_KINETIC_CELLS) / self.mass,
+            None => f64::NAN,
+        }
     }
 }
 

@@ -3,9 +3,7 @@
 
 use super::params::label;
 use super::{Done, Study, us};
-use crate::problems::tnt_slab::measure::{
-    DetonationMetrics, EnergyBudget, FLAT_TOP_LEVEL, exact_kinetic_energy,
-};
+use crate::problems::tnt_slab::measure::{DetonationMetrics, EnergyBudget, FLAT_TOP_LEVEL};
 use crate::problems::tnt_slab::reference::{CjState, ESTIMATE_GAMMA};
 use crate::report::{Report, fixed, round6, sci};
 use std::collections::BTreeMap;
@@ -46,12 +44,7 @@ fn main_run(s: &Study, r: &mut Report, v: &str, d: &Done) -> (Vec<String>, Energ
         .as_ref()
         .map(|st| s.measure(d, st, p.t_end));
     main_metrics(s, r, v, d, &late_m, final_m.as_ref(), &budget);
-    let e_exact_k = exact_kinetic_energy(
-        &d.scene,
-        &s.reference,
-        *budget.time.last().unwrap_or(&0.0),
-        20_000,
-    ) / budget.mass;
+    let e_exact_k = budget.exact_final_kinetic_per_mass(&d.scene, &s.reference);
     let k_final = *budget.kinetic_per_mass.last().unwrap_or(&f64::NAN);
     r.metric(format!("{v}.kinetic_over_exact"), k_final / e_exact_k);
     let pm = |m: &DetonationMetrics| fixed(m.peaks.p / 1e9, 3);

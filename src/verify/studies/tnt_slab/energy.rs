@@ -250,8 +250,7 @@ fn energy_sources_row(
             rates.total * p.t_end * 1e6 / change,
         );
     }
-    let t_last = *b.time.last().unwrap_or(&0.0);
-    let k_exact = exact_kinetic_energy(&d.scene, &s.reference, t_last, 20_000) / b.mass;
+    let k_exact = b.exact_final_kinetic_per_mass(&d.scene, &s.reference);
     let dk = b.kinetic_per_mass.last().unwrap_or(&f64::NAN) - b.kinetic_per_mass[0];
     let di = b.internal_per_mass.last().unwrap_or(&f64::NAN) - b.internal_per_mass[0];
     r.metric(
