@@ -2,10 +2,8 @@
 //! scheme's rates and eq. (28).
 
 use super::pairs::{BLOCK, for_each_block, in_support, per_particle, runs, simd_fn};
-use super::{
-    DensityForm, Method, Rates, Scheme, Workspace, conductivity, cspm, grad_h, gsph, gspm, sph,
-};
-use crate::failure::{FailureCause, MIN_CSPM_DENOMINATOR, SimulationFailure};
+use super::{DensityForm, Method, Rates, Scheme, Workspace, cspm, grad_h, gsph, gspm, sph};
+use crate::failure::SimulationFailure;
 use crate::material::Material;
 use crate::neighbors::Neighbours;
 use crate::particles::Particles;
@@ -127,22 +125,6 @@ pub fn evaluate(
     Ok(())
 }
 
-/// The artificial conductivity's pair terms, if the method has it (its `k_ij` filled).
-pub(super) fn conduction<'a>(
-    options: &Method,
-    state: &'a Particles,
-    work: &'a Workspace,
-) -> Option<conductivity::PairTerms<'a>> {
-    options
-        .active_conductivity()
-        .map(|_| conductivity::PairTerms {
-            state,
-            k: &work.cond_k,
-            dw: &work.dw,
-            near: &work.near,
-        })
-}
-
 /// [`evaluate`] for particles not indexed left to right: on a copy in rank order, with the
 /// rates and the refreshed fields copied back.
 fn evaluate_permuted(
@@ -230,30 +212,11 @@ fn smoothing_length_rate(state: &Particles, band: &Neighbours, work: &Workspace,
 }
 }
 
-/// Refuse a CSPM-type denominator that has (nearly) vanished (the first such particle).
-pub(crate) fn check_denominators(
-    state: &Particles,
-    denominator: &[f64],
-) -> Result<(), SimulationFailure> {
-    match denominator
-        .iter()
-        .position(|d| d.abs() < MIN_CSPM_DENOMINATOR || !d.is_finite())
-    {
-        None => Ok(()),
-        Some(i) => Err(SimulationFailure {
-            cause: FailureCause::VanishingDenominator,
-            time: f64::NAN,
-            particle: i,
-            x: state.x[i],
-            value: denominator[i],
-        }),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::eos::IdealGas;
+    use crate::failure::FailureCause;
     use crate::kernel;
     use crate::material::GasMaterial;
     use crate::methods::{AdaptiveSmoothing, GspmForm, Reconstruction};

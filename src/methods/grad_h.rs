@@ -325,7 +325,7 @@ pub(super) fn rates(
         per_particle!(state.len(), (a), |i| { p[i] / (omega[i] * rho[i] * rho[i]) });
     }
     let visc = viscosity.map(|v| v.pair_terms(state, &work.visc_pi, &work.dw, &work.near));
-    let cond = super::evaluate::conduction(options, state, work);
+    let cond = super::conduction::conduction(options, state, work);
     let (a, near) = (work.aux.as_slice(), work.near.as_slice());
     let (dwl, dwr) = (work.dw_left_h.as_slice(), work.dw_right_h.as_slice());
     let outputs: Outputs4 = (

@@ -17,9 +17,11 @@
 //! A method never knows about problems or reports: it sees particles, their pairs, a
 //! [`crate::material::Material`] for pressure and sound speed, and its options.
 
+mod conduction;
 mod conductivity;
 mod cost;
 mod cspm;
+mod denominator;
 mod evaluate;
 mod grad_h;
 pub mod grammar;
@@ -49,7 +51,7 @@ pub use switch::ViscositySwitch;
 pub use viscosity::{ArtificialViscosity, ViscositySoundSpeed};
 pub use workspace::{Rates, Workspace};
 
-pub(crate) use evaluate::check_denominators;
+pub(crate) use denominator::check_denominators;
 pub(crate) use pairs::{
     BLOCK, Outputs4, diagonal_pieces, for_each_block, in_support, per_particle, runs, simd_fn,
 };

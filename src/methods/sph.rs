@@ -132,7 +132,7 @@ pub(super) fn rates(
     }
     let (stress_term, dw, near) = (work.aux.as_slice(), work.dw.as_slice(), work.near.as_slice());
     let viscous = viscosity.is_some();
-    let cond = super::evaluate::conduction(options, state, work);
+    let cond = super::conduction::conduction(options, state, work);
     // sum_j m_j (v_i - v_j) dW_ij/dx_i: the continuity rate, and what a viscosity switch and
     // eq. (28) read; otherwise it is not summed and its rate is left at zero
     let divergence = options.density == DensityForm::Continuity
