@@ -1,5 +1,6 @@
-//! The studies of the catalog. Each is a type implementing [`Study`] in a file of its own;
-//! [`REGISTRY`] lists them, and a catalog file names one by its [`Study::KIND`].
+//! The studies of the catalog. Each is a type implementing [`Study`] in a file of its own (the
+//! large ones a folder with a file per report section); [`REGISTRY`] lists them, and a catalog
+//! file names one by its [`Study::KIND`].
 //!
 //! A study's parameters deserialize into typed values (method names into
 //! [`crate::methods::Method`], scene names into [`crate::run::SceneName`]); what the

@@ -13,7 +13,6 @@ use crate::report::{OrderCells, Report, fixed, joined, round6, sci};
 use crate::verify::studies::tnt_properties::{self, PerN};
 use std::collections::BTreeMap;
 
-/// The peaks of figures 15-18: quantity, axis label, scale and exact (C-J) value.
 /// The SI unit of a state field of the slab, as its errors are measured.
 fn si_unit(q: &str) -> &'static str {
     match q {
@@ -25,6 +24,7 @@ fn si_unit(q: &str) -> &'static str {
     }
 }
 
+/// The peaks of figures 15-18: quantity, axis label, scale and exact (C-J) value.
 fn peak_fields(cj: &CjState) -> [(&'static str, &'static str, f64, f64); 4] {
     [
         ("p", "max p (GPa)", 1e-9, cj.p),
