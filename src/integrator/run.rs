@@ -77,7 +77,7 @@ impl RunSpec {
 }
 
 /// The result of a run.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct RunRecord {
     /// The synchronised state at `t_end` (`None` if the run failed).
     pub final_state: Option<Particles>,
@@ -88,8 +88,11 @@ pub struct RunRecord {
     pub requested: Vec<f64>,
     /// Steps taken.
     pub steps: usize,
-    /// Wall-clock seconds of the time loop.
+    /// Wall-clock seconds of the time loop (the least of its repeats, for a timed run).
     pub wall_seconds: f64,
+    /// How many times the time loop ran for `wall_seconds`: 1, unless a timing runner
+    /// repeated the run (every repeat must make the same record).
+    pub timing_repeats: usize,
     /// Pairs visited by the rate evaluations.
     pub pair_interactions: u64,
     /// Budgets at every whole time level (if recorded): one per rate evaluation (at `0, dt,
@@ -210,6 +213,7 @@ fn run_inner(
         snapshots,
         steps: sim.steps(),
         wall_seconds: start.elapsed().as_secs_f64(),
+        timing_repeats: 1,
         pair_interactions: sim.pair_interactions(),
         crossings: sim.crossings(),
         budgets,

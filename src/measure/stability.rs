@@ -182,6 +182,7 @@ mod tests {
             requested: vec![],
             steps: 10,
             wall_seconds: 0.0,
+            timing_repeats: 1,
             pair_interactions: 0,
             budgets: vec![],
             failure,

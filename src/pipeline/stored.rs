@@ -108,6 +108,7 @@ pub struct StoredRun {
     requested: String,
     steps: usize,
     wall_seconds: u64,
+    timing_repeats: usize,
     pair_interactions: u64,
     /// The budgets as five exact arrays: time, mass, momentum, internal, kinetic.
     budgets: [String; 5],
@@ -126,6 +127,7 @@ impl StoredRun {
             requested: array(&r.requested),
             steps: r.steps,
             wall_seconds: scalar(r.wall_seconds),
+            timing_repeats: r.timing_repeats,
             pair_interactions: r.pair_interactions,
             budgets: [
                 column(|b| b.time),
@@ -182,6 +184,7 @@ impl StoredRun {
             requested: from_array(&self.requested)?,
             steps: self.steps,
             wall_seconds: from_scalar(self.wall_seconds),
+            timing_repeats: self.timing_repeats,
             pair_interactions: self.pair_interactions,
             budgets,
             failure: self.failure.as_ref().map(|f| SimulationFailure {
@@ -204,5 +207,40 @@ impl StoredRun {
             },
             last_good: self.last_good.as_ref().map(StoredTimed::read).transpose()?,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::neighbors::SearchMethod;
+    use crate::problems::Problem as _;
+    use crate::problems::riemann_tube::RiemannScene;
+
+    fn round_trip(r: &RunRecord) -> RunRecord {
+        let text = serde_json::to_string(&StoredRun::of(r)).unwrap();
+        serde_json::from_str::<StoredRun>(&text)
+            .unwrap()
+            .read()
+            .unwrap()
+    }
+
+    #[test]
+    fn a_finished_run_survives_the_store_bit_for_bit() {
+        let scene = RiemannScene::paper(1);
+        let r = scene.run("gspm".parse().unwrap(), &[0.1], SearchMethod::Sorted);
+        assert!(r.final_state.is_some() && !r.budgets.is_empty() && r.snapshots.len() == 1);
+        assert_eq!(round_trip(&r), r);
+    }
+
+    #[test]
+    fn a_failed_run_survives_the_store_bit_for_bit() {
+        // CSPM without viscosity breaks down on the tube (the catalog's detector gate)
+        let scene = RiemannScene::paper(1);
+        let r = scene.run("cspm".parse().unwrap(), &[], SearchMethod::Sorted);
+        assert!(r.failure.is_some() && r.last_good.is_some());
+        let back = round_trip(&r);
+        // NaN != NaN: compare the debug text, which spells every number exactly
+        assert_eq!(format!("{back:?}"), format!("{r:?}"));
     }
 }
