@@ -21,10 +21,20 @@ def cells(line):
     line = line.replace("|v|", "ABSV")
     return [c.strip() for c in line.strip().strip("|").split("|")]
 
-OUT_FLAG = re.compile(r" --out [^` ]+")
+OUT_FLAG = re.compile(r" --(out|study) [^` ]+")
 
 def without_provenance(lines):
-    return [OUT_FLAG.sub("", l) for l in lines if not l.startswith("Provenance: gspm")]
+    out, skip_blank = [], False
+    for l in lines:
+        if l.startswith("Provenance: gspm"):
+            skip_blank = True  # the line and the blank line that ends its paragraph
+            continue
+        if skip_blank and l == "":
+            skip_blank = False
+            continue
+        skip_blank = False
+        out.append(OUT_FLAG.sub("", l))
+    return out
 
 def json_without_provenance(data):
     value = json.loads(data)

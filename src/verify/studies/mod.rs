@@ -172,6 +172,16 @@ fn load<S: Study>(text: &str, full: toml::Table, quick: toml::Table) -> Result<L
     })
 }
 
+/// Plan, run and evaluate study `S` on its own (for tests and tools): its runs run here,
+/// then it is evaluated from them as `verify` evaluates it.
+pub fn alone<S: Study>(params: &S::Params, name: &str) -> Result<StudyResult, StudyError> {
+    let declared = S::plan(params, name)?;
+    let mut plan = crate::pipeline::Plan::new();
+    plan.add(name, &declared);
+    let runs = crate::pipeline::Runs::execute(&plan);
+    S::run(params, name, &runs.for_study(&declared))
+}
+
 /// At least two resolutions, or an error naming `key`.
 pub(crate) fn need_two(key: &str, count: usize) -> Result<(), StudyError> {
     if count < 2 {

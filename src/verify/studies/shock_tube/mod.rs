@@ -2,13 +2,9 @@
 //! uneven layout against the exact solution, the sensitivity to `h`, and the refinement study
 //! `N = 400 k` with observed L1 orders.
 
-use super::{StudyError, StudyResult};
-use crate::integrator::run::RunRecord;
-use crate::methods::Method;
-use crate::neighbors::SearchMethod;
+use super::{StudyError, StudyResult, StudyRuns};
 use crate::particles::Particles;
-use crate::problems::Problem;
-use crate::problems::riemann_tube::measure::ShockMetrics;
+use crate::pipeline::PlannedRun;
 use crate::problems::riemann_tube::{RiemannScene, paper_split_text};
 use crate::report::Report;
 use crate::report::plot::Band;
@@ -17,8 +13,8 @@ use findings::findings;
 use intro::intro;
 pub use params::Params;
 use profiles::profile_charts;
-use rayon::prelude::*;
 use refinement::{Refinement, refinement_section};
+use runs::{Case, case};
 use sensitivity::{eta_sensitivity_section, h_sensitivity_section};
 use steps::step_section;
 
@@ -28,6 +24,7 @@ mod intro;
 mod params;
 mod profiles;
 mod refinement;
+mod runs;
 mod sensitivity;
 mod steps;
 
@@ -87,34 +84,13 @@ impl super::Study for ShockTube {
         }
     }
 
-    fn run(p: &Params, name: &str, _runs: &super::StudyRuns) -> Result<StudyResult, StudyError> {
-        run(p, name)
+    fn plan(p: &Params, name: &str) -> Result<Vec<PlannedRun>, StudyError> {
+        runs::plan(p, name)
     }
-}
 
-/// One run and its measurements.
-struct Case {
-    variant: String,
-    record: RunRecord,
-    metrics: Option<ShockMetrics>,
-}
-
-/// `variant` on `scene`, at the scene's step divided by `divisor`.
-fn run_case(variant: &Method, scene: &RiemannScene, divisor: f64) -> Result<Case, StudyError> {
-    let scene = &RiemannScene {
-        dt: scene.dt / divisor,
-        ..scene.clone()
-    };
-    let record = scene.run(*variant, &[], SearchMethod::Sorted);
-    let metrics = match (&record.final_state, scene.exact()) {
-        (Some(state), Ok(sol)) => Some(scene.measure_final(state, &sol)),
-        _ => None,
-    };
-    Ok(Case {
-        variant: variant.to_string(),
-        record,
-        metrics,
-    })
+    fn run(p: &Params, name: &str, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
+        run(p, name, runs)
+    }
 }
 
 fn nan_if_none(v: Option<f64>) -> f64 {
@@ -134,8 +110,8 @@ fn uneven_band(state: &Particles, scene: &RiemannScene) -> Band {
     }
 }
 
-/// Run the study named `name` (the stem of its profile charts' files).
-pub fn run(p: &Params, name: &str) -> Result<StudyResult, StudyError> {
+/// Evaluate the study named `name` (the stem of its profile charts' files) from its runs.
+pub fn run(p: &Params, name: &str, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
     let scene = RiemannScene::paper(1);
     let sol = scene.exact().map_err(|source| StudyError::Riemann {
         case: scene.name.into(),
@@ -155,12 +131,11 @@ pub fn run(p: &Params, name: &str) -> Result<StudyResult, StudyError> {
         (scene.left.p - scene.right.p) * scene.t_end,
     );
     // the N = 400 comparison
-    let cases: Vec<Result<Case, StudyError>> = p
+    let cases: Vec<Case> = p
         .variants
-        .par_iter()
-        .map(|v| run_case(v, &scene, p.step_divisor(v)))
-        .collect();
-    let cases: Vec<Case> = cases.into_iter().collect::<Result<_, _>>()?;
+        .iter()
+        .map(|v| case(v, &scene, p.step_divisor(v), runs))
+        .collect::<Result<_, _>>()?;
     r.push(
         &super::coverage::Coverage::of(
             &cases.iter().map(|c| c.variant.clone()).collect::<Vec<_>>(),
@@ -172,28 +147,17 @@ pub fn run(p: &Params, name: &str) -> Result<StudyResult, StudyError> {
     against_sph(&mut r, &cases);
     profile_charts(&mut r, name, &cases, &scene, &sol);
     if !p.h_variants.is_empty() {
-        h_sensitivity_section(&mut r, p, &scene)?;
+        h_sensitivity_section(&mut r, p, &scene, runs)?;
     }
-    eta_sensitivity_section(&mut r, p, &scene)?;
+    eta_sensitivity_section(&mut r, p, &scene, runs)?;
     if !p.refinement_variants.is_empty() {
-        refinement_section(&mut r, &Refinement::standard(p, name))?;
+        refinement_section(&mut r, &Refinement::standard(p, name), runs)?;
     }
     if !p.long_refinement_variants.is_empty() {
-        refinement_section(&mut r, &Refinement::long(p, name))?;
+        refinement_section(&mut r, &Refinement::long(p, name), runs)?;
     }
-    let steps = step_section(&mut r, p, &scene, &sol);
+    let steps = step_section(&mut r, p, &scene, &sol, runs)?;
     let findings = findings(&r.metrics, steps.as_ref());
     r.push(&findings);
     Ok(r.finish())
-}
-
-/// Run `variant` on each scene of `jobs`, in parallel.
-fn run_all<K: Sync>(
-    p: &Params,
-    jobs: &[(Method, K)],
-    scene: impl Fn(&K) -> RiemannScene + Sync,
-) -> Vec<Result<Case, StudyError>> {
-    jobs.par_iter()
-        .map(|(v, k)| run_case(v, &scene(k), p.step_divisor(v)))
-        .collect()
 }

@@ -2,19 +2,20 @@
 //! run.
 
 use super::params::Params;
-use super::{Case, run_all};
+use super::runs::{Case, cases};
 use crate::methods::Method;
 use crate::problems::riemann_tube::measure::QUANTITIES;
 use crate::problems::riemann_tube::{PAPER_PARTICLES, RiemannScene};
 use crate::report::plot::{Chart, Series, SeriesStyle};
 use crate::report::{OrderCells, Report, joined, sci};
 use crate::verify::studies::StudyError;
+use crate::verify::studies::StudyRuns;
 use std::collections::BTreeMap;
 
 /// One refinement series: its variants, factors, and the names of its metrics and chart.
 pub(super) struct Refinement<'a> {
     /// The study's parameters (each variant's step).
-    params: &'a Params,
+    pub(super) params: &'a Params,
     pub(super) variants: &'a [Method],
     factors: &'a [usize],
     /// Prefix of the metric names (`""` or `"long."`).
@@ -45,18 +46,28 @@ impl<'a> Refinement<'a> {
     }
 }
 
+impl Refinement<'_> {
+    /// Each variant at each factor `k`.
+    pub(super) fn jobs(&self) -> Vec<(Method, usize)> {
+        self.variants
+            .iter()
+            .flat_map(|v| self.factors.iter().map(move |&k| (*v, k)))
+            .collect()
+    }
+}
+
 /// N = 400 k: observed orders, the L1(rho) chart and the cost of each run.
-pub(super) fn refinement_section(r: &mut Report, p: &Refinement) -> Result<(), StudyError> {
+pub(super) fn refinement_section(
+    r: &mut Report,
+    p: &Refinement,
+    runs: &StudyRuns,
+) -> Result<(), StudyError> {
     r.push(&format!(
         "\n## Refinement N = {PAPER_PARTICLES} k, k = {:?}\n\nh and dt scale by 1/k (`gspm run shock-tube --particles N`). Order: least-squares slope of log L1 against log h with its 95 % confidence interval (Student t), then the pairwise orders. At fixed h/dx the kernel's lattice sums leave an error that does not shrink with N; docs/shock-tube-order-floor.md measures how it sets SPH's floor on this tube.\n\n",
         p.factors
     ));
-    let jobs: Vec<(Method, usize)> = p
-        .variants
-        .iter()
-        .flat_map(|v| p.factors.iter().map(move |&k| (*v, k)))
-        .collect();
-    let results = run_all(p.params, &jobs, |k| RiemannScene::paper(*k));
+    let jobs = p.jobs();
+    let results = cases(p.params, &jobs, |k| RiemannScene::paper(*k), runs);
     let mut by_variant: BTreeMap<String, Vec<(usize, Case)>> = BTreeMap::new();
     for ((v, k), result) in jobs.iter().zip(results) {
         by_variant

@@ -2,33 +2,57 @@
 //! layout.
 
 use super::params::Params;
-use super::{Case, run_all, run_case};
+use super::runs::{Case, case, cases};
 use crate::methods::Method;
 use crate::problems::riemann_tube::RiemannScene;
 use crate::report::{Report, sci};
 use crate::verify::studies::StudyError;
-use rayon::prelude::*;
+use crate::verify::studies::StudyRuns;
 
 /// L1(rho) and the TV excess for each smoothing length and variant.
+/// The runs of the `h` sensitivity: each variant at each `h`.
+pub(super) fn h_jobs(p: &Params) -> Vec<(Method, f64)> {
+    p.h_variants
+        .iter()
+        .flat_map(|v| p.h_values.iter().map(move |&h| (*v, h)))
+        .collect()
+}
+
+/// `scene` with smoothing length `h`.
+pub(super) fn h_scene(scene: &RiemannScene, h: f64) -> RiemannScene {
+    RiemannScene { h, ..scene.clone() }
+}
+
+/// The runs of the `eta` sensitivity: each listed variant and the variant at each `eta`.
+pub(super) fn eta_jobs(p: &Params) -> Vec<(Method, Method)> {
+    if p.eta_variants.is_empty() || p.eta_values.is_empty() {
+        return vec![];
+    }
+    p.eta_variants
+        .iter()
+        .flat_map(|v| {
+            p.eta_values.iter().map(move |&eta| {
+                let mut m = *v;
+                m.adaptive_h.as_mut().expect("validated").eta = eta;
+                (*v, m)
+            })
+        })
+        .collect()
+}
+
 pub(super) fn h_sensitivity_section(
     r: &mut Report,
     p: &Params,
     scene: &RiemannScene,
+    runs: &StudyRuns,
 ) -> Result<(), StudyError> {
     r.push(&format!(
         "## Sensitivity to h (N = {})\n\nL1(rho) in the window / TV excess of rho; the default is h = {}. The window shrinks as h grows (it keeps 2h clear of the end waves).\n\n",
         scene.particle_count(),
         scene.h
     ));
-    let jobs: Vec<(Method, f64)> = p
-        .h_variants
-        .iter()
-        .flat_map(|v| p.h_values.iter().map(move |&h| (*v, h)))
-        .collect();
-    let results = run_all(p, &jobs, |h| RiemannScene {
-        h: *h,
-        ..scene.clone()
-    });
+    let jobs = h_jobs(p);
+    let results = cases(p, &jobs, |h| h_scene(scene, *h), runs);
     let mut rows: Vec<Vec<String>> = p
         .h_values
         .iter()
@@ -75,6 +99,7 @@ pub(super) fn eta_sensitivity_section(
     r: &mut Report,
     p: &Params,
     scene: &RiemannScene,
+    runs: &StudyRuns,
 ) -> Result<(), StudyError> {
     if p.eta_variants.is_empty() || p.eta_values.is_empty() {
         return Ok(());
@@ -85,13 +110,9 @@ pub(super) fn eta_sensitivity_section(
         .iter()
         .flat_map(|v| p.eta_values.iter().map(move |&eta| (*v, eta)))
         .collect();
-    let results: Vec<Result<Case, StudyError>> = jobs
-        .par_iter()
-        .map(|(v, eta)| {
-            let mut m = *v;
-            m.adaptive_h.as_mut().expect("validated").eta = *eta;
-            run_case(&m, scene, p.step_divisor(v))
-        })
+    let results: Vec<Result<Case, StudyError>> = eta_jobs(p)
+        .iter()
+        .map(|(v, m)| case(m, scene, p.step_divisor(v), runs))
         .collect();
     let mut rows: Vec<Vec<String>> = p.eta_values.iter().map(|e| vec![format!("{e}")]).collect();
     for ((v, eta), result) in jobs.iter().zip(results) {

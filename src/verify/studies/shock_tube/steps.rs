@@ -3,17 +3,17 @@
 
 use super::params::Params;
 use crate::neighbors::SearchMethod;
-use crate::problems::Problem;
+use crate::pipeline::PlannedRun;
 use crate::problems::riemann_tube::RiemannScene;
 use crate::problems::riemann_tube::cfl::{dt_at_cfl, fastest_signal};
 use crate::report::Report;
 use crate::riemann::exact::RiemannSolution;
-use rayon::prelude::*;
+use crate::verify::studies::{StudyError, StudyRuns};
 use std::collections::BTreeMap;
 
 /// One setting of the step sweep.
 #[derive(Debug, Clone)]
-struct StepSetting {
+pub(super) struct StepSetting {
     /// How the report names it.
     pub(super) label: String,
     pub(super) scene: RiemannScene,
@@ -21,7 +21,11 @@ struct StepSetting {
 
 /// The settings: the paper's step, each Courant number, each fixed step, each adaptive step,
 /// each Toro test.
-fn step_settings(p: &Params, scene: &RiemannScene, sol: &RiemannSolution) -> Vec<StepSetting> {
+pub(super) fn step_settings(
+    p: &Params,
+    scene: &RiemannScene,
+    sol: &RiemannSolution,
+) -> Vec<StepSetting> {
     let c_max = fastest_signal(sol);
     let courant = |sc: &RiemannScene| sc.dt * c_max / sc.h;
     let mut out = vec![StepSetting {
@@ -64,24 +68,36 @@ fn step_settings(p: &Params, scene: &RiemannScene, sol: &RiemannSolution) -> Vec
     out
 }
 
-/// Whether each variant survives each setting (`survived[v][s]`), run in parallel.
-fn step_runs(p: &Params, settings: &[StepSetting]) -> Vec<Vec<bool>> {
-    let jobs: Vec<(usize, usize)> = (0..p.step_variants.len())
+/// The runs of the sweep: each variant at each setting, with its `(variant, setting)`.
+pub(super) fn step_jobs(p: &Params, settings: &[StepSetting]) -> Vec<(PlannedRun, (usize, usize))> {
+    (0..p.step_variants.len())
         .flat_map(|v| (0..settings.len()).map(move |s| (v, s)))
-        .collect();
-    let ok: Vec<bool> = jobs
-        .par_iter()
-        .map(|&(v, s)| {
-            let scene = &settings[s].scene;
-            scene
-                .run(p.step_variants[v], &[], SearchMethod::Sorted)
-                .failure
-                .is_none()
+        .map(|(v, s)| {
+            let run = PlannedRun::problem(
+                &settings[s].scene,
+                p.step_variants[v],
+                &[],
+                SearchMethod::Sorted,
+            );
+            (run, (v, s))
         })
-        .collect();
-    ok.chunks(settings.len().max(1))
-        .map(<[bool]>::to_vec)
         .collect()
+}
+
+/// Whether each variant survives each setting (`survived[v][s]`).
+fn step_runs(
+    p: &Params,
+    settings: &[StepSetting],
+    runs: &StudyRuns,
+) -> Result<Vec<Vec<bool>>, StudyError> {
+    let ok: Vec<bool> = step_jobs(p, settings)
+        .iter()
+        .map(|(run, _)| runs.record(run).map(|r| r.failure.is_none()))
+        .collect::<Result<_, _>>()?;
+    Ok(ok
+        .chunks(settings.len().max(1))
+        .map(<[bool]>::to_vec)
+        .collect())
 }
 
 /// The step sweep: which variant survives which step, and whether each later variant survives
@@ -91,12 +107,13 @@ pub(super) fn step_section(
     p: &Params,
     scene: &RiemannScene,
     sol: &RiemannSolution,
-) -> Option<StepSweep> {
+    runs: &StudyRuns,
+) -> Result<Option<StepSweep>, StudyError> {
     if p.step_variants.len() < 2 {
-        return None;
+        return Ok(None);
     }
     let settings = step_settings(p, scene, sol);
-    let survived = step_runs(p, &settings);
+    let survived = step_runs(p, &settings, runs)?;
     let first = &survived[0];
     let names: Vec<String> = p.step_variants.iter().map(|v| v.to_string()).collect();
     for (v, row) in names.iter().zip(&survived) {
@@ -153,11 +170,11 @@ pub(super) fn step_section(
                 .collect::<BTreeMap<_, _>>()
         ),
     );
-    Some(StepSweep {
+    Ok(Some(StepSweep {
         labels: settings.into_iter().map(|s| s.label).collect(),
         names,
         survived,
-    })
+    }))
 }
 
 /// What the step sweep found, for the reading.

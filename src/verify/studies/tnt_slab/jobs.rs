@@ -1,13 +1,13 @@
 //! The study's runs: the main comparison, the particle-number and order families, the
-//! sensitivity runs, and running them all in parallel.
+//! sensitivity runs, declared to the pipeline and read back from it.
 
 use super::params::{Params, scene_at, variant_options};
 use super::{Done, families};
 use crate::material::BurnSoundSpeed;
 use crate::neighbors::SearchMethod;
-use crate::problems::Problem;
+use crate::pipeline::PlannedRun;
 use crate::problems::tnt_slab::TntSlab;
-use rayon::prelude::*;
+use crate::verify::studies::{StudyError, StudyRuns};
 
 /// One run of the study.
 struct Job {
@@ -99,27 +99,44 @@ fn sensitivity_jobs(p: &Params, late: f64) -> Vec<Job> {
     jobs
 }
 
-fn run_jobs(mut jobs: Vec<Job>) -> Vec<Done> {
-    // biggest first, for load balance
+/// The run of `job`: `gspm run`'s run of its scene and variant, with its snapshots.
+fn planned(job: &Job) -> PlannedRun {
+    let options = variant_options(&job.variant).expect("checked");
+    PlannedRun::problem(&job.scene, options, &job.snapshots, SearchMethod::Sorted)
+}
+
+/// Every job of the study: the main comparison, the families and the sensitivity runs, the
+/// biggest first (the order the sections find them in).
+fn all_jobs(p: &Params, main_scene: &TntSlab, late: f64) -> Vec<Job> {
+    let mut jobs = main_and_refinement_jobs(p, main_scene);
+    jobs.extend(sensitivity_jobs(p, late));
     jobs.sort_by_key(|j| std::cmp::Reverse(j.scene.particles * j.scene.particles));
-    jobs.into_par_iter()
+    jobs
+}
+
+/// The runs the study reads.
+pub(super) fn plan(p: &Params, main_scene: &TntSlab, late: f64) -> Vec<PlannedRun> {
+    all_jobs(p, main_scene, late).iter().map(planned).collect()
+}
+
+/// Every run of the study, read from the pipeline.
+pub(super) fn run_all(
+    p: &Params,
+    main_scene: &TntSlab,
+    late: f64,
+    runs: &StudyRuns,
+) -> Result<Vec<Done>, StudyError> {
+    all_jobs(p, main_scene, late)
+        .into_iter()
         .map(|j| {
-            let options = variant_options(&j.variant).expect("checked");
-            let record = j.scene.run(options, &j.snapshots, SearchMethod::Sorted);
-            Done {
+            let record = runs.record(&planned(&j))?;
+            Ok(Done {
                 variant: j.variant,
                 family: j.family,
                 scene: j.scene,
                 tag: j.tag,
                 record,
-            }
+            })
         })
         .collect()
-}
-
-/// Every run of the study: the main comparison, the families and the sensitivity runs.
-pub(super) fn run_all(p: &Params, main_scene: &TntSlab, late: f64) -> Vec<Done> {
-    let mut jobs = main_and_refinement_jobs(p, main_scene);
-    jobs.extend(sensitivity_jobs(p, late));
-    run_jobs(jobs)
 }

@@ -3,10 +3,11 @@
 //! where the paper form loses energy; the particle-number study with peaks every microsecond;
 //! L1 errors and their observed orders; the sensitivity to the burn model.
 
-use super::{StudyError, StudyResult};
+use super::{StudyError, StudyResult, StudyRuns};
 use crate::integrator::run::RunRecord;
 use crate::methods::MethodName;
 use crate::particles::Particles;
+use crate::pipeline::PlannedRun;
 use crate::problems::tnt_slab::TntSlab;
 use crate::problems::tnt_slab::measure::{
     DetonationMetrics, exact_flat_top_width, measure, weak_detonation,
@@ -51,9 +52,19 @@ impl super::Study for TntSlabStudy {
         check(p)
     }
 
-    fn run(p: &Params, name: &str, _runs: &super::StudyRuns) -> Result<StudyResult, StudyError> {
-        run(p, name)
+    fn plan(p: &Params, _name: &str) -> Result<Vec<PlannedRun>, StudyError> {
+        let main_scene = scene_at(p, p.particles);
+        Ok(jobs::plan(p, &main_scene, late_time(p)))
     }
+
+    fn run(p: &Params, name: &str, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
+        run(p, name, runs)
+    }
+}
+
+/// The last snapshot time (the sensitivity runs' one snapshot).
+fn late_time(p: &Params) -> f64 {
+    *p.snapshots.last().expect("checked")
 }
 
 /// A finished run of the study: its job's names and scene, and the run's record.
@@ -62,7 +73,7 @@ struct Done {
     family: String,
     scene: TntSlab,
     tag: &'static str,
-    record: RunRecord,
+    record: std::sync::Arc<RunRecord>,
 }
 
 impl Done {
@@ -139,8 +150,8 @@ struct Study<'a> {
 }
 
 impl<'a> Study<'a> {
-    /// The reference, then every run, in parallel.
-    fn new(p: &'a Params, name: &'a str) -> Result<Self, StudyError> {
+    /// The reference, then every run, read from the pipeline.
+    fn new(p: &'a Params, name: &'a str, runs: &StudyRuns) -> Result<Self, StudyError> {
         let main_scene = scene_at(p, p.particles);
         let reference = main_scene.reference()?;
         let cj = reference.cj();
@@ -151,9 +162,9 @@ impl<'a> Study<'a> {
             main_scene.detonation_speed,
             main_scene.jwl.rho0 / cj.rho,
         );
-        let late = *p.snapshots.last().expect("checked");
+        let late = late_time(p);
         let flat_exact = exact_flat_top_width(&reference, late);
-        let done = run_all(p, &main_scene, late);
+        let done = run_all(p, &main_scene, late, runs)?;
         Ok(Self {
             p,
             name,
@@ -186,9 +197,9 @@ impl<'a> Study<'a> {
     }
 }
 
-/// Run the study.
-pub fn run(p: &Params, name: &str) -> Result<StudyResult, StudyError> {
-    let s = Study::new(p, name)?;
+/// Evaluate the study from its runs.
+pub fn run(p: &Params, name: &str, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
+    let s = Study::new(p, name, runs)?;
     let mut r = Report::new();
     setup_section(&s, &mut r);
     r.push(&methods_text(&s));
@@ -217,7 +228,7 @@ mod tests {
         let params: Params = toml::Value::Table(study.effective_parameters(true))
             .try_into()
             .unwrap();
-        let result = run(&params, "tnt-slab").unwrap();
+        let result = super::super::alone::<TntSlabStudy>(&params, "tnt-slab").unwrap();
         for check in study.gates.iter().chain(&study.claims).filter(|c| c.quick) {
             assert!(
                 result.metrics.contains_key(&check.metric),
