@@ -20,9 +20,10 @@
 //! [`crate::measure::stability::classify`]. Runs are independent and deterministic, so the
 //! results do not depend on the number of threads.
 
-use super::{StudyError, StudyResult};
+use super::{StudyError, StudyResult, StudyRuns};
 use crate::measure::stability::short;
 use crate::methods::Method;
+use crate::pipeline::PlannedRun;
 use crate::report::Report;
 use first_failing::first_failing_section;
 use intro::intro;
@@ -33,7 +34,7 @@ use params::{check_params, seeds_of, sweep_values, variants_of};
 use problems::{Problem, Setting, Sweep, problem, same};
 use rayon::prelude::*;
 pub use runs::nan_tokens;
-use runs::{Outcome, Point, run_setting};
+use runs::{Outcome, Point, SettingRun, setting_run};
 use std::collections::BTreeMap;
 use summary::{base_section, summary_section};
 
@@ -69,8 +70,16 @@ impl super::Study for Stability {
         Ok(())
     }
 
-    fn run(p: &Params, _name: &str, _runs: &super::StudyRuns) -> Result<StudyResult, StudyError> {
-        run(p)
+    fn plan(p: &Params, _name: &str) -> Result<Vec<PlannedRun>, StudyError> {
+        let (problems, variants) = (problems_of(p)?, variants_of(p)?);
+        Ok(jobs(p, &problems, &variants)
+            .iter()
+            .map(|(k, s)| job_run(p, &problems, &variants, k, s).planned())
+            .collect())
+    }
+
+    fn run(p: &Params, _name: &str, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
+        run(p, runs)
     }
 }
 
@@ -91,38 +100,66 @@ struct Study<'a> {
     results: BTreeMap<JobKey, Outcome>,
 }
 
-impl<'a> Study<'a> {
-    /// Every point of every sweep, per problem and variant, run in parallel.
-    fn run(p: &'a Params) -> Result<Self, StudyError> {
-        let problems: Vec<(String, Problem)> = p
-            .problems
-            .iter()
-            .map(|n| problem(n.name(), p.toro_per_unit).map(|pr| (n.name().to_string(), pr)))
-            .collect::<Result<_, _>>()?;
-        let variants = variants_of(p)?;
-        let mut jobs: BTreeMap<JobKey, Setting> = BTreeMap::new();
-        for (pi, (_, pr)) in problems.iter().enumerate() {
-            for vi in 0..variants.len() {
-                jobs.insert((pi, vi, pr.base().key()), pr.base());
-                for sweep in Sweep::ALL {
-                    for &value in sweep_values(p, sweep) {
-                        for seed in seeds_of(p, sweep, value) {
-                            let s = pr.setting(sweep, value, seed);
-                            jobs.insert((pi, vi, s.key()), s);
-                        }
+/// The study's problems, by name.
+fn problems_of(p: &Params) -> Result<Vec<(String, Problem)>, StudyError> {
+    p.problems
+        .iter()
+        .map(|n| problem(n.name(), p.toro_per_unit).map(|pr| (n.name().to_string(), pr)))
+        .collect()
+}
+
+/// Every run of the study, once: per problem and variant, the base setting and every point of
+/// every sweep (a point that is the base is the base run).
+fn jobs(
+    p: &Params,
+    problems: &[(String, Problem)],
+    variants: &[Variant],
+) -> BTreeMap<JobKey, Setting> {
+    let mut jobs: BTreeMap<JobKey, Setting> = BTreeMap::new();
+    for (pi, (_, pr)) in problems.iter().enumerate() {
+        for vi in 0..variants.len() {
+            jobs.insert((pi, vi, pr.base().key()), pr.base());
+            for sweep in Sweep::ALL {
+                for &value in sweep_values(p, sweep) {
+                    for seed in seeds_of(p, sweep, value) {
+                        let s = pr.setting(sweep, value, seed);
+                        jobs.insert((pi, vi, s.key()), s);
                     }
                 }
             }
         }
-        let list: Vec<_> = jobs.into_iter().collect();
+    }
+    jobs
+}
+
+/// The run of job `key` at setting `s`: its variant's options, at its family's step divisor.
+fn job_run(
+    p: &Params,
+    problems: &[(String, Problem)],
+    variants: &[Variant],
+    &(pi, vi, _): &JobKey,
+    s: &Setting,
+) -> SettingRun {
+    let (_, options, family) = &variants[vi];
+    let divisor = p.step_divisors.of(&p.families[*family]);
+    setting_run(&problems[pi].1, *options, s, divisor)
+}
+
+impl<'a> Study<'a> {
+    /// Every job's outcome, from its run's result in `runs` (measured in parallel; each
+    /// outcome depends on its run alone).
+    fn evaluate(p: &'a Params, runs: &StudyRuns) -> Result<Self, StudyError> {
+        let problems = problems_of(p)?;
+        let variants = variants_of(p)?;
+        let list: Vec<_> = jobs(p, &problems, &variants).into_iter().collect();
         let outcomes: Vec<Outcome> = list
             .par_iter()
-            .map(|((pi, vi, _), s)| {
-                let (_, options, family) = &variants[*vi];
-                let divisor = p.step_divisors.of(&p.families[*family]);
-                run_setting(&problems[*pi].1, *options, s, divisor, p.tv_limit)
+            .map(|(k, s)| {
+                let run = job_run(p, &problems, &variants, k, s);
+                let result = runs.result(&run.planned())?;
+                Ok(run.outcome(&problems[k.0].1, &result, p.tv_limit))
             })
-            .collect();
+            .collect::<Result<_, StudyError>>()?;
         let results = list.into_iter().map(|(k, _)| k).zip(outcomes).collect();
         Ok(Self {
             p,
@@ -205,9 +242,9 @@ impl<'a> Study<'a> {
     }
 }
 
-/// Run the study.
-pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
-    let s = Study::run(p)?;
+/// Evaluate the study from its runs.
+pub fn run(p: &Params, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
+    let s = Study::evaluate(p, runs)?;
     let mut r = Report::new();
     let counts = run_counts(&mut r, &s.results);
     r.push(&intro(p, &s.problems, &s.variants, &|v| s.measured_tv(v)));
@@ -231,7 +268,21 @@ fn joined_by(items: impl Iterator<Item = String>, sep: &str) -> String {
 mod tests {
 
     use super::*;
+    use crate::pipeline::{Plan, Runs};
     use crate::run::SceneName;
+
+    /// The study's runs planned and run on their own, then `evaluate` of them (every declared
+    /// run read).
+    fn alone<T>(p: &Params, evaluate: impl FnOnce(&StudyRuns) -> T) -> T {
+        let declared = <Stability as super::super::Study>::plan(p, "stability").unwrap();
+        let mut plan = Plan::new();
+        plan.add("stability", &declared);
+        let runs = Runs::execute(&plan);
+        let view = runs.for_study(&declared);
+        let out = evaluate(&view);
+        assert_eq!(view.unread(), 0);
+        out
+    }
 
     #[test]
     fn a_listed_family_and_its_twin_run_at_the_divided_step() {
@@ -246,7 +297,7 @@ mod tests {
             step_divisors: toml::from_str("sph = 4").unwrap(),
             ..Params::default()
         };
-        let study = Study::run(&p).unwrap();
+        let study = alone(&p, |runs| Study::evaluate(&p, runs).unwrap());
         let steps: Vec<(&str, usize)> = (0..study.variants.len())
             .map(|vi| (study.variants[vi].0.as_str(), study.base(0, vi).steps))
             .collect();
@@ -281,12 +332,12 @@ mod tests {
             .num_threads(1)
             .build()
             .unwrap()
-            .install(|| run(&p).unwrap());
+            .install(|| alone(&p, |runs| run(&p, runs).unwrap()));
         let two = rayon::ThreadPoolBuilder::new()
             .num_threads(2)
             .build()
             .unwrap()
-            .install(|| run(&p).unwrap());
+            .install(|| alone(&p, |runs| run(&p, runs).unwrap()));
         assert_eq!(one.golden, two.golden);
         assert_eq!(one.metrics, two.metrics);
         assert_eq!(one.metrics["runs.unclassified"], 0.0);

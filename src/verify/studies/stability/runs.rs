@@ -1,16 +1,17 @@
-//! One run of a setting and its classified outcome, and the points of a sweep (its runs at
-//! one swept value).
+//! One run of a setting (planned for the pipeline) and its classified outcome, and the points
+//! of a sweep (its runs at one swept value).
 
 use super::problems::{Problem, Setting};
 use crate::integrator::TimeStep;
-use crate::integrator::run::RunSpec;
+use crate::integrator::run::{RunRecord, RunSpec};
 use crate::measure::stability::{Breakdown, Classification, RunClass, classify};
 use crate::methods::Method;
 use crate::neighbors::SearchMethod;
+use crate::pipeline::{PlannedRun, RunOf, RunResult};
 use crate::problems::Problem as _;
 use crate::problems::disorder::jitter;
-use crate::problems::riemann_tube::exact_bounds;
 use crate::problems::riemann_tube::measure::{measure, total_variation};
+use crate::problems::riemann_tube::{RiemannScene, exact_bounds};
 use crate::report::round6;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
@@ -25,41 +26,87 @@ pub(super) struct Outcome {
     pub(super) swapped_steps: usize,
 }
 
-/// Run `options` at setting `s` of problem `p`, its step divided by `divisor`.
-pub(super) fn run_setting(
-    p: &Problem,
-    options: Method,
-    s: &Setting,
-    divisor: f64,
-    tv_limit: f64,
-) -> Outcome {
-    let attempt = catch_unwind(AssertUnwindSafe(|| {
-        let scene = p.scene(s);
-        let mut initial = scene.particles();
-        let mut noise_tv = 0.0;
-        let window = scene.window(scene.t_end);
-        if s.disorder > 0.0 {
-            let before = initial.clone();
-            initial = jitter(&before, s.disorder, s.seed).expect("validated disorder fraction");
-            // the disorder's own variation of rho in the window, beyond the initial jump
-            let inside: Vec<usize> = (0..initial.len())
-                .filter(|&i| initial.x[i] >= window.0 && initial.x[i] <= window.1)
-                .collect();
-            let rho: Vec<f64> = inside.iter().map(|&i| initial.rho[i]).collect();
-            let nominal: Vec<f64> = inside.iter().map(|&i| before.rho[i]).collect();
-            noise_tv = (total_variation(&rho) - total_variation(&nominal)).max(0.0);
-        }
-        let spec = RunSpec {
-            initial,
-            options,
-            time_step: TimeStep::Fixed(scene.dt / divisor),
-            t_end: scene.t_end,
-            snapshots: vec![],
-            search: SearchMethod::Sorted,
-            record_budgets: false,
-            bounds: Some(exact_bounds(&p.sol, scene.gamma)),
+/// One run of a setting: its scene, its spec (the scene's particles, jittered by the
+/// setting's disorder, and its step divided by the family's divisor) and what its
+/// measurement needs besides the record.
+pub(super) struct SettingRun {
+    scene: RiemannScene,
+    spec: RunSpec,
+    /// The measurement window at `t_end`.
+    window: (f64, f64),
+    /// The disorder's own variation of rho in the window, beyond the initial jump.
+    noise_tv: f64,
+    /// The runner's own parameters, as exact text.
+    settings: String,
+}
+
+/// The run of `options` at setting `s` of problem `p`, its step divided by `divisor`.
+pub(super) fn setting_run(p: &Problem, options: Method, s: &Setting, divisor: f64) -> SettingRun {
+    let scene = p.scene(s);
+    let mut initial = scene.particles();
+    let mut noise_tv = 0.0;
+    let window = scene.window(scene.t_end);
+    if s.disorder > 0.0 {
+        let before = initial.clone();
+        initial = jitter(&before, s.disorder, s.seed).expect("validated disorder fraction");
+        // the disorder's own variation of rho in the window, beyond the initial jump
+        let inside: Vec<usize> = (0..initial.len())
+            .filter(|&i| initial.x[i] >= window.0 && initial.x[i] <= window.1)
+            .collect();
+        let rho: Vec<f64> = inside.iter().map(|&i| initial.rho[i]).collect();
+        let nominal: Vec<f64> = inside.iter().map(|&i| before.rho[i]).collect();
+        noise_tv = (total_variation(&rho) - total_variation(&nominal)).max(0.0);
+    }
+    let spec = RunSpec {
+        initial,
+        options,
+        time_step: TimeStep::Fixed(scene.dt / divisor),
+        t_end: scene.t_end,
+        snapshots: vec![],
+        search: SearchMethod::Sorted,
+        record_budgets: false,
+        bounds: Some(exact_bounds(&p.sol, scene.gamma)),
+    };
+    let settings = format!("{scene:?}; disorder {:?}; seed {}", s.disorder, s.key().3);
+    SettingRun {
+        scene,
+        spec,
+        window,
+        noise_tv,
+        settings,
+    }
+}
+
+impl SettingRun {
+    /// The run as the pipeline plans it (runner `jittered`).
+    pub(super) fn planned(&self) -> PlannedRun {
+        let of = RunOf {
+            runner: "jittered",
+            problem: self.scene.scene_name(),
+            settings: self.settings.clone(),
         };
-        let record = crate::integrator::run::run(&spec, &scene.material());
+        let scene = self.scene.clone();
+        PlannedRun::plain(of, self.spec.clone(), move || scene.material())
+    }
+
+    /// The classified outcome of the run's `result` on problem `p`: a run that panicked, or
+    /// whose measurement panics, is [`Classification::panicked`].
+    pub(super) fn outcome(&self, p: &Problem, result: &RunResult, tv_limit: f64) -> Outcome {
+        let measured = result.as_ref().ok().and_then(|record| {
+            catch_unwind(AssertUnwindSafe(|| self.measured(p, record, tv_limit))).ok()
+        });
+        measured.unwrap_or_else(|| Outcome {
+            class: Classification::panicked(tv_limit),
+            l1_rho: None,
+            steps: 0,
+            swapped_steps: 0,
+        })
+    }
+
+    /// TV excess (with the disorder's own variation allowed), L1 of rho and the class of
+    /// `record`.
+    fn measured(&self, p: &Problem, record: &RunRecord, tv_limit: f64) -> Outcome {
+        let (scene, window) = (&self.scene, self.window);
         let mut limit = tv_limit;
         let mut tv = None;
         let mut l1 = None;
@@ -86,24 +133,18 @@ pub(super) fn run_setting(
                 .collect();
             let tv_exact = total_variation(&exact);
             if tv_exact > 0.0 {
-                limit += noise_tv / tv_exact;
+                limit += self.noise_tv / tv_exact;
             }
             tv = Some(m.tv_excess_rho);
             l1 = m.errors.get("rho").map(|e| e.l1).filter(|v| v.is_finite());
         }
         Outcome {
-            class: classify(&record, tv, limit),
+            class: classify(record, tv, limit),
             l1_rho: l1,
             steps: record.steps,
             swapped_steps: record.crossings.steps,
         }
-    }));
-    attempt.unwrap_or_else(|_| Outcome {
-        class: Classification::panicked(tv_limit),
-        l1_rho: None,
-        steps: 0,
-        swapped_steps: 0,
-    })
+    }
 }
 
 /// Runs at one swept value: one per seed (disorder > 0) or one.
