@@ -4,19 +4,22 @@
 //! (cost, L1(rho)) with the cost either in **pair interactions** (the pairs visited by all rate
 //! evaluations: deterministic, machine-independent) or in **wall seconds** of the time loop
 //! (machine- and load-dependent). Both come from the same run, so the lines compare fairly.
-//! Runs are made one after another (never two of this study at once), and a run shorter than
+//! Every run is declared in the study's plan (`scene_runs`, the one list the plan and the
+//! evaluation share) and made by the pipeline's runner `timed` (`timed.rs`): a run shorter than
 //! `min_timing_seconds` is repeated (identically: the results are deterministic) up to
 //! `max_repeats` times, keeping the smallest wall time, the usual estimate least disturbed by
-//! other work on the machine.
+//! other work on the machine. The pipeline runs the plan's runs in parallel, so the wall times
+//! include the load of the other runs.
 //!
 //! For an accuracy level `L`, a variant's cost is interpolated linearly in log-log between the
 //! two successive resolutions whose errors bracket `L` (the first crossing from the coarse end);
 //! a level already met at the coarsest resolution costs *at most* that run; a level never met is
 //! *not reached* (no extrapolation).
 
-use super::{StudyError, StudyResult};
+use super::{StudyError, StudyResult, StudyRuns};
 use crate::measure::stability::short;
 use crate::methods::Method;
+use crate::pipeline::PlannedRun;
 use crate::report::Report;
 use crate::run::SceneName;
 pub use levels::{LevelCost, cost_at_level, level_key};
@@ -24,13 +27,17 @@ pub use params::Params;
 use params::{check_params, check_scene_accuracies, refused_variants};
 use scene_section::scene_section;
 pub use scenes::{Accuracy, TNT_BASE_PARTICLES, accuracy};
-use scenes::{SceneCase, peer_lines, run_point, scene_case, scenes_text};
+use scenes::{
+    SceneCase, peer_lines, peer_runs, planned_point, scene_case, scenes_text, work_point,
+};
+use timed::timed_record;
 
 mod costs;
 mod levels;
 mod params;
 mod scene_section;
 mod scenes;
+mod timed;
 
 /// The study of kind `work-precision`.
 pub struct WorkPrecision;
@@ -55,8 +62,21 @@ impl super::Study for WorkPrecision {
         Ok(())
     }
 
-    fn run(p: &Params, _name: &str, _runs: &super::StudyRuns) -> Result<StudyResult, StudyError> {
-        run(p)
+    fn plan(p: &Params, _name: &str) -> Result<Vec<PlannedRun>, StudyError> {
+        let mut out = Vec::new();
+        for &scene in &p.scenes {
+            for (_, _, runs) in scene_runs(p, scene)? {
+                out.extend(runs);
+            }
+            for peer in peer_runs(p, scene)? {
+                out.extend(peer.runs().cloned());
+            }
+        }
+        Ok(out)
+    }
+
+    fn run(p: &Params, _name: &str, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
+        run(p, runs)
     }
 }
 
@@ -81,8 +101,8 @@ pub struct WorkPoint {
     pub failure: Option<String>,
 }
 
-/// Run the study.
-pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
+/// Evaluate the study from its runs.
+pub fn run(p: &Params, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
     let variants: Vec<(String, Method)> = p
         .variants
         .iter()
@@ -118,8 +138,8 @@ pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
                     "variants",
                 ),
         );
-        let lines = run_lines(p, &variants, scene)?;
-        let peers = peer_lines(p, scene)?;
+        let lines = run_lines(p, &variants, scene, runs)?;
+        let peers = peer_lines(&peer_runs(p, scene)?, runs)?;
         scene_section(&mut r, p, scene, &lines, &peers);
     }
     Ok(r.finish())
@@ -128,28 +148,89 @@ pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
 /// Per variant, its points over the resolutions.
 type Lines = Vec<(String, Vec<WorkPoint>)>;
 
-/// Every variant over the resolutions of a scene.
+/// A scene's runs: per refinement, ascending, its case and one run per variant (in the order of
+/// `p.variants`). The plan declares them and the evaluation reads them from this one list.
+fn scene_runs(
+    p: &Params,
+    scene_name: SceneName,
+) -> Result<Vec<(usize, SceneCase, Vec<PlannedRun>)>, StudyError> {
+    p.refinement
+        .iter()
+        .map(|&k| {
+            let case = scene_case(scene_name, k)?;
+            let runs = p
+                .variants
+                .iter()
+                .map(|v| planned_point(&case, v.method(), p))
+                .collect();
+            Ok((k, case, runs))
+        })
+        .collect()
+}
+
+/// Every variant over the resolutions of a scene, from its runs' records.
 fn run_lines(
     p: &Params,
     variants: &[(String, Method)],
     scene_name: SceneName,
+    runs: &StudyRuns,
 ) -> Result<Lines, StudyError> {
-    let cases: Vec<(usize, SceneCase)> = p
-        .refinement
-        .iter()
-        .map(|&k| scene_case(scene_name, k).map(|c| (k, c)))
-        .collect::<Result<_, _>>()?;
-    // one after another, so that the runs of this study never compete with each other, and
-    // resolution by resolution across the variants, so that a change of the machine's load
-    // during the study affects every line alike
     let mut lines: Lines = variants
         .iter()
         .map(|(v, _)| (v.clone(), Vec::new()))
         .collect();
-    for (k, case) in &cases {
-        for ((_, options), (_, pts)) in variants.iter().zip(lines.iter_mut()) {
-            pts.push(run_point(case, *options, *k, p)?);
+    for (k, case, planned) in scene_runs(p, scene_name)? {
+        for (run, (_, pts)) in planned.iter().zip(lines.iter_mut()) {
+            let record = timed_record(runs, run)?;
+            pts.push(work_point(&case, k, &record));
         }
     }
     Ok(lines)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pipeline::{Plan, Runs};
+    use crate::verify::studies::Study as _;
+
+    /// The study planned and run on its own.
+    fn alone(p: &Params) -> (Vec<PlannedRun>, StudyResult, usize) {
+        let declared = WorkPrecision::plan(p, "work-precision").unwrap();
+        let mut plan = Plan::new();
+        plan.add("work-precision", &declared);
+        let runs = Runs::execute(&plan);
+        let view = runs.for_study(&declared);
+        let result = WorkPrecision::run(p, "work-precision", &view).unwrap();
+        (declared, result, view.unread())
+    }
+
+    #[test]
+    fn the_study_declares_one_timed_run_per_point_and_reads_them_all() {
+        let p = Params {
+            variants: crate::methods::registry::names(&["sph", "gspm"]),
+            refinement: vec![1, 2],
+            min_timing_seconds: 0.0,
+            ..Params::default()
+        };
+        let (declared, result, unread) = alone(&p);
+        assert_eq!(declared.len(), 4);
+        assert!(declared.iter().all(|r| r.description.runner == "timed"));
+        assert_eq!(unread, 0);
+        let pairs = |v: &str, k: usize| {
+            result
+                .metrics
+                .get(&format!("shock-tube.{v}.k{k}.pairs"))
+                .copied()
+        };
+        assert_eq!(pairs("sph", 1), Some(183888.0));
+        assert!(pairs("gspm", 2).is_some());
+        // the timing policy is part of each run's identity
+        let slower = Params {
+            min_timing_seconds: 0.5,
+            ..p.clone()
+        };
+        let other = WorkPrecision::plan(&slower, "work-precision").unwrap();
+        assert!(declared.iter().zip(&other).all(|(a, b)| a.key != b.key));
+    }
 }

@@ -3,12 +3,14 @@
 
 use super::WorkPoint;
 use super::params::Params;
+use super::timed::{RUNNER, Timing, timed_record};
+use crate::assess::peer::Peer;
 use crate::integrator::TimeStep;
-use crate::integrator::run::RunSpec;
-use crate::material::Material;
+use crate::integrator::run::{RunRecord, RunSpec};
 use crate::methods::Method;
 use crate::neighbors::SearchMethod;
 use crate::particles::Particles;
+use crate::pipeline::{NoForcing, PlannedRun, RunOf, StudyRuns};
 use crate::problems::Problem as _;
 use crate::problems::riemann_tube::RiemannScene;
 use crate::problems::tnt_slab::TntSlab;
@@ -108,13 +110,6 @@ impl SceneCase {
         }
     }
 
-    fn material(&self) -> Box<dyn Material> {
-        match self {
-            SceneCase::Riemann(s) => Box::new(s.material()),
-            SceneCase::Tnt(c) => Box::new(TntSlab::material(&c.0)),
-        }
-    }
-
     fn particle_count(&self) -> usize {
         match self {
             SceneCase::Riemann(s) => s.particle_count(),
@@ -143,47 +138,70 @@ impl SceneCase {
         };
         value.filter(|v| v.is_finite())
     }
+
+    /// The timed run of `options` on the scene at the scene's step over `divisor`.
+    pub(super) fn planned(&self, options: Method, divisor: f64, timing: Timing) -> PlannedRun {
+        let spec = self.spec(options, divisor);
+        match self {
+            SceneCase::Riemann(s) => {
+                let of = RunOf {
+                    runner: RUNNER,
+                    problem: s.scene_name(),
+                    settings: timing.settings(&format!("{s:?}")),
+                };
+                let scene = s.clone();
+                PlannedRun::integrator(
+                    of,
+                    spec,
+                    move || (scene.material(), None::<NoForcing>),
+                    timing.runner(),
+                )
+            }
+            SceneCase::Tnt(c) => {
+                let of = RunOf {
+                    runner: RUNNER,
+                    problem: c.0.scene_name(),
+                    settings: timing.settings(&format!("{:?}", c.0)),
+                };
+                let slab = c.0.clone();
+                PlannedRun::integrator(
+                    of,
+                    spec,
+                    move || (TntSlab::material(&slab), None::<NoForcing>),
+                    timing.runner(),
+                )
+            }
+        }
+    }
 }
 
-pub(super) fn run_point(
-    case: &SceneCase,
-    options: Method,
-    k: usize,
-    p: &Params,
-) -> Result<WorkPoint, StudyError> {
-    let spec = case.spec(options, p.step_divisors.of(&options));
-    let material = case.material();
-    let record = crate::integrator::run::run(&spec, material.as_ref());
-    let mut wall = record.wall_seconds;
-    let mut spent = wall;
-    let mut repeats = 1;
-    while spent < p.min_timing_seconds && repeats < p.max_repeats {
-        let again = crate::integrator::run::run(&spec, material.as_ref());
-        if again.pair_interactions != record.pair_interactions || again.steps != record.steps {
-            return Err(StudyError::NotRepeatable(
-                "a repeated run differed: runs must be deterministic",
-            ));
-        }
-        wall = wall.min(again.wall_seconds);
-        spent += again.wall_seconds;
-        repeats += 1;
-    }
-    Ok(WorkPoint {
+/// The timed run of `options` on `case` under the study's policy.
+pub(super) fn planned_point(case: &SceneCase, options: Method, p: &Params) -> PlannedRun {
+    let timing = Timing {
+        min_seconds: p.min_timing_seconds,
+        max_repeats: p.max_repeats,
+    };
+    case.planned(options, p.step_divisors.of(&options), timing)
+}
+
+/// The work-precision point of `case` at refinement `k` from its run's `record`.
+pub(super) fn work_point(case: &SceneCase, k: usize, record: &RunRecord) -> WorkPoint {
+    WorkPoint {
         k,
         particles: case.particle_count(),
         steps: record.steps,
         error: record.final_state.as_ref().and_then(|s| case.error(s)),
         pairs: record.pair_interactions,
-        wall,
-        repeats,
-        failure: record.failure.map(|f| {
+        wall: record.wall_seconds,
+        repeats: record.timing_repeats,
+        failure: record.failure.as_ref().map(|f| {
             crate::measure::stability::Breakdown {
                 cause: f.cause.name(),
                 time: Some(f.time),
             }
             .describe()
         }),
-    })
+    }
 }
 
 /// What the study's scenes are and how each is refined and measured.
@@ -214,10 +232,27 @@ pub(super) fn scenes_text(scenes: &[SceneName]) -> String {
     )
 }
 
-/// Each peer's line for the pair-interaction chart: its L1(rho) (assessed from its output,
-/// `src/assess/`) at every refinement it has, placed at the pair interactions of its harness
-/// twin's run at that `N`, since the peer's own cost is not measured here.
-pub(super) fn peer_lines(p: &Params, scene: SceneName) -> Result<Vec<Series>, StudyError> {
+/// A peer's runs on a scene: its harness twin's run at every refinement the peer has output
+/// for, run once (its pair interactions only are read).
+pub(super) struct PeerRuns {
+    name: String,
+    peer: &'static Peer,
+    runs: Vec<(usize, PlannedRun)>,
+}
+
+impl PeerRuns {
+    /// The runs, to declare.
+    pub(super) fn runs(&self) -> impl Iterator<Item = &PlannedRun> {
+        self.runs.iter().map(|(_, run)| run)
+    }
+}
+
+/// Every peer's runs on `scene` (see [`PeerRuns`]), in the order of `p.peers`.
+pub(super) fn peer_runs(p: &Params, scene: SceneName) -> Result<Vec<PeerRuns>, StudyError> {
+    let once = Timing {
+        min_seconds: 0.0,
+        max_repeats: p.max_repeats,
+    };
     let mut out = Vec::new();
     for name in &p.peers {
         let peer = crate::assess::peer::lookup(name).map_err(StudyError::parameter)?;
@@ -225,19 +260,42 @@ pub(super) fn peer_lines(p: &Params, scene: SceneName) -> Result<Vec<Series>, St
             .twin
             .parse()
             .map_err(|e| StudyError::parameter(format!("{e}")))?;
-        let (mut x, mut y) = (Vec::new(), Vec::new());
         let ks = p
             .refinement
             .iter()
             .filter(|&&k| peer.particles.contains(&(400 * k)));
-        for &k in ks.filter(|_| peer.scene == scene) {
+        let runs = ks
+            .filter(|_| peer.scene == scene)
+            .map(|&k| {
+                let case = scene_case(scene, k)?;
+                Ok((k, case.planned(twin, p.step_divisors.of(&twin), once)))
+            })
+            .collect::<Result<_, StudyError>>()?;
+        out.push(PeerRuns {
+            name: name.clone(),
+            peer,
+            runs,
+        });
+    }
+    Ok(out)
+}
+
+/// Each peer's line for the pair-interaction chart: its L1(rho) (assessed from its output,
+/// `src/assess/`) at every refinement it has, placed at the pair interactions of its harness
+/// twin's run at that `N`, since the peer's own cost is not measured here.
+pub(super) fn peer_lines(peers: &[PeerRuns], runs: &StudyRuns) -> Result<Vec<Series>, StudyError> {
+    let mut out = Vec::new();
+    for PeerRuns {
+        name,
+        peer,
+        runs: twin_runs,
+    } in peers
+    {
+        let (mut x, mut y) = (Vec::new(), Vec::new());
+        for (k, run) in twin_runs {
             let book = crate::assess::assess(&peer.request(400 * k))
                 .map_err(|e| StudyError::parameter(e.to_string()))?;
-            let once = Params {
-                min_timing_seconds: 0.0,
-                ..p.clone()
-            };
-            x.push(run_point(&scene_case(scene, k)?, twin, k, &once)?.pairs as f64);
+            x.push(timed_record(runs, run)?.pair_interactions as f64);
             y.push(book.summary.errors["rho"].l1);
         }
         if !x.is_empty() {
