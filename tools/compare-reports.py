@@ -3,7 +3,8 @@
 
 Timing cells are those in table columns whose header names wall time, seconds, repeats or a
 per-pair rate, the rows of the 'by wall time' table, and the 'Whole run' line; the wall-time
-SVG charts (`*-wall.svg`) are skipped. Provenance aside too: `Provenance:` lines, the `gspm`
+SVG charts (`*-wall.svg`) are skipped, and so is the caption under one (which series overlap
+on it). Provenance aside too: `Provenance:` lines, the `gspm`
 block of a JSON file, the ` --out DIR` flag of the command a report names, and the folders'
 own dot files (manifests). Everything else must match exactly. Exit 1 on any other
 difference."""
@@ -24,8 +25,16 @@ def cells(line):
 OUT_FLAG = re.compile(r" --(out|study) [^` ]+")
 
 def without_provenance(lines):
-    out, skip_blank = [], False
+    out, skip_blank, after_wall_chart = [], False, 0
     for l in lines:
+        # a wall-time chart's caption (which series overlap) follows the chart's timings
+        if l.startswith("![") and l.endswith("-wall.svg)"):
+            after_wall_chart = 3
+        elif after_wall_chart:
+            after_wall_chart -= 1
+            if l.startswith("*") and l.endswith("*"):
+                skip_blank = True  # and the blank line that ends it
+                continue
         if l.startswith("Provenance: gspm"):
             skip_blank = True  # the line and the blank line that ends its paragraph
             continue

@@ -36,9 +36,8 @@ impl Runs {
     pub fn execute(plan: &Plan) -> Self {
         let mut order: Vec<&PlannedRun> = plan.entries().iter().map(|e| &e.run).collect();
         order.sort_by(|a, b| b.cost.total_cmp(&a.cost));
-        let results = order
-            .par_iter()
-            .map(|run| (run.key.clone(), run.execute()))
+        let results = costliest_first(&order, |run| (run.key.clone(), run.execute()))
+            .into_iter()
             .collect();
         Self { results }
     }
@@ -60,9 +59,8 @@ impl Runs {
             .filter(|r| chosen(r))
             .collect();
         order.sort_by(|a, b| b.cost.total_cmp(&a.cost));
-        let done: Vec<(RunKey, RunResult, bool)> = order
-            .par_iter()
-            .map(|run| match store.load(run)? {
+        let done: Vec<(RunKey, RunResult, bool)> =
+            costliest_first(&order, |run| match store.load(run)? {
                 Some(result) => Ok((run.key.clone(), result, false)),
                 None => {
                     let result = run.execute();
@@ -70,6 +68,7 @@ impl Runs {
                     Ok((run.key.clone(), result, true))
                 }
             })
+            .into_iter()
             .collect::<Result<_, StoreError>>()?;
         let ran = done.iter().filter(|(_, _, ran)| *ran).count();
         let results = done.into_iter().map(|(k, r, _)| (k, r)).collect();
@@ -114,6 +113,36 @@ impl Runs {
             read: Mutex::new(HashSet::new()),
         }
     }
+}
+
+/// `work` on every item of `order` (sorted costliest first), with each of the pool's threads
+/// taking the next item as it becomes free, so that the longest runs start first and no thread
+/// waits while another works through a queue of its own (the greedy longest-first schedule).
+/// Results come back in `order`'s order, whatever thread made them.
+fn costliest_first<T: Sync, R: Send>(order: &[T], work: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let next = AtomicUsize::new(0);
+    let slots: Vec<Mutex<Option<R>>> = order.iter().map(|_| Mutex::new(None)).collect();
+    rayon::scope(|scope| {
+        for _ in 0..rayon::current_num_threads() {
+            scope.spawn(|_| {
+                loop {
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(item) = order.get(i) else { break };
+                    let result = work(item);
+                    *slots[i].lock().expect("one writer per slot") = Some(result);
+                }
+            });
+        }
+    });
+    slots
+        .into_iter()
+        .map(|slot| {
+            slot.into_inner()
+                .expect("no worker panicked holding a slot")
+                .expect("every item was worked")
+        })
+        .collect()
 }
 
 fn missing(e: &super::PlanEntry, stores: &[Store]) -> StoreError {

@@ -271,14 +271,18 @@ pub fn evaluate_from(
         plan.declared(),
         plan.entries().len()
     );
+    let started = Instant::now();
     let runs = source.runs(&plan, catalog)?;
+    eprintln!(
+        "verify: the runs took {:.1} s; evaluating the studies",
+        started.elapsed().as_secs_f64()
+    );
     let ran: Vec<(Result<StudyResult, StudyError>, f64)> = catalog
         .studies
         .par_iter()
         .zip(&declared)
         .map(|(s, declared)| {
             let start = Instant::now();
-            eprintln!("verify: evaluating {}", s.file.study.name);
             let view = runs.for_study(declared);
             let r = s
                 .params
@@ -296,6 +300,10 @@ pub fn evaluate_from(
         study_seconds: vec![],
         results: vec![],
     };
+    eprintln!(
+        "verify: the studies took {:.1} s after the runs",
+        started.elapsed().as_secs_f64()
+    );
     for (s, (result, seconds)) in catalog.studies.iter().zip(ran) {
         let study = &s.file;
         let result = result.map_err(|e| VerifyError::Study {

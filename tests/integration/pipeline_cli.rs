@@ -276,6 +276,33 @@ fn a_store_refuses_what_it_did_not_write() {
 }
 
 #[test]
+fn a_study_reports_the_same_alone_or_with_others() {
+    let s = Scratch::new("alone");
+    let both = s.verify("both", &["--out", "out"], &[]);
+    assert!(both.status.success(), "{}", stderr(&both));
+    let o = Command::new(env!("CARGO_BIN_EXE_gspm"))
+        .current_dir(s.path("both"))
+        .args(["verify", "--quick", "--catalog"])
+        .arg(Path::new(env!("CARGO_MANIFEST_DIR")).join("verification"))
+        .args(["--study", "peers", "--out", "alone"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (a, b) = (s.path("both/out/peers.md"), s.path("both/alone/peers.md"));
+    let strip = |p: &Path| {
+        // the command each names differs by its --study and --out only
+        fs::read_to_string(p)
+            .unwrap()
+            .lines()
+            .filter(|l| !l.contains("written by `"))
+            .map(str::to_string)
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(strip(&a), strip(&b));
+    assert!(strip(&a).len() > 20);
+}
+
+#[test]
 fn a_selection_names_only_studies_of_the_catalog() {
     let s = Scratch::new("select");
     let o = Command::new(env!("CARGO_BIN_EXE_gspm"))
