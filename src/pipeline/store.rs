@@ -92,6 +92,12 @@ impl Store {
     /// Open a store that exists (for `--merge`): its marker must be this gspm's.
     pub fn existing(dir: &Path) -> Result<Self, StoreError> {
         let path = dir.join(MARKER);
+        if path
+            .symlink_metadata()
+            .is_ok_and(|m| !m.file_type().is_file())
+        {
+            return Err(refuse(&path, "the marker is not a regular file (a link?)"));
+        }
         let bytes = read_bounded(&path, 1 << 16, "a store marker")
             .map_err(|e| refuse(dir, format!("no gspm store here ({e})")))?;
         let marker: Marker = serde_json::from_slice(&bytes)
@@ -133,16 +139,25 @@ impl Store {
         self.dir.join(format!("{}.json", key.as_str()))
     }
 
-    /// Whether the store holds a file for `run` (not yet checked).
+    /// Whether the store holds an entry for `run` (not yet checked: a link is an entry).
     pub fn has(&self, run: &PlannedRun) -> bool {
-        self.path(&run.key).exists()
+        self.path(&run.key).symlink_metadata().is_ok()
     }
 
-    /// The record of `run`, if the store holds it, checked against the planned run.
+    /// The record of `run`, if the store holds it, checked against the planned run. A link
+    /// in a record's place is refused, not followed: the store reads only its own files.
     pub fn load(&self, run: &PlannedRun) -> Result<Option<RunResult>, StoreError> {
         let path = self.path(&run.key);
-        if !path.exists() && path.symlink_metadata().is_err() {
-            return Ok(None);
+        match path.symlink_metadata() {
+            Err(_) => return Ok(None),
+            Ok(m) if !m.file_type().is_file() => {
+                return Err(refuse(
+                    &path,
+                    "not a regular file (a link or a folder in a record's place): not a record \
+                     this gspm wrote",
+                ));
+            }
+            Ok(_) => {}
         }
         let bytes = read_bounded(&path, RECORD_LIMIT, "a run record")
             .map_err(|e| refuse(&path, e.to_string()))?;

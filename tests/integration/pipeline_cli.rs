@@ -256,6 +256,24 @@ fn a_store_refuses_what_it_did_not_write() {
         .map(|e| e.path())
         .find(|p| !p.file_name().unwrap().to_string_lossy().starts_with('.'))
         .unwrap();
+    // a link in a record's place is refused, not followed
+    let outside = s.path("outside.json");
+    fs::write(&outside, "{}").unwrap();
+    let saved = s.path("saved-record");
+    fs::rename(&record, &saved).unwrap();
+    #[cfg(unix)]
+    {
+        std::os::unix::fs::symlink(&outside, &record).unwrap();
+        let o = s.verify(
+            "l",
+            &["--shard", "1/4", "--store", store.to_str().unwrap()],
+            &[],
+        );
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        assert!(stderr(&o).contains("not a regular file"), "{}", stderr(&o));
+        fs::remove_file(&record).unwrap();
+    }
+    fs::rename(&saved, &record).unwrap();
     let body = fs::read_to_string(&record).unwrap();
     fs::write(
         &record,
