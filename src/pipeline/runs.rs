@@ -8,12 +8,16 @@ use rayon::prelude::*;
 use std::collections::{HashMap, HashSet};
 use std::sync::{Arc, Mutex};
 
-/// A run a study could not have: it did not declare it, or it ended in a panic.
+/// A run a study could not have (it did not declare it, or it ended in a panic), or runs it
+/// declared and never read.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum UndeclaredRun {
     /// The study asked for a run its plan does not hold: a defect of the study.
     #[error("a study read a run it did not declare in its plan: {0}")]
     Undeclared(String),
+    /// The study declared runs it never read (its plan and its evaluation disagree).
+    #[error("the study declared {0} runs it never read (its plan and its evaluation disagree)")]
+    Unread(usize),
     /// The run panicked (a defect of the code it ran).
     #[error("the run {run} panicked: {message}")]
     Panicked {

@@ -273,10 +273,8 @@ pub fn evaluate_from(
     );
     let started = Instant::now();
     let runs = source.runs(&plan, catalog)?;
-    eprintln!(
-        "verify: the runs took {:.1} s; evaluating the studies",
-        started.elapsed().as_secs_f64()
-    );
+    let run_seconds = started.elapsed().as_secs_f64();
+    eprintln!("verify: the runs took {run_seconds:.1} s; evaluating the studies");
     let ran: Vec<(Result<StudyResult, StudyError>, f64)> = catalog
         .studies
         .par_iter()
@@ -301,8 +299,8 @@ pub fn evaluate_from(
         results: vec![],
     };
     eprintln!(
-        "verify: the studies took {:.1} s after the runs",
-        started.elapsed().as_secs_f64()
+        "verify: the studies took {:.1} s",
+        started.elapsed().as_secs_f64() - run_seconds
     );
     for (s, (result, seconds)) in catalog.studies.iter().zip(ran) {
         let study = &s.file;
@@ -327,9 +325,7 @@ pub fn evaluate_from(
 fn every_run_read(view: &StudyRuns, result: StudyResult) -> Result<StudyResult, StudyError> {
     match view.unread() {
         0 => Ok(result),
-        n => Err(StudyError::parameter(format!(
-            "the study declared {n} runs it never read (its plan and its evaluation disagree)"
-        ))),
+        n => Err(crate::pipeline::UndeclaredRun::Unread(n).into()),
     }
 }
 
