@@ -150,17 +150,7 @@ mod tests {
     use crate::pipeline::RunDescription;
 
     fn run(particles: usize) -> PlannedRun {
-        let d = RunDescription {
-            gspm: "0",
-            runner: "scene",
-            problem: "p".into(),
-            method: "m".into(),
-            particles,
-            step: "dt = 1".into(),
-            t_end: 1.0,
-            snapshots: vec![],
-            settings: String::new(),
-        };
+        let d = RunDescription::for_test(particles, "");
         PlannedRun::new(d, 10.0, || -> RunRecord { unreachable!("not run") })
     }
 

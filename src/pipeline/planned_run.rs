@@ -44,6 +44,22 @@ pub struct RunDescription {
 }
 
 impl RunDescription {
+    /// A shock-tube description of `particles` with `settings`, for the pipeline's tests.
+    #[cfg(test)]
+    pub(crate) fn for_test(particles: usize, settings: &str) -> Self {
+        Self {
+            gspm: "0",
+            runner: "scene",
+            problem: "shock-tube".into(),
+            method: "sph".into(),
+            particles,
+            step: "dt = 0.005".into(),
+            t_end: 0.2,
+            snapshots: vec![],
+            settings: settings.into(),
+        }
+    }
+
     /// The identity of this description.
     pub fn key(&self) -> RunKey {
         let json = serde_json::to_vec(self).expect("a description serializes");
@@ -128,17 +144,7 @@ mod tests {
     use super::*;
 
     fn description(settings: &str) -> RunDescription {
-        RunDescription {
-            gspm: "0",
-            runner: "scene",
-            problem: "shock-tube".into(),
-            method: "sph".into(),
-            particles: 400,
-            step: "dt = 0.005".into(),
-            t_end: 0.2,
-            snapshots: vec![],
-            settings: settings.into(),
-        }
+        RunDescription::for_test(400, settings)
     }
 
     #[test]

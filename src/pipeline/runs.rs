@@ -226,17 +226,7 @@ mod tests {
     use crate::problems::riemann_tube::RiemannScene;
 
     fn planned(n: usize) -> PlannedRun {
-        let d = RunDescription {
-            gspm: "0",
-            runner: "test",
-            problem: "shock-tube".into(),
-            method: "sph".into(),
-            particles: n,
-            step: "dt".into(),
-            t_end: 0.2,
-            snapshots: vec![],
-            settings: String::new(),
-        };
+        let d = RunDescription::for_test(n, "");
         PlannedRun::new(d, 40.0, || {
             RiemannScene::paper(1).run(
                 "sph".parse().unwrap(),
