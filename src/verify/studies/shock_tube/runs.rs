@@ -101,7 +101,7 @@ pub(super) fn plan(p: &Params, name: &str) -> Result<Vec<PlannedRun>, StudyError
     out.extend(
         eta_jobs(p)
             .iter()
-            .map(|(v, m)| planned_case(m, &scene, p.step_divisor(v))),
+            .map(|(v, _, m)| planned_case(m, &scene, p.step_divisor(v))),
     );
     if !p.refinement_variants.is_empty() {
         out.extend(Refinement::standard(p, name).planned());

@@ -23,8 +23,9 @@ pub(super) fn h_scene(scene: &RiemannScene, h: f64) -> RiemannScene {
     RiemannScene { h, ..scene.clone() }
 }
 
-/// The runs of the `eta` sensitivity: each listed variant and the variant at each `eta`.
-pub(super) fn eta_jobs(p: &Params) -> Vec<(Method, Method)> {
+/// The runs of the `eta` sensitivity: each listed variant, each `eta`, and the variant at
+/// that `eta`.
+pub(super) fn eta_jobs(p: &Params) -> Vec<(Method, f64, Method)> {
     if p.eta_variants.is_empty() || p.eta_values.is_empty() {
         return vec![];
     }
@@ -34,7 +35,7 @@ pub(super) fn eta_jobs(p: &Params) -> Vec<(Method, Method)> {
             p.eta_values.iter().map(move |&eta| {
                 let mut m = *v;
                 m.adaptive_h.as_mut().expect("validated").eta = eta;
-                (*v, m)
+                (*v, eta, m)
             })
         })
         .collect()
@@ -105,18 +106,9 @@ pub(super) fn eta_sensitivity_section(
         return Ok(());
     }
     r.push("## Sensitivity to eta (the base resolution)\n\nAdaptive h, `rho h = eta m`: L1(rho) in the window / TV excess of rho, each variant at its step; the catalog's variants use the default eta of `src/methods/grad_h.rs`.\n\n");
-    let jobs: Vec<(Method, f64)> = p
-        .eta_variants
-        .iter()
-        .flat_map(|v| p.eta_values.iter().map(move |&eta| (*v, eta)))
-        .collect();
-    let results: Vec<Result<Case, StudyError>> = eta_jobs(p)
-        .iter()
-        .map(|(v, m)| case(m, scene, p.step_divisor(v), runs))
-        .collect();
     let mut rows: Vec<Vec<String>> = p.eta_values.iter().map(|e| vec![format!("{e}")]).collect();
-    for ((v, eta), result) in jobs.iter().zip(results) {
-        let c = result?;
+    for (v, eta, m) in &eta_jobs(p) {
+        let c = case(m, scene, p.step_divisor(v), runs)?;
         let k = p
             .eta_values
             .iter()
