@@ -41,6 +41,26 @@ pub enum FailureCause {
 }
 
 impl FailureCause {
+    /// Every cause.
+    pub const ALL: [FailureCause; 11] = [
+        FailureCause::NonFinite,
+        FailureCause::NegativeDensity,
+        FailureCause::NegativePressure,
+        FailureCause::TangledParticles,
+        FailureCause::VanishingDenominator,
+        FailureCause::SmoothingLength,
+        FailureCause::RiemannSolver,
+        FailureCause::UnphysicalSpeed,
+        FailureCause::UnphysicalInternalEnergy,
+        FailureCause::UnphysicalPressure,
+        FailureCause::UnphysicalEnergyDrift,
+    ];
+
+    /// The cause of this [`Self::name`], if any.
+    pub fn named(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|c| c.name() == name)
+    }
+
     /// The name written to `summary.json`.
     pub fn name(self) -> &'static str {
         match self {
@@ -85,4 +105,33 @@ pub struct SimulationFailure {
     pub x: f64,
     /// The offending value (density, pressure, denominator, or position gap).
     pub value: f64,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `ALL` holds every cause once: the match below stops compiling when a cause is added,
+    /// and the index it gives must be the cause's place in `ALL`.
+    #[test]
+    fn every_cause_is_listed_once_and_found_by_its_name() {
+        let place = |c: FailureCause| match c {
+            FailureCause::NonFinite => 0,
+            FailureCause::NegativeDensity => 1,
+            FailureCause::NegativePressure => 2,
+            FailureCause::TangledParticles => 3,
+            FailureCause::VanishingDenominator => 4,
+            FailureCause::SmoothingLength => 5,
+            FailureCause::RiemannSolver => 6,
+            FailureCause::UnphysicalSpeed => 7,
+            FailureCause::UnphysicalInternalEnergy => 8,
+            FailureCause::UnphysicalPressure => 9,
+            FailureCause::UnphysicalEnergyDrift => 10,
+        };
+        for (i, c) in FailureCause::ALL.into_iter().enumerate() {
+            assert_eq!(place(c), i);
+            assert_eq!(FailureCause::named(c.name()), Some(c));
+        }
+        assert_eq!(FailureCause::named("vanishing-denominator"), None);
+    }
 }

@@ -100,6 +100,7 @@ impl PlannedRun {
                 spec.bounds,
                 digest(&spec.initial)
             ),
+            measure: String::new(),
         };
         let estimate = steps(spec.time_step, spec.t_end);
         PlannedRun::new(description, estimate, move || {

@@ -13,9 +13,14 @@
 //! with all its options, the step rule, the end time, the snapshots and the run's own flags. Two
 //! studies asking for the same key share one run; the record is the same either way, because a
 //! run is deterministic.
+//!
+//! A record keeps the whole run (particle states, snapshots, budgets) unless its study declares
+//! that it keeps only measurements ([`PlannedRun::measured`], [`measured`]): the run is then
+//! measured as it ends and its states dropped, in memory and in a [`Store`] alike.
 
 mod exact_bits;
 mod integrator_run;
+mod measured;
 mod plan;
 mod planned_run;
 mod runs;
@@ -23,7 +28,8 @@ mod store;
 mod stored;
 
 pub use integrator_run::{NoForcing, RunOf};
+pub use measured::{Measured, Recorded, exact, exact_option};
 pub use plan::{Plan, PlanEntry};
-pub use planned_run::{PlannedRun, RunDescription, RunKey, RunResult};
+pub use planned_run::{Measure, PlannedRun, RunDescription, RunKey, RunResult};
 pub use runs::{Runs, StudyRuns, UndeclaredRun};
 pub use store::{MARKER, RECORD_LIMIT, Store, StoreError};

@@ -1,6 +1,7 @@
 //! One run a study needs: its identity ([`RunKey`]), what it is ([`RunDescription`]), its
 //! estimated cost, and the code that runs it.
 
+use super::measured::{Measured, Recorded};
 use crate::integrator::run::RunRecord;
 use crate::run::checksum::sha256_hex;
 use serde::Serialize;
@@ -41,6 +42,10 @@ pub struct RunDescription {
     /// The rest of the identity: the scene's and the method's full settings and the runner's
     /// own parameters, as exact text (Rust's `Debug` form, whose numbers round-trip).
     pub settings: String,
+    /// What the record keeps, when it keeps only measurements: the measuring function's name
+    /// and its parameters as exact text ([`PlannedRun::measured`]); empty for a whole record.
+    #[serde(skip_serializing_if = "String::is_empty")]
+    pub measure: String,
 }
 
 impl RunDescription {
@@ -57,6 +62,7 @@ impl RunDescription {
             t_end: 0.2,
             snapshots: vec![],
             settings: settings.into(),
+            measure: String::new(),
         }
     }
 
@@ -72,6 +78,10 @@ pub type RunResult = Result<Arc<RunRecord>, String>;
 
 type Runner = dyn Fn() -> RunRecord + Send + Sync;
 
+/// A study's measurement of a finished run (or of its panic), in exact JSON form
+/// ([`super::measured::exact`]).
+pub type Measure = Arc<dyn Fn(&RunResult) -> serde_json::Value + Send + Sync>;
+
 /// A run a study declares: identity, description, estimated cost and how to run it.
 #[derive(Clone)]
 pub struct PlannedRun {
@@ -82,6 +92,7 @@ pub struct PlannedRun {
     /// Estimated cost in particle-steps (particles times steps), for ordering and balancing.
     pub cost: f64,
     run: Arc<Runner>,
+    measure: Option<Measure>,
 }
 
 impl std::fmt::Debug for PlannedRun {
@@ -106,11 +117,36 @@ impl PlannedRun {
             cost: description.particles as f64 * steps,
             description,
             run: Arc::new(run),
+            measure: None,
         }
     }
 
-    /// Run it; a panic becomes its message (the run is then classified by the study).
-    pub fn execute(&self) -> RunResult {
+    /// This run with a record that keeps only what `measure` takes from it (`what` names the
+    /// measurement and its parameters, as exact text: it is part of the run's identity). The
+    /// particle states are dropped as the run ends; the study reads the measurement with
+    /// [`super::StudyRuns::measurement`].
+    pub fn measured(
+        mut self,
+        what: String,
+        measure: impl Fn(&RunResult) -> serde_json::Value + Send + Sync + 'static,
+    ) -> Self {
+        self.description.measure = what;
+        self.key = self.description.key();
+        self.measure = Some(Arc::new(measure));
+        self
+    }
+
+    /// Run it: its whole record, or its measurements if it is [`Self::measured`]. A panic
+    /// becomes its message (the run is then classified by the study).
+    pub fn execute(&self) -> Recorded {
+        let result = self.run_catching();
+        match &self.measure {
+            None => Recorded::Whole(result),
+            Some(measure) => Recorded::Measured(Arc::new(Measured::of(&result, measure))),
+        }
+    }
+
+    fn run_catching(&self) -> RunResult {
         catch_unwind(AssertUnwindSafe(|| (self.run)()))
             .map(Arc::new)
             .map_err(|payload| {
@@ -162,6 +198,7 @@ mod tests {
     #[test]
     fn a_panicking_run_is_its_message() {
         let run = PlannedRun::new(description(""), 1.0, || panic!("boom"));
-        assert_eq!(run.execute().unwrap_err(), "boom");
+        assert_eq!(run.run_catching().unwrap_err(), "boom");
+        assert!(matches!(run.execute(), Recorded::Whole(Err(_))));
     }
 }

@@ -1,5 +1,6 @@
 //! The executed plan: every unique run's result, and the view a study reads its runs through.
 
+use super::measured::Recorded;
 use super::plan::Plan;
 use super::planned_run::{PlannedRun, RunKey, RunResult};
 use super::store::{Store, StoreError};
@@ -18,6 +19,15 @@ pub enum UndeclaredRun {
     /// The study declared runs it never read (its plan and its evaluation disagree).
     #[error("the study declared {0} runs it never read (its plan and its evaluation disagree)")]
     Unread(usize),
+    /// The study read a run's whole record, or the measurements of a run, against how it
+    /// declared the run (measured or whole): a defect of the study.
+    #[error("a study read the run {run} as {read}, but declared it otherwise")]
+    Kept {
+        /// The run, as the plan prints it.
+        run: String,
+        /// What it read: a whole record, or measurements (and why they did not read).
+        read: String,
+    },
     /// The run panicked (a defect of the code it ran).
     #[error("the run {run} panicked: {message}")]
     Panicked {
@@ -31,7 +41,7 @@ pub enum UndeclaredRun {
 /// The results of a plan's unique runs, by key.
 #[derive(Debug, Default)]
 pub struct Runs {
-    results: HashMap<RunKey, RunResult>,
+    results: HashMap<RunKey, Recorded>,
 }
 
 impl Runs {
@@ -63,7 +73,7 @@ impl Runs {
             .filter(|r| chosen(r))
             .collect();
         order.sort_by(|a, b| b.cost.total_cmp(&a.cost));
-        let done: Vec<(RunKey, RunResult, bool)> =
+        let done: Vec<(RunKey, Recorded, bool)> =
             costliest_first(&order, |run| match store.load(run)? {
                 Some(result) => Ok((run.key.clone(), result, false)),
                 None => {
@@ -176,8 +186,8 @@ pub struct StudyRuns<'a> {
 }
 
 impl StudyRuns<'_> {
-    /// The result of `run`: its record or its panic (for a study that classifies panics).
-    pub fn result(&self, run: &PlannedRun) -> Result<RunResult, UndeclaredRun> {
+    /// What the plan holds for `run`, marked read; an undeclared run is an error.
+    fn recorded(&self, run: &PlannedRun) -> Result<&Recorded, UndeclaredRun> {
         let found = self
             .declared
             .contains(&run.key)
@@ -188,7 +198,18 @@ impl StudyRuns<'_> {
             .lock()
             .expect("no reader panics holding the lock")
             .insert(run.key.clone());
-        Ok(found.clone())
+        Ok(found)
+    }
+
+    /// The result of `run`: its record or its panic (for a study that classifies panics).
+    pub fn result(&self, run: &PlannedRun) -> Result<RunResult, UndeclaredRun> {
+        match self.recorded(run)? {
+            Recorded::Whole(result) => Ok(result.clone()),
+            Recorded::Measured(_) => Err(UndeclaredRun::Kept {
+                run: run.line(),
+                read: "a whole record".into(),
+            }),
+        }
     }
 
     /// The record of `run`; a panic is an error.
@@ -200,14 +221,30 @@ impl StudyRuns<'_> {
             })
     }
 
+    /// The measurements of a run declared [`PlannedRun::measured`], as the type its measuring
+    /// function wrote.
+    pub fn measurement<T: serde::de::DeserializeOwned>(
+        &self,
+        run: &PlannedRun,
+    ) -> Result<T, UndeclaredRun> {
+        let kept = |read: String| UndeclaredRun::Kept {
+            run: run.line(),
+            read,
+        };
+        match self.recorded(run)? {
+            Recorded::Measured(m) => T::deserialize(&m.value)
+                .map_err(|e| kept(format!("measurements that do not read ({e})"))),
+            Recorded::Whole(_) => Err(kept("measurements".into())),
+        }
+    }
+
     /// The wall seconds of the study's declared runs (a run shared with another study counts
     /// in both).
     pub fn run_seconds(&self) -> f64 {
         self.declared
             .iter()
             .filter_map(|k| self.runs.results.get(k))
-            .filter_map(|r| r.as_ref().ok())
-            .map(|r| r.wall_seconds)
+            .map(Recorded::wall_seconds)
             .sum()
     }
 
@@ -254,6 +291,44 @@ mod tests {
         assert!(matches!(
             other.record(&planned(1)),
             Err(UndeclaredRun::Undeclared(_))
+        ));
+    }
+
+    fn measured(n: usize) -> PlannedRun {
+        planned(n).measured("steps and failure".into(), |result| {
+            let r = result.as_ref().unwrap();
+            serde_json::json!([r.steps, r.failure.is_some()])
+        })
+    }
+
+    #[test]
+    fn a_measured_run_keeps_its_measurements_alone_in_memory_and_in_a_store() {
+        let run = measured(1);
+        assert_ne!(
+            run.key,
+            planned(1).key,
+            "the measurement is part of the identity"
+        );
+        let mut plan = Plan::new();
+        plan.add("a", std::slice::from_ref(&run));
+        let in_memory = Runs::execute(&plan);
+        let dir = tempfile::tempdir().unwrap();
+        let store = Store::open(&dir.path().join("store")).unwrap();
+        let (stored, ran) = Runs::execute_into(&plan, &store, "catalog", |_| true).unwrap();
+        assert_eq!(ran, 1);
+        let reread = Runs::from_stores(&plan, &[store]).unwrap();
+        let steps = (0.2f64 / 0.005).round() as u64;
+        for runs in [&in_memory, &stored, &reread] {
+            let view = runs.for_study(std::slice::from_ref(&run));
+            let kept: (u64, bool) = view.measurement(&run).unwrap();
+            assert_eq!(kept, (steps, false));
+            assert!(matches!(view.record(&run), Err(UndeclaredRun::Kept { .. })));
+            assert_eq!(view.unread(), 0);
+        }
+        let view = in_memory.for_study(std::slice::from_ref(&run));
+        assert!(matches!(
+            view.measurement::<String>(&run),
+            Err(UndeclaredRun::Kept { .. })
         ));
     }
 }

@@ -11,7 +11,8 @@
 //!   or overwritten by another run's record.
 //! - Every read is bounded ([`RECORD_LIMIT`]).
 
-use super::planned_run::{PlannedRun, RunKey, RunResult};
+use super::measured::{Measured, Recorded};
+use super::planned_run::{PlannedRun, RunKey};
 use super::stored::{FORMAT, StoredRun};
 use crate::run::atomic::write_atomic;
 use crate::run::bounded_read::read_bounded;
@@ -59,10 +60,12 @@ struct RecordFile {
     run: serde_json::Value,
     /// Readable outcome: `ok`, `failed` (with cause and time) or `panicked`.
     outcome: serde_json::Value,
-    /// Its record, exactly (absent for a panic).
+    /// Its record, exactly (absent for a panic, or for a run that keeps measurements only).
     data: Option<StoredRun>,
     /// The panic's message.
     panic: Option<String>,
+    /// The measurements of a run that keeps only those ([`PlannedRun::measured`]).
+    measured: Option<Measured>,
 }
 
 /// An open results store.
@@ -146,7 +149,7 @@ impl Store {
 
     /// The record of `run`, if the store holds it, checked against the planned run. A link
     /// in a record's place is refused, not followed: the store reads only its own files.
-    pub fn load(&self, run: &PlannedRun) -> Result<Option<RunResult>, StoreError> {
+    pub fn load(&self, run: &PlannedRun) -> Result<Option<Recorded>, StoreError> {
         let path = self.path(&run.key);
         match path.symlink_metadata() {
             Err(_) => return Ok(None),
@@ -171,13 +174,19 @@ impl Store {
                  gspm wrote for this run",
             ));
         }
-        match (file.data, file.panic) {
-            (Some(data), None) => data
+        let whole = run.description.measure.is_empty();
+        match (file.data, file.panic, file.measured) {
+            (Some(data), None, None) if whole => data
                 .read()
-                .map(|r| Some(Ok(Arc::new(r))))
+                .map(|r| Some(Recorded::Whole(Ok(Arc::new(r)))))
                 .map_err(|e| refuse(&path, format!("malformed data: {e}"))),
-            (None, Some(message)) => Ok(Some(Err(message))),
-            _ => Err(refuse(&path, "neither data nor a panic")),
+            (None, Some(message), None) if whole => Ok(Some(Recorded::Whole(Err(message)))),
+            (None, None, Some(m)) if !whole => Ok(Some(Recorded::Measured(Arc::new(m)))),
+            _ => Err(refuse(
+                &path,
+                "not the one part its run keeps (data or a panic for a whole record, \
+                 measurements for a measured run)",
+            )),
         }
     }
 
@@ -185,19 +194,13 @@ impl Store {
     pub fn save(
         &self,
         run: &PlannedRun,
-        result: &RunResult,
+        recorded: &Recorded,
         catalog: &str,
     ) -> Result<(), StoreError> {
-        let outcome = match result {
-            Ok(r) => match &r.failure {
-                None => {
-                    serde_json::json!({"status": "ok", "steps": r.steps, "pair_interactions": r.pair_interactions, "wall_seconds": r.wall_seconds})
-                }
-                Some(f) => {
-                    serde_json::json!({"status": "failed", "cause": f.cause.name(), "time": f.time, "steps": r.steps})
-                }
-            },
-            Err(_) => serde_json::json!({"status": "panicked"}),
+        let (data, panic, measured) = match recorded {
+            Recorded::Whole(Ok(r)) => (Some(StoredRun::of(r)), None, None),
+            Recorded::Whole(Err(message)) => (None, Some(message.clone()), None),
+            Recorded::Measured(m) => (None, None, Some((**m).clone())),
         };
         let file = RecordFile {
             format: FORMAT,
@@ -205,9 +208,10 @@ impl Store {
             gspm: BUILD.to_value(),
             catalog: catalog.into(),
             run: serde_json::to_value(&run.description).expect("a description serializes"),
-            outcome,
-            data: result.as_ref().ok().map(|r| StoredRun::of(r)),
-            panic: result.as_ref().err().cloned(),
+            outcome: recorded.outcome(),
+            data,
+            panic,
+            measured,
         };
         let text = serde_json::to_vec(&file).expect("a record serializes");
         let path = self.path(&run.key);

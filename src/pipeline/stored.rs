@@ -10,7 +10,7 @@ use crate::particles::Particles;
 use serde::{Deserialize, Serialize};
 
 /// The version of the record format; a record of another format is refused.
-pub const FORMAT: u32 = 1;
+pub const FORMAT: u32 = 2;
 
 /// A particle state: every field as exact base64.
 #[derive(Debug, Serialize, Deserialize)]

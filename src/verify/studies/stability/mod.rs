@@ -34,7 +34,7 @@ use params::{check_params, seeds_of, sweep_values, variants_of};
 use problems::{Problem, Setting, Sweep, problem, same};
 use rayon::prelude::*;
 pub use runs::nan_tokens;
-use runs::{Outcome, Point, SettingRun, setting_run};
+use runs::{Kept, Outcome, Point, SettingRun, setting_run};
 use std::collections::BTreeMap;
 use summary::{base_section, summary_section};
 
@@ -74,7 +74,9 @@ impl super::Study for Stability {
         let (problems, variants) = (problems_of(p)?, variants_of(p)?);
         Ok(jobs(p, &problems, &variants)
             .iter()
-            .map(|(k, s)| job_run(p, &problems, &variants, k, s).planned())
+            .map(|(k, s)| {
+                job_run(p, &problems, &variants, k, s).planned(&problems[k.0].1, p.tv_limit)
+            })
             .collect())
     }
 
@@ -156,8 +158,14 @@ impl<'a> Study<'a> {
             .par_iter()
             .map(|(k, s)| {
                 let run = job_run(p, &problems, &variants, k, s);
-                let result = runs.result(&run.planned())?;
-                Ok(run.outcome(&problems[k.0].1, &result, p.tv_limit))
+                let planned = run.planned(&problems[k.0].1, p.tv_limit);
+                let kept: Kept = runs.measurement(&planned)?;
+                kept.outcome().map_err(|e| {
+                    StudyError::Run(crate::pipeline::UndeclaredRun::Kept {
+                        run: planned.line(),
+                        read: format!("a stability outcome that does not read ({e})"),
+                    })
+                })
             })
             .collect::<Result<_, StudyError>>()?;
         let results = list.into_iter().map(|(k, _)| k).zip(outcomes).collect();

@@ -2,17 +2,21 @@
 //! of a sweep (its runs at one swept value).
 
 use super::problems::{Problem, Setting};
+use crate::failure::FailureCause;
 use crate::integrator::TimeStep;
 use crate::integrator::run::{RunRecord, RunSpec};
-use crate::measure::stability::{Breakdown, Classification, RunClass, classify};
+use crate::measure::stability::{
+    Breakdown, Classification, NO_STATE_CAUSE, PANIC_CAUSE, RunClass, classify,
+};
 use crate::methods::Method;
 use crate::neighbors::SearchMethod;
-use crate::pipeline::{PlannedRun, RunOf, RunResult};
+use crate::pipeline::{PlannedRun, RunOf, RunResult, exact, exact_option};
 use crate::problems::Problem as _;
 use crate::problems::disorder::jitter;
 use crate::problems::riemann_tube::measure::{measure, total_variation};
 use crate::problems::riemann_tube::{RiemannScene, exact_bounds};
 use crate::report::round6;
+use serde::{Deserialize, Serialize};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 /// The result of one run.
@@ -26,18 +30,95 @@ pub(super) struct Outcome {
     pub(super) swapped_steps: usize,
 }
 
-/// One run of a setting: its scene, its spec (the scene's particles, jittered by the
-/// setting's disorder, and its step divided by the family's divisor) and what its
-/// measurement needs besides the record.
+/// An [`Outcome`] as a run's record keeps it: every number exact, the class and the cause by
+/// name.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct Kept {
+    class: String,
+    #[serde(with = "exact_option")]
+    tv_excess: Option<f64>,
+    #[serde(with = "exact")]
+    tv_limit: f64,
+    cause: Option<String>,
+    #[serde(with = "exact_option")]
+    time: Option<f64>,
+    #[serde(with = "exact_option")]
+    l1_rho: Option<f64>,
+    steps: usize,
+    swapped_steps: usize,
+}
+
+impl Kept {
+    fn of(o: &Outcome) -> Self {
+        let c = &o.class;
+        Self {
+            class: c.class.name().into(),
+            tv_excess: c.tv_excess,
+            tv_limit: c.tv_limit,
+            cause: c.breakdown.as_ref().map(|b| b.cause.into()),
+            time: c.breakdown.as_ref().and_then(|b| b.time),
+            l1_rho: o.l1_rho,
+            steps: o.steps,
+            swapped_steps: o.swapped_steps,
+        }
+    }
+
+    /// The outcome kept; a class or cause this gspm does not name is an error.
+    pub(super) fn outcome(&self) -> Result<Outcome, String> {
+        let class = [RunClass::Ok, RunClass::Oscillatory, RunClass::BrokeDown]
+            .into_iter()
+            .find(|c| c.name() == self.class)
+            .ok_or_else(|| format!("unknown run class '{}'", self.class))?;
+        let breakdown = match &self.cause {
+            None => None,
+            Some(cause) => Some(Breakdown {
+                cause: cause_named(cause)?,
+                time: self.time,
+            }),
+        };
+        Ok(Outcome {
+            class: Classification {
+                class,
+                tv_excess: self.tv_excess,
+                tv_limit: self.tv_limit,
+                breakdown,
+            },
+            l1_rho: self.l1_rho,
+            steps: self.steps,
+            swapped_steps: self.swapped_steps,
+        })
+    }
+}
+
+/// The cause of a breakdown by its name: a [`FailureCause`]'s, or the harness's own.
+fn cause_named(name: &str) -> Result<&'static str, String> {
+    match name {
+        PANIC_CAUSE => Ok(PANIC_CAUSE),
+        NO_STATE_CAUSE => Ok(NO_STATE_CAUSE),
+        _ => FailureCause::named(name)
+            .map(FailureCause::name)
+            .ok_or_else(|| format!("unknown breakdown cause '{name}'")),
+    }
+}
+
+/// One run of a setting: its spec (the scene's particles, jittered by the setting's
+/// disorder, and its step divided by the family's divisor) and how its record is measured.
 pub(super) struct SettingRun {
-    scene: RiemannScene,
     spec: RunSpec,
+    measuring: Measuring,
+    /// The runner's own parameters, as exact text.
+    settings: String,
+}
+
+/// What the measurement of a setting's run needs besides the record.
+#[derive(Clone)]
+struct Measuring {
+    scene: RiemannScene,
     /// The measurement window at `t_end`.
     window: (f64, f64),
     /// The disorder's own variation of rho in the window, beyond the initial jump.
     noise_tv: f64,
-    /// The runner's own parameters, as exact text.
-    settings: String,
 }
 
 /// The run of `options` at setting `s` of problem `p`, its step divided by `divisor`.
@@ -69,29 +150,46 @@ pub(super) fn setting_run(p: &Problem, options: Method, s: &Setting, divisor: f6
     };
     let settings = format!("{scene:?}; disorder {:?}; seed {}", s.disorder, s.key().3);
     SettingRun {
-        scene,
         spec,
-        window,
-        noise_tv,
+        measuring: Measuring {
+            scene,
+            window,
+            noise_tv,
+        },
         settings,
     }
 }
 
 impl SettingRun {
-    /// The run as the pipeline plans it (runner `jittered`).
-    pub(super) fn planned(&self) -> PlannedRun {
+    /// The run as the pipeline plans it (runner `jittered`), measured as it ends into its
+    /// [`Outcome`] on problem `p` with the limit `tv_limit` (its record keeps only that).
+    pub(super) fn planned(&self, p: &Problem, tv_limit: f64) -> PlannedRun {
+        let m = &self.measuring;
         let of = RunOf {
             runner: "jittered",
-            problem: self.scene.scene_name(),
+            problem: m.scene.scene_name(),
             settings: self.settings.clone(),
         };
-        let scene = self.scene.clone();
-        PlannedRun::plain(of, self.spec.clone(), move || scene.material())
+        let scene = m.scene.clone();
+        let what = format!(
+            "stability outcome: solution {:?}; tv limit {tv_limit:?}; window {:?}; disorder tv {:?}",
+            p.sol, m.window, m.noise_tv
+        );
+        let (m, p) = (m.clone(), p.clone());
+        PlannedRun::plain(of, self.spec.clone(), move || scene.material()).measured(
+            what,
+            move |result| {
+                let outcome = m.outcome(&p, result, tv_limit);
+                serde_json::to_value(Kept::of(&outcome)).expect("an outcome serializes")
+            },
+        )
     }
+}
 
+impl Measuring {
     /// The classified outcome of the run's `result` on problem `p`: a run that panicked, or
     /// whose measurement panics, is [`Classification::panicked`].
-    pub(super) fn outcome(&self, p: &Problem, result: &RunResult, tv_limit: f64) -> Outcome {
+    fn outcome(&self, p: &Problem, result: &RunResult, tv_limit: f64) -> Outcome {
         let measured = result.as_ref().ok().and_then(|record| {
             catch_unwind(AssertUnwindSafe(|| self.measured(p, record, tv_limit))).ok()
         });

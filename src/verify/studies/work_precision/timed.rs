@@ -114,15 +114,8 @@ mod tests {
     fn a_repeat_that_differed_is_not_repeatable_and_another_panic_is_the_runs() {
         let run = |message: &'static str| {
             let d = RunDescription {
-                gspm: "0",
                 runner: RUNNER,
-                problem: "shock-tube".into(),
-                method: "sph".into(),
-                particles: 1,
-                step: "dt = 1".into(),
-                t_end: 1.0,
-                snapshots: vec![],
-                settings: message.into(),
+                ..RunDescription::for_test(1, message)
             };
             PlannedRun::new(d, 1.0, move || panic!("{message}"))
         };
