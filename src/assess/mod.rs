@@ -20,6 +20,7 @@ pub mod input_limit;
 pub mod measure;
 pub mod peer;
 pub mod read;
+pub mod record;
 pub mod report;
 pub mod scene;
 pub mod state;
@@ -29,6 +30,7 @@ pub use error::{AssessError, Location};
 pub use read::Format;
 
 use crate::integrator::run::Outcome;
+use crate::pipeline::{ExternalSource, Plan, PlannedRun, Runs};
 use crate::problems::resources::available_memory;
 use crate::run::SceneName;
 use crate::run::bounded_read::read_bounded_text;
@@ -143,12 +145,42 @@ pub fn assess(req: &AssessRequest) -> Result<Assessment, AssessError> {
     Ok(finish(&loaded, &label))
 }
 
+impl Loaded {
+    /// The state as a record of the pipeline, reported under `label`: its identity is its
+    /// source block (files with their SHA-256, columns, time).
+    pub fn planned(&self, label: &str) -> PlannedRun {
+        let source = ExternalSource {
+            scene: scene_name(&self.target).into(),
+            label: label.into(),
+            particles: self.read.len,
+            t: self.t,
+            source: self.source.clone(),
+        };
+        PlannedRun::external(&source, record::columns(&self.state))
+    }
+}
+
+/// The state of `loaded` as the pipeline hands it back from its record (the same state,
+/// exactly): what is measured is what a plan of several states would measure.
+fn through_the_pipeline(loaded: &Loaded, label: &str) -> Assessed {
+    let planned = [loaded.planned(label)];
+    let mut plan = Plan::new();
+    plan.add("assess", &planned);
+    let runs = Runs::execute(&plan);
+    let state = runs
+        .for_study(&planned)
+        .external(&planned[0])
+        .expect("the plan holds the state it was given");
+    record::state(&state)
+}
+
 /// The summary and files of a loaded state, the assessed code named `label`.
 pub fn finish(loaded: &Loaded, label: &str) -> Assessment {
+    let state = through_the_pipeline(loaded, label);
     let m = measure::measure(
         &loaded.target,
         loaded.t,
-        &loaded.state,
+        &state,
         loaded.read.values.contains_key(&Field::M),
     );
     let summary = RunSummary {
@@ -181,7 +213,7 @@ pub fn finish(loaded: &Loaded, label: &str) -> Assessment {
         &loaded.source,
         &loaded.target,
         loaded.t,
-        &loaded.state,
+        &state,
         &m,
     ));
     Assessment { files, summary }

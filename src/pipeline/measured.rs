@@ -17,6 +17,8 @@ pub enum Recorded {
     Whole(RunResult),
     /// Only what the study declared it measures.
     Measured(Arc<Measured>),
+    /// Another program's state ([`super::PlannedRun::external`]).
+    External(Arc<super::ExternalState>),
 }
 
 /// The measurements of a run, with its outcome and cost.
@@ -49,6 +51,7 @@ impl Recorded {
         match self {
             Recorded::Whole(result) => result.as_ref().map_or(0.0, |r| r.wall_seconds),
             Recorded::Measured(m) => f64::from_bits(m.wall_seconds),
+            Recorded::External(_) => 0.0,
         }
     }
 
@@ -57,6 +60,7 @@ impl Recorded {
         match self {
             Recorded::Whole(result) => outcome_of(result),
             Recorded::Measured(m) => m.outcome.clone(),
+            Recorded::External(_) => serde_json::json!({"status": "external"}),
         }
     }
 }

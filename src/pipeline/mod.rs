@@ -19,6 +19,7 @@
 //! measured as it ends and its states dropped, in memory and in a [`Store`] alike.
 
 mod exact_bits;
+mod external;
 mod integrator_run;
 mod measured;
 mod plan;
@@ -27,6 +28,7 @@ mod runs;
 mod store;
 mod stored;
 
+pub use external::{EXTERNAL_RUNNER, ExternalSource, ExternalState};
 pub use integrator_run::{NoForcing, RunOf};
 pub use measured::{Measured, Recorded, exact, exact_option};
 pub use plan::{Plan, PlanEntry};

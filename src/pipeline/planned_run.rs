@@ -1,6 +1,7 @@
 //! One run a study needs: its identity ([`RunKey`]), what it is ([`RunDescription`]), its
 //! estimated cost, and the code that runs it.
 
+use super::external::ExternalState;
 use super::measured::{Measured, Recorded};
 use crate::integrator::run::RunRecord;
 use crate::run::checksum::sha256_hex;
@@ -91,8 +92,17 @@ pub struct PlannedRun {
     pub description: RunDescription,
     /// Estimated cost in particle-steps (particles times steps), for ordering and balancing.
     pub cost: f64,
-    run: Arc<Runner>,
+    work: Work,
     measure: Option<Measure>,
+}
+
+/// What executing a planned run does.
+#[derive(Clone)]
+enum Work {
+    /// Run a simulation.
+    Simulation(Arc<Runner>),
+    /// Hand back an external state (its record is the state).
+    External(Arc<ExternalState>),
 }
 
 impl std::fmt::Debug for PlannedRun {
@@ -116,7 +126,18 @@ impl PlannedRun {
             key: description.key(),
             cost: description.particles as f64 * steps,
             description,
-            run: Arc::new(run),
+            work: Work::Simulation(Arc::new(run)),
+            measure: None,
+        }
+    }
+
+    /// The record of an external `state` described by `description` (no cost).
+    pub(super) fn of_external(description: RunDescription, state: ExternalState) -> Self {
+        Self {
+            key: description.key(),
+            cost: 0.0,
+            description,
+            work: Work::External(Arc::new(state)),
             measure: None,
         }
     }
@@ -139,15 +160,19 @@ impl PlannedRun {
     /// Run it: its whole record, or its measurements if it is [`Self::measured`]. A panic
     /// becomes its message (the run is then classified by the study).
     pub fn execute(&self) -> Recorded {
-        let result = self.run_catching();
+        let run = match &self.work {
+            Work::Simulation(run) => run,
+            Work::External(state) => return Recorded::External(state.clone()),
+        };
+        let result = Self::run_catching(run.as_ref());
         match &self.measure {
             None => Recorded::Whole(result),
             Some(measure) => Recorded::Measured(Arc::new(Measured::of(&result, measure))),
         }
     }
 
-    fn run_catching(&self) -> RunResult {
-        catch_unwind(AssertUnwindSafe(|| (self.run)()))
+    fn run_catching(run: &Runner) -> RunResult {
+        catch_unwind(AssertUnwindSafe(run))
             .map(Arc::new)
             .map_err(|payload| {
                 payload
@@ -198,7 +223,6 @@ mod tests {
     #[test]
     fn a_panicking_run_is_its_message() {
         let run = PlannedRun::new(description(""), 1.0, || panic!("boom"));
-        assert_eq!(run.run_catching().unwrap_err(), "boom");
-        assert!(matches!(run.execute(), Recorded::Whole(Err(_))));
+        assert!(matches!(run.execute(), Recorded::Whole(Err(m)) if m == "boom"));
     }
 }

@@ -1,5 +1,6 @@
 //! The executed plan: every unique run's result, and the view a study reads its runs through.
 
+use super::external::ExternalState;
 use super::measured::Recorded;
 use super::plan::Plan;
 use super::planned_run::{PlannedRun, RunKey, RunResult};
@@ -205,7 +206,7 @@ impl StudyRuns<'_> {
     pub fn result(&self, run: &PlannedRun) -> Result<RunResult, UndeclaredRun> {
         match self.recorded(run)? {
             Recorded::Whole(result) => Ok(result.clone()),
-            Recorded::Measured(_) => Err(UndeclaredRun::Kept {
+            Recorded::Measured(_) | Recorded::External(_) => Err(UndeclaredRun::Kept {
                 run: run.line(),
                 read: "a whole record".into(),
             }),
@@ -234,7 +235,18 @@ impl StudyRuns<'_> {
         match self.recorded(run)? {
             Recorded::Measured(m) => T::deserialize(&m.value)
                 .map_err(|e| kept(format!("measurements that do not read ({e})"))),
-            Recorded::Whole(_) => Err(kept("measurements".into())),
+            Recorded::Whole(_) | Recorded::External(_) => Err(kept("measurements".into())),
+        }
+    }
+
+    /// The state of an external record ([`PlannedRun::external`]).
+    pub fn external(&self, run: &PlannedRun) -> Result<Arc<ExternalState>, UndeclaredRun> {
+        match self.recorded(run)? {
+            Recorded::External(state) => Ok(state.clone()),
+            _ => Err(UndeclaredRun::Kept {
+                run: run.line(),
+                read: "an external state".into(),
+            }),
         }
     }
 
@@ -328,6 +340,40 @@ mod tests {
         let view = in_memory.for_study(std::slice::from_ref(&run));
         assert!(matches!(
             view.measurement::<String>(&run),
+            Err(UndeclaredRun::Kept { .. })
+        ));
+    }
+
+    #[test]
+    fn an_external_state_is_a_record_that_survives_a_store_bit_for_bit() {
+        let source = crate::pipeline::ExternalSource {
+            scene: "shock-tube".into(),
+            label: "peer".into(),
+            particles: 2,
+            t: 0.2,
+            source: serde_json::json!({"files": [{"file": "a.csv", "sha256": "00"}]}),
+        };
+        let mut state = ExternalState::default();
+        state.columns.insert("x".into(), vec![0.0, 1.0 / 3.0]);
+        state.columns.insert("rho".into(), vec![f64::NAN, -0.0]);
+        let run = PlannedRun::external(&source, state.clone());
+        let mut other = source.clone();
+        other.source = serde_json::json!({"files": [{"file": "a.csv", "sha256": "01"}]});
+        assert_ne!(run.key, PlannedRun::external(&other, state.clone()).key);
+        let mut plan = Plan::new();
+        plan.add("assess", std::slice::from_ref(&run));
+        let dir = tempfile::tempdir().unwrap();
+        let store = Store::open(&dir.path().join("store")).unwrap();
+        Runs::execute_into(&plan, &store, "catalog", |_| true).unwrap();
+        let reread = Runs::from_stores(&plan, &[store]).unwrap();
+        let back = reread
+            .for_study(std::slice::from_ref(&run))
+            .external(&run)
+            .unwrap();
+        let bits = |s: &ExternalState| format!("{:?}", s.columns);
+        assert_eq!(bits(&back), bits(&state));
+        assert!(matches!(
+            reread.for_study(std::slice::from_ref(&run)).record(&run),
             Err(UndeclaredRun::Kept { .. })
         ));
     }

@@ -11,6 +11,8 @@
 //!   or overwritten by another run's record.
 //! - Every read is bounded ([`RECORD_LIMIT`]).
 
+use super::exact_bits::{array, from_array};
+use super::external::{EXTERNAL_RUNNER, ExternalState};
 use super::measured::{Measured, Recorded};
 use super::planned_run::{PlannedRun, RunKey};
 use super::stored::{FORMAT, StoredRun};
@@ -18,6 +20,7 @@ use crate::run::atomic::write_atomic;
 use crate::run::bounded_read::read_bounded;
 use crate::run::provenance::BUILD;
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -66,6 +69,8 @@ struct RecordFile {
     panic: Option<String>,
     /// The measurements of a run that keeps only those ([`PlannedRun::measured`]).
     measured: Option<Measured>,
+    /// An external state's columns, exactly ([`PlannedRun::external`]).
+    external: Option<BTreeMap<String, String>>,
 }
 
 /// An open results store.
@@ -174,18 +179,24 @@ impl Store {
                  gspm wrote for this run",
             ));
         }
-        let whole = run.description.measure.is_empty();
-        match (file.data, file.panic, file.measured) {
-            (Some(data), None, None) if whole => data
+        let external = run.description.runner == EXTERNAL_RUNNER;
+        let whole = run.description.measure.is_empty() && !external;
+        match (file.data, file.panic, file.measured, file.external) {
+            (Some(data), None, None, None) if whole => data
                 .read()
                 .map(|r| Some(Recorded::Whole(Ok(Arc::new(r)))))
                 .map_err(|e| refuse(&path, format!("malformed data: {e}"))),
-            (None, Some(message), None) if whole => Ok(Some(Recorded::Whole(Err(message)))),
-            (None, None, Some(m)) if !whole => Ok(Some(Recorded::Measured(Arc::new(m)))),
+            (None, Some(message), None, None) if whole => Ok(Some(Recorded::Whole(Err(message)))),
+            (None, None, Some(m), None) if !whole && !external => {
+                Ok(Some(Recorded::Measured(Arc::new(m))))
+            }
+            (None, None, None, Some(columns)) if external => read_columns(&columns)
+                .map(|state| Some(Recorded::External(Arc::new(state))))
+                .map_err(|e| refuse(&path, format!("malformed columns: {e}"))),
             _ => Err(refuse(
                 &path,
                 "not the one part its run keeps (data or a panic for a whole record, \
-                 measurements for a measured run)",
+                 measurements for a measured run, columns for an external state)",
             )),
         }
     }
@@ -197,11 +208,21 @@ impl Store {
         recorded: &Recorded,
         catalog: &str,
     ) -> Result<(), StoreError> {
-        let (data, panic, measured) = match recorded {
-            Recorded::Whole(Ok(r)) => (Some(StoredRun::of(r)), None, None),
-            Recorded::Whole(Err(message)) => (None, Some(message.clone()), None),
-            Recorded::Measured(m) => (None, None, Some((**m).clone())),
-        };
+        let (mut data, mut panic, mut measured, mut external) = (None, None, None, None);
+        match recorded {
+            Recorded::Whole(Ok(r)) => data = Some(StoredRun::of(r)),
+            Recorded::Whole(Err(message)) => panic = Some(message.clone()),
+            Recorded::Measured(m) => measured = Some((**m).clone()),
+            Recorded::External(state) => {
+                external = Some(
+                    state
+                        .columns
+                        .iter()
+                        .map(|(k, v)| (k.clone(), array(v)))
+                        .collect(),
+                )
+            }
+        }
         let file = RecordFile {
             format: FORMAT,
             key: run.key.as_str().into(),
@@ -212,6 +233,7 @@ impl Store {
             data,
             panic,
             measured,
+            external,
         };
         let text = serde_json::to_vec(&file).expect("a record serializes");
         let path = self.path(&run.key);
@@ -219,6 +241,15 @@ impl Store {
         abort_point();
         Ok(())
     }
+}
+
+/// The external state of its stored columns.
+fn read_columns(columns: &BTreeMap<String, String>) -> Result<ExternalState, String> {
+    let columns = columns
+        .iter()
+        .map(|(k, v)| from_array(v).map(|v| (k.clone(), v)))
+        .collect::<Result<_, _>>()?;
+    Ok(ExternalState { columns })
 }
 
 /// The environment variable of the store's fault-injection point (for the resume tests):
