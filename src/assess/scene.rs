@@ -13,23 +13,16 @@
 //! reference holds until the fronts reach the ends.
 
 use super::error::{AssessError, Location};
-use crate::problems::discontinuous_function::FunctionScene;
-use crate::problems::riemann_tube::{PAPER_PARTICLES, RiemannScene};
-use crate::problems::tnt_slab::reference::DetonationReference;
-use crate::problems::tnt_slab::{MAX_PARTICLES as TNT_MAX, MIN_PARTICLES as TNT_MIN, TntSlab};
+use crate::problems::riemann_tube::RiemannScene;
+use crate::problems::scene::{self, SceneError, SceneKind};
+use crate::problems::tnt_slab::TntSlab;
 use crate::riemann::exact::RiemannSolution;
-use crate::run::request::{MAX_PARTICLES, SceneName};
+use crate::run::request::SceneName;
 
-/// A scene ready to compare a state on.
-#[derive(Debug, Clone)]
-pub enum Target {
-    /// A Riemann tube and its exact solution.
-    Riemann(Box<RiemannScene>, Box<RiemannSolution>),
-    /// The TNT slab and its exact reference.
-    Tnt(Box<TntSlab>, Box<DetonationReference>),
-    /// The static function scene.
-    Function(FunctionScene),
-}
+/// A scene ready to compare a state on: the scene as the factory builds it
+/// ([`scene::Built`]: a Riemann tube, the TNT slab or the function scene, with its exact
+/// reference).
+pub use crate::problems::scene::Built as Target;
 
 /// The scene `name` laid out for `n` particles, and the time `t` (or the scene's end time) it
 /// is compared at. `file` is the input that fixed `n`, for messages.
@@ -48,104 +41,66 @@ pub fn target(
     if let Some(t) = t.filter(|t| !(t.is_finite() && *t > 0.0)) {
         return Err(AssessError::option("--t", t, "a finite time > 0"));
     }
-    match name {
-        SceneName::DiscontinuousFunction => {
-            if let Some(t) = t {
-                return Err(AssessError::option(
-                    "--t",
-                    t,
-                    "the function scene is static: no time applies",
-                ));
-            }
-            if !(4..=MAX_PARTICLES as usize).contains(&n) {
-                return Err(count(format!("4 to {MAX_PARTICLES} particles")));
-            }
-            let scene = FunctionScene {
-                particles: n,
-                ..FunctionScene::default()
-            };
-            Ok((Target::Function(scene), 0.0))
-        }
-        SceneName::TntSlab => {
-            if !(TNT_MIN..=TNT_MAX).contains(&n) {
-                return Err(count(format!("{TNT_MIN} to {TNT_MAX} particles")));
-            }
-            let scene = TntSlab::with_particles(n);
-            let reference = scene
-                .validate()
-                .map_err(|e| AssessError::option("tnt-slab", n, e.to_string()))?;
-            let (left, right) = scene.arrival_at_ends();
-            let t = t.unwrap_or(scene.t_end);
-            if t > left.min(right) {
-                return Err(AssessError::option(
-                    "--t",
-                    t,
-                    format!(
-                        "the exact reference holds until the fronts reach the ends, at t = {}",
-                        left.min(right)
-                    ),
-                ));
-            }
-            Ok((Target::Tnt(Box::new(scene), Box::new(reference)), t))
-        }
-        _ => {
-            let scene = riemann_scene(name, n).ok_or_else(|| {
-                count(match name {
-                    SceneName::ShockTube => format!(
-                        "N = 400 k particles (the paper's layout refined k times), up to {MAX_PARTICLES}"
-                    ),
-                    _ => "the particle counts of its even layout (gspm run writes them)".into(),
-                })
-            })?;
-            let exact = scene
-                .exact()
-                .map_err(|e| AssessError::option(name.name(), n, e.to_string()))?;
-            let t = t.unwrap_or(scene.t_end);
-            let window = scene.window(t);
-            if !(window.0 < window.1 && scene.waves_inside(&exact, t)) {
-                return Err(AssessError::option(
-                    "--t",
-                    t,
-                    format!(
-                        "the exact solution of {} holds only while its waves stay inside the window the free-end waves have not reached (at this t: [{}, {}])",
-                        name.name(),
-                        window.0,
-                        window.1
-                    ),
-                ));
-            }
-            Ok((Target::Riemann(Box::new(scene), Box::new(exact)), t))
-        }
+    if let (SceneKind::Function, Some(t)) = (scene::kind(name), t) {
+        return Err(AssessError::option(
+            "--t",
+            t,
+            "the function scene is static: no time applies",
+        ));
     }
+    let built = scene::with_particles(name, n).map_err(|e| match e {
+        SceneError::Count(rule) => count(rule),
+        SceneError::Reference(why) => AssessError::option(name.name(), n, why),
+    })?;
+    let t = match &built {
+        Target::Function(_) => 0.0,
+        Target::Tnt(scene, _) => tnt_time(scene, t)?,
+        Target::Riemann(scene, exact) => riemann_time(name, scene, exact, t)?,
+    };
+    Ok((built, t))
 }
 
-/// The Riemann scene `gspm run` lays out with `n` particles, if it lays out any.
-fn riemann_scene(name: SceneName, n: usize) -> Option<RiemannScene> {
-    if name == SceneName::ShockTube {
-        return (n > 0 && n.is_multiple_of(PAPER_PARTICLES) && n as i64 <= MAX_PARTICLES)
-            .then(|| RiemannScene::paper(n / PAPER_PARTICLES));
+/// The time a TNT-slab state is compared at: `t` (default `t_end`) while the fronts have not
+/// reached the ends, where the exact reference stops holding.
+fn tnt_time(scene: &TntSlab, t: Option<f64>) -> Result<f64, AssessError> {
+    let (left, right) = scene.arrival_at_ends();
+    let t = t.unwrap_or(scene.t_end);
+    if t > left.min(right) {
+        return Err(AssessError::option(
+            "--t",
+            t,
+            format!(
+                "the exact reference holds until the fronts reach the ends, at t = {}",
+                left.min(right)
+            ),
+        ));
     }
-    let number = match name {
-        SceneName::Toro1 => 1,
-        SceneName::Toro2 => 2,
-        SceneName::Toro3 => 3,
-        SceneName::Toro4 => 4,
-        _ => 5,
-    };
-    let count = |per_unit: usize| RiemannScene::toro(number, per_unit).map(|s| s.particle_count());
-    // the count grows with the particles per unit length: bisect for the one that gives n
-    let (mut lo, mut hi) = (20usize, (MAX_PARTICLES / 4) as usize);
-    while lo < hi {
-        let mid = lo + (hi - lo) / 2;
-        if count(mid)? < n {
-            lo = mid + 1;
-        } else {
-            hi = mid;
-        }
+    Ok(t)
+}
+
+/// The time a Riemann-tube state is compared at: `t` (default `t_end`) while its Riemann
+/// waves stay inside the window the free-end waves have not reached.
+fn riemann_time(
+    name: SceneName,
+    scene: &RiemannScene,
+    exact: &RiemannSolution,
+    t: Option<f64>,
+) -> Result<f64, AssessError> {
+    let t = t.unwrap_or(scene.t_end);
+    let window = scene.window(t);
+    if !(window.0 < window.1 && scene.waves_inside(exact, t)) {
+        return Err(AssessError::option(
+            "--t",
+            t,
+            format!(
+                "the exact solution of {} holds only while its waves stay inside the window the free-end waves have not reached (at this t: [{}, {}])",
+                name.name(),
+                window.0,
+                window.1
+            ),
+        ));
     }
-    (count(lo)? == n)
-        .then(|| RiemannScene::toro(number, lo))
-        .flatten()
+    Ok(t)
 }
 
 impl Target {

@@ -1,16 +1,15 @@
 //! One `gspm run`: a request validated completely into a [`Prepared`] case (once, before any
 //! work or output), then run into its files and summary.
 
-use super::Problem;
 use super::discontinuous_function::{self, FunctionScene};
-use super::resources;
 use super::riemann_tube::{self, RiemannScene};
+use super::scene::{self, SceneKind};
 use super::tnt_slab::reference::DetonationReference;
 use super::tnt_slab::{self, TntSlab};
 use crate::methods::{Method, Scheme};
 use crate::riemann::exact::RiemannSolution;
 use crate::run::output::CaseOutput;
-use crate::run::request::{InputError, RunRequest, SceneName, Snapshot, out_of_range};
+use crate::run::request::{InputError, RunRequest, Snapshot, out_of_range};
 
 /// A validated case of one scene.
 #[derive(Debug, Clone)]
@@ -74,7 +73,7 @@ fn refuse_repeated_snapshots(snapshots: &[Snapshot]) -> Result<(), InputError> {
 
 /// Validate the request completely, without running anything.
 pub fn prepare(req: &RunRequest) -> Result<Prepared<'_>, InputError> {
-    let scene = req.scene.ok_or(InputError::NoScene)?;
+    let name = req.scene.ok_or(InputError::NoScene)?;
     positive("--t-end", req.t_end)?;
     positive("--h-ratio", req.h_ratio)?;
     positive("--h", req.h)?;
@@ -87,48 +86,25 @@ pub fn prepare(req: &RunRequest) -> Result<Prepared<'_>, InputError> {
         return Err(out_of_range("--snapshots", &s.text, "finite times > 0"));
     }
     refuse_repeated_snapshots(&req.snapshots)?;
-    if scene != SceneName::TntSlab {
-        tnt_slab::case::reject_for_other_scenes(req, scene.name())?;
+    let kind = scene::kind(name);
+    if kind != SceneKind::Tnt {
+        tnt_slab::case::reject_for_other_scenes(req, name.name())?;
     }
-    if req.cfl.is_some() && matches!(scene, SceneName::TntSlab | SceneName::DiscontinuousFunction) {
+    if req.cfl.is_some() && !matches!(kind, SceneKind::Riemann(_)) {
         return Err(InputError::NotApplicable {
             option: "--cfl".into(),
-            scene: scene.name().into(),
+            scene: name.name().into(),
         });
     }
     if let Some(reason) = req.method().unsupported() {
         return Err(InputError::MethodNotApplicable {
             method: req.method().to_string(),
-            scene: scene.name().into(),
+            scene: name.name().into(),
             reason,
         });
     }
-    let case = match scene {
-        SceneName::DiscontinuousFunction => {
-            let (scene, scheme) = discontinuous_function::case::prepare(req)?;
-            Case::Function(scene, scheme)
-        }
-        SceneName::TntSlab => {
-            let (scene, reference, method) = tnt_slab::case::prepare(req)?;
-            resources::check(&scene, req)?;
-            Case::Tnt(Box::new(scene), Box::new(reference), method)
-        }
-        _ => {
-            let (scene, exact) = riemann_tube::case::scene(scene, req)?;
-            resources::check(&scene, req)?;
-            Case::Riemann(Box::new(scene), Box::new(exact), req.method())
-        }
-    };
+    let case = scene::case(name, req)?;
     Ok(Prepared { request: req, case })
-}
-
-/// Why `scene` cannot run `method`, if it cannot (the rule [`prepare`] applies).
-pub fn refuses(scene: SceneName, method: &Method) -> Option<String> {
-    method.unsupported().or_else(|| match scene {
-        SceneName::DiscontinuousFunction => discontinuous_function::case::refuses(method),
-        SceneName::TntSlab => TntSlab::default().refuses(method),
-        _ => None,
-    })
 }
 
 impl Prepared<'_> {
@@ -149,6 +125,7 @@ impl Prepared<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::run::SceneName;
     use crate::run::request::{GasRequest, Snapshot};
     use proptest::prelude::*;
 
@@ -281,6 +258,8 @@ mod tests {
 mod method_tests {
     use super::*;
     use crate::methods::{DensityForm, GspmForm, Reconstruction};
+    use crate::problems::refuses;
+    use crate::run::SceneName;
 
     fn request(text: &str) -> RunRequest {
         RunRequest::from_toml(text).unwrap()

@@ -9,6 +9,7 @@
 //! - [`manufactured`]: manufactured smooth solutions with their source terms;
 //! - [`disorder`]: seeded jitter of any layout.
 //!
+//! [`scene`] is the table of the scenes by name: what each is and how it is built.
 //! [`prepare`] validates a [`crate::run::RunRequest`] into a [`Prepared`] case of one of them.
 
 mod case;
@@ -18,7 +19,9 @@ pub mod manufactured;
 mod problem;
 pub mod resources;
 pub mod riemann_tube;
+pub mod scene;
 pub mod tnt_slab;
 
-pub use case::{Case, Prepared, prepare, refuses};
+pub use case::{Case, Prepared, prepare};
 pub use problem::Problem;
+pub use scene::refuses;

@@ -9,6 +9,7 @@ use crate::methods::Method;
 use crate::particles::Particles;
 use crate::problems::Problem;
 use crate::problems::riemann_tube::PAPER_PARTICLES;
+use crate::problems::scene::Tube;
 use crate::riemann::exact::RiemannSolution;
 use crate::run::output::{
     CaseOutput, RunIdentity, finish, particle_summary, particles_csv, request_details,
@@ -19,49 +20,21 @@ use crate::run::request::{
 };
 use std::collections::BTreeMap;
 
-/// The Riemann scene a request describes (shock tube or Toro test), validated.
+/// The Riemann scene a request describes (`tube`, the tube of scene `name`), validated.
 pub fn scene(
-    scene: SceneName,
+    name: SceneName,
+    tube: Tube,
     req: &RunRequest,
 ) -> Result<(RiemannScene, RiemannSolution), InputError> {
     if req.h_ratio.is_some() {
         return Err(InputError::NotApplicable {
             option: "--h-ratio (use --h)".into(),
-            scene: scene.name().into(),
+            scene: name.name().into(),
         });
     }
-    let mut s = match scene {
-        SceneName::ShockTube => {
-            let n = req.particles.unwrap_or(PAPER_PARTICLES as i64);
-            if n <= 0 || n % PAPER_PARTICLES as i64 != 0 || n > MAX_PARTICLES {
-                return Err(out_of_range(
-                    "--particles",
-                    n,
-                    &format!(
-                        "a positive multiple of 400 up to {MAX_PARTICLES} (N = 400k keeps the 4:1 layout; h and dt scale by 1/k)"
-                    ),
-                ));
-            }
-            RiemannScene::paper((n / PAPER_PARTICLES as i64) as usize)
-        }
-        _ => {
-            let number = match scene {
-                SceneName::Toro1 => 1,
-                SceneName::Toro2 => 2,
-                SceneName::Toro3 => 3,
-                SceneName::Toro4 => 4,
-                _ => 5,
-            };
-            let n = req.particles.unwrap_or(200);
-            if !(20..=MAX_PARTICLES / 4).contains(&n) {
-                return Err(out_of_range(
-                    "--particles",
-                    n,
-                    &format!("particles per unit length, 20 to {}", MAX_PARTICLES / 4),
-                ));
-            }
-            RiemannScene::toro(number, n as usize).expect("Toro tests 1-5 exist")
-        }
+    let mut s = match tube {
+        Tube::Paper => paper_tube(req.particles)?,
+        Tube::Toro(number) => toro_tube(number, req.particles)?,
     };
     apply_gas(&mut s, &req.gas)?;
     let exact = s.exact().map_err(|_| {
@@ -96,6 +69,34 @@ pub fn scene(
         ));
     }
     Ok((s, exact))
+}
+
+/// The paper's tube with `particles` (default 400), a multiple of 400 (`k` refinements).
+fn paper_tube(particles: Option<i64>) -> Result<RiemannScene, InputError> {
+    let n = particles.unwrap_or(PAPER_PARTICLES as i64);
+    if n <= 0 || n % PAPER_PARTICLES as i64 != 0 || n > MAX_PARTICLES {
+        return Err(out_of_range(
+            "--particles",
+            n,
+            &format!(
+                "a positive multiple of 400 up to {MAX_PARTICLES} (N = 400k keeps the 4:1 layout; h and dt scale by 1/k)"
+            ),
+        ));
+    }
+    Ok(RiemannScene::paper((n / PAPER_PARTICLES as i64) as usize))
+}
+
+/// Toro's test `number` with `particles` per unit length (default 200).
+fn toro_tube(number: usize, particles: Option<i64>) -> Result<RiemannScene, InputError> {
+    let n = particles.unwrap_or(200);
+    if !(20..=MAX_PARTICLES / 4).contains(&n) {
+        return Err(out_of_range(
+            "--particles",
+            n,
+            &format!("particles per unit length, 20 to {}", MAX_PARTICLES / 4),
+        ));
+    }
+    Ok(RiemannScene::toro(number, n as usize).expect("Toro tests 1-5 exist"))
 }
 
 /// The adaptive step's Courant number, if asked for: in `(0, 1]`, and not beside `--dt`

@@ -65,7 +65,7 @@ impl super::Study for Stability {
         p.step_divisors.validate()?;
         variants_of(p)?;
         for name in &p.problems {
-            problem(name.name(), p.toro_per_unit)?;
+            problem(*name, p.toro_per_unit)?;
         }
         Ok(())
     }
@@ -104,7 +104,7 @@ struct Study<'a> {
 fn problems_of(p: &Params) -> Result<Vec<(String, Problem)>, StudyError> {
     p.problems
         .iter()
-        .map(|n| problem(n.name(), p.toro_per_unit).map(|pr| (n.name().to_string(), pr)))
+        .map(|n| problem(*n, p.toro_per_unit).map(|pr| (n.name().to_string(), pr)))
         .collect()
 }
 

@@ -3,7 +3,9 @@
 
 use crate::problems::riemann_tube::cfl::{dt_at_cfl, fastest_signal};
 use crate::problems::riemann_tube::{Layout, PAPER_SPACING, RiemannScene};
+use crate::problems::scene::{self, SceneKind, Tube};
 use crate::riemann::exact::RiemannSolution;
+use crate::run::SceneName;
 use crate::verify::studies::StudyError;
 
 /// A problem with what its sweeps need.
@@ -30,23 +32,21 @@ fn unknown_problem(name: &str) -> StudyError {
 /// Fewest particles per unit length accepted for a Toro test.
 const MIN_TORO_PER_UNIT: usize = 20;
 
-pub(super) fn problem(name: &str, per_unit: usize) -> Result<Problem, StudyError> {
-    let scene = if name == "shock-tube" {
-        RiemannScene::paper(1)
-    } else {
-        let number = name
-            .strip_prefix("toro-")
-            .and_then(|n| n.parse::<usize>().ok())
-            .ok_or_else(|| unknown_problem(name))?;
-        if per_unit < MIN_TORO_PER_UNIT {
-            return Err(StudyError::parameter(format!(
-                "toro_per_unit = {per_unit} is below {MIN_TORO_PER_UNIT}"
-            )));
+pub(super) fn problem(name: SceneName, per_unit: usize) -> Result<Problem, StudyError> {
+    let scene = match scene::kind(name) {
+        SceneKind::Riemann(Tube::Paper) => RiemannScene::paper(1),
+        SceneKind::Riemann(Tube::Toro(number)) => {
+            if per_unit < MIN_TORO_PER_UNIT {
+                return Err(StudyError::parameter(format!(
+                    "toro_per_unit = {per_unit} is below {MIN_TORO_PER_UNIT}"
+                )));
+            }
+            RiemannScene::toro(number, per_unit).ok_or_else(|| unknown_problem(name.name()))?
         }
-        RiemannScene::toro(number, per_unit).ok_or_else(|| unknown_problem(name))?
+        _ => return Err(unknown_problem(name.name())),
     };
     let sol = scene.exact().map_err(|source| StudyError::Riemann {
-        case: name.to_string(),
+        case: name.name().to_string(),
         source,
     })?;
     let dx = match scene.layout {
@@ -164,7 +164,7 @@ mod tests {
 
     #[test]
     fn the_base_setting_reproduces_the_scene() {
-        let pr = problem("shock-tube", 100).unwrap();
+        let pr = problem(SceneName::ShockTube, 100).unwrap();
         let scene = pr.scene(&pr.base());
         assert_eq!(scene, RiemannScene::paper(1));
         // a swept value equal to the base is the base run

@@ -12,7 +12,8 @@ use crate::neighbors::SearchMethod;
 use crate::particles::Particles;
 use crate::pipeline::{NoForcing, PlannedRun, RunOf, StudyRuns};
 use crate::problems::Problem as _;
-use crate::problems::riemann_tube::RiemannScene;
+use crate::problems::riemann_tube::{PAPER_PARTICLES, RiemannScene};
+use crate::problems::scene::{self, Built, SceneKind, Tube};
 use crate::problems::tnt_slab::TntSlab;
 use crate::problems::tnt_slab::reference::DetonationReference;
 use crate::report::plot::{Series, SeriesStyle};
@@ -57,8 +58,8 @@ const L1_P_OVER_CJ: Accuracy = Accuracy {
 
 /// The accuracy measure of scene `name`.
 pub fn accuracy(name: SceneName) -> Accuracy {
-    match name {
-        SceneName::TntSlab => L1_P_OVER_CJ,
+    match scene::kind(name) {
+        SceneKind::Tnt => L1_P_OVER_CJ,
         _ => L1_RHO,
     }
 }
@@ -67,18 +68,23 @@ pub fn accuracy(name: SceneName) -> Accuracy {
 /// `N = 250 k`; another scene is one more arm that builds it and its error against its exact
 /// reference).
 pub(super) fn scene_case(name: SceneName, k: usize) -> Result<SceneCase, StudyError> {
-    match name {
-        SceneName::ShockTube => Ok(SceneCase::Riemann(RiemannScene::paper(k))),
-        SceneName::TntSlab => {
-            let scene = TntSlab::with_particles(TNT_BASE_PARTICLES * k);
-            let reference = scene
-                .validate()
-                .map_err(|e| StudyError::parameter(format!("tnt-slab at k = {k}: {e}")))?;
-            Ok(SceneCase::Tnt(Box::new((scene, reference))))
+    let base = match scene::kind(name) {
+        SceneKind::Riemann(Tube::Paper) => PAPER_PARTICLES,
+        SceneKind::Tnt => TNT_BASE_PARTICLES,
+        _ => {
+            return Err(StudyError::parameter(format!(
+                "scene '{}' is not in this study (known: shock-tube, tnt-slab)",
+                name.name()
+            )));
         }
-        other => Err(StudyError::parameter(format!(
-            "scene '{}' is not in this study (known: shock-tube, tnt-slab)",
-            other.name()
+    };
+    match scene::build(name, base * k) {
+        Ok(Built::Riemann(s, _)) => Ok(SceneCase::Riemann(*s)),
+        Ok(Built::Tnt(s, reference)) => Ok(SceneCase::Tnt(Box::new((*s, *reference)))),
+        Ok(Built::Function(_)) => unreachable!("the function scene has no base count"),
+        Err(e) => Err(StudyError::parameter(format!(
+            "{} at k = {k}: {e}",
+            name.name()
         ))),
     }
 }
@@ -208,8 +214,8 @@ pub(super) fn work_point(case: &SceneCase, k: usize, record: &RunRecord) -> Work
 pub(super) fn scenes_text(scenes: &[SceneName]) -> String {
     let parts: Vec<String> = scenes
         .iter()
-        .map(|s| match s {
-            SceneName::TntSlab => {
+        .map(|s| match scene::kind(*s) {
+            SceneKind::Tnt => {
                 use crate::problems::tnt_slab::{PAPER_DT, PAPER_PARTICLES};
                 let base = TntSlab::with_particles(TNT_BASE_PARTICLES);
                 format!(
