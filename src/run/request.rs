@@ -52,7 +52,8 @@ use clap::builder::{PossibleValuesParser, TypedValueParser};
 use serde::{Deserialize, Deserializer, Serialize};
 use std::path::Path;
 
-/// The scenes `gspm run` knows.
+/// The scenes `gspm run` knows; what each is and how it is built is
+/// [`crate::problems::scene::kind`]'s table.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum SceneName {
