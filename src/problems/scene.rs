@@ -261,6 +261,14 @@ mod tests {
         let k = MAX_PARTICLES as usize / PAPER_PARTICLES + 1;
         assert!(with_particles(SceneName::ShockTube, PAPER_PARTICLES * k).is_err());
         assert!(build(SceneName::ShockTube, PAPER_PARTICLES * k).is_ok());
+        // past its limit the slab is refused by its own check, in the slab's words
+        let Err(SceneError::Reference(why)) = build(SceneName::TntSlab, TNT_MAX + 1) else {
+            panic!("the slab lays out at most {TNT_MAX} particles")
+        };
+        assert!(
+            why.starts_with(&format!("particles = {} is not allowed", TNT_MAX + 1)),
+            "{why}"
+        );
         assert!(matches!(
             kind(SceneName::ShockTube),
             SceneKind::Riemann(Tube::Paper)
