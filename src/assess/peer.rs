@@ -66,6 +66,17 @@ impl Peer {
         data_dir().join(self.name).join(format!("n{n}"))
     }
 
+    /// Its state at `n` particles as a record of the pipeline, under its own name: read and
+    /// checked now, when a plan is made (its identity is its files' SHA-256,
+    /// [`super::Loaded::planned`]); a study reads it back with
+    /// [`crate::pipeline::StudyRuns::external_of`].
+    pub fn planned_state(
+        &self,
+        n: usize,
+    ) -> Result<crate::pipeline::PlannedRun, super::AssessError> {
+        Ok(super::load(&self.request(n))?.planned(self.name))
+    }
+
     /// The `gspm assess` request for its state at `n` particles.
     pub fn request(&self, n: usize) -> AssessRequest {
         AssessRequest {

@@ -16,7 +16,10 @@
 //!
 //! A record keeps the whole run (particle states, snapshots, budgets) unless its study declares
 //! that it keeps only measurements ([`PlannedRun::measured`], [`measured`]): the run is then
-//! measured as it ends and its states dropped, in memory and in a [`Store`] alike.
+//! measured as it ends and its states dropped, in memory and in a [`Store`] alike. Another
+//! program's state is one more record ([`PlannedRun::external`]): its identity is its source
+//! files' SHA-256 in place of a specification, so `gspm assess` and the studies that judge
+//! peer codes read it through the same plan, runs and store.
 
 mod exact_bits;
 mod external;

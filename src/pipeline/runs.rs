@@ -1,9 +1,9 @@
 //! The executed plan: every unique run's result, and the view a study reads its runs through.
 
-use super::external::ExternalState;
+use super::external::{EXTERNAL_RUNNER, ExternalState};
 use super::measured::Recorded;
 use super::plan::Plan;
-use super::planned_run::{PlannedRun, RunKey, RunResult};
+use super::planned_run::{PlannedRun, RunDescription, RunKey, RunResult};
 use super::store::{Store, StoreError};
 use crate::integrator::run::RunRecord;
 use rayon::prelude::*;
@@ -125,6 +125,11 @@ impl Runs {
         StudyRuns {
             runs: self,
             declared: declared.iter().map(|r| r.key.clone()).collect(),
+            externals: declared
+                .iter()
+                .filter(|r| r.description.runner == EXTERNAL_RUNNER)
+                .map(|r| (r.description.clone(), r.key.clone()))
+                .collect(),
             read: Mutex::new(HashSet::new()),
         }
     }
@@ -183,6 +188,9 @@ fn missing(e: &super::PlanEntry, stores: &[Store]) -> StoreError {
 pub struct StudyRuns<'a> {
     runs: &'a Runs,
     declared: HashSet<RunKey>,
+    /// The external states declared, by description (found without reading their files
+    /// again: [`StudyRuns::external_of`]).
+    externals: Vec<(RunDescription, RunKey)>,
     read: Mutex<HashSet<RunKey>>,
 }
 
@@ -237,6 +245,32 @@ impl StudyRuns<'_> {
                 .map_err(|e| kept(format!("measurements that do not read ({e})"))),
             Recorded::Whole(_) | Recorded::External(_) => Err(kept("measurements".into())),
         }
+    }
+
+    /// The state the study declared as the external record of `label` on `problem` at
+    /// `particles` ([`PlannedRun::external`]): found by what it is, so that evaluating a study
+    /// never reads its source files again (they were read, and their checksums taken, when
+    /// the plan was made).
+    pub fn external_of(
+        &self,
+        problem: &str,
+        label: &str,
+        particles: usize,
+    ) -> Result<Arc<ExternalState>, UndeclaredRun> {
+        let found: Vec<&(RunDescription, RunKey)> = self
+            .externals
+            .iter()
+            .filter(|(d, _)| d.problem == problem && d.method == label && d.particles == particles)
+            .collect();
+        let [(description, key)] = found.as_slice() else {
+            return Err(UndeclaredRun::Undeclared(format!(
+                "the external state of {label} on {problem} at N = {particles} ({} declared)",
+                found.len()
+            )));
+        };
+        let run = PlannedRun::of_external(description.clone(), ExternalState::default());
+        debug_assert_eq!(&run.key, key);
+        self.external(&run)
     }
 
     /// The state of an external record ([`PlannedRun::external`]).

@@ -20,8 +20,8 @@
 
 use super::{StudyError, StudyResult, StudyRuns};
 use crate::assess::assessed::Assessed;
-use crate::assess::load;
 use crate::assess::peer::{Peer, lookup};
+use crate::assess::record;
 use crate::integrator::run::run_keeping_raw;
 use crate::measure::norms::ErrorNorms;
 use crate::methods::Method;
@@ -65,7 +65,15 @@ impl super::Study for Peers {
 
     fn plan(p: &Params, _name: &str) -> Result<Vec<PlannedRun>, StudyError> {
         let peer = lookup(&p.peer).map_err(StudyError::parameter)?;
-        p.particles.iter().map(|&n| planned(peer, n)).collect()
+        let mut out = Vec::new();
+        for &n in &p.particles {
+            out.push(planned(peer, n)?);
+            out.push(
+                peer.planned_state(n)
+                    .map_err(|e| StudyError::parameter(e.to_string()))?,
+            );
+        }
+        Ok(out)
     }
 
     fn run(p: &Params, _name: &str, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
@@ -129,8 +137,8 @@ fn planned(peer: &Peer, n: usize) -> Result<PlannedRun, StudyError> {
 }
 
 fn level(peer: &Peer, n: usize, runs: &StudyRuns) -> Result<Level, StudyError> {
-    let loaded = load(&peer.request(n)).map_err(|e| StudyError::parameter(e.to_string()))?;
-    let Assessed::Particles(book) = loaded.state else {
+    let state = runs.external_of(peer.scene.name(), peer.name, n)?;
+    let Assessed::Particles(book) = record::state(&state) else {
         return Err(StudyError::parameter("the peer's state is not particles"));
     };
     let scene = RiemannScene::paper(n / PAPER_PARTICLES);

@@ -70,6 +70,7 @@ impl super::Study for WorkPrecision {
             }
             for peer in peer_runs(p, scene)? {
                 out.extend(peer.runs().cloned());
+                out.extend(peer.states()?);
             }
         }
         Ok(out)

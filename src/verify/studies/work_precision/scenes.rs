@@ -251,6 +251,29 @@ impl PeerRuns {
     pub(super) fn runs(&self) -> impl Iterator<Item = &PlannedRun> {
         self.runs.iter().map(|(_, run)| run)
     }
+
+    /// The peer's states at the same refinements, to declare: read and checked now, as the
+    /// plan is made ([`Peer::planned_state`]).
+    pub(super) fn states(&self) -> Result<Vec<PlannedRun>, StudyError> {
+        self.runs
+            .iter()
+            .map(|(k, _)| {
+                self.peer
+                    .planned_state(400 * k)
+                    .map_err(|e| StudyError::parameter(e.to_string()))
+            })
+            .collect()
+    }
+}
+
+/// L1(rho) of the peer's declared state at `n` particles, measured as `gspm assess` measures
+/// it (the state's masses do not enter the errors).
+fn peer_l1_rho(peer: &Peer, n: usize, runs: &StudyRuns) -> Result<f64, StudyError> {
+    let kept = runs.external_of(peer.scene.name(), peer.name, n)?;
+    let state = crate::assess::record::state(&kept);
+    let (target, t) = crate::assess::scene::target(peer.scene, n, Some(peer.t), peer.name)
+        .map_err(|e| StudyError::parameter(e.to_string()))?;
+    Ok(crate::assess::measure::measure(&target, t, &state, true).errors["rho"].l1)
 }
 
 /// Every peer's runs on `scene` (see [`PeerRuns`]), in the order of `p.peers`.
@@ -299,10 +322,8 @@ pub(super) fn peer_lines(peers: &[PeerRuns], runs: &StudyRuns) -> Result<Vec<Ser
     {
         let (mut x, mut y) = (Vec::new(), Vec::new());
         for (k, run) in twin_runs {
-            let book = crate::assess::assess(&peer.request(400 * k))
-                .map_err(|e| StudyError::parameter(e.to_string()))?;
             x.push(timed_record(runs, run)?.pair_interactions as f64);
-            y.push(book.summary.errors["rho"].l1);
+            y.push(peer_l1_rho(peer, 400 * k, runs)?);
         }
         if !x.is_empty() {
             out.push(Series {
