@@ -541,9 +541,9 @@ mod tests {
     use super::*;
     use crate::pipeline::{Plan, Runs};
 
-    /// The level at `n`, its run planned and run on its own.
+    /// The level at `n`, its run and the peer's state planned and run on their own.
     fn alone(peer: &Peer, n: usize) -> Level {
-        let declared = [planned(peer, n).unwrap()];
+        let declared = [planned(peer, n).unwrap(), peer.planned_state(n).unwrap()];
         let mut plan = Plan::new();
         plan.add("peers", &declared);
         let runs = Runs::execute(&plan);
