@@ -33,10 +33,10 @@ pub(crate) fn record_order(
     fit: &crate::measure::order::OrderFit,
 ) -> (f64, f64) {
     let (lo, hi) = fit.ci95.unwrap_or((f64::NAN, f64::NAN));
-    metrics.insert(format!("{key}.ci_low"), lo);
-    metrics.insert(format!("{key}.ci_high"), hi);
+    metrics.insert(ci_low_key(&key), lo);
+    metrics.insert(ci_high_key(&key), hi);
     for (k, o) in fit.pairwise.iter().enumerate() {
-        metrics.insert(format!("{key}.pairwise.{k}"), *o);
+        metrics.insert(pairwise_key(&key, k), *o);
     }
     metrics.insert(key.clone(), fit.slope);
     golden.insert(
@@ -44,6 +44,29 @@ pub(crate) fn record_order(
         serde_json::json!([round6(fit.slope), round6(lo), round6(hi)]),
     );
     (lo, hi)
+}
+
+/// The names [`record_order`] writes under `key` for a fit over `points` points: `key`,
+/// `key.ci_low`, `key.ci_high` and `key.pairwise.0` .. `key.pairwise.{points - 2}`.
+pub(crate) fn order_names(key: &str, points: usize) -> Vec<String> {
+    let mut names = vec![key.to_string(), ci_low_key(key), ci_high_key(key)];
+    names.extend((0..points.saturating_sub(1)).map(|k| pairwise_key(key, k)));
+    names
+}
+
+/// The lower end of the 95 % interval of the metric `key`.
+pub(crate) fn ci_low_key(key: &str) -> String {
+    format!("{key}.ci_low")
+}
+
+/// The upper end of the 95 % interval of the metric `key`.
+pub(crate) fn ci_high_key(key: &str) -> String {
+    format!("{key}.ci_high")
+}
+
+/// The `k`-th pairwise order (coarse to fine) of the order `key`.
+pub(crate) fn pairwise_key(key: &str, k: usize) -> String {
+    format!("{key}.pairwise.{k}")
 }
 
 use std::collections::BTreeMap;

@@ -142,6 +142,12 @@ pub struct DetonationMetrics {
 /// The quantities compared, in report order.
 pub const QUANTITIES: [&str; 4] = ["p", "rho", "v", "e"];
 
+/// The key in [`DetonationMetrics::errors`] of the errors of `q` over the whole slab clear of
+/// the ends (the plain `q` is behind the front).
+pub fn clear_of_ends_key(q: &str) -> String {
+    format!("{q}.all")
+}
+
 fn field(s: &Particles, i: usize, q: &str) -> f64 {
     match q {
         "p" => s.p[i],
@@ -185,7 +191,7 @@ pub fn measure(
             errors.insert(q.to_string(), e);
         }
         if let Ok(e) = error_norms(&num, &ex, &volume, clear) {
-            errors.insert(format!("{q}.all"), e);
+            errors.insert(clear_of_ends_key(q), e);
         }
     }
     let nan_max = |a: f64, b: f64| {

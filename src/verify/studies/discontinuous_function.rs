@@ -22,9 +22,70 @@ impl super::Study for DiscontinuousFunction {
         super::need_two("refinement", p.refinement.len())
     }
 
+    fn metrics(p: &Params, _name: &str) -> super::MetricNames {
+        let mut m = super::MetricNames::new();
+        for scheme in Scheme::PAPER {
+            // a scheme whose estimate has a vanishing denominator writes no errors
+            for region in REGIONS {
+                for q in FIELDS {
+                    for norm in NORMS {
+                        m.measured(error_key(scheme, region, q, norm));
+                    }
+                }
+            }
+            for (region, q) in ORDER_SERIES {
+                m.order(&order_key(scheme, region, q), p.refinement.len());
+            }
+        }
+        for scheme in RATIO_SCHEMES {
+            for (region, q) in RATIO_SERIES {
+                m.measured(ratio_key(scheme, region, q));
+            }
+        }
+        m
+    }
+
     fn run(p: &Params, name: &str, _runs: &super::StudyRuns) -> Result<StudyResult, StudyError> {
         Ok(run(p, name))
     }
+}
+
+/// The regions of the main comparison's errors.
+const REGIONS: [&str; 4] = ["overall", "boundary", "jump", "interior"];
+/// The estimated fields: the value and its derivative.
+const FIELDS: [&str; 2] = ["f", "fx"];
+/// The error norms.
+const NORMS: [&str; 2] = ["l1", "linf"];
+/// The schemes whose L∞ errors are compared with SPH's.
+const RATIO_SCHEMES: [Scheme; 2] = [Scheme::Cspm, Scheme::Gspm];
+/// The `(region, field)` of the L∞ errors compared with SPH's.
+const RATIO_SERIES: [(&str, &str); 4] = [
+    ("boundary", "f"),
+    ("boundary", "fx"),
+    ("jump", "f"),
+    ("jump", "fx"),
+];
+/// The `(region, field)` of the observed orders on the smooth field.
+const ORDER_SERIES: [(&str, &str); 4] = [
+    ("overall", "f"),
+    ("overall", "fx"),
+    ("interior", "f"),
+    ("interior", "fx"),
+];
+
+/// The metric of one error norm of one scheme at the main resolution.
+fn error_key(scheme: Scheme, region: &str, q: &str, norm: &str) -> String {
+    format!("{scheme}.{region}.{q}.{norm}")
+}
+
+/// The metric of a scheme's L∞ error over SPH's.
+fn ratio_key(scheme: Scheme, region: &str, q: &str) -> String {
+    format!("{scheme}_over_sph.{region}.{q}.linf")
+}
+
+/// The metric of a scheme's observed order on the smooth field.
+fn order_key(scheme: Scheme, region: &str, q: &str) -> String {
+    format!("{scheme}.sine.{region}.{q}.order")
 }
 
 /// Parameters of the study.
@@ -106,19 +167,14 @@ fn errors_section(r: &mut Report, scene: &FunctionScene) -> Vec<(Scheme, Functio
         rows.push(scheme_errors(r, scene, scheme, &res));
         results.push((scheme, res));
     }
-    for scheme in [Scheme::Cspm, Scheme::Gspm] {
-        for key in [
-            "boundary.f.linf",
-            "boundary.fx.linf",
-            "jump.f.linf",
-            "jump.fx.linf",
-        ] {
+    for scheme in RATIO_SCHEMES {
+        for (region, q) in RATIO_SERIES {
             let (a, b) = (
-                r.get(&format!("{scheme}.{key}")),
-                r.get(&format!("sph.{key}")),
+                r.get(&error_key(scheme, region, q, "linf")),
+                r.get(&error_key(Scheme::Sph, region, q, "linf")),
             );
             if let (Some(a), Some(b)) = (a, b) {
-                r.metric(format!("{scheme}_over_sph.{key}"), a / b);
+                r.metric(ratio_key(scheme, region, q), a / b);
             }
         }
     }
@@ -156,15 +212,14 @@ fn scheme_errors(
 ) -> Vec<String> {
     let e = res.errors(scene.field);
     let jump = e.jump.expect("discontinuous field has a jump");
-    for (region, re) in [
-        ("overall", e.overall),
-        ("boundary", e.boundary),
-        ("jump", jump),
-        ("interior", e.interior),
-    ] {
-        for (q, n) in [("f", re.f), ("fx", re.fx)] {
-            r.metric(format!("{scheme}.{region}.{q}.l1"), n.l1);
-            r.metric(format!("{scheme}.{region}.{q}.linf"), n.linf);
+    for (region, re) in REGIONS
+        .into_iter()
+        .zip([e.overall, e.boundary, jump, e.interior])
+    {
+        for (q, n) in FIELDS.into_iter().zip([re.f, re.fx]) {
+            let [l1, linf] = NORMS;
+            r.metric(error_key(scheme, region, q, l1), n.l1);
+            r.metric(error_key(scheme, region, q, linf), n.linf);
         }
     }
     r.golden(
@@ -312,12 +367,7 @@ fn smooth_orders_section(r: &mut Report, p: &Params) {
     ));
     let mut rows = Vec::new();
     for scheme in Scheme::PAPER {
-        for (region, q) in [
-            ("overall", "f"),
-            ("overall", "fx"),
-            ("interior", "f"),
-            ("interior", "fx"),
-        ] {
+        for (region, q) in ORDER_SERIES {
             let mut hs = Vec::new();
             let mut errs = Vec::new();
             for &n in &p.refinement {
@@ -337,7 +387,7 @@ fn smooth_orders_section(r: &mut Report, p: &Params) {
                 }
             }
             rows.push(r.order_row(
-                format!("{scheme}.sine.{region}.{q}.order"),
+                order_key(scheme, region, q),
                 &hs,
                 &errs,
                 OrderCells::WithPairwise,
@@ -402,7 +452,7 @@ fn sph_error_split(p: &Params) -> Option<ErrorSplit> {
 /// The pairwise orders of the fit recorded under `key`, coarse to fine.
 fn pairwise(r: &Report, key: &str) -> String {
     let orders: Vec<String> = (0..)
-        .map_while(|k| r.get(&format!("{key}.pairwise.{k}")))
+        .map_while(|k| r.get(&crate::report::pairwise_key(key, k)))
         .map(|o| format!("{o:.2}"))
         .collect();
     orders.join(", ")
@@ -413,8 +463,8 @@ fn fit(r: &Report, key: &str) -> String {
     format!(
         "{:.2} [{:.2}, {:.2}]",
         r.get_or_nan(key),
-        r.get_or_nan(&format!("{key}.ci_low")),
-        r.get_or_nan(&format!("{key}.ci_high"))
+        r.get_or_nan(&crate::report::ci_low_key(key)),
+        r.get_or_nan(&crate::report::ci_high_key(key))
     )
 }
 
@@ -424,10 +474,10 @@ fn reading(r: &Report, p: &Params, split: &Option<ErrorSplit>) -> String {
          pairwise orders {}, and its derivative {} with pairwise orders {}; ",
         p.h_ratio,
         p.refinement,
-        fit(r, "sph.sine.overall.f.order"),
-        pairwise(r, "sph.sine.overall.f.order"),
-        fit(r, "sph.sine.overall.fx.order"),
-        pairwise(r, "sph.sine.overall.fx.order"),
+        fit(r, &order_key(Scheme::Sph, "overall", "f")),
+        pairwise(r, &order_key(Scheme::Sph, "overall", "f")),
+        fit(r, &order_key(Scheme::Sph, "overall", "fx")),
+        pairwise(r, &order_key(Scheme::Sph, "overall", "fx")),
     );
     if let Some(s) = split {
         out.push_str(&format!(
@@ -444,8 +494,8 @@ fn reading(r: &Report, p: &Params, split: &Option<ErrorSplit>) -> String {
     }
     out.push_str(&format!(
         "CSPM's normalisation removes the over-count: its overall orders are {} (f) and {} (f').\n",
-        fit(r, "cspm.sine.overall.f.order"),
-        fit(r, "cspm.sine.overall.fx.order"),
+        fit(r, &order_key(Scheme::Cspm, "overall", "f")),
+        fit(r, &order_key(Scheme::Cspm, "overall", "fx")),
     ));
     out
 }

@@ -25,6 +25,9 @@ pub enum StudyError {
     /// A run the study read is not one it declared, or it panicked.
     #[error(transparent)]
     Run(#[from] crate::pipeline::UndeclaredRun),
+    /// The metrics the study wrote are not the ones it declares (a defect of the study).
+    #[error("the study's metrics and its declaration disagree (a defect of the study): {0}")]
+    Metrics(String),
     /// A run that must repeat bit for bit did not.
     #[error("{0}")]
     NotRepeatable(&'static str),

@@ -28,6 +28,16 @@ impl super::Study for ExactRiemann {
     const KIND: &'static str = "exact-riemann";
     type Params = Params;
 
+    fn metrics(p: &Params, _name: &str) -> super::MetricNames {
+        let mut m = super::MetricNames::new();
+        m.add(WORST_PRINTED.to_string());
+        for case in &p.cases {
+            m.extend(case_keys(&case.name));
+        }
+        m.extend(RANDOM_KEYS.map(String::from));
+        m
+    }
+
     fn run(p: &Params, name: &str, _runs: &super::StudyRuns) -> Result<StudyResult, StudyError> {
         let _ = name;
         run(p)
@@ -76,6 +86,24 @@ const RANDOM_RHO_P: (f64, f64) = (1e-3, 1e3);
 const RANDOM_U: (f64, f64) = (-10.0, 10.0);
 /// The random states: `gamma` uniform in this range.
 const RANDOM_GAMMA: (f64, f64) = (1.1, 3.0);
+
+/// The metric of the worst printed-digit error of tests 1-4.
+const WORST_PRINTED: &str = "toro.tests_1_4.worst_printed_digit_error";
+
+/// The metrics of the random states: jump conditions, isentropic relations, mirror symmetry.
+const RANDOM_KEYS: [&str; 3] = [
+    "random.rankine_hugoniot_max",
+    "random.isentropic_max",
+    "random.mirror_max",
+];
+
+/// The metrics of one printed case: its printed-digit error and its relative error.
+fn case_keys(case: &str) -> [String; 2] {
+    [
+        format!("{case}.printed_digit_error"),
+        format!("{case}.relative_error"),
+    ]
+}
 
 /// Half a unit of the last printed digit of `text`.
 fn half_unit(text: &str) -> f64 {
@@ -183,7 +211,7 @@ fn printed_section(r: &mut Report, p: &Params) -> Result<(), StudyError> {
         }
         rows.push(row);
     }
-    r.metric("toro.tests_1_4.worst_printed_digit_error", worst);
+    r.metric(WORST_PRINTED, worst);
     r.table(
         &[
             "test",
@@ -238,8 +266,9 @@ fn printed_case(
     }
     row.push(format!("{case_worst:.3}"));
     row.push(sci(case_relative));
-    r.metric(format!("{}.printed_digit_error", case.name), case_worst);
-    r.metric(format!("{}.relative_error", case.name), case_relative);
+    let [digit_key, relative_key] = case_keys(&case.name);
+    r.metric(digit_key, case_worst);
+    r.metric(relative_key, case_relative);
     r.golden(
         case.name.clone(),
         serde_json::json!(computed.iter().map(|v| round6(*v)).collect::<Vec<_>>()),
@@ -278,9 +307,10 @@ fn random_section(out: &mut Report, p: &Params) -> Result<(), StudyError> {
             .max((mirror.u_star() + sol.u_star()).abs() / (1.0 + sol.u_star().abs()));
         mirror_max = mirror_max.max(diff);
     }
-    out.metric("random.rankine_hugoniot_max", rh_max);
-    out.metric("random.isentropic_max", isen_max);
-    out.metric("random.mirror_max", mirror_max);
+    let [rh_key, isen_key, mirror_key] = RANDOM_KEYS;
+    out.metric(rh_key, rh_max);
+    out.metric(isen_key, isen_max);
+    out.metric(mirror_key, mirror_max);
     out.push(&format!(
         "\n## Jump conditions over {} random states\n\nSeed {}, rho and p log-uniform in [{:e}, {:e}], u uniform in [{}, {}], \
          gamma uniform in [{}, {}] on each side independently; {} states generate vacuum and are skipped here \

@@ -95,12 +95,27 @@ impl super::Study for Manufactured {
             .collect())
     }
 
+    fn metrics(p: &Params, _name: &str) -> super::MetricNames {
+        let mut m = super::MetricNames::new();
+        for series in &p.series {
+            for q in QUANTITIES {
+                m.order(&order_key(series, q), p.resolutions.len());
+            }
+        }
+        m
+    }
+
     fn run(p: &Params, _name: &str, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
         run(p, runs)
     }
 }
 
 const QUANTITIES: [&str; 3] = ["rho", "v", "e"];
+
+/// The metric of the observed order of quantity `q` in `series`.
+fn order_key(series: &Series, q: &str) -> String {
+    format!("{}.{}.order.{q}", series.variant, series.h_rule)
+}
 
 /// The scene of `series` at `n` interior particles.
 fn scene_of(series: &Series, n: usize, p: &Params) -> ManufacturedScene {
@@ -252,7 +267,6 @@ fn series_rows<'a>(
     runs: impl Iterator<Item = (usize, &'a Result<[f64; 3], String>)>,
     rows: &mut Vec<Vec<String>>,
 ) {
-    let key = format!("{}.{}", series.variant, series.h_rule);
     let mut hs = Vec::new();
     let mut errs: [Vec<f64>; 3] = Default::default();
     let mut failures = Vec::new();
@@ -270,7 +284,7 @@ fn series_rows<'a>(
     for (k, q) in QUANTITIES.iter().enumerate() {
         let (order, ci) = match observed_order(&hs, &errs[k]) {
             Ok(fit) => {
-                let (lo, hi) = r.order(format!("{key}.order.{q}"), &fit);
+                let (lo, hi) = r.order(order_key(series, q), &fit);
                 (format!("{:.2}", fit.slope), format!("[{lo:.2}, {hi:.2}]"))
             }
             Err(e) => (format!("no fit ({e})"), String::new()),

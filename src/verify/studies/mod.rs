@@ -12,6 +12,7 @@ pub mod discontinuous_function;
 mod error;
 pub mod exact_riemann;
 pub mod manufactured;
+pub mod names;
 pub mod operators;
 pub mod over_settings;
 pub mod peers;
@@ -27,6 +28,7 @@ use crate::pipeline::PlannedRun;
 pub use crate::pipeline::StudyRuns;
 pub use crate::report::StudyResult;
 pub use error::StudyError;
+pub use names::{MetricNames, Presence};
 use serde::Deserialize;
 use serde::de::DeserializeOwned;
 
@@ -53,6 +55,11 @@ pub trait Study: 'static {
         Ok(vec![])
     }
 
+    /// The metrics the study writes under the catalog name `name`, declared before any run:
+    /// the catalog's gates, claims and the metrics their reasons quote are checked against
+    /// them when it loads, and what [`Study::run`] writes must match them (see [`names`]).
+    fn metrics(params: &Self::Params, name: &str) -> MetricNames;
+
     /// Evaluate the study from its declared runs' records (`name` is its catalog name, also
     /// the stem of its charts).
     fn run(params: &Self::Params, name: &str, runs: &StudyRuns) -> Result<StudyResult, StudyError>;
@@ -62,6 +69,8 @@ pub trait Study: 'static {
 pub trait Runnable: Send + Sync {
     /// The runs it declares under the catalog name `name`.
     fn plan(&self, name: &str) -> Result<Vec<PlannedRun>, StudyError>;
+    /// The metrics it declares under the catalog name `name`.
+    fn metrics(&self, name: &str) -> MetricNames;
     /// Evaluate it under the catalog name `name` from its runs.
     fn run(&self, name: &str, runs: &StudyRuns) -> Result<StudyResult, StudyError>;
 }
@@ -71,6 +80,10 @@ struct Typed<S: Study>(S::Params);
 impl<S: Study> Runnable for Typed<S> {
     fn plan(&self, name: &str) -> Result<Vec<PlannedRun>, StudyError> {
         S::plan(&self.0, name)
+    }
+
+    fn metrics(&self, name: &str) -> MetricNames {
+        S::metrics(&self.0, name)
     }
 
     fn run(&self, name: &str, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
@@ -179,7 +192,11 @@ pub fn alone<S: Study>(params: &S::Params, name: &str) -> Result<StudyResult, St
     let mut plan = crate::pipeline::Plan::new();
     plan.add(name, &declared);
     let runs = crate::pipeline::Runs::execute(&plan);
-    S::run(params, name, &runs.for_study(&declared))
+    let result = S::run(params, name, &runs.for_study(&declared))?;
+    S::metrics(params, name)
+        .check(&result.metrics)
+        .map_err(StudyError::Metrics)?;
+    Ok(result)
 }
 
 /// At least two resolutions, or an error naming `key`.

@@ -22,6 +22,19 @@ impl super::Study for Operators {
         super::need_two("resolutions", p.resolutions.len())
     }
 
+    fn metrics(p: &Params, _name: &str) -> super::MetricNames {
+        let mut m = super::MetricNames::new();
+        for scheme in Scheme::PAPER {
+            for kind in LAYOUTS {
+                m.add(linear_key(scheme, kind));
+                for series in SERIES.iter().flatten() {
+                    m.order(&order_key(scheme, kind, series), p.resolutions.len());
+                }
+            }
+        }
+        m
+    }
+
     fn run(p: &Params, name: &str, _runs: &super::StudyRuns) -> Result<StudyResult, StudyError> {
         let _ = name;
         run(p)
@@ -74,6 +87,20 @@ fn linear_text() -> String {
 
 /// The layouts compared.
 const LAYOUTS: [&str; 3] = ["uniform", "jittered", "graded"];
+
+/// The error series of one scheme on one layout: `[f, f']` in the interior, then at the
+/// boundary.
+const SERIES: [[&str; 2]; 2] = [["interior.f", "interior.fx"], ["boundary.f", "boundary.fx"]];
+
+/// The metric of the largest derivative error on a linear field.
+fn linear_key(scheme: Scheme, kind: &str) -> String {
+    format!("{scheme}.{kind}.linear_fx_linf")
+}
+
+/// The metric of the observed order of one error series.
+fn order_key(scheme: Scheme, kind: &str, series: &str) -> String {
+    format!("{scheme}.{kind}.{series}.order")
+}
 
 /// Positions and volumes (cells between midpoints) of `n` particles on [-1, 1].
 fn layout(kind: &str, n: usize, p: &Params) -> (Vec<f64>, Vec<f64>) {
@@ -137,11 +164,11 @@ pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
     for scheme in Scheme::PAPER {
         for kind in LAYOUTS {
             let (series, linear_worst) = refine(p, scheme, kind);
-            r.metric(format!("{scheme}.{kind}.linear_fx_linf"), linear_worst);
+            r.metric(linear_key(scheme, kind), linear_worst);
             linear_rows.push(vec![scheme.name().into(), kind.into(), sci(linear_worst)]);
             for (key, (hs, errs)) in &series {
                 rows.push(r.order_row(
-                    format!("{scheme}.{kind}.{key}.order"),
+                    order_key(scheme, kind, key),
                     hs,
                     errs,
                     OrderCells::Brief,
@@ -197,8 +224,7 @@ fn refine(p: &Params, scheme: Scheme, kind: &str) -> (ErrorSeries, f64) {
                 error_norms(&est.f, &values, &vol, pick),
                 error_norms(&est.fx, &exact_fx, &vol, pick),
             ) {
-                let key_f: &str = if sel { "boundary.f" } else { "interior.f" };
-                let key_fx: &str = if sel { "boundary.fx" } else { "interior.fx" };
+                let [key_f, key_fx] = SERIES[usize::from(sel)];
                 let e = series.entry(key_f).or_default();
                 e.0.push(width / n as f64);
                 e.1.push(ef.l1);

@@ -64,13 +64,24 @@ impl OverSettings {
         })
     }
 
-    /// Record `key.median`, `key.worst`, `key.best` and `key.holds_fraction`.
+    /// Record `key.median`, `key.worst`, `key.best`, `key.holds_fraction` and
+    /// `key.settings` (the names of [`OverSettings::names`]).
     pub fn record(&self, r: &mut Report, key: &str) {
-        r.metric(format!("{key}.median"), self.median);
-        r.metric(format!("{key}.worst"), self.worst.0);
-        r.metric(format!("{key}.best"), self.best.0);
-        r.metric(format!("{key}.holds_fraction"), self.holds_fraction);
-        r.metric(format!("{key}.settings"), self.points.len() as f64);
+        let values = [
+            self.median,
+            self.worst.0,
+            self.best.0,
+            self.holds_fraction,
+            self.points.len() as f64,
+        ];
+        for (name, value) in Self::names(key).into_iter().zip(values) {
+            r.metric(name, value);
+        }
+    }
+
+    /// The names [`OverSettings::record`] writes under `key`.
+    pub fn names(key: &str) -> [String; 5] {
+        ["median", "worst", "best", "holds_fraction", "settings"].map(|s| format!("{key}.{s}"))
     }
 }
 

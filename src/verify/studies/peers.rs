@@ -68,10 +68,58 @@ impl super::Study for Peers {
         p.particles.iter().map(|&n| planned(peer, n)).collect()
     }
 
+    fn metrics(p: &Params, _name: &str) -> super::MetricNames {
+        let mut m = super::MetricNames::new();
+        for &n in &p.particles {
+            for state in &STATES[..2] {
+                m.extend(QUANTITIES.map(|q| l1_key(n, state, q)));
+            }
+            m.add(level_key(n, BOOK_OVER_RUN));
+            m.extend(BOOK_VS_RAW.map(|what| level_key(n, what)));
+            for against in ["book", "run"] {
+                m.extend(DIFFERENCES.map(|d| difference_key(n, against, d)));
+            }
+            m.add(level_key(n, GAP));
+            m.extend(REGIONS.map(|region| share_key(n, region)));
+        }
+        m
+    }
+
     fn run(p: &Params, _name: &str, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
         run(p, runs)
     }
 }
+
+/// The metric `what` of the level `N = n`.
+fn level_key(n: usize, what: &str) -> String {
+    format!("n{n}.{what}")
+}
+
+/// The metric of L1(`q`) of one state at `N = n`.
+fn l1_key(n: usize, state: &str, q: &str) -> String {
+    level_key(n, &format!("{state}.l1.{q}"))
+}
+
+/// The metric of a largest particle-by-particle difference of a state from the raw state.
+fn difference_key(n: usize, state: &str, difference: &str) -> String {
+    level_key(n, &format!("{state}_vs_raw.{difference}"))
+}
+
+/// The metric of a region's share of the L1(rho) gap.
+fn share_key(n: usize, region: &str) -> String {
+    level_key(n, &format!("gap.share.{region}"))
+}
+
+/// L1(rho) of the book over the run's.
+const BOOK_OVER_RUN: &str = "book_over_run.l1.rho";
+/// The book against the raw state: L1(rho), the mass and the smoothing length, relative.
+const BOOK_VS_RAW: [&str; 3] = [
+    "book_vs_raw.l1_rho_rel",
+    "book_vs_raw.mass_rel",
+    "book_vs_raw.h_rel",
+];
+/// The L1(rho) gap between the book and the run.
+const GAP: &str = "gap.l1_rho";
 
 /// Parameters of the study.
 #[derive(Debug, Clone, Deserialize)]
@@ -214,12 +262,12 @@ fn errors_section(r: &mut Report, peer: &Peer, levels: &[Level]) {
         for (state, errors) in STATES.iter().zip(&l.errors).take(2) {
             for q in QUANTITIES {
                 let v = errors[q].l1;
-                r.metric(format!("n{}.{state}.l1.{q}", l.n), v);
+                r.metric(l1_key(l.n, state, q), v);
                 row.push(sci(v));
             }
         }
         let ratio = l.errors[0]["rho"].l1 / l.errors[1]["rho"].l1;
-        r.metric(format!("n{}.book_over_run.l1.rho", l.n), ratio);
+        r.metric(level_key(l.n, BOOK_OVER_RUN), ratio);
         row.push(format!("{ratio:.4}"));
         rows.push(row);
         r.golden(
@@ -289,15 +337,16 @@ fn convention_section(r: &mut Report, peer: &Peer, levels: &[Level]) {
         let raw_l1 = l.errors[2]["rho"].l1;
         let book_l1 = l.errors[0]["rho"].l1;
         let rel = (book_l1 - raw_l1).abs() / raw_l1;
-        r.metric(format!("n{}.book_vs_raw.l1_rho_rel", l.n), rel);
+        let [rel_key, mass_key, h_key] = BOOK_VS_RAW.map(|what| level_key(l.n, what));
+        r.metric(rel_key, rel);
         let m_rel = (l.book.m[0] - l.raw.m[0]).abs() / l.raw.m[0];
         let h_rel = (l.book.h[0] - l.raw.h[0]).abs() / l.raw.h[0];
-        r.metric(format!("n{}.book_vs_raw.mass_rel", l.n), m_rel);
-        r.metric(format!("n{}.book_vs_raw.h_rel", l.n), h_rel);
+        r.metric(mass_key, m_rel);
+        r.metric(h_key, h_rel);
         let mut row = vec![l.n.to_string(), sci(raw_l1), sci(rel)];
         for (k, name) in DIFFERENCES.iter().enumerate() {
-            r.metric(format!("n{}.book_vs_raw.{name}", l.n), book_raw[k]);
-            r.metric(format!("n{}.run_vs_raw.{name}", l.n), run_raw[k]);
+            r.metric(difference_key(l.n, "book", name), book_raw[k]);
+            r.metric(difference_key(l.n, "run", name), run_raw[k]);
             row.push(sci(book_raw[k]));
         }
         row.push(sci(m_rel));
@@ -402,10 +451,10 @@ fn gap_section(r: &mut Report, peer: &Peer, levels: &[Level]) {
     let mut rows = Vec::new();
     for l in levels {
         let (shares, gap) = gap_shares(l, peer.t);
-        r.metric(format!("n{}.gap.l1_rho", l.n), gap);
+        r.metric(level_key(l.n, GAP), gap);
         let mut row = vec![l.n.to_string(), sci(gap)];
         for (name, s) in REGIONS.iter().zip(shares) {
-            r.metric(format!("n{}.gap.share.{name}", l.n), s);
+            r.metric(share_key(l.n, name), s);
             row.push(format!("{:.1} %", 100.0 * s));
         }
         row.push(sci(l.scene.dt));

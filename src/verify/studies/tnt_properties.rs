@@ -128,6 +128,33 @@ fn largest(v: &[f64], f: impl Fn(f64) -> f64) -> f64 {
     )
 }
 
+/// The verdicts [`judge`] records, in the order of the table's columns.
+const VERDICTS: [&str; 5] = ["order", "peak", "plateau", "drift", "oscillation"];
+
+/// The values [`judge`] records beside the verdicts, in the order it writes them.
+const JUDGED_VALUES: [&str; 6] = [
+    "refinements",
+    "finest_peak_error_over_cj",
+    "max_abs_plateau_p_error",
+    "max_energy_drift",
+    "max_oscillation",
+    "held",
+];
+
+/// The metric `name` that [`judge`] records for family `key`.
+fn judged_key(key: &str, name: &str) -> String {
+    format!("{key}.four.{name}")
+}
+
+/// Every metric [`judge`] records for family `key`.
+pub fn judged_names(key: &str) -> Vec<String> {
+    VERDICTS
+        .iter()
+        .chain(&JUDGED_VALUES)
+        .map(|name| judged_key(key, name))
+        .collect()
+}
+
 /// The verdicts of a family, in the order of the table's columns.
 pub struct Judged {
     /// The table row.
@@ -160,17 +187,15 @@ pub fn judge(r: &mut Report, key: &str, label: &str, m: &PerN, t: &Targets) -> J
         Verdict::at_most(drift, t.drift),
         Verdict::at_most(osc, t.oscillation),
     ];
-    let names = ["order", "peak", "plateau", "drift", "oscillation"];
+    let names = VERDICTS;
     for (name, v) in names.iter().zip(verdicts) {
-        r.metric(format!("{key}.four.{name}"), v.code());
+        r.metric(judged_key(key, name), v.code());
     }
-    r.metric(format!("{key}.four.refinements"), refinements as f64);
-    r.metric(format!("{key}.four.finest_peak_error_over_cj"), peak);
-    r.metric(format!("{key}.four.max_abs_plateau_p_error"), plateau);
-    r.metric(format!("{key}.four.max_energy_drift"), drift);
-    r.metric(format!("{key}.four.max_oscillation"), osc);
     let held = verdicts.iter().filter(|v| **v == Verdict::Holds).count();
-    r.metric(format!("{key}.four.held"), held as f64);
+    let values = [refinements as f64, peak, plateau, drift, osc, held as f64];
+    for (name, value) in JUDGED_VALUES.iter().zip(values) {
+        r.metric(judged_key(key, name), value);
+    }
     let finest = m.n.last().copied().unwrap_or(0);
     let values = [
         format!(

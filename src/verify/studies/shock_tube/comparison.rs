@@ -8,6 +8,58 @@ use crate::problems::riemann_tube::measure::{
 };
 use crate::report::{Report, round6, sci};
 use crate::run::output::budget_summaries;
+use crate::verify::studies::MetricNames;
+
+/// The metric `what` of variant `v`.
+pub(super) fn variant_key(v: &str, what: &str) -> String {
+    format!("{v}.{what}")
+}
+
+/// Whether the run broke down (1) or reached the end (0).
+const FAILED: &str = "failed";
+/// When a run that broke down did.
+const FAILURE_TIME: &str = "failure_time";
+/// Per quantity, the measures of a run that reached the end.
+const PER_QUANTITY: [&str; 4] = ["l1", "linf", "overshoot", "undershoot"];
+/// The other measures of a run that reached the end, in the order they are written.
+const MEASURES: [&str; 6] = [
+    "tv_excess_rho",
+    "shock_position_error_abs",
+    "contact_width",
+    "energy_drift",
+    "mass_drift",
+    "momentum_drift",
+];
+
+/// The metric of the measure `what` of quantity `q` of variant `v`.
+fn quantity_key(v: &str, what: &str, q: &str) -> String {
+    variant_key(v, &format!("{what}.{q}"))
+}
+
+/// The metrics of variant `v` against SPH's: its L1(rho) over SPH's, its TV excess minus
+/// SPH's.
+fn against_sph_keys(v: &str) -> [String; 2] {
+    [
+        format!("{v}_over_sph.l1.rho"),
+        format!("{v}_minus_sph.tv_excess_rho"),
+    ]
+}
+
+/// The metrics of the comparison of the variants `variants`: whether each failed (always),
+/// its measures or its failure time (as it ran), and the comparisons with SPH.
+pub(super) fn comparison_metrics(m: &mut MetricNames, variants: &[String]) {
+    for v in variants {
+        m.add(variant_key(v, FAILED));
+        m.measured(variant_key(v, FAILURE_TIME));
+        for what in PER_QUANTITY {
+            m.extend_measured(QUANTITIES.map(|q| quantity_key(v, what, q)));
+        }
+        m.extend_measured(MEASURES.map(|what| variant_key(v, what)));
+        if v != "sph" {
+            m.extend_measured(against_sph_keys(v));
+        }
+    }
+}
 
 /// The N = 400 table: errors, shape measures and drifts of every variant, and its breakdowns.
 pub(super) fn comparison_section(r: &mut Report, cases: &[Case], scene: &RiemannScene) {
@@ -69,8 +121,8 @@ pub(super) fn breakdown(r: &mut Report, c: &Case) -> String {
         .record
         .failure
         .expect("a run without a final state failed");
-    r.metric(format!("{v}.failed"), 1.0);
-    r.metric(format!("{v}.failure_time"), f.time);
+    r.metric(variant_key(v, FAILED), 1.0);
+    r.metric(variant_key(v, FAILURE_TIME), f.time);
     r.golden(
         v,
         serde_json::json!({"failed": f.cause.name(), "time": round6(f.time)}),
@@ -90,19 +142,18 @@ pub(super) fn breakdown(r: &mut Report, c: &Case) -> String {
 fn comparison_row(r: &mut Report, c: &Case, m: &ShockMetrics) -> Vec<String> {
     let v = &c.variant;
     let (energy, conservation) = budget_summaries(&c.record.budgets, c.record.final_state.as_ref());
-    r.metric(format!("{v}.failed"), 0.0);
+    r.metric(variant_key(v, FAILED), 0.0);
     for q in QUANTITIES {
-        r.metric(format!("{v}.l1.{q}"), m.errors[q].l1);
-        r.metric(format!("{v}.linf.{q}"), m.errors[q].linf);
-        r.metric(format!("{v}.overshoot.{q}"), m.overshoot[q]);
-        r.metric(format!("{v}.undershoot.{q}"), m.undershoot[q]);
+        let values = [
+            m.errors[q].l1,
+            m.errors[q].linf,
+            m.overshoot[q],
+            m.undershoot[q],
+        ];
+        for (what, value) in PER_QUANTITY.into_iter().zip(values) {
+            r.metric(quantity_key(v, what, q), value);
+        }
     }
-    r.metric(format!("{v}.tv_excess_rho"), m.tv_excess_rho);
-    r.metric(
-        format!("{v}.shock_position_error_abs"),
-        nan_if_none(m.shock_position_error).abs(),
-    );
-    r.metric(format!("{v}.contact_width"), nan_if_none(m.contact_width));
     let (ed, md_, pd) = match (energy, conservation) {
         (Some(e), Some(c)) => (
             e.max_relative_drift,
@@ -111,9 +162,17 @@ fn comparison_row(r: &mut Report, c: &Case, m: &ShockMetrics) -> Vec<String> {
         ),
         _ => (f64::NAN, f64::NAN, f64::NAN),
     };
-    r.metric(format!("{v}.energy_drift"), ed);
-    r.metric(format!("{v}.mass_drift"), md_);
-    r.metric(format!("{v}.momentum_drift"), pd);
+    let values = [
+        m.tv_excess_rho,
+        nan_if_none(m.shock_position_error).abs(),
+        nan_if_none(m.contact_width),
+        ed,
+        md_,
+        pd,
+    ];
+    for (what, value) in MEASURES.into_iter().zip(values) {
+        r.metric(variant_key(v, what), value);
+    }
     r.golden(
         v,
         serde_json::json!({
@@ -151,17 +210,21 @@ fn comparison_row(r: &mut Report, c: &Case, m: &ShockMetrics) -> Vec<String> {
 /// Each variant's L1(rho) over SPH's and its TV excess minus SPH's (`v_over_sph.l1.rho`,
 /// `v_minus_sph.tv_excess_rho`): the paper's "closer than SPH" and "fewer fluctuations".
 pub(super) fn against_sph(r: &mut Report, cases: &[Case]) {
-    let (Some(l1), Some(tv)) = (r.get("sph.l1.rho"), r.get("sph.tv_excess_rho")) else {
+    let (Some(l1), Some(tv)) = (
+        r.get(&quantity_key("sph", "l1", "rho")),
+        r.get(&variant_key("sph", "tv_excess_rho")),
+    ) else {
         return;
     };
     for c in cases.iter().filter(|c| c.variant != "sph") {
         let v = &c.variant;
         if let (Some(a), Some(b)) = (
-            r.get(&format!("{v}.l1.rho")),
-            r.get(&format!("{v}.tv_excess_rho")),
+            r.get(&quantity_key(v, "l1", "rho")),
+            r.get(&variant_key(v, "tv_excess_rho")),
         ) {
-            r.metric(format!("{v}_over_sph.l1.rho"), a / l1);
-            r.metric(format!("{v}_minus_sph.tv_excess_rho"), b - tv);
+            let [over, minus] = against_sph_keys(v);
+            r.metric(over, a / l1);
+            r.metric(minus, b - tv);
         }
     }
 }

@@ -8,15 +8,15 @@ use crate::pipeline::PlannedRun;
 use crate::problems::riemann_tube::{RiemannScene, paper_split_text};
 use crate::report::Report;
 use crate::report::plot::Band;
-use comparison::{against_sph, comparison_section};
+use comparison::{against_sph, comparison_metrics, comparison_section};
 use findings::findings;
 use intro::intro;
 pub use params::Params;
 use profiles::profile_charts;
 use refinement::{Refinement, refinement_section};
 use runs::{Case, case};
-use sensitivity::{eta_sensitivity_section, h_sensitivity_section};
-use steps::step_section;
+use sensitivity::{eta_sensitivity_section, h_sensitivity_section, sensitivity_metrics};
+use steps::{step_metrics, step_section};
 
 mod comparison;
 mod findings;
@@ -88,10 +88,29 @@ impl super::Study for ShockTube {
         runs::plan(p, name)
     }
 
+    fn metrics(p: &Params, name: &str) -> super::MetricNames {
+        let mut m = super::MetricNames::new();
+        m.add(WALLS_MOMENTUM);
+        let variants: Vec<String> = p.variants.iter().map(|v| v.to_string()).collect();
+        comparison_metrics(&mut m, &variants);
+        sensitivity_metrics(&mut m, p);
+        if !p.refinement_variants.is_empty() {
+            Refinement::standard(p, name).metrics(&mut m);
+        }
+        if !p.long_refinement_variants.is_empty() {
+            Refinement::long(p, name).metrics(&mut m);
+        }
+        step_metrics(&mut m, p);
+        m
+    }
+
     fn run(p: &Params, name: &str, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
         run(p, name, runs)
     }
 }
+
+/// The metric of the net end force over the run, `(p_L - p_R) t_end`.
+const WALLS_MOMENTUM: &str = "walls.momentum";
 
 fn nan_if_none(v: Option<f64>) -> f64 {
     v.unwrap_or(f64::NAN)
@@ -126,10 +145,7 @@ pub fn run(p: &Params, name: &str, runs: &StudyRuns) -> Result<StudyResult, Stud
     }
     // what a non-conservative form gains when its free end particles stay put like walls:
     // the net end force p_L - p_R over the run
-    r.metric(
-        "walls.momentum",
-        (scene.left.p - scene.right.p) * scene.t_end,
-    );
+    r.metric(WALLS_MOMENTUM, (scene.left.p - scene.right.p) * scene.t_end);
     // the N = 400 comparison
     let cases: Vec<Case> = p
         .variants

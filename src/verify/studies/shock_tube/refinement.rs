@@ -8,8 +8,8 @@ use crate::problems::riemann_tube::measure::QUANTITIES;
 use crate::problems::riemann_tube::{PAPER_PARTICLES, RiemannScene};
 use crate::report::plot::{Chart, Series, SeriesStyle};
 use crate::report::{OrderCells, Report, joined, sci};
-use crate::verify::studies::StudyError;
 use crate::verify::studies::StudyRuns;
+use crate::verify::studies::{MetricNames, StudyError};
 use std::collections::BTreeMap;
 
 /// One refinement series: its variants, factors, and the names of its metrics and chart.
@@ -47,6 +47,20 @@ impl<'a> Refinement<'a> {
 }
 
 impl Refinement<'_> {
+    /// The metric of the observed order of L1(`q`) of variant `v`.
+    fn order_key(&self, v: &str, q: &str) -> String {
+        format!("{}{v}.order.{q}", self.prefix)
+    }
+
+    /// The metrics of the series: each variant's orders, over the runs that reached the end.
+    pub(super) fn metrics(&self, m: &mut MetricNames) {
+        for v in self.variants.iter().map(Method::to_string) {
+            for q in QUANTITIES {
+                m.order(&self.order_key(&v, q), self.factors.len());
+            }
+        }
+    }
+
     /// Each variant at each factor `k`.
     pub(super) fn jobs(&self) -> Vec<(Method, usize)> {
         self.variants
@@ -103,7 +117,7 @@ pub(super) fn refinement_section(
         for q in QUANTITIES {
             let errs = l1(q);
             rows.push(r.order_row(
-                format!("{}{v}.order.{q}", p.prefix),
+                p.order_key(v, q),
                 &hs,
                 &errs,
                 OrderCells::WithPairwise,

@@ -6,8 +6,26 @@ use super::runs::{Case, case, cases};
 use crate::methods::Method;
 use crate::problems::riemann_tube::RiemannScene;
 use crate::report::{Report, sci};
-use crate::verify::studies::StudyError;
 use crate::verify::studies::StudyRuns;
+use crate::verify::studies::{MetricNames, StudyError};
+
+/// The metric of L1(rho) of variant `v` at smoothing length `h`.
+fn h_key(v: &Method, h: f64) -> String {
+    format!("{v}.h{h}.l1.rho")
+}
+
+/// The metric of L1(rho) of the adaptive-h variant `v` at `eta`.
+fn eta_key(v: &Method, eta: f64) -> String {
+    format!("{v}.eta{eta}.l1.rho")
+}
+
+/// The metrics of both sensitivity tables: L1(rho) of each run that reached the end.
+pub(super) fn sensitivity_metrics(m: &mut MetricNames, p: &Params) {
+    if !p.h_variants.is_empty() {
+        m.extend_measured(h_jobs(p).iter().map(|(v, h)| h_key(v, *h)));
+    }
+    m.extend_measured(eta_jobs(p).iter().map(|(v, eta, _)| eta_key(v, *eta)));
+}
 
 /// L1(rho) and the TV excess for each smoothing length and variant.
 /// The runs of the `h` sensitivity: each variant at each `h`.
@@ -72,7 +90,7 @@ pub(super) fn h_sensitivity_section(
             .iter()
             .position(|x| x == h)
             .expect("h from the list");
-        rows[k].push(sensitivity_cell(r, format!("{v}.h{h}.l1.rho"), &c));
+        rows[k].push(sensitivity_cell(r, h_key(v, *h), &c));
     }
     let mut header = vec!["h".to_string(), "h/dx left".into(), "h/dx right".into()];
     header.extend(p.h_variants.iter().map(|v| format!("`{v}`")));
@@ -114,7 +132,7 @@ pub(super) fn eta_sensitivity_section(
             .iter()
             .position(|x| x == eta)
             .expect("eta from the list");
-        rows[k].push(sensitivity_cell(r, format!("{v}.eta{eta}.l1.rho"), &c));
+        rows[k].push(sensitivity_cell(r, eta_key(v, *eta), &c));
     }
     let mut header = vec!["eta".to_string()];
     header.extend(p.eta_variants.iter().map(|v| format!("`{v}`")));

@@ -8,8 +8,30 @@ use crate::problems::riemann_tube::RiemannScene;
 use crate::problems::riemann_tube::cfl::{dt_at_cfl, fastest_signal};
 use crate::report::Report;
 use crate::riemann::exact::RiemannSolution;
-use crate::verify::studies::{StudyError, StudyRuns};
+use crate::verify::studies::{MetricNames, StudyError, StudyRuns};
 use std::collections::BTreeMap;
+
+/// The metrics of variant `v` in the sweep: the settings it survived, and those it broke
+/// at that the first variant survived.
+fn step_keys(v: &str) -> [String; 2] {
+    [
+        format!("{v}.steps.survived"),
+        format!("{v}.steps.broke_where_first_survived"),
+    ]
+}
+
+/// The metric of the number of settings of the sweep.
+const SETTINGS: &str = "steps.settings";
+
+/// The metrics of the sweep (none with fewer than two variants, when it does not run).
+pub(super) fn step_metrics(m: &mut MetricNames, p: &Params) {
+    if p.step_variants.len() >= 2 {
+        for v in &p.step_variants {
+            m.extend(step_keys(&v.to_string()));
+        }
+        m.add(SETTINGS);
+    }
+}
 
 /// One setting of the step sweep.
 #[derive(Debug, Clone)]
@@ -124,16 +146,11 @@ pub(super) fn step_section(
             .filter(|((ok, first_ok), _)| !**ok && **first_ok)
             .map(|(_, s)| s.label.as_str())
             .collect();
-        r.metric(
-            format!("{v}.steps.survived"),
-            row.iter().filter(|&&ok| ok).count() as f64,
-        );
-        r.metric(
-            format!("{v}.steps.broke_where_first_survived"),
-            broke_where_first_ran.len() as f64,
-        );
+        let [survived_key, broke_key] = step_keys(v);
+        r.metric(survived_key, row.iter().filter(|&&ok| ok).count() as f64);
+        r.metric(broke_key, broke_where_first_ran.len() as f64);
     }
-    r.metric("steps.settings", settings.len() as f64);
+    r.metric(SETTINGS, settings.len() as f64);
     r.push(&format!(
         "\n## Step sweep\n\nA property of a method measured at the paper's step holds at that step; a \
          variant that claims to improve on `{}` is a fix only where it survives every step `{}` survives. \

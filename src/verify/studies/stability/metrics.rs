@@ -6,7 +6,75 @@ use super::runs::{Outcome, Point, fraction};
 use super::{JobKey, Points, Study, joined_by};
 use crate::measure::stability::RunClass;
 use crate::report::{Report, round6};
+use crate::verify::studies::MetricNames;
 use std::collections::BTreeMap;
+
+/// The run counts, in the order of [`Counts`]: total, ok, oscillatory, broke down,
+/// unclassified, panicked, finished with local swaps.
+const RUN_COUNTS: [&str; 7] = [
+    "runs",
+    "runs.ok",
+    "runs.oscillatory",
+    "runs.broke_down",
+    "runs.unclassified",
+    "runs.panicked",
+    "runs.finished_with_local_swaps",
+];
+
+/// The number of `NaN` tokens in the report (a number the study could not compute).
+pub(super) const NAN_TOKENS: &str = "report.nan_tokens";
+
+/// The prefix of the metrics of variant `vname` on problem `pname`.
+fn pair_prefix(pname: &str, vname: &str) -> String {
+    format!("{pname}.{vname}")
+}
+
+/// The metric `what` of the base run under `prefix`.
+fn base_key(prefix: &str, what: &str) -> String {
+    format!("{prefix}.base.{what}")
+}
+
+/// The metric `what` of `sweep` under `prefix`.
+fn sweep_key(prefix: &str, sweep: Sweep, what: &str) -> String {
+    format!("{prefix}.{}.{what}", sweep.key())
+}
+
+/// The metric of the number of problems whose base run of `vname` broke down.
+fn broken_key(vname: &str) -> String {
+    format!("{vname}.base.broken_problems")
+}
+
+/// The metric of GSPM's ok fraction minus SPH's on problem `pname` over `sweep`.
+fn gspm_minus_sph_key(pname: &str, sweep: Sweep) -> String {
+    format!("{pname}.gspm_minus_sph.{}.ok_fraction", sweep.key())
+}
+
+/// Every metric of the study with the problems `problems` and the variants `variants`.
+pub(super) fn declared(m: &mut MetricNames, problems: &[String], variants: &[String]) {
+    m.extend(RUN_COUNTS.map(String::from));
+    m.add(NAN_TOKENS);
+    for pname in problems {
+        for vname in variants {
+            let prefix = pair_prefix(pname, vname);
+            m.add(base_key(&prefix, "class"));
+            m.measured(base_key(&prefix, "tv_excess"));
+            m.measured(base_key(&prefix, "l1_rho"));
+            for sweep in Sweep::ALL {
+                m.add(sweep_key(&prefix, sweep, "survived"));
+                m.add(sweep_key(&prefix, sweep, "ok_fraction"));
+                if sweep != Sweep::HOverDx {
+                    m.measured(sweep_key(&prefix, sweep, "first_breakdown"));
+                }
+            }
+        }
+    }
+    m.extend(variants.iter().map(|v| broken_key(v)));
+    if variants.iter().any(|v| v == "gspm") && variants.iter().any(|v| v == "sph") {
+        for pname in problems {
+            m.extend(Sweep::ALL.map(|sweep| gspm_minus_sph_key(pname, sweep)));
+        }
+    }
+}
 
 /// How many runs there were, and how many were ok, oscillatory, broke down and panicked.
 #[derive(Debug, Clone, Copy)]
@@ -41,16 +109,18 @@ pub(super) fn run_counts(r: &mut Report, results: &BTreeMap<JobKey, Outcome>) ->
             .filter(|o| o.class.class != RunClass::BrokeDown && o.swapped_steps > 0)
             .count(),
     };
-    r.metric("runs", n.total as f64);
-    r.metric("runs.ok", n.ok as f64);
-    r.metric("runs.oscillatory", n.oscillatory as f64);
-    r.metric("runs.broke_down", n.broke_down as f64);
-    r.metric(
-        "runs.unclassified",
-        (n.total - n.ok - n.oscillatory - n.broke_down) as f64,
-    );
-    r.metric("runs.panicked", n.panics as f64);
-    r.metric("runs.finished_with_local_swaps", n.swapped as f64);
+    let counts = [
+        n.total,
+        n.ok,
+        n.oscillatory,
+        n.broke_down,
+        n.total - n.ok - n.oscillatory - n.broke_down,
+        n.panics,
+        n.swapped,
+    ];
+    for (name, count) in RUN_COUNTS.into_iter().zip(counts) {
+        r.metric(name, count as f64);
+    }
     r.golden(
         "runs",
         serde_json::json!({"total": n.total, "ok": n.ok, "oscillatory": n.oscillatory, "broke_down": n.broke_down, "finished_with_local_swaps": n.swapped}),
@@ -67,7 +137,7 @@ pub(super) fn problem_metrics(r: &mut Report, s: &Study, all_points: &[Vec<Point
             let gv = variant_sweeps(
                 r,
                 s.base(pi, vi),
-                &format!("{pname}.{vname}"),
+                &pair_prefix(pname, vname),
                 &all_points[pi][vi],
             );
             gp.insert(vname.clone(), serde_json::Value::Object(gv));
@@ -84,12 +154,12 @@ fn variant_sweeps(
     prefix: &str,
     points: &Points,
 ) -> serde_json::Map<String, serde_json::Value> {
-    r.metric(format!("{prefix}.base.class"), base.class.class.code());
+    r.metric(base_key(prefix, "class"), base.class.class.code());
     if let Some(tv) = base.class.tv_excess {
-        r.metric(format!("{prefix}.base.tv_excess"), tv);
+        r.metric(base_key(prefix, "tv_excess"), tv);
     }
     if let Some(l1) = base.l1_rho {
-        r.metric(format!("{prefix}.base.l1_rho"), l1);
+        r.metric(base_key(prefix, "l1_rho"), l1);
     }
     let mut gv = serde_json::Map::new();
     gv.insert(
@@ -103,19 +173,18 @@ fn variant_sweeps(
     );
     for sweep in Sweep::ALL {
         let points = &points[&sweep];
-        let key = format!("{prefix}.{}", sweep.key());
         r.metric(
-            format!("{key}.survived"),
+            sweep_key(prefix, sweep, "survived"),
             fraction(points, |o| o.class.class != RunClass::BrokeDown),
         );
         r.metric(
-            format!("{key}.ok_fraction"),
+            sweep_key(prefix, sweep, "ok_fraction"),
             fraction(points, |o| o.class.class == RunClass::Ok),
         );
         if sweep != Sweep::HOverDx
             && let Some(pt) = points.iter().find(|pt| pt.worst() == RunClass::BrokeDown)
         {
-            r.metric(format!("{key}.first_breakdown"), pt.value);
+            r.metric(sweep_key(prefix, sweep, "first_breakdown"), pt.value);
         }
         gv.insert(
             sweep.key().into(),
@@ -131,7 +200,7 @@ pub(super) fn variant_metrics(r: &mut Report, s: &Study, all_points: &[Vec<Point
         let broken = (0..s.problems.len())
             .filter(|&pi| s.base(pi, vi).class.class == RunClass::BrokeDown)
             .count();
-        r.metric(format!("{vname}.base.broken_problems"), broken as f64);
+        r.metric(broken_key(vname), broken as f64);
     }
     // GSPM against SPH, where both are present
     let index = |name: &str| s.variants.iter().position(|(n, _, _)| n == name);
@@ -143,10 +212,7 @@ pub(super) fn variant_metrics(r: &mut Report, s: &Study, all_points: &[Vec<Point
                         o.class.class == RunClass::Ok
                     })
                 };
-                r.metric(
-                    format!("{pname}.gspm_minus_sph.{}.ok_fraction", sweep.key()),
-                    ok(g) - ok(sph),
-                );
+                r.metric(gspm_minus_sph_key(pname, sweep), ok(g) - ok(sph));
             }
         }
     }

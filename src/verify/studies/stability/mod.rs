@@ -78,6 +78,17 @@ impl super::Study for Stability {
             .collect())
     }
 
+    fn metrics(p: &Params, _name: &str) -> super::MetricNames {
+        let mut m = super::MetricNames::new();
+        // both were checked by `validate` when the catalog loaded
+        let problems: Vec<String> = p.problems.iter().map(|n| n.name().to_string()).collect();
+        let variants: Vec<String> = variants_of(p)
+            .map(|v| v.into_iter().map(|(name, _, _)| name).collect())
+            .unwrap_or_default();
+        metrics::declared(&mut m, &problems, &variants);
+        m
+    }
+
     fn run(p: &Params, _name: &str, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
         run(p, runs)
     }
@@ -256,7 +267,7 @@ pub fn run(p: &Params, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
     base_section(&mut r, &s);
     summary_section(&mut r, &s, counts);
     let nan = nan_tokens(&r.markdown) as f64;
-    r.metric("report.nan_tokens", nan);
+    r.metric(metrics::NAN_TOKENS, nan);
     Ok(r.finish())
 }
 

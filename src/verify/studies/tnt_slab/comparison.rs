@@ -3,10 +3,103 @@
 
 use super::params::label;
 use super::{Done, Study, us};
-use crate::problems::tnt_slab::measure::{DetonationMetrics, EnergyBudget, FLAT_TOP_LEVEL};
+use crate::problems::tnt_slab::measure::{
+    DetonationMetrics, EnergyBudget, FLAT_TOP_LEVEL, QUANTITIES, clear_of_ends_key,
+};
 use crate::problems::tnt_slab::reference::{CjState, ESTIMATE_GAMMA};
 use crate::report::{Report, fixed, round6, sci};
+use crate::verify::studies::MetricNames;
 use std::collections::BTreeMap;
+
+/// The metric `what` of variant (or family) `v`.
+pub(super) fn variant_key(v: &str, what: &str) -> String {
+    format!("{v}.{what}")
+}
+
+/// Whether the main run broke down (1) or not (0).
+const FAILED: &str = "failed";
+/// The kinetic energy at the end over the exact.
+const KINETIC_OVER_EXACT: &str = "kinetic_over_exact";
+/// What every main run that reached the end records, in the order [`main_metrics`] writes it.
+const MAIN_ALWAYS: [&str; 8] = [
+    "energy.max_relative_drift",
+    "energy.final_relative_change",
+    "peak_p_gpa",
+    "peak_p_over_cj",
+    "peak_rho_over_cj",
+    "peak_v_over_cj",
+    "peak_p_error_over_cj",
+    "peak_p_error_over_gamma3",
+];
+/// The plateau's errors, when a plateau is found.
+const PLATEAU: [&str; 2] = ["plateau.p_relative_error", "plateau.rho_relative_error"];
+/// The front's position error, when a front is found.
+const FRONT: &str = "front_position_error_over_dx";
+/// The fluctuation behind the front and the oscillation, when measured.
+const FLUCTUATION: [&str; 3] = ["fluctuation.p", "fluctuation.rho", "oscillation"];
+/// The flat top, when found.
+const FLAT_TOP: [&str; 3] = [
+    "flat_top.width_over_exact",
+    "flat_top.sonic_excess",
+    "flat_top.density_over_spacing",
+];
+/// The fluctuation at `t_end`, when measured.
+const FINAL_FLUCTUATION: &str = "final.fluctuation.p";
+/// The right-hand peak's state, when found (see [`peak_state_metrics`]).
+const PEAK_STATE: [&str; 3] = [
+    "peak_state.rho_over_cj",
+    "peak_state.p_over_rayleigh",
+    "peak_state.p_over_hugoniot",
+];
+/// The pairs of [`against_sph`] and the metrics it compares.
+const AGAINST_SPH: [(&str, &str); 2] = [("gspm", "sph"), ("gspm-conservative", "sph")];
+const AGAINST_SPH_METRICS: [&str; 4] = [
+    "fluctuation.p",
+    "fluctuation.rho",
+    "peak_p_error_over_cj",
+    "peak_p_error_over_gamma3",
+];
+
+/// The metric of L1 of `q` (an error key of the measurement) of variant `v` at `t_end`.
+fn l1_key(v: &str, q: &str) -> String {
+    variant_key(v, &format!("l1.{q}"))
+}
+
+/// The metric of `a`'s metric `k` over `b`'s.
+fn over_key(a: &str, b: &str, k: &str) -> String {
+    format!("{a}_over_{b}.{k}")
+}
+
+/// The peak-state metrics under `prefix`, written when the peak's state is found.
+pub(super) fn peak_state_names(prefix: &str) -> [String; 3] {
+    PEAK_STATE.map(|what| variant_key(prefix, what))
+}
+
+/// The metrics of the main comparison of `variants`.
+pub(super) fn comparison_metrics(m: &mut MetricNames, variants: &[String]) {
+    for v in variants {
+        // the main runs all exist: whether they failed is always written
+        m.add(variant_key(v, FAILED));
+        let key = |what: &str| variant_key(v, what);
+        m.measured(key(KINETIC_OVER_EXACT));
+        m.extend_measured(MAIN_ALWAYS.map(key));
+        m.extend_measured(PLATEAU.map(key));
+        m.measured(key(FRONT));
+        m.extend_measured(FLUCTUATION.map(key));
+        m.extend_measured(FLAT_TOP.map(key));
+        m.measured(key(FINAL_FLUCTUATION));
+        m.extend_measured(peak_state_names(v));
+        for q in QUANTITIES {
+            m.measured(l1_key(v, q));
+            m.measured(l1_key(v, &clear_of_ends_key(q)));
+        }
+    }
+    for (a, b) in AGAINST_SPH {
+        if variants.iter().any(|v| v == a) && variants.iter().any(|v| v == b) {
+            m.extend_measured(AGAINST_SPH_METRICS.map(|k| over_key(a, b, k)));
+        }
+    }
+}
 
 /// The main comparison's table and metrics; returns the energy budget of every variant that
 /// ran through.
@@ -21,10 +114,10 @@ pub(super) fn main_comparison_section(s: &Study, r: &mut Report) -> BTreeMap<Str
         };
         if let Some(f) = &d.record.failure {
             rows.push(vec![label(v), format!("failed: {f}")]);
-            r.metric(format!("{v}.failed"), 1.0);
+            r.metric(variant_key(v, FAILED), 1.0);
             continue;
         }
-        r.metric(format!("{v}.failed"), 0.0);
+        r.metric(variant_key(v, FAILED), 0.0);
         let (row, budget) = main_run(s, r, v, d);
         rows.push(row);
         budgets.insert(v.to_string(), budget);
@@ -46,7 +139,7 @@ fn main_run(s: &Study, r: &mut Report, v: &str, d: &Done) -> (Vec<String>, Energ
     main_metrics(s, r, v, d, &late_m, final_m.as_ref(), &budget);
     let e_exact_k = budget.exact_final_kinetic_per_mass(&d.scene, &s.reference);
     let k_final = *budget.kinetic_per_mass.last().unwrap_or(&f64::NAN);
-    r.metric(format!("{v}.kinetic_over_exact"), k_final / e_exact_k);
+    r.metric(variant_key(v, KINETIC_OVER_EXACT), k_final / e_exact_k);
     let pm = |m: &DetonationMetrics| fixed(m.peaks.p / 1e9, 3);
     let early_m = p
         .snapshots
@@ -119,50 +212,50 @@ fn main_metrics(
     budget: &EnergyBudget,
 ) {
     let (cj, g3p) = (s.cj, s.g3p);
-    let key = |k: &str| format!("{v}.{k}");
-    r.metric(key("energy.max_relative_drift"), budget.max_relative_drift);
-    r.metric(
-        key("energy.final_relative_change"),
+    let key = |k: &str| variant_key(v, k);
+    let always = [
+        budget.max_relative_drift,
         budget.final_relative_change,
-    );
-    r.metric(key("peak_p_gpa"), late_m.peaks.p / 1e9);
-    r.metric(key("peak_p_over_cj"), late_m.peaks.p / cj.p);
-    r.metric(key("peak_rho_over_cj"), late_m.peaks.rho / cj.rho);
-    r.metric(key("peak_v_over_cj"), late_m.peaks.v / cj.u);
-    r.metric(
-        key("peak_p_error_over_cj"),
+        late_m.peaks.p / 1e9,
+        late_m.peaks.p / cj.p,
+        late_m.peaks.rho / cj.rho,
+        late_m.peaks.v / cj.u,
         (late_m.peaks.p - cj.p).abs() / cj.p,
-    );
-    r.metric(
-        key("peak_p_error_over_gamma3"),
         (late_m.peaks.p - g3p).abs() / g3p,
-    );
+    ];
+    for (what, value) in MAIN_ALWAYS.into_iter().zip(always) {
+        r.metric(key(what), value);
+    }
     if let Some(pl) = late_m.plateau {
-        r.metric(key("plateau.p_relative_error"), pl.p_relative_error);
-        r.metric(key("plateau.rho_relative_error"), pl.rho_relative_error);
+        let [p_key, rho_key] = PLATEAU.map(key);
+        r.metric(p_key, pl.p_relative_error);
+        r.metric(rho_key, pl.rho_relative_error);
     }
     if let Some(e) = late_m.front_position_error {
-        r.metric(key("front_position_error_over_dx"), e / d.scene.dx());
+        r.metric(key(FRONT), e / d.scene.dx());
     }
     if let Some(f) = late_m.fluctuation {
-        r.metric(key("fluctuation.p"), f.p);
-        r.metric(key("fluctuation.rho"), f.rho);
+        for (what, value) in FLUCTUATION.into_iter().zip([f.p, f.rho, f.oscillation]) {
+            r.metric(key(what), value);
+        }
     }
     if let Some(f) = late_m.flat_top {
-        r.metric(key("flat_top.width_over_exact"), f.width / s.flat_exact);
-        r.metric(key("flat_top.sonic_excess"), f.sonic_excess);
-        r.metric(key("flat_top.density_over_spacing"), f.density_over_spacing);
-    }
-    if let Some(f) = late_m.fluctuation {
-        r.metric(key("oscillation"), f.oscillation);
+        let values = [
+            f.width / s.flat_exact,
+            f.sonic_excess,
+            f.density_over_spacing,
+        ];
+        for (what, value) in FLAT_TOP.into_iter().zip(values) {
+            r.metric(key(what), value);
+        }
     }
     peak_state_metrics(r, v, late_m, &cj);
     if let Some(m) = final_m {
         for (q, n) in &m.errors {
-            r.metric(key(&format!("l1.{q}")), n.l1);
+            r.metric(l1_key(v, q), n.l1);
         }
         if let Some(f) = m.fluctuation {
-            r.metric(key("final.fluctuation.p"), f.p);
+            r.metric(key(FINAL_FLUCTUATION), f.p);
         }
     }
 }
@@ -176,15 +269,10 @@ pub(super) fn peak_state_metrics(
     cj: &CjState,
 ) {
     if let Some(ps) = m.peak_state {
-        r.metric(format!("{prefix}.peak_state.rho_over_cj"), ps.rho / cj.rho);
-        r.metric(
-            format!("{prefix}.peak_state.p_over_rayleigh"),
-            ps.p / ps.rayleigh_p,
-        );
-        r.metric(
-            format!("{prefix}.peak_state.p_over_hugoniot"),
-            ps.p / ps.hugoniot_p,
-        );
+        let values = [ps.rho / cj.rho, ps.p / ps.rayleigh_p, ps.p / ps.hugoniot_p];
+        for (name, value) in peak_state_names(prefix).into_iter().zip(values) {
+            r.metric(name, value);
+        }
     }
 }
 
@@ -237,15 +325,10 @@ fn main_table(s: &Study, r: &mut Report, rows: &[Vec<String>]) {
 
 /// The GSPM forms' fluctuations and peak errors over SPH's.
 pub(super) fn against_sph(r: &mut Report) {
-    for (a, b) in [("gspm", "sph"), ("gspm-conservative", "sph")] {
-        for k in [
-            "fluctuation.p",
-            "fluctuation.rho",
-            "peak_p_error_over_cj",
-            "peak_p_error_over_gamma3",
-        ] {
-            if let (Some(x), Some(y)) = (r.get(&format!("{a}.{k}")), r.get(&format!("{b}.{k}"))) {
-                r.metric(format!("{a}_over_{b}.{k}"), x / y);
+    for (a, b) in AGAINST_SPH {
+        for k in AGAINST_SPH_METRICS {
+            if let (Some(x), Some(y)) = (r.get(&variant_key(a, k)), r.get(&variant_key(b, k))) {
+                r.metric(over_key(a, b, k), x / y);
             }
         }
     }

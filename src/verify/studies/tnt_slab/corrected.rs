@@ -4,6 +4,7 @@
 //! products' Hugoniot, and what forcing the front at `D` rather than `D_cj` changes.
 
 use super::params::variant_options;
+use super::particle_number::order_key;
 use super::reading::Metrics;
 use super::{Family, Study, families};
 use crate::kernel::lattice_sum;
@@ -26,7 +27,7 @@ fn uses_summation(f: &Family) -> bool {
 }
 
 fn order_text(m: &Metrics, key: &str) -> String {
-    format!("order {}", m.order(&format!("{key}.order.l1.p")))
+    format!("order {}", m.order(&order_key(key, "p")))
 }
 
 /// The families whose order misses (its interval wholly below the target) and what sets

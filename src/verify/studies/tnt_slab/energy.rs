@@ -1,6 +1,7 @@
 //! The energy budget (figure 14) and where the energy goes: the audited rates of change at
 //! the front and behind it, and the paper form's loss at the front.
 
+use super::comparison::variant_key;
 use super::params::{label, peak_spacing, variant_options};
 use super::{Done, Study, us};
 use crate::particles::Particles;
@@ -10,6 +11,7 @@ use crate::problems::tnt_slab::measure::{
 use crate::problems::tnt_slab::{FRONT_BAND_H0, PAPER_E0_PER_VOLUME_GJ};
 use crate::report::plot::{Chart, Series, SeriesStyle};
 use crate::report::{Report, sci};
+use crate::verify::studies::MetricNames;
 use std::collections::BTreeMap;
 
 /// Kinetic energy per unit mass of the exact solution at 29 times from 0 to `t_end`.
@@ -123,6 +125,28 @@ fn energy_series(e0: f64, b: &EnergyBudget, exact_k: &ExactKinetic) -> Vec<Serie
     ]
 }
 
+/// The metrics of the audited rates of one variant, when a peak time could be audited, in
+/// the order [`energy_sources_row`] writes them (the first only with two times or more, the
+/// audit only for a measurable change).
+const RATE_METRICS: [&str; 8] = [
+    "energy_rate.late_over_early",
+    "energy_rate.ends_max_per_us",
+    "energy_rate.total_per_us",
+    "energy_rate.front_per_us",
+    "energy_rate.behind_per_us",
+    "energy_audit.integrated_rate_over_change",
+    "energy.kinetic_change_over_exact",
+    "energy.internal_change_over_exact",
+];
+
+/// The metrics of the energy section: the audited rates of every main variant that ran
+/// through.
+pub(super) fn energy_metrics(m: &mut MetricNames, variants: &[String]) {
+    for v in variants {
+        m.extend_measured(RATE_METRICS.map(|what| variant_key(v, what)));
+    }
+}
+
 /// Mean rates of change of the energy, in % of E(0) per us: total, kinetic term, internal
 /// term, at the front, behind it.
 #[derive(Debug, Clone, Copy)]
@@ -230,37 +254,38 @@ fn energy_sources_row(
     let ends = sources.iter().map(|s| s.ends.abs()).fold(0.0, f64::max) / e0 * 1e-6;
     // steadiness: the mean rate over the second half of the times against the first half
     let half = sources.len() / 2;
+    let [
+        late_over_early,
+        ends_key,
+        total_key,
+        front_key,
+        behind_key,
+        audit_key,
+        kinetic_key,
+        internal_key,
+    ] = RATE_METRICS.map(|what| variant_key(v, what));
     if half > 0 {
         let avg = |x: &[EnergySources]| x.iter().map(|s| s.total).sum::<f64>() / x.len() as f64;
         r.metric(
-            format!("{v}.energy_rate.late_over_early"),
+            late_over_early,
             avg(&sources[sources.len() - half..]) / avg(&sources[..half]),
         );
     }
-    r.metric(format!("{v}.energy_rate.ends_max_per_us"), ends);
-    r.metric(format!("{v}.energy_rate.total_per_us"), rates.total);
-    r.metric(format!("{v}.energy_rate.front_per_us"), rates.front);
-    r.metric(format!("{v}.energy_rate.behind_per_us"), rates.behind);
+    r.metric(ends_key, ends);
+    r.metric(total_key, rates.total);
+    r.metric(front_key, rates.front);
+    r.metric(behind_key, rates.behind);
     let change = r.get_or_nan(&format!("{v}.energy.final_relative_change"));
     // the audited rate, integrated over the run, against the budget's change (for schemes
     // that change the energy measurably)
     if change.abs() > 1e-3 {
-        r.metric(
-            format!("{v}.energy_audit.integrated_rate_over_change"),
-            rates.total * p.t_end * 1e6 / change,
-        );
+        r.metric(audit_key, rates.total * p.t_end * 1e6 / change);
     }
     let k_exact = b.exact_final_kinetic_per_mass(&d.scene, &s.reference);
     let dk = b.kinetic_per_mass.last().unwrap_or(&f64::NAN) - b.kinetic_per_mass[0];
     let di = b.internal_per_mass.last().unwrap_or(&f64::NAN) - b.internal_per_mass[0];
-    r.metric(
-        format!("{v}.energy.kinetic_change_over_exact"),
-        dk / k_exact,
-    );
-    r.metric(
-        format!("{v}.energy.internal_change_over_exact"),
-        di / -k_exact,
-    );
+    r.metric(kinetic_key, dk / k_exact);
+    r.metric(internal_key, di / -k_exact);
     let pct = |x: f64| format!("{:+.3} %", 100.0 * x);
     let row = vec![
         label(v),

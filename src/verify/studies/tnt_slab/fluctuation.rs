@@ -1,10 +1,11 @@
 //! The fluctuation of the main comparison over the snapshot times: the GSPM forms' over
 //! SPH's at every time, not at one snapshot.
 
-use super::jobs::sorted_times;
+use super::jobs::{has_run, sorted_times};
 use super::params::{Params, label};
 use super::{Study, us};
 use crate::report::{Report, fixed};
+use crate::verify::studies::MetricNames;
 use crate::verify::studies::over_settings::OverSettings;
 
 /// The times the fluctuation claims are judged over.
@@ -13,6 +14,36 @@ pub(super) fn fluctuation_times(p: &Params) -> Vec<f64> {
         p.snapshots.clone()
     } else {
         sorted_times(p.fluctuation_times.clone())
+    }
+}
+
+/// The GSPM forms compared with SPH over time.
+const FORMS: [&str; 2] = ["gspm", "gspm-conservative"];
+/// The fluctuations compared.
+const FIELDS: [&str; 2] = ["p", "rho"];
+
+/// The prefix of the metrics of `v`'s fluctuation of `q` over SPH's.
+fn ratio_key(v: &str, q: &str) -> String {
+    format!("{v}_over_sph.fluctuation.{q}")
+}
+
+/// The metric of the time (us) of the worst ratio under `key`.
+fn worst_time_key(key: &str) -> String {
+    format!("{key}.worst_time_us")
+}
+
+/// The metrics of the section: per GSPM form with a main run beside SPH's, per field, the
+/// statistics over the times (when any ratio is finite).
+pub(super) fn fluctuation_metrics(m: &mut MetricNames, p: &Params) {
+    if !has_run(p, "sph", p.particles) {
+        return;
+    }
+    for v in FORMS.into_iter().filter(|v| has_run(p, v, p.particles)) {
+        for q in FIELDS {
+            let key = ratio_key(v, q);
+            m.extend_measured(OverSettings::names(&key));
+            m.measured(worst_time_key(&key));
+        }
     }
 }
 
@@ -37,7 +68,7 @@ fn fluctuation_history(s: &Study, v: &str, q: &str, times: &[f64]) -> Vec<(f64, 
 /// fraction of times it is below 1 (`A_over_sph.fluctuation.q.median`, ...), and a table.
 pub(super) fn fluctuation_section(s: &Study, r: &mut Report) {
     let times = fluctuation_times(s.p);
-    let pairs: Vec<&str> = ["gspm", "gspm-conservative"]
+    let pairs: Vec<&str> = FORMS
         .into_iter()
         .filter(|v| s.find(v, s.p.particles).is_some() && s.find("sph", s.p.particles).is_some())
         .collect();
@@ -46,7 +77,7 @@ pub(super) fn fluctuation_section(s: &Study, r: &mut Report) {
     }
     let mut columns = Vec::new();
     for v in &pairs {
-        for q in ["p", "rho"] {
+        for q in FIELDS {
             let sph = fluctuation_history(s, "sph", q, &times);
             let ratio: Vec<(f64, f64)> = fluctuation_history(s, v, q, &times)
                 .iter()
@@ -54,11 +85,9 @@ pub(super) fn fluctuation_section(s: &Study, r: &mut Report) {
                 .map(|((t, a), (_, b))| (*t, a / b))
                 .collect();
             if let Some(stat) = OverSettings::new(&ratio, |x| x < 1.0) {
-                stat.record(r, &format!("{v}_over_sph.fluctuation.{q}"));
-                r.metric(
-                    format!("{v}_over_sph.fluctuation.{q}.worst_time_us"),
-                    stat.worst.1 * 1e6,
-                );
+                let key = ratio_key(v, q);
+                stat.record(r, &key);
+                r.metric(worst_time_key(&key), stat.worst.1 * 1e6);
             }
             columns.push((format!("{} / SPH, {q}", label(v)), ratio));
         }

@@ -63,6 +63,22 @@ fn main_and_refinement_jobs(p: &Params, main_scene: &TntSlab) -> Vec<Job> {
     jobs
 }
 
+/// Whether the study has a main or refinement run of family `family` at `n` particles (what
+/// [`super::Study::find`] finds once the runs are read).
+pub(super) fn has_run(p: &Params, family: &str, n: usize) -> bool {
+    main_and_refinement_jobs(p, &scene_at(p, p.particles))
+        .iter()
+        .any(|j| j.family == family && j.scene.particles == n)
+}
+
+/// The variant and scene of every sensitivity run.
+pub(super) fn sensitivity_runs(p: &Params, late: f64) -> Vec<(String, TntSlab)> {
+    sensitivity_jobs(p, late)
+        .into_iter()
+        .map(|j| (j.variant, j.scene))
+        .collect()
+}
+
 /// The burn-model sensitivity runs: the base scene, the other burn widths, the products'
 /// sound speed and the other smoothing lengths, for SPH and both GSPM forms.
 fn sensitivity_jobs(p: &Params, late: f64) -> Vec<Job> {

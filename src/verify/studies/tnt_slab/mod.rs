@@ -57,6 +57,22 @@ impl super::Study for TntSlabStudy {
         Ok(jobs::plan(p, &main_scene, late_time(p)))
     }
 
+    fn metrics(p: &Params, _name: &str) -> super::MetricNames {
+        let mut m = super::MetricNames::new();
+        m.extend(setup::SETUP_METRICS.map(String::from));
+        let variants: Vec<String> = p.variants.iter().map(|v| v.to_string()).collect();
+        comparison::comparison_metrics(&mut m, &variants);
+        fluctuation::fluctuation_metrics(&mut m, p);
+        energy::energy_metrics(&mut m, &variants);
+        let families: Vec<(String, Vec<usize>)> = families(p)
+            .iter()
+            .map(|f| (f.key.clone(), f.ns.to_vec()))
+            .collect();
+        particle_number::particle_number_metrics(&mut m, &families);
+        sensitivity::sensitivity_metrics(&mut m, &jobs::sensitivity_runs(p, late_time(p)));
+        m
+    }
+
     fn run(p: &Params, name: &str, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
         run(p, name, runs)
     }

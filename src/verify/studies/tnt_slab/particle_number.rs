@@ -1,15 +1,17 @@
 //! The particle-number study (figures 15-18): the peaks every microsecond at each N,
 //! the L1 errors and their observed orders, the work-precision charts and the four properties.
 
-use super::comparison::peak_state_metrics;
+use super::comparison::{peak_state_metrics, peak_state_names, variant_key};
 use super::params::{label, peak_spacing};
-use super::similarity::{Similarity, similarity, similarity_text};
+use super::similarity::{SIMILARITY, Similarity, similarity, similarity_keys, similarity_text};
 use super::{Family, Study, families, us};
+use crate::problems::tnt_slab::measure::clear_of_ends_key;
 use crate::problems::tnt_slab::measure::{DetonationMetrics, EnergyBudget};
 use crate::problems::tnt_slab::reference::{CjState, ESTIMATE_GAMMA};
 use crate::problems::tnt_slab::{FRONT_BAND_H0, PAPER_DT, PAPER_PARTICLES, TntSlab};
 use crate::report::plot::{Chart, Series, SeriesStyle};
 use crate::report::{OrderCells, Report, fixed, joined, round6, sci};
+use crate::verify::studies::MetricNames;
 use crate::verify::studies::tnt_properties::{self, PerN};
 use std::collections::BTreeMap;
 
@@ -24,14 +26,90 @@ fn si_unit(q: &str) -> &'static str {
     }
 }
 
+/// The quantities of the peaks of figures 15-18.
+const PEAK_QUANTITIES: [&str; 4] = ["p", "v", "rho", "e"];
+
 /// The peaks of figures 15-18: quantity, axis label, scale and exact (C-J) value.
 fn peak_fields(cj: &CjState) -> [(&'static str, &'static str, f64, f64); 4] {
+    let [p, v, rho, e] = PEAK_QUANTITIES;
     [
-        ("p", "max p (GPa)", 1e-9, cj.p),
-        ("v", "max |v| (m/s)", 1.0, cj.u),
-        ("rho", "max rho (kg/m^3)", 1.0, cj.rho),
-        ("e", "max e (MJ/kg)", 1e-6, cj.e),
+        (p, "max p (GPa)", 1e-9, cj.p),
+        (v, "max |v| (m/s)", 1.0, cj.u),
+        (rho, "max rho (kg/m^3)", 1.0, cj.rho),
+        (e, "max e (MJ/kg)", 1e-6, cj.e),
     ]
+}
+
+/// The quantities whose L1 at `t_end` a family's orders are fitted to: behind the front,
+/// then over the whole slab clear of the ends.
+fn order_quantities() -> Vec<String> {
+    let behind = ["p", "rho", "v"];
+    let mut out: Vec<String> = behind.iter().map(|q| q.to_string()).collect();
+    out.extend(behind.iter().map(|q| clear_of_ends_key(q)));
+    out
+}
+
+/// The metric of the observed order of L1(`q`) of family `v`.
+pub(super) fn order_key(v: &str, q: &str) -> String {
+    format!("{v}.order.l1.{q}")
+}
+
+/// The metric `what` of family `v`'s run at `n` particles.
+fn run_key(v: &str, n: usize, what: &str) -> String {
+    format!("{v}.n{n}.{what}")
+}
+
+/// A run that broke down.
+const FAILED: &str = "failed";
+/// What a run that reached the late time records, in the order written: its oscillation,
+/// its peak over `p_cj`, its energy drift.
+const RUN_METRICS: [&str; 3] = ["oscillation", "peak_p_over_cj", "energy.max_relative_drift"];
+
+/// The prefix of the metrics of a family's finest run (the last to write them).
+fn finest_prefix(v: &str) -> String {
+    format!("{v}.finest")
+}
+
+/// The metrics of a family's finest run besides its peak state, in the order written.
+const FINEST_METRICS: [&str; 3] = ["peak_p_over_cj", "peak_p_gpa", "l1_p_over_cj"];
+
+/// The metrics of the trend of family `v`'s peak of `q` with N: its error ratio (finest
+/// over coarsest) and its finest over the exact.
+fn trend_keys(v: &str, q: &str) -> [String; 2] {
+    [
+        format!("{v}.nstudy.{q}_peak_error_ratio"),
+        format!("{v}.nstudy.finest.{q}_peak_over_exact"),
+    ]
+}
+
+/// The metric of the trend of family `v`'s energy drift with N.
+fn drift_ratio_key(v: &str) -> String {
+    format!("{v}.nstudy.drift_ratio")
+}
+
+/// The metrics of the particle-number study over the families `families` (key, counts):
+/// each run's (as it ran), the trends and orders (as measured), the similarity and the four
+/// properties (always).
+pub(super) fn particle_number_metrics(m: &mut MetricNames, families: &[(String, Vec<usize>)]) {
+    for (v, ns) in families {
+        for &n in ns {
+            m.measured(run_key(v, n, FAILED));
+            m.extend_measured(RUN_METRICS.map(|what| run_key(v, n, what)));
+        }
+        let finest = finest_prefix(v);
+        m.extend_measured(FINEST_METRICS.map(|what| variant_key(&finest, what)));
+        m.extend_measured(peak_state_names(&finest));
+        for q in PEAK_QUANTITIES {
+            m.extend_measured(trend_keys(v, q));
+        }
+        m.measured(drift_ratio_key(v));
+        for q in order_quantities() {
+            m.order(&order_key(v, &q), ns.len());
+        }
+        m.extend(similarity_keys(v));
+        m.extend(tnt_properties::judged_names(v));
+    }
+    m.extend(SIMILARITY.map(String::from));
 }
 
 fn peak_of(m: &DetonationMetrics, q: &str) -> f64 {
@@ -207,7 +285,7 @@ fn family_runs(
         let Some(d) = s.find(v, n) else { continue };
         if let Some(failure) = &d.record.failure {
             nstudy_rows.push(vec![f.label(), n.to_string(), format!("failed: {failure}")]);
-            r.metric(format!("{v}.n{n}.failed"), 1.0);
+            r.metric(run_key(v, n, FAILED), 1.0);
             continue;
         }
         let hist: Vec<DetonationMetrics> = p
@@ -222,11 +300,11 @@ fn family_runs(
         runs.dxs.push(d.scene.dx());
         runs.pairs.push(d.record.pair_interactions as f64);
         runs.wall.push(d.record.wall_seconds);
-        for q in ["p", "rho", "v", "p.all", "rho.all", "v.all"] {
+        for q in order_quantities() {
             runs.l1
-                .entry(q.into())
+                .entry(q.clone())
                 .or_default()
-                .push(fm.errors.get(q).map(|e| e.l1).unwrap_or(f64::NAN));
+                .push(fm.errors.get(&q).map(|e| e.l1).unwrap_or(f64::NAN));
         }
         let budget = EnergyBudget::new(&d.scene, &d.record.budgets);
         if let Some(m) = hist
@@ -241,16 +319,19 @@ fn family_runs(
             pn.drift.push(budget.max_relative_drift);
             pn.oscillation
                 .push(m.fluctuation.map_or(f64::NAN, |fl| fl.oscillation));
+            let [oscillation_key, _, _] = RUN_METRICS.map(|what| run_key(v, n, what));
             r.metric(
-                format!("{v}.n{n}.oscillation"),
+                oscillation_key,
                 m.fluctuation.map_or(f64::NAN, |fl| fl.oscillation),
             );
             // the finest N's (the last to write it)
-            peak_state_metrics(r, &format!("{v}.finest"), m, &cj);
-            r.metric(format!("{v}.finest.peak_p_over_cj"), m.peaks.p / cj.p);
-            r.metric(format!("{v}.finest.peak_p_gpa"), m.peaks.p / 1e9);
+            let finest = finest_prefix(v);
+            peak_state_metrics(r, &finest, m, &cj);
             let l1 = fm.errors.get("p").map_or(f64::NAN, |e| e.l1);
-            r.metric(format!("{v}.finest.l1_p_over_cj"), l1 / cj.p);
+            let values = [m.peaks.p / cj.p, m.peaks.p / 1e9, l1 / cj.p];
+            for (what, value) in FINEST_METRICS.into_iter().zip(values) {
+                r.metric(variant_key(&finest, what), value);
+            }
         }
         if let Some(m) = hist.last() {
             nstudy_rows.push(vec![
@@ -272,11 +353,9 @@ fn family_runs(
                     .unwrap_or_default(),
                 format!("{:.2}", d.record.wall_seconds),
             ]);
-            r.metric(format!("{v}.n{n}.peak_p_over_cj"), m.peaks.p / cj.p);
-            r.metric(
-                format!("{v}.n{n}.energy.max_relative_drift"),
-                budget.max_relative_drift,
-            );
+            let [_, peak_key, drift_key] = RUN_METRICS.map(|what| run_key(v, n, what));
+            r.metric(peak_key, m.peaks.p / cj.p);
+            r.metric(drift_key, budget.max_relative_drift);
         }
         r.golden(
             format!("{v}.n{n}"),
@@ -305,18 +384,16 @@ fn family_trends(
     for (q, _, _, exact) in peak_fields(&s.cj) {
         let (a, b) = (mean_peak(&first.1, q), mean_peak(&last.1, q));
         let (ea, eb) = ((a - exact).abs(), (b - exact).abs());
-        r.metric(format!("{v}.nstudy.{q}_peak_error_ratio"), eb / ea);
-        r.metric(format!("{v}.nstudy.finest.{q}_peak_over_exact"), b / exact);
+        let [ratio_key, over_exact_key] = trend_keys(v, q);
+        r.metric(ratio_key, eb / ea);
+        r.metric(over_exact_key, b / exact);
     }
     let drift = |n: usize| {
         s.find(v, n)
             .map(|d| EnergyBudget::new(&d.scene, &d.record.budgets).max_relative_drift)
             .unwrap_or(f64::NAN)
     };
-    r.metric(
-        format!("{v}.nstudy.drift_ratio"),
-        drift(last.0) / drift(first.0),
-    );
+    r.metric(drift_ratio_key(v), drift(last.0) / drift(first.0));
 }
 
 /// Figures 15-18: the peaks every microsecond at each N against the exact ones.
@@ -399,7 +476,7 @@ fn family_orders(r: &mut Report, f: &Family, runs: &FamilyRuns, tables: &mut Fam
             });
         }
         let row = r.order_row(
-            format!("{v}.order.l1.{q}"),
+            order_key(v, q),
             &hs,
             &es,
             OrderCells::WithPairwise,

@@ -4,6 +4,7 @@
 use super::fluctuation::fluctuation_times;
 use super::jobs::sorted_times;
 use super::params::label;
+use super::particle_number::order_key;
 use super::{Study, corrected, families, us};
 use crate::kernel::lattice_sum;
 use crate::report::{fixed, joined, round6, sci};
@@ -230,14 +231,14 @@ fn measurable(m: &Metrics, v: &str, falls: bool) -> Vec<String> {
     ORDER_QUANTITIES
         .iter()
         .filter(|q| {
-            let k = format!("{v}.order.l1.{q}");
+            let k = order_key(v, q);
             if falls {
                 m.g(&format!("{k}.ci_low")) > 0.0
             } else {
                 m.g(&format!("{k}.ci_high")) < 0.0
             }
         })
-        .map(|q| format!("{q} {}", m.order(&format!("{v}.order.l1.{q}"))))
+        .map(|q| format!("{q} {}", m.order(&order_key(v, q))))
         .collect()
 }
 
@@ -245,11 +246,7 @@ fn reading_convergence(s: &Study, m: &Metrics) -> String {
     let fams = families(s.p);
     let set = joined(&fams, |f| format!("{} at N = {:?}", f.label(), f.ns));
     let p_orders = joined(&fams, |f| {
-        format!(
-            "{} {}",
-            f.label(),
-            m.order(&format!("{}.order.l1.p", f.key))
-        )
+        format!("{} {}", f.label(), m.order(&order_key(&f.key, "p")))
     });
     let falling: Vec<String> = fams
         .iter()
@@ -288,7 +285,7 @@ fn reading_convergence(s: &Study, m: &Metrics) -> String {
         .iter()
         .filter(|f| {
             m.g(&format!("{}.flat_top.sonic_excess", f.key)) < 0.0
-                && m.g(&format!("{}.order.l1.p.ci_low", f.key)) > 0.0
+                && m.g(&crate::report::ci_low_key(&order_key(&f.key, "p"))) > 0.0
         })
         .map(|f| {
             format!(

@@ -14,6 +14,18 @@ use crate::problems::tnt_slab::{
 };
 use crate::report::{Report, fixed, round6};
 
+/// The metrics of the setup: the C-J state, the flat top, the plateau's stiffness and the
+/// kernel's bias, in the order [`setup_section`] writes them.
+pub(super) const SETUP_METRICS: [&str; 7] = [
+    "reference.p_cj_gpa",
+    "reference.rho_cj",
+    "reference.d_cj",
+    "reference.flat_top_mm",
+    "reference.plateau_stiffness",
+    "kernel.sum_dx_w_minus_one",
+    "sph.expected_plateau_p_bias",
+];
+
 pub(super) fn setup_section(s: &Study, r: &mut Report) {
     let (p, scene) = (s.p, &s.main_scene);
     let (a, b) = scene.domain;
@@ -47,14 +59,19 @@ pub(super) fn setup_section(s: &Study, r: &mut Report) {
             .join(",")
     ));
     let (cj, (_, p_p, _, _)) = (s.cj, s.reference.plateau());
-    r.metric("reference.p_cj_gpa", cj.p / 1e9);
-    r.metric("reference.rho_cj", cj.rho);
-    r.metric("reference.d_cj", cj.d);
-    r.metric("reference.flat_top_mm", s.flat_exact * 1e3);
-    r.metric("reference.plateau_stiffness", plateau_stiffness(s));
     let bias = lattice_sum(scene.h0 / scene.dx()) - 1.0;
-    r.metric("kernel.sum_dx_w_minus_one", bias);
-    r.metric("sph.expected_plateau_p_bias", bias * plateau_stiffness(s));
+    let values = [
+        cj.p / 1e9,
+        cj.rho,
+        cj.d,
+        s.flat_exact * 1e3,
+        plateau_stiffness(s),
+        bias,
+        bias * plateau_stiffness(s),
+    ];
+    for (name, value) in SETUP_METRICS.into_iter().zip(values) {
+        r.metric(name, value);
+    }
     r.golden(
         "reference",
         serde_json::json!({"p_cj": round6(cj.p), "rho_cj": round6(cj.rho), "d_cj": round6(cj.d), "p_plateau": round6(p_p),

@@ -22,6 +22,14 @@ impl Similarity {
     }
 }
 
+/// The study-wide metrics of the similarity check: the largest difference, the pairs.
+pub(super) const SIMILARITY: [&str; 2] = ["similarity.max_peak_p_diff", "similarity.pairs"];
+
+/// The metrics of family `v`'s similarity check.
+pub(super) fn similarity_keys(v: &str) -> [String; 2] {
+    SIMILARITY.map(|k| format!("{v}.{k}"))
+}
+
 /// A family's [`Similarity`] over its doubling N's and the peak times `t` with `t/2` also a
 /// peak time, where the runs `n` and `2n` at `t` are comparable (`comparable(n, t)`: the same
 /// settings and layout in cells, nothing yet at the ends); its metrics `{v}.similarity.*`.
@@ -53,15 +61,17 @@ pub(super) fn similarity(
             }
         }
     }
-    r.metric(format!("{v}.similarity.max_peak_p_diff"), out.max_diff);
-    r.metric(format!("{v}.similarity.pairs"), out.pairs as f64);
+    let [diff_key, pairs_key] = similarity_keys(v);
+    r.metric(diff_key, out.max_diff);
+    r.metric(pairs_key, out.pairs as f64);
     out
 }
 
 /// The similarity check's paragraph and its study-wide metrics.
 pub(super) fn similarity_text(r: &mut Report, sim: &Similarity) {
-    r.metric("similarity.max_peak_p_diff", sim.max_diff);
-    r.metric("similarity.pairs", sim.pairs as f64);
+    let [diff_key, pairs_key] = SIMILARITY;
+    r.metric(diff_key, sim.max_diff);
+    r.metric(pairs_key, sim.pairs as f64);
     r.push(&format!(
         "**Similarity.** h0, the burn ramp and dt are all in proportion to dx, and nothing else has a \
          length until the fronts reach the ends, so the run with 2N particles at t/2 is the run with N at t \

@@ -17,6 +17,20 @@ pub(super) fn seconds_text(c: f64) -> String {
     format!("{} s", short(c))
 }
 
+/// The metric of variant `v`'s cost `cost` at the accuracy `level` on scene `scene_name`.
+pub(super) fn cost_key(scene_name: &str, v: &str, cost: Cost, level: f64) -> String {
+    let metric = match cost {
+        Cost::Pairs => "pairs_at",
+        Cost::Wall => "wall_at",
+    };
+    format!("{scene_name}.{v}.{metric}.{}", level_key(level))
+}
+
+/// The metric of variant `v`'s pair interactions over SPH's at the accuracy `level`.
+pub(super) fn over_sph_key(scene_name: &str, v: &str, level: f64) -> String {
+    format!("{scene_name}.{v}_over_sph.pairs_at.{}", level_key(level))
+}
+
 /// The two costs of a run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(super) enum Cost {
@@ -145,13 +159,9 @@ fn level_row(
         })
         .collect();
     let key = level_key(level);
-    let metric = match cost {
-        Cost::Pairs => "pairs_at",
-        Cost::Wall => "wall_at",
-    };
     for (v, c) in &costs {
         if let Some(value) = c.value() {
-            r.metric(format!("{scene_name}.{v}.{metric}.{key}"), value);
+            r.metric(cost_key(scene_name, v, cost, level), value);
         }
     }
     if cost == Cost::Pairs
@@ -162,10 +172,7 @@ fn level_row(
     {
         for (v, c) in costs.iter().filter(|(v, _)| v != "sph") {
             if let Some(value) = c.value() {
-                r.metric(
-                    format!("{scene_name}.{v}_over_sph.pairs_at.{key}"),
-                    value / sph,
-                );
+                r.metric(over_sph_key(scene_name, v, level), value / sph);
             }
         }
     }

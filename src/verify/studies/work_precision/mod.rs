@@ -25,7 +25,7 @@ use crate::run::SceneName;
 pub use levels::{LevelCost, cost_at_level, level_key};
 pub use params::Params;
 use params::{check_params, check_scene_accuracies, refused_variants};
-use scene_section::scene_section;
+use scene_section::{scene_metrics, scene_section};
 pub use scenes::{Accuracy, TNT_BASE_PARTICLES, accuracy};
 use scenes::{
     SceneCase, peer_lines, peer_runs, planned_point, scene_case, scenes_text, work_point,
@@ -73,6 +73,15 @@ impl super::Study for WorkPrecision {
             }
         }
         Ok(out)
+    }
+
+    fn metrics(p: &Params, _name: &str) -> super::MetricNames {
+        let mut m = super::MetricNames::new();
+        let variants: Vec<String> = p.variants.iter().map(|v| v.to_string()).collect();
+        for &scene in &p.scenes {
+            scene_metrics(&mut m, p, scene, &variants);
+        }
+        m
     }
 
     fn run(p: &Params, _name: &str, runs: &StudyRuns) -> Result<StudyResult, StudyError> {

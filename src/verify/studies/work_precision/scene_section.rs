@@ -1,7 +1,7 @@
 //! One scene's section of the report: its runs' table and metrics, and its charts and
 //! tables of cost.
 
-use super::costs::{Cost, cheapest_table, cost_charts};
+use super::costs::{Cost, cheapest_table, cost_charts, cost_key, over_sph_key};
 use super::params::Params;
 use super::scenes::{Accuracy, accuracy};
 use super::{Lines, WorkPoint};
@@ -9,6 +9,51 @@ use crate::measure::order::observed_order;
 use crate::report::plot::Series;
 use crate::report::{Report, round6};
 use crate::run::SceneName;
+use crate::verify::studies::MetricNames;
+
+/// The metric of the slope of variant `v`'s pair interactions against N.
+fn pairs_slope_key(scene_name: &str, v: &str) -> String {
+    format!("{scene_name}.{v}.pairs_slope")
+}
+
+/// The metric of the number of the scene's runs that broke down.
+fn failed_runs_key(scene_name: &str) -> String {
+    format!("{scene_name}.failed_runs")
+}
+
+/// The metric `what` of variant `v`'s run at refinement `k`.
+fn point_key(scene_name: &str, v: &str, k: usize, what: &str) -> String {
+    format!("{scene_name}.{v}.k{k}.{what}")
+}
+
+/// The metrics of a scene's section with the variants `variants`: each run's costs (and its
+/// error, if it did not break down), each variant's pair slope (if it has a fit), the costs
+/// at each level a variant reaches.
+pub(super) fn scene_metrics(
+    m: &mut MetricNames,
+    p: &Params,
+    scene: SceneName,
+    variants: &[String],
+) {
+    let (scene_name, acc) = (scene.name(), accuracy(scene));
+    m.add(failed_runs_key(scene_name));
+    for v in variants {
+        for &k in &p.refinement {
+            m.add(point_key(scene_name, v, k, "pairs"));
+            m.add(point_key(scene_name, v, k, "wall_seconds"));
+            m.measured(point_key(scene_name, v, k, acc.key));
+        }
+        m.measured(pairs_slope_key(scene_name, v));
+        for &level in &p.levels {
+            for cost in [Cost::Pairs, Cost::Wall] {
+                m.measured(cost_key(scene_name, v, cost, level));
+            }
+            if variants.iter().any(|s| s == "sph") && v != "sph" {
+                m.measured(over_sph_key(scene_name, v, level));
+            }
+        }
+    }
+}
 
 /// A scene's section: its charts, the cheapest-scheme tables and every run.
 pub(super) fn scene_section(
@@ -35,11 +80,11 @@ pub(super) fn scene_section(
         let ns: Vec<f64> = pts.iter().map(|pt| pt.particles as f64).collect();
         let pairs: Vec<f64> = pts.iter().map(|pt| pt.pairs as f64).collect();
         if let Ok(fit) = observed_order(&ns, &pairs) {
-            r.metric(format!("{scene_name}.{v}.pairs_slope"), fit.slope);
+            r.metric(pairs_slope_key(scene_name, v), fit.slope);
         }
         gscene.insert(v.clone(), serde_json::Value::Array(gv));
     }
-    r.metric(format!("{scene_name}.failed_runs"), failed as f64);
+    r.metric(failed_runs_key(scene_name), failed as f64);
     for (v, pts) in lines {
         if pts.iter().all(|pt| pt.error.is_none()) {
             r.push(&format!(
@@ -86,11 +131,10 @@ fn run_point_metrics(
     v: &str,
     pt: &WorkPoint,
 ) -> serde_json::Value {
-    let prefix = format!("{scene_name}.{v}.k{}", pt.k);
-    r.metric(format!("{prefix}.pairs"), pt.pairs as f64);
-    r.metric(format!("{prefix}.wall_seconds"), pt.wall);
+    r.metric(point_key(scene_name, v, pt.k, "pairs"), pt.pairs as f64);
+    r.metric(point_key(scene_name, v, pt.k, "wall_seconds"), pt.wall);
     if let Some(l1) = pt.error {
-        r.metric(format!("{prefix}.{}", acc.key), l1);
+        r.metric(point_key(scene_name, v, pt.k, acc.key), l1);
     }
     let mut point = serde_json::json!({
         "k": pt.k,
