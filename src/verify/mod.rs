@@ -18,7 +18,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 use std::path::Path;
 use std::time::Instant;
-use studies::{Loaded, StudyError, StudyResult};
+use studies::{Loaded, MetricNames, StudyError, StudyResult};
 
 /// The exit code of `gspm verify` when a gate fails (the command line's code for a failed
 /// gate or simulation).
@@ -102,8 +102,9 @@ fn check_results(
                 ),
             });
         };
-        let interval = |end: &str| result.metrics.get(&format!("{}.{end}", c.metric)).copied();
-        let ci = interval("ci_low").zip(interval("ci_high"));
+        let interval = |key: String| result.metrics.get(&key).copied();
+        let ci = interval(crate::report::ci_low_key(&c.metric))
+            .zip(interval(crate::report::ci_high_key(&c.metric)));
         let verdict = c.verdict(value, ci);
         let reason = c
             .reason_text(&result.metrics)
@@ -186,7 +187,8 @@ impl CatalogStudy {
         let runs = Runs::execute(&plan);
         let view = runs.for_study(&declared);
         let result = params.run(&self.file.study.name, &view)?;
-        every_run_read(&view, result)
+        let result = every_run_read(&view, result)?;
+        as_declared(params, &self.file.study.name, result)
     }
 
     /// Type and validate the parameters of a study file (its kind, keys with lines, values).
@@ -220,8 +222,93 @@ impl CatalogStudy {
                 ),
             });
         }
+        for quick in [false, true] {
+            let declared = params.get(quick).metrics(&file.study.name);
+            check_declared(&file, &declared, quick).map_err(|message| VerifyError::Study {
+                file: file.file.display().to_string(),
+                message,
+            })?;
+        }
         Ok(Self { file, params })
     }
+}
+
+/// The metrics a reason quotes as `{name}`, in order; an unclosed `{` is an error.
+fn quoted(check: &Check) -> Result<Vec<&str>, String> {
+    let mut out = Vec::new();
+    let mut rest = check.reason.as_str();
+    while let Some(start) = rest.find('{') {
+        let tail = &rest[start + 1..];
+        let end = tail
+            .find('}')
+            .ok_or_else(|| format!("reason of '{}' has an unclosed '{{'", check.metric))?;
+        out.push(&tail[..end]);
+        rest = &tail[end + 1..];
+    }
+    Ok(out)
+}
+
+/// Every metric that a gate or claim of `file` that applies in this mode names or quotes is
+/// one its study declares with these parameters: else an error naming the check, the
+/// metric and the closest declared names. Checked when the catalog loads, before any run.
+fn check_declared(file: &StudyFile, declared: &MetricNames, quick: bool) -> Result<(), String> {
+    let mode = if quick {
+        "with its [quick] parameters"
+    } else {
+        "with its [parameters]"
+    };
+    let kinds = [("[[gate]]", &file.gates), ("[[claim]]", &file.claims)];
+    for (kind, checks) in kinds {
+        for (i, c) in checks.iter().enumerate() {
+            if quick && !c.quick {
+                continue;
+            }
+            let which = format!("{kind} #{}", i + 1);
+            let undeclared = |what: String, name: &str| {
+                let closest = declared.closest(name);
+                let hint = if closest.is_empty() {
+                    format!(
+                        "it declares {} metrics (gspm verify --list names them)",
+                        declared.len()
+                    )
+                } else {
+                    let names: Vec<String> = closest.iter().map(|n| format!("'{n}'")).collect();
+                    format!("the closest it declares: {}", names.join(", "))
+                };
+                format!(
+                    "{what} metric '{name}', which study '{}' does not declare {mode}; {hint}",
+                    file.study.name
+                )
+            };
+            if !declared.contains(&c.metric) {
+                return Err(undeclared(format!("{which} names"), &c.metric));
+            }
+            for name in quoted(c)? {
+                if !declared.contains(name) {
+                    return Err(undeclared(
+                        format!("the reason of {which} on '{}' quotes", c.metric),
+                        name,
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The metrics a study wrote must be the ones it declares ([`MetricNames::check`]): a study
+/// that writes a metric it does not declare, or does not write one it declares always, is a
+/// defect of the study.
+fn as_declared(
+    params: &dyn studies::Runnable,
+    name: &str,
+    result: StudyResult,
+) -> Result<StudyResult, StudyError> {
+    params
+        .metrics(name)
+        .check(&result.metrics)
+        .map_err(StudyError::Metrics)?;
+    Ok(result)
 }
 
 /// Run the catalog in `catalog_dir` and return the outcome, without writing anything.
@@ -282,11 +369,11 @@ pub fn evaluate_from(
         .map(|(s, declared)| {
             let start = Instant::now();
             let view = runs.for_study(declared);
-            let r = s
-                .params
-                .get(quick)
+            let params = s.params.get(quick);
+            let r = params
                 .run(&s.file.study.name, &view)
-                .and_then(|result| every_run_read(&view, result));
+                .and_then(|result| every_run_read(&view, result))
+                .and_then(|result| as_declared(params, &s.file.study.name, result));
             (r, start.elapsed().as_secs_f64() + view.run_seconds())
         })
         .collect();
@@ -333,3 +420,52 @@ fn every_run_read(view: &StudyRuns, result: StudyResult) -> Result<StudyResult, 
 #[derive(Debug, thiserror::Error)]
 #[error("{0}")]
 pub struct BadCatalog(pub String);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use studies::Runnable as _;
+
+    /// A study that declares the metrics `.0` and writes `.1`.
+    struct Toy(&'static [&'static str], &'static [&'static str]);
+
+    impl studies::Runnable for Toy {
+        fn plan(&self, _: &str) -> Result<Vec<PlannedRun>, StudyError> {
+            Ok(vec![])
+        }
+
+        fn metrics(&self, _: &str) -> MetricNames {
+            let mut m = MetricNames::new();
+            m.extend(self.0.iter().map(|n| n.to_string()));
+            m
+        }
+
+        fn run(&self, _: &str, _: &StudyRuns) -> Result<StudyResult, StudyError> {
+            let mut r = crate::report::Report::new();
+            for n in self.1 {
+                r.metric(*n, 1.0);
+            }
+            Ok(r.finish())
+        }
+    }
+
+    fn evaluated(toy: &Toy) -> Result<StudyResult, StudyError> {
+        let runs = Runs::execute(&Plan::new());
+        let result = toy.run("toy", &runs.for_study(&[]))?;
+        as_declared(toy, "toy", result)
+    }
+
+    #[test]
+    fn a_study_must_write_exactly_what_it_declares() {
+        assert!(evaluated(&Toy(&["a", "b"], &["a", "b"])).is_ok());
+        let e = evaluated(&Toy(&["a"], &["a", "b"]))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("a defect of the study"), "{e}");
+        assert!(e.contains("1 metrics it does not declare: 'b'"), "{e}");
+        let e = evaluated(&Toy(&["a", "b"], &["a"]))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("1 metrics it did not write: 'b'"), "{e}");
+    }
+}

@@ -120,6 +120,57 @@ fn gate_naming_a_missing_metric() {
 }
 
 #[test]
+fn a_misspelt_metric_is_refused_at_load_with_the_closest_declared_names() {
+    let text = format!(
+        "{HEADER}\n[parameters]\nresolutions = [20, 40]\n\n[[gate]]\nmetric = \"sph.uniform.linear_fx_linf\"\nmax = 1.0\nreason = \"r\"\n\n[[claim]]\nmetric = \"cspm.uniform.linear_fx_lin\"\nmax = 1.0\nreason = \"r\"\n"
+    );
+    expect_bad(
+        "closest",
+        &text,
+        &[
+            "[[claim]] #1 names metric 'cspm.uniform.linear_fx_lin'",
+            "does not declare with its [parameters]",
+            "the closest it declares: 'cspm.uniform.linear_fx_linf'",
+        ],
+    );
+}
+
+#[test]
+fn a_reason_quoting_an_undeclared_metric_is_refused_at_load() {
+    let text = format!(
+        "{HEADER}\n[parameters]\nresolutions = [20, 40]\n\n[[gate]]\nmetric = \"sph.uniform.linear_fx_linf\"\nmax = 1.0\nreason = \"against {{sph.graded.linear_fx_linf}} and {{sph.nowhere}}\"\n"
+    );
+    expect_bad(
+        "quoted",
+        &text,
+        &["the reason of [[gate]] #1 on 'sph.uniform.linear_fx_linf' quotes metric 'sph.nowhere'"],
+    );
+}
+
+/// A gate on a metric that the study does not declare fails when the catalog loads: before
+/// any of the study's runs starts (a shock tube's take minutes), not after they ran.
+#[test]
+fn a_missing_metric_fails_before_any_run() {
+    let s = Scratch::new("before-runs");
+    s.study(
+        "[study]\nname = \"bad\"\nkind = \"shock-tube\"\ntitle = \"t\"\n\n[parameters]\nrefinement = [1, 2, 4, 8, 16, 32]\n\n[[gate]]\nmetric = \"sph.l1.rh\"\nmax = 1.0\nreason = \"r\"\n",
+    );
+    let started = std::time::Instant::now();
+    let (code, stderr) = s.verify();
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("metric 'sph.l1.rh'") && stderr.contains("'sph.l1.rho'"),
+        "{stderr}"
+    );
+    assert!(
+        !stderr.contains("runs declared"),
+        "the runs were planned:\n{stderr}"
+    );
+    assert!(started.elapsed().as_secs_f64() < 10.0, "it ran: {stderr}");
+    assert!(!s.0.join("out").exists());
+}
+
+#[test]
 fn gate_without_limits() {
     let text = format!("{HEADER}\n[[gate]]\nmetric = \"x\"\nreason = \"r\"\n");
     expect_bad("limits", &text, &["neither min nor max"]);
