@@ -45,7 +45,7 @@ enum Command {
     Run(Box<run::RunArgs>),
     /// Run the verification catalog and write markdown reports, charts and summary.json.
     #[command(
-        after_help = "Examples:\n  gspm verify            # the whole catalog into reports/\n  gspm verify --quick --out out/quick\n  gspm verify --plan                                 # the runs, nothing run\n  gspm verify --study peers --out out/peers          # one study\n  gspm verify --shard 1/2 --store out/s1             # half the runs, records only\n  gspm verify --merge out/s1 out/s2 --out out/merged # the reports from both halves"
+        after_help = "Examples:\n  gspm verify            # the whole catalog into reports/\n  gspm verify --quick --out out/quick\n  gspm verify --plan                                 # the runs, nothing run\n  gspm verify --list --quick --study shock-tube      # its metrics, gated or claimed\n  gspm verify --study peers --out out/peers          # one study\n  gspm verify --shard 1/2 --store out/s1             # half the runs, records only\n  gspm verify --merge out/s1 out/s2 --out out/merged # the reports from both halves"
     )]
     Verify(verify::VerifyArgs),
     /// List the registered method variants (name, options, description, reference).

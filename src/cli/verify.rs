@@ -12,6 +12,7 @@ use std::path::{Path, PathBuf};
 const DEFAULT_OUT: &str = "reports";
 
 #[derive(Args)]
+#[command(group(clap::ArgGroup::new("printing").args(["plan", "list"])))]
 pub(super) struct VerifyArgs {
     /// Run the reduced catalog (fast enough for cargo test).
     #[arg(long)]
@@ -27,8 +28,13 @@ pub(super) struct VerifyArgs {
     /// that ask for each and an estimated cost) and exit, running and writing nothing.
     #[arg(long)]
     plan: bool,
-    /// With --plan: print it as JSON.
-    #[arg(long, requires = "plan")]
+    /// Print each study (name, kind, title) with the metrics it declares, marking those a
+    /// gate or claim of this mode names, and exit, running and writing nothing (with
+    /// --quick, as declared with the quick parameters; with --study, those studies only).
+    #[arg(long, conflicts_with_all = ["out", "store", "shard", "merge"])]
+    list: bool,
+    /// With --plan or --list: print it as JSON.
+    #[arg(long, requires = "printing")]
     json: bool,
     /// Evaluate only these studies (catalog names, comma-separated), running only their runs;
     /// each report is the one a full run writes. Needs --out unless with --plan, so that a
@@ -79,6 +85,17 @@ pub(super) fn verify(args: VerifyArgs) -> Result<i32> {
     let shard = args.shard.as_deref().map(parse_shard).transpose()?;
     if args.plan {
         return print_plan(&catalog, args.quick, args.json, shard);
+    }
+    if args.list {
+        let studies = verify::list(&catalog, args.quick);
+        let text = if args.json {
+            serde_json::to_string_pretty(
+                &serde_json::json!({"quick": args.quick, "studies": studies}),
+            )? + "\n"
+        } else {
+            verify::list_text(&studies, args.quick)
+        };
+        return print_stdout(&text);
     }
     if shard.is_some() && args.store.is_none() {
         return Err(bad(
@@ -165,6 +182,11 @@ fn print_plan(
     } else {
         plan.to_text()
     };
+    print_stdout(&text)
+}
+
+/// `text` on stdout (a reader that stops early is not an error).
+fn print_stdout(text: &str) -> Result<i32> {
     use std::io::Write as _;
     match std::io::stdout().lock().write_all(text.as_bytes()) {
         // a reader that stopped early (`| head`) is not an error of the plan

@@ -5,10 +5,12 @@
 //! its report; the caller turns [`VerifyOutcome::all_passed`] into the exit code.
 
 pub mod catalog;
+mod list;
 mod sources;
 pub mod studies;
 mod write;
 
+pub use list::{ListedMetric, ListedStudy, list, list_text};
 pub use sources::{RunSource, ShardReport, catalog_hash, shard};
 pub use write::{run, run_from, run_with_flags};
 

@@ -245,3 +245,64 @@ fn a_study_whose_every_check_is_full_only_fails_in_quick_mode() {
         &["no gate or claim that applies in quick mode"],
     );
 }
+
+/// `gspm verify ARGS` on the committed catalog; (exit code, stdout, stderr).
+fn verify_committed(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_gspm"))
+        .current_dir(std::env::temp_dir())
+        .arg("verify")
+        .arg("--catalog")
+        .arg(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("verification"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn list_prints_each_study_and_its_declared_metrics_running_nothing() {
+    let (code, stdout, stderr) = verify_committed(&["--list", "--study", "peers,operators"]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(!stderr.contains("runs declared"), "it planned: {stderr}");
+    assert!(
+        stdout.starts_with("2 studies, metrics as declared"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("\noperators (operators): "), "{stdout}");
+    assert!(stdout.contains("\npeers (peers): "), "{stdout}");
+    let marked = |mark: &str, name: &str| {
+        stdout
+            .lines()
+            .any(|l| l.starts_with(&format!("  {mark} ")) && l.ends_with(&format!(" {name}")))
+    };
+    assert!(marked("gate", "n400.book_vs_raw.dv"), "{stdout}");
+    assert!(marked("claim", "n400.book_over_run.l1.rho"), "{stdout}");
+    assert!(marked("gate", "cspm.graded.linear_fx_linf"), "{stdout}");
+    // an order's interval is declared beside it, written only when there is a fit
+    assert!(
+        stdout
+            .lines()
+            .any(|l| l.ends_with("? sph.uniform.interior.f.order.ci_low")),
+        "{stdout}"
+    );
+
+    let (code, stdout, stderr) =
+        verify_committed(&["--list", "--quick", "--study", "peers", "--json"]);
+    assert_eq!(code, 0, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(v["quick"], true);
+    let studies = v["studies"].as_array().unwrap();
+    assert_eq!(studies.len(), 1);
+    assert_eq!(studies[0]["kind"], "peers");
+    let metrics = studies[0]["metrics"].as_array().unwrap();
+    assert!(metrics.iter().any(|m| m["gated"] == true));
+    assert!(metrics.iter().all(|m| m["presence"] == "always"));
+
+    // --list runs nothing, so it takes no output folder
+    let (code, _, stderr) = verify_committed(&["--list", "--out", "x"]);
+    assert_eq!(code, 2, "{stderr}");
+}
