@@ -14,6 +14,8 @@ use serde::Deserialize;
 /// The study of kind `discontinuous-function`.
 pub struct DiscontinuousFunction;
 
+inventory::submit! { super::Kind::of::<DiscontinuousFunction>() }
+
 impl super::Study for DiscontinuousFunction {
     const KIND: &'static str = "discontinuous-function";
     type Params = Params;

@@ -24,6 +24,8 @@ pub struct PrintedCase {
 /// The study of kind `exact-riemann`.
 pub struct ExactRiemann;
 
+inventory::submit! { super::Kind::of::<ExactRiemann>() }
+
 impl super::Study for ExactRiemann {
     const KIND: &'static str = "exact-riemann";
     type Params = Params;

@@ -80,6 +80,8 @@ impl std::fmt::Display for HRule {
 /// The study of kind `manufactured`.
 pub struct Manufactured;
 
+inventory::submit! { super::Kind::of::<Manufactured>() }
+
 impl super::Study for Manufactured {
     const KIND: &'static str = "manufactured";
     type Params = Params;

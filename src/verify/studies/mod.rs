@@ -1,5 +1,5 @@
 //! The studies of the catalog. Each is a type implementing [`Study`] in a file of its own (the
-//! large ones a folder with a file per report section); [`REGISTRY`] lists them, and a catalog
+//! large ones a folder with a file per report section); each registers itself ([`kinds`]), and a catalog
 //! file names one by its [`Study::KIND`].
 //!
 //! A study's parameters deserialize into typed values (method names into
@@ -126,30 +126,31 @@ impl Kind {
     }
 }
 
-const fn kind<S: Study>() -> Kind {
-    Kind {
-        name: S::KIND,
-        load: load::<S>,
+impl Kind {
+    /// The kind of study `S`, for its file to register with `inventory::submit!`.
+    pub const fn of<S: Study>() -> Kind {
+        Kind {
+            name: S::KIND,
+            load: load::<S>,
+        }
     }
 }
 
-/// Every study kind.
-pub const REGISTRY: &[Kind] = &[
-    kind::<discontinuous_function::DiscontinuousFunction>(),
-    kind::<exact_riemann::ExactRiemann>(),
-    kind::<manufactured::Manufactured>(),
-    kind::<operators::Operators>(),
-    kind::<peers::Peers>(),
-    kind::<shock_tube::ShockTube>(),
-    kind::<stability::Stability>(),
-    kind::<tnt_slab::TntSlabStudy>(),
-    kind::<work_precision::WorkPrecision>(),
-];
+inventory::collect!(Kind);
+
+/// Every registered study kind, by name. A study registers itself in its own file
+/// (`inventory::submit! { super::Kind::of::<MyStudy>() }`), so adding a study edits no list.
+pub fn kinds() -> Vec<&'static Kind> {
+    let mut all: Vec<&'static Kind> = inventory::iter::<Kind>.into_iter().collect();
+    all.sort_by_key(|k| k.name);
+    all
+}
 
 /// The registered kind of this name.
 pub fn lookup(name: &str) -> Result<&'static Kind, String> {
-    REGISTRY.iter().find(|k| k.name == name).ok_or_else(|| {
-        let known: Vec<&str> = REGISTRY.iter().map(|k| k.name).collect();
+    let all = kinds();
+    all.iter().find(|k| k.name == name).copied().ok_or_else(|| {
+        let known: Vec<&str> = all.iter().map(|k| k.name).collect();
         format!("unknown study kind '{name}' (known: {})", known.join(", "))
     })
 }
@@ -207,5 +208,25 @@ pub(crate) fn need_two(key: &str, count: usize) -> Result<(), StudyError> {
         )))
     } else {
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each kind registers once: two registrations of one name would make a catalog's
+    /// `kind` ambiguous.
+    #[test]
+    fn every_kind_is_registered_once_and_found_by_its_name() {
+        let all = kinds();
+        assert!(!all.is_empty());
+        for pair in all.windows(2) {
+            assert!(pair[0].name < pair[1].name, "{} twice", pair[1].name);
+        }
+        for k in &all {
+            assert_eq!(lookup(k.name).map(|found| found.name), Ok(k.name));
+        }
+        assert!(lookup("no-such-study").is_err_and(|e| e.contains("known: ")));
     }
 }

@@ -14,6 +14,8 @@ use std::collections::BTreeMap;
 /// The study of kind `operators`.
 pub struct Operators;
 
+inventory::submit! { super::Kind::of::<Operators>() }
+
 impl super::Study for Operators {
     const KIND: &'static str = "operators";
     type Params = Params;

@@ -45,6 +45,8 @@ const WAVE_BAND_H: f64 = 4.0;
 /// The study of kind `peers`.
 pub struct Peers;
 
+inventory::submit! { super::Kind::of::<Peers>() }
+
 impl super::Study for Peers {
     const KIND: &'static str = "peers";
     type Params = Params;

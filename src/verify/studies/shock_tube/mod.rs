@@ -31,6 +31,8 @@ mod steps;
 /// The study of kind `shock-tube`.
 pub struct ShockTube;
 
+inventory::submit! { super::Kind::of::<ShockTube>() }
+
 impl super::Study for ShockTube {
     const KIND: &'static str = "shock-tube";
     type Params = Params;

@@ -56,6 +56,8 @@ fn bound_words() -> (String, String) {
 /// The study of kind `stability`.
 pub struct Stability;
 
+inventory::submit! { super::Kind::of::<Stability>() }
+
 impl super::Study for Stability {
     const KIND: &'static str = "stability";
     type Params = Params;

@@ -42,6 +42,8 @@ mod similarity;
 /// The study of kind `tnt-slab`.
 pub struct TntSlabStudy;
 
+inventory::submit! { super::Kind::of::<TntSlabStudy>() }
+
 impl super::Study for TntSlabStudy {
     const KIND: &'static str = "tnt-slab";
     type Params = Params;

@@ -42,6 +42,8 @@ mod timed;
 /// The study of kind `work-precision`.
 pub struct WorkPrecision;
 
+inventory::submit! { super::Kind::of::<WorkPrecision>() }
+
 impl super::Study for WorkPrecision {
     const KIND: &'static str = "work-precision";
     type Params = Params;
