@@ -16,15 +16,18 @@
 //! 6. [`problems`]: each scene with its particles, material, exact reference, measurements,
 //!    validation and its case of `gspm run`;
 //! 7. [`report`]: the report builder, markdown tables and SVG charts;
-//! 8. [`assess`]: another program's particle state measured as a run's own is;
-//! 9. [`verify`]: the catalog, its studies ([`verify::studies`]), gates and claims;
-//! 10. [`performance`]: the hot path timed on this machine.
+//! 8. [`evaluation`]: every verdict, order fit, ranking and classification, which the
+//!    studies only call;
+//! 9. [`assess`]: another program's particle state measured as a run's own is;
+//! 10. [`verify`]: the catalog, its studies ([`verify::studies`]), gates and claims;
+//! 11. [`performance`]: the hot path timed on this machine.
 //!
 //! The binary's command line (`src/cli/`, one file per subcommand) sits on top.
 #![warn(missing_docs)]
 
 pub mod assess;
 pub mod eos;
+pub mod evaluation;
 pub mod failure;
 pub mod integrator;
 pub mod kernel;

@@ -4,7 +4,6 @@
 pub mod class_grid;
 pub mod plot;
 
-use crate::measure::order::{OrderFit, observed_order};
 use plot::{Chart, ChartAxes, Panels, render_panels, render_svg, style_caption};
 
 /// What a study produces.
@@ -20,30 +19,6 @@ pub struct StudyResult {
     pub axes: Vec<ChartAxes>,
     /// A rounded, deterministic summary for golden snapshots.
     pub golden: serde_json::Value,
-}
-
-/// Record an order fit under `key`: the slope and its 95 % interval in `metrics`
-/// (`key`, `key.ci_low`, `key.ci_high`) with the pairwise orders (`key.pairwise.0`, coarse to
-/// fine), the rounded triple in `golden`; returns the interval
-/// (NaN when there are too few points for one).
-pub(crate) fn record_order(
-    metrics: &mut BTreeMap<String, f64>,
-    golden: &mut serde_json::Map<String, serde_json::Value>,
-    key: String,
-    fit: &crate::measure::order::OrderFit,
-) -> (f64, f64) {
-    let (lo, hi) = fit.ci95.unwrap_or((f64::NAN, f64::NAN));
-    metrics.insert(format!("{key}.ci_low"), lo);
-    metrics.insert(format!("{key}.ci_high"), hi);
-    for (k, o) in fit.pairwise.iter().enumerate() {
-        metrics.insert(format!("{key}.pairwise.{k}"), *o);
-    }
-    metrics.insert(key.clone(), fit.slope);
-    golden.insert(
-        key,
-        serde_json::json!([round6(fit.slope), round6(lo), round6(hi)]),
-    );
-    (lo, hi)
 }
 
 use std::collections::BTreeMap;
@@ -85,15 +60,6 @@ pub fn round6(v: f64) -> f64 {
     let digits = 5 - v.abs().log10().floor() as i32;
     let scale = 10f64.powi(digits);
     (v * scale).round() / scale
-}
-
-/// How an order-table row shows a fit (see [`Report::order_row`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum OrderCells {
-    /// Slope and 95 % interval to 3 decimals, then the pairwise orders to 2.
-    WithPairwise,
-    /// Slope and 95 % interval to 2 decimals.
-    Brief,
 }
 
 /// A study's report under construction: its markdown, metrics, golden values and charts,
@@ -194,59 +160,6 @@ impl Report {
             self.axes
                 .extend(panels.panels.iter().map(|c| ChartAxes::of(c, file)));
         }
-    }
-
-    /// Record an order fit under `key` (see `studies::record_order`); returns its 95 %
-    /// interval.
-    pub fn order(&mut self, key: String, fit: &OrderFit) -> (f64, f64) {
-        record_order(&mut self.metrics, &mut self.golden, key, fit)
-    }
-
-    /// Fit the observed order of `errors` against the spacings `h`, record it under `key`
-    /// and return an order-table row: `lead`, the fit's cells (`cells`), `tail`; without a
-    /// fit, `lead`, `no fit: <why>` and blanks for the rest.
-    pub fn order_row(
-        &mut self,
-        key: String,
-        h: &[f64],
-        errors: &[f64],
-        cells: OrderCells,
-        lead: Vec<String>,
-        tail: Vec<String>,
-    ) -> Vec<String> {
-        let mut row = lead;
-        match observed_order(h, errors) {
-            Ok(fit) => {
-                let (lo, hi) = self.order(key, &fit);
-                match cells {
-                    OrderCells::WithPairwise => {
-                        row.push(format!("{:.3}", fit.slope));
-                        row.push(format!("[{lo:.3}, {hi:.3}]"));
-                        row.push(
-                            fit.pairwise
-                                .iter()
-                                .map(|o| format!("{o:.2}"))
-                                .collect::<Vec<_>>()
-                                .join(", "),
-                        );
-                    }
-                    OrderCells::Brief => {
-                        row.push(format!("{:.2}", fit.slope));
-                        row.push(format!("[{lo:.2}, {hi:.2}]"));
-                    }
-                }
-                row.extend(tail);
-            }
-            Err(e) => {
-                let blanks = match cells {
-                    OrderCells::WithPairwise => 2,
-                    OrderCells::Brief => 1,
-                } + tail.len();
-                row.push(format!("no fit: {e}"));
-                row.extend(std::iter::repeat_n(String::new(), blanks));
-            }
-        }
-        row
     }
 
     /// The finished study result.

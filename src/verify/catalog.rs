@@ -22,13 +22,14 @@
 //! A metric `m` that the study records with a 95 % interval (`m.ci_low`, `m.ci_high`, as an
 //! observed order is) is judged on its interval: the check holds only if the whole interval
 //! satisfies the limits, fails if none of it does, and is *not established* if the interval
-//! straddles a limit ([`Verdict`]). A reason may quote a metric as `{name}` (see
+//! straddles a limit ([`Verdict`], by the rule of [`crate::evaluation::verdict`]). A reason may quote a metric as `{name}` (see
 //! [`Check::reason_text`]), so that it never states a number typed in by hand.
 //!
 //! Errors name the file and, from the TOML parser, the line and key. Every `*.toml` of the
 //! folder is read, at most [`MAX_STUDY_FILE_BYTES`] of it ([`load`]); a study's name is
 //! checked by [`check_name`].
 
+pub use crate::evaluation::verdict::{Limits, Verdict};
 use crate::run::bounded_read::{BoundedReadError, read_bounded_text};
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -55,50 +56,19 @@ fn yes() -> bool {
     true
 }
 
-/// How a check came out.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Verdict {
-    /// The value (the whole interval, if it has one) satisfies the limits.
-    Pass,
-    /// The value (every point of its interval) violates them, or it is NaN.
-    Fail,
-    /// The value's interval straddles a limit: the data neither confirm nor refute the check.
-    NotEstablished,
-}
-
-impl Verdict {
-    /// The verdict as the reports write it.
-    pub fn text(self) -> &'static str {
-        match self {
-            Verdict::Pass => "pass",
-            Verdict::Fail => "**FAIL**",
-            Verdict::NotEstablished => "not established",
+impl Check {
+    /// The check's limits.
+    pub fn limits(&self) -> Limits {
+        Limits {
+            min: self.min,
+            max: self.max,
         }
     }
-}
 
-impl Check {
-    /// The verdict on `value` with its 95 % interval `ci`, if it has one (see the module
-    /// documentation): both ends inside the limits pass, an interval with no point inside
-    /// fails, anything else is not established.
+    /// The verdict on `value` with its 95 % interval `ci`, if it has one, by the interval
+    /// rule ([`Limits::verdict`]).
     pub fn verdict(&self, value: f64, ci: Option<(f64, f64)>) -> Verdict {
-        let Some((lo, hi)) = ci.filter(|(lo, hi)| lo.is_finite() && hi.is_finite()) else {
-            return if self.passes(value) {
-                Verdict::Pass
-            } else {
-                Verdict::Fail
-            };
-        };
-        let below_min = self.min.is_some_and(|m| hi < m);
-        let above_max = self.max.is_some_and(|m| lo > m);
-        if value.is_nan() || below_min || above_max {
-            Verdict::Fail
-        } else if self.passes(lo) && self.passes(hi) {
-            Verdict::Pass
-        } else {
-            Verdict::NotEstablished
-        }
+        self.limits().verdict(value, ci)
     }
 
     /// The reason with every `{name}` replaced by the metric `name` (to 4 significant digits):
@@ -127,33 +97,19 @@ impl Check {
         Ok(out)
     }
 
-    /// Whether `value` satisfies the limits (NaN never does).
+    /// Whether `value` satisfies the limits (NaN never does; [`Limits::passes`]).
     pub fn passes(&self, value: f64) -> bool {
-        !value.is_nan()
-            && self.max.is_none_or(|m| value <= m)
-            && self.min.is_none_or(|m| value >= m)
+        self.limits().passes(value)
     }
 
-    /// The limit as text, e.g. `<= 0.05`.
+    /// The limit as text, e.g. `<= 0.05` ([`Limits::text`]).
     pub fn limit_text(&self) -> String {
-        let f = |v: f64| {
-            if v != 0.0 && (v.abs() < 1e-3 || v.abs() >= 1e5) {
-                format!("{v:e}")
-            } else {
-                format!("{v}")
-            }
-        };
-        match (self.min, self.max) {
-            (Some(lo), Some(hi)) => format!("in [{}, {}]", f(lo), f(hi)),
-            (Some(lo), None) => format!(">= {}", f(lo)),
-            (None, Some(hi)) => format!("<= {}", f(hi)),
-            (None, None) => "(no limit)".into(),
-        }
+        self.limits().text()
     }
 
     /// The limit as a number for `summary.json` (the bound that applies).
     pub fn limit_value(&self) -> f64 {
-        self.max.or(self.min).unwrap_or(f64::NAN)
+        self.limits().value()
     }
 }
 
@@ -387,29 +343,13 @@ mod tests {
     }
 
     #[test]
-    fn an_interval_straddling_its_limit_is_not_established() {
+    fn a_check_is_judged_by_the_interval_rule_of_its_limits() {
         // manufactured.md's SPH order with h ~ dx^1/2: 1.11 [0.49, 1.74] against >= 1
         let c = check(Some(1.0), None);
         assert_eq!(c.verdict(1.11, Some((0.49, 1.74))), Verdict::NotEstablished);
         assert_eq!(c.verdict(1.11, Some((1.02, 1.2))), Verdict::Pass);
-        assert_eq!(c.verdict(0.8, Some((0.6, 0.9))), Verdict::Fail);
-        assert_eq!(c.verdict(1.11, None), Verdict::Pass);
-        assert_eq!(c.verdict(f64::NAN, Some((0.5, 1.5))), Verdict::Fail);
-        // a NaN interval (too few points) falls back to the value
-        assert_eq!(c.verdict(1.11, Some((f64::NAN, f64::NAN))), Verdict::Pass);
-        let upper = check(None, Some(0.5));
-        assert_eq!(
-            upper.verdict(0.3, Some((0.1, 0.6))),
-            Verdict::NotEstablished
-        );
-        assert_eq!(upper.verdict(0.7, Some((0.6, 0.8))), Verdict::Fail);
-        let range = check(Some(0.0), Some(1.0));
-        assert_eq!(range.verdict(0.5, Some((0.2, 0.9))), Verdict::Pass);
-        assert_eq!(
-            range.verdict(0.9, Some((0.5, 1.5))),
-            Verdict::NotEstablished
-        );
-        assert_eq!(range.verdict(2.0, Some((1.5, 2.5))), Verdict::Fail);
+        assert!(!c.passes(f64::NAN));
+        assert_eq!(check(None, Some(0.05)).limit_text(), "<= 0.05");
     }
 
     #[test]

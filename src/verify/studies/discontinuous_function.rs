@@ -3,12 +3,13 @@
 //! sensitivity to `h/dx`, and observed orders on a smooth field.
 
 use super::{StudyError, StudyResult};
+use crate::evaluation::order::{self, OrderCells};
 use crate::methods::Scheme;
 use crate::problems::discontinuous_function::{
     DOMAIN, Field, FunctionErrors, FunctionResult, FunctionScene, JUMP,
 };
 use crate::report::plot::{Chart, Series, SeriesStyle};
-use crate::report::{OrderCells, Report, round6, sci};
+use crate::report::{Report, round6, sci};
 use serde::Deserialize;
 
 /// The study of kind `discontinuous-function`.
@@ -336,7 +337,8 @@ fn smooth_orders_section(r: &mut Report, p: &Params) {
                     errs.push(if q == "f" { re.f.l1 } else { re.fx.l1 });
                 }
             }
-            rows.push(r.order_row(
+            rows.push(order::fit_row(
+                r,
                 format!("{scheme}.sine.{region}.{q}.order"),
                 &hs,
                 &errs,

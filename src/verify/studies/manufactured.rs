@@ -3,6 +3,7 @@
 //! scales with dx.
 
 use super::{StudyError, StudyResult, StudyRuns};
+use crate::evaluation::order;
 use crate::integrator::TimeStep;
 use crate::integrator::run::{RunSpec, run_forced};
 use crate::material::GasMaterial;
@@ -270,7 +271,7 @@ fn series_rows<'a>(
     for (k, q) in QUANTITIES.iter().enumerate() {
         let (order, ci) = match observed_order(&hs, &errs[k]) {
             Ok(fit) => {
-                let (lo, hi) = r.order(format!("{key}.order.{q}"), &fit);
+                let (lo, hi) = order::record(r, format!("{key}.order.{q}"), &fit);
                 (format!("{:.2}", fit.slope), format!("[{lo:.2}, {hi:.2}]"))
             }
             Err(e) => (format!("no fit ({e})"), String::new()),

@@ -3,11 +3,12 @@
 //! orders; plus linear exactness on every layout.
 
 use super::{StudyError, StudyResult};
+use crate::evaluation::order::{self, OrderCells};
 use crate::measure::norms::error_norms;
 use crate::methods::Scheme;
 use crate::methods::operators::estimate;
 use crate::neighbors::{NeighborSearch, PairList, SearchMethod};
-use crate::report::{OrderCells, Report, sci};
+use crate::report::{Report, sci};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 
@@ -140,7 +141,8 @@ pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
             r.metric(format!("{scheme}.{kind}.linear_fx_linf"), linear_worst);
             linear_rows.push(vec![scheme.name().into(), kind.into(), sci(linear_worst)]);
             for (key, (hs, errs)) in &series {
-                rows.push(r.order_row(
+                rows.push(order::fit_row(
+                    &mut r,
                     format!("{scheme}.{kind}.{key}.order"),
                     hs,
                     errs,

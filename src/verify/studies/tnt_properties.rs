@@ -14,8 +14,12 @@
 //!    late snapshot at every N.
 //!
 //! An order whose interval straddles its threshold is *not established*, as is one fitted over
-//! fewer refinements than required.
+//! fewer refinements than required (the point-estimate rule,
+//! [`crate::evaluation::order::point_estimate_verdict`]); the other properties are judged by
+//! [`Verdict::at_most`].
 
+use crate::evaluation::order::{self, OrderTarget, point_estimate_verdict};
+use crate::evaluation::verdict::Verdict;
 use crate::report::{Report, fixed, sci};
 use serde::Deserialize;
 
@@ -37,6 +41,17 @@ pub struct Targets {
     pub drift: f64,
     /// Largest oscillation at any N.
     pub oscillation: f64,
+}
+
+impl Targets {
+    /// The order target of property 1.
+    pub fn order_target(&self) -> OrderTarget {
+        OrderTarget {
+            order: self.order,
+            low: self.order_low,
+            refinements: self.refinements,
+        }
+    }
 }
 
 impl Default for Targets {
@@ -68,59 +83,6 @@ pub struct PerN {
     pub oscillation: Vec<f64>,
 }
 
-/// A property's verdict.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Verdict {
-    /// Measured and within the target.
-    Holds,
-    /// Measured and outside it.
-    Misses,
-    /// The interval straddles the threshold, too few refinements, or nothing measured.
-    NotEstablished,
-}
-
-impl Verdict {
-    fn text(self) -> &'static str {
-        match self {
-            Verdict::Holds => "holds",
-            Verdict::Misses => "misses",
-            Verdict::NotEstablished => "not established",
-        }
-    }
-
-    fn code(self) -> f64 {
-        match self {
-            Verdict::Holds => 1.0,
-            Verdict::Misses => 0.0,
-            Verdict::NotEstablished => 0.5,
-        }
-    }
-
-    fn at_most(value: f64, limit: f64) -> Self {
-        match value.is_finite() {
-            false => Verdict::NotEstablished,
-            true if value <= limit => Verdict::Holds,
-            true => Verdict::Misses,
-        }
-    }
-}
-
-/// The order verdict: holds when the slope and the interval's low end clear their thresholds
-/// over enough refinements; misses when the interval lies wholly below the order threshold.
-pub fn order_verdict(slope: f64, low: f64, high: f64, refinements: usize, t: &Targets) -> Verdict {
-    if !(slope.is_finite() && low.is_finite() && high.is_finite()) {
-        return Verdict::NotEstablished;
-    }
-    if high < t.order {
-        return Verdict::Misses;
-    }
-    if refinements >= t.refinements && slope >= t.order && low > t.order_low {
-        Verdict::Holds
-    } else {
-        Verdict::NotEstablished
-    }
-}
-
 fn largest(v: &[f64], f: impl Fn(f64) -> f64) -> f64 {
     v.iter().map(|&x| f(x)).fold(
         f64::NEG_INFINITY,
@@ -141,20 +103,14 @@ pub struct Judged {
 /// `{key}.four.{order,peak,plateau,drift,oscillation}` (1 holds, 0 misses, 0.5 not
 /// established), the largest values over N and `{key}.four.held` (the number that hold).
 pub fn judge(r: &mut Report, key: &str, label: &str, m: &PerN, t: &Targets) -> Judged {
-    let get = |r: &Report, k: &str| r.metrics.get(k).copied().unwrap_or(f64::NAN);
-    let k = format!("{key}.order.l1.p");
-    let (slope, low, high) = (
-        get(r, &k),
-        get(r, &format!("{k}.ci_low")),
-        get(r, &format!("{k}.ci_high")),
-    );
+    let (slope, low, high) = order::recorded(&r.metrics, &format!("{key}.order.l1.p"));
     let refinements = m.n.len().saturating_sub(1);
     let peak = m.peak_over_cj.last().map_or(f64::NAN, |p| (p - 1.0).abs());
     let plateau = largest(&m.plateau_error, f64::abs);
     let drift = largest(&m.drift, |x| x);
     let osc = largest(&m.oscillation, |x| x);
     let verdicts = [
-        order_verdict(slope, low, high, refinements, t),
+        point_estimate_verdict((slope, low, high), refinements, &t.order_target()),
         Verdict::at_most(peak, t.peak),
         Verdict::at_most(plateau, t.plateau),
         Verdict::at_most(drift, t.drift),
@@ -169,7 +125,7 @@ pub fn judge(r: &mut Report, key: &str, label: &str, m: &PerN, t: &Targets) -> J
     r.metric(format!("{key}.four.max_abs_plateau_p_error"), plateau);
     r.metric(format!("{key}.four.max_energy_drift"), drift);
     r.metric(format!("{key}.four.max_oscillation"), osc);
-    let held = verdicts.iter().filter(|v| **v == Verdict::Holds).count();
+    let held = verdicts.iter().filter(|v| **v == Verdict::Pass).count();
     r.metric(format!("{key}.four.held"), held as f64);
     let finest = m.n.last().copied().unwrap_or(0);
     let values = [
@@ -186,15 +142,15 @@ pub fn judge(r: &mut Report, key: &str, label: &str, m: &PerN, t: &Targets) -> J
         .iter()
         .zip(verdicts)
         .zip(&values)
-        .filter(|((_, v), _)| *v != Verdict::Holds)
-        .map(|((name, v), value)| format!("{name} {} ({value})", v.text()))
+        .filter(|((_, v), _)| *v != Verdict::Pass)
+        .map(|((name, v), value)| format!("{name} {} ({value})", v.property_text()))
         .collect();
     let mut row = vec![label.to_string()];
     row.extend(
         values
             .iter()
             .zip(verdicts)
-            .map(|(value, v)| format!("{value}: {}", v.text())),
+            .map(|(value, v)| format!("{value}: {}", v.property_text())),
     );
     row.push(format!("{held} of {}", verdicts.len()));
     Judged { row, shortfalls }
@@ -228,27 +184,6 @@ pub fn reading_preamble(t: &Targets, late_us: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn order_verdicts() {
-        let t = Targets::default();
-        assert_eq!(order_verdict(0.66, 0.63, 0.68, 4, &t), Verdict::Holds);
-        // the interval straddles the low threshold, or too few refinements
-        assert_eq!(
-            order_verdict(0.66, 0.35, 0.97, 4, &t),
-            Verdict::NotEstablished
-        );
-        assert_eq!(
-            order_verdict(0.66, 0.63, 0.68, 3, &t),
-            Verdict::NotEstablished
-        );
-        // wholly below the order threshold
-        assert_eq!(order_verdict(-0.03, -0.09, 0.04, 4, &t), Verdict::Misses);
-        assert_eq!(
-            order_verdict(f64::NAN, 0.0, 1.0, 4, &t),
-            Verdict::NotEstablished
-        );
-    }
 
     #[test]
     fn judged_by_hand() {

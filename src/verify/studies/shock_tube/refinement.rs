@@ -3,11 +3,12 @@
 
 use super::params::Params;
 use super::runs::{Case, cases};
+use crate::evaluation::order::{self, OrderCells};
 use crate::methods::Method;
 use crate::problems::riemann_tube::measure::QUANTITIES;
 use crate::problems::riemann_tube::{PAPER_PARTICLES, RiemannScene};
 use crate::report::plot::{Chart, Series, SeriesStyle};
-use crate::report::{OrderCells, Report, joined, sci};
+use crate::report::{Report, joined, sci};
 use crate::verify::studies::StudyError;
 use crate::verify::studies::StudyRuns;
 use std::collections::BTreeMap;
@@ -102,7 +103,8 @@ pub(super) fn refinement_section(
         });
         for q in QUANTITIES {
             let errs = l1(q);
-            rows.push(r.order_row(
+            rows.push(order::fit_row(
+                r,
                 format!("{}{v}.order.{q}", p.prefix),
                 &hs,
                 &errs,

@@ -5,11 +5,12 @@ use super::comparison::peak_state_metrics;
 use super::params::{label, peak_spacing};
 use super::similarity::{Similarity, similarity, similarity_text};
 use super::{Family, Study, families, us};
+use crate::evaluation::order::{self, OrderCells};
 use crate::problems::tnt_slab::measure::{DetonationMetrics, EnergyBudget};
 use crate::problems::tnt_slab::reference::{CjState, ESTIMATE_GAMMA};
 use crate::problems::tnt_slab::{FRONT_BAND_H0, PAPER_DT, PAPER_PARTICLES, TntSlab};
 use crate::report::plot::{Chart, Series, SeriesStyle};
-use crate::report::{OrderCells, Report, fixed, joined, round6, sci};
+use crate::report::{Report, fixed, joined, round6, sci};
 use crate::verify::studies::tnt_properties::{self, PerN};
 use std::collections::BTreeMap;
 
@@ -398,7 +399,8 @@ fn family_orders(r: &mut Report, f: &Family, runs: &FamilyRuns, tables: &mut Fam
                 style: SeriesStyle::LineAndPoints,
             });
         }
-        let row = r.order_row(
+        let row = order::fit_row(
+            r,
             format!("{v}.order.l1.{q}"),
             &hs,
             &es,

@@ -1,0 +1,15 @@
+//! Evaluation: every verdict, order fit, ranking and classification of the harness lives here,
+//! and the studies only call it. A study measures and writes its report; whether a value
+//! passes, how an observed order is recorded and judged, which variant is cheapest, and what
+//! class a run falls in (and how many runs fall in each) are decided in this module. Each rule
+//! is written once, here, and every study that judges by it calls it; where two rules differ
+//! (the interval rule of gates and claims, the point-estimate order rule of the TNT-slab
+//! properties, which issue 29 replaces by the interval rule), both are named and documented.
+//!
+//! - [`verdict`]: the one [`verdict::Verdict`] (pass, fail, not established) and its rules:
+//!   the interval rule of gates and claims ([`verdict::Limits`]) and the "at most" rule;
+//! - [`order`]: an observed order recorded with its 95 % interval and pairwise orders, its
+//!   table row, and the point-estimate order rule of the TNT-slab properties.
+
+pub mod order;
+pub mod verdict;

@@ -1,0 +1,229 @@
+//! Observed orders: a fit recorded with its 95 % interval and pairwise orders, the order-table
+//! row that shows it, and the point-estimate rule the TNT-slab study judges an order by.
+//!
+//! The fit itself is a measurement ([`crate::measure::order::observed_order`]); this file
+//! records it under the keys the gates, claims and readings quote (`key`, `key.ci_low`,
+//! `key.ci_high`, `key.pairwise.k`) and judges it.
+
+use super::verdict::Verdict;
+use crate::measure::order::{OrderFit, observed_order};
+use crate::report::{Report, round6};
+use std::collections::BTreeMap;
+
+/// Record an order fit under `key`: the slope and its 95 % interval in `metrics`
+/// (`key`, `key.ci_low`, `key.ci_high`) with the pairwise orders (`key.pairwise.0`, coarse to
+/// fine), the rounded triple in `golden`; returns the interval
+/// (NaN when there are too few points for one).
+pub(crate) fn record_order(
+    metrics: &mut BTreeMap<String, f64>,
+    golden: &mut serde_json::Map<String, serde_json::Value>,
+    key: String,
+    fit: &OrderFit,
+) -> (f64, f64) {
+    let (lo, hi) = fit.ci95.unwrap_or((f64::NAN, f64::NAN));
+    metrics.insert(format!("{key}.ci_low"), lo);
+    metrics.insert(format!("{key}.ci_high"), hi);
+    for (k, o) in fit.pairwise.iter().enumerate() {
+        metrics.insert(format!("{key}.pairwise.{k}"), *o);
+    }
+    metrics.insert(key.clone(), fit.slope);
+    golden.insert(
+        key,
+        serde_json::json!([round6(fit.slope), round6(lo), round6(hi)]),
+    );
+    (lo, hi)
+}
+
+/// Record an order fit under `key` in the report `r` (see [`record_order`]); returns its
+/// 95 % interval.
+pub fn record(r: &mut Report, key: String, fit: &OrderFit) -> (f64, f64) {
+    record_order(&mut r.metrics, &mut r.golden, key, fit)
+}
+
+/// The order recorded under `key` in `metrics`: `(slope, ci_low, ci_high)`, NaN where absent.
+pub fn recorded(metrics: &BTreeMap<String, f64>, key: &str) -> (f64, f64, f64) {
+    let get = |k: &str| metrics.get(k).copied().unwrap_or(f64::NAN);
+    (
+        get(key),
+        get(&format!("{key}.ci_low")),
+        get(&format!("{key}.ci_high")),
+    )
+}
+
+/// How an order-table row shows a fit (see [`fit_row`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OrderCells {
+    /// Slope and 95 % interval to 3 decimals, then the pairwise orders to 2.
+    WithPairwise,
+    /// Slope and 95 % interval to 2 decimals.
+    Brief,
+}
+
+/// Fit the observed order of `errors` against the spacings `h`, record it under `key` in `r`
+/// and return an order-table row: `lead`, the fit's cells (`cells`), `tail`; without a
+/// fit, `lead`, `no fit: <why>` and blanks for the rest.
+pub fn fit_row(
+    r: &mut Report,
+    key: String,
+    h: &[f64],
+    errors: &[f64],
+    cells: OrderCells,
+    lead: Vec<String>,
+    tail: Vec<String>,
+) -> Vec<String> {
+    let mut row = lead;
+    match observed_order(h, errors) {
+        Ok(fit) => {
+            let (lo, hi) = record(r, key, &fit);
+            match cells {
+                OrderCells::WithPairwise => {
+                    row.push(format!("{:.3}", fit.slope));
+                    row.push(format!("[{lo:.3}, {hi:.3}]"));
+                    row.push(
+                        fit.pairwise
+                            .iter()
+                            .map(|o| format!("{o:.2}"))
+                            .collect::<Vec<_>>()
+                            .join(", "),
+                    );
+                }
+                OrderCells::Brief => {
+                    row.push(format!("{:.2}", fit.slope));
+                    row.push(format!("[{lo:.2}, {hi:.2}]"));
+                }
+            }
+            row.extend(tail);
+        }
+        Err(e) => {
+            let blanks = match cells {
+                OrderCells::WithPairwise => 2,
+                OrderCells::Brief => 1,
+            } + tail.len();
+            row.push(format!("no fit: {e}"));
+            row.extend(std::iter::repeat_n(String::new(), blanks));
+        }
+    }
+    row
+}
+
+/// What an order must reach, by the point-estimate rule ([`point_estimate_verdict`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OrderTarget {
+    /// Least observed order (the slope, a point estimate).
+    pub order: f64,
+    /// The 95 % interval's low end must lie above this.
+    pub low: f64,
+    /// Fewest refinements (halvings of dx) the order is fitted over.
+    pub refinements: usize,
+}
+
+/// The point-estimate order rule of the TNT-slab properties: passes when the slope is at least
+/// `target.order` and the interval's low end above `target.low` over at least
+/// `target.refinements` refinements; fails when the whole interval lies below `target.order`;
+/// anything else (or a non-finite slope or interval) is not established.
+///
+/// This is not the interval rule of the gates and claims ([`super::verdict::Limits::verdict`]):
+/// the slope decides rather than the interval's low end. Issue 29 replaces it by the interval
+/// rule; until then it stays as it is, so that no result changes.
+pub fn point_estimate_verdict(
+    (slope, low, high): (f64, f64, f64),
+    refinements: usize,
+    target: &OrderTarget,
+) -> Verdict {
+    if !(slope.is_finite() && low.is_finite() && high.is_finite()) {
+        return Verdict::NotEstablished;
+    }
+    if high < target.order {
+        return Verdict::Fail;
+    }
+    if refinements >= target.refinements && slope >= target.order && low > target.low {
+        Verdict::Pass
+    } else {
+        Verdict::NotEstablished
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Issue 14's order target: 0.6, the low end above 0.4, over 4 refinements.
+    const TARGET: OrderTarget = OrderTarget {
+        order: 0.6,
+        low: 0.4,
+        refinements: 4,
+    };
+
+    #[test]
+    fn the_point_estimate_rule() {
+        let v = |fit, n| point_estimate_verdict(fit, n, &TARGET);
+        assert_eq!(v((0.66, 0.63, 0.68), 4), Verdict::Pass);
+        // the interval straddles the low threshold, or too few refinements
+        assert_eq!(v((0.66, 0.35, 0.97), 4), Verdict::NotEstablished);
+        assert_eq!(v((0.66, 0.63, 0.68), 3), Verdict::NotEstablished);
+        // wholly below the order threshold
+        assert_eq!(v((-0.03, -0.09, 0.04), 4), Verdict::Fail);
+        assert_eq!(v((f64::NAN, 0.0, 1.0), 4), Verdict::NotEstablished);
+        // the slope decides, not the low end: 0.61 [0.45, 0.77] passes, where the interval
+        // rule against >= 0.6 would leave it not established
+        assert_eq!(v((0.61, 0.45, 0.77), 4), Verdict::Pass);
+        // a slope below the order with an interval reaching above it is not established
+        assert_eq!(v((0.55, 0.45, 0.65), 4), Verdict::NotEstablished);
+    }
+
+    #[test]
+    fn a_fit_is_recorded_with_its_interval_and_pairwise_orders() {
+        // errors 1, 1/4, 1/16 at h 1, 1/2, 1/4: order 2 exactly, pairwise 2 and 2
+        let fit = observed_order(&[1.0, 0.5, 0.25], &[1.0, 0.25, 0.0625]).unwrap();
+        let mut r = Report::new();
+        let (lo, hi) = record(&mut r, "q.order".into(), &fit);
+        assert!((r.metrics["q.order"] - 2.0).abs() < 1e-12);
+        assert!((r.metrics["q.order.pairwise.0"] - 2.0).abs() < 1e-12);
+        assert!((r.metrics["q.order.pairwise.1"] - 2.0).abs() < 1e-12);
+        assert!(!r.metrics.contains_key("q.order.pairwise.2"));
+        assert_eq!(
+            (
+                r.metrics["q.order.ci_low"].to_bits(),
+                r.metrics["q.order.ci_high"].to_bits()
+            ),
+            (lo.to_bits(), hi.to_bits())
+        );
+        let (s, l, h) = recorded(&r.metrics, "q.order");
+        assert_eq!(
+            (s, l.to_bits(), h.to_bits()),
+            (r.metrics["q.order"], lo.to_bits(), hi.to_bits())
+        );
+        assert!(recorded(&r.metrics, "absent").0.is_nan());
+        assert_eq!(r.golden["q.order"][0], serde_json::json!(2.0));
+    }
+
+    #[test]
+    fn a_row_without_a_fit_says_why_and_keeps_its_columns() {
+        let mut r = Report::new();
+        let row = fit_row(
+            &mut r,
+            "k".into(),
+            &[1.0],
+            &[1.0],
+            OrderCells::WithPairwise,
+            vec!["lead".into()],
+            vec!["tail".into()],
+        );
+        assert_eq!(row.len(), 1 + 3 + 1);
+        assert!(row[1].starts_with("no fit: "), "{row:?}");
+        assert!(row[2..].iter().all(String::is_empty));
+        assert!(r.metrics.is_empty());
+        let row = fit_row(
+            &mut r,
+            "k".into(),
+            &[1.0, 0.5, 0.25],
+            &[1.0, 0.25, 0.0625],
+            OrderCells::Brief,
+            vec![],
+            vec!["tail".into()],
+        );
+        assert_eq!(row[0], "2.00");
+        assert_eq!(row.last().unwrap(), "tail");
+        assert_eq!(row.len(), 3);
+    }
+}

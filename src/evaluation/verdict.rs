@@ -1,0 +1,191 @@
+//! The one verdict type and the rules that give it: the interval rule of gates and claims
+//! ([`Limits::verdict`]) and the bare "at most" rule of the TNT-slab properties
+//! ([`Verdict::at_most`]).
+//!
+//! A verdict is pass, fail or not established. How a report writes it is rendering:
+//! [`Verdict::text`] for the gate and claim tables (`pass`, `**FAIL**`), [`Verdict::property_text`]
+//! for the TNT-slab property table (`holds`, `misses`), [`Verdict::code`] for a metric.
+
+/// How a check came out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Verdict {
+    /// The value (the whole interval, if it has one) satisfies the limits.
+    Pass,
+    /// The value (every point of its interval) violates them, or it is NaN.
+    Fail,
+    /// The value's interval straddles a limit: the data neither confirm nor refute the check.
+    NotEstablished,
+}
+
+impl Verdict {
+    /// The verdict as the gate and claim tables write it.
+    pub fn text(self) -> &'static str {
+        match self {
+            Verdict::Pass => "pass",
+            Verdict::Fail => "**FAIL**",
+            Verdict::NotEstablished => "not established",
+        }
+    }
+
+    /// The verdict as the TNT-slab property table writes it: a property holds or misses.
+    pub fn property_text(self) -> &'static str {
+        match self {
+            Verdict::Pass => "holds",
+            Verdict::Fail => "misses",
+            Verdict::NotEstablished => "not established",
+        }
+    }
+
+    /// The verdict as a metric: 1 pass, 0 fail, 0.5 not established.
+    pub fn code(self) -> f64 {
+        match self {
+            Verdict::Pass => 1.0,
+            Verdict::Fail => 0.0,
+            Verdict::NotEstablished => 0.5,
+        }
+    }
+
+    /// `value <= limit`: a value that is not finite (nothing measured) is not established.
+    pub fn at_most(value: f64, limit: f64) -> Self {
+        match value.is_finite() {
+            false => Verdict::NotEstablished,
+            true if value <= limit => Verdict::Pass,
+            true => Verdict::Fail,
+        }
+    }
+}
+
+/// The limits of a gate or claim: `value <= max` and/or `value >= min`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits {
+    /// Lower limit.
+    pub min: Option<f64>,
+    /// Upper limit.
+    pub max: Option<f64>,
+}
+
+impl Limits {
+    /// The verdict on `value` with its 95 % interval `ci`, if it has one (the interval rule):
+    /// both ends inside the limits pass, an interval with no point inside fails, anything else
+    /// is not established. Without a finite interval the value alone decides.
+    pub fn verdict(self, value: f64, ci: Option<(f64, f64)>) -> Verdict {
+        let Some((lo, hi)) = ci.filter(|(lo, hi)| lo.is_finite() && hi.is_finite()) else {
+            return if self.passes(value) {
+                Verdict::Pass
+            } else {
+                Verdict::Fail
+            };
+        };
+        let below_min = self.min.is_some_and(|m| hi < m);
+        let above_max = self.max.is_some_and(|m| lo > m);
+        if value.is_nan() || below_min || above_max {
+            Verdict::Fail
+        } else if self.passes(lo) && self.passes(hi) {
+            Verdict::Pass
+        } else {
+            Verdict::NotEstablished
+        }
+    }
+
+    /// Whether `value` satisfies the limits (NaN never does).
+    pub fn passes(self, value: f64) -> bool {
+        !value.is_nan()
+            && self.max.is_none_or(|m| value <= m)
+            && self.min.is_none_or(|m| value >= m)
+    }
+
+    /// The limit as text, e.g. `<= 0.05`.
+    pub fn text(self) -> String {
+        let f = |v: f64| {
+            if v != 0.0 && (v.abs() < 1e-3 || v.abs() >= 1e5) {
+                format!("{v:e}")
+            } else {
+                format!("{v}")
+            }
+        };
+        match (self.min, self.max) {
+            (Some(lo), Some(hi)) => format!("in [{}, {}]", f(lo), f(hi)),
+            (Some(lo), None) => format!(">= {}", f(lo)),
+            (None, Some(hi)) => format!("<= {}", f(hi)),
+            (None, None) => "(no limit)".into(),
+        }
+    }
+
+    /// The limit as a number for `summary.json` (the bound that applies).
+    pub fn value(self) -> f64 {
+        self.max.or(self.min).unwrap_or(f64::NAN)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn limits(min: Option<f64>, max: Option<f64>) -> Limits {
+        Limits { min, max }
+    }
+
+    #[test]
+    fn an_interval_straddling_its_limit_is_not_established() {
+        // manufactured.md's SPH order with h ~ dx^1/2: 1.11 [0.49, 1.74] against >= 1
+        let c = limits(Some(1.0), None);
+        assert_eq!(c.verdict(1.11, Some((0.49, 1.74))), Verdict::NotEstablished);
+        assert_eq!(c.verdict(1.11, Some((1.02, 1.2))), Verdict::Pass);
+        assert_eq!(c.verdict(0.8, Some((0.6, 0.9))), Verdict::Fail);
+        assert_eq!(c.verdict(1.11, None), Verdict::Pass);
+        assert_eq!(c.verdict(f64::NAN, Some((0.5, 1.5))), Verdict::Fail);
+        // a NaN interval (too few points) falls back to the value
+        assert_eq!(c.verdict(1.11, Some((f64::NAN, f64::NAN))), Verdict::Pass);
+        let upper = limits(None, Some(0.5));
+        assert_eq!(
+            upper.verdict(0.3, Some((0.1, 0.6))),
+            Verdict::NotEstablished
+        );
+        assert_eq!(upper.verdict(0.7, Some((0.6, 0.8))), Verdict::Fail);
+        let range = limits(Some(0.0), Some(1.0));
+        assert_eq!(range.verdict(0.5, Some((0.2, 0.9))), Verdict::Pass);
+        assert_eq!(
+            range.verdict(0.9, Some((0.5, 1.5))),
+            Verdict::NotEstablished
+        );
+        assert_eq!(range.verdict(2.0, Some((1.5, 2.5))), Verdict::Fail);
+    }
+
+    #[test]
+    fn limits_are_written_as_the_tables_show_them() {
+        assert_eq!(limits(None, Some(0.05)).text(), "<= 0.05");
+        assert_eq!(limits(Some(1.0), None).text(), ">= 1");
+        assert_eq!(limits(Some(0.0), Some(2.5e-4)).text(), "in [0, 2.5e-4]");
+        assert_eq!(limits(None, Some(2e5)).text(), "<= 2e5");
+        assert_eq!(limits(Some(0.5), Some(2.0)).value(), 2.0);
+        assert!(limits(None, None).value().is_nan());
+    }
+
+    #[test]
+    fn at_most_needs_a_measured_value() {
+        assert_eq!(Verdict::at_most(0.005, 0.005), Verdict::Pass);
+        assert_eq!(Verdict::at_most(0.006, 0.005), Verdict::Fail);
+        assert_eq!(Verdict::at_most(f64::NAN, 0.005), Verdict::NotEstablished);
+        assert_eq!(
+            Verdict::at_most(f64::INFINITY, 0.005),
+            Verdict::NotEstablished
+        );
+    }
+
+    #[test]
+    fn one_verdict_is_written_two_ways() {
+        let all = [Verdict::Pass, Verdict::Fail, Verdict::NotEstablished];
+        assert_eq!(
+            all.map(Verdict::text),
+            ["pass", "**FAIL**", "not established"]
+        );
+        assert_eq!(
+            all.map(Verdict::property_text),
+            ["holds", "misses", "not established"]
+        );
+        assert_eq!(all.map(Verdict::code), [1.0, 0.0, 0.5]);
+        let json = serde_json::to_string(&all).unwrap();
+        assert_eq!(json, r#"["pass","fail","not-established"]"#);
+    }
+}
