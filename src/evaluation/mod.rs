@@ -9,7 +9,9 @@
 //! - [`verdict`]: the one [`verdict::Verdict`] (pass, fail, not established) and its rules:
 //!   the interval rule of gates and claims ([`verdict::Limits`]) and the "at most" rule;
 //! - [`order`]: an observed order recorded with its 95 % interval and pairwise orders, its
-//!   table row, and the point-estimate order rule of the TNT-slab properties.
+//!   table row, and the point-estimate order rule of the TNT-slab properties;
+//! - [`ranking`]: the cost at an accuracy level and the ranking of variants by cost.
 
 pub mod order;
+pub mod ranking;
 pub mod verdict;

@@ -1,19 +1,20 @@
 //! The cost charts (pair interactions, wall seconds) and the tables of the cheapest variant
 //! at each accuracy level.
 
-use super::levels::{LevelCost, cost_at_level, level_key};
+use super::levels::level_key;
 use super::params::Params;
 use super::scenes::Accuracy;
 use super::{Lines, WorkPoint};
+use crate::evaluation::ranking::{self, Cheapest, LevelCost, cost_at_level};
 use crate::measure::stability::short;
 use crate::report::plot::{Chart, Series, SeriesStyle};
 use crate::report::{Report, round6};
 
-pub(super) fn pairs_text(c: f64) -> String {
+fn pairs_text(c: f64) -> String {
     format!("{:.3e}", c)
 }
 
-pub(super) fn seconds_text(c: f64) -> String {
+fn seconds_text(c: f64) -> String {
     format!("{} s", short(c))
 }
 
@@ -169,15 +170,15 @@ fn level_row(
             }
         }
     }
-    let mut ranked: Vec<(&String, f64)> = costs
-        .iter()
-        .filter_map(|(v, c)| c.value().map(|x| (v, x)))
-        .collect();
-    ranked.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(b.0)));
-    let (cheapest, factor) = match ranked.as_slice() {
-        [] => ("none reaches it".to_string(), String::new()),
-        [(v, _)] => (format!("`{v}` (only one)"), String::new()),
-        [(v, a), (w, b), ..] => (format!("`{v}`"), format!("{:.2}× (`{w}`)", b / a)),
+    let ranked = ranking::by_cost(&costs);
+    let (cheapest, factor) = match ranking::cheapest(&ranked) {
+        Cheapest::None => ("none reaches it".to_string(), String::new()),
+        Cheapest::Only(v) => (format!("`{v}` (only one)"), String::new()),
+        Cheapest::Ahead {
+            cheapest: v,
+            next: w,
+            factor,
+        } => (format!("`{v}`"), format!("{factor:.2}× (`{w}`)")),
     };
     if cost == Cost::Pairs {
         gcheap.insert(

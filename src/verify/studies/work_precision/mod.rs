@@ -17,12 +17,13 @@
 //! *not reached* (no extrapolation).
 
 use super::{StudyError, StudyResult, StudyRuns};
+pub use crate::evaluation::ranking::{LevelCost, cost_at_level};
 use crate::measure::stability::short;
 use crate::methods::Method;
 use crate::pipeline::PlannedRun;
 use crate::report::Report;
 use crate::run::SceneName;
-pub use levels::{LevelCost, cost_at_level, level_key};
+pub use levels::level_key;
 pub use params::Params;
 use params::{check_params, check_scene_accuracies, refused_variants};
 use scene_section::scene_section;
