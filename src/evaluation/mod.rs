@@ -10,8 +10,11 @@
 //!   the interval rule of gates and claims ([`verdict::Limits`]) and the "at most" rule;
 //! - [`order`]: an observed order recorded with its 95 % interval and pairwise orders, its
 //!   table row, and the point-estimate order rule of the TNT-slab properties;
-//! - [`ranking`]: the cost at an accuracy level and the ranking of variants by cost.
+//! - [`ranking`]: the cost at an accuracy level and the ranking of variants by cost;
+//! - [`classification`]: the class of one run (ok, oscillatory, broke down) and the counts of
+//!   runs by class and by cause.
 
+pub mod classification;
 pub mod order;
 pub mod ranking;
 pub mod verdict;

@@ -1,18 +1,7 @@
-//! Stability classification of one run: ok, oscillatory, or broke down (with cause and time).
-//!
-//! - **Broke down**: the run stopped with a [`SimulationFailure`] (non-finite value, negative
-//!   density or pressure, tangled particles, vanishing CSPM denominator, or a physically
-//!   impossible state: a speed, internal energy, pressure or energy drift beyond the scene's
-//!   bounds, [`crate::integrator::bounds`]), or the harness caught
-//!   a panic of the run, or it ended without a final state. The cause and the simulated time
-//!   come from the failure.
-//! - **Oscillatory**: it reached its end time, but the total-variation excess of `rho` in the
-//!   measurement window, `TV(rho_i) / TV(rho_exact(x_i)) - 1`
-//!   ([`crate::problems::riemann_tube::measure`]), is above the limit, or could not be measured.
-//! - **Ok**: it reached its end time within the limit. Ok says nothing about accuracy: the
-//!   reports show L1 beside the class.
+//! The vocabulary of a run's stability class: ok, oscillatory, or broke down (with cause and
+//! time), and the short numbers the stability tables write. Which class a run falls in is
+//! decided by [`crate::evaluation::classification::classify`], which documents the rule.
 
-use crate::integrator::run::RunRecord;
 use serde::Serialize;
 
 /// The three classes, ordered from best to worst.
@@ -125,71 +114,9 @@ pub struct Classification {
     pub breakdown: Option<Breakdown>,
 }
 
-impl Classification {
-    /// A run that panicked inside the harness.
-    pub fn panicked(tv_limit: f64) -> Self {
-        Self {
-            class: RunClass::BrokeDown,
-            tv_excess: None,
-            tv_limit,
-            breakdown: Some(Breakdown {
-                cause: PANIC_CAUSE,
-                time: None,
-            }),
-        }
-    }
-}
-
-/// Classify `record`, whose measured TV excess of `rho` is `tv_excess` (ignored when the run
-/// broke down), against `tv_limit`. A non-finite or missing excess of a finished run counts as
-/// oscillatory: the run cannot be certified clean.
-pub fn classify(record: &RunRecord, tv_excess: Option<f64>, tv_limit: f64) -> Classification {
-    let broke = |cause, time| Classification {
-        class: RunClass::BrokeDown,
-        tv_excess: None,
-        tv_limit,
-        breakdown: Some(Breakdown { cause, time }),
-    };
-    if let Some(f) = &record.failure {
-        return broke(f.cause.name(), Some(f.time).filter(|t| t.is_finite()));
-    }
-    if record.final_state.is_none() {
-        return broke(NO_STATE_CAUSE, None);
-    }
-    let tv = tv_excess.filter(|v| v.is_finite());
-    let class = match tv {
-        Some(v) if v <= tv_limit => RunClass::Ok,
-        _ => RunClass::Oscillatory,
-    };
-    Classification {
-        class,
-        tv_excess: tv,
-        tv_limit,
-        breakdown: None,
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::failure::{FailureCause, SimulationFailure};
-    use crate::particles::Particles;
-
-    fn record(final_state: Option<Particles>, failure: Option<SimulationFailure>) -> RunRecord {
-        RunRecord {
-            final_state,
-            snapshots: vec![],
-            requested: vec![],
-            steps: 10,
-            wall_seconds: 0.0,
-            timing_repeats: 1,
-            pair_interactions: 0,
-            budgets: vec![],
-            failure,
-            last_good: None,
-            crossings: Default::default(),
-        }
-    }
 
     /// The numbers the stability metrics report (`*.class`), as documented: 0, 1, 2.
     #[test]
@@ -199,78 +126,23 @@ mod tests {
     }
 
     #[test]
-    fn a_finished_run_within_the_limit_is_ok() {
-        let c = classify(&record(Some(Particles::zeros(3)), None), Some(0.05), 0.25);
-        assert_eq!(c.class, RunClass::Ok);
-        assert_eq!(c.tv_excess, Some(0.05));
-        assert!(c.breakdown.is_none());
-        // smearing gives a negative excess: still ok
-        let c = classify(&record(Some(Particles::zeros(3)), None), Some(-0.3), 0.25);
-        assert_eq!(c.class, RunClass::Ok);
-    }
-
-    #[test]
-    fn a_finished_run_above_the_limit_is_oscillatory() {
-        let c = classify(&record(Some(Particles::zeros(3)), None), Some(0.26), 0.25);
-        assert_eq!(c.class, RunClass::Oscillatory);
-        // exactly on the limit is still ok
-        let c = classify(&record(Some(Particles::zeros(3)), None), Some(0.25), 0.25);
-        assert_eq!(c.class, RunClass::Ok);
-    }
-
-    #[test]
-    fn an_unmeasurable_excess_is_oscillatory_and_never_nan_in_the_record() {
-        for tv in [None, Some(f64::NAN), Some(f64::INFINITY)] {
-            let c = classify(&record(Some(Particles::zeros(3)), None), tv, 0.25);
-            assert_eq!(c.class, RunClass::Oscillatory);
-            assert_eq!(c.tv_excess, None);
-        }
-    }
-
-    #[test]
-    fn a_failed_run_broke_down_with_its_cause_and_time() {
-        let failure = SimulationFailure {
-            cause: FailureCause::NegativePressure,
-            time: 0.0125,
-            particle: 7,
-            x: 0.1,
-            value: -1e-3,
+    fn a_breakdown_is_described_with_its_time_when_known() {
+        let b = Breakdown {
+            cause: "negative-pressure",
+            time: Some(0.0125),
         };
-        // the measured excess of a failed run is ignored
-        let c = classify(&record(None, Some(failure)), Some(0.0), 0.25);
-        assert_eq!(c.class, RunClass::BrokeDown);
-        let b = c.breakdown.unwrap();
-        assert_eq!((b.cause, b.time), ("negative-pressure", Some(0.0125)));
         assert_eq!(b.code(), "P");
         assert_eq!(b.describe(), "negative-pressure at t = 0.0125");
-        assert_eq!(c.tv_excess, None);
-        for (cause, code) in [
-            (FailureCause::NonFinite, "N"),
-            (FailureCause::NegativeDensity, "D"),
-            (FailureCause::TangledParticles, "T"),
-            (FailureCause::VanishingDenominator, "C"),
-            (FailureCause::SmoothingLength, "H"),
-            (FailureCause::RiemannSolver, "R"),
-            (FailureCause::UnphysicalSpeed, "V"),
-            (FailureCause::UnphysicalInternalEnergy, "E"),
-            (FailureCause::UnphysicalPressure, "X"),
-            (FailureCause::UnphysicalEnergyDrift, "W"),
-        ] {
-            let f = SimulationFailure { cause, ..failure };
-            let c = classify(&record(None, Some(f)), None, 0.25);
-            assert_eq!(c.breakdown.unwrap().code(), code);
-        }
-    }
-
-    #[test]
-    fn a_run_without_state_or_failure_and_a_panic_broke_down() {
-        let c = classify(&record(None, None), Some(0.0), 0.25);
-        assert_eq!(c.class, RunClass::BrokeDown);
-        assert_eq!(c.breakdown.unwrap().cause, NO_STATE_CAUSE);
-        let p = Classification::panicked(0.25);
-        assert_eq!(p.class, RunClass::BrokeDown);
-        assert_eq!(p.breakdown.as_ref().unwrap().describe(), "panic");
-        assert_eq!(p.breakdown.unwrap().code(), "!");
+        let b = Breakdown {
+            cause: PANIC_CAUSE,
+            time: None,
+        };
+        assert_eq!((b.code(), b.describe().as_str()), ("!", "panic"));
+        let b = Breakdown {
+            cause: "non-finite",
+            time: Some(f64::NAN),
+        };
+        assert_eq!(b.describe(), "non-finite");
     }
 
     #[test]

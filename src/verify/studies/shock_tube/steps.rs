@@ -2,6 +2,7 @@
 //! and its section.
 
 use super::params::Params;
+use crate::evaluation::classification;
 use crate::neighbors::SearchMethod;
 use crate::pipeline::PlannedRun;
 use crate::problems::riemann_tube::RiemannScene;
@@ -92,7 +93,7 @@ fn step_runs(
 ) -> Result<Vec<Vec<bool>>, StudyError> {
     let ok: Vec<bool> = step_jobs(p, settings)
         .iter()
-        .map(|(run, _)| runs.record(run).map(|r| r.failure.is_none()))
+        .map(|(run, _)| runs.record(run).map(|r| classification::survived(&r)))
         .collect::<Result<_, _>>()?;
     Ok(ok
         .chunks(settings.len().max(1))

@@ -4,6 +4,7 @@
 use super::problems::Sweep;
 use super::runs::{Outcome, Point, fraction};
 use super::{JobKey, Points, Study, joined_by};
+use crate::evaluation::classification::ClassCounts;
 use crate::measure::stability::RunClass;
 use crate::report::{Report, round6};
 use std::collections::BTreeMap;
@@ -21,21 +22,13 @@ pub(super) struct Counts {
 }
 
 pub(super) fn run_counts(r: &mut Report, results: &BTreeMap<JobKey, Outcome>) -> Counts {
-    let count = |c: RunClass| results.values().filter(|o| o.class.class == c).count();
+    let classes = ClassCounts::of(results.values().map(|o| &o.class));
     let n = Counts {
-        total: results.len(),
-        ok: count(RunClass::Ok),
-        oscillatory: count(RunClass::Oscillatory),
-        broke_down: count(RunClass::BrokeDown),
-        panics: results
-            .values()
-            .filter(|o| {
-                o.class
-                    .breakdown
-                    .as_ref()
-                    .is_some_and(|b| b.cause == crate::measure::stability::PANIC_CAUSE)
-            })
-            .count(),
+        total: classes.total,
+        ok: classes.ok,
+        oscillatory: classes.oscillatory,
+        broke_down: classes.broke_down,
+        panics: classes.panics,
         swapped: results
             .values()
             .filter(|o| o.class.class != RunClass::BrokeDown && o.swapped_steps > 0)
@@ -106,11 +99,11 @@ fn variant_sweeps(
         let key = format!("{prefix}.{}", sweep.key());
         r.metric(
             format!("{key}.survived"),
-            fraction(points, |o| o.class.class != RunClass::BrokeDown),
+            fraction(points, |c| c != RunClass::BrokeDown),
         );
         r.metric(
             format!("{key}.ok_fraction"),
-            fraction(points, |o| o.class.class == RunClass::Ok),
+            fraction(points, |c| c == RunClass::Ok),
         );
         if sweep != Sweep::HOverDx
             && let Some(pt) = points.iter().find(|pt| pt.worst() == RunClass::BrokeDown)
@@ -138,11 +131,7 @@ pub(super) fn variant_metrics(r: &mut Report, s: &Study, all_points: &[Vec<Point
     if let (Some(g), Some(sph)) = (index("gspm"), index("sph")) {
         for (pi, (pname, _)) in s.problems.iter().enumerate() {
             for sweep in Sweep::ALL {
-                let ok = |vi: usize| {
-                    fraction(&all_points[pi][vi][&sweep], |o| {
-                        o.class.class == RunClass::Ok
-                    })
-                };
+                let ok = |vi: usize| fraction(&all_points[pi][vi][&sweep], |c| c == RunClass::Ok);
                 r.metric(
                     format!("{pname}.gspm_minus_sph.{}.ok_fraction", sweep.key()),
                     ok(g) - ok(sph),

@@ -17,7 +17,7 @@
 //! a Toro test: `h = 1.5 dx` and its step). A family listed in `step_divisors` (and its twin)
 //! runs every setting at that setting's step divided by its factor, as in the shock-tube
 //! study: the sweeps keep their nominal `C`. Every run is classified by
-//! [`crate::measure::stability::classify`]. Runs are independent and deterministic, so the
+//! [`crate::evaluation::classification::classify`]. Runs are independent and deterministic, so the
 //! results do not depend on the number of threads.
 
 use super::{StudyError, StudyResult, StudyRuns};

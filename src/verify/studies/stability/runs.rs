@@ -2,9 +2,10 @@
 //! of a sweep (its runs at one swept value).
 
 use super::problems::{Problem, Setting};
+use crate::evaluation::classification::{self, ClassCounts, classify};
 use crate::integrator::TimeStep;
 use crate::integrator::run::{RunRecord, RunSpec};
-use crate::measure::stability::{Breakdown, Classification, RunClass, classify};
+use crate::measure::stability::{Breakdown, Classification, RunClass};
 use crate::methods::Method;
 use crate::neighbors::SearchMethod;
 use crate::pipeline::{PlannedRun, RunOf, RunResult};
@@ -90,13 +91,13 @@ impl SettingRun {
     }
 
     /// The classified outcome of the run's `result` on problem `p`: a run that panicked, or
-    /// whose measurement panics, is [`Classification::panicked`].
+    /// whose measurement panics, is [`classification::panicked`].
     pub(super) fn outcome(&self, p: &Problem, result: &RunResult, tv_limit: f64) -> Outcome {
         let measured = result.as_ref().ok().and_then(|record| {
             catch_unwind(AssertUnwindSafe(|| self.measured(p, record, tv_limit))).ok()
         });
         measured.unwrap_or_else(|| Outcome {
-            class: Classification::panicked(tv_limit),
+            class: classification::panicked(tv_limit),
             l1_rho: None,
             steps: 0,
             swapped_steps: 0,
@@ -155,19 +156,16 @@ pub(super) struct Point<'a> {
 }
 
 impl Point<'_> {
+    fn classes(&self) -> impl Iterator<Item = &Classification> {
+        self.runs.iter().map(|o| &o.class)
+    }
+
     pub(super) fn worst(&self) -> RunClass {
-        self.runs
-            .iter()
-            .map(|o| o.class.class)
-            .max()
-            .unwrap_or(RunClass::BrokeDown)
+        classification::worst(self.classes())
     }
 
     pub(super) fn broken(&self) -> usize {
-        self.runs
-            .iter()
-            .filter(|o| o.class.class == RunClass::BrokeDown)
-            .count()
+        ClassCounts::of(self.classes()).broke_down
     }
 
     pub(super) fn first_breakdown(&self) -> Option<&Breakdown> {
@@ -192,12 +190,9 @@ impl Point<'_> {
     }
 }
 
-pub(super) fn fraction(points: &[Point], f: impl Fn(&Outcome) -> bool) -> f64 {
-    let all: Vec<&&Outcome> = points.iter().flat_map(|p| &p.runs).collect();
-    if all.is_empty() {
-        return 0.0;
-    }
-    all.iter().filter(|o| f(o)).count() as f64 / all.len() as f64
+/// The fraction of the runs of `points` whose class satisfies `f`.
+pub(super) fn fraction(points: &[Point], f: impl Fn(RunClass) -> bool) -> f64 {
+    classification::fraction(points.iter().flat_map(Point::classes), f)
 }
 
 /// Count tokens that read as a non-number (`NaN`, `inf`) in report text.

@@ -4,9 +4,9 @@
 use super::metrics::Counts;
 use super::runs::Outcome;
 use super::{Study, joined_by};
+use crate::evaluation::classification::{ClassCounts, cause_counts};
 use crate::measure::stability::{RunClass, short};
 use crate::report::Report;
-use std::collections::BTreeMap;
 
 /// Each problem's base run per variant.
 pub(super) fn base_section(r: &mut Report, s: &Study) {
@@ -77,15 +77,9 @@ fn summary_row(s: &Study, vi: usize) -> Vec<String> {
         .filter(|((_, v, _), _)| *v == vi)
         .map(|(_, o)| o)
         .collect();
-    let n = |c: RunClass| mine.iter().filter(|o| o.class.class == c).count();
-    let mut causes: BTreeMap<&str, usize> = BTreeMap::new();
-    for o in &mine {
-        if let Some(b) = &o.class.breakdown {
-            *causes.entry(b.cause).or_default() += 1;
-        }
-    }
-    let mut causes: Vec<(&str, usize)> = causes.into_iter().collect();
-    causes.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(b.0)));
+    let counts = ClassCounts::of(mine.iter().map(|o| &o.class));
+    let n = |c: RunClass| counts.of_class(c);
+    let causes = cause_counts(mine.iter().map(|o| &o.class));
     let survived_base = s
         .problems
         .iter()
