@@ -10,11 +10,13 @@
 //!   the interval rule of gates and claims ([`verdict::Limits`]) and the "at most" rule;
 //! - [`order`]: an observed order recorded with its 95 % interval and pairwise orders, its
 //!   table row, and the point-estimate order rule of the TNT-slab properties;
+//! - [`over_settings`]: a property judged at every setting of a sweep, and how often it holds;
 //! - [`ranking`]: the cost at an accuracy level and the ranking of variants by cost;
 //! - [`classification`]: the class of one run (ok, oscillatory, broke down) and the counts of
 //!   runs by class and by cause.
 
 pub mod classification;
 pub mod order;
+pub mod over_settings;
 pub mod ranking;
 pub mod verdict;

@@ -13,7 +13,6 @@ mod error;
 pub mod exact_riemann;
 pub mod manufactured;
 pub mod operators;
-pub mod over_settings;
 pub mod peers;
 pub mod prose;
 pub mod shock_tube;

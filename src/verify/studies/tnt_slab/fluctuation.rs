@@ -4,8 +4,8 @@
 use super::jobs::sorted_times;
 use super::params::{Params, label};
 use super::{Study, us};
+use crate::evaluation::over_settings::OverSettings;
 use crate::report::{Report, fixed};
-use crate::verify::studies::over_settings::OverSettings;
 
 /// The times the fluctuation claims are judged over.
 pub(super) fn fluctuation_times(p: &Params) -> Vec<f64> {
