@@ -10,34 +10,24 @@ use crate::measure::order::{OrderFit, observed_order};
 use crate::report::{Report, round6};
 use std::collections::BTreeMap;
 
-/// Record an order fit under `key`: the slope and its 95 % interval in `metrics`
-/// (`key`, `key.ci_low`, `key.ci_high`) with the pairwise orders (`key.pairwise.0`, coarse to
-/// fine), the rounded triple in `golden`; returns the interval
+/// Record an order fit under `key` in the report `r`: the slope and its 95 % interval in the
+/// metrics (`key`, `key.ci_low`, `key.ci_high`) with the pairwise orders (`key.pairwise.0`,
+/// coarse to fine), the rounded triple in the golden values; returns the interval
 /// (NaN when there are too few points for one).
-pub(crate) fn record_order(
-    metrics: &mut BTreeMap<String, f64>,
-    golden: &mut serde_json::Map<String, serde_json::Value>,
-    key: String,
-    fit: &OrderFit,
-) -> (f64, f64) {
+pub fn record(r: &mut Report, key: String, fit: &OrderFit) -> (f64, f64) {
     let (lo, hi) = fit.ci95.unwrap_or((f64::NAN, f64::NAN));
+    let metrics = &mut r.metrics;
     metrics.insert(format!("{key}.ci_low"), lo);
     metrics.insert(format!("{key}.ci_high"), hi);
     for (k, o) in fit.pairwise.iter().enumerate() {
         metrics.insert(format!("{key}.pairwise.{k}"), *o);
     }
     metrics.insert(key.clone(), fit.slope);
-    golden.insert(
+    r.golden.insert(
         key,
         serde_json::json!([round6(fit.slope), round6(lo), round6(hi)]),
     );
     (lo, hi)
-}
-
-/// Record an order fit under `key` in the report `r` (see [`record_order`]); returns its
-/// 95 % interval.
-pub fn record(r: &mut Report, key: String, fit: &OrderFit) -> (f64, f64) {
-    record_order(&mut r.metrics, &mut r.golden, key, fit)
 }
 
 /// The order recorded under `key` in `metrics`: `(slope, ci_low, ci_high)`, NaN where absent.

@@ -22,8 +22,9 @@
 //! A metric `m` that the study records with a 95 % interval (`m.ci_low`, `m.ci_high`, as an
 //! observed order is) is judged on its interval: the check holds only if the whole interval
 //! satisfies the limits, fails if none of it does, and is *not established* if the interval
-//! straddles a limit ([`Verdict`], by the rule of [`crate::evaluation::verdict`]). A reason may quote a metric as `{name}` (see
-//! [`Check::reason_text`]), so that it never states a number typed in by hand.
+//! straddles a limit ([`Verdict`], by the interval rule of [`crate::evaluation::verdict`]). A
+//! reason may quote a metric as `{name}` (see [`Check::reason_text`]), so that it never states
+//! a number typed in by hand.
 //!
 //! Errors name the file and, from the TOML parser, the line and key. Every `*.toml` of the
 //! folder is read, at most [`MAX_STUDY_FILE_BYTES`] of it ([`load`]); a study's name is
