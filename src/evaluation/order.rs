@@ -7,7 +7,7 @@
 
 use super::verdict::Verdict;
 use crate::measure::order::{OrderFit, observed_order};
-use crate::report::{Report, round6};
+use crate::report::{Report, ci_high_key, ci_low_key, pairwise_key, round6};
 use std::collections::BTreeMap;
 
 /// Record an order fit under `key` in the report `r`: the slope and its 95 % interval in the
@@ -17,10 +17,10 @@ use std::collections::BTreeMap;
 pub fn record(r: &mut Report, key: String, fit: &OrderFit) -> (f64, f64) {
     let (lo, hi) = fit.ci95.unwrap_or((f64::NAN, f64::NAN));
     let metrics = &mut r.metrics;
-    metrics.insert(format!("{key}.ci_low"), lo);
-    metrics.insert(format!("{key}.ci_high"), hi);
+    metrics.insert(ci_low_key(&key), lo);
+    metrics.insert(ci_high_key(&key), hi);
     for (k, o) in fit.pairwise.iter().enumerate() {
-        metrics.insert(format!("{key}.pairwise.{k}"), *o);
+        metrics.insert(pairwise_key(&key, k), *o);
     }
     metrics.insert(key.clone(), fit.slope);
     r.golden.insert(
@@ -33,11 +33,7 @@ pub fn record(r: &mut Report, key: String, fit: &OrderFit) -> (f64, f64) {
 /// The order recorded under `key` in `metrics`: `(slope, ci_low, ci_high)`, NaN where absent.
 pub fn recorded(metrics: &BTreeMap<String, f64>, key: &str) -> (f64, f64, f64) {
     let get = |k: &str| metrics.get(k).copied().unwrap_or(f64::NAN);
-    (
-        get(key),
-        get(&format!("{key}.ci_low")),
-        get(&format!("{key}.ci_high")),
-    )
+    (get(key), get(&ci_low_key(key)), get(&ci_high_key(key)))
 }
 
 /// How an order-table row shows a fit (see [`fit_row`]).

@@ -1,7 +1,9 @@
 //! The executed plan: every unique run's result, and the view a study reads its runs through.
 
+use super::external::{EXTERNAL_RUNNER, ExternalState};
+use super::measured::Recorded;
 use super::plan::Plan;
-use super::planned_run::{PlannedRun, RunKey, RunResult};
+use super::planned_run::{PlannedRun, RunDescription, RunKey, RunResult};
 use super::store::{Store, StoreError};
 use crate::integrator::run::RunRecord;
 use rayon::prelude::*;
@@ -18,6 +20,15 @@ pub enum UndeclaredRun {
     /// The study declared runs it never read (its plan and its evaluation disagree).
     #[error("the study declared {0} runs it never read (its plan and its evaluation disagree)")]
     Unread(usize),
+    /// The study read a run's whole record, or the measurements of a run, against how it
+    /// declared the run (measured or whole): a defect of the study.
+    #[error("a study read the run {run} as {read}, but declared it otherwise")]
+    Kept {
+        /// The run, as the plan prints it.
+        run: String,
+        /// What it read: a whole record, or measurements (and why they did not read).
+        read: String,
+    },
     /// The run panicked (a defect of the code it ran).
     #[error("the run {run} panicked: {message}")]
     Panicked {
@@ -31,7 +42,7 @@ pub enum UndeclaredRun {
 /// The results of a plan's unique runs, by key.
 #[derive(Debug, Default)]
 pub struct Runs {
-    results: HashMap<RunKey, RunResult>,
+    results: HashMap<RunKey, Recorded>,
 }
 
 impl Runs {
@@ -63,7 +74,7 @@ impl Runs {
             .filter(|r| chosen(r))
             .collect();
         order.sort_by(|a, b| b.cost.total_cmp(&a.cost));
-        let done: Vec<(RunKey, RunResult, bool)> =
+        let done: Vec<(RunKey, Recorded, bool)> =
             costliest_first(&order, |run| match store.load(run)? {
                 Some(result) => Ok((run.key.clone(), result, false)),
                 None => {
@@ -114,6 +125,11 @@ impl Runs {
         StudyRuns {
             runs: self,
             declared: declared.iter().map(|r| r.key.clone()).collect(),
+            externals: declared
+                .iter()
+                .filter(|r| r.description.runner == EXTERNAL_RUNNER)
+                .map(|r| (r.description.clone(), r.key.clone()))
+                .collect(),
             read: Mutex::new(HashSet::new()),
         }
     }
@@ -172,12 +188,15 @@ fn missing(e: &super::PlanEntry, stores: &[Store]) -> StoreError {
 pub struct StudyRuns<'a> {
     runs: &'a Runs,
     declared: HashSet<RunKey>,
+    /// The external states declared, by description (found without reading their files
+    /// again: [`StudyRuns::external_of`]).
+    externals: Vec<(RunDescription, RunKey)>,
     read: Mutex<HashSet<RunKey>>,
 }
 
 impl StudyRuns<'_> {
-    /// The result of `run`: its record or its panic (for a study that classifies panics).
-    pub fn result(&self, run: &PlannedRun) -> Result<RunResult, UndeclaredRun> {
+    /// What the plan holds for `run`, marked read; an undeclared run is an error.
+    fn recorded(&self, run: &PlannedRun) -> Result<&Recorded, UndeclaredRun> {
         let found = self
             .declared
             .contains(&run.key)
@@ -188,7 +207,18 @@ impl StudyRuns<'_> {
             .lock()
             .expect("no reader panics holding the lock")
             .insert(run.key.clone());
-        Ok(found.clone())
+        Ok(found)
+    }
+
+    /// The result of `run`: its record or its panic (for a study that classifies panics).
+    pub fn result(&self, run: &PlannedRun) -> Result<RunResult, UndeclaredRun> {
+        match self.recorded(run)? {
+            Recorded::Whole(result) => Ok(result.clone()),
+            Recorded::Measured(_) | Recorded::External(_) => Err(UndeclaredRun::Kept {
+                run: run.line(),
+                read: "a whole record".into(),
+            }),
+        }
     }
 
     /// The record of `run`; a panic is an error.
@@ -200,14 +230,67 @@ impl StudyRuns<'_> {
             })
     }
 
+    /// The measurements of a run declared [`PlannedRun::measured`], as the type its measuring
+    /// function wrote.
+    pub fn measurement<T: serde::de::DeserializeOwned>(
+        &self,
+        run: &PlannedRun,
+    ) -> Result<T, UndeclaredRun> {
+        let kept = |read: String| UndeclaredRun::Kept {
+            run: run.line(),
+            read,
+        };
+        match self.recorded(run)? {
+            Recorded::Measured(m) => T::deserialize(&m.value)
+                .map_err(|e| kept(format!("measurements that do not read ({e})"))),
+            Recorded::Whole(_) | Recorded::External(_) => Err(kept("measurements".into())),
+        }
+    }
+
+    /// The state the study declared as the external record of `label` on `problem` at
+    /// `particles` ([`PlannedRun::external`]): found by what it is, so that evaluating a study
+    /// never reads its source files again (they were read, and their checksums taken, when
+    /// the plan was made).
+    pub fn external_of(
+        &self,
+        problem: &str,
+        label: &str,
+        particles: usize,
+    ) -> Result<Arc<ExternalState>, UndeclaredRun> {
+        let found: Vec<&(RunDescription, RunKey)> = self
+            .externals
+            .iter()
+            .filter(|(d, _)| d.problem == problem && d.method == label && d.particles == particles)
+            .collect();
+        let [(description, key)] = found.as_slice() else {
+            return Err(UndeclaredRun::Undeclared(format!(
+                "the external state of {label} on {problem} at N = {particles} ({} declared)",
+                found.len()
+            )));
+        };
+        let run = PlannedRun::of_external(description.clone(), ExternalState::default());
+        debug_assert_eq!(&run.key, key);
+        self.external(&run)
+    }
+
+    /// The state of an external record ([`PlannedRun::external`]).
+    pub fn external(&self, run: &PlannedRun) -> Result<Arc<ExternalState>, UndeclaredRun> {
+        match self.recorded(run)? {
+            Recorded::External(state) => Ok(state.clone()),
+            _ => Err(UndeclaredRun::Kept {
+                run: run.line(),
+                read: "an external state".into(),
+            }),
+        }
+    }
+
     /// The wall seconds of the study's declared runs (a run shared with another study counts
     /// in both).
     pub fn run_seconds(&self) -> f64 {
         self.declared
             .iter()
             .filter_map(|k| self.runs.results.get(k))
-            .filter_map(|r| r.as_ref().ok())
-            .map(|r| r.wall_seconds)
+            .map(Recorded::wall_seconds)
             .sum()
     }
 
@@ -254,6 +337,78 @@ mod tests {
         assert!(matches!(
             other.record(&planned(1)),
             Err(UndeclaredRun::Undeclared(_))
+        ));
+    }
+
+    fn measured(n: usize) -> PlannedRun {
+        planned(n).measured("steps and failure".into(), |result| {
+            let r = result.as_ref().unwrap();
+            serde_json::json!([r.steps, r.failure.is_some()])
+        })
+    }
+
+    #[test]
+    fn a_measured_run_keeps_its_measurements_alone_in_memory_and_in_a_store() {
+        let run = measured(1);
+        assert_ne!(
+            run.key,
+            planned(1).key,
+            "the measurement is part of the identity"
+        );
+        let mut plan = Plan::new();
+        plan.add("a", std::slice::from_ref(&run));
+        let in_memory = Runs::execute(&plan);
+        let dir = tempfile::tempdir().unwrap();
+        let store = Store::open(&dir.path().join("store")).unwrap();
+        let (stored, ran) = Runs::execute_into(&plan, &store, "catalog", |_| true).unwrap();
+        assert_eq!(ran, 1);
+        let reread = Runs::from_stores(&plan, &[store]).unwrap();
+        let steps = (0.2f64 / 0.005).round() as u64;
+        for runs in [&in_memory, &stored, &reread] {
+            let view = runs.for_study(std::slice::from_ref(&run));
+            let kept: (u64, bool) = view.measurement(&run).unwrap();
+            assert_eq!(kept, (steps, false));
+            assert!(matches!(view.record(&run), Err(UndeclaredRun::Kept { .. })));
+            assert_eq!(view.unread(), 0);
+        }
+        let view = in_memory.for_study(std::slice::from_ref(&run));
+        assert!(matches!(
+            view.measurement::<String>(&run),
+            Err(UndeclaredRun::Kept { .. })
+        ));
+    }
+
+    #[test]
+    fn an_external_state_is_a_record_that_survives_a_store_bit_for_bit() {
+        let source = crate::pipeline::ExternalSource {
+            scene: "shock-tube".into(),
+            label: "peer".into(),
+            particles: 2,
+            t: 0.2,
+            source: serde_json::json!({"files": [{"file": "a.csv", "sha256": "00"}]}),
+        };
+        let mut state = ExternalState::default();
+        state.columns.insert("x".into(), vec![0.0, 1.0 / 3.0]);
+        state.columns.insert("rho".into(), vec![f64::NAN, -0.0]);
+        let run = PlannedRun::external(&source, state.clone());
+        let mut other = source.clone();
+        other.source = serde_json::json!({"files": [{"file": "a.csv", "sha256": "01"}]});
+        assert_ne!(run.key, PlannedRun::external(&other, state.clone()).key);
+        let mut plan = Plan::new();
+        plan.add("assess", std::slice::from_ref(&run));
+        let dir = tempfile::tempdir().unwrap();
+        let store = Store::open(&dir.path().join("store")).unwrap();
+        Runs::execute_into(&plan, &store, "catalog", |_| true).unwrap();
+        let reread = Runs::from_stores(&plan, &[store]).unwrap();
+        let back = reread
+            .for_study(std::slice::from_ref(&run))
+            .external(&run)
+            .unwrap();
+        let bits = |s: &ExternalState| format!("{:?}", s.columns);
+        assert_eq!(bits(&back), bits(&state));
+        assert!(matches!(
+            reread.for_study(std::slice::from_ref(&run)).record(&run),
+            Err(UndeclaredRun::Kept { .. })
         ));
     }
 }

@@ -11,12 +11,16 @@
 //!   or overwritten by another run's record.
 //! - Every read is bounded ([`RECORD_LIMIT`]).
 
-use super::planned_run::{PlannedRun, RunKey, RunResult};
+use super::exact_bits::{array, from_array};
+use super::external::{EXTERNAL_RUNNER, ExternalState};
+use super::measured::{Measured, Recorded};
+use super::planned_run::{PlannedRun, RunKey};
 use super::stored::{FORMAT, StoredRun};
 use crate::run::atomic::write_atomic;
 use crate::run::bounded_read::read_bounded;
 use crate::run::provenance::BUILD;
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -59,10 +63,14 @@ struct RecordFile {
     run: serde_json::Value,
     /// Readable outcome: `ok`, `failed` (with cause and time) or `panicked`.
     outcome: serde_json::Value,
-    /// Its record, exactly (absent for a panic).
+    /// Its record, exactly (absent for a panic, or for a run that keeps measurements only).
     data: Option<StoredRun>,
     /// The panic's message.
     panic: Option<String>,
+    /// The measurements of a run that keeps only those ([`PlannedRun::measured`]).
+    measured: Option<Measured>,
+    /// An external state's columns, exactly ([`PlannedRun::external`]).
+    external: Option<BTreeMap<String, String>>,
 }
 
 /// An open results store.
@@ -146,7 +154,7 @@ impl Store {
 
     /// The record of `run`, if the store holds it, checked against the planned run. A link
     /// in a record's place is refused, not followed: the store reads only its own files.
-    pub fn load(&self, run: &PlannedRun) -> Result<Option<RunResult>, StoreError> {
+    pub fn load(&self, run: &PlannedRun) -> Result<Option<Recorded>, StoreError> {
         let path = self.path(&run.key);
         match path.symlink_metadata() {
             Err(_) => return Ok(None),
@@ -171,13 +179,25 @@ impl Store {
                  gspm wrote for this run",
             ));
         }
-        match (file.data, file.panic) {
-            (Some(data), None) => data
+        let external = run.description.runner == EXTERNAL_RUNNER;
+        let whole = run.description.measure.is_empty() && !external;
+        match (file.data, file.panic, file.measured, file.external) {
+            (Some(data), None, None, None) if whole => data
                 .read()
-                .map(|r| Some(Ok(Arc::new(r))))
+                .map(|r| Some(Recorded::Whole(Ok(Arc::new(r)))))
                 .map_err(|e| refuse(&path, format!("malformed data: {e}"))),
-            (None, Some(message)) => Ok(Some(Err(message))),
-            _ => Err(refuse(&path, "neither data nor a panic")),
+            (None, Some(message), None, None) if whole => Ok(Some(Recorded::Whole(Err(message)))),
+            (None, None, Some(m), None) if !whole && !external => {
+                Ok(Some(Recorded::Measured(Arc::new(m))))
+            }
+            (None, None, None, Some(columns)) if external => read_columns(&columns)
+                .map(|state| Some(Recorded::External(Arc::new(state))))
+                .map_err(|e| refuse(&path, format!("malformed columns: {e}"))),
+            _ => Err(refuse(
+                &path,
+                "not the one part its run keeps (data or a panic for a whole record, \
+                 measurements for a measured run, columns for an external state)",
+            )),
         }
     }
 
@@ -185,29 +205,35 @@ impl Store {
     pub fn save(
         &self,
         run: &PlannedRun,
-        result: &RunResult,
+        recorded: &Recorded,
         catalog: &str,
     ) -> Result<(), StoreError> {
-        let outcome = match result {
-            Ok(r) => match &r.failure {
-                None => {
-                    serde_json::json!({"status": "ok", "steps": r.steps, "pair_interactions": r.pair_interactions, "wall_seconds": r.wall_seconds})
-                }
-                Some(f) => {
-                    serde_json::json!({"status": "failed", "cause": f.cause.name(), "time": f.time, "steps": r.steps})
-                }
-            },
-            Err(_) => serde_json::json!({"status": "panicked"}),
-        };
+        let (mut data, mut panic, mut measured, mut external) = (None, None, None, None);
+        match recorded {
+            Recorded::Whole(Ok(r)) => data = Some(StoredRun::of(r)),
+            Recorded::Whole(Err(message)) => panic = Some(message.clone()),
+            Recorded::Measured(m) => measured = Some((**m).clone()),
+            Recorded::External(state) => {
+                external = Some(
+                    state
+                        .columns
+                        .iter()
+                        .map(|(k, v)| (k.clone(), array(v)))
+                        .collect(),
+                )
+            }
+        }
         let file = RecordFile {
             format: FORMAT,
             key: run.key.as_str().into(),
             gspm: BUILD.to_value(),
             catalog: catalog.into(),
             run: serde_json::to_value(&run.description).expect("a description serializes"),
-            outcome,
-            data: result.as_ref().ok().map(|r| StoredRun::of(r)),
-            panic: result.as_ref().err().cloned(),
+            outcome: recorded.outcome(),
+            data,
+            panic,
+            measured,
+            external,
         };
         let text = serde_json::to_vec(&file).expect("a record serializes");
         let path = self.path(&run.key);
@@ -215,6 +241,15 @@ impl Store {
         abort_point();
         Ok(())
     }
+}
+
+/// The external state of its stored columns.
+fn read_columns(columns: &BTreeMap<String, String>) -> Result<ExternalState, String> {
+    let columns = columns
+        .iter()
+        .map(|(k, v)| from_array(v).map(|v| (k.clone(), v)))
+        .collect::<Result<_, _>>()?;
+    Ok(ExternalState { columns })
 }
 
 /// The environment variable of the store's fault-injection point (for the resume tests):

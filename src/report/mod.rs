@@ -21,6 +21,29 @@ pub struct StudyResult {
     pub golden: serde_json::Value,
 }
 
+/// The names [`crate::evaluation::order::record`] writes under `key` for a fit over `points` points: `key`,
+/// `key.ci_low`, `key.ci_high` and `key.pairwise.0` .. `key.pairwise.{points - 2}`.
+pub(crate) fn order_names(key: &str, points: usize) -> Vec<String> {
+    let mut names = vec![key.to_string(), ci_low_key(key), ci_high_key(key)];
+    names.extend((0..points.saturating_sub(1)).map(|k| pairwise_key(key, k)));
+    names
+}
+
+/// The lower end of the 95 % interval of the metric `key`.
+pub(crate) fn ci_low_key(key: &str) -> String {
+    format!("{key}.ci_low")
+}
+
+/// The upper end of the 95 % interval of the metric `key`.
+pub(crate) fn ci_high_key(key: &str) -> String {
+    format!("{key}.ci_high")
+}
+
+/// The `k`-th pairwise order (coarse to fine) of the order `key`.
+pub(crate) fn pairwise_key(key: &str, k: usize) -> String {
+    format!("{key}.pairwise.{k}")
+}
+
 use std::collections::BTreeMap;
 
 /// A markdown table from a header and rows.

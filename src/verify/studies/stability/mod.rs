@@ -34,7 +34,7 @@ use params::{check_params, seeds_of, sweep_values, variants_of};
 use problems::{Problem, Setting, Sweep, problem, same};
 use rayon::prelude::*;
 pub use runs::nan_tokens;
-use runs::{Outcome, Point, SettingRun, setting_run};
+use runs::{Kept, Outcome, Point, SettingRun, setting_run};
 use std::collections::BTreeMap;
 use summary::{base_section, summary_section};
 
@@ -65,7 +65,7 @@ impl super::Study for Stability {
         p.step_divisors.validate()?;
         variants_of(p)?;
         for name in &p.problems {
-            problem(name.name(), p.toro_per_unit)?;
+            problem(*name, p.toro_per_unit)?;
         }
         Ok(())
     }
@@ -74,8 +74,21 @@ impl super::Study for Stability {
         let (problems, variants) = (problems_of(p)?, variants_of(p)?);
         Ok(jobs(p, &problems, &variants)
             .iter()
-            .map(|(k, s)| job_run(p, &problems, &variants, k, s).planned())
+            .map(|(k, s)| {
+                job_run(p, &problems, &variants, k, s).planned(&problems[k.0].1, p.tv_limit)
+            })
             .collect())
+    }
+
+    fn metrics(p: &Params, _name: &str) -> super::MetricNames {
+        let mut m = super::MetricNames::new();
+        // both were checked by `validate` when the catalog loaded
+        let problems: Vec<String> = p.problems.iter().map(|n| n.name().to_string()).collect();
+        let variants: Vec<String> = variants_of(p)
+            .map(|v| v.into_iter().map(|(name, _, _)| name).collect())
+            .unwrap_or_default();
+        metrics::declared(&mut m, &problems, &variants);
+        m
     }
 
     fn run(p: &Params, _name: &str, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
@@ -104,7 +117,7 @@ struct Study<'a> {
 fn problems_of(p: &Params) -> Result<Vec<(String, Problem)>, StudyError> {
     p.problems
         .iter()
-        .map(|n| problem(n.name(), p.toro_per_unit).map(|pr| (n.name().to_string(), pr)))
+        .map(|n| problem(*n, p.toro_per_unit).map(|pr| (n.name().to_string(), pr)))
         .collect()
 }
 
@@ -156,8 +169,14 @@ impl<'a> Study<'a> {
             .par_iter()
             .map(|(k, s)| {
                 let run = job_run(p, &problems, &variants, k, s);
-                let result = runs.result(&run.planned())?;
-                Ok(run.outcome(&problems[k.0].1, &result, p.tv_limit))
+                let planned = run.planned(&problems[k.0].1, p.tv_limit);
+                let kept: Kept = runs.measurement(&planned)?;
+                kept.outcome().map_err(|e| {
+                    StudyError::Run(crate::pipeline::UndeclaredRun::Kept {
+                        run: planned.line(),
+                        read: format!("a stability outcome that does not read ({e})"),
+                    })
+                })
             })
             .collect::<Result<_, StudyError>>()?;
         let results = list.into_iter().map(|(k, _)| k).zip(outcomes).collect();
@@ -256,7 +275,7 @@ pub fn run(p: &Params, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
     base_section(&mut r, &s);
     summary_section(&mut r, &s, counts);
     let nan = nan_tokens(&r.markdown) as f64;
-    r.metric("report.nan_tokens", nan);
+    r.metric(metrics::NAN_TOKENS, nan);
     Ok(r.finish())
 }
 
