@@ -14,7 +14,6 @@ pub mod exact_riemann;
 pub mod manufactured;
 pub mod names;
 pub mod operators;
-pub mod over_settings;
 pub mod peers;
 pub mod prose;
 pub mod shock_tube;

@@ -3,11 +3,12 @@
 //! orders; plus linear exactness on every layout.
 
 use super::{StudyError, StudyResult};
+use crate::evaluation::order::{self, OrderCells};
 use crate::measure::norms::error_norms;
 use crate::methods::Scheme;
 use crate::methods::operators::estimate;
 use crate::neighbors::{NeighborSearch, PairList, SearchMethod};
-use crate::report::{OrderCells, Report, sci};
+use crate::report::{Report, sci};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 
@@ -169,7 +170,8 @@ pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
             r.metric(linear_key(scheme, kind), linear_worst);
             linear_rows.push(vec![scheme.name().into(), kind.into(), sci(linear_worst)]);
             for (key, (hs, errs)) in &series {
-                rows.push(r.order_row(
+                rows.push(order::fit_row(
+                    &mut r,
                     order_key(scheme, kind, key),
                     hs,
                     errs,

@@ -4,9 +4,9 @@
 use super::jobs::{has_run, sorted_times};
 use super::params::{Params, label};
 use super::{Study, us};
+use crate::evaluation::over_settings::OverSettings;
 use crate::report::{Report, fixed};
 use crate::verify::studies::MetricNames;
-use crate::verify::studies::over_settings::OverSettings;
 
 /// The times the fluctuation claims are judged over.
 pub(super) fn fluctuation_times(p: &Params) -> Vec<f64> {

@@ -5,12 +5,13 @@ use super::comparison::{peak_state_metrics, peak_state_names, variant_key};
 use super::params::{label, peak_spacing};
 use super::similarity::{SIMILARITY, Similarity, similarity, similarity_keys, similarity_text};
 use super::{Family, Study, families, us};
+use crate::evaluation::order::{self, OrderCells};
 use crate::problems::tnt_slab::measure::clear_of_ends_key;
 use crate::problems::tnt_slab::measure::{DetonationMetrics, EnergyBudget};
 use crate::problems::tnt_slab::reference::{CjState, ESTIMATE_GAMMA};
 use crate::problems::tnt_slab::{FRONT_BAND_H0, PAPER_DT, PAPER_PARTICLES, TntSlab};
 use crate::report::plot::{Chart, Series, SeriesStyle};
-use crate::report::{OrderCells, Report, fixed, joined, round6, sci};
+use crate::report::{Report, fixed, joined, round6, sci};
 use crate::verify::studies::MetricNames;
 use crate::verify::studies::tnt_properties::{self, PerN};
 use std::collections::BTreeMap;
@@ -475,7 +476,8 @@ fn family_orders(r: &mut Report, f: &Family, runs: &FamilyRuns, tables: &mut Fam
                 style: SeriesStyle::LineAndPoints,
             });
         }
-        let row = r.order_row(
+        let row = order::fit_row(
+            r,
             order_key(v, q),
             &hs,
             &es,
