@@ -5,24 +5,10 @@
 //! of them beside the built-in methods' runs.
 
 use super::planned_run::{PlannedRun, RunDescription};
-use std::collections::BTreeMap;
+use super::recorded::ExternalState;
 
 /// The runner name of an external state's record.
 pub const EXTERNAL_RUNNER: &str = "external";
-
-/// The state as named columns of numbers (`x`, `rho`, ... or `x`, `f`, `fx`), exactly as read.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct ExternalState {
-    /// Each column by name, one value per particle or sample.
-    pub columns: BTreeMap<String, Vec<f64>>,
-}
-
-impl ExternalState {
-    /// The column `name` (empty if the state has none).
-    pub fn column(&self, name: &str) -> &[f64] {
-        self.columns.get(name).map_or(&[], Vec::as_slice)
-    }
-}
 
 /// Where an external state comes from: what identifies it.
 #[derive(Debug, Clone, PartialEq)]

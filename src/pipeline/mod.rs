@@ -15,7 +15,7 @@
 //! run is deterministic.
 //!
 //! A record keeps the whole run (particle states, snapshots, budgets) unless its study declares
-//! that it keeps only measurements ([`PlannedRun::measured`], [`measured`]): the run is then
+//! that it keeps only measurements ([`PlannedRun::measured`], [`recorded`]): the run is then
 //! measured as it ends and its states dropped, in memory and in a [`Store`] alike. Another
 //! program's state is one more record ([`PlannedRun::external`]): its identity is its source
 //! files' SHA-256 in place of a specification, so `gspm assess` and the studies that judge
@@ -24,17 +24,17 @@
 mod exact_bits;
 mod external;
 mod integrator_run;
-mod measured;
 mod plan;
 mod planned_run;
+mod recorded;
 mod runs;
 mod store;
 mod stored;
 
-pub use external::{EXTERNAL_RUNNER, ExternalSource, ExternalState};
+pub use external::{EXTERNAL_RUNNER, ExternalSource};
 pub use integrator_run::{NoForcing, RunOf};
-pub use measured::{Measured, Recorded, exact, exact_option};
 pub use plan::{Plan, PlanEntry};
-pub use planned_run::{Measure, PlannedRun, RunDescription, RunKey, RunResult};
+pub use planned_run::{PlannedRun, RunDescription, RunKey};
+pub use recorded::{ExternalState, Measure, Measured, Recorded, RunResult, exact, exact_option};
 pub use runs::{Runs, StudyRuns, UndeclaredRun};
 pub use store::{MARKER, RECORD_LIMIT, Store, StoreError};

@@ -1,8 +1,7 @@
 //! One run a study needs: its identity ([`RunKey`]), what it is ([`RunDescription`]), its
 //! estimated cost, and the code that runs it.
 
-use super::external::ExternalState;
-use super::measured::{Measured, Recorded};
+use super::recorded::{ExternalState, Measure, Measured, Recorded, RunResult};
 use crate::integrator::run::RunRecord;
 use crate::run::checksum::sha256_hex;
 use serde::Serialize;
@@ -74,14 +73,7 @@ impl RunDescription {
     }
 }
 
-/// A finished run: its record, or the message of the panic it ended in.
-pub type RunResult = Result<Arc<RunRecord>, String>;
-
 type Runner = dyn Fn() -> RunRecord + Send + Sync;
-
-/// A study's measurement of a finished run (or of its panic), in exact JSON form
-/// ([`super::measured::exact`]).
-pub type Measure = Arc<dyn Fn(&RunResult) -> serde_json::Value + Send + Sync>;
 
 /// A run a study declares: identity, description, estimated cost and how to run it.
 #[derive(Clone)]

@@ -1,9 +1,10 @@
 //! The executed plan: every unique run's result, and the view a study reads its runs through.
 
-use super::external::{EXTERNAL_RUNNER, ExternalState};
-use super::measured::Recorded;
+use super::external::EXTERNAL_RUNNER;
 use super::plan::Plan;
-use super::planned_run::{PlannedRun, RunDescription, RunKey, RunResult};
+use super::planned_run::{PlannedRun, RunDescription, RunKey};
+use super::recorded::RunResult;
+use super::recorded::{ExternalState, Recorded};
 use super::store::{Store, StoreError};
 use crate::integrator::run::RunRecord;
 use rayon::prelude::*;

@@ -12,9 +12,9 @@
 //! - Every read is bounded ([`RECORD_LIMIT`]).
 
 use super::exact_bits::{array, from_array};
-use super::external::{EXTERNAL_RUNNER, ExternalState};
-use super::measured::{Measured, Recorded};
+use super::external::EXTERNAL_RUNNER;
 use super::planned_run::{PlannedRun, RunKey};
+use super::recorded::{ExternalState, Measured, Recorded};
 use super::stored::{FORMAT, StoredRun};
 use crate::run::atomic::write_atomic;
 use crate::run::bounded_read::read_bounded;

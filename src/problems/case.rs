@@ -1,26 +1,13 @@
 //! One `gspm run`: a request validated completely into a [`Prepared`] case (once, before any
 //! work or output), then run into its files and summary.
 
-use super::discontinuous_function::{self, FunctionScene};
-use super::riemann_tube::{self, RiemannScene};
+use super::discontinuous_function;
+use super::riemann_tube;
+pub use super::scene::Case;
 use super::scene::{self, SceneKind};
-use super::tnt_slab::reference::DetonationReference;
-use super::tnt_slab::{self, TntSlab};
-use crate::methods::{Method, Scheme};
-use crate::riemann::exact::RiemannSolution;
+use super::tnt_slab;
 use crate::run::output::CaseOutput;
 use crate::run::request::{InputError, RunRequest, Snapshot, out_of_range};
-
-/// A validated case of one scene.
-#[derive(Debug, Clone)]
-pub enum Case {
-    /// The static function scene with its scheme.
-    Function(FunctionScene, Scheme),
-    /// A Riemann tube, its exact solution and the method.
-    Riemann(Box<RiemannScene>, Box<RiemannSolution>, Method),
-    /// The TNT slab, its exact reference and the method as it runs it (`h` by eq. 28).
-    Tnt(Box<TntSlab>, Box<DetonationReference>, Method),
-}
 
 /// A request that has passed every check, ready to run.
 #[derive(Debug, Clone)]
@@ -257,7 +244,7 @@ mod tests {
 #[cfg(test)]
 mod method_tests {
     use super::*;
-    use crate::methods::{DensityForm, GspmForm, Reconstruction};
+    use crate::methods::{DensityForm, GspmForm, Reconstruction, Scheme};
     use crate::problems::refuses;
     use crate::run::SceneName;
 

@@ -6,15 +6,25 @@
 //! more [`Tube`] (a later one may carry user-given states beside [`Tube::Toro`]'s).
 
 use super::Problem as _;
-use super::case::Case;
 use super::discontinuous_function::{self, FunctionScene};
 use super::resources;
 use super::riemann_tube::{self, PAPER_PARTICLES, RiemannScene};
 use super::tnt_slab::reference::DetonationReference;
 use super::tnt_slab::{self, MAX_PARTICLES as TNT_MAX, MIN_PARTICLES as TNT_MIN, TntSlab};
-use crate::methods::Method;
+use crate::methods::{Method, Scheme};
 use crate::riemann::exact::RiemannSolution;
 use crate::run::request::{InputError, MAX_PARTICLES, RunRequest, SceneName};
+
+/// A validated case of one scene.
+#[derive(Debug, Clone)]
+pub enum Case {
+    /// The static function scene with its scheme.
+    Function(FunctionScene, Scheme),
+    /// A Riemann tube, its exact solution and the method.
+    Riemann(Box<RiemannScene>, Box<RiemannSolution>, Method),
+    /// The TNT slab, its exact reference and the method as it runs it (`h` by eq. 28).
+    Tnt(Box<TntSlab>, Box<DetonationReference>, Method),
+}
 
 /// What a scene is: its kind of problem.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -22,6 +22,7 @@ mod comparison;
 mod findings;
 mod intro;
 mod params;
+mod plan;
 mod profiles;
 mod refinement;
 mod runs;
@@ -87,7 +88,7 @@ impl super::Study for ShockTube {
     }
 
     fn plan(p: &Params, name: &str) -> Result<Vec<PlannedRun>, StudyError> {
-        runs::plan(p, name)
+        plan::plan(p, name)
     }
 
     fn metrics(p: &Params, name: &str) -> super::MetricNames {

@@ -2,9 +2,10 @@
 //! run.
 
 use super::params::Params;
-use super::runs::{Case, cases};
+use super::runs::{Case, cases, planned_all};
 use crate::evaluation::order::{self, OrderCells};
 use crate::methods::Method;
+use crate::pipeline::PlannedRun;
 use crate::problems::riemann_tube::measure::QUANTITIES;
 use crate::problems::riemann_tube::{PAPER_PARTICLES, RiemannScene};
 use crate::report::plot::{Chart, Series, SeriesStyle};
@@ -176,4 +177,11 @@ fn work_row(v: &str, k: usize, c: &Case) -> Vec<String> {
         format!("{:.3}", c.record.wall_seconds),
         format!("{}", c.record.pair_interactions),
     ]
+}
+
+impl Refinement<'_> {
+    /// The runs of this series.
+    pub(super) fn planned(&self) -> Vec<PlannedRun> {
+        planned_all(self.params, &self.jobs(), |k| RiemannScene::paper(*k)).collect()
+    }
 }

@@ -1,10 +1,7 @@
-//! The study's runs: every case it reads, declared in [`plan`] from the same job lists the
-//! sections read them by, and a [`Case`] read back from the pipeline with its measurements.
+//! One case of the study: its planned run ([`planned_case`]) and the [`Case`] read back from
+//! the pipeline with its measurements. The plan of every case is in [`super::plan`].
 
 use super::params::Params;
-use super::refinement::Refinement;
-use super::sensitivity::{eta_jobs, h_jobs, h_scene};
-use super::steps::{step_jobs, step_settings};
 use crate::integrator::run::RunRecord;
 use crate::methods::Method;
 use crate::neighbors::SearchMethod;
@@ -72,7 +69,8 @@ pub(super) fn cases<K>(
         .collect()
 }
 
-fn planned_all<K>(
+/// The runs of `jobs` (a variant and what makes its scene), each at its variant's step.
+pub(super) fn planned_all<K>(
     p: &Params,
     jobs: &[(Method, K)],
     scene: impl Fn(&K) -> RiemannScene,
@@ -81,44 +79,4 @@ fn planned_all<K>(
         .map(move |(v, k)| planned_case(v, &scene(k), p.step_divisor(v)))
         .collect::<Vec<_>>()
         .into_iter()
-}
-
-/// Every run the study reads, section by section, as [`super::run`] reads them.
-pub(super) fn plan(p: &Params, name: &str) -> Result<Vec<PlannedRun>, StudyError> {
-    let scene = RiemannScene::paper(1);
-    let sol = scene.exact().map_err(|source| StudyError::Riemann {
-        case: scene.name.into(),
-        source,
-    })?;
-    let mut out: Vec<PlannedRun> = p
-        .variants
-        .iter()
-        .map(|v| planned_case(v, &scene, p.step_divisor(v)))
-        .collect();
-    if !p.h_variants.is_empty() {
-        out.extend(planned_all(p, &h_jobs(p), |h| h_scene(&scene, *h)));
-    }
-    out.extend(
-        eta_jobs(p)
-            .iter()
-            .map(|(v, _, m)| planned_case(m, &scene, p.step_divisor(v))),
-    );
-    if !p.refinement_variants.is_empty() {
-        out.extend(Refinement::standard(p, name).planned());
-    }
-    if !p.long_refinement_variants.is_empty() {
-        out.extend(Refinement::long(p, name).planned());
-    }
-    if p.step_variants.len() >= 2 {
-        let settings = step_settings(p, &scene, &sol);
-        out.extend(step_jobs(p, &settings).into_iter().map(|(run, _)| run));
-    }
-    Ok(out)
-}
-
-impl Refinement<'_> {
-    /// The runs of this series.
-    pub(super) fn planned(&self) -> Vec<PlannedRun> {
-        planned_all(self.params, &self.jobs(), |k| RiemannScene::paper(*k)).collect()
-    }
 }

@@ -1,9 +1,9 @@
 //! The cost charts (pair interactions, wall seconds) and the tables of the cheapest variant
 //! at each accuracy level.
 
+use super::accuracy::Accuracy;
 use super::levels::level_key;
 use super::params::Params;
-use super::scenes::Accuracy;
 use super::{Lines, WorkPoint};
 use crate::evaluation::ranking::{self, Cheapest, LevelCost, cost_at_level};
 use crate::measure::stability::short;

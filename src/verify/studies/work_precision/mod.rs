@@ -23,16 +23,18 @@ use crate::methods::Method;
 use crate::pipeline::PlannedRun;
 use crate::report::Report;
 use crate::run::SceneName;
+pub use accuracy::{Accuracy, accuracy};
 pub use levels::level_key;
 pub use params::Params;
 use params::{check_params, check_scene_accuracies, refused_variants};
 use scene_section::{scene_metrics, scene_section};
-pub use scenes::{Accuracy, TNT_BASE_PARTICLES, accuracy};
+pub use scenes::TNT_BASE_PARTICLES;
 use scenes::{
     SceneCase, peer_lines, peer_runs, planned_point, scene_case, scenes_text, work_point,
 };
 use timed::timed_record;
 
+mod accuracy;
 mod costs;
 mod levels;
 mod params;

@@ -1,7 +1,7 @@
 //! The study's parameters and their checks: the scenes, their variants and one accuracy
 //! measure per study.
 
-use super::scenes::accuracy;
+use super::accuracy::accuracy;
 use crate::methods::MethodName;
 use crate::run::SceneName;
 use crate::verify::studies::StudyError;

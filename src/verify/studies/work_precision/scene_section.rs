@@ -1,9 +1,9 @@
 //! One scene's section of the report: its runs' table and metrics, and its charts and
 //! tables of cost.
 
+use super::accuracy::{Accuracy, accuracy};
 use super::costs::{Cost, cheapest_table, cost_charts, cost_key, over_sph_key};
 use super::params::Params;
-use super::scenes::{Accuracy, accuracy};
 use super::{Lines, WorkPoint};
 use crate::measure::order::observed_order;
 use crate::report::plot::Series;

@@ -1,7 +1,8 @@
-//! The scenes of the study (a Riemann tube, the TNT slab) at each resolution, their accuracy
-//! measure, one run's work-precision point and the peers' lines.
+//! The scenes of the study (a Riemann tube, the TNT slab) at each resolution, one run's
+//! work-precision point and the peers' lines.
 
 use super::WorkPoint;
+use super::accuracy::accuracy;
 use super::params::Params;
 use super::timed::{RUNNER, Timing, timed_record};
 use crate::assess::peer::Peer;
@@ -29,40 +30,6 @@ pub(super) enum SceneCase {
 
 /// The coarsest TNT slab of the study: refinement `k` runs `N = TNT_BASE_PARTICLES k`.
 pub const TNT_BASE_PARTICLES: usize = 250;
-
-/// The error by which a scene's runs are judged.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Accuracy {
-    /// The error's symbol in tables and titles.
-    pub symbol: &'static str,
-    /// Its metric and golden key.
-    pub key: &'static str,
-    /// Its chart axis: where it is measured and its unit.
-    pub axis: &'static str,
-}
-
-/// Shock tube and Toro's tests: L1(rho) in the scene's window.
-const L1_RHO: Accuracy = Accuracy {
-    symbol: "L1(rho)",
-    key: "l1_rho",
-    axis: "L1(rho) in the window (kg/m^3)",
-};
-
-/// The TNT slab: L1(p) behind the fronts at t_end, over the C-J pressure (the TNT study's
-/// measure, `src/problems/tnt_slab/measure.rs`).
-const L1_P_OVER_CJ: Accuracy = Accuracy {
-    symbol: "L1(p)/p_cj",
-    key: "l1_p_over_cj",
-    axis: "L1(p) behind the front at t_end, over p_cj (dimensionless)",
-};
-
-/// The accuracy measure of scene `name`.
-pub fn accuracy(name: SceneName) -> Accuracy {
-    match scene::kind(name) {
-        SceneKind::Tnt => L1_P_OVER_CJ,
-        _ => L1_RHO,
-    }
-}
 
 /// The scene `name` at refinement `k` (the shock tube, `N = 400 k`, and the TNT slab,
 /// `N = 250 k`; another scene is one more arm that builds it and its error against its exact
@@ -222,7 +189,7 @@ pub(super) fn scenes_text(scenes: &[SceneName]) -> String {
                     "the TNT slab (N = {TNT_BASE_PARTICLES} k, h0 = {} dx, dt = {PAPER_DT:e} \
                      ({PAPER_PARTICLES}/N) s, the TNT study's base setting; error: {})",
                     round6(base.h0 / base.dx()),
-                    L1_P_OVER_CJ.axis
+                    accuracy(*s).axis
                 )
             }
             _ => format!(

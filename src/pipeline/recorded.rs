@@ -1,14 +1,37 @@
-//! What a finished run leaves for its studies: its whole record, or only the measurements its
-//! study declared ([`super::PlannedRun::measured`]).
+//! What a finished run leaves for its studies ([`Recorded`]): its whole record, only the
+//! measurements its study declared ([`super::PlannedRun::measured`]), or, for another
+//! program's state, the state itself ([`super::PlannedRun::external`]).
 //!
 //! A study that reads a run's particle states only to reduce them to a few numbers (a class,
 //! an error, a step count) measures the run as it finishes: the record then keeps those
 //! numbers, its readable outcome and its cost, and the particle states are dropped at once.
 //! This is what keeps a catalog's thousands of small runs small, in memory and in a store.
 
-use super::planned_run::RunResult;
+use crate::integrator::run::RunRecord;
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::sync::Arc;
+
+/// A finished run: its record, or the message of the panic it ended in.
+pub type RunResult = Result<Arc<RunRecord>, String>;
+
+/// A study's measurement of a finished run (or of its panic), in exact JSON form ([`exact`]).
+pub type Measure = Arc<dyn Fn(&RunResult) -> serde_json::Value + Send + Sync>;
+
+/// Another program's state as named columns of numbers (`x`, `rho`, ... or `x`, `f`, `fx`),
+/// exactly as read.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ExternalState {
+    /// Each column by name, one value per particle or sample.
+    pub columns: BTreeMap<String, Vec<f64>>,
+}
+
+impl ExternalState {
+    /// The column `name` (empty if the state has none).
+    pub fn column(&self, name: &str) -> &[f64] {
+        self.columns.get(name).map_or(&[], Vec::as_slice)
+    }
+}
 
 /// A run's record as the studies read it.
 #[derive(Debug, Clone)]
@@ -18,7 +41,7 @@ pub enum Recorded {
     /// Only what the study declared it measures.
     Measured(Arc<Measured>),
     /// Another program's state ([`super::PlannedRun::external`]).
-    External(Arc<super::ExternalState>),
+    External(Arc<ExternalState>),
 }
 
 /// The measurements of a run, with its outcome and cost.
@@ -36,7 +59,7 @@ pub struct Measured {
 
 impl Measured {
     /// The measurements of `result` by `measure`.
-    pub fn of(result: &RunResult, measure: &super::planned_run::Measure) -> Self {
+    pub fn of(result: &RunResult, measure: &Measure) -> Self {
         Self {
             outcome: outcome_of(result),
             wall_seconds: result.as_ref().map_or(0.0, |r| r.wall_seconds).to_bits(),
@@ -149,8 +172,7 @@ mod tests {
 
     #[test]
     fn a_panic_is_measured_with_its_outcome() {
-        let measure: super::super::planned_run::Measure =
-            std::sync::Arc::new(|r: &RunResult| serde_json::json!(r.is_err()));
+        let measure: Measure = std::sync::Arc::new(|r: &RunResult| serde_json::json!(r.is_err()));
         let m = Measured::of(&Err("boom".into()), &measure);
         assert_eq!(m.outcome["status"], "panicked");
         assert_eq!(m.value, serde_json::json!(true));
