@@ -87,47 +87,17 @@ pub(super) fn verify(args: VerifyArgs) -> Result<i32> {
         return print_plan(&catalog, args.quick, args.json, shard);
     }
     if args.list {
-        let studies = verify::list(&catalog, args.quick);
-        let text = if args.json {
-            serde_json::to_string_pretty(
-                &serde_json::json!({"quick": args.quick, "studies": studies}),
-            )? + "\n"
-        } else {
-            verify::list_text(&studies, args.quick)
-        };
-        return print_stdout(&text);
+        return print_list(&catalog, args.quick, args.json);
     }
     if shard.is_some() && args.store.is_none() {
         return Err(bad(
             "--shard needs --store DIR: a shard writes its records there, and nothing else",
         ));
     }
-    let store = |dir: &Path| Store::open(dir).map_err(|e| bad(e.to_string()));
     if let (Some((k, n)), Some(dir)) = (shard, &args.store) {
-        let report = verify::shard(&catalog, args.quick, &store(dir)?, k, n)
-            .map_err(|e| bad(e.to_string()))?;
-        eprintln!(
-            "verify: shard {k}/{n}: {} of the plan's {} runs, {} run now, {} already in {}",
-            report.slice,
-            report.plan,
-            report.ran,
-            report.slice - report.ran,
-            dir.display()
-        );
-        return Ok(0);
+        return run_shard(&catalog, args.quick, dir, (k, n));
     }
-    let source = if !args.merge.is_empty() {
-        let stores = args
-            .merge
-            .iter()
-            .map(|d| Store::existing(d).map_err(|e| bad(e.to_string())))
-            .collect::<Result<_>>()?;
-        RunSource::Merge(stores)
-    } else if let Some(dir) = &args.store {
-        RunSource::Store(store(dir)?)
-    } else {
-        RunSource::Memory
-    };
+    let source = run_source(&args)?;
     if !args.study.is_empty() && args.out.is_none() {
         return Err(bad(format!(
             "--study needs --out DIR: without it the reports of {} would replace the whole \
@@ -161,6 +131,54 @@ pub(super) fn verify(args: VerifyArgs) -> Result<i32> {
     })?;
     eprintln!("{}", verdict(&outcome));
     Ok(if outcome.all_passed { 0 } else { EXIT_FAILED })
+}
+
+/// `--list`: each study and its declared metrics on stdout, as text or JSON.
+fn print_list(catalog: &verify::Catalog, quick: bool, json: bool) -> Result<i32> {
+    let studies = verify::list(catalog, quick);
+    let text = if json {
+        serde_json::to_string_pretty(&serde_json::json!({"quick": quick, "studies": studies}))?
+            + "\n"
+    } else {
+        verify::list_text(&studies, quick)
+    };
+    print_stdout(&text)
+}
+
+/// `--shard K/N --store DIR`: the slice's records, and nothing else.
+fn run_shard(
+    catalog: &verify::Catalog,
+    quick: bool,
+    dir: &Path,
+    (k, n): (usize, usize),
+) -> Result<i32> {
+    let store = Store::open(dir).map_err(|e| bad(e.to_string()))?;
+    let report = verify::shard(catalog, quick, &store, k, n).map_err(|e| bad(e.to_string()))?;
+    eprintln!(
+        "verify: shard {k}/{n}: {} of the plan's {} runs, {} run now, {} already in {}",
+        report.slice,
+        report.plan,
+        report.ran,
+        report.slice - report.ran,
+        dir.display()
+    );
+    Ok(0)
+}
+
+/// Where the runs come from: the stores of `--merge`, the store of `--store`, or run here.
+fn run_source(args: &VerifyArgs) -> Result<RunSource> {
+    if !args.merge.is_empty() {
+        let stores = args
+            .merge
+            .iter()
+            .map(|d| Store::existing(d).map_err(|e| bad(e.to_string())))
+            .collect::<Result<_>>()?;
+        return Ok(RunSource::Merge(stores));
+    }
+    Ok(match &args.store {
+        Some(dir) => RunSource::Store(Store::open(dir).map_err(|e| bad(e.to_string()))?),
+        None => RunSource::Memory,
+    })
 }
 
 /// `--plan`: the plan (with `--shard`, the slice's runs) on stdout, as text or JSON; nothing

@@ -196,9 +196,34 @@ impl OwnedDir {
 
     /// Refuse now, before any work, what [`OwnedDir::commit`] of a set named `names` would
     /// refuse: a bad manifest, a bad name, a foreign file. It writes nothing (not even the
-    /// lock); the commit checks again under the lock.
+    /// lock file); the commit checks again under the lock.
+    ///
+    /// Another gspm command may be committing here at the same time, and its half-made set
+    /// (its staging folder, a file renamed but not yet in a complete manifest) must not read
+    /// as foreign: so the folder is surveyed under its lock when it has a lock file, and a
+    /// survey made without one is taken again under the lock if a commit began meanwhile (a
+    /// commit creates the lock file before anything else).
     pub fn check(&self, names: &[String]) -> Result<(), OwnedDirError> {
-        self.survey(names).map(drop)
+        if let Some(_held) = self.existing_lock()? {
+            return self.survey(names).map(drop);
+        }
+        let unlocked = self.survey(names).map(drop);
+        if unlocked.is_err()
+            && let Some(_held) = self.existing_lock()?
+        {
+            return self.survey(names).map(drop);
+        }
+        unlocked
+    }
+
+    /// The folder's lock, taken, if the folder has a lock file (none is created).
+    fn existing_lock(&self) -> Result<Option<File>, OwnedDirError> {
+        let path = self.dir.join(LOCK_FILE);
+        let Ok(lock) = OpenOptions::new().write(true).open(&path) else {
+            return Ok(None);
+        };
+        lock.lock().map_err(self.io(&path))?;
+        Ok(Some(lock))
     }
 
     /// Write `files` as this command's whole set here (the steps of the module docs).
@@ -686,6 +711,30 @@ mod tests {
             ]
         );
         assert_eq!(complete_set(&owned), ["final.csv", "summary.json"]);
+    }
+
+    /// A check made while another process commits here waits for the commit's lock: the
+    /// other commit's staging folder is not foreign. (Seen as a failure of two concurrent
+    /// `gspm run`s into one folder, about 1 in 100 under load, before the check took the lock.)
+    #[test]
+    fn a_check_waits_for_a_commit_under_way_instead_of_calling_its_files_foreign() {
+        let dir = tempfile::tempdir().unwrap();
+        let owned = OwnedDir::new(dir.path(), Command::Run);
+        owned.commit(&files(&["final.csv"])).unwrap();
+        // another commit, mid-way as an unlocked reader could see it: its staging folder
+        // made, its manifest not yet re-read by that reader
+        let commit = owned.lock().unwrap();
+        fs::create_dir(owned.staging()).unwrap();
+        fs::write(owned.staging().join("final.csv"), "new").unwrap();
+        let path = dir.path().to_path_buf();
+        let checker = std::thread::spawn(move || {
+            OwnedDir::new(&path, Command::Run).check(&["final.csv".to_string()])
+        });
+        std::thread::sleep(std::time::Duration::from_millis(100));
+        // the commit finishes: its staging folder gone, then its lock released
+        owned.remove_staged(&["final.csv".to_string()]).unwrap();
+        drop(commit);
+        assert!(checker.join().unwrap().is_ok());
     }
 
     #[test]
