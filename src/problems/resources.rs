@@ -42,8 +42,10 @@ pub const PER_SNAPSHOT: f64 = 72.0 + CSV_ROW_MAX as f64;
 /// and as text), its file name (in the request, the file list, the plan and the manifest)
 /// and the ten allocations of its state and text.
 pub const PER_SNAPSHOT_FIXED: f64 = 2048.0;
-/// Bytes of the process itself.
-pub const FIXED: f64 = 8.0e6;
+/// Bytes of the process itself: the peak resident set of a 20-particle run with one snapshot
+/// was 6.2 to 7.7 MB over 120 runs (alone and beside three busy loops) and 8.3 MB once, in a
+/// full `cargo test` (`tests/integration/bounded_inputs.rs`), above the 8 MB this was before.
+pub const FIXED: f64 = 10.0e6;
 /// The largest step count a run takes without `--max-steps`.
 pub const MAX_STEPS: f64 = 1e8;
 
