@@ -5,7 +5,7 @@
 
 use super::params::variant_options;
 use super::particle_number::order_key;
-use super::reading::Metrics;
+use super::quoted::Metrics;
 use super::{Family, Study, families};
 use crate::kernel::lattice_sum;
 use crate::methods::DensityForm;

@@ -34,6 +34,7 @@ mod jobs;
 mod params;
 mod particle_number;
 mod profiles;
+mod quoted;
 mod reading;
 mod sensitivity;
 mod setup;

@@ -5,50 +5,14 @@ use super::fluctuation::fluctuation_times;
 use super::jobs::sorted_times;
 use super::params::label;
 use super::particle_number::order_key;
+use super::quoted::Metrics;
 use super::{Study, corrected, families, us};
 use crate::kernel::lattice_sum;
 use crate::report::{fixed, joined, round6, sci};
 use std::collections::BTreeMap;
 
-/// The metrics the reading quotes, over the methods of the main comparison.
-pub(super) struct Metrics<'a> {
-    pub(super) m: &'a BTreeMap<String, f64>,
-    variants: Vec<String>,
-}
-
-impl Metrics<'_> {
-    pub(super) fn g(&self, k: &str) -> f64 {
-        self.m.get(k).copied().unwrap_or(f64::NAN)
-    }
-
-    /// `slope [low, high]` of the order metric `k`.
-    pub(super) fn order(&self, k: &str) -> String {
-        format!(
-            "{:.2} [{:.2}, {:.2}]",
-            self.g(k),
-            self.g(&format!("{k}.ci_low")),
-            self.g(&format!("{k}.ci_high"))
-        )
-    }
-
-    /// `<label> <value>` for every method of the main comparison that has `key`.
-    pub(super) fn list(&self, key: &str, fmt: &dyn Fn(f64) -> String) -> String {
-        let with: Vec<&String> = self
-            .variants
-            .iter()
-            .filter(|v| self.m.contains_key(&format!("{v}.{key}")))
-            .collect();
-        joined(with, |v| {
-            format!("{} {}", label(v), fmt(self.g(&format!("{v}.{key}"))))
-        })
-    }
-}
-
 pub(super) fn reading(s: &Study, m: &BTreeMap<String, f64>) -> String {
-    let m = Metrics {
-        m,
-        variants: s.p.variants.iter().map(|v| v.to_string()).collect(),
-    };
+    let m = Metrics::new(m, s.p.variants.iter().map(|v| v.to_string()).collect());
     let mut out = format!(
         "## Reading\n\nStatements about the methods below cover the main comparison's methods ({}; N = {}, late \
          snapshot {} us) unless a bullet names another set.\n\n",
