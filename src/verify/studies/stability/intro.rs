@@ -23,7 +23,21 @@ pub(super) fn intro(
          one-at-a-time sweeps around the problem's base setting:\n\n",
         crate::verify::studies::prose::viscosity_coefficients()
     );
-    md.push_str(&format!(
+    md.push_str(&sweeps());
+    md.push_str(&classes(p, measured_tv));
+    md.push_str(&variants_text(p, variants));
+    md.push_str(&problems_table(problems));
+    md.push_str(
+        "\nReproduce a base run: `gspm run <problem> --scheme <scheme> [options] --out DIR` (Toro \
+         tests with `--particles <per unit>`); a swept one with `--dt` and `--h` as the table \
+         implies. Disordered layouts exist only inside the study (`src/problems/disorder.rs`).\n\n",
+    );
+    md
+}
+
+/// The three sweeps and how each setting is made.
+fn sweeps() -> String {
+    format!(
         "- **CFL number** C: dt = t_end / ceil(t_end c_max / (C h)), the largest step of Courant \
          number at most C that lands on t_end, with c_max = max |u| + c over the exact solution's \
          left, right and star states (no wave is faster). Taken at the base h.\n\
@@ -42,9 +56,13 @@ pub(super) fn intro(
         crate::verify::studies::prose::fraction(OFFSET_RANGE.0),
         crate::verify::studies::prose::fraction(OFFSET_RANGE.1),
         MAX_FRACTION,
-    ));
+    )
+}
+
+/// How a run is classified, and why the total-variation limit is what it is.
+fn classes(p: &Params, measured_tv: &dyn Fn(&str) -> String) -> String {
     let (factor, drift) = bound_words();
-    md.push_str(&format!(
+    format!(
         "**Classes.** *Broke down*: the run stopped with a classified failure (non-finite value, \
          negative density or pressure, tangled particles (a particle that has passed two or more \
          others; a swap with a neighbour alone is counted, not fatal), vanishing CSPM denominator, \
@@ -73,7 +91,12 @@ pub(super) fn intro(
         // an overshoot and an undershoot of amplitude a at every jump add 4 a to TV / TV_exact
         100.0 * p.tv_limit / 4.0,
         100.0 * p.tv_limit / 4.0,
-    ));
+    )
+}
+
+/// The variants, the Toro resolution and the divided steps.
+fn variants_text(p: &Params, variants: &[(String, Method, usize)]) -> String {
+    let mut md = String::new();
     md.push_str(&format!(
         "Variants: {}. Toro tests at {} particles per unit length.\n\n",
         variants
@@ -91,6 +114,11 @@ pub(super) fn intro(
              columns give the nominal C, their Courant number is C over the factor.\n\n"
         ));
     }
+    md
+}
+
+/// One row per problem: its size, its base setting and its window.
+fn problems_table(problems: &[(String, Problem)]) -> String {
     let rows: Vec<Vec<String>> = problems
         .iter()
         .map(|(n, pr)| {
@@ -109,7 +137,7 @@ pub(super) fn intro(
             ]
         })
         .collect();
-    md.push_str(&table(
+    table(
         &[
             "problem",
             "N",
@@ -123,11 +151,5 @@ pub(super) fn intro(
             "window",
         ],
         &rows,
-    ));
-    md.push_str(
-        "\nReproduce a base run: `gspm run <problem> --scheme <scheme> [options] --out DIR` (Toro \
-         tests with `--particles <per unit>`); a swept one with `--dt` and `--h` as the table \
-         implies. Disordered layouts exist only inside the study (`src/problems/disorder.rs`).\n\n",
-    );
-    md
+    )
 }
