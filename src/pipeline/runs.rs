@@ -198,16 +198,26 @@ pub struct StudyRuns<'a> {
 impl StudyRuns<'_> {
     /// What the plan holds for `run`, marked read; an undeclared run is an error.
     fn recorded(&self, run: &PlannedRun) -> Result<&Recorded, UndeclaredRun> {
+        self.recorded_by_key(&run.key, || run.line())
+    }
+
+    /// What the plan holds for the declared run `key` (`line` names it in an error), marked
+    /// read.
+    fn recorded_by_key(
+        &self,
+        key: &RunKey,
+        line: impl Fn() -> String,
+    ) -> Result<&Recorded, UndeclaredRun> {
         let found = self
             .declared
-            .contains(&run.key)
-            .then(|| self.runs.results.get(&run.key))
+            .contains(key)
+            .then(|| self.runs.results.get(key))
             .flatten()
-            .ok_or_else(|| UndeclaredRun::Undeclared(run.line()))?;
+            .ok_or_else(|| UndeclaredRun::Undeclared(line()))?;
         self.read
             .lock()
             .expect("no reader panics holding the lock")
-            .insert(run.key.clone());
+            .insert(key.clone());
         Ok(found)
     }
 
@@ -263,15 +273,19 @@ impl StudyRuns<'_> {
             .iter()
             .filter(|(d, _)| d.problem == problem && d.method == label && d.particles == particles)
             .collect();
-        let [(description, key)] = found.as_slice() else {
-            return Err(UndeclaredRun::Undeclared(format!(
-                "the external state of {label} on {problem} at N = {particles} ({} declared)",
-                found.len()
-            )));
+        let what = |n: usize| {
+            format!("the external state of {label} on {problem} at N = {particles} ({n} declared)")
         };
-        let run = PlannedRun::of_external(description.clone(), ExternalState::default());
-        debug_assert_eq!(&run.key, key);
-        self.external(&run)
+        let [(_, key)] = found.as_slice() else {
+            return Err(UndeclaredRun::Undeclared(what(found.len())));
+        };
+        match self.recorded_by_key(key, || what(1))? {
+            Recorded::External(state) => Ok(state.clone()),
+            _ => Err(UndeclaredRun::Kept {
+                run: what(1),
+                read: "an external state".into(),
+            }),
+        }
     }
 
     /// The state of an external record ([`PlannedRun::external`]).
