@@ -48,7 +48,17 @@ impl super::Study for DiscontinuousFunction {
         m
     }
 
-    fn run(p: &Params, name: &str, _runs: &super::StudyRuns) -> Result<StudyResult, StudyError> {
+    type Results = StudyResult;
+
+    fn render(_: &Params, _: &str, results: &StudyResult) -> StudyResult {
+        results.clone()
+    }
+
+    fn evaluate(
+        p: &Params,
+        name: &str,
+        _runs: &super::StudyRuns,
+    ) -> Result<StudyResult, StudyError> {
         Ok(run(p, name))
     }
 }

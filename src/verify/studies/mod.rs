@@ -59,9 +59,28 @@ pub trait Study: 'static {
     /// them when it loads, and what [`Study::run`] writes must match them (see [`names`]).
     fn metrics(params: &Self::Params, name: &str) -> MetricNames;
 
-    /// Evaluate the study from its declared runs' records (`name` is its catalog name, also
-    /// the stem of its charts).
-    fn run(params: &Self::Params, name: &str, runs: &StudyRuns) -> Result<StudyResult, StudyError>;
+    /// What the study finds, typed: every number, fit, verdict and chart series its report
+    /// shows, computed by [`Study::evaluate`] and only formatted by [`Study::render`].
+    type Results;
+
+    /// Compute the study's results from its declared runs' records (`name` is its catalog
+    /// name): all classification, fits, verdicts and rankings happen here, with no I/O.
+    fn evaluate(
+        params: &Self::Params,
+        name: &str,
+        runs: &StudyRuns,
+    ) -> Result<Self::Results, StudyError>;
+
+    /// Write the results as metrics, markdown, charts (their files named after `name`) and
+    /// a golden summary. Rendering computes nothing: it formats what [`Study::evaluate`]
+    /// found.
+    fn render(params: &Self::Params, name: &str, results: &Self::Results) -> StudyResult;
+
+    /// Evaluate, then render.
+    fn run(params: &Self::Params, name: &str, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
+        let results = Self::evaluate(params, name, runs)?;
+        Ok(Self::render(params, name, &results))
+    }
 }
 
 /// A study's parameters, typed and validated, ready to plan and run.

@@ -38,7 +38,17 @@ impl super::Study for Operators {
         m
     }
 
-    fn run(p: &Params, name: &str, _runs: &super::StudyRuns) -> Result<StudyResult, StudyError> {
+    type Results = StudyResult;
+
+    fn render(_: &Params, _: &str, results: &StudyResult) -> StudyResult {
+        results.clone()
+    }
+
+    fn evaluate(
+        p: &Params,
+        name: &str,
+        _runs: &super::StudyRuns,
+    ) -> Result<StudyResult, StudyError> {
         let _ = name;
         run(p)
     }

@@ -107,7 +107,17 @@ impl super::Study for ShockTube {
         m
     }
 
-    fn run(p: &Params, name: &str, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
+    type Results = StudyResult;
+
+    fn render(_: &Params, _: &str, results: &StudyResult) -> StudyResult {
+        results.clone()
+    }
+
+    fn evaluate(
+        p: &Params,
+        name: &str,
+        runs: &super::StudyRuns,
+    ) -> Result<StudyResult, StudyError> {
         run(p, name, runs)
     }
 }

@@ -93,7 +93,17 @@ impl super::Study for Stability {
         m
     }
 
-    fn run(p: &Params, _name: &str, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
+    type Results = StudyResult;
+
+    fn render(_: &Params, _: &str, results: &StudyResult) -> StudyResult {
+        results.clone()
+    }
+
+    fn evaluate(
+        p: &Params,
+        _name: &str,
+        runs: &super::StudyRuns,
+    ) -> Result<StudyResult, StudyError> {
         run(p, runs)
     }
 }

@@ -76,7 +76,17 @@ impl super::Study for TntSlabStudy {
         m
     }
 
-    fn run(p: &Params, name: &str, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
+    type Results = StudyResult;
+
+    fn render(_: &Params, _: &str, results: &StudyResult) -> StudyResult {
+        results.clone()
+    }
+
+    fn evaluate(
+        p: &Params,
+        name: &str,
+        runs: &super::StudyRuns,
+    ) -> Result<StudyResult, StudyError> {
         run(p, name, runs)
     }
 }
