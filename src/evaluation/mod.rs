@@ -7,7 +7,8 @@
 //! properties, which issue 29 replaces by the interval rule), both are named and documented.
 //!
 //! - [`verdict`]: the one [`verdict::Verdict`] (pass, fail, not established) and its rules:
-//!   the interval rule of gates and claims ([`verdict::Limits`]) and the "at most" rule;
+//!   the interval rule of gates, claims and `gspm performance`'s targets ([`verdict::Limits`])
+//!   and the "at most" rule;
 //! - [`order`]: an observed order recorded with its 95 % interval and pairwise orders, its
 //!   table row, and the point-estimate order rule of the TNT-slab properties;
 //! - [`over_settings`]: a property judged at every setting of a sweep, and how often it holds;

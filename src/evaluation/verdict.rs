@@ -4,7 +4,8 @@
 //!
 //! A verdict is pass, fail or not established. How a report writes it is rendering:
 //! [`Verdict::text`] for the gate and claim tables (`pass`, `**FAIL**`), [`Verdict::property_text`]
-//! for the TNT-slab property table (`holds`, `misses`), [`Verdict::code`] for a metric.
+//! for the TNT-slab property table (`holds`, `misses`), [`Verdict::target_text`] for the
+//! performance targets (`met`, `missed`), [`Verdict::code`] for a metric.
 
 /// How a check came out.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -33,6 +34,15 @@ impl Verdict {
         match self {
             Verdict::Pass => "holds",
             Verdict::Fail => "misses",
+            Verdict::NotEstablished => "not established",
+        }
+    }
+
+    /// The verdict as the performance targets' table writes it: a target is met or missed.
+    pub fn target_text(self) -> &'static str {
+        match self {
+            Verdict::Pass => "met",
+            Verdict::Fail => "missed",
             Verdict::NotEstablished => "not established",
         }
     }

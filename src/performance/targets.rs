@@ -4,7 +4,8 @@
 //! catalog with `--no-verify`, the Fortran code, which is not part of gspm) says so instead of
 //! carrying a number.
 
-use super::thread_gain::{Gain, Standing};
+use super::thread_gain::Gain;
+use crate::evaluation::verdict::Limits;
 
 /// SPH's whole step (search, rates, leapfrog) per pair interaction on one core, seconds.
 pub const SPH_STEP_PER_PAIR: f64 = 4e-9;
@@ -37,8 +38,14 @@ pub struct Measured {
     pub big_n: usize,
 }
 
-fn verdict(met: bool) -> String {
-    if met { "met" } else { "missed" }.into()
+/// "`measured` at most `target`", judged by the one verdict rule and written as met or missed
+/// (a NaN measurement misses).
+fn verdict(measured: f64, target: f64) -> String {
+    let at_most = Limits {
+        min: None,
+        max: Some(target),
+    };
+    at_most.verdict(measured, None).target_text().into()
 }
 
 fn ns(seconds: f64) -> String {
@@ -67,7 +74,7 @@ pub fn rows(m: &Measured) -> Vec<Vec<String>> {
             if points.is_empty() {
                 "not measured".into()
             } else {
-                verdict(worst <= target)
+                verdict(worst, target)
             },
         ]);
     }
@@ -76,7 +83,7 @@ pub fn rows(m: &Measured) -> Vec<Vec<String>> {
             format!("TNT slab step, {scheme}"),
             format!("<= {:.0} us", TNT_STEP * 1e6),
             format!("{:.1} us", t * 1e6),
-            verdict(*t <= TNT_STEP),
+            verdict(*t, TNT_STEP),
         ]);
     }
     rows.push(match m.verify_full {
@@ -84,7 +91,7 @@ pub fn rows(m: &Measured) -> Vec<Vec<String>> {
             "full `gspm verify`".into(),
             format!("<= {VERIFY_FULL:.0} s"),
             format!("{s:.1} s"),
-            verdict(s <= VERIFY_FULL),
+            verdict(s, VERIFY_FULL),
         ],
         None => vec![
             "full `gspm verify`".into(),
@@ -104,11 +111,7 @@ pub fn rows(m: &Measured) -> Vec<Vec<String>> {
                     g.pairs,
                     100.0 * g.coverage()
                 ),
-                match g.against(THREAD_GAIN) {
-                    Standing::Met => "met".into(),
-                    Standing::Missed => "missed".into(),
-                    Standing::NotEstablished => "not established".into(),
-                },
+                g.against(THREAD_GAIN).target_text().into(),
             ),
             None => ("no valid timing".into(), "not measured".into()),
         };

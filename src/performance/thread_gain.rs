@@ -9,9 +9,12 @@
 //! median: each ratio falls on either side of it with probability 1/2), whatever their
 //! distribution. Six pairs give 96.9 %.
 //!
-//! The verdict against a target follows the harness's rule for intervals: met only when the
-//! whole interval is at or above it, missed only when the whole interval is below it, and not
-//! established when the interval straddles it.
+//! The verdict against a target is the harness's interval rule
+//! ([`crate::evaluation::verdict::Limits::verdict`]): met only when the whole interval is at
+//! or above it, missed only when the whole interval is below it, and not established when the
+//! interval straddles it.
+
+use crate::evaluation::verdict::{Limits, Verdict};
 
 /// Paired timings per gain: `1 - 2 / 2^6 = 96.9 %` coverage of the median.
 pub const PAIRS: usize = 6;
@@ -28,17 +31,6 @@ pub struct Gain {
     pub high: f64,
     /// Number of pairs.
     pub pairs: usize,
-}
-
-/// Where a [`Gain`] stands against a target.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Standing {
-    /// The whole interval is at or above the target.
-    Met,
-    /// The whole interval is below the target.
-    Missed,
-    /// The interval straddles the target.
-    NotEstablished,
 }
 
 impl Gain {
@@ -66,15 +58,15 @@ impl Gain {
         1.0 - 2.0 * 0.5f64.powi(self.pairs as i32)
     }
 
-    /// Met, missed, or not established against `target`.
-    pub fn against(&self, target: f64) -> Standing {
-        if self.low >= target {
-            Standing::Met
-        } else if self.high < target {
-            Standing::Missed
-        } else {
-            Standing::NotEstablished
-        }
+    /// The verdict on "a gain of at least `target`" by the harness's interval rule
+    /// ([`Limits::verdict`]): pass (met) when the whole interval is at or above it, fail
+    /// (missed) when the whole interval is below it, not established when it straddles it.
+    pub fn against(&self, target: f64) -> Verdict {
+        let at_least = Limits {
+            min: Some(target),
+            max: None,
+        };
+        at_least.verdict(self.median, Some((self.low, self.high)))
     }
 }
 
@@ -117,11 +109,11 @@ mod tests {
             high,
             pairs: PAIRS,
         };
-        assert_eq!(g(1.7, 2.0).against(1.7), Standing::Met);
-        assert_eq!(g(1.2, 1.69).against(1.7), Standing::Missed);
-        assert_eq!(g(1.6, 1.8).against(1.7), Standing::NotEstablished);
+        assert_eq!(g(1.7, 2.0).against(1.7), Verdict::Pass);
+        assert_eq!(g(1.2, 1.69).against(1.7), Verdict::Fail);
+        assert_eq!(g(1.6, 1.8).against(1.7), Verdict::NotEstablished);
         // an interval that reaches the target is not below it
-        assert_eq!(g(1.6, 1.7).against(1.7), Standing::NotEstablished);
+        assert_eq!(g(1.6, 1.7).against(1.7), Verdict::NotEstablished);
     }
 
     #[test]
