@@ -1,11 +1,8 @@
 //! The cost charts (pair interactions, wall seconds) and the tables of the cheapest variant
-//! at each accuracy level.
+//! at each accuracy level, formatted from the scene's results.
 
-use super::accuracy::Accuracy;
 use super::levels::level_key;
-use super::params::Params;
-use super::{Lines, WorkPoint};
-use crate::evaluation::ranking::{self, Cheapest, LevelCost, cost_at_level};
+use super::results::{Cost, Head, LevelRanking, SceneResults};
 use crate::measure::stability::short;
 use crate::report::plot::{Chart, Series, SeriesStyle};
 use crate::report::{Report, round6};
@@ -32,30 +29,9 @@ pub(super) fn over_sph_key(scene_name: &str, v: &str, level: f64) -> String {
     format!("{scene_name}.{v}_over_sph.pairs_at.{}", level_key(level))
 }
 
-/// The two costs of a run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(super) enum Cost {
-    Pairs,
-    Wall,
-}
-
-impl Cost {
-    pub(super) fn of(self, pt: &WorkPoint) -> f64 {
-        match self {
-            Cost::Pairs => pt.pairs as f64,
-            Cost::Wall => pt.wall,
-        }
-    }
-}
-
-/// The scene's error against each cost, one line per scheme.
-pub(super) fn cost_charts(
-    r: &mut Report,
-    scene_name: &str,
-    acc: Accuracy,
-    lines: &Lines,
-    peers: &[Series],
-) {
+/// The scene's error against each cost, one line per scheme (and, against pairs, the peers').
+pub(super) fn cost_charts(r: &mut Report, s: &SceneResults) {
+    let (scene_name, acc) = (s.scene.name(), s.accuracy);
     for (cost, file_suffix, x_label, title) in [
         (
             Cost::Pairs,
@@ -70,20 +46,23 @@ pub(super) fn cost_charts(
             "wall time",
         ),
     ] {
-        let mut series: Vec<Series> = lines
+        let mut series: Vec<Series> = s
+            .lines
             .iter()
-            .map(|(v, pts)| {
-                let ok: Vec<&WorkPoint> = pts.iter().filter(|pt| pt.error.is_some()).collect();
-                Series {
-                    label: v.clone(),
-                    x: ok.iter().map(|pt| cost.of(pt)).collect(),
-                    y: ok.iter().filter_map(|pt| pt.error).collect(),
-                    style: SeriesStyle::LineAndPoints,
-                }
+            .map(|l| Series {
+                label: l.variant.clone(),
+                x: l.curve(cost).x.clone(),
+                y: l.curve(cost).y.clone(),
+                style: SeriesStyle::LineAndPoints,
             })
             .collect();
         if cost == Cost::Pairs {
-            series.extend(peers.iter().cloned());
+            series.extend(s.peers.iter().map(|p| Series {
+                label: format!("{} (error only, at {}'s pairs)", p.name, p.twin),
+                x: p.curve.x.clone(),
+                y: p.curve.y.clone(),
+                style: SeriesStyle::Dashed,
+            }));
         }
         let chart = Chart {
             title: format!(
@@ -109,16 +88,9 @@ pub(super) fn cost_charts(
     }
 }
 
-/// The cheapest scheme per accuracy level by `cost`, with its metrics (and, by pairs, its
-/// golden ranking in `gcheap`).
-pub(super) fn cheapest_table(
-    r: &mut Report,
-    p: &Params,
-    (scene_name, acc): (&str, Accuracy),
-    lines: &Lines,
-    cost: Cost,
-    gcheap: &mut serde_json::Map<String, serde_json::Value>,
-) {
+/// The cheapest scheme per accuracy level by `cost`, with its metrics.
+pub(super) fn cheapest_table(r: &mut Report, s: &SceneResults, cost: Cost) {
+    let acc = s.accuracy;
     r.push(&format!(
         "### Cheapest scheme for a given {}, by {}\n\n",
         acc.symbol,
@@ -128,80 +100,59 @@ pub(super) fn cheapest_table(
         }
     ));
     let mut header: Vec<String> = vec![format!("{} level", acc.symbol)];
-    header.extend(lines.iter().map(|(v, _)| format!("`{v}`")));
+    header.extend(s.lines.iter().map(|l| format!("`{}`", l.variant)));
     header.push("cheapest".into());
     header.push("next cheapest costs".into());
-    let trows: Vec<Vec<String>> = p
-        .levels
+    let trows: Vec<Vec<String>> = s
+        .by(cost)
         .iter()
-        .map(|&level| level_row(r, scene_name, lines, cost, level, gcheap))
+        .map(|level| level_row(r, s.scene.name(), cost, level))
         .collect();
     r.table_owned(&header, &trows);
     r.push("\n");
 }
 
-/// One accuracy level: each variant's cost, the cheapest and the factor to the next.
-fn level_row(
-    r: &mut Report,
-    scene_name: &str,
-    lines: &Lines,
-    cost: Cost,
-    level: f64,
-    gcheap: &mut serde_json::Map<String, serde_json::Value>,
-) -> Vec<String> {
-    let costs: Vec<(String, LevelCost)> = lines
+/// The golden ranking by pair interactions: per level, the variants that reach it, cheapest
+/// first, and their costs.
+pub(super) fn golden_ranking(s: &SceneResults) -> serde_json::Map<String, serde_json::Value> {
+    s.by_pairs
         .iter()
-        .map(|(v, pts)| {
-            let xy: Vec<(f64, f64)> = pts
-                .iter()
-                .filter_map(|pt| pt.error.map(|e| (cost.of(pt), e)))
-                .collect();
-            (v.clone(), cost_at_level(&xy, level))
+        .map(|l| {
+            let value = serde_json::json!({
+                "ranking": l.ranked.iter().map(|(v, _)| v.clone()).collect::<Vec<_>>(),
+                "pairs": l.ranked.iter().map(|(_, c)| round6(*c)).collect::<Vec<_>>(),
+            });
+            (level_key(l.level), value)
         })
-        .collect();
-    let key = level_key(level);
-    for (v, c) in &costs {
+        .collect()
+}
+
+/// One accuracy level: its metrics, and its row (each variant's cost, the cheapest and the
+/// factor to the next).
+fn level_row(r: &mut Report, scene_name: &str, cost: Cost, l: &LevelRanking) -> Vec<String> {
+    for (v, c) in &l.costs {
         if let Some(value) = c.value() {
-            r.metric(cost_key(scene_name, v, cost, level), value);
+            r.metric(cost_key(scene_name, v, cost, l.level), value);
         }
     }
-    if cost == Cost::Pairs
-        && let Some(sph) = costs
-            .iter()
-            .find(|(v, _)| v == "sph")
-            .and_then(|(_, c)| c.value())
-    {
-        for (v, c) in costs.iter().filter(|(v, _)| v != "sph") {
-            if let Some(value) = c.value() {
-                r.metric(over_sph_key(scene_name, v, level), value / sph);
-            }
-        }
+    for (v, ratio) in &l.over_sph {
+        r.metric(over_sph_key(scene_name, v, l.level), *ratio);
     }
-    let ranked = ranking::by_cost(&costs);
-    let (cheapest, factor) = match ranking::cheapest(&ranked) {
-        Cheapest::None => ("none reaches it".to_string(), String::new()),
-        Cheapest::Only(v) => (format!("`{v}` (only one)"), String::new()),
-        Cheapest::Ahead {
+    let (cheapest, factor) = match &l.head {
+        Head::None => ("none reaches it".to_string(), String::new()),
+        Head::Only(v) => (format!("`{v}` (only one)"), String::new()),
+        Head::Ahead {
             cheapest: v,
             next: w,
             factor,
         } => (format!("`{v}`"), format!("{factor:.2}× (`{w}`)")),
     };
-    if cost == Cost::Pairs {
-        gcheap.insert(
-            key.clone(),
-            serde_json::json!({
-                "ranking": ranked.iter().map(|(v, _)| v.to_string()).collect::<Vec<_>>(),
-                "pairs": ranked.iter().map(|(_, c)| round6(*c)).collect::<Vec<_>>(),
-            }),
-        );
-    }
     let text_of: &dyn Fn(f64) -> String = match cost {
         Cost::Pairs => &pairs_text,
         Cost::Wall => &seconds_text,
     };
-    let mut row = vec![format!("{level:.1e}")];
-    row.extend(costs.iter().map(|(_, c)| c.text(text_of)));
+    let mut row = vec![format!("{:.1e}", l.level)];
+    row.extend(l.costs.iter().map(|(_, c)| c.text(text_of)));
     row.push(cheapest);
     row.push(factor);
     row

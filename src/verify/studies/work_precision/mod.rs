@@ -15,11 +15,14 @@
 //! two successive resolutions whose errors bracket `L` (the first crossing from the coarse end);
 //! a level already met at the coarsest resolution costs *at most* that run; a level never met is
 //! *not reached* (no extrapolation).
+//!
+//! [`evaluate`] computes the typed [`Results`] (`results.rs`: every point, pair slope, level
+//! cost, ranking and chart point) from the runs' records, with no I/O; [`render`] formats them
+//! (`intro.rs`, `scene_section.rs`, `costs.rs`) into the report, its metrics, charts and golden
+//! values.
 
 use super::{StudyError, StudyResult, StudyRuns};
 pub use crate::evaluation::ranking::{LevelCost, cost_at_level};
-use crate::measure::stability::short;
-use crate::methods::Method;
 use crate::pipeline::PlannedRun;
 use crate::report::Report;
 use crate::run::SceneName;
@@ -27,17 +30,21 @@ pub use accuracy::{Accuracy, accuracy};
 pub use levels::level_key;
 pub use params::Params;
 use params::{check_params, check_scene_accuracies, refused_variants};
+use results::scene_results;
+pub use results::{
+    Cost, Curve, Head, LevelRanking, Line, PeerLine, Results, SceneResults, Setting,
+};
 use scene_section::{scene_metrics, scene_section};
 pub use scenes::TNT_BASE_PARTICLES;
-use scenes::{
-    SceneCase, peer_lines, peer_runs, planned_point, scene_case, scenes_text, work_point,
-};
+use scenes::{SceneCase, peer_lines, peer_runs, planned_point, scene_case, setting, work_point};
 use timed::timed_record;
 
 mod accuracy;
 mod costs;
+mod intro;
 mod levels;
 mod params;
+mod results;
 mod scene_section;
 mod scenes;
 mod timed;
@@ -90,18 +97,14 @@ impl super::Study for WorkPrecision {
         m
     }
 
-    type Results = StudyResult;
+    type Results = Results;
 
-    fn render(_: &Params, _: &str, results: &StudyResult) -> StudyResult {
-        results.clone()
+    fn evaluate(p: &Params, _name: &str, runs: &StudyRuns) -> Result<Results, StudyError> {
+        evaluate(p, runs)
     }
 
-    fn evaluate(
-        p: &Params,
-        _name: &str,
-        runs: &super::StudyRuns,
-    ) -> Result<StudyResult, StudyError> {
-        run(p, runs)
+    fn render(p: &Params, _name: &str, results: &Results) -> StudyResult {
+        render(p, results)
     }
 }
 
@@ -120,54 +123,44 @@ pub struct WorkPoint {
     pub pairs: u64,
     /// Smallest wall time over the repetitions.
     pub wall: f64,
+    /// That wall time per pair interaction, in nanoseconds (`None` without pairs).
+    pub ns_per_pair: Option<f64>,
     /// Repetitions made.
     pub repeats: usize,
     /// The breakdown, if the run failed.
     pub failure: Option<String>,
 }
 
-/// Evaluate the study from its runs.
-pub fn run(p: &Params, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
-    let variants: Vec<(String, Method)> = p
-        .variants
+/// Evaluate the study from its runs: per scene its points, fits and rankings.
+pub fn evaluate(p: &Params, runs: &StudyRuns) -> Result<Results, StudyError> {
+    let scenes = p
+        .scenes
         .iter()
-        .map(|v| (v.to_string(), v.method()))
-        .collect();
-    let mut r = Report::starting_with(
-        "What each scheme costs for a given accuracy. Every variant runs over the resolutions; \
-         each run gives its scene's error (below) and two costs from **the same run**: the pair \
-         interactions (pairs visited by all rate evaluations; deterministic, the machine-independent \
-         measure of work) and the wall seconds of the time loop (this machine, its load at the \
-         time: not in golden snapshots or gates). Runs are made one after another; a run shorter \
-         than ",
-    );
-    r.push(&format!(
-        "{} s is repeated identically up to {} times and the smallest wall time kept. \
-         For an accuracy level, a variant's cost is interpolated linearly in log-log between the two \
-         resolutions whose errors first bracket it; `≤` means the coarsest run already meets it, \
-         `not reached` that no run does (no extrapolation).\n\n",
-        short(p.min_timing_seconds),
-        p.max_repeats
-    ));
-    r.push(&scenes_text(&p.scenes));
-    for &scene in &p.scenes {
-        let names: Vec<String> = variants.iter().map(|v| v.0.clone()).collect();
-        r.push(
-            &super::coverage::Coverage::of(&names, |m| crate::problems::refuses(scene, m))
-                .markdown(
-                    &format!(
-                        "the {} runs (the cheapest-scheme tables rank these only)",
-                        scene.name()
-                    ),
-                    "verification/work-precision.toml",
-                    "variants",
-                ),
-        );
-        let lines = run_lines(p, &variants, scene, runs)?;
-        let peers = peer_lines(&peer_runs(p, scene)?, runs)?;
-        scene_section(&mut r, p, scene, &lines, &peers);
+        .map(|&scene| {
+            let lines = run_lines(p, scene, runs)?;
+            let peers = peer_lines(&peer_runs(p, scene)?, runs)?;
+            Ok(scene_results(p, (scene, setting(scene)), lines, peers))
+        })
+        .collect::<Result<_, StudyError>>()?;
+    Ok(Results { scenes })
+}
+
+/// The report of `results`: the opening, then per scene the methods it covers and its
+/// section.
+pub fn render(p: &Params, results: &Results) -> StudyResult {
+    let mut r = Report::starting_with(intro::intro(p, results));
+    for s in &results.scenes {
+        r.push(&s.coverage.markdown(
+            &format!(
+                "the {} runs (the cheapest-scheme tables rank these only)",
+                s.scene.name()
+            ),
+            "verification/work-precision.toml",
+            "variants",
+        ));
+        scene_section(&mut r, s);
     }
-    Ok(r.finish())
+    r.finish()
 }
 
 /// Per variant, its points over the resolutions.
@@ -194,15 +187,11 @@ fn scene_runs(
 }
 
 /// Every variant over the resolutions of a scene, from its runs' records.
-fn run_lines(
-    p: &Params,
-    variants: &[(String, Method)],
-    scene_name: SceneName,
-    runs: &StudyRuns,
-) -> Result<Lines, StudyError> {
-    let mut lines: Lines = variants
+fn run_lines(p: &Params, scene_name: SceneName, runs: &StudyRuns) -> Result<Lines, StudyError> {
+    let mut lines: Lines = p
+        .variants
         .iter()
-        .map(|(v, _)| (v.clone(), Vec::new()))
+        .map(|v| (v.to_string(), Vec::new()))
         .collect();
     for (k, case, planned) in scene_runs(p, scene_name)? {
         for (run, (_, pts)) in planned.iter().zip(lines.iter_mut()) {
@@ -219,15 +208,17 @@ mod tests {
     use crate::pipeline::{Plan, Runs};
     use crate::verify::studies::Study as _;
 
-    /// The study planned and run on its own.
-    fn alone(p: &Params) -> (Vec<PlannedRun>, StudyResult, usize) {
+    /// The study planned and evaluated on its own: its runs, its results, its report and the
+    /// count of declared runs it did not read.
+    fn alone(p: &Params) -> (Vec<PlannedRun>, Results, StudyResult, usize) {
         let declared = WorkPrecision::plan(p, "work-precision").unwrap();
         let mut plan = Plan::new();
         plan.add("work-precision", &declared);
         let runs = Runs::execute(&plan);
         let view = runs.for_study(&declared);
-        let result = WorkPrecision::run(p, "work-precision", &view).unwrap();
-        (declared, result, view.unread())
+        let results = WorkPrecision::evaluate(p, "work-precision", &view).unwrap();
+        let report = WorkPrecision::render(p, "work-precision", &results);
+        (declared, results, report, view.unread())
     }
 
     #[test]
@@ -238,18 +229,25 @@ mod tests {
             min_timing_seconds: 0.0,
             ..Params::default()
         };
-        let (declared, result, unread) = alone(&p);
+        let (declared, results, report, unread) = alone(&p);
         assert_eq!(declared.len(), 4);
         assert!(declared.iter().all(|r| r.description.runner == "timed"));
         assert_eq!(unread, 0);
-        let pairs = |v: &str, k: usize| {
-            result
-                .metrics
-                .get(&format!("shock-tube.{v}.k{k}.pairs"))
-                .copied()
+        let [tube] = &results.scenes[..] else {
+            panic!("one scene")
         };
-        assert_eq!(pairs("sph", 1), Some(183888.0));
-        assert!(pairs("gspm", 2).is_some());
+        let pairs = |v: usize, k: usize| {
+            let line = &tube.lines[v];
+            line.points.iter().find(|pt| pt.k == k).map(|pt| pt.pairs)
+        };
+        assert_eq!(tube.lines[0].variant, "sph");
+        assert_eq!(pairs(0, 1), Some(183888));
+        assert!(pairs(1, 2).is_some_and(|n| n > 0));
+        assert_eq!(tube.by_pairs.len(), p.levels.len());
+        // the report writes what the evaluation found, and only what the study declares
+        WorkPrecision::metrics(&p, "work-precision")
+            .check(&report.metrics)
+            .unwrap();
         // the timing policy is part of each run's identity
         let slower = Params {
             min_timing_seconds: 0.5,

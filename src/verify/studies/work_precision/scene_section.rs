@@ -1,12 +1,11 @@
-//! One scene's section of the report: its runs' table and metrics, and its charts and
-//! tables of cost.
+//! One scene's section of the report, formatted from its results: its runs' table and
+//! metrics, and its charts and tables of cost; and the metrics it declares.
 
+use super::WorkPoint;
 use super::accuracy::{Accuracy, accuracy};
-use super::costs::{Cost, cheapest_table, cost_charts, cost_key, over_sph_key};
+use super::costs::{cheapest_table, cost_charts, cost_key, golden_ranking, over_sph_key};
 use super::params::Params;
-use super::{Lines, WorkPoint};
-use crate::measure::order::observed_order;
-use crate::report::plot::Series;
+use super::results::{Cost, SceneResults};
 use crate::report::{Report, round6};
 use crate::run::SceneName;
 use crate::verify::studies::MetricNames;
@@ -55,50 +54,39 @@ pub(super) fn scene_metrics(
     }
 }
 
-/// A scene's section: its charts, the cheapest-scheme tables and every run.
-pub(super) fn scene_section(
-    r: &mut Report,
-    p: &Params,
-    scene: SceneName,
-    lines: &Lines,
-    peers: &[Series],
-) {
-    let (scene_name, acc) = (scene.name(), accuracy(scene));
+/// A scene's section: its charts, the cheapest-scheme tables and every run, with their metrics
+/// and golden values.
+pub(super) fn scene_section(r: &mut Report, s: &SceneResults) {
+    let (scene_name, acc) = (s.scene.name(), s.accuracy);
     r.push(&format!("## {scene_name}\n\n"));
     let mut rows = Vec::new();
-    let mut failed = 0usize;
     let mut gscene = serde_json::Map::new();
-    for (v, pts) in lines {
-        let gv = pts
+    for l in &s.lines {
+        let gv = l
+            .points
             .iter()
             .map(|pt| {
-                failed += usize::from(pt.error.is_none());
-                rows.push(run_row(v, pt));
-                run_point_metrics(r, scene_name, acc, v, pt)
+                rows.push(run_row(&l.variant, pt));
+                run_point_metrics(r, scene_name, acc, &l.variant, pt)
             })
             .collect();
-        let ns: Vec<f64> = pts.iter().map(|pt| pt.particles as f64).collect();
-        let pairs: Vec<f64> = pts.iter().map(|pt| pt.pairs as f64).collect();
-        if let Ok(fit) = observed_order(&ns, &pairs) {
-            r.metric(pairs_slope_key(scene_name, v), fit.slope);
+        if let Some(slope) = l.pairs_slope {
+            r.metric(pairs_slope_key(scene_name, &l.variant), slope);
         }
-        gscene.insert(v.clone(), serde_json::Value::Array(gv));
+        gscene.insert(l.variant.clone(), serde_json::Value::Array(gv));
     }
-    r.metric(failed_runs_key(scene_name), failed as f64);
-    for (v, pts) in lines {
-        if pts.iter().all(|pt| pt.error.is_none()) {
+    r.metric(failed_runs_key(scene_name), s.failed_runs as f64);
+    for l in &s.lines {
+        if let Some(failure) = &l.broke_down {
             r.push(&format!(
-                "`{v}` broke down at every resolution ({}), so it has no line and reaches no level.\n\n",
-                pts.first()
-                    .and_then(|pt| pt.failure.clone())
-                    .unwrap_or_else(|| "failed".into())
+                "`{}` broke down at every resolution ({failure}), so it has no line and reaches no level.\n\n",
+                l.variant
             ));
         }
     }
-    cost_charts(r, scene_name, acc, lines, peers);
-    let mut gcheap = serde_json::Map::new();
-    cheapest_table(r, p, (scene_name, acc), lines, Cost::Pairs, &mut gcheap);
-    cheapest_table(r, p, (scene_name, acc), lines, Cost::Wall, &mut gcheap);
+    cost_charts(r, s);
+    cheapest_table(r, s, Cost::Pairs);
+    cheapest_table(r, s, Cost::Wall);
     r.push("### Every run\n\n");
     r.table(
         &[
@@ -119,7 +107,7 @@ pub(super) fn scene_section(
     ));
     r.golden(
         scene_name,
-        serde_json::json!({"runs": gscene, "cheapest_by_pairs": gcheap}),
+        serde_json::json!({"runs": gscene, "cheapest_by_pairs": golden_ranking(s)}),
     );
 }
 
@@ -158,10 +146,9 @@ fn run_row(v: &str, pt: &WorkPoint) -> Vec<String> {
         },
         pt.pairs.to_string(),
         format!("{:.4}", pt.wall),
-        if pt.pairs > 0 {
-            format!("{:.1}", 1e9 * pt.wall / pt.pairs as f64)
-        } else {
-            "failed".into()
+        match pt.ns_per_pair {
+            Some(ns) => format!("{ns:.1}"),
+            None => "failed".into(),
         },
         pt.repeats.to_string(),
     ]

@@ -2,8 +2,8 @@
 //! work-precision point and the peers' lines.
 
 use super::WorkPoint;
-use super::accuracy::accuracy;
 use super::params::Params;
+use super::results::{Curve, PeerLine, Setting};
 use super::timed::{RUNNER, Timing, timed_record};
 use crate::assess::peer::Peer;
 use crate::integrator::TimeStep;
@@ -17,8 +17,6 @@ use crate::problems::riemann_tube::{PAPER_PARTICLES, RiemannScene};
 use crate::problems::scene::{self, Built, SceneKind, Tube};
 use crate::problems::tnt_slab::TntSlab;
 use crate::problems::tnt_slab::reference::DetonationReference;
-use crate::report::plot::{Series, SeriesStyle};
-use crate::report::round6;
 use crate::run::SceneName;
 use crate::verify::studies::StudyError;
 
@@ -166,6 +164,8 @@ pub(super) fn work_point(case: &SceneCase, k: usize, record: &RunRecord) -> Work
         error: record.final_state.as_ref().and_then(|s| case.error(s)),
         pairs: record.pair_interactions,
         wall: record.wall_seconds,
+        ns_per_pair: (record.pair_interactions > 0)
+            .then(|| 1e9 * record.wall_seconds / record.pair_interactions as f64),
         repeats: record.timing_repeats,
         failure: record.failure.as_ref().map(|f| {
             crate::measure::stability::Breakdown {
@@ -177,32 +177,22 @@ pub(super) fn work_point(case: &SceneCase, k: usize, record: &RunRecord) -> Work
     }
 }
 
-/// What the study's scenes are and how each is refined and measured.
-pub(super) fn scenes_text(scenes: &[SceneName]) -> String {
-    let parts: Vec<String> = scenes
-        .iter()
-        .map(|s| match scene::kind(*s) {
-            SceneKind::Tnt => {
-                use crate::problems::tnt_slab::{PAPER_DT, PAPER_PARTICLES};
-                let base = TntSlab::with_particles(TNT_BASE_PARTICLES);
-                format!(
-                    "the TNT slab (N = {TNT_BASE_PARTICLES} k, h0 = {} dx, dt = {PAPER_DT:e} \
-                     ({PAPER_PARTICLES}/N) s, the TNT study's base setting; error: {})",
-                    round6(base.h0 / base.dx()),
-                    accuracy(*s).axis
-                )
+/// The setting of scene `name`, one of the study's ([`scene_case`]).
+pub(super) fn setting(name: SceneName) -> Setting {
+    match scene::kind(name) {
+        SceneKind::Tnt => {
+            let base = TntSlab::with_particles(TNT_BASE_PARTICLES);
+            Setting::Tnt {
+                base: TNT_BASE_PARTICLES,
+                h0_over_dx: base.h0 / base.dx(),
+                paper_dt: crate::problems::tnt_slab::PAPER_DT,
+                paper_particles: crate::problems::tnt_slab::PAPER_PARTICLES,
             }
-            _ => format!(
-                "the paper's shock tube (N = {} k, h and dt scaled by 1/k)",
-                crate::problems::riemann_tube::PAPER_PARTICLES
-            ),
-        })
-        .collect();
-    format!(
-        "Scenes: {}. Another scene is one more arm of `scene_case` in \
-         `src/verify/studies/work_precision.rs`.\n\n",
-        parts.join("; ")
-    )
+        }
+        _ => Setting::Tube {
+            base: crate::problems::riemann_tube::PAPER_PARTICLES,
+        },
+    }
 }
 
 /// A peer's runs on a scene: its harness twin's run at every refinement the peer has output
@@ -278,8 +268,12 @@ pub(super) fn peer_runs(p: &Params, scene: SceneName) -> Result<Vec<PeerRuns>, S
 
 /// Each peer's line for the pair-interaction chart: its L1(rho) (assessed from its output,
 /// `src/assess/`) at every refinement it has, placed at the pair interactions of its harness
-/// twin's run at that `N`, since the peer's own cost is not measured here.
-pub(super) fn peer_lines(peers: &[PeerRuns], runs: &StudyRuns) -> Result<Vec<Series>, StudyError> {
+/// twin's run at that `N`, since the peer's own cost is not measured here; a peer without
+/// output on the scene has no line.
+pub(super) fn peer_lines(
+    peers: &[PeerRuns],
+    runs: &StudyRuns,
+) -> Result<Vec<PeerLine>, StudyError> {
     let mut out = Vec::new();
     for PeerRuns {
         name,
@@ -293,11 +287,10 @@ pub(super) fn peer_lines(peers: &[PeerRuns], runs: &StudyRuns) -> Result<Vec<Ser
             y.push(peer_l1_rho(peer, 400 * k, runs)?);
         }
         if !x.is_empty() {
-            out.push(Series {
-                label: format!("{name} (error only, at {}'s pairs)", peer.twin),
-                x,
-                y,
-                style: SeriesStyle::Dashed,
+            out.push(PeerLine {
+                name: name.clone(),
+                twin: peer.twin.to_string(),
+                curve: Curve { x, y },
             });
         }
     }
@@ -306,6 +299,7 @@ pub(super) fn peer_lines(peers: &[PeerRuns], runs: &StudyRuns) -> Result<Vec<Ser
 
 #[cfg(test)]
 mod tests {
+    use super::super::accuracy::accuracy;
     use super::*;
 
     #[test]
