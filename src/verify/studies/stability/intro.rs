@@ -1,32 +1,60 @@
 //! The report's introduction: the problems, the sweeps, the variants and how a run is
 //! classified.
 
-use super::bound_words;
 use super::params::Params;
-use super::problems::Problem;
+use super::results::{Intro, MeasuredTv, ProblemFacts, Results};
+use super::{Outcomes, bound_words};
 use crate::measure::stability::short;
-use crate::methods::Method;
 use crate::problems::disorder::{MAX_FRACTION, OFFSET_RANGE};
 use crate::problems::riemann_tube::measure::TV_EXCESS_RHO;
 use crate::problems::riemann_tube::{PAPER_H, PAPER_SPACING, TORO_H_RATIO};
 use crate::report::{round6, table};
 
-pub(super) fn intro(
-    p: &Params,
-    problems: &[(String, Problem)],
-    variants: &[(String, Method, usize)],
-    measured_tv: &dyn Fn(&str) -> String,
-) -> String {
+impl Intro {
+    pub(super) fn of(o: &Outcomes) -> Self {
+        let measured_tv = |variant: &str| {
+            let shock_tube = o.problems.iter().position(|(n, _)| n == "shock-tube");
+            let found = shock_tube.zip(o.variants.iter().position(|(n, _, _)| n == variant));
+            match found.map(|(pi, vi)| o.base(pi, vi)) {
+                Some(base) => match base.class.tv_excess {
+                    Some(tv) => MeasuredTv::Excess(tv),
+                    None => MeasuredTv::Failed,
+                },
+                None => MeasuredTv::Absent,
+            }
+        };
+        Self {
+            measured_tv: [measured_tv("gspm"), measured_tv("sph")],
+            paper_h_over_dx: PAPER_H / PAPER_SPACING.1,
+            // an overshoot and an undershoot of amplitude a at every jump add 4 a to
+            // TV / TV_exact
+            overshoot_percent: 100.0 * o.p.tv_limit / 4.0,
+        }
+    }
+}
+
+impl MeasuredTv {
+    fn text(self) -> String {
+        match self {
+            MeasuredTv::Excess(tv) => format!("{tv:+.3}"),
+            MeasuredTv::Failed => "failed".into(),
+            MeasuredTv::Absent => "(not in this run)".into(),
+        }
+    }
+}
+
+/// The introduction: the sweeps, the classes, the variants and the problems.
+pub(super) fn intro(p: &Params, results: &Results) -> String {
     let mut md = format!(
         "Where each scheme fails and why. Every scheme variant runs with and without artificial \
          viscosity (Monaghan's, {}, as SPH's) on each problem over three \
          one-at-a-time sweeps around the problem's base setting:\n\n",
         crate::verify::studies::prose::viscosity_coefficients()
     );
-    md.push_str(&sweeps());
-    md.push_str(&classes(p, measured_tv));
-    md.push_str(&variants_text(p, variants));
-    md.push_str(&problems_table(problems));
+    md.push_str(&sweeps(&results.intro));
+    md.push_str(&classes(p, &results.intro));
+    md.push_str(&variants_text(p, results));
+    md.push_str(&problems_table(&results.problems));
     md.push_str(
         "\nReproduce a base run: `gspm run <problem> --scheme <scheme> [options] --out DIR` (Toro \
          tests with `--particles <per unit>`); a swept one with `--dt` and `--h` as the table \
@@ -36,7 +64,7 @@ pub(super) fn intro(
 }
 
 /// The three sweeps and how each setting is made.
-fn sweeps() -> String {
+fn sweeps(found: &Intro) -> String {
     format!(
         "- **CFL number** C: dt = t_end / ceil(t_end c_max / (C h)), the largest step of Courant \
          number at most C that lands on t_end, with c_max = max |u| + c over the exact solution's \
@@ -51,7 +79,7 @@ fn sweeps() -> String {
          carries the same relative noise. At the base C and h.\n\n",
         PAPER_SPACING.1,
         PAPER_H,
-        round6(PAPER_H / PAPER_SPACING.1),
+        round6(found.paper_h_over_dx),
         TORO_H_RATIO,
         crate::verify::studies::prose::fraction(OFFSET_RANGE.0),
         crate::verify::studies::prose::fraction(OFFSET_RANGE.1),
@@ -60,7 +88,7 @@ fn sweeps() -> String {
 }
 
 /// How a run is classified, and why the total-variation limit is what it is.
-fn classes(p: &Params, measured_tv: &dyn Fn(&str) -> String) -> String {
+fn classes(p: &Params, found: &Intro) -> String {
     let (factor, drift) = bound_words();
     format!(
         "**Classes.** *Broke down*: the run stopped with a classified failure (non-finite value, \
@@ -85,23 +113,23 @@ fn classes(p: &Params, measured_tv: &dyn Fn(&str) -> String) -> String {
          TV column and the maps' tooltips but are not classed.\n\n",
         short(p.tv_limit),
         short(p.tv_limit),
-        measured_tv("gspm"),
-        measured_tv("sph"),
+        found.measured_tv[0].text(),
+        found.measured_tv[1].text(),
         short(p.tv_limit),
-        // an overshoot and an undershoot of amplitude a at every jump add 4 a to TV / TV_exact
-        100.0 * p.tv_limit / 4.0,
-        100.0 * p.tv_limit / 4.0,
+        found.overshoot_percent,
+        found.overshoot_percent,
     )
 }
 
 /// The variants, the Toro resolution and the divided steps.
-fn variants_text(p: &Params, variants: &[(String, Method, usize)]) -> String {
+fn variants_text(p: &Params, results: &Results) -> String {
     let mut md = String::new();
     md.push_str(&format!(
         "Variants: {}. Toro tests at {} particles per unit length.\n\n",
-        variants
+        results
+            .variants
             .iter()
-            .map(|(n, _, _)| format!("`{n}`"))
+            .map(|v| format!("`{}`", v.name))
             .collect::<Vec<_>>()
             .join(", "),
         p.toro_per_unit
@@ -118,20 +146,20 @@ fn variants_text(p: &Params, variants: &[(String, Method, usize)]) -> String {
 }
 
 /// One row per problem: its size, its base setting and its window.
-fn problems_table(problems: &[(String, Problem)]) -> String {
+fn problems_table(problems: &[ProblemFacts]) -> String {
     let rows: Vec<Vec<String>> = problems
         .iter()
-        .map(|(n, pr)| {
-            let w = pr.scene.window(pr.scene.t_end);
+        .map(|pr| {
+            let w = pr.window;
             vec![
-                n.clone(),
-                pr.scene.particle_count().to_string(),
-                short(pr.scene.t_end),
+                pr.name.clone(),
+                pr.particles.to_string(),
+                short(pr.t_end),
                 short(pr.c_max),
                 short(pr.dx),
-                short(pr.scene.h),
+                short(pr.h),
                 short(pr.base_h_over_dx),
-                short(pr.scene.dt),
+                short(pr.dt),
                 short(pr.base_cfl),
                 format!("[{}, {}]", short(w.0), short(w.1)),
             ]

@@ -3,8 +3,9 @@
 
 use super::params::sweep_values;
 use super::problems::Sweep;
+use super::results::Results;
 use super::runs::Point;
-use super::{Points, Study, bound_words};
+use super::{Params, bound_words};
 use crate::measure::stability::{RunClass, short};
 use crate::methods::Method;
 use crate::problems::riemann_tube::measure::TV_EXCESS_RHO;
@@ -12,7 +13,7 @@ use crate::report::Report;
 use crate::report::class_grid::{Cell, ClassGrid, ColumnGroup, Row, RowGroup, render_grid};
 
 /// One stability map per family.
-pub(super) fn maps_section(r: &mut Report, s: &Study, all_points: &[Vec<Points>]) {
+pub(super) fn maps_section(r: &mut Report, p: &Params, results: &Results) {
     r.push("## Stability maps\n\n");
     let (factor, drift) = bound_words();
     r.push(&format!(
@@ -25,9 +26,9 @@ pub(super) fn maps_section(r: &mut Report, s: &Study, all_points: &[Vec<Points>]
          (the cell shows the worst seed). Outlined: the problem's base setting. Hover a cell for \
          the numbers.\n\n",
     ));
-    for (f, family) in s.p.families.iter().map(Method::to_string).enumerate() {
+    for (f, family) in p.families.iter().map(Method::to_string).enumerate() {
         let family = family.as_str();
-        let grid = family_grid(s, all_points, f, family);
+        let grid = family_grid(p, results, f, family);
         let file = format!("stability-{}.svg", file_stem(family));
         r.push(&format!(
             "### {family}\n\n![stability map of {family}]({file})\n\n"
@@ -36,10 +37,10 @@ pub(super) fn maps_section(r: &mut Report, s: &Study, all_points: &[Vec<Points>]
     }
 }
 
-fn family_grid(s: &Study, all_points: &[Vec<Points>], f: usize, family: &str) -> ClassGrid {
-    let (p, variants) = (s.p, &s.variants);
+fn family_grid(p: &Params, results: &Results, f: usize, family: &str) -> ClassGrid {
+    let variants = &results.variants;
     let members: Vec<usize> = (0..variants.len())
-        .filter(|&vi| variants[vi].2 == f)
+        .filter(|&vi| variants[vi].family == f)
         .collect();
     ClassGrid {
         title: format!("Stability map: {family} (with and without artificial viscosity)"),
@@ -58,22 +59,22 @@ fn family_grid(s: &Study, all_points: &[Vec<Points>], f: usize, family: &str) ->
                 columns: sweep_values(p, sweep).iter().map(|v| short(*v)).collect(),
             })
             .collect(),
-        rows: s
+        rows: results
             .problems
             .iter()
-            .enumerate()
-            .map(|(pi, (pname, _))| RowGroup {
-                label: pname.clone(),
+            .zip(&results.pairs)
+            .map(|(problem, pairs)| RowGroup {
+                label: problem.name.clone(),
                 rows: members
                     .iter()
                     .map(|&vi| Row {
-                        label: variants[vi].0.clone(),
+                        label: variants[vi].name.clone(),
                         cells: Sweep::ALL
                             .iter()
                             .flat_map(|sweep| {
-                                all_points[pi][vi][sweep]
-                                    .iter()
-                                    .map(|pt| cell(*sweep, pt, &variants[vi].0, pname))
+                                pairs[vi].sweeps[sweep].points.iter().map(|pt| {
+                                    cell(*sweep, pt, &variants[vi].name, &problem.name)
+                                })
                             })
                             .collect(),
                     })
@@ -103,14 +104,13 @@ fn file_stem(name: &str) -> String {
         .collect()
 }
 
-pub(super) fn cell(sweep: Sweep, pt: &Point, variant: &str, problem: &str) -> Cell {
-    let worst = pt.worst();
-    let broken = pt.broken();
+fn cell(sweep: Sweep, pt: &Point, variant: &str, problem: &str) -> Cell {
+    let (worst, broken) = (pt.worst, pt.broken);
     let text = match worst {
         RunClass::Ok => String::new(),
         RunClass::Oscillatory => "~".into(),
         RunClass::BrokeDown => {
-            let code = pt.first_breakdown().map(|b| b.code()).unwrap_or("?");
+            let code = pt.first_breakdown.as_ref().map(|b| b.code()).unwrap_or("?");
             if pt.runs.len() > 1 && broken < pt.runs.len() {
                 format!("{code}{broken}/{}", pt.runs.len())
             } else {

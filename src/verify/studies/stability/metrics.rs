@@ -1,14 +1,14 @@
 //! The study's metrics: the run counts, each problem's and each variant's, and the sweeps of
 //! a variant as golden values.
 
+use super::joined_by;
 use super::problems::Sweep;
-use super::runs::{Outcome, Point, fraction};
-use super::{JobKey, Points, Study, joined_by};
+use super::results::{Counts, Pair, Results};
+use super::runs::{Outcome, code};
 use crate::evaluation::classification::ClassCounts;
 use crate::measure::stability::RunClass;
 use crate::report::{Report, round6};
 use crate::verify::studies::MetricNames;
-use std::collections::BTreeMap;
 
 /// The run counts, in the order of [`Counts`]: total, ok, oscillatory, broke down,
 /// unclassified, panicked, finished with local swaps.
@@ -77,37 +77,32 @@ pub(super) fn declared(m: &mut MetricNames, problems: &[String], variants: &[Str
     }
 }
 
-/// How many runs there were, and how many were ok, oscillatory, broke down and panicked.
-#[derive(Debug, Clone, Copy)]
-pub(super) struct Counts {
-    pub(super) total: usize,
-    pub(super) ok: usize,
-    pub(super) oscillatory: usize,
-    pub(super) broke_down: usize,
-    pub(super) panics: usize,
-    /// Runs that reached t_end through local particle swaps.
-    pub(super) swapped: usize,
+impl Counts {
+    /// The counts over `outcomes` (every run once).
+    pub(super) fn of<'a>(outcomes: impl Iterator<Item = &'a Outcome> + Clone) -> Self {
+        let classes = ClassCounts::of(outcomes.clone().map(|o| &o.class));
+        Self {
+            total: classes.total,
+            ok: classes.ok,
+            oscillatory: classes.oscillatory,
+            broke_down: classes.broke_down,
+            unclassified: classes.total - classes.ok - classes.oscillatory - classes.broke_down,
+            panics: classes.panics,
+            swapped: outcomes
+                .filter(|o| o.class.class != RunClass::BrokeDown && o.swapped_steps > 0)
+                .count(),
+        }
+    }
 }
 
-pub(super) fn run_counts(r: &mut Report, results: &BTreeMap<JobKey, Outcome>) -> Counts {
-    let classes = ClassCounts::of(results.values().map(|o| &o.class));
-    let n = Counts {
-        total: classes.total,
-        ok: classes.ok,
-        oscillatory: classes.oscillatory,
-        broke_down: classes.broke_down,
-        panics: classes.panics,
-        swapped: results
-            .values()
-            .filter(|o| o.class.class != RunClass::BrokeDown && o.swapped_steps > 0)
-            .count(),
-    };
+/// The run counts, in metrics and golden.
+pub(super) fn run_counts(r: &mut Report, n: &Counts) {
     let counts = [
         n.total,
         n.ok,
         n.oscillatory,
         n.broke_down,
-        n.total - n.ok - n.oscillatory - n.broke_down,
+        n.unclassified,
         n.panics,
         n.swapped,
     ];
@@ -118,24 +113,18 @@ pub(super) fn run_counts(r: &mut Report, results: &BTreeMap<JobKey, Outcome>) ->
         "runs",
         serde_json::json!({"total": n.total, "ok": n.ok, "oscillatory": n.oscillatory, "broke_down": n.broke_down, "finished_with_local_swaps": n.swapped}),
     );
-    n
 }
 
 /// Per problem and variant: the base run and each sweep's survival, in metrics and golden.
-pub(super) fn problem_metrics(r: &mut Report, s: &Study, all_points: &[Vec<Points>]) {
+pub(super) fn problem_metrics(r: &mut Report, results: &Results) {
     let mut golden_runs = serde_json::Map::new();
-    for (pi, (pname, _)) in s.problems.iter().enumerate() {
+    for (problem, pairs) in results.problems.iter().zip(&results.pairs) {
         let mut gp = serde_json::Map::new();
-        for (vi, (vname, _, _)) in s.variants.iter().enumerate() {
-            let gv = variant_sweeps(
-                r,
-                s.base(pi, vi),
-                &pair_prefix(pname, vname),
-                &all_points[pi][vi],
-            );
-            gp.insert(vname.clone(), serde_json::Value::Object(gv));
+        for (variant, pair) in results.variants.iter().zip(pairs) {
+            let gv = variant_sweeps(r, pair, &pair_prefix(&problem.name, &variant.name));
+            gp.insert(variant.name.clone(), serde_json::Value::Object(gv));
         }
-        golden_runs.insert(pname.clone(), serde_json::Value::Object(gp));
+        golden_runs.insert(problem.name.clone(), serde_json::Value::Object(gp));
     }
     r.golden("problems", serde_json::Value::Object(golden_runs));
 }
@@ -143,10 +132,10 @@ pub(super) fn problem_metrics(r: &mut Report, s: &Study, all_points: &[Vec<Point
 /// One variant on one problem: metrics under `prefix`, and its golden value.
 fn variant_sweeps(
     r: &mut Report,
-    base: &Outcome,
+    pair: &Pair,
     prefix: &str,
-    points: &Points,
 ) -> serde_json::Map<String, serde_json::Value> {
+    let base = &pair.base;
     r.metric(base_key(prefix, "class"), base.class.class.code());
     if let Some(tv) = base.class.tv_excess {
         r.metric(base_key(prefix, "tv_excess"), tv);
@@ -158,51 +147,38 @@ fn variant_sweeps(
     gv.insert(
         "base".into(),
         serde_json::json!({
-            "class": Point { value: 0.0, runs: vec![base], base: true }.code(),
+            "class": code(base),
             "tv_excess": base.class.tv_excess.map(round6),
             "l1_rho": base.l1_rho.map(round6),
             "steps": base.steps,
         }),
     );
-    for sweep in Sweep::ALL {
-        let points = &points[&sweep];
-        r.metric(
-            sweep_key(prefix, sweep, "survived"),
-            fraction(points, |c| c != RunClass::BrokeDown),
-        );
-        r.metric(
-            sweep_key(prefix, sweep, "ok_fraction"),
-            fraction(points, |c| c == RunClass::Ok),
-        );
-        if sweep != Sweep::HOverDx
-            && let Some(pt) = points.iter().find(|pt| pt.worst() == RunClass::BrokeDown)
-        {
-            r.metric(sweep_key(prefix, sweep, "first_breakdown"), pt.value);
+    for (&sweep, found) in &pair.sweeps {
+        r.metric(sweep_key(prefix, sweep, "survived"), found.survived);
+        r.metric(sweep_key(prefix, sweep, "ok_fraction"), found.ok_fraction);
+        if let Some(value) = found.first_breakdown {
+            r.metric(sweep_key(prefix, sweep, "first_breakdown"), value);
         }
         gv.insert(
             sweep.key().into(),
-            serde_json::Value::String(joined_by(points.iter().map(|pt| pt.code()), " ")),
+            serde_json::Value::String(joined_by(found.points.iter().map(|pt| pt.code()), " ")),
         );
     }
     gv
 }
 
 /// Per variant: the problems whose base run broke down; GSPM's ok fractions against SPH's.
-pub(super) fn variant_metrics(r: &mut Report, s: &Study, all_points: &[Vec<Points>]) {
-    for (vi, (vname, _, _)) in s.variants.iter().enumerate() {
-        let broken = (0..s.problems.len())
-            .filter(|&pi| s.base(pi, vi).class.class == RunClass::BrokeDown)
-            .count();
-        r.metric(broken_key(vname), broken as f64);
+pub(super) fn variant_metrics(r: &mut Report, results: &Results) {
+    for v in &results.variants {
+        r.metric(broken_key(&v.name), v.broken_problems as f64);
     }
-    // GSPM against SPH, where both are present
-    let index = |name: &str| s.variants.iter().position(|(n, _, _)| n == name);
-    if let (Some(g), Some(sph)) = (index("gspm"), index("sph")) {
-        for (pi, (pname, _)) in s.problems.iter().enumerate() {
-            for sweep in Sweep::ALL {
-                let ok = |vi: usize| fraction(&all_points[pi][vi][&sweep], |c| c == RunClass::Ok);
-                r.metric(gspm_minus_sph_key(pname, sweep), ok(g) - ok(sph));
-            }
+    for (problem, per_sweep) in results
+        .problems
+        .iter()
+        .zip(results.gspm_minus_sph.iter().flatten())
+    {
+        for (&sweep, difference) in per_sweep {
+            r.metric(gspm_minus_sph_key(&problem.name, sweep), *difference);
         }
     }
 }

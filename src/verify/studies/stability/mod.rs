@@ -19,6 +19,11 @@
 //! study: the sweeps keep their nominal `C`. Every run is classified by
 //! [`crate::evaluation::classification::classify`]. Runs are independent and deterministic, so the
 //! results do not depend on the number of threads.
+//!
+//! Evaluating the study ([`Results::of`]) arranges the runs' outcomes by problem, variant,
+//! sweep and value and computes everything the report shows (the points' worst classes, the
+//! fractions, where each sweep first fails, the counts and summaries); each section's file
+//! only formats it.
 
 use super::{StudyError, StudyResult, StudyRuns};
 use crate::measure::stability::short;
@@ -33,6 +38,7 @@ pub use params::Params;
 use params::{check_params, seeds_of, sweep_values, variants_of};
 use problems::{Problem, Setting, Sweep, problem, same};
 use rayon::prelude::*;
+pub use results::Results;
 pub use runs::nan_tokens;
 use runs::{Kept, Outcome, Point, SettingRun, setting_run};
 use std::collections::BTreeMap;
@@ -44,6 +50,7 @@ mod maps;
 mod metrics;
 mod params;
 mod problems;
+mod results;
 mod runs;
 mod summary;
 
@@ -93,18 +100,14 @@ impl super::Study for Stability {
         m
     }
 
-    type Results = StudyResult;
+    type Results = Results;
 
-    fn render(_: &Params, _: &str, results: &StudyResult) -> StudyResult {
-        results.clone()
+    fn evaluate(p: &Params, _name: &str, runs: &StudyRuns) -> Result<Results, StudyError> {
+        Ok(Results::of(&Outcomes::read(p, runs)?))
     }
 
-    fn evaluate(
-        p: &Params,
-        _name: &str,
-        runs: &super::StudyRuns,
-    ) -> Result<StudyResult, StudyError> {
-        run(p, runs)
+    fn render(p: &Params, _name: &str, results: &Results) -> StudyResult {
+        render(p, results)
     }
 }
 
@@ -114,11 +117,12 @@ type JobKey = (usize, usize, (u64, u64, u64, u64));
 /// A scheme variant: its name, options and the index of its family.
 type Variant = (String, Method, usize);
 
-/// Per sweep, its points.
-type Points<'a> = BTreeMap<Sweep, Vec<Point<'a>>>;
+/// The points of one sweep.
+type SweepPoints = Vec<Point>;
 
-/// The problems, variants and the outcome of every run.
-struct Study<'a> {
+/// The problems, variants and the outcome of every run (each once), which
+/// [`Results::of`] arranges and classifies.
+struct Outcomes<'a> {
     p: &'a Params,
     problems: Vec<(String, Problem)>,
     variants: Vec<Variant>,
@@ -170,10 +174,10 @@ fn job_run(
     setting_run(&problems[pi].1, *options, s, divisor)
 }
 
-impl<'a> Study<'a> {
+impl<'a> Outcomes<'a> {
     /// Every job's outcome, from its run's result in `runs` (measured in parallel; each
     /// outcome depends on its run alone).
-    fn evaluate(p: &'a Params, runs: &StudyRuns) -> Result<Self, StudyError> {
+    fn read(p: &'a Params, runs: &StudyRuns) -> Result<Self, StudyError> {
         let problems = problems_of(p)?;
         let variants = variants_of(p)?;
         let list: Vec<_> = jobs(p, &problems, &variants).into_iter().collect();
@@ -205,8 +209,8 @@ impl<'a> Study<'a> {
         &self.results[&(pi, vi, self.problems[pi].1.base().key())]
     }
 
-    /// Per problem and variant: the sweeps' points.
-    fn points(&self) -> Vec<Vec<Points<'_>>> {
+    /// Per problem and variant: the sweeps' points, classified.
+    fn points(&self) -> Vec<Vec<BTreeMap<Sweep, SweepPoints>>> {
         let p = self.p;
         let mut all_points = Vec::new();
         for (pi, (_, pr)) in self.problems.iter().enumerate() {
@@ -219,17 +223,17 @@ impl<'a> Study<'a> {
                         Sweep::HOverDx => pr.base_h_over_dx,
                         Sweep::Disorder => 0.0,
                     };
-                    let points: Vec<Point> = sweep_values(p, sweep)
+                    let points: SweepPoints = sweep_values(p, sweep)
                         .iter()
-                        .map(|&value| Point {
-                            value,
-                            runs: seeds_of(p, sweep, value)
+                        .map(|&value| {
+                            let runs = seeds_of(p, sweep, value)
                                 .into_iter()
                                 .map(|seed| {
-                                    &self.results[&(pi, vi, pr.setting(sweep, value, seed).key())]
+                                    let key = (pi, vi, pr.setting(sweep, value, seed).key());
+                                    self.results[&key].clone()
                                 })
-                                .collect(),
-                            base: same(value, base_value),
+                                .collect();
+                            Point::of(value, runs, same(value, base_value))
                         })
                         .collect();
                     sweeps.insert(sweep, points);
@@ -240,55 +244,37 @@ impl<'a> Study<'a> {
         }
         all_points
     }
-
-    /// The TV excess of a variant's base run on the shock tube, as text.
-    fn measured_tv(&self, variant: &str) -> String {
-        let shock_tube = self.problems.iter().position(|(n, _)| n == "shock-tube");
-        let found = shock_tube.zip(self.variants.iter().position(|(n, _, _)| n == variant));
-        match found.map(|(pi, vi)| self.base(pi, vi)) {
-            Some(o) => match o.class.tv_excess {
-                Some(tv) => format!("{tv:+.3}"),
-                None => "failed".into(),
-            },
-            None => "(not in this run)".into(),
-        }
-    }
-
-    /// A table with a row per variant and a column per problem, after the variant's name.
-    fn variant_rows(&self, cell: impl Fn(usize, usize, &Problem) -> String) -> Vec<Vec<String>> {
-        self.variants
-            .iter()
-            .enumerate()
-            .map(|(vi, (vname, _, _))| {
-                std::iter::once(format!("`{vname}`"))
-                    .chain(
-                        self.problems
-                            .iter()
-                            .enumerate()
-                            .map(|(pi, (_, pr))| cell(pi, vi, pr)),
-                    )
-                    .collect()
-            })
-            .collect()
-    }
 }
 
-/// Evaluate the study from its runs.
-pub fn run(p: &Params, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
-    let s = Study::evaluate(p, runs)?;
+/// Format the results: metrics, markdown, charts and golden values.
+fn render(p: &Params, results: &Results) -> StudyResult {
     let mut r = Report::new();
-    let counts = run_counts(&mut r, &s.results);
-    r.push(&intro(p, &s.problems, &s.variants, &|v| s.measured_tv(v)));
-    let all_points = s.points();
-    problem_metrics(&mut r, &s, &all_points);
-    variant_metrics(&mut r, &s, &all_points);
-    maps_section(&mut r, &s, &all_points);
-    first_failing_section(&mut r, &s, &all_points);
-    base_section(&mut r, &s);
-    summary_section(&mut r, &s, counts);
+    run_counts(&mut r, &results.counts);
+    r.push(&intro(p, results));
+    problem_metrics(&mut r, results);
+    variant_metrics(&mut r, results);
+    maps_section(&mut r, p, results);
+    first_failing_section(&mut r, p, results);
+    base_section(&mut r, results);
+    summary_section(&mut r, results);
+    // the report's own text, checked as written: a number it could not show
     let nan = nan_tokens(&r.markdown) as f64;
     r.metric(metrics::NAN_TOKENS, nan);
-    Ok(r.finish())
+    r.finish()
+}
+
+/// A table with a row per variant and a column per problem, after the variant's name.
+fn variant_rows(results: &Results, cell: impl Fn(usize, usize) -> String) -> Vec<Vec<String>> {
+    results
+        .variants
+        .iter()
+        .enumerate()
+        .map(|(vi, v)| {
+            std::iter::once(format!("`{}`", v.name))
+                .chain((0..results.problems.len()).map(|pi| cell(pi, vi)))
+                .collect()
+        })
+        .collect()
 }
 
 fn joined_by(items: impl Iterator<Item = String>, sep: &str) -> String {
@@ -301,6 +287,7 @@ mod tests {
     use super::*;
     use crate::pipeline::{Plan, Runs};
     use crate::run::SceneName;
+    use crate::verify::studies::Study as _;
 
     /// The study's runs planned and run on their own, then `evaluate` of them (every declared
     /// run read).
@@ -328,12 +315,19 @@ mod tests {
             step_divisors: toml::from_str("sph = 4").unwrap(),
             ..Params::default()
         };
-        let study = alone(&p, |runs| Study::evaluate(&p, runs).unwrap());
-        let steps: Vec<(&str, usize)> = (0..study.variants.len())
-            .map(|vi| (study.variants[vi].0.as_str(), study.base(0, vi).steps))
+        let results = alone(&p, |runs| {
+            Stability::evaluate(&p, "stability", runs).unwrap()
+        });
+        let steps: Vec<(&str, usize)> = (0..results.variants.len())
+            .map(|vi| {
+                (
+                    results.variants[vi].name.as_str(),
+                    results.pairs[0][vi].base.steps,
+                )
+            })
             .collect();
         // the scene's steps, four times over for sph and sph-noav only
-        let base = study.problems[0].1.scene.t_end / study.problems[0].1.scene.dt;
+        let base = results.problems[0].t_end / results.problems[0].dt;
         let base = base.round() as usize;
         assert_eq!(
             steps,
@@ -363,14 +357,15 @@ mod tests {
             .num_threads(1)
             .build()
             .unwrap()
-            .install(|| alone(&p, |runs| run(&p, runs).unwrap()));
+            .install(|| alone(&p, |runs| Stability::run(&p, "stability", runs).unwrap()));
         let two = rayon::ThreadPoolBuilder::new()
             .num_threads(2)
             .build()
             .unwrap()
-            .install(|| alone(&p, |runs| run(&p, runs).unwrap()));
+            .install(|| alone(&p, |runs| Stability::run(&p, "stability", runs).unwrap()));
         assert_eq!(one.golden, two.golden);
         assert_eq!(one.metrics, two.metrics);
+        assert_eq!(one.markdown, two.markdown);
         assert_eq!(one.metrics["runs.unclassified"], 0.0);
     }
 }

@@ -244,51 +244,61 @@ impl Measuring {
     }
 }
 
-/// Runs at one swept value: one per seed (disorder > 0) or one.
-pub(super) struct Point<'a> {
+/// Runs at one swept value (one per seed where disorder > 0, else one) and what they add up
+/// to, classified when the study is evaluated.
+#[derive(Debug, Clone)]
+pub(super) struct Point {
     pub(super) value: f64,
-    pub(super) runs: Vec<&'a Outcome>,
+    pub(super) runs: Vec<Outcome>,
+    /// The value is the problem's base setting.
     pub(super) base: bool,
+    /// The worst class of the runs ([`classification::worst`]).
+    pub(super) worst: RunClass,
+    /// How many of the runs broke down.
+    pub(super) broken: usize,
+    /// The first run's breakdown, if any broke down.
+    pub(super) first_breakdown: Option<Breakdown>,
 }
 
-impl Point<'_> {
-    fn classes(&self) -> impl Iterator<Item = &Classification> {
-        self.runs.iter().map(|o| &o.class)
+impl Point {
+    /// The runs `runs` at `value` (`base` when it is the base setting), classified.
+    pub(super) fn of(value: f64, runs: Vec<Outcome>, base: bool) -> Self {
+        let classes = || runs.iter().map(|o| &o.class);
+        Self {
+            value,
+            worst: classification::worst(classes()),
+            broken: ClassCounts::of(classes()).broke_down,
+            first_breakdown: runs.iter().find_map(|o| o.class.breakdown.clone()),
+            base,
+            runs,
+        }
     }
 
-    pub(super) fn worst(&self) -> RunClass {
-        classification::worst(self.classes())
-    }
-
-    pub(super) fn broken(&self) -> usize {
-        ClassCounts::of(self.classes()).broke_down
-    }
-
-    pub(super) fn first_breakdown(&self) -> Option<&Breakdown> {
-        self.runs.iter().find_map(|o| o.class.breakdown.as_ref())
-    }
-
-    /// Golden code: `ok`, `osc`, `<cause letter>@<time>` per run, joined by `/`.
+    /// Golden code: [`code`] per run, joined by `/`.
     pub(super) fn code(&self) -> String {
-        self.runs
-            .iter()
-            .map(|o| match (&o.class.class, &o.class.breakdown) {
-                (RunClass::Ok, _) => "ok".to_string(),
-                (RunClass::Oscillatory, _) => "osc".to_string(),
-                (_, Some(b)) => match b.time {
-                    Some(t) => format!("{}@{}", b.code(), round6(t)),
-                    None => b.code().to_string(),
-                },
-                _ => "?".to_string(),
-            })
-            .collect::<Vec<_>>()
-            .join("/")
+        self.runs.iter().map(code).collect::<Vec<_>>().join("/")
+    }
+}
+
+/// Golden code of one run: `ok`, `osc` or `<cause letter>@<time>`.
+pub(super) fn code(o: &Outcome) -> String {
+    match (&o.class.class, &o.class.breakdown) {
+        (RunClass::Ok, _) => "ok".to_string(),
+        (RunClass::Oscillatory, _) => "osc".to_string(),
+        (_, Some(b)) => match b.time {
+            Some(t) => format!("{}@{}", b.code(), round6(t)),
+            None => b.code().to_string(),
+        },
+        _ => "?".to_string(),
     }
 }
 
 /// The fraction of the runs of `points` whose class satisfies `f`.
 pub(super) fn fraction(points: &[Point], f: impl Fn(RunClass) -> bool) -> f64 {
-    classification::fraction(points.iter().flat_map(Point::classes), f)
+    classification::fraction(
+        points.iter().flat_map(|p| p.runs.iter().map(|o| &o.class)),
+        f,
+    )
 }
 
 /// Count tokens that read as a non-number (`NaN`, `inf`) in report text.

@@ -1,25 +1,48 @@
 //! The base runs' section and the summary table: per variant the base outcome of every
-//! problem and the causes of its failures.
+//! problem and the causes of its failures ([`VariantSummary::of`], when the study is
+//! evaluated).
 
-use super::metrics::Counts;
-use super::runs::Outcome;
-use super::{Study, joined_by};
+use super::results::{Results, VariantSummary};
+use super::{Outcomes, joined_by, variant_rows};
 use crate::evaluation::classification::{ClassCounts, cause_counts};
 use crate::measure::stability::{RunClass, short};
 use crate::report::Report;
 
+impl VariantSummary {
+    /// The summary of variant `vi`.
+    pub(super) fn of(o: &Outcomes, vi: usize) -> Self {
+        let mine = || {
+            o.results
+                .iter()
+                .filter(move |((_, v, _), _)| *v == vi)
+                .map(|(_, outcome)| &outcome.class)
+        };
+        Self {
+            counts: ClassCounts::of(mine()),
+            causes: cause_counts(mine()),
+            survived_base: o
+                .problems
+                .iter()
+                .enumerate()
+                .filter(|(pi, _)| o.base(*pi, vi).class.class != RunClass::BrokeDown)
+                .map(|(_, (n, _))| n.clone())
+                .collect(),
+        }
+    }
+}
+
 /// Each problem's base run per variant.
-pub(super) fn base_section(r: &mut Report, s: &Study) {
+pub(super) fn base_section(r: &mut Report, results: &Results) {
     r.push("## Base settings\n\n");
     r.push(
         "Each problem at its own setting (the paper's for the shock tube): class, TV excess of rho \
          in the window and L1(rho) there (`failed` when the run broke down).\n\n",
     );
     let header: Vec<String> = std::iter::once("variant".to_string())
-        .chain(s.problems.iter().map(|(n, _)| n.clone()))
+        .chain(results.problems.iter().map(|pr| pr.name.clone()))
         .collect();
-    let rows = s.variant_rows(|pi, vi, _| {
-        let o = s.base(pi, vi);
+    let rows = variant_rows(results, |pi, vi| {
+        let o = &results.pairs[pi][vi].base;
         match &o.class.breakdown {
             Some(b) => format!("broke down: {}", b.describe()),
             None => format!(
@@ -38,9 +61,13 @@ pub(super) fn base_section(r: &mut Report, s: &Study) {
 }
 
 /// Per variant, over every run: the classes and the causes of breakdown; then the totals.
-pub(super) fn summary_section(r: &mut Report, s: &Study, n: Counts) {
+pub(super) fn summary_section(r: &mut Report, results: &Results) {
     r.push("## Summary per variant\n\nOver every run of every sweep and problem.\n\n");
-    let rows: Vec<Vec<String>> = (0..s.variants.len()).map(|vi| summary_row(s, vi)).collect();
+    let rows: Vec<Vec<String>> = results
+        .variants
+        .iter()
+        .map(|v| summary_row(&v.name, &v.summary, results.problems.len()))
+        .collect();
     r.table(
         &[
             "variant",
@@ -53,6 +80,7 @@ pub(super) fn summary_section(r: &mut Report, s: &Study, n: Counts) {
         &rows,
     );
     r.push("\n");
+    let n = &results.counts;
     r.push(&format!(
         "{} runs: {} ok, {} oscillatory, {} broke down{}. {} of the runs that reached t_end went \
          on through local particle swaps (a particle passing only its neighbour: counted, not a \
@@ -70,38 +98,23 @@ pub(super) fn summary_section(r: &mut Report, s: &Study, n: Counts) {
     ));
 }
 
-fn summary_row(s: &Study, vi: usize) -> Vec<String> {
-    let mine: Vec<&Outcome> = s
-        .results
-        .iter()
-        .filter(|((_, v, _), _)| *v == vi)
-        .map(|(_, o)| o)
-        .collect();
-    let counts = ClassCounts::of(mine.iter().map(|o| &o.class));
-    let n = |c: RunClass| counts.of_class(c);
-    let causes = cause_counts(mine.iter().map(|o| &o.class));
-    let survived_base = s
-        .problems
-        .iter()
-        .enumerate()
-        .filter(|(pi, _)| s.base(*pi, vi).class.class != RunClass::BrokeDown)
-        .map(|(_, (n, _))| n.as_str())
-        .collect::<Vec<_>>();
+/// The row of variant `name` with the summary `s`, of `problems` problems.
+fn summary_row(name: &str, s: &VariantSummary, problems: usize) -> Vec<String> {
+    let n = |c: RunClass| s.counts.of_class(c);
     vec![
-        format!("`{}`", s.variants[vi].0),
+        format!("`{name}`"),
         format!(
-            "{}/{}{}",
-            survived_base.len(),
-            s.problems.len(),
-            if survived_base.is_empty() {
+            "{}/{problems}{}",
+            s.survived_base.len(),
+            if s.survived_base.is_empty() {
                 String::new()
             } else {
-                format!(" ({})", survived_base.join(", "))
+                format!(" ({})", s.survived_base.join(", "))
             }
         ),
-        format!("{}/{}", n(RunClass::Ok), mine.len()),
+        format!("{}/{}", n(RunClass::Ok), s.counts.total),
         n(RunClass::Oscillatory).to_string(),
         n(RunClass::BrokeDown).to_string(),
-        joined_by(causes.iter().map(|(c, k)| format!("{c} {k}")), ", "),
+        joined_by(s.causes.iter().map(|(c, k)| format!("{c} {k}")), ", "),
     ]
 }
