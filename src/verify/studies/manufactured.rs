@@ -8,7 +8,7 @@ use crate::integrator::TimeStep;
 use crate::integrator::run::{RunSpec, run_forced};
 use crate::material::GasMaterial;
 use crate::measure::norms::error_norms;
-use crate::measure::order::observed_order;
+use crate::measure::order::{OrderError, OrderFit, observed_order};
 use crate::methods::Method;
 use crate::neighbors::SearchMethod;
 use crate::pipeline::{PlannedRun, RunOf};
@@ -108,19 +108,53 @@ impl super::Study for Manufactured {
         m
     }
 
-    type Results = StudyResult;
+    type Results = Results;
 
-    fn render(_: &Params, _: &str, results: &StudyResult) -> StudyResult {
-        results.clone()
+    fn evaluate(p: &Params, _name: &str, runs: &StudyRuns) -> Result<Results, StudyError> {
+        evaluate(p, runs)
     }
 
-    fn evaluate(
-        p: &Params,
-        _name: &str,
-        runs: &super::StudyRuns,
-    ) -> Result<StudyResult, StudyError> {
-        run(p, runs)
+    fn render(p: &Params, _name: &str, results: &Results) -> StudyResult {
+        render(p, results)
     }
+}
+
+/// What the study finds: per series (in the parameters' order) its observed orders.
+#[derive(Debug, Clone)]
+pub struct Results {
+    /// The manufactured flow's figures the introduction quotes.
+    flow: Flow,
+    /// Per series of the parameters.
+    series: Vec<SeriesResult>,
+}
+
+/// The manufactured flow as the introduction describes it.
+#[derive(Debug, Clone, Copy)]
+struct Flow {
+    /// The largest strain, in %.
+    strain_percent: f64,
+    /// The variation of the internal energy, in %.
+    energy_percent: f64,
+    gamma: f64,
+    /// The reference pressure.
+    pressure: f64,
+}
+
+/// One series over its resolutions.
+#[derive(Debug, Clone)]
+struct SeriesResult {
+    /// `(N, why)` of each run that broke down.
+    failures: Vec<(usize, String)>,
+    /// Per quantity of [`QUANTITIES`].
+    quantities: [Quantity; 3],
+}
+
+/// One quantity of a series: its L1 errors over the runs that did not break down, and their
+/// observed order.
+#[derive(Debug, Clone)]
+struct Quantity {
+    errors: Vec<f64>,
+    fit: Result<OrderFit, OrderError>,
 }
 
 const QUANTITIES: [&str; 3] = ["rho", "v", "e"];
@@ -214,9 +248,59 @@ fn run_one(
     Ok(Ok(out))
 }
 
-/// Evaluate the study from its runs.
-pub fn run(p: &Params, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
+/// Every series' errors and observed orders, from its runs.
+fn evaluate(p: &Params, runs: &StudyRuns) -> Result<Results, StudyError> {
     let m = Solution::default();
+    let flow = Flow {
+        strain_percent: 100.0 * 2.0 * std::f64::consts::PI * m.a,
+        energy_percent: 100.0 * m.b,
+        gamma: m.gamma,
+        pressure: (m.gamma - 1.0) * m.rho0 * m.e0,
+    };
+    let jobs = jobs(p);
+    let results: Vec<Result<[f64; 3], String>> = jobs
+        .iter()
+        .map(|&(s, n)| run_one(&p.series[s], n, p, runs))
+        .collect::<Result<_, _>>()?;
+    let series = (0..p.series.len())
+        .map(|si| {
+            let runs = jobs.iter().zip(&results).filter(|((s, _), _)| *s == si);
+            series_result(runs.map(|((_, n), res)| (*n, res)))
+        })
+        .collect();
+    Ok(Results { flow, series })
+}
+
+/// The observed orders of one series from its runs `(N, errors or failure)`.
+fn series_result<'a>(
+    runs: impl Iterator<Item = (usize, &'a Result<[f64; 3], String>)>,
+) -> SeriesResult {
+    let mut hs = Vec::new();
+    let mut errs: [Vec<f64>; 3] = Default::default();
+    let mut failures = Vec::new();
+    for (n, res) in runs {
+        match res {
+            Ok(e) => {
+                hs.push(1.0 / n as f64);
+                for k in 0..3 {
+                    errs[k].push(e[k]);
+                }
+            }
+            Err(cause) => failures.push((n, cause.clone())),
+        }
+    }
+    SeriesResult {
+        failures,
+        quantities: errs.map(|errors| Quantity {
+            fit: observed_order(&hs, &errors),
+            errors,
+        }),
+    }
+}
+
+/// The report: the set-up, a row per series and quantity, what theory predicts.
+fn render(p: &Params, results: &Results) -> StudyResult {
+    let f = &results.flow;
     let mut r = Report::starting_with(format!(
         "The smooth manufactured flow of `src/problems/manufactured/reference.rs` ({} % strain, {} % energy variation, \
          gamma = {}, p ~ {}) with its momentum and energy sources added to every interior particle, on [{}, {}] with \
@@ -225,10 +309,10 @@ pub fn run(p: &Params, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
          t_end = {}, fixed dt = {} dx / c_max, N = {:?} interior particles, h = {} dx unless the series says \
          sqrt (h = {} sqrt(dx0 dx), dx0 the coarsest spacing). L1 over the interior particles against the exact \
          values at their labels; order = least-squares slope of log L1 against log dx with its 95 % interval.\n\n",
-        round6(100.0 * 2.0 * std::f64::consts::PI * m.a),
-        round6(100.0 * m.b),
-        m.gamma,
-        round6((m.gamma - 1.0) * m.rho0 * m.e0),
+        round6(f.strain_percent),
+        round6(f.energy_percent),
+        f.gamma,
+        round6(f.pressure),
         DOMAIN.0,
         DOMAIN.1,
         p.t_end,
@@ -237,20 +321,9 @@ pub fn run(p: &Params, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
         p.h_ratio,
         p.h_ratio
     ));
-    let jobs = jobs(p);
-    let results: Vec<Result<[f64; 3], String>> = jobs
-        .iter()
-        .map(|&(s, n)| run_one(&p.series[s], n, p, runs))
-        .collect::<Result<_, _>>()?;
     let mut rows = Vec::new();
-    for (si, series) in p.series.iter().enumerate() {
-        let runs = jobs.iter().zip(&results).filter(|((s, _), _)| *s == si);
-        series_rows(
-            &mut r,
-            series,
-            runs.map(|((_, n), res)| (*n, res)),
-            &mut rows,
-        );
+    for (series, found) in p.series.iter().zip(&results.series) {
+        series_rows(&mut r, series, found, &mut rows);
     }
     r.table(
         &[
@@ -269,35 +342,20 @@ pub fn run(p: &Params, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
     for s in &p.series {
         r.push(&format!("- `{}` ({}): {}\n", s.variant, s.h_rule, s.theory));
     }
-    Ok(r.finish())
+    r.finish()
 }
 
-/// The observed orders of one series from its runs `(N, errors or failure)`, one row per
-/// quantity.
-fn series_rows<'a>(
-    r: &mut Report,
-    series: &Series,
-    runs: impl Iterator<Item = (usize, &'a Result<[f64; 3], String>)>,
-    rows: &mut Vec<Vec<String>>,
-) {
-    let mut hs = Vec::new();
-    let mut errs: [Vec<f64>; 3] = Default::default();
-    let mut failures = Vec::new();
-    for (n, res) in runs {
-        match res {
-            Ok(e) => {
-                hs.push(1.0 / n as f64);
-                for k in 0..3 {
-                    errs[k].push(e[k]);
-                }
-            }
-            Err(cause) => failures.push(format!("N = {n}: {cause}")),
-        }
-    }
-    for (k, q) in QUANTITIES.iter().enumerate() {
-        let (order, ci) = match observed_order(&hs, &errs[k]) {
+/// One row per quantity of `series`, its fits recorded in `r`.
+fn series_rows(r: &mut Report, series: &Series, found: &SeriesResult, rows: &mut Vec<Vec<String>>) {
+    let failures: Vec<String> = found
+        .failures
+        .iter()
+        .map(|(n, cause)| format!("N = {n}: {cause}"))
+        .collect();
+    for (q, quantity) in QUANTITIES.iter().zip(&found.quantities) {
+        let (order, ci) = match &quantity.fit {
             Ok(fit) => {
-                let (lo, hi) = order::record(r, order_key(series, q), &fit);
+                let (lo, hi) = order::record(r, order_key(series, q), fit);
                 (format!("{:.2}", fit.slope), format!("[{lo:.2}, {hi:.2}]"))
             }
             Err(e) => (format!("no fit ({e})"), String::new()),
@@ -312,7 +370,7 @@ fn series_rows<'a>(
                 .predicted
                 .map(|o| format!("{o}"))
                 .unwrap_or_else(|| "-".into()),
-            joined(&errs[k], |e| sci(*e)),
+            joined(&quantity.errors, |e| sci(*e)),
             failures.join("; "),
         ]);
     }
