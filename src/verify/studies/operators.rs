@@ -3,8 +3,9 @@
 //! orders; plus linear exactness on every layout.
 
 use super::{StudyError, StudyResult};
-use crate::evaluation::order::{self, OrderCells};
+use crate::evaluation::order;
 use crate::measure::norms::error_norms;
+use crate::measure::order::{OrderError, OrderFit, observed_order};
 use crate::methods::Scheme;
 use crate::methods::operators::estimate;
 use crate::neighbors::{NeighborSearch, PairList, SearchMethod};
@@ -38,20 +39,46 @@ impl super::Study for Operators {
         m
     }
 
-    type Results = StudyResult;
+    type Results = Results;
 
-    fn render(_: &Params, _: &str, results: &StudyResult) -> StudyResult {
-        results.clone()
+    fn evaluate(p: &Params, _name: &str, _runs: &super::StudyRuns) -> Result<Results, StudyError> {
+        Ok(evaluate(p))
     }
 
-    fn evaluate(
-        p: &Params,
-        name: &str,
-        _runs: &super::StudyRuns,
-    ) -> Result<StudyResult, StudyError> {
-        let _ = name;
-        run(p)
+    fn render(p: &Params, _name: &str, results: &Results) -> StudyResult {
+        render(p, results)
     }
+}
+
+/// What the study finds: per scheme and layout, the observed orders and the linear field's
+/// largest derivative error.
+#[derive(Debug, Clone)]
+pub struct Results {
+    /// Per scheme of [`Scheme::PAPER`] and layout of [`LAYOUTS`], in that order.
+    cases: Vec<Case>,
+    /// The graded layout's spacing ratio `(1 + a)/(1 - a)`.
+    grading_ratio: f64,
+}
+
+/// One scheme on one layout.
+#[derive(Debug, Clone)]
+struct Case {
+    scheme: Scheme,
+    layout: &'static str,
+    /// The largest `|f' - f'_exact|` on the linear field over every resolution.
+    linear_worst: f64,
+    /// Per error series (region and quantity, by name).
+    series: Vec<SeriesFit>,
+}
+
+/// One error series over the resolutions and its observed order.
+#[derive(Debug, Clone)]
+struct SeriesFit {
+    /// `interior.f`, ... (see [`SERIES`]).
+    key: &'static str,
+    fit: Result<OrderFit, OrderError>,
+    /// The L1 error at the finest resolution (NaN without one).
+    finest: f64,
 }
 
 /// Parameters of the study.
@@ -153,8 +180,35 @@ fn layout(kind: &str, n: usize, p: &Params) -> (Vec<f64>, Vec<f64>) {
     (x, vol)
 }
 
-/// Run the study.
-pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
+/// Every scheme on every layout: its refinement series, their orders and the linear field.
+fn evaluate(p: &Params) -> Results {
+    let mut cases = Vec::new();
+    for scheme in Scheme::PAPER {
+        for layout in LAYOUTS {
+            let (series, linear_worst) = refine(p, scheme, layout);
+            cases.push(Case {
+                scheme,
+                layout,
+                linear_worst,
+                series: series
+                    .iter()
+                    .map(|(key, (hs, errs))| SeriesFit {
+                        key,
+                        fit: observed_order(hs, errs),
+                        finest: *errs.last().unwrap_or(&f64::NAN),
+                    })
+                    .collect(),
+            });
+        }
+    }
+    Results {
+        cases,
+        grading_ratio: (1.0 + p.grading) / (1.0 - p.grading),
+    }
+}
+
+/// The report: the set-up, the order table and the linear fields' table.
+fn render(p: &Params, results: &Results) -> StudyResult {
     let mut r = Report::starting_with(format!(
         "Static estimates (`src/methods/operators.rs`) of f = sin(pi x) + x^2 / {} and its derivative on [{}, {}]. Layouts: \
          *uniform* (cell centres), *jittered* (each particle moved by up to {} of its cell, seed {}), *graded* \
@@ -167,29 +221,29 @@ pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
         p.jitter,
         p.seed,
         p.grading,
-        (1.0 + p.grading) / (1.0 - p.grading),
+        results.grading_ratio,
         p.h_ratio,
         DOMAIN.1 - DOMAIN.0,
         p.resolutions
     ));
     let mut rows = Vec::new();
     let mut linear_rows = Vec::new();
-    for scheme in Scheme::PAPER {
-        for kind in LAYOUTS {
-            let (series, linear_worst) = refine(p, scheme, kind);
-            r.metric(linear_key(scheme, kind), linear_worst);
-            linear_rows.push(vec![scheme.name().into(), kind.into(), sci(linear_worst)]);
-            for (key, (hs, errs)) in &series {
-                rows.push(order::fit_row(
-                    &mut r,
-                    order_key(scheme, kind, key),
-                    hs,
-                    errs,
-                    OrderCells::Brief,
-                    vec![scheme.name().into(), kind.into(), (*key).into()],
-                    vec![sci(*errs.last().unwrap_or(&f64::NAN))],
-                ));
-            }
+    for case in &results.cases {
+        let (scheme, kind) = (case.scheme, case.layout);
+        r.metric(linear_key(scheme, kind), case.linear_worst);
+        linear_rows.push(vec![
+            scheme.name().into(),
+            kind.into(),
+            sci(case.linear_worst),
+        ]);
+        for s in &case.series {
+            rows.push(fitted_row(
+                &mut r,
+                order_key(scheme, kind, s.key),
+                &s.fit,
+                vec![scheme.name().into(), kind.into(), s.key.into()],
+                vec![sci(s.finest)],
+            ));
         }
     }
     r.push("## Observed L1 orders\n\n");
@@ -206,7 +260,34 @@ pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
     );
     r.push(&format!("\n## Linear fields\n\nLargest |f' - f'_exact| for {} over all resolutions: CSPM's eq. (9) is exact for linear fields on any layout; SPH's is not (and not even at the boundary of a uniform layout); the static GSPM reading is exact only on equal volumes.\n\n", linear_text()));
     r.table(&["scheme", "layout", "max error of f'"], &linear_rows);
-    Ok(r.finish())
+    r.finish()
+}
+
+/// The order-table row of a fit made when the study was evaluated, recorded under `key` in
+/// `r`: `lead`, the slope and its 95 % interval to 2 decimals, `tail`; without a fit, `lead`,
+/// `no fit: <why>` and blanks for the rest. The cells of
+/// [`order::fit_row`] with [`order::OrderCells::Brief`], which fits the order itself.
+fn fitted_row(
+    r: &mut Report,
+    key: String,
+    fit: &Result<OrderFit, OrderError>,
+    lead: Vec<String>,
+    tail: Vec<String>,
+) -> Vec<String> {
+    let mut row = lead;
+    match fit {
+        Ok(fit) => {
+            let (lo, hi) = order::record(r, key, fit);
+            row.push(format!("{:.2}", fit.slope));
+            row.push(format!("[{lo:.2}, {hi:.2}]"));
+            row.extend(tail);
+        }
+        Err(e) => {
+            row.push(format!("no fit: {e}"));
+            row.extend(std::iter::repeat_n(String::new(), 1 + tail.len()));
+        }
+    }
+    row
 }
 
 /// L1 errors against the spacing per region and quantity.
