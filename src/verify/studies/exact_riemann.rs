@@ -40,20 +40,73 @@ impl super::Study for ExactRiemann {
         m
     }
 
-    type Results = StudyResult;
+    type Results = Results;
 
-    fn render(_: &Params, _: &str, results: &StudyResult) -> StudyResult {
-        results.clone()
+    fn evaluate(p: &Params, _name: &str, _runs: &super::StudyRuns) -> Result<Results, StudyError> {
+        let printed: Vec<PrintedResult> = p
+            .cases
+            .iter()
+            .map(|case| printed_case(case, p.gamma))
+            .collect::<Result<_, _>>()?;
+        Ok(Results {
+            worst_printed: worst_printed(&printed),
+            printed,
+            random: random_checks(p)?,
+        })
     }
 
-    fn evaluate(
-        p: &Params,
-        name: &str,
-        _runs: &super::StudyRuns,
-    ) -> Result<StudyResult, StudyError> {
-        let _ = name;
-        run(p)
+    fn render(p: &Params, _name: &str, results: &Results) -> StudyResult {
+        let mut r = Report::starting_with(intro());
+        printed_section(&mut r, results);
+        random_section(&mut r, p, &results.random);
+        r.finish()
     }
+}
+
+/// What the study finds: each printed case against Toro's digits, and the checks over the
+/// random states.
+pub struct Results {
+    /// Toro's tests, in the catalog's order.
+    pub printed: Vec<PrintedResult>,
+    /// The worst printed-digit error of the tests other than test 5 (judged by its relative
+    /// error: its inputs are rounded), 0 without any.
+    pub worst_printed: f64,
+    /// The jump conditions, isentropic relations and mirror symmetry over random states.
+    pub random: RandomChecks,
+}
+
+/// The worst printed-digit error of `cases` other than test 5, 0 without any.
+fn worst_printed(cases: &[PrintedResult]) -> f64 {
+    cases
+        .iter()
+        .filter(|c| c.name != "toro-5")
+        .fold(0.0, |worst, c| worst.max(c.worst_digit_error))
+}
+
+/// One of Toro's tests solved and compared with his printed values.
+pub struct PrintedResult {
+    /// Its name, e.g. `toro-1`.
+    pub name: String,
+    /// The computed `[p*, u*, rho*L, rho*R]`.
+    pub computed: [f64; 4],
+    /// The printed values, as printed.
+    pub printed: [String; 4],
+    /// The worst error in half units of the last printed digit.
+    pub worst_digit_error: f64,
+    /// The worst relative error (against `max(|printed|, 1e-3)`).
+    pub worst_relative_error: f64,
+}
+
+/// The largest residuals over the random states that do not generate vacuum.
+pub struct RandomChecks {
+    /// Rankine-Hugoniot: mass, momentum and energy flux in the shock frame.
+    pub rankine_hugoniot: f64,
+    /// Isentropic: `p / rho^gamma` and the Riemann invariant across each fan.
+    pub isentropic: f64,
+    /// Mirror symmetry: sides swapped, `u` negated.
+    pub mirror: f64,
+    /// The states that generate vacuum (skipped).
+    pub vacuum: usize,
 }
 
 /// Parameters of the study.
@@ -194,9 +247,9 @@ fn residuals(sol: &RiemannSolution, l: GasState, r: GasState) -> (f64, f64) {
     (rh, isen)
 }
 
-/// Run the study.
-pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
-    let mut r = Report::starting_with(format!(
+/// The report's introduction and the printed section's heading.
+fn intro() -> String {
+    format!(
         "The exact Riemann solver (`src/riemann/exact.rs`, Toro chapter 4: Newton iteration on the pressure \
          function, exact sampling, vacuum cases) checked three ways. Reproduce any row with \
          `gspm exact riemann --left RHO,U,P --right RHO,U,P`.\n\n## Toro's tests 1-5 (his Table 4.3)\n\n\
@@ -206,24 +259,14 @@ pub fn run(p: &Params) -> Result<StudyResult, StudyError> {
          independent computation from the rounded inputs gives p* = {}, u* = {}), so test 5 is \
          judged by its relative error instead.\n\n",
         TORO_5_FROM_ROUNDED_INPUTS.0, TORO_5_FROM_ROUNDED_INPUTS.1,
-    ));
-    printed_section(&mut r, p)?;
-    random_section(&mut r, p)?;
-    Ok(r.finish())
+    )
 }
 
-/// Toro's tests against his printed values.
-fn printed_section(r: &mut Report, p: &Params) -> Result<(), StudyError> {
-    let mut rows = Vec::new();
-    let mut worst: f64 = 0.0;
-    for case in &p.cases {
-        let (row, case_worst) = printed_case(r, case, p.gamma)?;
-        if case.name != "toro-5" {
-            worst = worst.max(case_worst);
-        }
-        rows.push(row);
-    }
-    r.metric(WORST_PRINTED, worst);
+/// Toro's tests against his printed values: the table, each case's metrics and golden value,
+/// and the worst printed-digit error of tests 1-4.
+fn printed_section(r: &mut Report, results: &Results) {
+    let rows: Vec<Vec<String>> = results.printed.iter().map(|c| printed_row(r, c)).collect();
+    r.metric(WORST_PRINTED, results.worst_printed);
     r.table(
         &[
             "test",
@@ -236,16 +279,28 @@ fn printed_section(r: &mut Report, p: &Params) -> Result<(), StudyError> {
         ],
         &rows,
     );
-    Ok(())
 }
 
-/// One printed case: its row, metrics and golden value, and its worst error in half units
-/// of the last printed digit.
-fn printed_case(
-    r: &mut Report,
-    case: &PrintedCase,
-    gamma: f64,
-) -> Result<(Vec<String>, f64), StudyError> {
+/// One printed case's metrics, golden value and row.
+fn printed_row(r: &mut Report, case: &PrintedResult) -> Vec<String> {
+    let mut row = vec![case.name.clone()];
+    for (value, printed) in case.computed.iter().zip(&case.printed) {
+        row.push(format!("{value:.6} ({printed})"));
+    }
+    row.push(format!("{:.3}", case.worst_digit_error));
+    row.push(sci(case.worst_relative_error));
+    let [digit_key, relative_key] = case_keys(&case.name);
+    r.metric(digit_key, case.worst_digit_error);
+    r.metric(relative_key, case.worst_relative_error);
+    r.golden(
+        case.name.clone(),
+        serde_json::json!(case.computed.iter().map(|v| round6(*v)).collect::<Vec<_>>()),
+    );
+    row
+}
+
+/// One printed case solved and compared with its printed values.
+fn printed_case(case: &PrintedCase, gamma: f64) -> Result<PrintedResult, StudyError> {
     let gas = |s: [f64; 3]| GasState {
         rho: s[0],
         u: s[1],
@@ -262,9 +317,8 @@ fn printed_case(
         sol.rho_star_left(),
         sol.rho_star_right(),
     ];
-    let mut row = vec![case.name.clone()];
-    let mut case_worst: f64 = 0.0;
-    let mut case_relative: f64 = 0.0;
+    let mut worst_digit_error: f64 = 0.0;
+    let mut worst_relative_error: f64 = 0.0;
     for (value, printed) in computed.iter().zip(&case.printed) {
         let target: f64 = printed.parse().map_err(|_| {
             StudyError::parameter(format!(
@@ -272,24 +326,21 @@ fn printed_case(
                 case.name
             ))
         })?;
-        case_worst = case_worst.max((value - target).abs() / half_unit(printed));
-        case_relative = case_relative.max((value - target).abs() / target.abs().max(1e-3));
-        row.push(format!("{value:.6} ({printed})"));
+        worst_digit_error = worst_digit_error.max((value - target).abs() / half_unit(printed));
+        worst_relative_error =
+            worst_relative_error.max((value - target).abs() / target.abs().max(1e-3));
     }
-    row.push(format!("{case_worst:.3}"));
-    row.push(sci(case_relative));
-    let [digit_key, relative_key] = case_keys(&case.name);
-    r.metric(digit_key, case_worst);
-    r.metric(relative_key, case_relative);
-    r.golden(
-        case.name.clone(),
-        serde_json::json!(computed.iter().map(|v| round6(*v)).collect::<Vec<_>>()),
-    );
-    Ok((row, case_worst))
+    Ok(PrintedResult {
+        name: case.name.clone(),
+        computed,
+        printed: case.printed.clone(),
+        worst_digit_error,
+        worst_relative_error,
+    })
 }
 
 /// The jump conditions, isentropic relations and mirror symmetry over random states.
-fn random_section(out: &mut Report, p: &Params) -> Result<(), StudyError> {
+fn random_checks(p: &Params) -> Result<RandomChecks, StudyError> {
     let mut rng = SplitMix(p.seed);
     let (mut rh_max, mut isen_max, mut mirror_max) = (0.0f64, 0.0f64, 0.0f64);
     let mut vacuum = 0usize;
@@ -319,10 +370,20 @@ fn random_section(out: &mut Report, p: &Params) -> Result<(), StudyError> {
             .max((mirror.u_star() + sol.u_star()).abs() / (1.0 + sol.u_star().abs()));
         mirror_max = mirror_max.max(diff);
     }
+    Ok(RandomChecks {
+        rankine_hugoniot: rh_max,
+        isentropic: isen_max,
+        mirror: mirror_max,
+        vacuum,
+    })
+}
+
+/// The random states' section and metrics.
+fn random_section(out: &mut Report, p: &Params, checks: &RandomChecks) {
     let [rh_key, isen_key, mirror_key] = RANDOM_KEYS;
-    out.metric(rh_key, rh_max);
-    out.metric(isen_key, isen_max);
-    out.metric(mirror_key, mirror_max);
+    out.metric(rh_key, checks.rankine_hugoniot);
+    out.metric(isen_key, checks.isentropic);
+    out.metric(mirror_key, checks.mirror);
     out.push(&format!(
         "\n## Jump conditions over {} random states\n\nSeed {}, rho and p log-uniform in [{:e}, {:e}], u uniform in [{}, {}], \
          gamma uniform in [{}, {}] on each side independently; {} states generate vacuum and are skipped here \
@@ -335,26 +396,25 @@ fn random_section(out: &mut Report, p: &Params) -> Result<(), StudyError> {
         RANDOM_U.1,
         RANDOM_GAMMA.0,
         RANDOM_GAMMA.1,
-        vacuum
+        checks.vacuum
     ));
     out.table(
         &["check", "largest relative residual"],
         &[
             vec![
                 "Rankine-Hugoniot (mass, momentum, energy flux in the shock frame)".into(),
-                sci(rh_max),
+                sci(checks.rankine_hugoniot),
             ],
             vec![
                 "isentropic (p/rho^gamma and the Riemann invariant across each fan)".into(),
-                sci(isen_max),
+                sci(checks.isentropic),
             ],
             vec![
                 "mirror symmetry (swap sides, negate u)".into(),
-                sci(mirror_max),
+                sci(checks.mirror),
             ],
         ],
     );
-    Ok(())
 }
 
 #[cfg(test)]
@@ -366,6 +426,36 @@ mod tests {
         assert_eq!(half_unit("0.30313"), 0.5e-5);
         assert_eq!(half_unit("460.894"), 0.5e-3);
         assert_eq!(half_unit("2"), 0.5);
+    }
+
+    /// Test 5 is judged by its relative error, so its printed digits never make the worst of
+    /// tests 1-4; the render writes what evaluate found.
+    #[test]
+    fn the_worst_printed_digit_leaves_test_5_out() {
+        use crate::verify::studies::Study;
+        let case = |name: &str, p_star: &str| PrintedCase {
+            name: name.into(),
+            left: [1.0, 0.0, 1.0],
+            right: [0.125, 0.0, 0.1],
+            printed: [
+                p_star.into(),
+                "0.92745".into(),
+                "0.42632".into(),
+                "0.26557".into(),
+            ],
+        };
+        let p = Params {
+            cases: vec![case("toro-1", "0.30313"), case("toro-5", "0.4")],
+            random_cases: 10,
+            ..Params::default()
+        };
+        let runs = crate::pipeline::Runs::execute(&crate::pipeline::Plan::new());
+        let results = ExactRiemann::evaluate(&p, "exact-riemann", &runs.for_study(&[])).unwrap();
+        assert!(results.printed[1].worst_digit_error > REPRODUCES_PRINTED);
+        assert!(results.worst_printed <= REPRODUCES_PRINTED);
+        let out = ExactRiemann::render(&p, "exact-riemann", &results);
+        assert_eq!(out.metrics[WORST_PRINTED], results.worst_printed);
+        assert_eq!(out.metrics["random.mirror_max"], results.random.mirror);
     }
 
     #[test]
