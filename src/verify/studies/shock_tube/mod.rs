@@ -21,6 +21,7 @@ use steps::{step_metrics, step_section};
 mod comparison;
 mod findings;
 mod intro;
+pub(in crate::verify::studies) mod order_row;
 mod params;
 mod plan;
 mod profiles;
