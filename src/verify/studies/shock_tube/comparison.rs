@@ -1,6 +1,7 @@
 //! The main comparison: every variant on the paper's layout against the exact solution,
 //! its table, why a run broke down, and the GSPM forms against SPH.
 
+use super::findings::Figures;
 use super::{Case, nan_if_none};
 use crate::problems::riemann_tube::RiemannScene;
 use crate::problems::riemann_tube::measure::{
@@ -61,14 +62,129 @@ pub(super) fn comparison_metrics(m: &mut MetricNames, variants: &[String]) {
     }
 }
 
-/// The N = 400 table: errors, shape measures and drifts of every variant, and its breakdowns.
-pub(super) fn comparison_section(r: &mut Report, cases: &[Case], scene: &RiemannScene) {
+/// The comparison at the paper's step and N: every variant's case with its drifts, the
+/// initial momentum, and each variant against SPH.
+pub(super) struct Comparison {
+    /// The variants' cases, in the catalog's order.
+    pub(super) cases: Vec<Compared>,
+    /// The total momentum of the initial state.
+    pub(super) initial_momentum: f64,
+    /// Each variant that reached the end against SPH (none when SPH did not).
+    pub(super) against_sph: Vec<AgainstSph>,
+}
+
+/// One variant of the comparison.
+pub(super) struct Compared {
+    /// Its run and measurements.
+    pub(super) case: Case,
+    /// Its drifts over the run (NaN without budgets).
+    pub(super) drifts: Drifts,
+}
+
+/// A run's drifts: the largest relative energy change, the relative mass change and the
+/// largest absolute momentum change.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Drifts {
+    pub(super) energy: f64,
+    pub(super) mass: f64,
+    pub(super) momentum: f64,
+}
+
+/// A variant's L1(rho) over SPH's and its TV excess minus SPH's.
+pub(super) struct AgainstSph {
+    pub(super) variant: String,
+    pub(super) l1_rho_ratio: f64,
+    pub(super) tv_excess_minus: f64,
+}
+
+/// The comparison of `cases` on `scene`.
+pub(super) fn comparison(cases: Vec<Case>, scene: &RiemannScene) -> Comparison {
+    let initial = scene.particles();
+    let initial_momentum: f64 = (0..initial.len())
+        .map(|i| initial.m[i] * initial.v[i])
+        .sum();
+    let cases: Vec<Compared> = cases
+        .into_iter()
+        .map(|case| {
+            let (energy, conservation) =
+                budget_summaries(&case.record.budgets, case.record.final_state.as_ref());
+            let drifts = match (energy, conservation) {
+                (Some(e), Some(c)) => Drifts {
+                    energy: e.max_relative_drift,
+                    mass: c.mass_relative_drift,
+                    momentum: c.momentum_max_abs_drift,
+                },
+                _ => Drifts {
+                    energy: f64::NAN,
+                    mass: f64::NAN,
+                    momentum: f64::NAN,
+                },
+            };
+            Compared { case, drifts }
+        })
+        .collect();
+    Comparison {
+        against_sph: against_sph(&cases),
+        cases,
+        initial_momentum,
+    }
+}
+
+/// Each variant's L1(rho) over SPH's and its TV excess minus SPH's: the paper's "closer than
+/// SPH" and "fewer fluctuations".
+fn against_sph(cases: &[Compared]) -> Vec<AgainstSph> {
+    let reached = |c: &Compared| {
+        c.case
+            .metrics
+            .as_ref()
+            .map(|m| (m.errors["rho"].l1, m.tv_excess_rho))
+    };
+    let Some((l1, tv)) = cases
+        .iter()
+        .filter(|c| c.case.variant == "sph")
+        .find_map(reached)
+    else {
+        return vec![];
+    };
+    cases
+        .iter()
+        .filter(|c| c.case.variant != "sph")
+        .filter_map(|c| {
+            let (a, b) = reached(c)?;
+            Some(AgainstSph {
+                variant: c.case.variant.clone(),
+                l1_rho_ratio: a / l1,
+                tv_excess_minus: b - tv,
+            })
+        })
+        .collect()
+}
+
+impl Comparison {
+    /// What the findings quote of variant `v`, if it reached the end (its order NaN: the
+    /// refinement's).
+    pub(super) fn figures(&self, v: &str) -> Option<Figures> {
+        let c = self.cases.iter().rev().find(|c| c.case.variant == v)?;
+        let m = c.case.metrics.as_ref()?;
+        Some(Figures {
+            l1_rho: m.errors["rho"].l1,
+            tv_excess_rho: m.tv_excess_rho,
+            momentum_drift: c.drifts.momentum,
+            shock_position_error_abs: nan_if_none(m.shock_position_error).abs(),
+            order_rho: f64::NAN,
+        })
+    }
+}
+
+/// The N = 400 table: errors, shape measures and drifts of every variant, and its breakdowns;
+/// the metrics of each variant and of each against SPH.
+pub(super) fn comparison_section(r: &mut Report, comparison: &Comparison, scene: &RiemannScene) {
     let mut rows = Vec::new();
     let mut failures = Vec::new();
-    for c in cases {
-        match &c.metrics {
+    for c in &comparison.cases {
+        match &c.case.metrics {
             Some(m) => rows.push(comparison_row(r, c, m)),
-            None => failures.push(breakdown(r, c)),
+            None => failures.push(breakdown(r, &c.case)),
         }
     }
     r.push(&format!(
@@ -92,30 +208,32 @@ pub(super) fn comparison_section(r: &mut Report, cases: &[Case], scene: &Riemann
         ],
         &rows,
     );
-    let initial = scene.particles();
-    let momentum: f64 = (0..initial.len())
-        .map(|i| initial.m[i] * initial.v[i])
-        .sum();
     r.push(&format!(
         "\nShock position: where p crosses the mean of p* and the pre-shock pressure, minus the exact x0 + S t. \
          Contact width: extent of the particles whose density lies between {} % and {} % of the jump. \
          Over/undershoot: largest excursion beyond the exact solution's range over [x - 2h, x + 2h], relative to \
          the exact range in the window. TV excess: {TV_EXCESS_RHO} over the window's particles \
          (the number for 'non-physical fluctuations'; smearing lowers it, oscillations raise it). Drifts: \
-         relative mass change, largest absolute momentum change (initially {momentum}), largest relative change of \
+         relative mass change, largest absolute momentum change (initially {}), largest relative change of \
          total energy over the run.\n\n",
         round6(100.0 * CONTACT_LEVELS.0),
         round6(100.0 * CONTACT_LEVELS.1),
+        comparison.initial_momentum,
     ));
     if !failures.is_empty() {
         r.push("Breakdowns:\n\n");
         r.push(&failures.join("\n"));
         r.push("\n\n");
     }
+    for a in &comparison.against_sph {
+        let [over, minus] = against_sph_keys(&a.variant);
+        r.metric(over, a.l1_rho_ratio);
+        r.metric(minus, a.tv_excess_minus);
+    }
 }
 
 /// A run that broke down: its metrics and golden value, and its line of the report.
-pub(super) fn breakdown(r: &mut Report, c: &Case) -> String {
+fn breakdown(r: &mut Report, c: &Case) -> String {
     let v = &c.variant;
     let f = c
         .record
@@ -139,9 +257,14 @@ pub(super) fn breakdown(r: &mut Report, c: &Case) -> String {
 }
 
 /// A run that reached the end: its metrics, golden value and table row.
-fn comparison_row(r: &mut Report, c: &Case, m: &ShockMetrics) -> Vec<String> {
+fn comparison_row(r: &mut Report, compared: &Compared, m: &ShockMetrics) -> Vec<String> {
+    let c = &compared.case;
     let v = &c.variant;
-    let (energy, conservation) = budget_summaries(&c.record.budgets, c.record.final_state.as_ref());
+    let Drifts {
+        energy: ed,
+        mass: md_,
+        momentum: pd,
+    } = compared.drifts;
     r.metric(variant_key(v, FAILED), 0.0);
     for q in QUANTITIES {
         let values = [
@@ -154,14 +277,6 @@ fn comparison_row(r: &mut Report, c: &Case, m: &ShockMetrics) -> Vec<String> {
             r.metric(quantity_key(v, what, q), value);
         }
     }
-    let (ed, md_, pd) = match (energy, conservation) {
-        (Some(e), Some(c)) => (
-            e.max_relative_drift,
-            c.mass_relative_drift,
-            c.momentum_max_abs_drift,
-        ),
-        _ => (f64::NAN, f64::NAN, f64::NAN),
-    };
     let values = [
         m.tv_excess_rho,
         nan_if_none(m.shock_position_error).abs(),
@@ -205,26 +320,4 @@ fn comparison_row(r: &mut Report, c: &Case, m: &ShockMetrics) -> Vec<String> {
         format!("{:.4}", m.tv_excess_rho),
         format!("{} / {} / {}", sci(md_), sci(pd), sci(ed)),
     ]
-}
-
-/// Each variant's L1(rho) over SPH's and its TV excess minus SPH's (`v_over_sph.l1.rho`,
-/// `v_minus_sph.tv_excess_rho`): the paper's "closer than SPH" and "fewer fluctuations".
-pub(super) fn against_sph(r: &mut Report, cases: &[Case]) {
-    let (Some(l1), Some(tv)) = (
-        r.get(&quantity_key("sph", "l1", "rho")),
-        r.get(&variant_key("sph", "tv_excess_rho")),
-    ) else {
-        return;
-    };
-    for c in cases.iter().filter(|c| c.variant != "sph") {
-        let v = &c.variant;
-        if let (Some(a), Some(b)) = (
-            r.get(&quantity_key(v, "l1", "rho")),
-            r.get(&variant_key(v, "tv_excess_rho")),
-        ) {
-            let [over, minus] = against_sph_keys(v);
-            r.metric(over, a / l1);
-            r.metric(minus, b - tv);
-        }
-    }
 }

@@ -1,15 +1,112 @@
 //! The report's findings: what the metrics say, with the step sweep's caveat where a
 //! variant is not stable over it.
 
-use super::steps::StepSweep;
+use super::steps::{Caveat, StepSweep};
 use crate::report::sci;
-use std::collections::BTreeMap;
 
-/// The measured answer to "why does the paper's GSPM miss?", from this run's own numbers;
-/// every comparison is at the paper's step unless the step sweep is named.
-pub(super) fn findings(m: &BTreeMap<String, f64>, steps: Option<&StepSweep>) -> String {
-    let get = |k: &str| m.get(k).copied().unwrap_or(f64::NAN);
-    let ratio = |a: &str, b: &str| get(a) / get(b);
+/// What the findings quote of one variant, NaN where it was not measured.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Figures {
+    /// L1(rho) at the paper's step and N.
+    pub(super) l1_rho: f64,
+    /// The TV excess of rho there.
+    pub(super) tv_excess_rho: f64,
+    /// The largest absolute momentum change there.
+    pub(super) momentum_drift: f64,
+    /// `|shock position error|` there.
+    pub(super) shock_position_error_abs: f64,
+    /// The observed order of L1(rho) over the refinement.
+    pub(super) order_rho: f64,
+}
+
+impl Figures {
+    /// Nothing measured.
+    pub(super) const NONE: Figures = Figures {
+        l1_rho: f64::NAN,
+        tv_excess_rho: f64::NAN,
+        momentum_drift: f64::NAN,
+        shock_position_error_abs: f64::NAN,
+        order_rho: f64::NAN,
+    };
+}
+
+/// The measured answer to "why does the paper's GSPM miss?": the figures of the variants it
+/// quotes, their ratios, and whether the fixes hold over the step sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct Findings {
+    pub(super) sph: Figures,
+    pub(super) gspm: Figures,
+    /// `gspm-fixed-interface`, when it reached the end at the paper's step.
+    pub(super) fixed_interface: Option<Figures>,
+    /// `gspm-muscl`, when it reached the end at the paper's step.
+    pub(super) muscl: Option<Figures>,
+    pub(super) interface_energy: Figures,
+    /// `gspm-conservative-muscl+summation`, when it reached the end at the paper's step.
+    pub(super) conservative_muscl: Option<Figures>,
+    pub(super) conservative: Figures,
+    /// The net end force over the run, `(p_L - p_R) t_end`.
+    pub(super) walls_momentum: f64,
+    /// GSPM's L1(rho) over SPH's.
+    pub(super) gspm_over_sph: f64,
+    /// The change of L1(rho) without the interface motion against the paper's form, in %.
+    pub(super) fixed_interface_change_percent: f64,
+    /// `gspm-muscl`'s L1(rho) over SPH's.
+    pub(super) muscl_over_sph: f64,
+    /// `gspm-conservative-muscl+summation`'s L1(rho) over SPH's.
+    pub(super) conservative_muscl_over_sph: f64,
+    /// Whether `gspm-muscl` holds over the step sweep.
+    pub(super) muscl_caveat: Caveat,
+    /// Whether `gspm-conservative-muscl+summation` holds over the step sweep.
+    pub(super) conservative_muscl_caveat: Caveat,
+}
+
+impl Findings {
+    /// The findings from each variant's figures (`None` when it did not reach the end at the
+    /// paper's step), the walls' momentum and the step sweep.
+    pub(super) fn new(
+        figures: impl Fn(&str) -> (Option<Figures>, f64),
+        walls_momentum: f64,
+        steps: Option<&StepSweep>,
+    ) -> Self {
+        // a variant's figures, NaN where not measured (its order is the refinement's)
+        let all = |v: &str| {
+            let (reached, order_rho) = figures(v);
+            Figures {
+                order_rho,
+                ..reached.unwrap_or(Figures::NONE)
+            }
+        };
+        let reached = |v: &str| figures(v).0.map(|_| all(v));
+        let (sph, gspm) = (all("sph"), all("gspm"));
+        let fixed = all("gspm-fixed-interface");
+        let muscl = all("gspm-muscl");
+        let conservative_muscl = all("gspm-conservative-muscl+summation");
+        Findings {
+            gspm_over_sph: gspm.l1_rho / sph.l1_rho,
+            fixed_interface_change_percent: 100.0 * (fixed.l1_rho / gspm.l1_rho - 1.0),
+            muscl_over_sph: muscl.l1_rho / sph.l1_rho,
+            conservative_muscl_over_sph: conservative_muscl.l1_rho / sph.l1_rho,
+            muscl_caveat: StepSweep::caveat(steps, "gspm-muscl"),
+            conservative_muscl_caveat: StepSweep::caveat(
+                steps,
+                "gspm-conservative-muscl+summation",
+            ),
+            fixed_interface: reached("gspm-fixed-interface"),
+            muscl: reached("gspm-muscl"),
+            interface_energy: all("gspm-interface-energy"),
+            conservative_muscl: reached("gspm-conservative-muscl+summation"),
+            conservative: all("gspm-conservative+summation"),
+            sph,
+            gspm,
+            walls_momentum,
+        }
+    }
+}
+
+/// The findings as the report writes them; every comparison is at the paper's step unless
+/// the step sweep is named.
+pub(super) fn findings(f: &Findings) -> String {
+    let (sph, gspm) = (&f.sph, &f.gspm);
     let mut out = String::from(
         "## What the numbers say about the paper's GSPM\n\nAt the paper's step and N unless a bullet names \
          the step sweep.\n\n",
@@ -17,48 +114,24 @@ pub(super) fn findings(m: &BTreeMap<String, f64>, steps: Option<&StepSweep>) -> 
     out.push_str(&format!(
         "- As written, GSPM's L1(rho) is {:.2} times SPH's ({} against {}), and its TV excess is {:.4} \
          against SPH's {:.4}: it has fewer oscillations because it is more diffusive, not more accurate.\n",
-        ratio("gspm.l1.rho", "sph.l1.rho"),
-        sci(get("gspm.l1.rho")),
-        sci(get("sph.l1.rho")),
-        get("gspm.tv_excess_rho"),
-        get("sph.tv_excess_rho"),
+        f.gspm_over_sph,
+        sci(gspm.l1_rho),
+        sci(sph.l1_rho),
+        gspm.tv_excess_rho,
+        sph.tv_excess_rho,
     ));
-    if m.contains_key("gspm-fixed-interface.l1.rho") {
+    if let Some(fixed) = &f.fixed_interface {
         out.push_str(&format!(
             "- The interface motion of eq. (18) (`v* dt`) is not the cause: without it L1(rho) is {} \
              ({:+.1} % against the paper's form).\n",
-            sci(get("gspm-fixed-interface.l1.rho")),
-            100.0 * (ratio("gspm-fixed-interface.l1.rho", "gspm.l1.rho") - 1.0),
+            sci(fixed.l1_rho),
+            f.fixed_interface_change_percent,
         ));
     }
-    if m.contains_key("gspm-muscl.l1.rho") {
-        out.push_str(&format!(
-            "- The acoustic solver's dissipation: eqs (15)-(16) act with full strength Z |dv| on every \
-             pair within 2h, i.e. as a first-order Godunov flux on a stencil of 2h rather than dx, in \
-             rarefactions as well as at the shock. With the interface states reconstructed linearly and \
-             limited (`gspm-muscl`) L1(rho) falls to {} ({:.2} of SPH's) at the paper's step. {}\n",
-            sci(get("gspm-muscl.l1.rho")),
-            ratio("gspm-muscl.l1.rho", "sph.l1.rho"),
-            stability_caveat(steps, "gspm-muscl", "the dissipation is the cause"),
-        ));
-        out.push_str(&format!(
-            "- But the paper's form is not conservative: its momentum changes by {} (SPH: {}) on a problem \
-             whose total momentum is conserved. The change is what walls would give: the free end \
-             particles barely move, the form's pair forces do not cancel, and the ends act as if \
-             pressed by p_L and p_R, so the momentum tends to (p_L - p_R) t = {} at t_end. And eq. \
-             (23) uses p_i outside the sum, so the work of the \
-             Riemann solver's dissipation never becomes heat. Less diffusion exposes this: the \
-             reconstructed shock is {} ahead of the exact one and its error converges at order {:.2} \
-             only. Putting p* inside eq. (23) (`gspm-interface-energy`) gives L1(rho) = {}.\n",
-            sci(get("gspm.momentum_drift")),
-            sci(get("sph.momentum_drift")),
-            sci(get("walls.momentum")),
-            sci(get("gspm-muscl.shock_position_error_abs")),
-            get("gspm-muscl.order.rho"),
-            sci(get("gspm-interface-energy.l1.rho")),
-        ));
+    if let Some(muscl) = &f.muscl {
+        out.push_str(&muscl_bullets(f, muscl));
     }
-    if m.contains_key("gspm-conservative-muscl+summation.l1.rho") {
+    if let Some(cm) = &f.conservative_muscl {
         out.push_str(&format!(
             "- Exchanging momentum and energy pairwise antisymmetrically through the same p*, v* (Parshikov & \
              Medin's form), taking the density by summation and reconstructing the states \
@@ -67,17 +140,17 @@ pub(super) fn findings(m: &BTreeMap<String, f64>, steps: Option<&StepSweep>) -> 
              (SPH {:.4}), so the reconstruction's limiter still lets some oscillation through. Without \
              the reconstruction (`gspm-conservative+summation`) it converges at order {:.2} from a \
              larger error ({}). {}\n\n",
-            sci(get("gspm-conservative-muscl+summation.l1.rho")),
-            ratio("gspm-conservative-muscl+summation.l1.rho", "sph.l1.rho"),
-            sci(get("gspm-conservative-muscl+summation.shock_position_error_abs")),
-            sci(get("gspm-conservative-muscl+summation.momentum_drift")),
-            get("gspm-conservative-muscl+summation.order.rho"),
-            get("gspm-conservative-muscl+summation.tv_excess_rho"),
-            get("sph.tv_excess_rho"),
-            get("gspm-conservative+summation.order.rho"),
-            sci(get("gspm-conservative+summation.l1.rho")),
+            sci(cm.l1_rho),
+            f.conservative_muscl_over_sph,
+            sci(cm.shock_position_error_abs),
+            sci(cm.momentum_drift),
+            cm.order_rho,
+            cm.tv_excess_rho,
+            sph.tv_excess_rho,
+            f.conservative.order_rho,
+            sci(f.conservative.l1_rho),
             stability_caveat(
-                steps,
+                &f.conservative_muscl_caveat,
                 "gspm-conservative-muscl+summation",
                 "a fix of the paper's GSPM"
             ),
@@ -86,17 +159,49 @@ pub(super) fn findings(m: &BTreeMap<String, f64>, steps: Option<&StepSweep>) -> 
     out
 }
 
-/// Whether `claim` about `v` holds over the step sweep: `v` must survive every step the plain
-/// form survives; otherwise the claim is labelled with the single step it was measured at.
-fn stability_caveat(steps: Option<&StepSweep>, v: &str, claim: &str) -> String {
-    let Some((broke, where_first_ran)) = steps.and_then(|s| s.broke(v)) else {
-        return format!(
+/// The two bullets on `gspm-muscl`: the dissipation, and the non-conservation it exposes.
+fn muscl_bullets(f: &Findings, muscl: &Figures) -> String {
+    let mut out = format!(
+        "- The acoustic solver's dissipation: eqs (15)-(16) act with full strength Z |dv| on every \
+         pair within 2h, i.e. as a first-order Godunov flux on a stencil of 2h rather than dx, in \
+         rarefactions as well as at the shock. With the interface states reconstructed linearly and \
+         limited (`gspm-muscl`) L1(rho) falls to {} ({:.2} of SPH's) at the paper's step. {}\n",
+        sci(muscl.l1_rho),
+        f.muscl_over_sph,
+        stability_caveat(
+            &f.muscl_caveat,
+            "gspm-muscl",
+            "the dissipation is the cause"
+        ),
+    );
+    out.push_str(&format!(
+        "- But the paper's form is not conservative: its momentum changes by {} (SPH: {}) on a problem \
+         whose total momentum is conserved. The change is what walls would give: the free end \
+         particles barely move, the form's pair forces do not cancel, and the ends act as if \
+         pressed by p_L and p_R, so the momentum tends to (p_L - p_R) t = {} at t_end. And eq. \
+         (23) uses p_i outside the sum, so the work of the \
+         Riemann solver's dissipation never becomes heat. Less diffusion exposes this: the \
+         reconstructed shock is {} ahead of the exact one and its error converges at order {:.2} \
+         only. Putting p* inside eq. (23) (`gspm-interface-energy`) gives L1(rho) = {}.\n",
+        sci(f.gspm.momentum_drift),
+        sci(f.sph.momentum_drift),
+        sci(f.walls_momentum),
+        sci(muscl.shock_position_error_abs),
+        muscl.order_rho,
+        sci(f.interface_energy.l1_rho),
+    ));
+    out
+}
+
+/// The sentence on whether `claim` about `v` holds over the step sweep: `v` must survive
+/// every step the plain form survives; otherwise the claim is labelled with the single step
+/// it was measured at.
+fn stability_caveat(caveat: &Caveat, v: &str, claim: &str) -> String {
+    match caveat {
+        Caveat::NotSwept => format!(
             "(Measured at the paper's step only; no step sweep ran `{v}`, so this does not show {claim}.)"
-        );
-    };
-    let first = &steps.expect("checked").names[0];
-    if where_first_ran.is_empty() {
-        format!(
+        ),
+        Caveat::Holds { first, broke } => format!(
             "Over the step sweep `{v}` survives every setting `{first}` survives{}.",
             if broke.is_empty() {
                 String::new()
@@ -106,13 +211,12 @@ fn stability_caveat(steps: Option<&StepSweep>, v: &str, claim: &str) -> String {
                     broke.join(", ")
                 )
             }
-        )
-    } else {
-        format!(
+        ),
+        Caveat::BreaksWhereFirstSurvives { first, settings } => format!(
             "This holds at the paper's step only, so it does not show {claim}: over the step sweep `{v}` \
              breaks down at {}, each of which `{first}` survives.",
-            where_first_ran.join(", ")
-        )
+            settings.join(", ")
+        ),
     }
 }
 
@@ -120,46 +224,71 @@ fn stability_caveat(steps: Option<&StepSweep>, v: &str, claim: &str) -> String {
 mod tests {
     use super::*;
 
-    fn metrics(gspm_l1: f64) -> BTreeMap<String, f64> {
-        BTreeMap::from([
-            ("sph.l1.rho".to_string(), 0.0125),
-            ("gspm.l1.rho".to_string(), gspm_l1),
-            ("gspm-muscl.l1.rho".to_string(), 0.01),
-        ])
+    /// SPH's and GSPM's L1(rho) and `gspm-muscl` reaching the end, nothing else measured.
+    fn findings_at(gspm_l1: f64, steps: Option<&StepSweep>) -> Findings {
+        let l1 = |v: &str| match v {
+            "sph" => Some(0.0125),
+            "gspm" => Some(gspm_l1),
+            "gspm-muscl" => Some(0.01),
+            _ => None,
+        };
+        Findings::new(
+            |v| {
+                let reached = l1(v).map(|l1_rho| Figures {
+                    l1_rho,
+                    ..Figures::NONE
+                });
+                (reached, f64::NAN)
+            },
+            0.164,
+            steps,
+        )
     }
 
     #[test]
-    fn a_changed_metric_changes_the_sentence() {
+    fn a_changed_figure_changes_the_sentence() {
         // 0.03 / 0.0125 = 2.40 by hand; 0.025 / 0.0125 = 2.00
-        let before = findings(&metrics(0.03), None);
+        let before = findings(&findings_at(0.03, None));
         assert!(before.contains("2.40 times SPH's (3.000e-2"), "{before}");
-        let after = findings(&metrics(0.025), None);
+        let after = findings(&findings_at(0.025, None));
         assert!(after.contains("2.00 times SPH's (2.500e-2"), "{after}");
         assert!(!after.contains("2.40"));
+        assert!(after.contains("(`gspm-muscl`) L1(rho) falls to 1.000e-2 (0.80 of SPH's)"));
+        assert!(
+            !after.contains("gspm-fixed-interface"),
+            "not measured: {after}"
+        );
+    }
+
+    fn sweep(fix: Vec<bool>) -> StepSweep {
+        StepSweep::new(
+            vec!["base".into(), "C = 0.3".into(), "C = 1".into()],
+            vec!["gspm".into(), "fix".into()],
+            vec![vec![true, true, false], fix],
+        )
     }
 
     #[test]
     fn a_fix_is_judged_over_the_step_sweep() {
-        let sweep = StepSweep {
-            labels: vec!["base".into(), "C = 0.3".into(), "C = 1".into()],
-            names: vec!["gspm".into(), "fix".into()],
-            survived: vec![vec![true, true, false], vec![true, false, false]],
-        };
-        let text = stability_caveat(Some(&sweep), "fix", "a fix");
+        let broken = sweep(vec![true, false, false]);
+        let caveat = StepSweep::caveat(Some(&broken), "fix");
+        let text = stability_caveat(&caveat, "fix", "a fix");
         assert!(
             text.contains("does not show a fix") && text.contains("C = 0.3"),
             "{text}"
         );
         assert!(!text.contains("C = 1"), "gspm broke there too: {text}");
-        let fixed = StepSweep {
-            survived: vec![vec![true, true, false], vec![true, true, true]],
-            ..sweep
-        };
-        let text = stability_caveat(Some(&fixed), "fix", "a fix");
+        let fixed = sweep(vec![true, true, true]);
+        let text = stability_caveat(&StepSweep::caveat(Some(&fixed), "fix"), "fix", "a fix");
         assert!(
             text.contains("survives every setting `gspm` survives"),
             "{text}"
         );
-        assert!(stability_caveat(None, "fix", "a fix").contains("paper's step only"));
+        let none = StepSweep::caveat(None, "fix");
+        assert_eq!(none, Caveat::NotSwept);
+        assert!(stability_caveat(&none, "fix", "a fix").contains("paper's step only"));
+        // the findings carry the sweep's verdict on gspm-muscl
+        let f = findings_at(0.03, Some(&broken));
+        assert_eq!(f.muscl_caveat, Caveat::NotSwept);
     }
 }

@@ -8,15 +8,19 @@ use crate::pipeline::PlannedRun;
 use crate::problems::riemann_tube::{RiemannScene, paper_split_text};
 use crate::report::Report;
 use crate::report::plot::Band;
-use comparison::{against_sph, comparison_metrics, comparison_section};
-use findings::findings;
-use intro::intro;
+use comparison::{comparison, comparison_metrics, comparison_section};
+use findings::{Findings, findings};
+use intro::{Setup, intro};
 pub use params::Params;
-use profiles::profile_charts;
-use refinement::{Refinement, refinement_section};
+use profiles::{profile_charts, profiles};
+use refinement::{Refinement, refinement, refinement_section};
+pub use results::Results;
 use runs::{Case, case};
-use sensitivity::{eta_sensitivity_section, h_sensitivity_section, sensitivity_metrics};
-use steps::{step_metrics, step_section};
+use sensitivity::{
+    eta_sensitivity, eta_sensitivity_section, h_sensitivity, h_sensitivity_section,
+    sensitivity_metrics,
+};
+use steps::{step_metrics, step_section, step_sweep};
 
 mod comparison;
 mod findings;
@@ -26,6 +30,7 @@ mod params;
 mod plan;
 mod profiles;
 mod refinement;
+mod results;
 mod runs;
 mod sensitivity;
 mod steps;
@@ -108,18 +113,14 @@ impl super::Study for ShockTube {
         m
     }
 
-    type Results = StudyResult;
+    type Results = Results;
 
-    fn render(_: &Params, _: &str, results: &StudyResult) -> StudyResult {
-        results.clone()
+    fn evaluate(p: &Params, name: &str, runs: &StudyRuns) -> Result<Results, StudyError> {
+        evaluate(p, name, runs)
     }
 
-    fn evaluate(
-        p: &Params,
-        name: &str,
-        runs: &super::StudyRuns,
-    ) -> Result<StudyResult, StudyError> {
-        run(p, name, runs)
+    fn render(p: &Params, name: &str, results: &Results) -> StudyResult {
+        render(p, name, results)
     }
 }
 
@@ -143,51 +144,100 @@ fn uneven_band(state: &Particles, scene: &RiemannScene) -> Band {
     }
 }
 
-/// Evaluate the study named `name` (the stem of its profile charts' files) from its runs.
-pub fn run(p: &Params, name: &str, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
+/// Evaluate the study named `name` from its runs.
+pub fn evaluate(p: &Params, name: &str, runs: &StudyRuns) -> Result<Results, StudyError> {
     let scene = RiemannScene::paper(1);
     let sol = scene.exact().map_err(|source| StudyError::Riemann {
         case: scene.name.into(),
         source,
     })?;
-    let mut r = Report::starting_with(intro(&scene, &sol));
-    if let Some(listed) = p.step_divisors.describe() {
-        r.push(&format!(
-            "Steps: every variant runs at the scene's dt except {listed} (the same factor at \
-             every N; `step_divisors` in the study's catalog file).\n\n"
-        ));
-    }
-    // what a non-conservative form gains when its free end particles stay put like walls:
-    // the net end force p_L - p_R over the run
-    r.metric(WALLS_MOMENTUM, (scene.left.p - scene.right.p) * scene.t_end);
     // the N = 400 comparison
     let cases: Vec<Case> = p
         .variants
         .iter()
         .map(|v| case(v, &scene, p.step_divisor(v), runs))
         .collect::<Result<_, _>>()?;
-    r.push(
-        &super::coverage::Coverage::of(
-            &cases.iter().map(|c| c.variant.clone()).collect::<Vec<_>>(),
-            |_| None,
-        )
-        .markdown("the comparison", "the study's catalog file", "variants"),
+    let coverage = super::coverage::Coverage::of(
+        &cases.iter().map(|c| c.variant.clone()).collect::<Vec<_>>(),
+        |_| None,
     );
-    comparison_section(&mut r, &cases, &scene);
-    against_sph(&mut r, &cases);
-    profile_charts(&mut r, name, &cases, &scene, &sol);
-    if !p.h_variants.is_empty() {
-        h_sensitivity_section(&mut r, p, &scene, runs)?;
+    let comparison = comparison(cases, &scene);
+    let profiles = profiles(
+        &comparison.cases.iter().map(|c| &c.case).collect::<Vec<_>>(),
+        &scene,
+        &sol,
+    );
+    let h_sensitivity = if p.h_variants.is_empty() {
+        None
+    } else {
+        Some(h_sensitivity(p, &scene, runs)?)
+    };
+    let eta_sensitivity = eta_sensitivity(p, &scene, runs)?;
+    let refinement_of = |series: Refinement| refinement(&series, runs);
+    let refinement = (!p.refinement_variants.is_empty())
+        .then(|| refinement_of(Refinement::standard(p, name)))
+        .transpose()?;
+    let long_refinement = (!p.long_refinement_variants.is_empty())
+        .then(|| refinement_of(Refinement::long(p, name)))
+        .transpose()?;
+    let steps = step_sweep(p, &scene, &sol, runs)?;
+    let walls_momentum = (scene.left.p - scene.right.p) * scene.t_end;
+    let findings = Findings::new(
+        |v| {
+            let order = refinement.as_ref().map_or(f64::NAN, |r| r.order_rho(v));
+            (comparison.figures(v), order)
+        },
+        walls_momentum,
+        steps.as_ref(),
+    );
+    Ok(Results {
+        setup: Setup::of(&scene, &sol),
+        walls_momentum,
+        coverage,
+        comparison,
+        profiles,
+        h_sensitivity,
+        eta_sensitivity,
+        refinement,
+        long_refinement,
+        steps,
+        findings,
+    })
+}
+
+/// The report of the study named `name` (the stem of its charts' files) from its results.
+pub fn render(p: &Params, name: &str, results: &Results) -> StudyResult {
+    let scene = &results.setup.scene;
+    let mut r = Report::starting_with(intro(&results.setup));
+    if let Some(listed) = p.step_divisors.describe() {
+        r.push(&format!(
+            "Steps: every variant runs at the scene's dt except {listed} (the same factor at \
+             every N; `step_divisors` in the study's catalog file).\n\n"
+        ));
     }
-    eta_sensitivity_section(&mut r, p, &scene, runs)?;
-    if !p.refinement_variants.is_empty() {
-        refinement_section(&mut r, &Refinement::standard(p, name), runs)?;
+    r.metric(WALLS_MOMENTUM, results.walls_momentum);
+    r.push(
+        &results
+            .coverage
+            .markdown("the comparison", "the study's catalog file", "variants"),
+    );
+    comparison_section(&mut r, &results.comparison, scene);
+    profile_charts(&mut r, name, &results.profiles, scene);
+    if let Some(table) = &results.h_sensitivity {
+        h_sensitivity_section(&mut r, p, scene, table);
     }
-    if !p.long_refinement_variants.is_empty() {
-        refinement_section(&mut r, &Refinement::long(p, name), runs)?;
+    if let Some(table) = &results.eta_sensitivity {
+        eta_sensitivity_section(&mut r, p, table);
     }
-    let steps = step_section(&mut r, p, &scene, &sol, runs)?;
-    let findings = findings(&r.metrics, steps.as_ref());
-    r.push(&findings);
-    Ok(r.finish())
+    if let Some(result) = &results.refinement {
+        refinement_section(&mut r, &Refinement::standard(p, name), result);
+    }
+    if let Some(result) = &results.long_refinement {
+        refinement_section(&mut r, &Refinement::long(p, name), result);
+    }
+    if let Some(sweep) = &results.steps {
+        step_section(&mut r, scene, sweep);
+    }
+    r.push(&findings(&results.findings));
+    r.finish()
 }

@@ -1,9 +1,10 @@
 //! The refinement study `N = 400 k`: L1 errors, their observed orders and the work per
 //! run.
 
+use super::order_row::order_row;
 use super::params::Params;
 use super::runs::{Case, cases, planned_all};
-use crate::evaluation::order::{self, OrderCells};
+use crate::measure::order::{OrderError, OrderFit, observed_order};
 use crate::methods::Method;
 use crate::pipeline::PlannedRun;
 use crate::problems::riemann_tube::measure::QUANTITIES;
@@ -72,16 +73,52 @@ impl Refinement<'_> {
     }
 }
 
-/// N = 400 k: observed orders, the L1(rho) chart and the cost of each run.
-pub(super) fn refinement_section(
-    r: &mut Report,
-    p: &Refinement,
-    runs: &StudyRuns,
-) -> Result<(), StudyError> {
-    r.push(&format!(
-        "\n## Refinement N = {PAPER_PARTICLES} k, k = {:?}\n\nh and dt scale by 1/k (`gspm run shock-tube --particles N`). Order: least-squares slope of log L1 against log h with its 95 % confidence interval (Student t), then the pairwise orders. At fixed h/dx the kernel's lattice sums leave an error that does not shrink with N; docs/shock-tube-order-floor.md measures how it sets SPH's floor on this tube.\n\n",
-        p.factors
-    ));
+/// What one refinement series found: each variant's runs, L1 errors and observed orders.
+pub(super) struct RefinementResult {
+    /// Per variant, in the series' order.
+    pub(super) variants: Vec<VariantRefinement>,
+}
+
+/// One variant over the refinement.
+pub(super) struct VariantRefinement {
+    /// Its name.
+    pub(super) name: String,
+    /// Its run at each factor `k`.
+    pub(super) runs: Vec<(usize, Case)>,
+    /// How many reached the end.
+    pub(super) reached: usize,
+    /// L1(rho) against N over the runs that reached the end (the chart's series).
+    pub(super) l1_rho: Series,
+    /// The observed order of each quantity ([`QUANTITIES`]).
+    pub(super) orders: Vec<QuantityOrder>,
+}
+
+/// The observed order of L1 of one quantity.
+pub(super) struct QuantityOrder {
+    pub(super) q: &'static str,
+    /// L1 of the runs that reached the end, coarse to fine.
+    pub(super) l1: Vec<f64>,
+    /// The fit of `l1` against h.
+    pub(super) fit: Result<OrderFit, OrderError>,
+}
+
+impl RefinementResult {
+    /// The observed order of L1(rho) of variant `v` (NaN without a fit).
+    pub(super) fn order_rho(&self, v: &str) -> f64 {
+        self.variants
+            .iter()
+            .filter(|r| r.name == v)
+            .flat_map(|r| &r.orders)
+            .filter(|o| o.q == "rho")
+            .filter_map(|o| o.fit.as_ref().ok())
+            .map(|f| f.slope)
+            .next_back()
+            .unwrap_or(f64::NAN)
+    }
+}
+
+/// N = 400 k: every variant's runs, L1 errors and observed orders.
+pub(super) fn refinement(p: &Refinement, runs: &StudyRuns) -> Result<RefinementResult, StudyError> {
     let jobs = p.jobs();
     let results = cases(p.params, &jobs, |k| RiemannScene::paper(*k), runs);
     let mut by_variant: BTreeMap<String, Vec<(usize, Case)>> = BTreeMap::new();
@@ -91,41 +128,77 @@ pub(super) fn refinement_section(
             .or_default()
             .push((*k, result?));
     }
+    let variants = p
+        .variants
+        .iter()
+        .map(Method::to_string)
+        .map(|v| {
+            let runs = by_variant.remove(&v).unwrap_or_default();
+            variant_refinement(v, runs)
+        })
+        .collect();
+    Ok(RefinementResult { variants })
+}
+
+/// One variant's L1 errors over the runs that reached the end, and their orders.
+fn variant_refinement(name: String, runs: Vec<(usize, Case)>) -> VariantRefinement {
+    let ok: Vec<&(usize, Case)> = runs.iter().filter(|(_, c)| c.metrics.is_some()).collect();
+    let l1 = |q: &str| -> Vec<f64> {
+        ok.iter()
+            .map(|(_, c)| {
+                c.metrics
+                    .as_ref()
+                    .map(|m| m.errors[q].l1)
+                    .unwrap_or(f64::NAN)
+            })
+            .collect()
+    };
+    let hs: Vec<f64> = ok.iter().map(|(k, _)| 0.015 / *k as f64).collect();
+    let l1_rho = Series {
+        label: name.clone(),
+        x: ok.iter().map(|(k, _)| 400.0 * *k as f64).collect(),
+        y: l1("rho"),
+        style: SeriesStyle::LineAndPoints,
+    };
+    let orders = QUANTITIES
+        .into_iter()
+        .map(|q| {
+            let l1 = l1(q);
+            QuantityOrder {
+                q,
+                fit: observed_order(&hs, &l1),
+                l1,
+            }
+        })
+        .collect();
+    let reached = ok.len();
+    VariantRefinement {
+        name,
+        runs,
+        reached,
+        l1_rho,
+        orders,
+    }
+}
+
+/// N = 400 k: observed orders, the L1(rho) chart and the cost of each run.
+pub(super) fn refinement_section(r: &mut Report, p: &Refinement, result: &RefinementResult) {
+    r.push(&format!(
+        "\n## Refinement N = {PAPER_PARTICLES} k, k = {:?}\n\nh and dt scale by 1/k (`gspm run shock-tube --particles N`). Order: least-squares slope of log L1 against log h with its 95 % confidence interval (Student t), then the pairwise orders. At fixed h/dx the kernel's lattice sums leave an error that does not shrink with N; docs/shock-tube-order-floor.md measures how it sets SPH's floor on this tube.\n\n",
+        p.factors
+    ));
     let mut rows = Vec::new();
     let mut work_rows = Vec::new();
-    let mut chart_series = Vec::new();
-    for v in p.variants.iter().map(Method::to_string) {
-        let v = &v;
-        let runs = &by_variant[v];
-        work_rows.extend(runs.iter().map(|(k, c)| work_row(v, *k, c)));
-        let ok: Vec<&(usize, Case)> = runs.iter().filter(|(_, c)| c.metrics.is_some()).collect();
-        let l1 = |q: &str| -> Vec<f64> {
-            ok.iter()
-                .map(|(_, c)| {
-                    c.metrics
-                        .as_ref()
-                        .map(|m| m.errors[q].l1)
-                        .unwrap_or(f64::NAN)
-                })
-                .collect()
-        };
-        let hs: Vec<f64> = ok.iter().map(|(k, _)| 0.015 / *k as f64).collect();
-        chart_series.push(Series {
-            label: v.clone(),
-            x: ok.iter().map(|(k, _)| 400.0 * *k as f64).collect(),
-            y: l1("rho"),
-            style: SeriesStyle::LineAndPoints,
-        });
-        for q in QUANTITIES {
-            let errs = l1(q);
-            rows.push(order::fit_row(
+    for variant in &result.variants {
+        let v = &variant.name;
+        work_rows.extend(variant.runs.iter().map(|(k, c)| work_row(v, *k, c)));
+        for o in &variant.orders {
+            rows.push(order_row(
                 r,
-                p.order_key(v, q),
-                &hs,
-                &errs,
-                OrderCells::WithPairwise,
-                vec![format!("`{v}`"), q.into(), format!("{}", ok.len())],
-                vec![joined(&errs, |e| sci(*e))],
+                p.order_key(v, o.q),
+                &o.fit,
+                vec![format!("`{v}`"), o.q.into(), format!("{}", variant.reached)],
+                vec![joined(&o.l1, |e| sci(*e))],
             ));
         }
     }
@@ -147,7 +220,7 @@ pub(super) fn refinement_section(
         y_label: "L1(rho) (kg/m^3)".into(),
         log_x: true,
         log_y: true,
-        series: chart_series,
+        series: result.variants.iter().map(|v| v.l1_rho.clone()).collect(),
         ..Chart::default()
     };
     r.chart_with(
@@ -163,7 +236,6 @@ pub(super) fn refinement_section(
         &work_rows,
     );
     r.push("\n");
-    Ok(())
 }
 
 fn work_row(v: &str, k: usize, c: &Case) -> Vec<String> {

@@ -59,28 +59,62 @@ pub(super) fn eta_jobs(p: &Params) -> Vec<(Method, f64, Method)> {
         .collect()
 }
 
-pub(super) fn h_sensitivity_section(
-    r: &mut Report,
+/// A sensitivity table: a row per value of `h` or `eta`, a cell per variant.
+pub(super) struct Sensitivity {
+    pub(super) rows: Vec<SensitivityRow>,
+}
+
+/// One value of a sensitivity table and each variant's cell at it.
+pub(super) struct SensitivityRow {
+    /// The value (`h` or `eta`).
+    pub(super) value: f64,
+    /// `h / dx` on the left and the right of the layout (the `h` table only).
+    pub(super) h_over_dx: Option<(f64, f64)>,
+    /// Each variant's cell, in the table's column order.
+    pub(super) cells: Vec<(Method, Cell)>,
+}
+
+/// A run of a sensitivity table.
+pub(super) enum Cell {
+    /// It reached the end: L1(rho) in the window and the TV excess of rho.
+    Reached { l1_rho: f64, tv_excess_rho: f64 },
+    /// It broke down: the failure's cause.
+    Failed(String),
+}
+
+impl Cell {
+    fn of(c: &Case) -> Cell {
+        match &c.metrics {
+            Some(m) => Cell::Reached {
+                l1_rho: m.errors["rho"].l1,
+                tv_excess_rho: m.tv_excess_rho,
+            },
+            None => Cell::Failed(
+                c.record
+                    .failure
+                    .map(|f| f.cause.name())
+                    .unwrap_or("?")
+                    .to_string(),
+            ),
+        }
+    }
+}
+
+/// The `h` sensitivity: each variant at each `h`.
+pub(super) fn h_sensitivity(
     p: &Params,
     scene: &RiemannScene,
     runs: &StudyRuns,
-) -> Result<(), StudyError> {
-    r.push(&format!(
-        "## Sensitivity to h (N = {})\n\nL1(rho) in the window / TV excess of rho; the default is h = {}. The window shrinks as h grows (it keeps 2h clear of the end waves).\n\n",
-        scene.particle_count(),
-        scene.h
-    ));
+) -> Result<Sensitivity, StudyError> {
     let jobs = h_jobs(p);
     let results = cases(p, &jobs, |h| h_scene(scene, *h), runs);
-    let mut rows: Vec<Vec<String>> = p
+    let mut rows: Vec<SensitivityRow> = p
         .h_values
         .iter()
-        .map(|h| {
-            vec![
-                format!("{h}"),
-                format!("{:.2}", h / 0.001875),
-                format!("{:.2}", h / 0.0075),
-            ]
+        .map(|&h| SensitivityRow {
+            value: h,
+            h_over_dx: Some((h / 0.001875, h / 0.0075)),
+            cells: vec![],
         })
         .collect();
     for ((v, h), result) in jobs.iter().zip(results) {
@@ -90,41 +124,88 @@ pub(super) fn h_sensitivity_section(
             .iter()
             .position(|x| x == h)
             .expect("h from the list");
-        rows[k].push(sensitivity_cell(r, h_key(v, *h), &c));
+        rows[k].cells.push((*v, Cell::of(&c)));
     }
+    Ok(Sensitivity { rows })
+}
+
+pub(super) fn h_sensitivity_section(
+    r: &mut Report,
+    p: &Params,
+    scene: &RiemannScene,
+    table: &Sensitivity,
+) {
+    r.push(&format!(
+        "## Sensitivity to h (N = {})\n\nL1(rho) in the window / TV excess of rho; the default is h = {}. The window shrinks as h grows (it keeps 2h clear of the end waves).\n\n",
+        scene.particle_count(),
+        scene.h
+    ));
     let mut header = vec!["h".to_string(), "h/dx left".into(), "h/dx right".into()];
     header.extend(p.h_variants.iter().map(|v| format!("`{v}`")));
-    r.table_owned(&header, &rows);
-    Ok(())
+    sensitivity_table(r, &header, table, h_key);
+}
+
+/// A sensitivity table's rows (each cell's L1 recorded under `key(variant, value)`).
+fn sensitivity_table(
+    r: &mut Report,
+    header: &[String],
+    table: &Sensitivity,
+    key: fn(&Method, f64) -> String,
+) {
+    let rows: Vec<Vec<String>> = table
+        .rows
+        .iter()
+        .map(|row| {
+            let mut cells = vec![format!("{}", row.value)];
+            if let Some((left, right)) = row.h_over_dx {
+                cells.push(format!("{left:.2}"));
+                cells.push(format!("{right:.2}"));
+            }
+            cells.extend(
+                row.cells
+                    .iter()
+                    .map(|(v, cell)| sensitivity_cell(r, key(v, row.value), cell)),
+            );
+            cells
+        })
+        .collect();
+    r.table_owned(header, &rows);
 }
 
 /// A sensitivity table's cell: L1(rho) / TV excess of rho (L1 recorded as `metric`), or the
 /// failure's cause.
-fn sensitivity_cell(r: &mut Report, metric: String, c: &Case) -> String {
-    match &c.metrics {
-        Some(m) => {
-            r.metric(metric, m.errors["rho"].l1);
-            format!("{} / {:.3}", sci(m.errors["rho"].l1), m.tv_excess_rho)
+fn sensitivity_cell(r: &mut Report, metric: String, cell: &Cell) -> String {
+    match cell {
+        Cell::Reached {
+            l1_rho,
+            tv_excess_rho,
+        } => {
+            r.metric(metric, *l1_rho);
+            format!("{} / {:.3}", sci(*l1_rho), tv_excess_rho)
         }
-        None => format!(
-            "failed: {}",
-            c.record.failure.map(|f| f.cause.name()).unwrap_or("?")
-        ),
+        Cell::Failed(cause) => format!("failed: {cause}"),
     }
 }
 
-/// L1(rho) and the TV excess for each `eta` of the adaptive-h variants (each at its step).
-pub(super) fn eta_sensitivity_section(
-    r: &mut Report,
+/// The `eta` sensitivity of the adaptive-h variants (each at its step); `None` when it does
+/// not run.
+pub(super) fn eta_sensitivity(
     p: &Params,
     scene: &RiemannScene,
     runs: &StudyRuns,
-) -> Result<(), StudyError> {
+) -> Result<Option<Sensitivity>, StudyError> {
     if p.eta_variants.is_empty() || p.eta_values.is_empty() {
-        return Ok(());
+        return Ok(None);
     }
-    r.push("## Sensitivity to eta (the base resolution)\n\nAdaptive h, `rho h = eta m`: L1(rho) in the window / TV excess of rho, each variant at its step; the catalog's variants use the default eta of `src/methods/grad_h.rs`.\n\n");
-    let mut rows: Vec<Vec<String>> = p.eta_values.iter().map(|e| vec![format!("{e}")]).collect();
+    let mut rows: Vec<SensitivityRow> = p
+        .eta_values
+        .iter()
+        .map(|&eta| SensitivityRow {
+            value: eta,
+            h_over_dx: None,
+            cells: vec![],
+        })
+        .collect();
     for (v, eta, m) in &eta_jobs(p) {
         let c = case(m, scene, p.step_divisor(v), runs)?;
         let k = p
@@ -132,10 +213,15 @@ pub(super) fn eta_sensitivity_section(
             .iter()
             .position(|x| x == eta)
             .expect("eta from the list");
-        rows[k].push(sensitivity_cell(r, eta_key(v, *eta), &c));
+        rows[k].cells.push((*v, Cell::of(&c)));
     }
+    Ok(Some(Sensitivity { rows }))
+}
+
+/// L1(rho) and the TV excess for each `eta` of the adaptive-h variants.
+pub(super) fn eta_sensitivity_section(r: &mut Report, p: &Params, table: &Sensitivity) {
+    r.push("## Sensitivity to eta (the base resolution)\n\nAdaptive h, `rho h = eta m`: L1(rho) in the window / TV excess of rho, each variant at its step; the catalog's variants use the default eta of `src/methods/grad_h.rs`.\n\n");
     let mut header = vec!["eta".to_string()];
     header.extend(p.eta_variants.iter().map(|v| format!("`{v}`")));
-    r.table_owned(&header, &rows);
-    Ok(())
+    sensitivity_table(r, &header, table, eta_key);
 }

@@ -123,10 +123,9 @@ fn step_runs(
         .collect())
 }
 
-/// The step sweep: which variant survives which step, and whether each later variant survives
-/// every step the first survives (`v.steps.survived`, `v.steps.broke_where_first_survived`).
-pub(super) fn step_section(
-    r: &mut Report,
+/// The step sweep: which variant survives which step, and at which settings each broke down
+/// (`None` with fewer than two variants, when it does not run).
+pub(super) fn step_sweep(
     p: &Params,
     scene: &RiemannScene,
     sol: &RiemannSolution,
@@ -137,21 +136,21 @@ pub(super) fn step_section(
     }
     let settings = step_settings(p, scene, sol);
     let survived = step_runs(p, &settings, runs)?;
-    let first = &survived[0];
-    let names: Vec<String> = p.step_variants.iter().map(|v| v.to_string()).collect();
-    for (v, row) in names.iter().zip(&survived) {
-        let broke_where_first_ran: Vec<&str> = row
-            .iter()
-            .zip(first)
-            .zip(&settings)
-            .filter(|((ok, first_ok), _)| !**ok && **first_ok)
-            .map(|(_, s)| s.label.as_str())
-            .collect();
+    let labels: Vec<String> = settings.into_iter().map(|s| s.label).collect();
+    let names = p.step_variants.iter().map(|v| v.to_string()).collect();
+    Ok(Some(StepSweep::new(labels, names, survived)))
+}
+
+/// The step sweep's section, metrics (`v.steps.survived`, `v.steps.broke_where_first_survived`,
+/// `steps.settings`) and golden values.
+pub(super) fn step_section(r: &mut Report, scene: &RiemannScene, sweep: &StepSweep) {
+    let names = &sweep.names;
+    for (v, steps) in names.iter().zip(&sweep.variants) {
         let [survived_key, broke_key] = step_keys(v);
-        r.metric(survived_key, row.iter().filter(|&&ok| ok).count() as f64);
-        r.metric(broke_key, broke_where_first_ran.len() as f64);
+        r.metric(survived_key, steps.survived as f64);
+        r.metric(broke_key, steps.broke_where_first_survived.len() as f64);
     }
-    r.metric(SETTINGS, settings.len() as f64);
+    r.metric(SETTINGS, sweep.labels.len() as f64);
     r.push(&format!(
         "\n## Step sweep\n\nA property of a method measured at the paper's step holds at that step; a \
          variant that claims to improve on `{}` is a fix only where it survives every step `{}` survives. \
@@ -163,13 +162,15 @@ pub(super) fn step_section(
     ));
     let mut header = vec!["setting".to_string()];
     header.extend(names.iter().map(|n| format!("`{n}`")));
-    let rows: Vec<Vec<String>> = settings
+    let rows: Vec<Vec<String>> = sweep
+        .labels
         .iter()
         .enumerate()
-        .map(|(i, s)| {
-            let mut row = vec![s.label.clone()];
+        .map(|(i, label)| {
+            let mut row = vec![label.clone()];
             row.extend(
-                survived
+                sweep
+                    .survived
                     .iter()
                     .map(|v| if v[i] { "ok" } else { "broke" }.to_string()),
             );
@@ -183,19 +184,14 @@ pub(super) fn step_section(
         serde_json::json!(
             names
                 .iter()
-                .zip(&survived)
+                .zip(&sweep.survived)
                 .map(|(n, v)| (n.clone(), v.clone()))
                 .collect::<BTreeMap<_, _>>()
         ),
     );
-    Ok(Some(StepSweep {
-        labels: settings.into_iter().map(|s| s.label).collect(),
-        names,
-        survived,
-    }))
 }
 
-/// What the step sweep found, for the reading.
+/// What the step sweep found.
 pub(super) struct StepSweep {
     /// The settings' labels.
     pub(super) labels: Vec<String>,
@@ -203,21 +199,78 @@ pub(super) struct StepSweep {
     pub(super) names: Vec<String>,
     /// `survived[v][s]`.
     pub(super) survived: Vec<Vec<bool>>,
+    /// Per variant, what it survived and where it broke down.
+    pub(super) variants: Vec<VariantSteps>,
+}
+
+/// One variant over the step sweep.
+pub(super) struct VariantSteps {
+    /// How many settings it survived.
+    pub(super) survived: usize,
+    /// The settings at which it broke down.
+    pub(super) broke: Vec<String>,
+    /// Those of them the first variant survived.
+    pub(super) broke_where_first_survived: Vec<String>,
+}
+
+/// Whether a claim about a variant holds over the step sweep ([`StepSweep::caveat`]).
+#[derive(Debug, Clone, PartialEq)]
+pub(super) enum Caveat {
+    /// No step sweep ran the variant.
+    NotSwept,
+    /// It survives every setting the first variant (named) survives; it broke at `broke`.
+    Holds { first: String, broke: Vec<String> },
+    /// It broke at `settings`, each of which the first variant (named) survives.
+    BreaksWhereFirstSurvives {
+        first: String,
+        settings: Vec<String>,
+    },
 }
 
 impl StepSweep {
-    /// The settings at which `v` broke down, and those of them the first variant survived.
-    pub(super) fn broke(&self, v: &str) -> Option<(Vec<&str>, Vec<&str>)> {
-        let i = self.names.iter().position(|n| n == v)?;
-        let pick = |f: &dyn Fn(usize) -> bool| {
-            (0..self.labels.len())
+    /// The sweep of the settings `labels` and the variants `names` (the plain form first)
+    /// from `survived[v][s]`.
+    pub(super) fn new(labels: Vec<String>, names: Vec<String>, survived: Vec<Vec<bool>>) -> Self {
+        let pick = |f: &dyn Fn(usize) -> bool| -> Vec<String> {
+            (0..labels.len())
                 .filter(|&s| f(s))
-                .map(|s| self.labels[s].as_str())
-                .collect::<Vec<_>>()
+                .map(|s| labels[s].clone())
+                .collect()
         };
-        Some((
-            pick(&|s| !self.survived[i][s]),
-            pick(&|s| !self.survived[i][s] && self.survived[0][s]),
-        ))
+        let variants = survived
+            .iter()
+            .map(|row| VariantSteps {
+                survived: row.iter().filter(|&&ok| ok).count(),
+                broke: pick(&|s| !row[s]),
+                broke_where_first_survived: pick(&|s| !row[s] && survived[0][s]),
+            })
+            .collect();
+        StepSweep {
+            labels,
+            names,
+            survived,
+            variants,
+        }
+    }
+
+    /// Whether `v` survives every setting the plain form survives.
+    pub(super) fn caveat(sweep: Option<&StepSweep>, v: &str) -> Caveat {
+        let Some((sweep, i)) = sweep.and_then(|s| Some((s, s.names.iter().position(|n| n == v)?)))
+        else {
+            return Caveat::NotSwept;
+        };
+        let first = sweep.names[0].clone();
+        let steps = &sweep.variants[i];
+        if steps.broke_where_first_survived.is_empty() {
+            Caveat::Holds {
+                first,
+                broke: steps.broke.clone(),
+            }
+        } else {
+            Caveat::BreaksWhereFirstSurvives {
+                first,
+                settings: steps.broke_where_first_survived.clone(),
+            }
+        }
     }
 }
