@@ -41,7 +41,7 @@ fn reading_floors(s: &Study, m: &Metrics) -> String {
     if stalled.is_empty() {
         return String::new();
     }
-    let base = round6(s.main_scene.h0 / s.main_scene.dx());
+    let base = round6(s.set.scene.h0 / s.set.scene.dx());
     let bias = lattice_sum(base) - 1.0;
     let stiffness = m.g("reference.plateau_stiffness");
     let rows = joined(&stalled, |f| {
@@ -159,13 +159,13 @@ fn reading_front_states(s: &Study, m: &Metrics) -> String {
             g(f, "p_over_hugoniot")
         )
     });
-    let weak_rho = s.weak.map_or(f64::NAN, |w| w.1 / s.cj.rho);
+    let weak_rho = s.set.weak.map_or(f64::NAN, |w| w.1 / s.set.cj.rho);
     format!(
         "- **Weak detonation?** The state of the highest-pressure particle at {} us and the finest N, against the \
          Rayleigh line of D and the products' Hugoniot at its density: {rows}. A weak detonation at D would sit on \
          both at rho/rho_cj = {weak_rho:.4}; a state denser than rho_cj lies on the strong side, where partly burnt \
          material compressed along the Rayleigh line makes a spike above p_cj. {}\n",
-        round6(s.late * 1e6),
+        round6(s.set.late * 1e6),
         [
             (
                 weak_side,
@@ -186,14 +186,14 @@ fn reading_front_states(s: &Study, m: &Metrics) -> String {
 
 /// The front speed against `D_cj` and the finest peaks against the weak-detonation pressure.
 fn reading_front_speed(s: &Study, m: &Metrics) -> String {
-    let Some((weak_p, _, _)) = s.weak else {
+    let Some((weak_p, _, _)) = s.set.weak else {
         return String::new();
     };
-    let d = s.main_scene.detonation_speed;
+    let d = s.set.scene.detonation_speed;
     let fams = families(s.p);
     let above: Vec<String> = fams
         .iter()
-        .filter(|f| m.g(&format!("{}.finest.peak_p_over_cj", f.key)) > weak_p / s.cj.p)
+        .filter(|f| m.g(&format!("{}.finest.peak_p_over_cj", f.key)) > weak_p / s.set.cj.p)
         .map(|f| {
             format!(
                 "{} {:.4}",
@@ -208,10 +208,10 @@ fn reading_front_speed(s: &Study, m: &Metrics) -> String {
          that excess alone would leave p = {:.3} GPa behind a steady front ({:.2} % below p_cj); the reference \
          keeps the C-J state with a sliver between the Taylor wave's head and the front. Peaks over p_cj at the \
          finest N above that weak pressure: {}: those fronts are not the weak detonation of D.\n",
-        d - s.cj.d,
-        s.cj.d,
+        d - s.set.cj.d,
+        s.set.cj.d,
         weak_p / 1e9,
-        100.0 * (1.0 - weak_p / s.cj.p),
+        100.0 * (1.0 - weak_p / s.set.cj.p),
         if above.is_empty() {
             "none".to_string()
         } else {

@@ -64,19 +64,52 @@ fn fluctuation_history(s: &Study, v: &str, q: &str, times: &[f64]) -> Vec<(f64, 
         .collect()
 }
 
+/// One column of the table *fluctuation over time*: a GSPM form's fluctuation of a field over
+/// SPH's at each time, with its statistic over the times.
+#[derive(Debug, Clone)]
+pub(super) struct Column {
+    /// The GSPM form.
+    pub(super) variant: &'static str,
+    /// The field.
+    pub(super) q: &'static str,
+    /// `(t, ratio)` at each time (NaN where either was not measured).
+    ratio: Vec<(f64, f64)>,
+    /// Median, worst and the fraction of times below 1 (when any ratio is finite).
+    pub(super) stat: Option<OverSettings>,
+}
+
+/// The GSPM forms' fluctuation over SPH's at every fluctuation time.
+#[derive(Debug, Clone)]
+pub(super) struct FluctuationOverTime {
+    /// The times.
+    pub(super) times: Vec<f64>,
+    /// Per GSPM form with a main run beside SPH's, per field.
+    pub(super) columns: Vec<Column>,
+}
+
+impl FluctuationOverTime {
+    /// The statistic of `v`'s fluctuation of `q` over SPH's, if measured.
+    pub(super) fn stat(&self, v: &str, q: &str) -> Option<&OverSettings> {
+        self.columns
+            .iter()
+            .find(|c| c.variant == v && c.q == q)
+            .and_then(|c| c.stat.as_ref())
+    }
+}
+
 /// The GSPM forms' fluctuation over SPH's at every fluctuation time: median, worst and the
-/// fraction of times it is below 1 (`A_over_sph.fluctuation.q.median`, ...), and a table.
-pub(super) fn fluctuation_section(s: &Study, r: &mut Report) {
+/// fraction of times it is below 1; `None` without a GSPM form beside SPH.
+pub(super) fn evaluate(s: &Study) -> Option<FluctuationOverTime> {
     let times = fluctuation_times(s.p);
-    let pairs: Vec<&str> = FORMS
+    let pairs: Vec<&'static str> = FORMS
         .into_iter()
         .filter(|v| s.find(v, s.p.particles).is_some() && s.find("sph", s.p.particles).is_some())
         .collect();
     if pairs.is_empty() {
-        return;
+        return None;
     }
     let mut columns = Vec::new();
-    for v in &pairs {
+    for v in pairs {
         for q in FIELDS {
             let sph = fluctuation_history(s, "sph", q, &times);
             let ratio: Vec<(f64, f64)> = fluctuation_history(s, v, q, &times)
@@ -84,31 +117,50 @@ pub(super) fn fluctuation_section(s: &Study, r: &mut Report) {
                 .zip(&sph)
                 .map(|((t, a), (_, b))| (*t, a / b))
                 .collect();
-            if let Some(stat) = OverSettings::new(&ratio, |x| x < 1.0) {
-                let key = ratio_key(v, q);
-                stat.record(r, &key);
-                r.metric(worst_time_key(&key), stat.worst.1 * 1e6);
-            }
-            columns.push((format!("{} / SPH, {q}", label(v)), ratio));
+            let stat = OverSettings::new(&ratio, |x| x < 1.0);
+            columns.push(Column {
+                variant: v,
+                q,
+                ratio,
+                stat,
+            });
         }
     }
+    Some(FluctuationOverTime { times, columns })
+}
+
+/// The section *fluctuation over time*: its metrics (`A_over_sph.fluctuation.q.median`, ...)
+/// and table.
+pub(super) fn fluctuation_section(p: &Params, f: &FluctuationOverTime, r: &mut Report) {
+    for c in &f.columns {
+        if let Some(stat) = &c.stat {
+            let key = ratio_key(c.variant, c.q);
+            stat.record(r, &key);
+            r.metric(worst_time_key(&key), stat.worst.1 * 1e6);
+        }
+    }
+    let times = &f.times;
     r.push(&format!(
         "## Fluctuation over time\n\nThe fluctuation behind the front (as in the main table) of each GSPM \
          form over SPH's, N = {}, at {} times from {} to {} us: a claim that one scheme is smoother is judged \
          over these times (median, worst, fraction of times smaller than SPH's), not at one snapshot.\n\n",
-        s.p.particles,
+        p.particles,
         times.len(),
         us(times[0]),
         us(*times.last().expect("not empty"))
     ));
     let mut header = vec!["t (us)".to_string()];
-    header.extend(columns.iter().map(|c| c.0.clone()));
+    header.extend(
+        f.columns
+            .iter()
+            .map(|c| format!("{} / SPH, {}", label(c.variant), c.q)),
+    );
     let rows: Vec<Vec<String>> = times
         .iter()
         .enumerate()
         .map(|(i, &t)| {
             let mut row = vec![us(t)];
-            row.extend(columns.iter().map(|c| fixed(c.1[i].1, 3)));
+            row.extend(f.columns.iter().map(|c| fixed(c.ratio[i].1, 3)));
             row
         })
         .collect();

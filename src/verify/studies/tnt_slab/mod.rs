@@ -9,12 +9,10 @@ use crate::methods::MethodName;
 use crate::particles::Particles;
 use crate::pipeline::PlannedRun;
 use crate::problems::tnt_slab::TntSlab;
-use crate::problems::tnt_slab::measure::{
-    DetonationMetrics, exact_flat_top_width, measure, weak_detonation,
-};
-use crate::problems::tnt_slab::reference::{CjState, DetonationReference, gamma3_cj_pressure};
-use crate::report::{Report, fixed, round6};
-use comparison::{against_sph, main_comparison_section};
+use crate::problems::tnt_slab::measure::{DetonationMetrics, measure};
+use crate::problems::tnt_slab::reference::DetonationReference;
+use crate::report::{Report, round6};
+use comparison::{against_sph_metrics, main_comparison_section};
 use energy::energy_section;
 use fluctuation::fluctuation_section;
 use jobs::run_all;
@@ -23,6 +21,7 @@ use params::{check, label, scene_at};
 use particle_number::particle_number_section;
 use profiles::profiles_section;
 use reading::reading;
+use results::Setting;
 use sensitivity::sensitivity_section;
 use setup::{methods_text, setup_section};
 
@@ -36,6 +35,7 @@ mod particle_number;
 mod profiles;
 mod quoted;
 mod reading;
+mod results;
 mod sensitivity;
 mod setup;
 mod similarity;
@@ -162,48 +162,26 @@ fn families(p: &Params) -> Vec<Family<'_>> {
     out
 }
 
-/// What every section reads: the parameters, the exact reference and the finished runs.
+/// What every section reads: the parameters, the exact reference, the setting computed from
+/// them and the finished runs.
 struct Study<'a> {
     p: &'a Params,
-    name: &'a str,
-    main_scene: TntSlab,
     reference: DetonationReference,
-    cj: CjState,
-    /// The gamma = 3 estimate of the C-J pressure.
-    g3p: f64,
-    weak: Option<(f64, f64, f64)>,
-    /// The last snapshot time.
-    late: f64,
-    flat_exact: f64,
+    set: Setting,
     done: Vec<Done>,
 }
 
 impl<'a> Study<'a> {
     /// The reference, then every run, read from the pipeline.
-    fn new(p: &'a Params, name: &'a str, runs: &StudyRuns) -> Result<Self, StudyError> {
+    fn new(p: &'a Params, runs: &StudyRuns) -> Result<Self, StudyError> {
         let main_scene = scene_at(p, p.particles);
         let reference = main_scene.reference()?;
-        let cj = reference.cj();
-        let g3p = gamma3_cj_pressure(main_scene.jwl.rho0, main_scene.detonation_speed);
-        let weak = weak_detonation(
-            &main_scene.jwl,
-            main_scene.e0,
-            main_scene.detonation_speed,
-            main_scene.jwl.rho0 / cj.rho,
-        );
-        let late = late_time(p);
-        let flat_exact = exact_flat_top_width(&reference, late);
-        let done = run_all(p, &main_scene, late, runs)?;
+        let set = Setting::new(p, main_scene, &reference);
+        let done = run_all(p, &set.scene, set.late, runs)?;
         Ok(Self {
             p,
-            name,
-            main_scene,
             reference,
-            cj,
-            g3p,
-            weak,
-            late,
-            flat_exact,
+            set,
             done,
         })
     }
@@ -218,26 +196,26 @@ impl<'a> Study<'a> {
     fn measure(&self, d: &Done, state: &Particles, t: f64) -> DetonationMetrics {
         measure(&d.scene, &self.reference, state, t)
     }
-
-    fn weak_p_gpa(&self) -> String {
-        self.weak
-            .map(|w| fixed(w.0 / 1e9, 3))
-            .unwrap_or("n/a".into())
-    }
 }
 
 /// Evaluate the study from its runs.
 pub fn run(p: &Params, name: &str, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
-    let s = Study::new(p, name, runs)?;
+    let s = Study::new(p, runs)?;
+    let setup = setup::evaluate(&s);
     let mut r = Report::new();
-    setup_section(&s, &mut r);
-    r.push(&methods_text(&s));
-    let budgets = main_comparison_section(&s, &mut r);
-    against_sph(&mut r);
-    fluctuation_section(&s, &mut r);
-    profiles_section(&s, &mut r);
-    energy_section(&s, &mut r, &budgets);
-    particle_number_section(&s, &mut r);
+    setup_section(p, &s.set, &setup, &mut r);
+    r.push(&methods_text(&setup));
+    let main = comparison::evaluate(&s);
+    main_comparison_section(p, &s.set, &main, &mut r);
+    against_sph_metrics(&main, &mut r);
+    if let Some(f) = fluctuation::evaluate(&s) {
+        fluctuation_section(p, &f, &mut r);
+    }
+    let profiles = profiles::evaluate(&s);
+    profiles_section(p, name, &profiles, &mut r);
+    let energy = energy::evaluate(&s, &main);
+    energy_section(p, &s.set, name, &energy, &mut r);
+    particle_number_section(&s, name, &mut r);
     sensitivity_section(&s, &mut r);
     let reading = reading(&s, &r.metrics);
     r.push(&reading);

@@ -1,7 +1,7 @@
 //! The particle-number study (figures 15-18): the peaks every microsecond at each N,
 //! the L1 errors and their observed orders, the work-precision charts and the four properties.
 
-use super::comparison::{peak_state_metrics, peak_state_names, variant_key};
+use super::comparison::{peak_state_metrics, peak_state_names, peak_state_values, variant_key};
 use super::params::{label, peak_spacing};
 use super::similarity::{SIMILARITY, Similarity, similarity, similarity_keys, similarity_text};
 use super::{Family, Study, families, us};
@@ -172,14 +172,14 @@ struct FamilyRuns {
     per_n: PerN,
 }
 
-pub(super) fn particle_number_section(s: &Study, r: &mut Report) {
+pub(super) fn particle_number_section(s: &Study, name: &str, r: &mut Report) {
     let p = s.p;
     r.push(&format!(
         "## Particle-number study (figures 15-18)\n\nN = {:?}, dt = {PAPER_DT:e} ({PAPER_PARTICLES}/N) s, h0 = {} dx, w = {} dx; peaks every \
          {} us from {} to {} us.\n\n",
         p.refinement,
-        round6(s.main_scene.h0 / s.main_scene.dx()),
-        round6(s.main_scene.burn_width / s.main_scene.dx()),
+        round6(s.set.scene.h0 / s.set.scene.dx()),
+        round6(s.set.scene.burn_width / s.set.scene.dx()),
         us(peak_spacing(p)),
         us(p.peak_times[0]),
         us(*p.peak_times.last().unwrap_or(&p.t_end))
@@ -189,7 +189,7 @@ pub(super) fn particle_number_section(s: &Study, r: &mut Report) {
         let runs = family_runs(s, r, &f, &mut tables.nstudy_rows);
         family_trends(s, r, &f.key, &runs.histories);
         if f.candidate.is_none() && Some(f.variant) == p.refinement_variants.first() {
-            peak_charts(s, r, &f.key, &runs.histories);
+            peak_charts(s, name, r, &f.key, &runs.histories);
             tables.peak_jitter = runs
                 .histories
                 .iter()
@@ -209,12 +209,12 @@ pub(super) fn particle_number_section(s: &Study, r: &mut Report) {
         };
         tables
             .similarity
-            .add(similarity(r, &f.key, &runs.histories, s.cj.p, &similar));
+            .add(similarity(r, &f.key, &runs.histories, s.set.cj.p, &similar));
         let judged = tnt_properties::judge(r, &f.key, &f.label(), &runs.per_n, &p.targets);
         tables.property_rows.push(judged.row);
         tables.shortfalls.push((f.label(), judged.shortfalls));
     }
-    particle_number_tables(s, r, &tables);
+    particle_number_tables(s, name, r, &tables);
     similarity_text(r, &tables.similarity);
     properties_section(s, r, &tables);
 }
@@ -222,7 +222,7 @@ pub(super) fn particle_number_section(s: &Study, r: &mut Report) {
 /// The TNT slab's work-precision charts: L1(p) behind the front at t_end against the pair
 /// interactions of the run (deterministic) and against its wall seconds (this machine, its
 /// load: charted, never gated).
-fn work_precision_charts(s: &Study, r: &mut Report, tables: &FamilyTables) {
+fn work_precision_charts(name: &str, r: &mut Report, tables: &FamilyTables) {
     r.push(
         "Work against precision for every family: L1(p) behind the front at t_end against the pair interactions \
          of each run and against its wall time on this machine (charts *work-pairs* and *work-wall*).\n\n",
@@ -243,13 +243,16 @@ fn work_precision_charts(s: &Study, r: &mut Report, tables: &FamilyTables) {
             series: tables.work_series[k].clone(),
             ..Chart::default()
         };
-        r.chart(&chart, &format!("{}-work-{suffix}.svg", s.name));
+        r.chart(&chart, &format!("{}-work-{suffix}.svg", name));
     }
 }
 
 /// The four properties of every family, and what each one misses.
 fn properties_section(s: &Study, r: &mut Report, tables: &FamilyTables) {
-    r.push(&tnt_properties::reading_preamble(&s.p.targets, &us(s.late)));
+    r.push(&tnt_properties::reading_preamble(
+        &s.p.targets,
+        &us(s.set.late),
+    ));
     r.table(&tnt_properties::HEADER, &tables.property_rows);
     let complete: Vec<&String> = tables
         .shortfalls
@@ -279,7 +282,7 @@ fn family_runs(
     f: &Family,
     nstudy_rows: &mut Vec<Vec<String>>,
 ) -> FamilyRuns {
-    let (p, cj) = (s.p, s.cj);
+    let (p, cj) = (s.p, s.set.cj);
     let v = f.key.as_str();
     let mut runs = FamilyRuns::default();
     for &n in f.ns {
@@ -310,7 +313,7 @@ fn family_runs(
         let budget = EnergyBudget::new(&d.scene, &d.record.budgets);
         if let Some(m) = hist
             .iter()
-            .find(|m| (m.time - s.late).abs() <= 1e-9 * s.late)
+            .find(|m| (m.time - s.set.late).abs() <= 1e-9 * s.set.late)
         {
             let pn = &mut runs.per_n;
             pn.n.push(n);
@@ -327,7 +330,7 @@ fn family_runs(
             );
             // the finest N's (the last to write it)
             let finest = finest_prefix(v);
-            peak_state_metrics(r, &finest, m, &cj);
+            peak_state_metrics(r, &finest, peak_state_values(m, &cj));
             let l1 = fm.errors.get("p").map_or(f64::NAN, |e| e.l1);
             let values = [m.peaks.p / cj.p, m.peaks.p / 1e9, l1 / cj.p];
             for (what, value) in FINEST_METRICS.into_iter().zip(values) {
@@ -382,7 +385,7 @@ fn family_trends(
     let (Some(first), Some(last)) = (histories.first(), histories.last()) else {
         return;
     };
-    for (q, _, _, exact) in peak_fields(&s.cj) {
+    for (q, _, _, exact) in peak_fields(&s.set.cj) {
         let (a, b) = (mean_peak(&first.1, q), mean_peak(&last.1, q));
         let (ea, eb) = ((a - exact).abs(), (b - exact).abs());
         let [ratio_key, over_exact_key] = trend_keys(v, q);
@@ -398,9 +401,15 @@ fn family_trends(
 }
 
 /// Figures 15-18: the peaks every microsecond at each N against the exact ones.
-fn peak_charts(s: &Study, r: &mut Report, v: &str, histories: &[(usize, Vec<DetonationMetrics>)]) {
+fn peak_charts(
+    s: &Study,
+    name: &str,
+    r: &mut Report,
+    v: &str,
+    histories: &[(usize, Vec<DetonationMetrics>)],
+) {
     let p = s.p;
-    for (q, unit, scale, exact) in peak_fields(&s.cj) {
+    for (q, unit, scale, exact) in peak_fields(&s.set.cj) {
         let mut series: Vec<Series> = histories
             .iter()
             .map(|(n, h)| Series {
@@ -422,9 +431,12 @@ fn peak_charts(s: &Study, r: &mut Report, v: &str, histories: &[(usize, Vec<Deto
         });
         if q == "p" {
             series.push(Series {
-                label: format!("gamma = {ESTIMATE_GAMMA} estimate ({:.2} GPa)", s.g3p / 1e9),
+                label: format!(
+                    "gamma = {ESTIMATE_GAMMA} estimate ({:.2} GPa)",
+                    s.set.g3p / 1e9
+                ),
                 x: vec![t0, t1],
-                y: vec![s.g3p * scale; 2],
+                y: vec![s.set.g3p * scale; 2],
                 style: SeriesStyle::Dashed,
             });
         }
@@ -435,7 +447,7 @@ fn peak_charts(s: &Study, r: &mut Report, v: &str, histories: &[(usize, Vec<Deto
             series,
             ..Chart::default()
         };
-        r.chart(&chart, &format!("{}-peak-{q}-{v}.svg", s.name));
+        r.chart(&chart, &format!("{}-peak-{q}-{v}.svg", name));
     }
 }
 
@@ -489,8 +501,8 @@ fn family_orders(r: &mut Report, f: &Family, runs: &FamilyRuns, tables: &mut Fam
     }
 }
 
-fn particle_number_tables(s: &Study, r: &mut Report, tables: &FamilyTables) {
-    let (p, cj) = (s.p, s.cj);
+fn particle_number_tables(s: &Study, name: &str, r: &mut Report, tables: &FamilyTables) {
+    let (p, cj) = (s.p, s.set.cj);
     r.push(&format!(
         "\nAt the last peak time ({} us); *mean max p* averages the peaks from the second peak time on (the first \
          is still marked by the initiation): the peak of a single snapshot jitters by about +-{} GPa with the phase \
@@ -543,7 +555,7 @@ fn particle_number_tables(s: &Study, r: &mut Report, tables: &FamilyTables) {
         &tables.order_rows,
     );
     r.push("\n");
-    work_precision_charts(s, r, tables);
+    work_precision_charts(name, r, tables);
     for (q, series) in tables.l1_series.clone() {
         let chart = Chart {
             title: format!("L1({q}) behind the front at t_end against dx"),
@@ -554,6 +566,6 @@ fn particle_number_tables(s: &Study, r: &mut Report, tables: &FamilyTables) {
             series,
             ..Chart::default()
         };
-        r.chart(&chart, &format!("{}-l1-{q}.svg", s.name));
+        r.chart(&chart, &format!("{}-l1-{q}.svg", name));
     }
 }

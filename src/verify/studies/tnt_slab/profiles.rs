@@ -1,7 +1,7 @@
 //! The profiles of figures 12-13: every variant against the exact solution at the snapshot
 //! times.
 
-use super::params::label;
+use super::params::{Params, label};
 use super::{Study, us};
 use crate::particles::Particles;
 use crate::problems::tnt_slab::reference::DetonationReference;
@@ -18,20 +18,48 @@ fn exact_profile(
     (x, y)
 }
 
-pub(super) fn profiles_section(s: &Study, r: &mut Report) {
-    let p = s.p;
-    r.push("## Profiles (figures 12-13)\n\nThe positive half of the slab (the negative half is its mirror image).\n\n");
-    for (q, unit, scale) in [("p", "p (GPa)", 1e-9), ("rho", "rho (kg/m^3)", 1.0)] {
-        for &t in &p.snapshots {
-            let chart = Chart {
-                title: format!("{q} at {} us, N = {}", us(t), p.particles),
-                x_label: "x (cm)".into(),
-                y_label: unit.into(),
+/// The fields of figures 12-13: name, axis label and scale.
+const FIELDS: [(&str, &str, f64); 2] = [("p", "p (GPa)", 1e-9), ("rho", "rho (kg/m^3)", 1.0)];
+
+/// One chart of figures 12-13: a field at a snapshot time, its lines.
+#[derive(Debug, Clone)]
+pub(super) struct Profile {
+    /// The field's name and axis label.
+    q: &'static str,
+    unit: &'static str,
+    /// The snapshot time.
+    t: f64,
+    /// The exact profile and every variant's but CSPM's.
+    series: Vec<Series>,
+}
+
+/// Every field at every snapshot time.
+pub(super) fn evaluate(s: &Study) -> Vec<Profile> {
+    FIELDS
+        .into_iter()
+        .flat_map(|(q, unit, scale)| {
+            s.p.snapshots.iter().map(move |&t| Profile {
+                q,
+                unit,
+                t,
                 series: profile_series(s, q, scale, t),
-                ..Chart::default()
-            };
-            r.chart(&chart, &format!("{}-{q}-{}us.svg", s.name, us(t)));
-        }
+            })
+        })
+        .collect()
+}
+
+pub(super) fn profiles_section(p: &Params, name: &str, profiles: &[Profile], r: &mut Report) {
+    r.push("## Profiles (figures 12-13)\n\nThe positive half of the slab (the negative half is its mirror image).\n\n");
+    for f in profiles {
+        let (q, t) = (f.q, f.t);
+        let chart = Chart {
+            title: format!("{q} at {} us, N = {}", us(t), p.particles),
+            x_label: "x (cm)".into(),
+            y_label: f.unit.into(),
+            series: f.series.clone(),
+            ..Chart::default()
+        };
+        r.chart(&chart, &format!("{}-{q}-{}us.svg", name, us(t)));
     }
 }
 

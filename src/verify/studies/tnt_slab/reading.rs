@@ -18,7 +18,7 @@ pub(super) fn reading(s: &Study, m: &BTreeMap<String, f64>) -> String {
          snapshot {} us) unless a bullet names another set.\n\n",
         joined(&m.variants, |v| label(v)),
         s.p.particles,
-        us(s.late)
+        us(s.set.late)
     );
     out.push_str(&format!(
         "- **Energy.** Largest relative drift of the total: {}. SPH and the conservative GSPM exchange energy \
@@ -61,10 +61,10 @@ fn reading_peak(s: &Study, m: &Metrics) -> String {
          estimate). Behind each numerical front the pressure stays on a flat top (defined under the main table) \
          of width (relative to the exact profile's {:.2} mm) {}, with u + c - D at its middle of {} m/s: {}\n",
         m.list("peak_p_gpa", &|v| fixed(v, 2)),
-        s.cj.p / 1e9,
-        s.weak_p_gpa(),
-        s.main_scene.detonation_speed,
-        s.g3p / 1e9,
+        s.set.cj.p / 1e9,
+        s.set.weak_p_gpa(),
+        s.set.scene.detonation_speed,
+        s.set.g3p / 1e9,
         m.g("reference.flat_top_mm"),
         m.list("flat_top.width_over_exact", &|v| fixed(v, 1)),
         m.list("flat_top.sonic_excess", &|v| format!("{v:+.0}")),
@@ -86,8 +86,8 @@ struct HRun {
 }
 
 fn h_runs(s: &Study, m: &Metrics) -> Vec<HRun> {
-    let base = s.main_scene.h0 / s.main_scene.dx();
-    let w = round6(s.main_scene.burn_width / s.main_scene.dx());
+    let base = s.set.scene.h0 / s.set.scene.dx();
+    let w = round6(s.set.scene.burn_width / s.set.scene.dx());
     let mut ratios = s.p.sensitivity_h_ratios.clone();
     ratios.push(base);
     let ratios = sorted_times(ratios);
@@ -165,7 +165,7 @@ fn reading_sph_h(s: &Study, m: &Metrics) -> String {
          lattice sum dx W and SPH's peak (GPa): {}. {} The paper-form GSPM's peak over the same h0/dx lies in \
          [{:.2}, {:.2}] GPa{}.\n",
         s.p.sensitivity_particles,
-        us(s.late),
+        us(s.set.late),
         joined(&runs, |r| format!(
             "{} ({:.4}) {}",
             round6(r.ratio),

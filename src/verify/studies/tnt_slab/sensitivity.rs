@@ -61,7 +61,7 @@ pub(super) fn sensitivity_section(s: &Study, r: &mut Report) {
     r.push(&format!(
         "## Sensitivity to the burn model (N = {}, at {} us)\n\n",
         s.p.sensitivity_particles,
-        us(s.late)
+        us(s.set.late)
     ));
     let rows: Vec<Vec<String>> = sens.iter().map(|d| sensitivity_row(s, r, d)).collect();
     r.table(
@@ -81,7 +81,7 @@ pub(super) fn sensitivity_section(s: &Study, r: &mut Report) {
 }
 
 fn sensitivity_row(s: &Study, r: &mut Report, d: &Done) -> Vec<String> {
-    let late = s.late;
+    let late = s.set.late;
     let (h_ratio, w_ratio) = (d.scene.h0 / d.scene.dx(), d.scene.burn_width / d.scene.dx());
     let model = format!(
         "h0 = {} dx, w = {} dx, c {}",

@@ -1,18 +1,21 @@
 //! The report's setup: the slab, the modelling choices, what is measured where, the exact
 //! reference and the methods of each part of the study.
 
+use super::params::Params;
+use super::results::Setting;
 use super::{Study, families};
 use crate::kernel::lattice_sum;
 use crate::methods::Method;
 use crate::problems::Problem;
 use crate::problems::tnt_slab::measure::{PLATEAU_FRACTION, weak_detonation};
 use crate::problems::tnt_slab::reference::{
-    CjState, ESTIMATE_GAMMA, PAPER_P_CJ_GPA, PAPER_RHO_CJ, gamma3_cj_density,
+    ESTIMATE_GAMMA, PAPER_P_CJ_GPA, PAPER_RHO_CJ, gamma3_cj_density,
 };
 use crate::problems::tnt_slab::{
     BURN_RAMP, FRONT_BAND_H0, PAPER_DT, PAPER_PARTICLES, TntSlab, WILKINS_BURN_CELLS,
 };
 use crate::report::{Report, fixed, round6};
+use crate::verify::studies::coverage::Coverage;
 
 /// The metrics of the setup: the C-J state, the flat top, the plateau's stiffness and the
 /// kernel's bias, in the order [`setup_section`] writes them.
@@ -26,8 +29,72 @@ pub(super) const SETUP_METRICS: [&str; 7] = [
     "sph.expected_plateau_p_bias",
 ];
 
-pub(super) fn setup_section(s: &Study, r: &mut Report) {
-    let (p, scene) = (s.p, &s.main_scene);
+/// "A few tens of m/s": the speed excesses over `D_cj` at which the reference text quotes the
+/// weak detonation's pressure deficit.
+const FEW_TENS_OF_M_S: [f64; 2] = [20.0, 40.0];
+
+/// What the setup section quotes besides the setting: the reference's plateau and initial
+/// pressure, the kernel's bias, the Courant number at the C-J state and the methods covered.
+#[derive(Debug, Clone)]
+pub(super) struct Setup {
+    /// The exact plateau `(rho, p, c, x)`.
+    plateau: (f64, f64, f64, f64),
+    /// The reference's pressure ahead of the front (`p0`).
+    p0: f64,
+    /// `rho c^2 / p` on the exact plateau: how much a relative density error there moves p.
+    pub(super) stiffness: f64,
+    /// The cubic spline's lattice sum `dx W` less one at the main scene's `h0/dx`.
+    bias: f64,
+    /// The burn fraction the two particles next to the detonation point start with.
+    initiation: f64,
+    /// The Courant number `(c + |v|) dt / h` at the C-J state.
+    courant_cj: f64,
+    /// When the fronts reach the ends `(left, right)` (s).
+    arrival: (f64, f64),
+    /// For each of [`FEW_TENS_OF_M_S`]: `p_cj` less the weak detonation's pressure at `D_cj`
+    /// plus that excess (Pa), if there is one.
+    weak_deficits: [Option<f64>; 2],
+    /// The methods of the main comparison against the registry.
+    main: Coverage,
+    /// The methods of the particle-number and order study against the registry.
+    families: Coverage,
+}
+
+/// The setup of the study `s`.
+pub(super) fn evaluate(s: &Study) -> Setup {
+    let (scene, cj) = (&s.set.scene, s.set.cj);
+    let dx = scene.dx();
+    let plateau = s.reference.plateau();
+    // the Courant number at the C-J state: u + c = D_cj there, h compressed by eq. (28)
+    let h_cj = scene.h0 * scene.jwl.rho0 / cj.rho;
+    let refuses = |m: &Method| scene.refuses(m);
+    let family_names: Vec<String> = families(s.p)
+        .iter()
+        .filter(|f| f.candidate.is_none())
+        .map(|f| f.key.clone())
+        .collect();
+    let main: Vec<String> = s.p.variants.iter().map(|v| v.to_string()).collect();
+    let (rho, p, c, _) = plateau;
+    Setup {
+        plateau,
+        p0: s.reference.sample(0.0, 0.0).p,
+        stiffness: rho * c * c / p,
+        bias: lattice_sum(scene.h0 / dx) - 1.0,
+        initiation: 0.5 - dx / (2.0 * scene.burn_width),
+        courant_cj: cj.d * scene.dt / h_cj,
+        arrival: scene.arrival_at_ends(),
+        weak_deficits: FEW_TENS_OF_M_S.map(|excess| {
+            weak_detonation(&scene.jwl, scene.e0, cj.d + excess, scene.jwl.rho0 / cj.rho)
+                .map(|w| cj.p - w.0)
+        }),
+        main: Coverage::of(&main, refuses),
+        families: Coverage::of(&family_names, refuses),
+    }
+}
+
+/// The setup's text, metrics and golden reference values.
+pub(super) fn setup_section(p: &Params, set: &Setting, setup: &Setup, r: &mut Report) {
+    let scene = &set.scene;
     let (a, b) = scene.domain;
     r.push(&format!(
         "A {} m TNT slab on [{a}, {b}] m detonated at x = {} (the paper's section 5.3). {} particles at the centres \
@@ -46,9 +113,9 @@ pub(super) fn setup_section(s: &Study, r: &mut Report) {
         scene.jwl.r2,
         scene.jwl.omega
     ));
-    r.push(&modelling_choices(s));
-    r.push(&reference_text(s));
-    r.push(&measurements(scene));
+    r.push(&modelling_choices(set, setup));
+    r.push(&reference_text(set, setup));
+    r.push(&measurements(scene, setup.arrival));
     r.push(&format!(
         "Reproduce one run: `gspm run tnt-slab --scheme S [--gspm-form conservative] --particles N --snapshots {} --out DIR` \
          (its summary.json holds the same errors, energy block and metrics).\n\n",
@@ -58,16 +125,15 @@ pub(super) fn setup_section(s: &Study, r: &mut Report) {
             .collect::<Vec<_>>()
             .join(",")
     ));
-    let (cj, (_, p_p, _, _)) = (s.cj, s.reference.plateau());
-    let bias = lattice_sum(scene.h0 / scene.dx()) - 1.0;
+    let (cj, (_, p_p, _, _)) = (set.cj, setup.plateau);
     let values = [
         cj.p / 1e9,
         cj.rho,
         cj.d,
-        s.flat_exact * 1e3,
-        plateau_stiffness(s),
-        bias,
-        bias * plateau_stiffness(s),
+        set.flat_exact * 1e3,
+        setup.stiffness,
+        setup.bias,
+        setup.bias * setup.stiffness,
     ];
     for (name, value) in SETUP_METRICS.into_iter().zip(values) {
         r.metric(name, value);
@@ -75,17 +141,14 @@ pub(super) fn setup_section(s: &Study, r: &mut Report) {
     r.golden(
         "reference",
         serde_json::json!({"p_cj": round6(cj.p), "rho_cj": round6(cj.rho), "d_cj": round6(cj.d), "p_plateau": round6(p_p),
-            "weak_p": s.weak.map(|w| round6(w.0))}),
+            "weak_p": set.weak.map(|w| round6(w.0))}),
     );
 }
 
 /// The modelling choices, from the main scene's settings.
-fn modelling_choices(s: &Study) -> String {
-    let scene = &s.main_scene;
+fn modelling_choices(set: &Setting, setup: &Setup) -> String {
+    let scene = &set.scene;
     let dx = scene.dx();
-    let cj = s.cj;
-    // the Courant number at the C-J state: u + c = D_cj there, h compressed by eq. (28)
-    let h_cj = scene.h0 * scene.jwl.rho0 / cj.rho;
     format!(
         "**Modelling choices** (the paper is silent on them; `src/problems/tnt_slab/mod.rs`, `src/material.rs`):\n\n\
      - *Programmed burn*: fronts leave x_d = {x_d} initially, at D = {} m/s. Particle i burns with the linear ramp \
@@ -108,18 +171,17 @@ fn modelling_choices(s: &Study) -> String {
      pairs; the sorted one is used.\n\n",
         scene.detonation_speed,
         round6(scene.burn_width / dx),
-        crate::verify::studies::prose::fraction(0.5 - dx / (2.0 * scene.burn_width)),
-        s.reference.sample(0.0, 0.0).p,
+        crate::verify::studies::prose::fraction(setup.initiation),
+        setup.p0,
         round6(scene.h0 / dx),
-        cj.d * scene.dt / h_cj,
+        setup.courant_cj,
         crate::verify::studies::prose::viscosity_coefficients(),
         x_d = scene.detonation_point,
     )
 }
 
 /// What is measured and where, from the scene's bands.
-fn measurements(scene: &TntSlab) -> String {
-    let arrival = scene.arrival_at_ends();
+fn measurements(scene: &TntSlab, arrival: (f64, f64)) -> String {
     format!(
         "**Measurements** (`src/problems/tnt_slab/measure.rs`): L1 (volume weighted) and L∞ of p, rho, v *behind the \
      front* (|x| <= D t - {FRONT_BAND_H0} h0, two kernel supports behind each front, and clear of the free ends; nothing reaches \
@@ -134,9 +196,9 @@ fn measurements(scene: &TntSlab) -> String {
     )
 }
 
-fn reference_text(s: &Study) -> String {
-    let (cj, scene) = (s.cj, &s.main_scene);
-    let (rho_p, p_p, c_p, _) = s.reference.plateau();
+fn reference_text(set: &Setting, setup: &Setup) -> String {
+    let (cj, scene) = (set.cj, &set.scene);
+    let (rho_p, p_p, c_p, _) = setup.plateau;
     format!(
         "**Reference** (`src/problems/tnt_slab/reference.rs`): the C-J state of this JWL set on its Hugoniot, p_cj = {:.4} GPa, \
          rho_cj = {:.1} kg/m^3, u_cj = {:.1} m/s, e_cj = {:.4e} J/kg, D_cj = {:.1} m/s; the Taylor wave along the \
@@ -156,60 +218,35 @@ fn reference_text(s: &Study) -> String {
         p_p / 1e9,
         rho_p,
         c_p,
-        s.g3p / 1e9,
+        set.g3p / 1e9,
         gamma3_cj_density(scene.jwl.rho0),
         scene.detonation_speed,
         scene.detonation_speed - cj.d,
-        s.weak_p_gpa(),
-        s.weak.map(|w| fixed(w.1, 1)).unwrap_or("n/a".into()),
-        weak_deficits(scene, &cj),
+        set.weak_p_gpa(),
+        set.weak.map(|w| fixed(w.1, 1)).unwrap_or("n/a".into()),
+        weak_deficits(&setup.weak_deficits),
         g1 = ESTIMATE_GAMMA + 1.0,
     )
 }
 
-/// "A few tens of m/s": the speed excesses over `D_cj` at which the reference text quotes the
-/// weak detonation's pressure deficit.
-const FEW_TENS_OF_M_S: [f64; 2] = [20.0, 40.0];
-
-/// `p_cj` less the weak detonation's pressure at `D_cj` plus each of [`FEW_TENS_OF_M_S`], in
-/// whole GPa (`2-3`).
-fn weak_deficits(scene: &TntSlab, cj: &CjState) -> String {
-    FEW_TENS_OF_M_S
+/// The weak detonation's pressure deficits `deficits` (Pa) in whole GPa (`2-3`).
+fn weak_deficits(deficits: &[Option<f64>; 2]) -> String {
+    deficits
         .iter()
-        .map(|excess| {
-            weak_detonation(&scene.jwl, scene.e0, cj.d + excess, scene.jwl.rho0 / cj.rho)
-                .map_or("n/a".into(), |w| format!("{:.0}", (cj.p - w.0) / 1e9))
-        })
+        .map(|d| d.map_or("n/a".into(), |d| format!("{:.0}", d / 1e9)))
         .collect::<Vec<_>>()
         .join("-")
 }
 
-/// `rho c^2 / p` on the exact plateau: how much a relative density error there moves p.
-fn plateau_stiffness(s: &Study) -> f64 {
-    let (rho, p, c, _) = s.reference.plateau();
-    rho * c * c / p
-}
-
 /// The methods of each part of the study against the registry (nothing left out silently).
-pub(super) fn methods_text(s: &Study) -> String {
-    let scene = &s.main_scene;
-    let refuses = |m: &Method| scene.refuses(m);
-    let family_names: Vec<String> = families(s.p)
-        .iter()
-        .filter(|f| f.candidate.is_none())
-        .map(|f| f.key.clone())
-        .collect();
-    let main: Vec<String> = s.p.variants.iter().map(|v| v.to_string()).collect();
+pub(super) fn methods_text(setup: &Setup) -> String {
     let file = "verification/tnt-slab.toml";
-    crate::verify::studies::coverage::Coverage::of(&main, refuses).markdown(
-        "the main comparison",
-        file,
-        "variants",
-    ) + &crate::verify::studies::coverage::Coverage::of(&family_names, refuses).markdown(
-        "the particle-number and order study",
-        file,
-        "refinement_variants` and `order_variants",
-    )
+    setup.main.markdown("the main comparison", file, "variants")
+        + &setup.families.markdown(
+            "the particle-number and order study",
+            file,
+            "refinement_variants` and `order_variants",
+        )
 }
 
 #[cfg(test)]
@@ -219,7 +256,8 @@ mod tests {
     #[test]
     fn the_measurement_prose_follows_the_scene() {
         // 0.1 m at 6930 m/s: the fronts reach the ends at 14.43 us
-        let text = measurements(&TntSlab::default());
+        let scene = TntSlab::default();
+        let text = measurements(&scene, scene.arrival_at_ends());
         assert!(text.contains("nothing reaches the ends before the fronts do, at 14.43 us"));
         assert!(text.contains("(|x| <= D t - 4 h0,") && text.contains("|x| <= 0.8 c t;"));
         // a slab half as long, detonated off centre at x = 0.01 m: 0.04 m / 6930 m/s = 5.77 us
@@ -228,7 +266,7 @@ mod tests {
             detonation_point: 0.01,
             ..TntSlab::default()
         };
-        let text = measurements(&short);
+        let text = measurements(&short, short.arrival_at_ends());
         assert!(text.contains("the fronts do, at 5.77 us"), "{text}");
         assert!(text.contains("from x = 0.01 out to the particle"));
     }
