@@ -13,12 +13,14 @@
 //!    summed over both sides, over `p_cj - p_plateau`) at most [`Targets::oscillation`] at the
 //!    late snapshot at every N.
 //!
+//! [`judge`] computes a [`Judgement`]; [`record`], [`row`] and [`shortfalls`] only write it.
+//!
 //! An order whose interval straddles its threshold is *not established*, as is one fitted over
 //! fewer refinements than required (the point-estimate rule,
 //! [`crate::evaluation::order::point_estimate_verdict`]); the other properties are judged by
 //! [`Verdict::at_most`].
 
-use crate::evaluation::order::{self, OrderTarget, point_estimate_verdict};
+use crate::evaluation::order::{OrderTarget, point_estimate_verdict};
 use crate::evaluation::verdict::Verdict;
 use crate::report::{Report, fixed, sci};
 use serde::Deserialize;
@@ -117,68 +119,127 @@ pub fn judged_names(key: &str) -> Vec<String> {
         .collect()
 }
 
-/// The verdicts of a family, in the order of the table's columns.
-pub struct Judged {
-    /// The table row.
-    pub row: Vec<String>,
-    /// What the family misses or leaves unestablished, in words with its numbers.
-    pub shortfalls: Vec<String>,
+/// How a family fares on the four properties: the measured values and their verdicts.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Judgement {
+    /// The observed order of L1(p) behind the front: `(slope, ci_low, ci_high)`, NaN where
+    /// not fitted.
+    pub order: (f64, f64, f64),
+    /// The family's particle counts, coarse to fine.
+    pub n: Vec<usize>,
+    /// Refinements the order is fitted over.
+    pub refinements: usize,
+    /// `|max p / p_cj - 1|` at the finest N.
+    pub peak: f64,
+    /// The largest `|plateau p error|` over N.
+    pub plateau: f64,
+    /// The largest energy drift over N.
+    pub drift: f64,
+    /// The largest oscillation over N.
+    pub oscillation: f64,
+    /// The verdicts, in the order of [`VERDICTS`] (the table's columns).
+    pub verdicts: [Verdict; 5],
 }
 
-/// Judge family `key` (label `label`) on its per-N measurements and on its order metrics
-/// (`{key}.order.l1.p` and its interval, already in `r`); records
-/// `{key}.four.{order,peak,plateau,drift,oscillation}` (1 holds, 0 misses, 0.5 not
-/// established), the largest values over N and `{key}.four.held` (the number that hold).
-pub fn judge(r: &mut Report, key: &str, label: &str, m: &PerN, t: &Targets) -> Judged {
-    let (slope, low, high) = order::recorded(&r.metrics, &format!("{key}.order.l1.p"));
+impl Judgement {
+    /// How many properties hold.
+    pub fn held(&self) -> usize {
+        self.verdicts
+            .iter()
+            .filter(|v| **v == Verdict::Pass)
+            .count()
+    }
+
+    /// The order's verdict.
+    pub fn order_verdict(&self) -> Verdict {
+        self.verdicts[0]
+    }
+}
+
+/// Judge a family on its per-N measurements `m` and the observed order of its L1(p),
+/// `(slope, ci_low, ci_high)` (NaN where not fitted), against the targets `t`.
+pub fn judge(order: (f64, f64, f64), m: &PerN, t: &Targets) -> Judgement {
     let refinements = m.n.len().saturating_sub(1);
     let peak = m.peak_over_cj.last().map_or(f64::NAN, |p| (p - 1.0).abs());
     let plateau = largest(&m.plateau_error, f64::abs);
     let drift = largest(&m.drift, |x| x);
     let osc = largest(&m.oscillation, |x| x);
-    let verdicts = [
-        point_estimate_verdict((slope, low, high), refinements, &t.order_target()),
-        Verdict::at_most(peak, t.peak),
-        Verdict::at_most(plateau, t.plateau),
-        Verdict::at_most(drift, t.drift),
-        Verdict::at_most(osc, t.oscillation),
-    ];
-    let names = VERDICTS;
-    for (name, v) in names.iter().zip(verdicts) {
+    Judgement {
+        order,
+        n: m.n.clone(),
+        refinements,
+        peak,
+        plateau,
+        drift,
+        oscillation: osc,
+        verdicts: [
+            point_estimate_verdict(order, refinements, &t.order_target()),
+            Verdict::at_most(peak, t.peak),
+            Verdict::at_most(plateau, t.plateau),
+            Verdict::at_most(drift, t.drift),
+            Verdict::at_most(osc, t.oscillation),
+        ],
+    }
+}
+
+/// Record a family's judgement under `key`: `{key}.four.{order,peak,plateau,drift,oscillation}`
+/// (1 holds, 0 misses, 0.5 not established), the largest values over N and `{key}.four.held`
+/// (the number that hold).
+pub fn record(r: &mut Report, key: &str, j: &Judgement) {
+    for (name, v) in VERDICTS.iter().zip(j.verdicts) {
         r.metric(judged_key(key, name), v.code());
     }
-    let held = verdicts.iter().filter(|v| **v == Verdict::Pass).count();
-    let values = [refinements as f64, peak, plateau, drift, osc, held as f64];
+    let values = [
+        j.refinements as f64,
+        j.peak,
+        j.plateau,
+        j.drift,
+        j.oscillation,
+        j.held() as f64,
+    ];
     for (name, value) in JUDGED_VALUES.iter().zip(values) {
         r.metric(judged_key(key, name), value);
     }
-    let finest = m.n.last().copied().unwrap_or(0);
-    let values = [
+}
+
+/// The judged values in words with their numbers, in the order of [`VERDICTS`].
+fn values_text(j: &Judgement) -> [String; 5] {
+    let (slope, low, high) = j.order;
+    let finest = j.n.last().copied().unwrap_or(0);
+    [
         format!(
-            "order {slope:.3} [{low:.3}, {high:.3}] over {refinements} refinements (N = {:?})",
-            m.n
+            "order {slope:.3} [{low:.3}, {high:.3}] over {} refinements (N = {:?})",
+            j.refinements, j.n
         ),
-        format!("peak off p_cj by {} at N = {finest}", fixed(peak, 4)),
-        format!("largest plateau p error (magnitude) {}", sci(plateau)),
-        format!("largest energy drift {}", sci(drift)),
-        format!("largest oscillation {}", fixed(osc, 4)),
-    ];
-    let shortfalls = names
+        format!("peak off p_cj by {} at N = {finest}", fixed(j.peak, 4)),
+        format!("largest plateau p error (magnitude) {}", sci(j.plateau)),
+        format!("largest energy drift {}", sci(j.drift)),
+        format!("largest oscillation {}", fixed(j.oscillation, 4)),
+    ]
+}
+
+/// What the family misses or leaves unestablished, in words with its numbers.
+pub fn shortfalls(j: &Judgement) -> Vec<String> {
+    VERDICTS
         .iter()
-        .zip(verdicts)
-        .zip(&values)
+        .zip(j.verdicts)
+        .zip(&values_text(j))
         .filter(|((_, v), _)| *v != Verdict::Pass)
         .map(|((name, v), value)| format!("{name} {} ({value})", v.property_text()))
-        .collect();
+        .collect()
+}
+
+/// The table row of family `label`, in the order of [`HEADER`].
+pub fn row(label: &str, j: &Judgement) -> Vec<String> {
     let mut row = vec![label.to_string()];
     row.extend(
-        values
+        values_text(j)
             .iter()
-            .zip(verdicts)
+            .zip(j.verdicts)
             .map(|(value, v)| format!("{value}: {}", v.property_text())),
     );
-    row.push(format!("{held} of {}", verdicts.len()));
-    Judged { row, shortfalls }
+    row.push(format!("{} of {}", j.held(), j.verdicts.len()));
+    row
 }
 
 /// The table's header.
@@ -213,9 +274,6 @@ mod tests {
     #[test]
     fn judged_by_hand() {
         let mut r = Report::new();
-        r.metric("x.order.l1.p", 0.7);
-        r.metric("x.order.l1.p.ci_low", 0.5);
-        r.metric("x.order.l1.p.ci_high", 0.9);
         let m = PerN {
             n: vec![250, 500, 1000, 2000, 4000],
             peak_over_cj: vec![0.8, 0.9, 0.95, 0.98, 0.995],
@@ -223,7 +281,9 @@ mod tests {
             drift: vec![1e-6, 2e-6, 1e-5],
             oscillation: vec![0.01, 0.03],
         };
-        let j = judge(&mut r, "x", "X", &m, &Targets::default());
+        let j = judge((0.7, 0.5, 0.9), &m, &Targets::default());
+        record(&mut r, "x", &j);
+        let (shortfalls, row) = (shortfalls(&j), row("X", &j));
         // order holds; the peak is 0.005 from p_cj (holds); the plateau's largest error 0.006
         // misses; the drift holds; the oscillation 0.03 misses
         assert_eq!(r.metrics["x.four.order"], 1.0);
@@ -233,12 +293,11 @@ mod tests {
         assert_eq!(r.metrics["x.four.oscillation"], 0.0);
         assert_eq!(r.metrics["x.four.held"], 3.0);
         assert!((r.metrics["x.four.max_abs_plateau_p_error"] - 0.006).abs() < 1e-15);
-        assert_eq!(j.shortfalls.len(), 2);
+        assert_eq!(shortfalls.len(), 2);
         assert!(
-            j.shortfalls[0].starts_with("plateau misses"),
-            "{:?}",
-            j.shortfalls
+            shortfalls[0].starts_with("plateau misses"),
+            "{shortfalls:?}"
         );
-        assert_eq!(j.row.last().unwrap(), "3 of 5");
+        assert_eq!(row.last().unwrap(), "3 of 5");
     }
 }

@@ -1,74 +1,149 @@
-//! The corrected reading of the TNT study (issue 14), built from the study's metrics: the
-//! error floor of each method that does not converge and what sets it, why CSPM loses energy
-//! and oscillates, where each front's peak state lies against the Rayleigh line and the
+//! The corrected reading of the TNT study (issue 14), built from the study's typed results:
+//! the error floor of each method that does not converge and what sets it, why CSPM loses
+//! energy and oscillates, where each front's peak state lies against the Rayleigh line and the
 //! products' Hugoniot, and what forcing the front at `D` rather than `D_cj` changes.
+//! [`evaluate`] selects the families each bullet names; [`reading`] only writes them.
 
-use super::params::variant_options;
-use super::particle_number::order_key;
-use super::quoted::Metrics;
-use super::{Family, Study, families};
+use super::family::FamilyResult;
+use super::params::{Params, variant_options};
+use super::reading::order_text;
+use super::results::Sections;
+use super::{Family, families};
+use crate::evaluation::verdict::Verdict;
 use crate::kernel::lattice_sum;
 use crate::methods::DensityForm;
 use crate::report::{fixed, joined, round6, sci};
 
-/// The bullets, in order.
-pub(super) fn reading(s: &Study, m: &Metrics) -> String {
-    [
-        reading_floors(s, m),
-        reading_cspm(s, m),
-        reading_front_states(s, m),
-        reading_front_speed(s, m),
-    ]
-    .concat()
+/// What the corrected reading's bullets select: indices into the particle-number families.
+#[derive(Debug, Clone)]
+pub(super) struct Corrected {
+    /// The main scene's `h0/dx` (rounded), the lattice sum's excess there and the pressure
+    /// bias (%) it gives the plateau through its stiffness.
+    base: f64,
+    bias: f64,
+    p_bias_percent: f64,
+    /// The families (no candidates) whose order misses, each with whether it uses summation
+    /// density.
+    stalled: Vec<(usize, bool)>,
+    /// The candidates, each with the lattice sum's excess at its finest N.
+    candidates: Vec<(usize, f64)>,
+    /// CSPM's family and its N with an oscillation recorded.
+    cspm: Option<(usize, Vec<usize>)>,
+    /// The families with a peak state at the finest N, each on the weak side (less dense
+    /// than `rho_cj`) or not.
+    front_states: Vec<(usize, bool)>,
+    /// The families whose finest peak over `p_cj` exceeds the weak detonation's.
+    above_weak: Vec<usize>,
 }
 
 fn uses_summation(f: &Family) -> bool {
     variant_options(&f.variant.to_string()).is_ok_and(|v| v.density == DensityForm::Summation)
 }
 
-fn order_text(m: &Metrics, key: &str) -> String {
-    format!("order {}", m.order(&order_key(key, "p")))
+/// The corrected reading's selections over the sections `s`.
+pub(super) fn evaluate(p: &Params, s: &Sections) -> Corrected {
+    let fams = &s.particle_number.families;
+    let scene = &s.set.scene;
+    let base = round6(scene.h0 / scene.dx());
+    let stalled = families(p)
+        .iter()
+        .zip(fams)
+        .enumerate()
+        .filter(|(_, (f, r))| f.candidate.is_none() && r.judged.order_verdict() == Verdict::Fail)
+        .map(|(i, (f, _))| (i, uses_summation(f)))
+        .collect();
+    let candidates = families(p)
+        .iter()
+        .enumerate()
+        .filter_map(|(i, f)| f.candidate.map(|c| (i, f, c)))
+        .map(|(i, f, c)| {
+            let finest = f.ns.last().copied().unwrap_or(0);
+            (i, lattice_sum(c.h_ratio_at(base, finest)) - 1.0)
+        })
+        .collect();
+    let cspm = fams.iter().position(|f| f.key == "cspm").map(|i| {
+        let f = &fams[i];
+        let ns =
+            f.ns.iter()
+                .copied()
+                .filter(|&n| f.ran(n).is_some_and(|r| r.at_late.is_some()))
+                .collect();
+        (i, ns)
+    });
+    let front_states = fams
+        .iter()
+        .enumerate()
+        .filter_map(|(i, f)| f.finest_peak_state.map(|ps| (i, ps[0] < 1.0)))
+        .collect();
+    let above_weak = s.set.weak.map_or(vec![], |(weak_p, _, _)| {
+        (0..fams.len())
+            .filter(|&i| finest_peak_over_cj(&fams[i]) > weak_p / s.set.cj.p)
+            .collect()
+    });
+    let bias = lattice_sum(base) - 1.0;
+    Corrected {
+        base,
+        bias,
+        p_bias_percent: 100.0 * bias * s.setup.stiffness,
+        stalled,
+        candidates,
+        cspm,
+        front_states,
+        above_weak,
+    }
+}
+
+/// The finest N's peak over `p_cj` (NaN without one).
+fn finest_peak_over_cj(f: &FamilyResult) -> f64 {
+    f.finest.map_or(f64::NAN, |v| v[0])
+}
+
+/// The bullets, in order.
+pub(super) fn reading(p: &Params, s: &Sections, c: &Corrected) -> String {
+    [
+        reading_floors(s, c),
+        reading_cspm(p, s, c),
+        reading_front_states(s, c),
+        reading_front_speed(s, c),
+    ]
+    .concat()
+}
+
+fn p_order(f: &FamilyResult) -> String {
+    format!("order {}", order_text(f.order("p")))
 }
 
 /// The families whose order misses (its interval wholly below the target) and what sets
 /// their floor; the candidates run at other `h0/dx` beside them.
-fn reading_floors(s: &Study, m: &Metrics) -> String {
-    let fams = families(s.p);
-    let stalled: Vec<&Family> = fams
-        .iter()
-        .filter(|f| f.candidate.is_none() && m.g(&format!("{}.four.order", f.key)) == 0.0)
-        .collect();
-    if stalled.is_empty() {
+fn reading_floors(s: &Sections, c: &Corrected) -> String {
+    if c.stalled.is_empty() {
         return String::new();
     }
-    let base = round6(s.set.scene.h0 / s.set.scene.dx());
-    let bias = lattice_sum(base) - 1.0;
-    let stiffness = m.g("reference.plateau_stiffness");
-    let rows = joined(&stalled, |f| {
+    let fams = &s.particle_number.families;
+    let (base, bias) = (c.base, c.bias);
+    let stiffness = s.setup.stiffness;
+    let rows = joined(&c.stalled, |&(i, summation)| {
+        let f = &fams[i];
         format!(
             "{} {} ({}, largest plateau error {:.2} %{})",
-            f.label(),
-            sci(m.g(&format!("{}.finest.l1_p_over_cj", f.key))),
-            order_text(m, &f.key),
-            100.0 * m.g(&format!("{}.four.max_abs_plateau_p_error", f.key)),
-            if uses_summation(f) {
-                ", summation density"
-            } else {
-                ""
-            }
+            f.label,
+            sci(f.finest.map_or(f64::NAN, |v| v[2])),
+            p_order(f),
+            100.0 * f.judged.plateau,
+            if summation { ", summation density" } else { "" }
         )
     });
-    let others: Vec<String> = fams
+    let others: Vec<String> = c
+        .candidates
         .iter()
-        .filter_map(|f| f.candidate.map(|c| (f, c)))
-        .map(|(f, c)| {
+        .map(|&(i, excess)| {
+            let f = &fams[i];
             let finest = f.ns.last().copied().unwrap_or(0);
-            let r = c.h_ratio_at(base, finest);
             format!(
                 "{} (lattice-sum excess {} at N = {finest}): {}",
-                f.label(),
-                sci(lattice_sum(r) - 1.0),
-                order_text(m, &f.key)
+                f.label,
+                sci(excess),
+                p_order(f)
             )
         })
         .collect();
@@ -79,7 +154,7 @@ fn reading_floors(s: &Study, m: &Metrics) -> String {
          stiffness rho c^2/p = {stiffness:.2} turns that into a pressure bias of {:.2} %, the size of the plateau \
          errors of the summation-density methods above: an O(1) error at fixed h/dx that refinement does not \
          remove.",
-        100.0 * bias * stiffness
+        c.p_bias_percent
     );
     if !others.is_empty() {
         out.push_str(&format!(
@@ -92,21 +167,21 @@ fn reading_floors(s: &Study, m: &Metrics) -> String {
 }
 
 /// CSPM's energy drift and oscillation against N, and where its energy goes.
-fn reading_cspm(s: &Study, m: &Metrics) -> String {
-    let fams = families(s.p);
-    let Some(f) = fams.iter().find(|f| f.key == "cspm") else {
+fn reading_cspm(p: &Params, s: &Sections, c: &Corrected) -> String {
+    let Some((i, ns)) = &c.cspm else {
         return String::new();
     };
-    let ns: Vec<usize> =
-        f.ns.iter()
-            .copied()
-            .filter(|n| m.m.contains_key(&format!("cspm.n{n}.oscillation")))
-            .collect();
     let (Some(&first), Some(&last)) = (ns.first(), ns.last()) else {
         return String::new();
     };
-    let at = |q: &str, n: usize| m.g(&format!("cspm.n{n}.{q}"));
-    let rate = |part: &str| sci(m.g(&format!("cspm.energy_rate.{part}_per_us")));
+    let f = &s.particle_number.families[*i];
+    let run = |n: usize| f.ran(n).expect("a run with an oscillation");
+    let drift = |n: usize| run(n).last.as_ref().map_or(f64::NAN, |_| run(n).drift);
+    let oscillation = |n: usize| run(n).at_late.map_or(f64::NAN, |a| a.oscillation);
+    let rates = s.energy.rows.iter().find(|r| r.variant == "cspm");
+    let rate = |pick: fn(&super::energy::EnergyRates) -> f64| {
+        sci(rates.map_or(f64::NAN, |r| pick(&r.rates)))
+    };
     format!(
         "- **CSPM** ({} over N = {:?}) loses energy and oscillates. Its largest energy drift is {} at N = {first} \
          and {} at N = {last}: it does not fall as the particles are refined. At N = {} its energy rate is {} in \
@@ -115,48 +190,44 @@ fn reading_cspm(s: &Study, m: &Metrics) -> String {
          normalised sums (eqs 11-13) weigh the pair (i, j) differently from (j, i), so the exchange is not \
          antisymmetric and does not conserve energy; undamped, the ringing behind the front spans more particles \
          as N grows, and so adds up to a larger excess variation.\n",
-        order_text(m, "cspm"),
+        p_order(f),
         ns,
-        sci(at("energy.max_relative_drift", first)),
-        sci(at("energy.max_relative_drift", last)),
-        s.p.particles,
-        rate("total"),
-        rate("front"),
-        rate("behind"),
-        fixed(at("oscillation", first), 3),
-        fixed(at("oscillation", last), 3),
+        sci(drift(first)),
+        sci(drift(last)),
+        p.particles,
+        rate(|r| r.total),
+        rate(|r| r.front),
+        rate(|r| r.behind),
+        fixed(oscillation(first), 3),
+        fixed(oscillation(last), 3),
     )
 }
 
 /// Where the peak state of each family's finest run lies: against `rho_cj`, the Rayleigh line
 /// of `D` and the products' Hugoniot.
-fn reading_front_states(s: &Study, m: &Metrics) -> String {
-    let fams = families(s.p);
-    let with: Vec<&Family> = fams
-        .iter()
-        .filter(|f| {
-            m.m.contains_key(&format!("{}.finest.peak_state.rho_over_cj", f.key))
-        })
-        .collect();
-    if with.is_empty() {
+fn reading_front_states(s: &Sections, c: &Corrected) -> String {
+    if c.front_states.is_empty() {
         return String::new();
     }
-    let g = |f: &Family, q: &str| m.g(&format!("{}.finest.peak_state.{q}", f.key));
+    let fams = &s.particle_number.families;
     let side = |weak: bool| -> Vec<String> {
-        with.iter()
-            .filter(|f| (g(f, "rho_over_cj") < 1.0) == weak)
-            .map(|f| f.label())
+        c.front_states
+            .iter()
+            .filter(|(_, w)| *w == weak)
+            .map(|(i, _)| fams[*i].label.clone())
             .collect()
     };
     let (weak_side, strong_side) = (side(true), side(false));
-    let rows = joined(&with, |f| {
+    let rows = joined(&c.front_states, |(i, _)| {
+        let f = &fams[*i];
+        let ps = f.finest_peak_state.expect("selected with a peak state");
         format!(
             "{} (N = {}) rho/rho_cj {:.4}, p/p_Rayleigh {:.4}, p/p_Hugoniot {:.4}",
-            f.label(),
+            f.label,
             f.ns.last().copied().unwrap_or(0),
-            g(f, "rho_over_cj"),
-            g(f, "p_over_rayleigh"),
-            g(f, "p_over_hugoniot")
+            ps[0],
+            ps[1],
+            ps[2]
         )
     });
     let weak_rho = s.set.weak.map_or(f64::NAN, |w| w.1 / s.set.cj.rho);
@@ -185,22 +256,16 @@ fn reading_front_states(s: &Study, m: &Metrics) -> String {
 }
 
 /// The front speed against `D_cj` and the finest peaks against the weak-detonation pressure.
-fn reading_front_speed(s: &Study, m: &Metrics) -> String {
+fn reading_front_speed(s: &Sections, c: &Corrected) -> String {
     let Some((weak_p, _, _)) = s.set.weak else {
         return String::new();
     };
-    let d = s.set.scene.detonation_speed;
-    let fams = families(s.p);
-    let above: Vec<String> = fams
+    let (d, cj) = (s.set.scene.detonation_speed, s.set.cj);
+    let fams = &s.particle_number.families;
+    let above: Vec<String> = c
+        .above_weak
         .iter()
-        .filter(|f| m.g(&format!("{}.finest.peak_p_over_cj", f.key)) > weak_p / s.set.cj.p)
-        .map(|f| {
-            format!(
-                "{} {:.4}",
-                f.label(),
-                m.g(&format!("{}.finest.peak_p_over_cj", f.key))
-            )
-        })
+        .map(|&i| format!("{} {:.4}", fams[i].label, finest_peak_over_cj(&fams[i])))
         .collect();
     format!(
         "- **D against D_cj.** The burn forces the fronts at D = {d} m/s, {:.1} m/s above this JWL set's D_cj = \
@@ -208,10 +273,10 @@ fn reading_front_speed(s: &Study, m: &Metrics) -> String {
          that excess alone would leave p = {:.3} GPa behind a steady front ({:.2} % below p_cj); the reference \
          keeps the C-J state with a sliver between the Taylor wave's head and the front. Peaks over p_cj at the \
          finest N above that weak pressure: {}: those fronts are not the weak detonation of D.\n",
-        d - s.set.cj.d,
-        s.set.cj.d,
+        d - cj.d,
+        cj.d,
         weak_p / 1e9,
-        100.0 * (1.0 - weak_p / s.set.cj.p),
+        100.0 * (1.0 - weak_p / cj.p),
         if above.is_empty() {
             "none".to_string()
         } else {

@@ -227,7 +227,7 @@ pub(super) struct EnergyRates {
 #[derive(Debug, Clone)]
 pub(super) struct RatesRow {
     /// The variant.
-    variant: String,
+    pub(super) variant: String,
     /// The mean rates.
     pub(super) rates: EnergyRates,
     /// The largest |rate| within [`END_BAND_H0`] h0 of an end.

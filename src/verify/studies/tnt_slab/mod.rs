@@ -21,19 +21,19 @@ use params::{check, label, scene_at};
 use particle_number::particle_number_section;
 use profiles::profiles_section;
 use reading::reading;
-use results::Setting;
+use results::{Results, Sections, Setting};
 use sensitivity::sensitivity_section;
 use setup::{methods_text, setup_section};
 
 mod comparison;
 mod corrected;
 mod energy;
+mod family;
 mod fluctuation;
 mod jobs;
 mod params;
 mod particle_number;
 mod profiles;
-mod quoted;
 mod reading;
 mod results;
 mod sensitivity;
@@ -76,18 +76,14 @@ impl super::Study for TntSlabStudy {
         m
     }
 
-    type Results = StudyResult;
+    type Results = Results;
 
-    fn render(_: &Params, _: &str, results: &StudyResult) -> StudyResult {
-        results.clone()
+    fn evaluate(p: &Params, _name: &str, runs: &StudyRuns) -> Result<Results, StudyError> {
+        evaluate(p, runs)
     }
 
-    fn evaluate(
-        p: &Params,
-        name: &str,
-        runs: &super::StudyRuns,
-    ) -> Result<StudyResult, StudyError> {
-        run(p, name, runs)
+    fn render(p: &Params, name: &str, results: &Results) -> StudyResult {
+        render(p, name, results)
     }
 }
 
@@ -198,28 +194,43 @@ impl<'a> Study<'a> {
     }
 }
 
-/// Evaluate the study from its runs.
-pub fn run(p: &Params, name: &str, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
+/// Evaluate the study from its runs: every section's results, then the reading's
+/// judgements over them.
+fn evaluate(p: &Params, runs: &StudyRuns) -> Result<Results, StudyError> {
     let s = Study::new(p, runs)?;
-    let setup = setup::evaluate(&s);
-    let mut r = Report::new();
-    setup_section(p, &s.set, &setup, &mut r);
-    r.push(&methods_text(&setup));
     let main = comparison::evaluate(&s);
-    main_comparison_section(p, &s.set, &main, &mut r);
-    against_sph_metrics(&main, &mut r);
-    if let Some(f) = fluctuation::evaluate(&s) {
-        fluctuation_section(p, &f, &mut r);
-    }
-    let profiles = profiles::evaluate(&s);
-    profiles_section(p, name, &profiles, &mut r);
     let energy = energy::evaluate(&s, &main);
-    energy_section(p, &s.set, name, &energy, &mut r);
-    particle_number_section(&s, name, &mut r);
-    sensitivity_section(&s, &mut r);
-    let reading = reading(&s, &r.metrics);
-    r.push(&reading);
-    Ok(r.finish())
+    let sections = Sections {
+        setup: setup::evaluate(&s),
+        main,
+        fluctuation: fluctuation::evaluate(&s),
+        profiles: profiles::evaluate(&s),
+        energy,
+        particle_number: particle_number::evaluate(&s),
+        sensitivity: sensitivity::evaluate(&s),
+        set: s.set,
+    };
+    let reading = reading::evaluate(p, &sections);
+    Ok(Results { sections, reading })
+}
+
+/// Write the results as the report's sections, in order.
+fn render(p: &Params, name: &str, results: &Results) -> StudyResult {
+    let s = &results.sections;
+    let mut r = Report::new();
+    setup_section(p, &s.set, &s.setup, &mut r);
+    r.push(&methods_text(&s.setup));
+    main_comparison_section(p, &s.set, &s.main, &mut r);
+    against_sph_metrics(&s.main, &mut r);
+    if let Some(f) = &s.fluctuation {
+        fluctuation_section(p, f, &mut r);
+    }
+    profiles_section(p, name, &s.profiles, &mut r);
+    energy_section(p, &s.set, name, &s.energy, &mut r);
+    particle_number_section(p, &s.set, name, &s.particle_number, &mut r);
+    sensitivity_section(p, &s.set, &s.sensitivity, &mut r);
+    r.push(&reading(p, s, &results.reading));
+    r.finish()
 }
 
 #[cfg(test)]

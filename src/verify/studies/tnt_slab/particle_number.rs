@@ -1,19 +1,23 @@
 //! The particle-number study (figures 15-18): the peaks every microsecond at each N,
 //! the L1 errors and their observed orders, the work-precision charts and the four properties.
 
-use super::comparison::{peak_state_metrics, peak_state_names, peak_state_values, variant_key};
-use super::params::{label, peak_spacing};
-use super::similarity::{SIMILARITY, Similarity, similarity, similarity_keys, similarity_text};
-use super::{Family, Study, families, us};
-use crate::evaluation::order::{self, OrderCells};
+use super::comparison::{peak_state_metrics, peak_state_names, variant_key};
+use super::family::{FamilyOrder, FamilyOutcome, FamilyResult, FamilyRun, peak_of};
+use super::params::{Params, label, peak_spacing};
+use super::results::Setting;
+use super::similarity::{
+    SIMILARITY, Similarity, similarity_keys, similarity_metrics, similarity_text,
+};
+use super::{Study, families, us};
+use crate::evaluation::order;
+use crate::problems::tnt_slab::measure::DetonationMetrics;
 use crate::problems::tnt_slab::measure::clear_of_ends_key;
-use crate::problems::tnt_slab::measure::{DetonationMetrics, EnergyBudget};
 use crate::problems::tnt_slab::reference::{CjState, ESTIMATE_GAMMA};
-use crate::problems::tnt_slab::{FRONT_BAND_H0, PAPER_DT, PAPER_PARTICLES, TntSlab};
+use crate::problems::tnt_slab::{FRONT_BAND_H0, PAPER_DT, PAPER_PARTICLES};
 use crate::report::plot::{Chart, Series, SeriesStyle};
 use crate::report::{Report, fixed, joined, round6, sci};
 use crate::verify::studies::MetricNames;
-use crate::verify::studies::tnt_properties::{self, PerN};
+use crate::verify::studies::tnt_properties;
 use std::collections::BTreeMap;
 
 /// The SI unit of a state field of the slab, as its errors are measured.
@@ -31,7 +35,7 @@ fn si_unit(q: &str) -> &'static str {
 const PEAK_QUANTITIES: [&str; 4] = ["p", "v", "rho", "e"];
 
 /// The peaks of figures 15-18: quantity, axis label, scale and exact (C-J) value.
-fn peak_fields(cj: &CjState) -> [(&'static str, &'static str, f64, f64); 4] {
+pub(super) fn peak_fields(cj: &CjState) -> [(&'static str, &'static str, f64, f64); 4] {
     let [p, v, rho, e] = PEAK_QUANTITIES;
     [
         (p, "max p (GPa)", 1e-9, cj.p),
@@ -43,7 +47,7 @@ fn peak_fields(cj: &CjState) -> [(&'static str, &'static str, f64, f64); 4] {
 
 /// The quantities whose L1 at `t_end` a family's orders are fitted to: behind the front,
 /// then over the whole slab clear of the ends.
-fn order_quantities() -> Vec<String> {
+pub(super) fn order_quantities() -> Vec<String> {
     let behind = ["p", "rho", "v"];
     let mut out: Vec<String> = behind.iter().map(|q| q.to_string()).collect();
     out.extend(behind.iter().map(|q| clear_of_ends_key(q)));
@@ -113,37 +117,31 @@ pub(super) fn particle_number_metrics(m: &mut MetricNames, families: &[(String, 
     m.extend(SIMILARITY.map(String::from));
 }
 
-fn peak_of(m: &DetonationMetrics, q: &str) -> f64 {
-    match q {
-        "p" => m.peaks.p,
-        "v" => m.peaks.v,
-        "rho" => m.peaks.rho,
-        _ => m.peaks.e,
-    }
-}
-
-/// The mean peak from the second peak time on (the first is still marked by the initiation).
-fn mean_peak(h: &[DetonationMetrics], q: &str) -> f64 {
-    let later = if h.len() > 1 { &h[1..] } else { h };
-    later.iter().map(|m| peak_of(m, q)).sum::<f64>() / later.len() as f64
-}
-
-/// The tables the families fill: the particle-number rows, the order rows and the L1 lines.
-#[derive(Default)]
-struct FamilyTables {
-    nstudy_rows: Vec<Vec<String>>,
-    order_rows: Vec<Vec<String>>,
-    l1_series: BTreeMap<String, Vec<Series>>,
-    property_rows: Vec<Vec<String>>,
+/// The particle-number study's results: every family measured, figures 15-18 of the first
+/// particle-number variant, and the charts and checks over every family.
+#[derive(Debug, Clone)]
+pub(super) struct ParticleNumber {
+    /// Every family, in the order of [`families`].
+    pub(super) families: Vec<FamilyResult>,
+    /// Figures 15-18: the first particle-number variant's key and, per field of
+    /// [`peak_fields`], its lines.
+    peak_charts: Option<(String, Vec<Vec<Series>>)>,
+    /// Half the range of that variant's peak p (Pa) at the main N, from the second peak time
+    /// on.
+    peak_jitter: Option<f64>,
     /// L1(p) behind the front against pair interactions and against wall seconds.
     work_series: [Vec<Series>; 2],
-    /// Each family's label and what it misses of the four properties.
-    shortfalls: Vec<(String, Vec<String>)>,
+    /// L1 of each quantity behind the front against dx, a line per family.
+    l1_series: BTreeMap<String, Vec<Series>>,
     /// The similarity check over every family.
     similarity: Similarity,
-    /// Half the range of the first particle-number variant's peak p (Pa) at the main N, from
-    /// the second peak time on.
-    peak_jitter: Option<f64>,
+}
+
+impl ParticleNumber {
+    /// The family of key `key`.
+    pub(super) fn family(&self, key: &str) -> Option<&FamilyResult> {
+        self.families.iter().find(|f| f.key == key)
+    }
 }
 
 /// Half the range of the peak pressure over a history, from its second time on (the first
@@ -158,71 +156,260 @@ fn peak_jitter(h: &[DetonationMetrics]) -> f64 {
     0.5 * (hi - lo)
 }
 
-/// The measurements of a family's runs: peak histories per N, and L1 errors at `t_end`
-/// against dx.
-#[derive(Default)]
-struct FamilyRuns {
-    histories: Vec<(usize, Vec<DetonationMetrics>)>,
-    dxs: Vec<f64>,
-    /// Pair interactions and wall seconds of each run (the work of the work-precision charts).
-    pairs: Vec<f64>,
-    wall: Vec<f64>,
-    l1: BTreeMap<String, Vec<f64>>,
-    /// The late snapshot's measurements at each N, for the four properties.
-    per_n: PerN,
-}
-
-pub(super) fn particle_number_section(s: &Study, name: &str, r: &mut Report) {
+/// The particle-number study of the study `s`.
+pub(super) fn evaluate(s: &Study) -> ParticleNumber {
     let p = s.p;
-    r.push(&format!(
-        "## Particle-number study (figures 15-18)\n\nN = {:?}, dt = {PAPER_DT:e} ({PAPER_PARTICLES}/N) s, h0 = {} dx, w = {} dx; peaks every \
-         {} us from {} to {} us.\n\n",
-        p.refinement,
-        round6(s.set.scene.h0 / s.set.scene.dx()),
-        round6(s.set.scene.burn_width / s.set.scene.dx()),
-        us(peak_spacing(p)),
-        us(p.peak_times[0]),
-        us(*p.peak_times.last().unwrap_or(&p.t_end))
-    ));
-    let mut tables = FamilyTables::default();
+    let mut out = ParticleNumber {
+        families: vec![],
+        peak_charts: None,
+        peak_jitter: None,
+        work_series: [vec![], vec![]],
+        l1_series: BTreeMap::new(),
+        similarity: Similarity::default(),
+    };
     for f in families(p) {
-        let runs = family_runs(s, r, &f, &mut tables.nstudy_rows);
-        family_trends(s, r, &f.key, &runs.histories);
+        let fam = super::family::evaluate(s, &f);
         if f.candidate.is_none() && Some(f.variant) == p.refinement_variants.first() {
-            peak_charts(s, name, r, &f.key, &runs.histories);
-            tables.peak_jitter = runs
+            out.peak_charts = Some((fam.key.clone(), peak_series(s, &fam.histories)));
+            out.peak_jitter = fam
                 .histories
                 .iter()
                 .find(|(n, _)| *n == p.particles)
                 .map(|(_, h)| peak_jitter(h));
         }
-        family_orders(r, &f, &runs, &mut tables);
-        // the same h0/dx, ramp and layout about the detonation point in cells (N odd puts a
-        // particle on it; a candidate's h0/dx may grow with N), and nothing of the coarse run
-        // has met an end
-        let similar = |n: usize, t: f64| {
-            let (coarse, fine) = (f.scene(p, n), f.scene(p, 2 * n));
-            let cells = |s: &TntSlab| (s.h0 / s.dx(), s.burn_width / s.dx(), s.grid_offset());
-            let ((h, w, o), (h2, w2, o2)) = (cells(&coarse), cells(&fine));
-            let same = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(1.0);
-            same(h, h2) && same(w, w2) && same(o, o2) && coarse.front_far_from_ends(t)
-        };
-        tables
-            .similarity
-            .add(similarity(r, &f.key, &runs.histories, s.set.cj.p, &similar));
-        let judged = tnt_properties::judge(r, &f.key, &f.label(), &runs.per_n, &p.targets);
-        tables.property_rows.push(judged.row);
-        tables.shortfalls.push((f.label(), judged.shortfalls));
+        order_series(&fam, &mut out);
+        out.similarity.add(fam.similarity);
+        out.families.push(fam);
     }
-    particle_number_tables(s, name, r, &tables);
-    similarity_text(r, &tables.similarity);
-    properties_section(s, r, &tables);
+    out
+}
+
+/// A family's lines of the work-precision and L1 charts.
+fn order_series(f: &FamilyResult, out: &mut ParticleNumber) {
+    for o in &f.orders {
+        if let Some(work) = &o.work {
+            for (k, pts) in work.iter().enumerate() {
+                out.work_series[k].push(Series {
+                    label: f.label.clone(),
+                    x: pts.iter().map(|x| x.0).collect(),
+                    y: pts.iter().map(|x| x.1).collect(),
+                    style: SeriesStyle::LineAndPoints,
+                });
+            }
+        }
+        if !o.q.contains('.') {
+            out.l1_series.entry(o.q.clone()).or_default().push(Series {
+                label: f.label.clone(),
+                x: o.hs.clone(),
+                y: o.es.clone(),
+                style: SeriesStyle::LineAndPoints,
+            });
+        }
+    }
+}
+
+/// Figures 15-18's lines: the peaks every microsecond at each N against the exact ones.
+fn peak_series(s: &Study, histories: &[(usize, Vec<DetonationMetrics>)]) -> Vec<Vec<Series>> {
+    let p = s.p;
+    peak_fields(&s.set.cj)
+        .into_iter()
+        .map(|(q, _, scale, exact)| {
+            let mut series: Vec<Series> = histories
+                .iter()
+                .map(|(n, h)| Series {
+                    label: format!("N = {n}"),
+                    x: h.iter().map(|m| m.time * 1e6).collect(),
+                    y: h.iter().map(|m| peak_of(m, q) * scale).collect(),
+                    style: SeriesStyle::LineAndPoints,
+                })
+                .collect();
+            let (t0, t1) = (
+                p.peak_times[0] * 1e6,
+                p.peak_times.last().unwrap_or(&p.t_end) * 1e6,
+            );
+            series.push(Series {
+                label: "exact (C-J)".into(),
+                x: vec![t0, t1],
+                y: vec![exact * scale; 2],
+                style: SeriesStyle::Dashed,
+            });
+            if q == "p" {
+                series.push(Series {
+                    label: format!(
+                        "gamma = {ESTIMATE_GAMMA} estimate ({:.2} GPa)",
+                        s.set.g3p / 1e9
+                    ),
+                    x: vec![t0, t1],
+                    y: vec![s.set.g3p * scale; 2],
+                    style: SeriesStyle::Dashed,
+                });
+            }
+            series
+        })
+        .collect()
+}
+
+/// The rows the families fill: the particle-number table's and the order table's.
+#[derive(Default)]
+struct FamilyRows {
+    nstudy: Vec<Vec<String>>,
+    orders: Vec<Vec<String>>,
+}
+
+/// The particle-number study's section: figures 15-18, the tables, the charts, the
+/// similarity check and the four properties, with every family's metrics.
+pub(super) fn particle_number_section(
+    p: &Params,
+    set: &Setting,
+    name: &str,
+    pn: &ParticleNumber,
+    r: &mut Report,
+) {
+    r.push(&format!(
+        "## Particle-number study (figures 15-18)\n\nN = {:?}, dt = {PAPER_DT:e} ({PAPER_PARTICLES}/N) s, h0 = {} dx, w = {} dx; peaks every \
+         {} us from {} to {} us.\n\n",
+        p.refinement,
+        round6(set.scene.h0 / set.scene.dx()),
+        round6(set.scene.burn_width / set.scene.dx()),
+        us(peak_spacing(p)),
+        us(p.peak_times[0]),
+        us(*p.peak_times.last().unwrap_or(&p.t_end))
+    ));
+    let mut rows = FamilyRows::default();
+    for f in &pn.families {
+        family_metrics(set, r, f, &mut rows.nstudy);
+        if let Some((v, charts)) = &pn.peak_charts
+            && *v == f.key
+        {
+            peak_charts(set, name, r, v, charts);
+        }
+        for o in &f.orders {
+            rows.orders.push(order_row(r, f, o));
+        }
+        similarity_metrics(r, &f.key, &f.similarity);
+        tnt_properties::record(r, &f.key, &f.judged);
+    }
+    particle_number_tables(p, set, name, r, pn, &rows);
+    similarity_text(r, &pn.similarity);
+    properties_section(p, set, pn, r);
+}
+
+/// A family's runs: their table rows, metrics and golden values, its finest run's and its
+/// trends' metrics.
+fn family_metrics(set: &Setting, r: &mut Report, f: &FamilyResult, nstudy: &mut Vec<Vec<String>>) {
+    let v = f.key.as_str();
+    for run in &f.runs {
+        match run {
+            FamilyOutcome::Failed(n, failure) => {
+                nstudy.push(vec![
+                    f.label.clone(),
+                    n.to_string(),
+                    format!("failed: {failure}"),
+                ]);
+                r.metric(run_key(v, *n, FAILED), 1.0);
+            }
+            FamilyOutcome::Ran(run) => {
+                if let Some(row) = run_metrics(r, f, run) {
+                    nstudy.push(row);
+                }
+            }
+        }
+    }
+    let finest = finest_prefix(v);
+    peak_state_metrics(r, &finest, f.finest_peak_state);
+    if let Some(values) = f.finest {
+        for (what, value) in FINEST_METRICS.into_iter().zip(values) {
+            r.metric(variant_key(&finest, what), value);
+        }
+    }
+    if let Some(t) = &f.trends {
+        for ((q, _, _, _), (ratio, over_exact)) in peak_fields(&set.cj).into_iter().zip(t.peaks) {
+            let [ratio_key, over_exact_key] = trend_keys(v, q);
+            r.metric(ratio_key, ratio);
+            r.metric(over_exact_key, over_exact);
+        }
+        r.metric(drift_ratio_key(v), t.drift_ratio);
+    }
+}
+
+/// One run of a family: its metrics, golden values and, when it took a peak time, its row.
+fn run_metrics(r: &mut Report, f: &FamilyResult, run: &FamilyRun) -> Option<Vec<String>> {
+    let (v, n) = (f.key.as_str(), run.n);
+    let [oscillation_key, peak_key, drift_key] = RUN_METRICS.map(|what| run_key(v, n, what));
+    if let Some(at) = run.at_late {
+        r.metric(oscillation_key, at.oscillation);
+    }
+    let row = run.last.as_ref().map(|last| {
+        let m = &last.m;
+        r.metric(peak_key, last.peak_p_over_cj);
+        r.metric(drift_key, run.drift);
+        vec![
+            f.label.clone(),
+            n.to_string(),
+            fixed(m.peaks.p / 1e9, 3),
+            fixed(last.mean_peak_p / 1e9, 3),
+            fixed(m.peaks.v, 1),
+            fixed(m.peaks.rho, 1),
+            fixed(m.peaks.e / 1e6, 4),
+            m.plateau
+                .map(|pl| format!("{:+.2} %", 100.0 * pl.p_relative_error))
+                .unwrap_or("n/a".into()),
+            m.fluctuation.map(|f| sci(f.p)).unwrap_or("n/a".into()),
+            sci(run.drift),
+            run.l1_p_over_cj.map(sci).unwrap_or_default(),
+            format!("{:.2}", run.wall_seconds),
+        ]
+    });
+    r.golden(
+        format!("{v}.n{n}"),
+        serde_json::json!({
+            "peaks_p": run.peaks_p.iter().map(|p| round6(*p)).collect::<Vec<_>>(),
+            "peaks_rho": run.peaks_rho.iter().map(|p| round6(*p)).collect::<Vec<_>>(),
+            "l1_p": run.l1_p.map(round6),
+            "drift": round6(run.drift),
+        }),
+    );
+    row
+}
+
+/// A family's order of L1(`q`): recorded under its key, and its row of the order table
+/// (as [`order::fit_row`] writes one with pairwise orders).
+fn order_row(r: &mut Report, f: &FamilyResult, o: &FamilyOrder) -> Vec<String> {
+    let mut row = vec![f.label.clone(), o.q.clone()];
+    match &o.fit {
+        Ok(fit) => {
+            let (lo, hi) = order::record(r, order_key(&f.key, &o.q), fit);
+            row.push(format!("{:.3}", fit.slope));
+            row.push(format!("[{lo:.3}, {hi:.3}]"));
+            row.push(joined(&fit.pairwise, |o| format!("{o:.2}")));
+            row.push(joined(&o.es, |e| sci(*e)));
+        }
+        Err(e) => {
+            row.push(format!("no fit: {e}"));
+            row.extend(std::iter::repeat_n(String::new(), 3));
+        }
+    }
+    row
+}
+
+/// Figures 15-18: the peaks every microsecond at each N against the exact ones.
+fn peak_charts(set: &Setting, name: &str, r: &mut Report, v: &str, charts: &[Vec<Series>]) {
+    for ((q, unit, _, _), series) in peak_fields(&set.cj).into_iter().zip(charts) {
+        let chart = Chart {
+            title: format!("Peak {q} every microsecond, {}", label(v)),
+            x_label: "t (us)".into(),
+            y_label: unit.into(),
+            series: series.clone(),
+            ..Chart::default()
+        };
+        r.chart(&chart, &format!("{}-peak-{q}-{v}.svg", name));
+    }
 }
 
 /// The TNT slab's work-precision charts: L1(p) behind the front at t_end against the pair
 /// interactions of the run (deterministic) and against its wall seconds (this machine, its
 /// load: charted, never gated).
-fn work_precision_charts(name: &str, r: &mut Report, tables: &FamilyTables) {
+fn work_precision_charts(name: &str, r: &mut Report, pn: &ParticleNumber) {
     r.push(
         "Work against precision for every family: L1(p) behind the front at t_end against the pair interactions \
          of each run and against its wall time on this machine (charts *work-pairs* and *work-wall*).\n\n",
@@ -240,7 +427,7 @@ fn work_precision_charts(name: &str, r: &mut Report, tables: &FamilyTables) {
             y_label: "L1(p) (Pa)".into(),
             log_x: true,
             log_y: true,
-            series: tables.work_series[k].clone(),
+            series: pn.work_series[k].clone(),
             ..Chart::default()
         };
         r.chart(&chart, &format!("{}-work-{suffix}.svg", name));
@@ -248,17 +435,23 @@ fn work_precision_charts(name: &str, r: &mut Report, tables: &FamilyTables) {
 }
 
 /// The four properties of every family, and what each one misses.
-fn properties_section(s: &Study, r: &mut Report, tables: &FamilyTables) {
-    r.push(&tnt_properties::reading_preamble(
-        &s.p.targets,
-        &us(s.set.late),
-    ));
-    r.table(&tnt_properties::HEADER, &tables.property_rows);
-    let complete: Vec<&String> = tables
-        .shortfalls
+fn properties_section(p: &Params, set: &Setting, pn: &ParticleNumber, r: &mut Report) {
+    r.push(&tnt_properties::reading_preamble(&p.targets, &us(set.late)));
+    let rows: Vec<Vec<String>> = pn
+        .families
+        .iter()
+        .map(|f| tnt_properties::row(&f.label, &f.judged))
+        .collect();
+    r.table(&tnt_properties::HEADER, &rows);
+    let shortfalls: Vec<(&String, Vec<String>)> = pn
+        .families
+        .iter()
+        .map(|f| (&f.label, tnt_properties::shortfalls(&f.judged)))
+        .collect();
+    let complete: Vec<&String> = shortfalls
         .iter()
         .filter(|(_, short)| short.is_empty())
-        .map(|(l, _)| l)
+        .map(|(l, _)| *l)
         .collect();
     let mut text = if complete.is_empty() {
         "\nNo family has all of them. What each misses or leaves unestablished:\n\n".to_string()
@@ -268,248 +461,28 @@ fn properties_section(s: &Study, r: &mut Report, tables: &FamilyTables) {
             joined(&complete, |l| l.to_string())
         )
     };
-    for (l, short) in tables.shortfalls.iter().filter(|(_, v)| !v.is_empty()) {
+    for (l, short) in shortfalls.iter().filter(|(_, v)| !v.is_empty()) {
         text.push_str(&format!("- {l}: {}.\n", short.join("; ")));
     }
     text.push('\n');
     r.push(&text);
 }
 
-/// Measure a family's runs, with their table rows, metrics and golden values.
-fn family_runs(
-    s: &Study,
-    r: &mut Report,
-    f: &Family,
-    nstudy_rows: &mut Vec<Vec<String>>,
-) -> FamilyRuns {
-    let (p, cj) = (s.p, s.set.cj);
-    let v = f.key.as_str();
-    let mut runs = FamilyRuns::default();
-    for &n in f.ns {
-        let Some(d) = s.find(v, n) else { continue };
-        if let Some(failure) = &d.record.failure {
-            nstudy_rows.push(vec![f.label(), n.to_string(), format!("failed: {failure}")]);
-            r.metric(run_key(v, n, FAILED), 1.0);
-            continue;
-        }
-        let hist: Vec<DetonationMetrics> = p
-            .peak_times
-            .iter()
-            .filter_map(|&t| d.snapshot(t).map(|st| s.measure(d, st, t)))
-            .collect();
-        let Some(final_state) = &d.record.final_state else {
-            continue;
-        };
-        let fm = s.measure(d, final_state, p.t_end);
-        runs.dxs.push(d.scene.dx());
-        runs.pairs.push(d.record.pair_interactions as f64);
-        runs.wall.push(d.record.wall_seconds);
-        for q in order_quantities() {
-            runs.l1
-                .entry(q.clone())
-                .or_default()
-                .push(fm.errors.get(&q).map(|e| e.l1).unwrap_or(f64::NAN));
-        }
-        let budget = EnergyBudget::new(&d.scene, &d.record.budgets);
-        if let Some(m) = hist
-            .iter()
-            .find(|m| (m.time - s.set.late).abs() <= 1e-9 * s.set.late)
-        {
-            let pn = &mut runs.per_n;
-            pn.n.push(n);
-            pn.peak_over_cj.push(m.peaks.p / cj.p);
-            pn.plateau_error
-                .push(m.plateau.map_or(f64::NAN, |pl| pl.p_relative_error));
-            pn.drift.push(budget.max_relative_drift);
-            pn.oscillation
-                .push(m.fluctuation.map_or(f64::NAN, |fl| fl.oscillation));
-            let [oscillation_key, _, _] = RUN_METRICS.map(|what| run_key(v, n, what));
-            r.metric(
-                oscillation_key,
-                m.fluctuation.map_or(f64::NAN, |fl| fl.oscillation),
-            );
-            // the finest N's (the last to write it)
-            let finest = finest_prefix(v);
-            peak_state_metrics(r, &finest, peak_state_values(m, &cj));
-            let l1 = fm.errors.get("p").map_or(f64::NAN, |e| e.l1);
-            let values = [m.peaks.p / cj.p, m.peaks.p / 1e9, l1 / cj.p];
-            for (what, value) in FINEST_METRICS.into_iter().zip(values) {
-                r.metric(variant_key(&finest, what), value);
-            }
-        }
-        if let Some(m) = hist.last() {
-            nstudy_rows.push(vec![
-                f.label(),
-                n.to_string(),
-                fixed(m.peaks.p / 1e9, 3),
-                fixed(mean_peak(&hist, "p") / 1e9, 3),
-                fixed(m.peaks.v, 1),
-                fixed(m.peaks.rho, 1),
-                fixed(m.peaks.e / 1e6, 4),
-                m.plateau
-                    .map(|pl| format!("{:+.2} %", 100.0 * pl.p_relative_error))
-                    .unwrap_or("n/a".into()),
-                m.fluctuation.map(|f| sci(f.p)).unwrap_or("n/a".into()),
-                sci(budget.max_relative_drift),
-                fm.errors
-                    .get("p")
-                    .map(|e| sci(e.l1 / cj.p))
-                    .unwrap_or_default(),
-                format!("{:.2}", d.record.wall_seconds),
-            ]);
-            let [_, peak_key, drift_key] = RUN_METRICS.map(|what| run_key(v, n, what));
-            r.metric(peak_key, m.peaks.p / cj.p);
-            r.metric(drift_key, budget.max_relative_drift);
-        }
-        r.golden(
-            format!("{v}.n{n}"),
-            serde_json::json!({
-                "peaks_p": hist.iter().map(|m| round6(m.peaks.p)).collect::<Vec<_>>(),
-                "peaks_rho": hist.iter().map(|m| round6(m.peaks.rho)).collect::<Vec<_>>(),
-                "l1_p": fm.errors.get("p").map(|e| round6(e.l1)),
-                "drift": round6(budget.max_relative_drift),
-            }),
-        );
-        runs.histories.push((n, hist));
-    }
-    runs
-}
-
-/// The trend of the time-averaged peak errors with N (coarsest against finest).
-fn family_trends(
-    s: &Study,
-    r: &mut Report,
-    v: &str,
-    histories: &[(usize, Vec<DetonationMetrics>)],
-) {
-    let (Some(first), Some(last)) = (histories.first(), histories.last()) else {
-        return;
-    };
-    for (q, _, _, exact) in peak_fields(&s.set.cj) {
-        let (a, b) = (mean_peak(&first.1, q), mean_peak(&last.1, q));
-        let (ea, eb) = ((a - exact).abs(), (b - exact).abs());
-        let [ratio_key, over_exact_key] = trend_keys(v, q);
-        r.metric(ratio_key, eb / ea);
-        r.metric(over_exact_key, b / exact);
-    }
-    let drift = |n: usize| {
-        s.find(v, n)
-            .map(|d| EnergyBudget::new(&d.scene, &d.record.budgets).max_relative_drift)
-            .unwrap_or(f64::NAN)
-    };
-    r.metric(drift_ratio_key(v), drift(last.0) / drift(first.0));
-}
-
-/// Figures 15-18: the peaks every microsecond at each N against the exact ones.
-fn peak_charts(
-    s: &Study,
+fn particle_number_tables(
+    p: &Params,
+    set: &Setting,
     name: &str,
     r: &mut Report,
-    v: &str,
-    histories: &[(usize, Vec<DetonationMetrics>)],
+    pn: &ParticleNumber,
+    rows: &FamilyRows,
 ) {
-    let p = s.p;
-    for (q, unit, scale, exact) in peak_fields(&s.set.cj) {
-        let mut series: Vec<Series> = histories
-            .iter()
-            .map(|(n, h)| Series {
-                label: format!("N = {n}"),
-                x: h.iter().map(|m| m.time * 1e6).collect(),
-                y: h.iter().map(|m| peak_of(m, q) * scale).collect(),
-                style: SeriesStyle::LineAndPoints,
-            })
-            .collect();
-        let (t0, t1) = (
-            p.peak_times[0] * 1e6,
-            p.peak_times.last().unwrap_or(&p.t_end) * 1e6,
-        );
-        series.push(Series {
-            label: "exact (C-J)".into(),
-            x: vec![t0, t1],
-            y: vec![exact * scale; 2],
-            style: SeriesStyle::Dashed,
-        });
-        if q == "p" {
-            series.push(Series {
-                label: format!(
-                    "gamma = {ESTIMATE_GAMMA} estimate ({:.2} GPa)",
-                    s.set.g3p / 1e9
-                ),
-                x: vec![t0, t1],
-                y: vec![s.set.g3p * scale; 2],
-                style: SeriesStyle::Dashed,
-            });
-        }
-        let chart = Chart {
-            title: format!("Peak {q} every microsecond, {}", label(v)),
-            x_label: "t (us)".into(),
-            y_label: unit.into(),
-            series,
-            ..Chart::default()
-        };
-        r.chart(&chart, &format!("{}-peak-{q}-{v}.svg", name));
-    }
-}
-
-/// The observed L1 orders of a family, and its lines of the L1 charts.
-fn family_orders(r: &mut Report, f: &Family, runs: &FamilyRuns, tables: &mut FamilyTables) {
-    let v = f.key.as_str();
-    for (q, errs) in &runs.l1 {
-        let ok: Vec<(f64, f64)> = runs
-            .dxs
-            .iter()
-            .zip(errs)
-            .filter(|(_, e)| e.is_finite() && **e > 0.0)
-            .map(|(h, e)| (*h, *e))
-            .collect();
-        let hs: Vec<f64> = ok.iter().map(|x| x.0).collect();
-        let es: Vec<f64> = ok.iter().map(|x| x.1).collect();
-        if q == "p" {
-            for (k, work) in [&runs.pairs, &runs.wall].into_iter().enumerate() {
-                let pts: Vec<(f64, f64)> = work
-                    .iter()
-                    .zip(errs)
-                    .filter(|(w, e)| e.is_finite() && **e > 0.0 && **w > 0.0)
-                    .map(|(w, e)| (*w, *e))
-                    .collect();
-                tables.work_series[k].push(Series {
-                    label: f.label(),
-                    x: pts.iter().map(|x| x.0).collect(),
-                    y: pts.iter().map(|x| x.1).collect(),
-                    style: SeriesStyle::LineAndPoints,
-                });
-            }
-        }
-        if !q.contains('.') {
-            tables.l1_series.entry(q.clone()).or_default().push(Series {
-                label: f.label(),
-                x: hs.clone(),
-                y: es.clone(),
-                style: SeriesStyle::LineAndPoints,
-            });
-        }
-        let row = order::fit_row(
-            r,
-            order_key(v, q),
-            &hs,
-            &es,
-            OrderCells::WithPairwise,
-            vec![f.label(), q.clone()],
-            vec![joined(&es, |e| sci(*e))],
-        );
-        tables.order_rows.push(row);
-    }
-}
-
-fn particle_number_tables(s: &Study, name: &str, r: &mut Report, tables: &FamilyTables) {
-    let (p, cj) = (s.p, s.set.cj);
+    let cj = set.cj;
     r.push(&format!(
         "\nAt the last peak time ({} us); *mean max p* averages the peaks from the second peak time on (the first \
          is still marked by the initiation): the peak of a single snapshot jitters by about +-{} GPa with the phase \
          of the burn ramp against the particle spacing.\n\n",
         us(*p.peak_times.last().unwrap_or(&p.t_end)),
-        tables
-            .peak_jitter
+        pn.peak_jitter
             .map_or("n/a".into(), |j| crate::verify::studies::prose::about(j / 1e9)),
     ));
     r.table(
@@ -527,7 +500,7 @@ fn particle_number_tables(s: &Study, name: &str, r: &mut Report, tables: &Family
             "L1(p)/p_cj at t_end",
             "wall s",
         ],
-        &tables.nstudy_rows,
+        &rows.nstudy,
     );
     r.push(&format!(
         "\nExact: max p = {:.3} GPa, max |v| = {:.1} m/s, max rho = {:.1} kg/m^3, max e = {:.4} MJ/kg (the C-J state).\n\n",
@@ -552,11 +525,11 @@ fn particle_number_tables(s: &Study, name: &str, r: &mut Report, tables: &Family
             "pairwise",
             "L1 (coarse to fine)",
         ],
-        &tables.order_rows,
+        &rows.orders,
     );
     r.push("\n");
-    work_precision_charts(name, r, tables);
-    for (q, series) in tables.l1_series.clone() {
+    work_precision_charts(name, r, pn);
+    for (q, series) in pn.l1_series.clone() {
         let chart = Chart {
             title: format!("L1({q}) behind the front at t_end against dx"),
             x_label: "dx (m)".into(),

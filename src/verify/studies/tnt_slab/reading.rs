@@ -1,111 +1,217 @@
-//! The report's reading: what the metrics of the main comparison, the sensitivity runs and
-//! the particle-number study say.
+//! The report's reading: what the main comparison, the sensitivity runs and the
+//! particle-number study say. [`evaluate`] makes every judgement the bullets state (which
+//! orders fall or grow measurably, which fronts are supersonic, whether SPH's peak follows
+//! the kernel's over-count); [`reading`] only writes them.
 
+use super::corrected::{self, Corrected};
+use super::family::{FamilyOrder, FamilyResult};
 use super::fluctuation::fluctuation_times;
 use super::jobs::sorted_times;
-use super::params::label;
-use super::particle_number::order_key;
-use super::quoted::Metrics;
-use super::{Study, corrected, families, us};
+use super::params::{Params, label};
+use super::results::Sections;
+use super::sensitivity::SensitivityRun;
+use super::us;
+use crate::evaluation::verdict::{Limits, Verdict};
 use crate::kernel::lattice_sum;
 use crate::report::{fixed, joined, round6, sci};
-use std::collections::BTreeMap;
 
-pub(super) fn reading(s: &Study, m: &BTreeMap<String, f64>) -> String {
-    let m = Metrics::new(m, s.p.variants.iter().map(|v| v.to_string()).collect());
-    let mut out = format!(
-        "## Reading\n\nStatements about the methods below cover the main comparison's methods ({}; N = {}, late \
-         snapshot {} us) unless a bullet names another set.\n\n",
-        joined(&m.variants, |v| label(v)),
-        s.p.particles,
-        us(s.set.late)
-    );
-    out.push_str(&format!(
-        "- **Energy.** Largest relative drift of the total: {}. SPH and the conservative GSPM exchange energy \
-         pairwise, so what they show is the leapfrog's error; the paper-form GSPM ends {:+.1} % away from its \
-         initial energy, far from the paper's claim (see the claims table): the table *where the energy goes* puts \
-         the loss at the front and in the internal-energy equation (eq. 23); from the coarsest to the finest N of \
-         the particle-number study its drift changes by a factor {:.3}.\n",
-        m.list("energy.max_relative_drift", &|v| sci(v)),
-        100.0 * m.g("gspm.energy.final_relative_change"),
-        m.g("gspm.nstudy.drift_ratio"),
-    ));
-    out.push_str(&reading_peak(s, &m));
-    out.push_str(&reading_sph_h(s, &m));
-    out.push_str(&reading_convergence(s, &m));
-    out.push_str(&corrected::reading(s, &m));
-    out.push_str(&reading_fluctuation(s, &m));
-    out.push_str(&format!(
-        "- **The conservative GSPM** conserves energy, but its density is integrated with the interface velocity \
-         v* (`src/methods/gspm.rs`), whose pressure-jump term is large at the front, so the density stops \
-         following the particles: at the middle of the flat top rho_i times the mean spacing of its two \
-         neighbours over m_i is {:.3} (SPH {:.3}, GSPM paper {:.3}), which lowers its pressure there and in the plateau \
-         (error {:+.1} %).\n",
-        m.g("gspm-conservative.flat_top.density_over_spacing"),
-        m.g("sph.flat_top.density_over_spacing"),
-        m.g("gspm.flat_top.density_over_spacing"),
-        100.0 * m.g("gspm-conservative.plateau.p_relative_error"),
-    ));
-    out
+/// Whether an error falls or grows measurably with N.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Trend {
+    /// The 95 % interval of its order lies wholly above 0.
+    Falls,
+    /// The 95 % interval of its order lies wholly below 0.
+    Grows,
+    /// Neither, or no interval.
+    Unclear,
 }
 
-fn reading_peak(s: &Study, m: &Metrics) -> String {
-    let all_supersonic = m
-        .variants
-        .iter()
-        .filter_map(|v| m.m.get(&format!("{v}.flat_top.sonic_excess")))
-        .all(|&x| x < 0.0);
-    format!(
-        "- **C-J peak** at the late time: {} GPa, against {:.2} GPa (the C-J state of this JWL set), {} GPa (the \
-         weak detonation a front forced at D = {} m/s would leave) and the paper's {:.2} GPa (the gamma-law \
-         estimate). Behind each numerical front the pressure stays on a flat top (defined under the main table) \
-         of width (relative to the exact profile's {:.2} mm) {}, with u + c - D at its middle of {} m/s: {}\n",
-        m.list("peak_p_gpa", &|v| fixed(v, 2)),
-        s.set.cj.p / 1e9,
-        s.set.weak_p_gpa(),
-        s.set.scene.detonation_speed,
-        s.set.g3p / 1e9,
-        m.g("reference.flat_top_mm"),
-        m.list("flat_top.width_over_exact", &|v| fixed(v, 1)),
-        m.list("flat_top.sonic_excess", &|v| format!("{v:+.0}")),
-        if all_supersonic {
-            "the flow behind each of these fronts is supersonic relative to it, as behind a weak detonation, so the \
-             Taylor wave cannot reach the front and a constant state grows between them."
-        } else {
-            "not every front is supersonic behind (see the table)."
-        }
-    )
+/// The trend of an error by its observed order: the interval rule
+/// ([`Limits::verdict`]) refutes "the error does not fall" (order <= 0) when the whole
+/// interval lies above 0, and "the error does not grow" (order >= 0) when it lies below.
+pub(super) fn trend(order: Option<&FamilyOrder>) -> Trend {
+    let Some((slope, lo, hi)) = order.map(FamilyOrder::triple) else {
+        return Trend::Unclear;
+    };
+    if !(lo.is_finite() && hi.is_finite()) {
+        return Trend::Unclear;
+    }
+    let refuted = |limits: Limits| limits.verdict(slope, Some((lo, hi))) == Verdict::Fail;
+    if refuted(Limits {
+        min: None,
+        max: Some(0.0),
+    }) {
+        Trend::Falls
+    } else if refuted(Limits {
+        min: Some(0.0),
+        max: None,
+    }) {
+        Trend::Grows
+    } else {
+        Trend::Unclear
+    }
 }
 
 /// SPH's peak and the kernel over-count at each `h0/dx` of the sensitivity runs.
-struct HRun {
+#[derive(Debug, Clone, Copy)]
+pub(super) struct HRun {
     ratio: f64,
     bias: f64,
     sph_peak: f64,
     gspm_peak: f64,
 }
 
-fn h_runs(s: &Study, m: &Metrics) -> Vec<HRun> {
-    let base = s.set.scene.h0 / s.set.scene.dx();
-    let w = round6(s.set.scene.burn_width / s.set.scene.dx());
-    let mut ratios = s.p.sensitivity_h_ratios.clone();
-    ratios.push(base);
-    let ratios = sorted_times(ratios);
-    let peak = |v: &str, r: f64| {
-        m.g(&format!(
-            "sensitivity.{v}.h{}.w{w}.frozen.peak_p_gpa",
-            round6(r)
-        ))
+/// What the bullet *SPH and h0* concludes over the sensitivity runs.
+#[derive(Debug, Clone)]
+pub(super) struct SphAndH {
+    /// SPH's and GSPM's peak at each `h0/dx`.
+    runs: Vec<HRun>,
+    /// Pairs of finished runs ordered as the bias predicts, and the other way.
+    concordant: usize,
+    discordant: usize,
+    /// The range of the paper-form GSPM's peaks (GPa).
+    gspm_range: (f64, f64),
+    /// Whether every GSPM peak lies below every SPH peak.
+    gspm_below_sph: bool,
+}
+
+/// The reading's judgements.
+#[derive(Debug, Clone)]
+pub(super) struct Reading {
+    /// Whether the flow behind every main front with a flat top is supersonic relative to it.
+    all_supersonic: bool,
+    /// SPH's peak against the kernel's over-count, when a sensitivity run of SPH finished.
+    sph_and_h: Option<SphAndH>,
+    /// Per family (index into the particle-number families), the quantities of
+    /// [`ORDER_QUANTITIES`] whose errors fall measurably, and those that grow.
+    falling: Vec<(usize, Vec<&'static str>)>,
+    rising: Vec<(usize, Vec<&'static str>)>,
+    /// Families whose main front is supersonic behind (u + c - D < 0) and whose L1(p)
+    /// falls measurably, with u + c - D.
+    supersonic_converging: Vec<(usize, f64)>,
+    /// The GSPM forms whose fluctuation of p over SPH's is measured, and those smoother
+    /// than SPH in p at every time sampled.
+    fluctuation_forms: Vec<&'static str>,
+    smoother_always: Vec<&'static str>,
+    /// The corrected reading's judgements.
+    corrected: Corrected,
+}
+
+/// The quantities whose L1 orders the particle-number study fits.
+const ORDER_QUANTITIES: [&str; 6] = ["p", "rho", "v", "p.all", "rho.all", "v.all"];
+
+/// The reading's judgements over the sections `s`.
+pub(super) fn evaluate(p: &Params, s: &Sections) -> Reading {
+    let sonic = |v: &str| {
+        s.main
+            .ran(v)
+            .and_then(|r| r.flat_top)
+            .map_or(f64::NAN, |f| f[1])
     };
-    ratios
+    let all_supersonic = p
+        .variants
+        .iter()
+        .filter_map(|v| s.main.ran(v).and_then(|r| r.flat_top))
+        .all(|f| f[1] < 0.0);
+    let fams = &s.particle_number.families;
+    let by_trend = |want: Trend| -> Vec<(usize, Vec<&'static str>)> {
+        fams.iter()
+            .enumerate()
+            .filter_map(|(i, f)| {
+                let qs: Vec<&'static str> = ORDER_QUANTITIES
+                    .into_iter()
+                    .filter(|q| trend(f.order(q)) == want)
+                    .collect();
+                (!qs.is_empty()).then_some((i, qs))
+            })
+            .collect()
+    };
+    let supersonic_converging = fams
+        .iter()
+        .enumerate()
+        .filter(|(_, f)| sonic(&f.key) < 0.0 && trend(f.order("p")) == Trend::Falls)
+        .map(|(i, f)| (i, sonic(&f.key)))
+        .collect();
+    let fluctuation_forms: Vec<&'static str> = ["gspm", "gspm-conservative"]
+        .into_iter()
+        .filter(|v| {
+            s.fluctuation
+                .as_ref()
+                .is_some_and(|f| f.stat(v, "p").is_some())
+        })
+        .collect();
+    let smoother_always = fluctuation_forms
+        .iter()
+        .copied()
+        .filter(|v| {
+            s.fluctuation
+                .as_ref()
+                .and_then(|f| f.stat(v, "p"))
+                .is_some_and(|st| st.holds_fraction >= 1.0)
+        })
+        .collect();
+    Reading {
+        all_supersonic,
+        sph_and_h: sph_and_h(p, s),
+        falling: by_trend(Trend::Falls),
+        rising: by_trend(Trend::Grows),
+        supersonic_converging,
+        fluctuation_forms,
+        smoother_always,
+        corrected: corrected::evaluate(p, s),
+    }
+}
+
+/// The peak of the sensitivity run of `v` at `h0/dx = ratio` with the base burn width `w`
+/// (cells) and the frozen sound speed, NaN where it did not reach the late time (the last
+/// such run, as its metric is written).
+fn sensitivity_peak(runs: &[SensitivityRun], v: &str, ratio: f64, w: f64) -> f64 {
+    runs.iter()
+        .rev()
+        .filter(|r| {
+            let (h, width, frozen) = r.model();
+            r.variant == v && frozen && round6(h) == round6(ratio) && round6(width) == w
+        })
+        .find_map(|r| r.outcome.as_ref().ok())
+        .map_or(f64::NAN, |(m, _)| m.peaks.p / 1e9)
+}
+
+/// SPH's peak against the kernel's over-count at each `h0/dx` of the sensitivity runs.
+fn sph_and_h(p: &Params, s: &Sections) -> Option<SphAndH> {
+    let scene = &s.set.scene;
+    let base = scene.h0 / scene.dx();
+    let w = round6(scene.burn_width / scene.dx());
+    let mut ratios = p.sensitivity_h_ratios.clone();
+    ratios.push(base);
+    let runs: Vec<HRun> = sorted_times(ratios)
         .into_iter()
         .map(|ratio| HRun {
             ratio,
             bias: lattice_sum(ratio) - 1.0,
-            sph_peak: peak("sph", ratio),
-            gspm_peak: peak("gspm", ratio),
+            sph_peak: sensitivity_peak(&s.sensitivity, "sph", ratio, w),
+            gspm_peak: sensitivity_peak(&s.sensitivity, "gspm", ratio, w),
         })
-        .collect()
+        .collect();
+    if runs.iter().all(|r| !r.sph_peak.is_finite()) {
+        return None;
+    }
+    let (concordant, discordant) = bias_pairs(&runs);
+    let finite = |f: fn(&HRun) -> f64| -> Vec<f64> {
+        runs.iter().map(f).filter(|p| p.is_finite()).collect()
+    };
+    let (gspm, sph) = (finite(|r| r.gspm_peak), finite(|r| r.sph_peak));
+    let gspm_range = (
+        gspm.iter().copied().fold(f64::INFINITY, f64::min),
+        gspm.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    );
+    let sph_lo = sph.iter().copied().fold(f64::INFINITY, f64::min);
+    Some(SphAndH {
+        gspm_below_sph: gspm_range.1 < sph_lo,
+        runs,
+        concordant,
+        discordant,
+        gspm_range,
+    })
 }
 
 /// Pairs of finished runs with different over-counts whose peaks order as the bias predicts
@@ -129,27 +235,101 @@ fn bias_pairs(runs: &[HRun]) -> (usize, usize) {
     (concordant, discordant)
 }
 
-fn reading_sph_h(s: &Study, m: &Metrics) -> String {
-    let runs = h_runs(s, m);
-    if runs.iter().all(|r| !r.sph_peak.is_finite()) {
-        return String::new();
-    }
-    let (concordant, discordant) = bias_pairs(&runs);
-    let gspm: Vec<f64> = runs
+/// `slope [low, high]` of an order (NaN where not fitted).
+pub(super) fn order_text(order: Option<&FamilyOrder>) -> String {
+    let (slope, lo, hi) = order.map_or((f64::NAN, f64::NAN, f64::NAN), FamilyOrder::triple);
+    format!("{slope:.2} [{lo:.2}, {hi:.2}]")
+}
+
+/// `<label> <value>` for every method of the main comparison that has `value`.
+fn list(
+    p: &Params,
+    s: &Sections,
+    value: impl Fn(&super::comparison::MainRun) -> Option<f64>,
+    fmt: &dyn Fn(f64) -> String,
+) -> String {
+    let with: Vec<(String, f64)> = p
+        .variants
         .iter()
-        .map(|r| r.gspm_peak)
-        .filter(|p| p.is_finite())
+        .filter_map(|v| s.main.ran(v).and_then(&value).map(|x| (v.to_string(), x)))
         .collect();
-    let sph: Vec<f64> = runs
-        .iter()
-        .map(|r| r.sph_peak)
-        .filter(|p| p.is_finite())
-        .collect();
-    let (g_lo, g_hi) = (
-        gspm.iter().copied().fold(f64::INFINITY, f64::min),
-        gspm.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    joined(with, |(v, x)| format!("{} {}", label(&v), fmt(x)))
+}
+
+/// The reading's text.
+pub(super) fn reading(p: &Params, s: &Sections, rd: &Reading) -> String {
+    let main_value = |v: &str, f: fn(&super::comparison::MainRun) -> Option<f64>| {
+        s.main.ran(v).and_then(f).unwrap_or(f64::NAN)
+    };
+    let mut out = format!(
+        "## Reading\n\nStatements about the methods below cover the main comparison's methods ({}; N = {}, late \
+         snapshot {} us) unless a bullet names another set.\n\n",
+        joined(&p.variants, |v| label(v.as_str())),
+        p.particles,
+        us(s.set.late)
     );
-    let sph_lo = sph.iter().copied().fold(f64::INFINITY, f64::min);
+    out.push_str(&format!(
+        "- **Energy.** Largest relative drift of the total: {}. SPH and the conservative GSPM exchange energy \
+         pairwise, so what they show is the leapfrog's error; the paper-form GSPM ends {:+.1} % away from its \
+         initial energy, far from the paper's claim (see the claims table): the table *where the energy goes* puts \
+         the loss at the front and in the internal-energy equation (eq. 23); from the coarsest to the finest N of \
+         the particle-number study its drift changes by a factor {:.3}.\n",
+        list(p, s, |r| Some(r.values.max_relative_drift), &|v| sci(v)),
+        100.0 * main_value("gspm", |r| Some(r.values.final_relative_change)),
+        s.particle_number
+            .family("gspm")
+            .and_then(|f| f.trends)
+            .map_or(f64::NAN, |t| t.drift_ratio),
+    ));
+    out.push_str(&reading_peak(p, s, rd));
+    out.push_str(&reading_sph_h(p, s, rd));
+    out.push_str(&reading_convergence(s, rd));
+    out.push_str(&corrected::reading(p, s, &rd.corrected));
+    out.push_str(&reading_fluctuation(p, s, rd));
+    let density = |r: &super::comparison::MainRun| r.flat_top.map(|f| f[2]);
+    out.push_str(&format!(
+        "- **The conservative GSPM** conserves energy, but its density is integrated with the interface velocity \
+         v* (`src/methods/gspm.rs`), whose pressure-jump term is large at the front, so the density stops \
+         following the particles: at the middle of the flat top rho_i times the mean spacing of its two \
+         neighbours over m_i is {:.3} (SPH {:.3}, GSPM paper {:.3}), which lowers its pressure there and in the plateau \
+         (error {:+.1} %).\n",
+        main_value("gspm-conservative", density),
+        main_value("sph", density),
+        main_value("gspm", density),
+        100.0 * main_value("gspm-conservative", |r| r.late.plateau.map(|pl| pl.p_relative_error)),
+    ));
+    out
+}
+
+fn reading_peak(p: &Params, s: &Sections, rd: &Reading) -> String {
+    let set = &s.set;
+    format!(
+        "- **C-J peak** at the late time: {} GPa, against {:.2} GPa (the C-J state of this JWL set), {} GPa (the \
+         weak detonation a front forced at D = {} m/s would leave) and the paper's {:.2} GPa (the gamma-law \
+         estimate). Behind each numerical front the pressure stays on a flat top (defined under the main table) \
+         of width (relative to the exact profile's {:.2} mm) {}, with u + c - D at its middle of {} m/s: {}\n",
+        list(p, s, |r| Some(r.values.peak_p_gpa), &|v| fixed(v, 2)),
+        set.cj.p / 1e9,
+        set.weak_p_gpa(),
+        set.scene.detonation_speed,
+        set.g3p / 1e9,
+        set.flat_exact * 1e3,
+        list(p, s, |r| r.flat_top.map(|f| f[0]), &|v| fixed(v, 1)),
+        list(p, s, |r| r.flat_top.map(|f| f[1]), &|v| format!("{v:+.0}")),
+        if rd.all_supersonic {
+            "the flow behind each of these fronts is supersonic relative to it, as behind a weak detonation, so the \
+             Taylor wave cannot reach the front and a constant state grows between them."
+        } else {
+            "not every front is supersonic behind (see the table)."
+        }
+    )
+}
+
+fn reading_sph_h(p: &Params, s: &Sections, rd: &Reading) -> String {
+    let Some(h) = &rd.sph_and_h else {
+        return String::new();
+    };
+    let (concordant, discordant) = (h.concordant, h.discordant);
     let verdict = if discordant == 0 && concordant > 0 {
         "over these runs SPH's peak falls as the kernel over-count grows.".to_string()
     } else {
@@ -164,9 +344,9 @@ fn reading_sph_h(s: &Study, m: &Metrics) -> String {
         "- **SPH and h0** (sensitivity runs, N = {}, at {} us, the base burn): h0/dx with the cubic spline's \
          lattice sum dx W and SPH's peak (GPa): {}. {} The paper-form GSPM's peak over the same h0/dx lies in \
          [{:.2}, {:.2}] GPa{}.\n",
-        s.p.sensitivity_particles,
+        p.sensitivity_particles,
         us(s.set.late),
-        joined(&runs, |r| format!(
+        joined(&h.runs, |r| format!(
             "{} ({:.4}) {}",
             round6(r.ratio),
             1.0 + r.bias,
@@ -177,9 +357,9 @@ fn reading_sph_h(s: &Study, m: &Metrics) -> String {
             }
         )),
         verdict,
-        g_lo,
-        g_hi,
-        if g_hi < sph_lo {
+        h.gspm_range.0,
+        h.gspm_range.1,
+        if h.gspm_below_sph {
             ", below every SPH peak"
         } else {
             ""
@@ -187,45 +367,28 @@ fn reading_sph_h(s: &Study, m: &Metrics) -> String {
     )
 }
 
-/// The quantities whose L1 orders the particle-number study fits.
-const ORDER_QUANTITIES: [&str; 6] = ["p", "rho", "v", "p.all", "rho.all", "v.all"];
-
-/// `q order [lo, hi]` for each quantity of `v` whose interval lies above 0 (`falls`) or below.
-fn measurable(m: &Metrics, v: &str, falls: bool) -> Vec<String> {
-    ORDER_QUANTITIES
+/// `label: q order [lo, hi], ...` for each family and its quantities `qs`.
+fn trend_text(fams: &[FamilyResult], which: &[(usize, Vec<&'static str>)]) -> Vec<String> {
+    which
         .iter()
-        .filter(|q| {
-            let k = order_key(v, q);
-            if falls {
-                m.g(&format!("{k}.ci_low")) > 0.0
-            } else {
-                m.g(&format!("{k}.ci_high")) < 0.0
-            }
+        .map(|(i, qs)| {
+            let f = &fams[*i];
+            let parts: Vec<String> = qs
+                .iter()
+                .map(|q| format!("{q} {}", order_text(f.order(q))))
+                .collect();
+            format!("{}: {}", f.label, parts.join(", "))
         })
-        .map(|q| format!("{q} {}", m.order(&order_key(v, q))))
         .collect()
 }
 
-fn reading_convergence(s: &Study, m: &Metrics) -> String {
-    let fams = families(s.p);
-    let set = joined(&fams, |f| format!("{} at N = {:?}", f.label(), f.ns));
-    let p_orders = joined(&fams, |f| {
-        format!("{} {}", f.label(), m.order(&order_key(&f.key, "p")))
+fn reading_convergence(s: &Sections, rd: &Reading) -> String {
+    let fams = &s.particle_number.families;
+    let set = joined(fams, |f| format!("{} at N = {:?}", f.label, f.ns));
+    let p_orders = joined(fams, |f| {
+        format!("{} {}", f.label, order_text(f.order("p")))
     });
-    let falling: Vec<String> = fams
-        .iter()
-        .filter_map(|fam| {
-            let f = measurable(m, &fam.key, true);
-            (!f.is_empty()).then(|| format!("{}: {}", fam.label(), f.join(", ")))
-        })
-        .collect();
-    let rising: Vec<String> = fams
-        .iter()
-        .filter_map(|fam| {
-            let f = measurable(m, &fam.key, false);
-            (!f.is_empty()).then(|| format!("{}: {}", fam.label(), f.join(", ")))
-        })
-        .collect();
+    let (falling, rising) = (trend_text(fams, &rd.falling), trend_text(fams, &rd.rising));
     let mut out = format!(
         "- **Convergence** over the particle-number study's methods ({set}), L1 errors at t_end against dx. \
          Orders of p behind the front (95 % CI): {p_orders}. {}",
@@ -245,19 +408,10 @@ fn reading_convergence(s: &Study, m: &Metrics) -> String {
             rising.join("; ")
         ));
     }
-    let supersonic_converging: Vec<String> = fams
+    let supersonic_converging: Vec<String> = rd
+        .supersonic_converging
         .iter()
-        .filter(|f| {
-            m.g(&format!("{}.flat_top.sonic_excess", f.key)) < 0.0
-                && m.g(&crate::report::ci_low_key(&order_key(&f.key, "p"))) > 0.0
-        })
-        .map(|f| {
-            format!(
-                "{} (u + c - D = {:+.0} m/s)",
-                f.label(),
-                m.g(&format!("{}.flat_top.sonic_excess", f.key))
-            )
-        })
+        .map(|(i, sonic)| format!("{} (u + c - D = {sonic:+.0} m/s)", fams[*i].label))
         .collect();
     if !supersonic_converging.is_empty() {
         out.push_str(&format!(
@@ -272,31 +426,31 @@ fn reading_convergence(s: &Study, m: &Metrics) -> String {
     out
 }
 
-fn reading_fluctuation(s: &Study, m: &Metrics) -> String {
-    let times = fluctuation_times(s.p);
+fn reading_fluctuation(p: &Params, s: &Sections, rd: &Reading) -> String {
+    let times = fluctuation_times(p);
+    let Some(f) = &s.fluctuation else {
+        return String::new();
+    };
     let stat = |v: &str, q: &str| {
-        let k = format!("{v}_over_sph.fluctuation.{q}");
-        let n = m.g(&format!("{k}.settings"));
-        let holds = m.g(&format!("{k}.holds_fraction"));
+        let nan = f64::NAN;
+        let st = f.stat(v, q);
+        let n = st.map_or(nan, |st| st.points.len() as f64);
+        let holds = st.map_or(nan, |st| st.holds_fraction);
         format!(
             "{} / SPH, {q}: median {:.3}, worst {:.3} (at {} us), smaller than SPH's at {:.0} of {:.0} times",
             label(v),
-            m.g(&format!("{k}.median")),
-            m.g(&format!("{k}.worst")),
-            round6(m.g(&format!("{k}.worst_time_us"))),
+            st.map_or(nan, |st| st.median),
+            st.map_or(nan, |st| st.worst.0),
+            round6(st.map_or(nan, |st| st.worst.1 * 1e6)),
             (holds * n).round(),
             n
         )
     };
-    let keys = ["gspm", "gspm-conservative"].into_iter().filter(|v| {
-        m.m.contains_key(&format!("{v}_over_sph.fluctuation.p.median"))
-    });
-    let smoother_always: Vec<String> = keys
-        .clone()
-        .filter(|v| m.g(&format!("{v}_over_sph.fluctuation.p.holds_fraction")) >= 1.0)
-        .map(label)
+    let lines: Vec<String> = rd
+        .fluctuation_forms
+        .iter()
+        .flat_map(|v| [stat(v, "p"), stat(v, "rho")])
         .collect();
-    let lines: Vec<String> = keys.flat_map(|v| [stat(v, "p"), stat(v, "rho")]).collect();
     if lines.is_empty() {
         return String::new();
     }
@@ -307,16 +461,65 @@ fn reading_fluctuation(s: &Study, m: &Metrics) -> String {
         us(times[0]),
         us(*times.last().expect("not empty")),
         lines.join("; "),
-        if smoother_always.is_empty() {
+        if rd.smoother_always.is_empty() {
             "Neither GSPM form's pressure is smoother than SPH's at every time sampled: the ratio depends on \
              when the snapshot is taken, so the paper's claim is not borne out as a property of the scheme."
                 .to_string()
         } else {
             format!(
                 "{} is smoother than SPH in p at every time sampled.",
-                smoother_always.join(", ")
+                rd.smoother_always
+                    .iter()
+                    .map(|v| label(v))
+                    .collect::<Vec<_>>()
+                    .join(", ")
             )
         },
-        m.list("fluctuation.p", &|v| sci(v)),
+        list(p, s, |r| r.late.fluctuation.map(|f| f.p), &|v| sci(v)),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::measure::order::{OrderFit, observed_order};
+
+    /// An order `slope [lo, hi]` of L1(p) as a family records it.
+    fn order(fit: Result<OrderFit, crate::measure::order::OrderError>) -> FamilyOrder {
+        FamilyOrder {
+            q: "p".into(),
+            hs: vec![],
+            es: vec![],
+            fit,
+            work: None,
+        }
+    }
+
+    fn with_interval(slope: f64, lo: f64, hi: f64) -> FamilyOrder {
+        order(Ok(OrderFit {
+            slope,
+            intercept: 0.0,
+            ci95: Some((lo, hi)),
+            std_error: None,
+            points: 3,
+            pairwise: vec![],
+        }))
+    }
+
+    #[test]
+    fn an_error_falls_or_grows_measurably_only_when_its_whole_interval_says_so() {
+        let t = |slope, lo, hi| trend(Some(&with_interval(slope, lo, hi)));
+        assert_eq!(t(0.7, 0.5, 0.9), Trend::Falls);
+        assert_eq!(t(-0.7, -0.9, -0.5), Trend::Grows);
+        assert_eq!(t(0.2, -0.1, 0.5), Trend::Unclear);
+        // strictly: an interval touching 0 is not wholly positive or negative
+        assert_eq!(t(0.2, 0.0, 0.4), Trend::Unclear);
+        assert_eq!(t(-0.2, -0.4, 0.0), Trend::Unclear);
+        // no interval (two points) or no fit
+        let two = observed_order(&[1.0, 0.5], &[1.0, 0.25]).unwrap();
+        assert_eq!(trend(Some(&order(Ok(two)))), Trend::Unclear);
+        let none = observed_order(&[1.0], &[1.0]);
+        assert_eq!(trend(Some(&order(none))), Trend::Unclear);
+        assert_eq!(trend(None), Trend::Unclear);
+    }
 }

@@ -1,12 +1,51 @@
 //! What the study finds, typed: the setting every section reads (the main scene and its exact
-//! C-J state) and each section's results, computed by `evaluate` and only formatted by
-//! `render`.
+//! C-J state), each section's results and the reading's judgements, computed by `evaluate`
+//! and only formatted by `render`.
 
+use super::comparison::MainComparison;
+use super::energy::Energy;
+use super::fluctuation::FluctuationOverTime;
 use super::params::Params;
+use super::particle_number::ParticleNumber;
+use super::profiles::Profile;
+use super::reading::Reading;
+use super::sensitivity::SensitivityRun;
+use super::setup::Setup;
 use crate::problems::tnt_slab::TntSlab;
 use crate::problems::tnt_slab::measure::{exact_flat_top_width, weak_detonation};
 use crate::problems::tnt_slab::reference::{CjState, DetonationReference, gamma3_cj_pressure};
 use crate::report::fixed;
+
+/// The study's results: every section's, in the order the report shows them, and the
+/// reading's judgements over them.
+#[derive(Debug, Clone)]
+pub struct Results {
+    /// The sections.
+    pub(super) sections: Sections,
+    /// What the reading concludes from them.
+    pub(super) reading: Reading,
+}
+
+/// Every section's results.
+#[derive(Debug, Clone)]
+pub(super) struct Sections {
+    /// The main scene and its exact C-J state.
+    pub(super) set: Setting,
+    /// The setup's figures and the methods covered.
+    pub(super) setup: Setup,
+    /// The main comparison.
+    pub(super) main: MainComparison,
+    /// The GSPM forms' fluctuation over SPH's over time, with a form beside SPH.
+    pub(super) fluctuation: Option<FluctuationOverTime>,
+    /// Figures 12-13.
+    pub(super) profiles: Vec<Profile>,
+    /// Figure 14 and where the energy goes.
+    pub(super) energy: Energy,
+    /// The particle-number study (figures 15-18, orders, the four properties).
+    pub(super) particle_number: ParticleNumber,
+    /// The burn-model sensitivity runs.
+    pub(super) sensitivity: Vec<SensitivityRun>,
+}
 
 /// The main scene and what its exact reference says, as every section quotes it.
 #[derive(Debug, Clone)]

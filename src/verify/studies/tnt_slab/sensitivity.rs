@@ -1,11 +1,14 @@
 //! The sensitivity to the burn model: other burn widths, the products' sound speed and
 //! other smoothing lengths.
 
-use super::params::label;
-use super::{Done, Study, us};
+use super::params::{Params, label};
+use super::results::Setting;
+use super::{Study, us};
+use crate::failure::SimulationFailure;
 use crate::kernel::lattice_sum;
 use crate::material::BurnSoundSpeed;
 use crate::problems::tnt_slab::TntSlab;
+use crate::problems::tnt_slab::measure::DetonationMetrics;
 use crate::problems::tnt_slab::measure::EnergyBudget;
 use crate::report::{Report, fixed, round6, sci};
 use crate::verify::studies::MetricNames;
@@ -53,17 +56,65 @@ pub(super) fn sensitivity_metrics(m: &mut MetricNames, runs: &[(String, TntSlab)
     }
 }
 
-pub(super) fn sensitivity_section(s: &Study, r: &mut Report) {
-    let sens: Vec<&Done> = s.done.iter().filter(|d| d.tag == "sensitivity").collect();
-    if sens.is_empty() {
+/// A sensitivity run: its variant and scene, the cubic spline's lattice sum at its `h0/dx`,
+/// and its measurement at the late time with its energy drift, or how it ended.
+#[derive(Debug, Clone)]
+pub(super) struct SensitivityRun {
+    /// The variant.
+    pub(super) variant: String,
+    /// The scene it ran.
+    pub(super) scene: TntSlab,
+    /// `sum dx W` at its `h0/dx`.
+    lattice_sum: f64,
+    /// At the late time: the measurement and the largest energy drift; or the failure, if
+    /// any.
+    pub(super) outcome: Result<(DetonationMetrics, f64), Option<SimulationFailure>>,
+}
+
+impl SensitivityRun {
+    /// `h0/dx`, the burn width in cells and whether the sound speed is frozen.
+    pub(super) fn model(&self) -> (f64, f64, bool) {
+        let (h, w, _) = model_of(&self.scene);
+        (h, w, self.scene.burn_sound_speed == BurnSoundSpeed::Frozen)
+    }
+}
+
+/// Every sensitivity run of the study `s`, measured.
+pub(super) fn evaluate(s: &Study) -> Vec<SensitivityRun> {
+    let late = s.set.late;
+    s.done
+        .iter()
+        .filter(|d| d.tag == "sensitivity")
+        .map(|d| SensitivityRun {
+            variant: d.variant.clone(),
+            scene: d.scene.clone(),
+            lattice_sum: lattice_sum(d.scene.h0 / d.scene.dx()),
+            outcome: match d.snapshot(late) {
+                Some(st) => Ok((
+                    s.measure(d, st, late),
+                    EnergyBudget::new(&d.scene, &d.record.budgets).max_relative_drift,
+                )),
+                None => Err(d.record.failure),
+            },
+        })
+        .collect()
+}
+
+pub(super) fn sensitivity_section(
+    p: &Params,
+    set: &Setting,
+    runs: &[SensitivityRun],
+    r: &mut Report,
+) {
+    if runs.is_empty() {
         return;
     }
     r.push(&format!(
         "## Sensitivity to the burn model (N = {}, at {} us)\n\n",
-        s.p.sensitivity_particles,
-        us(s.set.late)
+        p.sensitivity_particles,
+        us(set.late)
     ));
-    let rows: Vec<Vec<String>> = sens.iter().map(|d| sensitivity_row(s, r, d)).collect();
+    let rows: Vec<Vec<String>> = runs.iter().map(|d| sensitivity_row(r, d)).collect();
     r.table(
         &[
             "variant",
@@ -80,8 +131,7 @@ pub(super) fn sensitivity_section(s: &Study, r: &mut Report) {
     r.push("\n");
 }
 
-fn sensitivity_row(s: &Study, r: &mut Report, d: &Done) -> Vec<String> {
-    let late = s.set.late;
+fn sensitivity_row(r: &mut Report, d: &SensitivityRun) -> Vec<String> {
     let (h_ratio, w_ratio) = (d.scene.h0 / d.scene.dx(), d.scene.burn_width / d.scene.dx());
     let model = format!(
         "h0 = {} dx, w = {} dx, c {}",
@@ -92,32 +142,24 @@ fn sensitivity_row(s: &Study, r: &mut Report, d: &Done) -> Vec<String> {
             BurnSoundSpeed::Products => "of the products",
         }
     );
-    let Some(st) = d.snapshot(late) else {
-        let why = d
-            .record
-            .failure
-            .as_ref()
-            .map_or("failed".to_string(), |f| format!("failed: {f}"));
-        r.metric(failed_key(&d.variant, &d.scene), 1.0);
-        return vec![
-            label(&d.variant),
-            model,
-            fixed(lattice_sum(h_ratio), 4),
-            why,
-        ];
+    let (m, drift) = match &d.outcome {
+        Ok((m, drift)) => (m, *drift),
+        Err(failure) => {
+            let why = failure.map_or("failed".to_string(), |f| format!("failed: {f}"));
+            r.metric(failed_key(&d.variant, &d.scene), 1.0);
+            return vec![label(&d.variant), model, fixed(d.lattice_sum, 4), why];
+        }
     };
-    let m = s.measure(d, st, late);
-    let b = EnergyBudget::new(&d.scene, &d.record.budgets);
     let [peak_key, plateau_key, drift_key] = run_keys(&d.variant, &d.scene);
     r.metric(peak_key, m.peaks.p / 1e9);
     if let Some(pl) = m.plateau {
         r.metric(plateau_key, pl.p_relative_error);
     }
-    r.metric(drift_key, b.max_relative_drift);
+    r.metric(drift_key, drift);
     vec![
         label(&d.variant),
         model,
-        fixed(lattice_sum(h_ratio), 4),
+        fixed(d.lattice_sum, 4),
         fixed(m.peaks.p / 1e9, 3),
         m.plateau
             .map(|pl| format!("{:+.2} %", 100.0 * pl.p_relative_error))
@@ -126,6 +168,6 @@ fn sensitivity_row(s: &Study, r: &mut Report, d: &Done) -> Vec<String> {
             .map(|e| fixed(e / d.scene.dx(), 2))
             .unwrap_or("n/a".into()),
         m.fluctuation.map(|f| sci(f.p)).unwrap_or("n/a".into()),
-        sci(b.max_relative_drift),
+        sci(drift),
     ]
 }

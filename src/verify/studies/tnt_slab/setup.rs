@@ -45,6 +45,9 @@ pub(super) struct Setup {
     pub(super) stiffness: f64,
     /// The cubic spline's lattice sum `dx W` less one at the main scene's `h0/dx`.
     bias: f64,
+    /// The plateau pressure's bias that over-count gives summation density: `bias` times
+    /// the stiffness.
+    p_bias: f64,
     /// The burn fraction the two particles next to the detonation point start with.
     initiation: f64,
     /// The Courant number `(c + |v|) dt / h` at the C-J state.
@@ -75,11 +78,14 @@ pub(super) fn evaluate(s: &Study) -> Setup {
         .collect();
     let main: Vec<String> = s.p.variants.iter().map(|v| v.to_string()).collect();
     let (rho, p, c, _) = plateau;
+    let stiffness = rho * c * c / p;
+    let bias = lattice_sum(scene.h0 / dx) - 1.0;
     Setup {
         plateau,
         p0: s.reference.sample(0.0, 0.0).p,
-        stiffness: rho * c * c / p,
-        bias: lattice_sum(scene.h0 / dx) - 1.0,
+        stiffness,
+        bias,
+        p_bias: bias * stiffness,
         initiation: 0.5 - dx / (2.0 * scene.burn_width),
         courant_cj: cj.d * scene.dt / h_cj,
         arrival: scene.arrival_at_ends(),
@@ -133,7 +139,7 @@ pub(super) fn setup_section(p: &Params, set: &Setting, setup: &Setup, r: &mut Re
         set.flat_exact * 1e3,
         setup.stiffness,
         setup.bias,
-        setup.bias * setup.stiffness,
+        setup.p_bias,
     ];
     for (name, value) in SETUP_METRICS.into_iter().zip(values) {
         r.metric(name, value);

@@ -32,10 +32,8 @@ pub(super) fn similarity_keys(v: &str) -> [String; 2] {
 
 /// A family's [`Similarity`] over its doubling N's and the peak times `t` with `t/2` also a
 /// peak time, where the runs `n` and `2n` at `t` are comparable (`comparable(n, t)`: the same
-/// settings and layout in cells, nothing yet at the ends); its metrics `{v}.similarity.*`.
+/// settings and layout in cells, nothing yet at the ends).
 pub(super) fn similarity(
-    r: &mut Report,
-    v: &str,
     histories: &[(usize, Vec<DetonationMetrics>)],
     p_cj: f64,
     comparable: &dyn Fn(usize, f64) -> bool,
@@ -61,10 +59,14 @@ pub(super) fn similarity(
             }
         }
     }
-    let [diff_key, pairs_key] = similarity_keys(v);
-    r.metric(diff_key, out.max_diff);
-    r.metric(pairs_key, out.pairs as f64);
     out
+}
+
+/// Family `v`'s metrics `{v}.similarity.*`.
+pub(super) fn similarity_metrics(r: &mut Report, v: &str, sim: &Similarity) {
+    let [diff_key, pairs_key] = similarity_keys(v);
+    r.metric(diff_key, sim.max_diff);
+    r.metric(pairs_key, sim.pairs as f64);
 }
 
 /// The similarity check's paragraph and its study-wide metrics.
@@ -124,16 +126,17 @@ mod tests {
             (500, history(&[(1.0, 10.0), (2.0, 20.5)])),
             (1000, history(&[(1.0, 20.5)])),
         ];
-        let all = similarity(&mut r, "x", &h, 100.0, &|_, _| true);
+        let all = similarity(&h, 100.0, &|_, _| true);
+        similarity_metrics(&mut r, "x", &all);
         // (250, 2) ~ (500, 1): 0; (250, 4) ~ (500, 2): 0.5; (500, 2) ~ (1000, 1): 0
         assert_eq!(all.pairs, 3);
         assert!((all.max_diff - 0.005).abs() < 1e-15, "{}", all.max_diff);
         assert_eq!(r.metrics["x.similarity.pairs"], 3.0);
         // nothing comparable: no pairs, and the gate on the pair count would fail
-        let none = similarity(&mut r, "y", &h, 100.0, &|_, _| false);
+        let none = similarity(&h, 100.0, &|_, _| false);
         assert_eq!((none.pairs, none.max_diff), (0, 0.0));
         // only the coarse times the rule lets through
-        let early = similarity(&mut r, "z", &h, 100.0, &|_, t| t < 3e-6);
+        let early = similarity(&h, 100.0, &|_, t| t < 3e-6);
         assert_eq!((early.pairs, early.max_diff), (2, 0.0));
     }
 }
