@@ -2,7 +2,7 @@
 //! metrics and table, and the GSPM forms against SPH.
 
 use super::params::{Params, label};
-use super::results::Setting;
+use super::setting::Setting;
 use super::{Done, Study, us};
 use crate::failure::SimulationFailure;
 use crate::problems::tnt_slab::measure::{

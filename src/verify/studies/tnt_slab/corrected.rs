@@ -4,10 +4,9 @@
 //! products' Hugoniot, and what forcing the front at `D` rather than `D_cj` changes.
 //! [`evaluate`] selects the families each bullet names; [`reading`] only writes them.
 
-use super::family::FamilyResult;
+use super::family::{FamilyResult, order_text};
 use super::params::{Params, variant_options};
-use super::reading::order_text;
-use super::results::Sections;
+use super::sections::Sections;
 use super::{Family, families};
 use crate::evaluation::verdict::Verdict;
 use crate::kernel::lattice_sum;

@@ -3,7 +3,7 @@
 
 use super::comparison::{MainComparison, variant_key};
 use super::params::{Params, label, peak_spacing, variant_options};
-use super::results::Setting;
+use super::setting::Setting;
 use super::{Done, Study, us};
 use crate::particles::Particles;
 use crate::problems::tnt_slab::measure::{

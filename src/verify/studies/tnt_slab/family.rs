@@ -2,15 +2,38 @@
 //! peaks with N, its observed L1 orders, its similarity check and the four properties.
 
 use super::comparison::peak_state_values;
-use super::particle_number::{order_quantities, peak_fields};
 use super::similarity::{Similarity, similarity};
 use super::{Family, Study};
 use crate::failure::SimulationFailure;
 use crate::measure::order::{OrderError, OrderFit, observed_order};
 use crate::problems::tnt_slab::TntSlab;
-use crate::problems::tnt_slab::measure::{DetonationMetrics, EnergyBudget};
+use crate::problems::tnt_slab::measure::{DetonationMetrics, EnergyBudget, clear_of_ends_key};
+use crate::problems::tnt_slab::reference::CjState;
 use crate::verify::studies::tnt_properties::{self, Judgement, PerN};
 use std::collections::BTreeMap;
+
+/// The quantities of the peaks of figures 15-18.
+pub(super) const PEAK_QUANTITIES: [&str; 4] = ["p", "v", "rho", "e"];
+
+/// The peaks of figures 15-18: quantity, axis label, scale and exact (C-J) value.
+pub(super) fn peak_fields(cj: &CjState) -> [(&'static str, &'static str, f64, f64); 4] {
+    let [p, v, rho, e] = PEAK_QUANTITIES;
+    [
+        (p, "max p (GPa)", 1e-9, cj.p),
+        (v, "max |v| (m/s)", 1.0, cj.u),
+        (rho, "max rho (kg/m^3)", 1.0, cj.rho),
+        (e, "max e (MJ/kg)", 1e-6, cj.e),
+    ]
+}
+
+/// The quantities whose L1 at `t_end` a family's orders are fitted to: behind the front,
+/// then over the whole slab clear of the ends.
+pub(super) fn order_quantities() -> Vec<String> {
+    let behind = ["p", "rho", "v"];
+    let mut out: Vec<String> = behind.iter().map(|q| q.to_string()).collect();
+    out.extend(behind.iter().map(|q| clear_of_ends_key(q)));
+    out
+}
 
 /// What a run of a family records at the late time.
 #[derive(Debug, Clone, Copy)]
@@ -96,6 +119,12 @@ impl FamilyOrder {
                 (f.slope, lo, hi)
             })
     }
+}
+
+/// `slope [low, high]` of an order (NaN where not fitted).
+pub(super) fn order_text(order: Option<&FamilyOrder>) -> String {
+    let (slope, lo, hi) = order.map_or((f64::NAN, f64::NAN, f64::NAN), FamilyOrder::triple);
+    format!("{slope:.2} [{lo:.2}, {hi:.2}]")
 }
 
 /// A family, measured.

@@ -21,8 +21,10 @@ use params::{check, label, scene_at};
 use particle_number::particle_number_section;
 use profiles::profiles_section;
 use reading::reading;
-use results::{Results, Sections, Setting};
+use results::Results;
+use sections::Sections;
 use sensitivity::sensitivity_section;
+use setting::Setting;
 use setup::{methods_text, setup_section};
 
 mod comparison;
@@ -36,7 +38,9 @@ mod particle_number;
 mod profiles;
 mod reading;
 mod results;
+mod sections;
 mod sensitivity;
+mod setting;
 mod setup;
 mod similarity;
 

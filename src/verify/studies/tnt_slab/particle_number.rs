@@ -2,17 +2,19 @@
 //! the L1 errors and their observed orders, the work-precision charts and the four properties.
 
 use super::comparison::{peak_state_metrics, peak_state_names, variant_key};
-use super::family::{FamilyOrder, FamilyOutcome, FamilyResult, FamilyRun, peak_of};
+use super::family::{
+    FamilyOrder, FamilyOutcome, FamilyResult, FamilyRun, PEAK_QUANTITIES, order_quantities,
+    peak_fields, peak_of,
+};
 use super::params::{Params, label, peak_spacing};
-use super::results::Setting;
+use super::setting::Setting;
 use super::similarity::{
     SIMILARITY, Similarity, similarity_keys, similarity_metrics, similarity_text,
 };
 use super::{Study, families, us};
 use crate::evaluation::order;
 use crate::problems::tnt_slab::measure::DetonationMetrics;
-use crate::problems::tnt_slab::measure::clear_of_ends_key;
-use crate::problems::tnt_slab::reference::{CjState, ESTIMATE_GAMMA};
+use crate::problems::tnt_slab::reference::ESTIMATE_GAMMA;
 use crate::problems::tnt_slab::{FRONT_BAND_H0, PAPER_DT, PAPER_PARTICLES};
 use crate::report::plot::{Chart, Series, SeriesStyle};
 use crate::report::{Report, fixed, joined, round6, sci};
@@ -29,29 +31,6 @@ fn si_unit(q: &str) -> &'static str {
         "e" => "J/kg",
         _ => "unknown unit",
     }
-}
-
-/// The quantities of the peaks of figures 15-18.
-const PEAK_QUANTITIES: [&str; 4] = ["p", "v", "rho", "e"];
-
-/// The peaks of figures 15-18: quantity, axis label, scale and exact (C-J) value.
-pub(super) fn peak_fields(cj: &CjState) -> [(&'static str, &'static str, f64, f64); 4] {
-    let [p, v, rho, e] = PEAK_QUANTITIES;
-    [
-        (p, "max p (GPa)", 1e-9, cj.p),
-        (v, "max |v| (m/s)", 1.0, cj.u),
-        (rho, "max rho (kg/m^3)", 1.0, cj.rho),
-        (e, "max e (MJ/kg)", 1e-6, cj.e),
-    ]
-}
-
-/// The quantities whose L1 at `t_end` a family's orders are fitted to: behind the front,
-/// then over the whole slab clear of the ends.
-pub(super) fn order_quantities() -> Vec<String> {
-    let behind = ["p", "rho", "v"];
-    let mut out: Vec<String> = behind.iter().map(|q| q.to_string()).collect();
-    out.extend(behind.iter().map(|q| clear_of_ends_key(q)));
-    out
 }
 
 /// The metric of the observed order of L1(`q`) of family `v`.

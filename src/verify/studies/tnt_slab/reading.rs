@@ -4,11 +4,11 @@
 //! the kernel's over-count); [`reading`] only writes them.
 
 use super::corrected::{self, Corrected};
-use super::family::{FamilyOrder, FamilyResult};
+use super::family::{FamilyOrder, FamilyResult, order_text};
 use super::fluctuation::fluctuation_times;
 use super::jobs::sorted_times;
 use super::params::{Params, label};
-use super::results::Sections;
+use super::sections::Sections;
 use super::sensitivity::SensitivityRun;
 use super::us;
 use crate::evaluation::verdict::{Limits, Verdict};
@@ -233,12 +233,6 @@ fn bias_pairs(runs: &[HRun]) -> (usize, usize) {
         }
     }
     (concordant, discordant)
-}
-
-/// `slope [low, high]` of an order (NaN where not fitted).
-pub(super) fn order_text(order: Option<&FamilyOrder>) -> String {
-    let (slope, lo, hi) = order.map_or((f64::NAN, f64::NAN, f64::NAN), FamilyOrder::triple);
-    format!("{slope:.2} [{lo:.2}, {hi:.2}]")
 }
 
 /// `<label> <value>` for every method of the main comparison that has `value`.

@@ -2,7 +2,7 @@
 //! other smoothing lengths.
 
 use super::params::{Params, label};
-use super::results::Setting;
+use super::setting::Setting;
 use super::{Study, us};
 use crate::failure::SimulationFailure;
 use crate::kernel::lattice_sum;

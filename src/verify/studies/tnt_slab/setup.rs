@@ -2,7 +2,7 @@
 //! reference and the methods of each part of the study.
 
 use super::params::Params;
-use super::results::Setting;
+use super::setting::Setting;
 use super::{Study, families};
 use crate::kernel::lattice_sum;
 use crate::methods::Method;
