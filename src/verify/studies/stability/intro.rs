@@ -11,6 +11,7 @@ use crate::problems::riemann_tube::{PAPER_H, PAPER_SPACING, TORO_H_RATIO};
 use crate::report::{round6, table};
 
 impl Intro {
+    /// What the introduction quotes from the runs `o` and the parameters.
     pub(super) fn of(o: &Outcomes) -> Self {
         let measured_tv = |variant: &str| {
             let shock_tube = o.problems.iter().position(|(n, _)| n == "shock-tube");
@@ -34,6 +35,7 @@ impl Intro {
 }
 
 impl MeasuredTv {
+    /// As the introduction writes it.
     fn text(self) -> String {
         match self {
             MeasuredTv::Excess(tv) => format!("{tv:+.3}"),
