@@ -6,9 +6,8 @@
 //! `key.ci_high`, `key.pairwise.k`) and judges it.
 
 use super::verdict::Verdict;
-use crate::measure::order::{OrderFit, observed_order};
+use crate::measure::order::{OrderError, OrderFit};
 use crate::report::{Report, ci_high_key, ci_low_key, pairwise_key, round6};
-use std::collections::BTreeMap;
 
 /// Record an order fit under `key` in the report `r`: the slope and its 95 % interval in the
 /// metrics (`key`, `key.ci_low`, `key.ci_high`) with the pairwise orders (`key.pairwise.0`,
@@ -30,13 +29,7 @@ pub fn record(r: &mut Report, key: String, fit: &OrderFit) -> (f64, f64) {
     (lo, hi)
 }
 
-/// The order recorded under `key` in `metrics`: `(slope, ci_low, ci_high)`, NaN where absent.
-pub fn recorded(metrics: &BTreeMap<String, f64>, key: &str) -> (f64, f64, f64) {
-    let get = |k: &str| metrics.get(k).copied().unwrap_or(f64::NAN);
-    (get(key), get(&ci_low_key(key)), get(&ci_high_key(key)))
-}
-
-/// How an order-table row shows a fit (see [`fit_row`]).
+/// How an order-table row shows a fit (see [`fitted_row`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum OrderCells {
     /// Slope and 95 % interval to 3 decimals, then the pairwise orders to 2.
@@ -45,33 +38,26 @@ pub enum OrderCells {
     Brief,
 }
 
-/// Fit the observed order of `errors` against the spacings `h`, record it under `key` in `r`
-/// and return an order-table row: `lead`, the fit's cells (`cells`), `tail`; without a
-/// fit, `lead`, `no fit: <why>` and blanks for the rest.
-pub fn fit_row(
+/// Record the fit made in evaluation, `fit`, under `key` in `r` ([`record`]) and return its
+/// order-table row: `lead`, the fit's cells (`cells`), `tail`; without a fit, `lead`,
+/// `no fit: <why>` and blanks for the rest. Only formatting: the fit is not redone.
+pub fn fitted_row(
     r: &mut Report,
     key: String,
-    h: &[f64],
-    errors: &[f64],
+    fit: &Result<OrderFit, OrderError>,
     cells: OrderCells,
     lead: Vec<String>,
     tail: Vec<String>,
 ) -> Vec<String> {
     let mut row = lead;
-    match observed_order(h, errors) {
+    match fit {
         Ok(fit) => {
-            let (lo, hi) = record(r, key, &fit);
+            let (lo, hi) = record(r, key, fit);
             match cells {
                 OrderCells::WithPairwise => {
                     row.push(format!("{:.3}", fit.slope));
                     row.push(format!("[{lo:.3}, {hi:.3}]"));
-                    row.push(
-                        fit.pairwise
-                            .iter()
-                            .map(|o| format!("{o:.2}"))
-                            .collect::<Vec<_>>()
-                            .join(", "),
-                    );
+                    row.push(pairwise_text(fit));
                 }
                 OrderCells::Brief => {
                     row.push(format!("{:.2}", fit.slope));
@@ -90,6 +76,11 @@ pub fn fit_row(
         }
     }
     row
+}
+
+/// The fit's pairwise orders to 2 decimals, coarse to fine, joined by `", "`.
+pub fn pairwise_text(fit: &OrderFit) -> String {
+    crate::report::joined(&fit.pairwise, |o| format!("{o:.2}"))
 }
 
 /// What an order must reach, by the point-estimate rule ([`point_estimate_verdict`]).
@@ -132,6 +123,7 @@ pub fn point_estimate_verdict(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::measure::order::observed_order;
 
     /// Issue 14's order target: 0.6, the low end above 0.4, over 4 refinements.
     const TARGET: OrderTarget = OrderTarget {
@@ -174,23 +166,16 @@ mod tests {
             ),
             (lo.to_bits(), hi.to_bits())
         );
-        let (s, l, h) = recorded(&r.metrics, "q.order");
-        assert_eq!(
-            (s, l.to_bits(), h.to_bits()),
-            (r.metrics["q.order"], lo.to_bits(), hi.to_bits())
-        );
-        assert!(recorded(&r.metrics, "absent").0.is_nan());
         assert_eq!(r.golden["q.order"][0], serde_json::json!(2.0));
     }
 
     #[test]
     fn a_row_without_a_fit_says_why_and_keeps_its_columns() {
         let mut r = Report::new();
-        let row = fit_row(
+        let row = fitted_row(
             &mut r,
             "k".into(),
-            &[1.0],
-            &[1.0],
+            &observed_order(&[1.0], &[1.0]),
             OrderCells::WithPairwise,
             vec!["lead".into()],
             vec!["tail".into()],
@@ -199,11 +184,10 @@ mod tests {
         assert!(row[1].starts_with("no fit: "), "{row:?}");
         assert!(row[2..].iter().all(String::is_empty));
         assert!(r.metrics.is_empty());
-        let row = fit_row(
+        let row = fitted_row(
             &mut r,
             "k".into(),
-            &[1.0, 0.5, 0.25],
-            &[1.0, 0.25, 0.0625],
+            &observed_order(&[1.0, 0.5, 0.25], &[1.0, 0.25, 0.0625]),
             OrderCells::Brief,
             vec![],
             vec!["tail".into()],

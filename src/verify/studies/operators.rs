@@ -237,10 +237,11 @@ fn render(p: &Params, results: &Results) -> StudyResult {
             sci(case.linear_worst),
         ]);
         for s in &case.series {
-            rows.push(fitted_row(
+            rows.push(order::fitted_row(
                 &mut r,
                 order_key(scheme, kind, s.key),
                 &s.fit,
+                order::OrderCells::Brief,
                 vec![scheme.name().into(), kind.into(), s.key.into()],
                 vec![sci(s.finest)],
             ));
@@ -261,33 +262,6 @@ fn render(p: &Params, results: &Results) -> StudyResult {
     r.push(&format!("\n## Linear fields\n\nLargest |f' - f'_exact| for {} over all resolutions: CSPM's eq. (9) is exact for linear fields on any layout; SPH's is not (and not even at the boundary of a uniform layout); the static GSPM reading is exact only on equal volumes.\n\n", linear_text()));
     r.table(&["scheme", "layout", "max error of f'"], &linear_rows);
     r.finish()
-}
-
-/// The order-table row of a fit made when the study was evaluated, recorded under `key` in
-/// `r`: `lead`, the slope and its 95 % interval to 2 decimals, `tail`; without a fit, `lead`,
-/// `no fit: <why>` and blanks for the rest. The cells of
-/// [`order::fit_row`] with [`order::OrderCells::Brief`], which fits the order itself.
-fn fitted_row(
-    r: &mut Report,
-    key: String,
-    fit: &Result<OrderFit, OrderError>,
-    lead: Vec<String>,
-    tail: Vec<String>,
-) -> Vec<String> {
-    let mut row = lead;
-    match fit {
-        Ok(fit) => {
-            let (lo, hi) = order::record(r, key, fit);
-            row.push(format!("{:.2}", fit.slope));
-            row.push(format!("[{lo:.2}, {hi:.2}]"));
-            row.extend(tail);
-        }
-        Err(e) => {
-            row.push(format!("no fit: {e}"));
-            row.extend(std::iter::repeat_n(String::new(), 1 + tail.len()));
-        }
-    }
-    row
 }
 
 /// L1 errors against the spacing per region and quantity.

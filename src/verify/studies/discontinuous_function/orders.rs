@@ -1,7 +1,7 @@
 //! The observed orders on a smooth field, where SPH's error sits there, and the reading.
 
-use super::super::shock_tube::order_row::{order_row, pairwise_text};
 use super::{ORDER_SERIES, Params, Results, domain_text, errors, order_key};
+use crate::evaluation::order::{self, pairwise_text};
 use crate::measure::order::{OrderError, OrderFit, observed_order};
 use crate::methods::Scheme;
 use crate::problems::discontinuous_function::{Field, FunctionScene};
@@ -70,10 +70,11 @@ pub(super) fn smooth_orders_section(r: &mut Report, p: &Params, results: &Result
         .orders
         .iter()
         .map(|o| {
-            order_row(
+            order::fitted_row(
                 r,
                 order_key(o.scheme, o.region, o.q),
                 &o.fit,
+                order::OrderCells::WithPairwise,
                 vec![o.scheme.name().into(), format!("{} {}", o.region, o.q)],
                 vec![sci(*o.l1.last().unwrap_or(&f64::NAN))],
             )

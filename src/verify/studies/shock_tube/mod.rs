@@ -25,7 +25,6 @@ use steps::{step_metrics, step_section, step_sweep};
 mod comparison;
 mod findings;
 mod intro;
-pub(in crate::verify::studies) mod order_row;
 mod params;
 mod plan;
 mod profiles;

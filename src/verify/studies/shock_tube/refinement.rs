@@ -1,9 +1,9 @@
 //! The refinement study `N = 400 k`: L1 errors, their observed orders and the work per
 //! run.
 
-use super::order_row::order_row;
 use super::params::Params;
 use super::runs::{Case, cases, planned_all};
+use crate::evaluation::order;
 use crate::measure::order::{OrderError, OrderFit, observed_order};
 use crate::methods::Method;
 use crate::pipeline::PlannedRun;
@@ -193,10 +193,11 @@ pub(super) fn refinement_section(r: &mut Report, p: &Refinement, result: &Refine
         let v = &variant.name;
         work_rows.extend(variant.runs.iter().map(|(k, c)| work_row(v, *k, c)));
         for o in &variant.orders {
-            rows.push(order_row(
+            rows.push(order::fitted_row(
                 r,
                 p.order_key(v, o.q),
                 &o.fit,
+                order::OrderCells::WithPairwise,
                 vec![format!("`{v}`"), o.q.into(), format!("{}", variant.reached)],
                 vec![joined(&o.l1, |e| sci(*e))],
             ));

@@ -350,25 +350,16 @@ fn run_metrics(r: &mut Report, f: &FamilyResult, run: &FamilyRun) -> Option<Vec<
     );
     row
 }
-
-/// A family's order of L1(`q`): recorded under its key, and its row of the order table
-/// (as [`order::fit_row`] writes one with pairwise orders).
+/// A family's order of L1(`q`): recorded under its key, and its row of the order table.
 fn order_row(r: &mut Report, f: &FamilyResult, o: &FamilyOrder) -> Vec<String> {
-    let mut row = vec![f.label.clone(), o.q.clone()];
-    match &o.fit {
-        Ok(fit) => {
-            let (lo, hi) = order::record(r, order_key(&f.key, &o.q), fit);
-            row.push(format!("{:.3}", fit.slope));
-            row.push(format!("[{lo:.3}, {hi:.3}]"));
-            row.push(joined(&fit.pairwise, |o| format!("{o:.2}")));
-            row.push(joined(&o.es, |e| sci(*e)));
-        }
-        Err(e) => {
-            row.push(format!("no fit: {e}"));
-            row.extend(std::iter::repeat_n(String::new(), 3));
-        }
-    }
-    row
+    order::fitted_row(
+        r,
+        order_key(&f.key, &o.q),
+        &o.fit,
+        order::OrderCells::WithPairwise,
+        vec![f.label.clone(), o.q.clone()],
+        vec![joined(&o.es, |e| sci(*e))],
+    )
 }
 
 /// Figures 15-18: the peaks every microsecond at each N against the exact ones.
