@@ -137,16 +137,6 @@ impl Report {
         self.metrics.insert(key.into(), value);
     }
 
-    /// A metric's value, if set.
-    pub fn get(&self, key: &str) -> Option<f64> {
-        self.metrics.get(key).copied()
-    }
-
-    /// A metric's value, NaN if not set.
-    pub fn get_or_nan(&self, key: &str) -> f64 {
-        self.get(key).unwrap_or(f64::NAN)
-    }
-
     /// Set a golden value.
     pub fn golden(&mut self, key: impl Into<String>, value: serde_json::Value) {
         self.golden.insert(key.into(), value);
