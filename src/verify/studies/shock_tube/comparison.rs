@@ -170,7 +170,7 @@ impl Comparison {
             l1_rho: m.errors["rho"].l1,
             tv_excess_rho: m.tv_excess_rho,
             momentum_drift: c.drifts.momentum,
-            shock_position_error_abs: nan_if_none(m.shock_position_error).abs(),
+            shock_position_error_abs: shock_position_error_abs(m),
             order_rho: f64::NAN,
         })
     }
@@ -256,6 +256,11 @@ fn breakdown(r: &mut Report, c: &Case) -> String {
     )
 }
 
+/// How far the run's shock sits from the exact one, either way (NaN where none was found).
+fn shock_position_error_abs(m: &ShockMetrics) -> f64 {
+    nan_if_none(m.shock_position_error).abs()
+}
+
 /// A run that reached the end: its metrics, golden value and table row.
 fn comparison_row(r: &mut Report, compared: &Compared, m: &ShockMetrics) -> Vec<String> {
     let c = &compared.case;
@@ -279,7 +284,7 @@ fn comparison_row(r: &mut Report, compared: &Compared, m: &ShockMetrics) -> Vec<
     }
     let values = [
         m.tv_excess_rho,
-        nan_if_none(m.shock_position_error).abs(),
+        shock_position_error_abs(m),
         nan_if_none(m.contact_width),
         ed,
         md_,
