@@ -1,11 +1,11 @@
 //! Observed orders: a fit recorded with its 95 % interval and pairwise orders, the order-table
-//! row that shows it, and the point-estimate rule the TNT-slab study judges an order by.
+//! row that shows it, and an order target judged by the interval rule.
 //!
 //! The fit itself is a measurement ([`crate::measure::order::observed_order`]); this file
 //! records it under the keys the gates, claims and readings quote (`key`, `key.ci_low`,
 //! `key.ci_high`, `key.pairwise.k`) and judges it.
 
-use super::verdict::Verdict;
+use super::verdict::{Limits, Verdict};
 use crate::measure::order::{OrderError, OrderFit};
 use crate::report::{Report, ci_high_key, ci_low_key, pairwise_key, round6};
 
@@ -83,26 +83,21 @@ pub fn pairwise_text(fit: &OrderFit) -> String {
     crate::report::joined(&fit.pairwise, |o| format!("{o:.2}"))
 }
 
-/// What an order must reach, by the point-estimate rule ([`point_estimate_verdict`]).
+/// What an order must reach: at least `order`, over at least `refinements` refinements.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OrderTarget {
-    /// Least observed order (the slope, a point estimate).
+    /// Least observed order.
     pub order: f64,
-    /// The 95 % interval's low end must lie above this.
-    pub low: f64,
     /// Fewest refinements (halvings of dx) the order is fitted over.
     pub refinements: usize,
 }
 
-/// The point-estimate order rule of the TNT-slab properties: passes when the slope is at least
-/// `target.order` and the interval's low end above `target.low` over at least
-/// `target.refinements` refinements; fails when the whole interval lies below `target.order`;
-/// anything else (or a non-finite slope or interval) is not established.
-///
-/// This is not the interval rule of the gates and claims ([`super::verdict::Limits::verdict`]):
-/// the slope decides rather than the interval's low end. Issue 29 replaces it by the interval
-/// rule; until then it stays as it is, so that no result changes.
-pub fn point_estimate_verdict(
+/// An order target by the one interval rule ([`super::verdict::Limits::verdict`]): passes when
+/// the whole 95 % interval `[low, high]` is at or above `target.order` and the fit spans at
+/// least `target.refinements` refinements; fails when the whole interval lies below it; an
+/// interval straddling it, too few refinements, or a slope or interval that is not finite is
+/// not established. The slope alone never decides.
+pub fn order_verdict(
     (slope, low, high): (f64, f64, f64),
     refinements: usize,
     target: &OrderTarget,
@@ -110,13 +105,13 @@ pub fn point_estimate_verdict(
     if !(slope.is_finite() && low.is_finite() && high.is_finite()) {
         return Verdict::NotEstablished;
     }
-    if high < target.order {
-        return Verdict::Fail;
-    }
-    if refinements >= target.refinements && slope >= target.order && low > target.low {
-        Verdict::Pass
-    } else {
-        Verdict::NotEstablished
+    let at_least = Limits {
+        min: Some(target.order),
+        max: None,
+    };
+    match at_least.verdict(slope, Some((low, high))) {
+        Verdict::Pass if refinements < target.refinements => Verdict::NotEstablished,
+        v => v,
     }
 }
 
@@ -125,28 +120,34 @@ mod tests {
     use super::*;
     use crate::measure::order::observed_order;
 
-    /// Issue 14's order target: 0.6, the low end above 0.4, over 4 refinements.
+    /// Issue 14's order target: 0.6 over 4 refinements.
     const TARGET: OrderTarget = OrderTarget {
         order: 0.6,
-        low: 0.4,
         refinements: 4,
     };
 
     #[test]
-    fn the_point_estimate_rule() {
-        let v = |fit, n| point_estimate_verdict(fit, n, &TARGET);
+    fn an_order_target_follows_the_interval_rule() {
+        let v = |fit, n| order_verdict(fit, n, &TARGET);
         assert_eq!(v((0.66, 0.63, 0.68), 4), Verdict::Pass);
-        // the interval straddles the low threshold, or too few refinements
-        assert_eq!(v((0.66, 0.35, 0.97), 4), Verdict::NotEstablished);
-        assert_eq!(v((0.66, 0.63, 0.68), 3), Verdict::NotEstablished);
-        // wholly below the order threshold
-        assert_eq!(v((-0.03, -0.09, 0.04), 4), Verdict::Fail);
-        assert_eq!(v((f64::NAN, 0.0, 1.0), 4), Verdict::NotEstablished);
-        // the slope decides, not the low end: 0.61 [0.45, 0.77] passes, where the interval
-        // rule against >= 0.6 would leave it not established
-        assert_eq!(v((0.61, 0.45, 0.77), 4), Verdict::Pass);
-        // a slope below the order with an interval reaching above it is not established
+        assert_eq!(
+            v((0.66, 0.60, 0.68), 4),
+            Verdict::Pass,
+            "at the threshold holds"
+        );
+        // the interval straddles the target: the slope does not decide, on either side
+        assert_eq!(v((0.618, 0.551, 0.685), 4), Verdict::NotEstablished);
+        assert_eq!(v((0.61, 0.45, 0.77), 4), Verdict::NotEstablished);
         assert_eq!(v((0.55, 0.45, 0.65), 4), Verdict::NotEstablished);
+        // too few refinements cannot establish it, but a wholly low order still fails
+        assert_eq!(v((0.66, 0.63, 0.68), 3), Verdict::NotEstablished);
+        assert_eq!(v((0.3, 0.2, 0.4), 3), Verdict::Fail);
+        // wholly below the target
+        assert_eq!(v((-0.03, -0.09, 0.04), 4), Verdict::Fail);
+        assert_eq!(v((0.59, 0.58, 0.599), 4), Verdict::Fail);
+        // nothing fitted
+        assert_eq!(v((f64::NAN, 0.0, 1.0), 4), Verdict::NotEstablished);
+        assert_eq!(v((0.7, f64::NAN, f64::NAN), 4), Verdict::NotEstablished);
     }
 
     #[test]

@@ -1,9 +1,9 @@
 //! The four properties issue 14 asks of one TNT-slab scheme, judged for every family of the
 //! particle-number study (one method and one parameter set at every N):
 //!
-//! 1. **converges**: L1(p) behind the front at `t_end` falls with an observed order of at
-//!    least [`Targets::order`], the 95 % interval's low end above [`Targets::order_low`], over
-//!    at least [`Targets::refinements`] refinements;
+//! 1. **converges**: L1(p) behind the front at `t_end` falls with an observed order whose
+//!    whole 95 % interval is at least [`Targets::order`], over at least
+//!    [`Targets::refinements`] refinements;
 //! 2. **reaches the C-J peak**: `max p` at the late snapshot of the finest N within
 //!    [`Targets::peak`] of `p_cj`, and the plateau within [`Targets::plateau`] of its exact
 //!    value at every N;
@@ -16,11 +16,11 @@
 //! [`judge`] computes a [`Judgement`]; [`record`], [`row`] and [`shortfalls`] only write it.
 //!
 //! An order whose interval straddles its threshold is *not established*, as is one fitted over
-//! fewer refinements than required (the point-estimate rule,
-//! [`crate::evaluation::order::point_estimate_verdict`]); the other properties are judged by
+//! fewer refinements than required: the one interval rule,
+//! [`crate::evaluation::order::order_verdict`]; the other properties are judged by
 //! [`Verdict::at_most`].
 
-use crate::evaluation::order::{OrderTarget, point_estimate_verdict};
+use crate::evaluation::order::{OrderTarget, order_verdict};
 use crate::evaluation::verdict::Verdict;
 use crate::report::{Report, fixed, sci};
 use serde::Deserialize;
@@ -29,10 +29,8 @@ use serde::Deserialize;
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Targets {
-    /// Least observed order of L1(p) behind the front.
+    /// Least observed order of L1(p) behind the front: the whole 95 % interval must reach it.
     pub order: f64,
-    /// The 95 % interval's low end must lie above this.
-    pub order_low: f64,
     /// Fewest refinements (halvings of dx) the order is fitted over.
     pub refinements: usize,
     /// Largest `|max p / p_cj - 1|` at the late snapshot of the finest N.
@@ -50,7 +48,6 @@ impl Targets {
     pub fn order_target(&self) -> OrderTarget {
         OrderTarget {
             order: self.order,
-            low: self.order_low,
             refinements: self.refinements,
         }
     }
@@ -60,7 +57,6 @@ impl Default for Targets {
     fn default() -> Self {
         Self {
             order: 0.6,
-            order_low: 0.4,
             refinements: 4,
             peak: 0.01,
             plateau: 0.005,
@@ -173,7 +169,7 @@ pub fn judge(order: (f64, f64, f64), m: &PerN, t: &Targets) -> Judgement {
         drift,
         oscillation: osc,
         verdicts: [
-            point_estimate_verdict(order, refinements, &t.order_target()),
+            order_verdict(order, refinements, &t.order_target()),
             Verdict::at_most(peak, t.peak),
             Verdict::at_most(plateau, t.plateau),
             Verdict::at_most(drift, t.drift),
@@ -258,12 +254,12 @@ pub fn reading_preamble(t: &Targets, late_us: &str) -> String {
     format!(
         "### The four properties\n\nFor every family of the particle-number study, one method and one \
          parameter set at every N: *converges* = L1(p) behind the front at t_end falls with an observed order of at \
-         least {} whose 95 % interval's low end is above {}, over at least {} refinements (an interval straddling the \
+         least {} over its whole 95 % interval, over at least {} refinements (an interval straddling the \
          threshold, or fewer refinements, is *not established*); *C-J peak* = max p at {late_us} us within {} of p_cj at \
          the finest N; *plateau* = the plateau pressure within {} of the exact one at every N; *energy* = the largest \
          relative drift of the total at most {} at every N; *oscillation* = the excess variation of p behind the \
          fronts at {late_us} us (summed over both sides, over p_cj - p_plateau) at most {} at every N.\n\n",
-        t.order, t.order_low, t.refinements, t.peak, t.plateau, t.drift, t.oscillation
+        t.order, t.refinements, t.peak, t.plateau, t.drift, t.oscillation
     )
 }
 
@@ -281,10 +277,10 @@ mod tests {
             drift: vec![1e-6, 2e-6, 1e-5],
             oscillation: vec![0.01, 0.03],
         };
-        let j = judge((0.7, 0.5, 0.9), &m, &Targets::default());
+        let j = judge((0.7, 0.62, 0.78), &m, &Targets::default());
         record(&mut r, "x", &j);
         let (shortfalls, row) = (shortfalls(&j), row("X", &j));
-        // order holds; the peak is 0.005 from p_cj (holds); the plateau's largest error 0.006
+        // order holds (its whole interval is above 0.6); the peak is 0.005 from p_cj (holds); the plateau's largest error 0.006
         // misses; the drift holds; the oscillation 0.03 misses
         assert_eq!(r.metrics["x.four.order"], 1.0);
         assert_eq!(r.metrics["x.four.peak"], 1.0);
@@ -299,5 +295,26 @@ mod tests {
             "{shortfalls:?}"
         );
         assert_eq!(row.last().unwrap(), "3 of 5");
+    }
+
+    /// A planted interval straddling the order target: not established, and not counted as
+    /// held, whatever the slope.
+    #[test]
+    fn a_straddling_order_is_not_established_nor_counted() {
+        let m = PerN {
+            n: vec![250, 500, 1000, 2000, 4000],
+            peak_over_cj: vec![0.995],
+            plateau_error: vec![0.0],
+            drift: vec![0.0],
+            oscillation: vec![0.0],
+        };
+        for slope in [0.55, 0.618, 0.7] {
+            let j = judge((slope, 0.551, 0.685), &m, &Targets::default());
+            let mut r = Report::new();
+            record(&mut r, "x", &j);
+            assert_eq!(r.metrics["x.four.order"], 0.5, "slope {slope}");
+            assert_eq!(r.metrics["x.four.held"], 4.0, "slope {slope}");
+            assert_eq!(row("X", &j).last().unwrap(), "4 of 5");
+        }
     }
 }
