@@ -135,7 +135,7 @@ fn sensitivity_row(r: &mut Report, d: &SensitivityRun) -> Vec<String> {
     let (h_ratio, w_ratio) = (d.scene.h0 / d.scene.dx(), d.scene.burn_width / d.scene.dx());
     let model = format!(
         "h0 = {} dx, w = {} dx, c {}",
-        fixed(h_ratio, 1),
+        fixed(h_ratio, 2),
         fixed(w_ratio, 2),
         match d.scene.burn_sound_speed {
             BurnSoundSpeed::Frozen => "frozen",
