@@ -56,6 +56,25 @@ impl Verdict {
         }
     }
 
+    /// A property judged at every setting of a sweep (snapshot times, N, steps): it holds only
+    /// if it holds at every setting, fails if it fails at any, and is otherwise not
+    /// established (some setting's interval straddles its threshold). No setting at all is not
+    /// established: a sweep over nothing shows nothing.
+    pub fn at_every(verdicts: impl IntoIterator<Item = Verdict>) -> Self {
+        let (mut any, mut all_pass, mut any_fail) = (false, true, false);
+        for v in verdicts {
+            any = true;
+            all_pass &= v == Verdict::Pass;
+            any_fail |= v == Verdict::Fail;
+        }
+        match (any, any_fail, all_pass) {
+            (false, _, _) => Verdict::NotEstablished,
+            (true, true, _) => Verdict::Fail,
+            (true, false, true) => Verdict::Pass,
+            (true, false, false) => Verdict::NotEstablished,
+        }
+    }
+
     /// `value <= limit`: a value that is not finite (nothing measured) is not established.
     pub fn at_most(value: f64, limit: f64) -> Self {
         match value.is_finite() {
@@ -170,6 +189,20 @@ mod tests {
         assert_eq!(limits(None, Some(2e5)).text(), "<= 2e5");
         assert_eq!(limits(Some(0.5), Some(2.0)).value(), 2.0);
         assert!(limits(None, None).value().is_nan());
+    }
+
+    #[test]
+    fn a_property_over_a_sweep_holds_only_at_every_setting() {
+        use Verdict::*;
+        assert_eq!(Verdict::at_every([Pass, Pass, Pass]), Pass);
+        // one straddling interval among passes: not established, never "holds"
+        assert_eq!(
+            Verdict::at_every([Pass, NotEstablished, Pass]),
+            NotEstablished
+        );
+        // one refuting setting refutes "at every setting"
+        assert_eq!(Verdict::at_every([Pass, NotEstablished, Fail]), Fail);
+        assert_eq!(Verdict::at_every([]), NotEstablished);
     }
 
     #[test]

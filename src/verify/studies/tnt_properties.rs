@@ -1,17 +1,21 @@
 //! The four properties issue 14 asks of one TNT-slab scheme, judged for every family of the
 //! particle-number study (one method and one parameter set at every N):
 //!
-//! 1. **converges**: L1(p) behind the front at `t_end` falls with an observed order whose
-//!    whole 95 % interval is at least [`Targets::order`], over at least
-//!    [`Targets::refinements`] refinements;
-//! 2. **reaches the C-J peak**: `max p` at the late snapshot of the finest N within
-//!    [`Targets::peak`] of `p_cj`, and the plateau within [`Targets::plateau`] of its exact
-//!    value at every N;
+//! 1. **converges**: L1(p) behind the front falls with an observed order whose whole 95 %
+//!    interval is at least [`Targets::order`], over at least [`Targets::refinements`]
+//!    refinements, at `t_end` and at every snapshot from the late one on;
+//! 2. **reaches the C-J peak**: `max p` of the finest N within [`Targets::peak`] of `p_cj` at
+//!    every snapshot from the late one on, and the plateau within [`Targets::plateau`] of its
+//!    exact value at every N and every such snapshot;
 //! 3. **conserves energy**: the largest relative drift of the total at most [`Targets::drift`]
 //!    at every N;
 //! 4. **does not oscillate**: the oscillation (the excess variation of p behind the fronts,
-//!    summed over both sides, over `p_cj - p_plateau`) at most [`Targets::oscillation`] at the
-//!    late snapshot at every N.
+//!    summed over both sides, over `p_cj - p_plateau`) at most [`Targets::oscillation`] at
+//!    every N and every snapshot from the late one on.
+//!
+//! Each property is judged over every setting the study sweeps (N, and the snapshot times
+//! from the late one to the last), not at one: the late snapshot alone once passed a peak that
+//! leaves the band two microseconds later.
 //!
 //! [`judge`] computes a [`Judgement`]; [`record`], [`row`] and [`shortfalls`] only write it.
 //!
@@ -22,7 +26,7 @@
 
 use crate::evaluation::order::{OrderTarget, order_verdict};
 use crate::evaluation::verdict::Verdict;
-use crate::report::{Report, fixed, sci};
+use crate::report::{Report, fixed, round6, sci};
 use serde::Deserialize;
 
 /// The thresholds of the four properties (issue 14's targets).
@@ -66,27 +70,54 @@ impl Default for Targets {
     }
 }
 
-/// What one family measured at each of its N (the late snapshot; the drift over the run).
+/// What one run measured at one snapshot time from the late one on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Snapshot {
+    /// The time (s).
+    pub t: f64,
+    /// `max p / p_cj`.
+    pub peak_over_cj: f64,
+    /// Signed relative plateau-pressure error.
+    pub plateau_error: f64,
+    /// The oscillation of p.
+    pub oscillation: f64,
+}
+
+/// What one family measured at each of its N (the snapshots from the late one on; the drift
+/// over the run).
 #[derive(Debug, Clone, Default)]
 pub struct PerN {
     /// Particle counts, coarse to fine.
     pub n: Vec<usize>,
-    /// `max p / p_cj`.
-    pub peak_over_cj: Vec<f64>,
-    /// Signed relative plateau-pressure error.
-    pub plateau_error: Vec<f64>,
+    /// Per N, the snapshots from the late one on, in time order.
+    pub snapshots: Vec<Vec<Snapshot>>,
     /// Largest relative energy drift.
     pub drift: Vec<f64>,
-    /// The oscillation of p.
-    pub oscillation: Vec<f64>,
 }
 
-fn largest(v: &[f64], f: impl Fn(f64) -> f64) -> f64 {
-    v.iter().map(|&x| f(x)).fold(
-        f64::NEG_INFINITY,
-        |a, b| if b.is_nan() { b } else { a.max(b) },
-    )
+/// The largest `f` over `items` and the item it is at (NaN, the first NaN's, if any is NaN).
+fn largest<T: Copy>(items: impl IntoIterator<Item = T>, f: impl Fn(T) -> f64) -> Option<(f64, T)> {
+    items.into_iter().map(|x| (f(x), x)).reduce(|a, b| {
+        if a.0.is_nan() || (!b.0.is_nan() && a.0 >= b.0) {
+            a
+        } else {
+            b
+        }
+    })
 }
+
+/// The largest `f` over every N's snapshots, with the N and time it is at.
+fn worst_over(m: &PerN, f: impl Fn(&Snapshot) -> f64) -> (f64, usize, f64) {
+    let all =
+        m.n.iter()
+            .zip(&m.snapshots)
+            .flat_map(|(&n, s)| s.iter().map(move |x| (n, x)));
+    largest(all, |(_, x)| f(x)).map_or((f64::NAN, 0, f64::NAN), |(v, (n, x))| (v, n, x.t))
+}
+
+/// An observed order `(slope, ci_low, ci_high)` at a time (s; `t_end` first), NaN where not
+/// fitted.
+pub type TimedOrder = (f64, (f64, f64, f64));
 
 /// The verdicts [`judge`] records, in the order of the table's columns.
 const VERDICTS: [&str; 5] = ["order", "peak", "plateau", "drift", "oscillation"];
@@ -118,21 +149,29 @@ pub fn judged_names(key: &str) -> Vec<String> {
 /// How a family fares on the four properties: the measured values and their verdicts.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Judgement {
-    /// The observed order of L1(p) behind the front: `(slope, ci_low, ci_high)`, NaN where
-    /// not fitted.
+    /// The observed order of L1(p) behind the front at `t_end`: `(slope, ci_low, ci_high)`,
+    /// NaN where not fitted.
     pub order: (f64, f64, f64),
+    /// The same order at each snapshot time from the late one on.
+    pub later_orders: Vec<TimedOrder>,
     /// The family's particle counts, coarse to fine.
     pub n: Vec<usize>,
     /// Refinements the order is fitted over.
     pub refinements: usize,
-    /// `|max p / p_cj - 1|` at the finest N.
+    /// The largest `|max p / p_cj - 1|` at the finest N over its snapshots, and its time.
     pub peak: f64,
-    /// The largest `|plateau p error|` over N.
+    /// When the finest N's peak is farthest from `p_cj` (s).
+    pub peak_at: f64,
+    /// The finest N's `|max p / p_cj - 1|` at each of its snapshots: `(t, error)`.
+    pub peaks: Vec<(f64, f64)>,
+    /// The largest `|plateau p error|` over N and snapshots.
     pub plateau: f64,
     /// The largest energy drift over N.
     pub drift: f64,
-    /// The largest oscillation over N.
+    /// The largest oscillation over N and snapshots, with the N and time it is at.
     pub oscillation: f64,
+    /// Where the largest oscillation is: `(N, t)`.
+    pub oscillation_at: (usize, f64),
     /// The verdicts, in the order of [`VERDICTS`] (the table's columns).
     pub verdicts: [Verdict; 5],
 }
@@ -152,29 +191,48 @@ impl Judgement {
     }
 }
 
-/// Judge a family on its per-N measurements `m` and the observed order of its L1(p),
-/// `(slope, ci_low, ci_high)` (NaN where not fitted), against the targets `t`.
-pub fn judge(order: (f64, f64, f64), m: &PerN, t: &Targets) -> Judgement {
+/// Judge a family on its per-N measurements `m` and the observed orders of its L1(p), at
+/// `t_end` (`order`) and at each snapshot from the late one on (`later_orders`), against the
+/// targets `t`. Every property must hold at every setting it was measured at
+/// ([`Verdict::at_every`]).
+pub fn judge(
+    order: (f64, f64, f64),
+    later_orders: Vec<TimedOrder>,
+    m: &PerN,
+    t: &Targets,
+) -> Judgement {
     let refinements = m.n.len().saturating_sub(1);
-    let peak = m.peak_over_cj.last().map_or(f64::NAN, |p| (p - 1.0).abs());
-    let plateau = largest(&m.plateau_error, f64::abs);
-    let drift = largest(&m.drift, |x| x);
-    let osc = largest(&m.oscillation, |x| x);
+    let peaks: Vec<(f64, f64)> = m.snapshots.last().map_or(vec![], |s| {
+        s.iter()
+            .map(|x| (x.t, (x.peak_over_cj - 1.0).abs()))
+            .collect()
+    });
+    let (peak, peak_at) = largest(peaks.iter().copied(), |(_, e)| e)
+        .map_or((f64::NAN, f64::NAN), |(e, (t, _))| (e, t));
+    let (plateau, _, _) = worst_over(m, |x| x.plateau_error.abs());
+    let (oscillation, osc_n, osc_t) = worst_over(m, |x| x.oscillation);
+    let drift = largest(m.drift.iter().copied(), |x| x).map_or(f64::NAN, |(v, _)| v);
+    let target = t.order_target();
+    let orders = std::iter::once(order).chain(later_orders.iter().map(|o| o.1));
     Judgement {
-        order,
-        n: m.n.clone(),
-        refinements,
-        peak,
-        plateau,
-        drift,
-        oscillation: osc,
         verdicts: [
-            order_verdict(order, refinements, &t.order_target()),
+            Verdict::at_every(orders.map(|o| order_verdict(o, refinements, &target))),
             Verdict::at_most(peak, t.peak),
             Verdict::at_most(plateau, t.plateau),
             Verdict::at_most(drift, t.drift),
-            Verdict::at_most(osc, t.oscillation),
+            Verdict::at_most(oscillation, t.oscillation),
         ],
+        order,
+        later_orders,
+        n: m.n.clone(),
+        refinements,
+        peak,
+        peak_at,
+        peaks,
+        plateau,
+        drift,
+        oscillation,
+        oscillation_at: (osc_n, osc_t),
     }
 }
 
@@ -198,19 +256,45 @@ pub fn record(r: &mut Report, key: &str, j: &Judgement) {
     }
 }
 
+/// A time in microseconds as the tables write it.
+fn us(t: f64) -> String {
+    format!("{}", round6(t * 1e6))
+}
+
 /// The judged values in words with their numbers, in the order of [`VERDICTS`].
 fn values_text(j: &Judgement) -> [String; 5] {
     let (slope, low, high) = j.order;
     let finest = j.n.last().copied().unwrap_or(0);
+    let later = j
+        .later_orders
+        .iter()
+        .map(|(t, (s, lo, hi))| format!("{} us {s:.3} [{lo:.3}, {hi:.3}]", us(*t)))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let peaks = j
+        .peaks
+        .iter()
+        .map(|(t, e)| format!("{} us {}", us(*t), fixed(*e, 4)))
+        .collect::<Vec<_>>()
+        .join(", ");
     [
         format!(
-            "order {slope:.3} [{low:.3}, {high:.3}] over {} refinements (N = {:?})",
+            "order {slope:.3} [{low:.3}, {high:.3}] at t_end over {} refinements (N = {:?}); at {later}",
             j.refinements, j.n
         ),
-        format!("peak off p_cj by {} at N = {finest}", fixed(j.peak, 4)),
+        format!(
+            "peak off p_cj by at most {} at N = {finest} (at {} us; {peaks})",
+            fixed(j.peak, 4),
+            us(j.peak_at)
+        ),
         format!("largest plateau p error (magnitude) {}", sci(j.plateau)),
         format!("largest energy drift {}", sci(j.drift)),
-        format!("largest oscillation {}", fixed(j.oscillation, 4)),
+        format!(
+            "largest oscillation {} (N = {}, {} us)",
+            fixed(j.oscillation, 4),
+            j.oscillation_at.0,
+            us(j.oscillation_at.1)
+        ),
     ]
 }
 
@@ -242,23 +326,25 @@ pub fn row(label: &str, j: &Judgement) -> Vec<String> {
 pub const HEADER: [&str; 7] = [
     "method (one parameter set at every N)",
     "converges: L1(p) behind the front",
-    "C-J peak at the finest N",
-    "plateau at every N",
+    "C-J peak at the finest N, every snapshot from the late one",
+    "plateau at every N and snapshot",
     "energy at every N",
-    "oscillation at every N",
+    "oscillation at every N and snapshot",
     "hold",
 ];
 
 /// The section's opening: what the table judges, built from the targets.
-pub fn reading_preamble(t: &Targets, late_us: &str) -> String {
+pub fn reading_preamble(t: &Targets, late_us: &str, last_us: &str) -> String {
     format!(
         "### The four properties\n\nFor every family of the particle-number study, one method and one \
-         parameter set at every N: *converges* = L1(p) behind the front at t_end falls with an observed order of at \
-         least {} over its whole 95 % interval, over at least {} refinements (an interval straddling the \
-         threshold, or fewer refinements, is *not established*); *C-J peak* = max p at {late_us} us within {} of p_cj at \
-         the finest N; *plateau* = the plateau pressure within {} of the exact one at every N; *energy* = the largest \
-         relative drift of the total at most {} at every N; *oscillation* = the excess variation of p behind the \
-         fronts at {late_us} us (summed over both sides, over p_cj - p_plateau) at most {} at every N.\n\n",
+         parameter set at every N, each property judged at every setting the study sweeps (every N, and every \
+         snapshot from {late_us} to {last_us} us): *converges* = L1(p) behind the front falls with an observed \
+         order of at least {} over its whole 95 % interval, over at least {} refinements, at t_end and at every \
+         such snapshot (an interval straddling the threshold at any of them, or fewer refinements, is *not \
+         established*); *C-J peak* = max p within {} of p_cj at the finest N at every such snapshot; *plateau* = \
+         the plateau pressure within {} of the exact one at every N and snapshot; *energy* = the largest relative \
+         drift of the total at most {} at every N; *oscillation* = the excess variation of p behind the fronts \
+         (summed over both sides, over p_cj - p_plateau) at most {} at every N and snapshot.\n\n",
         t.order, t.refinements, t.peak, t.plateau, t.drift, t.oscillation
     )
 }
@@ -267,26 +353,48 @@ pub fn reading_preamble(t: &Targets, late_us: &str) -> String {
 mod tests {
     use super::*;
 
+    fn snaps(peaks: &[f64], plateau: f64, oscillation: f64) -> Vec<Snapshot> {
+        peaks
+            .iter()
+            .enumerate()
+            .map(|(k, &p)| Snapshot {
+                t: (12 + k) as f64 * 1e-6,
+                peak_over_cj: p,
+                plateau_error: plateau,
+                oscillation,
+            })
+            .collect()
+    }
+
     #[test]
     fn judged_by_hand() {
         let mut r = Report::new();
         let m = PerN {
             n: vec![250, 500, 1000, 2000, 4000],
-            peak_over_cj: vec![0.8, 0.9, 0.95, 0.98, 0.995],
-            plateau_error: vec![0.001, -0.006, 0.0],
+            snapshots: vec![
+                snaps(&[0.8], 0.001, 0.01),
+                snaps(&[0.9], -0.006, 0.03),
+                snaps(&[0.95], 0.0, 0.01),
+                snaps(&[0.98], 0.0, 0.01),
+                snaps(&[0.995, 0.993], 0.0, 0.01),
+            ],
             drift: vec![1e-6, 2e-6, 1e-5],
-            oscillation: vec![0.01, 0.03],
         };
-        let j = judge((0.7, 0.62, 0.78), &m, &Targets::default());
+        let j = judge((0.7, 0.62, 0.78), vec![], &m, &Targets::default());
         record(&mut r, "x", &j);
         let (shortfalls, row) = (shortfalls(&j), row("X", &j));
-        // order holds (its whole interval is above 0.6); the peak is 0.005 from p_cj (holds); the plateau's largest error 0.006
-        // misses; the drift holds; the oscillation 0.03 misses
+        // order holds (its whole interval is above 0.6); the finest peak is at most 0.007 from p_cj
+        // (holds); the plateau's largest error 0.006 misses; the drift holds; the oscillation 0.03 misses
         assert_eq!(r.metrics["x.four.order"], 1.0);
         assert_eq!(r.metrics["x.four.peak"], 1.0);
+        assert!(
+            (j.peak - 0.007).abs() < 1e-12 && j.peak_at == 13e-6,
+            "{j:?}"
+        );
         assert_eq!(r.metrics["x.four.plateau"], 0.0);
         assert_eq!(r.metrics["x.four.drift"], 1.0);
         assert_eq!(r.metrics["x.four.oscillation"], 0.0);
+        assert_eq!(j.oscillation_at, (500, 12e-6));
         assert_eq!(r.metrics["x.four.held"], 3.0);
         assert!((r.metrics["x.four.max_abs_plateau_p_error"] - 0.006).abs() < 1e-15);
         assert_eq!(shortfalls.len(), 2);
@@ -297,24 +405,55 @@ mod tests {
         assert_eq!(row.last().unwrap(), "3 of 5");
     }
 
+    fn settled() -> PerN {
+        PerN {
+            n: vec![250, 500, 1000, 2000, 4000],
+            snapshots: vec![snaps(&[0.995, 0.996, 0.997], 0.0, 0.0)],
+            drift: vec![0.0],
+        }
+    }
+
     /// A planted interval straddling the order target: not established, and not counted as
     /// held, whatever the slope.
     #[test]
     fn a_straddling_order_is_not_established_nor_counted() {
-        let m = PerN {
-            n: vec![250, 500, 1000, 2000, 4000],
-            peak_over_cj: vec![0.995],
-            plateau_error: vec![0.0],
-            drift: vec![0.0],
-            oscillation: vec![0.0],
-        };
         for slope in [0.55, 0.618, 0.7] {
-            let j = judge((slope, 0.551, 0.685), &m, &Targets::default());
+            let j = judge(
+                (slope, 0.551, 0.685),
+                vec![],
+                &settled(),
+                &Targets::default(),
+            );
             let mut r = Report::new();
             record(&mut r, "x", &j);
             assert_eq!(r.metrics["x.four.order"], 0.5, "slope {slope}");
             assert_eq!(r.metrics["x.four.held"], 4.0, "slope {slope}");
             assert_eq!(row("X", &j).last().unwrap(), "4 of 5");
         }
+    }
+
+    /// The order holds at t_end but its interval straddles the target at one later snapshot
+    /// (the 12 us order of issue 29: 0.598): not established; wholly below at one: misses.
+    #[test]
+    fn an_order_is_judged_at_every_snapshot() {
+        let t_end = (0.7, 0.65, 0.75);
+        let straddling = vec![(12e-6, (0.598, 0.55, 0.64)), (13e-6, t_end)];
+        let j = judge(t_end, straddling, &settled(), &Targets::default());
+        assert_eq!(j.verdicts[0], Verdict::NotEstablished);
+        let below = vec![(12e-6, (0.4, 0.3, 0.5))];
+        let j = judge(t_end, below, &settled(), &Targets::default());
+        assert_eq!(j.verdicts[0], Verdict::Fail);
+        assert!(row("X", &j)[1].contains("12 us 0.400 [0.300, 0.500]"));
+    }
+
+    /// A peak within the band at the late snapshot that leaves it later misses: the peak is
+    /// judged at every snapshot of the finest N, not at one.
+    #[test]
+    fn a_peak_that_leaves_the_band_later_misses() {
+        let mut m = settled();
+        m.snapshots = vec![snaps(&[0.996, 1.004, 1.0107], 0.0, 0.0)];
+        let j = judge((0.7, 0.65, 0.75), vec![], &m, &Targets::default());
+        assert_eq!(j.verdicts[1], Verdict::Fail);
+        assert!((j.peak - 0.0107).abs() < 1e-12 && j.peak_at == 14e-6);
     }
 }

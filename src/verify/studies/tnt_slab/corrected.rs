@@ -11,6 +11,7 @@ use super::{Family, families};
 use crate::evaluation::verdict::Verdict;
 use crate::kernel::lattice_sum;
 use crate::methods::DensityForm;
+use crate::problems::tnt_slab::FRONT_BAND_H0;
 use crate::report::{fixed, joined, round6, sci};
 
 /// What the corrected reading's bullets select: indices into the particle-number families.
@@ -22,8 +23,9 @@ pub(super) struct Corrected {
     bias: f64,
     p_bias_percent: f64,
     /// The families (no candidates) whose order misses, each with whether it uses summation
-    /// density.
-    stalled: Vec<(usize, bool)>,
+    /// density and the share of its floor the plateau's offset accounts for
+    /// ([`plateau_share`]).
+    stalled: Vec<(usize, bool, f64)>,
     /// The candidates, each with the lattice sum's excess at its finest N.
     candidates: Vec<(usize, f64)>,
     /// CSPM's family and its N with an oscillation recorded.
@@ -49,7 +51,7 @@ pub(super) fn evaluate(p: &Params, s: &Sections) -> Corrected {
         .zip(fams)
         .enumerate()
         .filter(|(_, (f, r))| f.candidate.is_none() && r.judged.order_verdict() == Verdict::Fail)
-        .map(|(i, (f, _))| (i, uses_summation(f)))
+        .map(|(i, (f, r))| (i, uses_summation(f), plateau_share(s, r)))
         .collect();
     let candidates = families(p)
         .iter()
@@ -92,6 +94,31 @@ pub(super) fn evaluate(p: &Params, s: &Sections) -> Corrected {
     }
 }
 
+/// The share of L1(p) behind the front that the plateau's mean offset accounts for, at the
+/// last peak time of the family's finest run that reached it: the offset `|p - p_plateau|`
+/// (the plateau's volume-weighted mean against the exact one) over the quiescent region
+/// `|x| < c_plateau t`, over L1(p) over the measured region `|x| <= D t - 4 h0` (the exact
+/// profile's half-widths: L1 is a volume-weighted mean). NaN without such a run.
+fn plateau_share(s: &Sections, f: &FamilyResult) -> f64 {
+    let scene = &s.set.scene;
+    let (_, p_plateau, c_plateau, _) = s.setup.plateau;
+    let last = f.ns.iter().rev().find_map(|&n| {
+        let run = f.ran(n)?;
+        let m = &run.last.as_ref()?.m;
+        Some((n, m.clone()))
+    });
+    let Some((n, m)) = last else {
+        return f64::NAN;
+    };
+    let (Some(plateau), Some(l1)) = (m.plateau, m.errors.get("p").map(|e| e.l1)) else {
+        return f64::NAN;
+    };
+    let h0 = scene.h0 / scene.dx() * (scene.domain.1 - scene.domain.0) / n as f64;
+    let measured = scene.detonation_speed * m.time - FRONT_BAND_H0 * h0;
+    let quiescent = c_plateau * m.time;
+    (plateau.p_relative_error.abs() * p_plateau * quiescent) / (l1 * measured)
+}
+
 /// The finest N's peak over `p_cj` (NaN without one).
 fn finest_peak_over_cj(f: &FamilyResult) -> f64 {
     f.finest.map_or(f64::NAN, |v| v[0])
@@ -121,14 +148,15 @@ fn reading_floors(s: &Sections, c: &Corrected) -> String {
     let fams = &s.particle_number.families;
     let (base, bias) = (c.base, c.bias);
     let stiffness = s.setup.stiffness;
-    let rows = joined(&c.stalled, |&(i, summation)| {
+    let rows = joined(&c.stalled, |&(i, summation, share)| {
         let f = &fams[i];
         format!(
-            "{} {} ({}, largest plateau error {:.2} %{})",
+            "{} {} ({}, largest plateau error {:.2} %, the plateau's offset {:.0} % of L1(p){})",
             f.label,
             sci(f.finest.map_or(f64::NAN, |v| v[2])),
             p_order(f),
             100.0 * f.judged.plateau,
+            100.0 * share,
             if summation { ", summation density" } else { "" }
         )
     });
@@ -152,7 +180,10 @@ fn reading_floors(s: &Sections, c: &Corrected) -> String {
          (`kernel::lattice_sum`); summation density over-counts a uniform state by as much, and the plateau's \
          stiffness rho c^2/p = {stiffness:.2} turns that into a pressure bias of {:.2} %, the size of the plateau \
          errors of the summation-density methods above: an O(1) error at fixed h/dx that refinement does not \
-         remove.",
+         remove. It is a part of each floor, not all of it: *the plateau's offset* is that mean offset over the \
+         quiescent region |x| < c t as a share of L1(p) over the measured region |x| <= D t - 4 h0, at the last \
+         peak time of the finest run (the exact profile's widths); the rest is the plateau's variation about its \
+         mean and the error in the Taylor wave (c t < |x| <= D t - 4 h0).",
         c.p_bias_percent
     );
     if !others.is_empty() {

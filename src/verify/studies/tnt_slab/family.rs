@@ -9,7 +9,7 @@ use crate::measure::order::{OrderError, OrderFit, observed_order};
 use crate::problems::tnt_slab::TntSlab;
 use crate::problems::tnt_slab::measure::{DetonationMetrics, EnergyBudget, clear_of_ends_key};
 use crate::problems::tnt_slab::reference::CjState;
-use crate::verify::studies::tnt_properties::{self, Judgement, PerN};
+use crate::verify::studies::tnt_properties::{self, Judgement, PerN, Snapshot, TimedOrder};
 use std::collections::BTreeMap;
 
 /// The quantities of the peaks of figures 15-18.
@@ -112,13 +112,16 @@ pub(super) struct FamilyOrder {
 impl FamilyOrder {
     /// `(slope, ci_low, ci_high)`, NaN where not fitted.
     pub(super) fn triple(&self) -> (f64, f64, f64) {
-        self.fit
-            .as_ref()
-            .map_or((f64::NAN, f64::NAN, f64::NAN), |f| {
-                let (lo, hi) = f.ci95.unwrap_or((f64::NAN, f64::NAN));
-                (f.slope, lo, hi)
-            })
+        fit_triple(&self.fit)
     }
+}
+
+/// `(slope, ci_low, ci_high)` of a fit, NaN where not fitted.
+fn fit_triple(fit: &Result<OrderFit, OrderError>) -> (f64, f64, f64) {
+    fit.as_ref().map_or((f64::NAN, f64::NAN, f64::NAN), |f| {
+        let (lo, hi) = f.ci95.unwrap_or((f64::NAN, f64::NAN));
+        (f.slope, lo, hi)
+    })
 }
 
 /// `slope [low, high]` of an order (NaN where not fitted).
@@ -177,6 +180,9 @@ struct Measured {
     wall: Vec<f64>,
     l1: BTreeMap<String, Vec<f64>>,
     per_n: PerN,
+    /// Per run with the late snapshot: its dx and L1(p) behind the front at each snapshot
+    /// from the late one on, `(t, L1)`.
+    later_l1: Vec<(f64, Vec<(f64, f64)>)>,
 }
 
 /// Measure family `f` of the study `s`.
@@ -212,7 +218,12 @@ pub(super) fn evaluate(s: &Study, f: &Family) -> FamilyResult {
         ns: f.ns.to_vec(),
         trends: trends(s, &f.key, &histories),
         similarity: family_similarity(s, f, &histories),
-        judged: tnt_properties::judge(p_order, &measured.per_n, &s.p.targets),
+        judged: tnt_properties::judge(
+            p_order,
+            later_orders(&measured.later_l1),
+            &measured.per_n,
+            &s.p.targets,
+        ),
         runs,
         histories,
         finest,
@@ -251,15 +262,24 @@ fn family_run(
     let l1_p = fm.errors.get("p").map(|e| e.l1);
     let mut late_values = None;
     let mut at_late = None;
-    if let Some(m) = hist.iter().find(|m| (m.time - late).abs() <= 1e-9 * late) {
+    if let Some(m) = hist.iter().find(|m| at_time(m.time, late)) {
         let pn = &mut measured.per_n;
         pn.n.push(n);
-        pn.peak_over_cj.push(m.peaks.p / cj.p);
-        pn.plateau_error
-            .push(m.plateau.map_or(f64::NAN, |pl| pl.p_relative_error));
+        pn.snapshots.push(
+            hist.iter()
+                .filter(|m| m.time >= late || at_time(m.time, late))
+                .map(|m| snapshot(m, &cj))
+                .collect(),
+        );
         pn.drift.push(budget.max_relative_drift);
+        measured.later_l1.push((
+            d.scene.dx(),
+            hist.iter()
+                .filter(|m| m.time >= late || at_time(m.time, late))
+                .map(|m| (m.time, m.errors.get("p").map_or(f64::NAN, |e| e.l1)))
+                .collect(),
+        ));
         let oscillation = m.fluctuation.map_or(f64::NAN, |fl| fl.oscillation);
-        pn.oscillation.push(oscillation);
         at_late = Some(AtLate { oscillation });
         let l1 = l1_p.unwrap_or(f64::NAN);
         let values = [m.peaks.p / cj.p, m.peaks.p / 1e9, l1 / cj.p];
@@ -282,6 +302,21 @@ fn family_run(
         last,
     };
     Some((run, hist, late_values))
+}
+
+/// Whether `t` is the time `at` (to a relative 1e-9).
+fn at_time(t: f64, at: f64) -> bool {
+    (t - at).abs() <= 1e-9 * at
+}
+
+/// What the four properties read from a measurement at one time.
+fn snapshot(m: &DetonationMetrics, cj: &CjState) -> Snapshot {
+    Snapshot {
+        t: m.time,
+        peak_over_cj: m.peaks.p / cj.p,
+        plateau_error: m.plateau.map_or(f64::NAN, |pl| pl.p_relative_error),
+        oscillation: m.fluctuation.map_or(f64::NAN, |fl| fl.oscillation),
+    }
 }
 
 /// The peak of `q` of a measurement.
@@ -317,6 +352,28 @@ fn trends(s: &Study, v: &str, histories: &[(usize, Vec<DetonationMetrics>)]) -> 
         peaks,
         drift_ratio: drift(last.0) / drift(first.0),
     })
+}
+
+/// The observed order of L1(p) behind the front at each snapshot time from the late one on,
+/// over the runs that have it (`later`: per run, its dx and `(t, L1)`; the times of the
+/// first run).
+fn later_orders(later: &[(f64, Vec<(f64, f64)>)]) -> Vec<TimedOrder> {
+    let Some((_, times)) = later.first() else {
+        return vec![];
+    };
+    times
+        .iter()
+        .map(|&(t, _)| {
+            let (hs, es): (Vec<f64>, Vec<f64>) = later
+                .iter()
+                .filter_map(|(dx, l1)| {
+                    let e = l1.iter().find(|(u, _)| at_time(*u, t))?.1;
+                    (e.is_finite() && e > 0.0).then_some((*dx, e))
+                })
+                .unzip();
+            (t, fit_triple(&observed_order(&hs, &es)))
+        })
+        .collect()
 }
 
 /// The observed L1 orders of a family, by quantity.

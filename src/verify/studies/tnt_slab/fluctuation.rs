@@ -3,6 +3,7 @@
 
 use super::jobs::{has_run, sorted_times};
 use super::params::{Params, label};
+use super::particle_number::ParticleNumber;
 use super::{Study, us};
 use crate::evaluation::over_settings::OverSettings;
 use crate::report::{Report, fixed};
@@ -166,4 +167,58 @@ pub(super) fn fluctuation_section(p: &Params, f: &FluctuationOverTime, r: &mut R
         .collect();
     r.table_owned(&header, &rows);
     r.push("\n");
+}
+
+/// A GSPM form's fluctuation of p over SPH's at one N of the particle-number study, over the
+/// peak times from the first fluctuation time on.
+#[derive(Debug, Clone)]
+pub(super) struct AtN {
+    /// The GSPM form.
+    pub(super) variant: &'static str,
+    /// The particle count.
+    pub(super) n: usize,
+    /// The ratio's statistic over those peak times (fraction of times below 1).
+    pub(super) stat: OverSettings,
+}
+
+/// The GSPM forms' fluctuation of p over SPH's at every N at which both families ran, over
+/// their common peak times from `from` (s) on: the sweep over N that the main comparison's
+/// one N leaves out.
+pub(super) fn over_n(pn: &ParticleNumber, from: f64) -> Vec<AtN> {
+    let Some(sph) = pn.family("sph") else {
+        return vec![];
+    };
+    let history = |f: &super::family::FamilyResult, n: usize| {
+        f.histories
+            .iter()
+            .find(|(m, _)| *m == n)
+            .map(|(_, h)| h.clone())
+    };
+    let mut out = Vec::new();
+    for v in FORMS {
+        let Some(form) = pn.family(v) else { continue };
+        for &n in &form.ns {
+            let (Some(a), Some(b)) = (history(form, n), history(sph, n)) else {
+                continue;
+            };
+            let ratio: Vec<(f64, f64)> = a
+                .iter()
+                .filter(|m| m.time >= from * (1.0 - 1e-9))
+                .filter_map(|m| {
+                    let other = b
+                        .iter()
+                        .find(|o| (o.time - m.time).abs() <= 1e-9 * m.time)?;
+                    Some((m.time, m.fluctuation?.p / other.fluctuation?.p))
+                })
+                .collect();
+            if let Some(stat) = OverSettings::new(&ratio, |x| x < 1.0) {
+                out.push(AtN {
+                    variant: v,
+                    n,
+                    stat,
+                });
+            }
+        }
+    }
+    out
 }

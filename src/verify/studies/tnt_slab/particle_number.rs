@@ -406,7 +406,12 @@ fn work_precision_charts(name: &str, r: &mut Report, pn: &ParticleNumber) {
 
 /// The four properties of every family, and what each one misses.
 fn properties_section(p: &Params, set: &Setting, pn: &ParticleNumber, r: &mut Report) {
-    r.push(&tnt_properties::reading_preamble(&p.targets, &us(set.late)));
+    let last = p.peak_times.iter().copied().fold(set.late, f64::max);
+    r.push(&tnt_properties::reading_preamble(
+        &p.targets,
+        &us(set.late),
+        &us(last),
+    ));
     let rows: Vec<Vec<String>> = pn
         .families
         .iter()

@@ -5,7 +5,7 @@
 
 use super::corrected::{self, Corrected};
 use super::family::{FamilyOrder, FamilyResult, order_text};
-use super::fluctuation::fluctuation_times;
+use super::fluctuation::{AtN, fluctuation_times, over_n};
 use super::jobs::sorted_times;
 use super::params::{Params, label};
 use super::sections::Sections;
@@ -93,6 +93,8 @@ pub(super) struct Reading {
     /// than SPH in p at every time sampled.
     fluctuation_forms: Vec<&'static str>,
     smoother_always: Vec<&'static str>,
+    /// The same ratio at every N of the particle-number study, over its peak times.
+    fluctuation_over_n: Vec<AtN>,
     /// The corrected reading's judgements.
     corrected: Corrected,
 }
@@ -140,14 +142,22 @@ pub(super) fn evaluate(p: &Params, s: &Sections) -> Reading {
                 .is_some_and(|f| f.stat(v, "p").is_some())
         })
         .collect();
+    let from = fluctuation_times(p).first().copied().unwrap_or(0.0);
+    let fluctuation_over_n = over_n(&s.particle_number, from);
     let smoother_always = fluctuation_forms
         .iter()
         .copied()
         .filter(|v| {
-            s.fluctuation
+            let at_main = s
+                .fluctuation
                 .as_ref()
                 .and_then(|f| f.stat(v, "p"))
-                .is_some_and(|st| st.holds_fraction >= 1.0)
+                .is_some_and(|st| st.holds_fraction >= 1.0);
+            let at_every_n = fluctuation_over_n
+                .iter()
+                .filter(|a| a.variant == *v)
+                .all(|a| a.stat.holds_fraction >= 1.0);
+            at_main && at_every_n
         })
         .collect();
     Reading {
@@ -158,6 +168,7 @@ pub(super) fn evaluate(p: &Params, s: &Sections) -> Reading {
         supersonic_converging,
         fluctuation_forms,
         smoother_always,
+        fluctuation_over_n,
         corrected: corrected::evaluate(p, s),
     }
 }
@@ -324,16 +335,13 @@ fn reading_sph_h(p: &Params, s: &Sections, rd: &Reading) -> String {
         return String::new();
     };
     let (concordant, discordant) = (h.concordant, h.discordant);
-    let verdict = if discordant == 0 && concordant > 0 {
-        "over these runs SPH's peak falls as the kernel over-count grows.".to_string()
-    } else {
-        format!(
-            "SPH's peak does not follow the kernel over-count: of the {} pairs of finished runs with different \
-             over-counts, {discordant} put the higher peak on the larger over-count, so the bias does not set the \
-             peak.",
-            concordant + discordant
-        )
-    };
+    let verdict = format!(
+        "Of the {} pairs of finished runs with different over-counts, {concordant} put the lower peak on the \
+         larger over-count, as the bias of summation density predicts, and {discordant} the higher one. The \
+         order of the peaks is all these runs show: they do not measure how much of the peak's variation the \
+         bias accounts for.",
+        concordant + discordant
+    );
     format!(
         "- **SPH and h0** (sensitivity runs, N = {}, at {} us, the base burn): h0/dx with the cubic spline's \
          lattice sum dx W and SPH's peak (GPa): {}. {} The paper-form GSPM's peak over the same h0/dx lies in \
@@ -448,20 +456,40 @@ fn reading_fluctuation(p: &Params, s: &Sections, rd: &Reading) -> String {
     if lines.is_empty() {
         return String::new();
     }
+    let over_n = joined(&rd.fluctuation_over_n, |a| {
+        let k = a.stat.points.len() as f64;
+        format!(
+            "{} at N = {}: smaller at {:.0} of {k:.0} times (median {:.3})",
+            label(a.variant),
+            a.n,
+            (a.stat.holds_fraction * k).round(),
+            a.stat.median
+        )
+    });
+    let over_n = if rd.fluctuation_over_n.is_empty() {
+        String::new()
+    } else {
+        format!(
+            " Over N (the particle-number study's runs, their peak times from {} us on), the ratio in p: {over_n}.",
+            us(times[0])
+        )
+    };
     format!(
-        "- **Fluctuation** behind the front over {} times from {} to {} us (table *fluctuation over time*): {}. \
-         {} At the late snapshot alone: {}.\n",
+        "- **Fluctuation** behind the front over {} times from {} to {} us (table *fluctuation over time*, N = {}): \
+         {}.{over_n} {} At the late snapshot alone: {}.\n",
         times.len(),
         us(times[0]),
         us(*times.last().expect("not empty")),
+        p.particles,
         lines.join("; "),
         if rd.smoother_always.is_empty() {
-            "Neither GSPM form's pressure is smoother than SPH's at every time sampled: the ratio depends on \
-             when the snapshot is taken, so the paper's claim is not borne out as a property of the scheme."
+            "Neither GSPM form's pressure is smoother than SPH's at every time and every N sampled: the ratio \
+             depends on when the snapshot is taken and on N, so the paper's claim is not borne out as a property \
+             of the scheme."
                 .to_string()
         } else {
             format!(
-                "{} is smoother than SPH in p at every time sampled.",
+                "{} is smoother than SPH in p at every time and every N sampled.",
                 rd.smoother_always
                     .iter()
                     .map(|v| label(v))

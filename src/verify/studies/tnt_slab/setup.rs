@@ -38,7 +38,7 @@ const FEW_TENS_OF_M_S: [f64; 2] = [20.0, 40.0];
 #[derive(Debug, Clone)]
 pub(super) struct Setup {
     /// The exact plateau `(rho, p, c, x)`.
-    plateau: (f64, f64, f64, f64),
+    pub(super) plateau: (f64, f64, f64, f64),
     /// The reference's pressure ahead of the front (`p0`).
     p0: f64,
     /// `rho c^2 / p` on the exact plateau: how much a relative density error there moves p.
