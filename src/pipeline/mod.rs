@@ -36,5 +36,5 @@ pub use integrator_run::{NoForcing, RunOf};
 pub use plan::{Plan, PlanEntry};
 pub use planned_run::{PlannedRun, RunDescription, RunKey};
 pub use recorded::{ExternalState, Measure, Measured, Recorded, RunResult, exact, exact_option};
-pub use runs::{Runs, StudyRuns, UndeclaredRun};
+pub use runs::{FailedRun, Runs, StudyRuns, UndeclaredRun};
 pub use store::{MARKER, RECORD_LIMIT, Store, StoreError};

@@ -131,6 +131,10 @@ impl Runs {
                 .filter(|r| r.description.runner == EXTERNAL_RUNNER)
                 .map(|r| (r.description.clone(), r.key.clone()))
                 .collect(),
+            described: declared
+                .iter()
+                .map(|r| (r.description.clone(), r.key.clone()))
+                .collect(),
             read: Mutex::new(HashSet::new()),
         }
     }
@@ -192,7 +196,20 @@ pub struct StudyRuns<'a> {
     /// The external states declared, by description (found without reading their files
     /// again: [`StudyRuns::external_of`]).
     externals: Vec<(RunDescription, RunKey)>,
+    /// Every declared run's description, in the order declared (for [`StudyRuns::failed`]).
+    described: Vec<(RunDescription, RunKey)>,
     read: Mutex<HashSet<RunKey>>,
+}
+
+/// A declared run that did not reach its end: what it was, its cause and when.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FailedRun {
+    /// The run.
+    pub description: RunDescription,
+    /// The classified cause (`tangled-particles`, ...), or `panicked`.
+    pub cause: String,
+    /// The simulated time it broke down at (s), when known.
+    pub time: Option<f64>,
 }
 
 impl StudyRuns<'_> {
@@ -307,6 +324,30 @@ impl StudyRuns<'_> {
             .filter_map(|k| self.runs.results.get(k))
             .map(Recorded::wall_seconds)
             .sum()
+    }
+
+    /// Every declared run that broke down or panicked, once each, in the order declared: the
+    /// failures a report lists whatever its study shows (issue 29: no failure left out).
+    /// Reading them does not count as reading the runs.
+    pub fn failed(&self) -> Vec<FailedRun> {
+        let mut seen = HashSet::new();
+        self.described
+            .iter()
+            .filter(|(_, key)| seen.insert(key.clone()))
+            .filter_map(|(description, key)| {
+                let outcome = self.runs.results.get(key)?.outcome();
+                let status = outcome.get("status")?.as_str()?;
+                matches!(status, "failed" | "panicked").then(|| FailedRun {
+                    description: description.clone(),
+                    cause: outcome
+                        .get("cause")
+                        .and_then(|c| c.as_str())
+                        .unwrap_or(status)
+                        .to_string(),
+                    time: outcome.get("time").and_then(|t| t.as_f64()),
+                })
+            })
+            .collect()
     }
 
     /// The declared runs the study never read (a plan that runs more than the study uses).

@@ -5,6 +5,7 @@
 //! its report; the caller turns [`VerifyOutcome::all_passed`] into the exit code.
 
 pub mod catalog;
+mod failures;
 mod list;
 mod sources;
 pub mod studies;
@@ -190,6 +191,7 @@ impl CatalogStudy {
         let view = runs.for_study(&declared);
         let result = params.run(&self.file.study.name, &view)?;
         let result = every_run_read(&view, result)?;
+        let result = with_failures(&view, result);
         as_declared(params, &self.file.study.name, result)
     }
 
@@ -375,6 +377,7 @@ pub fn evaluate_from(
             let r = params
                 .run(&s.file.study.name, &view)
                 .and_then(|result| every_run_read(&view, result))
+                .map(|result| with_failures(&view, result))
                 .and_then(|result| as_declared(params, &s.file.study.name, result));
             (r, start.elapsed().as_secs_f64() + view.run_seconds())
         })
@@ -408,6 +411,13 @@ pub fn evaluate_from(
     }
     outcome.all_passed = outcome.gates.iter().all(|g| g.passed);
     Ok(outcome)
+}
+
+/// `result` with the section listing the study's runs that broke down at the end of its
+/// report ([`failures::section`]).
+fn with_failures(view: &StudyRuns, mut result: StudyResult) -> StudyResult {
+    result.markdown.push_str(&failures::section(view));
+    result
 }
 
 /// A study that declared a run it never read would make every plan run more than it needs.

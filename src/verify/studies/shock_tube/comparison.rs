@@ -85,7 +85,11 @@ pub(super) struct Compared {
 /// largest absolute momentum change.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Drifts {
+    /// The largest relative change of the total energy over the run.
     pub(super) energy: f64,
+    /// Its relative change at `t_end` (a transient early in the run shows in the largest
+    /// change only).
+    pub(super) energy_at_end: f64,
     pub(super) mass: f64,
     pub(super) momentum: f64,
 }
@@ -111,11 +115,13 @@ pub(super) fn comparison(cases: Vec<Case>, scene: &RiemannScene) -> Comparison {
             let drifts = match (energy, conservation) {
                 (Some(e), Some(c)) => Drifts {
                     energy: e.max_relative_drift,
+                    energy_at_end: ((e.final_ - e.initial) / e.initial).abs(),
                     mass: c.mass_relative_drift,
                     momentum: c.momentum_max_abs_drift,
                 },
                 _ => Drifts {
                     energy: f64::NAN,
+                    energy_at_end: f64::NAN,
                     mass: f64::NAN,
                     momentum: f64::NAN,
                 },
@@ -204,7 +210,7 @@ pub(super) fn comparison_section(r: &mut Report, comparison: &Comparison, scene:
             "over/under rho",
             "over/under v",
             "TV excess rho",
-            "drift mass / momentum / energy",
+            "drift mass / momentum / energy (largest; at t_end)",
         ],
         &rows,
     );
@@ -267,6 +273,7 @@ fn comparison_row(r: &mut Report, compared: &Compared, m: &ShockMetrics) -> Vec<
     let v = &c.variant;
     let Drifts {
         energy: ed,
+        energy_at_end,
         mass: md_,
         momentum: pd,
     } = compared.drifts;
@@ -323,6 +330,12 @@ fn comparison_row(r: &mut Report, compared: &Compared, m: &ShockMetrics) -> Vec<
         format!("{:.3} / {:.3}", m.overshoot["rho"], m.undershoot["rho"]),
         format!("{:.3} / {:.3}", m.overshoot["v"], m.undershoot["v"]),
         format!("{:.4}", m.tv_excess_rho),
-        format!("{} / {} / {}", sci(md_), sci(pd), sci(ed)),
+        format!(
+            "{} / {} / {}; {}",
+            sci(md_),
+            sci(pd),
+            sci(ed),
+            sci(energy_at_end)
+        ),
     ]
 }

@@ -33,6 +33,7 @@ mod energy;
 mod family;
 mod fluctuation;
 mod jobs;
+mod like_for_like;
 mod params;
 mod particle_number;
 mod profiles;

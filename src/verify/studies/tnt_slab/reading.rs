@@ -7,6 +7,7 @@ use super::corrected::{self, Corrected};
 use super::family::{FamilyOrder, FamilyResult, order_text};
 use super::fluctuation::{AtN, fluctuation_times, over_n};
 use super::jobs::sorted_times;
+use super::like_for_like;
 use super::params::{Params, label};
 use super::sections::Sections;
 use super::sensitivity::SensitivityRun;
@@ -97,6 +98,8 @@ pub(super) struct Reading {
     fluctuation_over_n: Vec<AtN>,
     /// The corrected reading's judgements.
     corrected: Corrected,
+    /// The candidates that share their settings with another method.
+    like_for_like: Vec<like_for_like::Group>,
 }
 
 /// The quantities whose L1 orders the particle-number study fits.
@@ -170,6 +173,7 @@ pub(super) fn evaluate(p: &Params, s: &Sections) -> Reading {
         smoother_always,
         fluctuation_over_n,
         corrected: corrected::evaluate(p, s),
+        like_for_like: like_for_like::evaluate(p),
     }
 }
 
@@ -290,6 +294,7 @@ pub(super) fn reading(p: &Params, s: &Sections, rd: &Reading) -> String {
     out.push_str(&reading_sph_h(p, s, rd));
     out.push_str(&reading_convergence(s, rd));
     out.push_str(&corrected::reading(p, s, &rd.corrected));
+    out.push_str(&like_for_like::reading(s, &rd.like_for_like));
     out.push_str(&reading_fluctuation(p, s, rd));
     let density = |r: &super::comparison::MainRun| r.flat_top.map(|f| f[2]);
     out.push_str(&format!(
