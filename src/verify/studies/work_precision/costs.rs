@@ -1,8 +1,9 @@
-//! The cost charts (pair interactions, wall seconds) and the tables of the cheapest variant
-//! at each accuracy level, formatted from the scene's results.
+//! The cost charts (pair interactions, wall seconds) and the tables of the ranking by measured
+//! pair interactions at each accuracy level (wall time beside, unranked; the bounds apart),
+//! formatted from the scene's results.
 
 use super::levels::level_key;
-use super::results::{Cost, Head, LevelRanking, SceneResults};
+use super::results::{Cost, Finer, LevelRanking, SceneResults};
 use crate::measure::stability::short;
 use crate::report::plot::{Chart, Series, SeriesStyle};
 use crate::report::{Report, round6};
@@ -15,7 +16,8 @@ fn seconds_text(c: f64) -> String {
     format!("{} s", short(c))
 }
 
-/// The metric of variant `v`'s cost `cost` at the accuracy `level` on scene `scene_name`.
+/// The metric of variant `v`'s measured cost `cost` at the accuracy `level` on scene
+/// `scene_name` (interpolated between two runs; never a bound).
 pub(super) fn cost_key(scene_name: &str, v: &str, cost: Cost, level: f64) -> String {
     let metric = match cost {
         Cost::Pairs => "pairs_at",
@@ -24,7 +26,18 @@ pub(super) fn cost_key(scene_name: &str, v: &str, cost: Cost, level: f64) -> Str
     format!("{scene_name}.{v}.{metric}.{}", level_key(level))
 }
 
-/// The metric of variant `v`'s pair interactions over SPH's at the accuracy `level`.
+/// The metric of variant `v`'s bound on its cost `cost` at the accuracy `level` on scene
+/// `scene_name`, when its coarsest run already meets the level (at most that run's cost).
+pub(super) fn bound_key(scene_name: &str, v: &str, cost: Cost, level: f64) -> String {
+    let metric = match cost {
+        Cost::Pairs => "pairs_at_most",
+        Cost::Wall => "wall_at_most",
+    };
+    format!("{scene_name}.{v}.{metric}.{}", level_key(level))
+}
+
+/// The metric of variant `v`'s measured pair interactions over SPH's at the accuracy
+/// `level` (both measured, neither a bound).
 pub(super) fn over_sph_key(scene_name: &str, v: &str, level: f64) -> String {
     format!("{scene_name}.{v}_over_sph.pairs_at.{}", level_key(level))
 }
@@ -88,72 +101,161 @@ pub(super) fn cost_charts(r: &mut Report, s: &SceneResults) {
     }
 }
 
-/// The cheapest scheme per accuracy level by `cost`, with its metrics.
-pub(super) fn cheapest_table(r: &mut Report, s: &SceneResults, cost: Cost) {
+/// Per accuracy level, the ranking by measured pair interactions with the wall time beside
+/// (unranked) and how each ranked variant's finer runs fared, then the variants listed apart
+/// (a bound) or not reaching the level; writes the costs' metrics.
+pub(super) fn ranking_tables(r: &mut Report, s: &SceneResults, beyond_particles: usize) {
     let acc = s.accuracy;
+    for l in &s.by_pairs {
+        level_metrics(r, s.scene.name(), l);
+    }
     r.push(&format!(
-        "### Cheapest scheme for a given {}, by {}\n\n",
-        acc.symbol,
-        match cost {
-            Cost::Pairs => "pair interactions",
-            Cost::Wall => "wall time (this machine)",
-        }
+        "### Cheapest scheme for a given {}, by pair interactions\n\n\
+         Only measured costs are ranked: a cost interpolated between the two runs whose errors \
+         bracket the level. A variant that already meets a level at the coarsest run has only a \
+         bound (its cost is at most that run's) and is listed apart, below the ranking. Wall \
+         time is shown beside the ranking and is not ranked: each run is timed once per \
+         invocation, in parallel with other runs on a shared machine, with no interleaved, \
+         paired repeats, so it has no interval. *Finer runs*: the variant's runs finer than \
+         the one that first meets the level, up to one refinement beyond the studied range \
+         (N = {beyond_particles}, run for this column only and used for no cost): the first \
+         that broke down, with its N and cause, or the N to which all reached t_end.\n\n",
+        acc.symbol
     ));
-    let mut header: Vec<String> = vec![format!("{} level", acc.symbol)];
-    header.extend(s.lines.iter().map(|l| format!("`{}`", l.variant)));
-    header.push("cheapest".into());
-    header.push("next cheapest costs".into());
-    let trows: Vec<Vec<String>> = s
-        .by(cost)
-        .iter()
-        .map(|level| level_row(r, s.scene.name(), cost, level))
-        .collect();
-    r.table_owned(&header, &trows);
+    let header = [
+        format!("{} level", acc.symbol),
+        "rank".into(),
+        "variant".into(),
+        "pair interactions".into(),
+        "× the cheapest".into(),
+        "wall time (unranked)".into(),
+        "finer runs".into(),
+    ];
+    let rows: Vec<Vec<String>> = s.by_pairs.iter().flat_map(ranked_rows).collect();
+    r.table_owned(&header, &rows);
+    r.push(&format!(
+        "\nNot ranked at each {} level: the variants that reach it below the coarsest run \
+         (cost at most that run's, in pair interactions and wall time), and those that do not \
+         reach it.\n\n",
+        acc.symbol
+    ));
+    let header = [
+        format!("{} level", acc.symbol),
+        "reached below the coarsest run: cost at most …".into(),
+        "not reached".into(),
+    ];
+    let rows: Vec<Vec<String>> = s.by_pairs.iter().map(apart_row).collect();
+    r.table_owned(&header, &rows);
     r.push("\n");
 }
 
-/// The golden ranking by pair interactions: per level, the variants that reach it, cheapest
-/// first, and their costs.
-pub(super) fn golden_ranking(s: &SceneResults) -> serde_json::Map<String, serde_json::Value> {
-    s.by_pairs
-        .iter()
-        .map(|l| {
-            let value = serde_json::json!({
-                "ranking": l.ranked.iter().map(|(v, _)| v.clone()).collect::<Vec<_>>(),
-                "pairs": l.ranked.iter().map(|(_, c)| round6(*c)).collect::<Vec<_>>(),
-            });
-            (level_key(l.level), value)
-        })
-        .collect()
-}
-
-/// One accuracy level: its metrics, and its row (each variant's cost, the cheapest and the
-/// factor to the next).
-fn level_row(r: &mut Report, scene_name: &str, cost: Cost, l: &LevelRanking) -> Vec<String> {
-    for (v, c) in &l.costs {
-        if let Some(value) = c.value() {
-            r.metric(cost_key(scene_name, v, cost, l.level), value);
+/// The metrics of one level: each variant's measured costs and bounds, and its measured pair
+/// interactions over SPH's.
+fn level_metrics(r: &mut Report, scene_name: &str, l: &LevelRanking) {
+    for (cost, costs) in [(Cost::Pairs, &l.pairs), (Cost::Wall, &l.wall)] {
+        for (v, c) in costs {
+            if let Some(m) = c.measured() {
+                r.metric(cost_key(scene_name, v, cost, l.level), m.value());
+            }
+            if let Some(b) = c.bound() {
+                r.metric(bound_key(scene_name, v, cost, l.level), b);
+            }
         }
     }
     for (v, ratio) in &l.over_sph {
         r.metric(over_sph_key(scene_name, v, l.level), *ratio);
     }
-    let (cheapest, factor) = match &l.head {
-        Head::None => ("none reaches it".to_string(), String::new()),
-        Head::Only(v) => (format!("`{v}` (only one)"), String::new()),
-        Head::Ahead {
-            cheapest: v,
-            next: w,
-            factor,
-        } => (format!("`{v}`"), format!("{factor:.2}× (`{w}`)")),
+}
+
+/// A level's ranked rows (one row saying so when no cost is measured).
+fn ranked_rows(l: &LevelRanking) -> Vec<Vec<String>> {
+    let level = format!("{:.1e}", l.level);
+    if l.ranked.is_empty() {
+        return vec![vec![
+            level,
+            "–".into(),
+            "no measured cost".into(),
+            String::new(),
+            String::new(),
+            String::new(),
+            String::new(),
+        ]];
+    }
+    l.ranked
+        .iter()
+        .enumerate()
+        .map(|(i, entry)| {
+            vec![
+                level.clone(),
+                (i + 1).to_string(),
+                format!("`{}`", entry.variant),
+                pairs_text(entry.pairs.value()),
+                format!("{:.2}×", entry.over_cheapest),
+                entry.wall.text(seconds_text),
+                finer_text(&entry.finer),
+            ]
+        })
+        .collect()
+}
+
+fn finer_text(f: &Finer) -> String {
+    match f {
+        Finer::Held { particles } => format!("all reached t_end, to N = {particles}"),
+        Finer::Failed {
+            particles,
+            failure,
+            beyond,
+        } => format!(
+            "**breaks down at N = {particles}**{}: {failure}",
+            if *beyond { " (beyond the range)" } else { "" }
+        ),
+    }
+}
+
+/// A level's variants not ranked: the bounds (pairs, and wall seconds beside) and those not
+/// reaching it.
+fn apart_row(l: &LevelRanking) -> Vec<String> {
+    let bounds: Vec<String> = l
+        .below_coarsest
+        .iter()
+        .map(|b| {
+            format!(
+                "`{}` ≤ {} ({})",
+                b.variant,
+                pairs_text(b.pairs),
+                b.wall.text(seconds_text)
+            )
+        })
+        .collect();
+    let not: Vec<String> = l.not_reached.iter().map(|v| format!("`{v}`")).collect();
+    let or_none = |list: Vec<String>| {
+        if list.is_empty() {
+            "none".to_string()
+        } else {
+            list.join(", ")
+        }
     };
-    let text_of: &dyn Fn(f64) -> String = match cost {
-        Cost::Pairs => &pairs_text,
-        Cost::Wall => &seconds_text,
-    };
-    let mut row = vec![format!("{:.1e}", l.level)];
-    row.extend(l.costs.iter().map(|(_, c)| c.text(text_of)));
-    row.push(cheapest);
-    row.push(factor);
-    row
+    vec![format!("{:.1e}", l.level), or_none(bounds), or_none(not)]
+}
+
+/// The golden ranking by pair interactions: per level, the variants with a measured cost,
+/// cheapest first, their costs and the N at which a finer run broke down (`null` if none did),
+/// and the variants listed apart with their bounds.
+pub(super) fn golden_ranking(s: &SceneResults) -> serde_json::Map<String, serde_json::Value> {
+    s.by_pairs
+        .iter()
+        .map(|l| {
+            let value = serde_json::json!({
+                "ranking": l.ranked.iter().map(|e| e.variant.clone()).collect::<Vec<_>>(),
+                "pairs": l.ranked.iter().map(|e| round6(e.pairs.value())).collect::<Vec<_>>(),
+                "finer_breaks_down_at": l.ranked.iter().map(|e| match &e.finer {
+                    Finer::Failed { particles, .. } => Some(*particles),
+                    Finer::Held { .. } => None,
+                }).collect::<Vec<_>>(),
+                "below_coarsest": l.below_coarsest.iter().map(|b| b.variant.clone()).collect::<Vec<_>>(),
+                "at_most_pairs": l.below_coarsest.iter().map(|b| round6(b.pairs)).collect::<Vec<_>>(),
+            });
+            (level_key(l.level), value)
+        })
+        .collect()
 }

@@ -30,9 +30,11 @@ pub use accuracy::{Accuracy, accuracy};
 pub use levels::level_key;
 pub use params::Params;
 use params::{check_params, check_scene_accuracies, refused_variants};
+use results::Lines;
 use results::scene_results;
 pub use results::{
-    Cost, Curve, Head, LevelRanking, Line, PeerLine, Results, SceneResults, Setting,
+    Bound, Cost, Curve, Finer, Head, LevelRanking, Line, PeerLine, Ranked, Results, SceneResults,
+    Setting,
 };
 use scene_section::{scene_metrics, scene_section};
 pub use scenes::TNT_BASE_PARTICLES;
@@ -121,14 +123,21 @@ pub struct WorkPoint {
     pub error: Option<f64>,
     /// Pair interactions.
     pub pairs: u64,
-    /// Smallest wall time over the repetitions.
+    /// Smallest wall time over the repetitions: the one timing of this run, kept with its
+    /// record, that every cost of the run is computed from.
     pub wall: f64,
-    /// That wall time per pair interaction, in nanoseconds (`None` without pairs).
-    pub ns_per_pair: Option<f64>,
     /// Repetitions made.
     pub repeats: usize,
     /// The breakdown, if the run failed.
     pub failure: Option<String>,
+}
+
+impl WorkPoint {
+    /// The run's wall time per pair interaction, in nanoseconds (`None` without pairs): from
+    /// the run's one timing, [`WorkPoint::wall`].
+    pub fn ns_per_pair(&self) -> Option<f64> {
+        (self.pairs > 0).then(|| 1e9 * self.wall / self.pairs as f64)
+    }
 }
 
 /// Evaluate the study from its runs: per scene its points, fits and rankings.
@@ -163,17 +172,16 @@ pub fn render(p: &Params, results: &Results) -> StudyResult {
     r.finish()
 }
 
-/// Per variant, its points over the resolutions.
-type Lines = Vec<(String, Vec<WorkPoint>)>;
-
 /// A scene's runs: per refinement, ascending, its case and one run per variant (in the order of
-/// `p.variants`). The plan declares them and the evaluation reads them from this one list.
+/// `p.variants`), the last at `p.beyond_refinement`, one refinement beyond the studied range.
+/// The plan declares them and the evaluation reads them from this one list.
 fn scene_runs(
     p: &Params,
     scene_name: SceneName,
 ) -> Result<Vec<(usize, SceneCase, Vec<PlannedRun>)>, StudyError> {
     p.refinement
         .iter()
+        .chain(std::iter::once(&p.beyond_refinement))
         .map(|&k| {
             let case = scene_case(scene_name, k)?;
             let runs = p
@@ -186,20 +194,23 @@ fn scene_runs(
         .collect()
 }
 
-/// Every variant over the resolutions of a scene, from its runs' records.
+/// Every variant over the resolutions of a scene and beyond them, from its runs' records.
 fn run_lines(p: &Params, scene_name: SceneName, runs: &StudyRuns) -> Result<Lines, StudyError> {
-    let mut lines: Lines = p
-        .variants
-        .iter()
-        .map(|v| (v.to_string(), Vec::new()))
-        .collect();
+    let mut points: Vec<Vec<WorkPoint>> = vec![Vec::new(); p.variants.len()];
     for (k, case, planned) in scene_runs(p, scene_name)? {
-        for (run, (_, pts)) in planned.iter().zip(lines.iter_mut()) {
+        for (run, pts) in planned.iter().zip(points.iter_mut()) {
             let record = timed_record(runs, run)?;
             pts.push(work_point(&case, k, &record));
         }
     }
-    Ok(lines)
+    Ok(p.variants
+        .iter()
+        .zip(points)
+        .map(|(v, mut pts)| {
+            let beyond = pts.pop().expect("the run beyond the range");
+            (v.to_string(), pts, beyond)
+        })
+        .collect())
 }
 
 #[cfg(test)]
@@ -230,7 +241,8 @@ mod tests {
             ..Params::default()
         };
         let (declared, results, report, unread) = alone(&p);
-        assert_eq!(declared.len(), 4);
+        // two refinements and the one beyond, two variants
+        assert_eq!(declared.len(), 6);
         assert!(declared.iter().all(|r| r.description.runner == "timed"));
         assert_eq!(unread, 0);
         let [tube] = &results.scenes[..] else {

@@ -17,6 +17,10 @@ pub struct Params {
     pub variants: Vec<MethodName>,
     /// Refinement factors `k` (shock tube: `N = 400 k`, `h` and `dt` scaled by `1/k`).
     pub refinement: Vec<usize>,
+    /// The refinement factor of each variant's run one refinement beyond the studied range
+    /// (above every factor of `refinement`): not used for any cost, only to show whether a
+    /// ranked variant survives refinement.
+    pub beyond_refinement: usize,
     /// Accuracy levels of L1(rho) for the cheapest-scheme table (descending).
     pub levels: Vec<f64>,
     /// Repeat a run until its repetitions add up to this many seconds ...
@@ -35,6 +39,7 @@ impl Default for Params {
             scenes: vec![SceneName::ShockTube],
             variants: crate::methods::registry::names(&["sph", "gspm"]),
             refinement: vec![1, 2, 4],
+            beyond_refinement: 8,
             levels: vec![1e-2, 5e-3],
             min_timing_seconds: 0.1,
             max_repeats: 3,
@@ -91,6 +96,16 @@ pub(super) fn check_params(p: &Params) -> Result<(), StudyError> {
             "refinement must be ascending positive integers",
         ));
     }
+    if p.refinement
+        .last()
+        .is_some_and(|&k| p.beyond_refinement <= k)
+    {
+        return Err(StudyError::parameter(format!(
+            "beyond_refinement ({}) must be above every factor of refinement (the largest is {})",
+            p.beyond_refinement,
+            p.refinement.last().unwrap_or(&0)
+        )));
+    }
     if p.levels.is_empty()
         || p.levels.iter().any(|l| !(l.is_finite() && *l > 0.0))
         || p.levels.windows(2).any(|w| w[1] >= w[0])
@@ -128,6 +143,30 @@ mod tests {
             ..Params::default()
         };
         assert!(<WorkPrecision as crate::verify::studies::Study>::validate(&p).is_err());
+    }
+
+    #[test]
+    fn the_run_beyond_the_range_must_be_beyond_it() {
+        for beyond in [0, 3, 4] {
+            let p = Params {
+                refinement: vec![1, 2, 4],
+                beyond_refinement: beyond,
+                ..Params::default()
+            };
+            let Err(StudyError::Parameter(e)) = check_params(&p) else {
+                panic!("beyond_refinement = {beyond} is not beyond 4")
+            };
+            assert!(
+                e.contains("beyond_refinement") && e.contains(&format!("({beyond})")),
+                "{e}"
+            );
+        }
+        let ok = Params {
+            refinement: vec![1, 2, 4],
+            beyond_refinement: 5,
+            ..Params::default()
+        };
+        assert!(check_params(&ok).is_ok());
     }
 
     #[test]

@@ -3,7 +3,9 @@
 
 use super::WorkPoint;
 use super::accuracy::{Accuracy, accuracy};
-use super::costs::{cheapest_table, cost_charts, cost_key, golden_ranking, over_sph_key};
+use super::costs::{
+    bound_key, cost_charts, cost_key, golden_ranking, over_sph_key, ranking_tables,
+};
 use super::params::Params;
 use super::results::{Cost, SceneResults};
 use crate::report::{Report, round6};
@@ -20,14 +22,26 @@ fn failed_runs_key(scene_name: &str) -> String {
     format!("{scene_name}.failed_runs")
 }
 
+/// The metric of the number of the scene's runs one refinement beyond the studied range that
+/// broke down.
+fn failed_beyond_key(scene_name: &str) -> String {
+    format!("{scene_name}.failed_beyond")
+}
+
+/// The metric `what` of variant `v`'s run one refinement beyond the studied range.
+fn beyond_key(scene_name: &str, v: &str, what: &str) -> String {
+    format!("{scene_name}.{v}.beyond.{what}")
+}
+
 /// The metric `what` of variant `v`'s run at refinement `k`.
 fn point_key(scene_name: &str, v: &str, k: usize, what: &str) -> String {
     format!("{scene_name}.{v}.k{k}.{what}")
 }
 
 /// The metrics of a scene's section with the variants `variants`: each run's costs (and its
-/// error, if it did not break down), each variant's pair slope (if it has a fit), the costs
-/// at each level a variant reaches.
+/// error, if it did not break down), each variant's pair slope (if it has a fit), the measured
+/// costs and the bounds at each level a variant reaches, and its run beyond the range (its
+/// costs, whether it broke down, and its error if it did not).
 pub(super) fn scene_metrics(
     m: &mut MetricNames,
     p: &Params,
@@ -36,7 +50,12 @@ pub(super) fn scene_metrics(
 ) {
     let (scene_name, acc) = (scene.name(), accuracy(scene));
     m.add(failed_runs_key(scene_name));
+    m.add(failed_beyond_key(scene_name));
     for v in variants {
+        m.add(beyond_key(scene_name, v, "pairs"));
+        m.add(beyond_key(scene_name, v, "wall_seconds"));
+        m.add(beyond_key(scene_name, v, "broke_down"));
+        m.measured(beyond_key(scene_name, v, acc.key));
         for &k in &p.refinement {
             m.add(point_key(scene_name, v, k, "pairs"));
             m.add(point_key(scene_name, v, k, "wall_seconds"));
@@ -46,6 +65,7 @@ pub(super) fn scene_metrics(
         for &level in &p.levels {
             for cost in [Cost::Pairs, Cost::Wall] {
                 m.measured(cost_key(scene_name, v, cost, level));
+                m.measured(bound_key(scene_name, v, cost, level));
             }
             if variants.iter().any(|s| s == "sph") && v != "sph" {
                 m.measured(over_sph_key(scene_name, v, level));
@@ -76,6 +96,7 @@ pub(super) fn scene_section(r: &mut Report, s: &SceneResults) {
         gscene.insert(l.variant.clone(), serde_json::Value::Array(gv));
     }
     r.metric(failed_runs_key(scene_name), s.failed_runs as f64);
+    r.metric(failed_beyond_key(scene_name), s.failed_beyond as f64);
     for l in &s.lines {
         if let Some(failure) = &l.broke_down {
             r.push(&format!(
@@ -85,8 +106,8 @@ pub(super) fn scene_section(r: &mut Report, s: &SceneResults) {
         }
     }
     cost_charts(r, s);
-    cheapest_table(r, s, Cost::Pairs);
-    cheapest_table(r, s, Cost::Wall);
+    ranking_tables(r, s, s.beyond_particles);
+    let gbeyond = beyond_table(r, s);
     r.push("### Every run\n\n");
     r.table(
         &[
@@ -107,7 +128,11 @@ pub(super) fn scene_section(r: &mut Report, s: &SceneResults) {
     ));
     r.golden(
         scene_name,
-        serde_json::json!({"runs": gscene, "cheapest_by_pairs": golden_ranking(s)}),
+        serde_json::json!({
+            "runs": gscene,
+            "beyond": gbeyond,
+            "cheapest_by_pairs": golden_ranking(s),
+        }),
     );
 }
 
@@ -124,6 +149,11 @@ fn run_point_metrics(
     if let Some(l1) = pt.error {
         r.metric(point_key(scene_name, v, pt.k, acc.key), l1);
     }
+    golden_point(acc, pt)
+}
+
+/// A run's golden value: its deterministic numbers (no wall time).
+fn golden_point(acc: Accuracy, pt: &WorkPoint) -> serde_json::Value {
     let mut point = serde_json::json!({
         "k": pt.k,
         "steps": pt.steps,
@@ -146,10 +176,46 @@ fn run_row(v: &str, pt: &WorkPoint) -> Vec<String> {
         },
         pt.pairs.to_string(),
         format!("{:.4}", pt.wall),
-        match pt.ns_per_pair {
+        match pt.ns_per_pair() {
             Some(ns) => format!("{ns:.1}"),
             None => "failed".into(),
         },
         pt.repeats.to_string(),
     ]
+}
+
+/// Every variant's run one refinement beyond the studied range, with its metrics; returns
+/// their golden values.
+fn beyond_table(r: &mut Report, s: &SceneResults) -> serde_json::Value {
+    let (scene_name, acc) = (s.scene.name(), s.accuracy);
+    r.push(&format!(
+        "### One refinement beyond the studied range\n\n\
+         Every variant is run once more at N = {}, one refinement beyond the runs above; this \
+         run enters no cost, chart or ranking, and shows only whether the variant survives \
+         refinement ({} of {} broke down).\n\n",
+        s.beyond_particles,
+        s.failed_beyond,
+        s.lines.len()
+    ));
+    let mut rows = Vec::new();
+    let mut golden = serde_json::Map::new();
+    for l in &s.lines {
+        let pt = &l.beyond;
+        r.metric(beyond_key(scene_name, &l.variant, "pairs"), pt.pairs as f64);
+        r.metric(beyond_key(scene_name, &l.variant, "wall_seconds"), pt.wall);
+        let broke = pt.error.is_none();
+        r.metric(
+            beyond_key(scene_name, &l.variant, "broke_down"),
+            f64::from(u8::from(broke)),
+        );
+        if let Some(e) = pt.error {
+            r.metric(beyond_key(scene_name, &l.variant, acc.key), e);
+        }
+        let row = run_row(&l.variant, pt);
+        rows.push(row[..4].to_vec());
+        golden.insert(l.variant.clone(), golden_point(acc, pt));
+    }
+    r.table(&["variant", "N", "steps", acc.symbol], &rows);
+    r.push("\n");
+    serde_json::Value::Object(golden)
 }

@@ -164,8 +164,6 @@ pub(super) fn work_point(case: &SceneCase, k: usize, record: &RunRecord) -> Work
         error: record.final_state.as_ref().and_then(|s| case.error(s)),
         pairs: record.pair_interactions,
         wall: record.wall_seconds,
-        ns_per_pair: (record.pair_interactions > 0)
-            .then(|| 1e9 * record.wall_seconds / record.pair_interactions as f64),
         repeats: record.timing_repeats,
         failure: record.failure.as_ref().map(|f| {
             crate::measure::stability::Breakdown {
