@@ -14,7 +14,8 @@
 //! - [`order`]: an observed order recorded with its 95 % interval and pairwise orders, its
 //!   table row, and the order target of the TNT-slab properties by the interval rule;
 //! - [`over_settings`]: a property judged at every setting of a sweep, and how often it holds;
-//! - [`ranking`]: the cost at an accuracy level and the ranking of variants by cost;
+//! - [`ranking`]: the cost at an accuracy level and the ranking of variants by cost (measured
+//!   costs only: a bound from the coarsest run is listed apart, never ranked);
 //! - [`classification`]: the class of one run (ok, oscillatory, broke down) and the counts of
 //!   runs by class and by cause.
 
