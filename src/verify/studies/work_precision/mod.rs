@@ -256,6 +256,17 @@ mod tests {
         assert_eq!(pairs(0, 1), Some(183888));
         assert!(pairs(1, 2).is_some_and(|n| n > 0));
         assert_eq!(tube.by_pairs.len(), p.levels.len());
+        // each variant's run beyond the range (k = 8) is read but is in no line
+        assert!(
+            tube.lines
+                .iter()
+                .all(|l| l.beyond.k == 8 && l.points.len() == 2)
+        );
+        assert_eq!(report.metrics["shock-tube.failed_beyond"], 0.0);
+        assert_eq!(report.metrics["shock-tube.sph.beyond.broke_down"], 0.0);
+        // wall time is shown, never ranked
+        assert!(report.markdown.contains("wall time (unranked)"));
+        assert!(!report.markdown.contains("by wall time"));
         // the report writes what the evaluation found, and only what the study declares
         WorkPrecision::metrics(&p, "work-precision")
             .check(&report.metrics)
