@@ -512,6 +512,36 @@ mod tests {
     }
 
     #[test]
+    fn a_finer_run_inside_the_range_that_broke_down_is_the_one_shown() {
+        // e = 20 / c: 0.1 bracketed by k = 2 (N = 800); k = 4 (N = 1600) breaks down inside the
+        // range, before the run beyond (which holds)
+        let p = Params {
+            levels: vec![1e-1],
+            ..Params::default()
+        };
+        let lines = vec![(
+            "sph".to_string(),
+            vec![
+                point(1, 100, Some(0.2)),
+                point(2, 400, Some(0.05)),
+                point(4, 1600, None),
+            ],
+            point(8, 6400, Some(0.003)),
+        )];
+        let tube = Setting::Tube { base: 400 };
+        let s = scene_results(&p, (SceneName::ShockTube, tube), lines, vec![]);
+        assert_eq!(
+            s.by_pairs[0].ranked[0].finer,
+            Finer::Failed {
+                particles: 1600,
+                failure: "blew up".into(),
+                beyond: false
+            }
+        );
+        assert_eq!(s.failed_beyond, 0);
+    }
+
+    #[test]
     fn each_ranked_variant_shows_how_its_finer_runs_fared() {
         let s = three();
         // sph at 0.1: bracketed by k = 2 (N = 800); k = 4 holds, k = 8 (beyond) breaks down
