@@ -22,7 +22,7 @@ pub(super) fn render(results: &Results) -> StudyResult {
     if let Some(profile) = &results.profile {
         profile_chart(&mut r, peer, profile);
     }
-    findings(&mut r, peer, levels);
+    findings(&mut r, peer, levels, &results.gap_per_dt);
     r.finish()
 }
 
@@ -217,7 +217,21 @@ fn profile_chart(r: &mut Report, peer: &Peer, profile: &Profile) {
     r.chart(&chart, "peers-rho.svg");
 }
 
-fn findings(r: &mut Report, peer: &Peer, levels: &[LevelResults]) {
+/// The gap's ratios per step ratio, as the findings quote them.
+fn per_dt_text(gap_per_dt: &[((usize, usize), f64)]) -> String {
+    gap_per_dt
+        .iter()
+        .map(|((a, b), x)| format!("{x:.3} from N = {a} to {b}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn findings(
+    r: &mut Report,
+    peer: &Peer,
+    levels: &[LevelResults],
+    gap_per_dt: &[((usize, usize), f64)],
+) {
     let per_level =
         |f: &dyn Fn(&LevelResults) -> String| levels.iter().map(f).collect::<Vec<_>>().join(", ");
     let ratios =
@@ -242,13 +256,17 @@ fn findings(r: &mut Report, peer: &Peer, levels: &[LevelResults]) {
            ({dp} relative): the book writes the pressure its last force evaluation used, from e \
            predicted to the density's level, while the harness's raw state refreshes p from the \
            half-step e.\n\
-         - So what makes the numbers differ is the output convention, not the scheme: the \
-           density written a step `dt` early is the profile displaced by the wave speeds times \
-           `dt`, and the particles within {WAVE_BAND_H} h of the rarefaction, the contact and the shock carry \
+         - The output convention explains the gap as far as the gap follows it: the density \
+           written a step `dt` early is the profile displaced by the wave speeds times `dt`, and \
+           the particles within {WAVE_BAND_H} h of the rarefaction, the contact and the shock carry \
            {waves} of the gap. Where the gap is small, the regions' shares have opposite signs \
            (the displacement adds error at one wave and removes it at another), so a share there \
-           is not a fraction of a whole.\n\n",
+           is not a fraction of a whole. A displacement by one step predicts a gap in proportion \
+           to `dt`; the gap's ratio between consecutive N over the ratio of their steps (1 when \
+           it is in proportion) is {per_dt}: where that ratio is far from 1 the convention does \
+           not account for the gap, and another term of the same size, not identified here, does.\n\n",
         name = peer.name,
         twin = peer.twin,
+        per_dt = per_dt_text(gap_per_dt),
     ));
 }

@@ -18,6 +18,24 @@ pub struct Results {
     pub levels: Vec<LevelResults>,
     /// The density near the waves at the first `N` (`None` without one).
     pub profile: Option<Profile>,
+    /// Per pair of consecutive levels, `(N, N')` and the gap's ratio `gap(N') / gap(N)`
+    /// against the ratio of their steps `dt' / dt`: a density written a step early predicts a
+    /// gap in proportion to `dt` (a ratio of 1/2 per doubling of N), and these say where it is.
+    pub gap_per_dt: Vec<((usize, usize), f64)>,
+}
+
+/// How far the gap follows `dt`: per consecutive levels, `(gap' / gap) / (dt' / dt)` (1 when
+/// the gap is in proportion to the step).
+fn gap_per_dt(levels: &[LevelResults]) -> Vec<((usize, usize), f64)> {
+    levels
+        .windows(2)
+        .map(|w| {
+            (
+                (w[0].n, w[1].n),
+                (w[1].gap / w[0].gap) / (w[1].dt / w[0].dt),
+            )
+        })
+        .collect()
 }
 
 /// What one `N` finds.
@@ -113,9 +131,11 @@ pub struct Profile {
 
 /// The study's results from its levels.
 pub(super) fn evaluate(peer: &Peer, levels: &[Level]) -> Results {
+    let results: Vec<LevelResults> = levels.iter().map(|l| level_results(peer, l)).collect();
     Results {
         peer: *peer,
-        levels: levels.iter().map(|l| level_results(peer, l)).collect(),
+        gap_per_dt: gap_per_dt(&results),
+        levels: results,
         profile: levels.first().map(|l| profile(peer, l)),
     }
 }
