@@ -107,7 +107,13 @@ pub fn evaluate(
     if let (Some(switch), Some(visc)) = (switch, viscosity) {
         switch.rates(visc.alpha, state, rates);
     }
-    if options.evolve_smoothing_length && adaptive.is_none() {
+    // eq. (28): the problem's choice, or adaptive-h GSPH's predictor of its next solve's first
+    // guess (SPH's grad-h rates write their own dh/dt)
+    let evolve_h = match adaptive {
+        None => options.evolve_smoothing_length,
+        Some(_) => options.scheme == Scheme::Gsph,
+    };
+    if evolve_h {
         if options.scheme == Scheme::Sph {
             // SPH's rates summed eq. (28)'s sum_j m_j (v_i - v_j) dW_ij/dx_i into drho, term
             // for term in the same order: scale it rather than sum it again
@@ -548,6 +554,69 @@ mod tests {
                 prop_assert!(en.abs() <= 1e-13 * scale, "{name}: energy rate {en:e} (scale {scale:e})");
                 prop_assert!(scale > 0.0);
             }
+        }
+
+        /// So does Inutsuka's adaptive-h form: `G_ij` at each particle's own solved `h` is still
+        /// antisymmetric (no grad-h factor enters), on any layout of equal masses (as every
+        /// scene's; with masses that differ 60-fold a free end's `rho h = eta m` can have no
+        /// solution within its neighbours, a classified failure that
+        /// `a_non_converged_smoothing_length_is_a_classified_failure` covers).
+        #[test]
+        fn adaptive_h_gsph_rates_conserve_momentum_and_energy((gaps, v, rho, e) in fields(60)) {
+            for name in ["gsph-hllc+adaptive-h", "gsph-muscl-hllc-linear-volume+adaptive-h", "gsph-muscl+adaptive-h"] {
+                let options: Method = name.parse().unwrap();
+                let mut s = state(&gaps, &v, &rho, &e);
+                // lengths near the solution (eta = 1: h = dx), so the solve starts close as in a run
+                s.h = gaps.clone();
+                s.m = vec![0.01; gaps.len()];
+                let (p, en, scale) = totals(options, s);
+                prop_assert!(p.abs() <= 1e-13 * scale, "{name}: momentum rate {p:e} (scale {scale:e})");
+                prop_assert!(en.abs() <= 1e-13 * scale, "{name}: energy rate {en:e} (scale {scale:e})");
+                prop_assert!(scale > 0.0);
+            }
+        }
+    }
+
+    /// Inutsuka's adaptive h against a check by hand: on an even chain of uniform density the
+    /// cubic spline's lattice sum at `h = dx` is `2/3 + 2 x 1/6 = 1`, so `rho h = eta m` with
+    /// the default `eta = 1` is solved by `h = eta dx` exactly (away from the free ends), and the
+    /// rates there are fixed-h GSPH's at `h = dx` (velocity and energy vary, so they are not
+    /// zero).
+    #[test]
+    fn adaptive_h_gsph_is_fixed_h_gsph_at_eta_dx_on_an_even_chain() {
+        use crate::methods::ParticleMethod;
+        let (n, dx) = (80, 0.01);
+        let eta = AdaptiveSmoothing::default().eta;
+        let v: Vec<f64> = (0..n).map(|i| 0.3 * (i as f64 * 0.4).sin()).collect();
+        let e: Vec<f64> = (0..n).map(|i| 2.0 + (i as f64 * 0.25).cos()).collect();
+        let mut even = state(&vec![dx; n], &v, &vec![1.0; n], &e);
+        even.h = vec![dx; n];
+        for name in ["gsph-hllc", "gsph-muscl-hllc-linear-volume"] {
+            let fixed: Method = name.parse().unwrap();
+            let adaptive: Method = format!("{name}+adaptive-h").parse().unwrap();
+            let mut solved = even.clone();
+            adaptive.initialise(&mut solved);
+            let (solved, rates) = rates_of(adaptive, solved).unwrap();
+            let (_, expected) = rates_of(fixed, even.clone()).unwrap();
+            let interior = 8..n - 8;
+            for (got, want) in [(&rates.dv, &expected.dv), (&rates.de, &expected.de)] {
+                let largest = interior.clone().fold(0.0f64, |a, i| a.max(want[i].abs()));
+                assert!(largest > 1e-2, "{name}: the rates compared are not zero");
+                for i in interior.clone() {
+                    assert!(
+                        (solved.h[i] - eta * dx).abs() <= 1e-12 * dx,
+                        "{name}: h[{i}] = {}",
+                        solved.h[i]
+                    );
+                    let (got, want) = (got[i], want[i]);
+                    assert!(
+                        (got - want).abs() <= 1e-10 * largest,
+                        "{name}: {got} against {want} at {i}"
+                    );
+                }
+            }
+            // the free ends, with half a kernel of neighbours, take longer lengths
+            assert!(solved.h[0] > 1.2 * dx, "{name}: end h {}", solved.h[0]);
         }
     }
 

@@ -5,7 +5,7 @@
 //!
 //! ```text
 //! name   = scheme gspm-form? fixed-interface? muscl? hllc? linear-volume? viscosity? book-c?
-//!          switch? conductivity? density? grad-h?
+//!          switch? conductivity? density? grad-h? adaptive-h?
 //! scheme = "sph" | "cspm" | "gspm" | "gsph"
 //! gspm-form = "-interface-energy" | "-conservative"      (GSPM only)
 //! fixed-interface = "-fixed-interface"                    (GSPM only)
@@ -17,6 +17,7 @@
 //! switch = "+switch"                                      (SPH only; adds the viscosity)
 //! conductivity = "+ac"                                    (SPH only)
 //! grad-h = "+grad-h"                                      (SPH only; summation density)
+//! adaptive-h = "+adaptive-h"                              (GSPH only: Inutsuka's variable h)
 //! density = "+summation" | "+eq10-density" | "+continuity" (against the scheme's default;
 //!            GSPH sums its density and takes none)
 //! ```
@@ -69,11 +70,15 @@ pub enum Part {
     Conductivity,
     /// `+grad-h`: adaptive smoothing length with grad-h terms ([`Method::adaptive_h`]).
     GradH,
+    /// `+adaptive-h`: GSPH's smoothing length solved from its summation density
+    /// ([`Method::adaptive_h`], Inutsuka's variable-h form: no grad-h terms, hence its own
+    /// part rather than `+grad-h`).
+    AdaptiveH,
 }
 
 impl Part {
     /// Every part, in the order a name writes them.
-    pub const ALL: [Part; 15] = [
+    pub const ALL: [Part; 16] = [
         Part::InterfaceEnergy,
         Part::Conservative,
         Part::FixedInterface,
@@ -89,6 +94,7 @@ impl Part {
         Part::NormalisedDensity,
         Part::Continuity,
         Part::GradH,
+        Part::AdaptiveH,
     ];
 
     /// The part as written in a name.
@@ -109,12 +115,14 @@ impl Part {
             Part::Switch => "+switch",
             Part::Conductivity => "+ac",
             Part::GradH => "+grad-h",
+            Part::AdaptiveH => "+adaptive-h",
         }
     }
 
     /// Whether `scheme` has this option (the GSPM forms and interface motion are GSPM's
     /// alone, reconstruction is GSPM's and GSPH's, the solver and `V_ij^2` GSPH's; GSPH sums
-    /// its density; the switch, conductivity and adaptive `h` are SPH's).
+    /// its density; the switch, conductivity and grad-h are SPH's, the adaptive `h` of
+    /// Inutsuka's form GSPH's).
     pub fn applies_to(self, scheme: Scheme) -> bool {
         match self {
             Part::InterfaceEnergy | Part::Conservative | Part::FixedInterface => {
@@ -122,7 +130,7 @@ impl Part {
             }
             Part::Switch | Part::Conductivity | Part::GradH => scheme == Scheme::Sph,
             Part::Muscl => matches!(scheme, Scheme::Gspm | Scheme::Gsph),
-            Part::Hllc | Part::LinearVolume => scheme == Scheme::Gsph,
+            Part::Hllc | Part::LinearVolume | Part::AdaptiveH => scheme == Scheme::Gsph,
             Part::NormalisedDensity | Part::Continuity => scheme != Scheme::Gsph,
             _ => true,
         }
@@ -154,7 +162,8 @@ impl Part {
             Part::Continuity => density_changed && options.density == DensityForm::Continuity,
             Part::Switch => options.active_switch().is_some(),
             Part::Conductivity => options.active_conductivity().is_some(),
-            Part::GradH => options.active_adaptive_h().is_some(),
+            Part::GradH => !gsph && options.active_adaptive_h().is_some(),
+            Part::AdaptiveH => gsph && options.active_adaptive_h().is_some(),
         }
     }
 
@@ -189,6 +198,7 @@ impl Part {
                 options.density = DensityForm::Summation;
                 options.adaptive_h = Some(AdaptiveSmoothing::default());
             }
+            Part::AdaptiveH => options.adaptive_h = Some(AdaptiveSmoothing::default()),
         }
     }
 }
@@ -329,6 +339,10 @@ mod tests {
             "gsph-hllc",
             "gsph-muscl-linear-volume",
             "gsph-muscl-hllc-linear-volume+av",
+            "gsph+adaptive-h",
+            "gsph-hllc+adaptive-h",
+            "gsph-muscl-hllc-linear-volume+adaptive-h",
+            "gsph-muscl-hllc-linear-volume+av+adaptive-h",
         ] {
             let options: Method = name.parse().unwrap();
             assert_eq!(options.to_string(), name);
@@ -464,5 +478,18 @@ mod tests {
             NameError::NotCanonical { .. }
         ));
         assert!(matches!(err(""), NameError::UnknownScheme { .. }));
+        // GSPH's adaptive h is Inutsuka's form, without SPH's grad-h terms, and SPH's is not his
+        assert!(matches!(
+            err("gsph+grad-h"),
+            NameError::NotApplicable { .. }
+        ));
+        assert!(matches!(
+            err("sph+adaptive-h"),
+            NameError::NotApplicable { .. }
+        ));
+        assert!(matches!(
+            err("gsph+adaptive-h-hllc"),
+            NameError::NotCanonical { canonical, .. } if canonical == "gsph-hllc+adaptive-h"
+        ));
     }
 }

@@ -43,6 +43,16 @@
 //! (zero unless all three agree in sign), so an extrapolated state never leaves
 //! `[q_i, q_j]` and no new extremum appears.
 //!
+//! **Adaptive smoothing length** (`+adaptive-h`, [`Method::adaptive_h`]): Inutsuka's variable
+//! smoothing length, `h_i = eta m_i / rho_i` (1D) with `rho_i` of eq. (52) summed at that
+//! `h_i`, solved as a pair by the Newton iteration SPH's grad-h form uses
+//! ([`super::grad_h::AdaptiveSmoothing`], the same `eta`). The rates are the equations above
+//! unchanged, `G_ij` with each particle's own `h`; unlike SPH's grad-h form no `Omega` factor
+//! enters (Inutsuka's force is not derived from the density's dependence on `h`), so the rates
+//! still conserve momentum and energy pairwise, and `dh/dt` of eq. (28) only predicts the next
+//! solve's first guess. A kernel at `h_i` reaches `2 h_i`, so the pairs are those within
+//! `2 max(h_i, h_j)` ([`crate::neighbors::SupportRule::Larger`]).
+//!
 //! **Conservation.** `G_ji = -G_ij` and `p*`, `v*` belong to the pair, so
 //! `sum_i m_i dv_i/dt = 0` and `sum_i m_i (de_i/dt + v_i dv_i/dt) = -sum_ij m_i m_j p* v* G_ij
 //! = 0` to round-off (property-tested in `evaluate.rs`). Mass is exact (fixed masses).
@@ -81,6 +91,15 @@ use crate::riemann::hllc;
 pub(super) const PAIR_COST: PairCost = PairCost {
     flops: 220.0,
     divisions: 16.0,
+};
+
+/// Counted work per pair that the adaptive length adds to fixed-h GSPH (whose density sum and
+/// kernel pass are not counted in [`PAIR_COST`]): two density iterations, each a kernel with
+/// `W` and `dW/dh` (2 x 2 x 27, 2 x 2 divisions), the gradient pass at both lengths with the
+/// mean (2 x 22 + 3, 2 divisions) and eq. (28)'s predictor (5).
+pub(super) const ADAPTIVE_PAIR_COST: PairCost = PairCost {
+    flops: 160.0,
+    divisions: 6.0,
 };
 
 simd_fn! {

@@ -180,9 +180,10 @@ pub struct Method {
     /// A viscosity switch: a per-particle `alpha_i` integrated in time (Morris & Monaghan
     /// 1997), SPH with viscosity only.
     pub switch: Option<ViscositySwitch>,
-    /// Adaptive smoothing length `rho_i h_i = eta m_i` solved with the summation density, and
-    /// the grad-h terms of the momentum and energy equations (Springel & Hernquist 2002;
-    /// Price 2012), SPH with summation density only.
+    /// Adaptive smoothing length `rho_i h_i = eta m_i` solved with the summation density: for
+    /// SPH (with summation density) with the grad-h terms of the momentum and energy equations
+    /// (Springel & Hernquist 2002; Price 2012); for GSPH in Inutsuka's variable-h form (2002:
+    /// the same eqs 52-60, each kernel at its particle's own `h`, no grad-h terms).
     pub adaptive_h: Option<AdaptiveSmoothing>,
 }
 
@@ -256,15 +257,22 @@ impl Method {
             cost = cost + super::conductivity::PAIR_COST;
         }
         if self.active_adaptive_h().is_some() {
-            cost = cost + super::grad_h::PAIR_COST;
+            cost = cost
+                + match self.scheme {
+                    Scheme::Gsph => super::gsph::ADAPTIVE_PAIR_COST,
+                    _ => super::grad_h::PAIR_COST,
+                };
         }
         cost
     }
 
-    /// The adaptive smoothing length, where it applies (SPH with summation density).
+    /// The adaptive smoothing length, where it applies (SPH with summation density, and GSPH,
+    /// which always sums its density).
     pub fn active_adaptive_h(&self) -> Option<&AdaptiveSmoothing> {
-        self.adaptive_h
-            .as_ref()
-            .filter(|_| self.scheme == Scheme::Sph && self.density == DensityForm::Summation)
+        self.adaptive_h.as_ref().filter(|_| match self.scheme {
+            Scheme::Sph => self.density == DensityForm::Summation,
+            Scheme::Gsph => true,
+            Scheme::Cspm | Scheme::Gspm => false,
+        })
     }
 }

@@ -23,8 +23,8 @@ fn run(
         .expect("a thread pool");
     pool.install(|| {
         let mut sim = scene.simulation(&material, options, search);
-        // SPH's adaptive h resolves the left state 6.7 times finer than the paper's h: an
-        // eighth of the paper's step keeps it stable
+        // the adaptive-h forms (SPH's grad-h, GSPH's Inutsuka form) resolve the left state
+        // several times finer than the paper's h: an eighth of the paper's step keeps them stable
         let dt = if options.adaptive_h.is_some() {
             scene.dt / 8.0
         } else {
@@ -64,6 +64,12 @@ fn variants() -> Vec<Method> {
             .parse()
             .expect("a registered name"),
     );
+    // and with Inutsuka's adaptive h: the grad-h solve, re-searches and eq. (28)'s predictor
+    out.push(
+        "gsph-muscl-hllc-linear-volume+adaptive-h"
+            .parse()
+            .expect("a registered name"),
+    );
     out
 }
 
@@ -71,7 +77,8 @@ fn variants() -> Vec<Method> {
 /// compare equal without testing the rates.
 #[test]
 fn the_compared_runs_succeed() {
-    for options in variants().into_iter().filter(|o| o.scheme == Scheme::Sph) {
+    let checked = |o: &Method| o.scheme == Scheme::Sph || o.adaptive_h.is_some();
+    for options in variants().into_iter().filter(checked) {
         let (_, failure) = run(4, options, 10, 1, SearchMethod::Sorted);
         assert!(failure.is_empty(), "{options}: {failure}");
     }
