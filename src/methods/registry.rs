@@ -161,6 +161,18 @@ pub const REGISTRY: &[NamedMethod] = &[
         reference: PURI,
     },
     NamedMethod {
+        name: "gsph+adaptive-h",
+        label: "GSPH (adaptive h)",
+        description: "first-order GSPH (exact solver) with Inutsuka's variable smoothing length: h = eta m / rho (eta = 1, SPH's grad-h default) solved with the summation density, no grad-h terms",
+        reference: INUTSUKA_ADAPTIVE,
+    },
+    NamedMethod {
+        name: "gsph-muscl-linear-volume+adaptive-h",
+        label: "GSPH (2nd order, linear V, adaptive h)",
+        description: "the second-order, linear-V_ij^2 GSPH (exact solver) with Inutsuka's variable smoothing length h = eta m / rho (eta = 1, SPH's grad-h default), no grad-h terms",
+        reference: INUTSUKA_ADAPTIVE,
+    },
+    NamedMethod {
         name: "gsph-hllc+adaptive-h",
         label: "GSPH (HLLC, adaptive h)",
         description: "first-order GSPH with HLLC and Inutsuka's variable smoothing length: h = eta m / rho (eta = 1, SPH's grad-h default) solved with the summation density, no grad-h terms",
@@ -174,7 +186,7 @@ pub const REGISTRY: &[NamedMethod] = &[
     },
 ];
 
-const INUTSUKA_ADAPTIVE: &str = "Inutsuka (2002), J. Comput. Phys. 179, eqs 52-66 and his variable smoothing length; Puri & Ramachandran (2014), J. Comput. Phys. 270 (HLLC); the h solve of Price (2012), J. Comput. Phys. 231, eq. 26";
+const INUTSUKA_ADAPTIVE: &str = "Inutsuka (2002), J. Comput. Phys. 179, eqs 52-66 and his variable smoothing length; Puri & Ramachandran (2014), J. Comput. Phys. 270 (HLLC forms); the h solve of Price (2012), J. Comput. Phys. 231, eq. 26";
 
 const PRICE_2008: &str = "Price (2008), J. Comput. Phys. 227, eq. 28 (1D form: Price 2012, J. Comput. Phys. 231, eqs 103-104)";
 const MORRIS_MONAGHAN: &str = "Morris & Monaghan (1997), J. Comput. Phys. 136; source limited as Rosswog et al. (2000), A&A 360";
