@@ -97,15 +97,25 @@ pub struct Limits {
 impl Limits {
     /// The verdict on `value` with its 95 % interval `ci`, if it has one (the interval rule):
     /// both ends inside the limits pass, an interval with no point inside fails, anything else
-    /// is not established. Without a finite interval the value alone decides.
+    /// is not established. A quantity without an interval (`None`: a plain measurement) is
+    /// decided by its value; one whose interval could not be computed (a fit over too few
+    /// points: `Some` with a non-finite end) is not established, unless its value is NaN
+    /// (fails): the point estimate never decides a quantity that has an interval.
     pub fn verdict(self, value: f64, ci: Option<(f64, f64)>) -> Verdict {
-        let Some((lo, hi)) = ci.filter(|(lo, hi)| lo.is_finite() && hi.is_finite()) else {
+        let Some((lo, hi)) = ci else {
             return if self.passes(value) {
                 Verdict::Pass
             } else {
                 Verdict::Fail
             };
         };
+        if !(lo.is_finite() && hi.is_finite()) {
+            return if value.is_nan() {
+                Verdict::Fail
+            } else {
+                Verdict::NotEstablished
+            };
+        }
         let below_min = self.min.is_some_and(|m| hi < m);
         let above_max = self.max.is_some_and(|m| lo > m);
         if value.is_nan() || below_min || above_max {
@@ -164,8 +174,12 @@ mod tests {
         assert_eq!(c.verdict(0.8, Some((0.6, 0.9))), Verdict::Fail);
         assert_eq!(c.verdict(1.11, None), Verdict::Pass);
         assert_eq!(c.verdict(f64::NAN, Some((0.5, 1.5))), Verdict::Fail);
-        // a NaN interval (too few points) falls back to the value
-        assert_eq!(c.verdict(1.11, Some((f64::NAN, f64::NAN))), Verdict::Pass);
+        // a NaN interval (too few points) is not established: no point-estimate path
+        assert_eq!(
+            c.verdict(1.11, Some((f64::NAN, f64::NAN))),
+            Verdict::NotEstablished
+        );
+        assert_eq!(c.verdict(f64::NAN, Some((f64::NAN, 1.0))), Verdict::Fail);
         let upper = limits(None, Some(0.5));
         assert_eq!(
             upper.verdict(0.3, Some((0.1, 0.6))),

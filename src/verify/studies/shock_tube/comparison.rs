@@ -177,7 +177,7 @@ impl Comparison {
             tv_excess_rho: m.tv_excess_rho,
             momentum_drift: c.drifts.momentum,
             shock_position_error_abs: shock_position_error_abs(m),
-            order_rho: f64::NAN,
+            order_rho: super::refinement::Order::NONE,
         })
     }
 }

@@ -1,7 +1,9 @@
 //! The report's findings: what the metrics say, with the step sweep's caveat where a
 //! variant is not stable over it.
 
+use super::refinement::Order;
 use super::steps::{Caveat, StepSweep};
+use crate::evaluation::verdict::Verdict;
 use crate::report::sci;
 
 /// What the findings quote of one variant, NaN where it was not measured.
@@ -15,8 +17,8 @@ pub(super) struct Figures {
     pub(super) momentum_drift: f64,
     /// `|shock position error|` there.
     pub(super) shock_position_error_abs: f64,
-    /// The observed order of L1(rho) over the refinement.
-    pub(super) order_rho: f64,
+    /// The observed order of L1(rho) over the refinement, with its interval.
+    pub(super) order_rho: Order,
 }
 
 impl Figures {
@@ -26,7 +28,7 @@ impl Figures {
         tv_excess_rho: f64::NAN,
         momentum_drift: f64::NAN,
         shock_position_error_abs: f64::NAN,
-        order_rho: f64::NAN,
+        order_rho: Order::NONE,
     };
 }
 
@@ -64,7 +66,7 @@ impl Findings {
     /// The findings from each variant's figures (`None` when it did not reach the end at the
     /// paper's step), the walls' momentum and the step sweep.
     pub(super) fn new(
-        figures: impl Fn(&str) -> (Option<Figures>, f64),
+        figures: impl Fn(&str) -> (Option<Figures>, Order),
         walls_momentum: f64,
         steps: Option<&StepSweep>,
     ) -> Self {
@@ -136,18 +138,17 @@ pub(super) fn findings(f: &Findings) -> String {
             "- Exchanging momentum and energy pairwise antisymmetrically through the same p*, v* (Parshikov & \
              Medin's form), taking the density by summation and reconstructing the states \
              (`gspm-conservative-muscl+summation`) gives, at the paper's step, L1(rho) = {} ({:.2} of SPH's), \
-             shock position error {}, momentum drift {}, observed order {:.2}; its TV excess is {:.4} \
+             shock position error {}, momentum drift {}, observed order of L1(rho) {}; its TV excess is {:.4} \
              (SPH {:.4}), so the reconstruction's limiter still lets some oscillation through. Without \
-             the reconstruction (`gspm-conservative+summation`) it converges at order {:.2} from a \
-             larger error ({}). {}\n\n",
+             the reconstruction (`gspm-conservative+summation`) its L1(rho) {} from a larger error ({}). {}\n\n",
             sci(cm.l1_rho),
             f.conservative_muscl_over_sph,
             sci(cm.shock_position_error_abs),
             sci(cm.momentum_drift),
-            cm.order_rho,
+            cm.order_rho.text(),
             cm.tv_excess_rho,
             sph.tv_excess_rho,
-            f.conservative.order_rho,
+            converges_text(f.conservative.order_rho),
             sci(f.conservative.l1_rho),
             stability_caveat(
                 &f.conservative_muscl_caveat,
@@ -181,16 +182,27 @@ fn muscl_bullets(f: &Findings, muscl: &Figures) -> String {
          pressed by p_L and p_R, so the momentum tends to (p_L - p_R) t = {} at t_end. And eq. \
          (23) uses p_i outside the sum, so the work of the \
          Riemann solver's dissipation never becomes heat. Less diffusion exposes this: the \
-         reconstructed shock is {} ahead of the exact one and its error converges at order {:.2} \
-         only. Putting p* inside eq. (23) (`gspm-interface-energy`) gives L1(rho) = {}.\n",
+         reconstructed shock is {} ahead of the exact one and its L1(rho) {}. Putting p* inside eq. (23) (`gspm-interface-energy`) gives L1(rho) = {}.\n",
         sci(f.gspm.momentum_drift),
         sci(f.sph.momentum_drift),
         sci(f.walls_momentum),
         sci(muscl.shock_position_error_abs),
-        muscl.order_rho,
+        converges_text(muscl.order_rho),
         sci(f.interface_energy.l1_rho),
     ));
     out
+}
+
+/// Whether an L1 error converges, by the one interval rule, with its order and interval.
+fn converges_text(o: Order) -> String {
+    match o.converges() {
+        Verdict::Pass => format!("converges, at order {} (95 % interval)", o.text()),
+        Verdict::NotEstablished => format!(
+            "has the order {}, whose interval straddles 0: convergence is not established",
+            o.text()
+        ),
+        Verdict::Fail => format!("does not converge: its order is {}", o.text()),
+    }
 }
 
 /// The sentence on whether `claim` about `v` holds over the step sweep: `v` must survive
@@ -224,6 +236,22 @@ fn stability_caveat(caveat: &Caveat, v: &str, claim: &str) -> String {
 mod tests {
     use super::*;
 
+    /// A planted interval straddling 0: "converges" is not established, whatever the slope;
+    /// wholly above 0 it converges, wholly below it does not.
+    #[test]
+    fn convergence_is_judged_by_the_whole_interval() {
+        let o = |slope, lo, hi| Order { slope, lo, hi };
+        let straddling = converges_text(o(0.3, -0.05, 0.65));
+        assert!(straddling.contains("not established"), "{straddling}");
+        assert!(converges_text(o(0.14, 0.07, 0.2)).starts_with("converges"));
+        assert!(converges_text(o(-0.2, -0.3, -0.1)).starts_with("does not converge"));
+        // no interval (two points): not established, never the slope alone
+        assert_eq!(
+            o(0.9, f64::NAN, f64::NAN).converges(),
+            Verdict::NotEstablished
+        );
+    }
+
     /// SPH's and GSPM's L1(rho) and `gspm-muscl` reaching the end, nothing else measured.
     fn findings_at(gspm_l1: f64, steps: Option<&StepSweep>) -> Findings {
         let l1 = |v: &str| match v {
@@ -238,7 +266,7 @@ mod tests {
                     l1_rho,
                     ..Figures::NONE
                 });
-                (reached, f64::NAN)
+                (reached, Order::NONE)
             },
             0.164,
             steps,

@@ -183,7 +183,9 @@ pub fn evaluate(p: &Params, name: &str, runs: &StudyRuns) -> Result<Results, Stu
     let walls_momentum = (scene.left.p - scene.right.p) * scene.t_end;
     let findings = Findings::new(
         |v| {
-            let order = refinement.as_ref().map_or(f64::NAN, |r| r.order_rho(v));
+            let order = refinement
+                .as_ref()
+                .map_or(refinement::Order::NONE, |r| r.order_rho(v));
             (comparison.figures(v), order)
         },
         walls_momentum,

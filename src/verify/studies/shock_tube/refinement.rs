@@ -4,6 +4,7 @@
 use super::params::Params;
 use super::runs::{Case, cases, planned_all};
 use crate::evaluation::order;
+use crate::evaluation::verdict::{Limits, Verdict};
 use crate::measure::order::{OrderError, OrderFit, observed_order};
 use crate::methods::Method;
 use crate::pipeline::PlannedRun;
@@ -104,16 +105,61 @@ pub(super) struct QuantityOrder {
 
 impl RefinementResult {
     /// The observed order of L1(rho) of variant `v` (NaN without a fit).
-    pub(super) fn order_rho(&self, v: &str) -> f64 {
+    pub(super) fn order_rho(&self, v: &str) -> Order {
         self.variants
             .iter()
             .filter(|r| r.name == v)
             .flat_map(|r| &r.orders)
             .filter(|o| o.q == "rho")
             .filter_map(|o| o.fit.as_ref().ok())
-            .map(|f| f.slope)
+            .map(|f| {
+                let (lo, hi) = f.ci95.unwrap_or((f64::NAN, f64::NAN));
+                Order {
+                    slope: f.slope,
+                    lo,
+                    hi,
+                }
+            })
             .next_back()
-            .unwrap_or(f64::NAN)
+            .unwrap_or(Order::NONE)
+    }
+}
+
+/// An observed order with its 95 % interval (NaN where not fitted).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Order {
+    /// The least-squares slope.
+    pub(super) slope: f64,
+    /// The 95 % interval.
+    pub(super) lo: f64,
+    pub(super) hi: f64,
+}
+
+impl Order {
+    /// Not fitted.
+    pub(super) const NONE: Order = Order {
+        slope: f64::NAN,
+        lo: f64::NAN,
+        hi: f64::NAN,
+    };
+
+    /// `slope [lo, hi]` to 2 decimals.
+    pub(super) fn text(self) -> String {
+        format!("{:.2} [{:.2}, {:.2}]", self.slope, self.lo, self.hi)
+    }
+
+    /// Whether the error falls with N by the one interval rule (the whole interval above 0);
+    /// without an interval (too few points) it is not established: the slope alone never
+    /// decides.
+    pub(super) fn converges(self) -> Verdict {
+        if !(self.lo.is_finite() && self.hi.is_finite()) {
+            return Verdict::NotEstablished;
+        }
+        Limits {
+            min: Some(0.0),
+            max: None,
+        }
+        .verdict(self.slope, Some((self.lo, self.hi)))
     }
 }
 
