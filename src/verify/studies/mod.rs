@@ -16,6 +16,7 @@ pub mod names;
 pub mod operators;
 pub mod peers;
 pub mod prose;
+pub mod riemann_case;
 pub mod shock_tube;
 pub mod stability;
 pub mod step_divisors;

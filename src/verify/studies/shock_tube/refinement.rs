@@ -4,14 +4,14 @@
 use super::params::Params;
 use super::runs::{Case, cases, planned_all};
 use crate::evaluation::order;
-use crate::measure::order::{OrderError, OrderFit, observed_order};
 use crate::methods::Method;
 use crate::pipeline::PlannedRun;
-use crate::problems::riemann_tube::measure::QUANTITIES;
+use crate::problems::riemann_tube::measure::{QUANTITIES, ShockMetrics};
 use crate::problems::riemann_tube::{PAPER_PARTICLES, RiemannScene};
 use crate::report::plot::{Chart, Series, SeriesStyle};
 use crate::report::{Report, joined, sci};
 use crate::verify::studies::StudyRuns;
+use crate::verify::studies::riemann_case::{QuantityOrder, l1_orders};
 use crate::verify::studies::{MetricNames, StudyError};
 use std::collections::BTreeMap;
 
@@ -93,15 +93,6 @@ pub(super) struct VariantRefinement {
     pub(super) orders: Vec<QuantityOrder>,
 }
 
-/// The observed order of L1 of one quantity.
-pub(super) struct QuantityOrder {
-    pub(super) q: &'static str,
-    /// L1 of the runs that reached the end, coarse to fine.
-    pub(super) l1: Vec<f64>,
-    /// The fit of `l1` against h.
-    pub(super) fit: Result<OrderFit, OrderError>,
-}
-
 impl RefinementResult {
     /// The observed order of L1(rho) of variant `v` (NaN without a fit).
     pub(super) fn order_rho(&self, v: &str) -> f64 {
@@ -142,35 +133,19 @@ pub(super) fn refinement(p: &Refinement, runs: &StudyRuns) -> Result<RefinementR
 
 /// One variant's L1 errors over the runs that reached the end, and their orders.
 fn variant_refinement(name: String, runs: Vec<(usize, Case)>) -> VariantRefinement {
-    let ok: Vec<&(usize, Case)> = runs.iter().filter(|(_, c)| c.metrics.is_some()).collect();
-    let l1 = |q: &str| -> Vec<f64> {
-        ok.iter()
-            .map(|(_, c)| {
-                c.metrics
-                    .as_ref()
-                    .map(|m| m.errors[q].l1)
-                    .unwrap_or(f64::NAN)
-            })
-            .collect()
-    };
-    let hs: Vec<f64> = ok.iter().map(|(k, _)| 0.015 / *k as f64).collect();
+    let ok: Vec<(usize, &ShockMetrics)> = runs
+        .iter()
+        .filter_map(|(k, c)| c.metrics.as_ref().map(|m| (*k, m)))
+        .collect();
     let l1_rho = Series {
         label: name.clone(),
         x: ok.iter().map(|(k, _)| 400.0 * *k as f64).collect(),
-        y: l1("rho"),
+        y: ok.iter().map(|(_, m)| m.errors["rho"].l1).collect(),
         style: SeriesStyle::LineAndPoints,
     };
-    let orders = QUANTITIES
-        .into_iter()
-        .map(|q| {
-            let l1 = l1(q);
-            QuantityOrder {
-                q,
-                fit: observed_order(&hs, &l1),
-                l1,
-            }
-        })
-        .collect();
+    let measured: Vec<(f64, &ShockMetrics)> =
+        ok.iter().map(|(k, m)| (0.015 / *k as f64, *m)).collect();
+    let orders = l1_orders(&measured, &QUANTITIES);
     let reached = ok.len();
     VariantRefinement {
         name,
