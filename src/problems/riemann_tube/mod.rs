@@ -124,8 +124,18 @@ impl RiemannScene {
     }
 
     /// Toro's test `number` (1-5, his Table 4.1, `x0 = 0.5`, the chapter-4 output times) on
-    /// evenly spaced particles, `per_unit` per unit length, `h = 1.5 dx`, and a step of CFL
-    /// number 0.2 with respect to the fastest signal. The tube is `[0, 1]` extended at each
+    /// evenly spaced particles, `per_unit` per unit length, `h = 1.5 dx`, and the fixed step
+    /// `dt = t_end / ceil(t_end / (0.2 h / c_max))`, `c_max` the largest of `|u| + c` of the
+    /// two initial states and the speeds of the solution's extreme waves (shocks and
+    /// rarefaction heads). Its Courant number with respect to that speed is at most 0.2 with
+    /// respect to `h` (`dt c_max / h`), so at most 0.3 with respect to `dx` (`dt c_max / dx`).
+    /// The star states can carry a faster signal: with respect to the exact solution's
+    /// fastest signal `max |u| + c` over all four states
+    /// ([`cfl::fastest_signal`], the speed the stability study's Courant numbers use), the
+    /// step has Courant number `dt c / h` 0.2485 on test 1 at 100 per unit length (0.373 with
+    /// respect to `dx`), 0.283 and 0.282 on tests 3 and 4 (0.425 and 0.423 with respect to
+    /// `dx`), and stays below 0.2 (0.3 with respect to `dx`) on tests 2 and 5, whose fastest
+    /// signal is an initial state's. The tube is `[0, 1]` extended at each
     /// end by the distance the free-end rarefaction travels by `t_end` plus two supports, so
     /// that `[0, 1]` is never reached by the end waves.
     pub fn toro(number: usize, per_unit: usize) -> Option<Self> {
@@ -436,6 +446,29 @@ mod tests {
         assert!(lo > -0.4 && lo < -0.3, "lo = {lo}");
         assert!(hi > 0.35 && hi < 0.4, "hi = {hi}");
         assert!(scene.waves_inside_window(0.2));
+    }
+
+    /// The Courant numbers `RiemannScene::toro`'s doc states, at 100 particles per unit
+    /// length, against the fastest signals computed by hand from Toro's star states (his
+    /// Table 4.2: p*, u*, rho*_L, rho*_R) and the tests' initial states.
+    #[test]
+    fn toro_steps_have_the_documented_courant_numbers() {
+        // max |u| + c over the four states, from Toro's tabulated star states
+        let fastest = [2.19157, 2.74833, 53.09466, 16.78924, 29.96840];
+        let with_respect_to_h = [0.2485, 0.1992, 0.2832, 0.2818, 0.1998];
+        for (k, (c, expected)) in fastest.iter().zip(with_respect_to_h).enumerate() {
+            let scene = RiemannScene::toro(k + 1, 100).unwrap();
+            let dx = 1.0 / 100.0;
+            let c_fast = cfl::fastest_signal(&scene.exact().unwrap());
+            assert!((c_fast - c).abs() < 1e-3 * c, "toro-{}: {c_fast}", k + 1);
+            let courant_h = scene.dt * c_fast / scene.h;
+            assert!(
+                (courant_h - expected).abs() < 5e-4,
+                "toro-{}: {courant_h}",
+                k + 1
+            );
+            assert!((scene.dt * c_fast / dx - 1.5 * expected).abs() < 1e-3);
+        }
     }
 
     #[test]
