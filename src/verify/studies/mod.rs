@@ -22,6 +22,7 @@ pub mod stability;
 pub mod step_divisors;
 pub mod tnt_properties;
 pub mod tnt_slab;
+pub mod toro_refinement;
 pub mod work_precision;
 
 use crate::pipeline::PlannedRun;
