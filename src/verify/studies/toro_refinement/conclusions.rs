@@ -22,6 +22,7 @@ pub(super) fn conclusions(tests: &[TestRefinement]) -> Vec<MethodConclusion> {
                 converges: vec![],
                 does_not: vec![],
                 not_established: vec![],
+                no_interval: vec![],
                 breakdowns: vec![],
                 oscillatory: vec![],
             };
@@ -30,10 +31,14 @@ pub(super) fn conclusions(tests: &[TestRefinement]) -> Vec<MethodConclusion> {
                     continue;
                 };
                 let rho = mr.orders.iter().find(|o| o.order.q == "rho");
+                let has_interval = rho
+                    .and_then(|o| o.order.fit.as_ref().ok())
+                    .is_some_and(|f| f.ci95.is_some());
                 match rho.map(|o| o.verdict) {
                     Some(Verdict::Pass) => c.converges.push(t.test),
                     Some(Verdict::Fail) => c.does_not.push(t.test),
-                    _ => c.not_established.push(t.test),
+                    _ if has_interval => c.not_established.push(t.test),
+                    _ => c.no_interval.push(t.test),
                 }
                 c.breakdowns.extend(mr.runs.iter().filter_map(|o| {
                     (o.class.class == RunClass::BrokeDown)
@@ -91,11 +96,12 @@ pub(super) fn conclusions_section(r: &mut Report, p: &Params, all: &[MethodConcl
                 .map(|(t, n)| format!("Toro {t} at {n}")),
         );
         r.push(&format!(
-            "- `{}`: L1(rho) converges on {}; established not to converge on {}; not established on {}; {broke}; {oscillatory}.\n",
+            "- `{}`: L1(rho) converges on {}; established not to converge on {}; not established on {} (the interval straddles the threshold, or spans too few refinements) and on {} (fewer than three runs completed: no interval); {broke}; {oscillatory}.\n",
             c.method,
             tests_text(&c.converges),
             tests_text(&c.does_not),
             tests_text(&c.not_established),
+            tests_text(&c.no_interval),
         ));
     }
 }

@@ -89,7 +89,11 @@ pub(super) struct MethodConclusion {
     pub(super) method: String,
     pub(super) converges: Vec<usize>,
     pub(super) does_not: Vec<usize>,
+    /// Not established with an interval: it straddles the threshold (or the fit spans too
+    /// few refinements).
     pub(super) not_established: Vec<usize>,
+    /// Not established for want of an interval: fewer than three runs completed.
+    pub(super) no_interval: Vec<usize>,
     /// `(test, per unit, breakdown)` of every run that broke down.
     pub(super) breakdowns: Vec<(usize, usize, Breakdown)>,
     /// `(test, per unit)` of every run that finished oscillatory.
