@@ -16,11 +16,13 @@ pub mod names;
 pub mod operators;
 pub mod peers;
 pub mod prose;
+pub mod riemann_case;
 pub mod shock_tube;
 pub mod stability;
 pub mod step_divisors;
 pub mod tnt_properties;
 pub mod tnt_slab;
+pub mod toro_refinement;
 pub mod work_precision;
 
 use crate::pipeline::PlannedRun;
