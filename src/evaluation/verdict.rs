@@ -75,6 +75,37 @@ impl Verdict {
         }
     }
 
+    /// The interval of the verdict's truth value: `[1, 1]` holds, `[0, 0]` fails, `[0, 1]`
+    /// (either) is not established. Recorded beside [`Verdict::code`] ([`Verdict::record`]),
+    /// a gate or claim `>= 1` on the metric passes, fails and is not established exactly when
+    /// the verdict is ([`Limits::verdict`]).
+    pub fn interval(self) -> (f64, f64) {
+        match self {
+            Verdict::Pass => (1.0, 1.0),
+            Verdict::Fail => (0.0, 0.0),
+            Verdict::NotEstablished => (0.0, 1.0),
+        }
+    }
+
+    /// Record the verdict as the metric `key` ([`Verdict::code`]) with its interval
+    /// ([`Verdict::interval`]) under `key.ci_low` and `key.ci_high`: the names
+    /// [`Verdict::names`] gives.
+    pub fn record(self, r: &mut crate::report::Report, key: &str) {
+        let (lo, hi) = self.interval();
+        r.metric(crate::report::ci_low_key(key), lo);
+        r.metric(crate::report::ci_high_key(key), hi);
+        r.metric(key.to_string(), self.code());
+    }
+
+    /// The metric names [`Verdict::record`] writes under `key`.
+    pub fn names(key: &str) -> [String; 3] {
+        [
+            key.to_string(),
+            crate::report::ci_low_key(key),
+            crate::report::ci_high_key(key),
+        ]
+    }
+
     /// `value <= limit`: a value that is not finite (nothing measured) is not established.
     pub fn at_most(value: f64, limit: f64) -> Self {
         match value.is_finite() {
@@ -217,6 +248,16 @@ mod tests {
         // one refuting setting refutes "at every setting"
         assert_eq!(Verdict::at_every([Pass, NotEstablished, Fail]), Fail);
         assert_eq!(Verdict::at_every([]), NotEstablished);
+    }
+
+    /// A claim `>= 1` on a recorded verdict gives the verdict back, not established included
+    /// (a bare code of 0.5 against `>= 1` would read as a failure).
+    #[test]
+    fn a_recorded_verdict_is_judged_as_it_was() {
+        let claim = limits(Some(1.0), None);
+        for v in [Verdict::Pass, Verdict::Fail, Verdict::NotEstablished] {
+            assert_eq!(claim.verdict(v.code(), Some(v.interval())), v);
+        }
     }
 
     #[test]

@@ -139,10 +139,11 @@ fn judged_key(key: &str, name: &str) -> String {
 
 /// Every metric [`judge`] records for family `key`.
 pub fn judged_names(key: &str) -> Vec<String> {
-    VERDICTS
+    let verdicts = VERDICTS
         .iter()
-        .chain(&JUDGED_VALUES)
-        .map(|name| judged_key(key, name))
+        .flat_map(|name| Verdict::names(&judged_key(key, name)));
+    verdicts
+        .chain(JUDGED_VALUES.iter().map(|name| judged_key(key, name)))
         .collect()
 }
 
@@ -237,11 +238,12 @@ pub fn judge(
 }
 
 /// Record a family's judgement under `key`: `{key}.four.{order,peak,plateau,drift,oscillation}`
-/// (1 holds, 0 misses, 0.5 not established), the largest values over N and `{key}.four.held`
+/// (1 holds, 0 misses, 0.5 not established, each with its interval: [`Verdict::record`]), the
+/// largest values over N and `{key}.four.held`
 /// (the number that hold).
 pub fn record(r: &mut Report, key: &str, j: &Judgement) {
     for (name, v) in VERDICTS.iter().zip(j.verdicts) {
-        r.metric(judged_key(key, name), v.code());
+        v.record(r, &judged_key(key, name));
     }
     let values = [
         j.refinements as f64,

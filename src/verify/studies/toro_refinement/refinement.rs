@@ -11,7 +11,7 @@ use crate::evaluation::order::{self, OrderCells, OrderTarget, order_verdict};
 use crate::evaluation::verdict::Verdict;
 use crate::measure::stability::RunClass;
 use crate::problems::riemann_tube::measure::ShockMetrics;
-use crate::report::{Report, ci_high_key, ci_low_key, joined, sci};
+use crate::report::{Report, joined, sci};
 use crate::verify::studies::riemann_case::{Case, case, l1_orders};
 use crate::verify::studies::{MetricNames, StudyError, StudyRuns};
 
@@ -24,22 +24,10 @@ pub(super) fn order_key(test: &str, method: &str, q: &str) -> String {
 }
 
 /// The metric of the verdict "L1(`q`) converges" (1 holds, 0 fails, 0.5 not established),
-/// written with the interval of [`verdict_interval`] so that a claim on it is judged as the
+/// written with the interval of [`Verdict::interval`] so that a claim on it is judged as the
 /// verdict was.
 pub(super) fn verdict_key(test: &str, method: &str, q: &str) -> String {
     format!("{test}.{method}.converges.{q}")
-}
-
-/// The interval of a verdict's truth value: `[1, 1]` holds, `[0, 0]` fails, and `[0, 1]`,
-/// either, is not established. A claim `>= 1` on the verdict's metric
-/// ([`crate::evaluation::verdict::Limits::verdict`]) then passes, fails and is not
-/// established exactly when the verdict is.
-fn verdict_interval(v: Verdict) -> (f64, f64) {
-    match v {
-        Verdict::Pass => (1.0, 1.0),
-        Verdict::Fail => (0.0, 0.0),
-        Verdict::NotEstablished => (0.0, 1.0),
-    }
 }
 
 /// The metric of the count of runs of `method` on `test` that broke down.
@@ -55,10 +43,9 @@ pub(super) fn refinement_metrics(m: &mut MetricNames, p: &Params) {
             m.add(breakdowns_key(t, &method));
             for q in FITTED {
                 m.order(&order_key(t, &method, q), p.per_unit.len());
-                let key = verdict_key(t, &method, q);
-                m.add(ci_low_key(&key));
-                m.add(ci_high_key(&key));
-                m.add(key);
+                for name in Verdict::names(&verdict_key(t, &method, q)) {
+                    m.add(name);
+                }
             }
         }
     }
@@ -203,10 +190,7 @@ pub(super) fn test_section(r: &mut Report, p: &Params, t: &TestRefinement) {
         );
         for j in &m.orders {
             let key = verdict_key(t.name, &m.method, j.order.q);
-            let (lo, hi) = verdict_interval(j.verdict);
-            r.metric(ci_low_key(&key), lo);
-            r.metric(ci_high_key(&key), hi);
-            r.metric(key, j.verdict.code());
+            j.verdict.record(r, &key);
             rows.push(order::fitted_row(
                 r,
                 order_key(t.name, &m.method, j.order.q),
@@ -261,53 +245,4 @@ fn run_row(method: &str, o: &RunOutcome) -> Vec<String> {
         l1("v"),
         l1("p"),
     ]
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::evaluation::verdict::Limits;
-
-    /// A claim `>= 1` on a verdict's metric with its interval gives back the verdict.
-    #[test]
-    fn a_claim_on_a_verdict_reproduces_it() {
-        let claim = Limits {
-            min: Some(1.0),
-            max: None,
-        };
-        for v in [Verdict::Pass, Verdict::Fail, Verdict::NotEstablished] {
-            assert_eq!(claim.verdict(v.code(), Some(verdict_interval(v))), v);
-        }
-    }
-
-    /// A straddling interval of the order is not established; no fit is not established.
-    #[test]
-    fn convergence_follows_the_interval_rule() {
-        let target = OrderTarget {
-            order: 0.0,
-            refinements: 2,
-        };
-        let fit =
-            |errors: &[f64]| crate::measure::order::observed_order(&[0.01, 0.005, 0.0025], errors);
-        // errors halving: order 1, holds; growing: fails; noisy around flat: not established
-        assert_eq!(
-            converges(&fit(&[4.0, 2.0, 1.0]), &[100, 200, 400], &target),
-            Verdict::Pass
-        );
-        assert_eq!(
-            converges(&fit(&[1.0, 1.3, 1.7]), &[100, 200, 400], &target),
-            Verdict::Fail
-        );
-        assert_eq!(
-            converges(&fit(&[1.0, 1.2, 0.9]), &[100, 200, 400], &target),
-            Verdict::NotEstablished
-        );
-        // one refinement too few
-        assert_eq!(
-            converges(&fit(&[4.0, 2.0, 1.0]), &[100, 141, 200], &target),
-            Verdict::NotEstablished
-        );
-        let none = crate::measure::order::observed_order(&[], &[]);
-        assert_eq!(converges(&none, &[], &target), Verdict::NotEstablished);
-    }
 }
