@@ -4,7 +4,7 @@
 use super::params::Params;
 use super::runs::{Case, cases, planned_all};
 use crate::evaluation::order;
-use crate::evaluation::verdict::{Limits, Verdict};
+use crate::evaluation::verdict::Verdict;
 use crate::methods::Method;
 use crate::pipeline::PlannedRun;
 use crate::problems::riemann_tube::measure::{QUANTITIES, ShockMetrics};
@@ -139,18 +139,14 @@ impl Order {
         format!("{:.2} [{:.2}, {:.2}]", self.slope, self.lo, self.hi)
     }
 
-    /// Whether the error falls with N by the one interval rule (the whole interval above 0);
-    /// without an interval (too few points) it is not established: the slope alone never
-    /// decides.
+    /// Whether the error falls with N: the order target "at least 0" by the one interval rule
+    /// ([`order::order_verdict`]; without an interval, not established).
     pub(super) fn converges(self) -> Verdict {
-        if !(self.lo.is_finite() && self.hi.is_finite()) {
-            return Verdict::NotEstablished;
-        }
-        Limits {
-            min: Some(0.0),
-            max: None,
-        }
-        .verdict(self.slope, Some((self.lo, self.hi)))
+        let falls = order::OrderTarget {
+            order: 0.0,
+            refinements: 0,
+        };
+        order::order_verdict((self.slope, self.lo, self.hi), 0, &falls)
     }
 }
 
