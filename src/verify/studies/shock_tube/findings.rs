@@ -3,6 +3,7 @@
 
 use super::refinement::Order;
 use super::steps::{Caveat, StepSweep};
+use super::versus::{Setting, Side, Sweeps, Versus};
 use crate::evaluation::verdict::Verdict;
 use crate::report::sci;
 
@@ -60,16 +61,30 @@ pub(super) struct Findings {
     pub(super) muscl_caveat: Caveat,
     /// Whether `gspm-conservative-muscl+summation` holds over the step sweep.
     pub(super) conservative_muscl_caveat: Caveat,
+    /// GSPM against SPH over N and over h: L1(rho) above, TV excess below.
+    pub(super) gspm_vs_sph: [Versus; 2],
+    /// `gspm-fixed-interface` against GSPM over N and over h: L1(rho) above (removing the
+    /// interface motion does not lower the error).
+    pub(super) fixed_interface_vs_gspm: [Versus; 2],
+    /// `gspm-muscl` against SPH over N and over h: L1(rho) below.
+    pub(super) muscl_vs_sph: [Versus; 2],
+    /// `gspm-conservative-muscl+summation` against SPH over N and over h: L1(rho) below, TV
+    /// excess above.
+    pub(super) conservative_muscl_vs_sph: [Versus; 2],
 }
 
 impl Findings {
     /// The findings from each variant's figures (`None` when it did not reach the end at the
-    /// paper's step), the walls' momentum and the step sweep.
+    /// paper's step), the walls' momentum, the step sweep and the sweeps of N and h.
     pub(super) fn new(
         figures: impl Fn(&str) -> (Option<Figures>, Order),
         walls_momentum: f64,
         steps: Option<&StepSweep>,
+        sweeps: &Sweeps,
     ) -> Self {
+        let versus = |v: &str, other: &str, sides: (Side, Side)| {
+            [Setting::N, Setting::H].map(|s| sweeps.versus(v, other, s, sides))
+        };
         // a variant's figures, NaN where not measured (its order is the refinement's)
         let all = |v: &str| {
             let (reached, order_rho) = figures(v);
@@ -98,6 +113,18 @@ impl Findings {
             interface_energy: all("gspm-interface-energy"),
             conservative_muscl: reached("gspm-conservative-muscl+summation"),
             conservative: all("gspm-conservative+summation"),
+            gspm_vs_sph: versus("gspm", "sph", (Side::Above, Side::Below)),
+            fixed_interface_vs_gspm: versus(
+                "gspm-fixed-interface",
+                "gspm",
+                (Side::Above, Side::Below),
+            ),
+            muscl_vs_sph: versus("gspm-muscl", "sph", (Side::Below, Side::Below)),
+            conservative_muscl_vs_sph: versus(
+                "gspm-conservative-muscl+summation",
+                "sph",
+                (Side::Below, Side::Above),
+            ),
             sph,
             gspm,
             walls_momentum,
@@ -105,29 +132,43 @@ impl Findings {
     }
 }
 
-/// The findings as the report writes them; every comparison is at the paper's step unless
-/// the step sweep is named.
+/// The findings as the report writes them; every comparison is at the paper's step and N
+/// and is redone over the sweeps of N and h wherever both methods ran.
 pub(super) fn findings(f: &Findings) -> String {
     let (sph, gspm) = (&f.sph, &f.gspm);
     let mut out = String::from(
-        "## What the numbers say about the paper's GSPM\n\nAt the paper's step and N unless a bullet names \
-         the step sweep.\n\n",
+        "## What the numbers say about the paper's GSPM\n\nAt the paper's step, N = 400 and h = 0.015 \
+         unless a bullet names a sweep. Each comparison of two methods drawn there is redone over \
+         the refinement's N and the h sensitivity's h at every setting where both reached the end; \
+         a sweep that did not run both is not named.\n\n",
     );
+    let diffusive = if f.gspm_vs_sph.iter().all(Versus::both_hold_everywhere) {
+        "at every setting of both sweeps it has fewer oscillations because it is more diffusive, not more accurate"
+    } else {
+        "it has fewer oscillations because it is more diffusive, not more accurate, only at the settings where both comparisons hold"
+    };
     out.push_str(&format!(
         "- As written, GSPM's L1(rho) is {:.2} times SPH's ({} against {}), and its TV excess is {:.4} \
-         against SPH's {:.4}: it has fewer oscillations because it is more diffusive, not more accurate.\n",
+         against SPH's {:.4}.{} So {diffusive}.\n",
         f.gspm_over_sph,
         sci(gspm.l1_rho),
         sci(sph.l1_rho),
         gspm.tv_excess_rho,
         sph.tv_excess_rho,
+        compared(&f.gspm_vs_sph, "SPH", true),
     ));
     if let Some(fixed) = &f.fixed_interface {
         out.push_str(&format!(
-            "- The interface motion of eq. (18) (`v* dt`) is not the cause: without it L1(rho) is {} \
-             ({:+.1} % against the paper's form).\n",
+            "- The interface motion of eq. (18) (`v* dt`) is not the cause{}: without it L1(rho) is {} \
+             ({:+.1} % against the paper's form).{}\n",
+            if f.fixed_interface_vs_gspm.iter().all(Versus::l1_holds_where_paired) {
+                ""
+            } else {
+                " at N = 400 and h = 0.015"
+            },
             sci(fixed.l1_rho),
             f.fixed_interface_change_percent,
+            compared(&f.fixed_interface_vs_gspm, "GSPM", false),
         ));
     }
     if let Some(muscl) = &f.muscl {
@@ -139,7 +180,7 @@ pub(super) fn findings(f: &Findings) -> String {
              Medin's form), taking the density by summation and reconstructing the states \
              (`gspm-conservative-muscl+summation`) gives, at the paper's step, L1(rho) = {} ({:.2} of SPH's), \
              shock position error {}, momentum drift {}, observed order of L1(rho) {}; its TV excess is {:.4} \
-             (SPH {:.4}), so the reconstruction's limiter still lets some oscillation through. Without \
+             (SPH {:.4}), so the reconstruction's limiter still lets some oscillation through.{} Without \
              the reconstruction (`gspm-conservative+summation`) its L1(rho) {} from a larger error ({}). {}\n\n",
             sci(cm.l1_rho),
             f.conservative_muscl_over_sph,
@@ -148,6 +189,7 @@ pub(super) fn findings(f: &Findings) -> String {
             cm.order_rho.text(),
             cm.tv_excess_rho,
             sph.tv_excess_rho,
+            compared(&f.conservative_muscl_vs_sph, "SPH", true),
             converges_text(f.conservative.order_rho),
             sci(f.conservative.l1_rho),
             stability_caveat(
@@ -160,15 +202,37 @@ pub(super) fn findings(f: &Findings) -> String {
     out
 }
 
+/// The comparisons with `other` over each sweep that ran both (L1(rho), and the TV excess
+/// when `tv`), as sentences; the one setting named when no sweep ran both.
+fn compared(sweeps: &[Versus; 2], other: &str, tv: bool) -> String {
+    let parts: Vec<String> = sweeps
+        .iter()
+        .filter(|v| v.paired())
+        .flat_map(|v| {
+            let l1 = v.l1_text(other);
+            let tv = if tv { v.tv_text(other) } else { None };
+            l1.into_iter().chain(tv)
+        })
+        .collect();
+    if parts.is_empty() {
+        format!(
+            " (Measured at N = 400 and h = 0.015 only: no sweep of N or h ran it beside {other}.)"
+        )
+    } else {
+        format!(" Against {other}: {}.", parts.join("; "))
+    }
+}
+
 /// The two bullets on `gspm-muscl`: the dissipation, and the non-conservation it exposes.
 fn muscl_bullets(f: &Findings, muscl: &Figures) -> String {
     let mut out = format!(
         "- The acoustic solver's dissipation: eqs (15)-(16) act with full strength Z |dv| on every \
          pair within 2h, i.e. as a first-order Godunov flux on a stencil of 2h rather than dx, in \
          rarefactions as well as at the shock. With the interface states reconstructed linearly and \
-         limited (`gspm-muscl`) L1(rho) falls to {} ({:.2} of SPH's) at the paper's step. {}\n",
+         limited (`gspm-muscl`) L1(rho) falls to {} ({:.2} of SPH's) at the paper's step.{} {}\n",
         sci(muscl.l1_rho),
         f.muscl_over_sph,
+        compared(&f.muscl_vs_sph, "SPH", false),
         stability_caveat(
             &f.muscl_caveat,
             "gspm-muscl",
@@ -270,6 +334,10 @@ mod tests {
             },
             0.164,
             steps,
+            &Sweeps {
+                refinements: vec![],
+                h_sensitivity: None,
+            },
         )
     }
 

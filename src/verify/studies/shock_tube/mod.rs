@@ -33,6 +33,7 @@ mod results;
 mod runs;
 mod sensitivity;
 mod steps;
+mod versus;
 
 /// The study of kind `shock-tube`.
 pub struct ShockTube;
@@ -190,6 +191,10 @@ pub fn evaluate(p: &Params, name: &str, runs: &StudyRuns) -> Result<Results, Stu
         },
         walls_momentum,
         steps.as_ref(),
+        &versus::Sweeps {
+            refinements: refinement.iter().chain(&long_refinement).collect(),
+            h_sensitivity: h_sensitivity.as_ref(),
+        },
     );
     Ok(Results {
         setup: Setup::of(&scene, &sol),
