@@ -31,6 +31,7 @@ mod comparison;
 mod corrected;
 mod energy;
 mod family;
+mod flat_top_sweep;
 mod fluctuation;
 mod jobs;
 mod like_for_like;

@@ -5,6 +5,7 @@
 
 use super::corrected::{self, Corrected};
 use super::family::{FamilyOrder, FamilyResult, order_text};
+use super::flat_top_sweep::{FlatTopSweep, flat_tops, supersonic_text};
 use super::fluctuation::{AtN, fluctuation_times, over_n};
 use super::jobs::sorted_times;
 use super::like_for_like;
@@ -96,6 +97,9 @@ pub(super) struct Reading {
     smoother_always: Vec<&'static str>,
     /// The same ratio at every N of the particle-number study, over its peak times.
     fluctuation_over_n: Vec<AtN>,
+    /// The main comparison's methods' flat tops over the particle-number study, from the late
+    /// time on.
+    flat_tops: Vec<FlatTopSweep>,
     /// The corrected reading's judgements.
     corrected: Corrected,
     /// The candidates that share their settings with another method.
@@ -172,6 +176,7 @@ pub(super) fn evaluate(p: &Params, s: &Sections) -> Reading {
         fluctuation_forms,
         smoother_always,
         fluctuation_over_n,
+        flat_tops: flat_tops(&p.variants, &s.particle_number, s.set.late),
         corrected: corrected::evaluate(p, s),
         like_for_like: like_for_like::evaluate(p),
     }
@@ -282,13 +287,14 @@ pub(super) fn reading(p: &Params, s: &Sections, rd: &Reading) -> String {
          pairwise, so what they show is the leapfrog's error; the paper-form GSPM ends {:+.1} % away from its \
          initial energy, far from the paper's claim (see the claims table): the table *where the energy goes* puts \
          the loss at the front and in the internal-energy equation (eq. 23); from the coarsest to the finest N of \
-         the particle-number study its drift changes by a factor {:.3}.\n",
+         the particle-number study its drift changes by a factor {:.3}.{}\n",
         list(p, s, |r| Some(r.values.max_relative_drift), &|v| sci(v)),
         100.0 * main_value("gspm", |r| Some(r.values.final_relative_change)),
         s.particle_number
             .family("gspm")
             .and_then(|f| f.trends)
             .map_or(f64::NAN, |t| t.drift_ratio),
+        drift_sweep_text(p, s),
     ));
     out.push_str(&reading_peak(p, s, rd));
     out.push_str(&reading_sph_h(p, s, rd));
@@ -302,13 +308,75 @@ pub(super) fn reading(p: &Params, s: &Sections, rd: &Reading) -> String {
          v* (`src/methods/gspm.rs`), whose pressure-jump term is large at the front, so the density stops \
          following the particles: at the middle of the flat top rho_i times the mean spacing of its two \
          neighbours over m_i is {:.3} (SPH {:.3}, GSPM paper {:.3}), which lowers its pressure there and in the plateau \
-         (error {:+.1} %).\n",
+         (error {:+.1} %).{}\n",
         main_value("gspm-conservative", density),
         main_value("sph", density),
         main_value("gspm", density),
         100.0 * main_value("gspm-conservative", |r| r.late.plateau.map(|pl| pl.p_relative_error)),
+        density_sweep_text(&rd.flat_tops, &us(s.set.late)),
     ));
     out
+}
+
+/// The range of each main-comparison method's largest energy drift over the runs of its
+/// particle-number family that reached their end.
+fn drift_sweep_text(p: &Params, s: &Sections) -> String {
+    let ranges: Vec<(String, Vec<usize>, f64, f64)> = p
+        .variants
+        .iter()
+        .filter_map(|v| s.particle_number.family(v))
+        .filter_map(|f| {
+            let ran: Vec<(usize, f64)> = f
+                .runs
+                .iter()
+                .filter_map(|o| match o {
+                    super::family::FamilyOutcome::Ran(r) => Some((r.n, r.drift)),
+                    super::family::FamilyOutcome::Failed(..) => None,
+                })
+                .collect();
+            let lo = ran.iter().map(|r| r.1).fold(f64::INFINITY, f64::min);
+            let hi = ran.iter().map(|r| r.1).fold(f64::NEG_INFINITY, f64::max);
+            (!ran.is_empty()).then(|| (f.key.clone(), ran.iter().map(|r| r.0).collect(), lo, hi))
+        })
+        .collect();
+    if ranges.is_empty() {
+        return String::new();
+    }
+    let each = joined(ranges, |(v, ns, lo, hi)| {
+        format!(
+            "{} {} to {} (N = {})",
+            label(&v),
+            sci(lo),
+            sci(hi),
+            joined(&ns, |n| n.to_string())
+        )
+    });
+    format!(
+        " Over the particle-number study's runs that reached their end, the largest drift ranges: {each}."
+    )
+}
+
+/// The range of the flat top's density over its spacing over the particle-number study,
+/// each method's, from `from_us` (us) on.
+fn density_sweep_text(sweeps: &[FlatTopSweep], from_us: &str) -> String {
+    if sweeps.is_empty() {
+        return String::new();
+    }
+    let each = joined(sweeps, |s| {
+        let (lo, hi) = s.density_range();
+        let below = s.points.iter().filter(|p| p.3 < 1.0).count();
+        format!(
+            "{} {} to {} (below 1 at {below} of {} runs and times)",
+            label(&s.variant),
+            fixed(lo, 3),
+            fixed(hi, 3),
+            s.points.len()
+        )
+    });
+    format!(
+        " Over the particle-number study's N and its peak times from {from_us} us on, that ratio ranges: {each}; \
+         where it is not below 1 this cause does not apply."
+    )
 }
 
 fn reading_peak(p: &Params, s: &Sections, rd: &Reading) -> String {
@@ -317,7 +385,7 @@ fn reading_peak(p: &Params, s: &Sections, rd: &Reading) -> String {
         "- **C-J peak** at the late time: {} GPa, against {:.2} GPa (the C-J state of this JWL set), {} GPa (the \
          weak detonation a front forced at D = {} m/s would leave) and the paper's {:.2} GPa (the gamma-law \
          estimate). Behind each numerical front the pressure stays on a flat top (defined under the main table) \
-         of width (relative to the exact profile's {:.2} mm) {}, with u + c - D at its middle of {} m/s: {}\n",
+         of width (relative to the exact profile's {:.2} mm) {}, with u + c - D at its middle of {} m/s: {}{}\n",
         list(p, s, |r| Some(r.values.peak_p_gpa), &|v| fixed(v, 2)),
         set.cj.p / 1e9,
         set.weak_p_gpa(),
@@ -331,7 +399,8 @@ fn reading_peak(p: &Params, s: &Sections, rd: &Reading) -> String {
              Taylor wave cannot reach the front and a constant state grows between them."
         } else {
             "not every front is supersonic behind (see the table)."
-        }
+        },
+        supersonic_text(&rd.flat_tops, &us(s.set.late)),
     )
 }
 
