@@ -14,6 +14,8 @@
 //! - [`order`]: an observed order recorded with its 95 % interval and pairwise orders, its
 //!   table row, and the order target of the TNT-slab properties by the interval rule;
 //! - [`over_settings`]: a property judged at every setting of a sweep, and how often it holds;
+//! - [`paired`]: two settings of one method compared by the ratio of their errors over paired
+//!   settings of a sweep, with its interval, by the interval rule;
 //! - [`ranking`]: the cost at an accuracy level and the ranking of variants by cost (measured
 //!   costs only: a bound from the coarsest run is listed apart, never ranked);
 //! - [`classification`]: the class of one run (ok, oscillatory, broke down) and the counts of
@@ -22,5 +24,6 @@
 pub mod classification;
 pub mod order;
 pub mod over_settings;
+pub mod paired;
 pub mod ranking;
 pub mod verdict;

@@ -306,3 +306,60 @@ fn list_prints_each_study_and_its_declared_metrics_running_nothing() {
     let (code, _, stderr) = verify_committed(&["--list", "--out", "x"]);
     assert_eq!(code, 2, "{stderr}");
 }
+
+/// The toro-refinement study's eta sweep (issue 29, item 4) refuses what cannot check the
+/// catalog's eta: a variant without adaptive h, a list without the variant's own eta, a
+/// repeated or non-positive eta, fewer than two resolutions.
+#[test]
+fn an_eta_sweep_that_cannot_check_the_choice_is_bad_input() {
+    let toro = |params: &str| {
+        format!(
+            "[study]\nname = \"bad\"\nkind = \"toro-refinement\"\ntitle = \"t\"\n\n[parameters]\ntests = [1]\nper_unit = [50, 100]\nmethods = [\"sph\"]\n{params}\n[[claim]]\nmetric = \"toro-1.sph.converges.rho\"\nmin = 1\nreason = \"r\"\n"
+        )
+    };
+    let sweep = |values: &str, variants: &str, per_unit: &str| {
+        toro(&format!(
+            "eta_values = {values}\neta_variants = {variants}\neta_per_unit = {per_unit}\n"
+        ))
+    };
+    let cases: [(&str, &str, &str, &str, &[&str]); 5] = [
+        (
+            "eta-fixed-h",
+            "[1.0, 1.2]",
+            "[\"sph\"]",
+            "[50, 100]",
+            &["eta_variants", "'sph'", "no adaptive h"],
+        ),
+        (
+            "eta-own",
+            "[1.2, 1.5]",
+            "[\"sph+grad-h\"]",
+            "[50, 100]",
+            &["eta_values", "[1.2, 1.5]", "sph+grad-h"],
+        ),
+        (
+            "eta-repeated",
+            "[1.0, 1.0]",
+            "[\"sph+grad-h\"]",
+            "[50, 100]",
+            &["eta_values", "distinct", "[1.0, 1.0]"],
+        ),
+        (
+            "eta-negative",
+            "[1.0, -1.2]",
+            "[\"sph+grad-h\"]",
+            "[50, 100]",
+            &["eta_values", "-1.2"],
+        ),
+        (
+            "eta-one-resolution",
+            "[1.0, 1.2]",
+            "[\"sph+grad-h\"]",
+            "[50]",
+            &["eta_per_unit", "[50]"],
+        ),
+    ];
+    for (tag, values, variants, per_unit, needles) in cases {
+        expect_bad(tag, &sweep(values, variants, per_unit), needles);
+    }
+}

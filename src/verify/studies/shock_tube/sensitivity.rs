@@ -220,7 +220,7 @@ pub(super) fn eta_sensitivity(
 
 /// L1(rho) and the TV excess for each `eta` of the adaptive-h variants.
 pub(super) fn eta_sensitivity_section(r: &mut Report, p: &Params, table: &Sensitivity) {
-    r.push("## Sensitivity to eta (the base resolution)\n\nAdaptive h, `rho h = eta m`: L1(rho) in the window / TV excess of rho, each variant at its step; the catalog's variants use the default eta of `src/methods/grad_h.rs`, 1. That default was chosen with this table, on this same problem: its reasons (the cubic spline's lattice sums are exact at whole h/dx) are general, but its L1(rho) here is not an independent check, and no second problem sweeps eta.\n\n");
+    r.push("## Sensitivity to eta (the base resolution)\n\nAdaptive h, `rho h = eta m`: L1(rho) in the window / TV excess of rho, each variant at its step; the catalog's variants use the default eta of `src/methods/grad_h.rs`, 1. That default was chosen with this table, on this same problem: its reasons (the cubic spline's lattice sums are exact at whole h/dx) are general, but its L1(rho) here is not an independent check. The toro-refinement study sweeps the same values for the same variants on Toro's tests 1-5, the check on a second problem (reports/toro-refinement.md, \"Eta validated on Toro's tests\"; to 800 per unit length in the extended reports/toro-refinement-long.md).\n\n");
     let mut header = vec!["eta".to_string()];
     header.extend(p.eta_variants.iter().map(|v| format!("`{v}`")));
     sensitivity_table(r, &header, table, eta_key);

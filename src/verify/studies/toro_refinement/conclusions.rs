@@ -59,7 +59,7 @@ pub(super) fn conclusions(tests: &[TestRefinement]) -> Vec<MethodConclusion> {
 }
 
 /// `Toro 1, 3` or `none`.
-fn tests_text(tests: &[usize]) -> String {
+pub(super) fn tests_text(tests: &[usize]) -> String {
     if tests.is_empty() {
         "none".into()
     } else {

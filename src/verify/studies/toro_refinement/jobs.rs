@@ -66,5 +66,7 @@ pub(super) fn planned(p: &Params) -> Vec<PlannedRun> {
     let selection = selection_jobs(p)
         .into_iter()
         .map(move |m| planned_case(&m, &tube, p.step_divisors.of(&m)));
-    toro.chain(selection).collect()
+    toro.chain(selection)
+        .chain(super::eta::eta_planned(p))
+        .collect()
 }

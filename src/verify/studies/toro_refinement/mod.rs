@@ -16,6 +16,7 @@ pub use results::Results;
 use selection::{AGREES, select, selection_section};
 
 mod conclusions;
+mod eta;
 mod jobs;
 mod params;
 mod refinement;
@@ -50,12 +51,7 @@ impl super::Study for ToroRefinement {
                 "tests and methods (or families): at least one of each",
             ));
         }
-        if p.per_unit[0] < MIN_PER_UNIT || p.per_unit.windows(2).any(|w| w[1] <= w[0]) {
-            return Err(StudyError::parameter(format!(
-                "per_unit: increasing, from at least {MIN_PER_UNIT}, got {:?}",
-                p.per_unit
-            )));
-        }
+        resolutions("per_unit", &p.per_unit)?;
         if let Some(f) = p
             .families
             .iter()
@@ -66,6 +62,7 @@ impl super::Study for ToroRefinement {
                 f.name, f.refined
             )));
         }
+        eta::validate(p)?;
         if p.selection_factor == 0 {
             return Err(StudyError::parameter("selection_factor: at least 1"));
         }
@@ -89,6 +86,7 @@ impl super::Study for ToroRefinement {
             m.add(AGREES);
         }
         refinement_metrics(&mut m, p);
+        eta::eta_metrics(&mut m, p);
         m
     }
 
@@ -97,10 +95,17 @@ impl super::Study for ToroRefinement {
     fn evaluate(p: &Params, _name: &str, runs: &StudyRuns) -> Result<Results, StudyError> {
         let selection = select(p, runs)?;
         let tests = refinements(p, runs)?;
+        let eta = eta::eta_validations(p, runs)?;
         let panicked = tests
             .iter()
             .flat_map(|t| &t.methods)
             .flat_map(|m| &m.runs)
+            .chain(
+                eta.iter()
+                    .flat_map(|v| &v.tests)
+                    .flat_map(|t| &t.etas)
+                    .flat_map(|e| &e.runs),
+            )
             .filter(|o| {
                 o.class
                     .breakdown
@@ -114,6 +119,7 @@ impl super::Study for ToroRefinement {
             conclusions: conclusions(&tests),
             tests,
             panicked,
+            eta,
         })
     }
 
@@ -126,8 +132,21 @@ impl super::Study for ToroRefinement {
             test_section(&mut r, p, t);
         }
         conclusions_section(&mut r, p, &results.conclusions);
+        eta::eta_section(&mut r, p, &results.eta);
         r.finish()
     }
+}
+
+/// Refuse resolutions (particles per unit length) that are fewer than two, not increasing, or
+/// below [`MIN_PER_UNIT`]; `name` is the catalog key.
+fn resolutions(name: &str, per_unit: &[usize]) -> Result<(), StudyError> {
+    if per_unit.len() < 2 || per_unit[0] < MIN_PER_UNIT || per_unit.windows(2).any(|w| w[1] <= w[0])
+    {
+        return Err(StudyError::parameter(format!(
+            "{name}: at least two, increasing, from at least {MIN_PER_UNIT}, got {per_unit:?}"
+        )));
+    }
+    Ok(())
 }
 
 /// What the study runs and how it judges.

@@ -33,6 +33,14 @@ pub struct Params {
     /// A finished run whose `TV(rho)/TV(rho_exact) - 1` exceeds this is oscillatory (the
     /// stability study's limit).
     pub tv_limit: f64,
+    /// The `eta` values swept on every test for each of [`Params::eta_variants`] (the
+    /// shock-tube study's eta table's values, the catalog's own among them): the check of a
+    /// choice made on the shock tube on a second problem ([`super::eta`]).
+    pub eta_values: Vec<f64>,
+    /// The adaptive-h variants whose `eta` is checked (none: no sweep).
+    pub eta_variants: Vec<Method>,
+    /// The resolutions of the eta sweep, particles per unit length, coarse to fine.
+    pub eta_per_unit: Vec<usize>,
 }
 
 /// One family of variants and the form the catalog refines as its best.
@@ -78,6 +86,9 @@ impl Default for Params {
             converges_at_least: 0.0,
             min_refinements: 2,
             tv_limit: 0.25,
+            eta_values: vec![],
+            eta_variants: vec![],
+            eta_per_unit: vec![],
         }
     }
 }

@@ -130,7 +130,7 @@ fn method_refinement(
 }
 
 /// A run's class; its measurements are kept only when it did not break down.
-fn outcome(p: &Params, per_unit: usize, particles: usize, c: Case) -> RunOutcome {
+pub(super) fn outcome(p: &Params, per_unit: usize, particles: usize, c: Case) -> RunOutcome {
     let class = classify(
         &c.record,
         c.metrics.as_ref().map(|m| m.tv_excess_rho),

@@ -18,6 +18,8 @@ pub struct Results {
     pub(super) conclusions: Vec<MethodConclusion>,
     /// Runs that panicked inside the harness.
     pub(super) panicked: usize,
+    /// The adaptive-h variants' eta checked on Toro's tests.
+    pub(super) eta: Vec<super::eta::EtaValidation>,
 }
 
 /// One candidate of the selection rule on the shock tube.
