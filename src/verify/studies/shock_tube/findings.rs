@@ -181,7 +181,9 @@ pub(super) fn findings(f: &Findings) -> String {
              (`gspm-conservative-muscl+summation`) gives, at the paper's step, L1(rho) = {} ({:.2} of SPH's), \
              shock position error {}, momentum drift {}, observed order of L1(rho) {}; its TV excess is {:.4} \
              (SPH {:.4}), so the reconstruction's limiter still lets some oscillation through.{} Without \
-             the reconstruction (`gspm-conservative+summation`) its L1(rho) {} from a larger error ({}). {}\n\n",
+             the reconstruction (`gspm-conservative+summation`) its L1(rho) {} from a larger error ({}). {} \
+             This form was chosen on this problem; its check on a second one, Toro's tests 1-5 refined, is in \
+             reports/toro-refinement.md (its conclusions list where it converges and where it breaks down).\n\n",
             sci(cm.l1_rho),
             f.conservative_muscl_over_sph,
             sci(cm.shock_position_error_abs),
