@@ -142,8 +142,11 @@ pub(super) fn findings(f: &Findings) -> String {
          the refinement's N and the h sensitivity's h at every setting where both reached the end; \
          a sweep that did not run both is not named.\n\n",
     );
-    let diffusive = if f.gspm_vs_sph.iter().all(Versus::both_hold_everywhere) {
-        "at every setting of both sweeps it has fewer oscillations because it is more diffusive, not more accurate"
+    let paired: Vec<&Versus> = f.gspm_vs_sph.iter().filter(|v| v.paired()).collect();
+    let diffusive = if paired.is_empty() {
+        "at this one setting it has fewer oscillations because it is more diffusive, not more accurate"
+    } else if paired.iter().all(|v| v.both_hold_everywhere()) {
+        "at every setting of the sweeps that ran both it has fewer oscillations because it is more diffusive, not more accurate"
     } else {
         "it has fewer oscillations because it is more diffusive, not more accurate, only at the settings where both comparisons hold"
     };
@@ -348,6 +351,12 @@ mod tests {
         // 0.03 / 0.0125 = 2.40 by hand; 0.025 / 0.0125 = 2.00
         let before = findings(&findings_at(0.03, None));
         assert!(before.contains("2.40 times SPH's (3.000e-2"), "{before}");
+        // no sweep ran GSPM beside SPH: the conclusion names its one setting
+        assert!(
+            before.contains("No sweep of N or h ran it beside SPH.")
+                || before.contains("no sweep of N or h ran it beside SPH")
+        );
+        assert!(before.contains("So at this one setting it has fewer oscillations"));
         let after = findings(&findings_at(0.025, None));
         assert!(after.contains("2.00 times SPH's (2.500e-2"), "{after}");
         assert!(!after.contains("2.40"));
