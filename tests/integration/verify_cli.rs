@@ -363,3 +363,79 @@ fn an_eta_sweep_that_cannot_check_the_choice_is_bad_input() {
         expect_bad(tag, &sweep(values, variants, per_unit), needles);
     }
 }
+
+/// The toro-refinement study's h/dx sweep (issue 29, item 4) refuses what cannot check the TNT
+/// candidate's h/dx: a variant with adaptive h, no value under test, a value under test or the
+/// Toro scene's own 1.5 missing from the list, a repeated or non-positive h/dx, fewer than two
+/// resolutions.
+#[test]
+fn an_h_ratio_sweep_that_cannot_check_the_choice_is_bad_input() {
+    let sweep = |values: &str, choice: &str, variants: &str, per_unit: &str| {
+        format!(
+            "[study]\nname = \"bad\"\nkind = \"toro-refinement\"\ntitle = \"t\"\n\n[parameters]\ntests = [1]\nper_unit = [50, 100]\nmethods = [\"sph\"]\nh_ratio_values = {values}\n{choice}h_ratio_variants = {variants}\nh_ratio_per_unit = {per_unit}\n\n[[claim]]\nmetric = \"toro-1.sph.converges.rho\"\nmin = 1\nreason = \"r\"\n"
+        )
+    };
+    let gcs = "[\"gspm-conservative+summation\"]";
+    let two = "h_ratio_choice = 2.0\n";
+    let cases: [(&str, &str, &str, &str, &str, &[&str]); 7] = [
+        (
+            "h-adaptive",
+            "[1.5, 2.0]",
+            two,
+            "[\"sph+grad-h\"]",
+            "[50, 100]",
+            &["h_ratio_variants", "'sph+grad-h'", "adaptive h"],
+        ),
+        (
+            "h-no-choice",
+            "[1.5, 2.0]",
+            "",
+            gcs,
+            "[50, 100]",
+            &["h_ratio_choice", "None"],
+        ),
+        (
+            "h-bad-choice",
+            "[1.5, 2.0]",
+            "h_ratio_choice = -2.0\n",
+            gcs,
+            "[50, 100]",
+            &["h_ratio_choice", "-2.0"],
+        ),
+        (
+            "h-choice-missing",
+            "[1.5, 3.0]",
+            two,
+            gcs,
+            "[50, 100]",
+            &["h_ratio_values", "[1.5, 3.0]", "h/dx, 2"],
+        ),
+        (
+            "h-scene-missing",
+            "[2.0, 3.0]",
+            two,
+            gcs,
+            "[50, 100]",
+            &["h_ratio_values", "[2.0, 3.0]", "1.5"],
+        ),
+        (
+            "h-repeated",
+            "[2.0, 2.0, 1.5]",
+            two,
+            gcs,
+            "[50, 100]",
+            &["h_ratio_values", "distinct", "[2.0, 2.0, 1.5]"],
+        ),
+        (
+            "h-one-resolution",
+            "[1.5, 2.0]",
+            two,
+            gcs,
+            "[50]",
+            &["h_ratio_per_unit", "[50]"],
+        ),
+    ];
+    for (tag, values, choice, variants, per_unit, needles) in cases {
+        expect_bad(tag, &sweep(values, choice, variants, per_unit), needles);
+    }
+}

@@ -67,6 +67,6 @@ pub(super) fn planned(p: &Params) -> Vec<PlannedRun> {
         .into_iter()
         .map(move |m| planned_case(&m, &tube, p.step_divisors.of(&m)));
     toro.chain(selection)
-        .chain(super::eta::eta_planned(p))
+        .chain(super::sweep::sweep_planned(p))
         .collect()
 }

@@ -3,7 +3,9 @@
 //! 1-5 at their own t_end and the scene's step. Per test and method: each run's class and
 //! L1(rho, v, p), the observed orders with their 95 % intervals over the runs that completed,
 //! and the verdict "L1 converges" by the one interval rule; every breakdown with its cause
-//! and time; a conclusion per method over every test.
+//! and time; a conclusion per method over every test. Then the choices made on other problems
+//! checked here (issue 29, item 4; [`sweep`]): the adaptive-h variants' eta, chosen on the shock
+//! tube, and the TNT candidate's h/dx, chosen on the TNT slab.
 
 use super::{StudyError, StudyResult, StudyRuns};
 use crate::measure::stability::PANIC_CAUSE;
@@ -16,12 +18,13 @@ pub use results::Results;
 use selection::{AGREES, select, selection_section};
 
 mod conclusions;
-mod eta;
 mod jobs;
 mod params;
 mod refinement;
 mod results;
 mod selection;
+mod setting;
+mod sweep;
 
 /// The study of kind `toro-refinement`.
 pub struct ToroRefinement;
@@ -62,7 +65,9 @@ impl super::Study for ToroRefinement {
                 f.name, f.refined
             )));
         }
-        eta::validate(p)?;
+        for s in sweep::Setting::ALL {
+            sweep::validate(p, s)?;
+        }
         if p.selection_factor == 0 {
             return Err(StudyError::parameter("selection_factor: at least 1"));
         }
@@ -86,7 +91,7 @@ impl super::Study for ToroRefinement {
             m.add(AGREES);
         }
         refinement_metrics(&mut m, p);
-        eta::eta_metrics(&mut m, p);
+        sweep::sweep_metrics(&mut m, p);
         m
     }
 
@@ -95,15 +100,19 @@ impl super::Study for ToroRefinement {
     fn evaluate(p: &Params, _name: &str, runs: &StudyRuns) -> Result<Results, StudyError> {
         let selection = select(p, runs)?;
         let tests = refinements(p, runs)?;
-        let eta = eta::eta_validations(p, runs)?;
+        let mut sweeps = Vec::new();
+        for s in sweep::Setting::ALL {
+            sweeps.extend(sweep::sweeps(p, s, runs)?);
+        }
         let panicked = tests
             .iter()
             .flat_map(|t| &t.methods)
             .flat_map(|m| &m.runs)
             .chain(
-                eta.iter()
+                sweeps
+                    .iter()
                     .flat_map(|v| &v.tests)
-                    .flat_map(|t| &t.etas)
+                    .flat_map(|t| &t.values)
                     .flat_map(|e| &e.runs),
             )
             .filter(|o| {
@@ -119,7 +128,7 @@ impl super::Study for ToroRefinement {
             conclusions: conclusions(&tests),
             tests,
             panicked,
-            eta,
+            sweeps,
         })
     }
 
@@ -132,7 +141,7 @@ impl super::Study for ToroRefinement {
             test_section(&mut r, p, t);
         }
         conclusions_section(&mut r, p, &results.conclusions);
-        eta::eta_section(&mut r, p, &results.eta);
+        sweep::sweep_sections(&mut r, p, &results.sweeps);
         r.finish()
     }
 }

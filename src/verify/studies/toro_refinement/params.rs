@@ -41,6 +41,18 @@ pub struct Params {
     pub eta_variants: Vec<Method>,
     /// The resolutions of the eta sweep, particles per unit length, coarse to fine.
     pub eta_per_unit: Vec<usize>,
+    /// The smoothing lengths `h/dx` swept on every test for each of
+    /// [`Params::h_ratio_variants`]: the Toro scene's own 1.5 and [`Params::h_ratio_choice`]
+    /// among them ([`super::setting::Setting::HOverDx`]).
+    pub h_ratio_values: Vec<f64>,
+    /// The `h/dx` under test: a choice made on another problem (the TNT candidate's
+    /// `h0 = 2 dx`, chosen on the TNT slab), checked here on a second one. Needed with
+    /// [`Params::h_ratio_variants`].
+    pub h_ratio_choice: Option<f64>,
+    /// The fixed-h variants whose `h/dx` is checked (none: no sweep).
+    pub h_ratio_variants: Vec<Method>,
+    /// The resolutions of the h/dx sweep, particles per unit length, coarse to fine.
+    pub h_ratio_per_unit: Vec<usize>,
 }
 
 /// One family of variants and the form the catalog refines as its best.
@@ -89,6 +101,10 @@ impl Default for Params {
             eta_values: vec![],
             eta_variants: vec![],
             eta_per_unit: vec![],
+            h_ratio_values: vec![],
+            h_ratio_choice: None,
+            h_ratio_variants: vec![],
+            h_ratio_per_unit: vec![],
         }
     }
 }

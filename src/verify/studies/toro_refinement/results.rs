@@ -18,8 +18,9 @@ pub struct Results {
     pub(super) conclusions: Vec<MethodConclusion>,
     /// Runs that panicked inside the harness.
     pub(super) panicked: usize,
-    /// The adaptive-h variants' eta checked on Toro's tests.
-    pub(super) eta: Vec<super::eta::EtaValidation>,
+    /// The choices made on other problems checked on Toro's tests: the adaptive-h variants'
+    /// eta, then the TNT candidate's h/dx.
+    pub(super) sweeps: Vec<super::sweep::SettingSweep>,
 }
 
 /// One candidate of the selection rule on the shock tube.
