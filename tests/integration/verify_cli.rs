@@ -377,7 +377,9 @@ fn an_h_ratio_sweep_that_cannot_check_the_choice_is_bad_input() {
     };
     let gcs = "[\"gspm-conservative+summation\"]";
     let two = "h_ratio_choice = 2.0\n";
-    let cases: [(&str, &str, &str, &str, &str, &[&str]); 7] = [
+    // tag, h_ratio_values, the h_ratio_choice line, h_ratio_variants, h_ratio_per_unit, needles
+    type Case<'a> = (&'a str, &'a str, &'a str, &'a str, &'a str, &'a [&'a str]);
+    let cases: [Case; 7] = [
         (
             "h-adaptive",
             "[1.5, 2.0]",

@@ -199,4 +199,23 @@ mod tests {
         );
         assert!(Setting::HOverDx.unfit(&fixed).is_none());
     }
+
+    /// The h/dx under test in both toro-refinement catalogs is the TNT candidate scene's own
+    /// `h_ratio`, read from its file: the sweep checks the value the TNT slab uses.
+    #[test]
+    fn the_h_ratio_under_test_is_the_tnt_candidate_s() {
+        let read = |path: &str| -> toml::Value {
+            let full = format!("{}/{path}", env!("CARGO_MANIFEST_DIR"));
+            toml::from_str(&std::fs::read_to_string(&full).expect(&full)).expect(&full)
+        };
+        let tnt = read("verification/scenes/tnt-slab-gcs-h2-w3.toml")["h_ratio"].as_float();
+        for catalog in [
+            "verification/toro-refinement.toml",
+            "verification/extended/toro-refinement-long.toml",
+        ] {
+            let choice = read(catalog)["parameters"]["h_ratio_choice"].as_float();
+            assert_eq!(choice, tnt, "{catalog}");
+        }
+        assert!(tnt.is_some());
+    }
 }
