@@ -1,5 +1,7 @@
 //! Integration tests: one binary, modules beneath.
 // A crate root resolves `mod x;` next to itself (tests/x.rs), hence the explicit path.
+#[path = "integration/assess_any.rs"]
+mod assess_any;
 #[path = "integration/assess_cli.rs"]
 mod assess_cli;
 #[path = "integration/bounded_inputs.rs"]

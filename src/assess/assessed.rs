@@ -16,15 +16,16 @@ use super::state::ReadState;
 use crate::eos::Eos;
 use crate::particles::Particles;
 
-/// The fields a scene needs and those it uses when given.
-pub fn fields(target: &Target) -> (&'static [Field], &'static [Field]) {
-    match target {
-        Target::Function(_) => (&[Field::X, Field::F, Field::Fx], &[]),
-        _ => (
-            &[Field::X, Field::Rho, Field::V, Field::P, Field::E],
-            &[Field::M, Field::H],
-        ),
+/// The fields a problem needs and those it uses when given: samples for the function scene
+/// (`function`), particles otherwise.
+pub fn fields(function: bool) -> (&'static [Field], &'static [Field]) {
+    if function {
+        return (&[Field::X, Field::F, Field::Fx], &[]);
     }
+    (
+        &[Field::X, Field::Rho, Field::V, Field::P, Field::E],
+        &[Field::M, Field::H],
+    )
 }
 
 /// Function samples: positions, the estimate of `f` and of `df/dx`.

@@ -13,6 +13,7 @@ use crate::measure::norms::ErrorNorms;
 use crate::methods::operators::Estimate;
 use crate::particles::Particles;
 use crate::problems::discontinuous_function::{FunctionResult, FunctionScene, case as function};
+use crate::problems::riemann_tube::Layout;
 use crate::problems::riemann_tube::case as riemann;
 use crate::problems::tnt_slab::case as tnt;
 use crate::run::output::budget_summaries;
@@ -32,7 +33,14 @@ pub struct Measured {
     pub conservation: Option<ConservationSummary>,
     /// The errors that could not be measured, with why (as `gspm run`'s `unmeasured`).
     pub unmeasured: BTreeMap<String, String>,
+    /// Why mass, momentum and energy are not reported, where they are not.
+    pub no_budget: Option<&'static str>,
 }
+
+/// Why a state without masses has no budgets.
+pub const NO_MASSES: &str = "No masses were given: mass, momentum and energy are not reported.";
+/// Why a state on an external tube has no budgets.
+pub const NO_INITIAL_STATE: &str = "The state is compared on its own extent, not on a layout     of the harness: its initial particles are not known, so mass, momentum and energy are not     reported.";
 
 /// Measure `state` on `target` at `t`; `has_mass` says whether its masses were given.
 pub fn measure(target: &Target, t: f64, state: &Assessed, has_mass: bool) -> Measured {
@@ -48,6 +56,7 @@ pub fn measure(target: &Target, t: f64, state: &Assessed, has_mass: bool) -> Mea
                 energy: None,
                 conservation: None,
                 unmeasured: result.unmeasured_errors(scene.field),
+                no_budget: Some(NO_MASSES),
             }
         }
         (_, Assessed::Particles(p)) => particle_measures(target, t, p, has_mass),
@@ -60,20 +69,30 @@ fn particle_measures(target: &Target, t: f64, p: &Particles, has_mass: bool) -> 
         Target::Riemann(scene, exact) => {
             let (errors, details) = riemann::measured(scene, exact, Some(p), t);
             let unmeasured = riemann::unmeasured_errors(scene, t, &errors);
-            (errors, details, scene.particles(), unmeasured)
+            let external = matches!(scene.layout, Layout::External { .. });
+            (
+                errors,
+                details,
+                (!external).then(|| scene.particles()),
+                unmeasured,
+            )
         }
         Target::Tnt(scene, reference) => {
             let mut details = tnt::scene_details(scene, reference);
             let errors = tnt::measured(scene, reference, p, t, &mut details);
             let unmeasured = tnt::unmeasured_errors(&errors);
-            (errors, details, scene.particles(), unmeasured)
+            (errors, details, Some(scene.particles()), unmeasured)
         }
         Target::Function(_) => unreachable!("a function scene has samples"),
     };
-    let (energy, conservation) = if has_mass {
-        budget_summaries(&[Budget::of(&initial, 0.0), Budget::of(p, t)], Some(p))
-    } else {
-        (None, None)
+    let (energy, conservation, no_budget) = match (has_mass, initial) {
+        (false, _) => (None, None, Some(NO_MASSES)),
+        (true, None) => (None, None, Some(NO_INITIAL_STATE)),
+        (true, Some(initial)) => {
+            let (energy, conservation) =
+                budget_summaries(&[Budget::of(&initial, 0.0), Budget::of(p, t)], Some(p));
+            (energy, conservation, None)
+        }
     };
     Measured {
         errors,
@@ -81,6 +100,7 @@ fn particle_measures(target: &Target, t: f64, p: &Particles, has_mass: bool) -> 
         energy,
         conservation,
         unmeasured,
+        no_budget,
     }
 }
 

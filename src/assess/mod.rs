@@ -11,6 +11,11 @@
 //! [`report`] with charts. Assessing a run's own `final.csv` reproduces that run's
 //! measurements bit for bit.
 //!
+//! The [`problem`] is a scene of the harness or the user's own Riemann problem; a Riemann state
+//! the harness has no layout for is measured on its own extent, in the [`window`] of the exact
+//! waves. Several states (one per `--input`) are a [`series`]: each measured, then the observed
+//! orders of L1 over N ([`series_report`] formats them).
+//!
 //! [`peer`] holds the peer data of the catalog (Liu & Liu's Fortran SPH on the shock tube).
 
 pub mod assessed;
@@ -19,19 +24,25 @@ pub mod error;
 pub mod input_limit;
 pub mod measure;
 pub mod peer;
+pub mod problem;
 pub mod read;
 pub mod record;
 pub mod report;
 pub mod scene;
+pub mod series;
+pub mod series_report;
 pub mod state;
 pub mod validate;
+pub mod window;
 
 pub use error::{AssessError, Location};
+pub use problem::{GivenRiemann, Problem};
 pub use read::Format;
 
 use crate::integrator::run::Outcome;
 use crate::pipeline::{ExternalSource, Plan, PlannedRun, Runs};
 use crate::problems::resources::available_memory;
+use crate::problems::scene::{SceneKind, kind};
 use crate::run::SceneName;
 use crate::run::bounded_read::read_bounded_text;
 use crate::run::checksum;
@@ -41,12 +52,13 @@ use columns::Field;
 use scene::Target;
 use state::ReadState;
 use std::path::PathBuf;
+use window::MeasuredRegion;
 
 /// What `gspm assess` is asked.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AssessRequest {
-    /// The scene to compare on.
-    pub scene: SceneName,
+    /// The problem to compare on: a scene, or the user's own Riemann problem.
+    pub problem: Problem,
     /// The input files (several for a state split over files).
     pub inputs: Vec<PathBuf>,
     /// The time of the state (default: the scene's end time).
@@ -57,6 +69,27 @@ pub struct AssessRequest {
     pub format: Option<Format>,
     /// The name `summary.json` gives the assessed code (its `scheme`).
     pub label: Option<String>,
+    /// `--window LO,HI`: the window a Riemann state is measured in, instead of the rule's.
+    pub window: Option<(f64, f64)>,
+    /// Measure a Riemann state in the window of the rule ([`window::by_rule`]) even where the
+    /// harness has a layout of its count (a series is measured by one rule).
+    pub by_rule: bool,
+}
+
+impl AssessRequest {
+    /// A request for the state in `inputs` of `problem`, everything else by default.
+    pub fn new(problem: Problem, inputs: Vec<PathBuf>) -> Self {
+        Self {
+            problem,
+            inputs,
+            t: None,
+            columns: None,
+            format: None,
+            label: None,
+            window: None,
+            by_rule: false,
+        }
+    }
 }
 
 /// A state read, checked and ready to measure.
@@ -72,6 +105,8 @@ pub struct Loaded {
     pub state: Assessed,
     /// The `source` block of `summary.json`.
     pub source: serde_json::Value,
+    /// The region measured in, and its rule.
+    pub region: MeasuredRegion,
 }
 
 /// What an assessment hands back: its files in memory, for the caller to write.
@@ -112,12 +147,19 @@ pub fn load(req: &AssessRequest) -> Result<Loaded, AssessError> {
         }));
         tables.push(table);
     }
-    let (target, t) = scene::target(req.scene, tables[0].rows.len(), req.t, &tables[0].file)?;
-    let (required, optional) = assessed::fields(&target);
+    let n = tables[0].rows.len();
+    let laid_out = laid_out_target(req, n, &tables[0].file)?;
+    let function = matches!(&laid_out, Some((Target::Function(_), _)));
+    let (required, optional) = assessed::fields(function);
     let read = state::read_state(&tables, &mapping, required, optional)?;
     validate::check_signs(&read)?;
-    let (lo, hi, what) = target.region(t);
-    validate::check_covers(&read, lo, hi, &what)?;
+    let (target, t, region) = match in_layout_window(laid_out, &read)? {
+        Some(chosen) => chosen,
+        None => {
+            let base = scene::riemann_problem(&req.problem).expect("only Riemann tubes fall back");
+            scene::external(&base, &read, req.t, req.window)?
+        }
+    };
     let state = assessed::assessed(&read, &target, t);
     validate::check_measurable(&read, &state)?;
     let source = serde_json::json!({
@@ -135,7 +177,60 @@ pub fn load(req: &AssessRequest) -> Result<Loaded, AssessError> {
         read,
         state,
         source,
+        region,
     })
+}
+
+/// The scene of `req` as the harness lays it out for `n` particles, when that layout is
+/// what the state is compared on; `None` for a Riemann state compared on an external tube
+/// (the user's problem, no layout of `n`, `--window`, or a series measured by the rule).
+fn laid_out_target(
+    req: &AssessRequest,
+    n: usize,
+    file: &str,
+) -> Result<Option<(Target, f64)>, AssessError> {
+    let name = match req.problem {
+        Problem::Riemann(_) => return Ok(None),
+        Problem::Scene(name) => name,
+    };
+    let riemann = matches!(kind(name), SceneKind::Riemann(_));
+    if let (Some((lo, hi)), false) = (req.window, riemann) {
+        return Err(AssessError::option(
+            "--window",
+            format!("{lo},{hi}"),
+            format!(
+                "{} has its own regions: --window applies to Riemann problems",
+                name.name()
+            ),
+        ));
+    }
+    if riemann && (req.window.is_some() || req.by_rule) {
+        return Ok(None);
+    }
+    scene::laid_out(name, n, req.t, file)
+}
+
+/// The laid-out target with its region, if the state spans that region; a Riemann state that
+/// does not is compared on an external tube instead (`None`), any other is refused.
+fn in_layout_window(
+    laid_out: Option<(Target, f64)>,
+    read: &ReadState,
+) -> Result<Option<(Target, f64, MeasuredRegion)>, AssessError> {
+    let Some((target, t)) = laid_out else {
+        return Ok(None);
+    };
+    let (lo, hi, what) = target.region(t);
+    match validate::check_covers(read, lo, hi, &what) {
+        Err(_) if matches!(target, Target::Riemann(..)) => Ok(None),
+        Err(e) => Err(e),
+        Ok(()) => {
+            let rule = format!(
+                "{what}: the scene's own region for its layout of {} particles",
+                read.len
+            );
+            Ok(Some((target, t, MeasuredRegion { lo, hi, rule })))
+        }
+    }
 }
 
 /// Read, check and measure the state `req` names; its `summary.json` and report.
@@ -200,6 +295,7 @@ pub fn finish(loaded: &Loaded, label: &str) -> Assessment {
     };
     let mut json = summary.to_value();
     json["source"] = loaded.source.clone();
+    json["window"] = loaded.region.to_json();
     let title = format!(
         "Assessment of `{label}` on {} at t = {}",
         summary.scene, loaded.t
@@ -211,6 +307,7 @@ pub fn finish(loaded: &Loaded, label: &str) -> Assessment {
     files.extend(report::report(
         &title,
         &loaded.source,
+        &loaded.region,
         &loaded.target,
         loaded.t,
         &state,

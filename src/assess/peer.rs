@@ -2,7 +2,7 @@
 //! provenance README), and how to read them: which files, which columns, which scene, and
 //! which of the harness's methods runs the same scheme.
 
-use super::{AssessRequest, Format};
+use super::{AssessRequest, Format, Problem};
 use crate::run::SceneName;
 use std::path::{Path, PathBuf};
 
@@ -80,12 +80,14 @@ impl Peer {
     /// The `gspm assess` request for its state at `n` particles.
     pub fn request(&self, n: usize) -> AssessRequest {
         AssessRequest {
-            scene: self.scene,
-            inputs: self.files.iter().map(|f| self.dir(n).join(f)).collect(),
             t: Some(self.t),
             columns: Some(self.columns.into()),
             format: Some(Format::Whitespace),
             label: Some(self.name.into()),
+            ..AssessRequest::new(
+                Problem::Scene(self.scene),
+                self.files.iter().map(|f| self.dir(n).join(f)).collect(),
+            )
         }
     }
 }

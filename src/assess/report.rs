@@ -3,8 +3,9 @@
 //! against the exact solution. Every number in it is read from the measurements.
 
 use super::assessed::Assessed;
-use super::measure::Measured;
+use super::measure::{Measured, NO_MASSES};
 use super::scene::Target;
+use super::window::MeasuredRegion;
 use crate::particles::Particles;
 use crate::problems::riemann_tube::measure::exact_energy;
 use crate::report::plot::{Band, Chart, Series, SeriesStyle};
@@ -14,6 +15,7 @@ use crate::report::{Report, sci};
 pub fn report(
     title: &str,
     source: &serde_json::Value,
+    region: &MeasuredRegion,
     target: &Target,
     t: f64,
     state: &Assessed,
@@ -24,6 +26,7 @@ pub fn report(
         crate::run::provenance::BUILD.markdown_line()
     ));
     source_section(&mut r, source);
+    window_section(&mut r, region);
     errors_section(&mut r, m);
     metrics_section(&mut r, m);
     conservation_section(&mut r, m);
@@ -64,6 +67,13 @@ fn source_section(r: &mut Report, source: &serde_json::Value) {
     r.push("\n");
     r.table(&["field", "read from"], &columns);
     r.push("\n");
+}
+
+fn window_section(r: &mut Report, region: &MeasuredRegion) {
+    r.push(&format!(
+        "## Where it is measured\n\n[{}, {}]: {}.\n\n",
+        region.lo, region.hi, region.rule
+    ));
 }
 
 fn errors_section(r: &mut Report, m: &Measured) {
@@ -116,7 +126,8 @@ fn cell(v: &serde_json::Value) -> String {
 
 fn conservation_section(r: &mut Report, m: &Measured) {
     let (Some(e), Some(c)) = (&m.energy, &m.conservation) else {
-        r.push("No masses were given: mass, momentum and energy are not reported.\n\n");
+        r.push(m.no_budget.unwrap_or(NO_MASSES));
+        r.push("\n\n");
         return;
     };
     r.push("## Mass, momentum and energy against the scene's initial state\n\n");

@@ -6,22 +6,47 @@ use super::{
 };
 use anyhow::Result;
 use clap::Args;
-use gspm::assess::{AssessRequest, Format, assess as assess_state};
+use gspm::assess::{
+    AssessError, AssessRequest, Format, GivenRiemann, Problem, assess as assess_state,
+    series::assess_series, series_report,
+};
 use gspm::run::SceneName;
 use gspm::run::owned_dir::{Command, OwnedDir};
 use std::path::PathBuf;
 
 #[derive(Args)]
 pub(super) struct AssessArgs {
-    /// The scene the state is a state of.
-    scene: SceneName,
-    /// The state's file; several (repeated or comma-separated) for a state split over files,
-    /// joined by particle index.
-    #[arg(long, required = true, value_delimiter = ',')]
-    input: Vec<PathBuf>,
-    /// The state's time (default: the scene's end time).
+    /// What the state is a state of: a scene (shock-tube, toro-1 ... toro-5, tnt-slab,
+    /// discontinuous-function), or `riemann`, the Riemann problem given by --left, --right,
+    /// --gamma, --x0 and --t.
+    #[arg(value_parser = parse_problem_name)]
+    scene: ProblemName,
+    /// One state: its file, or its files separated by commas for a state split over files
+    /// (joined by particle index). Repeat --input for several states (a series at different N:
+    /// their observed orders).
+    #[arg(long, required = true)]
+    input: Vec<String>,
+    /// The state's time (default: the scene's end time; required for `riemann`).
     #[arg(long)]
     t: Option<f64>,
+    /// `riemann`: the left state RHO,V,P (density and pressure > 0).
+    #[arg(long, allow_hyphen_values = true)]
+    left: Option<String>,
+    /// `riemann`: the right state RHO,V,P.
+    #[arg(long, allow_hyphen_values = true)]
+    right: Option<String>,
+    /// `riemann`: the ratio of specific heats, > 1 (default 1.4).
+    #[arg(long)]
+    gamma: Option<f64>,
+    /// `riemann`: the position of the initial discontinuity.
+    #[arg(long, allow_hyphen_values = true)]
+    x0: Option<f64>,
+    /// A Riemann state's window LO,HI, within the state (default: the scene's own window where
+    /// the harness lays out the state's N and the state spans it; otherwise the exact waves at
+    /// t widened by 2 lengths and kept 2 lengths from the state's ends, a length being the
+    /// state's largest h, or its largest spacing without h).
+    #[arg(long, allow_hyphen_values = true)]
+    window: Option<String>,
     /// Where each field is: NAME=COL,... with COL a 1-based number or a header name, FILE:COL
     /// for split files (fields: index, x, m, rho, v, p, e, h; f, fx for the function scene).
     #[arg(long)]
@@ -37,20 +62,130 @@ pub(super) struct AssessArgs {
     out: PathBuf,
 }
 
-pub(super) fn assess(args: AssessArgs) -> Result<i32> {
-    let req = AssessRequest {
-        scene: args.scene,
-        inputs: args.input,
-        t: args.t,
-        columns: args.columns,
-        format: args.format,
-        label: args.label,
+/// The problem named on the command line: a scene, or `riemann`.
+#[derive(Debug, Clone, Copy)]
+enum ProblemName {
+    Scene(SceneName),
+    Riemann,
+}
+
+fn parse_problem_name(s: &str) -> Result<ProblemName, String> {
+    use clap::ValueEnum;
+    if s == gspm::assess::problem::GIVEN_RIEMANN_NAME {
+        return Ok(ProblemName::Riemann);
+    }
+    SceneName::from_str(s, false)
+        .map(ProblemName::Scene)
+        .map_err(|_| {
+            let names: Vec<String> = SceneName::value_variants()
+                .iter()
+                .map(|n| n.name().to_string())
+                .collect();
+            format!(
+                "'{s}' is neither riemann nor a scene ({})",
+                names.join(", ")
+            )
+        })
+}
+
+/// `n` comma-separated finite-or-not numbers of `option`'s `text` (checked later).
+fn numbers<const N: usize>(
+    option: &'static str,
+    text: &str,
+    what: &str,
+) -> Result<[f64; N], AssessError> {
+    let values: Result<Vec<f64>, _> = text.split(',').map(|v| v.trim().parse::<f64>()).collect();
+    values
+        .ok()
+        .and_then(|v| <[f64; N]>::try_from(v).ok())
+        .ok_or_else(|| AssessError::option(option, text, format!("{N} numbers {what}")))
+}
+
+/// The problem of the command line, its options checked.
+fn problem(args: &AssessArgs) -> Result<Problem, AssessError> {
+    let given = [
+        ("--left", args.left.is_some()),
+        ("--right", args.right.is_some()),
+        ("--gamma", args.gamma.is_some()),
+        ("--x0", args.x0.is_some()),
+    ];
+    match args.scene {
+        ProblemName::Scene(name) => match given.iter().find(|(_, set)| *set) {
+            Some((option, _)) => Err(AssessError::option(
+                option,
+                name.name(),
+                "the scene has its own problem: this option is for `gspm assess riemann`",
+            )),
+            None => Ok(Problem::Scene(name)),
+        },
+        ProblemName::Riemann => {
+            let state = |option: &'static str, v: &Option<String>| match v {
+                Some(text) => numbers::<3>(option, text, "RHO,V,P"),
+                None => Err(AssessError::option(
+                    option,
+                    "(not given)",
+                    "riemann needs RHO,V,P",
+                )),
+            };
+            let left = state("--left", &args.left)?;
+            let right = state("--right", &args.right)?;
+            let x0 = args.x0.ok_or_else(|| {
+                AssessError::option(
+                    "--x0",
+                    "(not given)",
+                    "riemann needs the initial discontinuity's position",
+                )
+            })?;
+            GivenRiemann::new(left, right, args.gamma.unwrap_or(1.4), x0).map(Problem::Riemann)
+        }
+    }
+}
+
+/// The requests of the command line: one per `--input`.
+fn requests(args: &AssessArgs) -> Result<Vec<AssessRequest>, AssessError> {
+    let problem = problem(args)?;
+    let window = match &args.window {
+        Some(text) => {
+            let [lo, hi] = numbers::<2>("--window", text, "LO,HI")?;
+            Some((lo, hi))
+        }
+        None => None,
     };
+    Ok(args
+        .input
+        .iter()
+        .map(|state| AssessRequest {
+            t: args.t,
+            columns: args.columns.clone(),
+            format: args.format,
+            label: args.label.clone(),
+            window,
+            ..AssessRequest::new(problem, state.split(',').map(PathBuf::from).collect())
+        })
+        .collect())
+}
+
+pub(super) fn assess(args: AssessArgs) -> Result<i32> {
+    let reqs = requests(&args).map_err(|e| bad(e.to_string()))?;
     let owned = OwnedDir::new(&args.out, Command::Assess);
     check_owned(&owned, &[])?;
     // read, check and measure everything before touching the output folder
-    let mut assessment = assess_state(&req).map_err(|e| bad(e.to_string()))?;
-    if let Some(what) = non_finite_measure(&assessment.summary) {
+    let (files, states) = if let [req] = &reqs[..] {
+        let a = assess_state(req).map_err(|e| bad(e.to_string()))?;
+        (a.files, vec![a.summary])
+    } else {
+        let series = assess_series(&reqs).map_err(|e| bad(e.to_string()))?;
+        let mut files = vec![(
+            "summary.json".to_string(),
+            serde_json::to_string_pretty(&series.summary()).expect("the summary is JSON") + "\n",
+        )];
+        files.extend(series_report::report(&series));
+        (
+            files,
+            series.states.into_iter().map(|a| a.summary).collect(),
+        )
+    };
+    if let Some(what) = states.iter().find_map(non_finite_measure) {
         // the row checks (assess::validate::check_measurable) refuse every case known; this
         // guards the rest: a non-finite figure is never written as a measurement
         return Err(bad(format!(
@@ -58,22 +193,22 @@ pub(super) fn assess(args: AssessArgs) -> Result<i32> {
         )));
     }
     prepare_out(&args.out)?;
-    commit_text(&owned, std::mem::take(&mut assessment.files))?;
-    let s = &assessment.summary;
-    eprintln!(
-        "{} {} N={} t={} {} -> {}",
-        s.scene,
-        s.scheme,
-        s.particles,
-        s.t_end,
-        l1_line(&s.errors),
-        args.out.display()
-    );
-    // as `gspm run`: a field left unmeasured is a failure, never a silent gap
-    if report_measurement_gaps(s) {
-        return Ok(EXIT_FAILED);
+    commit_text(&owned, files)?;
+    let mut gaps = false;
+    for s in &states {
+        eprintln!(
+            "{} {} N={} t={} {} -> {}",
+            s.scene,
+            s.scheme,
+            s.particles,
+            s.t_end,
+            l1_line(&s.errors),
+            args.out.display()
+        );
+        // as `gspm run`: a field left unmeasured is a failure, never a silent gap
+        gaps |= report_measurement_gaps(s);
     }
-    Ok(0)
+    Ok(if gaps { EXIT_FAILED } else { 0 })
 }
 
 /// The first error norm or energy figure of `s` that is not finite, named.

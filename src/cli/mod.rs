@@ -56,9 +56,10 @@ enum Command {
         after_help = "Examples:\n  gspm performance            # the full set into reports/ (several minutes)\n  gspm performance --quick --out out/perf"
     )]
     Performance(performance::PerformanceArgs),
-    /// Measure another program's particle state as `run` measures its own.
+    /// Measure another program's particle state as `run` measures its own: on a scene or on
+    /// your own Riemann problem (`riemann`), one state per --input (several: their orders).
     #[command(
-        after_help = "Examples:\n  gspm assess shock-tube --input out/st/final.csv --out out/st-assessed\n  gspm assess shock-tube --input n400/f_xv.dat,n400/f_state.dat,n400/f_other.dat --columns index=1,x=f_xv.dat:2,v=f_xv.dat:3,m=f_state.dat:2,rho=f_state.dat:3,p=f_state.dat:4,e=f_state.dat:5,h=f_other.dat:3 --out out/book"
+        after_help = "Examples:\n  gspm assess shock-tube --input out/st/final.csv --out out/st-assessed\n  gspm assess shock-tube --input n400/f_xv.dat,n400/f_state.dat,n400/f_other.dat --columns index=1,x=f_xv.dat:2,v=f_xv.dat:3,m=f_state.dat:2,rho=f_state.dat:3,p=f_state.dat:4,e=f_state.dat:5,h=f_other.dat:3 --out out/book\n  gspm assess riemann --left 1,0,1 --right 0.125,0,0.1 --x0 0.5 --t 0.25 --input toro1.csv --out out/mine\n  gspm assess shock-tube --input n400.csv --input n800.csv --input n1600.csv --out out/orders"
     )]
     Assess(assess::AssessArgs),
     /// Exact reference solutions.

@@ -18,7 +18,7 @@ fn text(o: &Output) -> String {
     )
 }
 
-fn ok(cwd: &Path, args: &[&str]) {
+pub(crate) fn ok(cwd: &Path, args: &[&str]) {
     let o = gspm_in(cwd, args);
     assert_eq!(
         o.status.code(),
@@ -29,7 +29,7 @@ fn ok(cwd: &Path, args: &[&str]) {
     );
 }
 
-fn json(path: &Path) -> Value {
+pub(crate) fn json(path: &Path) -> Value {
     let t = fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     serde_json::from_str(&t).unwrap()
 }
@@ -179,7 +179,7 @@ fn peer_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("data/peers/liu-book-fortran/n400")
 }
 
-const BOOK_COLUMNS: &str = "index=1,x=f_xv.dat:2,v=f_xv.dat:3,m=f_state.dat:2,rho=f_state.dat:3,p=f_state.dat:4,e=f_state.dat:5,h=f_other.dat:3";
+pub(crate) const BOOK_COLUMNS: &str = "index=1,x=f_xv.dat:2,v=f_xv.dat:3,m=f_state.dat:2,rho=f_state.dat:3,p=f_state.dat:4,e=f_state.dat:5,h=f_other.dat:3";
 
 #[test]
 fn the_books_split_fortran_files_are_read_and_measured() {
@@ -214,7 +214,7 @@ fn the_books_split_fortran_files_are_read_and_measured() {
 }
 
 /// Exit 2, every needle in stderr, no panic, and no output folder.
-fn refused(cwd: &Path, args: &[&str], needles: &[&str]) {
+pub(crate) fn refused(cwd: &Path, args: &[&str], needles: &[&str]) {
     let o = gspm_in(cwd, args);
     let what = format!("gspm {}\n{}", args.join(" "), text(&o));
     assert_eq!(o.status.code(), Some(2), "{what}");
@@ -357,7 +357,9 @@ fn every_bad_input_exits_2_naming_file_line_and_column_and_writes_nothing() {
             "399 particle rows where f_xv.dat has 400",
         ],
     );
-    // a state that does not cover the window (the particles squeezed towards the middle)
+    // a state that does not cover the window (the particles squeezed towards the middle): it
+    // spans no window of the harness's layout, and its right end falls short of the window the
+    // exact waves need (issue 30's rule, src/assess/window.rs)
     let f = edited(&s, "narrow.csv", |k, l| {
         let mut c = cells(l);
         if k > 1 {
@@ -369,9 +371,9 @@ fn every_bad_input_exits_2_naming_file_line_and_column_and_writes_nothing() {
         &f,
         &[],
         &[
-            "narrow.csv line 2 column 1 (x)",
+            "narrow.csv line 401 column 1 (x)",
             "does not reach",
-            "the window",
+            "the window the waves need",
         ],
     );
     // a --t the exact solution cannot be evaluated at
@@ -398,7 +400,17 @@ fn every_bad_input_exits_2_naming_file_line_and_column_and_writes_nothing() {
         &["negrho.csv line 8 column 3 (rho)", "must be positive"],
     );
     let f = edited(&s, "count.csv", |k, l| (k <= 100).then(|| l.to_string()));
-    assess(&f, &[], &["count.csv", "99 particles", "N = 400 k"]);
+    // a count without the harness's layout is measured on its own extent (issue 30): these
+    // 99 particles end at x = -0.416, short of the waves
+    assess(
+        &f,
+        &[],
+        &[
+            "count.csv line 100 column 1 (x)",
+            "does not reach",
+            "the waves need",
+        ],
+    );
 }
 
 #[test]

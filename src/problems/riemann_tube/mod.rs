@@ -64,6 +64,19 @@ pub enum Layout {
         /// Number of particles.
         n: usize,
     },
+    /// Another program's state (`gspm assess`): `n` particles over [`RiemannScene::domain`],
+    /// the state's own extent, measured in a `window` fixed when the state was read
+    /// ([`crate::assess::window`]), with the nominal smoothing length `h0` that window's rule
+    /// used. Nothing is run on it: its [`RiemannScene::particles`] are an even layout of the
+    /// extent, a stand-in.
+    External {
+        /// Number of particles.
+        n: usize,
+        /// The nominal smoothing length (or spacing) of the state.
+        h0: f64,
+        /// The measurement window `[lo, hi]`.
+        window: (f64, f64),
+    },
 }
 
 /// A Riemann problem set up as a particle scene.
@@ -201,7 +214,7 @@ impl RiemannScene {
     pub fn particle_count(&self) -> usize {
         match self.layout {
             Layout::PaperUneven { k } => PAPER_PARTICLES * k,
-            Layout::Even { n } => n,
+            Layout::Even { n } | Layout::External { n, .. } => n,
         }
     }
 
@@ -210,7 +223,7 @@ impl RiemannScene {
     pub fn left_particles(&self) -> usize {
         match self.layout {
             Layout::PaperUneven { k } => PAPER_LEFT_PARTICLES * k,
-            Layout::Even { .. } => 0,
+            Layout::Even { .. } | Layout::External { .. } => 0,
         }
     }
 
@@ -233,7 +246,7 @@ impl RiemannScene {
                     s.m[left + i] = self.right.rho * dx_right;
                 }
             }
-            Layout::Even { n } => {
+            Layout::Even { n } | Layout::External { n, .. } => {
                 let (a, b) = self.domain;
                 let dx = (b - a) / n as f64;
                 for i in 0..n {
@@ -288,20 +301,28 @@ impl RiemannScene {
         match self.layout {
             Layout::PaperUneven { k } => PAPER_H / k as f64,
             Layout::Even { n } => TORO_H_RATIO * (self.domain.1 - self.domain.0) / n as f64,
+            Layout::External { h0, .. } => h0,
         }
     }
 
     /// The window `[lo, hi]` that neither the free-end rarefactions nor the ends' kernel
     /// truncation have reached by time `t`: the left end's disturbance travels right at
     /// `u_L + c_L`, the right end's left at `u_R - c_R`, and one support `2 h0` of the
-    /// scene's nominal smoothing length ([`Self::nominal_h`]) is kept clear.
+    /// scene's nominal smoothing length ([`Self::nominal_h`]) is kept clear. An external
+    /// state's ([`Layout::External`]) is the window it was read with.
     pub fn window(&self, t: f64) -> (f64, f64) {
         self.window_for(self.nominal_h(), t)
     }
 
     /// [`Self::window`] with the support `2h` of a given `h` kept clear (the window a state's
     /// own `h` would leave, reported beside the scene's, never measured over).
+    /// An external state's window is the one fixed when it was read, narrowed by `2 (h - h0)`
+    /// at each end for another `h` (as the scene's rule would move it).
     pub fn window_for(&self, h: f64, t: f64) -> (f64, f64) {
+        if let Layout::External { h0, window, .. } = self.layout {
+            let shift = 2.0 * (h - h0);
+            return (window.0 + shift, window.1 - shift);
+        }
         let (a, b) = self.domain;
         let lo = a + (self.left.u + self.left.sound_speed()).max(0.0) * t + 2.0 * h;
         let hi = b + (self.right.u - self.right.sound_speed()).min(0.0) * t - 2.0 * h;

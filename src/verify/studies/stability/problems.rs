@@ -52,7 +52,9 @@ pub(super) fn problem(name: SceneName, per_unit: usize) -> Result<Problem, Study
     let dx = match scene.layout {
         // the coarse right side of the 4:1 layout
         Layout::PaperUneven { k } => PAPER_SPACING.1 / k as f64,
-        Layout::Even { n } => (scene.domain.1 - scene.domain.0) / n as f64,
+        Layout::Even { n } | Layout::External { n, .. } => {
+            (scene.domain.1 - scene.domain.0) / n as f64
+        }
     };
     let c_max = fastest_signal(&sol);
     Ok(Problem {
