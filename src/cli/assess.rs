@@ -7,7 +7,7 @@ use super::{
 use anyhow::Result;
 use clap::Args;
 use gspm::assess::{
-    AssessError, AssessRequest, Format, GivenRiemann, Problem, assess as assess_state,
+    AssessError, AssessRequest, Format, GivenRiemann, Problem, RankAsked, assess_ranked,
     series::assess_series, series_report,
 };
 use gspm::run::SceneName;
@@ -54,6 +54,14 @@ pub(super) struct AssessArgs {
     /// The files' format (default: csv for .csv files, whitespace otherwise).
     #[arg(long, value_enum)]
     format: Option<Format>,
+    /// Rank the state among every registered variant the scene runs at the same N and t (run
+    /// now) and the shipped peer states at that N (default for a scene's single state, when
+    /// the harness lays out its N).
+    #[arg(long, conflicts_with = "no_rank")]
+    rank: bool,
+    /// Do not rank.
+    #[arg(long)]
+    no_rank: bool,
     /// The name summary.json gives the assessed code.
     #[arg(long)]
     label: Option<String>,
@@ -170,8 +178,13 @@ pub(super) fn assess(args: AssessArgs) -> Result<i32> {
     let owned = OwnedDir::new(&args.out, Command::Assess);
     check_owned(&owned, &[])?;
     // read, check and measure everything before touching the output folder
+    let asked = match (args.rank, args.no_rank) {
+        (true, _) => RankAsked::Yes,
+        (_, true) => RankAsked::No,
+        _ => RankAsked::Default,
+    };
     let (files, states) = if let [req] = &reqs[..] {
-        let a = assess_state(req).map_err(|e| bad(e.to_string()))?;
+        let a = assess_ranked(req, asked).map_err(|e| bad(e.to_string()))?;
         (a.files, vec![a.summary])
     } else {
         let series = assess_series(&reqs).map_err(|e| bad(e.to_string()))?;

@@ -307,3 +307,62 @@ fn every_bad_input_of_the_users_problem_and_of_a_series_exits_2_and_writes_nothi
         &["--window 0.1,0.2", "applies to Riemann problems"],
     );
 }
+
+/// `--rank` (the default for a scene's state on the harness's layout): the state among the
+/// built-in variants run now and the book's peer state, sorted by L1(rho); a run's own state
+/// sits beside its variant's row with the same errors, and a state the built-in methods cannot
+/// run beside is refused when `--rank` is asked for.
+#[test]
+fn a_scenes_state_is_ranked_among_the_variants_and_the_peers() {
+    let s = Scratch::new("rank");
+    let p = s.path();
+    ok(
+        p,
+        &["run", "shock-tube", "--variant", "gspm", "--out", "run"],
+    );
+    ok(
+        p,
+        &[
+            "assess",
+            "shock-tube",
+            "--input",
+            "run/final.csv",
+            "--label",
+            "mine",
+            "--out",
+            "a",
+        ],
+    );
+    let j = json(&p.join("a/summary.json"));
+    let rows = j["ranking"].as_array().unwrap();
+    let rho = |r: &Value| r["l1"]["rho"].as_f64().unwrap();
+    assert!(rows.windows(2).all(|w| rho(&w[0]) <= rho(&w[1])));
+    let find = |name: &str| rows.iter().find(|r| r["name"] == name).unwrap();
+    assert_eq!(find("mine")["source"], "external");
+    assert_eq!(find("mine")["l1"], find("gspm")["l1"]);
+    assert_eq!(find("gspm")["source"], "computed");
+    assert_eq!(find("liu-book-fortran")["source"], "peer");
+    assert_eq!(
+        rho(find("mine")),
+        j["errors"]["rho"]["l1"].as_f64().unwrap()
+    );
+    let report = fs::read_to_string(p.join("a/report.md")).unwrap();
+    assert!(report.contains("By L1(rho), `mine` ("), "{report}");
+    ok(
+        p,
+        &[
+            "assess",
+            "shock-tube",
+            "--input",
+            "run/final.csv",
+            "--no-rank",
+            "--out",
+            "b",
+        ],
+    );
+    assert!(json(&p.join("b/summary.json")).get("ranking").is_none());
+    let f = exact_toro1(p, 100, "toro1.csv");
+    let mut args = vec!["assess", "riemann", "--input", &f, "--rank", "--out", "out"];
+    args.extend(TORO1);
+    refused(p, &args, &["--rank", "cannot be ranked"]);
+}
