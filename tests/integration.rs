@@ -14,6 +14,8 @@ mod cli;
 mod confinement;
 #[path = "integration/determinism.rs"]
 mod determinism;
+#[path = "integration/exact_detonation_cli.rs"]
+mod exact_detonation_cli;
 #[path = "integration/layers.rs"]
 mod layers;
 #[path = "integration/pipeline_cli.rs"]

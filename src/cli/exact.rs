@@ -1,4 +1,5 @@
-//! `gspm exact riemann`: the exact Riemann solver on the command line, as JSON.
+//! `gspm exact`: exact references on the command line, as JSON; `riemann` here, `detonation`
+//! in [`super::exact_detonation`].
 
 use super::{BadInput, bad};
 use anyhow::{Result, bail};
@@ -13,6 +14,11 @@ pub(super) enum ExactCommand {
         after_help = "Example:\n  gspm exact riemann --left 1,0,1 --right 0.125,0,0.1 --x0 0.5 --t 0.25 --x 0.1,0.5,0.9"
     )]
     Riemann(RiemannArgs),
+    /// The TNT slab's exact detonation (C-J state, Taylor wave, plateau at rest), as JSON.
+    #[command(
+        after_help = "Prints JSON (SI units): the C-J state, the Taylor wave's speeds, the plateau and, at each --x, the region and (rho, u, p, e).\n\nExample:\n  gspm exact detonation --t 12e-6 --x 0,0.02,0.05,0.08,0.09"
+    )]
+    Detonation(super::exact_detonation::DetonationArgs),
 }
 
 #[derive(Args)]
@@ -102,5 +108,6 @@ fn exact_riemann(args: RiemannArgs) -> Result<i32> {
 pub(super) fn exact(command: ExactCommand) -> Result<i32> {
     match command {
         ExactCommand::Riemann(args) => exact_riemann(args),
+        ExactCommand::Detonation(args) => super::exact_detonation::exact_detonation(args),
     }
 }

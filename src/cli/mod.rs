@@ -3,6 +3,7 @@
 
 mod assess;
 mod exact;
+mod exact_detonation;
 mod performance;
 mod run;
 mod variants;

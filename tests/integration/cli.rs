@@ -83,7 +83,7 @@ fn outputs(dir: &Path) -> Vec<String> {
 }
 
 /// Sorted names in a folder.
-fn entries(dir: &Path) -> Vec<String> {
+pub(crate) fn entries(dir: &Path) -> Vec<String> {
     let mut v: Vec<String> = fs::read_dir(dir)
         .unwrap_or_else(|e| panic!("read {}: {e}", dir.display()))
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
@@ -97,14 +97,26 @@ fn read_json(path: &Path) -> Value {
     serde_json::from_str(&text).unwrap_or_else(|e| panic!("parse {}: {e}\n{text}", path.display()))
 }
 
-fn num(v: &Value, key: &str) -> f64 {
+pub(crate) fn num(v: &Value, key: &str) -> f64 {
     v.get(key)
         .and_then(Value::as_f64)
         .unwrap_or_else(|| panic!("no number {key} in {v}"))
 }
 
+/// Run `args` in a fresh folder: [`assert_bad_input`], and nothing written there.
+pub(crate) fn assert_refused(tag: &str, args: &[&str], needles: &[&str]) {
+    let s = Scratch::new(tag);
+    let o = gspm_in(s.path(), args);
+    assert_bad_input(args, &o, needles);
+    assert!(
+        entries(s.path()).is_empty(),
+        "gspm {} wrote files",
+        args.join(" ")
+    );
+}
+
 /// Assert exit 2, every `needles` in stderr, no panic, nothing on stdout.
-fn assert_bad_input(args: &[&str], o: &Output, needles: &[&str]) {
+pub(crate) fn assert_bad_input(args: &[&str], o: &Output, needles: &[&str]) {
     let what = describe(args, o);
     assert_eq!(o.status.code(), Some(2), "expected exit 2\n{what}");
     let err = stderr(o);
@@ -192,11 +204,7 @@ macro_rules! bad_riemann {
     ($name:ident, [$($arg:expr),* $(,)?], [$($needle:expr),* $(,)?]) => {
         #[test]
         fn $name() {
-            let s = Scratch::new(stringify!($name));
-            let args = ["exact", "riemann", $($arg),*];
-            let o = gspm_in(s.path(), &args);
-            assert_bad_input(&args, &o, &[$($needle),*]);
-            assert!(entries(s.path()).is_empty(), "exact riemann wrote files");
+            assert_refused(stringify!($name), &["exact", "riemann", $($arg),*], &[$($needle),*]);
         }
     };
 }

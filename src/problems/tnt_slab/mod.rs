@@ -34,6 +34,7 @@
 pub mod case;
 pub mod measure;
 pub mod reference;
+pub mod region;
 
 use crate::eos::{EosParameterError, Jwl};
 use crate::material::{BetaBurn, BurnModel, BurnSoundSpeed, ProgrammedBurn};

@@ -37,6 +37,7 @@
 //! Riemann-invariant integral `integral c d(ln V)` is done with 8-point Gauss-Legendre on a
 //! fine table in `ln V`, so the reference is exact to rounding.
 
+use super::region::DetonationRegion;
 use crate::eos::{Eos, Jwl};
 
 /// Positive nodes of the 8-point Gauss-Legendre rule on `[-1, 1]`.
@@ -535,26 +536,22 @@ impl DetonationReference {
             p: 0.0,
             e: self.e0,
         };
-        if t.is_nan() || t <= 0.0 {
-            return unreacted;
+        let sign = if x < 0.0 { -1.0 } else { 1.0 };
+        match self.region(x, t) {
+            DetonationRegion::Unreacted => return unreacted,
+            DetonationRegion::Plateau => return self.plateau,
+            DetonationRegion::ChapmanJouguet => {
+                let cj = self.cj;
+                return DetonationSample {
+                    rho: cj.rho,
+                    u: sign * cj.u,
+                    p: cj.p,
+                    e: cj.e,
+                };
+            }
+            DetonationRegion::TaylorWave => {}
         }
         let xi = x.abs() / t;
-        if xi > self.front_speed {
-            return unreacted;
-        }
-        if xi <= self.c_plateau {
-            return self.plateau;
-        }
-        let sign = if x < 0.0 { -1.0 } else { 1.0 };
-        if xi >= self.lambda[0] {
-            let cj = self.cj;
-            return DetonationSample {
-                rho: cj.rho,
-                u: sign * cj.u,
-                p: cj.p,
-                e: cj.e,
-            };
-        }
         // Inside the wave: solve u(V) + c(V) = x/t; lambda is decreasing along the table.
         let j = self
             .lambda
