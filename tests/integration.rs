@@ -18,6 +18,8 @@ mod determinism;
 mod exact_detonation_cli;
 #[path = "integration/layers.rs"]
 mod layers;
+#[path = "integration/numpy_input.rs"]
+mod numpy_input;
 #[path = "integration/pipeline_cli.rs"]
 mod pipeline_cli;
 #[path = "integration/run_hygiene.rs"]

@@ -2,7 +2,7 @@
 //! its own.
 //!
 //! The pipeline, one file per step: [`read`] the files' columns (CSV with a header, or
-//! whitespace columns in Fortran notation; each file capped by [`input_limit`]); find each field ([`columns`], `--columns`) and
+//! whitespace columns in Fortran notation, NumPy `.npy`/`.npz` arrays ([`numpy`]); each file capped by [`input_limit`]); find each field ([`columns`], `--columns`) and
 //! join a state split over several files by particle index ([`state`]); lay out the scene the
 //! state is compared on and its exact solution ([`scene`]); check the values ([`validate`]);
 //! complete the state as the scene's measurements take it ([`assessed`]); [`measure`] it
@@ -16,8 +16,10 @@
 pub mod assessed;
 pub mod columns;
 pub mod error;
+pub mod input_file;
 pub mod input_limit;
 pub mod measure;
+pub mod numpy;
 pub mod peer;
 pub mod read;
 pub mod record;
@@ -33,7 +35,6 @@ use crate::integrator::run::Outcome;
 use crate::pipeline::{ExternalSource, Plan, PlannedRun, Runs};
 use crate::problems::resources::available_memory;
 use crate::run::SceneName;
-use crate::run::bounded_read::read_bounded_text;
 use crate::run::checksum;
 use crate::run::summary::RunSummary;
 use assessed::Assessed;
@@ -94,24 +95,25 @@ pub fn load(req: &AssessRequest) -> Result<Loaded, AssessError> {
     }
     let mut tables = Vec::new();
     let mut files = Vec::new();
+    let mut formats = Vec::new();
     let available = available_memory();
     let mut read_bytes = 0;
     for path in &req.inputs {
         let name = path.display().to_string();
         let (limit, what) = input_limit::next_limit(available, read_bytes);
-        let text = read_bounded_text(path, limit, &what)?;
-        read_bytes += text.len() as u64;
-        let bytes = text.as_bytes();
         let format = req.format.unwrap_or_else(|| Format::guess(path));
-        let table = read::parse(&name, &text, format)?;
+        let input = input_file::read_input(path, &name, format, limit, &what)?;
+        read_bytes += input.counted;
         files.push(serde_json::json!({
             "file": name,
             "format": format,
-            "rows": table.rows.len(),
-            "sha256": checksum::sha256_hex(bytes),
+            "rows": input.table.rows.len(),
+            "sha256": checksum::sha256_hex(&input.bytes),
         }));
-        tables.push(table);
+        tables.push(input.table);
+        formats.push(format);
     }
+    let mapping = numpy::pysph_velocity(mapping, &tables, &formats);
     let (target, t) = scene::target(req.scene, tables[0].rows.len(), req.t, &tables[0].file)?;
     let (required, optional) = assessed::fields(&target);
     let read = state::read_state(&tables, &mapping, required, optional)?;

@@ -19,19 +19,30 @@ pub enum Format {
     Csv,
     /// Whitespace-separated columns, no header (Fortran list or formatted output).
     Whitespace,
+    /// A NumPy `.npy` array ([`super::numpy::npy_table`]).
+    Npy,
+    /// A NumPy `.npz` archive of named arrays ([`super::numpy::npz_table`]).
+    Npz,
 }
 
 impl Format {
-    /// The format of `path` when none is given: `.csv` files are CSV, any other is whitespace.
+    /// The format of `path` when none is given: `.csv` files are CSV, `.npy` and `.npz` NumPy,
+    /// any other is whitespace.
     pub fn guess(path: &Path) -> Self {
-        if path
+        let extension = path
             .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("csv"))
-        {
-            Format::Csv
-        } else {
-            Format::Whitespace
+            .map(|e| e.to_string_lossy().to_ascii_lowercase());
+        match extension.as_deref() {
+            Some("csv") => Format::Csv,
+            Some("npy") => Format::Npy,
+            Some("npz") => Format::Npz,
+            _ => Format::Whitespace,
         }
+    }
+
+    /// Whether files of this format are text ([`parse`]) rather than NumPy's binary arrays.
+    pub fn is_text(self) -> bool {
+        matches!(self, Format::Csv | Format::Whitespace)
     }
 }
 
@@ -66,7 +77,8 @@ pub enum ColumnSel {
     Name(String),
 }
 
-/// Parse `text` (the contents of `file`) as `format`.
+/// Parse `text` (the contents of `file`) as `format`, a text format ([`Format::is_text`]; any
+/// other is split as whitespace).
 pub fn parse(file: &str, text: &str, format: Format) -> Result<Table, AssessError> {
     let mut lines = text
         .lines()
@@ -76,7 +88,7 @@ pub fn parse(file: &str, text: &str, format: Format) -> Result<Table, AssessErro
     let split = |l: &str| -> Vec<String> {
         match format {
             Format::Csv => l.split(',').map(|c| c.trim().to_string()).collect(),
-            Format::Whitespace => l.split_whitespace().map(str::to_string).collect(),
+            _ => l.split_whitespace().map(str::to_string).collect(),
         }
     };
     let Some((first_line, first)) = lines.next() else {
@@ -87,7 +99,7 @@ pub fn parse(file: &str, text: &str, format: Format) -> Result<Table, AssessErro
     };
     let (header, mut rows) = match format {
         Format::Csv => (Some(header(file, first_line, split(first))?), Vec::new()),
-        Format::Whitespace => (
+        _ => (
             None,
             vec![Row {
                 line: first_line,

@@ -26,7 +26,8 @@ pub(super) struct AssessArgs {
     /// for split files (fields: index, x, m, rho, v, p, e, h; f, fx for the function scene).
     #[arg(long)]
     columns: Option<String>,
-    /// The files' format (default: csv for .csv files, whitespace otherwise).
+    /// The files' format (default: by extension: csv for .csv, npy for .npy, npz for .npz,
+    /// whitespace otherwise).
     #[arg(long, value_enum)]
     format: Option<Format>,
     /// The name summary.json gives the assessed code.
