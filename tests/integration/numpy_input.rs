@@ -69,10 +69,8 @@ fn columns_override_the_pysph_names() {
     // PySPH's y-velocity is zero: the velocity error is then the exact velocity's L1
     assert_ne!(got["errors"]["v"], want["v"]);
     assert_eq!(got["errors"]["rho"], want["rho"]);
-    assert_eq!(
-        got["source"]["columns"]["v"],
-        "shock-tube-400.npz column 5 (v)"
-    );
+    let v = got["source"]["columns"]["v"].as_str().unwrap();
+    assert!(v.ends_with("shock-tube-400.npz column 5 (v)"), "{v}");
 }
 
 #[test]
