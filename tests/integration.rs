@@ -26,6 +26,8 @@ mod pipeline_cli;
 mod run_hygiene;
 #[path = "integration/scene_files.rs"]
 mod scene_files;
+#[path = "integration/summary_schema.rs"]
+mod summary_schema;
 #[path = "integration/tnt_input.rs"]
 mod tnt_input;
 #[path = "integration/toy_method.rs"]

@@ -7,7 +7,7 @@
 //! state is compared on and its exact solution ([`scene`]); check the values ([`validate`]);
 //! complete the state as the scene's measurements take it ([`assessed`]); [`measure`] it
 //! through the problems' own measurement code; write `summary.json` (the schema of `gspm
-//! run`'s, plus a `source` block: files, SHA-256 checksums ([`crate::run::checksum`]), columns used) and a markdown
+//! run`'s with the costs it cannot know `null` ([`unknowns`]), plus a `source` block: files, SHA-256 checksums ([`crate::run::checksum`]), columns used) and a markdown
 //! [`report`] with charts. Assessing a run's own `final.csv` reproduces that run's
 //! measurements bit for bit.
 //!
@@ -26,6 +26,7 @@ pub mod record;
 pub mod report;
 pub mod scene;
 pub mod state;
+pub mod unknowns;
 pub mod validate;
 
 pub use error::{AssessError, Location};
@@ -201,6 +202,7 @@ pub fn finish(loaded: &Loaded, label: &str) -> Assessment {
         details: m.details.clone(),
     };
     let mut json = summary.to_value();
+    unknowns::null_unknown_costs(&mut json);
     json["source"] = loaded.source.clone();
     let title = format!(
         "Assessment of `{label}` on {} at t = {}",

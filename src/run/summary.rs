@@ -30,6 +30,10 @@ pub struct ConservationSummary {
     pub momentum_final: f64,
 }
 
+/// The version of `summary.json`'s schema (`docs/summary.schema.json`), written as its
+/// `schema_version`: raised when a field is removed, renamed or changes meaning.
+pub const SUMMARY_SCHEMA_VERSION: u32 = 1;
+
 /// `summary.json` of one `gspm run`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RunSummary {
@@ -66,8 +70,8 @@ pub struct RunSummary {
 }
 
 impl RunSummary {
-    /// Pretty JSON with `final_` written as `final`, and the build's provenance under `gspm`
-    /// ([`crate::run::provenance`]).
+    /// Pretty JSON with `final_` written as `final`, the build's provenance under `gspm`
+    /// ([`crate::run::provenance`]) and [`SUMMARY_SCHEMA_VERSION`] as `schema_version`.
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(&self.to_value()).expect("summary serialises") + "\n"
     }
@@ -76,6 +80,7 @@ impl RunSummary {
     pub fn to_value(&self) -> serde_json::Value {
         let mut value = serde_json::to_value(self).expect("summary serialises");
         value["gspm"] = crate::run::provenance::BUILD.to_value();
+        value["schema_version"] = SUMMARY_SCHEMA_VERSION.into();
         if let Some(energy) = value.get_mut("energy").and_then(|e| e.as_object_mut())
             && let Some(v) = energy.remove("final_")
         {
