@@ -2,12 +2,12 @@
 //! its own.
 //!
 //! The pipeline, one file per step: [`read`] the files' columns (CSV with a header, or
-//! whitespace columns in Fortran notation; each file capped by [`input_limit`]); find each field ([`columns`], `--columns`) and
+//! whitespace columns in Fortran notation, NumPy `.npy`/`.npz` arrays ([`numpy`]); each file capped by [`input_limit`]); find each field ([`columns`], `--columns`) and
 //! join a state split over several files by particle index ([`state`]); lay out the scene the
 //! state is compared on and its exact solution ([`scene`]); check the values ([`validate`]);
 //! complete the state as the scene's measurements take it ([`assessed`]); [`measure`] it
 //! through the problems' own measurement code; write `summary.json` (the schema of `gspm
-//! run`'s, plus a `source` block: files, SHA-256 checksums ([`crate::run::checksum`]), columns used) and a markdown
+//! run`'s with the costs it cannot know `null` ([`unknowns`]), plus a `source` block: files, SHA-256 checksums ([`crate::run::checksum`]), columns used) and a markdown
 //! [`report`] with charts. Assessing a run's own `final.csv` reproduces that run's
 //! measurements bit for bit.
 //!
@@ -21,8 +21,10 @@
 pub mod assessed;
 pub mod columns;
 pub mod error;
+pub mod input_file;
 pub mod input_limit;
 pub mod measure;
+pub mod numpy;
 pub mod peer;
 pub mod problem;
 pub mod rank;
@@ -33,6 +35,7 @@ pub mod scene;
 pub mod series;
 pub mod series_report;
 pub mod state;
+pub mod unknowns;
 pub mod validate;
 pub mod window;
 
@@ -45,7 +48,6 @@ use crate::pipeline::{ExternalSource, Plan, PlannedRun, Runs};
 use crate::problems::resources::available_memory;
 use crate::problems::scene::{SceneKind, kind};
 use crate::run::SceneName;
-use crate::run::bounded_read::read_bounded_text;
 use crate::run::checksum;
 use crate::run::summary::RunSummary;
 use assessed::Assessed;
@@ -130,24 +132,25 @@ pub fn load(req: &AssessRequest) -> Result<Loaded, AssessError> {
     }
     let mut tables = Vec::new();
     let mut files = Vec::new();
+    let mut formats = Vec::new();
     let available = available_memory();
     let mut read_bytes = 0;
     for path in &req.inputs {
         let name = path.display().to_string();
         let (limit, what) = input_limit::next_limit(available, read_bytes);
-        let text = read_bounded_text(path, limit, &what)?;
-        read_bytes += text.len() as u64;
-        let bytes = text.as_bytes();
         let format = req.format.unwrap_or_else(|| Format::guess(path));
-        let table = read::parse(&name, &text, format)?;
+        let input = input_file::read_input(path, &name, format, limit, &what)?;
+        read_bytes += input.counted;
         files.push(serde_json::json!({
             "file": name,
             "format": format,
-            "rows": table.rows.len(),
-            "sha256": checksum::sha256_hex(bytes),
+            "rows": input.table.rows.len(),
+            "sha256": checksum::sha256_hex(&input.bytes),
         }));
-        tables.push(table);
+        tables.push(input.table);
+        formats.push(format);
     }
+    let mapping = numpy::pysph_velocity(mapping, &tables, &formats);
     let n = tables[0].rows.len();
     let laid_out = laid_out_target(req, n, &tables[0].file)?;
     let function = matches!(&laid_out, Some((Target::Function(_), _)));
@@ -344,6 +347,7 @@ pub fn finish(loaded: &Loaded, label: &str) -> Assessment {
         details: m.details.clone(),
     };
     let mut json = summary.to_value();
+    unknowns::null_unknown_costs(&mut json);
     json["source"] = loaded.source.clone();
     json["window"] = loaded.region.to_json();
     let title = format!(
