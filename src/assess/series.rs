@@ -226,6 +226,7 @@ impl Series {
             .collect();
         let first = &self.states[0].summary;
         serde_json::json!({
+            "schema_version": crate::run::summary::SUMMARY_SCHEMA_VERSION,
             "scene": first.scene,
             "scheme": first.scheme,
             "t_end": first.t_end,
