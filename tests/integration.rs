@@ -1,5 +1,7 @@
 //! Integration tests: one binary, modules beneath.
 // A crate root resolves `mod x;` next to itself (tests/x.rs), hence the explicit path.
+#[path = "integration/assess_any.rs"]
+mod assess_any;
 #[path = "integration/assess_cli.rs"]
 mod assess_cli;
 #[path = "integration/bounded_inputs.rs"]
@@ -14,14 +16,20 @@ mod cli;
 mod confinement;
 #[path = "integration/determinism.rs"]
 mod determinism;
+#[path = "integration/exact_detonation_cli.rs"]
+mod exact_detonation_cli;
 #[path = "integration/layers.rs"]
 mod layers;
+#[path = "integration/numpy_input.rs"]
+mod numpy_input;
 #[path = "integration/pipeline_cli.rs"]
 mod pipeline_cli;
 #[path = "integration/run_hygiene.rs"]
 mod run_hygiene;
 #[path = "integration/scene_files.rs"]
 mod scene_files;
+#[path = "integration/summary_schema.rs"]
+mod summary_schema;
 #[path = "integration/tnt_input.rs"]
 mod tnt_input;
 #[path = "integration/toy_method.rs"]

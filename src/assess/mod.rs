@@ -2,38 +2,52 @@
 //! its own.
 //!
 //! The pipeline, one file per step: [`read`] the files' columns (CSV with a header, or
-//! whitespace columns in Fortran notation; each file capped by [`input_limit`]); find each field ([`columns`], `--columns`) and
+//! whitespace columns in Fortran notation, NumPy `.npy`/`.npz` arrays ([`numpy`]); each file capped by [`input_limit`]); find each field ([`columns`], `--columns`) and
 //! join a state split over several files by particle index ([`state`]); lay out the scene the
 //! state is compared on and its exact solution ([`scene`]); check the values ([`validate`]);
 //! complete the state as the scene's measurements take it ([`assessed`]); [`measure`] it
 //! through the problems' own measurement code; write `summary.json` (the schema of `gspm
-//! run`'s, plus a `source` block: files, SHA-256 checksums ([`crate::run::checksum`]), columns used) and a markdown
+//! run`'s with the costs it cannot know `null` ([`unknowns`]), plus a `source` block: files, SHA-256 checksums ([`crate::run::checksum`]), columns used) and a markdown
 //! [`report`] with charts. Assessing a run's own `final.csv` reproduces that run's
 //! measurements bit for bit.
+//!
+//! The [`problem`] is a scene of the harness or the user's own Riemann problem; a Riemann state
+//! the harness has no layout for is measured on its own extent, in the [`window`] of the exact
+//! waves. Several states (one per `--input`) are a [`series`]: each measured, then the observed
+//! orders of L1 over N ([`series_report`] formats them).
 //!
 //! [`peer`] holds the peer data of the catalog (Liu & Liu's Fortran SPH on the shock tube).
 
 pub mod assessed;
 pub mod columns;
 pub mod error;
+pub mod input_file;
 pub mod input_limit;
 pub mod measure;
+pub mod numpy;
 pub mod peer;
+pub mod problem;
+pub mod rank;
 pub mod read;
 pub mod record;
 pub mod report;
 pub mod scene;
+pub mod series;
+pub mod series_report;
 pub mod state;
+pub mod unknowns;
 pub mod validate;
+pub mod window;
 
 pub use error::{AssessError, Location};
+pub use problem::{GivenRiemann, Problem};
 pub use read::Format;
 
 use crate::integrator::run::Outcome;
 use crate::pipeline::{ExternalSource, Plan, PlannedRun, Runs};
 use crate::problems::resources::available_memory;
+use crate::problems::scene::{SceneKind, kind};
 use crate::run::SceneName;
-use crate::run::bounded_read::read_bounded_text;
 use crate::run::checksum;
 use crate::run::summary::RunSummary;
 use assessed::Assessed;
@@ -41,12 +55,13 @@ use columns::Field;
 use scene::Target;
 use state::ReadState;
 use std::path::PathBuf;
+use window::MeasuredRegion;
 
 /// What `gspm assess` is asked.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AssessRequest {
-    /// The scene to compare on.
-    pub scene: SceneName,
+    /// The problem to compare on: a scene, or the user's own Riemann problem.
+    pub problem: Problem,
     /// The input files (several for a state split over files).
     pub inputs: Vec<PathBuf>,
     /// The time of the state (default: the scene's end time).
@@ -57,6 +72,27 @@ pub struct AssessRequest {
     pub format: Option<Format>,
     /// The name `summary.json` gives the assessed code (its `scheme`).
     pub label: Option<String>,
+    /// `--window LO,HI`: the window a Riemann state is measured in, instead of the rule's.
+    pub window: Option<(f64, f64)>,
+    /// Measure a Riemann state in the window of the rule ([`window::by_rule`]) even where the
+    /// harness has a layout of its count (a series is measured by one rule).
+    pub by_rule: bool,
+}
+
+impl AssessRequest {
+    /// A request for the state in `inputs` of `problem`, everything else by default.
+    pub fn new(problem: Problem, inputs: Vec<PathBuf>) -> Self {
+        Self {
+            problem,
+            inputs,
+            t: None,
+            columns: None,
+            format: None,
+            label: None,
+            window: None,
+            by_rule: false,
+        }
+    }
 }
 
 /// A state read, checked and ready to measure.
@@ -72,6 +108,8 @@ pub struct Loaded {
     pub state: Assessed,
     /// The `source` block of `summary.json`.
     pub source: serde_json::Value,
+    /// The region measured in, and its rule.
+    pub region: MeasuredRegion,
 }
 
 /// What an assessment hands back: its files in memory, for the caller to write.
@@ -94,30 +132,38 @@ pub fn load(req: &AssessRequest) -> Result<Loaded, AssessError> {
     }
     let mut tables = Vec::new();
     let mut files = Vec::new();
+    let mut formats = Vec::new();
     let available = available_memory();
     let mut read_bytes = 0;
     for path in &req.inputs {
         let name = path.display().to_string();
         let (limit, what) = input_limit::next_limit(available, read_bytes);
-        let text = read_bounded_text(path, limit, &what)?;
-        read_bytes += text.len() as u64;
-        let bytes = text.as_bytes();
         let format = req.format.unwrap_or_else(|| Format::guess(path));
-        let table = read::parse(&name, &text, format)?;
+        let input = input_file::read_input(path, &name, format, limit, &what)?;
+        read_bytes += input.counted;
         files.push(serde_json::json!({
             "file": name,
             "format": format,
-            "rows": table.rows.len(),
-            "sha256": checksum::sha256_hex(bytes),
+            "rows": input.table.rows.len(),
+            "sha256": checksum::sha256_hex(&input.bytes),
         }));
-        tables.push(table);
+        tables.push(input.table);
+        formats.push(format);
     }
-    let (target, t) = scene::target(req.scene, tables[0].rows.len(), req.t, &tables[0].file)?;
-    let (required, optional) = assessed::fields(&target);
+    let mapping = numpy::pysph_velocity(mapping, &tables, &formats);
+    let n = tables[0].rows.len();
+    let laid_out = laid_out_target(req, n, &tables[0].file)?;
+    let function = matches!(&laid_out, Some((Target::Function(_), _)));
+    let (required, optional) = assessed::fields(function);
     let read = state::read_state(&tables, &mapping, required, optional)?;
     validate::check_signs(&read)?;
-    let (lo, hi, what) = target.region(t);
-    validate::check_covers(&read, lo, hi, &what)?;
+    let (target, t, region) = match in_layout_window(laid_out, &read)? {
+        Some(chosen) => chosen,
+        None => {
+            let base = scene::riemann_problem(&req.problem).expect("only Riemann tubes fall back");
+            scene::external(&base, &read, req.t, req.window)?
+        }
+    };
     let state = assessed::assessed(&read, &target, t);
     validate::check_measurable(&read, &state)?;
     let source = serde_json::json!({
@@ -135,7 +181,60 @@ pub fn load(req: &AssessRequest) -> Result<Loaded, AssessError> {
         read,
         state,
         source,
+        region,
     })
+}
+
+/// The scene of `req` as the harness lays it out for `n` particles, when that layout is
+/// what the state is compared on; `None` for a Riemann state compared on an external tube
+/// (the user's problem, no layout of `n`, `--window`, or a series measured by the rule).
+fn laid_out_target(
+    req: &AssessRequest,
+    n: usize,
+    file: &str,
+) -> Result<Option<(Target, f64)>, AssessError> {
+    let name = match req.problem {
+        Problem::Riemann(_) => return Ok(None),
+        Problem::Scene(name) => name,
+    };
+    let riemann = matches!(kind(name), SceneKind::Riemann(_));
+    if let (Some((lo, hi)), false) = (req.window, riemann) {
+        return Err(AssessError::option(
+            "--window",
+            format!("{lo},{hi}"),
+            format!(
+                "{} has its own regions: --window applies to Riemann problems",
+                name.name()
+            ),
+        ));
+    }
+    if riemann && (req.window.is_some() || req.by_rule) {
+        return Ok(None);
+    }
+    scene::laid_out(name, n, req.t, file)
+}
+
+/// The laid-out target with its region, if the state spans that region; a Riemann state that
+/// does not is compared on an external tube instead (`None`), any other is refused.
+fn in_layout_window(
+    laid_out: Option<(Target, f64)>,
+    read: &ReadState,
+) -> Result<Option<(Target, f64, MeasuredRegion)>, AssessError> {
+    let Some((target, t)) = laid_out else {
+        return Ok(None);
+    };
+    let (lo, hi, what) = target.region(t);
+    match validate::check_covers(read, lo, hi, &what) {
+        Err(_) if matches!(target, Target::Riemann(..)) => Ok(None),
+        Err(e) => Err(e),
+        Ok(()) => {
+            let rule = format!(
+                "{what}: the scene's own region for its layout of {} particles",
+                read.len
+            );
+            Ok(Some((target, t, MeasuredRegion { lo, hi, rule })))
+        }
+    }
 }
 
 /// Read, check and measure the state `req` names; its `summary.json` and report.
@@ -143,6 +242,55 @@ pub fn assess(req: &AssessRequest) -> Result<Assessment, AssessError> {
     let loaded = load(req)?;
     let label = req.label.clone().unwrap_or_else(|| "external".into());
     Ok(finish(&loaded, &label))
+}
+
+/// [`assess`], and where `rank` asks ([`RankAsked`]) the state ranked among the built-in
+/// variants and the peers ([`rank::rank`]): `summary.json` gains `ranking`, the report its
+/// table and sentence (or why the state is not ranked).
+pub fn assess_ranked(req: &AssessRequest, asked: RankAsked) -> Result<Assessment, AssessError> {
+    let loaded = load(req)?;
+    let label = req.label.clone().unwrap_or_else(|| "external".into());
+    let mut a = finish(&loaded, &label);
+    let why_not = rank::unrankable(&req.problem, &loaded);
+    let section = match (asked, why_not, req.problem) {
+        (RankAsked::No, _, _) | (RankAsked::Default, Some(_), Problem::Riemann(_)) => return Ok(a),
+        (RankAsked::Yes, Some(why), _) => {
+            return Err(AssessError::option(
+                "--rank",
+                "",
+                format!("this state cannot be ranked: {why}"),
+            ));
+        }
+        (_, Some(why), _) => (None, format!("## Ranking\n\nNot ranked: {why}.\n\n")),
+        (_, None, Problem::Scene(name)) => {
+            let ranking = rank::rank(name, &loaded, &a.summary.errors, &label)?;
+            let text = ranking.markdown(loaded.read.len, loaded.t);
+            (Some(ranking.to_json()), text)
+        }
+        (_, None, Problem::Riemann(_)) => unreachable!("a given problem is never rankable"),
+    };
+    for (name, text) in &mut a.files {
+        if name == "summary.json" {
+            let mut json: serde_json::Value = serde_json::from_str(text).expect("JSON");
+            json["ranking"] = section.0.clone().unwrap_or(serde_json::Value::Null);
+            *text = serde_json::to_string_pretty(&json).expect("JSON") + "\n";
+        }
+        if name == "report.md" {
+            text.push_str(&section.1);
+        }
+    }
+    Ok(a)
+}
+
+/// Whether `--rank` was asked for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RankAsked {
+    /// `--rank`: rank, or refuse the state if it cannot be.
+    Yes,
+    /// `--no-rank`.
+    No,
+    /// Neither: rank a scene's state when it can be, say why not otherwise.
+    Default,
 }
 
 impl Loaded {
@@ -199,7 +347,9 @@ pub fn finish(loaded: &Loaded, label: &str) -> Assessment {
         details: m.details.clone(),
     };
     let mut json = summary.to_value();
+    unknowns::null_unknown_costs(&mut json);
     json["source"] = loaded.source.clone();
+    json["window"] = loaded.region.to_json();
     let title = format!(
         "Assessment of `{label}` on {} at t = {}",
         summary.scene, loaded.t
@@ -211,6 +361,7 @@ pub fn finish(loaded: &Loaded, label: &str) -> Assessment {
     files.extend(report::report(
         &title,
         &loaded.source,
+        &loaded.region,
         &loaded.target,
         loaded.t,
         &state,
