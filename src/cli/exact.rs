@@ -101,8 +101,7 @@ fn exact_riemann(args: RiemannArgs) -> Result<i32> {
             .collect();
         out["samples"] = serde_json::Value::Array(samples);
     }
-    println!("{}", serde_json::to_string_pretty(&out)?);
-    Ok(0)
+    super::print_stdout(&(serde_json::to_string_pretty(&out)? + "\n"))
 }
 
 pub(super) fn exact(command: ExactCommand) -> Result<i32> {

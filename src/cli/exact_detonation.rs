@@ -33,8 +33,7 @@ pub(super) fn exact_detonation(args: DetonationArgs) -> Result<i32> {
         check_position(&slab, x)?;
     }
     let out = detonation_json(&slab, &reference, &args.x, args.t);
-    println!("{}", serde_json::to_string_pretty(&out)?);
-    Ok(0)
+    super::print_stdout(&(serde_json::to_string_pretty(&out)? + "\n"))
 }
 
 /// The last time the reference holds: when the first front reaches a free end.

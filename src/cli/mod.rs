@@ -161,3 +161,14 @@ fn prepare_out(out: &Path) -> Result<()> {
         ))
     })
 }
+
+/// `text` on stdout; a reader that stops early (`| head`) is not an error, so a closed pipe
+/// ends the command quietly with 0 instead of a panic of `println!`.
+pub(super) fn print_stdout(text: &str) -> Result<i32> {
+    use std::io::Write as _;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e.into()),
+        _ => Ok(0),
+    }
+}

@@ -34,12 +34,13 @@ pub(super) fn variants(args: VariantsArgs) -> Result<i32> {
                 })
             })
             .collect();
-        println!("{}", serde_json::to_string_pretty(&rows)?);
+        super::print_stdout(&(serde_json::to_string_pretty(&rows)? + "\n"))
     } else {
         let width = listed.iter().map(|v| v.name.len()).max().unwrap_or(0);
-        for v in &listed {
-            println!("{:width$}  {} ({})", v.name, v.description, v.reference);
-        }
+        let lines: String = listed
+            .iter()
+            .map(|v| format!("{:width$}  {} ({})\n", v.name, v.description, v.reference))
+            .collect();
+        super::print_stdout(&lines)
     }
-    Ok(0)
 }

@@ -1,6 +1,6 @@
 //! `gspm verify`: run the catalog, write the reports, exit 1 if a gate fails.
 
-use super::{BadInput, EXIT_FAILED, bad, check_owned, prepare_out};
+use super::{BadInput, EXIT_FAILED, bad, check_owned, prepare_out, print_stdout};
 use anyhow::Result;
 use clap::Args;
 use gspm::pipeline::Store;
@@ -201,16 +201,6 @@ fn print_plan(
         plan.to_text()
     };
     print_stdout(&text)
-}
-
-/// `text` on stdout (a reader that stops early is not an error).
-fn print_stdout(text: &str) -> Result<i32> {
-    use std::io::Write as _;
-    match std::io::stdout().lock().write_all(text.as_bytes()) {
-        // a reader that stopped early (`| head`) is not an error of the plan
-        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e.into()),
-        _ => Ok(0),
-    }
 }
 
 /// `--out`, or the default `reports` for the default catalog only: another catalog's reports

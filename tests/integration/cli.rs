@@ -940,3 +940,36 @@ fn run_toro_scene_by_documented_name() {
     assert_eq!(j["scene"], "toro-1");
     assert_eq!(j["outcome"]["status"], "ok");
 }
+
+/// A reader that closes stdout early (`gspm exact riemann ... | head`) ends the command
+/// quietly with 0: no panic of a failed print.
+#[test]
+fn a_closed_stdout_is_not_a_panic() {
+    use std::io::Read as _;
+    use std::process::Stdio;
+    // about 0.5 MB of JSON, far beyond a pipe's buffer
+    let xs: Vec<String> = (0..5000)
+        .map(|i| format!("{}", i as f64 / 5000.0))
+        .collect();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_gspm"))
+        .args([
+            "exact",
+            "riemann",
+            "--left",
+            "1,0,1",
+            "--right",
+            "0.125,0,0.1",
+        ])
+        .args(["--x0", "0.5", "--t", "0.25", "--x", &xs.join(",")])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = [0u8; 16];
+    child.stdout.take().unwrap().read_exact(&mut first).unwrap();
+    // the read end is dropped here: the rest of the writes meet a closed pipe
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(out.status.code(), Some(0), "{err}");
+}
