@@ -100,8 +100,11 @@ pub(super) fn reading(s: &Sections, groups: &[Group]) -> String {
             format!(
                 "- **Like for like** at the candidates' own settings ({}), every method run there: {}. These \
                  settings were chosen by looking at this scene's results (issue 14), so they are compared here with \
-                 the rivals run at the same settings; they are validated only at the other snapshot times of this \
-                 scene (the four-properties table judges every snapshot from the late one on), not on a second \
+                 the rivals run at the same settings. Their h0 is checked on a second problem, Toro's tests 1-5 \
+                 (reports/toro-refinement.md, \"The TNT candidate's h/dx validated on Toro's tests\", which says \
+                 where it holds); the ramp w has no counterpart there (no burn), so it is validated only at the \
+                 other snapshot times of this scene (the four-properties table judges every snapshot from the late \
+                 one on), which with h0, w and dt scaled by dx are the same runs as other N, not on a second \
                  problem.\n",
                 g.settings,
                 members.join("; ")
