@@ -7,6 +7,7 @@
 //! the state's `t`).
 
 use super::assessed::{Assessed, Samples};
+use super::regions::{RegionSplit, split};
 use super::scene::Target;
 use crate::integrator::Budget;
 use crate::measure::norms::ErrorNorms;
@@ -35,6 +36,8 @@ pub struct Measured {
     pub unmeasured: BTreeMap<String, String>,
     /// Why mass, momentum and energy are not reported, where they are not.
     pub no_budget: Option<&'static str>,
+    /// The L1 split by region, for a Riemann tube.
+    pub regions: Option<RegionSplit>,
 }
 
 /// Why a state without masses has no budgets.
@@ -57,6 +60,7 @@ pub fn measure(target: &Target, t: f64, state: &Assessed, has_mass: bool) -> Mea
                 conservation: None,
                 unmeasured: result.unmeasured_errors(scene.field),
                 no_budget: Some(NO_MASSES),
+                regions: None,
             }
         }
         (_, Assessed::Particles(p)) => particle_measures(target, t, p, has_mass),
@@ -101,6 +105,7 @@ fn particle_measures(target: &Target, t: f64, p: &Particles, has_mass: bool) -> 
         conservation,
         unmeasured,
         no_budget,
+        regions: split(target, t, p),
     }
 }
 

@@ -30,6 +30,7 @@ pub mod problem;
 pub mod rank;
 pub mod read;
 pub mod record;
+pub mod regions;
 pub mod report;
 pub mod scene;
 pub mod series;
@@ -350,6 +351,9 @@ pub fn finish(loaded: &Loaded, label: &str) -> Assessment {
     unknowns::null_unknown_costs(&mut json);
     json["source"] = loaded.source.clone();
     json["window"] = loaded.region.to_json();
+    if let Some(regions) = &m.regions {
+        json["regions"] = regions.to_json();
+    }
     let title = format!(
         "Assessment of `{label}` on {} at t = {}",
         summary.scene, loaded.t

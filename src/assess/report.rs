@@ -4,9 +4,11 @@
 
 use super::assessed::Assessed;
 use super::measure::{Measured, NO_MASSES};
+use super::regions::RegionSplit;
 use super::scene::Target;
 use super::window::MeasuredRegion;
 use crate::particles::Particles;
+use crate::problems::riemann_tube::measure::QUANTITIES;
 use crate::problems::riemann_tube::measure::exact_energy;
 use crate::report::plot::{Band, Chart, Series, SeriesStyle};
 use crate::report::{Report, sci};
@@ -30,11 +32,18 @@ pub fn report(
     errors_section(&mut r, m);
     metrics_section(&mut r, m);
     conservation_section(&mut r, m);
+    regions_section(&mut r, m);
     for (q, x, values) in profiles(state) {
         r.chart(
             &profile_chart(target, t, q, x, values),
             &format!("profile-{q}.svg"),
         );
+        if let Some(split) = &m.regions {
+            r.chart(
+                &error_chart(target, t, (q, x, values), split),
+                &format!("error-{q}.svg"),
+            );
+        }
     }
     let result = r.finish();
     let mut files = vec![("report.md".to_string(), result.markdown)];
@@ -150,6 +159,98 @@ fn conservation_section(r: &mut Report, m: &Measured) {
     r.push("\n");
 }
 
+/// The L1 split by region ([`super::regions`]): one row per region, its part of each
+/// field's L1, and the whole L1 below.
+fn regions_section(r: &mut Report, m: &Measured) {
+    let Some(split) = &m.regions else {
+        return;
+    };
+    r.push(
+        "## Where the error lives
+
+",
+    );
+    let fields: Vec<&str> = QUANTITIES
+        .into_iter()
+        .filter(|q| split.fields.contains_key(*q))
+        .collect();
+    let Some(first) = fields.first().map(|q| &split.fields[*q]) else {
+        return;
+    };
+    let mut rows: Vec<Vec<String>> = first
+        .iter()
+        .enumerate()
+        .map(|(k, part)| {
+            let mut row = vec![
+                part.region.to_string(),
+                format!("[{}, {})", sci(part.lo), sci(part.hi)),
+                part.particles.to_string(),
+            ];
+            row.extend(fields.iter().map(|q| sci(split.fields[*q][k].l1)));
+            row
+        })
+        .collect();
+    let mut whole = vec![
+        "whole window (L1 above)".into(),
+        String::new(),
+        String::new(),
+    ];
+    whole.extend(
+        fields
+            .iter()
+            .map(|q| m.errors.get(*q).map_or("n/a".into(), |n| sci(n.l1))),
+    );
+    rows.push(whole);
+    let headers: Vec<String> = ["region", "extent", "particles"]
+        .into_iter()
+        .map(String::from)
+        .chain(fields.iter().map(|q| format!("L1 part of `{q}`")))
+        .collect();
+    let headers: Vec<&str> = headers.iter().map(String::as_str).collect();
+    r.table(&headers, &rows);
+    r.push(&format!("\nThe regions: {}.\n\n", split.rule));
+}
+
+/// `|q - q_exact|` at each particle of the window against `x`, the waves' bands shaded.
+fn error_chart(
+    target: &Target,
+    t: f64,
+    (q, x, values): (&str, &[f64], &[f64]),
+    split: &RegionSplit,
+) -> Chart {
+    let (lo, hi, _) = target.region(t);
+    let keep: Vec<usize> = (0..x.len()).filter(|&i| x[i] >= lo && x[i] <= hi).collect();
+    let bands = split.fields.get(q).into_iter().flatten();
+    Chart {
+        title: format!("{q}: the error against x, the waves' bands shaded"),
+        x_label: "x".into(),
+        y_label: format!("|{q} - {q}_exact|"),
+        series: vec![Series {
+            label: "assessed".into(),
+            x: keep.iter().map(|&i| x[i]).collect(),
+            y: keep
+                .iter()
+                .map(|&i| (values[i] - exact_value(target, t, q, x[i])).abs())
+                .collect(),
+            style: SeriesStyle::Points,
+        }],
+        bands: bands
+            .filter(|b| b.hi > b.lo && !is_plateau(b.region))
+            .map(|b| Band {
+                x0: b.lo,
+                x1: b.hi,
+                label: b.region.into(),
+            })
+            .collect(),
+        ..Chart::default()
+    }
+}
+
+/// Whether a region of [`RegionSplit`] is a plateau (left, left star, right star, right).
+fn is_plateau(region: &str) -> bool {
+    matches!(region, "left" | "left star" | "right star" | "right")
+}
+
 /// `(quantity, x, values)` of every profile the state has.
 fn profiles(state: &Assessed) -> Vec<(&'static str, &[f64], &[f64])> {
     match state {
@@ -170,7 +271,10 @@ fn field<'a>(p: &'a Particles, q: &str) -> &'a [f64] {
     }
 }
 
-/// The state's `q` against the exact one over the scene's region, the region shaded.
+/// The state's `q` against the exact one over the scene's region, the region shaded. Series
+/// are drawn in order, so the exact line comes last and stays visible above the markers at
+/// any `N`; a state of many particles is drawn from a bounded number of them
+/// ([`crate::report::plot::MAX_POINTS`]).
 fn profile_chart(target: &Target, t: f64, q: &str, x: &[f64], values: &[f64]) -> Chart {
     let (lo, hi, _) = target.region(t);
     let (a, b) = match target {
@@ -192,16 +296,16 @@ fn profile_chart(target: &Target, t: f64, q: &str, x: &[f64], values: &[f64]) ->
         y_label: q.into(),
         series: vec![
             Series {
-                label: "exact".into(),
-                x: dense,
-                y: exact,
-                style: SeriesStyle::Line,
-            },
-            Series {
                 label: "assessed".into(),
                 x: keep.iter().map(|&i| x[i]).collect(),
                 y: keep.iter().map(|&i| values[i]).collect(),
                 style: SeriesStyle::Points,
+            },
+            Series {
+                label: "exact".into(),
+                x: dense,
+                y: exact,
+                style: SeriesStyle::Line,
             },
         ],
         bands: vec![Band {
@@ -238,5 +342,66 @@ pub fn exact_value(target: &Target, t: f64, q: &str, x: f64) -> f64 {
             "f" => scene.field.value(x),
             _ => scene.field.derivative(x),
         },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::assess::scene::target;
+    use crate::report::plot::{MAX_POINTS, render_svg};
+    use crate::run::request::SceneName;
+
+    fn shock_tube() -> (Target, f64) {
+        target(SceneName::ShockTube, 400, None, "test").expect("the 400-particle layout")
+    }
+
+    /// The profile of `n` particles spread evenly over the domain, each off the exact density
+    /// by a small alternating amount (so that no two neighbours coincide).
+    fn noisy_profile(target: &Target, t: f64, n: usize) -> (Vec<f64>, Vec<f64>) {
+        let (a, b) = match target {
+            Target::Riemann(scene, _) => scene.domain,
+            _ => unreachable!("a Riemann tube"),
+        };
+        let x: Vec<f64> = (0..n)
+            .map(|i| a + (b - a) * (i as f64 + 0.5) / n as f64)
+            .collect();
+        let rho = x
+            .iter()
+            .enumerate()
+            .map(|(i, &x)| exact_value(target, t, "rho", x) + 1e-3 * (i % 7) as f64)
+            .collect();
+        (x, rho)
+    }
+
+    #[test]
+    fn the_exact_line_is_drawn_after_the_markers() {
+        let (target, t) = shock_tube();
+        let (x, rho) = noisy_profile(&target, t, 400);
+        let chart = profile_chart(&target, t, "rho", &x, &rho);
+        let labels: Vec<&str> = chart.series.iter().map(|s| s.label.as_str()).collect();
+        assert_eq!(labels, ["assessed", "exact"]);
+        let svg = render_svg(&chart).unwrap();
+        // the exact line is the chart's longest polyline (1 201 vertices): it follows every
+        // marker in the SVG, so it is painted above them
+        let line = svg.rfind("<polyline").unwrap();
+        let last_marker = svg.rfind("<circle").unwrap();
+        assert!(line > last_marker, "{line} <= {last_marker}");
+    }
+
+    #[test]
+    fn a_profile_of_a_million_particles_gives_a_chart_of_bounded_size() {
+        let (target, t) = shock_tube();
+        let small = {
+            let (x, rho) = noisy_profile(&target, t, 400);
+            render_svg(&profile_chart(&target, t, "rho", &x, &rho)).unwrap()
+        };
+        let (x, rho) = noisy_profile(&target, t, 1_000_000);
+        let svg = render_svg(&profile_chart(&target, t, "rho", &x, &rho)).unwrap();
+        let markers = svg.matches("<circle").count();
+        assert!(markers <= MAX_POINTS + 4, "{markers} markers");
+        // about 100 bytes a marker: a few megabytes at most, against ~100 MB undecimated
+        assert!(svg.len() < 4_000_000, "{} bytes", svg.len());
+        assert!(svg.len() > small.len(), "{} <= {}", svg.len(), small.len());
     }
 }

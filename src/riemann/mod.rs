@@ -4,3 +4,4 @@
 pub mod acoustic;
 pub mod exact;
 pub mod hllc;
+pub mod wave_regions;

@@ -43,11 +43,11 @@ pub struct ShockMetrics {
 }
 
 /// Exact values at the particles.
-fn exact_field(sol: &RiemannSolution, x0: f64, t: f64, x: &[f64]) -> Vec<Primitive> {
+pub(super) fn exact_field(sol: &RiemannSolution, x0: f64, t: f64, x: &[f64]) -> Vec<Primitive> {
     x.iter().map(|&x| sol.sample_at(x, x0, t)).collect()
 }
 
-fn quantity(p: &Primitive, gas: &IdealGas, name: &str) -> f64 {
+pub(super) fn quantity(p: &Primitive, gas: &IdealGas, name: &str) -> f64 {
     match name {
         "rho" => p.rho,
         "v" => p.u,
@@ -62,7 +62,7 @@ fn quantity(p: &Primitive, gas: &IdealGas, name: &str) -> f64 {
     }
 }
 
-fn particle_quantity(s: &Particles, i: usize, name: &str) -> f64 {
+pub(super) fn particle_quantity(s: &Particles, i: usize, name: &str) -> f64 {
     match name {
         "rho" => s.rho[i],
         "v" => s.v[i],

@@ -19,6 +19,7 @@
 pub mod case;
 pub mod cfl;
 pub mod measure;
+pub mod regions;
 
 use crate::eos::IdealGas;
 use crate::particles::Particles;
