@@ -12,7 +12,7 @@ use std::path::Path;
 
 /// Toro's test 1 sampled exactly at `t = 0.25` at `n` cell centres of [0, 1] (`x0 = 0.5`,
 /// gamma = 1.4), written by `gspm exact riemann` and turned into a CSV state here.
-fn exact_toro1(cwd: &Path, n: usize, name: &str) -> String {
+pub(crate) fn exact_toro1(cwd: &Path, n: usize, name: &str) -> String {
     let xs: Vec<String> = (0..n)
         .map(|i| format!("{}", (i as f64 + 0.5) / n as f64))
         .collect();
@@ -44,7 +44,7 @@ fn exact_toro1(cwd: &Path, n: usize, name: &str) -> String {
     name.into()
 }
 
-const TORO1: [&str; 8] = [
+pub(crate) const TORO1: [&str; 8] = [
     "--left",
     "1,0,1",
     "--right",

@@ -29,6 +29,16 @@ pub(crate) fn ok(cwd: &Path, args: &[&str]) {
     );
 }
 
+/// `gspm assess shock-tube` of a run's final state `st/final.csv` into `a`.
+pub(crate) const ASSESS_ST_FINAL: [&str; 6] = [
+    "assess",
+    "shock-tube",
+    "--input",
+    "st/final.csv",
+    "--out",
+    "a",
+];
+
 pub(crate) fn json(path: &Path) -> Value {
     let t = fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     serde_json::from_str(&t).unwrap()

@@ -2,6 +2,7 @@
 //! manifest says; ownership is by content; a folder never holds two sets under one complete
 //! manifest, after a full disk or a kill at any step of a commit.
 
+use super::assess_cli::ASSESS_ST_FINAL;
 use crate::cli::gspm_in;
 use serde_json::Value;
 use std::collections::BTreeMap;
@@ -149,19 +150,7 @@ fn a_crafted_assess_manifest_deletes_nothing() {
     let top = tempfile::tempdir().unwrap();
     let run = gspm_in(top.path(), &["run", "shock-tube", "--quiet", "--out", "st"]);
     assert_eq!(code(&run), 0, "{}", stderr(&run));
-    let assess = |_: ()| {
-        gspm_in(
-            top.path(),
-            &[
-                "assess",
-                "shock-tube",
-                "--input",
-                "st/final.csv",
-                "--out",
-                "a",
-            ],
-        )
-    };
+    let assess = |_: ()| gspm_in(top.path(), &ASSESS_ST_FINAL);
     assert_eq!(code(&assess(())), 0);
     fs::write(top.path().join("victim.md"), "precious").unwrap();
     craft(

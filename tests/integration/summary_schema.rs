@@ -4,6 +4,7 @@
 //! and an assessment's summaries are valid, and a summary with a field wrong (an assessment's
 //! unknown cost as 0, a missing field, a misspelt one, a wrong type) is not.
 
+use super::assess_cli::ASSESS_ST_FINAL;
 use crate::cli::{Scratch, gspm_in};
 use serde_json::{Value, json};
 use std::fs;
@@ -188,17 +189,7 @@ fn run_and_assess_summaries_follow_the_schema_and_a_wrong_field_is_caught() {
             "tnt",
         ],
     );
-    let assessed = run_ok(
-        s.path(),
-        &[
-            "assess",
-            "shock-tube",
-            "--input",
-            "st/final.csv",
-            "--out",
-            "a",
-        ],
-    );
+    let assessed = run_ok(s.path(), &ASSESS_ST_FINAL);
     let series = run_ok(s.path(), &series_args(&[400, 800, 1600]));
     for (name, summary) in [
         ("run", &run),
@@ -224,7 +215,20 @@ fn run_and_assess_summaries_follow_the_schema_and_a_wrong_field_is_caught() {
         edit(&mut v);
         check(&v)
     };
-    let cases: [WrongField; 10] = [
+    assert!(
+        assessed["regions"]["fields"]["rho"].is_array(),
+        "{assessed}"
+    );
+    let cases: [WrongField; 12] = [
+        (&assessed, "a region without its L1 part", &|v| {
+            v["regions"]["fields"]["rho"][1]
+                .as_object_mut()
+                .unwrap()
+                .remove("l1");
+        }),
+        (&assessed, "a region's particles as text", &|v| {
+            v["regions"]["fields"]["p"][0]["particles"] = json!("12")
+        }),
         (&series, "a series without its orders", &|v| {
             v.as_object_mut().unwrap().remove("orders");
         }),
