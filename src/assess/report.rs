@@ -400,8 +400,8 @@ mod tests {
         let svg = render_svg(&profile_chart(&target, t, "rho", &x, &rho)).unwrap();
         let markers = svg.matches("<circle").count();
         assert!(markers <= MAX_POINTS + 4, "{markers} markers");
-        // about 100 bytes a marker: a few megabytes at most, against ~100 MB undecimated
-        assert!(svg.len() < 4_000_000, "{} bytes", svg.len());
+        // about 90 bytes a marker: under a megabyte, against ~90 MB undecimated
+        assert!(svg.len() < 1_000_000, "{} bytes", svg.len());
         assert!(svg.len() > small.len(), "{} <= {}", svg.len(), small.len());
     }
 }

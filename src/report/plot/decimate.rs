@@ -9,10 +9,11 @@
 //! `x` is unchanged. A series of at most `MAX_POINTS` points is drawn from every point, so a
 //! chart of the committed reports (whose longest series holds 1 201 points) is unchanged.
 
-/// The most plottable points of a series drawn without decimation (20 000: about 17 times
-/// the longest series the committed reports chart, 1 201 points; far beyond an 800-pixel-wide
-/// chart's resolution). A decimated series keeps at most `MAX_POINTS + 4` points per run.
-pub const MAX_POINTS: usize = 20_000;
+/// The most plottable points of a series drawn without decimation (4 000: over 3 times the
+/// longest series the committed reports chart, 1 201 points, and 5 a pixel of an 800-pixel-wide
+/// chart). A decimated series keeps at most `MAX_POINTS + 4` points per run, so a chart of
+/// markers stays under about 0.5 MB (20 000 markers made about 1.8 MB).
+pub const MAX_POINTS: usize = 4_000;
 
 /// `runs` (a series' runs of plottable points in plot space) with at most about
 /// [`MAX_POINTS`] points in all (see the module documentation); unchanged when they hold no
