@@ -37,7 +37,7 @@ mod results;
 
 /// Half-width, in smoothing lengths, of the band around each exact wave that the gap is
 /// attributed to.
-const WAVE_BAND_H: f64 = 4.0;
+const WAVE_BAND_H: f64 = crate::riemann::wave_regions::WAVE_BAND_LENGTHS;
 
 /// The study of kind `peers`.
 pub struct Peers;
@@ -171,5 +171,5 @@ pub fn evaluate(p: &Params, runs: &StudyRuns) -> Result<Results, StudyError> {
 const DIFFERENCES: [&str; 5] = ["dx", "drho_rel", "dv", "dp_rel", "de_rel"];
 
 /// The regions of the gap split: particles within `4h` of each exact wave (the nearest), and
-/// the rest.
+/// the rest (the bands of [`crate::riemann::wave_regions`], its four plateaus grouped).
 const REGIONS: [&str; 4] = ["rarefaction", "contact", "shock", "elsewhere"];

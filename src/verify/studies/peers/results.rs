@@ -8,6 +8,7 @@ use super::{REGIONS, WAVE_BAND_H};
 use crate::assess::peer::Peer;
 use crate::particles::Particles;
 use crate::problems::riemann_tube::measure::QUANTITIES;
+use crate::riemann::wave_regions::{Region, WaveRegions};
 
 /// What the study finds.
 #[derive(Debug, Clone, PartialEq)]
@@ -233,34 +234,15 @@ fn gap_shares(l: &Level, t: f64) -> ([f64; 4], f64) {
     };
     let (tb, tr) = (terms(&l.book), terms(&l.run));
     let xs: Vec<f64> = position_order(&l.run).iter().map(|&i| l.run.x[i]).collect();
-    let (x0, sol) = (l.scene.x0, &l.exact);
-    let fan = (
-        x0 + sol.left_wave().head() * t,
-        x0 + sol.left_wave().tail() * t,
-    );
-    let contact = x0 + sol.u_star() * t;
-    let shock = x0 + sol.right_wave().head() * t;
-    let reach = WAVE_BAND_H * l.scene.h;
+    let regions = WaveRegions::new(&l.exact, l.scene.x0, t, WAVE_BAND_H * l.scene.h);
     let mut shares = [0.0; REGIONS.len()];
-    for k in 0..xs.len() {
-        let x = xs[k];
-        let d = [
-            if x < fan.0 {
-                fan.0 - x
-            } else if x > fan.1 {
-                x - fan.1
-            } else {
-                0.0
-            },
-            (x - contact).abs(),
-            (x - shock).abs(),
-        ];
-        let (nearest, dist) =
-            d.iter().enumerate().fold(
-                (0, f64::INFINITY),
-                |b, (j, &v)| if v < b.1 { (j, v) } else { b },
-            );
-        let region = if dist <= reach { nearest } else { 3 };
+    for (k, &x) in xs.iter().enumerate() {
+        let region = match regions.of(x) {
+            Region::LeftWave => 0,
+            Region::Contact => 1,
+            Region::RightWave => 2,
+            _ => 3,
+        };
         shares[region] += tb[k] - tr[k];
     }
     let gap: f64 = shares.iter().sum();
