@@ -4,6 +4,8 @@
 mod assess_any;
 #[path = "integration/assess_cli.rs"]
 mod assess_cli;
+#[path = "integration/assess_rank_store.rs"]
+mod assess_rank_store;
 #[path = "integration/assess_regions.rs"]
 mod assess_regions;
 #[path = "integration/bounded_inputs.rs"]

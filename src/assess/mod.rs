@@ -19,6 +19,7 @@
 //! [`peer`] holds the peer data of the catalog (Liu & Liu's Fortran SPH on the shock tube).
 
 pub mod assessed;
+pub mod builtin_row;
 pub mod columns;
 pub mod error;
 pub mod input_file;
@@ -28,6 +29,7 @@ pub mod numpy;
 pub mod peer;
 pub mod problem;
 pub mod rank;
+pub mod ranked;
 pub mod read;
 pub mod record;
 pub mod regions;
@@ -42,6 +44,7 @@ pub mod window;
 
 pub use error::{AssessError, Location};
 pub use problem::{GivenRiemann, Problem};
+pub use ranked::{RankAsked, assess_ranked};
 pub use read::Format;
 
 use crate::integrator::run::Outcome;
@@ -120,6 +123,8 @@ pub struct Assessment {
     pub files: Vec<(String, String)>,
     /// The summary (without the source block, which is in `summary.json`).
     pub summary: RunSummary,
+    /// The L1 split by region of a Riemann state ([`regions::split`]).
+    pub regions: Option<regions::RegionSplit>,
 }
 
 /// Read, check and complete the state `req` names, without measuring it.
@@ -245,55 +250,6 @@ pub fn assess(req: &AssessRequest) -> Result<Assessment, AssessError> {
     Ok(finish(&loaded, &label))
 }
 
-/// [`assess`], and where `rank` asks ([`RankAsked`]) the state ranked among the built-in
-/// variants and the peers ([`rank::rank`]): `summary.json` gains `ranking`, the report its
-/// table and sentence (or why the state is not ranked).
-pub fn assess_ranked(req: &AssessRequest, asked: RankAsked) -> Result<Assessment, AssessError> {
-    let loaded = load(req)?;
-    let label = req.label.clone().unwrap_or_else(|| "external".into());
-    let mut a = finish(&loaded, &label);
-    let why_not = rank::unrankable(&req.problem, &loaded);
-    let section = match (asked, why_not, req.problem) {
-        (RankAsked::No, _, _) | (RankAsked::Default, Some(_), Problem::Riemann(_)) => return Ok(a),
-        (RankAsked::Yes, Some(why), _) => {
-            return Err(AssessError::option(
-                "--rank",
-                "",
-                format!("this state cannot be ranked: {why}"),
-            ));
-        }
-        (_, Some(why), _) => (None, format!("## Ranking\n\nNot ranked: {why}.\n\n")),
-        (_, None, Problem::Scene(name)) => {
-            let ranking = rank::rank(name, &loaded, &a.summary.errors, &label)?;
-            let text = ranking.markdown(loaded.read.len, loaded.t);
-            (Some(ranking.to_json()), text)
-        }
-        (_, None, Problem::Riemann(_)) => unreachable!("a given problem is never rankable"),
-    };
-    for (name, text) in &mut a.files {
-        if name == "summary.json" {
-            let mut json: serde_json::Value = serde_json::from_str(text).expect("JSON");
-            json["ranking"] = section.0.clone().unwrap_or(serde_json::Value::Null);
-            *text = serde_json::to_string_pretty(&json).expect("JSON") + "\n";
-        }
-        if name == "report.md" {
-            text.push_str(&section.1);
-        }
-    }
-    Ok(a)
-}
-
-/// Whether `--rank` was asked for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum RankAsked {
-    /// `--rank`: rank, or refuse the state if it cannot be.
-    Yes,
-    /// `--no-rank`.
-    No,
-    /// Neither: rank a scene's state when it can be, say why not otherwise.
-    Default,
-}
-
 impl Loaded {
     /// The state as a record of the pipeline, reported under `label`: its identity is its
     /// source block (files with their SHA-256, columns, time).
@@ -371,7 +327,11 @@ pub fn finish(loaded: &Loaded, label: &str) -> Assessment {
         &state,
         &m,
     ));
-    Assessment { files, summary }
+    Assessment {
+        files,
+        summary,
+        regions: m.regions.clone(),
+    }
 }
 
 fn scene_name(target: &Target) -> &'static str {

@@ -1,10 +1,11 @@
 //! Where an assessed state stands (`--rank`): its L1 errors beside those of every registered
-//! variant the scene can run at the same N and time ([`crate::methods::REGISTRY`], each run
-//! now as `gspm run <scene> --variant NAME --particles N` runs it: computed, never read from a
-//! store), and of the shipped peer states at that N ([`super::peer::PEERS`]), sorted by
-//! L1(rho). Only a state compared on the harness's own layout of its N can be ranked: the
+//! variant the scene can run at the same N and time ([`crate::methods::REGISTRY`], each the
+//! run `gspm run <scene> --variant NAME --particles N` makes, read from a results store when
+//! one is given and holds it: [`super::builtin_row`]), and of the shipped peer states at that
+//! N ([`super::peer::PEERS`]), sorted by L1(rho). Only a state compared on the harness's own layout of its N can be ranked: the
 //! built-in methods run on that layout.
 
+use super::builtin_row::{BuiltinRun, builtin_run};
 use super::error::AssessError;
 use super::peer::PEERS;
 use super::problem::Problem;
@@ -12,10 +13,12 @@ use super::scene::Target;
 use super::{Loaded, assess};
 use crate::measure::norms::ErrorNorms;
 use crate::methods::REGISTRY;
+use crate::pipeline::Store;
 use crate::problems::prepare;
 use crate::problems::riemann_tube::{Layout, TORO_H_RATIO};
 use crate::problems::scene::refuses;
 use crate::run::{RunRequest, SceneName};
+use rayon::prelude::*;
 use std::collections::BTreeMap;
 
 /// The fields ranked, L1(rho) first.
@@ -28,7 +31,8 @@ pub struct Row {
     pub name: String,
     /// L1 of `rho, v, p, e` (NaN where not measured).
     pub l1: [f64; 4],
-    /// `external` (the assessed state), `computed` (a built-in variant run now) or `peer`.
+    /// `external` (the assessed state), `stored` (a built-in variant's run read from the
+    /// results store), `computed` (one run now) or `peer`.
     pub source: &'static str,
 }
 
@@ -39,6 +43,8 @@ pub struct Ranking {
     pub rows: Vec<Row>,
     /// Variants whose run did not reach the end, with why.
     pub failed: Vec<(String, String)>,
+    /// The results store the built-in rows were read from and saved to, if any.
+    pub store: Option<String>,
 }
 
 /// The particle count `gspm run` is given for the layout of `target` (the Toro tests take
@@ -73,12 +79,14 @@ pub fn unrankable(problem: &Problem, loaded: &Loaded) -> Option<String> {
     }
 }
 
-/// Rank the state of `loaded` (of scene `name`, its errors `errors`, named `label`).
+/// Rank the state of `loaded` (of scene `name`, its errors `errors`, named `label`), the
+/// built-in rows read from and saved to `store` when one is given.
 pub fn rank(
     name: SceneName,
     loaded: &Loaded,
     errors: &BTreeMap<String, ErrorNorms>,
     label: &str,
+    store: Option<&Store>,
 ) -> Result<Ranking, AssessError> {
     let particles = run_particles(&loaded.target);
     let mut rows = vec![Row {
@@ -87,30 +95,36 @@ pub fn rank(
         source: "external",
     }];
     let mut failed = Vec::new();
-    for v in REGISTRY
+    let variants: Vec<_> = REGISTRY
         .iter()
         .filter(|v| refuses(name, &v.method()).is_none())
-    {
-        let req = RunRequest {
-            scene: Some(name),
-            variant: Some(v.method()),
-            particles,
-            t_end: Some(loaded.t),
-            ..RunRequest::default()
-        };
-        let Ok(prepared) = prepare(&req) else {
-            continue;
-        };
-        let out = prepared.run();
-        if out.failed() {
-            failed.push((v.name.to_string(), out.summary.outcome.status().to_string()));
-            continue;
+        .collect();
+    let runs = variants
+        .par_iter()
+        .map(|v| {
+            let req = RunRequest {
+                scene: Some(name),
+                variant: Some(v.method()),
+                particles,
+                t_end: Some(loaded.t),
+                ..RunRequest::default()
+            };
+            match prepare(&req) {
+                Ok(prepared) => builtin_run(&prepared.case, store),
+                Err(_) => Ok(None),
+            }
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    for (v, run) in variants.iter().zip(runs) {
+        match run {
+            None => {}
+            Some(BuiltinRun::Failed(why)) => failed.push((v.name.to_string(), why)),
+            Some(BuiltinRun::Finished(errors, source)) => rows.push(Row {
+                name: v.name.into(),
+                l1: l1_of(&errors),
+                source: source.name(),
+            }),
         }
-        rows.push(Row {
-            name: v.name.into(),
-            l1: l1_of(&out.summary.errors),
-            source: "computed",
-        });
     }
     let n = loaded.read.len;
     for peer in PEERS
@@ -125,7 +139,11 @@ pub fn rank(
         });
     }
     rows.sort_by(|a, b| a.l1[0].total_cmp(&b.l1[0]));
-    Ok(Ranking { rows, failed })
+    Ok(Ranking {
+        rows,
+        failed,
+        store: store.map(|s| s.dir().display().to_string()),
+    })
 }
 
 impl Ranking {
@@ -152,6 +170,21 @@ impl Ranking {
 }
 
 impl Ranking {
+    /// What the rows are, by source: how many built-in variants were read from the store and
+    /// how many run now, at the same N and t, and how many shipped peer states.
+    fn sources(&self) -> String {
+        let count = |source: &str| self.rows.iter().filter(|r| r.source == source).count();
+        let store = self.store.as_deref().unwrap_or("no store was given");
+        format!(
+            "the built-in variants at the same N and t: {} read from the results store ({store}), \
+             source `stored`, and {} run now, source `computed`; shipped peer states at that N: \
+             {}, source `peer`",
+            count("stored"),
+            count("computed"),
+            count("peer")
+        )
+    }
+
     /// The report's section: the table, best first, and one sentence from the rows.
     pub fn markdown(&self, n: usize, t: f64) -> String {
         let mut out = format!("## Ranking at N = {n}, t = {t}\n\n");
@@ -179,11 +212,10 @@ impl Ranking {
             _ => (self.rows.first(), "the best is"),
         };
         out += &format!(
-            "\nBy L1(rho), `{}` ({}) comes {place} of {of} (the built-in variants run now at the \
-             same N and t, source `computed`, and the shipped peer states at that N, source \
-             `peer`)",
+            "\nBy L1(rho), `{}` ({}) comes {place} of {of} ({})",
             me.name,
             crate::report::sci(me.l1[0]),
+            self.sources()
         );
         if let Some(o) = other {
             out += &format!(

@@ -12,11 +12,13 @@
 
 use super::columns::Field;
 use super::error::AssessError;
+use super::ranked::{RankAsked, rank_section};
 use super::scene::Target;
 use super::{AssessRequest, Assessment, Loaded, finish, load};
 use crate::evaluation::order::{OrderTarget, order_verdict};
 use crate::evaluation::verdict::Verdict;
 use crate::measure::order::{OrderError, OrderFit, observed_order};
+use crate::pipeline::Store;
 use crate::problems::riemann_tube::Layout;
 use crate::problems::riemann_tube::measure::QUANTITIES;
 use crate::run::summary::RunSummary;
@@ -47,10 +49,23 @@ pub struct Series {
     pub summaries: Vec<serde_json::Value>,
     /// The orders of L1, per field of [`QUANTITIES`] (particle states only).
     pub orders: Vec<FieldOrder>,
+    /// Each state's ranking section of the report (empty where not asked), coarse to fine.
+    pub rankings: Vec<String>,
 }
 
-/// Read, check and measure every state of `reqs` (one per `--input`), and fit the orders.
-pub fn assess_series(reqs: &[AssessRequest]) -> Result<Series, AssessError> {
+/// Read, check and measure every state of `reqs` (one per `--input`), and fit the orders;
+/// each state ranked at its N when `asked` is [`RankAsked::Yes`] ([`rank_section`]), the
+/// built-in runs read from and saved to `store` when given. A series is not ranked by
+/// default: that runs every variant at every N of the series.
+pub fn assess_series(
+    reqs: &[AssessRequest],
+    asked: RankAsked,
+    store: Option<&Store>,
+) -> Result<Series, AssessError> {
+    let asked = match asked {
+        RankAsked::Default => RankAsked::No,
+        given => given,
+    };
     let mut loaded = reqs.iter().map(load).collect::<Result<Vec<_>, _>>()?;
     if loaded.iter().any(on_external_tube) && !loaded.iter().all(on_external_tube) {
         let by_rule: Vec<AssessRequest> = reqs
@@ -70,10 +85,16 @@ pub fn assess_series(reqs: &[AssessRequest]) -> Result<Series, AssessError> {
     }
     let mut states = Vec::new();
     let mut summaries = Vec::new();
+    let mut rankings = Vec::new();
     for &i in &order {
         let label = reqs[i].label.clone().unwrap_or_else(|| "external".into());
         let a = finish(&loaded[i], &label);
-        summaries.push(summary_json(&a));
+        let mut summary = summary_json(&a);
+        if let Some(section) = rank_section(&reqs[i], &loaded[i], &a, asked, store)? {
+            summary["ranking"] = section.json;
+            rankings.push(section.markdown);
+        }
+        summaries.push(summary);
         states.push(a);
     }
     let summaries_typed: Vec<&RunSummary> = states.iter().map(|a| &a.summary).collect();
@@ -85,6 +106,7 @@ pub fn assess_series(reqs: &[AssessRequest]) -> Result<Series, AssessError> {
         states,
         summaries,
         orders,
+        rankings,
     })
 }
 

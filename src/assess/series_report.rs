@@ -20,6 +20,10 @@ pub fn report(series: &Series) -> Vec<(String, String)> {
     ));
     states_section(&mut r, series);
     orders_section(&mut r, series);
+    regions_section(&mut r, series);
+    for ranking in &series.rankings {
+        r.push(ranking);
+    }
     let result = r.finish();
     let mut markdown = result.markdown;
     let charts = finest_charts(series, &mut markdown);
@@ -159,6 +163,49 @@ fn sentence(o: &FieldOrder) -> String {
         "L1({}) has observed order {:.2} ({interval}): {verdict}",
         o.q, f.slope
     )
+}
+
+/// L1(rho) by region ([`crate::assess::regions`]) at each N: where the error lives as the
+/// states refine. The regions are the finest state's, in order along x; a region a coarser
+/// state lacks is blank.
+fn regions_section(r: &mut Report, series: &Series) {
+    let splits: Vec<_> = series.states.iter().map(|a| a.regions.as_ref()).collect();
+    let Some(Some(finest)) = splits.last() else {
+        return;
+    };
+    let field = "rho";
+    let names: Vec<&str> = finest.fields[field].iter().map(|p| p.region).collect();
+    r.push(&format!(
+        "## Where the error lives: L1({field}) by region
+
+"
+    ));
+    let mut header = vec!["region".to_string()];
+    header.extend(
+        series
+            .states
+            .iter()
+            .map(|a| format!("N = {}", a.summary.particles)),
+    );
+    let rows: Vec<Vec<String>> = names
+        .iter()
+        .map(|&name| {
+            let mut row = vec![name.to_string()];
+            row.extend(splits.iter().map(|split| {
+                split
+                    .and_then(|s| s.fields[field].iter().find(|p| p.region == name))
+                    .map_or(String::new(), |p| sci(p.l1))
+            }));
+            row
+        })
+        .collect();
+    r.table_owned(&header, &rows);
+    r.push(&format!(
+        "\nEach state's parts sum to its L1({field}). The finest state's regions: {}; each \
+         coarser state's by the same rule at its own length (its `regions.rule` in \
+         summary.json).\n\n",
+        finest.rule
+    ));
 }
 
 /// The finest state's profile charts, linked from the markdown.

@@ -10,6 +10,7 @@ use gspm::assess::{
     AssessError, AssessRequest, Format, GivenRiemann, Problem, RankAsked, assess_ranked,
     series::assess_series, series_report,
 };
+use gspm::pipeline::Store;
 use gspm::run::SceneName;
 use gspm::run::owned_dir::{Command, OwnedDir};
 use std::path::PathBuf;
@@ -55,14 +56,20 @@ pub(super) struct AssessArgs {
     /// whitespace otherwise).
     #[arg(long, value_enum)]
     format: Option<Format>,
-    /// Rank the state among every registered variant the scene runs at the same N and t (run
-    /// now) and the shipped peer states at that N (default for a scene's single state, when
-    /// the harness lays out its N).
+    /// Rank each state among every registered variant the scene runs at the same N and t (run
+    /// now, or read from --store) and the shipped peer states at that N (the default for a
+    /// scene's single state whose N the harness lays out; a series is ranked only when asked,
+    /// as that runs every variant at every N).
     #[arg(long, conflicts_with = "no_rank")]
     rank: bool,
     /// Do not rank.
     #[arg(long)]
     no_rank: bool,
+    /// The results store (as `gspm verify --store`) the ranking's built-in runs are read from
+    /// when it holds them, and saved to when they are run now; the report says which rows
+    /// came from where.
+    #[arg(long, conflicts_with = "no_rank")]
+    store: Option<PathBuf>,
     /// The name summary.json gives the assessed code.
     #[arg(long)]
     label: Option<String>,
@@ -184,11 +191,16 @@ pub(super) fn assess(args: AssessArgs) -> Result<i32> {
         (_, true) => RankAsked::No,
         _ => RankAsked::Default,
     };
+    let store = match &args.store {
+        Some(dir) => Some(Store::open(dir).map_err(|e| bad(e.to_string()))?),
+        None => None,
+    };
+    let store = store.as_ref();
     let (files, states) = if let [req] = &reqs[..] {
-        let a = assess_ranked(req, asked).map_err(|e| bad(e.to_string()))?;
+        let a = assess_ranked(req, asked, store).map_err(|e| bad(e.to_string()))?;
         (a.files, vec![a.summary])
     } else {
-        let series = assess_series(&reqs).map_err(|e| bad(e.to_string()))?;
+        let series = assess_series(&reqs, asked, store).map_err(|e| bad(e.to_string()))?;
         let mut files = vec![(
             "summary.json".to_string(),
             serde_json::to_string_pretty(&series.summary()).expect("the summary is JSON") + "\n",

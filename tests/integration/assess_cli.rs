@@ -191,6 +191,31 @@ fn peer_dir() -> PathBuf {
 
 pub(crate) const BOOK_COLUMNS: &str = "index=1,x=f_xv.dat:2,v=f_xv.dat:3,m=f_state.dat:2,rho=f_state.dat:3,p=f_state.dat:4,e=f_state.dat:5,h=f_other.dat:3";
 
+/// `gspm assess shock-tube` over the shipped book-Fortran states at `ns`, one `--input` each,
+/// written to `series`.
+pub(crate) fn book_series_args(ns: &[usize]) -> Vec<&'static str> {
+    let peers = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/peers/liu-book-fortran");
+    let mut args = vec!["assess", "shock-tube"];
+    for n in ns {
+        let dir = peers.join(format!("n{n}"));
+        let files = ["f_xv.dat", "f_state.dat", "f_other.dat"]
+            .map(|f| dir.join(f).display().to_string())
+            .join(",");
+        args.extend(["--input", Box::leak(files.into_boxed_str())]);
+    }
+    args.extend([
+        "--columns",
+        BOOK_COLUMNS,
+        "--format",
+        "whitespace",
+        "--t",
+        "0.2",
+        "--out",
+        "series",
+    ]);
+    args
+}
+
 #[test]
 fn the_books_split_fortran_files_are_read_and_measured() {
     let s = Scratch::new("book");

@@ -4,7 +4,7 @@
 //! and an assessment's summaries are valid, and a summary with a field wrong (an assessment's
 //! unknown cost as 0, a missing field, a misspelt one, a wrong type) is not.
 
-use super::assess_cli::ASSESS_ST_FINAL;
+use super::assess_cli::{ASSESS_ST_FINAL, book_series_args};
 use crate::cli::{Scratch, gspm_in};
 use serde_json::{Value, json};
 use std::fs;
@@ -127,30 +127,6 @@ fn run_ok(cwd: &Path, args: &[&str]) -> Value {
     serde_json::from_str(&fs::read_to_string(cwd.join(out).join("summary.json")).unwrap()).unwrap()
 }
 
-/// `gspm assess shock-tube` over the shipped book-Fortran states at `ns`, one `--input` each.
-fn series_args(ns: &[usize]) -> Vec<&'static str> {
-    let peers = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/peers/liu-book-fortran");
-    let mut args = vec!["assess", "shock-tube"];
-    for n in ns {
-        let dir = peers.join(format!("n{n}"));
-        let files = ["f_xv.dat", "f_state.dat", "f_other.dat"]
-            .map(|f| dir.join(f).display().to_string())
-            .join(",");
-        args.extend(["--input", Box::leak(files.into_boxed_str())]);
-    }
-    args.extend([
-        "--columns",
-        "index=1,x=f_xv.dat:2,v=f_xv.dat:3,m=f_state.dat:2,rho=f_state.dat:3,p=f_state.dat:4,e=f_state.dat:5,h=f_other.dat:3",
-        "--format",
-        "whitespace",
-        "--t",
-        "0.2",
-        "--out",
-        "series",
-    ]);
-    args
-}
-
 #[test]
 fn run_and_assess_summaries_follow_the_schema_and_a_wrong_field_is_caught() {
     let s = Scratch::new("schema");
@@ -190,7 +166,7 @@ fn run_and_assess_summaries_follow_the_schema_and_a_wrong_field_is_caught() {
         ],
     );
     let assessed = run_ok(s.path(), &ASSESS_ST_FINAL);
-    let series = run_ok(s.path(), &series_args(&[400, 800, 1600]));
+    let series = run_ok(s.path(), &book_series_args(&[400, 800, 1600]));
     for (name, summary) in [
         ("run", &run),
         ("function", &function),
