@@ -22,6 +22,8 @@ mod confinement;
 mod determinism;
 #[path = "integration/exact_detonation_cli.rs"]
 mod exact_detonation_cli;
+#[path = "integration/hdf5_input.rs"]
+mod hdf5_input;
 #[path = "integration/layers.rs"]
 mod layers;
 #[path = "integration/numpy_input.rs"]

@@ -51,9 +51,12 @@ pub fn read_input(
                 counted,
             })
         }
-        Format::Npz => {
+        Format::Npz | Format::Hdf5 => {
             let bytes = read_bounded(path, limit, what)?;
-            let (table, unpacked) = numpy::npz_table(name, &bytes, limit, what)?;
+            let (table, unpacked) = match format {
+                Format::Npz => numpy::npz_table(name, &bytes, limit, what)?,
+                _ => hdf5_table(name, &bytes, limit, what)?,
+            };
             let counted = unpacked.max(bytes.len() as u64);
             Ok(InputFile {
                 table,
@@ -62,4 +65,18 @@ pub fn read_input(
             })
         }
     }
+}
+
+#[cfg(feature = "hdf5")]
+use super::hdf5::hdf5_table;
+
+/// Without the `hdf5` feature an HDF5 file is refused, saying how to read it.
+#[cfg(not(feature = "hdf5"))]
+fn hdf5_table(name: &str, _: &[u8], _: u64, _: &str) -> Result<(Table, u64), AssessError> {
+    Err(AssessError::at(
+        super::error::Location::file(name),
+        "HDF5 input needs gspm built with the cargo feature hdf5 (cargo build --release \
+         --features hdf5; pure Rust, no HDF5 C library), or export the arrays with \
+         numpy.savez and assess the .npz",
+    ))
 }

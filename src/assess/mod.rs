@@ -22,6 +22,8 @@ pub mod assessed;
 pub mod builtin_row;
 pub mod columns;
 pub mod error;
+#[cfg(feature = "hdf5")]
+pub mod hdf5;
 pub mod input_file;
 pub mod input_limit;
 pub mod measure;

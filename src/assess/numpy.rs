@@ -205,7 +205,10 @@ pub fn npz_table(
 }
 
 /// Named 1-D columns of one length as a table.
-fn columns_table(file: &str, columns: Vec<(String, Vec<String>)>) -> Result<Table, AssessError> {
+pub(super) fn columns_table(
+    file: &str,
+    columns: Vec<(String, Vec<String>)>,
+) -> Result<Table, AssessError> {
     let Some((first, first_cells)) = columns.first() else {
         return Err(AssessError::at(
             Location::file(file),
@@ -245,7 +248,7 @@ fn columns_table(file: &str, columns: Vec<(String, Vec<String>)>) -> Result<Tabl
     })
 }
 
-/// PySPH's name of the x-velocity: in the first `.npz` table with an array `u`, gspm's `v`
+/// PySPH's name of the x-velocity: in the first `.npz` or HDF5 table with an array `u`, gspm's `v`
 /// is read from `u`, unless `mapping` (`--columns`) places `v` itself.
 pub fn pysph_velocity(
     mut mapping: Vec<(Field, ColumnRef)>,
@@ -263,7 +266,7 @@ pub fn pysph_velocity(
     if let Some((t, _)) = tables
         .iter()
         .zip(formats)
-        .find(|(t, f)| **f == Format::Npz && has_u(t))
+        .find(|(t, f)| matches!(f, Format::Npz | Format::Hdf5) && has_u(t))
     {
         mapping.push((
             Field::V,

@@ -23,11 +23,14 @@ pub enum Format {
     Npy,
     /// A NumPy `.npz` archive of named arrays ([`super::numpy::npz_table`]).
     Npz,
+    /// An HDF5 file of named 1-D datasets (`super::hdf5::hdf5_table`; needs the cargo
+    /// feature `hdf5`).
+    Hdf5,
 }
 
 impl Format {
     /// The format of `path` when none is given: `.csv` files are CSV, `.npy` and `.npz` NumPy,
-    /// any other is whitespace.
+    /// `.h5` and `.hdf5` HDF5, any other is whitespace.
     pub fn guess(path: &Path) -> Self {
         let extension = path
             .extension()
@@ -36,6 +39,7 @@ impl Format {
             Some("csv") => Format::Csv,
             Some("npy") => Format::Npy,
             Some("npz") => Format::Npz,
+            Some("h5" | "hdf5") => Format::Hdf5,
             _ => Format::Whitespace,
         }
     }

@@ -53,7 +53,7 @@ pub(super) struct AssessArgs {
     #[arg(long)]
     columns: Option<String>,
     /// The files' format (default: by extension: csv for .csv, npy for .npy, npz for .npz,
-    /// whitespace otherwise).
+    /// hdf5 for .h5 and .hdf5 (read when built with --features hdf5), whitespace otherwise).
     #[arg(long, value_enum)]
     format: Option<Format>,
     /// Rank each state among every registered variant the scene runs at the same N and t (run

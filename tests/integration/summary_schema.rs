@@ -228,7 +228,7 @@ fn run_and_assess_summaries_follow_the_schema_and_a_wrong_field_is_caught() {
             v["errors"]["rho"].as_object_mut().unwrap().remove("linf");
         }),
         (&assessed, "a source file's format unknown", &|v| {
-            v["source"]["files"][0]["format"] = json!("hdf5")
+            v["source"]["files"][0]["format"] = json!("xlsx")
         }),
         (&run, "another schema version", &|v| {
             v["schema_version"] = json!(2)
