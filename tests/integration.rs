@@ -38,6 +38,8 @@ mod tnt_input;
 mod toy_method;
 #[path = "integration/typed_numbers.rs"]
 mod typed_numbers;
+#[path = "integration/variants_at_defaults.rs"]
+mod variants_at_defaults;
 #[path = "integration/variants_cli.rs"]
 mod variants_cli;
 #[path = "integration/verify_cli.rs"]

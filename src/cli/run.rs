@@ -66,16 +66,36 @@ pub(super) fn run(args: RunArgs) -> Result<i32> {
     if output.failed() {
         let cause = match s.details.get("failure") {
             Some(serde_json::Value::String(why)) => why.clone(),
-            Some(f) => f.to_string(),
+            Some(f) => serde_json::from_value::<gspm::failure::SimulationFailure>(f.clone())
+                .map(|failure| failure.to_string())
+                .unwrap_or_else(|_| f.to_string()),
             None => s.outcome.status().to_string(),
         };
         eprintln!("simulation failed: {cause}");
+        eprintln!("{}", step_hint(s));
         return Ok(EXIT_FAILED);
     }
     if report_measurement_gaps(s) {
         return Ok(EXIT_FAILED);
     }
     Ok(0)
+}
+
+/// What a breakdown's reader can change about the step: the rule the run took (its
+/// `details.time_step` if it took a Courant step, else its fixed `details.dt`) and the flags
+/// that change it.
+fn step_hint(s: &gspm::run::summary::RunSummary) -> String {
+    let courant = s.details.pointer("/time_step/cfl").and_then(|c| c.as_f64());
+    let taken = match (courant, s.details.get("dt").and_then(|d| d.as_f64())) {
+        (Some(c), _) => format!("a Courant step C = {c}"),
+        (None, Some(dt)) => format!("dt = {dt}"),
+        (None, None) => "the scene's step".into(),
+    };
+    format!(
+        "the run took {taken}; if the step is too large for this method, a smaller --dt DT or \
+         (on the Riemann tubes) a Courant step --cfl C, C in (0, 1], changes it \
+         (`gspm variants` states each variant's default step)"
+    )
 }
 
 /// A progress bar on stderr over simulated time, in thousandths of `t_end`.

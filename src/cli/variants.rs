@@ -11,7 +11,8 @@ pub(super) struct VariantsArgs {
     /// Only the variants this scene can run.
     #[arg(long)]
     scene: Option<SceneName>,
-    /// JSON: an array of {name, scheme, options, description, reference}.
+    /// JSON: an array of {name, scheme, options, description, reference, step} (step: the
+    /// step rule a run takes when it sets neither --dt nor --cfl).
     #[arg(long)]
     json: bool,
 }
@@ -31,6 +32,7 @@ pub(super) fn variants(args: VariantsArgs) -> Result<i32> {
                     "options": v.method(),
                     "description": v.description,
                     "reference": v.reference,
+                    "step": v.method().default_step_text(),
                 })
             })
             .collect();
@@ -39,7 +41,15 @@ pub(super) fn variants(args: VariantsArgs) -> Result<i32> {
         let width = listed.iter().map(|v| v.name.len()).max().unwrap_or(0);
         let lines: String = listed
             .iter()
-            .map(|v| format!("{:width$}  {} ({})\n", v.name, v.description, v.reference))
+            .map(|v| {
+                format!(
+                    "{:width$}  {} ({}); step: {}\n",
+                    v.name,
+                    v.description,
+                    v.reference,
+                    v.method().default_step_text()
+                )
+            })
             .collect();
         super::print_stdout(&lines)
     }

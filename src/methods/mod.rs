@@ -33,6 +33,7 @@ pub mod options;
 pub(crate) mod pairs;
 pub mod registry;
 mod sph;
+mod step_rule;
 mod switch;
 mod viscosity;
 mod workspace;
@@ -47,6 +48,7 @@ pub use options::{
     DensityForm, GsphVolume, GspmForm, Method, Reconstruction, RiemannSolver, Scheme,
 };
 pub use registry::{MethodName, NamedMethod, REGISTRY, UnknownMethod, parse_method};
+pub use step_rule::ADAPTIVE_H_COURANT;
 pub use switch::ViscositySwitch;
 pub use viscosity::{ArtificialViscosity, ViscositySoundSpeed};
 pub use workspace::{Rates, Workspace};

@@ -53,7 +53,7 @@ pub fn scene(
     if let Some(dt) = req.dt {
         s.dt = dt;
     }
-    s.cfl = checked_cfl(req)?;
+    s.cfl = checked_cfl(req)?.or(default_courant(req));
     if s.dt > s.t_end {
         return Err(out_of_range(
             "--dt",
@@ -114,6 +114,15 @@ pub(crate) fn checked_cfl(req: &RunRequest) -> Result<Option<f64>, InputError> {
         return Err(out_of_range("--cfl", c, "a Courant number in (0, 1]"));
     }
     Ok(Some(c))
+}
+
+/// The method's own Courant step ([`Method::default_courant`]) when the request sets no step
+/// (neither `dt` nor `cfl`, on the command line or in a scene file).
+fn default_courant(req: &RunRequest) -> Option<f64> {
+    req.dt
+        .is_none()
+        .then(|| req.method().default_courant())
+        .flatten()
 }
 
 /// Gas and initial states from the request, validated.
