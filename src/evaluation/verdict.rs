@@ -3,7 +3,8 @@
 //! ([`Verdict::at_most`]).
 //!
 //! A verdict is pass, fail or not established. How a report writes it is rendering:
-//! [`Verdict::text`] for the gate and claim tables (`pass`, `**FAIL**`), [`Verdict::property_text`]
+//! [`Verdict::text`] for the gate tables (`pass`, `**FAIL**`), [`Verdict::claim_text`] for the
+//! paper's claims (`holds`, `does not hold`), [`Verdict::property_text`]
 //! for the TNT-slab property table (`holds`, `misses`), [`Verdict::target_text`] for the
 //! performance targets (`met`, `missed`), [`Verdict::code`] for a metric.
 
@@ -20,11 +21,22 @@ pub enum Verdict {
 }
 
 impl Verdict {
-    /// The verdict as the gate and claim tables write it.
+    /// The verdict as the gate tables write it: `**FAIL**` is kept for a gate, which fails
+    /// `verify`.
     pub fn text(self) -> &'static str {
         match self {
             Verdict::Pass => "pass",
             Verdict::Fail => "**FAIL**",
+            Verdict::NotEstablished => "not established",
+        }
+    }
+
+    /// The verdict on a claim of the paper: it holds, does not hold (a result, not a defect),
+    /// or is not established.
+    pub fn claim_text(self) -> &'static str {
+        match self {
+            Verdict::Pass => "holds",
+            Verdict::Fail => "does not hold",
             Verdict::NotEstablished => "not established",
         }
     }
@@ -272,11 +284,15 @@ mod tests {
     }
 
     #[test]
-    fn one_verdict_is_written_two_ways() {
+    fn one_verdict_is_written_for_gates_claims_and_properties() {
         let all = [Verdict::Pass, Verdict::Fail, Verdict::NotEstablished];
         assert_eq!(
             all.map(Verdict::text),
             ["pass", "**FAIL**", "not established"]
+        );
+        assert_eq!(
+            all.map(Verdict::claim_text),
+            ["holds", "does not hold", "not established"]
         );
         assert_eq!(
             all.map(Verdict::property_text),

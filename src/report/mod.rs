@@ -2,7 +2,9 @@
 //! that the studies' sections share.
 
 pub mod class_grid;
+pub mod finding;
 pub mod plot;
+use finding::Finding;
 
 use plot::{Chart, ChartAxes, Panels, render_panels, render_svg, style_caption};
 
@@ -19,6 +21,8 @@ pub struct StudyResult {
     pub axes: Vec<ChartAxes>,
     /// A rounded, deterministic summary for golden snapshots.
     pub golden: serde_json::Value,
+    /// What the index's opening summary takes from the study ([`crate::verify::studies::Study::findings`]).
+    pub findings: Vec<Finding>,
 }
 
 /// The names [`crate::evaluation::order::record`] writes under `key` for a fit over `points` points: `key`,
@@ -183,6 +187,7 @@ impl Report {
             charts: self.charts,
             axes: self.axes,
             golden: serde_json::Value::Object(self.golden),
+            findings: vec![],
         }
     }
 }

@@ -6,6 +6,7 @@
 
 pub mod catalog;
 mod failures;
+mod index_summary;
 mod list;
 mod sources;
 pub mod studies;

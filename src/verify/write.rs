@@ -19,8 +19,8 @@ struct Provenance {
     version: &'static str,
 }
 
-/// A markdown table of gates or claims.
-fn checks_table(checks: &[&CheckResult]) -> String {
+/// A markdown table of gates (`label` = [`Verdict::text`]) or claims ([`Verdict::claim_text`]).
+fn checks_table(checks: &[&CheckResult], label: fn(Verdict) -> &'static str) -> String {
     let rows: Vec<Vec<String>> = checks
         .iter()
         .map(|c| {
@@ -30,7 +30,7 @@ fn checks_table(checks: &[&CheckResult]) -> String {
                     .map(|v| format!("{v:.4e}"))
                     .unwrap_or_else(|| "NaN".into()),
                 c.limit_text.clone(),
-                c.verdict.text().into(),
+                label(c.verdict).into(),
                 c.reason.clone(),
             ]
         })
@@ -63,10 +63,10 @@ fn study_report(
     md.push_str(&format!(
         "\n## Gates\n\nA gate failing makes `gspm verify` exit {EXIT_GATE_FAILED}.\n\n"
     ));
-    md.push_str(&checks_table(gates));
+    md.push_str(&checks_table(gates, Verdict::text));
     if !claims.is_empty() {
         md.push_str("\n## Claims of the paper\n\nReported as found; a claim that does not hold is a result, not a defect of the harness. A claim on a metric with a 95 % interval holds only if the whole interval satisfies it; an interval that straddles the limit is *not established*.\n\n");
-        md.push_str(&checks_table(claims));
+        md.push_str(&checks_table(claims, Verdict::claim_text));
     }
     md
 }
@@ -80,19 +80,15 @@ fn index_row(
 ) -> String {
     let name = &study.study.name;
     let passed = |c: &[&CheckResult]| c.iter().filter(|g| g.passed).count();
-    let open = |c: &[&CheckResult]| {
-        c.iter()
-            .filter(|g| g.verdict == Verdict::NotEstablished)
-            .count()
-    };
+    let counts = super::index_summary::ClaimCounts::of(claims.iter().copied());
     format!(
-        "| {} | [{name}.md]({name}.md) | {}/{} | {}/{} | {} | {:.1} |\n",
+        "| {} | [{name}.md]({name}.md) | {}/{} | {} / {} / {} | {:.1} |\n",
         study.study.title,
         passed(gates),
         gates.len(),
-        passed(claims),
-        claims.len(),
-        open(claims),
+        counts.holds,
+        counts.does_not_hold,
+        counts.not_established,
         seconds
     )
 }
@@ -168,8 +164,10 @@ pub fn run_from(
         if quick { ", quick catalog" } else { "" }
     );
     index.push_str(&BUILD.markdown_line());
+    index.push_str(&super::index_summary::findings(&outcome));
+    index.push_str("\n## Studies\n\n");
     index.push_str(
-        "| study | report | gates passed | claims holding | claims not established | seconds |\n|---|---|---|---|---|---|\n",
+        "| study | report | gates passed | claims: holds / does not hold / not established | seconds |\n|---|---|---|---|---|\n",
     );
     let mut files: Vec<(String, Vec<u8>)> = Vec::new();
     let studies = catalog.studies.iter().map(|s| &s.file);
@@ -187,11 +185,12 @@ pub fn run_from(
         }
         index.push_str(&index_row(study, &gates, &claims, *seconds));
     }
-    let all = |checks: &[CheckResult]| checks_table(&checks.iter().collect::<Vec<_>>());
+    let all =
+        |checks: &[CheckResult], label| checks_table(&checks.iter().collect::<Vec<_>>(), label);
     index.push_str("\n## Every gate\n\n");
-    index.push_str(&all(&outcome.gates));
+    index.push_str(&all(&outcome.gates, Verdict::text));
     index.push_str("\n## Every claim of the paper\n\n");
-    index.push_str(&all(&outcome.claims));
+    index.push_str(&all(&outcome.claims, Verdict::claim_text));
     index.push_str(&format!(
         "\nWhole run: {:.1} s wall on this machine.\n",
         start.elapsed().as_secs_f64()

@@ -28,6 +28,7 @@ pub mod work_precision;
 use crate::pipeline::PlannedRun;
 pub use crate::pipeline::StudyRuns;
 pub use crate::report::StudyResult;
+pub use crate::report::finding::{Finding, MethodChoice};
 pub use error::StudyError;
 pub use names::{MetricNames, Presence};
 use serde::Deserialize;
@@ -78,10 +79,19 @@ pub trait Study: 'static {
     /// found.
     fn render(params: &Self::Params, name: &str, results: &Self::Results) -> StudyResult;
 
-    /// Evaluate, then render.
+    /// What the index's opening summary takes from the results (`name` is the catalog
+    /// name), typed; most studies give none.
+    fn findings(params: &Self::Params, name: &str, results: &Self::Results) -> Vec<Finding> {
+        let _ = (params, name, results);
+        vec![]
+    }
+
+    /// Evaluate, then render, with the findings beside.
     fn run(params: &Self::Params, name: &str, runs: &StudyRuns) -> Result<StudyResult, StudyError> {
         let results = Self::evaluate(params, name, runs)?;
-        Ok(Self::render(params, name, &results))
+        let mut result = Self::render(params, name, &results);
+        result.findings = Self::findings(params, name, &results);
+        Ok(result)
     }
 }
 

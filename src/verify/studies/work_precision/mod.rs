@@ -43,6 +43,7 @@ use timed::timed_record;
 
 mod accuracy;
 mod costs;
+mod findings;
 mod intro;
 mod levels;
 mod params;
@@ -107,6 +108,10 @@ impl super::Study for WorkPrecision {
 
     fn render(p: &Params, _name: &str, results: &Results) -> StudyResult {
         render(p, results)
+    }
+
+    fn findings(_: &Params, name: &str, results: &Results) -> Vec<super::Finding> {
+        findings::findings(name, results)
     }
 }
 
