@@ -95,12 +95,13 @@ pub(super) fn profile_charts(
                 title: run.label.clone(),
                 x_label: "x (m)".into(),
                 y_label: format!("{} ({})", p.q, p.unit),
+                // the exact line last, on top of the particles, so that it shows at every N
                 series: vec![
-                    p.exact.clone(),
                     Series {
                         label: "particles (the panel's variant)".into(),
                         ..run.clone()
                     },
+                    p.exact.clone(),
                 ],
                 bands: profiles.band.clone().into_iter().collect(),
                 width: 440,

@@ -67,12 +67,13 @@ pub(super) fn profiles_section(p: &Params, name: &str, profiles: &[Profile], r: 
 fn profile_series(s: &Study, q: &str, scale: f64, t: f64) -> Vec<Series> {
     let pick = |st: &Particles, i: usize| if q == "p" { st.p[i] } else { st.rho[i] };
     let (ex, ey) = exact_profile(&s.reference, t, |e| if q == "p" { e.p } else { e.rho });
-    let mut series = vec![Series {
+    let exact = Series {
         label: "exact".into(),
         x: ex.iter().map(|x| x * 100.0).collect(),
         y: ey.iter().map(|y| y * scale).collect(),
         style: SeriesStyle::Dashed,
-    }];
+    };
+    let mut series = vec![];
     for v in s.p.variants.iter().filter(|v| v.as_str() != "cspm") {
         if let Some(st) = s.find(v, s.p.particles).and_then(|d| d.snapshot(t)) {
             let idx: Vec<usize> = (0..st.len()).filter(|&i| st.x[i] >= 0.0).collect();
@@ -84,5 +85,7 @@ fn profile_series(s: &Study, q: &str, scale: f64, t: f64) -> Vec<Series> {
             });
         }
     }
+    // the exact line last, on top of the particles' lines, so that it shows at every N
+    series.push(exact);
     series
 }
