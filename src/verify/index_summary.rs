@@ -55,7 +55,9 @@ fn choices_section(choices: &[&MethodChoice]) -> String {
          whose cost is measured there: its pair interactions interpolated between the two runs \
          that bracket the level, its first run that meets it, the next cheapest, and its finer \
          runs (to one refinement beyond the studied range). From the work-precision studies' \
-         rankings; their reports rank every variant and show the wall time.\n\n{}",
+         rankings; their reports rank every variant and show the wall time. A variant that \
+         meets a level already at its coarsest run has only a bound on its cost, is not \
+         ranked, and is listed apart in the study's report.\n\n{}",
         table(
             &[
                 "scene (study)",
