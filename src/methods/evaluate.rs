@@ -2,7 +2,9 @@
 //! scheme's rates and eq. (28).
 
 use super::pairs::{BLOCK, for_each_block, in_support, per_particle, runs, simd_fn};
-use super::{DensityForm, Method, Rates, Scheme, Workspace, cspm, grad_h, gsph, gspm, sph};
+use super::{
+    DensityForm, Method, Rates, Scheme, Workspace, cspm, grad_h, gsph, gspm, pair_once, sph,
+};
 use crate::failure::SimulationFailure;
 use crate::material::Material;
 use crate::neighbors::Neighbours;
@@ -53,6 +55,10 @@ pub fn evaluate(
     }
     rates.reset(n);
     work.particles(n);
+    if let Some(h0) = pair_once::applies(options, state) {
+        pair_once_sph(options, state, inputs, h0, work, rates);
+        return Ok(());
+    }
     let adaptive = options.active_adaptive_h();
     let gsph = options.scheme == Scheme::Gsph;
     let mut own = adaptive.map(|_| work.own_band.take().unwrap_or_default());
@@ -129,6 +135,32 @@ pub fn evaluate(
         work.own_band = own;
     }
     Ok(())
+}
+
+/// [`evaluate`] on the pair-once path ([`pair_once::applies`]): the same steps as the
+/// gathers' path for the paper's SPH, the same bits.
+fn pair_once_sph(
+    options: &Method,
+    state: &mut Particles,
+    inputs: RateInputs<'_>,
+    h0: f64,
+    work: &mut Workspace,
+    rates: &mut Rates,
+) {
+    let band = inputs.neighbours;
+    pair_once::summation_density(state, band, h0);
+    inputs.material.update(inputs.t, state);
+    let (p, rho) = (&state.p[..], &state.rho[..]);
+    {
+        let stress_term = &mut work.aux;
+        per_particle!(state.len(), (stress_term), |i| { p[i] / (rho[i] * rho[i]) });
+    }
+    let viscosity = options.viscosity.as_ref();
+    let c = match viscosity {
+        Some(visc) => visc.sound_speeds(state, inputs.material, &mut work.visc_c),
+        None => &state.c[..],
+    };
+    pair_once::rates(viscosity, state, band, h0, c, &work.aux, rates);
 }
 
 /// [`evaluate`] for particles not indexed left to right: on a copy in rank order, with the

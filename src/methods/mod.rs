@@ -30,6 +30,7 @@ mod gspm;
 mod method;
 pub mod operators;
 pub mod options;
+mod pair_once;
 pub(crate) mod pairs;
 pub mod registry;
 mod sph;

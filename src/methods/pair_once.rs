@@ -1,0 +1,310 @@
+//! SPH's summation density and rates with each pair's arithmetic done once (issue 32): the
+//! pair `(r, r + d)` is evaluated once and its two terms are added to both particles, in
+//! exactly the order of the gathers of [`super::sph`], so the results are the same bits.
+//!
+//! **Why the order is the gathers' order.** A gather adds particle `k`'s terms in ascending
+//! neighbour rank: its left neighbours `k - width .. k - 1`, then its right ones
+//! `k + 1 .. k + width`. The sweep here walks chunks of [`CHUNK`] ranks left to right; in a
+//! chunk `s .. e` it
+//! 1. evaluates every pair `(r, r + d)`, `r` in the chunk, diagonal by diagonal from the
+//!    farthest `d` to the nearest, adding the pair's term to `r + d` at once (for a fixed
+//!    `r + d`, descending `d` is ascending `r`, and the chunks before added the smaller `r`)
+//!    and keeping the term of `r` in a chunk buffer;
+//! 2. then, every left neighbour of the chunk's ranks having been added, adds the kept terms
+//!    to `r` from the nearest `d` to the farthest.
+//!
+//! Each term is formed with the gathers' expressions (the same operands in the same order),
+//! so every sum is the gathers' sum bit for bit. A piece of ranks given to a thread starts
+//! its sweep `width` ranks early (step 1 only), so the left terms of its first ranks are
+//! added as they are in one piece: the same result at any thread count.
+//!
+//! Only the paper's SPH path is here: one smoothing length for all, summation density,
+//! Monaghan's viscosity or none, without a switch, conductivity or continuity sum
+//! ([`applies`]); every other method keeps the gathers.
+
+use super::pairs::{in_support, simd_fn, uniform_length};
+use super::viscosity::ArtificialViscosity;
+use super::{DensityForm, Method, Rates, Scheme};
+use crate::kernel;
+use crate::neighbors::{Neighbours, within_reach};
+use crate::parallel;
+use crate::particles::Particles;
+use std::cell::RefCell;
+
+/// Ranks per chunk of the sweep (its buffers, `2 CHUNK width` values, stay in L1/L2).
+const CHUNK: usize = 64;
+
+/// The common length `h0` if `options` take the pair-once path for `state`.
+pub(super) fn applies(options: &Method, state: &Particles) -> Option<f64> {
+    let plain = options.scheme == Scheme::Sph
+        && options.density == DensityForm::Summation
+        && options.active_adaptive_h().is_none()
+        && options.active_switch().is_none()
+        && options.active_conductivity().is_none()
+        && !options.evolve_smoothing_length;
+    if plain {
+        uniform_length(&state.h)
+    } else {
+        None
+    }
+}
+
+thread_local! {
+    /// Per thread: the accumulators of a piece and the chunk buffers.
+    static SCRATCH: RefCell<[Vec<f64>; 4]> = const { RefCell::new([Vec::new(), Vec::new(), Vec::new(), Vec::new()]) };
+}
+
+/// The ranks a sweep for the piece `piece` visits: from `width` before it (the chunks whose
+/// pairs reach into it) to its end, in chunks that do not straddle its start.
+#[inline(always)]
+fn chunks(piece: std::ops::Range<usize>, width: usize) -> impl Iterator<Item = (usize, usize)> {
+    let mut s = piece.start.saturating_sub(width);
+    std::iter::from_fn(move || {
+        (s < piece.end).then(|| {
+            let limit = if s < piece.start {
+                piece.start
+            } else {
+                piece.end
+            };
+            let e = (s + CHUNK).min(limit);
+            let chunk = (s, e);
+            s = e;
+            chunk
+        })
+    })
+}
+
+simd_fn! {
+/// [`super::sph::summation_density`] for one smoothing length `h0`, pair once.
+pub(super) fn summation_density(state: &mut Particles, band: &Neighbours, h0: f64) {
+    let (x, m, h) = (&state.x[..], &state.m[..], &state.h[..]);
+    let n = x.len();
+    let (inv_h, reach) = (1.0 / h0, h0 + h0);
+    let width = band.width();
+    parallel::for_each_piece(0..n, state.rho.as_mut_slice(), &|piece, rho: &mut [f64]| {
+        SCRATCH.with_borrow_mut(|[acc, right_terms, _, _]| {
+            let base = piece.start.saturating_sub(width);
+            let top = (piece.end + width).min(n);
+            acc.clear();
+            acc.resize(top - base, 0.0);
+            for k in piece.start..top {
+                acc[k - base] = m[k] * kernel::w(0.0, h[k]);
+            }
+            right_terms.resize(CHUNK * width.max(1), 0.0);
+            for (s, e) in chunks(piece.clone(), width) {
+                let (right, _) = band.widths(s, e);
+                // 1. the pairs' terms of the right particle, farthest first; keep the left's
+                for d in (1..=right).rev() {
+                    let hi = e.min(n.saturating_sub(d));
+                    if hi <= s {
+                        continue;
+                    }
+                    let len = hi - s;
+                    let (xi, xj) = (&x[s..hi], &x[s + d..hi + d]);
+                    let (mi, mj) = (&m[s..hi], &m[s + d..hi + d]);
+                    let to = &mut acc[s + d - base..hi + d - base];
+                    let kept = &mut right_terms[(d - 1) * CHUNK..(d - 1) * CHUNK + len];
+                    for l in 0..len {
+                        let w = kernel::w_and_dw_dx_select_inv(xi[l] - xj[l], inv_h).0;
+                        let near = within_reach(xi[l], xj[l], reach);
+                        to[l] += in_support(near, mi[l] * w);
+                        kept[l] = in_support(near, mj[l] * w);
+                    }
+                }
+                if s < piece.start {
+                    continue;
+                }
+                // 2. the left particles' terms, nearest first
+                let own = &mut acc[s - base..e - base];
+                for d in 1..=right {
+                    let len = e.min(n.saturating_sub(d)).saturating_sub(s);
+                    let kept = &right_terms[(d - 1) * CHUNK..(d - 1) * CHUNK + len];
+                    for l in 0..len {
+                        own[l] += kept[l];
+                    }
+                }
+                rho[s - piece.start..e - piece.start].copy_from_slice(own);
+            }
+        });
+    });
+}
+}
+
+/// What the pair-once rates read.
+struct Inputs<'a> {
+    x: &'a [f64],
+    v: &'a [f64],
+    m: &'a [f64],
+    rho: &'a [f64],
+    /// the viscosity's sound speeds
+    c: &'a [f64],
+    /// `p_j / rho_j^2` of every particle
+    stress_term: &'a [f64],
+    inv_h: f64,
+    reach: f64,
+    h0: f64,
+    /// `[alpha, beta, eta_factor^2]`
+    visc: [f64; 3],
+}
+
+impl Inputs<'_> {
+    /// Step 1 of the rates for the pairs `(r, r + d)`, `r` in `s .. hi`: the right particles'
+    /// terms into `to_v`, `to_e`, the left particles' into `kept_v`, `kept_e`. With `VISCOUS`
+    /// `Pi_ij` joins the stress term (computed only with `PI`, where some pair approaches).
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn pairs<const VISCOUS: bool, const PI: bool>(
+        &self,
+        s: usize,
+        hi: usize,
+        d: usize,
+        to_v: &mut [f64],
+        to_e: &mut [f64],
+        kept_v: &mut [f64],
+        kept_e: &mut [f64],
+    ) {
+        let (i, j) = (s..hi, s + d..hi + d);
+        let (xi, xj) = (&self.x[i.clone()], &self.x[j.clone()]);
+        let (vi, vj) = (&self.v[i.clone()], &self.v[j.clone()]);
+        let (mi, mj) = (&self.m[i.clone()], &self.m[j.clone()]);
+        let (si, sj) = (&self.stress_term[i.clone()], &self.stress_term[j.clone()]);
+        let (ci, cj) = (&self.c[i.clone()], &self.c[j.clone()]);
+        let (rhoi, rhoj) = (&self.rho[i], &self.rho[j]);
+        let [alpha, beta, eta2] = self.visc;
+        let (inv_h, reach, hij) = (self.inv_h, self.reach, self.h0);
+        for l in 0..hi - s {
+            let dx = xi[l] - xj[l];
+            let dwk = kernel::w_and_dw_dx_select_inv(dx, inv_h).1;
+            let near = within_reach(xi[l], xj[l], reach);
+            // Monaghan's Pi_ij as `viscosity::pi_pass` forms it (left particle as i)
+            let pi = if PI {
+                let approach = (vi[l] - vj[l]) * dx;
+                let mu_num = hij * approach;
+                let mu_den = dx * dx + eta2 * hij * hij;
+                let c = 0.5 * (ci[l] + cj[l]);
+                let rho = 0.5 * (rhoi[l] + rhoj[l]);
+                mu_num * (-alpha * c * mu_den + beta * mu_num) / (mu_den * mu_den * rho)
+            } else {
+                0.0
+            };
+            // the left particle's terms, as `sph::ForceTerms::add` forms them (sign 1)
+            {
+                let dw = 1.0 * dwk;
+                let dvel = vi[l] - vj[l];
+                let mut stress = si[l] + sj[l];
+                if VISCOUS {
+                    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+                    let approaching = !(dvel * (xi[l] - xj[l]) >= 0.0);
+                    stress += in_support(approaching, pi);
+                }
+                let dvw = dvel * dw;
+                kept_v[l] = in_support(near, mj[l] * stress * dw);
+                kept_e[l] = in_support(near, 0.5 * mj[l] * stress * dvw);
+            }
+            // the right particle's (sign -1, its own values first)
+            {
+                let dw = -1.0 * dwk;
+                let dvel = vj[l] - vi[l];
+                let mut stress = sj[l] + si[l];
+                if VISCOUS {
+                    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+                    let approaching = !(dvel * (xj[l] - xi[l]) >= 0.0);
+                    stress += in_support(approaching, pi);
+                }
+                let dvw = dvel * dw;
+                to_v[l] -= in_support(near, mi[l] * stress * dw);
+                to_e[l] += in_support(near, 0.5 * mi[l] * stress * dvw);
+            }
+        }
+    }
+}
+
+simd_fn! {
+/// [`super::sph::rates`] for one smoothing length `h0` without the continuity sum, pair
+/// once: momentum and energy rates with Monaghan's viscosity (if any).
+pub(super) fn rates(
+    viscosity: Option<&ArtificialViscosity>,
+    state: &Particles,
+    band: &Neighbours,
+    h0: f64,
+    c: &[f64],
+    stress_term: &[f64],
+    rates: &mut Rates,
+) {
+    let n = state.len();
+    let width = band.width();
+    let visc = viscosity.map_or([0.0; 3], |a| [a.alpha, a.beta, a.eta_factor * a.eta_factor]);
+    let inputs = Inputs {
+        x: &state.x,
+        v: &state.v,
+        m: &state.m,
+        rho: &state.rho,
+        c,
+        stress_term,
+        inv_h: 1.0 / h0,
+        reach: h0 + h0,
+        h0,
+        visc,
+    };
+    let viscous = viscosity.is_some();
+    let (x, v) = (&state.x[..], &state.v[..]);
+    let outputs = (rates.dv.as_mut_slice(), rates.de.as_mut_slice());
+    parallel::for_each_piece(0..n, outputs, &|piece, (dv, de): (&mut [f64], &mut [f64])| {
+        SCRATCH.with_borrow_mut(|[acc_v, acc_e, kept_v, kept_e]| {
+            let base = piece.start.saturating_sub(width);
+            let top = (piece.end + width).min(n);
+            for acc in [&mut *acc_v, &mut *acc_e] {
+                acc.clear();
+                acc.resize(top - base, 0.0);
+            }
+            for kept in [&mut *kept_v, &mut *kept_e] {
+                kept.resize(CHUNK * width.max(1), 0.0);
+            }
+            for (s, e) in chunks(piece.clone(), width) {
+                let (right, _) = band.widths(s, e);
+                for d in (1..=right).rev() {
+                    let hi = e.min(n.saturating_sub(d));
+                    if hi <= s {
+                        continue;
+                    }
+                    let len = hi - s;
+                    let (to_v, to_e) = (
+                        &mut acc_v[s + d - base..hi + d - base],
+                        &mut acc_e[s + d - base..hi + d - base],
+                    );
+                    let at = (d - 1) * CHUNK..(d - 1) * CHUNK + len;
+                    let (kv, ke) = (&mut kept_v[at.clone()], &mut kept_e[at]);
+                    // Pi only where some pair approaches (its division is most of its cost)
+                    let approaching = viscous
+                        && (s..hi).fold(false, |any, r| {
+                            #[allow(clippy::neg_cmp_op_on_partial_ord)]
+                            let a = !((v[r] - v[r + d]) * (x[r] - x[r + d]) >= 0.0);
+                            any | a
+                        });
+                    match (viscous, approaching) {
+                        (true, true) => inputs.pairs::<true, true>(s, hi, d, to_v, to_e, kv, ke),
+                        (true, false) => inputs.pairs::<true, false>(s, hi, d, to_v, to_e, kv, ke),
+                        _ => inputs.pairs::<false, false>(s, hi, d, to_v, to_e, kv, ke),
+                    }
+                }
+                if s < piece.start {
+                    continue;
+                }
+                let (own_v, own_e) = (&mut acc_v[s - base..e - base], &mut acc_e[s - base..e - base]);
+                for d in 1..=right {
+                    let len = e.min(n.saturating_sub(d)).saturating_sub(s);
+                    let at = (d - 1) * CHUNK..(d - 1) * CHUNK + len;
+                    let (kv, ke) = (&kept_v[at.clone()], &kept_e[at]);
+                    for l in 0..len {
+                        own_v[l] -= kv[l];
+                        own_e[l] += ke[l];
+                    }
+                }
+                let out = s - piece.start..e - piece.start;
+                dv[out.clone()].copy_from_slice(own_v);
+                de[out].copy_from_slice(own_e);
+            }
+        });
+    });
+}
+}
