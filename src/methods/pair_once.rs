@@ -32,7 +32,7 @@ use crate::particles::Particles;
 use std::cell::RefCell;
 
 /// Ranks per chunk of the sweep (its buffers, `2 CHUNK width` values, stay in L1/L2).
-const CHUNK: usize = 64;
+const CHUNK: usize = 128;
 
 /// The common length `h0` if `options` take the pair-once path for `state`.
 pub(super) fn applies(options: &Method, state: &Particles) -> Option<f64> {
@@ -188,33 +188,22 @@ impl Inputs<'_> {
                 0.0
             };
             // the left particle's terms, as `sph::ForceTerms::add` forms them (sign 1)
-            {
-                let dw = 1.0 * dwk;
-                let dvel = vi[l] - vj[l];
-                let mut stress = si[l] + sj[l];
-                if VISCOUS {
-                    #[allow(clippy::neg_cmp_op_on_partial_ord)]
-                    let approaching = !(dvel * (xi[l] - xj[l]) >= 0.0);
-                    stress += in_support(approaching, pi);
-                }
-                let dvw = dvel * dw;
-                kept_v[l] = in_support(near, mj[l] * stress * dw);
-                kept_e[l] = in_support(near, 0.5 * mj[l] * stress * dvw);
+            let dvel = vi[l] - vj[l];
+            let mut stress = si[l] + sj[l];
+            if VISCOUS {
+                #[allow(clippy::neg_cmp_op_on_partial_ord)]
+                let approaching = !(dvel * dx >= 0.0);
+                stress += in_support(approaching, pi);
             }
-            // the right particle's (sign -1, its own values first)
-            {
-                let dw = -1.0 * dwk;
-                let dvel = vj[l] - vi[l];
-                let mut stress = sj[l] + si[l];
-                if VISCOUS {
-                    #[allow(clippy::neg_cmp_op_on_partial_ord)]
-                    let approaching = !(dvel * (xj[l] - xi[l]) >= 0.0);
-                    stress += in_support(approaching, pi);
-                }
-                let dvw = dvel * dw;
-                to_v[l] -= in_support(near, mi[l] * stress * dw);
-                to_e[l] += in_support(near, 0.5 * mi[l] * stress * dvw);
-            }
+            let dvw = dvel * dwk;
+            kept_v[l] = in_support(near, mj[l] * stress * dwk);
+            kept_e[l] = in_support(near, 0.5 * mj[l] * stress * dvw);
+            // the right particle's: its gather forms `v_j - v_i`, `x_j - x_i`, `s_j + s_i`
+            // and `-dW`, which give the same stress, the same approach test and the same
+            // `dvw` (up to the sign of a zero, which a sum from +0 does not see), and the
+            // negated momentum term: `a - in(-t) = a + in(t)`
+            to_v[l] += in_support(near, mi[l] * stress * dwk);
+            to_e[l] += in_support(near, 0.5 * mi[l] * stress * dvw);
         }
     }
 }
