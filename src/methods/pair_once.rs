@@ -297,3 +297,119 @@ pub(super) fn rates(
     });
 }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::{Workspace, sph};
+    use super::*;
+    use crate::eos::IdealGas;
+    use crate::material::{GasMaterial, Material};
+    use crate::neighbors::{NeighborSearch, SearchMethod};
+    use proptest::prelude::*;
+
+    /// A sorted state with the given gaps and fields, one length `h` for all.
+    fn state(gaps: &[f64], v: &[f64], e: &[f64], h: f64) -> Particles {
+        let n = gaps.len();
+        let mut s = Particles::zeros(n);
+        let mut x = 0.0;
+        for i in 0..n {
+            x += gaps[i];
+            s.x[i] = x;
+            s.v[i] = v[i % v.len()];
+            s.e[i] = e[i % e.len()];
+            s.m[i] = gaps[i];
+            s.h[i] = h;
+        }
+        s
+    }
+
+    /// `(rho, p, c, dv, de)` by the gathers (`sph.rs`) and by the pair-once sweep.
+    fn both(s: &Particles, viscous: bool) -> [[Vec<f64>; 5]; 2] {
+        let material = GasMaterial(IdealGas::new(1.4).unwrap());
+        let mut band = Neighbours::default();
+        NeighborSearch::new(SearchMethod::Sorted).band(&s.x, &s.h, &mut band);
+        let mut options = Method::paper(Scheme::Sph);
+        if !viscous {
+            options.viscosity = None;
+        }
+        let h0 = applies(&options, s).expect("the pair-once path applies");
+        let visc = options.viscosity;
+        let stress = |s: &Particles| -> Vec<f64> {
+            (0..s.len())
+                .map(|i| s.p[i] / (s.rho[i] * s.rho[i]))
+                .collect()
+        };
+        // the gathers
+        let (mut a, mut work, mut ra) = (s.clone(), Workspace::default(), Rates::default());
+        ra.reset(a.len());
+        work.particles(a.len());
+        work.prepare(&a, &band, true);
+        sph::summation_density(&mut a, &band, &work);
+        material.update(0.0, &mut a);
+        if let Some(visc) = &visc {
+            let c = a.c.clone();
+            visc.pair_pass(&a, &band, &c, false, &mut work.visc_pi);
+        }
+        sph::rates(&options, visc.as_ref(), &a, &band, &mut work, &mut ra);
+        // pair once
+        let (mut b, mut rb) = (s.clone(), Rates::default());
+        rb.reset(b.len());
+        summation_density(&mut b, &band, h0);
+        material.update(0.0, &mut b);
+        let st = stress(&b);
+        let c = b.c.clone();
+        rates(visc.as_ref(), &b, &band, h0, &c, &st, &mut rb);
+        [
+            [a.rho, a.p, a.c, ra.dv, ra.de],
+            [b.rho, b.p, b.c, rb.dv, rb.de],
+        ]
+    }
+
+    fn assert_same_bits(s: &Particles, viscous: bool) {
+        let [gathers, once] = both(s, viscous);
+        for (k, name) in ["rho", "p", "c", "dv", "de"].iter().enumerate() {
+            for (i, (a, b)) in gathers[k].iter().zip(&once[k]).enumerate() {
+                assert_eq!(a.to_bits(), b.to_bits(), "{name}[{i}]: {a:e} against {b:e}");
+            }
+        }
+    }
+
+    proptest! {
+        /// On any sorted state with one length (uneven gaps, moving particles, so pairs both
+        /// approach and recede), the pair-once sweep gives the gathers' bits.
+        #[test]
+        fn pair_once_is_the_gathers_bit_for_bit(
+            gaps in prop::collection::vec(0.002f64..0.02, 300..700),
+            v in prop::collection::vec(-1.0f64..1.0, 50),
+            e in prop::collection::vec(0.5f64..3.0, 50),
+            h in 0.01f64..0.08,
+            viscous in any::<bool>(),
+        ) {
+            assert_same_bits(&state(&gaps, &v, &e, h), viscous);
+        }
+    }
+
+    /// So it is when the state is split across threads (the sweep of each piece starting
+    /// `width` ranks early), for one and two threads alike, and on the portable path.
+    #[test]
+    fn pair_once_is_the_gathers_bit_for_bit_in_pieces() {
+        let n = 3 * crate::parallel::PARALLEL_MIN_ITEMS / 2;
+        let gaps: Vec<f64> = (0..n)
+            .map(|i| 1e-5 * (1.0 + 0.5 * ((i * 7919 % 13) as f64 / 13.0)))
+            .collect();
+        let v: Vec<f64> = (0..97).map(|i| (i as f64 * 0.37).sin()).collect();
+        let e: Vec<f64> = (0..89).map(|i| 2.0 + (i as f64 * 0.21).cos()).collect();
+        let s = state(&gaps, &v, &e, 1.3e-4);
+        let before = crate::parallel::wide_simd_enabled();
+        for (threads, wide) in [(1, true), (2, true), (2, false)] {
+            // either SIMD path (results do not depend on it, so other tests do not see it)
+            crate::parallel::set_wide_simd(wide);
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| assert_same_bits(&s, true));
+        }
+        crate::parallel::set_wide_simd(before);
+    }
+}
