@@ -77,7 +77,7 @@ fn chunks(piece: std::ops::Range<usize>, width: usize) -> impl Iterator<Item = (
 simd_fn! {
 /// [`super::sph::summation_density`] for one smoothing length `h0`, pair once.
 pub(super) fn summation_density(state: &mut Particles, band: &Neighbours, h0: f64) {
-    let (x, m, h) = (&state.x[..], &state.m[..], &state.h[..]);
+    let (x, m) = (&state.x[..], &state.m[..]);
     let n = x.len();
     let (inv_h, reach) = (1.0 / h0, h0 + h0);
     let width = band.width();
@@ -87,8 +87,10 @@ pub(super) fn summation_density(state: &mut Particles, band: &Neighbours, h0: f6
             let top = (piece.end + width).min(n);
             acc.clear();
             acc.resize(top - base, 0.0);
+            // the self term: every h_k is h0, so W(0, h_k) is one value
+            let w0 = kernel::w(0.0, h0);
             for k in piece.start..top {
-                acc[k - base] = m[k] * kernel::w(0.0, h[k]);
+                acc[k - base] = m[k] * w0;
             }
             right_terms.resize(CHUNK * width.max(1), 0.0);
             for (s, e) in chunks(piece.clone(), width) {
