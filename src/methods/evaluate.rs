@@ -35,7 +35,9 @@ pub struct RateInputs<'a> {
 /// in which a loop over the pairs scattering into both particles would add them). Each
 /// particle's sum depends on no other's: particles are summed side by side in SIMD lanes and
 /// large states are split across threads (see [`crate::parallel`]), with the same result at
-/// any thread count and for either search.
+/// any thread count and for either search. The paper's SPH with one smoothing length instead
+/// evaluates each pair once and adds its terms to both particles in that same order (the
+/// same bits, [`super::pair_once`]), without the per-slot arrays.
 pub fn evaluate(
     options: &Method,
     state: &mut Particles,
