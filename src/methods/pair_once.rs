@@ -23,8 +23,8 @@
 //! ([`applies`]); every other method keeps the gathers.
 
 use super::pairs::{in_support, simd_fn, uniform_length};
-use super::viscosity::ArtificialViscosity;
-use super::{DensityForm, Method, Rates, Scheme};
+use super::viscosity::{ArtificialViscosity, Pair, monaghan_pi};
+use super::{DensityForm, Method, Rates, Scheme, sph};
 use crate::kernel;
 use crate::neighbors::{Neighbours, within_reach};
 use crate::parallel;
@@ -172,40 +172,38 @@ impl Inputs<'_> {
         let (si, sj) = (&self.stress_term[i.clone()], &self.stress_term[j.clone()]);
         let (ci, cj) = (&self.c[i.clone()], &self.c[j.clone()]);
         let (rhoi, rhoj) = (&self.rho[i], &self.rho[j]);
-        let [alpha, beta, eta2] = self.visc;
         let (inv_h, reach, hij) = (self.inv_h, self.reach, self.h0);
         for l in 0..hi - s {
             let dx = xi[l] - xj[l];
             let dwk = kernel::w_and_dw_dx_select_inv(dx, inv_h).1;
             let near = within_reach(xi[l], xj[l], reach);
-            // Monaghan's Pi_ij as `viscosity::pi_pass` forms it (left particle as i)
+            let dvel = vi[l] - vj[l];
+            // Pi_ij and the left particle's terms as the gathers form them (`pi_pass`, and
+            // `sph::ForceTerms::add` with sign 1)
             let pi = if PI {
-                let approach = (vi[l] - vj[l]) * dx;
-                let mu_num = hij * approach;
-                let mu_den = dx * dx + eta2 * hij * hij;
-                let c = 0.5 * (ci[l] + cj[l]);
-                let rho = 0.5 * (rhoi[l] + rhoj[l]);
-                mu_num * (-alpha * c * mu_den + beta * mu_num) / (mu_den * mu_den * rho)
+                let pair = Pair {
+                    dx,
+                    dvel,
+                    hij,
+                    c: [ci[l], cj[l]],
+                    rho: [rhoi[l], rhoj[l]],
+                };
+                monaghan_pi(&pair, self.visc)
             } else {
                 0.0
             };
-            // the left particle's terms, as `sph::ForceTerms::add` forms them (sign 1)
-            let dvel = vi[l] - vj[l];
-            let mut stress = si[l] + sj[l];
-            if VISCOUS {
-                #[allow(clippy::neg_cmp_op_on_partial_ord)]
-                let approaching = !(dvel * dx >= 0.0);
-                stress += in_support(approaching, pi);
-            }
+            let stress = sph::stress::<VISCOUS>(si[l] + sj[l], dvel, dx, pi);
             let dvw = dvel * dwk;
-            kept_v[l] = in_support(near, mj[l] * stress * dwk);
-            kept_e[l] = in_support(near, 0.5 * mj[l] * stress * dvw);
+            let (momentum, energy) = sph::momentum_energy(mj[l], stress, dwk, dvw);
+            kept_v[l] = in_support(near, momentum);
+            kept_e[l] = in_support(near, energy);
             // the right particle's: its gather forms `v_j - v_i`, `x_j - x_i`, `s_j + s_i`
             // and `-dW`, which give the same stress, the same approach test and the same
             // `dvw` (up to the sign of a zero, which a sum from +0 does not see), and the
             // negated momentum term: `a - in(-t) = a + in(t)`
-            to_v[l] += in_support(near, mi[l] * stress * dwk);
-            to_e[l] += in_support(near, 0.5 * mi[l] * stress * dvw);
+            let (momentum, energy) = sph::momentum_energy(mi[l], stress, dwk, dvw);
+            to_v[l] += in_support(near, momentum);
+            to_e[l] += in_support(near, energy);
         }
     }
 }
@@ -302,7 +300,7 @@ pub(super) fn rates(
 
 #[cfg(test)]
 mod tests {
-    use super::super::{Workspace, sph};
+    use super::super::{RateInputs, Workspace, evaluate};
     use super::*;
     use crate::eos::IdealGas;
     use crate::material::{GasMaterial, Material};
@@ -325,22 +323,13 @@ mod tests {
         s
     }
 
-    /// `(rho, p, c, dv, de)` by the gathers (`sph.rs`) and by the pair-once sweep.
-    fn both(s: &Particles, viscous: bool) -> [[Vec<f64>; 5]; 2] {
+    /// `(rho, p, c, dv, de)` by the gathers (`sph.rs`, called directly) and by `evaluate`
+    /// (the pair-once sweep where [`applies`]).
+    fn both(s: &Particles, options: &Method) -> [[Vec<f64>; 5]; 2] {
         let material = GasMaterial(IdealGas::new(1.4).unwrap());
         let mut band = Neighbours::default();
         NeighborSearch::new(SearchMethod::Sorted).band(&s.x, &s.h, &mut band);
-        let mut options = Method::paper(Scheme::Sph);
-        if !viscous {
-            options.viscosity = None;
-        }
-        let h0 = applies(&options, s).expect("the pair-once path applies");
         let visc = options.viscosity;
-        let stress = |s: &Particles| -> Vec<f64> {
-            (0..s.len())
-                .map(|i| s.p[i] / (s.rho[i] * s.rho[i]))
-                .collect()
-        };
         // the gathers
         let (mut a, mut work, mut ra) = (s.clone(), Workspace::default(), Rates::default());
         ra.reset(a.len());
@@ -352,23 +341,34 @@ mod tests {
             let c = a.c.clone();
             visc.pair_pass(&a, &band, &c, false, &mut work.visc_pi);
         }
-        sph::rates(&options, visc.as_ref(), &a, &band, &mut work, &mut ra);
-        // pair once
+        sph::rates(options, visc.as_ref(), &a, &band, &mut work, &mut ra);
+        // `evaluate`
         let (mut b, mut rb) = (s.clone(), Rates::default());
-        rb.reset(b.len());
-        summation_density(&mut b, &band, h0);
-        material.update(0.0, &mut b);
-        let st = stress(&b);
-        let c = b.c.clone();
-        rates(visc.as_ref(), &b, &band, h0, &c, &st, &mut rb);
+        let inputs = RateInputs {
+            neighbours: &band,
+            material: &material,
+            t: 0.0,
+            dt: 1e-3,
+        };
+        evaluate(options, &mut b, inputs, &mut Workspace::default(), &mut rb).unwrap();
         [
             [a.rho, a.p, a.c, ra.dv, ra.de],
             [b.rho, b.p, b.c, rb.dv, rb.de],
         ]
     }
 
-    fn assert_same_bits(s: &Particles, viscous: bool) {
-        let [gathers, once] = both(s, viscous);
+    /// The paper's SPH, with or without its viscosity.
+    fn paper(viscous: bool) -> Method {
+        let mut options = Method::paper(Scheme::Sph);
+        if !viscous {
+            options.viscosity = None;
+        }
+        options
+    }
+
+    /// The gathers and `evaluate` give the same bits for `s` under `options`.
+    fn assert_same_bits(s: &Particles, options: &Method) {
+        let [gathers, once] = both(s, options);
         for (k, name) in ["rho", "p", "c", "dv", "de"].iter().enumerate() {
             for (i, (a, b)) in gathers[k].iter().zip(&once[k]).enumerate() {
                 assert_eq!(a.to_bits(), b.to_bits(), "{name}[{i}]: {a:e} against {b:e}");
@@ -387,8 +387,67 @@ mod tests {
             h in 0.01f64..0.08,
             viscous in any::<bool>(),
         ) {
-            assert_same_bits(&state(&gaps, &v, &e, h), viscous);
+            let s = state(&gaps, &v, &e, h);
+            prop_assert_eq!(applies(&paper(viscous), &s), Some(h), "the pair-once path is taken");
+            assert_same_bits(&s, &paper(viscous));
         }
+    }
+
+    /// The sweep is taken exactly when the paper's SPH has one smoothing length for all:
+    /// one length one ulp off, or any option that adds a per-particle length or another
+    /// sum (adaptive h, eq. 28, a switch, the conductivity, continuity density, another
+    /// scheme), leaves the state to the gathers.
+    #[test]
+    fn other_lengths_and_options_fall_back_to_the_gathers() {
+        let gaps = vec![0.01; 64];
+        let mut s = state(&gaps, &[0.1, -0.2], &[2.5], 0.02);
+        let paper = Method::paper(Scheme::Sph);
+        assert_eq!(applies(&paper, &s), Some(0.02));
+        s.h[17] = f64::from_bits(0.02f64.to_bits() + 1);
+        assert_eq!(applies(&paper, &s), None, "one length one ulp off");
+        s.h[17] = 0.02;
+        let mut variants: Vec<Method> = Vec::new();
+        for scheme in [Scheme::Cspm, Scheme::Gspm, Scheme::Gsph] {
+            variants.push(Method { scheme, ..paper });
+        }
+        variants.push(Method {
+            density: DensityForm::Continuity,
+            ..paper
+        });
+        variants.push(Method {
+            evolve_smoothing_length: true,
+            ..paper
+        });
+        variants.push(Method {
+            switch: Some(crate::methods::ViscositySwitch::default()),
+            ..paper
+        });
+        variants.push(Method {
+            conductivity: Some(crate::methods::ArtificialConductivity::default()),
+            ..paper
+        });
+        variants.push(Method {
+            adaptive_h: Some(crate::methods::AdaptiveSmoothing::default()),
+            ..paper
+        });
+        for options in &variants {
+            assert_eq!(applies(options, &s), None, "{options:?}");
+        }
+    }
+
+    /// With lengths that differ, `evaluate` gives the gathers' bits (of `sph.rs`): the
+    /// fallback.
+    #[test]
+    fn varying_lengths_take_the_gathers_path() {
+        let n = 200;
+        let gaps: Vec<f64> = (0..n).map(|i| 0.005 + 0.001 * ((i % 7) as f64)).collect();
+        let mut s = state(&gaps, &[0.3, -0.1, 0.2], &[2.5, 1.5], 0.02);
+        for (i, h) in s.h.iter_mut().enumerate() {
+            *h = 0.015 + 0.0001 * (i % 11) as f64;
+        }
+        let options = paper(true);
+        assert_eq!(applies(&options, &s), None);
+        assert_same_bits(&s, &options);
     }
 
     /// So it is when the state is split across threads (the sweep of each piece starting
@@ -410,7 +469,7 @@ mod tests {
                 .num_threads(threads)
                 .build()
                 .unwrap();
-            pool.install(|| assert_same_bits(&s, true));
+            pool.install(|| assert_same_bits(&s, &paper(true)));
         }
         crate::parallel::set_wide_simd(before);
     }

@@ -23,12 +23,17 @@ use crate::kernel;
 use crate::neighbors::Neighbours;
 use crate::particles::Particles;
 
-/// Counted work per pair (the paper's form: summation density, fixed h, viscosity): kernel
-/// with W 24 (no division: `q = |dx| (1/h)` with `1/h` hoisted for one h, the outer piece times
-/// `1/6`) + support rule 3; density sum 2 x 2; viscosity Pi 23 (1 div); force sum with Pi in
-/// the stress term 2 x 16 (2 x 19 where the velocity divergence is summed too).
+/// Counted work per pair (the paper's form: summation density, fixed h, viscosity), which
+/// runs on the pair-once sweep ([`super::pair_once`]): kernel with W 24 (no division:
+/// `q = |dx| (1/h)` with `1/h` hoisted for one h, the outer piece times `1/6`) + support
+/// rule 3 in the density sweep; density sum 2 x 2; the rates sweep forms `dx`, `|dx|`, `q`,
+/// `2 - q` again (4) and the support rule again (3); viscosity Pi 23 (1 div); force terms 24
+/// (shared by the pair's two particles: `v_i - v_j`, the stress sum, `dx`, the approach
+/// test, `+ Pi`, `dvw`, 6; each particle's momentum and energy terms, masks and sums, 2 x 9).
+/// The gathers (one length per particle, [`rates`]) count 86: the kernel and support once,
+/// the force 2 x 16 (2 x 19 where the velocity divergence is summed too).
 pub(super) const PAIR_COST: PairCost = PairCost {
-    flops: 86.0,
+    flops: 85.0,
     divisions: 1.0,
 };
 
@@ -52,6 +57,31 @@ pub(super) fn summation_density(state: &mut Particles, band: &Neighbours, work: 
         rho.copy_from_slice(&sum[..end - start]);
     });
 }
+}
+
+/// A pair's stress term from `p_i/rho_i^2 + p_j/rho_j^2` (`stresses`): with `VISCOUS`,
+/// Monaghan's `pi` joins it where the pair approaches (`(v_i - v_j)(x_i - x_j)` not `>= 0`, as
+/// the book's `if approach < 0`; NaN is not skipped). Either particle of the pair gets the same
+/// value (`dvel`, `dx` change sign together).
+#[inline(always)]
+pub(super) fn stress<const VISCOUS: bool>(stresses: f64, dvel: f64, dx: f64, pi: f64) -> f64 {
+    if VISCOUS {
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
+        let approaching = !(dvel * dx >= 0.0);
+        stresses + in_support(approaching, pi)
+    } else {
+        stresses
+    }
+}
+
+/// One particle's terms of a pair in eqs (1)-(2): `m_j S dW/dx_i` (subtracted from its
+/// `dv/dt`) and `m_j S (v_i - v_j) dW/dx_i / 2` (added to its `de/dt`), from the neighbour's
+/// mass `mj`, the pair's stress term `S` ([`stress`]), the particle's `dw = dW_ij/dx_i` and
+/// `dvw = (v_i - v_j) dW_ij/dx_i`. The one implementation of SPH's pair terms, for the
+/// gathers and the pair-once sweep ([`super::pair_once`]) alike.
+#[inline(always)]
+pub(super) fn momentum_energy(mj: f64, stress: f64, dw: f64, dvw: f64) -> (f64, f64) {
+    (mj * stress * dw, 0.5 * mj * stress * dvw)
 }
 
 /// What the momentum, energy and continuity sums of eqs (1)-(2) read.
@@ -91,16 +121,13 @@ impl ForceTerms<'_> {
         for l in 0..run.len {
             let dw = sign * dwk[l];
             let dvel = vi[l] - vj[l];
-            let mut stress = si[l] + sj[l];
-            if VISCOUS {
-                #[allow(clippy::neg_cmp_op_on_partial_ord)]
-                let approaching = !(dvel * (xi[l] - xj[l]) >= 0.0);
-                stress += in_support(approaching, pik[l]);
-            }
+            let pi = if VISCOUS { pik[l] } else { 0.0 };
+            let stress = stress::<VISCOUS>(si[l] + sj[l], dvel, xi[l] - xj[l], pi);
             let dvw = dvel * dw;
             let near = nk[l] != 0;
-            acc_v[l] -= in_support(near, mj[l] * stress * dw);
-            acc_e[l] += in_support(near, 0.5 * mj[l] * stress * dvw);
+            let (momentum, energy) = momentum_energy(mj[l], stress, dw, dvw);
+            acc_v[l] -= in_support(near, momentum);
+            acc_e[l] += in_support(near, energy);
             if DIVERGENCE {
                 acc_rho[l] += in_support(near, mj[l] * dvw);
             }

@@ -113,6 +113,36 @@ impl ArtificialViscosity {
     }
 }
 
+/// What Monaghan's `Pi_ij` reads of one pair, its left particle as `i`.
+pub(super) struct Pair {
+    /// `x_i - x_j`
+    pub dx: f64,
+    /// `v_i - v_j`
+    pub dvel: f64,
+    /// the pair's smoothing length `h_ij`
+    pub hij: f64,
+    /// `[c_i, c_j]`, the sound speeds the viscosity uses
+    pub c: [f64; 2],
+    /// `[rho_i, rho_j]`
+    pub rho: [f64; 2],
+}
+
+/// Monaghan's `Pi_ij` of one pair (the module's formula, whether or not the pair approaches)
+/// with `[alpha, beta, eta_factor^2]`, in one division: with `mu = num / den`,
+/// `Pi = (-alpha c mu + beta mu^2) / rho = num (-alpha c den + beta num) / (den^2 rho)`.
+/// The one implementation of `Pi_ij`, for the gathers' per-slot pass and SPH's pair-once
+/// sweep alike.
+#[inline(always)]
+pub(super) fn monaghan_pi(pair: &Pair, [alpha, beta, eta2]: [f64; 3]) -> f64 {
+    let (dx, hij) = (pair.dx, pair.hij);
+    let approach = pair.dvel * dx;
+    let mu_num = hij * approach;
+    let mu_den = dx * dx + eta2 * hij * hij;
+    let c = 0.5 * (pair.c[0] + pair.c[1]);
+    let rho = 0.5 * (pair.rho[0] + pair.rho[1]);
+    mu_num * (-alpha * c * mu_den + beta * mu_num) / (mu_den * mu_den * rho)
+}
+
 simd_fn! {
 /// The body of [`ArtificialViscosity::pair_pass`].
 fn pi_pass(
@@ -123,7 +153,6 @@ fn pi_pass(
     scale: Option<(&[f64], f64)>,
     pi: &mut [f64],
 ) {
-    let [alpha, beta, eta2] = coefficients;
     let (x, v, h, rho) = (&state.x[..], &state.v[..], &state.h[..], &state.rho[..]);
     let uniform = uniform_length(h);
     parallel::for_each_piece_if(parallel::worth_splitting(band.particles()), 0..pi.len(), pi, &|r, pi: &mut [f64]| {
@@ -146,16 +175,14 @@ fn pi_pass(
             macro_rules! pi_of_pairs {
                 ($hij:expr) => {
                     for l in 0..len {
-                        let dx = xi[l] - xj[l];
-                        let approach = (vi[l] - vj[l]) * dx;
-                        let hij = $hij(l);
-                        let mu_num = hij * approach;
-                        let mu_den = dx * dx + eta2 * hij * hij;
-                        let c = 0.5 * (ci[l] + cj[l]);
-                        let rho = 0.5 * (rhoi[l] + rhoj[l]);
-                        // one division: with mu = num / den, Pi = (-alpha c mu + beta mu^2) / rho
-                        // = num (-alpha c den + beta num) / (den^2 rho)
-                        pi[l] = mu_num * (-alpha * c * mu_den + beta * mu_num) / (mu_den * mu_den * rho);
+                        let pair = Pair {
+                            dx: xi[l] - xj[l],
+                            dvel: vi[l] - vj[l],
+                            hij: $hij(l),
+                            c: [ci[l], cj[l]],
+                            rho: [rhoi[l], rhoj[l]],
+                        };
+                        pi[l] = monaghan_pi(&pair, coefficients);
                     }
                 };
             }

@@ -890,6 +890,9 @@ fn notes() -> String {
   and no particle's sum depends on another's: threads take blocks, with the same bits at any
   thread count. The loops are compiled twice, portable and AVX2 (chosen at run time, same
   bits).
+- The paper's SPH with one smoothing length skips the per-pair arrays: a sweep evaluates each
+  pair once and adds its terms to both particles in the gathers' order, the same bits
+  (`src/methods/pair_once.rs`).
 - A sum no rate reads is not formed (SPH's velocity divergence without continuity density, a
   switch or eq. 28; GSPM's interface work outside its interface-energy form), SPH's viscosity
   joins its stress term in the same sum, and the kernel takes no division where `h` is shared.
@@ -999,9 +1002,9 @@ mod tests {
 
     #[test]
     fn compute_limit_is_the_slower_unit() {
-        // SPH: 86 flops / 8 = 10.75 cycles > 1 div / 0.5 = 2 cycles
+        // SPH: 85 flops / 8 = 10.625 cycles > 1 div / 0.5 = 2 cycles
         let l = compute_limit(Scheme::Sph, 2.6e9);
-        assert!((l - 2.6e9 / (86.0 / 8.0)).abs() < 1.0);
+        assert!((l - 2.6e9 / (85.0 / 8.0)).abs() < 1.0);
         // GSPH: 220 flops / 8 = 27.5 cycles < 16 div / 0.5 = 32 cycles
         let l = compute_limit(Scheme::Gsph, 2.6e9);
         assert!((l - 2.6e9 / 32.0).abs() < 1.0);
