@@ -22,6 +22,8 @@ mod determinism;
 mod exact_detonation_cli;
 #[path = "integration/layers.rs"]
 mod layers;
+#[path = "integration/markdown_tables.rs"]
+mod markdown_tables;
 #[path = "integration/numpy_input.rs"]
 mod numpy_input;
 #[path = "integration/pipeline_cli.rs"]

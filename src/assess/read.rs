@@ -19,9 +19,9 @@ pub enum Format {
     Csv,
     /// Whitespace-separated columns, no header (Fortran list or formatted output).
     Whitespace,
-    /// A NumPy `.npy` array ([`super::numpy::npy_table`]).
+    /// A NumPy `.npy` array.
     Npy,
-    /// A NumPy `.npz` archive of named arrays ([`super::numpy::npz_table`]).
+    /// A NumPy `.npz` archive of named arrays.
     Npz,
 }
 

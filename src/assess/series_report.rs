@@ -70,7 +70,7 @@ fn states_section(r: &mut Report, series: &Series) {
             .filter(|k| !k.contains('.'))
             .map(|k| format!("L1({k})")),
     );
-    r.table_owned(&header, &rows);
+    r.table(&header, &rows);
     r.push("\nEach state's window and its rule:\n\n");
     for (json, a) in series.summaries.iter().zip(&series.states) {
         r.push(&format!(

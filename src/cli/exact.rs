@@ -9,9 +9,9 @@ use gspm::run::request::finite_number;
 
 #[derive(Subcommand)]
 pub(super) enum ExactCommand {
-    /// The exact Riemann solver for ideal gases (Toro, chapter 4).
+    /// The exact Riemann solver for ideal gases (Toro, chapter 4), as JSON.
     #[command(
-        after_help = "Example:\n  gspm exact riemann --left 1,0,1 --right 0.125,0,0.1 --x0 0.5 --t 0.25 --x 0.1,0.5,0.9"
+        after_help = "Prints JSON: the star state (p_star, u_star, rho_star_left, rho_star_right) and, with --t and --x, samples = [{x, rho, u, p}] at each --x.\n\nExample:\n  gspm exact riemann --left 1,0,1 --right 0.125,0,0.1 --x0 0.5 --t 0.25 --x 0.1,0.5,0.9"
     )]
     Riemann(RiemannArgs),
     /// The TNT slab's exact detonation (C-J state, Taylor wave, plateau at rest), as JSON.

@@ -9,6 +9,9 @@ mod run;
 mod variants;
 mod verify;
 
+#[cfg(test)]
+mod help_tests;
+
 use anyhow::Result;
 use clap::{Parser, Subcommand};
 use gspm::run::atomic::check_writable_dir;
@@ -44,9 +47,10 @@ enum Command {
         after_help = "Examples:\n  gspm run discontinuous-function --scheme sph --out out/f\n  gspm run shock-tube --scheme gspm --particles 1600 --snapshots 0.1,0.2 --out out/st\n  gspm run shock-tube --variant gspm-conservative-muscl+summation --out out/best\n  gspm run shock-tube --scheme sph --viscosity-sound-speed book --out out/book\n  gspm run tnt-slab --scheme gspm --particles 1000 --snapshots 4e-6,12e-6 --out out/tnt"
     )]
     Run(Box<run::RunArgs>),
-    /// Run the verification catalog and write markdown reports, charts and summary.json.
+    /// Run the verification catalog and write markdown reports, charts and summary.json
+    /// (`gspm verify --list` names the studies and their metrics).
     #[command(
-        after_help = "Examples:\n  gspm verify            # the whole catalog into reports/\n  gspm verify --quick --out out/quick\n  gspm verify --plan                                 # the runs, nothing run\n  gspm verify --list --quick --study shock-tube      # its metrics, gated or claimed\n  gspm verify --study peers --out out/peers          # one study\n  gspm verify --shard 1/2 --store out/s1             # half the runs, records only\n  gspm verify --merge out/s1 out/s2 --out out/merged # the reports from both halves"
+        after_help = "Examples:\n  gspm verify --list     # the studies (name, kind, title) and their metrics\n  gspm verify            # the whole catalog into reports/\n  gspm verify --quick --out out/quick\n  gspm verify --plan                                 # the runs, nothing run\n  gspm verify --list --quick --study shock-tube      # its metrics, gated or claimed\n  gspm verify --study peers --out out/peers          # one study\n  gspm verify --shard 1/2 --store out/s1             # half the runs, records only\n  gspm verify --merge out/s1 out/s2 --out out/merged # the reports from both halves"
     )]
     Verify(verify::VerifyArgs),
     /// List the registered method variants (name, options, description, reference).
@@ -60,6 +64,7 @@ enum Command {
     /// Measure another program's particle state as `run` measures its own: on a scene or on
     /// your own Riemann problem (`riemann`), one state per --input (several: their orders).
     #[command(
+        long_about = ASSESS_RULES,
         after_help = "Examples:\n  gspm assess shock-tube --input out/st/final.csv --out out/st-assessed\n  gspm assess shock-tube --input n400/f_xv.dat,n400/f_state.dat,n400/f_other.dat --columns index=1,x=f_xv.dat:2,v=f_xv.dat:3,m=f_state.dat:2,rho=f_state.dat:3,p=f_state.dat:4,e=f_state.dat:5,h=f_other.dat:3 --out out/book\n  gspm assess riemann --left 1,0,1 --right 0.125,0,0.1 --x0 0.5 --t 0.25 --input toro1.csv --out out/mine\n  gspm assess shock-tube --input n400.csv --input n800.csv --input n1600.csv --out out/orders"
     )]
     Assess(assess::AssessArgs),
@@ -67,6 +72,17 @@ enum Command {
     #[command(subcommand)]
     Exact(exact::ExactCommand),
 }
+
+/// `gspm assess --help`'s account of its rules and of what it writes.
+const ASSESS_RULES: &str = "Measure another program's particle state as `gspm run` measures its own: on a scene or on your own Riemann problem (`riemann`), one state per --input (several: their orders).
+
+Columns: a CSV header's names x, m, rho, v, p, e, h (f, fx for discontinuous-function) are found by name; --columns NAME=COL,... says where each field is otherwise (COL a 1-based number or a header name, FILE:COL for a state split over files, index=COL the column that joins them). h may be left out (the scene's is used), and m too (conservation is then not reported).
+
+Particle count: the scene is laid out for the state's particle count N as `gspm run --particles N` lays it out (shock-tube: N = 400 k; toro-K: N particles on the even layout; tnt-slab: N cells), and the state is compared on that layout's measurement window.
+
+Window: a Riemann state on no layout of the harness (a shock tube at N not a multiple of 400, another domain), a state of `riemann`, or one given --window LO,HI is measured on its own extent: the span of the exact waves at t, widened by 2 lengths and kept 2 lengths clear of the state's ends, a length being the state's largest h (its largest spacing without h); --window replaces that rule.
+
+Writes, into --out: summary.json (run's schema plus a source block: each file with its SHA-256, the column of each field, t; and window {lo, hi, rule} where the window rule applies), report.md, and one SVG chart per quantity against the exact solution. A bad input exits 2 naming the file, line and column, and writes nothing; a field that could not be measured exits 1.";
 
 /// Parse and run; the exit code.
 pub fn main() -> i32 {

@@ -130,10 +130,10 @@ pub enum Reconstruction {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum RiemannSolver {
-    /// The exact solver (Toro ch. 4, [`crate::riemann::exact`]; Inutsuka 2002).
+    /// The exact solver (Toro ch. 4; Inutsuka 2002).
     #[default]
     Exact,
-    /// HLLC's star state (Toro ch. 10, [`crate::riemann::hllc`]; Puri & Ramachandran 2014).
+    /// HLLC's star state (Toro ch. 10; Puri & Ramachandran 2014).
     Hllc,
 }
 

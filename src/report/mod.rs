@@ -3,6 +3,9 @@
 
 pub mod class_grid;
 pub mod plot;
+pub mod table;
+
+pub use table::{cell, table};
 
 use plot::{Chart, ChartAxes, Panels, render_panels, render_svg, style_caption};
 
@@ -45,17 +48,6 @@ pub(crate) fn pairwise_key(key: &str, k: usize) -> String {
 }
 
 use std::collections::BTreeMap;
-
-/// A markdown table from a header and rows.
-pub fn table(header: &[&str], rows: &[Vec<String>]) -> String {
-    let mut out = String::new();
-    out.push_str(&format!("| {} |\n", header.join(" | ")));
-    out.push_str(&format!("|{}\n", "---|".repeat(header.len())));
-    for row in rows {
-        out.push_str(&format!("| {} |\n", row.join(" | ")));
-    }
-    out
-}
 
 /// A number to 4 significant digits in scientific notation (`n/a` for NaN).
 pub fn sci(v: f64) -> String {
@@ -121,15 +113,9 @@ impl Report {
         self.markdown.push_str(text);
     }
 
-    /// Append a markdown table (see [`table`]).
-    pub fn table(&mut self, header: &[&str], rows: &[Vec<String>]) {
+    /// Append a markdown table, every cell escaped (see [`table`]).
+    pub fn table<S: AsRef<str>>(&mut self, header: &[S], rows: &[Vec<String>]) {
         self.markdown.push_str(&table(header, rows));
-    }
-
-    /// Append a markdown table whose header is owned strings.
-    pub fn table_owned(&mut self, header: &[String], rows: &[Vec<String>]) {
-        let header: Vec<&str> = header.iter().map(String::as_str).collect();
-        self.table(&header, rows);
     }
 
     /// Set a metric.

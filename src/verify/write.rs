@@ -77,7 +77,7 @@ fn index_row(
     gates: &[&CheckResult],
     claims: &[&CheckResult],
     seconds: f64,
-) -> String {
+) -> Vec<String> {
     let name = &study.study.name;
     let passed = |c: &[&CheckResult]| c.iter().filter(|g| g.passed).count();
     let open = |c: &[&CheckResult]| {
@@ -85,17 +85,25 @@ fn index_row(
             .filter(|g| g.verdict == Verdict::NotEstablished)
             .count()
     };
-    format!(
-        "| {} | [{name}.md]({name}.md) | {}/{} | {}/{} | {} | {:.1} |\n",
-        study.study.title,
-        passed(gates),
-        gates.len(),
-        passed(claims),
-        claims.len(),
-        open(claims),
-        seconds
-    )
+    vec![
+        study.study.title.clone(),
+        format!("[{name}.md]({name}.md)"),
+        format!("{}/{}", passed(gates), gates.len()),
+        format!("{}/{}", passed(claims), claims.len()),
+        open(claims).to_string(),
+        format!("{seconds:.1}"),
+    ]
 }
+
+/// The index's header: one row per study.
+const INDEX_HEADER: [&str; 6] = [
+    "study",
+    "report",
+    "gates passed",
+    "claims holding",
+    "claims not established",
+    "seconds",
+];
 
 /// `summary.json`: every gate and claim, whether all gates passed, the mode.
 fn summary_json(outcome: &VerifyOutcome, quick: bool) -> serde_json::Value {
@@ -168,10 +176,8 @@ pub fn run_from(
         if quick { ", quick catalog" } else { "" }
     );
     index.push_str(&BUILD.markdown_line());
-    index.push_str(
-        "| study | report | gates passed | claims holding | claims not established | seconds |\n|---|---|---|---|---|---|\n",
-    );
     let mut files: Vec<(String, Vec<u8>)> = Vec::new();
+    let mut index_rows = Vec::new();
     let studies = catalog.studies.iter().map(|s| &s.file);
     for (study, ((name, result), (_, seconds))) in
         studies.zip(outcome.results.iter().zip(&outcome.study_seconds))
@@ -185,8 +191,9 @@ pub fn run_from(
         for (file, svg) in &result.charts {
             files.push((file.clone(), svg.as_bytes().to_vec()));
         }
-        index.push_str(&index_row(study, &gates, &claims, *seconds));
+        index_rows.push(index_row(study, &gates, &claims, *seconds));
     }
+    index.push_str(&table(&INDEX_HEADER, &index_rows));
     let all = |checks: &[CheckResult]| checks_table(&checks.iter().collect::<Vec<_>>());
     index.push_str("\n## Every gate\n\n");
     index.push_str(&all(&outcome.gates));

@@ -31,8 +31,8 @@ fn intro(peer: &Peer) -> String {
         "A peer code's own output, read from `data/peers/{name}/` (its README gives the \
          provenance) and measured by `gspm assess` exactly as `gspm run` measures the harness's \
          states, beside the harness's `{twin}`, which runs the same scheme. Reproduce a row: \
-         `gspm assess {scene} --input data/peers/{name}/nN/{files} --columns {columns} --t {t}` \
-         and `gspm run {scene} --variant {twin} --particles N`.\n\n\
+         `gspm assess {scene} --input {files} --columns {columns} --t {t} --out DIR` \
+         and `gspm run {scene} --variant {twin} --particles N --out DIR`.\n\n\
          **Time levels.** The book's leapfrog (`time_integration.f`) ends its last step by \
          drifting `x` with the new half-step velocity; `output.f` then writes `x` at `t`, `v` \
          and `e` half a step earlier, and `rho` (and `p`) as the last `single_step` computed \
@@ -44,7 +44,12 @@ fn intro(peer: &Peer) -> String {
         name = peer.name,
         twin = peer.twin,
         scene = peer.scene.name(),
-        files = peer.files.join(","),
+        files = peer
+            .files
+            .iter()
+            .map(|f| format!("data/peers/{}/nN/{f}", peer.name))
+            .collect::<Vec<_>>()
+            .join(","),
         columns = peer.columns,
         t = peer.t,
     )
@@ -84,7 +89,7 @@ fn errors_section(r: &mut Report, peer: &Peer, levels: &[LevelResults]) {
         header.extend(QUANTITIES.map(|q| format!("{who} L1 {q}")));
     }
     header.push("L1(rho) book / run".into());
-    r.table_owned(&header, &rows);
+    r.table(&header, &rows);
     r.push("\n");
 }
 

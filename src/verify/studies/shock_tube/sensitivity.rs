@@ -169,7 +169,7 @@ fn sensitivity_table(
             cells
         })
         .collect();
-    r.table_owned(header, &rows);
+    r.table(header, &rows);
 }
 
 /// A sensitivity table's cell: L1(rho) / TV excess of rho (L1 recorded as `metric`), or the

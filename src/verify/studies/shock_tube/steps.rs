@@ -177,7 +177,7 @@ pub(super) fn step_section(r: &mut Report, scene: &RiemannScene, sweep: &StepSwe
             row
         })
         .collect();
-    r.table_owned(&header, &rows);
+    r.table(&header, &rows);
     r.push("\n");
     r.golden(
         "steps",

@@ -153,7 +153,7 @@ pub(super) fn first_failing_section(r: &mut Report, p: &Params, results: &Result
         let rows = variant_rows(results, |pi, vi| {
             results.pairs[pi][vi].sweeps[&sweep].first_failing.text()
         });
-        r.table_owned(&header, &rows);
+        r.table(&header, &rows);
         r.push("\n");
     }
 }

@@ -56,7 +56,7 @@ pub(super) fn base_section(r: &mut Report, results: &Results) {
             ),
         }
     });
-    r.table_owned(&header, &rows);
+    r.table(&header, &rows);
     r.push("\n");
 }
 

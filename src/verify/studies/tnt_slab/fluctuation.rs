@@ -165,7 +165,7 @@ pub(super) fn fluctuation_section(p: &Params, f: &FluctuationOverTime, r: &mut R
             row
         })
         .collect();
-    r.table_owned(&header, &rows);
+    r.table(&header, &rows);
     r.push("\n");
 }
 

@@ -461,5 +461,5 @@ fn variant_table(r: &mut Report, p: &Params, w: &SettingSweep) {
         "paired at (per unit)".to_string(),
         format!("{} {} lower", s.chooser(), s.name()),
     ]);
-    r.table_owned(&header, &rows);
+    r.table(&header, &rows);
 }

@@ -132,7 +132,7 @@ pub(super) fn ranking_tables(r: &mut Report, s: &SceneResults, beyond_particles:
         "finer runs".into(),
     ];
     let rows: Vec<Vec<String>> = s.by_pairs.iter().flat_map(ranked_rows).collect();
-    r.table_owned(&header, &rows);
+    r.table(&header, &rows);
     r.push(&format!(
         "\nNot ranked at each {} level: the variants that reach it below the coarsest run \
          (cost at most that run's, in pair interactions and wall time), and those that do not \
@@ -145,7 +145,7 @@ pub(super) fn ranking_tables(r: &mut Report, s: &SceneResults, beyond_particles:
         "not reached".into(),
     ];
     let rows: Vec<Vec<String>> = s.by_pairs.iter().map(apart_row).collect();
-    r.table_owned(&header, &rows);
+    r.table(&header, &rows);
     r.push("\n");
 }
 
