@@ -26,6 +26,8 @@ mod exact_detonation_cli;
 mod hdf5_input;
 #[path = "integration/layers.rs"]
 mod layers;
+#[path = "integration/markdown_tables.rs"]
+mod markdown_tables;
 #[path = "integration/numpy_input.rs"]
 mod numpy_input;
 #[path = "integration/pipeline_cli.rs"]

@@ -19,9 +19,9 @@ pub enum Format {
     Csv,
     /// Whitespace-separated columns, no header (Fortran list or formatted output).
     Whitespace,
-    /// A NumPy `.npy` array ([`super::numpy::npy_table`]).
+    /// A NumPy `.npy` array.
     Npy,
-    /// A NumPy `.npz` archive of named arrays ([`super::numpy::npz_table`]).
+    /// A NumPy `.npz` archive of named arrays.
     Npz,
     /// An HDF5 file of named 1-D datasets (`super::hdf5::hdf5_table`; needs the cargo
     /// feature `hdf5`).

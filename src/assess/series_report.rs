@@ -74,7 +74,7 @@ fn states_section(r: &mut Report, series: &Series) {
             .filter(|k| !k.contains('.'))
             .map(|k| format!("L1({k})")),
     );
-    r.table_owned(&header, &rows);
+    r.table(&header, &rows);
     r.push("\nEach state's window and its rule:\n\n");
     for (json, a) in series.summaries.iter().zip(&series.states) {
         r.push(&format!(
@@ -199,7 +199,7 @@ fn regions_section(r: &mut Report, series: &Series) {
             row
         })
         .collect();
-    r.table_owned(&header, &rows);
+    r.table(&header, &rows);
     r.push(&format!(
         "\nEach state's parts sum to its L1({field}). The finest state's regions: {}; each \
          coarser state's by the same rule at its own length (its `regions.rule` in \

@@ -77,21 +77,30 @@ fn index_row(
     gates: &[&CheckResult],
     claims: &[&CheckResult],
     seconds: f64,
-) -> String {
+) -> Vec<String> {
     let name = &study.study.name;
     let passed = |c: &[&CheckResult]| c.iter().filter(|g| g.passed).count();
     let counts = super::index_summary::ClaimCounts::of(claims.iter().copied());
-    format!(
-        "| {} | [{name}.md]({name}.md) | {}/{} | {} / {} / {} | {:.1} |\n",
-        study.study.title,
-        passed(gates),
-        gates.len(),
-        counts.holds,
-        counts.does_not_hold,
-        counts.not_established,
-        seconds
-    )
+    vec![
+        study.study.title.clone(),
+        format!("[{name}.md]({name}.md)"),
+        format!("{}/{}", passed(gates), gates.len()),
+        format!(
+            "{} / {} / {}",
+            counts.holds, counts.does_not_hold, counts.not_established
+        ),
+        format!("{seconds:.1}"),
+    ]
 }
+
+/// The index's header: one row per study.
+const INDEX_HEADER: [&str; 5] = [
+    "study",
+    "report",
+    "gates passed",
+    "claims: holds / does not hold / not established",
+    "seconds",
+];
 
 /// `summary.json`: every gate and claim, whether all gates passed, the mode.
 fn summary_json(outcome: &VerifyOutcome, quick: bool) -> serde_json::Value {
@@ -166,10 +175,8 @@ pub fn run_from(
     index.push_str(&BUILD.markdown_line());
     index.push_str(&super::index_summary::findings(&outcome));
     index.push_str("\n## Studies\n\n");
-    index.push_str(
-        "| study | report | gates passed | claims: holds / does not hold / not established | seconds |\n|---|---|---|---|---|\n",
-    );
     let mut files: Vec<(String, Vec<u8>)> = Vec::new();
+    let mut index_rows = Vec::new();
     let studies = catalog.studies.iter().map(|s| &s.file);
     for (study, ((name, result), (_, seconds))) in
         studies.zip(outcome.results.iter().zip(&outcome.study_seconds))
@@ -183,8 +190,9 @@ pub fn run_from(
         for (file, svg) in &result.charts {
             files.push((file.clone(), svg.as_bytes().to_vec()));
         }
-        index.push_str(&index_row(study, &gates, &claims, *seconds));
+        index_rows.push(index_row(study, &gates, &claims, *seconds));
     }
+    index.push_str(&table(&INDEX_HEADER, &index_rows));
     let all =
         |checks: &[CheckResult], label| checks_table(&checks.iter().collect::<Vec<_>>(), label);
     index.push_str("\n## Every gate\n\n");
