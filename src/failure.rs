@@ -38,11 +38,14 @@ pub enum FailureCause {
     UnphysicalPressure,
     /// The total energy drifted beyond the scene's bound (the value is the relative drift).
     UnphysicalEnergyDrift,
+    /// The run was asked to stop ([`crate::integrator::run::progress::request_cancel`]): not a
+    /// breakdown of the method, and never a result.
+    Interrupted,
 }
 
 impl FailureCause {
     /// Every cause.
-    pub const ALL: [FailureCause; 11] = [
+    pub const ALL: [FailureCause; 12] = [
         FailureCause::NonFinite,
         FailureCause::NegativeDensity,
         FailureCause::NegativePressure,
@@ -54,6 +57,7 @@ impl FailureCause {
         FailureCause::UnphysicalInternalEnergy,
         FailureCause::UnphysicalPressure,
         FailureCause::UnphysicalEnergyDrift,
+        FailureCause::Interrupted,
     ];
 
     /// The cause of this [`Self::name`], if any.
@@ -75,6 +79,7 @@ impl FailureCause {
             FailureCause::UnphysicalInternalEnergy => "unphysical-internal-energy",
             FailureCause::UnphysicalPressure => "unphysical-pressure",
             FailureCause::UnphysicalEnergyDrift => "unphysical-energy-drift",
+            FailureCause::Interrupted => "interrupted",
         }
     }
 
@@ -127,6 +132,7 @@ mod tests {
             FailureCause::UnphysicalInternalEnergy => 8,
             FailureCause::UnphysicalPressure => 9,
             FailureCause::UnphysicalEnergyDrift => 10,
+            FailureCause::Interrupted => 11,
         };
         for (i, c) in FailureCause::ALL.into_iter().enumerate() {
             assert_eq!(place(c), i);

@@ -18,6 +18,7 @@
 //!
 //! [`peer`] holds the peer data of the catalog (Liu & Liu's Fortran SPH on the shock tube).
 
+pub mod arrays;
 pub mod assessed;
 pub mod columns;
 pub mod error;
@@ -27,6 +28,7 @@ pub mod measure;
 pub mod numpy;
 pub mod peer;
 pub mod problem;
+pub mod problem_options;
 pub mod rank;
 pub mod read;
 pub mod record;
@@ -40,6 +42,7 @@ pub mod unknowns;
 pub mod validate;
 pub mod window;
 
+pub use arrays::StateArrays;
 pub use error::{AssessError, Location};
 pub use problem::{GivenRiemann, Problem};
 pub use read::Format;
@@ -53,6 +56,7 @@ use crate::run::checksum;
 use crate::run::summary::RunSummary;
 use assessed::Assessed;
 use columns::Field;
+use read::Table;
 use scene::Target;
 use state::ReadState;
 use std::path::PathBuf;
@@ -78,6 +82,8 @@ pub struct AssessRequest {
     /// Measure a Riemann state in the window of the rule ([`window::by_rule`]) even where the
     /// harness has a layout of its count (a series is measured by one rule).
     pub by_rule: bool,
+    /// The state as arrays in memory, read instead of `inputs` (which is then empty).
+    pub arrays: Option<StateArrays>,
 }
 
 impl AssessRequest {
@@ -92,6 +98,15 @@ impl AssessRequest {
             label: None,
             window: None,
             by_rule: false,
+            arrays: None,
+        }
+    }
+
+    /// A request for the state `arrays` holds of `problem`, everything else by default.
+    pub fn of_arrays(problem: Problem, arrays: StateArrays) -> Self {
+        Self {
+            arrays: Some(arrays),
+            ..Self::new(problem, Vec::new())
         }
     }
 }
@@ -128,29 +143,11 @@ pub fn load(req: &AssessRequest) -> Result<Loaded, AssessError> {
         Some(text) => columns::parse_mapping(text)?,
         None => Vec::new(),
     };
-    if req.inputs.is_empty() {
-        return Err(AssessError::option("--input", "", "at least one file"));
-    }
-    let mut tables = Vec::new();
-    let mut files = Vec::new();
-    let mut formats = Vec::new();
-    let available = available_memory();
-    let mut read_bytes = 0;
-    for path in &req.inputs {
-        let name = path.display().to_string();
-        let (limit, what) = input_limit::next_limit(available, read_bytes);
-        let format = req.format.unwrap_or_else(|| Format::guess(path));
-        let input = input_file::read_input(path, &name, format, limit, &what)?;
-        read_bytes += input.counted;
-        files.push(serde_json::json!({
-            "file": name,
-            "format": format,
-            "rows": input.table.rows.len(),
-            "sha256": checksum::sha256_hex(&input.bytes),
-        }));
-        tables.push(input.table);
-        formats.push(format);
-    }
+    let Inputs {
+        tables,
+        formats,
+        files,
+    } = read_inputs(req)?;
     let mapping = numpy::pysph_velocity(mapping, &tables, &formats);
     let n = tables[0].rows.len();
     let laid_out = laid_out_target(req, n, &tables[0].file)?;
@@ -184,6 +181,58 @@ pub fn load(req: &AssessRequest) -> Result<Loaded, AssessError> {
         source,
         region,
     })
+}
+
+/// The tables of a request's state, their formats, and the `source` block's entries for them.
+struct Inputs {
+    tables: Vec<Table>,
+    formats: Vec<Format>,
+    files: Vec<serde_json::Value>,
+}
+
+/// Read the state of `req`: its files, each within the limit [`input_limit::next_limit`]
+/// gives, or its arrays in memory (which have no file format: PySPH's names do not apply).
+fn read_inputs(req: &AssessRequest) -> Result<Inputs, AssessError> {
+    let entry = |name: &str, format: &str, input: &input_file::InputFile| {
+        serde_json::json!({
+            "file": name,
+            "format": format,
+            "rows": input.table.rows.len(),
+            "sha256": checksum::sha256_hex(&input.bytes),
+        })
+    };
+    if let Some(arrays) = &req.arrays {
+        let input = arrays.input()?;
+        return Ok(Inputs {
+            files: vec![entry(&arrays.name, arrays::ARRAYS_FORMAT, &input)],
+            tables: vec![input.table],
+            formats: Vec::new(),
+        });
+    }
+    if req.inputs.is_empty() {
+        return Err(AssessError::option("--input", "", "at least one file"));
+    }
+    let mut inputs = Inputs {
+        tables: Vec::new(),
+        formats: Vec::new(),
+        files: Vec::new(),
+    };
+    let available = available_memory();
+    let mut read_bytes = 0;
+    for path in &req.inputs {
+        let name = path.display().to_string();
+        let (limit, what) = input_limit::next_limit(available, read_bytes);
+        let format = req.format.unwrap_or_else(|| Format::guess(path));
+        let input = input_file::read_input(path, &name, format, limit, &what)?;
+        read_bytes += input.counted;
+        let format_name = serde_json::to_value(format).expect("a format is JSON");
+        inputs
+            .files
+            .push(entry(&name, format_name.as_str().expect("a name"), &input));
+        inputs.tables.push(input.table);
+        inputs.formats.push(format);
+    }
+    Ok(inputs)
 }
 
 /// The scene of `req` as the harness lays it out for `n` particles, when that layout is

@@ -56,13 +56,13 @@ fn array_cells(file: &str, array: &str, bytes: &[u8]) -> Result<ArrayCells, Asse
             .into_vec::<f64>()
             .map_err(read)?
             .iter()
-            .map(|v| format!("{v:e}"))
+            .map(|&v| cell(v))
             .collect(),
         (TypeChar::Float, 4) => npy
             .into_vec::<f32>()
             .map_err(read)?
             .iter()
-            .map(|&v| format!("{:e}", f64::from(v)))
+            .map(|&v| cell(f64::from(v)))
             .collect(),
         (TypeChar::Int, 1) => integers(npy.into_vec::<i8>().map_err(read)?),
         (TypeChar::Int, 2) => integers(npy.into_vec::<i16>().map_err(read)?),
@@ -90,6 +90,11 @@ fn array_cells(file: &str, array: &str, bytes: &[u8]) -> Result<ArrayCells, Asse
         order,
         cells,
     })
+}
+
+/// A value as its cell: the shortest text that parses back to the same number.
+pub(super) fn cell(v: f64) -> String {
+    format!("{v:e}")
 }
 
 fn integers<T: ToString>(values: Vec<T>) -> Vec<String> {
@@ -204,8 +209,12 @@ pub fn npz_table(
     Ok((columns_table(file, columns)?, unpacked))
 }
 
-/// Named 1-D columns of one length as a table.
-fn columns_table(file: &str, columns: Vec<(String, Vec<String>)>) -> Result<Table, AssessError> {
+/// Named 1-D columns of one length as a table (an `.npz` archive's, or arrays in memory:
+/// [`super::arrays`]).
+pub(super) fn columns_table(
+    file: &str,
+    columns: Vec<(String, Vec<String>)>,
+) -> Result<Table, AssessError> {
     let Some((first, first_cells)) = columns.first() else {
         return Err(AssessError::at(
             Location::file(file),

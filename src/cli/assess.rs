@@ -6,11 +6,13 @@ use super::{
 };
 use anyhow::Result;
 use clap::Args;
-use gspm::assess::{
-    AssessError, AssessRequest, Format, GivenRiemann, Problem, RankAsked, assess_ranked,
-    series::assess_series, series_report,
+use gspm::assess::problem_options::{
+    GivenState, ProblemName, ProblemOptions, numbers, parse_problem_name, problem_of,
 };
-use gspm::run::SceneName;
+use gspm::assess::{
+    AssessError, AssessRequest, Format, Problem, RankAsked, assess_ranked, series::assess_series,
+    series_report,
+};
 use gspm::run::owned_dir::{Command, OwnedDir};
 use std::path::PathBuf;
 
@@ -71,83 +73,15 @@ pub(super) struct AssessArgs {
     out: PathBuf,
 }
 
-/// The problem named on the command line: a scene, or `riemann`.
-#[derive(Debug, Clone, Copy)]
-enum ProblemName {
-    Scene(SceneName),
-    Riemann,
-}
-
-fn parse_problem_name(s: &str) -> Result<ProblemName, String> {
-    use clap::ValueEnum;
-    if s == gspm::assess::problem::GIVEN_RIEMANN_NAME {
-        return Ok(ProblemName::Riemann);
-    }
-    SceneName::from_str(s, false)
-        .map(ProblemName::Scene)
-        .map_err(|_| {
-            let names: Vec<String> = SceneName::value_variants()
-                .iter()
-                .map(|n| n.name().to_string())
-                .collect();
-            format!(
-                "'{s}' is neither riemann nor a scene ({})",
-                names.join(", ")
-            )
-        })
-}
-
-/// `n` comma-separated finite-or-not numbers of `option`'s `text` (checked later).
-fn numbers<const N: usize>(
-    option: &'static str,
-    text: &str,
-    what: &str,
-) -> Result<[f64; N], AssessError> {
-    let values: Result<Vec<f64>, _> = text.split(',').map(|v| v.trim().parse::<f64>()).collect();
-    values
-        .ok()
-        .and_then(|v| <[f64; N]>::try_from(v).ok())
-        .ok_or_else(|| AssessError::option(option, text, format!("{N} numbers {what}")))
-}
-
 /// The problem of the command line, its options checked.
 fn problem(args: &AssessArgs) -> Result<Problem, AssessError> {
-    let given = [
-        ("--left", args.left.is_some()),
-        ("--right", args.right.is_some()),
-        ("--gamma", args.gamma.is_some()),
-        ("--x0", args.x0.is_some()),
-    ];
-    match args.scene {
-        ProblemName::Scene(name) => match given.iter().find(|(_, set)| *set) {
-            Some((option, _)) => Err(AssessError::option(
-                option,
-                name.name(),
-                "the scene has its own problem: this option is for `gspm assess riemann`",
-            )),
-            None => Ok(Problem::Scene(name)),
-        },
-        ProblemName::Riemann => {
-            let state = |option: &'static str, v: &Option<String>| match v {
-                Some(text) => numbers::<3>(option, text, "RHO,V,P"),
-                None => Err(AssessError::option(
-                    option,
-                    "(not given)",
-                    "riemann needs RHO,V,P",
-                )),
-            };
-            let left = state("--left", &args.left)?;
-            let right = state("--right", &args.right)?;
-            let x0 = args.x0.ok_or_else(|| {
-                AssessError::option(
-                    "--x0",
-                    "(not given)",
-                    "riemann needs the initial discontinuity's position",
-                )
-            })?;
-            GivenRiemann::new(left, right, args.gamma.unwrap_or(1.4), x0).map(Problem::Riemann)
-        }
-    }
+    let options = ProblemOptions {
+        left: args.left.as_deref().map(GivenState::Text),
+        right: args.right.as_deref().map(GivenState::Text),
+        gamma: args.gamma,
+        x0: args.x0,
+    };
+    problem_of(args.scene, &options)
 }
 
 /// The requests of the command line: one per `--input`.

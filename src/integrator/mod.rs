@@ -348,6 +348,15 @@ impl<'m> Simulation<'m> {
         while !reached(self.time, t) {
             self.step(stop - self.time)?;
             after_step(self.time);
+            if run::progress::cancel_requested() {
+                return Err(SimulationFailure {
+                    cause: FailureCause::Interrupted,
+                    time: self.time,
+                    particle: 0,
+                    x: 0.0,
+                    value: 0.0,
+                });
+            }
         }
         Ok(())
     }

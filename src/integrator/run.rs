@@ -14,6 +14,7 @@ use std::time::Instant;
 /// A process-wide progress hook for long runs, installed by the command line only.
 pub mod progress {
     use std::sync::OnceLock;
+    use std::sync::atomic::{AtomicBool, Ordering};
 
     type Hook = Box<dyn Fn(f64, f64) + Send + Sync>;
     static HOOK: OnceLock<Hook> = OnceLock::new();
@@ -28,6 +29,25 @@ pub mod progress {
         if let Some(hook) = HOOK.get() {
             hook(t, t_end);
         }
+    }
+
+    /// Set by [`request_cancel`]: every run of the process stops after its current step.
+    static CANCEL: AtomicBool = AtomicBool::new(false);
+
+    /// Ask every run under way to stop after its current step, as broken down with
+    /// [`crate::failure::FailureCause::Interrupted`] (the Python package's Ctrl-C).
+    pub fn request_cancel() {
+        CANCEL.store(true, Ordering::SeqCst);
+    }
+
+    /// Withdraw [`request_cancel`], before the next run.
+    pub fn clear_cancel() {
+        CANCEL.store(false, Ordering::SeqCst);
+    }
+
+    /// Whether [`request_cancel`] was called (and not withdrawn).
+    pub fn cancel_requested() -> bool {
+        CANCEL.load(Ordering::SeqCst)
     }
 }
 
