@@ -82,6 +82,9 @@ pub enum AssessError {
         /// Why not.
         message: String,
     },
+    /// A state whose measurement is not finite ([`super::states::assess_states`]).
+    #[error("{0} of this state is not finite: it cannot be measured")]
+    NotFinite(String),
 }
 
 impl AssessError {

@@ -38,6 +38,7 @@ pub mod scene;
 pub mod series;
 pub mod series_report;
 pub mod state;
+pub mod states;
 pub mod unknowns;
 pub mod validate;
 pub mod window;

@@ -9,10 +9,8 @@ use clap::Args;
 use gspm::assess::problem_options::{
     GivenState, ProblemName, ProblemOptions, numbers, parse_problem_name, problem_of,
 };
-use gspm::assess::{
-    AssessError, AssessRequest, Format, Problem, RankAsked, assess_ranked, series::assess_series,
-    series_report,
-};
+use gspm::assess::states::{AssessedStates, assess_states};
+use gspm::assess::{AssessError, AssessRequest, Format, Problem, RankAsked};
 use gspm::run::owned_dir::{Command, OwnedDir};
 use std::path::PathBuf;
 
@@ -118,28 +116,8 @@ pub(super) fn assess(args: AssessArgs) -> Result<i32> {
         (_, true) => RankAsked::No,
         _ => RankAsked::Default,
     };
-    let (files, states) = if let [req] = &reqs[..] {
-        let a = assess_ranked(req, asked).map_err(|e| bad(e.to_string()))?;
-        (a.files, vec![a.summary])
-    } else {
-        let series = assess_series(&reqs).map_err(|e| bad(e.to_string()))?;
-        let mut files = vec![(
-            "summary.json".to_string(),
-            serde_json::to_string_pretty(&series.summary()).expect("the summary is JSON") + "\n",
-        )];
-        files.extend(series_report::report(&series));
-        (
-            files,
-            series.states.into_iter().map(|a| a.summary).collect(),
-        )
-    };
-    if let Some(what) = states.iter().find_map(non_finite_measure) {
-        // the row checks (assess::validate::check_measurable) refuse every case known; this
-        // guards the rest: a non-finite figure is never written as a measurement
-        return Err(bad(format!(
-            "{what} of this state is not finite: it cannot be measured"
-        )));
-    }
+    let AssessedStates { files, states } =
+        assess_states(&reqs, asked).map_err(|e| bad(e.to_string()))?;
     prepare_out(&args.out)?;
     commit_text(&owned, files)?;
     let mut gaps = false;
@@ -157,24 +135,4 @@ pub(super) fn assess(args: AssessArgs) -> Result<i32> {
         gaps |= report_measurement_gaps(s);
     }
     Ok(if gaps { EXIT_FAILED } else { 0 })
-}
-
-/// The first error norm or energy figure of `s` that is not finite, named.
-fn non_finite_measure(s: &gspm::run::summary::RunSummary) -> Option<String> {
-    let norms = s.errors.iter().flat_map(|(key, n)| {
-        [
-            (format!("L1({key})"), n.l1),
-            (format!("Linf({key})"), n.linf),
-        ]
-    });
-    let energy = s.energy.iter().flat_map(|e| {
-        [
-            ("the initial energy".to_string(), e.initial),
-            ("the energy".to_string(), e.final_),
-        ]
-    });
-    norms
-        .chain(energy)
-        .find(|(_, v)| !v.is_finite())
-        .map(|(what, v)| format!("{what} = {v}"))
 }
