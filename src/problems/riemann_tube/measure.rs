@@ -47,7 +47,9 @@ pub(super) fn exact_field(sol: &RiemannSolution, x0: f64, t: f64, x: &[f64]) -> 
     x.iter().map(|&x| sol.sample_at(x, x0, t)).collect()
 }
 
-pub(super) fn quantity(p: &Primitive, gas: &IdealGas, name: &str) -> f64 {
+/// The exact value of field `name` (`rho`, `v`, `p`, or `e`, the gas's energy; 0 in vacuum)
+/// of the primitive state `p`.
+pub fn quantity(p: &Primitive, gas: &IdealGas, name: &str) -> f64 {
     match name {
         "rho" => p.rho,
         "v" => p.u,

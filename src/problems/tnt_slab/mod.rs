@@ -32,6 +32,7 @@
 //! the Taylor wave's head and the front).
 
 pub mod case;
+pub mod exact_query;
 pub mod measure;
 pub mod reference;
 pub mod region;
