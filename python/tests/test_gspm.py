@@ -36,20 +36,20 @@ def test_exact_riemann_equals_the_cli(cli):
     x = np.array([0.1, 0.45, 0.5, 0.68, 0.9])
     py = gspm.exact.riemann((1, 0, 1), (0.125, 0, 0.1), x0=0.5, t=0.25, x=x)
     ref = cli_json(cli, "exact", "riemann", "--left", "1,0,1", "--right", "0.125,0,0.1",
-                   "--x0", "0.5", "--t", "0.25", "--x", ",".join(repr(v) for v in x))
+                   "--x0", "0.5", "--t", "0.25", "--x", ",".join(repr(float(v)) for v in x))
     for k in ("p_star", "u_star", "rho_star_left", "rho_star_right"):
         assert py["star"][k] == ref[k]
     for i, sample in enumerate(ref["samples"]):
         assert (py["rho"][i], py["v"][i], py["p"][i]) == (sample["rho"], sample["u"],
                                                           sample["p"])
-    assert np.array_equal(py["e"], py["p"] / (0.4 * py["rho"]))
+    assert np.array_equal(py["e"], py["p"] / ((1.4 - 1.0) * py["rho"]))
 
 
 def test_exact_detonation_equals_the_cli(cli):
     x = np.array([0.0, 0.02, 0.05, 0.08, 0.09])
     py = gspm.exact.detonation(x, 12e-6)
     ref = cli_json(cli, "exact", "detonation", "--t", "12e-6", "--x",
-                   ",".join(repr(v) for v in x))
+                   ",".join(repr(float(v)) for v in x))
     assert py["chapman_jouguet"] == ref["chapman_jouguet"]
     for i, sample in enumerate(ref["samples"]):
         assert py["region"][i] == sample["region"]
@@ -207,7 +207,7 @@ def test_variants_and_scenes_match_the_cli(cli):
 
 
 def test_help_shows_the_docstrings():
-    assert "summary.json" in gspm.assess.__doc__ and gspm.exact.riemann.__doc__
+    assert "gspm assess" in gspm.assess.__doc__ and gspm.exact.riemann.__doc__
     stubs = pathlib.Path(gspm.__file__).parent
     assert (stubs / "py.typed").exists() and (stubs / "__init__.pyi").exists()
 
