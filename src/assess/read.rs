@@ -23,8 +23,8 @@ pub enum Format {
     Npy,
     /// A NumPy `.npz` archive of named arrays.
     Npz,
-    /// An HDF5 file of named 1-D datasets (`super::hdf5::hdf5_table`; needs the cargo
-    /// feature `hdf5`).
+    /// An HDF5 file of named 1-D datasets (read when gspm is built with the cargo feature
+    /// hdf5).
     Hdf5,
 }
 
