@@ -5,6 +5,10 @@
 //! name = "discontinuous-function"   # also the report's file name
 //! kind = "discontinuous-function"   # which study runner
 //! title = "..."
+//! longer = ["NAME-full"]              # the extended catalog's longer refinements of it
+//! extends = "NAME"                    # (extended catalog) the default study ../NAME.toml,
+//!                                     # whose parameters, quick table, gates and claims
+//!                                     # this file's own go on top of
 //!
 //! [parameters]                        # the runner's parameters (unknown keys are errors)
 //! [quick]                             # overrides of `parameters` for `gspm verify --quick`
@@ -124,6 +128,17 @@ pub struct StudyHeader {
     pub kind: String,
     /// Title of the report.
     pub title: String,
+    /// The extended catalog's studies (`verification/extended/NAME.toml`) that run this one
+    /// over a longer refinement: the report names them, and says that none of its own
+    /// statements rests on their runs (issue 32, rule 2).
+    #[serde(default)]
+    pub longer: Vec<String>,
+    /// The study of the parent folder's catalog (`../NAME.toml`) that this file extends: its
+    /// kind, parameters, quick overrides, gates and claims are this file's, with this file's
+    /// parameters and quick overrides on top and its gates and claims added. An extended
+    /// catalog's long refinement of a default study is such a file ([`resolve_extends`]).
+    #[serde(default)]
+    pub extends: Option<String>,
 }
 
 /// One study file.
@@ -150,6 +165,9 @@ pub struct StudyFile {
     /// The file's text as read (the study's parameters are typed from it, with their lines).
     #[serde(skip)]
     pub text: String,
+    /// The study this one extends, as read ([`StudyHeader::extends`]).
+    #[serde(skip)]
+    pub base: Option<Box<StudyFile>>,
 }
 
 impl StudyFile {
@@ -223,10 +241,49 @@ pub fn load(dir: &Path) -> Result<Vec<StudyFile>, CatalogError> {
     }
     let studies = files
         .iter()
-        .map(|f| load_file(f))
+        .map(|f| load_file(f).and_then(|s| resolve_extends(dir, s)))
         .collect::<Result<Vec<_>, _>>()?;
     check_unique(&studies)?;
     Ok(studies)
+}
+
+/// A study file with its `extends` resolved: the base `NAME.toml` is read from the folder
+/// above `dir` (bounded, as every study file; its name is checked, so it cannot leave that
+/// folder), must be of the same kind and extend nothing itself. The result carries the base's
+/// parameters, quick overrides, gates and claims, with this file's on top.
+pub fn resolve_extends(dir: &Path, mut study: StudyFile) -> Result<StudyFile, CatalogError> {
+    let Some(name) = study.study.extends.clone() else {
+        return Ok(study);
+    };
+    let inconsistent = |message: String| CatalogError::Inconsistent {
+        path: study.file.clone(),
+        message,
+    };
+    check_name(&name).map_err(inconsistent)?;
+    let base = load_file(&dir.join("..").join(format!("{name}.toml")))?;
+    if let Some(further) = &base.study.extends {
+        return Err(inconsistent(format!(
+            "extends '{name}', which extends '{further}' in turn: a study extends a study \
+             that extends nothing"
+        )));
+    }
+    if base.study.kind != study.study.kind {
+        return Err(inconsistent(format!(
+            "is of kind '{}' but extends '{name}', of kind '{}': a study extends one of its own \
+             kind",
+            study.study.kind, base.study.kind
+        )));
+    }
+    let on_top = |mut under: toml::Table, over: &toml::Table| {
+        under.extend(over.iter().map(|(k, v)| (k.clone(), v.clone())));
+        under
+    };
+    study.parameters = on_top(base.parameters.clone(), &study.parameters);
+    study.quick = on_top(base.quick.clone(), &study.quick);
+    study.gates = [base.gates.clone(), std::mem::take(&mut study.gates)].concat();
+    study.claims = [base.claims.clone(), std::mem::take(&mut study.claims)].concat();
+    study.base = Some(Box::new(base));
+    Ok(study)
 }
 
 /// The `*.toml` entries of `dir`, of whatever type, sorted.
@@ -304,10 +361,12 @@ pub fn load_file(path: &Path) -> Result<StudyFile, CatalogError> {
     })?;
     study.file = path.to_path_buf();
     study.text = text;
-    check_name(&study.study.name).map_err(|message| CatalogError::Inconsistent {
-        path: path.into(),
-        message,
-    })?;
+    for name in std::iter::once(&study.study.name).chain(&study.study.longer) {
+        check_name(name).map_err(|message| CatalogError::Inconsistent {
+            path: path.into(),
+            message,
+        })?;
+    }
     for check in study.gates.iter().chain(&study.claims) {
         if check.min.is_none() && check.max.is_none() {
             return Err(CatalogError::Inconsistent {
@@ -366,5 +425,56 @@ mod tests {
         assert!(c.reason_text(&metrics).unwrap_err().contains("'nope'"));
         c.reason = "a {open".into();
         assert!(c.reason_text(&metrics).unwrap_err().contains("unclosed"));
+    }
+
+    /// A catalog folder `dir/extended` with `x.toml` (`extends = "base"`) and `dir/base.toml`.
+    fn extending(base: &str, x: &str) -> (tempfile::TempDir, Result<Vec<StudyFile>, CatalogError>) {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::create_dir(dir.path().join("extended")).unwrap();
+        std::fs::write(dir.path().join("base.toml"), base).unwrap();
+        std::fs::write(dir.path().join("extended/x.toml"), x).unwrap();
+        let loaded = load(&dir.path().join("extended"));
+        (dir, loaded)
+    }
+
+    const BASE: &str = "[study]\nname = \"base\"\nkind = \"k\"\ntitle = \"t\"\n\
+        [parameters]\na = 1\nb = [1, 2]\n[quick]\na = 0\n\
+        [[gate]]\nmetric = \"m\"\nmax = 1\nreason = \"r\"\n";
+
+    #[test]
+    fn an_extending_study_takes_its_base_with_its_own_parameters_and_checks_on_top() {
+        let x = "[study]\nname = \"x\"\nkind = \"k\"\ntitle = \"t2\"\nextends = \"base\"\n\
+            [parameters]\nb = [1, 2, 4]\n[[claim]]\nmetric = \"c\"\nmin = 0\nreason = \"r\"\n";
+        let (_dir, loaded) = extending(BASE, x);
+        let s = &loaded.unwrap()[0];
+        assert_eq!(s.study.name, "x");
+        assert_eq!(s.parameters["a"].as_integer(), Some(1));
+        assert_eq!(s.parameters["b"].as_array().unwrap().len(), 3);
+        assert_eq!(s.effective_parameters(true)["a"].as_integer(), Some(0));
+        assert_eq!((s.gates.len(), s.claims.len()), (1, 1));
+        assert_eq!(s.base.as_ref().unwrap().study.name, "base");
+    }
+
+    #[test]
+    fn an_extending_study_of_another_kind_a_chain_or_a_path_is_refused() {
+        let of = |kind: &str, extends: &str| {
+            format!(
+                "[study]\nname = \"x\"\nkind = \"{kind}\"\ntitle = \"t\"\nextends = \"{extends}\"\n"
+            )
+        };
+        let (_d, kind) = extending(BASE, &of("other", "base"));
+        assert!(kind.unwrap_err().to_string().contains("of kind 'k'"));
+        let (_d, path) = extending(BASE, &of("k", "../base"));
+        assert!(path.unwrap_err().to_string().contains("holds '.'"));
+        let (_d, missing) = extending(BASE, &of("k", "nothing"));
+        assert!(missing.unwrap_err().to_string().contains("nothing.toml"));
+        let chained = BASE.replace("title = \"t\"\n", "title = \"t\"\nextends = \"z\"\n");
+        let (_d, chain) = extending(&chained, &of("k", "base"));
+        assert!(
+            chain
+                .unwrap_err()
+                .to_string()
+                .contains("extends 'z' in turn")
+        );
     }
 }

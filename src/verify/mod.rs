@@ -200,8 +200,11 @@ impl CatalogStudy {
     pub fn load(file: StudyFile) -> Result<Self, VerifyError> {
         let params = studies::lookup(&file.study.kind)
             .and_then(|kind| {
+                // an extending file's own parameters are partial: the keys are checked, with
+                // their lines, in the base's text, and the merged table is typed as a whole
+                let keys_text = file.base.as_ref().map_or(&file.text, |base| &base.text);
                 kind.load(
-                    &file.text,
+                    keys_text,
                     file.effective_parameters(false),
                     file.effective_parameters(true),
                 )

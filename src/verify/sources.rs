@@ -38,7 +38,8 @@ impl RunSource {
     }
 }
 
-/// The SHA-256 of a catalog: every study file's name and text, in catalog order (the
+/// The SHA-256 of a catalog: every study file's name and text (and the text of the study it
+/// extends, if any), in catalog order (the
 /// provenance of the records its plan makes).
 pub fn catalog_hash(catalog: &Catalog) -> String {
     let mut bytes = Vec::new();
@@ -52,6 +53,10 @@ pub fn catalog_hash(catalog: &Catalog) -> String {
         bytes.push(0);
         bytes.extend_from_slice(s.file.text.as_bytes());
         bytes.push(0);
+        if let Some(base) = &s.file.base {
+            bytes.extend_from_slice(base.text.as_bytes());
+            bytes.push(0);
+        }
     }
     sha256_hex(&bytes)
 }

@@ -59,6 +59,8 @@ fn study_report(
         p.version
     ));
     md.push_str(&BUILD.markdown_line());
+    md.push_str(&longer_paragraph(&study.study.longer));
+    md.push_str(&extends_paragraph(study));
     md.push_str(&result.markdown);
     md.push_str(&format!(
         "\n## Gates\n\nA gate failing makes `gspm verify` exit {EXIT_GATE_FAILED}.\n\n"
@@ -69,6 +71,45 @@ fn study_report(
         md.push_str(&checks_table(claims, Verdict::claim_text));
     }
     md
+}
+
+/// The paragraph naming the extended catalog's studies that run this one over a longer
+/// refinement (empty if none): every statement of this report rests on this catalog's runs.
+fn longer_paragraph(longer: &[String]) -> String {
+    if longer.is_empty() {
+        return String::new();
+    }
+    let names: Vec<String> = longer
+        .iter()
+        .map(|n| format!("`{n}` (`reports/extended/{n}.md`)"))
+        .collect();
+    format!(
+        "The extended catalog runs this study over a longer refinement: {}, written by \
+         `gspm verify --catalog verification/extended --out reports/extended`. No statement of \
+         this report rests on an extended run: each covers only the runs it names here.\n\n",
+        names.join(", ")
+    )
+}
+
+/// The paragraph naming the study this one extends and the parameters it changes (empty if it
+/// extends none).
+fn extends_paragraph(study: &StudyFile) -> String {
+    let Some(base) = &study.base else {
+        return String::new();
+    };
+    let changed: Vec<String> = study
+        .parameters
+        .iter()
+        .filter(|(k, v)| base.parameters.get(*k) != Some(*v))
+        .map(|(k, _)| format!("`{k}`"))
+        .collect();
+    format!(
+        "This study is the default catalog's `{}` (`verification/{}.toml`, its gates and claims \
+         included) with these parameters changed: {}.\n\n",
+        base.study.name,
+        study.study.extends.as_deref().unwrap_or_default(),
+        changed.join(", ")
+    )
 }
 
 /// The index's row of one study.

@@ -238,11 +238,15 @@ study_tests! {
     work_precision => "work-precision" in Default,
     work_precision_tnt => "work-precision-tnt" in Default,
     shock_tube_exact_gsph => "shock-tube-exact-gsph" in Extended,
+    shock_tube_full => "shock-tube-full" in Extended,
     shock_tube_long => "shock-tube-long" in Extended,
     stability_exact_gsph => "stability-exact-gsph" in Extended,
+    stability_full => "stability-full" in Extended,
+    tnt_slab_full => "tnt-slab-full" in Extended,
     tnt_slab_gcs_long => "tnt-slab-gcs-long" in Extended,
     toro_refinement_long => "toro-refinement-long" in Extended,
     work_precision_exact_gsph => "work-precision-exact-gsph" in Extended,
+    work_precision_full => "work-precision-full" in Extended,
     work_precision_tnt_long => "work-precision-tnt-long" in Extended,
 }
 
