@@ -26,10 +26,13 @@ use crate::report::plot::{Chart, Series, SeriesStyle};
 use crate::verify;
 use std::time::Instant;
 
+mod c_loop;
+mod cpu_time;
+mod one_core;
+mod paired_ratio;
 mod targets;
-mod thread_gain;
 
-use thread_gain::Gain;
+use paired_ratio::PairedRatio;
 
 /// What `gspm performance` produced.
 #[derive(Debug, Clone)]
@@ -61,6 +64,9 @@ const MID_K: usize = 16;
 const DEVELOPED_T: f64 = 0.1;
 /// Timings per measurement; the median is reported.
 const REPEATS: usize = 3;
+/// Paired timings per gain of the pool over one thread: `1 - 2 / 2^6 = 96.9 %` coverage of
+/// the median ([`PairedRatio::coverage`]).
+const THREAD_PAIRS: usize = 6;
 /// Smallest N in the fits of time per step against N.
 const SLOPE_MIN_N: f64 = 1000.0;
 /// The slopes of the chart's reference lines: O(N) work and the all-pairs test.
@@ -128,17 +134,16 @@ fn clock_hz() -> Option<f64> {
     Some(mhz * 1e6)
 }
 
-/// Seconds per step of the shock tube refined `k` times: `repeats` runs from the initial
-/// state, each two warm-up steps then `steps` timed ones (fewer if the run would pass
-/// `t_end`), median per step; and the pairs per timed step.
+/// Seconds per step of a shock tube `scene`: `repeats` runs from the initial state, each two
+/// warm-up steps then `steps` timed ones (fewer if the run would pass `t_end`), median per
+/// step; and the pairs per timed step.
 fn seconds_per_step(
-    k: usize,
+    scene: &RiemannScene,
     options: Method,
     search: SearchMethod,
     steps: usize,
     repeats: usize,
 ) -> (f64, u64) {
-    let scene = RiemannScene::paper(k);
     let material = scene.material();
     let in_run = (scene.t_end / scene.dt).round() as usize;
     let steps = steps.min(in_run.saturating_sub(2)).max(1);
@@ -239,16 +244,16 @@ impl<'a> RateBench<'a> {
     }
 
     /// Pair interactions per second on one thread and in `pool` (medians of
-    /// [`thread_gain::PAIRS`] timings each), and the pool's gain: each pool timing taken right
+    /// [`THREAD_PAIRS`] timings each), and the pool's gain: each pool timing taken right
     /// after a one-thread timing, each pair its own ratio.
     fn paired(&mut self, one: &rayon::ThreadPool, pool: &rayon::ThreadPool) -> Paired {
-        let pairs: Vec<(f64, f64)> = (0..thread_gain::PAIRS)
+        let pairs: Vec<(f64, f64)> = (0..THREAD_PAIRS)
             .map(|_| (self.seconds(one), self.seconds(pool)))
             .collect();
         Paired {
             one: self.pairs() / median(pairs.iter().map(|p| p.0).collect()),
             all: self.pairs() / median(pairs.iter().map(|p| p.1).collect()),
-            gain: Gain::from_pairs(&pairs),
+            gain: PairedRatio::from_pairs(&pairs),
         }
     }
 }
@@ -257,7 +262,7 @@ impl<'a> RateBench<'a> {
 struct Paired {
     one: f64,
     all: f64,
-    gain: Option<Gain>,
+    gain: Option<PairedRatio>,
 }
 
 /// A pool of `threads` threads.
@@ -306,8 +311,10 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
     let tube = measure_tube(quick, &mut summary);
     // 4b. the TNT slab at N = 1000 to 14.4 us (the paper's)
     let (slab_rows, slab_per_step) = measure_slab(quick, &mut summary);
-    // 4c. the whole step on one core, for the targets
-    let one_core = measure_one_core(k_big);
+    // 4c. the whole step on one core beside the C loop, for the targets
+    let c_loop = c_loop::CLoop::build();
+    let one_core = one_core::measure(&[tube_particles(MID_K), tube_particles(k_big)], &c_loop);
+    let c_loop_state = c_loop.map(drop);
     // 5. the verification catalog
     let verify_rows = if verify_catalog {
         measure_verify(quick, &mut summary)?
@@ -322,22 +329,43 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
     slab_section(&mut r, &slab_rows);
     memory_section(&mut r, &memory_rows, k_big);
     if !verify_rows.is_empty() {
-        r.push("\n## The verification catalog\n\nWall time of `verify::run` (what `gspm verify` does), reports written to a temporary folder:\n\n");
-        r.table(&["command", "wall", "target", "gates"], &verify_rows);
+        r.push("\n## The verification catalog\n\nWall time and user + system CPU time (`getrusage`, all of this process's threads) of `verify::run` (what `gspm verify` does), reports written to a temporary folder:\n\n");
+        r.table(
+            &["command", "wall", "CPU (user + system)", "target", "gates"],
+            &verify_rows,
+        );
     }
     let measured = targets::Measured {
-        step_per_pair: one_core,
+        one_core,
         tnt_step: slab_per_step,
-        verify_full: summary.get("seconds gspm verify").and_then(|v| v.as_f64()),
+        verify_cpu: summary
+            .get("cpu seconds gspm verify")
+            .and_then(|v| v.as_f64()),
         thread_gain: rates.gains.clone(),
         big_n: tube_particles(k_big),
     };
     r.push(&format!(
-        "\n## Targets\n\nThe throughput targets (`src/performance/targets.rs`), each measured in this run: the whole step from the shock \
-         tube's initial state in a pool of one thread (median of {REPEATS}), the TNT slab's step \
-         from the table above, the catalog's wall time from the table above, and the gain of \
-         the pool ({threads} threads) over one thread in one rate evaluation at the largest N (each pool timing right \
-         after a one-thread timing; the interval is the range of the paired ratios, an interval of their median).\n\n"
+        "\n## Targets\n\nIssue 32's throughput targets (`src/performance/targets.rs`), each measured in this run. \
+         The whole step per pair on one core (a pool of one thread): the C loop `{c_source}` (shipped in \
+         `src/performance/`, built here with `{build}`; {c_state}) and gspm's SPH and GSPM steps on the \
+         shock tube's gases, evenly spaced with h/dx = {h_over_dx} as the C loop's, from the initial state (two \
+         warm-up steps, then {steps}), in {rounds} rounds of C loop, SPH, GSPM; a ratio is the median \
+         of the {rounds} per-round ratios and their range, which brackets the median with {coverage:.1} % (the C \
+         loop's own timing includes the first touch of its arrays). The TNT slab's step and the \
+         catalog's CPU time are from the tables above; the gain of the pool ({threads} threads) \
+         over one thread is one rate evaluation at the largest N (each pool timing right after a \
+         one-thread timing; the range of the paired ratios, an interval of their median). A range \
+         that straddles its target is not established.\n\n",
+        c_source = c_loop::SOURCE_NAME,
+        build = c_loop::build_line().unwrap_or_default(),
+        c_state = match &c_loop_state {
+            Ok(()) => "measured".to_string(),
+            Err(why) => format!("not measured: {why}"),
+        },
+        h_over_dx = one_core::H_OVER_DX,
+        steps = one_core::steps_text(),
+        rounds = one_core::ROUNDS,
+        coverage = 100.0 * paired_ratio::coverage(one_core::ROUNDS),
     ));
     r.table(
         &["measure", "target", "measured", "verdict"],
@@ -390,7 +418,13 @@ type Summary = serde_json::Map<String, serde_json::Value>;
 fn measure_memory(k_big: usize, summary: &mut Summary) -> Vec<Vec<String>> {
     let mut memory_rows = Vec::new();
     for scheme in [Scheme::Sph, Scheme::Gspm] {
-        let (t, pairs) = seconds_per_step(k_big, Method::paper(scheme), SearchMethod::Sorted, 2, 1);
+        let (t, pairs) = seconds_per_step(
+            &RiemannScene::paper(k_big),
+            Method::paper(scheme),
+            SearchMethod::Sorted,
+            2,
+            1,
+        );
         let hwm = peak_memory_bytes().unwrap_or(0);
         memory_rows.push(vec![
             scheme.name().to_string(),
@@ -447,7 +481,13 @@ fn measure_steps(quick: bool, summary: &mut Summary) -> StepTimes {
                     (1e8 / (n as f64 * n as f64)).round().clamp(2.0, 50.0) as usize
                 }
             };
-            let (t, pairs) = seconds_per_step(k, Method::paper(scheme), search, steps, REPEATS);
+            let (t, pairs) = seconds_per_step(
+                &RiemannScene::paper(k),
+                Method::paper(scheme),
+                search,
+                steps,
+                REPEATS,
+            );
             points.push((n as f64, t));
             rows.push(vec![
                 label.to_string(),
@@ -493,7 +533,7 @@ struct RateTimes {
     measured: Vec<(&'static str, [f64; 4], f64)>,
     /// Per scheme: the pool's gain over one thread at the large N (paired timings), if every
     /// timing was a positive number.
-    gains: Vec<(&'static str, Option<Gain>)>,
+    gains: Vec<(&'static str, Option<PairedRatio>)>,
     /// Particles of the developed-flow state.
     small_n: usize,
 }
@@ -628,38 +668,6 @@ fn measure_slab(
     (slab_rows, per_step)
 }
 
-/// The whole step per pair interaction on one core (a pool of one thread) at N = 400 `k` for
-/// `k` in `MID_K` and `k_big`, SPH and GSPM.
-fn measure_one_core(k_big: usize) -> Vec<(&'static str, Vec<(usize, f64)>)> {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .expect("a thread pool");
-    pool.install(|| {
-        [Scheme::Sph, Scheme::Gspm]
-            .into_iter()
-            .map(|scheme| {
-                let points = [MID_K, k_big]
-                    .into_iter()
-                    .map(|k| {
-                        let n = tube_particles(k);
-                        let steps = (3e6 / n as f64).round().clamp(3.0, 200.0) as usize;
-                        let (t, pairs) = seconds_per_step(
-                            k,
-                            Method::paper(scheme),
-                            SearchMethod::Sorted,
-                            steps,
-                            REPEATS,
-                        );
-                        (n, t / pairs.max(1) as f64)
-                    })
-                    .collect();
-                (scheme.name(), points)
-            })
-            .collect()
-    })
-}
-
 /// The wall time of `gspm verify` (full and quick, or only quick).
 fn measure_verify(quick: bool, summary: &mut Summary) -> anyhow::Result<Vec<Vec<String>>> {
     let mut verify_rows = Vec::new();
@@ -670,21 +678,31 @@ fn measure_verify(quick: bool, summary: &mut Summary) -> anyhow::Result<Vec<Vec<
             .prefix("gspm-performance-verify-")
             .tempdir()?;
         let start = Instant::now();
+        let cpu_start = cpu_time::process_cpu_seconds();
         let catalog = verify::load_catalog(&verify::catalog::default_dir())?;
         let outcome = verify::run(q, out.path(), &catalog)?;
         let seconds = start.elapsed().as_secs_f64();
+        // every run of the catalog is in this process: its CPU time is the difference
+        let cpu = cpu_start
+            .zip(cpu_time::process_cpu_seconds())
+            .map(|(before, after)| after - before);
         drop(out);
         let name = if q {
             "gspm verify --quick"
         } else {
             "gspm verify"
         };
-        // the full catalog's target is issue 16's; the quick one keeps its own
-        let target = if q { 15.0 } else { targets::VERIFY_FULL };
+        // the default catalog's target is on its CPU time, the quick one's on its wall time
+        let target = if q {
+            format!("{:.0} s wall", targets::VERIFY_QUICK_WALL)
+        } else {
+            format!("{:.0} s CPU", targets::VERIFY_CPU)
+        };
         verify_rows.push(vec![
             format!("`{name}`"),
             format!("{seconds:.1} s"),
-            format!("{target:.0} s"),
+            cpu.map_or("not measured".into(), |c| format!("{c:.1} s")),
+            target,
             if outcome.all_passed {
                 "all gates pass"
             } else {
@@ -693,6 +711,9 @@ fn measure_verify(quick: bool, summary: &mut Summary) -> anyhow::Result<Vec<Vec<
             .to_string(),
         ]);
         summary.insert(format!("seconds {name}"), serde_json::json!(seconds));
+        if let Some(c) = cpu {
+            summary.insert(format!("cpu seconds {name}"), serde_json::json!(c));
+        }
     }
     Ok(verify_rows)
 }
