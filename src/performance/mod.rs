@@ -345,7 +345,7 @@ pub fn run(quick: bool, verify_catalog: bool) -> anyhow::Result<PerformanceRepor
         big_n: tube_particles(k_big),
     };
     r.push(&format!(
-        "\n## Targets\n\nIssue 32's throughput targets (`src/performance/targets.rs`), each measured in this run. \
+        "\n## Targets\n\nThe throughput targets (`src/performance/targets.rs`), each measured in this run. \
          The whole step per pair on one core (a pool of one thread): the C loop `{c_source}` (shipped in \
          `src/performance/`, built here with `{build}`; {c_state}) and gspm's SPH and GSPM steps on the \
          shock tube's gases, evenly spaced with h/dx = {h_over_dx} as the C loop's, from the initial state (two \
