@@ -7,7 +7,9 @@
 //!   thread and on all, against an estimate of the core's compute limit for the kernel;
 //! - the whole shock tube at N = 6400 (640 steps) with both searches;
 //! - peak memory (`VmHWM`) of a run at N = 1e6;
-//! - the wall time of `gspm verify` and `gspm verify --quick`.
+//! - the wall and CPU time of `gspm verify` and `gspm verify --quick`;
+//! - the throughput targets (`targets.rs`), the whole step on one core measured in paired
+//!   rounds with the C loop yardstick (`sph1d.c`, `c_loop.rs`, `one_core.rs`).
 //!
 //! The quick variant stops the sweeps at N = 102 400 and shortens the all-pairs run.
 
