@@ -246,29 +246,62 @@ const BURN_CHUNK: usize = 8;
 crate::parallel::simd_fn! {
 /// [`ProgrammedBurn`]'s update as lane loops over chunks of particles. A chunk whose
 /// particles are all unreacted (with the frozen sound speed) skips the JWL: [`ProgrammedBurn::state`]
-/// selects `(0, 0)` for each of them, so the result is the same bit for bit.
+/// selects `(0, 0)` for each of them, so the result is the same bit for bit. Every chunk but a
+/// short last one runs [`BURN_CHUNK`] lanes as fixed-size arrays, so the lane loops, the
+/// unreacted test and the zero stores compile to SIMD registers without calls.
 fn burn_update(burn: &ProgrammedBurn, t: f64, state: &mut Particles) {
-    let (rho, e) = (&state.rho[..], &state.e[..]);
-    let (p, c) = (&mut state.p[..], &mut state.c[..]);
-    let frozen = burn.sound_speed == BurnSoundSpeed::Frozen;
-    for (k, x0) in burn.initial_x.chunks(BURN_CHUNK).enumerate() {
-        let range = k * BURN_CHUNK..k * BURN_CHUNK + x0.len();
-        let (rho, e) = (&rho[range.clone()], &e[range.clone()]);
-        let (p, c) = (&mut p[range.clone()], &mut c[range]);
-        let mut f = [0.0; BURN_CHUNK];
-        for l in 0..x0.len() {
-            f[l] = burn.model.fraction(burn.fraction_at(x0[l], t), rho[l]);
-        }
-        if frozen && f[..x0.len()].iter().all(|&f| f <= 0.0) {
-            p.fill(0.0);
-            c.fill(0.0);
-            continue;
-        }
-        for l in 0..x0.len() {
-            (p[l], c[l]) = burn.state(f[l], rho[l], e[l]);
-        }
+    let n = burn.initial_x.len();
+    let whole = n / BURN_CHUNK * BURN_CHUNK;
+    let (rho, e) = (&state.rho[..n], &state.e[..n]);
+    let (p, c) = (&mut state.p[..n], &mut state.c[..n]);
+    let inputs = burn.initial_x[..whole]
+        .chunks_exact(BURN_CHUNK)
+        .zip(rho[..whole].chunks_exact(BURN_CHUNK))
+        .zip(e[..whole].chunks_exact(BURN_CHUNK));
+    let outputs = p[..whole]
+        .chunks_exact_mut(BURN_CHUNK)
+        .zip(c[..whole].chunks_exact_mut(BURN_CHUNK));
+    for (((x0, rho), e), (p, c)) in inputs.zip(outputs) {
+        let lanes = |v: &[f64]| -> [f64; BURN_CHUNK] { v.try_into().expect("a whole chunk") };
+        let (p_lanes, c_lanes) = burn_chunk(burn, t, lanes(x0), lanes(rho), lanes(e));
+        p.copy_from_slice(&p_lanes);
+        c.copy_from_slice(&c_lanes);
+    }
+    for i in whole..n {
+        let f = burn.burnt_fraction(i, t, rho[i]);
+        (p[i], c[i]) = burn.state(f, rho[i], e[i]);
     }
 }
+}
+
+/// The lanes of one whole chunk of [`burn_update`].
+type Lanes = [f64; BURN_CHUNK];
+
+/// One whole chunk of [`burn_update`]: `(p, c)` of the particles `(x0, rho, e)`. The burn
+/// model is applied after the programmed fractions (the same `max`), so no lane loop branches.
+#[inline(always)]
+fn burn_chunk(burn: &ProgrammedBurn, t: f64, x0: Lanes, rho: Lanes, e: Lanes) -> (Lanes, Lanes) {
+    let mut f = [0.0; BURN_CHUNK];
+    for l in 0..BURN_CHUNK {
+        f[l] = burn.fraction_at(x0[l], t);
+    }
+    if burn.model != BurnModel::Programmed {
+        for l in 0..BURN_CHUNK {
+            f[l] = burn.model.fraction(f[l], rho[l]);
+        }
+    }
+    let mut unreacted = true;
+    for fraction in f {
+        unreacted &= fraction <= 0.0;
+    }
+    let (mut p, mut c) = ([0.0; BURN_CHUNK], [0.0; BURN_CHUNK]);
+    if burn.sound_speed == BurnSoundSpeed::Frozen && unreacted {
+        return (p, c);
+    }
+    for l in 0..BURN_CHUNK {
+        (p[l], c[l]) = burn.state(f[l], rho[l], e[l]);
+    }
+    (p, c)
 }
 
 #[cfg(test)]
@@ -281,7 +314,15 @@ mod tests {
     fn the_chunked_burn_update_is_the_per_particle_state() {
         let n = 5 * BURN_CHUNK + 3;
         let x: Vec<f64> = (0..n).map(|k| k as f64 * 1e-3).collect();
-        for sound_speed in [BurnSoundSpeed::Frozen, BurnSoundSpeed::Products] {
+        // the compression burn lights the compressed particles ahead of the front
+        let beta = BurnModel::Beta(BetaBurn {
+            v0: 1.0 / 1630.0,
+            v_cj: 1.0 / 1700.0,
+        });
+        let cases = [BurnSoundSpeed::Frozen, BurnSoundSpeed::Products]
+            .into_iter()
+            .flat_map(|sound_speed| [(sound_speed, BurnModel::Programmed), (sound_speed, beta)]);
+        for (sound_speed, model) in cases {
             let burn = ProgrammedBurn {
                 jwl: Jwl::tnt_llnl(),
                 detonation_point: 0.0,
@@ -289,7 +330,7 @@ mod tests {
                 width: 3e-3,
                 initial_x: x.clone(),
                 sound_speed,
-                model: BurnModel::Programmed,
+                model,
             };
             let mut state = Particles {
                 x: x.clone(),
@@ -312,10 +353,15 @@ mod tests {
                 );
             }
             let unreacted = state.p.iter().filter(|&&p| p == 0.0).count();
-            assert!(
-                unreacted > BURN_CHUNK && unreacted < n - BURN_CHUNK,
-                "{unreacted}"
-            );
+            if model == BurnModel::Programmed {
+                assert!(
+                    unreacted > BURN_CHUNK && unreacted < n - BURN_CHUNK,
+                    "{unreacted}"
+                );
+            } else {
+                // the front lights the uncompressed first particle, compression every other
+                assert_eq!(unreacted, 0);
+            }
         }
     }
 }

@@ -91,15 +91,7 @@ impl PhysicalBounds {
     /// Whether every particle is within the bounds (branch-free, in parallel pieces for large
     /// states: a conjunction, the same however they are cut).
     fn within(&self, s: &Particles) -> bool {
-        let n = s.len();
-        let (v, e, p) = (&s.v[..n], &s.e[..n], &s.p[..n]);
-        crate::parallel::all(0..n, &|range| {
-            let mut ok = true;
-            for i in range {
-                ok &= (v[i].abs() <= self.max_speed) & (e[i] <= self.max_e) & (p[i] <= self.max_p);
-            }
-            ok
-        })
+        crate::parallel::all(0..s.len(), &|range| within_piece(self, s, range))
     }
 
     fn first_beyond(&self, s: &Particles, time: f64) -> Option<SimulationFailure> {
@@ -126,6 +118,21 @@ impl PhysicalBounds {
 
 fn specific(s: &Particles, i: usize) -> f64 {
     s.e[i] + 0.5 * s.v[i] * s.v[i]
+}
+
+crate::parallel::simd_fn! {
+/// [`PhysicalBounds::within`] on the particles `range` (compiled for AVX2 too: a conjunction,
+/// the same answer on either path).
+fn within_piece(bounds: &PhysicalBounds, s: &Particles, range: std::ops::Range<usize>) -> bool {
+    let (v, e, p) = (&s.v[range.clone()], &s.e[range.clone()], &s.p[range]);
+    let n = v.len();
+    let (e, p) = (&e[..n], &p[..n]);
+    let mut ok = true;
+    for i in 0..n {
+        ok &= (v[i].abs() <= bounds.max_speed) & (e[i] <= bounds.max_e) & (p[i] <= bounds.max_p);
+    }
+    ok
+}
 }
 
 #[cfg(test)]

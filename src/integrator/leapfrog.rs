@@ -95,15 +95,19 @@ pub(super) fn predict_keeping(
     });
 }
 
-/// [`predict_keeping`] on one piece of particles.
+parallel::simd_fn! {
+/// [`predict_keeping`] on one piece of particles (compiled for AVX2 too, the same
+/// operations in the same order: the same bits on either path).
 fn keep_and_predict(
-    ((v, e), (h, alpha)): Four,
-    ((kv, ke), (kh, kalpha)): Four,
-    (rho, krho): (&mut [f64], &mut [f64]),
-    [dv, de, dh, dalpha, drho]: [&[f64]; 5],
+    now: Four,
+    kept: Four,
+    rho_pair: (&mut [f64], &mut [f64]),
+    rates: [&[f64]; 5],
     half: f64,
     continuity: bool,
 ) {
+    let (((v, e), (h, alpha)), ((kv, ke), (kh, kalpha))) = (now, kept);
+    let ((rho, krho), [dv, de, dh, dalpha, drho]) = (rho_pair, rates);
     let n = v.len();
     let (e, h, alpha, rho) = (&mut e[..n], &mut h[..n], &mut alpha[..n], &mut rho[..n]);
     let (kv, ke, kh) = (&mut kv[..n], &mut ke[..n], &mut kh[..n]);
@@ -121,6 +125,7 @@ fn keep_and_predict(
             rho[k] += half * drho[k];
         }
     }
+}
 }
 
 /// The kick from the kept half-step fields `base` by `kick`, then the drift of `x` by `dt`
@@ -152,15 +157,19 @@ pub(super) fn kick_and_drift(
     });
 }
 
-/// [`kick_and_drift`] on one piece of particles.
+parallel::simd_fn! {
+/// [`kick_and_drift`] on one piece of particles (compiled for AVX2 too, the same bits).
 fn kick_and_drift_piece(
-    ((v, e), (h, alpha)): Four,
-    (x, rho): (&mut [f64], &mut [f64]),
-    [bv, be, bh, balpha, brho]: [&[f64]; 5],
-    [dv, de, dh, dalpha, drho]: [&[f64]; 5],
-    (kick, dt): (f64, f64),
+    now: Four,
+    x_rho: (&mut [f64], &mut [f64]),
+    bases: [&[f64]; 5],
+    rates: [&[f64]; 5],
+    steps: (f64, f64),
     continuity: bool,
 ) {
+    let (((v, e), (h, alpha)), (x, rho)) = (now, x_rho);
+    let ([bv, be, bh, balpha, brho], [dv, de, dh, dalpha, drho]) = (bases, rates);
+    let (kick, dt) = steps;
     let n = v.len();
     let (e, h, alpha, x, rho) = (
         &mut e[..n],
@@ -183,6 +192,7 @@ fn kick_and_drift_piece(
             rho[k] = brho[k] + kick * drho[k];
         }
     }
+}
 }
 
 #[cfg(test)]

@@ -422,28 +422,29 @@ pub fn reached(time: f64, t: f64) -> bool {
 /// case), so only a failing state pays for the detailed scan. Large states are checked in
 /// parallel pieces (a conjunction: the answer is the same however they are cut).
 fn healthy_values(s: &Particles) -> bool {
-    let n = s.len();
-    let (x, v, rho, e, p, h) = (
-        &s.x[..n],
-        &s.v[..n],
-        &s.rho[..n],
-        &s.e[..n],
-        &s.p[..n],
-        &s.h[..n],
-    );
-    crate::parallel::all(0..n, &|range| {
-        let mut ok = true;
-        for i in range {
-            let finite = x[i].is_finite()
-                & v[i].is_finite()
-                & rho[i].is_finite()
-                & e[i].is_finite()
-                & p[i].is_finite()
-                & h[i].is_finite();
-            ok &= finite & (rho[i] > 0.0) & (p[i] >= 0.0);
-        }
-        ok
-    })
+    crate::parallel::all(0..s.len(), &|range| healthy_piece(s, range))
+}
+
+crate::parallel::simd_fn! {
+/// [`healthy_values`] on the particles `range` (compiled for AVX2 too: a conjunction, the same
+/// answer on either path).
+fn healthy_piece(s: &Particles, range: std::ops::Range<usize>) -> bool {
+    let (x, v, rho) = (&s.x[range.clone()], &s.v[range.clone()], &s.rho[range.clone()]);
+    let (e, p, h) = (&s.e[range.clone()], &s.p[range.clone()], &s.h[range]);
+    let n = x.len();
+    let (v, rho, e, p, h) = (&v[..n], &rho[..n], &e[..n], &p[..n], &h[..n]);
+    let mut ok = true;
+    for i in 0..n {
+        let finite = x[i].is_finite()
+            & v[i].is_finite()
+            & rho[i].is_finite()
+            & e[i].is_finite()
+            & p[i].is_finite()
+            & h[i].is_finite();
+        ok &= finite & (rho[i] > 0.0) & (p[i] >= 0.0);
+    }
+    ok
+}
 }
 
 /// Whether the particles are still indexed left to right (`x` finite), in parallel pieces for
