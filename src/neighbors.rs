@@ -424,8 +424,7 @@ impl NeighborSearch {
             self.order.extend(0..n as u32);
         }
         // the usual case: still indexed left to right (the sort below would change nothing)
-        let identity = self.order.iter().enumerate().all(|(k, &o)| k == o as usize);
-        if identity && x.windows(2).fold(true, |sorted, w| sorted & (w[0] <= w[1])) {
+        if identity_and_sorted(&self.order, x) {
             return true;
         }
         // Insertion sort: O(N + inversions), and the order changes little between steps.
@@ -444,6 +443,18 @@ impl NeighborSearch {
         }
         self.order.iter().enumerate().all(|(k, &o)| k == o as usize)
     }
+}
+
+parallel::simd_fn! {
+/// Whether `order` is the identity and `x` ascends (`x[k] <= x[k + 1]`), branch-free over
+/// all particles (compiled for AVX2 too: a conjunction, the same answer on either path).
+fn identity_and_sorted(order: &[u32], x: &[f64]) -> bool {
+    let mut identity = true;
+    for (k, &o) in order.iter().enumerate() {
+        identity &= k == o as usize;
+    }
+    identity && x.windows(2).fold(true, |sorted, w| sorted & (w[0] <= w[1]))
+}
 }
 
 fn check_lengths(x: &[f64], h: &[f64]) {
