@@ -42,8 +42,9 @@ pub(super) fn over_sph_key(scene_name: &str, v: &str, level: f64) -> String {
     format!("{scene_name}.{v}_over_sph.pairs_at.{}", level_key(level))
 }
 
-/// The scene's error against each cost, one line per scheme (and, against pairs, the peers').
-pub(super) fn cost_charts(r: &mut Report, s: &SceneResults) {
+/// The scene's error against each cost, one line per scheme (and, against pairs, the peers'),
+/// in files `STUDY-SCENE-COST.svg`, so that two studies of this kind never name one file.
+pub(super) fn cost_charts(r: &mut Report, s: &SceneResults, study: &str) {
     let (scene_name, acc) = (s.scene.name(), s.accuracy);
     for (cost, file_suffix, x_label, title) in [
         (
@@ -89,7 +90,7 @@ pub(super) fn cost_charts(r: &mut Report, s: &SceneResults) {
             series,
             ..Chart::default()
         };
-        let file = format!("work-precision-{scene_name}-{file_suffix}.svg");
+        let file = format!("{study}-{scene_name}-{file_suffix}.svg");
         r.chart_with(
             &chart,
             &file,

@@ -106,8 +106,8 @@ impl super::Study for WorkPrecision {
         evaluate(p, runs)
     }
 
-    fn render(p: &Params, _name: &str, results: &Results) -> StudyResult {
-        render(p, results)
+    fn render(p: &Params, name: &str, results: &Results) -> StudyResult {
+        render(p, name, results)
     }
 
     fn findings(_: &Params, name: &str, results: &Results) -> Vec<super::Finding> {
@@ -159,9 +159,9 @@ pub fn evaluate(p: &Params, runs: &StudyRuns) -> Result<Results, StudyError> {
     Ok(Results { scenes })
 }
 
-/// The report of `results`: the opening, then per scene the methods it covers and its
-/// section.
-pub fn render(p: &Params, results: &Results) -> StudyResult {
+/// The report of study `name`'s `results`: the opening, then per scene the methods it covers
+/// and its section (its charts' files named after the study).
+pub fn render(p: &Params, name: &str, results: &Results) -> StudyResult {
     let mut r = Report::starting_with(intro::intro(p, results));
     for s in &results.scenes {
         r.push(&s.coverage.markdown(
@@ -172,7 +172,7 @@ pub fn render(p: &Params, results: &Results) -> StudyResult {
             "verification/work-precision.toml",
             "variants",
         ));
-        scene_section(&mut r, s);
+        scene_section(&mut r, s, name);
     }
     r.finish()
 }

@@ -76,7 +76,7 @@ pub(super) fn scene_metrics(
 
 /// A scene's section: its charts, the cheapest-scheme tables and every run, with their metrics
 /// and golden values.
-pub(super) fn scene_section(r: &mut Report, s: &SceneResults) {
+pub(super) fn scene_section(r: &mut Report, s: &SceneResults, study: &str) {
     let (scene_name, acc) = (s.scene.name(), s.accuracy);
     r.push(&format!("## {scene_name}\n\n"));
     let mut rows = Vec::new();
@@ -105,7 +105,7 @@ pub(super) fn scene_section(r: &mut Report, s: &SceneResults) {
             ));
         }
     }
-    cost_charts(r, s);
+    cost_charts(r, s, study);
     ranking_tables(r, s, s.beyond_particles);
     let gbeyond = beyond_table(r, s);
     r.push("### Every run\n\n");
