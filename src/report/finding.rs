@@ -1,5 +1,6 @@
 //! What a study finds for the index's opening summary, typed: the index formats these and
-//! computes nothing (issue 33, "the answer first").
+//! computes nothing (issue 33, "the answer first"): the method to use at each level and where
+//! a method fails.
 
 /// The cheapest method that reaches an accuracy level on a scene, as a work-precision study
 /// ranks it: its measured cost and how its finer runs fared.
@@ -29,9 +30,47 @@ pub struct MethodChoice {
     pub finest: usize,
 }
 
+/// Where a variant first fails along one axis of a stability map (a setting swept one at a
+/// time around the scene's base setting), as the stability study scans it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FailingSetting {
+    /// The study that mapped it (its catalog name).
+    pub study: String,
+    /// The scene.
+    pub scene: String,
+    /// The variant.
+    pub variant: String,
+    /// The map's particle count.
+    pub particles: usize,
+    /// The swept setting, as the index's column names it (`C`, `h/dx`, `δ`).
+    pub axis: String,
+    /// Where it fails along the axis.
+    pub failure: AxisFailure,
+}
+
+/// Where a run first breaks down along one axis.
+#[derive(Debug, Clone, PartialEq)]
+pub enum AxisFailure {
+    /// The base setting itself broke down, with this cause.
+    AtBase(String),
+    /// Scanned from the base over the swept `range`: the first failing value below the base
+    /// (`lower`, failing at that value and under) and above it (`upper`), each with its cause;
+    /// both `None` when no run broke down on the range.
+    Swept {
+        /// The first breakdown scanning down from the base, `(value, cause)`.
+        lower: Option<(f64, String)>,
+        /// The first breakdown scanning up (from the base or the smallest value).
+        upper: Option<(f64, String)>,
+        /// The swept values' smallest and largest.
+        range: (f64, f64),
+    },
+}
+
 /// One finding.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Finding {
     /// The method to use at an accuracy level.
     Choice(MethodChoice),
+    /// Where a variant fails along an axis of a stability map.
+    Failing(FailingSetting),
 }

@@ -4,6 +4,8 @@
 //! formats what the studies and the verdicts found and computes nothing else.
 
 use super::{CheckResult, Verdict, VerifyOutcome};
+use crate::measure::stability::short;
+use crate::report::finding::{AxisFailure, FailingSetting};
 use crate::report::{sci, table};
 use crate::verify::studies::{Finding, MethodChoice};
 
@@ -32,17 +34,20 @@ impl ClaimCounts {
     }
 }
 
-/// The opening sections: the method choices (if any study gave some) and the claims.
+/// The opening sections: the method choices (if any study gave some), where the chosen
+/// methods fail on the stability maps, and the claims.
 pub(super) fn findings(outcome: &VerifyOutcome) -> String {
-    let choices: Vec<&MethodChoice> = outcome
-        .results
-        .iter()
-        .flat_map(|(_, r)| &r.findings)
-        .map(|Finding::Choice(c)| c)
-        .collect();
+    let (mut choices, mut failing): (Vec<&MethodChoice>, Vec<&FailingSetting>) = (vec![], vec![]);
+    for finding in outcome.results.iter().flat_map(|(_, r)| &r.findings) {
+        match finding {
+            Finding::Choice(c) => choices.push(c),
+            Finding::Failing(s) => failing.push(s),
+        }
+    }
     let mut md = String::new();
     if !choices.is_empty() {
         md.push_str(&choices_section(&choices));
+        md.push_str(&failing_section(&choices, &failing));
     }
     md.push_str(&claims_section(&outcome.claims));
     md
@@ -103,6 +108,103 @@ fn choice_row(c: &MethodChoice) -> Vec<String> {
     ]
 }
 
+/// Each chosen method's (scene, variant), once, in the choices' order.
+fn chosen(choices: &[&MethodChoice]) -> Vec<(String, String)> {
+    let mut out: Vec<(String, String)> = Vec::new();
+    for c in choices {
+        if let Some(m) = &c.method
+            && !out.iter().any(|(s, v)| s == &c.scene && v == m)
+        {
+            out.push((c.scene.clone(), m.clone()));
+        }
+    }
+    out
+}
+
+fn failing_section(choices: &[&MethodChoice], failing: &[&FailingSetting]) -> String {
+    let chosen = chosen(choices);
+    let mut axes: Vec<&str> = Vec::new();
+    for f in failing {
+        if !axes.contains(&f.axis.as_str()) {
+            axes.push(&f.axis);
+        }
+    }
+    let rows: Vec<Vec<String>> = chosen
+        .iter()
+        .map(|(scene, variant)| {
+            let on_map: Vec<&&FailingSetting> = failing
+                .iter()
+                .filter(|f| &f.scene == scene && &f.variant == variant)
+                .collect();
+            failing_row(scene, variant, &axes, &on_map)
+        })
+        .collect();
+    let mut header = vec!["scene", "method", "map"];
+    header.extend(axes.iter().copied());
+    format!(
+        "\n### Where the chosen methods fail\n\nEach method above, on the stability maps: each \
+         setting swept one at a time from the scene's base setting (at the map's N), the first \
+         value at which a run broke down with its cause and simulated time, scanning up from \
+         the smallest value (and, for h/dx, down from the base too). A method or scene the maps \
+         do not cover is said so.\n\n{}",
+        table(&header, &rows)
+    )
+}
+
+fn failing_row(
+    scene: &str,
+    variant: &str,
+    axes: &[&str],
+    on_map: &[&&FailingSetting],
+) -> Vec<String> {
+    let mut row = vec![scene.to_string(), format!("`{variant}`")];
+    let Some(first) = on_map.first() else {
+        row.push("not on a stability map".into());
+        row.extend(axes.iter().map(|_| String::new()));
+        return row;
+    };
+    row.push(format!(
+        "[{}]({}.md), N = {}",
+        first.study, first.study, first.particles
+    ));
+    row.extend(axes.iter().map(|axis| {
+        on_map
+            .iter()
+            .find(|f| f.axis == *axis)
+            .map_or_else(String::new, |f| axis_text(axis, &f.failure))
+    }));
+    row
+}
+
+/// `fails at C ≥ 0.8: tangled-particles at t = 0.1`, or no failure on the range.
+fn axis_text(axis: &str, failure: &AxisFailure) -> String {
+    match failure {
+        AxisFailure::AtBase(cause) => format!("**fails at the base setting**: {cause}"),
+        AxisFailure::Swept {
+            lower,
+            upper,
+            range,
+        } => {
+            let parts: Vec<String> = [("≤", lower), ("≥", upper)]
+                .into_iter()
+                .filter_map(|(rel, b)| {
+                    b.as_ref()
+                        .map(|(v, cause)| format!("fails at {axis} {rel} {}: {cause}", short(*v)))
+                })
+                .collect();
+            if parts.is_empty() {
+                format!(
+                    "no failure on the map's range ({} to {})",
+                    short(range.0),
+                    short(range.1)
+                )
+            } else {
+                parts.join("; ")
+            }
+        }
+    }
+}
+
 fn claims_section(claims: &[CheckResult]) -> String {
     let counts = ClaimCounts::of(claims);
     let mut md = format!(
@@ -149,6 +251,102 @@ mod tests {
             verdict,
             reason: "r".into(),
         }
+    }
+
+    fn choice(scene: &str, method: &str) -> MethodChoice {
+        MethodChoice {
+            study: "wp".into(),
+            scene: scene.into(),
+            measure: "L1(rho)".into(),
+            level: 0.01,
+            method: Some(method.into()),
+            pairs: 1e5,
+            first_meeting: None,
+            next: None,
+            fails: None,
+            finest: 800,
+        }
+    }
+
+    fn failing(variant: &str, axis: &str, failure: AxisFailure) -> FailingSetting {
+        FailingSetting {
+            study: "stability".into(),
+            scene: "shock-tube".into(),
+            variant: variant.into(),
+            particles: 400,
+            axis: axis.into(),
+            failure,
+        }
+    }
+
+    /// Each chosen method appears once with its map's first failing setting per axis, a
+    /// breakdown at the base, no failure on the range, or that no map covers it.
+    #[test]
+    fn the_chosen_methods_fail_where_the_maps_say() {
+        let choices = [
+            choice("shock-tube", "sph"),
+            choice("shock-tube", "sph"),
+            choice("shock-tube", "gspm"),
+            choice("tnt-slab", "sph"),
+        ];
+        let refs: Vec<&MethodChoice> = choices.iter().collect();
+        let settings = [
+            failing(
+                "sph",
+                "C",
+                AxisFailure::Swept {
+                    lower: None,
+                    upper: Some((0.8, "tangled-particles at t = 0.1".into())),
+                    range: (0.05, 1.25),
+                },
+            ),
+            failing(
+                "sph",
+                "h/dx",
+                AxisFailure::Swept {
+                    lower: Some((0.75, "negative-density at t = 0.02".into())),
+                    upper: None,
+                    range: (0.6, 4.0),
+                },
+            ),
+            failing(
+                "sph",
+                "δ",
+                AxisFailure::Swept {
+                    lower: None,
+                    upper: None,
+                    range: (0.0, 0.9),
+                },
+            ),
+            failing("gspm", "C", AxisFailure::AtBase("tangled-particles".into())),
+        ];
+        let refs_f: Vec<&FailingSetting> = settings.iter().collect();
+        let md = failing_section(&refs, &refs_f);
+        assert_eq!(md.matches("| shock-tube | `sph` |").count(), 1, "{md}");
+        assert!(
+            md.contains("| scene | method | map | C | h/dx | δ |"),
+            "{md}"
+        );
+        assert!(
+            md.contains("fails at C ≥ 0.8: tangled-particles at t = 0.1"),
+            "{md}"
+        );
+        assert!(
+            md.contains("fails at h/dx ≤ 0.75: negative-density at t = 0.02"),
+            "{md}"
+        );
+        assert!(
+            md.contains("no failure on the map's range (0 to 0.9)"),
+            "{md}"
+        );
+        assert!(
+            md.contains("**fails at the base setting**: tangled-particles"),
+            "{md}"
+        );
+        assert!(
+            md.contains("| tnt-slab | `sph` | not on a stability map |"),
+            "{md}"
+        );
     }
 
     /// Claims are counted by verdict and written as holding or not, never as `**FAIL**`; only

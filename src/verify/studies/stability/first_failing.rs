@@ -64,6 +64,7 @@ impl FirstFailing {
                 at_first: points
                     .first()
                     .is_some_and(|p| p.worst == RunClass::BrokeDown),
+                lo: points.first().map(|p| p.value).unwrap_or(0.0),
                 hi: points.last().map(|p| p.value).unwrap_or(0.0),
             },
         }
@@ -95,7 +96,9 @@ impl FirstFailing {
                     part(larger, "larger h", *hi)
                 )
             }
-            Self::Upwards { scan, at_first, hi } => match &scan.breakdown {
+            Self::Upwards {
+                scan, at_first, hi, ..
+            } => match &scan.breakdown {
                 Some(f) if *at_first => format!("{}, already at the smallest value", f.text()),
                 Some(f) => format!("{}{}", f.text(), oscillatory_text(scan.oscillatory)),
                 None => format!(
@@ -109,7 +112,8 @@ impl FirstFailing {
 }
 
 impl Failing {
-    fn text(&self) -> String {
+    /// Its breakdown's cause and time, and how many seeds broke down where there are several.
+    pub(super) fn cause(&self) -> String {
         let b = self
             .breakdown
             .as_ref()
@@ -119,7 +123,11 @@ impl Failing {
             .seeds
             .map(|(broken, runs)| format!(", {broken}/{runs} seeds"))
             .unwrap_or_default();
-        format!("**{}** ({b}{seeds})", short(self.value))
+        format!("{b}{seeds}")
+    }
+
+    fn text(&self) -> String {
+        format!("**{}** ({})", short(self.value), self.cause())
     }
 }
 

@@ -44,6 +44,7 @@ use runs::{Kept, Outcome, Point, SettingRun, setting_run};
 use std::collections::BTreeMap;
 use summary::{base_section, summary_section};
 
+mod findings;
 mod first_failing;
 mod intro;
 mod maps;
@@ -108,6 +109,10 @@ impl super::Study for Stability {
 
     fn render(p: &Params, _name: &str, results: &Results) -> StudyResult {
         render(p, results)
+    }
+
+    fn findings(_: &Params, name: &str, results: &Results) -> Vec<super::Finding> {
+        findings::findings(name, results)
     }
 }
 

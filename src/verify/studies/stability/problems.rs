@@ -86,6 +86,15 @@ impl Sweep {
         }
     }
 
+    /// The swept setting's symbol, as the index's failing settings write it.
+    pub(super) fn symbol(self) -> &'static str {
+        match self {
+            Sweep::Cfl => "C",
+            Sweep::HOverDx => "h/dx",
+            Sweep::Disorder => "δ",
+        }
+    }
+
     pub(super) fn label(self) -> &'static str {
         match self {
             Sweep::Cfl => "CFL number C",

@@ -142,9 +142,14 @@ pub(super) enum FirstFailing {
         lo: f64,
         hi: f64,
     },
-    /// A sweep scanned upwards from its smallest value to its largest `hi`; `at_first` when
-    /// the smallest value already broke down.
-    Upwards { scan: Scan, at_first: bool, hi: f64 },
+    /// A sweep scanned upwards from its smallest value `lo` to its largest `hi`; `at_first`
+    /// when the smallest value already broke down.
+    Upwards {
+        scan: Scan,
+        at_first: bool,
+        lo: f64,
+        hi: f64,
+    },
 }
 
 /// A scan over a sweep's points in one direction.
