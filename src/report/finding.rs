@@ -66,6 +66,29 @@ pub enum AxisFailure {
     },
 }
 
+/// The cheapest estimate that reaches an accuracy level on a static scene (no time steps):
+/// the scheme whose first resolution meeting the level has the fewest interacting pairs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EstimateChoice {
+    /// The study (its catalog name).
+    pub study: String,
+    /// The scene.
+    pub scene: String,
+    /// The field the levels are measured on, in words.
+    pub field: String,
+    /// The error measure (`L1(f)`).
+    pub measure: String,
+    /// The accuracy level.
+    pub level: f64,
+    /// The cheapest scheme meeting it and its first resolution that does: `(scheme,
+    /// particles, pairs, error)`; `None` if no resolution of any scheme meets it.
+    pub method: Option<(String, usize, usize, f64)>,
+    /// The next cheapest: `(scheme, particles, pairs)`.
+    pub next: Option<(String, usize, usize)>,
+    /// The finest resolution estimated.
+    pub finest: usize,
+}
+
 /// One finding.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Finding {
@@ -73,4 +96,6 @@ pub enum Finding {
     Choice(MethodChoice),
     /// Where a variant fails along an axis of a stability map.
     Failing(FailingSetting),
+    /// The estimate to use at an accuracy level on a static scene.
+    Estimate(EstimateChoice),
 }

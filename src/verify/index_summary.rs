@@ -5,7 +5,7 @@
 
 use super::{CheckResult, Verdict, VerifyOutcome};
 use crate::measure::stability::short;
-use crate::report::finding::{AxisFailure, FailingSetting};
+use crate::report::finding::{AxisFailure, EstimateChoice, FailingSetting};
 use crate::report::{sci, table};
 use crate::verify::studies::{Finding, MethodChoice};
 
@@ -37,17 +37,21 @@ impl ClaimCounts {
 /// The opening sections: the method choices (if any study gave some), where the chosen
 /// methods fail on the stability maps, and the claims.
 pub(super) fn findings(outcome: &VerifyOutcome) -> String {
-    let (mut choices, mut failing): (Vec<&MethodChoice>, Vec<&FailingSetting>) = (vec![], vec![]);
+    let (mut choices, mut failing, mut estimates) = (vec![], vec![], vec![]);
     for finding in outcome.results.iter().flat_map(|(_, r)| &r.findings) {
         match finding {
             Finding::Choice(c) => choices.push(c),
             Finding::Failing(s) => failing.push(s),
+            Finding::Estimate(e) => estimates.push(e),
         }
     }
     let mut md = String::new();
     if !choices.is_empty() {
         md.push_str(&choices_section(&choices));
         md.push_str(&failing_section(&choices, &failing));
+    }
+    if !estimates.is_empty() {
+        md.push_str(&estimates_section(&estimates));
     }
     md.push_str(&claims_section(&outcome.claims));
     md
@@ -106,6 +110,52 @@ fn choice_row(c: &MethodChoice) -> Vec<String> {
             None => format!("all reached t_end, to N = {}", c.finest),
         },
     ]
+}
+
+fn estimates_section(estimates: &[&EstimateChoice]) -> String {
+    let rows: Vec<Vec<String>> = estimates
+        .iter()
+        .map(|e| {
+            let scene = format!("{} ([{}]({}.md)): {}", e.scene, e.study, e.study, e.field);
+            let level = format!("{} ≤ {:.1e}", e.measure, e.level);
+            let Some((scheme, n, pairs, error)) = &e.method else {
+                return vec![
+                    scene,
+                    level,
+                    format!("none to N = {}", e.finest),
+                    String::new(),
+                    String::new(),
+                ];
+            };
+            vec![
+                scene,
+                level,
+                format!("`{scheme}`"),
+                format!("N = {n}, {pairs} pairs: {} = {}", e.measure, sci(*error)),
+                e.next.as_ref().map_or_else(
+                    || "none".into(),
+                    |(s, n, pairs)| format!("`{s}` (N = {n}, {pairs} pairs)"),
+                ),
+            ]
+        })
+        .collect();
+    format!(
+        "\n### Static estimates\n\nA scene without time steps: per accuracy level, the scheme \
+         whose first resolution meeting it has the fewest interacting pairs (the estimate's \
+         cost), the smaller error breaking a tie. Eq. (24) itself is estimated at one \
+         resolution only, so the levels are read on the study's refinement of a smooth field; \
+         its report gives eq. (24)'s errors by region.\n\n{}",
+        table(
+            &[
+                "scene (study)",
+                "level",
+                "scheme",
+                "first resolution meeting it",
+                "next cheapest"
+            ],
+            &rows,
+        )
+    )
 }
 
 /// Each chosen method's (scene, variant), once, in the choices' order.

@@ -15,6 +15,7 @@ use sensitivity::{h_sensitivity, h_sensitivity_section};
 use serde::Deserialize;
 
 mod errors;
+mod findings;
 mod orders;
 mod sensitivity;
 
@@ -69,6 +70,10 @@ impl super::Study for DiscontinuousFunction {
         let reading = reading(p, results);
         r.push(&reading);
         r.finish()
+    }
+
+    fn findings(p: &Params, name: &str, results: &Results) -> Vec<super::Finding> {
+        findings::findings(p, name, results)
     }
 }
 
@@ -153,6 +158,9 @@ pub struct Params {
     pub h_ratios: Vec<f64>,
     /// Particle counts of the smooth-field refinement.
     pub refinement: Vec<usize>,
+    /// The accuracy levels of the index's estimate choices (on the smooth field's overall
+    /// L1 errors).
+    pub levels: Vec<f64>,
 }
 
 impl Default for Params {
@@ -162,6 +170,7 @@ impl Default for Params {
             h_ratio: 1.5,
             h_ratios: vec![1.0, 1.2, 1.5, 2.0],
             refinement: vec![20, 40, 80, 160, 320],
+            levels: vec![],
         }
     }
 }

@@ -1,6 +1,6 @@
 //! The observed orders on a smooth field, where SPH's error sits there, and the reading.
 
-use super::{ORDER_SERIES, Params, Results, domain_text, errors, order_key};
+use super::{ORDER_SERIES, Params, Results, domain_text, order_key};
 use crate::evaluation::order::{self, pairwise_text};
 use crate::measure::order::{OrderError, OrderFit, observed_order};
 use crate::methods::Scheme;
@@ -17,6 +17,10 @@ pub struct SmoothOrder {
     pub q: &'static str,
     /// The L1 errors of the resolutions the scheme estimated, coarse to fine.
     pub l1: Vec<f64>,
+    /// Those resolutions' particle counts.
+    pub particles: Vec<usize>,
+    /// Those estimates' interacting pairs (the cost of an estimate).
+    pub pairs: Vec<usize>,
     /// The fit of `l1` against `dx`.
     pub fit: Result<OrderFit, OrderError>,
 }
@@ -26,15 +30,15 @@ pub(super) fn smooth_orders(p: &Params) -> Vec<SmoothOrder> {
     let mut out = Vec::new();
     for scheme in Scheme::PAPER {
         for (region, q) in ORDER_SERIES {
-            let mut hs = Vec::new();
-            let mut l1 = Vec::new();
+            let (mut hs, mut l1, mut particles, mut pairs) = (vec![], vec![], vec![], vec![]);
             for &n in &p.refinement {
                 let s = FunctionScene {
                     field: Field::Sine,
                     particles: n,
                     h_ratio: p.h_ratio,
                 };
-                if let Some(e) = errors(&s, scheme) {
+                if let Ok(res) = s.run(scheme) {
+                    let e = res.errors(s.field);
                     let re = if region == "overall" {
                         e.overall
                     } else {
@@ -42,6 +46,8 @@ pub(super) fn smooth_orders(p: &Params) -> Vec<SmoothOrder> {
                     };
                     hs.push(s.dx());
                     l1.push(if q == "f" { re.f.l1 } else { re.fx.l1 });
+                    particles.push(n);
+                    pairs.push(res.pairs);
                 }
             }
             out.push(SmoothOrder {
@@ -50,6 +56,8 @@ pub(super) fn smooth_orders(p: &Params) -> Vec<SmoothOrder> {
                 q,
                 fit: observed_order(&hs, &l1),
                 l1,
+                particles,
+                pairs,
             });
         }
     }
