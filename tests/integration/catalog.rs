@@ -243,6 +243,7 @@ study_tests! {
     tnt_slab_gcs_long => "tnt-slab-gcs-long" in Extended,
     toro_refinement_long => "toro-refinement-long" in Extended,
     work_precision_exact_gsph => "work-precision-exact-gsph" in Extended,
+    variants_at_defaults => "variants-at-defaults" in Extended,
     work_precision_tnt_long => "work-precision-tnt-long" in Extended,
 }
 

@@ -23,6 +23,7 @@ pub mod step_divisors;
 pub mod tnt_properties;
 pub mod tnt_slab;
 pub mod toro_refinement;
+pub mod variants_at_defaults;
 pub mod work_precision;
 
 use crate::pipeline::PlannedRun;
