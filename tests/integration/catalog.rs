@@ -247,6 +247,7 @@ study_tests! {
     toro_refinement_long => "toro-refinement-long" in Extended,
     work_precision_exact_gsph => "work-precision-exact-gsph" in Extended,
     work_precision_full => "work-precision-full" in Extended,
+    variants_at_defaults => "variants-at-defaults" in Extended,
     work_precision_tnt_long => "work-precision-tnt-long" in Extended,
 }
 
