@@ -74,6 +74,21 @@ fn chunks(piece: std::ops::Range<usize>, width: usize) -> impl Iterator<Item = (
     })
 }
 
+/// The diagonals `d` of chunk `s..e` whose right particles exist (`s + d < n`), farthest first,
+/// each with the end `hi` of its left ranks: the order in which the sweep adds the pairs'
+/// terms to the right particles.
+fn right_diagonals(
+    s: usize,
+    e: usize,
+    right: usize,
+    n: usize,
+) -> impl Iterator<Item = (usize, usize)> {
+    (1..=right)
+        .rev()
+        .map(move |d| (d, e.min(n.saturating_sub(d))))
+        .filter(move |&(_, hi)| hi > s)
+}
+
 simd_fn! {
 /// [`super::sph::summation_density`] for one smoothing length `h0`, pair once.
 pub(super) fn summation_density(state: &mut Particles, band: &Neighbours, h0: f64) {
@@ -96,11 +111,7 @@ pub(super) fn summation_density(state: &mut Particles, band: &Neighbours, h0: f6
             for (s, e) in chunks(piece.clone(), width) {
                 let (right, _) = band.widths(s, e);
                 // 1. the pairs' terms of the right particle, farthest first; keep the left's
-                for d in (1..=right).rev() {
-                    let hi = e.min(n.saturating_sub(d));
-                    if hi <= s {
-                        continue;
-                    }
+                for (d, hi) in right_diagonals(s, e, right, n) {
                     let len = hi - s;
                     let (xi, xj) = (&x[s..hi], &x[s + d..hi + d]);
                     let (mi, mj) = (&m[s..hi], &m[s + d..hi + d]);
@@ -251,11 +262,7 @@ pub(super) fn rates(
             }
             for (s, e) in chunks(piece.clone(), width) {
                 let (right, _) = band.widths(s, e);
-                for d in (1..=right).rev() {
-                    let hi = e.min(n.saturating_sub(d));
-                    if hi <= s {
-                        continue;
-                    }
+                for (d, hi) in right_diagonals(s, e, right, n) {
                     let len = hi - s;
                     let (to_v, to_e) = (
                         &mut acc_v[s + d - base..hi + d - base],
