@@ -159,6 +159,7 @@ mod tests {
             final_state,
             snapshots: vec![],
             requested: vec![],
+            snapshot_pairs: vec![],
             steps: 10,
             wall_seconds: 0.0,
             timing_repeats: 1,

@@ -106,6 +106,10 @@ pub struct RunRecord {
     pub snapshots: Vec<(f64, Particles)>,
     /// The requested snapshot times, ascending, that `snapshots` answers in order.
     pub requested: Vec<f64>,
+    /// The pair visits of each snapshot's synchronisation, in the order of `snapshots`
+    /// (counted in `pair_interactions` too; a plan's shared run takes them off for a run that
+    /// did not ask for that snapshot: [`crate::pipeline::Plan`]).
+    pub snapshot_pairs: Vec<u64>,
     /// Steps taken.
     pub steps: usize,
     /// Wall-clock seconds of the time loop (the least of its repeats, for a timed run).
@@ -196,6 +200,7 @@ fn run_inner(
         sim.reserve_budgets((spec.t_end / dt).ceil() as usize + 3);
     }
     let mut snapshots = Vec::with_capacity(spec.snapshots.len());
+    let mut snapshot_pairs = Vec::with_capacity(spec.snapshots.len());
     let mut failure = None;
     let report = |t: f64| progress::report(t, spec.t_end);
     for &t in &spec.snapshots {
@@ -209,7 +214,9 @@ fn run_inner(
         } else {
             sim.time()
         };
+        let before = sim.pair_interactions();
         snapshots.push((at, sim.synchronized()));
+        snapshot_pairs.push(sim.pair_interactions() - before);
     }
     let mut final_state = None;
     if failure.is_none() {
@@ -231,6 +238,7 @@ fn run_inner(
         last_good,
         final_state,
         snapshots,
+        snapshot_pairs,
         steps: sim.steps(),
         wall_seconds: start.elapsed().as_secs_f64(),
         timing_repeats: 1,

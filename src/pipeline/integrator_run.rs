@@ -3,7 +3,9 @@
 //! of the identity.
 
 use super::planned_run::{PlannedRun, RunDescription};
-use crate::integrator::run::{RunRecord, RunSpec, run_forced};
+use super::shared_run::Shareable;
+use super::timing::Timing;
+use crate::integrator::run::{RunRecord, RunSpec};
 use crate::integrator::{Forcing, TimeStep};
 use crate::material::Material;
 use crate::methods::Method;
@@ -16,7 +18,7 @@ use crate::run::checksum::Sha256;
 const ADAPTIVE_STEPS_GUESS: f64 = 1000.0;
 
 /// The steps `time_step` takes to `t_end` (a guess for an adaptive step).
-fn steps(time_step: TimeStep, t_end: f64) -> f64 {
+pub(super) fn steps(time_step: TimeStep, t_end: f64) -> f64 {
     match time_step {
         TimeStep::Fixed(dt) if dt > 0.0 => (t_end / dt).ceil(),
         _ => ADAPTIVE_STEPS_GUESS,
@@ -81,27 +83,7 @@ impl PlannedRun {
         M: Material + 'static,
         F: Forcing + 'static,
     {
-        let description = RunDescription {
-            gspm: env!("CARGO_PKG_VERSION"),
-            runner: of.runner,
-            problem: of.problem.to_string(),
-            method: spec.options.to_string(),
-            particles: spec.initial.len(),
-            step: step_text(spec.time_step),
-            t_end: spec.t_end,
-            snapshots: spec.snapshots.clone(),
-            settings: format!(
-                "{}; method {:?}; step {:?}; search {:?}; budgets {}; bounds {:?}; initial state {}",
-                of.settings,
-                spec.options,
-                spec.time_step,
-                spec.search,
-                spec.record_budgets,
-                spec.bounds,
-                digest(&spec.initial)
-            ),
-            measure: String::new(),
-        };
+        let description = describe(&of, &spec);
         let estimate = steps(spec.time_step, spec.t_end);
         PlannedRun::new(description, estimate, move || {
             let (material, forcing) = setup();
@@ -113,18 +95,106 @@ impl PlannedRun {
         })
     }
 
-    /// [`Self::integrator`] for a plain run: no forcing, run once.
+    /// [`Self::integrator`] for a plain run: no forcing, run once. A fixed-step one may serve
+    /// other runs of its trajectory ([`super::shared_run`]).
     pub fn plain<M: Material + 'static>(
         of: RunOf<'_>,
         spec: RunSpec,
         material: impl Fn() -> M + Send + Sync + 'static,
     ) -> Self {
-        Self::integrator(
-            of,
-            spec,
-            move || (material(), None::<NoForcing>),
-            |spec, material, forcing| run_forced(spec, material, forcing),
-        )
+        let share = shareable(&of, &spec, None, unforced(material));
+        member(describe(&of, &spec), share)
+    }
+
+    /// A run without forcing repeated for its wall time under `timing` (its settings are
+    /// `of`'s and the policy's). A fixed-step one may serve other runs of its trajectory.
+    pub fn timed<M: Material + 'static>(
+        of: RunOf<'_>,
+        spec: RunSpec,
+        material: impl Fn() -> M + Send + Sync + 'static,
+        timing: Timing,
+    ) -> Self {
+        let share = shareable(&of, &spec, Some(timing), unforced(material));
+        let described = RunOf {
+            settings: timing.settings(&of.settings),
+            ..of
+        };
+        member(describe(&described, &spec), share)
+    }
+}
+
+/// The setup of a run without forcing.
+fn unforced<M: Material + 'static>(
+    material: impl Fn() -> M + Send + Sync + 'static,
+) -> impl Fn() -> (Box<dyn Material>, Option<Box<dyn Forcing>>) + Send + Sync + 'static {
+    move || (Box::new(material()) as Box<dyn Material>, None)
+}
+
+/// The run `description` names, carried out by `share`; the plan may merge it with others of
+/// its trajectory when its step is fixed.
+fn member(description: RunDescription, share: Shareable) -> PlannedRun {
+    let fixed = matches!(share.spec.time_step, TimeStep::Fixed(_));
+    let estimate = steps(share.spec.time_step, share.spec.t_end);
+    let run = PlannedRun::new(description, estimate, {
+        let share = share.clone();
+        move || share.run()
+    });
+    if fixed { run.shareable_as(share) } else { run }
+}
+
+/// The description of the run of `spec` that `of` names: everything that decides its record.
+fn describe(of: &RunOf<'_>, spec: &RunSpec) -> RunDescription {
+    RunDescription {
+        gspm: env!("CARGO_PKG_VERSION"),
+        runner: of.runner,
+        problem: of.problem.to_string(),
+        method: spec.options.to_string(),
+        particles: spec.initial.len(),
+        step: step_text(spec.time_step),
+        t_end: spec.t_end,
+        snapshots: spec.snapshots.clone(),
+        settings: format!(
+            "{}; method {:?}; step {:?}; search {:?}; budgets {}; bounds {:?}; initial state {}",
+            of.settings,
+            spec.options,
+            spec.time_step,
+            spec.search,
+            spec.record_budgets,
+            spec.bounds,
+            digest(&spec.initial)
+        ),
+        measure: String::new(),
+    }
+}
+
+/// The run of `spec` as one member of a shared run: its trajectory's identity is its
+/// description without the runner, the snapshots, the budgets and the timing.
+fn shareable(
+    of: &RunOf<'_>,
+    spec: &RunSpec,
+    timing: Option<Timing>,
+    setup: impl Fn() -> (Box<dyn Material>, Option<Box<dyn Forcing>>) + Send + Sync + 'static,
+) -> Shareable {
+    let description = RunDescription {
+        runner: "",
+        snapshots: Vec::new(),
+        settings: format!(
+            "{}; method {:?}; step {:?}; search {:?}; bounds {:?}; initial state {}",
+            of.settings,
+            spec.options,
+            spec.time_step,
+            spec.search,
+            spec.bounds,
+            digest(&spec.initial)
+        ),
+        ..describe(of, spec)
+    };
+    Shareable {
+        trajectory: description.key(),
+        description,
+        spec: spec.clone(),
+        setup: std::sync::Arc::new(setup),
+        timing,
     }
 }
 

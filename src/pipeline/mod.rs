@@ -12,7 +12,9 @@
 //! version, the runner (which code path runs it), the scene with all its settings, the method
 //! with all its options, the step rule, the end time, the snapshots and the run's own flags. Two
 //! studies asking for the same key share one run; the record is the same either way, because a
-//! run is deterministic.
+//! run is deterministic. Fixed-step runs that differ only in their snapshots, budgets or timing
+//! are one trajectory: the plan runs them once, as a shared run that serves each of them its
+//! own record ([`shared_run`]).
 //!
 //! A record keeps the whole run (particle states, snapshots, budgets) unless its study declares
 //! that it keeps only measurements ([`PlannedRun::measured`], [`recorded`]): the run is then
@@ -28,8 +30,10 @@ mod plan;
 mod planned_run;
 mod recorded;
 mod runs;
+mod shared_run;
 mod store;
 mod stored;
+mod timing;
 
 pub use external::{EXTERNAL_RUNNER, ExternalSource};
 pub use integrator_run::{NoForcing, RunOf};
@@ -37,4 +41,6 @@ pub use plan::{Plan, PlanEntry};
 pub use planned_run::{PlannedRun, RunDescription, RunKey};
 pub use recorded::{ExternalState, Measure, Measured, Recorded, RunResult, exact, exact_option};
 pub use runs::{FailedRun, Runs, StudyRuns, UndeclaredRun};
+pub use shared_run::{Request, SHARED_RUNNER};
 pub use store::{MARKER, RECORD_LIMIT, Store, StoreError};
+pub use timing::{NOT_REPEATABLE, Timing};

@@ -1,7 +1,10 @@
 //! The plan: every run the selected studies declare, equal runs merged into one, in the order
-//! first declared, each with the studies that ask for it.
+//! first declared, each with the studies that ask for it. Declared runs of one trajectory that
+//! differ only in their snapshots, budgets or timing are merged into one shared run
+//! ([`super::shared_run`]) that serves each of them.
 
 use super::planned_run::{PlannedRun, RunKey};
+use super::shared_run::{Request, Shareable, merge};
 use serde::Serialize;
 use std::collections::HashMap;
 
@@ -12,13 +15,19 @@ pub struct PlanEntry {
     pub run: PlannedRun,
     /// The studies that declare it, in catalog order, each once.
     pub studies: Vec<String>,
+    /// The declared runs it serves when it is a shared run of several, in the order first
+    /// declared (empty when it is the one run declared).
+    pub serves: Vec<PlannedRun>,
 }
 
-/// The runs of a catalog, deduplicated by [`RunKey`].
+/// The runs of a catalog, deduplicated by [`RunKey`] and shared by trajectory.
 #[derive(Debug, Clone, Default)]
 pub struct Plan {
     entries: Vec<PlanEntry>,
+    /// The entry of each declared key (and of each entry's own key).
     index: HashMap<RunKey, usize>,
+    /// The entry of each shareable trajectory.
+    trajectories: HashMap<RunKey, usize>,
     declared: usize,
 }
 
@@ -28,6 +37,9 @@ struct EntryJson<'a> {
     cost: f64,
     studies: &'a [String],
     run: &'a super::RunDescription,
+    /// The keys of the declared runs a shared run serves (omitted for a run declared alone).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    serves: Vec<&'a RunKey>,
 }
 
 impl Plan {
@@ -36,26 +48,74 @@ impl Plan {
         Self::default()
     }
 
-    /// Add the runs `study` declares (a run declared again, by it or another study, is merged).
+    /// Add the runs `study` declares (a run declared again, by it or another study, is merged;
+    /// so is a run of a trajectory already planned, into that trajectory's shared run).
     pub fn add(&mut self, study: &str, runs: &[PlannedRun]) {
         for run in runs {
             self.declared += 1;
-            match self.index.get(&run.key) {
-                Some(&i) => {
-                    let studies = &mut self.entries[i].studies;
-                    if !studies.iter().any(|s| s == study) {
-                        studies.push(study.to_string());
-                    }
-                }
-                None => {
-                    self.index.insert(run.key.clone(), self.entries.len());
-                    self.entries.push(PlanEntry {
-                        run: run.clone(),
-                        studies: vec![study.to_string()],
-                    });
-                }
+            let i = match self.index.get(&run.key) {
+                Some(&i) => i,
+                None => self.insert(run),
+            };
+            let studies = &mut self.entries[i].studies;
+            if !studies.iter().any(|s| s == study) {
+                studies.push(study.to_string());
             }
         }
+    }
+
+    /// Plan `run`, not yet planned: into the shared run of its trajectory if there is one, else
+    /// as a new entry. Its entry's index.
+    fn insert(&mut self, run: &PlannedRun) -> usize {
+        let trajectory = run.shareable().map(|s| s.trajectory.clone());
+        if let Some(&i) = trajectory.as_ref().and_then(|t| self.trajectories.get(t)) {
+            self.join(i, run);
+            return i;
+        }
+        let i = self.entries.len();
+        self.index.insert(run.key.clone(), i);
+        if let Some(t) = trajectory {
+            self.trajectories.insert(t, i);
+        }
+        self.entries.push(PlanEntry {
+            run: run.clone(),
+            studies: Vec::new(),
+            serves: Vec::new(),
+        });
+        i
+    }
+
+    /// Make entry `i` serve `run` too: its shared run is merged again from all it serves.
+    fn join(&mut self, i: usize, run: &PlannedRun) {
+        let entry = &mut self.entries[i];
+        if entry.serves.is_empty() {
+            entry.serves.push(entry.run.clone());
+        } else {
+            self.index.remove(&entry.run.key);
+        }
+        entry.serves.push(run.clone());
+        let members: Vec<&Shareable> = entry
+            .serves
+            .iter()
+            .map(|r| r.shareable().expect("only shareable runs are shared"))
+            .collect();
+        entry.run = merge(&members);
+        self.index.insert(run.key.clone(), i);
+        self.index.insert(entry.run.key.clone(), i);
+    }
+
+    /// What each declared run that a shared run serves reads: the shared run's key and the
+    /// declared run's request, by the declared run's key.
+    pub(super) fn served(&self) -> HashMap<RunKey, (RunKey, Request)> {
+        self.entries
+            .iter()
+            .flat_map(|e| {
+                e.serves.iter().map(|r| {
+                    let request = r.shareable().expect("a served run is shareable").request();
+                    (r.key.clone(), (e.run.key.clone(), request))
+                })
+            })
+            .collect()
     }
 
     /// The unique runs, in the order first declared.
@@ -116,6 +176,7 @@ impl Plan {
                 cost: e.run.cost,
                 studies: &e.studies,
                 run: &e.run.description,
+                serves: e.serves.iter().map(|r| &r.key).collect(),
             })
             .collect();
         serde_json::json!({
@@ -131,10 +192,20 @@ impl Plan {
     pub fn to_text(&self) -> String {
         let mut out = String::new();
         for e in &self.entries {
-            out.push_str(&format!("{} [{}]\n", e.run.line(), e.studies.join(", ")));
+            let serves = match e.serves.len() {
+                0 => String::new(),
+                n => format!(" (shared: serves {n} declared runs)"),
+            };
+            out.push_str(&format!(
+                "{} [{}]{serves}\n",
+                e.run.line(),
+                e.studies.join(", ")
+            ));
         }
+        let shared = self.entries.iter().filter(|e| !e.serves.is_empty()).count();
         out.push_str(&format!(
-            "{} runs declared, {} unique, estimated cost {:.3e} particle-steps\n",
+            "{} runs declared, {} unique ({shared} of them shared by runs of one trajectory), \
+             estimated cost {:.3e} particle-steps\n",
             self.declared,
             self.entries.len(),
             self.total_cost()

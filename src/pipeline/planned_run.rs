@@ -2,6 +2,7 @@
 //! estimated cost, and the code that runs it.
 
 use super::recorded::{ExternalState, Measure, Measured, Recorded, RunResult};
+use super::shared_run::Shareable;
 use crate::integrator::run::RunRecord;
 use crate::run::checksum::sha256_hex;
 use serde::Serialize;
@@ -86,6 +87,9 @@ pub struct PlannedRun {
     pub cost: f64,
     work: Work,
     measure: Option<Measure>,
+    /// What lets the plan run it as part of a shared run ([`super::shared_run`]); `None` for
+    /// a run that is never shared.
+    share: Option<Arc<Shareable>>,
 }
 
 /// What executing a planned run does.
@@ -120,7 +124,19 @@ impl PlannedRun {
             description,
             work: Work::Simulation(Arc::new(run)),
             measure: None,
+            share: None,
         }
+    }
+
+    /// This run, which the plan may merge with others of its trajectory (`share`).
+    pub(super) fn shareable_as(mut self, share: Shareable) -> Self {
+        self.share = Some(Arc::new(share));
+        self
+    }
+
+    /// What lets the plan merge it with others of its trajectory, if anything.
+    pub(super) fn shareable(&self) -> Option<&Shareable> {
+        self.share.as_deref()
     }
 
     /// The record of an external `state` described by `description` (no cost).
@@ -131,6 +147,7 @@ impl PlannedRun {
             description,
             work: Work::External(Arc::new(state)),
             measure: None,
+            share: None,
         }
     }
 
@@ -146,6 +163,8 @@ impl PlannedRun {
         self.description.measure = what;
         self.key = self.description.key();
         self.measure = Some(Arc::new(measure));
+        // a record of measurements only cannot serve another run
+        self.share = None;
         self
     }
 

@@ -5,6 +5,7 @@ use super::plan::Plan;
 use super::planned_run::{PlannedRun, RunDescription, RunKey};
 use super::recorded::RunResult;
 use super::recorded::{ExternalState, Recorded};
+use super::shared_run::{Request, project};
 use super::store::{Store, StoreError};
 use crate::integrator::run::RunRecord;
 use rayon::prelude::*;
@@ -44,6 +45,8 @@ pub enum UndeclaredRun {
 #[derive(Debug, Default)]
 pub struct Runs {
     results: HashMap<RunKey, Recorded>,
+    /// The shared run and the request of each declared run that a shared run serves.
+    served: HashMap<RunKey, (RunKey, Request)>,
 }
 
 impl Runs {
@@ -55,7 +58,10 @@ impl Runs {
         let results = costliest_first(&order, |run| (run.key.clone(), run.execute()))
             .into_iter()
             .collect();
-        Self { results }
+        Self {
+            results,
+            served: plan.served(),
+        }
     }
 
     /// Run the entries of `plan` that `chosen` selects, keeping each record in `store`: a run
@@ -88,7 +94,8 @@ impl Runs {
             .collect::<Result<_, StoreError>>()?;
         let ran = done.iter().filter(|(_, _, ran)| *ran).count();
         let results = done.into_iter().map(|(k, r, _)| (k, r)).collect();
-        Ok((Self { results }, ran))
+        let served = plan.served();
+        Ok((Self { results, served }, ran))
     }
 
     /// Every run of `plan`, read from `stores`: each must be in exactly one of them (a missing
@@ -118,7 +125,10 @@ impl Runs {
                 }
             })
             .collect::<Result<_, _>>()?;
-        Ok(Self { results })
+        Ok(Self {
+            results,
+            served: plan.served(),
+        })
     }
 
     /// The view of the study that declared `declared`.
@@ -136,6 +146,22 @@ impl Runs {
                 .map(|r| (r.description.clone(), r.key.clone()))
                 .collect(),
             read: Mutex::new(HashSet::new()),
+        }
+    }
+}
+
+impl Runs {
+    /// What the plan holds for the declared run `key`: its own record, or what it reads from
+    /// the shared run that serves it.
+    fn of_declared(&self, key: &RunKey) -> Option<Recorded> {
+        match self.served.get(key) {
+            None => self.results.get(key).cloned(),
+            Some((shared, request)) => Some(match self.results.get(shared)? {
+                Recorded::Whole(Ok(record)) => {
+                    Recorded::Whole(Ok(Arc::new(project(record, request))))
+                }
+                other => other.clone(),
+            }),
         }
     }
 }
@@ -214,7 +240,7 @@ pub struct FailedRun {
 
 impl StudyRuns<'_> {
     /// What the plan holds for `run`, marked read; an undeclared run is an error.
-    fn recorded(&self, run: &PlannedRun) -> Result<&Recorded, UndeclaredRun> {
+    fn recorded(&self, run: &PlannedRun) -> Result<Recorded, UndeclaredRun> {
         self.recorded_by_key(&run.key, || run.line())
     }
 
@@ -224,11 +250,11 @@ impl StudyRuns<'_> {
         &self,
         key: &RunKey,
         line: impl Fn() -> String,
-    ) -> Result<&Recorded, UndeclaredRun> {
+    ) -> Result<Recorded, UndeclaredRun> {
         let found = self
             .declared
             .contains(key)
-            .then(|| self.runs.results.get(key))
+            .then(|| self.runs.of_declared(key))
             .flatten()
             .ok_or_else(|| UndeclaredRun::Undeclared(line()))?;
         self.read
@@ -241,7 +267,7 @@ impl StudyRuns<'_> {
     /// The result of `run`: its record or its panic (for a study that classifies panics).
     pub fn result(&self, run: &PlannedRun) -> Result<RunResult, UndeclaredRun> {
         match self.recorded(run)? {
-            Recorded::Whole(result) => Ok(result.clone()),
+            Recorded::Whole(result) => Ok(result),
             Recorded::Measured(_) | Recorded::External(_) => Err(UndeclaredRun::Kept {
                 run: run.line(),
                 read: "a whole record".into(),
@@ -297,7 +323,7 @@ impl StudyRuns<'_> {
             return Err(UndeclaredRun::Undeclared(what(found.len())));
         };
         match self.recorded_by_key(key, || what(1))? {
-            Recorded::External(state) => Ok(state.clone()),
+            Recorded::External(state) => Ok(state),
             _ => Err(UndeclaredRun::Kept {
                 run: what(1),
                 read: "an external state".into(),
@@ -308,7 +334,7 @@ impl StudyRuns<'_> {
     /// The state of an external record ([`PlannedRun::external`]).
     pub fn external(&self, run: &PlannedRun) -> Result<Arc<ExternalState>, UndeclaredRun> {
         match self.recorded(run)? {
-            Recorded::External(state) => Ok(state.clone()),
+            Recorded::External(state) => Ok(state),
             _ => Err(UndeclaredRun::Kept {
                 run: run.line(),
                 read: "an external state".into(),
@@ -317,12 +343,12 @@ impl StudyRuns<'_> {
     }
 
     /// The wall seconds of the study's declared runs (a run shared with another study counts
-    /// in both).
+    /// in both, and a shared run once for each declared run it serves).
     pub fn run_seconds(&self) -> f64 {
         self.declared
             .iter()
-            .filter_map(|k| self.runs.results.get(k))
-            .map(Recorded::wall_seconds)
+            .filter_map(|k| self.runs.of_declared(k))
+            .map(|r| r.wall_seconds())
             .sum()
     }
 
@@ -335,7 +361,7 @@ impl StudyRuns<'_> {
             .iter()
             .filter(|(_, key)| seen.insert(key.clone()))
             .filter_map(|(description, key)| {
-                let outcome = self.runs.results.get(key)?.outcome();
+                let outcome = self.runs.of_declared(key)?.outcome();
                 let status = outcome.get("status")?.as_str()?;
                 matches!(status, "failed" | "panicked").then(|| FailedRun {
                     description: description.clone(),

@@ -106,6 +106,9 @@ pub struct StoredRun {
     final_state: Option<StoredParticles>,
     snapshots: Vec<StoredTimed>,
     requested: String,
+    /// Absent from a record written before the field existed: none counted.
+    #[serde(default)]
+    snapshot_pairs: Vec<u64>,
     steps: usize,
     wall_seconds: u64,
     timing_repeats: usize,
@@ -125,6 +128,7 @@ impl StoredRun {
             final_state: r.final_state.as_ref().map(StoredParticles::of),
             snapshots: r.snapshots.iter().map(StoredTimed::of).collect(),
             requested: array(&r.requested),
+            snapshot_pairs: r.snapshot_pairs.clone(),
             steps: r.steps,
             wall_seconds: scalar(r.wall_seconds),
             timing_repeats: r.timing_repeats,
@@ -182,6 +186,7 @@ impl StoredRun {
                 .map(StoredTimed::read)
                 .collect::<Result<_, _>>()?,
             requested: from_array(&self.requested)?,
+            snapshot_pairs: self.snapshot_pairs.clone(),
             steps: self.steps,
             wall_seconds: from_scalar(self.wall_seconds),
             timing_repeats: self.timing_repeats,

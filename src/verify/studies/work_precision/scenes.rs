@@ -11,7 +11,7 @@ use crate::integrator::run::{RunRecord, RunSpec};
 use crate::methods::Method;
 use crate::neighbors::SearchMethod;
 use crate::particles::Particles;
-use crate::pipeline::{NoForcing, PlannedRun, RunOf, StudyRuns};
+use crate::pipeline::{PlannedRun, RunOf, StudyRuns};
 use crate::problems::Problem as _;
 use crate::problems::riemann_tube::{PAPER_PARTICLES, RiemannScene};
 use crate::problems::scene::{self, Built, SceneKind, Tube};
@@ -110,37 +110,35 @@ impl SceneCase {
         value.filter(|v| v.is_finite())
     }
 
-    /// The timed run of `options` on the scene at the scene's step over `divisor`.
+    /// The timed run of `options` on the scene at the scene's step over `divisor` (named by
+    /// the scene at that step, as the scene studies name theirs, so that a scene study's run of
+    /// the same trajectory serves it: [`crate::pipeline::Plan`]).
     pub(super) fn planned(&self, options: Method, divisor: f64, timing: Timing) -> PlannedRun {
         let spec = self.spec(options, divisor);
         match self {
             SceneCase::Riemann(s) => {
+                let scene = RiemannScene {
+                    dt: s.dt / divisor,
+                    ..s.clone()
+                };
                 let of = RunOf {
                     runner: RUNNER,
                     problem: s.scene_name(),
-                    settings: timing.settings(&format!("{s:?}")),
+                    settings: format!("{scene:?}"),
                 };
-                let scene = s.clone();
-                PlannedRun::integrator(
-                    of,
-                    spec,
-                    move || (scene.material(), None::<NoForcing>),
-                    timing.runner(),
-                )
+                PlannedRun::timed(of, spec, move || scene.material(), timing)
             }
             SceneCase::Tnt(c) => {
+                let slab = TntSlab {
+                    dt: c.0.dt / divisor,
+                    ..c.0.clone()
+                };
                 let of = RunOf {
                     runner: RUNNER,
                     problem: c.0.scene_name(),
-                    settings: timing.settings(&format!("{:?}", c.0)),
+                    settings: format!("{slab:?}"),
                 };
-                let slab = c.0.clone();
-                PlannedRun::integrator(
-                    of,
-                    spec,
-                    move || (TntSlab::material(&slab), None::<NoForcing>),
-                    timing.runner(),
-                )
+                PlannedRun::timed(of, spec, move || TntSlab::material(&slab), timing)
             }
         }
     }
