@@ -3,7 +3,7 @@
 //! A plain gas is its equation of state; the TNT slab adds a programmed burn that depends on
 //! position and time. The integrator calls [`Material::update`] whenever `rho` or `e` change.
 
-use crate::eos::{Eos, IdealGas, Jwl};
+use crate::eos::{ColdMemo, ColdTable, ColdTerms, Eos, IdealGas, Jwl};
 use crate::lanes::select;
 use crate::particles::Particles;
 
@@ -92,6 +92,9 @@ pub struct ProgrammedBurn {
     /// The burn model: the programmed burn alone (the paper's form) or with the compression
     /// ("beta") burn beside it.
     pub model: BurnModel,
+    /// The JWL's density-only terms of the last update, per particle (scratch: it never
+    /// changes a result, see [`ColdMemo`]).
+    pub memo: ColdMemo,
 }
 
 /// How the burn fraction is set: by the programmed lighting time alone, or also by the
@@ -213,19 +216,28 @@ impl ProgrammedBurn {
     }
 
     /// `(p, c)` of burnt fraction `f` at `(rho, e)`: `F p_JWL` and the frozen-`F` sound speed.
+    #[inline(always)]
+    pub fn state(&self, f: f64, rho: f64, e: f64) -> (f64, f64) {
+        self.state_from(f, self.jwl.cold_terms(rho), rho, e)
+    }
+
+    /// [`Self::state`] from the JWL's [`ColdTerms`] of `rho` (the same bits).
     ///
     /// Branch-free (the unreacted case is selected, not skipped), so the update of every
     /// particle runs in SIMD lanes.
     #[inline(always)]
-    pub fn state(&self, f: f64, rho: f64, e: f64) -> (f64, f64) {
-        let unreacted = f <= 0.0 && self.sound_speed == BurnSoundSpeed::Frozen;
-        let (p, dp_drho) = self.jwl.pressure_and_dp_drho(rho, e);
-        // c^2 = dp/drho + (p / rho^2) dp/de with dp/de = omega rho: omega p / rho
+    fn state_from(&self, f: f64, cold: ColdTerms, rho: f64, e: f64) -> (f64, f64) {
+        let frozen = self.sound_speed == BurnSoundSpeed::Frozen;
+        let unreacted = (f <= 0.0) & frozen;
+        let (p, dp_drho) = self.jwl.pressure_and_dp_drho_from(cold, rho, e);
+        // c^2 = dp/drho + (p / rho^2) dp/de with dp/de = omega rho: omega p / rho (both
+        // forms selected, not branched on, so that the lanes stay in SIMD registers)
         let w_over_rho = self.jwl.omega / rho;
-        let c2 = match self.sound_speed {
-            BurnSoundSpeed::Frozen => f * (dp_drho + f * p * w_over_rho),
-            BurnSoundSpeed::Products => dp_drho + p * w_over_rho,
-        };
+        let c2 = select(
+            frozen,
+            f * (dp_drho + f * p * w_over_rho),
+            dp_drho + p * w_over_rho,
+        );
         (
             select(unreacted, 0.0, f * p),
             select(unreacted, 0.0, c2.max(0.0).sqrt()),
@@ -236,7 +248,11 @@ impl ProgrammedBurn {
 impl Material for ProgrammedBurn {
     fn update(&self, t: f64, state: &mut Particles) {
         debug_assert_eq!(state.len(), self.initial_x.len());
-        burn_update(self, t, state);
+        let mut own = ColdTable::default();
+        let mut held = self.memo.table();
+        let table = held.as_deref_mut().unwrap_or(&mut own);
+        table.ready(&self.jwl, &state.rho);
+        burn_update(self, t, state, table);
     }
 }
 
@@ -246,10 +262,12 @@ const BURN_CHUNK: usize = 8;
 crate::parallel::simd_fn! {
 /// [`ProgrammedBurn`]'s update as lane loops over chunks of particles. A chunk whose
 /// particles are all unreacted (with the frozen sound speed) skips the JWL: [`ProgrammedBurn::state`]
-/// selects `(0, 0)` for each of them, so the result is the same bit for bit. Every chunk but a
+/// selects `(0, 0)` for each of them, so the result is the same bit for bit. A chunk whose
+/// densities are those of its entries in `memo` reuses their [`ColdTerms`] (the same bits as
+/// forming them again); any other chunk forms them and keeps them there. Every chunk but a
 /// short last one runs [`BURN_CHUNK`] lanes as fixed-size arrays, so the lane loops, the
-/// unreacted test and the zero stores compile to SIMD registers without calls.
-fn burn_update(burn: &ProgrammedBurn, t: f64, state: &mut Particles) {
+/// tests and the zero stores compile to SIMD registers without calls.
+fn burn_update(burn: &ProgrammedBurn, t: f64, state: &mut Particles, memo: &mut ColdTable) {
     let n = burn.initial_x.len();
     let whole = n / BURN_CHUNK * BURN_CHUNK;
     let (rho, e) = (&state.rho[..n], &state.e[..n]);
@@ -261,9 +279,13 @@ fn burn_update(burn: &ProgrammedBurn, t: f64, state: &mut Particles) {
     let outputs = p[..whole]
         .chunks_exact_mut(BURN_CHUNK)
         .zip(c[..whole].chunks_exact_mut(BURN_CHUNK));
-    for (((x0, rho), e), (p, c)) in inputs.zip(outputs) {
-        let lanes = |v: &[f64]| -> [f64; BURN_CHUNK] { v.try_into().expect("a whole chunk") };
-        let (p_lanes, c_lanes) = burn_chunk(burn, t, lanes(x0), lanes(rho), lanes(e));
+    let entries = memo.rho[..whole]
+        .chunks_exact_mut(BURN_CHUNK)
+        .zip(memo.p[..whole].chunks_exact_mut(BURN_CHUNK))
+        .zip(memo.dp_drho[..whole].chunks_exact_mut(BURN_CHUNK));
+    for ((((x0, rho), e), (p, c)), entry) in inputs.zip(outputs).zip(entries) {
+        let lanes = |v: &[f64]| -> Lanes { v.try_into().expect("a whole chunk") };
+        let (p_lanes, c_lanes) = burn_chunk(burn, t, (lanes(x0), lanes(rho), lanes(e)), entry);
         p.copy_from_slice(&p_lanes);
         c.copy_from_slice(&c_lanes);
     }
@@ -277,10 +299,19 @@ fn burn_update(burn: &ProgrammedBurn, t: f64, state: &mut Particles) {
 /// The lanes of one whole chunk of [`burn_update`].
 type Lanes = [f64; BURN_CHUNK];
 
-/// One whole chunk of [`burn_update`]: `(p, c)` of the particles `(x0, rho, e)`. The burn
-/// model is applied after the programmed fractions (the same `max`), so no lane loop branches.
+/// A chunk's entries of the memo: densities, [`ColdTerms::p`], [`ColdTerms::dp_drho`].
+type Entries<'a> = ((&'a mut [f64], &'a mut [f64]), &'a mut [f64]);
+
+/// One whole chunk of [`burn_update`]: `(p, c)` of the particles `(x0, rho, e)`, with the
+/// chunk's `entries` of the memo. The burn model is applied after the programmed fractions
+/// (the same `max`), so no lane loop branches.
 #[inline(always)]
-fn burn_chunk(burn: &ProgrammedBurn, t: f64, x0: Lanes, rho: Lanes, e: Lanes) -> (Lanes, Lanes) {
+fn burn_chunk(
+    burn: &ProgrammedBurn,
+    t: f64,
+    (x0, rho, e): (Lanes, Lanes, Lanes),
+    ((memo_rho, memo_p), memo_dp): Entries<'_>,
+) -> (Lanes, Lanes) {
     let mut f = [0.0; BURN_CHUNK];
     for l in 0..BURN_CHUNK {
         f[l] = burn.fraction_at(x0[l], t);
@@ -298,10 +329,40 @@ fn burn_chunk(burn: &ProgrammedBurn, t: f64, x0: Lanes, rho: Lanes, e: Lanes) ->
     if burn.sound_speed == BurnSoundSpeed::Frozen && unreacted {
         return (p, c);
     }
+    let lanes = |v: &[f64]| -> Lanes { v.try_into().expect("a whole chunk") };
+    let mut known = true;
+    for (r, m) in rho.iter().zip(lanes(memo_rho)) {
+        known &= r.to_bits() == m.to_bits();
+    }
+    // the terms as arrays of lanes (a loop over the memo's slices would not stay in SIMD)
+    let (cold_p, cold_dp) = if known {
+        (lanes(memo_p), lanes(memo_dp))
+    } else {
+        let cold = cold_lanes(&burn.jwl, rho);
+        memo_rho.copy_from_slice(&rho);
+        memo_p.copy_from_slice(&cold.0);
+        memo_dp.copy_from_slice(&cold.1);
+        cold
+    };
     for l in 0..BURN_CHUNK {
-        (p[l], c[l]) = burn.state(f[l], rho[l], e[l]);
+        let cold = ColdTerms {
+            p: cold_p[l],
+            dp_drho: cold_dp[l],
+        };
+        (p[l], c[l]) = burn.state_from(f[l], cold, rho[l], e[l]);
     }
     (p, c)
+}
+
+/// The [`ColdTerms`] of a chunk's densities, as `(p, dp_drho)` lanes.
+#[inline(always)]
+fn cold_lanes(jwl: &Jwl, rho: Lanes) -> (Lanes, Lanes) {
+    let (mut p, mut dp) = ([0.0; BURN_CHUNK], [0.0; BURN_CHUNK]);
+    for l in 0..BURN_CHUNK {
+        let cold = jwl.cold_terms(rho[l]);
+        (p[l], dp[l]) = (cold.p, cold.dp_drho);
+    }
+    (p, dp)
 }
 
 #[cfg(test)]
@@ -309,7 +370,8 @@ mod tests {
     use super::*;
 
     /// The chunked update equals the state of every particle on its own: unreacted chunks,
-    /// a chunk the front is crossing and burnt ones, a partial last chunk, both sound speeds.
+    /// a chunk the front is crossing and burnt ones, a partial last chunk, both sound speeds,
+    /// and again after `e` and one chunk's densities changed (the memo reused and renewed).
     #[test]
     fn the_chunked_burn_update_is_the_per_particle_state() {
         let n = 5 * BURN_CHUNK + 3;
@@ -331,6 +393,7 @@ mod tests {
                 initial_x: x.clone(),
                 sound_speed,
                 model,
+                memo: ColdMemo::default(),
             };
             let mut state = Particles {
                 x: x.clone(),
@@ -343,15 +406,7 @@ mod tests {
             // the front at 2.5 chunks: burnt, crossing and unreacted chunks
             let t = 2.5 * BURN_CHUNK as f64 * 1e-3 / burn.speed;
             burn.update(t, &mut state);
-            for i in 0..n {
-                let f = burn.burnt_fraction(i, t, state.rho[i]);
-                let (p, c) = burn.state(f, state.rho[i], state.e[i]);
-                assert_eq!(
-                    (state.p[i].to_bits(), state.c[i].to_bits()),
-                    (p.to_bits(), c.to_bits()),
-                    "{i}"
-                );
-            }
+            assert_per_particle(&burn, t, &state);
             let unreacted = state.p.iter().filter(|&&p| p == 0.0).count();
             if model == BurnModel::Programmed {
                 assert!(
@@ -362,6 +417,26 @@ mod tests {
                 // the front lights the uncompressed first particle, compression every other
                 assert_eq!(unreacted, 0);
             }
+            // later, with every e changed and one burnt chunk's density: the memo's entries
+            // serve the other chunks, the changed one forms its own again
+            let later = 1.2 * t;
+            state.e.iter_mut().for_each(|e| *e *= 0.9);
+            state.rho[BURN_CHUNK + 3] *= 1.01;
+            burn.update(later, &mut state);
+            assert_per_particle(&burn, later, &state);
+        }
+    }
+
+    /// Each particle's `(p, c)` in `state` is its own [`ProgrammedBurn::state`], bit for bit.
+    fn assert_per_particle(burn: &ProgrammedBurn, t: f64, state: &Particles) {
+        for i in 0..state.len() {
+            let f = burn.burnt_fraction(i, t, state.rho[i]);
+            let (p, c) = burn.state(f, state.rho[i], state.e[i]);
+            assert_eq!(
+                (state.p[i].to_bits(), state.c[i].to_bits()),
+                (p.to_bits(), c.to_bits()),
+                "{i} at {t}"
+            );
         }
     }
 }

@@ -111,10 +111,19 @@ impl Jwl {
 
     /// Eq. (27) and `(dp/drho)_e` together, sharing the two exponentials:
     /// `(p, dp/drho at constant e)`, equal to `(pressure, dp_drho_at_e)` to round-off. The
-    /// burn's form, for every particle twice a step: one division (`1/rho`), with
-    /// `omega/(R V) = (omega / (R rho0)) rho`.
+    /// burn's form: [`Self::cold_terms`] (one division, `1/rho`, with
+    /// `omega/(R V) = (omega / (R rho0)) rho`) completed by the energy's terms
+    /// ([`Self::pressure_and_dp_drho_from`]).
     #[inline(always)]
     pub fn pressure_and_dp_drho(&self, rho: f64, e: f64) -> (f64, f64) {
+        self.pressure_and_dp_drho_from(self.cold_terms(rho), rho, e)
+    }
+
+    /// The parts of [`Self::pressure_and_dp_drho`] that depend on `rho` alone: both
+    /// exponentials and the division (what a burn can keep while only `e` changes,
+    /// [`super::ColdMemo`]).
+    #[inline(always)]
+    pub fn cold_terms(&self, rho: f64) -> ColdTerms {
         let inv_rho = 1.0 / rho;
         let v = self.rho0 * inv_rho;
         let w = self.omega;
@@ -124,9 +133,19 @@ impl Jwl {
             w / (self.r2 * self.rho0) * rho,
         );
         let (a1, a2) = (self.a * exp(-x1), self.b * exp(-x2));
-        let p = a1 * (1.0 - w1) + a2 * (1.0 - w2) + w * rho * e;
-        let dp = (a1 * (x1 - w - w1) + a2 * (x2 - w - w2)) * inv_rho + w * e;
-        (p, dp)
+        ColdTerms {
+            p: a1 * (1.0 - w1) + a2 * (1.0 - w2),
+            dp_drho: (a1 * (x1 - w - w1) + a2 * (x2 - w - w2)) * inv_rho,
+        }
+    }
+
+    /// `(p, dp/drho at constant e)` at `(rho, e)` from the [`ColdTerms`] of `rho`: the
+    /// energy's terms `omega rho e` and `omega e` added last, as [`Self::pressure_and_dp_drho`]
+    /// adds them (the same bits).
+    #[inline(always)]
+    pub fn pressure_and_dp_drho_from(&self, cold: ColdTerms, rho: f64, e: f64) -> (f64, f64) {
+        let w = self.omega;
+        (cold.p + w * rho * e, cold.dp_drho + w * e)
     }
 
     /// `(dp/de)_rho = omega rho` of eq. (27).
@@ -134,6 +153,16 @@ impl Jwl {
     pub fn dp_de_at_rho(&self, rho: f64) -> f64 {
         self.omega * rho
     }
+}
+
+/// The parts of eq. (27) and of its `(dp/drho)_e` that depend on the density alone
+/// ([`Jwl::cold_terms`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ColdTerms {
+    /// `A (1 - omega/(R1 V)) exp(-R1 V) + B (1 - omega/(R2 V)) exp(-R2 V)` (Pa).
+    pub p: f64,
+    /// `sum_i A_i exp(-R_i V) (R_i V - omega - omega/(R_i V)) / rho` (Pa m^3/kg).
+    pub dp_drho: f64,
 }
 
 impl Eos for Jwl {

@@ -2,12 +2,14 @@
 //!
 //! Every scheme asks an [`Eos`] for `p(rho, e)` and `c(rho, e)`; a scene decides which one.
 
+mod cold_memo;
 pub mod exp;
 mod ideal_gas;
 mod jwl;
 
+pub use cold_memo::{ColdMemo, ColdTable};
 pub use ideal_gas::IdealGas;
-pub use jwl::Jwl;
+pub use jwl::{ColdTerms, Jwl};
 
 /// An equation of state `p = p(rho, e)` with its adiabatic sound speed.
 pub trait Eos: Sync {

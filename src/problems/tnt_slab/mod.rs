@@ -269,6 +269,7 @@ impl TntSlab {
             initial_x: self.particles().x,
             sound_speed: self.burn_sound_speed,
             model: self.burn_model,
+            memo: Default::default(),
         }
     }
 
