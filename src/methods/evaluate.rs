@@ -37,7 +37,9 @@ pub struct RateInputs<'a> {
 /// large states are split across threads (see [`crate::parallel`]), with the same result at
 /// any thread count and for either search. The paper's SPH with one smoothing length instead
 /// evaluates each pair once and adds its terms to both particles in that same order (the
-/// same bits, [`super::pair_once`]), without the per-slot arrays.
+/// same bits, [`super::pair_once`]), without the per-slot arrays; GSPM computes its pairs'
+/// values a tile of particles at a time into arrays that stay in cache (`tile.rs`; a pair at
+/// a tile's edge is computed by both tiles, the same bits).
 pub fn evaluate(
     options: &Method,
     state: &mut Particles,
@@ -67,6 +69,8 @@ pub fn evaluate(
     let mut replaced = false;
     match (adaptive, own.as_deref_mut()) {
         (Some(adaptive), Some(own)) => replaced = adaptive.density(state, band, work, own)?,
+        // GSPM computes its own pairs' kernel tile by tile (`tile.rs`)
+        _ if options.scheme == Scheme::Gspm && !gspm::reads_band_kernel(options) => {}
         _ => {
             work.prepare(
                 state,

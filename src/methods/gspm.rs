@@ -17,20 +17,24 @@
 //! eq. 16. The `dt` of eq. 18 is the integrator's step. The paper's form is not pairwise
 //! antisymmetric; [`GspmForm::Conservative`] exchanges momentum and energy through the same
 //! `p*`, `v*` antisymmetrically (see its docs) and conserves both to round-off.
+//!
+//! The pairs' kernel and interface states are computed a [`Tile`] of particles at a time and
+//! summed by its blocks while they are in cache ([`super::tile`]); each particle's sums keep
+//! the band's order, so the bits are those of band-wide passes at any thread count.
 
-use super::Outputs4;
 use super::cost::PairCost;
+use super::pairs::PairKernel;
 use super::pairs::{Run, Side};
-use super::viscosity::ArtificialViscosity;
+use super::tile::{Tile, for_each_tile};
+use super::viscosity::{ArtificialViscosity, PairTerms};
 use super::{
-    BLOCK, DensityForm, GspmForm, Method, Rates, Reconstruction, Workspace, check_denominators,
-    cspm, diagonal_pieces, for_each_block, per_particle, runs, simd_fn,
+    BLOCK, DensityForm, GspmForm, Method, Outputs4, Rates, Reconstruction, Workspace,
+    check_denominators, cspm, for_each_block, per_particle, simd_fn,
 };
 use crate::failure::MIN_CSPM_DENOMINATOR;
 use crate::failure::SimulationFailure;
 use crate::lanes::{in_support, select};
 use crate::neighbors::Neighbours;
-use crate::parallel;
 use crate::particles::Particles;
 use crate::riemann::acoustic::{InterfaceState, Side as Wave, interface, interface_select};
 
@@ -100,107 +104,157 @@ fn particle_slopes(state: &Particles, band: &Neighbours, work: &mut Workspace) {
 }
 }
 
-simd_fn! {
-/// The interface state of every pair, once per pair, into `work.star_v` and either
-/// `work.star_p` with `work.share = V_i / (V_i + V_j)` (paper forms) or, for the conservative
-/// form, the pair's momentum flux `2 p*_ij / (rho_i rho_j) dW_ij/dx_i` in `work.star_p`.
-fn pair_states(
-    state: &Particles,
-    band: &Neighbours,
+/// What the interface states of the pairs read: per-particle values.
+struct StateInputs<'a> {
+    x: &'a [f64],
+    v: &'a [f64],
+    p: &'a [f64],
+    rho: &'a [f64],
+    /// The impedance `rho c`.
+    z: &'a [f64],
+    volume: &'a [f64],
+    slope_v: &'a [f64],
+    slope_p: &'a [f64],
     linear: bool,
     conservative: bool,
-    work: &mut Workspace,
-) {
-    let slots = band.slots();
-    work.star_v.resize(slots, 0.0);
-    work.star_p.resize(slots, 0.0);
-    work.share.resize(slots, 0.0);
-    let (x, v, p, rho) = (&state.x[..], &state.v[..], &state.p[..], &state.rho[..]);
-    let (z, volume, dw) = (&work.aux[..], &work.volume[..], &work.dw[..]);
-    let (slope_v, slope_p) = (&work.slope_v[..], &work.slope_p[..]);
-    parallel::for_each_piece_if(
-        parallel::worth_splitting(band.particles()),
-        0..slots,
-        (
-            work.star_v.as_mut_slice(),
-            work.star_p.as_mut_slice(),
-            work.share.as_mut_slice(),
-        ),
-        &|r, (sv, sp, sh): (&mut [f64], &mut [f64], &mut [f64])| {
-            let slot0 = r.start;
-            for (d, r0, at, len) in diagonal_pieces(band, r) {
-                let (i, j) = (r0..r0 + len, r0 + d..r0 + d + len);
-                let (xi, xj, vi, vj) = (&x[i.clone()], &x[j.clone()], &v[i.clone()], &v[j.clone()]);
-                let (pi, pj, zi, zj) = (&p[i.clone()], &p[j.clone()], &z[i.clone()], &z[j.clone()]);
-                let (voli, volj) = (&volume[i.clone()], &volume[j.clone()]);
-                let (svi, svj) = (&slope_v[i.clone()], &slope_v[j.clone()]);
-                let (spi, spj) = (&slope_p[i.clone()], &slope_p[j.clone()]);
-                let (rhoi, rhoj) = (&rho[i], &rho[j]);
-                let dwk = &dw[slot0 + at..slot0 + at + len];
-                let (sv, sp, sh) = (
-                    &mut sv[at..at + len],
-                    &mut sp[at..at + len],
-                    &mut sh[at..at + len],
-                );
-                // the variants as separate loops: the constant reconstruction's is branch-free
-                // (SIMD lanes); the clamps of the linear one are not
-                if linear {
-                    for l in 0..len {
-                        let point = |x, v, p, z, slope_v, slope_p| Point {
-                            x,
-                            v,
-                            p,
-                            z,
-                            slope_v,
-                            slope_p,
-                        };
-                        let share_i = voli[l] / (voli[l] + volj[l]);
-                        let star = pair_interface(
-                            point(xi[l], vi[l], pi[l], zi[l], svi[l], spi[l]),
-                            point(xj[l], vj[l], pj[l], zj[l], svj[l], spj[l]),
-                            share_i,
-                            true,
-                        );
-                        sv[l] = star.velocity;
-                        sp[l] = star.pressure;
-                        sh[l] = share_i;
-                    }
-                } else {
-                    let wave = |z: f64, velocity: f64, pressure: f64| Wave {
-                        impedance: z,
-                        velocity,
-                        pressure,
-                    };
-                    for l in 0..len {
-                        let direction = if xj[l] - xi[l] >= 0.0 { 1.0 } else { -1.0 };
-                        let star = interface_select(
-                            wave(zi[l], vi[l], pi[l]),
-                            wave(zj[l], vj[l], pj[l]),
-                            direction,
-                        );
-                        sv[l] = star.velocity;
-                        sp[l] = star.pressure;
-                    }
-                    if !conservative {
-                        for l in 0..len {
-                            sh[l] = voli[l] / (voli[l] + volj[l]);
-                        }
-                    }
-                }
-                // the form's branch outside the lane loops (a flag inside one compiles to
-                // masked loads and stores)
-                if conservative {
-                    for l in 0..len {
-                        sp[l] = 2.0 * sp[l] / (rhoi[l] * rhoj[l]) * dwk[l];
-                    }
-                }
-            }
-        },
-    );
-}
 }
 
-/// GSPM rates in the chosen form, then the viscosity's terms if any.
+impl StateInputs<'_> {
+    /// The interface states of the pairs `(r0 + l, r0 + l + d)`, `l < sv.len()`, whose
+    /// `dW/dx_i` are `dwk`: `v*` into `sv` and either `p*` into `sp` with the share
+    /// `V_i / (V_i + V_j)` into `sh` (paper forms) or, for the conservative form, the pair's
+    /// momentum flux `2 p*_ij / (rho_i rho_j) dW_ij/dx_i` into `sp`.
+    #[inline(always)]
+    fn lanes(
+        &self,
+        d: usize,
+        r0: usize,
+        dwk: &[f64],
+        sv: &mut [f64],
+        sp: &mut [f64],
+        sh: &mut [f64],
+    ) {
+        let len = sv.len();
+        let (i, j) = (r0..r0 + len, r0 + d..r0 + d + len);
+        let (x, v, p, z) = (self.x, self.v, self.p, self.z);
+        let (xi, xj, vi, vj) = (&x[i.clone()], &x[j.clone()], &v[i.clone()], &v[j.clone()]);
+        let (pi, pj, zi, zj) = (&p[i.clone()], &p[j.clone()], &z[i.clone()], &z[j.clone()]);
+        let (voli, volj) = (&self.volume[i.clone()], &self.volume[j.clone()]);
+        let (svi, svj) = (&self.slope_v[i.clone()], &self.slope_v[j.clone()]);
+        let (spi, spj) = (&self.slope_p[i.clone()], &self.slope_p[j.clone()]);
+        let (rhoi, rhoj) = (&self.rho[i], &self.rho[j]);
+        let (dwk, sp, sh) = (&dwk[..len], &mut sp[..len], &mut sh[..len]);
+        // the variants as separate loops: the constant reconstruction's is branch-free
+        // (SIMD lanes); the clamps of the linear one are not
+        if self.linear {
+            for l in 0..len {
+                let point = |x, v, p, z, slope_v, slope_p| Point {
+                    x,
+                    v,
+                    p,
+                    z,
+                    slope_v,
+                    slope_p,
+                };
+                let share_i = voli[l] / (voli[l] + volj[l]);
+                let star = pair_interface(
+                    point(xi[l], vi[l], pi[l], zi[l], svi[l], spi[l]),
+                    point(xj[l], vj[l], pj[l], zj[l], svj[l], spj[l]),
+                    share_i,
+                    true,
+                );
+                sv[l] = star.velocity;
+                sp[l] = star.pressure;
+                sh[l] = share_i;
+            }
+        } else {
+            let wave = |z: f64, velocity: f64, pressure: f64| Wave {
+                impedance: z,
+                velocity,
+                pressure,
+            };
+            for l in 0..len {
+                let direction = if xj[l] - xi[l] >= 0.0 { 1.0 } else { -1.0 };
+                let star = interface_select(
+                    wave(zi[l], vi[l], pi[l]),
+                    wave(zj[l], vj[l], pj[l]),
+                    direction,
+                );
+                sv[l] = star.velocity;
+                sp[l] = star.pressure;
+            }
+            if !self.conservative {
+                for l in 0..len {
+                    sh[l] = voli[l] / (voli[l] + volj[l]);
+                }
+            }
+        }
+        // the form's branch outside the lane loops (a flag inside one compiles to
+        // masked loads and stores)
+        if self.conservative {
+            for l in 0..len {
+                sp[l] = 2.0 * sp[l] / (rhoi[l] * rhoj[l]) * dwk[l];
+            }
+        }
+    }
+}
+
+/// The per-pair values of one [`Tile`]: `dW/dx_i`, the support rule and the interface state
+/// (`v*`, `p*` or the conservative flux, the volume share) of each of its pairs.
+#[derive(Default)]
+struct TilePairs {
+    dw: Vec<f64>,
+    near: Vec<u8>,
+    star_v: Vec<f64>,
+    star_p: Vec<f64>,
+    share: Vec<f64>,
+}
+
+impl TilePairs {
+    /// The kernel and interface state of every pair of `tile`, diagonal by diagonal (each
+    /// pair by the arithmetic of the band-wide [`super::pairs::kernel_pass`], so the same bits).
+    #[inline(always)]
+    fn fill(&mut self, tile: &Tile, kernel: PairKernel, h: &[f64], states: &StateInputs) {
+        let slots = tile.slots();
+        if self.dw.len() < slots {
+            for values in [
+                &mut self.dw,
+                &mut self.star_v,
+                &mut self.star_p,
+                &mut self.share,
+            ] {
+                values.resize(slots, 0.0);
+            }
+            self.near.resize(slots, 0);
+        }
+        for (d, r0, at, len) in tile.pieces() {
+            let (dw, near) = (&mut self.dw[at..at + len], &mut self.near[at..at + len]);
+            kernel.lanes(states.x, h, (d, r0), None, dw, near);
+            states.lanes(
+                d,
+                r0,
+                dw,
+                &mut self.star_v[at..at + len],
+                &mut self.star_p[at..at + len],
+                &mut self.share[at..at + len],
+            );
+        }
+    }
+}
+
+/// Whether GSPM's rates with `options` read the band-wide per-pair kernel values of
+/// [`Workspace::prepare`] (its own pairs' values it computes tile by tile): for a summed
+/// density, the viscosity, the linear reconstruction's slopes or eq. (28).
+pub(super) fn reads_band_kernel(options: &Method) -> bool {
+    options.density != DensityForm::Continuity
+        || options.viscosity.is_some()
+        || options.reconstruction == Reconstruction::Linear
+        || options.evolve_smoothing_length
+}
+
+simd_fn! {
+/// GSPM rates in the chosen form, then the viscosity's terms if any: one [`Tile`] at a time,
+/// its pairs' kernel and interface states, then its blocks' sums.
 pub(super) fn rates(
     options: &Method,
     viscosity: Option<&ArtificialViscosity>,
@@ -210,6 +264,7 @@ pub(super) fn rates(
     work: &mut Workspace,
     rates: &mut Rates,
 ) -> Result<(), SimulationFailure> {
+    let form = options.gspm_form;
     let linear = options.reconstruction == Reconstruction::Linear;
     {
         let (rho, c) = (&state.rho[..], &state.c[..]);
@@ -219,27 +274,39 @@ pub(super) fn rates(
     if linear {
         particle_slopes(state, band, work);
     }
-    let conservative = options.gspm_form == GspmForm::Conservative;
-    pair_states(state, band, linear, conservative, work);
-    match options.gspm_form {
-        GspmForm::Paper | GspmForm::InterfaceEnergy => {
-            let shift_dt = if options.interface_motion { dt } else { 0.0 };
-            let interface_energy = options.gspm_form == GspmForm::InterfaceEnergy;
-            paper_rates(
-                viscosity,
-                state,
-                band,
-                shift_dt,
-                interface_energy,
-                work,
-                rates,
-            )
-        }
-        GspmForm::Conservative => {
-            conservative_rates(options, viscosity, state, band, work, rates);
-            Ok(())
-        }
+    let (x, v, p, m, rho) = (&state.x[..], &state.v[..], &state.p[..], &state.m[..], &state.rho[..]);
+    let (z, volume, slope_v, slope_p) = (&work.aux[..], &work.volume[..], &work.slope_v[..], &work.slope_p[..]);
+    let conservative = form == GspmForm::Conservative;
+    let states = StateInputs { x, v, p, rho, z, volume, slope_v, slope_p, linear, conservative };
+    let kernel = PairKernel::of(&state.h);
+    let visc = viscosity.map(|a| a.pair_terms(state, &work.visc_pi, &work.dw, &work.near));
+    let continuity = options.density == DensityForm::Continuity;
+    // eq. (18)'s interface motion
+    let shift_dt = if options.interface_motion { dt } else { 0.0 };
+    let outputs = (
+        (rates.drho.as_mut_slice(), rates.dv.as_mut_slice()),
+        (rates.de.as_mut_slice(), work.denominator.as_mut_slice()),
+    );
+    for_each_tile(band, outputs, &|tile, out: Outputs4, pairs: &mut TilePairs| {
+        pairs.fill(tile, kernel, &state.h, &states);
+        let (dw, near, star_v, star_p) = (&pairs.dw[..], &pairs.near[..], &pairs.star_v[..], &pairs.star_p[..]);
+        let paper = PaperTerms { x, v, p, rho, volume, dw, near, star_v, star_p, share: &pairs.share, dt: shift_dt };
+        let exchange = ExchangeTerms { m, v, rho, volume, dw, near, star_v, pair_flux: star_p };
+        tile.blocks(out, |start, end, block: Outputs4| {
+            let (runs, visc) = (tile.runs(band, start, end), visc.as_ref());
+            match form {
+                GspmForm::Paper => paper.block::<false>(runs, visc, band, start, end, block),
+                GspmForm::InterfaceEnergy => paper.block::<true>(runs, visc, band, start, end, block),
+                GspmForm::Conservative if continuity => exchange.block::<true>(runs, visc, band, start, end, block),
+                GspmForm::Conservative => exchange.block::<false>(runs, visc, band, start, end, block),
+            }
+        });
+    });
+    match form {
+        GspmForm::Paper | GspmForm::InterfaceEnergy => check_denominators(state, &work.denominator),
+        GspmForm::Conservative => Ok(()),
     }
+}
 }
 
 /// What the sums of eqs (18)-(23) read.
@@ -247,6 +314,7 @@ struct PaperTerms<'a> {
     x: &'a [f64],
     v: &'a [f64],
     p: &'a [f64],
+    rho: &'a [f64],
     volume: &'a [f64],
     dw: &'a [f64],
     near: &'a [u8],
@@ -300,74 +368,52 @@ impl PaperTerms<'_> {
             }
         }
     }
-}
 
-simd_fn! {
-/// Eqs (18)-(23).
-fn paper_rates(
-    viscosity: Option<&ArtificialViscosity>,
-    state: &Particles,
-    band: &Neighbours,
-    dt: f64,
-    interface_energy: bool,
-    work: &mut Workspace,
-    rates: &mut Rates,
-) -> Result<(), SimulationFailure> {
-    let (x, v, p, rho) = (
-        &state.x[..],
-        &state.v[..],
-        &state.p[..],
-        &state.rho[..],
-    );
-    let (volume, dw, near) = (&work.volume[..], &work.dw[..], &work.near[..]);
-    let (star_v, star_p, share) = (&work.star_v[..], &work.star_p[..], &work.share[..]);
-    let visc = viscosity.map(|a| a.pair_terms(state, &work.visc_pi, &work.dw, &work.near));
-    let terms = PaperTerms { x, v, p, volume, dw, near, star_v, star_p, share, dt };
-    let outputs = (
-        (rates.drho.as_mut_slice(), rates.dv.as_mut_slice()),
-        (rates.de.as_mut_slice(), work.denominator.as_mut_slice()),
-    );
-    for_each_block(
-        state.len(),
-        outputs,
-        &|start, end, ((drho, dv), (de, den)): Outputs4| {
-            // W_ij,x = -dw for the pair's first particle and +dw for its second: with `dw`
-            // seen from i (dW/dx_i) every term below is `-= ... dw`.
-            let mut sums = [[0.0; BLOCK]; 4];
-            let [d, grad_v, grad_p, work_p] = &mut sums;
-            for run in runs(band, start, end) {
-                // the form's choice outside the lane loop (a flag inside one compiles to
-                // masked loads and stores)
-                let sums = [&mut *d, &mut *grad_v, &mut *grad_p, &mut *work_p];
-                match (interface_energy, run.side) {
-                    (true, Side::First) => terms.add::<true, true>(&run, sums),
-                    (true, Side::Second) => terms.add::<true, false>(&run, sums),
-                    (false, Side::First) => terms.add::<false, true>(&run, sums),
-                    (false, Side::Second) => terms.add::<false, false>(&run, sums),
-                }
+    /// Eqs (18)-(23) for the block `start .. end` from its `runs` (the viscosity's terms
+    /// added, if any): `drho`, `dv`, `de` and the denominators `D` into `out`.
+    #[inline(always)]
+    fn block<const WORK: bool>(
+        &self,
+        runs: impl Iterator<Item = Run>,
+        visc: Option<&PairTerms>,
+        band: &Neighbours,
+        start: usize,
+        end: usize,
+        ((drho, dv), (de, den)): Outputs4,
+    ) {
+        // W_ij,x = -dw for the pair's first particle and +dw for its second: with `dw`
+        // seen from i (dW/dx_i) every term below is `-= ... dw`.
+        let mut sums = [[0.0; BLOCK]; 4];
+        let [d, grad_v, grad_p, work_p] = &mut sums;
+        for run in runs {
+            // the side's choice outside the lane loop (a flag inside one compiles to masked
+            // loads and stores)
+            let sums = [&mut *d, &mut *grad_v, &mut *grad_p, &mut *work_p];
+            match run.side {
+                Side::First => self.add::<WORK, true>(&run, sums),
+                Side::Second => self.add::<WORK, false>(&run, sums),
             }
-            let (mut sum_dv, mut sum_de) = ([0.0; BLOCK], [0.0; BLOCK]);
-            for (l, i) in (start..end).enumerate() {
-                let dvdx = grad_v[l] / d[l];
-                let dpdx = grad_p[l] / d[l];
-                drho[l] = -rho[i] * dvdx;
-                sum_dv[l] = -dpdx / rho[i];
-                sum_de[l] = if interface_energy {
-                    -work_p[l] / d[l] / rho[i]
-                } else {
-                    -p[i] / rho[i] * dvdx
-                };
-                den[l] = d[l];
-            }
-            if let Some(visc) = &visc {
-                visc.add(band, start, end, &mut sum_dv, &mut sum_de);
-            }
-            dv.copy_from_slice(&sum_dv[..end - start]);
-            de.copy_from_slice(&sum_de[..end - start]);
-        },
-    );
-    check_denominators(state, &work.denominator)
-}
+        }
+        let (mut sum_dv, mut sum_de) = ([0.0; BLOCK], [0.0; BLOCK]);
+        let rho = self.rho;
+        for (l, i) in (start..end).enumerate() {
+            let dvdx = grad_v[l] / d[l];
+            let dpdx = grad_p[l] / d[l];
+            drho[l] = -rho[i] * dvdx;
+            sum_dv[l] = -dpdx / rho[i];
+            sum_de[l] = if WORK {
+                -work_p[l] / d[l] / rho[i]
+            } else {
+                -self.p[i] / rho[i] * dvdx
+            };
+            den[l] = d[l];
+        }
+        if let Some(visc) = visc {
+            visc.add(band, start, end, &mut sum_dv, &mut sum_de);
+        }
+        dv.copy_from_slice(&sum_dv[..end - start]);
+        de.copy_from_slice(&sum_de[..end - start]);
+    }
 }
 
 /// What the sums of the conservative exchange read.
@@ -413,59 +459,33 @@ impl ExchangeTerms<'_> {
             }
         }
     }
-}
 
-simd_fn! {
-/// The pairwise antisymmetric exchange of [`GspmForm::Conservative`].
-fn conservative_rates(
-    options: &Method,
-    viscosity: Option<&ArtificialViscosity>,
-    state: &Particles,
-    band: &Neighbours,
-    work: &Workspace,
-    rates: &mut Rates,
-) {
-    let continuity = options.density == DensityForm::Continuity;
-    let (m, v, rho) = (
-        &state.m[..],
-        &state.v[..],
-        &state.rho[..],
-    );
-    let (volume, dw, near) = (&work.volume[..], &work.dw[..], &work.near[..]);
-    let (star_v, pair_flux) = (&work.star_v[..], &work.star_p[..]);
-    let visc = viscosity.map(|a| a.pair_terms(state, &work.visc_pi, &work.dw, &work.near));
-    let terms = ExchangeTerms { m, v, rho, volume, dw, near, star_v, pair_flux };
-    let outputs = (
-        rates.drho.as_mut_slice(),
-        rates.dv.as_mut_slice(),
-        rates.de.as_mut_slice(),
-    );
-    for_each_block(
-        state.len(),
-        outputs,
-        &|start, end, (drho, dv, de): (&mut [f64], &mut [f64], &mut [f64])| {
-            let mut sums = [[0.0; BLOCK]; 3];
-            let [sum_drho, sum_dv, sum_de] = &mut sums;
-            for run in runs(band, start, end) {
-                // the choice outside the lane loop (a flag inside one compiles to masked
-                // loads and stores)
-                let sums = [&mut *sum_drho, &mut *sum_dv, &mut *sum_de];
-                if continuity {
-                    terms.add::<true>(&run, sums);
-                } else {
-                    terms.add::<false>(&run, sums);
-                }
-            }
-            if let Some(visc) = &visc {
-                visc.add(band, start, end, sum_dv, sum_de);
-            }
-            let len = end - start;
-            if continuity {
-                drho.copy_from_slice(&sum_drho[..len]);
-            }
-            dv.copy_from_slice(&sum_dv[..len]);
-            de.copy_from_slice(&sum_de[..len]);
-        },
-    );
-}
+    /// The exchange of [`GspmForm::Conservative`] for the block `start .. end` from its
+    /// `runs` (the viscosity's terms added, if any): `dv`, `de` and, with `CONTINUITY`,
+    /// `drho` into `out`.
+    #[inline(always)]
+    fn block<const CONTINUITY: bool>(
+        &self,
+        runs: impl Iterator<Item = Run>,
+        visc: Option<&PairTerms>,
+        band: &Neighbours,
+        start: usize,
+        end: usize,
+        ((drho, dv), (de, _)): Outputs4,
+    ) {
+        let mut sums = [[0.0; BLOCK]; 3];
+        let [sum_drho, sum_dv, sum_de] = &mut sums;
+        for run in runs {
+            self.add::<CONTINUITY>(&run, [&mut *sum_drho, &mut *sum_dv, &mut *sum_de]);
+        }
+        if let Some(visc) = visc {
+            visc.add(band, start, end, sum_dv, sum_de);
+        }
+        let len = end - start;
+        if CONTINUITY {
+            drho.copy_from_slice(&sum_drho[..len]);
+        }
+        dv.copy_from_slice(&sum_dv[..len]);
+        de.copy_from_slice(&sum_de[..len]);
+    }
 }

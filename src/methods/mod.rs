@@ -36,6 +36,7 @@ pub mod registry;
 mod sph;
 mod step_rule;
 mod switch;
+mod tile;
 mod viscosity;
 mod workspace;
 

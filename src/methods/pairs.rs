@@ -13,60 +13,106 @@ simd_fn! {
 /// `W` (when `w` is not empty) and `dW/dx_i` of every slot of the band.
 pub(super) fn kernel_pass(state: &Particles, band: &Neighbours, w: &mut [f64], dw: &mut [f64], near: &mut [u8]) {
     let (x, h) = (state.x.as_slice(), state.h.as_slice());
-    let uniform = uniform_length(h);
+    let kernel = PairKernel::of(h);
     let parallel = parallel::worth_splitting(band.particles());
-    macro_rules! pass {
-        ($kernel:expr, $reach:expr) => {
-            if !w.is_empty() {
-                parallel::for_each_piece_if(
-                    parallel,
-                    0..dw.len(),
-                    ((w, dw), near),
-                    &|r, ((w, dw), near): ((&mut [f64], &mut [f64]), &mut [u8])| {
-                        for (d, p0, at, len) in diagonal_pieces(band, r) {
-                            let (xi, xj) = (&x[p0..p0 + len], &x[p0 + d..p0 + d + len]);
-                            let (hi, hj) = (&h[p0..p0 + len], &h[p0 + d..p0 + d + len]);
-                            let (w, dw) = (&mut w[at..at + len], &mut dw[at..at + len]);
-                            let near = &mut near[at..at + len];
-                            for l in 0..len {
-                                (w[l], dw[l]) = $kernel(xi[l] - xj[l], 0.5 * (hi[l] + hj[l]));
-                                near[l] = within_reach(xi[l], xj[l], $reach(hi[l], hj[l])) as u8;
-                            }
-                        }
-                    },
-                );
-            } else {
-                parallel::for_each_piece_if(
-                    parallel,
-                    0..dw.len(),
-                    (dw, near),
-                    &|r, (dw, near): (&mut [f64], &mut [u8])| {
-                        for (d, p0, at, len) in diagonal_pieces(band, r) {
-                            let (xi, xj) = (&x[p0..p0 + len], &x[p0 + d..p0 + d + len]);
-                            let (hi, hj) = (&h[p0..p0 + len], &h[p0 + d..p0 + d + len]);
-                            let (dw, near) = (&mut dw[at..at + len], &mut near[at..at + len]);
-                            for l in 0..len {
-                                dw[l] = $kernel(xi[l] - xj[l], 0.5 * (hi[l] + hj[l])).1;
-                                near[l] = within_reach(xi[l], xj[l], $reach(hi[l], hj[l])) as u8;
-                            }
-                        }
-                    },
-                );
-            }
-        };
-    }
-    match uniform {
-        Some(h0) => {
-            // h0 + h0 is every pair's h_i + h_j, bit for bit: neither length is loaded
-            let (inv_h, reach) = (1.0 / h0, h0 + h0);
-            pass!(
-                |dx, _hij| kernel::w_and_dw_dx_select_inv(dx, inv_h),
-                |_hi, _hj| reach
-            )
-        }
-        None => pass!(kernel::w_and_dw_dx_select, |hi: f64, hj: f64| hi + hj),
+    if !w.is_empty() {
+        parallel::for_each_piece_if(
+            parallel,
+            0..dw.len(),
+            ((w, dw), near),
+            &|r, ((w, dw), near): ((&mut [f64], &mut [f64]), &mut [u8])| {
+                for (d, p0, at, len) in diagonal_pieces(band, r) {
+                    let (w, dw) = (&mut w[at..at + len], &mut dw[at..at + len]);
+                    kernel.lanes(x, h, (d, p0), Some(w), dw, &mut near[at..at + len]);
+                }
+            },
+        );
+    } else {
+        parallel::for_each_piece_if(
+            parallel,
+            0..dw.len(),
+            (dw, near),
+            &|r, (dw, near): (&mut [f64], &mut [u8])| {
+                for (d, p0, at, len) in diagonal_pieces(band, r) {
+                    kernel.lanes(x, h, (d, p0), None, &mut dw[at..at + len], &mut near[at..at + len]);
+                }
+            },
+        );
     }
 }
+}
+
+/// How a pair's kernel is evaluated: with one smoothing length for every particle (its
+/// inverse and the reach hoisted) or with each pair's own.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum PairKernel {
+    /// Every particle has `h0`: `1 / h0` and the reach `h0 + h0`.
+    Uniform {
+        /// `1 / h0`.
+        inv_h: f64,
+        /// `h0 + h0`, every pair's `h_i + h_j` bit for bit.
+        reach: f64,
+    },
+    /// Lengths differ: each pair's `h_ij = (h_i + h_j) / 2` and reach `h_i + h_j`.
+    Varying,
+}
+
+impl PairKernel {
+    /// The kernel evaluation for the smoothing lengths `h`.
+    pub(crate) fn of(h: &[f64]) -> Self {
+        match uniform_length(h) {
+            // h0 + h0 is every pair's h_i + h_j, bit for bit: neither length is loaded
+            Some(h0) => Self::Uniform {
+                inv_h: 1.0 / h0,
+                reach: h0 + h0,
+            },
+            None => Self::Varying,
+        }
+    }
+
+    /// `W` (into `w`, if given), `dW/dx_i` and the support rule of the pairs
+    /// `(r0 + l, r0 + l + d)`, `l < dw.len()`, of the diagonal `(d, r0)`.
+    #[inline(always)]
+    pub(crate) fn lanes(
+        self,
+        x: &[f64],
+        h: &[f64],
+        (d, r0): (usize, usize),
+        w: Option<&mut [f64]>,
+        dw: &mut [f64],
+        near: &mut [u8],
+    ) {
+        let len = dw.len();
+        let (xi, xj) = (&x[r0..r0 + len], &x[r0 + d..r0 + d + len]);
+        let (hi, hj) = (&h[r0..r0 + len], &h[r0 + d..r0 + d + len]);
+        let near = &mut near[..len];
+        macro_rules! lanes {
+            ($kernel:expr, $reach:expr) => {
+                match w {
+                    Some(w) => {
+                        let w = &mut w[..len];
+                        for l in 0..len {
+                            (w[l], dw[l]) = $kernel(xi[l] - xj[l], 0.5 * (hi[l] + hj[l]));
+                            near[l] = within_reach(xi[l], xj[l], $reach(hi[l], hj[l])) as u8;
+                        }
+                    }
+                    None => {
+                        for l in 0..len {
+                            dw[l] = $kernel(xi[l] - xj[l], 0.5 * (hi[l] + hj[l])).1;
+                            near[l] = within_reach(xi[l], xj[l], $reach(hi[l], hj[l])) as u8;
+                        }
+                    }
+                }
+            };
+        }
+        match self {
+            Self::Uniform { inv_h, reach } => lanes!(
+                |dx, _hij| kernel::w_and_dw_dx_select_inv(dx, inv_h),
+                |_hi, _hj| reach
+            ),
+            Self::Varying => lanes!(kernel::w_and_dw_dx_select, |hi: f64, hj: f64| hi + hj),
+        }
+    }
 }
 
 /// The smoothing length every particle has, if they all have the same: then every pair's
@@ -231,17 +277,30 @@ where
     S: parallel::SplitMut,
     F: Fn(usize, usize, S) + Sync,
 {
-    parallel::for_each_piece(0..n, outputs, &|piece: Range<usize>, mut out: S| {
-        let mut start = piece.start;
-        while start < piece.end {
-            // blocks aligned with the band's, so each sees its own widths
-            let end = ((start / BLOCK + 1) * BLOCK).min(piece.end);
-            let (block, rest) = out.split_at(end - start);
-            body(start, end, block);
-            out = rest;
-            start = end;
-        }
+    parallel::for_each_piece(0..n, outputs, &|piece: Range<usize>, out: S| {
+        // blocks aligned with the band's, so each sees its own widths
+        aligned_chunks(piece, BLOCK, out, |start, end, block| {
+            body(start, end, block)
+        });
     });
+}
+
+/// Run `body(start, end, outputs)` for the ranks `range` cut at the multiples of `unit`, in
+/// order; `outputs` hold one value per rank of `range`, cut to the chunk.
+#[inline(always)]
+pub(crate) fn aligned_chunks<S, F>(range: Range<usize>, unit: usize, mut out: S, mut body: F)
+where
+    S: parallel::SplitMut,
+    F: FnMut(usize, usize, S),
+{
+    let mut start = range.start;
+    while start < range.end {
+        let end = ((start / unit + 1) * unit).min(range.end);
+        let (chunk, rest) = out.split_at(end - start);
+        body(start, end, chunk);
+        out = rest;
+        start = end;
+    }
 }
 
 /// Run `body(p, ..)` for every particle `p`, writing one value per output.

@@ -37,8 +37,8 @@ impl Rates {
 /// Scratch arrays reused between evaluations so the time loop does not allocate.
 ///
 /// Per pair (a slot of the [`Neighbours`] band): `W_ij`, `dW_ij/dx_i` (each evaluated once
-/// per pair) and, for GSPM, the interface state of the pair's Riemann problem (solved once
-/// per pair). Per particle: values the pair terms read (`V = m/rho`, `p/rho^2` or `rho c`,
+/// per pair) and, for GSPH, the interface state of the pair's Riemann problem (solved once
+/// per pair; GSPM keeps its pairs' values a tile at a time, see `tile.rs`). Per particle: values the pair terms read (`V = m/rho`, `p/rho^2` or `rho c`,
 /// the viscosity's sound speed) and the gradient denominators.
 #[derive(Debug, Clone, Default)]
 pub struct Workspace {
@@ -48,13 +48,10 @@ pub struct Workspace {
     pub(super) dw: Vec<f64>,
     /// Whether each slot of the band is a pair (the support rule, tested once per pair).
     pub(super) near: Vec<u8>,
-    /// Interface velocity `v*_ij` of each pair (GSPM).
+    /// Interface velocity `v*_ij` of each pair (GSPH; GSPM keeps its pairs' per tile).
     pub(super) star_v: Vec<f64>,
-    /// Interface pressure `p*_ij` (GSPM paper forms) or the pair's momentum flux
-    /// `2 p*_ij / (rho_i rho_j) dW_ij/dx_i` (conservative form; GSPH: `p*_ij G_ij`).
+    /// GSPH: `p*_ij G_ij` of each pair.
     pub(super) star_p: Vec<f64>,
-    /// Volume share `V_i / (V_i + V_j)` of each pair (GSPM paper forms).
-    pub(super) share: Vec<f64>,
     /// `V_i = m_i / rho_i`.
     pub(super) volume: Vec<f64>,
     /// SPH: `p_i / rho_i^2`; GSPM: the impedance `rho_i c_i`; GSPH: `gamma_i = rho c^2 / p`.
