@@ -37,6 +37,7 @@ use crate::lanes::{in_support, select};
 use crate::neighbors::Neighbours;
 use crate::particles::Particles;
 use crate::riemann::acoustic::{InterfaceState, Side as Wave, interface, interface_select};
+use std::cell::RefCell;
 
 /// Counted work per pair (the paper's form): kernel dW only 15 + 3 (no division, as in
 /// `sph.rs`); interface state and volume share 28 (2 div); gradient sums 2 x 18 (the p* v*
@@ -210,6 +211,13 @@ struct TilePairs {
     share: Vec<f64>,
 }
 
+thread_local! {
+    /// Each thread's [`TilePairs`], kept from tile to tile and from one evaluation to the
+    /// next (so not allocated again): every slot a sum reads is written by the tile's
+    /// [`TilePairs::fill`] first.
+    static TILE_PAIRS: RefCell<TilePairs> = RefCell::default();
+}
+
 impl TilePairs {
     /// The kernel and interface state of every pair of `tile`, diagonal by diagonal (each
     /// pair by the arithmetic of the band-wide [`super::pairs::kernel_pass`], so the same bits).
@@ -287,7 +295,7 @@ pub(super) fn rates(
         (rates.drho.as_mut_slice(), rates.dv.as_mut_slice()),
         (rates.de.as_mut_slice(), work.denominator.as_mut_slice()),
     );
-    for_each_tile(band, outputs, &|tile, out: Outputs4, pairs: &mut TilePairs| {
+    for_each_tile(band, outputs, &|tile, out: Outputs4| TILE_PAIRS.with_borrow_mut(|pairs| {
         pairs.fill(tile, kernel, &state.h, &states);
         let (dw, near, star_v, star_p) = (&pairs.dw[..], &pairs.near[..], &pairs.star_v[..], &pairs.star_p[..]);
         let paper = PaperTerms { x, v, p, rho, volume, dw, near, star_v, star_p, share: &pairs.share, dt: shift_dt };
@@ -301,7 +309,7 @@ pub(super) fn rates(
                 GspmForm::Conservative => exchange.block::<false>(runs, visc, band, start, end, block),
             }
         });
-    });
+    }));
     match form {
         GspmForm::Paper | GspmForm::InterfaceEnergy => check_denominators(state, &work.denominator),
         GspmForm::Conservative => Ok(()),

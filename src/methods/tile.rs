@@ -97,22 +97,19 @@ impl Tile {
     }
 }
 
-/// Run `body(tile, outputs, scratch)` for tiles of at most [`TILE`] particles, in parallel
-/// pieces for large `n`; `outputs` hold one value per particle, cut to the tile, and each
-/// piece's `scratch` starts as `S::default()` and passes from tile to tile.
-pub(crate) fn for_each_tile<O, S, F>(band: &Neighbours, outputs: O, body: &F)
+/// Run `body(tile, outputs)` for tiles of at most [`TILE`] particles, in parallel pieces for
+/// large `n`; `outputs` hold one value per particle, cut to the tile.
+pub(crate) fn for_each_tile<O, F>(band: &Neighbours, outputs: O, body: &F)
 where
     O: parallel::SplitMut,
-    S: Default,
-    F: Fn(&Tile, O, &mut S) + Sync,
+    F: Fn(&Tile, O) + Sync,
 {
     parallel::for_each_piece(
         0..band.particles(),
         outputs,
         &|piece: Range<usize>, out: O| {
-            let mut scratch = S::default();
             aligned_chunks(piece, TILE, out, |start, end, out| {
-                body(&Tile::new(band, start, end), out, &mut scratch);
+                body(&Tile::new(band, start, end), out);
             });
         },
     );
