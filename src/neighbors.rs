@@ -19,6 +19,7 @@
 //! Both searches give the same list and the same band, so the schemes give bit-identical
 //! rates with either.
 
+use crate::methods::pairs::uniform_length;
 use crate::parallel;
 use serde::{Deserialize, Serialize};
 
@@ -266,9 +267,16 @@ impl SupportRule {
     /// Whether ranks sorted by position (`left` at `x_l`, `right` at `x_r >= x_l`) interact.
     #[inline(always)]
     pub fn holds(self, x_left: f64, x_right: f64, h_left: f64, h_right: f64) -> bool {
+        within_reach(x_left, x_right, self.reach(h_left, h_right))
+    }
+
+    /// The gap below which two ranks of lengths `h_left`, `h_right` interact: `h_l + h_r`
+    /// ([`interacts_sorted`]) or `2 k max(h_l, h_r)`.
+    #[inline(always)]
+    fn reach(self, h_left: f64, h_right: f64) -> f64 {
         match self {
-            SupportRule::Mean => interacts_sorted(x_left, x_right, h_left, h_right),
-            SupportRule::Larger(k) => x_right - x_left < 2.0 * k * h_left.max(h_right),
+            SupportRule::Mean => h_left + h_right,
+            SupportRule::Larger(k) => 2.0 * k * h_left.max(h_right),
         }
     }
 
@@ -513,9 +521,13 @@ fn sweep_ranks(order: &[u32], x: &[f64], h: &[f64], mut hit: impl FnMut(u32, u32
 /// First the width: `d` is wide enough when every rank's own reach ([`covered`]) ends before
 /// its `(d + 1)`-th neighbour on either side; `width` is the guess to try first (the last
 /// call's width), doubled until it holds. Then each block counts its pairs `(r, r + d)` and
-/// finds its own widths.
+/// finds its own widths. With one smoothing length for all, the same band comes from two
+/// pointers per block instead ([`uniform_band`]).
 fn sweep_band(x: &[f64], h: &[f64], rule: SupportRule, width: &mut usize, out: &mut Neighbours) {
-    sweep_band_simd(x, h, rule, width, out);
+    match uniform_length(h) {
+        Some(h0) => uniform_band(x, rule.reach(h0, h0), width, out),
+        None => sweep_band_simd(x, h, rule, width, out),
+    }
 }
 
 parallel::simd_fn! {
@@ -529,6 +541,19 @@ fn sweep_band_simd(x: &[f64], h: &[f64], rule: SupportRule, width: &mut usize, o
     while d_max < n - 1 && !covered(x, h, rule, d_max + 1) {
         d_max = (2 * d_max).min(n - 1);
     }
+    fill_blocks(n, width, out, |s, e| block_band(x, h, rule, s, e, d_max));
+}
+}
+
+/// Each block's `(right width, left width, pairs)` from `block(s, e)` of its ranks `s .. e`
+/// (in parallel for large `n`), then the band's pairs and width; `width` is set to it.
+#[inline(always)]
+fn fill_blocks(
+    n: usize,
+    width: &mut usize,
+    out: &mut Neighbours,
+    block: impl Fn(usize, usize) -> (u32, u32, u64) + Sync,
+) {
     let blocks = n.div_ceil(BLOCK);
     let mut counts = std::mem::take(&mut out.counts);
     counts.clear();
@@ -536,11 +561,14 @@ fn sweep_band_simd(x: &[f64], h: &[f64], rule: SupportRule, width: &mut usize, o
     parallel::for_each_piece_if(
         parallel::worth_splitting(n),
         0..blocks,
-        (out.right.as_mut_slice(), (out.left.as_mut_slice(), counts.as_mut_slice())),
-        &|bs: std::ops::Range<usize>, (right, (left, count)): (&mut [u32], (&mut [u32], &mut [u64]))| {
+        (
+            out.right.as_mut_slice(),
+            (out.left.as_mut_slice(), counts.as_mut_slice()),
+        ),
+        &|bs: std::ops::Range<usize>,
+          (right, (left, count)): (&mut [u32], (&mut [u32], &mut [u64]))| {
             for (k, b) in bs.enumerate() {
-                let (s, e) = (b * BLOCK, ((b + 1) * BLOCK).min(n));
-                (right[k], left[k], count[k]) = block_band(x, h, rule, s, e, d_max);
+                (right[k], left[k], count[k]) = block(b * BLOCK, ((b + 1) * BLOCK).min(n));
             }
         },
     );
@@ -549,6 +577,52 @@ fn sweep_band_simd(x: &[f64], h: &[f64], rule: SupportRule, width: &mut usize, o
     out.width = out.right.iter().copied().max().unwrap_or(0) as usize;
     *width = out.width;
 }
+
+/// The band of positions `x` sorted ascending where every pair has the same `reach` (one
+/// smoothing length for all): the same [`Neighbours`] as [`sweep_band_simd`], from two
+/// pointers per block instead of a test of every rank offset up to the width.
+///
+/// With one reach, the ranks a rank interacts with are contiguous on either side of it: the
+/// gap `x_{r+d} - x_r` (as rounded) only grows with `d`, so the pairs `(r, r + d)` are
+/// `d = 1 ..= k_r` and the pairs `(r - d, r)` are `d = 1 ..= l_r`, and the first rank out
+/// of reach of `r` is never before the first one out of reach of `r - 1` (both pointers
+/// only move right). A block's right width is its largest `k_r`, its left width its largest
+/// `l_r`, its pairs the sum of its `k_r`. `width` is set to the band's width, as the
+/// sweep sets it.
+fn uniform_band(x: &[f64], reach: f64, width: &mut usize, out: &mut Neighbours) {
+    let n = x.len();
+    if n < 2 {
+        return;
+    }
+    fill_blocks(n, width, out, |s, e| uniform_block_band(x, reach, s, e));
+}
+
+/// The band of the ranks `s .. e` of [`uniform_band`]: (right width, left width, pairs
+/// `(r, r + d)`).
+fn uniform_block_band(x: &[f64], reach: f64, s: usize, e: usize) -> (u32, u32, u64) {
+    let n = x.len();
+    // `first_out`: the first rank right of `r` out of its reach; `first_in`: the first rank
+    // at or left of `r` within reach of it (`r` itself when none is)
+    let mut first_out = s + 1;
+    let mut first_in = s;
+    while first_in > 0 && within_reach(x[first_in - 1], x[s], reach) {
+        first_in -= 1;
+    }
+    let (mut right, mut left, mut pairs) = (0, 0, 0u64);
+    for r in s..e {
+        first_out = first_out.max(r + 1);
+        while first_out < n && within_reach(x[r], x[first_out], reach) {
+            first_out += 1;
+        }
+        while first_in < r && !within_reach(x[first_in], x[r], reach) {
+            first_in += 1;
+        }
+        let (k, l) = ((first_out - r - 1) as u32, (r - first_in) as u32);
+        right = right.max(k);
+        left = left.max(l);
+        pairs += u64::from(k);
+    }
+    (right, left, pairs)
 }
 
 /// No rank's own reach ([`SupportRule::own_reach`]) gets to its `d`-th neighbour on either
@@ -737,6 +811,33 @@ mod tests {
                     }
                 }
             }
+        }
+    }
+
+    proptest! {
+        /// With one smoothing length for all, the two-pointer band ([`uniform_band`]) is the
+        /// band of the sweep of every rank offset ([`sweep_band_simd`]) and of the paper's
+        /// test of every pair, over several blocks, with coincident particles and either rule.
+        #[test]
+        fn one_length_gives_the_sweeps_band(
+            gaps in prop::collection::vec(prop_oneof![Just(0.0), 0.0f64..0.02], 2..700),
+            h in 0.0005f64..0.1,
+            larger in prop::option::of(1.0f64..1.5),
+        ) {
+            let x: Vec<f64> = gaps.iter().scan(-0.5, |at, g| { *at += g; Some(*at) }).collect();
+            let hs = vec![h; x.len()];
+            let rule = larger.map_or(SupportRule::Mean, SupportRule::Larger);
+            let mut fast = Neighbours::default();
+            let mut search = NeighborSearch::new(SearchMethod::Sorted);
+            search.band_with(&x, &hs, rule, &mut fast);
+            prop_assert_eq!(search.width, fast.width());
+            let mut swept = Neighbours::default();
+            swept.reset(x.len());
+            sweep_band_simd(&x, &hs, rule, &mut 0, &mut swept);
+            prop_assert_eq!(&fast, &swept);
+            let mut all = Neighbours::default();
+            NeighborSearch::new(SearchMethod::AllPairs).band_with(&x, &hs, rule, &mut all);
+            prop_assert_eq!(&fast, &all);
         }
     }
 
