@@ -219,6 +219,22 @@ impl Inputs<'_> {
     }
 }
 
+/// Whether some pair `(r, r + d)` of the ranks of `x`, `v` approaches (`(v_r - v_{r+d})
+/// (x_r - x_{r+d})` not `>= 0`, [`sph::stress`]'s test), over slices so that the lanes need
+/// no bounds checks.
+#[inline(always)]
+fn any_approaches(x: &[f64], v: &[f64], d: usize) -> bool {
+    let (xi, xj) = (&x[..x.len() - d], &x[d..]);
+    let (vi, vj) = (&v[..v.len() - d], &v[d..]);
+    let len = xi.len().min(vi.len());
+    let (xi, xj, vi, vj) = (&xi[..len], &xj[..len], &vi[..len], &vj[..len]);
+    (0..len).fold(false, |any, l| {
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
+        let a = !((vi[l] - vj[l]) * (xi[l] - xj[l]) >= 0.0);
+        any | a
+    })
+}
+
 simd_fn! {
 /// [`super::sph::rates`] for one smoothing length `h0` without the continuity sum, pair
 /// once: momentum and energy rates with Monaghan's viscosity (if any).
@@ -271,12 +287,7 @@ pub(super) fn rates(
                     let at = (d - 1) * CHUNK..(d - 1) * CHUNK + len;
                     let (kv, ke) = (&mut kept_v[at.clone()], &mut kept_e[at]);
                     // Pi only where some pair approaches (its division is most of its cost)
-                    let approaching = viscous
-                        && (s..hi).fold(false, |any, r| {
-                            #[allow(clippy::neg_cmp_op_on_partial_ord)]
-                            let a = !((v[r] - v[r + d]) * (x[r] - x[r + d]) >= 0.0);
-                            any | a
-                        });
+                    let approaching = viscous && any_approaches(&x[s..hi + d], &v[s..hi + d], d);
                     match (viscous, approaching) {
                         (true, true) => inputs.pairs::<true, true>(s, hi, d, to_v, to_e, kv, ke),
                         (true, false) => inputs.pairs::<true, false>(s, hi, d, to_v, to_e, kv, ke),
