@@ -30,7 +30,7 @@ use std::time::Instant;
 
 mod c_loop;
 mod cpu_time;
-mod one_core;
+pub mod one_core;
 mod paired_ratio;
 mod targets;
 
