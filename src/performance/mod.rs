@@ -157,16 +157,20 @@ fn seconds_per_step(
         let _ = sim.step(scene.dt);
         let p0 = sim.pair_interactions();
         let start = Instant::now();
-        let mut taken = 0;
+        let (mut taken, mut spent, mut visited) = (0, 0.0, 0);
         for _ in 0..steps {
+            // a step that breaks down is neither timed nor counted: the figure is over the
+            // steps that completed (a flow that breaks down early has fewer of them)
             if sim.step(scene.dt).is_err() {
                 break;
             }
             taken += 1;
+            spent = start.elapsed().as_secs_f64();
+            visited = sim.pair_interactions() - p0;
         }
         if taken > 0 {
-            times.push(start.elapsed().as_secs_f64() / taken as f64);
-            pairs = (sim.pair_interactions() - p0) / taken as u64;
+            times.push(spent / taken as f64);
+            pairs = visited / taken as u64;
         }
     }
     (median(times), pairs)
