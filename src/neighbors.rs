@@ -19,7 +19,6 @@
 //! Both searches give the same list and the same band, so the schemes give bit-identical
 //! rates with either.
 
-use crate::methods::pairs::uniform_length;
 use crate::parallel;
 use serde::{Deserialize, Serialize};
 
@@ -513,6 +512,14 @@ fn sweep_ranks(order: &[u32], x: &[f64], h: &[f64], mut hit: impl FnMut(u32, u32
             }
         }
     }
+}
+
+/// The smoothing length every particle has, if they all have the same: then every pair's
+/// `h_ij = (h + h) / 2 = h` and `h_i + h_j = h + h`, exactly.
+pub(crate) fn uniform_length(h: &[f64]) -> Option<f64> {
+    h.first()
+        .copied()
+        .filter(|&h0| h.iter().all(|&hk| hk == h0))
 }
 
 /// The band of positions `x` sorted ascending, diagonal by diagonal with the ranks in SIMD

@@ -22,11 +22,11 @@
 //! Monaghan's viscosity or none, without a switch, conductivity or continuity sum
 //! ([`applies`]); every other method keeps the gathers.
 
-use super::pairs::{in_support, simd_fn, uniform_length};
+use super::pairs::{in_support, simd_fn};
 use super::viscosity::{ArtificialViscosity, Pair, monaghan_pi};
 use super::{DensityForm, Method, Rates, Scheme, sph};
 use crate::kernel;
-use crate::neighbors::{Neighbours, within_reach};
+use crate::neighbors::{Neighbours, uniform_length, within_reach};
 use crate::parallel;
 use crate::particles::Particles;
 use std::cell::RefCell;

@@ -4,7 +4,7 @@
 //! and on either SIMD path).
 
 use crate::kernel;
-use crate::neighbors::{Neighbours, within_reach};
+use crate::neighbors::{Neighbours, uniform_length, within_reach};
 use crate::parallel;
 use crate::particles::Particles;
 use std::ops::Range;
@@ -113,14 +113,6 @@ impl PairKernel {
             Self::Varying => lanes!(kernel::w_and_dw_dx_select, |hi: f64, hj: f64| hi + hj),
         }
     }
-}
-
-/// The smoothing length every particle has, if they all have the same: then every pair's
-/// `h_ij = (h + h) / 2 = h` and `h_i + h_j = h + h`, exactly.
-pub(crate) fn uniform_length(h: &[f64]) -> Option<f64> {
-    h.first()
-        .copied()
-        .filter(|&h0| h.iter().all(|&hk| hk == h0))
 }
 
 /// The diagonals computed for the block of rank `r`: every slot a sum can read, that is the

@@ -12,10 +12,9 @@
 //! all of their own terms of a particle, pair by pair in ascending neighbour rank
 //! ([`PairTerms::add`]).
 
-use super::pairs::uniform_length;
 use super::{BLOCK, diagonal_pieces, in_support, per_particle, runs, simd_fn};
 use crate::material::Material;
-use crate::neighbors::Neighbours;
+use crate::neighbors::{Neighbours, uniform_length};
 use crate::parallel;
 use crate::particles::Particles;
 use serde::{Deserialize, Serialize};
