@@ -136,21 +136,33 @@ fn clock_hz() -> Option<f64> {
     Some(mhz * 1e6)
 }
 
+/// The timing of a run's steps by [`seconds_per_step`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct StepTiming {
+    /// Median seconds per timed step over the repeats.
+    seconds: f64,
+    /// Pair interactions per timed step.
+    pairs: u64,
+    /// The fewest timed steps a repeat completed: the steps asked for unless the flow broke
+    /// down first (a step that fails ends the timing and is not counted).
+    steps: usize,
+}
+
 /// Seconds per step of a shock tube `scene`: `repeats` runs from the initial state, each two
-/// warm-up steps then `steps` timed ones (fewer if the run would pass `t_end`), median per
-/// step; and the pairs per timed step.
+/// warm-up steps then `steps` timed ones (fewer if the run would pass `t_end` or breaks down),
+/// median per step; and the pairs per timed step.
 fn seconds_per_step(
     scene: &RiemannScene,
     options: Method,
     search: SearchMethod,
     steps: usize,
     repeats: usize,
-) -> (f64, u64) {
+) -> StepTiming {
     let material = scene.material();
     let in_run = (scene.t_end / scene.dt).round() as usize;
     let steps = steps.min(in_run.saturating_sub(2)).max(1);
     let mut times = Vec::new();
-    let mut pairs = 0;
+    let (mut pairs, mut fewest) = (0, steps);
     for _ in 0..repeats {
         let mut sim = scene.simulation(&material, options, search);
         let _ = sim.step(scene.dt);
@@ -168,12 +180,17 @@ fn seconds_per_step(
             spent = start.elapsed().as_secs_f64();
             visited = sim.pair_interactions() - p0;
         }
+        fewest = fewest.min(taken);
         if taken > 0 {
             times.push(spent / taken as f64);
             pairs = visited / taken as u64;
         }
     }
-    (median(times), pairs)
+    StepTiming {
+        seconds: median(times),
+        pairs,
+        steps: fewest,
+    }
 }
 
 /// One rate evaluation of a state with a method (`methods::evaluate`, without the search),
@@ -424,7 +441,9 @@ type Summary = serde_json::Map<String, serde_json::Value>;
 fn measure_memory(k_big: usize, summary: &mut Summary) -> Vec<Vec<String>> {
     let mut memory_rows = Vec::new();
     for scheme in [Scheme::Sph, Scheme::Gspm] {
-        let (t, pairs) = seconds_per_step(
+        let StepTiming {
+            seconds: t, pairs, ..
+        } = seconds_per_step(
             &RiemannScene::paper(k_big),
             Method::paper(scheme),
             SearchMethod::Sorted,
@@ -487,7 +506,11 @@ fn measure_steps(quick: bool, summary: &mut Summary) -> StepTimes {
                     (1e8 / (n as f64 * n as f64)).round().clamp(2.0, 50.0) as usize
                 }
             };
-            let (t, pairs) = seconds_per_step(
+            let StepTiming {
+                seconds: t,
+                pairs,
+                steps: timed,
+            } = seconds_per_step(
                 &RiemannScene::paper(k),
                 Method::paper(scheme),
                 search,
@@ -499,7 +522,7 @@ fn measure_steps(quick: bool, summary: &mut Summary) -> StepTimes {
                 label.to_string(),
                 format!("{n}"),
                 format!("{pairs}"),
-                format!("{} x {REPEATS}", steps.min((40 * k).saturating_sub(2))),
+                format!("{timed} x {REPEATS}"),
                 fmt_seconds(t),
                 format!("{:.2e}", pairs as f64 / t),
             ]);

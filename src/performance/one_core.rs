@@ -40,6 +40,13 @@ pub struct OneCore {
     pub sph: Vec<f64>,
     /// gspm's GSPM whole step, per round.
     pub gspm: Vec<f64>,
+    /// The timed steps a run asks for.
+    pub steps: usize,
+    /// The fewest timed steps an SPH run completed over the rounds (fewer than `steps` when
+    /// its flow breaks down first: its figure is then over the steps before the breakdown).
+    pub sph_steps: usize,
+    /// The same for GSPM.
+    pub gspm_steps: usize,
 }
 
 /// The paper's shock tube on `n` evenly spaced particles with `h` = [`H_OVER_DX`] spacings
@@ -69,17 +76,18 @@ pub fn steps_text() -> String {
     )
 }
 
-/// gspm's whole step per pair interaction at `n` with `scheme`, one run, in the current pool.
-fn gspm_per_pair(n: usize, scheme: Scheme, steps: usize) -> f64 {
+/// gspm's whole step per pair interaction at `n` with `scheme`, one run, in the current pool,
+/// and the timed steps it completed.
+fn gspm_per_pair(n: usize, scheme: Scheme, steps: usize) -> (f64, usize) {
     let scene = even_tube(n);
-    let (seconds, pairs) = super::seconds_per_step(
+    let timing = super::seconds_per_step(
         &scene,
         Method::paper(scheme),
         SearchMethod::Sorted,
         steps,
         1,
     );
-    seconds / pairs.max(1) as f64
+    (timing.seconds / timing.pairs.max(1) as f64, timing.steps)
 }
 
 /// [`ROUNDS`] rounds at each of `ns`, in a pool of one thread; `c_loop` is the built loop or
@@ -94,6 +102,7 @@ pub fn measure(ns: &[usize], c_loop: &Result<CLoop, String>) -> Vec<OneCore> {
                     Err(why) => Err(why.clone()),
                 };
                 let (mut sph, mut gspm) = (Vec::new(), Vec::new());
+                let (mut sph_steps, mut gspm_steps) = (steps, steps);
                 for _ in 0..ROUNDS {
                     if let (Ok(built), Ok(times)) = (c_loop, &mut c_times) {
                         match built.ns_per_pair(n, H_OVER_DX, steps) {
@@ -101,14 +110,21 @@ pub fn measure(ns: &[usize], c_loop: &Result<CLoop, String>) -> Vec<OneCore> {
                             Err(why) => c_times = Err(why),
                         }
                     }
-                    sph.push(gspm_per_pair(n, Scheme::Sph, steps));
-                    gspm.push(gspm_per_pair(n, Scheme::Gspm, steps));
+                    let (per_pair, taken) = gspm_per_pair(n, Scheme::Sph, steps);
+                    sph.push(per_pair);
+                    sph_steps = sph_steps.min(taken);
+                    let (per_pair, taken) = gspm_per_pair(n, Scheme::Gspm, steps);
+                    gspm.push(per_pair);
+                    gspm_steps = gspm_steps.min(taken);
                 }
                 OneCore {
                     n,
                     c_loop: c_times,
                     sph,
                     gspm,
+                    steps,
+                    sph_steps,
+                    gspm_steps,
                 }
             })
             .collect()

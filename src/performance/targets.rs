@@ -85,13 +85,26 @@ fn median_ns(seconds: &[f64]) -> String {
     ns(super::median(seconds.to_vec()))
 }
 
+/// What a figure of `scheme`'s runs is over when a run completed fewer timed steps than the
+/// `asked` (its flow broke down first), else nothing.
+fn short_runs(scheme: &str, completed: usize, asked: usize) -> String {
+    if completed < asked {
+        format!(
+            "; {scheme}'s run broke down after {completed} of its {asked} timed steps, so its figure is over the steps before the breakdown"
+        )
+    } else {
+        String::new()
+    }
+}
+
 /// The row of SPH against the C loop at one N.
 fn sph_row(at: &OneCore) -> Vec<String> {
+    let short = short_runs("SPH", at.sph_steps, at.steps);
     let (measured, standing) = match &at.c_loop {
         Ok(c) => match paired(&at.sph, c) {
             Some(r) => (
                 format!(
-                    "{}; gspm {}, C loop {} per pair (medians)",
+                    "{}; gspm {}, C loop {} per pair (medians){short}",
                     ratio_text(&r, ROUNDS),
                     median_ns(&at.sph),
                     median_ns(c)
@@ -101,7 +114,7 @@ fn sph_row(at: &OneCore) -> Vec<String> {
             None => ("no valid timing".into(), "not measured".into()),
         },
         Err(why) => (
-            format!("gspm {} per pair (median)", median_ns(&at.sph)),
+            format!("gspm {} per pair (median){short}", median_ns(&at.sph)),
             format!("not measured ({why})"),
         ),
     };
@@ -118,10 +131,12 @@ fn sph_row(at: &OneCore) -> Vec<String> {
 
 /// The row of GSPM against gspm's SPH at one N.
 fn gspm_row(at: &OneCore) -> Vec<String> {
+    let short =
+        short_runs("GSPM", at.gspm_steps, at.steps) + &short_runs("SPH", at.sph_steps, at.steps);
     let (measured, standing) = match paired(&at.gspm, &at.sph) {
         Some(r) => (
             format!(
-                "{}; GSPM {} per pair (median)",
+                "{}; GSPM {} per pair (median){short}",
                 ratio_text(&r, ROUNDS),
                 median_ns(&at.gspm)
             ),
@@ -206,7 +221,29 @@ mod tests {
             c_loop: Ok(c_ns.iter().map(|t| t * 1e-9).collect()),
             sph: sph_ns.iter().map(|t| t * 1e-9).collect(),
             gspm: sph_ns.iter().map(|t| 1.2 * t * 1e-9).collect(),
+            steps: 200,
+            sph_steps: 200,
+            gspm_steps: 200,
         }
+    }
+
+    #[test]
+    fn a_run_that_broke_down_says_how_many_steps_its_figure_is_over() {
+        let short = OneCore {
+            sph_steps: 74,
+            ..at(&[10.0], &[4.0])
+        };
+        let r = rows(&measured(short, None));
+        let said = "SPH's run broke down after 74 of its 200 timed steps";
+        assert!(r[SPH][2].contains(said), "{}", r[SPH][2]);
+        assert!(r[GSPM][2].contains(said), "{}", r[GSPM][2]);
+        assert!(
+            !r[GSPM][2].contains("GSPM's run broke down"),
+            "{}",
+            r[GSPM][2]
+        );
+        let whole = rows(&measured(at(&[10.0], &[4.0]), None));
+        assert!(!whole[SPH][2].contains("broke down"), "{}", whole[SPH][2]);
     }
 
     fn measured(one_core: OneCore, verify: Option<f64>) -> Measured {
