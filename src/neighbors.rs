@@ -664,33 +664,11 @@ fn block_band(
 ) -> (u32, u32, u64) {
     let n = x.len();
     let (mut right, mut left, mut pairs) = (0, 0, 0u64);
-    let count = |a: usize, b: usize, len: usize| -> u64 {
-        let (xa, xb, ha, hb) = (
-            &x[a..a + len],
-            &x[b..b + len],
-            &h[a..a + len],
-            &h[b..b + len],
-        );
-        let mut c = 0u64;
-        match rule {
-            SupportRule::Mean => {
-                for l in 0..len {
-                    c += interacts_sorted(xa[l], xb[l], ha[l], hb[l]) as u64;
-                }
-            }
-            SupportRule::Larger(_) => {
-                for l in 0..len {
-                    c += rule.holds(xa[l], xb[l], ha[l], hb[l]) as u64;
-                }
-            }
-        }
-        c
-    };
     for d in 1..=d_max {
         // pairs (r, r + d) with r in the block
         let hi = e.min(n.saturating_sub(d));
         if s < hi {
-            let c = count(s, s + d, hi - s);
+            let c = count_interacting(x, h, rule, s, s + d, hi - s);
             if c > 0 {
                 right = d as u32;
                 pairs += c;
@@ -698,11 +676,44 @@ fn block_band(
         }
         // pairs (r - d, r) with r in the block
         let lo = s.max(d);
-        if lo < e && count(lo - d, lo, e - lo) > 0 {
+        if lo < e && count_interacting(x, h, rule, lo - d, lo, e - lo) > 0 {
             left = d as u32;
         }
     }
     (right, left, pairs)
+}
+
+/// How many of the pairs `(a + l, b + l)`, `l < len`, interact under `rule`: a helper inlined
+/// into its caller (a closure would be compiled on its own, without the caller's AVX2).
+#[inline(always)]
+fn count_interacting(
+    x: &[f64],
+    h: &[f64],
+    rule: SupportRule,
+    a: usize,
+    b: usize,
+    len: usize,
+) -> u64 {
+    let (xa, xb, ha, hb) = (
+        &x[a..a + len],
+        &x[b..b + len],
+        &h[a..a + len],
+        &h[b..b + len],
+    );
+    let mut c = 0u64;
+    match rule {
+        SupportRule::Mean => {
+            for l in 0..len {
+                c += interacts_sorted(xa[l], xb[l], ha[l], hb[l]) as u64;
+            }
+        }
+        SupportRule::Larger(_) => {
+            for l in 0..len {
+                c += rule.holds(xa[l], xb[l], ha[l], hb[l]) as u64;
+            }
+        }
+    }
+    c
 }
 
 #[cfg(test)]
