@@ -10,16 +10,20 @@ took, e.g. from `/usr/bin/time`), that total is split between the studies in pro
 `outcome.wall_seconds` of each run's record, a shared run again split equally: an estimate that
 spreads the time outside the runs (reports, loading) in the same proportion.
 
-Prints a markdown table. Exit code: 0 done, 2 on bad input.
+Every run key must be a SHA-256 in hex, so a crafted plan cannot name a file outside the store;
+every read is bounded. Prints a markdown table. Exit code: 0 done, 2 on bad input.
 """
 
 import collections
 import json
 import os
+import re
 import sys
 
 MAX_PLAN_BYTES = 256 << 20
 MAX_RECORD_BYTES = 64 << 20
+# a run's key as the plan names it: its SHA-256, so it names a file in the store and nothing else
+KEY = re.compile(r"[0-9a-f]{64}")
 
 
 def fail(message):
@@ -45,9 +49,13 @@ def plan_runs(path):
     """(key, cost, studies) of every unique run of the plan."""
     plan = read_json(path, MAX_PLAN_BYTES)
     try:
-        return [(r["key"], float(r["cost"]), list(r["studies"])) for r in plan["runs"]]
+        runs = [(r["key"], float(r["cost"]), list(r["studies"])) for r in plan["runs"]]
     except (KeyError, TypeError, ValueError):
         fail(f"{path} is not the output of `gspm verify --plan --json`")
+    for key, _, _ in runs:
+        if not isinstance(key, str) or not KEY.fullmatch(key):
+            fail(f"{path}: run key {key!r} is not a SHA-256 in hex")
+    return runs
 
 
 def record_wall(store, key):
