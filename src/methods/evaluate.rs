@@ -1,7 +1,7 @@
 //! One rate evaluation of a built-in method: the per-pair passes, the density form, the
 //! scheme's rates and eq. (28).
 
-use super::pairs::{BLOCK, for_each_block, in_support, per_particle, runs, simd_fn};
+use super::pairs::{BLOCK, Run, for_each_block, in_support, per_particle, runs, simd_fn};
 use super::{
     DensityForm, Method, Rates, Scheme, Workspace, cspm, grad_h, gsph, gspm, pair_once, sph,
 };
@@ -130,7 +130,8 @@ pub fn evaluate(
             // SPH's rates summed eq. (28)'s sum_j m_j (v_i - v_j) dW_ij/dx_i into drho, term
             // for term in the same order: scale it rather than sum it again
             smoothing_length_rate_from_divergence(state, rates);
-        } else {
+        } else if options.scheme != Scheme::Gspm {
+            // (GSPM's rates formed it in their tiles, [`smoothing_length_block`])
             smoothing_length_rate(state, band, work, rates);
         }
     }
@@ -234,26 +235,40 @@ fn smoothing_length_rate_from_divergence(state: &Particles, rates: &mut Rates) {
 simd_fn! {
 /// Eq. (28): `dh_i/dt = -(h_i / rho_i) sum_j m_j (v_i - v_j) dW_ij/dx_i`.
 fn smoothing_length_rate(state: &Particles, band: &Neighbours, work: &Workspace, rates: &mut Rates) {
-    let (m, v, h, rho) = (&state.m[..], &state.v[..], &state.h[..], &state.rho[..]);
-    let (dw, near) = (work.dw.as_slice(), work.near.as_slice());
+    let pairs = (work.dw.as_slice(), work.near.as_slice());
     for_each_block(state.len(), rates.dh.as_mut_slice(), &|start, end, out: &mut [f64]| {
-        let mut sum = [0.0; BLOCK];
-        for run in runs(band, start, end) {
-            let nk = run.pair(near);
-            let (vi, vj, mj, dwk) = (run.mine(v), run.theirs(v), run.theirs(m), run.pair(dw));
-            let sign = run.sign();
-            let acc = run.acc(&mut sum);
-            for l in 0..run.len {
-                let dw = sign * dwk[l];
-                let dvw = (vi[l] - vj[l]) * dw;
-                acc[l] += in_support(nk[l] != 0, mj[l] * dvw);
-            }
-        }
-        for (l, (o, i)) in out.iter_mut().zip(start..end).enumerate() {
-            *o = sum[l] * (-h[i] / rho[i]);
-        }
+        smoothing_length_block(runs(band, start, end), state, pairs, start..end, out);
     });
 }
+}
+
+/// Eq. (28) for the block `ranks` from its `runs` into `out`, with `dw` and `near` the runs'
+/// pair values: the band's ([`smoothing_length_rate`]) or a tile's (GSPM's rates, which form
+/// it beside their own sums), the same bits either way.
+#[inline(always)]
+pub(super) fn smoothing_length_block(
+    runs: impl Iterator<Item = Run>,
+    state: &Particles,
+    (dw, near): (&[f64], &[u8]),
+    ranks: std::ops::Range<usize>,
+    out: &mut [f64],
+) {
+    let (m, v, h, rho) = (&state.m[..], &state.v[..], &state.h[..], &state.rho[..]);
+    let mut sum = [0.0; BLOCK];
+    for run in runs {
+        let nk = run.pair(near);
+        let (vi, vj, mj, dwk) = (run.mine(v), run.theirs(v), run.theirs(m), run.pair(dw));
+        let sign = run.sign();
+        let acc = run.acc(&mut sum);
+        for l in 0..run.len {
+            let dw = sign * dwk[l];
+            let dvw = (vi[l] - vj[l]) * dw;
+            acc[l] += in_support(nk[l] != 0, mj[l] * dvw);
+        }
+    }
+    for (l, (o, i)) in out.iter_mut().zip(ranks).enumerate() {
+        *o = sum[l] * (-h[i] / rho[i]);
+    }
 }
 
 #[cfg(test)]

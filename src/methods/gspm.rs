@@ -23,6 +23,7 @@
 //! the band's order, so the bits are those of band-wide passes at any thread count.
 
 use super::cost::PairCost;
+use super::evaluate::smoothing_length_block;
 use super::pairs::PairKernel;
 use super::pairs::{Run, Side};
 use super::tile::{Tile, for_each_tile};
@@ -252,12 +253,12 @@ impl TilePairs {
 
 /// Whether GSPM's rates with `options` read the band-wide per-pair kernel values of
 /// [`Workspace::prepare`] (its own pairs' values it computes tile by tile): for a summed
-/// density, the viscosity, the linear reconstruction's slopes or eq. (28).
+/// density, the viscosity or the linear reconstruction's slopes. Eq. (28) it forms in its
+/// tiles ([`rates`]).
 pub(super) fn reads_band_kernel(options: &Method) -> bool {
     options.density != DensityForm::Continuity
         || options.viscosity.is_some()
         || options.reconstruction == Reconstruction::Linear
-        || options.evolve_smoothing_length
 }
 
 simd_fn! {
@@ -291,15 +292,26 @@ pub(super) fn rates(
     let continuity = options.density == DensityForm::Continuity;
     // eq. (18)'s interface motion
     let shift_dt = if options.interface_motion { dt } else { 0.0 };
+    // eq. (28), summed from the tile's kernel values beside the scheme's sums
+    let evolve_h = options.evolve_smoothing_length;
     let outputs = (
-        (rates.drho.as_mut_slice(), rates.dv.as_mut_slice()),
-        (rates.de.as_mut_slice(), work.denominator.as_mut_slice()),
+        (
+            (rates.drho.as_mut_slice(), rates.dv.as_mut_slice()),
+            (rates.de.as_mut_slice(), work.denominator.as_mut_slice()),
+        ),
+        rates.dh.as_mut_slice(),
     );
-    for_each_tile(band, outputs, &|tile, out: Outputs4| TILE_PAIRS.with_borrow_mut(|pairs| {
+    for_each_tile(band, outputs, &|tile, out: (Outputs4, &mut [f64])| TILE_PAIRS.with_borrow_mut(|pairs| {
         pairs.fill(tile, kernel, &state.h, &states);
         let (dw, near, star_v, star_p) = (&pairs.dw[..], &pairs.near[..], &pairs.star_v[..], &pairs.star_p[..]);
         let paper = PaperTerms { x, v, p, rho, volume, dw, near, star_v, star_p, share: &pairs.share, dt: shift_dt };
         let exchange = ExchangeTerms { m, v, rho, volume, dw, near, star_v, pair_flux: star_p };
+        let (out, dh) = out;
+        if evolve_h {
+            tile.blocks(dh, |start, end, dh: &mut [f64]| {
+                smoothing_length_block(tile.runs(band, start, end), state, (dw, near), start..end, dh);
+            });
+        }
         tile.blocks(out, |start, end, block: Outputs4| {
             let (runs, visc) = (tile.runs(band, start, end), visc.as_ref());
             match form {
