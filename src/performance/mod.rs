@@ -4,7 +4,7 @@
 //! - time per step against N for the O(N) search (SPH and GSPM) and the paper's all-pairs
 //!   search (SPH), with least-squares log-log slopes;
 //! - throughput of one rate evaluation per scheme, in pair interactions per second, on one
-//!   thread and on all, against an estimate of the core's compute limit for the kernel;
+//!   thread and on all, against the compute limit of the core's measured peak (`peak.rs`);
 //! - the whole shock tube at N = 6400 (640 steps) with both searches;
 //! - peak memory (`VmHWM`) of a run at N = 1e6;
 //! - the wall and CPU time of `gspm verify` and `gspm verify --quick`;
@@ -32,9 +32,11 @@ mod c_loop;
 mod cpu_time;
 pub mod one_core;
 mod paired_ratio;
+mod peak;
 mod targets;
 
 use paired_ratio::PairedRatio;
+pub use peak::Peak;
 
 /// What `gspm performance` produced.
 #[derive(Debug, Clone)]
@@ -46,18 +48,6 @@ pub struct PerformanceReport {
     /// The headline figures (for `performance.json`).
     pub summary: serde_json::Value,
 }
-
-/// Double-precision lanes of one AVX2 register.
-const SIMD_LANES: f64 = 4.0;
-/// Floating-point add/multiply units per core.
-const FP_UNITS: f64 = 2.0;
-/// Cycles between two 4-wide `vdivpd` (reciprocal throughput).
-const DIVIDE_CYCLES: f64 = 8.0;
-/// Double-precision flops per cycle of one core without fused multiply-adds: two 4-wide
-/// AVX2 units (the build never contracts `a * b + c`, so FMA throughput does not count).
-const FLOPS_PER_CYCLE: f64 = FP_UNITS * SIMD_LANES;
-/// Divisions per cycle: one 4-wide `vdivpd` every [`DIVIDE_CYCLES`] cycles.
-const DIVISIONS_PER_CYCLE: f64 = SIMD_LANES / DIVIDE_CYCLES;
 
 /// Refinement factor of the mid-size measurements (the rates on a developed flow, the whole
 /// tube with both searches): `N = 400 k`.
@@ -296,12 +286,11 @@ fn pool(threads: usize) -> rayon::ThreadPool {
         .expect("a thread pool")
 }
 
-/// The compute limit of one core for a scheme's rates, pairs per second, at `clock` Hz:
-/// the larger of the flop and the division time per pair.
-pub fn compute_limit(scheme: Scheme, clock: f64) -> f64 {
+/// The compute limit of one core for a scheme's rates, pairs per second, at the core's
+/// measured `peak`: its counted flops and divisions per pair, the slower of the two.
+pub fn compute_limit(scheme: Scheme, peak: &Peak) -> f64 {
     let cost = scheme.pair_cost();
-    let cycles = (cost.flops / FLOPS_PER_CYCLE).max(cost.divisions / DIVISIONS_PER_CYCLE);
-    clock / cycles
+    peak.pairs_per_second(cost.flops, cost.divisions)
 }
 
 fn fmt_seconds(s: f64) -> String {
@@ -553,10 +542,13 @@ fn measure_steps(quick: bool, summary: &mut Summary) -> StepTimes {
     }
 }
 
-/// Throughput of one rate evaluation per scheme, and the clock the limits assume.
+/// Throughput of one rate evaluation per scheme, and the peak the limits read.
 struct RateTimes {
     rows: Vec<Vec<String>>,
+    /// The nominal clock (`/proc/cpuinfo`), Hz, or NaN.
     clock: f64,
+    /// One core's measured arithmetic peak.
+    peak: Peak,
     /// Per scheme: its name, pairs per second (N = 6400 one thread, all threads; the large N
     /// one thread, all threads) and its compute limit per core.
     measured: Vec<(&'static str, [f64; 4], f64)>,
@@ -586,6 +578,7 @@ fn measure_rates(k_big: usize, threads: usize, summary: &mut Summary) -> anyhow:
     let mut big_state = big.particles();
     material.update(0.0, &mut big_state);
     let clock = clock_hz().unwrap_or(f64::NAN);
+    let peak = Peak::measure();
     let mut rows = Vec::new();
     let mut measured = Vec::new();
     let mut gains = Vec::new();
@@ -599,7 +592,7 @@ fn measure_rates(k_big: usize, threads: usize, summary: &mut Summary) -> anyhow:
         let big_run =
             RateBench::new(&big_state, &material, big.dt, options).paired(&one_pool, &all_pool);
         let (big_one, big_all) = (big_run.one, big_run.all);
-        let limit = compute_limit(scheme, clock);
+        let limit = compute_limit(scheme, &peak);
         let PairCost {
             flops,
             divisions: divs,
@@ -624,6 +617,7 @@ fn measure_rates(k_big: usize, threads: usize, summary: &mut Summary) -> anyhow:
     Ok(RateTimes {
         rows,
         clock,
+        peak,
         measured,
         gains,
         small_n: scene.particle_count(),
@@ -832,12 +826,23 @@ fn rates_section(r: &mut Report, rates: &RateTimes, threads: usize, k_big: usize
     r.push(&format!(
         "Compute limit per core: flops and divisions per pair counted in the source \
          (each scheme's `PAIR_COST` in `src/methods/`: each pair's kernel, Riemann \
-         solve and viscosity once, each of its two sums once per side), against \
-         {FLOPS_PER_CYCLE} flops per cycle ({FP_UNITS} {SIMD_LANES}-wide AVX2 units; no FMA, as \
-         the results must not change) and {DIVISIONS_PER_CYCLE} divisions per cycle \
-         ({SIMD_LANES}-wide `vdivpd` every {DIVIDE_CYCLES} cycles) at the nominal clock {:.2} GHz (`/proc/cpuinfo`; turbo, if any, is not \
-         visible in this VM). The band also visits slots that are not pairs (a block uses its \
-         widest particle's reach), which the limit does not count.\n\n",
+         solve and viscosity once, each of its two sums once per side), against this core's \
+         peak, measured in this run on the rates' own SIMD path ({}) without FMA, as the \
+         results must not change: {:.1e} flops per second of independent 4-lane adds and \
+         multiplies and {:.1e} divisions per second (`src/performance/peak.rs`, the fastest of \
+         its timings; {:.1} flops and {:.2} divisions per cycle at the nominal clock of \
+         {:.2} GHz in `/proc/cpuinfo`, which a VM may not run at). The band also visits slots \
+         that are not pairs (a block uses its widest particle's reach), which the limit does \
+         not count.\n\n",
+        if wide_simd_enabled() {
+            "AVX2"
+        } else {
+            "portable"
+        },
+        rates.peak.flops_per_second,
+        rates.peak.divisions_per_second,
+        rates.peak.flops_per_second / rates.clock,
+        rates.peak.divisions_per_second / rates.clock,
         rates.clock / 1e9
     ));
     r.table(
@@ -1052,12 +1057,16 @@ mod tests {
 
     #[test]
     fn compute_limit_is_the_slower_unit() {
-        // SPH: 85 flops / 8 = 10.625 cycles > 1 div / 0.5 = 2 cycles
-        let l = compute_limit(Scheme::Sph, 2.6e9);
-        assert!((l - 2.6e9 / (85.0 / 8.0)).abs() < 1.0);
-        // GSPH: 220 flops / 8 = 27.5 cycles < 16 div / 0.5 = 32 cycles
-        let l = compute_limit(Scheme::Gsph, 2.6e9);
-        assert!((l - 2.6e9 / 32.0).abs() < 1.0);
+        let peak = Peak {
+            flops_per_second: 20.8e9,
+            divisions_per_second: 1.3e9,
+        };
+        // SPH: 85 flops at 20.8e9/s = 4.09 ns > 1 division at 1.3e9/s = 0.77 ns
+        let l = compute_limit(Scheme::Sph, &peak);
+        assert!((l - 20.8e9 / 85.0).abs() < 1.0);
+        // GSPH: 220 flops = 10.6 ns < 16 divisions = 12.3 ns
+        let l = compute_limit(Scheme::Gsph, &peak);
+        assert!((l - 1.3e9 / 16.0).abs() < 1.0);
         assert!(peak_memory_bytes().is_some_and(|b| b > 0));
     }
 }
