@@ -673,6 +673,52 @@ mod tests {
         }
     }
 
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(24))]
+        /// GSPM's eq. (28), summed in its tiles, is the band-wide `smoothing_length_rate`
+        /// bit for bit, and a plain loop over all pairs (`dW` at the pairs' mean length
+        /// within `h_i + h_j`) to round-off, on states with lengths that differ.
+        #[test]
+        fn gspm_forms_eq_28_in_its_tiles_as_the_band_does(
+            (gaps, v, rho, e) in fields(700),
+            lengths in prop::collection::vec(0.01f64..0.03, 700),
+        ) {
+            let mut s = state(&gaps, &v, &rho, &e);
+            s.h.copy_from_slice(&lengths);
+            for form in [GspmForm::Paper, GspmForm::Conservative] {
+                let options = Method {
+                    gspm_form: form,
+                    evolve_smoothing_length: true,
+                    ..Method::paper(Scheme::Gspm)
+                };
+                prop_assert!(!gspm::reads_band_kernel(&options));
+                let (s, rates, mut work, band) = evaluated(options, s.clone()).expect("rates");
+                let mut banded = Rates::default();
+                banded.reset(s.len());
+                work.prepare(&s, &band, false);
+                smoothing_length_rate(&s, &band, &work, &mut banded);
+                prop_assert!(rates.dh.iter().zip(&banded.dh).all(|(a, b)| a.to_bits() == b.to_bits()));
+                for i in 0..s.len() {
+                    let terms: Vec<f64> = (0..s.len())
+                        .filter(|&j| j != i && (s.x[i] - s.x[j]).abs() < s.h[i] + s.h[j])
+                        .map(|j| {
+                            let dw = kernel::dw_dx(s.x[i] - s.x[j], 0.5 * (s.h[i] + s.h[j]));
+                            s.m[j] * (s.v[i] - s.v[j]) * dw
+                        })
+                        .collect();
+                    let factor = s.h[i] / s.rho[i];
+                    let expected = -factor * terms.iter().sum::<f64>();
+                    // round-off of a sum: a few ulps of the sum of its terms' sizes
+                    let scale = factor * terms.iter().map(|t| t.abs()).sum::<f64>();
+                    prop_assert!(
+                        (rates.dh[i] - expected).abs() <= 1e-13 * scale,
+                        "particle {}: {} against {}", i, rates.dh[i], expected
+                    );
+                }
+            }
+        }
+    }
+
     /// The paper's GSPM is not pairwise antisymmetric: on a generic state its rates change the
     /// total momentum. (This documents the property the shock-tube report measures.)
     #[test]
