@@ -828,7 +828,7 @@ fn rates_section(r: &mut Report, rates: &RateTimes, threads: usize, k_big: usize
          (each scheme's `PAIR_COST` in `src/methods/`: each pair's kernel, Riemann \
          solve and viscosity once, each of its two sums once per side), against this core's \
          peak, measured in this run on the rates' own SIMD path ({}) without FMA, as the \
-         results must not change: {:.1e} flops per second of independent 4-lane adds and \
+         results must not change: {:.1e} flops per second of independent {}-lane adds and \
          multiplies and {:.1e} divisions per second (`src/performance/peak.rs`, the fastest of \
          its timings; {:.1} flops and {:.2} divisions per cycle at the nominal clock of \
          {:.2} GHz in `/proc/cpuinfo`, which a VM may not run at). The band also visits slots \
@@ -840,6 +840,7 @@ fn rates_section(r: &mut Report, rates: &RateTimes, threads: usize, k_big: usize
             "portable"
         },
         rates.peak.flops_per_second,
+        rates.peak.lanes,
         rates.peak.divisions_per_second,
         rates.peak.flops_per_second / rates.clock,
         rates.peak.divisions_per_second / rates.clock,
@@ -1060,6 +1061,7 @@ mod tests {
         let peak = Peak {
             flops_per_second: 20.8e9,
             divisions_per_second: 1.3e9,
+            lanes: 4,
         };
         // SPH: 85 flops at 20.8e9/s = 4.09 ns > 1 division at 1.3e9/s = 0.77 ns
         let l = compute_limit(Scheme::Sph, &peak);

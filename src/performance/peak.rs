@@ -31,6 +31,8 @@ pub struct Peak {
     pub flops_per_second: f64,
     /// Double-precision divisions per second.
     pub divisions_per_second: f64,
+    /// Doubles per vector of the kernels that measured it (the rates' SIMD width).
+    pub lanes: usize,
 }
 
 impl Peak {
@@ -45,6 +47,7 @@ impl Peak {
                 / fastest(|| add_multiply(FLOP_ROUNDS)),
             divisions_per_second: lanes * DIVISION_ROUNDS as f64
                 / fastest(|| divide(DIVISION_ROUNDS)),
+            lanes: k.lanes,
         }
     }
 
@@ -249,6 +252,7 @@ mod tests {
         let peak = Peak {
             flops_per_second: 32e9,
             divisions_per_second: 2e9,
+            lanes: 4,
         };
         // 85 flops: 2.66 ns; 1 division: 0.5 ns
         assert!((peak.pairs_per_second(85.0, 1.0) - 32e9 / 85.0).abs() < 1.0);
