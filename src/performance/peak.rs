@@ -214,9 +214,10 @@ mod scalar {
 
     pub(super) fn divide(rounds: u64) -> f64 {
         let (add, _, mut x) = operands();
-        for v in x.iter_mut() {
-            for _ in 0..rounds {
-                *v = (1.0 + add) / *v;
+        let a = 1.0 + add;
+        for _ in 0..rounds {
+            for v in x.iter_mut() {
+                *v = a / *v;
             }
         }
         x.iter().sum()
