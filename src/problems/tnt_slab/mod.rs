@@ -36,6 +36,7 @@ pub mod exact_query;
 pub mod measure;
 pub mod reference;
 pub mod region;
+mod roots;
 
 use crate::eos::{EosParameterError, Jwl};
 use crate::material::{BetaBurn, BurnModel, BurnSoundSpeed, ProgrammedBurn};

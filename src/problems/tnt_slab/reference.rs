@@ -38,6 +38,7 @@
 //! fine table in `ln V`, so the reference is exact to rounding.
 
 use super::region::DetonationRegion;
+use super::roots::{bisect, illinois};
 use crate::eos::{Eos, Jwl};
 
 /// Positive nodes of the 8-point Gauss-Legendre rule on `[-1, 1]`.
@@ -258,32 +259,6 @@ pub fn chapman_jouguet(jwl: &Jwl, e0: f64) -> Result<CjState, DetonationError> {
         c: h.c,
         e: h.e,
     })
-}
-
-/// Root of `f` between `a` and `b` (`f(a)`, `f(b)` of opposite signs) by bisection to rounding.
-fn bisect(f: impl Fn(f64) -> f64, a: f64, b: f64) -> f64 {
-    let (mut lo, mut hi) = (a.min(b), a.max(b));
-    let (f_lo, f_hi) = (f(lo), f(hi));
-    if f_lo == 0.0 || f_hi == 0.0 {
-        return if f_lo == 0.0 { lo } else { hi };
-    }
-    let lo_positive = f_lo > 0.0;
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if mid <= lo || mid >= hi {
-            break;
-        }
-        let fm = f(mid);
-        if fm == 0.0 {
-            return mid;
-        }
-        if (fm > 0.0) == lo_positive {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    0.5 * (lo + hi)
 }
 
 /// 8-point Gauss-Legendre quadrature of `f` over `[a, b]`.
@@ -530,6 +505,17 @@ impl DetonationReference {
     /// unreacted explosive `(rho0, u = 0, p = 0, e0)` (its `p = 0` is the Hugoniot's `p0`, not
     /// eq. (27) at `(rho0, e0)`); a point exactly on a front is burnt.
     pub fn sample(&self, x: f64, t: f64) -> DetonationSample {
+        self.sample_by(x, t, |f: &dyn Fn(f64) -> f64, a, b| illinois(f, a, b))
+    }
+
+    /// [`Self::sample`] with the Taylor wave's `u(V) + c(V) = x/t` solved by `root` (a root
+    /// of a function in a bracket).
+    fn sample_by(
+        &self,
+        x: f64,
+        t: f64,
+        root: fn(&dyn Fn(f64) -> f64, f64, f64) -> f64,
+    ) -> DetonationSample {
         let unreacted = DetonationSample {
             rho: self.jwl.rho0,
             u: 0.0,
@@ -560,8 +546,8 @@ impl DetonationReference {
         let k = j - 1;
         let (s0, u0) = (self.log_v[k], self.u[k]);
         let c_of = |s: f64| self.sound_speed_at_log_v(s);
-        let s = bisect(
-            |s| u0 - gauss_legendre(c_of, s0, s) + c_of(s) - xi,
+        let s = root(
+            &|s| u0 - gauss_legendre(c_of, s0, s) + c_of(s) - xi,
             s0,
             self.log_v[j],
         );
@@ -773,6 +759,34 @@ mod tests {
             assert!((s.u + c - xi).abs() < 1e-9 * xi, "xi = {xi}");
             assert!((s.u - reference.isentrope_velocity(s.rho)).abs() < 1e-9 * reference.cj().u);
             assert_relative_eq!(s.e, reference.isentrope_energy(s.rho), max_relative = 1e-12);
+        }
+    }
+
+    /// The Taylor wave's states by the Illinois method are those by bisection to rounding
+    /// (within a few floats of each quantity's scale: its own size, and the C-J speed for
+    /// `u`, which falls to 0 at the wave's tail), over the whole wave and at two times.
+    #[test]
+    fn the_wave_by_false_position_is_the_wave_by_bisection() {
+        let reference = tnt();
+        let u_cj = reference.cj().u;
+        let (head, tail) = (reference.fan_head_speed(), reference.fan_tail_speed());
+        let bisection = |f: &dyn Fn(f64) -> f64, a, b| bisect(f, a, b);
+        for t in [2e-6, 1.3e-5] {
+            for k in 1..400 {
+                let x = (tail + (head - tail) * k as f64 / 400.0) * t;
+                let (fast, slow) = (reference.sample(x, t), reference.sample_by(x, t, bisection));
+                for (q, a, b, scale) in [
+                    ("rho", fast.rho, slow.rho, slow.rho),
+                    ("u", fast.u, slow.u, u_cj),
+                    ("p", fast.p, slow.p, slow.p),
+                    ("e", fast.e, slow.e, slow.e),
+                ] {
+                    assert!(
+                        (a - b).abs() <= 64.0 * f64::EPSILON * scale,
+                        "{q} at x = {x}: {a} against {b}"
+                    );
+                }
+            }
         }
     }
 
