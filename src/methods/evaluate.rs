@@ -580,6 +580,31 @@ mod tests {
         assert_eq!(after, 0, "taking the count resets it");
     }
 
+    /// Lengths that must grow past the search's margin within one evaluation (from 0.6 of
+    /// the solution, which asks for 1.67 times more against a margin of 1.1): the pairs are
+    /// found again at the grown lengths and the solve ends where it ends from the solution
+    /// itself, every particle's `h` and `rho` to the solve's tolerance. Were the growth
+    /// missed, the sums would lack the pairs beyond the first search and end elsewhere.
+    #[test]
+    fn lengths_grown_past_the_search_are_searched_again() {
+        use crate::methods::ParticleMethod;
+        let options: Method = "sph+grad-h".parse().unwrap();
+        let mut solved = chain(200, 0.01, 1.0, 2.5);
+        options.initialise(&mut solved);
+        let margin = options.adaptive_h.unwrap().search_margin;
+        assert!(1.0 / 0.6 > margin);
+        let mut short = solved.clone();
+        short.h.iter_mut().for_each(|h| *h *= 0.6);
+        let (from_short, _, _, _) = evaluated(options, short).unwrap();
+        let (from_solved, _, _, _) = evaluated(options, solved).unwrap();
+        for i in 0..200 {
+            let (a, b) = (from_short.h[i], from_solved.h[i]);
+            assert!((a - b).abs() < 1e-7 * b, "h[{i}]: {a} against {b}");
+            let (a, b) = (from_short.rho[i], from_solved.rho[i]);
+            assert!((a - b).abs() < 1e-7 * b, "rho[{i}]: {a} against {b}");
+        }
+    }
+
     /// An iteration that cannot converge in its iterations is a classified failure, not a
     /// state: one Newton step from a length three times too long.
     #[test]

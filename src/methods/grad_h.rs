@@ -180,23 +180,8 @@ impl AdaptiveSmoothing {
             density_sums(state, band, &mut work.new_rho, &mut work.dwdh);
             // every sum visits every pair ([`Self::density`] takes the evaluation's own visit off)
             work.extra_pair_visits += band.pair_count();
-            // Newton steps, and the grad-h factor at the current h
-            let (m, h, rho_sum, dwdh) = (
-                &state.m[..],
-                &state.h[..],
-                &work.new_rho[..],
-                &work.dwdh[..],
-            );
-            let eta = self.eta;
-            let (step, omega) = (&mut work.slope_v, &mut work.omega);
-            omega.resize(n, 0.0);
-            per_particle!(n, (step, omega), |i| {
-                let rho_h = eta * m[i] / h[i];
-                let omega = 1.0 + h[i] / rho_sum[i] * dwdh[i];
-                let slope = -(rho_h / h[i]) - dwdh[i];
-                ((rho_h - rho_sum[i]) / slope, omega)
-            });
-            let worst = (0..n).fold(0.0f64, |w, i| w.max((work.slope_v[i] / state.h[i]).abs()));
+            newton_steps(self.eta, state, work);
+            let worst = largest_relative_step(&work.slope_v, &state.h);
             if !worst.is_finite() {
                 let i = (0..n).find(|&i| !work.slope_v[i].is_finite()).unwrap_or(0);
                 return Err(Stop::Failed(failure(state, i, work.slope_v[i])));
@@ -208,12 +193,10 @@ impl AdaptiveSmoothing {
                 state.rho.copy_from_slice(&work.new_rho);
                 return Ok(());
             }
-            for i in 0..n {
-                // a step is never allowed to more than halve h (Newton from far off)
-                state.h[i] = (state.h[i] - work.slope_v[i]).max(0.5 * state.h[i]);
-            }
-            let grown = (0..n).find(|&i| state.h[i] > self.search_margin * work.search_h[i]);
-            if let Some(i) = grown {
+            let margin = self.search_margin;
+            if take_steps(&mut state.h, &work.slope_v, &work.search_h, margin) {
+                let grown = (0..n).find(|&i| state.h[i] > margin * work.search_h[i]);
+                let i = grown.expect("a length that grew past the search's reach");
                 return Err(Stop::OutsideSearch(i, state.h[i] / work.search_h[i]));
             }
         }
@@ -225,6 +208,58 @@ impl AdaptiveSmoothing {
             .unwrap_or(0);
         Err(Stop::Failed(failure(state, i, work.slope_v[i])))
     }
+}
+
+simd_fn! {
+/// One Newton iteration's per-particle part at the current `h`, from the sums of
+/// [`density_sums`] in `work.new_rho` and `work.dwdh`: the steps `f / f'` into
+/// `work.slope_v` and the grad-h factor `Omega` (eq. 27) into `work.omega`.
+fn newton_steps(eta: f64, state: &Particles, work: &mut Workspace) {
+    let n = state.len();
+    let (m, h, rho_sum, dwdh) = (&state.m[..], &state.h[..], &work.new_rho[..], &work.dwdh[..]);
+    let (step, omega) = (&mut work.slope_v, &mut work.omega);
+    omega.resize(n, 0.0);
+    per_particle!(n, (step, omega), |i| {
+        let rho_h = eta * m[i] / h[i];
+        let omega = 1.0 + h[i] / rho_sum[i] * dwdh[i];
+        let slope = -(rho_h / h[i]) - dwdh[i];
+        ((rho_h - rho_sum[i]) / slope, omega)
+    });
+}
+}
+
+/// Lanes of [`largest_relative_step`]'s maximum.
+const MAX_LANES: usize = 4;
+
+simd_fn! {
+/// The largest `|step_i / h_i|`, 0 for none; a NaN ratio is passed over as [`f64::max`]
+/// passes it over. Maxima in lanes, then across them: a maximum is exact and the same in any
+/// order, so this is the particle-order fold bit for bit.
+fn largest_relative_step(step: &[f64], h: &[f64]) -> f64 {
+    let mut lanes = [0.0f64; MAX_LANES];
+    let (whole, rest) = step.split_at(step.len() / MAX_LANES * MAX_LANES);
+    for (s, h) in whole.chunks_exact(MAX_LANES).zip(h.chunks_exact(MAX_LANES)) {
+        for l in 0..MAX_LANES {
+            lanes[l] = lanes[l].max((s[l] / h[l]).abs());
+        }
+    }
+    let tail = rest.iter().zip(&h[whole.len()..]);
+    let worst = tail.fold(0.0f64, |w, (s, h)| w.max((s / h).abs()));
+    lanes.into_iter().fold(worst, f64::max)
+}
+}
+
+simd_fn! {
+/// `h_i - step_i`, never below `h_i / 2` (a Newton step from far off does not more than
+/// halve `h`); whether a new `h_i` exceeds `margin` times its `searched` length.
+fn take_steps(h: &mut [f64], step: &[f64], searched: &[f64], margin: f64) -> bool {
+    let mut grown = false;
+    for ((h, s), searched) in h.iter_mut().zip(step).zip(searched) {
+        *h = (*h - s).max(0.5 * *h);
+        grown |= *h > margin * searched;
+    }
+    grown
+}
 }
 
 /// The classified failure at particle `i` (the time is filled in by the integrator).
