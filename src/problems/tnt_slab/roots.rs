@@ -2,15 +2,31 @@
 //! one-off roots (the C-J point, the plateau), the Illinois method for the one it solves at
 //! every sampled point of the Taylor wave.
 
+/// Steps either method takes at most.
+const MAX_STEPS: usize = 200;
+
+/// The bracket's ends in order and `f` at them, or the end where `f` is zero.
+fn bracket(f: &impl Fn(f64) -> f64, a: f64, b: f64) -> Result<Ends, f64> {
+    let (lo, hi) = (a.min(b), a.max(b));
+    let (f_lo, f_hi) = (f(lo), f(hi));
+    match (f_lo == 0.0, f_hi == 0.0) {
+        (true, _) => Err(lo),
+        (_, true) => Err(hi),
+        _ => Ok(((lo, hi), (f_lo, f_hi))),
+    }
+}
+
+/// `((lo, hi), (f(lo), f(hi)))`.
+type Ends = ((f64, f64), (f64, f64));
+
 /// Root of `f` between `a` and `b` (`f(a)`, `f(b)` of opposite signs) by bisection to rounding.
 pub(super) fn bisect(f: impl Fn(f64) -> f64, a: f64, b: f64) -> f64 {
-    let (mut lo, mut hi) = (a.min(b), a.max(b));
-    let (f_lo, f_hi) = (f(lo), f(hi));
-    if f_lo == 0.0 || f_hi == 0.0 {
-        return if f_lo == 0.0 { lo } else { hi };
-    }
+    let ((mut lo, mut hi), (f_lo, _)) = match bracket(&f, a, b) {
+        Ok(ends) => ends,
+        Err(root) => return root,
+    };
     let lo_positive = f_lo > 0.0;
-    for _ in 0..200 {
+    for _ in 0..MAX_STEPS {
         let mid = 0.5 * (lo + hi);
         if mid <= lo || mid >= hi {
             break;
@@ -42,18 +58,17 @@ const STALLED_STEPS: usize = 4;
 /// the midpoint, and so is every fourth step that has not halved the bracket since it last
 /// halved (false position stalls where `f` bends sharply). It stops when `f` is zero, when
 /// the bracket holds at most [`FINAL_ULPS`] floats, when a step cannot split it, or after
-/// [`bisect`]'s 200 steps, and returns the bracket's midpoint.
+/// [`MAX_STEPS`] steps, and returns the bracket's midpoint.
 pub(super) fn illinois(f: impl Fn(f64) -> f64, a: f64, b: f64) -> f64 {
-    let (mut lo, mut hi) = (a.min(b), a.max(b));
-    let (mut f_lo, mut f_hi) = (f(lo), f(hi));
-    if f_lo == 0.0 || f_hi == 0.0 {
-        return if f_lo == 0.0 { lo } else { hi };
-    }
+    let ((mut lo, mut hi), (mut f_lo, mut f_hi)) = match bracket(&f, a, b) {
+        Ok(ends) => ends,
+        Err(root) => return root,
+    };
     let lo_positive = f_lo > 0.0;
     // which end the last step kept (-1 the low, 1 the high, 0 none yet); the width when the
     // bracket last halved, and the steps since
     let (mut kept, mut anchor, mut stalled) = (0i8, hi - lo, 0);
-    for _ in 0..200 {
+    for _ in 0..MAX_STEPS {
         let width = hi - lo;
         if width <= FINAL_ULPS * f64::EPSILON * lo.abs().max(hi.abs()) {
             break;
